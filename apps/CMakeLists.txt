@@ -1,0 +1,13 @@
+file(GLOB lyapkit_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(lyapkit ${lyapkit_cli_sources})
+target_link_libraries(lyapkit PRIVATE lyapkit::solvers CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+
+if(LYAPKIT_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cpp)
+  foreach(src ${bench_sources})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE lyapkit::solvers benchmark::benchmark_main)
+  endforeach()
+endif()

@@ -1,0 +1,22 @@
+// The project's one exception type for bad user input, and the "this is a bug" assert.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace lyapkit {
+
+// Bad user input or an impossible request. The message names the input and the function
+// ("model: Ki must be > 0, got -1"); the CLI prints it as one stderr line and exits non-zero.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+[[noreturn]] void internal_bug(const char* expr, const char* file, int line);
+
+}  // namespace lyapkit
+
+// An internal invariant; failing it is a bug in lyapkit, never a user error.
+#define LYAPKIT_ASSERT(expr) \
+  ((expr) ? static_cast<void>(0) : ::lyapkit::internal_bug(#expr, __FILE__, __LINE__))

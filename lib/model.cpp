@@ -1,0 +1,117 @@
+#include "lib/model.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "lib/error.h"
+#include "lib/units.h"
+
+namespace lyapkit {
+
+const char* stage_name(Stage stage) {
+  switch (stage) {
+    case Stage::kPreFault: return "pre-fault";
+    case Stage::kFault: return "fault";
+    case Stage::kPostFault: return "post-fault";
+  }
+  return "?";
+}
+
+double StageModel::ucq(double delta) const {
+  return Zeq1 * Ug * std::sin(theta1 - delta) + Zeq2 * Ic * std::sin(theta2 + phi_I);
+}
+
+Eigen::Vector2d StageModel::rhs(const Eigen::Vector2d& x) const {
+  const double a = x[0] - theta1;
+  return {x[1], Pm - Pe * std::sin(a) - D * std::cos(a) * x[1]};
+}
+
+Eigen::Matrix2d StageModel::jacobian(const Eigen::Vector2d& x) const {
+  const double a = x[0] - theta1;
+  Eigen::Matrix2d j;
+  j << 0.0, 1.0, -Pe * std::cos(a) + D * std::sin(a) * x[1], -D * std::cos(a);
+  return j;
+}
+
+bool StageModel::has_equilibrium() const { return std::abs(Pm) < Pe; }
+
+std::optional<double> StageModel::sep_delta() const {
+  if (!has_equilibrium()) return std::nullopt;
+  return theta1 + std::asin(Pm / Pe);
+}
+
+std::optional<double> StageModel::uep_delta() const {
+  if (!has_equilibrium()) return std::nullopt;
+  return theta1 + kPi - std::asin(Pm / Pe);
+}
+
+StageModel make_stage(const Params& p, Stage stage) {
+  using C = std::complex<double>;
+  const C zc(p.Rc, p.Xc), zg(p.Rg, p.Xg), zl(p.Rl, p.Xl);
+  StageModel s;
+  s.Zl_eff = zl;
+  if (stage == Stage::kFault) {
+    const C rf(ohm_to_pu(p.Rf_ohm), 0.0);
+    s.Zl_eff = zl * rf / (zl + rf);
+  }
+  const C z1 = s.Zl_eff / (zg + s.Zl_eff);
+  const C z2 = s.Zl_eff * zg / (s.Zl_eff + zg) + zc;
+  s.Zeq1 = std::abs(z1);
+  s.theta1 = std::arg(z1);
+  s.Zeq2 = std::abs(z2);
+  s.theta2 = std::arg(z2);
+  s.Ug = p.Ug;
+  s.Ic = p.Ic;
+  s.phi_I = p.phi_I;
+  s.Kp = p.Kp;
+  s.Ki = p.Ki;
+  s.Pm = p.Ki * s.Zeq2 * p.Ic * std::sin(s.theta2 + p.phi_I);
+  s.Pe = p.Ki * s.Zeq1 * p.Ug;
+  s.D = p.Kp * s.Zeq1 * p.Ug;
+  return s;
+}
+
+GflModel::GflModel(const Params& params)
+    : params_(params),
+      normal_(make_stage(params, Stage::kPreFault)),
+      fault_(make_stage(params, Stage::kFault)) {
+  params_.validate();
+  if (!normal_.has_equilibrium())
+    throw Error(fmt::format(
+        "model: no equilibrium: |P_m| = {:.4g} rad/s^2 >= P_e = {:.4g} rad/s^2 (the converter "
+        "current is too large for this grid; reduce Ic or the impedances)",
+        std::abs(normal_.Pm), normal_.Pe));
+  sep_ = *normal_.sep_delta();
+  uep_ = *normal_.uep_delta();
+}
+
+const StageModel& GflModel::stage(Stage stage) const {
+  return stage == Stage::kFault ? fault_ : normal_;
+}
+
+double GflModel::jump(double delta, double omega, Stage from, Stage to) const {
+  return omega + params_.Kp * (stage(to).ucq(delta) - stage(from).ucq(delta));
+}
+
+Eigen::Vector2d GflModel::fault_start() const {
+  return {sep_, jump(sep_, 0.0, Stage::kPreFault, Stage::kFault)};
+}
+
+double scr(const GflModel& model) { return 1.0 / model.stage(Stage::kPreFault).Zeq2; }
+
+std::optional<double> paper_scr_label(const Params& p) {
+  Params table_vi;
+  table_vi.Xc = p.Xc;
+  table_vi.Rf_ohm = p.Rf_ohm;  // R_f does not enter the pre-fault SCR
+  const bool same = p.Rc == table_vi.Rc && p.Rg == table_vi.Rg && p.Xg == table_vi.Xg &&
+                    p.Rl == table_vi.Rl && p.Xl == table_vi.Xl && p.Ug == table_vi.Ug &&
+                    p.Ic == table_vi.Ic && p.phi_I == table_vi.phi_I;
+  if (!same) return std::nullopt;
+  if (p.Xc == 0.24) return 2.8405;
+  if (p.Xc == 0.36) return 2.1195;
+  if (p.Xc == 0.6) return 1.4054;
+  return std::nullopt;
+}
+
+}  // namespace lyapkit

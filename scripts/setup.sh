@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Installs every Debian package that lyapkit's build, tests and apps need.
+# Run as root on Debian 12; idempotent; prints nothing unless something fails.
+set -euo pipefail
+
+packages=(
+  build-essential cmake
+  libginac-dev libcln-dev          # symbolic layer, exact rationals
+  libeigen3-dev                    # linear algebra, MatrixFunctions
+  libnlopt-dev libnlopt-cxx-dev    # critical levels, phi tuning
+  libboost-dev                     # Boost.Odeint (header-only)
+  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+if [ "$(id -u)" -ne 0 ]; then
+  echo "setup.sh: missing packages (${missing[*]}); run as root to install them" >&2
+  exit 1
+fi
+log=$(mktemp)
+if ! { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"; } >"$log" 2>&1; then
+  cat "$log" >&2
+  echo "setup.sh: apt-get failed installing: ${missing[*]}" >&2
+  exit 1
+fi
+rm -f "$log"
