@@ -100,18 +100,4 @@ Eigen::Vector2d GflModel::fault_start() const {
 
 double scr(const GflModel& model) { return 1.0 / model.stage(Stage::kPreFault).Zeq2; }
 
-std::optional<double> paper_scr_label(const Params& p) {
-  Params table_vi;
-  table_vi.Xc = p.Xc;
-  table_vi.Rf_ohm = p.Rf_ohm;  // R_f does not enter the pre-fault SCR
-  const bool same = p.Rc == table_vi.Rc && p.Rg == table_vi.Rg && p.Xg == table_vi.Xg &&
-                    p.Rl == table_vi.Rl && p.Xl == table_vi.Xl && p.Ug == table_vi.Ug &&
-                    p.Ic == table_vi.Ic && p.phi_I == table_vi.phi_I;
-  if (!same) return std::nullopt;
-  if (p.Xc == 0.24) return 2.8405;
-  if (p.Xc == 0.36) return 2.1195;
-  if (p.Xc == 0.6) return 1.4054;
-  return std::nullopt;
-}
-
 }  // namespace lyapkit

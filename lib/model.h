@@ -65,8 +65,4 @@ class GflModel {
 // impedance seen from the converter, p.u. on the converter rating).
 double scr(const GflModel& model);
 inline constexpr const char* kScrDefinition = "1/|Z_eq2| (pre-fault, p.u.)";
-// The paper's own SCR label (2.8405, 2.1195, 1.4054) when the parameters are Table VI with
-// X_c = 0.24, 0.36 or 0.6; empty otherwise. Reported beside scr(), never instead of it.
-std::optional<double> paper_scr_label(const Params& params);
-
 }  // namespace lyapkit

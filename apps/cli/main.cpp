@@ -1,1 +1,37 @@
-int main() { return 0; }
+// lyapkit: transient stability of grid-following converters (see README.md, SPEC §7).
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "apps/cli/common.h"
+#include "lib/error.h"
+#include "lib/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{fmt::format("lyapkit {} — stability domains, Lyapunov functions and PLL-reset "
+                           "triggers for grid-following converters",
+                           lyapkit::kVersion)};
+  app.set_version_flag("--version", lyapkit::kVersion);
+  app.require_subcommand(1);
+  lyapkit::cli::register_model(app);
+  lyapkit::cli::register_sd(app);
+  lyapkit::cli::register_cct(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "lyapkit: " << e.what() << " (see lyapkit --help)\n";
+    return 2;
+  } catch (const lyapkit::Error& e) {
+    std::cerr << "lyapkit: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "lyapkit: unexpected error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,84 @@
+// `lyapkit cct --rf OHM[,OHM...]`: real critical clearing time by simulation (SPEC §3).
+#include <fmt/format.h>
+
+#include "apps/cli/common.h"
+#include "lib/error.h"
+#include "lib/paper_reference.h"
+#include "solvers/cct.h"
+
+namespace lyapkit::cli {
+
+namespace {
+
+struct CctCommand {
+  CommonOptions common;
+  std::vector<double> rf_ohm;
+  bool no_jump = false;
+  CctOptions options;
+};
+
+void run(const CctCommand& cmd) {
+  Params base = load_params(cmd.common);
+  std::vector<double> rfs = cmd.rf_ohm.empty() ? std::vector<double>{base.Rf_ohm} : cmd.rf_ohm;
+  CctOptions options = cmd.options;
+  options.switching_jumps = !cmd.no_jump;
+  if (!(options.tolerance > 0)) throw Error("cct: --tolerance must be > 0 s");
+
+  nlohmann::json rows = nlohmann::json::array();
+  if (!cmd.common.json)
+    fmt::print("Real CCT by simulation (SPEC §3), switching jumps {}, bisection to {:g} s\n"
+               "{:>8} {:>10} {:>22} {:>8} {:>10} {:>8}\n{:>8} {:>10} {:>22} {:>8} {:>10} {:>8}\n",
+               options.switching_jumps ? "on" : "OFF", options.tolerance, "R_f", "CCT",
+               "bracket", "sims", "paper", "diff", "ohm", "s", "s", "", "s", "%");
+  for (double rf : rfs) {
+    Params p = base;
+    p.Rf_ohm = rf;
+    const GflModel model(p);
+    Stopwatch clock;
+    const CctResult r = real_cct(model, options);
+    const double seconds = clock.seconds();
+    const int k = paper::fault_index(rf);
+    const bool paper_row = k >= 0 && paper::is_table_vi(p) && options.switching_jumps;
+    nlohmann::json row = {{"rf_ohm", rf},
+                          {"cct", r.cct ? nlohmann::json(*r.cct) : nlohmann::json(nullptr)},
+                          {"bracket", {r.stable_tc, r.unstable_tc}},
+                          {"switching_jumps", options.switching_jumps},
+                          {"simulations", r.simulations},
+                          {"message", r.message},
+                          {"seconds", seconds}};
+    if (paper_row) row["paper_cct"] = paper::kRealCct[static_cast<size_t>(k)];
+    rows.push_back(row);
+    if (cmd.common.json) continue;
+    const std::string cct = r.cct ? fmt::format("{:.5f}", *r.cct) : std::string("none");
+    const std::string bracket = r.cct ? fmt::format("[{:.6f}, {:.6f}]", r.stable_tc, r.unstable_tc)
+                                      : fmt::format("stable to {:g}", r.stable_tc);
+    std::string paper = "-", diff = "-";
+    if (paper_row && r.cct) {
+      const double ref = paper::kRealCct[static_cast<size_t>(k)];
+      paper = fmt::format("{:.4f}", ref);
+      diff = fmt::format("{:+.2f}", 100.0 * (*r.cct - ref) / ref);
+    }
+    fmt::print("{:>8g} {:>10} {:>22} {:>8} {:>10} {:>8}\n", rf, cct, bracket, r.simulations, paper, diff);
+  }
+  if (cmd.common.json) print_json(rows.size() == 1 ? rows[0] : nlohmann::json{{"results", rows}});
+}
+
+}  // namespace
+
+void register_cct(CLI::App& app) {
+  auto* command = app.add_subcommand("cct", "Real critical clearing time by simulation");
+  auto cmd = std::make_shared<CctCommand>();
+  add_common_options(*command, cmd->common);
+  command->add_option("--rf", cmd->rf_ohm, "Fault resistance(s), ohm, comma-separated (default: Rf_ohm)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  command->add_flag("--no-jump", cmd->no_jump, "Omit the switching jumps (shows their effect)");
+  command->add_option("--tolerance", cmd->options.tolerance, "Bisection tolerance, s")
+      ->capture_default_str();
+  command->add_option("--t-max", cmd->options.t_max, "Longest clearing time searched, s")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  command->callback([cmd] { run(*cmd); });
+}
+
+}  // namespace lyapkit::cli

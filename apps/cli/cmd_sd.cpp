@@ -1,0 +1,147 @@
+// `lyapkit sd`: exact stability domain by trajectory reversing, ω_cr and area (SPEC §2).
+#include <fmt/format.h>
+
+#include <fstream>
+
+#include "apps/cli/common.h"
+#include "lib/error.h"
+#include "lib/units.h"
+#include "solvers/omega_cr.h"
+#include "solvers/trm.h"
+
+namespace lyapkit::cli {
+
+namespace {
+
+struct SdCommand {
+  CommonOptions common;
+  TrmOptions trm;
+  OmegaCrOptions omega;
+  std::string csv;
+};
+
+nlohmann::json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+void write_csv(const StabilityDomain& domain, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw Error(fmt::format("sd: --csv {}: cannot open for writing", path));
+  out << "curve,uep_delta_rad,side,delta_rad,omega_rad_s\n";
+  int curve = 0;
+  for (const ManifoldBranch& b : domain.boundary()) {
+    const double uep = domain.uep_delta() + 2 * kPi * b.uep_shift;
+    for (const Vec2& x : b.points)
+      out << fmt::format("{},{:.10g},{:+d},{:.10g},{:.10g}\n", curve, uep, b.side, x[0], x[1]);
+    ++curve;
+  }
+  if (!out) throw Error(fmt::format("sd: --csv {}: write failed", path));
+}
+
+void run(const SdCommand& cmd) {
+  const GflModel model(load_params(cmd.common));
+  if (!(cmd.omega.step > 0)) throw Error("sd: --step must be > 0 rad/s");
+  if (!(cmd.omega.los_tolerance > 0 && cmd.omega.los_tolerance < 1))
+    throw Error("sd: --los-tolerance must be in (0, 1)");
+  Stopwatch clock;
+  const StabilityDomain domain = trm(model, cmd.trm);
+  const double trm_seconds = clock.seconds();
+  const double area = domain.area();
+  OmegaCrOptions omega = cmd.omega;
+  const OmegaCrResult cr = omega_cr(domain, omega);
+  const double seconds = clock.seconds();
+  if (!cmd.csv.empty()) write_csv(domain, cmd.csv);
+  const Box& box = domain.box();
+
+  if (cmd.common.json) {
+    nlohmann::json boundary = nlohmann::json::array(), curves = nlohmann::json::array();
+    for (const ManifoldBranch& b : domain.boundary()) {
+      nlohmann::json line = nlohmann::json::array();
+      for (const Vec2& x : b.points) line.push_back({x[0], x[1]});
+      boundary.push_back(line);
+      curves.push_back({{"uep", {domain.uep_delta() + 2 * kPi * b.uep_shift, 0.0}},
+                        {"side", b.side},
+                        {"end", branch_end_name(b.end)},
+                        {"points", b.points.size()}});
+    }
+    nlohmann::json los = nlohmann::json::array(), witnesses = nlohmann::json::array();
+    for (const LineLos& l : cr.lines) {
+      los.push_back({l.omega, optional_json(l.fraction)});
+      if (l.fraction && *l.fraction > 0) witnesses.push_back({l.gap_center, l.omega, l.widest_gap});
+    }
+    print_json({{"sep", {domain.sep_delta(), 0.0}},
+                {"box", {{"delta", {box.delta_lo, box.delta_hi}}, {"omega", {box.omega_lo, box.omega_hi}}}},
+                {"boundary", boundary},
+                {"boundary_curves", curves},
+                {"omega_cr", optional_json(cr.strict)},
+                {"omega_cr_bracket", {optional_json(cr.strict_bracket[0]), optional_json(cr.strict_bracket[1])}},
+                {"omega_cr_practical", optional_json(cr.practical)},
+                {"omega_cr_practical_bracket",
+                 {optional_json(cr.practical_bracket[0]), optional_json(cr.practical_bracket[1])}},
+                {"los_tolerance", omega.los_tolerance},
+                {"los_fraction", los},
+                {"los_witnesses", witnesses},
+                {"clipped_lines", cr.clipped_lines},
+                {"area", area},
+                {"trm_seconds", trm_seconds},
+                {"seconds", seconds}});
+    return;
+  }
+  fmt::print("Stability domain of the SEP ({:.6f} rad, 0 rad/s) by trajectory reversing (SPEC §2)\n",
+             domain.sep_delta());
+  fmt::print("Box: delta in [{:.4f}, {:.4f}] rad, omega in [{:g}, {:g}] rad/s\n", box.delta_lo,
+             box.delta_hi, box.omega_lo, box.omega_hi);
+  fmt::print("Boundary: stable manifolds of the UEPs {:.6f} rad and {:.6f} rad\n", domain.uep_delta(),
+             domain.uep_delta() - 2 * kPi);
+  for (const ManifoldBranch& b : domain.boundary())
+    fmt::print("  UEP {:9.5f} rad, branch {:+d}: {:5d} points, ends at ({:.4f} rad, {:.4f} rad/s) [{}]\n",
+               domain.uep_delta() + 2 * kPi * b.uep_shift, b.side, b.points.size(),
+               b.points.back()[0], b.points.back()[1], branch_end_name(b.end));
+  fmt::print("Area of the domain inside the box: {:.4f} rad^2/s\n", area);
+  auto show = [](const char* name, const std::optional<double>& v, const std::optional<double> (&br)[2]) {
+    const std::string lo = br[0] ? fmt::format("{:.4f}", *br[0]) : "none";
+    const std::string hi = br[1] ? fmt::format("{:.4f}", *br[1]) : "none";
+    fmt::print("{:<19} {:>12}   bracket [{} , {}] rad/s\n", name,
+               v ? fmt::format("{:.4f} rad/s", *v) : std::string("none"), lo, hi);
+  };
+  fmt::print("\nCritical PLL frequency (states with omega below it settle on some SEP):\n");
+  show("omega_cr (strict)", cr.strict, cr.strict_bracket);
+  show(fmt::format("omega_cr (LOS<{:g}%)", 100 * omega.los_tolerance).c_str(), cr.practical,
+       cr.practical_bracket);
+  fmt::print("\nLOS fraction per line (share of one 2pi period of delta that loses synchronism):\n");
+  fmt::print("{:>12} {:>12} {:>14} {:>14}\n{:>12} {:>12} {:>14} {:>14}\n", "omega", "LOS", "widest gap",
+             "gap centre", "rad/s", "%", "rad", "rad");
+  const size_t every = std::max<size_t>(1, cr.lines.size() / 20);
+  for (size_t k = 0; k < cr.lines.size(); k += every) {
+    const LineLos& l = cr.lines[k];
+    fmt::print("{:12.3f} {:>12} {:14.3e} {:14.5f}\n", l.omega,
+               l.fraction ? fmt::format("{:.4f}", 100 * *l.fraction) : std::string("clipped"),
+               l.widest_gap, l.gap_center);
+  }
+  if (cr.clipped_lines)
+    fmt::print("{} line(s) reach the box edge; widen --delta-left/--delta-right\n", cr.clipped_lines);
+  fmt::print("\nTRM {:.2f} ms, total {:.2f} ms\n", 1e3 * trm_seconds, 1e3 * seconds);
+}
+
+}  // namespace
+
+void register_sd(CLI::App& app) {
+  auto* command = app.add_subcommand("sd", "Exact stability domain (TRM), omega_cr and area");
+  auto cmd = std::make_shared<SdCommand>();
+  add_common_options(*command, cmd->common);
+  command->add_option("--delta-left", cmd->trm.delta_left, "Box extent left of the SEP, rad")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  command->add_option("--delta-right", cmd->trm.delta_right, "Box extent right of the SEP, rad")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  command->add_option("--omega-lo", cmd->trm.omega_lo, "Box bottom, rad/s")->capture_default_str();
+  command->add_option("--omega-hi", cmd->trm.omega_hi, "Box top, rad/s")->capture_default_str();
+  command->add_option("--step", cmd->omega.step, "Spacing of the scanned omega lines, rad/s")
+      ->capture_default_str();
+  command->add_option("--los-tolerance", cmd->omega.los_tolerance,
+                      "LOS fraction allowed below the practical omega_cr")
+      ->capture_default_str();
+  command->add_option("--csv", cmd->csv, "Write the boundary polylines to this CSV file");
+  command->callback([cmd] { run(*cmd); });
+}
+
+}  // namespace lyapkit::cli

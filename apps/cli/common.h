@@ -1,0 +1,45 @@
+// What every lyapkit command shares: --config, --set, --json, the model they describe, and
+// output helpers (JSON on stdout alone with --json, human tables otherwise).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "lib/model.h"
+
+namespace lyapkit::cli {
+
+struct CommonOptions {
+  std::string config;
+  std::vector<std::string> sets;
+  bool json = false;
+};
+
+// Adds --config, --set and --json to a subcommand.
+void add_common_options(CLI::App& command, CommonOptions& options);
+// Table VI defaults, then --config, then each --set in order.
+Params load_params(const CommonOptions& options);
+
+// Wall-clock seconds since construction.
+class Stopwatch {
+ public:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+// Prints one JSON object on stdout.
+void print_json(const nlohmann::json& object);
+
+// The commands; each adds its subcommand with its callback.
+void register_model(CLI::App& app);
+void register_sd(CLI::App& app);
+void register_cct(CLI::App& app);
+
+}  // namespace lyapkit::cli

@@ -1,0 +1,36 @@
+#include "solvers/classify.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "lib/units.h"
+
+namespace lyapkit {
+
+Outcome classify(const StageModel& stage, double sep_delta, const Vec2& x0,
+                 const ClassifyOptions& options) {
+  const double omega_n = std::sqrt(-stage.jacobian({sep_delta, 0.0})(1, 0));
+  const double slip_limit = 2.0 * kPi * options.max_revolutions;
+  Outcome out;
+  auto observe = [&](double t, const Vec2& x) {
+    const double k = std::round((x[0] - sep_delta) / (2.0 * kPi));
+    if (std::abs(x[0] - sep_delta - 2.0 * kPi * k) < options.capture_radius &&
+        std::abs(x[1]) < options.capture_radius * omega_n) {
+      out = {true, static_cast<int>(k), t, fmt::format("settled on SEP {:+d}", int(k))};
+      return false;
+    }
+    if (std::abs(x[0] - sep_delta) > slip_limit) {
+      out = {false, 0, t, fmt::format("loss of synchronism: more than {} slips", options.max_revolutions)};
+      return false;
+    }
+    return true;
+  };
+  const auto end = integrate([&stage](const Vec2& x) { return stage.rhs(x); }, x0, 0.0,
+                             options.t_max, options.ode, {}, observe);
+  if (!end.observer_stop)
+    out = {false, 0, end.t, fmt::format("loss of synchronism: not settled within {} s", options.t_max)};
+  return out;
+}
+
+}  // namespace lyapkit

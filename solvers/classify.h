@@ -1,0 +1,34 @@
+// Fate of a trajectory of one stage's dynamics (SPEC §2): settles on SEP k (δ_s + 2πk), or
+// loss of synchronism (LOS: ω does not settle and δ runs away).
+#pragma once
+
+#include <string>
+
+#include "lib/model.h"
+#include "solvers/integrator.h"
+
+namespace lyapkit {
+
+struct ClassifyOptions {
+  double t_max = 60.0;       // s; a trajectory not settled by then is LOS
+  int max_revolutions = 12;  // |δ − δ_s| beyond this many 2π slips is LOS
+  // Settled on SEP k once |δ − δ_s − 2πk| < capture_radius (rad) and
+  // |ω| < capture_radius·ω_n (rad/s), ω_n the SEP's natural frequency: deep inside the
+  // linearised basin, from where convergence is certain.
+  double capture_radius = 1e-2;
+  OdeOptions ode;
+};
+
+struct Outcome {
+  bool settled = false;
+  int sep_index = 0;  // k of the SEP it settles on (when settled)
+  double t = 0;       // s, time at capture or at the LOS decision
+  std::string reason;
+};
+
+// Integrates the stage's eq. (3) from x0 (absolute δ in rad, ω in rad/s) and classifies.
+// sep_delta is the stage's SEP angle δ_s.
+Outcome classify(const StageModel& stage, double sep_delta, const Vec2& x0,
+                 const ClassifyOptions& options = {});
+
+}  // namespace lyapkit

@@ -1,0 +1,88 @@
+#include "solvers/integrator.h"
+
+#include <array>
+#include <boost/numeric/odeint.hpp>
+#include <cmath>
+
+#include "lib/error.h"
+
+namespace lyapkit {
+
+namespace {
+
+namespace odeint = boost::numeric::odeint;
+using State = std::array<double, 2>;
+
+Vec2 to_vec(const State& s) { return {s[0], s[1]}; }
+
+}  // namespace
+
+IntegrationEnd integrate(const Rhs& f, const Vec2& x0, double t0, double t_end,
+                         const OdeOptions& options, const std::vector<EventFn>& events,
+                         const StepObserver& observer) {
+  LYAPKIT_ASSERT(t_end > t0);
+  auto system = [&f](const State& x, State& dxdt, double /*t*/) {
+    const Vec2 d = f(to_vec(x));
+    dxdt = {d[0], d[1]};
+  };
+  auto stepper = odeint::make_dense_output(options.atol, options.rtol, options.max_step,
+                                           odeint::runge_kutta_dopri5<State>());
+  stepper.initialize(State{x0[0], x0[1]}, t0, std::min(options.first_step, t_end - t0));
+
+  IntegrationEnd end;
+  std::vector<double> g_prev(events.size());
+  for (size_t k = 0; k < events.size(); ++k) g_prev[k] = events[k](t0, x0);
+
+  State buffer;
+  auto state_at = [&](double t) {
+    stepper.calc_state(t, buffer);
+    return to_vec(buffer);
+  };
+
+  while (true) {
+    const auto [t_prev, t_now] = stepper.do_step(system);
+    ++end.steps;
+    const Vec2 x_now = to_vec(stepper.current_state());
+    if (!std::isfinite(x_now[0]) || !std::isfinite(x_now[1]))
+      throw Error("integrate: state became non-finite (tolerances too loose or model invalid)");
+
+    // Earliest sign change among the events in this step.
+    int fired = -1;
+    double t_fire = t_now;
+    for (size_t k = 0; k < events.size(); ++k) {
+      const double g_now = events[k](t_now, x_now);
+      if ((g_prev[k] < 0) != (g_now < 0)) {
+        double lo = t_prev, hi = t_now;
+        const bool lo_negative = g_prev[k] < 0;
+        while (hi - lo > options.event_tol) {
+          const double mid = 0.5 * (lo + hi);
+          ((events[k](mid, state_at(mid)) < 0) == lo_negative ? lo : hi) = mid;
+        }
+        if (hi <= t_fire) {
+          t_fire = hi;
+          fired = static_cast<int>(k);
+        }
+      }
+      g_prev[k] = g_now;
+    }
+    if (fired >= 0 && t_fire <= t_end) {
+      end.t = t_fire;
+      end.x = state_at(t_fire);
+      end.event = fired;
+      return end;
+    }
+    if (t_now >= t_end) {
+      end.t = t_end;
+      end.x = state_at(t_end);
+      return end;
+    }
+    if (observer && !observer(t_now, x_now)) {
+      end.t = t_now;
+      end.x = x_now;
+      end.observer_stop = true;
+      return end;
+    }
+  }
+}
+
+}  // namespace lyapkit

@@ -1,0 +1,233 @@
+#include "solvers/trm.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "lib/error.h"
+#include "lib/units.h"
+
+namespace lyapkit {
+
+namespace {
+
+using Intervals = std::vector<std::pair<double, double>>;
+
+Intervals intersect(const Intervals& a, const Intervals& b) {
+  Intervals out;
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const double lo = std::max(a[i].first, b[j].first);
+    const double hi = std::min(a[i].second, b[j].second);
+    if (lo < hi) out.emplace_back(lo, hi);
+    (a[i].second < b[j].second ? i : j)++;
+  }
+  return out;
+}
+
+// Counter-clockwise perimeter coordinate in [0, 4) of a point on the box edge.
+double perimeter_coordinate(const Box& b, const Vec2& p) {
+  const double w = b.delta_hi - b.delta_lo, h = b.omega_hi - b.omega_lo;
+  const double d_bottom = std::abs(p[1] - b.omega_lo), d_right = std::abs(p[0] - b.delta_hi);
+  const double d_top = std::abs(p[1] - b.omega_hi), d_left = std::abs(p[0] - b.delta_lo);
+  const double m = std::min({d_bottom, d_right, d_top, d_left});
+  if (m == d_bottom) return std::clamp((p[0] - b.delta_lo) / w, 0.0, 1.0);
+  if (m == d_right) return 1.0 + std::clamp((p[1] - b.omega_lo) / h, 0.0, 1.0);
+  if (m == d_top) return 2.0 + std::clamp((b.delta_hi - p[0]) / w, 0.0, 1.0);
+  return 3.0 + std::clamp((b.omega_hi - p[1]) / h, 0.0, 1.0);
+}
+
+Vec2 nearest_edge_point(const Box& b, const Vec2& p) {
+  const double s = perimeter_coordinate(b, p);
+  if (s < 1) return {p[0], b.omega_lo};
+  if (s < 2) return {b.delta_hi, p[1]};
+  if (s < 3) return {p[0], b.omega_hi};
+  return {b.delta_lo, p[1]};
+}
+
+// Appends the box corners met walking counter-clockwise from perimeter coordinate `from`
+// to `to`.
+void walk_perimeter(const Box& b, double from, double to, std::vector<Vec2>& polygon) {
+  const Vec2 corners[4] = {{b.delta_hi, b.omega_lo},
+                           {b.delta_hi, b.omega_hi},
+                           {b.delta_lo, b.omega_hi},
+                           {b.delta_lo, b.omega_lo}};  // at s = 1, 2, 3, 4
+  if (to < from) to += 4.0;
+  for (int c = 1; c <= 8; ++c)
+    if (c > from && c < to) polygon.push_back(corners[(c - 1) % 4]);
+}
+
+// δ where the polygon's edges cross the line ω = omega (half-open rule), unsorted.
+std::vector<double> crossings(const std::vector<Vec2>& polygon, double omega) {
+  std::vector<double> xs;
+  for (size_t k = 0, n = polygon.size(); k < n; ++k) {
+    const Vec2& p = polygon[k];
+    const Vec2& q = polygon[(k + 1) % n];
+    if ((p[1] > omega) != (q[1] > omega))
+      xs.push_back(p[0] + (omega - p[1]) * (q[0] - p[0]) / (q[1] - p[1]));
+  }
+  return xs;
+}
+
+ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep, int shift,
+                            int side, const std::vector<double>& equilibria,
+                            const TrmOptions& options) {
+  const Vec2 u(uep, 0.0);
+  Eigen::EigenSolver<Eigen::Matrix2d> eig(stage.jacobian(u));
+  const Eigen::Vector2d values = eig.eigenvalues().real();
+  LYAPKIT_ASSERT(values.minCoeff() < 0 && values.maxCoeff() > 0);  // the UEP is a saddle
+  int stable = values[0] < values[1] ? 0 : 1;
+  const Vec2 v = eig.eigenvectors().col(stable).real().normalized();
+
+  ManifoldBranch branch;
+  branch.uep_shift = shift;
+  branch.side = side;
+  branch.points.push_back(u);
+  const Vec2 start = u + side * options.epsilon * v;
+  branch.points.push_back(start);
+
+  auto reversed = [&stage](const Vec2& x) -> Vec2 { return -stage.rhs(x); };
+  auto leaves_box = [&box](double, const Vec2& x) {
+    return std::min({x[0] - box.delta_lo, box.delta_hi - x[0], x[1] - box.omega_lo,
+                     box.omega_hi - x[1]});
+  };
+  auto observe = [&](double, const Vec2& x) {
+    branch.points.push_back(x);
+    const double r2 = options.equilibrium_radius * options.equilibrium_radius;
+    for (double e : equilibria)
+      if (e != uep && (x[0] - e) * (x[0] - e) + x[1] * x[1] < r2) return false;
+    return true;
+  };
+  const auto end = integrate(reversed, start, 0.0, options.t_max, options.ode, {leaves_box}, observe);
+  if (end.event == 0) {
+    branch.end = ManifoldBranch::End::kBox;
+    branch.points.push_back(nearest_edge_point(box, end.x));
+  } else {
+    branch.end = end.observer_stop ? ManifoldBranch::End::kEquilibrium : ManifoldBranch::End::kTimeLimit;
+  }
+  return branch;
+}
+
+}  // namespace
+
+const char* branch_end_name(ManifoldBranch::End end) {
+  switch (end) {
+    case ManifoldBranch::End::kBox: return "box";
+    case ManifoldBranch::End::kEquilibrium: return "equilibrium";
+    case ManifoldBranch::End::kTimeLimit: return "time limit";
+  }
+  return "?";
+}
+
+StabilityDomain::StabilityDomain(const Box& box, double sep_delta, double uep_delta,
+                                 std::vector<ManifoldBranch> branches)
+    : box_(box), sep_(sep_delta), uep_(uep_delta), branches_(std::move(branches)) {
+  // Pair the two branches of each UEP into one curve E_minus → UEP → E_plus, then close it
+  // counter-clockwise along the box from E_plus back to E_minus.
+  for (const auto& plus : branches_) {
+    if (plus.side != 1) continue;
+    const auto minus = std::find_if(branches_.begin(), branches_.end(), [&](const auto& b) {
+      return b.side == -1 && b.uep_shift == plus.uep_shift;
+    });
+    LYAPKIT_ASSERT(minus != branches_.end());
+    Separator s;
+    s.polygon.assign(minus->points.rbegin(), minus->points.rend());
+    s.polygon.insert(s.polygon.end(), plus.points.begin() + 1, plus.points.end());
+    const Vec2 e_minus = nearest_edge_point(box_, s.polygon.front());
+    const Vec2 e_plus = nearest_edge_point(box_, s.polygon.back());
+    if (minus->end != ManifoldBranch::End::kBox) s.polygon.insert(s.polygon.begin(), e_minus);
+    if (plus.end != ManifoldBranch::End::kBox) s.polygon.push_back(e_plus);
+    walk_perimeter(box_, perimeter_coordinate(box_, e_plus), perimeter_coordinate(box_, e_minus),
+                   s.polygon);
+    const auto xs = crossings(s.polygon, 0.0);
+    s.sep_inside = std::count_if(xs.begin(), xs.end(), [&](double x) { return x > sep_; }) % 2 == 1;
+    separators_.push_back(std::move(s));
+  }
+}
+
+bool StabilityDomain::contains(const Vec2& x) const {
+  if (!box_.contains(x)) return false;
+  for (const auto& s : separators_) {
+    const auto xs = crossings(s.polygon, x[1]);
+    const bool inside = std::count_if(xs.begin(), xs.end(), [&](double c) { return c > x[0]; }) % 2 == 1;
+    if (inside != s.sep_inside) return false;
+  }
+  return true;
+}
+
+Intervals StabilityDomain::sep_side(const Separator& separator, std::vector<double> xs) const {
+  std::sort(xs.begin(), xs.end());
+  Intervals inside;
+  for (size_t k = 0; k + 1 < xs.size(); k += 2) inside.emplace_back(xs[k], xs[k + 1]);
+  if (separator.sep_inside) return inside;
+  Intervals outside;  // complement within the box
+  double from = box_.delta_lo;
+  for (const auto& [a, b] : inside) {
+    if (a > from) outside.emplace_back(from, a);
+    from = b;
+  }
+  if (box_.delta_hi > from) outside.emplace_back(from, box_.delta_hi);
+  return outside;
+}
+
+Intervals StabilityDomain::slice(double omega) const {
+  if (omega < box_.omega_lo || omega > box_.omega_hi) return {};
+  Intervals result = {{box_.delta_lo, box_.delta_hi}};
+  for (const auto& s : separators_) result = intersect(result, sep_side(s, crossings(s.polygon, omega)));
+  return result;
+}
+
+double StabilityDomain::area(int rows) const {
+  LYAPKIT_ASSERT(rows > 0);
+  const double h = (box_.omega_hi - box_.omega_lo) / rows;
+  auto row_omega = [&](long i) { return box_.omega_lo + (static_cast<double>(i) + 0.5) * h; };
+  // Crossings of every row with each separator, one pass over its edges.
+  std::vector<std::vector<std::vector<double>>> row_xs(separators_.size(),
+                                                       std::vector<std::vector<double>>(rows));
+  for (size_t k = 0; k < separators_.size(); ++k) {
+    const auto& poly = separators_[k].polygon;
+    for (size_t e = 0, n = poly.size(); e < n; ++e) {
+      const Vec2& p = poly[e];
+      const Vec2& q = poly[(e + 1) % n];
+      const double lo = std::min(p[1], q[1]), hi = std::max(p[1], q[1]);
+      long first = std::max(0L, static_cast<long>(std::floor((lo - box_.omega_lo) / h - 0.5)));
+      for (long i = first; i < rows && row_omega(i) < hi; ++i) {
+        const double w = row_omega(i);
+        if ((p[1] > w) != (q[1] > w))
+          row_xs[k][static_cast<size_t>(i)].push_back(p[0] + (w - p[1]) * (q[0] - p[0]) / (q[1] - p[1]));
+      }
+    }
+  }
+  double area = 0.0;
+  for (int i = 0; i < rows; ++i) {
+    Intervals row = {{box_.delta_lo, box_.delta_hi}};
+    for (size_t k = 0; k < separators_.size(); ++k)
+      row = intersect(row, sep_side(separators_[k], row_xs[k][static_cast<size_t>(i)]));
+    for (const auto& [a, b] : row) area += (b - a) * h;
+  }
+  return area;
+}
+
+StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
+  const double sep = model.sep_delta(), uep = model.uep_delta();
+  const Box box{sep - options.delta_left, sep + options.delta_right, options.omega_lo,
+                options.omega_hi};
+  if (!(box.delta_lo < sep && sep < box.delta_hi && box.omega_lo < 0 && 0 < box.omega_hi))
+    throw Error("sd: the box must contain the SEP (delta_left, delta_right > 0, omega_lo < 0 < omega_hi)");
+  // Every equilibrium near the box, to stop branches that run into one.
+  std::vector<double> equilibria;
+  const int k_lo = static_cast<int>(std::floor((box.delta_lo - uep) / (2 * kPi)));
+  const int k_hi = static_cast<int>(std::ceil((box.delta_hi - uep) / (2 * kPi)));
+  for (int k = k_lo; k <= k_hi; ++k)
+    for (double e : {uep + 2 * kPi * k, sep + 2 * kPi * k})
+      if (e > box.delta_lo && e < box.delta_hi) equilibria.push_back(e);
+  const StageModel& stage = model.stage(Stage::kPostFault);
+  // ∂A is the union of the stable manifolds of the UEPs on it: the neighbours δ_u, δ_u − 2π.
+  std::vector<ManifoldBranch> branches;
+  for (int k : {-1, 0})
+    for (int side : {1, -1})
+      branches.push_back(trace_branch(stage, box, uep + 2 * kPi * k, k, side, equilibria, options));
+  return StabilityDomain(box, sep, uep, std::move(branches));
+}
+
+}  // namespace lyapkit

@@ -1,0 +1,81 @@
+// Exact stability domain of the SEP by trajectory reversing (TRM, paper §III.A, SPEC §2):
+// the boundary is the union of the stable manifolds of the UEPs on it, traced by integrating
+// the reversed system (4) from each UEP along its stable eigenvector.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "lib/model.h"
+#include "solvers/integrator.h"
+
+namespace lyapkit {
+
+// An axis-aligned box in absolute coordinates: δ in rad, ω in rad/s.
+struct Box {
+  double delta_lo, delta_hi, omega_lo, omega_hi;
+  bool contains(const Vec2& x) const {
+    return x[0] >= delta_lo && x[0] <= delta_hi && x[1] >= omega_lo && x[1] <= omega_hi;
+  }
+};
+
+struct TrmOptions {
+  // Box relative to the SEP: δ ∈ [δ_s − delta_left, δ_s + delta_right], ω ∈ [omega_lo, omega_hi].
+  double delta_left = 3.0 * 3.14159265358979323846;   // rad
+  double delta_right = 5.0 * 3.14159265358979323846;  // rad
+  double omega_lo = -40.0, omega_hi = 40.0;           // rad/s
+  double epsilon = 1e-7;            // start offset from the UEP along the stable eigenvector
+  double t_max = 100.0;             // s of reversed time per branch
+  double equilibrium_radius = 1e-3; // a branch ending this close to an equilibrium stops there
+  OdeOptions ode{1e-10, 1e-12, 1e-3, 1e-4, 1e-12};  // max_step bounds the polyline's chord error
+};
+
+// One branch of a UEP's stable manifold, ordered from the UEP outward (reversed time).
+struct ManifoldBranch {
+  int uep_shift = 0;  // the UEP is δ_u + 2π·uep_shift
+  int side = 1;       // +1 / −1 along the stable eigenvector
+  std::vector<Vec2> points;
+  enum class End { kBox, kEquilibrium, kTimeLimit } end = End::kBox;
+};
+const char* branch_end_name(ManifoldBranch::End end);
+
+// The domain A of the SEP (δ_s, 0) inside a box.
+class StabilityDomain {
+ public:
+  StabilityDomain(const Box& box, double sep_delta, double uep_delta,
+                  std::vector<ManifoldBranch> branches);
+
+  const Box& box() const { return box_; }
+  double sep_delta() const { return sep_; }
+  double uep_delta() const { return uep_; }
+  // The four branches of the neighbouring UEPs δ_u and δ_u − 2π (SPEC §2).
+  const std::vector<ManifoldBranch>& boundary() const { return branches_; }
+
+  // Whether x (absolute δ, ω) lies in A: on the SEP's side of both traced manifolds.
+  bool contains(const Vec2& x) const;
+  // A ∩ {ω = omega} as sorted disjoint δ-intervals (rad).
+  std::vector<std::pair<double, double>> slice(double omega) const;
+  // Area of A inside the box (rad²/s), by `rows` horizontal scan lines.
+  double area(int rows = 4000) const;
+
+ private:
+  // A traced UEP manifold closed along the box edge into a simple polygon.
+  struct Separator {
+    std::vector<Vec2> polygon;
+    bool sep_inside;
+  };
+  // The SEP's side of one separator on a line, from its crossings there.
+  std::vector<std::pair<double, double>> sep_side(const Separator& separator,
+                                                  std::vector<double> crossings) const;
+
+  Box box_;
+  double sep_, uep_;
+  std::vector<ManifoldBranch> branches_;
+  std::vector<Separator> separators_;
+};
+
+// Traces the domain of the pre-/post-fault system's SEP.
+StabilityDomain trm(const GflModel& model, const TrmOptions& options = {});
+
+}  // namespace lyapkit
