@@ -60,7 +60,7 @@ install(TARGETS lyapkit_core lyapkit_symbolic lyapkit_solvers lyapkit
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY lib symbolic solvers DESTINATION include/lyapkit FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY lib symbolic solvers DESTINATION include/lyapkit FILES_MATCHING PATTERN "*.h" PATTERN "*_internal.h" EXCLUDE)
 install(FILES ${CMAKE_BINARY_DIR}/generated/lib/version.h DESTINATION include/lyapkit/lib)
 install(EXPORT lyapkitTargets NAMESPACE lyapkit:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lyapkit)
 install(FILES cmake/lyapkitConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lyapkit)

@@ -77,7 +77,9 @@ void Params::load_toml(const std::string& path) {
     const ParamInfo& info = find_key(std::string(key.str()), where);
     const auto value = node.value<double>();
     if (!value || !std::isfinite(*value))
-      throw Error(fmt::format("{}: parameter {} must be a finite number", where, info.key));
+      throw Error(fmt::format("{}: line {}: parameter {} must be a finite number (not a string, "
+                              "boolean or table)",
+                              where, node.source().begin.line, info.key));
     this->*info.member = *value;
   }
 }

@@ -11,7 +11,7 @@ namespace lyapkit {
 LineLos line_los(const StabilityDomain& domain, double omega, double zero_gap) {
   LineLos line{omega, std::nullopt, 0.0, 0.0};
   const auto intervals = domain.slice(omega);
-  const Box& box = domain.box();
+  const Box& box = domain.trace_box();
   if (intervals.empty()) {
     line.fraction = 1.0;
     line.widest_gap = 2 * kPi;

@@ -119,9 +119,9 @@ const char* branch_end_name(ManifoldBranch::End end) {
   return "?";
 }
 
-StabilityDomain::StabilityDomain(const Box& box, double sep_delta, double uep_delta,
-                                 std::vector<ManifoldBranch> branches)
-    : box_(box), sep_(sep_delta), uep_(uep_delta), branches_(std::move(branches)) {
+StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, double sep_delta,
+                                 double uep_delta, std::vector<ManifoldBranch> branches)
+    : box_(box), trace_box_(trace_box), sep_(sep_delta), uep_(uep_delta), branches_(std::move(branches)) {
   // Pair the two branches of each UEP into one curve E_minus → UEP → E_plus, then close it
   // counter-clockwise along the box from E_plus back to E_minus.
   for (const auto& plus : branches_) {
@@ -133,11 +133,11 @@ StabilityDomain::StabilityDomain(const Box& box, double sep_delta, double uep_de
     Separator s;
     s.polygon.assign(minus->points.rbegin(), minus->points.rend());
     s.polygon.insert(s.polygon.end(), plus.points.begin() + 1, plus.points.end());
-    const Vec2 e_minus = nearest_edge_point(box_, s.polygon.front());
-    const Vec2 e_plus = nearest_edge_point(box_, s.polygon.back());
+    const Vec2 e_minus = nearest_edge_point(trace_box_, s.polygon.front());
+    const Vec2 e_plus = nearest_edge_point(trace_box_, s.polygon.back());
     if (minus->end != ManifoldBranch::End::kBox) s.polygon.insert(s.polygon.begin(), e_minus);
     if (plus.end != ManifoldBranch::End::kBox) s.polygon.push_back(e_plus);
-    walk_perimeter(box_, perimeter_coordinate(box_, e_plus), perimeter_coordinate(box_, e_minus),
+    walk_perimeter(trace_box_, perimeter_coordinate(trace_box_, e_plus), perimeter_coordinate(trace_box_, e_minus),
                    s.polygon);
     const auto xs = crossings(s.polygon, 0.0);
     s.sep_inside = std::count_if(xs.begin(), xs.end(), [&](double x) { return x > sep_; }) % 2 == 1;
@@ -160,19 +160,19 @@ Intervals StabilityDomain::sep_side(const Separator& separator, std::vector<doub
   Intervals inside;
   for (size_t k = 0; k + 1 < xs.size(); k += 2) inside.emplace_back(xs[k], xs[k + 1]);
   if (separator.sep_inside) return inside;
-  Intervals outside;  // complement within the box
-  double from = box_.delta_lo;
+  Intervals outside;  // complement within the trace box
+  double from = trace_box_.delta_lo;
   for (const auto& [a, b] : inside) {
     if (a > from) outside.emplace_back(from, a);
     from = b;
   }
-  if (box_.delta_hi > from) outside.emplace_back(from, box_.delta_hi);
+  if (trace_box_.delta_hi > from) outside.emplace_back(from, trace_box_.delta_hi);
   return outside;
 }
 
 Intervals StabilityDomain::slice(double omega) const {
   if (omega < box_.omega_lo || omega > box_.omega_hi) return {};
-  Intervals result = {{box_.delta_lo, box_.delta_hi}};
+  Intervals result = {{trace_box_.delta_lo, trace_box_.delta_hi}};
   for (const auto& s : separators_) result = intersect(result, sep_side(s, crossings(s.polygon, omega)));
   return result;
 }
@@ -214,20 +214,24 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
                 options.omega_hi};
   if (!(box.delta_lo < sep && sep < box.delta_hi && box.omega_lo < 0 && 0 < box.omega_hi))
     throw Error("sd: the box must contain the SEP (delta_left, delta_right > 0, omega_lo < 0 < omega_hi)");
+  if (!(options.trace_margin_delta >= 0 && options.trace_margin_omega >= 0))
+    throw Error("sd: trace margins must be >= 0");
+  const Box trace{box.delta_lo - options.trace_margin_delta, box.delta_hi + options.trace_margin_delta,
+                  box.omega_lo - options.trace_margin_omega, box.omega_hi + options.trace_margin_omega};
   // Every equilibrium near the box, to stop branches that run into one.
   std::vector<double> equilibria;
-  const int k_lo = static_cast<int>(std::floor((box.delta_lo - uep) / (2 * kPi)));
-  const int k_hi = static_cast<int>(std::ceil((box.delta_hi - uep) / (2 * kPi)));
+  const int k_lo = static_cast<int>(std::floor((trace.delta_lo - uep) / (2 * kPi)));
+  const int k_hi = static_cast<int>(std::ceil((trace.delta_hi - uep) / (2 * kPi)));
   for (int k = k_lo; k <= k_hi; ++k)
     for (double e : {uep + 2 * kPi * k, sep + 2 * kPi * k})
-      if (e > box.delta_lo && e < box.delta_hi) equilibria.push_back(e);
+      if (e > trace.delta_lo && e < trace.delta_hi) equilibria.push_back(e);
   const StageModel& stage = model.stage(Stage::kPostFault);
   // ∂A is the union of the stable manifolds of the UEPs on it: the neighbours δ_u, δ_u − 2π.
   std::vector<ManifoldBranch> branches;
   for (int k : {-1, 0})
     for (int side : {1, -1})
-      branches.push_back(trace_branch(stage, box, uep + 2 * kPi * k, k, side, equilibria, options));
-  return StabilityDomain(box, sep, uep, std::move(branches));
+      branches.push_back(trace_branch(stage, trace, uep + 2 * kPi * k, k, side, equilibria, options));
+  return StabilityDomain(box, trace, sep, uep, std::move(branches));
 }
 
 }  // namespace lyapkit

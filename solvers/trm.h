@@ -25,6 +25,10 @@ struct TrmOptions {
   double delta_left = 3.0 * 3.14159265358979323846;   // rad
   double delta_right = 5.0 * 3.14159265358979323846;  // rad
   double omega_lo = -40.0, omega_hi = 40.0;           // rad/s
+  // The manifolds are traced in the box widened by these margins, so that a branch that dips
+  // out of the box (they oscillate as they descend) and comes back is still followed.
+  double trace_margin_delta = 2.0 * 3.14159265358979323846;  // rad
+  double trace_margin_omega = 30.0;                           // rad/s
   double epsilon = 1e-7;            // start offset from the UEP along the stable eigenvector
   double t_max = 100.0;             // s of reversed time per branch
   double equilibrium_radius = 1e-3; // a branch ending this close to an equilibrium stops there
@@ -43,18 +47,22 @@ const char* branch_end_name(ManifoldBranch::End end);
 // The domain A of the SEP (δ_s, 0) inside a box.
 class StabilityDomain {
  public:
-  StabilityDomain(const Box& box, double sep_delta, double uep_delta,
+  // box: where results are reported; trace_box ⊇ box: where the branches were traced.
+  StabilityDomain(const Box& box, const Box& trace_box, double sep_delta, double uep_delta,
                   std::vector<ManifoldBranch> branches);
 
   const Box& box() const { return box_; }
+  const Box& trace_box() const { return trace_box_; }
   double sep_delta() const { return sep_; }
   double uep_delta() const { return uep_; }
-  // The four branches of the neighbouring UEPs δ_u and δ_u − 2π (SPEC §2).
+  // The four branches of the neighbouring UEPs δ_u and δ_u − 2π (SPEC §2), each traced
+  // until it leaves the trace box.
   const std::vector<ManifoldBranch>& boundary() const { return branches_; }
 
   // Whether x (absolute δ, ω) lies in A: on the SEP's side of both traced manifolds.
   bool contains(const Vec2& x) const;
-  // A ∩ {ω = omega} as sorted disjoint δ-intervals (rad).
+  // A ∩ {ω = omega} as sorted disjoint δ-intervals (rad), over the trace box's δ range (A's
+  // slice can be wider than the box); empty for ω outside the box.
   std::vector<std::pair<double, double>> slice(double omega) const;
   // Area of A inside the box (rad²/s), by `rows` horizontal scan lines.
   double area(int rows = 4000) const;
@@ -69,7 +77,7 @@ class StabilityDomain {
   std::vector<std::pair<double, double>> sep_side(const Separator& separator,
                                                   std::vector<double> crossings) const;
 
-  Box box_;
+  Box box_, trace_box_;
   double sep_, uep_;
   std::vector<ManifoldBranch> branches_;
   std::vector<Separator> separators_;

@@ -9,7 +9,8 @@ foreach(src ${test_sources})
   get_filename_component(layer ${dir} NAME)
   set(target ${layer}_${name})
   add_executable(${target} ${src})
-  target_link_libraries(${target} PRIVATE lyapkit::solvers GTest::gtest_main fmt::fmt)
+  target_link_libraries(${target} PRIVATE lyapkit::solvers PkgConfig::GINAC GTest::gtest_main fmt::fmt
+    nlohmann_json::nlohmann_json)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_compile_definitions(${target} PRIVATE
     LYAPKIT_BIN="$<TARGET_FILE:lyapkit>" LYAPKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -21,8 +21,11 @@ void run(const CctCommand& cmd) {
   Params base = load_params(cmd.common);
   std::vector<double> rfs = cmd.rf_ohm.empty() ? std::vector<double>{base.Rf_ohm} : cmd.rf_ohm;
   CctOptions options = cmd.options;
+  if (!(options.t_max > 0)) throw Error("cct: --t-max must be > 0 s");
   options.switching_jumps = !cmd.no_jump;
   if (!(options.tolerance > 0)) throw Error("cct: --tolerance must be > 0 s");
+  for (double rf : rfs)
+    if (!(rf > 0)) throw Error(fmt::format("cct: --rf must be > 0 ohm, got {}", rf));
 
   nlohmann::json rows = nlohmann::json::array();
   if (!cmd.common.json)
@@ -70,14 +73,12 @@ void register_cct(CLI::App& app) {
   auto cmd = std::make_shared<CctCommand>();
   add_common_options(*command, cmd->common);
   command->add_option("--rf", cmd->rf_ohm, "Fault resistance(s), ohm, comma-separated (default: Rf_ohm)")
-      ->delimiter(',')
-      ->check(CLI::PositiveNumber);
+      ->delimiter(',');
   command->add_flag("--no-jump", cmd->no_jump, "Omit the switching jumps (shows their effect)");
   command->add_option("--tolerance", cmd->options.tolerance, "Bisection tolerance, s")
       ->capture_default_str();
   command->add_option("--t-max", cmd->options.t_max, "Longest clearing time searched, s")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->capture_default_str();
   command->callback([cmd] { run(*cmd); });
 }
 

@@ -41,6 +41,8 @@ void write_csv(const StabilityDomain& domain, const std::string& path) {
 void run(const SdCommand& cmd) {
   const GflModel model(load_params(cmd.common));
   if (!(cmd.omega.step > 0)) throw Error("sd: --step must be > 0 rad/s");
+  if (!(cmd.trm.delta_left > 0 && cmd.trm.delta_right > 0))
+    throw Error("sd: --delta-left and --delta-right must be > 0 rad");
   if (!(cmd.omega.los_tolerance > 0 && cmd.omega.los_tolerance < 1))
     throw Error("sd: --los-tolerance must be in (0, 1)");
   Stopwatch clock;
@@ -130,11 +132,14 @@ void register_sd(CLI::App& app) {
   auto cmd = std::make_shared<SdCommand>();
   add_common_options(*command, cmd->common);
   command->add_option("--delta-left", cmd->trm.delta_left, "Box extent left of the SEP, rad")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str();
   command->add_option("--delta-right", cmd->trm.delta_right, "Box extent right of the SEP, rad")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str();
   command->add_option("--omega-lo", cmd->trm.omega_lo, "Box bottom, rad/s")->capture_default_str();
   command->add_option("--omega-hi", cmd->trm.omega_hi, "Box top, rad/s")->capture_default_str();
+  command->add_option("--trace-margin", cmd->trm.trace_margin_omega,
+                      "Extra omega range above and below the box in which branches are traced, rad/s")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   command->add_option("--step", cmd->omega.step, "Spacing of the scanned omega lines, rad/s")
       ->capture_default_str();
   command->add_option("--los-tolerance", cmd->omega.los_tolerance,

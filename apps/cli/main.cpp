@@ -13,12 +13,20 @@ int main(int argc, char** argv) {
                            "triggers for grid-following converters",
                            lyapkit::kVersion)};
   app.set_version_flag("--version", lyapkit::kVersion);
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
   lyapkit::cli::register_model(app);
   lyapkit::cli::register_sd(app);
   lyapkit::cli::register_cct(app);
   try {
     app.parse(argc, argv);
+    if (app.get_subcommands().empty()) {
+      const auto extra = app.remaining();
+      std::cerr << "lyapkit: "
+                << (extra.empty() ? std::string("a command is required")
+                                  : "unknown command '" + extra.front() + "'")
+                << " (commands: model sd cct; see lyapkit --help)\n";
+      return 2;
+    }
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {

@@ -1,0 +1,75 @@
+// Timings of the numerical kernels behind `lyapkit sd` and `lyapkit cct` on Table VI
+// (SPEC §1-3). Benchmarks only: nothing here fails a build.
+#include <benchmark/benchmark.h>
+
+#include "lib/model.h"
+#include "solvers/cct.h"
+#include "solvers/classify.h"
+#include "solvers/omega_cr.h"
+#include "solvers/trm.h"
+
+namespace {
+
+// Table VI with X_c = range(0) / 100 p.u. (benchmark arguments are integers).
+lyapkit::GflModel model_with_xc(const benchmark::State& state) {
+  lyapkit::Params params;
+  params.Xc = static_cast<double>(state.range(0)) / 100.0;
+  return lyapkit::GflModel(params);
+}
+
+// The paper's three grid strengths, X_c = 0.24, 0.36, 0.6 p.u. (SPEC §1).
+void grid_strengths(benchmark::internal::Benchmark* b) {
+  b->ArgName("Xc_x100")->Arg(24)->Arg(36)->Arg(60)->Unit(benchmark::kMillisecond);
+}
+
+// TRM boundary: the four stable-manifold branches of the neighbouring UEPs.
+void BM_Trm(benchmark::State& state) {
+  const lyapkit::GflModel model = model_with_xc(state);
+  for (auto _ : state) {
+    lyapkit::StabilityDomain domain = lyapkit::trm(model);
+    benchmark::DoNotOptimize(domain);
+  }
+}
+BENCHMARK(BM_Trm)->Apply(grid_strengths);
+
+// What `lyapkit sd` computes: TRM, then ω_cr from the domain's slices, then its area.
+void BM_TrmWithOmegaCr(benchmark::State& state) {
+  const lyapkit::GflModel model = model_with_xc(state);
+  for (auto _ : state) {
+    const lyapkit::StabilityDomain domain = lyapkit::trm(model);
+    lyapkit::OmegaCrResult cr = lyapkit::omega_cr(domain);
+    double area = domain.area();
+    benchmark::DoNotOptimize(cr);
+    benchmark::DoNotOptimize(area);
+  }
+}
+BENCHMARK(BM_TrmWithOmegaCr)->Apply(grid_strengths);
+
+// Real CCT for R_f = 1 ohm: forward scan and the full bisection to the default tolerance.
+void BM_RealCct(benchmark::State& state) {
+  const lyapkit::GflModel model{lyapkit::Params{}};
+  for (auto _ : state) {
+    lyapkit::CctResult r = lyapkit::real_cct(model);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_RealCct)->Unit(benchmark::kMillisecond);
+
+// One post-fault classification from the state at clearing after range(0) ms of fault
+// (200 ms settles on the SEP, 250 ms loses synchronism; the paper's CCT is 223.5 ms).
+void BM_Classify(benchmark::State& state) {
+  const lyapkit::GflModel model{lyapkit::Params{}};
+  const double t_c = static_cast<double>(state.range(0)) / 1000.0;
+  const lyapkit::Vec2 x0 = lyapkit::clearing_state(model, t_c);
+  const lyapkit::StageModel& post = model.stage(lyapkit::Stage::kPostFault);
+  bool settled = false;
+  for (auto _ : state) {
+    lyapkit::Outcome outcome = lyapkit::classify(post, model.sep_delta(), x0);
+    settled = outcome.settled;
+    benchmark::DoNotOptimize(outcome);
+  }
+  state.SetLabel(settled ? "settles" : "LOS");
+}
+BENCHMARK(BM_Classify)->ArgName("tc_ms")->Arg(200)->Arg(250)->Unit(benchmark::kMicrosecond);
+
+}  // namespace

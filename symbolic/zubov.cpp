@@ -1,0 +1,286 @@
+#include "symbolic/zubov.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <type_traits>
+
+#include "lib/error.h"
+#include "symbolic/rational_internal.h"
+#include "symbolic/taylor_system_internal.h"
+
+namespace lyapkit {
+namespace {
+
+using Rational = cln::cl_RA;
+template <class S>
+using Form = HomogeneousForm<S>;
+template <class S>
+using Matrix2 = std::array<std::array<S, 2>, 2>;
+
+constexpr double kIllConditionedRcond = 1e-12;
+
+template <class S>
+int degree_of(const Form<S>& f) {
+  return static_cast<int>(f.size()) - 1;
+}
+bool is_zero(double x) { return x == 0.0; }
+bool is_zero(const Rational& x) { return cln::zerop(x); }
+double to_double(double x) { return x; }
+double to_double(const Rational& x) { return internal::to_double(x); }
+
+template <class S>
+S from_double(double x) {
+  if constexpr (std::is_same_v<S, Rational>) {
+    return internal::rationalize(x, kRationalTolerance);
+  } else {
+    return x;
+  }
+}
+
+// Coefficient of x1^i x2^(k−i) in F_k of component n.
+template <class S>
+S taylor_coefficient(const TaylorSystem& system, int n, int k, int i) {
+  if constexpr (std::is_same_v<S, Rational>) {
+    return system.data().parts[n][k][i];
+  } else {
+    return system.part(n, k).at(i, k - i);
+  }
+}
+
+// out += sign · a · b (truncated coefficient arrays; zero coefficients skipped).
+template <class S>
+void accumulate(Form<S>& out, const Form<S>& a, const Form<S>& b, int sign) {
+  LYAPKIT_ASSERT(degree_of(out) == degree_of(a) + degree_of(b));
+  for (size_t j = 0; j < b.size(); ++j) {
+    if (is_zero(b[j])) continue;
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (is_zero(a[i])) continue;
+      if (sign > 0) {
+        out[i + j] = out[i + j] + a[i] * b[j];
+      } else {
+        out[i + j] = out[i + j] - a[i] * b[j];
+      }
+    }
+  }
+}
+
+// out += sign · ∇v·(g1, g2).
+template <class S>
+void accumulate_gradient(Form<S>& out, const Form<S>& v, const Form<S>& g1, const Form<S>& g2,
+                         int sign) {
+  const int k = degree_of(v);
+  Form<S> d1(k), d2(k);  // ∂v/∂x1 and ∂v/∂x2, degree k − 1
+  for (int i = 0; i < k; ++i) {
+    d1[i] = S(i + 1) * v[i + 1];
+    d2[i] = S(k - i) * v[i];
+  }
+  accumulate(out, d1, g1, sign);
+  accumulate(out, d2, g2, sign);
+}
+
+// L_m in the basis x1^i x2^(m−i), i = 0..m: row i reads sub[i − 1]·v[i − 1] + diag[i]·v[i]
+// + super[i]·v[i + 1].
+template <class S>
+struct Tridiagonal {
+  std::vector<S> sub, diag, super;
+};
+
+template <class S>
+Tridiagonal<S> lie_operator(const Matrix2<S>& a, int m) {
+  Tridiagonal<S> l;
+  for (int i = 0; i <= m; ++i) {
+    l.diag.push_back(S(i) * a[0][0] + S(m - i) * a[1][1]);
+    if (i < m) l.super.push_back(S(i + 1) * a[0][1]);
+    if (i > 0) l.sub.push_back(S(m - i + 1) * a[1][0]);
+  }
+  return l;
+}
+
+// Exact Gaussian elimination; a row swap (upper bandwidth 2) only where a pivot is zero.
+Form<Rational> solve(const Tridiagonal<Rational>& l, Form<Rational> b) {
+  const int n = static_cast<int>(b.size());
+  std::vector<Rational> d = l.diag, du = l.super, du2(n, 0);
+  du.push_back(0);
+  for (int k = 0; k + 1 < n; ++k) {
+    if (cln::zerop(d[k])) {
+      LYAPKIT_ASSERT(!cln::zerop(l.sub[k]));  // L_m is nonsingular when A is Hurwitz
+      // Swap rows k and k + 1; the old row k has nothing left to eliminate in column k.
+      const Rational old_du = du[k];
+      d[k] = l.sub[k];
+      du[k] = d[k + 1];
+      du2[k] = du[k + 1];
+      d[k + 1] = old_du;
+      du[k + 1] = 0;
+      std::swap(b[k], b[k + 1]);
+    } else {
+      const Rational factor = l.sub[k] / d[k];
+      d[k + 1] = d[k + 1] - factor * du[k];
+      b[k + 1] = b[k + 1] - factor * b[k];
+    }
+  }
+  LYAPKIT_ASSERT(!cln::zerop(d[n - 1]));
+  Form<Rational> x(n);
+  for (int k = n - 1; k >= 0; --k) {
+    Rational s = b[k];
+    if (k + 1 < n) s = s - du[k] * x[k + 1];
+    if (k + 2 < n) s = s - du2[k] * x[k + 2];
+    x[k] = s / d[k];
+  }
+  return x;
+}
+
+// Scale s of the similarity diag(s^i) that balances L_m's off-diagonals (|a12| s = |a21| / s):
+// the monomial basis is badly scaled when x1 and x2 are (|a21| ≫ |a12| for eq. (3)).
+double balance_scale(const Matrix2<double>& a) {
+  return a[0][1] != 0.0 && a[1][0] != 0.0 ? std::sqrt(std::abs(a[1][0] / a[0][1])) : 1.0;
+}
+
+// Partial-pivoting LU of the balanced L_m; records the smallest reciprocal condition number.
+Form<double> solve(const Tridiagonal<double>& l, const Form<double>& b, double scale,
+                   double& min_rcond) {
+  const int n = static_cast<int>(b.size());
+  Eigen::VectorXd d(n);  // diag(s^i)
+  for (int i = 0; i < n; ++i) d[i] = std::pow(scale, i);
+  Eigen::MatrixXd balanced = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    balanced(i, i) = l.diag[i];
+    if (i + 1 < n) balanced(i, i + 1) = l.super[i] * scale;
+    if (i > 0) balanced(i, i - 1) = l.sub[i - 1] / scale;
+  }
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(balanced);
+  min_rcond = std::min(min_rcond, lu.rcond());
+  const Eigen::VectorXd x =
+      d.cwiseProduct(lu.solve(Eigen::Map<const Eigen::VectorXd>(b.data(), n).cwiseQuotient(d)));
+  return Form<double>(x.data(), x.data() + n);
+}
+
+// The recursion's inputs in one arithmetic: F_k (k = 1..M − 1) and φ_k (k = 0..M).
+template <class S>
+struct Problem {
+  std::array<std::vector<Form<S>>, 2> f;
+  std::vector<Form<S>> phi;
+  Matrix2<S> a;  // A: (Ax)_n = a[n][0] x1 + a[n][1] x2
+};
+
+template <class S>
+Problem<S> make_problem(const TaylorSystem& system, const ZubovOptions& options) {
+  const int degree = options.degree;
+  Problem<S> p;
+  for (int n = 0; n < 2; ++n) {
+    p.f[n].resize(degree);
+    for (int k = 1; k < degree; ++k)
+      for (int i = 0; i <= k; ++i) p.f[n][k].push_back(taylor_coefficient<S>(system, n, k, i));
+    p.a[n] = {p.f[n][1][1], p.f[n][1][0]};
+  }
+  for (int k = 0; k <= degree; ++k) p.phi.emplace_back(k + 1, S(0));
+  p.phi[2] = {from_double<S>(options.q[2]), from_double<S>(options.q[1]),
+              from_double<S>(options.q[0])};
+  for (const auto& t : options.phi_higher)
+    p.phi[t.i + t.j][t.i] = p.phi[t.i + t.j][t.i] + from_double<S>(t.value);
+  return p;
+}
+
+template <class S>
+bool is_hurwitz(const Matrix2<S>& a) {
+  // Both eigenvalues in the open left half-plane ⇔ trace < 0 and det > 0.
+  return a[0][0] + a[1][1] < S(0) && a[0][0] * a[1][1] - a[0][1] * a[1][0] > S(0);
+}
+
+// V_2..V_M of eq. (11)-(12) (form kW: without the φ·V sum).
+template <class S, class Solve>
+std::vector<Form<S>> recursion(const Problem<S>& p, int degree, ZubovForm form, Solve&& solve_l) {
+  std::vector<Form<S>> v(degree + 1);
+  for (int m = 2; m <= degree; ++m) {
+    Form<S> r(m + 1);
+    for (int i = 0; i <= m; ++i) r[i] = -p.phi[m][i];
+    if (form == ZubovForm::kV)
+      for (int k = 2; k <= m - 2; ++k) accumulate(r, p.phi[m - k], v[k], +1);
+    for (int k = 2; k <= m - 1; ++k)
+      accumulate_gradient(r, v[k], p.f[0][m + 1 - k], p.f[1][m + 1 - k], -1);
+    v[m] = solve_l(lie_operator(p.a, m), std::move(r));
+  }
+  return v;
+}
+
+template <class S>
+Polynomial2 to_polynomial(const std::vector<Form<S>>& v, int degree) {
+  Polynomial2 out(degree);
+  for (int m = 2; m <= degree; ++m)
+    for (int i = 0; i <= m; ++i) out.at(i, m - i) = to_double(v[m][i]);
+  return out;
+}
+
+void validate(const TaylorSystem& system, const ZubovOptions& options) {
+  const int degree = options.degree;
+  if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
+    throw Error(fmt::format("zubov: degree must be {}..{}, got {}", kMinZubovDegree,
+                            kMaxZubovDegree, degree));
+  const auto& q = options.q;
+  if (!(std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]) && q[0] > 0.0 &&
+        4.0 * q[0] * q[2] - q[1] * q[1] > 0.0))
+    throw Error(fmt::format(
+        "zubov: phi must be positive definite (q0 > 0 and 4*q0*q2 > q1^2), got q = {},{},{}", q[0],
+        q[1], q[2]));
+  for (const auto& t : options.phi_higher)
+    if (t.i < 0 || t.j < 0 || t.i + t.j < 3 || t.i + t.j > degree || !std::isfinite(t.value))
+      throw Error(fmt::format(
+          "zubov: phi term {}*x1^{}*x2^{} must be finite with degree 3..{} (the degree M)", t.value,
+          t.i, t.j, degree));
+  if (system.order() < degree - 1)
+    throw Error(fmt::format("zubov: degree {} needs Taylor order >= {}, the system has {}", degree,
+                            degree - 1, system.order()));
+}
+
+[[noreturn]] void throw_not_hurwitz(const TaylorSystem& system) {
+  const Eigen::Matrix2d a = system.linear_part();
+  const Eigen::Vector2cd ev = Eigen::EigenSolver<Eigen::Matrix2d>(a, false).eigenvalues();
+  throw Error(fmt::format(
+      "zubov: linearisation is not Hurwitz (eigenvalues {:.6g}{:+.6g}i, {:.6g}{:+.6g}i of "
+      "A = [[{:.6g}, {:.6g}], [{:.6g}, {:.6g}]]); the origin must be asymptotically stable",
+      ev[0].real(), ev[0].imag(), ev[1].real(), ev[1].imag(), a(0, 0), a(0, 1), a(1, 0), a(1, 1)));
+}
+
+const char* form_name(ZubovForm form) { return form == ZubovForm::kV ? "V" : "W"; }
+
+}  // namespace
+
+ZubovResult zubov(const TaylorSystem& system, const ZubovOptions& options) {
+  validate(system, options);
+  const int degree = options.degree;
+  ZubovResult result;
+  if (options.arithmetic == Arithmetic::kExact) {
+    const Problem<Rational> p = make_problem<Rational>(system, options);
+    if (!is_hurwitz(p.a)) throw_not_hurwitz(system);
+    const auto v = recursion(
+        p, degree, options.form,
+        [](const Tridiagonal<Rational>& l, Form<Rational> r) { return solve(l, std::move(r)); });
+    result.V = to_polynomial(v, degree);
+    for (int m = 2; m <= degree; ++m)
+      for (int i = m; i >= 0; --i)
+        if (!cln::zerop(v[m][i]))
+          result.exact_terms.push_back({i, m - i, internal::to_string(v[m][i])});
+    result.message =
+        fmt::format("{}-form degree {}, exact rational recursion", form_name(options.form), degree);
+  } else {
+    const Problem<double> p = make_problem<double>(system, options);
+    if (!is_hurwitz(p.a)) throw_not_hurwitz(system);
+    const double scale = balance_scale(p.a);
+    double min_rcond = 1.0;
+    const auto v = recursion(p, degree, options.form,
+                             [&](const Tridiagonal<double>& l, const Form<double>& r) {
+                               return solve(l, r, scale, min_rcond);
+                             });
+    result.V = to_polynomial(v, degree);
+    if (min_rcond < kIllConditionedRcond) result.status = ZubovStatus::kIllConditioned;
+    result.message = fmt::format("{}-form degree {}, double recursion, min rcond(L_m) = {:.3g}{}",
+                                 form_name(options.form), degree, min_rcond,
+                                 result.status == ZubovStatus::kOk ? "" : " (ill-conditioned)");
+  }
+  return result;
+}
+
+}  // namespace lyapkit

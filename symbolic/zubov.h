@@ -1,0 +1,57 @@
+// Zubov's construction (paper §IV.C, eq. (9)-(12)): the Taylor polynomial V^(M) of the
+// solution of ∇V·F = −φ(1 − V), degree by degree from the Taylor parts of F.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "lib/polynomial.h"
+#include "symbolic/taylor_system.h"
+
+namespace lyapkit {
+
+inline constexpr int kMinZubovDegree = 2, kMaxZubovDegree = 40;
+
+enum class ZubovForm {
+  kV,  // eq. (9): ∇V·F = −φ(1 − V)
+  kW,  // ∇W·F = −φ, the same V through V = 1 − exp(−W)
+};
+
+enum class Arithmetic {
+  kExact,   // CLN rationals; doubles only at the end
+  kDouble,  // Eigen LU per degree
+};
+
+struct ZubovOptions {
+  int degree = 16;  // M, kMinZubovDegree..kMaxZubovDegree
+  // φ = q0 x1² + q1 x1x2 + q2 x2² + phi_higher; the quadratic part must be positive definite.
+  std::array<double, 3> q = {1.0, 0.0, 0.05};
+  // Optional further terms of φ (i + j in 3..M), e.g. from a `coefficients` list.
+  std::vector<Polynomial2::Term> phi_higher;
+  Arithmetic arithmetic = Arithmetic::kExact;  // numbers rationalised to kRationalTolerance
+  ZubovForm form = ZubovForm::kV;
+};
+
+enum class ZubovStatus {
+  kOk,
+  kIllConditioned,  // double arithmetic: some L_m is close to singular; prefer kExact
+};
+
+struct ZubovResult {
+  // V^(M) (form kV) or W^(M) (form kW, V = 1 − exp(−W)): degree M, homogeneous parts 2..M,
+  // shifted coordinates.
+  Polynomial2 V;
+  std::vector<RationalTerm> exact_terms;  // the same coefficients exactly (kExact only)
+  ZubovStatus status = ZubovStatus::kOk;
+  std::string message;
+};
+
+// Solves, for m = 2..M, eq. (11)-(12): L_m V_m := ∇V_m·(Ax) = R_m with
+//   R_m = −φ_m + Σ_{k=2}^{m−2} φ_{m−k} V_k − Σ_{k=2}^{m−1} ∇V_k·F_{m+1−k}
+// (form kW drops the φV sum), so ∇V^(M)·F + φ(1 − V^(M)) has no term of degree ≤ M.
+// Throws Error for a degree outside 2..40, φ not positive definite or a bad φ term, a Taylor
+// order below M − 1, or A not Hurwitz.
+ZubovResult zubov(const TaylorSystem& system, const ZubovOptions& options);
+
+}  // namespace lyapkit

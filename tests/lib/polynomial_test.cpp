@@ -1,0 +1,38 @@
+// Horner evaluation of Polynomial2 against term-by-term sums.
+#include "lib/polynomial.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace lyapkit {
+namespace {
+
+TEST(Polynomial2, HornerValueAndGradientMatchTermSums) {
+  Polynomial2 v(5);
+  for (int d = 0; d <= 5; ++d)
+    for (int i = 0; i <= d; ++i) v.at(i, d - i) = 0.1 * (i + 1) - 0.07 * (d - i) + 0.01 * d * d;
+  const double x1 = 0.7, x2 = -1.3;
+  double value = 0, g1 = 0, g2 = 0;
+  for (const auto& t : v.terms()) {
+    value += t.value * std::pow(x1, t.i) * std::pow(x2, t.j);
+    if (t.i > 0) g1 += t.value * t.i * std::pow(x1, t.i - 1) * std::pow(x2, t.j);
+    if (t.j > 0) g2 += t.value * t.j * std::pow(x1, t.i) * std::pow(x2, t.j - 1);
+  }
+  EXPECT_NEAR(v.value(x1, x2), value, 1e-13);
+  EXPECT_NEAR(v.gradient(x1, x2)[0], g1, 1e-13);
+  EXPECT_NEAR(v.gradient(x1, x2)[1], g2, 1e-13);
+}
+
+TEST(Polynomial2, TermsAreOrderedByDegreeAndSkipZeros) {
+  Polynomial2 v(2);
+  v.at(0, 2) = 3;
+  v.at(2, 0) = 1;
+  const auto t = v.terms();
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].i, 2);
+  EXPECT_EQ(t[1].j, 2);
+}
+
+}  // namespace
+}  // namespace lyapkit

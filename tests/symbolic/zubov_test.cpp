@@ -1,0 +1,236 @@
+#include "symbolic/zubov.h"
+
+#include <ginac/ginac.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "lib/error.h"
+#include "lib/model.h"
+#include "symbolic/dynamics.h"
+
+namespace lyapkit {
+namespace {
+
+TaylorSystem gfl(int order) {
+  const StageModel stage = make_stage(Params{}, Stage::kPostFault);
+  return taylor_gfl(stage, *stage.sep_delta(), {order});
+}
+
+// Reversed van der Pol (μ = 1): stable origin, the limit cycle bounds its domain.
+TaylorSystem van_der_pol(int order) {
+  return taylor_from_strings("-x2", "x1 + (x1^2 - 1)*x2", {order});
+}
+
+// SMIB swing equation dx2/dt = Pm − Pmax sin(x1 + δs) − d x2, Pm = 0.8, Pmax = 2, d = 0.3.
+TaylorSystem smib(int order) {
+  return taylor_from_strings("x2", "0.8 - 2*sin(x1 + asin(2/5)) - 0.3*x2", {order});
+}
+
+// Builds Σ value·x1^i x2^j from exact terms, independently of lyapkit's own arithmetic.
+class Exact {
+ public:
+  GiNaC::ex polynomial(const std::vector<RationalTerm>& terms) {
+    GiNaC::ex sum = 0;
+    for (const auto& t : terms) sum += number(t.value) * GiNaC::pow(x1, t.i) * GiNaC::pow(x2, t.j);
+    return sum;
+  }
+  GiNaC::ex number(const std::string& text) {
+    GiNaC::parser reader;
+    return reader(text);
+  }
+  GiNaC::symbol x1{"x1"}, x2{"x2"};
+};
+
+// The residual ∇V·F_T + φ(1 − V) (form kV) or ∇W·F_T + φ (form kW), F_T = system's Taylor
+// polynomial, expanded exactly; returns the terms of degree ≤ degree that do not vanish and
+// checks that the construction is not vacuous (some higher term survives).
+std::vector<std::string> low_degree_residual(const TaylorSystem& system, const ZubovResult& r,
+                                             const GiNaC::ex& phi, int degree, ZubovForm form,
+                                             Exact& exact) {
+  const GiNaC::ex v = exact.polynomial(r.exact_terms);
+  const GiNaC::ex f1 = exact.polynomial(system.exact_terms(0));
+  const GiNaC::ex f2 = exact.polynomial(system.exact_terms(1));
+  GiNaC::ex residual = v.diff(exact.x1) * f1 + v.diff(exact.x2) * f2 + phi;
+  if (form == ZubovForm::kV) residual -= phi * v;
+  residual = residual.expand();
+  std::vector<std::string> nonzero;
+  for (int d = 0; d <= degree; ++d)
+    for (int i = 0; i <= d; ++i) {
+      const GiNaC::ex c = residual.coeff(exact.x1, i).coeff(exact.x2, d - i);
+      if (!c.is_zero())
+        nonzero.push_back("x1^" + std::to_string(i) + " x2^" + std::to_string(d - i));
+    }
+  EXPECT_FALSE(residual.is_zero()) << "residual vanishes identically: the check is vacuous";
+  return nonzero;
+}
+
+TEST(Zubov, GflExactResidualHasNoTermUpToDegree16) {
+  constexpr int kDegree = 16;
+  const TaylorSystem system = gfl(kDegree - 1);
+  ZubovOptions options;
+  options.degree = kDegree;
+  options.q = {1.0, 0.0, 0.05};
+  const ZubovResult r = zubov(system, options);
+  ASSERT_EQ(r.status, ZubovStatus::kOk);
+  Exact exact;
+  // 0.05 rationalises to 1/20 within kRationalTolerance.
+  const GiNaC::ex phi = GiNaC::pow(exact.x1, 2) + GiNaC::pow(exact.x2, 2) / 20;
+  EXPECT_EQ(low_degree_residual(system, r, phi, kDegree, ZubovForm::kV, exact),
+            std::vector<std::string>{});
+}
+
+TEST(Zubov, VanDerPolExactResidualVanishesWithHigherPhiTerms) {
+  constexpr int kDegree = 12;
+  const TaylorSystem system = van_der_pol(kDegree - 1);
+  ZubovOptions options;
+  options.degree = kDegree;
+  options.q = {1.0, 0.5, 2.0};
+  options.phi_higher = {{3, 0, 0.25}, {1, 3, -1.5}};
+  Exact exact;
+  const GiNaC::symbol &x1 = exact.x1, &x2 = exact.x2;
+  const GiNaC::ex phi = x1 * x1 + x1 * x2 / 2 + 2 * x2 * x2 + GiNaC::pow(x1, 3) / 4 -
+                        GiNaC::numeric(3, 2) * x1 * GiNaC::pow(x2, 3);
+  for (const ZubovForm form : {ZubovForm::kV, ZubovForm::kW}) {
+    options.form = form;
+    const ZubovResult r = zubov(system, options);
+    EXPECT_EQ(low_degree_residual(system, r, phi, kDegree, form, exact), std::vector<std::string>{})
+        << (form == ZubovForm::kV ? "V-form" : "W-form");
+  }
+}
+
+TEST(Zubov, SmibExactResidualVanishesInWForm) {
+  constexpr int kDegree = 10;
+  const TaylorSystem system = smib(kDegree - 1);
+  ZubovOptions options;
+  options.degree = kDegree;
+  options.q = {1.0, 0.0, 1.0};
+  options.form = ZubovForm::kW;
+  Exact exact;
+  const GiNaC::ex phi = GiNaC::pow(exact.x1, 2) + GiNaC::pow(exact.x2, 2);
+  EXPECT_EQ(low_degree_residual(system, zubov(system, options), phi, kDegree, ZubovForm::kW, exact),
+            std::vector<std::string>{});
+}
+
+TEST(Zubov, ExactSolverPivotsPastZeroDiagonal) {
+  // a22 = 0 makes the first diagonal entry of every L_m zero: the exact elimination must swap.
+  constexpr int kDegree = 8;
+  const TaylorSystem system = taylor_from_strings("-x1 + x2 + x1*x2", "-x1 - x1^3", {kDegree});
+  ZubovOptions options;
+  options.degree = kDegree;
+  options.q = {1.0, 0.0, 1.0};
+  const ZubovResult r = zubov(system, options);
+  Exact exact;
+  const GiNaC::ex phi = GiNaC::pow(exact.x1, 2) + GiNaC::pow(exact.x2, 2);
+  EXPECT_EQ(low_degree_residual(system, r, phi, kDegree, ZubovForm::kV, exact),
+            std::vector<std::string>{});
+}
+
+// Largest coefficient-wise difference of a and b, each degree relative to the largest |coefficient|
+// of that degree in a.
+double max_relative_difference(const Polynomial2& a, const Polynomial2& b) {
+  double worst = 0.0;
+  for (int d = 2; d <= a.degree(); ++d) {
+    double scale = 0.0;
+    for (int i = 0; i <= d; ++i) scale = std::max(scale, std::abs(a.at(i, d - i)));
+    for (int i = 0; i <= d; ++i)
+      worst = std::max(worst, std::abs(a.at(i, d - i) - b.at(i, d - i)) / scale);
+  }
+  return worst;
+}
+
+TEST(Zubov, DoubleAgreesWithExactAtDegree16) {
+  // The double recursion solves the same rationalised problem in floating point; 15 balanced
+  // LU solves with rcond ≥ 1e-3 lose a few digits, measured 2e-14. The tolerance leaves
+  // margin for other parameters without hiding a wrong index (which gives O(1) differences).
+  constexpr double kDoubleVsExactTolerance = 1e-9;
+  const TaylorSystem system = gfl(15);
+  for (const ZubovForm form : {ZubovForm::kV, ZubovForm::kW}) {
+    ZubovOptions options;
+    options.degree = 16;
+    options.form = form;
+    const ZubovResult exact = zubov(system, options);
+    options.arithmetic = Arithmetic::kDouble;
+    const ZubovResult fp = zubov(system, options);
+    EXPECT_EQ(fp.status, ZubovStatus::kOk) << fp.message;
+    EXPECT_TRUE(fp.exact_terms.empty());
+    EXPECT_LT(max_relative_difference(exact.V, fp.V), kDoubleVsExactTolerance);
+  }
+}
+
+TEST(Zubov, DegreeTwoSolvesTheLyapunovEquation) {
+  // V_2 = xᵀPx with AᵀP + PA = −Q, solved independently through the Kronecker form.
+  constexpr double kLinearSolveTolerance = 1e-12;
+  for (const TaylorSystem& system : {gfl(1), van_der_pol(1), smib(1)}) {
+    ZubovOptions options;
+    options.degree = 2;
+    options.q = {1.0, 0.4, 0.05};
+    options.arithmetic = Arithmetic::kDouble;
+    const Polynomial2 v = zubov(system, options).V;
+    const Eigen::Matrix2d a = system.linear_part();
+    Eigen::Matrix2d q;
+    q << 1.0, 0.2, 0.2, 0.05;
+    // vec(AᵀP + PA) = (I ⊗ Aᵀ + Aᵀ ⊗ I) vec(P), column-major vec; block (r, c) of the
+    // operator is δ_rc Aᵀ + A(c, r) I.
+    Eigen::Matrix4d op;
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c)
+        op.block<2, 2>(2 * r, 2 * c) =
+            (r == c ? 1.0 : 0.0) * a.transpose() + a(c, r) * Eigen::Matrix2d::Identity();
+    const Eigen::Vector4d p_vec = op.lu().solve(-Eigen::Map<const Eigen::Vector4d>(q.data()));
+    const Eigen::Matrix2d p = Eigen::Map<const Eigen::Matrix2d>(p_vec.data());
+    const double scale = p.norm();
+    EXPECT_NEAR(v.at(2, 0), p(0, 0), kLinearSolveTolerance * scale);
+    EXPECT_NEAR(v.at(1, 1), 2 * p(0, 1), kLinearSolveTolerance * scale);
+    EXPECT_NEAR(v.at(0, 2), p(1, 1), kLinearSolveTolerance * scale);
+    EXPECT_GT(p.determinant(), 0.0);  // V_2 is positive definite
+    EXPECT_GT(p(0, 0), 0.0);
+  }
+}
+
+void expect_error(const std::function<void()>& f, const std::string& fragment) {
+  try {
+    f();
+    ADD_FAILURE() << "no Error; wanted one containing: " << fragment;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(Zubov, RejectsBadInputWithClearErrors) {
+  const TaylorSystem system = van_der_pol(40);
+  const auto run = [&](ZubovOptions options) { return [=, &system] { zubov(system, options); }; };
+  ZubovOptions options;
+  options.degree = 1;
+  expect_error(run(options), "zubov: degree must be 2..40, got 1");
+  options.degree = 41;
+  expect_error(run(options), "zubov: degree must be 2..40, got 41");
+  options.degree = 6;
+  options.q = {1.0, 0.0, -1.0};
+  expect_error(run(options), "zubov: phi must be positive definite");
+  options.q = {1.0, 3.0, 1.0};
+  expect_error(run(options), "zubov: phi must be positive definite");
+  options.q = {1.0, 0.0, 1.0};
+  options.phi_higher = {{1, 1, 0.5}};
+  expect_error(run(options), "zubov: phi term");
+  options.phi_higher = {};
+  expect_error([] { zubov(van_der_pol(4), ZubovOptions{}); },
+               "zubov: degree 16 needs Taylor order >= 15, the system has 4");
+  for (const Arithmetic arithmetic : {Arithmetic::kExact, Arithmetic::kDouble}) {
+    ZubovOptions o;
+    o.degree = 4;
+    o.arithmetic = arithmetic;
+    expect_error([&] { zubov(taylor_from_strings("x2", "x1 - x2", {3}), o); },
+                 "zubov: linearisation is not Hurwitz (eigenvalues");
+    expect_error([&] { zubov(taylor_from_strings("x2", "-x1", {3}), o); },  // a centre
+                 "not Hurwitz");
+  }
+}
+
+}  // namespace
+}  // namespace lyapkit
