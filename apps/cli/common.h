@@ -41,5 +41,7 @@ void print_json(const nlohmann::json& object);
 void register_model(CLI::App& app);
 void register_sd(CLI::App& app);
 void register_cct(CLI::App& app);
+void register_zubov(CLI::App& app);
+void register_ablm(CLI::App& app);
 
 }  // namespace lyapkit::cli

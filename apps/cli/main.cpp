@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   lyapkit::cli::register_model(app);
   lyapkit::cli::register_sd(app);
   lyapkit::cli::register_cct(app);
+  lyapkit::cli::register_zubov(app);
+  lyapkit::cli::register_ablm(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {
@@ -24,7 +26,7 @@ int main(int argc, char** argv) {
       std::cerr << "lyapkit: "
                 << (extra.empty() ? std::string("a command is required")
                                   : "unknown command '" + extra.front() + "'")
-                << " (commands: model sd cct; see lyapkit --help)\n";
+                << " (commands: model sd cct zubov ablm; see lyapkit --help)\n";
       return 2;
     }
   } catch (const CLI::CallForHelp& e) {

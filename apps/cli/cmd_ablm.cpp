@@ -1,0 +1,98 @@
+// `lyapkit ablm --approx ray|trapezoid [--rf OHM]`: the approximation-based Lyapunov method
+// (SPEC §4, paper §IV.B), its closest-UEP level and estimated CCT. Both approximations are
+// radical (not conservative), and every output says so.
+#include <fmt/format.h>
+
+#include "apps/cli/common.h"
+#include "lib/error.h"
+#include "lib/paper_reference.h"
+#include "solvers/ecct.h"
+#include "symbolic/ablm.h"
+
+namespace lyapkit::cli {
+
+namespace {
+
+constexpr const char* kAblmWarning =
+    "ABLM is radical (not conservative) per the paper: its estimate may exceed the real CCT";
+
+struct AblmCommand {
+  CommonOptions common;
+  std::string approx = "ray";
+  std::optional<double> rf_ohm;
+};
+
+nlohmann::json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+void run(const AblmCommand& cmd) {
+  Stopwatch clock;
+  Params params = load_params(cmd.common);
+  if (cmd.rf_ohm) {
+    if (!(*cmd.rf_ohm > 0))
+      throw Error(fmt::format("ablm: --rf must be > 0 ohm, got {}", *cmd.rf_ohm));
+    params.Rf_ohm = *cmd.rf_ohm;
+  }
+  AblmApproximation approximation;
+  if (cmd.approx == "ray")
+    approximation = AblmApproximation::kRay;
+  else if (cmd.approx == "trapezoid")
+    approximation = AblmApproximation::kTrapezoid;
+  else
+    throw Error(fmt::format("ablm: --approx must be ray or trapezoid, got '{}'", cmd.approx));
+  const GflModel model(params);
+  const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(), approximation);
+  const double c = V.critical_level();
+  const EcctResult e = ecct(
+      model, [&V](const Vec2& x) { return V.value(x); }, c);
+  const double seconds = clock.seconds();
+  const int k = paper::fault_index(params.Rf_ohm);
+  const bool paper_row = k >= 0 && paper::is_table_vi(params);
+  std::optional<double> paper_ecct;
+  if (paper_row)
+    paper_ecct =
+        (approximation == AblmApproximation::kRay ? paper::kRayCct
+                                                  : paper::kTrapezoidCct)[static_cast<size_t>(k)];
+
+  if (cmd.common.json) {
+    nlohmann::json j = {{"approx", ablm_approximation_name(approximation)},
+                        {"rf_ohm", params.Rf_ohm},
+                        {"c", c},
+                        {"closest_uep", V.closest_uep()},
+                        {"ecct", optional_json(e.ecct)},
+                        {"cct", optional_json(e.cct)},
+                        {"error", optional_json(e.error)},
+                        {"conservative", false},
+                        {"estimate_below_real", e.ecct && e.cct && *e.ecct <= *e.cct},
+                        {"warning", kAblmWarning},
+                        {"seconds", seconds}};
+    if (paper_ecct) j["paper_ecct"] = *paper_ecct;
+    print_json(j);
+    return;
+  }
+  fmt::print("ABLM ({} approximation), R_f = {:g} ohm\n", ablm_approximation_name(approximation),
+             params.Rf_ohm);
+  fmt::print("c (closest UEP, delta_u = {:.6f} rad)  {:.6f}\n", V.closest_uep(), c);
+  fmt::print("eCCT          {}\n", e.ecct ? fmt::format("{:.5f} s", *e.ecct) : "none");
+  fmt::print("real CCT      {}\n", e.cct ? fmt::format("{:.5f} s", *e.cct) : "none");
+  fmt::print("error         {}\n", e.error ? fmt::format("{:+.3f} %", 100 * *e.error) : "-");
+  if (paper_ecct) fmt::print("paper eCCT    {:.4f} s (Table II)\n", *paper_ecct);
+  fmt::print("conservative  NO\nwarning: {}\n", kAblmWarning);
+  fmt::print("seconds       {:.2f}\n", seconds);
+}
+
+}  // namespace
+
+void register_ablm(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "ablm", "ABLM Lyapunov function, level and estimated CCT (not conservative)");
+  auto cmd = std::make_shared<AblmCommand>();
+  add_common_options(*command, cmd->common);
+  command->add_option("--approx", cmd->approx, "Damping-term approximation: ray or trapezoid")
+      ->capture_default_str();
+  command->add_option("--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
+  command->callback([cmd] { run(*cmd); });
+}
+
+}  // namespace lyapkit::cli

@@ -1,0 +1,213 @@
+// `lyapkit zubov --degree M --phi q0,q1,q2 [--rf OHM] [--form v|w] [--exact|--double]`:
+// Zubov's V^(M) (SPEC §4), its critical level and the estimated CCT against the real one.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "apps/cli/common.h"
+#include "lib/error.h"
+#include "lib/paper_reference.h"
+#include "solvers/critical_level.h"
+#include "solvers/ecct.h"
+#include "symbolic/dynamics.h"
+#include "symbolic/zubov.h"
+
+namespace lyapkit::cli {
+
+namespace {
+
+struct ZubovCommand {
+  CommonOptions common;
+  int degree = 16;
+  std::vector<double> phi = {1.0, 0.0, 0.05};
+  std::optional<double> rf_ohm;
+  std::string form = "v";
+  bool exact = false, use_double = false;
+  std::string degrees;
+  int rays = 720;
+  bool progress = false;
+};
+
+struct Row {
+  int degree;
+  ZubovResult zu;
+  CriticalLevelResult level;
+  EcctResult e;
+  std::optional<double> area;  // rad²/s, star-shaped part of {V < c}
+  double seconds;
+};
+
+// Prints a progress line to stderr once the run has taken more than a second (tables; with
+// --json only when --progress is given, so that stderr stays empty for scripts).
+void progress(const ZubovCommand& cmd, const Stopwatch& clock, const std::string& what) {
+  if ((!cmd.common.json || cmd.progress) && clock.seconds() > 1.0)
+    std::cerr << fmt::format("zubov: [{:.1f} s] {}\n", clock.seconds(), what);
+}
+
+Row run_one(const GflModel& model, const ZubovCommand& cmd, int degree, const Stopwatch& total) {
+  Stopwatch clock;
+  const StageModel& post = model.stage(Stage::kPostFault);
+  ZubovOptions zo;
+  zo.degree = degree;
+  zo.q = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
+  zo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
+  zo.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
+  if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
+    throw Error(fmt::format("zubov: --degree must be {}..{}, got {}", kMinZubovDegree,
+                            kMaxZubovDegree, degree));
+  const TaylorSystem system = taylor_gfl(post, model.sep_delta(), {degree - 1});
+  Row row{degree, zubov(system, zo), {}, {}, {}, 0};
+  progress(cmd, total, fmt::format("M = {}: V built, finding the critical level", degree));
+  CriticalLevelOptions lo;
+  lo.rays = cmd.rays;
+  row.level = critical_level(row.zu.V, post_fault_field(model), lo);
+  progress(cmd, total, fmt::format("M = {}: c found, estimating the CCT", degree));
+  if (row.level.c) {
+    row.e = ecct(model, row.zu.V, *row.level.c);
+    row.area = sublevel_area(row.zu.V, *row.level.c, lo);
+  }
+  row.seconds = clock.seconds();
+  return row;
+}
+
+nlohmann::json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd) {
+  nlohmann::json j = {{"degree", r.degree},
+                      {"phi", cmd.phi},
+                      {"form", cmd.form},
+                      {"arithmetic", cmd.use_double ? "double" : "exact"},
+                      {"c", optional_json(r.level.c)},
+                      {"x_star", {r.level.x_star[0], r.level.x_star[1]}},
+                      {"level_verified", r.level.verified},
+                      {"level_status", critical_level_status_name(r.level.status)},
+                      {"level_message", r.level.message},
+                      {"ecct", optional_json(r.e.ecct)},
+                      {"cct", optional_json(r.e.cct)},
+                      {"error", optional_json(r.e.error)},
+                      {"area", optional_json(r.area)},
+                      {"conservative", r.level.c && r.level.verified && r.e.conservative},
+                      {"zubov_status", r.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
+                      {"seconds", r.seconds}};
+  if (cmd.form == "w" && r.level.c) j["c_v"] = 1.0 - std::exp(-*r.level.c);
+  if (coefficients) {
+    nlohmann::json terms = nlohmann::json::array();
+    for (const auto& t : r.zu.V.terms()) terms.push_back({t.i, t.j, t.value});
+    j["coefficients"] = terms;
+  }
+  return j;
+}
+
+std::string fmt_opt(const std::optional<double>& v, const char* spec) {
+  return v ? fmt::format(fmt::runtime(spec), *v) : std::string("none");
+}
+
+void run(const ZubovCommand& cmd) {
+  Stopwatch total;
+  Params params = load_params(cmd.common);
+  if (cmd.rf_ohm) {
+    if (!(*cmd.rf_ohm > 0))
+      throw Error(fmt::format("zubov: --rf must be > 0 ohm, got {}", *cmd.rf_ohm));
+    params.Rf_ohm = *cmd.rf_ohm;
+  }
+  if (cmd.phi.size() != 3) throw Error("zubov: --phi takes three numbers q0,q1,q2");
+  if (cmd.form != "v" && cmd.form != "w")
+    throw Error(fmt::format("zubov: --form must be v or w, got '{}'", cmd.form));
+  if (cmd.exact && cmd.use_double) throw Error("zubov: --exact and --double exclude each other");
+  const GflModel model(params);
+
+  std::vector<int> degrees;
+  if (!cmd.degrees.empty()) {
+    int a = 0, b = 0, s = 1;
+    char c1 = 0, c2 = 0;
+    std::istringstream in(cmd.degrees);
+    in >> a >> c1 >> b;
+    if (in && in.peek() == ':') in >> c2 >> s;
+    if (!in.eof() && in.fail()) s = 0;
+    if (c1 != ':' || s <= 0 || a > b)
+      throw Error(fmt::format("zubov: --degrees must be A:B or A:B:S with A ≤ B, S > 0, got '{}'",
+                              cmd.degrees));
+    for (int m = a; m <= b; m += s) degrees.push_back(m);
+  } else {
+    degrees.push_back(cmd.degree);
+  }
+
+  std::vector<Row> rows;
+  for (int m : degrees) rows.push_back(run_one(model, cmd, m, total));
+  const double seconds = total.seconds();
+
+  if (cmd.common.json) {
+    if (rows.size() == 1) {
+      nlohmann::json j = row_json(rows[0], true, cmd);
+      j["rf_ohm"] = params.Rf_ohm;
+      j["seconds"] = seconds;
+      print_json(j);
+    } else {
+      nlohmann::json list = nlohmann::json::array();
+      for (const auto& r : rows) list.push_back(row_json(r, false, cmd));
+      print_json({{"rf_ohm", params.Rf_ohm}, {"rows", list}, {"seconds", seconds}});
+    }
+    return;
+  }
+  fmt::print("Zubov V^(M), phi = ({:g}, {:g}, {:g}), form {}, {} arithmetic, R_f = {:g} ohm\n",
+             cmd.phi[0], cmd.phi[1], cmd.phi[2], cmd.form, cmd.use_double ? "double" : "exact",
+             params.Rf_ohm);
+  if (rows.size() == 1) {
+    const Row& r = rows[0];
+    fmt::print("degree        {}\n", r.degree);
+    fmt::print("c             {}  ({})\n", fmt_opt(r.level.c, "{:.6f}"),
+               critical_level_status_name(r.level.status));
+    fmt::print("              {}\n", r.level.message);
+    fmt::print("area          {} rad^2/s (star-shaped part of {{V < c}})\n",
+               fmt_opt(r.area, "{:.4f}"));
+    fmt::print("eCCT          {} s\n", fmt_opt(r.e.ecct, "{:.5f}"));
+    fmt::print("real CCT      {} s\n", fmt_opt(r.e.cct, "{:.5f}"));
+    fmt::print("error         {} %\n", r.e.error ? fmt::format("{:+.3f}", 100 * *r.e.error) : "-");
+    fmt::print("conservative  {}\n",
+               r.level.c && r.level.verified && r.e.conservative ? "yes" : "no");
+    const int k = paper::fault_index(params.Rf_ohm);
+    if (k >= 0 && paper::is_table_vi(params) && r.degree == 16)
+      fmt::print("paper eCCT    {:.4f} s (Table III)\n", paper::kZubovCct[static_cast<size_t>(k)]);
+    fmt::print("seconds       {:.2f}\n", seconds);
+    if (r.zu.status != ZubovStatus::kOk) fmt::print("warning: {}\n", r.zu.message);
+    return;
+  }
+  fmt::print("{:>6} {:>10} {:>10} {:>10} {:>10} {:>9} {:>6} {:>8}\n", "M", "c", "area", "eCCT s",
+             "CCT s", "error %", "cons", "time s");
+  for (const auto& r : rows)
+    fmt::print("{:>6} {:>10} {:>10} {:>10} {:>10} {:>9} {:>6} {:>8.2f}\n", r.degree,
+               fmt_opt(r.level.c, "{:.5f}"), fmt_opt(r.area, "{:.3f}"), fmt_opt(r.e.ecct, "{:.5f}"),
+               fmt_opt(r.e.cct, "{:.5f}"),
+               r.e.error ? fmt::format("{:+.3f}", 100 * *r.e.error) : "-",
+               r.level.c && r.level.verified && r.e.conservative ? "yes" : "no", r.seconds);
+}
+
+}  // namespace
+
+void register_zubov(CLI::App& app) {
+  auto* command =
+      app.add_subcommand("zubov", "Zubov Lyapunov function, critical level and estimated CCT");
+  auto cmd = std::make_shared<ZubovCommand>();
+  add_common_options(*command, cmd->common);
+  command->add_option("--degree", cmd->degree, "Truncation degree M (2..40)")
+      ->capture_default_str();
+  command->add_option("--degrees", cmd->degrees, "Sweep A:B[:S] of degrees, one row each");
+  command->add_option("--phi", cmd->phi, "phi = q0 x1^2 + q1 x1 x2 + q2 x2^2, as q0,q1,q2")
+      ->delimiter(',')
+      ->expected(3);
+  command->add_option("--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
+  command->add_option("--form", cmd->form, "v: eq. (9); w: V = 1 - exp(-W), grad W.F = -phi")
+      ->capture_default_str();
+  command->add_flag("--exact", cmd->exact, "Exact rational construction (default)");
+  command->add_flag("--double", cmd->use_double, "Double-precision construction");
+  command->add_option("--rays", cmd->rays, "Rays of the critical-level search")
+      ->capture_default_str();
+  command->add_flag("--progress", cmd->progress, "Progress lines on stderr also with --json");
+  command->callback([cmd] { run(*cmd); });
+}
+
+}  // namespace lyapkit::cli

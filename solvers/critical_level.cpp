@@ -1,0 +1,329 @@
+#include "solvers/critical_level.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <vector>
+
+#include "lib/error.h"
+
+namespace lyapkit {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Candidate {
+  double theta = 0, r = 0, value = kInf;
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+};
+
+class RaySearch {
+ public:
+  RaySearch(const Polynomial2& V, const VectorField& f, const CriticalLevelOptions& options)
+      : V_(V),
+        f_(f),
+        o_(options),
+        ratio_(std::pow(1.0 / options.r_min, 1.0 / options.radial_steps)) {}
+
+  Eigen::Vector2d point(double theta, double r) const {
+    return {r * o_.delta_max * std::cos(theta), r * o_.omega_max * std::sin(theta)};
+  }
+  double vdot(const Eigen::Vector2d& x) const { return V_.gradient(x[0], x[1]).dot(f_(x)); }
+  double value(const Eigen::Vector2d& x) const { return V_.value(x[0], x[1]); }
+
+  // The largest level whose first crossing on the ray comes before the first root of V̇ (or
+  // the first V ≤ 0): max of V on [r_min, r_end], r_end = that root (bisected). Empty
+  // (value ∞) when V̇ < 0 and V > 0 on the whole ray.
+  Candidate first_root(double theta) const {
+    Candidate c;
+    c.theta = theta;
+    double r_prev = o_.r_min, r = o_.r_min, vmax = -kInf, r_at_max = r;
+    for (int k = 0; k <= o_.radial_steps; ++k) {
+      const Eigen::Vector2d x = point(theta, r);
+      const double d = vdot(x), v = value(x);
+      if (!std::isfinite(d) || !std::isfinite(v)) return c;
+      if (d >= 0 || v <= 0) {
+        double lo = k == 0 ? r : r_prev, hi = r;
+        auto bad = [&](double s) {
+          const Eigen::Vector2d y = point(theta, s);
+          return vdot(y) >= 0 || value(y) <= 0;
+        };
+        for (int it = 0; it < 80 && hi - lo > 1e-14 * hi; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (bad(mid) ? hi : lo) = mid;
+        }
+        const double v_end = value(point(theta, lo));
+        if (v_end > vmax) {
+          vmax = v_end;
+          r_at_max = lo;
+        }
+        c.r = r_at_max;
+        c.x = point(theta, r_at_max);
+        c.value = vmax;
+        return c;
+      }
+      if (v > vmax) {
+        vmax = v;
+        r_at_max = r;
+      }
+      r_prev = r;
+      r *= ratio_;
+    }
+    return c;
+  }
+
+  // Golden-section minimisation of θ ↦ (candidate level on θ) on [a, b].
+  Candidate refine_angle(double a, double b, Candidate best) const {
+    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+    double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    Candidate c1 = first_root(x1), c2 = first_root(x2);
+    for (int it = 0; it < 40; ++it) {
+      if (c1.value < best.value) best = c1;
+      if (c2.value < best.value) best = c2;
+      if (c1.value <= c2.value) {
+        b = x2;
+        x2 = x1;
+        c2 = c1;
+        x1 = b - g * (b - a);
+        c1 = first_root(x1);
+      } else {
+        a = x1;
+        x1 = x2;
+        c1 = c2;
+        x2 = a + g * (b - a);
+        c2 = first_root(x2);
+      }
+    }
+    if (c1.value < best.value) best = c1;
+    if (c2.value < best.value) best = c2;
+    return best;
+  }
+
+  // NLopt: min V s.t. V̇ = 0 in a small box around the candidate; the result is snapped back to
+  // the first root on its own ray, so only a genuine first-root value can be returned.
+  Candidate refine_nlopt(const Candidate& start) const {
+    struct Data {
+      const RaySearch* self;
+    } data{this};
+    auto objective = [](unsigned, const double* x, double*, void* p) {
+      const auto* d = static_cast<const Data*>(p);
+      return d->self->value({x[0], x[1]});
+    };
+    auto constraint = [](unsigned, const double* x, double*, void* p) {
+      const auto* d = static_cast<const Data*>(p);
+      return d->self->vdot({x[0], x[1]});
+    };
+    try {
+      nlopt::opt opt(nlopt::LN_COBYLA, 2);
+      opt.set_min_objective(objective, &data);
+      opt.add_equality_constraint(constraint, &data, 1e-12);
+      const double hx = 0.05 * o_.delta_max * std::max(start.r, 0.05);
+      const double hy = 0.05 * o_.omega_max * std::max(start.r, 0.05);
+      opt.set_lower_bounds({start.x[0] - hx, start.x[1] - hy});
+      opt.set_upper_bounds({start.x[0] + hx, start.x[1] + hy});
+      opt.set_initial_step({0.1 * hx, 0.1 * hy});
+      opt.set_xtol_rel(1e-12);
+      opt.set_maxeval(2000);
+      std::vector<double> x = {start.x[0], start.x[1]};
+      double fx = 0;
+      try {
+        opt.optimize(x, fx);
+      } catch (const nlopt::roundoff_limited&) {
+        // x holds the best point found; still usable.
+      }
+      const double theta = std::atan2(x[1] / o_.omega_max, x[0] / o_.delta_max);
+      return first_root(theta);
+    } catch (const std::exception& e) {
+      throw Error(fmt::format("critical_level: NLopt failed: {}", e.what()));
+    }
+  }
+
+  // Checks the origin's star-shaped part of {V < c} along rays: V reaches c before the search
+  // radius, with V > 0 and V̇ < 0 before it. Returns an empty string when it passes; on a
+  // V̇ ≥ 0 point inside, *violation is set to its ray's angle (a missed, lower candidate).
+  std::string verify(double c, std::optional<double>* violation) const {
+    *violation = std::nullopt;
+    const int n = o_.verify_rays;
+    const double rel = 1e-9 * std::max(1.0, std::abs(c));
+    for (int k = 0; k < n; ++k) {
+      const double theta = 2.0 * kPi * (k + 0.5) / n;
+      bool reached = false;
+      double r = o_.r_min;
+      for (int s = 0; s <= o_.radial_steps; ++s) {
+        const Eigen::Vector2d x = point(theta, r);
+        const double v = value(x);
+        if (v >= c - rel) {
+          reached = true;
+          break;
+        }
+        if (!(v > 0)) return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x[0], x[1]);
+        if (vdot(x) >= 0) {
+          // Between samples V may touch c at the V̇ root itself (the tangency): decide by the
+          // bisected root, not by the sample past it.
+          if (first_root(theta).value >= c - rel) {
+            reached = true;
+            break;
+          }
+          *violation = theta;
+          return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x[0], x[1],
+                             v);
+        }
+        r *= ratio_;
+      }
+      if (!reached)
+        return fmt::format("{{V < c}} is not bounded in the search box along θ = {:.4f} rad",
+                           theta);
+    }
+    return {};
+  }
+
+ private:
+  const Polynomial2& V_;
+  const VectorField& f_;
+  const CriticalLevelOptions& o_;
+  double ratio_;
+};
+
+}  // namespace
+
+VectorField post_fault_field(const GflModel& model) {
+  const StageModel stage = model.stage(Stage::kPostFault);
+  const double sep = model.sep_delta();
+  return [stage, sep](const Eigen::Vector2d& x) {
+    return Eigen::Vector2d(stage.rhs(Eigen::Vector2d(x[0] + sep, x[1])));
+  };
+}
+
+const char* critical_level_status_name(CriticalLevelStatus status) {
+  switch (status) {
+    case CriticalLevelStatus::kOk:
+      return "ok";
+    case CriticalLevelStatus::kUnverified:
+      return "unverified";
+    case CriticalLevelStatus::kNoCriticalPoint:
+      return "no-critical-point";
+  }
+  return "?";
+}
+
+CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
+                                   const CriticalLevelOptions& options) {
+  if (V.degree() < 2)
+    throw Error(fmt::format("critical_level: V must have degree ≥ 2, got {}", V.degree()));
+  if (!f) throw Error("critical_level: no vector field given");
+  if (options.rays < 8 || options.radial_steps < 10 || options.verify_rays < 8)
+    throw Error("critical_level: rays, radial_steps, verify_rays must be ≥ 8, 10, 8");
+  if (!(options.r_min > 0 && options.r_min < 1))
+    throw Error(fmt::format("critical_level: r_min must be in (0, 1), got {}", options.r_min));
+  if (!(options.delta_max > 0 && options.omega_max > 0))
+    throw Error("critical_level: delta_max and omega_max must be > 0");
+
+  const RaySearch search(V, f, options);
+  std::vector<Candidate> rays;
+  rays.reserve(static_cast<size_t>(options.rays));
+  for (int k = 0; k < options.rays; ++k)
+    rays.push_back(search.first_root(2.0 * kPi * k / options.rays));
+
+  CriticalLevelResult result;
+  std::vector<int> order(rays.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return rays[a].value < rays[b].value; });
+  if (!std::isfinite(rays[static_cast<size_t>(order[0])].value)) {
+    result.status = CriticalLevelStatus::kNoCriticalPoint;
+    result.message = fmt::format(
+        "V̇ < 0 on all {} rays up to the search box (|δ−δs| ≤ {:g}, |ω| ≤ {:g}): no finite "
+        "critical level there",
+        options.rays, options.delta_max, options.omega_max);
+    return result;
+  }
+
+  const double ray_best = rays[static_cast<size_t>(order[0])].value;
+  Candidate best = rays[static_cast<size_t>(order[0])];
+  const double dtheta = 2.0 * kPi / options.rays;
+  std::vector<int> starts;  // local minima over the ray index, best first
+  for (int k : order) {
+    if (static_cast<int>(starts.size()) >= options.refine_starts) break;
+    if (!std::isfinite(rays[static_cast<size_t>(k)].value)) break;
+    const int n = options.rays;
+    const double here = rays[static_cast<size_t>(k)].value;
+    if (here <= rays[static_cast<size_t>((k + 1) % n)].value &&
+        here <= rays[static_cast<size_t>((k + n - 1) % n)].value)
+      starts.push_back(k);
+  }
+  auto refine = [&](double theta, double half_width, Candidate c) {
+    c = search.refine_angle(theta - half_width, theta + half_width, c);
+    const Candidate n = search.refine_nlopt(c);
+    return n.value < c.value ? n : c;
+  };
+  for (int k : starts) {
+    const Candidate& ray = rays[static_cast<size_t>(k)];
+    const Candidate c = refine(ray.theta, dtheta, ray);
+    if (c.value < best.value) best = c;
+  }
+  if (best.value < ray_best) result.nlopt_improvements = 1;
+
+  // A check ray that meets V̇ ≥ 0 inside {V < c} has exposed a thin sliver between the search
+  // rays: take its candidate, refine it, and check again.
+  std::string problem;
+  int rechecks = 0;
+  const double dverify = 2.0 * kPi / options.verify_rays;
+  for (;;) {
+    std::optional<double> violation;
+    problem = search.verify(best.value, &violation);
+    if (problem.empty() || !violation || rechecks >= 10) break;
+    const Candidate c = refine(*violation, dverify, search.first_root(*violation));
+    if (!(c.value < best.value)) break;
+    best = c;
+    ++rechecks;
+  }
+  result.c = best.value;
+  result.x_star = best.x;
+  result.rechecks = rechecks;
+  result.verified = problem.empty() && best.value > 0;
+  result.status = result.verified ? CriticalLevelStatus::kOk : CriticalLevelStatus::kUnverified;
+  result.message = fmt::format(
+      "min of V on V̇=0 (first root on rays) at ({:.6g}, {:.6g}); {} rays, best ray {:.8g}, "
+      "refined {:.8g}, {} re-check(s); {}",
+      best.x[0], best.x[1], options.rays, ray_best, best.value, rechecks,
+      result.verified ? "sublevel set bounded with V > 0, V̇ < 0 on the check rays"
+                      : (best.value > 0 ? "check failed: " + problem : std::string("c ≤ 0")));
+  return result;
+}
+
+double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions& options) {
+  if (options.verify_rays < 8 || options.radial_steps < 10 ||
+      !(options.r_min > 0 && options.r_min < 1))
+    throw Error("sublevel_area: verify_rays ≥ 8, radial_steps ≥ 10 and r_min in (0, 1) required");
+  const double ratio = std::pow(1.0 / options.r_min, 1.0 / options.radial_steps);
+  const int n = options.verify_rays;
+  double sum = 0;
+  for (int k = 0; k < n; ++k) {
+    const double theta = 2.0 * kPi * (k + 0.5) / n;
+    const double ux = options.delta_max * std::cos(theta), uy = options.omega_max * std::sin(theta);
+    auto v = [&](double r) { return V.value(r * ux, r * uy); };
+    double r_prev = 0, r = options.r_min, rc = 1.0;
+    for (int s = 0; s <= options.radial_steps; ++s) {
+      if (v(r) >= c) {
+        double lo = r_prev, hi = r;
+        for (int it = 0; it < 60; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (v(mid) >= c ? hi : lo) = mid;
+        }
+        rc = lo;
+        break;
+      }
+      r_prev = r;
+      r *= ratio;
+    }
+    sum += rc * rc;
+  }
+  return 0.5 * options.delta_max * options.omega_max * sum * (2.0 * kPi / n);
+}
+
+}  // namespace lyapkit

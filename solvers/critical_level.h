@@ -1,0 +1,60 @@
+// Critical level of a polynomial Lyapunov candidate (SPEC §4, Zubov "Critical level"):
+// c = min { V(x) : V̇(x) = ∇V·f(x) = 0, x ≠ 0 } with the TRUE dynamics f, restricted to the
+// origin's connected component of {V < c}. Candidates are the first roots of V̇ on rays from
+// the origin (robust against thin V̇ ≥ 0 slivers), refined over the angle and with NLopt, and
+// the sublevel set is then checked along rays.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "lib/model.h"
+#include "lib/polynomial.h"
+
+namespace lyapkit {
+
+// ẋ = f(x) in shifted coordinates (x1 = δ − δ_s, x2 = ω).
+using VectorField = std::function<Eigen::Vector2d(const Eigen::Vector2d&)>;
+
+// The post-fault stage of the model as a vector field in shifted coordinates.
+VectorField post_fault_field(const GflModel& model);
+
+struct CriticalLevelOptions {
+  int rays = 720;  // angles of the candidate search
+  // A ray is r·(delta_max cos θ, omega_max sin θ), r ∈ [r_min, 1], r geometric.
+  double delta_max = 2.0 * 3.14159265358979323846;  // rad
+  double omega_max = 60.0;                          // rad/s
+  double r_min = 1e-3;      // below this V̇ < 0 is left to the quadratic part
+  int radial_steps = 3000;  // geometric steps from r_min to 1
+  int refine_starts = 8;    // best rays refined over the angle and by NLopt
+  int verify_rays = 1440;   // rays (offset from the search rays) of the sublevel check
+};
+
+enum class CriticalLevelStatus {
+  kOk,               // c found and the sublevel set passed the check
+  kUnverified,       // c found but the check failed (see message)
+  kNoCriticalPoint,  // V̇ < 0 on every ray up to the search radius: no finite level found
+};
+const char* critical_level_status_name(CriticalLevelStatus status);
+
+struct CriticalLevelResult {
+  std::optional<double> c;                           // empty with kNoCriticalPoint
+  Eigen::Vector2d x_star = Eigen::Vector2d::Zero();  // minimiser (V̇ = 0, V = c), shifted
+  bool verified = false;
+  CriticalLevelStatus status = CriticalLevelStatus::kNoCriticalPoint;
+  std::string message;         // why c was chosen, or why the check failed
+  int nlopt_improvements = 0;  // 1 when refinement lowered c below the best ray candidate
+  int rechecks = 0;  // check passes that found a lower candidate (a sliver between search rays)
+};
+
+// Throws Error for bad options or a V of degree < 2; NLopt failures are translated to Error.
+CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
+                                   const CriticalLevelOptions& options = {});
+
+// Area (rad²/s) of the origin's star-shaped part of {V < c}: ½·δmax·ωmax·∫ r_c(θ)² dθ over
+// options.verify_rays rays, r_c the first crossing of c (bisected; 1 if never reached).
+double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions& options = {});
+
+}  // namespace lyapkit

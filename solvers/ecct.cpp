@@ -1,0 +1,61 @@
+#include "solvers/ecct.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "lib/error.h"
+#include "solvers/integrator.h"
+
+namespace lyapkit {
+
+std::optional<double> estimated_cct(const GflModel& model, const ScalarField& V, double c,
+                                    const EcctOptions& options) {
+  if (!std::isfinite(c)) throw Error(fmt::format("ecct: critical level must be finite, got {}", c));
+  if (!V) throw Error("ecct: no Lyapunov function given");
+  if (!(options.t_max > 0))
+    throw Error(fmt::format("ecct: t_max must be > 0 s, got {}", options.t_max));
+  const bool jumps = options.cct.switching_jumps;
+  const Vec2 start = jumps ? model.fault_start() : Vec2(model.sep_delta(), 0.0);
+  const StageModel& fault = model.stage(Stage::kFault);
+  const double sep = model.sep_delta();
+  auto level = [&](const Vec2& x) {
+    const double omega = jumps ? model.jump(x[0], x[1], Stage::kFault, Stage::kPostFault) : x[1];
+    return V(Vec2(x[0] - sep, omega)) - c;
+  };
+  if (level(start) >= 0) return 0.0;
+  const EventFn event = [&](double, const Vec2& x) { return level(x); };
+  const IntegrationEnd end = integrate([&fault](const Vec2& x) { return fault.rhs(x); }, start, 0.0,
+                                       options.t_max, options.ode, {event});
+  if (end.event != 0) return std::nullopt;
+  return end.t;
+}
+
+EcctResult ecct(const GflModel& model, const ScalarField& V, double c, const EcctOptions& options) {
+  EcctResult result;
+  result.ecct = estimated_cct(model, V, c, options);
+  const CctResult real = real_cct(model, options.cct);
+  result.cct = real.cct;
+  if (result.ecct && result.cct) {
+    result.error = (*result.cct - *result.ecct) / *result.cct;
+    result.conservative = *result.ecct <= *result.cct;
+    result.message = fmt::format("eCCT {:.6f} s, real CCT {:.6f} s, error {:+.3f}%", *result.ecct,
+                                 *result.cct, 100.0 * *result.error);
+  } else if (!result.ecct) {
+    result.conservative = false;
+    result.message =
+        fmt::format("V stays below c = {:g} for fault durations up to {:g} s", c, options.t_max);
+  } else {
+    result.conservative = true;  // no real instability up to its t_max, the estimate is below
+    result.message =
+        fmt::format("no real CCT up to {:g} s; eCCT {:.6f} s", options.cct.t_max, *result.ecct);
+  }
+  return result;
+}
+
+EcctResult ecct(const GflModel& model, const Polynomial2& V, double c, const EcctOptions& options) {
+  return ecct(
+      model, [&V](const Vec2& x) { return V.value(x[0], x[1]); }, c, options);
+}
+
+}  // namespace lyapkit

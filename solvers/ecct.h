@@ -1,0 +1,45 @@
+// Estimated critical clearing time for any Lyapunov function and level (SPEC §4, "Estimated
+// CCT"): along the fault-on trajectory (both switching jumps), the first t at which the
+// post-clearing state reaches V = c; compared with the real CCT of solvers/cct.h.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "lib/model.h"
+#include "lib/polynomial.h"
+#include "solvers/cct.h"
+
+namespace lyapkit {
+
+// V(x), x = (δ − δ_s, ω) in shifted coordinates.
+using ScalarField = std::function<double(const Vec2&)>;
+
+struct EcctOptions {
+  double t_max = 2.0;  // s, longest fault duration searched
+  // max_step keeps a brief excursion above c from hiding inside one step; event_tol ≤ 1e-6 s.
+  OdeOptions ode{1e-10, 1e-12, 1e-3, 1e-4, 1e-9};
+  CctOptions cct;  // real CCT (and switching_jumps, used for the estimate too)
+};
+
+struct EcctResult {
+  std::optional<double> ecct;   // s; empty when V < c up to t_max
+  std::optional<double> cct;    // s, real CCT by simulation; empty when none up to its t_max
+  std::optional<double> error;  // (real − estimated)/real
+  bool conservative = false;    // ecct ≤ cct
+  std::string message;
+};
+
+// First fault duration t ≤ t_max with V(post-clearing state − (δ_s, 0)) = c, or empty.
+// Throws Error if c is not finite.
+std::optional<double> estimated_cct(const GflModel& model, const ScalarField& V, double c,
+                                    const EcctOptions& options = {});
+
+// estimated_cct and real_cct side by side.
+EcctResult ecct(const GflModel& model, const ScalarField& V, double c,
+                const EcctOptions& options = {});
+EcctResult ecct(const GflModel& model, const Polynomial2& V, double c,
+                const EcctOptions& options = {});
+
+}  // namespace lyapkit
