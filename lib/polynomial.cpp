@@ -20,28 +20,38 @@ double Polynomial2::at(int i, int j) const {
 }
 
 double Polynomial2::value(double x1, double x2) const {
+  const int n = degree_ + 1;
   double outer = 0.0;
   for (int i = degree_; i >= 0; --i) {
+    const double* row = c_.data() + i * n;
     double inner = 0.0;
-    for (int j = degree_ - i; j >= 0; --j) inner = inner * x2 + at(i, j);
+    for (int j = degree_ - i; j >= 0; --j) inner = inner * x2 + row[j];
     outer = outer * x1 + inner;
   }
   return outer;
 }
 
 Eigen::Vector2d Polynomial2::gradient(double x1, double x2) const {
-  // d/dx1: Horner over i of i*row_i(x2); d/dx2: Horner over i of row_i'(x2).
-  double g1 = 0.0, g2 = 0.0;
+  return value_and_gradient(x1, x2).second;
+}
+
+std::pair<double, Eigen::Vector2d> Polynomial2::value_and_gradient(double x1, double x2) const {
+  // Rows p_i(x2) = Σ_j c_ij x2^j by Horner with their derivatives; then V = Horner over i of
+  // p_i, ∂V/∂x1 = Horner over i of i·p_i, ∂V/∂x2 = Horner over i of p_i'.
+  const int n = degree_ + 1;
+  double v = 0.0, g1 = 0.0, g2 = 0.0;
   for (int i = degree_; i >= 0; --i) {
+    const double* c = c_.data() + i * n;
     double row = 0.0, drow = 0.0;
     for (int j = degree_ - i; j >= 0; --j) {
       drow = drow * x2 + row;
-      row = row * x2 + at(i, j);
+      row = row * x2 + c[j];
     }
+    v = v * x1 + row;
     if (i > 0) g1 = g1 * x1 + i * row;
     g2 = g2 * x1 + drow;
   }
-  return {g1, g2};
+  return {v, {g1, g2}};
 }
 
 std::vector<Polynomial2::Term> Polynomial2::terms() const {
@@ -50,6 +60,42 @@ std::vector<Polynomial2::Term> Polynomial2::terms() const {
     for (int i = d; i >= 0; --i)
       if (at(i, d - i) != 0.0) out.push_back({i, d - i, at(i, d - i)});
   return out;
+}
+
+RayPolynomial::RayPolynomial(const Polynomial2& p, double u1, double u2)
+    : v_(static_cast<size_t>(p.degree() + 1), 0.0), g1_(v_.size(), 0.0), g2_(v_.size(), 0.0) {
+  const int n = p.degree();
+  std::vector<double> pow1(static_cast<size_t>(n + 1), 1.0), pow2(pow1);
+  for (int k = 1; k <= n; ++k) {
+    pow1[static_cast<size_t>(k)] = pow1[static_cast<size_t>(k - 1)] * u1;
+    pow2[static_cast<size_t>(k)] = pow2[static_cast<size_t>(k - 1)] * u2;
+  }
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; i + j <= n; ++j) {
+      const double c = p.at(i, j);
+      if (c == 0.0) continue;
+      const auto m = static_cast<size_t>(i + j);
+      v_[m] += c * pow1[static_cast<size_t>(i)] * pow2[static_cast<size_t>(j)];
+      // ∂/∂x1 of c x1^i x2^j at r u is r^(m-1) i c u1^(i-1) u2^j; stored at index m − 1.
+      if (i > 0) g1_[m - 1] += i * c * pow1[static_cast<size_t>(i - 1)] * pow2[static_cast<size_t>(j)];
+      if (j > 0) g2_[m - 1] += j * c * pow1[static_cast<size_t>(i)] * pow2[static_cast<size_t>(j - 1)];
+    }
+}
+
+double RayPolynomial::value(double r) const {
+  double v = 0.0;
+  for (size_t m = v_.size(); m-- > 0;) v = v * r + v_[m];
+  return v;
+}
+
+std::pair<double, Eigen::Vector2d> RayPolynomial::value_and_gradient(double r) const {
+  double v = 0.0, g1 = 0.0, g2 = 0.0;
+  for (size_t m = v_.size(); m-- > 0;) {
+    v = v * r + v_[m];
+    g1 = g1 * r + g1_[m];
+    g2 = g2 * r + g2_[m];
+  }
+  return {v, {g1, g2}};
 }
 
 }  // namespace lyapkit

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <utility>
 #include <vector>
 
 namespace lyapkit {
@@ -22,6 +23,11 @@ class Polynomial2 {
   double value(double x1, double x2) const;
   // (∂/∂x1, ∂/∂x2).
   Eigen::Vector2d gradient(double x1, double x2) const;
+  // Both in one Horner pass.
+  std::pair<double, Eigen::Vector2d> value_and_gradient(double x1, double x2) const;
+
+  // The restriction to the ray r·(u1, u2), r ≥ 0 (see RayPolynomial).
+  class RayPolynomial along(double u1, double u2) const;
 
   // Nonzero terms as (i, j, value), ordered by total degree, then by descending i.
   struct Term {
@@ -34,5 +40,21 @@ class Polynomial2 {
   int degree_ = 0;
   std::vector<double> c_;  // c_[i * (degree_ + 1) + j]
 };
+
+// A Polynomial2 restricted to a ray x = r·u: V(r u) = Σ_m r^m V_m(u) with V_m the degree-m
+// part, so value and gradient cost one Horner pass in r each (instead of the full bivariate
+// Horner) once the direction is fixed.
+class RayPolynomial {
+ public:
+  RayPolynomial(const Polynomial2& p, double u1, double u2);
+  double value(double r) const;
+  // V(r u) and ∇V(r u).
+  std::pair<double, Eigen::Vector2d> value_and_gradient(double r) const;
+
+ private:
+  std::vector<double> v_, g1_, g2_;  // coefficients of r^m in V, ∂V/∂x1, ∂V/∂x2
+};
+
+inline RayPolynomial Polynomial2::along(double u1, double u2) const { return {*this, u1, u2}; }
 
 }  // namespace lyapkit

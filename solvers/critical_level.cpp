@@ -22,42 +22,68 @@ struct Candidate {
   Eigen::Vector2d x = Eigen::Vector2d::Zero();
 };
 
+// The sample radii of every ray (see CriticalLevelOptions).
+std::vector<double> radial_grid(const CriticalLevelOptions& o) {
+  std::vector<double> radii;
+  for (double r = o.r_min; r < 1.0; r += std::min(o.radial_growth * r, o.radial_resolution))
+    radii.push_back(r);
+  radii.push_back(1.0);
+  return radii;
+}
+
+void check_ray_options(const CriticalLevelOptions& o, const char* where) {
+  if (!(o.r_min > 0 && o.r_min < 1))
+    throw Error(fmt::format("{}: r_min must be in (0, 1), got {}", where, o.r_min));
+  if (!(o.radial_growth > 0 && o.radial_growth <= 1 && o.radial_resolution > 0 &&
+        o.radial_resolution <= 0.1))
+    throw Error(fmt::format("{}: radial_growth must be in (0, 1] and radial_resolution in (0, 0.1]",
+                            where));
+  if (!(o.delta_max > 0 && o.omega_max > 0))
+    throw Error(fmt::format("{}: delta_max and omega_max must be > 0", where));
+  if (o.verify_rays < 8) throw Error(fmt::format("{}: verify_rays must be >= 8", where));
+}
+
 class RaySearch {
  public:
   RaySearch(const Polynomial2& V, const VectorField& f, const CriticalLevelOptions& options)
-      : V_(V),
-        f_(f),
-        o_(options),
-        ratio_(std::pow(1.0 / options.r_min, 1.0 / options.radial_steps)) {}
+      : V_(V), f_(f), o_(options), radii_(radial_grid(options)) {}
 
   Eigen::Vector2d point(double theta, double r) const {
     return {r * o_.delta_max * std::cos(theta), r * o_.omega_max * std::sin(theta)};
   }
   double vdot(const Eigen::Vector2d& x) const { return V_.gradient(x[0], x[1]).dot(f_(x)); }
   double value(const Eigen::Vector2d& x) const { return V_.value(x[0], x[1]); }
+  // V restricted to the ray at angle theta (r in the units of point()).
+  RayPolynomial ray(double theta) const {
+    return V_.along(o_.delta_max * std::cos(theta), o_.omega_max * std::sin(theta));
+  }
+  // V̇ at radius r of a ray.
+  double vdot(const RayPolynomial& ray, double theta, double r) const {
+    return ray.value_and_gradient(r).second.dot(f_(point(theta, r)));
+  }
 
   // The largest level whose first crossing on the ray comes before the first root of V̇ (or
   // the first V ≤ 0): max of V on [r_min, r_end], r_end = that root (bisected). Empty
-  // (value ∞) when V̇ < 0 and V > 0 on the whole ray.
-  Candidate first_root(double theta) const {
+  // (value ∞) when V̇ < 0 and V > 0 on the whole ray. Once V exceeds `cap` the ray cannot
+  // beat it: the march stops and the value returned is only a lower bound above cap.
+  Candidate first_root(double theta, double cap = kInf) const {
     Candidate c;
     c.theta = theta;
-    double r_prev = o_.r_min, r = o_.r_min, vmax = -kInf, r_at_max = r;
-    for (int k = 0; k <= o_.radial_steps; ++k) {
-      const Eigen::Vector2d x = point(theta, r);
-      const double d = vdot(x), v = value(x);
+    const RayPolynomial along = ray(theta);
+    double r_prev = o_.r_min, vmax = -kInf, r_at_max = r_prev;
+    for (size_t k = 0; k < radii_.size(); ++k) {
+      const double r = radii_[k];
+      const auto [v, grad] = along.value_and_gradient(r);
+      const double d = grad.dot(f_(point(theta, r)));
       if (!std::isfinite(d) || !std::isfinite(v)) return c;
       if (d >= 0 || v <= 0) {
         double lo = k == 0 ? r : r_prev, hi = r;
-        auto bad = [&](double s) {
-          const Eigen::Vector2d y = point(theta, s);
-          return vdot(y) >= 0 || value(y) <= 0;
-        };
+        auto bad = [&](double s) { return vdot(along, theta, s) >= 0 || along.value(s) <= 0; };
         for (int it = 0; it < 80 && hi - lo > 1e-14 * hi; ++it) {
           const double mid = 0.5 * (lo + hi);
           (bad(mid) ? hi : lo) = mid;
         }
-        const double v_end = value(point(theta, lo));
+        const double v_end = along.value(lo);
         if (v_end > vmax) {
           vmax = v_end;
           r_at_max = lo;
@@ -71,8 +97,11 @@ class RaySearch {
         vmax = v;
         r_at_max = r;
       }
+      if (v > cap) {
+        c.value = v;
+        return c;
+      }
       r_prev = r;
-      r *= ratio_;
     }
     return c;
   }
@@ -153,16 +182,16 @@ class RaySearch {
     for (int k = 0; k < n; ++k) {
       const double theta = 2.0 * kPi * (k + 0.5) / n;
       bool reached = false;
-      double r = o_.r_min;
-      for (int s = 0; s <= o_.radial_steps; ++s) {
+      const RayPolynomial along = ray(theta);
+      for (const double r : radii_) {
         const Eigen::Vector2d x = point(theta, r);
-        const double v = value(x);
+        const double v = along.value(r);
         if (v >= c - rel) {
           reached = true;
           break;
         }
         if (!(v > 0)) return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x[0], x[1]);
-        if (vdot(x) >= 0) {
+        if (vdot(along, theta, r) >= 0) {
           // Between samples V may touch c at the V̇ root itself (the tangency): decide by the
           // bisected root, not by the sample past it.
           if (first_root(theta).value >= c - rel) {
@@ -173,7 +202,6 @@ class RaySearch {
           return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x[0], x[1],
                              v);
         }
-        r *= ratio_;
       }
       if (!reached)
         return fmt::format("{{V < c}} is not bounded in the search box along θ = {:.4f} rad",
@@ -186,7 +214,7 @@ class RaySearch {
   const Polynomial2& V_;
   const VectorField& f_;
   const CriticalLevelOptions& o_;
-  double ratio_;
+  std::vector<double> radii_;
 };
 
 }  // namespace
@@ -216,18 +244,19 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
   if (V.degree() < 2)
     throw Error(fmt::format("critical_level: V must have degree ≥ 2, got {}", V.degree()));
   if (!f) throw Error("critical_level: no vector field given");
-  if (options.rays < 8 || options.radial_steps < 10 || options.verify_rays < 8)
-    throw Error("critical_level: rays, radial_steps, verify_rays must be ≥ 8, 10, 8");
-  if (!(options.r_min > 0 && options.r_min < 1))
-    throw Error(fmt::format("critical_level: r_min must be in (0, 1), got {}", options.r_min));
-  if (!(options.delta_max > 0 && options.omega_max > 0))
-    throw Error("critical_level: delta_max and omega_max must be > 0");
+  if (options.rays < 8) throw Error("critical_level: rays must be >= 8");
+  check_ray_options(options, "critical_level");
 
   const RaySearch search(V, f, options);
-  std::vector<Candidate> rays;
-  rays.reserve(static_cast<size_t>(options.rays));
-  for (int k = 0; k < options.rays; ++k)
-    rays.push_back(search.first_root(2.0 * kPi * k / options.rays));
+  // A coarse pass (every 8th ray) gives a cap; the remaining rays stop marching above it.
+  std::vector<Candidate> rays(static_cast<size_t>(options.rays));
+  double cap = kInf;
+  for (int pass : {0, 1})
+    for (int k = 0; k < options.rays; ++k) {
+      if ((k % 8 == 0) != (pass == 0)) continue;
+      rays[static_cast<size_t>(k)] = search.first_root(2.0 * kPi * k / options.rays, pass ? cap : kInf);
+      cap = std::min(cap, rays[static_cast<size_t>(k)].value);
+    }
 
   CriticalLevelResult result;
   std::vector<int> order(rays.size());
@@ -297,18 +326,17 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
 }
 
 double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions& options) {
-  if (options.verify_rays < 8 || options.radial_steps < 10 ||
-      !(options.r_min > 0 && options.r_min < 1))
-    throw Error("sublevel_area: verify_rays ≥ 8, radial_steps ≥ 10 and r_min in (0, 1) required");
-  const double ratio = std::pow(1.0 / options.r_min, 1.0 / options.radial_steps);
+  check_ray_options(options, "sublevel_area");
+  const std::vector<double> radii = radial_grid(options);
   const int n = options.verify_rays;
   double sum = 0;
   for (int k = 0; k < n; ++k) {
     const double theta = 2.0 * kPi * (k + 0.5) / n;
-    const double ux = options.delta_max * std::cos(theta), uy = options.omega_max * std::sin(theta);
-    auto v = [&](double r) { return V.value(r * ux, r * uy); };
-    double r_prev = 0, r = options.r_min, rc = 1.0;
-    for (int s = 0; s <= options.radial_steps; ++s) {
+    const RayPolynomial along =
+        V.along(options.delta_max * std::cos(theta), options.omega_max * std::sin(theta));
+    auto v = [&](double r) { return along.value(r); };
+    double r_prev = 0, rc = 1.0;
+    for (const double r : radii) {
       if (v(r) >= c) {
         double lo = r_prev, hi = r;
         for (int it = 0; it < 60; ++it) {
@@ -319,7 +347,6 @@ double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions&
         break;
       }
       r_prev = r;
-      r *= ratio;
     }
     sum += rc * rc;
   }

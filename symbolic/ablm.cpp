@@ -7,7 +7,12 @@
 namespace lyapkit {
 
 const char* ablm_approximation_name(AblmApproximation approximation) {
-  return approximation == AblmApproximation::kRay ? "ray" : "trapezoid";
+  switch (approximation) {
+    case AblmApproximation::kRay: return "ray";
+    case AblmApproximation::kTrapezoid: return "trapezoid";
+    case AblmApproximation::kNone: return "none";
+  }
+  return "?";
 }
 
 AblmFunction::AblmFunction(const StageModel& stage, double sep_delta,
@@ -20,6 +25,7 @@ AblmFunction::AblmFunction(const StageModel& stage, double sep_delta,
 double AblmFunction::damping_term(const Eigen::Vector2d& x) const {
   const double dd = x[0], omega = x[1];
   const double delta = energy_.sep_delta() + dd;
+  if (approximation_ == AblmApproximation::kNone) return 0.0;
   if (approximation_ == AblmApproximation::kTrapezoid)
     return 0.5 * d_ * std::cos(delta - theta1_) * omega * dd;
   // Eq. (7): D ω sin(δ − θ1) + D [cos(δ − θ1) − cos(δ_s − θ1)] ω / (δ − δ_s), the quotient

@@ -14,6 +14,8 @@ namespace lyapkit {
 enum class AblmApproximation {
   kRay,        // eq. (7): λ-parametrised segment, integrated in closed form
   kTrapezoid,  // single-step eq. (8): ½ D cos(δ − θ1) ω (δ − δ_s), see SPEC §4
+  kNone,       // the damping term dropped: the classical energy function, V̇ = −D' ω²,
+               // which is positive wherever D' < 0 (the negative-damping problem, §IV.A)
 };
 
 const char* ablm_approximation_name(AblmApproximation approximation);

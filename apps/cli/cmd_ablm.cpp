@@ -7,6 +7,7 @@
 #include "lib/error.h"
 #include "lib/paper_reference.h"
 #include "solvers/ecct.h"
+#include "solvers/lyapunov_check.h"
 #include "symbolic/ablm.h"
 
 namespace lyapkit::cli {
@@ -15,6 +16,9 @@ namespace {
 
 constexpr const char* kAblmWarning =
     "ABLM is radical (not conservative) per the paper: its estimate may exceed the real CCT";
+constexpr const char* kEnergyWarning =
+    "the energy function without its damping term is not a Lyapunov function here: "
+    "V' = -D cos(delta - theta1) omega^2 > 0 where the damping is negative";
 
 struct AblmCommand {
   CommonOptions common;
@@ -39,18 +43,23 @@ void run(const AblmCommand& cmd) {
     approximation = AblmApproximation::kRay;
   else if (cmd.approx == "trapezoid")
     approximation = AblmApproximation::kTrapezoid;
+  else if (cmd.approx == "none")
+    approximation = AblmApproximation::kNone;
   else
-    throw Error(fmt::format("ablm: --approx must be ray or trapezoid, got '{}'", cmd.approx));
+    throw Error(fmt::format("ablm: --approx must be ray, trapezoid or none, got '{}'", cmd.approx));
   const GflModel model(params);
   const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(), approximation);
   const double c = V.critical_level();
-  const EcctResult e = ecct(
-      model, [&V](const Vec2& x) { return V.value(x); }, c);
+  const ScalarField value = [&V](const Vec2& x) { return V.value(x); };
+  const EcctResult e = ecct(model, value, c);
+  // Where the function fails to decrease inside its own region (negative damping, §IV.A).
+  const auto violation = worst_lyapunov_violation(value, c, post_fault_field(model));
+  const char* warning = approximation == AblmApproximation::kNone ? kEnergyWarning : kAblmWarning;
   const double seconds = clock.seconds();
   const int k = paper::fault_index(params.Rf_ohm);
   const bool paper_row = k >= 0 && paper::is_table_vi(params);
   std::optional<double> paper_ecct;
-  if (paper_row)
+  if (paper_row && approximation != AblmApproximation::kNone)
     paper_ecct =
         (approximation == AblmApproximation::kRay ? paper::kRayCct
                                                   : paper::kTrapezoidCct)[static_cast<size_t>(k)];
@@ -65,7 +74,12 @@ void run(const AblmCommand& cmd) {
                         {"error", optional_json(e.error)},
                         {"conservative", false},
                         {"estimate_below_real", e.ecct && e.cct && *e.ecct <= *e.cct},
-                        {"warning", kAblmWarning},
+                        {"warning", warning},
+                        {"lyapunov_violation",
+                         violation ? nlohmann::json{{"x", {violation->x[0], violation->x[1]}},
+                                                    {"vdot", violation->vdot},
+                                                    {"value", violation->value}}
+                                   : nlohmann::json(nullptr)},
                         {"seconds", seconds}};
     if (paper_ecct) j["paper_ecct"] = *paper_ecct;
     print_json(j);
@@ -78,7 +92,10 @@ void run(const AblmCommand& cmd) {
   fmt::print("real CCT      {}\n", e.cct ? fmt::format("{:.5f} s", *e.cct) : "none");
   fmt::print("error         {}\n", e.error ? fmt::format("{:+.3f} %", 100 * *e.error) : "-");
   if (paper_ecct) fmt::print("paper eCCT    {:.4f} s (Table II)\n", *paper_ecct);
-  fmt::print("conservative  NO\nwarning: {}\n", kAblmWarning);
+  if (violation)
+    fmt::print("V' > 0 inside {{V < c}}: {:.4g} at (delta - delta_s, omega) = ({:.4f} rad, {:.4f} rad/s)\n",
+               violation->vdot, violation->x[0], violation->x[1]);
+  fmt::print("conservative  NO\nwarning: {}\n", warning);
   fmt::print("seconds       {:.2f}\n", seconds);
 }
 
@@ -89,7 +106,7 @@ void register_ablm(CLI::App& app) {
       "ablm", "ABLM Lyapunov function, level and estimated CCT (not conservative)");
   auto cmd = std::make_shared<AblmCommand>();
   add_common_options(*command, cmd->common);
-  command->add_option("--approx", cmd->approx, "Damping-term approximation: ray or trapezoid")
+  command->add_option("--approx", cmd->approx, "Damping-term approximation: ray, trapezoid, or none (the plain energy function)")
       ->capture_default_str();
   command->add_option("--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
   command->callback([cmd] { run(*cmd); });

@@ -1,0 +1,39 @@
+#include "solvers/lyapunov_check.h"
+
+#include <cmath>
+#include <vector>
+
+#include "lib/error.h"
+
+namespace lyapkit {
+
+std::optional<LyapunovViolation> worst_lyapunov_violation(const ScalarField& V, double c,
+                                                          const VectorField& f,
+                                                          const LyapunovCheckOptions& o) {
+  const int n = o.samples;
+  if (n < 3 || n % 2 == 0) throw Error("lyapunov check: samples must be odd and >= 3");
+  auto point = [&](int a, int b) {
+    return Vec2(o.delta_max * (2.0 * a / (n - 1) - 1.0), o.omega_max * (2.0 * b / (n - 1) - 1.0));
+  };
+  // Flood fill of the grid cells with V < c that connect to the origin's cell.
+  std::vector<char> seen(static_cast<size_t>(n * n), 0);
+  std::vector<std::pair<int, int>> stack = {{n / 2, n / 2}};
+  std::optional<LyapunovViolation> worst;
+  while (!stack.empty()) {
+    const auto [a, b] = stack.back();
+    stack.pop_back();
+    if (a < 0 || b < 0 || a >= n || b >= n || seen[static_cast<size_t>(a * n + b)]) continue;
+    seen[static_cast<size_t>(a * n + b)] = 1;
+    const Vec2 x = point(a, b);
+    const double v = V(x);
+    if (!(v < c)) continue;
+    const Vec2 fx = f(x);
+    const double h = 1e-6 * (1.0 + x.norm());
+    const double vdot = (V(x + h * fx) - V(x - h * fx)) / (2.0 * h);  // ∇V·f
+    if (vdot > 0 && (!worst || vdot > worst->vdot)) worst = LyapunovViolation{x, vdot, v};
+    stack.insert(stack.end(), {{a + 1, b}, {a - 1, b}, {a, b + 1}, {a, b - 1}});
+  }
+  return worst;
+}
+
+}  // namespace lyapkit

@@ -1,0 +1,32 @@
+// Does a candidate function actually decrease on its claimed region? A sampled search for
+// the worst violation of V̇ < 0 inside {V < c}, for functions without a polynomial form (the
+// energy function, ABLM), to show the negative-damping problem instead of hiding it.
+#pragma once
+
+#include <optional>
+
+#include "solvers/critical_level.h"
+#include "solvers/ecct.h"
+
+namespace lyapkit {
+
+struct LyapunovViolation {
+  Eigen::Vector2d x;  // shifted coordinates (δ − δ_s, ω)
+  double vdot;        // V̇(x) > 0
+  double value;       // V(x) < c
+};
+
+struct LyapunovCheckOptions {
+  double delta_max = 3.14159265358979323846;  // rad, sampled |δ − δ_s| ≤ delta_max
+  double omega_max = 40.0;                     // rad/s
+  int samples = 201;                           // per axis
+};
+
+// The sample of the origin's connected part of {V < c} (on a grid of the box) with the
+// largest positive V̇ = ∇V·f (central differences along f), or empty when V̇ ≤ 0 at every
+// sample of that region.
+std::optional<LyapunovViolation> worst_lyapunov_violation(const ScalarField& V, double c,
+                                                          const VectorField& f,
+                                                          const LyapunovCheckOptions& options = {});
+
+}  // namespace lyapkit

@@ -1,0 +1,49 @@
+// The negative-damping problem (paper §IV.A) shown, not hidden: the energy function without
+// its damping term increases inside its own closest-UEP region; a verified Zubov V does not.
+#include "solvers/lyapunov_check.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "symbolic/ablm.h"
+#include "symbolic/dynamics.h"
+#include "symbolic/zubov.h"
+
+namespace lyapkit {
+namespace {
+
+const GflModel& model() {
+  static const GflModel m{Params{}};
+  return m;
+}
+
+TEST(LyapunovCheck, EnergyFunctionWithoutDampingIncreasesWhereDampingIsNegative) {
+  const StageModel& s = model().stage(Stage::kPostFault);
+  const AblmFunction energy(s, model().sep_delta(), AblmApproximation::kNone);
+  const auto violation = worst_lyapunov_violation([&](const Vec2& x) { return energy.value(x); },
+                                                  energy.critical_level(), post_fault_field(model()));
+  ASSERT_TRUE(violation.has_value());
+  const double delta = model().sep_delta() + violation->x[0], omega = violation->x[1];
+  EXPECT_LT(std::cos(delta - s.theta1), 0.0);  // it sits where D' = D cos(δ − θ1) < 0
+  // Independent: for ½ω² + potential, V̇ = −D cos(δ − θ1) ω² exactly.
+  const double exact = -s.D * std::cos(delta - s.theta1) * omega * omega;
+  EXPECT_NEAR(violation->vdot, exact, 1e-5 * std::abs(exact));
+  EXPECT_LT(violation->value, energy.critical_level());
+}
+
+TEST(LyapunovCheck, VerifiedZubovFunctionHasNoViolation) {
+  const VectorField f = post_fault_field(model());
+  ZubovOptions options;  // M = 16, φ = (1, 0, 0.05)
+  options.arithmetic = Arithmetic::kDouble;
+  const Polynomial2 V =
+      zubov(taylor_gfl(model().stage(Stage::kPostFault), model().sep_delta(), {15}), options).V;
+  const CriticalLevelResult level = critical_level(V, f);
+  ASSERT_TRUE(level.verified);
+  EXPECT_FALSE(worst_lyapunov_violation([&](const Vec2& x) { return V.value(x[0], x[1]); },
+                                        *level.c, f)
+                   .has_value());
+}
+
+}  // namespace
+}  // namespace lyapkit
