@@ -11,3 +11,34 @@ if(LYAPKIT_BUILD_BENCHMARKS)
     target_link_libraries(${name} PRIVATE lyapkit::solvers benchmark::benchmark_main)
   endforeach()
 endif()
+
+# Evaluator headers written at build time by `lyapkit codegen` (SPEC §7), for the example
+# controller and the codegen benchmark:
+# lyapkit_generate_evaluator(OUTVAR NAME LANG PRECISION SCHEME).
+set(lyapkit_generated_evaluators ${CMAKE_BINARY_DIR}/generated/evaluators)
+function(lyapkit_generate_evaluator outvar name lang precision scheme)
+  set(header ${lyapkit_generated_evaluators}/${name}.h)
+  add_custom_command(
+    OUTPUT ${header}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${lyapkit_generated_evaluators}
+    COMMAND $<TARGET_FILE:lyapkit> codegen --method zubov --degree 16 --phi 1,0,0.05
+            --lang ${lang} --precision ${precision} --scheme ${scheme} --name ${name}
+            --out ${header}
+    DEPENDS lyapkit
+    COMMENT "lyapkit codegen: ${name}.h (Zubov M = 16, ${lang}, ${precision}, ${scheme})"
+    VERBATIM)
+  set(${outvar} ${header} PARENT_SCOPE)
+endfunction()
+
+lyapkit_generate_evaluator(example_header lyapkit_v cpp double horner2)
+add_executable(lyapkit_example_controller example_controller/main.cpp ${example_header})
+target_include_directories(lyapkit_example_controller PRIVATE ${lyapkit_generated_evaluators})
+
+if(TARGET codegen_bench)
+  lyapkit_generate_evaluator(bench_double_header lkbench_d cpp double horner2)
+  lyapkit_generate_evaluator(bench_float_header lkbench_f cpp float horner2)
+  lyapkit_generate_evaluator(bench_horner_header lkbench_h cpp double horner)
+  target_sources(codegen_bench PRIVATE ${bench_double_header} ${bench_float_header}
+                 ${bench_horner_header})
+  target_include_directories(codegen_bench PRIVATE ${lyapkit_generated_evaluators})
+endif()

@@ -7,11 +7,11 @@
 #include <sstream>
 
 #include "apps/cli/common.h"
+#include "apps/cli/zubov_pipeline.h"
 #include "lib/error.h"
 #include "lib/paper_reference.h"
 #include "solvers/critical_level.h"
 #include "solvers/ecct.h"
-#include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
 
 namespace lyapkit::cli {
@@ -48,23 +48,20 @@ void progress(const ZubovCommand& cmd, const Stopwatch& clock, const std::string
 
 Row run_one(const GflModel& model, const ZubovCommand& cmd, int degree, const Stopwatch& total) {
   Stopwatch clock;
-  const StageModel& post = model.stage(Stage::kPostFault);
-  ZubovOptions zo;
-  zo.degree = degree;
-  zo.q = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
-  zo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
-  zo.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
-  if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
-    throw Error(fmt::format("zubov: --degree must be {}..{}, got {}", kMinZubovDegree,
-                            kMaxZubovDegree, degree));
-  const TaylorSystem system = taylor_gfl(post, model.sep_delta(), {degree - 1});
-  Row row{degree, zubov(system, zo), {}, {}, {}, 0};
-  progress(cmd, total, fmt::format("M = {}: V built, finding the critical level", degree));
-  CriticalLevelOptions lo;
-  lo.rays = cmd.rays;
-  row.level = critical_level(row.zu.V, post_fault_field(model), lo);
+  ZubovBuildOptions bo;
+  bo.degree = degree;
+  bo.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
+  bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
+  bo.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
+  bo.rays = cmd.rays;
+  ZubovBuild build = build_zubov(model, bo, "zubov", [&](const std::string& what) {
+    progress(cmd, total, what);
+  });
+  Row row{degree, std::move(build.zu), std::move(build.level), {}, {}, 0};
   progress(cmd, total, fmt::format("M = {}: c found, estimating the CCT", degree));
   if (row.level.c) {
+    CriticalLevelOptions lo;
+    lo.rays = cmd.rays;
     row.e = ecct(model, row.zu.V, *row.level.c);
     row.area = sublevel_area(row.zu.V, *row.level.c, lo);
   }

@@ -43,5 +43,8 @@ void register_sd(CLI::App& app);
 void register_cct(CLI::App& app);
 void register_zubov(CLI::App& app);
 void register_ablm(CLI::App& app);
+void register_atrm(CLI::App& app);
+void register_codegen(CLI::App& app);
+void register_simulate(CLI::App& app);
 
 }  // namespace lyapkit::cli

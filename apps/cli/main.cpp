@@ -19,6 +19,9 @@ int main(int argc, char** argv) {
   lyapkit::cli::register_cct(app);
   lyapkit::cli::register_zubov(app);
   lyapkit::cli::register_ablm(app);
+  lyapkit::cli::register_atrm(app);
+  lyapkit::cli::register_codegen(app);
+  lyapkit::cli::register_simulate(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {
@@ -26,7 +29,7 @@ int main(int argc, char** argv) {
       std::cerr << "lyapkit: "
                 << (extra.empty() ? std::string("a command is required")
                                   : "unknown command '" + extra.front() + "'")
-                << " (commands: model sd cct zubov ablm; see lyapkit --help)\n";
+                << " (commands: model sd cct zubov ablm atrm codegen simulate; see lyapkit --help)\n";
       return 2;
     }
   } catch (const CLI::CallForHelp& e) {

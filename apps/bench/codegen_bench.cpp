@@ -1,0 +1,136 @@
+// Cost per call of the generated evaluator (SPEC §7): Zubov V^(16) headers written at build time
+// by `lyapkit codegen --lang cpp` (apps/CMakeLists.txt): second-order Horner (the default) in
+// double and float, plain nested Horner in double, and the library's Polynomial2 loop.
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+#include "lib/polynomial.h"
+#include "lkbench_d.h"
+#include "lkbench_f.h"
+#include "lkbench_h.h"
+
+namespace {
+
+using namespace lyapkit::generated;
+
+constexpr int kStates = 1024;  // cycled through so that no call sees constant inputs
+
+struct States {
+  std::vector<double> delta, omega;
+  std::vector<float> delta_f, omega_f;
+  States() {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> d(-2.5, 2.5), w(-20.0, 20.0);
+    for (int k = 0; k < kStates; ++k) {
+      delta.push_back(lkbench_d_sep_delta + d(rng));
+      omega.push_back(w(rng));
+      delta_f.push_back(static_cast<float>(delta.back()));
+      omega_f.push_back(static_cast<float>(omega.back()));
+    }
+  }
+};
+
+const States& states() {
+  static const States s;
+  return s;
+}
+
+void BM_GeneratedValueDouble(benchmark::State& state) {
+  const States& s = states();
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(lkbench_d_value(s.delta[k], s.omega[k]));
+    k = (k + 1) & (kStates - 1);
+  }
+}
+BENCHMARK(BM_GeneratedValueDouble);
+
+void BM_GeneratedValueDoublePlainHorner(benchmark::State& state) {
+  const States& s = states();
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(lkbench_h_value(s.delta[k], s.omega[k]));
+    k = (k + 1) & (kStates - 1);
+  }
+}
+BENCHMARK(BM_GeneratedValueDoublePlainHorner);
+
+void BM_GeneratedGradientDouble(benchmark::State& state) {
+  const States& s = states();
+  size_t k = 0;
+  double g[2];
+  for (auto _ : state) {
+    lkbench_d_gradient(s.delta[k], s.omega[k], g);
+    benchmark::DoNotOptimize(g);
+    benchmark::ClobberMemory();
+    k = (k + 1) & (kStates - 1);
+  }
+}
+BENCHMARK(BM_GeneratedGradientDouble);
+
+void BM_GeneratedValueGradientDouble(benchmark::State& state) {
+  const States& s = states();
+  size_t k = 0;
+  double g[2];
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(lkbench_d_value_gradient(s.delta[k], s.omega[k], g));
+    benchmark::DoNotOptimize(g);
+    benchmark::ClobberMemory();
+    k = (k + 1) & (kStates - 1);
+  }
+}
+BENCHMARK(BM_GeneratedValueGradientDouble);
+
+void BM_GeneratedIsInsideDouble(benchmark::State& state) {
+  const States& s = states();
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(lkbench_d_is_inside(s.delta[k], s.omega[k]));
+    k = (k + 1) & (kStates - 1);
+  }
+}
+BENCHMARK(BM_GeneratedIsInsideDouble);
+
+void BM_GeneratedValueFloat(benchmark::State& state) {
+  const States& s = states();
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(lkbench_f_value(s.delta_f[k], s.omega_f[k]));
+    k = (k + 1) & (kStates - 1);
+  }
+}
+BENCHMARK(BM_GeneratedValueFloat);
+
+void BM_GeneratedGradientFloat(benchmark::State& state) {
+  const States& s = states();
+  size_t k = 0;
+  float g[2];
+  for (auto _ : state) {
+    lkbench_f_gradient(s.delta_f[k], s.omega_f[k], g);
+    benchmark::DoNotOptimize(g);
+    benchmark::ClobberMemory();
+    k = (k + 1) & (kStates - 1);
+  }
+}
+BENCHMARK(BM_GeneratedGradientFloat);
+
+// The library's Horner loop (Polynomial2::value) on a dense polynomial of the same degree and
+// shape (terms of degree 2..16, random coefficients), for comparison.
+void BM_LibraryPolynomialValue(benchmark::State& state) {
+  lyapkit::Polynomial2 V(lkbench_d_degree);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> c(-1.0, 1.0);
+  for (int d = 2; d <= V.degree(); ++d)
+    for (int i = 0; i <= d; ++i) V.at(i, d - i) = c(rng) * 1e-3;
+  const States& s = states();
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(V.value(s.delta[k] - lkbench_d_sep_delta, s.omega[k]));
+    k = (k + 1) & (kStates - 1);
+  }
+}
+BENCHMARK(BM_LibraryPolynomialValue);
+
+}  // namespace

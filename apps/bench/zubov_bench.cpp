@@ -1,0 +1,59 @@
+// Timings of the Zubov path (SPEC §4) on Table VI: construction per degree in exact (CLN)
+// and double arithmetic, the critical level, and the estimated CCT. Benchmarks only.
+#include <benchmark/benchmark.h>
+
+#include "solvers/critical_level.h"
+#include "solvers/ecct.h"
+#include "symbolic/dynamics.h"
+#include "symbolic/zubov.h"
+
+namespace {
+
+const lyapkit::GflModel& model() {
+  static const lyapkit::GflModel m{lyapkit::Params{}};
+  return m;
+}
+
+lyapkit::ZubovResult build(int degree, lyapkit::Arithmetic arithmetic) {
+  const auto system =
+      lyapkit::taylor_gfl(model().stage(lyapkit::Stage::kPostFault), model().sep_delta(), {degree - 1});
+  lyapkit::ZubovOptions options;
+  options.degree = degree;
+  options.arithmetic = arithmetic;
+  return lyapkit::zubov(system, options);
+}
+
+void degrees(benchmark::internal::Benchmark* b) {
+  b->ArgName("M")->DenseRange(4, 20, 4)->Unit(benchmark::kMillisecond);
+}
+
+void BM_ZubovExact(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(build(static_cast<int>(state.range(0)), lyapkit::Arithmetic::kExact));
+}
+BENCHMARK(BM_ZubovExact)->Apply(degrees);
+
+void BM_ZubovDouble(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(build(static_cast<int>(state.range(0)), lyapkit::Arithmetic::kDouble));
+}
+BENCHMARK(BM_ZubovDouble)->Apply(degrees);
+
+// Critical level (ray search, NLopt refinement, verification) of V^(16).
+void BM_CriticalLevel(benchmark::State& state) {
+  const auto V = build(16, lyapkit::Arithmetic::kDouble).V;
+  const auto f = lyapkit::post_fault_field(model());
+  for (auto _ : state) benchmark::DoNotOptimize(lyapkit::critical_level(V, f));
+}
+BENCHMARK(BM_CriticalLevel)->Unit(benchmark::kMillisecond);
+
+// What `lyapkit zubov --degree 16 --double` computes: construction, level, eCCT and real CCT.
+void BM_ZubovPipelineDouble(benchmark::State& state) {
+  const auto f = lyapkit::post_fault_field(model());
+  for (auto _ : state) {
+    const auto V = build(16, lyapkit::Arithmetic::kDouble).V;
+    const auto level = lyapkit::critical_level(V, f);
+    benchmark::DoNotOptimize(lyapkit::ecct(model(), V, *level.c));
+  }
+}
+BENCHMARK(BM_ZubovPipelineDouble)->Unit(benchmark::kMillisecond);
+
+}  // namespace

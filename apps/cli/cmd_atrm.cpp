@@ -1,0 +1,162 @@
+// `lyapkit atrm [--v0 a,b,c --k0 K] [--degrees N1,N2,..] [--rf OHM]`: ATRM (SPEC §4) — the
+// trajectory-reversing expansions, t_s of each, the final region's level check and the
+// estimated CCT against the real one.
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <iostream>
+
+#include "apps/cli/common.h"
+#include "lib/error.h"
+#include "solvers/atrm.h"
+
+namespace lyapkit::cli {
+
+namespace {
+
+struct AtrmCommand {
+  CommonOptions common;
+  std::vector<double> v0;
+  std::optional<double> k0;
+  std::vector<int> degrees;
+  std::optional<double> rf_ohm;
+  double margin = 0.9;
+};
+
+nlohmann::json opt(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+std::string fmt_opt(const std::optional<double>& v, const char* spec) {
+  return v ? fmt::format(fmt::runtime(spec), *v) : std::string("none");
+}
+
+void run(const AtrmCommand& cmd) {
+  Stopwatch clock;
+  Params params = load_params(cmd.common);
+  if (cmd.rf_ohm) {
+    if (!(*cmd.rf_ohm > 0))
+      throw Error(fmt::format("atrm: --rf must be > 0 ohm, got {}", *cmd.rf_ohm));
+    params.Rf_ohm = *cmd.rf_ohm;
+  }
+  AtrmOptions o;
+  if (!cmd.v0.empty()) {
+    if (cmd.v0.size() != 3) throw Error("atrm: --v0 takes three numbers a,b,c");
+    o.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
+  }
+  o.k0 = cmd.k0;
+  o.margin = cmd.margin;
+  if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
+  const GflModel model(params);
+  const AtrmResult r = atrm(model, o);
+  const double seconds = clock.seconds();
+  const AtrmExpansion& last = r.expansions.back();
+  // Where the start is not a Lyapunov function: V̇0 ≥ 0 arcs of {V0 = k0}.
+  const auto arcs = positive_vdot_arcs(r.V0, r.k0, post_fault_field(model));
+  nlohmann::json arcs_json = nlohmann::json::array();
+  for (const auto& a : arcs)
+    arcs_json.push_back({{"theta", {a.theta_begin, a.theta_end}},
+                         {"worst", {a.worst[0], a.worst[1]}},
+                         {"max_vdot", a.max_vdot}});
+
+  if (cmd.common.json) {
+    nlohmann::json ts = nlohmann::json::array(), rows = nlohmann::json::array();
+    for (const auto& x : r.expansions) {
+      ts.push_back(x.t_s);
+      rows.push_back({{"degree", x.degree},
+                      {"t_s", x.t_s},
+                      {"t_used", x.t_used},
+                      {"t_s_found", x.t_s_found},
+                      {"fell_back", x.fell_back},
+                      {"level", x.level},
+                      {"check_c", opt(x.check.c)},
+                      {"check_verified", x.check.verified},
+                      {"certified", x.certified},
+                      {"area", opt(x.area)},
+                      {"ecct", opt(x.ecct)},
+                      {"error", opt(x.error)},
+                      {"conservative", x.conservative},
+                      {"adaptive",
+                       {{"t", x.adaptive_t},
+                        {"level", x.adaptive_level},
+                        {"certified", x.adaptive_certified},
+                        {"area", opt(x.adaptive_area)},
+                        {"ecct", opt(x.adaptive_ecct)}}},
+                      {"level_evaluations", x.level_evaluations},
+                      {"seconds", x.seconds}});
+    }
+    nlohmann::json coefficients = nlohmann::json::array();
+    for (const auto& t : last.V.terms()) coefficients.push_back({t.i, t.j, t.value});
+    print_json({{"rf_ohm", params.Rf_ohm},
+                {"v0", {r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2)}},
+                {"k0", r.k0},
+                {"start_level", opt(r.start_level)},
+                {"sound_start", r.sound_start},
+                {"degrees", o.degrees},
+                {"t_s", ts},
+                {"level", last.level},
+                {"area", opt(last.area)},
+                {"ecct", opt(last.ecct)},
+                {"cct", opt(r.cct)},
+                {"error", opt(last.error)},
+                {"certified", r.certified},
+                {"conservative", r.conservative},
+                {"expansions", rows},
+                {"message", r.message},
+                {"start_vdot_positive_arcs", arcs_json},
+                {"coefficients", coefficients},
+                {"seconds", seconds}});
+    return;
+  }
+  fmt::print("ATRM, V0 = {:.6g} x1^2 {:+.6g} x1 x2 {:+.6g} x2^2, k0 = {:.6g}{}, R_f = {:g} ohm\n",
+             r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2), r.k0,
+             r.sound_start
+                 ? fmt::format(" (sound start, its level {:.6g})", *r.start_level)
+                 : std::string(" (not a Lyapunov start: uncertified unless the check passes)"),
+             params.Rf_ohm);
+  fmt::print("{:>4} {:>9} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>5} {:>7}\n", "N", "t_s s",
+             "level", "check c", "area", "eCCT s", "CCT s", "error %", "cert", "time s");
+  for (const auto& x : r.expansions)
+    fmt::print("{:>4} {:>9} {:>10.5f} {:>10} {:>9} {:>9} {:>9} {:>9} {:>5} {:>7.2f}\n", x.degree,
+               x.t_s_found ? fmt::format("{:.5f}", x.t_s) : fmt::format(">{:.3g}", x.t_s), x.level,
+               fmt_opt(x.check.c, "{:.5f}"), fmt_opt(x.area, "{:.3f}"), fmt_opt(x.ecct, "{:.5f}"),
+               fmt_opt(r.cct, "{:.5f}"), x.error ? fmt::format("{:+.3f}", 100 * *x.error) : "-",
+               x.certified ? "yes" : "no", x.seconds);
+  for (const auto& x : r.expansions)
+    if (x.adaptive_certified)
+      fmt::print("adaptive N = {}: t = {:.5f}, level {:.5f}, area {}, eCCT {} s\n", x.degree,
+                 x.adaptive_t, x.adaptive_level, fmt_opt(x.adaptive_area, "{:.3f}"),
+                 fmt_opt(x.adaptive_ecct, "{:.5f}"));
+  for (const auto& a : arcs)
+    fmt::print(
+        "V0dot >= 0 on {{V0 = k0}} for theta in [{:.4f}, {:.4f}] rad (x = r(cos, s sin)), "
+        "max {:.4g} at x1 = {:.4f} rad, x2 = {:.4f} rad/s\n",
+        a.theta_begin, a.theta_end, a.max_vdot, a.worst[0], a.worst[1]);
+  fmt::print("certified     {}\n", r.certified ? "yes" : "no");
+  fmt::print("conservative  {}\n", r.conservative ? "yes" : "no");
+  fmt::print("              {}\n", r.message);
+  fmt::print("seconds       {:.2f}\n", seconds);
+}
+
+}  // namespace
+
+void register_atrm(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "atrm", "ATRM trajectory-reversing Lyapunov function, t_s and estimated CCT");
+  auto cmd = std::make_shared<AtrmCommand>();
+  add_common_options(*command, cmd->common);
+  command->add_option("--v0", cmd->v0, "Start V0 = a x1^2 + b x1 x2 + c x2^2, as a,b,c")
+      ->delimiter(',')
+      ->expected(3);
+  command->add_option("--k0", cmd->k0, "Level of the start region {V0 <= k0}");
+  command
+      ->add_option("--degrees", cmd->degrees,
+                   "Expansion degrees N1,N2,.. (default 6,10,14,18,22)")
+      ->delimiter(',');
+  command->add_option("--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
+  command->add_option("--margin", cmd->margin, "Sound start: k0 = margin x critical level of V0")
+      ->capture_default_str();
+  command->callback([cmd] { run(*cmd); });
+}
+
+}  // namespace lyapkit::cli

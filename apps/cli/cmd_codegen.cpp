@@ -1,0 +1,217 @@
+// `lyapkit codegen --method zubov|atrm [method options] --lang c|cpp --precision double|float
+// --name NAME --out FILE [--no-wrap]` (SPEC §7): writes the self-contained evaluator header of
+// symbolic/evaluator_codegen.h for the method's V and level: Zubov's V^(M) with its critical
+// level c (--degree, --phi, --double, --rays), or ATRM's last expansion V^(N) with k0 (--v0,
+// --k0, --degrees, --margin; solvers/atrm.h).
+#include <fmt/format.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "apps/cli/common.h"
+#include "apps/cli/zubov_pipeline.h"
+#include "lib/error.h"
+#include "solvers/atrm.h"
+#include "symbolic/evaluator_codegen.h"
+
+namespace lyapkit::cli {
+
+namespace {
+
+struct CodegenCommand {
+  CommonOptions common;
+  std::string method;
+  int degree = 16;
+  std::vector<double> phi = {1.0, 0.0, 0.05};
+  std::optional<double> rf_ohm;
+  bool use_double = false;
+  int rays = 720;
+  std::string lang = "c", precision = "double", name = "lyapkit_v", out, scheme = "horner2";
+  bool no_wrap = false;
+  // --method atrm
+  std::vector<double> v0;
+  std::optional<double> k0;
+  double margin = 0.9;
+  std::vector<int> degrees;
+};
+
+EvaluatorSpec zubov_spec(const GflModel& model, const CodegenCommand& cmd) {
+  if (cmd.phi.size() != 3) throw Error("codegen: --phi takes three numbers q0,q1,q2");
+  ZubovBuildOptions bo;
+  bo.degree = cmd.degree;
+  bo.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
+  bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
+  bo.rays = cmd.rays;
+  const ZubovBuild build = build_zubov(model, bo, "codegen");
+  if (!build.level.c)
+    throw Error(
+        fmt::format("codegen: no critical level for Zubov V^({}) with --phi {:g},{:g},{:g}: {}",
+                    cmd.degree, cmd.phi[0], cmd.phi[1], cmd.phi[2], build.level.message));
+  EvaluatorSpec spec;
+  spec.V = build.zu.V;
+  spec.level = *build.level.c;
+  spec.method = "zubov";
+  spec.inputs = {
+      {"phi", fmt::format("q0 x1^2 + q1 x1 x2 + q2 x2^2, (q0, q1, q2) = ({}, {}, {})", cmd.phi[0],
+                          cmd.phi[1], cmd.phi[2])},
+      {"arithmetic", cmd.use_double ? "double" : "exact"},
+      {"level status",
+       fmt::format("{} (verified: {})", critical_level_status_name(build.level.status),
+                   build.level.verified ? "yes" : "no")},
+      {"level rays", std::to_string(cmd.rays)},
+  };
+  if (build.zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build.zu.message);
+  return spec;
+}
+
+std::string join(const std::vector<double>& v) {
+  std::string s;
+  for (size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + fmt::format("{}", v[k]);
+  return s;
+}
+
+// The last expansion's V and its level k0; refused unless its region passes the level check.
+EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
+  AtrmOptions o;
+  if (!cmd.v0.empty()) {
+    if (cmd.v0.size() != 3) throw Error("codegen: --v0 takes three numbers a,b,c");
+    o.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
+  }
+  o.k0 = cmd.k0;
+  o.margin = cmd.margin;
+  if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
+  o.estimate_cct = false;
+  const AtrmResult r = atrm(model, o);
+  LYAPKIT_ASSERT(!r.expansions.empty());
+  const AtrmExpansion& last = r.expansions.back();
+  if (!last.certified)
+    throw Error(
+        fmt::format("codegen: ATRM V^({}) is not certified on {{V <= k0 = {}}} ({}); "
+                    "no evaluator written",
+                    last.degree, last.level, last.check.message));
+  EvaluatorSpec spec;
+  spec.V = last.V;
+  spec.level = last.level;
+  spec.method = "atrm";
+  std::string v0;
+  for (const auto& t : r.V0.terms())
+    v0 += fmt::format("{}{} x1^{} x2^{}", v0.empty() ? "" : " + ", t.value, t.i, t.j);
+  std::vector<double> degrees, t_s;
+  for (const auto& x : r.expansions) {
+    degrees.push_back(x.degree);
+    t_s.push_back(x.t_s);
+  }
+  spec.inputs = {
+      {"V0", v0 + (r.sound_start ? " (sound start: A^T P + P A = -I)" : " (--v0)")},
+      {"k0", fmt::format("{}", r.k0)},
+      {"degrees", join(degrees)},
+      {"t_s", join(t_s) + " s (one per expansion)"},
+      {"t used", fmt::format("{} s (last expansion)", last.t_used)},
+      {"certified", "yes (level check of V passed, c >= k0)"},
+  };
+  return spec;
+}
+
+void run(const CodegenCommand& cmd) {
+  Params params = load_params(cmd.common);
+  if (cmd.rf_ohm) {
+    if (!(*cmd.rf_ohm > 0))
+      throw Error(fmt::format("codegen: --rf must be > 0 ohm, got {}", *cmd.rf_ohm));
+    params.Rf_ohm = *cmd.rf_ohm;
+  }
+  if (cmd.method != "zubov" && cmd.method != "atrm")
+    throw Error(fmt::format("codegen: --method must be zubov or atrm, got '{}'", cmd.method));
+  CodegenOptions options;
+  if (cmd.lang == "c")
+    options.language = CodegenLanguage::kC;
+  else if (cmd.lang == "cpp")
+    options.language = CodegenLanguage::kCpp;
+  else
+    throw Error(fmt::format("codegen: --lang must be c or cpp, got '{}'", cmd.lang));
+  if (cmd.precision == "double")
+    options.precision = CodegenPrecision::kDouble;
+  else if (cmd.precision == "float")
+    options.precision = CodegenPrecision::kFloat;
+  else
+    throw Error(
+        fmt::format("codegen: --precision must be double or float, got '{}'", cmd.precision));
+  if (cmd.scheme == "horner")
+    options.scheme = EvaluationScheme::kHorner;
+  else if (cmd.scheme == "horner2")
+    options.scheme = EvaluationScheme::kSecondOrderHorner;
+  else
+    throw Error(fmt::format("codegen: --scheme must be horner or horner2, got '{}'", cmd.scheme));
+  if (!is_c_identifier(cmd.name))
+    throw Error(fmt::format("codegen: --name must be a C identifier, got '{}'", cmd.name));
+  if (cmd.out.empty()) throw Error("codegen: --out FILE is required");
+
+  Stopwatch clock;
+  const GflModel model(params);
+  EvaluatorSpec spec = cmd.method == "zubov" ? zubov_spec(model, cmd) : atrm_spec(model, cmd);
+  spec.sep_delta = model.sep_delta();
+  spec.name = cmd.name;
+  spec.wrap = !cmd.no_wrap;
+  spec.inputs.emplace_back("rf", fmt::format("{} ohm", params.Rf_ohm));
+  add_parameters(spec, params);
+  write_evaluator(cmd.out, spec, options);
+
+  if (cmd.common.json) {
+    print_json({{"out", cmd.out},
+                {"name", cmd.name},
+                {"method", cmd.method},
+                {"lang", cmd.lang},
+                {"precision", cmd.precision},
+                {"wrap", spec.wrap},
+                {"degree", spec.V.degree()},
+                {"critical_level", spec.level},
+                {"sep_delta", spec.sep_delta},
+                {"seconds", clock.seconds()}});
+    return;
+  }
+  fmt::print("wrote {} ({} {}, {} V^({}), c = {:.6f}, delta_s = {:.6f} rad{})\n", cmd.out,
+             cmd.lang == "c" ? "C99" : "C++17", cmd.precision, cmd.method, spec.V.degree(),
+             spec.level, spec.sep_delta, spec.wrap ? "" : ", no wrap");
+}
+
+}  // namespace
+
+void register_codegen(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "codegen", "Self-contained C99/C++17 evaluator header of V, its gradient and V <= c");
+  auto cmd = std::make_shared<CodegenCommand>();
+  add_common_options(*command, cmd->common);
+  command->add_option("--method", cmd->method, "zubov or atrm")->required();
+  command->add_option("--degree", cmd->degree, "Zubov truncation degree M (2..40)")
+      ->capture_default_str();
+  command->add_option("--phi", cmd->phi, "Zubov phi = q0 x1^2 + q1 x1 x2 + q2 x2^2, as q0,q1,q2")
+      ->delimiter(',')
+      ->expected(3);
+  command->add_option("--v0", cmd->v0, "ATRM start V0 = a x1^2 + b x1 x2 + c x2^2, as a,b,c")
+      ->delimiter(',')
+      ->expected(3);
+  command->add_option("--k0", cmd->k0, "ATRM level of the start region {V0 <= k0}");
+  command
+      ->add_option("--degrees", cmd->degrees,
+                   "ATRM expansion degrees N1,N2,.. (default 6,10,14,18,22; the last is used)")
+      ->delimiter(',');
+  command->add_option("--margin", cmd->margin, "ATRM sound start: k0 = margin x level of V0")
+      ->capture_default_str();
+  command->add_option("--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
+  command->add_flag("--double", cmd->use_double, "Double-precision Zubov construction");
+  command->add_option("--rays", cmd->rays, "Rays of the critical-level search")
+      ->capture_default_str();
+  command->add_option("--lang", cmd->lang, "c (C99) or cpp (C++17)")->capture_default_str();
+  command->add_option("--precision", cmd->precision, "double or float")->capture_default_str();
+  command->add_option("--name", cmd->name, "Prefix of the generated names (a C identifier)")
+      ->capture_default_str();
+  command->add_option("--out", cmd->out, "Header file to write")->required();
+  command
+      ->add_option("--scheme", cmd->scheme,
+                   "horner (nested Horner) or horner2 (second-order Horner, faster)")
+      ->capture_default_str();
+  command->add_flag("--no-wrap", cmd->no_wrap, "Do not wrap delta - delta_s to (-pi, pi]");
+  command->callback([cmd] { run(*cmd); });
+}
+
+}  // namespace lyapkit::cli

@@ -1,0 +1,187 @@
+// `lyapkit simulate --reset none|omega|omega-delta --fault-duration S [--lvrt on|off] ...`:
+// time-domain run of Fig. 1 with the PLL as built, LVRT, frequency limiter and the
+// Zubov-triggered PLL reset (SPEC §5), with an optional CSV trace.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "apps/cli/common.h"
+#include "apps/cli/zubov_pipeline.h"
+#include "lib/error.h"
+#include "solvers/simulation.h"
+
+namespace lyapkit::cli {
+
+namespace {
+
+struct SimulateCommand {
+  CommonOptions common;
+  std::string reset = "none";
+  std::string lvrt = "on";
+  std::optional<double> fault_duration;
+  std::string trace;
+  SimulationOptions options;
+  ResetTriggerOptions trigger;
+  std::vector<double> phi = {1.0, 0.0, 0.05};
+};
+
+nlohmann::json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+void run(SimulateCommand cmd) {
+  Stopwatch clock;
+  const Params params = load_params(cmd.common);
+  if (!cmd.fault_duration) throw Error("simulate: --fault-duration S is required");
+  if (cmd.lvrt != "on" && cmd.lvrt != "off")
+    throw Error(fmt::format("simulate: --lvrt must be on or off, got '{}'", cmd.lvrt));
+  if (cmd.phi.size() != 3) throw Error("simulate: --phi takes three numbers q0,q1,q2");
+  SimulationOptions options = cmd.options;
+  options.fault_duration = *cmd.fault_duration;
+  options.lvrt.enabled = cmd.lvrt == "on";
+  options.reset.mode = parse_reset_mode(cmd.reset);
+  if (!std::isfinite(options.reset.omega_cr))
+    throw Error("simulate: --omega-reset must be a finite number (rad/s)");
+  ResetTriggerOptions to = cmd.trigger;
+  to.q = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
+  if (to.level.rays < 8)
+    throw Error(fmt::format("simulate: --rays must be >= 8, got {}", to.level.rays));
+
+  const GflModel model(params);
+  // Once per run, through the same pipeline as `lyapkit zubov` and `codegen --method zubov`.
+  ZubovBuildOptions zb;
+  zb.degree = to.degree;
+  zb.phi = to.q;
+  zb.rays = to.level.rays;
+  const ZubovBuild build = build_zubov(model, zb, "simulate");
+  const ResetTrigger trigger = make_reset_trigger(build.zu.V, build.level, model.sep_delta());
+  const SimulationResult r = simulate(model, trigger, options);
+  if (!cmd.trace.empty()) write_trace_csv(r.trace, cmd.trace);
+  const double sep = model.sep_delta();
+  const double seconds = clock.seconds();
+
+  if (cmd.common.json) {
+    nlohmann::json j = {
+        {"synchronized", r.synchronized},
+        {"outcome", r.outcome},
+        {"slips", r.slips},
+        {"state_at_exit", {r.state_at_exit[0], r.state_at_exit[1]}},
+        {"state_at_exit_shifted", {r.state_at_exit[0] - sep, r.state_at_exit[1]}},
+        {"t_exit", r.t_exit},
+        {"v_at_exit", r.decided ? nlohmann::json(r.v_at_exit) : nlohmann::json(nullptr)},
+        {"decided", r.decided},
+        {"level", r.level},
+        {"level_verified", trigger.level_verified},
+        {"reset", reset_mode_name(options.reset.mode)},
+        {"judged_unstable", r.judged_unstable},
+        {"reset_fired", r.reset_fired},
+        {"reset_time", optional_json(r.reset_time)},
+        {"state_after_reset", r.reset_fired
+                                  ? nlohmann::json({r.state_after_reset[0], r.state_after_reset[1]})
+                                  : nlohmann::json(nullptr)},
+        {"limiter_reached", r.limiter_reached},
+        {"final_state", {r.final_state[0], r.final_state[1]}},
+        {"final_offset", r.final_offset},
+        {"lvrt_at_end", r.lvrt_at_end},
+        {"pre_fault_uc", r.pre_fault_uc},
+        {"sep_delta", sep},
+        {"trace_csv", cmd.trace.empty() ? nlohmann::json(nullptr) : nlohmann::json(cmd.trace)},
+        {"lvrt", cmd.lvrt},
+        {"fault_start", options.fault_start},
+        {"fault_duration", options.fault_duration},
+        {"t_end", options.t_end},
+        {"f_max_hz", options.limiter.f_max_hz},
+        {"f_min_hz", options.limiter.f_min_hz},
+        {"omega_reset", options.reset.omega_cr},
+        {"zubov_degree", to.degree},
+        {"phi", cmd.phi},
+        {"seconds", seconds}};
+    if (options.lvrt.enabled)
+      j["lvrt_rule"] = {{"u_threshold", options.lvrt.u_threshold},
+                        {"k_q", options.lvrt.k_q},
+                        {"i_max", options.lvrt.i_max},
+                        {"id_ramp", options.lvrt.id_ramp},
+                        {"t_measure", options.lvrt.t_measure}};
+    print_json(j);
+    return;
+  }
+  fmt::print("PLL-reset simulation (SPEC §5): reset {}, LVRT {}, fault at {:g} s for {:g} s\n",
+             reset_mode_name(options.reset.mode), cmd.lvrt, options.fault_start,
+             options.fault_duration);
+  if (options.lvrt.enabled)
+    fmt::print(
+        "LVRT rule     I_q = {:g}*({:g} - U) below {:g} p.u., I_max = {:g} p.u., "
+        "I_d ramp {:g} p.u./s\n",
+        options.lvrt.k_q, options.lvrt.u_threshold, options.lvrt.u_threshold, options.lvrt.i_max,
+        options.lvrt.id_ramp);
+  fmt::print("limiter       {:g} .. {:g} Hz\n", options.limiter.f_min_hz, options.limiter.f_max_hz);
+  if (options.lvrt.enabled && r.pre_fault_uc < options.lvrt.u_threshold)
+    fmt::print(
+        "note          pre-fault |U_c| = {:.4f} p.u. is below the LVRT threshold: LVRT is "
+        "active in steady state\n",
+        r.pre_fault_uc);
+  if (!r.decided) {
+    fmt::print("decision      none: LVRT never exited after clearing\n");
+  } else {
+    fmt::print("decision at   t = {:.4f} s ({:.4f} s after clearing)\n", r.t_exit,
+               r.t_exit - options.fault_start - options.fault_duration);
+    fmt::print("state         delta = {:.4f} rad (shifted {:.4f}), omega = {:.4f} rad/s\n",
+               r.state_at_exit[0], r.state_at_exit[0] - sep, r.state_at_exit[1]);
+    fmt::print("V             {:.6g}  (level c = {:.6f}, Zubov M = {}) -> {}\n", r.v_at_exit,
+               r.level, to.degree, r.judged_unstable ? "unstable" : "inside");
+    if (r.reset_fired)
+      fmt::print("reset         fired at t = {:.4f} s -> delta = {:.4f}, omega = {:.4f}\n",
+                 *r.reset_time, r.state_after_reset[0], r.state_after_reset[1]);
+    else
+      fmt::print("reset         not fired ({})\n",
+                 r.judged_unstable ? "judged unstable, reset none" : "judged inside the SD");
+  }
+  fmt::print("outcome       {}\n", r.outcome);
+  fmt::print("synchronised  {}\n", r.synchronized ? "yes" : "no");
+  if (!cmd.trace.empty()) fmt::print("trace         {}\n", cmd.trace);
+  fmt::print("seconds       {:.2f}\n", seconds);
+}
+
+}  // namespace
+
+void register_simulate(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "simulate", "Time-domain run with LVRT, PLL frequency limiter and Lyapunov-triggered reset");
+  auto cmd = std::make_shared<SimulateCommand>();
+  add_common_options(*command, cmd->common);
+  SimulationOptions& o = cmd->options;
+  command->add_option("--reset", cmd->reset, "PLL reset: none, omega or omega-delta")
+      ->capture_default_str();
+  command->add_option("--fault-duration", cmd->fault_duration, "Fault duration, s (required)");
+  command->add_option("--fault-start", o.fault_start, "Fault inception, s")->capture_default_str();
+  command->add_option("--t-end", o.t_end, "End of the run, s")->capture_default_str();
+  command
+      ->add_option("--lvrt", cmd->lvrt,
+                   "on: grid-code LVRT current rule; off: constant I_c, phi_I (SPEC §1)")
+      ->capture_default_str();
+  command->add_option("--omega-reset", o.reset.omega_cr, "omega reset target omega_cr, rad/s")
+      ->capture_default_str();
+  command->add_option("--trace", cmd->trace, "Write the trace CSV here");
+  command->add_option("--lvrt-k", o.lvrt.k_q, "LVRT reactive current gain K, p.u./p.u.")
+      ->capture_default_str();
+  command->add_option("--lvrt-imax", o.lvrt.i_max, "LVRT current limit, p.u.")
+      ->capture_default_str();
+  command->add_option("--lvrt-ramp", o.lvrt.id_ramp, "d-axis current recovery ramp, p.u./s")
+      ->capture_default_str();
+  command->add_option("--lvrt-threshold", o.lvrt.u_threshold, "LVRT entry/exit voltage, p.u.")
+      ->capture_default_str();
+  command->add_option("--f-max", o.limiter.f_max_hz, "PLL frequency upper limit, Hz")
+      ->capture_default_str();
+  command->add_option("--f-min", o.limiter.f_min_hz, "PLL frequency lower limit, Hz")
+      ->capture_default_str();
+  command->add_option("--dt", o.dt, "Fixed RK4 step, s")->capture_default_str();
+  command->add_option("--degree", cmd->trigger.degree, "Zubov degree M of the trigger")
+      ->capture_default_str();
+  command->add_option("--phi", cmd->phi, "Zubov phi as q0,q1,q2")->delimiter(',')->expected(3);
+  command->add_option("--rays", cmd->trigger.level.rays, "Rays of the critical-level search")
+      ->capture_default_str();
+  command->callback([cmd] { run(*cmd); });
+}
+
+}  // namespace lyapkit::cli

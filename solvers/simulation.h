@@ -1,0 +1,124 @@
+// Time-domain phasor simulation of the system of Fig. 1 with the PLL as it is built (SPEC §5,
+// paper §III.B): PI on U_cq with integrator x_I (ω = K_p U_cq + x_I, dx_I/dt = K_i U_cq),
+// angle integrator dδ/dt = ω, a frequency limiter with anti-windup, an LVRT current rule,
+// the network solved as phasors each step (U_c = Z_eq1 U_g + Z_eq2 I_c, eq. (1)) and the
+// Lyapunov-triggered one-shot PLL reset of Fig. 5/6.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lib/model.h"
+#include "lib/units.h"
+#include "solvers/reset_trigger.h"
+
+namespace lyapkit {
+
+// Frequency limiter of the PLL output: f_min ≤ f ≤ f_max (Hz, ω = 2π(f − 50)). While the
+// output is clamped and U_cq would drive it further out, the integrator is held (anti-windup).
+struct PllLimiterOptions {
+  double f_max_hz = 55.0;
+  double f_min_hz = 45.0;
+};
+
+// Grid-code style LVRT (the paper does not specify its own; SPEC §5). With U the measured PCC
+// voltage (|U_c| through a first-order filter, time constant t_measure):
+//  - active while U < u_threshold; exit when U rises back to u_threshold;
+//  - during LVRT the voltage-supporting reactive current is I_q = min(k_q (u_threshold − U)
+//    + I_q0, i_max) (I_q0 = −I_c sin φ_I, the pre-fault value; the current then lags the PLL
+//    d-axis), and the active current is cut to I_d ≤ sqrt(i_max² − I_q²);
+//  - the active current may drop instantly but rises at most at id_ramp p.u./s (the d-axis
+//    recovery ramp towards I_d0 = I_c cos φ_I); after exit I_q returns to I_q0.
+// With enabled = false the current is I_c∠φ_I throughout (SPEC §1) and the "exit" is the
+// clearing instant. Sensitivity: with k_q = 2 (VDE-style) the current is almost all reactive
+// during the dip, the PLL barely accelerates, and X_c = 0.36 with a 0.27 s fault survives
+// even without a reset (the paper's PSCAD loses synchronism); k_q = 1.5 reproduces Fig. 10/11
+// with i_max = 1.1 or 1.2.
+struct LvrtOptions {
+  bool enabled = true;
+  double u_threshold = 0.9;  // p.u.
+  double k_q = 1.5;          // p.u. current per p.u. dip (GB/T 19964-2012: I_q ≥ 1.5(0.9 − U))
+  double i_max = 1.2;        // p.u. current limit (converter short-time overcurrent rating)
+  double id_ramp = 10.0;     // p.u./s
+  double t_measure = 0.005;  // s
+};
+
+enum class ResetMode {
+  kNone,
+  kOmega,       // integrator set so that ω = omega_cr; δ unchanged
+  kOmegaDelta,  // angle hold: δ restarts from 0 (grid reference), integrator set so ω = 0
+};
+const char* reset_mode_name(ResetMode mode);
+// "none" | "omega" | "omega-delta"; throws Error naming the value otherwise.
+ResetMode parse_reset_mode(const std::string& text);
+
+struct ResetOptions {
+  ResetMode mode = ResetMode::kNone;
+  double omega_cr = -2.0 * kPi;    // rad/s, ω reset target (paper: −2π, i.e. 49 Hz)
+  double omega_after_delta = 0.0;  // rad/s, ω target of the ω&δ reset (paper: 0)
+};
+
+// Synchronised = over the last `window` s of the run |ω| < omega_tol and δ varies by less
+// than delta_tol: the PLL is locked on an equilibrium, δ_s + 2πk for any k (the PLL angle
+// only matters modulo 2π; with LVRT still active at the end, the equilibrium of the LVRT
+// current, reported as final_offset). Otherwise loss of synchronism (LOS): the frequency
+// runs to the limiter or δ keeps slipping.
+struct SettleOptions {
+  double window = 0.5;      // s
+  double omega_tol = 0.05;  // rad/s
+  double delta_tol = 0.01;  // rad
+};
+
+struct SimulationOptions {
+  double fault_start = 0.2;      // s
+  double fault_duration = 0.1;   // s, > 0
+  double t_end = 6.0;            // s
+  double dt = 5e-5;              // s, fixed RK4 step (fault instants are step boundaries)
+  double trace_interval = 1e-3;  // s between trace rows (events always get a row)
+  PllLimiterOptions limiter;
+  LvrtOptions lvrt;
+  ResetOptions reset;
+  SettleOptions settle;
+};
+
+// One row of the trace: time, PCC voltage, PLL angle (absolute, rad) and frequency.
+struct TraceRow {
+  double t, uc, delta, omega, f_hz;
+  bool reset;  // the reset pulse (only on the row of the reset instant)
+  bool lvrt, fault;
+  double i_d, i_q;  // converter current in the PLL frame, p.u. (i_q > 0: voltage support)
+};
+
+struct SimulationResult {
+  bool decided = false;  // a decision instant was reached (LVRT exited after clearing)
+  bool synchronized = false;
+  std::string outcome;  // e.g. "synchronised on delta_s + 2pi*1", "loss of synchronism: ..."
+  int slips = 0;        // k of δ_s + 2πk at the end
+  double t_exit = 0;    // s, the decision instant: first LVRT exit at/after clearing
+  Eigen::Vector2d state_at_exit = Eigen::Vector2d::Zero();  // (δ absolute, ω) at t_exit
+  double v_at_exit = 0;
+  double level = 0;
+  bool judged_unstable = false;  // trigger.fires() at the decision instant
+  bool reset_fired = false;
+  std::optional<double> reset_time;
+  Eigen::Vector2d state_after_reset = Eigen::Vector2d::Zero();  // (δ, ω) just after the reset
+  bool limiter_reached = false;  // the PLL frequency hit a limit after the decision instant
+  Eigen::Vector2d final_state = Eigen::Vector2d::Zero();
+  double final_offset = 0;  // wrap(δ_end − δ_s), rad
+  bool lvrt_at_end = false;
+  double pre_fault_uc = 0;  // |U_c| at the pre-fault SEP, p.u. (LVRT active if below threshold)
+  std::vector<TraceRow> trace;
+};
+
+// Runs pre-fault steady state from the post-fault SEP (t = 0), the fault from fault_start for
+// fault_duration, then post-fault to t_end. Throws Error for invalid options.
+SimulationResult simulate(const GflModel& model, const ResetTrigger& trigger,
+                          const SimulationOptions& options);
+
+// Writes the trace as CSV (t,U_c,delta,omega,f_hz,reset,lvrt,fault,i_d,i_q). Throws Error if
+// the file cannot be written.
+void write_trace_csv(const std::vector<TraceRow>& trace, const std::string& path);
+
+}  // namespace lyapkit
