@@ -133,7 +133,7 @@ SimulationResult simulate(const GflModel& model, const ResetTrigger& trigger,
   const double eps = 1e-9;
 
   SimulationResult r;
-  r.level = trigger.c;
+  r.level = trigger.region.c;
   // Pre-fault steady state: the SEP, U_cq = 0 so x_I = 0.
   Inputs in = normal;
   in.i_pll = Complex(id0, -iq0);
@@ -232,7 +232,7 @@ SimulationResult simulate(const GflModel& model, const ResetTrigger& trigger,
 
   r.final_state = {y[0], r.trace.back().omega};
   r.slips = static_cast<int>(std::lround((y[0] - model.sep_delta()) / (2.0 * kPi)));
-  r.final_offset = wrap_angle(y[0] - model.sep_delta());
+  r.final_offset = shifted_delta(y[0], model.sep_delta());
   r.lvrt_at_end = lvrt_active;
   r.decided = decided;
   r.synchronized = window_ok;

@@ -1,5 +1,7 @@
 #include "symbolic/evaluator_codegen.h"
 
+#include "lib/lyapunov_region.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -92,7 +94,7 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
       " *   {n}_value(delta, omega)         V\n"
       " *   {n}_gradient(delta, omega, g)   g = (dV/d delta, dV/d omega)\n"
       " *   {n}_value_gradient(...)         both, sharing the Horner rows\n"
-      " *   {n}_is_inside(delta, omega)     V <= {n}_critical_level\n"
+      " *   {n}_is_inside(delta, omega)     V <= {n}_critical_level from the SEP to the state\n"
       " * Inputs are absolute PLL coordinates: delta in rad, omega in rad/s; V is a polynomial\n"
       " * in x1 = delta - {n}_sep_delta{} and x2 = omega ({}).\n *\n",
       spec.method, pr.language_name(), pr.real(),
@@ -247,7 +249,7 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
   out += pr.real_constant(n + "_sep_delta", spec.sep_delta);
   out += pr.int_constant(n + "_degree", spec.V.degree());
 
-  // x1 = δ − δ_s, wrapped to (−π, π] (the same operations as evaluator_x1).
+  // x1 = δ − δ_s, wrapped to (−π, π] (the same operations as shifted_delta).
   out += fmt::format("\n/* x1 = delta - delta_s{}. */\n",
                      spec.wrap ? ", wrapped to (-pi, pi]" : " (not wrapped)");
   out += pr.function_head(real, n + "_x1", real + " delta") + " {\n";
@@ -290,9 +292,22 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
   out += pr.function_head("void", n + "_gradient", args + ", " + real + " g[2]") + " {\n";
   out += fmt::format("  (void){}_value_gradient(delta, omega, g);\n}}\n", n);
 
-  out += "\n/* V <= critical level: inside the estimated stability domain (Fig. 6: no reset). */\n";
+  // The segment test of LyapunovRegion::contains (lib/lyapunov_region.h).
+  out += fmt::format(
+      "\n/* Inside the estimated stability domain (Fig. 6: no reset): V <= {0}_critical_level\n"
+      " * at s = k/{1}, k = 1..{1}, along the segment from the SEP to the state (the origin's\n"
+      " * star-shaped part of {{V <= c}}; a truncated V also dips below c far outside it). */\n",
+      n, LyapunovRegion::kRaySamples);
   out += pr.function_head(pr.bool_type(), n + "_is_inside", args) + " {\n";
-  out += fmt::format("  return {0}_value(delta, omega) <= {0}_critical_level;\n}}\n", n);
+  out += fmt::format(
+      "  const {0} x1 = {1}_x1(delta);\n"
+      "  int k;\n"
+      "  for (k = 1; k <= {2}; ++k) {{\n"
+      "    const {0} s = ({0})k / ({0}){2};\n"
+      "    if (!({1}_value({1}_sep_delta + s*x1, s*omega) <= {1}_critical_level)) return 0;\n"
+      "  }}\n"
+      "  return 1;\n}}\n",
+      real, n, LyapunovRegion::kRaySamples);
 
   out += pr.close_scope();
   out += fmt::format("\n#endif /* {} */\n", guard);
@@ -309,14 +324,8 @@ void write_evaluator(const std::string& path, const EvaluatorSpec& spec,
   if (!file) throw Error(fmt::format("codegen: cannot write --out file '{}'", path));
 }
 
-double evaluator_x1(double delta, double sep_delta, bool wrap) {
-  double x1 = delta - sep_delta;
-  if (wrap && (x1 > kPi || x1 <= -kPi)) x1 -= 2 * kPi * std::ceil((x1 - kPi) / (2 * kPi));
-  return x1;
-}
-
 bool evaluator_is_inside(const EvaluatorSpec& spec, double delta, double omega) {
-  return spec.V.value(evaluator_x1(delta, spec.sep_delta, spec.wrap), omega) <= spec.level;
+  return LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap}.contains(delta, omega);
 }
 
 }  // namespace lyapkit

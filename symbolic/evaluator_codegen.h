@@ -1,5 +1,6 @@
 // The generated evaluator of SPEC §7: one self-contained C99 or C++17 header with
-// NAME_value, NAME_gradient, NAME_value_gradient, NAME_is_inside (V ≤ c), NAME_x1 and the
+// NAME_value, NAME_gradient, NAME_value_gradient, NAME_is_inside (lib/lyapunov_region.h),
+// NAME_x1 and the
 // constants NAME_critical_level, NAME_sep_delta, NAME_degree, for any polynomial V in shifted
 // coordinates (Zubov, ATRM, ...), printed by symbolic/c_printer.h.
 #pragma once
@@ -52,11 +53,8 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
 void write_evaluator(const std::string& path, const EvaluatorSpec& spec,
                      const CodegenOptions& options);
 
-// The library's side of the generated NAME_x1 (same operations, double): δ − δ_s, wrapped
-// to (−π, π] when `wrap`.
-double evaluator_x1(double delta, double sep_delta, bool wrap);
-
-// The library's membership decision that NAME_is_inside reproduces: V(x1, ω) ≤ c.
+// The library's membership decision that NAME_is_inside reproduces: LyapunovRegion::contains
+// (V ≤ c along the segment from the SEP; lib/lyapunov_region.h). NAME_x1 is shifted_delta.
 bool evaluator_is_inside(const EvaluatorSpec& spec, double delta, double omega);
 
 }  // namespace lyapkit

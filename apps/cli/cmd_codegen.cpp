@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "apps/cli/common.h"
-#include "apps/cli/zubov_pipeline.h"
+#include "solvers/zubov_lyapunov.h"
 #include "lib/error.h"
 #include "solvers/atrm.h"
 #include "symbolic/evaluator_codegen.h"
@@ -38,12 +38,12 @@ struct CodegenCommand {
 
 EvaluatorSpec zubov_spec(const GflModel& model, const CodegenCommand& cmd) {
   if (cmd.phi.size() != 3) throw Error("codegen: --phi takes three numbers q0,q1,q2");
-  ZubovBuildOptions bo;
+  ZubovLyapunovOptions bo;
   bo.degree = cmd.degree;
   bo.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   bo.rays = cmd.rays;
-  const ZubovBuild build = build_zubov(model, bo, "codegen");
+  const ZubovLyapunov build = build_zubov_lyapunov(model, bo, "codegen");
   if (!build.level.c)
     throw Error(
         fmt::format("codegen: no critical level for Zubov V^({}) with --phi {:g},{:g},{:g}: {}",

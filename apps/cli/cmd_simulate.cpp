@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "apps/cli/common.h"
-#include "apps/cli/zubov_pipeline.h"
+#include "solvers/zubov_lyapunov.h"
 #include "lib/error.h"
 #include "solvers/simulation.h"
 
@@ -22,7 +22,7 @@ struct SimulateCommand {
   std::optional<double> fault_duration;
   std::string trace;
   SimulationOptions options;
-  ResetTriggerOptions trigger;
+  ZubovLyapunovOptions trigger;
   std::vector<double> phi = {1.0, 0.0, 0.05};
 };
 
@@ -43,19 +43,14 @@ void run(SimulateCommand cmd) {
   options.reset.mode = parse_reset_mode(cmd.reset);
   if (!std::isfinite(options.reset.omega_cr))
     throw Error("simulate: --omega-reset must be a finite number (rad/s)");
-  ResetTriggerOptions to = cmd.trigger;
-  to.q = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
-  if (to.level.rays < 8)
-    throw Error(fmt::format("simulate: --rays must be >= 8, got {}", to.level.rays));
+  ZubovLyapunovOptions zb = cmd.trigger;
+  zb.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
+  if (zb.rays < 8) throw Error(fmt::format("simulate: --rays must be >= 8, got {}", zb.rays));
 
   const GflModel model(params);
   // Once per run, through the same pipeline as `lyapkit zubov` and `codegen --method zubov`.
-  ZubovBuildOptions zb;
-  zb.degree = to.degree;
-  zb.phi = to.q;
-  zb.rays = to.level.rays;
-  const ZubovBuild build = build_zubov(model, zb, "simulate");
-  const ResetTrigger trigger = make_reset_trigger(build.zu.V, build.level, model.sep_delta());
+  const ResetTrigger trigger =
+      make_reset_trigger(build_zubov_lyapunov(model, zb, "simulate"), model.sep_delta());
   const SimulationResult r = simulate(model, trigger, options);
   if (!cmd.trace.empty()) write_trace_csv(r.trace, cmd.trace);
   const double sep = model.sep_delta();
@@ -94,7 +89,7 @@ void run(SimulateCommand cmd) {
         {"f_max_hz", options.limiter.f_max_hz},
         {"f_min_hz", options.limiter.f_min_hz},
         {"omega_reset", options.reset.omega_cr},
-        {"zubov_degree", to.degree},
+        {"zubov_degree", zb.degree},
         {"phi", cmd.phi},
         {"seconds", seconds}};
     if (options.lvrt.enabled)
@@ -129,7 +124,7 @@ void run(SimulateCommand cmd) {
     fmt::print("state         delta = {:.4f} rad (shifted {:.4f}), omega = {:.4f} rad/s\n",
                r.state_at_exit[0], r.state_at_exit[0] - sep, r.state_at_exit[1]);
     fmt::print("V             {:.6g}  (level c = {:.6f}, Zubov M = {}) -> {}\n", r.v_at_exit,
-               r.level, to.degree, r.judged_unstable ? "unstable" : "inside");
+               r.level, zb.degree, r.judged_unstable ? "unstable" : "inside");
     if (r.reset_fired)
       fmt::print("reset         fired at t = {:.4f} s -> delta = {:.4f}, omega = {:.4f}\n",
                  *r.reset_time, r.state_after_reset[0], r.state_after_reset[1]);
@@ -179,7 +174,7 @@ void register_simulate(CLI::App& app) {
   command->add_option("--degree", cmd->trigger.degree, "Zubov degree M of the trigger")
       ->capture_default_str();
   command->add_option("--phi", cmd->phi, "Zubov phi as q0,q1,q2")->delimiter(',')->expected(3);
-  command->add_option("--rays", cmd->trigger.level.rays, "Rays of the critical-level search")
+  command->add_option("--rays", cmd->trigger.rays, "Rays of the critical-level search")
       ->capture_default_str();
   command->callback([cmd] { run(*cmd); });
 }

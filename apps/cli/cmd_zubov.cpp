@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "apps/cli/common.h"
-#include "apps/cli/zubov_pipeline.h"
+#include "solvers/zubov_lyapunov.h"
 #include "lib/error.h"
 #include "lib/paper_reference.h"
 #include "solvers/critical_level.h"
@@ -48,13 +48,13 @@ void progress(const ZubovCommand& cmd, const Stopwatch& clock, const std::string
 
 Row run_one(const GflModel& model, const ZubovCommand& cmd, int degree, const Stopwatch& total) {
   Stopwatch clock;
-  ZubovBuildOptions bo;
+  ZubovLyapunovOptions bo;
   bo.degree = degree;
   bo.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   bo.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
   bo.rays = cmd.rays;
-  ZubovBuild build = build_zubov(model, bo, "zubov", [&](const std::string& what) {
+  ZubovLyapunov build = build_zubov_lyapunov(model, bo, "zubov", [&](const std::string& what) {
     progress(cmd, total, what);
   });
   Row row{degree, std::move(build.zu), std::move(build.level), {}, {}, 0};

@@ -78,8 +78,8 @@ TEST_F(Simulation, LvrtOffStateAtClearingIsTheSectionOneClearingState) {
 
 TEST_F(Simulation, TriggerLevelIsThatOfTheZubovPipeline) {
   // Paper: c_zu = 0.558 (X_c = 0.36) and 0.334 (X_c = 0.6); ours comes from critical_level.
-  EXPECT_GT(system(0.36).trigger->c, 0.0);
-  EXPECT_GT(system(0.6).trigger->c, 0.0);
+  EXPECT_GT(system(0.36).trigger->region.c, 0.0);
+  EXPECT_GT(system(0.6).trigger->region.c, 0.0);
   EXPECT_LT(system(0.36).trigger->value(system(0.36).model->sep_delta(), 0.0), 1e-12);
 }
 

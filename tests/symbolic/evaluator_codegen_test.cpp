@@ -4,6 +4,8 @@
 // against the library's Polynomial2 and membership decision.
 #include "symbolic/evaluator_codegen.h"
 
+#include "lib/lyapunov_region.h"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -65,7 +67,7 @@ std::string tiny_banner(const char* language) {
          " *   t_value(delta, omega)         V\n"
          " *   t_gradient(delta, omega, g)   g = (dV/d delta, dV/d omega)\n"
          " *   t_value_gradient(...)         both, sharing the Horner rows\n"
-         " *   t_is_inside(delta, omega)     V <= t_critical_level\n"
+         " *   t_is_inside(delta, omega)     V <= t_critical_level from the SEP to the state\n"
          " * Inputs are absolute PLL coordinates: delta in rad, omega in rad/s; V is a polynomial\n"
          " * in x1 = delta - t_sep_delta wrapped to (-pi, pi] and x2 = omega (nested "
          "second-order Horner).\n"
@@ -128,9 +130,17 @@ static inline void t_gradient(double delta, double omega, double g[2]) {
   (void)t_value_gradient(delta, omega, g);
 }
 
-/* V <= critical level: inside the estimated stability domain (Fig. 6: no reset). */
+/* Inside the estimated stability domain (Fig. 6: no reset): V <= t_critical_level
+ * at s = k/128, k = 1..128, along the segment from the SEP to the state (the origin's
+ * star-shaped part of {V <= c}; a truncated V also dips below c far outside it). */
 static inline int t_is_inside(double delta, double omega) {
-  return t_value(delta, omega) <= t_critical_level;
+  const double x1 = t_x1(delta);
+  int k;
+  for (k = 1; k <= 128; ++k) {
+    const double s = (double)k / (double)128;
+    if (!(t_value(t_sep_delta + s*x1, s*omega) <= t_critical_level)) return 0;
+  }
+  return 1;
 }
 
 #endif /* T_LYAPKIT_EVALUATOR_H */
@@ -196,9 +206,17 @@ inline void t_gradient(float delta, float omega, float g[2]) noexcept {
   (void)t_value_gradient(delta, omega, g);
 }
 
-/* V <= critical level: inside the estimated stability domain (Fig. 6: no reset). */
+/* Inside the estimated stability domain (Fig. 6: no reset): V <= t_critical_level
+ * at s = k/128, k = 1..128, along the segment from the SEP to the state (the origin's
+ * star-shaped part of {V <= c}; a truncated V also dips below c far outside it). */
 inline bool t_is_inside(float delta, float omega) noexcept {
-  return t_value(delta, omega) <= t_critical_level;
+  const float x1 = t_x1(delta);
+  int k;
+  for (k = 1; k <= 128; ++k) {
+    const float s = (float)k / (float)128;
+    if (!(t_value(t_sep_delta + s*x1, s*omega) <= t_critical_level)) return 0;
+  }
+  return 1;
 }
 }  // namespace lyapkit::generated
 
@@ -260,11 +278,11 @@ TEST(EvaluatorCodegen, RejectsNamesThatAreNotCIdentifiers) {
 
 TEST(EvaluatorCodegen, WrapsShiftedAngleToHalfOpenInterval) {
   const double pi = 3.14159265358979323846;
-  EXPECT_DOUBLE_EQ(evaluator_x1(1.0 + pi, 1.0, true), pi);
-  EXPECT_NEAR(evaluator_x1(1.0 - pi, 1.0, true), pi, 1e-15);
-  EXPECT_NEAR(evaluator_x1(1.0 + 0.5 + 4 * pi, 1.0, true), 0.5, 1e-14);
-  EXPECT_NEAR(evaluator_x1(1.0 - 0.5 - 6 * pi, 1.0, true), -0.5, 1e-14);
-  EXPECT_DOUBLE_EQ(evaluator_x1(1.0 + 4.0, 1.0, false), 4.0);
+  EXPECT_DOUBLE_EQ(shifted_delta(1.0 + pi, 1.0, true), pi);
+  EXPECT_NEAR(shifted_delta(1.0 - pi, 1.0, true), pi, 1e-15);
+  EXPECT_NEAR(shifted_delta(1.0 + 0.5 + 4 * pi, 1.0, true), 0.5, 1e-14);
+  EXPECT_NEAR(shifted_delta(1.0 - 0.5 - 6 * pi, 1.0, true), -0.5, 1e-14);
+  EXPECT_DOUBLE_EQ(shifted_delta(1.0 + 4.0, 1.0, false), 4.0);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -470,7 +488,7 @@ Agreement check_against_library(const EvaluatorSpec& spec, const CodegenOptions&
   const double pi = 3.14159265358979323846;
   for (size_t k = 0; k < states.size(); ++k) {
     const Sample& s = states[k];
-    const double x1 = evaluator_x1(s.delta, spec.sep_delta, spec.wrap);
+    const double x1 = shifted_delta(s.delta, spec.sep_delta, spec.wrap);
     const double raw = s.delta - spec.sep_delta;
     const double want = spec.V.value(x1, s.omega);
     const Eigen::Vector2d grad = spec.V.gradient(x1, s.omega);

@@ -1,13 +1,13 @@
-#include "apps/cli/zubov_pipeline.h"
+#include "solvers/zubov_lyapunov.h"
 
 #include <fmt/format.h>
 
 #include "lib/error.h"
 #include "symbolic/dynamics.h"
 
-namespace lyapkit::cli {
+namespace lyapkit {
 
-ZubovBuild build_zubov(const GflModel& model, const ZubovBuildOptions& options, const char* where,
+ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOptions& options, const char* where,
                        const std::function<void(const std::string&)>& progress) {
   if (options.degree < kMinZubovDegree || options.degree > kMaxZubovDegree)
     throw Error(fmt::format("{}: --degree must be {}..{}, got {}", where, kMinZubovDegree,
@@ -19,7 +19,7 @@ ZubovBuild build_zubov(const GflModel& model, const ZubovBuildOptions& options, 
   zo.arithmetic = options.arithmetic;
   zo.form = options.form;
   const TaylorSystem system = taylor_gfl(post, model.sep_delta(), {options.degree - 1});
-  ZubovBuild build{zubov(system, zo), {}};
+  ZubovLyapunov build{zubov(system, zo), {}};
   if (progress)
     progress(fmt::format("M = {}: V built, finding the critical level", options.degree));
   CriticalLevelOptions lo;
@@ -28,4 +28,4 @@ ZubovBuild build_zubov(const GflModel& model, const ZubovBuildOptions& options, 
   return build;
 }
 
-}  // namespace lyapkit::cli
+}  // namespace lyapkit

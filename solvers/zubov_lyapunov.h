@@ -1,5 +1,6 @@
-// The steps that `zubov` and `codegen --method zubov` share: Taylor system of the post-fault
-// stage about the SEP, Zubov's V^(M), and its critical level c.
+// Zubov's Lyapunov function for the post-fault stage, as every consumer builds it (`zubov`,
+// `codegen --method zubov`, the reset trigger of `simulate`): Taylor system about the SEP,
+// V^(M) (SPEC §4, eq. (9)-(12)) and its critical level c. One source of truth.
 #pragma once
 
 #include <array>
@@ -10,9 +11,9 @@
 #include "solvers/critical_level.h"
 #include "symbolic/zubov.h"
 
-namespace lyapkit::cli {
+namespace lyapkit {
 
-struct ZubovBuildOptions {
+struct ZubovLyapunovOptions {
   int degree = 16;
   std::array<double, 3> phi = {1.0, 0.0, 0.05};
   Arithmetic arithmetic = Arithmetic::kExact;
@@ -20,14 +21,14 @@ struct ZubovBuildOptions {
   int rays = 720;  // of the critical-level search
 };
 
-struct ZubovBuild {
+struct ZubovLyapunov {
   ZubovResult zu;
   CriticalLevelResult level;
 };
 
 // Throws Error prefixed by `where` ("zubov", "codegen") for a degree out of range; the
 // library's own errors otherwise. `progress` (if set) is told when V is built.
-ZubovBuild build_zubov(const GflModel& model, const ZubovBuildOptions& options, const char* where,
+ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOptions& options, const char* where,
                        const std::function<void(const std::string&)>& progress = {});
 
-}  // namespace lyapkit::cli
+}  // namespace lyapkit
