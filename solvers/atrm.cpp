@@ -35,25 +35,9 @@ int level_curve_sign_changes(const Polynomial2& V, const VectorField& f, double 
   int changes = 0, first = -1, last = -1;
   for (int k = 0; k < o.rays; ++k) {
     const double theta = 2.0 * kPi * k / o.rays;
-    const Eigen::Vector2d dir(o.delta_max * std::cos(theta), o.omega_max * std::sin(theta));
-    double r_prev = 0, r = o.r_min;
-    bool reached = false;
-    for (; r <= 1.0 + 1e-12; r += std::min(o.radial_growth * r, o.radial_resolution)) {
-      const Eigen::Vector2d x = r * dir;
-      if (V.value(x[0], x[1]) >= k0) {
-        reached = true;
-        break;
-      }
-      r_prev = r;
-    }
-    if (!reached) return -1;
-    double lo = r_prev, hi = r;
-    for (int it = 0; it < 50; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      const Eigen::Vector2d x = mid * dir;
-      (V.value(x[0], x[1]) >= k0 ? hi : lo) = mid;
-    }
-    const Eigen::Vector2d x = hi * dir;
+    const auto r = level_crossing(V, k0, theta, o);
+    if (!r) return -1;
+    const Eigen::Vector2d x(*r * o.delta_max * std::cos(theta), *r * o.omega_max * std::sin(theta));
     const int sign = V.gradient(x[0], x[1]).dot(f(x)) >= 0 ? 1 : 0;
     if (first < 0) first = sign;
     if (last >= 0 && sign != last) ++changes;

@@ -325,29 +325,31 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
   return result;
 }
 
+std::optional<double> level_crossing(const Polynomial2& V, double c, double theta,
+                                     const CriticalLevelOptions& options) {
+  const RayPolynomial along =
+      V.along(options.delta_max * std::cos(theta), options.omega_max * std::sin(theta));
+  double r_prev = 0;
+  for (const double r : radial_grid(options)) {
+    if (along.value(r) >= c) {
+      double lo = r_prev, hi = r;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (along.value(mid) >= c ? hi : lo) = mid;
+      }
+      return lo;
+    }
+    r_prev = r;
+  }
+  return std::nullopt;
+}
+
 double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions& options) {
   check_ray_options(options, "sublevel_area");
-  const std::vector<double> radii = radial_grid(options);
   const int n = options.verify_rays;
   double sum = 0;
   for (int k = 0; k < n; ++k) {
-    const double theta = 2.0 * kPi * (k + 0.5) / n;
-    const RayPolynomial along =
-        V.along(options.delta_max * std::cos(theta), options.omega_max * std::sin(theta));
-    auto v = [&](double r) { return along.value(r); };
-    double r_prev = 0, rc = 1.0;
-    for (const double r : radii) {
-      if (v(r) >= c) {
-        double lo = r_prev, hi = r;
-        for (int it = 0; it < 60; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          (v(mid) >= c ? hi : lo) = mid;
-        }
-        rc = lo;
-        break;
-      }
-      r_prev = r;
-    }
+    const double rc = level_crossing(V, c, 2.0 * kPi * (k + 0.5) / n, options).value_or(1.0);
     sum += rc * rc;
   }
   return 0.5 * options.delta_max * options.omega_max * sum * (2.0 * kPi / n);

@@ -56,6 +56,11 @@ struct CriticalLevelResult {
 CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
                                    const CriticalLevelOptions& options = {});
 
+// First r (units of the ray r·(delta_max cos θ, omega_max sin θ)) where V reaches c on the
+// ray at angle theta, bisected; empty when V < c up to r = 1.
+std::optional<double> level_crossing(const Polynomial2& V, double c, double theta,
+                                     const CriticalLevelOptions& options = {});
+
 // Area (rad²/s) of the origin's star-shaped part of {V < c}: ½·δmax·ωmax·∫ r_c(θ)² dθ over
 // options.verify_rays rays, r_c the first crossing of c (bisected; 1 if never reached).
 double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions& options = {});

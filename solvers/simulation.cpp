@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <cmath>
 #include <complex>
 #include <fstream>
@@ -77,12 +79,18 @@ State derivative(const State& y, const Inputs& in, const Pll& pll) {
   return {p.omega, p.hold ? 0.0 : pll.ki * p.ucq, (std::abs(p.uc) - y[2]) / pll.t_measure};
 }
 
+// One fixed step of the classical Runge–Kutta method (Boost.Odeint runge_kutta4). Fixed
+// steps, because the LVRT rule, the limiter's hold and the reset act between steps.
 State rk4(const State& y, double h, const Inputs& in, const Pll& pll) {
-  const State k1 = derivative(y, in, pll);
-  const State k2 = derivative(y + 0.5 * h * k1, in, pll);
-  const State k3 = derivative(y + 0.5 * h * k2, in, pll);
-  const State k4 = derivative(y + h * k3, in, pll);
-  return y + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  using Array = std::array<double, 3>;
+  Array x = {y[0], y[1], y[2]};
+  boost::numeric::odeint::runge_kutta4<Array>().do_step(
+      [&](const Array& a, Array& dadt, double) {
+        const State d = derivative(State(a[0], a[1], a[2]), in, pll);
+        dadt = {d[0], d[1], d[2]};
+      },
+      x, 0.0, h);
+  return {x[0], x[1], x[2]};
 }
 
 void validate(const SimulationOptions& o) {

@@ -7,11 +7,14 @@
 #include <sstream>
 
 #include "apps/cli/common.h"
-#include "solvers/zubov_lyapunov.h"
 #include "lib/error.h"
 #include "lib/paper_reference.h"
 #include "solvers/critical_level.h"
 #include "solvers/ecct.h"
+#include "solvers/phi_tuning.h"
+#include "solvers/trm.h"
+#include "solvers/zubov_lyapunov.h"
+#include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
 
 namespace lyapkit::cli {
@@ -28,15 +31,18 @@ struct ZubovCommand {
   std::string degrees;
   int rays = 720;
   bool progress = false;
+  bool tune_phi = false;
 };
 
 struct Row {
   int degree;
+  std::array<double, 3> phi;
   ZubovResult zu;
   CriticalLevelResult level;
   EcctResult e;
   std::optional<double> area;  // rad²/s, star-shaped part of {V < c}
   double seconds;
+  std::optional<double> coverage;  // area / area of the exact (TRM) domain in its box
 };
 
 // Prints a progress line to stderr once the run has taken more than a second (tables; with
@@ -46,24 +52,25 @@ void progress(const ZubovCommand& cmd, const Stopwatch& clock, const std::string
     std::cerr << fmt::format("zubov: [{:.1f} s] {}\n", clock.seconds(), what);
 }
 
-Row run_one(const GflModel& model, const ZubovCommand& cmd, int degree, const Stopwatch& total) {
+Row run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<double, 3>& phi,
+            int degree, double trm_area, const Stopwatch& total) {
   Stopwatch clock;
   ZubovLyapunovOptions bo;
   bo.degree = degree;
-  bo.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
+  bo.phi = phi;
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   bo.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
   bo.rays = cmd.rays;
-  ZubovLyapunov build = build_zubov_lyapunov(model, bo, "zubov", [&](const std::string& what) {
-    progress(cmd, total, what);
-  });
-  Row row{degree, std::move(build.zu), std::move(build.level), {}, {}, 0};
+  ZubovLyapunov build = build_zubov_lyapunov(
+      model, bo, "zubov", [&](const std::string& what) { progress(cmd, total, what); });
+  Row row{degree, phi, std::move(build.zu), std::move(build.level), {}, {}, 0, {}};
   progress(cmd, total, fmt::format("M = {}: c found, estimating the CCT", degree));
   if (row.level.c) {
     CriticalLevelOptions lo;
     lo.rays = cmd.rays;
     row.e = ecct(model, row.zu.V, *row.level.c);
     row.area = sublevel_area(row.zu.V, *row.level.c, lo);
+    row.coverage = *row.area / trm_area;
   }
   row.seconds = clock.seconds();
   return row;
@@ -75,7 +82,7 @@ nlohmann::json optional_json(const std::optional<double>& v) {
 
 nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd) {
   nlohmann::json j = {{"degree", r.degree},
-                      {"phi", cmd.phi},
+                      {"phi", r.phi},
                       {"form", cmd.form},
                       {"arithmetic", cmd.use_double ? "double" : "exact"},
                       {"c", optional_json(r.level.c)},
@@ -87,6 +94,7 @@ nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd
                       {"cct", optional_json(r.e.cct)},
                       {"error", optional_json(r.e.error)},
                       {"area", optional_json(r.area)},
+                      {"coverage", optional_json(r.coverage)},
                       {"conservative", r.level.c && r.level.verified && r.e.conservative},
                       {"zubov_status", r.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
                       {"seconds", r.seconds}};
@@ -133,34 +141,66 @@ void run(const ZubovCommand& cmd) {
     degrees.push_back(cmd.degree);
   }
 
+  std::array<double, 3> phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
+  std::optional<PhiTuningResult> tuned;
+  if (cmd.tune_phi) {
+    const StageModel& post = model.stage(Stage::kPostFault);
+    PhiTuningOptions to;
+    to.degree = degrees.front();
+    tuned = tune_phi(taylor_gfl(post, model.sep_delta(), {to.degree - 1}), post_fault_field(model),
+                     phi, to, [&](const PhiTuningResult& best) {
+                       if (best.evaluations % 10 == 0)
+                         progress(cmd, total,
+                                  fmt::format("tune-phi: trial {}, best phi = (1, {:.4g}, {:.4g}), "
+                                              "area {:.4g} rad^2/s",
+                                              best.evaluations, best.q[1], best.q[2], best.area));
+                     });
+    if (tuned->area <= 0) throw Error("zubov: --tune-phi: " + tuned->message);
+    phi = tuned->q;
+  }
+  const double trm_area = trm(model).area();  // the exact domain, for the coverage figure
+
   std::vector<Row> rows;
-  for (int m : degrees) rows.push_back(run_one(model, cmd, m, total));
+  for (int m : degrees) rows.push_back(run_one(model, cmd, phi, m, trm_area, total));
   const double seconds = total.seconds();
+  const nlohmann::json tuning = tuned ? nlohmann::json{{"phi", tuned->q},
+                                                       {"trials", tuned->evaluations},
+                                                       {"message", tuned->message}}
+                                      : nlohmann::json(nullptr);
 
   if (cmd.common.json) {
     if (rows.size() == 1) {
       nlohmann::json j = row_json(rows[0], true, cmd);
       j["rf_ohm"] = params.Rf_ohm;
+      j["trm_area"] = trm_area;
+      j["tuned_phi"] = tuning;
       j["seconds"] = seconds;
       print_json(j);
     } else {
       nlohmann::json list = nlohmann::json::array();
       for (const auto& r : rows) list.push_back(row_json(r, false, cmd));
-      print_json({{"rf_ohm", params.Rf_ohm}, {"rows", list}, {"seconds", seconds}});
+      print_json({{"rf_ohm", params.Rf_ohm},
+                  {"rows", list},
+                  {"trm_area", trm_area},
+                  {"tuned_phi", tuning},
+                  {"seconds", seconds}});
     }
     return;
   }
-  fmt::print("Zubov V^(M), phi = ({:g}, {:g}, {:g}), form {}, {} arithmetic, R_f = {:g} ohm\n",
-             cmd.phi[0], cmd.phi[1], cmd.phi[2], cmd.form, cmd.use_double ? "double" : "exact",
-             params.Rf_ohm);
+  fmt::print("Zubov V^(M), phi = ({:g}, {:g}, {:g}){}, form {}, {} arithmetic, R_f = {:g} ohm\n",
+             phi[0], phi[1], phi[2], tuned ? " (tuned: " + tuned->message + ")" : "", cmd.form,
+             cmd.use_double ? "double" : "exact", params.Rf_ohm);
   if (rows.size() == 1) {
     const Row& r = rows[0];
     fmt::print("degree        {}\n", r.degree);
     fmt::print("c             {}  ({})\n", fmt_opt(r.level.c, "{:.6f}"),
                critical_level_status_name(r.level.status));
     fmt::print("              {}\n", r.level.message);
-    fmt::print("area          {} rad^2/s (star-shaped part of {{V < c}})\n",
-               fmt_opt(r.area, "{:.4f}"));
+    fmt::print(
+        "area          {} rad^2/s (star-shaped part of {{V < c}}; {} of the exact domain's "
+        "{:.4f} rad^2/s)\n",
+        fmt_opt(r.area, "{:.4f}"), r.coverage ? fmt::format("{:.1f}%", 100 * *r.coverage) : "-",
+        trm_area);
     fmt::print("eCCT          {} s\n", fmt_opt(r.e.ecct, "{:.5f}"));
     fmt::print("real CCT      {} s\n", fmt_opt(r.e.cct, "{:.5f}"));
     fmt::print("error         {} %\n", r.e.error ? fmt::format("{:+.3f}", 100 * *r.e.error) : "-");
@@ -173,12 +213,15 @@ void run(const ZubovCommand& cmd) {
     if (r.zu.status != ZubovStatus::kOk) fmt::print("warning: {}\n", r.zu.message);
     return;
   }
-  fmt::print("{:>6} {:>10} {:>10} {:>10} {:>10} {:>9} {:>6} {:>8}\n", "M", "c", "area", "eCCT s",
-             "CCT s", "error %", "cons", "time s");
+  fmt::print("{:>6} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8}\n", "M", "c", "area",
+             "cover", "eCCT", "CCT", "error", "cons", "time");
+  fmt::print("{:>6} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8}\n", "", "", "rad^2/s", "%",
+             "s", "s", "%", "", "s");
   for (const auto& r : rows)
-    fmt::print("{:>6} {:>10} {:>10} {:>10} {:>10} {:>9} {:>6} {:>8.2f}\n", r.degree,
-               fmt_opt(r.level.c, "{:.5f}"), fmt_opt(r.area, "{:.3f}"), fmt_opt(r.e.ecct, "{:.5f}"),
-               fmt_opt(r.e.cct, "{:.5f}"),
+    fmt::print("{:>6} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8.2f}\n", r.degree,
+               fmt_opt(r.level.c, "{:.5f}"), fmt_opt(r.area, "{:.3f}"),
+               r.coverage ? fmt::format("{:.1f}", 100 * *r.coverage) : "-",
+               fmt_opt(r.e.ecct, "{:.5f}"), fmt_opt(r.e.cct, "{:.5f}"),
                r.e.error ? fmt::format("{:+.3f}", 100 * *r.e.error) : "-",
                r.level.c && r.level.verified && r.e.conservative ? "yes" : "no", r.seconds);
 }
@@ -204,6 +247,8 @@ void register_zubov(CLI::App& app) {
   command->add_option("--rays", cmd->rays, "Rays of the critical-level search")
       ->capture_default_str();
   command->add_flag("--progress", cmd->progress, "Progress lines on stderr also with --json");
+  command->add_flag("--tune-phi", cmd->tune_phi,
+                    "Search q1, q2 (q0 = 1, from --phi) for the largest verified region; print it");
   command->callback([cmd] { run(*cmd); });
 }
 

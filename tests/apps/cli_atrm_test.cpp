@@ -1,52 +1,16 @@
 // The `atrm` command (SPEC §7), run as a separate process: JSON contract keys, the sound
 // default certified and conservative, the paper's start uncertified, bad k0 refused.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <algorithm>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
+
+#include "tests/apps/cli_runner.h"
 
 namespace {
 
-namespace fs = std::filesystem;
+using namespace lyapkit::test;
 using nlohmann::json;
-
-struct RunResult {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-RunResult run_lyapkit(const std::string& args) {
-  static int counter = 0;
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("lyapkit_cli_atrm_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-  fs::create_directories(dir);
-  const fs::path out = dir / "stdout", err = dir / "stderr";
-  const std::string command =
-      "'" LYAPKIT_BIN "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
-  const int raw = std::system(command.c_str());
-  RunResult r;
-  r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  std::error_code ignored;
-  fs::remove_all(dir, ignored);
-  return r;
-}
 
 TEST(CliAtrm, JsonHasTheContractKeysAndIsCertified) {
   const RunResult r = run_lyapkit("atrm --rf 1 --degrees 4,8,12 --json");
@@ -77,7 +41,7 @@ TEST(CliAtrm, RefusesK0AtOrAboveTheStartLevelInOneLine) {
   EXPECT_NE(r.status, 0);
   EXPECT_TRUE(r.out.empty());
   EXPECT_NE(r.err.find("k0"), std::string::npos) << r.err;
-  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
 }
 
 }  // namespace

@@ -2,65 +2,23 @@
 // M = 16, C99 double) and a header that compiles strictly; the banner names every input; --json;
 // --method atrm; bad input gives one stderr line naming it and a non-zero exit.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <algorithm>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "tests/apps/cli_runner.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-
-struct RunResult {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-fs::path temp_dir() {
-  static int counter = 0;
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("lyapkit_cli_codegen_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-  fs::create_directories(dir);
-  return dir;
-}
-
-RunResult run_shell(const std::string& command) {
-  const fs::path dir = temp_dir();
-  const fs::path out = dir / "stdout", err = dir / "stderr";
-  const int raw = std::system(
-      (command + " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null").c_str());
-  RunResult r;
-  r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  std::error_code ignored;
-  fs::remove_all(dir, ignored);
-  return r;
-}
-
-RunResult run_lyapkit(const std::string& args) { return run_shell("'" LYAPKIT_BIN "' " + args); }
-
-int lines(const std::string& text) {
-  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
+using namespace lyapkit::test;
 
 TEST(CliCodegen, AcceptanceHeaderCompilesAsStrictC99) {
-  const fs::path dir = temp_dir();
-  const std::string header = (dir / "lkv.h").string();
+  const TempDir dir;
+  const std::string header = dir.file("lkv.h").string();
   const RunResult r = run_lyapkit(
       "codegen --method zubov --degree 16 --phi 1,0,0.05 --lang c "
       "--precision double --name lkv --out '" +
@@ -83,13 +41,11 @@ TEST(CliCodegen, AcceptanceHeaderCompilesAsStrictC99) {
   EXPECT_EQ(text.find("pow("), std::string::npos);
   EXPECT_EQ(text.find("#include", text.find("#include") + 1), std::string::npos)
       << "only <math.h> is included";
-  std::error_code ignored;
-  fs::remove_all(dir, ignored);
 }
 
 TEST(CliCodegen, BannerNamesEveryInputAndJsonReportsTheFile) {
-  const fs::path dir = temp_dir();
-  const std::string header = (dir / "v4.hpp").string();
+  const TempDir dir;
+  const std::string header = dir.file("v4.hpp").string();
   const RunResult r = run_lyapkit(
       "codegen --method zubov --degree 4 --phi 1,0,0.1 --rf 2 "
       "--set Ki=120 --lang cpp --precision float --name v4 --no-wrap "
@@ -116,12 +72,11 @@ TEST(CliCodegen, BannerNamesEveryInputAndJsonReportsTheFile) {
   const RunResult cc = run_shell(
       "g++ -std=c++17 -Wall -Wextra -Werror -pedantic -fsyntax-only -x c++ '" + header + "'");
   EXPECT_EQ(cc.status, 0) << cc.err;
-  std::error_code ignored;
-  fs::remove_all(dir, ignored);
 }
 
 TEST(CliCodegen, BadInputIsOneStderrLineNamingIt) {
-  const std::string out = (temp_dir() / "x.h").string();
+  const TempDir dir;
+  const std::string out = dir.file("x.h").string();
   struct Case {
     std::string args, names;
   };
@@ -140,16 +95,16 @@ TEST(CliCodegen, BadInputIsOneStderrLineNamingIt) {
        }) {
     const RunResult r = run_lyapkit("codegen " + c.args);
     EXPECT_NE(r.status, 0) << c.args;
-    EXPECT_EQ(lines(r.err), 1) << c.args << "\n" << r.err;
+    EXPECT_EQ(line_count(r.err), 1) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << "\n" << r.err;
     EXPECT_EQ(r.out, "") << c.args;
   }
 }
 
 TEST(CliCodegen, AtrmHeaderCompilesAsStrictC99AndCpp17) {
-  const fs::path dir = temp_dir();
+  const TempDir dir;
   for (const char* lang : {"c", "cpp"}) {
-    const std::string header = (dir / (std::string("lka_") + lang + ".h")).string();
+    const std::string header = dir.file(std::string("lka_") + lang + ".h").string();
     const RunResult r = run_lyapkit(std::string("codegen --method atrm --degrees 6,10 --lang ") +
                                     lang + " --name lka --out '" + header + "'");
     ASSERT_EQ(r.status, 0) << r.err;
@@ -163,14 +118,12 @@ TEST(CliCodegen, AtrmHeaderCompilesAsStrictC99AndCpp17) {
                   " -Wall -Wextra -Werror -pedantic -fsyntax-only '" + header + "'");
     EXPECT_EQ(cc.status, 0) << cc.err;
   }
-  std::error_code ignored;
-  fs::remove_all(dir, ignored);
 }
 
 // apps/example_controller, built against a header generated at build time (Fig. 6 decision).
 TEST(CliCodegen, ExampleControllerResetsOutsideAndKeepsInside) {
   const fs::path exe = fs::path(LYAPKIT_BIN).parent_path() / "lyapkit_example_controller";
-  if (!fs::exists(exe)) GTEST_SKIP() << exe << " not built";
+  ASSERT_TRUE(fs::exists(exe)) << exe << " not built (it is part of the default build)";
   const RunResult r = run_shell("'" + exe.string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   std::istringstream lines_in(r.out);

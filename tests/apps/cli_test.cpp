@@ -2,8 +2,6 @@
 // non-zero exit and one stderr line naming the input; --json gives one JSON object and
 // nothing else on stdout, with the contract's keys and numbers checked independently.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <complex>
@@ -11,82 +9,16 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include "tests/apps/cli_runner.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using namespace lyapkit::test;
 using nlohmann::json;
-
-// What one run of the program produced.
-struct RunResult {
-  int status = -1;  // exit code; -1 when the process did not exit normally
-  std::string out, err;
-};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write_text(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
-
-// A fresh directory under the system temp dir, removed with everything in it at scope exit.
-class TempDir {
- public:
-  TempDir() {
-    static int counter = 0;
-    path_ = fs::temp_directory_path() /
-            ("lyapkit_cli_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  fs::path file(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
-
-// Runs `lyapkit ARGS` through the shell (ARGS is shell text), capturing stdout and stderr
-// separately in temp files.
-RunResult run_lyapkit(const std::string& args) {
-  const TempDir dir;
-  const fs::path out = dir.file("stdout"), err = dir.file("stderr");
-  const std::string command = "'" LYAPKIT_BIN "' " + args + " >'" + out.string() + "' 2>'" +
-                              err.string() + "' </dev/null";
-  const int raw = std::system(command.c_str());
-  RunResult r;
-  r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  return r;
-}
-
-// Runs ARGS, expects success, nothing on stderr and one JSON object on stdout; returns it.
-// json::parse rejects anything but whitespace after the object, so this also checks that
-// stdout holds nothing but the JSON.
-json run_json(const std::string& args) {
-  const RunResult r = run_lyapkit(args);
-  EXPECT_EQ(r.status, 0) << args << "\nstderr: " << r.err;
-  EXPECT_EQ(r.err, "") << args;
-  json j;
-  try {
-    j = json::parse(r.out);
-  } catch (const json::parse_error& e) {
-    ADD_FAILURE() << args << ": stdout is not one JSON value: " << e.what() << "\n" << r.out;
-  }
-  EXPECT_TRUE(j.is_object()) << args;
-  return j;
-}
 
 void expect_keys(const json& j, const std::vector<std::string>& keys) {
   for (const auto& key : keys) EXPECT_TRUE(j.contains(key)) << "missing key " << key;

@@ -1,65 +1,17 @@
 // The `zubov` and `ablm` commands (SPEC §7), run as separate processes: JSON contract keys,
 // Table III / Table II behaviour at R_f = 1 ohm, the ABLM not-conservative label, bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <algorithm>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
+#include <utility>
+
+#include "tests/apps/cli_runner.h"
 
 namespace {
 
-namespace fs = std::filesystem;
+using namespace lyapkit::test;
 using nlohmann::json;
-
-struct RunResult {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-RunResult run_lyapkit(const std::string& args) {
-  static int counter = 0;
-  const fs::path dir =
-      fs::temp_directory_path() /
-      ("lyapkit_cli_zubov_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-  fs::create_directories(dir);
-  const fs::path out = dir / "stdout", err = dir / "stderr";
-  const std::string command =
-      "'" LYAPKIT_BIN "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
-  const int raw = std::system(command.c_str());
-  RunResult r;
-  r.status = (raw != -1 && WIFEXITED(raw)) ? WEXITSTATUS(raw) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  std::error_code ignored;
-  fs::remove_all(dir, ignored);
-  return r;
-}
-
-json run_json(const std::string& args) {
-  const RunResult r = run_lyapkit(args);
-  EXPECT_EQ(r.status, 0) << args << "\nstderr: " << r.err;
-  EXPECT_EQ(r.err, "") << args;
-  json j;
-  try {
-    j = json::parse(r.out);
-  } catch (const json::parse_error& e) {
-    ADD_FAILURE() << args << ": stdout is not one JSON value: " << e.what() << "\n" << r.out;
-  }
-  return j;
-}
 
 // SPEC §4: with q = (1, 0, 0.05) at M = 16 estimates within 1% of the real CCT are reachable.
 constexpr double kZubovErrorBound = 0.01;
@@ -119,7 +71,7 @@ TEST(CliZubov, BadInputExitsNonZeroNamingIt) {
     EXPECT_NE(r.status, 0) << args;
     EXPECT_EQ(r.out, "") << args;
     EXPECT_NE(r.err.find(name), std::string::npos) << args << ": " << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_EQ(line_count(r.err), 1) << args << ": " << r.err;
   }
 }
 
