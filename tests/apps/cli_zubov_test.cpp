@@ -56,10 +56,32 @@ TEST(CliAblm, JsonSaysNotConservativeWithAWarning) {
   }
 }
 
+TEST(CliZubov, TunePhiTurnsAPoorPhiIntoAGoodConservativeOne) {
+  // SPEC §4: with q = (1, 0, 1) the estimate is poor; the tuned φ must do clearly better.
+  const json poor = run_json("zubov --degree 16 --phi 1,0,1 --double --rf 1 --json");
+  const json tuned = run_json("zubov --degree 16 --phi 1,0,1 --double --tune-phi --rf 1 --json");
+  ASSERT_TRUE(tuned["tuned_phi"].is_object());
+  EXPECT_TRUE(tuned["conservative"].get<bool>());
+  EXPECT_LT(tuned["error"].get<double>(), poor["error"].get<double>());
+  EXPECT_LT(tuned["error"].get<double>(), kZubovErrorBound);
+  EXPECT_GT(tuned["area"].get<double>(), poor["area"].get<double>());
+  EXPECT_GT(tuned["coverage"].get<double>(), 0.0);
+  EXPECT_LT(tuned["coverage"].get<double>(), 1.0);  // inside the exact domain, never all of it
+}
+
+TEST(CliAblm, EnergyFunctionShowsItsNegativeDampingViolation) {
+  const json j = run_json("ablm --approx none --rf 1 --json");
+  EXPECT_FALSE(j["conservative"].get<bool>());
+  ASSERT_TRUE(j["lyapunov_violation"].is_object());
+  EXPECT_GT(j["lyapunov_violation"]["vdot"].get<double>(), 0.0);
+  EXPECT_LT(j["lyapunov_violation"]["value"].get<double>(), j["c"].get<double>());
+}
+
 TEST(CliZubov, BadInputExitsNonZeroNamingIt) {
   const std::pair<const char*, const char*> cases[] = {
       {"zubov --degree 50", "--degree"},
       {"zubov --phi 1,0", "--phi"},
+      {"zubov --phi 1,3,1", "phi"},
       {"zubov --form x", "--form"},
       {"zubov --rf -1", "--rf"},
       {"zubov --degrees 8:4", "--degrees"},
