@@ -329,8 +329,10 @@ std::optional<double> level_crossing(const Polynomial2& V, double c, double thet
                                      const CriticalLevelOptions& options) {
   const RayPolynomial along =
       V.along(options.delta_max * std::cos(theta), options.omega_max * std::sin(theta));
+  // The radii of radial_grid(), generated in place (this runs once per ray in hot loops).
   double r_prev = 0;
-  for (const double r : radial_grid(options)) {
+  for (double r = options.r_min;;
+       r = std::min(1.0, r + std::min(options.radial_growth * r, options.radial_resolution))) {
     if (along.value(r) >= c) {
       double lo = r_prev, hi = r;
       for (int it = 0; it < 60; ++it) {
@@ -339,9 +341,9 @@ std::optional<double> level_crossing(const Polynomial2& V, double c, double thet
       }
       return lo;
     }
+    if (r >= 1.0) return std::nullopt;
     r_prev = r;
   }
-  return std::nullopt;
 }
 
 double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions& options) {
