@@ -14,10 +14,10 @@ namespace lyapkit {
 double shifted_delta(double delta, double sep_delta, bool wrap = true);
 
 struct LyapunovRegion {
-  Polynomial2 V;          // shifted coordinates x1 = δ − δ_s, x2 = ω
-  double c = 0;           // critical level
-  double sep_delta = 0;   // δ_s, rad
-  bool wrap = true;       // δ − δ_s wrapped to (−π, π]
+  Polynomial2 V;         // shifted coordinates x1 = δ − δ_s, x2 = ω
+  double c = 0;          // critical level
+  double sep_delta = 0;  // δ_s, rad
+  bool wrap = true;      // δ − δ_s wrapped to (−π, π]
   // Points s = k/kRaySamples, k = 1..kRaySamples, of the segment checked by contains().
   static constexpr int kRaySamples = 128;
 

@@ -11,9 +11,12 @@ namespace lyapkit {
 
 const char* stage_name(Stage stage) {
   switch (stage) {
-    case Stage::kPreFault: return "pre-fault";
-    case Stage::kFault: return "fault";
-    case Stage::kPostFault: return "post-fault";
+    case Stage::kPreFault:
+      return "pre-fault";
+    case Stage::kFault:
+      return "fault";
+    case Stage::kPostFault:
+      return "post-fault";
   }
   return "?";
 }

@@ -16,9 +16,9 @@ const char* stage_name(Stage stage);
 
 // One stage's network reduced to the PLL's view, eq. (1)-(3). Angles in rad, ω in rad/s.
 struct StageModel {
-  std::complex<double> Zl_eff;  // Z_l' = Z_l, or Z_l ∥ R_f during the fault
-  double Zeq1 = 0, theta1 = 0;  // Z_eq1∠θ1 = Z_l' / (Z_g + Z_l')
-  double Zeq2 = 0, theta2 = 0;  // Z_eq2∠θ2 = Z_l' Z_g / (Z_l' + Z_g) + Z_c
+  std::complex<double> Zl_eff;   // Z_l' = Z_l, or Z_l ∥ R_f during the fault
+  double Zeq1 = 0, theta1 = 0;   // Z_eq1∠θ1 = Z_l' / (Z_g + Z_l')
+  double Zeq2 = 0, theta2 = 0;   // Z_eq2∠θ2 = Z_l' Z_g / (Z_l' + Z_g) + Z_c
   double Pm = 0, Pe = 0, D = 0;  // eq. (3) coefficients, rad/s^2 and 1/s
   double Ug = 0, Ic = 0, phi_I = 0, Kp = 0, Ki = 0;
 

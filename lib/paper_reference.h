@@ -10,11 +10,13 @@
 namespace lyapkit::paper {
 
 inline constexpr std::array<double, 4> kFaultResistancesOhm = {3.0, 1.0, 0.5, 0.1};
-inline constexpr std::array<double, 4> kRealCct = {0.2319, 0.2235, 0.2218, 0.2203};       // s, Table II
-inline constexpr std::array<double, 4> kRayCct = {0.2432, 0.2354, 0.2338, 0.2325};        // s, Table II
-inline constexpr std::array<double, 4> kTrapezoidCct = {0.3742, 0.3703, 0.3692, 0.3688};  // s, Table II
-inline constexpr std::array<double, 4> kZubovCct = {0.2303, 0.2221, 0.2200, 0.2186};      // s, Table III
-inline constexpr std::array<double, 4> kAtrmCct = {0.2132, 0.2044, 0.2024, 0.2007};       // s, Table IV
+inline constexpr std::array<double, 4> kRealCct = {0.2319, 0.2235, 0.2218, 0.2203};  // s, Table II
+inline constexpr std::array<double, 4> kRayCct = {0.2432, 0.2354, 0.2338, 0.2325};   // s, Table II
+inline constexpr std::array<double, 4> kTrapezoidCct = {0.3742, 0.3703, 0.3692,
+                                                        0.3688};  // s, Table II
+inline constexpr std::array<double, 4> kZubovCct = {0.2303, 0.2221, 0.2200,
+                                                    0.2186};                         // s, Table III
+inline constexpr std::array<double, 4> kAtrmCct = {0.2132, 0.2044, 0.2024, 0.2007};  // s, Table IV
 
 // Whether params equal Table VI except R_f (the tables' setting).
 bool is_table_vi(const Params& params);

@@ -1,12 +1,12 @@
 #include "lib/params.h"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
-#include <toml++/toml.h>
 
 #include "lib/error.h"
 
@@ -46,7 +46,8 @@ double parse_number(const std::string& key, const std::string& text, const std::
   errno = 0;
   const double value = std::strtod(begin, &end);
   if (text.empty() || end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(value))
-    throw Error(fmt::format("{}: parameter {} must be a finite number, got '{}'", where, key, text));
+    throw Error(
+        fmt::format("{}: parameter {} must be a finite number, got '{}'", where, key, text));
   return value;
 }
 
@@ -77,9 +78,10 @@ void Params::load_toml(const std::string& path) {
     const ParamInfo& info = find_key(std::string(key.str()), where);
     const auto value = node.value<double>();
     if (!value || !std::isfinite(*value))
-      throw Error(fmt::format("{}: line {}: parameter {} must be a finite number (not a string, "
-                              "boolean or table)",
-                              where, node.source().begin.line, info.key));
+      throw Error(
+          fmt::format("{}: line {}: parameter {} must be a finite number (not a string, "
+                      "boolean or table)",
+                      where, node.source().begin.line, info.key));
     this->*info.member = *value;
   }
 }

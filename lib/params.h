@@ -8,14 +8,14 @@
 namespace lyapkit {
 
 struct Params {
-  double Rc = 0.0, Xc = 0.36;  // converter-side impedance Z_c, p.u.
-  double Rg = 0.0, Xg = 0.12;  // grid impedance Z_g, p.u.
-  double Rl = 0.5, Xl = 5.0;   // load impedance Z_l, p.u.
-  double Ug = 1.1;             // grid voltage, p.u.
+  double Rc = 0.0, Xc = 0.36;    // converter-side impedance Z_c, p.u.
+  double Rg = 0.0, Xg = 0.12;    // grid impedance Z_g, p.u.
+  double Rl = 0.5, Xl = 5.0;     // load impedance Z_l, p.u.
+  double Ug = 1.1;               // grid voltage, p.u.
   double Ki = 100.0, Kp = 10.0;  // PLL PI gains
-  double Ic = 1.0;             // converter current amplitude, p.u.
-  double phi_I = 0.0;          // current angle to the PLL d-axis, rad
-  double Rf_ohm = 1.0;         // fault resistance, ohm (R_f / 529 in p.u.)
+  double Ic = 1.0;               // converter current amplitude, p.u.
+  double phi_I = 0.0;            // current angle to the PLL d-axis, rad
+  double Rf_ohm = 1.0;           // fault resistance, ohm (R_f / 529 in p.u.)
 
   // Sets one parameter from text. Throws Error naming the key for an unknown key or a
   // value that is not a finite number.

@@ -77,8 +77,10 @@ RayPolynomial::RayPolynomial(const Polynomial2& p, double u1, double u2)
       const auto m = static_cast<size_t>(i + j);
       v_[m] += c * pow1[static_cast<size_t>(i)] * pow2[static_cast<size_t>(j)];
       // ∂/∂x1 of c x1^i x2^j at r u is r^(m-1) i c u1^(i-1) u2^j; stored at index m − 1.
-      if (i > 0) g1_[m - 1] += i * c * pow1[static_cast<size_t>(i - 1)] * pow2[static_cast<size_t>(j)];
-      if (j > 0) g2_[m - 1] += j * c * pow1[static_cast<size_t>(i)] * pow2[static_cast<size_t>(j - 1)];
+      if (i > 0)
+        g1_[m - 1] += i * c * pow1[static_cast<size_t>(i - 1)] * pow2[static_cast<size_t>(j)];
+      if (j > 0)
+        g2_[m - 1] += j * c * pow1[static_cast<size_t>(i)] * pow2[static_cast<size_t>(j - 1)];
     }
 }
 

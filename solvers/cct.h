@@ -12,9 +12,9 @@
 namespace lyapkit {
 
 struct CctOptions {
-  double t_max = 2.0;       // s, longest clearing time searched
-  double scan_step = 0.02;  // s, forward scan that finds the first unstable clearing time
-  double tolerance = 1e-5;  // s, width of the final bisection bracket
+  double t_max = 2.0;           // s, longest clearing time searched
+  double scan_step = 0.02;      // s, forward scan that finds the first unstable clearing time
+  double tolerance = 1e-5;      // s, width of the final bisection bracket
   bool switching_jumps = true;  // apply the ω jumps at inception and clearing (SPEC §1)
   ClassifyOptions classify;
 };

@@ -21,7 +21,8 @@ Outcome classify(const StageModel& stage, double sep_delta, const Vec2& x0,
       return false;
     }
     if (std::abs(x[0] - sep_delta) > slip_limit) {
-      out = {false, 0, t, fmt::format("loss of synchronism: more than {} slips", options.max_revolutions)};
+      out = {false, 0, t,
+             fmt::format("loss of synchronism: more than {} slips", options.max_revolutions)};
       return false;
     }
     return true;
@@ -29,7 +30,8 @@ Outcome classify(const StageModel& stage, double sep_delta, const Vec2& x0,
   const auto end = integrate([&stage](const Vec2& x) { return stage.rhs(x); }, x0, 0.0,
                              options.t_max, options.ode, {}, observe);
   if (!end.observer_stop)
-    out = {false, 0, end.t, fmt::format("loss of synchronism: not settled within {} s", options.t_max)};
+    out = {false, 0, end.t,
+           fmt::format("loss of synchronism: not settled within {} s", options.t_max)};
   return out;
 }
 

@@ -254,7 +254,8 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
   for (int pass : {0, 1})
     for (int k = 0; k < options.rays; ++k) {
       if ((k % 8 == 0) != (pass == 0)) continue;
-      rays[static_cast<size_t>(k)] = search.first_root(2.0 * kPi * k / options.rays, pass ? cap : kInf);
+      rays[static_cast<size_t>(k)] =
+          search.first_root(2.0 * kPi * k / options.rays, pass ? cap : kInf);
       cap = std::min(cap, rays[static_cast<size_t>(k)].value);
     }
 

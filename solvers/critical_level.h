@@ -31,8 +31,8 @@ struct CriticalLevelOptions {
   double r_min = 1e-3;              // below this V̇ < 0 is left to the quadratic part
   double radial_growth = 0.05;      // relative step near the origin
   double radial_resolution = 5e-4;  // largest step (units of r: 3e-3 rad, 0.03 rad/s)
-  int refine_starts = 8;    // best rays refined over the angle and by NLopt
-  int verify_rays = 1440;   // rays (offset from the search rays) of the sublevel check
+  int refine_starts = 8;            // best rays refined over the angle and by NLopt
+  int verify_rays = 1440;           // rays (offset from the search rays) of the sublevel check
 };
 
 enum class CriticalLevelStatus {

@@ -68,12 +68,18 @@ OmegaCrResult omega_cr(const StabilityDomain& domain, const OmegaCrOptions& opti
     result.lines.push_back(line_los(domain, w, options.zero_gap));
 
   auto fraction_at = [&](double w) { return line_los(domain, w, options.zero_gap).fraction; };
-  auto strict_ok = [&](double w) { const auto f = fraction_at(w); return f && *f == 0.0; };
-  auto practical_ok = [&](double w) { const auto f = fraction_at(w); return f && *f < options.los_tolerance; };
+  auto strict_ok = [&](double w) {
+    const auto f = fraction_at(w);
+    return f && *f == 0.0;
+  };
+  auto practical_ok = [&](double w) {
+    const auto f = fraction_at(w);
+    return f && *f < options.los_tolerance;
+  };
 
   // Scan upward; the first failing line closes the bracket. Clipped lines count as failing.
   auto find = [&](const std::function<bool(double)>& ok, std::optional<double>& value,
-                  std::optional<double> (&bracket)[2]) {
+                  std::optional<double>(&bracket)[2]) {
     std::optional<double> last_ok;
     for (const auto& line : result.lines) {
       if (ok(line.omega)) {
@@ -95,8 +101,8 @@ OmegaCrResult omega_cr(const StabilityDomain& domain, const OmegaCrOptions& opti
   };
   find(strict_ok, result.strict, result.strict_bracket);
   find(practical_ok, result.practical, result.practical_bracket);
-  result.clipped_lines = static_cast<int>(
-      std::count_if(result.lines.begin(), result.lines.end(), [](const LineLos& l) { return !l.fraction; }));
+  result.clipped_lines = static_cast<int>(std::count_if(
+      result.lines.begin(), result.lines.end(), [](const LineLos& l) { return !l.fraction; }));
   return result;
 }
 

@@ -12,18 +12,18 @@
 namespace lyapkit {
 
 struct OmegaCrOptions {
-  double step = 0.5;             // rad/s between scanned lines, from the box bottom upward
+  double step = 0.5;                // rad/s between scanned lines, from the box bottom upward
   std::optional<double> omega_top;  // rad/s, highest line scanned (default: the box top)
-  double los_tolerance = 0.01;   // LOS fraction allowed below the practical ω_cr
-  double zero_gap = 1e-6;        // rad; LOS gaps narrower than this are tracing error
-  double refine_tol = 1e-3;      // rad/s, bisection of each bracket
+  double los_tolerance = 0.01;      // LOS fraction allowed below the practical ω_cr
+  double zero_gap = 1e-6;           // rad; LOS gaps narrower than this are tracing error
+  double refine_tol = 1e-3;         // rad/s, bisection of each bracket
 };
 
 struct LineLos {
-  double omega;                     // rad/s
-  std::optional<double> fraction;   // empty when A's slice reaches the box edge (clipped)
-  double widest_gap = 0;            // rad, widest LOS interval on the line (per period)
-  double gap_center = 0;            // rad, absolute δ at its centre (an LOS witness)
+  double omega;                    // rad/s
+  std::optional<double> fraction;  // empty when A's slice reaches the box edge (clipped)
+  double widest_gap = 0;           // rad, widest LOS interval on the line (per period)
+  double gap_center = 0;           // rad, absolute δ at its centre (an LOS witness)
 };
 
 struct OmegaCrResult {

@@ -72,11 +72,9 @@ PhiTuningResult tune_phi(const TaylorSystem& system, const VectorField& f,
     opt.set_upper_bounds({u[0] + 2.0, std::log(1e2)});
     u[1] = std::clamp(u[1], std::log(1e-4), std::log(1e2));
     opt.set_initial_step({0.2, 0.7});
-    opt.set_max_objective(
-        [](const std::vector<double>& x, std::vector<double>&, void* data) {
-          return (*static_cast<Search*>(data))(x);
-        },
-        &search);
+    opt.set_max_objective([](const std::vector<double>& x, std::vector<double>&,
+                             void* data) { return (*static_cast<Search*>(data))(x); },
+                          &search);
     opt.set_maxeval(options.max_evaluations);
     opt.set_xtol_rel(1e-4);
     double value = 0;
@@ -91,10 +89,11 @@ PhiTuningResult tune_phi(const TaylorSystem& system, const VectorField& f,
     throw Error(fmt::format("tune-phi: NLopt failed: {}", e.what()));
   }
   PhiTuningResult result = search.best;
-  result.message = result.area > 0
-                       ? fmt::format("best verified region {:.4g} rad^2/s after {} trials",
-                                     result.area, result.evaluations)
-                       : fmt::format("no trial gave a verified region in {} trials", result.evaluations);
+  result.message =
+      result.area > 0
+          ? fmt::format("best verified region {:.4g} rad^2/s after {} trials", result.area,
+                        result.evaluations)
+          : fmt::format("no trial gave a verified region in {} trials", result.evaluations);
   return result;
 }
 

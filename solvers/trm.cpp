@@ -88,8 +88,8 @@ ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep,
 
   auto reversed = [&stage](const Vec2& x) -> Vec2 { return -stage.rhs(x); };
   auto leaves_box = [&box](double, const Vec2& x) {
-    return std::min({x[0] - box.delta_lo, box.delta_hi - x[0], x[1] - box.omega_lo,
-                     box.omega_hi - x[1]});
+    return std::min(
+        {x[0] - box.delta_lo, box.delta_hi - x[0], x[1] - box.omega_lo, box.omega_hi - x[1]});
   };
   auto observe = [&](double, const Vec2& x) {
     branch.points.push_back(x);
@@ -98,12 +98,14 @@ ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep,
       if (e != uep && (x[0] - e) * (x[0] - e) + x[1] * x[1] < r2) return false;
     return true;
   };
-  const auto end = integrate(reversed, start, 0.0, options.t_max, options.ode, {leaves_box}, observe);
+  const auto end =
+      integrate(reversed, start, 0.0, options.t_max, options.ode, {leaves_box}, observe);
   if (end.event == 0) {
     branch.end = ManifoldBranch::End::kBox;
     branch.points.push_back(nearest_edge_point(box, end.x));
   } else {
-    branch.end = end.observer_stop ? ManifoldBranch::End::kEquilibrium : ManifoldBranch::End::kTimeLimit;
+    branch.end =
+        end.observer_stop ? ManifoldBranch::End::kEquilibrium : ManifoldBranch::End::kTimeLimit;
   }
   return branch;
 }
@@ -112,16 +114,23 @@ ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep,
 
 const char* branch_end_name(ManifoldBranch::End end) {
   switch (end) {
-    case ManifoldBranch::End::kBox: return "box";
-    case ManifoldBranch::End::kEquilibrium: return "equilibrium";
-    case ManifoldBranch::End::kTimeLimit: return "time limit";
+    case ManifoldBranch::End::kBox:
+      return "box";
+    case ManifoldBranch::End::kEquilibrium:
+      return "equilibrium";
+    case ManifoldBranch::End::kTimeLimit:
+      return "time limit";
   }
   return "?";
 }
 
 StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, double sep_delta,
                                  double uep_delta, std::vector<ManifoldBranch> branches)
-    : box_(box), trace_box_(trace_box), sep_(sep_delta), uep_(uep_delta), branches_(std::move(branches)) {
+    : box_(box),
+      trace_box_(trace_box),
+      sep_(sep_delta),
+      uep_(uep_delta),
+      branches_(std::move(branches)) {
   // Pair the two branches of each UEP into one curve E_minus → UEP → E_plus, then close it
   // counter-clockwise along the box from E_plus back to E_minus.
   for (const auto& plus : branches_) {
@@ -137,8 +146,8 @@ StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, double se
     const Vec2 e_plus = nearest_edge_point(trace_box_, s.polygon.back());
     if (minus->end != ManifoldBranch::End::kBox) s.polygon.insert(s.polygon.begin(), e_minus);
     if (plus.end != ManifoldBranch::End::kBox) s.polygon.push_back(e_plus);
-    walk_perimeter(trace_box_, perimeter_coordinate(trace_box_, e_plus), perimeter_coordinate(trace_box_, e_minus),
-                   s.polygon);
+    walk_perimeter(trace_box_, perimeter_coordinate(trace_box_, e_plus),
+                   perimeter_coordinate(trace_box_, e_minus), s.polygon);
     const auto xs = crossings(s.polygon, 0.0);
     s.sep_inside = std::count_if(xs.begin(), xs.end(), [&](double x) { return x > sep_; }) % 2 == 1;
     separators_.push_back(std::move(s));
@@ -149,7 +158,8 @@ bool StabilityDomain::contains(const Vec2& x) const {
   if (!box_.contains(x)) return false;
   for (const auto& s : separators_) {
     const auto xs = crossings(s.polygon, x[1]);
-    const bool inside = std::count_if(xs.begin(), xs.end(), [&](double c) { return c > x[0]; }) % 2 == 1;
+    const bool inside =
+        std::count_if(xs.begin(), xs.end(), [&](double c) { return c > x[0]; }) % 2 == 1;
     if (inside != s.sep_inside) return false;
   }
   return true;
@@ -173,7 +183,8 @@ Intervals StabilityDomain::sep_side(const Separator& separator, std::vector<doub
 Intervals StabilityDomain::slice(double omega) const {
   if (omega < box_.omega_lo || omega > box_.omega_hi) return {};
   Intervals result = {{trace_box_.delta_lo, trace_box_.delta_hi}};
-  for (const auto& s : separators_) result = intersect(result, sep_side(s, crossings(s.polygon, omega)));
+  for (const auto& s : separators_)
+    result = intersect(result, sep_side(s, crossings(s.polygon, omega)));
   return result;
 }
 
@@ -194,7 +205,8 @@ double StabilityDomain::area(int rows) const {
       for (long i = first; i < rows && row_omega(i) < hi; ++i) {
         const double w = row_omega(i);
         if ((p[1] > w) != (q[1] > w))
-          row_xs[k][static_cast<size_t>(i)].push_back(p[0] + (w - p[1]) * (q[0] - p[0]) / (q[1] - p[1]));
+          row_xs[k][static_cast<size_t>(i)].push_back(p[0] +
+                                                      (w - p[1]) * (q[0] - p[0]) / (q[1] - p[1]));
       }
     }
   }
@@ -213,11 +225,13 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
   const Box box{sep - options.delta_left, sep + options.delta_right, options.omega_lo,
                 options.omega_hi};
   if (!(box.delta_lo < sep && sep < box.delta_hi && box.omega_lo < 0 && 0 < box.omega_hi))
-    throw Error("sd: the box must contain the SEP (delta_left, delta_right > 0, omega_lo < 0 < omega_hi)");
+    throw Error(
+        "sd: the box must contain the SEP (delta_left, delta_right > 0, omega_lo < 0 < omega_hi)");
   if (!(options.trace_margin_delta >= 0 && options.trace_margin_omega >= 0))
     throw Error("sd: trace margins must be >= 0");
-  const Box trace{box.delta_lo - options.trace_margin_delta, box.delta_hi + options.trace_margin_delta,
-                  box.omega_lo - options.trace_margin_omega, box.omega_hi + options.trace_margin_omega};
+  const Box trace{
+      box.delta_lo - options.trace_margin_delta, box.delta_hi + options.trace_margin_delta,
+      box.omega_lo - options.trace_margin_omega, box.omega_hi + options.trace_margin_omega};
   // Every equilibrium near the box, to stop branches that run into one.
   std::vector<double> equilibria;
   const int k_lo = static_cast<int>(std::floor((trace.delta_lo - uep) / (2 * kPi)));
@@ -230,7 +244,8 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
   std::vector<ManifoldBranch> branches;
   for (int k : {-1, 0})
     for (int side : {1, -1})
-      branches.push_back(trace_branch(stage, trace, uep + 2 * kPi * k, k, side, equilibria, options));
+      branches.push_back(
+          trace_branch(stage, trace, uep + 2 * kPi * k, k, side, equilibria, options));
   return StabilityDomain(box, trace, sep, uep, std::move(branches));
 }
 

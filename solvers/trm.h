@@ -28,10 +28,10 @@ struct TrmOptions {
   // The manifolds are traced in the box widened by these margins, so that a branch that dips
   // out of the box (they oscillate as they descend) and comes back is still followed.
   double trace_margin_delta = 2.0 * 3.14159265358979323846;  // rad
-  double trace_margin_omega = 30.0;                           // rad/s
-  double epsilon = 1e-7;            // start offset from the UEP along the stable eigenvector
-  double t_max = 100.0;             // s of reversed time per branch
-  double equilibrium_radius = 1e-3; // a branch ending this close to an equilibrium stops there
+  double trace_margin_omega = 30.0;                          // rad/s
+  double epsilon = 1e-7;             // start offset from the UEP along the stable eigenvector
+  double t_max = 100.0;              // s of reversed time per branch
+  double equilibrium_radius = 1e-3;  // a branch ending this close to an equilibrium stops there
   OdeOptions ode{1e-10, 1e-12, 1e-3, 1e-4, 1e-12};  // max_step bounds the polyline's chord error
 };
 

@@ -7,8 +7,9 @@
 
 namespace lyapkit {
 
-ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOptions& options, const char* where,
-                       const std::function<void(const std::string&)>& progress) {
+ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOptions& options,
+                                   const char* where,
+                                   const std::function<void(const std::string&)>& progress) {
   if (options.degree < kMinZubovDegree || options.degree > kMaxZubovDegree)
     throw Error(fmt::format("{}: --degree must be {}..{}, got {}", where, kMinZubovDegree,
                             kMaxZubovDegree, options.degree));

@@ -28,7 +28,8 @@ struct ZubovLyapunov {
 
 // Throws Error prefixed by `where` ("zubov", "codegen") for a degree out of range; the
 // library's own errors otherwise. `progress` (if set) is told when V is built.
-ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOptions& options, const char* where,
-                       const std::function<void(const std::string&)>& progress = {});
+ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOptions& options,
+                                   const char* where,
+                                   const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace lyapkit

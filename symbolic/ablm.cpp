@@ -8,9 +8,12 @@ namespace lyapkit {
 
 const char* ablm_approximation_name(AblmApproximation approximation) {
   switch (approximation) {
-    case AblmApproximation::kRay: return "ray";
-    case AblmApproximation::kTrapezoid: return "trapezoid";
-    case AblmApproximation::kNone: return "none";
+    case AblmApproximation::kRay:
+      return "ray";
+    case AblmApproximation::kTrapezoid:
+      return "trapezoid";
+    case AblmApproximation::kNone:
+      return "none";
   }
   return "?";
 }

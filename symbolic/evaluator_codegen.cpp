@@ -1,7 +1,5 @@
 #include "symbolic/evaluator_codegen.h"
 
-#include "lib/lyapunov_region.h"
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -11,6 +9,7 @@
 #include <set>
 
 #include "lib/error.h"
+#include "lib/lyapunov_region.h"
 #include "lib/version.h"
 
 namespace lyapkit {

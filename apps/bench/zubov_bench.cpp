@@ -15,8 +15,8 @@ const lyapkit::GflModel& model() {
 }
 
 lyapkit::ZubovResult build(int degree, lyapkit::Arithmetic arithmetic) {
-  const auto system =
-      lyapkit::taylor_gfl(model().stage(lyapkit::Stage::kPostFault), model().sep_delta(), {degree - 1});
+  const auto system = lyapkit::taylor_gfl(model().stage(lyapkit::Stage::kPostFault),
+                                          model().sep_delta(), {degree - 1});
   lyapkit::ZubovOptions options;
   options.degree = degree;
   options.arithmetic = arithmetic;
@@ -28,12 +28,14 @@ void degrees(benchmark::internal::Benchmark* b) {
 }
 
 void BM_ZubovExact(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(build(static_cast<int>(state.range(0)), lyapkit::Arithmetic::kExact));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(build(static_cast<int>(state.range(0)), lyapkit::Arithmetic::kExact));
 }
 BENCHMARK(BM_ZubovExact)->Apply(degrees);
 
 void BM_ZubovDouble(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(build(static_cast<int>(state.range(0)), lyapkit::Arithmetic::kDouble));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(build(static_cast<int>(state.range(0)), lyapkit::Arithmetic::kDouble));
 }
 BENCHMARK(BM_ZubovDouble)->Apply(degrees);
 

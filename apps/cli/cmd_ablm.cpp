@@ -65,22 +65,22 @@ void run(const AblmCommand& cmd) {
                                                   : paper::kTrapezoidCct)[static_cast<size_t>(k)];
 
   if (cmd.common.json) {
-    nlohmann::json j = {{"approx", ablm_approximation_name(approximation)},
-                        {"rf_ohm", params.Rf_ohm},
-                        {"c", c},
-                        {"closest_uep", V.closest_uep()},
-                        {"ecct", optional_json(e.ecct)},
-                        {"cct", optional_json(e.cct)},
-                        {"error", optional_json(e.error)},
-                        {"conservative", false},
-                        {"estimate_below_real", e.ecct && e.cct && *e.ecct <= *e.cct},
-                        {"warning", warning},
-                        {"lyapunov_violation",
-                         violation ? nlohmann::json{{"x", {violation->x[0], violation->x[1]}},
-                                                    {"vdot", violation->vdot},
-                                                    {"value", violation->value}}
-                                   : nlohmann::json(nullptr)},
-                        {"seconds", seconds}};
+    nlohmann::json j = {
+        {"approx", ablm_approximation_name(approximation)},
+        {"rf_ohm", params.Rf_ohm},
+        {"c", c},
+        {"closest_uep", V.closest_uep()},
+        {"ecct", optional_json(e.ecct)},
+        {"cct", optional_json(e.cct)},
+        {"error", optional_json(e.error)},
+        {"conservative", false},
+        {"estimate_below_real", e.ecct && e.cct && *e.ecct <= *e.cct},
+        {"warning", warning},
+        {"lyapunov_violation", violation ? nlohmann::json{{"x", {violation->x[0], violation->x[1]}},
+                                                          {"vdot", violation->vdot},
+                                                          {"value", violation->value}}
+                                         : nlohmann::json(nullptr)},
+        {"seconds", seconds}};
     if (paper_ecct) j["paper_ecct"] = *paper_ecct;
     print_json(j);
     return;
@@ -93,8 +93,10 @@ void run(const AblmCommand& cmd) {
   fmt::print("error         {}\n", e.error ? fmt::format("{:+.3f} %", 100 * *e.error) : "-");
   if (paper_ecct) fmt::print("paper eCCT    {:.4f} s (Table II)\n", *paper_ecct);
   if (violation)
-    fmt::print("V' > 0 inside {{V < c}}: {:.4g} at (delta - delta_s, omega) = ({:.4f} rad, {:.4f} rad/s)\n",
-               violation->vdot, violation->x[0], violation->x[1]);
+    fmt::print(
+        "V' > 0 inside {{V < c}}: {:.4g} at (delta - delta_s, omega) = ({:.4f} rad, {:.4f} "
+        "rad/s)\n",
+        violation->vdot, violation->x[0], violation->x[1]);
   fmt::print("conservative  NO\nwarning: {}\n", warning);
   fmt::print("seconds       {:.2f}\n", seconds);
 }
@@ -106,7 +108,10 @@ void register_ablm(CLI::App& app) {
       "ablm", "ABLM Lyapunov function, level and estimated CCT (not conservative)");
   auto cmd = std::make_shared<AblmCommand>();
   add_common_options(*command, cmd->common);
-  command->add_option("--approx", cmd->approx, "Damping-term approximation: ray, trapezoid, or none (the plain energy function)")
+  command
+      ->add_option(
+          "--approx", cmd->approx,
+          "Damping-term approximation: ray, trapezoid, or none (the plain energy function)")
       ->capture_default_str();
   command->add_option("--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
   command->callback([cmd] { run(*cmd); });

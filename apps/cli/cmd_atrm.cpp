@@ -150,8 +150,7 @@ void register_atrm(CLI::App& app) {
       ->expected(3);
   command->add_option("--k0", cmd->k0, "Level of the start region {V0 <= k0}");
   command
-      ->add_option("--degrees", cmd->degrees,
-                   "Expansion degrees N1,N2,.. (default 6,10,14,18,22)")
+      ->add_option("--degrees", cmd->degrees, "Expansion degrees N1,N2,.. (default 6,10,14,18,22)")
       ->delimiter(',');
   command->add_option("--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
   command->add_option("--margin", cmd->margin, "Sound start: k0 = margin x critical level of V0")

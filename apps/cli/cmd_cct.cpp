@@ -29,10 +29,11 @@ void run(const CctCommand& cmd) {
 
   nlohmann::json rows = nlohmann::json::array();
   if (!cmd.common.json)
-    fmt::print("Real CCT by simulation (SPEC §3), switching jumps {}, bisection to {:g} s\n"
-               "{:>8} {:>10} {:>22} {:>8} {:>10} {:>8}\n{:>8} {:>10} {:>22} {:>8} {:>10} {:>8}\n",
-               options.switching_jumps ? "on" : "OFF", options.tolerance, "R_f", "CCT",
-               "bracket", "sims", "paper", "diff", "ohm", "s", "s", "", "s", "%");
+    fmt::print(
+        "Real CCT by simulation (SPEC §3), switching jumps {}, bisection to {:g} s\n"
+        "{:>8} {:>10} {:>22} {:>8} {:>10} {:>8}\n{:>8} {:>10} {:>22} {:>8} {:>10} {:>8}\n",
+        options.switching_jumps ? "on" : "OFF", options.tolerance, "R_f", "CCT", "bracket", "sims",
+        "paper", "diff", "ohm", "s", "s", "", "s", "%");
   for (double rf : rfs) {
     Params p = base;
     p.Rf_ohm = rf;
@@ -61,7 +62,8 @@ void run(const CctCommand& cmd) {
       paper = fmt::format("{:.4f}", ref);
       diff = fmt::format("{:+.2f}", 100.0 * (*r.cct - ref) / ref);
     }
-    fmt::print("{:>8g} {:>10} {:>22} {:>8} {:>10} {:>8}\n", rf, cct, bracket, r.simulations, paper, diff);
+    fmt::print("{:>8g} {:>10} {:>22} {:>8} {:>10} {:>8}\n", rf, cct, bracket, r.simulations, paper,
+               diff);
   }
   if (cmd.common.json) print_json(rows.size() == 1 ? rows[0] : nlohmann::json{{"results", rows}});
 }
@@ -72,7 +74,9 @@ void register_cct(CLI::App& app) {
   auto* command = app.add_subcommand("cct", "Real critical clearing time by simulation");
   auto cmd = std::make_shared<CctCommand>();
   add_common_options(*command, cmd->common);
-  command->add_option("--rf", cmd->rf_ohm, "Fault resistance(s), ohm, comma-separated (default: Rf_ohm)")
+  command
+      ->add_option("--rf", cmd->rf_ohm,
+                   "Fault resistance(s), ohm, comma-separated (default: Rf_ohm)")
       ->delimiter(',');
   command->add_flag("--no-jump", cmd->no_jump, "Omit the switching jumps (shows their effect)");
   command->add_option("--tolerance", cmd->options.tolerance, "Bisection tolerance, s")

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "apps/cli/common.h"
-#include "solvers/zubov_lyapunov.h"
 #include "lib/error.h"
 #include "solvers/atrm.h"
+#include "solvers/zubov_lyapunov.h"
 #include "symbolic/evaluator_codegen.h"
 
 namespace lyapkit::cli {

@@ -71,36 +71,42 @@ void run(const SdCommand& cmd) {
       los.push_back({l.omega, optional_json(l.fraction)});
       if (l.fraction && *l.fraction > 0) witnesses.push_back({l.gap_center, l.omega, l.widest_gap});
     }
-    print_json({{"sep", {domain.sep_delta(), 0.0}},
-                {"box", {{"delta", {box.delta_lo, box.delta_hi}}, {"omega", {box.omega_lo, box.omega_hi}}}},
-                {"boundary", boundary},
-                {"boundary_curves", curves},
-                {"omega_cr", optional_json(cr.strict)},
-                {"omega_cr_bracket", {optional_json(cr.strict_bracket[0]), optional_json(cr.strict_bracket[1])}},
-                {"omega_cr_practical", optional_json(cr.practical)},
-                {"omega_cr_practical_bracket",
-                 {optional_json(cr.practical_bracket[0]), optional_json(cr.practical_bracket[1])}},
-                {"los_tolerance", omega.los_tolerance},
-                {"los_fraction", los},
-                {"los_witnesses", witnesses},
-                {"clipped_lines", cr.clipped_lines},
-                {"area", area},
-                {"trm_seconds", trm_seconds},
-                {"seconds", seconds}});
+    print_json(
+        {{"sep", {domain.sep_delta(), 0.0}},
+         {"box",
+          {{"delta", {box.delta_lo, box.delta_hi}}, {"omega", {box.omega_lo, box.omega_hi}}}},
+         {"boundary", boundary},
+         {"boundary_curves", curves},
+         {"omega_cr", optional_json(cr.strict)},
+         {"omega_cr_bracket",
+          {optional_json(cr.strict_bracket[0]), optional_json(cr.strict_bracket[1])}},
+         {"omega_cr_practical", optional_json(cr.practical)},
+         {"omega_cr_practical_bracket",
+          {optional_json(cr.practical_bracket[0]), optional_json(cr.practical_bracket[1])}},
+         {"los_tolerance", omega.los_tolerance},
+         {"los_fraction", los},
+         {"los_witnesses", witnesses},
+         {"clipped_lines", cr.clipped_lines},
+         {"area", area},
+         {"trm_seconds", trm_seconds},
+         {"seconds", seconds}});
     return;
   }
-  fmt::print("Stability domain of the SEP ({:.6f} rad, 0 rad/s) by trajectory reversing (SPEC §2)\n",
-             domain.sep_delta());
+  fmt::print(
+      "Stability domain of the SEP ({:.6f} rad, 0 rad/s) by trajectory reversing (SPEC §2)\n",
+      domain.sep_delta());
   fmt::print("Box: delta in [{:.4f}, {:.4f}] rad, omega in [{:g}, {:g}] rad/s\n", box.delta_lo,
              box.delta_hi, box.omega_lo, box.omega_hi);
-  fmt::print("Boundary: stable manifolds of the UEPs {:.6f} rad and {:.6f} rad\n", domain.uep_delta(),
-             domain.uep_delta() - 2 * kPi);
+  fmt::print("Boundary: stable manifolds of the UEPs {:.6f} rad and {:.6f} rad\n",
+             domain.uep_delta(), domain.uep_delta() - 2 * kPi);
   for (const ManifoldBranch& b : domain.boundary())
-    fmt::print("  UEP {:9.5f} rad, branch {:+d}: {:5d} points, ends at ({:.4f} rad, {:.4f} rad/s) [{}]\n",
-               domain.uep_delta() + 2 * kPi * b.uep_shift, b.side, b.points.size(),
-               b.points.back()[0], b.points.back()[1], branch_end_name(b.end));
+    fmt::print(
+        "  UEP {:9.5f} rad, branch {:+d}: {:5d} points, ends at ({:.4f} rad, {:.4f} rad/s) [{}]\n",
+        domain.uep_delta() + 2 * kPi * b.uep_shift, b.side, b.points.size(), b.points.back()[0],
+        b.points.back()[1], branch_end_name(b.end));
   fmt::print("Area of the domain inside the box: {:.4f} rad^2/s\n", area);
-  auto show = [](const char* name, const std::optional<double>& v, const std::optional<double> (&br)[2]) {
+  auto show = [](const char* name, const std::optional<double>& v,
+                 const std::optional<double>(&br)[2]) {
     const std::string lo = br[0] ? fmt::format("{:.4f}", *br[0]) : "none";
     const std::string hi = br[1] ? fmt::format("{:.4f}", *br[1]) : "none";
     fmt::print("{:<19} {:>12}   bracket [{} , {}] rad/s\n", name,
@@ -110,9 +116,10 @@ void run(const SdCommand& cmd) {
   show("omega_cr (strict)", cr.strict, cr.strict_bracket);
   show(fmt::format("omega_cr (LOS<{:g}%)", 100 * omega.los_tolerance).c_str(), cr.practical,
        cr.practical_bracket);
-  fmt::print("\nLOS fraction per line (share of one 2pi period of delta that loses synchronism):\n");
-  fmt::print("{:>12} {:>12} {:>14} {:>14}\n{:>12} {:>12} {:>14} {:>14}\n", "omega", "LOS", "widest gap",
-             "gap centre", "rad/s", "%", "rad", "rad");
+  fmt::print(
+      "\nLOS fraction per line (share of one 2pi period of delta that loses synchronism):\n");
+  fmt::print("{:>12} {:>12} {:>14} {:>14}\n{:>12} {:>12} {:>14} {:>14}\n", "omega", "LOS",
+             "widest gap", "gap centre", "rad/s", "%", "rad", "rad");
   const size_t every = std::max<size_t>(1, cr.lines.size() / 20);
   for (size_t k = 0; k < cr.lines.size(); k += every) {
     const LineLos& l = cr.lines[k];
@@ -121,7 +128,8 @@ void run(const SdCommand& cmd) {
                l.widest_gap, l.gap_center);
   }
   if (cr.clipped_lines)
-    fmt::print("{} line(s) reach the box edge; widen --delta-left/--delta-right\n", cr.clipped_lines);
+    fmt::print("{} line(s) reach the box edge; widen --delta-left/--delta-right\n",
+               cr.clipped_lines);
   fmt::print("\nTRM {:.2f} ms, total {:.2f} ms\n", 1e3 * trm_seconds, 1e3 * seconds);
 }
 
@@ -137,13 +145,16 @@ void register_sd(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--omega-lo", cmd->trm.omega_lo, "Box bottom, rad/s")->capture_default_str();
   command->add_option("--omega-hi", cmd->trm.omega_hi, "Box top, rad/s")->capture_default_str();
-  command->add_option("--trace-margin", cmd->trm.trace_margin_omega,
-                      "Extra omega range above and below the box in which branches are traced, rad/s")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  command
+      ->add_option("--trace-margin", cmd->trm.trace_margin_omega,
+                   "Extra omega range above and below the box in which branches are traced, rad/s")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   command->add_option("--step", cmd->omega.step, "Spacing of the scanned omega lines, rad/s")
       ->capture_default_str();
-  command->add_option("--los-tolerance", cmd->omega.los_tolerance,
-                      "LOS fraction allowed below the practical omega_cr")
+  command
+      ->add_option("--los-tolerance", cmd->omega.los_tolerance,
+                   "LOS fraction allowed below the practical omega_cr")
       ->capture_default_str();
   command->add_option("--csv", cmd->csv, "Write the boundary polylines to this CSV file");
   command->callback([cmd] { run(*cmd); });

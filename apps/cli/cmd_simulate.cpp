@@ -7,9 +7,9 @@
 #include <iostream>
 
 #include "apps/cli/common.h"
-#include "solvers/zubov_lyapunov.h"
 #include "lib/error.h"
 #include "solvers/simulation.h"
+#include "solvers/zubov_lyapunov.h"
 
 namespace lyapkit::cli {
 

@@ -5,7 +5,8 @@
 namespace lyapkit::cli {
 
 void add_common_options(CLI::App& command, CommonOptions& options) {
-  command.add_option("--config", options.config, "TOML file of system parameters (keys as in --set)");
+  command.add_option("--config", options.config,
+                     "TOML file of system parameters (keys as in --set)");
   command.add_option("--set", options.sets,
                      "Override one parameter, KEY=VALUE (keys: Xc Rc Xg Rg Rl Xl Ug Ki Kp Ic phi_I "
                      "Rf_ohm; p.u., rad, ohm); repeatable");

@@ -9,9 +9,10 @@
 #include "lib/version.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{fmt::format("lyapkit {} — stability domains, Lyapunov functions and PLL-reset "
-                           "triggers for grid-following converters",
-                           lyapkit::kVersion)};
+  CLI::App app{
+      fmt::format("lyapkit {} — stability domains, Lyapunov functions and PLL-reset "
+                  "triggers for grid-following converters",
+                  lyapkit::kVersion)};
   app.set_version_flag("--version", lyapkit::kVersion);
   app.require_subcommand(0, 1);
   lyapkit::cli::register_model(app);
@@ -26,10 +27,11 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {
       const auto extra = app.remaining();
-      std::cerr << "lyapkit: "
-                << (extra.empty() ? std::string("a command is required")
-                                  : "unknown command '" + extra.front() + "'")
-                << " (commands: model sd cct zubov ablm atrm codegen simulate; see lyapkit --help)\n";
+      std::cerr
+          << "lyapkit: "
+          << (extra.empty() ? std::string("a command is required")
+                            : "unknown command '" + extra.front() + "'")
+          << " (commands: model sd cct zubov ablm atrm codegen simulate; see lyapkit --help)\n";
       return 2;
     }
   } catch (const CLI::CallForHelp& e) {

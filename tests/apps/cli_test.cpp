@@ -56,9 +56,9 @@ const std::vector<BadInput>& bad_inputs() {
       {"model --set Foo=1", "Foo"},
       {"model --set Xc", "Xc"},
       {"model --config /nonexistent.toml", "/nonexistent.toml"},
-      {"model --config {toml}", "Foo", "Xc = 0.6\nFoo = 1.0\n"},      // unknown key
-      {"model --config {toml}", "Xc", "Xc = \"0.6\"\n"},              // string value
-      {"model --config {toml}", "params.toml", "Xc = = 0.6\n"},        // syntax error
+      {"model --config {toml}", "Foo", "Xc = 0.6\nFoo = 1.0\n"},  // unknown key
+      {"model --config {toml}", "Xc", "Xc = \"0.6\"\n"},          // string value
+      {"model --config {toml}", "params.toml", "Xc = = 0.6\n"},   // syntax error
       {"cct --rf -1", "--rf"},
       {"cct --rf 0", "--rf"},
       {"sd --step 0", "--step"},
@@ -189,7 +189,8 @@ TEST(Cli, SdCsvWritesHeaderAndAtLeastFourCurves) {
   EXPECT_EQ(header.rfind("curve,", 0), 0u) << header;
   std::set<std::string> curves;
   int rows = 0;
-  for (std::string line; std::getline(in, line); ++rows) curves.insert(line.substr(0, line.find(',')));
+  for (std::string line; std::getline(in, line); ++rows)
+    curves.insert(line.substr(0, line.find(',')));
   EXPECT_GE(curves.size(), 4u);  // both branches of both neighbouring UEPs (SPEC §2)
   EXPECT_GT(rows, static_cast<int>(curves.size()));
 }

@@ -79,14 +79,10 @@ TEST(CliAblm, EnergyFunctionShowsItsNegativeDampingViolation) {
 
 TEST(CliZubov, BadInputExitsNonZeroNamingIt) {
   const std::pair<const char*, const char*> cases[] = {
-      {"zubov --degree 50", "--degree"},
-      {"zubov --phi 1,0", "--phi"},
-      {"zubov --phi 1,3,1", "phi"},
-      {"zubov --form x", "--form"},
-      {"zubov --rf -1", "--rf"},
-      {"zubov --degrees 8:4", "--degrees"},
-      {"ablm --approx foo", "--approx"},
-      {"ablm --rf 0", "--rf"},
+      {"zubov --degree 50", "--degree"}, {"zubov --phi 1,0", "--phi"},
+      {"zubov --phi 1,3,1", "phi"},      {"zubov --form x", "--form"},
+      {"zubov --rf -1", "--rf"},         {"zubov --degrees 8:4", "--degrees"},
+      {"ablm --approx foo", "--approx"}, {"ablm --rf 0", "--rf"},
   };
   for (const auto& [args, name] : cases) {
     const RunResult r = run_lyapkit(args);

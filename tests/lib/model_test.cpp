@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <Eigen/LU>
+#include <cmath>
 #include <complex>
 
 #include "lib/error.h"
@@ -28,8 +28,12 @@ Reference reference(double Xc, bool fault) {
   const C z1 = Zl_eff / (Zg + Zl_eff);
   const C z2 = Zl_eff * Zg / (Zl_eff + Zg) + Zc;
   const double Ug = 1.1, Ki = 100, Kp = 10, Ic = 1;
-  return {std::abs(z1), std::arg(z1), std::abs(z2), std::arg(z2),
-          Ki * std::abs(z2) * Ic * std::sin(std::arg(z2)), Ki * std::abs(z1) * Ug,
+  return {std::abs(z1),
+          std::arg(z1),
+          std::abs(z2),
+          std::arg(z2),
+          Ki * std::abs(z2) * Ic * std::sin(std::arg(z2)),
+          Ki * std::abs(z1) * Ug,
           Kp * std::abs(z1) * Ug};
 }
 
@@ -96,7 +100,8 @@ TEST(Model, SwitchingJumpIsProportionalGainTimesUcqStep) {
   EXPECT_NEAR(model.jump(delta, omega, Stage::kPreFault, Stage::kFault),
               omega + 10.0 * (ucq_fault - ucq_normal), kExact);
   // Inception from the SEP, where U_cq = 0 before the fault.
-  EXPECT_NEAR(model.fault_start()[1], 10.0 * model.stage(Stage::kFault).ucq(model.sep_delta()), kExact);
+  EXPECT_NEAR(model.fault_start()[1], 10.0 * model.stage(Stage::kFault).ucq(model.sep_delta()),
+              kExact);
   EXPECT_GT(model.fault_start()[1], 0.0);  // the PLL speeds up at inception
 }
 
@@ -122,8 +127,9 @@ TEST(Params, RejectsInvalidValuesNamingTheParameter) {
     double value;
     const char* name;
   };
-  const Case cases[] = {{&Params::Ki, -1, "Ki"},  {&Params::Kp, 0, "Kp"},  {&Params::Ug, 0, "Ug"},
-                        {&Params::Ic, -1, "Ic"},  {&Params::Rc, -0.1, "Rc"}, {&Params::Rf_ohm, 0, "Rf_ohm"}};
+  const Case cases[] = {{&Params::Ki, -1, "Ki"},   {&Params::Kp, 0, "Kp"},
+                        {&Params::Ug, 0, "Ug"},    {&Params::Ic, -1, "Ic"},
+                        {&Params::Rc, -0.1, "Rc"}, {&Params::Rf_ohm, 0, "Rf_ohm"}};
   for (const Case& c : cases) {
     Params p;
     p.*c.member = c.value;

@@ -30,8 +30,11 @@ TEST(Integrate, LocatesEventOnDenseOutput) {
 
 TEST(Integrate, ObserverCanStop) {
   int calls = 0;
-  const auto end = integrate(oscillator, {1.0, 0.0}, 0.0, 10.0, OdeOptions{}, {},
-                             [&](double t, const Vec2&) { ++calls; return t < 1.0; });
+  const auto end =
+      integrate(oscillator, {1.0, 0.0}, 0.0, 10.0, OdeOptions{}, {}, [&](double t, const Vec2&) {
+        ++calls;
+        return t < 1.0;
+      });
   EXPECT_TRUE(end.observer_stop);
   EXPECT_GE(end.t, 1.0);
   EXPECT_LT(end.t, 1.0 + OdeOptions{}.max_step + 1e-12);

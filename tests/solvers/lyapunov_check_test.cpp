@@ -21,8 +21,9 @@ const GflModel& model() {
 TEST(LyapunovCheck, EnergyFunctionWithoutDampingIncreasesWhereDampingIsNegative) {
   const StageModel& s = model().stage(Stage::kPostFault);
   const AblmFunction energy(s, model().sep_delta(), AblmApproximation::kNone);
-  const auto violation = worst_lyapunov_violation([&](const Vec2& x) { return energy.value(x); },
-                                                  energy.critical_level(), post_fault_field(model()));
+  const auto violation =
+      worst_lyapunov_violation([&](const Vec2& x) { return energy.value(x); },
+                               energy.critical_level(), post_fault_field(model()));
   ASSERT_TRUE(violation.has_value());
   const double delta = model().sep_delta() + violation->x[0], omega = violation->x[1];
   EXPECT_LT(std::cos(delta - s.theta1), 0.0);  // it sits where D' = D cos(δ − θ1) < 0
@@ -40,9 +41,9 @@ TEST(LyapunovCheck, VerifiedZubovFunctionHasNoViolation) {
       zubov(taylor_gfl(model().stage(Stage::kPostFault), model().sep_delta(), {15}), options).V;
   const CriticalLevelResult level = critical_level(V, f);
   ASSERT_TRUE(level.verified);
-  EXPECT_FALSE(worst_lyapunov_violation([&](const Vec2& x) { return V.value(x[0], x[1]); },
-                                        *level.c, f)
-                   .has_value());
+  EXPECT_FALSE(
+      worst_lyapunov_violation([&](const Vec2& x) { return V.value(x[0], x[1]); }, *level.c, f)
+          .has_value());
 }
 
 }  // namespace

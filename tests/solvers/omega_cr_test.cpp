@@ -44,7 +44,8 @@ TEST(OmegaCr, StrongGridHasStrictOmegaCr) {
   ASSERT_TRUE(c.cr.strict_bracket[1].has_value());
   EXPECT_LE(*c.cr.strict_bracket[1] - *c.cr.strict_bracket[0], 1e-3 + 1e-12);
   // Below ω_cr every state settles on some SEP; just above it an LOS state exists.
-  for (double w : {*c.cr.strict - 0.5, -10.0, -30.0}) EXPECT_EQ(los_count_on_line(c.model, w, 120), 0) << w;
+  for (double w : {*c.cr.strict - 0.5, -10.0, -30.0})
+    EXPECT_EQ(los_count_on_line(c.model, w, 120), 0) << w;
   const LineLos above = line_los(c.domain, *c.cr.strict_bracket[1] + 0.5);
   ASSERT_TRUE(above.fraction && *above.fraction > 0);
   ASSERT_GT(above.widest_gap, 1e-2);  // wide enough for a plain simulation to land in it

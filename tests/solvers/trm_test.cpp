@@ -22,7 +22,8 @@ GflModel model_with_xc(double xc) {
 double distance_to_boundary(const StabilityDomain& domain, const Vec2& x) {
   double best = INFINITY;
   for (const auto& b : domain.boundary())
-    for (const Vec2& p : b.points) best = std::min(best, std::hypot(p[0] - x[0], (p[1] - x[1]) / 10.0));
+    for (const Vec2& p : b.points)
+      best = std::min(best, std::hypot(p[0] - x[0], (p[1] - x[1]) / 10.0));
   return best;
 }
 
@@ -44,8 +45,9 @@ TEST_P(TrmGridStrength, BoundaryCurvesRunFromTheNeighbouringUepsToTheBox) {
     EXPECT_NEAR(b.points.front()[0], uep, 1e-12);
     EXPECT_EQ(b.end, ManifoldBranch::End::kBox);
     const Vec2 end = b.points.back();
-    const double to_edge = std::min({std::abs(end[0] - box.delta_lo), std::abs(end[0] - box.delta_hi),
-                                     std::abs(end[1] - box.omega_lo), std::abs(end[1] - box.omega_hi)});
+    const double to_edge =
+        std::min({std::abs(end[0] - box.delta_lo), std::abs(end[0] - box.delta_hi),
+                  std::abs(end[1] - box.omega_lo), std::abs(end[1] - box.omega_hi)});
     EXPECT_LT(to_edge, 1e-9);
     for (const Vec2& p : b.points) ASSERT_TRUE(box.contains(p));
   }
@@ -55,7 +57,8 @@ TEST_P(TrmGridStrength, MembershipAgreesWithSimulationAwayFromTheBoundary) {
   const GflModel model = model_with_xc(GetParam());
   const StabilityDomain domain = trm(model);
   std::mt19937 rng(20261212);
-  std::uniform_real_distribution<double> delta(model.sep_delta() - 2 * kPi, model.sep_delta() + 2 * kPi);
+  std::uniform_real_distribution<double> delta(model.sep_delta() - 2 * kPi,
+                                               model.sep_delta() + 2 * kPi);
   std::uniform_real_distribution<double> omega(-30.0, 30.0);
   constexpr double kMargin = 0.05;  // rad (ω scaled by 1/10): well above the tracing error
   int checked = 0, inside = 0;
@@ -83,10 +86,12 @@ TEST(Trm, AreaAgreesWithMonteCarloSimulation) {
   const StabilityDomain domain = trm(model, options);
   const Box& box = domain.box();
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> delta(box.delta_lo, box.delta_hi), omega(box.omega_lo, box.omega_hi);
+  std::uniform_real_distribution<double> delta(box.delta_lo, box.delta_hi),
+      omega(box.omega_lo, box.omega_hi);
   constexpr int kSamples = 3000;
   int hits = 0;
-  for (int k = 0; k < kSamples; ++k) hits += settles_on_original_sep(model, {delta(rng), omega(rng)});
+  for (int k = 0; k < kSamples; ++k)
+    hits += settles_on_original_sep(model, {delta(rng), omega(rng)});
   const double box_area = (box.delta_hi - box.delta_lo) * (box.omega_hi - box.omega_lo);
   const double p = static_cast<double>(hits) / kSamples;
   const double sigma = std::sqrt(p * (1 - p) / kSamples) * box_area;

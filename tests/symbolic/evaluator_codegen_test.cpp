@@ -4,8 +4,6 @@
 // against the library's Polynomial2 and membership decision.
 #include "symbolic/evaluator_codegen.h"
 
-#include "lib/lyapunov_region.h"
-
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,6 +19,7 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/lyapunov_region.h"
 #include "lib/model.h"
 #include "lib/version.h"
 #include "solvers/atrm.h"
