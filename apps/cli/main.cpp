@@ -27,11 +27,13 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {
       const auto extra = app.remaining();
-      std::cerr
-          << "lyapkit: "
-          << (extra.empty() ? std::string("a command is required")
-                            : "unknown command '" + extra.front() + "'")
-          << " (commands: model sd cct zubov ablm atrm codegen simulate; see lyapkit --help)\n";
+      std::string names;
+      for (const CLI::App* command : app.get_subcommands([](CLI::App*) { return true; }))
+        names += (names.empty() ? "" : " ") + command->get_name();
+      std::cerr << "lyapkit: "
+                << (extra.empty() ? std::string("a command is required")
+                                  : "unknown command '" + extra.front() + "'")
+                << " (commands: " << names << "; see lyapkit --help)\n";
       return 2;
     }
   } catch (const CLI::CallForHelp& e) {

@@ -11,6 +11,7 @@
 
 #include "lib/error.h"
 #include "lib/model.h"
+#include "tests/expect_error.h"
 
 namespace lyapkit {
 namespace {
@@ -114,15 +115,7 @@ TEST(Dynamics, FormulasKeepExactNumbersExact) {
   EXPECT_DOUBLE_EQ(sine.rhs({0.5, 0.0})[1], std::sin(0.5) / 3);
 }
 
-void expect_error(const std::function<void()>& f, const std::string& fragment) {
-  try {
-    f();
-    ADD_FAILURE() << "no Error; wanted one containing: " << fragment;
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-  }
-}
+using test::expect_error;
 
 TEST(Dynamics, RejectsBadFormulasAndOptions) {
   const auto strings = [](const char* f1, const char* f2, int order = 4) {

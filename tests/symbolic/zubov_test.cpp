@@ -13,6 +13,7 @@
 #include "lib/error.h"
 #include "lib/model.h"
 #include "symbolic/dynamics.h"
+#include "tests/expect_error.h"
 
 namespace lyapkit {
 namespace {
@@ -193,14 +194,7 @@ TEST(Zubov, DegreeTwoSolvesTheLyapunovEquation) {
   }
 }
 
-void expect_error(const std::function<void()>& f, const std::string& fragment) {
-  try {
-    f();
-    ADD_FAILURE() << "no Error; wanted one containing: " << fragment;
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
-}
+using test::expect_error;
 
 TEST(Zubov, RejectsBadInputWithClearErrors) {
   const TaylorSystem system = van_der_pol(40);
