@@ -31,6 +31,7 @@ function(lyapkit_layer name folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
   add_library(lyapkit_${name} ${sources})
   add_library(lyapkit::${name} ALIAS lyapkit_${name})
+  set_target_properties(lyapkit_${name} PROPERTIES EXPORT_NAME ${name})  # lyapkit::${name} installed too
   target_include_directories(lyapkit_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:include/lyapkit>)
 endfunction()

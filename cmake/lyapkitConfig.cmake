@@ -1,5 +1,5 @@
 # find_package(lyapkit) support: re-finds the public dependencies, then loads the targets
-# lyapkit::lyapkit_core, lyapkit::lyapkit_symbolic, lyapkit::lyapkit_solvers.
+# lyapkit::core, lyapkit::symbolic, lyapkit::solvers (the same names as in the build tree).
 include(CMakeFindDependencyMacro)
 find_dependency(PkgConfig)
 pkg_check_modules(GINAC REQUIRED IMPORTED_TARGET ginac cln)

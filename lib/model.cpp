@@ -80,6 +80,13 @@ GflModel::GflModel(const Params& params)
       normal_(make_stage(params, Stage::kPreFault)),
       fault_(make_stage(params, Stage::kFault)) {
   params_.validate();
+  for (const StageModel* s : {&normal_, &fault_})
+    if (!std::isfinite(s->Zeq1) || !std::isfinite(s->Zeq2) || !std::isfinite(s->Pm) ||
+        !std::isfinite(s->Pe) || !(s->Zeq1 > 0))
+      throw Error(fmt::format(
+          "model: the {} network is degenerate (Z_g + Z_l' = 0 or values overflow: Z_eq1 = {}, "
+          "Z_eq2 = {}); check Rg, Xg, Rl, Xl, Xc",
+          s == &normal_ ? "pre-fault" : "fault", s->Zeq1, s->Zeq2));
   if (!normal_.has_equilibrium())
     throw Error(fmt::format(
         "model: no equilibrium: |P_m| = {:.4g} rad/s^2 >= P_e = {:.4g} rad/s^2 (the converter "

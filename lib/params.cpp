@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 
 #include "lib/error.h"
@@ -67,7 +68,9 @@ void Params::apply_override(const std::string& assignment) {
 
 void Params::load_toml(const std::string& path) {
   const std::string where = "--config " + path;
-  if (!std::ifstream(path).good()) throw Error(fmt::format("{}: cannot open file", where));
+  if (!std::filesystem::is_regular_file(path) || !std::ifstream(path).good())
+    throw Error(
+        fmt::format("{}: cannot open file (missing, unreadable or not a regular file)", where));
   toml::table table;
   try {
     table = toml::parse_file(path);
@@ -80,7 +83,7 @@ void Params::load_toml(const std::string& path) {
     if (!value || !std::isfinite(*value))
       throw Error(
           fmt::format("{}: line {}: parameter {} must be a finite number (not a string, "
-                      "boolean or table)",
+                      "boolean, array or table)",
                       where, node.source().begin.line, info.key));
     this->*info.member = *value;
   }

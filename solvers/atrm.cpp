@@ -8,14 +8,13 @@
 #include <cmath>
 
 #include "lib/error.h"
+#include "lib/units.h"
 #include "solvers/cct.h"
 #include "symbolic/atrm.h"
 #include "symbolic/dynamics.h"
 
 namespace lyapkit {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -194,7 +193,7 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
         e + 1 == options.degrees.size() ? options.final_level : options.search_level;
     auto finish = [&](double t_used) {
       x.t_used = t_used;
-      x.V = t_used == 0.0 ? sol.polynomial(0.0) : sol.polynomial(t_used);
+      x.V = sol.polynomial(t_used);
       x.check = critical_level(x.V, f, check_level);
       x.certified = x.check.c && x.check.verified && *x.check.c >= result.k0;
       x.area = sublevel_area(x.V, result.k0, check_level);

@@ -41,7 +41,8 @@ struct AtrmExpansion {
   int degree = 0;
   double t_s = 0;              // first t at which the check of V_t fails (bracket top), s
   double t_used = 0;           // t_s − ε: the last t that passed (bracket bottom), s
-  bool t_s_found = false;      // false: V_t passed up to t_max (t_s = t_used = t_max)
+  bool t_s_found = false;      // false: V_t passed at every step up to t_max (t_s = t_used =
+                               // the last step tried)
   bool fell_back = false;      // V_{t_used} ended worse than the start: t_used reset to 0
   Polynomial2 V;               // V(·, p(t_used)), degree N
   CriticalLevelResult check;   // critical level of V (final_level for the last expansion,

@@ -11,6 +11,8 @@
 
 namespace lyapkit {
 
+inline constexpr double kMaxClearingTime = 100.0;  // s, longest t_max accepted
+
 struct CctOptions {
   double t_max = 2.0;           // s, longest clearing time searched
   double scan_step = 0.02;      // s, forward scan that finds the first unstable clearing time

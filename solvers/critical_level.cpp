@@ -9,12 +9,12 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/units.h"
 
 namespace lyapkit {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct Candidate {

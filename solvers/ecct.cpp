@@ -42,9 +42,11 @@ EcctResult ecct(const GflModel& model, const ScalarField& V, double c, const Ecc
     result.message = fmt::format("eCCT {:.6f} s, real CCT {:.6f} s, error {:+.3f}%", *result.ecct,
                                  *result.cct, 100.0 * *result.error);
   } else if (!result.ecct) {
-    result.conservative = false;
+    // "Stable for every duration searched": conservative only if the simulation agrees.
+    result.conservative = !result.cct && options.t_max <= options.cct.t_max;
     result.message =
-        fmt::format("V stays below c = {:g} for fault durations up to {:g} s", c, options.t_max);
+        fmt::format("V stays below c = {:g} for fault durations up to {:g} s{}", c, options.t_max,
+                    result.cct ? "" : "; the real system is stable that long too");
   } else {
     result.conservative = true;  // no real instability up to its t_max, the estimate is below
     result.message =

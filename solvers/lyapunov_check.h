@@ -5,6 +5,7 @@
 
 #include <optional>
 
+#include "lib/units.h"
 #include "solvers/critical_level.h"
 #include "solvers/ecct.h"
 
@@ -17,9 +18,9 @@ struct LyapunovViolation {
 };
 
 struct LyapunovCheckOptions {
-  double delta_max = 3.14159265358979323846;  // rad, sampled |δ − δ_s| ≤ delta_max
-  double omega_max = 40.0;                    // rad/s
-  int samples = 201;                          // per axis
+  double delta_max = kPi;   // rad, sampled |δ − δ_s| ≤ delta_max
+  double omega_max = 40.0;  // rad/s
+  int samples = 201;        // per axis
 };
 
 // The sample of the origin's connected part of {V < c} (on a grid of the box) with the

@@ -100,6 +100,7 @@ void validate(const SimulationOptions& o) {
   need(o.fault_start >= 0, fmt::format("--fault-start must be >= 0 s, got {}", o.fault_start));
   need(o.fault_duration > 0,
        fmt::format("--fault-duration must be > 0 s, got {}", o.fault_duration));
+  need(o.t_end <= 600.0, fmt::format("--t-end must be <= 600 s, got {}", o.t_end));
   need(o.t_end > o.fault_start + o.fault_duration,
        fmt::format("--t-end must be after the clearing instant {} s, got {}",
                    o.fault_start + o.fault_duration, o.t_end));

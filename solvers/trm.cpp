@@ -1,5 +1,7 @@
 #include "solvers/trm.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -229,6 +231,13 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
         "sd: the box must contain the SEP (delta_left, delta_right > 0, omega_lo < 0 < omega_hi)");
   if (!(options.trace_margin_delta >= 0 && options.trace_margin_omega >= 0))
     throw Error("sd: trace margins must be >= 0");
+  if (!(options.delta_left <= kMaxBoxDelta && options.delta_right <= kMaxBoxDelta &&
+        std::abs(options.omega_lo) <= kMaxBoxOmega && std::abs(options.omega_hi) <= kMaxBoxOmega &&
+        options.trace_margin_delta <= kMaxBoxDelta && options.trace_margin_omega <= kMaxBoxOmega))
+    throw Error(
+        fmt::format("sd: the box must be finite: --delta-left, --delta-right, --trace-margin "
+                    "<= {} rad; |--omega-lo|, |--omega-hi| <= {} rad/s",
+                    kMaxBoxDelta, kMaxBoxOmega));
   const Box trace{
       box.delta_lo - options.trace_margin_delta, box.delta_hi + options.trace_margin_delta,
       box.omega_lo - options.trace_margin_omega, box.omega_hi + options.trace_margin_omega};

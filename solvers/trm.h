@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lib/model.h"
+#include "lib/units.h"
 #include "solvers/integrator.h"
 
 namespace lyapkit {
@@ -20,17 +21,20 @@ struct Box {
   }
 };
 
+// Largest box extents accepted (rad, rad/s): far beyond any PLL state of interest.
+inline constexpr double kMaxBoxDelta = 100.0, kMaxBoxOmega = 1000.0;
+
 struct TrmOptions {
   // Box relative to the SEP: δ ∈ [δ_s − delta_left, δ_s + delta_right], ω ∈ [omega_lo, omega_hi].
-  double delta_left = 3.0 * 3.14159265358979323846;   // rad
-  double delta_right = 5.0 * 3.14159265358979323846;  // rad
-  double omega_lo = -40.0, omega_hi = 40.0;           // rad/s
+  double delta_left = 3.0 * kPi;             // rad
+  double delta_right = 5.0 * kPi;            // rad
+  double omega_lo = -40.0, omega_hi = 40.0;  // rad/s
   // The manifolds are traced in the box widened by these margins, so that a branch that dips
   // out of the box (they oscillate as they descend) and comes back is still followed.
-  double trace_margin_delta = 2.0 * 3.14159265358979323846;  // rad
-  double trace_margin_omega = 30.0;                          // rad/s
-  double epsilon = 1e-7;             // start offset from the UEP along the stable eigenvector
-  double t_max = 100.0;              // s of reversed time per branch
+  double trace_margin_delta = 2.0 * kPi;  // rad
+  double trace_margin_omega = 30.0;       // rad/s
+  double epsilon = 1e-7;                  // start offset from the UEP along the stable eigenvector
+  double t_max = 100.0;                   // s of reversed time per branch
   double equilibrium_radius = 1e-3;  // a branch ending this close to an equilibrium stops there
   OdeOptions ode{1e-10, 1e-12, 1e-3, 1e-4, 1e-12};  // max_step bounds the polyline's chord error
 };

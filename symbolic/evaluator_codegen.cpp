@@ -10,13 +10,12 @@
 
 #include "lib/error.h"
 #include "lib/lyapunov_region.h"
+#include "lib/units.h"
 #include "lib/version.h"
 
 namespace lyapkit {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // Row polynomials of V = Σ_i x1^i p_i(x2): p_i's coefficients (index j), and those of p_i'.
 struct Rows {

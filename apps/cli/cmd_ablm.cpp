@@ -26,18 +26,9 @@ struct AblmCommand {
   std::optional<double> rf_ohm;
 };
 
-nlohmann::json optional_json(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-
 void run(const AblmCommand& cmd) {
   Stopwatch clock;
-  Params params = load_params(cmd.common);
-  if (cmd.rf_ohm) {
-    if (!(*cmd.rf_ohm > 0))
-      throw Error(fmt::format("ablm: --rf must be > 0 ohm, got {}", *cmd.rf_ohm));
-    params.Rf_ohm = *cmd.rf_ohm;
-  }
+  Params params = load_params(cmd.common, cmd.rf_ohm, "ablm");
   AblmApproximation approximation;
   if (cmd.approx == "ray")
     approximation = AblmApproximation::kRay;
@@ -87,14 +78,15 @@ void run(const AblmCommand& cmd) {
   }
   fmt::print("ABLM ({} approximation), R_f = {:g} ohm\n", ablm_approximation_name(approximation),
              params.Rf_ohm);
-  fmt::print("c (closest UEP, delta_u = {:.6f} rad)  {:.6f}\n", V.closest_uep(), c);
+  fmt::print("c (closest UEP, delta_u = {:.6f} rad)  {:.6f} rad^2/s^2\n", V.closest_uep(), c);
   fmt::print("eCCT          {}\n", e.ecct ? fmt::format("{:.5f} s", *e.ecct) : "none");
   fmt::print("real CCT      {}\n", e.cct ? fmt::format("{:.5f} s", *e.cct) : "none");
   fmt::print("error         {}\n", e.error ? fmt::format("{:+.3f} %", 100 * *e.error) : "-");
   if (paper_ecct) fmt::print("paper eCCT    {:.4f} s (Table II)\n", *paper_ecct);
   if (violation)
     fmt::print(
-        "V' > 0 inside {{V < c}}: {:.4g} at (delta - delta_s, omega) = ({:.4f} rad, {:.4f} "
+        "V' > 0 inside {{V < c}}: {:.4g} rad^2/s^3 at (delta - delta_s, omega) = ({:.4f} rad, "
+        "{:.4f} "
         "rad/s)\n",
         violation->vdot, violation->x[0], violation->x[1]);
   fmt::print("conservative  NO\nwarning: {}\n", warning);

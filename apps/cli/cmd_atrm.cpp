@@ -24,21 +24,9 @@ struct AtrmCommand {
   double margin = 0.9;
 };
 
-nlohmann::json opt(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-std::string fmt_opt(const std::optional<double>& v, const char* spec) {
-  return v ? fmt::format(fmt::runtime(spec), *v) : std::string("none");
-}
-
 void run(const AtrmCommand& cmd) {
   Stopwatch clock;
-  Params params = load_params(cmd.common);
-  if (cmd.rf_ohm) {
-    if (!(*cmd.rf_ohm > 0))
-      throw Error(fmt::format("atrm: --rf must be > 0 ohm, got {}", *cmd.rf_ohm));
-    params.Rf_ohm = *cmd.rf_ohm;
-  }
+  Params params = load_params(cmd.common, cmd.rf_ohm, "atrm");
   AtrmOptions o;
   if (!cmd.v0.empty()) {
     if (cmd.v0.size() != 3) throw Error("atrm: --v0 takes three numbers a,b,c");
@@ -69,19 +57,19 @@ void run(const AtrmCommand& cmd) {
                       {"t_s_found", x.t_s_found},
                       {"fell_back", x.fell_back},
                       {"level", x.level},
-                      {"check_c", opt(x.check.c)},
+                      {"check_c", optional_json(x.check.c)},
                       {"check_verified", x.check.verified},
                       {"certified", x.certified},
-                      {"area", opt(x.area)},
-                      {"ecct", opt(x.ecct)},
-                      {"error", opt(x.error)},
+                      {"area", optional_json(x.area)},
+                      {"ecct", optional_json(x.ecct)},
+                      {"error", optional_json(x.error)},
                       {"conservative", x.conservative},
                       {"adaptive",
                        {{"t", x.adaptive_t},
                         {"level", x.adaptive_level},
                         {"certified", x.adaptive_certified},
-                        {"area", opt(x.adaptive_area)},
-                        {"ecct", opt(x.adaptive_ecct)}}},
+                        {"area", optional_json(x.adaptive_area)},
+                        {"ecct", optional_json(x.adaptive_ecct)}}},
                       {"level_evaluations", x.level_evaluations},
                       {"seconds", x.seconds}});
     }
@@ -90,15 +78,15 @@ void run(const AtrmCommand& cmd) {
     print_json({{"rf_ohm", params.Rf_ohm},
                 {"v0", {r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2)}},
                 {"k0", r.k0},
-                {"start_level", opt(r.start_level)},
+                {"start_level", optional_json(r.start_level)},
                 {"sound_start", r.sound_start},
                 {"degrees", o.degrees},
                 {"t_s", ts},
                 {"level", last.level},
-                {"area", opt(last.area)},
-                {"ecct", opt(last.ecct)},
-                {"cct", opt(r.cct)},
-                {"error", opt(last.error)},
+                {"area", optional_json(last.area)},
+                {"ecct", optional_json(last.ecct)},
+                {"cct", optional_json(r.cct)},
+                {"error", optional_json(last.error)},
                 {"certified", r.certified},
                 {"conservative", r.conservative},
                 {"expansions", rows},
@@ -119,14 +107,15 @@ void run(const AtrmCommand& cmd) {
   for (const auto& x : r.expansions)
     fmt::print("{:>4} {:>9} {:>10.5f} {:>10} {:>9} {:>9} {:>9} {:>9} {:>5} {:>7.2f}\n", x.degree,
                x.t_s_found ? fmt::format("{:.5f}", x.t_s) : fmt::format(">{:.3g}", x.t_s), x.level,
-               fmt_opt(x.check.c, "{:.5f}"), fmt_opt(x.area, "{:.3f}"), fmt_opt(x.ecct, "{:.5f}"),
-               fmt_opt(r.cct, "{:.5f}"), x.error ? fmt::format("{:+.3f}", 100 * *x.error) : "-",
-               x.certified ? "yes" : "no", x.seconds);
+               optional_text(x.check.c, "{:.5f}"), optional_text(x.area, "{:.3f}"),
+               optional_text(x.ecct, "{:.5f}"), optional_text(r.cct, "{:.5f}"),
+               x.error ? fmt::format("{:+.3f}", 100 * *x.error) : "-", x.certified ? "yes" : "no",
+               x.seconds);
   for (const auto& x : r.expansions)
     if (x.adaptive_certified)
       fmt::print("adaptive N = {}: t = {:.5f}, level {:.5f}, area {}, eCCT {} s\n", x.degree,
-                 x.adaptive_t, x.adaptive_level, fmt_opt(x.adaptive_area, "{:.3f}"),
-                 fmt_opt(x.adaptive_ecct, "{:.5f}"));
+                 x.adaptive_t, x.adaptive_level, optional_text(x.adaptive_area, "{:.3f}"),
+                 optional_text(x.adaptive_ecct, "{:.5f}"));
   for (const auto& a : arcs)
     fmt::print(
         "V0dot >= 0 on {{V0 = k0}} for theta in [{:.4f}, {:.4f}] rad (x = r(cos, s sin)), "

@@ -1,6 +1,8 @@
 // `lyapkit cct --rf OHM[,OHM...]`: real critical clearing time by simulation (SPEC §3).
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "apps/cli/common.h"
 #include "lib/error.h"
 #include "lib/paper_reference.h"
@@ -21,11 +23,19 @@ void run(const CctCommand& cmd) {
   Params base = load_params(cmd.common);
   std::vector<double> rfs = cmd.rf_ohm.empty() ? std::vector<double>{base.Rf_ohm} : cmd.rf_ohm;
   CctOptions options = cmd.options;
-  if (!(options.t_max > 0)) throw Error("cct: --t-max must be > 0 s");
+  if (!(options.t_max > 0 && options.t_max <= kMaxClearingTime))
+    throw Error(fmt::format("cct: --t-max must be in (0, {}] s", kMaxClearingTime));
   options.switching_jumps = !cmd.no_jump;
-  if (!(options.tolerance > 0)) throw Error("cct: --tolerance must be > 0 s");
-  for (double rf : rfs)
-    if (!(rf > 0)) throw Error(fmt::format("cct: --rf must be > 0 ohm, got {}", rf));
+  if (!(options.tolerance >= 1e-9 && options.tolerance <= 0.1))
+    throw Error("cct: --tolerance must be in [1e-9, 0.1] s");
+  std::vector<GflModel> models;  // all validated before anything is printed
+  for (double rf : rfs) {
+    if (!(rf > 0 && std::isfinite(rf)))
+      throw Error(fmt::format("cct: --rf must be a finite number > 0 ohm, got {}", rf));
+    Params p = base;
+    p.Rf_ohm = rf;
+    models.emplace_back(p);
+  }
 
   nlohmann::json rows = nlohmann::json::array();
   if (!cmd.common.json)
@@ -34,22 +44,22 @@ void run(const CctCommand& cmd) {
         "{:>8} {:>10} {:>22} {:>8} {:>10} {:>8}\n{:>8} {:>10} {:>22} {:>8} {:>10} {:>8}\n",
         options.switching_jumps ? "on" : "OFF", options.tolerance, "R_f", "CCT", "bracket", "sims",
         "paper", "diff", "ohm", "s", "s", "", "s", "%");
-  for (double rf : rfs) {
-    Params p = base;
-    p.Rf_ohm = rf;
-    const GflModel model(p);
+  for (const GflModel& model : models) {
+    const Params& p = model.params();
+    const double rf = p.Rf_ohm;
     Stopwatch clock;
     const CctResult r = real_cct(model, options);
     const double seconds = clock.seconds();
     const int k = paper::fault_index(rf);
     const bool paper_row = k >= 0 && paper::is_table_vi(p) && options.switching_jumps;
-    nlohmann::json row = {{"rf_ohm", rf},
-                          {"cct", r.cct ? nlohmann::json(*r.cct) : nlohmann::json(nullptr)},
-                          {"bracket", {r.stable_tc, r.unstable_tc}},
-                          {"switching_jumps", options.switching_jumps},
-                          {"simulations", r.simulations},
-                          {"message", r.message},
-                          {"seconds", seconds}};
+    nlohmann::json row = {
+        {"rf_ohm", rf},
+        {"cct", r.cct ? nlohmann::json(*r.cct) : nlohmann::json(nullptr)},
+        {"bracket", {r.stable_tc, r.cct ? nlohmann::json(r.unstable_tc) : nlohmann::json(nullptr)}},
+        {"switching_jumps", options.switching_jumps},
+        {"simulations", r.simulations},
+        {"message", r.message},
+        {"seconds", seconds}};
     if (paper_row) row["paper_cct"] = paper::kRealCct[static_cast<size_t>(k)];
     rows.push_back(row);
     if (cmd.common.json) continue;

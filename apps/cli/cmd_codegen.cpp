@@ -44,10 +44,11 @@ EvaluatorSpec zubov_spec(const GflModel& model, const CodegenCommand& cmd) {
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   bo.rays = cmd.rays;
   const ZubovLyapunov build = build_zubov_lyapunov(model, bo, "codegen");
-  if (!build.level.c)
-    throw Error(
-        fmt::format("codegen: no critical level for Zubov V^({}) with --phi {:g},{:g},{:g}: {}",
-                    cmd.degree, cmd.phi[0], cmd.phi[1], cmd.phi[2], build.level.message));
+  if (!build.level.c || !build.level.verified)
+    throw Error(fmt::format(
+        "codegen: no verified critical level for Zubov V^({}) with --phi {:g},{:g},{:g}, so no "
+        "trigger a controller could trust: {}",
+        cmd.degree, cmd.phi[0], cmd.phi[1], cmd.phi[2], build.level.message));
   EvaluatorSpec spec;
   spec.V = build.zu.V;
   spec.level = *build.level.c;
@@ -114,12 +115,7 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
 }
 
 void run(const CodegenCommand& cmd) {
-  Params params = load_params(cmd.common);
-  if (cmd.rf_ohm) {
-    if (!(*cmd.rf_ohm > 0))
-      throw Error(fmt::format("codegen: --rf must be > 0 ohm, got {}", *cmd.rf_ohm));
-    params.Rf_ohm = *cmd.rf_ohm;
-  }
+  Params params = load_params(cmd.common, cmd.rf_ohm, "codegen");
   if (cmd.method != "zubov" && cmd.method != "atrm")
     throw Error(fmt::format("codegen: --method must be zubov or atrm, got '{}'", cmd.method));
   CodegenOptions options;

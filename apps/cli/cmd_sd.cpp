@@ -20,10 +20,6 @@ struct SdCommand {
   std::string csv;
 };
 
-nlohmann::json optional_json(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-
 void write_csv(const StabilityDomain& domain, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw Error(fmt::format("sd: --csv {}: cannot open for writing", path));
@@ -40,7 +36,7 @@ void write_csv(const StabilityDomain& domain, const std::string& path) {
 
 void run(const SdCommand& cmd) {
   const GflModel model(load_params(cmd.common));
-  if (!(cmd.omega.step > 0)) throw Error("sd: --step must be > 0 rad/s");
+  if (!(cmd.omega.step >= 1e-3)) throw Error("sd: --step must be >= 0.001 rad/s");
   if (!(cmd.trm.delta_left > 0 && cmd.trm.delta_right > 0))
     throw Error("sd: --delta-left and --delta-right must be > 0 rad");
   if (!(cmd.omega.los_tolerance > 0 && cmd.omega.los_tolerance < 1))

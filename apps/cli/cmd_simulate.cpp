@@ -26,10 +26,6 @@ struct SimulateCommand {
   std::vector<double> phi = {1.0, 0.0, 0.05};
 };
 
-nlohmann::json optional_json(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-
 void run(SimulateCommand cmd) {
   Stopwatch clock;
   const Params params = load_params(cmd.common);
@@ -61,8 +57,11 @@ void run(SimulateCommand cmd) {
         {"synchronized", r.synchronized},
         {"outcome", r.outcome},
         {"slips", r.slips},
-        {"state_at_exit", {r.state_at_exit[0], r.state_at_exit[1]}},
-        {"state_at_exit_shifted", {r.state_at_exit[0] - sep, r.state_at_exit[1]}},
+        {"state_at_exit", r.decided ? nlohmann::json{r.state_at_exit[0], r.state_at_exit[1]}
+                                    : nlohmann::json(nullptr)},
+        {"state_at_exit_shifted", r.decided
+                                      ? nlohmann::json{r.state_at_exit[0] - sep, r.state_at_exit[1]}
+                                      : nlohmann::json(nullptr)},
         {"t_exit", r.t_exit},
         {"v_at_exit", r.decided ? nlohmann::json(r.v_at_exit) : nlohmann::json(nullptr)},
         {"decided", r.decided},

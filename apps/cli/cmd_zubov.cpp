@@ -76,10 +76,6 @@ Row run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<dou
   return row;
 }
 
-nlohmann::json optional_json(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-
 nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd) {
   nlohmann::json j = {{"degree", r.degree},
                       {"phi", r.phi},
@@ -107,18 +103,9 @@ nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd
   return j;
 }
 
-std::string fmt_opt(const std::optional<double>& v, const char* spec) {
-  return v ? fmt::format(fmt::runtime(spec), *v) : std::string("none");
-}
-
 void run(const ZubovCommand& cmd) {
   Stopwatch total;
-  Params params = load_params(cmd.common);
-  if (cmd.rf_ohm) {
-    if (!(*cmd.rf_ohm > 0))
-      throw Error(fmt::format("zubov: --rf must be > 0 ohm, got {}", *cmd.rf_ohm));
-    params.Rf_ohm = *cmd.rf_ohm;
-  }
+  Params params = load_params(cmd.common, cmd.rf_ohm, "zubov");
   if (cmd.phi.size() != 3) throw Error("zubov: --phi takes three numbers q0,q1,q2");
   if (cmd.form != "v" && cmd.form != "w")
     throw Error(fmt::format("zubov: --form must be v or w, got '{}'", cmd.form));
@@ -132,14 +119,20 @@ void run(const ZubovCommand& cmd) {
     std::istringstream in(cmd.degrees);
     in >> a >> c1 >> b;
     if (in && in.peek() == ':') in >> c2 >> s;
-    if (!in.eof() && in.fail()) s = 0;
-    if (c1 != ':' || s <= 0 || a > b)
-      throw Error(fmt::format("zubov: --degrees must be A:B or A:B:S with A ≤ B, S > 0, got '{}'",
-                              cmd.degrees));
+    const bool read_all = !in.fail() && (in >> std::ws).eof();
+    if (!read_all || c1 != ':' || s <= 0 || a > b || a < kMinZubovDegree || b > kMaxZubovDegree)
+      throw Error(
+          fmt::format("zubov: --degrees must be A:B or A:B:S with {} <= A <= B <= {}, "
+                      "S > 0, got '{}'",
+                      kMinZubovDegree, kMaxZubovDegree, cmd.degrees));
     for (int m = a; m <= b; m += s) degrees.push_back(m);
   } else {
     degrees.push_back(cmd.degree);
   }
+  for (int m : degrees)
+    if (m < kMinZubovDegree || m > kMaxZubovDegree)
+      throw Error(fmt::format("zubov: --degree must be {}..{}, got {}", kMinZubovDegree,
+                              kMaxZubovDegree, m));
 
   std::array<double, 3> phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
   std::optional<PhiTuningResult> tuned;
@@ -193,16 +186,16 @@ void run(const ZubovCommand& cmd) {
   if (rows.size() == 1) {
     const Row& r = rows[0];
     fmt::print("degree        {}\n", r.degree);
-    fmt::print("c             {}  ({})\n", fmt_opt(r.level.c, "{:.6f}"),
+    fmt::print("c             {}  ({})\n", optional_text(r.level.c, "{:.6f}"),
                critical_level_status_name(r.level.status));
     fmt::print("              {}\n", r.level.message);
     fmt::print(
         "area          {} rad^2/s (star-shaped part of {{V < c}}; {} of the exact domain's "
         "{:.4f} rad^2/s)\n",
-        fmt_opt(r.area, "{:.4f}"), r.coverage ? fmt::format("{:.1f}%", 100 * *r.coverage) : "-",
-        trm_area);
-    fmt::print("eCCT          {} s\n", fmt_opt(r.e.ecct, "{:.5f}"));
-    fmt::print("real CCT      {} s\n", fmt_opt(r.e.cct, "{:.5f}"));
+        optional_text(r.area, "{:.4f}"),
+        r.coverage ? fmt::format("{:.1f}%", 100 * *r.coverage) : "-", trm_area);
+    fmt::print("eCCT          {}\n", optional_text(r.e.ecct, "{:.5f} s"));
+    fmt::print("real CCT      {}\n", optional_text(r.e.cct, "{:.5f} s"));
     fmt::print("error         {} %\n", r.e.error ? fmt::format("{:+.3f}", 100 * *r.e.error) : "-");
     fmt::print("conservative  {}\n",
                r.level.c && r.level.verified && r.e.conservative ? "yes" : "no");
@@ -219,9 +212,9 @@ void run(const ZubovCommand& cmd) {
              "s", "s", "%", "", "s");
   for (const auto& r : rows)
     fmt::print("{:>6} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8.2f}\n", r.degree,
-               fmt_opt(r.level.c, "{:.5f}"), fmt_opt(r.area, "{:.3f}"),
+               optional_text(r.level.c, "{:.5f}"), optional_text(r.area, "{:.3f}"),
                r.coverage ? fmt::format("{:.1f}", 100 * *r.coverage) : "-",
-               fmt_opt(r.e.ecct, "{:.5f}"), fmt_opt(r.e.cct, "{:.5f}"),
+               optional_text(r.e.ecct, "{:.5f}"), optional_text(r.e.cct, "{:.5f}"),
                r.e.error ? fmt::format("{:+.3f}", 100 * *r.e.error) : "-",
                r.level.c && r.level.verified && r.e.conservative ? "yes" : "no", r.seconds);
 }

@@ -1,6 +1,11 @@
 #include "apps/cli/common.h"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <iostream>
+
+#include "lib/error.h"
 
 namespace lyapkit::cli {
 
@@ -20,6 +25,29 @@ Params load_params(const CommonOptions& options) {
   return params;
 }
 
-void print_json(const nlohmann::json& object) { std::cout << object.dump(2) << "\n"; }
+Params load_params(const CommonOptions& options, const std::optional<double>& rf_ohm,
+                   const char* command) {
+  Params params = load_params(options);
+  if (rf_ohm) {
+    if (!(*rf_ohm > 0) || !std::isfinite(*rf_ohm))
+      throw Error(
+          fmt::format("{}: --rf must be a finite number > 0 ohm, got {}", command, *rf_ohm));
+    params.Rf_ohm = *rf_ohm;
+  }
+  return params;
+}
+
+nlohmann::json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+std::string optional_text(const std::optional<double>& v, const char* spec) {
+  return v ? fmt::format(fmt::runtime(spec), *v) : std::string("none");
+}
+
+// Invalid UTF-8 (e.g. in a file name the user gave) is replaced, never an exception.
+void print_json(const nlohmann::json& object) {
+  std::cout << object.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+}
 
 }  // namespace lyapkit::cli

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,15 @@ struct CommonOptions {
 void add_common_options(CLI::App& command, CommonOptions& options);
 // Table VI defaults, then --config, then each --set in order.
 Params load_params(const CommonOptions& options);
+// load_params with a command's optional --rf OHM applied; throws Error ("COMMAND: --rf must
+// be > 0 ohm") for a non-positive value.
+Params load_params(const CommonOptions& options, const std::optional<double>& rf_ohm,
+                   const char* command);
+
+// A number or JSON null.
+nlohmann::json optional_json(const std::optional<double>& v);
+// fmt `spec` applied to v, or "none".
+std::string optional_text(const std::optional<double>& v, const char* spec);
 
 // Wall-clock seconds since construction.
 class Stopwatch {

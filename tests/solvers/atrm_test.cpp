@@ -53,6 +53,7 @@ TEST(Atrm, EveryExpansionIsConservativeAndNoWorseThanTheOneBefore) {
     ASSERT_TRUE(x.ecct);
     EXPECT_LE(*x.ecct, cct) << "N " << x.degree;
     EXPECT_TRUE(x.conservative);
+    EXPECT_FALSE(x.fell_back) << "N " << x.degree;  // the growth is real, not the guard's
     EXPECT_GE(*x.ecct, previous) << "N " << x.degree;
     EXPECT_GT(x.t_s, x.t_used);
     previous = *x.ecct;

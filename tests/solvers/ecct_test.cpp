@@ -89,8 +89,15 @@ TEST(Ecct, LevelNeverReachedGivesNoEstimate) {
                Error);
 }
 
+// SPEC §4: read as there, the model reproduces Table II's ray and trapezoid rows to within
+// about 0.5%; 0.75% leaves room for the paper's 4-digit rounding.
+constexpr double kAblmPaperTolerance = 0.0075;
+
 void expect_ablm_radical(AblmApproximation approximation, double lo, double hi) {
-  for (double rf : paper::kFaultResistancesOhm) {
+  const auto& paper_ecct =
+      approximation == AblmApproximation::kRay ? paper::kRayCct : paper::kTrapezoidCct;
+  for (size_t k = 0; k < paper::kFaultResistancesOhm.size(); ++k) {
+    const double rf = paper::kFaultResistancesOhm[k];
     const GflModel model = model_with_rf(rf);
     const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(), approximation);
     const EcctResult e = ecct(
@@ -99,6 +106,8 @@ void expect_ablm_radical(AblmApproximation approximation, double lo, double hi) 
     EXPECT_FALSE(e.conservative) << "R_f = " << rf;
     EXPECT_GT(*e.error, lo) << "R_f = " << rf;
     EXPECT_LT(*e.error, hi) << "R_f = " << rf;
+    ASSERT_TRUE(e.ecct.has_value());
+    EXPECT_NEAR(*e.ecct, paper_ecct[k], kAblmPaperTolerance * paper_ecct[k]) << "R_f = " << rf;
   }
 }
 

@@ -64,8 +64,12 @@ TEST(OmegaCr, MediumGridHasThinLosBandOnEveryNegativeLine) {
     EXPECT_GT(*l.fraction, 0.0) << l.omega;
     EXPECT_GT(l.widest_gap, 5e-4) << l.omega;
     // SPEC: about 1e-3 to 1e-2 rad wide; it widens as ω rises toward 0.
-    if (l.omega <= -2 * kPi) EXPECT_LT(l.widest_gap, 2e-2) << l.omega;
-    if (l.omega < *c.cr.practical) EXPECT_LT(*l.fraction, 0.01) << l.omega;
+    if (l.omega <= -2 * kPi) {
+      EXPECT_LT(l.widest_gap, 2e-2) << l.omega;
+    }
+    if (l.omega < *c.cr.practical) {
+      EXPECT_LT(*l.fraction, 0.01) << l.omega;
+    }
   }
   // The band is real: its centre loses synchronism, its two sides settle on neighbouring SEPs.
   const LineLos line = line_los(c.domain, -20.0);
