@@ -17,3 +17,8 @@ foreach(src ${test_sources})
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endforeach()
+
+# find_package(lyapkit) from an outside project, after installing this build.
+add_test(NAME Install.FindPackageFromAnOutsideProject
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(Install.FindPackageFromAnOutsideProject PROPERTIES LABELS install)

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Installs the build tree to a temporary prefix, builds tests/install/ against it with
+# find_package(lyapkit), runs it, and checks its CCT against the paper's 0.2235 s (0.5%).
+set -euo pipefail
+build=$1
+here=$(cd "$(dirname "$0")" && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cmake --install "$build" --prefix "$tmp/prefix" >/dev/null
+cmake -S "$here" -B "$tmp/outside" -DCMAKE_PREFIX_PATH="$tmp/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$tmp/outside" >/dev/null
+cct=$("$tmp/outside/outside")
+echo "outside project: CCT = $cct s"
+awk -v c="$cct" 'BEGIN { exit !(c > 0.2235 * 0.995 && c < 0.2235 * 1.005) }'
