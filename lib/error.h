@@ -13,6 +13,7 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Prints the failed invariant and aborts; only LYAPKIT_ASSERT calls it.
 [[noreturn]] void internal_bug(const char* expr, const char* file, int line);
 
 }  // namespace lyapkit

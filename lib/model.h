@@ -26,6 +26,7 @@ struct StageModel {
   double ucq(double delta) const;
   // Right-hand side of eq. (3): (dδ/dt, dω/dt).
   Eigen::Vector2d rhs(const Eigen::Vector2d& x) const;
+  // ∂(rhs)/∂(δ, ω) at x.
   Eigen::Matrix2d jacobian(const Eigen::Vector2d& x) const;
   // Equilibria exist iff |P_m| < P_e.
   bool has_equilibrium() const;
@@ -35,6 +36,7 @@ struct StageModel {
   std::optional<double> uep_delta() const;
 };
 
+// One stage's reduced network from params, without validation (GflModel validates).
 StageModel make_stage(const Params& params, Stage stage);
 
 // The validated model: pre/post-fault stage (identical, Z_l' = Z_l) and fault stage.

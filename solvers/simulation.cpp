@@ -133,7 +133,7 @@ SimulationResult simulate(const GflModel& model, const ResetTrigger& trigger,
   validate(o);
   const Params& params = model.params();
   const Pll pll{params.Kp, params.Ki, 2.0 * kPi * (o.limiter.f_min_hz - 50.0),
-                2.0 * kPi * (o.limiter.f_max_hz - 50.0), o.lvrt.enabled ? o.lvrt.t_measure : 0.005};
+                2.0 * kPi * (o.limiter.f_max_hz - 50.0), o.lvrt.t_measure};
   const Inputs normal = network(model.stage(Stage::kPostFault));
   const Inputs faulted = network(model.stage(Stage::kFault));
   const double id0 = params.Ic * std::cos(params.phi_I);

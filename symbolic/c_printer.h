@@ -88,6 +88,7 @@ class Cpp17Printer final : public CFamilyPrinter {
   const char* language_name() const override { return "C++17"; }
 };
 
+// The printer for a language and precision.
 std::unique_ptr<CFamilyPrinter> make_printer(CodegenLanguage language, CodegenPrecision precision);
 
 }  // namespace lyapkit
