@@ -9,15 +9,12 @@
 #include "lib/model.h"
 #include "solvers/cct.h"
 #include "solvers/critical_level.h"
+#include "tests/table_vi.h"
 
 namespace lyapkit {
 namespace {
 
-GflModel model_with_rf(double rf_ohm) {
-  Params p;
-  p.Rf_ohm = rf_ohm;
-  return GflModel(p);
-}
+using test::model_with_rf;
 
 // The paper's unsound one-expansion ATRM is 8–9 % low (Table IV); the sound default must beat
 // it while certified.

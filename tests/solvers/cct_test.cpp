@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "lib/paper_reference.h"
+#include "tests/table_vi.h"
 
 namespace lyapkit {
 namespace {
@@ -11,11 +12,7 @@ namespace {
 // The acceptance bound; SPEC says the model reproduces Table II to about 0.3%.
 constexpr double kTableTolerance = 0.005;
 
-GflModel model_with_rf(double rf) {
-  Params p;
-  p.Rf_ohm = rf;
-  return GflModel(p);
-}
+using test::model_with_rf;
 
 TEST(RealCct, MatchesTableTwoForAllFaultResistances) {
   for (size_t k = 0; k < paper::kFaultResistancesOhm.size(); ++k) {

@@ -10,6 +10,7 @@
 #include "symbolic/ablm.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
+#include "tests/table_vi.h"
 
 namespace lyapkit {
 namespace {
@@ -19,11 +20,7 @@ constexpr double kZubovErrorBound = 0.01;
 // Table III quotes four digits and our real CCT differs from Table II by up to ~0.3%.
 constexpr double kPaperTableTolerance = 0.005;
 
-GflModel model_with_rf(double rf) {
-  Params p;
-  p.Rf_ohm = rf;
-  return GflModel(p);
-}
+using test::model_with_rf;
 
 // The post-fault system does not depend on R_f: one V and c serve every fault.
 struct ZubovLevel {

@@ -8,15 +8,12 @@
 
 #include "lib/units.h"
 #include "solvers/classify.h"
+#include "tests/table_vi.h"
 
 namespace lyapkit {
 namespace {
 
-GflModel model_with_xc(double xc) {
-  Params p;
-  p.Xc = xc;
-  return GflModel(p);
-}
+using test::model_with_xc;
 
 // Distance in (δ [rad], ω / 10 [rad/s]) from x to the nearest traced boundary point.
 double distance_to_boundary(const StabilityDomain& domain, const Vec2& x) {
