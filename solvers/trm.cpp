@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "lib/error.h"
 #include "lib/units.h"
@@ -59,14 +60,124 @@ void walk_perimeter(const Box& b, double from, double to, std::vector<Vec2>& pol
     if (c > from && c < to) polygon.push_back(corners[(c - 1) % 4]);
 }
 
+using Tangents = std::array<Vec2, 2>;
+
+bool is_straight(const Tangents& m) {
+  return m[0][0] == 0 && m[0][1] == 0 && m[1][0] == 0 && m[1][1] == 0;
+}
+
+// One edge p → q of a separator: straight, or the cubic Hermite segment
+// P(s) = p + c1 s + c2 s² + c3 s³, s ∈ [0, 1], with P'(0) = m0, P'(1) = m1. Its ω-component is
+// split at its interior extrema into monotone pieces [s_k, s_k+1] (ω values y_k; the end values
+// are exactly p[1], q[1], so that the half-open rule matches the neighbouring edges).
+struct Edge {
+  Vec2 p, c1, c2, c3;
+  bool straight;
+  int pieces = 1;
+  double s[4], y[4];
+  double lo, hi;  // ω range
+
+  Edge(const Vec2& p_, const Vec2& q, const Tangents& m) : p(p_) {
+    straight = is_straight(m);
+    s[0] = 0.0;
+    y[0] = p[1];
+    if (!straight) {
+      c1 = m[0];
+      c2 = 3.0 * (q - p) - 2.0 * m[0] - m[1];
+      c3 = 2.0 * (p - q) + m[0] + m[1];
+      // ω'(s) = c1 + 2 c2 s + 3 c3 s² = 0 in (0, 1).
+      const double a = 3.0 * c3[1], b = 2.0 * c2[1], c = c1[1];
+      double roots[2];
+      int n = 0;
+      if (std::abs(a) > 1e-300) {
+        const double disc = b * b - 4 * a * c;
+        if (disc > 0) {
+          const double sq = std::sqrt(disc);
+          const double t = -0.5 * (b + std::copysign(sq, b));
+          if (t != 0) {
+            roots[n++] = t / a;
+            roots[n++] = c / t;
+          } else {
+            roots[n++] = 0.0;
+          }
+        }
+      } else if (b != 0) {
+        roots[n++] = -c / b;
+      }
+      if (n == 2 && roots[0] > roots[1]) std::swap(roots[0], roots[1]);
+      for (int k = 0; k < n; ++k)
+        if (roots[k] > 0 && roots[k] < 1 && roots[k] > s[pieces - 1]) {
+          s[pieces] = roots[k];
+          y[pieces] = omega_at(roots[k]);
+          ++pieces;
+        }
+    }
+    s[pieces] = 1.0;
+    y[pieces] = q[1];
+    lo = *std::min_element(y, y + pieces + 1);
+    hi = *std::max_element(y, y + pieces + 1);
+    q_ = q;
+  }
+
+  double omega_at(double t) const { return p[1] + t * (c1[1] + t * (c2[1] + t * c3[1])); }
+  double delta_at(double t) const { return p[0] + t * (c1[0] + t * (c2[0] + t * c3[0])); }
+  double domega_at(double t) const { return c1[1] + t * (2.0 * c2[1] + t * 3.0 * c3[1]); }
+
+  // Appends δ of every crossing with ω = omega (half-open rule on each monotone piece).
+  void cross(double omega, std::vector<double>& xs) const {
+    if (straight) {
+      if ((p[1] > omega) != (q_[1] > omega))
+        xs.push_back(p[0] + (omega - p[1]) * (q_[0] - p[0]) / (q_[1] - p[1]));
+      return;
+    }
+    for (int k = 0; k < pieces; ++k) {
+      const double ya = y[k], yb = y[k + 1];
+      if ((ya > omega) == (yb > omega)) continue;
+      // ω is monotone on [a, b]: safeguarded Newton from the linear estimate.
+      double a = s[k], b = s[k + 1];
+      const bool rising = yb > ya;
+      double t = a + (omega - ya) / (yb - ya) * (b - a);
+      for (int it = 0; it < 60; ++it) {
+        const double f = omega_at(t) - omega;
+        if (f == 0) break;
+        ((f < 0) == rising ? a : b) = t;
+        const double d = domega_at(t);
+        double next = t - f / d;
+        if (!(next > a && next < b)) next = 0.5 * (a + b);
+        if (std::abs(next - t) <= 1e-15 || b - a <= 1e-15) {
+          t = next;
+          break;
+        }
+        t = next;
+      }
+      xs.push_back(delta_at(t));
+    }
+  }
+
+ private:
+  Vec2 q_;
+};
+
+std::vector<Edge> edges_of(const std::vector<Vec2>& polygon,
+                           const std::vector<Tangents>& tangents) {
+  std::vector<Edge> edges;
+  edges.reserve(polygon.size());
+  for (size_t k = 0, n = polygon.size(); k < n; ++k)
+    edges.emplace_back(polygon[k], polygon[(k + 1) % n], tangents[k]);
+  return edges;
+}
+
 // δ where the polygon's edges cross the line ω = omega (half-open rule), unsorted.
-std::vector<double> crossings(const std::vector<Vec2>& polygon, double omega) {
+std::vector<double> crossings(const std::vector<Vec2>& polygon,
+                              const std::vector<Tangents>& tangents, double omega) {
   std::vector<double> xs;
   for (size_t k = 0, n = polygon.size(); k < n; ++k) {
     const Vec2& p = polygon[k];
     const Vec2& q = polygon[(k + 1) % n];
-    if ((p[1] > omega) != (q[1] > omega))
-      xs.push_back(p[0] + (omega - p[1]) * (q[0] - p[0]) / (q[1] - p[1]));
+    // Cheap rejection: a Hermite segment stays within its control polygon's hull.
+    const double y1 = p[1] + tangents[k][0][1] / 3.0, y2 = q[1] - tangents[k][1][1] / 3.0;
+    if (std::max({p[1], q[1], y1, y2}) < omega || std::min({p[1], q[1], y1, y2}) > omega) continue;
+    Edge(p, q, tangents[k]).cross(omega, xs);
   }
   return xs;
 }
@@ -84,17 +195,23 @@ ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep,
   ManifoldBranch branch;
   branch.uep_shift = shift;
   branch.side = side;
-  branch.points.push_back(u);
-  const Vec2 start = u + side * options.epsilon * v;
-  branch.points.push_back(start);
-
   auto reversed = [&stage](const Vec2& x) -> Vec2 { return -stage.rhs(x); };
+  auto add = [&branch, &reversed](double t, const Vec2& x) {
+    branch.points.push_back(x);
+    branch.times.push_back(t);
+    branch.velocities.push_back(reversed(x));
+  };
+  branch.points.push_back(u);
+  branch.times.push_back(std::numeric_limits<double>::quiet_NaN());
+  branch.velocities.push_back(Vec2::Zero());
+  const Vec2 start = u + side * options.epsilon * v;
+  add(0.0, start);
   auto leaves_box = [&box](double, const Vec2& x) {
     return std::min(
         {x[0] - box.delta_lo, box.delta_hi - x[0], x[1] - box.omega_lo, box.omega_hi - x[1]});
   };
-  auto observe = [&](double, const Vec2& x) {
-    branch.points.push_back(x);
+  auto observe = [&](double t, const Vec2& x) {
+    add(t, x);
     const double r2 = options.equilibrium_radius * options.equilibrium_radius;
     for (double e : equilibria)
       if (e != uep && (x[0] - e) * (x[0] - e) + x[1] * x[1] < r2) return false;
@@ -104,7 +221,7 @@ ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep,
       integrate(reversed, start, 0.0, options.t_max, options.ode, {leaves_box}, observe);
   if (end.event == 0) {
     branch.end = ManifoldBranch::End::kBox;
-    branch.points.push_back(nearest_edge_point(box, end.x));
+    add(end.t, nearest_edge_point(box, end.x));
   } else {
     branch.end =
         end.observer_stop ? ManifoldBranch::End::kEquilibrium : ManifoldBranch::End::kTimeLimit;
@@ -141,16 +258,44 @@ StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, double se
       return b.side == -1 && b.uep_shift == plus.uep_shift;
     });
     LYAPKIT_ASSERT(minus != branches_.end());
+    // The end tangents of branch segment i (points i → i + 1), zero when it is straight.
+    auto segment = [](const ManifoldBranch& b, size_t i) -> Tangents {
+      const Tangents straight{Vec2::Zero(), Vec2::Zero()};
+      if (b.times.size() != b.points.size() || b.velocities.size() != b.points.size())
+        return straight;
+      const double t0 = b.times[i], t1 = b.times[i + 1];
+      if (!std::isfinite(t0) || !std::isfinite(t1)) return straight;
+      const double h = t1 - t0;
+      return {Vec2(h * b.velocities[i]), Vec2(h * b.velocities[i + 1])};
+    };
+    const Tangents straight{Vec2::Zero(), Vec2::Zero()};
     Separator s;
-    s.polygon.assign(minus->points.rbegin(), minus->points.rend());
-    s.polygon.insert(s.polygon.end(), plus.points.begin() + 1, plus.points.end());
-    const Vec2 e_minus = nearest_edge_point(trace_box_, s.polygon.front());
-    const Vec2 e_plus = nearest_edge_point(trace_box_, s.polygon.back());
-    if (minus->end != ManifoldBranch::End::kBox) s.polygon.insert(s.polygon.begin(), e_minus);
-    if (plus.end != ManifoldBranch::End::kBox) s.polygon.push_back(e_plus);
+    const size_t size = minus->points.size() + plus.points.size() + 8;
+    s.polygon.reserve(size);
+    s.tangents.reserve(size);
+    // tangents[k] belongs to the edge leaving polygon[k]; the last one closes the polygon.
+    auto append = [&s](const Vec2& x, const Tangents& into) {
+      if (!s.polygon.empty()) s.tangents.back() = into;
+      s.polygon.push_back(x);
+      s.tangents.push_back({Vec2::Zero(), Vec2::Zero()});
+    };
+    const Vec2 e_minus = nearest_edge_point(trace_box_, minus->points.back());
+    const Vec2 e_plus = nearest_edge_point(trace_box_, plus.points.back());
+    if (minus->end != ManifoldBranch::End::kBox) append(e_minus, straight);
+    for (size_t j = minus->points.size(); j-- > 0;) {
+      Tangents into = straight;  // minus segment j → j + 1, walked backwards
+      if (j + 1 < minus->points.size()) {
+        const Tangents m = segment(*minus, j);
+        into = {Vec2(-m[1]), Vec2(-m[0])};
+      }
+      append(minus->points[j], into);
+    }
+    for (size_t i = 1; i < plus.points.size(); ++i) append(plus.points[i], segment(plus, i - 1));
+    if (plus.end != ManifoldBranch::End::kBox) append(e_plus, straight);
     walk_perimeter(trace_box_, perimeter_coordinate(trace_box_, e_plus),
                    perimeter_coordinate(trace_box_, e_minus), s.polygon);
-    const auto xs = crossings(s.polygon, 0.0);
+    s.tangents.resize(s.polygon.size(), straight);
+    const auto xs = crossings(s.polygon, s.tangents, 0.0);
     s.sep_inside = std::count_if(xs.begin(), xs.end(), [&](double x) { return x > sep_; }) % 2 == 1;
     separators_.push_back(std::move(s));
   }
@@ -159,7 +304,7 @@ StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, double se
 bool StabilityDomain::contains(const Vec2& x) const {
   if (!box_.contains(x)) return false;
   for (const auto& s : separators_) {
-    const auto xs = crossings(s.polygon, x[1]);
+    const auto xs = crossings(s.polygon, s.tangents, x[1]);
     const bool inside =
         std::count_if(xs.begin(), xs.end(), [&](double c) { return c > x[0]; }) % 2 == 1;
     if (inside != s.sep_inside) return false;
@@ -186,7 +331,7 @@ Intervals StabilityDomain::slice(double omega) const {
   if (omega < box_.omega_lo || omega > box_.omega_hi) return {};
   Intervals result = {{trace_box_.delta_lo, trace_box_.delta_hi}};
   for (const auto& s : separators_)
-    result = intersect(result, sep_side(s, crossings(s.polygon, omega)));
+    result = intersect(result, sep_side(s, crossings(s.polygon, s.tangents, omega)));
   return result;
 }
 
@@ -198,18 +343,10 @@ double StabilityDomain::area(int rows) const {
   std::vector<std::vector<std::vector<double>>> row_xs(separators_.size(),
                                                        std::vector<std::vector<double>>(rows));
   for (size_t k = 0; k < separators_.size(); ++k) {
-    const auto& poly = separators_[k].polygon;
-    for (size_t e = 0, n = poly.size(); e < n; ++e) {
-      const Vec2& p = poly[e];
-      const Vec2& q = poly[(e + 1) % n];
-      const double lo = std::min(p[1], q[1]), hi = std::max(p[1], q[1]);
-      long first = std::max(0L, static_cast<long>(std::floor((lo - box_.omega_lo) / h - 0.5)));
-      for (long i = first; i < rows && row_omega(i) < hi; ++i) {
-        const double w = row_omega(i);
-        if ((p[1] > w) != (q[1] > w))
-          row_xs[k][static_cast<size_t>(i)].push_back(p[0] +
-                                                      (w - p[1]) * (q[0] - p[0]) / (q[1] - p[1]));
-      }
+    for (const Edge& edge : edges_of(separators_[k].polygon, separators_[k].tangents)) {
+      long first = std::max(0L, static_cast<long>(std::floor((edge.lo - box_.omega_lo) / h - 0.5)));
+      for (long i = first; i < rows && row_omega(i) < edge.hi; ++i)
+        edge.cross(row_omega(i), row_xs[k][static_cast<size_t>(i)]);
     }
   }
   double area = 0.0;

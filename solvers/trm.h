@@ -3,6 +3,7 @@
 // the reversed system (4) from each UEP along its stable eigenvector.
 #pragma once
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,7 +37,9 @@ struct TrmOptions {
   double epsilon = 1e-7;                  // start offset from the UEP along the stable eigenvector
   double t_max = 100.0;                   // s of reversed time per branch
   double equilibrium_radius = 1e-3;  // a branch ending this close to an equilibrium stops there
-  OdeOptions ode{1e-10, 1e-12, 1e-3, 1e-4, 1e-12};  // max_step bounds the polyline's chord error
+  // Each traced step is interpolated by the cubic Hermite polynomial through its end points and
+  // their velocities; max_step bounds that interpolant's error.
+  OdeOptions ode{1e-10, 1e-12, 4e-3, 1e-4, 1e-12};
 };
 
 // One branch of a UEP's stable manifold, ordered from the UEP outward (reversed time).
@@ -44,6 +47,12 @@ struct ManifoldBranch {
   int uep_shift = 0;  // the UEP is δ_u + 2π·uep_shift
   int side = 1;       // +1 / −1 along the stable eigenvector
   std::vector<Vec2> points;
+  // Optional, parallel to `points`: the reversed time (s) of each point and dx/dt of the
+  // reversed system there; NaN time for the UEP. A segment between two points with finite
+  // times is the cubic Hermite interpolant of the trajectory; others are straight. Left empty,
+  // the branch is a polyline.
+  std::vector<double> times;
+  std::vector<Vec2> velocities;
   enum class End { kBox, kEquilibrium, kTimeLimit } end = End::kBox;
 };
 const char* branch_end_name(ManifoldBranch::End end);
@@ -73,8 +82,11 @@ class StabilityDomain {
 
  private:
   // A traced UEP manifold closed along the box edge into a simple polygon.
+  // Edge k runs from polygon[k] to polygon[k + 1] (cyclically): the cubic Hermite segment
+  // with end tangents tangents[k] (d/ds over s ∈ [0, 1]), straight when both are zero.
   struct Separator {
     std::vector<Vec2> polygon;
+    std::vector<std::array<Vec2, 2>> tangents;
     bool sep_inside;
   };
   // The SEP's side of one separator on a line, from its crossings there.
