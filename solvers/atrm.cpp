@@ -206,12 +206,14 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
     };
     finish(x.t_used);
     // Monotone guard: an expansion never ends worse than its start (t = 0 is the previous
-    // expansion's V, padded), so a later region that fails the full check or estimates a
-    // shorter CCT falls back to t = 0.
+    // expansion's V, padded), so a later region that fails the full check, or estimates a
+    // shorter CCT (a smaller region when no CCT is estimated), falls back to t = 0.
     if (e > 0 && x.t_used > 0) {
       const AtrmExpansion& prev = result.expansions.back();
-      const bool worse =
-          (prev.certified && !x.certified) || (prev.ecct && (!x.ecct || *x.ecct < *prev.ecct));
+      const bool shrank = options.estimate_cct
+                              ? prev.ecct && (!x.ecct || *x.ecct < *prev.ecct)
+                              : x.area < prev.area;
+      const bool worse = (prev.certified && !x.certified) || shrank;
       if (worse) {
         finish(0.0);
         x.fell_back = true;
