@@ -210,9 +210,8 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
     // shorter CCT (a smaller region when no CCT is estimated), falls back to t = 0.
     if (e > 0 && x.t_used > 0) {
       const AtrmExpansion& prev = result.expansions.back();
-      const bool shrank = options.estimate_cct
-                              ? prev.ecct && (!x.ecct || *x.ecct < *prev.ecct)
-                              : x.area < prev.area;
+      const bool shrank = options.estimate_cct ? prev.ecct && (!x.ecct || *x.ecct < *prev.ecct)
+                                               : x.area < prev.area;
       const bool worse = (prev.certified && !x.certified) || shrank;
       if (worse) {
         finish(0.0);

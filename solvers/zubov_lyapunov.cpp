@@ -17,6 +17,7 @@ ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOpt
   ZubovOptions zo;
   zo.degree = options.degree;
   zo.q = options.phi;
+  zo.phi_higher = options.phi_higher;
   zo.arithmetic = options.arithmetic;
   zo.form = options.form;
   const TaylorSystem system = taylor_gfl(post, model.sep_delta(), {options.degree - 1});

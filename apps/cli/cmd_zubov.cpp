@@ -32,6 +32,7 @@ struct ZubovCommand {
   int rays = 720;
   bool progress = false;
   bool tune_phi = false;
+  std::string phi_terms;
 };
 
 struct Row {
@@ -58,6 +59,7 @@ Row run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<dou
   ZubovLyapunovOptions bo;
   bo.degree = degree;
   bo.phi = phi;
+  bo.phi_higher = parse_phi_terms(cmd.phi_terms);
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   bo.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
   bo.rays = cmd.rays;
@@ -79,6 +81,7 @@ Row run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<dou
 nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd) {
   nlohmann::json j = {{"degree", r.degree},
                       {"phi", r.phi},
+                      {"phi_terms", cmd.phi_terms},
                       {"form", cmd.form},
                       {"arithmetic", cmd.use_double ? "double" : "exact"},
                       {"c", optional_json(r.level.c)},
@@ -134,6 +137,8 @@ void run(const ZubovCommand& cmd) {
       throw Error(fmt::format("zubov: --degree must be {}..{}, got {}", kMinZubovDegree,
                               kMaxZubovDegree, m));
 
+  if (cmd.tune_phi && !cmd.phi_terms.empty())
+    throw Error("zubov: --tune-phi tunes the quadratic phi only; drop --phi-terms");
   std::array<double, 3> phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
   std::optional<PhiTuningResult> tuned;
   if (cmd.tune_phi) {
@@ -240,6 +245,8 @@ void register_zubov(CLI::App& app) {
   command->add_option("--rays", cmd->rays, "Rays of the critical-level search")
       ->capture_default_str();
   command->add_flag("--progress", cmd->progress, "Progress lines on stderr also with --json");
+  command->add_option("--phi-terms", cmd->phi_terms,
+                      "Further phi terms c x1^i x2^j (i + j >= 3), as i,j,c;i,j,c;...");
   command->add_flag("--tune-phi", cmd->tune_phi,
                     "Search q1, q2 (q0 = 1, from --phi) for the largest verified region; print it");
   command->callback([cmd] { run(*cmd); });

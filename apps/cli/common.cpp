@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include "lib/error.h"
 
@@ -35,6 +36,23 @@ Params load_params(const CommonOptions& options, const std::optional<double>& rf
     params.Rf_ohm = *rf_ohm;
   }
   return params;
+}
+
+std::vector<Polynomial2::Term> parse_phi_terms(const std::string& text) {
+  std::vector<Polynomial2::Term> terms;
+  std::istringstream list(text);
+  for (std::string item; std::getline(list, item, ';');) {
+    std::istringstream in(item);
+    Polynomial2::Term t{};
+    char c1 = 0, c2 = 0;
+    in >> t.i >> c1 >> t.j >> c2 >> t.value;
+    if (in.fail() || !(in >> std::ws).eof() || c1 != ',' || c2 != ',' || t.i < 0 || t.j < 0 ||
+        !std::isfinite(t.value))
+      throw Error(
+          fmt::format("--phi-terms: expected i,j,c;i,j,c;... with integer powers, got '{}'", item));
+    terms.push_back(t);
+  }
+  return terms;
 }
 
 nlohmann::json optional_json(const std::optional<double>& v) {

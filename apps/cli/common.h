@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "lib/model.h"
+#include "lib/polynomial.h"
 
 namespace lyapkit::cli {
 
@@ -27,6 +28,10 @@ Params load_params(const CommonOptions& options);
 // be > 0 ohm") for a non-positive value.
 Params load_params(const CommonOptions& options, const std::optional<double>& rf_ohm,
                    const char* command);
+
+// Parses --phi-terms "i,j,c;i,j,c;..." (further φ terms c·x1^i x2^j); throws Error naming the
+// option for anything else.
+std::vector<Polynomial2::Term> parse_phi_terms(const std::string& text);
 
 // A number or JSON null.
 nlohmann::json optional_json(const std::optional<double>& v);

@@ -69,6 +69,15 @@ TEST(CliZubov, TunePhiTurnsAPoorPhiIntoAGoodConservativeOne) {
   EXPECT_LT(tuned["coverage"].get<double>(), 1.0);  // inside the exact domain, never all of it
 }
 
+TEST(CliZubov, HigherPhiTermsChangeTheFunctionAndStayConservative) {
+  const json plain = run_json("zubov --degree 16 --double --rf 1 --json");
+  const json more =
+      run_json("zubov --degree 16 --double --phi-terms '4,0,0.1;0,4,0.0001' --rf 1 --json");
+  EXPECT_EQ(more["phi_terms"], "4,0,0.1;0,4,0.0001");
+  EXPECT_NE(more["c"].get<double>(), plain["c"].get<double>());
+  EXPECT_TRUE(more["conservative"].get<bool>());
+}
+
 TEST(CliAblm, EnergyFunctionShowsItsNegativeDampingViolation) {
   const json j = run_json("ablm --approx none --rf 1 --json");
   EXPECT_FALSE(j["conservative"].get<bool>());
@@ -79,10 +88,17 @@ TEST(CliAblm, EnergyFunctionShowsItsNegativeDampingViolation) {
 
 TEST(CliZubov, BadInputExitsNonZeroNamingIt) {
   const std::pair<const char*, const char*> cases[] = {
-      {"zubov --degree 50", "--degree"}, {"zubov --phi 1,0", "--phi"},
-      {"zubov --phi 1,3,1", "phi"},      {"zubov --form x", "--form"},
-      {"zubov --rf -1", "--rf"},         {"zubov --degrees 8:4", "--degrees"},
-      {"ablm --approx foo", "--approx"}, {"ablm --rf 0", "--rf"},
+      {"zubov --degree 50", "--degree"},
+      {"zubov --phi 1,0", "--phi"},
+      {"zubov --phi 1,3,1", "phi"},
+      {"zubov --phi-terms 4,0", "--phi-terms"},
+      {"zubov --phi-terms 1,0,2", "phi term"},
+      {"zubov --tune-phi --phi-terms 4,0,0.1", "--phi-terms"},
+      {"zubov --form x", "--form"},
+      {"zubov --rf -1", "--rf"},
+      {"zubov --degrees 8:4", "--degrees"},
+      {"ablm --approx foo", "--approx"},
+      {"ablm --rf 0", "--rf"},
   };
   for (const auto& [args, name] : cases) {
     const RunResult r = run_lyapkit(args);
