@@ -4,10 +4,10 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "lib/error.h"
+#include "lib/stopwatch.h"
 #include "lib/units.h"
 #include "solvers/cct.h"
 #include "symbolic/atrm.h"
@@ -15,10 +15,6 @@
 
 namespace lyapkit {
 namespace {
-
-double now_seconds() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 Eigen::Matrix2d gram(const Polynomial2& V) {
   Eigen::Matrix2d P;
@@ -136,7 +132,7 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
   int start_changes = 0;  // paper mode: sign changes of V̇ on {V_t = k0} at the very start
   Polynomial2 V_start = result.V0;
   for (size_t e = 0; e < options.degrees.size(); ++e) {
-    const double t0 = now_seconds();
+    const Stopwatch clock;
     const int N = options.degrees[e];
     AtrmExpansion x;
     x.degree = N;
@@ -248,7 +244,7 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
       }
     }
     V_start = x.V;
-    x.seconds = now_seconds() - t0;
+    x.seconds = clock.seconds();
     result.expansions.push_back(std::move(x));
   }
   const AtrmExpansion& last = result.expansions.back();

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -11,6 +10,7 @@
 
 #include "lib/model.h"
 #include "lib/polynomial.h"
+#include "lib/stopwatch.h"
 
 namespace lyapkit::cli {
 
@@ -37,17 +37,6 @@ std::vector<Polynomial2::Term> parse_phi_terms(const std::string& text);
 nlohmann::json optional_json(const std::optional<double>& v);
 // fmt `spec` applied to v, or "none".
 std::string optional_text(const std::optional<double>& v, const char* spec);
-
-// Wall-clock seconds since construction.
-class Stopwatch {
- public:
-  double seconds() const {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
 
 // Prints one JSON object on stdout.
 void print_json(const nlohmann::json& object);
