@@ -7,7 +7,7 @@
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <cmath>
 #include <complex>
-#include <fstream>
+#include <limits>
 
 #include "lib/error.h"
 
@@ -34,6 +34,68 @@ ResetMode parse_reset_mode(const std::string& text) {
 
 namespace {
 
+// ω = 2π(f − 50), rad/s.
+double omega_of_hz(double f_hz) { return 2.0 * kPi * (f_hz - 50.0); }
+
+// Throws "simulate: FIELD must be RULE, got VALUE" unless `value` is finite and `ok`.
+void require(bool ok, double value, const char* field, const std::string& rule) {
+  if (!ok || !std::isfinite(value))
+    throw Error(fmt::format("simulate: {} must be {}, got {}", field, rule, value));
+}
+
+}  // namespace
+
+void SimulationOptions::validate() const {
+  require(fault_start >= 0, fault_start, "fault_start", "a finite number >= 0 s");
+  require(fault_duration > 0, fault_duration, "fault_duration", "a finite number > 0 s");
+  require(settle.window > 0, settle.window, "settle.window", "a finite number > 0 s");
+  require(settle.omega_tol > 0, settle.omega_tol, "settle.omega_tol", "a finite number > 0 rad/s");
+  require(settle.delta_tol > 0, settle.delta_tol, "settle.delta_tol", "a finite number > 0 rad");
+  const double t_clear = fault_start + fault_duration;
+  require(t_end <= kMaxSimulationTime, t_end, "t_end",
+          fmt::format("a finite number <= {} s", kMaxSimulationTime));
+  require(t_end >= t_clear + settle.window, t_end, "t_end",
+          fmt::format("at least settle.window = {} s after the clearing instant {} s",
+                      settle.window, t_clear));
+  require(dt >= kMinSimulationStep && dt <= kMaxSimulationStep, dt, "dt",
+          fmt::format("a finite number in [{}, {}] s", kMinSimulationStep, kMaxSimulationStep));
+  const double steps = t_end / dt;
+  if (steps > kMaxSimulationSteps)
+    throw Error(
+        fmt::format("simulate: t_end / dt = {:.3g} steps exceeds the work budget of {:.0e} steps "
+                    "(raise dt or shorten t_end)",
+                    steps, kMaxSimulationSteps));
+  require(trace_interval >= dt && trace_interval <= t_end, trace_interval, "trace_interval",
+          fmt::format("a finite number in [dt, t_end] = [{}, {}] s", dt, t_end));
+
+  require(limiter.f_max_hz > 50.0, limiter.f_max_hz, "limiter.f_max_hz", "a finite number > 50 Hz");
+  require(limiter.f_min_hz >= 0.0 && limiter.f_min_hz < 50.0, limiter.f_min_hz, "limiter.f_min_hz",
+          "a finite number in [0, 50) Hz");
+  const double w_reach = omega_of_hz(kMaxResetFrequencyHz);
+  const double w_max = limiter.enabled ? omega_of_hz(limiter.f_max_hz) : w_reach;
+  const double w_min = limiter.enabled ? omega_of_hz(limiter.f_min_hz) : -w_reach;
+  const std::string target_rule =
+      fmt::format("a finite number in [{:.4g}, {:.4g}] rad/s ({}, {} Hz{})", w_min, w_max,
+                  50.0 + w_min / (2.0 * kPi), 50.0 + w_max / (2.0 * kPi),
+                  limiter.enabled ? ": the frequency limiter" : "");
+  require(reset.omega_cr >= w_min && reset.omega_cr <= w_max, reset.omega_cr, "reset.omega_cr",
+          target_rule);
+  require(reset.omega_after_delta >= w_min && reset.omega_after_delta <= w_max,
+          reset.omega_after_delta, "reset.omega_after_delta", target_rule);
+
+  require(lvrt.u_threshold > 0 && lvrt.u_threshold <= 2.0, lvrt.u_threshold, "lvrt.u_threshold",
+          "a finite number in (0, 2] p.u.");
+  require(lvrt.k_q >= 0, lvrt.k_q, "lvrt.k_q", "a finite number >= 0 p.u. per p.u. of dip");
+  require(lvrt.i_max > 0 && lvrt.i_max <= 10.0, lvrt.i_max, "lvrt.i_max",
+          "a finite number in (0, 10] p.u.");
+  require(lvrt.id_ramp > 0, lvrt.id_ramp, "lvrt.id_ramp", "a finite number > 0 p.u./s");
+  require(lvrt.t_measure >= kMinFilterSteps * dt, lvrt.t_measure, "lvrt.t_measure",
+          fmt::format("a finite number >= {} time steps = {} s", kMinFilterSteps,
+                      kMinFilterSteps * dt));
+}
+
+namespace {
+
 using Complex = std::complex<double>;
 using State = Eigen::Vector3d;  // (δ rad, x_I rad/s, U_m p.u.)
 
@@ -53,7 +115,7 @@ Inputs network(const StageModel& s) {
 }
 
 struct Pll {
-  double kp, ki, omega_min, omega_max, t_measure;
+  double kp, ki, omega_min, omega_max, t_measure;  // limits ∓∞ when the limiter is off
 };
 
 struct Point {
@@ -93,186 +155,215 @@ State rk4(const State& y, double h, const Inputs& in, const Pll& pll) {
   return {x[0], x[1], x[2]};
 }
 
-void validate(const SimulationOptions& o) {
-  auto need = [](bool ok, const std::string& what) {
-    if (!ok) throw Error("simulate: " + what);
-  };
-  need(o.fault_start >= 0, fmt::format("--fault-start must be >= 0 s, got {}", o.fault_start));
-  need(o.fault_duration > 0,
-       fmt::format("--fault-duration must be > 0 s, got {}", o.fault_duration));
-  need(o.t_end <= 600.0, fmt::format("--t-end must be <= 600 s, got {}", o.t_end));
-  need(o.t_end > o.fault_start + o.fault_duration,
-       fmt::format("--t-end must be after the clearing instant {} s, got {}",
-                   o.fault_start + o.fault_duration, o.t_end));
-  need(o.dt > 0 && o.dt <= 1e-3, fmt::format("time step must be in (0, 1e-3] s, got {}", o.dt));
-  need(o.trace_interval > 0, "trace interval must be > 0 s");
-  need(o.limiter.f_max_hz > 50.0 && o.limiter.f_min_hz < 50.0,
-       fmt::format("frequency limits must satisfy f_min < 50 Hz < f_max, got {} and {}",
-                   o.limiter.f_min_hz, o.limiter.f_max_hz));
-  const double w_max = 2.0 * kPi * (o.limiter.f_max_hz - 50.0);
-  const double w_min = 2.0 * kPi * (o.limiter.f_min_hz - 50.0);
-  need(o.reset.omega_cr >= w_min && o.reset.omega_cr <= w_max,
-       fmt::format("--omega-reset {} rad/s is outside the frequency limiter", o.reset.omega_cr));
-  need(o.reset.omega_after_delta >= w_min && o.reset.omega_after_delta <= w_max,
-       "omega&delta reset target is outside the frequency limiter");
-  if (o.lvrt.enabled) {
-    need(o.lvrt.u_threshold > 0, "LVRT threshold must be > 0 p.u.");
-    need(o.lvrt.k_q >= 0, fmt::format("--lvrt-k must be >= 0, got {}", o.lvrt.k_q));
-    need(o.lvrt.i_max > 0, fmt::format("--lvrt-imax must be > 0 p.u., got {}", o.lvrt.i_max));
-    need(o.lvrt.id_ramp > 0, fmt::format("--lvrt-ramp must be > 0 p.u./s, got {}", o.lvrt.id_ramp));
-    need(o.lvrt.t_measure >= 10 * o.dt,
-         fmt::format("LVRT measurement time constant must be >= 10 time steps, got {} s",
-                     o.lvrt.t_measure));
+// One run of simulate(), step by step: the state, the LVRT and decision flags, the settle
+// window and the result being filled.
+class Simulator {
+ public:
+  Simulator(const GflModel& model, const ResetTrigger& trigger, const SimulationOptions& o)
+      : trigger_(trigger), o_(o), sep_(model.sep_delta()) {
+    const Params& params = model.params();
+    const double inf = std::numeric_limits<double>::infinity();
+    pll_ = {params.Kp, params.Ki, o.limiter.enabled ? omega_of_hz(o.limiter.f_min_hz) : -inf,
+            o.limiter.enabled ? omega_of_hz(o.limiter.f_max_hz) : inf, o.lvrt.t_measure};
+    normal_ = network(model.stage(Stage::kPostFault));
+    faulted_ = network(model.stage(Stage::kFault));
+    id0_ = params.Ic * std::cos(params.phi_I);
+    iq0_ = -params.Ic * std::sin(params.phi_I);  // voltage-supporting sign
+    t_fault_ = o.fault_start;
+    t_clear_ = o.fault_start + o.fault_duration;
   }
-}
+
+  SimulationResult run() {
+    start_in_steady_state();
+    while (true) {
+      const bool fault_on = t_ >= t_fault_ - kEps && t_ < t_clear_ - kEps;
+      Inputs in = fault_on ? faulted_ : normal_;
+      double id = 0, iq = 0;
+      currents(&id, &iq);
+      in.i_pll = Complex(id, -iq);
+      const bool cleared = t_ >= t_clear_ - kEps;
+      if (cleared && !slip_reference_) slip_reference_ = sep_index(y_[0]);
+      const bool deciding = cleared && !decided_ && !lvrt_active_;
+      const bool reset_now = deciding && decide(in);
+      const bool event =
+          deciding || std::abs(t_ - t_fault_) < kEps || std::abs(t_ - t_clear_) < kEps;
+      const bool last = t_ >= o_.t_end - kEps;
+      observe(in, fault_on, event, reset_now, id, iq, last);
+      if (last) break;
+      advance(in, id);
+    }
+    conclude();
+    return std::move(r_);
+  }
+
+ private:
+  static constexpr double kEps = 1e-9;  // s, instants closer than this are the same
+
+  int sep_index(double delta) const {
+    return static_cast<int>(std::lround((delta - sep_) / (2.0 * kPi)));
+  }
+
+  // Pre-fault steady state: the SEP, U_cq = 0 so x_I = 0; the voltage filter settled.
+  void start_in_steady_state() {
+    Inputs in = normal_;
+    in.i_pll = Complex(id0_, -iq0_);
+    y_ = State(sep_, 0.0, 0.0);
+    y_[2] = std::abs(evaluate(y_, in, pll_).uc);
+    r_.pre_fault_uc = y_[2];
+    r_.level = trigger_.region.c;
+    i_d_ = id0_;
+  }
+
+  // Converter current for the coming step (LVRT rule, SPEC §5).
+  void currents(double* id, double* iq) const {
+    if (o_.lvrt.enabled && lvrt_active_) {
+      const LvrtOptions& l = o_.lvrt;
+      *iq = std::clamp(l.k_q * (l.u_threshold - y_[2]) + iq0_, -l.i_max, l.i_max);
+      *id = std::min(i_d_, std::sqrt(std::max(0.0, l.i_max * l.i_max - *iq * *iq)));
+    } else {
+      *iq = iq0_;
+      *id = i_d_;
+    }
+  }
+
+  // The decision (Fig. 6) at the first instant at/after clearing with LVRT inactive; fires
+  // the reset (Fig. 5) when the state is outside the region. Returns whether it fired.
+  bool decide(const Inputs& in) {
+    decided_ = true;
+    const Point p = evaluate(y_, in, pll_);
+    r_.t_exit = t_;
+    r_.state_at_exit = {y_[0], p.omega};
+    r_.v_at_exit = trigger_.value(y_[0], p.omega);
+    if (!std::isfinite(r_.v_at_exit))
+      throw Error(fmt::format("simulate: V at the decision instant t = {} s is not finite", t_));
+    r_.judged_unstable = trigger_.fires(y_[0], p.omega);
+    if (!r_.judged_unstable || o_.reset.mode == ResetMode::kNone) return false;
+    // The integrator is set to ω_target − K_p U_cq; the ω&δ reset also holds the angle so
+    // that δ restarts from 0 (the grid reference, constant here).
+    double target = o_.reset.omega_cr;
+    if (o_.reset.mode == ResetMode::kOmegaDelta) {
+      y_[0] = 0.0;
+      target = o_.reset.omega_after_delta;
+    }
+    y_[1] = target - pll_.kp * evaluate(y_, in, pll_).ucq;
+    r_.reset_fired = true;
+    r_.reset_time = t_;
+    r_.state_after_reset = {y_[0], evaluate(y_, in, pll_).omega};
+    slip_reference_ = sep_index(y_[0]);
+    r_.slips_from_reset = true;
+    return true;
+  }
+
+  // The limiter flag, the settle window over the last settle.window s, and the trace row.
+  void observe(const Inputs& in, bool fault_on, bool event, bool reset_now, double id, double iq,
+               bool last) {
+    const Point p = evaluate(y_, in, pll_);
+    if (decided_ && p.omega_raw != p.omega) r_.limiter_reached = true;
+    if (t_ >= o_.t_end - o_.settle.window - kEps) {
+      if (!in_window_) delta_lo_ = delta_hi_ = y_[0];
+      in_window_ = true;
+      delta_lo_ = std::min(delta_lo_, y_[0]);
+      delta_hi_ = std::max(delta_hi_, y_[0]);
+      if (std::abs(p.omega) >= o_.settle.omega_tol || delta_hi_ - delta_lo_ >= o_.settle.delta_tol)
+        window_ok_ = false;
+    }
+    if (event || last || t_ >= next_row_ - kEps) {
+      r_.trace.push_back({t_, std::abs(p.uc), y_[0], p.omega, pll_frequency_hz(p.omega), reset_now,
+                          lvrt_active_, fault_on, id, iq});
+      while (next_row_ <= t_ + kEps) next_row_ += o_.trace_interval;
+    }
+  }
+
+  // One RK4 step to the next step boundary (fault instants are boundaries), then the LVRT
+  // entry/exit on the filtered voltage and the d-axis ramp.
+  void advance(const Inputs& in, double id) {
+    double boundary = o_.t_end;
+    if (t_ < t_fault_ - kEps)
+      boundary = t_fault_;
+    else if (t_ < t_clear_ - kEps)
+      boundary = t_clear_;
+    const double h = std::min(o_.dt, boundary - t_);
+    y_ = rk4(y_, h, in, pll_);
+    if (!y_.allFinite())
+      throw Error(fmt::format("simulate: the state became non-finite at t = {} s", t_));
+    t_ = (boundary - (t_ + h) < kEps) ? boundary : t_ + h;
+    if (!o_.lvrt.enabled) return;
+    i_d_ = std::min(id0_, id + o_.lvrt.id_ramp * h);  // drops with the limit, rises on the ramp
+    const bool was = lvrt_active_;
+    if (!lvrt_active_ && y_[2] < o_.lvrt.u_threshold)
+      lvrt_active_ = true;
+    else if (lvrt_active_ && y_[2] >= o_.lvrt.u_threshold)
+      lvrt_active_ = false;
+    if (was != lvrt_active_ && !r_.trace.empty()) next_row_ = t_;  // a row at entry and exit
+  }
+
+  // The verdict: synchronised (on which SEP, after how many slips) or not, and its text.
+  void conclude() {
+    r_.final_state = {y_[0], r_.trace.back().omega};
+    const int k_end = sep_index(y_[0]);
+    r_.slips = std::abs(k_end - slip_reference_.value_or(0));
+    r_.final_offset = shifted_delta(y_[0], sep_);
+    r_.lvrt_at_end = lvrt_active_;
+    r_.decided = decided_;
+    r_.synchronized = window_ok_;
+    const std::string since = r_.slips_from_reset ? "the reset" : "clearing";
+    const std::string slipped =
+        fmt::format("{} pole slip{} after {}", r_.slips, r_.slips == 1 ? "" : "s", since);
+    if (r_.synchronized) {
+      r_.settled_sep_k = k_end;
+      const int turns = std::abs(k_end);
+      r_.outcome = k_end == 0 ? "synchronised on the original SEP delta_s"
+                              : fmt::format(
+                                    "synchronised on delta_s {:+d}*2pi, {} pole slip{} "
+                                    "from the original SEP",
+                                    k_end, turns, turns == 1 ? "" : "s");
+      if (k_end != 0 || r_.slips != 0) r_.outcome += fmt::format(" ({})", slipped);
+      if (lvrt_active_)
+        r_.outcome +=
+            fmt::format(" (LVRT still active; equilibrium offset {:+.1e} rad)", r_.final_offset);
+    } else if (r_.limiter_reached) {
+      r_.outcome = fmt::format(
+          "loss of synchronism: PLL frequency runs to the limiter, {} by t_end", slipped);
+    } else if (std::abs(r_.final_state[1]) > o_.settle.omega_tol) {
+      r_.outcome = fmt::format("loss of synchronism: delta keeps slipping, {} by t_end", slipped);
+    } else {
+      r_.outcome = "not settled by t_end (treated as not synchronised)";
+    }
+    if (!decided_) r_.outcome += "; no reset decision: LVRT never exited after clearing";
+  }
+
+  const ResetTrigger& trigger_;
+  const SimulationOptions& o_;
+  const double sep_;
+  Pll pll_{};
+  Inputs normal_, faulted_;
+  double id0_ = 0, iq0_ = 0, t_fault_ = 0, t_clear_ = 0;
+
+  State y_ = State::Zero();
+  double t_ = 0, next_row_ = 0;
+  double i_d_ = 0;  // ramp state of the active current
+  bool lvrt_active_ = false, decided_ = false;
+  std::optional<int> slip_reference_;  // k(δ) at clearing, replaced by k(δ) after the reset
+  bool window_ok_ = true, in_window_ = false;
+  double delta_lo_ = 0, delta_hi_ = 0;
+  SimulationResult r_;
+};
 
 }  // namespace
 
 SimulationResult simulate(const GflModel& model, const ResetTrigger& trigger,
-                          const SimulationOptions& o) {
-  validate(o);
-  const Params& params = model.params();
-  const Pll pll{params.Kp, params.Ki, 2.0 * kPi * (o.limiter.f_min_hz - 50.0),
-                2.0 * kPi * (o.limiter.f_max_hz - 50.0), o.lvrt.t_measure};
-  const Inputs normal = network(model.stage(Stage::kPostFault));
-  const Inputs faulted = network(model.stage(Stage::kFault));
-  const double id0 = params.Ic * std::cos(params.phi_I);
-  const double iq0 = -params.Ic * std::sin(params.phi_I);  // voltage-supporting sign
-  const double t_fault = o.fault_start, t_clear = o.fault_start + o.fault_duration;
-  const double eps = 1e-9;
-
-  SimulationResult r;
-  r.level = trigger.region.c;
-  // Pre-fault steady state: the SEP, U_cq = 0 so x_I = 0.
-  Inputs in = normal;
-  in.i_pll = Complex(id0, -iq0);
-  State y(model.sep_delta(), 0.0, 0.0);
-  y[2] = std::abs(evaluate(y, in, pll).uc);
-  r.pre_fault_uc = y[2];
-  double i_d = id0;  // ramp state of the active current
-  bool lvrt_active = false, decided = false;
-  double t = 0, next_row = 0;
-  bool window_ok = true, in_window = false;
-  double delta_lo = 0, delta_hi = 0;
-
-  // Converter current for the coming step (LVRT rule, SPEC §5); updates the ramp state.
-  auto currents = [&](const State& s, double* id, double* iq) {
-    if (o.lvrt.enabled && lvrt_active) {
-      *iq = std::clamp(o.lvrt.k_q * (o.lvrt.u_threshold - s[2]) + iq0, -o.lvrt.i_max, o.lvrt.i_max);
-      *id = std::min(i_d, std::sqrt(std::max(0.0, o.lvrt.i_max * o.lvrt.i_max - *iq * *iq)));
-    } else {
-      *iq = iq0;
-      *id = i_d;
-    }
-  };
-
-  while (true) {
-    const bool fault_on = t >= t_fault - eps && t < t_clear - eps;
-    in = fault_on ? faulted : normal;
-    double id = 0, iq = 0;
-    currents(y, &id, &iq);
-    in.i_pll = Complex(id, -iq);
-    bool event = std::abs(t - t_fault) < eps || std::abs(t - t_clear) < eps;
-    bool reset_now = false;
-
-    // The decision (Fig. 6): at the first instant at/after clearing with LVRT inactive.
-    if (!decided && t >= t_clear - eps && !lvrt_active) {
-      decided = true;
-      event = true;
-      const Point p = evaluate(y, in, pll);
-      r.t_exit = t;
-      r.state_at_exit = {y[0], p.omega};
-      r.v_at_exit = trigger.value(y[0], p.omega);
-      r.judged_unstable = trigger.fires(y[0], p.omega);
-      if (r.judged_unstable && o.reset.mode != ResetMode::kNone) {
-        // Fig. 5: the integrator is set to ω_target − K_p U_cq; the ω&δ reset also holds the
-        // angle so that δ restarts from 0 (the grid reference, constant here).
-        double target = o.reset.omega_cr;
-        if (o.reset.mode == ResetMode::kOmegaDelta) {
-          y[0] = 0.0;
-          target = o.reset.omega_after_delta;
-        }
-        y[1] = target - pll.kp * evaluate(y, in, pll).ucq;
-        r.reset_fired = true;
-        r.reset_time = t;
-        reset_now = true;
-        r.state_after_reset = {y[0], evaluate(y, in, pll).omega};
-      }
-    }
-
-    const Point p = evaluate(y, in, pll);
-    if (decided && p.omega_raw != p.omega) r.limiter_reached = true;
-    if (t >= o.t_end - o.settle.window - eps) {
-      if (!in_window) delta_lo = delta_hi = y[0];
-      in_window = true;
-      delta_lo = std::min(delta_lo, y[0]);
-      delta_hi = std::max(delta_hi, y[0]);
-      if (std::abs(p.omega) >= o.settle.omega_tol || delta_hi - delta_lo >= o.settle.delta_tol)
-        window_ok = false;
-    }
-    const bool last = t >= o.t_end - eps;
-    if (event || reset_now || last || t >= next_row - eps) {
-      r.trace.push_back({t, std::abs(p.uc), y[0], p.omega, pll_frequency_hz(p.omega), reset_now,
-                         lvrt_active, fault_on, id, iq});
-      while (next_row <= t + eps) next_row += o.trace_interval;
-    }
-    if (last) break;
-
-    double boundary = o.t_end;
-    if (t < t_fault - eps)
-      boundary = t_fault;
-    else if (t < t_clear - eps)
-      boundary = t_clear;
-    const double h = std::min(o.dt, boundary - t);
-    y = rk4(y, h, in, pll);
-    if (!y.allFinite())
-      throw Error(fmt::format("simulate: the state became non-finite at t = {} s", t));
-    t = (boundary - (t + h) < eps) ? boundary : t + h;
-    if (o.lvrt.enabled) {
-      i_d = std::min(id0, id + o.lvrt.id_ramp * h);  // drops with the limit, rises on the ramp
-      const bool was = lvrt_active;
-      if (!lvrt_active && y[2] < o.lvrt.u_threshold)
-        lvrt_active = true;
-      else if (lvrt_active && y[2] >= o.lvrt.u_threshold)
-        lvrt_active = false;
-      if (was != lvrt_active && !r.trace.empty()) next_row = t;  // a row at entry and exit
-    }
-  }
-
-  r.final_state = {y[0], r.trace.back().omega};
-  r.slips = static_cast<int>(std::lround((y[0] - model.sep_delta()) / (2.0 * kPi)));
-  r.final_offset = shifted_delta(y[0], model.sep_delta());
-  r.lvrt_at_end = lvrt_active;
-  r.decided = decided;
-  r.synchronized = window_ok;
-  if (r.synchronized) {
-    r.outcome = r.slips == 0 ? "synchronised on delta_s"
-                             : fmt::format("synchronised on delta_s {:+d}*2pi", r.slips);
-    if (lvrt_active)
-      r.outcome +=
-          fmt::format(" (LVRT still active; equilibrium offset {:+.1e} rad)", r.final_offset);
-  } else if (r.limiter_reached) {
-    r.outcome = fmt::format(
-        "loss of synchronism: PLL frequency runs to the limiter, {} slips by t_end", r.slips);
-  } else if (std::abs(r.final_state[1]) > o.settle.omega_tol) {
-    r.outcome =
-        fmt::format("loss of synchronism: delta keeps slipping ({} slips by t_end)", r.slips);
-  } else {
-    r.outcome = "not settled by t_end (treated as not synchronised)";
-  }
-  if (!decided) r.outcome += "; no reset decision: LVRT never exited after clearing";
-  return r;
+                          const SimulationOptions& options) {
+  options.validate();
+  return Simulator(model, trigger, options).run();
 }
 
-void write_trace_csv(const std::vector<TraceRow>& trace, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw Error(fmt::format("simulate: cannot write trace file '{}'", path));
-  out << "t,U_c,delta,omega,f_hz,reset,lvrt,fault,i_d,i_q\n";
+std::string trace_csv(const std::vector<TraceRow>& trace) {
+  std::string out = "t,U_c,delta,omega,f_hz,reset,lvrt,fault,i_d,i_q\n";
   for (const auto& row : trace)
-    out << fmt::format("{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:d},{:d},{:d},{:.6f},{:.6f}\n", row.t,
+    out += fmt::format("{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:d},{:d},{:d},{:.6f},{:.6f}\n", row.t,
                        row.uc, row.delta, row.omega, row.f_hz, int(row.reset), int(row.lvrt),
                        int(row.fault), row.i_d, row.i_q);
-  if (!out) throw Error(fmt::format("simulate: error while writing trace file '{}'", path));
+  return out;
 }
 
 }  // namespace lyapkit

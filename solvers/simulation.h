@@ -2,7 +2,9 @@
 // paper §III.B): PI on U_cq with integrator x_I (ω = K_p U_cq + x_I, dx_I/dt = K_i U_cq),
 // angle integrator dδ/dt = ω, a frequency limiter with anti-windup, an LVRT current rule,
 // the network solved as phasors each step (U_c = Z_eq1 U_g + Z_eq2 I_c, eq. (1)) and the
-// Lyapunov-triggered one-shot PLL reset of Fig. 5/6.
+// Lyapunov-triggered one-shot PLL reset of Fig. 5/6. With the LVRT rule and the limiter off,
+// the fault-on and post-fault dynamics are exactly those of SPEC §1 (both switching jumps
+// included, since δ and x_I are continuous while U_cq changes).
 #pragma once
 
 #include <Eigen/Core>
@@ -18,9 +20,12 @@ namespace lyapkit {
 
 // Frequency limiter of the PLL output: f_min ≤ f ≤ f_max (Hz, ω = 2π(f − 50)). While the
 // output is clamped and U_cq would drive it further out, the integrator is held (anti-windup).
+// With enabled = false the output is ω = K_p U_cq + x_I unclamped (SPEC §1). `lyapkit simulate`
+// turns it on with LVRT on and off with LVRT off unless --limiter says otherwise.
 struct PllLimiterOptions {
-  double f_max_hz = 55.0;
-  double f_min_hz = 45.0;
+  bool enabled = true;
+  double f_max_hz = 55.0;  // > 50 Hz
+  double f_min_hz = 45.0;  // in [0, 50) Hz
 };
 
 // Grid-code style LVRT (the paper does not specify its own; SPEC §5). With U the measured PCC
@@ -71,16 +76,29 @@ struct SettleOptions {
   double delta_tol = 0.01;  // rad
 };
 
+// Limits of SimulationOptions::validate() (every value must also be finite).
+inline constexpr double kMinSimulationStep = 1e-6;     // s, smallest dt
+inline constexpr double kMaxSimulationStep = 1e-3;     // s, largest dt
+inline constexpr double kMaxSimulationTime = 600.0;    // s, latest t_end
+inline constexpr double kMaxSimulationSteps = 2e7;     // t_end / dt, the work budget (≈ 10 s)
+inline constexpr int kMinFilterSteps = 4;              // lvrt.t_measure ≥ this many dt (RK4)
+inline constexpr double kMaxResetFrequencyHz = 100.0;  // reset targets: 0 … 100 Hz
+
 struct SimulationOptions {
-  double fault_start = 0.2;      // s
+  double fault_start = 0.2;      // s, >= 0
   double fault_duration = 0.1;   // s, > 0
-  double t_end = 6.0;            // s
+  double t_end = 6.0;            // s, >= clearing + settle.window, <= kMaxSimulationTime
   double dt = 5e-5;              // s, fixed RK4 step (fault instants are step boundaries)
-  double trace_interval = 1e-3;  // s between trace rows (events always get a row)
+  double trace_interval = 1e-3;  // s between trace rows, in [dt, t_end] (events get a row)
   PllLimiterOptions limiter;
   LvrtOptions lvrt;
   ResetOptions reset;
   SettleOptions settle;
+
+  // Throws Error("simulate: FIELD must be ..., got VALUE") naming the first field (as
+  // written here, e.g. lvrt.k_q) that is not finite or is out of its range, or when
+  // t_end / dt exceeds kMaxSimulationSteps. Checked by simulate() before any work.
+  void validate() const;
 };
 
 // One row of the trace: time, PCC voltage, PLL angle (absolute, rad) and frequency.
@@ -91,12 +109,19 @@ struct TraceRow {
   double i_d, i_q;  // converter current in the PLL frame, p.u. (i_q > 0: voltage support)
 };
 
+// k(δ) = round((δ − δ_s)/2π): the index of the SEP δ_s + 2πk nearest to δ.
 struct SimulationResult {
   bool decided = false;  // a decision instant was reached (LVRT exited after clearing)
   bool synchronized = false;
-  std::string outcome;  // e.g. "synchronised on delta_s + 2pi*1", "loss of synchronism: ..."
-  int slips = 0;        // k of δ_s + 2πk at the end
-  double t_exit = 0;    // s, the decision instant: first LVRT exit at/after clearing
+  // Says which of: synchronised on the original SEP; synchronised on δ_s + 2πk, k ≠ 0
+  // (after pole slips); loss of synchronism; not settled. With the slips and where counted.
+  std::string outcome;
+  // 2π pole slips after the reset (after clearing when none fired): |k(δ_end) − k(δ_ref)|,
+  // δ_ref the angle just after the reset or at clearing. Counted to t_end when not synchronised.
+  int slips = 0;
+  bool slips_from_reset = false;     // δ_ref is the angle after the reset (else at clearing)
+  std::optional<int> settled_sep_k;  // k of the SEP δ_s + 2πk it settled on; empty if not
+  double t_exit = 0;                 // s, the decision instant: first LVRT exit at/after clearing
   Eigen::Vector2d state_at_exit = Eigen::Vector2d::Zero();  // (δ absolute, ω) at t_exit
   double v_at_exit = 0;
   double level = 0;
@@ -113,12 +138,13 @@ struct SimulationResult {
 };
 
 // Runs pre-fault steady state from the post-fault SEP (t = 0), the fault from fault_start for
-// fault_duration, then post-fault to t_end. Throws Error for invalid options.
+// fault_duration, then post-fault to t_end. Throws Error for invalid options
+// (options.validate()) and if the state or V at the decision instant becomes non-finite.
 SimulationResult simulate(const GflModel& model, const ResetTrigger& trigger,
                           const SimulationOptions& options);
 
-// Writes the trace as CSV (t,U_c,delta,omega,f_hz,reset,lvrt,fault,i_d,i_q). Throws Error if
-// the file cannot be written.
-void write_trace_csv(const std::vector<TraceRow>& trace, const std::string& path);
+// The trace as CSV text: header t,U_c,delta,omega,f_hz,reset,lvrt,fault,i_d,i_q and one line
+// per row (write it with lib/atomic_file.h).
+std::string trace_csv(const std::vector<TraceRow>& trace);
 
 }  // namespace lyapkit

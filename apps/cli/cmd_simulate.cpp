@@ -1,12 +1,12 @@
-// `lyapkit simulate --reset none|omega|omega-delta --fault-duration S [--lvrt on|off] ...`:
-// time-domain run of Fig. 1 with the PLL as built, LVRT, frequency limiter and the
-// Zubov-triggered PLL reset (SPEC §5), with an optional CSV trace.
+// `lyapkit simulate --reset none|omega|omega-delta --fault-duration S [--lvrt on|off]
+// [--limiter on|off] ...`: time-domain run of Fig. 1 with the PLL as built, LVRT, frequency
+// limiter and the Zubov-triggered PLL reset (SPEC §5), with an optional CSV trace.
 #include <fmt/format.h>
 
-#include <cmath>
 #include <iostream>
 
 #include "apps/cli/common.h"
+#include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/simulation.h"
 #include "solvers/zubov_lyapunov.h"
@@ -19,6 +19,7 @@ struct SimulateCommand {
   CommonOptions common;
   std::string reset = "none";
   std::string lvrt = "on";
+  std::optional<std::string> limiter;  // default: the LVRT mode
   std::optional<double> fault_duration;
   std::string trace;
   SimulationOptions options;
@@ -26,19 +27,25 @@ struct SimulateCommand {
   std::vector<double> phi = {1.0, 0.0, 0.05};
 };
 
+bool parse_on_off(const std::string& text, const char* option) {
+  if (text == "on") return true;
+  if (text == "off") return false;
+  throw Error(fmt::format("simulate: {} must be on or off, got '{}'", option, text));
+}
+
 void run(SimulateCommand cmd) {
   Stopwatch clock;
   const Params params = load_params(cmd.common);
   if (!cmd.fault_duration) throw Error("simulate: --fault-duration S is required");
-  if (cmd.lvrt != "on" && cmd.lvrt != "off")
-    throw Error(fmt::format("simulate: --lvrt must be on or off, got '{}'", cmd.lvrt));
   if (cmd.phi.size() != 3) throw Error("simulate: --phi takes three numbers q0,q1,q2");
   SimulationOptions options = cmd.options;
   options.fault_duration = *cmd.fault_duration;
-  options.lvrt.enabled = cmd.lvrt == "on";
+  options.lvrt.enabled = parse_on_off(cmd.lvrt, "--lvrt");
+  // Without LVRT the default is SPEC §1 exactly: no limiter unless asked for.
+  options.limiter.enabled =
+      cmd.limiter ? parse_on_off(*cmd.limiter, "--limiter") : options.lvrt.enabled;
   options.reset.mode = parse_reset_mode(cmd.reset);
-  if (!std::isfinite(options.reset.omega_cr))
-    throw Error("simulate: --omega-reset must be a finite number (rad/s)");
+  options.validate();  // before the Zubov construction, which takes a while
   ZubovLyapunovOptions zb = cmd.trigger;
   zb.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
   if (zb.rays < 8) throw Error(fmt::format("simulate: --rays must be >= 8, got {}", zb.rays));
@@ -48,7 +55,7 @@ void run(SimulateCommand cmd) {
   const ResetTrigger trigger =
       make_reset_trigger(build_zubov_lyapunov(model, zb, "simulate"), model.sep_delta());
   const SimulationResult r = simulate(model, trigger, options);
-  if (!cmd.trace.empty()) write_trace_csv(r.trace, cmd.trace);
+  if (!cmd.trace.empty()) write_file_atomically(cmd.trace, trace_csv(r.trace), "simulate --trace");
   const double sep = model.sep_delta();
   const double seconds = clock.seconds();
 
@@ -57,6 +64,8 @@ void run(SimulateCommand cmd) {
         {"synchronized", r.synchronized},
         {"outcome", r.outcome},
         {"slips", r.slips},
+        {"slips_from", r.slips_from_reset ? "reset" : "clearing"},
+        {"settled_sep_k", r.settled_sep_k ? nlohmann::json(*r.settled_sep_k) : nlohmann::json()},
         {"state_at_exit", r.decided ? nlohmann::json{r.state_at_exit[0], r.state_at_exit[1]}
                                     : nlohmann::json(nullptr)},
         {"state_at_exit_shifted", r.decided
@@ -81,7 +90,8 @@ void run(SimulateCommand cmd) {
         {"pre_fault_uc", r.pre_fault_uc},
         {"sep_delta", sep},
         {"trace_csv", cmd.trace.empty() ? nlohmann::json(nullptr) : nlohmann::json(cmd.trace)},
-        {"lvrt", cmd.lvrt},
+        {"lvrt", options.lvrt.enabled ? "on" : "off"},
+        {"limiter", options.limiter.enabled ? "on" : "off"},
         {"fault_start", options.fault_start},
         {"fault_duration", options.fault_duration},
         {"t_end", options.t_end},
@@ -100,16 +110,22 @@ void run(SimulateCommand cmd) {
     print_json(j);
     return;
   }
-  fmt::print("PLL-reset simulation (SPEC §5): reset {}, LVRT {}, fault at {:g} s for {:g} s\n",
-             reset_mode_name(options.reset.mode), cmd.lvrt, options.fault_start,
-             options.fault_duration);
+  fmt::print(
+      "PLL-reset simulation (SPEC §5): reset {}, LVRT {}, limiter {}, fault at {:g} s for {:g} "
+      "s\n",
+      reset_mode_name(options.reset.mode), options.lvrt.enabled ? "on" : "off",
+      options.limiter.enabled ? "on" : "off", options.fault_start, options.fault_duration);
   if (options.lvrt.enabled)
     fmt::print(
         "LVRT rule     I_q = {:g}*({:g} - U) below {:g} p.u., I_max = {:g} p.u., "
         "I_d ramp {:g} p.u./s\n",
         options.lvrt.k_q, options.lvrt.u_threshold, options.lvrt.u_threshold, options.lvrt.i_max,
         options.lvrt.id_ramp);
-  fmt::print("limiter       {:g} .. {:g} Hz\n", options.limiter.f_min_hz, options.limiter.f_max_hz);
+  if (options.limiter.enabled)
+    fmt::print("limiter       {:g} .. {:g} Hz\n", options.limiter.f_min_hz,
+               options.limiter.f_max_hz);
+  else
+    fmt::print("limiter       off (SPEC §1: the PLL frequency is not bounded)\n");
   if (options.lvrt.enabled && r.pre_fault_uc < options.lvrt.u_threshold)
     fmt::print(
         "note          pre-fault |U_c| = {:.4f} p.u. is below the LVRT threshold: LVRT is "
@@ -133,6 +149,10 @@ void run(SimulateCommand cmd) {
   }
   fmt::print("outcome       {}\n", r.outcome);
   fmt::print("synchronised  {}\n", r.synchronized ? "yes" : "no");
+  fmt::print("settled on    {}\n", r.settled_sep_k ? fmt::format("delta_s {:+d}*2pi (k = {})",
+                                                                 *r.settled_sep_k, *r.settled_sep_k)
+                                                   : std::string("no SEP"));
+  fmt::print("slips         {} after {}\n", r.slips, r.slips_from_reset ? "the reset" : "clearing");
   if (!cmd.trace.empty()) fmt::print("trace         {}\n", cmd.trace);
   fmt::print("seconds       {:.2f}\n", seconds);
 }
@@ -149,27 +169,43 @@ void register_simulate(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--fault-duration", cmd->fault_duration, "Fault duration, s (required)");
   command->add_option("--fault-start", o.fault_start, "Fault inception, s")->capture_default_str();
-  command->add_option("--t-end", o.t_end, "End of the run, s")->capture_default_str();
+  command->add_option("--t-end", o.t_end, "End of the run, s, <= 600")->capture_default_str();
   command
       ->add_option("--lvrt", cmd->lvrt,
                    "on: grid-code LVRT current rule; off: constant I_c, phi_I (SPEC §1)")
       ->capture_default_str();
-  command->add_option("--omega-reset", o.reset.omega_cr, "omega reset target omega_cr, rad/s")
+  command->add_option("--limiter", cmd->limiter,
+                      "PLL frequency limiter --f-min..--f-max, on or off (default: on with LVRT "
+                      "on, off with LVRT off, i.e. SPEC §1)");
+  command
+      ->add_option("--omega-reset", o.reset.omega_cr,
+                   "omega reset target (reset.omega_cr), rad/s, within the limiter")
       ->capture_default_str();
   command->add_option("--trace", cmd->trace, "Write the trace CSV here");
-  command->add_option("--lvrt-k", o.lvrt.k_q, "LVRT reactive current gain K, p.u./p.u.")
+  command->add_option("--lvrt-k", o.lvrt.k_q, "LVRT reactive current gain K (lvrt.k_q), >= 0")
       ->capture_default_str();
-  command->add_option("--lvrt-imax", o.lvrt.i_max, "LVRT current limit, p.u.")
+  command->add_option("--lvrt-imax", o.lvrt.i_max, "LVRT current limit (lvrt.i_max), (0, 10] p.u.")
       ->capture_default_str();
-  command->add_option("--lvrt-ramp", o.lvrt.id_ramp, "d-axis current recovery ramp, p.u./s")
+  command
+      ->add_option("--lvrt-ramp", o.lvrt.id_ramp,
+                   "d-axis current recovery ramp (lvrt.id_ramp), > 0 p.u./s")
       ->capture_default_str();
-  command->add_option("--lvrt-threshold", o.lvrt.u_threshold, "LVRT entry/exit voltage, p.u.")
+  command
+      ->add_option("--lvrt-threshold", o.lvrt.u_threshold,
+                   "LVRT entry/exit voltage (lvrt.u_threshold), (0, 2] p.u.")
       ->capture_default_str();
-  command->add_option("--f-max", o.limiter.f_max_hz, "PLL frequency upper limit, Hz")
+  command
+      ->add_option("--f-max", o.limiter.f_max_hz,
+                   "PLL frequency upper limit (limiter.f_max_hz), > 50 Hz")
       ->capture_default_str();
-  command->add_option("--f-min", o.limiter.f_min_hz, "PLL frequency lower limit, Hz")
+  command
+      ->add_option("--f-min", o.limiter.f_min_hz,
+                   "PLL frequency lower limit (limiter.f_min_hz), [0, 50) Hz")
       ->capture_default_str();
-  command->add_option("--dt", o.dt, "Fixed RK4 step, s")->capture_default_str();
+  command
+      ->add_option("--dt", o.dt,
+                   "Fixed RK4 step, s, in [1e-6, 1e-3], at most t_measure/4 and t_end/dt <= 2e7")
+      ->capture_default_str();
   command->add_option("--degree", cmd->trigger.degree, "Zubov degree M of the trigger")
       ->capture_default_str();
   command->add_option("--phi", cmd->phi, "Zubov phi as q0,q1,q2")->delimiter(',')->expected(3);
