@@ -29,7 +29,8 @@ ResetMode parse_reset_mode(const std::string& text) {
   if (text == "none") return ResetMode::kNone;
   if (text == "omega") return ResetMode::kOmega;
   if (text == "omega-delta") return ResetMode::kOmegaDelta;
-  throw Error(fmt::format("simulate: --reset must be none, omega or omega-delta, got '{}'", text));
+  throw Error(
+      fmt::format("simulate: reset.mode must be none, omega or omega-delta, got '{}'", text));
 }
 
 namespace {

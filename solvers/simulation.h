@@ -37,10 +37,11 @@ struct PllLimiterOptions {
 //  - the active current may drop instantly but rises at most at id_ramp p.u./s (the d-axis
 //    recovery ramp towards I_d0 = I_c cos φ_I); after exit I_q returns to I_q0.
 // With enabled = false the current is I_c∠φ_I throughout (SPEC §1) and the "exit" is the
-// clearing instant. Sensitivity: with k_q = 2 (VDE-style) the current is almost all reactive
-// during the dip, the PLL barely accelerates, and X_c = 0.36 with a 0.27 s fault survives
-// even without a reset (the paper's PSCAD loses synchronism); k_q = 1.5 reproduces Fig. 10/11
-// with i_max = 1.1 or 1.2.
+// clearing instant; with the limiter off as well, the run is exactly the §1 model. Sensitivity:
+// with k_q = 2 (VDE-style) the current is almost all reactive during the dip, the PLL barely
+// accelerates, and X_c = 0.36 with a 0.27 s fault survives even without a reset (the paper's PSCAD
+// loses synchronism); k_q = 1.5 reproduces the verdicts of Fig. 10/11 with i_max = 1.1 or 1.2
+// (README, PLL-reset scenarios).
 struct LvrtOptions {
   bool enabled = true;
   double u_threshold = 0.9;  // p.u.
@@ -56,7 +57,7 @@ enum class ResetMode {
   kOmegaDelta,  // angle hold: δ restarts from 0 (grid reference), integrator set so ω = 0
 };
 const char* reset_mode_name(ResetMode mode);
-// "none" | "omega" | "omega-delta"; throws Error naming the value otherwise.
+// "none" | "omega" | "omega-delta"; throws Error ("simulate: reset.mode must be ...").
 ResetMode parse_reset_mode(const std::string& text);
 
 struct ResetOptions {
@@ -109,7 +110,6 @@ struct TraceRow {
   double i_d, i_q;  // converter current in the PLL frame, p.u. (i_q > 0: voltage support)
 };
 
-// k(δ) = round((δ − δ_s)/2π): the index of the SEP δ_s + 2πk nearest to δ.
 struct SimulationResult {
   bool decided = false;  // a decision instant was reached (LVRT exited after clearing)
   bool synchronized = false;
@@ -117,7 +117,8 @@ struct SimulationResult {
   // (after pole slips); loss of synchronism; not settled. With the slips and where counted.
   std::string outcome;
   // 2π pole slips after the reset (after clearing when none fired): |k(δ_end) − k(δ_ref)|,
-  // δ_ref the angle just after the reset or at clearing. Counted to t_end when not synchronised.
+  // k(δ) = round((δ − δ_s)/2π) the index of the nearest SEP δ_s + 2πk, δ_ref the angle just
+  // after the reset or at clearing. Counted to t_end when not synchronised.
   int slips = 0;
   bool slips_from_reset = false;     // δ_ref is the angle after the reset (else at clearing)
   std::optional<int> settled_sep_k;  // k of the SEP δ_s + 2πk it settled on; empty if not
