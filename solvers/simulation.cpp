@@ -47,8 +47,11 @@ void require(bool ok, double value, const char* field, const std::string& rule) 
 }  // namespace
 
 void SimulationOptions::validate() const {
-  require(fault_start >= 0, fault_start, "fault_start", "a finite number >= 0 s");
-  require(fault_duration > 0, fault_duration, "fault_duration", "a finite number > 0 s");
+  const std::string within_run = fmt::format("<= t_end's limit {} s", kMaxSimulationTime);
+  require(fault_start >= 0 && fault_start <= kMaxSimulationTime, fault_start, "fault_start",
+          "a finite number >= 0 s and " + within_run);
+  require(fault_duration > 0 && fault_duration <= kMaxSimulationTime, fault_duration,
+          "fault_duration", "a finite number > 0 s and " + within_run);
   require(settle.window > 0, settle.window, "settle.window", "a finite number > 0 s");
   require(settle.omega_tol > 0, settle.omega_tol, "settle.omega_tol", "a finite number > 0 rad/s");
   require(settle.delta_tol > 0, settle.delta_tol, "settle.delta_tol", "a finite number > 0 rad");

@@ -36,7 +36,7 @@ const std::vector<HardeningCase> kCases = {
     {"simulate --fault-duration 0.1 --t-end 0.4", "t_end must be at least settle.window"},
     {"simulate --fault-duration inf", "fault_duration must be"},
     {"simulate --fault-duration nan", "fault_duration must be"},
-    {"simulate --fault-duration 1e308", "t_end must be"},
+    {"simulate --fault-duration 1e308", "fault_duration must be"},
     {"simulate --fault-duration 0.1 --fault-start inf", "fault_start must be"},
     {"simulate --fault-duration 0.1 --fault-start -1", "fault_start must be"},
     // Non-finite and out-of-range LVRT, limiter and reset values name their field.

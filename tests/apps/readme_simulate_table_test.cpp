@@ -149,9 +149,15 @@ TEST_P(ReadmeSimulateCell, ProgramPrintsWhatTheReadmeSays) {
   }
 
   // The paper's (and SPEC §5's) claims hold in every mode.
-  if (c.paper.rfind("LOS", 0) == 0) EXPECT_FALSE(c.synchronized) << c.paper;
-  if (c.paper.rfind("stable", 0) == 0) EXPECT_TRUE(c.synchronized) << c.paper;
-  if (c.paper.rfind("no reset", 0) == 0) EXPECT_FALSE(j["reset_fired"].get<bool>()) << c.paper;
+  if (c.paper.rfind("LOS", 0) == 0) {
+    EXPECT_FALSE(c.synchronized) << c.paper;
+  }
+  if (c.paper.rfind("stable", 0) == 0) {
+    EXPECT_TRUE(c.synchronized) << c.paper;
+  }
+  if (c.paper.rfind("no reset", 0) == 0) {
+    EXPECT_FALSE(j["reset_fired"].get<bool>()) << c.paper;
+  }
 
   if (!c.lvrt && !c.limiter) {  // SPEC §1 exactly: an independent verdict
     Params p;
@@ -161,7 +167,9 @@ TEST_P(ReadmeSimulateCell, ProgramPrintsWhatTheReadmeSays) {
     EXPECT_NEAR(j["state_at_exit"][1].get<double>(), x_clear[1], kSameModelTolerance);
     const Outcome fate = section1_fate(c);
     EXPECT_EQ(fate.settled, c.synchronized) << fate.reason;
-    if (fate.settled) EXPECT_EQ(fate.sep_index, c.k) << fate.reason;
+    if (fate.settled) {
+      EXPECT_EQ(fate.sep_index, c.k) << fate.reason;
+    }
   }
 }
 

@@ -126,7 +126,9 @@ TEST_F(Simulation, LvrtOffReproducesFigures10And11) {
     const Outcome fate = section1_fate(e.xc, r);
     EXPECT_EQ(fate.settled, e.synchronized);
     EXPECT_EQ(r.settled_sep_k.has_value(), e.synchronized);
-    if (fate.settled && r.settled_sep_k) EXPECT_EQ(*r.settled_sep_k, fate.sep_index);
+    if (fate.settled && r.settled_sep_k) {
+      EXPECT_EQ(*r.settled_sep_k, fate.sep_index);
+    }
   }
 }
 
