@@ -146,6 +146,31 @@ TEST_F(Simulation, LvrtOnReproducesFigures10And11) {
   }
 }
 
+TEST_F(Simulation, VerdictsAndSettledSepDoNotDependOnTheStep) {
+  // The README's outcomes are properties of the model, not of the 50 µs step: halving it or
+  // doubling it keeps every verdict and the SEP (X_c = 0.6, 1 s, ω reset included, where the
+  // converter locks on δ_s + 4·2π with LVRT on).
+  const Expectation cases[] = {{0.36, ResetMode::kNone, 0.27, false},
+                               {0.36, ResetMode::kOmega, 1.0, true},
+                               {0.6, ResetMode::kOmega, 0.232, false},
+                               {0.6, ResetMode::kOmega, 1.0, true}};
+  for (const auto& e : cases) {
+    const SimulationResult base = run(e.xc, e.mode, e.duration, true);
+    for (const double dt : {2.5e-5, 1e-4}) {
+      SCOPED_TRACE(::testing::Message() << "Xc " << e.xc << " reset " << reset_mode_name(e.mode)
+                                        << " fault " << e.duration << " s, dt " << dt);
+      const Case& c = system(e.xc);
+      SimulationOptions o;
+      o.fault_duration = e.duration;
+      o.reset.mode = e.mode;
+      o.dt = dt;
+      const SimulationResult r = simulate(*c.model, *c.trigger, o);
+      EXPECT_EQ(r.synchronized, e.synchronized) << r.outcome;
+      EXPECT_EQ(r.settled_sep_k, base.settled_sep_k) << r.outcome;
+    }
+  }
+}
+
 TEST_F(Simulation, ShortFaultFiresNoResetAndStaysSynchronised) {
   for (bool lvrt : {false, true})
     for (double xc : {0.36, 0.6})
