@@ -168,8 +168,10 @@ void register_simulate(CLI::App& app) {
   command->add_option("--reset", cmd->reset, "PLL reset: none, omega or omega-delta")
       ->capture_default_str();
   command->add_option("--fault-duration", cmd->fault_duration, "Fault duration, s (required)");
-  command->add_option("--fault-start", o.fault_start, "Fault inception, s")->capture_default_str();
-  command->add_option("--t-end", o.t_end, "End of the run, s, <= 600")->capture_default_str();
+  command->add_option("--fault-start", o.fault_start, "Fault inception, s, in [0, 600]")
+      ->capture_default_str();
+  command->add_option("--t-end", o.t_end, "End of the run, s, <= 600 and >= clearing + 0.5")
+      ->capture_default_str();
   command
       ->add_option("--lvrt", cmd->lvrt,
                    "on: grid-code LVRT current rule; off: constant I_c, phi_I (SPEC §1)")
@@ -202,9 +204,7 @@ void register_simulate(CLI::App& app) {
       ->add_option("--f-min", o.limiter.f_min_hz,
                    "PLL frequency lower limit (limiter.f_min_hz), [0, 50) Hz")
       ->capture_default_str();
-  command
-      ->add_option("--dt", o.dt,
-                   "Fixed RK4 step, s, in [1e-6, 1e-3], at most t_measure/4 and t_end/dt <= 2e7")
+  command->add_option("--dt", o.dt, "Fixed RK4 step, s, in [1e-6, 1e-3] with t_end/dt <= 2e7 steps")
       ->capture_default_str();
   command->add_option("--degree", cmd->trigger.degree, "Zubov degree M of the trigger")
       ->capture_default_str();
