@@ -68,6 +68,7 @@ const std::vector<HardeningCase> kCases = {
     // The trace file: refused targets are one line, nothing on stdout.
     {"simulate --fault-duration 0.1 --trace /dev/full --json", "simulate --trace: cannot write"},
     {"simulate --fault-duration 0.1 --trace /tmp --json", "simulate --trace: /tmp is a folder"},
+    {"simulate --fault-duration 0.1 --trace /dev/stdout --json", "--trace must not be stdout"},
 };
 
 TEST(CliHardeningSimulate, EveryCaseEndsWithOneClearLineOrARightAnswer) {
