@@ -71,6 +71,8 @@ void SimulationOptions::validate() const {
                     steps, kMaxSimulationSteps));
   require(trace_interval >= dt && trace_interval <= t_end, trace_interval, "trace_interval",
           fmt::format("a finite number in [dt, t_end] = [{}, {}] s", dt, t_end));
+  require(t_end / trace_interval <= kMaxTraceRows, trace_interval, "trace_interval",
+          fmt::format("at least t_end / {:.0e} rows = {} s", kMaxTraceRows, t_end / kMaxTraceRows));
 
   require(limiter.f_max_hz > 50.0, limiter.f_max_hz, "limiter.f_max_hz", "a finite number > 50 Hz");
   require(limiter.f_min_hz >= 0.0 && limiter.f_min_hz < 50.0, limiter.f_min_hz, "limiter.f_min_hz",

@@ -82,6 +82,7 @@ inline constexpr double kMinSimulationStep = 1e-6;     // s, smallest dt
 inline constexpr double kMaxSimulationStep = 1e-3;     // s, largest dt
 inline constexpr double kMaxSimulationTime = 600.0;    // s, latest t_end
 inline constexpr double kMaxSimulationSteps = 2e7;     // t_end / dt, the work budget (≈ 10 s)
+inline constexpr double kMaxTraceRows = 1e6;           // t_end / trace_interval (≈ 80 MB)
 inline constexpr int kMinFilterSteps = 4;              // lvrt.t_measure ≥ this many dt (RK4)
 inline constexpr double kMaxResetFrequencyHz = 100.0;  // reset targets: 0 … 100 Hz
 
@@ -98,7 +99,8 @@ struct SimulationOptions {
 
   // Throws Error("simulate: FIELD must be ..., got VALUE") naming the first field (as
   // written here, e.g. lvrt.k_q) that is not finite or is out of its range, or when
-  // t_end / dt exceeds kMaxSimulationSteps. Checked by simulate() before any work.
+  // t_end / dt exceeds kMaxSimulationSteps (or t_end / trace_interval kMaxTraceRows).
+  // Checked by simulate() before any work.
   void validate() const;
 };
 

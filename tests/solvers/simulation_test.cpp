@@ -392,6 +392,8 @@ TEST_F(Simulation, ValidateNamesTheFieldForEveryBadValue) {
       {[](SimulationOptions& o) { o.t_end = 600, o.dt = 1e-6; },
        "t_end / dt = 6e+08 steps exceeds the work budget"},
       {[](SimulationOptions& o) { o.trace_interval = 1e-9; }, "trace_interval must be"},
+      {[](SimulationOptions& o) { o.t_end = 600, o.dt = 1e-4, o.trace_interval = 1e-4; },
+       "trace_interval must be at least t_end / 1e+06 rows"},
       {[&](SimulationOptions& o) { o.limiter.f_max_hz = inf; }, "limiter.f_max_hz must be"},
       {[](SimulationOptions& o) { o.limiter.f_max_hz = 50; }, "limiter.f_max_hz must be"},
       {[&](SimulationOptions& o) { o.limiter.f_min_hz = -inf; }, "limiter.f_min_hz must be"},
