@@ -26,9 +26,10 @@ find_package(fmt REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
-# One library target per layer; sources are the layer's *.cpp files.
+# One library target per layer; sources are the layer's *.cpp files, subfolders included
+# (solvers/network/).
 function(lyapkit_layer name folder)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
   add_library(lyapkit_${name} ${sources})
   add_library(lyapkit::${name} ALIAS lyapkit_${name})
   set_target_properties(lyapkit_${name} PROPERTIES EXPORT_NAME ${name})  # lyapkit::${name} installed too
