@@ -50,6 +50,8 @@ lyapkit_layer(solvers solvers)
 target_link_libraries(lyapkit_solvers PUBLIC lyapkit::symbolic Boost::boost PRIVATE PkgConfig::NLOPT fmt::fmt)
 
 add_subdirectory(apps)
+# `lyapkit network` finds the shipped networks/wscc9.m from any working directory.
+target_compile_definitions(lyapkit PRIVATE LYAPKIT_NETWORKS_DIR="${CMAKE_SOURCE_DIR}/networks")
 
 if(LYAPKIT_BUILD_TESTS)
   enable_testing()

@@ -50,5 +50,6 @@ void register_ablm(CLI::App& app);
 void register_atrm(CLI::App& app);
 void register_codegen(CLI::App& app);
 void register_simulate(CLI::App& app);
+void register_network(CLI::App& app);
 
 }  // namespace lyapkit::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   lyapkit::cli::register_atrm(app);
   lyapkit::cli::register_codegen(app);
   lyapkit::cli::register_simulate(app);
+  lyapkit::cli::register_network(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {

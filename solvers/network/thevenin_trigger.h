@@ -1,0 +1,17 @@
+// `--trigger lyapunov` of the multi-machine study: at clearing, the Thevenin equivalent seen
+// from the converter bus becomes a single-machine model (solvers/network/thevenin.h), whose
+// Zubov region is built by the same pipeline as `lyapkit zubov` and `simulate`
+// (solvers/reset_trigger.h); the reset fires only when the PLL state is outside it.
+#pragma once
+
+#include "solvers/network/multi_machine.h"
+#include "solvers/zubov_lyapunov.h"
+
+namespace lyapkit {
+
+// The rule for simulate_multi_machine. Throws (when called) the pipeline's Errors; a
+// Thevenin equivalent without an equilibrium (|P_m| ≥ P_e) is judged unstable: the reset fires.
+TriggerRule make_thevenin_zubov_rule(const NetworkStudy& study, const ConverterOptions& converter,
+                                     const ZubovLyapunovOptions& zubov);
+
+}  // namespace lyapkit
