@@ -96,13 +96,17 @@ void run(NetworkCommand cmd) {
     for (ResetMode mode : {ResetMode::kNone, ResetMode::kOmega, ResetMode::kOmegaDelta}) {
       MultiMachineOptions each = sim;
       each.reset.mode = mode;
-      runs.push_back({reset_mode_name(mode), mode == sim.reset.mode
-                                                 ? r.trace
-                                                 : simulate_multi_machine(study, conv, each, rule).trace});
+      runs.push_back(
+          {reset_mode_name(mode), mode == sim.reset.mode
+                                      ? r.trace
+                                      : simulate_multi_machine(study, conv, each, rule).trace});
     }
-    write_file_atomically(cmd.svg, network_figure_svg(runs, fmt::format(
-        "{}: fault at bus {} for {:g} s, extra impedance {}", path, sim.fault.bus,
-        sim.fault.duration, extra_impedance_name(study_options.extra))), "--svg");
+    write_file_atomically(
+        cmd.svg,
+        network_figure_svg(runs, fmt::format("{}: fault at bus {} for {:g} s, extra impedance {}",
+                                             path, sim.fault.bus, sim.fault.duration,
+                                             extra_impedance_name(study_options.extra))),
+        "--svg");
   }
   const double seconds = clock.seconds();
   const LvrtOptions& lv = conv.lvrt;
@@ -117,6 +121,7 @@ void run(NetworkCommand cmd) {
         {"max_voltage_deviation", r.max_voltage_deviation},
         {"max_power_deviation", r.max_power_deviation},
         {"limiter_reached", r.limiter_reached},
+        {"slips", r.slips},
         {"reset", reset_mode_name(sim.reset.mode)},
         {"trigger", network_trigger_name(sim.reset.trigger)},
         {"reset_time", optional_json(r.reset_time)},
@@ -132,29 +137,37 @@ void run(NetworkCommand cmd) {
         {"lvrt", cmd.lvrt},
         {"seconds", seconds}};
     if (lv.enabled)
-      j["lvrt_rule"] = {{"u_threshold", lv.u_threshold}, {"k_q", lv.k_q}, {"i_max", lv.i_max},
-                        {"id_ramp", lv.id_ramp}, {"t_measure", lv.t_measure}};
+      j["lvrt_rule"] = {{"u_threshold", lv.u_threshold},
+                        {"k_q", lv.k_q},
+                        {"i_max", lv.i_max},
+                        {"id_ramp", lv.id_ramp},
+                        {"t_measure", lv.t_measure}};
     if (r.decision)
-      j["decision"] = {{"fire", r.decision->fire}, {"value", r.decision->value},
-                       {"level", r.decision->level}, {"message", r.decision->message}};
+      j["decision"] = {{"fire", r.decision->fire},
+                       {"value", r.decision->value},
+                       {"level", r.decision->level},
+                       {"message", r.decision->message}};
     print_json(j);
     return;
   }
   const ConverterPoint& c = study.converter;
   fmt::print("Multi-machine case (SPEC §6): {} , converter at bus {}, extra impedance {}\n", path,
              conv.bus, extra_impedance_name(study_options.extra));
-  fmt::print("load flow     {} iterations; bus |V| p.u. / angle deg:\n", study.load_flow.iterations);
+  fmt::print("load flow     {} iterations; bus |V| p.u. / angle deg:\n",
+             study.load_flow.iterations);
   for (size_t i = 0; i < study.grid.nodes.size(); ++i)
     fmt::print("  bus {:>3}  {:.4f}  {:+8.3f}\n", study.grid.nodes[i].id,
                std::abs(study.load_flow.v[i]), std::arg(study.load_flow.v[i]) * 180.0 / kPi);
-  fmt::print("converter     P = {:.1f} MW, Q = {:.1f} Mvar, I_c = {:.4f} p.u. on {:g} MVA, "
-             "phi_I = {:+.4f} rad\n",
-             c.s0.real() * study.grid.base_mva, c.s0.imag() * study.grid.base_mva, c.i_c,
-             conv.rating_mva, c.phi_i);
+  fmt::print(
+      "converter     P = {:.1f} MW, Q = {:.1f} Mvar, I_c = {:.4f} p.u. on {:g} MVA, "
+      "phi_I = {:+.4f} rad\n",
+      c.s0.real() * study.grid.base_mva, c.s0.imag() * study.grid.base_mva, c.i_c, conv.rating_mva,
+      c.phi_i);
   if (lv.enabled)
-    fmt::print("LVRT rule     I_q = {:g}*({:g} - U) + I_q0 below {:g} p.u., I_max = {:g} p.u., "
-               "I_d ramp {:g} p.u./s\n",
-               lv.k_q, lv.u_threshold, lv.u_threshold, lv.i_max, lv.id_ramp);
+    fmt::print(
+        "LVRT rule     I_q = {:g}*({:g} - U) + I_q0 below {:g} p.u., I_max = {:g} p.u., "
+        "I_d ramp {:g} p.u./s\n",
+        lv.k_q, lv.u_threshold, lv.u_threshold, lv.i_max, lv.id_ramp);
   else
     fmt::print("LVRT          off (constant current)\n");
   fmt::print("fault         bus {}, R_f = {:g} ohm, {:g} s at t = {:g} s\n", sim.fault.bus,
@@ -166,12 +179,10 @@ void run(NetworkCommand cmd) {
   if (r.decision) fmt::print("decision      {}\n", r.decision->message);
   fmt::print("outcome       {}\n", r.outcome);
   fmt::print("synchronised  {}\n", r.synchronized ? "yes" : "no");
-  fmt::print("final delta   {:.4f} rad (pre-fault {:.4f} rad)\n", r.final_delta,
-             r.pre_fault_delta);
+  fmt::print("final delta   {:.4f} rad (pre-fault {:.4f} rad)\n", r.final_delta, r.pre_fault_delta);
   fmt::print("max |dU|      {:.4f} p.u. (from {:g} s after clearing)\n", r.max_voltage_deviation,
              sim.deviation_delay);
-  fmt::print("max |dP|      {:.4f} p.u. on {:g} MVA\n", r.max_power_deviation,
-             study.grid.base_mva);
+  fmt::print("max |dP|      {:.4f} p.u. on {:g} MVA\n", r.max_power_deviation, study.grid.base_mva);
   if (!cmd.trace.empty()) fmt::print("trace         {}\n", cmd.trace);
   if (!cmd.svg.empty()) fmt::print("figure        {}\n", cmd.svg);
   fmt::print("seconds       {:.2f}\n", seconds);
@@ -186,29 +197,47 @@ void register_network(CLI::App& app) {
   StudyOptions& st = cmd->study;
   MultiMachineOptions& o = cmd->sim;
   command->add_option("--case", cmd->case_file, "MATPOWER case file (default networks/wscc9.m)");
-  command->add_option("--converter-bus", st.converter.bus, "Bus whose generator the converter replaces")
+  command
+      ->add_option("--converter-bus", st.converter.bus,
+                   "Bus whose generator the converter replaces")
       ->capture_default_str();
   command->add_option("--converter-q", st.converter.q_mvar, "Converter reactive power, Mvar")
       ->capture_default_str();
-  command->add_option("--extra-impedance", cmd->extra,
-                      "series, series-converter-base, parallel or none")
+  command
+      ->add_option("--extra-impedance", cmd->extra,
+                   "series, series-converter-base, parallel or none")
       ->capture_default_str();
-  command->add_option("--fault-bus", o.fault.bus, "Bus of the three-phase fault")->capture_default_str();
+  command->add_option("--fault-bus", o.fault.bus, "Bus of the three-phase fault")
+      ->capture_default_str();
   command->add_option("--fault-start", o.fault.start, "Fault inception, s")->capture_default_str();
-  command->add_option("--fault-duration", o.fault.duration, "Fault duration, s")->capture_default_str();
+  command->add_option("--fault-duration", o.fault.duration, "Fault duration, s")
+      ->capture_default_str();
   command->add_option("--rf", o.fault.rf_ohm, "Fault resistance, ohm")->capture_default_str();
-  command->add_option("--reset", cmd->reset, "PLL reset: none, omega or omega-delta")->capture_default_str();
-  command->add_option("--reset-delay", o.reset.delay, "Reset instant after clearing, s")->capture_default_str();
-  command->add_option("--omega-reset", o.reset.omega_target, "omega_c after a reset, rad/s")->capture_default_str();
-  command->add_option("--trigger", cmd->trigger, "delay, or lyapunov (Thevenin + Zubov region)")->capture_default_str();
+  command->add_option("--reset", cmd->reset, "PLL reset: none, omega or omega-delta")
+      ->capture_default_str();
+  command->add_option("--reset-delay", o.reset.delay, "Reset instant after clearing, s")
+      ->capture_default_str();
+  command->add_option("--omega-reset", o.reset.omega_target, "omega_c after a reset, rad/s")
+      ->capture_default_str();
+  command->add_option("--trigger", cmd->trigger, "delay, or lyapunov (Thevenin + Zubov region)")
+      ->capture_default_str();
   command->add_option("--t-end", o.t_end, "End of the run, s")->capture_default_str();
   command->add_option("--dt", o.dt, "Fixed RK4 step, s")->capture_default_str();
-  command->add_option("--lvrt", cmd->lvrt, "on: grid-code LVRT rule; off: constant current")->capture_default_str();
-  command->add_option("--lvrt-k", st.converter.lvrt.k_q, "LVRT reactive current gain, p.u./p.u.")->capture_default_str();
-  command->add_option("--lvrt-imax", st.converter.lvrt.i_max, "LVRT current limit, p.u. on the converter rating")->capture_default_str();
-  command->add_option("--lvrt-ramp", st.converter.lvrt.id_ramp, "d-axis current recovery ramp, p.u./s")->capture_default_str();
-  command->add_option("--governor-lag", st.machines.governor_lag_s, "Governor and turbine lag, s")->capture_default_str();
-  command->add_option("--degree", cmd->zubov.degree, "Zubov degree M of the lyapunov trigger")->capture_default_str();
+  command->add_option("--lvrt", cmd->lvrt, "on: grid-code LVRT rule; off: constant current")
+      ->capture_default_str();
+  command->add_option("--lvrt-k", st.converter.lvrt.k_q, "LVRT reactive current gain, p.u./p.u.")
+      ->capture_default_str();
+  command
+      ->add_option("--lvrt-imax", st.converter.lvrt.i_max,
+                   "LVRT current limit, p.u. on the converter rating")
+      ->capture_default_str();
+  command
+      ->add_option("--lvrt-ramp", st.converter.lvrt.id_ramp, "d-axis current recovery ramp, p.u./s")
+      ->capture_default_str();
+  command->add_option("--governor-lag", st.machines.governor_lag_s, "Governor and turbine lag, s")
+      ->capture_default_str();
+  command->add_option("--degree", cmd->zubov.degree, "Zubov degree M of the lyapunov trigger")
+      ->capture_default_str();
   command->add_option("--phi", cmd->phi, "Zubov phi as q0,q1,q2")->delimiter(',')->expected(3);
   command->add_option("--trace", cmd->trace, "Write the trace CSV here");
   command->add_option("--svg", cmd->svg, "Write the Fig. 13 analogue (three resets) as SVG here");

@@ -22,7 +22,8 @@ ConverterCurrent lvrt_current(const LvrtOptions& lvrt, bool active, double u_mea
   if (!lvrt.enabled || !active) return {i_d_available, i_q0};
   ConverterCurrent c;
   c.i_q = std::clamp(lvrt.k_q * (lvrt.u_threshold - u_measured) + i_q0, -lvrt.i_max, lvrt.i_max);
-  c.i_d = std::min(i_d_available, std::sqrt(std::max(0.0, lvrt.i_max * lvrt.i_max - c.i_q * c.i_q)));
+  c.i_d =
+      std::min(i_d_available, std::sqrt(std::max(0.0, lvrt.i_max * lvrt.i_max - c.i_q * c.i_q)));
   return c;
 }
 

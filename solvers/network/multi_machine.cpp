@@ -84,9 +84,7 @@ class Dynamics {
     return y;
   }
 
-  Complex emf(const State& y, size_t k) const {
-    return std::polar(s_.machines[k].emf, y[3 * k]);
-  }
+  Complex emf(const State& y, size_t k) const { return std::polar(s_.machines[k].emf, y[3 * k]); }
 
   // The converter's injected current in the grid frame, p.u. on the base MVA.
   Complex converter_current(const State& y, const ConverterCurrent& i) const {
@@ -114,8 +112,7 @@ class Dynamics {
       const double pe = (e * std::conj((e - u[m.node]) / Complex(0, m.xd))).real();
       dydt[3 * k] = y[3 * k + 1];
       dydt[3 * k + 1] = kOmega0 / m.two_h * (y[3 * k + 2] - pe);  // swing equation
-      dydt[3 * k + 2] =
-          (m.pm0 - m.droop_gain * y[3 * k + 1] / kOmega0 - y[3 * k + 2]) / m.lag;
+      dydt[3 * k + 2] = (m.pm0 - m.droop_gain * y[3 * k + 1] / kOmega0 - y[3 * k + 2]) / m.lag;
     }
     const double q = ucq(y, u);
     const PllOutput p = pll_output(c_.kp, y[base_ + 1], q, c_.limiter);
@@ -167,21 +164,24 @@ MultiMachineResult simulate_multi_machine(const NetworkStudy& study,
   const int fault = fault_node(study, o.fault.bus);
   const double kv = study.grid.nodes[fault].base_kv;
   if (!(kv > 0))
-    throw Error(fmt::format("network: fault bus {} has no BASE_KV in {}, so R_f in ohm has no "
-                            "per-unit value",
-                            o.fault.bus, study.grid.source));
+    throw Error(
+        fmt::format("network: fault bus {} has no BASE_KV in {}, so R_f in ohm has no "
+                    "per-unit value",
+                    o.fault.bus, study.grid.source));
   const double rf = o.fault.rf_ohm * study.grid.base_mva / (kv * kv);
 
   Eigen::SparseLU<Eigen::SparseMatrix<Complex>> normal_lu, fault_lu;
   normal_lu.compute(dynamic_admittance(study));
   fault_lu.compute(dynamic_admittance(study, fault, 1.0 / rf));
   if (normal_lu.info() != Eigen::Success || fault_lu.info() != Eigen::Success)
-    throw Error("network: the network admittance matrix is singular (an island without a machine?)");
+    throw Error(
+        "network: the network admittance matrix is singular (an island without a machine?)");
 
   // ConverterOptions are not validated by StudyOptions here: prepare_study did that.
   Dynamics dyn(study, converter);
   const ConverterPoint& cp = study.converter;
   State y = dyn.initial();
+  const double rel_0 = y[dyn.pll()] - dyn.coi(y).first;
   const double t_fault = o.fault.start, t_clear = t_fault + o.fault.duration;
   const double t_reset = t_clear + o.reset.delay;
   const double u0 = std::abs(study.load_flow.v[cp.node]), p0 = cp.s0.real();
@@ -200,7 +200,7 @@ MultiMachineResult simulate_multi_machine(const NetworkStudy& study,
   while (true) {
     const bool fault_on = t >= t_fault - eps && t < t_clear - eps;
     NetworkStage stage{fault_on ? &fault_lu : &normal_lu,
-                lvrt_current(converter.lvrt, lvrt, y[dyn.pll() + 2], i_d, cp.i_q0)};
+                       lvrt_current(converter.lvrt, lvrt, y[dyn.pll() + 2], i_d, cp.i_q0)};
     bool event = std::abs(t - t_fault) < eps || std::abs(t - t_clear) < eps;
     if (emf_at_clearing.empty() && t >= t_clear - eps)
       for (size_t k = 0; k < study.machines.size(); ++k) emf_at_clearing.push_back(dyn.emf(y, k));
@@ -209,9 +209,8 @@ MultiMachineResult simulate_multi_machine(const NetworkStudy& study,
     if (!reset_done && t >= t_reset - eps) {
       reset_done = true;
       event = true;
-      const PllOutput p =
-          pll_output(converter.kp, y[dyn.pll() + 1], dyn.ucq(y, dyn.voltages(y, stage)),
-                     converter.limiter);
+      const PllOutput p = pll_output(converter.kp, y[dyn.pll() + 1],
+                                     dyn.ucq(y, dyn.voltages(y, stage)), converter.limiter);
       bool fire = o.reset.mode != ResetMode::kNone;
       if (o.reset.trigger == NetworkTrigger::kLyapunov) {
         r.decision = rule(emf_at_clearing, y[dyn.pll()], p.omega);
@@ -221,8 +220,7 @@ MultiMachineResult simulate_multi_machine(const NetworkStudy& study,
         // Fig. 5: the integrator is set to ω_target − K_p U_cq; the ω&δ reset first holds
         // the angle at delta_target.
         if (o.reset.mode == ResetMode::kOmegaDelta) y[dyn.pll()] = o.reset.delta_target;
-        y[dyn.pll() + 1] =
-            o.reset.omega_target - converter.kp * dyn.ucq(y, dyn.voltages(y, stage));
+        y[dyn.pll() + 1] = o.reset.omega_target - converter.kp * dyn.ucq(y, dyn.voltages(y, stage));
         r.reset_time = t;
         reset_now = true;
       }
@@ -231,7 +229,8 @@ MultiMachineResult simulate_multi_machine(const NetworkStudy& study,
     const Eigen::VectorXcd u = dyn.voltages(y, stage);
     const Complex uc = u[cp.node];
     const Complex s = uc * std::conj(dyn.converter_current(y, stage.current));
-    const PllOutput p = pll_output(converter.kp, y[dyn.pll() + 1], dyn.ucq(y, u), converter.limiter);
+    const PllOutput p =
+        pll_output(converter.kp, y[dyn.pll() + 1], dyn.ucq(y, u), converter.limiter);
     const auto [delta_coi, omega_coi] = dyn.coi(y);
     if (t >= t_clear + o.deviation_delay - eps) {
       r.max_voltage_deviation = std::max(r.max_voltage_deviation, std::abs(std::abs(uc) - u0));
@@ -261,8 +260,8 @@ MultiMachineResult simulate_multi_machine(const NetworkStudy& study,
     for (double instant : {t_fault, t_clear, t_reset})
       if (t < instant - eps) boundary = std::min(boundary, instant);
     const double h = std::min(o.dt, boundary - t);
-    stepper.do_step([&](const State& x, State& dxdt, double) { dyn.derivative(x, dxdt, stage); },
-                    y, t, h);
+    stepper.do_step([&](const State& x, State& dxdt, double) { dyn.derivative(x, dxdt, stage); }, y,
+                    t, h);
     for (double v : y)
       if (!std::isfinite(v))
         throw Error(fmt::format("network: the state became non-finite at t = {} s", t));
@@ -275,34 +274,44 @@ MultiMachineResult simulate_multi_machine(const NetworkStudy& study,
 
   r.final_delta = wrap(y[dyn.pll()]);
   r.machines_synchronized = worst_machine < kPi;
+  r.slips = static_cast<int>(std::lround((y[dyn.pll()] - dyn.coi(y).first - rel_0) / (2 * kPi)));
   const double band = rel_hi - rel_lo;
-  r.synchronized =
+  const bool settled =
       r.machines_synchronized && band < o.settle.angle_band && worst_omega < o.settle.omega_tol;
-  if (r.synchronized)
-    r.outcome = fmt::format("synchronised (PLL angle to the machines' centre of inertia varies "
-                            "{:.3f} rad over the last {:g} s)",
-                            band, o.settle.window);
+  r.synchronized = settled && r.slips == 0;
+  if (settled && r.slips != 0)
+    r.outcome = fmt::format(
+        "loss of synchronism: the PLL slipped {:+d} pole(s), then "
+        "resynchronised",
+        r.slips);
+  else if (r.synchronized)
+    r.outcome = fmt::format(
+        "synchronised (PLL angle to the machines' centre of inertia varies "
+        "{:.3f} rad over the last {:g} s)",
+        band, o.settle.window);
   else if (!r.machines_synchronized)
     r.outcome = "loss of synchronism between the synchronous machines";
   else if (r.limiter_reached)
-    r.outcome = fmt::format("loss of synchronism: the PLL frequency reached the limiter ({:.2f} "
-                            "rad of slip over the last {:g} s)",
-                            band, o.settle.window);
+    r.outcome = fmt::format(
+        "loss of synchronism: the PLL frequency reached the limiter ({:.2f} "
+        "rad of slip over the last {:g} s)",
+        band, o.settle.window);
   else
-    r.outcome = fmt::format("loss of synchronism: the PLL angle slips {:.2f} rad over the last "
-                            "{:g} s",
-                            band, o.settle.window);
+    r.outcome = fmt::format(
+        "loss of synchronism: the PLL angle slips {:.2f} rad over the last "
+        "{:g} s",
+        band, o.settle.window);
   return r;
 }
 
 std::string network_trace_csv(const std::vector<NetworkTraceRow>& trace) {
   std::string out = "t,U,P,Q,delta,omega,f_hz,omega_coi,delta_coi,i_d,i_q,fault,lvrt,reset\n";
   for (const NetworkTraceRow& row : trace)
-    out += fmt::format("{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},"
-                       "{:.6f},{:d},{:d},{:d}\n",
-                       row.t, row.u, row.p, row.q, row.delta, row.omega, row.f_hz, row.omega_coi,
-                       row.delta_coi, row.i_d, row.i_q, int(row.fault), int(row.lvrt),
-                       int(row.reset));
+    out += fmt::format(
+        "{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},"
+        "{:.6f},{:d},{:d},{:d}\n",
+        row.t, row.u, row.p, row.q, row.delta, row.omega, row.f_hz, row.omega_coi, row.delta_coi,
+        row.i_d, row.i_q, int(row.fault), int(row.lvrt), int(row.reset));
   return out;
 }
 

@@ -38,8 +38,10 @@ struct NetworkResetOptions {
 };
 
 // Synchronised = over the last `window` s, the PLL angle relative to the machines' centre of
-// inertia varies by less than `angle_band` rad and |ω_c − ω_COI| < omega_tol rad/s, and no
-// machine's rotor angle relative to the centre of inertia exceeds π.
+// inertia varies by less than `angle_band` rad and |ω_c − ω_COI| < omega_tol rad/s, no
+// machine's rotor angle relative to the centre of inertia exceeds π, and the PLL is back on its
+// original equilibrium: δ_c − δ_COI ends within π of its pre-fault value (as in SPEC §3, a 2π
+// slip followed by resynchronisation is a loss of synchronism).
 struct NetworkSettleOptions {
   double window = 1.0;      // s
   double angle_band = 0.5;  // rad
@@ -60,7 +62,7 @@ struct MultiMachineOptions {
 
 // One trace row. Angles rad (synchronous frame at 50 Hz, pre-fault slack at 0), ω rad/s.
 struct NetworkTraceRow {
-  double t, u, p, q;         // converter bus |U| p.u., delivered P and Q p.u. on the base MVA
+  double t, u, p, q;          // converter bus |U| p.u., delivered P and Q p.u. on the base MVA
   double delta, omega, f_hz;  // PLL
   double omega_coi, delta_coi;
   double i_d, i_q;  // converter current, p.u. on its rating
@@ -82,11 +84,12 @@ struct MultiMachineResult {
   bool synchronized = false;
   bool machines_synchronized = false;
   std::string outcome;
-  double pre_fault_delta = 0;  // δ_c at the operating point, rad
-  double final_delta = 0;      // δ_c at t_end, wrapped to (−π, π], rad
+  double pre_fault_delta = 0;        // δ_c at the operating point, rad
+  double final_delta = 0;            // δ_c at t_end, wrapped to (−π, π], rad
   double max_voltage_deviation = 0;  // max |U − U_0| at the converter bus, p.u.
   double max_power_deviation = 0;    // max |P − P_0| of the converter, p.u. on the base MVA
   bool limiter_reached = false;
+  int slips = 0;  // k: δ_c − δ_COI ends near its pre-fault value + 2πk
   std::optional<double> reset_time;
   std::optional<TriggerDecision> decision;  // kLyapunov only
   std::vector<NetworkTraceRow> trace;

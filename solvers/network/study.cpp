@@ -39,7 +39,8 @@ void StudyOptions::validate() const {
   const ConverterOptions& c = converter;
   need(c.rating_mva > 0 && std::isfinite(c.rating_mva),
        fmt::format("converter.rating_mva must be > 0 MVA, got {}", c.rating_mva));
-  need(std::isfinite(c.q_mvar), fmt::format("converter.q_mvar must be finite Mvar, got {}", c.q_mvar));
+  need(std::isfinite(c.q_mvar),
+       fmt::format("converter.q_mvar must be finite Mvar, got {}", c.q_mvar));
   need(c.kp > 0 && std::isfinite(c.kp), fmt::format("converter.kp must be > 0, got {}", c.kp));
   need(c.ki > 0 && std::isfinite(c.ki), fmt::format("converter.ki must be > 0, got {}", c.ki));
   need(c.limiter.f_max_hz > 50.0 && c.limiter.f_min_hz < 50.0 && c.limiter.f_max_hz < 100 &&
@@ -49,7 +50,8 @@ void StudyOptions::validate() const {
                    c.limiter.f_min_hz, c.limiter.f_max_hz));
   if (c.lvrt.enabled) {
     need(c.lvrt.u_threshold > 0 && c.lvrt.u_threshold < 2,
-         fmt::format("converter.lvrt.u_threshold must be in (0, 2) p.u., got {}", c.lvrt.u_threshold));
+         fmt::format("converter.lvrt.u_threshold must be in (0, 2) p.u., got {}",
+                     c.lvrt.u_threshold));
     need(c.lvrt.k_q >= 0 && std::isfinite(c.lvrt.k_q),
          fmt::format("converter.lvrt.k_q must be >= 0 p.u./p.u., got {}", c.lvrt.k_q));
     need(c.lvrt.i_max > 0 && std::isfinite(c.lvrt.i_max),
@@ -127,16 +129,17 @@ NetworkStudy prepare_study(const PowerCase& pc, const StudyOptions& o) {
   Grid& grid = s.grid;
   const int node = grid.index(o.converter.bus);
   if (node < 0)
-    throw Error(fmt::format("network: converter bus {} is not a bus of {}", o.converter.bus,
-                            pc.source));
+    throw Error(
+        fmt::format("network: converter bus {} is not a bus of {}", o.converter.bus, pc.source));
   const int gen = pc.gen_index(o.converter.bus);
   if (gen < 0)
     throw Error(fmt::format("network: converter bus {} of {} has no generator to replace",
                             o.converter.bus, pc.source));
   if (grid.nodes[node].type == BusType::kSlack)
-    throw Error(fmt::format("network: converter bus {} is the slack bus of {}; the converter "
-                            "needs a grid to follow",
-                            o.converter.bus, pc.source));
+    throw Error(
+        fmt::format("network: converter bus {} is the slack bus of {}; the converter "
+                    "needs a grid to follow",
+                    o.converter.bus, pc.source));
   // The converter delivers the generator's P and the given Q: a PQ bus.
   grid.nodes[node].type = BusType::kPQ;
   grid.nodes[node].s_gen = Complex(pc.gens[gen].pg, o.converter.q_mvar) / grid.base_mva;

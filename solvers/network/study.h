@@ -25,20 +25,30 @@ const char* extra_impedance_name(ExtraImpedance reading);
 // "series" | "series-converter-base" | "parallel" | "none"; throws Error otherwise.
 ExtraImpedance parse_extra_impedance(const std::string& text);
 
+// `simulate`'s LVRT rule with the reactive-current gain k_q = 1 instead of 1.5. On the WSCC
+// case with the series-converter-base reading, k_q ≤ 1 (with i_max 1.1 or 1.2 p.u.) reproduces
+// the three outcomes of Fig. 13, while with k_q = 1.5 (GB/T 19964-2012's minimum) the converter
+// keeps synchronism even without a reset; README "Multi-machine case" lists the scan.
+inline LvrtOptions network_lvrt_defaults() {
+  LvrtOptions lvrt;
+  lvrt.k_q = 1.0;
+  return lvrt;
+}
+
 struct ConverterOptions {
   int bus = 2;               // replaces the generator at this bus
   double rating_mva = 200;   // S_c, the base of its currents (Table VII)
   double q_mvar = 20;        // reactive power delivered at the operating point (Table VII)
   double kp = 20, ki = 500;  // PLL gains (Table VII)
   PllLimiterOptions limiter;
-  LvrtOptions lvrt;  // currents in p.u. of rating_mva
+  LvrtOptions lvrt = network_lvrt_defaults();  // currents in p.u. of rating_mva
 };
 
 // Classical synchronous machines for every other in-service generator.
 struct MachineOptions {
-  double inertia_s = 4;        // H on rating_mva (Table VII "J_g")
-  double rating_mva = 300;     // S_g (Table VII)
-  double droop = 20;           // governor gain, p.u. power per p.u. frequency on rating_mva
+  double inertia_s = 4;         // H on rating_mva (Table VII "J_g")
+  double rating_mva = 300;      // S_g (Table VII)
+  double droop = 20;            // governor gain, p.u. power per p.u. frequency on rating_mva
   double governor_lag_s = 0.5;  // first-order lag of governor and turbine, s
   // Transient reactance x'd by generator bus, p.u. on the case's base MVA (Anderson & Fouad
   // Table 2.1 for the WSCC 9-bus machines).
@@ -69,12 +79,12 @@ struct Machine {
 
 struct ConverterPoint {
   int node = 0;
-  double scale = 0;      // rating / base MVA: converter p.u. current → system p.u.
-  double i_c = 0;        // |I|, p.u. on the rating
-  double phi_i = 0;      // angle of the current to the PLL d-axis (SPEC §1 φ_I), rad
+  double scale = 0;           // rating / base MVA: converter p.u. current → system p.u.
+  double i_c = 0;             // |I|, p.u. on the rating
+  double phi_i = 0;           // angle of the current to the PLL d-axis (SPEC §1 φ_I), rad
   double i_d0 = 0, i_q0 = 0;  // p.u. on the rating (i_q0 > 0: delivers reactive power)
-  double delta0 = 0;     // PLL angle = angle of the bus voltage, rad
-  Complex s0;            // P + jQ delivered, p.u. on the base MVA
+  double delta0 = 0;          // PLL angle = angle of the bus voltage, rad
+  Complex s0;                 // P + jQ delivered, p.u. on the base MVA
 };
 
 struct NetworkStudy {

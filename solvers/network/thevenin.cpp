@@ -10,7 +10,8 @@ TheveninEquivalent thevenin_equivalent(const NetworkStudy& study, const std::vec
   LYAPKIT_ASSERT(emf.size() == study.machines.size());
   Eigen::SparseLU<Eigen::SparseMatrix<Complex>> lu;
   lu.compute(dynamic_admittance(study));
-  if (lu.info() != Eigen::Success) throw Error("network: the network admittance matrix is singular");
+  if (lu.info() != Eigen::Success)
+    throw Error("network: the network admittance matrix is singular");
   const int n = static_cast<int>(study.grid.nodes.size()), c = study.converter.node;
   Eigen::VectorXcd sources = Eigen::VectorXcd::Zero(n), unit = Eigen::VectorXcd::Zero(n);
   for (size_t k = 0; k < emf.size(); ++k)

@@ -10,32 +10,32 @@ namespace lyapkit {
 
 TriggerRule make_thevenin_zubov_rule(const NetworkStudy& study, const ConverterOptions& converter,
                                      const ZubovLyapunovOptions& zubov) {
-  return [&study, converter, zubov](const std::vector<Complex>& emf, double delta_c,
-                                    double omega_c) {
-    const TheveninEquivalent th = thevenin_equivalent(study, emf);
-    const SingleMachineEquivalent sm = single_machine_equivalent(th, study, converter);
-    TriggerDecision d;
-    if (!make_stage(sm.params, Stage::kPostFault).has_equilibrium()) {
-      d.message = fmt::format(
-          "the Thevenin equivalent (U_th = {:.4f} p.u., Z_th = {:.4f}{:+.4f}j p.u.) has no "
-          "equilibrium: reset",
-          std::abs(th.u_th), th.z_th.real(), th.z_th.imag());
-      return d;
-    }
-    const GflModel model(sm.params);
-    const ResetTrigger trigger =
-        make_reset_trigger(build_zubov_lyapunov(model, zubov, "network"), model.sep_delta());
-    const double delta = delta_c - sm.angle_offset;
-    d.value = trigger.value(delta, omega_c);
-    d.level = trigger.region.c;
-    d.fire = trigger.fires(delta, omega_c);
-    d.message = fmt::format(
-        "Thevenin U_th = {:.4f} p.u., Z_th = {:.4f}{:+.4f}j p.u.; state ({:.4f} rad, {:.4f} "
-        "rad/s) from U_th; V = {:.4g}, c = {:.4f} ({}, Zubov M = {})",
-        std::abs(th.u_th), th.z_th.real(), th.z_th.imag(), delta, omega_c, d.value, d.level,
-        d.fire ? "outside: reset" : "inside: no reset", zubov.degree);
-    return d;
-  };
+  return
+      [&study, converter, zubov](const std::vector<Complex>& emf, double delta_c, double omega_c) {
+        const TheveninEquivalent th = thevenin_equivalent(study, emf);
+        const SingleMachineEquivalent sm = single_machine_equivalent(th, study, converter);
+        TriggerDecision d;
+        if (!make_stage(sm.params, Stage::kPostFault).has_equilibrium()) {
+          d.message = fmt::format(
+              "the Thevenin equivalent (U_th = {:.4f} p.u., Z_th = {:.4f}{:+.4f}j p.u.) has no "
+              "equilibrium: reset",
+              std::abs(th.u_th), th.z_th.real(), th.z_th.imag());
+          return d;
+        }
+        const GflModel model(sm.params);
+        const ResetTrigger trigger =
+            make_reset_trigger(build_zubov_lyapunov(model, zubov, "network"), model.sep_delta());
+        const double delta = delta_c - sm.angle_offset;
+        d.value = trigger.value(delta, omega_c);
+        d.level = trigger.region.c;
+        d.fire = trigger.fires(delta, omega_c);
+        d.message = fmt::format(
+            "Thevenin U_th = {:.4f} p.u., Z_th = {:.4f}{:+.4f}j p.u.; state ({:.4f} rad, {:.4f} "
+            "rad/s) from U_th; V = {:.4g}, c = {:.4f} ({}, Zubov M = {})",
+            std::abs(th.u_th), th.z_th.real(), th.z_th.imag(), delta, omega_c, d.value, d.level,
+            d.fire ? "outside: reset" : "inside: no reset", zubov.degree);
+        return d;
+      };
 }
 
 }  // namespace lyapkit
