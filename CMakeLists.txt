@@ -52,6 +52,9 @@ target_link_libraries(lyapkit_solvers PUBLIC lyapkit::symbolic Boost::boost PRIV
 add_subdirectory(apps)
 # `lyapkit network` finds the shipped networks/wscc9.m from any working directory.
 target_compile_definitions(lyapkit PRIVATE LYAPKIT_NETWORKS_DIR="${CMAKE_SOURCE_DIR}/networks")
+if(TARGET network_bench)
+  target_compile_definitions(network_bench PRIVATE LYAPKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
 
 if(LYAPKIT_BUILD_TESTS)
   enable_testing()

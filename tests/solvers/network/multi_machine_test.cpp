@@ -85,6 +85,20 @@ TEST(MultiMachine, ReproducesTheOutcomesOfFig13) {
   EXPECT_NEAR(both.final_delta, both.pre_fault_delta, kCloseRad);
 }
 
+TEST(MultiMachine, HalvingTheStepChangesNeitherOutcomeNorSwings) {
+  // The fixed RK4 step is converged: the same run at dt/2 agrees.
+  constexpr double kStepTolerance = 2e-3;  // p.u.; RK4 at 1e-4 s, current held per step
+  MultiMachineOptions fine;
+  fine.dt = 5e-5;
+  for (ResetMode mode : {ResetMode::kOmega, ResetMode::kOmegaDelta}) {
+    SCOPED_TRACE(reset_mode_name(mode));
+    const MultiMachineResult a = run(mode), b = run(mode, {}, fine);
+    EXPECT_EQ(a.synchronized, b.synchronized);
+    EXPECT_NEAR(a.max_voltage_deviation, b.max_voltage_deviation, kStepTolerance);
+    EXPECT_NEAR(a.max_power_deviation, b.max_power_deviation, kStepTolerance);
+  }
+}
+
 TEST(MultiMachine, ReadingsOfTheExtraImpedanceBehaveAsTheIssueReports) {
   StudyOptions so;
   so.extra = ExtraImpedance::kSeries;  // 0.03 + j0.3 on 100 MVA: no operating point
