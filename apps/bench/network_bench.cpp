@@ -26,8 +26,7 @@ void BM_NetworkSimulation5s(benchmark::State& state) {
   const lyapkit::NetworkStudy study = lyapkit::prepare_study(wscc9(), so);
   lyapkit::MultiMachineOptions mo;
   mo.reset.mode = static_cast<lyapkit::ResetMode>(state.range(0));
-  for (auto _ : state)
-    benchmark::DoNotOptimize(lyapkit::simulate_multi_machine(study, so.converter, mo));
+  for (auto _ : state) benchmark::DoNotOptimize(lyapkit::simulate_multi_machine(study, mo));
   state.SetLabel(lyapkit::reset_mode_name(mo.reset.mode));
 }
 BENCHMARK(BM_NetworkSimulation5s)

@@ -85,11 +85,11 @@ void run(NetworkCommand cmd) {
   const std::string path = cmd.case_file.empty() ? default_case() : cmd.case_file;
 
   const NetworkStudy study = prepare_study(read_matpower_case(path), study_options);
-  const ConverterOptions& conv = study_options.converter;
+  const ConverterOptions& conv = study.options.converter;
   const TriggerRule rule = sim.reset.trigger == NetworkTrigger::kLyapunov
-                               ? make_thevenin_zubov_rule(study, conv, zubov)
+                               ? make_thevenin_zubov_rule(study, zubov)
                                : TriggerRule{};
-  const MultiMachineResult r = simulate_multi_machine(study, conv, sim, rule);
+  const MultiMachineResult r = simulate_multi_machine(study, sim, rule);
   if (!cmd.trace.empty()) write_file_atomically(cmd.trace, network_trace_csv(r.trace), "--trace");
   if (!cmd.svg.empty()) {
     std::vector<FigureRun> runs;
@@ -97,9 +97,8 @@ void run(NetworkCommand cmd) {
       MultiMachineOptions each = sim;
       each.reset.mode = mode;
       runs.push_back(
-          {reset_mode_name(mode), mode == sim.reset.mode
-                                      ? r.trace
-                                      : simulate_multi_machine(study, conv, each, rule).trace});
+          {reset_mode_name(mode),
+           mode == sim.reset.mode ? r.trace : simulate_multi_machine(study, each, rule).trace});
     }
     write_file_atomically(
         cmd.svg,

@@ -155,10 +155,17 @@ double wrap(double angle) { return std::remainder(angle, 2.0 * kPi); }
 
 }  // namespace
 
-MultiMachineResult simulate_multi_machine(const NetworkStudy& study,
-                                          const ConverterOptions& converter,
-                                          const MultiMachineOptions& o, const TriggerRule& rule) {
+MultiMachineResult simulate_multi_machine(const NetworkStudy& study, const MultiMachineOptions& o,
+                                          const TriggerRule& rule) {
   o.validate();
+  const ConverterOptions& converter = study.options.converter;
+  const double w_max = 2.0 * kPi * (converter.limiter.f_max_hz - 50.0);
+  const double w_min = 2.0 * kPi * (converter.limiter.f_min_hz - 50.0);
+  if (o.reset.omega_target < w_min || o.reset.omega_target > w_max)
+    throw Error(
+        fmt::format("network: reset.omega_target {} rad/s is outside the PLL limiter "
+                    "[{:.4g}, {:.4g}] rad/s",
+                    o.reset.omega_target, w_min, w_max));
   if (o.reset.trigger == NetworkTrigger::kLyapunov && !rule)
     throw Error("network: the lyapunov trigger needs a trigger rule");
   const int fault = fault_node(study, o.fault.bus);
@@ -177,7 +184,6 @@ MultiMachineResult simulate_multi_machine(const NetworkStudy& study,
     throw Error(
         "network: the network admittance matrix is singular (an island without a machine?)");
 
-  // ConverterOptions are not validated by StudyOptions here: prepare_study did that.
   Dynamics dyn(study, converter);
   const ConverterPoint& cp = study.converter;
   State y = dyn.initial();

@@ -95,11 +95,11 @@ struct MultiMachineResult {
   std::vector<NetworkTraceRow> trace;
 };
 
-// Runs the study from its operating point (t = 0) to t_end. `rule` is required for
-// NetworkTrigger::kLyapunov. Throws Error for invalid options, a fault bus that is not a
-// network node (a machine's internal node, or no node at all), or a state that blows up.
+// Runs the study from its operating point (t = 0) to t_end with the converter of
+// study.options. `rule` is required for NetworkTrigger::kLyapunov. Throws Error for invalid
+// options (an ω target outside the PLL limiter too), a fault bus that is not a network node
+// (a machine's internal node, or no node at all), or a state that blows up.
 MultiMachineResult simulate_multi_machine(const NetworkStudy& study,
-                                          const ConverterOptions& converter,
                                           const MultiMachineOptions& options,
                                           const TriggerRule& rule = {});
 

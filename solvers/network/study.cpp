@@ -125,6 +125,7 @@ void add_extra_impedance(const StudyOptions& o, int node, int new_id, NetworkStu
 NetworkStudy prepare_study(const PowerCase& pc, const StudyOptions& o) {
   o.validate();
   NetworkStudy s;
+  s.options = o;
   s.grid = make_grid(pc);
   Grid& grid = s.grid;
   const int node = grid.index(o.converter.bus);

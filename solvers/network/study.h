@@ -88,7 +88,8 @@ struct ConverterPoint {
 };
 
 struct NetworkStudy {
-  Grid grid;  // the modified network; the converter bus is a PQ bus
+  StudyOptions options;  // validated; the simulation uses its converter and machine data
+  Grid grid;             // the modified network; the converter bus is a PQ bus
   LoadFlowResult load_flow;
   std::vector<Machine> machines;
   ConverterPoint converter;

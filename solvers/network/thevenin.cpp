@@ -21,8 +21,8 @@ TheveninEquivalent thevenin_equivalent(const NetworkStudy& study, const std::vec
 }
 
 SingleMachineEquivalent single_machine_equivalent(const TheveninEquivalent& th,
-                                                  const NetworkStudy& study,
-                                                  const ConverterOptions& converter) {
+                                                  const NetworkStudy& study) {
+  const ConverterOptions& converter = study.options.converter;
   constexpr double kGridShare = 0.5, kLoadRatio = 100.0;  // Z_g = Z_th/2, Z_l = 100 Z_th
   const Complex zg = kGridShare * th.z_th, zl = kLoadRatio * th.z_th;
   const Complex zc = th.z_th - zg * zl / (zg + zl);

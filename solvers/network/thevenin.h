@@ -29,7 +29,6 @@ struct SingleMachineEquivalent {
   double angle_offset = 0;  // rad
 };
 SingleMachineEquivalent single_machine_equivalent(const TheveninEquivalent& th,
-                                                  const NetworkStudy& study,
-                                                  const ConverterOptions& converter);
+                                                  const NetworkStudy& study);
 
 }  // namespace lyapkit

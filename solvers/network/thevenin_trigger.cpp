@@ -2,40 +2,50 @@
 
 #include <fmt/format.h>
 
+#include "lib/error.h"
 #include "lib/model.h"
 #include "solvers/network/thevenin.h"
 #include "solvers/reset_trigger.h"
 
 namespace lyapkit {
 
-TriggerRule make_thevenin_zubov_rule(const NetworkStudy& study, const ConverterOptions& converter,
-                                     const ZubovLyapunovOptions& zubov) {
-  return
-      [&study, converter, zubov](const std::vector<Complex>& emf, double delta_c, double omega_c) {
-        const TheveninEquivalent th = thevenin_equivalent(study, emf);
-        const SingleMachineEquivalent sm = single_machine_equivalent(th, study, converter);
-        TriggerDecision d;
-        if (!make_stage(sm.params, Stage::kPostFault).has_equilibrium()) {
-          d.message = fmt::format(
-              "the Thevenin equivalent (U_th = {:.4f} p.u., Z_th = {:.4f}{:+.4f}j p.u.) has no "
-              "equilibrium: reset",
-              std::abs(th.u_th), th.z_th.real(), th.z_th.imag());
-          return d;
-        }
-        const GflModel model(sm.params);
-        const ResetTrigger trigger =
-            make_reset_trigger(build_zubov_lyapunov(model, zubov, "network"), model.sep_delta());
-        const double delta = delta_c - sm.angle_offset;
-        d.value = trigger.value(delta, omega_c);
-        d.level = trigger.region.c;
-        d.fire = trigger.fires(delta, omega_c);
-        d.message = fmt::format(
-            "Thevenin U_th = {:.4f} p.u., Z_th = {:.4f}{:+.4f}j p.u.; state ({:.4f} rad, {:.4f} "
-            "rad/s) from U_th; V = {:.4g}, c = {:.4f} ({}, Zubov M = {})",
-            std::abs(th.u_th), th.z_th.real(), th.z_th.imag(), delta, omega_c, d.value, d.level,
-            d.fire ? "outside: reset" : "inside: no reset", zubov.degree);
-        return d;
-      };
+TriggerRule make_thevenin_zubov_rule(const NetworkStudy& study, const ZubovLyapunovOptions& zubov) {
+  if (zubov.degree < kMinZubovDegree || zubov.degree > kMaxZubovDegree)
+    throw Error(fmt::format("network: zubov.degree must be {}..{}, got {}", kMinZubovDegree,
+                            kMaxZubovDegree, zubov.degree));
+  if (zubov.rays < 8)
+    throw Error(fmt::format("network: zubov.rays must be >= 8, got {}", zubov.rays));
+  const auto& q = zubov.phi;
+  if (!(q[0] > 0 && 4 * q[0] * q[2] > q[1] * q[1]))
+    throw Error(
+        fmt::format("network: zubov.phi must be positive definite (q0 > 0 and "
+                    "4*q0*q2 > q1^2), got {},{},{}",
+                    q[0], q[1], q[2]));
+  return [&study, zubov](const std::vector<Complex>& emf, double delta_c, double omega_c) {
+    const TheveninEquivalent th = thevenin_equivalent(study, emf);
+    const SingleMachineEquivalent sm = single_machine_equivalent(th, study);
+    TriggerDecision d;
+    if (!make_stage(sm.params, Stage::kPostFault).has_equilibrium()) {
+      d.message = fmt::format(
+          "the Thevenin equivalent (U_th = {:.4f} p.u., Z_th = {:.4f}{:+.4f}j p.u.) has no "
+          "equilibrium: reset",
+          std::abs(th.u_th), th.z_th.real(), th.z_th.imag());
+      return d;
+    }
+    const GflModel model(sm.params);
+    const ResetTrigger trigger =
+        make_reset_trigger(build_zubov_lyapunov(model, zubov, "network"), model.sep_delta());
+    const double delta = delta_c - sm.angle_offset;
+    d.value = trigger.value(delta, omega_c);
+    d.level = trigger.region.c;
+    d.fire = trigger.fires(delta, omega_c);
+    d.message = fmt::format(
+        "Thevenin U_th = {:.4f} p.u., Z_th = {:.4f}{:+.4f}j p.u.; state ({:.4f} rad, {:.4f} "
+        "rad/s) from U_th; V = {:.4g}, c = {:.4f} ({}, Zubov M = {})",
+        std::abs(th.u_th), th.z_th.real(), th.z_th.imag(), delta, omega_c, d.value, d.level,
+        d.fire ? "outside: reset" : "inside: no reset", zubov.degree);
+    return d;
+  };
 }
 
 }  // namespace lyapkit

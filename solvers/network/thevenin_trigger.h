@@ -9,9 +9,9 @@
 
 namespace lyapkit {
 
-// The rule for simulate_multi_machine. Throws (when called) the pipeline's Errors; a
+// The rule for simulate_multi_machine; `study` must outlive it. Throws Error at once for a
+// Zubov degree outside 2..40, fewer than 8 rays or a φ that is not positive definite. A
 // Thevenin equivalent without an equilibrium (|P_m| ≥ P_e) is judged unstable: the reset fires.
-TriggerRule make_thevenin_zubov_rule(const NetworkStudy& study, const ConverterOptions& converter,
-                                     const ZubovLyapunovOptions& zubov);
+TriggerRule make_thevenin_zubov_rule(const NetworkStudy& study, const ZubovLyapunovOptions& zubov);
 
 }  // namespace lyapkit

@@ -78,8 +78,7 @@ TEST(CliNetwork, BadInputIsOneClearLine) {
       {"network --rf -1", "fault.rf_ohm must be > 0 ohm"},
       {"network --lvrt-imax 0", "converter.lvrt.i_max must be > 0 p.u."},
       {"network --trace /nonexistent/dir/t.csv", "--trace: cannot write"},
-      {"network --extra-impedance parallel --json",
-       "",
+      {"network --extra-impedance parallel --json", "",
        [](const nlohmann::json& j) { EXPECT_EQ(j["synchronized"], true); }},
   };
   for (const HardeningCase& c : cases) check_hardening_case(c);

@@ -25,7 +25,7 @@ const PowerCase& wscc9() {
 
 MultiMachineResult run(ResetMode mode, const StudyOptions& so = {}, MultiMachineOptions mo = {}) {
   mo.reset.mode = mode;
-  return simulate_multi_machine(prepare_study(wscc9(), so), so.converter, mo);
+  return simulate_multi_machine(prepare_study(wscc9(), so), mo);
 }
 
 TEST(MultiMachine, StaysAtTheLoadFlowEquilibriumWithoutADisturbance) {
@@ -40,7 +40,7 @@ TEST(MultiMachine, StaysAtTheLoadFlowEquilibriumWithoutADisturbance) {
     MultiMachineOptions mo;
     mo.fault.rf_ohm = 1e12;
     mo.t_end = 2.0;
-    const MultiMachineResult r = simulate_multi_machine(study, so.converter, mo);
+    const MultiMachineResult r = simulate_multi_machine(study, mo);
     const double u0 = std::abs(study.load_flow.v[study.converter.node]);
     for (const NetworkTraceRow& row : r.trace) {
       ASSERT_NEAR(row.u, u0, kEquilibriumTolerance) << "t = " << row.t;
@@ -141,7 +141,7 @@ TEST(Thevenin, SingleMachineEquivalentHasTheConverterOperatingPointAsItsSep) {
   std::vector<Complex> emf;
   for (const Machine& m : s.machines) emf.push_back(std::polar(m.emf, m.delta0));
   const TheveninEquivalent th = thevenin_equivalent(s, emf);
-  const SingleMachineEquivalent sm = single_machine_equivalent(th, s, ConverterOptions{});
+  const SingleMachineEquivalent sm = single_machine_equivalent(th, s);
   const GflModel model(sm.params);
   EXPECT_NEAR(std::remainder(model.sep_delta() + sm.angle_offset - s.converter.delta0, 2 * kPi),
               0.0, 1e-9);
@@ -162,8 +162,7 @@ TEST(MultiMachine, LyapunovTriggerResetsOnlyOutsideTheRegion) {
   mo.reset.trigger = NetworkTrigger::kLyapunov;
   ZubovLyapunovOptions zubov;
   zubov.degree = 10;  // enough to judge a state far outside (V ≫ c); keeps the test fast
-  const MultiMachineResult r =
-      simulate_multi_machine(s, so.converter, mo, make_thevenin_zubov_rule(s, so.converter, zubov));
+  const MultiMachineResult r = simulate_multi_machine(s, mo, make_thevenin_zubov_rule(s, zubov));
   ASSERT_TRUE(r.decision.has_value());
   EXPECT_TRUE(r.decision->fire) << r.decision->message;
   EXPECT_GT(r.decision->value, r.decision->level);
@@ -172,7 +171,7 @@ TEST(MultiMachine, LyapunovTriggerResetsOnlyOutsideTheRegion) {
   // A negligible fault leaves the state at the SEP: inside, so no reset.
   mo.fault.rf_ohm = 1e12;
   const MultiMachineResult quiet =
-      simulate_multi_machine(s, so.converter, mo, make_thevenin_zubov_rule(s, so.converter, zubov));
+      simulate_multi_machine(s, mo, make_thevenin_zubov_rule(s, zubov));
   ASSERT_TRUE(quiet.decision.has_value());
   EXPECT_FALSE(quiet.decision->fire) << quiet.decision->message;
   EXPECT_FALSE(quiet.reset_time.has_value());
@@ -189,10 +188,10 @@ TEST(MultiMachine, BadBusesAreOneClearError) {
   const NetworkStudy s = prepare_study(wscc9(), {});
   MultiMachineOptions mo;
   mo.fault.bus = 10;  // the internal EMF node of G1
-  expect_error([&] { simulate_multi_machine(s, {}, mo); },
+  expect_error([&] { simulate_multi_machine(s, mo); },
                "fault bus 10 is the internal EMF node of the generator at bus 1");
   mo.fault.bus = 99;
-  expect_error([&] { simulate_multi_machine(s, {}, mo); }, "fault bus 99 is not a bus of");
+  expect_error([&] { simulate_multi_machine(s, mo); }, "fault bus 99 is not a bus of");
 }
 
 TEST(MultiMachine, OptionsValidateThemselvesWithUnits) {
@@ -215,6 +214,17 @@ TEST(MultiMachine, OptionsValidateThemselvesWithUnits) {
   so.machines.xd_prime[3] = -0.1;
   expect_error([&] { so.validate(); }, "machines.xd_prime at bus 3 must be > 0 p.u.");
   expect_error([] { parse_extra_impedance("diagonal"); }, "got 'diagonal'");
+  const NetworkStudy s = prepare_study(wscc9(), {});
+  mo = {};
+  mo.reset.omega_target = 40;  // 56.4 Hz, beyond the 55 Hz limiter
+  expect_error([&] { simulate_multi_machine(s, mo); },
+               "reset.omega_target 40 rad/s is outside the PLL limiter");
+  ZubovLyapunovOptions zubov;
+  zubov.degree = 50;
+  expect_error([&] { make_thevenin_zubov_rule(s, zubov); }, "zubov.degree must be 2..40, got 50");
+  zubov = {};
+  zubov.phi = {1, 0, -1};
+  expect_error([&] { make_thevenin_zubov_rule(s, zubov); }, "zubov.phi must be positive definite");
 }
 
 }  // namespace
