@@ -150,7 +150,7 @@ void run(NetworkCommand cmd) {
     return;
   }
   const ConverterPoint& c = study.converter;
-  fmt::print("Multi-machine case (SPEC §6): {} , converter at bus {}, extra impedance {}\n", path,
+  fmt::print("Multi-machine case (SPEC §6): {}, converter at bus {}, extra impedance {}\n", path,
              conv.bus, extra_impedance_name(study_options.extra));
   fmt::print("load flow     {} iterations; bus |V| p.u. / angle deg:\n",
              study.load_flow.iterations);

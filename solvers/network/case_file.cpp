@@ -86,8 +86,8 @@ Fields scan_fields(const std::string& text, const std::string& source) {
       if (open != std::string::npos && (value[open] == '[' || value[open] == '{')) {
         close = value[open] == '[' ? ']' : '}';
         start = number;
+        if (close == ']') fields.matrices[name] = {number, {}};  // a repeated field replaces
         rows = close == ']' ? &fields.matrices[name].second : &ignored;
-        if (close == ']') fields.matrices[name].first = number;
         line = value.substr(open + 1);
       } else {
         const auto semicolon = value.find(';');

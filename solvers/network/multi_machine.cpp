@@ -166,6 +166,9 @@ MultiMachineResult simulate_multi_machine(const NetworkStudy& study, const Multi
         fmt::format("network: reset.omega_target {} rad/s is outside the PLL limiter "
                     "[{:.4g}, {:.4g}] rad/s",
                     o.reset.omega_target, w_min, w_max));
+  if (converter.lvrt.t_measure < 10 * o.dt)
+    throw Error(fmt::format("network: dt must be <= converter.lvrt.t_measure / 10 = {} s, got {}",
+                            converter.lvrt.t_measure / 10, o.dt));
   if (o.reset.trigger == NetworkTrigger::kLyapunov && !rule)
     throw Error("network: the lyapunov trigger needs a trigger rule");
   const int fault = fault_node(study, o.fault.bus);

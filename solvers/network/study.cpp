@@ -58,9 +58,10 @@ void StudyOptions::validate() const {
          fmt::format("converter.lvrt.i_max must be > 0 p.u., got {}", c.lvrt.i_max));
     need(c.lvrt.id_ramp > 0 && std::isfinite(c.lvrt.id_ramp),
          fmt::format("converter.lvrt.id_ramp must be > 0 p.u./s, got {}", c.lvrt.id_ramp));
-    need(c.lvrt.t_measure > 0 && c.lvrt.t_measure < 1,
-         fmt::format("converter.lvrt.t_measure must be in (0, 1) s, got {}", c.lvrt.t_measure));
   }
+  // The measured-voltage filter runs with LVRT off too.
+  need(c.lvrt.t_measure > 0 && c.lvrt.t_measure < 1,
+       fmt::format("converter.lvrt.t_measure must be in (0, 1) s, got {}", c.lvrt.t_measure));
   const MachineOptions& m = machines;
   need(m.inertia_s > 0 && std::isfinite(m.inertia_s),
        fmt::format("machines.inertia_s must be > 0 s, got {}", m.inertia_s));
