@@ -80,8 +80,16 @@ std::string network_figure_svg(const std::vector<FigureRun>& runs, const std::st
     for (size_t i = 0; i < runs.size(); ++i) {
       svg += fmt::format("<polyline fill=\"none\" stroke-width=\"1.2\" stroke=\"{}\" points=\"",
                          kColours[i % std::size(kColours)]);
-      for (const NetworkTraceRow& row : runs[i].trace)
-        svg += fmt::format("{:.1f},{:.1f} ", x_of(row.t), y_of(panel.value(row)));
+      // Points closer than half a pixel to the last one drawn add nothing visible.
+      double last_x = -1, last_y = -1;
+      for (size_t n = 0; n < runs[i].trace.size(); ++n) {
+        const double x = x_of(runs[i].trace[n].t), y = y_of(panel.value(runs[i].trace[n]));
+        if (n + 1 < runs[i].trace.size() && std::abs(x - last_x) < 0.5 &&
+            std::abs(y - last_y) < 0.5)
+          continue;
+        svg += fmt::format("{:.1f},{:.1f} ", x, y);
+        last_x = x, last_y = y;
+      }
       svg += "\"/>\n";
     }
   }

@@ -219,10 +219,10 @@ TEST(MultiMachine, OptionsValidateThemselvesWithUnits) {
   mo.reset.omega_target = 40;  // 56.4 Hz, beyond the 55 Hz limiter
   expect_error([&] { simulate_multi_machine(s, mo); },
                "reset.omega_target 40 rad/s is outside the PLL limiter");
-  StudyOptions slow_filter;
-  slow_filter.converter.lvrt.t_measure = 5e-4;  // shorter than 10 steps of 1e-4 s
+  StudyOptions fast_filter;
+  fast_filter.converter.lvrt.t_measure = 5e-4;  // shorter than 10 steps of 1e-4 s
   mo = {};
-  expect_error([&] { simulate_multi_machine(prepare_study(wscc9(), slow_filter), mo); },
+  expect_error([&] { simulate_multi_machine(prepare_study(wscc9(), fast_filter), mo); },
                "dt must be <= converter.lvrt.t_measure / 10");
   ZubovLyapunovOptions zubov;
   zubov.degree = 50;
