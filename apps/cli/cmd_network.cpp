@@ -157,6 +157,11 @@ void run(NetworkCommand cmd) {
   for (size_t i = 0; i < study.grid.nodes.size(); ++i)
     fmt::print("  bus {:>3}  {:.4f}  {:+8.3f}\n", study.grid.nodes[i].id,
                std::abs(study.load_flow.v[i]), std::arg(study.load_flow.v[i]) * 180.0 / kPi);
+  for (const Machine& m : study.machines)
+    fmt::print(
+        "machine       bus {} (internal node {}): |E'| = {:.4f} p.u., delta = {:.4f} rad, "
+        "P_m = {:.1f} MW\n",
+        study.grid.nodes[m.node].id, m.internal_id, m.emf, m.delta0, m.pm0 * study.grid.base_mva);
   fmt::print(
       "converter     P = {:.1f} MW, Q = {:.1f} Mvar, I_c = {:.4f} p.u. on {:g} MVA, "
       "phi_I = {:+.4f} rad\n",

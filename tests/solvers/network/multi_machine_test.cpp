@@ -53,6 +53,25 @@ TEST(MultiMachine, StaysAtTheLoadFlowEquilibriumWithoutADisturbance) {
   }
 }
 
+TEST(MultiMachine, MachineEmfsMatchAndersonAndFouad) {
+  // With the converter delivering exactly G2's published flow and no extra impedance, the
+  // operating point is the published one, so the classical machines' E' must be Anderson &
+  // Fouad's (Example 2.6): E'1 = 1.0566∠2.2717°, E'3 = 1.0170∠13.1752°.
+  constexpr double kEmfTolerance = 2e-4;       // p.u.; published to 4 decimals
+  constexpr double kAngleToleranceDeg = 0.01;  // published to 4 decimals of a degree
+  const Grid original = make_grid(wscc9());
+  StudyOptions so;
+  so.extra = ExtraImpedance::kNone;
+  so.converter.q_mvar = solve_load_flow(original).generation[original.index(2)].imag() * 100;
+  const NetworkStudy s = prepare_study(wscc9(), so);
+  ASSERT_EQ(s.machines.size(), 2u);
+  const double want_emf[] = {1.0566, 1.0170}, want_deg[] = {2.2717, 13.1752};
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(s.machines[k].emf, want_emf[k], kEmfTolerance);
+    EXPECT_NEAR(s.machines[k].delta0 * 180.0 / kPi, want_deg[k], kAngleToleranceDeg);
+  }
+}
+
 TEST(MultiMachine, ConverterDeliversTableVII) {
   // Table VII: P = 163 MW, Q = 20 Mvar; |I_c| = 0.817 p.u. on 200 MVA, φ_I = 0.123 rad.
   const NetworkStudy s = prepare_study(wscc9(), {});
