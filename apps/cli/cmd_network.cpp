@@ -77,7 +77,7 @@ void run(NetworkCommand cmd) {
     throw Error(fmt::format("network: --lvrt must be on or off, got '{}'", cmd.lvrt));
   study_options.converter.lvrt.enabled = cmd.lvrt == "on";
   MultiMachineOptions sim = cmd.sim;
-  sim.reset.mode = parse_reset_mode(cmd.reset);
+  sim.reset.mode = parse_network_reset_mode(cmd.reset);
   sim.reset.trigger = parse_network_trigger(cmd.trigger);
   if (cmd.phi.size() != 3) throw Error("network: --phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions zubov = cmd.zubov;

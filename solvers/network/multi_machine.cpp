@@ -24,6 +24,12 @@ NetworkTrigger parse_network_trigger(const std::string& text) {
   throw Error(fmt::format("network: trigger must be delay or lyapunov, got '{}'", text));
 }
 
+ResetMode parse_network_reset_mode(const std::string& text) {
+  for (ResetMode mode : {ResetMode::kNone, ResetMode::kOmega, ResetMode::kOmegaDelta})
+    if (text == reset_mode_name(mode)) return mode;
+  throw Error(fmt::format("network: reset must be none, omega or omega-delta, got '{}'", text));
+}
+
 void MultiMachineOptions::validate() const {
   auto need = [](bool ok, const std::string& what) {
     if (!ok) throw Error("network: " + what);
@@ -42,7 +48,7 @@ void MultiMachineOptions::validate() const {
   need(std::isfinite(reset.delta_target),
        fmt::format("reset.delta_target must be finite rad, got {}", reset.delta_target));
   need(t_end > fault.start + fault.duration + reset.delay && t_end <= 600,
-       fmt::format("t_end must be after the reset instant {} s and <= 600 s, got {}",
+       fmt::format("t_end must be after the reset instant {:g} s and <= 600 s, got {}",
                    fault.start + fault.duration + reset.delay, t_end));
   need(dt > 0 && dt <= 1e-3, fmt::format("dt must be in (0, 1e-3] s, got {}", dt));
   need(trace_interval >= dt && trace_interval <= 1,
