@@ -26,9 +26,10 @@ find_package(fmt REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
-# One library target per layer; sources are the layer's *.cpp files.
+# One library target per layer; sources are the layer's *.cpp files, subfolders included
+# (solvers/network/).
 function(lyapkit_layer name folder)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
   add_library(lyapkit_${name} ${sources})
   add_library(lyapkit::${name} ALIAS lyapkit_${name})
   set_target_properties(lyapkit_${name} PROPERTIES EXPORT_NAME ${name})  # lyapkit::${name} installed too
@@ -49,6 +50,11 @@ lyapkit_layer(solvers solvers)
 target_link_libraries(lyapkit_solvers PUBLIC lyapkit::symbolic Boost::boost PRIVATE PkgConfig::NLOPT fmt::fmt)
 
 add_subdirectory(apps)
+# `lyapkit network` finds the shipped networks/wscc9.m from any working directory.
+target_compile_definitions(lyapkit PRIVATE LYAPKIT_NETWORKS_DIR="${CMAKE_SOURCE_DIR}/networks")
+if(TARGET network_bench)
+  target_compile_definitions(network_bench PRIVATE LYAPKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
 
 if(LYAPKIT_BUILD_TESTS)
   enable_testing()
