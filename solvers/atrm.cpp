@@ -16,6 +16,10 @@
 namespace lyapkit {
 namespace {
 
+// A closed-form residual above this (relative) is reported with t_s: the exponential sum
+// cancels badly there (its terms are much larger than p).
+constexpr double kClosedFormWarning = 1e-9;
+
 Eigen::Matrix2d gram(const Polynomial2& V) {
   Eigen::Matrix2d P;
   P << V.at(2, 0), V.at(1, 1) / 2, V.at(1, 1) / 2, V.at(0, 2);
@@ -47,37 +51,89 @@ struct Visit {
   bool pass;
   std::optional<double> c;  // verified critical level (sound mode)
   Polynomial2 V;
+  std::string failure;  // why the check failed ("" when it passed)
 };
 
-void validate(const AtrmOptions& o) {
-  if (o.degrees.empty()) throw Error("atrm: --degrees needs at least one degree");
+// Why V fails the level check at k0 (sound mode); "" when it passes.
+std::string level_failure(const CriticalLevelResult& c, double k0) {
+  if (!c.c) return "level check failed: " + c.message;
+  if (!c.verified) {
+    const auto at = c.message.find("check failed: ");
+    return "level check failed: " +
+           (at == std::string::npos ? c.message : c.message.substr(at + 14));
+  }
+  if (*c.c < k0)
+    return fmt::format(
+        "level check failed: V̇ = 0 at ({:.4g}, {:.4g}) inside {{V ≤ k0}} (c* = {:.6g} < k0 = "
+        "{:.6g})",
+        c.x_star[0], c.x_star[1], *c.c, k0);
+  return {};
+}
+
+// A result that is not finite is an error naming the quantity (an input whose scale overflows).
+void require_finite(double value, const std::string& what) {
+  if (!std::isfinite(value))
+    throw Error(fmt::format("atrm: {} is not finite ({}); the inputs' scale overflows double",
+                            what, value));
+}
+
+void require_finite(const AtrmResult& r) {
+  require_finite(r.k0, "k0");
+  if (r.start_level) require_finite(*r.start_level, "the start function's critical level");
+  if (r.cct) require_finite(*r.cct, "the real CCT");
+  for (const auto& x : r.expansions) {
+    const std::string n = fmt::format("expansion N = {}: ", x.degree);
+    for (const auto& t : x.V.terms())
+      require_finite(t.value, n + fmt::format("coefficient of x1^{} x2^{}", t.i, t.j));
+    require_finite(x.t_s, n + "t_s");
+    if (x.check.c) require_finite(*x.check.c, n + "critical level");
+    for (const auto& [v, what] : {std::pair{x.area, "area"}, {x.ecct, "ecct"},
+                                  {x.error, "error"}, {x.adaptive_area, "adaptive area"},
+                                  {x.adaptive_ecct, "adaptive ecct"}})
+      if (v) require_finite(*v, n + what);
+  }
+}
+
+}  // namespace
+
+void AtrmOptions::validate() const {
+  if (degrees.empty()) throw Error("atrm: degrees needs at least one degree");
   int previous = kMinAtrmDegree;
-  for (int n : o.degrees) {
+  for (int n : degrees) {
     if (n < kMinAtrmDegree || n > kMaxAtrmDegree)
-      throw Error(
-          fmt::format("atrm: degree must be {}..{}, got {}", kMinAtrmDegree, kMaxAtrmDegree, n));
+      throw Error(fmt::format("atrm: degrees must be {}..{}, got {}", kMinAtrmDegree,
+                              kMaxAtrmDegree, n));
     if (n < previous)
       throw Error(fmt::format("atrm: degrees must not decrease, got {} after {}", n, previous));
     previous = n;
   }
-  if (o.v0) {
-    const auto& v = *o.v0;
-    if (!(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && v[0] > 0 &&
-          4 * v[0] * v[2] - v[1] * v[1] > 0))
-      throw Error(
-          fmt::format("atrm: --v0 a,b,c must be positive definite (a > 0, 4ac > b^2), got {},{},{}",
-                      v[0], v[1], v[2]));
-    if (!o.k0) throw Error("atrm: --v0 needs --k0 (the level of the start region)");
+  if (v0) {
+    const auto& [a, b, c] = *v0;
+    const double discriminant = 4 * a * c - b * b;
+    if (!(std::isfinite(a) && std::isfinite(b) && std::isfinite(c)))
+      throw Error(fmt::format("atrm: v0 = (a, b, c) must be finite numbers, got {},{},{}", a, b, c));
+    if (!(a > 0 && std::isfinite(discriminant) && discriminant > 0))
+      throw Error(fmt::format(
+          "atrm: v0 = (a, b, c) must be positive definite (a > 0, 4ac − b² > 0 and finite), got "
+          "{},{},{}",
+          a, b, c));
+    if (!k0) throw Error("atrm: v0 needs k0 (the level of the start region)");
   }
-  if (o.k0 && !(std::isfinite(*o.k0) && *o.k0 > 0))
-    throw Error(fmt::format("atrm: --k0 must be > 0, got {}", *o.k0));
-  if (!(o.margin > 0 && o.margin < 1))
-    throw Error(fmt::format("atrm: margin must be in (0, 1), got {}", o.margin));
-  if (!(o.t_first > 0 && o.growth > 1 && o.t_max > o.t_first && o.t_tol > 0))
-    throw Error("atrm: need t_first > 0, growth > 1, t_max > t_first and t_tol > 0");
+  if (k0 && !(std::isfinite(*k0) && *k0 > 0))
+    throw Error(fmt::format("atrm: k0 must be a finite number > 0, got {}", *k0));
+  if (!(margin > 0 && margin < 1))
+    throw Error(fmt::format("atrm: margin must be in (0, 1), got {}", margin));
+  if (!(t_first > 0 && growth > 1 && t_max > t_first && t_tol > 0 && std::isfinite(t_max)))
+    throw Error(fmt::format(
+        "atrm: need t_first > 0 s, growth > 1, t_first < t_max < inf s and t_tol > 0 s, got "
+        "{}, {}, {}, {}",
+        t_first, growth, t_max, t_tol));
 }
 
-}  // namespace
+const AtrmExpansion& AtrmResult::reported() const {
+  LYAPKIT_ASSERT(!expansions.empty());
+  return best ? expansions[*best] : expansions.back();
+}
 
 CriticalLevelOptions AtrmOptions::cheap_level_options() {
   CriticalLevelOptions o;
@@ -89,7 +145,7 @@ CriticalLevelOptions AtrmOptions::cheap_level_options() {
 }
 
 AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
-  validate(options);
+  options.validate();
   const StageModel& post = model.stage(Stage::kPostFault);
   const VectorField f = post_fault_field(model);
   const int max_degree = options.degrees.back();
@@ -138,22 +194,36 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
     x.degree = N;
     x.level = result.k0;
     const AtrmMatrix B = atrm_matrix_exact(system, N);
-    const AtrmSolution sol(B, A, atrm_pack(V_start, N));  // eq. (17): padded with zeros
+    const Eigen::VectorXd p0 = atrm_pack(V_start, N);  // eq. (17): padded with zeros
+    const AtrmSolution sol(B, A, p0);
     x.closed_form_terms = sol.terms();
+    x.closed_form_residual =
+        (sol.coefficients(0.0) - p0).cwiseAbs().maxCoeff() / p0.cwiseAbs().maxCoeff();
+    // V(·, t): at t = 0 the start itself (the closed form's value there carries its
+    // cancellation error, which would make a "no growth" expansion worse than its start).
+    auto V_at = [&](double t) { return t == 0.0 ? atrm_unpack(p0, N) : sol.polynomial(t); };
 
     std::vector<Visit> visits;
     CriticalLevelOptions paper_rays = options.search_level;
     paper_rays.rays = 1440;
     auto check = [&](double t) {
-      Visit v{t, false, std::nullopt, sol.polynomial(t)};
+      Visit v{t, false, std::nullopt, V_at(t), ""};
       if (result.sound_start) {
         const CriticalLevelResult c = critical_level(v.V, f, options.search_level);
         if (c.c && c.verified && *c.c > 0) v.c = c.c;
-        v.pass = v.c && *v.c >= result.k0;
+        v.failure = level_failure(c, result.k0);
+        v.pass = v.failure.empty();
       } else {
         const int changes = level_curve_sign_changes(v.V, f, result.k0, paper_rays);
-        if (t == 0.0) start_changes = changes;
+        if (e == 0 && t == 0.0) start_changes = changes;
         v.pass = changes >= 0 && changes <= start_changes;
+        if (!v.pass)
+          v.failure =
+              changes < 0
+                  ? "{V_t = k0} leaves the search box"
+                  : fmt::format("{{V_t = k0}} touches {{V̇_t = 0}} anew ({} sign changes of V̇_t "
+                                "along it, {} at the start)",
+                                changes, start_changes);
       }
       ++x.level_evaluations;
       visits.push_back(v);
@@ -175,6 +245,7 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
     }
     if (hi < 0) {
       x.t_s = x.t_used = lo;
+      x.t_s_reason = fmt::format("V_t passed every check up to t = {:.4g} s", lo);
     } else {
       x.t_s_found = true;
       while (hi - lo > options.t_tol) {
@@ -183,15 +254,23 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
       }
       x.t_s = hi;
       x.t_used = lo;
+      for (const auto& v : visits)
+        if (v.t == hi) x.t_s_reason = fmt::format("at t = {:.5g} s: {}", hi, v.failure);
+      if (x.closed_form_residual > kClosedFormWarning)
+        x.t_s_reason += fmt::format(
+            "; the closed form is inaccurate here (residual {:.2g} at t = 0: A is close to a "
+            "repeated eigenvalue)",
+            x.closed_form_residual);
     }
     // The last expansion gets the full check; earlier ones the search's (cheaper) one.
     const CriticalLevelOptions& check_level =
         e + 1 == options.degrees.size() ? options.final_level : options.search_level;
     auto finish = [&](double t_used) {
       x.t_used = t_used;
-      x.V = sol.polynomial(t_used);
+      x.V = V_at(t_used);
       x.check = critical_level(x.V, f, check_level);
-      x.certified = x.check.c && x.check.verified && *x.check.c >= result.k0;
+      x.reason = level_failure(x.check, result.k0);
+      x.certified = x.reason.empty();
       x.area = sublevel_area(x.V, result.k0, check_level);
       const auto field = [&V = x.V](const Vec2& y) { return V.value(y[0], y[1]); };
       if (options.estimate_cct) {
@@ -247,9 +326,17 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
     x.seconds = clock.seconds();
     result.expansions.push_back(std::move(x));
   }
-  const AtrmExpansion& last = result.expansions.back();
-  result.certified = last.certified;
-  result.conservative = last.conservative;
+  // The best certified expansion is the result.
+  for (size_t e = 0; e < result.expansions.size(); ++e) {
+    const AtrmExpansion& x = result.expansions[e];
+    if (!x.certified) continue;
+    const auto score = [&](const AtrmExpansion& y) {
+      return options.estimate_cct ? y.ecct.value_or(-1.0) : y.area.value_or(-1.0);
+    };
+    if (!result.best || score(x) > score(result.expansions[*result.best])) result.best = e;
+  }
+  result.certified = result.best.has_value();
+  result.conservative = result.reported().conservative;
   result.message =
       result.sound_start
           ? fmt::format("sound start V0 = xᵀPx (AᵀP + PA = −I), k0 = {:.6g}", result.k0)
@@ -259,32 +346,61 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
                 "{{V̇_t = 0}} anew (more sign changes of V̇_t along the level curve than the {} "
                 "at the start); {}",
                 positive_vdot_arcs(result.V0, result.k0, f).size(), start_changes,
-                result.certified ? "final region passes the level check"
-                                 : "final region fails the level check: uncertified");
+                result.certified ? "a region passes the level check"
+                                 : "no region passes the level check: uncertified");
+  require_finite(result);
   return result;
 }
 
 std::vector<PositiveArc> positive_vdot_arcs(const Polynomial2& V0, double k0, const VectorField& f,
                                             int samples) {
-  const double sigma = std::sqrt(V0.at(2, 0) / V0.at(0, 2));
+  const double a = V0.degree() == 2 ? V0.at(2, 0) : 0, b = V0.degree() == 2 ? V0.at(1, 1) : 0,
+               c = V0.degree() == 2 ? V0.at(0, 2) : 0;
+  if (!(a > 0 && std::isfinite(4 * a * c - b * b) && 4 * a * c - b * b > 0))
+    throw Error("positive_vdot_arcs: V0 must be a positive definite quadratic form");
+  if (!(std::isfinite(k0) && k0 > 0))
+    throw Error(fmt::format("positive_vdot_arcs: k0 must be a finite number > 0, got {}", k0));
+  if (samples < 8) throw Error("positive_vdot_arcs: samples must be >= 8");
+  const double sigma = std::sqrt(a / c);
+  const auto point = [&](double theta) {
+    const Eigen::Vector2d d(std::cos(theta), sigma * std::sin(theta));
+    return Eigen::Vector2d(std::sqrt(k0 / V0.value(d[0], d[1])) * d);
+  };
+  const auto vdot = [&](double theta) {
+    const Eigen::Vector2d x = point(theta);
+    return V0.gradient(x[0], x[1]).dot(f(x));
+  };
+  // The sign change of V̇0 between a negative angle and a non-negative one, bisected; returns
+  // the non-negative side.
+  const auto edge = [&](double negative, double positive) {
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (negative + positive);
+      (vdot(mid) >= 0 ? positive : negative) = mid;
+    }
+    return positive;
+  };
+  const double step = 2.0 * kPi / samples;
   std::vector<PositiveArc> arcs;
   bool open = false;
   for (int k = 0; k <= samples; ++k) {
-    const double theta = 2.0 * kPi * k / samples;
-    const Eigen::Vector2d d(std::cos(theta), sigma * std::sin(theta));
-    const double r = std::sqrt(k0 / V0.value(d[0], d[1]));
-    const Eigen::Vector2d x = r * d;
-    const double vdot = V0.gradient(x[0], x[1]).dot(f(x));
-    if (vdot >= 0 && k < samples) {
-      if (!open) arcs.push_back({theta, theta, x, vdot});
-      open = true;
-      auto& a = arcs.back();
-      a.theta_end = theta;
-      if (vdot > a.max_vdot) {
-        a.max_vdot = vdot;
-        a.worst = x;
+    const double theta = step * k;
+    const double v = vdot(theta);
+    if (v >= 0 && k < samples) {
+      if (!open) {
+        const double begin = vdot(theta - step) < 0 ? edge(theta - step, theta) : theta;
+        arcs.push_back({begin, theta, point(begin), point(theta), point(theta), v});
       }
-    } else {
+      open = true;
+      auto& arc = arcs.back();
+      arc.theta_end = theta;
+      if (v > arc.max_vdot) {
+        arc.max_vdot = v;
+        arc.worst = point(theta);
+      }
+    } else if (open) {
+      auto& arc = arcs.back();
+      arc.theta_end = edge(theta, arc.theta_end);
+      arc.end = point(arc.theta_end);
       open = false;
     }
   }

@@ -1,7 +1,7 @@
 // ATRM (paper §IV.D, SPEC §4 "ATRM"): grow an estimate {V0 ≤ k0} of the stability domain by
 // trajectory reversing, V(x, t) = V0(Φ_t(x)) truncated at degree N (symbolic/atrm.h), with
 // the time t_s at which the truncated V_t stops being certified on {V_t ≤ k0}, and the
-// expansions of eq. (17) over a list of degrees.
+// expansions of eq. (17) over a list of degrees. The result is the best certified expansion.
 #pragma once
 
 #include <array>
@@ -34,6 +34,12 @@ struct AtrmOptions {
   EcctOptions ecct;
 
   static CriticalLevelOptions cheap_level_options();
+
+  // Throws Error naming the field for a bad value: degrees not non-decreasing in 2..30, a v0
+  // that is not finite or not a positive definite quadratic form (4ac − b² finite and > 0),
+  // a v0 without k0, a k0 that is not a finite number > 0, margin outside (0, 1), or a bad
+  // t_s search (t_first, growth, t_max, t_tol).
+  void validate() const;
 };
 
 // One expansion (eq. (16) at degree N, then t_s).
@@ -52,6 +58,11 @@ struct AtrmExpansion {
   std::optional<double> ecct, error;
   bool certified = false;     // check verified and c ≥ k0
   bool conservative = false;  // certified and ecct ≤ cct
+  std::string reason;         // why V is not certified ("level check failed: ..."); "" if it is
+  std::string t_s_reason;     // what failed at t_s (or "passed up to t_max")
+  // max|p(0) − p0| / max|p0| of the closed form: its cancellation error (large when A is close
+  // to a repeated eigenvalue). V at t = 0 is the start itself, not the closed form's value.
+  double closed_form_residual = 0;
   // Adaptive variant: over the t visited, the region {V_t < c*(t)} of largest area.
   double adaptive_t = 0, adaptive_level = 0;
   std::optional<double> adaptive_area, adaptive_ecct;
@@ -69,22 +80,31 @@ struct AtrmResult {
   bool sound_start = false;  // the default start (a strict Lyapunov function, k0 below its level)
   std::vector<AtrmExpansion> expansions;
   std::optional<double> cct;  // real CCT by simulation
-  bool certified = false;     // the final expansion's region passes the level check
-  bool conservative = false;  // certified and its ecct ≤ cct
+  // The result: the certified expansion with the largest eCCT (the largest area without
+  // eCCTs; on a tie the lower degree). Empty when no expansion is certified.
+  std::optional<size_t> best;
+  bool certified = false;     // some expansion is certified (the reported one)
+  bool conservative = false;  // the reported expansion is certified and its ecct ≤ cct
   std::string message;
+
+  // The reported expansion: expansions[*best], or the last one when none is certified.
+  const AtrmExpansion& reported() const;
 };
 
-// Throws Error for bad options: degrees not increasing or outside 2..30, a v0 that is not a
-// positive definite quadratic form, a missing k0 with v0, k0 ≤ 0, or k0 at or above the start
-// function's critical level for the sound start ("k0 must be below ...").
+// Throws Error for bad options (AtrmOptions::validate), for k0 at or above the start
+// function's critical level for the sound start ("k0 must be below ..."), and for a result
+// that is not finite (naming the quantity: inputs whose scale overflows double).
 AtrmResult atrm(const GflModel& model, const AtrmOptions& options = {});
 
 // Where V0̇ = ∇V0·f ≥ 0 on the level curve {V0 = k0} (the paper's start is not a Lyapunov
-// function there): angle arcs θ of x = (√(k0/a') cos θ, ...) sampled on `samples` points,
-// returned as [θ_begin, θ_end] pairs with the point of largest V̇0 on each.
+// function there): arcs of θ, x(θ) = r(θ)(cos θ, σ sin θ) on the curve, σ = √(a/c), found on
+// `samples` angles and with their ends bisected on the sign of V̇0, each with its end points
+// and the point of largest V̇0. Throws Error unless V0 is quadratic positive definite and
+// k0 a finite number > 0.
 struct PositiveArc {
-  double theta_begin, theta_end;
-  Eigen::Vector2d worst;  // shifted coordinates
+  double theta_begin, theta_end;  // rad, increasing within [0, 2π)
+  Eigen::Vector2d begin, end;     // x(θ_begin), x(θ_end), shifted coordinates
+  Eigen::Vector2d worst;          // shifted coordinates
   double max_vdot;
 };
 std::vector<PositiveArc> positive_vdot_arcs(const Polynomial2& V0, double k0, const VectorField& f,

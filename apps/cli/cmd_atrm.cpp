@@ -1,6 +1,6 @@
 // `lyapkit atrm [--v0 a,b,c --k0 K] [--degrees N1,N2,..] [--rf OHM]`: ATRM (SPEC §4) — the
-// trajectory-reversing expansions, t_s of each, the final region's level check and the
-// estimated CCT against the real one.
+// trajectory-reversing expansions, t_s of each with what stopped it, each region's level check,
+// and the best certified expansion's estimated CCT against the real one.
 #include <fmt/format.h>
 
 #include <array>
@@ -21,29 +21,39 @@ struct AtrmCommand {
   std::optional<double> k0;
   std::vector<int> degrees;
   std::optional<double> rf_ohm;
-  double margin = 0.9;
+  std::optional<double> margin;
 };
+
+// "certified", "certified, no growth" (t_used = 0: V is the previous expansion's) or
+// "uncertified".
+const char* status(const AtrmResult& r, const AtrmExpansion& x) {
+  if (!x.certified) return "uncertified";
+  return &x != &r.expansions.front() && x.t_used == 0 ? "certified, no growth" : "certified";
+}
 
 void run(const AtrmCommand& cmd) {
   Stopwatch clock;
   Params params = load_params(cmd.common, cmd.rf_ohm, "atrm");
   AtrmOptions o;
-  if (!cmd.v0.empty()) {
-    if (cmd.v0.size() != 3) throw Error("atrm: --v0 takes three numbers a,b,c");
-    o.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
-  }
+  if (!cmd.v0.empty()) o.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
   o.k0 = cmd.k0;
-  o.margin = cmd.margin;
+  if (cmd.margin) {
+    if (cmd.k0) throw Error("atrm: --margin sets k0 of the sound start; give --margin or --k0");
+    o.margin = *cmd.margin;
+  }
   if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
+  o.validate();
   const GflModel model(params);
   const AtrmResult r = atrm(model, o);
   const double seconds = clock.seconds();
-  const AtrmExpansion& last = r.expansions.back();
+  const AtrmExpansion& shown = r.reported();
   // Where the start is not a Lyapunov function: V̇0 ≥ 0 arcs of {V0 = k0}.
   const auto arcs = positive_vdot_arcs(r.V0, r.k0, post_fault_field(model));
   nlohmann::json arcs_json = nlohmann::json::array();
   for (const auto& a : arcs)
     arcs_json.push_back({{"theta", {a.theta_begin, a.theta_end}},
+                         {"from", {a.begin[0], a.begin[1]}},
+                         {"to", {a.end[0], a.end[1]}},
                          {"worst", {a.worst[0], a.worst[1]}},
                          {"max_vdot", a.max_vdot}});
 
@@ -60,6 +70,10 @@ void run(const AtrmCommand& cmd) {
                       {"check_c", optional_json(x.check.c)},
                       {"check_verified", x.check.verified},
                       {"certified", x.certified},
+                      {"status", status(r, x)},
+                      {"reason", x.reason.empty() ? nlohmann::json() : nlohmann::json(x.reason)},
+                      {"t_s_reason", x.t_s_reason},
+                      {"closed_form_residual", x.closed_form_residual},
                       {"area", optional_json(x.area)},
                       {"ecct", optional_json(x.ecct)},
                       {"error", optional_json(x.error)},
@@ -74,7 +88,7 @@ void run(const AtrmCommand& cmd) {
                       {"seconds", x.seconds}});
     }
     nlohmann::json coefficients = nlohmann::json::array();
-    for (const auto& t : last.V.terms()) coefficients.push_back({t.i, t.j, t.value});
+    for (const auto& t : shown.V.terms()) coefficients.push_back({t.i, t.j, t.value});
     print_json({{"rf_ohm", params.Rf_ohm},
                 {"v0", {r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2)}},
                 {"k0", r.k0},
@@ -82,11 +96,13 @@ void run(const AtrmCommand& cmd) {
                 {"sound_start", r.sound_start},
                 {"degrees", o.degrees},
                 {"t_s", ts},
-                {"level", last.level},
-                {"area", optional_json(last.area)},
-                {"ecct", optional_json(last.ecct)},
+                {"degree", shown.degree},
+                {"reported", r.best ? "best certified expansion" : "last expansion (none certified)"},
+                {"level", shown.level},
+                {"area", optional_json(shown.area)},
+                {"ecct", optional_json(shown.ecct)},
                 {"cct", optional_json(r.cct)},
-                {"error", optional_json(last.error)},
+                {"error", optional_json(shown.error)},
                 {"certified", r.certified},
                 {"conservative", r.conservative},
                 {"expansions", rows},
@@ -102,10 +118,11 @@ void run(const AtrmCommand& cmd) {
                  ? fmt::format(" (sound start, its level {:.6g})", *r.start_level)
                  : std::string(" (not a Lyapunov start: uncertified unless the check passes)"),
              params.Rf_ohm);
-  fmt::print("{:>4} {:>9} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>5} {:>7}\n", "N", "t_s s",
+  fmt::print("  {:>4} {:>9} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>5} {:>7}\n", "N", "t_s s",
              "level", "check c", "area", "eCCT s", "CCT s", "error %", "cert", "time s");
   for (const auto& x : r.expansions)
-    fmt::print("{:>4} {:>9} {:>10.5f} {:>10} {:>9} {:>9} {:>9} {:>9} {:>5} {:>7.2f}\n", x.degree,
+    fmt::print("{} {:>4} {:>9} {:>10.5f} {:>10} {:>9} {:>9} {:>9} {:>9} {:>5} {:>7.2f}\n",
+               &x == &shown ? '*' : ' ', x.degree,
                x.t_s_found ? fmt::format("{:.5f}", x.t_s) : fmt::format(">{:.3g}", x.t_s), x.level,
                optional_text(x.check.c, "{:.5f}"), optional_text(x.area, "{:.3f}"),
                optional_text(x.ecct, "{:.5f}"), optional_text(r.cct, "{:.5f}"),
@@ -116,11 +133,17 @@ void run(const AtrmCommand& cmd) {
       fmt::print("adaptive N = {}: t = {:.5f}, level {:.5f}, area {}, eCCT {} s\n", x.degree,
                  x.adaptive_t, x.adaptive_level, optional_text(x.adaptive_area, "{:.3f}"),
                  optional_text(x.adaptive_ecct, "{:.5f}"));
+  for (const auto& x : r.expansions) {
+    fmt::print("N = {:>2}: t_s {}\n", x.degree, x.t_s_reason);
+    if (!x.certified) fmt::print("        uncertified: {}\n", x.reason);
+  }
   for (const auto& a : arcs)
     fmt::print(
-        "V0dot >= 0 on {{V0 = k0}} for theta in [{:.4f}, {:.4f}] rad (x = r(cos, s sin)), "
-        "max {:.4g} at x1 = {:.4f} rad, x2 = {:.4f} rad/s\n",
-        a.theta_begin, a.theta_end, a.max_vdot, a.worst[0], a.worst[1]);
+        "V0dot >= 0 on {{V0 = k0}} from ({:.4f} rad, {:.4f} rad/s) to ({:.4f} rad, {:.4f} rad/s), "
+        "max {:.4g} at ({:.4f} rad, {:.4f} rad/s)\n",
+        a.begin[0], a.begin[1], a.end[0], a.end[1], a.max_vdot, a.worst[0], a.worst[1]);
+  fmt::print("result        N = {} (* above; {})\n", shown.degree,
+             r.best ? "the best certified expansion" : "the last expansion: none is certified");
   fmt::print("certified     {}\n", r.certified ? "yes" : "no");
   fmt::print("conservative  {}\n", r.conservative ? "yes" : "no");
   fmt::print("              {}\n", r.message);
@@ -142,8 +165,8 @@ void register_atrm(CLI::App& app) {
       ->add_option("--degrees", cmd->degrees, "Expansion degrees N1,N2,.. (default 6,10,14,18,22)")
       ->delimiter(',');
   command->add_option("--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
-  command->add_option("--margin", cmd->margin, "Sound start: k0 = margin x critical level of V0")
-      ->capture_default_str();
+  command->add_option("--margin", cmd->margin,
+                      "Sound start: k0 = margin x critical level of V0 (default 0.9)");
   command->callback([cmd] { run(*cmd); });
 }
 
