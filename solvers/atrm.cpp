@@ -73,8 +73,8 @@ std::string level_failure(const CriticalLevelResult& c, double k0) {
 // A result that is not finite is an error naming the quantity (an input whose scale overflows).
 void require_finite(double value, const std::string& what) {
   if (!std::isfinite(value))
-    throw Error(fmt::format("atrm: {} is not finite ({}); the inputs' scale overflows double",
-                            what, value));
+    throw Error(fmt::format("atrm: {} is not finite ({}); the inputs' scale overflows double", what,
+                            value));
 }
 
 void require_finite(const AtrmResult& r) {
@@ -87,8 +87,10 @@ void require_finite(const AtrmResult& r) {
       require_finite(t.value, n + fmt::format("coefficient of x1^{} x2^{}", t.i, t.j));
     require_finite(x.t_s, n + "t_s");
     if (x.check.c) require_finite(*x.check.c, n + "critical level");
-    for (const auto& [v, what] : {std::pair{x.area, "area"}, {x.ecct, "ecct"},
-                                  {x.error, "error"}, {x.adaptive_area, "adaptive area"},
+    for (const auto& [v, what] : {std::pair{x.area, "area"},
+                                  {x.ecct, "ecct"},
+                                  {x.error, "error"},
+                                  {x.adaptive_area, "adaptive area"},
                                   {x.adaptive_ecct, "adaptive ecct"}})
       if (v) require_finite(*v, n + what);
   }
@@ -101,8 +103,8 @@ void AtrmOptions::validate() const {
   int previous = kMinAtrmDegree;
   for (int n : degrees) {
     if (n < kMinAtrmDegree || n > kMaxAtrmDegree)
-      throw Error(fmt::format("atrm: degrees must be {}..{}, got {}", kMinAtrmDegree,
-                              kMaxAtrmDegree, n));
+      throw Error(
+          fmt::format("atrm: degrees must be {}..{}, got {}", kMinAtrmDegree, kMaxAtrmDegree, n));
     if (n < previous)
       throw Error(fmt::format("atrm: degrees must not decrease, got {} after {}", n, previous));
     previous = n;
@@ -111,7 +113,8 @@ void AtrmOptions::validate() const {
     const auto& [a, b, c] = *v0;
     const double discriminant = 4 * a * c - b * b;
     if (!(std::isfinite(a) && std::isfinite(b) && std::isfinite(c)))
-      throw Error(fmt::format("atrm: v0 = (a, b, c) must be finite numbers, got {},{},{}", a, b, c));
+      throw Error(
+          fmt::format("atrm: v0 = (a, b, c) must be finite numbers, got {},{},{}", a, b, c));
     if (!(a > 0 && std::isfinite(discriminant) && discriminant > 0))
       throw Error(fmt::format(
           "atrm: v0 = (a, b, c) must be positive definite (a > 0, 4ac − b² > 0 and finite), got "
@@ -218,10 +221,10 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
         if (e == 0 && t == 0.0) start_changes = changes;
         v.pass = changes >= 0 && changes <= start_changes;
         if (!v.pass)
-          v.failure =
-              changes < 0
-                  ? "{V_t = k0} leaves the search box"
-                  : fmt::format("{{V_t = k0}} touches {{V̇_t = 0}} anew ({} sign changes of V̇_t "
+          v.failure = changes < 0
+                          ? "{V_t = k0} leaves the search box"
+                          : fmt::format(
+                                "{{V_t = k0}} touches {{V̇_t = 0}} anew ({} sign changes of V̇_t "
                                 "along it, {} at the start)",
                                 changes, start_changes);
       }
@@ -329,7 +332,9 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
   // The best certified expansion is the result.
   for (size_t e = 0; e < result.expansions.size(); ++e) {
     const AtrmExpansion& x = result.expansions[e];
-    if (!x.certified) continue;
+    // An expansion that did not grow holds its start, the previous expansion's V.
+    const bool copy = e > 0 && x.t_used == 0 && result.expansions[e - 1].certified;
+    if (!x.certified || copy) continue;
     const auto score = [&](const AtrmExpansion& y) {
       return options.estimate_cct ? y.ecct.value_or(-1.0) : y.area.value_or(-1.0);
     };

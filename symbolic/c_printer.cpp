@@ -71,7 +71,13 @@ std::string CFamilyPrinter::horner2(const std::string& var, const std::string& v
   return has_odd ? e + " + " + o : e;
 }
 
-std::string C99Printer::preamble() const { return "#include <math.h>\n"; }
+std::string CFamilyPrinter::bits_type() const {
+  return fmt::format("{}uint{}_t", std_prefix(), precision_ == CodegenPrecision::kDouble ? 64 : 32);
+}
+
+std::string C99Printer::preamble() const {
+  return "#include <math.h>\n#include <stdint.h>\n#include <string.h>\n";
+}
 
 std::string C99Printer::real_constant(const std::string& name, double value) const {
   return fmt::format("static const {} {} = {};\n", real(), name, literal(value));
@@ -91,7 +97,9 @@ std::string C99Printer::ceil_call(const std::string& arg) const {
   return fmt::format("{}({})", precision() == CodegenPrecision::kDouble ? "ceil" : "ceilf", arg);
 }
 
-std::string Cpp17Printer::preamble() const { return "#include <cmath>\n"; }
+std::string Cpp17Printer::preamble() const {
+  return "#include <cmath>\n#include <cstdint>\n#include <cstring>\n";
+}
 
 std::string Cpp17Printer::open_scope() const { return "namespace lyapkit::generated {\n"; }
 

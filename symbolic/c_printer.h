@@ -52,6 +52,9 @@ class CFamilyPrinter {
   virtual std::string bool_type() const = 0;                        // "int" / "bool"
   virtual std::string ceil_call(const std::string& arg) const = 0;  // ceil/ceilf / std::ceil
   virtual const char* language_name() const = 0;                    // "C99" / "C++17"
+  virtual const char* std_prefix() const = 0;  // "" / "std::" (memcpy, uint64_t)
+  // The unsigned integer type as wide as the real type: "uint64_t" / "std::uint32_t".
+  std::string bits_type() const;
 
  private:
   CodegenPrecision precision_;
@@ -70,6 +73,7 @@ class C99Printer final : public CFamilyPrinter {
   std::string bool_type() const override { return "int"; }
   std::string ceil_call(const std::string& arg) const override;
   const char* language_name() const override { return "C99"; }
+  const char* std_prefix() const override { return ""; }
 };
 
 // Everything in namespace lyapkit::generated (names keep the NAME_ prefix of SPEC §7).
@@ -86,6 +90,7 @@ class Cpp17Printer final : public CFamilyPrinter {
   std::string bool_type() const override { return "bool"; }
   std::string ceil_call(const std::string& arg) const override;
   const char* language_name() const override { return "C++17"; }
+  const char* std_prefix() const override { return "std::"; }
 };
 
 // The printer for a language and precision.

@@ -1,8 +1,8 @@
 // The generated evaluator of SPEC §7: one self-contained C99 or C++17 header with
 // NAME_value, NAME_gradient, NAME_value_gradient, NAME_is_inside (lib/lyapunov_region.h),
-// NAME_x1 and the
-// constants NAME_critical_level, NAME_sep_delta, NAME_degree, for any polynomial V in shifted
-// coordinates (Zubov, ATRM, ...), printed by symbolic/c_printer.h.
+// NAME_in_range, NAME_x1 and the constants NAME_critical_level, NAME_sep_delta, NAME_degree,
+// NAME_delta_range, NAME_omega_range, for any polynomial V in shifted coordinates (Zubov,
+// ATRM, ...), printed by symbolic/c_printer.h.
 #pragma once
 
 #include <string>
@@ -44,17 +44,42 @@ void add_parameters(EvaluatorSpec& spec, const Params& params);
 // [A-Za-z_][A-Za-z0-9_]*, not a C/C++ keyword.
 bool is_c_identifier(const std::string& name);
 
+// Throws Error("codegen: name ...") unless NAME_value etc. are ordinary identifiers in C and
+// C++: a C identifier, no C/C++ keyword, no leading underscore, no double underscore and no
+// trailing underscore (NAME_ would make one), ASCII only.
+void validate_evaluator_name(const std::string& name);
+
+// The states the header decides on (NAME_in_range): finite, |δ − δ_s| < delta and |ω| < omega,
+// both powers of two so that the test reads the exponent bits (it holds under -ffast-math).
+// With the wrap, delta = 2^26 rad in double and 2^12 rad in float: below it the wrap's error is
+// at most wrap_error (4u·delta, u the unit roundoff: 3e-8 and 1e-3 rad); beyond it the wrap
+// collapses. omega (and delta without the wrap) is the largest power of two up to that bound
+// at which every term of V and of its gradient stays below 2^-16 of the type's largest number,
+// so V, ∇V and the segment test are finite there.
+struct EvaluatorRange {
+  int delta_exponent = 0, omega_exponent = 0;  // the ranges are 2^exponent
+  double delta = 0, omega = 0;                 // rad, rad/s
+  double wrap_error = 0;                       // rad; 0 without the wrap
+};
+// Throws Error when V overflows the type already for |x| < 4.
+EvaluatorRange evaluator_range(const EvaluatorSpec& spec, CodegenPrecision precision);
+
 // The header text. Polynomials are nested (second-order) Horner, rows in x2 then x1, the rows
-// shared by the value and ∂V/∂x1. Throws Error naming the input for a bad name or a non-finite
-// number.
+// shared by the value and ∂V/∂x1. NAME_is_inside is 0 outside NAME_in_range; NAME_value and
+// NAME_gradient are not checked there (their result is unspecified: inf, NaN or a collapsed
+// wrap). The include guard holds the name (case kept), the language and the precision. Throws
+// Error naming the input for a bad name (validate_evaluator_name) or a non-finite number.
 std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& options);
 
-// Writes generate_evaluator(...) to `path`; throws Error naming the file if it cannot.
+// Writes generate_evaluator(...) to `path` atomically (lib/atomic_file.h: a failure leaves the
+// old file in place); throws Error naming the file if it cannot.
 void write_evaluator(const std::string& path, const EvaluatorSpec& spec,
                      const CodegenOptions& options);
 
-// The library's membership decision that NAME_is_inside reproduces: LyapunovRegion::contains
-// (V ≤ c along the segment from the SEP; lib/lyapunov_region.h). NAME_x1 is shifted_delta.
-bool evaluator_is_inside(const EvaluatorSpec& spec, double delta, double omega);
+// The library's membership decision that NAME_is_inside reproduces: inside evaluator_range and
+// LyapunovRegion::contains (V ≤ c along the segment from the SEP; lib/lyapunov_region.h).
+// NAME_x1 is shifted_delta.
+bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision, double delta,
+                         double omega);
 
 }  // namespace lyapkit

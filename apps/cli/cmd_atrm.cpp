@@ -35,6 +35,7 @@ void run(const AtrmCommand& cmd) {
   Stopwatch clock;
   Params params = load_params(cmd.common, cmd.rf_ohm, "atrm");
   AtrmOptions o;
+  if (!cmd.v0.empty() && cmd.v0.size() != 3) throw Error("atrm: --v0 takes three numbers a,b,c");
   if (!cmd.v0.empty()) o.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
   o.k0 = cmd.k0;
   if (cmd.margin) {
@@ -89,27 +90,28 @@ void run(const AtrmCommand& cmd) {
     }
     nlohmann::json coefficients = nlohmann::json::array();
     for (const auto& t : shown.V.terms()) coefficients.push_back({t.i, t.j, t.value});
-    print_json({{"rf_ohm", params.Rf_ohm},
-                {"v0", {r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2)}},
-                {"k0", r.k0},
-                {"start_level", optional_json(r.start_level)},
-                {"sound_start", r.sound_start},
-                {"degrees", o.degrees},
-                {"t_s", ts},
-                {"degree", shown.degree},
-                {"reported", r.best ? "best certified expansion" : "last expansion (none certified)"},
-                {"level", shown.level},
-                {"area", optional_json(shown.area)},
-                {"ecct", optional_json(shown.ecct)},
-                {"cct", optional_json(r.cct)},
-                {"error", optional_json(shown.error)},
-                {"certified", r.certified},
-                {"conservative", r.conservative},
-                {"expansions", rows},
-                {"message", r.message},
-                {"start_vdot_positive_arcs", arcs_json},
-                {"coefficients", coefficients},
-                {"seconds", seconds}});
+    print_json(
+        {{"rf_ohm", params.Rf_ohm},
+         {"v0", {r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2)}},
+         {"k0", r.k0},
+         {"start_level", optional_json(r.start_level)},
+         {"sound_start", r.sound_start},
+         {"degrees", o.degrees},
+         {"t_s", ts},
+         {"degree", shown.degree},
+         {"reported", r.best ? "best certified expansion" : "last expansion (none certified)"},
+         {"level", shown.level},
+         {"area", optional_json(shown.area)},
+         {"ecct", optional_json(shown.ecct)},
+         {"cct", optional_json(r.cct)},
+         {"error", optional_json(shown.error)},
+         {"certified", r.certified},
+         {"conservative", r.conservative},
+         {"expansions", rows},
+         {"message", r.message},
+         {"start_vdot_positive_arcs", arcs_json},
+         {"coefficients", coefficients},
+         {"seconds", seconds}});
     return;
   }
   fmt::print("ATRM, V0 = {:.6g} x1^2 {:+.6g} x1 x2 {:+.6g} x2^2, k0 = {:.6g}{}, R_f = {:g} ohm\n",

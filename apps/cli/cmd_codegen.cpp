@@ -1,10 +1,13 @@
 // `lyapkit codegen --method zubov|atrm [method options] --lang c|cpp --precision double|float
 // --name NAME --out FILE [--no-wrap]` (SPEC §7): writes the self-contained evaluator header of
 // symbolic/evaluator_codegen.h for the method's V and level: Zubov's V^(M) with its critical
-// level c (--degree, --phi, --double, --rays), or ATRM's last expansion V^(N) with k0 (--v0,
-// --k0, --degrees, --margin; solvers/atrm.h).
+// level c (--degree, --phi, --double, --rays), or ATRM's best certified expansion V^(N) with
+// k0 (--v0, --k0, --degrees, --margin; solvers/atrm.h). The other method's options are refused.
 #include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,9 +35,31 @@ struct CodegenCommand {
   // --method atrm
   std::vector<double> v0;
   std::optional<double> k0;
-  double margin = 0.9;
+  std::optional<double> margin;
   std::vector<int> degrees;
+  std::vector<std::string> given;  // the method options given on the command line
 };
+
+const std::vector<std::string> kZubovOptions = {"--degree", "--phi", "--double", "--rays"};
+const std::vector<std::string> kAtrmOptions = {"--v0", "--k0", "--degrees", "--margin"};
+
+// Refuses the options of the method not chosen.
+void refuse_other_method_options(const CodegenCommand& cmd) {
+  const auto& other = cmd.method == "zubov" ? kAtrmOptions : kZubovOptions;
+  for (const auto& name : cmd.given)
+    if (std::find(other.begin(), other.end(), name) != other.end())
+      throw Error(fmt::format("codegen: {} is an option of --method {}, not of --method {}", name,
+                              cmd.method == "zubov" ? "atrm" : "zubov", cmd.method));
+}
+
+// Whether `path` is (or would be) the file stdout writes to: /dev/stdout, /dev/fd/1, or the
+// file stdout is redirected to.
+bool is_stdout(const std::string& path) {
+  struct stat file {
+  }, out{};
+  return ::stat(path.c_str(), &file) == 0 && ::fstat(STDOUT_FILENO, &out) == 0 &&
+         file.st_dev == out.st_dev && file.st_ino == out.st_ino;
+}
 
 EvaluatorSpec zubov_spec(const GflModel& model, const CodegenCommand& cmd) {
   if (cmd.phi.size() != 3) throw Error("codegen: --phi takes three numbers q0,q1,q2");
@@ -72,28 +97,35 @@ std::string join(const std::vector<double>& v) {
   return s;
 }
 
-// The last expansion's V and its level k0; refused unless its region passes the level check.
-EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
+// The ATRM options of the command line (validated by the library).
+AtrmOptions atrm_options(const CodegenCommand& cmd) {
   AtrmOptions o;
-  if (!cmd.v0.empty()) {
-    if (cmd.v0.size() != 3) throw Error("codegen: --v0 takes three numbers a,b,c");
-    o.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
-  }
+  if (!cmd.v0.empty() && cmd.v0.size() != 3) throw Error("codegen: --v0 takes three numbers a,b,c");
+  if (!cmd.v0.empty()) o.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
   o.k0 = cmd.k0;
-  o.margin = cmd.margin;
+  if (cmd.margin) {
+    if (cmd.k0) throw Error("codegen: --margin sets k0 of the sound start; give --margin or --k0");
+    o.margin = *cmd.margin;
+  }
   if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
   o.estimate_cct = false;
+  o.validate();
+  return o;
+}
+
+// The best certified expansion's V and its level k0; refused when no expansion is certified.
+EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
+  const AtrmOptions o = atrm_options(cmd);
   const AtrmResult r = atrm(model, o);
-  LYAPKIT_ASSERT(!r.expansions.empty());
-  const AtrmExpansion& last = r.expansions.back();
-  if (!last.certified)
-    throw Error(
-        fmt::format("codegen: ATRM V^({}) is not certified on {{V <= k0 = {}}} ({}); "
-                    "no evaluator written",
-                    last.degree, last.level, last.check.message));
+  const AtrmExpansion& used = r.reported();
+  if (!r.certified)
+    throw Error(fmt::format(
+        "codegen: no ATRM expansion is certified on {{V <= k0 = {:.6g}}} (last, N = {}: {}); "
+        "no evaluator written",
+        used.level, used.degree, used.reason));
   EvaluatorSpec spec;
-  spec.V = last.V;
-  spec.level = last.level;
+  spec.V = used.V;
+  spec.level = used.level;
   spec.method = "atrm";
   std::string v0;
   for (const auto& t : r.V0.terms())
@@ -108,7 +140,8 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
       {"k0", fmt::format("{}", r.k0)},
       {"degrees", join(degrees)},
       {"t_s", join(t_s) + " s (one per expansion)"},
-      {"t used", fmt::format("{} s (last expansion)", last.t_used)},
+      {"used",
+       fmt::format("N = {}, the best certified expansion, at t = {} s", used.degree, used.t_used)},
       {"certified", "yes (level check of V passed, c >= k0)"},
   };
   return spec;
@@ -138,9 +171,14 @@ void run(const CodegenCommand& cmd) {
     options.scheme = EvaluationScheme::kSecondOrderHorner;
   else
     throw Error(fmt::format("codegen: --scheme must be horner or horner2, got '{}'", cmd.scheme));
-  if (!is_c_identifier(cmd.name))
-    throw Error(fmt::format("codegen: --name must be a C identifier, got '{}'", cmd.name));
+  refuse_other_method_options(cmd);
+  validate_evaluator_name(cmd.name);
   if (cmd.out.empty()) throw Error("codegen: --out FILE is required");
+  const bool to_stdout = is_stdout(cmd.out);
+  if (to_stdout && cmd.common.json)
+    throw Error(fmt::format(
+        "codegen: --out {} is stdout, where --json prints its object; write the header to a file",
+        cmd.out));
 
   Stopwatch clock;
   const GflModel model(params);
@@ -165,6 +203,7 @@ void run(const CodegenCommand& cmd) {
                 {"seconds", clock.seconds()}});
     return;
   }
+  if (to_stdout) return;  // the header alone on stdout
   fmt::print("wrote {} ({} {}, {} V^({}), c = {:.6f}, delta_s = {:.6f} rad{})\n", cmd.out,
              cmd.lang == "c" ? "C99" : "C++17", cmd.precision, cmd.method, spec.V.degree(),
              spec.level, spec.sep_delta, spec.wrap ? "" : ", no wrap");
@@ -189,10 +228,11 @@ void register_codegen(CLI::App& app) {
   command->add_option("--k0", cmd->k0, "ATRM level of the start region {V0 <= k0}");
   command
       ->add_option("--degrees", cmd->degrees,
-                   "ATRM expansion degrees N1,N2,.. (default 6,10,14,18,22; the last is used)")
+                   "ATRM expansion degrees N1,N2,.. (default 6,10,14,18,22; the best certified "
+                   "expansion is used)")
       ->delimiter(',');
-  command->add_option("--margin", cmd->margin, "ATRM sound start: k0 = margin x level of V0")
-      ->capture_default_str();
+  command->add_option("--margin", cmd->margin,
+                      "ATRM sound start: k0 = margin x level of V0 (default 0.9)");
   command->add_option("--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
   command->add_flag("--double", cmd->use_double, "Double-precision Zubov construction");
   command->add_option("--rays", cmd->rays, "Rays of the critical-level search")
@@ -207,7 +247,12 @@ void register_codegen(CLI::App& app) {
                    "horner (nested Horner) or horner2 (second-order Horner, faster)")
       ->capture_default_str();
   command->add_flag("--no-wrap", cmd->no_wrap, "Do not wrap delta - delta_s to (-pi, pi]");
-  command->callback([cmd] { run(*cmd); });
+  command->callback([cmd, command] {
+    for (const auto* names : {&kZubovOptions, &kAtrmOptions})
+      for (const auto& name : *names)
+        if (command->count(name) > 0) cmd->given.push_back(name);
+    run(*cmd);
+  });
 }
 
 }  // namespace lyapkit::cli

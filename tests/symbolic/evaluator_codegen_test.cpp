@@ -67,9 +67,12 @@ std::string tiny_banner(const char* language) {
          " *   t_gradient(delta, omega, g)   g = (dV/d delta, dV/d omega)\n"
          " *   t_value_gradient(...)         both, sharing the Horner rows\n"
          " *   t_is_inside(delta, omega)     V <= t_critical_level from the SEP to the state\n"
+         " *   t_in_range(delta, omega)      finite and within the ranges below\n"
          " * Inputs are absolute PLL coordinates: delta in rad, omega in rad/s; V is a polynomial\n"
          " * in x1 = delta - t_sep_delta wrapped to (-pi, pi] and x2 = omega (nested "
          "second-order Horner).\n"
+         " * t_is_inside is 0 outside t_in_range (NaN, inf, huge states; also under\n"
+         " * -ffast-math); t_value and t_gradient are unspecified there.\n"
          " *\n";
 }
 
@@ -80,18 +83,38 @@ TEST(EvaluatorCodegen, PrintsTinyPolynomialAsExactC99Double) {
  *   critical level  1.5
  *   sep delta       0.75 rad
  *   wrap            yes
+ *   delta range     |delta - sep delta| < 2^26 = 67108864 rad (wrap error <= 3e-08 rad)
+ *   omega range     |omega| < 2^26 = 67108864 rad/s
  *   language        C99, double
  * Model parameters:
  *   Ki              100 (PLL integral gain)
  */
-#ifndef T_LYAPKIT_EVALUATOR_H
-#define T_LYAPKIT_EVALUATOR_H
+#ifndef LYAPKIT_EVALUATOR_t_C99_DOUBLE_H
+#define LYAPKIT_EVALUATOR_t_C99_DOUBLE_H
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 static const double t_critical_level = 1.5;
 static const double t_sep_delta = 0.75;
 enum { t_degree = 2 };
+static const double t_delta_range = 67108864.0;
+static const double t_omega_range = 67108864.0;
+
+/* The biased exponent of x, from its bits (inf and NaN have the largest). */
+static inline int t_exponent(double x) {
+  uint64_t bits;
+  memcpy(&bits, &x, sizeof bits);
+  return (int)((bits >> 52) & 0x7ffu);
+}
+
+/* 1 when delta and omega are finite, |delta - t_sep_delta| < t_delta_range and
+ * |omega| < t_omega_range (read from the exponent bits: holds under -ffast-math). */
+static inline int t_in_range(double delta, double omega) {
+  return t_exponent(delta) < 2047 && t_exponent(delta - t_sep_delta) < 1049 &&
+         t_exponent(omega) < 1049;
+}
 
 /* x1 = delta - delta_s, wrapped to (-pi, pi]. */
 static inline double t_x1(double delta) {
@@ -133,8 +156,10 @@ static inline void t_gradient(double delta, double omega, double g[2]) {
  * at s = k/128, k = 1..128, along the segment from the SEP to the state (the origin's
  * star-shaped part of {V <= c}; a truncated V also dips below c far outside it). */
 static inline int t_is_inside(double delta, double omega) {
-  const double x1 = t_x1(delta);
+  double x1;
   int k;
+  if (!t_in_range(delta, omega)) return 0;
+  x1 = t_x1(delta);
   for (k = 1; k <= 128; ++k) {
     const double s = (double)k / (double)128;
     if (!(t_value(t_sep_delta + s*x1, s*omega) <= t_critical_level)) return 0;
@@ -142,7 +167,7 @@ static inline int t_is_inside(double delta, double omega) {
   return 1;
 }
 
-#endif /* T_LYAPKIT_EVALUATOR_H */
+#endif /* LYAPKIT_EVALUATOR_t_C99_DOUBLE_H */
 )";
   EXPECT_EQ(generate_evaluator(tiny_spec(), {CodegenLanguage::kC, CodegenPrecision::kDouble}),
             want);
@@ -155,19 +180,39 @@ TEST(EvaluatorCodegen, PrintsTinyPolynomialAsExactCpp17Float) {
  *   critical level  1.5
  *   sep delta       0.75 rad
  *   wrap            yes
+ *   delta range     |delta - sep delta| < 2^12 = 4096 rad (wrap error <= 0.00098 rad)
+ *   omega range     |omega| < 2^12 = 4096 rad/s
  *   language        C++17, float
  * Model parameters:
  *   Ki              100 (PLL integral gain)
  */
-#ifndef T_LYAPKIT_EVALUATOR_H
-#define T_LYAPKIT_EVALUATOR_H
+#ifndef LYAPKIT_EVALUATOR_t_CPP17_FLOAT_H
+#define LYAPKIT_EVALUATOR_t_CPP17_FLOAT_H
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace lyapkit::generated {
 inline constexpr float t_critical_level = 1.5f;
 inline constexpr float t_sep_delta = 0.75f;
 inline constexpr int t_degree = 2;
+inline constexpr float t_delta_range = 4096.0f;
+inline constexpr float t_omega_range = 4096.0f;
+
+/* The biased exponent of x, from its bits (inf and NaN have the largest). */
+inline int t_exponent(float x) noexcept {
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  return (int)((bits >> 23) & 0xffu);
+}
+
+/* 1 when delta and omega are finite, |delta - t_sep_delta| < t_delta_range and
+ * |omega| < t_omega_range (read from the exponent bits: holds under -ffast-math). */
+inline bool t_in_range(float delta, float omega) noexcept {
+  return t_exponent(delta) < 255 && t_exponent(delta - t_sep_delta) < 139 &&
+         t_exponent(omega) < 139;
+}
 
 /* x1 = delta - delta_s, wrapped to (-pi, pi]. */
 inline float t_x1(float delta) noexcept {
@@ -209,8 +254,10 @@ inline void t_gradient(float delta, float omega, float g[2]) noexcept {
  * at s = k/128, k = 1..128, along the segment from the SEP to the state (the origin's
  * star-shaped part of {V <= c}; a truncated V also dips below c far outside it). */
 inline bool t_is_inside(float delta, float omega) noexcept {
-  const float x1 = t_x1(delta);
+  float x1;
   int k;
+  if (!t_in_range(delta, omega)) return 0;
+  x1 = t_x1(delta);
   for (k = 1; k <= 128; ++k) {
     const float s = (float)k / (float)128;
     if (!(t_value(t_sep_delta + s*x1, s*omega) <= t_critical_level)) return 0;
@@ -219,7 +266,7 @@ inline bool t_is_inside(float delta, float omega) noexcept {
 }
 }  // namespace lyapkit::generated
 
-#endif /* T_LYAPKIT_EVALUATOR_H */
+#endif /* LYAPKIT_EVALUATOR_t_CPP17_FLOAT_H */
 )";
   EXPECT_EQ(generate_evaluator(tiny_spec(), {CodegenLanguage::kCpp, CodegenPrecision::kFloat}),
             want);
@@ -270,7 +317,7 @@ TEST(EvaluatorCodegen, RejectsNamesThatAreNotCIdentifiers) {
     generate_evaluator(spec, {});
     FAIL() << "no Error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--name"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("codegen: name"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("9lives"), std::string::npos) << e.what();
   }
 }
@@ -529,7 +576,7 @@ Agreement check_against_library(const EvaluatorSpec& spec, const CodegenOptions&
     a.worst_gradient = std::max({a.worst_gradient, e1 / bound_g1, e2 / bound_g2});
     // Membership away from the level set: the margin is the value bound.
     if (std::abs(want - spec.level) > bound_v) {
-      const bool library = evaluator_is_inside(spec, s.delta, s.omega);
+      const bool library = evaluator_is_inside(spec, options.precision, s.delta, s.omega);
       EXPECT_EQ(got[k].inside != 0, library) << "is_inside at " << s.delta << ", " << s.omega;
       ++a.compared;
       (library ? a.inside : a.outside)++;
