@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -394,7 +395,7 @@ std::vector<Sample> samples(double sep_delta) {
 }
 
 struct Evaluated {
-  double v, g1, g2;
+  double v, g1, g2, x1;
   int inside;
 };
 
@@ -426,14 +427,16 @@ const char* source_extension(CodegenLanguage language) {
   return language == CodegenLanguage::kC ? "c" : "cpp";
 }
 
-// Writes the header and a driver, compiles both strictly, runs the driver on `states` and
-// returns what the compiled evaluator printed. Fails the test on any compiler diagnostic.
+// Writes the header and a driver, compiles both strictly (plus `extra_flags`, e.g.
+// -ffast-math), runs the driver on `states` and returns what the compiled evaluator printed.
+// Fails the test on any compiler diagnostic.
 std::vector<Evaluated> compile_and_run(const EvaluatorSpec& spec, const CodegenOptions& options,
-                                       const std::vector<Sample>& states) {
+                                       const std::vector<Sample>& states,
+                                       const std::string& extra_flags = "") {
   const fs::path dir = temp_dir(spec.name);
   const fs::path header = dir / (spec.name + ".h");
   write_evaluator(header.string(), spec, options);
-  const std::string flags = " -Wall -Wextra -Werror -pedantic ";
+  const std::string flags = " -Wall -Wextra -Werror -pedantic " + extra_flags + " ";
   const std::string cc = compiler(options.language);
 
   // The header alone, as its own translation unit.
@@ -467,10 +470,10 @@ std::vector<Evaluated> compile_and_run(const EvaluatorSpec& spec, const CodegenO
       "    " +
       n + "_gradient((" + real + ")d, (" + real +
       ")w, g);\n"
-      "    printf(\"%.17g %.17g %.17g %d\\n\", (double)v, (double)g[0], (double)g[1],\n"
-      "           (int)" +
-      n + "_is_inside((" + real + ")d, (" + real +
-      ")w));\n"
+      "    printf(\"%d %.17g %.17g %.17g %.17g\\n\", (int)" +
+      n + "_is_inside((" + real + ")d, (" + real + ")w), (double)" + n + "_x1((" + real +
+      ")d),\n"
+      "           (double)v, (double)g[0], (double)g[1]);\n"
       "  }\n"
       "  fclose(in);\n"
       "  return 0;\n"
@@ -495,8 +498,11 @@ std::vector<Evaluated> compile_and_run(const EvaluatorSpec& spec, const CodegenO
   }
   EXPECT_EQ(run("'" + exe.string() + "' '" + input.string() + "' >'" + output.string() + "'"), 0);
   std::ifstream out(output);
+  std::string line;
   Evaluated e{};
-  while (out >> e.v >> e.g1 >> e.g2 >> e.inside) got.push_back(e);
+  while (std::getline(out, line) &&
+         std::sscanf(line.c_str(), "%d %lf %lf %lf %lf", &e.inside, &e.x1, &e.v, &e.g1, &e.g2) == 5)
+    got.push_back(e);
   EXPECT_EQ(got.size(), states.size());
   std::error_code ignored;
   fs::remove_all(dir, ignored);
@@ -524,9 +530,10 @@ struct Agreement {
 
 // Double: |compiled − library| ≤ 1e-12·Σ|terms| for V and both gradient components.
 // Float: the bound B derived in the test log below, and is_inside compared where |V − c| > B.
-Agreement check_against_library(const EvaluatorSpec& spec, const CodegenOptions& options) {
+Agreement check_against_library(const EvaluatorSpec& spec, const CodegenOptions& options,
+                                const std::string& extra_flags = "") {
   const std::vector<Sample> states = samples(spec.sep_delta);
-  const std::vector<Evaluated> got = compile_and_run(spec, options, states);
+  const std::vector<Evaluated> got = compile_and_run(spec, options, states, extra_flags);
   Agreement a;
   if (got.size() != states.size()) return a;
   const bool is_float = options.precision == CodegenPrecision::kFloat;
@@ -583,11 +590,11 @@ Agreement check_against_library(const EvaluatorSpec& spec, const CodegenOptions&
     }
   }
   std::printf(
-      "[ codegen ] %s %s %s: worst |error|/bound V %.3g, gradient %.3g; is_inside %d "
+      "[ codegen ] %s %s %s %s: worst |error|/bound V %.3g, gradient %.3g; is_inside %d "
       "compared (%d inside, %d outside)\n",
       options.language == CodegenLanguage::kC ? "C99" : "C++17", is_float ? "float" : "double",
-      options.scheme == EvaluationScheme::kHorner ? "horner" : "horner2", a.worst_value,
-      a.worst_gradient, a.compared, a.inside, a.outside);
+      options.scheme == EvaluationScheme::kHorner ? "horner" : "horner2", extra_flags.c_str(),
+      a.worst_value, a.worst_gradient, a.compared, a.inside, a.outside);
   return a;
 }
 
@@ -658,6 +665,155 @@ TEST(EvaluatorCodegen, Zubov16NoWrapUsesShiftAsIs) {
   spec.name = "lkz_nowrap";
   expect_membership_sampled(
       check_against_library(spec, {CodegenLanguage::kC, CodegenPrecision::kDouble}));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inputs the wrap cannot handle: NaN, ±inf, huge δ (the wrap collapses x1 to about 0) and huge
+// ω. NAME_is_inside must be 0 for them with and without -ffast-math, in C and C++, double and
+// float, while ordinary states still agree with the library.
+
+// States outside evaluator_range: non-finite, |δ| log-uniform from just past the range to the
+// type's largest number (the sweep that found the collapse: 1e17..1.7e308 in double), huge ω.
+std::vector<Sample> unsafe_states(const EvaluatorSpec& spec, CodegenPrecision precision) {
+  const EvaluatorRange range = evaluator_range(spec, precision);
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  const double largest = precision == CodegenPrecision::kDouble ? std::numeric_limits<double>::max()
+                                                                : std::numeric_limits<float>::max();
+  const double s = spec.sep_delta;
+  std::vector<Sample> states = {{nan, 0.0},
+                                {s, nan},
+                                {nan, nan},
+                                {inf, 0.0},
+                                {-inf, 0.0},
+                                {s, inf},
+                                {s, -inf},
+                                {inf, -inf},
+                                {s + 1.5 * range.delta, 0.0},
+                                {s - 1.5 * range.delta, 0.0},
+                                {s, 1.5 * range.omega},
+                                {s, -1.5 * range.omega}};
+  std::mt19937_64 rng(4262);
+  std::uniform_real_distribution<double> exponent(std::log10(1.5 * range.delta),
+                                                  std::log10(largest));
+  std::uniform_real_distribution<double> small(-2.0, 2.0);
+  for (int k = 0; k < 4262; ++k) {
+    const double huge = std::min(largest, std::pow(10.0, exponent(rng))) * (k % 2 ? 1 : -1);
+    states.push_back(k % 4 < 2 ? Sample{huge, small(rng)} : Sample{s + small(rng), huge});
+  }
+  return states;
+}
+
+TEST(EvaluatorCodegen, RejectsNonFiniteAndHugeStatesWithAndWithoutFastMath) {
+  const EvaluatorSpec& spec = zubov16();
+  for (const auto language : {CodegenLanguage::kC, CodegenLanguage::kCpp})
+    for (const auto precision : {CodegenPrecision::kDouble, CodegenPrecision::kFloat})
+      for (const std::string flags : {"", "-ffast-math"}) {
+        SCOPED_TRACE(std::string(compiler(language)) + " " +
+                     (precision == CodegenPrecision::kDouble ? "double " : "float ") + flags);
+        const std::vector<Sample> states = unsafe_states(spec, precision);
+        const std::vector<Evaluated> got =
+            compile_and_run(spec, {language, precision}, states, flags);
+        ASSERT_EQ(got.size(), states.size());
+        int collapsed = 0;  // states the plain segment test (no range check) would accept
+        for (size_t k = 0; k < states.size(); ++k) {
+          EXPECT_EQ(got[k].inside, 0)
+              << "delta " << states[k].delta << ", omega " << states[k].omega;
+          EXPECT_FALSE(evaluator_is_inside(spec, precision, states[k].delta, states[k].omega));
+          if (LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap}.contains(
+                  states[k].delta, states[k].omega))
+            ++collapsed;
+        }
+        // The check matters: without it many huge δ would read as inside.
+        EXPECT_GT(collapsed, 100);
+      }
+}
+
+TEST(EvaluatorCodegen, FastMathHeaderStillMatchesLibraryOnOrdinaryStates) {
+  for (const auto language : {CodegenLanguage::kC, CodegenLanguage::kCpp}) {
+    expect_membership_sampled(
+        check_against_library(zubov16(), {language, CodegenPrecision::kDouble}, "-ffast-math"));
+    expect_membership_sampled(
+        check_against_library(zubov16(), {language, CodegenPrecision::kFloat}, "-ffast-math"));
+  }
+}
+
+// Below NAME_delta_range the wrap is exact to the stated error: x1 against δ − δ_s reduced
+// modulo 2π in long double (64-bit significand), as a distance on the circle.
+TEST(EvaluatorCodegen, WrapErrorStaysWithinTheStatedBoundUpToTheRange) {
+  const EvaluatorSpec& spec = zubov16();
+  for (const auto precision : {CodegenPrecision::kDouble, CodegenPrecision::kFloat}) {
+    const EvaluatorRange range = evaluator_range(spec, precision);
+    const bool is_double = precision == CodegenPrecision::kDouble;
+    const double sep = is_double ? spec.sep_delta : static_cast<float>(spec.sep_delta);
+    std::mt19937_64 rng(26);
+    std::uniform_real_distribution<double> exponent(0.0, std::log2(range.delta));
+    std::vector<Sample> states;
+    for (int k = 0; k < 2000; ++k) {
+      double d = std::exp2(exponent(rng)) * 0.999 * (k % 2 ? 1 : -1);
+      if (!is_double) d = static_cast<float>(d);
+      states.push_back({sep + d, 0.0});
+      if (!is_double) states.back().delta = static_cast<float>(states.back().delta);
+    }
+    const std::vector<Evaluated> got =
+        compile_and_run(spec, {CodegenLanguage::kC, precision}, states);
+    ASSERT_EQ(got.size(), states.size());
+    const long double two_pi = 6.283185307179586476925286766559L;
+    double worst = 0;
+    for (size_t k = 0; k < states.size(); ++k) {
+      const long double exact = static_cast<long double>(states[k].delta) - sep;
+      long double diff = std::fmod(static_cast<long double>(got[k].x1) - exact, two_pi);
+      if (diff > two_pi / 2) diff -= two_pi;
+      if (diff < -two_pi / 2) diff += two_pi;
+      worst = std::max(worst, static_cast<double>(std::abs(diff)));
+      EXPECT_LE(std::abs(diff), range.wrap_error) << "delta " << states[k].delta;
+      EXPECT_LE(std::abs(got[k].x1), 3.1416) << "delta " << states[k].delta;
+    }
+    std::printf("[ codegen ] %s wrap up to 2^%d rad: worst error %.3g rad, bound %.3g rad\n",
+                is_double ? "double" : "float", range.delta_exponent, worst, range.wrap_error);
+  }
+}
+
+TEST(EvaluatorCodegen, RefusesReservedAndKeywordNamesClearly) {
+  for (const char* bad : {"_X", "__x", "_v2", "a__b", "abc_", "double", "class", "concept"}) {
+    try {
+      validate_evaluator_name(bad);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("'") + bad + "'"), std::string::npos)
+          << e.what();
+    }
+  }
+  for (const char* good : {"lyapkit_v", "abc", "ABC", "v2_d"})
+    EXPECT_NO_THROW(validate_evaluator_name(good)) << good;
+}
+
+TEST(EvaluatorCodegen, IncludeGuardIsUniquePerNameLanguageAndPrecision) {
+  // abc and ABC, and a C and a C++ header of the same name, compile in one C++ file.
+  const fs::path dir = temp_dir("guards");
+  std::string includes;
+  for (const char* name : {"abc", "ABC"})
+    for (const auto language : {CodegenLanguage::kC, CodegenLanguage::kCpp}) {
+      EvaluatorSpec spec = tiny_spec();
+      spec.name = name;
+      const std::string file =
+          std::string(name) + (language == CodegenLanguage::kC ? "_c.h" : "_cpp.h");
+      write_evaluator((dir / file).string(), spec, {language, CodegenPrecision::kDouble});
+      includes += "#include \"" + file + "\"\n";
+    }
+  const fs::path source = dir / "both.cpp", log = dir / "log.txt";
+  std::ofstream(source) << includes
+                        << "int main() {\n"
+                           "  return abc_is_inside(0.75, 0.0) + ABC_is_inside(0.75, 0.0) +\n"
+                           "         lyapkit::generated::abc_is_inside(0.75, 0.0) +\n"
+                           "         lyapkit::generated::ABC_is_inside(0.75, 0.0) == 4 ? 0 : 1;\n"
+                           "}\n";
+  const int built =
+      run("g++ -std=c++17 -Wall -Wextra -Werror -pedantic -I'" + dir.string() + "' '" +
+          source.string() + "' -o '" + (dir / "both").string() + "' 2>'" + log.string() + "'");
+  EXPECT_EQ(built, 0) << read_text(log);
+  EXPECT_EQ(run("'" + (dir / "both").string() + "'"), 0);
+  std::error_code ignored;
+  fs::remove_all(dir, ignored);
 }
 
 }  // namespace
