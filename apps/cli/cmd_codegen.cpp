@@ -188,7 +188,10 @@ void run(const CodegenCommand& cmd) {
   spec.wrap = !cmd.no_wrap;
   spec.inputs.emplace_back("rf", fmt::format("{} ohm", params.Rf_ohm));
   add_parameters(spec, params);
-  write_evaluator(cmd.out, spec, options);
+  if (to_stdout)  // not through a temporary file: that would replace the /dev/stdout link
+    fmt::print("{}", generate_evaluator(spec, options));
+  else
+    write_evaluator(cmd.out, spec, options);
 
   if (cmd.common.json) {
     print_json({{"out", cmd.out},

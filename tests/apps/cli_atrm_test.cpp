@@ -2,6 +2,7 @@
 // default certified and conservative, the paper's start uncertified, bad k0 refused.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -34,6 +35,50 @@ TEST(CliAtrm, PaperStartIsUncertifiedAndNotConservative) {
   const json j = json::parse(r.out);
   EXPECT_FALSE(j["certified"].get<bool>());
   EXPECT_FALSE(j["conservative"].get<bool>());
+}
+
+TEST(CliAtrm, ReportsTheBestCertifiedExpansionAtKp20) {
+  // The case: at K_p = 20 the expansions 14, 18, 22 cannot grow past the degree-10
+  // one, which is certified; the result must be it (or a better certified one), not the last.
+  const RunResult r = run_lyapkit("atrm --set Kp=20 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_TRUE(j["certified"].get<bool>());
+  EXPECT_TRUE(j["conservative"].get<bool>());
+  EXPECT_EQ(j["reported"], "best certified expansion");
+  EXPECT_GE(j["degree"].get<int>(), 10);
+  // Independently: the degree-10 expansion alone is certified; the result is at least as good.
+  const RunResult ten = run_lyapkit("atrm --set Kp=20 --degrees 6,10 --json");
+  ASSERT_EQ(ten.status, 0) << ten.err;
+  const json t = json::parse(ten.out);
+  ASSERT_TRUE(t["certified"].get<bool>());
+  EXPECT_GE(j["ecct"].get<double>(), t["ecct"].get<double>());
+  EXPECT_LE(j["ecct"].get<double>(), j["cct"].get<double>());
+  // Every expansion with its status, and why t_s stopped it.
+  ASSERT_EQ(j["expansions"].size(), 5u);
+  for (const auto& x : j["expansions"]) {
+    EXPECT_TRUE(x.contains("status")) << x;
+    EXPECT_NE(x["t_s_reason"].get<std::string>().find("level check failed"), std::string::npos)
+        << x;
+    if (!x["certified"].get<bool>())
+      EXPECT_NE(x["reason"].get<std::string>().find("level check failed"), std::string::npos);
+  }
+  // The coefficients are the reported expansion's.
+  int top = 0;
+  for (const auto& c : j["coefficients"]) top = std::max(top, c[0].get<int>() + c[1].get<int>());
+  EXPECT_LE(top, j["degree"].get<int>());
+}
+
+TEST(CliAtrm, PaperStartNamesBothArcsWhereItsVdotIsPositive) {
+  const RunResult r = run_lyapkit("atrm --v0 1,0,0.01 --k0 0.8 --degrees 4 --rf 1 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json arcs = json::parse(r.out)["start_vdot_positive_arcs"];
+  ASSERT_EQ(arcs.size(), 2u);
+  for (const auto& a : arcs) {
+    EXPECT_EQ(a["from"].size(), 2u);
+    EXPECT_EQ(a["to"].size(), 2u);
+    EXPECT_GT(a["max_vdot"].get<double>(), 0.0);
+  }
 }
 
 TEST(CliAtrm, RefusesK0AtOrAboveTheStartLevelInOneLine) {

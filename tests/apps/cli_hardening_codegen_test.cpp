@@ -1,0 +1,71 @@
+// Hardening of `atrm` and `codegen` (issue 9, part 6): every case ends within 60 s and 1 GB
+// with a right answer or one clear stderr line naming the input (tests/apps/bounded_run.h).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "tests/apps/bounded_run.h"
+
+namespace {
+
+using namespace lyapkit::test;
+using nlohmann::json;
+
+TEST(CliHardeningCodegen, EveryCaseEndsWithARightAnswerOrOneClearLine) {
+  const TempDir dir;
+  std::filesystem::create_directories(dir.file("folder"));
+  const std::string out = "'" + dir.file("v.h").string() + "'";
+  const std::string zubov = "codegen --method zubov --degree 4 --double --out " + out;
+  const std::string atrm_gen = "codegen --method atrm --degrees 4 --out " + out;
+  const std::vector<HardeningCase> cases = {
+      // Non-finite inputs and results of atrm: an error naming the field, never JSON null.
+      {"atrm --v0 1e308,0,1e308 --json", "atrm: v0"},
+      {"atrm --v0 1e308,0,1e308 --k0 0.8 --json", "atrm: v0"},
+      {"atrm --v0 inf,0,1 --k0 0.8 --json", "atrm: v0"},
+      {"atrm --v0 1,nan,1 --k0 0.8 --json", "atrm: v0"},
+      {"atrm --v0 1,0,0.01 --k0 inf --json", "atrm: k0"},
+      {"atrm --v0 1,0,0.01 --k0 nan --json", "atrm: k0"},
+      {"atrm --k0 0.5 --margin 0.5 --json", "--margin"},
+      {"atrm --margin inf --json", "atrm: margin"},
+      {"atrm --degrees 6,40 --json", "atrm: degrees"},
+      {"atrm --set Kp=20 --degrees 6,10 --json", "",
+       [](const json& j) {
+         EXPECT_TRUE(j.at("certified").get<bool>());
+         EXPECT_EQ(j.at("degree"), 10);
+       }},
+      // codegen: the other method's options are refused, not ignored.
+      {"codegen --method atrm --phi 1,0,1 --out " + out, "--phi is an option of --method zubov"},
+      {"codegen --method atrm --degree 8 --out " + out, "--degree is an option of --method zubov"},
+      {"codegen --method atrm --double --out " + out, "--double is an option of --method zubov"},
+      {"codegen --method atrm --rays 100 --out " + out, "--rays is an option of --method zubov"},
+      {zubov + " --v0 1,0,1", "--v0 is an option of --method atrm"},
+      {zubov + " --k0 1", "--k0 is an option of --method atrm"},
+      {zubov + " --degrees 4,8", "--degrees is an option of --method atrm"},
+      {zubov + " --margin 0.5", "--margin is an option of --method atrm"},
+      {atrm_gen + " --v0 1e308,0,1e308 --k0 1", "atrm: v0"},
+      {atrm_gen + " --k0 inf", "atrm: k0"},
+      // Names: reserved identifiers and keywords.
+      {zubov + " --name _X", "'_X'"},
+      {zubov + " --name __x", "'__x'"},
+      {zubov + " --name a__b", "'a__b'"},
+      {zubov + " --name _lower", "'_lower'"},
+      {zubov + " --name trailing_", "'trailing_'"},
+      {zubov + " --name double", "keyword"},
+      {zubov + " --name class", "keyword"},
+      {zubov + " --name abc", ""},
+      // The header and the JSON never share stdout; the output file is written atomically.
+      {"codegen --method zubov --degree 4 --double --json --out /dev/stdout", "stdout"},
+      {"codegen --method zubov --degree 4 --double --json --out /dev/fd/1", "stdout"},
+      {"codegen --method zubov --degree 4 --double --out /dev/full", "cannot write /dev/full"},
+      {"codegen --method zubov --degree 4 --double --out '" + dir.file("folder").string() + "'",
+       "is a folder"},
+      {"codegen --method zubov --degree 4 --double --json --out " + out, "",
+       [](const json& j) { EXPECT_EQ(j.at("degree"), 4); }},
+  };
+  for (const HardeningCase& c : cases) check_hardening_case(c);
+}
+
+}  // namespace
