@@ -773,6 +773,22 @@ TEST(EvaluatorCodegen, WrapErrorStaysWithinTheStatedBoundUpToTheRange) {
   }
 }
 
+TEST(EvaluatorCodegen, OmegaRangeCoversTheLevelCheckBoxAndKeepsVFinite) {
+  // The region lies inside the critical level's box (|ω| ≤ 60 rad/s); at the range's corners
+  // every term of V, summed in the type, stays finite.
+  for (const EvaluatorSpec* spec : {&zubov16(), &atrm22()})
+    for (const auto precision : {CodegenPrecision::kDouble, CodegenPrecision::kFloat}) {
+      const EvaluatorRange range = evaluator_range(*spec, precision);
+      EXPECT_GE(range.omega, CriticalLevelOptions{}.omega_max);
+      const double largest = precision == CodegenPrecision::kDouble
+                                 ? std::numeric_limits<double>::max()
+                                 : std::numeric_limits<float>::max();
+      for (const double x1 : {-3.1416, 3.1416})
+        for (const double x2 : {-range.omega, range.omega})
+          EXPECT_LT(abs_sum(spec->V, x1, x2, 0, 0), largest) << spec->name;
+    }
+}
+
 TEST(EvaluatorCodegen, RefusesReservedAndKeywordNamesClearly) {
   for (const char* bad : {"_X", "__x", "_v2", "a__b", "abc_", "double", "class", "concept"}) {
     try {
