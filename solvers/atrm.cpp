@@ -186,6 +186,22 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
     result.k0 = *options.k0;
   }
 
+  // The start region must lie in the level search's box, where every check looks.
+  {
+    const double a = P(0, 0), c = P(1, 1), det = P.determinant();
+    const double x1 = std::sqrt(result.k0 * c / det), x2 = std::sqrt(result.k0 * a / det);
+    const CriticalLevelOptions& box = options.search_level;
+    if (!(x1 <= box.delta_max && x2 <= box.omega_max))
+      throw Error(fmt::format(
+          "atrm: the start region {{V0 <= k0}} reaches |x1| = {:.4g} rad, |x2| = {:.4g} rad/s, "
+          "beyond the search box |x1| <= {:.4g} rad, |x2| <= {:.4g} rad/s; lower k0",
+          x1, x2, box.delta_max, box.omega_max));
+    if (!(x1 >= box.r_min * box.delta_max && x2 >= box.r_min * box.omega_max))
+      throw Error(fmt::format(
+          "atrm: the start region {{V0 <= k0}} reaches only |x1| = {:.4g} rad, |x2| = {:.4g} "
+          "rad/s, below the level search's resolution {:.4g} rad, {:.4g} rad/s; raise k0",
+          x1, x2, box.r_min * box.delta_max, box.r_min * box.omega_max));
+  }
   if (options.estimate_cct) result.cct = real_cct(model, options.ecct.cct).cct;
 
   int start_changes = 0;  // paper mode: sign changes of V̇ on {V_t = k0} at the very start

@@ -92,7 +92,9 @@ struct AtrmResult {
 };
 
 // Throws Error for bad options (AtrmOptions::validate), for k0 at or above the start
-// function's critical level for the sound start ("k0 must be below ..."), and for a result
+// function's critical level for the sound start ("k0 must be below ..."), for a start region
+// {V0 ≤ k0} beyond the level search's box (search_level.delta_max, omega_max) or below its
+// resolution (r_min of the box), and for a result
 // that is not finite (naming the quantity: inputs whose scale overflows double).
 AtrmResult atrm(const GflModel& model, const AtrmOptions& options = {});
 

@@ -29,6 +29,11 @@ TEST(CliHardeningCodegen, EveryCaseEndsWithARightAnswerOrOneClearLine) {
       {"atrm --v0 1,0,0.01 --k0 inf --json", "atrm: k0"},
       {"atrm --v0 1,0,0.01 --k0 nan --json", "atrm: k0"},
       {"atrm --k0 0.5 --margin 0.5 --json", "--margin"},
+      // Start regions the level search cannot see: beyond its box, or below its resolution.
+      {"atrm --v0 1,0,0.01 --k0 1e300 --json", "beyond the search box"},
+      {"atrm --v0 1,0,1e-300 --k0 0.8 --json", "beyond the search box"},
+      {"atrm --v0 1e150,0,1e150 --k0 0.8 --json", "below the level search's resolution"},
+      {"atrm --k0 1e-300 --json", "below the level search's resolution"},
       {"atrm --margin inf --json", "atrm: margin"},
       {"atrm --degrees 6,40 --json", "atrm: degrees"},
       {"atrm --set Kp=20 --degrees 6,10 --json", "",
