@@ -124,8 +124,10 @@ void AtrmOptions::validate() const {
   }
   if (k0 && !(std::isfinite(*k0) && *k0 > 0))
     throw Error(fmt::format("atrm: k0 must be a finite number > 0, got {}", *k0));
-  if (!(margin > 0 && margin < 1))
-    throw Error(fmt::format("atrm: margin must be in (0, 1), got {}", margin));
+  if (margin && !(*margin > 0 && *margin < 1))
+    throw Error(fmt::format("atrm: margin must be in (0, 1), got {}", *margin));
+  if (margin && k0)
+    throw Error("atrm: margin and k0 both given; margin sets k0 of the sound start, give one");
   if (!(t_first > 0 && growth > 1 && t_max > t_first && t_tol > 0 && std::isfinite(t_max)))
     throw Error(fmt::format(
         "atrm: need t_first > 0 s, growth > 1, t_first < t_max < inf s and t_tol > 0 s, got "
@@ -175,7 +177,8 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
     if (!result.start_verified)
       throw Error("atrm: the start function's critical level could not be verified (" +
                   start.message + ")");
-    result.k0 = options.k0 ? *options.k0 : options.margin * *start.c;
+    result.k0 =
+        options.k0 ? *options.k0 : options.margin.value_or(AtrmOptions::kDefaultMargin) * *start.c;
     if (result.k0 >= *start.c)
       throw Error(fmt::format(
           "atrm: --k0 {} is at or above the start function's critical level {:.6g}; choose k0 "

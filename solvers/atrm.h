@@ -20,8 +20,9 @@ struct AtrmOptions {
   // Start V0 = a x1² + b x1x2 + c x2² with level k0 (the paper: {1, 0, 0.01}, 0.8). Empty: the
   // sound default V0 = xᵀPx, AᵀP + PA = −I, k0 = margin · (critical level of V0).
   std::optional<std::array<double, 3>> v0;
-  std::optional<double> k0;  // required with v0; refused at or above the start's level
-  double margin = 0.9;
+  std::optional<double> k0;      // required with v0; refused at or above the start's level
+  std::optional<double> margin;  // sound start without k0 only; empty: kDefaultMargin
+  static constexpr double kDefaultMargin = 0.9;
   // One expansion each, non-decreasing, 2..30. {6, .., 22}: 4.3-4.6 % error in under a second;
   // {6, 10, .., 30} reaches about 3.1 % in about 1.5 s.
   std::vector<int> degrees = {6, 10, 14, 18, 22};
@@ -37,7 +38,8 @@ struct AtrmOptions {
 
   // Throws Error naming the field for a bad value: degrees not non-decreasing in 2..30, a v0
   // that is not finite or not a positive definite quadratic form (4ac − b² finite and > 0),
-  // a v0 without k0, a k0 that is not a finite number > 0, margin outside (0, 1), or a bad
+  // a v0 without k0, a k0 that is not a finite number > 0, margin outside (0, 1) or given with
+  // k0, or a bad
   // t_s search (t_first, growth, t_max, t_tol).
   void validate() const;
 };

@@ -103,10 +103,7 @@ AtrmOptions atrm_options(const CodegenCommand& cmd) {
   if (!cmd.v0.empty() && cmd.v0.size() != 3) throw Error("codegen: --v0 takes three numbers a,b,c");
   if (!cmd.v0.empty()) o.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
   o.k0 = cmd.k0;
-  if (cmd.margin) {
-    if (cmd.k0) throw Error("codegen: --margin sets k0 of the sound start; give --margin or --k0");
-    o.margin = *cmd.margin;
-  }
+  o.margin = cmd.margin;
   if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
   o.estimate_cct = false;
   o.validate();

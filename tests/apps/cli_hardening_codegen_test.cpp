@@ -28,7 +28,7 @@ TEST(CliHardeningCodegen, EveryCaseEndsWithARightAnswerOrOneClearLine) {
       {"atrm --v0 1,nan,1 --k0 0.8 --json", "atrm: v0"},
       {"atrm --v0 1,0,0.01 --k0 inf --json", "atrm: k0"},
       {"atrm --v0 1,0,0.01 --k0 nan --json", "atrm: k0"},
-      {"atrm --k0 0.5 --margin 0.5 --json", "--margin"},
+      {"atrm --k0 0.5 --margin 0.5 --json", "atrm: margin and k0 both given"},
       // Start regions the level search cannot see: beyond its box, or below its resolution.
       {"atrm --v0 1,0,0.01 --k0 1e300 --json", "beyond the search box"},
       {"atrm --v0 1,0,1e-300 --k0 0.8 --json", "beyond the search box"},
