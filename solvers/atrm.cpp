@@ -54,7 +54,8 @@ struct Visit {
   std::string failure;  // why the check failed ("" when it passed)
 };
 
-// Why V fails the level check at k0 (sound mode); "" when it passes.
+// Why V fails the level check at k0 (its critical level is unverified or below k0); "" when it
+// passes.
 std::string level_failure(const CriticalLevelResult& c, double k0) {
   if (!c.c) return "level check failed: " + c.message;
   if (!c.verified) {
@@ -181,7 +182,7 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
         options.k0 ? *options.k0 : options.margin.value_or(AtrmOptions::kDefaultMargin) * *start.c;
     if (result.k0 >= *start.c)
       throw Error(fmt::format(
-          "atrm: --k0 {} is at or above the start function's critical level {:.6g}; choose k0 "
+          "atrm: k0 {} is at or above the start function's critical level {:.6g}; choose k0 "
           "below it",
           result.k0, *start.c));
     result.sound_start = true;

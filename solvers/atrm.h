@@ -106,7 +106,7 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options = {});
 // and the point of largest V̇0. Throws Error unless V0 is quadratic positive definite and
 // k0 a finite number > 0.
 struct PositiveArc {
-  double theta_begin, theta_end;  // rad, increasing within [0, 2π)
+  double theta_begin, theta_end;  // rad, increasing (an arc through θ = 0 may begin below 0)
   Eigen::Vector2d begin, end;     // x(θ_begin), x(θ_end), shifted coordinates
   Eigen::Vector2d worst;          // shifted coordinates
   double max_vdot;

@@ -133,8 +133,8 @@ void run(const AtrmCommand& cmd) {
                  x.adaptive_t, x.adaptive_level, optional_text(x.adaptive_area, "{:.3f}"),
                  optional_text(x.adaptive_ecct, "{:.5f}"));
   for (const auto& x : r.expansions) {
-    fmt::print("N = {:>2}: t_s {}\n", x.degree, x.t_s_reason);
-    if (!x.certified) fmt::print("        uncertified: {}\n", x.reason);
+    fmt::print("N = {:>2} {}: t_s {}\n", x.degree, status(r, x), x.t_s_reason);
+    if (!x.certified) fmt::print("        {}\n", x.reason);
   }
   for (const auto& a : arcs)
     fmt::print(

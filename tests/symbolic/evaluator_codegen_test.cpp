@@ -703,29 +703,37 @@ std::vector<Sample> unsafe_states(const EvaluatorSpec& spec, CodegenPrecision pr
   return states;
 }
 
-TEST(EvaluatorCodegen, RejectsNonFiniteAndHugeStatesWithAndWithoutFastMath) {
+// NAME_is_inside (and the library's decision) is 0 on unsafe_states, compiled with and
+// without -ffast-math, in double and float.
+void expect_unsafe_states_rejected(CodegenLanguage language) {
   const EvaluatorSpec& spec = zubov16();
-  for (const auto language : {CodegenLanguage::kC, CodegenLanguage::kCpp})
-    for (const auto precision : {CodegenPrecision::kDouble, CodegenPrecision::kFloat})
-      for (const std::string flags : {"", "-ffast-math"}) {
-        SCOPED_TRACE(std::string(compiler(language)) + " " +
-                     (precision == CodegenPrecision::kDouble ? "double " : "float ") + flags);
-        const std::vector<Sample> states = unsafe_states(spec, precision);
-        const std::vector<Evaluated> got =
-            compile_and_run(spec, {language, precision}, states, flags);
-        ASSERT_EQ(got.size(), states.size());
-        int collapsed = 0;  // states the plain segment test (no range check) would accept
-        for (size_t k = 0; k < states.size(); ++k) {
-          EXPECT_EQ(got[k].inside, 0)
-              << "delta " << states[k].delta << ", omega " << states[k].omega;
-          EXPECT_FALSE(evaluator_is_inside(spec, precision, states[k].delta, states[k].omega));
-          if (LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap}.contains(
-                  states[k].delta, states[k].omega))
-            ++collapsed;
-        }
-        // The check matters: without it many huge δ would read as inside.
-        EXPECT_GT(collapsed, 100);
+  for (const auto precision : {CodegenPrecision::kDouble, CodegenPrecision::kFloat})
+    for (const std::string flags : {"", "-ffast-math"}) {
+      SCOPED_TRACE(std::string(compiler(language)) + " " +
+                   (precision == CodegenPrecision::kDouble ? "double " : "float ") + flags);
+      const std::vector<Sample> states = unsafe_states(spec, precision);
+      const std::vector<Evaluated> got =
+          compile_and_run(spec, {language, precision}, states, flags);
+      ASSERT_EQ(got.size(), states.size());
+      int collapsed = 0;  // states the plain segment test (no range check) would accept
+      for (size_t k = 0; k < states.size(); ++k) {
+        EXPECT_EQ(got[k].inside, 0) << "delta " << states[k].delta << ", omega " << states[k].omega;
+        EXPECT_FALSE(evaluator_is_inside(spec, precision, states[k].delta, states[k].omega));
+        if (LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap}.contains(states[k].delta,
+                                                                                   states[k].omega))
+          ++collapsed;
       }
+      // The check matters: without it many huge δ would read as inside.
+      EXPECT_GT(collapsed, 100);
+    }
+}
+
+TEST(EvaluatorCodegen, C99RejectsNonFiniteAndHugeStatesWithAndWithoutFastMath) {
+  expect_unsafe_states_rejected(CodegenLanguage::kC);
+}
+
+TEST(EvaluatorCodegen, Cpp17RejectsNonFiniteAndHugeStatesWithAndWithoutFastMath) {
+  expect_unsafe_states_rejected(CodegenLanguage::kCpp);
 }
 
 TEST(EvaluatorCodegen, FastMathHeaderStillMatchesLibraryOnOrdinaryStates) {
