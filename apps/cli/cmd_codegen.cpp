@@ -55,8 +55,8 @@ void refuse_other_method_options(const CodegenCommand& cmd) {
 // Whether `path` is (or would be) the file stdout writes to: /dev/stdout, /dev/fd/1, or the
 // file stdout is redirected to.
 bool is_stdout(const std::string& path) {
-  struct stat file {
-  }, out{};
+  struct stat file = {};
+  struct stat out = {};
   return ::stat(path.c_str(), &file) == 0 && ::fstat(STDOUT_FILENO, &out) == 0 &&
          file.st_dev == out.st_dev && file.st_ino == out.st_ino;
 }
