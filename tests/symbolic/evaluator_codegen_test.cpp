@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 #include <string>
@@ -67,9 +68,12 @@ std::string tiny_banner(const char* language) {
          " *   t_gradient(delta, omega, g)   g = (dV/d delta, dV/d omega)\n"
          " *   t_value_gradient(...)         both, sharing the Horner rows\n"
          " *   t_is_inside(delta, omega)     V <= t_critical_level from the SEP to the state\n"
+         " *   t_in_range(delta, omega)      finite and within the ranges below\n"
          " * Inputs are absolute PLL coordinates: delta in rad, omega in rad/s; V is a polynomial\n"
          " * in x1 = delta - t_sep_delta wrapped to (-pi, pi] and x2 = omega (nested "
          "second-order Horner).\n"
+         " * t_is_inside is 0 outside t_in_range (NaN, inf, huge states; also under\n"
+         " * -ffast-math); t_value and t_gradient are unspecified there.\n"
          " *\n";
 }
 
@@ -80,18 +84,38 @@ TEST(EvaluatorCodegen, PrintsTinyPolynomialAsExactC99Double) {
  *   critical level  1.5
  *   sep delta       0.75 rad
  *   wrap            yes
+ *   delta range     |delta - sep delta| < 2^26 = 67108864 rad (wrap error <= 3e-08 rad)
+ *   omega range     |omega| < 2^26 = 67108864 rad/s
  *   language        C99, double
  * Model parameters:
  *   Ki              100 (PLL integral gain)
  */
-#ifndef T_LYAPKIT_EVALUATOR_H
-#define T_LYAPKIT_EVALUATOR_H
+#ifndef LYAPKIT_EVALUATOR_t_C99_DOUBLE_H
+#define LYAPKIT_EVALUATOR_t_C99_DOUBLE_H
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 static const double t_critical_level = 1.5;
 static const double t_sep_delta = 0.75;
 enum { t_degree = 2 };
+static const double t_delta_range = 67108864.0;
+static const double t_omega_range = 67108864.0;
+
+/* The biased exponent of x, from its bits (inf and NaN have the largest). */
+static inline int t_exponent(double x) {
+  uint64_t bits;
+  memcpy(&bits, &x, sizeof bits);
+  return (int)((bits >> 52) & 0x7ffu);
+}
+
+/* 1 when delta and omega are finite, |delta - t_sep_delta| < t_delta_range and
+ * |omega| < t_omega_range (read from the exponent bits: holds under -ffast-math). */
+static inline int t_in_range(double delta, double omega) {
+  return t_exponent(delta) < 2047 && t_exponent(delta - t_sep_delta) < 1049 &&
+         t_exponent(omega) < 1049;
+}
 
 /* x1 = delta - delta_s, wrapped to (-pi, pi]. */
 static inline double t_x1(double delta) {
@@ -133,8 +157,10 @@ static inline void t_gradient(double delta, double omega, double g[2]) {
  * at s = k/128, k = 1..128, along the segment from the SEP to the state (the origin's
  * star-shaped part of {V <= c}; a truncated V also dips below c far outside it). */
 static inline int t_is_inside(double delta, double omega) {
-  const double x1 = t_x1(delta);
+  double x1;
   int k;
+  if (!t_in_range(delta, omega)) return 0;
+  x1 = t_x1(delta);
   for (k = 1; k <= 128; ++k) {
     const double s = (double)k / (double)128;
     if (!(t_value(t_sep_delta + s*x1, s*omega) <= t_critical_level)) return 0;
@@ -142,7 +168,7 @@ static inline int t_is_inside(double delta, double omega) {
   return 1;
 }
 
-#endif /* T_LYAPKIT_EVALUATOR_H */
+#endif /* LYAPKIT_EVALUATOR_t_C99_DOUBLE_H */
 )";
   EXPECT_EQ(generate_evaluator(tiny_spec(), {CodegenLanguage::kC, CodegenPrecision::kDouble}),
             want);
@@ -155,19 +181,39 @@ TEST(EvaluatorCodegen, PrintsTinyPolynomialAsExactCpp17Float) {
  *   critical level  1.5
  *   sep delta       0.75 rad
  *   wrap            yes
+ *   delta range     |delta - sep delta| < 2^12 = 4096 rad (wrap error <= 0.00098 rad)
+ *   omega range     |omega| < 2^12 = 4096 rad/s
  *   language        C++17, float
  * Model parameters:
  *   Ki              100 (PLL integral gain)
  */
-#ifndef T_LYAPKIT_EVALUATOR_H
-#define T_LYAPKIT_EVALUATOR_H
+#ifndef LYAPKIT_EVALUATOR_t_CPP17_FLOAT_H
+#define LYAPKIT_EVALUATOR_t_CPP17_FLOAT_H
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace lyapkit::generated {
 inline constexpr float t_critical_level = 1.5f;
 inline constexpr float t_sep_delta = 0.75f;
 inline constexpr int t_degree = 2;
+inline constexpr float t_delta_range = 4096.0f;
+inline constexpr float t_omega_range = 4096.0f;
+
+/* The biased exponent of x, from its bits (inf and NaN have the largest). */
+inline int t_exponent(float x) noexcept {
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  return (int)((bits >> 23) & 0xffu);
+}
+
+/* 1 when delta and omega are finite, |delta - t_sep_delta| < t_delta_range and
+ * |omega| < t_omega_range (read from the exponent bits: holds under -ffast-math). */
+inline bool t_in_range(float delta, float omega) noexcept {
+  return t_exponent(delta) < 255 && t_exponent(delta - t_sep_delta) < 139 &&
+         t_exponent(omega) < 139;
+}
 
 /* x1 = delta - delta_s, wrapped to (-pi, pi]. */
 inline float t_x1(float delta) noexcept {
@@ -209,8 +255,10 @@ inline void t_gradient(float delta, float omega, float g[2]) noexcept {
  * at s = k/128, k = 1..128, along the segment from the SEP to the state (the origin's
  * star-shaped part of {V <= c}; a truncated V also dips below c far outside it). */
 inline bool t_is_inside(float delta, float omega) noexcept {
-  const float x1 = t_x1(delta);
+  float x1;
   int k;
+  if (!t_in_range(delta, omega)) return 0;
+  x1 = t_x1(delta);
   for (k = 1; k <= 128; ++k) {
     const float s = (float)k / (float)128;
     if (!(t_value(t_sep_delta + s*x1, s*omega) <= t_critical_level)) return 0;
@@ -219,7 +267,7 @@ inline bool t_is_inside(float delta, float omega) noexcept {
 }
 }  // namespace lyapkit::generated
 
-#endif /* T_LYAPKIT_EVALUATOR_H */
+#endif /* LYAPKIT_EVALUATOR_t_CPP17_FLOAT_H */
 )";
   EXPECT_EQ(generate_evaluator(tiny_spec(), {CodegenLanguage::kCpp, CodegenPrecision::kFloat}),
             want);
@@ -270,7 +318,7 @@ TEST(EvaluatorCodegen, RejectsNamesThatAreNotCIdentifiers) {
     generate_evaluator(spec, {});
     FAIL() << "no Error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--name"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("codegen: name"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("9lives"), std::string::npos) << e.what();
   }
 }
@@ -347,7 +395,7 @@ std::vector<Sample> samples(double sep_delta) {
 }
 
 struct Evaluated {
-  double v, g1, g2;
+  double v, g1, g2, x1;
   int inside;
 };
 
@@ -379,14 +427,16 @@ const char* source_extension(CodegenLanguage language) {
   return language == CodegenLanguage::kC ? "c" : "cpp";
 }
 
-// Writes the header and a driver, compiles both strictly, runs the driver on `states` and
-// returns what the compiled evaluator printed. Fails the test on any compiler diagnostic.
+// Writes the header and a driver, compiles both strictly (plus `extra_flags`, e.g.
+// -ffast-math), runs the driver on `states` and returns what the compiled evaluator printed.
+// Fails the test on any compiler diagnostic.
 std::vector<Evaluated> compile_and_run(const EvaluatorSpec& spec, const CodegenOptions& options,
-                                       const std::vector<Sample>& states) {
+                                       const std::vector<Sample>& states,
+                                       const std::string& extra_flags = "") {
   const fs::path dir = temp_dir(spec.name);
   const fs::path header = dir / (spec.name + ".h");
   write_evaluator(header.string(), spec, options);
-  const std::string flags = " -Wall -Wextra -Werror -pedantic ";
+  const std::string flags = " -Wall -Wextra -Werror -pedantic " + extra_flags + " ";
   const std::string cc = compiler(options.language);
 
   // The header alone, as its own translation unit.
@@ -420,10 +470,10 @@ std::vector<Evaluated> compile_and_run(const EvaluatorSpec& spec, const CodegenO
       "    " +
       n + "_gradient((" + real + ")d, (" + real +
       ")w, g);\n"
-      "    printf(\"%.17g %.17g %.17g %d\\n\", (double)v, (double)g[0], (double)g[1],\n"
-      "           (int)" +
-      n + "_is_inside((" + real + ")d, (" + real +
-      ")w));\n"
+      "    printf(\"%d %.17g %.17g %.17g %.17g\\n\", (int)" +
+      n + "_is_inside((" + real + ")d, (" + real + ")w), (double)" + n + "_x1((" + real +
+      ")d),\n"
+      "           (double)v, (double)g[0], (double)g[1]);\n"
       "  }\n"
       "  fclose(in);\n"
       "  return 0;\n"
@@ -448,8 +498,11 @@ std::vector<Evaluated> compile_and_run(const EvaluatorSpec& spec, const CodegenO
   }
   EXPECT_EQ(run("'" + exe.string() + "' '" + input.string() + "' >'" + output.string() + "'"), 0);
   std::ifstream out(output);
+  std::string line;
   Evaluated e{};
-  while (out >> e.v >> e.g1 >> e.g2 >> e.inside) got.push_back(e);
+  while (std::getline(out, line) &&
+         std::sscanf(line.c_str(), "%d %lf %lf %lf %lf", &e.inside, &e.x1, &e.v, &e.g1, &e.g2) == 5)
+    got.push_back(e);
   EXPECT_EQ(got.size(), states.size());
   std::error_code ignored;
   fs::remove_all(dir, ignored);
@@ -477,9 +530,10 @@ struct Agreement {
 
 // Double: |compiled − library| ≤ 1e-12·Σ|terms| for V and both gradient components.
 // Float: the bound B derived in the test log below, and is_inside compared where |V − c| > B.
-Agreement check_against_library(const EvaluatorSpec& spec, const CodegenOptions& options) {
+Agreement check_against_library(const EvaluatorSpec& spec, const CodegenOptions& options,
+                                const std::string& extra_flags = "") {
   const std::vector<Sample> states = samples(spec.sep_delta);
-  const std::vector<Evaluated> got = compile_and_run(spec, options, states);
+  const std::vector<Evaluated> got = compile_and_run(spec, options, states, extra_flags);
   Agreement a;
   if (got.size() != states.size()) return a;
   const bool is_float = options.precision == CodegenPrecision::kFloat;
@@ -529,18 +583,18 @@ Agreement check_against_library(const EvaluatorSpec& spec, const CodegenOptions&
     a.worst_gradient = std::max({a.worst_gradient, e1 / bound_g1, e2 / bound_g2});
     // Membership away from the level set: the margin is the value bound.
     if (std::abs(want - spec.level) > bound_v) {
-      const bool library = evaluator_is_inside(spec, s.delta, s.omega);
+      const bool library = evaluator_is_inside(spec, options.precision, s.delta, s.omega);
       EXPECT_EQ(got[k].inside != 0, library) << "is_inside at " << s.delta << ", " << s.omega;
       ++a.compared;
       (library ? a.inside : a.outside)++;
     }
   }
   std::printf(
-      "[ codegen ] %s %s %s: worst |error|/bound V %.3g, gradient %.3g; is_inside %d "
+      "[ codegen ] %s %s %s %s: worst |error|/bound V %.3g, gradient %.3g; is_inside %d "
       "compared (%d inside, %d outside)\n",
       options.language == CodegenLanguage::kC ? "C99" : "C++17", is_float ? "float" : "double",
-      options.scheme == EvaluationScheme::kHorner ? "horner" : "horner2", a.worst_value,
-      a.worst_gradient, a.compared, a.inside, a.outside);
+      options.scheme == EvaluationScheme::kHorner ? "horner" : "horner2", extra_flags.c_str(),
+      a.worst_value, a.worst_gradient, a.compared, a.inside, a.outside);
   return a;
 }
 
@@ -611,6 +665,179 @@ TEST(EvaluatorCodegen, Zubov16NoWrapUsesShiftAsIs) {
   spec.name = "lkz_nowrap";
   expect_membership_sampled(
       check_against_library(spec, {CodegenLanguage::kC, CodegenPrecision::kDouble}));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Inputs the wrap cannot handle: NaN, ±inf, huge δ (the wrap collapses x1 to about 0) and huge
+// ω. NAME_is_inside must be 0 for them with and without -ffast-math, in C and C++, double and
+// float, while ordinary states still agree with the library.
+
+// States outside evaluator_range: non-finite, |δ| log-uniform from just past the range to the
+// type's largest number (the sweep that found the collapse: 1e17..1.7e308 in double), huge ω.
+std::vector<Sample> unsafe_states(const EvaluatorSpec& spec, CodegenPrecision precision) {
+  const EvaluatorRange range = evaluator_range(spec, precision);
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  const double largest = precision == CodegenPrecision::kDouble ? std::numeric_limits<double>::max()
+                                                                : std::numeric_limits<float>::max();
+  const double s = spec.sep_delta;
+  std::vector<Sample> states = {{nan, 0.0},
+                                {s, nan},
+                                {nan, nan},
+                                {inf, 0.0},
+                                {-inf, 0.0},
+                                {s, inf},
+                                {s, -inf},
+                                {inf, -inf},
+                                {s + 1.5 * range.delta, 0.0},
+                                {s - 1.5 * range.delta, 0.0},
+                                {s, 1.5 * range.omega},
+                                {s, -1.5 * range.omega}};
+  std::mt19937_64 rng(4262);
+  std::uniform_real_distribution<double> exponent(std::log10(1.5 * range.delta),
+                                                  std::log10(largest));
+  std::uniform_real_distribution<double> small(-2.0, 2.0);
+  for (int k = 0; k < 4262; ++k) {
+    const double huge = std::min(largest, std::pow(10.0, exponent(rng))) * (k % 2 ? 1 : -1);
+    states.push_back(k % 4 < 2 ? Sample{huge, small(rng)} : Sample{s + small(rng), huge});
+  }
+  return states;
+}
+
+// NAME_is_inside (and the library's decision) is 0 on unsafe_states, compiled with and
+// without -ffast-math, in double and float.
+void expect_unsafe_states_rejected(CodegenLanguage language) {
+  const EvaluatorSpec& spec = zubov16();
+  for (const auto precision : {CodegenPrecision::kDouble, CodegenPrecision::kFloat})
+    for (const std::string flags : {"", "-ffast-math"}) {
+      SCOPED_TRACE(std::string(compiler(language)) + " " +
+                   (precision == CodegenPrecision::kDouble ? "double " : "float ") + flags);
+      const std::vector<Sample> states = unsafe_states(spec, precision);
+      const std::vector<Evaluated> got =
+          compile_and_run(spec, {language, precision}, states, flags);
+      ASSERT_EQ(got.size(), states.size());
+      int collapsed = 0;  // states the plain segment test (no range check) would accept
+      for (size_t k = 0; k < states.size(); ++k) {
+        EXPECT_EQ(got[k].inside, 0) << "delta " << states[k].delta << ", omega " << states[k].omega;
+        EXPECT_FALSE(evaluator_is_inside(spec, precision, states[k].delta, states[k].omega));
+        if (LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap}.contains(states[k].delta,
+                                                                                   states[k].omega))
+          ++collapsed;
+      }
+      // The check matters: without it many huge δ would read as inside.
+      EXPECT_GT(collapsed, 100);
+    }
+}
+
+TEST(EvaluatorCodegen, C99RejectsNonFiniteAndHugeStatesWithAndWithoutFastMath) {
+  expect_unsafe_states_rejected(CodegenLanguage::kC);
+}
+
+TEST(EvaluatorCodegen, Cpp17RejectsNonFiniteAndHugeStatesWithAndWithoutFastMath) {
+  expect_unsafe_states_rejected(CodegenLanguage::kCpp);
+}
+
+TEST(EvaluatorCodegen, FastMathHeaderStillMatchesLibraryOnOrdinaryStates) {
+  for (const auto language : {CodegenLanguage::kC, CodegenLanguage::kCpp}) {
+    expect_membership_sampled(
+        check_against_library(zubov16(), {language, CodegenPrecision::kDouble}, "-ffast-math"));
+    expect_membership_sampled(
+        check_against_library(zubov16(), {language, CodegenPrecision::kFloat}, "-ffast-math"));
+  }
+}
+
+// Below NAME_delta_range the wrap is exact to the stated error: x1 against δ − δ_s reduced
+// modulo 2π in long double (64-bit significand), as a distance on the circle.
+TEST(EvaluatorCodegen, WrapErrorStaysWithinTheStatedBoundUpToTheRange) {
+  const EvaluatorSpec& spec = zubov16();
+  for (const auto precision : {CodegenPrecision::kDouble, CodegenPrecision::kFloat}) {
+    const EvaluatorRange range = evaluator_range(spec, precision);
+    const bool is_double = precision == CodegenPrecision::kDouble;
+    const double sep = is_double ? spec.sep_delta : static_cast<float>(spec.sep_delta);
+    std::mt19937_64 rng(26);
+    std::uniform_real_distribution<double> exponent(0.0, std::log2(range.delta));
+    std::vector<Sample> states;
+    for (int k = 0; k < 2000; ++k) {
+      double d = std::exp2(exponent(rng)) * 0.999 * (k % 2 ? 1 : -1);
+      if (!is_double) d = static_cast<float>(d);
+      states.push_back({sep + d, 0.0});
+      if (!is_double) states.back().delta = static_cast<float>(states.back().delta);
+    }
+    const std::vector<Evaluated> got =
+        compile_and_run(spec, {CodegenLanguage::kC, precision}, states);
+    ASSERT_EQ(got.size(), states.size());
+    const long double two_pi = 6.283185307179586476925286766559L;
+    double worst = 0;
+    for (size_t k = 0; k < states.size(); ++k) {
+      const long double exact = static_cast<long double>(states[k].delta) - sep;
+      long double diff = std::fmod(static_cast<long double>(got[k].x1) - exact, two_pi);
+      if (diff > two_pi / 2) diff -= two_pi;
+      if (diff < -two_pi / 2) diff += two_pi;
+      worst = std::max(worst, static_cast<double>(std::abs(diff)));
+      EXPECT_LE(std::abs(diff), range.wrap_error) << "delta " << states[k].delta;
+      EXPECT_LE(std::abs(got[k].x1), 3.1416) << "delta " << states[k].delta;
+    }
+    std::printf("[ codegen ] %s wrap up to 2^%d rad: worst error %.3g rad, bound %.3g rad\n",
+                is_double ? "double" : "float", range.delta_exponent, worst, range.wrap_error);
+  }
+}
+
+TEST(EvaluatorCodegen, OmegaRangeCoversTheLevelCheckBoxAndKeepsVFinite) {
+  // The region lies inside the critical level's box (|ω| ≤ 60 rad/s); at the range's corners
+  // every term of V, summed in the type, stays finite.
+  for (const EvaluatorSpec* spec : {&zubov16(), &atrm22()})
+    for (const auto precision : {CodegenPrecision::kDouble, CodegenPrecision::kFloat}) {
+      const EvaluatorRange range = evaluator_range(*spec, precision);
+      EXPECT_GE(range.omega, CriticalLevelOptions{}.omega_max);
+      const double largest = precision == CodegenPrecision::kDouble
+                                 ? std::numeric_limits<double>::max()
+                                 : std::numeric_limits<float>::max();
+      for (const double x1 : {-3.1416, 3.1416})
+        for (const double x2 : {-range.omega, range.omega})
+          EXPECT_LT(abs_sum(spec->V, x1, x2, 0, 0), largest) << spec->name;
+    }
+}
+
+TEST(EvaluatorCodegen, RefusesReservedAndKeywordNamesClearly) {
+  for (const char* bad : {"_X", "__x", "_v2", "a__b", "abc_", "double", "class", "concept"}) {
+    try {
+      validate_evaluator_name(bad);
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("'") + bad + "'"), std::string::npos)
+          << e.what();
+    }
+  }
+  for (const char* good : {"lyapkit_v", "abc", "ABC", "v2_d"})
+    EXPECT_NO_THROW(validate_evaluator_name(good)) << good;
+}
+
+TEST(EvaluatorCodegen, IncludeGuardIsUniquePerNameLanguageAndPrecision) {
+  // abc and ABC, and a C and a C++ header of the same name, compile in one C++ file.
+  const fs::path dir = temp_dir("guards");
+  std::string includes;
+  for (const char* name : {"abc", "ABC"})
+    for (const auto language : {CodegenLanguage::kC, CodegenLanguage::kCpp}) {
+      EvaluatorSpec spec = tiny_spec();
+      spec.name = name;
+      const std::string file =
+          std::string(name) + (language == CodegenLanguage::kC ? "_c.h" : "_cpp.h");
+      write_evaluator((dir / file).string(), spec, {language, CodegenPrecision::kDouble});
+      includes += "#include \"" + file + "\"\n";
+    }
+  const fs::path source = dir / "both.cpp", log = dir / "log.txt";
+  std::ofstream(source) << includes
+                        << "int main() {\n"
+                           "  return abc_is_inside(0.75, 0.0) + ABC_is_inside(0.75, 0.0) +\n"
+                           "         lyapkit::generated::abc_is_inside(0.75, 0.0) +\n"
+                           "         lyapkit::generated::ABC_is_inside(0.75, 0.0) == 4 ? 0 : 1;\n"
+                           "}\n";
+  const int built =
+      run("g++ -std=c++17 -Wall -Wextra -Werror -pedantic -I'" + dir.string() + "' '" +
+          source.string() + "' -o '" + (dir / "both").string() + "' 2>'" + log.string() + "'");
+  EXPECT_EQ(built, 0) << read_text(log);
+  EXPECT_EQ(run("'" + (dir / "both").string() + "'"), 0);
+  std::error_code ignored;
+  fs::remove_all(dir, ignored);
 }
 
 }  // namespace
