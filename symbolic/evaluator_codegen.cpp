@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <filesystem>
 #include <set>
 
 #include "lib/atomic_file.h"
@@ -418,14 +417,7 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
 
 void write_evaluator(const std::string& path, const EvaluatorSpec& spec,
                      const CodegenOptions& options) {
-  // A symlink is written through (its target replaced), not replaced by a file.
-  std::error_code ec;
-  std::string target = path;
-  if (std::filesystem::is_symlink(std::filesystem::symlink_status(path, ec))) {
-    const auto resolved = std::filesystem::canonical(path, ec);
-    if (!ec) target = resolved.string();
-  }
-  write_file_atomically(target, generate_evaluator(spec, options), "codegen");
+  write_file_atomically(path, generate_evaluator(spec, options), "codegen");
 }
 
 bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision, double delta,

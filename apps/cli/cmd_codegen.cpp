@@ -4,8 +4,6 @@
 // level c (--degree, --phi, --double, --rays), or ATRM's best certified expansion V^(N) with
 // k0 (--v0, --k0, --degrees, --margin; solvers/atrm.h). The other method's options are refused.
 #include <fmt/format.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <optional>
@@ -13,6 +11,7 @@
 #include <vector>
 
 #include "apps/cli/common.h"
+#include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/atrm.h"
 #include "solvers/zubov_lyapunov.h"
@@ -50,15 +49,6 @@ void refuse_other_method_options(const CodegenCommand& cmd) {
     if (std::find(other.begin(), other.end(), name) != other.end())
       throw Error(fmt::format("codegen: {} is an option of --method {}, not of --method {}", name,
                               cmd.method == "zubov" ? "atrm" : "zubov", cmd.method));
-}
-
-// Whether `path` is (or would be) the file stdout writes to: /dev/stdout, /dev/fd/1, or the
-// file stdout is redirected to.
-bool is_stdout(const std::string& path) {
-  struct stat file = {};
-  struct stat out = {};
-  return ::stat(path.c_str(), &file) == 0 && ::fstat(STDOUT_FILENO, &out) == 0 &&
-         file.st_dev == out.st_dev && file.st_ino == out.st_ino;
 }
 
 EvaluatorSpec zubov_spec(const GflModel& model, const CodegenCommand& cmd) {
@@ -171,7 +161,7 @@ void run(const CodegenCommand& cmd) {
   refuse_other_method_options(cmd);
   validate_evaluator_name(cmd.name);
   if (cmd.out.empty()) throw Error("codegen: --out FILE is required");
-  const bool to_stdout = is_stdout(cmd.out);
+  const bool to_stdout = names_stdout(cmd.out);
   if (to_stdout && cmd.common.json)
     throw Error(fmt::format(
         "codegen: --out {} is stdout, where --json prints its object; write the header to a file",

@@ -2,8 +2,6 @@
 // [--limiter on|off] ...`: time-domain run of Fig. 1 with the PLL as built, LVRT, frequency
 // limiter and the Zubov-triggered PLL reset (SPEC §5), with an optional CSV trace.
 #include <fmt/format.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include "apps/cli/common.h"
 #include "lib/atomic_file.h"
@@ -27,15 +25,6 @@ struct SimulateCommand {
   std::vector<double> phi = {1.0, 0.0, 0.05};
 };
 
-// Whether `path` names the file that stdout writes to (/dev/stdout, or the file it is
-// redirected to).
-bool is_stdout(const std::string& path) {
-  struct stat file {
-  }, out{};
-  return ::stat(path.c_str(), &file) == 0 && ::fstat(STDOUT_FILENO, &out) == 0 &&
-         file.st_dev == out.st_dev && file.st_ino == out.st_ino;
-}
-
 bool parse_on_off(const std::string& text, const char* option) {
   if (text == "on") return true;
   if (text == "off") return false;
@@ -55,7 +44,7 @@ void run(SimulateCommand cmd) {
       cmd.limiter ? parse_on_off(*cmd.limiter, "--limiter") : options.lvrt.enabled;
   options.reset.mode = parse_reset_mode(cmd.reset);
   options.validate();  // before the Zubov construction, which takes a while
-  if (cmd.common.json && !cmd.trace.empty() && is_stdout(cmd.trace))
+  if (cmd.common.json && !cmd.trace.empty() && names_stdout(cmd.trace))
     throw Error("simulate: --trace must not be stdout with --json (stdout holds the JSON alone)");
   ZubovLyapunovOptions zb = cmd.trigger;
   zb.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
