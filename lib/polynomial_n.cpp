@@ -1,0 +1,82 @@
+#include "lib/polynomial_n.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "lib/error.h"
+
+namespace lyapkit {
+
+PolynomialN::PolynomialN(int n, int degree)
+    : order_(std::make_shared<const MonomialOrder>(n, degree)) {
+  for (int d = 0; d <= degree; ++d) parts_.emplace_back(order_->size(d), 0.0);
+}
+
+int PolynomialN::checked_index(const MultiIndex& alpha) const {
+  bool valid = order_ && static_cast<int>(alpha.size()) == dimension();
+  for (int a : alpha) valid = valid && a >= 0;
+  if (!valid || total_degree(alpha) > degree())
+    throw Error(
+        fmt::format("PolynomialN: no term x^({}) in a polynomial of {} variables and "
+                    "degree {}",
+                    fmt::join(alpha, ","), dimension(), degree()));
+  return order_->index(alpha);
+}
+
+double& PolynomialN::at(const MultiIndex& alpha) {
+  const int k = checked_index(alpha);
+  return parts_[total_degree(alpha)][k];
+}
+
+double PolynomialN::at(const MultiIndex& alpha) const {
+  const int k = checked_index(alpha);
+  return parts_[total_degree(alpha)][k];
+}
+
+std::pair<double, Eigen::VectorXd> PolynomialN::value_and_gradient(const Eigen::VectorXd& x) const {
+  const int n = dimension(), m = degree();
+  LYAPKIT_ASSERT(x.size() == n);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+  if (m < 0) return {0.0, g};
+  // powers(i, e) = x_i^e
+  Eigen::MatrixXd powers(n, m + 1);
+  for (int i = 0; i < n; ++i) {
+    powers(i, 0) = 1.0;
+    for (int e = 1; e <= m; ++e) powers(i, e) = powers(i, e - 1) * x[i];
+  }
+  double value = 0.0;
+  for (int d = 0; d <= m; ++d) {
+    const auto& monomials = order_->monomials(d);
+    for (size_t k = 0; k < monomials.size(); ++k) {
+      const double c = parts_[d][k];
+      if (c == 0.0) continue;
+      const MultiIndex& alpha = monomials[k];
+      double term = c;
+      for (int i = 0; i < n; ++i) term *= powers(i, alpha[i]);
+      value += term;
+      for (int j = 0; j < n; ++j) {
+        if (alpha[j] == 0) continue;
+        double dj = c * alpha[j];
+        for (int i = 0; i < n; ++i) dj *= powers(i, i == j ? alpha[i] - 1 : alpha[i]);
+        g[j] += dj;
+      }
+    }
+  }
+  return {value, g};
+}
+
+double PolynomialN::value(const Eigen::VectorXd& x) const { return value_and_gradient(x).first; }
+
+Eigen::VectorXd PolynomialN::gradient(const Eigen::VectorXd& x) const {
+  return value_and_gradient(x).second;
+}
+
+std::vector<PolynomialN::Term> PolynomialN::terms() const {
+  std::vector<Term> out;
+  for (int d = 0; d <= degree(); ++d)
+    for (size_t k = 0; k < parts_[d].size(); ++k)
+      if (parts_[d][k] != 0.0) out.push_back({order_->monomial(d, k), parts_[d][k]});
+  return out;
+}
+
+}  // namespace lyapkit

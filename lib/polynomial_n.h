@@ -1,0 +1,52 @@
+// A polynomial in n variables with real coefficients, dense up to a total degree, in the
+// graded monomial order of lib/multi_index.h. The numeric type that the n-state symbolic layer
+// hands out (the n-state counterpart of Polynomial2); coordinates are shifted so the
+// equilibrium is the origin.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "lib/multi_index.h"
+
+namespace lyapkit {
+
+class PolynomialN {
+ public:
+  PolynomialN() = default;
+  // The zero polynomial of n variables and the given degree; throws Error as MonomialOrder.
+  PolynomialN(int n, int degree);
+
+  int dimension() const { return order_ ? order_->dimension() : 0; }
+  int degree() const { return order_ ? order_->max_degree() : -1; }
+  const MonomialOrder& order() const { return *order_; }
+
+  // Coefficient of x^alpha. Throws Error if alpha has the wrong length, a negative exponent
+  // or a total degree above degree().
+  double& at(const MultiIndex& alpha);
+  double at(const MultiIndex& alpha) const;
+  // The degree-d homogeneous part, coefficients in graded order (size order().size(d)).
+  std::vector<double>& part(int d) { return parts_[d]; }
+  const std::vector<double>& part(int d) const { return parts_[d]; }
+
+  // x.size() must equal dimension().
+  double value(const Eigen::VectorXd& x) const;
+  Eigen::VectorXd gradient(const Eigen::VectorXd& x) const;
+  std::pair<double, Eigen::VectorXd> value_and_gradient(const Eigen::VectorXd& x) const;
+
+  // Nonzero terms by total degree, then graded order.
+  struct Term {
+    MultiIndex alpha;
+    double value;
+  };
+  std::vector<Term> terms() const;
+
+ private:
+  int checked_index(const MultiIndex& alpha) const;
+  std::shared_ptr<const MonomialOrder> order_;
+  std::vector<std::vector<double>> parts_;  // parts_[d][k]: coefficient of monomial(d, k)
+};
+
+}  // namespace lyapkit

@@ -1,0 +1,147 @@
+#include "lib/system.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "lib/error.h"
+
+namespace lyapkit {
+namespace {
+
+constexpr int kMaxBacktracks = 30;
+constexpr double kMinJacobianRcond = 1e-14;
+
+double residual_norm(const Eigen::VectorXd& f) {
+  return f.allFinite() ? f.lpNorm<Eigen::Infinity>() : HUGE_VAL;
+}
+
+}  // namespace
+
+System::System(std::string name, std::vector<StateInfo> states, std::vector<NamedValue> parameters,
+               std::vector<NamedValue> derived)
+    : name_(std::move(name)),
+      states_(std::move(states)),
+      parameters_(std::move(parameters)),
+      derived_(std::move(derived)) {
+  LYAPKIT_ASSERT(!states_.empty());
+}
+
+double System::value_of(const std::string& name) const {
+  for (const auto* list : {&parameters_, &derived_})
+    for (const auto& v : *list)
+      if (v.name == name) return v.value;
+  throw Error(fmt::format("{}: no parameter or derived value named '{}'", name_, name));
+}
+
+Eigen::VectorXd System::rhs(const Eigen::VectorXd& x) const {
+  LYAPKIT_ASSERT(x.size() == dimension());
+  Eigen::VectorXd dx(dimension());
+  rhs(x.data(), dx.data());
+  return dx;
+}
+
+std::optional<Eigen::VectorXd> newton_equilibrium(const System& system,
+                                                  const Eigen::VectorXd& guess,
+                                                  const NewtonOptions& options) {
+  if (guess.size() != system.dimension())
+    throw Error(fmt::format("newton_equilibrium: guess has {} numbers, {} has {} states",
+                            guess.size(), system.name(), system.dimension()));
+  if (options.max_iterations < 1 || !(options.tolerance > 0.0) || !std::isfinite(options.tolerance))
+    throw Error(fmt::format(
+        "newton_equilibrium: max_iterations must be >= 1 and tolerance a finite number > 0, got "
+        "{} and {}",
+        options.max_iterations, options.tolerance));
+  if (!guess.allFinite()) return std::nullopt;
+  Eigen::VectorXd x = guess, f = system.rhs(x);
+  double norm = residual_norm(f);
+  for (int it = 0; it < options.max_iterations && norm > options.tolerance; ++it) {
+    const Eigen::MatrixXd j = system.jacobian(x);
+    if (!j.allFinite()) return std::nullopt;
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(j);
+    if (!(lu.rcond() > kMinJacobianRcond)) return std::nullopt;
+    const Eigen::VectorXd step = lu.solve(-f);
+    double t = 1.0;
+    bool improved = false;
+    for (int b = 0; b < kMaxBacktracks && !improved; ++b, t *= 0.5) {
+      const Eigen::VectorXd trial = x + t * step;
+      const Eigen::VectorXd ft = system.rhs(trial);
+      const double trial_norm = residual_norm(ft);
+      if (trial_norm < norm) {
+        x = trial;
+        f = ft;
+        norm = trial_norm;
+        improved = true;
+      }
+    }
+    if (!improved) break;
+  }
+  if (!(norm <= options.tolerance)) return std::nullopt;
+  return x;
+}
+
+Eigen::VectorXd find_equilibrium(const System& system, const Eigen::VectorXd& guess) {
+  if (auto closed = system.closed_form_equilibrium()) return *closed;
+  if (auto x = newton_equilibrium(system, guess)) return *x;
+  throw Error(fmt::format("{}: no equilibrium found by Newton from ({})", system.name(),
+                          fmt::join(guess.data(), guess.data() + guess.size(), ", ")));
+}
+
+bool is_hurwitz(const Eigen::MatrixXd& a) {
+  if (a.size() == 0 || !a.allFinite()) return false;
+  return (Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues().real().array() < 0.0).all();
+}
+
+FaultScenario::FaultScenario(std::shared_ptr<const System> pre_fault,
+                             std::shared_ptr<const System> fault,
+                             std::shared_ptr<const System> post_fault, JumpMap jump,
+                             const Eigen::VectorXd& guess)
+    : pre_(std::move(pre_fault)),
+      fault_(std::move(fault)),
+      post_(std::move(post_fault)),
+      jump_(std::move(jump)) {
+  LYAPKIT_ASSERT(pre_ && post_);
+  if (post_->dimension() != pre_->dimension() ||
+      (fault_ && fault_->dimension() != pre_->dimension()))
+    throw Error(fmt::format("{}: the stages have different numbers of states", pre_->name()));
+  pre_sep_ = find_equilibrium(*pre_, guess);
+  post_sep_ = find_equilibrium(*post_, guess);
+  const Eigen::MatrixXd a = post_->jacobian(post_sep_);
+  if (!is_hurwitz(a)) {
+    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
+    std::vector<std::string> text;
+    for (const auto& e : ev) text.push_back(fmt::format("{:.6g}{:+.6g}i", e.real(), e.imag()));
+    throw Error(fmt::format(
+        "{}: the post-fault equilibrium ({}) is not asymptotically stable: the linearisation has "
+        "eigenvalues {} (not Hurwitz)",
+        post_->name(), fmt::join(post_sep_.data(), post_sep_.data() + post_sep_.size(), ", "),
+        fmt::join(text, ", ")));
+  }
+}
+
+const System& FaultScenario::stage(Stage stage) const {
+  switch (stage) {
+    case Stage::kPreFault:
+      return *pre_;
+    case Stage::kFault:
+      if (!fault_) throw Error(fmt::format("{}: the model has no fault stage", pre_->name()));
+      return *fault_;
+    case Stage::kPostFault:
+      return *post_;
+  }
+  LYAPKIT_ASSERT(false);
+  return *pre_;
+}
+
+Eigen::VectorXd FaultScenario::jump(const Eigen::VectorXd& x, Stage from, Stage to) const {
+  return jump_ ? jump_(x, from, to) : x;
+}
+
+Eigen::VectorXd FaultScenario::fault_start() const {
+  stage(Stage::kFault);  // throws without a fault stage
+  return jump(pre_sep_, Stage::kPreFault, Stage::kFault);
+}
+
+}  // namespace lyapkit

@@ -1,0 +1,115 @@
+// The model interface: an autonomous system ẋ = F(x) with named states and parameters
+// (System), and a fault scenario of three such stages with the jump map applied at each
+// switching instant (FaultScenario). The built-in GFL model (lib/gfl_system.h) and every
+// model file (symbolic/model_file.h) are Systems.
+#pragma once
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lib/model.h"
+
+namespace lyapkit {
+
+struct StateInfo {
+  std::string name;
+  std::string unit;              // may be empty
+  std::optional<double> period;  // a periodic state (δ of the GFL PLL: 2π)
+};
+
+// A named number of a stage: a parameter, or a derived value computed from them.
+struct NamedValue {
+  std::string name;
+  double value;
+};
+
+class System {
+ public:
+  virtual ~System() = default;
+
+  const std::string& name() const { return name_; }
+  int dimension() const { return static_cast<int>(states_.size()); }
+  const std::vector<StateInfo>& states() const { return states_; }
+  // The parameters of this stage (after overrides), and the values derived from them.
+  const std::vector<NamedValue>& parameters() const { return parameters_; }
+  const std::vector<NamedValue>& derived() const { return derived_; }
+  // The value of a parameter or derived value; throws Error naming the system for an unknown
+  // name.
+  double value_of(const std::string& name) const;
+
+  // dx/dt = F(x); x and dx hold dimension() numbers. Never throws; may return non-finite
+  // values outside the model's domain (log of a negative number...).
+  virtual void rhs(const double* x, double* dx) const = 0;
+  Eigen::VectorXd rhs(const Eigen::VectorXd& x) const;
+  // ∂F/∂x at x.
+  virtual Eigen::MatrixXd jacobian(const Eigen::VectorXd& x) const = 0;
+  // The stable equilibrium in closed form, where the model has one (the GFL's δ_s).
+  virtual std::optional<Eigen::VectorXd> closed_form_equilibrium() const { return std::nullopt; }
+
+ protected:
+  System(std::string name, std::vector<StateInfo> states, std::vector<NamedValue> parameters,
+         std::vector<NamedValue> derived);
+
+ private:
+  std::string name_;
+  std::vector<StateInfo> states_;
+  std::vector<NamedValue> parameters_, derived_;
+};
+
+struct NewtonOptions {
+  int max_iterations = 100;
+  double tolerance = 1e-12;  // max |F_i(x)| accepted as an equilibrium
+};
+
+// An equilibrium by damped Newton from `guess` (backtracking on |F|); empty when Newton does
+// not converge, meets a singular Jacobian or leaves the finite numbers. Throws Error for a
+// guess of the wrong size or invalid options.
+std::optional<Eigen::VectorXd> newton_equilibrium(const System& system,
+                                                  const Eigen::VectorXd& guess,
+                                                  const NewtonOptions& options = {});
+
+// The system's equilibrium: closed form if it has one, else Newton from `guess`. Throws Error
+// naming the system if none is found.
+Eigen::VectorXd find_equilibrium(const System& system, const Eigen::VectorXd& guess);
+
+// Every eigenvalue of a has a negative real part.
+bool is_hurwitz(const Eigen::MatrixXd& a);
+
+// x⁺ = jump(x⁻, from, to) at the switch from stage `from` to stage `to`.
+using JumpMap = std::function<Eigen::VectorXd(const Eigen::VectorXd&, Stage from, Stage to)>;
+
+// Pre-fault, fault and post-fault stages of one model (the same states), and the jump map.
+class FaultScenario {
+ public:
+  // `fault` may be null (a model without a fault: no CCT); `jump` may be empty (states are
+  // continuous). Finds the pre- and post-fault equilibria with find_equilibrium from `guess`
+  // and requires a Hurwitz post-fault linearisation. Throws Error for stages of different
+  // dimensions, a missing equilibrium, or a non-Hurwitz post-fault SEP.
+  FaultScenario(std::shared_ptr<const System> pre_fault, std::shared_ptr<const System> fault,
+                std::shared_ptr<const System> post_fault, JumpMap jump,
+                const Eigen::VectorXd& guess);
+
+  int dimension() const { return pre_->dimension(); }
+  bool has_fault() const { return fault_ != nullptr; }
+  // Throws Error for Stage::kFault when has_fault() is false.
+  const System& stage(Stage stage) const;
+  bool has_jump() const { return static_cast<bool>(jump_); }
+  // The state just after switching; x itself without a jump map.
+  Eigen::VectorXd jump(const Eigen::VectorXd& x, Stage from, Stage to) const;
+  // The pre-fault operating point and the post-fault SEP.
+  const Eigen::VectorXd& pre_fault_equilibrium() const { return pre_sep_; }
+  const Eigen::VectorXd& post_fault_equilibrium() const { return post_sep_; }
+  // The state at fault inception: the pre-fault equilibrium after the inception jump.
+  Eigen::VectorXd fault_start() const;
+
+ private:
+  std::shared_ptr<const System> pre_, fault_, post_;
+  JumpMap jump_;
+  Eigen::VectorXd pre_sep_, post_sep_;
+};
+
+}  // namespace lyapkit
