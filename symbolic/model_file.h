@@ -1,0 +1,44 @@
+// A model file (SPEC §8) read into Systems: each stage an ExpressionSystem (expressions by
+// GiNaC's parser, evaluation on compiled tapes), and their FaultScenario with the jump map.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "lib/model_spec.h"
+#include "lib/system.h"
+#include "symbolic/expression_system.h"
+#include "symbolic/taylor_n.h"
+
+namespace lyapkit {
+
+class ModelFile {
+ public:
+  // Reads `path`; each override "KEY=VALUE" sets a parameter before the stages are built.
+  // Throws Error "FILE:LINE: KEY: message" for anything read_model_spec rejects, and for a name
+  // used twice or not an identifier, an expression that does not parse or names an unknown
+  // symbol, a missing or extra equation (not one per state), a stage or override that sets an
+  // unknown parameter, a derived value that is not a real number, no equilibrium found by
+  // Newton, and a post-fault equilibrium whose linearisation is not Hurwitz.
+  static ModelFile load(const std::string& path, const std::vector<std::string>& overrides = {});
+  static ModelFile from_spec(const ModelSpec& spec, const std::vector<std::string>& overrides = {});
+
+  const std::string& name() const { return name_; }
+  const std::string& description() const { return description_; }
+  const std::string& source() const { return source_; }
+  int dimension() const { return scenario_->dimension(); }
+  const FaultScenario& scenario() const { return *scenario_; }
+  // The stage's system; Stage::kFault throws Error when the file has no [fault].
+  const ExpressionSystem& stage(Stage stage) const;
+  // The post-fault stage's Taylor data about its SEP (the input of zubov_n).
+  TaylorSystemN taylor(const TaylorOptions& options) const;
+
+ private:
+  ModelFile() = default;
+  std::string name_, description_, source_;
+  std::shared_ptr<const ExpressionSystem> pre_, fault_, post_;
+  std::shared_ptr<const FaultScenario> scenario_;
+};
+
+}  // namespace lyapkit

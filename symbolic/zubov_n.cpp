@@ -1,0 +1,345 @@
+#include "symbolic/zubov_n.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <type_traits>
+
+#include "lib/error.h"
+#include "lib/system.h"
+#include "symbolic/rational_internal.h"
+#include "symbolic/taylor_n_internal.h"
+
+namespace lyapkit {
+namespace {
+
+using Rational = cln::cl_RA;
+template <class S>
+using Form = std::vector<S>;  // a homogeneous part, coefficients in graded order
+
+constexpr double kIllConditionedRcond = 1e-12;
+constexpr int kBalanceSweeps = 20;
+
+bool is_zero(double x) { return x == 0.0; }
+bool is_zero(const Rational& x) { return cln::zerop(x); }
+double to_double(double x) { return x; }
+double to_double(const Rational& x) { return internal::to_double(x); }
+
+template <class S>
+S from_double(double x) {
+  if constexpr (std::is_same_v<S, Rational>) {
+    return internal::rationalize(x, kRationalTolerance);
+  } else {
+    return x;
+  }
+}
+
+template <class S>
+S taylor_coefficient(const TaylorSystemN& system, int i, int k, int m) {
+  if constexpr (std::is_same_v<S, Rational>) {
+    return system.data().parts[i][k][m];
+  } else {
+    return system.truncated(i).part(k)[m];
+  }
+}
+
+// The recursion's inputs in one arithmetic: F_k (k = 1..M − 1), φ_k (k = 0..M), A.
+template <class S>
+struct Problem {
+  const MonomialOrder* order;
+  std::vector<std::vector<Form<S>>> f;  // f[i][k]
+  std::vector<Form<S>> phi;
+  std::vector<std::vector<S>> a;  // a[i][j] = ∂F_i/∂x_j at 0
+};
+
+template <class S>
+Problem<S> make_problem(const TaylorSystemN& system, const MonomialOrder& order,
+                        const ZubovNOptions& options) {
+  const int n = system.dimension(), degree = options.degree;
+  Problem<S> p{&order, {}, {}, {}};
+  p.f.resize(n);
+  for (int i = 0; i < n; ++i) {
+    p.f[i].resize(degree);
+    for (int k = 1; k < degree; ++k)
+      for (int m = 0; m < order.size(k); ++m)
+        p.f[i][k].push_back(taylor_coefficient<S>(system, i, k, m));
+    p.a.push_back(p.f[i][1]);  // degree-1 monomials are x1..xn
+  }
+  for (int k = 0; k <= degree; ++k) p.phi.emplace_back(order.size(k), S(0));
+  for (int m = 0; m < order.size(2); ++m) p.phi[2][m] = from_double<S>(options.q[m]);
+  for (const auto& t : options.phi_higher) {
+    S& c = p.phi[total_degree(t.alpha)][order.index(t.alpha)];
+    c = c + from_double<S>(t.value);
+  }
+  return p;
+}
+
+// out += sign · a · b.
+template <class S>
+void accumulate(const MonomialOrder& order, Form<S>& out, const Form<S>& a, int da,
+                const Form<S>& b, int db, int sign) {
+  const int n = order.dimension();
+  int sum[kMaxStates];
+  for (size_t kb = 0; kb < b.size(); ++kb) {
+    if (is_zero(b[kb])) continue;
+    const MultiIndex& beta = order.monomial(db, kb);
+    for (size_t ka = 0; ka < a.size(); ++ka) {
+      if (is_zero(a[ka])) continue;
+      const MultiIndex& alpha = order.monomial(da, ka);
+      for (int j = 0; j < n; ++j) sum[j] = alpha[j] + beta[j];
+      S& c = out[order.index(sum)];
+      c = sign > 0 ? c + a[ka] * b[kb] : c - a[ka] * b[kb];
+    }
+  }
+}
+
+// out += sign · ∇v·g, v of degree dv, each g[j] of degree dg.
+template <class S>
+void accumulate_gradient(const MonomialOrder& order, Form<S>& out, const Form<S>& v, int dv,
+                         const std::vector<const Form<S>*>& g, int dg, int sign) {
+  const int n = order.dimension();
+  for (int j = 0; j < n; ++j) {
+    Form<S> dj(order.size(dv - 1), S(0));  // ∂v/∂x_j
+    int lowered[kMaxStates];
+    for (int k = 0; k < order.size(dv); ++k) {
+      const MultiIndex& alpha = order.monomial(dv, k);
+      if (alpha[j] == 0 || is_zero(v[k])) continue;
+      std::copy(alpha.begin(), alpha.end(), lowered);
+      --lowered[j];
+      dj[order.index(lowered)] = S(alpha[j]) * v[k];
+    }
+    accumulate(order, out, dj, dv - 1, *g[j], dg, sign);
+  }
+}
+
+// L_m V = ∇V·(Ax) on degree-m forms as (row, column) → value: column α gets α_j A_jk at the
+// row of α − e_j + e_k.
+template <class S>
+std::map<std::pair<int, int>, S> lie_operator(const Problem<S>& p, int m) {
+  const MonomialOrder& order = *p.order;
+  const int n = order.dimension();
+  std::map<std::pair<int, int>, S> entries;
+  int shifted[kMaxStates];
+  for (int col = 0; col < order.size(m); ++col) {
+    const MultiIndex& alpha = order.monomial(m, col);
+    for (int j = 0; j < n; ++j) {
+      if (alpha[j] == 0) continue;
+      for (int k = 0; k < n; ++k) {
+        if (is_zero(p.a[j][k])) continue;
+        std::copy(alpha.begin(), alpha.end(), shifted);
+        --shifted[j];
+        ++shifted[k];
+        auto [it, inserted] = entries.try_emplace({order.index(shifted), col}, S(0));
+        it->second = it->second + S(alpha[j]) * p.a[j][k];
+      }
+    }
+  }
+  return entries;
+}
+
+// Sparse exact Gaussian elimination: per column, the pivot is the remaining row with the
+// fewest entries (limits fill-in). Throws Error if L_m is singular.
+Form<Rational> solve_exact(const std::map<std::pair<int, int>, Rational>& entries, Form<Rational> b,
+                           int m) {
+  const int size = static_cast<int>(b.size());
+  std::vector<std::map<int, Rational>> rows(size);
+  for (const auto& [rc, value] : entries)
+    if (!cln::zerop(value)) rows[rc.first][rc.second] = value;
+  std::vector<int> pivot_row(size, -1);
+  std::vector<bool> used(size, false);
+  for (int c = 0; c < size; ++c) {
+    int best = -1;
+    for (int r = 0; r < size; ++r)
+      if (!used[r] && rows[r].count(c) && (best < 0 || rows[r].size() < rows[best].size()))
+        best = r;
+    if (best < 0)
+      throw Error(fmt::format("zubov_n: L_{} is singular (eigenvalues of A in resonance)", m));
+    used[best] = true;
+    pivot_row[c] = best;
+    const Rational pivot = rows[best].at(c);
+    for (int r = 0; r < size; ++r) {
+      if (used[r]) continue;
+      const auto hit = rows[r].find(c);
+      if (hit == rows[r].end()) continue;
+      const Rational factor = hit->second / pivot;
+      for (const auto& [col, value] : rows[best]) {
+        Rational& target = rows[r][col];
+        target = target - factor * value;
+        if (cln::zerop(target)) rows[r].erase(col);
+      }
+      b[r] = b[r] - factor * b[best];
+    }
+  }
+  Form<Rational> x(size, 0);
+  for (int c = size - 1; c >= 0; --c) {
+    const auto& row = rows[pivot_row[c]];  // columns ≥ c only
+    Rational s = b[pivot_row[c]];
+    for (const auto& [col, value] : row)
+      if (col > c) s = s - value * x[col];
+    x[c] = s / row.at(c);
+  }
+  return x;
+}
+
+// Scales s_j of the states (x_j = s_j y_j) that balance A (Osborne's iteration on
+// S A S⁻¹): the monomial basis is badly scaled when the states are. For n = 2 this is
+// s1/s2 = sqrt(|a21/a12|), the scaling of symbolic/zubov.cpp.
+std::vector<double> balance_scales(const std::vector<std::vector<double>>& a) {
+  const int n = static_cast<int>(a.size());
+  std::vector<double> s(n, 1.0);
+  for (int sweep = 0; sweep < kBalanceSweeps; ++sweep)
+    for (int i = 0; i < n; ++i) {
+      double col = 0.0, row = 0.0;  // off-diagonal norms of column and row i of S A S⁻¹
+      for (int j = 0; j < n; ++j) {
+        if (j == i) continue;
+        col += std::pow(a[j][i] * s[j] / s[i], 2);
+        row += std::pow(a[i][j] * s[i] / s[j], 2);
+      }
+      if (col > 0.0 && row > 0.0) s[i] *= std::pow(col / row, 0.25);
+    }
+  for (int i = 0; i < n; ++i) s[i] /= s[n - 1];
+  return s;
+}
+
+// LU of the balanced D⁻¹ L_m D, D = diag(Π s_j^α_j); records the smallest reciprocal
+// condition number.
+Form<double> solve_double(const std::map<std::pair<int, int>, double>& entries,
+                          const Form<double>& b, const MonomialOrder& order, int m,
+                          const std::vector<double>& scales, double& min_rcond) {
+  const int size = static_cast<int>(b.size());
+  Eigen::VectorXd d(size);
+  for (int k = 0; k < size; ++k) {
+    d[k] = 1.0;
+    const MultiIndex& alpha = order.monomial(m, k);
+    for (int j = 0; j < order.dimension(); ++j) d[k] *= std::pow(scales[j], alpha[j]);
+  }
+  Eigen::MatrixXd balanced = Eigen::MatrixXd::Zero(size, size);
+  for (const auto& [rc, value] : entries)
+    balanced(rc.first, rc.second) = value * d[rc.second] / d[rc.first];
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(balanced);
+  min_rcond = std::min(min_rcond, lu.rcond());
+  const Eigen::VectorXd x =
+      d.cwiseProduct(lu.solve(Eigen::Map<const Eigen::VectorXd>(b.data(), size).cwiseQuotient(d)));
+  return Form<double>(x.data(), x.data() + size);
+}
+
+// V_2..V_M of eq. (11)-(12) (form kW: without the φ·V sum).
+template <class S, class Solve>
+std::vector<Form<S>> recursion(const Problem<S>& p, int degree, ZubovForm form, Solve&& solve) {
+  const MonomialOrder& order = *p.order;
+  const int n = order.dimension();
+  std::vector<Form<S>> v(degree + 1);
+  for (int m = 2; m <= degree; ++m) {
+    Form<S> r(order.size(m));
+    for (size_t k = 0; k < r.size(); ++k) r[k] = -p.phi[m][k];
+    if (form == ZubovForm::kV)
+      for (int k = 2; k <= m - 2; ++k) accumulate(order, r, p.phi[m - k], m - k, v[k], k, +1);
+    for (int k = 2; k <= m - 1; ++k) {
+      std::vector<const Form<S>*> g;
+      for (int i = 0; i < n; ++i) g.push_back(&p.f[i][m + 1 - k]);
+      accumulate_gradient(order, r, v[k], k, g, m + 1 - k, -1);
+    }
+    v[m] = solve(lie_operator(p, m), std::move(r), m);
+  }
+  return v;
+}
+
+template <class S>
+PolynomialN to_polynomial(const std::vector<Form<S>>& v, int n, int degree) {
+  PolynomialN out(n, degree);
+  for (int m = 2; m <= degree; ++m)
+    for (size_t k = 0; k < v[m].size(); ++k) out.part(m)[k] = to_double(v[m][k]);
+  return out;
+}
+
+void validate(const TaylorSystemN& system, const ZubovNOptions& options) {
+  const int n = system.dimension(), degree = options.degree;
+  if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
+    throw Error(fmt::format("zubov_n: degree must be {}..{}, got {}", kMinZubovDegree,
+                            kMaxZubovDegree, degree));
+  const size_t quadratic = static_cast<size_t>(n * (n + 1) / 2);
+  if (options.q.size() != quadratic)
+    throw Error(
+        fmt::format("zubov_n: q must hold the {} coefficients of x_i x_j (i <= j) for {} "
+                    "states, got {}",
+                    quadratic, n, options.q.size()));
+  // Q with x'Qx = φ_2: Q_jj = q_jj, Q_jk = q_jk / 2.
+  Eigen::MatrixXd q(n, n);
+  const MonomialOrder order(n, 2);
+  for (int m = 0; m < order.size(2); ++m) {
+    const MultiIndex& alpha = order.monomial(2, m);
+    std::vector<int> at;
+    for (int j = 0; j < n; ++j)
+      for (int e = 0; e < alpha[j]; ++e) at.push_back(j);
+    const double c = options.q[m];
+    if (at[0] == at[1]) {
+      q(at[0], at[0]) = c;
+    } else {
+      q(at[0], at[1]) = q(at[1], at[0]) = c / 2;
+    }
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(q);
+  if (!q.allFinite() || llt.info() != Eigen::Success || !(q.diagonal().minCoeff() > 0.0))
+    throw Error(fmt::format("zubov_n: phi's quadratic part must be positive definite, got q = {}",
+                            fmt::join(options.q, ",")));
+  for (const auto& t : options.phi_higher) {
+    bool valid = static_cast<int>(t.alpha.size()) == n && std::isfinite(t.value);
+    for (int e : t.alpha) valid = valid && e >= 0;
+    if (!valid || total_degree(t.alpha) < 3 || total_degree(t.alpha) > degree)
+      throw Error(
+          fmt::format("zubov_n: phi term {}*x^({}) must be finite with {} exponents of "
+                      "total degree 3..{} (the degree M)",
+                      t.value, fmt::join(t.alpha, ","), n, degree));
+  }
+  if (system.order() < degree - 1)
+    throw Error(fmt::format("zubov_n: degree {} needs Taylor order >= {}, the system has {}",
+                            degree, degree - 1, system.order()));
+  if (!is_hurwitz(system.linear_part()))
+    throw Error(
+        "zubov_n: the linearisation A is not Hurwitz; the origin must be asymptotically "
+        "stable");
+}
+
+const char* form_name(ZubovForm form) { return form == ZubovForm::kV ? "V" : "W"; }
+
+}  // namespace
+
+ZubovNResult zubov_n(const TaylorSystemN& system, const ZubovNOptions& options) {
+  validate(system, options);
+  const int n = system.dimension(), degree = options.degree;
+  const MonomialOrder order(n, degree);
+  ZubovNResult result;
+  if (options.arithmetic == Arithmetic::kExact) {
+    const auto p = make_problem<Rational>(system, order, options);
+    const auto v = recursion(p, degree, options.form, [](const auto& l, Form<Rational> r, int m) {
+      return solve_exact(l, std::move(r), m);
+    });
+    result.V = to_polynomial(v, n, degree);
+    for (int m = 2; m <= degree; ++m)
+      for (int k = 0; k < order.size(m); ++k)
+        if (!cln::zerop(v[m][k]))
+          result.exact_terms.push_back({order.monomial(m, k), internal::to_string(v[m][k])});
+    result.message = fmt::format("{}-form degree {}, {} states, exact rational recursion",
+                                 form_name(options.form), degree, n);
+  } else {
+    const auto p = make_problem<double>(system, order, options);
+    const std::vector<double> scales = balance_scales(p.a);
+    double min_rcond = 1.0;
+    const auto v = recursion(p, degree, options.form, [&](const auto& l, Form<double> r, int m) {
+      return solve_double(l, r, order, m, scales, min_rcond);
+    });
+    result.V = to_polynomial(v, n, degree);
+    if (min_rcond < kIllConditionedRcond) result.status = ZubovStatus::kIllConditioned;
+    result.message =
+        fmt::format("{}-form degree {}, {} states, double recursion, min rcond(L_m) = {:.3g}{}",
+                    form_name(options.form), degree, n, min_rcond,
+                    result.status == ZubovStatus::kOk ? "" : " (ill-conditioned)");
+  }
+  return result;
+}
+
+}  // namespace lyapkit

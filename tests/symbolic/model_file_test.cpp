@@ -1,0 +1,247 @@
+#include "symbolic/model_file.h"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "lib/error.h"
+#include "lib/gfl_system.h"
+#include "lib/units.h"
+#include "tests/table_vi.h"
+
+namespace lyapkit {
+namespace {
+
+std::string model_path(const std::string& name) {
+  return std::string(LYAPKIT_SOURCE_DIR) + "/models/" + name + ".toml";
+}
+
+constexpr double kBuiltInTolerance = 1e-9;  // the issue's bar for models/gfl.toml
+// GiNaC evaluates the derived values in 17 digits, lyapkit's model in doubles.
+void expect_relative(double got, double want, double tolerance, const char* what) {
+  EXPECT_NEAR(got, want, tolerance * std::max(1.0, std::abs(want))) << what;
+}
+
+const std::vector<Stage> kStages = {Stage::kPreFault, Stage::kFault, Stage::kPostFault};
+
+TEST(ModelFile, GflFileGivesTheBuiltInNumbers) {
+  for (double rf : {3.0, 1.0, 0.1}) {
+    const GflModel model = test::model_with_rf(rf);
+    const ModelFile file = ModelFile::load(model_path("gfl"), {fmt::format("Rf_ohm={}", rf)});
+    ASSERT_EQ(file.dimension(), 2);
+    EXPECT_DOUBLE_EQ(*file.stage(Stage::kPreFault).states()[0].period, 2 * kPi);
+    for (Stage s : kStages) {
+      const StageModel& want = model.stage(s);
+      const System& got = file.stage(s);
+      expect_relative(got.value_of("Pm"), want.Pm, kBuiltInTolerance, "Pm");
+      expect_relative(got.value_of("Pe"), want.Pe, kBuiltInTolerance, "Pe");
+      expect_relative(got.value_of("D"), want.D, kBuiltInTolerance, "D");
+      expect_relative(got.value_of("theta1"), want.theta1, kBuiltInTolerance, "theta1");
+      expect_relative(got.value_of("Zeq2"), want.Zeq2, kBuiltInTolerance, "Zeq2");
+      for (double delta = -3.0; delta <= 3.0; delta += 0.5)
+        for (double omega : {-40.0, 0.0, 25.0}) {
+          const Eigen::VectorXd f = got.rhs(Eigen::Vector2d(delta, omega));
+          const Eigen::Vector2d w = want.rhs({delta, omega});
+          expect_relative(f[0], w[0], kBuiltInTolerance, "ddelta/dt");
+          expect_relative(f[1], w[1], kBuiltInTolerance, "domega/dt");
+          const Eigen::MatrixXd j = got.jacobian(Eigen::Vector2d(delta, omega));
+          const Eigen::Matrix2d jw = want.jacobian({delta, omega});
+          for (int k = 0; k < 4; ++k) expect_relative(j(k), jw(k), kBuiltInTolerance, "jacobian");
+          for (Stage to : kStages) {
+            if (to == s) continue;
+            const Eigen::VectorXd x = file.scenario().jump(Eigen::Vector2d(delta, omega), s, to);
+            EXPECT_EQ(x[0], delta);
+            expect_relative(x[1], model.jump(delta, omega, s, to), kBuiltInTolerance, "jump");
+          }
+        }
+    }
+    const FaultScenario& scenario = file.scenario();
+    expect_relative(scenario.post_fault_equilibrium()[0], model.sep_delta(), kBuiltInTolerance,
+                    "SEP");
+    EXPECT_NEAR(scenario.post_fault_equilibrium()[1], 0.0, kBuiltInTolerance);
+    const auto uep = newton_equilibrium(file.stage(Stage::kPostFault),
+                                        Eigen::Vector2d(model.uep_delta() + 0.2, 0.0));
+    ASSERT_TRUE(uep.has_value());
+    expect_relative((*uep)[0], model.uep_delta(), kBuiltInTolerance, "UEP");
+    expect_relative(scenario.fault_start()[1], model.fault_start()[1], kBuiltInTolerance,
+                    "fault start omega");
+  }
+}
+
+TEST(ModelFile, SmibSepIsAsinOfPmOverPmax) {
+  const ModelFile file = ModelFile::load(model_path("smib"));
+  const double pm = 0.9, pmax = 2.0, d = 0.15, m = 0.1;  // the file's parameters
+  EXPECT_NEAR(file.scenario().post_fault_equilibrium()[0], std::asin(pm / pmax), 1e-12);
+  EXPECT_TRUE(file.scenario().has_fault());
+  EXPECT_FALSE(file.scenario().has_jump());
+  EXPECT_EQ(file.stage(Stage::kFault).value_of("Pmax"), 0.4);
+  EXPECT_EQ(file.stage(Stage::kPostFault).value_of("Pmax"), 2.0);
+  const Eigen::Vector2d x(0.7, -1.3);
+  const Eigen::VectorXd f = file.stage(Stage::kPreFault).rhs(Eigen::VectorXd(x));
+  EXPECT_DOUBLE_EQ(f[0], -1.3);
+  EXPECT_NEAR(f[1], (pm - pmax * std::sin(0.7) + d * 1.3) / m, 1e-12);
+  // An override moves the SEP.
+  const ModelFile lighter = ModelFile::load(model_path("smib"), {"Pm=0.5"});
+  EXPECT_NEAR(lighter.scenario().post_fault_equilibrium()[0], std::asin(0.5 / pmax), 1e-12);
+}
+
+TEST(ModelFile, VanDerPolLinearisationAndNoFault) {
+  const ModelFile file = ModelFile::load(model_path("vanderpol"));
+  EXPECT_FALSE(file.scenario().has_fault());
+  EXPECT_THROW(file.stage(Stage::kFault), Error);
+  EXPECT_THROW(file.scenario().fault_start(), Error);
+  EXPECT_TRUE(file.scenario().post_fault_equilibrium().isZero());
+  Eigen::Matrix2d want;  // d/dx of (−x2, x1 − (1 − x1²) x2) at 0
+  want << 0, -1, 1, -1;
+  EXPECT_EQ(file.stage(Stage::kPostFault).jacobian(Eigen::Vector2d::Zero()), Eigen::MatrixXd(want));
+  const Eigen::VectorXd f = file.stage(Stage::kPostFault).rhs(Eigen::Vector2d(0.5, 2.0));
+  EXPECT_DOUBLE_EQ(f[0], -2.0);
+  EXPECT_DOUBLE_EQ(f[1], 0.5 - (1 - 0.25) * 2.0);
+}
+
+// The LPF model by hand: U_cq(δ) = Zeq1 Ug sin(θ1 − δ) + Zeq2 Ic sin(θ2 + φ_I) from lyapkit's
+// own GFL stage, ω' = K_p (U_cq − u_f)/T_f + K_i u_f, u_f' = (U_cq − u_f)/T_f.
+Eigen::Vector3d lpf_rhs(const StageModel& s, double tf, const Eigen::Vector3d& x) {
+  const double u = s.ucq(x[0]);
+  return {x[1], s.Kp * (u - x[2]) / tf + s.Ki * x[2], (u - x[2]) / tf};
+}
+
+TEST(ModelFile, PllWithLowPassFilterMatchesAHandWrittenModel) {
+  const ModelFile file = ModelFile::load(model_path("gfl_pll_lpf"));
+  ASSERT_EQ(file.dimension(), 3);
+  const GflModel model{Params{}};
+  const double tf = 0.01;  // the file's T_f
+  const Eigen::VectorXd sep = file.scenario().post_fault_equilibrium();
+  expect_relative(sep[0], model.sep_delta(), kBuiltInTolerance, "SEP delta");
+  EXPECT_NEAR(sep[1], 0.0, kBuiltInTolerance);
+  EXPECT_NEAR(sep[2], 0.0, kBuiltInTolerance);
+  EXPECT_FALSE(file.scenario().has_jump());
+  for (Stage s : kStages)
+    for (double d = -2.0; d <= 2.0; d += 1.0)
+      for (double w : {-10.0, 5.0})
+        for (double u : {-0.2, 0.1}) {
+          const Eigen::Vector3d x(d, w, u);
+          const Eigen::VectorXd got = file.stage(s).rhs(Eigen::VectorXd(x));
+          const Eigen::Vector3d want = lpf_rhs(model.stage(s), tf, x);
+          for (int i = 0; i < 3; ++i) expect_relative(got[i], want[i], kBuiltInTolerance, "rhs");
+        }
+}
+
+// The one-axis machine by hand (Sauer & Pai): I_d, I_q from the network, P_e = E'q I_q +
+// (X_q − X'_d) I_d I_q, V_t = |(X_q I_q, E'q − X'_d I_d)|.
+Eigen::Vector4d one_axis_rhs(double v, const Eigen::Vector4d& x) {
+  const double pm = 0.8, xd = 1.6, xq = 1.55, xdp = 0.32, xe = 0.4, td0 = 6.0, m = 0.0159, d = 0.05,
+               ka = 20.0, ta = 0.2, vref = 1.05;
+  const double id = (x[2] - v * std::cos(x[0])) / (xdp + xe), iq = v * std::sin(x[0]) / (xq + xe);
+  const double pe = x[2] * iq + (xq - xdp) * id * iq;
+  const double vt = std::hypot(xq * iq, x[2] - xdp * id);
+  return {x[1], (pm - pe - d * x[1]) / m, (x[3] - x[2] - (xd - xdp) * id) / td0,
+          (ka * (vref - vt) - x[3]) / ta};
+}
+
+TEST(ModelFile, OneAxisMachineMatchesAHandWrittenModel) {
+  const ModelFile file = ModelFile::load(model_path("smib_one_axis"));
+  ASSERT_EQ(file.dimension(), 4);
+  const Eigen::VectorXd sep = file.scenario().post_fault_equilibrium();
+  const Eigen::Vector4d residual = one_axis_rhs(1.0, Eigen::Vector4d(sep));
+  EXPECT_LT(residual.lpNorm<Eigen::Infinity>(), 1e-10);
+  EXPECT_GT(sep[0], 0.0);
+  EXPECT_LT(sep[0], kPi / 2);
+  for (double d : {0.3, 1.1})
+    for (double eq : {0.9, 1.2})
+      for (Stage s : kStages) {
+        const Eigen::Vector4d x(d, 2.0, eq, 1.7);
+        const Eigen::VectorXd got = file.stage(s).rhs(Eigen::VectorXd(x));
+        const Eigen::Vector4d want = one_axis_rhs(s == Stage::kFault ? 0.3 : 1.0, x);
+        for (int i = 0; i < 4; ++i) expect_relative(got[i], want[i], 1e-12, "rhs");
+      }
+}
+
+TEST(ModelFile, TapeAgreesWithGinacEvalf) {
+  for (const char* name : {"gfl", "gfl_pll_lpf", "smib_one_axis"}) {
+    const ModelFile file = ModelFile::load(model_path(name));
+    const auto& system = static_cast<const ExpressionSystem&>(file.stage(Stage::kFault));
+    for (int k = 0; k < 20; ++k) {
+      Eigen::VectorXd x(file.dimension());
+      for (int i = 0; i < x.size(); ++i) x[i] = std::sin(1.7 * k + 2.3 * i + 0.4) * (1 + i);
+      const Eigen::VectorXd tape = system.rhs(x), reference = system.rhs_by_evalf(x);
+      for (int i = 0; i < x.size(); ++i)
+        expect_relative(tape[i], reference[i], 1e-13, name);  // roundoff of a few operations
+    }
+  }
+}
+
+// A bad file: message "FILE:LINE: KEY: ..." containing `says`.
+struct BadCase {
+  const char* what;
+  std::string text;
+  std::string location;  // "LINE: KEY"
+  std::string says;
+};
+
+constexpr const char* kSmibHead = R"(states = ["delta", "omega"]
+[parameters]
+Pm = 0.9
+Pmax = 2.0
+)";
+
+TEST(ModelFile, BadFilesNameFileLineAndKey) {
+  const std::vector<BadCase> cases = {
+      {"unknown symbol",
+       std::string(kSmibHead) + "[dynamics]\ndelta = \"omega\"\nomega = \"Pm - Pmx*sin(delta)\"\n",
+       "7: dynamics.omega", "unknown symbol 'Pmx'"},
+      {"missing equation", std::string(kSmibHead) + "[dynamics]\ndelta = \"omega\"\n",
+       "5: dynamics", "wrong number of equations"},
+      {"extra equation",
+       std::string(kSmibHead) +
+           "[dynamics]\ndelta = \"omega\"\nomega = \"-delta\"\ntheta = \"1\"\n",
+       "8: dynamics.theta", "wrong number of equations"},
+      {"stage sets an unknown parameter",
+       std::string(kSmibHead) + "[dynamics]\ndelta = \"omega\"\nomega = \"Pm - Pmax*sin(delta) - "
+                                "omega\"\n[fault]\nPmac = 0.4\n",
+       "9: fault.Pmac", "not a parameter"},
+      {"no equilibrium",
+       std::string(kSmibHead) +
+           "[dynamics]\ndelta = \"omega\"\nomega = \"3*Pm - Pmax*sin(delta) - omega\"\n",
+       "5: dynamics", "no equilibrium found"},
+      {"not Hurwitz",
+       std::string(kSmibHead) +
+           "[dynamics]\ndelta = \"omega\"\nomega = \"Pm - Pmax*sin(delta) + omega\"\n",
+       "5: dynamics", "not Hurwitz"},
+      {"TOML syntax", "states = [\"x\"\n", "1: TOML", "syntax"},
+      {"unknown top-level key", "states = [\"x\"]\nstate = 1\n[dynamics]\nx = \"-x\"\n", "2: state",
+       "unknown key"},
+      {"unsupported function", "states = [\"x\"]\n[dynamics]\nx = \"-x + zeta(x)\"\n",
+       "3: dynamics.x", "not supported"},
+      {"parameter is a string",
+       "states = [\"x\"]\n[parameters]\na = \"1\"\n[dynamics]\nx = \"-a*x\"\n", "3: parameters.a",
+       "finite number"},
+      {"derived not real",
+       "states = [\"x\"]\n[parameters]\na = -1.0\n[derived]\nb = \"log(a)\"\n[dynamics]\nx = "
+       "\"-b*x\"\n",
+       "5: derived.b", "not a real number"},
+  };
+  for (const auto& c : cases) {
+    try {
+      ModelFile::from_spec(parse_model_spec(c.text, "bad.toml"));
+      ADD_FAILURE() << c.what << ": no error";
+    } catch (const Error& e) {
+      const std::string message = e.what();
+      EXPECT_EQ(message.rfind("bad.toml:" + c.location, 0), 0u) << c.what << ": " << message;
+      EXPECT_NE(message.find(c.says), std::string::npos) << c.what << ": " << message;
+    }
+  }
+}
+
+TEST(ModelFile, MissingFileAndBadOverrideAreErrors) {
+  EXPECT_THROW(ModelFile::load("/nonexistent/model.toml"), Error);
+  EXPECT_THROW(ModelFile::load(model_path("smib"), {"Pq=1"}), Error);
+  EXPECT_THROW(ModelFile::load(model_path("smib"), {"Pm=abc"}), Error);
+  EXPECT_THROW(ModelFile::load(model_path("smib"), {"Pm"}), Error);
+}
+
+}  // namespace
+}  // namespace lyapkit
