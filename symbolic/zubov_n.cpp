@@ -217,14 +217,20 @@ Form<double> solve_double(const std::map<std::pair<int, int>, double>& entries,
     const MultiIndex& alpha = order.monomial(m, k);
     for (int j = 0; j < order.dimension(); ++j) d[k] *= std::pow(scales[j], alpha[j]);
   }
+  // Factored in the reverse of the graded order (x_n^m first): for n = 2 symbolic/zubov.cpp's
+  // layout, whose pivot sequence loses fewer digits on eq. (3) than the forward one.
+  const auto rev = [size](int k) { return size - 1 - k; };
   Eigen::MatrixXd balanced = Eigen::MatrixXd::Zero(size, size);
+  Eigen::VectorXd rhs(size);
   for (const auto& [rc, value] : entries)
-    balanced(rc.first, rc.second) = value * d[rc.second] / d[rc.first];
+    balanced(rev(rc.first), rev(rc.second)) = value * d[rc.second] / d[rc.first];
+  for (int k = 0; k < size; ++k) rhs[rev(k)] = b[k] / d[k];
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(balanced);
   min_rcond = std::min(min_rcond, lu.rcond());
-  const Eigen::VectorXd x =
-      d.cwiseProduct(lu.solve(Eigen::Map<const Eigen::VectorXd>(b.data(), size).cwiseQuotient(d)));
-  return Form<double>(x.data(), x.data() + size);
+  const Eigen::VectorXd y = lu.solve(rhs);
+  Form<double> x(size);
+  for (int k = 0; k < size; ++k) x[k] = d[k] * y[rev(k)];
+  return x;
 }
 
 // V_2..V_M of eq. (11)-(12) (form kW: without the φ·V sum).

@@ -1,0 +1,91 @@
+#include "symbolic/taylor_n.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "lib/error.h"
+#include "symbolic/dynamics.h"
+#include "symbolic/model_file.h"
+#include "tests/table_vi.h"
+
+namespace lyapkit {
+namespace {
+
+// The GiNaC instantiation of gfl_rhs, expanded by series, against symbolic/taylor_system's
+// closed-form derivatives of eq. (3).
+TEST(TaylorN, TemplateRhsExpansionEqualsTaylorGfl) {
+  constexpr int kOrder = 15;
+  // Both round P_e sin a, P_e cos a, … to rationals within 1e-15, from slightly different
+  // doubles (GiNaC's 17-digit sin against the C library's): a few ulps apart.
+  constexpr double kTolerance = 1e-13;
+  for (double xc : {0.24, 0.36, 0.6}) {
+    const GflModel model = test::model_with_xc(xc);
+    for (Stage s : {Stage::kPostFault}) {
+      const StageModel& stage = model.stage(s);
+      const TaylorSystem want = taylor_gfl(stage, model.sep_delta(), {kOrder});
+      const TaylorSystemN got = taylor_gfl_n(stage, model.sep_delta(), {kOrder});
+      ASSERT_EQ(got.dimension(), 2);
+      ASSERT_EQ(got.order(), kOrder);
+      for (int c = 0; c < 2; ++c) {
+        const Polynomial2 w = want.truncated(c);
+        for (int i = 0; i <= kOrder; ++i)
+          for (int j = 0; i + j <= kOrder; ++j) {
+            const double a = got.truncated(c).at({i, j}), b = w.at(i, j);
+            EXPECT_NEAR(a, b, kTolerance * std::max(1.0, std::abs(b)))
+                << "component " << c << " x1^" << i << " x2^" << j;
+          }
+      }
+    }
+  }
+}
+
+TEST(TaylorN, BridgeCopiesTheExactTwoStateCoefficients) {
+  const TaylorSystem two = taylor_from_strings("-x2", "x1 + (x1^2 - 1)*x2", {5});
+  const TaylorSystemN n = taylor_n(two);
+  for (int c = 0; c < 2; ++c) {
+    const auto want = two.exact_terms(c);
+    const auto got = n.exact_terms(c);
+    ASSERT_EQ(got.size(), want.size());
+    for (size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(got[k].alpha, (MultiIndex{want[k].i, want[k].j}));
+      EXPECT_EQ(got[k].value, want[k].value);
+    }
+  }
+  EXPECT_EQ(n.linear_part(), Eigen::MatrixXd(two.linear_part()));
+}
+
+TEST(TaylorN, ThreeStateExpansionMatchesDerivativesOfTheFile) {
+  const ModelFile file =
+      ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/gfl_pll_lpf.toml");
+  const TaylorSystemN t = file.taylor({6});
+  ASSERT_EQ(t.dimension(), 3);
+  // The linear part is the Jacobian at the SEP.
+  const Eigen::MatrixXd j =
+      file.stage(Stage::kPostFault).jacobian(file.scenario().post_fault_equilibrium());
+  constexpr double kRational = 1e-14;  // coefficients rationalised to 1e-15 relative
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(t.linear_part()(r, c), j(r, c), kRational * std::max(1.0, std::abs(j(r, c))));
+  // The Taylor polynomial approximates F near the SEP to O(|x|^7).
+  const Eigen::VectorXd sep = file.scenario().post_fault_equilibrium();
+  const Eigen::Vector3d x(0.01, -0.02, 0.005);
+  const Eigen::VectorXd f = file.stage(Stage::kPostFault).rhs(Eigen::VectorXd(sep + x));
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(t.truncated(i).value(x), f[i], 1e-9 * std::max(1.0, std::abs(f[i])));
+}
+
+TEST(TaylorN, RejectsANonEquilibriumAndBadOptions) {
+  const ModelFile file = ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
+  const auto& s = file.stage(Stage::kPostFault);
+  EXPECT_THROW(taylor_n(s, Eigen::Vector2d(0.1, 0.0), {5}), Error);
+  EXPECT_THROW(taylor_n(s, Eigen::Vector3d(0.1, 0.0, 0.0), {5}), Error);
+  EXPECT_THROW(file.taylor({0}), Error);
+  EXPECT_THROW(file.taylor({kMaxTaylorOrder + 1}), Error);
+  EXPECT_THROW(file.taylor({5, std::nan("")}), Error);
+  const StageModel stage = make_stage(Params{}, Stage::kPostFault);
+  EXPECT_THROW(taylor_gfl_n(stage, 0.1, {5}), Error);
+}
+
+}  // namespace
+}  // namespace lyapkit
