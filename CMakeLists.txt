@@ -49,6 +49,9 @@ lyapkit_layer(solvers solvers)
 target_link_libraries(lyapkit_solvers PUBLIC lyapkit::symbolic Boost::boost PRIVATE PkgConfig::NLOPT fmt::fmt)
 
 add_subdirectory(apps)
+if(TARGET model_bench)  # reads the model files of models/
+  target_compile_definitions(model_bench PRIVATE LYAPKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
 
 if(LYAPKIT_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,122 @@
+// Timings of models as data: one right-hand-side call on the compiled expression tape against
+// GiNaC substitution + evalf and against the built-in GFL model, and the n-state Zubov
+// recursion (symbolic/zubov_n.h) for n = 2 (against symbolic/zubov.h) and n = 3. Benchmarks only.
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <string>
+
+#include "symbolic/dynamics.h"
+#include "symbolic/model_file.h"
+#include "symbolic/zubov.h"
+#include "symbolic/zubov_n.h"
+
+namespace {
+
+using lyapkit::Stage;
+
+std::string models_folder() { return std::string(LYAPKIT_SOURCE_DIR) + "/models"; }
+
+const lyapkit::ModelFile& model(const char* name) {
+  static std::map<std::string, lyapkit::ModelFile> cache;
+  auto it = cache.find(name);
+  if (it == cache.end())
+    it =
+        cache.emplace(name, lyapkit::ModelFile::load(models_folder() + "/" + name + ".toml")).first;
+  return it->second;
+}
+
+const lyapkit::ExpressionSystem& post_fault(const char* name) {
+  return model(name).stage(Stage::kPostFault);
+}
+
+void rhs_on_tape(benchmark::State& state, const char* name) {
+  const auto& s = post_fault(name);
+  const Eigen::VectorXd x = model(name).scenario().post_fault_equilibrium().array() + 0.1;
+  Eigen::VectorXd dx(s.dimension());
+  for (auto _ : state) {
+    s.rhs(x.data(), dx.data());
+    benchmark::DoNotOptimize(dx.data());
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK_CAPTURE(rhs_on_tape, gfl_pll_lpf_3_states, "gfl_pll_lpf");
+BENCHMARK_CAPTURE(rhs_on_tape, gfl_2_states, "gfl");
+BENCHMARK_CAPTURE(rhs_on_tape, smib_one_axis_4_states, "smib_one_axis");
+
+void rhs_by_evalf(benchmark::State& state, const char* name) {
+  const auto& s = post_fault(name);
+  const Eigen::VectorXd x = model(name).scenario().post_fault_equilibrium().array() + 0.1;
+  for (auto _ : state) benchmark::DoNotOptimize(s.rhs_by_evalf(x));
+}
+BENCHMARK_CAPTURE(rhs_by_evalf, gfl_pll_lpf_3_states, "gfl_pll_lpf")->Unit(benchmark::kMicrosecond);
+
+void BM_BuiltInGflRhs(benchmark::State& state) {
+  const lyapkit::GflModel m{lyapkit::Params{}};
+  const auto& stage = m.stage(Stage::kPostFault);
+  const Eigen::Vector2d x(m.sep_delta() + 0.1, 0.1);
+  for (auto _ : state) benchmark::DoNotOptimize(stage.rhs(x));
+}
+BENCHMARK(BM_BuiltInGflRhs);
+
+lyapkit::Arithmetic arithmetic(const benchmark::State& state) {
+  return state.range(1) ? lyapkit::Arithmetic::kExact : lyapkit::Arithmetic::kDouble;
+}
+
+// n = 3: the PLL with a low-pass filter, M = range(0), exact (range(1) = 1) or double.
+void BM_ZubovN3(benchmark::State& state) {
+  const int degree = static_cast<int>(state.range(0));
+  const auto system = model("gfl_pll_lpf").taylor({degree - 1});
+  lyapkit::ZubovNOptions options;
+  options.degree = degree;
+  options.q = {1.0, 0.0, 0.0, 0.05, 0.0, 1.0};
+  options.arithmetic = arithmetic(state);
+  for (auto _ : state) benchmark::DoNotOptimize(lyapkit::zubov_n(system, options));
+}
+BENCHMARK(BM_ZubovN3)
+    ->ArgNames({"M", "exact"})
+    ->Args({10, 0})
+    ->Args({10, 1})
+    ->Args({16, 0})
+    ->Unit(benchmark::kMillisecond);
+
+// n = 2: Table VI's GFL at M = 16 through the n-state recursion and through symbolic/zubov.h.
+lyapkit::TaylorSystem gfl_taylor() {
+  const lyapkit::GflModel m{lyapkit::Params{}};
+  return lyapkit::taylor_gfl(m.stage(Stage::kPostFault), m.sep_delta(), {15});
+}
+
+void BM_ZubovN2(benchmark::State& state) {
+  const auto system = lyapkit::taylor_n(gfl_taylor());
+  lyapkit::ZubovNOptions options;
+  options.degree = static_cast<int>(state.range(0));
+  options.q = {1.0, 0.0, 0.05};
+  options.arithmetic = arithmetic(state);
+  for (auto _ : state) benchmark::DoNotOptimize(lyapkit::zubov_n(system, options));
+}
+BENCHMARK(BM_ZubovN2)
+    ->ArgNames({"M", "exact"})
+    ->Args({16, 0})
+    ->Args({16, 1})
+    ->Unit(benchmark::kMillisecond);
+
+void BM_Zubov2(benchmark::State& state) {
+  const auto system = gfl_taylor();
+  lyapkit::ZubovOptions options;
+  options.degree = static_cast<int>(state.range(0));
+  options.arithmetic = arithmetic(state);
+  for (auto _ : state) benchmark::DoNotOptimize(lyapkit::zubov(system, options));
+}
+BENCHMARK(BM_Zubov2)
+    ->ArgNames({"M", "exact"})
+    ->Args({16, 0})
+    ->Args({16, 1})
+    ->Unit(benchmark::kMillisecond);
+
+// The 3-state Taylor expansion to order 9 (GiNaC series), for scale.
+void BM_TaylorN3(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(model("gfl_pll_lpf").taylor({9}));
+}
+BENCHMARK(BM_TaylorN3)->Unit(benchmark::kMillisecond);
+
+}  // namespace
