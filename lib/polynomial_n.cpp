@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
+
 #include "lib/error.h"
 
 namespace lyapkit {
@@ -34,35 +36,49 @@ double PolynomialN::at(const MultiIndex& alpha) const {
 }
 
 std::pair<double, Eigen::VectorXd> PolynomialN::value_and_gradient(const Eigen::VectorXd& x) const {
-  const int n = dimension(), m = degree();
-  LYAPKIT_ASSERT(x.size() == n);
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
-  if (m < 0) return {0.0, g};
-  // powers(i, e) = x_i^e
-  Eigen::MatrixXd powers(n, m + 1);
+  return along(x).value_and_gradient(1.0);
+}
+
+RayPolynomialN::RayPolynomialN(const PolynomialN& p, const Eigen::VectorXd& w) {
+  const int n = p.dimension(), m = p.degree();
+  LYAPKIT_ASSERT(w.size() == n);
+  v_.assign(std::max(m + 1, 1), 0.0);
+  g_.assign(std::max(m, 1), Eigen::VectorXd::Zero(n));
+  if (m < 0) return;
+  Eigen::MatrixXd powers(n, m + 1);  // powers(i, e) = w_i^e
   for (int i = 0; i < n; ++i) {
     powers(i, 0) = 1.0;
-    for (int e = 1; e <= m; ++e) powers(i, e) = powers(i, e - 1) * x[i];
+    for (int e = 1; e <= m; ++e) powers(i, e) = powers(i, e - 1) * w[i];
   }
-  double value = 0.0;
   for (int d = 0; d <= m; ++d) {
-    const auto& monomials = order_->monomials(d);
+    const auto& monomials = p.order().monomials(d);
     for (size_t k = 0; k < monomials.size(); ++k) {
-      const double c = parts_[d][k];
+      const double c = p.part(d)[k];
       if (c == 0.0) continue;
       const MultiIndex& alpha = monomials[k];
       double term = c;
       for (int i = 0; i < n; ++i) term *= powers(i, alpha[i]);
-      value += term;
+      v_[d] += term;
       for (int j = 0; j < n; ++j) {
         if (alpha[j] == 0) continue;
         double dj = c * alpha[j];
         for (int i = 0; i < n; ++i) dj *= powers(i, i == j ? alpha[i] - 1 : alpha[i]);
-        g[j] += dj;
+        g_[d - 1][j] += dj;
       }
     }
   }
-  return {value, g};
+}
+
+double RayPolynomialN::value(double r) const {
+  double v = 0.0;
+  for (size_t m = v_.size(); m-- > 0;) v = v * r + v_[m];
+  return v;
+}
+
+std::pair<double, Eigen::VectorXd> RayPolynomialN::value_and_gradient(double r) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(g_.front().size());
+  for (size_t m = g_.size(); m-- > 0;) g = g * r + g_[m];
+  return {value(r), g};
 }
 
 double PolynomialN::value(const Eigen::VectorXd& x) const { return value_and_gradient(x).first; }

@@ -35,6 +35,8 @@ class PolynomialN {
   double value(const Eigen::VectorXd& x) const;
   Eigen::VectorXd gradient(const Eigen::VectorXd& x) const;
   std::pair<double, Eigen::VectorXd> value_and_gradient(const Eigen::VectorXd& x) const;
+  // The restriction to the ray r·w, r ≥ 0 (see RayPolynomialN).
+  class RayPolynomialN along(const Eigen::VectorXd& w) const;
 
   // Nonzero terms by total degree, then graded order.
   struct Term {
@@ -48,5 +50,21 @@ class PolynomialN {
   std::shared_ptr<const MonomialOrder> order_;
   std::vector<std::vector<double>> parts_;  // parts_[d][k]: coefficient of monomial(d, k)
 };
+
+// A PolynomialN restricted to a ray x = r·w: V(r w) = Σ_m r^m V_m(w), V_m the degree-m part,
+// so value and gradient cost one Horner pass in r once the direction is fixed.
+class RayPolynomialN {
+ public:
+  RayPolynomialN(const PolynomialN& p, const Eigen::VectorXd& w);
+  double value(double r) const;
+  // V(r w) and ∇V(r w).
+  std::pair<double, Eigen::VectorXd> value_and_gradient(double r) const;
+
+ private:
+  std::vector<double> v_;           // v_[m] = V_m(w)
+  std::vector<Eigen::VectorXd> g_;  // g_[m] = ∇V_(m+1)(w), the coefficient of r^m in ∇V(r w)
+};
+
+inline RayPolynomialN PolynomialN::along(const Eigen::VectorXd& w) const { return {*this, w}; }
 
 }  // namespace lyapkit

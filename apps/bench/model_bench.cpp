@@ -1,11 +1,13 @@
 // Timings of models as data: one right-hand-side call on the compiled expression tape against
 // GiNaC substitution + evalf and against the built-in GFL model, and the n-state Zubov
-// recursion (symbolic/zubov_n.h) for n = 2 (against symbolic/zubov.h) and n = 3. Benchmarks only.
+// recursion (symbolic/zubov_n.h) for n = 2 (against symbolic/zubov.h) and n = 3, and the n-state
+// critical level. Benchmarks only.
 #include <benchmark/benchmark.h>
 
 #include <map>
 #include <string>
 
+#include "solvers/critical_level_n.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/model_file.h"
 #include "symbolic/zubov.h"
@@ -112,6 +114,21 @@ BENCHMARK(BM_Zubov2)
     ->Args({16, 0})
     ->Args({16, 1})
     ->Unit(benchmark::kMillisecond);
+
+// The 3-state critical level (default options: 2000 search and 8000 check directions) of the
+// double M = 10 Zubov function.
+void BM_CriticalLevelN3(benchmark::State& state) {
+  const auto& file = model("gfl_pll_lpf");
+  lyapkit::ZubovNOptions options;
+  options.degree = 10;
+  options.q = {1.0, 0.0, 0.0, 0.05, 0.0, 1.0};
+  options.arithmetic = lyapkit::Arithmetic::kDouble;
+  const auto z = lyapkit::zubov_n(file.taylor({9}), options);
+  const auto f = lyapkit::shifted_field(file.stage(Stage::kPostFault),
+                                        file.scenario().post_fault_equilibrium());
+  for (auto _ : state) benchmark::DoNotOptimize(lyapkit::critical_level_n(z.V, f));
+}
+BENCHMARK(BM_CriticalLevelN3)->Unit(benchmark::kMillisecond);
 
 // The 3-state Taylor expansion to order 9 (GiNaC series), for scale.
 void BM_TaylorN3(benchmark::State& state) {

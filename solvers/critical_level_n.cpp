@@ -1,0 +1,335 @@
+#include "solvers/critical_level_n.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <boost/math/special_functions/erf.hpp>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <vector>
+
+#include "lib/error.h"
+#include "lib/units.h"
+
+namespace lyapkit {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kMaxRechecks = 10;
+constexpr int kMaxDirections = 1000000;
+constexpr int kMaxRefineEvaluations = 400;
+
+struct Candidate {
+  Eigen::VectorXd u;  // direction on the unit sphere
+  double r = 0, value = kInf;
+  Eigen::VectorXd x;    // the point of the level (empty when capped)
+  bool capped = false;  // the march stopped above the cap: value is only a lower bound
+};
+
+std::vector<double> radial_grid(const CriticalLevelNOptions& o) {
+  std::vector<double> radii;
+  for (double r = o.r_min; r < 1.0; r += std::min(o.radial_growth * r, o.radial_resolution))
+    radii.push_back(r * o.radius);
+  radii.push_back(o.radius);
+  return radii;
+}
+
+class RaySearch {
+ public:
+  RaySearch(const PolynomialN& V, const VectorFieldN& f, const Eigen::MatrixXd& t,
+            const CriticalLevelNOptions& o)
+      : V_(V), f_(f), t_(t), radii_(radial_grid(o)) {}
+
+  Eigen::VectorXd point(const Eigen::VectorXd& u, double r) const { return r * (t_ * u); }
+  double vdot(const Eigen::VectorXd& x) const { return V_.gradient(x).dot(f_(x)); }
+
+  // The largest level whose first crossing on the ray comes before the first root of V̇ (or
+  // the first V ≤ 0), bisected; value ∞ when V̇ < 0 and V > 0 on the whole ray. Stops once V
+  // exceeds `cap` (the value is then only a lower bound above cap).
+  Candidate first_root(const Eigen::VectorXd& u, double cap = kInf) const {
+    Candidate c{u, 0.0, kInf, {}};
+    const Eigen::VectorXd w = t_ * u;
+    const RayPolynomialN ray = V_.along(w);
+    const auto vdot_at = [&](double r) { return ray.value_and_gradient(r).second.dot(f_(r * w)); };
+    double r_prev = radii_.front(), vmax = -kInf, r_at_max = r_prev;
+    for (size_t k = 0; k < radii_.size(); ++k) {
+      const double r = radii_[k];
+      const double v = ray.value(r), d = vdot_at(r);
+      if (!std::isfinite(d) || !std::isfinite(v)) return c;
+      if (d >= 0 || v <= 0) {
+        double lo = k == 0 ? r : r_prev, hi = r;
+        for (int it = 0; it < 80 && hi - lo > 1e-14 * hi; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (vdot_at(mid) >= 0 || ray.value(mid) <= 0 ? hi : lo) = mid;
+        }
+        if (ray.value(lo) > vmax) {
+          vmax = ray.value(lo);
+          r_at_max = lo;
+        }
+        c.r = r_at_max;
+        c.x = r_at_max * w;
+        c.value = vmax;
+        return c;
+      }
+      if (v > vmax) {
+        vmax = v;
+        r_at_max = r;
+      }
+      if (v > cap) {
+        c.value = v;
+        c.capped = true;
+        return c;
+      }
+      r_prev = r;
+    }
+    return c;
+  }
+
+  // NLopt (Nelder-Mead) over the direction: min of the first-root level on rays
+  // u(t) = normalize(u0 + Σ t_i e_i), e_i an orthonormal basis of the tangent space at u0 and
+  // |t_i| ≤ the search spacing. Every value it sees is a genuine first-root level.
+  Candidate refine(const Candidate& start, double spacing) const {
+    if (start.capped || !std::isfinite(start.value)) return start;
+    const int n = static_cast<int>(start.u.size());
+    // Householder-free tangent basis: the last n − 1 columns of a QR of u0.
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(Eigen::MatrixXd(start.u));
+    const Eigen::MatrixXd basis = Eigen::MatrixXd(qr.householderQ()).rightCols(n - 1);
+    struct Data {
+      const RaySearch* self;
+      const Eigen::VectorXd* u0;
+      const Eigen::MatrixXd* basis;
+      Candidate best;
+    } data{this, &start.u, &basis, start};
+    auto objective = [](unsigned m, const double* t, double*, void* p) {
+      auto* d = static_cast<Data*>(p);
+      const Eigen::VectorXd u =
+          (*d->u0 + *d->basis * Eigen::Map<const Eigen::VectorXd>(t, m)).normalized();
+      const Candidate c = d->self->first_root(u);
+      if (c.value < d->best.value) d->best = c;
+      return std::isfinite(c.value) ? c.value : HUGE_VAL;
+    };
+    try {
+      nlopt::opt opt(nlopt::LN_NELDERMEAD, n - 1);
+      opt.set_min_objective(objective, &data);
+      opt.set_lower_bounds(std::vector<double>(n - 1, -spacing));
+      opt.set_upper_bounds(std::vector<double>(n - 1, spacing));
+      opt.set_initial_step(std::vector<double>(n - 1, 0.25 * spacing));
+      opt.set_xtol_abs(1e-10);
+      opt.set_ftol_rel(1e-13);
+      opt.set_maxeval(kMaxRefineEvaluations);
+      std::vector<double> t(n - 1, 0.0);
+      double ft = 0;
+      try {
+        opt.optimize(t, ft);
+      } catch (const nlopt::roundoff_limited&) {
+        // data.best holds the best first root seen.
+      }
+    } catch (const std::exception& e) {
+      throw Error(fmt::format("critical_level_n: NLopt failed: {}", e.what()));
+    }
+    return data.best;
+  }
+
+  // The star-shaped part of {V < c} on the check directions: V reaches c within the radius,
+  // with V > 0 and V̇ < 0 before it. Empty string when it passes; on V̇ ≥ 0 inside,
+  // *violation is that direction (a lower candidate between the search rays).
+  std::string verify(double c, const std::vector<Eigen::VectorXd>& directions,
+                     std::optional<Eigen::VectorXd>* violation) const {
+    *violation = std::nullopt;
+    const double rel = 1e-9 * std::max(1.0, std::abs(c));
+    for (const auto& u : directions) {
+      const Eigen::VectorXd w = t_ * u;
+      const RayPolynomialN ray = V_.along(w);
+      bool reached = false;
+      for (const double r : radii_) {
+        const double v = ray.value(r);
+        if (v >= c - rel) {
+          reached = true;
+          break;
+        }
+        const Eigen::VectorXd x = r * w;
+        if (!(v > 0)) return fmt::format("V <= 0 inside {{V < c}} at ({:.6g})", fmt::join(x, ", "));
+        if (ray.value_and_gradient(r).second.dot(f_(x)) >= 0) {
+          if (first_root(u).value >= c - rel) {  // tangency at the root itself
+            reached = true;
+            break;
+          }
+          *violation = u;
+          return fmt::format("V̇ >= 0 inside {{V < c}} at ({:.6g}), V = {:.6g}", fmt::join(x, ", "),
+                             v);
+        }
+      }
+      if (!reached)
+        return fmt::format("{{V < c}} is not bounded within the search radius along ({:.4f})",
+                           fmt::join(u, ", "));
+    }
+    return {};
+  }
+
+ private:
+  const PolynomialN& V_;
+  const VectorFieldN& f_;
+  const Eigen::MatrixXd& t_;
+  std::vector<double> radii_;
+};
+
+// T with xᵀ P x = |u|² for x = T u, P the symmetric matrix of V's quadratic part.
+Eigen::MatrixXd metric_map(const PolynomialN& V) {
+  const int n = V.dimension();
+  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 0; k < V.order().size(2); ++k) {
+    const MultiIndex& alpha = V.order().monomial(2, k);
+    std::vector<int> at;
+    for (int j = 0; j < n; ++j)
+      for (int e = 0; e < alpha[j]; ++e) at.push_back(j);
+    const double c = V.part(2)[k];
+    if (at[0] == at[1]) {
+      p(at[0], at[0]) = c;
+    } else {
+      p(at[0], at[1]) = p(at[1], at[0]) = c / 2;
+    }
+  }
+  const Eigen::LLT<Eigen::MatrixXd> llt(p);
+  if (!p.allFinite() || llt.info() != Eigen::Success)
+    throw Error("critical_level_n: V's quadratic part must be positive definite");
+  // P = L Lᵀ, T = L⁻ᵀ.
+  return llt.matrixU().solve(Eigen::MatrixXd::Identity(n, n));
+}
+
+}  // namespace
+
+void CriticalLevelNOptions::validate() const {
+  const auto require = [](bool ok, const char* field, const char* rule, double got) {
+    if (!ok) throw Error(fmt::format("critical_level_n: {} must be {}, got {}", field, rule, got));
+  };
+  require(std::isfinite(radius) && radius > 0, "radius", "a finite number > 0 (sqrt of V_2)",
+          radius);
+  require(directions >= 8 && directions <= kMaxDirections, "directions", "8..1000000", directions);
+  require(verify_directions >= 8 && verify_directions <= kMaxDirections, "verify_directions",
+          "8..1000000", verify_directions);
+  require(r_min > 0 && r_min < 1, "r_min", "in (0, 1)", r_min);
+  require(radial_growth > 0 && radial_growth <= 1, "radial_growth", "in (0, 1]", radial_growth);
+  require(radial_resolution >= 1e-6 && radial_resolution <= 0.1, "radial_resolution",
+          "in [1e-6, 0.1]", radial_resolution);
+  require(refine_starts >= 0 && refine_starts <= directions, "refine_starts", "0..directions",
+          refine_starts);
+}
+
+VectorFieldN shifted_field(const System& system, const Eigen::VectorXd& equilibrium) {
+  if (equilibrium.size() != system.dimension())
+    throw Error(fmt::format("shifted_field: equilibrium has {} numbers, {} has {} states",
+                            equilibrium.size(), system.name(), system.dimension()));
+  return [&system, equilibrium](const Eigen::VectorXd& x) { return system.rhs(x + equilibrium); };
+}
+
+std::vector<Eigen::VectorXd> sphere_directions(int n, int count, double offset) {
+  LYAPKIT_ASSERT(n >= 2 && count >= 1 && offset >= 0 && offset < 1);
+  std::vector<Eigen::VectorXd> out;
+  if (n == 2) {
+    for (int k = 0; k < count; ++k) {
+      const double theta = 2.0 * kPi * (k + offset) / count;
+      out.push_back(Eigen::Vector2d(std::cos(theta), std::sin(theta)));
+    }
+    return out;
+  }
+  if (n == 3) {  // the spherical Fibonacci lattice
+    const double golden = 0.5 * (1.0 + std::sqrt(5.0));
+    for (int k = 0; k < count; ++k) {
+      const double z = 1.0 - 2.0 * (k + 0.5) / count, rho = std::sqrt(1.0 - z * z);
+      const double phi = 2.0 * kPi * std::fmod(k / golden + offset, 1.0);
+      out.push_back(Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), z));
+    }
+    return out;
+  }
+  // Roberts' R_n: alpha_j = φ_n^-(j+1), φ_n the positive root of x^(n+1) = x + 1.
+  double phi = 2.0;
+  for (int it = 0; it < 64; ++it) phi = std::pow(1.0 + phi, 1.0 / (n + 1));
+  Eigen::VectorXd alpha(n);
+  for (int j = 0; j < n; ++j) alpha[j] = std::pow(1.0 / phi, j + 1);
+  for (int k = 0; k < count; ++k) {
+    Eigen::VectorXd g(n);
+    for (int j = 0; j < n; ++j) {
+      double s = std::fmod(offset + alpha[j] * (k + 1), 1.0);
+      s = std::clamp(s, 1e-12, 1.0 - 1e-12);
+      g[j] = std::sqrt(2.0) * boost::math::erf_inv(2.0 * s - 1.0);  // inverse normal CDF
+    }
+    out.push_back(g.normalized());
+  }
+  return out;
+}
+
+CriticalLevelNResult critical_level_n(const PolynomialN& V, const VectorFieldN& f,
+                                      const CriticalLevelNOptions& options) {
+  options.validate();
+  if (V.degree() < 2 || V.dimension() < 2)
+    throw Error(
+        fmt::format("critical_level_n: V must have >= 2 variables and degree >= 2, got {} "
+                    "and {}",
+                    V.dimension(), V.degree()));
+  if (!f) throw Error("critical_level_n: no vector field given");
+  const int n = V.dimension();
+  const Eigen::MatrixXd t = metric_map(V);
+  const RaySearch search(V, f, t, options);
+
+  // A coarse pass (every 8th direction) gives a cap; the rest stop marching above it.
+  const auto directions = sphere_directions(n, options.directions, 0.0);
+  std::vector<Candidate> rays(directions.size());
+  double cap = kInf;
+  for (int pass : {0, 1})
+    for (size_t k = 0; k < directions.size(); ++k) {
+      if ((k % 8 == 0) != (pass == 0)) continue;
+      rays[k] = search.first_root(directions[k], pass ? cap : kInf);
+      cap = std::min(cap, rays[k].value);
+    }
+  std::sort(rays.begin(), rays.end(),
+            [](const Candidate& a, const Candidate& b) { return a.value < b.value; });
+  CriticalLevelNResult result;
+  if (!std::isfinite(rays.front().value)) {
+    result.message = fmt::format(
+        "V̇ < 0 on all {} directions up to the search radius {:g}: no finite critical level "
+        "there",
+        options.directions, options.radius);
+    return result;
+  }
+  const double ray_best = rays.front().value;
+  Candidate best = rays.front();
+  // Angular spacing of the search directions: (area of the unit sphere / count)^(1/(n−1)).
+  const double area = 2.0 * std::pow(kPi, 0.5 * n) / std::tgamma(0.5 * n);
+  const double spacing = std::pow(area / options.directions, 1.0 / (n - 1));
+  for (int k = 0; k < options.refine_starts && std::isfinite(rays[k].value); ++k) {
+    const Candidate c = search.refine(rays[k], spacing);
+    if (c.value < best.value) best = c;
+  }
+
+  const auto check = sphere_directions(n, options.verify_directions, 0.5);
+  std::string problem;
+  int rechecks = 0;
+  for (;;) {
+    std::optional<Eigen::VectorXd> violation;
+    problem = search.verify(best.value, check, &violation);
+    if (problem.empty() || !violation || rechecks >= kMaxRechecks) break;
+    const Candidate c = search.refine(search.first_root(*violation), spacing);
+    if (!(c.value < best.value)) break;
+    best = c;
+    ++rechecks;
+  }
+  result.c = best.value;
+  result.x_star = best.x;
+  result.rechecks = rechecks;
+  result.verified = problem.empty() && best.value > 0;
+  result.status = result.verified ? CriticalLevelStatus::kOk : CriticalLevelStatus::kUnverified;
+  result.message = fmt::format(
+      "min of V on V̇=0 (first root on rays) at ({:.6g}); {} directions, best ray {:.8g}, "
+      "refined {:.8g}, {} re-check(s); {}",
+      fmt::join(best.x, ", "), options.directions, ray_best, best.value, rechecks,
+      result.verified ? fmt::format("sublevel set bounded with V > 0, V̇ < 0 on {} check "
+                                    "directions",
+                                    options.verify_directions)
+                      : (best.value > 0 ? "check failed: " + problem : std::string("c <= 0")));
+  return result;
+}
+
+}  // namespace lyapkit
