@@ -35,6 +35,7 @@ void GflSystem::rhs(const double* x, double* dx) const {
 }
 
 Eigen::MatrixXd GflSystem::jacobian(const Eigen::VectorXd& x) const {
+  require_state(x, "jacobian");
   return stage_.jacobian(Eigen::Vector2d(x[0], x[1]));
 }
 

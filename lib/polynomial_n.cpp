@@ -41,7 +41,9 @@ std::pair<double, Eigen::VectorXd> PolynomialN::value_and_gradient(const Eigen::
 
 RayPolynomialN::RayPolynomialN(const PolynomialN& p, const Eigen::VectorXd& w) {
   const int n = p.dimension(), m = p.degree();
-  LYAPKIT_ASSERT(w.size() == n);
+  if (w.size() != n)
+    throw Error(fmt::format("PolynomialN: a point of {} numbers for a polynomial of {} variables",
+                            w.size(), n));
   v_.assign(std::max(m + 1, 1), 0.0);
   g_.assign(std::max(m, 1), Eigen::VectorXd::Zero(n));
   if (m < 0) return;

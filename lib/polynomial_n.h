@@ -31,7 +31,7 @@ class PolynomialN {
   std::vector<double>& part(int d) { return parts_[d]; }
   const std::vector<double>& part(int d) const { return parts_[d]; }
 
-  // x.size() must equal dimension().
+  // Throw Error unless x.size() equals dimension().
   double value(const Eigen::VectorXd& x) const;
   Eigen::VectorXd gradient(const Eigen::VectorXd& x) const;
   std::pair<double, Eigen::VectorXd> value_and_gradient(const Eigen::VectorXd& x) const;
@@ -55,6 +55,7 @@ class PolynomialN {
 // so value and gradient cost one Horner pass in r once the direction is fixed.
 class RayPolynomialN {
  public:
+  // Throws Error unless w.size() equals p.dimension().
   RayPolynomialN(const PolynomialN& p, const Eigen::VectorXd& w);
   double value(double r) const;
   // V(r w) and ∇V(r w).

@@ -36,8 +36,14 @@ double System::value_of(const std::string& name) const {
   throw Error(fmt::format("{}: no parameter or derived value named '{}'", name_, name));
 }
 
+void System::require_state(const Eigen::VectorXd& x, const char* where) const {
+  if (x.size() != dimension())
+    throw Error(fmt::format("{}: the state has {} numbers, {} has {} states", where, x.size(),
+                            name_, dimension()));
+}
+
 Eigen::VectorXd System::rhs(const Eigen::VectorXd& x) const {
-  LYAPKIT_ASSERT(x.size() == dimension());
+  require_state(x, "rhs");
   Eigen::VectorXd dx(dimension());
   rhs(x.data(), dx.data());
   return dx;

@@ -44,11 +44,14 @@ class System {
   // dx/dt = F(x); x and dx hold dimension() numbers. Never throws; may return non-finite
   // values outside the model's domain (log of a negative number...).
   virtual void rhs(const double* x, double* dx) const = 0;
+  // Throws Error if x.size() != dimension().
   Eigen::VectorXd rhs(const Eigen::VectorXd& x) const;
-  // ∂F/∂x at x.
+  // ∂F/∂x at x; throws Error if x.size() != dimension().
   virtual Eigen::MatrixXd jacobian(const Eigen::VectorXd& x) const = 0;
   // The stable equilibrium in closed form, where the model has one (the GFL's δ_s).
   virtual std::optional<Eigen::VectorXd> closed_form_equilibrium() const { return std::nullopt; }
+  // Throws Error naming `where` unless x has dimension() numbers.
+  void require_state(const Eigen::VectorXd& x, const char* where) const;
 
  protected:
   System(std::string name, std::vector<StateInfo> states, std::vector<NamedValue> parameters,

@@ -3,8 +3,6 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
-#include <sstream>
-
 #include "lib/error.h"
 #include "symbolic/expression_system_internal.h"
 #include "symbolic/expression_tape_internal.h"
@@ -23,7 +21,7 @@ ExpressionSystem::ExpressionSystem(std::string name, std::vector<StateInfo> stat
 void ExpressionSystem::rhs(const double* x, double* dx) const { data_->rhs.evaluate(x, dx); }
 
 Eigen::MatrixXd ExpressionSystem::jacobian(const Eigen::VectorXd& x) const {
-  LYAPKIT_ASSERT(x.size() == dimension());
+  require_state(x, "jacobian");
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> j(dimension(),
                                                                            dimension());
   data_->jacobian.evaluate(x.data(), j.data());
@@ -31,7 +29,7 @@ Eigen::MatrixXd ExpressionSystem::jacobian(const Eigen::VectorXd& x) const {
 }
 
 Eigen::VectorXd ExpressionSystem::rhs_by_evalf(const Eigen::VectorXd& x) const {
-  LYAPKIT_ASSERT(x.size() == dimension());
+  require_state(x, "rhs_by_evalf");
   GiNaC::lst point;
   for (int i = 0; i < dimension(); ++i) point.append(data_->states[i] == x[i]);
   Eigen::VectorXd out(dimension());

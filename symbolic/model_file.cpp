@@ -48,8 +48,8 @@ class Builder {
     const GiNaC::lst values = substitution(params, derived, "");
     std::vector<GiNaC::ex> f;
     for (size_t i = 0; i < states_.size(); ++i) {
-      f.push_back(dynamics_[i].subs(values));
-      const auto& line = dynamics_line_[i];
+      const int line = dynamics_line_[i];
+      f.push_back(substitute(dynamics_[i], values, line, "dynamics." + spec_.states[i], label));
       try {
         compile_tape({f.back()}, states_, "x");
       } catch (const Error& e) {
@@ -69,7 +69,9 @@ class Builder {
     }
     std::vector<GiNaC::ex> out;
     for (size_t i = 0; i < states_.size(); ++i)
-      out.push_back(jump_.count(i) ? jump_.at(i).subs(values) : GiNaC::ex(states_[i]));
+      out.push_back(jump_.count(i) ? substitute(jump_.at(i), values, spec_.jump.line,
+                                                "jump." + spec_.states[i], "switching")
+                                   : GiNaC::ex(states_[i]));
     try {
       return compile_tape(out, states_, "jump");
     } catch (const Error& e) {
@@ -244,7 +246,9 @@ class Builder {
     Values derived;
     for (size_t k = 0; k < derived_.size(); ++k) {
       const auto& entry = spec_.derived.entries[k];
-      const GiNaC::ex v = derived_[k].subs(substitution(params, derived, "")).evalf();
+      const GiNaC::ex v = substitute(derived_[k], substitution(params, derived, ""), entry.line,
+                                     "derived." + entry.key, label)
+                              .evalf();
       if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real() ||
           !std::isfinite(GiNaC::ex_to<GiNaC::numeric>(v).to_double()))
         spec_.fail(entry.line, "derived." + entry.key,
@@ -253,6 +257,18 @@ class Builder {
       derived.push_back({entry.key, GiNaC::ex_to<GiNaC::numeric>(v).to_double()});
     }
     return derived;
+  }
+
+  // e with the stage's numbers in; GiNaC's errors (division by zero...) become the file's.
+  GiNaC::ex substitute(const GiNaC::ex& e, const GiNaC::lst& values, int line,
+                       const std::string& key, const char* label) const {
+    try {
+      return e.subs(values);
+    } catch (const std::exception& error) {
+      spec_.fail(
+          line, key,
+          fmt::format("cannot evaluate in the {} stage: {}", label, first_line(error.what())));
+    }
   }
 
   GiNaC::lst substitution(const Values& params, const Values& derived,

@@ -8,7 +8,6 @@
 
 #include "lib/error.h"
 #include "lib/gfl_system.h"
-#include "symbolic/dynamics_internal.h"
 #include "symbolic/expression_system_internal.h"
 #include "symbolic/rational_internal.h"
 #include "symbolic/taylor_n_internal.h"

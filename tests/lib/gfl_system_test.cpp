@@ -46,6 +46,12 @@ TEST(GflSystem, DescribesStatesParametersAndDerivedValues) {
   EXPECT_EQ(system.value_of("Pm"), model.stage(Stage::kFault).Pm);
   EXPECT_EQ(system.value_of("theta1"), model.stage(Stage::kFault).theta1);
   EXPECT_THROW(system.value_of("nope"), Error);
+  EXPECT_THROW(system.rhs(Eigen::VectorXd(Eigen::Vector3d(1, 2, 3))), Error);
+  EXPECT_THROW(system.jacobian(Eigen::VectorXd(Eigen::Vector3d(1, 2, 3))), Error);
+  EXPECT_THROW(newton_equilibrium(system, Eigen::VectorXd(Eigen::Vector3d(1, 2, 3))), Error);
+  EXPECT_THROW(newton_equilibrium(system, Eigen::Vector2d(1, 0), {0, 1e-12}), Error);
+  EXPECT_THROW(newton_equilibrium(system, Eigen::Vector2d(1, 0), {10, std::nan("")}), Error);
+  EXPECT_FALSE(newton_equilibrium(system, Eigen::Vector2d(std::nan(""), 0)).has_value());
 }
 
 TEST(GflSystem, ScenarioHasTheModelsEquilibriaAndJump) {

@@ -74,6 +74,24 @@ TEST(PolynomialN, MissingTermIsAnErrorNotAnAbort) {
   EXPECT_THROW(p.at({3, 0, 0}), Error);
   EXPECT_THROW(p.at({1, 0}), Error);
   EXPECT_THROW(p.at({-1, 1, 0}), Error);
+  EXPECT_THROW(p.value(Eigen::Vector2d(1, 2)), Error);
+  EXPECT_THROW(p.along(Eigen::Vector4d(1, 2, 3, 4)), Error);
+}
+
+TEST(RayPolynomialN, AgreesWithTheFullEvaluation) {
+  PolynomialN p(3, 4);
+  for (int d = 0; d <= 4; ++d)
+    for (size_t k = 0; k < p.part(d).size(); ++k) p.part(d)[k] = std::cos(1.0 + d + 3.0 * k);
+  const Eigen::Vector3d w(0.3, -0.8, 0.5);
+  const RayPolynomialN ray = p.along(w);
+  constexpr double kRoundoff = 1e-13;  // Horner in r against the monomial sum, |terms| ~ 1
+  for (double r : {0.0, 0.4, 1.3}) {
+    const auto [v, g] = p.value_and_gradient(r * w);
+    const auto [vr, gr] = ray.value_and_gradient(r);
+    EXPECT_NEAR(vr, v, kRoundoff);
+    EXPECT_NEAR(ray.value(r), v, kRoundoff);
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(gr[j], g[j], kRoundoff);
+  }
 }
 
 }  // namespace

@@ -219,6 +219,8 @@ TEST(ModelFile, BadFilesNameFileLineAndKey) {
       {"parameter is a string",
        "states = [\"x\"]\n[parameters]\na = \"1\"\n[dynamics]\nx = \"-a*x\"\n", "3: parameters.a",
        "finite number"},
+      {"division by zero", "states = [\"x\"]\n[parameters]\nM = 0.0\n[dynamics]\nx = \"-x/M\"\n",
+       "5: dynamics.x", "cannot evaluate"},
       {"derived not real",
        "states = [\"x\"]\n[parameters]\na = -1.0\n[derived]\nb = \"log(a)\"\n[dynamics]\nx = "
        "\"-b*x\"\n",
