@@ -89,6 +89,27 @@ Eigen::VectorXd PolynomialN::gradient(const Eigen::VectorXd& x) const {
   return value_and_gradient(x).second;
 }
 
+Eigen::MatrixXd quadratic_form(int n, const std::vector<double>& q) {
+  const MonomialOrder order(n, 2);
+  if (static_cast<int>(q.size()) != order.size(2))
+    throw Error(
+        fmt::format("quadratic_form: {} coefficients for the {} monomials x_i x_j of {} "
+                    "variables",
+                    q.size(), order.size(2), n));
+  Eigen::MatrixXd out(n, n);
+  for (int k = 0; k < order.size(2); ++k) {
+    std::vector<int> at;  // the variables of monomial k, with multiplicity
+    for (int j = 0; j < n; ++j)
+      for (int e = 0; e < order.monomial(2, k)[j]; ++e) at.push_back(j);
+    if (at[0] == at[1]) {
+      out(at[0], at[0]) = q[k];
+    } else {
+      out(at[0], at[1]) = out(at[1], at[0]) = q[k] / 2;
+    }
+  }
+  return out;
+}
+
 std::vector<PolynomialN::Term> PolynomialN::terms() const {
   std::vector<Term> out;
   for (int d = 0; d <= degree(); ++d)

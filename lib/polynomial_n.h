@@ -51,6 +51,11 @@ class PolynomialN {
   std::vector<std::vector<double>> parts_;  // parts_[d][k]: coefficient of monomial(d, k)
 };
 
+// The symmetric Q with xᵀQx = Σ_k q_k x^α_k, α_k the degree-2 monomials of n variables in
+// graded order (x1², x1x2, …); Q_jj = q(x_j²), Q_jk = q(x_j x_k)/2. Throws Error unless q has
+// n(n+1)/2 numbers.
+Eigen::MatrixXd quadratic_form(int n, const std::vector<double>& q);
+
 // A PolynomialN restricted to a ray x = r·w: V(r w) = Σ_m r^m V_m(w), V_m the degree-m part,
 // so value and gradient cost one Horner pass in r once the direction is fixed.
 class RayPolynomialN {

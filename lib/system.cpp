@@ -100,6 +100,14 @@ bool is_hurwitz(const Eigen::MatrixXd& a) {
   return (Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues().real().array() < 0.0).all();
 }
 
+std::string eigenvalues_text(const Eigen::MatrixXd& a) {
+  if (a.size() == 0 || !a.allFinite()) return "(not finite)";
+  std::vector<std::string> text;
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
+  for (const auto& e : ev) text.push_back(fmt::format("{:.6g}{:+.6g}i", e.real(), e.imag()));
+  return fmt::format("{}", fmt::join(text, ", "));
+}
+
 FaultScenario::FaultScenario(std::shared_ptr<const System> pre_fault,
                              std::shared_ptr<const System> fault,
                              std::shared_ptr<const System> post_fault, JumpMap jump,
@@ -116,14 +124,11 @@ FaultScenario::FaultScenario(std::shared_ptr<const System> pre_fault,
   post_sep_ = find_equilibrium(*post_, guess);
   const Eigen::MatrixXd a = post_->jacobian(post_sep_);
   if (!is_hurwitz(a)) {
-    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
-    std::vector<std::string> text;
-    for (const auto& e : ev) text.push_back(fmt::format("{:.6g}{:+.6g}i", e.real(), e.imag()));
     throw Error(fmt::format(
         "{}: the post-fault equilibrium ({}) is not asymptotically stable: the linearisation has "
         "eigenvalues {} (not Hurwitz)",
         post_->name(), fmt::join(post_sep_.data(), post_sep_.data() + post_sep_.size(), ", "),
-        fmt::join(text, ", ")));
+        eigenvalues_text(a)));
   }
 }
 

@@ -81,6 +81,8 @@ Eigen::VectorXd find_equilibrium(const System& system, const Eigen::VectorXd& gu
 
 // Every eigenvalue of a has a negative real part.
 bool is_hurwitz(const Eigen::MatrixXd& a);
+// a's eigenvalues as text for messages: "-1.5+2i, -1.5-2i".
+std::string eigenvalues_text(const Eigen::MatrixXd& a);
 
 // x⁺ = jump(x⁻, from, to) at the switch from stage `from` to stage `to`.
 using JumpMap = std::function<Eigen::VectorXd(const Eigen::VectorXd&, Stage from, Stage to)>;

@@ -179,19 +179,7 @@ class RaySearch {
 // T with xᵀ P x = |u|² for x = T u, P the symmetric matrix of V's quadratic part.
 Eigen::MatrixXd metric_map(const PolynomialN& V) {
   const int n = V.dimension();
-  Eigen::MatrixXd p = Eigen::MatrixXd::Zero(n, n);
-  for (int k = 0; k < V.order().size(2); ++k) {
-    const MultiIndex& alpha = V.order().monomial(2, k);
-    std::vector<int> at;
-    for (int j = 0; j < n; ++j)
-      for (int e = 0; e < alpha[j]; ++e) at.push_back(j);
-    const double c = V.part(2)[k];
-    if (at[0] == at[1]) {
-      p(at[0], at[0]) = c;
-    } else {
-      p(at[0], at[1]) = p(at[1], at[0]) = c / 2;
-    }
-  }
+  const Eigen::MatrixXd p = quadratic_form(n, V.part(2));
   const Eigen::LLT<Eigen::MatrixXd> llt(p);
   if (!p.allFinite() || llt.info() != Eigen::Success)
     throw Error("critical_level_n: V's quadratic part must be positive definite");

@@ -4,7 +4,6 @@
 #include <fmt/ostream.h>
 #include <fmt/ranges.h>
 
-#include <Eigen/Dense>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -14,14 +13,12 @@
 #include "lib/error.h"
 #include "symbolic/expression_system_internal.h"
 #include "symbolic/expression_tape_internal.h"
+#include "symbolic/message_internal.h"
 
 namespace lyapkit {
 namespace {
 
-std::string first_line(const char* message) {
-  const std::string text(message);
-  return text.substr(0, text.find('\n'));
-}
+using internal::first_line;
 
 // Parameter values of one stage by name, with the derived values appended in file order.
 using Values = std::vector<NamedValue>;
@@ -333,13 +330,10 @@ ModelFile ModelFile::from_spec(const ModelSpec& spec, const std::vector<std::str
   const Eigen::VectorXd sep = *newton_equilibrium(*m.post_, guess);
   const Eigen::MatrixXd a = m.post_->jacobian(sep);
   if (!is_hurwitz(a)) {
-    const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
-    std::vector<std::string> text;
-    for (const auto& e : ev) text.push_back(fmt::format("{:.6g}{:+.6g}i", e.real(), e.imag()));
     spec.fail(spec.dynamics.line, "dynamics",
               fmt::format("the post-fault equilibrium {} is not asymptotically stable: its "
                           "linearisation has eigenvalues {} (not Hurwitz)",
-                          format_vector(sep), fmt::join(text, ", ")));
+                          format_vector(sep), eigenvalues_text(a)));
   }
 
   JumpMap jump;

@@ -9,12 +9,15 @@
 #include "lib/error.h"
 #include "lib/gfl_system.h"
 #include "symbolic/expression_system_internal.h"
+#include "symbolic/message_internal.h"
 #include "symbolic/rational_internal.h"
 #include "symbolic/taylor_n_internal.h"
 #include "symbolic/taylor_system_internal.h"
 
 namespace lyapkit {
 namespace {
+
+using internal::first_line;
 
 constexpr double kMaxRationalTolerance = 1e-6;
 constexpr double kEquilibriumResidual = 1e-9;  // |F_i(point)| accepted as 0 (Newton: 1e-12)
@@ -26,11 +29,6 @@ void check_options(const TaylorOptions& options, const char* where) {
   if (!(options.rational_tolerance >= 0.0 && options.rational_tolerance <= kMaxRationalTolerance))
     throw Error(fmt::format("{}: rational_tolerance must be in [0, {}], got {}", where,
                             kMaxRationalTolerance, options.rational_tolerance));
-}
-
-std::string first_line(const char* message) {
-  const std::string text(message);
-  return text.substr(0, text.find('\n'));
 }
 
 // A real number, or empty.

@@ -273,21 +273,7 @@ void validate(const TaylorSystemN& system, const ZubovNOptions& options) {
         fmt::format("zubov_n: q must hold the {} coefficients of x_i x_j (i <= j) for {} "
                     "states, got {}",
                     quadratic, n, options.q.size()));
-  // Q with x'Qx = φ_2: Q_jj = q_jj, Q_jk = q_jk / 2.
-  Eigen::MatrixXd q(n, n);
-  const MonomialOrder order(n, 2);
-  for (int m = 0; m < order.size(2); ++m) {
-    const MultiIndex& alpha = order.monomial(2, m);
-    std::vector<int> at;
-    for (int j = 0; j < n; ++j)
-      for (int e = 0; e < alpha[j]; ++e) at.push_back(j);
-    const double c = options.q[m];
-    if (at[0] == at[1]) {
-      q(at[0], at[0]) = c;
-    } else {
-      q(at[0], at[1]) = q(at[1], at[0]) = c / 2;
-    }
-  }
+  const Eigen::MatrixXd q = quadratic_form(n, options.q);
   const Eigen::LLT<Eigen::MatrixXd> llt(q);
   if (!q.allFinite() || llt.info() != Eigen::Success || !(q.diagonal().minCoeff() > 0.0))
     throw Error(fmt::format("zubov_n: phi's quadratic part must be positive definite, got q = {}",
@@ -306,8 +292,9 @@ void validate(const TaylorSystemN& system, const ZubovNOptions& options) {
                             degree, degree - 1, system.order()));
   if (!is_hurwitz(system.linear_part()))
     throw Error(
-        "zubov_n: the linearisation A is not Hurwitz; the origin must be asymptotically "
-        "stable");
+        fmt::format("zubov_n: the linearisation is not Hurwitz (eigenvalues {} of A); the "
+                    "origin must be asymptotically stable",
+                    eigenvalues_text(system.linear_part())));
 }
 
 const char* form_name(ZubovForm form) { return form == ZubovForm::kV ? "V" : "W"; }
