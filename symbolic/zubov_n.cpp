@@ -116,13 +116,19 @@ void accumulate_gradient(const MonomialOrder& order, Form<S>& out, const Form<S>
   }
 }
 
-// L_m V = ∇V·(Ax) on degree-m forms as (row, column) → value: column α gets α_j A_jk at the
-// row of α − e_j + e_k.
+// One nonzero contribution to L_m; entries at the same place add up.
 template <class S>
-std::map<std::pair<int, int>, S> lie_operator(const Problem<S>& p, int m) {
+struct Entry {
+  int row, col;
+  S value;
+};
+
+// L_m V = ∇V·(Ax) on degree-m forms: column α gets α_j A_jk at the row of α − e_j + e_k.
+template <class S>
+std::vector<Entry<S>> lie_operator(const Problem<S>& p, int m) {
   const MonomialOrder& order = *p.order;
   const int n = order.dimension();
-  std::map<std::pair<int, int>, S> entries;
+  std::vector<Entry<S>> entries;
   int shifted[kMaxStates];
   for (int col = 0; col < order.size(m); ++col) {
     const MultiIndex& alpha = order.monomial(m, col);
@@ -133,8 +139,7 @@ std::map<std::pair<int, int>, S> lie_operator(const Problem<S>& p, int m) {
         std::copy(alpha.begin(), alpha.end(), shifted);
         --shifted[j];
         ++shifted[k];
-        auto [it, inserted] = entries.try_emplace({order.index(shifted), col}, S(0));
-        it->second = it->second + S(alpha[j]) * p.a[j][k];
+        entries.push_back({order.index(shifted), col, S(alpha[j]) * p.a[j][k]});
       }
     }
   }
@@ -143,12 +148,13 @@ std::map<std::pair<int, int>, S> lie_operator(const Problem<S>& p, int m) {
 
 // Sparse exact Gaussian elimination: per column, the pivot is the remaining row with the
 // fewest entries (limits fill-in). Throws Error if L_m is singular.
-Form<Rational> solve_exact(const std::map<std::pair<int, int>, Rational>& entries, Form<Rational> b,
-                           int m) {
+Form<Rational> solve_exact(const std::vector<Entry<Rational>>& entries, Form<Rational> b, int m) {
   const int size = static_cast<int>(b.size());
   std::vector<std::map<int, Rational>> rows(size);
-  for (const auto& [rc, value] : entries)
-    if (!cln::zerop(value)) rows[rc.first][rc.second] = value;
+  for (const auto& e : entries) rows[e.row][e.col] = rows[e.row][e.col] + e.value;
+  for (auto& row : rows)
+    for (auto it = row.begin(); it != row.end();)
+      it = cln::zerop(it->second) ? row.erase(it) : ++it;
   std::vector<int> pivot_row(size, -1);
   std::vector<bool> used(size, false);
   for (int c = 0; c < size; ++c) {
@@ -207,9 +213,9 @@ std::vector<double> balance_scales(const std::vector<std::vector<double>>& a) {
 
 // LU of the balanced D⁻¹ L_m D, D = diag(Π s_j^α_j); records the smallest reciprocal
 // condition number.
-Form<double> solve_double(const std::map<std::pair<int, int>, double>& entries,
-                          const Form<double>& b, const MonomialOrder& order, int m,
-                          const std::vector<double>& scales, double& min_rcond) {
+Form<double> solve_double(const std::vector<Entry<double>>& entries, const Form<double>& b,
+                          const MonomialOrder& order, int m, const std::vector<double>& scales,
+                          double& min_rcond) {
   const int size = static_cast<int>(b.size());
   Eigen::VectorXd d(size);
   for (int k = 0; k < size; ++k) {
@@ -222,8 +228,7 @@ Form<double> solve_double(const std::map<std::pair<int, int>, double>& entries,
   const auto rev = [size](int k) { return size - 1 - k; };
   Eigen::MatrixXd balanced = Eigen::MatrixXd::Zero(size, size);
   Eigen::VectorXd rhs(size);
-  for (const auto& [rc, value] : entries)
-    balanced(rev(rc.first), rev(rc.second)) = value * d[rc.second] / d[rc.first];
+  for (const auto& e : entries) balanced(rev(e.row), rev(e.col)) += e.value * d[e.col] / d[e.row];
   for (int k = 0; k < size; ++k) rhs[rev(k)] = b[k] / d[k];
   const Eigen::PartialPivLU<Eigen::MatrixXd> lu(balanced);
   min_rcond = std::min(min_rcond, lu.rcond());
