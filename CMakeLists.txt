@@ -52,9 +52,11 @@ target_link_libraries(lyapkit_solvers PUBLIC lyapkit::symbolic Boost::boost PRIV
 add_subdirectory(apps)
 # `lyapkit network` finds the shipped networks/wscc9.m from any working directory.
 target_compile_definitions(lyapkit PRIVATE LYAPKIT_NETWORKS_DIR="${CMAKE_SOURCE_DIR}/networks")
-if(TARGET network_bench)
-  target_compile_definitions(network_bench PRIVATE LYAPKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-endif()
+foreach(bench network_bench model_bench)  # read the files of networks/ and models/
+  if(TARGET ${bench})
+    target_compile_definitions(${bench} PRIVATE LYAPKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  endif()
+endforeach()
 
 if(LYAPKIT_BUILD_TESTS)
   enable_testing()
