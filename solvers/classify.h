@@ -24,6 +24,7 @@ struct Outcome {
   int sep_index = 0;  // k of the SEP it settles on (when settled)
   double t = 0;       // s, time at capture or at the LOS decision
   std::string reason;
+  int slips = 0;  // signed whole 2π turns of δ from x0 at capture or at the LOS decision
 };
 
 // Integrates the stage's eq. (3) from x0 (absolute δ in rad, ω in rad/s) and classifies.

@@ -1,49 +1,51 @@
 #include "solvers/omega_cr.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
 
+#include "lib/error.h"
 #include "lib/units.h"
 
 namespace lyapkit {
 
+void OmegaCrOptions::validate(double omega_lo, double omega_hi) const {
+  if (!(std::isfinite(step) && step >= 1e-3))
+    throw Error(fmt::format("sd: step must be a finite number >= 0.001 rad/s, got {:g}", step));
+  if (omega_top && !std::isfinite(*omega_top))
+    throw Error(fmt::format("sd: omega_top must be a finite number (rad/s), got {:g}", *omega_top));
+  if (!(los_tolerance > 0 && los_tolerance < 1))
+    throw Error(fmt::format("sd: los_tolerance must be in (0, 1), got {:g}", los_tolerance));
+  if (!(std::isfinite(zero_gap) && zero_gap >= 0 && zero_gap < 1e-2))
+    throw Error(fmt::format("sd: zero_gap must be in [0, 0.01) rad, got {:g}", zero_gap));
+  if (!(std::isfinite(refine_tol) && refine_tol >= 1e-9))
+    throw Error(fmt::format("sd: refine_tol must be a finite number >= 1e-9 rad/s, got {:g}",
+                            refine_tol));
+  const double top = omega_top.value_or(omega_hi - 0.5 * step);
+  const double lines = std::floor((top - omega_lo) / step);
+  if (lines > kMaxScanLines)
+    throw Error(fmt::format(
+        "sd: step {:g} rad/s gives {:.0f} scanned lines over omega in [{:g}, {:g}] rad/s; at most "
+        "{} are allowed (raise step or narrow the box)",
+        step, lines, omega_lo, top, kMaxScanLines));
+}
+
 LineLos line_los(const StabilityDomain& domain, double omega, double zero_gap) {
-  LineLos line{omega, std::nullopt, 0.0, 0.0};
-  const auto intervals = domain.slice(omega);
-  const Box& box = domain.trace_box();
-  if (intervals.empty()) {
-    line.fraction = 1.0;
-    line.widest_gap = 2 * kPi;
-    line.gap_center = domain.sep_delta();
-    return line;
-  }
-  if (intervals.front().first <= box.delta_lo || intervals.back().second >= box.delta_hi)
-    return line;  // clipped by the box: unknown
-  // Project onto one period starting at the first interval; gaps are the LOS states.
-  const double origin = intervals.front().first;
-  std::vector<std::pair<double, double>> projected;
-  for (const auto& [a, b] : intervals) {
-    const double shift = 2 * kPi * std::floor((a - origin) / (2 * kPi));
-    projected.emplace_back(a - shift, std::min(b - shift, origin + 2 * kPi));
-  }
-  std::sort(projected.begin(), projected.end());
-  double covered = 0.0, reach = origin;
-  auto gap = [&](double from, double to) {
-    if (to - from > line.widest_gap) {
-      line.widest_gap = to - from;
-      line.gap_center = 0.5 * (from + to);
-    }
-  };
-  for (const auto& [a, b] : projected) {
-    if (a > reach) gap(reach, a);
-    covered += std::max(0.0, b - std::max(a, reach));
-    reach = std::max(reach, b);
-  }
-  gap(reach, origin + 2 * kPi);
-  const double missing = std::max(0.0, 2 * kPi - covered);
-  line.fraction = missing < zero_gap ? 0.0 : missing / (2 * kPi);
-  return line;
+  const DomainLine line = domain.line(omega);
+  LineLos out{omega};
+  out.simulations = line.simulations;
+  double missing = 0;
+  for (const Arc& a : line.arcs)
+    if (a.fate.los) missing += a.hi - a.lo;
+  if (missing < zero_gap || line.widest_los < 0) return out;
+  const Arc& widest = line.arcs[static_cast<size_t>(line.widest_los)];
+  out.fraction = missing / (2 * kPi);
+  out.widest_gap = widest.hi - widest.lo;
+  out.gap_center = 0.5 * (widest.lo + widest.hi);
+  out.witness = line.widest_los_outcome;
+  return out;
 }
 
 namespace {
@@ -61,28 +63,31 @@ std::pair<double, double> refine(const std::function<bool(double)>& good, double
 }  // namespace
 
 OmegaCrResult omega_cr(const StabilityDomain& domain, const OmegaCrOptions& options) {
+  options.validate(domain.box().omega_lo, domain.box().omega_hi);
   OmegaCrResult result;
   const double bottom = domain.box().omega_lo + options.step;
   const double top = options.omega_top.value_or(domain.box().omega_hi - 0.5 * options.step);
-  for (double w = bottom; w <= top + 1e-12; w += options.step)
-    result.lines.push_back(line_los(domain, w, options.zero_gap));
+  const long n = static_cast<long>(std::floor((top - bottom) / options.step + 1e-9)) + 1;
+  for (long i = 0; i < n; ++i) {
+    result.lines.push_back(line_los(domain, bottom + options.step * i, options.zero_gap));
+    result.simulations += result.lines.back().simulations;
+  }
 
-  auto fraction_at = [&](double w) { return line_los(domain, w, options.zero_gap).fraction; };
-  auto strict_ok = [&](double w) {
-    const auto f = fraction_at(w);
-    return f && *f == 0.0;
+  auto fraction_at = [&](double w) {
+    const LineLos l = line_los(domain, w, options.zero_gap);
+    result.simulations += l.simulations;
+    return l.fraction;
   };
-  auto practical_ok = [&](double w) {
-    const auto f = fraction_at(w);
-    return f && *f < options.los_tolerance;
-  };
+  auto strict_ok = [&](double w) { return fraction_at(w) == 0.0; };
+  auto practical_ok = [&](double w) { return fraction_at(w) < options.los_tolerance; };
 
-  // Scan upward; the first failing line closes the bracket. Clipped lines count as failing.
-  auto find = [&](const std::function<bool(double)>& ok, std::optional<double>& value,
+  // Scan upward; the first failing line closes the bracket.
+  auto find = [&](const std::function<bool(const LineLos&)>& line_ok,
+                  const std::function<bool(double)>& ok, std::optional<double>& value,
                   std::optional<double>(&bracket)[2]) {
     std::optional<double> last_ok;
     for (const auto& line : result.lines) {
-      if (ok(line.omega)) {
+      if (line_ok(line)) {
         last_ok = line.omega;
         continue;
       }
@@ -99,10 +104,10 @@ OmegaCrResult omega_cr(const StabilityDomain& domain, const OmegaCrOptions& opti
     value = last_ok;  // no failing line up to omega_top
     bracket[0] = last_ok;
   };
-  find(strict_ok, result.strict, result.strict_bracket);
-  find(practical_ok, result.practical, result.practical_bracket);
-  result.clipped_lines = static_cast<int>(std::count_if(
-      result.lines.begin(), result.lines.end(), [](const LineLos& l) { return !l.fraction; }));
+  find([](const LineLos& l) { return l.fraction == 0.0; }, strict_ok, result.strict,
+       result.strict_bracket);
+  find([&](const LineLos& l) { return l.fraction < options.los_tolerance; }, practical_ok,
+       result.practical, result.practical_bracket);
   return result;
 }
 

@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "lib/error.h"
@@ -16,49 +17,17 @@ namespace {
 
 using Intervals = std::vector<std::pair<double, double>>;
 
-Intervals intersect(const Intervals& a, const Intervals& b) {
-  Intervals out;
-  size_t i = 0, j = 0;
-  while (i < a.size() && j < b.size()) {
-    const double lo = std::max(a[i].first, b[j].first);
-    const double hi = std::min(a[i].second, b[j].second);
-    if (lo < hi) out.emplace_back(lo, hi);
-    (a[i].second < b[j].second ? i : j)++;
-  }
-  return out;
-}
-
-// Counter-clockwise perimeter coordinate in [0, 4) of a point on the box edge.
-double perimeter_coordinate(const Box& b, const Vec2& p) {
-  const double w = b.delta_hi - b.delta_lo, h = b.omega_hi - b.omega_lo;
-  const double d_bottom = std::abs(p[1] - b.omega_lo), d_right = std::abs(p[0] - b.delta_hi);
-  const double d_top = std::abs(p[1] - b.omega_hi), d_left = std::abs(p[0] - b.delta_lo);
-  const double m = std::min({d_bottom, d_right, d_top, d_left});
-  if (m == d_bottom) return std::clamp((p[0] - b.delta_lo) / w, 0.0, 1.0);
-  if (m == d_right) return 1.0 + std::clamp((p[1] - b.omega_lo) / h, 0.0, 1.0);
-  if (m == d_top) return 2.0 + std::clamp((b.delta_hi - p[0]) / w, 0.0, 1.0);
-  return 3.0 + std::clamp((b.omega_hi - p[1]) / h, 0.0, 1.0);
-}
-
-Vec2 nearest_edge_point(const Box& b, const Vec2& p) {
-  const double s = perimeter_coordinate(b, p);
-  if (s < 1) return {p[0], b.omega_lo};
-  if (s < 2) return {b.delta_hi, p[1]};
-  if (s < 3) return {p[0], b.omega_hi};
-  return {b.delta_lo, p[1]};
-}
-
-// Appends the box corners met walking counter-clockwise from perimeter coordinate `from`
-// to `to`.
-void walk_perimeter(const Box& b, double from, double to, std::vector<Vec2>& polygon) {
-  const Vec2 corners[4] = {{b.delta_hi, b.omega_lo},
-                           {b.delta_hi, b.omega_hi},
-                           {b.delta_lo, b.omega_hi},
-                           {b.delta_lo, b.omega_lo}};  // at s = 1, 2, 3, 4
-  if (to < from) to += 4.0;
-  for (int c = 1; c <= 8; ++c)
-    if (c > from && c < to) polygon.push_back(corners[(c - 1) % 4]);
-}
+// Two crossings (mod 2π) closer than this with the same fates are one curve traced twice (the
+// branches of δ_u and δ_u − 2π are 2π shifts of each other); rad, above the tracing error.
+constexpr double kSameCrossing = 1e-7;
+// An arc whose ends disagree is bisected by simulation down to this width (rad).
+constexpr double kResolveWidth = 1e-7;
+// Simulations allowed per line before the remaining open arcs are split at their midpoints.
+constexpr int kLineSimulationBudget = 400;
+// Area refinement: a trapezoid cell is halved while its two estimates differ by more than
+// kAreaRelTol of the cell and kAreaAbsTol of the whole (rad²/s), at most kAreaDepth times.
+constexpr double kAreaRelTol = 1e-3, kAreaAbsTol = 1e-7;
+constexpr int kAreaDepth = 24;
 
 using Tangents = std::array<Vec2, 2>;
 
@@ -123,11 +92,12 @@ struct Edge {
   double delta_at(double t) const { return p[0] + t * (c1[0] + t * (c2[0] + t * c3[0])); }
   double domega_at(double t) const { return c1[1] + t * (2.0 * c2[1] + t * 3.0 * c3[1]); }
 
-  // Appends δ of every crossing with ω = omega (half-open rule on each monotone piece).
-  void cross(double omega, std::vector<double>& xs) const {
+  // Appends every crossing with ω = omega (half-open rule on each monotone piece): its δ and
+  // whether ω rises there along the edge.
+  void cross(double omega, std::vector<std::pair<double, bool>>& xs) const {
     if (straight) {
       if ((p[1] > omega) != (q_[1] > omega))
-        xs.push_back(p[0] + (omega - p[1]) * (q_[0] - p[0]) / (q_[1] - p[1]));
+        xs.emplace_back(p[0] + (omega - p[1]) * (q_[0] - p[0]) / (q_[1] - p[1]), q_[1] > p[1]);
       return;
     }
     for (int k = 0; k < pieces; ++k) {
@@ -150,7 +120,7 @@ struct Edge {
         }
         t = next;
       }
-      xs.push_back(delta_at(t));
+      xs.emplace_back(delta_at(t), rising);
     }
   }
 
@@ -158,43 +128,48 @@ struct Edge {
   Vec2 q_;
 };
 
-std::vector<Edge> edges_of(const std::vector<Vec2>& polygon,
-                           const std::vector<Tangents>& tangents) {
-  std::vector<Edge> edges;
-  edges.reserve(polygon.size());
-  for (size_t k = 0, n = polygon.size(); k < n; ++k)
-    edges.emplace_back(polygon[k], polygon[(k + 1) % n], tangents[k]);
-  return edges;
-}
 
-// δ where the polygon's edges cross the line ω = omega (half-open rule), unsorted.
-std::vector<double> crossings(const std::vector<Vec2>& polygon,
-                              const std::vector<Tangents>& tangents, double omega) {
-  std::vector<double> xs;
-  for (size_t k = 0, n = polygon.size(); k < n; ++k) {
-    const Vec2& p = polygon[k];
-    const Vec2& q = polygon[(k + 1) % n];
-    // Cheap rejection: a Hermite segment stays within its control polygon's hull.
-    const double y1 = p[1] + tangents[k][0][1] / 3.0, y2 = q[1] - tangents[k][1][1] / 3.0;
-    if (std::max({p[1], q[1], y1, y2}) < omega || std::min({p[1], q[1], y1, y2}) > omega) continue;
-    Edge(p, q, tangents[k]).cross(omega, xs);
-  }
-  return xs;
+// A saddle's eigenvalues (stable first, 1/s) and unit eigenvectors.
+struct Saddle {
+  std::array<double, 2> values;
+  Vec2 stable, unstable;
+};
+
+// The saddle at the UEP u; throws Error when it is not one (degenerate or non-finite dynamics).
+Saddle saddle_at(const StageModel& stage, const Vec2& u) {
+  const Eigen::Matrix2d j = stage.jacobian(u);
+  if (!j.allFinite())
+    throw Error("sd: the post-fault dynamics are not finite at the UEP (parameters overflow)");
+  Eigen::EigenSolver<Eigen::Matrix2d> eig(j);
+  const Eigen::Vector2d values = eig.eigenvalues().real();
+  const int stable = values[0] < values[1] ? 0 : 1;
+  const double ls = values[stable], lu = values[1 - stable];
+  // Both rates must be resolvable against each other in double precision.
+  if (!(ls < 0 && lu > 0 && std::max(-ls, lu) < 1e10 * std::min(-ls, lu)))
+    throw Error(fmt::format(
+        "sd: the UEP at {:.6g} rad is not a resolvable saddle of the post-fault dynamics "
+        "(eigenvalues {:.3g} and {:.3g} 1/s)",
+        u[0], values[0], values[1]));
+  return {{ls, lu},
+          eig.eigenvectors().col(stable).real().normalized(),
+          eig.eigenvectors().col(1 - stable).real().normalized()};
 }
 
 ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep, int shift,
                             int side, const std::vector<double>& equilibria,
-                            const TrmOptions& options) {
+                            const std::array<Fate, 2>& unstable_fates, const TrmOptions& options) {
   const Vec2 u(uep, 0.0);
-  Eigen::EigenSolver<Eigen::Matrix2d> eig(stage.jacobian(u));
-  const Eigen::Vector2d values = eig.eigenvalues().real();
-  LYAPKIT_ASSERT(values.minCoeff() < 0 && values.maxCoeff() > 0);  // the UEP is a saddle
-  int stable = values[0] < values[1] ? 0 : 1;
-  const Vec2 v = eig.eigenvectors().col(stable).real().normalized();
+  const Saddle saddle = saddle_at(stage, u);
+  const Vec2 v = saddle.stable;
 
   ManifoldBranch branch;
   branch.uep_shift = shift;
   branch.side = side;
+  // The states left of the outward direction side·v leave along the unstable branch there.
+  const Vec2 outward = side * v, left_normal(-outward[1], outward[0]);
+  const bool plus_left = saddle.unstable.dot(left_normal) > 0;
+  branch.left = unstable_fates[plus_left ? 0 : 1].shifted(shift);
+  branch.right = unstable_fates[plus_left ? 1 : 0].shifted(shift);
   auto reversed = [&stage](const Vec2& x) -> Vec2 { return -stage.rhs(x); };
   auto add = [&branch, &reversed](double t, const Vec2& x) {
     branch.points.push_back(x);
@@ -210,8 +185,13 @@ ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep,
     return std::min(
         {x[0] - box.delta_lo, box.delta_hi - x[0], x[1] - box.omega_lo, box.omega_hi - x[1]});
   };
+  bool over_budget = false;
   auto observe = [&](double t, const Vec2& x) {
     add(t, x);
+    if (static_cast<long>(branch.points.size()) > kMaxBranchSteps) {
+      over_budget = true;
+      return false;
+    }
     const double r2 = options.equilibrium_radius * options.equilibrium_radius;
     for (double e : equilibria)
       if (e != uep && (x[0] - e) * (x[0] - e) + x[1] * x[1] < r2) return false;
@@ -219,14 +199,74 @@ ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep,
   };
   const auto end =
       integrate(reversed, start, 0.0, options.t_max, options.ode, {leaves_box}, observe);
+  if (over_budget)
+    throw Error(fmt::format(
+        "sd: a boundary branch needs more than {} integration steps: the post-fault dynamics are "
+        "too stiff to trace (eigenvalues at the UEP {:.3g} and {:.3g} 1/s)",
+        kMaxBranchSteps, saddle.values[0], saddle.values[1]));
   if (end.event == 0) {
     branch.end = ManifoldBranch::End::kBox;
-    add(end.t, nearest_edge_point(box, end.x));
+    add(end.t, end.x);
   } else {
     branch.end =
         end.observer_stop ? ManifoldBranch::End::kEquilibrium : ManifoldBranch::End::kTimeLimit;
   }
   return branch;
+}
+
+// Poincaré iteration in the direction `time_sign` (+1 forward, −1 reversed) from (δ_ref, omega0):
+// the rotating orbit it converges to (kept as one traced period), if any, within kOrbitPeriods
+// turns without ω reaching 0 or running beyond kMaxBoxOmega.
+std::optional<RotatingOrbit> find_orbit(const StageModel& stage, double delta_ref, double omega0,
+                                        int time_sign, const TrmOptions& options) {
+  constexpr int kOrbitPeriods = 400;
+  constexpr double kOrbitTol = 1e-10;  // relative change of ω per turn at convergence
+  const int sign = omega0 > 0 ? 1 : -1;
+  auto f = [&stage, time_sign](const Vec2& x) -> Vec2 { return time_sign * stage.rhs(x); };
+  const double step = 2 * kPi * sign * time_sign;  // δ advance per turn
+  // One turn from x; false if ω reaches 0 or leaves the plausible range first.
+  auto turn = [&](Vec2& x, RotatingOrbit* record) {
+    const double target = x[0] + step;
+    auto reached = [&](double, const Vec2& y) { return (target - y[0]) * sign * time_sign; };
+    auto stalls = [&](double, const Vec2& y) { return y[1] * sign; };
+    auto runs_away = [&](double, const Vec2& y) { return kMaxBoxOmega - std::abs(y[1]); };
+    double t0 = 0;
+    StepObserver observe;
+    if (record) {
+      record->points = {x};
+      record->times = {0.0};
+      record->velocities = {f(x)};
+      observe = [&](double t, const Vec2& y) {
+        record->points.push_back(y);
+        record->times.push_back(t);
+        record->velocities.push_back(f(y));
+        return static_cast<long>(record->points.size()) < kMaxBranchSteps;
+      };
+    }
+    const auto end = integrate(f, x, t0, options.t_max, record ? options.ode : OdeOptions{},
+                               {reached, stalls, runs_away}, observe);
+    if (end.event != 0) return false;
+    x = end.x;
+    if (record) {
+      record->points.push_back(x);
+      record->times.push_back(end.t);
+      record->velocities.push_back(f(x));
+    }
+    return true;
+  };
+  Vec2 x(delta_ref, omega0);
+  for (int k = 0; k < kOrbitPeriods; ++k) {
+    const double before = x[1];
+    if (!turn(x, nullptr)) return std::nullopt;
+    if (std::abs(x[1] - before) <= kOrbitTol * std::abs(x[1])) {
+      RotatingOrbit orbit;
+      orbit.sign = sign;
+      x[0] = delta_ref;
+      if (!turn(x, &orbit)) return std::nullopt;
+      return orbit;
+    }
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -243,138 +283,281 @@ const char* branch_end_name(ManifoldBranch::End end) {
   return "?";
 }
 
-StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, double sep_delta,
-                                 double uep_delta, std::vector<ManifoldBranch> branches)
+void TrmOptions::validate() const {
+  auto check = [](const char* field, double value, double lo, double hi, const char* unit,
+                  bool open_lo) {
+    const bool ok = std::isfinite(value) && (open_lo ? value > lo : value >= lo) && value <= hi;
+    if (!ok)
+      throw Error(fmt::format("sd: {} must be a finite number in {}{:g}, {:g}] {}, got {:g}", field,
+                              open_lo ? "(" : "[", lo, hi, unit, value));
+  };
+  check("delta_left", delta_left, 0, kMaxBoxDelta, "rad", true);
+  check("delta_right", delta_right, 0, kMaxBoxDelta, "rad", true);
+  check("omega_lo", omega_lo, -kMaxBoxOmega, kMaxBoxOmega, "rad/s", false);
+  check("omega_hi", omega_hi, -kMaxBoxOmega, kMaxBoxOmega, "rad/s", false);
+  if (!(omega_lo < 0 && 0 < omega_hi))
+    throw Error(fmt::format(
+        "sd: the box must contain the SEP: omega_lo < 0 < omega_hi rad/s, got {:g} and {:g}",
+        omega_lo, omega_hi));
+  check("trace_margin_delta", trace_margin_delta, 0, kMaxBoxDelta, "rad", false);
+  check("trace_margin_omega", trace_margin_omega, 0, kMaxBoxOmega, "rad/s", false);
+  check("epsilon", epsilon, 0, 1e-3, "rad", true);
+  check("t_max", t_max, 0, 1e3, "s", true);
+  check("equilibrium_radius", equilibrium_radius, 0, 1, "rad", true);
+}
+
+StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, const StageModel& stage,
+                                 double sep_delta, double uep_delta,
+                                 std::vector<ManifoldBranch> branches,
+                                 std::vector<RotatingOrbit> orbits,
+                                 const ClassifyOptions& classify_options)
     : box_(box),
       trace_box_(trace_box),
+      stage_(stage),
       sep_(sep_delta),
       uep_(uep_delta),
-      branches_(std::move(branches)) {
-  // Pair the two branches of each UEP into one curve E_minus → UEP → E_plus, then close it
-  // counter-clockwise along the box from E_plus back to E_minus.
-  for (const auto& plus : branches_) {
-    if (plus.side != 1) continue;
-    const auto minus = std::find_if(branches_.begin(), branches_.end(), [&](const auto& b) {
-      return b.side == -1 && b.uep_shift == plus.uep_shift;
-    });
-    LYAPKIT_ASSERT(minus != branches_.end());
-    // The end tangents of branch segment i (points i → i + 1), zero when it is straight.
-    auto segment = [](const ManifoldBranch& b, size_t i) -> Tangents {
-      const Tangents straight{Vec2::Zero(), Vec2::Zero()};
-      if (b.times.size() != b.points.size() || b.velocities.size() != b.points.size())
-        return straight;
-      const double t0 = b.times[i], t1 = b.times[i + 1];
-      if (!std::isfinite(t0) || !std::isfinite(t1)) return straight;
-      const double h = t1 - t0;
-      return {Vec2(h * b.velocities[i]), Vec2(h * b.velocities[i + 1])};
-    };
-    const Tangents straight{Vec2::Zero(), Vec2::Zero()};
-    Separator s;
-    const size_t size = minus->points.size() + plus.points.size() + 8;
-    s.polygon.reserve(size);
-    s.tangents.reserve(size);
-    // tangents[k] belongs to the edge leaving polygon[k]; the last one closes the polygon.
-    auto append = [&s](const Vec2& x, const Tangents& into) {
-      if (!s.polygon.empty()) s.tangents.back() = into;
-      s.polygon.push_back(x);
-      s.tangents.push_back({Vec2::Zero(), Vec2::Zero()});
-    };
-    const Vec2 e_minus = nearest_edge_point(trace_box_, minus->points.back());
-    const Vec2 e_plus = nearest_edge_point(trace_box_, plus.points.back());
-    if (minus->end != ManifoldBranch::End::kBox) append(e_minus, straight);
-    for (size_t j = minus->points.size(); j-- > 0;) {
-      Tangents into = straight;  // minus segment j → j + 1, walked backwards
-      if (j + 1 < minus->points.size()) {
-        const Tangents m = segment(*minus, j);
-        into = {Vec2(-m[1]), Vec2(-m[0])};
+      branches_(std::move(branches)),
+      orbits_(std::move(orbits)),
+      classify_(classify_options) {
+  // Edge k (points k → k + 1) is Hermite where both times are finite, else straight.
+  auto tangents_of = [](const std::vector<Vec2>& points, const std::vector<double>& times,
+                        const std::vector<Vec2>& velocities) {
+    std::vector<Tangents> out;
+    const bool hermite = times.size() == points.size() && velocities.size() == points.size();
+    for (size_t i = 0; i + 1 < points.size(); ++i) {
+      Tangents m{Vec2::Zero(), Vec2::Zero()};
+      if (hermite && std::isfinite(times[i]) && std::isfinite(times[i + 1])) {
+        const double h = times[i + 1] - times[i];
+        m = {Vec2(h * velocities[i]), Vec2(h * velocities[i + 1])};
       }
-      append(minus->points[j], into);
+      out.push_back(m);
     }
-    for (size_t i = 1; i < plus.points.size(); ++i) append(plus.points[i], segment(plus, i - 1));
-    if (plus.end != ManifoldBranch::End::kBox) append(e_plus, straight);
-    walk_perimeter(trace_box_, perimeter_coordinate(trace_box_, e_plus),
-                   perimeter_coordinate(trace_box_, e_minus), s.polygon);
-    s.tangents.resize(s.polygon.size(), straight);
-    const auto xs = crossings(s.polygon, s.tangents, 0.0);
-    s.sep_inside = std::count_if(xs.begin(), xs.end(), [&](double x) { return x > sep_; }) % 2 == 1;
-    separators_.push_back(std::move(s));
+    return out;
+  };
+  for (const ManifoldBranch& b : branches_)
+    curves_.push_back({b.points, tangents_of(b.points, b.times, b.velocities), b.left, b.right});
+  for (const RotatingOrbit& o : orbits_) {
+    Curve c{o.points, tangents_of(o.points, o.times, o.velocities), {}, {}, o.sign};
+    c.delta_direction = o.points.back()[0] > o.points.front()[0] ? 1.0 : -1.0;
+    curves_.push_back(std::move(c));
   }
+}
+
+Outcome StabilityDomain::simulate(const Vec2& x) const {
+  return classify(stage_, sep_, x, classify_);
+}
+
+std::vector<StabilityDomain::Crossing> StabilityDomain::crossings(double omega) const {
+  std::vector<Crossing> out;
+  std::vector<std::pair<double, bool>> xs;
+  for (const Curve& c : curves_) {
+    xs.clear();
+    for (size_t k = 0; k + 1 < c.points.size(); ++k) {
+      const Vec2& p = c.points[k];
+      const Vec2& q = c.points[k + 1];
+      // Cheap rejection: a Hermite segment stays within its control polygon's hull.
+      const double y1 = p[1] + c.tangents[k][0][1] / 3.0, y2 = q[1] - c.tangents[k][1][1] / 3.0;
+      if (std::max({p[1], q[1], y1, y2}) < omega || std::min({p[1], q[1], y1, y2}) > omega)
+        continue;
+      Edge(p, q, c.tangents[k]).cross(omega, xs);
+    }
+    for (const auto& [delta, rising] : xs) {
+      if (c.orbit_sign != 0) {
+        // W rises through omega where ω and δ advance together along the curve; the states
+        // right of the crossing are beyond the orbit where sign·W' < 0.
+        const double slope = rising ? c.delta_direction : -c.delta_direction;
+        const Fate los{true, 0};
+        if (c.orbit_sign * slope < 0)
+          out.push_back({delta, std::nullopt, los});
+        else
+          out.push_back({delta, los, std::nullopt});
+        continue;
+      }
+      // Rising along the outward curve, the states right of the crossing are on its right.
+      out.push_back(rising ? Crossing{delta, c.left, c.right} : Crossing{delta, c.right, c.left});
+    }
+  }
+  return out;
+}
+
+DomainLine StabilityDomain::line(double omega, bool verify) const {
+  DomainLine line;
+  const double period = 2 * kPi, x0 = sep_ - kPi;
+  using MaybeFate = std::optional<Fate>;
+  auto shift = [](const MaybeFate& f, int k) { return f ? MaybeFate(f->shifted(k)) : f; };
+  // Fates are 2π-equivariant: the state δ − 2πm ends on SEP k − m when δ ends on SEP k.
+  std::vector<Crossing> xs = crossings(omega);
+  for (Crossing& c : xs) {
+    const int m = static_cast<int>(std::floor((c.delta - x0) / period));
+    c.delta -= period * m;
+    c.below = shift(c.below, -m);
+    c.above = shift(c.above, -m);
+  }
+  std::sort(xs.begin(), xs.end(),
+            [](const Crossing& a, const Crossing& b) { return a.delta < b.delta; });
+  std::vector<Crossing> unique;
+  for (const Crossing& c : xs)
+    if (unique.empty() || c.delta - unique.back().delta >= kSameCrossing ||
+        c.below != unique.back().below || c.above != unique.back().above)
+      unique.push_back(c);
+  if (unique.size() > 1 && unique.front().delta + period - unique.back().delta < kSameCrossing &&
+      shift(unique.front().below, 1) == unique.back().below &&
+      shift(unique.front().above, 1) == unique.back().above)
+    unique.pop_back();
+
+  auto fate_at = [&](double delta) {
+    ++line.simulations;
+    const Outcome o = simulate({delta, omega});
+    return Fate{!o.settled, o.sep_index};
+  };
+  std::vector<Arc> arcs;
+  // Appends [a, b) given the fates just inside its ends, bisecting by simulation if they differ.
+  std::function<void(double, Fate, double, Fate)> resolve = [&](double a, Fate fa, double b,
+                                                                Fate fb) {
+    if (fa == fb) {
+      arcs.push_back({a, b, fa});
+      return;
+    }
+    const double m = 0.5 * (a + b);
+    if (b - a <= kResolveWidth || line.simulations >= kLineSimulationBudget) {
+      arcs.push_back({a, m, fa});
+      arcs.push_back({m, b, fb});
+      return;
+    }
+    const Fate fm = fate_at(m);
+    resolve(a, fa, m, fm);
+    resolve(m, fm, b, fb);
+  };
+  // An arc with a known fate at one end only has it throughout; with none, it is simulated.
+  auto arc = [&](double a, const MaybeFate& fa, double b, const MaybeFate& fb) {
+    if (!fa && !fb) {
+      const Fate f = fate_at(0.5 * (a + b));
+      return resolve(a, f, b, f);
+    }
+    resolve(a, fa ? *fa : *fb, b, fb ? *fb : *fa);
+  };
+  if (unique.empty()) {
+    const Fate f = fate_at(x0);
+    resolve(x0, f, x0 + period, f.shifted(1));
+  } else {
+    for (size_t i = 0; i < unique.size(); ++i) {
+      const bool last = i + 1 == unique.size();
+      const double b = last ? unique.front().delta + period : unique[i + 1].delta;
+      arc(unique[i].delta, unique[i].above, b,
+          last ? shift(unique.front().below, 1) : unique[i + 1].below);
+    }
+  }
+  auto merge = [](std::vector<Arc>& v) {
+    std::vector<Arc> out;
+    for (const Arc& a : v)
+      if (!out.empty() && out.back().fate == a.fate && out.back().hi == a.lo)
+        out.back().hi = a.hi;
+      else if (a.hi > a.lo)
+        out.push_back(a);
+    v = std::move(out);
+  };
+  merge(arcs);
+  // The widest LOS arc must lose synchronism when simulated: where its midpoint settles, a pair
+  // of crossings was missed, and the arc is resolved around that midpoint.
+  while (verify) {
+    int widest = -1;
+    for (size_t k = 0; k < arcs.size(); ++k)
+      if (arcs[k].fate.los &&
+          (widest < 0 || arcs[k].hi - arcs[k].lo > arcs[widest].hi - arcs[widest].lo))
+        widest = static_cast<int>(k);
+    if (widest < 0) break;
+    const Arc los = arcs[static_cast<size_t>(widest)];
+    const double m = 0.5 * (los.lo + los.hi);
+    ++line.simulations;
+    const Outcome o = simulate({m, omega});
+    if (!o.settled) {
+      line.widest_los = widest;
+      line.widest_los_outcome = o;
+      break;
+    }
+    const Fate fm{false, o.sep_index};
+    std::vector<Arc> tail(arcs.begin() + widest + 1, arcs.end());
+    arcs.resize(static_cast<size_t>(widest));
+    if (line.simulations >= kLineSimulationBudget) {
+      arcs.push_back({los.lo, los.hi, fm});  // budget spent: the simulated fate stands
+    } else {
+      resolve(los.lo, los.fate, m, fm);
+      resolve(m, fm, los.hi, los.fate);
+    }
+    arcs.insert(arcs.end(), tail.begin(), tail.end());
+    merge(arcs);
+  }
+  line.arcs = std::move(arcs);
+  return line;
+}
+
+Intervals StabilityDomain::slice(double omega) const {
+  if (!(omega >= box_.omega_lo && omega <= box_.omega_hi)) return {};
+  Intervals out;
+  // Basin k is A + 2πk: an arc ending on SEP k, moved by −2πk, is part of A.
+  for (const Arc& a : line(omega, false).arcs) {
+    if (a.fate.los) continue;
+    const double lo = std::max(a.lo - 2 * kPi * a.fate.sep, box_.delta_lo);
+    const double hi = std::min(a.hi - 2 * kPi * a.fate.sep, box_.delta_hi);
+    if (lo < hi) out.emplace_back(lo, hi);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 bool StabilityDomain::contains(const Vec2& x) const {
   if (!box_.contains(x)) return false;
-  for (const auto& s : separators_) {
-    const auto xs = crossings(s.polygon, s.tangents, x[1]);
-    const bool inside =
-        std::count_if(xs.begin(), xs.end(), [&](double c) { return c > x[0]; }) % 2 == 1;
-    if (inside != s.sep_inside) return false;
-  }
-  return true;
-}
-
-Intervals StabilityDomain::sep_side(const Separator& separator, std::vector<double> xs) const {
-  std::sort(xs.begin(), xs.end());
-  Intervals inside;
-  for (size_t k = 0; k + 1 < xs.size(); k += 2) inside.emplace_back(xs[k], xs[k + 1]);
-  if (separator.sep_inside) return inside;
-  Intervals outside;  // complement within the trace box
-  double from = trace_box_.delta_lo;
-  for (const auto& [a, b] : inside) {
-    if (a > from) outside.emplace_back(from, a);
-    from = b;
-  }
-  if (trace_box_.delta_hi > from) outside.emplace_back(from, trace_box_.delta_hi);
-  return outside;
-}
-
-Intervals StabilityDomain::slice(double omega) const {
-  if (omega < box_.omega_lo || omega > box_.omega_hi) return {};
-  Intervals result = {{trace_box_.delta_lo, trace_box_.delta_hi}};
-  for (const auto& s : separators_)
-    result = intersect(result, sep_side(s, crossings(s.polygon, s.tangents, omega)));
-  return result;
+  for (const auto& [lo, hi] : slice(x[1]))
+    if (x[0] >= lo && x[0] < hi) return true;
+  return false;
 }
 
 double StabilityDomain::area(int rows) const {
-  LYAPKIT_ASSERT(rows > 0);
-  const double h = (box_.omega_hi - box_.omega_lo) / rows;
-  auto row_omega = [&](long i) { return box_.omega_lo + (static_cast<double>(i) + 0.5) * h; };
-  // Crossings of every row with each separator, one pass over its edges.
-  std::vector<std::vector<std::vector<double>>> row_xs(separators_.size(),
-                                                       std::vector<std::vector<double>>(rows));
-  for (size_t k = 0; k < separators_.size(); ++k) {
-    for (const Edge& edge : edges_of(separators_[k].polygon, separators_[k].tangents)) {
-      long first = std::max(0L, static_cast<long>(std::floor((edge.lo - box_.omega_lo) / h - 0.5)));
-      for (long i = first; i < rows && row_omega(i) < edge.hi; ++i)
-        edge.cross(row_omega(i), row_xs[k][static_cast<size_t>(i)]);
-    }
-  }
-  double area = 0.0;
-  for (int i = 0; i < rows; ++i) {
-    Intervals row = {{box_.delta_lo, box_.delta_hi}};
-    for (size_t k = 0; k < separators_.size(); ++k)
-      row = intersect(row, sep_side(separators_[k], row_xs[k][static_cast<size_t>(i)]));
-    for (const auto& [a, b] : row) area += (b - a) * h;
-  }
+  LYAPKIT_ASSERT(rows > 1);
+  auto length = [&](double omega) {
+    double sum = 0;
+    for (const auto& [lo, hi] : slice(omega)) sum += hi - lo;
+    return sum;
+  };
+  // Nodes on both sides of ω = 0, so the line through the SEP (always in A) is one of them.
+  const double span = box_.omega_hi - box_.omega_lo;
+  const int below = std::clamp(static_cast<int>(std::lround(rows * -box_.omega_lo / span)), 1, rows - 1);
+  std::vector<double> nodes;
+  for (int i = 0; i < below; ++i) nodes.push_back(box_.omega_lo * (1.0 - static_cast<double>(i) / below));
+  for (int i = 0; i <= rows - below; ++i)
+    nodes.push_back(box_.omega_hi * static_cast<double>(i) / (rows - below));
+  std::vector<double> lengths(nodes.size());
+  for (size_t i = 0; i < nodes.size(); ++i) lengths[i] = length(nodes[i]);
+  double coarse = 0;
+  for (size_t i = 0; i + 1 < nodes.size(); ++i)
+    coarse += 0.5 * (nodes[i + 1] - nodes[i]) * (lengths[i] + lengths[i + 1]);
+  const double abs_tol = kAreaAbsTol * coarse;
+  std::function<double(double, double, double, double, int)> cell =
+      [&](double a, double la, double b, double lb, int depth) {
+        const double m = 0.5 * (a + b), lm = length(m);
+        const double t1 = 0.5 * (b - a) * (la + lb), t2 = 0.25 * (b - a) * (la + 2 * lm + lb);
+        if (depth >= kAreaDepth || std::abs(t2 - t1) <= std::max(kAreaRelTol * t2, abs_tol))
+          return t2;
+        return cell(a, la, m, lm, depth + 1) + cell(m, lm, b, lb, depth + 1);
+      };
+  double area = 0;
+  for (size_t i = 0; i + 1 < nodes.size(); ++i)
+    area += cell(nodes[i], lengths[i], nodes[i + 1], lengths[i + 1], 0);
   return area;
 }
 
 StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
+  options.validate();
   const double sep = model.sep_delta(), uep = model.uep_delta();
+  const StageModel& stage = model.stage(Stage::kPostFault);
+  const double gap = std::abs(uep - sep);
+  if (!(gap >= kMinEquilibriumGap))
+    throw Error(fmt::format(
+        "sd: the SEP and UEP are only {:.3g} rad apart (1 - P_m/P_e = {:.3g}): too close to the "
+        "saddle-node to resolve the domain (needs >= {:g} rad)",
+        gap, 1.0 - stage.Pm / stage.Pe, kMinEquilibriumGap));
   const Box box{sep - options.delta_left, sep + options.delta_right, options.omega_lo,
                 options.omega_hi};
-  if (!(box.delta_lo < sep && sep < box.delta_hi && box.omega_lo < 0 && 0 < box.omega_hi))
-    throw Error(
-        "sd: the box must contain the SEP (delta_left, delta_right > 0, omega_lo < 0 < omega_hi)");
-  if (!(options.trace_margin_delta >= 0 && options.trace_margin_omega >= 0))
-    throw Error("sd: trace margins must be >= 0");
-  if (!(options.delta_left <= kMaxBoxDelta && options.delta_right <= kMaxBoxDelta &&
-        std::abs(options.omega_lo) <= kMaxBoxOmega && std::abs(options.omega_hi) <= kMaxBoxOmega &&
-        options.trace_margin_delta <= kMaxBoxDelta && options.trace_margin_omega <= kMaxBoxOmega))
-    throw Error(
-        fmt::format("sd: the box must be finite: --delta-left, --delta-right, --trace-margin "
-                    "<= {} rad; |--omega-lo|, |--omega-hi| <= {} rad/s",
-                    kMaxBoxDelta, kMaxBoxOmega));
   const Box trace{
       box.delta_lo - options.trace_margin_delta, box.delta_hi + options.trace_margin_delta,
       box.omega_lo - options.trace_margin_omega, box.omega_hi + options.trace_margin_omega};
@@ -385,14 +568,36 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
   for (int k = k_lo; k <= k_hi; ++k)
     for (double e : {uep + 2 * kPi * k, sep + 2 * kPi * k})
       if (e > trace.delta_lo && e < trace.delta_hi) equilibria.push_back(e);
-  const StageModel& stage = model.stage(Stage::kPostFault);
+  TrmOptions trace_options = options;
+  trace_options.equilibrium_radius = std::min(options.equilibrium_radius, 0.1 * gap);
+  // Classification near the SEP must stay well inside its basin, whose size is about the gap.
+  ClassifyOptions classify_options;
+  classify_options.capture_radius = std::min(classify_options.capture_radius, 0.1 * gap);
+  // The fates of the UEP's two unstable branches give the fates on both sides of its stable
+  // manifold (and, shifted, of every UEP's).
+  const Saddle saddle = saddle_at(stage, {uep, 0.0});
+  const double offset = std::min(1e-5, 1e-2 * gap);
+  std::array<Fate, 2> unstable;
+  for (int k = 0; k < 2; ++k) {
+    const Outcome o = classify(stage, sep, Vec2(uep, 0.0) + (k == 0 ? 1 : -1) * offset * saddle.unstable,
+                               classify_options);
+    unstable[k] = Fate{!o.settled, o.sep_index};
+  }
   // ∂A is the union of the stable manifolds of the UEPs on it: the neighbours δ_u, δ_u − 2π.
   std::vector<ManifoldBranch> branches;
   for (int k : {-1, 0})
     for (int side : {1, -1})
-      branches.push_back(
-          trace_branch(stage, trace, uep + 2 * kPi * k, k, side, equilibria, options));
-  return StabilityDomain(box, trace, sep, uep, std::move(branches));
+      branches.push_back(trace_branch(stage, trace, uep + 2 * kPi * k, k, side, equilibria,
+                                      unstable, trace_options));
+  // LOS lies beyond any rotating orbit: look for one from the trace box's top and bottom, in
+  // both time directions (a repelling orbit attracts in reversed time).
+  std::vector<RotatingOrbit> orbits;
+  for (double omega0 : {trace.omega_hi, trace.omega_lo})
+    for (int time_sign : {-1, 1})
+      if (auto orbit = find_orbit(stage, sep, omega0, time_sign, options))
+        orbits.push_back(std::move(*orbit));
+  return StabilityDomain(box, trace, stage, sep, uep, std::move(branches), std::move(orbits),
+                         classify_options);
 }
 
 }  // namespace lyapkit

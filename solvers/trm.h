@@ -1,15 +1,19 @@
 // Exact stability domain of the SEP by trajectory reversing (TRM, paper §III.A, SPEC §2):
 // the boundary is the union of the stable manifolds of the UEPs on it, traced by integrating
-// the reversed system (4) from each UEP along its stable eigenvector.
+// the reversed system (4) from each UEP along its stable eigenvector. Which basin lies on each
+// side of a traced branch is known from the fates of the UEP's unstable branches, so every
+// line ω = c is cut into arcs of known fate without closing the curves along a box.
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "lib/model.h"
 #include "lib/units.h"
+#include "solvers/classify.h"
 #include "solvers/integrator.h"
 
 namespace lyapkit {
@@ -24,6 +28,11 @@ struct Box {
 
 // Largest box extents accepted (rad, rad/s): far beyond any PLL state of interest.
 inline constexpr double kMaxBoxDelta = 100.0, kMaxBoxOmega = 1000.0;
+// Work bound of one traced branch (accepted steps); a stiffer system is refused.
+inline constexpr long kMaxBranchSteps = 200000;
+// Closest SEP–UEP distance (rad) at which the domain is still resolved: nearer a saddle-node
+// the domain is smaller than the tracing and classification tolerances can follow.
+inline constexpr double kMinEquilibriumGap = 1e-3;
 
 struct TrmOptions {
   // Box relative to the SEP: δ ∈ [δ_s − delta_left, δ_s + delta_right], ω ∈ [omega_lo, omega_hi].
@@ -31,8 +40,10 @@ struct TrmOptions {
   double delta_right = 5.0 * kPi;            // rad
   double omega_lo = -40.0, omega_hi = 40.0;  // rad/s
   // The manifolds are traced in the box widened by these margins, so that a branch that dips
-  // out of the box (they oscillate as they descend) and comes back is still followed.
-  double trace_margin_delta = 2.0 * kPi;  // rad
+  // out of the box (they oscillate as they descend) and comes back is still followed. The
+  // results do not depend on them: a crossing missed by the tracing shows as an arc whose two
+  // ends disagree, and such arcs are classified by simulation.
+  double trace_margin_delta = 4.0 * kPi;  // rad
   double trace_margin_omega = 30.0;       // rad/s
   double epsilon = 1e-7;                  // start offset from the UEP along the stable eigenvector
   double t_max = 100.0;                   // s of reversed time per branch
@@ -40,6 +51,18 @@ struct TrmOptions {
   // Each traced step is interpolated by the cubic Hermite polynomial through its end points and
   // their velocities; max_step bounds that interpolant's error.
   OdeOptions ode{1e-10, 1e-12, 4e-3, 1e-4, 1e-12};
+
+  // Throws Error naming the field (with units) when an option is out of range.
+  void validate() const;
+};
+
+// Where a state ends (SPEC §2): settles on SEP k (δ_s + 2πk), or loss of synchronism.
+struct Fate {
+  bool los = false;
+  int sep = 0;  // k, when not LOS
+  Fate shifted(int k) const { return los ? *this : Fate{false, sep + k}; }
+  bool operator==(const Fate& o) const { return los == o.los && (los || sep == o.sep); }
+  bool operator!=(const Fate& o) const { return !(*this == o); }
 };
 
 // One branch of a UEP's stable manifold, ordered from the UEP outward (reversed time).
@@ -54,15 +77,48 @@ struct ManifoldBranch {
   std::vector<double> times;
   std::vector<Vec2> velocities;
   enum class End { kBox, kEquilibrium, kTimeLimit } end = End::kBox;
+  // Fates of the states just left and right of the branch, looking outward from the UEP: those
+  // of the UEP's unstable branches on either side.
+  Fate left, right;
 };
 const char* branch_end_name(ManifoldBranch::End end);
 
-// The domain A of the SEP (δ_s, 0) inside a box.
+// A rotating periodic orbit ω = W(δ), W(δ + 2π) = W(δ) ≠ 0: the states beyond it (ω > W > 0,
+// or ω < W < 0) rotate for ever (LOS); those on the SEPs' side may settle. One period of the
+// trajectory, Hermite-interpolated like a branch (points, reversed-or-forward times, velocities
+// d/dt along the traced direction).
+struct RotatingOrbit {
+  int sign = 1;  // sign of ω on the orbit
+  std::vector<Vec2> points;
+  std::vector<double> times;
+  std::vector<Vec2> velocities;
+};
+
+// A δ-interval [lo, hi) of one line ω = c (rad) whose states share one fate.
+struct Arc {
+  double lo, hi;
+  Fate fate;
+};
+
+// One line ω = c cut into arcs over one 2π period, with what it cost.
+struct DomainLine {
+  std::vector<Arc> arcs;  // sorted, contiguous, spanning exactly 2π
+  int simulations = 0;    // trajectories simulated to settle arcs the curves left open
+  // The widest LOS arc (index into arcs, −1 if none) and the simulated outcome of its
+  // midpoint, which loses synchronism.
+  int widest_los = -1;
+  Outcome widest_los_outcome;
+};
+
+// The domain A of the SEP (δ_s, 0), reported inside a box.
 class StabilityDomain {
  public:
-  // box: where results are reported; trace_box ⊇ box: where the branches were traced.
-  StabilityDomain(const Box& box, const Box& trace_box, double sep_delta, double uep_delta,
-                  std::vector<ManifoldBranch> branches);
+  // box: where results are reported; trace_box ⊇ box: where the branches were traced; stage:
+  // the dynamics whose SEP δ_s and UEP δ_u are given, for the simulations that check arcs.
+  StabilityDomain(const Box& box, const Box& trace_box, const StageModel& stage, double sep_delta,
+                  double uep_delta, std::vector<ManifoldBranch> branches,
+                  std::vector<RotatingOrbit> orbits = {},
+                  const ClassifyOptions& classify_options = {});
 
   const Box& box() const { return box_; }
   const Box& trace_box() const { return trace_box_; }
@@ -71,35 +127,54 @@ class StabilityDomain {
   // The four branches of the neighbouring UEPs δ_u and δ_u − 2π (SPEC §2), each traced
   // until it leaves the trace box.
   const std::vector<ManifoldBranch>& boundary() const { return branches_; }
+  // Rotating periodic orbits found above and below the SEPs: LOS lies beyond each.
+  const std::vector<RotatingOrbit>& orbits() const { return orbits_; }
 
-  // Whether x (absolute δ, ω) lies in A: on the SEP's side of both traced manifolds.
+  // The line ω = omega over one period: arcs between the curves' crossings, each with the fate
+  // its bounding curves give; an arc whose two ends disagree (a crossing the tracing missed),
+  // a line without crossings, and the widest LOS arc are settled by simulation.
+  // verify = false skips the simulation of the widest LOS arc (area and membership).
+  DomainLine line(double omega, bool verify = true) const;
+  // Whether x (absolute δ, ω) lies in A (and in the box).
   bool contains(const Vec2& x) const;
-  // A ∩ {ω = omega} as sorted disjoint δ-intervals (rad), over the trace box's δ range (A's
-  // slice can be wider than the box); empty for ω outside the box.
+  // A ∩ {ω = omega} inside the box's δ range, as sorted disjoint δ-intervals (rad); empty for
+  // ω outside the box.
   std::vector<std::pair<double, double>> slice(double omega) const;
-  // Area of A inside the box (rad²/s), by `rows` horizontal scan lines.
-  double area(int rows = 4000) const;
+  // Area of A inside the box (rad²/s): trapezoid rule on `rows` lines (one through the SEP),
+  // each cell refined where it does not resolve A (a small domain between two lines, a tip).
+  double area(int rows = 2000) const;
+  // Simulated fate of x under the stage's dynamics (SPEC §2).
+  Outcome simulate(const Vec2& x) const;
 
  private:
-  // A traced UEP manifold closed along the box edge into a simple polygon.
-  // Edge k runs from polygon[k] to polygon[k + 1] (cyclically): the cubic Hermite segment
-  // with end tangents tangents[k] (d/ds over s ∈ [0, 1]), straight when both are zero.
-  struct Separator {
-    std::vector<Vec2> polygon;
+  // One traced branch as Hermite/straight edges, with its side fates.
+  // A rotating orbit's curve carries orbit_sign ≠ 0 and no side fates: LOS beyond it, the
+  // other side's fate comes from the next crossing.
+  struct Curve {
+    std::vector<Vec2> points;
     std::vector<std::array<Vec2, 2>> tangents;
-    bool sep_inside;
+    Fate left, right;
+    int orbit_sign = 0;
+    double delta_direction = 0;  // sign of dδ along an orbit's curve
   };
-  // The SEP's side of one separator on a line, from its crossings there.
-  std::vector<std::pair<double, double>> sep_side(const Separator& separator,
-                                                  std::vector<double> crossings) const;
+  struct Crossing {
+    double delta;
+    std::optional<Fate> below, above;  // fates just left (δ−) and right (δ+), when known
+  };
+  std::vector<Crossing> crossings(double omega) const;
 
   Box box_, trace_box_;
+  StageModel stage_;
   double sep_, uep_;
   std::vector<ManifoldBranch> branches_;
-  std::vector<Separator> separators_;
+  std::vector<RotatingOrbit> orbits_;
+  std::vector<Curve> curves_;
+  ClassifyOptions classify_;
 };
 
-// Traces the domain of the pre-/post-fault system's SEP.
+// Traces the domain of the pre-/post-fault system's SEP. Throws Error for invalid options, when
+// the SEP and UEP are closer than kMinEquilibriumGap (too near a saddle-node to resolve), or when
+// a branch needs more than kMaxBranchSteps (too stiff).
 StabilityDomain trm(const GflModel& model, const TrmOptions& options = {});
 
 }  // namespace lyapkit

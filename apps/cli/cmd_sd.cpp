@@ -1,9 +1,8 @@
 // `lyapkit sd`: exact stability domain by trajectory reversing, ω_cr and area (SPEC §2).
 #include <fmt/format.h>
 
-#include <fstream>
-
 #include "apps/cli/common.h"
+#include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "lib/units.h"
 #include "solvers/omega_cr.h"
@@ -21,31 +20,30 @@ struct SdCommand {
 };
 
 void write_csv(const StabilityDomain& domain, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw Error(fmt::format("sd: --csv {}: cannot open for writing", path));
-  out << "curve,uep_delta_rad,side,delta_rad,omega_rad_s\n";
+  std::string out = "curve,uep_delta_rad,side,delta_rad,omega_rad_s\n";
   int curve = 0;
   for (const ManifoldBranch& b : domain.boundary()) {
     const double uep = domain.uep_delta() + 2 * kPi * b.uep_shift;
     for (const Vec2& x : b.points)
-      out << fmt::format("{},{:.10g},{:+d},{:.10g},{:.10g}\n", curve, uep, b.side, x[0], x[1]);
+      out += fmt::format("{},{:.10g},{:+d},{:.10g},{:.10g}\n", curve, uep, b.side, x[0], x[1]);
     ++curve;
   }
-  if (!out) throw Error(fmt::format("sd: --csv {}: write failed", path));
+  write_file_atomically(path, out, "--csv");
+}
+
+std::string fate_text(const Fate& f) {
+  return f.los ? "loss of synchronism" : fmt::format("SEP {:+d}", f.sep);
 }
 
 void run(const SdCommand& cmd) {
   const GflModel model(load_params(cmd.common));
-  if (!(cmd.omega.step >= 1e-3)) throw Error("sd: --step must be >= 0.001 rad/s");
-  if (!(cmd.trm.delta_left > 0 && cmd.trm.delta_right > 0))
-    throw Error("sd: --delta-left and --delta-right must be > 0 rad");
-  if (!(cmd.omega.los_tolerance > 0 && cmd.omega.los_tolerance < 1))
-    throw Error("sd: --los-tolerance must be in (0, 1)");
+  cmd.trm.validate();
+  cmd.omega.validate(cmd.trm.omega_lo, cmd.trm.omega_hi);
   Stopwatch clock;
   const StabilityDomain domain = trm(model, cmd.trm);
   const double trm_seconds = clock.seconds();
   const double area = domain.area();
-  OmegaCrOptions omega = cmd.omega;
+  const OmegaCrOptions& omega = cmd.omega;
   const OmegaCrResult cr = omega_cr(domain, omega);
   const double seconds = clock.seconds();
   if (!cmd.csv.empty()) write_csv(domain, cmd.csv);
@@ -60,12 +58,20 @@ void run(const SdCommand& cmd) {
       curves.push_back({{"uep", {domain.uep_delta() + 2 * kPi * b.uep_shift, 0.0}},
                         {"side", b.side},
                         {"end", branch_end_name(b.end)},
-                        {"points", b.points.size()}});
+                        {"points", b.points.size()},
+                        {"left", fate_text(b.left)},
+                        {"right", fate_text(b.right)}});
     }
     nlohmann::json los = nlohmann::json::array(), witnesses = nlohmann::json::array();
     for (const LineLos& l : cr.lines) {
-      los.push_back({l.omega, optional_json(l.fraction)});
-      if (l.fraction && *l.fraction > 0) witnesses.push_back({l.gap_center, l.omega, l.widest_gap});
+      los.push_back({l.omega, l.fraction});
+      if (l.witness)
+        witnesses.push_back({{"delta", l.gap_center},
+                             {"omega", l.omega},
+                             {"width", l.widest_gap},
+                             {"settled", l.witness->settled},
+                             {"slips", l.witness->slips},
+                             {"fate", l.witness->reason}});
     }
     print_json(
         {{"sep", {domain.sep_delta(), 0.0}},
@@ -82,7 +88,7 @@ void run(const SdCommand& cmd) {
          {"los_tolerance", omega.los_tolerance},
          {"los_fraction", los},
          {"los_witnesses", witnesses},
-         {"clipped_lines", cr.clipped_lines},
+         {"simulations", cr.simulations},
          {"area", area},
          {"trm_seconds", trm_seconds},
          {"seconds", seconds}});
@@ -114,19 +120,18 @@ void run(const SdCommand& cmd) {
        cr.practical_bracket);
   fmt::print(
       "\nLOS fraction per line (share of one 2pi period of delta that loses synchronism):\n");
-  fmt::print("{:>12} {:>12} {:>14} {:>14}\n{:>12} {:>12} {:>14} {:>14}\n", "omega", "LOS",
-             "widest gap", "gap centre", "rad/s", "%", "rad", "rad");
+  fmt::print("{:>12} {:>12} {:>14} {:>14}  {}\n{:>12} {:>12} {:>14} {:>14}\n", "omega", "LOS",
+             "widest gap", "gap centre", "simulated fate of the gap centre", "rad/s", "%", "rad",
+             "rad");
   const size_t every = std::max<size_t>(1, cr.lines.size() / 20);
   for (size_t k = 0; k < cr.lines.size(); k += every) {
     const LineLos& l = cr.lines[k];
-    fmt::print("{:12.3f} {:>12} {:14.3e} {:14.5f}\n", l.omega,
-               l.fraction ? fmt::format("{:.4f}", 100 * *l.fraction) : std::string("clipped"),
-               l.widest_gap, l.gap_center);
+    fmt::print("{:12.3f} {:>12} {:14.3e} {:14.5f}  {}\n", l.omega,
+               fmt::format("{:.4f}", 100 * l.fraction), l.widest_gap, l.gap_center,
+               l.witness ? l.witness->reason : std::string());
   }
-  if (cr.clipped_lines)
-    fmt::print("{} line(s) reach the box edge; widen --delta-left/--delta-right\n",
-               cr.clipped_lines);
-  fmt::print("\nTRM {:.2f} ms, total {:.2f} ms\n", 1e3 * trm_seconds, 1e3 * seconds);
+  fmt::print("\nTRM {:.2f} ms, total {:.2f} ms ({} trajectories simulated to check arcs)\n",
+             1e3 * trm_seconds, 1e3 * seconds, cr.simulations);
 }
 
 }  // namespace
@@ -144,15 +149,14 @@ void register_sd(CLI::App& app) {
   command
       ->add_option("--trace-margin", cmd->trm.trace_margin_omega,
                    "Extra omega range above and below the box in which branches are traced, rad/s")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->capture_default_str();
   command->add_option("--step", cmd->omega.step, "Spacing of the scanned omega lines, rad/s")
       ->capture_default_str();
   command
       ->add_option("--los-tolerance", cmd->omega.los_tolerance,
                    "LOS fraction allowed below the practical omega_cr")
       ->capture_default_str();
-  command->add_option("--csv", cmd->csv, "Write the boundary polylines to this CSV file");
+  command->add_option("--csv", cmd->csv, "Write the boundary polylines to this CSV file (atomically)");
   command->callback([cmd] { run(*cmd); });
 }
 

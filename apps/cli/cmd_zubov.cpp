@@ -12,7 +12,7 @@
 #include "solvers/critical_level.h"
 #include "solvers/ecct.h"
 #include "solvers/phi_tuning.h"
-#include "solvers/trm.h"
+#include "solvers/coverage.h"
 #include "solvers/zubov_lyapunov.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
@@ -43,7 +43,7 @@ struct Row {
   EcctResult e;
   std::optional<double> area;  // rad²/s, star-shaped part of {V < c}
   double seconds;
-  std::optional<double> coverage;  // area / area of the exact (TRM) domain in its box
+  Coverage coverage;  // area / area of the exact (TRM) domain in its box, or why none
 };
 
 // Prints a progress line to stderr once the run has taken more than a second (tables; with
@@ -54,7 +54,7 @@ void progress(const ZubovCommand& cmd, const Stopwatch& clock, const std::string
 }
 
 Row run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<double, 3>& phi,
-            int degree, double trm_area, const Stopwatch& total) {
+            int degree, const ExactArea& exact, const Stopwatch& total) {
   Stopwatch clock;
   ZubovLyapunovOptions bo;
   bo.degree = degree;
@@ -72,7 +72,7 @@ Row run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<dou
     lo.rays = cmd.rays;
     row.e = ecct(model, row.zu.V, *row.level.c);
     row.area = sublevel_area(row.zu.V, *row.level.c, lo);
-    row.coverage = *row.area / trm_area;
+    row.coverage = coverage(*row.area, exact);
   }
   row.seconds = clock.seconds();
   return row;
@@ -93,7 +93,8 @@ nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd
                       {"cct", optional_json(r.e.cct)},
                       {"error", optional_json(r.e.error)},
                       {"area", optional_json(r.area)},
-                      {"coverage", optional_json(r.coverage)},
+                      {"coverage", optional_json(r.coverage.value)},
+                      {"coverage_note", r.coverage.note},
                       {"conservative", r.level.c && r.level.verified && r.e.conservative},
                       {"zubov_status", r.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
                       {"seconds", r.seconds}};
@@ -156,10 +157,10 @@ void run(const ZubovCommand& cmd) {
     if (tuned->area <= 0) throw Error("zubov: --tune-phi: " + tuned->message);
     phi = tuned->q;
   }
-  const double trm_area = trm(model).area();  // the exact domain, for the coverage figure
+  const ExactArea exact = exact_domain_area(model);  // the exact domain, for coverage figures
 
   std::vector<Row> rows;
-  for (int m : degrees) rows.push_back(run_one(model, cmd, phi, m, trm_area, total));
+  for (int m : degrees) rows.push_back(run_one(model, cmd, phi, m, exact, total));
   const double seconds = total.seconds();
   const nlohmann::json tuning = tuned ? nlohmann::json{{"phi", tuned->q},
                                                        {"trials", tuned->evaluations},
@@ -170,7 +171,7 @@ void run(const ZubovCommand& cmd) {
     if (rows.size() == 1) {
       nlohmann::json j = row_json(rows[0], true, cmd);
       j["rf_ohm"] = params.Rf_ohm;
-      j["trm_area"] = trm_area;
+      j["trm_area"] = optional_json(exact.area);
       j["tuned_phi"] = tuning;
       j["seconds"] = seconds;
       print_json(j);
@@ -179,7 +180,7 @@ void run(const ZubovCommand& cmd) {
       for (const auto& r : rows) list.push_back(row_json(r, false, cmd));
       print_json({{"rf_ohm", params.Rf_ohm},
                   {"rows", list},
-                  {"trm_area", trm_area},
+                  {"trm_area", optional_json(exact.area)},
                   {"tuned_phi", tuning},
                   {"seconds", seconds}});
     }
@@ -196,9 +197,10 @@ void run(const ZubovCommand& cmd) {
     fmt::print("              {}\n", r.level.message);
     fmt::print(
         "area          {} rad^2/s (star-shaped part of {{V < c}}; {} of the exact domain's "
-        "{:.4f} rad^2/s)\n",
+        "{} rad^2/s)\n",
         optional_text(r.area, "{:.4f}"),
-        r.coverage ? fmt::format("{:.1f}%", 100 * *r.coverage) : "-", trm_area);
+        r.coverage.value ? fmt::format("{:.1f}%", 100 * *r.coverage.value) : r.coverage.note,
+        optional_text(exact.area, "{:.4f}"));
     fmt::print("eCCT          {}\n", optional_text(r.e.ecct, "{:.5f} s"));
     fmt::print("real CCT      {}\n", optional_text(r.e.cct, "{:.5f} s"));
     fmt::print("error         {} %\n", r.e.error ? fmt::format("{:+.3f}", 100 * *r.e.error) : "-");
@@ -218,7 +220,7 @@ void run(const ZubovCommand& cmd) {
   for (const auto& r : rows)
     fmt::print("{:>6} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8.2f}\n", r.degree,
                optional_text(r.level.c, "{:.5f}"), optional_text(r.area, "{:.3f}"),
-               r.coverage ? fmt::format("{:.1f}", 100 * *r.coverage) : "-",
+               r.coverage.value ? fmt::format("{:.1f}", 100 * *r.coverage.value) : "-",
                optional_text(r.e.ecct, "{:.5f}"), optional_text(r.e.cct, "{:.5f}"),
                r.e.error ? fmt::format("{:+.3f}", 100 * *r.e.error) : "-",
                r.level.c && r.level.verified && r.e.conservative ? "yes" : "no", r.seconds);
