@@ -216,11 +216,12 @@ ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep,
 
 // Poincaré iteration in the direction `time_sign` (+1 forward, −1 reversed) from (δ_ref, omega0):
 // the rotating orbit it converges to (kept as one traced period), if any, within kOrbitPeriods
-// turns without ω reaching 0 or running beyond kMaxBoxOmega.
+// turns without ω reaching 0 or running beyond 1.5 |omega0|.
 std::optional<RotatingOrbit> find_orbit(const StageModel& stage, double delta_ref, double omega0,
                                         int time_sign, const TrmOptions& options) {
   constexpr int kOrbitPeriods = 400;
-  constexpr double kOrbitTol = 1e-10;  // relative change of ω per turn at convergence
+  constexpr double kOrbitTol = 1e-8;  // relative change of ω per turn at convergence (rtol 1e-10)
+  constexpr double kSlowContraction = 0.98;
   const int sign = omega0 > 0 ? 1 : -1;
   auto f = [&stage, time_sign](const Vec2& x) -> Vec2 { return time_sign * stage.rhs(x); };
   const double step = 2 * kPi * sign * time_sign;  // δ advance per turn
@@ -229,7 +230,7 @@ std::optional<RotatingOrbit> find_orbit(const StageModel& stage, double delta_re
     const double target = x[0] + step;
     auto reached = [&](double, const Vec2& y) { return (target - y[0]) * sign * time_sign; };
     auto stalls = [&](double, const Vec2& y) { return y[1] * sign; };
-    auto runs_away = [&](double, const Vec2& y) { return kMaxBoxOmega - std::abs(y[1]); };
+    auto runs_away = [&](double, const Vec2& y) { return 1.5 * std::abs(omega0) - std::abs(y[1]); };
     double t0 = 0;
     StepObserver observe;
     if (record) {
@@ -243,7 +244,7 @@ std::optional<RotatingOrbit> find_orbit(const StageModel& stage, double delta_re
         return static_cast<long>(record->points.size()) < kMaxBranchSteps;
       };
     }
-    const auto end = integrate(f, x, t0, options.t_max, record ? options.ode : OdeOptions{},
+    const auto end = integrate(f, x, t0, options.t_max, options.ode,
                                {reached, stalls, runs_away}, observe);
     if (end.event != 0) return false;
     x = end.x;
@@ -255,10 +256,15 @@ std::optional<RotatingOrbit> find_orbit(const StageModel& stage, double delta_re
     return true;
   };
   Vec2 x(delta_ref, omega0);
+  double change = INFINITY;
   for (int k = 0; k < kOrbitPeriods; ++k) {
     const double before = x[1];
     if (!turn(x, nullptr)) return std::nullopt;
-    if (std::abs(x[1] - before) <= kOrbitTol * std::abs(x[1])) {
+    const double next = std::abs(x[1] - before);
+    // Too slow a contraction to converge within the turns left: no orbit to report.
+    if (k >= 40 && next > kSlowContraction * change) return std::nullopt;
+    change = next;
+    if (change <= kOrbitTol * std::abs(x[1])) {
       RotatingOrbit orbit;
       orbit.sign = sign;
       x[0] = delta_ref;
@@ -334,8 +340,18 @@ StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, const Sta
     }
     return out;
   };
-  for (const ManifoldBranch& b : branches_)
-    curves_.push_back({b.points, tangents_of(b.points, b.times, b.velocities), b.left, b.right});
+  // Branches of one side are 2π shifts of one trajectory from the same start: label lines with
+  // the copy traced furthest (longest reversed time), which contains the others.
+  for (const ManifoldBranch& b : branches_) {
+    const bool longest = std::none_of(branches_.begin(), branches_.end(), [&](const auto& o) {
+      return &o != &b && o.side == b.side && o.times.size() == o.points.size() &&
+             b.times.size() == b.points.size() &&
+             (o.times.back() > b.times.back() ||
+              (o.times.back() == b.times.back() && o.uep_shift > b.uep_shift));
+    });
+    if (longest)
+      curves_.push_back({b.points, tangents_of(b.points, b.times, b.velocities), b.left, b.right});
+  }
   for (const RotatingOrbit& o : orbits_) {
     Curve c{o.points, tangents_of(o.points, o.times, o.velocities), {}, {}, o.sign};
     c.delta_direction = o.points.back()[0] > o.points.front()[0] ? 1.0 : -1.0;
@@ -344,49 +360,64 @@ StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, const Sta
 }
 
 Outcome StabilityDomain::simulate(const Vec2& x) const {
+  if (++simulations_ > kDomainSimulationBudget)
+    throw Error(fmt::format(
+        "sd: the traced boundary leaves more than {} trajectories to simulate: the domain is not "
+        "resolved (widen trace_margin_delta / trace_margin_omega)",
+        kDomainSimulationBudget));
   return classify(stage_, sep_, x, classify_);
 }
 
-std::vector<StabilityDomain::Crossing> StabilityDomain::crossings(double omega) const {
-  std::vector<Crossing> out;
+std::vector<std::vector<StabilityDomain::Crossing>> StabilityDomain::crossings(
+    const std::vector<double>& omegas) const {
+  LYAPKIT_ASSERT(std::is_sorted(omegas.begin(), omegas.end()));
+  std::vector<std::vector<Crossing>> out(omegas.size());
   std::vector<std::pair<double, bool>> xs;
+  const Fate los{true, 0};
   for (const Curve& c : curves_) {
-    xs.clear();
     for (size_t k = 0; k + 1 < c.points.size(); ++k) {
       const Vec2& p = c.points[k];
       const Vec2& q = c.points[k + 1];
-      // Cheap rejection: a Hermite segment stays within its control polygon's hull.
+      // A Hermite segment stays within its control polygon's hull.
       const double y1 = p[1] + c.tangents[k][0][1] / 3.0, y2 = q[1] - c.tangents[k][1][1] / 3.0;
-      if (std::max({p[1], q[1], y1, y2}) < omega || std::min({p[1], q[1], y1, y2}) > omega)
-        continue;
-      Edge(p, q, c.tangents[k]).cross(omega, xs);
-    }
-    for (const auto& [delta, rising] : xs) {
-      if (c.orbit_sign != 0) {
-        // W rises through omega where ω and δ advance together along the curve; the states
-        // right of the crossing are beyond the orbit where sign·W' < 0.
-        const double slope = rising ? c.delta_direction : -c.delta_direction;
-        const Fate los{true, 0};
-        if (c.orbit_sign * slope < 0)
-          out.push_back({delta, std::nullopt, los});
-        else
-          out.push_back({delta, los, std::nullopt});
-        continue;
+      const double lo = std::min({p[1], q[1], y1, y2}), hi = std::max({p[1], q[1], y1, y2});
+      auto i = static_cast<size_t>(std::lower_bound(omegas.begin(), omegas.end(), lo) - omegas.begin());
+      if (i == omegas.size() || omegas[i] > hi) continue;
+      const Edge edge(p, q, c.tangents[k]);
+      for (; i < omegas.size() && omegas[i] <= hi; ++i) {
+        xs.clear();
+        edge.cross(omegas[i], xs);
+        for (const auto& [delta, rising] : xs) {
+          if (c.orbit_sign != 0) {
+            // W rises through ω where ω and δ advance together along the curve; the states
+            // right of the crossing are beyond the orbit where sign·W' < 0.
+            const double slope = rising ? c.delta_direction : -c.delta_direction;
+            if (c.orbit_sign * slope < 0)
+              out[i].push_back({delta, std::nullopt, los});
+            else
+              out[i].push_back({delta, los, std::nullopt});
+          } else {
+            // Rising along the outward curve, the states right of the crossing are on its right.
+            out[i].push_back(rising ? Crossing{delta, c.left, c.right}
+                                    : Crossing{delta, c.right, c.left});
+          }
+        }
       }
-      // Rising along the outward curve, the states right of the crossing are on its right.
-      out.push_back(rising ? Crossing{delta, c.left, c.right} : Crossing{delta, c.right, c.left});
     }
   }
   return out;
 }
 
 DomainLine StabilityDomain::line(double omega, bool verify) const {
+  return label(std::move(crossings({omega})[0]), omega, verify);
+}
+
+DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool verify) const {
   DomainLine line;
   const double period = 2 * kPi, x0 = sep_ - kPi;
   using MaybeFate = std::optional<Fate>;
   auto shift = [](const MaybeFate& f, int k) { return f ? MaybeFate(f->shifted(k)) : f; };
   // Fates are 2π-equivariant: the state δ − 2πm ends on SEP k − m when δ ends on SEP k.
-  std::vector<Crossing> xs = crossings(omega);
   for (Crossing& c : xs) {
     const int m = static_cast<int>(std::floor((c.delta - x0) / period));
     c.delta -= period * m;
@@ -437,8 +468,9 @@ DomainLine StabilityDomain::line(double omega, bool verify) const {
     resolve(a, fa ? *fa : *fb, b, fb ? *fb : *fa);
   };
   if (unique.empty()) {
-    const Fate f = fate_at(x0);
-    resolve(x0, f, x0 + period, f.shifted(1));
+    // No boundary: one fate throughout, which 2π-equivariance allows only for LOS (a line the
+    // tracing missed entirely fails the verification below).
+    arcs.push_back({x0, x0 + period, Fate{true, 0}});
   } else {
     for (size_t i = 0; i < unique.size(); ++i) {
       const bool last = i + 1 == unique.size();
@@ -491,11 +523,10 @@ DomainLine StabilityDomain::line(double omega, bool verify) const {
   return line;
 }
 
-Intervals StabilityDomain::slice(double omega) const {
-  if (!(omega >= box_.omega_lo && omega <= box_.omega_hi)) return {};
+Intervals StabilityDomain::part_of_a(const DomainLine& line) const {
   Intervals out;
   // Basin k is A + 2πk: an arc ending on SEP k, moved by −2πk, is part of A.
-  for (const Arc& a : line(omega, false).arcs) {
+  for (const Arc& a : line.arcs) {
     if (a.fate.los) continue;
     const double lo = std::max(a.lo - 2 * kPi * a.fate.sep, box_.delta_lo);
     const double hi = std::min(a.hi - 2 * kPi * a.fate.sep, box_.delta_hi);
@@ -503,6 +534,11 @@ Intervals StabilityDomain::slice(double omega) const {
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+Intervals StabilityDomain::slice(double omega) const {
+  if (!(omega >= box_.omega_lo && omega <= box_.omega_hi)) return {};
+  return part_of_a(line(omega, false));
 }
 
 bool StabilityDomain::contains(const Vec2& x) const {
@@ -514,35 +550,42 @@ bool StabilityDomain::contains(const Vec2& x) const {
 
 double StabilityDomain::area(int rows) const {
   LYAPKIT_ASSERT(rows > 1);
-  auto length = [&](double omega) {
+  auto length = [&](const DomainLine& line) {
     double sum = 0;
-    for (const auto& [lo, hi] : slice(omega)) sum += hi - lo;
+    for (const auto& [lo, hi] : part_of_a(line)) sum += hi - lo;
     return sum;
   };
-  // Nodes on both sides of ω = 0, so the line through the SEP (always in A) is one of them.
+  // Nodes on both sides of ω = 0, so that the line through the SEP (always in A) is one of
+  // them, and the cells' midpoints: all labelled in one pass over the curves.
   const double span = box_.omega_hi - box_.omega_lo;
-  const int below = std::clamp(static_cast<int>(std::lround(rows * -box_.omega_lo / span)), 1, rows - 1);
-  std::vector<double> nodes;
-  for (int i = 0; i < below; ++i) nodes.push_back(box_.omega_lo * (1.0 - static_cast<double>(i) / below));
-  for (int i = 0; i <= rows - below; ++i)
-    nodes.push_back(box_.omega_hi * static_cast<double>(i) / (rows - below));
-  std::vector<double> lengths(nodes.size());
-  for (size_t i = 0; i < nodes.size(); ++i) lengths[i] = length(nodes[i]);
+  const int below =
+      std::clamp(static_cast<int>(std::lround(rows * -box_.omega_lo / span)), 1, rows - 1);
+  std::vector<double> grid;
+  for (int i = 0; i < 2 * below; ++i)
+    grid.push_back(box_.omega_lo * (1.0 - 0.5 * i / below));
+  for (int i = 0; i <= 2 * (rows - below); ++i)
+    grid.push_back(box_.omega_hi * 0.5 * i / (rows - below));
+  auto xs = crossings(grid);
+  std::vector<double> lengths(grid.size());
+  for (size_t i = 0; i < grid.size(); ++i)
+    lengths[i] = length(label(std::move(xs[i]), grid[i], false));
   double coarse = 0;
-  for (size_t i = 0; i + 1 < nodes.size(); ++i)
-    coarse += 0.5 * (nodes[i + 1] - nodes[i]) * (lengths[i] + lengths[i + 1]);
+  for (size_t i = 0; i + 2 < grid.size(); i += 2)
+    coarse += 0.5 * (grid[i + 2] - grid[i]) * (lengths[i] + lengths[i + 2]);
   const double abs_tol = kAreaAbsTol * coarse;
-  std::function<double(double, double, double, double, int)> cell =
-      [&](double a, double la, double b, double lb, int depth) {
-        const double m = 0.5 * (a + b), lm = length(m);
+  // Trapezoid on [a, b] against its halves; refined where they disagree.
+  std::function<double(double, double, double, double, double, double, int)> cell =
+      [&](double a, double la, double m, double lm, double b, double lb, int depth) {
         const double t1 = 0.5 * (b - a) * (la + lb), t2 = 0.25 * (b - a) * (la + 2 * lm + lb);
         if (depth >= kAreaDepth || std::abs(t2 - t1) <= std::max(kAreaRelTol * t2, abs_tol))
           return t2;
-        return cell(a, la, m, lm, depth + 1) + cell(m, lm, b, lb, depth + 1);
+        const double m1 = 0.5 * (a + m), m2 = 0.5 * (m + b);
+        return cell(a, la, m1, length(line(m1, false)), m, lm, depth + 1) +
+               cell(m, lm, m2, length(line(m2, false)), b, lb, depth + 1);
       };
   double area = 0;
-  for (size_t i = 0; i + 1 < nodes.size(); ++i)
-    area += cell(nodes[i], lengths[i], nodes[i + 1], lengths[i + 1], 0);
+  for (size_t i = 0; i + 2 < grid.size(); i += 2)
+    area += cell(grid[i], lengths[i], grid[i + 1], lengths[i + 1], grid[i + 2], lengths[i + 2], 0);
   return area;
 }
 
@@ -589,13 +632,11 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
     for (int side : {1, -1})
       branches.push_back(trace_branch(stage, trace, uep + 2 * kPi * k, k, side, equilibria,
                                       unstable, trace_options));
-  // LOS lies beyond any rotating orbit: look for one from the trace box's top and bottom, in
-  // both time directions (a repelling orbit attracts in reversed time).
+  // LOS lies beyond any rotating orbit; the repelling ones bound basins. They attract in
+  // reversed time: look for one from the trace box's top and bottom.
   std::vector<RotatingOrbit> orbits;
   for (double omega0 : {trace.omega_hi, trace.omega_lo})
-    for (int time_sign : {-1, 1})
-      if (auto orbit = find_orbit(stage, sep, omega0, time_sign, options))
-        orbits.push_back(std::move(*orbit));
+    if (auto orbit = find_orbit(stage, sep, omega0, -1, options)) orbits.push_back(std::move(*orbit));
   return StabilityDomain(box, trace, stage, sep, uep, std::move(branches), std::move(orbits),
                          classify_options);
 }

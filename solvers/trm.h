@@ -33,6 +33,9 @@ inline constexpr long kMaxBranchSteps = 200000;
 // Closest SEP–UEP distance (rad) at which the domain is still resolved: nearer a saddle-node
 // the domain is smaller than the tracing and classification tolerances can follow.
 inline constexpr double kMinEquilibriumGap = 1e-3;
+// Most trajectories one domain may simulate to settle arcs (about 0.5 ms each): beyond it the
+// traced curves leave too much open, and the domain is reported unresolved (Error).
+inline constexpr long kDomainSimulationBudget = 20000;
 
 struct TrmOptions {
   // Box relative to the SEP: δ ∈ [δ_s − delta_left, δ_s + delta_right], ω ∈ [omega_lo, omega_hi].
@@ -143,7 +146,8 @@ class StabilityDomain {
   // Area of A inside the box (rad²/s): trapezoid rule on `rows` lines (one through the SEP),
   // each cell refined where it does not resolve A (a small domain between two lines, a tip).
   double area(int rows = 2000) const;
-  // Simulated fate of x under the stage's dynamics (SPEC §2).
+  // Simulated fate of x under the stage's dynamics (SPEC §2). Throws Error once the domain
+  // has simulated kDomainSimulationBudget trajectories (not thread-safe: counts them).
   Outcome simulate(const Vec2& x) const;
 
  private:
@@ -161,7 +165,12 @@ class StabilityDomain {
     double delta;
     std::optional<Fate> below, above;  // fates just left (δ−) and right (δ+), when known
   };
-  std::vector<Crossing> crossings(double omega) const;
+  // Crossings of each line in `omegas` (ascending), in one pass over the curves' edges.
+  std::vector<std::vector<Crossing>> crossings(const std::vector<double>& omegas) const;
+  // The arcs of the line ω = omega with these crossings (see line()).
+  DomainLine label(std::vector<Crossing> xs, double omega, bool verify) const;
+  // A ∩ line inside the box's δ range, sorted.
+  std::vector<std::pair<double, double>> part_of_a(const DomainLine& line) const;
 
   Box box_, trace_box_;
   StageModel stage_;
@@ -170,6 +179,7 @@ class StabilityDomain {
   std::vector<RotatingOrbit> orbits_;
   std::vector<Curve> curves_;
   ClassifyOptions classify_;
+  mutable long simulations_ = 0;  // all simulate() calls so far, against the budget
 };
 
 // Traces the domain of the pre-/post-fault system's SEP. Throws Error for invalid options, when
