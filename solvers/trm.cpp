@@ -20,6 +20,9 @@ using Intervals = std::vector<std::pair<double, double>>;
 // Two crossings (mod 2π) closer than this with the same fates are one curve traced twice (the
 // branches of δ_u and δ_u − 2π are 2π shifts of each other); rad, above the tracing error.
 constexpr double kSameCrossing = 1e-7;
+// Crossings closer than this (rad) may be out of order by tracing error.
+constexpr double kSwapWidth = 1e-6;
+constexpr size_t kMaxSwapPairs = 10;
 // An arc whose ends disagree is bisected by simulation down to this width (rad).
 constexpr double kResolveWidth = 1e-7;
 // Simulations allowed per line before the remaining open arcs are split at their midpoints.
@@ -436,6 +439,43 @@ DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool v
       shift(unique.front().above, 1) == unique.back().above)
     unique.pop_back();
 
+  // Two crossings closer than kSwapWidth may be out of order by tracing error (a ribbon of A
+  // thinner than that): give such pairs the order under which the fewest arcs have ends that
+  // disagree (all orders tried for up to kMaxSwapPairs pairs).
+  const size_t n = unique.size();
+  auto agree = [](const MaybeFate& a, const MaybeFate& b) { return !a || !b || *a == *b; };
+  auto disagreements = [&] {
+    int bad = 0;
+    for (size_t i = 0; i < n; ++i)
+      bad += !agree(unique[i].above, i + 1 < n ? unique[i + 1].below : shift(unique[0].below, 1));
+    return bad;
+  };
+  std::vector<size_t> pairs;
+  for (size_t i = 0; i + 1 < n; ++i)
+    if (unique[i + 1].delta - unique[i].delta < kSwapWidth && (pairs.empty() || pairs.back() + 1 < i))
+      pairs.push_back(i);
+  if (!pairs.empty() && pairs.size() <= kMaxSwapPairs) {
+    auto swap_fates = [&](unsigned mask) {
+      for (size_t k = 0; k < pairs.size(); ++k)
+        if (mask >> k & 1u) {
+          std::swap(unique[pairs[k]].below, unique[pairs[k] + 1].below);
+          std::swap(unique[pairs[k]].above, unique[pairs[k] + 1].above);
+        }
+    };
+    unsigned best = 0;
+    int fewest = disagreements();
+    for (unsigned mask = 1; fewest > 0 && mask < (1u << pairs.size()); ++mask) {
+      swap_fates(mask);
+      const int bad = disagreements();
+      swap_fates(mask);
+      if (bad < fewest) {
+        fewest = bad;
+        best = mask;
+      }
+    }
+    swap_fates(best);
+  }
+
   auto fate_at = [&](double delta) {
     ++line.simulations;
     const Outcome o = simulate({delta, omega});
@@ -615,7 +655,10 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
   trace_options.equilibrium_radius = std::min(options.equilibrium_radius, 0.1 * gap);
   // Classification near the SEP must stay well inside its basin, whose size is about the gap.
   ClassifyOptions classify_options;
-  classify_options.capture_radius = std::min(classify_options.capture_radius, 0.1 * gap);
+  classify_options.capture_radius = std::min(classify_options.capture_radius, 0.2 * gap);
+  // ... and near a saddle-node the SEP's decay rate (half the Jacobian's trace) is slow.
+  const double decay = -0.5 * stage.jacobian({sep, 0.0}).trace();
+  if (decay > 0) classify_options.t_max = std::max(classify_options.t_max, 10.0 / decay);
   // The fates of the UEP's two unstable branches give the fates on both sides of its stable
   // manifold (and, shifted, of every UEP's).
   const Saddle saddle = saddle_at(stage, {uep, 0.0});
