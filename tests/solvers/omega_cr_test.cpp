@@ -47,7 +47,7 @@ TEST(OmegaCr, StrongGridHasStrictOmegaCr) {
   for (double w : {*c.cr.strict - 0.5, -10.0, -30.0})
     EXPECT_EQ(los_count_on_line(c.model, w, 120), 0) << w;
   const LineLos above = line_los(c.domain, *c.cr.strict_bracket[1] + 0.5);
-  ASSERT_TRUE(above.fraction && *above.fraction > 0);
+  ASSERT_GT(above.fraction, 0.0);
   ASSERT_GT(above.widest_gap, 1e-2);  // wide enough for a plain simulation to land in it
   EXPECT_FALSE(simulate(c.model, {above.gap_center, above.omega}).settled);
 }
@@ -60,15 +60,14 @@ TEST(OmegaCr, MediumGridHasThinLosBandOnEveryNegativeLine) {
   EXPECT_LT(*c.cr.practical, 0.0);
   for (const LineLos& l : c.cr.lines) {
     if (l.omega >= 0) break;
-    ASSERT_TRUE(l.fraction.has_value()) << l.omega;
-    EXPECT_GT(*l.fraction, 0.0) << l.omega;
+    EXPECT_GT(l.fraction, 0.0) << l.omega;
     EXPECT_GT(l.widest_gap, 5e-4) << l.omega;
     // SPEC: about 1e-3 to 1e-2 rad wide; it widens as ω rises toward 0.
     if (l.omega <= -2 * kPi) {
       EXPECT_LT(l.widest_gap, 2e-2) << l.omega;
     }
     if (l.omega < *c.cr.practical) {
-      EXPECT_LT(*l.fraction, 0.01) << l.omega;
+      EXPECT_LT(l.fraction, 0.01) << l.omega;
     }
   }
   // The band is real: its centre loses synchronism, its two sides settle on neighbouring SEPs.
@@ -88,8 +87,7 @@ TEST(OmegaCr, WeakGridHasNone) {
   EXPECT_FALSE(c.cr.practical.has_value());
   ASSERT_TRUE(c.cr.practical_bracket[1].has_value());
   const LineLos lowest = c.cr.lines.front();
-  ASSERT_TRUE(lowest.fraction.has_value());
-  EXPECT_GT(*lowest.fraction, 0.01);
+  EXPECT_GT(lowest.fraction, 0.01);
   EXPECT_FALSE(simulate(c.model, {lowest.gap_center, lowest.omega}).settled);
   // Trajectory 5 of Fig. 2 starts at (5.5, −25) and is unstable.
   EXPECT_FALSE(simulate(c.model, {5.5, -25.0}).settled);
