@@ -35,7 +35,7 @@ inline constexpr long kMaxBranchSteps = 200000;
 inline constexpr double kMinEquilibriumGap = 1e-3;
 // Most trajectories one domain may simulate to settle arcs (about 0.5 ms each): beyond it the
 // traced curves leave too much open, and the domain is reported unresolved (Error).
-inline constexpr long kDomainSimulationBudget = 20000;
+inline constexpr long kDomainSimulationBudget = 10000;
 
 struct TrmOptions {
   // Box relative to the SEP: δ ∈ [δ_s − delta_left, δ_s + delta_right], ω ∈ [omega_lo, omega_hi].
