@@ -21,8 +21,8 @@ void OmegaCrOptions::validate(double omega_lo, double omega_hi) const {
   if (!(std::isfinite(zero_gap) && zero_gap >= 0 && zero_gap < 1e-2))
     throw Error(fmt::format("sd: zero_gap must be in [0, 0.01) rad, got {:g}", zero_gap));
   if (!(std::isfinite(refine_tol) && refine_tol >= 1e-9))
-    throw Error(fmt::format("sd: refine_tol must be a finite number >= 1e-9 rad/s, got {:g}",
-                            refine_tol));
+    throw Error(
+        fmt::format("sd: refine_tol must be a finite number >= 1e-9 rad/s, got {:g}", refine_tol));
   const double top = omega_top.value_or(omega_hi - 0.5 * step);
   const double lines = std::floor((top - omega_lo) / step);
   if (lines > kMaxScanLines)

@@ -131,7 +131,6 @@ struct Edge {
   Vec2 q_;
 };
 
-
 // A saddle's eigenvalues (stable first, 1/s) and unit eigenvectors.
 struct Saddle {
   std::array<double, 2> values;
@@ -247,8 +246,8 @@ std::optional<RotatingOrbit> find_orbit(const StageModel& stage, double delta_re
         return static_cast<long>(record->points.size()) < kMaxBranchSteps;
       };
     }
-    const auto end = integrate(f, x, t0, options.t_max, options.ode,
-                               {reached, stalls, runs_away}, observe);
+    const auto end =
+        integrate(f, x, t0, options.t_max, options.ode, {reached, stalls, runs_away}, observe);
     if (end.event != 0) return false;
     x = end.x;
     if (record) {
@@ -265,7 +264,8 @@ std::optional<RotatingOrbit> find_orbit(const StageModel& stage, double delta_re
     if (!turn(x, nullptr)) return std::nullopt;
     const double next = std::abs(x[1] - before);
     // Too slow a contraction to converge within the turns left: no orbit to report.
-    if (k >= 40 && next > kSlowContraction * change) return std::nullopt;
+    if (k >= 40 && next < 1e-3 * std::abs(x[1]) && next > kSlowContraction * change)
+      return std::nullopt;
     change = next;
     if (change <= kOrbitTol * std::abs(x[1])) {
       RotatingOrbit orbit;
@@ -384,7 +384,8 @@ std::vector<std::vector<StabilityDomain::Crossing>> StabilityDomain::crossings(
       // A Hermite segment stays within its control polygon's hull.
       const double y1 = p[1] + c.tangents[k][0][1] / 3.0, y2 = q[1] - c.tangents[k][1][1] / 3.0;
       const double lo = std::min({p[1], q[1], y1, y2}), hi = std::max({p[1], q[1], y1, y2});
-      auto i = static_cast<size_t>(std::lower_bound(omegas.begin(), omegas.end(), lo) - omegas.begin());
+      auto i =
+          static_cast<size_t>(std::lower_bound(omegas.begin(), omegas.end(), lo) - omegas.begin());
       if (i == omegas.size() || omegas[i] > hi) continue;
       const Edge edge(p, q, c.tangents[k]);
       for (; i < omegas.size() && omegas[i] <= hi; ++i) {
@@ -452,7 +453,8 @@ DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool v
   };
   std::vector<size_t> pairs;
   for (size_t i = 0; i + 1 < n; ++i)
-    if (unique[i + 1].delta - unique[i].delta < kSwapWidth && (pairs.empty() || pairs.back() + 1 < i))
+    if (unique[i + 1].delta - unique[i].delta < kSwapWidth &&
+        (pairs.empty() || pairs.back() + 1 < i))
       pairs.push_back(i);
   if (!pairs.empty() && pairs.size() <= kMaxSwapPairs) {
     auto swap_fates = [&](unsigned mask) {
@@ -601,8 +603,7 @@ double StabilityDomain::area(int rows) const {
   const int below =
       std::clamp(static_cast<int>(std::lround(rows * -box_.omega_lo / span)), 1, rows - 1);
   std::vector<double> grid;
-  for (int i = 0; i < 2 * below; ++i)
-    grid.push_back(box_.omega_lo * (1.0 - 0.5 * i / below));
+  for (int i = 0; i < 2 * below; ++i) grid.push_back(box_.omega_lo * (1.0 - 0.5 * i / below));
   for (int i = 0; i <= 2 * (rows - below); ++i)
     grid.push_back(box_.omega_hi * 0.5 * i / (rows - below));
   auto xs = crossings(grid);
@@ -665,8 +666,9 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
   const double offset = std::min(1e-5, 1e-2 * gap);
   std::array<Fate, 2> unstable;
   for (int k = 0; k < 2; ++k) {
-    const Outcome o = classify(stage, sep, Vec2(uep, 0.0) + (k == 0 ? 1 : -1) * offset * saddle.unstable,
-                               classify_options);
+    const Outcome o =
+        classify(stage, sep, Vec2(uep, 0.0) + (k == 0 ? 1 : -1) * offset * saddle.unstable,
+                 classify_options);
     unstable[k] = Fate{!o.settled, o.sep_index};
   }
   // ∂A is the union of the stable manifolds of the UEPs on it: the neighbours δ_u, δ_u − 2π.
@@ -679,7 +681,8 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
   // reversed time: look for one from the trace box's top and bottom.
   std::vector<RotatingOrbit> orbits;
   for (double omega0 : {trace.omega_hi, trace.omega_lo})
-    if (auto orbit = find_orbit(stage, sep, omega0, -1, options)) orbits.push_back(std::move(*orbit));
+    if (auto orbit = find_orbit(stage, sep, omega0, -1, options))
+      orbits.push_back(std::move(*orbit));
   return StabilityDomain(box, trace, stage, sep, uep, std::move(branches), std::move(orbits),
                          classify_options);
 }

@@ -17,8 +17,7 @@ TEST(CliHardeningSd, EveryCaseEndsWithOneClearLineOrARightAnswer) {
       // Degenerate saddles aborted in TRM (internal error at trm.cpp:191).
       {"sd --set Ki=1e-15", "not a resolvable saddle"},
       {"sd --set Kp=1e308", "not a resolvable saddle"},
-      {"zubov --set Kp=1e308 --double --json",
-       "",
+      {"zubov --set Kp=1e308 --double --json", "",
        [](const json& j) {
          EXPECT_TRUE(j["trm_area"].is_null());  // no exact domain: no coverage claimed
          EXPECT_TRUE(j["coverage"].is_null());
@@ -36,16 +35,14 @@ TEST(CliHardeningSd, EveryCaseEndsWithOneClearLineOrARightAnswer) {
        "trace_margin_omega must be a finite number in [0, 1000] rad/s, got -1"},
       // Too near the saddle-node to resolve: said so, no claim.
       {"sd --set Ic=2.25153712", "too close to the saddle-node"},
-      {"zubov --set Ic=2.25153712 --double --json",
-       "",
+      {"zubov --set Ic=2.25153712 --double --json", "",
        [](const json& j) {
          EXPECT_TRUE(j["trm_area"].is_null());
          EXPECT_TRUE(j["coverage"].is_null());
          EXPECT_NE(j["coverage_note"].get<std::string>().find("saddle-node"), std::string::npos);
        }},
       // Near it but resolvable: a coverage is a share, never above 1.
-      {"zubov --set Ic=2.2515 --double --json",
-       "",
+      {"zubov --set Ic=2.2515 --double --json", "",
        [](const json& j) {
          ASSERT_TRUE(j["trm_area"].is_number());
          if (!j["coverage"].is_null()) {
@@ -55,8 +52,7 @@ TEST(CliHardeningSd, EveryCaseEndsWithOneClearLineOrARightAnswer) {
            EXPECT_FALSE(j["coverage_note"].get<std::string>().empty());
          }
        }},
-      {"sd --set Ic=2.2515 --json",
-       "",
+      {"sd --set Ic=2.2515 --json", "",
        [](const json& j) {
          // Simulated row by row in tests/solvers/trm_saddle_node_test.cpp: about 1.75e-4 rad²/s.
          EXPECT_GT(j["area"].get<double>(), 1.5e-4);

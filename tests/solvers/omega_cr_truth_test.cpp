@@ -30,10 +30,10 @@ IndependentFate rk4_fate(const GflModel& model, double delta0, double omega0) {
   };
   const double sep = model.sep_delta();
   const double omega_n = std::sqrt(s.Pe * std::cos(sep - s.theta1));
-  constexpr double kStep = 5e-4;         // s; RK4 error far below the 1e-3 rad bands' width
-  constexpr double kHorizon = 60.0;      // s, SPEC §2's LOS time
-  constexpr int kSlipLimit = 12;         // SPEC §2's LOS slip count
-  constexpr double kCapture = 1e-2;      // rad (and ·ω_n rad/s): deep inside a SEP's basin
+  constexpr double kStep = 5e-4;     // s; RK4 error far below the 1e-3 rad bands' width
+  constexpr double kHorizon = 60.0;  // s, SPEC §2's LOS time
+  constexpr int kSlipLimit = 12;     // SPEC §2's LOS slip count
+  constexpr double kCapture = 1e-2;  // rad (and ·ω_n rad/s): deep inside a SEP's basin
   double d = delta0, w = omega0;
   for (double t = 0; t < kHorizon; t += kStep) {
     double k1d, k1w, k2d, k2w, k3d, k3w, k4d, k4w;
@@ -93,7 +93,7 @@ void expect_strict_bracket_matches_line_scans(const GflModel& model) {
   ASSERT_TRUE(cr.strict && cr.strict_bracket[0] && cr.strict_bracket[1]);
   const double a = *cr.strict_bracket[0], b = *cr.strict_bracket[1];
   EXPECT_LE(b - a, 1e-3 + 1e-12);
-  constexpr int kStates = 720;    // per period: 8.7 mrad apart
+  constexpr int kStates = 720;     // per period: 8.7 mrad apart
   constexpr double kAbove = 0.05;  // rad/s above the bracket
   for (double w : {a - 0.005, a - 0.5, 0.0, -10.0, -30.0})
     EXPECT_EQ(los_on_line(model, w, kStates), 0) << "LOS found below the bracket, omega = " << w;
@@ -118,6 +118,24 @@ TEST(OmegaCrTruth, StrictBracketAtXc024MatchesLineScans) {
   EXPECT_GT(*cr.strict, 4.62);
   EXPECT_LT(*cr.strict, 4.64);
   expect_strict_bracket_matches_line_scans(model);
+}
+
+TEST(OmegaCrTruth, ResultsDoNotDependOnTheTraceBox) {
+  // Issue 9: closing the curves along the trace box made A depend on it. Twice the margins
+  // trace the branches further; ω_cr, the LOS fractions and the area must not move.
+  const GflModel model = table_vi_with(&Params::Ki, 50.0);
+  TrmOptions wide;
+  wide.trace_margin_delta *= 2;
+  wide.trace_margin_omega *= 2;
+  const StabilityDomain a = trm(model), b = trm(model, wide);
+  const OmegaCrResult ra = omega_cr(a), rb = omega_cr(b);
+  ASSERT_TRUE(ra.strict && rb.strict);
+  EXPECT_NEAR(*ra.strict, *rb.strict, 1e-3);  // the bisection's tolerance
+  ASSERT_EQ(ra.lines.size(), rb.lines.size());
+  constexpr double kTracingTolerance = 1e-6;  // LOS share; crossings agree to ~1e-8 rad
+  for (size_t k = 0; k < ra.lines.size(); ++k)
+    EXPECT_NEAR(ra.lines[k].fraction, rb.lines[k].fraction, kTracingTolerance) << ra.lines[k].omega;
+  EXPECT_NEAR(a.area(), b.area(), 1e-6 * a.area());
 }
 
 }  // namespace
