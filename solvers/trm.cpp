@@ -208,7 +208,9 @@ ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep,
         kMaxBranchSteps, saddle.values[0], saddle.values[1]));
   if (end.event == 0) {
     branch.end = ManifoldBranch::End::kBox;
-    add(end.t, end.x);
+    // The event is located to 1e-12 s; put the end on the box edge it crossed.
+    add(end.t, Vec2(std::clamp(end.x[0], box.delta_lo, box.delta_hi),
+                    std::clamp(end.x[1], box.omega_lo, box.omega_hi)));
   } else {
     branch.end =
         end.observer_stop ? ManifoldBranch::End::kEquilibrium : ManifoldBranch::End::kTimeLimit;
