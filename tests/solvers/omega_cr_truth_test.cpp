@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "lib/units.h"
@@ -118,6 +119,22 @@ TEST(OmegaCrTruth, StrictBracketAtXc024MatchesLineScans) {
   EXPECT_GT(*cr.strict, 4.62);
   EXPECT_LT(*cr.strict, 4.64);
   expect_strict_bracket_matches_line_scans(model);
+}
+
+TEST(OmegaCrTruth, LosFractionsAboveOmegaCrMatchLineScans) {
+  // Issue 9: the fractions above ω_cr were overstated. The simulated LOS share of evenly spaced
+  // states on a line estimates the fraction to within about one spacing per LOS arc.
+  constexpr int kStates = 720;
+  constexpr double kShareTolerance = 2.0 / kStates;  // one state at each end of the LOS arc
+  for (const auto& [member, value, omega] :
+       {std::make_tuple(&Params::Ki, 50.0, 10.0), std::make_tuple(&Params::Xc, 0.24, 10.0),
+        std::make_tuple(&Params::Xc, 0.6, -20.0)}) {
+    const GflModel model = table_vi_with(member, value);
+    const LineLos line = line_los(trm(model), omega);
+    const double simulated = static_cast<double>(los_on_line(model, omega, kStates)) / kStates;
+    EXPECT_NEAR(line.fraction, simulated, kShareTolerance) << value << ", omega = " << omega;
+    EXPECT_GT(simulated, 0.0);
+  }
 }
 
 TEST(OmegaCrTruth, ResultsDoNotDependOnTheTraceBox) {
