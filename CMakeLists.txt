@@ -50,7 +50,8 @@ lyapkit_layer(solvers solvers)
 target_link_libraries(lyapkit_solvers PUBLIC lyapkit::symbolic Boost::boost PRIVATE PkgConfig::NLOPT fmt::fmt)
 
 add_subdirectory(apps)
-# `lyapkit network` finds the shipped networks/wscc9.m from any working directory.
+# `lyapkit network` finds the shipped networks/wscc9.m: installed in BIN/../share/lyapkit, else
+# in the source tree.
 target_compile_definitions(lyapkit PRIVATE LYAPKIT_NETWORKS_DIR="${CMAKE_SOURCE_DIR}/networks")
 if(TARGET network_bench)
   target_compile_definitions(network_bench PRIVATE LYAPKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -71,3 +72,8 @@ install(DIRECTORY lib symbolic solvers DESTINATION include/lyapkit FILES_MATCHIN
 install(FILES ${CMAKE_BINARY_DIR}/generated/lib/version.h DESTINATION include/lyapkit/lib)
 install(EXPORT lyapkitTargets NAMESPACE lyapkit:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lyapkit)
 install(FILES cmake/lyapkitConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lyapkit)
+# Data the commands read (networks/wscc9.m is `network`'s default case); BIN/../share/lyapkit.
+install(DIRECTORY networks DESTINATION share/lyapkit)
+if(EXISTS ${CMAKE_SOURCE_DIR}/models)
+  install(DIRECTORY models DESTINATION share/lyapkit)
+endif()

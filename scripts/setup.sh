@@ -11,6 +11,7 @@ packages=(
   libboost-dev                     # Boost.Odeint (header-only)
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  gnuplot-nox                      # SVG figures (--svg), via its svg terminal
 )
 
 missing=()

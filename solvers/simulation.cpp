@@ -7,7 +7,6 @@
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <cmath>
 #include <complex>
-#include <limits>
 
 #include "lib/error.h"
 
@@ -25,12 +24,10 @@ const char* reset_mode_name(ResetMode mode) {
   return "?";
 }
 
-ResetMode parse_reset_mode(const std::string& text) {
-  if (text == "none") return ResetMode::kNone;
-  if (text == "omega") return ResetMode::kOmega;
-  if (text == "omega-delta") return ResetMode::kOmegaDelta;
-  throw Error(
-      fmt::format("simulate: reset.mode must be none, omega or omega-delta, got '{}'", text));
+ResetMode parse_reset_mode(const std::string& text, const std::string& where) {
+  for (ResetMode mode : {ResetMode::kNone, ResetMode::kOmega, ResetMode::kOmegaDelta})
+    if (text == reset_mode_name(mode)) return mode;
+  throw Error(fmt::format("{} must be none, omega or omega-delta, got '{}'", where, text));
 }
 
 namespace {
@@ -121,7 +118,8 @@ Inputs network(const StageModel& s) {
 }
 
 struct Pll {
-  double kp, ki, omega_min, omega_max, t_measure;  // limits ∓∞ when the limiter is off
+  double kp, ki, t_measure;
+  PllLimiterOptions limiter;
 };
 
 struct Point {
@@ -136,9 +134,10 @@ Point evaluate(const State& y, const Inputs& in, const Pll& pll) {
   Point p;
   p.uc = in.z1 * in.ug + in.z2 * in.i_pll * rot;
   p.ucq = (p.uc * std::conj(rot)).imag();
-  p.omega_raw = pll.kp * p.ucq + y[1];
-  p.omega = std::clamp(p.omega_raw, pll.omega_min, pll.omega_max);
-  p.hold = (p.omega_raw > pll.omega_max && p.ucq > 0) || (p.omega_raw < pll.omega_min && p.ucq < 0);
+  const PllOutput out = pll_output(pll.kp, y[1], p.ucq, pll.limiter);
+  p.omega_raw = out.omega_raw;
+  p.omega = out.omega;
+  p.hold = out.hold;
   return p;
 }
 
@@ -168,9 +167,7 @@ class Simulator {
   Simulator(const GflModel& model, const ResetTrigger& trigger, const SimulationOptions& o)
       : trigger_(trigger), o_(o), sep_(model.sep_delta()) {
     const Params& params = model.params();
-    const double inf = std::numeric_limits<double>::infinity();
-    pll_ = {params.Kp, params.Ki, o.limiter.enabled ? omega_of_hz(o.limiter.f_min_hz) : -inf,
-            o.limiter.enabled ? omega_of_hz(o.limiter.f_max_hz) : inf, o.lvrt.t_measure};
+    pll_ = {params.Kp, params.Ki, o.lvrt.t_measure, o.limiter};
     normal_ = network(model.stage(Stage::kPostFault));
     faulted_ = network(model.stage(Stage::kFault));
     id0_ = params.Ic * std::cos(params.phi_I);
@@ -184,9 +181,8 @@ class Simulator {
     while (true) {
       const bool fault_on = t_ >= t_fault_ - kEps && t_ < t_clear_ - kEps;
       Inputs in = fault_on ? faulted_ : normal_;
-      double id = 0, iq = 0;
-      currents(&id, &iq);
-      in.i_pll = Complex(id, -iq);
+      const ConverterCurrent i = lvrt_current(o_.lvrt, lvrt_active_, y_[2], i_d_, iq0_);
+      in.i_pll = Complex(i.i_d, -i.i_q);
       const bool cleared = t_ >= t_clear_ - kEps;
       if (cleared && !slip_reference_) slip_reference_ = sep_index(y_[0]);
       const bool deciding = cleared && !decided_ && !lvrt_active_;
@@ -194,9 +190,9 @@ class Simulator {
       const bool event =
           deciding || std::abs(t_ - t_fault_) < kEps || std::abs(t_ - t_clear_) < kEps;
       const bool last = t_ >= o_.t_end - kEps;
-      observe(in, fault_on, event, reset_now, id, iq, last);
+      observe(in, fault_on, event, reset_now, i, last);
       if (last) break;
-      advance(in, id);
+      advance(in, i.i_d);
     }
     conclude();
     return std::move(r_);
@@ -218,18 +214,6 @@ class Simulator {
     r_.pre_fault_uc = y_[2];
     r_.level = trigger_.region.c;
     i_d_ = id0_;
-  }
-
-  // Converter current for the coming step (LVRT rule, SPEC §5).
-  void currents(double* id, double* iq) const {
-    if (o_.lvrt.enabled && lvrt_active_) {
-      const LvrtOptions& l = o_.lvrt;
-      *iq = std::clamp(l.k_q * (l.u_threshold - y_[2]) + iq0_, -l.i_max, l.i_max);
-      *id = std::min(i_d_, std::sqrt(std::max(0.0, l.i_max * l.i_max - *iq * *iq)));
-    } else {
-      *iq = iq0_;
-      *id = i_d_;
-    }
   }
 
   // The decision (Fig. 6) at the first instant at/after clearing with LVRT inactive; fires
@@ -261,8 +245,8 @@ class Simulator {
   }
 
   // The limiter flag, the settle window over the last settle.window s, and the trace row.
-  void observe(const Inputs& in, bool fault_on, bool event, bool reset_now, double id, double iq,
-               bool last) {
+  void observe(const Inputs& in, bool fault_on, bool event, bool reset_now,
+               const ConverterCurrent& i, bool last) {
     const Point p = evaluate(y_, in, pll_);
     if (decided_ && p.omega_raw != p.omega) r_.limiter_reached = true;
     if (t_ >= o_.t_end - o_.settle.window - kEps) {
@@ -275,7 +259,7 @@ class Simulator {
     }
     if (event || last || t_ >= next_row_ - kEps) {
       r_.trace.push_back({t_, std::abs(p.uc), y_[0], p.omega, pll_frequency_hz(p.omega), reset_now,
-                          lvrt_active_, fault_on, id, iq});
+                          lvrt_active_, fault_on, i.i_d, i.i_q});
       while (next_row_ <= t_ + kEps) next_row_ += o_.trace_interval;
     }
   }
@@ -293,13 +277,9 @@ class Simulator {
     if (!y_.allFinite())
       throw Error(fmt::format("simulate: the state became non-finite at t = {} s", t_));
     t_ = (boundary - (t_ + h) < kEps) ? boundary : t_ + h;
-    if (!o_.lvrt.enabled) return;
-    i_d_ = std::min(id0_, id + o_.lvrt.id_ramp * h);  // drops with the limit, rises on the ramp
+    i_d_ = ramp_active_current(o_.lvrt, id, id0_, h);  // drops with the limit, rises on the ramp
     const bool was = lvrt_active_;
-    if (!lvrt_active_ && y_[2] < o_.lvrt.u_threshold)
-      lvrt_active_ = true;
-    else if (lvrt_active_ && y_[2] >= o_.lvrt.u_threshold)
-      lvrt_active_ = false;
+    lvrt_active_ = lvrt_active(o_.lvrt, y_[2]);
     if (was != lvrt_active_ && !r_.trace.empty()) next_row_ = t_;  // a row at entry and exit
   }
 

@@ -1,10 +1,10 @@
 // Time-domain phasor simulation of the system of Fig. 1 with the PLL as it is built (SPEC §5,
 // paper §III.B): PI on U_cq with integrator x_I (ω = K_p U_cq + x_I, dx_I/dt = K_i U_cq),
-// angle integrator dδ/dt = ω, a frequency limiter with anti-windup, an LVRT current rule,
-// the network solved as phasors each step (U_c = Z_eq1 U_g + Z_eq2 I_c, eq. (1)) and the
-// Lyapunov-triggered one-shot PLL reset of Fig. 5/6. With the LVRT rule and the limiter off,
-// the fault-on and post-fault dynamics are exactly those of SPEC §1 (both switching jumps
-// included, since δ and x_I are continuous while U_cq changes).
+// angle integrator dδ/dt = ω, a frequency limiter with anti-windup and an LVRT current rule
+// (solvers/converter_control.h), the network solved as phasors each step (U_c = Z_eq1 U_g +
+// Z_eq2 I_c, eq. (1)) and the Lyapunov-triggered one-shot PLL reset of Fig. 5/6. With the LVRT rule
+// and the limiter off, the fault-on and post-fault dynamics are exactly those of SPEC §1 (both
+// switching jumps included, since δ and x_I are continuous while U_cq changes).
 #pragma once
 
 #include <Eigen/Core>
@@ -14,42 +14,10 @@
 
 #include "lib/model.h"
 #include "lib/units.h"
+#include "solvers/converter_control.h"
 #include "solvers/reset_trigger.h"
 
 namespace lyapkit {
-
-// Frequency limiter of the PLL output: f_min ≤ f ≤ f_max (Hz, ω = 2π(f − 50)). While the
-// output is clamped and U_cq would drive it further out, the integrator is held (anti-windup).
-// With enabled = false the output is ω = K_p U_cq + x_I unclamped (SPEC §1). `lyapkit simulate`
-// turns it on with LVRT on and off with LVRT off unless --limiter says otherwise.
-struct PllLimiterOptions {
-  bool enabled = true;
-  double f_max_hz = 55.0;  // > 50 Hz
-  double f_min_hz = 45.0;  // in [0, 50) Hz
-};
-
-// Grid-code style LVRT (the paper does not specify its own; SPEC §5). With U the measured PCC
-// voltage (|U_c| through a first-order filter, time constant t_measure):
-//  - active while U < u_threshold; exit when U rises back to u_threshold;
-//  - during LVRT the voltage-supporting reactive current is I_q = min(k_q (u_threshold − U)
-//    + I_q0, i_max) (I_q0 = −I_c sin φ_I, the pre-fault value; the current then lags the PLL
-//    d-axis), and the active current is cut to I_d ≤ sqrt(i_max² − I_q²);
-//  - the active current may drop instantly but rises at most at id_ramp p.u./s (the d-axis
-//    recovery ramp towards I_d0 = I_c cos φ_I); after exit I_q returns to I_q0.
-// With enabled = false the current is I_c∠φ_I throughout (SPEC §1) and the "exit" is the
-// clearing instant; with the limiter off as well, the run is exactly the §1 model. Sensitivity:
-// with k_q = 2 (VDE-style) the current is almost all reactive during the dip, the PLL barely
-// accelerates, and X_c = 0.36 with a 0.27 s fault survives even without a reset (the paper's PSCAD
-// loses synchronism); k_q = 1.5 reproduces the verdicts of Fig. 10/11 with i_max = 1.1 or 1.2
-// (README, PLL-reset scenarios).
-struct LvrtOptions {
-  bool enabled = true;
-  double u_threshold = 0.9;  // p.u.
-  double k_q = 1.5;          // p.u. current per p.u. dip (GB/T 19964-2012: I_q ≥ 1.5(0.9 − U))
-  double i_max = 1.2;        // p.u. current limit (converter short-time overcurrent rating)
-  double id_ramp = 10.0;     // p.u./s
-  double t_measure = 0.005;  // s
-};
 
 enum class ResetMode {
   kNone,
@@ -57,8 +25,10 @@ enum class ResetMode {
   kOmegaDelta,  // angle hold: δ restarts from 0 (grid reference), integrator set so ω = 0
 };
 const char* reset_mode_name(ResetMode mode);
-// "none" | "omega" | "omega-delta"; throws Error ("simulate: reset.mode must be ...").
-ResetMode parse_reset_mode(const std::string& text);
+// "none" | "omega" | "omega-delta"; throws Error("WHERE must be none, omega or omega-delta, got
+// 'TEXT'"), `where` naming the function and the field ("network: reset").
+ResetMode parse_reset_mode(const std::string& text,
+                           const std::string& where = "simulate: reset.mode");
 
 struct ResetOptions {
   ResetMode mode = ResetMode::kNone;

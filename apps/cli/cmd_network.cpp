@@ -15,7 +15,7 @@
 #include "solvers/network/thevenin_trigger.h"
 
 #ifndef LYAPKIT_NETWORKS_DIR
-#define LYAPKIT_NETWORKS_DIR "networks"
+#error "LYAPKIT_NETWORKS_DIR (the source tree's networks/) must be defined by the build"
 #endif
 
 namespace lyapkit::cli {
@@ -36,10 +36,23 @@ struct NetworkCommand {
   std::vector<double> phi = {1.0, 0.0, 0.05};
 };
 
-// The shipped WSCC 9-bus case: ./networks/wscc9.m, else the source tree's copy.
+// The shipped WSCC 9-bus case: the installed copy next to the executable
+// (BIN/../share/lyapkit/networks/wscc9.m), else the source tree's; throws naming both.
 std::string default_case() {
-  const std::string local = "networks/wscc9.m";
-  return std::filesystem::is_regular_file(local) ? local : LYAPKIT_NETWORKS_DIR "/wscc9.m";
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path installed =
+      ec ? fs::path("BIN/../share/lyapkit/networks/wscc9.m")
+         : (exe.parent_path() / ".." / "share" / "lyapkit" / "networks" / "wscc9.m")
+               .lexically_normal();
+  if (!ec && fs::is_regular_file(installed, ec)) return installed.string();
+  const fs::path source = fs::path(LYAPKIT_NETWORKS_DIR) / "wscc9.m";
+  if (fs::is_regular_file(source, ec)) return source.string();
+  throw Error(fmt::format(
+      "network: the default case wscc9.m is neither installed at {} nor in the source tree at {}; "
+      "pass --case FILE.m",
+      installed.string(), source.string()));
 }
 
 nlohmann::json load_flow_json(const NetworkStudy& s) {
@@ -77,7 +90,7 @@ void run(NetworkCommand cmd) {
     throw Error(fmt::format("network: --lvrt must be on or off, got '{}'", cmd.lvrt));
   study_options.converter.lvrt.enabled = cmd.lvrt == "on";
   MultiMachineOptions sim = cmd.sim;
-  sim.reset.mode = parse_network_reset_mode(cmd.reset);
+  sim.reset.mode = parse_reset_mode(cmd.reset, "network: reset");
   sim.reset.trigger = parse_network_trigger(cmd.trigger);
   if (cmd.phi.size() != 3) throw Error("network: --phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions zubov = cmd.zubov;
@@ -200,7 +213,8 @@ void register_network(CLI::App& app) {
   auto cmd = std::make_shared<NetworkCommand>();
   StudyOptions& st = cmd->study;
   MultiMachineOptions& o = cmd->sim;
-  command->add_option("--case", cmd->case_file, "MATPOWER case file (default networks/wscc9.m)");
+  command->add_option("--case", cmd->case_file,
+                      "MATPOWER case file (default: the shipped networks/wscc9.m)");
   command
       ->add_option("--converter-bus", st.converter.bus,
                    "Bus whose generator the converter replaces")

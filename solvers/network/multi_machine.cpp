@@ -10,7 +10,7 @@
 #include "lib/error.h"
 #include "lib/lyapunov_region.h"
 #include "lib/units.h"
-#include "solvers/network/converter_control.h"
+#include "solvers/converter_control.h"
 
 namespace lyapkit {
 
@@ -22,12 +22,6 @@ NetworkTrigger parse_network_trigger(const std::string& text) {
   if (text == "delay") return NetworkTrigger::kDelay;
   if (text == "lyapunov") return NetworkTrigger::kLyapunov;
   throw Error(fmt::format("network: trigger must be delay or lyapunov, got '{}'", text));
-}
-
-ResetMode parse_network_reset_mode(const std::string& text) {
-  for (ResetMode mode : {ResetMode::kNone, ResetMode::kOmega, ResetMode::kOmegaDelta})
-    if (text == reset_mode_name(mode)) return mode;
-  throw Error(fmt::format("network: reset must be none, omega or omega-delta, got '{}'", text));
 }
 
 void MultiMachineOptions::validate() const {

@@ -29,9 +29,6 @@ enum class NetworkTrigger { kDelay, kLyapunov };
 const char* network_trigger_name(NetworkTrigger trigger);
 NetworkTrigger parse_network_trigger(const std::string& text);
 
-// "none" | "omega" | "omega-delta" (reset_mode_name); throws Error("network: ...") otherwise.
-ResetMode parse_network_reset_mode(const std::string& text);
-
 struct NetworkResetOptions {
   ResetMode mode = ResetMode::kNone;
   double delay = 0.02;        // s after clearing

@@ -1,5 +1,5 @@
-// The Fig. 13 analogue as a self-contained SVG document: δ_c, ω_c, |U| and P at the converter
-// bus over time, one line per run (the three reset controls). Plain SVG 1.1, no scripts.
+// The Fig. 13 analogue as an SVG document drawn by gnuplot (lib/svg_plot.h): δ_c, ω_c, |U| and
+// P at the converter bus over time, one line per run (the three reset controls).
 #pragma once
 
 #include <string>
@@ -14,8 +14,8 @@ struct FigureRun {
   std::vector<NetworkTraceRow> trace;
 };
 
-// Four stacked panels sharing the time axis; `title` is printed on top. Throws Error if a run
-// has an empty trace.
+// Four stacked panels sharing the time axis; `title` is printed on top. Throws Error("network
+// figure: ...") if a run has an empty trace or gnuplot is missing or fails (render_svg_plot).
 std::string network_figure_svg(const std::vector<FigureRun>& runs, const std::string& title);
 
 }  // namespace lyapkit

@@ -1,4 +1,4 @@
-#include "solvers/network/converter_control.h"
+#include "solvers/converter_control.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,10 +8,12 @@
 namespace lyapkit {
 
 PllOutput pll_output(double kp, double x_i, double ucq, const PllLimiterOptions& limiter) {
-  const double omega_max = 2.0 * kPi * (limiter.f_max_hz - 50.0);
-  const double omega_min = 2.0 * kPi * (limiter.f_min_hz - 50.0);
   PllOutput p;
   p.omega_raw = kp * ucq + x_i;
+  p.omega = p.omega_raw;
+  if (!limiter.enabled) return p;
+  const double omega_max = 2.0 * kPi * (limiter.f_max_hz - 50.0);
+  const double omega_min = 2.0 * kPi * (limiter.f_min_hz - 50.0);
   p.omega = std::clamp(p.omega_raw, omega_min, omega_max);
   p.hold = (p.omega_raw > omega_max && ucq > 0) || (p.omega_raw < omega_min && ucq < 0);
   return p;
