@@ -2,11 +2,13 @@
 // table, trace CSV, SVG) and one clear line for bad input.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "tests/apps/bounded_run.h"
 #include "tests/apps/cli_runner.h"
+#include "tests/svg_check.h"
 
 namespace lyapkit::test {
 namespace {
@@ -40,14 +42,26 @@ TEST(CliNetwork, WritesTraceAndFigure) {
   EXPECT_EQ(trace.rfind("t,U,P,Q,delta,omega,f_hz,", 0), 0u);
   EXPECT_GT(line_count(trace), 5000);  // 5 s at 1 ms
   const std::string figure = read_text(svg);
-  EXPECT_EQ(figure.rfind("<svg ", 0), 0u);
-  size_t lines = 0;
-  for (size_t at = figure.find("<polyline"); at != std::string::npos;
-       at = figure.find("<polyline", at + 1))
-    ++lines;
-  EXPECT_EQ(lines, 12u);  // 4 panels x 3 reset controls
-  for (const char* label : {"delta_c (rad)", "omega_c (rad/s)", "U (p.u.)", "P (p.u.)"})
+  const XmlCheck xml = check_xml(figure);
+  EXPECT_EQ(xml.error, "");
+  EXPECT_EQ(xml.root, "svg");
+  EXPECT_EQ(gnuplot_series(figure), 12u);  // 4 panels x 3 reset controls
+  for (const char* label : {"δ_c (rad)", "ω_c (rad/s)", "U (p.u.)", "P (p.u.)", "t (s)",
+                            "reset none", "reset omega", "reset omega-delta"})
     EXPECT_NE(figure.find(label), std::string::npos) << label;
+}
+
+TEST(CliNetwork, FigureWithoutGnuplotIsOneClearLine) {
+  const TempDir dir;
+  const std::string svg = dir.file("fig13.svg").string();
+  const RunResult r =
+      run_shell("env PATH=/nonexistent '" LYAPKIT_BIN "' network --svg '" + svg + "' --json");
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err,
+            "lyapkit: network figure: gnuplot is not installed (no gnuplot on PATH; Debian package "
+            "gnuplot-nox)\n");
+  EXPECT_FALSE(std::filesystem::exists(svg));
 }
 
 TEST(CliNetwork, TablePrintsUnits) {

@@ -9,16 +9,10 @@
 #include <string>
 
 #include "tests/expect_error.h"
-#include "tests/well_formed_xml.h"
+#include "tests/svg_check.h"
 
 namespace lyapkit {
 namespace {
-
-size_t count(const std::string& text, const std::string& what) {
-  size_t n = 0;
-  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
 
 PlotSeries line(const std::string& label, size_t points, double slope) {
   PlotSeries s{label, {}, {}};
@@ -44,7 +38,7 @@ TEST(SvgPlot, DrawsEveryPanelAndSeriesAsOneWellFormedSvg) {
   EXPECT_EQ(xml.error, "");
   EXPECT_EQ(xml.root, "svg");
   EXPECT_NE(test::check_xml(svg.substr(0, svg.size() / 2)).error, "");  // the check can fail
-  EXPECT_EQ(count(svg, "<g id=\"gnuplot_plot_"), 4u);  // 2 panels x 2 series
+  EXPECT_EQ(test::gnuplot_series(svg), 4u);                             // 2 panels x 2 series
   for (const char* text : {"two panels", "t (s)", "U (p.u.)", "ω (rad/s)", "first", "second"})
     EXPECT_NE(svg.find(text), std::string::npos) << text;
 }

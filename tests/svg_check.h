@@ -1,7 +1,7 @@
-// A small well-formedness check of XML text (no DTD, no namespaces): one root element, tags
-// balanced and properly nested, quoted attribute values, entities written &name; or &#N;, and
-// nothing but comments, processing instructions and white space outside the root. Enough to
-// tell that an SVG file is a complete document, without an XML library.
+// Checks of the SVG figures (lib/svg_plot.h) without an XML library: check_xml tests
+// well-formedness (no DTD, no namespaces): one root element, tags balanced and properly
+// nested, quoted attribute values, entities written &name; or &#N;, and nothing but comments,
+// processing instructions and white space outside the root; gnuplot_series counts the lines.
 #pragma once
 
 #include <cctype>
@@ -114,6 +114,14 @@ inline XmlCheck check_xml(const std::string& text) {
   if (!open.empty()) r.error = "unclosed <" + open.back() + ">";
   if (r.root.empty()) r.error = "no root element";
   return r;
+}
+
+// The number of plotted series: gnuplot's svg terminal wraps each in <g id="gnuplot_plot_...">.
+inline size_t gnuplot_series(const std::string& svg) {
+  const std::string tag = "<g id=\"gnuplot_plot_";
+  size_t n = 0;
+  for (size_t at = svg.find(tag); at != std::string::npos; at = svg.find(tag, at + 1)) ++n;
+  return n;
 }
 
 }  // namespace lyapkit::test
