@@ -10,6 +10,7 @@
 
 #include "lib/error.h"
 #include "lib/units.h"
+#include "solvers/critical_level_internal.h"
 
 namespace lyapkit {
 
@@ -298,29 +299,17 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
   }
   if (best.value < ray_best) result.nlopt_improvements = 1;
 
-  // A check ray that meets V̇ ≥ 0 inside {V < c} has exposed a thin sliver between the search
-  // rays: take its candidate, refine it, and check again.
-  std::string problem;
-  int rechecks = 0;
   const double dverify = 2.0 * kPi / options.verify_rays;
-  for (;;) {
-    std::optional<double> violation;
-    problem = search.verify(best.value, &violation);
-    if (problem.empty() || !violation || rechecks >= 10) break;
-    const Candidate c = refine(*violation, dverify, search.first_root(*violation));
-    if (!(c.value < best.value)) break;
-    best = c;
-    ++rechecks;
-  }
-  result.c = best.value;
-  result.x_star = best.x;
-  result.rechecks = rechecks;
-  result.verified = problem.empty() && best.value > 0;
-  result.status = result.verified ? CriticalLevelStatus::kOk : CriticalLevelStatus::kUnverified;
+  const auto checked = internal::check_level<double>(
+      best, [&](double c, std::optional<double>* violation) { return search.verify(c, violation); },
+      [&](double theta) { return refine(theta, dverify, search.first_root(theta)); });
+  internal::set_verdict(result, checked);
+  const std::string& problem = checked.problem;
+  best = checked.best;
   result.message = fmt::format(
       "min of V on V̇=0 (first root on rays) at ({:.6g}, {:.6g}); {} rays, best ray {:.8g}, "
       "refined {:.8g}, {} re-check(s); {}",
-      best.x[0], best.x[1], options.rays, ray_best, best.value, rechecks,
+      best.x[0], best.x[1], options.rays, ray_best, best.value, checked.rechecks,
       result.verified ? "sublevel set bounded with V > 0, V̇ < 0 on the check rays"
                       : (best.value > 0 ? "check failed: " + problem : std::string("c ≤ 0")));
   return result;

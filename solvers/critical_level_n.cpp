@@ -13,12 +13,12 @@
 
 #include "lib/error.h"
 #include "lib/units.h"
+#include "solvers/critical_level_internal.h"
 
 namespace lyapkit {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kMaxRechecks = 10;
 constexpr int kMaxDirections = 1000000;
 constexpr int kMaxRefineEvaluations = 400;
 
@@ -293,26 +293,19 @@ CriticalLevelNResult critical_level_n(const PolynomialN& V, const VectorFieldN& 
   }
 
   const auto check = sphere_directions(n, options.verify_directions, 0.5);
-  std::string problem;
-  int rechecks = 0;
-  for (;;) {
-    std::optional<Eigen::VectorXd> violation;
-    problem = search.verify(best.value, check, &violation);
-    if (problem.empty() || !violation || rechecks >= kMaxRechecks) break;
-    const Candidate c = search.refine(search.first_root(*violation), spacing);
-    if (!(c.value < best.value)) break;
-    best = c;
-    ++rechecks;
-  }
-  result.c = best.value;
-  result.x_star = best.x;
-  result.rechecks = rechecks;
-  result.verified = problem.empty() && best.value > 0;
-  result.status = result.verified ? CriticalLevelStatus::kOk : CriticalLevelStatus::kUnverified;
+  const auto checked = internal::check_level<Eigen::VectorXd>(
+      best,
+      [&](double c, std::optional<Eigen::VectorXd>* violation) {
+        return search.verify(c, check, violation);
+      },
+      [&](const Eigen::VectorXd& u) { return search.refine(search.first_root(u), spacing); });
+  internal::set_verdict(result, checked);
+  const std::string& problem = checked.problem;
+  best = checked.best;
   result.message = fmt::format(
       "min of V on V̇=0 (first root on rays) at ({:.6g}); {} directions, best ray {:.8g}, "
       "refined {:.8g}, {} re-check(s); {}",
-      fmt::join(best.x, ", "), options.directions, ray_best, best.value, rechecks,
+      fmt::join(best.x, ", "), options.directions, ray_best, best.value, checked.rechecks,
       result.verified ? fmt::format("sublevel set bounded with V > 0, V̇ < 0 on {} check "
                                     "directions",
                                     options.verify_directions)

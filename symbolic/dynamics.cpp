@@ -9,29 +9,18 @@
 
 #include "lib/error.h"
 #include "symbolic/dynamics_internal.h"
+#include "symbolic/message_internal.h"
 #include "symbolic/rational_internal.h"
 #include "symbolic/taylor_system_internal.h"
 
 namespace lyapkit {
 namespace {
 
+using internal::first_line;
+
 constexpr double kMaxRationalTolerance = 1e-6;
 constexpr double kEquilibriumTolerance = 1e-12;  // |F(0)| accepted as 0 for float formulas
 constexpr double kSepTolerance = 1e-9;           // |P_m − P_e sin a| / max(1, P_e)
-
-void check_options(const TaylorOptions& options, const char* where) {
-  if (options.order < 1 || options.order > kMaxTaylorOrder)
-    throw Error(fmt::format("{}: Taylor order must be 1..{}, got {}", where, kMaxTaylorOrder,
-                            options.order));
-  if (!(options.rational_tolerance >= 0.0 && options.rational_tolerance <= kMaxRationalTolerance))
-    throw Error(fmt::format("{}: rational_tolerance must be in [0, {}], got {}", where,
-                            kMaxRationalTolerance, options.rational_tolerance));
-}
-
-std::string first_line(const char* message) {
-  const std::string text(message);
-  return text.substr(0, text.find('\n'));
-}
 
 // Zero parts F_0..F_order of both components.
 TaylorSystemData zero_parts(int order) {
@@ -78,9 +67,18 @@ double evaluate(const GiNaC::ex& f, const ExprSystem& system, const Eigen::Vecto
 
 }  // namespace
 
+void check_taylor_options(const TaylorOptions& options, const char* where) {
+  if (options.order < 1 || options.order > kMaxTaylorOrder)
+    throw Error(fmt::format("{}: Taylor order must be 1..{}, got {}", where, kMaxTaylorOrder,
+                            options.order));
+  if (!(options.rational_tolerance >= 0.0 && options.rational_tolerance <= kMaxRationalTolerance))
+    throw Error(fmt::format("{}: rational_tolerance must be in [0, {}], got {}", where,
+                            kMaxRationalTolerance, options.rational_tolerance));
+}
+
 TaylorSystem taylor_expand(const ExprSystem& system, const TaylorOptions& options,
                            const char* where) {
-  check_options(options, where);
+  check_taylor_options(options, where);
   TaylorSystemData data = zero_parts(options.order);
   const GiNaC::symbol t("t");
   const std::array<const GiNaC::ex*, 2> f = {&system.f1, &system.f2};
@@ -149,7 +147,7 @@ void require_equilibrium(const StageModel& stage, double delta, const char* wher
 
 TaylorSystem taylor_gfl(const StageModel& stage, double sep_delta, const TaylorOptions& options) {
   constexpr const char* kWhere = "taylor_gfl";
-  check_options(options, kWhere);
+  check_taylor_options(options, kWhere);
   require_equilibrium(stage, sep_delta, kWhere);
   const double a = sep_delta - stage.theta1;
   const auto rational = [&](double x) {

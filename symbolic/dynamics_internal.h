@@ -17,6 +17,10 @@ struct ExprSystem {
   std::string description;
 };
 
+// Throws Error (message prefixed by `where`) unless options.order is 1..kMaxTaylorOrder and
+// options.rational_tolerance is in [0, 1e-6].
+void check_taylor_options(const TaylorOptions& options, const char* where);
+
 // The Taylor parts of `system` up to options.order, by series in t of F(t·x) about t = 0.
 // Throws Error as taylor_from_strings does; `where` names the caller in messages.
 TaylorSystem taylor_expand(const ExprSystem& system, const TaylorOptions& options,

@@ -8,6 +8,7 @@
 
 #include "lib/error.h"
 #include "lib/gfl_system.h"
+#include "symbolic/dynamics_internal.h"
 #include "symbolic/expression_system_internal.h"
 #include "symbolic/message_internal.h"
 #include "symbolic/rational_internal.h"
@@ -19,17 +20,7 @@ namespace {
 
 using internal::first_line;
 
-constexpr double kMaxRationalTolerance = 1e-6;
 constexpr double kEquilibriumResidual = 1e-9;  // |F_i(point)| accepted as 0 (Newton: 1e-12)
-
-void check_options(const TaylorOptions& options, const char* where) {
-  if (options.order < 1 || options.order > kMaxTaylorOrder)
-    throw Error(fmt::format("{}: Taylor order must be 1..{}, got {}", where, kMaxTaylorOrder,
-                            options.order));
-  if (!(options.rational_tolerance >= 0.0 && options.rational_tolerance <= kMaxRationalTolerance))
-    throw Error(fmt::format("{}: rational_tolerance must be in [0, {}], got {}", where,
-                            kMaxRationalTolerance, options.rational_tolerance));
-}
 
 // A real number, or empty.
 std::optional<double> real_value(const GiNaC::ex& c) {
@@ -109,7 +100,7 @@ const std::string& TaylorSystemN::description() const { return data_->descriptio
 TaylorSystemN taylor_expand_n(const std::vector<GiNaC::ex>& f, const std::vector<GiNaC::symbol>& x,
                               const Eigen::VectorXd& point, const TaylorOptions& options,
                               std::string description, const char* where) {
-  check_options(options, where);
+  check_taylor_options(options, where);
   const int n = static_cast<int>(x.size());
   LYAPKIT_ASSERT(static_cast<int>(f.size()) == n);
   if (point.size() != n || !point.allFinite())

@@ -10,6 +10,7 @@
 
 #include "lib/error.h"
 #include "symbolic/rational_internal.h"
+#include "symbolic/scalar_internal.h"
 #include "symbolic/taylor_system_internal.h"
 
 namespace lyapkit {
@@ -27,19 +28,6 @@ template <class S>
 int degree_of(const Form<S>& f) {
   return static_cast<int>(f.size()) - 1;
 }
-bool is_zero(double x) { return x == 0.0; }
-bool is_zero(const Rational& x) { return cln::zerop(x); }
-double to_double(double x) { return x; }
-double to_double(const Rational& x) { return internal::to_double(x); }
-
-template <class S>
-S from_double(double x) {
-  if constexpr (std::is_same_v<S, Rational>) {
-    return internal::rationalize(x, kRationalTolerance);
-  } else {
-    return x;
-  }
-}
 
 // Coefficient of x1^i x2^(k−i) in F_k of component n.
 template <class S>
@@ -56,9 +44,9 @@ template <class S>
 void accumulate(Form<S>& out, const Form<S>& a, const Form<S>& b, int sign) {
   LYAPKIT_ASSERT(degree_of(out) == degree_of(a) + degree_of(b));
   for (size_t j = 0; j < b.size(); ++j) {
-    if (is_zero(b[j])) continue;
+    if (internal::is_zero(b[j])) continue;
     for (size_t i = 0; i < a.size(); ++i) {
-      if (is_zero(a[i])) continue;
+      if (internal::is_zero(a[i])) continue;
       if (sign > 0) {
         out[i + j] = out[i + j] + a[i] * b[j];
       } else {
@@ -177,10 +165,10 @@ Problem<S> make_problem(const TaylorSystem& system, const ZubovOptions& options)
     p.a[n] = {p.f[n][1][1], p.f[n][1][0]};
   }
   for (int k = 0; k <= degree; ++k) p.phi.emplace_back(k + 1, S(0));
-  p.phi[2] = {from_double<S>(options.q[2]), from_double<S>(options.q[1]),
-              from_double<S>(options.q[0])};
+  p.phi[2] = {internal::from_double<S>(options.q[2]), internal::from_double<S>(options.q[1]),
+              internal::from_double<S>(options.q[0])};
   for (const auto& t : options.phi_higher)
-    p.phi[t.i + t.j][t.i] = p.phi[t.i + t.j][t.i] + from_double<S>(t.value);
+    p.phi[t.i + t.j][t.i] = p.phi[t.i + t.j][t.i] + internal::from_double<S>(t.value);
   return p;
 }
 
@@ -210,7 +198,7 @@ template <class S>
 Polynomial2 to_polynomial(const std::vector<Form<S>>& v, int degree) {
   Polynomial2 out(degree);
   for (int m = 2; m <= degree; ++m)
-    for (int i = 0; i <= m; ++i) out.at(i, m - i) = to_double(v[m][i]);
+    for (int i = 0; i <= m; ++i) out.at(i, m - i) = internal::to_double(v[m][i]);
   return out;
 }
 

@@ -23,14 +23,19 @@ enum class Arithmetic {
   kDouble,  // Eigen LU per degree
 };
 
-struct ZubovOptions {
-  int degree = 16;  // M, kMinZubovDegree..kMaxZubovDegree
+// The choices of Zubov's construction in any dimension; ZubovOptions (here) and ZubovNOptions
+// (symbolic/zubov_n.h) add φ, whose coefficients are laid out per dimension.
+struct ZubovSettings {
+  int degree = 16;                             // M, kMinZubovDegree..kMaxZubovDegree
+  Arithmetic arithmetic = Arithmetic::kExact;  // numbers rationalised to kRationalTolerance
+  ZubovForm form = ZubovForm::kV;
+};
+
+struct ZubovOptions : ZubovSettings {
   // φ = q0 x1² + q1 x1x2 + q2 x2² + phi_higher; the quadratic part must be positive definite.
   std::array<double, 3> q = {1.0, 0.0, 0.05};
   // Optional further terms of φ (i + j in 3..M), e.g. from a `coefficients` list.
   std::vector<Polynomial2::Term> phi_higher;
-  Arithmetic arithmetic = Arithmetic::kExact;  // numbers rationalised to kRationalTolerance
-  ZubovForm form = ZubovForm::kV;
 };
 
 enum class ZubovStatus {
@@ -38,14 +43,18 @@ enum class ZubovStatus {
   kIllConditioned,  // double arithmetic: some L_m is close to singular; prefer kExact
 };
 
-struct ZubovResult {
+// Zubov's output in the polynomial types of its dimension (ZubovResult here, ZubovNResult in
+// symbolic/zubov_n.h).
+template <class Poly, class ExactTerm>
+struct BasicZubovResult {
   // V^(M) (form kV) or W^(M) (form kW, V = 1 − exp(−W)): degree M, homogeneous parts 2..M,
   // shifted coordinates.
-  Polynomial2 V;
-  std::vector<RationalTerm> exact_terms;  // the same coefficients exactly (kExact only)
+  Poly V;
+  std::vector<ExactTerm> exact_terms;  // the same coefficients exactly (kExact only)
   ZubovStatus status = ZubovStatus::kOk;
   std::string message;
 };
+using ZubovResult = BasicZubovResult<Polynomial2, RationalTerm>;
 
 // Solves, for m = 2..M, eq. (11)-(12): L_m V_m := ∇V_m·(Ax) = R_m with
 //   R_m = −φ_m + Σ_{k=2}^{m−2} φ_{m−k} V_k − Σ_{k=2}^{m−1} ∇V_k·F_{m+1−k}

@@ -12,6 +12,7 @@
 #include "lib/error.h"
 #include "lib/system.h"
 #include "symbolic/rational_internal.h"
+#include "symbolic/scalar_internal.h"
 #include "symbolic/taylor_n_internal.h"
 
 namespace lyapkit {
@@ -23,20 +24,6 @@ using Form = std::vector<S>;  // a homogeneous part, coefficients in graded orde
 
 constexpr double kIllConditionedRcond = 1e-12;
 constexpr int kBalanceSweeps = 20;
-
-bool is_zero(double x) { return x == 0.0; }
-bool is_zero(const Rational& x) { return cln::zerop(x); }
-double to_double(double x) { return x; }
-double to_double(const Rational& x) { return internal::to_double(x); }
-
-template <class S>
-S from_double(double x) {
-  if constexpr (std::is_same_v<S, Rational>) {
-    return internal::rationalize(x, kRationalTolerance);
-  } else {
-    return x;
-  }
-}
 
 template <class S>
 S taylor_coefficient(const TaylorSystemN& system, int i, int k, int m) {
@@ -70,10 +57,10 @@ Problem<S> make_problem(const TaylorSystemN& system, const MonomialOrder& order,
     p.a.push_back(p.f[i][1]);  // degree-1 monomials are x1..xn
   }
   for (int k = 0; k <= degree; ++k) p.phi.emplace_back(order.size(k), S(0));
-  for (int m = 0; m < order.size(2); ++m) p.phi[2][m] = from_double<S>(options.q[m]);
+  for (int m = 0; m < order.size(2); ++m) p.phi[2][m] = internal::from_double<S>(options.q[m]);
   for (const auto& t : options.phi_higher) {
     S& c = p.phi[total_degree(t.alpha)][order.index(t.alpha)];
-    c = c + from_double<S>(t.value);
+    c = c + internal::from_double<S>(t.value);
   }
   return p;
 }
@@ -85,10 +72,10 @@ void accumulate(const MonomialOrder& order, Form<S>& out, const Form<S>& a, int 
   const int n = order.dimension();
   int sum[kMaxStates];
   for (size_t kb = 0; kb < b.size(); ++kb) {
-    if (is_zero(b[kb])) continue;
+    if (internal::is_zero(b[kb])) continue;
     const MultiIndex& beta = order.monomial(db, kb);
     for (size_t ka = 0; ka < a.size(); ++ka) {
-      if (is_zero(a[ka])) continue;
+      if (internal::is_zero(a[ka])) continue;
       const MultiIndex& alpha = order.monomial(da, ka);
       for (int j = 0; j < n; ++j) sum[j] = alpha[j] + beta[j];
       S& c = out[order.index(sum)];
@@ -107,7 +94,7 @@ void accumulate_gradient(const MonomialOrder& order, Form<S>& out, const Form<S>
     int lowered[kMaxStates];
     for (int k = 0; k < order.size(dv); ++k) {
       const MultiIndex& alpha = order.monomial(dv, k);
-      if (alpha[j] == 0 || is_zero(v[k])) continue;
+      if (alpha[j] == 0 || internal::is_zero(v[k])) continue;
       std::copy(alpha.begin(), alpha.end(), lowered);
       --lowered[j];
       dj[order.index(lowered)] = S(alpha[j]) * v[k];
@@ -135,7 +122,7 @@ std::vector<Entry<S>> lie_operator(const Problem<S>& p, int m) {
     for (int j = 0; j < n; ++j) {
       if (alpha[j] == 0) continue;
       for (int k = 0; k < n; ++k) {
-        if (is_zero(p.a[j][k])) continue;
+        if (internal::is_zero(p.a[j][k])) continue;
         std::copy(alpha.begin(), alpha.end(), shifted);
         --shifted[j];
         ++shifted[k];
@@ -263,7 +250,7 @@ template <class S>
 PolynomialN to_polynomial(const std::vector<Form<S>>& v, int n, int degree) {
   PolynomialN out(n, degree);
   for (int m = 2; m <= degree; ++m)
-    for (size_t k = 0; k < v[m].size(); ++k) out.part(m)[k] = to_double(v[m][k]);
+    for (size_t k = 0; k < v[m].size(); ++k) out.part(m)[k] = internal::to_double(v[m][k]);
   return out;
 }
 

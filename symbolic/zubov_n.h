@@ -12,24 +12,15 @@
 
 namespace lyapkit {
 
-struct ZubovNOptions {
-  int degree = 16;  // M, kMinZubovDegree..kMaxZubovDegree
+struct ZubovNOptions : ZubovSettings {
   // φ's quadratic part: the coefficients of x_i x_j (i ≤ j) in graded order (x1², x1x2, …,
   // x1xn, x2², …), n(n+1)/2 numbers, positive definite. For n = 2 that is ZubovOptions::q.
   std::vector<double> q;
   // Optional further terms of φ, total degree 3..M.
   std::vector<PolynomialN::Term> phi_higher;
-  Arithmetic arithmetic = Arithmetic::kExact;  // numbers rationalised to kRationalTolerance
-  ZubovForm form = ZubovForm::kV;
 };
 
-struct ZubovNResult {
-  // V^(M) (form kV) or W^(M) (form kW): degree M, homogeneous parts 2..M, shifted coordinates.
-  PolynomialN V;
-  std::vector<RationalTermN> exact_terms;  // the same coefficients exactly (kExact only)
-  ZubovStatus status = ZubovStatus::kOk;
-  std::string message;
-};
+using ZubovNResult = BasicZubovResult<PolynomialN, RationalTermN>;
 
 // Solves, for m = 2..M, eq. (11)-(12): L_m V_m := ∇V_m·(Ax) = R_m with
 //   R_m = −φ_m + Σ_{k=2}^{m−2} φ_{m−k} V_k − Σ_{k=2}^{m−1} ∇V_k·F_{m+1−k}

@@ -184,28 +184,22 @@ void register_simulate(CLI::App& app) {
                    "omega reset target (reset.omega_cr), rad/s, within the limiter")
       ->capture_default_str();
   command->add_option("--trace", cmd->trace, "Write the trace CSV here");
-  command->add_option("--lvrt-k", o.lvrt.k_q, "LVRT reactive current gain K (lvrt.k_q), >= 0")
-      ->capture_default_str();
-  command->add_option("--lvrt-imax", o.lvrt.i_max, "LVRT current limit (lvrt.i_max), (0, 10] p.u.")
-      ->capture_default_str();
-  command
-      ->add_option("--lvrt-ramp", o.lvrt.id_ramp,
-                   "d-axis current recovery ramp (lvrt.id_ramp), > 0 p.u./s")
-      ->capture_default_str();
-  command
-      ->add_option("--lvrt-threshold", o.lvrt.u_threshold,
-                   "LVRT entry/exit voltage (lvrt.u_threshold), (0, 2] p.u.")
-      ->capture_default_str();
-  command
-      ->add_option("--f-max", o.limiter.f_max_hz,
-                   "PLL frequency upper limit (limiter.f_max_hz), > 50 Hz")
-      ->capture_default_str();
-  command
-      ->add_option("--f-min", o.limiter.f_min_hz,
-                   "PLL frequency lower limit (limiter.f_min_hz), [0, 50) Hz")
-      ->capture_default_str();
-  command->add_option("--dt", o.dt, "Fixed RK4 step, s, in [1e-6, 1e-3] with t_end/dt <= 2e7 steps")
-      ->capture_default_str();
+  const struct {
+    const char* flag;
+    double* value;
+    const char* help;
+  } tuning[] = {
+      {"--lvrt-k", &o.lvrt.k_q, "LVRT reactive current gain K (lvrt.k_q), >= 0"},
+      {"--lvrt-imax", &o.lvrt.i_max, "LVRT current limit (lvrt.i_max), (0, 10] p.u."},
+      {"--lvrt-ramp", &o.lvrt.id_ramp, "d-axis current recovery ramp (lvrt.id_ramp), > 0 p.u./s"},
+      {"--lvrt-threshold", &o.lvrt.u_threshold,
+       "LVRT entry/exit voltage (lvrt.u_threshold), (0, 2] p.u."},
+      {"--f-max", &o.limiter.f_max_hz, "PLL frequency upper limit (limiter.f_max_hz), > 50 Hz"},
+      {"--f-min", &o.limiter.f_min_hz, "PLL frequency lower limit (limiter.f_min_hz), [0, 50) Hz"},
+      {"--dt", &o.dt, "Fixed RK4 step, s, in [1e-6, 1e-3] with t_end/dt <= 2e7 steps"},
+  };
+  for (const auto& option : tuning)
+    command->add_option(option.flag, *option.value, option.help)->capture_default_str();
   command->add_option("--degree", cmd->trigger.degree, "Zubov degree M of the trigger")
       ->capture_default_str();
   command->add_option("--phi", cmd->phi, "Zubov phi as q0,q1,q2")->delimiter(',')->expected(3);

@@ -146,6 +146,14 @@ class MatrixReader {
           fmt::format("network: {}: expected an integer, got {}", where(row, column, field), v));
     return static_cast<int>(v);
   }
+  // A magnitude in p.u. that must be > 0 (VM, VG).
+  double positive_pu(size_t row, int column, const char* field) const {
+    const double v = get(row, column, field);
+    if (v <= 0)
+      throw Error(
+          fmt::format("network: {}: must be > 0 p.u., got {}", where(row, column, field), v));
+    return v;
+  }
 
  private:
   std::string source_, name_;
@@ -186,12 +194,9 @@ PowerCase parse_matpower_case(const std::string& text, const std::string& source
     b.qd = bus.get(r, 4, "QD");
     b.gs = bus.get(r, 5, "GS");
     b.bs = bus.get(r, 6, "BS");
-    b.vm = bus.get(r, 8, "VM");
+    b.vm = bus.positive_pu(r, 8, "VM");
     b.va = bus.get(r, 9, "VA");
     b.base_kv = bus.get(r, 10, "BASE_KV");
-    if (b.vm <= 0)
-      throw Error(
-          fmt::format("network: {}: must be > 0 p.u., got {}", bus.where(r, 8, "VM"), b.vm));
     pc.buses.push_back(b);
   }
   if (slacks != 1)
@@ -209,10 +214,7 @@ PowerCase parse_matpower_case(const std::string& text, const std::string& source
           fmt::format("network: {}: bus {} is not in mpc.bus", gen.where(r, 1, "GEN_BUS"), g.bus));
     g.pg = gen.get(r, 2, "PG");
     g.qg = gen.get(r, 3, "QG");
-    g.vg = gen.get(r, 6, "VG");
-    if (g.vg <= 0)
-      throw Error(
-          fmt::format("network: {}: must be > 0 p.u., got {}", gen.where(r, 6, "VG"), g.vg));
+    g.vg = gen.positive_pu(r, 6, "VG");
     if (gen.get(r, 8, "GEN_STATUS") <= 0) continue;
     if (pc.gen_index(g.bus) >= 0)
       throw Error(fmt::format("network: {}: a second generator at bus {} is not supported",

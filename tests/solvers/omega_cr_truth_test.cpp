@@ -86,12 +86,15 @@ int los_on_line(const GflModel& model, double omega, int n) {
   return los;
 }
 
-// The strict bracket [a, b]: lines at and below a have no LOS state, the line just above b has
-// one. The LOS arc opens from zero width at ω_cr, so the line above is taken kAbove higher,
-// where it is wide enough (> 0.05 rad) for the δ scan to land in it.
-void expect_strict_bracket_matches_line_scans(const GflModel& model) {
+// The strict ω_cr lies in (lo, hi) rad/s, and its bracket [a, b] matches line scans: lines at
+// and below a have no LOS state, the line just above b has one. The LOS arc opens from zero
+// width at ω_cr, so the line above is taken kAbove higher, where it is wide enough (> 0.05 rad)
+// for the δ scan to land in it.
+void expect_strict_omega_cr_matches_line_scans(const GflModel& model, double lo, double hi) {
   const OmegaCrResult cr = scan(model);
   ASSERT_TRUE(cr.strict && cr.strict_bracket[0] && cr.strict_bracket[1]);
+  EXPECT_GT(*cr.strict, lo);
+  EXPECT_LT(*cr.strict, hi);
   const double a = *cr.strict_bracket[0], b = *cr.strict_bracket[1];
   EXPECT_LE(b - a, 1e-3 + 1e-12);
   constexpr int kStates = 720;     // per period: 8.7 mrad apart
@@ -103,22 +106,12 @@ void expect_strict_bracket_matches_line_scans(const GflModel& model) {
 
 TEST(OmegaCrTruth, StrictBracketAtKi50MatchesLineScans) {
   // Issue 9: direct line scans put the true strict ω_cr at K_i = 50 around 2–2.5 rad/s.
-  const GflModel model = table_vi_with(&Params::Ki, 50.0);
-  const OmegaCrResult cr = scan(model);
-  ASSERT_TRUE(cr.strict);
-  EXPECT_GT(*cr.strict, 2.0);
-  EXPECT_LT(*cr.strict, 2.5);
-  expect_strict_bracket_matches_line_scans(model);
+  expect_strict_omega_cr_matches_line_scans(table_vi_with(&Params::Ki, 50.0), 2.0, 2.5);
 }
 
 TEST(OmegaCrTruth, StrictBracketAtXc024MatchesLineScans) {
   // Issue 9: independent simulation puts it between 4.62 and 4.64 rad/s.
-  const GflModel model = table_vi_with(&Params::Xc, 0.24);
-  const OmegaCrResult cr = scan(model);
-  ASSERT_TRUE(cr.strict);
-  EXPECT_GT(*cr.strict, 4.62);
-  EXPECT_LT(*cr.strict, 4.64);
-  expect_strict_bracket_matches_line_scans(model);
+  expect_strict_omega_cr_matches_line_scans(table_vi_with(&Params::Xc, 0.24), 4.62, 4.64);
 }
 
 TEST(OmegaCrTruth, LosFractionsAboveOmegaCrMatchLineScans) {
