@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <nlopt.hpp>
+#include <utility>
 #include <vector>
 
 #include "lib/error.h"
@@ -71,38 +72,17 @@ class RaySearch {
     Candidate c;
     c.theta = theta;
     const RayPolynomial along = ray(theta);
-    double r_prev = o_.r_min, vmax = -kInf, r_at_max = r_prev;
-    for (size_t k = 0; k < radii_.size(); ++k) {
-      const double r = radii_[k];
-      const auto [v, grad] = along.value_and_gradient(r);
-      const double d = grad.dot(f_(point(theta, r)));
-      if (!std::isfinite(d) || !std::isfinite(v)) return c;
-      if (d >= 0 || v <= 0) {
-        double lo = k == 0 ? r : r_prev, hi = r;
-        auto bad = [&](double s) { return vdot(along, theta, s) >= 0 || along.value(s) <= 0; };
-        for (int it = 0; it < 80 && hi - lo > 1e-14 * hi; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          (bad(mid) ? hi : lo) = mid;
-        }
-        const double v_end = along.value(lo);
-        if (v_end > vmax) {
-          vmax = v_end;
-          r_at_max = lo;
-        }
-        c.r = r_at_max;
-        c.x = point(theta, r_at_max);
-        c.value = vmax;
-        return c;
-      }
-      if (v > vmax) {
-        vmax = v;
-        r_at_max = r;
-      }
-      if (v > cap) {
-        c.value = v;
-        return c;
-      }
-      r_prev = r;
+    const internal::RayMarch march = internal::march_to_first_root(
+        radii_, cap,
+        [&](double r) {
+          const auto [v, grad] = along.value_and_gradient(r);
+          return std::pair{v, grad.dot(f_(point(theta, r)))};
+        },
+        [&](double r) { return vdot(along, theta, r); }, [&](double r) { return along.value(r); });
+    c.value = march.value;
+    if (std::isfinite(march.value) && !march.capped) {
+      c.r = march.r;
+      c.x = point(theta, march.r);
     }
     return c;
   }

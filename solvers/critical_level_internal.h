@@ -2,14 +2,58 @@
 // solvers/.
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "solvers/critical_level.h"
 
 namespace lyapkit::internal {
 
 inline constexpr int kMaxRechecks = 10;
+
+// Where a ray's first root of V̇ (or first V ≤ 0) caps the level: the max of V before it and
+// the radius of that max. value ∞ (r = 0) when V̇ < 0 and V > 0 on the whole ray or a sample is
+// not finite; capped (value = that V, r = 0) when the march stopped once V exceeded the cap.
+struct RayMarch {
+  double r = 0, value = std::numeric_limits<double>::infinity();
+  bool capped = false;
+};
+
+// Marches r over `radii` with sample(r) = {V, V̇} until V̇ ≥ 0 or V ≤ 0, then bisects that
+// root (80 halvings at most, to 1e-14 relative) with vdot(r) = V̇ and value(r) = V.
+template <class Sample, class Vdot, class Value>
+RayMarch march_to_first_root(const std::vector<double>& radii, double cap, const Sample& sample,
+                             const Vdot& vdot, const Value& value) {
+  double r_prev = radii.front(), vmax = -std::numeric_limits<double>::infinity(), r_at_max = r_prev;
+  for (size_t k = 0; k < radii.size(); ++k) {
+    const double r = radii[k];
+    const auto [v, d] = sample(r);
+    if (!std::isfinite(d) || !std::isfinite(v)) return {};
+    if (d >= 0 || v <= 0) {
+      double lo = k == 0 ? r : r_prev, hi = r;
+      for (int it = 0; it < 80 && hi - lo > 1e-14 * hi; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (vdot(mid) >= 0 || value(mid) <= 0 ? hi : lo) = mid;
+      }
+      const double v_end = value(lo);
+      if (v_end > vmax) {
+        vmax = v_end;
+        r_at_max = lo;
+      }
+      return {r_at_max, vmax, false};
+    }
+    if (v > vmax) {
+      vmax = v;
+      r_at_max = r;
+    }
+    if (v > cap) return {0.0, v, true};
+    r_prev = r;
+  }
+  return {};
+}
 
 template <class Candidate>
 struct CheckedLevel {

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <nlopt.hpp>
+#include <utility>
 #include <vector>
 
 #include "lib/error.h"
@@ -54,36 +55,18 @@ class RaySearch {
     const Eigen::VectorXd w = t_ * u;
     const RayPolynomialN ray = V_.along(w);
     const auto vdot_at = [&](double r) { return ray.value_and_gradient(r).second.dot(f_(r * w)); };
-    double r_prev = radii_.front(), vmax = -kInf, r_at_max = r_prev;
-    for (size_t k = 0; k < radii_.size(); ++k) {
-      const double r = radii_[k];
-      const double v = ray.value(r), d = vdot_at(r);
-      if (!std::isfinite(d) || !std::isfinite(v)) return c;
-      if (d >= 0 || v <= 0) {
-        double lo = k == 0 ? r : r_prev, hi = r;
-        for (int it = 0; it < 80 && hi - lo > 1e-14 * hi; ++it) {
-          const double mid = 0.5 * (lo + hi);
-          (vdot_at(mid) >= 0 || ray.value(mid) <= 0 ? hi : lo) = mid;
-        }
-        if (ray.value(lo) > vmax) {
-          vmax = ray.value(lo);
-          r_at_max = lo;
-        }
-        c.r = r_at_max;
-        c.x = r_at_max * w;
-        c.value = vmax;
-        return c;
-      }
-      if (v > vmax) {
-        vmax = v;
-        r_at_max = r;
-      }
-      if (v > cap) {
-        c.value = v;
-        c.capped = true;
-        return c;
-      }
-      r_prev = r;
+    const auto value = [&](double r) { return ray.value(r); };
+    const internal::RayMarch march = internal::march_to_first_root(
+        radii_, cap,
+        [&](double r) {
+          return std::pair{value(r), vdot_at(r)};
+        },
+        vdot_at, value);
+    c.value = march.value;
+    c.capped = march.capped;
+    if (std::isfinite(march.value) && !march.capped) {
+      c.r = march.r;
+      c.x = march.r * w;
     }
     return c;
   }
