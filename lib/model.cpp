@@ -8,6 +8,13 @@
 #include "lib/units.h"
 
 namespace lyapkit {
+namespace {
+
+// p.u.; beyond this the network is at (or numerically near) a series resonance Z_g = −Z_l'
+// and the PLL dynamics become arbitrarily stiff. Table VI gives Z_eq1 ≈ 1, Z_eq2 ≈ 0.48.
+constexpr double kMaxEquivalentImpedance = 1e3;
+
+}  // namespace
 
 const char* stage_name(Stage stage) {
   switch (stage) {
@@ -81,17 +88,17 @@ GflModel::GflModel(const Params& params)
       fault_(make_stage(params, Stage::kFault)) {
   params_.validate();
   for (const StageModel* s : {&normal_, &fault_})
-    if (!std::isfinite(s->Zeq1) || !std::isfinite(s->Zeq2) || !std::isfinite(s->Pm) ||
-        !std::isfinite(s->Pe) || !(s->Zeq1 > 0))
+    if (!(s->Zeq1 > 0 && s->Zeq1 <= kMaxEquivalentImpedance && s->Zeq2 <= kMaxEquivalentImpedance))
       throw Error(fmt::format(
-          "model: the {} network is degenerate (Z_g + Z_l' = 0 or values overflow: Z_eq1 = {}, "
-          "Z_eq2 = {}); check Rg, Xg, Rl, Xl, Xc",
-          s == &normal_ ? "pre-fault" : "fault", s->Zeq1, s->Zeq2));
+          "model: the {} network is resonant (Z_g + Z_l' = 0 or nearly: Z_eq1 = {:.6g} p.u., "
+          "Z_eq2 = {:.6g} p.u., both must be <= {:g} p.u.); check Rg, Xg, Rl, Xl",
+          s == &normal_ ? "pre-fault" : "fault", s->Zeq1, s->Zeq2, kMaxEquivalentImpedance));
+  // Shortest round-trip digits, so that two different numbers never print alike.
   if (!normal_.has_equilibrium())
     throw Error(fmt::format(
-        "model: no equilibrium: |P_m| = {:.4g} rad/s^2 >= P_e = {:.4g} rad/s^2 (the converter "
-        "current is too large for this grid; reduce Ic or the impedances)",
-        std::abs(normal_.Pm), normal_.Pe));
+        "model: no equilibrium: |P_m|/P_e = {:.9f} >= 1 (|P_m| = {} rad/s^2, P_e = {} rad/s^2; "
+        "the converter current is too large for this grid; reduce Ic or the impedances)",
+        std::abs(normal_.Pm) / normal_.Pe, std::abs(normal_.Pm), normal_.Pe));
   sep_ = *normal_.sep_delta();
   uep_ = *normal_.uep_delta();
 }

@@ -42,8 +42,9 @@ StageModel make_stage(const Params& params, Stage stage);
 // The validated model: pre/post-fault stage (identical, Z_l' = Z_l) and fault stage.
 class GflModel {
  public:
-  // Validates params; throws Error if a parameter is invalid or the pre-/post-fault system
-  // has no equilibrium (|P_m| ≥ P_e).
+  // Validates params; throws Error if a parameter is invalid, a stage's network is resonant
+  // (Z_eq1 or Z_eq2 infinite or above 1e3 p.u.) or the pre-/post-fault system has no
+  // equilibrium (|P_m| ≥ P_e).
   explicit GflModel(const Params& params);
 
   const Params& params() const { return params_; }

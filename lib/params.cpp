@@ -3,37 +3,35 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
 #include "lib/error.h"
+#include "lib/number_text.h"
+#include "lib/units.h"
 
 namespace lyapkit {
 
 const std::vector<ParamInfo>& param_table() {
   static const std::vector<ParamInfo> table = {
-      {"Xc", &Params::Xc, "p.u.", "converter-side reactance"},
-      {"Rc", &Params::Rc, "p.u.", "converter-side resistance"},
-      {"Xg", &Params::Xg, "p.u.", "grid reactance"},
-      {"Rg", &Params::Rg, "p.u.", "grid resistance"},
-      {"Rl", &Params::Rl, "p.u.", "load resistance"},
-      {"Xl", &Params::Xl, "p.u.", "load reactance"},
-      {"Ug", &Params::Ug, "p.u.", "grid voltage"},
-      {"Ki", &Params::Ki, "1/s^2 per p.u.", "PLL integral gain"},
-      {"Kp", &Params::Kp, "1/s per p.u.", "PLL proportional gain"},
-      {"Ic", &Params::Ic, "p.u.", "converter current"},
-      {"phi_I", &Params::phi_I, "rad", "current angle to the PLL d-axis"},
-      {"Rf_ohm", &Params::Rf_ohm, "ohm", "fault resistance"},
+      {"Xc", &Params::Xc, "p.u.", "converter-side reactance", -100, 100},
+      {"Rc", &Params::Rc, "p.u.", "converter-side resistance", 0, 100},
+      {"Xg", &Params::Xg, "p.u.", "grid reactance", -100, 100},
+      {"Rg", &Params::Rg, "p.u.", "grid resistance", 0, 100},
+      {"Rl", &Params::Rl, "p.u.", "load resistance", 0, 100},
+      {"Xl", &Params::Xl, "p.u.", "load reactance", -100, 100},
+      {"Ug", &Params::Ug, "p.u.", "grid voltage", 0.01, 10},
+      {"Ki", &Params::Ki, "1/s^2 per p.u.", "PLL integral gain", 0.1, 1e4},
+      {"Kp", &Params::Kp, "1/s per p.u.", "PLL proportional gain", 0.01, 1e3},
+      {"Ic", &Params::Ic, "p.u.", "converter current", 1e-3, 10},
+      {"phi_I", &Params::phi_I, "rad", "current angle to the PLL d-axis", -kPi, kPi},
+      {"Rf_ohm", &Params::Rf_ohm, "ohm", "fault resistance", 1e-3, 1e6},
   };
   return table;
 }
 
-namespace {
-
-const ParamInfo& find_key(const std::string& key, const std::string& where) {
+const ParamInfo& param_info(const std::string& key, const std::string& where) {
   for (const auto& info : param_table())
     if (key == info.key) return info;
   std::string known;
@@ -41,22 +39,15 @@ const ParamInfo& find_key(const std::string& key, const std::string& where) {
   throw Error(fmt::format("{}: unknown parameter '{}' (known: {})", where, key, known));
 }
 
-double parse_number(const std::string& key, const std::string& text, const std::string& where) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const double value = std::strtod(begin, &end);
-  if (text.empty() || end == begin || *end != '\0' || errno == ERANGE || !std::isfinite(value))
-    throw Error(
-        fmt::format("{}: parameter {} must be a finite number, got '{}'", where, key, text));
-  return value;
+void check_param_range(const ParamInfo& info, double value, const std::string& where) {
+  if (!(value >= info.min && value <= info.max))
+    throw Error(fmt::format("{}: {} must be in [{:g}, {:g}] {} ({}), got {:g}", where, info.key,
+                            info.min, info.max, info.unit, info.meaning, value));
 }
 
-}  // namespace
-
 void Params::set(const std::string& key, const std::string& value) {
-  const ParamInfo& info = find_key(key, "--set");
-  this->*info.member = parse_number(key, value, "--set");
+  const ParamInfo& info = param_info(key, "--set");
+  this->*info.member = parse_decimal(value, "--set " + key);
 }
 
 void Params::apply_override(const std::string& assignment) {
@@ -67,6 +58,7 @@ void Params::apply_override(const std::string& assignment) {
 }
 
 void Params::load_toml(const std::string& path) {
+  if (path.empty()) throw Error("--config: the file name is empty");
   const std::string where = "--config " + path;
   if (!std::filesystem::is_regular_file(path) || !std::ifstream(path).good())
     throw Error(
@@ -78,31 +70,28 @@ void Params::load_toml(const std::string& path) {
     throw Error(fmt::format("{}: line {}: {}", where, e.source().begin.line, e.description()));
   }
   for (const auto& [key, node] : table) {
-    const ParamInfo& info = find_key(std::string(key.str()), where);
+    const ParamInfo& info = param_info(std::string(key.str()), where);
     const auto value = node.value<double>();
-    if (!value || !std::isfinite(*value))
-      throw Error(
-          fmt::format("{}: line {}: parameter {} must be a finite number (not a string, "
-                      "boolean, array or table)",
-                      where, node.source().begin.line, info.key));
+    // Integers written in hex, octal or binary carry a format flag; inf and nan are floats.
+    const bool decimal =
+        node.is_floating_point() ||
+        (node.is_integer() && node.as_integer()->flags() == toml::value_flags::none);
+    if (!value || !decimal || !std::isfinite(*value))
+      throw Error(fmt::format(
+          "{}: line {}: parameter {} must be a decimal number (not a string, boolean, array, "
+          "table, hex/octal/binary integer, inf or nan)",
+          where, node.source().begin.line, info.key));
     this->*info.member = *value;
   }
 }
 
 void Params::validate() const {
+  for (const auto& info : param_table()) check_param_range(info, this->*info.member, "model");
   auto require = [](bool ok, const char* key, const char* rule, double got) {
     if (!ok) throw Error(fmt::format("model: {} must be {}, got {}", key, rule, got));
   };
-  require(Rc >= 0, "Rc", ">= 0", Rc);
-  require(Rg >= 0, "Rg", ">= 0", Rg);
-  require(Rl >= 0, "Rl", ">= 0", Rl);
   require(std::hypot(Rg, Xg) > 0, "Zg = Rg + jXg", "non-zero", std::hypot(Rg, Xg));
   require(std::hypot(Rl, Xl) > 0, "Zl = Rl + jXl", "non-zero", std::hypot(Rl, Xl));
-  require(Ug > 0, "Ug", "> 0", Ug);
-  require(Ki > 0, "Ki", "> 0", Ki);
-  require(Kp > 0, "Kp", "> 0", Kp);
-  require(Ic > 0, "Ic", "> 0", Ic);
-  require(Rf_ohm > 0, "Rf_ohm", "> 0 (a bolted fault leaves no synchronising voltage)", Rf_ohm);
 }
 
 }  // namespace lyapkit

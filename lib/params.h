@@ -17,27 +17,38 @@ struct Params {
   double phi_I = 0.0;            // current angle to the PLL d-axis, rad
   double Rf_ohm = 1.0;           // fault resistance, ohm (R_f / 529 in p.u.)
 
-  // Sets one parameter from text. Throws Error naming the key for an unknown key or a
-  // value that is not a finite number.
+  // Sets one parameter from text (lib/number_text.h grammar). Throws Error naming the key
+  // for an unknown key or a text that is not a decimal number.
   void set(const std::string& key, const std::string& value);
   // Parses "KEY=VALUE" as given to --set.
   void apply_override(const std::string& assignment);
-  // Reads KEY = number pairs from a TOML file (top-level table). Throws Error for a missing
-  // file, a syntax error, an unknown key or a non-numeric value, naming file and key.
+  // Reads KEY = number pairs from a TOML file (top-level table). Throws Error for an empty
+  // name, a missing file, a syntax error, an unknown key or a value that is not a decimal
+  // number (strings, booleans, hex/octal/binary integers, inf, nan), naming file and key.
   void load_toml(const std::string& path);
-  // Throws Error naming the parameter if the values cannot describe a physical system
-  // (negative resistance or gain, zero impedance, non-positive voltage or current...).
+  // Throws Error naming the parameter, its range and unit if a value lies outside its
+  // plausible range (param_table()) or the impedances cannot describe a network (Z_g = 0,
+  // Z_l = 0).
   void validate() const;
 };
 
+// One parameter and its plausible range [min, max]: physically meaningful values for a
+// converter on a grid, wide enough for any study, narrow enough that every command ends in
+// bounded time (a PLL gain of 1e308 makes the dynamics infinitely stiff).
 struct ParamInfo {
   const char* key;
   double Params::*member;
   const char* unit;
   const char* meaning;
+  double min, max;
 };
 
 // Every key accepted by --set and --config, in SPEC §7 order.
 const std::vector<ParamInfo>& param_table();
+// The entry of `key`; throws Error("WHERE: unknown parameter ...") listing the known keys.
+const ParamInfo& param_info(const std::string& key, const std::string& where);
+// Throws Error("WHERE: KEY must be in [MIN, MAX] UNIT (MEANING), got VALUE") when `value`
+// lies outside the parameter's range.
+void check_param_range(const ParamInfo& info, double value, const std::string& where);
 
 }  // namespace lyapkit

@@ -2,7 +2,24 @@
 
 #include <fmt/format.h>
 
+#include "lib/error.h"
+
 namespace lyapkit {
+
+void CctOptions::validate() const {
+  if (!(t_max > 0 && t_max <= kMaxClearingTime))
+    throw Error(
+        fmt::format("cct: t_max must be in (0, {:g}] s, got {:g}", kMaxClearingTime, t_max));
+  const double min_step = t_max / kMaxCctScanSteps;
+  if (!(scan_step >= min_step && scan_step <= t_max))
+    throw Error(
+        fmt::format("cct: scan_step must be in [t_max/{} = {:g}, t_max = {:g}] s (at most {} scan "
+                    "simulations), got {:g}",
+                    kMaxCctScanSteps, min_step, t_max, kMaxCctScanSteps, scan_step));
+  if (!(tolerance >= kMinCctTolerance && tolerance <= kMaxCctTolerance))
+    throw Error(fmt::format("cct: tolerance must be in [{:g}, {:g}] s, got {:g}", kMinCctTolerance,
+                            kMaxCctTolerance, tolerance));
+}
 
 Vec2 fault_on_state(const GflModel& model, double t, const CctOptions& options) {
   const Vec2 start = options.switching_jumps ? model.fault_start() : Vec2(model.sep_delta(), 0.0);
@@ -26,6 +43,7 @@ bool stable_after_clearing(const GflModel& model, double t_c, const CctOptions& 
 }
 
 CctResult real_cct(const GflModel& model, const CctOptions& options) {
+  options.validate();
   CctResult result;
   auto stable = [&](double t_c) {
     ++result.simulations;

@@ -12,6 +12,10 @@
 namespace lyapkit {
 
 inline constexpr double kMaxClearingTime = 100.0;  // s, longest t_max accepted
+// Work budget of real_cct: at most this many scan simulations (t_max / scan_step), each a
+// few ms, so that no accepted options run for minutes.
+inline constexpr int kMaxCctScanSteps = 5000;
+inline constexpr double kMinCctTolerance = 1e-9, kMaxCctTolerance = 0.1;  // s
 
 struct CctOptions {
   double t_max = 2.0;           // s, longest clearing time searched
@@ -19,6 +23,11 @@ struct CctOptions {
   double tolerance = 1e-5;      // s, width of the final bisection bracket
   bool switching_jumps = true;  // apply the ω jumps at inception and clearing (SPEC §1)
   ClassifyOptions classify;
+
+  // Throws Error("cct: FIELD must be ..., got X") unless t_max is in (0, kMaxClearingTime] s,
+  // scan_step in [t_max / kMaxCctScanSteps, t_max] s and tolerance in
+  // [kMinCctTolerance, kMaxCctTolerance] s.
+  void validate() const;
 };
 
 // Fault-on state at t (absolute δ, ω) starting from the pre-fault SEP.
@@ -36,7 +45,8 @@ struct CctResult {
   std::string message;
 };
 
-// First instability in t_c: forward scan, then bisection to options.tolerance.
+// First instability in t_c: forward scan, then bisection to options.tolerance. Validates the
+// options first.
 CctResult real_cct(const GflModel& model, const CctOptions& options = {});
 
 }  // namespace lyapkit

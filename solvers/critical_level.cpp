@@ -40,7 +40,9 @@ void check_ray_options(const CriticalLevelOptions& o, const char* where) {
                             where));
   if (!(o.delta_max > 0 && o.omega_max > 0))
     throw Error(fmt::format("{}: delta_max and omega_max must be > 0", where));
-  if (o.verify_rays < 8) throw Error(fmt::format("{}: verify_rays must be >= 8", where));
+  if (o.verify_rays < kMinLevelRays || o.verify_rays > kMaxLevelRays)
+    throw Error(fmt::format("{}: verify_rays must be {}..{}, got {}", where, kMinLevelRays,
+                            kMaxLevelRays, o.verify_rays));
 }
 
 class RaySearch {
@@ -244,7 +246,9 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
   if (V.degree() < 2)
     throw Error(fmt::format("critical_level: V must have degree ≥ 2, got {}", V.degree()));
   if (!f) throw Error("critical_level: no vector field given");
-  if (options.rays < 8) throw Error("critical_level: rays must be >= 8");
+  if (options.rays < kMinLevelRays || options.rays > kMaxLevelRays)
+    throw Error(fmt::format("critical_level: rays must be {}..{}, got {}", kMinLevelRays,
+                            kMaxLevelRays, options.rays));
   check_ray_options(options, "critical_level");
 
   const RaySearch search(V, f, options);

@@ -22,8 +22,11 @@ using VectorField = std::function<Eigen::Vector2d(const Eigen::Vector2d&)>;
 // The post-fault stage of the model as a vector field in shifted coordinates.
 VectorField post_fault_field(const GflModel& model);
 
+// Bounds of CriticalLevelOptions::rays and verify_rays: the work is linear in them.
+inline constexpr int kMinLevelRays = 8, kMaxLevelRays = 100000;
+
 struct CriticalLevelOptions {
-  int rays = 720;  // angles of the candidate search
+  int rays = 720;  // angles of the candidate search, kMinLevelRays..kMaxLevelRays
   // A ray is r·(delta_max cos θ, omega_max sin θ), r ∈ [r_min, 1], sampled with steps
   // min(radial_growth·r, radial_resolution): coarse near the origin, where V̇ ≈ −φ < 0, and
   // uniformly fine where the V̇ = 0 set and thin slivers live. Sign changes are bisected.
@@ -33,7 +36,7 @@ struct CriticalLevelOptions {
   double radial_growth = 0.05;      // relative step near the origin
   double radial_resolution = 5e-4;  // largest step (units of r: 3e-3 rad, 0.03 rad/s)
   int refine_starts = 8;            // best rays refined over the angle and by NLopt
-  int verify_rays = 1440;           // rays (offset from the search rays) of the sublevel check
+  int verify_rays = 1440;  // rays (offset from the search rays) of the sublevel check, as rays
 };
 
 enum class CriticalLevelStatus {

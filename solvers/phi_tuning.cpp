@@ -59,7 +59,7 @@ struct Search {
 PhiTuningResult tune_phi(const TaylorSystem& system, const VectorField& f,
                          const std::array<double, 3>& q_start, const PhiTuningOptions& options,
                          const std::function<void(const PhiTuningResult&)>& progress) {
-  if (!(q_start[0] > 0 && 4 * q_start[0] * q_start[2] > q_start[1] * q_start[1]))
+  if (!phi_positive_definite(q_start))
     throw Error("tune-phi: the starting phi must be positive definite");
   if (options.max_evaluations < 4) throw Error("tune-phi: max_evaluations must be >= 4");
   const double q1 = q_start[1] / q_start[0], q2 = q_start[2] / q_start[0];

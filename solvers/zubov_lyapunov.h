@@ -20,7 +20,11 @@ struct ZubovLyapunovOptions {
   std::vector<Polynomial2::Term> phi_higher;  // further φ terms c·x1^i x2^j, i + j ≥ 3
   Arithmetic arithmetic = Arithmetic::kExact;
   ZubovForm form = ZubovForm::kV;
-  int rays = 720;  // of the critical-level search
+  int rays = 720;  // of the critical-level search, kMinLevelRays..kMaxLevelRays
+
+  // Throws Error prefixed by `where` ("zubov", "codegen") for a degree or ray count out of
+  // range (φ is checked by zubov()).
+  void validate(const char* where) const;
 };
 
 struct ZubovLyapunov {
@@ -28,10 +32,16 @@ struct ZubovLyapunov {
   CriticalLevelResult level;
 };
 
-// Throws Error prefixed by `where` ("zubov", "codegen") for a degree out of range; the
-// library's own errors otherwise. `progress` (if set) is told when V is built.
+// Validates the options, then throws Error prefixed by `where` for a level that is not
+// finite, and zubov()'s errors (bad φ, V^(M) overflowing). `progress` (if set) is told when V is
+// built.
 ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOptions& options,
                                    const char* where,
                                    const std::function<void(const std::string&)>& progress = {});
+
+// The degrees first, first + step, ... up to last of a sweep (`zubov --degrees A:B:S`).
+// Throws Error("WHERE: degrees ...") unless kMinZubovDegree <= first <= last <=
+// kMaxZubovDegree and step >= 1.
+std::vector<int> zubov_degree_sweep(int first, int last, int step, const char* where);
 
 }  // namespace lyapkit

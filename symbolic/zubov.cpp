@@ -220,8 +220,7 @@ void validate(const TaylorSystem& system, const ZubovOptions& options) {
     throw Error(fmt::format("zubov: degree must be {}..{}, got {}", kMinZubovDegree,
                             kMaxZubovDegree, degree));
   const auto& q = options.q;
-  if (!(std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]) && q[0] > 0.0 &&
-        4.0 * q[0] * q[2] - q[1] * q[1] > 0.0))
+  if (!phi_positive_definite(q))
     throw Error(fmt::format(
         "zubov: phi must be positive definite (q0 > 0 and 4*q0*q2 > q1^2), got q = {},{},{}", q[0],
         q[1], q[2]));
@@ -246,7 +245,24 @@ void validate(const TaylorSystem& system, const ZubovOptions& options) {
 
 const char* form_name(ZubovForm form) { return form == ZubovForm::kV ? "V" : "W"; }
 
+// Throws Error naming the first coefficient of V^(M) that is not finite.
+void require_finite(const Polynomial2& V, const ZubovOptions& options) {
+  for (const auto& t : V.terms())
+    if (!std::isfinite(t.value))
+      throw Error(fmt::format(
+          "zubov: the coefficient of x1^{}*x2^{} in {}^({}) is not finite ({}): it overflows "
+          "double; phi (q = {},{},{} and its higher terms) is far too large",
+          t.i, t.j, form_name(options.form), options.degree, t.value, options.q[0], options.q[1],
+          options.q[2]));
+}
+
 }  // namespace
+
+bool phi_positive_definite(const std::array<double, 3>& q) {
+  // 4 q0 q2 > q1² as |q1| < 2 √q0 √q2: no product of two large numbers.
+  return std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]) && q[0] > 0.0 &&
+         q[2] > 0.0 && std::abs(q[1]) < 2.0 * std::sqrt(q[0]) * std::sqrt(q[2]);
+}
 
 ZubovResult zubov(const TaylorSystem& system, const ZubovOptions& options) {
   validate(system, options);
@@ -280,6 +296,7 @@ ZubovResult zubov(const TaylorSystem& system, const ZubovOptions& options) {
                                  form_name(options.form), degree, min_rcond,
                                  result.status == ZubovStatus::kOk ? "" : " (ill-conditioned)");
   }
+  require_finite(result.V, options);
   return result;
 }
 

@@ -105,7 +105,7 @@ void register_ablm(CLI::App& app) {
           "--approx", cmd->approx,
           "Damping-term approximation: ray, trapezoid, or none (the plain energy function)")
       ->capture_default_str();
-  command->add_option("--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
+  add_number_option(*command, "--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
   command->callback([cmd] { run(*cmd); });
 }
 

@@ -1,10 +1,7 @@
 // `lyapkit cct --rf OHM[,OHM...]`: real critical clearing time by simulation (SPEC §3).
 #include <fmt/format.h>
 
-#include <cmath>
-
 #include "apps/cli/common.h"
-#include "lib/error.h"
 #include "lib/paper_reference.h"
 #include "solvers/cct.h"
 
@@ -23,16 +20,12 @@ void run(const CctCommand& cmd) {
   Params base = load_params(cmd.common);
   std::vector<double> rfs = cmd.rf_ohm.empty() ? std::vector<double>{base.Rf_ohm} : cmd.rf_ohm;
   CctOptions options = cmd.options;
-  if (!(options.t_max > 0 && options.t_max <= kMaxClearingTime))
-    throw Error(fmt::format("cct: --t-max must be in (0, {}] s", kMaxClearingTime));
   options.switching_jumps = !cmd.no_jump;
-  if (!(options.tolerance >= 1e-9 && options.tolerance <= 0.1))
-    throw Error("cct: --tolerance must be in [1e-9, 0.1] s");
+  options.validate();
   std::vector<GflModel> models;  // all validated before anything is printed
   for (double rf : rfs) {
-    if (!(rf > 0 && std::isfinite(rf)))
-      throw Error(fmt::format("cct: --rf must be a finite number > 0 ohm, got {}", rf));
     Params p = base;
+    check_param_range(param_info("Rf_ohm", "cct"), rf, "cct: --rf");
     p.Rf_ohm = rf;
     models.emplace_back(p);
   }
@@ -84,15 +77,11 @@ void register_cct(CLI::App& app) {
   auto* command = app.add_subcommand("cct", "Real critical clearing time by simulation");
   auto cmd = std::make_shared<CctCommand>();
   add_common_options(*command, cmd->common);
-  command
-      ->add_option("--rf", cmd->rf_ohm,
-                   "Fault resistance(s), ohm, comma-separated (default: Rf_ohm)")
-      ->delimiter(',');
+  add_number_list_option(*command, "--rf", cmd->rf_ohm,
+                         "Fault resistance(s), ohm, comma-separated (default: Rf_ohm)");
   command->add_flag("--no-jump", cmd->no_jump, "Omit the switching jumps (shows their effect)");
-  command->add_option("--tolerance", cmd->options.tolerance, "Bisection tolerance, s")
-      ->capture_default_str();
-  command->add_option("--t-max", cmd->options.t_max, "Longest clearing time searched, s")
-      ->capture_default_str();
+  add_number_option(*command, "--tolerance", cmd->options.tolerance, "Bisection tolerance, s");
+  add_number_option(*command, "--t-max", cmd->options.t_max, "Longest clearing time searched, s");
   command->callback([cmd] { run(*cmd); });
 }
 

@@ -4,10 +4,10 @@
 
 #include <cmath>
 #include <iostream>
-#include <sstream>
 
 #include "apps/cli/common.h"
 #include "lib/error.h"
+#include "lib/number_text.h"
 #include "lib/paper_reference.h"
 #include "solvers/critical_level.h"
 #include "solvers/ecct.h"
@@ -53,9 +53,8 @@ void progress(const ZubovCommand& cmd, const Stopwatch& clock, const std::string
     std::cerr << fmt::format("zubov: [{:.1f} s] {}\n", clock.seconds(), what);
 }
 
-Row run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<double, 3>& phi,
-            int degree, double trm_area, const Stopwatch& total) {
-  Stopwatch clock;
+ZubovLyapunovOptions lyapunov_options(const ZubovCommand& cmd, const std::array<double, 3>& phi,
+                                      int degree) {
   ZubovLyapunovOptions bo;
   bo.degree = degree;
   bo.phi = phi;
@@ -63,6 +62,13 @@ Row run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<dou
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   bo.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
   bo.rays = cmd.rays;
+  return bo;
+}
+
+Row run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<double, 3>& phi,
+            int degree, double trm_area, const Stopwatch& total) {
+  Stopwatch clock;
+  const ZubovLyapunovOptions bo = lyapunov_options(cmd, phi, degree);
   ZubovLyapunov build = build_zubov_lyapunov(
       model, bo, "zubov", [&](const std::string& what) { progress(cmd, total, what); });
   Row row{degree, phi, std::move(build.zu), std::move(build.level), {}, {}, 0, {}};
@@ -115,31 +121,21 @@ void run(const ZubovCommand& cmd) {
   if (cmd.exact && cmd.use_double) throw Error("zubov: --exact and --double exclude each other");
   const GflModel model(params);
 
-  std::vector<int> degrees;
-  if (!cmd.degrees.empty()) {
-    int a = 0, b = 0, s = 1;
-    char c1 = 0, c2 = 0;
-    std::istringstream in(cmd.degrees);
-    in >> a >> c1 >> b;
-    if (in && in.peek() == ':') in >> c2 >> s;
-    const bool read_all = !in.fail() && (in >> std::ws).eof();
-    if (!read_all || c1 != ':' || s <= 0 || a > b || a < kMinZubovDegree || b > kMaxZubovDegree)
-      throw Error(
-          fmt::format("zubov: --degrees must be A:B or A:B:S with {} <= A <= B <= {}, "
-                      "S > 0, got '{}'",
-                      kMinZubovDegree, kMaxZubovDegree, cmd.degrees));
-    for (int m = a; m <= b; m += s) degrees.push_back(m);
-  } else {
-    degrees.push_back(cmd.degree);
+  std::vector<int> degrees = {cmd.degree};
+  if (!cmd.degrees.empty()) {  // A:B (step 1) or A:B:S
+    const auto parts = split_items(cmd.degrees, "--degrees", ':');
+    if (parts.size() != 2 && parts.size() != 3)
+      throw Error(fmt::format("--degrees: expected A:B or A:B:S, got '{}'", cmd.degrees));
+    degrees = zubov_degree_sweep(
+        parse_integer(parts[0], "--degrees A"), parse_integer(parts[1], "--degrees B"),
+        parts.size() == 3 ? parse_integer(parts[2], "--degrees S") : 1, "zubov");
   }
-  for (int m : degrees)
-    if (m < kMinZubovDegree || m > kMaxZubovDegree)
-      throw Error(fmt::format("zubov: --degree must be {}..{}, got {}", kMinZubovDegree,
-                              kMaxZubovDegree, m));
+
+  std::array<double, 3> phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
+  for (int m : degrees) lyapunov_options(cmd, phi, m).validate("zubov");  // before any work
 
   if (cmd.tune_phi && !cmd.phi_terms.empty())
     throw Error("zubov: --tune-phi tunes the quadratic phi only; drop --phi-terms");
-  std::array<double, 3> phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
   std::optional<PhiTuningResult> tuned;
   if (cmd.tune_phi) {
     const StageModel& post = model.stage(Stage::kPostFault);
@@ -231,19 +227,19 @@ void register_zubov(CLI::App& app) {
       app.add_subcommand("zubov", "Zubov Lyapunov function, critical level and estimated CCT");
   auto cmd = std::make_shared<ZubovCommand>();
   add_common_options(*command, cmd->common);
-  command->add_option("--degree", cmd->degree, "Truncation degree M (2..40)")
-      ->capture_default_str();
-  command->add_option("--degrees", cmd->degrees, "Sweep A:B[:S] of degrees, one row each");
-  command->add_option("--phi", cmd->phi, "phi = q0 x1^2 + q1 x1 x2 + q2 x2^2, as q0,q1,q2")
-      ->delimiter(',')
-      ->expected(3);
-  command->add_option("--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
+  add_integer_option(*command, "--degree", cmd->degree, "Truncation degree M (2..40)");
+  command->add_option("--degrees", cmd->degrees,
+                      "Sweep A:B (step 1) or A:B:S of degrees, one row each");
+  add_number_list_option(*command, "--phi", cmd->phi,
+                         "phi = q0 x1^2 + q1 x1 x2 + q2 x2^2, as q0,q1,q2");
+  add_number_option(*command, "--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
   command->add_option("--form", cmd->form, "v: eq. (9); w: V = 1 - exp(-W), grad W.F = -phi")
       ->capture_default_str();
   command->add_flag("--exact", cmd->exact, "Exact rational construction (default)");
   command->add_flag("--double", cmd->use_double, "Double-precision construction");
-  command->add_option("--rays", cmd->rays, "Rays of the critical-level search")
-      ->capture_default_str();
+  add_integer_option(
+      *command, "--rays", cmd->rays,
+      fmt::format("Rays of the critical-level search ({}..{})", kMinLevelRays, kMaxLevelRays));
   command->add_flag("--progress", cmd->progress, "Progress lines on stderr also with --json");
   command->add_option("--phi-terms", cmd->phi_terms,
                       "Further phi terms c x1^i x2^j (i + j >= 3), as i,j,c;i,j,c;...");

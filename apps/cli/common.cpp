@@ -4,9 +4,9 @@
 
 #include <cmath>
 #include <iostream>
-#include <sstream>
 
 #include "lib/error.h"
+#include "lib/number_text.h"
 
 namespace lyapkit::cli {
 
@@ -19,9 +19,48 @@ void add_common_options(CLI::App& command, CommonOptions& options) {
   command.add_flag("--json", options.json, "Print one JSON object on stdout instead of tables");
 }
 
+CLI::Option* add_number_option(CLI::App& command, const std::string& name, double& target,
+                               const std::string& help) {
+  return command
+      .add_option_function<std::string>(
+          name, [&target, name](const std::string& text) { target = parse_decimal(text, name); },
+          help)
+      ->default_str(fmt::format("{}", target));
+}
+
+CLI::Option* add_number_option(CLI::App& command, const std::string& name,
+                               std::optional<double>& target, const std::string& help) {
+  return command.add_option_function<std::string>(
+      name, [&target, name](const std::string& text) { target = parse_decimal(text, name); }, help);
+}
+
+CLI::Option* add_integer_option(CLI::App& command, const std::string& name, int& target,
+                                const std::string& help) {
+  return command
+      .add_option_function<std::string>(
+          name, [&target, name](const std::string& text) { target = parse_integer(text, name); },
+          help)
+      ->default_str(std::to_string(target));
+}
+
+CLI::Option* add_number_list_option(CLI::App& command, const std::string& name,
+                                    std::vector<double>& target, const std::string& help) {
+  return command
+      .add_option_function<std::vector<std::string>>(
+          name,
+          [&target, name](const std::vector<std::string>& texts) {
+            target.clear();
+            for (const std::string& text : texts)
+              for (double v : parse_decimal_list(text, name)) target.push_back(v);
+          },
+          help)
+      ->expected(1)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
 Params load_params(const CommonOptions& options) {
   Params params;
-  if (!options.config.empty()) params.load_toml(options.config);
+  if (options.config) params.load_toml(*options.config);
   for (const auto& s : options.sets) params.apply_override(s);
   return params;
 }
@@ -30,9 +69,7 @@ Params load_params(const CommonOptions& options, const std::optional<double>& rf
                    const char* command) {
   Params params = load_params(options);
   if (rf_ohm) {
-    if (!(*rf_ohm > 0) || !std::isfinite(*rf_ohm))
-      throw Error(
-          fmt::format("{}: --rf must be a finite number > 0 ohm, got {}", command, *rf_ohm));
+    check_param_range(param_info("Rf_ohm", command), *rf_ohm, fmt::format("{}: --rf", command));
     params.Rf_ohm = *rf_ohm;
   }
   return params;
@@ -40,17 +77,15 @@ Params load_params(const CommonOptions& options, const std::optional<double>& rf
 
 std::vector<Polynomial2::Term> parse_phi_terms(const std::string& text) {
   std::vector<Polynomial2::Term> terms;
-  std::istringstream list(text);
-  for (std::string item; std::getline(list, item, ';');) {
-    std::istringstream in(item);
-    Polynomial2::Term t{};
-    char c1 = 0, c2 = 0;
-    in >> t.i >> c1 >> t.j >> c2 >> t.value;
-    if (in.fail() || !(in >> std::ws).eof() || c1 != ',' || c2 != ',' || t.i < 0 || t.j < 0 ||
-        !std::isfinite(t.value))
+  if (text.empty()) return terms;
+  for (const std::string& item : split_items(text, "--phi-terms", ';')) {
+    const auto parts = split_items(item, "--phi-terms", ',');
+    if (parts.size() != 3)
       throw Error(
           fmt::format("--phi-terms: expected i,j,c;i,j,c;... with integer powers, got '{}'", item));
-    terms.push_back(t);
+    terms.push_back({parse_integer(parts[0], "--phi-terms i"),
+                     parse_integer(parts[1], "--phi-terms j"),
+                     parse_decimal(parts[2], "--phi-terms c")});
   }
   return terms;
 }
@@ -63,8 +98,26 @@ std::string optional_text(const std::optional<double>& v, const char* spec) {
   return v ? fmt::format(fmt::runtime(spec), *v) : std::string("none");
 }
 
+namespace {
+
+// Throws Error naming the first non-finite number below `j` (at JSON pointer `path`).
+void require_finite(const nlohmann::json& j, const std::string& path) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>()))
+    throw Error(
+        fmt::format("result {} is not a finite number ({}); this input lies beyond what "
+                    "lyapkit can compute",
+                    path.empty() ? "/" : path, j.get<double>()));
+  if (j.is_object())
+    for (const auto& [key, value] : j.items()) require_finite(value, path + "/" + key);
+  if (j.is_array())
+    for (std::size_t k = 0; k < j.size(); ++k) require_finite(j[k], path + "/" + std::to_string(k));
+}
+
+}  // namespace
+
 // Invalid UTF-8 (e.g. in a file name the user gave) is replaced, never an exception.
 void print_json(const nlohmann::json& object) {
+  require_finite(object, "");
   std::cout << object.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
 }
 

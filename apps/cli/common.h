@@ -15,17 +15,30 @@
 namespace lyapkit::cli {
 
 struct CommonOptions {
-  std::string config;
+  std::optional<std::string> config;  // given, even empty, means read it
   std::vector<std::string> sets;
   bool json = false;
 };
 
 // Adds --config, --set and --json to a subcommand.
 void add_common_options(CLI::App& command, CommonOptions& options);
+
+// Numeric options read with the one grammar of lib/number_text.h (CLI11's own conversion
+// takes hex and spaces and drops empty list items), so `--rf ''`, `--rf 1,,2` or `0x10` fail
+// naming the option. Each takes exactly one argument per use; a list option may be repeated
+// and splits its arguments at commas. Range checks stay with the library.
+CLI::Option* add_number_option(CLI::App& command, const std::string& name, double& target,
+                               const std::string& help);
+CLI::Option* add_number_option(CLI::App& command, const std::string& name,
+                               std::optional<double>& target, const std::string& help);
+CLI::Option* add_integer_option(CLI::App& command, const std::string& name, int& target,
+                                const std::string& help);
+CLI::Option* add_number_list_option(CLI::App& command, const std::string& name,
+                                    std::vector<double>& target, const std::string& help);
 // Table VI defaults, then --config, then each --set in order.
 Params load_params(const CommonOptions& options);
-// load_params with a command's optional --rf OHM applied; throws Error ("COMMAND: --rf must
-// be > 0 ohm") for a non-positive value.
+// load_params with a command's optional --rf OHM applied; throws Error ("COMMAND: --rf:
+// Rf_ohm must be in [...] ohm ...") for a value outside the library's range.
 Params load_params(const CommonOptions& options, const std::optional<double>& rf_ohm,
                    const char* command);
 
@@ -38,7 +51,9 @@ nlohmann::json optional_json(const std::optional<double>& v);
 // fmt `spec` applied to v, or "none".
 std::string optional_text(const std::optional<double>& v, const char* spec);
 
-// Prints one JSON object on stdout.
+// Prints one JSON object on stdout. Throws Error naming the field (a JSON pointer) if any
+// number in it is not finite, before anything is printed: a result lyapkit cannot compute is
+// an error, never a silent null.
 void print_json(const nlohmann::json& object);
 
 // The commands; each adds its subcommand with its callback.

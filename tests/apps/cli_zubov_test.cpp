@@ -96,7 +96,7 @@ TEST(CliZubov, BadInputExitsNonZeroNamingIt) {
       {"zubov --tune-phi --phi-terms 4,0,0.1", "--phi-terms"},
       {"zubov --form x", "--form"},
       {"zubov --rf -1", "--rf"},
-      {"zubov --degrees 8:4", "--degrees"},
+      {"zubov --degrees 8:4", "degrees A:B:S"},
       {"ablm --approx foo", "--approx"},
       {"ablm --rf 0", "--rf"},
   };

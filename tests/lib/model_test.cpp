@@ -8,7 +8,9 @@
 #include <complex>
 
 #include "lib/error.h"
+#include "lib/params.h"
 #include "lib/units.h"
+#include "tests/expect_error.h"
 
 namespace lyapkit {
 namespace {
@@ -153,6 +155,40 @@ TEST(Params, OverridesParseStrictly) {
   EXPECT_THROW(p.apply_override("Xc=nan"), Error);
   EXPECT_THROW(p.apply_override("Xc"), Error);
   EXPECT_THROW(p.apply_override("Bogus=1"), Error);
+}
+
+TEST(Params, EveryParameterHasAPlausibleRangeNamedInTheMessage) {
+  for (const ParamInfo& info : param_table()) {
+    SCOPED_TRACE(info.key);
+    EXPECT_LT(info.min, info.max);
+    const Params table_vi;
+    EXPECT_GE(table_vi.*info.member, info.min);
+    EXPECT_LE(table_vi.*info.member, info.max);
+    for (double outside : {info.max * 2 + 1, info.min - 1, std::nan(""), HUGE_VAL}) {
+      Params p;
+      p.*info.member = outside;
+      test::expect_error([&] { p.validate(); },
+                         std::string("model: ") + info.key + " must be in [");
+      test::expect_error([&] { p.validate(); }, info.unit);
+    }
+  }
+}
+
+TEST(Params, SubnormalAndHugeGainsAreReadThenRefusedForTheirRange) {
+  Params p;
+  p.apply_override("Ki=1e-308");  // a number, if a useless one
+  test::expect_error([&] { p.validate(); },
+                     "model: Ki must be in [0.1, 10000] 1/s^2 per p.u. (PLL integral gain), got "
+                     "1e-308");
+  p.apply_override("Ki=1e308");
+  test::expect_error([&] { p.validate(); }, "got 1e+308");
+}
+
+TEST(Model, ResonantNetworkIsNamedAsSuch) {
+  Params p;
+  p.Rg = p.Rl = 0;
+  p.Xg = -p.Xl;  // Z_g + Z_l = 0
+  test::expect_error([&] { GflModel m(p); }, "model: the pre-fault network is resonant");
 }
 
 }  // namespace

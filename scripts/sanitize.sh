@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the whole project in its own folder
+# (default build-sanitize/), then the whole ctest suite there, including the install test,
+# whose outside project is linked with the same flags. Usage: scripts/sanitize.sh [BUILD_DIR]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build-sanitize}
+flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+# The sanitizer runtimes read these at every program start: test discovery at build time,
+# the generated-header steps, ctest. CLN's one known leak is suppressed (scripts/lsan.supp).
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:strict_string_checks=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+generator=()
+command -v ninja >/dev/null && generator=(-G Ninja)
+start=$SECONDS
+# -O1 keeps the instrumented suite fast enough for CI; benchmarks are not tests.
+cmake -S . -B "$build" "${generator[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" \
+  -DCMAKE_SHARED_LINKER_FLAGS="$flags" -DLYAPKIT_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build "$build" -j2
+built=$SECONDS
+ctest --test-dir "$build" --output-on-failure -j2
+echo "sanitize.sh: build $((built - start)) s, suite $((SECONDS - built)) s"
