@@ -1,6 +1,15 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Sanitizer builds (scripts/sanitize.sh): LeakSanitizer reports CLN's one leak (global tables
+# allocated at start-up, never freed) at every exit, so `--gtest_list_tests` fails and test
+# discovery breaks the build. Every test process, discovery included, and the programs it
+# starts run with the suppressions of scripts/lsan.supp.
+if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  set(lyapkit_lsan_options "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/scripts/lsan.supp:print_suppressions=0")
+  set(lyapkit_test_launcher ${CMAKE_COMMAND} -E env ${lyapkit_lsan_options})
+endif()
+
 # One GoogleTest executable per unit: tests/<layer>/<unit>_test.cpp.
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${test_sources})
@@ -14,11 +23,13 @@ foreach(src ${test_sources})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_compile_definitions(${target} PRIVATE
     LYAPKIT_BIN="$<TARGET_FILE:lyapkit>" LYAPKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests
+    CROSSCOMPILING_EMULATOR "${lyapkit_test_launcher}")
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endforeach()
 
 # find_package(lyapkit) from an outside project, after installing this build.
 add_test(NAME Install.FindPackageFromAnOutsideProject
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(Install.FindPackageFromAnOutsideProject PROPERTIES LABELS install)
+set_tests_properties(Install.FindPackageFromAnOutsideProject PROPERTIES LABELS install
+  ENVIRONMENT "${lyapkit_lsan_options}")
