@@ -13,9 +13,12 @@
 
 namespace lyapkit {
 
+// Work budget of tune_phi: each trial builds and checks one V^(M) (up to about a second).
+inline constexpr int kMaxPhiTuningEvaluations = 1000;
+
 struct PhiTuningOptions {
-  int degree = 16;
-  int max_evaluations = 60;
+  int degree = 16;           // kMinZubovDegree..kMaxZubovDegree
+  int max_evaluations = 60;  // 4..kMaxPhiTuningEvaluations
   // Cheaper level search for the many trial functions; the caller re-verifies the winner.
   CriticalLevelOptions level = [] {
     CriticalLevelOptions o;
@@ -34,7 +37,8 @@ struct PhiTuningResult {
 };
 
 // Starts from q_start (q0 is normalised to 1). `progress` (optional) is called after each
-// trial. Throws Error for a bad start (not positive definite) or options.
+// trial. Throws Error for a bad start (not positive definite, or not finite) or options out
+// of their ranges.
 PhiTuningResult tune_phi(const TaylorSystem& system, const VectorField& f,
                          const std::array<double, 3>& q_start, const PhiTuningOptions& options,
                          const std::function<void(const PhiTuningResult&)>& progress = {});

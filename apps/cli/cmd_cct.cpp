@@ -2,12 +2,16 @@
 #include <fmt/format.h>
 
 #include "apps/cli/common.h"
+#include "lib/error.h"
 #include "lib/paper_reference.h"
 #include "solvers/cct.h"
 
 namespace lyapkit::cli {
 
 namespace {
+
+// Each --rf value is one real_cct (a fraction of a second); this keeps a run within minutes.
+constexpr std::size_t kMaxCctRuns = 100;
 
 struct CctCommand {
   CommonOptions common;
@@ -19,6 +23,9 @@ struct CctCommand {
 void run(const CctCommand& cmd) {
   Params base = load_params(cmd.common);
   std::vector<double> rfs = cmd.rf_ohm.empty() ? std::vector<double>{base.Rf_ohm} : cmd.rf_ohm;
+  if (rfs.size() > kMaxCctRuns)
+    throw Error(fmt::format("cct: at most {} fault resistances (--rf) per run, got {}", kMaxCctRuns,
+                            rfs.size()));
   CctOptions options = cmd.options;
   options.switching_jumps = !cmd.no_jump;
   options.validate();

@@ -122,6 +122,7 @@ TEST(HardeningInput, CctOptionsAndParameterCornersEndInTime) {
       {"cct --set Ki=10000 --set Kp=1000 --json", "", expect_consistent_cct},
       {"cct --set Ki=0.1 --set Kp=0.01 --json", "", expect_consistent_cct},
       {"cct --set Ki=10000 --set Kp=0.01 --json", "", expect_consistent_cct},
+      {"cct --rf $(seq -s, 1 101)", "cct: at most 100 fault resistances (--rf) per run, got 101"},
       {"cct --rf 1 --rf 2 --json", "",
        [](const json& j) {
          ASSERT_EQ(j["results"].size(), 2u);

@@ -1,0 +1,105 @@
+// The solvers' options validate themselves: no public entry point runs with options that
+// cannot end (tolerance 0, scan step 0), exceed a work budget (2^31 rays, 10^9 trials) or
+// overflow (a degree sweep with step 2^31 − 1).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "solvers/cct.h"
+#include "solvers/critical_level.h"
+#include "solvers/phi_tuning.h"
+#include "solvers/zubov_lyapunov.h"
+#include "symbolic/dynamics.h"
+#include "tests/expect_error.h"
+
+namespace lyapkit {
+namespace {
+
+using test::expect_error;
+
+TEST(CctOptions, RealCctRefusesOptionsThatCannotEnd) {
+  const GflModel model{Params{}};
+  CctOptions zero_tolerance;
+  zero_tolerance.tolerance = 0;
+  expect_error([&] { real_cct(model, zero_tolerance); },
+               "cct: tolerance must be in [1e-09, 0.1] s, got 0");
+  CctOptions zero_step;
+  zero_step.scan_step = 0;
+  expect_error([&] { real_cct(model, zero_step); },
+               "cct: scan_step must be in [t_max/5000 = 0.0004, t_max = 2] s");
+  CctOptions huge_tolerance;
+  huge_tolerance.tolerance = 1e300;
+  expect_error([&] { real_cct(model, huge_tolerance); }, "cct: tolerance must be in");
+  CctOptions long_search;
+  long_search.t_max = 1e9;
+  expect_error([&] { real_cct(model, long_search); }, "cct: t_max must be in (0, 100] s");
+  CctOptions nan_step;
+  nan_step.scan_step = std::nan("");
+  expect_error([&] { real_cct(model, nan_step); }, "cct: scan_step must be in");
+}
+
+TEST(CctOptions, TheDefaultsAndTheBudgetEdgeAreAccepted) {
+  EXPECT_NO_THROW(CctOptions{}.validate());
+  CctOptions edge;
+  edge.scan_step = edge.t_max / kMaxCctScanSteps;
+  EXPECT_NO_THROW(edge.validate());
+}
+
+TEST(ZubovLyapunovOptions, RefuseRayCountsOutsideTheirRangeBeforeAnyWork) {
+  const GflModel model{Params{}};
+  for (int rays : {0, 7, kMaxLevelRays + 1, 2147483647}) {
+    ZubovLyapunovOptions o;
+    o.rays = rays;
+    expect_error([&] { build_zubov_lyapunov(model, o, "zubov"); },
+                 "zubov: rays must be 8..100000, got " + std::to_string(rays));
+  }
+  CriticalLevelOptions lo;
+  lo.verify_rays = 2147483647;
+  const Polynomial2 V(2);
+  expect_error([&] { sublevel_area(V, 1.0, lo); }, "verify_rays must be 8..100000");
+}
+
+TEST(ZubovDegreeSweep, StepsFromFirstToLastWithoutOverflow) {
+  EXPECT_EQ(zubov_degree_sweep(4, 8, 1, "zubov"), (std::vector<int>{4, 5, 6, 7, 8}));
+  EXPECT_EQ(zubov_degree_sweep(4, 20, 4, "zubov"), (std::vector<int>{4, 8, 12, 16, 20}));
+  EXPECT_EQ(zubov_degree_sweep(4, 9, 4, "zubov"), (std::vector<int>{4, 8}));
+  EXPECT_EQ(zubov_degree_sweep(4, 4, 1, "zubov"), (std::vector<int>{4}));
+  EXPECT_EQ(zubov_degree_sweep(2, 40, 2147483647, "zubov"), (std::vector<int>{2}));
+  expect_error([] { zubov_degree_sweep(8, 4, 1, "zubov"); }, "zubov: degrees A:B:S must have");
+  expect_error([] { zubov_degree_sweep(4, 8, 0, "zubov"); }, "S >= 1, got 4:8:0");
+  expect_error([] { zubov_degree_sweep(1, 8, 1, "zubov"); }, "2 <= A <= B <= 40");
+  expect_error([] { zubov_degree_sweep(4, 41, 1, "zubov"); }, "2 <= A <= B <= 40");
+}
+
+TEST(PhiTuningOptions, RefuseABudgetOrDegreeOutOfRange) {
+  const GflModel model{Params{}};
+  const StageModel& post = model.stage(Stage::kPostFault);
+  const TaylorSystem system = taylor_gfl(post, model.sep_delta(), {3});
+  PhiTuningOptions many;
+  many.max_evaluations = 1000000000;
+  expect_error(
+      [&] {
+        tune_phi(system, post_fault_field(model), {1, 0, 0.05}, many);
+      },
+      "tune-phi: max_evaluations must be 4..1000, got 1000000000");
+  PhiTuningOptions high;
+  high.degree = 41;
+  expect_error(
+      [&] {
+        tune_phi(system, post_fault_field(model), {1, 0, 0.05}, high);
+      },
+      "tune-phi: degree must be 2..40, got 41");
+}
+
+TEST(PhiPositiveDefinite, HoldsWithoutOverflowForHugeFiniteCoefficients) {
+  EXPECT_TRUE(phi_positive_definite({1, 0, 0.05}));
+  EXPECT_TRUE(phi_positive_definite({1e308, 0, 1e308}));        // 4 q0 q2 would be inf
+  EXPECT_FALSE(phi_positive_definite({1e308, 1e308, 1e-308}));  // q1² ≫ 4 q0 q2
+  EXPECT_FALSE(phi_positive_definite({1, 2, 1}));               // semidefinite
+  EXPECT_FALSE(phi_positive_definite({1, 0, HUGE_VAL}));
+  EXPECT_FALSE(phi_positive_definite({1, std::nan(""), 1}));
+  EXPECT_FALSE(phi_positive_definite({-1, 0, -1}));
+}
+
+}  // namespace
+}  // namespace lyapkit
