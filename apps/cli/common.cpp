@@ -1,6 +1,7 @@
 #include "apps/cli/common.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <iostream>
@@ -25,13 +26,17 @@ CLI::Option* add_number_option(CLI::App& command, const std::string& name, doubl
       .add_option_function<std::string>(
           name, [&target, name](const std::string& text) { target = parse_decimal(text, name); },
           help)
+      ->type_name("NUMBER")
       ->default_str(fmt::format("{}", target));
 }
 
 CLI::Option* add_number_option(CLI::App& command, const std::string& name,
                                std::optional<double>& target, const std::string& help) {
-  return command.add_option_function<std::string>(
-      name, [&target, name](const std::string& text) { target = parse_decimal(text, name); }, help);
+  return command
+      .add_option_function<std::string>(
+          name, [&target, name](const std::string& text) { target = parse_decimal(text, name); },
+          help)
+      ->type_name("NUMBER");
 }
 
 CLI::Option* add_integer_option(CLI::App& command, const std::string& name, int& target,
@@ -40,6 +45,7 @@ CLI::Option* add_integer_option(CLI::App& command, const std::string& name, int&
       .add_option_function<std::string>(
           name, [&target, name](const std::string& text) { target = parse_integer(text, name); },
           help)
+      ->type_name("INTEGER")
       ->default_str(std::to_string(target));
 }
 
@@ -54,6 +60,8 @@ CLI::Option* add_number_list_option(CLI::App& command, const std::string& name,
               for (double v : parse_decimal_list(text, name)) target.push_back(v);
           },
           help)
+      ->type_name("NUMBER,...")
+      ->default_str(fmt::format("{}", fmt::join(target, ",")))
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 }
