@@ -23,5 +23,8 @@ cmake -S . -B "$build" "${generator[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Rel
   -DCMAKE_SHARED_LINKER_FLAGS="$flags" -DLYAPKIT_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build "$build" -j2
 built=$SECONDS
-ctest --test-dir "$build" --output-on-failure -j2
-echo "sanitize.sh: build $((built - start)) s, suite $((SECONDS - built)) s"
+echo "sanitize.sh: build $((built - start)) s"
+status=0
+ctest --test-dir "$build" --output-on-failure -j2 || status=$?
+echo "sanitize.sh: suite $((SECONDS - built)) s"
+exit $status
