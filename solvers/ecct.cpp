@@ -36,7 +36,13 @@ EcctResult ecct(const GflModel& model, const ScalarField& V, double c, const Ecc
   result.ecct = estimated_cct(model, V, c, options);
   const CctResult real = real_cct(model, options.cct);
   result.cct = real.cct;
-  if (result.ecct && result.cct) {
+  if (result.ecct && result.cct && *result.cct <= 0) {
+    // The system cannot ride through any fault: no relative error is defined.
+    result.conservative = *result.ecct <= *result.cct;
+    result.message = fmt::format(
+        "eCCT {:.6f} s, real CCT 0 s (unstable for every fault duration): no relative error",
+        *result.ecct);
+  } else if (result.ecct && result.cct) {
     result.error = (*result.cct - *result.ecct) / *result.cct;
     result.conservative = *result.ecct <= *result.cct;
     result.message = fmt::format("eCCT {:.6f} s, real CCT {:.6f} s, error {:+.3f}%", *result.ecct,

@@ -662,6 +662,18 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
   // ... and near a saddle-node the SEP's decay rate (half the Jacobian's trace) is slow.
   const double decay = -0.5 * stage.jacobian({sep, 0.0}).trace();
   if (decay > 0) classify_options.t_max = std::max(classify_options.t_max, 10.0 / decay);
+  const double omega_n = std::sqrt(std::max(0.0, stage.jacobian({sep, 0.0}).determinant()));
+  if (!(decay > 0) || classify_options.t_max * omega_n > kMaxSettlePhase)
+    throw Error(fmt::format(
+        "sd: the SEP is too lightly damped to classify trajectories (decay rate {:.3g} 1/s, "
+        "natural frequency {:.3g} rad/s: settling takes about {:.3g} rad of oscillation, more "
+        "than {:g}); raise Kp or lower Ki",
+        decay, omega_n, classify_options.t_max * omega_n, kMaxSettlePhase));
+  if (decay > kMaxDampingRatio * omega_n)
+    throw Error(fmt::format(
+        "sd: the SEP is too heavily damped to trace its domain (damping ratio {:.3g}, more than "
+        "{:g}: the stable manifolds follow the slow manifold too closely); lower Kp or raise Ki",
+        decay / omega_n, kMaxDampingRatio));
   // The fates of the UEP's two unstable branches give the fates on both sides of its stable
   // manifold (and, shifted, of every UEP's).
   const Saddle saddle = saddle_at(stage, {uep, 0.0});

@@ -36,6 +36,12 @@ inline constexpr double kMinEquilibriumGap = 1e-3;
 // Most trajectories one domain may simulate to settle arcs (about 0.5 ms each): beyond it the
 // traced curves leave too much open, and the domain is reported unresolved (Error).
 inline constexpr long kDomainSimulationBudget = 10000;
+// Most SEP oscillations (radians of ω_n·t) one classification may need to settle: a lighter
+// damped SEP makes every simulation minutes long, and the domain is refused (Error).
+inline constexpr double kMaxSettlePhase = 2e4;
+// Largest damping ratio ζ = decay rate / natural frequency of the SEP whose domain is traced:
+// beyond it the stable manifolds hug the slow manifold too closely to follow (Error).
+inline constexpr double kMaxDampingRatio = 10.0;
 
 struct TrmOptions {
   // Box relative to the SEP: δ ∈ [δ_s − delta_left, δ_s + delta_right], ω ∈ [omega_lo, omega_hi].
@@ -184,7 +190,9 @@ class StabilityDomain {
 
 // Traces the domain of the pre-/post-fault system's SEP. Throws Error for invalid options, when
 // the SEP and UEP are closer than kMinEquilibriumGap (too near a saddle-node to resolve), or when
-// a branch needs more than kMaxBranchSteps (too stiff).
+// a branch needs more than kMaxBranchSteps (too stiff), or the SEP is damped so lightly that
+// settling takes more than kMaxSettlePhase radians of its oscillation, or so heavily that its
+// damping ratio exceeds kMaxDampingRatio.
 StabilityDomain trm(const GflModel& model, const TrmOptions& options = {});
 
 }  // namespace lyapkit

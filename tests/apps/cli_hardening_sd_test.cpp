@@ -14,16 +14,23 @@ using nlohmann::json;
 
 TEST(CliHardeningSd, EveryCaseEndsWithOneClearLineOrARightAnswer) {
   const std::vector<HardeningCase> cases = {
-      // Degenerate saddles aborted in TRM (internal error at trm.cpp:191).
-      {"sd --set Ki=1e-15", "not a resolvable saddle"},
-      {"sd --set Kp=1e308", "not a resolvable saddle"},
-      {"zubov --set Kp=1e308 --double --json", "",
+      // Degenerate saddles aborted in TRM (internal error at trm.cpp:191); such gains are now
+      // outside the plausible ranges, and the edges of those ranges end with an answer or a
+      // clear line.
+      {"sd --set Ki=1e-15", "Ki must be in [0.1, 10000]"},
+      {"sd --set Kp=1e308", "Kp must be in [0.01, 1000]"},
+      {"zubov --set Kp=1e308 --double --json", "Kp must be in [0.01, 1000]"},
+      {"sd --set Kp=1e5", "Kp must be in [0.01, 1000]"},
+      {"sd --set Ki=10000 --set Kp=0.01", "too lightly damped"},
+      {"sd --set Kp=1000", "too heavily damped"},
+      {"sd --set Ki=1 --set Kp=100", "too heavily damped"},
+      {"zubov --set Kp=1000 --double --json", "",
        [](const json& j) {
          EXPECT_TRUE(j["trm_area"].is_null());  // no exact domain: no coverage claimed
          EXPECT_TRUE(j["coverage"].is_null());
+         EXPECT_FALSE(j["coverage_note"].get<std::string>().empty());
        }},
       // Resource bounds, checked before or during the work.
-      {"sd --set Kp=1e5", "too stiff to trace"},
       {"sd --omega-lo -1000 --omega-hi 1000 --step 0.001", "at most 4000 are allowed"},
       {"sd --step inf", "step must be a finite number >= 0.001 rad/s, got inf"},
       {"sd --step nan", "step must be a finite number"},
@@ -40,6 +47,9 @@ TEST(CliHardeningSd, EveryCaseEndsWithOneClearLineOrARightAnswer) {
          EXPECT_TRUE(j["trm_area"].is_null());
          EXPECT_TRUE(j["coverage"].is_null());
          EXPECT_NE(j["coverage_note"].get<std::string>().find("saddle-node"), std::string::npos);
+         // No fault can be ridden through (real CCT 0 s): no relative error, not -inf.
+         EXPECT_LT(j["cct"].get<double>(), 1e-4);
+         EXPECT_TRUE(j["error"].is_null());
        }},
       // Near it but resolvable: a coverage is a share, never above 1.
       {"zubov --set Ic=2.2515 --double --json", "",
