@@ -24,7 +24,8 @@ Outcome classify(const StageModel& stage, double sep_delta, const Vec2& x0,
     }
     if (std::abs(x[0] - sep_delta) > slip_limit) {
       out = {false, 0, t,
-             fmt::format("loss of synchronism: more than {} slips", options.max_revolutions)};
+             fmt::format("loss of synchronism: delta more than {} turns from the SEP",
+                         options.max_revolutions)};
       return false;
     }
     return true;
