@@ -156,16 +156,14 @@ void register_atrm(CLI::App& app) {
       "atrm", "ATRM trajectory-reversing Lyapunov function, t_s and estimated CCT");
   auto cmd = std::make_shared<AtrmCommand>();
   add_common_options(*command, cmd->common);
-  command->add_option("--v0", cmd->v0, "Start V0 = a x1^2 + b x1 x2 + c x2^2, as a,b,c")
-      ->delimiter(',')
-      ->expected(3);
-  command->add_option("--k0", cmd->k0, "Level of the start region {V0 <= k0}");
-  command
-      ->add_option("--degrees", cmd->degrees, "Expansion degrees N1,N2,.. (default 6,10,14,18,22)")
-      ->delimiter(',');
-  command->add_option("--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
-  command->add_option("--margin", cmd->margin,
-                      "Sound start: k0 = margin x critical level of V0 (default 0.9)");
+  add_number_list_option(*command, "--v0", cmd->v0,
+                         "Start V0 = a x1^2 + b x1 x2 + c x2^2, as a,b,c");
+  add_number_option(*command, "--k0", cmd->k0, "Level of the start region {V0 <= k0}");
+  add_integer_list_option(*command, "--degrees", cmd->degrees,
+                          "Expansion degrees N1,N2,.. (default 6,10,14,18,22)");
+  add_number_option(*command, "--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
+  add_number_option(*command, "--margin", cmd->margin,
+                    "Sound start: k0 = margin x critical level of V0 (default 0.9)");
   command->callback([cmd] { run(*cmd); });
 }
 

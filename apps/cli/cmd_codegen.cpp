@@ -207,26 +207,20 @@ void register_codegen(CLI::App& app) {
   auto cmd = std::make_shared<CodegenCommand>();
   add_common_options(*command, cmd->common);
   command->add_option("--method", cmd->method, "zubov or atrm")->required();
-  command->add_option("--degree", cmd->degree, "Zubov truncation degree M (2..40)")
-      ->capture_default_str();
-  command->add_option("--phi", cmd->phi, "Zubov phi = q0 x1^2 + q1 x1 x2 + q2 x2^2, as q0,q1,q2")
-      ->delimiter(',')
-      ->expected(3);
-  command->add_option("--v0", cmd->v0, "ATRM start V0 = a x1^2 + b x1 x2 + c x2^2, as a,b,c")
-      ->delimiter(',')
-      ->expected(3);
-  command->add_option("--k0", cmd->k0, "ATRM level of the start region {V0 <= k0}");
-  command
-      ->add_option("--degrees", cmd->degrees,
-                   "ATRM expansion degrees N1,N2,.. (default 6,10,14,18,22; the best certified "
-                   "expansion is used)")
-      ->delimiter(',');
-  command->add_option("--margin", cmd->margin,
-                      "ATRM sound start: k0 = margin x level of V0 (default 0.9)");
-  command->add_option("--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
+  add_integer_option(*command, "--degree", cmd->degree, "Zubov truncation degree M (2..40)");
+  add_number_list_option(*command, "--phi", cmd->phi,
+                         "Zubov phi = q0 x1^2 + q1 x1 x2 + q2 x2^2, as q0,q1,q2");
+  add_number_list_option(*command, "--v0", cmd->v0,
+                         "ATRM start V0 = a x1^2 + b x1 x2 + c x2^2, as a,b,c");
+  add_number_option(*command, "--k0", cmd->k0, "ATRM level of the start region {V0 <= k0}");
+  add_integer_list_option(*command, "--degrees", cmd->degrees,
+                          "ATRM expansion degrees N1,N2,.. (default 6,10,14,18,22; the best "
+                          "certified expansion is used)");
+  add_number_option(*command, "--margin", cmd->margin,
+                    "ATRM sound start: k0 = margin x level of V0 (default 0.9)");
+  add_number_option(*command, "--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
   command->add_flag("--double", cmd->use_double, "Double-precision Zubov construction");
-  command->add_option("--rays", cmd->rays, "Rays of the critical-level search")
-      ->capture_default_str();
+  add_integer_option(*command, "--rays", cmd->rays, "Rays of the critical-level search");
   command->add_option("--lang", cmd->lang, "c (C99) or cpp (C++17)")->capture_default_str();
   command->add_option("--precision", cmd->precision, "double or float")->capture_default_str();
   command->add_option("--name", cmd->name, "Prefix of the generated names (a C identifier)")

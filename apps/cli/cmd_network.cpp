@@ -215,48 +215,40 @@ void register_network(CLI::App& app) {
   MultiMachineOptions& o = cmd->sim;
   command->add_option("--case", cmd->case_file,
                       "MATPOWER case file (default: the shipped networks/wscc9.m)");
-  command
-      ->add_option("--converter-bus", st.converter.bus,
-                   "Bus whose generator the converter replaces")
-      ->capture_default_str();
-  command->add_option("--converter-q", st.converter.q_mvar, "Converter reactive power, Mvar")
-      ->capture_default_str();
+  add_integer_option(*command, "--converter-bus", st.converter.bus,
+                     "Bus whose generator the converter replaces");
+  add_number_option(*command, "--converter-q", st.converter.q_mvar,
+                    "Converter reactive power, Mvar");
   command
       ->add_option("--extra-impedance", cmd->extra,
                    "series, series-converter-base, parallel or none")
       ->capture_default_str();
-  command->add_option("--fault-bus", o.fault.bus, "Bus of the three-phase fault")
-      ->capture_default_str();
-  command->add_option("--fault-start", o.fault.start, "Fault inception, s")->capture_default_str();
-  command->add_option("--fault-duration", o.fault.duration, "Fault duration, s")
-      ->capture_default_str();
-  command->add_option("--rf", o.fault.rf_ohm, "Fault resistance, ohm")->capture_default_str();
+  add_integer_option(*command, "--fault-bus", o.fault.bus, "Bus of the three-phase fault");
+  add_number_option(*command, "--fault-start", o.fault.start, "Fault inception, s");
+  add_number_option(*command, "--fault-duration", o.fault.duration, "Fault duration, s");
+  add_number_option(*command, "--rf", o.fault.rf_ohm, "Fault resistance, ohm");
   command->add_option("--reset", cmd->reset, "PLL reset: none, omega or omega-delta")
       ->capture_default_str();
-  command->add_option("--reset-delay", o.reset.delay, "Reset instant after clearing, s")
-      ->capture_default_str();
-  command->add_option("--omega-reset", o.reset.omega_target, "omega_c after a reset, rad/s")
-      ->capture_default_str();
+  add_number_option(*command, "--reset-delay", o.reset.delay, "Reset instant after clearing, s");
+  add_number_option(*command, "--omega-reset", o.reset.omega_target,
+                    "omega_c after a reset, rad/s");
   command->add_option("--trigger", cmd->trigger, "delay, or lyapunov (Thevenin + Zubov region)")
       ->capture_default_str();
-  command->add_option("--t-end", o.t_end, "End of the run, s")->capture_default_str();
-  command->add_option("--dt", o.dt, "Fixed RK4 step, s")->capture_default_str();
+  add_number_option(*command, "--t-end", o.t_end, "End of the run, s");
+  add_number_option(*command, "--dt", o.dt, "Fixed RK4 step, s");
   command->add_option("--lvrt", cmd->lvrt, "on: grid-code LVRT rule; off: constant current")
       ->capture_default_str();
-  command->add_option("--lvrt-k", st.converter.lvrt.k_q, "LVRT reactive current gain, p.u./p.u.")
-      ->capture_default_str();
-  command
-      ->add_option("--lvrt-imax", st.converter.lvrt.i_max,
-                   "LVRT current limit, p.u. on the converter rating")
-      ->capture_default_str();
-  command
-      ->add_option("--lvrt-ramp", st.converter.lvrt.id_ramp, "d-axis current recovery ramp, p.u./s")
-      ->capture_default_str();
-  command->add_option("--governor-lag", st.machines.governor_lag_s, "Governor and turbine lag, s")
-      ->capture_default_str();
-  command->add_option("--degree", cmd->zubov.degree, "Zubov degree M of the lyapunov trigger")
-      ->capture_default_str();
-  command->add_option("--phi", cmd->phi, "Zubov phi as q0,q1,q2")->delimiter(',')->expected(3);
+  add_number_option(*command, "--lvrt-k", st.converter.lvrt.k_q,
+                    "LVRT reactive current gain, p.u./p.u.");
+  add_number_option(*command, "--lvrt-imax", st.converter.lvrt.i_max,
+                    "LVRT current limit, p.u. on the converter rating");
+  add_number_option(*command, "--lvrt-ramp", st.converter.lvrt.id_ramp,
+                    "d-axis current recovery ramp, p.u./s");
+  add_number_option(*command, "--governor-lag", st.machines.governor_lag_s,
+                    "Governor and turbine lag, s");
+  add_integer_option(*command, "--degree", cmd->zubov.degree,
+                     "Zubov degree M of the lyapunov trigger");
+  add_number_list_option(*command, "--phi", cmd->phi, "Zubov phi as q0,q1,q2");
   command->add_option("--trace", cmd->trace, "Write the trace CSV here");
   command->add_option("--svg", cmd->svg, "Write the Fig. 13 analogue (three resets) as SVG here");
   command->add_flag("--json", cmd->json, "One JSON object on stdout");

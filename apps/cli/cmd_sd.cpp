@@ -145,32 +145,20 @@ void register_sd(CLI::App& app) {
                   kMaxScanLines, kMaxBranchSteps, kDomainSimulationBudget));
   auto cmd = std::make_shared<SdCommand>();
   add_common_options(*command, cmd->common);
-  command
-      ->add_option("--delta-left", cmd->trm.delta_left,
-                   "Box extent left of the SEP, rad, in (0, 100]")
-      ->capture_default_str();
-  command
-      ->add_option("--delta-right", cmd->trm.delta_right,
-                   "Box extent right of the SEP, rad, in (0, 100]")
-      ->capture_default_str();
-  command->add_option("--omega-lo", cmd->trm.omega_lo, "Box bottom, rad/s, in [-1000, 0)")
-      ->capture_default_str();
-  command->add_option("--omega-hi", cmd->trm.omega_hi, "Box top, rad/s, in (0, 1000]")
-      ->capture_default_str();
-  command
-      ->add_option("--trace-margin", cmd->trm.trace_margin_omega,
-                   "Extra omega range above and below the box in which branches are traced, rad/s, "
-                   "in [0, 1000]")
-      ->capture_default_str();
-  command
-      ->add_option(
-          "--step", cmd->omega.step,
-          "Spacing of the scanned omega lines, rad/s, >= 0.001 and at most 4000 lines in the box")
-      ->capture_default_str();
-  command
-      ->add_option("--los-tolerance", cmd->omega.los_tolerance,
-                   "LOS fraction allowed below the practical omega_cr, in (0, 1)")
-      ->capture_default_str();
+  add_number_option(*command, "--delta-left", cmd->trm.delta_left,
+                    "Box extent left of the SEP, rad, in (0, 100]");
+  add_number_option(*command, "--delta-right", cmd->trm.delta_right,
+                    "Box extent right of the SEP, rad, in (0, 100]");
+  add_number_option(*command, "--omega-lo", cmd->trm.omega_lo, "Box bottom, rad/s, in [-1000, 0)");
+  add_number_option(*command, "--omega-hi", cmd->trm.omega_hi, "Box top, rad/s, in (0, 1000]");
+  add_number_option(*command, "--trace-margin", cmd->trm.trace_margin_omega,
+                    "Extra omega range above and below the box in which branches are traced, "
+                    "rad/s, in [0, 1000]");
+  add_number_option(
+      *command, "--step", cmd->omega.step,
+      "Spacing of the scanned omega lines, rad/s, >= 0.001 and at most 4000 lines in the box");
+  add_number_option(*command, "--los-tolerance", cmd->omega.los_tolerance,
+                    "LOS fraction allowed below the practical omega_cr, in (0, 1)");
   command->add_option("--csv", cmd->csv,
                       "Write the boundary polylines to this CSV file (atomically)");
   command->callback([cmd] { run(*cmd); });

@@ -167,11 +167,11 @@ void register_simulate(CLI::App& app) {
   SimulationOptions& o = cmd->options;
   command->add_option("--reset", cmd->reset, "PLL reset: none, omega or omega-delta")
       ->capture_default_str();
-  command->add_option("--fault-duration", cmd->fault_duration, "Fault duration, s (required)");
-  command->add_option("--fault-start", o.fault_start, "Fault inception, s, in [0, 600]")
-      ->capture_default_str();
-  command->add_option("--t-end", o.t_end, "End of the run, s, <= 600 and >= clearing + 0.5")
-      ->capture_default_str();
+  add_number_option(*command, "--fault-duration", cmd->fault_duration,
+                    "Fault duration, s (required)");
+  add_number_option(*command, "--fault-start", o.fault_start, "Fault inception, s, in [0, 600]");
+  add_number_option(*command, "--t-end", o.t_end,
+                    "End of the run, s, <= 600 and >= clearing + 0.5");
   command
       ->add_option("--lvrt", cmd->lvrt,
                    "on: grid-code LVRT current rule; off: constant I_c, phi_I (SPEC §1)")
@@ -179,10 +179,8 @@ void register_simulate(CLI::App& app) {
   command->add_option("--limiter", cmd->limiter,
                       "PLL frequency limiter --f-min..--f-max, on or off (default: on with LVRT "
                       "on, off with LVRT off, i.e. SPEC §1)");
-  command
-      ->add_option("--omega-reset", o.reset.omega_cr,
-                   "omega reset target (reset.omega_cr), rad/s, within the limiter")
-      ->capture_default_str();
+  add_number_option(*command, "--omega-reset", o.reset.omega_cr,
+                    "omega reset target (reset.omega_cr), rad/s, within the limiter");
   command->add_option("--trace", cmd->trace, "Write the trace CSV here");
   const struct {
     const char* flag;
@@ -199,12 +197,10 @@ void register_simulate(CLI::App& app) {
       {"--dt", &o.dt, "Fixed RK4 step, s, in [1e-6, 1e-3] with t_end/dt <= 2e7 steps"},
   };
   for (const auto& option : tuning)
-    command->add_option(option.flag, *option.value, option.help)->capture_default_str();
-  command->add_option("--degree", cmd->trigger.degree, "Zubov degree M of the trigger")
-      ->capture_default_str();
-  command->add_option("--phi", cmd->phi, "Zubov phi as q0,q1,q2")->delimiter(',')->expected(3);
-  command->add_option("--rays", cmd->trigger.rays, "Rays of the critical-level search")
-      ->capture_default_str();
+    add_number_option(*command, option.flag, *option.value, option.help);
+  add_integer_option(*command, "--degree", cmd->trigger.degree, "Zubov degree M of the trigger");
+  add_number_list_option(*command, "--phi", cmd->phi, "Zubov phi as q0,q1,q2");
+  add_integer_option(*command, "--rays", cmd->trigger.rays, "Rays of the critical-level search");
   command->callback([cmd] { run(*cmd); });
 }
 

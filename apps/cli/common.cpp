@@ -49,21 +49,38 @@ CLI::Option* add_integer_option(CLI::App& command, const std::string& name, int&
       ->default_str(std::to_string(target));
 }
 
-CLI::Option* add_number_list_option(CLI::App& command, const std::string& name,
-                                    std::vector<double>& target, const std::string& help) {
+namespace {
+
+// A list option of T: each argument split at commas, each item read by `parse_item`.
+template <class T, class Parse>
+CLI::Option* add_list_option(CLI::App& command, const std::string& name, std::vector<T>& target,
+                             const std::string& help, const char* type_name, Parse parse_item) {
   return command
       .add_option_function<std::vector<std::string>>(
           name,
-          [&target, name](const std::vector<std::string>& texts) {
+          [&target, name, parse_item](const std::vector<std::string>& texts) {
             target.clear();
             for (const std::string& text : texts)
-              for (double v : parse_decimal_list(text, name)) target.push_back(v);
+              for (const std::string& item : split_items(text, name, ','))
+                target.push_back(parse_item(item, name));
           },
           help)
-      ->type_name("NUMBER,...")
+      ->type_name(type_name)
       ->default_str(fmt::format("{}", fmt::join(target, ",")))
       ->expected(1)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+}
+
+}  // namespace
+
+CLI::Option* add_number_list_option(CLI::App& command, const std::string& name,
+                                    std::vector<double>& target, const std::string& help) {
+  return add_list_option(command, name, target, help, "NUMBER,...", parse_decimal);
+}
+
+CLI::Option* add_integer_list_option(CLI::App& command, const std::string& name,
+                                     std::vector<int>& target, const std::string& help) {
+  return add_list_option(command, name, target, help, "INTEGER,...", parse_integer);
 }
 
 Params load_params(const CommonOptions& options) {

@@ -35,6 +35,8 @@ CLI::Option* add_integer_option(CLI::App& command, const std::string& name, int&
                                 const std::string& help);
 CLI::Option* add_number_list_option(CLI::App& command, const std::string& name,
                                     std::vector<double>& target, const std::string& help);
+CLI::Option* add_integer_list_option(CLI::App& command, const std::string& name,
+                                     std::vector<int>& target, const std::string& help);
 // Table VI defaults, then --config, then each --set in order.
 Params load_params(const CommonOptions& options);
 // load_params with a command's optional --rf OHM applied; throws Error ("COMMAND: --rf:

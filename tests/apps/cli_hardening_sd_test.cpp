@@ -32,8 +32,15 @@ TEST(CliHardeningSd, EveryCaseEndsWithOneClearLineOrARightAnswer) {
        }},
       // Resource bounds, checked before or during the work.
       {"sd --omega-lo -1000 --omega-hi 1000 --step 0.001", "at most 4000 are allowed"},
-      {"sd --step inf", "step must be a finite number >= 0.001 rad/s, got inf"},
-      {"sd --step nan", "step must be a finite number"},
+      {"sd --step inf", "--step: expected a decimal number"},
+      {"sd --step nan", "--step: expected a decimal number"},
+      // Every number follows the one grammar (lib/number_text.h), naming the option.
+      {"sd --step 0x10", "--step: expected a decimal number"},
+      {"sd --omega-hi ' 2'", "--omega-hi: expected a decimal number"},
+      {"sd --delta-left '1 '", "--delta-left: expected a decimal number"},
+      {"sd --trace-margin ''", "--trace-margin: expected a decimal number"},
+      {"sd --los-tolerance nan", "--los-tolerance: expected a decimal number"},
+      {"sd --omega-lo -inf", "--omega-lo: expected a decimal number"},
       {"sd --delta-left 0", "delta_left must be a finite number in (0, 100] rad, got 0"},
       {"sd --omega-hi 2000", "omega_hi must be a finite number in [-1000, 1000] rad/s"},
       {"sd --los-tolerance 1", "los_tolerance must be in (0, 1), got 1"},
