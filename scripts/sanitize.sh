@@ -16,9 +16,10 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
 start=$SECONDS
-# -O1 keeps the instrumented suite fast enough for CI; benchmarks are not tests.
+# -O1 without -g keeps the instrumented build and suite fast enough for CI (reports still name
+# functions); benchmarks are not tests.
 cmake -S . -B "$build" "${generator[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" \
   -DCMAKE_SHARED_LINKER_FLAGS="$flags" -DLYAPKIT_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build "$build" -j2
