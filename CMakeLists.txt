@@ -50,9 +50,10 @@ lyapkit_layer(solvers solvers)
 target_link_libraries(lyapkit_solvers PUBLIC lyapkit::symbolic Boost::boost PRIVATE PkgConfig::NLOPT fmt::fmt)
 
 add_subdirectory(apps)
-# `lyapkit network` finds the shipped networks/wscc9.m: installed in BIN/../share/lyapkit, else
-# in the source tree.
-target_compile_definitions(lyapkit PRIVATE LYAPKIT_NETWORKS_DIR="${CMAKE_SOURCE_DIR}/networks")
+# `lyapkit network` finds the shipped networks/wscc9.m, and `--model NAME` the files of models/:
+# installed in BIN/../share/lyapkit, else in the source tree.
+target_compile_definitions(lyapkit PRIVATE LYAPKIT_NETWORKS_DIR="${CMAKE_SOURCE_DIR}/networks"
+                                           LYAPKIT_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
 foreach(bench network_bench model_bench)  # read the files of networks/ and models/
   if(TARGET ${bench})
     target_compile_definitions(${bench} PRIVATE LYAPKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

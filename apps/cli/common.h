@@ -60,6 +60,7 @@ void print_json(const nlohmann::json& object);
 
 // The commands; each adds its subcommand with its callback.
 void register_model(CLI::App& app);
+void register_models(CLI::App& app);
 void register_sd(CLI::App& app);
 void register_cct(CLI::App& app);
 void register_zubov(CLI::App& app);

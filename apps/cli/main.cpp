@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", lyapkit::kVersion);
   app.require_subcommand(0, 1);
   lyapkit::cli::register_model(app);
+  lyapkit::cli::register_models(app);
   lyapkit::cli::register_sd(app);
   lyapkit::cli::register_cct(app);
   lyapkit::cli::register_zubov(app);
