@@ -34,7 +34,8 @@ void OmegaCrOptions::validate(double omega_lo, double omega_hi) const {
 
 LineLos line_los(const StabilityDomain& domain, double omega, double zero_gap) {
   const DomainLine line = domain.line(omega);
-  LineLos out{omega};
+  LineLos out;
+  out.omega = omega;
   out.simulations = line.simulations;
   double missing = 0;
   for (const Arc& a : line.arcs)

@@ -1,5 +1,6 @@
 // `lyapkit models`: the models `--model NAME` accepts (the built-in GFL converter and the files
-// shipped in models/), with their state counts.
+// shipped in models/), with their state counts. models/gfl.toml, the same system as a file, is
+// shown as the built-in's file: `--model gfl` is the built-in.
 #include <fmt/format.h>
 
 #include "apps/cli/common.h"
@@ -13,12 +14,19 @@ constexpr const char* kBuiltinDescription =
     "the paper's GFL converter PLL (built in; SPEC §1, Table VI defaults)";
 
 void run(bool json) {
-  const std::vector<ShippedModel> models = shipped_models();
+  std::vector<ShippedModel> models = shipped_models();
+  std::optional<std::string> builtin_file;
+  for (auto it = models.begin(); it != models.end(); ++it)
+    if (it->name == kBuiltinModel) {
+      builtin_file = it->path;
+      models.erase(it);
+      break;
+    }
   if (json) {
     nlohmann::json list = nlohmann::json::array();
     list.push_back({{"name", kBuiltinModel},
                     {"states", 2},
-                    {"path", nullptr},
+                    {"path", builtin_file ? nlohmann::json(*builtin_file) : nullptr},
                     {"description", kBuiltinDescription}});
     for (const ShippedModel& m : models)
       list.push_back({{"name", m.name},
@@ -29,7 +37,8 @@ void run(bool json) {
     return;
   }
   fmt::print("{:<16} {:>6}  {}\n", "name", "states", "description");
-  fmt::print("{:<16} {:>6}  {}\n", kBuiltinModel, 2, kBuiltinDescription);
+  fmt::print("{:<16} {:>6}  {}{}\n", kBuiltinModel, 2, kBuiltinDescription,
+             builtin_file ? " (as a file: " + *builtin_file + ")" : std::string());
   for (const ShippedModel& m : models)
     fmt::print("{:<16} {:>6}  {} ({})\n", m.name, m.states, m.description, m.path);
 }

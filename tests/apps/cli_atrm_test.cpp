@@ -60,8 +60,9 @@ TEST(CliAtrm, ReportsTheBestCertifiedExpansionAtKp20) {
     EXPECT_TRUE(x.contains("status")) << x;
     EXPECT_NE(x["t_s_reason"].get<std::string>().find("level check failed"), std::string::npos)
         << x;
-    if (!x["certified"].get<bool>())
+    if (!x["certified"].get<bool>()) {
       EXPECT_NE(x["reason"].get<std::string>().find("level check failed"), std::string::npos);
+    }
   }
   // The coefficients are the reported expansion's.
   int top = 0;

@@ -174,8 +174,11 @@ TEST(Atrm, ReportsTheBestCertifiedExpansionWhenLaterOnesCannotGrow) {
   EXPECT_TRUE(r.conservative);
   // No expansion is better than the reported one, and each says what stopped its growth.
   for (const auto& x : r.expansions) {
-    if (x.certified) EXPECT_LE(*x.ecct, *best.ecct) << "N " << x.degree;
-    if (!x.certified) EXPECT_NE(x.reason.find("level check failed"), std::string::npos);
+    if (x.certified) {
+      EXPECT_LE(*x.ecct, *best.ecct) << "N " << x.degree;
+    } else {
+      EXPECT_NE(x.reason.find("level check failed"), std::string::npos);
+    }
     EXPECT_NE(x.t_s_reason.find("level check failed"), std::string::npos) << x.t_s_reason;
   }
   EXPECT_GT(r.expansions.back().closed_form_residual, 1e-6);
