@@ -1,6 +1,9 @@
-// Links the installed lyapkit::solvers and prints the real CCT of the Table VI system (s).
+// Links the installed lyapkit::solvers through the umbrella header and prints the real CCT of
+// the Table VI system (s).
+#include <lyapkit/lyapkit.h>
+#include <lyapkit/solvers/cct.h>  // the prefixed form of a single header resolves too
+
 #include <cstdio>
-#include "solvers/cct.h"
 int main() {
   const lyapkit::GflModel model{lyapkit::Params{}};
   std::printf("%.5f\n", *lyapkit::real_cct(model).cct);
