@@ -13,10 +13,11 @@ namespace lyapkit {
 class Polynomial2 {
  public:
   Polynomial2() = default;
+  // Throws Error for a degree outside [0, 1000].
   explicit Polynomial2(int degree);
 
   int degree() const { return degree_; }
-  // Coefficient of x1^i x2^j (i + j ≤ degree).
+  // Coefficient of x1^i x2^j; throws Error naming the term unless i, j ≥ 0 and i + j ≤ degree.
   double& at(int i, int j);
   double at(int i, int j) const;
 
@@ -37,6 +38,7 @@ class Polynomial2 {
   std::vector<Term> terms() const;
 
  private:
+  size_t index(int i, int j) const;  // throws Error for a term outside the degree
   int degree_ = 0;
   std::vector<double> c_;  // c_[i * (degree_ + 1) + j]
 };

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "tests/expect_error.h"
+
 namespace lyapkit {
 namespace {
 
@@ -32,6 +34,16 @@ TEST(Polynomial2, TermsAreOrderedByDegreeAndSkipZeros) {
   ASSERT_EQ(t.size(), 2u);
   EXPECT_EQ(t[0].i, 2);
   EXPECT_EQ(t[1].j, 2);
+}
+
+// A term outside the degree, or a bad degree, is an Error for the caller, never an abort.
+TEST(Polynomial2, MissingTermsAndBadDegreesAreErrors) {
+  Polynomial2 v(3);
+  const Polynomial2& cv = v;
+  test::expect_error([&] { v.at(2, 2) = 1; }, "no term x1^2 x2^2 in a polynomial of degree 3");
+  test::expect_error([&] { (void)cv.at(-1, 0); }, "no term x1^-1 x2^0");
+  test::expect_error([] { Polynomial2 p(-1); }, "degree must be in [0, 1000], got -1");
+  EXPECT_EQ(cv.at(3, 0), 0.0);
 }
 
 }  // namespace
