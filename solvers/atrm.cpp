@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "lib/error.h"
 #include "lib/stopwatch.h"
@@ -150,229 +151,290 @@ CriticalLevelOptions AtrmOptions::cheap_level_options() {
   return o;
 }
 
-AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
-  options.validate();
-  const StageModel& post = model.stage(Stage::kPostFault);
-  const VectorField f = post_fault_field(model);
-  const int max_degree = options.degrees.back();
-  const TaylorSystem system = taylor_gfl(post, model.sep_delta(), {std::max(1, max_degree - 1)});
-  const Eigen::Matrix2d A = system.linear_part();
+namespace {
 
+// What every expansion of one atrm() run shares.
+struct AtrmRun {
+  const GflModel& model;
+  const AtrmOptions& options;
+  VectorField f;  // the true post-fault dynamics, shifted
+  TaylorSystem system;
+  Eigen::Matrix2d A;
   AtrmResult result;
+  int start_changes = 0;  // paper mode: sign changes of V̇ on {V_t = k0} at the very start
+};
+
+// V0 and k0: the sound start xᵀPx (AᵀP + PA = −I) with k0 below its verified critical level, or
+// the caller's V0 and k0 (paper mode when V0 is not strictly Lyapunov near the origin).
+void choose_start(AtrmRun& run) {
+  const AtrmOptions& options = run.options;
+  AtrmResult& result = run.result;
   if (options.v0) {
     result.V0 = Polynomial2(2);
     result.V0.at(2, 0) = (*options.v0)[0];
     result.V0.at(1, 1) = (*options.v0)[1];
     result.V0.at(0, 2) = (*options.v0)[2];
   } else {
-    result.V0 = quadratic_lyapunov(A, Eigen::Matrix2d::Identity());
+    result.V0 = quadratic_lyapunov(run.A, Eigen::Matrix2d::Identity());
   }
   // Strict Lyapunov near the origin: −(AᵀP + PA) positive definite.
   const Eigen::Matrix2d P = gram(result.V0);
-  const Eigen::Matrix2d Qdot = -(A.transpose() * P + P * A);
-  const bool locally_strict = Qdot(0, 0) > 0 && Qdot.determinant() > 0;
-  if (locally_strict) {
-    const CriticalLevelResult start = critical_level(result.V0, f, options.final_level);
-    result.start_level = start.c;
-    result.start_verified = start.c && start.verified;
-    if (!result.start_verified)
-      throw Error("atrm: the start function's critical level could not be verified (" +
-                  start.message + ")");
-    result.k0 =
-        options.k0 ? *options.k0 : options.margin.value_or(AtrmOptions::kDefaultMargin) * *start.c;
-    if (result.k0 >= *start.c)
-      throw Error(fmt::format(
-          "atrm: k0 {} is at or above the start function's critical level {:.6g}; choose k0 "
-          "below it",
-          result.k0, *start.c));
-    result.sound_start = true;
-  } else {
+  const Eigen::Matrix2d Qdot = -(run.A.transpose() * P + P * run.A);
+  if (!(Qdot(0, 0) > 0 && Qdot.determinant() > 0)) {
     result.k0 = *options.k0;
+    return;
   }
+  const CriticalLevelResult start = critical_level(result.V0, run.f, options.final_level);
+  result.start_level = start.c;
+  result.start_verified = start.c && start.verified;
+  if (!result.start_verified)
+    throw Error("atrm: the start function's critical level could not be verified (" +
+                start.message + ")");
+  result.k0 =
+      options.k0 ? *options.k0 : options.margin.value_or(AtrmOptions::kDefaultMargin) * *start.c;
+  if (result.k0 >= *start.c)
+    throw Error(fmt::format(
+        "atrm: k0 {} is at or above the start function's critical level {:.6g}; choose k0 "
+        "below it",
+        result.k0, *start.c));
+  result.sound_start = true;
+}
 
-  // The start region must lie in the level search's box, where every check looks.
-  {
-    const double a = P(0, 0), c = P(1, 1), det = P.determinant();
-    const double x1 = std::sqrt(result.k0 * c / det), x2 = std::sqrt(result.k0 * a / det);
-    const CriticalLevelOptions& box = options.search_level;
-    if (!(x1 <= box.delta_max && x2 <= box.omega_max))
-      throw Error(fmt::format(
-          "atrm: the start region {{V0 <= k0}} reaches |x1| = {:.4g} rad, |x2| = {:.4g} rad/s, "
-          "beyond the search box |x1| <= {:.4g} rad, |x2| <= {:.4g} rad/s; lower k0",
-          x1, x2, box.delta_max, box.omega_max));
-    if (!(x1 >= box.r_min * box.delta_max && x2 >= box.r_min * box.omega_max))
-      throw Error(fmt::format(
-          "atrm: the start region {{V0 <= k0}} reaches only |x1| = {:.4g} rad, |x2| = {:.4g} "
-          "rad/s, below the level search's resolution {:.4g} rad, {:.4g} rad/s; raise k0",
-          x1, x2, box.r_min * box.delta_max, box.r_min * box.omega_max));
+// The start region {V0 ≤ k0} must lie in the level search's box, where every check looks, and
+// reach past its resolution.
+void require_start_in_box(const Polynomial2& V0, double k0, const CriticalLevelOptions& box) {
+  const Eigen::Matrix2d P = gram(V0);
+  const double a = P(0, 0), c = P(1, 1), det = P.determinant();
+  const double x1 = std::sqrt(k0 * c / det), x2 = std::sqrt(k0 * a / det);
+  if (!(x1 <= box.delta_max && x2 <= box.omega_max))
+    throw Error(fmt::format(
+        "atrm: the start region {{V0 <= k0}} reaches |x1| = {:.4g} rad, |x2| = {:.4g} rad/s, "
+        "beyond the search box |x1| <= {:.4g} rad, |x2| <= {:.4g} rad/s; lower k0",
+        x1, x2, box.delta_max, box.omega_max));
+  if (!(x1 >= box.r_min * box.delta_max && x2 >= box.r_min * box.omega_max))
+    throw Error(fmt::format(
+        "atrm: the start region {{V0 <= k0}} reaches only |x1| = {:.4g} rad, |x2| = {:.4g} "
+        "rad/s, below the level search's resolution {:.4g} rad, {:.4g} rad/s; raise k0",
+        x1, x2, box.r_min * box.delta_max, box.r_min * box.omega_max));
+}
+
+// The level check of V_t at k0: sound mode, a verified critical level ≥ k0; paper mode, no
+// more sign changes of V̇_t along {V_t = k0} than at the start (`is_start` records those).
+Visit check_level_of(AtrmRun& run, double t, Polynomial2 V, bool is_start) {
+  const double k0 = run.result.k0;
+  Visit v{t, false, std::nullopt, std::move(V), ""};
+  if (run.result.sound_start) {
+    const CriticalLevelResult c = critical_level(v.V, run.f, run.options.search_level);
+    if (c.c && c.verified && *c.c > 0) v.c = c.c;
+    v.failure = level_failure(c, k0);
+    v.pass = v.failure.empty();
+    return v;
   }
-  if (options.estimate_cct) result.cct = real_cct(model, options.ecct.cct).cct;
+  CriticalLevelOptions paper_rays = run.options.search_level;
+  paper_rays.rays = 1440;
+  const int changes = level_curve_sign_changes(v.V, run.f, k0, paper_rays);
+  if (is_start) run.start_changes = changes;
+  v.pass = changes >= 0 && changes <= run.start_changes;
+  if (!v.pass)
+    v.failure = changes < 0 ? "{V_t = k0} leaves the search box"
+                            : fmt::format(
+                                  "{{V_t = k0}} touches {{V̇_t = 0}} anew ({} sign changes of V̇_t "
+                                  "along it, {} at the start)",
+                                  changes, run.start_changes);
+  return v;
+}
 
-  int start_changes = 0;  // paper mode: sign changes of V̇ on {V_t = k0} at the very start
-  Polynomial2 V_start = result.V0;
-  for (size_t e = 0; e < options.degrees.size(); ++e) {
-    const Stopwatch clock;
-    const int N = options.degrees[e];
-    AtrmExpansion x;
-    x.degree = N;
-    x.level = result.k0;
-    const AtrmMatrix B = atrm_matrix_exact(system, N);
-    const Eigen::VectorXd p0 = atrm_pack(V_start, N);  // eq. (17): padded with zeros
-    const AtrmSolution sol(B, A, p0);
-    x.closed_form_terms = sol.terms();
-    x.closed_form_residual =
-        (sol.coefficients(0.0) - p0).cwiseAbs().maxCoeff() / p0.cwiseAbs().maxCoeff();
-    // V(·, t): at t = 0 the start itself (the closed form's value there carries its
-    // cancellation error, which would make a "no growth" expansion worse than its start).
-    auto V_at = [&](double t) { return t == 0.0 ? atrm_unpack(p0, N) : sol.polynomial(t); };
+using PolynomialOfTime = std::function<Polynomial2(double)>;
 
-    std::vector<Visit> visits;
-    CriticalLevelOptions paper_rays = options.search_level;
-    paper_rays.rays = 1440;
-    auto check = [&](double t) {
-      Visit v{t, false, std::nullopt, V_at(t), ""};
-      if (result.sound_start) {
-        const CriticalLevelResult c = critical_level(v.V, f, options.search_level);
-        if (c.c && c.verified && *c.c > 0) v.c = c.c;
-        v.failure = level_failure(c, result.k0);
-        v.pass = v.failure.empty();
+// t_s of one expansion (paper §IV.D): grow t geometrically while V_t passes the level check,
+// then bisect the first failure to t_tol. The start of an expansion is the previous V (known
+// to pass), except the very first, which is checked at t = 0.
+void search_t_s(AtrmRun& run, AtrmExpansion& x, bool first, const PolynomialOfTime& V_at,
+                std::vector<Visit>& visits) {
+  const AtrmOptions& options = run.options;
+  auto check = [&](double t) {
+    visits.push_back(check_level_of(run, t, V_at(t), first && t == 0.0));
+    ++x.level_evaluations;
+    return visits.back().pass;
+  };
+  double lo = 0, hi = -1;
+  if (first && !check(0.0)) {
+    hi = 0;
+  } else {
+    for (double t = options.t_first; t <= options.t_max; t *= options.growth) {
+      if (check(t)) {
+        lo = t;
       } else {
-        const int changes = level_curve_sign_changes(v.V, f, result.k0, paper_rays);
-        if (e == 0 && t == 0.0) start_changes = changes;
-        v.pass = changes >= 0 && changes <= start_changes;
-        if (!v.pass)
-          v.failure = changes < 0
-                          ? "{V_t = k0} leaves the search box"
-                          : fmt::format(
-                                "{{V_t = k0}} touches {{V̇_t = 0}} anew ({} sign changes of V̇_t "
-                                "along it, {} at the start)",
-                                changes, start_changes);
-      }
-      ++x.level_evaluations;
-      visits.push_back(v);
-      return v.pass;
-    };
-    // The start of an expansion is the previous V (known to pass), except the very first.
-    double lo = 0, hi = -1;
-    if (e == 0 && !check(0.0)) {
-      hi = 0;
-    } else {
-      for (double t = options.t_first; t <= options.t_max; t *= options.growth) {
-        if (check(t)) {
-          lo = t;
-        } else {
-          hi = t;
-          break;
-        }
+        hi = t;
+        break;
       }
     }
-    if (hi < 0) {
-      x.t_s = x.t_used = lo;
-      x.t_s_reason = fmt::format("V_t passed every check up to t = {:.4g} s", lo);
-    } else {
-      x.t_s_found = true;
-      while (hi - lo > options.t_tol) {
-        const double mid = 0.5 * (lo + hi);
-        (check(mid) ? lo : hi) = mid;
-      }
-      x.t_s = hi;
-      x.t_used = lo;
-      for (const auto& v : visits)
-        if (v.t == hi) x.t_s_reason = fmt::format("at t = {:.5g} s: {}", hi, v.failure);
-      if (x.closed_form_residual > kClosedFormWarning)
-        x.t_s_reason += fmt::format(
-            "; the closed form is inaccurate here (residual {:.2g} at t = 0: A is close to a "
-            "repeated eigenvalue)",
-            x.closed_form_residual);
-    }
-    // The last expansion gets the full check; earlier ones the search's (cheaper) one.
-    const CriticalLevelOptions& check_level =
-        e + 1 == options.degrees.size() ? options.final_level : options.search_level;
-    auto finish = [&](double t_used) {
-      x.t_used = t_used;
-      x.V = V_at(t_used);
-      x.check = critical_level(x.V, f, check_level);
-      x.reason = level_failure(x.check, result.k0);
-      x.certified = x.reason.empty();
-      x.area = sublevel_area(x.V, result.k0, check_level);
-      const auto field = [&V = x.V](const Vec2& y) { return V.value(y[0], y[1]); };
-      if (options.estimate_cct) {
-        x.ecct = estimated_cct(model, field, result.k0, options.ecct);
-        if (x.ecct && result.cct) x.error = (*result.cct - *x.ecct) / *result.cct;
-        x.conservative = x.certified && x.ecct && result.cct && *x.ecct <= *result.cct;
-      }
-    };
-    finish(x.t_used);
-    // Monotone guard: an expansion never ends worse than its start (t = 0 is the previous
-    // expansion's V, padded), so a later region that fails the full check, or estimates a
-    // shorter CCT (a smaller region when no CCT is estimated), falls back to t = 0.
-    if (e > 0 && x.t_used > 0) {
-      const AtrmExpansion& prev = result.expansions.back();
-      const bool shrank = options.estimate_cct ? prev.ecct && (!x.ecct || *x.ecct < *prev.ecct)
-                                               : x.area < prev.area;
-      const bool worse = (prev.certified && !x.certified) || shrank;
-      if (worse) {
-        finish(0.0);
-        x.fell_back = true;
-      }
-    }
-
-    // Adaptive level: the largest {V_t < c*(t)} among the visited t (sound mode only).
-    if (result.sound_start && options.adaptive) {
-      const Visit* best = nullptr;
-      for (const auto& v : visits) {
-        if (!v.c) continue;
-        const double area = sublevel_area(v.V, *v.c, options.search_level);
-        if (!x.adaptive_area || area > *x.adaptive_area) {
-          x.adaptive_area = area;
-          best = &v;
-        }
-      }
-      if (best) {
-        const CriticalLevelResult c = critical_level(best->V, f, check_level);
-        x.adaptive_t = best->t;
-        if (c.c && c.verified && *c.c > 0) {
-          x.adaptive_certified = true;
-          x.adaptive_level = *c.c;
-          x.adaptive_area = sublevel_area(best->V, *c.c, check_level);
-          if (options.estimate_cct) {
-            const Polynomial2 W = best->V;
-            x.adaptive_ecct = estimated_cct(
-                model, [&W](const Vec2& y) { return W.value(y[0], y[1]); }, *c.c, options.ecct);
-          }
-        } else {
-          x.adaptive_area.reset();
-        }
-      }
-    }
-    V_start = x.V;
-    x.seconds = clock.seconds();
-    result.expansions.push_back(std::move(x));
   }
-  // The best certified expansion is the result.
+  if (hi < 0) {
+    x.t_s = x.t_used = lo;
+    x.t_s_reason = fmt::format("V_t passed every check up to t = {:.4g} s", lo);
+    return;
+  }
+  x.t_s_found = true;
+  while (hi - lo > options.t_tol) {
+    const double mid = 0.5 * (lo + hi);
+    (check(mid) ? lo : hi) = mid;
+  }
+  x.t_s = hi;
+  x.t_used = lo;
+  for (const auto& v : visits)
+    if (v.t == hi) x.t_s_reason = fmt::format("at t = {:.5g} s: {}", hi, v.failure);
+  if (x.closed_form_residual > kClosedFormWarning)
+    x.t_s_reason += fmt::format(
+        "; the closed form is inaccurate here (residual {:.2g} at t = 0: A is close to a "
+        "repeated eigenvalue)",
+        x.closed_form_residual);
+}
+
+// The expansion's region at t_used: V, the full level check at k0, area and eCCT.
+void finish_expansion(const AtrmRun& run, AtrmExpansion& x, double t_used,
+                      const PolynomialOfTime& V_at, const CriticalLevelOptions& check_level) {
+  const AtrmOptions& options = run.options;
+  const double k0 = run.result.k0;
+  x.t_used = t_used;
+  x.V = V_at(t_used);
+  x.check = critical_level(x.V, run.f, check_level);
+  x.reason = level_failure(x.check, k0);
+  x.certified = x.reason.empty();
+  x.area = sublevel_area(x.V, k0, check_level);
+  const auto field = [&V = x.V](const Vec2& y) { return V.value(y[0], y[1]); };
+  if (options.estimate_cct) {
+    x.ecct = estimated_cct(run.model, field, k0, options.ecct);
+    const auto& cct = run.result.cct;
+    if (x.ecct && cct) x.error = (*cct - *x.ecct) / *cct;
+    x.conservative = x.certified && x.ecct && cct && *x.ecct <= *cct;
+  }
+}
+
+// Adaptive level (sound mode): the largest {V_t < c*(t)} among the visited t, re-checked.
+void adaptive_level(const AtrmRun& run, AtrmExpansion& x, const std::vector<Visit>& visits,
+                    const CriticalLevelOptions& check_level) {
+  const AtrmOptions& options = run.options;
+  const Visit* best = nullptr;
+  for (const auto& v : visits) {
+    if (!v.c) continue;
+    const double area = sublevel_area(v.V, *v.c, options.search_level);
+    if (!x.adaptive_area || area > *x.adaptive_area) {
+      x.adaptive_area = area;
+      best = &v;
+    }
+  }
+  if (!best) return;
+  const CriticalLevelResult c = critical_level(best->V, run.f, check_level);
+  x.adaptive_t = best->t;
+  if (!(c.c && c.verified && *c.c > 0)) {
+    x.adaptive_area.reset();
+    return;
+  }
+  x.adaptive_certified = true;
+  x.adaptive_level = *c.c;
+  x.adaptive_area = sublevel_area(best->V, *c.c, check_level);
+  if (options.estimate_cct) {
+    const Polynomial2& W = best->V;
+    x.adaptive_ecct = estimated_cct(
+        run.model, [&W](const Vec2& y) { return W.value(y[0], y[1]); }, *c.c, options.ecct);
+  }
+}
+
+// Expansion number e (degree options.degrees[e]) from V_start, eq. (17)-(20) in closed form.
+AtrmExpansion expand(AtrmRun& run, size_t e, const Polynomial2& V_start) {
+  const AtrmOptions& options = run.options;
+  const Stopwatch clock;
+  const int N = options.degrees[e];
+  AtrmExpansion x;
+  x.degree = N;
+  x.level = run.result.k0;
+  const AtrmMatrix B = atrm_matrix_exact(run.system, N);
+  const Eigen::VectorXd p0 = atrm_pack(V_start, N);  // eq. (17): padded with zeros
+  const AtrmSolution sol(B, run.A, p0);
+  x.closed_form_terms = sol.terms();
+  x.closed_form_residual =
+      (sol.coefficients(0.0) - p0).cwiseAbs().maxCoeff() / p0.cwiseAbs().maxCoeff();
+  // V(·, t): at t = 0 the start itself (the closed form's value there carries its
+  // cancellation error, which would make a "no growth" expansion worse than its start).
+  const PolynomialOfTime V_at = [&](double t) {
+    return t == 0.0 ? atrm_unpack(p0, N) : sol.polynomial(t);
+  };
+  std::vector<Visit> visits;
+  search_t_s(run, x, e == 0, V_at, visits);
+  // The last expansion gets the full check; earlier ones the search's (cheaper) one.
+  const CriticalLevelOptions& check_level =
+      e + 1 == options.degrees.size() ? options.final_level : options.search_level;
+  finish_expansion(run, x, x.t_used, V_at, check_level);
+  // Monotone guard: an expansion never ends worse than its start (t = 0 is the previous
+  // expansion's V, padded), so a later region that fails the full check, or estimates a
+  // shorter CCT (a smaller region when no CCT is estimated), falls back to t = 0.
+  if (e > 0 && x.t_used > 0) {
+    const AtrmExpansion& prev = run.result.expansions.back();
+    const bool shrank = options.estimate_cct ? prev.ecct && (!x.ecct || *x.ecct < *prev.ecct)
+                                             : x.area < prev.area;
+    if ((prev.certified && !x.certified) || shrank) {
+      finish_expansion(run, x, 0.0, V_at, check_level);
+      x.fell_back = true;
+    }
+  }
+  if (run.result.sound_start && options.adaptive) adaptive_level(run, x, visits, check_level);
+  x.seconds = clock.seconds();
+  return x;
+}
+
+// The best certified expansion (largest eCCT, or area without eCCTs); an expansion that did not
+// grow holds its start, the previous expansion's V, and is not counted twice.
+std::optional<size_t> best_certified(const AtrmResult& result, const AtrmOptions& options) {
+  const auto score = [&](const AtrmExpansion& y) {
+    return options.estimate_cct ? y.ecct.value_or(-1.0) : y.area.value_or(-1.0);
+  };
+  std::optional<size_t> best;
   for (size_t e = 0; e < result.expansions.size(); ++e) {
     const AtrmExpansion& x = result.expansions[e];
-    // An expansion that did not grow holds its start, the previous expansion's V.
     const bool copy = e > 0 && x.t_used == 0 && result.expansions[e - 1].certified;
     if (!x.certified || copy) continue;
-    const auto score = [&](const AtrmExpansion& y) {
-      return options.estimate_cct ? y.ecct.value_or(-1.0) : y.area.value_or(-1.0);
-    };
-    if (!result.best || score(x) > score(result.expansions[*result.best])) result.best = e;
+    if (!best || score(x) > score(result.expansions[*best])) best = e;
   }
+  return best;
+}
+
+std::string run_message(const AtrmRun& run) {
+  const AtrmResult& result = run.result;
+  if (result.sound_start)
+    return fmt::format("sound start V0 = xᵀPx (AᵀP + PA = −I), k0 = {:.6g}", result.k0);
+  return fmt::format(
+      "V0 is not a Lyapunov function (V̇0 quadratic part indefinite, V̇0 > 0 on {} "
+      "arc(s) of {{V0 = k0}}); t_s read as the first t at which {{V_t = k0}} touches "
+      "{{V̇_t = 0}} anew (more sign changes of V̇_t along the level curve than the {} "
+      "at the start); {}",
+      positive_vdot_arcs(result.V0, result.k0, run.f).size(), run.start_changes,
+      result.certified ? "a region passes the level check"
+                       : "no region passes the level check: uncertified");
+}
+
+}  // namespace
+
+AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
+  options.validate();
+  const StageModel& post = model.stage(Stage::kPostFault);
+  const int max_degree = options.degrees.back();
+  TaylorSystem system = taylor_gfl(post, model.sep_delta(), {std::max(1, max_degree - 1)});
+  const Eigen::Matrix2d A = system.linear_part();
+  AtrmRun run{model, options, post_fault_field(model), std::move(system), A, {}};
+  choose_start(run);
+  require_start_in_box(run.result.V0, run.result.k0, options.search_level);
+  if (options.estimate_cct) run.result.cct = real_cct(model, options.ecct.cct).cct;
+  Polynomial2 V_start = run.result.V0;
+  for (size_t e = 0; e < options.degrees.size(); ++e) {
+    run.result.expansions.push_back(expand(run, e, V_start));
+    V_start = run.result.expansions.back().V;
+  }
+  AtrmResult& result = run.result;
+  result.best = best_certified(result, options);
   result.certified = result.best.has_value();
   result.conservative = result.reported().conservative;
-  result.message =
-      result.sound_start
-          ? fmt::format("sound start V0 = xᵀPx (AᵀP + PA = −I), k0 = {:.6g}", result.k0)
-          : fmt::format(
-                "V0 is not a Lyapunov function (V̇0 quadratic part indefinite, V̇0 > 0 on {} "
-                "arc(s) of {{V0 = k0}}); t_s read as the first t at which {{V_t = k0}} touches "
-                "{{V̇_t = 0}} anew (more sign changes of V̇_t along the level curve than the {} "
-                "at the start); {}",
-                positive_vdot_arcs(result.V0, result.k0, f).size(), start_changes,
-                result.certified ? "a region passes the level check"
-                                 : "no region passes the level check: uncertified");
+  result.message = run_message(run);
   require_finite(result);
   return result;
 }
