@@ -12,21 +12,20 @@ constexpr int kMaxPolynomial2Degree = 1000;
 
 int checked_degree(int degree) {
   if (degree < 0 || degree > kMaxPolynomial2Degree)
-    throw Error(fmt::format("Polynomial2: degree must be in [0, {}], got {}",
-                            kMaxPolynomial2Degree, degree));
+    throw Error(fmt::format("Polynomial2: degree must be in [0, {}], got {}", kMaxPolynomial2Degree,
+                            degree));
   return degree;
 }
 
 }  // namespace
 
 Polynomial2::Polynomial2(int degree)
-    : degree_(checked_degree(degree)),
-      c_(static_cast<size_t>((degree + 1) * (degree + 1)), 0.0) {}
+    : degree_(checked_degree(degree)), c_(static_cast<size_t>((degree + 1) * (degree + 1)), 0.0) {}
 
 size_t Polynomial2::index(int i, int j) const {
   if (i < 0 || j < 0 || i + j > degree_)
-    throw Error(fmt::format("Polynomial2: no term x1^{} x2^{} in a polynomial of degree {}", i,
-                            j, degree_));
+    throw Error(fmt::format("Polynomial2: no term x1^{} x2^{} in a polynomial of degree {}", i, j,
+                            degree_));
   return static_cast<size_t>(i * (degree_ + 1) + j);
 }
 

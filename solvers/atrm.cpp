@@ -371,8 +371,8 @@ AtrmExpansion expand(AtrmRun& run, size_t e, const Polynomial2& V_start) {
   // shorter CCT (a smaller region when no CCT is estimated), falls back to t = 0.
   if (e > 0 && x.t_used > 0) {
     const AtrmExpansion& prev = run.result.expansions.back();
-    const bool shrank = options.estimate_cct ? prev.ecct && (!x.ecct || *x.ecct < *prev.ecct)
-                                             : x.area < prev.area;
+    const bool shrank =
+        options.estimate_cct ? prev.ecct && (!x.ecct || *x.ecct < *prev.ecct) : x.area < prev.area;
     if ((prev.certified && !x.certified) || shrank) {
       finish_expansion(run, x, 0.0, V_at, check_level);
       x.fell_back = true;

@@ -31,11 +31,10 @@ bool parse_on_off(const std::string& text, const char* option) {
   throw Error(fmt::format("simulate: {} must be on or off, got '{}'", option, text));
 }
 
-void run(SimulateCommand cmd) {
-  Stopwatch clock;
-  const Params params = load_params(cmd.common);
+// The command's options as the library's, checked before the Zubov construction (which takes a
+// while).
+SimulationOptions simulation_options(const SimulateCommand& cmd) {
   if (!cmd.fault_duration) throw Error("simulate: --fault-duration S is required");
-  if (cmd.phi.size() != 3) throw Error("simulate: --phi takes three numbers q0,q1,q2");
   SimulationOptions options = cmd.options;
   options.fault_duration = *cmd.fault_duration;
   options.lvrt.enabled = parse_on_off(cmd.lvrt, "--lvrt");
@@ -43,73 +42,85 @@ void run(SimulateCommand cmd) {
   options.limiter.enabled =
       cmd.limiter ? parse_on_off(*cmd.limiter, "--limiter") : options.lvrt.enabled;
   options.reset.mode = parse_reset_mode(cmd.reset);
-  options.validate();  // before the Zubov construction, which takes a while
+  options.validate();
   if (cmd.common.json && !cmd.trace.empty() && names_stdout(cmd.trace))
     throw Error("simulate: --trace must not be stdout with --json (stdout holds the JSON alone)");
+  return options;
+}
+
+ZubovLyapunovOptions trigger_options(const SimulateCommand& cmd) {
+  if (cmd.phi.size() != 3) throw Error("simulate: --phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions zb = cmd.trigger;
   zb.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
   if (zb.rays < 8) throw Error(fmt::format("simulate: --rays must be >= 8, got {}", zb.rays));
+  return zb;
+}
 
-  const GflModel model(params);
-  // Once per run, through the same pipeline as `lyapkit zubov` and `codegen --method zubov`.
-  const ResetTrigger trigger =
-      make_reset_trigger(build_zubov_lyapunov(model, zb, "simulate"), model.sep_delta());
-  const SimulationResult r = simulate(model, trigger, options);
-  if (!cmd.trace.empty()) write_file_atomically(cmd.trace, trace_csv(r.trace), "simulate --trace");
-  const double sep = model.sep_delta();
-  const double seconds = clock.seconds();
+// One run's printed result: its options, the trigger and the outcome.
+struct Report {
+  const SimulateCommand& cmd;
+  const SimulationOptions& options;
+  const ZubovLyapunovOptions& zb;
+  const ResetTrigger& trigger;
+  const SimulationResult& r;
+  double sep;
+  double seconds;
+};
 
-  if (cmd.common.json) {
-    nlohmann::json j = {
-        {"synchronized", r.synchronized},
-        {"outcome", r.outcome},
-        {"slips", r.slips},
-        {"slips_from", r.slips_from_reset ? "reset" : "clearing"},
-        {"settled_sep_k", r.settled_sep_k ? nlohmann::json(*r.settled_sep_k) : nlohmann::json()},
-        {"state_at_exit", r.decided ? nlohmann::json{r.state_at_exit[0], r.state_at_exit[1]}
-                                    : nlohmann::json(nullptr)},
-        {"state_at_exit_shifted", r.decided
-                                      ? nlohmann::json{r.state_at_exit[0] - sep, r.state_at_exit[1]}
-                                      : nlohmann::json(nullptr)},
-        {"t_exit", r.t_exit},
-        {"v_at_exit", r.decided ? nlohmann::json(r.v_at_exit) : nlohmann::json(nullptr)},
-        {"decided", r.decided},
-        {"level", r.level},
-        {"level_verified", trigger.level_verified},
-        {"reset", reset_mode_name(options.reset.mode)},
-        {"judged_unstable", r.judged_unstable},
-        {"reset_fired", r.reset_fired},
-        {"reset_time", optional_json(r.reset_time)},
-        {"state_after_reset", r.reset_fired
-                                  ? nlohmann::json({r.state_after_reset[0], r.state_after_reset[1]})
+nlohmann::json report_json(const Report& report) {
+  const auto& [cmd, options, zb, trigger, r, sep, seconds] = report;
+  nlohmann::json j = {
+      {"synchronized", r.synchronized},
+      {"outcome", r.outcome},
+      {"slips", r.slips},
+      {"slips_from", r.slips_from_reset ? "reset" : "clearing"},
+      {"settled_sep_k", r.settled_sep_k ? nlohmann::json(*r.settled_sep_k) : nlohmann::json()},
+      {"state_at_exit", r.decided ? nlohmann::json{r.state_at_exit[0], r.state_at_exit[1]}
                                   : nlohmann::json(nullptr)},
-        {"limiter_reached", r.limiter_reached},
-        {"final_state", {r.final_state[0], r.final_state[1]}},
-        {"final_offset", r.final_offset},
-        {"lvrt_at_end", r.lvrt_at_end},
-        {"pre_fault_uc", r.pre_fault_uc},
-        {"sep_delta", sep},
-        {"trace_csv", cmd.trace.empty() ? nlohmann::json(nullptr) : nlohmann::json(cmd.trace)},
-        {"lvrt", options.lvrt.enabled ? "on" : "off"},
-        {"limiter", options.limiter.enabled ? "on" : "off"},
-        {"fault_start", options.fault_start},
-        {"fault_duration", options.fault_duration},
-        {"t_end", options.t_end},
-        {"f_max_hz", options.limiter.f_max_hz},
-        {"f_min_hz", options.limiter.f_min_hz},
-        {"omega_reset", options.reset.omega_cr},
-        {"zubov_degree", zb.degree},
-        {"phi", cmd.phi},
-        {"seconds", seconds}};
-    if (options.lvrt.enabled)
-      j["lvrt_rule"] = {{"u_threshold", options.lvrt.u_threshold},
-                        {"k_q", options.lvrt.k_q},
-                        {"i_max", options.lvrt.i_max},
-                        {"id_ramp", options.lvrt.id_ramp},
-                        {"t_measure", options.lvrt.t_measure}};
-    print_json(j);
-    return;
-  }
+      {"state_at_exit_shifted", r.decided
+                                    ? nlohmann::json{r.state_at_exit[0] - sep, r.state_at_exit[1]}
+                                    : nlohmann::json(nullptr)},
+      {"t_exit", r.t_exit},
+      {"v_at_exit", r.decided ? nlohmann::json(r.v_at_exit) : nlohmann::json(nullptr)},
+      {"decided", r.decided},
+      {"level", r.level},
+      {"level_verified", trigger.level_verified},
+      {"reset", reset_mode_name(options.reset.mode)},
+      {"judged_unstable", r.judged_unstable},
+      {"reset_fired", r.reset_fired},
+      {"reset_time", optional_json(r.reset_time)},
+      {"state_after_reset", r.reset_fired
+                                ? nlohmann::json({r.state_after_reset[0], r.state_after_reset[1]})
+                                : nlohmann::json(nullptr)},
+      {"limiter_reached", r.limiter_reached},
+      {"final_state", {r.final_state[0], r.final_state[1]}},
+      {"final_offset", r.final_offset},
+      {"lvrt_at_end", r.lvrt_at_end},
+      {"pre_fault_uc", r.pre_fault_uc},
+      {"sep_delta", sep},
+      {"trace_csv", cmd.trace.empty() ? nlohmann::json(nullptr) : nlohmann::json(cmd.trace)},
+      {"lvrt", options.lvrt.enabled ? "on" : "off"},
+      {"limiter", options.limiter.enabled ? "on" : "off"},
+      {"fault_start", options.fault_start},
+      {"fault_duration", options.fault_duration},
+      {"t_end", options.t_end},
+      {"f_max_hz", options.limiter.f_max_hz},
+      {"f_min_hz", options.limiter.f_min_hz},
+      {"omega_reset", options.reset.omega_cr},
+      {"zubov_degree", zb.degree},
+      {"phi", cmd.phi},
+      {"seconds", seconds}};
+  if (options.lvrt.enabled)
+    j["lvrt_rule"] = {{"u_threshold", options.lvrt.u_threshold},
+                      {"k_q", options.lvrt.k_q},
+                      {"i_max", options.lvrt.i_max},
+                      {"id_ramp", options.lvrt.id_ramp},
+                      {"t_measure", options.lvrt.t_measure}};
+  return j;
+}
+
+void print_table(const Report& report) {
+  const auto& [cmd, options, zb, trigger, r, sep, seconds] = report;
   fmt::print(
       "PLL-reset simulation (SPEC §5): reset {}, LVRT {}, limiter {}, fault at {:g} s for {:g} "
       "s\n",
@@ -155,6 +166,24 @@ void run(SimulateCommand cmd) {
   fmt::print("slips         {} after {}\n", r.slips, r.slips_from_reset ? "the reset" : "clearing");
   if (!cmd.trace.empty()) fmt::print("trace         {}\n", cmd.trace);
   fmt::print("seconds       {:.2f}\n", seconds);
+}
+
+void run(const SimulateCommand& cmd) {
+  Stopwatch clock;
+  const Params params = load_params(cmd.common);
+  const SimulationOptions options = simulation_options(cmd);
+  const ZubovLyapunovOptions zb = trigger_options(cmd);
+  const GflModel model(params);
+  // Once per run, through the same pipeline as `lyapkit zubov` and `codegen --method zubov`.
+  const ResetTrigger trigger =
+      make_reset_trigger(build_zubov_lyapunov(model, zb, "simulate"), model.sep_delta());
+  const SimulationResult r = simulate(model, trigger, options);
+  if (!cmd.trace.empty()) write_file_atomically(cmd.trace, trace_csv(r.trace), "simulate --trace");
+  const Report report{cmd, options, zb, trigger, r, model.sep_delta(), clock.seconds()};
+  if (cmd.common.json)
+    print_json(report_json(report));
+  else
+    print_table(report);
 }
 
 }  // namespace

@@ -60,8 +60,8 @@ std::string model_path(const std::string& name_or_file) {
   if (fs::is_regular_file(file, ec)) return file.string();
   std::string names = kBuiltinModel;
   for (const ShippedModel& m : shipped_models()) names += ", " + m.name;
-  throw Error(fmt::format("--model: unknown model '{}' (models: {}; or a FILE.toml)", name_or_file,
-                          names));
+  throw Error(
+      fmt::format("--model: unknown model '{}' (models: {}; or a FILE.toml)", name_or_file, names));
 }
 
 ModelFile load_model_file(const std::string& name_or_file, const std::vector<std::string>& sets) {
