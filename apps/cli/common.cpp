@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <utility>
 
 #include "lib/error.h"
 #include "lib/number_text.h"
@@ -138,11 +139,23 @@ void require_finite(const nlohmann::json& j, const std::string& path) {
     for (std::size_t k = 0; k < j.size(); ++k) require_finite(j[k], path + "/" + std::to_string(k));
 }
 
+// print_json's destination while a JsonCapture lives; empty means stdout.
+std::function<void(const nlohmann::json&)>& json_sink() {
+  static std::function<void(const nlohmann::json&)> sink;
+  return sink;
+}
+
 }  // namespace
+
+JsonCapture::JsonCapture(std::function<void(const nlohmann::json&)> sink)
+    : previous_(std::exchange(json_sink(), std::move(sink))) {}
+
+JsonCapture::~JsonCapture() { json_sink() = std::move(previous_); }
 
 // Invalid UTF-8 (e.g. in a file name the user gave) is replaced, never an exception.
 void print_json(const nlohmann::json& object) {
   require_finite(object, "");
+  if (json_sink()) return json_sink()(object);
   std::cout << object.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
 }
 

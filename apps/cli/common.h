@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -58,6 +59,19 @@ std::string optional_text(const std::optional<double>& v, const char* spec);
 // an error, never a silent null.
 void print_json(const nlohmann::json& object);
 
+// While one lives, print_json hands each object to `sink` instead of printing it: `lyapkit
+// sweep` runs a command per point through the command's own code and keeps its --json object.
+class JsonCapture {
+ public:
+  explicit JsonCapture(std::function<void(const nlohmann::json&)> sink);
+  ~JsonCapture();
+  JsonCapture(const JsonCapture&) = delete;
+  JsonCapture& operator=(const JsonCapture&) = delete;
+
+ private:
+  std::function<void(const nlohmann::json&)> previous_;
+};
+
 // The commands; each adds its subcommand with its callback.
 void register_model(CLI::App& app);
 void register_models(CLI::App& app);
@@ -69,5 +83,8 @@ void register_atrm(CLI::App& app);
 void register_codegen(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_network(CLI::App& app);
+void register_sweep(CLI::App& app);
+void register_sweep_merge(CLI::App& app);
+void register_sweep_report(CLI::App& app);
 
 }  // namespace lyapkit::cli

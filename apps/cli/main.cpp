@@ -25,6 +25,9 @@ int main(int argc, char** argv) {
   lyapkit::cli::register_codegen(app);
   lyapkit::cli::register_simulate(app);
   lyapkit::cli::register_network(app);
+  lyapkit::cli::register_sweep(app);
+  lyapkit::cli::register_sweep_merge(app);
+  lyapkit::cli::register_sweep_report(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {

@@ -1,0 +1,335 @@
+// `lyapkit sweep`: runs commands over a grid or list of parameter points and writes one JSON
+// line per point (SPEC §9). Each point runs the command through its own CLI code with
+// `--json --set KEY=VALUE ...`, so a result is exactly that command's --json object.
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+#include <thread>
+
+#include "apps/cli/common.h"
+#include "apps/cli/sweep_records.h"
+#include "apps/cli/worker_pool.h"
+#include "lib/error.h"
+#include "lib/number_text.h"
+#include "solvers/sweep.h"
+
+namespace lyapkit::cli {
+
+namespace {
+
+// The commands a sweep can run per point, by name.
+const std::map<std::string, void (*)(CLI::App&)>& point_commands() {
+  static const std::map<std::string, void (*)(CLI::App&)> table = {{"ablm", register_ablm},
+                                                                   {"atrm", register_atrm},
+                                                                   {"cct", register_cct},
+                                                                   {"sd", register_sd},
+                                                                   {"zubov", register_zubov}};
+  return table;
+}
+
+std::string command_names() {
+  std::string names;
+  for (const auto& [name, add] : point_commands()) names += (names.empty() ? "" : ", ") + name;
+  return names;
+}
+
+struct SweepCommand {
+  std::optional<std::string> config;
+  std::vector<std::string> sets;
+  std::vector<std::string> grids;
+  std::optional<std::string> points_file;
+  std::string what = "cct";
+  std::optional<std::string> out;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::optional<std::string> shard;
+  bool resume = false;
+  bool progress = false;
+};
+
+// One command of --what and the options of the sweep's command line it takes.
+struct PointCommand {
+  std::string name;
+  std::vector<std::string> options;
+};
+
+// The arguments (in order) that run `command` at one point: the sweep's --config and --set,
+// then the point's values, then the command's own options.
+std::vector<std::string> command_arguments(const SweepCommand& cmd, const PointCommand& command,
+                                           const std::vector<std::string>& point_sets) {
+  std::vector<std::string> args = {command.name, "--json"};
+  if (cmd.config) args.insert(args.end(), {"--config", *cmd.config});
+  for (const std::string& s : cmd.sets) args.insert(args.end(), {"--set", s});
+  for (const std::string& s : point_sets) args.insert(args.end(), {"--set", s});
+  args.insert(args.end(), command.options.begin(), command.options.end());
+  return args;
+}
+
+// Parses `args` into a fresh program holding only `command`; with `run`, its callback runs.
+void parse_command(const std::string& name, std::vector<std::string> args, bool run) {
+  CLI::App app;
+  point_commands().at(name)(app);
+  if (!run) app.get_subcommand(name)->callback(std::function<void()>());
+  std::reverse(args.begin(), args.end());  // CLI11 takes the arguments last first
+  app.parse(args);
+}
+
+// Splits the options the sweep does not know into groups (an option and the values after it)
+// and gives each group to every --what command that has the option. Throws Error naming an
+// option no chosen command takes, or one the sweep sets itself.
+std::vector<PointCommand> point_commands_of(const std::vector<std::string>& what,
+                                            const std::vector<std::string>& extras) {
+  std::vector<PointCommand> commands;
+  std::vector<CLI::App> apps(what.size());
+  for (std::size_t k = 0; k < what.size(); ++k) {
+    point_commands().at(what[k])(apps[k]);
+    commands.push_back({what[k], {}});
+  }
+  for (std::size_t i = 0; i < extras.size();) {
+    const std::string& option = extras[i];
+    if (option.rfind("--", 0) != 0)
+      throw Error(
+          fmt::format("sweep: unexpected argument '{}' (command options start with --)", option));
+    std::size_t end = i + 1;
+    while (end < extras.size() && extras[end].rfind("--", 0) != 0) ++end;
+    const std::string name = option.substr(0, option.find('='));
+    if (name == "--json" || name == "--model")
+      throw Error(
+          fmt::format("sweep: {} is not a per-command option (the sweep runs the "
+                      "built-in GFL model with --json)",
+                      name));
+    bool taken = false;
+    for (std::size_t k = 0; k < what.size(); ++k)
+      if (apps[k].get_subcommand(what[k])->get_option_no_throw(name) != nullptr) {
+        commands[k].options.insert(commands[k].options.end(), extras.begin() + i,
+                                   extras.begin() + end);
+        taken = true;
+      }
+    if (!taken)
+      throw Error(
+          fmt::format("sweep: option {} belongs to none of --what {}", name, fmt::join(what, ",")));
+    i = end;
+  }
+  return commands;
+}
+
+// Each point's --set texts: KEY=VALUE with the value's shortest round-trip decimal.
+std::vector<std::string> point_sets(const SweepPoints& points, std::size_t i) {
+  std::vector<std::string> sets;
+  for (std::size_t k = 0; k < points.keys.size(); ++k)
+    sets.push_back(fmt::format("{}={}", points.keys[k], points.values[i][k]));
+  return sets;
+}
+
+nlohmann::json point_object(const SweepPoints& points, std::size_t i) {
+  nlohmann::json point = nlohmann::json::object();
+  for (std::size_t k = 0; k < points.keys.size(); ++k) point[points.keys[k]] = points.values[i][k];
+  return point;
+}
+
+// The record of point i, one line: `point` (the swept keys in order), `index` (in the full
+// point list), `status`, then each command's --json object, or `error` and the failed command.
+std::string point_record(const SweepCommand& cmd, const std::vector<PointCommand>& commands,
+                         const SweepPoints& points, std::size_t i) {
+  std::string point = "{";
+  for (std::size_t k = 0; k < points.keys.size(); ++k)
+    point += fmt::format("{}{}:{}", k ? "," : "", nlohmann::json(points.keys[k]).dump(),
+                         nlohmann::json(points.values[i][k]).dump());
+  point += "}";
+  const std::string head = fmt::format("{{\"point\":{},\"index\":{},", point, i);
+  std::string results;
+  for (const PointCommand& command : commands) {
+    std::vector<nlohmann::json> printed;
+    std::string error;
+    try {
+      JsonCapture capture([&printed](const nlohmann::json& j) { printed.push_back(j); });
+      parse_command(command.name, command_arguments(cmd, command, point_sets(points, i)), true);
+    } catch (const lyapkit::Error& e) {
+      error = e.what();
+    } catch (const CLI::ParseError& e) {
+      error = fmt::format("{}: {}", command.name, e.what());
+    } catch (const std::exception& e) {
+      error = fmt::format("{}: unexpected error: {}", command.name, e.what());
+    }
+    if (!error.empty())
+      return head + fmt::format("\"status\":\"error\",\"command\":{},\"error\":{}}}",
+                                nlohmann::json(command.name).dump(),
+                                nlohmann::json(error).dump(
+                                    -1, ' ', false, nlohmann::json::error_handler_t::replace));
+    LYAPKIT_ASSERT(printed.size() == 1);
+    results +=
+        fmt::format(",{}:{}", nlohmann::json(command.name).dump(),
+                    printed.front().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  }
+  return head + "\"status\":\"ok\"" + results + "}";
+}
+
+// "K/N" of --shard.
+std::pair<int, int> parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  if (slash == std::string::npos)
+    throw Error(fmt::format("sweep: --shard: expected K/N, got '{}'", text));
+  return {parse_integer(text.substr(0, slash), "sweep: --shard K"),
+          parse_integer(text.substr(slash + 1), "sweep: --shard N")};
+}
+
+// Progress and ETA on stderr: rewritten in place on a terminal, a line every 10 s otherwise.
+class Progress {
+ public:
+  Progress(bool on, std::size_t total) : on_(on), total_(total), tty_(::isatty(2) != 0) {}
+  void update(std::size_t done, std::size_t errors, bool final = false) {
+    if (!on_) return;
+    const double t = seconds();
+    if (!final && t - last_ < (tty_ ? 0.2 : 10.0)) return;
+    last_ = t;
+    const double rate = done / std::max(t, 1e-9);
+    const double eta = rate > 0 ? (total_ - done) / rate : 0;
+    std::cerr << fmt::format(
+                     "{}sweep: {}/{} points ({:.1f} %), {} errors, {:.1f} points/s, {} {:.0f} s",
+                     tty_ ? "\r" : "", done, total_, total_ ? 100.0 * done / total_ : 100.0, errors,
+                     rate, final ? "elapsed" : "ETA", final ? t : eta)
+              << (tty_ && !final ? "" : "\n") << std::flush;
+  }
+
+ private:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  bool on_;
+  std::size_t total_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  double last_ = -1e9;
+};
+
+// Opens --out for appending; with --resume, first drops a truncated last line and adds the
+// points already there to `done`. Without --resume an existing non-empty file is refused.
+int open_output(const SweepCommand& cmd, std::set<std::string>& done) {
+  if (!cmd.out) {
+    if (cmd.resume) throw Error("sweep: --resume needs --out FILE (the file to complete)");
+    return 1;
+  }
+  const std::string& path = *cmd.out;
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(path, ec);
+  if (exists && !cmd.resume && std::filesystem::file_size(path, ec) > 0)
+    throw Error(
+        fmt::format("sweep: --out {} already holds records; pass --resume to complete "
+                    "it, or remove it",
+                    path));
+  if (exists && cmd.resume) {
+    const SweepFile file = read_sweep_file(path, "sweep: --out");
+    for (const auto& record : file.records) done.insert(point_key(record["point"]));
+    if (file.truncated && ::truncate(path.c_str(), static_cast<off_t>(file.complete_bytes)) != 0)
+      throw Error(fmt::format("sweep: --out {}: cannot drop its truncated last line: {}", path,
+                              std::strerror(errno)));
+  }
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw Error(fmt::format("sweep: --out {}: cannot open: {}", path, std::strerror(errno)));
+  return fd;
+}
+
+void run(const SweepCommand& cmd, const std::vector<std::string>& extras) {
+  if (!cmd.grids.empty() && cmd.points_file)
+    throw Error("sweep: give --grid or --points, not both");
+  if (cmd.grids.empty() && !cmd.points_file)
+    throw Error("sweep: no points (give --grid KEY=START:STOP:STEP or --points FILE.csv)");
+  if (cmd.threads < 1)
+    throw Error(fmt::format("sweep: --threads must be >= 1, got {}", cmd.threads));
+  std::vector<std::string> what;
+  for (const std::string& name : split_items(cmd.what, "sweep: --what", ',')) {
+    if (!point_commands().count(name))
+      throw Error(
+          fmt::format("sweep: --what: unknown command '{}' (commands: {})", name, command_names()));
+    if (std::find(what.begin(), what.end(), name) != what.end())
+      throw Error(fmt::format("sweep: --what: {} is given twice", name));
+    what.push_back(name);
+  }
+  std::vector<SweepAxis> axes;
+  for (const std::string& g : cmd.grids) axes.push_back(parse_sweep_axis(g));
+  const SweepPoints points =
+      cmd.points_file ? read_sweep_points_csv(*cmd.points_file) : sweep_grid(axes);
+  const auto [k, n] = cmd.shard ? parse_shard(*cmd.shard) : std::pair<int, int>{0, 1};
+  const std::vector<std::size_t> shard = shard_indices(points.values.size(), k, n);
+  const std::vector<PointCommand> commands = point_commands_of(what, extras);
+  // Options every point shares are checked once, before any point runs.
+  for (const PointCommand& command : commands) {
+    try {
+      parse_command(command.name, command_arguments(cmd, command, point_sets(points, 0)), false);
+    } catch (const CLI::ParseError& e) {
+      throw Error(fmt::format("sweep: {} options: {}", command.name, e.what()));
+    } catch (const lyapkit::Error& e) {
+      throw Error(fmt::format("sweep: {} options: {}", command.name, e.what()));
+    }
+  }
+
+  std::set<std::string> done;
+  const int fd = open_output(cmd, done);
+  std::vector<std::size_t> todo;
+  for (std::size_t i : shard)
+    if (!done.count(point_key(point_object(points, i)))) todo.push_back(i);
+
+  Progress progress(cmd.progress, todo.size());
+  std::size_t written = 0, errors = 0;
+  const auto write_line = [&](const std::string& line) {
+    const std::string text = line + "\n";
+    for (std::size_t at = 0; at < text.size();) {
+      const ssize_t m = ::write(fd, text.data() + at, text.size() - at);
+      if (m < 0 && errno == EINTR) continue;
+      if (m <= 0)
+        throw Error(fmt::format("sweep: cannot write {}: {}", cmd.out.value_or("stdout"),
+                                std::strerror(errno)));
+      at += static_cast<std::size_t>(m);
+    }
+    ++written;
+    if (line.find("\"status\":\"error\"") != std::string::npos) ++errors;
+    progress.update(written, errors);
+  };
+  run_in_processes(
+      todo.size(),
+      std::min<int>(cmd.threads, static_cast<int>(std::max<std::size_t>(1, todo.size()))),
+      [&](std::size_t j) { return point_record(cmd, commands, points, todo[j]); }, write_line);
+  progress.update(written, errors, true);
+  if (fd != 1) ::close(fd);
+}
+
+}  // namespace
+
+void register_sweep(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "sweep",
+      "Run cct/zubov/ablm/atrm/sd over parameter points; one JSON line per point (SPEC §9). "
+      "Options of those commands (e.g. --degree 12) are passed to each --what command that "
+      "has them");
+  auto cmd = std::make_shared<SweepCommand>();
+  command->add_option("--config", cmd->config, "TOML file of system parameters for every point");
+  command->add_option("--set", cmd->sets, "KEY=VALUE for every point (repeatable)");
+  command->add_option("--grid", cmd->grids,
+                      "KEY=START:STOP:STEP (STOP included; repeatable: Cartesian product, first "
+                      "axis slowest)");
+  command->add_option("--points", cmd->points_file,
+                      "CSV file: a header row of keys, a row per point");
+  command
+      ->add_option("--what", cmd->what, "Commands per point, comma-separated: " + command_names())
+      ->default_str("cct");
+  command->add_option("--out", cmd->out, "JSON Lines output file (default: stdout)");
+  add_integer_option(*command, "--threads", cmd->threads, "Worker processes (default: all cores)");
+  command->add_option("--shard", cmd->shard, "K/N: only the points with index i mod N = K");
+  command->add_flag("--resume", cmd->resume,
+                    "Keep the complete records in --out and compute only the missing points");
+  command->add_flag("--progress", cmd->progress, "Progress and ETA on stderr");
+  command->allow_extras();
+  command->callback([cmd, command] { run(*cmd, command->remaining()); });
+}
+
+}  // namespace lyapkit::cli

@@ -1,0 +1,51 @@
+#include "apps/cli/sweep_records.h"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "lib/error.h"
+
+namespace lyapkit::cli {
+
+namespace {
+
+bool is_record(const nlohmann::json& j) {
+  return j.is_object() && j.contains("point") && j["point"].is_object() && j.contains("index") &&
+         j["index"].is_number_unsigned() && j.contains("status") && j["status"].is_string();
+}
+
+}  // namespace
+
+SweepFile read_sweep_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(fmt::format("{}: {}: cannot open the file", what, path));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  SweepFile file;
+  std::size_t begin = 0;
+  for (int line = 1; begin < text.size(); ++line) {
+    const std::size_t end = text.find('\n', begin);
+    const bool last = end == std::string::npos || end + 1 == text.size();
+    const std::string body =
+        text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+    nlohmann::json j = nlohmann::json::parse(body, nullptr, false);
+    if (end == std::string::npos || !is_record(j)) {
+      if (!last)
+        throw Error(fmt::format("{}: {} line {}: not a sweep record (SPEC §9)", what, path, line));
+      file.truncated = true;
+      break;
+    }
+    file.records.push_back(std::move(j));
+    file.lines.push_back(body);
+    begin = end + 1;
+    file.complete_bytes = begin;
+  }
+  return file;
+}
+
+std::string point_key(const nlohmann::json& point) { return point.dump(); }
+
+}  // namespace lyapkit::cli
