@@ -5,9 +5,19 @@
 # notebooks_export/case_study.md (a generated file).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build build -j2 >/dev/null
+# Fast path: a build/bin/lyapkit newer than every file it is built from (and than the CMake
+# cache) is up to date, so set-up and the rebuild are skipped; a fresh clone, or any edit to
+# the library, the program, the models or the build files, takes the full path.
+up_to_date() {
+  [ -x build/bin/lyapkit ] && [ -f build/CMakeCache.txt ] || return 1
+  [ -z "$(find lib symbolic solvers apps models networks cmake CMakeLists.txt build/CMakeCache.txt \
+    -newer build/bin/lyapkit -print -quit 2>/dev/null)" ]
+}
+if ! up_to_date; then
+  bash scripts/setup.sh
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build build -j2 >/dev/null
+fi
 
 report() {
   build/bin/lyapkit model

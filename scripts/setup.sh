@@ -12,6 +12,7 @@ packages=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox                      # SVG figures (--svg), via its svg terminal
+  parallel slurm-wlm munge         # sweeps on GNU parallel and Slurm (scripts/sweep_*.sh, tests)
 )
 
 missing=()
