@@ -282,15 +282,9 @@ void run(const SweepCommand& cmd, const std::vector<std::string>& extras) {
   Progress progress(cmd.progress, todo.size());
   std::size_t written = 0, errors = 0;
   const auto write_line = [&](const std::string& line) {
-    const std::string text = line + "\n";
-    for (std::size_t at = 0; at < text.size();) {
-      const ssize_t m = ::write(fd, text.data() + at, text.size() - at);
-      if (m < 0 && errno == EINTR) continue;
-      if (m <= 0)
-        throw Error(fmt::format("sweep: cannot write {}: {}", cmd.out.value_or("stdout"),
-                                std::strerror(errno)));
-      at += static_cast<std::size_t>(m);
-    }
+    if (!write_all(fd, line + "\n"))
+      throw Error(fmt::format("sweep: cannot write {}: {}", cmd.out.value_or("stdout"),
+                              std::strerror(errno)));
     ++written;
     if (line.find("\"status\":\"error\"") != std::string::npos) ++errors;
     progress.update(written, errors);

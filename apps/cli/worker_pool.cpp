@@ -20,21 +20,11 @@ namespace lyapkit::cli {
 
 namespace {
 
-// Writes all of `text` to `fd`; false when the reader has gone (EPIPE) or on any other error.
-bool write_all(int fd, const std::string& text) {
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-[[noreturn]] void worker_main(int fd, std::size_t first, std::size_t count, std::size_t stride,
+[[noreturn]] void worker_main(pid_t parent, int fd, std::size_t first, std::size_t count,
+                              std::size_t stride,
                               const std::function<std::string(std::size_t)>& produce) {
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed sweep takes its workers with it
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);        // a killed sweep takes its workers with it
+  if (::getppid() != parent) std::_Exit(1);  // killed before prctl took effect
   int status = 0;
   try {
     for (std::size_t j = first; j < count; j += stride)
@@ -58,6 +48,17 @@ struct Worker {
 
 }  // namespace
 
+bool write_all(int fd, const std::string& text) {
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
 void run_in_processes(std::size_t count, int workers,
                       const std::function<std::string(std::size_t)>& produce,
                       const std::function<void(const std::string&)>& consume) {
@@ -70,6 +71,7 @@ void run_in_processes(std::size_t count, int workers,
   std::cout.flush();
   std::fflush(nullptr);
   std::vector<Worker> pool;
+  const pid_t parent = ::getpid();
   for (std::size_t w = 0; w < stride && w < count; ++w) {
     int fds[2];
     if (::pipe(fds) != 0) throw Error(fmt::format("sweep: pipe: {}", std::strerror(errno)));
@@ -78,7 +80,7 @@ void run_in_processes(std::size_t count, int workers,
     if (pid == 0) {
       ::close(fds[0]);
       for (const Worker& other : pool) ::close(other.fd);
-      worker_main(fds[1], w, count, stride, produce);
+      worker_main(parent, fds[1], w, count, stride, produce);
     }
     ::close(fds[1]);
     pool.push_back({pid, fds[0], {}});
