@@ -29,8 +29,14 @@ stop() {
 trap stop EXIT
 trap 'exit 130' INT TERM
 
-# A free TCP port on 127.0.0.1.
-free_port() { /usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])'; }
+# A TCP port in 20000..59999 that nothing on 127.0.0.1 listens on (bash's /dev/tcp probe).
+free_port() {
+  local port
+  while :; do
+    port=$((20000 + RANDOM % 40000))
+    (exec 3<>"/dev/tcp/127.0.0.1/$port") 2>/dev/null || { echo "$port"; return; }
+  done
+}
 
 # munged, with its own key and socket.
 mkdir -m 0711 "$tmp/munge"
@@ -44,12 +50,14 @@ for _ in $(seq 100); do [ -s "$tmp/munge/munged.pid" ] && break; sleep 0.05; don
 pids+=("$(cat "$tmp/munge/munged.pid")")
 
 host=$(hostname -s)
+ctld_port=$(free_port)
+until slurmd_port=$(free_port) && [ "$slurmd_port" != "$ctld_port" ]; do :; done
 mkdir -p "$tmp/state" "$tmp/spool"
 cat >"$tmp/slurm.conf" <<CONF
 ClusterName=lyapkit-test
 SlurmctldHost=$host(127.0.0.1)
-SlurmctldPort=$(free_port)
-SlurmdPort=$(free_port)
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
 SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
