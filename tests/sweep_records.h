@@ -1,5 +1,6 @@
-// Reading `lyapkit sweep` output (SPEC §9) in tests: records of a JSON Lines file, and a
-// record without its wall-clock timings (the "seconds" fields), which differ between runs.
+// Reading `lyapkit sweep` output (SPEC §9) in tests: records of a JSON Lines file, a record
+// without its wall-clock timings (the "seconds" fields, which differ between runs), and the
+// check of a record against the direct command.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -9,6 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
+
+#include "tests/apps/cli_runner.h"
 
 namespace lyapkit::test {
 
@@ -42,6 +45,16 @@ inline void expect_same_records(const std::vector<nlohmann::json>& got,
   ASSERT_EQ(got.size(), want.size());
   for (std::size_t i = 0; i < got.size(); ++i)
     EXPECT_EQ(without_timings(got[i]), without_timings(want[i])) << "line " << i + 1;
+}
+
+// Expects the record's `cct` to be the output of `lyapkit cct --set KEY=VALUE ... --json` for its
+// point, timings aside.
+inline void expect_direct_cct(const nlohmann::json& record) {
+  std::string sets;
+  for (const auto& [key, value] : record["point"].items())
+    sets += " --set " + key + "=" + value.dump();
+  EXPECT_EQ(without_timings(record["cct"]), without_timings(run_json("cct --json" + sets)))
+      << record["point"];
 }
 
 }  // namespace lyapkit::test

@@ -52,7 +52,7 @@ TEST(CliSweep, GridRecordsAreTheDirectCommandsJsonForEachPoint) {
   EXPECT_EQ(indices.size(), kGridPoints.size());  // each point once
 }
 
-TEST(CliSweep, ZubovOptionsReachZubovOnly) {
+TEST(CliSweep, CommandOptionsReachEveryChosenCommandThatHasThem) {
   TempDir dir;
   sweep_to("--grid Xc=0.36:0.36:0.1 --set Ki=120 --what cct,zubov --degree 6 --rf 3",
            dir.file("z.jsonl"));
@@ -140,8 +140,9 @@ TEST(CliSweep, ThreeShardsThroughGnuParallelMergeToTheUnshardedSweep) {
     EXPECT_EQ(shard.size(), 3u);
     for (const auto& rec : shard) EXPECT_EQ(rec["index"].get<int>() % 3, k);
   }
-  expect_same_records(read_records(dir.file("shards") / "merged.jsonl"),
-                      read_records(dir.file("whole.jsonl")));
+  const auto merged = read_records(dir.file("shards") / "merged.jsonl");
+  expect_same_records(merged, read_records(dir.file("whole.jsonl")));
+  for (const auto& rec : merged) expect_direct_cct(rec);
 }
 
 TEST(CliSweep, AKilledRunResumedLosesAndDoublesNoPoint) {

@@ -26,8 +26,9 @@ TEST(SweepSlurm, FourTaskArrayMergesToTheLocalSweep) {
     EXPECT_EQ(shard.size(), 3u);
     for (const auto& rec : shard) EXPECT_EQ(rec["index"].get<int>() % 4, k);
   }
-  expect_same_records(read_records(dir.file("slurm") / "merged.jsonl"),
-                      read_records(dir.file("local.jsonl")));
+  const auto merged = read_records(dir.file("slurm") / "merged.jsonl");
+  expect_same_records(merged, read_records(dir.file("local.jsonl")));
+  for (const auto& rec : merged) expect_direct_cct(rec);
 }
 
 }  // namespace
