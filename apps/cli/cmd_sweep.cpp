@@ -286,7 +286,9 @@ void run(const SweepCommand& cmd, const std::vector<std::string>& extras) {
       throw Error(fmt::format("sweep: cannot write {}: {}", cmd.out.value_or("stdout"),
                               std::strerror(errno)));
     ++written;
-    if (line.find("\"status\":\"error\"") != std::string::npos) ++errors;
+    // The record's own status is the first one in its line (after `point` and `index`).
+    const std::string error_status = "\"status\":\"error\"";
+    if (line.compare(line.find("\"status\":"), error_status.size(), error_status) == 0) ++errors;
     progress.update(written, errors);
   };
   run_in_processes(

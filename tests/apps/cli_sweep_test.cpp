@@ -68,8 +68,9 @@ TEST(CliSweep, CommandOptionsReachEveryChosenCommandThatHasThem) {
 
 TEST(CliSweep, APointThatFailsIsAnErrorRecordAndTheSweepGoesOn) {
   // Ic = 3 p.u. drives P_m above P_e at Table VI: no equilibrium (SPEC §1).
-  const RunResult r = run_lyapkit("sweep --grid Ic=1:3:1 --threads 2");
+  const RunResult r = run_lyapkit("sweep --grid Ic=1:3:1 --threads 2 --progress");
   ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("sweep: 3/3 points (100.0 %), 1 errors,"), std::string::npos) << r.err;
   std::vector<nlohmann::json> records;
   std::istringstream lines(r.out);
   for (std::string line; std::getline(lines, line);) records.push_back(nlohmann::json::parse(line));
