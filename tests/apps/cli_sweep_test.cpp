@@ -189,7 +189,9 @@ TEST(CliSweep, MergeRefusesDuplicatesAndTruncatedShards) {
 TEST(CliSweep, ReportSummarisesAndMapsTheRecords) {
   TempDir dir;
   sweep_to(kGrid + " --what cct,ablm --approx ray", dir.file("r.jsonl"));
-  const auto records = read_records(dir.file("r.jsonl"));
+  auto records = read_records(dir.file("r.jsonl"));
+  std::sort(records.begin(), records.end(),  // point order: Xc ascending within each Ki
+            [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
   double lo = INFINITY, hi = -INFINITY;
   for (const auto& r : records) {
     lo = std::min(lo, r["cct"]["cct"].get<double>());
