@@ -42,6 +42,23 @@ ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOpt
   return build;
 }
 
+ZubovVerdict zubov_verdict(const std::optional<double>& c, bool level_verified,
+                           bool ecct_conservative) {
+  ZubovVerdict v;
+  v.verified = c.has_value() && level_verified;
+  v.conservative = v.verified && ecct_conservative;
+  return v;
+}
+
+double verified_level(const std::optional<double>& c, bool level_verified, const std::string& what,
+                      const std::string& level_message) {
+  if (!zubov_verdict(c, level_verified, false).verified)
+    throw Error(fmt::format(
+        "codegen: no verified critical level for {}, so no trigger a controller could trust: {}",
+        what, level_message));
+  return *c;
+}
+
 std::vector<int> zubov_degree_sweep(int first, int last, int step, const char* where) {
   if (!(kMinZubovDegree <= first && first <= last && last <= kMaxZubovDegree && step >= 1))
     throw Error(

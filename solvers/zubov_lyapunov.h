@@ -5,6 +5,7 @@
 
 #include <array>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,23 @@ struct ZubovLyapunov {
 ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOptions& options,
                                    const char* where,
                                    const std::function<void(const std::string&)>& progress = {});
+
+// The verdicts on a Zubov estimate (V, c), the same for every model: `verified` when the
+// critical level exists and passed its check on the denser ray set; `conservative` when it is
+// verified and its estimated CCT is at most the real CCT (SPEC §4, "Estimated CCT").
+struct ZubovVerdict {
+  bool verified = false;
+  bool conservative = false;
+};
+// `ecct_conservative`: EcctResult::conservative (false when the model has no fault).
+ZubovVerdict zubov_verdict(const std::optional<double>& c, bool level_verified,
+                           bool ecct_conservative);
+
+// The level an evaluator may be generated for: c when it is verified (a controller's reset
+// trigger must be trustworthy, Fig. 6); else throws Error("codegen: no verified critical level
+// for WHAT, so no trigger a controller could trust: LEVEL_MESSAGE").
+double verified_level(const std::optional<double>& c, bool level_verified, const std::string& what,
+                      const std::string& level_message);
 
 // The degrees first, first + step, ... up to last of a sweep (`zubov --degrees A:B:S`).
 // Throws Error("WHERE: degrees ...") unless kMinZubovDegree <= first <= last <=

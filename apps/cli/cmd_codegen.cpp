@@ -59,14 +59,12 @@ EvaluatorSpec zubov_spec(const GflModel& model, const CodegenCommand& cmd) {
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   bo.rays = cmd.rays;
   const ZubovLyapunov build = build_zubov_lyapunov(model, bo, "codegen");
-  if (!build.level.c || !build.level.verified)
-    throw Error(fmt::format(
-        "codegen: no verified critical level for Zubov V^({}) with --phi {:g},{:g},{:g}, so no "
-        "trigger a controller could trust: {}",
-        cmd.degree, cmd.phi[0], cmd.phi[1], cmd.phi[2], build.level.message));
   EvaluatorSpec spec;
+  spec.level = verified_level(build.level.c, build.level.verified,
+                              fmt::format("Zubov V^({}) with --phi {:g},{:g},{:g}", cmd.degree,
+                                          cmd.phi[0], cmd.phi[1], cmd.phi[2]),
+                              build.level.message);
   spec.V = build.zu.V;
-  spec.level = *build.level.c;
   spec.method = "zubov";
   spec.inputs = {
       {"phi", fmt::format("q0 x1^2 + q1 x1 x2 + q2 x2^2, (q0, q1, q2) = ({}, {}, {})", cmd.phi[0],

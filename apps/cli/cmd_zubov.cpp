@@ -1,11 +1,15 @@
 // `lyapkit zubov --degree M --phi q0,q1,q2 [--rf OHM] [--form v|w] [--exact|--double]`:
 // Zubov's V^(M) (SPEC §4), its critical level and the estimated CCT against the real one.
+// With `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n states
+// (solvers/zubov_lyapunov_n.h).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
 #include "apps/cli/common.h"
+#include "apps/cli/model_option.h"
 #include "lib/error.h"
 #include "lib/number_text.h"
 #include "lib/paper_reference.h"
@@ -14,6 +18,7 @@
 #include "solvers/ecct.h"
 #include "solvers/phi_tuning.h"
 #include "solvers/zubov_lyapunov.h"
+#include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
 
@@ -33,7 +38,13 @@ struct ZubovCommand {
   bool progress = false;
   bool tune_phi = false;
   std::string phi_terms;
+  std::optional<std::string> model;
+  std::vector<std::string> given;  // the options given on the command line
 };
+
+// The options that only the built-in GFL converter takes.
+const std::vector<std::string> kGflOnlyOptions = {"--rf",     "--degrees",  "--rays",
+                                                  "--config", "--tune-phi", "--phi-terms"};
 
 struct Row {
   int degree;
@@ -44,6 +55,7 @@ struct Row {
   std::optional<double> area;  // rad²/s, star-shaped part of {V < c}
   double seconds;
   Coverage coverage;  // area / area of the exact (TRM) domain in its box, or why none
+  ZubovVerdict verdict() const { return zubov_verdict(level.c, level.verified, e.conservative); }
 };
 
 // Prints a progress line to stderr once the run has taken more than a second (tables; with
@@ -101,7 +113,7 @@ nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd
                       {"area", optional_json(r.area)},
                       {"coverage", optional_json(r.coverage.value)},
                       {"coverage_note", r.coverage.note},
-                      {"conservative", r.level.c && r.level.verified && r.e.conservative},
+                      {"conservative", r.verdict().conservative},
                       {"zubov_status", r.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
                       {"seconds", r.seconds}};
   if (cmd.form == "w" && r.level.c) j["c_v"] = 1.0 - std::exp(-*r.level.c);
@@ -113,7 +125,80 @@ nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd
   return j;
 }
 
+// `--model`: V^(M) for a model file's post-fault SEP and its verified level.
+void run_model(const ZubovCommand& cmd) {
+  Stopwatch total;
+  for (const auto& name : cmd.given)
+    if (std::find(kGflOnlyOptions.begin(), kGflOnlyOptions.end(), name) != kGflOnlyOptions.end())
+      throw Error(fmt::format(
+          "zubov: {} is an option of the built-in GFL model, not of --model {} (set parameters "
+          "with --set KEY=VALUE)",
+          name, *cmd.model));
+  if (cmd.form != "v" && cmd.form != "w")
+    throw Error(fmt::format("zubov: --form must be v or w, got '{}'", cmd.form));
+  if (cmd.exact && cmd.use_double) throw Error("zubov: --exact and --double exclude each other");
+  const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
+  ZubovLyapunovNOptions options;
+  options.degree = cmd.degree;
+  if (std::find(cmd.given.begin(), cmd.given.end(), "--phi") != cmd.given.end())
+    options.phi = cmd.phi;
+  options.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
+  options.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
+  const ZubovLyapunovN build = build_zubov_lyapunov(
+      model, options, "zubov", [&](const std::string& what) { progress(cmd, total, what); });
+  const ZubovVerdict verdict = build.verdict();
+  const CriticalLevelNResult& level = build.level;
+  const double seconds = total.seconds();
+
+  const auto& states = model.scenario().stage(Stage::kPostFault).states();
+  if (cmd.common.json) {
+    nlohmann::json names = nlohmann::json::array(), units = nlohmann::json::array();
+    for (const auto& s : states) {
+      names.push_back(s.name);
+      units.push_back(s.unit);
+    }
+    nlohmann::json terms = nlohmann::json::array();
+    for (const auto& t : build.zu.V.terms()) terms.push_back({t.alpha, t.value});
+    const Eigen::VectorXd& sep = model.scenario().post_fault_equilibrium();
+    print_json({{"model", model.name()},
+                {"states", names},
+                {"units", units},
+                {"sep", std::vector<double>(sep.data(), sep.data() + sep.size())},
+                {"degree", cmd.degree},
+                {"phi", build.phi},
+                {"form", cmd.form},
+                {"arithmetic", cmd.use_double ? "double" : "exact"},
+                {"c", optional_json(level.c)},
+                {"x_star", std::vector<double>(level.x_star.data(),
+                                               level.x_star.data() + level.x_star.size())},
+                {"verified", verdict.verified},
+                {"level_status", critical_level_status_name(level.status)},
+                {"level_message", level.message},
+                {"zubov_status", build.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
+                {"coefficients", terms},
+                {"seconds", seconds}});
+    return;
+  }
+  std::string state_text;
+  for (const auto& s : states)
+    state_text += fmt::format("{}{}{}", state_text.empty() ? "" : ", ", s.name,
+                              s.unit.empty() ? "" : " (" + s.unit + ")");
+  std::string phi_text;
+  for (double q : build.phi) phi_text += fmt::format("{}{:g}", phi_text.empty() ? "" : ", ", q);
+  fmt::print("Zubov V^(M) of model {} ({} states: {}), phi = ({}), form {}, {} arithmetic\n",
+             model.name(), states.size(), state_text, phi_text, cmd.form,
+             cmd.use_double ? "double" : "exact");
+  fmt::print("degree        {}\n", cmd.degree);
+  fmt::print("c             {}  ({})\n", optional_text(level.c, "{:.6f}"),
+             critical_level_status_name(level.status));
+  fmt::print("              {}\n", level.message);
+  fmt::print("verified      {}\n", verdict.verified ? "yes" : "no");
+  fmt::print("seconds       {:.2f}\n", seconds);
+  if (build.zu.status != ZubovStatus::kOk) fmt::print("warning: {}\n", build.zu.message);
+}
+
 void run(const ZubovCommand& cmd) {
+  if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
   Stopwatch total;
   Params params = load_params(cmd.common, cmd.rf_ohm, "zubov");
   if (cmd.phi.size() != 3) throw Error("zubov: --phi takes three numbers q0,q1,q2");
@@ -200,8 +285,7 @@ void run(const ZubovCommand& cmd) {
     fmt::print("eCCT          {}\n", optional_text(r.e.ecct, "{:.5f} s"));
     fmt::print("real CCT      {}\n", optional_text(r.e.cct, "{:.5f} s"));
     fmt::print("error         {} %\n", r.e.error ? fmt::format("{:+.3f}", 100 * *r.e.error) : "-");
-    fmt::print("conservative  {}\n",
-               r.level.c && r.level.verified && r.e.conservative ? "yes" : "no");
+    fmt::print("conservative  {}\n", r.verdict().conservative ? "yes" : "no");
     const int k = paper::fault_index(params.Rf_ohm);
     if (k >= 0 && paper::is_table_vi(params) && r.degree == 16)
       fmt::print("paper eCCT    {:.4f} s (Table III)\n", paper::kZubovCct[static_cast<size_t>(k)]);
@@ -219,7 +303,7 @@ void run(const ZubovCommand& cmd) {
                r.coverage.value ? fmt::format("{:.1f}", 100 * *r.coverage.value) : "-",
                optional_text(r.e.ecct, "{:.5f}"), optional_text(r.e.cct, "{:.5f}"),
                r.e.error ? fmt::format("{:+.3f}", 100 * *r.e.error) : "-",
-               r.level.c && r.level.verified && r.e.conservative ? "yes" : "no", r.seconds);
+               r.verdict().conservative ? "yes" : "no", r.seconds);
 }
 
 }  // namespace
@@ -247,7 +331,12 @@ void register_zubov(CLI::App& app) {
                       "Further phi terms c x1^i x2^j (i + j >= 3), as i,j,c;i,j,c;...");
   command->add_flag("--tune-phi", cmd->tune_phi,
                     "Search q1, q2 (q0 = 1, from --phi) for the largest verified region; print it");
-  command->callback([cmd] { run(*cmd); });
+  add_model_option(*command, cmd->model);
+  command->callback([cmd, command] {
+    for (const auto* option : command->get_options())
+      if (option->count() > 0) cmd->given.push_back(option->get_name());
+    run(*cmd);
+  });
 }
 
 }  // namespace lyapkit::cli

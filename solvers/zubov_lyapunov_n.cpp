@@ -1,0 +1,53 @@
+#include "solvers/zubov_lyapunov_n.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "lib/error.h"
+
+namespace lyapkit {
+
+void ZubovLyapunovNOptions::validate(const char* where, int n) const {
+  if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
+    throw Error(fmt::format("{}: degree must be {}..{}, got {}", where, kMinZubovDegree,
+                            kMaxZubovDegree, degree));
+  const size_t size = static_cast<size_t>(n * (n + 1) / 2);
+  if (!phi.empty() && phi.size() != size)
+    throw Error(fmt::format(
+        "{}: phi takes the {} coefficients of x_i x_j (i <= j) of {} states, got {} numbers", where,
+        size, n, phi.size()));
+  level.validate();
+}
+
+std::vector<double> default_phi(int n) {
+  std::vector<double> q;
+  for (int i = 0; i < n; ++i)
+    for (int j = i; j < n; ++j) q.push_back(i != j ? 0.0 : i == 0 ? 1.0 : 0.05);
+  return q;
+}
+
+ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovNOptions& options,
+                                    const char* where,
+                                    const std::function<void(const std::string&)>& progress) {
+  const int n = model.dimension();
+  options.validate(where, n);
+  ZubovNOptions zo;
+  static_cast<ZubovSettings&>(zo) = options;
+  zo.q = options.phi.empty() ? default_phi(n) : options.phi;
+  zo.phi_higher = options.phi_higher;
+  ZubovLyapunovN build{zo.q, zubov_n(model.taylor({options.degree - 1}), zo), {}};
+  if (progress)
+    progress(fmt::format("M = {}: V built, finding the critical level", options.degree));
+  const FaultScenario& scenario = model.scenario();
+  build.level = critical_level_n(
+      build.zu.V,
+      shifted_field(scenario.stage(Stage::kPostFault), scenario.post_fault_equilibrium()),
+      options.level);
+  if (build.level.c && !std::isfinite(*build.level.c))
+    throw Error(fmt::format("{}: the critical level of V^({}) is not finite ({})", where,
+                            options.degree, *build.level.c));
+  return build;
+}
+
+}  // namespace lyapkit

@@ -1,0 +1,49 @@
+// Zubov's Lyapunov function for the post-fault stage of a model file (SPEC §8), the n-state
+// counterpart of solvers/zubov_lyapunov.h: Taylor data about the post-fault SEP, V^(M) by
+// zubov_n (SPEC §4, eq. (9)-(12)) and its critical level with the true dynamics
+// (critical_level_n), in coordinates x = state − SEP.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "solvers/critical_level_n.h"
+#include "solvers/zubov_lyapunov.h"
+#include "symbolic/model_file.h"
+#include "symbolic/zubov_n.h"
+
+namespace lyapkit {
+
+struct ZubovLyapunovNOptions : ZubovSettings {
+  // φ's quadratic part: the n(n+1)/2 coefficients of x_i x_j (i ≤ j) in graded order (x1²,
+  // x1x2, …, x1xn, x2², …); empty: default_phi(n).
+  std::vector<double> phi;
+  std::vector<PolynomialN::Term> phi_higher;  // further φ terms, total degree 3..M
+  CriticalLevelNOptions level;
+
+  // Throws Error prefixed by `where` for a degree out of range, a φ of the wrong size for n
+  // states, or bad level options (φ's definiteness is checked by zubov_n).
+  void validate(const char* where, int n) const;
+};
+
+// The default φ: x1² + 0.05 (x2² + … + xn²), i.e. the built-in GFL default q = (1, 0, 0.05)
+// (x1 = δ, x2 = ω) with every further state weighted like the second.
+std::vector<double> default_phi(int n);
+
+struct ZubovLyapunovN {
+  std::vector<double> phi;  // the quadratic φ used
+  ZubovNResult zu;
+  CriticalLevelNResult level;
+  ZubovVerdict verdict(bool ecct_conservative = false) const {
+    return zubov_verdict(level.c, level.verified, ecct_conservative);
+  }
+};
+
+// Validates the options, then throws Error prefixed by `where` for a level that is not finite,
+// and zubov_n's errors (bad φ, A not Hurwitz). `progress` (if set) is told when V is built.
+ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovNOptions& options,
+                                    const char* where,
+                                    const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace lyapkit
