@@ -6,7 +6,12 @@
 // NAME_is_inside performs the same test (symbolic/evaluator_codegen.h).
 #pragma once
 
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
 #include "lib/polynomial.h"
+#include "lib/polynomial_n.h"
 
 namespace lyapkit {
 
@@ -25,6 +30,25 @@ struct LyapunovRegion {
   double value(double delta, double omega) const;
   // Whether (δ, ω) lies in the region: V ≤ c at every sample of the segment from the SEP.
   bool contains(double delta, double omega) const;
+};
+
+// x − equilibrium, each state with a period P wrapped to (−P/2, P/2] (the generated
+// NAME_shift does the same operations).
+Eigen::VectorXd shifted_state(const Eigen::VectorXd& x, const Eigen::VectorXd& equilibrium,
+                              const std::vector<std::optional<double>>& periods);
+
+// The same region for n states (a model file's V, shifted coordinates y = x − equilibrium).
+struct LyapunovRegionN {
+  PolynomialN V;
+  double c = 0;
+  Eigen::VectorXd equilibrium;                // absolute states of the SEP
+  std::vector<std::optional<double>> periods;  // per state; empty: no state is periodic
+  static constexpr int kRaySamples = LyapunovRegion::kRaySamples;
+
+  // V at absolute states x.
+  double value(const Eigen::VectorXd& x) const;
+  // V ≤ c at every sample s = k/kRaySamples of the segment from the SEP to x.
+  bool contains(const Eigen::VectorXd& x) const;
 };
 
 }  // namespace lyapkit

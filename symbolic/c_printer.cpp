@@ -19,6 +19,12 @@ bool is_atom(const std::string& e) {
 
 std::string parenthesised(const std::string& e) { return is_atom(e) ? e : "(" + e + ")"; }
 
+std::string literal_list(const CFamilyPrinter& pr, const std::vector<double>& values) {
+  std::string s;
+  for (size_t k = 0; k < values.size(); ++k) s += (k ? ", " : "") + pr.literal(values[k]);
+  return s;
+}
+
 }  // namespace
 
 const char* CFamilyPrinter::real() const {
@@ -88,6 +94,12 @@ std::string C99Printer::int_constant(const std::string& name, int value) const {
   return fmt::format("enum {{ {} = {} }};\n", name, value);
 }
 
+std::string C99Printer::real_array_constant(const std::string& name,
+                                            const std::vector<double>& values) const {
+  return fmt::format("static const {} {}[{}] = {{{}}};\n", real(), name, values.size(),
+                     literal_list(*this, values));
+}
+
 std::string C99Printer::function_head(const std::string& result, const std::string& name,
                                       const std::string& params) const {
   return fmt::format("static inline {} {}({})", result, name, params);
@@ -111,6 +123,12 @@ std::string Cpp17Printer::real_constant(const std::string& name, double value) c
 
 std::string Cpp17Printer::int_constant(const std::string& name, int value) const {
   return fmt::format("inline constexpr int {} = {};\n", name, value);
+}
+
+std::string Cpp17Printer::real_array_constant(const std::string& name,
+                                              const std::vector<double>& values) const {
+  return fmt::format("inline constexpr {} {}[{}] = {{{}}};\n", real(), name, values.size(),
+                     literal_list(*this, values));
 }
 
 std::string Cpp17Printer::function_head(const std::string& result, const std::string& name,

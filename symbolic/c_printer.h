@@ -46,6 +46,9 @@ class CFamilyPrinter {
   // A named compile-time constant of the real type, and the integer constant `name`.
   virtual std::string real_constant(const std::string& name, double value) const = 0;
   virtual std::string int_constant(const std::string& name, int value) const = 0;
+  // A named constant array of the real type: "static const double a[2] = {1.0, 2.0};".
+  virtual std::string real_array_constant(const std::string& name,
+                                          const std::vector<double>& values) const = 0;
   // Function head: "static inline double f(double a)" / "inline double f(double a) noexcept".
   virtual std::string function_head(const std::string& result, const std::string& name,
                                     const std::string& params) const = 0;
@@ -68,6 +71,8 @@ class C99Printer final : public CFamilyPrinter {
   std::string close_scope() const override { return ""; }
   std::string real_constant(const std::string& name, double value) const override;
   std::string int_constant(const std::string& name, int value) const override;
+  std::string real_array_constant(const std::string& name,
+                                  const std::vector<double>& values) const override;
   std::string function_head(const std::string& result, const std::string& name,
                             const std::string& params) const override;
   std::string bool_type() const override { return "int"; }
@@ -85,6 +90,8 @@ class Cpp17Printer final : public CFamilyPrinter {
   std::string close_scope() const override;
   std::string real_constant(const std::string& name, double value) const override;
   std::string int_constant(const std::string& name, int value) const override;
+  std::string real_array_constant(const std::string& name,
+                                  const std::vector<double>& values) const override;
   std::string function_head(const std::string& result, const std::string& name,
                             const std::string& params) const override;
   std::string bool_type() const override { return "bool"; }

@@ -2,18 +2,30 @@
 // NAME_value, NAME_gradient, NAME_value_gradient, NAME_is_inside (lib/lyapunov_region.h),
 // NAME_in_range, NAME_x1 and the constants NAME_critical_level, NAME_sep_delta, NAME_degree,
 // NAME_delta_range, NAME_omega_range, for any polynomial V in shifted coordinates (Zubov,
-// ATRM, ...), printed by symbolic/c_printer.h.
+// ATRM, ...), printed by symbolic/c_printer.h. For a model file's V of n ≠ 2 states
+// (EvaluatorSpecN) the functions take the states as an array: NAME_value(const double x[n]),
+// NAME_gradient(x, g), NAME_is_inside(x); a 2-state model keeps the 2-argument functions.
 #pragma once
 
+#include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "lib/params.h"
 #include "lib/polynomial.h"
+#include "lib/polynomial_n.h"
+#include "lib/system.h"
 #include "symbolic/c_printer.h"
 
 namespace lyapkit {
+
+// The model a V belongs to, for the banner: its name, description and states.
+struct EvaluatorModel {
+  std::string name, description;
+  std::vector<StateInfo> states;  // names, units, periods
+};
 
 struct EvaluatorSpec {
   Polynomial2 V;                   // x1 = δ − δ_s, x2 = ω
@@ -25,6 +37,26 @@ struct EvaluatorSpec {
   std::vector<std::pair<std::string, std::string>> inputs;
   std::vector<std::pair<std::string, std::string>> parameters;  // see add_parameters
   bool wrap = true;  // δ − δ_s wrapped to (−π, π]; false: used as is (--no-wrap)
+  // A model file's 2 states (delta, omega are then its x1, x2); empty: the GFL converter's PLL.
+  std::optional<EvaluatorModel> model;
+};
+
+// V of a model file (symbolic/model_file.h) in y = x − equilibrium, each periodic state
+// wrapped to (−P/2, P/2] (lib/lyapunov_region.h, shifted_state).
+struct EvaluatorSpecN {
+  PolynomialN V;
+  double level = 0.0;           // c: inside ⇔ V ≤ c along the segment from the SEP
+  Eigen::VectorXd equilibrium;  // the SEP, absolute states
+  EvaluatorModel model;         // model.states has one entry per state
+  std::string name = "lyapkit_v";
+  std::string method;
+  std::vector<std::pair<std::string, std::string>> inputs;      // as EvaluatorSpec
+  std::vector<std::pair<std::string, std::string>> parameters;  // name, "value"
+
+  // The 2-state spec of a 2-state model (delta = x1, omega = x2). Throws Error("codegen: ...")
+  // unless the second state's equilibrium is 0, it is not periodic, and the first state is
+  // either not periodic or of period 2π (the wrap of the 2-argument header).
+  EvaluatorSpec two_state() const;
 };
 
 enum class EvaluationScheme {
@@ -75,6 +107,23 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
 // old file in place); throws Error naming the file if it cannot.
 void write_evaluator(const std::string& path, const EvaluatorSpec& spec,
                      const CodegenOptions& options);
+
+// The n-state header (n ≠ 2; n = 2 gives the 2-argument header of spec.two_state()): NAME_value,
+// NAME_gradient, NAME_is_inside, NAME_in_range, NAME_shift (x − equilibrium, wrapped) and the
+// constants NAME_critical_level, NAME_degree, NAME_states, NAME_equilibrium[n] and NAME_range
+// (|x_i − equilibrium_i| < NAME_range = 2^e, e the largest up to 2^26 rad in double, 2^12 in
+// float, at which every term of V and ∇V stays below 2^-16 of the type's largest number).
+// Nested Horner in x1, then x2, ... (options.scheme is for 2 states only). Throws as the
+// 2-state generate_evaluator, and for states that do not match V or the equilibrium.
+std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions& options);
+void write_evaluator(const std::string& path, const EvaluatorSpecN& spec,
+                     const CodegenOptions& options);
+// The n-state NAME_range exponent e (see above).
+int evaluator_range_exponent(const EvaluatorSpecN& spec, CodegenPrecision precision);
+// NAME_is_inside's decision: every |x_i − equilibrium_i| < NAME_range and
+// LyapunovRegionN::contains; for n = 2 the 2-state evaluator_is_inside of two_state().
+bool evaluator_is_inside(const EvaluatorSpecN& spec, CodegenPrecision precision,
+                         const Eigen::VectorXd& x);
 
 // The library's membership decision that NAME_is_inside reproduces: inside evaluator_range and
 // LyapunovRegion::contains (V ≤ c along the segment from the SEP; lib/lyapunov_region.h).

@@ -3,6 +3,8 @@
 // symbolic/evaluator_codegen.h for the method's V and level: Zubov's V^(M) with its critical
 // level c (--degree, --phi, --double, --rays), or ATRM's best certified expansion V^(N) with
 // k0 (--v0, --k0, --degrees, --margin; solvers/atrm.h). The other method's options are refused.
+// With `--model NAME|FILE.toml` (SPEC §8): Zubov's V^(M) of the model file's post-fault SEP
+// (solvers/zubov_lyapunov_n.h); n ≠ 2 states give the array functions NAME_value(x) etc.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -11,10 +13,12 @@
 #include <vector>
 
 #include "apps/cli/common.h"
+#include "apps/cli/model_option.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/atrm.h"
 #include "solvers/zubov_lyapunov.h"
+#include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/evaluator_codegen.h"
 
 namespace lyapkit::cli {
@@ -37,7 +41,13 @@ struct CodegenCommand {
   std::optional<double> margin;
   std::vector<int> degrees;
   std::vector<std::string> given;  // the method options given on the command line
+  std::optional<std::string> model;
+  bool phi_given = false;
 };
+
+// The options that only the built-in GFL converter takes.
+const std::vector<std::string> kGflOnlyOptions = {"--rf", "--rays", "--config", "--no-wrap",
+                                                  "--scheme"};
 
 const std::vector<std::string> kZubovOptions = {"--degree", "--phi", "--double", "--rays"};
 const std::vector<std::string> kAtrmOptions = {"--v0", "--k0", "--degrees", "--margin"};
@@ -132,10 +142,56 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
   return spec;
 }
 
+
+// `--model`: Zubov's V^(M) of a model file, the header for its states.
+EvaluatorSpecN model_spec(const ModelFile& model, const CodegenCommand& cmd) {
+  ZubovLyapunovNOptions o;
+  o.degree = cmd.degree;
+  if (cmd.phi_given) o.phi = cmd.phi;
+  o.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
+  const ZubovLyapunovN build = build_zubov_lyapunov(model, o, "codegen");
+  EvaluatorSpecN spec;
+  spec.level = verified_level(
+      build.level.c, build.level.verified,
+      fmt::format("Zubov V^({}) of model {} with phi = ({})", cmd.degree, model.name(),
+                  join(build.phi)),
+      build.level.message);
+  spec.V = build.zu.V;
+  spec.equilibrium = model.scenario().post_fault_equilibrium();
+  const System& post = model.scenario().stage(Stage::kPostFault);
+  spec.model = {model.name(), model.description(), post.states()};
+  spec.method = "zubov";
+  spec.inputs = {
+      {"model file", model.source()},
+      {"phi", fmt::format("coefficients of x_i x_j (i <= j, graded order) = ({})",
+                          join(build.phi))},
+      {"arithmetic", cmd.use_double ? "double" : "exact"},
+      {"level status", fmt::format("{} (verified: yes)",
+                                   critical_level_status_name(build.level.status))},
+      {"level directions", std::to_string(o.level.directions)},
+  };
+  if (build.zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build.zu.message);
+  for (const auto& p : post.parameters())
+    spec.parameters.emplace_back(p.name, fmt::format("{}", p.value));
+  return spec;
+}
+
 void run(const CodegenCommand& cmd) {
-  Params params = load_params(cmd.common, cmd.rf_ohm, "codegen");
+  const bool builtin = is_builtin_gfl(cmd.model);
+  if (!builtin)
+    for (const auto& name : cmd.given)
+      if (std::find(kGflOnlyOptions.begin(), kGflOnlyOptions.end(), name) != kGflOnlyOptions.end())
+        throw Error(fmt::format(
+            "codegen: {} is an option of the built-in GFL model, not of --model {} (set "
+            "parameters with --set KEY=VALUE)",
+            name, *cmd.model));
+  Params params = builtin ? load_params(cmd.common, cmd.rf_ohm, "codegen") : Params{};
   if (cmd.method != "zubov" && cmd.method != "atrm")
     throw Error(fmt::format("codegen: --method must be zubov or atrm, got '{}'", cmd.method));
+  if (!builtin && cmd.method != "zubov")
+    throw Error(fmt::format("codegen: --model {} takes --method zubov (ATRM is the built-in "
+                            "GFL model's)",
+                            *cmd.model));
   CodegenOptions options;
   if (cmd.lang == "c")
     options.language = CodegenLanguage::kC;
@@ -166,6 +222,34 @@ void run(const CodegenCommand& cmd) {
         cmd.out));
 
   Stopwatch clock;
+  if (!builtin) {
+    const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
+    EvaluatorSpecN spec = model_spec(model, cmd);
+    spec.name = cmd.name;
+    if (to_stdout)
+      fmt::print("{}", generate_evaluator(spec, options));
+    else
+      write_evaluator(cmd.out, spec, options);
+    const Eigen::VectorXd& sep = spec.equilibrium;
+    if (cmd.common.json) {
+      print_json({{"out", cmd.out},
+                  {"name", cmd.name},
+                  {"method", cmd.method},
+                  {"model", model.name()},
+                  {"states", model.dimension()},
+                  {"lang", cmd.lang},
+                  {"precision", cmd.precision},
+                  {"degree", spec.V.degree()},
+                  {"critical_level", spec.level},
+                  {"equilibrium", std::vector<double>(sep.data(), sep.data() + sep.size())},
+                  {"seconds", clock.seconds()}});
+    } else if (!to_stdout) {
+      fmt::print("wrote {} ({} {}, zubov V^({}) of model {} ({} states), c = {:.6f})\n", cmd.out,
+                 cmd.lang == "c" ? "C99" : "C++17", cmd.precision, spec.V.degree(), model.name(),
+                 model.dimension(), spec.level);
+    }
+    return;
+  }
   const GflModel model(params);
   EvaluatorSpec spec = cmd.method == "zubov" ? zubov_spec(model, cmd) : atrm_spec(model, cmd);
   spec.sep_delta = model.sep_delta();
@@ -229,10 +313,12 @@ void register_codegen(CLI::App& app) {
                    "horner (nested Horner) or horner2 (second-order Horner, faster)")
       ->capture_default_str();
   command->add_flag("--no-wrap", cmd->no_wrap, "Do not wrap delta - delta_s to (-pi, pi]");
+  add_model_option(*command, cmd->model);
   command->callback([cmd, command] {
-    for (const auto* names : {&kZubovOptions, &kAtrmOptions})
+    for (const auto* names : {&kZubovOptions, &kAtrmOptions, &kGflOnlyOptions})
       for (const auto& name : *names)
         if (command->count(name) > 0) cmd->given.push_back(name);
+    cmd->phi_given = command->count("--phi") > 0;
     run(*cmd);
   });
 }
