@@ -5,7 +5,6 @@
 #include <cmath>
 
 #include "lib/error.h"
-
 #include "lib/units.h"
 
 namespace lyapkit {
@@ -31,8 +30,8 @@ Eigen::VectorXd shifted_state(const Eigen::VectorXd& x, const Eigen::VectorXd& e
                               const std::vector<std::optional<double>>& periods) {
   if (x.size() != equilibrium.size() ||
       (!periods.empty() && periods.size() != static_cast<size_t>(x.size())))
-    throw Error(fmt::format("region: a state of {} numbers for {} states", x.size(),
-                            equilibrium.size()));
+    throw Error(
+        fmt::format("region: a state of {} numbers for {} states", x.size(), equilibrium.size()));
   Eigen::VectorXd y = x - equilibrium;
   for (size_t i = 0; i < periods.size(); ++i) {
     if (!periods[i]) continue;

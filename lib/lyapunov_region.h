@@ -41,7 +41,7 @@ Eigen::VectorXd shifted_state(const Eigen::VectorXd& x, const Eigen::VectorXd& e
 struct LyapunovRegionN {
   PolynomialN V;
   double c = 0;
-  Eigen::VectorXd equilibrium;                // absolute states of the SEP
+  Eigen::VectorXd equilibrium;                 // absolute states of the SEP
   std::vector<std::optional<double>> periods;  // per state; empty: no state is periodic
   static constexpr int kRaySamples = LyapunovRegion::kRaySamples;
 

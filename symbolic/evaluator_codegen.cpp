@@ -118,10 +118,9 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
     return u.empty() ? u : " " + u;
   };
   const std::string inputs =
-      spec.model
-          ? fmt::format("the model's states: delta = {}, omega = {}",
-                        state_text(spec.model->states[0]), state_text(spec.model->states[1]))
-          : "absolute PLL coordinates: delta in rad, omega in rad/s";
+      spec.model ? fmt::format("the model's states: delta = {}, omega = {}",
+                               state_text(spec.model->states[0]), state_text(spec.model->states[1]))
+                 : "absolute PLL coordinates: delta in rad, omega in rad/s";
   b += fmt::format(
       " * Lyapunov function V of {of} ({} V, {} {}), SPEC §7.\n"
       " *   {n}_value(delta, omega)         V\n"
@@ -134,7 +133,7 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
       " * {n}_is_inside is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
       " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n",
       spec.method, pr.language_name(), pr.real(),
-      spec.wrap      ? " wrapped to (-pi, pi]"
+      spec.wrap    ? " wrapped to (-pi, pi]"
       : spec.model ? " (not wrapped)"
                    : " (not wrapped: --no-wrap)",
       options.scheme == EvaluationScheme::kHorner ? "nested Horner" : "nested second-order Horner",
@@ -518,9 +517,9 @@ void check_n_state(const EvaluatorSpecN& spec) {
   const int n = spec.V.dimension();
   if (n < 1) throw Error("codegen: the polynomial V is empty");
   if (spec.equilibrium.size() != n || static_cast<int>(spec.model.states.size()) != n)
-    throw Error(fmt::format(
-        "codegen: V has {} states but the equilibrium {} and the model {} numbers", n,
-        spec.equilibrium.size(), spec.model.states.size()));
+    throw Error(
+        fmt::format("codegen: V has {} states but the equilibrium {} and the model {} numbers", n,
+                    spec.equilibrium.size(), spec.model.states.size()));
   for (Eigen::Index i = 0; i < spec.equilibrium.size(); ++i)
     require_finite(spec.equilibrium[i], "the equilibrium");
 }
@@ -622,8 +621,7 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
       " * {n}_is_inside is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
       " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n",
       spec.model.name, dim, spec.method, pr.language_name(), real, spec.model.description,
-      periodic_text.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]",
-      fmt::arg("n", n));
+      periodic_text.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]", fmt::arg("n", n));
   std::vector<std::pair<std::string, std::string>> rows = {
       {"model", spec.model.name},
       {"states", states_text},
@@ -635,12 +633,12 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
   for (int i = 0; i < dim; ++i) eq += fmt::format("{}{}", i ? ", " : "", spec.equilibrium[i]);
   rows.emplace_back("equilibrium", eq);
   rows.emplace_back("periodic", periodic_text.empty() ? "none" : periodic_text);
-  rows.emplace_back(
-      "range", fmt::format("|x[i] - equilibrium[i]| < 2^{} = {}{}", e, range,
-                           periodic_text.empty()
-                               ? std::string()
-                               : fmt::format(" (wrap error <= {:.2g})",
-                                             4 * (is_double ? 0x1p-53 : 0x1p-24) * range)));
+  rows.emplace_back("range",
+                    fmt::format("|x[i] - equilibrium[i]| < 2^{} = {}{}", e, range,
+                                periodic_text.empty()
+                                    ? std::string()
+                                    : fmt::format(" (wrap error <= {:.2g})",
+                                                  4 * (is_double ? 0x1p-53 : 0x1p-24) * range)));
   rows.emplace_back("language", fmt::format("{}, {}", pr.language_name(), real));
   out += banner_table(rows, spec.parameters);
 
@@ -674,16 +672,16 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
   // y = x − equilibrium, wrapped (the operations of shifted_state, lib/lyapunov_region.h).
   out += fmt::format("\n/* y = x - {}_equilibrium{}. */\n", n,
                      periodic_text.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]");
-  out += pr.function_head("void", n + "_shift", fmt::format("{}, {} y[{}]", xs, real, dim)) +
-         " {\n";
+  out +=
+      pr.function_head("void", n + "_shift", fmt::format("{}, {} y[{}]", xs, real, dim)) + " {\n";
   for (int i = 0; i < dim; ++i) {
     out += fmt::format("  y[{0}] = x[{0}] - {1}_equilibrium[{0}];\n", i, n);
     if (states[i].period) {
       const double p = *states[i].period;
-      out += fmt::format("  if (y[{0}] > {1} || y[{0}] <= -{1}) y[{0}] -= {2}*{3};\n", i,
-                         pr.literal(p / 2), pr.literal(p),
-                         pr.ceil_call(fmt::format("(y[{}] - {})/{}", i, pr.literal(p / 2),
-                                                  pr.literal(p))));
+      out += fmt::format(
+          "  if (y[{0}] > {1} || y[{0}] <= -{1}) y[{0}] -= {2}*{3};\n", i, pr.literal(p / 2),
+          pr.literal(p),
+          pr.ceil_call(fmt::format("(y[{}] - {})/{}", i, pr.literal(p / 2), pr.literal(p))));
     }
   }
   out += "}\n";
@@ -706,8 +704,8 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
   out += fmt::format("  {} y[{}];\n", real, dim);
   out += fmt::format("  {}_shift(x, y);\n", n) + locals;
   for (int i = 0; i < dim; ++i)
-    out += fmt::format("  g[{}] = {};\n", i,
-                       nested_horner(derivative(V, static_cast<size_t>(i)), pr));
+    out +=
+        fmt::format("  g[{}] = {};\n", i, nested_horner(derivative(V, static_cast<size_t>(i)), pr));
   out += "}\n";
 
   out += fmt::format(
@@ -744,8 +742,8 @@ bool evaluator_is_inside(const EvaluatorSpecN& spec, CodegenPrecision precision,
   check_n_state(spec);
   if (spec.V.dimension() == 2) return evaluator_is_inside(spec.two_state(), precision, x[0], x[1]);
   if (x.size() != spec.V.dimension())
-    throw Error(fmt::format("codegen: a state of {} numbers for {} states", x.size(),
-                            spec.V.dimension()));
+    throw Error(
+        fmt::format("codegen: a state of {} numbers for {} states", x.size(), spec.V.dimension()));
   const double range = std::ldexp(1.0, evaluator_range_exponent(spec, precision));
   for (Eigen::Index i = 0; i < x.size(); ++i)
     if (!(std::isfinite(x[i]) && std::abs(x[i] - spec.equilibrium[i]) < range)) return false;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "solvers/critical_level_n.h"
+#include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/model_file.h"
 #include "symbolic/zubov.h"
@@ -129,6 +130,18 @@ void BM_CriticalLevelN3(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(lyapkit::critical_level_n(z.V, f));
 }
 BENCHMARK(BM_CriticalLevelN3)->Unit(benchmark::kMillisecond);
+
+// What `zubov --model gfl_pll_lpf --degree 10` computes (solvers/zubov_lyapunov_n.h): Taylor
+// data, zubov_n with the default φ, exact (range(0) = 1) or double, and the critical level.
+void BM_ZubovLyapunovN3(benchmark::State& state) {
+  const auto& file = model("gfl_pll_lpf");
+  lyapkit::ZubovLyapunovNOptions options;
+  options.degree = 10;
+  options.arithmetic = state.range(0) ? lyapkit::Arithmetic::kExact : lyapkit::Arithmetic::kDouble;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(lyapkit::build_zubov_lyapunov(file, options, "bench"));
+}
+BENCHMARK(BM_ZubovLyapunovN3)->ArgName("exact")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The 3-state Taylor expansion to order 9 (GiNaC series), for scale.
 void BM_TaylorN3(benchmark::State& state) {

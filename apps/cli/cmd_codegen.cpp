@@ -142,7 +142,6 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
   return spec;
 }
 
-
 // `--model`: Zubov's V^(M) of a model file, the header for its states.
 EvaluatorSpecN model_spec(const ModelFile& model, const CodegenCommand& cmd) {
   ZubovLyapunovNOptions o;
@@ -151,11 +150,10 @@ EvaluatorSpecN model_spec(const ModelFile& model, const CodegenCommand& cmd) {
   o.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   const ZubovLyapunovN build = build_zubov_lyapunov(model, o, "codegen");
   EvaluatorSpecN spec;
-  spec.level = verified_level(
-      build.level.c, build.level.verified,
-      fmt::format("Zubov V^({}) of model {} with phi = ({})", cmd.degree, model.name(),
-                  join(build.phi)),
-      build.level.message);
+  spec.level = verified_level(build.level.c, build.level.verified,
+                              fmt::format("Zubov V^({}) of model {} with phi = ({})", cmd.degree,
+                                          model.name(), join(build.phi)),
+                              build.level.message);
   spec.V = build.zu.V;
   spec.equilibrium = model.scenario().post_fault_equilibrium();
   const System& post = model.scenario().stage(Stage::kPostFault);
@@ -163,11 +161,11 @@ EvaluatorSpecN model_spec(const ModelFile& model, const CodegenCommand& cmd) {
   spec.method = "zubov";
   spec.inputs = {
       {"model file", model.source()},
-      {"phi", fmt::format("coefficients of x_i x_j (i <= j, graded order) = ({})",
-                          join(build.phi))},
+      {"phi",
+       fmt::format("coefficients of x_i x_j (i <= j, graded order) = ({})", join(build.phi))},
       {"arithmetic", cmd.use_double ? "double" : "exact"},
-      {"level status", fmt::format("{} (verified: yes)",
-                                   critical_level_status_name(build.level.status))},
+      {"level status",
+       fmt::format("{} (verified: yes)", critical_level_status_name(build.level.status))},
       {"level directions", std::to_string(o.level.directions)},
   };
   if (build.zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build.zu.message);
@@ -189,9 +187,10 @@ void run(const CodegenCommand& cmd) {
   if (cmd.method != "zubov" && cmd.method != "atrm")
     throw Error(fmt::format("codegen: --method must be zubov or atrm, got '{}'", cmd.method));
   if (!builtin && cmd.method != "zubov")
-    throw Error(fmt::format("codegen: --model {} takes --method zubov (ATRM is the built-in "
-                            "GFL model's)",
-                            *cmd.model));
+    throw Error(
+        fmt::format("codegen: --model {} takes --method zubov (ATRM is the built-in "
+                    "GFL model's)",
+                    *cmd.model));
   CodegenOptions options;
   if (cmd.lang == "c")
     options.language = CodegenLanguage::kC;

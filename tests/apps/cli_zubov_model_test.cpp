@@ -1,0 +1,252 @@
+// `zubov --model` and `codegen --model` (SPEC §8) as separate processes: the 3-state PLL with a
+// low-pass filter gives a verified level; its header compiles strictly and agrees with the
+// library's V, ∇V and region test on random states; README's own-model workflow runs from a
+// temporary folder and its compiled header decides like the library.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "lib/lyapunov_region.h"
+#include "solvers/zubov_lyapunov_n.h"
+#include "symbolic/evaluator_codegen.h"
+#include "tests/apps/cli_runner.h"
+
+namespace lyapkit {
+namespace {
+
+using namespace lyapkit::test;
+
+const std::string kLpf = LYAPKIT_SOURCE_DIR "/models/gfl_pll_lpf.toml";
+
+// What the compiled header printed for one state.
+struct Evaluated {
+  int inside;
+  double v;
+  std::vector<double> g;
+};
+
+// Compiles a driver of header `name`.h in `dir` with g++ -std=c++17 strictly, runs it on
+// `states` and returns what it printed; n = 2 uses the 2-argument functions.
+std::vector<Evaluated> compile_and_run(const TempDir& dir, const std::string& name, int n,
+                                       const std::vector<Eigen::VectorXd>& states) {
+  std::string args, array;
+  for (int i = 0; i < n; ++i) args += (i ? ", x[" : "x[") + std::to_string(i) + "]";
+  const std::string call = n == 2 ? "(" + args + ")" : "(x)";
+  const std::string gradient = n == 2 ? "(" + args + ", g)" : "(x, g)";
+  const std::string driver = "#include <cstdio>\n#include \"" + name +
+                             ".h\"\n"
+                             "namespace lyapkit::generated {}  // a C99 header has no namespace\n"
+                             "using namespace lyapkit::generated;\n"
+                             "int main(int argc, char** argv) {\n"
+                             "  double x[" +
+                             std::to_string(n) + "], g[" + std::to_string(n) +
+                             "];\n"
+                             "  std::FILE* in = std::fopen(argv[argc - 1], \"r\");\n"
+                             "  if (!in) return 3;\n"
+                             "  for (;;) {\n"
+                             "    for (int i = 0; i < " +
+                             std::to_string(n) +
+                             "; ++i) if (std::fscanf(in, \"%lf\", &x[i]) != 1) return 0;\n"
+                             "    " +
+                             name + "_gradient" + gradient +
+                             ";\n"
+                             "    std::printf(\"%d %.17g\", (int)" +
+                             name + "_is_inside" + call + ", " + name + "_value" + call +
+                             ");\n"
+                             "    for (int i = 0; i < " +
+                             std::to_string(n) +
+                             "; ++i) std::printf(\" %.17g\", g[i]);\n"
+                             "    std::printf(\"\\n\");\n"
+                             "  }\n"
+                             "}\n";
+  write_text(dir.file("driver.cpp"), driver);
+  const RunResult cc = run_shell("g++ -std=c++17 -Werror -Wall -Wextra -pedantic -O2 -I'" +
+                                 dir.file("").string() + "' '" + dir.file("driver.cpp").string() +
+                                 "' -o '" + dir.file("driver").string() + "'");
+  EXPECT_EQ(cc.status, 0) << cc.err;
+  EXPECT_EQ(cc.err, "");
+  std::ostringstream input;
+  input.precision(17);
+  for (const auto& x : states) {
+    for (int i = 0; i < n; ++i) input << x[i] << ' ';
+    input << '\n';
+  }
+  write_text(dir.file("states.txt"), input.str());
+  const RunResult run =
+      run_shell("'" + dir.file("driver").string() + "' '" + dir.file("states.txt").string() + "'");
+  EXPECT_EQ(run.status, 0) << run.err;
+  std::vector<Evaluated> got;
+  std::istringstream out(run.out);
+  for (Evaluated e{0, 0, std::vector<double>(static_cast<size_t>(n))}; out >> e.inside >> e.v;) {
+    for (auto& g : e.g) out >> g;
+    got.push_back(e);
+  }
+  EXPECT_EQ(got.size(), states.size());
+  return got;
+}
+
+// The library's V for a model file and its header spec (the CLI's default options).
+EvaluatorSpecN library_spec(const std::string& path, int degree) {
+  const ModelFile model = ModelFile::load(path);
+  ZubovLyapunovNOptions options;
+  options.degree = degree;
+  const ZubovLyapunovN build = build_zubov_lyapunov(model, options, "test");
+  EvaluatorSpecN spec;
+  spec.V = build.zu.V;
+  spec.level = verified_level(build.level.c, build.level.verified, "test", build.level.message);
+  spec.equilibrium = model.scenario().post_fault_equilibrium();
+  spec.model = {model.name(), model.description(),
+                model.scenario().stage(Stage::kPostFault).states()};
+  return spec;
+}
+
+// Σ_α |c_α y^α| of ∂V/∂y_i (i = −1: V itself): the scale of the rounding errors.
+double abs_sum(const PolynomialN& V, const Eigen::VectorXd& y, int i) {
+  double s = 0;
+  for (const auto& t : V.terms()) {
+    double f = std::abs(t.value);
+    MultiIndex a = t.alpha;
+    if (i >= 0) {
+      if (a[static_cast<size_t>(i)] == 0) continue;
+      f *= a[static_cast<size_t>(i)]--;
+    }
+    for (size_t k = 0; k < a.size(); ++k)
+      f *= std::pow(std::abs(y[static_cast<Eigen::Index>(k)]), a[k]);
+    s += f;
+  }
+  return s;
+}
+
+// Random states around the SEP, `half` the half-widths of the box.
+std::vector<Eigen::VectorXd> random_states(const Eigen::VectorXd& sep, const Eigen::VectorXd& half,
+                                           int count) {
+  std::mt19937_64 rng(20261216);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Eigen::VectorXd> states;
+  for (int k = 0; k < count; ++k) {
+    Eigen::VectorXd x = sep;
+    for (Eigen::Index i = 0; i < x.size(); ++i) x[i] += half[i] * u(rng);
+    states.push_back(x);
+  }
+  return states;
+}
+
+// The header agrees with the library: value and gradient to 1e-12 Σ|terms| (double rounding
+// over at most a few hundred operations), and the same is_inside decision.
+void expect_header_agrees(const EvaluatorSpecN& spec, const std::vector<Evaluated>& got,
+                          const std::vector<Eigen::VectorXd>& states, int* inside_count) {
+  constexpr double kRounding = 1e-12;
+  std::vector<std::optional<double>> periods;
+  for (const auto& s : spec.model.states) periods.push_back(s.period);
+  for (size_t k = 0; k < got.size() && k < states.size(); ++k) {
+    const Eigen::VectorXd y = shifted_state(states[k], spec.equilibrium, periods);
+    const auto [v, g] = spec.V.value_and_gradient(y);
+    EXPECT_NEAR(got[k].v, v, kRounding * abs_sum(spec.V, y, -1)) << "state " << k;
+    for (int i = 0; i < g.size(); ++i)
+      EXPECT_NEAR(got[k].g[static_cast<size_t>(i)], g[i], kRounding * abs_sum(spec.V, y, i))
+          << "state " << k << ", component " << i;
+    const bool want = evaluator_is_inside(spec, CodegenPrecision::kDouble, states[k]);
+    EXPECT_EQ(got[k].inside, want ? 1 : 0) << "state " << k;
+    *inside_count += want;
+  }
+}
+
+TEST(CliZubovModel, ThreeStatePllWithFilterGivesAVerifiedLevel) {
+  const nlohmann::json j = run_json("zubov --model '" + kLpf + "' --degree 10 --json");
+  EXPECT_EQ(j.at("model"), "gfl_pll_lpf");
+  EXPECT_EQ(j.at("states").size(), 3u);
+  EXPECT_EQ(j.at("phi"), (std::vector<double>{1, 0, 0, 0.05, 0, 0.05}));  // the default
+  ASSERT_TRUE(j.at("c").is_number()) << j.dump();
+  EXPECT_GT(j.at("c").get<double>(), 0.0);
+  EXPECT_TRUE(j.at("verified").get<bool>()) << j.at("level_message");
+  // c is the library's level for the same V (the same computation, deterministic).
+  const EvaluatorSpecN spec = library_spec(kLpf, 10);
+  EXPECT_NEAR(j.at("c").get<double>(), spec.level, 1e-12 * spec.level);
+}
+
+TEST(CliZubovModel, ThreeStateHeaderCompilesAndAgreesWithTheLibrary) {
+  const TempDir dir;
+  const RunResult r =
+      run_lyapkit("codegen --method zubov --model '" + kLpf +
+                  "' --degree 10 --lang cpp --name lpf --out '" + dir.file("lpf.h").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string header = read_text(dir.file("lpf.h"));
+  for (const char* text :
+       {"lpf_value(const double x[3])", "lpf_gradient(const double x[3], double g[3])",
+        "lpf_is_inside(const double x[3])", "model gfl_pll_lpf (3 states",
+        "x[0] = delta (rad), x[1] = omega (rad/s), x[2] = uf (p.u.)",
+        "LYAPKIT_EVALUATOR_lpf_CPP17_DOUBLE_H"})
+    EXPECT_NE(header.find(text), std::string::npos) << text;
+  EXPECT_EQ(header.find("GFL converter's PLL ("), std::string::npos);  // not the built-in banner
+  const EvaluatorSpecN spec = library_spec(kLpf, 10);
+  Eigen::VectorXd half(3);
+  half << 2.5, 40.0, 5.0;  // a box around the SEP larger than the region in every state
+  const auto states = random_states(spec.equilibrium, half, 400);
+  int inside = 0;
+  expect_header_agrees(spec, compile_and_run(dir, "lpf", 3, states), states, &inside);
+  EXPECT_GT(inside, 20);  // both decisions occur
+  EXPECT_LT(inside, 380);
+}
+
+// README's "Your own model" section: the TOML block and the `lyapkit` lines after it.
+struct ReadmeWorkflow {
+  std::string toml;
+  std::vector<std::string> commands;
+};
+ReadmeWorkflow readme_workflow() {
+  std::istringstream readme(read_text(LYAPKIT_SOURCE_DIR "/README.md"));
+  ReadmeWorkflow w;
+  bool in_toml = false, after = false;
+  for (std::string line; std::getline(readme, line);) {
+    const std::string text = line.size() >= 4 ? line.substr(4) : "";
+    if (line == "    # pendulum.toml: a model of your own") in_toml = true;
+    if (in_toml && line.empty()) in_toml = false, after = true;
+    if (in_toml) w.toml += text + "\n";
+    if (after && text.rfind("lyapkit ", 0) == 0 && line.rfind("    ", 0) == 0)
+      w.commands.push_back(text.substr(8));
+    if (after && line.rfind("## ", 0) == 0) break;
+  }
+  return w;
+}
+
+TEST(CliZubovModel, ReadmeOwnModelGoesToACompiledHeaderThatDecidesLikeTheLibrary) {
+  const ReadmeWorkflow w = readme_workflow();
+  ASSERT_FALSE(w.toml.empty());
+  ASSERT_EQ(w.commands.size(), 2u);
+  const TempDir dir;
+  write_text(dir.file("pendulum.toml"), w.toml);
+  for (const auto& args : w.commands) {
+    const RunResult r =
+        run_shell("cd '" + dir.file("").string() + "' && '" LYAPKIT_BIN "' " + args);
+    ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
+    EXPECT_FALSE(r.out.empty()) << args;
+  }
+  const EvaluatorSpecN spec = library_spec(dir.file("pendulum.toml").string(), 10);
+  Eigen::VectorXd half(2);
+  half << 3.5, 8.0;
+  const auto states = random_states(spec.equilibrium, half, 400);
+  int inside = 0;
+  expect_header_agrees(spec, compile_and_run(dir, "pendulum_v", 2, states), states, &inside);
+  EXPECT_GT(inside, 20);
+  EXPECT_LT(inside, 380);
+}
+
+TEST(CliZubovModel, BadInputIsOneStderrLineNamingIt) {
+  for (const std::string args :
+       {"zubov --model gfl_pll_lpf --rf 2", "zubov --model gfl_pll_lpf --phi 1,0,0.05",
+        "zubov --model gfl_pll_lpf --degree 41", "zubov --model no_such_model",
+        "codegen --method atrm --model gfl_pll_lpf --out x.h",
+        "codegen --method zubov --model gfl_pll_lpf --no-wrap --out x.h"}) {
+    const RunResult r = run_lyapkit(args);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_EQ(line_count(r.err), 1) << args << ": " << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace lyapkit
