@@ -108,6 +108,29 @@ std::string eigenvalues_text(const Eigen::MatrixXd& a) {
   return fmt::format("{}", fmt::join(text, ", "));
 }
 
+Eigen::MatrixXd lyapunov_matrix(const Eigen::MatrixXd& a, const Eigen::MatrixXd& q,
+                                const char* where) {
+  const Eigen::Index n = a.rows();
+  if (a.cols() != n || q.rows() != n || q.cols() != n)
+    throw Error(fmt::format("{}: the Lyapunov equation needs square matrices of one size", where));
+  if (!is_hurwitz(a))
+    throw Error(
+        fmt::format("{}: the linearisation is not Hurwitz (eigenvalues {}), so AᵀP + PA = "
+                    "−Q has no positive definite solution",
+                    where, eigenvalues_text(a)));
+  // vec(aᵀP + Pa) = (I ⊗ aᵀ + aᵀ ⊗ I) vec(P), column-major vec.
+  const Eigen::MatrixXd at = a.transpose();
+  Eigen::MatrixXd k = Eigen::MatrixXd::Zero(n * n, n * n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    k.block(i * n, i * n, n, n) += at;
+    for (Eigen::Index j = 0; j < n; ++j) k.block(i * n, j * n, n, n).diagonal().array() += at(i, j);
+  }
+  const Eigen::VectorXd vq = Eigen::Map<const Eigen::VectorXd>(q.data(), n * n);
+  const Eigen::VectorXd vp = k.fullPivLu().solve(-vq);
+  const Eigen::MatrixXd p = Eigen::Map<const Eigen::MatrixXd>(vp.data(), n, n);
+  return 0.5 * (p + p.transpose());
+}
+
 FaultScenario::FaultScenario(std::shared_ptr<const System> pre_fault,
                              std::shared_ptr<const System> fault,
                              std::shared_ptr<const System> post_fault, JumpMap jump,

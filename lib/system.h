@@ -83,6 +83,11 @@ Eigen::VectorXd find_equilibrium(const System& system, const Eigen::VectorXd& gu
 bool is_hurwitz(const Eigen::MatrixXd& a);
 // a's eigenvalues as text for messages: "-1.5+2i, -1.5-2i".
 std::string eigenvalues_text(const Eigen::MatrixXd& a);
+// P of the Lyapunov equation aᵀP + Pa = −q (symmetric, positive definite for a Hurwitz a and a
+// symmetric positive definite q). Throws Error naming `where` unless a is square and Hurwitz
+// and q has a's size.
+Eigen::MatrixXd lyapunov_matrix(const Eigen::MatrixXd& a, const Eigen::MatrixXd& q,
+                                const char* where);
 
 // x⁺ = jump(x⁻, from, to) at the switch from stage `from` to stage `to`.
 using JumpMap = std::function<Eigen::VectorXd(const Eigen::VectorXd&, Stage from, Stage to)>;

@@ -43,11 +43,17 @@ bool stable_after_clearing(const GflModel& model, double t_c, const CctOptions& 
 }
 
 CctResult real_cct(const GflModel& model, const CctOptions& options) {
+  return first_instability([&](double t_c) { return stable_after_clearing(model, t_c, options); },
+                           options);
+}
+
+CctResult first_instability(const std::function<bool(double)>& is_stable,
+                            const CctOptions& options) {
   options.validate();
   CctResult result;
   auto stable = [&](double t_c) {
     ++result.simulations;
-    return stable_after_clearing(model, t_c, options);
+    return is_stable(t_c);
   };
   double lo = 0.0, hi = 0.0;
   for (double t = options.scan_step;; t += options.scan_step) {

@@ -3,6 +3,7 @@
 // post-fault trajectory settles on the original SEP (a 2π slip is LOS).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -48,5 +49,11 @@ struct CctResult {
 // First instability in t_c: forward scan, then bisection to options.tolerance. Validates the
 // options first.
 CctResult real_cct(const GflModel& model, const CctOptions& options = {});
+
+// The search of real_cct for any test `stable(t_c)`: scan t_c = scan_step, 2 scan_step, ... ≤
+// t_max to the first unstable clearing time (so a later window of stability is never taken for
+// the CCT), then bisect [last stable, first unstable] to options.tolerance. Validates the
+// options first.
+CctResult first_instability(const std::function<bool(double)>& stable, const CctOptions& options);
 
 }  // namespace lyapkit

@@ -4,9 +4,23 @@
 
 #include <cmath>
 
+#include "lib/error.h"
 #include "lib/units.h"
 
 namespace lyapkit {
+
+void ClassifyOptions::validate(const char* where) const {
+  if (!(t_max > 0 && t_max <= kMaxClassifyTime))
+    throw Error(fmt::format("{}: classify.t_max must be in (0, {:g}] s, got {:g}", where,
+                            kMaxClassifyTime, t_max));
+  if (max_revolutions < 1 || max_revolutions > kMaxRevolutions)
+    throw Error(fmt::format("{}: classify.max_revolutions must be in [1, {}], got {}", where,
+                            kMaxRevolutions, max_revolutions));
+  if (!(capture_radius > 0 && std::isfinite(capture_radius)))
+    throw Error(fmt::format("{}: classify.capture_radius must be a finite number > 0, got {:g}",
+                            where, capture_radius));
+  ode.validate(where);
+}
 
 Outcome classify(const StageModel& stage, double sep_delta, const Vec2& x0,
                  const ClassifyOptions& options) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "lib/model.h"
 #include "solvers/integrator.h"
@@ -17,7 +18,14 @@ struct ClassifyOptions {
   // linearised basin, from where convergence is certain.
   double capture_radius = 1e-2;
   OdeOptions ode;
+
+  // Throws Error("WHERE: FIELD must be ..., got X") unless t_max is in (0, kMaxClassifyTime]
+  // s, max_revolutions in [1, kMaxRevolutions], capture_radius finite and > 0, and ode valid.
+  // (classify does not call it; the n-state classify_n does.)
+  void validate(const char* where) const;
 };
+inline constexpr double kMaxClassifyTime = 1e4;  // s
+inline constexpr int kMaxRevolutions = 1000;
 
 struct Outcome {
   bool settled = false;
@@ -25,6 +33,9 @@ struct Outcome {
   double t = 0;       // s, time at capture or at the LOS decision
   std::string reason;
   int slips = 0;  // signed whole 2π turns of δ from x0 at capture or at the LOS decision
+  // classify_n (solvers/scenario_fate.h) only: per state, the whole periods by which the SEP it
+  // settled on is shifted (0 for a non-periodic state); empty when not settled.
+  std::vector<int> shifts = {};
 };
 
 // Integrates the stage's eq. (3) from x0 (absolute δ in rad, ω in rad/s) and classifies.

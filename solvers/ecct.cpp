@@ -32,9 +32,14 @@ std::optional<double> estimated_cct(const GflModel& model, const ScalarField& V,
 }
 
 EcctResult ecct(const GflModel& model, const ScalarField& V, double c, const EcctOptions& options) {
+  const std::optional<double> estimate = estimated_cct(model, V, c, options);
+  return compare_with_real_cct(estimate, real_cct(model, options.cct), c, options);
+}
+
+EcctResult compare_with_real_cct(const std::optional<double>& ecct, const CctResult& real, double c,
+                                 const EcctOptions& options) {
   EcctResult result;
-  result.ecct = estimated_cct(model, V, c, options);
-  const CctResult real = real_cct(model, options.cct);
+  result.ecct = ecct;
   result.cct = real.cct;
   if (result.ecct && result.cct && *result.cct <= 0) {
     // The system cannot ride through any fault: no relative error is defined.

@@ -36,6 +36,12 @@ struct EcctResult {
 std::optional<double> estimated_cct(const GflModel& model, const ScalarField& V, double c,
                                     const EcctOptions& options = {});
 
+// An estimate beside the real CCT: error = (real − estimated)/real and `conservative`
+// (ecct ≤ cct; an estimate "stable up to options.t_max" is conservative only if the real system
+// is stable that long), with the message. `c` is the level, for the message.
+EcctResult compare_with_real_cct(const std::optional<double>& ecct, const CctResult& real, double c,
+                                 const EcctOptions& options);
+
 // estimated_cct and real_cct side by side.
 EcctResult ecct(const GflModel& model, const ScalarField& V, double c,
                 const EcctOptions& options = {});

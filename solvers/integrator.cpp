@@ -1,5 +1,7 @@
 #include "solvers/integrator.h"
 
+#include <fmt/format.h>
+
 #include <array>
 #include <boost/numeric/odeint.hpp>
 #include <cmath>
@@ -16,6 +18,21 @@ using State = std::array<double, 2>;
 Vec2 to_vec(const State& s) { return {s[0], s[1]}; }
 
 }  // namespace
+
+void OdeOptions::validate(const char* where) const {
+  if (!(rtol >= kMinOdeRtol && rtol <= 0.1))
+    throw Error(
+        fmt::format("{}: ode.rtol must be in [{:g}, 0.1], got {:g}", where, kMinOdeRtol, rtol));
+  const std::pair<const char*, double> positive[] = {
+      {"atol", atol}, {"max_step", max_step}, {"first_step", first_step}};
+  for (const auto& [name, value] : positive)
+    if (!(value > 0 && std::isfinite(value)))
+      throw Error(fmt::format("{}: ode.{} must be a finite number > 0{}, got {:g}", where, name,
+                              name[0] == 'a' ? "" : " s", value));
+  if (!(event_tol >= kMinOdeEventTol && event_tol <= 1.0))
+    throw Error(fmt::format("{}: ode.event_tol must be in [{:g}, 1] s, got {:g}", where,
+                            kMinOdeEventTol, event_tol));
+}
 
 IntegrationEnd integrate(const Rhs& f, const Vec2& x0, double t0, double t_end,
                          const OdeOptions& options, const std::vector<EventFn>& events,

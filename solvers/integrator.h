@@ -17,7 +17,13 @@ struct OdeOptions {
   double max_step = 0.02;    // s
   double first_step = 1e-4;  // s
   double event_tol = 1e-10;  // s, width of the bracket that locates an event
+
+  // Throws Error("WHERE: ode.FIELD must be ..., got X") unless rtol is in [kMinOdeRtol, 0.1],
+  // atol, max_step and first_step are finite and > 0, and event_tol is in
+  // [kMinOdeEventTol, 1] s. (The 2-state integrate does not call it; the n-state one does.)
+  void validate(const char* where) const;
 };
+inline constexpr double kMinOdeRtol = 1e-14, kMinOdeEventTol = 1e-13;  // -, s
 
 // Integration stops at the first t where g(t, x(t)) changes sign; the crossing is located
 // on the dense output to OdeOptions::event_tol.
