@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "lib/error.h"
+#include "lib/lyapunov_region.h"
+#include "solvers/scenario_ecct.h"
 
 namespace lyapkit {
 
@@ -48,6 +50,29 @@ ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovN
     throw Error(fmt::format("{}: the critical level of V^({}) is not finite ({})", where,
                             options.degree, *build.level.c));
   return build;
+}
+
+ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& build,
+                              const ZubovAssessmentNOptions& options) {
+  const FaultScenario& scenario = model.scenario();
+  const System& post = scenario.stage(Stage::kPostFault);
+  ZubovAssessmentN a;
+  a.verdict = build.verdict();
+  if (a.verdict.verified && scenario.has_fault()) {
+    a.ecct = ecct(scenario, build.zu.V, *build.level.c, options.ecct);
+    a.verdict = build.verdict(a.ecct->conservative);
+  }
+  a.reference = sample_reference_domain(post, scenario.post_fault_equilibrium(), options.reference);
+  if (!build.level.c) {
+    a.coverage.note = "no critical level";
+    return a;
+  }
+  // Not wrapped: the reference counts a point settling on the SEP shifted by a period as not
+  // settled, so the region is the star-shaped part about the SEP itself.
+  const LyapunovRegionN region{build.zu.V, *build.level.c, scenario.post_fault_equilibrium(), {}};
+  a.coverage =
+      sample_coverage(a.reference, [&](const Eigen::VectorXd& x) { return region.contains(x); });
+  return a;
 }
 
 }  // namespace lyapkit

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "solvers/critical_level_n.h"
+#include "solvers/ecct.h"
+#include "solvers/reference_domain_n.h"
 #include "solvers/zubov_lyapunov.h"
 #include "symbolic/model_file.h"
 #include "symbolic/zubov_n.h"
@@ -45,5 +47,24 @@ struct ZubovLyapunovN {
 ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovNOptions& options,
                                     const char* where,
                                     const std::function<void(const std::string&)>& progress = {});
+
+struct ZubovAssessmentNOptions {
+  EcctOptions ecct;               // eCCT and real CCT (solvers/scenario_ecct.h)
+  DomainSampleOptions reference;  // the simulated reference domain (reference_domain_n.h)
+};
+
+// What a Zubov estimate of a model file is worth: eCCT against the real CCT (with a [fault]
+// stage and a verified level), the share of the simulated reference domain it covers, and the
+// verdicts (ZubovVerdict; conservative needs the eCCT).
+struct ZubovAssessmentN {
+  std::optional<EcctResult> ecct;  // empty: no [fault] stage, or no verified level
+  Coverage coverage;       // of the region {V ≤ c} (star-shaped part about the SEP, not wrapped)
+  DomainSample reference;  // the sample the coverage is of
+  ZubovVerdict verdict;
+};
+
+// Throws Error as sample_reference_domain and ecct (scenario_ecct.h) do for invalid options.
+ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& build,
+                              const ZubovAssessmentNOptions& options = {});
 
 }  // namespace lyapkit

@@ -125,7 +125,8 @@ nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd
   return j;
 }
 
-// `--model`: V^(M) for a model file's post-fault SEP and its verified level.
+// `--model`: V^(M) for a model file's post-fault SEP, its verified level, eCCT against the real
+// CCT (with a [fault] stage) and the coverage of the simulated reference domain.
 void run_model(const ZubovCommand& cmd) {
   Stopwatch total;
   for (const auto& name : cmd.given)
@@ -146,9 +147,15 @@ void run_model(const ZubovCommand& cmd) {
   options.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
   const ZubovLyapunovN build = build_zubov_lyapunov(
       model, options, "zubov", [&](const std::string& what) { progress(cmd, total, what); });
-  const ZubovVerdict verdict = build.verdict();
+  progress(cmd, total,
+           fmt::format("M = {}: c found, estimating the CCT and the coverage", cmd.degree));
+  const ZubovAssessmentN assessment = assess_zubov(model, build);
+  const ZubovVerdict& verdict = assessment.verdict;
+  const std::optional<EcctResult>& e = assessment.ecct;
   const CriticalLevelNResult& level = build.level;
+  const DomainSample& reference = assessment.reference;
   const double seconds = total.seconds();
+  const bool fault = model.scenario().has_fault();
 
   const auto& states = model.scenario().stage(Stage::kPostFault).states();
   if (cmd.common.json) {
@@ -174,6 +181,19 @@ void run_model(const ZubovCommand& cmd) {
                 {"verified", verdict.verified},
                 {"level_status", critical_level_status_name(level.status)},
                 {"level_message", level.message},
+                {"ecct", e ? optional_json(e->ecct) : nullptr},
+                {"cct", e ? optional_json(e->cct) : nullptr},
+                {"error", e ? optional_json(e->error) : nullptr},
+                {"ecct_message", e       ? e->message
+                                 : fault ? "no verified level"
+                                         : "the model has no [fault] stage"},
+                {"conservative", fault ? nlohmann::json(verdict.conservative) : nullptr},
+                {"coverage", optional_json(assessment.coverage.value)},
+                {"coverage_note", assessment.coverage.note},
+                {"reference",
+                 {{"method", reference.method},
+                  {"points", reference.count},
+                  {"settled", reference.settled_count}}},
                 {"zubov_status", build.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
                 {"coefficients", terms},
                 {"seconds", seconds}});
@@ -193,6 +213,20 @@ void run_model(const ZubovCommand& cmd) {
              critical_level_status_name(level.status));
   fmt::print("              {}\n", level.message);
   fmt::print("verified      {}\n", verdict.verified ? "yes" : "no");
+  fmt::print("coverage      {}\n",
+             assessment.coverage.value
+                 ? fmt::format("{:.1f}% of the settled reference points ({}; {} of {} settled)",
+                               100 * *assessment.coverage.value, reference.method,
+                               reference.settled_count, reference.count)
+                 : assessment.coverage.note);
+  if (e) {
+    fmt::print("eCCT          {}\n", optional_text(e->ecct, "{:.5f} s"));
+    fmt::print("real CCT      {}\n", optional_text(e->cct, "{:.5f} s"));
+    fmt::print("error         {} %\n", e->error ? fmt::format("{:+.3f}", 100 * *e->error) : "-");
+  }
+  fmt::print("conservative  {}\n", !fault ? "- (the model has no [fault] stage: no CCT)"
+                                   : verdict.conservative ? "yes"
+                                                          : "no");
   fmt::print("seconds       {:.2f}\n", seconds);
   if (build.zu.status != ZubovStatus::kOk) fmt::print("warning: {}\n", build.zu.message);
 }

@@ -164,6 +164,18 @@ TEST(CliZubovModel, ThreeStatePllWithFilterGivesAVerifiedLevel) {
   ASSERT_TRUE(j.at("c").is_number()) << j.dump();
   EXPECT_GT(j.at("c").get<double>(), 0.0);
   EXPECT_TRUE(j.at("verified").get<bool>()) << j.at("level_message");
+  // It has a [fault] stage: eCCT below the real CCT, both from the scenario API.
+  ASSERT_TRUE(j.at("ecct").is_number()) << j.at("ecct_message");
+  ASSERT_TRUE(j.at("cct").is_number()) << j.at("ecct_message");
+  EXPECT_LE(j.at("ecct").get<double>(), j.at("cct").get<double>());
+  EXPECT_TRUE(j.at("conservative").get<bool>());
+  // Coverage: a share of the settled points of the simulated reference sample.
+  ASSERT_TRUE(j.at("coverage").is_number()) << j.at("coverage_note");
+  EXPECT_GT(j.at("coverage").get<double>(), 0.0);
+  EXPECT_LE(j.at("coverage").get<double>(), 1.0);
+  EXPECT_GT(j.at("reference").at("settled").get<int>(), 0);
+  EXPECT_NE(j.at("reference").at("method").get<std::string>().find("simulation"),
+            std::string::npos);
   // c is the library's level for the same V (the same computation, deterministic).
   const EvaluatorSpecN spec = library_spec(kLpf, 10);
   EXPECT_NEAR(j.at("c").get<double>(), spec.level, 1e-12 * spec.level);
