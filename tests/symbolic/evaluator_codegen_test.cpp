@@ -22,6 +22,7 @@
 #include "lib/error.h"
 #include "lib/lyapunov_region.h"
 #include "lib/model.h"
+#include "lib/units.h"
 #include "lib/version.h"
 #include "solvers/atrm.h"
 #include "solvers/critical_level.h"
@@ -838,6 +839,82 @@ TEST(EvaluatorCodegen, IncludeGuardIsUniquePerNameLanguageAndPrecision) {
   EXPECT_EQ(run("'" + (dir / "both").string() + "'"), 0);
   std::error_code ignored;
   fs::remove_all(dir, ignored);
+}
+
+// A tiny 3-state V = x1² + x2² + x3² + x1 x2 x3 (δ periodic, 2π) about (0.5, 0, 0).
+EvaluatorSpecN tiny_three_state() {
+  EvaluatorSpecN spec;
+  spec.V = PolynomialN(3, 3);
+  spec.V.at({2, 0, 0}) = 1.0;
+  spec.V.at({0, 2, 0}) = 1.0;
+  spec.V.at({0, 0, 2}) = 1.0;
+  spec.V.at({1, 1, 1}) = 1.0;
+  spec.level = 0.5;
+  spec.equilibrium = Eigen::Vector3d(0.5, 0.0, 0.0);
+  spec.model = {
+      "tiny", "a tiny model", {{"delta", "rad", 2 * kPi}, {"omega", "rad/s", {}}, {"u", "", {}}}};
+  spec.name = "t3";
+  spec.method = "zubov";
+  return spec;
+}
+
+TEST(EvaluatorCodegen, PrintsTinyThreeStatePolynomialAsNestedHorner) {
+  const std::string h = generate_evaluator(tiny_three_state(), {});
+  // Horner in x1 (rows x1^0, x1^1, x1^2), each row in x2, then x3.
+  EXPECT_NE(h.find("  return x3*(x3*1.0) + x2*(x2*1.0) + x1*(x2*(x3*1.0) + x1*1.0);\n"),
+            std::string::npos)
+      << h;
+  // ∂V/∂x1 = 2 x1 + x2 x3, ∂V/∂x2 = 2 x2 + x1 x3, ∂V/∂x3 = 2 x3 + x1 x2.
+  EXPECT_NE(h.find("  g[0] = x2*(x3*1.0) + x1*2.0;\n"), std::string::npos) << h;
+  EXPECT_NE(h.find("  g[1] = x2*2.0 + x1*(x3*1.0);\n"), std::string::npos) << h;
+  EXPECT_NE(h.find("  g[2] = x3*2.0 + x1*(x2*1.0);\n"), std::string::npos) << h;
+  for (const char* text :
+       {"static inline double t3_value(const double x[3]) {",
+        "static inline void t3_gradient(const double x[3], double g[3]) {",
+        "static inline int t3_is_inside(const double x[3]) {",
+        "static const double t3_equilibrium[3] = {0.5, 0.0, 0.0};\n", "enum { t3_states = 3 };\n",
+        "  y[0] = x[0] - t3_equilibrium[0];\n"
+        "  if (y[0] > 3.1415926535897931 || y[0] <= -3.1415926535897931) y[0] -= "
+        "6.2831853071795862*ceil((y[0] - 3.1415926535897931)/6.2831853071795862);\n"
+        "  y[1] = x[1] - t3_equilibrium[1];\n",
+        "x[0] = delta (rad), x[1] = omega (rad/s), x[2] = u", "model tiny (3 states",
+        "#ifndef LYAPKIT_EVALUATOR_t3_C99_DOUBLE_H"})
+    EXPECT_NE(h.find(text), std::string::npos) << text;
+}
+
+TEST(EvaluatorCodegen, ThreeStateRegionTestIsTheStarShapedPartWithTheWrap) {
+  const EvaluatorSpecN spec = tiny_three_state();
+  // On the x1 axis V = x1², so the region reaches |x1| = sqrt(0.5) about δ = 0.5.
+  EXPECT_TRUE(evaluator_is_inside(spec, CodegenPrecision::kDouble, Eigen::Vector3d(1.2, 0, 0)));
+  EXPECT_FALSE(evaluator_is_inside(spec, CodegenPrecision::kDouble, Eigen::Vector3d(1.3, 0, 0)));
+  // One period later: the same state of the periodic δ.
+  EXPECT_TRUE(
+      evaluator_is_inside(spec, CodegenPrecision::kDouble, Eigen::Vector3d(1.2 + 2 * kPi, 0, 0)));
+  EXPECT_FALSE(
+      evaluator_is_inside(spec, CodegenPrecision::kDouble, Eigen::Vector3d(0.5, std::nan(""), 0)));
+}
+
+TEST(EvaluatorCodegen, RefusesThreeStateSpecsThatDoNotMatch) {
+  EvaluatorSpecN spec = tiny_three_state();
+  spec.equilibrium = Eigen::Vector2d(0.5, 0.0);
+  EXPECT_THROW(generate_evaluator(spec, {}), Error);
+  spec = tiny_three_state();
+  spec.name = "t3_";
+  EXPECT_THROW(generate_evaluator(spec, {}), Error);
+  // Two states with the second not 0 at the SEP: the 2-argument header cannot take it.
+  EvaluatorSpecN two;
+  two.V = PolynomialN(2, 2);
+  two.V.at({2, 0}) = 1.0;
+  two.V.at({0, 2}) = 1.0;
+  two.level = 0.5;
+  two.equilibrium = Eigen::Vector2d(0.0, 1.0);
+  two.model = {"two", "", {{"a", "", {}}, {"b", "", {}}}};
+  EXPECT_THROW(generate_evaluator(two, {}), Error);
+  two.equilibrium = Eigen::Vector2d(0.0, 0.0);
+  const std::string h = generate_evaluator(two, {});
+  EXPECT_NE(h.find("lyapkit_v_value(double delta, double omega)"), std::string::npos);
+  EXPECT_NE(h.find("Lyapunov function V of model two"), std::string::npos);
+  EXPECT_EQ(h.find("GFL converter's PLL"), std::string::npos);
 }
 
 }  // namespace
