@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "apps/cli/common.h"
+#include "apps/cli/model_option.h"
 #include "lib/error.h"
 #include "lib/paper_reference.h"
 #include "solvers/ecct.h"
@@ -22,11 +23,13 @@ constexpr const char* kEnergyWarning =
 
 struct AblmCommand {
   CommonOptions common;
+  std::optional<std::string> model;  // refused unless the built-in GFL converter
   std::string approx = "ray";
   std::optional<double> rf_ohm;
 };
 
 void run(const AblmCommand& cmd) {
+  require_builtin_gfl(cmd.model, "ablm", "ABLM (eq. 7, 8)");
   Stopwatch clock;
   Params params = load_params(cmd.common, cmd.rf_ohm, "ablm");
   AblmApproximation approximation;
@@ -99,6 +102,7 @@ void register_ablm(CLI::App& app) {
   auto* command = app.add_subcommand(
       "ablm", "ABLM Lyapunov function, level and estimated CCT (not conservative)");
   auto cmd = std::make_shared<AblmCommand>();
+  add_model_option(*command, cmd->model);
   add_common_options(*command, cmd->common);
   command
       ->add_option(

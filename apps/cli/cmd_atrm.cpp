@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "apps/cli/common.h"
+#include "apps/cli/model_option.h"
 #include "lib/error.h"
 #include "solvers/atrm.h"
 
@@ -17,6 +18,7 @@ namespace {
 
 struct AtrmCommand {
   CommonOptions common;
+  std::optional<std::string> model;  // refused unless the built-in GFL converter
   std::vector<double> v0;
   std::optional<double> k0;
   std::vector<int> degrees;
@@ -32,6 +34,7 @@ const char* status(const AtrmResult& r, const AtrmExpansion& x) {
 }
 
 void run(const AtrmCommand& cmd) {
+  require_builtin_gfl(cmd.model, "atrm", "ATRM (§IV.D)");
   Stopwatch clock;
   Params params = load_params(cmd.common, cmd.rf_ohm, "atrm");
   AtrmOptions o;
@@ -155,6 +158,7 @@ void register_atrm(CLI::App& app) {
   auto* command = app.add_subcommand(
       "atrm", "ATRM trajectory-reversing Lyapunov function, t_s and estimated CCT");
   auto cmd = std::make_shared<AtrmCommand>();
+  add_model_option(*command, cmd->model);
   add_common_options(*command, cmd->common);
   add_number_list_option(*command, "--v0", cmd->v0,
                          "Start V0 = a x1^2 + b x1 x2 + c x2^2, as a,b,c");

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "apps/cli/common.h"
+#include "apps/cli/model_option.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "lib/units.h"
@@ -24,6 +25,7 @@ namespace {
 
 struct NetworkCommand {
   std::string case_file;
+  std::optional<std::string> model;  // refused unless the built-in GFL converter
   std::string reset = "none";
   std::string trigger = "delay";
   std::string extra = extra_impedance_name(StudyOptions{}.extra);
@@ -83,6 +85,7 @@ nlohmann::json load_flow_json(const NetworkStudy& s) {
 }
 
 void run(NetworkCommand cmd) {
+  require_builtin_gfl(cmd.model, "network", "the multi-machine case (§V.C)");
   Stopwatch clock;
   StudyOptions study_options = cmd.study;
   study_options.extra = parse_extra_impedance(cmd.extra);
@@ -211,6 +214,7 @@ void register_network(CLI::App& app) {
   auto* command = app.add_subcommand(
       "network", "Multi-machine case: MATPOWER network, GFL converter with PLL reset (SPEC §6)");
   auto cmd = std::make_shared<NetworkCommand>();
+  add_model_option(*command, cmd->model);
   StudyOptions& st = cmd->study;
   MultiMachineOptions& o = cmd->sim;
   command->add_option("--case", cmd->case_file,

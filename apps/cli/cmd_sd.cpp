@@ -1,11 +1,16 @@
-// `lyapkit sd`: exact stability domain by trajectory reversing, ω_cr and area (SPEC §2).
+// `lyapkit sd`: exact stability domain by trajectory reversing, ω_cr and area (SPEC §2); with
+// `--model NAME|FILE.toml`, a reference domain by simulation on a deterministic sample
+// (solvers/reference_domain_n.h: no trajectory reversing for model files).
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "apps/cli/common.h"
+#include "apps/cli/model_option.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "lib/units.h"
 #include "solvers/omega_cr.h"
+#include "solvers/reference_domain_n.h"
 #include "solvers/trm.h"
 
 namespace lyapkit::cli {
@@ -14,6 +19,8 @@ namespace {
 
 struct SdCommand {
   CommonOptions common;
+  std::optional<std::string> model;
+  DomainSampleOptions sample;  // --model only
   TrmOptions trm;
   OmegaCrOptions omega;
   std::string csv;
@@ -35,7 +42,57 @@ std::string fate_text(const Fate& f) {
   return f.los ? "loss of synchronism" : fmt::format("SEP {:+d}", f.sep);
 }
 
+// A model file's reference domain: the sampled share that settles on the post-fault SEP.
+void run_model(const SdCommand& cmd) {
+  refuse_config_with_model(cmd.common.config);
+  const ModelFile file = load_model_file(*cmd.model, cmd.common.sets);
+  const System& post = file.stage(Stage::kPostFault);
+  const Eigen::VectorXd& sep = file.scenario().post_fault_equilibrium();
+  Stopwatch clock;
+  const DomainSample d = sample_reference_domain(post, sep, cmd.sample);
+  const double seconds = clock.seconds();
+  const std::vector<StateInfo>& states = post.states();
+  std::vector<std::string> units;
+  for (const StateInfo& s : states) units.push_back(s.unit.empty() ? "1" : s.unit);
+  const std::string volume_unit = fmt::format("{}", fmt::join(units, "*"));
+  if (cmd.common.json) {
+    std::vector<std::string> names;
+    for (const StateInfo& s : states) names.push_back(s.name);
+    print_json(
+        {{"model", file.name()},
+         {"source", file.source()},
+         {"states", names},
+         {"units", units},
+         {"reference", "simulation on a deterministic sample (Halton points)"},
+         {"method", d.method},
+         {"sep", std::vector<double>(sep.data(), sep.data() + sep.size())},
+         {"box",
+          {{"center", std::vector<double>(d.center.data(), d.center.data() + d.center.size())},
+           {"half_widths", std::vector<double>(d.half_widths.data(),
+                                               d.half_widths.data() + d.half_widths.size())}}},
+         {"samples", d.count},
+         {"settled", d.settled_count},
+         {"settled_share", d.settled_share()},
+         {"box_volume", d.box_volume()},
+         {"domain_volume", d.settled_share() * d.box_volume()},
+         {"volume_unit", volume_unit},
+         {"seconds", seconds}});
+    return;
+  }
+  fmt::print(
+      "Stability domain of model {} ({}, {} states): no trajectory reversing for model "
+      "files;\n{}\n",
+      file.name(), file.source(), file.dimension(), d.method);
+  fmt::print(
+      "Settled on the SEP: {} of {} sample points ({:.2f}%); box volume {:.6g} {}, "
+      "domain volume in the box about {:.6g} {}\n",
+      d.settled_count, d.count, 100.0 * d.settled_share(), d.box_volume(), volume_unit,
+      d.settled_share() * d.box_volume(), volume_unit);
+  fmt::print("{:.2f} s\n", seconds);
+}
+
 void run(const SdCommand& cmd) {
+  if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
   const GflModel model(load_params(cmd.common));
   cmd.trm.validate();
   cmd.omega.validate(cmd.trm.omega_lo, cmd.trm.omega_hi);
@@ -159,6 +216,16 @@ void register_sd(CLI::App& app) {
       "Spacing of the scanned omega lines, rad/s, >= 0.001 and at most 4000 lines in the box");
   add_number_option(*command, "--los-tolerance", cmd->omega.los_tolerance,
                     "LOS fraction allowed below the practical omega_cr, in (0, 1)");
+  add_model_option(*command, cmd->model);
+  add_number_list_option(*command, "--box", cmd->sample.half_widths,
+                         "--model only: half-widths of the sampled box about the SEP, one per "
+                         "state in its unit (default: from the linearisation, one period along "
+                         "the first periodic state)");
+  add_integer_option(
+      *command, "--samples", cmd->sample.count,
+      fmt::format("--model only: sample points simulated, in [1, {}]", kMaxDomainSamples));
+  add_number_option(*command, "--t-max", cmd->sample.classify.t_max,
+                    "--model only: longest simulation per sample point, s");
   command->add_option("--csv", cmd->csv,
                       "Write the boundary polylines to this CSV file (atomically)");
   command->callback([cmd] { run(*cmd); });

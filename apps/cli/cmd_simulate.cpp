@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "apps/cli/common.h"
+#include "apps/cli/model_option.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/simulation.h"
@@ -15,6 +16,7 @@ namespace {
 
 struct SimulateCommand {
   CommonOptions common;
+  std::optional<std::string> model;  // refused unless the built-in GFL converter
   std::string reset = "none";
   std::string lvrt = "on";
   std::optional<std::string> limiter;  // default: the LVRT mode
@@ -32,6 +34,7 @@ bool parse_on_off(const std::string& text, const char* option) {
 }
 
 void run(SimulateCommand cmd) {
+  require_builtin_gfl(cmd.model, "simulate", "the LVRT and PLL-reset simulation (Fig. 5/6)");
   Stopwatch clock;
   const Params params = load_params(cmd.common);
   if (!cmd.fault_duration) throw Error("simulate: --fault-duration S is required");
@@ -163,6 +166,7 @@ void register_simulate(CLI::App& app) {
   auto* command = app.add_subcommand(
       "simulate", "Time-domain run with LVRT, PLL frequency limiter and Lyapunov-triggered reset");
   auto cmd = std::make_shared<SimulateCommand>();
+  add_model_option(*command, cmd->model);
   add_common_options(*command, cmd->common);
   SimulationOptions& o = cmd->options;
   command->add_option("--reset", cmd->reset, "PLL reset: none, omega or omega-delta")

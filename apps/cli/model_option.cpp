@@ -59,13 +59,31 @@ std::string model_path(const std::string& name_or_file) {
   const fs::path file = models_dir() / (name_or_file + ".toml");
   if (fs::is_regular_file(file, ec)) return file.string();
   std::string names = kBuiltinModel;
-  for (const ShippedModel& m : shipped_models()) names += ", " + m.name;
+  for (const ShippedModel& m : shipped_models())
+    if (m.name != kBuiltinModel) names += ", " + m.name;  // gfl is the built-in
   throw Error(fmt::format("--model: unknown model '{}' (models: {}; or a FILE.toml)", name_or_file,
                           names));
 }
 
 ModelFile load_model_file(const std::string& name_or_file, const std::vector<std::string>& sets) {
   return ModelFile::load(model_path(name_or_file), sets);
+}
+
+void require_builtin_gfl(const std::optional<std::string>& model, const char* command,
+                         const char* method) {
+  if (!is_builtin_gfl(model))
+    throw Error(
+        fmt::format("{}: --model {}: {} applies only to the built-in GFL converter "
+                    "(--model {})",
+                    command, *model, method, kBuiltinModel));
+}
+
+void refuse_config_with_model(const std::optional<std::string>& config) {
+  if (config)
+    throw Error(
+        fmt::format("--config {}: its keys are the built-in GFL converter's; set a model "
+                    "file's parameters with --set KEY=VALUE",
+                    *config));
 }
 
 std::vector<ShippedModel> shipped_models() {

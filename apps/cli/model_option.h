@@ -29,6 +29,14 @@ std::string model_path(const std::string& name_or_file);
 // parameters). --config is refused with a model file (its keys are the GFL's).
 ModelFile load_model_file(const std::string& name_or_file, const std::vector<std::string>& sets);
 
+// Throws Error unless the command runs on the built-in GFL converter: `COMMAND: --model NAME:
+// METHOD applies only to the built-in GFL converter (--model gfl)`.
+void require_builtin_gfl(const std::optional<std::string>& model, const char* command,
+                         const char* method);
+
+// With a model file, --config (GFL keys) does not apply: throws Error naming it when given.
+void refuse_config_with_model(const std::optional<std::string>& config);
+
 struct ShippedModel {
   std::string name, path, description;
   int states = 0;
