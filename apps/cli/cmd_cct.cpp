@@ -55,15 +55,15 @@ void run_model(const CctCommand& cmd) {
                 {"seconds", seconds}});
     return;
   }
-  fmt::print("Real CCT by simulation of model {} ({}, {} states), {}, bisection to {:g} s\n",
-             file.name(), file.source(), file.dimension(),
+  fmt::print("Real CCT by simulation of model {} ({} states), {}, bisection to {:g} s\n",
+             file.name(), file.dimension(),
              file.scenario().has_jump()
                  ? fmt::format("switching jumps {}", options.switching_jumps ? "on" : "OFF")
                  : std::string("no jump map (states continuous at the switches)"),
              options.tolerance);
   if (r.cct)
-    fmt::print("CCT = {:.5f} s, bracket [{:.6f}, {:.6f}] s, {} simulations, {:.2f} s\n", *r.cct,
-               r.stable_tc, r.unstable_tc, r.simulations, seconds);
+    fmt::print("CCT = {:.5f} s, bracket [{:.6f}, {:.6f}] s, {} simulations\n", *r.cct, r.stable_tc,
+               r.unstable_tc, r.simulations);
   else
     fmt::print("no CCT: {} ({} simulations)\n", r.message, r.simulations);
 }

@@ -80,15 +80,13 @@ void run_model(const SdCommand& cmd) {
     return;
   }
   fmt::print(
-      "Stability domain of model {} ({}, {} states): no trajectory reversing for model "
-      "files;\n{}\n",
-      file.name(), file.source(), file.dimension(), d.method);
+      "Stability domain of model {} ({} states): no trajectory reversing for model files;\n{}\n",
+      file.name(), file.dimension(), d.method);
   fmt::print(
       "Settled on the SEP: {} of {} sample points ({:.2f}%); box volume {:.6g} {}, "
       "domain volume in the box about {:.6g} {}\n",
       d.settled_count, d.count, 100.0 * d.settled_share(), d.box_volume(), volume_unit,
       d.settled_share() * d.box_volume(), volume_unit);
-  fmt::print("{:.2f} s\n", seconds);
 }
 
 void run(const SdCommand& cmd) {

@@ -1,5 +1,6 @@
 // Every `build/bin/lyapkit ...` example in README.md's Examples block runs as documented:
-// exit 0, or, where the line says "# fails", a non-zero exit with one stderr line.
+// exit 0, or, where the line says "# fails", a non-zero exit with one stderr line; where it
+// says "# prints:", the indented lines after it are exactly its output.
 #include <gtest/gtest.h>
 
 #include <regex>
@@ -42,6 +43,26 @@ TEST(ReadmeExamples, EveryExampleRunsAsDocumented) {
       EXPECT_FALSE(r.out.empty()) << e.args;
     }
   }
+}
+
+TEST(ReadmeExamples, PrintedOutputIsTheProgramsOutput) {
+  std::istringstream readme(read_text(LYAPKIT_SOURCE_DIR "/README.md"));
+  const std::regex command(R"(^    build/bin/lyapkit ([^#]*?)\s*# prints:$)");
+  std::smatch m;
+  int blocks = 0;
+  for (std::string text; std::getline(readme, text);) {
+    if (!std::regex_match(text, m, command)) continue;
+    const std::string args = m[1].str();
+    std::string shown;
+    while (std::getline(readme, text) && text.rfind("    ", 0) == 0 &&
+           text.rfind("    build/bin/lyapkit ", 0) != 0)
+      shown += text.substr(4) + "\n";
+    const RunResult r = run_lyapkit(args);
+    EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
+    EXPECT_EQ(r.out, shown) << args;
+    ++blocks;
+  }
+  EXPECT_GE(blocks, 2);  // the "Models as data" examples were found
 }
 
 }  // namespace
