@@ -55,6 +55,25 @@ TEST(ScenarioCct, ClearingStateAppliesBothJumps) {
   EXPECT_NEAR(fault_on[1], model.fault_start()[1], 1e-12);
 }
 
+TEST(FirstInstability, FindsAKnownThresholdAndSkipsNoLaterWindow) {
+  const double threshold = 0.1234567;  // s: stable below it
+  const CctResult r = first_instability([&](double t) { return t < threshold; }, CctOptions{});
+  ASSERT_TRUE(r.cct);
+  EXPECT_LE(*r.cct, threshold);
+  EXPECT_GT(r.unstable_tc, threshold - 1e-12);
+  EXPECT_LE(r.unstable_tc - r.stable_tc, CctOptions{}.tolerance);
+  // Stable again from 0.5 s on: the scan stops at the first instability.
+  const CctResult w =
+      first_instability([&](double t) { return t < threshold || t > 0.5; }, CctOptions{});
+  EXPECT_LE(*w.cct, threshold);
+  const CctResult none = first_instability([](double) { return true; }, CctOptions{});
+  EXPECT_FALSE(none.cct);
+  EXPECT_EQ(none.stable_tc, CctOptions{}.t_max);
+  CctOptions bad;
+  bad.tolerance = 0;
+  test::expect_error([&] { first_instability([](double) { return true; }, bad); }, "tolerance");
+}
+
 TEST(ScenarioCct, ModelWithoutFaultStageHasNoCct) {
   const ModelFile file = ModelFile::load(model_path("vanderpol"));
   test::expect_error([&] { real_cct(file.scenario()); }, "vanderpol");
