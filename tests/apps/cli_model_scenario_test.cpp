@@ -183,6 +183,13 @@ TEST(CliModelCct, GflFileGivesTheBuiltInCct) {
   const json builtin = run_json("cct --json");
   EXPECT_NEAR(file["cct"].get<double>(), builtin["cct"].get<double>(), 1e-6);
   EXPECT_TRUE(file["switching_jumps"].get<bool>());  // the file's [jump] is the SPEC §1 jump
+  // --no-jump drops the file's jump map as it drops the built-in jump.
+  const json file_no_jump =
+      run_json("cct --model '" LYAPKIT_SOURCE_DIR "/models/gfl.toml' --no-jump --json");
+  const json builtin_no_jump = run_json("cct --no-jump --json");
+  EXPECT_FALSE(file_no_jump["switching_jumps"].get<bool>());
+  EXPECT_NEAR(file_no_jump["cct"].get<double>(), builtin_no_jump["cct"].get<double>(), 1e-6);
+  EXPECT_GT(file_no_jump["cct"].get<double>(), file["cct"].get<double>());
 }
 
 TEST(CliModelCct, SetOverridesTheModelsParameters) {
