@@ -23,6 +23,13 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
+# Arb (outward-rounded ball arithmetic) for solvers/certify*: no pkg-config file on Debian.
+find_path(ARB_INCLUDE_DIR arb.h REQUIRED)
+find_library(ARB_LIBRARY NAMES flint-arb arb REQUIRED)
+find_library(FLINT_LIBRARY flint REQUIRED)
+find_library(MPFR_LIBRARY mpfr REQUIRED)
+find_library(GMP_LIBRARY gmp REQUIRED)
+set(ARB_LIBRARIES ${ARB_LIBRARY} ${FLINT_LIBRARY} ${MPFR_LIBRARY} ${GMP_LIBRARY})
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -47,7 +54,9 @@ lyapkit_layer(symbolic symbolic)
 target_link_libraries(lyapkit_symbolic PUBLIC lyapkit::core PRIVATE PkgConfig::GINAC fmt::fmt)
 
 lyapkit_layer(solvers solvers)
-target_link_libraries(lyapkit_solvers PUBLIC lyapkit::symbolic Boost::boost PRIVATE PkgConfig::NLOPT fmt::fmt)
+target_link_libraries(lyapkit_solvers PUBLIC lyapkit::symbolic Boost::boost
+                      PRIVATE PkgConfig::NLOPT fmt::fmt ${ARB_LIBRARIES})
+target_include_directories(lyapkit_solvers PRIVATE ${ARB_INCLUDE_DIR})
 
 add_subdirectory(apps)
 # `lyapkit network` finds the shipped networks/wscc9.m, and `--model NAME` the files of models/:

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev                    # linear algebra, MatrixFunctions
   libnlopt-dev libnlopt-cxx-dev    # critical levels, phi tuning
   libboost-dev                     # Boost.Odeint (header-only)
+  libflint-arb-dev libmpfi-dev     # certify: ball arithmetic; its test's independent replay
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox                      # SVG figures (--svg), via its svg terminal

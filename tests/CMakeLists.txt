@@ -33,3 +33,7 @@ add_test(NAME Install.FindPackageFromAnOutsideProject
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(Install.FindPackageFromAnOutsideProject PROPERTIES LABELS install
   ENVIRONMENT "${lyapkit_lsan_options}")
+
+# The certificate's independent replay evaluates every leaf with MPFI (not Arb).
+find_library(MPFI_LIBRARY mpfi REQUIRED)
+target_link_libraries(solvers_certify_replay_test PRIVATE ${MPFI_LIBRARY} ${MPFR_LIBRARY} ${GMP_LIBRARY})

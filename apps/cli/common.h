@@ -58,6 +58,12 @@ std::string optional_text(const std::optional<double>& v, const char* spec);
 // an error, never a silent null.
 void print_json(const nlohmann::json& object);
 
+// Thrown by a command after its output to make lyapkit exit with `code` (e.g. 3: `certify
+// --require-certified` on an uncertified result); main prints nothing more.
+struct ExitCode {
+  int code;
+};
+
 // The commands; each adds its subcommand with its callback.
 void register_model(CLI::App& app);
 void register_models(CLI::App& app);
@@ -67,6 +73,7 @@ void register_zubov(CLI::App& app);
 void register_ablm(CLI::App& app);
 void register_atrm(CLI::App& app);
 void register_codegen(CLI::App& app);
+void register_certify(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_network(CLI::App& app);
 

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   lyapkit::cli::register_ablm(app);
   lyapkit::cli::register_atrm(app);
   lyapkit::cli::register_codegen(app);
+  lyapkit::cli::register_certify(app);
   lyapkit::cli::register_simulate(app);
   lyapkit::cli::register_network(app);
   try {
@@ -45,6 +46,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::cerr << "lyapkit: " << e.what() << " (see lyapkit --help)\n";
     return 2;
+  } catch (const lyapkit::cli::ExitCode& e) {
+    return e.code;
   } catch (const lyapkit::Error& e) {
     std::cerr << "lyapkit: " << e.what() << "\n";
     return 1;

@@ -1,0 +1,106 @@
+// Outward-rounded ball arithmetic (Arb) for solvers/certify: a Ball value type, enclosures of a
+// Polynomial2 and its first and second partial derivatives over a box, and of the post-fault
+// vector field of SPEC §1 eq. (3) with rigorous sin/cos. Internal to solvers/: Arb types stay
+// in this header and the certify sources.
+#pragma once
+
+#include <arb.h>
+
+#include <array>
+#include <vector>
+
+#include "lib/model.h"
+#include "lib/polynomial.h"
+
+namespace lyapkit::internal {
+
+inline constexpr slong kBallPrecision = 64;  // bits of the midpoints
+
+// An arb_t with value semantics. Every operation encloses the exact result.
+class Ball {
+ public:
+  Ball() { arb_init(b_); }
+  explicit Ball(double x) : Ball() { arb_set_d(b_, x); }
+  // [mid − rad, mid + rad], rad ≥ 0 (rounded up).
+  Ball(double mid, double rad);
+  Ball(const Ball& o) : Ball() { arb_set(b_, o.b_); }
+  Ball& operator=(const Ball& o) {
+    arb_set(b_, o.b_);
+    return *this;
+  }
+  ~Ball() { arb_clear(b_); }
+
+  arb_ptr get() { return b_; }
+  arb_srcptr get() const { return b_; }
+  double upper() const;      // an upper bound of every point of the ball
+  double lower() const;      // a lower bound
+  double mag_upper() const;  // an upper bound of |x| on the ball
+
+  friend Ball operator+(const Ball& a, const Ball& b);
+  friend Ball operator-(const Ball& a, const Ball& b);
+  friend Ball operator*(const Ball& a, const Ball& b);
+  friend Ball operator/(const Ball& a, const Ball& b);
+  friend Ball operator-(const Ball& a);
+
+ private:
+  arb_t b_;
+};
+
+Ball sqrt(const Ball& x);
+// sin and cos of x, both enclosed.
+void sin_cos(const Ball& x, Ball& s, Ball& c);
+
+// A Polynomial2 with its coefficients as exact balls, and the same for ∂1, ∂2, ∂11, ∂12, ∂22.
+class BallPolynomial {
+ public:
+  explicit BallPolynomial(const Polynomial2& p);
+  // The same polynomial in h = x − (m1, m2): coefficients of V(m + h), enclosed (Taylor shift).
+  // Evaluated on small boxes around m it avoids the cancellation of the monomial basis far from
+  // the origin.
+  BallPolynomial shifted(double m1, double m2) const;
+
+  // Enclosures of V and its derivatives on the box x1 ∈ X1, x2 ∈ X2.
+  Ball value(const Ball& x1, const Ball& x2) const { return eval(0, x1, x2); }
+  std::array<Ball, 2> gradient(const Ball& x1, const Ball& x2) const;
+  // {∂11, ∂12, ∂22}.
+  std::array<Ball, 3> hessian(const Ball& x1, const Ball& x2) const;
+
+ private:
+  BallPolynomial() = default;
+  void derive();  // tables 1..5 from table 0
+  // Nested Horner of table k (0: V, 1: ∂1, 2: ∂2, 3: ∂11, 4: ∂12, 5: ∂22).
+  Ball eval(int k, const Ball& x1, const Ball& x2) const;
+  Ball& at(int k, int i, int j) {
+    return c_[static_cast<size_t>(k)][static_cast<size_t>(i * (degree_ + 1) + j)];
+  }
+  int degree_ = 0;
+  std::array<std::vector<Ball>, 6> c_;  // c_[k][i * (degree_ + 1) + j]: coefficient of x1^i x2^j
+};
+
+// The post-fault stage of eq. (3) in shifted coordinates, with its equilibrium exactly at the
+// origin: f1 = x2, f2 = P_e (sin α − sin(x1 + α)) − D cos(x1 + α) x2, α = δ_s − θ1. It equals
+// the model's f2 = P_m − P_e sin(x1 + α) − D cos(x1 + α) x2 once P_m = P_e sin α; the double
+// P_m differs from that by pm_defect().
+class BallField {
+ public:
+  explicit BallField(const GflModel& model);
+
+  struct Jet {
+    std::array<Ball, 2> f;    // (f1, f2)
+    std::array<Ball, 2> df2;  // (∂f2/∂x1, ∂f2/∂x2); ∂f1 = (0, 1)
+  };
+  Jet jet(const Ball& x1, const Ball& x2) const;
+  // A = ∂f/∂x at the origin: {a21, a22} (a11 = 0, a12 = 1).
+  std::array<Ball, 2> linear() const;
+  // K with |f(x) − A x| ≤ K |x|² everywhere: |sin(α + h) − sin α − h cos α| ≤ h²/2 and
+  // |cos(α + h) − cos α| ≤ |h| give K = (P_e + D)/2.
+  Ball remainder_constant() const;
+  // An upper bound of |P_m − P_e sin α|, rad/s².
+  double pm_defect() const { return pm_defect_; }
+
+ private:
+  Ball Pe_, D_, alpha_, sin_alpha_, cos_alpha_;
+  double pm_defect_ = 0;
+};
+
+}  // namespace lyapkit::internal

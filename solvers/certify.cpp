@@ -1,0 +1,478 @@
+#include "solvers/certify.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "lib/error.h"
+#include "lib/stopwatch.h"
+#include "solvers/ball_internal.h"
+#include "solvers/critical_level.h"
+
+namespace lyapkit {
+
+using internal::Ball;
+using internal::BallField;
+using internal::BallPolynomial;
+
+void CertifyOptions::validate() const {
+  if (level && !(std::isfinite(*level) && *level > 0))
+    throw Error(fmt::format("certify: level must be a finite number > 0, got {}", *level));
+  if (!(tolerance > 0 && tolerance <= 0.1))
+    throw Error(fmt::format("certify: tolerance must be in (0, 0.1], got {}", tolerance));
+  if (!(max_raise >= 0 && max_raise <= 1))
+    throw Error(fmt::format("certify: max_raise must be in [0, 1], got {}", max_raise));
+  if (max_depth < 8 || max_depth > 60)
+    throw Error(fmt::format("certify: max_depth must be 8..60, got {}", max_depth));
+  if (max_boxes < 1000)
+    throw Error(fmt::format("certify: max_boxes must be >= 1000, got {}", max_boxes));
+  if (max_failing < 1 || max_failing > 10000)
+    throw Error(fmt::format("certify: max_failing must be 1..10000, got {}", max_failing));
+}
+
+namespace {
+
+constexpr int kBoxRays = 720;                                // rays of the extent of {V ≤ c}
+constexpr int kGridCells = 64;                               // cells of B's grid per axis
+constexpr std::array<double, 2> kGridMargins = {0.25, 1.0};  // of the extent, each side, in turn
+constexpr int kExcludeDepth = 8;  // halvings of a cell to prove V > c on it
+
+// λmin and λmax of a symmetric 2×2 matrix [[a, b], [b, d]] of balls.
+std::array<Ball, 2> eigenvalues(const Ball& a, const Ball& b, const Ball& d) {
+  const Ball h = (a + d) * Ball(0.5), e = (a - d) * Ball(0.5);
+  const Ball root = internal::sqrt(e * e + b * b);
+  return {h - root, h + root};
+}
+
+// (c): W = xᵀPx with AᵀP + PA = −I (P solved in doubles, every bound checked in balls).
+LocalCertificate local_certificate(const BallField& field) {
+  const auto [a_ball, b_ball] = field.linear();
+  const double a = 0.5 * (a_ball.lower() + a_ball.upper());
+  const double b = 0.5 * (b_ball.lower() + b_ball.upper());
+  if (!(a < 0 && b < 0))
+    throw Error("certify: the linearisation at the SEP is not Hurwitz; no local certificate");
+  // A = [[0, 1], [a, b]]: 2aq = −1, 2(q + bs) = −1, p + bq + as = 0.
+  const double q = -0.5 / a, s = (-0.5 - q) / b, p = -a * s - b * q;
+  const Ball P11(p), P12(q), P22(s);
+  // S = −(AᵀP + PA) ≈ I.
+  const Ball S11 = -(Ball(2.0) * a_ball * P12);
+  const Ball S12 = -(a_ball * P22 + P11 + b_ball * P12);
+  const Ball S22 = -(Ball(2.0) * (P12 + b_ball * P22));
+  const double s_min = eigenvalues(S11, S12, S22)[0].lower();
+  const auto p_eig = eigenvalues(P11, P12, P22);
+  const double p_min = p_eig[0].lower(), p_max = p_eig[1].upper();
+  if (!(s_min > 0 && p_min > 0))
+    throw Error("certify: the quadratic local certificate is not positive definite (a bug?)");
+  // Ẇ ≤ −s_min|x|² + 2 p_max K |x|³ < 0 for 0 < |x| < ρ; E = {W ≤ w0} has |x| ≤ ρ/2.
+  const Ball rho = Ball(s_min) / (Ball(2.0) * Ball(p_max) * field.remainder_constant());
+  const Ball half = rho * Ball(0.5);
+  const double w0 = (Ball(p_min) * half * half).lower();
+  // N = [−n, n]²: |x|² ≤ 2n² ≤ w0/p_max, so W ≤ w0 on N.
+  const double n = 0.999 * internal::sqrt(Ball(w0) / (Ball(2.0) * Ball(p_max))).lower();
+  if (!(w0 > 0 && n > 0 && (Ball(2.0 * n) * Ball(n) * Ball(p_max)).upper() <= w0))
+    throw Error("certify: the local certificate's neighbourhood is empty (a bug?)");
+  LocalCertificate local;
+  local.P << p, q, q, s;
+  local.w0 = w0;
+  local.n1 = local.n2 = n;
+  local.rho = rho.lower();
+  return local;
+}
+
+// One box of the branch-and-bound: x_d ∈ mid[d] ± rad[d].
+struct Cell {
+  double mid[2], rad[2];
+  int depth;
+};
+
+// The enclosure m + g1·[±r1] + g2·[±r2] (centred form).
+Ball centred(const Ball& at_mid, const Ball& g1, const Ball& g2, const Cell& x) {
+  return at_mid + g1 * Ball(0.0, x.rad[0]) + g2 * Ball(0.0, x.rad[1]);
+}
+
+class Prover {
+ public:
+  Prover(const Polynomial2& V, const BallField& field, const LocalCertificate& local,
+         const CertifyOptions& options)
+      : V_{V, BallPolynomial(V)}, field_(field), local_(local), o_(options) {}
+
+  // B at level c: the cells of a kGridCells² grid over the extent of the star-shaped part of
+  // {V ≤ c} (kBoxRays rays, widened by a margin) reached from the SEP's cell through cells not
+  // proved V > c. The cells next to B are proved V > c, so V > c on ∂B (a); then (b) on B.
+  void prove(double c, CertifyProof& proof, bool stop_at_first_failure) {
+    proof.level = c;
+    CriticalLevelOptions rays;
+    double lo[2] = {0, 0}, hi[2] = {0, 0};
+    for (int k = 0; k < kBoxRays; ++k) {
+      const double theta = 2.0 * kPi * k / kBoxRays;
+      const std::optional<double> r = level_crossing(V_.polynomial, c, theta, rays);
+      if (!r) {
+        // The ray's end, where V < c still: a failing "boundary" point.
+        const Cell end{
+            {rays.delta_max * std::cos(theta), rays.omega_max * std::sin(theta)}, {0.0, 0.0}, 0};
+        record(proof, end, Shifted(V_.balls, end).value(end), "boundary");
+        proof.message = fmt::format(
+            "V < {} up to the search box (|x1| <= {} rad, |x2| <= {} rad/s) at angle {:.4f} rad: "
+            "no bounded region",
+            c, rays.delta_max, rays.omega_max, theta);
+        return;
+      }
+      const double x[2] = {*r * rays.delta_max * std::cos(theta),
+                           *r * rays.omega_max * std::sin(theta)};
+      for (int d = 0; d < 2; ++d) {
+        lo[d] = std::min(lo[d], x[d]);
+        hi[d] = std::max(hi[d], x[d]);
+      }
+    }
+    for (double margin : kGridMargins) {
+      CellSet& g = proof.cells;
+      g.n1 = g.n2 = kGridCells;
+      g.h1 = (hi[0] - lo[0]) * (1 + 2 * margin) / kGridCells;
+      g.h2 = (hi[1] - lo[1]) * (1 + 2 * margin) / kGridCells;
+      g.x1_min = lo[0] - margin * (hi[0] - lo[0]);
+      g.x2_min = lo[1] - margin * (hi[1] - lo[1]);
+      proof.leaves.clear();
+      proof.failing.clear();
+      proof.failing_count = 0;
+      if (!flood(g, c, proof)) continue;
+      proof.box_found = true;
+      proof.box = g.bounding_box();
+      auto more = [&] {
+        return proof.message.empty() && !(stop_at_first_failure && proof.failing_count > 0);
+      };
+      // The cells of B, the one of the last failure first (a failing level fails fast).
+      std::vector<size_t> order;
+      for (size_t id = 0; id < g.in.size(); ++id)
+        if (g.in[id]) order.push_back(id);
+      if (last_failure_) {
+        const auto first = std::find_if(order.begin(), order.end(), [&](size_t id) {
+          const Cell x = cell(g, static_cast<int>(id) / g.n2, static_cast<int>(id) % g.n2);
+          return std::abs((*last_failure_)[0] - x.mid[0]) <= x.rad[0] &&
+                 std::abs((*last_failure_)[1] - x.mid[1]) <= x.rad[1];
+        });
+        if (first != order.end()) std::rotate(order.begin(), first, first + 1);
+      }
+      for (size_t k = 0; k < order.size() && more(); ++k)
+        branch_and_bound(
+            cell(g, static_cast<int>(order[k]) / g.n2, static_cast<int>(order[k]) % g.n2), c, proof,
+            stop_at_first_failure);
+      if (!proof.failing.empty())
+        last_failure_ = {proof.failing[0].centre[0], proof.failing[0].centre[1]};
+      proof.certified = proof.failing_count == 0 && proof.message.empty();
+      if (proof.certified)
+        proof.message = fmt::format(
+            "V > c next to B ({} cells); V' < 0 proved on {} boxes, {} discarded (V > c), {} "
+            "inside the local neighbourhood",
+            g.count(), proof.proved, proof.discarded, proof.local);
+      else if (proof.message.empty())
+        proof.message = fmt::format("V' < 0 not proved on {} box(es) of R", proof.failing_count);
+      return;
+    }
+    proof.message = fmt::format(
+        "no B: the cells with V <= c possible reach the border of the grid (margins up to {}x the "
+        "extent)",
+        kGridMargins.back());
+  }
+
+ private:
+  struct Poly {
+    const Polynomial2& polynomial;
+    BallPolynomial balls;
+  };
+
+  void record(CertifyProof& proof, const Cell& x, const Ball& enclosure, const char* kind) {
+    ++proof.failing_count;
+    if (static_cast<int>(proof.failing.size()) < o_.max_failing)
+      proof.failing.push_back({{x.mid[0], x.mid[1]},
+                               {2 * x.rad[0], 2 * x.rad[1]},
+                               enclosure.lower(),
+                               enclosure.upper(),
+                               kind});
+  }
+
+  void leaf(CertifyProof& proof, CertifyLeaf::Kind kind, const Cell& x) const {
+    if (o_.record_leaves)
+      proof.leaves.push_back({kind, {x.mid[0], x.mid[1]}, {x.rad[0], x.rad[1]}});
+  }
+
+  static Cell cell(const CellSet& g, int i, int j) {
+    Cell x;
+    x.rad[0] = 0.5 * g.h1;
+    x.rad[1] = 0.5 * g.h2;
+    x.mid[0] = g.x1_min + (i + 0.5) * g.h1;
+    x.mid[1] = g.x2_min + (j + 0.5) * g.h2;
+    x.depth = 0;
+    return x;
+  }
+
+  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth); its pieces become
+  // kBoundary leaves only when it is.
+  bool above(const Cell& x, double c, CertifyProof& proof) {
+    const Shifted v(V_.balls, x);
+    std::vector<Cell> stack = {x}, pieces;
+    while (!stack.empty()) {
+      const Cell y = stack.back();
+      stack.pop_back();
+      ++proof.boxes;
+      if (v.value(y).lower() > c) {
+        pieces.push_back(y);
+        continue;
+      }
+      if (y.depth >= kExcludeDepth || V_.polynomial.value(y.mid[0], y.mid[1]) <= c) return false;
+      const int d = y.rad[0] / x.rad[0] >= y.rad[1] / x.rad[1] ? 0 : 1;
+      Cell half = y;
+      half.rad[d] *= 0.5;
+      half.depth = y.depth + 1;
+      half.mid[d] = y.mid[d] - half.rad[d];
+      stack.push_back(half);
+      half.mid[d] = y.mid[d] + half.rad[d];
+      stack.push_back(half);
+    }
+    for (const Cell& y : pieces) leaf(proof, CertifyLeaf::kBoundary, y);
+    return true;
+  }
+
+  // (a): floods g.in from the SEP's cell through the cells not proved V > c. False when the
+  // flood reaches the grid's border (a failing "boundary" box is recorded).
+  bool flood(CellSet& g, double c, CertifyProof& proof) {
+    const int i0 = static_cast<int>(std::floor(-g.x1_min / g.h1));
+    const int j0 = static_cast<int>(std::floor(-g.x2_min / g.h2));
+    g.in.assign(static_cast<size_t>(g.n1 * g.n2), 0);
+    std::vector<char> seen(g.in.size(), 0);
+    std::vector<std::pair<int, int>> queue = {{i0, j0}};
+    seen[static_cast<size_t>(i0 * g.n2 + j0)] = 1;
+    g.in[static_cast<size_t>(i0 * g.n2 + j0)] = 1;
+    while (!queue.empty()) {
+      const auto [i, j] = queue.back();
+      queue.pop_back();
+      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+      for (int k = 0; k < 4; ++k) {
+        const int a = i + di[k], b = j + dj[k];
+        if (a < 0 || b < 0 || a >= g.n1 || b >= g.n2) {
+          const Cell x = cell(g, i, j);
+          record(proof, x, Shifted(V_.balls, x).value(x), "boundary");
+          return false;
+        }
+        const size_t id = static_cast<size_t>(a * g.n2 + b);
+        if (seen[id]) continue;
+        seen[id] = 1;
+        if (above(cell(g, a, b), c, proof)) continue;
+        g.in[id] = 1;
+        queue.push_back({a, b});
+      }
+    }
+    return true;
+  }
+
+  // V in h = x − (centre of a grid cell): boxes y of the cell are evaluated at h = y − centre.
+  struct Shifted {
+    BallPolynomial p;
+    Ball c1, c2;
+    Shifted(const BallPolynomial& V, const Cell& cell)
+        : p(V.shifted(cell.mid[0], cell.mid[1])), c1(cell.mid[0]), c2(cell.mid[1]) {}
+    // h at y's centre (a point up to rounding) and over y.
+    void offsets(const Cell& y, Ball& h1, Ball& h2, Ball& H1, Ball& H2) const {
+      h1 = Ball(y.mid[0]) - c1;
+      h2 = Ball(y.mid[1]) - c2;
+      H1 = h1 + Ball(0.0, y.rad[0]);
+      H2 = h2 + Ball(0.0, y.rad[1]);
+    }
+    Ball value(const Cell& y) const {
+      Ball h1, h2, H1, H2;
+      offsets(y, h1, h2, H1, H2);
+      const auto g = p.gradient(H1, H2);
+      return centred(p.value(h1, h2), g[0], g[1], y);
+    }
+  };
+
+  bool inside_local(const Cell& x) const {
+    return std::abs(x.mid[0]) + x.rad[0] <= local_.n1 && std::abs(x.mid[1]) + x.rad[1] <= local_.n2;
+  }
+
+  // (b): every box of B with V ≤ c somewhere is proved (V̇ < 0), inside N, or split.
+  void branch_and_bound(const Cell& b, double c, CertifyProof& proof, bool stop_at_first_failure) {
+    const Shifted v(V_.balls, b);
+    std::vector<Cell> stack = {b};
+    while (!stack.empty()) {
+      if (proof.boxes >= o_.max_boxes) {
+        proof.message = fmt::format("stopped after max_boxes = {} boxes", o_.max_boxes);
+        return;
+      }
+      const Cell x = stack.back();
+      stack.pop_back();
+      ++proof.boxes;
+      proof.depth = std::max(proof.depth, x.depth);
+      if (inside_local(x)) {
+        ++proof.local;
+        leaf(proof, CertifyLeaf::kLocal, x);
+        continue;
+      }
+      const Ball m1(x.mid[0]), m2(x.mid[1]), X1(x.mid[0], x.rad[0]), X2(x.mid[1], x.rad[1]);
+      Ball h1, h2, H1, H2;
+      v.offsets(x, h1, h2, H1, H2);
+      const auto g = v.p.gradient(H1, H2);
+      const Ball v_mid = v.p.value(h1, h2);
+      if (centred(v_mid, g[0], g[1], x).lower() > c) {
+        ++proof.discarded;
+        leaf(proof, CertifyLeaf::kDiscarded, x);
+        continue;
+      }
+      // V̇ = V1 f1 + V2 f2; ∂V̇/∂x1 = V11 f1 + V12 f2 + V2 ∂1f2, ∂V̇/∂x2 = V12 f1 + V1 + V22 f2 + V2
+      // ∂2f2.
+      const auto gm = v.p.gradient(h1, h2);
+      const BallField::Jet jm = field_.jet(m1, m2);
+      const Ball vdot_mid = gm[0] * jm.f[0] + gm[1] * jm.f[1];
+      const auto h = v.p.hessian(H1, H2);
+      const BallField::Jet jx = field_.jet(X1, X2);
+      const Ball d1 = h[0] * jx.f[0] + h[1] * jx.f[1] + g[1] * jx.df2[0];
+      const Ball d2 = h[1] * jx.f[0] + g[0] + h[2] * jx.f[1] + g[1] * jx.df2[1];
+      const Ball vdot = centred(vdot_mid, d1, d2, x);
+      if (vdot.upper() < 0) {
+        ++proof.proved;
+        leaf(proof, CertifyLeaf::kProved, x);
+        continue;
+      }
+      // The centre itself is in R with V̇ ≥ 0 (and outside N): a counterexample, no need to split.
+      const bool refuted = vdot_mid.lower() >= 0 && v_mid.upper() <= c;
+      if (refuted || x.depth >= o_.max_depth) {
+        record(proof, x, vdot, "vdot");
+        if (stop_at_first_failure || static_cast<int>(proof.failing.size()) >= o_.max_failing)
+          return;
+        continue;
+      }
+      // Split the side that is longer relative to B.
+      const int d = x.rad[0] / b.rad[0] >= x.rad[1] / b.rad[1] ? 0 : 1;
+      Cell half = x;
+      half.rad[d] *= 0.5;
+      half.depth = x.depth + 1;
+      half.mid[d] = x.mid[d] - half.rad[d];
+      stack.push_back(half);
+      half.mid[d] = x.mid[d] + half.rad[d];
+      stack.push_back(half);
+    }
+  }
+
+  Poly V_;
+  std::optional<std::array<double, 2>> last_failure_;  // centre of the last proof's first failure
+  const BallField& field_;
+  const LocalCertificate& local_;
+  const CertifyOptions& o_;
+};
+
+// Everything one certify() call shares across levels.
+struct Setup {
+  BallField field;
+  LocalCertificate local;
+  Setup(const GflModel& model) : field(model), local(local_certificate(field)) {}
+};
+
+void check_inputs(const Polynomial2& V, double level, const char* what) {
+  if (V.degree() < 2)
+    throw Error(fmt::format("certify: V must have degree >= 2, got {}", V.degree()));
+  if (!(std::isfinite(level) && level > 0))
+    throw Error(fmt::format("certify: {} must be a finite number > 0, got {}", what, level));
+}
+
+}  // namespace
+
+bool CellSet::contains(double x1, double x2) const {
+  const double i = std::floor((x1 - x1_min) / h1), j = std::floor((x2 - x2_min) / h2);
+  if (!(i >= 0 && j >= 0 && i < n1 && j < n2)) return false;
+  return in[static_cast<size_t>(i) * static_cast<size_t>(n2) + static_cast<size_t>(j)] != 0;
+}
+
+long CellSet::count() const { return static_cast<long>(std::count(in.begin(), in.end(), 1)); }
+
+std::array<double, 4> CellSet::bounding_box() const {
+  std::array<double, 4> b = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+  for (int i = 0; i < n1; ++i)
+    for (int j = 0; j < n2; ++j)
+      if (in[static_cast<size_t>(i * n2 + j)]) {
+        b[0] = std::min(b[0], x1_min + i * h1);
+        b[1] = std::max(b[1], x1_min + (i + 1) * h1);
+        b[2] = std::min(b[2], x2_min + j * h2);
+        b[3] = std::max(b[3], x2_min + (j + 1) * h2);
+      }
+  return b;
+}
+
+CertifyProof certify_level(const GflModel& model, const Polynomial2& V, double level,
+                           const CertifyOptions& options) {
+  options.validate();
+  check_inputs(V, level, "level");
+  const Setup setup(model);
+  Prover prover(V, setup.field, setup.local, options);
+  CertifyProof proof;
+  prover.prove(level, proof, false);
+  return proof;
+}
+
+CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_verified,
+                      const CertifyOptions& options) {
+  Stopwatch clock;
+  options.validate();
+  check_inputs(V, c_verified, "c_verified");
+  const Setup setup(model);
+  Prover prover(V, setup.field, setup.local, options);
+  CertifyResult r;
+  r.c_verified = c_verified;
+  r.level = options.level.value_or((1 - CertifyOptions::kDefaultBackoff) * c_verified);
+  r.local = setup.local;
+  r.pm_defect = setup.field.pm_defect();
+  prover.prove(r.level, r.proof, false);
+  r.proofs = 1;
+  r.certified = r.proof.certified;
+  if (r.certified) {
+    r.c_certified = r.level;
+    r.best = r.proof;
+  }
+  if (options.search) {
+    // Bracket [lo certified, hi not certified], then bisect to the tolerance.
+    auto attempt = [&](double c) {
+      CertifyProof p;
+      prover.prove(c, p, true);
+      ++r.proofs;
+      if (p.certified) {
+        r.c_certified = c;
+        r.best = p;
+      } else {
+        r.c_refuted = c;
+      }
+      return p.certified;
+    };
+    double lo = 0, hi = 0;
+    bool bracketed = true;
+    if (r.certified) {
+      lo = r.level;
+      hi = r.level * (1 + options.max_raise);
+      if (options.max_raise == 0 || attempt(hi)) bracketed = false;  // certified at the cap
+    } else {
+      r.c_refuted = hi = r.level;
+      lo = 0.5 * hi;
+      while (!attempt(lo)) {
+        hi = lo;
+        lo *= 0.5;
+        if (lo < r.level * 1e-3) {
+          bracketed = false;
+          break;
+        }
+      }
+    }
+    while (bracketed && hi - lo > options.tolerance * hi) {
+      const double mid = 0.5 * (lo + hi);
+      (attempt(mid) ? lo : hi) = mid;
+    }
+  }
+  if (r.c_certified) {
+    if (options.estimate_cct) r.ecct = ecct(model, V, *r.c_certified, options.ecct);
+    r.message = fmt::format("certified up to c = {:.6g}{}", *r.c_certified,
+                            r.c_refuted ? fmt::format(" (not at {:.6g})", *r.c_refuted) : "");
+  } else {
+    r.message = "no level certified: " + r.proof.message;
+  }
+  r.seconds = clock.seconds();
+  return r;
+}
+
+}  // namespace lyapkit

@@ -1,0 +1,126 @@
+// Certified regions (issue 11): a proof in outward-rounded ball arithmetic (Arb) that every
+// state of R = {x ∈ B : V(x) ≤ c} settles on the SEP, for a polynomial V in shifted
+// coordinates and the TRUE post-fault dynamics of SPEC §1 eq. (3) (rigorous sin/cos, not the
+// Taylor truncation):
+//  (a) V > c on the whole boundary of B, a union of grid cells (the cells next to B are proved
+//      V > c), so R is forward invariant while V decreases;
+//  (b) V̇ < 0 on R outside a small box N around the SEP, by branch-and-bound: a box is
+//      discarded when V > c on it, proved when V̇ < 0 on it, else split down to a minimum width;
+//  (c) N lies in E = {W ≤ w0}, W = xᵀPx with AᵀP + PA = −I from the linearisation, on which
+//      Ẇ ≤ −λmin|x|² + 2λmax(P) K |x|³ < 0 (K bounds the Taylor remainder): trajectories that
+//      reach N stay in E and converge.
+// Enclosures are centred forms (value at the box centre plus the derivative's enclosure times
+// the half-width). The dynamics are certified with P_m = P_e sin(δ_s − θ1) at the double δ_s
+// (so the SEP is exactly the origin); `pm_defect` bounds the change of P_m that this makes.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lib/model.h"
+#include "lib/polynomial.h"
+#include "solvers/ecct.h"
+
+namespace lyapkit {
+
+struct CertifyOptions {
+  // The level c to prove; empty: (1 − kDefaultBackoff)·c_verified. The verified level is where
+  // V̇ = 0 first touches {V ≤ c} (x_star): no strict proof holds at it.
+  std::optional<double> level;
+  static constexpr double kDefaultBackoff = 0.01;
+  bool search = true;          // also find the largest certified level (down and up)
+  double tolerance = 1e-4;     // relative width of the level bracket, (0, 0.1]
+  double max_raise = 0.05;     // upward search up to (1 + max_raise)·c, [0, 1]
+  int max_depth = 36;          // splits of a grid cell down to the smallest box, 8..60
+  long max_boxes = 4000000;    // boxes examined per proof, ≥ 1000
+  int max_failing = 20;        // failing boxes reported, 1..10000
+  bool estimate_cct = true;    // eCCT at c_certified
+  bool record_leaves = false;  // keep every leaf of the proofs (CertifyProof::leaves)
+  EcctOptions ecct;
+
+  // Throws Error("certify: FIELD ...") for a value out of range.
+  void validate() const;
+};
+
+// A box of the proof, shifted coordinates: x1 ∈ centre[0] ± width[0]/2 (rad), x2 likewise (rad/s).
+struct CertifyBox {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero(), width = Eigen::Vector2d::Zero();
+  double lo = 0, hi = 0;  // enclosure of V̇ (kind "vdot") or of V (kind "boundary")
+  std::string kind;       // "vdot": V̇ < 0 not proved; "boundary": B reaches its grid's border
+};
+
+// A leaf of a proof, for an independent replay: x_d ∈ mid[d] ± rad[d] (shifted coordinates).
+struct CertifyLeaf {
+  enum Kind { kProved, kDiscarded, kLocal, kBoundary } kind;  // V̇ < 0, V > c, ⊂ N, V > c on ∂B
+  double mid[2], rad[2];
+};
+
+// B: the cells of a uniform grid that belong to it; cell (i, j) is [x1_min + i h1, x1_min +
+// (i + 1) h1] × [x2_min + j h2, x2_min + (j + 1) h2] (shifted coordinates, rad and rad/s).
+struct CellSet {
+  double x1_min = 0, x2_min = 0, h1 = 0, h2 = 0;
+  int n1 = 0, n2 = 0;
+  std::vector<char> in;  // in[i * n2 + j] = 1: the cell belongs to B
+
+  bool contains(double x1, double x2) const;  // half-open cells
+  long count() const;
+  std::array<double, 4> bounding_box() const;  // of B's cells: x1_min, x1_max, x2_min, x2_max
+};
+
+// The outcome of one proof at one level.
+struct CertifyProof {
+  double level = 0;
+  bool certified = false;
+  CellSet cells;  // B
+  std::array<double, 4> box = {
+      0, 0, 0, 0};         // B's bounding box: x1_min, x1_max (rad), x2_min, x2_max (rad/s)
+  bool box_found = false;  // a B with V > c next to it was found
+  long boxes = 0;          // boxes examined (boundary segments included)
+  long proved = 0, discarded = 0, local = 0;  // leaves: V̇ < 0, V > c, inside N
+  int depth = 0;                              // deepest split
+  long failing_count = 0;
+  std::vector<CertifyBox> failing;  // the first max_failing failing boxes
+  std::vector<CertifyLeaf> leaves;  // with CertifyOptions::record_leaves
+  std::string message;
+};
+
+// The local certificate (c): W = xᵀPx, E = {W ≤ w0}, N = [−n1, n1] × [−n2, n2] ⊂ E.
+struct LocalCertificate {
+  Eigen::Matrix2d P = Eigen::Matrix2d::Zero();
+  double w0 = 0;
+  double n1 = 0, n2 = 0;  // rad, rad/s
+  double rho = 0;         // Ẇ < 0 for 0 < |x| < rho (Euclidean, shifted coordinates)
+};
+
+struct CertifyResult {
+  double level = 0;  // the level asked for (options.level or (1 − kDefaultBackoff)·c_verified)
+  double c_verified = 0;              // the sampled (ray) critical level
+  bool certified = false;             // the proof at `level` holds
+  std::optional<double> c_certified;  // the largest certified level found; empty: none
+  std::optional<double> c_refuted;    // the lowest level tried that failed (bracket top)
+  CertifyProof proof;                 // at `level`
+  CertifyProof best;                  // at c_certified (== proof when that is `level`)
+  LocalCertificate local;
+  double pm_defect = 0;            // rad/s², |P_m − P_e sin(δ_s − θ1)| bound
+  int proofs = 0;                  // levels tried
+  std::optional<EcctResult> ecct;  // at c_certified
+  double seconds = 0;
+  std::string message;
+};
+
+// Proves R for V (degree ≥ 2, shifted coordinates of model's post-fault SEP) at options.level
+// or c_verified, then (options.search) bisects to the largest certified level within
+// options.tolerance, downward if the level fails and upward if it holds. Throws Error for bad
+// options, a level or c_verified that is not a finite number > 0, a V without a positive
+// definite quadratic part, or a local certificate that cannot be built.
+CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_verified,
+                      const CertifyOptions& options = {});
+
+// The proof at one level (no search).
+CertifyProof certify_level(const GflModel& model, const Polynomial2& V, double level,
+                           const CertifyOptions& options = {});
+
+}  // namespace lyapkit

@@ -1,0 +1,30 @@
+// `certify --method zubov|atrm`: the method's Lyapunov candidate V and its verified level, as
+// `zubov` and `atrm` build them, handed to certify() (solvers/certify.h).
+#pragma once
+
+#include <string>
+
+#include "solvers/atrm.h"
+#include "solvers/certify.h"
+#include "solvers/zubov_lyapunov.h"
+
+namespace lyapkit {
+
+struct CertifiedCandidate {
+  Polynomial2 V;          // shifted coordinates
+  double c_verified = 0;  // Zubov: the critical level; ATRM: the reported expansion's k0
+  std::string method;     // "zubov" or "atrm"
+  std::string note;       // how V was built and whether its level check passed
+  CertifyResult result;
+};
+
+// Builds V^(M) (build_zubov_lyapunov) and certifies it. Throws Error("certify: ...") for bad
+// options and when V has no finite critical level.
+CertifiedCandidate certify_zubov(const GflModel& model, const ZubovLyapunovOptions& zubov,
+                                 const CertifyOptions& options);
+
+// Runs ATRM (its eCCT skipped) and certifies the reported expansion's V at its level k0.
+CertifiedCandidate certify_atrm(const GflModel& model, AtrmOptions atrm,
+                                const CertifyOptions& options);
+
+}  // namespace lyapkit

@@ -1,0 +1,243 @@
+// An independent replay of a certificate (issue 11, item 4): every leaf of the proof of the
+// Zubov M = 16 region is re-evaluated in MPFI interval arithmetic (not Arb), with this file's
+// own derivative tables and Horner loops: the boundary segments and discarded boxes have V > c,
+// the proved boxes V̇ < 0 (true dynamics, MPFI sin/cos), the local boxes lie in N, and the
+// leaves tile B.
+#include <gtest/gtest.h>
+#include <mpfi.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <vector>
+
+#include "lib/model.h"
+#include "solvers/certify.h"
+#include "solvers/certify_method.h"
+
+namespace lyapkit {
+namespace {
+
+constexpr mp_prec_t kPrecision = 80;  // bits; other than Arb's 64 on purpose
+
+class Interval {
+ public:
+  Interval() { mpfi_init2(v_, kPrecision); }
+  explicit Interval(double x) : Interval() { mpfi_set_d(v_, x); }
+  Interval(double lo, double hi) : Interval() { mpfi_interv_d(v_, lo, hi); }
+  Interval(const Interval& o) : Interval() { mpfi_set(v_, o.v_); }
+  Interval& operator=(const Interval& o) {
+    mpfi_set(v_, o.v_);
+    return *this;
+  }
+  ~Interval() { mpfi_clear(v_); }
+  mpfi_ptr get() { return v_; }
+  mpfi_srcptr get() const { return v_; }
+  double lower() const {
+    mpfr_t x;
+    mpfr_init2(x, kPrecision);
+    mpfi_get_left(x, v_);
+    const double d = mpfr_get_d(x, MPFR_RNDD);
+    mpfr_clear(x);
+    return d;
+  }
+  double upper() const {
+    mpfr_t x;
+    mpfr_init2(x, kPrecision);
+    mpfi_get_right(x, v_);
+    const double d = mpfr_get_d(x, MPFR_RNDU);
+    mpfr_clear(x);
+    return d;
+  }
+  friend Interval operator+(const Interval& a, const Interval& b) {
+    Interval r;
+    mpfi_add(r.v_, a.v_, b.v_);
+    return r;
+  }
+  friend Interval operator-(const Interval& a, const Interval& b) {
+    Interval r;
+    mpfi_sub(r.v_, a.v_, b.v_);
+    return r;
+  }
+  friend Interval operator*(const Interval& a, const Interval& b) {
+    Interval r;
+    mpfi_mul(r.v_, a.v_, b.v_);
+    return r;
+  }
+
+ private:
+  mpfi_t v_;
+};
+
+// The coefficients b_ij of V(m + h) = Σ b_ij h1^i h2^j, from the binomial expansion
+// b_ij = Σ_{k ≥ i, l ≥ j} C(k, i) C(l, j) c_kl m1^(k−i) m2^(l−j) (not the prover's synthetic
+// division).
+std::vector<Interval> shifted(const Polynomial2& V, const Interval& m1, const Interval& m2) {
+  const int M = V.degree(), n = M + 1;
+  std::vector<Interval> p1(static_cast<size_t>(n), Interval(1.0)), p2 = p1;
+  for (int k = 1; k <= M; ++k) {
+    p1[static_cast<size_t>(k)] = p1[static_cast<size_t>(k - 1)] * m1;
+    p2[static_cast<size_t>(k)] = p2[static_cast<size_t>(k - 1)] * m2;
+  }
+  auto binomial = [](int a, int b) {
+    long r = 1;
+    for (int t = 1; t <= b; ++t) r = r * (a - b + t) / t;
+    return r;
+  };
+  std::vector<Interval> b(static_cast<size_t>(n * n), Interval(0.0));
+  for (int k = 0; k <= M; ++k)
+    for (int l = 0; k + l <= M; ++l) {
+      if (V.at(k, l) == 0) continue;
+      const Interval ckl(V.at(k, l));
+      for (int i = 0; i <= k; ++i)
+        for (int j = 0; j <= l; ++j) {
+          Interval t = ckl * p1[static_cast<size_t>(k - i)] * p2[static_cast<size_t>(l - j)];
+          mpfi_mul_si(t.get(), t.get(), binomial(k, i) * binomial(l, j));
+          b[static_cast<size_t>(i * n + j)] = b[static_cast<size_t>(i * n + j)] + t;
+        }
+    }
+  return b;
+}
+
+// ∂^a1 ∂^a2 of the polynomial with coefficients b (degree M), as interval coefficients.
+struct Table {
+  int degree;
+  std::vector<Interval> c;  // c[i * (degree + 1) + j]
+  Table(const std::vector<Interval>& b, int M, int a1, int a2) : degree(M) {
+    const int n = degree + 1;
+    c.assign(static_cast<size_t>(n * n), Interval(0.0));
+    for (int i = a1; i <= degree; ++i)
+      for (int j = a2; i + j <= degree; ++j) {
+        long factor = 1;
+        for (int k = 0; k < a1; ++k) factor *= i - k;
+        for (int k = 0; k < a2; ++k) factor *= j - k;
+        Interval& t = c[static_cast<size_t>((i - a1) * n + (j - a2))];
+        mpfi_mul_si(t.get(), b[static_cast<size_t>(i * n + j)].get(), factor);
+      }
+  }
+  Interval operator()(const Interval& x1, const Interval& x2) const {
+    const int n = degree + 1;
+    Interval acc(0.0);
+    for (int i = degree; i >= 0; --i) {
+      Interval inner(0.0);
+      for (int j = degree - i; j >= 0; --j) inner = inner * x2 + c[static_cast<size_t>(i * n + j)];
+      acc = acc * x1 + inner;
+    }
+    return acc;
+  }
+};
+
+TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
+  const GflModel model{Params{}};
+  ZubovLyapunovOptions z;
+  CertifyOptions o;
+  o.search = false;
+  o.estimate_cct = false;
+  o.record_leaves = true;
+  const CertifiedCandidate cand = certify_zubov(model, z, o);
+  const CertifyResult& r = cand.result;
+  ASSERT_TRUE(r.certified) << r.proof.message;
+  const CertifyProof& p = r.proof;
+  ASSERT_FALSE(p.leaves.empty());
+  const double c = p.level;
+
+  // Each leaf lies in one cell of B's grid (or of a cell next to B); the prover expands V about
+  // that cell's centre, and so does the replay.
+  struct Tables {
+    std::vector<Table> t;  // V, V1, V2, V11, V12, V22 in h = x − centre
+    Interval c1, c2;
+  };
+  std::map<std::pair<int, int>, Tables> by_cell;
+  const CellSet& g = p.cells;
+  auto tables = [&](double x1, double x2) -> const Tables& {
+    const int i = static_cast<int>(std::floor((x1 - g.x1_min) / g.h1));
+    const int j = static_cast<int>(std::floor((x2 - g.x2_min) / g.h2));
+    auto it = by_cell.find({i, j});
+    if (it != by_cell.end()) return it->second;
+    const Interval c1(g.x1_min + (i + 0.5) * g.h1), c2(g.x2_min + (j + 0.5) * g.h2);
+    const std::vector<Interval> b = shifted(cand.V, c1, c2);
+    const int M = cand.V.degree();
+    Tables t{{Table(b, M, 0, 0), Table(b, M, 1, 0), Table(b, M, 0, 1), Table(b, M, 2, 0),
+              Table(b, M, 1, 1), Table(b, M, 0, 2)},
+             c1,
+             c2};
+    return by_cell.emplace(std::make_pair(i, j), std::move(t)).first->second;
+  };
+  // f2 = P_e (sin α − sin(x1 + α)) − D cos(x1 + α) x2, the dynamics the proof certifies.
+  const StageModel& post = model.stage(Stage::kPostFault);
+  const Interval Pe(post.Pe), D(post.D),
+      alpha = Interval(model.sep_delta()) - Interval(post.theta1);
+  Interval sin_alpha;
+  mpfi_sin(sin_alpha.get(), alpha.get());
+  auto trig = [&](const Interval& x1, Interval& s, Interval& co) {
+    const Interval a = x1 + alpha;
+    mpfi_sin(s.get(), a.get());
+    mpfi_cos(co.get(), a.get());
+  };
+
+  double area = 0;
+  long replayed = 0;
+  const std::array<double, 4> b = {g.x1_min, g.x1_min + g.n1 * g.h1, g.x2_min,
+                                   g.x2_min + g.n2 * g.h2};
+  for (const CertifyLeaf& leaf : p.leaves) {
+    const double m1 = leaf.mid[0], m2 = leaf.mid[1], r1 = leaf.rad[0], r2 = leaf.rad[1];
+    ASSERT_GE(m1 - r1, b[0]);
+    ASSERT_LE(m1 + r1, b[1]);
+    ASSERT_GE(m2 - r2, b[2]);
+    ASSERT_LE(m2 + r2, b[3]);
+    const Interval M1(m1), M2(m2), X1(m1 - r1, m1 + r1), X2(m2 - r2, m2 + r2);
+    const Interval H1(-r1, r1), H2(-r2, r2);
+    const Tables& T = tables(m1, m2);
+    const Table &V = T.t[0], &V1 = T.t[1], &V2 = T.t[2], &V11 = T.t[3], &V12 = T.t[4],
+                &V22 = T.t[5];
+    const Interval h1 = M1 - T.c1, h2 = M2 - T.c2, Y1 = X1 - T.c1, Y2 = X2 - T.c2;
+    switch (leaf.kind) {
+      case CertifyLeaf::kBoundary:
+      case CertifyLeaf::kDiscarded: {
+        const Interval v = V(h1, h2) + V1(Y1, Y2) * H1 + V2(Y1, Y2) * H2;
+        EXPECT_GT(v.lower(), c) << m1 << ", " << m2;
+        break;
+      }
+      case CertifyLeaf::kLocal:
+        EXPECT_LE(std::abs(m1) + r1, r.local.n1);
+        EXPECT_LE(std::abs(m2) + r2, r.local.n2);
+        break;
+      case CertifyLeaf::kProved: {
+        Interval sm, cm, sx, cx;
+        trig(M1, sm, cm);
+        trig(X1, sx, cx);
+        const Interval f2m = Pe * (sin_alpha - sm) - D * cm * M2;
+        const Interval f2x = Pe * (sin_alpha - sx) - D * cx * X2;
+        const Interval d1f2 = D * sx * X2 - Pe * cx, d2f2 = Interval(0.0) - D * cx;
+        const Interval g1 = V1(Y1, Y2), g2 = V2(Y1, Y2), h12 = V12(Y1, Y2);
+        const Interval vdot_mid = V1(h1, h2) * M2 + V2(h1, h2) * f2m;
+        const Interval d1 = V11(Y1, Y2) * X2 + h12 * f2x + g2 * d1f2;
+        const Interval d2 = h12 * X2 + g1 + V22(Y1, Y2) * f2x + g2 * d2f2;
+        const Interval vdot = vdot_mid + d1 * H1 + d2 * H2;
+        EXPECT_LT(vdot.upper(), 0) << m1 << ", " << m2;
+        break;
+      }
+    }
+    if (leaf.kind != CertifyLeaf::kBoundary) {
+      area += 4 * r1 * r2;
+      EXPECT_TRUE(g.contains(m1, m2));
+    } else {
+      EXPECT_FALSE(g.contains(m1, m2));
+    }
+    ++replayed;
+  }
+  // The 2-D leaves tile B: dyadic boxes of B's cells that do not overlap (a DFS of halvings),
+  // so their areas add up to B's.
+  const double b_area = static_cast<double>(g.count()) * g.h1 * g.h2;
+  EXPECT_NEAR(area, b_area, 1e-12 * b_area);
+  EXPECT_EQ(replayed, static_cast<long>(p.leaves.size()));
+  EXPECT_EQ(p.proved + p.discarded + p.local,
+            static_cast<long>(p.leaves.size()) -
+                std::count_if(p.leaves.begin(), p.leaves.end(), [](const CertifyLeaf& l) {
+                  return l.kind == CertifyLeaf::kBoundary;
+                }));
+}
+
+}  // namespace
+}  // namespace lyapkit

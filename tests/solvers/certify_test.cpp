@@ -1,0 +1,216 @@
+// Certified regions (solvers/certify.h, issue 11): the acceptance cases, the negative cases and
+// the local certificate, checked against independent computations (sampling of V̇ with the
+// model's own double dynamics, the linearisation's Lyapunov equation).
+#include "solvers/certify.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "lib/model.h"
+#include "solvers/certify_method.h"
+#include "solvers/critical_level.h"
+#include "tests/expect_error.h"
+#include "tests/table_vi.h"
+
+namespace lyapkit {
+namespace {
+
+// Issue 11 acceptance: the certified level is at least 98% of the sampled (ray) level.
+constexpr double kAcceptedShare = 0.98;
+
+// One proof at the default level (no level search, no eCCT).
+CertifyOptions fast() {
+  CertifyOptions o;
+  o.estimate_cct = false;
+  o.search = false;
+  return o;
+}
+
+ZubovLyapunovOptions zubov_options(int degree, std::array<double, 3> phi) {
+  ZubovLyapunovOptions z;
+  z.degree = degree;
+  z.phi = phi;
+  return z;
+}
+
+// Every sample of R = {x ∈ B : V ≤ c} on a fine grid has V̇ < 0 with the model's double
+// dynamics (an independent, sampled necessary condition of the proof), except at the SEP.
+void expect_sampled_decrease(const GflModel& model, const Polynomial2& V, double c,
+                             const CertifyProof& proof) {
+  const std::array<double, 4>& box = proof.box;
+  const VectorField f = post_fault_field(model);
+  int inside = 0;
+  for (int a = 0; a <= 400; ++a)
+    for (int b = 0; b <= 400; ++b) {
+      const Eigen::Vector2d x(box[0] + (box[1] - box[0]) * a / 400.0,
+                              box[2] + (box[3] - box[2]) * b / 400.0);
+      if (x.norm() < 1e-6 || !proof.cells.contains(x[0], x[1]) || V.value(x[0], x[1]) > c) continue;
+      ++inside;
+      EXPECT_LT(V.gradient(x[0], x[1]).dot(f(x)), 0) << x.transpose();
+    }
+  EXPECT_GT(inside, 1000);
+}
+
+TEST(Certify, ZubovDegree16IsCertifiedNearItsVerifiedLevel) {
+  const GflModel model{Params{}};
+  CertifyOptions o;
+  const CertifiedCandidate z = certify_zubov(model, zubov_options(16, {1, 0, 0.05}), o);
+  const CertifyResult& r = z.result;
+  EXPECT_TRUE(r.certified) << r.proof.message;
+  ASSERT_TRUE(r.c_certified);
+  EXPECT_GE(*r.c_certified, kAcceptedShare * r.c_verified);
+  EXPECT_GT(r.best.boxes, 0);
+  EXPECT_EQ(r.best.failing_count, 0);
+  // The upward search ends in a bracket of the requested tolerance (or at the cap).
+  if (r.c_refuted) {
+    EXPECT_GT(*r.c_refuted, *r.c_certified);
+    EXPECT_LE(*r.c_refuted - *r.c_certified, o.tolerance * *r.c_refuted);
+  }
+  expect_sampled_decrease(model, z.V, *r.c_certified, r.best);
+  // B holds the region: V > c on a sampling of every edge between a cell of B and one outside.
+  const CellSet& g = r.best.cells;
+  int edges = 0;
+  for (int i = 0; i < g.n1; ++i)
+    for (int j = 0; j < g.n2; ++j) {
+      if (!g.in[static_cast<size_t>(i * g.n2 + j)]) continue;
+      const double x1 = g.x1_min + i * g.h1, x2 = g.x2_min + j * g.h2;
+      const bool open[4] = {i == 0 || !g.in[static_cast<size_t>((i - 1) * g.n2 + j)],
+                            i == g.n1 - 1 || !g.in[static_cast<size_t>((i + 1) * g.n2 + j)],
+                            j == 0 || !g.in[static_cast<size_t>(i * g.n2 + j - 1)],
+                            j == g.n2 - 1 || !g.in[static_cast<size_t>(i * g.n2 + j + 1)]};
+      for (int k = 0; k <= 20; ++k) {
+        const double s = k / 20.0;
+        if (open[0]) EXPECT_GT(z.V.value(x1, x2 + s * g.h2), *r.c_certified);
+        if (open[1]) EXPECT_GT(z.V.value(x1 + g.h1, x2 + s * g.h2), *r.c_certified);
+        if (open[2]) EXPECT_GT(z.V.value(x1 + s * g.h1, x2), *r.c_certified);
+        if (open[3]) EXPECT_GT(z.V.value(x1 + s * g.h1, x2 + g.h2), *r.c_certified);
+      }
+      edges += open[0] + open[1] + open[2] + open[3];
+    }
+  EXPECT_GT(edges, 4);
+  // eCCT at the certified level: conservative against the real CCT (SPEC §4).
+  ASSERT_TRUE(r.ecct && r.ecct->ecct && r.ecct->cct);
+  EXPECT_LE(*r.ecct->ecct, *r.ecct->cct);
+}
+
+TEST(Certify, AtrmSoundDefaultStartIsCertified) {
+  const GflModel model{Params{}};
+  const CertifiedCandidate a = certify_atrm(model, AtrmOptions{}, fast());
+  EXPECT_TRUE(a.result.certified) << a.result.proof.message;
+  ASSERT_TRUE(a.result.c_certified);
+  EXPECT_GE(*a.result.c_certified, kAcceptedShare * a.result.c_verified);
+  expect_sampled_decrease(model, a.V, *a.result.c_certified, a.result.best);
+}
+
+class CertifyGridStrength : public ::testing::TestWithParam<double> {};
+
+TEST_P(CertifyGridStrength, ZubovDegree16IsCertified) {
+  const GflModel model = test::model_with_xc(GetParam());
+  const CertifiedCandidate z = certify_zubov(model, zubov_options(16, {1, 0, 0.05}), fast());
+  EXPECT_TRUE(z.result.certified) << z.result.proof.message;
+  ASSERT_TRUE(z.result.c_certified);
+  EXPECT_GE(*z.result.c_certified, kAcceptedShare * z.result.c_verified);
+  expect_sampled_decrease(model, z.V, *z.result.c_certified, z.result.best);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperGrids, CertifyGridStrength, ::testing::Values(0.24, 0.6));
+
+// A failing box must really matter: a "vdot" box has a V̇ enclosure reaching 0; a "boundary"
+// box (where B could not be closed) admits V ≤ c.
+void expect_named_failures(const CertifyResult& r) {
+  EXPECT_FALSE(r.certified);
+  EXPECT_GT(r.proof.failing_count, 0);
+  ASSERT_FALSE(r.proof.failing.empty());
+  for (const CertifyBox& b : r.proof.failing) {
+    if (b.kind == "vdot") {
+      EXPECT_GE(b.hi, 0);
+      EXPECT_GT(b.width[0] + b.width[1], 0);
+    } else {
+      EXPECT_EQ(b.kind, "boundary");
+      EXPECT_LE(b.lo, r.level);
+    }
+  }
+}
+
+TEST(Certify, TwiceTheCertifiedLevelFails) {
+  const GflModel model{Params{}};
+  const CertifiedCandidate z = certify_zubov(model, zubov_options(16, {1, 0, 0.05}), fast());
+  ASSERT_TRUE(z.result.c_certified);
+  CertifyOptions o = fast();
+  o.level = 2 * *z.result.c_certified;
+  const CertifyResult r = certify(model, z.V, z.result.c_verified, o);
+  expect_named_failures(r);
+  EXPECT_FALSE(r.c_certified);
+}
+
+// φ = (1, 0, 1) at M = 4 gives a poor region, but a Lyapunov function on it: the proof holds
+// 1% below its verified level. Above that level the sublevel set holds the level solver's
+// x_star, where V̇ = 0 (SPEC §4), so no proof can hold there.
+TEST(Certify, ZubovWithPhi101AtDegree4FailsAboveItsVerifiedLevel) {
+  const GflModel model{Params{}};
+  const CertifiedCandidate z = certify_zubov(model, zubov_options(4, {1, 0, 1}), fast());
+  EXPECT_TRUE(z.result.certified) << z.result.proof.message;
+  CertifyOptions o = fast();
+  o.level = 1.01 * z.result.c_verified;
+  expect_named_failures(certify(model, z.V, z.result.c_verified, o));
+}
+
+TEST(Certify, AtrmPaperStartFails) {
+  const GflModel model{Params{}};
+  AtrmOptions a;
+  a.v0 = std::array<double, 3>{1, 0, 0.01};
+  a.k0 = 0.8;
+  const CertifiedCandidate c = certify_atrm(model, a, fast());
+  expect_named_failures(c.result);
+}
+
+TEST(Certify, LocalCertificateSolvesTheLyapunovEquation) {
+  const GflModel model{Params{}};
+  const CertifiedCandidate z = certify_zubov(model, zubov_options(8, {1, 0, 0.05}), fast());
+  const LocalCertificate& l = z.result.local;
+  const Eigen::Matrix2d A =
+      model.stage(Stage::kPostFault).jacobian(Eigen::Vector2d(model.sep_delta(), 0));
+  const Eigen::Matrix2d residual = A.transpose() * l.P + l.P * A + Eigen::Matrix2d::Identity();
+  EXPECT_LT(residual.norm(), 1e-9);
+  // N lies in E = {xᵀPx ≤ w0}, and Ẇ < 0 on E \ {0} on a sampling of its boundary.
+  for (int sx = -1; sx <= 1; sx += 2)
+    for (int sy = -1; sy <= 1; sy += 2) {
+      const Eigen::Vector2d x(sx * l.n1, sy * l.n2);
+      EXPECT_LE(x.dot(l.P * x), l.w0);
+    }
+  const VectorField f = post_fault_field(model);
+  for (int k = 0; k < 360; ++k) {
+    const double t = 2 * kPi * k / 360;
+    Eigen::Vector2d x(std::cos(t), std::sin(t));
+    x *= std::sqrt(l.w0 / x.dot(l.P * x));
+    EXPECT_LT(2 * x.dot(l.P * f(x)), 0);
+  }
+  EXPECT_LT(z.result.pm_defect, 1e-10);
+}
+
+TEST(Certify, RejectsBadInput) {
+  const GflModel model{Params{}};
+  Polynomial2 V(2);
+  V.at(2, 0) = 1;
+  V.at(0, 2) = 0.01;
+  CertifyOptions o;
+  o.level = -1;
+  test::expect_error([&] { certify(model, V, 0.5, o); }, "certify: level must be");
+  o.level.reset();
+  test::expect_error([&] { certify(model, V, 0, o); }, "certify: c_verified must be");
+  o.tolerance = 0;
+  test::expect_error([&] { certify(model, V, 0.5, o); }, "certify: tolerance");
+  o = CertifyOptions{};
+  o.max_depth = 100;
+  test::expect_error([&] { certify(model, V, 0.5, o); }, "certify: max_depth");
+  test::expect_error(
+      [&] {
+        certify_zubov(model, zubov_options(50, {1, 0, 0.05}), CertifyOptions{});
+      },
+      "degree must be 2..40");
+}
+
+}  // namespace
+}  // namespace lyapkit
