@@ -102,61 +102,75 @@ class Prover {
   // proved V > c. The cells next to B are proved V > c, so V > c on ∂B (a); then (b) on B.
   void prove(double c, CertifyProof& proof, bool stop_at_first_failure) {
     proof.level = c;
-    CriticalLevelOptions rays;
-    double lo[2] = {0, 0}, hi[2] = {0, 0};
-    for (int k = 0; k < kBoxRays; ++k) {
-      const double theta = 2.0 * kPi * k / kBoxRays;
-      const std::optional<double> r = level_crossing(V_.polynomial, c, theta, rays);
-      if (!r) {
-        // The ray's end, where V < c still: a failing "boundary" point.
-        const Cell end{
-            {rays.delta_max * std::cos(theta), rays.omega_max * std::sin(theta)}, {0.0, 0.0}, 0};
-        record(proof, end, Shifted(V_.balls, end).value(end), "boundary");
-        proof.message = fmt::format(
-            "V < {} up to the search box (|x1| <= {} rad, |x2| <= {} rad/s) at angle {:.4f} rad: "
-            "no bounded region",
-            c, rays.delta_max, rays.omega_max, theta);
-        return;
+    std::vector<CellSet> grids;
+    if (grid_) {
+      grids.push_back(*grid_);
+    } else {
+      CriticalLevelOptions rays;
+      double lo[2] = {0, 0}, hi[2] = {0, 0};
+      for (int k = 0; k < kBoxRays; ++k) {
+        const double theta = 2.0 * kPi * k / kBoxRays;
+        const std::optional<double> r = level_crossing(V_.polynomial, c, theta, rays);
+        if (!r) {
+          // The ray's end, where V < c still: a failing "boundary" point.
+          const Cell end{
+              {rays.delta_max * std::cos(theta), rays.omega_max * std::sin(theta)}, {0.0, 0.0}, 0};
+          record(proof, end, Shifted(V_.balls, end).value(end), "boundary");
+          proof.message = fmt::format(
+              "V < {} up to the search box (|x1| <= {} rad, |x2| <= {} rad/s) at angle {:.4f} "
+              "rad: no bounded region",
+              c, rays.delta_max, rays.omega_max, theta);
+          return;
+        }
+        const double x[2] = {*r * rays.delta_max * std::cos(theta),
+                             *r * rays.omega_max * std::sin(theta)};
+        for (int d = 0; d < 2; ++d) {
+          lo[d] = std::min(lo[d], x[d]);
+          hi[d] = std::max(hi[d], x[d]);
+        }
       }
-      const double x[2] = {*r * rays.delta_max * std::cos(theta),
-                           *r * rays.omega_max * std::sin(theta)};
-      for (int d = 0; d < 2; ++d) {
-        lo[d] = std::min(lo[d], x[d]);
-        hi[d] = std::max(hi[d], x[d]);
+      for (double margin : kGridMargins) {
+        CellSet g;
+        g.n1 = g.n2 = kGridCells;
+        g.h1 = (hi[0] - lo[0]) * (1 + 2 * margin) / kGridCells;
+        g.h2 = (hi[1] - lo[1]) * (1 + 2 * margin) / kGridCells;
+        g.x1_min = lo[0] - margin * (hi[0] - lo[0]);
+        g.x2_min = lo[1] - margin * (hi[1] - lo[1]);
+        grids.push_back(g);
       }
     }
-    for (double margin : kGridMargins) {
-      CellSet& g = proof.cells;
-      g.n1 = g.n2 = kGridCells;
-      g.h1 = (hi[0] - lo[0]) * (1 + 2 * margin) / kGridCells;
-      g.h2 = (hi[1] - lo[1]) * (1 + 2 * margin) / kGridCells;
-      g.x1_min = lo[0] - margin * (hi[0] - lo[0]);
-      g.x2_min = lo[1] - margin * (hi[1] - lo[1]);
+    for (CellSet& g : grids) {
+      proof.cells = g;
       proof.leaves.clear();
       proof.failing.clear();
       proof.failing_count = 0;
-      if (!flood(g, c, proof)) continue;
+      if (!flood(proof.cells, c, proof)) continue;
+      if (!grid_) {  // later levels of this search reuse the grid and what is known per cell
+        grid_ = g;
+        memo_.assign(static_cast<size_t>(g.n1 * g.n2), CellMemo{});
+      }
+      const CellSet& b = proof.cells;
       proof.box_found = true;
-      proof.box = g.bounding_box();
+      proof.box = b.bounding_box();
       auto more = [&] {
         return proof.message.empty() && !(stop_at_first_failure && proof.failing_count > 0);
       };
       // The cells of B, the one of the last failure first (a failing level fails fast).
       std::vector<size_t> order;
-      for (size_t id = 0; id < g.in.size(); ++id)
-        if (g.in[id]) order.push_back(id);
+      for (size_t id = 0; id < b.in.size(); ++id)
+        if (b.in[id]) order.push_back(id);
       if (last_failure_) {
         const auto first = std::find_if(order.begin(), order.end(), [&](size_t id) {
-          const Cell x = cell(g, static_cast<int>(id) / g.n2, static_cast<int>(id) % g.n2);
+          const Cell x = cell(b, static_cast<int>(id) / b.n2, static_cast<int>(id) % b.n2);
           return std::abs((*last_failure_)[0] - x.mid[0]) <= x.rad[0] &&
                  std::abs((*last_failure_)[1] - x.mid[1]) <= x.rad[1];
         });
         if (first != order.end()) std::rotate(order.begin(), first, first + 1);
       }
       for (size_t k = 0; k < order.size() && more(); ++k)
-        branch_and_bound(
-            cell(g, static_cast<int>(order[k]) / g.n2, static_cast<int>(order[k]) % g.n2), c, proof,
-            stop_at_first_failure);
+        prove_cell(order[k],
+                   cell(b, static_cast<int>(order[k]) / b.n2, static_cast<int>(order[k]) % b.n2), c,
+                   proof, stop_at_first_failure);
       if (!proof.failing.empty())
         last_failure_ = {proof.failing[0].centre[0], proof.failing[0].centre[1]};
       proof.certified = proof.failing_count == 0 && proof.message.empty();
@@ -164,14 +178,14 @@ class Prover {
         proof.message = fmt::format(
             "V > c next to B ({} cells); V' < 0 proved on {} boxes, {} discarded (V > c), {} "
             "inside the local neighbourhood",
-            g.count(), proof.proved, proof.discarded, proof.local);
+            b.count(), proof.proved, proof.discarded, proof.local);
       else if (proof.message.empty())
         proof.message = fmt::format("V' < 0 not proved on {} box(es) of R", proof.failing_count);
       return;
     }
     proof.message = fmt::format(
         "no B: the cells with V <= c possible reach the border of the grid (margins up to {}x the "
-        "extent)",
+        "extent of the first level)",
         kGridMargins.back());
   }
 
@@ -180,6 +194,100 @@ class Prover {
     const Polynomial2& polynomial;
     BallPolynomial balls;
   };
+
+  // What is known of one cell of the fixed grid, from earlier levels. Each fact is monotone in
+  // c: V > c proved on the cell's pieces holds below their least lower bound; a cell's
+  // branch-and-bound tree that resolved every box holds below its discarded boxes' least V
+  // bound; a failure (a box never discarded nor proved) repeats at every higher level.
+  struct CellMemo {
+    double excluded_below = -HUGE_VAL, included_from = HUGE_VAL;
+    double resolved_below = -HUGE_VAL, failed_from = HUGE_VAL;
+    long boxes = 0, proved = 0, discarded = 0, local = 0, exclude_boxes = 0;
+    int depth = 0;
+    CertifyBox failure;
+  };
+  bool memo_on() const { return !memo_.empty() && !o_.record_leaves; }
+
+ public:
+  // After a certified proof: the level below which the same cells and trees prove R too (the
+  // least of the cells' resolved_below and the excluded neighbours' excluded_below); the
+  // proof's own level when nothing is memoised.
+  double valid_below(const CertifyProof& proof) const {
+    if (!memo_on() || !proof.certified) return proof.level;
+    double up = HUGE_VAL;
+    for (size_t id = 0; id < proof.cells.in.size(); ++id)
+      if (proof.cells.in[id]) up = std::min(up, memo_[id].resolved_below);
+    for (size_t id : excluded_) up = std::min(up, memo_[id].excluded_below);
+    return std::max(up, proof.level);
+  }
+
+ private:
+  // (b) on one cell of B, from the memo when it decides.
+  void prove_cell(size_t id, const Cell& x, double c, CertifyProof& proof, bool stop) {
+    if (memo_on()) {
+      const CellMemo& m = memo_[id];
+      if (c < m.resolved_below) {
+        proof.boxes += m.boxes;
+        proof.proved += m.proved;
+        proof.discarded += m.discarded;
+        proof.local += m.local;
+        proof.depth = std::max(proof.depth, m.depth);
+        return;
+      }
+      if (c >= m.failed_from) {
+        ++proof.failing_count;
+        if (static_cast<int>(proof.failing.size()) < o_.max_failing)
+          proof.failing.push_back(m.failure);
+        return;
+      }
+    }
+    const long boxes = proof.boxes, proved = proof.proved, discarded = proof.discarded,
+               local = proof.local, failing = proof.failing_count;
+    const int depth = proof.depth;
+    proof.depth = 0;
+    min_discard_ = HUGE_VAL;
+    branch_and_bound(x, c, proof, stop);
+    if (memo_on()) {
+      CellMemo& m = memo_[id];
+      if (proof.failing_count > failing) {
+        m.failed_from = std::min(m.failed_from, c);
+        m.failure = proof.failing.empty() ? CertifyBox{} : proof.failing.back();
+      } else if (proof.message.empty()) {
+        m.resolved_below = min_discard_;
+        m.boxes = proof.boxes - boxes;
+        m.proved = proof.proved - proved;
+        m.discarded = proof.discarded - discarded;
+        m.local = proof.local - local;
+        m.depth = proof.depth;
+      }
+    }
+    proof.depth = std::max(proof.depth, depth);
+  }
+
+  // (a) on one cell next to the flood: V > c on it, from the memo when it decides.
+  bool excluded(size_t id, const Cell& x, double c, CertifyProof& proof) {
+    if (memo_on()) {
+      const CellMemo& m = memo_[id];
+      if (c < m.excluded_below) {
+        proof.boxes += m.exclude_boxes;
+        return true;
+      }
+      if (c >= m.included_from) return false;
+    }
+    const long boxes = proof.boxes;
+    double least = HUGE_VAL;
+    const bool above_c = above(x, c, proof, least);
+    if (memo_on()) {
+      CellMemo& m = memo_[id];
+      if (above_c) {
+        m.excluded_below = least;
+        m.exclude_boxes = proof.boxes - boxes;
+      } else {
+        m.included_from = std::min(m.included_from, c);
+      }
+    }
+    return above_c;
+  }
 
   void record(CertifyProof& proof, const Cell& x, const Ball& enclosure, const char* kind) {
     ++proof.failing_count;
@@ -208,14 +316,16 @@ class Prover {
 
   // Whether V > c on the whole closed cell x (halved down to kExcludeDepth); its pieces become
   // kBoundary leaves only when it is.
-  bool above(const Cell& x, double c, CertifyProof& proof) {
+  bool above(const Cell& x, double c, CertifyProof& proof, double& least) {
     const Shifted v(V_.balls, x);
     std::vector<Cell> stack = {x}, pieces;
     while (!stack.empty()) {
       const Cell y = stack.back();
       stack.pop_back();
       ++proof.boxes;
-      if (v.value(y).lower() > c) {
+      const double v_lo = v.value(y).lower();
+      if (v_lo > c) {
+        least = std::min(least, v_lo);
         pieces.push_back(y);
         continue;
       }
@@ -239,6 +349,7 @@ class Prover {
     const int i0 = static_cast<int>(std::floor(-g.x1_min / g.h1));
     const int j0 = static_cast<int>(std::floor(-g.x2_min / g.h2));
     g.in.assign(static_cast<size_t>(g.n1 * g.n2), 0);
+    excluded_.clear();
     std::vector<char> seen(g.in.size(), 0);
     std::vector<std::pair<int, int>> queue = {{i0, j0}};
     seen[static_cast<size_t>(i0 * g.n2 + j0)] = 1;
@@ -257,7 +368,10 @@ class Prover {
         const size_t id = static_cast<size_t>(a * g.n2 + b);
         if (seen[id]) continue;
         seen[id] = 1;
-        if (above(cell(g, a, b), c, proof)) continue;
+        if (excluded(id, cell(g, a, b), c, proof)) {
+          excluded_.push_back(id);
+          continue;
+        }
         g.in[id] = 1;
         queue.push_back({a, b});
       }
@@ -313,7 +427,9 @@ class Prover {
       v.offsets(x, h1, h2, H1, H2);
       const auto g = v.p.gradient(H1, H2);
       const Ball v_mid = v.p.value(h1, h2);
-      if (centred(v_mid, g[0], g[1], x).lower() > c) {
+      const double v_lo = centred(v_mid, g[0], g[1], x).lower();
+      if (v_lo > c) {
+        min_discard_ = std::min(min_discard_, v_lo);
         ++proof.discarded;
         leaf(proof, CertifyLeaf::kDiscarded, x);
         continue;
@@ -355,6 +471,10 @@ class Prover {
 
   Poly V_;
   std::optional<std::array<double, 2>> last_failure_;  // centre of the last proof's first failure
+  std::optional<CellSet> grid_;    // fixed by the first level whose flood closed
+  std::vector<CellMemo> memo_;     // per cell of grid_
+  std::vector<size_t> excluded_;   // the cells next to the last flood, proved V > c
+  double min_discard_ = HUGE_VAL;  // least V bound of the boxes discarded by one branch_and_bound
   const BallField& field_;
   const LocalCertificate& local_;
   const CertifyOptions& o_;
@@ -429,6 +549,9 @@ CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_veri
   }
   if (options.search) {
     // Bracket [lo certified, hi not certified], then bisect to the tolerance.
+    // A certified proof also holds up to prover.valid_below(): `reach` is that level (below
+    // the cap), proved again from the memo at once.
+    double reach = 0;
     auto attempt = [&](double c) {
       CertifyProof p;
       prover.prove(c, p, true);
@@ -436,16 +559,22 @@ CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_veri
       if (p.certified) {
         r.c_certified = c;
         r.best = p;
+        reach = prover.valid_below(p);
       } else {
         r.c_refuted = c;
       }
       return p.certified;
+    };
+    auto jump = [&](double& lo, double hi) {
+      const double up = std::min(reach, hi) * (1 - 1e-9);
+      if (up > lo && attempt(up)) lo = up;
     };
     double lo = 0, hi = 0;
     bool bracketed = true;
     if (r.certified) {
       lo = r.level;
       hi = r.level * (1 + options.max_raise);
+      reach = prover.valid_below(r.proof);
       if (options.max_raise == 0 || attempt(hi)) bracketed = false;  // certified at the cap
     } else {
       r.c_refuted = hi = r.level;
@@ -460,6 +589,8 @@ CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_veri
       }
     }
     while (bracketed && hi - lo > options.tolerance * hi) {
+      jump(lo, hi);
+      if (hi - lo <= options.tolerance * hi) break;
       const double mid = 0.5 * (lo + hi);
       (attempt(mid) ? lo : hi) = mid;
     }
