@@ -7,9 +7,11 @@
 #include <cmath>
 #include <iostream>
 
+#include "apps/cli/certify_output.h"
 #include "apps/cli/common.h"
 #include "lib/error.h"
 #include "solvers/atrm.h"
+#include "solvers/certify.h"
 
 namespace lyapkit::cli {
 
@@ -22,6 +24,7 @@ struct AtrmCommand {
   std::vector<int> degrees;
   std::optional<double> rf_ohm;
   std::optional<double> margin;
+  bool certify = false;
 };
 
 // "certified", "certified, no growth" (t_used = 0: V is the previous expansion's) or
@@ -43,8 +46,10 @@ void run(const AtrmCommand& cmd) {
   o.validate();
   const GflModel model(params);
   const AtrmResult r = atrm(model, o);
-  const double seconds = clock.seconds();
   const AtrmExpansion& shown = r.reported();
+  std::optional<CertifyResult> certified;
+  if (cmd.certify) certified = certify(model, shown.V, shown.level);
+  const double seconds = clock.seconds();
   // Where the start is not a Lyapunov function: V̇0 ≥ 0 arcs of {V0 = k0}.
   const auto arcs = positive_vdot_arcs(r.V0, r.k0, post_fault_field(model));
   nlohmann::json arcs_json = nlohmann::json::array();
@@ -108,6 +113,7 @@ void run(const AtrmCommand& cmd) {
          {"message", r.message},
          {"start_vdot_positive_arcs", arcs_json},
          {"coefficients", coefficients},
+         {"certify", certified ? certify_json(*certified) : nlohmann::json()},
          {"seconds", seconds}});
     return;
   }
@@ -146,6 +152,10 @@ void run(const AtrmCommand& cmd) {
   fmt::print("certified     {}\n", r.certified ? "yes" : "no");
   fmt::print("conservative  {}\n", r.conservative ? "yes" : "no");
   fmt::print("              {}\n", r.message);
+  if (certified) {
+    fmt::print("certificate (Arb interval proof of the result at k0, lyapkit certify):\n");
+    print_certify(*certified);
+  }
   fmt::print("seconds       {:.2f}\n", seconds);
 }
 
@@ -164,6 +174,8 @@ void register_atrm(CLI::App& app) {
   add_number_option(*command, "--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
   add_number_option(*command, "--margin", cmd->margin,
                     "Sound start: k0 = margin x critical level of V0 (default 0.9)");
+  command->add_flag("--certify", cmd->certify,
+                    "Also prove the result's region with interval arithmetic (lyapkit certify)");
   command->callback([cmd] { run(*cmd); });
 }
 

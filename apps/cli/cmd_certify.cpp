@@ -5,6 +5,7 @@
 
 #include <iostream>
 
+#include "apps/cli/certify_output.h"
 #include "apps/cli/common.h"
 #include "lib/error.h"
 #include "solvers/certify_method.h"
@@ -26,20 +27,6 @@ struct CertifyCommand {
   bool no_search = false;
   bool require_certified = false;
 };
-
-nlohmann::json box_json(const std::array<double, 4>& b) {
-  return {{"x1", {b[0], b[1]}}, {"x2", {b[2], b[3]}}};
-}
-
-nlohmann::json failing_json(const CertifyProof& p) {
-  nlohmann::json list = nlohmann::json::array();
-  for (const CertifyBox& b : p.failing)
-    list.push_back({{"centre", {b.centre[0], b.centre[1]}},
-                    {"width", {b.width[0], b.width[1]}},
-                    {b.kind == "vdot" ? "vdot" : "v", {b.lo, b.hi}},
-                    {"kind", b.kind}});
-  return list;
-}
 
 void run(const CertifyCommand& cmd) {
   Params params = load_params(cmd.common, cmd.rf_ohm, "certify");
@@ -68,69 +55,13 @@ void run(const CertifyCommand& cmd) {
     c = certify_atrm(model, ao, o);
   }
   const CertifyResult& r = c.result;
-  const CertifyProof& shown = r.c_certified ? r.best : r.proof;
-  const std::optional<double> ecct = r.ecct ? r.ecct->ecct : std::nullopt;
-  const std::optional<double> cct = r.ecct ? r.ecct->cct : std::nullopt;
-  const std::optional<double> error = r.ecct ? r.ecct->error : std::nullopt;
   if (cmd.common.json) {
-    print_json({{"method", c.method},
-                {"candidate", c.note},
-                {"rf_ohm", params.Rf_ohm},
-                {"level", r.level},
-                {"c_verified", r.c_verified},
-                {"certified", r.certified},
-                {"c_certified", optional_json(r.c_certified)},
-                {"c_refuted", optional_json(r.c_refuted)},
-                {"box", box_json(shown.box)},
-                {"boxes", shown.boxes},
-                {"depth", shown.depth},
-                {"proved", shown.proved},
-                {"discarded", shown.discarded},
-                {"local", shown.local},
-                {"failing_count", r.proof.failing_count},
-                {"failing", failing_json(r.proof)},
-                {"proof_message", r.proof.message},
-                {"local_certificate",
-                 {{"P", {r.local.P(0, 0), r.local.P(0, 1), r.local.P(1, 1)}},
-                  {"w0", r.local.w0},
-                  {"n", {r.local.n1, r.local.n2}},
-                  {"rho", r.local.rho}}},
-                {"pm_defect", r.pm_defect},
-                {"arithmetic", "Arb balls, 64-bit midpoints"},
-                {"proofs", r.proofs},
-                {"ecct", optional_json(ecct)},
-                {"cct", optional_json(cct)},
-                {"error", optional_json(error)},
-                {"conservative", r.ecct && r.ecct->conservative},
-                {"message", r.message},
-                {"seconds", r.seconds}});
+    nlohmann::json j = {{"method", c.method}, {"candidate", c.note}, {"rf_ohm", params.Rf_ohm}};
+    j.update(certify_json(r));
+    print_json(j);
   } else {
     fmt::print("certify {}: {}, R_f = {:g} ohm\n", c.method, c.note, params.Rf_ohm);
-    fmt::print("level         {:.6f} ({})\n", r.level, cmd.level ? "--level" : "c_verified");
-    fmt::print("certified     {}  ({})\n", r.certified ? "yes" : "no", r.proof.message);
-    for (const CertifyBox& b : r.proof.failing)
-      fmt::print(
-          "  failing {:>8}: centre ({:.6f} rad, {:.6f} rad/s), width ({:.3g} rad, {:.3g} "
-          "rad/s), {} in [{:.4g}, {:.4g}]\n",
-          b.kind, b.centre[0], b.centre[1], b.width[0], b.width[1], b.kind == "vdot" ? "V'" : "V",
-          b.lo, b.hi);
-    if (r.proof.failing_count > static_cast<long>(r.proof.failing.size()))
-      fmt::print("  ... {} failing boxes in all\n", r.proof.failing_count);
-    fmt::print("c_verified    {:.6f}\n", r.c_verified);
-    fmt::print("c_certified   {}  ({} proofs; {})\n", optional_text(r.c_certified, "{:.6f}"),
-               r.proofs, r.message);
-    fmt::print("box B         x1 in [{:.5f}, {:.5f}] rad, x2 in [{:.5f}, {:.5f}] rad/s\n",
-               shown.box[0], shown.box[1], shown.box[2], shown.box[3]);
-    fmt::print("boxes         {} (depth {}; {} proved V' < 0, {} V > c, {} in N)\n", shown.boxes,
-               shown.depth, shown.proved, shown.discarded, shown.local);
-    fmt::print(
-        "local         N = |x1| <= {:.3g} rad, |x2| <= {:.3g} rad/s inside {{x'Px <= {:.3g}}}\n",
-        r.local.n1, r.local.n2, r.local.w0);
-    fmt::print("P_m defect    {:.3g} rad/s^2\n", r.pm_defect);
-    fmt::print("eCCT          {} at c_certified\n", optional_text(ecct, "{:.5f} s"));
-    fmt::print("real CCT      {}\n", optional_text(cct, "{:.5f} s"));
-    fmt::print("error         {} %\n", error ? fmt::format("{:+.3f}", 100 * *error) : "-");
-    fmt::print("seconds       {:.2f}\n", r.seconds);
+    print_certify(r);
   }
   if (cmd.require_certified && !r.certified) {
     std::cerr << fmt::format(

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <iostream>
 
+#include "apps/cli/certify_output.h"
 #include "apps/cli/common.h"
 #include "lib/error.h"
 #include "lib/number_text.h"
 #include "lib/paper_reference.h"
+#include "solvers/certify.h"
 #include "solvers/coverage.h"
 #include "solvers/critical_level.h"
 #include "solvers/ecct.h"
@@ -33,6 +35,7 @@ struct ZubovCommand {
   bool progress = false;
   bool tune_phi = false;
   std::string phi_terms;
+  bool certify = false;
 };
 
 struct Row {
@@ -153,10 +156,13 @@ void run(const ZubovCommand& cmd) {
     if (tuned->area <= 0) throw Error("zubov: --tune-phi: " + tuned->message);
     phi = tuned->q;
   }
+  if (cmd.certify && degrees.size() != 1) throw Error("zubov: --certify takes one --degree");
   const ExactArea exact = exact_domain_area(model);  // the exact domain, for coverage figures
 
   std::vector<Row> rows;
   for (int m : degrees) rows.push_back(run_one(model, cmd, phi, m, exact, total));
+  std::optional<CertifyResult> certified;
+  if (cmd.certify && rows[0].level.c) certified = certify(model, rows[0].zu.V, *rows[0].level.c);
   const double seconds = total.seconds();
   const nlohmann::json tuning = tuned ? nlohmann::json{{"phi", tuned->q},
                                                        {"trials", tuned->evaluations},
@@ -169,6 +175,7 @@ void run(const ZubovCommand& cmd) {
       j["rf_ohm"] = params.Rf_ohm;
       j["trm_area"] = optional_json(exact.area);
       j["tuned_phi"] = tuning;
+      if (cmd.certify) j["certify"] = certified ? certify_json(*certified) : nlohmann::json();
       j["seconds"] = seconds;
       print_json(j);
     } else {
@@ -207,6 +214,10 @@ void run(const ZubovCommand& cmd) {
       fmt::print("paper eCCT    {:.4f} s (Table III)\n", paper::kZubovCct[static_cast<size_t>(k)]);
     fmt::print("seconds       {:.2f}\n", seconds);
     if (r.zu.status != ZubovStatus::kOk) fmt::print("warning: {}\n", r.zu.message);
+    if (certified) {
+      fmt::print("certificate (Arb interval proof, lyapkit certify):\n");
+      print_certify(*certified);
+    }
     return;
   }
   fmt::print("{:>6} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8}\n", "M", "c", "area",
@@ -247,6 +258,8 @@ void register_zubov(CLI::App& app) {
                       "Further phi terms c x1^i x2^j (i + j >= 3), as i,j,c;i,j,c;...");
   command->add_flag("--tune-phi", cmd->tune_phi,
                     "Search q1, q2 (q0 = 1, from --phi) for the largest verified region; print it");
+  command->add_flag("--certify", cmd->certify,
+                    "Also prove the region with interval arithmetic (as `lyapkit certify`)");
   command->callback([cmd] { run(*cmd); });
 }
 
