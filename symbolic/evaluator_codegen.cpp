@@ -300,6 +300,58 @@ EvaluatorRange evaluator_range(const EvaluatorSpec& spec, CodegenPrecision preci
   return r;
 }
 
+namespace {
+
+// NAME_is_inside_certified: the cell of B (a bit of NAME_certified_cells), then V ≤ c.
+std::string certified_region(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+  const CertifiedRegionSpec& r = *spec.certified;
+  const std::string& n = spec.name;
+  const std::string real = pr.real();
+  for (double v : {r.level, r.x1_min, r.x2_min, r.h1, r.h2})
+    require_finite(v, "the certified region");
+  if (r.n1 <= 0 || r.n2 <= 0 ||
+      r.cells.size() != static_cast<size_t>(r.n1) * static_cast<size_t>(r.n2))
+    throw Error("codegen: the certified region's grid is inconsistent (a bug)");
+  std::string out = "\n/* The certified region (lyapkit certify; see the banner): V <= ";
+  out += n + "_certified_level inside B, a union of grid cells\n * in (x1, omega). */\n";
+  out += pr.real_constant(n + "_certified_level", r.level);
+  out += pr.real_constant(n + "_certified_x1_min", r.x1_min);
+  out += pr.real_constant(n + "_certified_omega_min", r.x2_min);
+  out += pr.real_constant(n + "_certified_h1", r.h1);
+  out += pr.real_constant(n + "_certified_h2", r.h2);
+  out += pr.int_constant(n + "_certified_n1", r.n1);
+  out += pr.int_constant(n + "_certified_n2", r.n2);
+  const size_t bytes = (r.cells.size() + 7) / 8;
+  out += fmt::format(
+      "/* Bit k = i*{}_certified_n2 + j (byte k/8, bit k%8): cell (i, j) is in B. */\n", n);
+  out += fmt::format("static const unsigned char {}_certified_cells[{}] = {{", n, bytes);
+  for (size_t b = 0; b < bytes; ++b) {
+    unsigned v = 0;
+    for (size_t k = 0; k < 8 && 8 * b + k < r.cells.size(); ++k)
+      if (r.cells[8 * b + k]) v |= 1u << k;
+    out += fmt::format("{}{}{}", b % 16 == 0 ? "\n  " : " ", v, b + 1 < bytes ? "," : "");
+  }
+  out += "\n};\n";
+  out += "\n/* Inside the certified region: every state here settles on the SEP (a proof). */\n";
+  out += pr.function_head(pr.bool_type(), n + "_is_inside_certified",
+                          fmt::format("{0} delta, {0} omega", real)) +
+         " {\n";
+  out += fmt::format(
+      "  {0} u, w;\n"
+      "  int k;\n"
+      "  if (!{1}_in_range(delta, omega)) return 0;\n"
+      "  u = ({1}_x1(delta) - {1}_certified_x1_min) / {1}_certified_h1;\n"
+      "  w = (omega - {1}_certified_omega_min) / {1}_certified_h2;\n"
+      "  if (!(u >= 0 && u < {1}_certified_n1 && w >= 0 && w < {1}_certified_n2)) return 0;\n"
+      "  k = (int)u * {1}_certified_n2 + (int)w;\n"
+      "  if (!(({1}_certified_cells[k / 8] >> (k % 8)) & 1)) return 0;\n"
+      "  return {1}_value(delta, omega) <= {1}_certified_level;\n}}\n",
+      real, n);
+  return out;
+}
+
+}  // namespace
+
 std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& options) {
   validate_evaluator_name(spec.name);
   if (spec.V.degree() < 1) throw Error("codegen: the polynomial V has degree 0");
@@ -410,6 +462,8 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
       "  return 1;\n}}\n",
       real, n, LyapunovRegion::kRaySamples);
 
+  if (spec.certified) out += certified_region(spec, pr);
+
   out += pr.close_scope();
   out += fmt::format("\n#endif /* {} */\n", guard);
   return out;
@@ -427,6 +481,16 @@ bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision, 
         std::abs(omega) < range.omega))
     return false;
   return LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap}.contains(delta, omega);
+}
+
+bool evaluator_is_inside_certified(const EvaluatorSpec& spec, double delta, double omega) {
+  if (!spec.certified) return false;
+  const CertifiedRegionSpec& r = *spec.certified;
+  const double x1 = shifted_delta(delta, spec.sep_delta, spec.wrap);
+  const double u = (x1 - r.x1_min) / r.h1, w = (omega - r.x2_min) / r.h2;
+  if (!(u >= 0 && u < r.n1 && w >= 0 && w < r.n2)) return false;
+  const size_t k = static_cast<size_t>(u) * static_cast<size_t>(r.n2) + static_cast<size_t>(w);
+  return r.cells[k] && spec.V.value(x1, omega) <= r.level;
 }
 
 }  // namespace lyapkit

@@ -5,6 +5,7 @@
 // ATRM, ...), printed by symbolic/c_printer.h.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,6 +15,15 @@
 #include "symbolic/c_printer.h"
 
 namespace lyapkit {
+
+// A certified region (solvers/certify.h): {x ∈ B : V(x) ≤ level}, B the cells of a uniform
+// grid in shifted coordinates; cell (i, j) = [x1_min + i h1, +h1) × [x2_min + j h2, +h2).
+struct CertifiedRegionSpec {
+  double level = 0;
+  double x1_min = 0, x2_min = 0, h1 = 0, h2 = 0;  // rad, rad/s
+  int n1 = 0, n2 = 0;
+  std::vector<char> cells;  // cells[i * n2 + j] = 1: in B
+};
 
 struct EvaluatorSpec {
   Polynomial2 V;                   // x1 = δ − δ_s, x2 = ω
@@ -25,6 +35,9 @@ struct EvaluatorSpec {
   std::vector<std::pair<std::string, std::string>> inputs;
   std::vector<std::pair<std::string, std::string>> parameters;  // see add_parameters
   bool wrap = true;  // δ − δ_s wrapped to (−π, π]; false: used as is (--no-wrap)
+  // Emits NAME_is_inside_certified, NAME_certified_level and the grid of B (banner: add the
+  // proof's summary to `inputs`).
+  std::optional<CertifiedRegionSpec> certified;
 };
 
 enum class EvaluationScheme {
@@ -81,5 +94,9 @@ void write_evaluator(const std::string& path, const EvaluatorSpec& spec,
 // NAME_x1 is shifted_delta.
 bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision, double delta,
                          double omega);
+
+// The library's decision that NAME_is_inside_certified reproduces: x1 = shifted_delta, (x1, ω)
+// in a cell of B and V ≤ the certified level. False without spec.certified.
+bool evaluator_is_inside_certified(const EvaluatorSpec& spec, double delta, double omega);
 
 }  // namespace lyapkit

@@ -14,6 +14,7 @@
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/atrm.h"
+#include "solvers/certify.h"
 #include "solvers/zubov_lyapunov.h"
 #include "symbolic/evaluator_codegen.h"
 
@@ -31,6 +32,7 @@ struct CodegenCommand {
   int rays = 720;
   std::string lang = "c", precision = "double", name = "lyapkit_v", out, scheme = "horner2";
   bool no_wrap = false;
+  bool certify = false;
   // --method atrm
   std::vector<double> v0;
   std::optional<double> k0;
@@ -174,6 +176,29 @@ void run(const CodegenCommand& cmd) {
   spec.name = cmd.name;
   spec.wrap = !cmd.no_wrap;
   spec.inputs.emplace_back("rf", fmt::format("{} ohm", params.Rf_ohm));
+  std::optional<CertifyResult> certified;
+  if (cmd.certify) {
+    CertifyOptions co;
+    co.estimate_cct = false;
+    certified = certify(model, spec.V, spec.level, co);
+    if (!certified->c_certified)
+      throw Error("codegen: --certify: no level certified: " + certified->message);
+    const CertifyProof& p = certified->best;
+    spec.certified = CertifiedRegionSpec{*certified->c_certified,
+                                         p.cells.x1_min,
+                                         p.cells.x2_min,
+                                         p.cells.h1,
+                                         p.cells.h2,
+                                         p.cells.n1,
+                                         p.cells.n2,
+                                         p.cells.in};
+    spec.inputs.emplace_back("certified level", fmt::format("{:.9g}", *certified->c_certified));
+    spec.inputs.emplace_back(
+        "certificate",
+        fmt::format("B = {} cells of {:.4g} rad x {:.4g} rad/s; {} boxes, depth "
+                    "{}; Arb balls (64-bit); {} level proofs",
+                    p.cells.count(), p.cells.h1, p.cells.h2, p.boxes, p.depth, certified->proofs));
+  }
   add_parameters(spec, params);
   if (to_stdout)  // not through a temporary file: that would replace the /dev/stdout link
     fmt::print("{}", generate_evaluator(spec, options));
@@ -190,6 +215,8 @@ void run(const CodegenCommand& cmd) {
                 {"degree", spec.V.degree()},
                 {"critical_level", spec.level},
                 {"sep_delta", spec.sep_delta},
+                {"certified_level",
+                 certified ? nlohmann::json(*certified->c_certified) : nlohmann::json()},
                 {"seconds", clock.seconds()}});
     return;
   }
@@ -231,6 +258,8 @@ void register_codegen(CLI::App& app) {
                    "horner (nested Horner) or horner2 (second-order Horner, faster)")
       ->capture_default_str();
   command->add_flag("--no-wrap", cmd->no_wrap, "Do not wrap delta - delta_s to (-pi, pi]");
+  command->add_flag("--certify", cmd->certify,
+                    "Prove the region (lyapkit certify) and emit NAME_is_inside_certified");
   command->callback([cmd, command] {
     for (const auto* names : {&kZubovOptions, &kAtrmOptions})
       for (const auto& name : *names)
