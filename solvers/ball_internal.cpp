@@ -1,5 +1,6 @@
 #include "solvers/ball_internal.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace lyapkit::internal {
@@ -124,10 +125,11 @@ BallPolynomial BallPolynomial::shifted(double m1, double m2) const {
 Ball BallPolynomial::eval(int k, const Ball& x1, const Ball& x2) const {
   const int n = degree_ + 1;
   const std::vector<Ball>& c = c_[static_cast<size_t>(k)];
+  const int top = std::max(0, degree_ - (k == 0 ? 0 : k <= 2 ? 1 : 2));  // the table's degree
   Ball acc(0.0), inner;
-  for (int i = degree_; i >= 0; --i) {
+  for (int i = top; i >= 0; --i) {
     arb_zero(inner.get());
-    for (int j = degree_ - i; j >= 0; --j) {
+    for (int j = top - i; j >= 0; --j) {
       arb_mul(inner.get(), inner.get(), x2.get(), kBallPrecision);
       arb_add(inner.get(), inner.get(), c[static_cast<size_t>(i * n + j)].get(), kBallPrecision);
     }
