@@ -450,7 +450,8 @@ class Prover {
         continue;
       }
       // The centre itself is in R with V̇ ≥ 0 (and outside N): a counterexample, no need to split.
-      const bool refuted = vdot_mid.lower() >= 0 && v_mid.upper() <= c;
+      const bool centre_in_n = std::abs(x.mid[0]) <= local_.n1 && std::abs(x.mid[1]) <= local_.n2;
+      const bool refuted = !centre_in_n && vdot_mid.lower() >= 0 && v_mid.upper() <= c;
       if (refuted || x.depth >= o_.max_depth) {
         record(proof, x, vdot, "vdot");
         if (stop_at_first_failure || static_cast<int>(proof.failing.size()) >= o_.max_failing)

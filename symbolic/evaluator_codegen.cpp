@@ -303,7 +303,8 @@ EvaluatorRange evaluator_range(const EvaluatorSpec& spec, CodegenPrecision preci
 namespace {
 
 // NAME_is_inside_certified: the cell of B (a bit of NAME_certified_cells), then V ≤ c.
-std::string certified_region(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+std::string certified_region(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
+                             bool options_float) {
   const CertifiedRegionSpec& r = *spec.certified;
   const std::string& n = spec.name;
   const std::string real = pr.real();
@@ -314,7 +315,11 @@ std::string certified_region(const EvaluatorSpec& spec, const CFamilyPrinter& pr
     throw Error("codegen: the certified region's grid is inconsistent (a bug)");
   std::string out = "\n/* The certified region (lyapkit certify; see the banner): V <= ";
   out += n + "_certified_level inside B, a union of grid cells\n * in (x1, omega). */\n";
-  out += pr.real_constant(n + "_certified_level", r.level);
+  // Rounded down to the header's type: the constant never exceeds the certified level.
+  double level = r.level;
+  if (options_float && static_cast<double>(static_cast<float>(level)) > level)
+    level = static_cast<double>(std::nextafter(static_cast<float>(level), 0.0f));
+  out += pr.real_constant(n + "_certified_level", level);
   out += pr.real_constant(n + "_certified_x1_min", r.x1_min);
   out += pr.real_constant(n + "_certified_omega_min", r.x2_min);
   out += pr.real_constant(n + "_certified_h1", r.h1);
@@ -462,7 +467,7 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
       "  return 1;\n}}\n",
       real, n, LyapunovRegion::kRaySamples);
 
-  if (spec.certified) out += certified_region(spec, pr);
+  if (spec.certified) out += certified_region(spec, pr, !is_double);
 
   out += pr.close_scope();
   out += fmt::format("\n#endif /* {} */\n", guard);
