@@ -27,6 +27,15 @@ struct EvaluatorModel {
   std::vector<StateInfo> states;  // names, units, periods
 };
 
+// A certified region (solvers/certify.h): {x ∈ B : V(x) ≤ level}, B the cells of a uniform
+// grid in shifted coordinates; cell (i, j) = [x1_min + i h1, +h1) × [x2_min + j h2, +h2).
+struct CertifiedRegionSpec {
+  double level = 0;
+  double x1_min = 0, x2_min = 0, h1 = 0, h2 = 0;  // rad, rad/s
+  int n1 = 0, n2 = 0;
+  std::vector<char> cells;  // cells[i * n2 + j] = 1: in B
+};
+
 struct EvaluatorSpec {
   Polynomial2 V;                   // x1 = δ − δ_s, x2 = ω
   double level = 0.0;              // c: inside ⇔ V ≤ c
@@ -39,6 +48,9 @@ struct EvaluatorSpec {
   bool wrap = true;  // δ − δ_s wrapped to (−π, π]; false: used as is (--no-wrap)
   // A model file's 2 states (delta, omega are then its x1, x2); empty: the GFL converter's PLL.
   std::optional<EvaluatorModel> model;
+  // Emits NAME_is_inside_certified, NAME_certified_level and the grid of B (banner: add the
+  // proof's summary to `inputs`).
+  std::optional<CertifiedRegionSpec> certified;
 };
 
 // V of a model file (symbolic/model_file.h) in y = x − equilibrium, each periodic state
@@ -130,5 +142,9 @@ bool evaluator_is_inside(const EvaluatorSpecN& spec, CodegenPrecision precision,
 // NAME_x1 is shifted_delta.
 bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision, double delta,
                          double omega);
+
+// The library's decision that NAME_is_inside_certified reproduces: x1 = shifted_delta, (x1, ω)
+// in a cell of B and V ≤ the certified level. False without spec.certified.
+bool evaluator_is_inside_certified(const EvaluatorSpec& spec, double delta, double omega);
 
 }  // namespace lyapkit

@@ -17,6 +17,7 @@
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/atrm.h"
+#include "solvers/certify.h"
 #include "solvers/zubov_lyapunov.h"
 #include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/evaluator_codegen.h"
@@ -35,6 +36,7 @@ struct CodegenCommand {
   int rays = 720;
   std::string lang = "c", precision = "double", name = "lyapkit_v", out, scheme = "horner2";
   bool no_wrap = false;
+  bool certify = false;
   // --method atrm
   std::vector<double> v0;
   std::optional<double> k0;
@@ -46,8 +48,8 @@ struct CodegenCommand {
 };
 
 // The options that only the built-in GFL converter takes.
-const std::vector<std::string> kGflOnlyOptions = {"--rf", "--rays", "--config", "--no-wrap",
-                                                  "--scheme"};
+const std::vector<std::string> kGflOnlyOptions = {"--rf",      "--rays",   "--config",
+                                                  "--no-wrap", "--scheme", "--certify"};
 
 const std::vector<std::string> kZubovOptions = {"--degree", "--phi", "--double", "--rays"};
 const std::vector<std::string> kAtrmOptions = {"--v0", "--k0", "--degrees", "--margin"};
@@ -255,6 +257,29 @@ void run(const CodegenCommand& cmd) {
   spec.name = cmd.name;
   spec.wrap = !cmd.no_wrap;
   spec.inputs.emplace_back("rf", fmt::format("{} ohm", params.Rf_ohm));
+  std::optional<CertifyResult> certified;
+  if (cmd.certify) {
+    CertifyOptions co;
+    co.estimate_cct = false;
+    certified = certify(model, spec.V, spec.level, co);
+    if (!certified->c_certified)
+      throw Error("codegen: --certify: no level certified: " + certified->message);
+    const CertifyProof& p = certified->best;
+    spec.certified = CertifiedRegionSpec{*certified->c_certified,
+                                         p.cells.x1_min,
+                                         p.cells.x2_min,
+                                         p.cells.h1,
+                                         p.cells.h2,
+                                         p.cells.n1,
+                                         p.cells.n2,
+                                         p.cells.in};
+    spec.inputs.emplace_back("certified level", fmt::format("{:.9g}", *certified->c_certified));
+    spec.inputs.emplace_back(
+        "certificate",
+        fmt::format("B = {} cells of {:.4g} rad x {:.4g} rad/s; {} boxes, depth "
+                    "{}; Arb balls (64-bit); {} level proofs",
+                    p.cells.count(), p.cells.h1, p.cells.h2, p.boxes, p.depth, certified->proofs));
+  }
   add_parameters(spec, params);
   if (to_stdout)  // not through a temporary file: that would replace the /dev/stdout link
     fmt::print("{}", generate_evaluator(spec, options));
@@ -271,6 +296,8 @@ void run(const CodegenCommand& cmd) {
                 {"degree", spec.V.degree()},
                 {"critical_level", spec.level},
                 {"sep_delta", spec.sep_delta},
+                {"certified_level",
+                 certified ? nlohmann::json(*certified->c_certified) : nlohmann::json()},
                 {"seconds", clock.seconds()}});
     return;
   }
@@ -313,6 +340,8 @@ void register_codegen(CLI::App& app) {
       ->capture_default_str();
   command->add_flag("--no-wrap", cmd->no_wrap, "Do not wrap delta - delta_s to (-pi, pi]");
   add_model_option(*command, cmd->model);
+  command->add_flag("--certify", cmd->certify,
+                    "Prove the region (lyapkit certify) and emit NAME_is_inside_certified");
   command->callback([cmd, command] {
     for (const auto* names : {&kZubovOptions, &kAtrmOptions, &kGflOnlyOptions})
       for (const auto& name : *names)

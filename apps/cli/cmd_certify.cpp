@@ -1,0 +1,99 @@
+// `lyapkit certify --method zubov|atrm [--degree M] [--phi q0,q1,q2] [--v0 a,b,c --k0 K]
+// [--degrees N1,..] [--level C] [--require-certified]`: an interval proof (Arb) that the
+// region {x ∈ B : V ≤ c} is safe (solvers/certify.h), the largest certified level and its eCCT.
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "apps/cli/certify_output.h"
+#include "apps/cli/common.h"
+#include "lib/error.h"
+#include "solvers/certify_method.h"
+
+namespace lyapkit::cli {
+
+namespace {
+
+struct CertifyCommand {
+  CommonOptions common;
+  std::string method = "zubov";
+  int degree = 16;
+  std::vector<double> phi = {1.0, 0.0, 0.05};
+  std::vector<double> v0;
+  std::optional<double> k0;
+  std::vector<int> degrees;
+  std::optional<double> level;
+  std::optional<double> rf_ohm;
+  bool no_search = false;
+  bool require_certified = false;
+};
+
+void run(const CertifyCommand& cmd) {
+  Params params = load_params(cmd.common, cmd.rf_ohm, "certify");
+  if (cmd.method != "zubov" && cmd.method != "atrm")
+    throw Error(fmt::format("certify: --method must be zubov or atrm, got '{}'", cmd.method));
+  CertifyOptions o;
+  o.level = cmd.level;
+  o.search = !cmd.no_search;
+  o.validate();
+  const GflModel model(params);
+  CertifiedCandidate c;
+  if (cmd.method == "zubov") {
+    if (cmd.phi.size() != 3) throw Error("certify: --phi takes three numbers q0,q1,q2");
+    ZubovLyapunovOptions zo;
+    zo.degree = cmd.degree;
+    zo.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
+    c = certify_zubov(model, zo, o);
+  } else {
+    AtrmOptions ao;
+    if (!cmd.v0.empty() && cmd.v0.size() != 3)
+      throw Error("certify: --v0 takes three numbers a,b,c");
+    if (!cmd.v0.empty()) ao.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
+    ao.k0 = cmd.k0;
+    if (!cmd.degrees.empty()) ao.degrees = cmd.degrees;
+    ao.validate();
+    c = certify_atrm(model, ao, o);
+  }
+  const CertifyResult& r = c.result;
+  if (cmd.common.json) {
+    nlohmann::json j = {{"method", c.method}, {"candidate", c.note}, {"rf_ohm", params.Rf_ohm}};
+    j.update(certify_json(r));
+    print_json(j);
+  } else {
+    fmt::print("certify {}: {}, R_f = {:g} ohm\n", c.method, c.note, params.Rf_ohm);
+    print_certify(r);
+  }
+  if (cmd.require_certified && !r.certified) {
+    std::cerr << fmt::format(
+        "lyapkit: certify: not certified at c = {:.6g} (--require-certified)\n", r.level);
+    throw ExitCode{3};
+  }
+}
+
+}  // namespace
+
+void register_certify(CLI::App& app) {
+  auto* command = app.add_subcommand(
+      "certify", "Interval (Arb) proof that {x in B : V <= c} is safe; largest certified level");
+  auto cmd = std::make_shared<CertifyCommand>();
+  add_common_options(*command, cmd->common);
+  command->add_option("--method", cmd->method, "zubov or atrm")->capture_default_str();
+  add_integer_option(*command, "--degree", cmd->degree, "Zubov truncation degree M (2..40)");
+  add_number_list_option(*command, "--phi", cmd->phi,
+                         "Zubov phi = q0 x1^2 + q1 x1 x2 + q2 x2^2, as q0,q1,q2");
+  add_number_list_option(*command, "--v0", cmd->v0,
+                         "ATRM start V0 = a x1^2 + b x1 x2 + c x2^2, as a,b,c");
+  add_number_option(*command, "--k0", cmd->k0, "ATRM level of the start region {V0 <= k0}");
+  add_integer_list_option(*command, "--degrees", cmd->degrees,
+                          "ATRM expansion degrees N1,N2,.. (default 6,10,14,18,22)");
+  add_number_option(*command, "--level", cmd->level,
+                    "Level c to prove (default: the verified critical level)");
+  add_number_option(*command, "--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
+  command->add_flag("--no-search", cmd->no_search,
+                    "Prove the level only; no search for the largest certified level");
+  command->add_flag("--require-certified", cmd->require_certified,
+                    "Exit 3 when the level is not certified");
+  command->callback([cmd] { run(*cmd); });
+}
+
+}  // namespace lyapkit::cli

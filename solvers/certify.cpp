@@ -1,0 +1,610 @@
+#include "solvers/certify.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "lib/error.h"
+#include "lib/stopwatch.h"
+#include "solvers/ball_internal.h"
+#include "solvers/critical_level.h"
+
+namespace lyapkit {
+
+using internal::Ball;
+using internal::BallField;
+using internal::BallPolynomial;
+
+void CertifyOptions::validate() const {
+  if (level && !(std::isfinite(*level) && *level > 0))
+    throw Error(fmt::format("certify: level must be a finite number > 0, got {}", *level));
+  if (!(tolerance > 0 && tolerance <= 0.1))
+    throw Error(fmt::format("certify: tolerance must be in (0, 0.1], got {}", tolerance));
+  if (!(max_raise >= 0 && max_raise <= 1))
+    throw Error(fmt::format("certify: max_raise must be in [0, 1], got {}", max_raise));
+  if (max_depth < 8 || max_depth > 60)
+    throw Error(fmt::format("certify: max_depth must be 8..60, got {}", max_depth));
+  if (max_boxes < 1000)
+    throw Error(fmt::format("certify: max_boxes must be >= 1000, got {}", max_boxes));
+  if (max_failing < 1 || max_failing > 10000)
+    throw Error(fmt::format("certify: max_failing must be 1..10000, got {}", max_failing));
+}
+
+namespace {
+
+constexpr int kBoxRays = 720;                                // rays of the extent of {V ≤ c}
+constexpr int kGridCells = 64;                               // cells of B's grid per axis
+constexpr std::array<double, 2> kGridMargins = {0.25, 1.0};  // of the extent, each side, in turn
+constexpr int kExcludeDepth = 8;  // halvings of a cell to prove V > c on it
+
+// λmin and λmax of a symmetric 2×2 matrix [[a, b], [b, d]] of balls.
+std::array<Ball, 2> eigenvalues(const Ball& a, const Ball& b, const Ball& d) {
+  const Ball h = (a + d) * Ball(0.5), e = (a - d) * Ball(0.5);
+  const Ball root = internal::sqrt(e * e + b * b);
+  return {h - root, h + root};
+}
+
+// (c): W = xᵀPx with AᵀP + PA = −I (P solved in doubles, every bound checked in balls).
+LocalCertificate local_certificate(const BallField& field) {
+  const auto [a_ball, b_ball] = field.linear();
+  const double a = 0.5 * (a_ball.lower() + a_ball.upper());
+  const double b = 0.5 * (b_ball.lower() + b_ball.upper());
+  if (!(a < 0 && b < 0))
+    throw Error("certify: the linearisation at the SEP is not Hurwitz; no local certificate");
+  // A = [[0, 1], [a, b]]: 2aq = −1, 2(q + bs) = −1, p + bq + as = 0.
+  const double q = -0.5 / a, s = (-0.5 - q) / b, p = -a * s - b * q;
+  const Ball P11(p), P12(q), P22(s);
+  // S = −(AᵀP + PA) ≈ I.
+  const Ball S11 = -(Ball(2.0) * a_ball * P12);
+  const Ball S12 = -(a_ball * P22 + P11 + b_ball * P12);
+  const Ball S22 = -(Ball(2.0) * (P12 + b_ball * P22));
+  const double s_min = eigenvalues(S11, S12, S22)[0].lower();
+  const auto p_eig = eigenvalues(P11, P12, P22);
+  const double p_min = p_eig[0].lower(), p_max = p_eig[1].upper();
+  if (!(s_min > 0 && p_min > 0))
+    throw Error("certify: the quadratic local certificate is not positive definite (a bug?)");
+  // Ẇ ≤ −s_min|x|² + 2 p_max K |x|³ < 0 for 0 < |x| < ρ; E = {W ≤ w0} has |x| ≤ ρ/2.
+  const Ball rho = Ball(s_min) / (Ball(2.0) * Ball(p_max) * field.remainder_constant());
+  const Ball half = rho * Ball(0.5);
+  const double w0 = (Ball(p_min) * half * half).lower();
+  // N = [−n, n]²: |x|² ≤ 2n² ≤ w0/p_max, so W ≤ w0 on N.
+  const double n = 0.999 * internal::sqrt(Ball(w0) / (Ball(2.0) * Ball(p_max))).lower();
+  if (!(w0 > 0 && n > 0 && (Ball(2.0 * n) * Ball(n) * Ball(p_max)).upper() <= w0))
+    throw Error("certify: the local certificate's neighbourhood is empty (a bug?)");
+  LocalCertificate local;
+  local.P << p, q, q, s;
+  local.w0 = w0;
+  local.n1 = local.n2 = n;
+  local.rho = rho.lower();
+  return local;
+}
+
+// One box of the branch-and-bound: x_d ∈ mid[d] ± rad[d].
+struct Cell {
+  double mid[2], rad[2];
+  int depth;
+};
+
+// The enclosure m + g1·[±r1] + g2·[±r2] (centred form).
+Ball centred(const Ball& at_mid, const Ball& g1, const Ball& g2, const Cell& x) {
+  return at_mid + g1 * Ball(0.0, x.rad[0]) + g2 * Ball(0.0, x.rad[1]);
+}
+
+class Prover {
+ public:
+  Prover(const Polynomial2& V, const BallField& field, const LocalCertificate& local,
+         const CertifyOptions& options)
+      : V_{V, BallPolynomial(V)}, field_(field), local_(local), o_(options) {}
+
+  // B at level c: the cells of a kGridCells² grid over the extent of the star-shaped part of
+  // {V ≤ c} (kBoxRays rays, widened by a margin) reached from the SEP's cell through cells not
+  // proved V > c. The cells next to B are proved V > c, so V > c on ∂B (a); then (b) on B.
+  void prove(double c, CertifyProof& proof, bool stop_at_first_failure) {
+    proof.level = c;
+    std::vector<CellSet> grids;
+    if (grid_) {
+      grids.push_back(*grid_);
+    } else {
+      CriticalLevelOptions rays;
+      double lo[2] = {0, 0}, hi[2] = {0, 0};
+      for (int k = 0; k < kBoxRays; ++k) {
+        const double theta = 2.0 * kPi * k / kBoxRays;
+        const std::optional<double> r = level_crossing(V_.polynomial, c, theta, rays);
+        if (!r) {
+          // The ray's end, where V < c still: a failing "boundary" point.
+          const Cell end{
+              {rays.delta_max * std::cos(theta), rays.omega_max * std::sin(theta)}, {0.0, 0.0}, 0};
+          record(proof, end, Shifted(V_.balls, end).value(end), "boundary");
+          proof.message = fmt::format(
+              "V < {} up to the search box (|x1| <= {} rad, |x2| <= {} rad/s) at angle {:.4f} "
+              "rad: no bounded region",
+              c, rays.delta_max, rays.omega_max, theta);
+          return;
+        }
+        const double x[2] = {*r * rays.delta_max * std::cos(theta),
+                             *r * rays.omega_max * std::sin(theta)};
+        for (int d = 0; d < 2; ++d) {
+          lo[d] = std::min(lo[d], x[d]);
+          hi[d] = std::max(hi[d], x[d]);
+        }
+      }
+      for (double margin : kGridMargins) {
+        CellSet g;
+        g.n1 = g.n2 = kGridCells;
+        g.h1 = (hi[0] - lo[0]) * (1 + 2 * margin) / kGridCells;
+        g.h2 = (hi[1] - lo[1]) * (1 + 2 * margin) / kGridCells;
+        g.x1_min = lo[0] - margin * (hi[0] - lo[0]);
+        g.x2_min = lo[1] - margin * (hi[1] - lo[1]);
+        grids.push_back(g);
+      }
+    }
+    for (CellSet& g : grids) {
+      proof.cells = g;
+      proof.leaves.clear();
+      proof.failing.clear();
+      proof.failing_count = 0;
+      if (!flood(proof.cells, c, proof)) continue;
+      if (!grid_) {  // later levels of this search reuse the grid and what is known per cell
+        grid_ = g;
+        memo_.assign(static_cast<size_t>(g.n1 * g.n2), CellMemo{});
+      }
+      const CellSet& b = proof.cells;
+      proof.box_found = true;
+      proof.box = b.bounding_box();
+      auto more = [&] {
+        return proof.message.empty() && !(stop_at_first_failure && proof.failing_count > 0);
+      };
+      // The cells of B, the one of the last failure first (a failing level fails fast).
+      std::vector<size_t> order;
+      for (size_t id = 0; id < b.in.size(); ++id)
+        if (b.in[id]) order.push_back(id);
+      if (last_failure_) {
+        const auto first = std::find_if(order.begin(), order.end(), [&](size_t id) {
+          const Cell x = cell(b, static_cast<int>(id) / b.n2, static_cast<int>(id) % b.n2);
+          return std::abs((*last_failure_)[0] - x.mid[0]) <= x.rad[0] &&
+                 std::abs((*last_failure_)[1] - x.mid[1]) <= x.rad[1];
+        });
+        if (first != order.end()) std::rotate(order.begin(), first, first + 1);
+      }
+      for (size_t k = 0; k < order.size() && more(); ++k)
+        prove_cell(order[k],
+                   cell(b, static_cast<int>(order[k]) / b.n2, static_cast<int>(order[k]) % b.n2), c,
+                   proof, stop_at_first_failure);
+      if (!proof.failing.empty())
+        last_failure_ = {proof.failing[0].centre[0], proof.failing[0].centre[1]};
+      proof.certified = proof.failing_count == 0 && proof.message.empty();
+      if (proof.certified)
+        proof.message = fmt::format(
+            "V > c next to B ({} cells); V' < 0 proved on {} boxes, {} discarded (V > c), {} "
+            "inside the local neighbourhood",
+            b.count(), proof.proved, proof.discarded, proof.local);
+      else if (proof.message.empty())
+        proof.message = fmt::format("V' < 0 not proved on {} box(es) of R", proof.failing_count);
+      return;
+    }
+    proof.message = fmt::format(
+        "no B: the cells with V <= c possible reach the border of the grid (margins up to {}x the "
+        "extent of the first level)",
+        kGridMargins.back());
+  }
+
+ private:
+  struct Poly {
+    const Polynomial2& polynomial;
+    BallPolynomial balls;
+  };
+
+  // What is known of one cell of the fixed grid, from earlier levels. Each fact is monotone in
+  // c: V > c proved on the cell's pieces holds below their least lower bound; a cell's
+  // branch-and-bound tree that resolved every box holds below its discarded boxes' least V
+  // bound; a failure (a box never discarded nor proved) repeats at every higher level.
+  struct CellMemo {
+    double excluded_below = -HUGE_VAL, included_from = HUGE_VAL;
+    double resolved_below = -HUGE_VAL, failed_from = HUGE_VAL;
+    long boxes = 0, proved = 0, discarded = 0, local = 0, exclude_boxes = 0;
+    int depth = 0;
+    CertifyBox failure;
+  };
+  bool memo_on() const { return !memo_.empty() && !o_.record_leaves; }
+
+ public:
+  // After a certified proof: the level below which the same cells and trees prove R too (the
+  // least of the cells' resolved_below and the excluded neighbours' excluded_below); the
+  // proof's own level when nothing is memoised.
+  double valid_below(const CertifyProof& proof) const {
+    if (!memo_on() || !proof.certified) return proof.level;
+    double up = HUGE_VAL;
+    for (size_t id = 0; id < proof.cells.in.size(); ++id)
+      if (proof.cells.in[id]) up = std::min(up, memo_[id].resolved_below);
+    for (size_t id : excluded_) up = std::min(up, memo_[id].excluded_below);
+    return std::max(up, proof.level);
+  }
+
+ private:
+  // (b) on one cell of B, from the memo when it decides.
+  void prove_cell(size_t id, const Cell& x, double c, CertifyProof& proof, bool stop) {
+    if (memo_on()) {
+      const CellMemo& m = memo_[id];
+      if (c < m.resolved_below) {
+        proof.boxes += m.boxes;
+        proof.proved += m.proved;
+        proof.discarded += m.discarded;
+        proof.local += m.local;
+        proof.depth = std::max(proof.depth, m.depth);
+        return;
+      }
+      if (c >= m.failed_from) {
+        ++proof.failing_count;
+        if (static_cast<int>(proof.failing.size()) < o_.max_failing)
+          proof.failing.push_back(m.failure);
+        return;
+      }
+    }
+    const long boxes = proof.boxes, proved = proof.proved, discarded = proof.discarded,
+               local = proof.local, failing = proof.failing_count;
+    const int depth = proof.depth;
+    proof.depth = 0;
+    min_discard_ = HUGE_VAL;
+    branch_and_bound(x, c, proof, stop);
+    if (memo_on()) {
+      CellMemo& m = memo_[id];
+      if (proof.failing_count > failing) {
+        m.failed_from = std::min(m.failed_from, c);
+        m.failure = proof.failing.empty() ? CertifyBox{} : proof.failing.back();
+      } else if (proof.message.empty()) {
+        m.resolved_below = min_discard_;
+        m.boxes = proof.boxes - boxes;
+        m.proved = proof.proved - proved;
+        m.discarded = proof.discarded - discarded;
+        m.local = proof.local - local;
+        m.depth = proof.depth;
+      }
+    }
+    proof.depth = std::max(proof.depth, depth);
+  }
+
+  // (a) on one cell next to the flood: V > c on it, from the memo when it decides.
+  bool excluded(size_t id, const Cell& x, double c, CertifyProof& proof) {
+    if (memo_on()) {
+      const CellMemo& m = memo_[id];
+      if (c < m.excluded_below) {
+        proof.boxes += m.exclude_boxes;
+        return true;
+      }
+      if (c >= m.included_from) return false;
+    }
+    const long boxes = proof.boxes;
+    double least = HUGE_VAL;
+    const bool above_c = above(x, c, proof, least);
+    if (memo_on()) {
+      CellMemo& m = memo_[id];
+      if (above_c) {
+        m.excluded_below = least;
+        m.exclude_boxes = proof.boxes - boxes;
+      } else {
+        m.included_from = std::min(m.included_from, c);
+      }
+    }
+    return above_c;
+  }
+
+  void record(CertifyProof& proof, const Cell& x, const Ball& enclosure, const char* kind) {
+    ++proof.failing_count;
+    if (static_cast<int>(proof.failing.size()) < o_.max_failing)
+      proof.failing.push_back({{x.mid[0], x.mid[1]},
+                               {2 * x.rad[0], 2 * x.rad[1]},
+                               enclosure.lower(),
+                               enclosure.upper(),
+                               kind});
+  }
+
+  void leaf(CertifyProof& proof, CertifyLeaf::Kind kind, const Cell& x) const {
+    if (o_.record_leaves)
+      proof.leaves.push_back({kind, {x.mid[0], x.mid[1]}, {x.rad[0], x.rad[1]}});
+  }
+
+  static Cell cell(const CellSet& g, int i, int j) {
+    Cell x;
+    x.rad[0] = 0.5 * g.h1;
+    x.rad[1] = 0.5 * g.h2;
+    x.mid[0] = g.x1_min + (i + 0.5) * g.h1;
+    x.mid[1] = g.x2_min + (j + 0.5) * g.h2;
+    x.depth = 0;
+    return x;
+  }
+
+  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth); its pieces become
+  // kBoundary leaves only when it is.
+  bool above(const Cell& x, double c, CertifyProof& proof, double& least) {
+    const Shifted v(V_.balls, x);
+    std::vector<Cell> stack = {x}, pieces;
+    while (!stack.empty()) {
+      const Cell y = stack.back();
+      stack.pop_back();
+      ++proof.boxes;
+      const double v_lo = v.value(y).lower();
+      if (v_lo > c) {
+        least = std::min(least, v_lo);
+        pieces.push_back(y);
+        continue;
+      }
+      if (y.depth >= kExcludeDepth || V_.polynomial.value(y.mid[0], y.mid[1]) <= c) return false;
+      const int d = y.rad[0] / x.rad[0] >= y.rad[1] / x.rad[1] ? 0 : 1;
+      Cell half = y;
+      half.rad[d] *= 0.5;
+      half.depth = y.depth + 1;
+      half.mid[d] = y.mid[d] - half.rad[d];
+      stack.push_back(half);
+      half.mid[d] = y.mid[d] + half.rad[d];
+      stack.push_back(half);
+    }
+    for (const Cell& y : pieces) leaf(proof, CertifyLeaf::kBoundary, y);
+    return true;
+  }
+
+  // (a): floods g.in from the SEP's cell through the cells not proved V > c. False when the
+  // flood reaches the grid's border (a failing "boundary" box is recorded).
+  bool flood(CellSet& g, double c, CertifyProof& proof) {
+    const int i0 = static_cast<int>(std::floor(-g.x1_min / g.h1));
+    const int j0 = static_cast<int>(std::floor(-g.x2_min / g.h2));
+    g.in.assign(static_cast<size_t>(g.n1 * g.n2), 0);
+    excluded_.clear();
+    std::vector<char> seen(g.in.size(), 0);
+    std::vector<std::pair<int, int>> queue = {{i0, j0}};
+    seen[static_cast<size_t>(i0 * g.n2 + j0)] = 1;
+    g.in[static_cast<size_t>(i0 * g.n2 + j0)] = 1;
+    while (!queue.empty()) {
+      const auto [i, j] = queue.back();
+      queue.pop_back();
+      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+      for (int k = 0; k < 4; ++k) {
+        const int a = i + di[k], b = j + dj[k];
+        if (a < 0 || b < 0 || a >= g.n1 || b >= g.n2) {
+          const Cell x = cell(g, i, j);
+          record(proof, x, Shifted(V_.balls, x).value(x), "boundary");
+          return false;
+        }
+        const size_t id = static_cast<size_t>(a * g.n2 + b);
+        if (seen[id]) continue;
+        seen[id] = 1;
+        if (excluded(id, cell(g, a, b), c, proof)) {
+          excluded_.push_back(id);
+          continue;
+        }
+        g.in[id] = 1;
+        queue.push_back({a, b});
+      }
+    }
+    return true;
+  }
+
+  // V in h = x − (centre of a grid cell): boxes y of the cell are evaluated at h = y − centre.
+  struct Shifted {
+    BallPolynomial p;
+    Ball c1, c2;
+    Shifted(const BallPolynomial& V, const Cell& cell)
+        : p(V.shifted(cell.mid[0], cell.mid[1])), c1(cell.mid[0]), c2(cell.mid[1]) {}
+    // h at y's centre (a point up to rounding) and over y.
+    void offsets(const Cell& y, Ball& h1, Ball& h2, Ball& H1, Ball& H2) const {
+      h1 = Ball(y.mid[0]) - c1;
+      h2 = Ball(y.mid[1]) - c2;
+      H1 = h1 + Ball(0.0, y.rad[0]);
+      H2 = h2 + Ball(0.0, y.rad[1]);
+    }
+    Ball value(const Cell& y) const {
+      Ball h1, h2, H1, H2;
+      offsets(y, h1, h2, H1, H2);
+      const auto g = p.gradient(H1, H2);
+      return centred(p.value(h1, h2), g[0], g[1], y);
+    }
+  };
+
+  bool inside_local(const Cell& x) const {
+    return std::abs(x.mid[0]) + x.rad[0] <= local_.n1 && std::abs(x.mid[1]) + x.rad[1] <= local_.n2;
+  }
+
+  // (b): every box of B with V ≤ c somewhere is proved (V̇ < 0), inside N, or split.
+  void branch_and_bound(const Cell& b, double c, CertifyProof& proof, bool stop_at_first_failure) {
+    const Shifted v(V_.balls, b);
+    std::vector<Cell> stack = {b};
+    while (!stack.empty()) {
+      if (proof.boxes >= o_.max_boxes) {
+        proof.message = fmt::format("stopped after max_boxes = {} boxes", o_.max_boxes);
+        return;
+      }
+      const Cell x = stack.back();
+      stack.pop_back();
+      ++proof.boxes;
+      proof.depth = std::max(proof.depth, x.depth);
+      if (inside_local(x)) {
+        ++proof.local;
+        leaf(proof, CertifyLeaf::kLocal, x);
+        continue;
+      }
+      const Ball m1(x.mid[0]), m2(x.mid[1]), X1(x.mid[0], x.rad[0]), X2(x.mid[1], x.rad[1]);
+      Ball h1, h2, H1, H2;
+      v.offsets(x, h1, h2, H1, H2);
+      const auto g = v.p.gradient(H1, H2);
+      const Ball v_mid = v.p.value(h1, h2);
+      const double v_lo = centred(v_mid, g[0], g[1], x).lower();
+      if (v_lo > c) {
+        min_discard_ = std::min(min_discard_, v_lo);
+        ++proof.discarded;
+        leaf(proof, CertifyLeaf::kDiscarded, x);
+        continue;
+      }
+      // V̇ = V1 f1 + V2 f2; ∂V̇/∂x1 = V11 f1 + V12 f2 + V2 ∂1f2, ∂V̇/∂x2 = V12 f1 + V1 + V22 f2 + V2
+      // ∂2f2.
+      const auto gm = v.p.gradient(h1, h2);
+      const BallField::Jet jm = field_.jet(m1, m2);
+      const Ball vdot_mid = gm[0] * jm.f[0] + gm[1] * jm.f[1];
+      const auto h = v.p.hessian(H1, H2);
+      const BallField::Jet jx = field_.jet(X1, X2);
+      const Ball d1 = h[0] * jx.f[0] + h[1] * jx.f[1] + g[1] * jx.df2[0];
+      const Ball d2 = h[1] * jx.f[0] + g[0] + h[2] * jx.f[1] + g[1] * jx.df2[1];
+      const Ball vdot = centred(vdot_mid, d1, d2, x);
+      if (vdot.upper() < 0) {
+        ++proof.proved;
+        leaf(proof, CertifyLeaf::kProved, x);
+        continue;
+      }
+      // The centre itself is in R with V̇ ≥ 0 (and outside N): a counterexample, no need to split.
+      const bool centre_in_n = std::abs(x.mid[0]) <= local_.n1 && std::abs(x.mid[1]) <= local_.n2;
+      const bool refuted = !centre_in_n && vdot_mid.lower() >= 0 && v_mid.upper() <= c;
+      if (refuted || x.depth >= o_.max_depth) {
+        record(proof, x, vdot, "vdot");
+        if (stop_at_first_failure || static_cast<int>(proof.failing.size()) >= o_.max_failing)
+          return;
+        continue;
+      }
+      // Split the side that is longer relative to B.
+      const int d = x.rad[0] / b.rad[0] >= x.rad[1] / b.rad[1] ? 0 : 1;
+      Cell half = x;
+      half.rad[d] *= 0.5;
+      half.depth = x.depth + 1;
+      half.mid[d] = x.mid[d] - half.rad[d];
+      stack.push_back(half);
+      half.mid[d] = x.mid[d] + half.rad[d];
+      stack.push_back(half);
+    }
+  }
+
+  Poly V_;
+  std::optional<std::array<double, 2>> last_failure_;  // centre of the last proof's first failure
+  std::optional<CellSet> grid_;    // fixed by the first level whose flood closed
+  std::vector<CellMemo> memo_;     // per cell of grid_
+  std::vector<size_t> excluded_;   // the cells next to the last flood, proved V > c
+  double min_discard_ = HUGE_VAL;  // least V bound of the boxes discarded by one branch_and_bound
+  const BallField& field_;
+  const LocalCertificate& local_;
+  const CertifyOptions& o_;
+};
+
+// Everything one certify() call shares across levels.
+struct Setup {
+  BallField field;
+  LocalCertificate local;
+  Setup(const GflModel& model) : field(model), local(local_certificate(field)) {}
+};
+
+void check_inputs(const Polynomial2& V, double level, const char* what) {
+  if (V.degree() < 2)
+    throw Error(fmt::format("certify: V must have degree >= 2, got {}", V.degree()));
+  if (!(std::isfinite(level) && level > 0))
+    throw Error(fmt::format("certify: {} must be a finite number > 0, got {}", what, level));
+}
+
+}  // namespace
+
+bool CellSet::contains(double x1, double x2) const {
+  const double i = std::floor((x1 - x1_min) / h1), j = std::floor((x2 - x2_min) / h2);
+  if (!(i >= 0 && j >= 0 && i < n1 && j < n2)) return false;
+  return in[static_cast<size_t>(i) * static_cast<size_t>(n2) + static_cast<size_t>(j)] != 0;
+}
+
+long CellSet::count() const { return static_cast<long>(std::count(in.begin(), in.end(), 1)); }
+
+std::array<double, 4> CellSet::bounding_box() const {
+  std::array<double, 4> b = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+  for (int i = 0; i < n1; ++i)
+    for (int j = 0; j < n2; ++j)
+      if (in[static_cast<size_t>(i * n2 + j)]) {
+        b[0] = std::min(b[0], x1_min + i * h1);
+        b[1] = std::max(b[1], x1_min + (i + 1) * h1);
+        b[2] = std::min(b[2], x2_min + j * h2);
+        b[3] = std::max(b[3], x2_min + (j + 1) * h2);
+      }
+  return b;
+}
+
+CertifyProof certify_level(const GflModel& model, const Polynomial2& V, double level,
+                           const CertifyOptions& options) {
+  options.validate();
+  check_inputs(V, level, "level");
+  const Setup setup(model);
+  Prover prover(V, setup.field, setup.local, options);
+  CertifyProof proof;
+  prover.prove(level, proof, false);
+  return proof;
+}
+
+CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_verified,
+                      const CertifyOptions& options) {
+  Stopwatch clock;
+  options.validate();
+  check_inputs(V, c_verified, "c_verified");
+  const Setup setup(model);
+  Prover prover(V, setup.field, setup.local, options);
+  CertifyResult r;
+  r.c_verified = c_verified;
+  r.level = options.level.value_or((1 - CertifyOptions::kDefaultBackoff) * c_verified);
+  r.local = setup.local;
+  r.pm_defect = setup.field.pm_defect();
+  prover.prove(r.level, r.proof, false);
+  r.proofs = 1;
+  r.certified = r.proof.certified;
+  if (r.certified) {
+    r.c_certified = r.level;
+    r.best = r.proof;
+  }
+  if (options.search) {
+    // Bracket [lo certified, hi not certified], then bisect to the tolerance.
+    // A certified proof also holds up to prover.valid_below(): `reach` is that level (below
+    // the cap), proved again from the memo at once.
+    double reach = 0;
+    auto attempt = [&](double c) {
+      CertifyProof p;
+      prover.prove(c, p, true);
+      ++r.proofs;
+      if (p.certified) {
+        r.c_certified = c;
+        r.best = p;
+        reach = prover.valid_below(p);
+      } else {
+        r.c_refuted = c;
+      }
+      return p.certified;
+    };
+    auto jump = [&](double& lo, double hi) {
+      const double up = std::min(reach, hi) * (1 - 1e-9);
+      if (up > lo && attempt(up)) lo = up;
+    };
+    double lo = 0, hi = 0;
+    bool bracketed = true;
+    if (r.certified) {
+      lo = r.level;
+      hi = r.level * (1 + options.max_raise);
+      reach = prover.valid_below(r.proof);
+      if (options.max_raise == 0 || attempt(hi)) bracketed = false;  // certified at the cap
+    } else {
+      r.c_refuted = hi = r.level;
+      lo = 0.5 * hi;
+      while (!attempt(lo)) {
+        hi = lo;
+        lo *= 0.5;
+        if (lo < r.level * 1e-3) {
+          bracketed = false;
+          break;
+        }
+      }
+    }
+    while (bracketed && hi - lo > options.tolerance * hi) {
+      jump(lo, hi);
+      if (hi - lo <= options.tolerance * hi) break;
+      const double mid = 0.5 * (lo + hi);
+      (attempt(mid) ? lo : hi) = mid;
+    }
+  }
+  if (r.c_certified) {
+    if (options.estimate_cct) r.ecct = ecct(model, V, *r.c_certified, options.ecct);
+    r.message = fmt::format("certified up to c = {:.6g}{}", *r.c_certified,
+                            r.c_refuted ? fmt::format(" (not at {:.6g})", *r.c_refuted) : "");
+  } else {
+    r.message = "no level certified: " + r.proof.message;
+  }
+  r.seconds = clock.seconds();
+  return r;
+}
+
+}  // namespace lyapkit
