@@ -29,11 +29,9 @@ namespace {
 
 // The commands a sweep can run per point, by name.
 const std::map<std::string, void (*)(CLI::App&)>& point_commands() {
-  static const std::map<std::string, void (*)(CLI::App&)> table = {{"ablm", register_ablm},
-                                                                   {"atrm", register_atrm},
-                                                                   {"cct", register_cct},
-                                                                   {"sd", register_sd},
-                                                                   {"zubov", register_zubov}};
+  static const std::map<std::string, void (*)(CLI::App&)> table = {
+      {"ablm", register_ablm},       {"atrm", register_atrm}, {"cct", register_cct},
+      {"certify", register_certify}, {"sd", register_sd},     {"zubov", register_zubov}};
   return table;
 }
 
@@ -153,6 +151,9 @@ std::string point_record(const SweepCommand& cmd, const std::vector<PointCommand
     try {
       JsonCapture capture([&printed](const nlohmann::json& j) { printed.push_back(j); });
       parse_command(command.name, command_arguments(cmd, command, point_sets(points, i)), true);
+    } catch (const ExitCode&) {
+      // `certify --require-certified` on an uncertified point: its JSON (certified: false) is
+      // the record; the exit code is the single command's, not the sweep's.
     } catch (const lyapkit::Error& e) {
       error = e.what();
     } catch (const CLI::ParseError& e) {

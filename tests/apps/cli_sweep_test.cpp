@@ -66,6 +66,28 @@ TEST(CliSweep, CommandOptionsReachEveryChosenCommandThatHasThem) {
   EXPECT_EQ(without_timings(records[0]["cct"]), without_timings(run_json("cct " + sets)));
 }
 
+// certify per point (issue 11): the record is the command's own certificate JSON, and an
+// uncertified point with --require-certified is still a record (its `certified` says so).
+TEST(CliSweep, CertifyRecordsAreTheDirectCertificates) {
+  TempDir dir;
+  sweep_to("--grid Xc=0.3:0.4:0.1 --what certify --method zubov --degree 8 --no-search "
+           "--require-certified --threads 1",
+           dir.file("c.jsonl"));
+  const auto records = read_records(dir.file("c.jsonl"));
+  ASSERT_EQ(records.size(), 2u);
+  for (const auto& r : records) {
+    ASSERT_EQ(r["status"], "ok") << r.dump();
+    const double xc = r["point"]["Xc"].get<double>();
+    const RunResult direct = run_lyapkit(fmt::format(
+        "certify --method zubov --degree 8 --no-search --set Xc={} --json", xc));
+    ASSERT_EQ(direct.status, 0) << direct.err;
+    EXPECT_EQ(without_timings(r["certify"]),
+              without_timings(nlohmann::json::parse(direct.out)));
+    EXPECT_TRUE(r["certify"]["certified"].get<bool>()) << "Xc " << xc;
+    EXPECT_GT(r["certify"]["c_certified"].get<double>(), 0.0);
+  }
+}
+
 TEST(CliSweep, APointThatFailsIsAnErrorRecordAndTheSweepGoesOn) {
   // Ic = 3 p.u. drives P_m above P_e at Table VI: no equilibrium (SPEC §1).
   const RunResult r = run_lyapkit("sweep --grid Ic=1:3:1 --threads 2 --progress");
