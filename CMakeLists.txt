@@ -23,6 +23,16 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
+# Optional: the Python module (apps/python). Debian's interpreter, not a pyenv one on PATH,
+# since Debian's python3-numpy and pybind11 belong to it; -DPython_EXECUTABLE overrides.
+if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the lyapkit module")
+endif()
+find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
+if(Python_FOUND)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 

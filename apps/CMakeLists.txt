@@ -2,6 +2,12 @@ file(GLOB lyapkit_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/
 add_executable(lyapkit ${lyapkit_cli_sources})
 target_link_libraries(lyapkit PRIVATE lyapkit::solvers CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 
+# The Python module, when pybind11 and a Python with its headers are found (top-level
+# CMakeLists.txt looks for them).
+if(TARGET pybind11::module)
+  add_subdirectory(python)
+endif()
+
 if(LYAPKIT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cpp)

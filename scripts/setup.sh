@@ -12,6 +12,8 @@ packages=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox                      # SVG figures (--svg), via its svg terminal
+  pybind11-dev python3-pybind11 python3-numpy python3-pytest   # the Python module and its tests
+  jupyter-nbconvert python3-nbclient python3-ipykernel python3-matplotlib  # notebooks
 )
 
 missing=()

@@ -1,0 +1,394 @@
+// The commands of SPEC §7 as Python functions: parse keyword arguments → call the library →
+// build a Result whose fields are the CLI's --json fields (arrays as NumPy arrays). The GIL
+// is released while the library computes.
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+
+#include "apps/python/result.h"
+#include "lib/atomic_file.h"
+#include "lib/error.h"
+#include "lib/paper_reference.h"
+#include "lib/stopwatch.h"
+#include "lib/units.h"
+#include "solvers/cct.h"
+#include "solvers/coverage.h"
+#include "solvers/ecct.h"
+#include "solvers/lyapunov_check.h"
+#include "solvers/omega_cr.h"
+#include "solvers/trm.h"
+#include "solvers/zubov_lyapunov.h"
+#include "symbolic/ablm.h"
+#include "symbolic/evaluator_codegen.h"
+
+namespace lyapkit::python {
+
+namespace {
+
+using OptionalParams = std::optional<Params>;
+
+// The model's parameters with a command's `rf` (ohm) applied, checked as the CLI's --rf is.
+Params with_rf(const OptionalParams& params, const std::optional<double>& rf, const char* command) {
+  Params p = params.value_or(Params{});
+  if (rf) {
+    check_param_range(param_info("Rf_ohm", command), *rf, fmt::format("{}: --rf", command));
+    p.Rf_ohm = *rf;
+  }
+  return p;
+}
+
+py::list pair(double a, double b) {
+  py::list l;
+  l.append(a);
+  l.append(b);
+  return l;
+}
+
+py::dict stage_dict(const StageModel& s) {
+  py::dict d;
+  d["Zl_eff"] = pair(s.Zl_eff.real(), s.Zl_eff.imag());
+  d["Zeq1"] = s.Zeq1;
+  d["theta1"] = s.theta1;
+  d["Zeq2"] = s.Zeq2;
+  d["theta2"] = s.theta2;
+  d["Pm"] = s.Pm;
+  d["Pe"] = s.Pe;
+  d["D"] = s.D;
+  d["sep"] = s.has_equilibrium() ? py::object(pair(*s.sep_delta(), 0.0)) : py::none();
+  d["uep"] = s.has_equilibrium() ? py::object(pair(*s.uep_delta(), 0.0)) : py::none();
+  return d;
+}
+
+Result model_command(const OptionalParams& params) {
+  const GflModel model(params.value_or(Params{}));
+  const StageModel& normal = model.stage(Stage::kPreFault);
+  py::dict d = stage_dict(normal);
+  py::dict stages;
+  stages["pre-fault"] = stage_dict(normal);
+  stages["fault"] = stage_dict(model.stage(Stage::kFault));
+  stages["post-fault"] = stage_dict(model.stage(Stage::kPostFault));
+  d["stages"] = stages;
+  d["scr"] = scr(model);
+  d["scr_definition"] = kScrDefinition;
+  const auto label = paper::scr_label(model.params());
+  d["scr_paper_label"] = label ? py::object(py::float_(*label)) : py::none();
+  d["inception_jump"] = model.fault_start()[1];
+  d["params"] = py::cast(model.params()).attr("to_dict")();
+  return Result("Model", d);
+}
+
+Result cct_command(const std::optional<double>& rf, const OptionalParams& params, bool no_jump,
+                   double tolerance, double t_max) {
+  const Params p = with_rf(params, rf, "cct");
+  CctOptions options;
+  options.switching_jumps = !no_jump;
+  options.tolerance = tolerance;
+  options.t_max = t_max;
+  options.validate();
+  const GflModel model(p);
+  CctResult r;
+  double seconds = 0;
+  {
+    py::gil_scoped_release release;
+    Stopwatch clock;
+    r = real_cct(model, options);
+    seconds = clock.seconds();
+  }
+  py::dict d;
+  d["rf_ohm"] = p.Rf_ohm;
+  d["cct"] = optional_number(r.cct);
+  d["bracket"] =
+      py::make_tuple(r.stable_tc, r.cct ? py::object(py::float_(r.unstable_tc)) : py::none());
+  d["switching_jumps"] = options.switching_jumps;
+  d["simulations"] = r.simulations;
+  d["message"] = r.message;
+  d["seconds"] = seconds;
+  const int k = paper::fault_index(p.Rf_ohm);
+  if (k >= 0 && paper::is_table_vi(p) && options.switching_jumps)
+    d["paper_cct"] = paper::kRealCct[static_cast<size_t>(k)];
+  return Result("Cct", d);
+}
+
+Result sd_command(const OptionalParams& params, const std::optional<double>& delta_left,
+                  const std::optional<double>& delta_right, const std::optional<double>& omega_lo,
+                  const std::optional<double>& omega_hi, const std::optional<double>& step,
+                  const std::optional<double>& los_tolerance) {
+  const GflModel model(params.value_or(Params{}));
+  TrmOptions trm_options;
+  if (delta_left) trm_options.delta_left = *delta_left;
+  if (delta_right) trm_options.delta_right = *delta_right;
+  if (omega_lo) trm_options.omega_lo = *omega_lo;
+  if (omega_hi) trm_options.omega_hi = *omega_hi;
+  OmegaCrOptions omega;
+  if (step) omega.step = *step;
+  if (los_tolerance) omega.los_tolerance = *los_tolerance;
+  trm_options.validate();
+  omega.validate(trm_options.omega_lo, trm_options.omega_hi);
+  std::optional<StabilityDomain> domain;
+  OmegaCrResult cr;
+  double area = 0, trm_seconds = 0, seconds = 0;
+  {
+    py::gil_scoped_release release;
+    Stopwatch clock;
+    domain.emplace(trm(model, trm_options));
+    trm_seconds = clock.seconds();
+    area = domain->area();
+    cr = omega_cr(*domain, omega);
+    seconds = clock.seconds();
+  }
+  py::list boundary, curves;
+  for (const ManifoldBranch& b : domain->boundary()) {
+    boundary.append(point_table(b.points));
+    py::dict c;
+    c["uep"] = pair(domain->uep_delta() + 2 * kPi * b.uep_shift, 0.0);
+    c["side"] = b.side;
+    c["end"] = branch_end_name(b.end);
+    c["points"] = b.points.size();
+    curves.append(c);
+  }
+  std::vector<Eigen::Vector2d> los;
+  for (const LineLos& l : cr.lines) los.emplace_back(l.omega, l.fraction);
+  const Box& box = domain->box();
+  py::dict box_dict;
+  box_dict["delta"] = pair(box.delta_lo, box.delta_hi);
+  box_dict["omega"] = pair(box.omega_lo, box.omega_hi);
+  py::dict d;
+  d["sep"] = pair(domain->sep_delta(), 0.0);
+  d["box"] = box_dict;
+  d["boundary"] = boundary;
+  d["boundary_curves"] = curves;
+  d["omega_cr"] = optional_number(cr.strict);
+  d["omega_cr_bracket"] =
+      py::make_tuple(optional_number(cr.strict_bracket[0]), optional_number(cr.strict_bracket[1]));
+  d["omega_cr_practical"] = optional_number(cr.practical);
+  d["omega_cr_practical_bracket"] = py::make_tuple(optional_number(cr.practical_bracket[0]),
+                                                   optional_number(cr.practical_bracket[1]));
+  d["los_tolerance"] = omega.los_tolerance;
+  d["los_fraction"] = point_table(los);
+  d["simulations"] = cr.simulations;
+  d["area"] = area;
+  d["trm_seconds"] = trm_seconds;
+  d["seconds"] = seconds;
+  return Result("Sd", d);
+}
+
+// The Zubov options as the CLI reads them; throws Error with the CLI's messages.
+ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,
+                                   const std::string& form, const std::string& arithmetic, int rays,
+                                   const char* where) {
+  if (phi.size() != 3) throw Error(fmt::format("{}: --phi takes three numbers q0,q1,q2", where));
+  if (form != "v" && form != "w")
+    throw Error(fmt::format("{}: --form must be v or w, got '{}'", where, form));
+  if (arithmetic != "exact" && arithmetic != "double")
+    throw Error(fmt::format("{}: arithmetic must be exact or double, got '{}'", where, arithmetic));
+  ZubovLyapunovOptions o;
+  o.degree = degree;
+  o.phi = {phi[0], phi[1], phi[2]};
+  o.arithmetic = arithmetic == "double" ? Arithmetic::kDouble : Arithmetic::kExact;
+  o.form = form == "w" ? ZubovForm::kW : ZubovForm::kV;
+  o.rays = rays;
+  return o;
+}
+
+Result zubov_command(int degree, const std::vector<double>& phi, const std::optional<double>& rf,
+                     const OptionalParams& params, const std::string& form,
+                     const std::string& arithmetic, int rays) {
+  const Params p = with_rf(params, rf, "zubov");
+  const ZubovLyapunovOptions o = zubov_options(degree, phi, form, arithmetic, rays, "zubov");
+  const GflModel model(p);
+  o.validate("zubov");
+  std::optional<ZubovLyapunov> build;
+  EcctResult e;
+  std::optional<double> area;
+  Coverage cover;
+  ExactArea exact;
+  double seconds = 0;
+  {
+    py::gil_scoped_release release;
+    Stopwatch clock;
+    exact = exact_domain_area(model);
+    build.emplace(build_zubov_lyapunov(model, o, "zubov"));
+    if (build->level.c) {
+      CriticalLevelOptions lo;
+      lo.rays = rays;
+      e = ecct(model, build->zu.V, *build->level.c);
+      area = sublevel_area(build->zu.V, *build->level.c, lo);
+      cover = coverage(*area, exact);
+    }
+    seconds = clock.seconds();
+  }
+  const CriticalLevelResult& level = build->level;
+  py::dict d;
+  d["degree"] = degree;
+  d["phi"] = py::make_tuple(o.phi[0], o.phi[1], o.phi[2]);
+  d["form"] = form;
+  d["arithmetic"] = arithmetic;
+  d["c"] = optional_number(level.c);
+  d["x_star"] = pair(level.x_star[0], level.x_star[1]);
+  d["level_verified"] = level.verified;
+  d["level_status"] = critical_level_status_name(level.status);
+  d["level_message"] = level.message;
+  d["ecct"] = optional_number(e.ecct);
+  d["cct"] = optional_number(e.cct);
+  d["error"] = optional_number(e.error);
+  d["area"] = optional_number(area);
+  d["coverage"] = optional_number(cover.value);
+  d["coverage_note"] = cover.note;
+  d["conservative"] = level.c && level.verified && e.conservative;
+  d["zubov_status"] = build->zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned";
+  if (form == "w" && level.c) d["c_v"] = 1.0 - std::exp(-*level.c);
+  d["coefficients"] = coefficient_table(build->zu.V);
+  d["V"] = py::cast(build->zu.V);
+  d["sep_delta"] = model.sep_delta();
+  d["rf_ohm"] = p.Rf_ohm;
+  d["trm_area"] = optional_number(exact.area);
+  d["seconds"] = seconds;
+  return Result("Zubov", d);
+}
+
+Result ablm_command(const std::string& approx, const std::optional<double>& rf,
+                    const OptionalParams& params) {
+  Stopwatch clock;
+  const Params p = with_rf(params, rf, "ablm");
+  AblmApproximation approximation;
+  if (approx == "ray")
+    approximation = AblmApproximation::kRay;
+  else if (approx == "trapezoid")
+    approximation = AblmApproximation::kTrapezoid;
+  else if (approx == "none")
+    approximation = AblmApproximation::kNone;
+  else
+    throw Error(fmt::format("ablm: --approx must be ray, trapezoid or none, got '{}'", approx));
+  const GflModel model(p);
+  const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(), approximation);
+  const double c = V.critical_level();
+  EcctResult e;
+  std::optional<LyapunovViolation> violation;
+  {
+    py::gil_scoped_release release;
+    const ScalarField value = [&V](const Vec2& x) { return V.value(x); };
+    e = ecct(model, value, c);
+    violation = worst_lyapunov_violation(value, c, post_fault_field(model));
+  }
+  py::dict d;
+  d["approx"] = ablm_approximation_name(approximation);
+  d["rf_ohm"] = p.Rf_ohm;
+  d["c"] = c;
+  d["closest_uep"] = V.closest_uep();
+  d["ecct"] = optional_number(e.ecct);
+  d["cct"] = optional_number(e.cct);
+  d["error"] = optional_number(e.error);
+  d["conservative"] = false;  // SPEC §4: ABLM estimates are radical
+  d["estimate_below_real"] = e.ecct && e.cct && *e.ecct <= *e.cct;
+  if (violation) {
+    py::dict v;
+    v["x"] = pair(violation->x[0], violation->x[1]);
+    v["vdot"] = violation->vdot;
+    v["value"] = violation->value;
+    d["lyapunov_violation"] = v;
+  } else {
+    d["lyapunov_violation"] = py::none();
+  }
+  d["seconds"] = clock.seconds();
+  return Result("Ablm", d);
+}
+
+// `codegen --method zubov`: the evaluator header (SPEC §7) as text, also written to `out`
+// when given; the same banner inputs as the CLI's.
+std::string codegen_command(int degree, const std::vector<double>& phi,
+                            const std::optional<double>& rf, const OptionalParams& params,
+                            const std::string& lang, const std::string& precision,
+                            const std::string& name, const std::string& scheme, bool wrap,
+                            const std::string& arithmetic, int rays,
+                            const std::optional<std::string>& out) {
+  const Params p = with_rf(params, rf, "codegen");
+  CodegenOptions options;
+  if (lang == "c")
+    options.language = CodegenLanguage::kC;
+  else if (lang == "cpp")
+    options.language = CodegenLanguage::kCpp;
+  else
+    throw Error(fmt::format("codegen: --lang must be c or cpp, got '{}'", lang));
+  if (precision == "double")
+    options.precision = CodegenPrecision::kDouble;
+  else if (precision == "float")
+    options.precision = CodegenPrecision::kFloat;
+  else
+    throw Error(fmt::format("codegen: --precision must be double or float, got '{}'", precision));
+  if (scheme == "horner")
+    options.scheme = EvaluationScheme::kHorner;
+  else if (scheme == "horner2")
+    options.scheme = EvaluationScheme::kSecondOrderHorner;
+  else
+    throw Error(fmt::format("codegen: --scheme must be horner or horner2, got '{}'", scheme));
+  validate_evaluator_name(name);
+  const ZubovLyapunovOptions o = zubov_options(degree, phi, "v", arithmetic, rays, "codegen");
+  const GflModel model(p);
+  std::optional<ZubovLyapunov> build;
+  {
+    py::gil_scoped_release release;
+    build.emplace(build_zubov_lyapunov(model, o, "codegen"));
+  }
+  if (!build->level.c || !build->level.verified)
+    throw Error(fmt::format(
+        "codegen: no verified critical level for Zubov V^({}) with --phi {:g},{:g},{:g}, so no "
+        "trigger a controller could trust: {}",
+        degree, phi[0], phi[1], phi[2], build->level.message));
+  EvaluatorSpec spec;
+  spec.V = build->zu.V;
+  spec.level = *build->level.c;
+  spec.method = "zubov";
+  spec.inputs = {
+      {"phi", fmt::format("q0 x1^2 + q1 x1 x2 + q2 x2^2, (q0, q1, q2) = ({}, {}, {})", phi[0],
+                          phi[1], phi[2])},
+      {"arithmetic", arithmetic},
+      {"level status",
+       fmt::format("{} (verified: {})", critical_level_status_name(build->level.status),
+                   build->level.verified ? "yes" : "no")},
+      {"level rays", std::to_string(rays)},
+  };
+  if (build->zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build->zu.message);
+  spec.sep_delta = model.sep_delta();
+  spec.name = name;
+  spec.wrap = wrap;
+  spec.inputs.emplace_back("rf", fmt::format("{} ohm", p.Rf_ohm));
+  add_parameters(spec, p);
+  if (out) write_evaluator(*out, spec, options);
+  return generate_evaluator(spec, options);
+}
+
+}  // namespace
+
+void bind_commands(py::module_& m) {
+  using py::arg;
+  const py::none none;
+  m.def("model", &model_command, arg("params") = none,
+        "Stages, equilibria and SCR of the GFL model (`lyapkit model`).");
+  m.def("cct", &cct_command, py::kw_only(), arg("rf") = none, arg("params") = none,
+        arg("no_jump") = false, arg("tolerance") = CctOptions{}.tolerance,
+        arg("t_max") = CctOptions{}.t_max,
+        "Real CCT by simulation, s (`lyapkit cct --rf OHM`); rf in ohm, default params.Rf_ohm.");
+  m.def("sd", &sd_command, py::kw_only(), arg("params") = none, arg("delta_left") = none,
+        arg("delta_right") = none, arg("omega_lo") = none, arg("omega_hi") = none,
+        arg("step") = none, arg("los_tolerance") = none,
+        "Exact stability domain by TRM, omega_cr and area (`lyapkit sd`); boundary is a list "
+        "of (n, 2) arrays of (delta rad, omega rad/s).");
+  const ZubovLyapunovOptions zo;
+  const std::vector<double> default_phi(zo.phi.begin(), zo.phi.end());
+  m.def("zubov", &zubov_command, py::kw_only(), arg("degree") = zo.degree, arg("phi") = default_phi,
+        arg("rf") = none, arg("params") = none, arg("form") = "v", arg("arithmetic") = "exact",
+        arg("rays") = zo.rays,
+        "Zubov V^(M), its critical level c and the eCCT (`lyapkit zubov`); V is a Polynomial "
+        "in shifted coordinates.");
+  m.def("ablm", &ablm_command, py::kw_only(), arg("approx") = "ray", arg("rf") = none,
+        arg("params") = none, "ABLM V, level and eCCT (`lyapkit ablm`); never conservative.");
+  m.def("codegen", &codegen_command, py::kw_only(), arg("degree") = zo.degree,
+        arg("phi") = default_phi, arg("rf") = none, arg("params") = none, arg("lang") = "c",
+        arg("precision") = "double", arg("name") = "lyapkit_v", arg("scheme") = "horner2",
+        arg("wrap") = true, arg("arithmetic") = "exact", arg("rays") = zo.rays, arg("out") = none,
+        "Evaluator header of Zubov's V (`lyapkit codegen --method zubov`) as text; written to "
+        "`out` too when given.");
+}
+
+}  // namespace lyapkit::python

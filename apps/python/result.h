@@ -1,0 +1,45 @@
+// What the Python module hands back: a result object with one attribute per field and
+// to_dict(), the field names being those of the CLI's --json object (SPEC §7).
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lib/polynomial.h"
+
+namespace lyapkit::python {
+
+namespace py = pybind11;
+
+// A command's result: read-only attributes backed by a dict (r.cct == r.to_dict()["cct"]).
+class Result {
+ public:
+  Result(std::string kind, py::dict fields) : kind_(std::move(kind)), fields_(std::move(fields)) {}
+  // The field `name`; throws AttributeError naming it and the fields there are.
+  py::object get(const std::string& name) const;
+  // A shallow copy of the fields.
+  py::dict to_dict() const { return py::dict(fields_); }
+  std::string repr() const;
+
+ private:
+  std::string kind_;
+  py::dict fields_;
+};
+
+// A number or None.
+py::object optional_number(const std::optional<double>& v);
+// `coefficients` as an (n, 3) float array of rows (i, j, value), SPEC §7.
+py::array_t<double> coefficient_table(const Polynomial2& V);
+// Points (δ, ω) as an (n, 2) float array.
+py::array_t<double> point_table(const std::vector<Eigen::Vector2d>& points);
+
+// Registers Result, Polynomial, Params and lyapkit.Error on the module.
+void bind_types(py::module_& m);
+// Registers the commands: model, cct, sd, zubov, ablm, codegen.
+void bind_commands(py::module_& m);
+
+}  // namespace lyapkit::python

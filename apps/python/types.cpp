@@ -1,0 +1,144 @@
+// The module's value types: Result, Polynomial (a V callable on NumPy arrays), Params, and
+// lyapkit.Error (a ValueError carrying lyapkit::Error's message).
+#include <pybind11/stl.h>
+
+#include "apps/python/result.h"
+#include "lib/error.h"
+#include "lib/params.h"
+
+namespace lyapkit::python {
+
+py::object Result::get(const std::string& name) const {
+  if (fields_.contains(name)) return fields_[name.c_str()];
+  std::string known;
+  for (const auto& item : fields_)
+    known += (known.empty() ? "" : ", ") + py::str(item.first).cast<std::string>();
+  throw py::attribute_error(kind_ + " result has no field '" + name + "' (fields: " + known + ")");
+}
+
+std::string Result::repr() const {
+  return kind_ + "Result(" + py::repr(fields_).cast<std::string>() + ")";
+}
+
+py::object optional_number(const std::optional<double>& v) {
+  return v ? py::object(py::float_(*v)) : py::object(py::none());
+}
+
+py::array_t<double> coefficient_table(const Polynomial2& V) {
+  const auto terms = V.terms();
+  py::array_t<double> out({static_cast<py::ssize_t>(terms.size()), py::ssize_t{3}});
+  auto a = out.mutable_unchecked<2>();
+  for (size_t k = 0; k < terms.size(); ++k) {
+    a(k, 0) = terms[k].i;
+    a(k, 1) = terms[k].j;
+    a(k, 2) = terms[k].value;
+  }
+  return out;
+}
+
+py::array_t<double> point_table(const std::vector<Eigen::Vector2d>& points) {
+  py::array_t<double> out({static_cast<py::ssize_t>(points.size()), py::ssize_t{2}});
+  auto a = out.mutable_unchecked<2>();
+  for (size_t k = 0; k < points.size(); ++k) {
+    a(k, 0) = points[k][0];
+    a(k, 1) = points[k][1];
+  }
+  return out;
+}
+
+namespace {
+
+// A parameter value as Params::set reads it: text as given (the --set grammar), a number by
+// its shortest round-trip decimal text, so that the double is exactly the one given.
+std::string value_text(const py::handle& value) {
+  if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+  if (py::isinstance<py::bool_>(value) || !PyNumber_Check(value.ptr()))
+    return py::repr(value).cast<std::string>();  // refused by Params::set, naming the key
+  return py::repr(py::float_(py::reinterpret_borrow<py::object>(value))).cast<std::string>();
+}
+
+py::dict params_dict(const Params& p) {
+  py::dict d;
+  for (const ParamInfo& info : param_table()) d[info.key] = p.*info.member;
+  return d;
+}
+
+void bind_params(py::module_& m) {
+  auto cls = py::class_<Params>(m, "Params",
+                                "System parameters of SPEC §1 (Table VI defaults); keys as in "
+                                "--set: Xc Rc Xg Rg Rl Xl Ug Ki Kp Ic phi_I Rf_ohm.");
+  cls.def(py::init([](const py::kwargs& overrides) {
+            Params p;
+            for (const auto& item : overrides)
+              p.set(item.first.cast<std::string>(), value_text(item.second));
+            return p;
+          }),
+          "Params(**overrides), e.g. Params(Xc=0.24)")
+      .def(
+          "set",
+          [](Params& p, const std::string& key, const py::object& value) -> Params& {
+            p.set(key, value_text(value));
+            return p;
+          },
+          py::arg("key"), py::arg("value"), py::return_value_policy::reference_internal,
+          "Sets one parameter as --set KEY=VALUE does; returns self.")
+      .def_static(
+          "from_toml",
+          [](const std::string& path) {
+            Params p;
+            p.load_toml(path);
+            return p;
+          },
+          py::arg("path"), "Table VI defaults, then the file's KEY = number pairs (--config).")
+      .def("validate", &Params::validate)
+      .def("to_dict", &params_dict)
+      .def("__repr__", [](const Params& p) {
+        return "Params(" + py::repr(params_dict(p)).cast<std::string>() + ")";
+      });
+  for (const ParamInfo& info : param_table()) {
+    const std::string key = info.key;
+    cls.def_property(
+        info.key, [member = info.member](const Params& p) { return p.*member; },
+        [key](Params& p, const py::object& value) { p.set(key, value_text(value)); },
+        (std::string(info.meaning) + ", " + info.unit).c_str());
+  }
+}
+
+void bind_polynomial(py::module_& m) {
+  py::class_<Polynomial2>(m, "Polynomial",
+                          "A polynomial V(x1, x2) in shifted coordinates x1 = delta - delta_s "
+                          "(rad), x2 = omega (rad/s).")
+      .def_property_readonly("degree", &Polynomial2::degree)
+      .def_property_readonly("coefficients", &coefficient_table,
+                             "(n, 3) array of rows (i, j, value): value x1^i x2^j")
+      .def("__call__",
+           // Non-const: pybind11 2.10's vectorize cannot pass a const reference through.
+           py::vectorize([](Polynomial2& V, double x1, double x2) { return V.value(x1, x2); }),
+           py::arg("x1"), py::arg("x2"),
+           "V at (x1, x2); broadcasts over NumPy arrays (Horner, C++)")
+      .def(
+          "gradient",
+          [](const Polynomial2& V, double x1, double x2) {
+            const Eigen::Vector2d g = V.gradient(x1, x2);
+            return py::make_tuple(g[0], g[1]);
+          },
+          py::arg("x1"), py::arg("x2"), "(dV/dx1, dV/dx2) at one point")
+      .def("__repr__", [](const Polynomial2& V) {
+        return "Polynomial(degree=" + std::to_string(V.degree()) +
+               ", terms=" + std::to_string(V.terms().size()) + ")";
+      });
+}
+
+}  // namespace
+
+void bind_types(py::module_& m) {
+  py::register_exception<Error>(m, "Error", PyExc_ValueError);
+  py::class_<Result>(m, "Result", "A command's result: one attribute per --json field.")
+      .def("__getattr__", &Result::get)
+      .def("to_dict", &Result::to_dict)
+      .def("__repr__", &Result::repr);
+  bind_params(m);
+  bind_polynomial(m);
+}
+
+}  // namespace lyapkit::python
