@@ -33,3 +33,11 @@ add_test(NAME Install.FindPackageFromAnOutsideProject
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(Install.FindPackageFromAnOutsideProject PROPERTIES LABELS install
   ENVIRONMENT "${lyapkit_lsan_options}")
+
+# The Python module against the CLI (tests/python, pytest), when the module is built.
+if(TARGET lyapkit_python)
+  add_test(NAME Python.BindingsEqualTheCli
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.BindingsEqualTheCli PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LYAPKIT_BIN=$<TARGET_FILE:lyapkit>;${lyapkit_lsan_options}")
+endif()

@@ -1,0 +1,113 @@
+"""The bindings against the CLI's --json on the same inputs (SPEC §7), to 1e-12."""
+import os
+import tempfile
+
+import numpy as np
+
+from conftest import assert_same, cli, cli_json
+
+PAPER_REAL_CCT_RF1 = 0.2235  # s, Table II, X_c = 0.36, R_f = 1 ohm
+PAPER_CCT_TOLERANCE = 0.003  # SPEC §1: the model reproduces Table II to about 0.3%
+
+
+def test_cct_equals_the_cli_and_the_paper(lyapkit):
+    r = lyapkit.cct(rf=1)
+    assert_same(cli_json("cct", "--rf", "1"), r.to_dict())
+    assert abs(r.cct - PAPER_REAL_CCT_RF1) / PAPER_REAL_CCT_RF1 < PAPER_CCT_TOLERANCE
+
+
+def test_cct_without_jumps_and_other_parameters_equals_the_cli(lyapkit):
+    p = lyapkit.Params(Xc=0.24)
+    r = lyapkit.cct(rf=3, params=p, no_jump=True)
+    assert_same(cli_json("cct", "--rf", "3", "--set", "Xc=0.24", "--no-jump"), r.to_dict())
+    assert r.switching_jumps is False
+
+
+def test_model_equals_the_cli(lyapkit):
+    p = lyapkit.Params().set("Xc", 0.6).set("Ki", "60")
+    assert p.Xc == 0.6 and p.Ki == 60.0
+    want = cli_json("model", "--set", "Xc=0.6", "--set", "Ki=60")
+    want.pop("sep_eigenvalues")  # not bound
+    assert_same(want, lyapkit.model(p).to_dict())
+
+
+def test_zubov_equals_the_cli_coefficients_included(lyapkit):
+    r = lyapkit.zubov(degree=8, phi=[1, 0, 0.05], rf=0.5)
+    want = cli_json("zubov", "--degree", "8", "--phi", "1,0,0.05", "--rf", "0.5")
+    for unbound in ("phi_terms", "tuned_phi"):
+        want.pop(unbound)
+    assert_same(want, r.to_dict())
+    assert r.coefficients.shape == (len(want["coefficients"]), 3)
+
+
+def test_zubov_w_form_in_double_equals_the_cli(lyapkit):
+    r = lyapkit.zubov(degree=6, phi=(1, 0, 1), form="w", arithmetic="double")
+    want = cli_json("zubov", "--degree", "6", "--phi", "1,0,1", "--form", "w", "--double")
+    for unbound in ("phi_terms", "tuned_phi"):
+        want.pop(unbound)
+    assert_same(want, r.to_dict())
+
+
+def test_ablm_equals_the_cli(lyapkit):
+    for approx in ("ray", "trapezoid", "none"):
+        want = cli_json("ablm", "--approx", approx, "--rf", "3")
+        want.pop("warning")
+        want.pop("paper_ecct", None)
+        assert_same(want, lyapkit.ablm(approx=approx, rf=3).to_dict())
+
+
+def test_sd_equals_the_cli_with_arrays(lyapkit):
+    p = lyapkit.Params(Xc=0.24)
+    r = lyapkit.sd(params=p, step=1.0)
+    want = cli_json("sd", "--set", "Xc=0.24", "--step", "1")
+    want.pop("los_witnesses")
+    for curve in want["boundary_curves"]:  # fates are not bound
+        curve.pop("left")
+        curve.pop("right")
+    assert_same(want, r.to_dict())
+    assert all(isinstance(b, np.ndarray) and b.shape[1] == 2 for b in r.boundary)
+    assert r.los_fraction.shape == (len(want["los_fraction"]), 2)
+
+
+def test_codegen_writes_the_clis_header(lyapkit):
+    with tempfile.TemporaryDirectory() as tmp:
+        cli_file = os.path.join(tmp, "cli.h")
+        py_file = os.path.join(tmp, "py.h")
+        cli("codegen", "--method", "zubov", "--degree", "6", "--lang", "cpp", "--precision",
+            "float", "--name", "pll_v", "--out", cli_file)
+        text = lyapkit.codegen(degree=6, lang="cpp", precision="float", name="pll_v",
+                               out=py_file)
+        with open(cli_file) as f:
+            want = f.read()
+        with open(py_file) as f:
+            assert f.read() == want
+        assert text == want
+
+
+def test_polynomial_is_vectorised_and_matches_its_coefficients(lyapkit):
+    V = lyapkit.zubov(degree=10).V
+    rng = np.random.default_rng(7)
+    x1 = rng.uniform(-1, 1, (4, 5))
+    x2 = rng.uniform(-10, 10, (4, 5))
+    # Independent evaluation: the sum of the coefficient table's monomials.
+    want = sum(c * x1 ** int(i) * x2 ** int(j) for i, j, c in V.coefficients)
+    got = V(x1, x2)
+    assert got.shape == (4, 5)
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12)
+    assert V(0.0, 0.0) == 0.0
+    assert np.asarray(V(x1[0], 0.5)).shape == (5,)  # broadcasting
+
+
+def test_params_round_trip_and_toml(lyapkit):
+    p = lyapkit.Params(Ki=50, phi_I=0.1)
+    d = p.to_dict()
+    assert d["Ki"] == 50.0 and d["phi_I"] == 0.1 and d["Xc"] == 0.36
+    with tempfile.NamedTemporaryFile("w", suffix=".toml", delete=False) as f:
+        f.write("Xc = 0.24\nKp = 12\n")
+    try:
+        q = lyapkit.Params.from_toml(f.name)
+        assert (q.Xc, q.Kp) == (0.24, 12.0)
+        assert_same(cli_json("model", "--config", f.name)["params"], lyapkit.model(q).to_dict()["params"],
+                    "params")
+    finally:
+        os.unlink(f.name)

@@ -1,0 +1,37 @@
+"""Bad arguments raise lyapkit.Error (a ValueError) with the CLI's message."""
+import pytest
+
+from conftest import cli
+
+
+def assert_cli_message(error, *args):
+    run = cli(*args, expect_ok=False)
+    assert run.returncode != 0
+    assert run.stderr.strip() == f"lyapkit: {error.value}"
+
+
+@pytest.mark.parametrize("call, args", [
+    (lambda m: m.zubov(degree=50), ["zubov", "--degree", "50"]),
+    (lambda m: m.zubov(phi=[1, 0]), ["zubov", "--phi", "1,0"]),
+    (lambda m: m.zubov(form="u"), ["zubov", "--form", "u"]),
+    (lambda m: m.cct(rf=-1), ["cct", "--rf", "-1"]),
+    (lambda m: m.cct(tolerance=1.0), ["cct", "--tolerance", "1"]),
+    (lambda m: m.ablm(approx="bad"), ["ablm", "--approx", "bad"]),
+    (lambda m: m.codegen(lang="x"), ["codegen", "--method", "zubov", "--lang", "x", "--out", "x.h"]),
+    (lambda m: m.codegen(name="int"), ["codegen", "--method", "zubov", "--name", "int", "--out", "x.h"]),
+    (lambda m: m.sd(omega_lo=5.0), ["sd", "--omega-lo", "5"]),
+    (lambda m: m.model(m.Params(Foo=1)), ["model", "--set", "Foo=1"]),
+    (lambda m: m.model(m.Params(Xc="abc")), ["model", "--set", "Xc=abc"]),
+    (lambda m: m.model(m.Params(Ic=3.5)), ["model", "--set", "Ic=3.5"]),
+])
+def test_bad_argument_raises_the_clis_message(lyapkit, call, args):
+    with pytest.raises(lyapkit.Error) as error:
+        call(lyapkit)
+    assert isinstance(error.value, ValueError)
+    assert_cli_message(error, *args)
+
+
+def test_missing_result_field_is_an_attribute_error(lyapkit):
+    r = lyapkit.ablm()
+    with pytest.raises(AttributeError, match="no field 'cctt'"):
+        r.cctt
