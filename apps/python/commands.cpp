@@ -12,11 +12,13 @@
 #include "lib/paper_reference.h"
 #include "lib/stopwatch.h"
 #include "lib/units.h"
+#include "solvers/atrm.h"
 #include "solvers/cct.h"
 #include "solvers/coverage.h"
 #include "solvers/ecct.h"
 #include "solvers/lyapunov_check.h"
 #include "solvers/omega_cr.h"
+#include "solvers/simulation.h"
 #include "solvers/trm.h"
 #include "solvers/zubov_lyapunov.h"
 #include "symbolic/ablm.h"
@@ -358,6 +360,210 @@ std::string codegen_command(int degree, const std::vector<double>& phi,
   return generate_evaluator(spec, options);
 }
 
+// "certified", "certified, no growth" (t_used = 0: V is the previous expansion's) or
+// "uncertified", as `lyapkit atrm` labels an expansion.
+const char* expansion_status(const AtrmResult& r, const AtrmExpansion& x) {
+  if (!x.certified) return "uncertified";
+  return &x != &r.expansions.front() && x.t_used == 0 ? "certified, no growth" : "certified";
+}
+
+Result atrm_command(const std::optional<std::vector<double>>& v0, const std::optional<double>& k0,
+                    const std::optional<std::vector<int>>& degrees, const std::optional<double>& rf,
+                    const OptionalParams& params, const std::optional<double>& margin) {
+  Stopwatch clock;
+  const Params p = with_rf(params, rf, "atrm");
+  AtrmOptions o;
+  if (v0 && v0->size() != 3) throw Error("atrm: --v0 takes three numbers a,b,c");
+  if (v0) o.v0 = std::array<double, 3>{(*v0)[0], (*v0)[1], (*v0)[2]};
+  o.k0 = k0;
+  o.margin = margin;
+  if (degrees) o.degrees = *degrees;
+  o.validate();
+  const GflModel model(p);
+  std::optional<AtrmResult> result;
+  {
+    py::gil_scoped_release release;
+    result.emplace(atrm(model, o));
+  }
+  const AtrmResult& r = *result;
+  const AtrmExpansion& shown = r.reported();
+  py::list ts, rows;
+  for (const AtrmExpansion& x : r.expansions) {
+    ts.append(x.t_s);
+    py::dict row;
+    row["degree"] = x.degree;
+    row["t_s"] = x.t_s;
+    row["t_used"] = x.t_used;
+    row["t_s_found"] = x.t_s_found;
+    row["fell_back"] = x.fell_back;
+    row["level"] = x.level;
+    row["check_c"] = optional_number(x.check.c);
+    row["check_verified"] = x.check.verified;
+    row["certified"] = x.certified;
+    row["status"] = expansion_status(r, x);
+    row["reason"] = x.reason.empty() ? py::object(py::none()) : py::object(py::str(x.reason));
+    row["t_s_reason"] = x.t_s_reason;
+    row["closed_form_residual"] = x.closed_form_residual;
+    row["area"] = optional_number(x.area);
+    row["ecct"] = optional_number(x.ecct);
+    row["error"] = optional_number(x.error);
+    row["conservative"] = x.conservative;
+    row["V"] = py::cast(x.V);
+    row["seconds"] = x.seconds;
+    rows.append(row);
+  }
+  py::dict d;
+  d["rf_ohm"] = p.Rf_ohm;
+  d["v0"] = py::make_tuple(r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2));
+  d["k0"] = r.k0;
+  d["start_level"] = optional_number(r.start_level);
+  d["sound_start"] = r.sound_start;
+  d["degrees"] = o.degrees;
+  d["t_s"] = ts;
+  d["degree"] = shown.degree;
+  d["reported"] = r.best ? "best certified expansion" : "last expansion (none certified)";
+  d["level"] = shown.level;
+  d["area"] = optional_number(shown.area);
+  d["ecct"] = optional_number(shown.ecct);
+  d["cct"] = optional_number(r.cct);
+  d["error"] = optional_number(shown.error);
+  d["certified"] = r.certified;
+  d["conservative"] = r.conservative;
+  d["expansions"] = rows;
+  d["message"] = r.message;
+  d["coefficients"] = coefficient_table(shown.V);
+  d["V"] = py::cast(shown.V);
+  d["sep_delta"] = model.sep_delta();
+  d["seconds"] = clock.seconds();
+  return Result("Atrm", d);
+}
+
+bool on_off(const std::string& text, const char* option) {
+  if (text == "on") return true;
+  if (text == "off") return false;
+  throw Error(fmt::format("simulate: {} must be on or off, got '{}'", option, text));
+}
+
+// The trace as named columns (SPEC §7 trace_csv's): t s, U_c p.u., delta rad, omega rad/s,
+// f_hz Hz, reset/lvrt/fault flags, i_d/i_q p.u.
+py::dict trace_columns(const std::vector<TraceRow>& trace) {
+  const auto n = static_cast<py::ssize_t>(trace.size());
+  py::array_t<double> t(n), uc(n), delta(n), omega(n), f(n), id(n), iq(n);
+  py::array_t<bool> reset(n), lvrt(n), fault(n);
+  for (py::ssize_t k = 0; k < n; ++k) {
+    const TraceRow& row = trace[static_cast<size_t>(k)];
+    t.mutable_at(k) = row.t;
+    uc.mutable_at(k) = row.uc;
+    delta.mutable_at(k) = row.delta;
+    omega.mutable_at(k) = row.omega;
+    f.mutable_at(k) = row.f_hz;
+    reset.mutable_at(k) = row.reset;
+    lvrt.mutable_at(k) = row.lvrt;
+    fault.mutable_at(k) = row.fault;
+    id.mutable_at(k) = row.i_d;
+    iq.mutable_at(k) = row.i_q;
+  }
+  py::dict d;
+  d["t"] = t;
+  d["U_c"] = uc;
+  d["delta"] = delta;
+  d["omega"] = omega;
+  d["f_hz"] = f;
+  d["reset"] = reset;
+  d["lvrt"] = lvrt;
+  d["fault"] = fault;
+  d["i_d"] = id;
+  d["i_q"] = iq;
+  return d;
+}
+
+Result simulate_command(double fault_duration, const std::string& reset, const std::string& lvrt,
+                        const std::optional<std::string>& limiter,
+                        const std::optional<double>& fault_start,
+                        const std::optional<double>& t_end,
+                        const std::optional<double>& omega_reset, int degree,
+                        const std::vector<double>& phi, int rays, const OptionalParams& params,
+                        const std::optional<std::string>& trace) {
+  Stopwatch clock;
+  const Params p = params.value_or(Params{});
+  SimulationOptions options;
+  options.fault_duration = fault_duration;
+  if (fault_start) options.fault_start = *fault_start;
+  if (t_end) options.t_end = *t_end;
+  if (omega_reset) options.reset.omega_cr = *omega_reset;
+  options.lvrt.enabled = on_off(lvrt, "--lvrt");
+  options.limiter.enabled = limiter ? on_off(*limiter, "--limiter") : options.lvrt.enabled;
+  options.reset.mode = parse_reset_mode(reset);
+  options.validate();
+  if (phi.size() != 3) throw Error("simulate: --phi takes three numbers q0,q1,q2");
+  if (rays < 8) throw Error(fmt::format("simulate: --rays must be >= 8, got {}", rays));
+  ZubovLyapunovOptions zb;
+  zb.degree = degree;
+  zb.phi = {phi[0], phi[1], phi[2]};
+  zb.rays = rays;
+  const GflModel model(p);
+  std::optional<ResetTrigger> trigger;
+  SimulationResult r;
+  {
+    py::gil_scoped_release release;
+    trigger.emplace(
+        make_reset_trigger(build_zubov_lyapunov(model, zb, "simulate"), model.sep_delta()));
+    r = simulate(model, *trigger, options);
+  }
+  if (trace) write_file_atomically(*trace, trace_csv(r.trace), "simulate --trace");
+  const double sep = model.sep_delta();
+  py::dict d;
+  d["synchronized"] = r.synchronized;
+  d["outcome"] = r.outcome;
+  d["slips"] = r.slips;
+  d["slips_from"] = r.slips_from_reset ? "reset" : "clearing";
+  d["settled_sep_k"] = r.settled_sep_k ? py::object(py::int_(*r.settled_sep_k)) : py::none();
+  d["state_at_exit"] =
+      r.decided ? py::object(pair(r.state_at_exit[0], r.state_at_exit[1])) : py::none();
+  d["state_at_exit_shifted"] =
+      r.decided ? py::object(pair(r.state_at_exit[0] - sep, r.state_at_exit[1])) : py::none();
+  d["t_exit"] = r.t_exit;
+  d["v_at_exit"] = r.decided ? py::object(py::float_(r.v_at_exit)) : py::none();
+  d["decided"] = r.decided;
+  d["level"] = r.level;
+  d["level_verified"] = trigger->level_verified;
+  d["reset"] = reset_mode_name(options.reset.mode);
+  d["judged_unstable"] = r.judged_unstable;
+  d["reset_fired"] = r.reset_fired;
+  d["reset_time"] = optional_number(r.reset_time);
+  d["state_after_reset"] =
+      r.reset_fired ? py::object(pair(r.state_after_reset[0], r.state_after_reset[1])) : py::none();
+  d["limiter_reached"] = r.limiter_reached;
+  d["final_state"] = pair(r.final_state[0], r.final_state[1]);
+  d["final_offset"] = r.final_offset;
+  d["lvrt_at_end"] = r.lvrt_at_end;
+  d["pre_fault_uc"] = r.pre_fault_uc;
+  d["sep_delta"] = sep;
+  d["trace_csv"] = trace ? py::object(py::str(*trace)) : py::none();
+  d["lvrt"] = options.lvrt.enabled ? "on" : "off";
+  d["limiter"] = options.limiter.enabled ? "on" : "off";
+  d["fault_start"] = options.fault_start;
+  d["fault_duration"] = options.fault_duration;
+  d["t_end"] = options.t_end;
+  d["f_max_hz"] = options.limiter.f_max_hz;
+  d["f_min_hz"] = options.limiter.f_min_hz;
+  d["omega_reset"] = options.reset.omega_cr;
+  d["zubov_degree"] = zb.degree;
+  d["phi"] = phi;
+  if (options.lvrt.enabled) {
+    py::dict rule;
+    rule["u_threshold"] = options.lvrt.u_threshold;
+    rule["k_q"] = options.lvrt.k_q;
+    rule["i_max"] = options.lvrt.i_max;
+    rule["id_ramp"] = options.lvrt.id_ramp;
+    rule["t_measure"] = options.lvrt.t_measure;
+    d["lvrt_rule"] = rule;
+  }
+  d["trace"] = trace_columns(r.trace);
+  d["seconds"] = clock.seconds();
+  return Result("Simulate", d);
+}
+
 }  // namespace
 
 void bind_commands(py::module_& m) {
@@ -389,6 +595,16 @@ void bind_commands(py::module_& m) {
         arg("wrap") = true, arg("arithmetic") = "exact", arg("rays") = zo.rays, arg("out") = none,
         "Evaluator header of Zubov's V (`lyapkit codegen --method zubov`) as text; written to "
         "`out` too when given.");
+  m.def("atrm", &atrm_command, py::kw_only(), arg("v0") = none, arg("k0") = none,
+        arg("degrees") = none, arg("rf") = none, arg("params") = none, arg("margin") = none,
+        "ATRM expansions, t_s and eCCT (`lyapkit atrm`); sound default start without v0.");
+  const SimulationOptions so;
+  m.def("simulate", &simulate_command, py::kw_only(), arg("fault_duration"), arg("reset") = "none",
+        arg("lvrt") = "on", arg("limiter") = none, arg("fault_start") = so.fault_start,
+        arg("t_end") = so.t_end, arg("omega_reset") = so.reset.omega_cr, arg("degree") = zo.degree,
+        arg("phi") = default_phi, arg("rays") = zo.rays, arg("params") = none, arg("trace") = none,
+        "Time-domain run with LVRT and Zubov-triggered PLL reset (`lyapkit simulate`); "
+        "trace holds NumPy columns t, U_c, delta, omega, f_hz, reset, lvrt, fault, i_d, i_q.");
 }
 
 }  // namespace lyapkit::python

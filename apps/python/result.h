@@ -39,7 +39,7 @@ py::array_t<double> point_table(const std::vector<Eigen::Vector2d>& points);
 
 // Registers Result, Polynomial, Params and lyapkit.Error on the module.
 void bind_types(py::module_& m);
-// Registers the commands: model, cct, sd, zubov, ablm, codegen.
+// Registers the commands: model, cct, sd, zubov, ablm, atrm, codegen, simulate.
 void bind_commands(py::module_& m);
 
 }  // namespace lyapkit::python

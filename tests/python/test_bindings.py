@@ -8,6 +8,7 @@ from conftest import assert_same, cli, cli_json
 
 PAPER_REAL_CCT_RF1 = 0.2235  # s, Table II, X_c = 0.36, R_f = 1 ohm
 PAPER_CCT_TOLERANCE = 0.003  # SPEC §1: the model reproduces Table II to about 0.3%
+CSV_ROUNDING = 5e-7  # half the last printed digit of simulate's trace CSV (6 decimals)
 
 
 def test_cct_equals_the_cli_and_the_paper(lyapkit):
@@ -111,3 +112,32 @@ def test_params_round_trip_and_toml(lyapkit):
                     "params")
     finally:
         os.unlink(f.name)
+
+
+def test_atrm_equals_the_cli(lyapkit):
+    r = lyapkit.atrm(degrees=[6, 10], rf=1)
+    want = cli_json("atrm", "--degrees", "6,10", "--rf", "1")
+    want.pop("start_vdot_positive_arcs")  # not bound
+    for row in want["expansions"]:
+        row.pop("adaptive")
+        row.pop("level_evaluations")
+    assert_same(want, r.to_dict())
+    assert len(r.expansions) == 2 and r.expansions[-1]["V"].degree == 10
+
+
+def test_simulate_equals_the_cli_and_its_trace_csv(lyapkit):
+    with tempfile.TemporaryDirectory() as tmp:
+        csv = os.path.join(tmp, "trace.csv")
+        r = lyapkit.simulate(fault_duration=0.27, reset="omega", degree=8, trace=csv)
+        cli_csv = os.path.join(tmp, "cli.csv")
+        want = cli_json("simulate", "--fault-duration", "0.27", "--reset", "omega", "--degree",
+                        "8", "--trace", cli_csv)
+        want["trace_csv"] = csv
+        assert_same(want, r.to_dict())
+        with open(cli_csv) as f:
+            header = f.readline().strip().split(",")
+            rows = np.loadtxt(f, delimiter=",")
+    # The NumPy columns are the CSV's columns, by name; the CSV prints 6 decimals.
+    assert rows.shape[0] == r.trace["t"].size
+    for k, name in enumerate(header):
+        np.testing.assert_allclose(r.trace[name].astype(float), rows[:, k], rtol=0, atol=CSV_ROUNDING)
