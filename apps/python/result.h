@@ -41,5 +41,7 @@ py::array_t<double> point_table(const std::vector<Eigen::Vector2d>& points);
 void bind_types(py::module_& m);
 // Registers the commands: model, cct, sd, zubov, ablm, atrm, codegen, simulate.
 void bind_commands(py::module_& m);
+// Registers ModelFile (symbolic/model_file.h).
+void bind_model_file(py::module_& m);
 
 }  // namespace lyapkit::python

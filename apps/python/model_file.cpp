@@ -1,0 +1,83 @@
+// lyapkit.ModelFile: a model file (SPEC §8) read by symbolic/model_file.h — its states,
+// parameters, equilibria and right-hand side per stage. The n-state methods are bound when
+// they land; until then the GFL commands take Params.
+#include "symbolic/model_file.h"
+
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include "apps/python/result.h"
+#include "lib/error.h"
+
+namespace lyapkit::python {
+
+namespace {
+
+Stage stage_named(const std::string& name) {
+  for (Stage s : {Stage::kPreFault, Stage::kFault, Stage::kPostFault})
+    if (name == stage_name(s)) return s;
+  throw Error("model file: stage must be pre-fault, fault or post-fault, got '" + name + "'");
+}
+
+py::dict named_values(const std::vector<NamedValue>& values) {
+  py::dict d;
+  for (const NamedValue& v : values) d[v.name.c_str()] = v.value;
+  return d;
+}
+
+}  // namespace
+
+void bind_model_file(py::module_& m) {
+  py::class_<ModelFile>(m, "ModelFile", "A model file (SPEC §8) with its stages built.")
+      .def_static("load", &ModelFile::load, py::arg("path"),
+                  py::arg("overrides") = std::vector<std::string>{},
+                  "Reads the file; each override 'KEY=VALUE' sets a parameter (--set).")
+      .def_property_readonly("name", &ModelFile::name)
+      .def_property_readonly("description", &ModelFile::description)
+      .def_property_readonly("dimension", &ModelFile::dimension)
+      .def_property_readonly(
+          "states",
+          [](const ModelFile& f) {
+            std::vector<std::string> names;
+            for (const StateInfo& s : f.scenario().stage(Stage::kPreFault).states())
+              names.push_back(s.name);
+            return names;
+          })
+      .def_property_readonly("has_fault",
+                             [](const ModelFile& f) { return f.scenario().has_fault(); })
+      .def(
+          "parameters",
+          [](const ModelFile& f, const std::string& stage) {
+            return named_values(f.stage(stage_named(stage)).parameters());
+          },
+          py::arg("stage") = "pre-fault", "The stage's parameters (after its overrides).")
+      .def(
+          "derived",
+          [](const ModelFile& f, const std::string& stage) {
+            return named_values(f.stage(stage_named(stage)).derived());
+          },
+          py::arg("stage") = "pre-fault", "The stage's [derived] values.")
+      .def_property_readonly(
+          "pre_fault_equilibrium",
+          [](const ModelFile& f) { return Eigen::VectorXd(f.scenario().pre_fault_equilibrium()); })
+      .def_property_readonly(
+          "post_fault_equilibrium",
+          [](const ModelFile& f) { return Eigen::VectorXd(f.scenario().post_fault_equilibrium()); })
+      .def(
+          "rhs",
+          [](const ModelFile& f, const Eigen::VectorXd& x, const std::string& stage) {
+            const System& s = f.stage(stage_named(stage));
+            if (x.size() != s.dimension())
+              throw Error("model file: rhs: state must have " + std::to_string(s.dimension()) +
+                          " entries, got " + std::to_string(x.size()));
+            Eigen::VectorXd dx(x.size());
+            s.rhs(x.data(), dx.data());
+            return dx;
+          },
+          py::arg("x"), py::arg("stage") = "post-fault", "dx/dt at state x in the stage.")
+      .def("__repr__", [](const ModelFile& f) {
+        return "ModelFile(name='" + f.name() + "', states=" + std::to_string(f.dimension()) + ")";
+      });
+}
+
+}  // namespace lyapkit::python
