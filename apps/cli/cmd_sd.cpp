@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include "apps/cli/common.h"
+#include "apps/cli/figures.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "lib/units.h"
@@ -161,7 +162,11 @@ void register_sd(CLI::App& app) {
                     "LOS fraction allowed below the practical omega_cr, in (0, 1)");
   command->add_option("--csv", cmd->csv,
                       "Write the boundary polylines to this CSV file (atomically)");
-  command->callback([cmd] { run(*cmd); });
+  const auto svg = add_svg_option(*command, "Write the domain (Fig. 2 analogue) as SVG here");
+  command->callback([cmd, svg] {
+    run(*cmd);
+    write_sd_figure(*svg, cmd->common, cmd->trm, cmd->omega);
+  });
 }
 
 }  // namespace lyapkit::cli

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "apps/cli/common.h"
+#include "apps/cli/figures.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/simulation.h"
@@ -230,7 +231,11 @@ void register_simulate(CLI::App& app) {
   add_integer_option(*command, "--degree", cmd->trigger.degree, "Zubov degree M of the trigger");
   add_number_list_option(*command, "--phi", cmd->phi, "Zubov phi as q0,q1,q2");
   add_integer_option(*command, "--rays", cmd->trigger.rays, "Rays of the critical-level search");
-  command->callback([cmd] { run(*cmd); });
+  const auto svg = add_svg_option(*command, "Write the delta, omega, U_c traces as SVG here");
+  command->callback([cmd, svg] {
+    run(*cmd);
+    write_simulate_figure(*svg, cmd->common, simulation_options(*cmd), trigger_options(*cmd));
+  });
 }
 
 }  // namespace lyapkit::cli

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "apps/cli/common.h"
+#include "apps/cli/figures.h"
 #include "lib/error.h"
 #include "lib/number_text.h"
 #include "lib/paper_reference.h"
@@ -247,7 +248,14 @@ void register_zubov(CLI::App& app) {
                       "Further phi terms c x1^i x2^j (i + j >= 3), as i,j,c;i,j,c;...");
   command->add_flag("--tune-phi", cmd->tune_phi,
                     "Search q1, q2 (q0 = 1, from --phi) for the largest verified region; print it");
-  command->callback([cmd] { run(*cmd); });
+  const auto svg = add_svg_option(
+      *command, "Write the region of --degree, --phi over the exact domain as SVG here");
+  command->callback([cmd, svg] {
+    run(*cmd);
+    write_zubov_figure(
+        *svg, cmd->common, cmd->rf_ohm,
+        lyapunov_options(*cmd, {cmd->phi[0], cmd->phi[1], cmd->phi[2]}, cmd->degree));
+  });
 }
 
 }  // namespace lyapkit::cli

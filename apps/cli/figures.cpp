@@ -1,0 +1,131 @@
+// The --svg figures of sd, zubov and simulate (apps/cli/figures.h).
+#include "apps/cli/figures.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "lib/atomic_file.h"
+#include "lib/svg_plot.h"
+#include "lib/units.h"
+#include "solvers/reset_trigger.h"
+
+namespace lyapkit::cli {
+
+namespace {
+
+constexpr int kRegionRays = 720;  // rays drawing {V = c}: 0.5° apart
+
+// One series per traced branch of the domain's boundary, in absolute (δ, ω).
+void add_boundary(const StabilityDomain& domain, PlotPanel& panel) {
+  for (const ManifoldBranch& b : domain.boundary()) {
+    PlotSeries s{fmt::format("W^s(UEP {:.3f} rad), branch {:+d}",
+                             domain.uep_delta() + 2 * kPi * b.uep_shift, b.side),
+                 {},
+                 {}};
+    for (const Vec2& x : b.points)
+      if (domain.box().contains(x)) {
+        s.x.push_back(x[0]);
+        s.y.push_back(x[1]);
+      }
+    if (!s.x.empty()) panel.series.push_back(std::move(s));
+  }
+}
+
+PlotSeries horizontal(const std::string& label, double omega, const Box& box) {
+  return {label, {box.delta_lo, box.delta_hi}, {omega, omega}};
+}
+
+void write(const std::string& path, const SvgPlot& plot, const std::string& figure) {
+  write_file_atomically(path, render_svg_plot(plot, figure), "--svg");
+}
+
+}  // namespace
+
+std::shared_ptr<std::string> add_svg_option(CLI::App& command, const std::string& help) {
+  auto path = std::make_shared<std::string>();
+  command.add_option("--svg", *path, help);
+  return path;
+}
+
+void write_sd_figure(const std::string& path, const CommonOptions& common,
+                     const TrmOptions& trm_options, const OmegaCrOptions& omega_options) {
+  if (path.empty()) return;
+  const GflModel model(load_params(common));
+  const StabilityDomain domain = trm(model, trm_options);
+  const OmegaCrResult cr = omega_cr(domain, omega_options);
+  PlotPanel panel{"ω (rad/s)", {}};
+  add_boundary(domain, panel);
+  if (cr.practical)
+    panel.series.push_back(horizontal(fmt::format("ω_cr = {:.3f} rad/s (LOS < {:g}%)",
+                                                  *cr.practical, 100 * omega_options.los_tolerance),
+                                      *cr.practical, domain.box()));
+  SvgPlot plot{fmt::format("Stability domain of the SEP {:.4f} rad (TRM), X_c = {:g} p.u.",
+                           domain.sep_delta(), model.params().Xc),
+               "δ (rad)",
+               {panel}};
+  plot.panel_height = 500;
+  write(path, plot, "sd figure");
+}
+
+void write_zubov_figure(const std::string& path, const CommonOptions& common,
+                        const std::optional<double>& rf_ohm, const ZubovLyapunovOptions& options) {
+  if (path.empty()) return;
+  const GflModel model(load_params(common, rf_ohm, "zubov"));
+  const ZubovLyapunov built = build_zubov_lyapunov(model, options, "zubov");
+  const StabilityDomain domain = trm(model, TrmOptions{});
+  PlotPanel panel{"ω (rad/s)", {}};
+  add_boundary(domain, panel);
+  if (built.level.c) {
+    CriticalLevelOptions lo;
+    lo.rays = options.rays;
+    PlotSeries region{
+        fmt::format("Zubov V^({}) < c = {:.4f}", options.degree, *built.level.c), {}, {}};
+    for (int k = 0; k <= kRegionRays; ++k) {
+      const double theta = 2 * kPi * k / kRegionRays;
+      const std::optional<double> r = level_crossing(built.zu.V, *built.level.c, theta, lo);
+      if (!r) continue;  // V < c to the search radius on this ray: no boundary point to draw
+      region.x.push_back(model.sep_delta() + *r * lo.delta_max * std::cos(theta));
+      region.y.push_back(*r * lo.omega_max * std::sin(theta));
+    }
+    if (!region.x.empty()) panel.series.push_back(std::move(region));
+  }
+  SvgPlot plot{fmt::format("Zubov region (M = {}, φ = ({:g}, {:g}, {:g})) over the exact domain",
+                           options.degree, options.phi[0], options.phi[1], options.phi[2]),
+               "δ (rad)",
+               {panel}};
+  plot.panel_height = 500;
+  write(path, plot, "zubov figure");
+}
+
+void write_simulate_figure(const std::string& path, const CommonOptions& common,
+                           const SimulationOptions& options, const ZubovLyapunovOptions& trigger) {
+  if (path.empty()) return;
+  const GflModel model(load_params(common));
+  const SimulationResult r = simulate(
+      model,
+      make_reset_trigger(build_zubov_lyapunov(model, trigger, "simulate"), model.sep_delta()),
+      options);
+  const struct {
+    const char* label;
+    double TraceRow::*value;
+  } panels[] = {{"δ (rad)", &TraceRow::delta},
+                {"ω (rad/s)", &TraceRow::omega},
+                {"U_c (p.u.)", &TraceRow::uc}};
+  SvgPlot plot{fmt::format("PLL reset {}, fault at {:g} s for {:g} s: {}",
+                           reset_mode_name(options.reset.mode), options.fault_start,
+                           options.fault_duration, r.outcome),
+               "t (s)",
+               {}};
+  for (const auto& p : panels) {
+    PlotSeries s{fmt::format("reset {}", reset_mode_name(options.reset.mode)), {}, {}};
+    for (const TraceRow& row : r.trace) {
+      s.x.push_back(row.t);
+      s.y.push_back(row.*(p.value));
+    }
+    plot.panels.push_back({p.label, {std::move(s)}});
+  }
+  write(path, plot, "simulate figure");
+}
+
+}  // namespace lyapkit::cli
