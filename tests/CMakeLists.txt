@@ -41,3 +41,17 @@ if(TARGET lyapkit_python)
   set_tests_properties(Python.BindingsEqualTheCli PROPERTIES LABELS python
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LYAPKIT_BIN=$<TARGET_FILE:lyapkit>;${lyapkit_lsan_options}")
 endif()
+
+# The notebooks (notebooks/*.ipynb) execute and export with their figures, when the module is
+# built and Debian's nbconvert, nbclient, ipykernel and matplotlib are installed.
+if(TARGET lyapkit_python)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import nbconvert, nbclient, ipykernel, matplotlib"
+                  RESULT_VARIABLE lyapkit_notebook_tools OUTPUT_QUIET ERROR_QUIET)
+  if(lyapkit_notebook_tools EQUAL 0)
+    add_test(NAME Notebooks.ExportRunsAndHoldsFigures
+             COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/notebooks/check_export.py
+                     ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/notebooks_export)
+    set_tests_properties(Notebooks.ExportRunsAndHoldsFigures PROPERTIES LABELS python
+      TIMEOUT 300 ENVIRONMENT "${lyapkit_lsan_options}")
+  endif()
+endif()
