@@ -2,7 +2,8 @@
 # The README's main job: set up, build, and run the paper's case study (Table VI system):
 # model summary, exact stability domain for the three grid strengths, real CCTs of Table II,
 # Zubov M = 16 and ATRM estimates. With --export, also writes the report to
-# notebooks_export/case_study.md (a generated file).
+# notebooks_export/case_study.md and the executed notebooks (scripts/export_notebooks.sh) to
+# notebooks_export/ (generated files).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -34,6 +35,7 @@ if [ "${1:-}" = "--export" ]; then
     echo '```'
   } > "$out"
   echo "wrote $out"
+  bash scripts/export_notebooks.sh build notebooks_export
 else
   report
 fi
