@@ -331,4 +331,20 @@ double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions&
   return 0.5 * options.delta_max * options.omega_max * sum * (2.0 * kPi / n);
 }
 
+std::vector<Eigen::Vector2d> sublevel_boundary(const Polynomial2& V, double c,
+                                               const CriticalLevelOptions& options) {
+  check_ray_options(options, "sublevel_boundary");
+  const int n = options.verify_rays;
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(static_cast<size_t>(n) + 1);
+  for (int k = 0; k < n; ++k) {
+    const double theta = 2.0 * kPi * (k + 0.5) / n;
+    const double rc = level_crossing(V, c, theta, options).value_or(1.0);
+    points.emplace_back(rc * options.delta_max * std::cos(theta),
+                        rc * options.omega_max * std::sin(theta));
+  }
+  points.push_back(points.front());
+  return points;
+}
+
 }  // namespace lyapkit

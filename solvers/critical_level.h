@@ -9,6 +9,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "lib/model.h"
 #include "lib/polynomial.h"
@@ -68,5 +69,11 @@ std::optional<double> level_crossing(const Polynomial2& V, double c, double thet
 // Area (rad²/s) of the origin's star-shaped part of {V < c}: ½·δmax·ωmax·∫ r_c(θ)² dθ over
 // options.verify_rays rays, r_c the first crossing of c (bisected; 1 if never reached).
 double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions& options = {});
+
+// The boundary of that star-shaped part as a closed polyline in shifted coordinates (x1 rad,
+// x2 rad/s): r_c(θ) on the same options.verify_rays rays (the search radius where c is never
+// reached), the first point repeated at the end.
+std::vector<Eigen::Vector2d> sublevel_boundary(const Polynomial2& V, double c,
+                                               const CriticalLevelOptions& options = {});
 
 }  // namespace lyapkit

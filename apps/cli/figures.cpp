@@ -3,8 +3,6 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
-
 #include "lib/atomic_file.h"
 #include "lib/svg_plot.h"
 #include "lib/units.h"
@@ -13,8 +11,6 @@
 namespace lyapkit::cli {
 
 namespace {
-
-constexpr int kRegionRays = 720;  // rays drawing {V = c}: 0.5° apart
 
 // One series per traced branch of the domain's boundary, in absolute (δ, ω).
 void add_boundary(const StabilityDomain& domain, PlotPanel& panel) {
@@ -81,14 +77,11 @@ void write_zubov_figure(const std::string& path, const CommonOptions& common,
     lo.rays = options.rays;
     PlotSeries region{
         fmt::format("Zubov V^({}) < c = {:.4f}", options.degree, *built.level.c), {}, {}};
-    for (int k = 0; k <= kRegionRays; ++k) {
-      const double theta = 2 * kPi * k / kRegionRays;
-      const std::optional<double> r = level_crossing(built.zu.V, *built.level.c, theta, lo);
-      if (!r) continue;  // V < c to the search radius on this ray: no boundary point to draw
-      region.x.push_back(model.sep_delta() + *r * lo.delta_max * std::cos(theta));
-      region.y.push_back(*r * lo.omega_max * std::sin(theta));
+    for (const Eigen::Vector2d& x : sublevel_boundary(built.zu.V, *built.level.c, lo)) {
+      region.x.push_back(model.sep_delta() + x[0]);
+      region.y.push_back(x[1]);
     }
-    if (!region.x.empty()) panel.series.push_back(std::move(region));
+    panel.series.push_back(std::move(region));
   }
   SvgPlot plot{fmt::format("Zubov region (M = {}, φ = ({:g}, {:g}, {:g})) over the exact domain",
                            options.degree, options.phi[0], options.phi[1], options.phi[2]),

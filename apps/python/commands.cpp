@@ -243,6 +243,14 @@ Result zubov_command(int degree, const std::vector<double>& phi, const std::opti
   d["coefficients"] = coefficient_table(build->zu.V);
   d["V"] = py::cast(build->zu.V);
   d["sep_delta"] = model.sep_delta();
+  d["region"] = py::none();  // {V < c}'s star-shaped part: (n, 2) array of absolute (δ, ω)
+  if (level.c) {
+    CriticalLevelOptions lo;
+    lo.rays = rays;
+    std::vector<Eigen::Vector2d> boundary = sublevel_boundary(build->zu.V, *level.c, lo);
+    for (Eigen::Vector2d& x : boundary) x[0] += model.sep_delta();
+    d["region"] = point_table(boundary);
+  }
   d["rf_ohm"] = p.Rf_ohm;
   d["trm_area"] = optional_number(exact.area);
   d["seconds"] = seconds;

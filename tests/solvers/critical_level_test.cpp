@@ -106,6 +106,28 @@ TEST(CriticalLevel, SublevelAreaOfAnEllipseIsPiAb) {
   EXPECT_NEAR(sublevel_area(V, 1.0, o), 6.0 * kPi, 1e-6);
 }
 
+TEST(CriticalLevel, SublevelBoundaryOfAnEllipseLiesOnIt) {
+  // {x1²/4 + x2²/9 < 1}: every point on x1²/4 + x2²/9 = 1 (bisection to ~1e-15 in r), closed.
+  Polynomial2 V(2);
+  V.at(2, 0) = 0.25;
+  V.at(0, 2) = 1.0 / 9.0;
+  CriticalLevelOptions o;
+  o.delta_max = 5.0;
+  o.omega_max = 5.0;
+  o.verify_rays = 64;
+  const std::vector<Eigen::Vector2d> b = sublevel_boundary(V, 1.0, o);
+  ASSERT_EQ(b.size(), 65u);
+  EXPECT_EQ(b.front(), b.back());
+  for (const Eigen::Vector2d& x : b) EXPECT_NEAR(x[0] * x[0] / 4 + x[1] * x[1] / 9, 1.0, 1e-12);
+  // Where c is never reached the boundary is the search radius: V = x1² < 1 along x2.
+  Polynomial2 U(2);
+  U.at(2, 0) = 1.0;
+  for (const Eigen::Vector2d& x : sublevel_boundary(U, 1.0, o))
+    EXPECT_LE(std::abs(x[0]), 1.0 + 1e-12);
+  EXPECT_NEAR(sublevel_boundary(U, 1.0, o)[16][1], o.omega_max * std::sin(2 * kPi * 16.5 / 64),
+              1e-12);
+}
+
 TEST(CriticalLevel, RejectsBadOptions) {
   Polynomial2 V(2);
   V.at(2, 0) = 1;
