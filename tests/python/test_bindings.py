@@ -141,3 +141,15 @@ def test_simulate_equals_the_cli_and_its_trace_csv(lyapkit):
     assert rows.shape[0] == r.trace["t"].size
     for k, name in enumerate(header):
         np.testing.assert_allclose(r.trace[name].astype(float), rows[:, k], rtol=0, atol=CSV_ROUNDING)
+
+
+def test_zubov_region_lies_on_the_level(lyapkit):
+    z = lyapkit.zubov(degree=8)
+    x1, x2 = z.region[:, 0] - z.sep_delta, z.region[:, 1]
+    np.testing.assert_array_equal(z.region[0], z.region[-1])  # closed
+    # On each ray the first crossing of c (bisected), unless V < c up to the search radius
+    # (2 pi rad, 60 rad/s: CriticalLevelOptions), where the point lies on that ellipse.
+    on_level = np.isclose(z.V(x1, x2), z.c, rtol=1e-9)
+    at_radius = np.isclose((x1 / (2 * np.pi)) ** 2 + (x2 / 60.0) ** 2, 1.0)
+    assert np.all(on_level | at_radius)
+    assert on_level.mean() > 0.5
