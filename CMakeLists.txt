@@ -30,6 +30,19 @@ find_library(FLINT_LIBRARY flint REQUIRED)
 find_library(MPFR_LIBRARY mpfr REQUIRED)
 find_library(GMP_LIBRARY gmp REQUIRED)
 set(ARB_LIBRARIES ${ARB_LIBRARY} ${FLINT_LIBRARY} ${MPFR_LIBRARY} ${GMP_LIBRARY})
+# The Python module (apps/python), its pytest suite and the notebooks. Debian's interpreter, not
+# a pyenv one on PATH, since Debian's python3-numpy and pybind11 belong to it;
+# -DPython_EXECUTABLE overrides. scripts/sanitize.sh turns it off: an instrumented extension
+# cannot load into the uninstrumented interpreter.
+option(LYAPKIT_BUILD_PYTHON "Build the Python module, its tests and the notebook export" ON)
+if(LYAPKIT_BUILD_PYTHON)
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the lyapkit module")
+  endif()
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 

@@ -2,6 +2,11 @@ file(GLOB lyapkit_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/
 add_executable(lyapkit ${lyapkit_cli_sources})
 target_link_libraries(lyapkit PRIVATE lyapkit::solvers CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 
+# The Python module (LYAPKIT_BUILD_PYTHON; top-level CMakeLists.txt finds Python and pybind11).
+if(LYAPKIT_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 if(LYAPKIT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cpp)

@@ -21,7 +21,8 @@ start=$SECONDS
 cmake -S . -B "$build" "${generator[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" \
-  -DCMAKE_SHARED_LINKER_FLAGS="$flags" -DLYAPKIT_BUILD_BENCHMARKS=OFF >/dev/null
+  -DCMAKE_SHARED_LINKER_FLAGS="$flags" -DLYAPKIT_BUILD_BENCHMARKS=OFF \
+  -DLYAPKIT_BUILD_PYTHON=OFF >/dev/null  # an instrumented module cannot load into python3
 cmake --build "$build" -j2
 built=$SECONDS
 echo "sanitize.sh: build $((built - start)) s"

@@ -14,6 +14,8 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox                      # SVG figures (--svg), via its svg terminal
   parallel slurm-wlm munge         # sweeps on GNU parallel and Slurm (scripts/sweep_*.sh, tests)
+  pybind11-dev python3-pybind11 python3-numpy python3-pytest   # the Python module and its tests
+  jupyter-nbconvert python3-nbclient python3-ipykernel python3-matplotlib  # notebooks
 )
 
 missing=()

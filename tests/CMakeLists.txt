@@ -37,3 +37,20 @@ set_tests_properties(Install.FindPackageFromAnOutsideProject PROPERTIES LABELS i
 # The certificate's independent replay evaluates every leaf with MPFI (not Arb).
 find_library(MPFI_LIBRARY mpfi REQUIRED)
 target_link_libraries(solvers_certify_replay_test PRIVATE ${MPFI_LIBRARY} ${MPFR_LIBRARY} ${GMP_LIBRARY})
+# The Python module against the CLI (tests/python, pytest), when the module is built.
+if(TARGET lyapkit_python)
+  add_test(NAME Python.BindingsEqualTheCli
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(Python.BindingsEqualTheCli PROPERTIES LABELS python
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;LYAPKIT_BIN=$<TARGET_FILE:lyapkit>;${lyapkit_lsan_options}")
+endif()
+
+# The notebooks (notebooks/*.ipynb) execute and export with their figures (Debian's nbconvert,
+# nbclient, ipykernel and matplotlib, installed by scripts/setup.sh).
+if(TARGET lyapkit_python)
+  add_test(NAME Notebooks.ExportRunsAndHoldsFigures
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/notebooks/check_export.py
+                   ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/notebooks_export)
+  set_tests_properties(Notebooks.ExportRunsAndHoldsFigures PROPERTIES LABELS python
+    TIMEOUT 300 ENVIRONMENT "${lyapkit_lsan_options}")
+endif()

@@ -5,6 +5,7 @@
 #include <fmt/ranges.h>
 
 #include "apps/cli/common.h"
+#include "apps/cli/figures.h"
 #include "apps/cli/model_option.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
@@ -226,7 +227,16 @@ void register_sd(CLI::App& app) {
                     "--model only: longest simulation per sample point, s");
   command->add_option("--csv", cmd->csv,
                       "Write the boundary polylines to this CSV file (atomically)");
-  command->callback([cmd] { run(*cmd); });
+  const auto svg = add_svg_option(*command, "Write the domain (Fig. 2 analogue) as SVG here");
+  command->callback([cmd, svg] {
+    if (!svg->empty() && !is_builtin_gfl(cmd->model))
+      throw Error(
+          "sd: --svg draws the built-in GFL converter's domain; it does not apply to "
+          "--model " +
+          *cmd->model);
+    run(*cmd);
+    write_sd_figure(*svg, cmd->common, cmd->trm, cmd->omega);
+  });
 }
 
 }  // namespace lyapkit::cli

@@ -10,6 +10,7 @@
 
 #include "apps/cli/certify_output.h"
 #include "apps/cli/common.h"
+#include "apps/cli/figures.h"
 #include "apps/cli/model_option.h"
 #include "lib/error.h"
 #include "lib/number_text.h"
@@ -47,7 +48,7 @@ struct ZubovCommand {
 
 // The options that only the built-in GFL converter takes.
 const std::vector<std::string> kGflOnlyOptions = {
-    "--rf", "--degrees", "--rays", "--config", "--tune-phi", "--phi-terms", "--certify"};
+    "--rf", "--degrees", "--rays", "--config", "--tune-phi", "--phi-terms", "--certify", "--svg"};
 
 struct Row {
   int degree;
@@ -379,10 +380,15 @@ void register_zubov(CLI::App& app) {
   command->add_flag("--certify", cmd->certify,
                     "Also prove the region with interval arithmetic (as `lyapkit certify`)");
   add_model_option(*command, cmd->model);
-  command->callback([cmd, command] {
+  const auto svg = add_svg_option(
+      *command, "Write the region of --degree, --phi over the exact domain as SVG here");
+  command->callback([cmd, command, svg] {
     for (const auto* option : command->get_options())
       if (option->count() > 0) cmd->given.push_back(option->get_name());
     run(*cmd);
+    write_zubov_figure(
+        *svg, cmd->common, cmd->rf_ohm,
+        lyapunov_options(*cmd, {cmd->phi[0], cmd->phi[1], cmd->phi[2]}, cmd->degree));
   });
 }
 
