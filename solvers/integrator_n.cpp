@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "lib/error.h"
+#include "solvers/event_location_internal.h"
 
 namespace lyapkit {
 
@@ -77,29 +78,12 @@ IntegrationEndN integrate_n(const System& system, const Eigen::VectorXd& x0, dou
     }
 
     // Earliest sign change among the events in this step, bisected on the dense output.
-    int fired = -1;
-    double t_fire = t_now;
-    for (size_t k = 0; k < events.size(); ++k) {
-      const double g_now = events[k](t_now, x_now);
-      if ((g_prev[k] < 0) != (g_now < 0)) {
-        double lo = t_prev, hi = t_now;
-        const bool lo_negative = g_prev[k] < 0;
-        while (hi - lo > options.event_tol) {
-          const double mid = 0.5 * (lo + hi);
-          if (mid <= lo || mid >= hi) break;  // the bracket is one ulp wide
-          ((events[k](mid, state_at(mid)) < 0) == lo_negative ? lo : hi) = mid;
-        }
-        if (hi <= t_fire) {
-          t_fire = hi;
-          fired = static_cast<int>(k);
-        }
-      }
-      g_prev[k] = g_now;
-    }
-    if (fired >= 0 && t_fire <= t_end) {
-      end.t = t_fire;
-      end.x = state_at(t_fire);
-      end.event = fired;
+    const StepEvent fired =
+        first_event_in_step(events, g_prev, t_prev, t_now, x_now, state_at, options.event_tol);
+    if (fired.index >= 0 && fired.t <= t_end) {
+      end.t = fired.t;
+      end.x = state_at(fired.t);
+      end.event = fired.index;
       return end;
     }
     if (t_now >= t_end) {
