@@ -46,20 +46,21 @@ void check_param_range(const ParamInfo& info, double value, const std::string& w
 }
 
 void Params::set(const std::string& key, const std::string& value) {
-  const ParamInfo& info = param_info(key, "--set");
-  this->*info.member = parse_decimal(value, "--set " + key);
+  const std::string where = fmt::format("parameter override '{}={}'", key, value);
+  const ParamInfo& info = param_info(key, where);
+  this->*info.member = parse_decimal(value, where);
 }
 
 void Params::apply_override(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
-    throw Error(fmt::format("--set: expected KEY=VALUE, got '{}'", assignment));
+    throw Error(fmt::format("parameter override: expected KEY=VALUE, got '{}'", assignment));
   set(assignment.substr(0, eq), assignment.substr(eq + 1));
 }
 
 void Params::load_toml(const std::string& path) {
-  if (path.empty()) throw Error("--config: the file name is empty");
-  const std::string where = "--config " + path;
+  if (path.empty()) throw Error("parameter file: the file name is empty");
+  const std::string where = "parameter file " + path;
   if (!std::filesystem::is_regular_file(path) || !std::ifstream(path).good())
     throw Error(
         fmt::format("{}: cannot open file (missing, unreadable or not a regular file)", where));

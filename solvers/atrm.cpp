@@ -130,11 +130,18 @@ void AtrmOptions::validate() const {
     throw Error(fmt::format("atrm: margin must be in (0, 1), got {}", *margin));
   if (margin && k0)
     throw Error("atrm: margin and k0 both given; margin sets k0 of the sound start, give one");
-  if (!(t_first > 0 && growth > 1 && t_max > t_first && t_tol > 0 && std::isfinite(t_max)))
-    throw Error(fmt::format(
-        "atrm: need t_first > 0 s, growth > 1, t_first < t_max < inf s and t_tol > 0 s, got "
-        "{}, {}, {}, {}",
-        t_first, growth, t_max, t_tol));
+  const auto require = [](bool ok, const char* field, const char* rule, double got) {
+    if (!ok) throw Error(fmt::format("atrm: {} must be {}, got {:g}", field, rule, got));
+  };
+  // Bounds that keep the t_s search finite: at most log(t_max/t_first)/log(growth) steps and
+  // log2(t_max/t_tol) halvings, each a level check.
+  require(std::isfinite(t_max) && t_max > 0 && t_max <= 100, "t_max", "in (0, 100] s", t_max);
+  require(t_first >= 1e-6 && t_first < t_max, "t_first", "in [1e-6 s, t_max)", t_first);
+  require(growth >= 1.01 && growth <= 100, "growth", "in [1.01, 100]", growth);
+  require(t_tol >= 1e-9 && t_tol <= t_max, "t_tol", "in [1e-9 s, t_max]", t_tol);
+  search_level.validate("atrm: search_level");
+  final_level.validate("atrm: final_level");
+  ecct.validate("atrm: ecct");
 }
 
 const AtrmExpansion& AtrmResult::reported() const {

@@ -39,8 +39,8 @@ struct AtrmOptions {
   // Throws Error naming the field for a bad value: degrees not non-decreasing in 2..30, a v0
   // that is not finite or not a positive definite quadratic form (4ac − b² finite and > 0),
   // a v0 without k0, a k0 that is not a finite number > 0, margin outside (0, 1) or given with
-  // k0, or a bad
-  // t_s search (t_first, growth, t_max, t_tol).
+  // k0, a t_s search out of its bounds (t_max in (0, 100] s, t_first in [1e-6 s, t_max),
+  // growth in [1.01, 100], t_tol in [1e-9 s, t_max]), or bad search_level, final_level or ecct.
   void validate() const;
 };
 

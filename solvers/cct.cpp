@@ -19,6 +19,7 @@ void CctOptions::validate() const {
   if (!(tolerance >= kMinCctTolerance && tolerance <= kMaxCctTolerance))
     throw Error(fmt::format("cct: tolerance must be in [{:g}, {:g}] s, got {:g}", kMinCctTolerance,
                             kMaxCctTolerance, tolerance));
+  classify.validate("cct");
 }
 
 Vec2 fault_on_state(const GflModel& model, double t, const CctOptions& options) {

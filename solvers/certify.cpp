@@ -29,6 +29,7 @@ void CertifyOptions::validate() const {
     throw Error(fmt::format("certify: max_boxes must be >= 1000, got {}", max_boxes));
   if (max_failing < 1 || max_failing > 10000)
     throw Error(fmt::format("certify: max_failing must be 1..10000, got {}", max_failing));
+  ecct.validate("certify: ecct");
 }
 
 namespace {

@@ -41,7 +41,7 @@ struct CertifyOptions {
   bool record_leaves = false;  // keep every leaf of the proofs (CertifyProof::leaves)
   EcctOptions ecct;
 
-  // Throws Error("certify: FIELD ...") for a value out of range.
+  // Throws Error("certify: FIELD ...") for a value out of range (ecct: EcctOptions::validate).
   void validate() const;
 };
 

@@ -24,6 +24,10 @@ void ClassifyOptions::validate(const char* where) const {
 
 Outcome classify(const StageModel& stage, double sep_delta, const Vec2& x0,
                  const ClassifyOptions& options) {
+  options.validate("classify");
+  if (!(std::isfinite(sep_delta) && x0.allFinite()))
+    throw Error(fmt::format("classify: sep_delta and x0 must be finite, got {:g} and ({:g}, {:g})",
+                            sep_delta, x0[0], x0[1]));
   const double omega_n = std::sqrt(-stage.jacobian({sep_delta, 0.0})(1, 0));
   const double slip_limit = 2.0 * kPi * options.max_revolutions;
   Outcome out;

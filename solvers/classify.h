@@ -21,7 +21,6 @@ struct ClassifyOptions {
 
   // Throws Error("WHERE: FIELD must be ..., got X") unless t_max is in (0, kMaxClassifyTime]
   // s, max_revolutions in [1, kMaxRevolutions], capture_radius finite and > 0, and ode valid.
-  // (classify does not call it; the n-state classify_n does.)
   void validate(const char* where) const;
 };
 inline constexpr double kMaxClassifyTime = 1e4;  // s
@@ -39,7 +38,8 @@ struct Outcome {
 };
 
 // Integrates the stage's eq. (3) from x0 (absolute δ in rad, ω in rad/s) and classifies.
-// sep_delta is the stage's SEP angle δ_s.
+// sep_delta is the stage's SEP angle δ_s. Throws Error for invalid options (validate) or a
+// non-finite sep_delta or x0.
 Outcome classify(const StageModel& stage, double sep_delta, const Vec2& x0,
                  const ClassifyOptions& options = {});
 

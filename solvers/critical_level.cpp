@@ -33,20 +33,6 @@ std::vector<double> radial_grid(const CriticalLevelOptions& o) {
   return radii;
 }
 
-void check_ray_options(const CriticalLevelOptions& o, const char* where) {
-  if (!(o.r_min > 0 && o.r_min < 1))
-    throw Error(fmt::format("{}: r_min must be in (0, 1), got {}", where, o.r_min));
-  if (!(o.radial_growth > 0 && o.radial_growth <= 1 && o.radial_resolution > 0 &&
-        o.radial_resolution <= 0.1))
-    throw Error(fmt::format("{}: radial_growth must be in (0, 1] and radial_resolution in (0, 0.1]",
-                            where));
-  if (!(o.delta_max > 0 && o.omega_max > 0))
-    throw Error(fmt::format("{}: delta_max and omega_max must be > 0", where));
-  if (o.verify_rays < kMinLevelRays || o.verify_rays > kMaxLevelRays)
-    throw Error(fmt::format("{}: verify_rays must be {}..{}, got {}", where, kMinLevelRays,
-                            kMaxLevelRays, o.verify_rays));
-}
-
 class RaySearch {
  public:
   RaySearch(const Polynomial2& V, const VectorField& f, const CriticalLevelOptions& options)
@@ -210,6 +196,24 @@ VectorField post_fault_field(const GflModel& model) {
   };
 }
 
+void CriticalLevelOptions::validate(const char* where) const {
+  const auto require = [where](bool ok, const char* field, const char* rule, double got) {
+    if (!ok) throw Error(fmt::format("{}: {} must be {}, got {}", where, field, rule, got));
+  };
+  require(rays >= kMinLevelRays && rays <= kMaxLevelRays, "rays", "8..100000", rays);
+  require(verify_rays >= kMinLevelRays && verify_rays <= kMaxLevelRays, "verify_rays",
+          "8..100000", verify_rays);
+  require(std::isfinite(delta_max) && delta_max > 0, "delta_max", "a finite number > 0 (rad)",
+          delta_max);
+  require(std::isfinite(omega_max) && omega_max > 0, "omega_max", "a finite number > 0 (rad/s)",
+          omega_max);
+  require(r_min > 0 && r_min < 1, "r_min", "in (0, 1)", r_min);
+  require(radial_growth > 0 && radial_growth <= 1, "radial_growth", "in (0, 1]", radial_growth);
+  require(radial_resolution >= 1e-6 && radial_resolution <= 0.1, "radial_resolution",
+          "in [1e-6, 0.1]", radial_resolution);
+  require(refine_starts >= 0 && refine_starts <= rays, "refine_starts", "0..rays", refine_starts);
+}
+
 const char* critical_level_status_name(CriticalLevelStatus status) {
   switch (status) {
     case CriticalLevelStatus::kOk:
@@ -227,10 +231,7 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
   if (V.degree() < 2)
     throw Error(fmt::format("critical_level: V must have degree ≥ 2, got {}", V.degree()));
   if (!f) throw Error("critical_level: no vector field given");
-  if (options.rays < kMinLevelRays || options.rays > kMaxLevelRays)
-    throw Error(fmt::format("critical_level: rays must be {}..{}, got {}", kMinLevelRays,
-                            kMaxLevelRays, options.rays));
-  check_ray_options(options, "critical_level");
+  options.validate("critical_level");
 
   const RaySearch search(V, f, options);
   // A coarse pass (every 8th ray) gives a cap; the remaining rays stop marching above it.
@@ -301,6 +302,7 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
 
 std::optional<double> level_crossing(const Polynomial2& V, double c, double theta,
                                      const CriticalLevelOptions& options) {
+  options.validate("level_crossing");
   const RayPolynomial along =
       V.along(options.delta_max * std::cos(theta), options.omega_max * std::sin(theta));
   // The radii of radial_grid(), generated in place (this runs once per ray in hot loops).
@@ -321,7 +323,7 @@ std::optional<double> level_crossing(const Polynomial2& V, double c, double thet
 }
 
 double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions& options) {
-  check_ray_options(options, "sublevel_area");
+  options.validate("sublevel_area");
   const int n = options.verify_rays;
   double sum = 0;
   for (int k = 0; k < n; ++k) {

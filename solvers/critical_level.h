@@ -37,6 +37,11 @@ struct CriticalLevelOptions {
   double radial_resolution = 5e-4;  // largest step (units of r: 3e-3 rad, 0.03 rad/s)
   int refine_starts = 8;            // best rays refined over the angle and by NLopt
   int verify_rays = 1440;  // rays (offset from the search rays) of the sublevel check, as rays
+
+  // Throws Error("WHERE: FIELD must be ..., got X") unless rays and verify_rays are in
+  // kMinLevelRays..kMaxLevelRays, delta_max and omega_max finite and > 0, r_min in (0, 1),
+  // radial_growth in (0, 1], radial_resolution in [1e-6, 0.1] and refine_starts in 0..rays.
+  void validate(const char* where) const;
 };
 
 enum class CriticalLevelStatus {
@@ -56,17 +61,19 @@ struct CriticalLevelResult {
   int rechecks = 0;  // check passes that found a lower candidate (a sliver between search rays)
 };
 
-// Throws Error for bad options or a V of degree < 2; NLopt failures are translated to Error.
+// Throws Error for bad options (validate) or a V of degree < 2; NLopt failures are translated to
+// Error.
 CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
                                    const CriticalLevelOptions& options = {});
 
 // First r (units of the ray r·(delta_max cos θ, omega_max sin θ)) where V reaches c on the
-// ray at angle theta, bisected; empty when V < c up to r = 1.
+// ray at angle theta, bisected; empty when V < c up to r = 1. Throws Error for bad options.
 std::optional<double> level_crossing(const Polynomial2& V, double c, double theta,
                                      const CriticalLevelOptions& options = {});
 
 // Area (rad²/s) of the origin's star-shaped part of {V < c}: ½·δmax·ωmax·∫ r_c(θ)² dθ over
-// options.verify_rays rays, r_c the first crossing of c (bisected; 1 if never reached).
+// options.verify_rays rays, r_c the first crossing of c (bisected; 1 if never reached). Throws
+// Error for bad options.
 double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions& options = {});
 
 }  // namespace lyapkit

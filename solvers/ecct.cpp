@@ -9,12 +9,19 @@
 
 namespace lyapkit {
 
+void EcctOptions::validate(const char* where) const {
+  if (!(t_max > 0 && t_max <= kMaxClearingTime))
+    throw Error(fmt::format("{}: t_max must be in (0, {:g}] s, got {:g}", where,
+                            kMaxClearingTime, t_max));
+  ode.validate(where);
+  cct.validate();
+}
+
 std::optional<double> estimated_cct(const GflModel& model, const ScalarField& V, double c,
                                     const EcctOptions& options) {
   if (!std::isfinite(c)) throw Error(fmt::format("ecct: critical level must be finite, got {}", c));
   if (!V) throw Error("ecct: no Lyapunov function given");
-  if (!(options.t_max > 0))
-    throw Error(fmt::format("ecct: t_max must be > 0 s, got {}", options.t_max));
+  options.validate("ecct");
   const bool jumps = options.cct.switching_jumps;
   const Vec2 start = jumps ? model.fault_start() : Vec2(model.sep_delta(), 0.0);
   const StageModel& fault = model.stage(Stage::kFault);

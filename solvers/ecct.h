@@ -21,6 +21,10 @@ struct EcctOptions {
   // max_step keeps a brief excursion above c from hiding inside one step; event_tol ≤ 1e-6 s.
   OdeOptions ode{1e-10, 1e-12, 1e-3, 1e-4, 1e-9};
   CctOptions cct;  // real CCT (and switching_jumps, used for the estimate too)
+
+  // Throws Error("WHERE: FIELD must be ..., got X") unless t_max is in (0, kMaxClearingTime]
+  // s and ode (OdeOptions::validate) and cct (CctOptions::validate) are valid.
+  void validate(const char* where) const;
 };
 
 struct EcctResult {
@@ -32,7 +36,7 @@ struct EcctResult {
 };
 
 // First fault duration t ≤ t_max with V(post-clearing state − (δ_s, 0)) = c, or empty.
-// Throws Error if c is not finite.
+// Throws Error for invalid options (validate) or a c that is not finite.
 std::optional<double> estimated_cct(const GflModel& model, const ScalarField& V, double c,
                                     const EcctOptions& options = {});
 

@@ -37,7 +37,10 @@ void OdeOptions::validate(const char* where) const {
 IntegrationEnd integrate(const Rhs& f, const Vec2& x0, double t0, double t_end,
                          const OdeOptions& options, const std::vector<EventFn>& events,
                          const StepObserver& observer) {
-  LYAPKIT_ASSERT(t_end > t0);
+  options.validate("integrate");
+  if (!(std::isfinite(t0) && std::isfinite(t_end) && t_end > t0))
+    throw Error(fmt::format("integrate: need finite t0 < t_end, got t0 = {:g} s, t_end = {:g} s",
+                            t0, t_end));
   auto system = [&f](const State& x, State& dxdt, double /*t*/) {
     const Vec2 d = f(to_vec(x));
     dxdt = {d[0], d[1]};

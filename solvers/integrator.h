@@ -20,7 +20,7 @@ struct OdeOptions {
 
   // Throws Error("WHERE: ode.FIELD must be ..., got X") unless rtol is in [kMinOdeRtol, 0.1],
   // atol, max_step and first_step are finite and > 0, and event_tol is in
-  // [kMinOdeEventTol, 1] s. (The 2-state integrate does not call it; the n-state one does.)
+  // [kMinOdeEventTol, 1] s.
   void validate(const char* where) const;
 };
 inline constexpr double kMinOdeRtol = 1e-14, kMinOdeEventTol = 1e-13;  // -, s
@@ -39,8 +39,8 @@ struct IntegrationEnd {
   long steps = 0;
 };
 
-// Integrates dx/dt = f(x) from (t0, x0) to t_end (t_end > t0). Throws Error if the state
-// becomes non-finite.
+// Integrates dx/dt = f(x) from (t0, x0) to t_end. Throws Error for invalid options
+// (OdeOptions::validate), unless t0 < t_end are finite, or if the state becomes non-finite.
 IntegrationEnd integrate(const Rhs& f, const Vec2& x0, double t0, double t_end,
                          const OdeOptions& options, const std::vector<EventFn>& events = {},
                          const StepObserver& observer = {});

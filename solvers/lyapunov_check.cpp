@@ -1,5 +1,7 @@
 #include "solvers/lyapunov_check.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <vector>
 
@@ -7,11 +9,23 @@
 
 namespace lyapkit {
 
+void LyapunovCheckOptions::validate() const {
+  const auto require = [](bool ok, const char* field, const char* rule, double got) {
+    if (!ok) throw Error(fmt::format("lyapunov_check: {} must be {}, got {:g}", field, rule, got));
+  };
+  require(std::isfinite(delta_max) && delta_max > 0, "delta_max", "a finite number > 0 (rad)",
+          delta_max);
+  require(std::isfinite(omega_max) && omega_max > 0, "omega_max", "a finite number > 0 (rad/s)",
+          omega_max);
+  require(samples >= 3 && samples <= kMaxCheckSamples && samples % 2 == 1, "samples",
+          "odd, 3..10001", samples);
+}
+
 std::optional<LyapunovViolation> worst_lyapunov_violation(const ScalarField& V, double c,
                                                           const VectorField& f,
                                                           const LyapunovCheckOptions& o) {
+  o.validate();
   const int n = o.samples;
-  if (n < 3 || n % 2 == 0) throw Error("lyapunov check: samples must be odd and >= 3");
   auto point = [&](int a, int b) {
     return Vec2(o.delta_max * (2.0 * a / (n - 1) - 1.0), o.omega_max * (2.0 * b / (n - 1) - 1.0));
   };

@@ -20,12 +20,17 @@ struct LyapunovViolation {
 struct LyapunovCheckOptions {
   double delta_max = kPi;   // rad, sampled |δ − δ_s| ≤ delta_max
   double omega_max = 40.0;  // rad/s
-  int samples = 201;        // per axis
+  int samples = 201;        // per axis, odd, 3..kMaxCheckSamples
+
+  // Throws Error("lyapunov_check: FIELD must be ..., got X") unless delta_max and omega_max
+  // are finite and > 0 and samples is odd in 3..kMaxCheckSamples.
+  void validate() const;
 };
+inline constexpr int kMaxCheckSamples = 10001;  // samples² grid points are stored
 
 // The sample of the origin's connected part of {V < c} (on a grid of the box) with the
 // largest positive V̇ = ∇V·f (central differences along f), or empty when V̇ ≤ 0 at every
-// sample of that region.
+// sample of that region. Throws Error for invalid options (validate).
 std::optional<LyapunovViolation> worst_lyapunov_violation(const ScalarField& V, double c,
                                                           const VectorField& f,
                                                           const LyapunovCheckOptions& options = {});

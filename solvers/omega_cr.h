@@ -47,7 +47,8 @@ struct OmegaCrResult {
   int simulations = 0;  // trajectories simulated in the scan and the bisections
 };
 
-// LOS on one line ω = omega of the domain.
+// LOS on one line ω = omega of the domain. Throws Error for a non-finite omega or a zero_gap
+// outside [0, 0.01) rad.
 LineLos line_los(const StabilityDomain& domain, double omega, double zero_gap = 1e-6);
 
 // Scans the lines and bisects both brackets; validates options against the domain's box.

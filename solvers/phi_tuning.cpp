@@ -56,17 +56,22 @@ struct Search {
 
 }  // namespace
 
+void PhiTuningOptions::validate() const {
+  if (max_evaluations < 4 || max_evaluations > kMaxPhiTuningEvaluations)
+    throw Error(fmt::format("tune-phi: max_evaluations must be 4..{}, got {}",
+                            kMaxPhiTuningEvaluations, max_evaluations));
+  if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
+    throw Error(fmt::format("tune-phi: degree must be {}..{}, got {}", kMinZubovDegree,
+                            kMaxZubovDegree, degree));
+  level.validate("tune-phi: level");
+}
+
 PhiTuningResult tune_phi(const TaylorSystem& system, const VectorField& f,
                          const std::array<double, 3>& q_start, const PhiTuningOptions& options,
                          const std::function<void(const PhiTuningResult&)>& progress) {
   if (!phi_positive_definite(q_start))
     throw Error("tune-phi: the starting phi must be positive definite");
-  if (options.max_evaluations < 4 || options.max_evaluations > kMaxPhiTuningEvaluations)
-    throw Error(fmt::format("tune-phi: max_evaluations must be 4..{}, got {}",
-                            kMaxPhiTuningEvaluations, options.max_evaluations));
-  if (options.degree < kMinZubovDegree || options.degree > kMaxZubovDegree)
-    throw Error(fmt::format("tune-phi: degree must be {}..{}, got {}", kMinZubovDegree,
-                            kMaxZubovDegree, options.degree));
+  options.validate();
   const double q1 = q_start[1] / q_start[0], q2 = q_start[2] / q_start[0];
   std::vector<double> u = {q1, std::log(q2 - 0.25 * q1 * q1)};
   Search search{system, f, options, progress, {}, 0};

@@ -26,6 +26,10 @@ struct PhiTuningOptions {
     o.verify_rays = 720;
     return o;
   }();
+
+  // Throws Error("tune-phi: FIELD must be ..., got X") for degree, max_evaluations or level
+  // (CriticalLevelOptions::validate) out of range.
+  void validate() const;
 };
 
 struct PhiTuningResult {

@@ -141,7 +141,7 @@ struct Saddle {
 Saddle saddle_at(const StageModel& stage, const Vec2& u) {
   const Eigen::Matrix2d j = stage.jacobian(u);
   if (!j.allFinite())
-    throw Error("sd: the post-fault dynamics are not finite at the UEP (parameters overflow)");
+    throw Error("trm: the post-fault dynamics are not finite at the UEP (parameters overflow)");
   Eigen::EigenSolver<Eigen::Matrix2d> eig(j);
   const Eigen::Vector2d values = eig.eigenvalues().real();
   const int stable = values[0] < values[1] ? 0 : 1;
@@ -149,7 +149,7 @@ Saddle saddle_at(const StageModel& stage, const Vec2& u) {
   // Both rates must be resolvable against each other in double precision.
   if (!(ls < 0 && lu > 0 && std::max(-ls, lu) < 1e10 * std::min(-ls, lu)))
     throw Error(fmt::format(
-        "sd: the UEP at {:.6g} rad is not a resolvable saddle of the post-fault dynamics "
+        "trm: the UEP at {:.6g} rad is not a resolvable saddle of the post-fault dynamics "
         "(eigenvalues {:.3g} and {:.3g} 1/s)",
         u[0], values[0], values[1]));
   return {{ls, lu},
@@ -203,7 +203,7 @@ ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep,
       integrate(reversed, start, 0.0, options.t_max, options.ode, {leaves_box}, observe);
   if (over_budget)
     throw Error(fmt::format(
-        "sd: a boundary branch needs more than {} integration steps: the post-fault dynamics are "
+        "trm: a boundary branch needs more than {} integration steps: the post-fault dynamics are "
         "too stiff to trace (eigenvalues at the UEP {:.3g} and {:.3g} 1/s)",
         kMaxBranchSteps, saddle.values[0], saddle.values[1]));
   if (end.event == 0) {
@@ -299,7 +299,7 @@ void TrmOptions::validate() const {
                   bool open_lo) {
     const bool ok = std::isfinite(value) && (open_lo ? value > lo : value >= lo) && value <= hi;
     if (!ok)
-      throw Error(fmt::format("sd: {} must be a finite number in {}{:g}, {:g}] {}, got {:g}", field,
+      throw Error(fmt::format("trm: {} must be a finite number in {}{:g}, {:g}] {}, got {:g}", field,
                               open_lo ? "(" : "[", lo, hi, unit, value));
   };
   check("delta_left", delta_left, 0, kMaxBoxDelta, "rad", true);
@@ -308,13 +308,14 @@ void TrmOptions::validate() const {
   check("omega_hi", omega_hi, -kMaxBoxOmega, kMaxBoxOmega, "rad/s", false);
   if (!(omega_lo < 0 && 0 < omega_hi))
     throw Error(fmt::format(
-        "sd: the box must contain the SEP: omega_lo < 0 < omega_hi rad/s, got {:g} and {:g}",
+        "trm: the box must contain the SEP: omega_lo < 0 < omega_hi rad/s, got {:g} and {:g}",
         omega_lo, omega_hi));
   check("trace_margin_delta", trace_margin_delta, 0, kMaxBoxDelta, "rad", false);
   check("trace_margin_omega", trace_margin_omega, 0, kMaxBoxOmega, "rad/s", false);
   check("epsilon", epsilon, 0, 1e-3, "rad", true);
   check("t_max", t_max, 0, 1e3, "s", true);
   check("equilibrium_radius", equilibrium_radius, 0, 1, "rad", true);
+  ode.validate("trm");
 }
 
 StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, const StageModel& stage,
@@ -367,7 +368,7 @@ StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, const Sta
 Outcome StabilityDomain::simulate(const Vec2& x) const {
   if (++simulations_ > kDomainSimulationBudget)
     throw Error(fmt::format(
-        "sd: the traced boundary leaves more than {} trajectories to simulate: the domain is not "
+        "trm: the traced boundary leaves more than {} trajectories to simulate: the domain is not "
         "resolved (widen trace_margin_delta / trace_margin_omega)",
         kDomainSimulationBudget));
   return classify(stage_, sep_, x, classify_);
@@ -639,7 +640,7 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
   const double gap = std::abs(uep - sep);
   if (!(gap >= kMinEquilibriumGap))
     throw Error(fmt::format(
-        "sd: the SEP and UEP are only {:.3g} rad apart (1 - P_m/P_e = {:.3g}): too close to the "
+        "trm: the SEP and UEP are only {:.3g} rad apart (1 - P_m/P_e = {:.3g}): too close to the "
         "saddle-node to resolve the domain (needs >= {:g} rad)",
         gap, 1.0 - stage.Pm / stage.Pe, kMinEquilibriumGap));
   const Box box{sep - options.delta_left, sep + options.delta_right, options.omega_lo,
@@ -665,13 +666,13 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
   const double omega_n = std::sqrt(std::max(0.0, stage.jacobian({sep, 0.0}).determinant()));
   if (!(decay > 0) || classify_options.t_max * omega_n > kMaxSettlePhase)
     throw Error(fmt::format(
-        "sd: the SEP is too lightly damped to classify trajectories (decay rate {:.3g} 1/s, "
+        "trm: the SEP is too lightly damped to classify trajectories (decay rate {:.3g} 1/s, "
         "natural frequency {:.3g} rad/s: settling takes about {:.3g} rad of oscillation, more "
         "than {:g}); raise Kp or lower Ki",
         decay, omega_n, classify_options.t_max * omega_n, kMaxSettlePhase));
   if (decay > kMaxDampingRatio * omega_n)
     throw Error(fmt::format(
-        "sd: the SEP is too heavily damped to trace its domain (damping ratio {:.3g}, more than "
+        "trm: the SEP is too heavily damped to trace its domain (damping ratio {:.3g}, more than "
         "{:g}: the stable manifolds follow the slow manifold too closely); lower Kp or raise Ki",
         decay / omega_n, kMaxDampingRatio));
   // The fates of the UEP's two unstable branches give the fates on both sides of its stable

@@ -61,7 +61,8 @@ struct TrmOptions {
   // their velocities; max_step bounds that interpolant's error.
   OdeOptions ode{1e-10, 1e-12, 4e-3, 1e-4, 1e-12};
 
-  // Throws Error naming the field (with units) when an option is out of range.
+  // Throws Error naming the field (with units) when an option is out of range (ode:
+  // OdeOptions::validate).
   void validate() const;
 };
 

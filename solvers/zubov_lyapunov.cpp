@@ -11,7 +11,7 @@ namespace lyapkit {
 
 void ZubovLyapunovOptions::validate(const char* where) const {
   if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
-    throw Error(fmt::format("{}: --degree must be {}..{}, got {}", where, kMinZubovDegree,
+    throw Error(fmt::format("{}: degree must be {}..{}, got {}", where, kMinZubovDegree,
                             kMaxZubovDegree, degree));
   if (rays < kMinLevelRays || rays > kMaxLevelRays)
     throw Error(

@@ -86,8 +86,19 @@ CLI::Option* add_integer_list_option(CLI::App& command, const std::string& name,
 
 Params load_params(const CommonOptions& options) {
   Params params;
-  if (options.config) params.load_toml(*options.config);
-  for (const auto& s : options.sets) params.apply_override(s);
+  // The library names the parameter; the flag is added here.
+  try {
+    if (options.config) params.load_toml(*options.config);
+  } catch (const Error& e) {
+    throw Error(fmt::format("--config: {}", e.what()));
+  }
+  for (const auto& s : options.sets) {
+    try {
+      params.apply_override(s);
+    } catch (const Error& e) {
+      throw Error(fmt::format("--set: {}", e.what()));
+    }
+  }
   return params;
 }
 

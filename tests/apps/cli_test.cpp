@@ -61,8 +61,8 @@ const std::vector<BadInput>& bad_inputs() {
       {"model --config {toml}", "params.toml", "Xc = = 0.6\n"},   // syntax error
       {"cct --rf -1", "--rf"},
       {"cct --rf 0", "--rf"},
-      {"sd --step 0", "sd: step must be a finite number >= 0.001 rad/s"},
-      {"sd --los-tolerance 2", "sd: los_tolerance must be in (0, 1)"},
+      {"sd --step 0", "omega_cr: step must be a finite number >= 0.001 rad/s"},
+      {"sd --los-tolerance 2", "omega_cr: los_tolerance must be in (0, 1)"},
       {"frobnicate", "frobnicate"},
       {"model --frobnicate", "--frobnicate"},
   };
