@@ -94,7 +94,7 @@ TEST(CliCodegen, BadInputIsOneStderrLineNamingIt) {
            {"--method zubov --lang fortran --out '" + out + "'", "--lang"},
            {"--method zubov --precision half --out '" + out + "'", "--precision"},
            {"--method newton --out '" + out + "'", "--method"},
-           {"--method zubov --degree 50 --out '" + out + "'", "--degree"},
+           {"--method zubov --degree 50 --out '" + out + "'", "codegen: degree must be 2..40"},
            {"--method zubov --rf -1 --out '" + out + "'", "--rf"},
            {"--method zubov --degree 3 --out /nonexistent_dir/x.h", "/nonexistent_dir/x.h"},
            {"--method zubov --set Kx=1 --out '" + out + "'", "Kx"},

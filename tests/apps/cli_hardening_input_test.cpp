@@ -35,10 +35,10 @@ void expect_consistent_cct(const json& j) {
 
 TEST(HardeningInput, NumbersFollowOneStrictGrammar) {
   check_all({
-      {"model --set Ki=0x10", "--set Ki: expected a decimal number"},
-      {"model --set 'Ki= 1'", "--set Ki: expected a decimal number"},
-      {"model --set 'Ki=1 '", "--set Ki: expected a decimal number"},
-      {"model --set Ki=inf", "--set Ki: expected a decimal number"},
+      {"model --set Ki=0x10", "--set: parameter override 'Ki=0x10': expected a decimal number"},
+      {"model --set 'Ki= 1'", "--set: parameter override 'Ki= 1': expected a decimal number"},
+      {"model --set 'Ki=1 '", "--set: parameter override 'Ki=1 ': expected a decimal number"},
+      {"model --set Ki=inf", "--set: parameter override 'Ki=inf': expected a decimal number"},
       {"model --set Ki=1e-400", "underflows to 0"},
       {"model --set Ki=1e400", "beyond the range of a double"},
       {"cct --rf , --json", "--rf: empty item in ','"},
@@ -56,7 +56,7 @@ TEST(HardeningInput, NumbersFollowOneStrictGrammar) {
       {"zubov --phi-terms '3,0,0x1'", "--phi-terms c: expected a decimal number"},
       {"zubov --phi-terms '3,0,1;;'", "--phi-terms: empty item"},
       {"ablm --rf ' 1'", "--rf: expected a decimal number"},
-      {"model --config ''", "--config: the file name is empty"},
+      {"model --config ''", "--config: parameter file: the file name is empty"},
       // The accepted forms give the same model as the plain numbers.
       {"model --set Ki=+1.0e2 --set Xc=.36 --json", "",
        [](const json& j) {

@@ -88,7 +88,7 @@ TEST(CliAblm, EnergyFunctionShowsItsNegativeDampingViolation) {
 
 TEST(CliZubov, BadInputExitsNonZeroNamingIt) {
   const std::pair<const char*, const char*> cases[] = {
-      {"zubov --degree 50", "--degree"},
+      {"zubov --degree 50", "zubov: degree must be 2..40"},
       {"zubov --phi 1,0", "--phi"},
       {"zubov --phi 1,3,1", "phi"},
       {"zubov --phi-terms 4,0", "--phi-terms"},
