@@ -201,8 +201,8 @@ void CriticalLevelOptions::validate(const char* where) const {
     if (!ok) throw Error(fmt::format("{}: {} must be {}, got {}", where, field, rule, got));
   };
   require(rays >= kMinLevelRays && rays <= kMaxLevelRays, "rays", "8..100000", rays);
-  require(verify_rays >= kMinLevelRays && verify_rays <= kMaxLevelRays, "verify_rays",
-          "8..100000", verify_rays);
+  require(verify_rays >= kMinLevelRays && verify_rays <= kMaxLevelRays, "verify_rays", "8..100000",
+          verify_rays);
   require(std::isfinite(delta_max) && delta_max > 0, "delta_max", "a finite number > 0 (rad)",
           delta_max);
   require(std::isfinite(omega_max) && omega_max > 0, "omega_max", "a finite number > 0 (rad/s)",

@@ -11,8 +11,8 @@ namespace lyapkit {
 
 void EcctOptions::validate(const char* where) const {
   if (!(t_max > 0 && t_max <= kMaxClearingTime))
-    throw Error(fmt::format("{}: t_max must be in (0, {:g}] s, got {:g}", where,
-                            kMaxClearingTime, t_max));
+    throw Error(
+        fmt::format("{}: t_max must be in (0, {:g}] s, got {:g}", where, kMaxClearingTime, t_max));
   ode.validate(where);
   cct.validate();
 }

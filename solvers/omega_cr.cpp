@@ -13,23 +13,26 @@ namespace lyapkit {
 
 void OmegaCrOptions::validate(double omega_lo, double omega_hi) const {
   if (!(std::isfinite(step) && step >= 1e-3))
-    throw Error(fmt::format("omega_cr: step must be a finite number >= 0.001 rad/s, got {:g}", step));
+    throw Error(
+        fmt::format("omega_cr: step must be a finite number >= 0.001 rad/s, got {:g}", step));
   if (omega_top && !std::isfinite(*omega_top))
-    throw Error(fmt::format("omega_cr: omega_top must be a finite number (rad/s), got {:g}", *omega_top));
+    throw Error(
+        fmt::format("omega_cr: omega_top must be a finite number (rad/s), got {:g}", *omega_top));
   if (!(los_tolerance > 0 && los_tolerance < 1))
     throw Error(fmt::format("omega_cr: los_tolerance must be in (0, 1), got {:g}", los_tolerance));
   if (!(std::isfinite(zero_gap) && zero_gap >= 0 && zero_gap < 1e-2))
     throw Error(fmt::format("omega_cr: zero_gap must be in [0, 0.01) rad, got {:g}", zero_gap));
   if (!(std::isfinite(refine_tol) && refine_tol >= 1e-9))
-    throw Error(
-        fmt::format("omega_cr: refine_tol must be a finite number >= 1e-9 rad/s, got {:g}", refine_tol));
+    throw Error(fmt::format("omega_cr: refine_tol must be a finite number >= 1e-9 rad/s, got {:g}",
+                            refine_tol));
   const double top = omega_top.value_or(omega_hi - 0.5 * step);
   const double lines = std::floor((top - omega_lo) / step);
   if (lines > kMaxScanLines)
-    throw Error(fmt::format(
-        "omega_cr: step {:g} rad/s gives {:.0f} scanned lines over omega in [{:g}, {:g}] rad/s; at most "
-        "{} are allowed (raise step or narrow the box)",
-        step, lines, omega_lo, top, kMaxScanLines));
+    throw Error(
+        fmt::format("omega_cr: step {:g} rad/s gives {:.0f} scanned lines over omega in [{:g}, "
+                    "{:g}] rad/s; at most "
+                    "{} are allowed (raise step or narrow the box)",
+                    step, lines, omega_lo, top, kMaxScanLines));
 }
 
 LineLos line_los(const StabilityDomain& domain, double omega, double zero_gap) {

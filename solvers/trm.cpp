@@ -299,8 +299,8 @@ void TrmOptions::validate() const {
                   bool open_lo) {
     const bool ok = std::isfinite(value) && (open_lo ? value > lo : value >= lo) && value <= hi;
     if (!ok)
-      throw Error(fmt::format("trm: {} must be a finite number in {}{:g}, {:g}] {}, got {:g}", field,
-                              open_lo ? "(" : "[", lo, hi, unit, value));
+      throw Error(fmt::format("trm: {} must be a finite number in {}{:g}, {:g}] {}, got {:g}",
+                              field, open_lo ? "(" : "[", lo, hi, unit, value));
   };
   check("delta_left", delta_left, 0, kMaxBoxDelta, "rad", true);
   check("delta_right", delta_right, 0, kMaxBoxDelta, "rad", true);

@@ -90,11 +90,14 @@ TEST(EntryPointContract, Classify) {
     o.t_max = v;
     run(o);
   });
-  rejects("classify: classify.max_revolutions", [&](double v) {
-    ClassifyOptions o;
-    o.max_revolutions = static_cast<int>(v);
-    run(o);
-  }, kInts);
+  rejects(
+      "classify: classify.max_revolutions",
+      [&](double v) {
+        ClassifyOptions o;
+        o.max_revolutions = static_cast<int>(v);
+        run(o);
+      },
+      kInts);
   rejects("classify: classify.capture_radius", [&](double v) {
     ClassifyOptions o;
     o.capture_radius = v;
@@ -135,9 +138,12 @@ TEST(EntryPointContract, EstimatedCctAndEcct) {
   rejects("ecct: ode.rtol", with([](EcctOptions& o, double v) { o.ode.rtol = v; }));
   rejects("ecct: ode.event_tol", with([](EcctOptions& o, double v) { o.ode.event_tol = v; }));
   rejects("cct: scan_step", with([](EcctOptions& o, double v) { o.cct.scan_step = v; }));
-  rejects("ecct: critical level must be finite", [&](double c) {
-    estimated_cct(model(), [&V](const Vec2& x) { return V.value(x[0], x[1]); }, c);
-  }, {kNaN});  // 0 and −1 are levels V never reaches from outside: a valid, empty estimate
+  rejects("ecct: critical level must be finite",
+          [&](double c) {
+            estimated_cct(
+                model(), [&V](const Vec2& x) { return V.value(x[0], x[1]); }, c);
+          },
+          {kNaN});  // 0 and −1 are levels V never reaches from outside: a valid, empty estimate
 }
 
 // The ray options shared by critical_level, sublevel_area and level_crossing.
@@ -169,15 +175,12 @@ void rejects_ray_options(const std::string& where,
 TEST(EntryPointContract, CriticalLevelSublevelAreaAndLevelCrossing) {
   const Polynomial2 V = quadratic();
   const VectorField f = post_fault_field(model());
-  rejects_ray_options("critical_level", [&](const CriticalLevelOptions& o) {
-    critical_level(V, f, o);
-  });
-  rejects_ray_options("sublevel_area", [&](const CriticalLevelOptions& o) {
-    sublevel_area(V, 0.5, o);
-  });
-  rejects_ray_options("level_crossing", [&](const CriticalLevelOptions& o) {
-    level_crossing(V, 0.5, 0.0, o);
-  });
+  rejects_ray_options("critical_level",
+                      [&](const CriticalLevelOptions& o) { critical_level(V, f, o); });
+  rejects_ray_options("sublevel_area",
+                      [&](const CriticalLevelOptions& o) { sublevel_area(V, 0.5, o); });
+  rejects_ray_options("level_crossing",
+                      [&](const CriticalLevelOptions& o) { level_crossing(V, 0.5, 0.0, o); });
 }
 
 TEST(EntryPointContract, LyapunovCheck) {
@@ -196,22 +199,28 @@ TEST(EntryPointContract, LyapunovCheck) {
 }
 
 TEST(EntryPointContract, TaylorAndZubov) {
-  rejects("taylor_gfl: Taylor order", [](double v) {
-    taylor_gfl(post(), model().sep_delta(), {static_cast<int>(v)});
-  }, kInts);
+  rejects(
+      "taylor_gfl: Taylor order",
+      [](double v) { taylor_gfl(post(), model().sep_delta(), {static_cast<int>(v)}); }, kInts);
   // rational_tolerance = 0 is valid: numbers are rationalised exactly.
-  rejects("taylor_gfl: rational_tolerance", [](double v) {
-    taylor_gfl(post(), model().sep_delta(), {15, v});
-  }, kNegativeNaN);
-  rejects("taylor_from_strings: Taylor order", [](double v) {
-    taylor_from_strings("x2", "-x1 - x2", {static_cast<int>(v)});
-  }, kInts);
+  rejects(
+      "taylor_gfl: rational_tolerance",
+      [](double v) {
+        taylor_gfl(post(), model().sep_delta(), {15, v});
+      },
+      kNegativeNaN);
+  rejects(
+      "taylor_from_strings: Taylor order",
+      [](double v) { taylor_from_strings("x2", "-x1 - x2", {static_cast<int>(v)}); }, kInts);
   const TaylorSystem system = taylor_gfl(post(), model().sep_delta(), {3});
-  rejects("zubov: degree", [&](double v) {
-    ZubovOptions o;
-    o.degree = static_cast<int>(v);
-    zubov(system, o);
-  }, kInts);
+  rejects(
+      "zubov: degree",
+      [&](double v) {
+        ZubovOptions o;
+        o.degree = static_cast<int>(v);
+        zubov(system, o);
+      },
+      kInts);
   rejects("zubov: phi", [&](double v) {
     ZubovOptions o;
     o.degree = 4;
@@ -228,16 +237,22 @@ TEST(EntryPointContract, Ablm) {
 }
 
 TEST(EntryPointContract, BuildZubovLyapunovAndTunePhi) {
-  rejects("zubov: degree", [](double v) {
-    ZubovLyapunovOptions o;
-    o.degree = static_cast<int>(v);
-    build_zubov_lyapunov(model(), o, "zubov");
-  }, kInts);
-  rejects("zubov: rays", [](double v) {
-    ZubovLyapunovOptions o;
-    o.rays = static_cast<int>(v);
-    build_zubov_lyapunov(model(), o, "zubov");
-  }, kInts);
+  rejects(
+      "zubov: degree",
+      [](double v) {
+        ZubovLyapunovOptions o;
+        o.degree = static_cast<int>(v);
+        build_zubov_lyapunov(model(), o, "zubov");
+      },
+      kInts);
+  rejects(
+      "zubov: rays",
+      [](double v) {
+        ZubovLyapunovOptions o;
+        o.rays = static_cast<int>(v);
+        build_zubov_lyapunov(model(), o, "zubov");
+      },
+      kInts);
   const TaylorSystem system = taylor_gfl(post(), model().sep_delta(), {3});
   const auto with = [&](const std::function<void(PhiTuningOptions&, double)>& set) {
     return [&system, set](double v) {
@@ -321,7 +336,8 @@ TEST(EntryPointContract, TrmOmegaCrAndLineLos) {
   rejects("omega_cr: refine_tol", scan([](auto& o, double v) { o.refine_tol = v; }));
   // ω = 0 and −1 rad/s are lines of the box; zero_gap = 0 is valid (above).
   rejects("line_los: omega", [&](double v) { line_los(domain, v); }, {kNaN});
-  rejects("line_los: zero_gap", [&](double v) { line_los(domain, 0.0, v); }, kNegativeNaN);
+  rejects(
+      "line_los: zero_gap", [&](double v) { line_los(domain, 0.0, v); }, kNegativeNaN);
 }
 
 TEST(EntryPointContract, Simulate) {
@@ -383,12 +399,14 @@ TEST(EntryPointContract, NetworkStudyAndMultiMachine) {
       prepare_study(pc, o);
     };
   };
-  rejects("network: converter.rating_mva", study([](auto& o, double v) { o.converter.rating_mva = v; }));
+  rejects("network: converter.rating_mva",
+          study([](auto& o, double v) { o.converter.rating_mva = v; }));
   rejects("network: converter.kp", study([](auto& o, double v) { o.converter.kp = v; }));
   rejects("network: converter.ki", study([](auto& o, double v) { o.converter.ki = v; }));
   rejects("network: converter.lvrt.t_measure",
           study([](auto& o, double v) { o.converter.lvrt.t_measure = v; }));
-  rejects("network: machines.inertia_s", study([](auto& o, double v) { o.machines.inertia_s = v; }));
+  rejects("network: machines.inertia_s",
+          study([](auto& o, double v) { o.machines.inertia_s = v; }));
   rejects("network: machines.rating_mva",
           study([](auto& o, double v) { o.machines.rating_mva = v; }));
   rejects("network: machines.governor_lag_s",
