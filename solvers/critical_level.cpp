@@ -335,7 +335,7 @@ double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions&
 
 std::vector<Eigen::Vector2d> sublevel_boundary(const Polynomial2& V, double c,
                                                const CriticalLevelOptions& options) {
-  check_ray_options(options, "sublevel_boundary");
+  options.validate("sublevel_boundary");
   const int n = options.verify_rays;
   std::vector<Eigen::Vector2d> points;
   points.reserve(static_cast<size_t>(n) + 1);

@@ -95,29 +95,31 @@ void run(const AtrmCommand& cmd) {
     }
     nlohmann::json coefficients = nlohmann::json::array();
     for (const auto& t : shown.V.terms()) coefficients.push_back({t.i, t.j, t.value});
-    print_json(
-        {{"rf_ohm", params.Rf_ohm},
-         {"v0", {r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2)}},
-         {"k0", r.k0},
-         {"start_level", optional_json(r.start_level)},
-         {"sound_start", r.sound_start},
-         {"degrees", o.degrees},
-         {"t_s", ts},
-         {"degree", shown.degree},
-         {"reported", r.best ? "best certified expansion" : "last expansion (none certified)"},
-         {"level", shown.level},
-         {"area", optional_json(shown.area)},
-         {"ecct", optional_json(shown.ecct)},
-         {"cct", optional_json(r.cct)},
-         {"error", optional_json(shown.error)},
-         {"certified", r.certified},
-         {"conservative", r.conservative},
-         {"expansions", rows},
-         {"message", r.message},
-         {"start_vdot_positive_arcs", arcs_json},
-         {"coefficients", coefficients},
-         {"certify", certified ? certify_json(*certified) : nlohmann::json()},
-         {"seconds", seconds}});
+    nlohmann::json j = {
+        {"rf_ohm", params.Rf_ohm},
+        {"v0", {r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2)}},
+        {"k0", r.k0},
+        {"start_level", optional_json(r.start_level)},
+        {"sound_start", r.sound_start},
+        {"degrees", o.degrees},
+        {"t_s", ts},
+        {"degree", shown.degree},
+        {"reported", r.best ? "best certified expansion" : "last expansion (none certified)"},
+        {"level", shown.level},
+        {"area", optional_json(shown.area)},
+        {"ecct", optional_json(shown.ecct)},
+        {"cct", optional_json(r.cct)},
+        {"error", optional_json(shown.error)},
+        {"certified", r.certified},
+        {"conservative", r.conservative},
+        {"expansions", rows},
+        {"message", r.message},
+        {"start_vdot_positive_arcs", arcs_json},
+        {"coefficients", coefficients},
+        {"seconds", seconds}};
+    // As zubov's: the certificate only when --certify asked for it (null if none was found).
+    if (cmd.certify) j["certify"] = certified ? certify_json(*certified) : nlohmann::json();
+    print_json(j);
     return;
   }
   fmt::print("ATRM, V0 = {:.6g} x1^2 {:+.6g} x1 x2 {:+.6g} x2^2, k0 = {:.6g}{}, R_f = {:g} ohm\n",

@@ -4,10 +4,12 @@ import pytest
 from conftest import cli
 
 
-def assert_cli_message(error, *args):
+def assert_cli_message(error, *args, option=""):
+    """The CLI's stderr line is the library's message, after `option: ` where the CLI names
+    the flag that carried the input (the library names the parameter, not the flag)."""
     run = cli(*args, expect_ok=False)
     assert run.returncode != 0
-    assert run.stderr.strip() == f"lyapkit: {error.value}"
+    assert run.stderr.strip() == f"lyapkit: {option}{error.value}"
 
 
 @pytest.mark.parametrize("call, args", [
@@ -27,8 +29,6 @@ def assert_cli_message(error, *args):
      ["simulate", "--fault-duration", "0.1", "--lvrt", "maybe"]),
     (lambda m: m.simulate(fault_duration=0.1, reset="both"),
      ["simulate", "--fault-duration", "0.1", "--reset", "both"]),
-    (lambda m: m.model(m.Params(Foo=1)), ["model", "--set", "Foo=1"]),
-    (lambda m: m.model(m.Params(Xc="abc")), ["model", "--set", "Xc=abc"]),
     (lambda m: m.model(m.Params(Ic=3.5)), ["model", "--set", "Ic=3.5"]),
 ])
 def test_bad_argument_raises_the_clis_message(lyapkit, call, args):
@@ -42,3 +42,16 @@ def test_missing_result_field_is_an_attribute_error(lyapkit):
     r = lyapkit.ablm()
     with pytest.raises(AttributeError, match="no field 'cctt'"):
         r.cctt
+
+
+# A parameter override: the binding's message is the library's, the CLI's adds `--set: `.
+# (Params(Foo=1) reads the number 1 as its round-trip text "1.0".)
+@pytest.mark.parametrize("call, args", [
+    (lambda m: m.model(m.Params(Foo=1)), ["model", "--set", "Foo=1.0"]),
+    (lambda m: m.model(m.Params(Xc="abc")), ["model", "--set", "Xc=abc"]),
+])
+def test_bad_override_raises_the_librarys_message(lyapkit, call, args):
+    with pytest.raises(lyapkit.Error) as error:
+        call(lyapkit)
+    assert str(error.value).startswith("parameter override '")
+    assert_cli_message(error, *args, option="--set: ")

@@ -146,7 +146,7 @@ TEST(EntryPointContract, EstimatedCctAndEcct) {
           {kNaN});  // 0 and −1 are levels V never reaches from outside: a valid, empty estimate
 }
 
-// The ray options shared by critical_level, sublevel_area and level_crossing.
+// The ray options shared by critical_level, sublevel_area, level_crossing and sublevel_boundary.
 void rejects_ray_options(const std::string& where,
                          const std::function<void(const CriticalLevelOptions&)>& call) {
   const auto with = [&](const std::function<void(CriticalLevelOptions&, double)>& set) {
@@ -172,7 +172,7 @@ void rejects_ray_options(const std::string& where,
           with([](CriticalLevelOptions& o, double v) { o.radial_resolution = v; }));
 }
 
-TEST(EntryPointContract, CriticalLevelSublevelAreaAndLevelCrossing) {
+TEST(EntryPointContract, CriticalLevelSublevelAreaLevelCrossingAndBoundary) {
   const Polynomial2 V = quadratic();
   const VectorField f = post_fault_field(model());
   rejects_ray_options("critical_level",
@@ -181,6 +181,8 @@ TEST(EntryPointContract, CriticalLevelSublevelAreaAndLevelCrossing) {
                       [&](const CriticalLevelOptions& o) { sublevel_area(V, 0.5, o); });
   rejects_ray_options("level_crossing",
                       [&](const CriticalLevelOptions& o) { level_crossing(V, 0.5, 0.0, o); });
+  rejects_ray_options("sublevel_boundary",
+                      [&](const CriticalLevelOptions& o) { sublevel_boundary(V, 0.5, o); });
 }
 
 TEST(EntryPointContract, LyapunovCheck) {
