@@ -73,12 +73,20 @@ std::vector<std::string> command_arguments(const SweepCommand& cmd, const PointC
 }
 
 // Parses `args` into a fresh program holding only `command`; with `run`, its callback runs.
+// Thrown by the parse-complete callback of a check-only parse: every option has been read and
+// checked, and the command's own callback (which owns the state its options write to) is kept
+// alive but never reached.
+struct ParsedOnly {};
+
 void parse_command(const std::string& name, std::vector<std::string> args, bool run) {
   CLI::App app;
   point_commands().at(name)(app);
-  if (!run) app.get_subcommand(name)->callback(std::function<void()>());
+  if (!run) app.get_subcommand(name)->parse_complete_callback([] { throw ParsedOnly{}; });
   std::reverse(args.begin(), args.end());  // CLI11 takes the arguments last first
-  app.parse(args);
+  try {
+    app.parse(args);
+  } catch (const ParsedOnly&) {
+  }
 }
 
 // Splits the options the sweep does not know into groups (an option and the values after it)

@@ -70,19 +70,19 @@ TEST(CliSweep, CommandOptionsReachEveryChosenCommandThatHasThem) {
 // uncertified point with --require-certified is still a record (its `certified` says so).
 TEST(CliSweep, CertifyRecordsAreTheDirectCertificates) {
   TempDir dir;
-  sweep_to("--grid Xc=0.3:0.4:0.1 --what certify --method zubov --degree 8 --no-search "
-           "--require-certified --threads 1",
-           dir.file("c.jsonl"));
+  sweep_to(
+      "--grid Xc=0.3:0.4:0.1 --what certify --method zubov --degree 8 --no-search "
+      "--require-certified --threads 1",
+      dir.file("c.jsonl"));
   const auto records = read_records(dir.file("c.jsonl"));
   ASSERT_EQ(records.size(), 2u);
   for (const auto& r : records) {
     ASSERT_EQ(r["status"], "ok") << r.dump();
     const double xc = r["point"]["Xc"].get<double>();
-    const RunResult direct = run_lyapkit(fmt::format(
-        "certify --method zubov --degree 8 --no-search --set Xc={} --json", xc));
+    const RunResult direct = run_lyapkit(
+        fmt::format("certify --method zubov --degree 8 --no-search --set Xc={} --json", xc));
     ASSERT_EQ(direct.status, 0) << direct.err;
-    EXPECT_EQ(without_timings(r["certify"]),
-              without_timings(nlohmann::json::parse(direct.out)));
+    EXPECT_EQ(without_timings(r["certify"]), without_timings(nlohmann::json::parse(direct.out)));
     EXPECT_TRUE(r["certify"]["certified"].get<bool>()) << "Xc " << xc;
     EXPECT_GT(r["certify"]["c_certified"].get<double>(), 0.0);
   }
@@ -177,7 +177,8 @@ TEST(CliSweep, AKilledRunResumedLosesAndDoublesNoPoint) {
   const std::string out = quoted(dir.file("run.jsonl"));
   const RunResult killed = run_shell(
       "{ '" LYAPKIT_BIN "' sweep " + grid + " --threads 2 --out " + out + " & pid=$!; " +
-      "until [ \"$(wc -l 2>/dev/null < " + out + " || echo 0)\" -ge 20 ]; do sleep 0.005; done; " +
+      "until [ \"$(wc -l 2>/dev/null < " + out + " || echo 0)\" -ge 20 ] || ! kill -0 $pid; " +
+      "do sleep 0.005; done; " +  // a sweep that died early ends the wait (and fails below)
       "kill -9 $pid; wait $pid; printf '{\"point\":{\"Xc\":0.2' >> " + out + "; echo $(wc -l < " +
       out + "); }");
   ASSERT_FALSE(killed.out.empty()) << killed.err;
