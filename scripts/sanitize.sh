@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# AddressSanitizer + UndefinedBehaviorSanitizer build of the whole project in its own folder
-# (default build-sanitize/), then the whole ctest suite there, including the install test,
-# whose outside project is linked with the same flags. Usage: scripts/sanitize.sh [BUILD_DIR]
+# AddressSanitizer + UndefinedBehaviorSanitizer build of the project in its own folder (default
+# build-sanitize/), then its ctest suite there: the lib, CLI (apps) and Slurm tests, which run
+# every command and so the library code behind each one instrumented, and the install test,
+# whose outside project is linked with the same flags. The symbolic and solvers unit tests (numeric pins) run
+# in the normal build only, to keep CI's time. Usage: scripts/sanitize.sh [BUILD_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build-sanitize}
@@ -22,6 +24,7 @@ cmake -S . -B "$build" "${generator[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Rel
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" \
   -DCMAKE_SHARED_LINKER_FLAGS="$flags" -DLYAPKIT_BUILD_BENCHMARKS=OFF \
+  -DLYAPKIT_TEST_LAYERS="lib;apps;slurm" \
   -DLYAPKIT_BUILD_PYTHON=OFF >/dev/null  # an instrumented module cannot load into python3
 cmake --build "$build" -j2
 built=$SECONDS

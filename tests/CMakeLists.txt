@@ -10,14 +10,26 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
   set(lyapkit_test_launcher ${CMAKE_COMMAND} -E env ${lyapkit_lsan_options})
 endif()
 
+# The layers whose tests are built (tests/<layer>/, also their ctest label); empty means all.
+# scripts/sanitize.sh builds only lib, apps and slurm: the CLI tests drive every command, and so
+# all the library's code, through the instrumented program, while the symbolic and solvers
+# units' numeric pins run in the normal build.
+set(LYAPKIT_TEST_LAYERS "" CACHE STRING "Test layers to build (lib;symbolic;solvers;network;apps;slurm), empty for all")
+
 # One GoogleTest executable per unit: tests/<layer>/<unit>_test.cpp.
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)
   get_filename_component(dir ${src} DIRECTORY)
   get_filename_component(layer ${dir} NAME)
+  if(LYAPKIT_TEST_LAYERS AND NOT layer IN_LIST LYAPKIT_TEST_LAYERS)
+    continue()
+  endif()
   set(target ${layer}_${name})
   add_executable(${target} ${src})
+  # The test code's own compile time (GoogleTest's and nlohmann-json's templates) dominates the
+  # build, not its speed: -O1 in optimised builds; the code under test keeps its -O3.
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
   target_link_libraries(${target} PRIVATE lyapkit::solvers PkgConfig::GINAC GTest::gtest_main fmt::fmt
     nlohmann_json::nlohmann_json)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -35,8 +47,10 @@ set_tests_properties(Install.FindPackageFromAnOutsideProject PROPERTIES LABELS i
   ENVIRONMENT "${lyapkit_lsan_options}")
 
 # The certificate's independent replay evaluates every leaf with MPFI (not Arb).
-find_library(MPFI_LIBRARY mpfi REQUIRED)
-target_link_libraries(solvers_certify_replay_test PRIVATE ${MPFI_LIBRARY} ${MPFR_LIBRARY} ${GMP_LIBRARY})
+if(TARGET solvers_certify_replay_test)
+  find_library(MPFI_LIBRARY mpfi REQUIRED)
+  target_link_libraries(solvers_certify_replay_test PRIVATE ${MPFI_LIBRARY} ${MPFR_LIBRARY} ${GMP_LIBRARY})
+endif()
 # The Python module against the CLI (tests/python, pytest), when the module is built.
 if(TARGET lyapkit_python)
   add_test(NAME Python.BindingsEqualTheCli

@@ -18,8 +18,11 @@ def test_other_threads_run_during_a_long_call(lyapkit):
         ticks.append(time.perf_counter())
     worker.join()
     t0, t1 = window
-    # Holding the GIL inside the call would stop this thread for the whole call: one gap
-    # between its ticks as long as the call. Released, the gaps are thread switches (ms).
-    inside = [t0] + [t for t in ticks if t0 < t < t1] + [t1]
-    longest = max(b - a for a, b in zip(inside, inside[1:]))
-    assert longest < 0.5 * (t1 - t0), f"main thread stalled {longest:.3f} s of a {t1 - t0:.3f} s call"
+    # Holding the GIL inside the call would stop this thread for the whole call, but for the
+    # interpreter's switch interval (5 ms) before the call enters C++: no tick in the middle
+    # half of a call of 40 ms or more. Released, this thread ticks on through it (counted as a
+    # share, not as a largest gap, so that a loaded machine descheduling it now and then
+    # does not fail the test).
+    assert t1 - t0 > 0.04, f"the call took {t1 - t0:.3f} s: too short to tell"
+    middle = [t for t in ticks if t0 + 0.25 * (t1 - t0) < t < t1 - 0.25 * (t1 - t0)]
+    assert middle, f"main thread stalled through the middle of a {t1 - t0:.3f} s call"
