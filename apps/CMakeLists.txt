@@ -46,4 +46,5 @@ if(TARGET codegen_bench)
   target_sources(codegen_bench PRIVATE ${bench_double_header} ${bench_float_header}
                  ${bench_horner_header})
   target_include_directories(codegen_bench PRIVATE ${lyapkit_generated_evaluators})
+  target_compile_options(codegen_bench PRIVATE -march=native)  # the header as built for this CPU
 endif()

@@ -74,15 +74,82 @@ struct Body {
     return names;
   }
 
-  // The function's statements after x1, x2 and the squares it uses.
-  std::string finish(const std::string& n) const {
+  // The function's statements after x1, x2 (from the expressions given) and the squares it uses.
+  std::string finish(const std::string& n) const { return finish(n + "_x1(delta)", "omega"); }
+  std::string finish(const std::string& x1, const std::string& x2) const {
     std::string head =
-        fmt::format("  const {0} x1 = {1}_x1(delta);\n  const {0} x2 = omega;\n", pr.real(), n);
+        fmt::format("  const {0} x1 = {1};\n  const {0} x2 = {2};\n", pr.real(), x1, x2);
     if (x1sq) head += fmt::format("  const {} x1sq = x1*x1;\n", pr.real());
     if (x2sq) head += fmt::format("  const {} x2sq = x2*x2;\n", pr.real());
     return head + text;
   }
 };
+
+// i·p_i for i ≥ 1 (names of rows, "" for a zero row): the coefficients of dV/dx1 in x1^(i−1).
+std::vector<std::string> index_times(const std::vector<std::string>& p, const CFamilyPrinter& pr) {
+  std::vector<std::string> ip;
+  for (size_t i = 1; i < p.size(); ++i)
+    ip.push_back(p[i].empty() ? ""
+                 : i == 1     ? p[i]
+                              : pr.literal(static_cast<double>(i)) + "*" + p[i]);
+  return ip;
+}
+
+// The statements of V and, with three targets, its gradient, from the rows: targets[0] receives
+// V ("return " in a scalar function; "" leaves V out), targets[1] and targets[2] dV/dx1 and
+// dV/dx2; p_i are shared by V and dV/dx1.
+Body v_statements(const CFamilyPrinter& pr, EvaluationScheme scheme, const Rows& rows,
+                  const std::vector<std::string>& targets) {
+  Body body{pr, scheme, "", false, false};
+  std::vector<std::vector<std::string>> p_rows = rows.p;
+  if (targets[0].empty()) p_rows.front().clear();  // p_0 is in V only
+  const std::vector<std::string> p = body.declare("p", p_rows);
+  if (targets.size() == 3) {
+    const std::vector<std::string> dp = body.declare("dp", rows.dp);
+    body.text += fmt::format("  {}{};\n", targets[1], body.poly("x1", index_times(p, pr)));
+    body.text += fmt::format("  {}{};\n", targets[2], body.poly("x1", dp));
+  }
+  if (!targets[0].empty()) body.text += fmt::format("  {}{};\n", targets[0], body.poly("x1", p));
+  return body;
+}
+
+// `text` with every line indented by `extra` more spaces.
+std::string indented(const std::string& text, int extra) {
+  const std::string pad(static_cast<size_t>(extra), ' ');
+  std::string out;
+  size_t begin = 0;
+  while (begin < text.size()) {
+    const size_t end = text.find('\n', begin);
+    const size_t stop = end == std::string::npos ? text.size() : end + 1;
+    out += pad + text.substr(begin, stop - begin);
+    begin = stop;
+  }
+  return out;
+}
+
+// The states a batch function treats at once: their x1 first (the wrap branches), then V over
+// them in a loop without a branch, which gcc -O3 vectorises.
+constexpr int kBatchBlock = 64;
+
+// NAME_<what>_batch(n, delta, omega, outputs): the loop over blocks of kBatchBlock states
+// around `body`'s statements, with x1 = x1s[k] and x2 = omega[b + k].
+std::string batch_function(const CFamilyPrinter& pr, const std::string& n, const std::string& what,
+                           const std::string& outputs, const Body& body) {
+  const std::string real = pr.real(), size = std::string(pr.std_prefix()) + "size_t";
+  std::string out = pr.function_head(
+      "void", n + "_" + what + "_batch",
+      fmt::format("{0} n, const {1}* delta, const {1}* omega, {2}", size, real, outputs));
+  out += fmt::format(
+      " {{\n"
+      "  {0} x1s[{2}];\n"
+      "  {1} b, k, m;\n"
+      "  for (b = 0; b < n; b += {2}) {{\n"
+      "    m = n - b < {2} ? n - b : {2};\n"
+      "    for (k = 0; k < m; ++k) x1s[k] = {3}_x1(delta[b + k]);\n"
+      "    for (k = 0; k < m; ++k) {{\n",
+      real, size, kBatchBlock, n);
+  return out + indented(body.finish("x1s[k]", "omega[b + k]"), 4) + "    }\n  }\n}\n";
+}
 
 // "delta (rad)", "x1" (no unit).
 std::string state_text(const StateInfo& state) {
@@ -126,6 +193,8 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
       " *   {n}_value(delta, omega)         V\n"
       " *   {n}_gradient(delta, omega, g)   g = (dV/d delta, dV/d omega)\n"
       " *   {n}_value_gradient(...)         both, sharing the Horner rows\n"
+      " *   {n}_value_batch(n, delta, omega, value)               V of n states (arrays)\n"
+      " *   {n}_gradient_batch(n, delta, omega, g_delta, g_omega) their gradients\n"
       " *   {n}_is_inside(delta, omega)     V <= {n}_critical_level from the SEP to the state\n"
       " *   {n}_in_range(delta, omega)      finite and within the ranges below\n"
       " * Inputs are {inputs}; V is a polynomial\n"
@@ -407,6 +476,65 @@ std::string certified_region(const EvaluatorSpec& spec, const CFamilyPrinter& pr
   return out;
 }
 
+// The values of s that NAME_is_inside tests at once, without a branch (gcc -O3 vectorises them).
+constexpr int kInsideBlock = 16;
+static_assert(LyapunovRegion::kRaySamples % kInsideBlock == 0, "whole blocks of s");
+
+// NAME_is_inside: LyapunovRegion::contains (lib/lyapunov_region.h) operation for operation, so
+// the same decisions in double: the degree-m parts V_m(x) from the powers of x1 and x2 (the
+// terms in the library's order), then V(s x) = Σ_m s^m V_m(x) by Horner in s, ≤ c at every s.
+std::string is_inside_function(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+  const std::string& n = spec.name;
+  const std::string real = pr.real();
+  const int m = spec.V.degree();
+  std::string out = fmt::format(
+      "\n/* Inside the estimated stability domain (Fig. 6: no reset): V <= {0}_critical_level\n"
+      " * at s = k/{1}, k = 1..{1}, along the segment from the SEP to the state (the origin's\n"
+      " * star-shaped part of {{V <= c}}; a truncated V also dips below c far outside it).\n"
+      " * V(s x) = sum_m s^m v[m], v[m] the degree-m part of V at x; {2} values of s at a time. "
+      "*/\n",
+      n, LyapunovRegion::kRaySamples, kInsideBlock);
+  out +=
+      pr.function_head(pr.bool_type(), n + "_is_inside", fmt::format("{0} delta, {0} omega", real));
+  out += fmt::format(
+      " {{\n"
+      "  {0} p1[{2}], p2[{2}], v[{2}];\n"
+      "  int k, b, ok;\n"
+      "  if (!{1}_in_range(delta, omega)) return 0;\n"
+      "  p1[1] = {1}_x1(delta);\n"
+      "  p2[1] = omega;\n"
+      "  for (k = 2; k <= {3}; ++k) {{\n"
+      "    p1[k] = p1[k - 1]*p1[1];\n"
+      "    p2[k] = p2[k - 1]*p2[1];\n"
+      "  }}\n"
+      "  for (k = 0; k <= {3}; ++k) v[k] = 0;\n",
+      real, n, m + 1, m);
+  for (int i = 0; i <= m; ++i)  // RayPolynomial's loops: each v[i + j] sums in ascending i
+    for (int j = 0; i + j <= m; ++j) {
+      const double c = spec.V.at(i, j);
+      if (c == 0.0) continue;
+      // c·x1^i·x2^j as the library rounds it, (c·x1^i)·x2^j, with its exact factors 1 left out.
+      std::string term = pr.literal(c);
+      if (i > 0) term += fmt::format("*p1[{}]", i);
+      if (j > 0) term += fmt::format("*p2[{}]", j);
+      out += fmt::format("  v[{}] += {};\n", i + j, term);
+    }
+  std::vector<std::string> v;
+  for (int k = 0; k <= m; ++k) v.push_back(fmt::format("v[{}]", k));
+  out += fmt::format(
+      "  for (b = 0; b < {2}; b += {3}) {{\n"
+      "    ok = 1;\n"
+      "    for (k = b + 1; k <= b + {3}; ++k) {{\n"
+      "      const {0} s = ({0})k / ({0}){2};\n"
+      "      ok &= ({4} <= {1}_critical_level);\n"
+      "    }}\n"
+      "    if (!ok) return 0;\n"
+      "  }}\n"
+      "  return 1;\n}}\n",
+      real, n, LyapunovRegion::kRaySamples, kInsideBlock, pr.horner("s", v));
+  return out;
+}
+
 }  // namespace
 
 std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& options) {
@@ -464,48 +592,33 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
 
   out += "\n/* V(delta, omega) = sum_i x1^i p_i(x2). */\n";
   out += pr.function_head(real, n + "_value", args) + " {\n";
-  Body value{pr, options.scheme, "", false, false};
-  std::vector<std::string> p = value.declare("p", rows.p);
-  value.text += fmt::format("  return {};\n}}\n", value.poly("x1", p));
-  out += value.finish(n);
+  out += v_statements(pr, options.scheme, rows, {"return "}).finish(n) + "}\n";
 
   out += "\n/* Returns V and sets g = (dV/d delta, dV/d omega); p_i shared by V and dV/dx1. */\n";
   out += pr.function_head(real, n + "_value_gradient", args + ", " + real + " g[2]") + " {\n";
-  Body both{pr, options.scheme, "", false, false};
-  p = both.declare("p", rows.p);
-  const std::vector<std::string> dp = both.declare("dp", rows.dp);
-  std::vector<std::string> ip;  // i p_i, the coefficients of dV/dx1 in x1^(i-1)
-  for (size_t i = 1; i < p.size(); ++i)
-    ip.push_back(p[i].empty() ? ""
-                 : i == 1     ? p[i]
-                              : pr.literal(static_cast<double>(i)) + "*" + p[i]);
-  both.text += fmt::format("  g[0] = {};\n", both.poly("x1", ip));
-  both.text += fmt::format("  g[1] = {};\n", both.poly("x1", dp));
-  both.text += fmt::format("  return {};\n}}\n", both.poly("x1", p));
-  out += both.finish(n);
+  out +=
+      v_statements(pr, options.scheme, rows, {"return ", "g[0] = ", "g[1] = "}).finish(n) + "}\n";
 
   out += "\n/* g = (dV/d delta, dV/d omega). */\n";
   out += pr.function_head("void", n + "_gradient", args + ", " + real + " g[2]") + " {\n";
   out += fmt::format("  (void){}_value_gradient(delta, omega, g);\n}}\n", n);
 
-  // The segment test of LyapunovRegion::contains (lib/lyapunov_region.h).
+  // The batch forms: the same statements per state, so the same numbers as a call each.
   out += fmt::format(
-      "\n/* Inside the estimated stability domain (Fig. 6: no reset): V <= {0}_critical_level\n"
-      " * at s = k/{1}, k = 1..{1}, along the segment from the SEP to the state (the origin's\n"
-      " * star-shaped part of {{V <= c}}; a truncated V also dips below c far outside it). */\n",
-      n, LyapunovRegion::kRaySamples);
-  out += pr.function_head(pr.bool_type(), n + "_is_inside", args) + " {\n";
+      "\n/* value[i] = {0}_value(delta[i], omega[i]) for i < n (the same numbers but under\n"
+      " * -ffast-math), in a loop that gcc -O3 vectorises: x1 of {1} states, then V over them. "
+      "*/\n",
+      n, kBatchBlock);
+  out += batch_function(pr, n, "value", real + "* value",
+                        v_statements(pr, options.scheme, rows, {"value[b + k] = "}));
   out += fmt::format(
-      "  {0} x1;\n"
-      "  int k;\n"
-      "  if (!{1}_in_range(delta, omega)) return 0;\n"
-      "  x1 = {1}_x1(delta);\n"
-      "  for (k = 1; k <= {2}; ++k) {{\n"
-      "    const {0} s = ({0})k / ({0}){2};\n"
-      "    if (!({1}_value({1}_sep_delta + s*x1, s*omega) <= {1}_critical_level)) return 0;\n"
-      "  }}\n"
-      "  return 1;\n}}\n",
-      real, n, LyapunovRegion::kRaySamples);
+      "\n/* (g_delta[i], g_omega[i]) = {}_gradient(delta[i], omega[i]) for i < n, likewise. */\n",
+      n);
+  out += batch_function(
+      pr, n, "gradient", fmt::format("{0}* g_delta, {0}* g_omega", real),
+      v_statements(pr, options.scheme, rows, {"", "g_delta[b + k] = ", "g_omega[b + k] = "}));
+
+  out += is_inside_function(spec, pr);
 
   if (spec.certified) out += certified_region(spec, pr, !is_double);
 

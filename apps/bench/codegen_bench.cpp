@@ -1,6 +1,7 @@
 // Cost per call of the generated evaluator (SPEC §7): Zubov V^(16) headers written at build time
 // by `lyapkit codegen --lang cpp` (apps/CMakeLists.txt): second-order Horner (the default) in
-// double and float, plain nested Horner in double, and the library's Polynomial2 loop.
+// double and float, plain nested Horner in double, the batch forms, and the library's Polynomial2
+// loop. Compiled -O3 -march=native, as a controller's build for its own CPU would.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -92,6 +93,34 @@ void BM_GeneratedIsInsideDouble(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_GeneratedIsInsideDouble);
+
+// The batch forms over all kStates states per iteration; `per_state` is the time per state.
+void BM_GeneratedValueBatchDouble(benchmark::State& state) {
+  const States& s = states();
+  std::vector<double> v(kStates);
+  for (auto _ : state) {
+    lkbench_d_value_batch(kStates, s.delta.data(), s.omega.data(), v.data());
+    benchmark::DoNotOptimize(v.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["per_state"] = benchmark::Counter(
+      kStates, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_GeneratedValueBatchDouble);
+
+void BM_GeneratedGradientBatchDouble(benchmark::State& state) {
+  const States& s = states();
+  std::vector<double> g1(kStates), g2(kStates);
+  for (auto _ : state) {
+    lkbench_d_gradient_batch(kStates, s.delta.data(), s.omega.data(), g1.data(), g2.data());
+    benchmark::DoNotOptimize(g1.data());
+    benchmark::DoNotOptimize(g2.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["per_state"] = benchmark::Counter(
+      kStates, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_GeneratedGradientBatchDouble);
 
 void BM_GeneratedValueFloat(benchmark::State& state) {
   const States& s = states();

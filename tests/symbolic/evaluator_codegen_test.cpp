@@ -4,6 +4,7 @@
 // against the library's Polynomial2 and membership decision.
 #include "symbolic/evaluator_codegen.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -68,6 +69,8 @@ std::string tiny_banner(const char* language) {
          " *   t_value(delta, omega)         V\n"
          " *   t_gradient(delta, omega, g)   g = (dV/d delta, dV/d omega)\n"
          " *   t_value_gradient(...)         both, sharing the Horner rows\n"
+         " *   t_value_batch(n, delta, omega, value)               V of n states (arrays)\n"
+         " *   t_gradient_batch(n, delta, omega, g_delta, g_omega) their gradients\n"
          " *   t_is_inside(delta, omega)     V <= t_critical_level from the SEP to the state\n"
          " *   t_in_range(delta, omega)      finite and within the ranges below\n"
          " * Inputs are absolute PLL coordinates: delta in rad, omega in rad/s; V is a polynomial\n"
@@ -154,17 +157,70 @@ static inline void t_gradient(double delta, double omega, double g[2]) {
   (void)t_value_gradient(delta, omega, g);
 }
 
+/* value[i] = t_value(delta[i], omega[i]) for i < n (the same numbers but under
+ * -ffast-math), in a loop that gcc -O3 vectorises: x1 of 64 states, then V over them. */
+static inline void t_value_batch(size_t n, const double* delta, const double* omega, double* value) {
+  double x1s[64];
+  size_t b, k, m;
+  for (b = 0; b < n; b += 64) {
+    m = n - b < 64 ? n - b : 64;
+    for (k = 0; k < m; ++k) x1s[k] = t_x1(delta[b + k]);
+    for (k = 0; k < m; ++k) {
+      const double x1 = x1s[k];
+      const double x2 = omega[b + k];
+      const double p0 = x2*(x2*3.0);
+      const double p1 = x2*(-0.10000000000000001);
+      const double p2 = 0.5;
+      value[b + k] = p0 + x1*(p1 + x1*p2);
+    }
+  }
+}
+
+/* (g_delta[i], g_omega[i]) = t_gradient(delta[i], omega[i]) for i < n, likewise. */
+static inline void t_gradient_batch(size_t n, const double* delta, const double* omega, double* g_delta, double* g_omega) {
+  double x1s[64];
+  size_t b, k, m;
+  for (b = 0; b < n; b += 64) {
+    m = n - b < 64 ? n - b : 64;
+    for (k = 0; k < m; ++k) x1s[k] = t_x1(delta[b + k]);
+    for (k = 0; k < m; ++k) {
+      const double x1 = x1s[k];
+      const double x2 = omega[b + k];
+      const double p1 = x2*(-0.10000000000000001);
+      const double p2 = 0.5;
+      const double dp0 = x2*6.0;
+      const double dp1 = -0.10000000000000001;
+      g_delta[b + k] = p1 + x1*(2.0*p2);
+      g_omega[b + k] = dp0 + x1*dp1;
+    }
+  }
+}
+
 /* Inside the estimated stability domain (Fig. 6: no reset): V <= t_critical_level
  * at s = k/128, k = 1..128, along the segment from the SEP to the state (the origin's
- * star-shaped part of {V <= c}; a truncated V also dips below c far outside it). */
+ * star-shaped part of {V <= c}; a truncated V also dips below c far outside it).
+ * V(s x) = sum_m s^m v[m], v[m] the degree-m part of V at x; 16 values of s at a time. */
 static inline int t_is_inside(double delta, double omega) {
-  double x1;
-  int k;
+  double p1[3], p2[3], v[3];
+  int k, b, ok;
   if (!t_in_range(delta, omega)) return 0;
-  x1 = t_x1(delta);
-  for (k = 1; k <= 128; ++k) {
-    const double s = (double)k / (double)128;
-    if (!(t_value(t_sep_delta + s*x1, s*omega) <= t_critical_level)) return 0;
+  p1[1] = t_x1(delta);
+  p2[1] = omega;
+  for (k = 2; k <= 2; ++k) {
+    p1[k] = p1[k - 1]*p1[1];
+    p2[k] = p2[k - 1]*p2[1];
+  }
+  for (k = 0; k <= 2; ++k) v[k] = 0;
+  v[2] += 3.0*p2[2];
+  v[2] += -0.10000000000000001*p1[1]*p2[1];
+  v[2] += 0.5*p1[2];
+  for (b = 0; b < 128; b += 16) {
+    ok = 1;
+    for (k = b + 1; k <= b + 16; ++k) {
+      const double s = (double)k / (double)128;
+      ok &= (v[0] + s*(v[1] + s*v[2]) <= t_critical_level);
+    }
+    if (!ok) return 0;
   }
   return 1;
 }
@@ -252,17 +308,70 @@ inline void t_gradient(float delta, float omega, float g[2]) noexcept {
   (void)t_value_gradient(delta, omega, g);
 }
 
+/* value[i] = t_value(delta[i], omega[i]) for i < n (the same numbers but under
+ * -ffast-math), in a loop that gcc -O3 vectorises: x1 of 64 states, then V over them. */
+inline void t_value_batch(std::size_t n, const float* delta, const float* omega, float* value) noexcept {
+  float x1s[64];
+  std::size_t b, k, m;
+  for (b = 0; b < n; b += 64) {
+    m = n - b < 64 ? n - b : 64;
+    for (k = 0; k < m; ++k) x1s[k] = t_x1(delta[b + k]);
+    for (k = 0; k < m; ++k) {
+      const float x1 = x1s[k];
+      const float x2 = omega[b + k];
+      const float p0 = x2*(x2*3.0f);
+      const float p1 = x2*(-0.100000001f);
+      const float p2 = 0.5f;
+      value[b + k] = p0 + x1*(p1 + x1*p2);
+    }
+  }
+}
+
+/* (g_delta[i], g_omega[i]) = t_gradient(delta[i], omega[i]) for i < n, likewise. */
+inline void t_gradient_batch(std::size_t n, const float* delta, const float* omega, float* g_delta, float* g_omega) noexcept {
+  float x1s[64];
+  std::size_t b, k, m;
+  for (b = 0; b < n; b += 64) {
+    m = n - b < 64 ? n - b : 64;
+    for (k = 0; k < m; ++k) x1s[k] = t_x1(delta[b + k]);
+    for (k = 0; k < m; ++k) {
+      const float x1 = x1s[k];
+      const float x2 = omega[b + k];
+      const float p1 = x2*(-0.100000001f);
+      const float p2 = 0.5f;
+      const float dp0 = x2*6.0f;
+      const float dp1 = -0.100000001f;
+      g_delta[b + k] = p1 + x1*(2.0f*p2);
+      g_omega[b + k] = dp0 + x1*dp1;
+    }
+  }
+}
+
 /* Inside the estimated stability domain (Fig. 6: no reset): V <= t_critical_level
  * at s = k/128, k = 1..128, along the segment from the SEP to the state (the origin's
- * star-shaped part of {V <= c}; a truncated V also dips below c far outside it). */
+ * star-shaped part of {V <= c}; a truncated V also dips below c far outside it).
+ * V(s x) = sum_m s^m v[m], v[m] the degree-m part of V at x; 16 values of s at a time. */
 inline bool t_is_inside(float delta, float omega) noexcept {
-  float x1;
-  int k;
+  float p1[3], p2[3], v[3];
+  int k, b, ok;
   if (!t_in_range(delta, omega)) return 0;
-  x1 = t_x1(delta);
-  for (k = 1; k <= 128; ++k) {
-    const float s = (float)k / (float)128;
-    if (!(t_value(t_sep_delta + s*x1, s*omega) <= t_critical_level)) return 0;
+  p1[1] = t_x1(delta);
+  p2[1] = omega;
+  for (k = 2; k <= 2; ++k) {
+    p1[k] = p1[k - 1]*p1[1];
+    p2[k] = p2[k - 1]*p2[1];
+  }
+  for (k = 0; k <= 2; ++k) v[k] = 0;
+  v[2] += 3.0f*p2[2];
+  v[2] += -0.100000001f*p1[1]*p2[1];
+  v[2] += 0.5f*p1[2];
+  for (b = 0; b < 128; b += 16) {
+    ok = 1;
+    for (k = b + 1; k <= b + 16; ++k) {
+      const float s = (float)k / (float)128;
+      ok &= (v[0] + s*(v[1] + s*v[2]) <= t_critical_level);
+    }
+    if (!ok) return 0;
   }
   return 1;
 }
@@ -387,17 +496,17 @@ struct Sample {
 };
 
 // Random absolute states: δ − δ_s in (−4, 4) (beyond ±π, so the wrap is exercised), |ω| < 25.
-std::vector<Sample> samples(double sep_delta) {
+std::vector<Sample> samples(double sep_delta, int count = kStates) {
   std::mt19937_64 rng(2026);
   std::uniform_real_distribution<double> d(-4.0, 4.0), w(-25.0, 25.0);
   std::vector<Sample> s;
-  for (int k = 0; k < kStates; ++k) s.push_back({sep_delta + d(rng), w(rng)});
+  for (int k = 0; k < count; ++k) s.push_back({sep_delta + d(rng), w(rng)});
   return s;
 }
 
 struct Evaluated {
   double v, g1, g2, x1;
-  int inside;
+  int inside, batch_same;  // batch_same: the batch forms gave the scalar calls' bits
 };
 
 std::string read_text(const fs::path& path) {
@@ -451,34 +560,46 @@ std::vector<Evaluated> compile_and_run(const EvaluatorSpec& spec, const CodegenO
   const bool c = options.language == CodegenLanguage::kC;
   const std::string real = options.precision == CodegenPrecision::kDouble ? "double" : "float";
   const std::string& n = spec.name;
-  std::string driver = c ? "#include <stdio.h>\n" : "#include <cstdio>\n";
+  // The driver reads N and the states, runs the batch forms over all of them, then prints per
+  // state: is_inside, whether the batch value and gradient equal the scalar calls bit for bit,
+  // x1, V and the gradient.
+  std::string driver = c ? "#include <stdio.h>\n#include <stdlib.h>\n#include <string.h>\n"
+                         : "#include <cstdio>\n#include <cstdlib>\n#include <cstring>\n";
   driver += "#include \"" + n + ".h\"\n";
   if (!c) driver += "using namespace lyapkit::generated;\n";
-  driver +=
-      "int main(int argc, char** argv) {\n"
+  driver += fmt::format(
+      "int main(int argc, char** argv) {{\n"
       "  double d, w;\n"
+      "  size_t count, i;\n"
+      "  {0} *D, *W, *V, *G1, *G2;\n"
       "  FILE* in;\n"
       "  if (argc != 2) return 2;\n"
       "  in = fopen(argv[1], \"r\");\n"
-      "  if (!in) return 3;\n"
-      "  while (fscanf(in, \"%lf %lf\", &d, &w) == 2) {\n"
-      "    " +
-      real +
-      " g[2];\n"
-      "    const " +
-      real + " v = " + n + "_value((" + real + ")d, (" + real +
-      ")w);\n"
-      "    " +
-      n + "_gradient((" + real + ")d, (" + real +
-      ")w, g);\n"
-      "    printf(\"%d %.17g %.17g %.17g %.17g\\n\", (int)" +
-      n + "_is_inside((" + real + ")d, (" + real + ")w), (double)" + n + "_x1((" + real +
-      ")d),\n"
-      "           (double)v, (double)g[0], (double)g[1]);\n"
-      "  }\n"
+      "  if (!in || fscanf(in, \"%zu\", &count) != 1) return 3;\n"
+      "  D = ({0}*)malloc(5 * count * sizeof *D);\n"
+      "  if (!D) return 4;\n"
+      "  W = D + count; V = W + count; G1 = V + count; G2 = G1 + count;\n"
+      "  for (i = 0; i < count; ++i) {{\n"
+      "    if (fscanf(in, \"%lf %lf\", &d, &w) != 2) return 5;\n"
+      "    D[i] = ({0})d;\n"
+      "    W[i] = ({0})w;\n"
+      "  }}\n"
       "  fclose(in);\n"
+      "  {1}_value_batch(count, D, W, V);\n"
+      "  {1}_gradient_batch(count, D, W, G1, G2);\n"
+      "  for (i = 0; i < count; ++i) {{\n"
+      "    {0} g[2];\n"
+      "    const {0} v = {1}_value(D[i], W[i]);\n"
+      "    {1}_gradient(D[i], W[i], g);\n"
+      "    printf(\"%d %d %.17g %.17g %.17g %.17g\\n\", (int){1}_is_inside(D[i], W[i]),\n"
+      "           memcmp(&v, &V[i], sizeof v) == 0 && memcmp(&g[0], &G1[i], sizeof v) == 0 &&\n"
+      "               memcmp(&g[1], &G2[i], sizeof v) == 0,\n"
+      "           (double){1}_x1(D[i]), (double)v, (double)g[0], (double)g[1]);\n"
+      "  }}\n"
+      "  free(D);\n"
       "  return 0;\n"
-      "}\n";
+      "}}\n",
+      real, n);
   const fs::path source = dir / (std::string("driver.") + source_extension(options.language));
   std::ofstream(source) << driver;
   const fs::path exe = dir / "driver", log = dir / "compile.log";
@@ -492,6 +613,7 @@ std::vector<Evaluated> compile_and_run(const EvaluatorSpec& spec, const CodegenO
   {
     std::ofstream in(input);
     char line[80];
+    in << states.size() << "\n";
     for (const Sample& s : states) {
       std::snprintf(line, sizeof line, "%.17g %.17g\n", s.delta, s.omega);
       in << line;
@@ -501,8 +623,8 @@ std::vector<Evaluated> compile_and_run(const EvaluatorSpec& spec, const CodegenO
   std::ifstream out(output);
   std::string line;
   Evaluated e{};
-  while (std::getline(out, line) &&
-         std::sscanf(line.c_str(), "%d %lf %lf %lf %lf", &e.inside, &e.x1, &e.v, &e.g1, &e.g2) == 5)
+  while (std::getline(out, line) && std::sscanf(line.c_str(), "%d %d %lf %lf %lf %lf", &e.inside,
+                                                &e.batch_same, &e.x1, &e.v, &e.g1, &e.g2) == 6)
     got.push_back(e);
   EXPECT_EQ(got.size(), states.size());
   std::error_code ignored;
@@ -532,8 +654,8 @@ struct Agreement {
 // Double: |compiled − library| ≤ 1e-12·Σ|terms| for V and both gradient components.
 // Float: the bound B derived in the test log below, and is_inside compared where |V − c| > B.
 Agreement check_against_library(const EvaluatorSpec& spec, const CodegenOptions& options,
-                                const std::string& extra_flags = "") {
-  const std::vector<Sample> states = samples(spec.sep_delta);
+                                const std::string& extra_flags = "", int count = kStates) {
+  const std::vector<Sample> states = samples(spec.sep_delta, count);
   const std::vector<Evaluated> got = compile_and_run(spec, options, states, extra_flags);
   Agreement a;
   if (got.size() != states.size()) return a;
@@ -582,8 +704,13 @@ Agreement check_against_library(const EvaluatorSpec& spec, const CodegenOptions&
     EXPECT_LE(e2, bound_g2) << "dV/domega at delta " << s.delta << ", omega " << s.omega;
     a.worst_value = std::max(a.worst_value, ev / bound_v);
     a.worst_gradient = std::max({a.worst_gradient, e1 / bound_g1, e2 / bound_g2});
-    // Membership away from the level set: the margin is the value bound.
-    if (std::abs(want - spec.level) > bound_v) {
+    if (extra_flags.empty())  // -ffast-math may reassociate the loop and the call differently
+      EXPECT_EQ(got[k].batch_same, 1)
+          << "batch forms at delta " << s.delta << ", omega " << s.omega;
+    // Membership: in double the header repeats the library's operations, so every decision is
+    // the library's; in float or under -ffast-math, away from the level set (the margin is the
+    // value bound).
+    if ((!is_float && extra_flags.empty()) || std::abs(want - spec.level) > bound_v) {
       const bool library = evaluator_is_inside(spec, options.precision, s.delta, s.omega);
       EXPECT_EQ(got[k].inside != 0, library) << "is_inside at " << s.delta << ", " << s.omega;
       ++a.compared;
@@ -614,6 +741,17 @@ TEST(EvaluatorCodegen, Zubov16C99DoubleCompilesStrictlyAndMatchesLibrary) {
 TEST(EvaluatorCodegen, Zubov16Cpp17DoubleCompilesStrictlyAndMatchesLibrary) {
   expect_membership_sampled(
       check_against_library(zubov16(), {CodegenLanguage::kCpp, CodegenPrecision::kDouble}));
+}
+
+// The faster is_inside (ray form) and the batch forms (issue 15): on 10^5 random
+// states the compiled is_inside decides as the library's LyapunovRegion::contains, every one,
+// and value_batch / gradient_batch give the scalar calls' numbers bit for bit.
+TEST(EvaluatorCodegen, Zubov16IsInsideAndBatchFormsAgreeExactlyOnAHundredThousandStates) {
+  const Agreement a = check_against_library(
+      zubov16(), {CodegenLanguage::kCpp, CodegenPrecision::kDouble}, "", 100000);
+  EXPECT_EQ(a.compared, 100000);
+  EXPECT_GE(a.inside, 1000);
+  EXPECT_GE(a.outside, 1000);
 }
 
 TEST(EvaluatorCodegen, Zubov16C99FloatStaysWithinDerivedBound) {
