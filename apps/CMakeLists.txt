@@ -19,7 +19,7 @@ endif()
 
 # Evaluator headers written at build time by `lyapkit codegen` (SPEC §7), for the example
 # controller and the codegen benchmark:
-# lyapkit_generate_evaluator(OUTVAR NAME LANG PRECISION SCHEME).
+# lyapkit_generate_evaluator(OUTVAR NAME LANG PRECISION SCHEME [EXTRA CODEGEN OPTIONS...]).
 set(lyapkit_generated_evaluators ${CMAKE_BINARY_DIR}/generated/evaluators)
 function(lyapkit_generate_evaluator outvar name lang precision scheme)
   set(header ${lyapkit_generated_evaluators}/${name}.h)
@@ -28,9 +28,9 @@ function(lyapkit_generate_evaluator outvar name lang precision scheme)
     COMMAND ${CMAKE_COMMAND} -E make_directory ${lyapkit_generated_evaluators}
     COMMAND $<TARGET_FILE:lyapkit> codegen --method zubov --degree 16 --phi 1,0,0.05
             --lang ${lang} --precision ${precision} --scheme ${scheme} --name ${name}
-            --out ${header}
+            --out ${header} ${ARGN}
     DEPENDS lyapkit
-    COMMENT "lyapkit codegen: ${name}.h (Zubov M = 16, ${lang}, ${precision}, ${scheme})"
+    COMMENT "lyapkit codegen: ${name}.h (Zubov M = 16, ${lang}, ${precision}, ${scheme} ${ARGN})"
     VERBATIM)
   set(${outvar} ${header} PARENT_SCOPE)
 endfunction()
@@ -43,8 +43,9 @@ if(TARGET codegen_bench)
   lyapkit_generate_evaluator(bench_double_header lkbench_d cpp double horner2)
   lyapkit_generate_evaluator(bench_float_header lkbench_f cpp float horner2)
   lyapkit_generate_evaluator(bench_horner_header lkbench_h cpp double horner)
+  lyapkit_generate_evaluator(bench_certified_header lkbench_c cpp double horner2 --certify)
   target_sources(codegen_bench PRIVATE ${bench_double_header} ${bench_float_header}
-                 ${bench_horner_header})
+                 ${bench_horner_header} ${bench_certified_header})
   target_include_directories(codegen_bench PRIVATE ${lyapkit_generated_evaluators})
   target_compile_options(codegen_bench PRIVATE -march=native)  # the header as built for this CPU
 endif()

@@ -184,6 +184,19 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
     const std::string& u = spec.model->states[static_cast<size_t>(i)].unit;
     return u.empty() ? u : " " + u;
   };
+  // The is_inside rows: the segment test, or the certified region's test and the segment test.
+  const auto segment_row = [&](const char* suffix) {
+    return fmt::format(
+        " *   {0}_is_inside{1}(delta, omega){2}V <= {0}_critical_level from the SEP to the state\n",
+        spec.name, suffix, *suffix ? " " : "     ");
+  };
+  const std::string inside =
+      spec.certified ? fmt::format(
+                           " *   {0}_is_inside(delta, omega)     {0}_is_inside_certified "
+                           "(the proved region)\n",
+                           spec.name) +
+                           segment_row("_segment")
+                     : segment_row("");
   const std::string inputs =
       spec.model ? fmt::format("the model's states: delta = {}, omega = {}",
                                state_text(spec.model->states[0]), state_text(spec.model->states[1]))
@@ -195,7 +208,7 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
       " *   {n}_value_gradient(...)         both, sharing the Horner rows\n"
       " *   {n}_value_batch(n, delta, omega, value)               V of n states (arrays)\n"
       " *   {n}_gradient_batch(n, delta, omega, g_delta, g_omega) their gradients\n"
-      " *   {n}_is_inside(delta, omega)     V <= {n}_critical_level from the SEP to the state\n"
+      "{inside}"
       " *   {n}_in_range(delta, omega)      finite and within the ranges below\n"
       " * Inputs are {inputs}; V is a polynomial\n"
       " * in x1 = delta - {n}_sep_delta{} and x2 = omega ({}).\n"
@@ -206,7 +219,8 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
       : spec.model ? " (not wrapped)"
                    : " (not wrapped: --no-wrap)",
       options.scheme == EvaluationScheme::kHorner ? "nested Horner" : "nested second-order Horner",
-      fmt::arg("n", spec.name), fmt::arg("of", of), fmt::arg("inputs", inputs));
+      fmt::arg("n", spec.name), fmt::arg("of", of), fmt::arg("inputs", inputs),
+      fmt::arg("inside", inside));
   std::vector<std::pair<std::string, std::string>> rows = {
       {"method", spec.method}, {"degree", std::to_string(spec.V.degree())}};
   if (spec.model) rows.insert(rows.begin(), {"model", spec.model->name});
@@ -483,7 +497,8 @@ static_assert(LyapunovRegion::kRaySamples % kInsideBlock == 0, "whole blocks of 
 // NAME_is_inside: LyapunovRegion::contains (lib/lyapunov_region.h) operation for operation, so
 // the same decisions in double: the degree-m parts V_m(x) from the powers of x1 and x2 (the
 // terms in the library's order), then V(s x) = Σ_m s^m V_m(x) by Horner in s, ≤ c at every s.
-std::string is_inside_function(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+std::string is_inside_function(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
+                               const std::string& function) {
   const std::string& n = spec.name;
   const std::string real = pr.real();
   const int m = spec.V.degree();
@@ -494,8 +509,7 @@ std::string is_inside_function(const EvaluatorSpec& spec, const CFamilyPrinter& 
       " * V(s x) = sum_m s^m v[m], v[m] the degree-m part of V at x; {2} values of s at a time. "
       "*/\n",
       n, LyapunovRegion::kRaySamples, kInsideBlock);
-  out +=
-      pr.function_head(pr.bool_type(), n + "_is_inside", fmt::format("{0} delta, {0} omega", real));
+  out += pr.function_head(pr.bool_type(), function, fmt::format("{0} delta, {0} omega", real));
   out += fmt::format(
       " {{\n"
       "  {0} p1[{2}], p2[{2}], v[{2}];\n"
@@ -618,9 +632,18 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
       pr, n, "gradient", fmt::format("{0}* g_delta, {0}* g_omega", real),
       v_statements(pr, options.scheme, rows, {"", "g_delta[b + k] = ", "g_omega[b + k] = "}));
 
-  out += is_inside_function(spec, pr);
-
-  if (spec.certified) out += certified_region(spec, pr, !is_double);
+  // With a certified region, its test is NAME_is_inside (issue 11: one V and a box test, and a
+  // proof) and the segment test stays as NAME_is_inside_segment.
+  if (!spec.certified) {
+    out += is_inside_function(spec, pr, n + "_is_inside");
+  } else {
+    out += is_inside_function(spec, pr, n + "_is_inside_segment");
+    out += certified_region(spec, pr, !is_double);
+    out += fmt::format(
+        "\n/* The default decision when the region is certified: {0}_is_inside_certified. */\n", n);
+    out += pr.function_head(pr.bool_type(), n + "_is_inside", args) +
+           fmt::format(" {{\n  return {}_is_inside_certified(delta, omega);\n}}\n", n);
+  }
 
   out += pr.close_scope();
   out += fmt::format("\n#endif /* {} */\n", guard);
@@ -638,6 +661,7 @@ bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision, 
   if (!(std::isfinite(delta) && std::abs(delta - spec.sep_delta) < range.delta &&
         std::abs(omega) < range.omega))
     return false;
+  if (spec.certified) return evaluator_is_inside_certified(spec, delta, omega);
   return LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap}.contains(delta, omega);
 }
 

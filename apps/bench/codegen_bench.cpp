@@ -1,13 +1,15 @@
 // Cost per call of the generated evaluator (SPEC §7): Zubov V^(16) headers written at build time
 // by `lyapkit codegen --lang cpp` (apps/CMakeLists.txt): second-order Horner (the default) in
-// double and float, plain nested Horner in double, the batch forms, and the library's Polynomial2
-// loop. Compiled -O3 -march=native, as a controller's build for its own CPU would.
+// double and float, plain nested Horner in double, the batch forms, the certified region's test
+// (a --certify header), and the library's Polynomial2 loop. Compiled -O3 -march=native, as a
+// controller's build for its own CPU would.
 #include <benchmark/benchmark.h>
 
 #include <random>
 #include <vector>
 
 #include "lib/polynomial.h"
+#include "lkbench_c.h"
 #include "lkbench_d.h"
 #include "lkbench_f.h"
 #include "lkbench_h.h"
@@ -93,6 +95,17 @@ void BM_GeneratedIsInsideDouble(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_GeneratedIsInsideDouble);
+
+// `codegen --certify`: one V and a box test (the header's default is_inside when certified).
+void BM_GeneratedIsInsideCertifiedDouble(benchmark::State& state) {
+  const States& s = states();
+  size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(lkbench_c_is_inside_certified(s.delta[k], s.omega[k]));
+    k = (k + 1) & (kStates - 1);
+  }
+}
+BENCHMARK(BM_GeneratedIsInsideCertifiedDouble);
 
 // The batch forms over all kStates states per iteration; `per_state` is the time per state.
 void BM_GeneratedValueBatchDouble(benchmark::State& state) {

@@ -1,11 +1,14 @@
 // `codegen --certify` (issue 11): NAME_is_inside_certified of the generated C99 header agrees
 // with the library's certified region, V ≤ c_certified inside B (solvers/certify.h), on 10^5
-// random states; the header compiles strictly and its banner carries the proof's summary.
+// random states, and is the header's default NAME_is_inside (the segment test stays as
+// NAME_is_inside_segment, deciding as LyapunovRegion::contains); the header compiles strictly and
+// its banner carries the proof's summary.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
 
+#include "lib/lyapunov_region.h"
 #include "lib/model.h"
 #include "solvers/certify.h"
 #include "solvers/zubov_lyapunov.h"
@@ -37,8 +40,9 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   const std::string text = read_text(header);
-  for (const char* key : {"certified level", "certificate", "cells of", "boxes, depth", "Arb balls",
-                          "lkc_is_inside_certified", "lkc_certified_level"})
+  for (const char* key :
+       {"certified level", "certificate", "cells of", "boxes, depth", "Arb balls",
+        "lkc_is_inside_certified", "lkc_certified_level", "lkc_is_inside_segment"})
     EXPECT_NE(text.find(key), std::string::npos) << key;
 
   // The library's region, built the same way as the command does.
@@ -56,17 +60,20 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
                           "int main(void) { int k; for (k = 0; k < " + std::to_string(kStates) +
                           "; ++k) { const double d = " + std::to_string(sep) +
                           " + 7.0*next() - 3.5; const double w = 80.0*next() - 40.0;\n"
-                          "  putchar(lkc_is_inside_certified(d, w) ? '1' : '0'); }\n"
+                          "  putchar(lkc_is_inside_certified(d, w) ? '1' : '0');\n"
+                          "  putchar(lkc_is_inside(d, w) ? '1' : '0');\n"
+                          "  putchar(lkc_is_inside_segment(d, w) ? '1' : '0'); }\n"
                           "  return 0; }\n");
   const RunResult cc = run_shell("gcc -std=c99 -O2 -Wall -Wextra -Werror -pedantic -o '" + exe +
                                  "' '" + program + "' -lm");
   ASSERT_EQ(cc.status, 0) << cc.err;
   const RunResult run = run_shell("'" + exe + "'");
   ASSERT_EQ(run.status, 0);
-  ASSERT_EQ(run.out.size(), static_cast<size_t>(kStates));
+  ASSERT_EQ(run.out.size(), static_cast<size_t>(3 * kStates));
+  const LyapunovRegion segment{z.zu.V, *z.level.c, model.sep_delta(), true};
 
   uint64_t s = 12345u;
-  int inside = 0, disagree = 0;
+  int inside = 0, disagree = 0, not_default = 0, segment_disagree = 0;
   for (int k = 0; k < kStates; ++k) {
     const double d = std::stod(std::to_string(sep)) + 7.0 * next(s) - 3.5;
     const double w = 80.0 * next(s) - 40.0;
@@ -75,11 +82,14 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
     const bool want = cert.best.cells.contains(x1, w) && z.zu.V.value(x1, w) <= c;
     inside += want;
     // A state within rounding of V = c may fall either way.
-    if (want != (run.out[static_cast<size_t>(k)] == '1') &&
-        std::abs(z.zu.V.value(x1, w) - c) > 1e-9)
-      ++disagree;
+    const char* got = run.out.c_str() + 3 * static_cast<size_t>(k);
+    if (want != (got[0] == '1') && std::abs(z.zu.V.value(x1, w) - c) > 1e-9) ++disagree;
+    if (got[1] != got[0]) ++not_default;
+    if ((got[2] == '1') != segment.contains(d, w)) ++segment_disagree;
   }
   EXPECT_EQ(disagree, 0);
+  EXPECT_EQ(not_default, 0);
+  EXPECT_EQ(segment_disagree, 0);
   EXPECT_GT(inside, kStates / 100);  // the sample reaches into the region
 }
 
