@@ -4,11 +4,11 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <complex>
 #include <string>
 #include <vector>
 
 #include "lib/polynomial.h"
+#include "symbolic/block_exponential.h"
 #include "symbolic/taylor_system.h"
 
 namespace lyapkit {
@@ -45,11 +45,9 @@ AtrmMatrix atrm_matrix_exact(const TaylorSystem& system, int degree);
 // B built directly in double from the system's double parts (same validation).
 AtrmMatrix atrm_matrix_double(const TaylorSystem& system, int degree);
 
-// p(t) = Re Σ_k t^{n_k} e^{μ_k t} c_k: e^{Bt} p0 in closed form, found block by block
-// (variation of constants in the eigenbasis of each L_m, whose eigenvalues i λ1 + (m−i) λ2 are
-// distinct when λ1 ≠ λ2). An eigenvalue of L_m that coincides with one of an earlier block
-// (a resonance: Jordan chain across blocks) gets t^n e^{μt} terms instead of a division by
-// zero. Computed in the balanced basis x2 = s·u2, s = sqrt(|a21/a12|).
+// p(t) = e^{Bt} p0 in closed form (symbolic/block_exponential.h), block m = L_m, whose
+// eigenvalues i λ1 + (m−i) λ2 are distinct when λ1 ≠ λ2. Computed in the balanced basis
+// x2 = s·u2, s = sqrt(|a21/a12|).
 class AtrmSolution {
  public:
   // Throws Error if A has a repeated eigenvalue (L_m not diagonalisable), A is not Hurwitz,
@@ -57,25 +55,16 @@ class AtrmSolution {
   AtrmSolution(const AtrmMatrix& matrix, const Eigen::Matrix2d& A, const Eigen::VectorXd& p0);
 
   int degree() const { return degree_; }
-  Eigen::VectorXd coefficients(double t) const;  // p(t)
-  Polynomial2 polynomial(double t) const;        // V(·, p(t))
-  int terms() const { return static_cast<int>(terms_.size()); }
-  int resonances() const { return resonances_; }  // t^n terms with n ≥ 1
+  Eigen::VectorXd coefficients(double t) const { return closed_.at(t); }  // p(t)
+  Polynomial2 polynomial(double t) const;                                 // V(·, p(t))
+  int terms() const { return closed_.terms(); }
+  int resonances() const { return closed_.resonances(); }  // t^n terms with n ≥ 1
   // Smallest relative gap |μ − ν|/max(1, |μ|) between distinct exponents (near-resonance).
-  double min_gap() const { return min_gap_; }
+  double min_gap() const { return closed_.min_gap(); }
 
  private:
-  struct Term {
-    int exponent;  // index into exponents_
-    int power;     // n of t^n
-    Eigen::VectorXcd c;
-  };
   int degree_ = 0;
-  std::vector<std::complex<double>> exponents_;
-  std::vector<Term> terms_;
-  Eigen::VectorXd unscale_;  // p = unscale_ ∘ q (balanced coefficients q)
-  int resonances_ = 0;
-  double min_gap_ = 1.0;
+  BlockExponential closed_;
 };
 
 // The lowest Lyapunov function of the linearisation: P of AᵀP + PA = −Q (Q symmetric positive
