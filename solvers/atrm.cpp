@@ -100,17 +100,55 @@ void require_finite(const AtrmResult& r) {
 
 }  // namespace
 
-void AtrmOptions::validate() const {
-  if (degrees.empty()) throw Error("atrm: degrees needs at least one degree");
+void validate_atrm_degrees(const std::vector<int>& degrees, const char* where) {
+  if (degrees.empty()) throw Error(fmt::format("{}: degrees needs at least one degree", where));
   int previous = kMinAtrmDegree;
   for (int n : degrees) {
     if (n < kMinAtrmDegree || n > kMaxAtrmDegree)
-      throw Error(
-          fmt::format("atrm: degrees must be {}..{}, got {}", kMinAtrmDegree, kMaxAtrmDegree, n));
+      throw Error(fmt::format("{}: degrees must be {}..{}, got {}", where, kMinAtrmDegree,
+                              kMaxAtrmDegree, n));
     if (n < previous)
-      throw Error(fmt::format("atrm: degrees must not decrease, got {} after {}", n, previous));
+      throw Error(
+          fmt::format("{}: degrees must not decrease, got {} after {}", where, n, previous));
     previous = n;
   }
+}
+
+void AtrmTimeSearch::validate(const char* where) const {
+  const auto require = [where](bool ok, const char* field, const char* rule, double got) {
+    if (!ok) throw Error(fmt::format("{}: {} must be {}, got {:g}", where, field, rule, got));
+  };
+  require(std::isfinite(t_max) && t_max > 0 && t_max <= 100, "t_max", "in (0, 100] s", t_max);
+  require(t_first >= 1e-6 && t_first < t_max, "t_first", "in [1e-6 s, t_max)", t_first);
+  require(growth >= 1.01 && growth <= 100, "growth", "in [1.01, 100]", growth);
+  require(t_tol >= 1e-9 && t_tol <= t_max, "t_tol", "in [1e-9 s, t_max]", t_tol);
+}
+
+TimeBracket first_failing_time(const AtrmTimeSearch& search, bool check_start,
+                               const std::function<bool(double)>& passes) {
+  double lo = 0, hi = -1;
+  if (check_start && !passes(0.0)) {
+    hi = 0;
+  } else {
+    for (double t = search.t_first; t <= search.t_max; t *= search.growth) {
+      if (passes(t)) {
+        lo = t;
+      } else {
+        hi = t;
+        break;
+      }
+    }
+  }
+  if (hi < 0) return {lo, -1};
+  while (hi - lo > search.t_tol) {
+    const double mid = 0.5 * (lo + hi);
+    (passes(mid) ? lo : hi) = mid;
+  }
+  return {lo, hi};
+}
+
+void AtrmOptions::validate() const {
+  validate_atrm_degrees(degrees, "atrm");
   if (v0) {
     const auto& [a, b, c] = *v0;
     const double discriminant = 4 * a * c - b * b;
@@ -130,15 +168,7 @@ void AtrmOptions::validate() const {
     throw Error(fmt::format("atrm: margin must be in (0, 1), got {}", *margin));
   if (margin && k0)
     throw Error("atrm: margin and k0 both given; margin sets k0 of the sound start, give one");
-  const auto require = [](bool ok, const char* field, const char* rule, double got) {
-    if (!ok) throw Error(fmt::format("atrm: {} must be {}, got {:g}", field, rule, got));
-  };
-  // Bounds that keep the t_s search finite: at most log(t_max/t_first)/log(growth) steps and
-  // log2(t_max/t_tol) halvings, each a level check.
-  require(std::isfinite(t_max) && t_max > 0 && t_max <= 100, "t_max", "in (0, 100] s", t_max);
-  require(t_first >= 1e-6 && t_first < t_max, "t_first", "in [1e-6 s, t_max)", t_first);
-  require(growth >= 1.01 && growth <= 100, "growth", "in [1.01, 100]", growth);
-  require(t_tol >= 1e-9 && t_tol <= t_max, "t_tol", "in [1e-9 s, t_max]", t_tol);
+  AtrmTimeSearch::validate("atrm");
   search_level.validate("atrm: search_level");
   final_level.validate("atrm: final_level");
   ecct.validate("atrm: ecct");
@@ -264,29 +294,14 @@ void search_t_s(AtrmRun& run, AtrmExpansion& x, bool first, const PolynomialOfTi
     ++x.level_evaluations;
     return visits.back().pass;
   };
-  double lo = 0, hi = -1;
-  if (first && !check(0.0)) {
-    hi = 0;
-  } else {
-    for (double t = options.t_first; t <= options.t_max; t *= options.growth) {
-      if (check(t)) {
-        lo = t;
-      } else {
-        hi = t;
-        break;
-      }
-    }
-  }
+  const TimeBracket bracket = first_failing_time(options, first, check);
+  const double lo = bracket.t_used, hi = bracket.t_s;
   if (hi < 0) {
     x.t_s = x.t_used = lo;
     x.t_s_reason = fmt::format("V_t passed every check up to t = {:.4g} s", lo);
     return;
   }
   x.t_s_found = true;
-  while (hi - lo > options.t_tol) {
-    const double mid = 0.5 * (lo + hi);
-    (check(mid) ? lo : hi) = mid;
-  }
   x.t_s = hi;
   x.t_used = lo;
   for (const auto& v : visits)

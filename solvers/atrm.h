@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,7 +17,30 @@
 
 namespace lyapkit {
 
-struct AtrmOptions {
+// The t_s search of one expansion (paper §IV.D), shared by atrm and atrm_n (solvers/atrm_n.h):
+// steps t_first·growth^k while V_t passes its level check, then bisection of the first failure
+// to t_tol. All in s of reversed time.
+struct AtrmTimeSearch {
+  double t_first = 0.02, growth = 1.6, t_max = 5.0, t_tol = 2e-4;
+  // Throws Error("WHERE: FIELD must be ...") unless t_max is in (0, 100] s, t_first in
+  // [1e-6 s, t_max), growth in [1.01, 100] and t_tol in [1e-9 s, t_max] (bounds that keep the
+  // search finite: at most log(t_max/t_first)/log(growth) steps and log2(t_max/t_tol) halvings).
+  void validate(const char* where) const;
+};
+
+// Throws Error("WHERE: degrees ...") unless `degrees` is a non-empty non-decreasing list in
+// kMinAtrmDegree..kMaxAtrmDegree.
+void validate_atrm_degrees(const std::vector<int>& degrees, const char* where);
+
+// [t_used, t_s] of one expansion: t = 0 is checked first only when `check_start` (its failure
+// gives t_s = t_used = 0); t_s < 0 when every step up to t_max passed (t_used the last one).
+struct TimeBracket {
+  double t_used = 0, t_s = -1;
+};
+TimeBracket first_failing_time(const AtrmTimeSearch& search, bool check_start,
+                               const std::function<bool(double)>& passes);
+
+struct AtrmOptions : AtrmTimeSearch {
   // Start V0 = a x1² + b x1x2 + c x2² with level k0 (the paper: {1, 0, 0.01}, 0.8). Empty: the
   // sound default V0 = xᵀPx, AᵀP + PA = −I, k0 = margin · (critical level of V0).
   std::optional<std::array<double, 3>> v0;
@@ -26,9 +50,7 @@ struct AtrmOptions {
   // One expansion each, non-decreasing, 2..30. {6, .., 22}: 4.3-4.6 % error in under a second;
   // {6, 10, .., 30} reaches about 3.1 % in about 1.5 s.
   std::vector<int> degrees = {6, 10, 14, 18, 22};
-  // t_s search: steps t_first·growth^k until the level check fails, then bisection to t_tol.
-  double t_first = 0.02, growth = 1.6, t_max = 5.0, t_tol = 2e-4;  // s (of reversed time)
-  CriticalLevelOptions search_level = cheap_level_options();       // used inside the t_s search
+  CriticalLevelOptions search_level = cheap_level_options();  // used inside the t_s search
   CriticalLevelOptions final_level;  // the full check of the last expansion's final V
   bool adaptive = true;              // also report the adaptive-level variant (extra level checks)
   bool estimate_cct = true;

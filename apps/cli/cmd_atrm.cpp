@@ -1,8 +1,11 @@
 // `lyapkit atrm [--v0 a,b,c --k0 K] [--degrees N1,N2,..] [--rf OHM]`: ATRM (SPEC §4) — the
 // trajectory-reversing expansions, t_s of each with what stopped it, each region's level check,
-// and the best certified expansion's estimated CCT against the real one.
+// and the best certified expansion's estimated CCT against the real one. With
+// `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n states
+// (solvers/atrm_n.h), with the coverage of the simulated reference domain.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <iostream>
@@ -12,6 +15,7 @@
 #include "apps/cli/model_option.h"
 #include "lib/error.h"
 #include "solvers/atrm.h"
+#include "solvers/atrm_n.h"
 #include "solvers/certify.h"
 
 namespace lyapkit::cli {
@@ -20,14 +24,151 @@ namespace {
 
 struct AtrmCommand {
   CommonOptions common;
-  std::optional<std::string> model;  // refused unless the built-in GFL converter
+  std::optional<std::string> model;
   std::vector<double> v0;
   std::optional<double> k0;
   std::vector<int> degrees;
   std::optional<double> rf_ohm;
   std::optional<double> margin;
   bool certify = false;
+  std::vector<std::string> given;  // the options given on the command line
 };
+
+// The options that only the built-in GFL converter takes.
+const std::vector<std::string> kGflOnlyOptions = {"--rf", "--config", "--certify"};
+
+nlohmann::json vector_json(const Eigen::VectorXd& x) {
+  return std::vector<double>(x.data(), x.data() + x.size());
+}
+
+// `--model`: ATRM expansions for a model file's post-fault SEP, the reported expansion's level
+// check, eCCT against the real CCT (with a [fault] stage) and coverage of the reference domain.
+void run_model(const AtrmCommand& cmd) {
+  Stopwatch clock;
+  for (const auto& name : cmd.given)
+    if (std::find(kGflOnlyOptions.begin(), kGflOnlyOptions.end(), name) != kGflOnlyOptions.end())
+      throw Error(fmt::format(
+          "atrm: {} is an option of the built-in GFL model, not of --model {} (set parameters "
+          "with --set KEY=VALUE)",
+          name, *cmd.model));
+  const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
+  AtrmNOptions o;
+  o.v0 = cmd.v0;
+  o.k0 = cmd.k0;
+  o.margin = cmd.margin;
+  if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
+  const AtrmNResult r = atrm_n(model, o);
+  const AtrmAssessmentN a = assess_atrm(model, r);
+  const AtrmExpansionN& shown = r.reported();
+  const double seconds = clock.seconds();
+  const bool fault = model.scenario().has_fault();
+  const std::optional<EcctResult>& e = a.ecct;
+  const auto& states = model.scenario().stage(Stage::kPostFault).states();
+
+  if (cmd.common.json) {
+    nlohmann::json names = nlohmann::json::array(), units = nlohmann::json::array();
+    for (const auto& st : states) {
+      names.push_back(st.name);
+      units.push_back(st.unit);
+    }
+    nlohmann::json ts = nlohmann::json::array(), rows = nlohmann::json::array();
+    for (const auto& x : r.expansions) {
+      ts.push_back(x.t_s);
+      rows.push_back({{"degree", x.degree},
+                      {"t_s", x.t_s},
+                      {"t_used", x.t_used},
+                      {"t_s_found", x.t_s_found},
+                      {"fell_back", x.fell_back},
+                      {"check_c", optional_json(x.check.c)},
+                      {"check_verified", x.check.verified},
+                      {"certified", x.certified},
+                      {"reason", x.reason.empty() ? nlohmann::json() : nlohmann::json(x.reason)},
+                      {"t_s_reason", x.t_s_reason},
+                      {"closed_form_residual", x.closed_form_residual},
+                      {"ecct", optional_json(x.ecct)},
+                      {"level_evaluations", x.level_evaluations},
+                      {"seconds", x.seconds}});
+    }
+    nlohmann::json terms = nlohmann::json::array();
+    for (const auto& t : shown.V.terms()) terms.push_back({t.alpha, t.value});
+    print_json(
+        {{"model", model.name()},
+         {"states", names},
+         {"units", units},
+         {"sep", vector_json(model.scenario().post_fault_equilibrium())},
+         {"v0", r.V0.part(2)},
+         {"k0", r.k0},
+         {"start_level", optional_json(r.start_level)},
+         {"sound_start", r.sound_start},
+         {"degrees", o.degrees},
+         {"t_s", ts},
+         {"degree", shown.degree},
+         {"reported", r.best ? "best certified expansion" : "last expansion (none certified)"},
+         {"level", r.k0},
+         {"check_c", optional_json(shown.check.c)},
+         {"level_verified", shown.check.verified},
+         {"ecct", e ? optional_json(e->ecct) : nullptr},
+         {"cct", e ? optional_json(e->cct) : nullptr},
+         {"error", e ? optional_json(e->error) : nullptr},
+         {"ecct_message", e       ? e->message
+                          : fault ? "no certified expansion"
+                                  : "the model has no [fault] stage"},
+         {"certified", a.certified},
+         {"conservative", fault ? nlohmann::json(a.conservative) : nullptr},
+         {"coverage", optional_json(a.coverage.value)},
+         {"coverage_note", a.coverage.note},
+         {"reference",
+          {{"method", a.reference.method},
+           {"points", a.reference.count},
+           {"settled", a.reference.settled_count}}},
+         {"expansions", rows},
+         {"message", r.message},
+         {"coefficients", terms},
+         {"seconds", seconds}});
+    return;
+  }
+  std::string state_text;
+  for (const auto& st : states)
+    state_text += fmt::format("{}{}{}", state_text.empty() ? "" : ", ", st.name,
+                              st.unit.empty() ? "" : " (" + st.unit + ")");
+  fmt::print("ATRM of model {} ({} states: {}), k0 = {:.6g}{}\n", model.name(), states.size(),
+             state_text, r.k0,
+             r.sound_start
+                 ? fmt::format(" (below the start's verified level {:.6g})", *r.start_level)
+                 : std::string(" (not a verified start: uncertified unless the check "
+                               "passes)"));
+  fmt::print("  {:>4} {:>9} {:>10} {:>9} {:>5} {:>7}\n", "N", "t_s s", "check c", "eCCT s", "cert",
+             "time s");
+  for (const auto& x : r.expansions)
+    fmt::print("{} {:>4} {:>9} {:>10} {:>9} {:>5} {:>7.2f}\n", &x == &shown ? '*' : ' ', x.degree,
+               x.t_s_found ? fmt::format("{:.5f}", x.t_s) : fmt::format(">{:.3g}", x.t_s),
+               optional_text(x.check.c, "{:.5f}"), optional_text(x.ecct, "{:.5f}"),
+               x.certified ? "yes" : "no", x.seconds);
+  for (const auto& x : r.expansions) {
+    fmt::print("N = {:>2} {}: t_s {}\n", x.degree, x.certified ? "certified" : "uncertified",
+               x.t_s_reason);
+    if (!x.certified) fmt::print("        {}\n", x.reason);
+  }
+  fmt::print("result        N = {} (* above; {})\n", shown.degree,
+             r.best ? "the best certified expansion" : "the last expansion: none is certified");
+  fmt::print("certified     {}\n", a.certified ? "yes" : "no");
+  fmt::print("coverage      {}\n",
+             a.coverage.value
+                 ? fmt::format("{:.1f}% of the settled reference points ({}; {} of {} settled)",
+                               100 * *a.coverage.value, a.reference.method,
+                               a.reference.settled_count, a.reference.count)
+                 : a.coverage.note);
+  if (e) {
+    fmt::print("eCCT          {}\n", optional_text(e->ecct, "{:.5f} s"));
+    fmt::print("real CCT      {}\n", optional_text(e->cct, "{:.5f} s"));
+    fmt::print("error         {} %\n", e->error ? fmt::format("{:+.3f}", 100 * *e->error) : "-");
+  }
+  fmt::print("conservative  {}\n", !fault           ? "- (the model has no [fault] stage: no CCT)"
+                                   : a.conservative ? "yes"
+                                                    : "no");
+  fmt::print("              {}\n", r.message);
+  fmt::print("seconds       {:.2f}\n", seconds);
+}
 
 // "certified", "certified, no growth" (t_used = 0: V is the previous expansion's) or
 // "uncertified".
@@ -37,7 +178,7 @@ const char* status(const AtrmResult& r, const AtrmExpansion& x) {
 }
 
 void run(const AtrmCommand& cmd) {
-  require_builtin_gfl(cmd.model, "atrm", "ATRM (§IV.D)");
+  if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
   Stopwatch clock;
   Params params = load_params(cmd.common, cmd.rf_ohm, "atrm");
   AtrmOptions o;
@@ -173,7 +314,8 @@ void register_atrm(CLI::App& app) {
   add_model_option(*command, cmd->model);
   add_common_options(*command, cmd->common);
   add_number_list_option(*command, "--v0", cmd->v0,
-                         "Start V0 = a x1^2 + b x1 x2 + c x2^2, as a,b,c");
+                         "Start V0 = a x1^2 + b x1 x2 + c x2^2, as a,b,c (n states: the x_i x_j, "
+                         "i <= j, in graded order)");
   add_number_option(*command, "--k0", cmd->k0, "Level of the start region {V0 <= k0}");
   add_integer_list_option(*command, "--degrees", cmd->degrees,
                           "Expansion degrees N1,N2,.. (default 6,10,14,18,22)");
@@ -182,7 +324,11 @@ void register_atrm(CLI::App& app) {
                     "Sound start: k0 = margin x critical level of V0 (default 0.9)");
   command->add_flag("--certify", cmd->certify,
                     "Also prove the result's region with interval arithmetic (lyapkit certify)");
-  command->callback([cmd] { run(*cmd); });
+  command->callback([cmd, command] {
+    for (const auto* option : command->get_options())
+      if (option->count() > 0) cmd->given.push_back(option->get_name());
+    run(*cmd);
+  });
 }
 
 }  // namespace lyapkit::cli

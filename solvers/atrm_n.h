@@ -1,0 +1,102 @@
+// ATRM for the post-fault SEP of a model file (paper §IV.D, SPEC §4 "ATRM", SPEC §8), the
+// n-state counterpart of solvers/atrm.h: from {V0 ≤ k0}, the expansions V_t = V0∘Φ_t truncated
+// at each degree N (symbolic/atrm_n.h, closed form), t_s of each by the n-state level check
+// (critical_level_n: a verified critical level ≥ k0), the best certified expansion, and what it is
+// worth (assess_atrm: eCCT against the real CCT, coverage of the simulated reference domain).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lib/polynomial_n.h"
+#include "solvers/atrm.h"
+#include "solvers/critical_level_n.h"
+#include "solvers/ecct.h"
+#include "solvers/zubov_lyapunov_n.h"
+#include "symbolic/model_file.h"
+
+namespace lyapkit {
+
+struct AtrmNOptions : AtrmTimeSearch {
+  // Start V0: the n(n+1)/2 coefficients of x_i x_j (i ≤ j) in graded order (x1², x1x2, …), with
+  // k0. Empty: the sound start V0 = xᵀPx, AᵀP + PA = −Q, Q the quadratic form of start_q,
+  // k0 = margin · (its critical level).
+  std::vector<double> v0;
+  // Q of the sound start, graded coefficients as v0; empty: default_phi(n) (x1² + 0.05 (x2² + …
+  // + xn²), scaled to the states as Zubov's default φ; Q = I shrinks the start region of the
+  // 3-state LPF model to a thin ellipsoid, eCCT about 4x shorter).
+  std::vector<double> start_q;
+  std::optional<double> k0;      // required with v0; refused at or above the sound start's level
+  std::optional<double> margin;  // sound start without k0 only; empty: AtrmOptions::kDefaultMargin
+  // One expansion each, non-decreasing, 2..30. The dimension of p grows like N^n/n!: for 3
+  // states {4, 6, 8, 10} is 282 coefficients at the last expansion.
+  std::vector<int> degrees = {4, 6, 8, 10};
+  CriticalLevelNOptions search_level = cheap_level_options();  // inside the t_s search
+  CriticalLevelNOptions final_level;  // the full check of the last expansion's final V
+  bool estimate_cct = true;           // eCCT of each expansion (with a [fault] stage)
+  EcctOptions ecct;
+
+  static CriticalLevelNOptions cheap_level_options();
+
+  // Throws Error("atrm: FIELD ...") for degrees not non-decreasing in 2..30, a v0 without k0, a
+  // v0 or start_q not of n(n+1)/2 finite numbers forming a positive definite form, k0 not a finite
+  // number > 0, margin outside (0, 1) or given with k0, a bad t_s search (AtrmTimeSearch), or bad
+  // search_level, final_level or ecct.
+  void validate(int n) const;
+};
+
+// One expansion (eq. (16) at degree N, then t_s).
+struct AtrmExpansionN {
+  int degree = 0;
+  double t_s = 0, t_used = 0;       // s: bracket top (first failing t) and bottom (last passing t)
+  bool t_s_found = false;           // false: V_t passed every step up to t_max (t_s = t_used)
+  bool fell_back = false;           // V_{t_used} ended worse than its start: t_used reset to 0
+  PolynomialN V;                    // V(·, p(t_used)), degree N, shifted coordinates
+  CriticalLevelNResult check;       // its level check (final_level for the last expansion)
+  bool certified = false;           // check verified and c ≥ k0
+  std::string reason;               // why V is not certified; "" if it is
+  std::string t_s_reason;           // what failed at t_s (or "passed up to t_max")
+  std::optional<double> ecct;       // s, first fault duration leaving {V ≤ k0} (with a [fault])
+  double closed_form_residual = 0;  // max|p(0) − p0| / max|p0| of the closed form
+  int closed_form_terms = 0, level_evaluations = 0;
+  double seconds = 0;
+};
+
+struct AtrmNResult {
+  PolynomialN V0;
+  double k0 = 0;
+  std::optional<double> start_level;  // verified critical level of V0 (final_level), if any
+  bool sound_start = false;  // V0's level verified and k0 below it (the default start always)
+  std::vector<AtrmExpansionN> expansions;
+  // The certified expansion with the largest eCCT (with a [fault] stage and estimate_cct), else
+  // the last certified one; empty when none is certified. An expansion that did not grow holds
+  // the previous one's V and is not counted twice.
+  std::optional<size_t> best;
+  bool certified = false;  // some expansion is certified (the reported one)
+  std::string message;
+  // expansions[*best], or the last one when none is certified.
+  const AtrmExpansionN& reported() const;
+};
+
+// Validates the options, then throws Error for a sound start whose level cannot be verified or
+// with k0 at or above it, a start region {V0 ≤ k0} beyond the level search's radius, and the
+// closed form's errors (A not Hurwitz, an L_m with a repeated eigenvalue).
+AtrmNResult atrm_n(const ModelFile& model, const AtrmNOptions& options = {});
+
+// What the reported expansion is worth: its eCCT against the real CCT (with a [fault] stage and
+// a certified expansion), the share of the simulated reference domain its region {V ≤ k0} (the
+// star-shaped part about the SEP) covers, and the verdicts.
+struct AtrmAssessmentN {
+  std::optional<EcctResult> ecct;  // empty: no [fault] stage, or nothing certified
+  Coverage coverage;
+  DomainSample reference;
+  bool certified = false;     // the reported region passes the level check at k0
+  bool conservative = false;  // certified and eCCT ≤ real CCT
+};
+
+// Throws Error as sample_reference_domain and ecct (scenario_ecct.h) for invalid options.
+AtrmAssessmentN assess_atrm(const ModelFile& model, const AtrmNResult& result,
+                            const ZubovAssessmentNOptions& options = {});
+
+}  // namespace lyapkit
