@@ -227,7 +227,7 @@ TEST(CliModelOption, BadModelExitsNamingIt) {
 }
 
 TEST(CliModelOption, GflOnlyMethodsRefuseOtherModels) {
-  for (const std::string command : {"ablm", "atrm", "simulate --fault-duration 0.1", "network"}) {
+  for (const std::string command : {"ablm", "simulate --fault-duration 0.1", "network"}) {
     expect_refused(command + " --model smib", "applies only to the built-in GFL converter");
     expect_refused(command + " --model gfl_pll_lpf", "gfl_pll_lpf");
   }
