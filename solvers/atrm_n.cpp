@@ -201,8 +201,14 @@ void AtrmNOptions::validate(int n) const {
   if (margin && k0)
     throw Error("atrm: margin and k0 both given; margin sets k0 of the sound start, give one");
   AtrmTimeSearch::validate("atrm");
-  search_level.validate();
-  final_level.validate();
+  for (const auto& [level, name] :
+       {std::pair{&search_level, "search_level"}, {&final_level, "final_level"}}) {
+    try {
+      level->validate();
+    } catch (const Error& e) {
+      throw Error(fmt::format("atrm: {}: {}", name, e.what()));
+    }
+  }
   ecct.validate("atrm: ecct");
 }
 

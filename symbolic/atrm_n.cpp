@@ -19,10 +19,11 @@ constexpr int kBalanceSweeps = 20;
 // for n = 2 one sweep is exact (σ_2 = sqrt(|a21|/|a12|), bit for bit symbolic/atrm.cpp's).
 constexpr double kBalanceChange = 0.01;
 
-void require_degree(int degree, const char* where) {
+int checked_degree(int degree, const char* where) {
   if (degree < kMinAtrmDegree || degree > kMaxAtrmDegree)
     throw Error(fmt::format("{}: degree must be {}..{}, got {}", where, kMinAtrmDegree,
                             kMaxAtrmDegree, degree));
+  return degree;
 }
 
 // σ of x_j = σ_j u_j balancing u̇ = S⁻¹AS u (Osborne: the off-diagonal norms of row and column
@@ -53,7 +54,7 @@ std::vector<double> balance(const Eigen::MatrixXd& a) {
 
 }  // namespace
 
-AtrmLayoutN::AtrmLayoutN(int n, int degree) : order_(n, (require_degree(degree, "atrm"), degree)) {
+AtrmLayoutN::AtrmLayoutN(int n, int degree) : order_(n, checked_degree(degree, "atrm")) {
   offsets_.assign(degree + 2, 0);
   for (int m = 2; m <= degree; ++m) offsets_[m + 1] = offsets_[m] + order_.size(m);
   dimension_ = offsets_[degree + 1];
@@ -84,7 +85,7 @@ PolynomialN AtrmLayoutN::unpack(const Eigen::VectorXd& p) const {
 }
 
 AtrmMatrix atrm_matrix_exact(const TaylorSystemN& system, int degree) {
-  require_degree(degree, "atrm_matrix_exact");
+  checked_degree(degree, "atrm_matrix_exact");
   if (system.order() < degree - 1)
     throw Error(
         fmt::format("atrm_matrix_exact: degree {} needs Taylor order >= {}, the system has {}",

@@ -13,6 +13,7 @@
 #include "lib/model.h"
 #include "lib/units.h"
 #include "solvers/atrm.h"
+#include "solvers/atrm_n.h"
 #include "solvers/cct.h"
 #include "solvers/certify.h"
 #include "solvers/classify.h"
@@ -291,6 +292,35 @@ TEST(EntryPointContract, Atrm) {
   rejects("atrm: search_level: rays", with([](auto& o, double v) { o.search_level.rays = int(v); }),
           kInts);
   rejects("atrm: final_level: radial_resolution",
+          with([](auto& o, double v) { o.final_level.radial_resolution = v; }));
+  rejects("atrm: ecct: t_max", with([](auto& o, double v) { o.ecct.t_max = v; }));
+}
+
+TEST(EntryPointContract, AtrmN) {
+  static const ModelFile smib =
+      ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
+  const auto with = [](const std::function<void(AtrmNOptions&, double)>& set) {
+    return [set](double v) {
+      AtrmNOptions o;
+      set(o, v);
+      atrm_n(smib, o);
+    };
+  };
+  rejects("atrm: degrees", with([](auto& o, double v) { o.degrees = {int(v)}; }), kInts);
+  rejects("atrm: k0", with([](auto& o, double v) { o.k0 = v; }));
+  rejects("atrm: margin", with([](auto& o, double v) { o.margin = v; }));
+  rejects("atrm: v0", with([](auto& o, double v) {
+            o.v0 = {v, 0, 0.01};
+            o.k0 = 0.8;
+          }));
+  rejects("atrm: start_q", with([](auto& o, double v) { o.start_q = {v, 0, 0.05}; }));
+  rejects("atrm: t_first", with([](auto& o, double v) { o.t_first = v; }));
+  rejects("atrm: growth", with([](auto& o, double v) { o.growth = v; }));
+  rejects("atrm: t_max", with([](auto& o, double v) { o.t_max = v; }));
+  rejects("atrm: t_tol", with([](auto& o, double v) { o.t_tol = v; }));
+  rejects("atrm: search_level: critical_level_n: directions",
+          with([](auto& o, double v) { o.search_level.directions = int(v); }), kInts);
+  rejects("atrm: final_level: critical_level_n: radial_resolution",
           with([](auto& o, double v) { o.final_level.radial_resolution = v; }));
   rejects("atrm: ecct: t_max", with([](auto& o, double v) { o.ecct.t_max = v; }));
 }
