@@ -21,9 +21,9 @@ void LyapunovCheckOptions::validate() const {
           "odd, 3..10001", samples);
 }
 
-std::optional<LyapunovViolation> worst_lyapunov_violation(const ScalarField& V, double c,
-                                                          const VectorField& f,
-                                                          const LyapunovCheckOptions& o) {
+std::vector<LyapunovViolation> lyapunov_violations(const ScalarField& V, double c,
+                                                   const VectorField& f,
+                                                   const LyapunovCheckOptions& o) {
   o.validate();
   const int n = o.samples;
   auto point = [&](int a, int b) {
@@ -32,7 +32,7 @@ std::optional<LyapunovViolation> worst_lyapunov_violation(const ScalarField& V, 
   // Flood fill of the grid cells with V < c that connect to the origin's cell.
   std::vector<char> seen(static_cast<size_t>(n * n), 0);
   std::vector<std::pair<int, int>> stack = {{n / 2, n / 2}};
-  std::optional<LyapunovViolation> worst;
+  std::vector<LyapunovViolation> violations;
   while (!stack.empty()) {
     const auto [a, b] = stack.back();
     stack.pop_back();
@@ -44,10 +44,23 @@ std::optional<LyapunovViolation> worst_lyapunov_violation(const ScalarField& V, 
     const Vec2 fx = f(x);
     const double h = 1e-6 * (1.0 + x.norm());
     const double vdot = (V(x + h * fx) - V(x - h * fx)) / (2.0 * h);  // ∇V·f
-    if (vdot > 0 && (!worst || vdot > worst->vdot)) worst = LyapunovViolation{x, vdot, v};
+    if (vdot > 0) violations.push_back(LyapunovViolation{x, vdot, v});
     stack.insert(stack.end(), {{a + 1, b}, {a - 1, b}, {a, b + 1}, {a, b - 1}});
   }
+  return violations;
+}
+
+std::optional<LyapunovViolation> worst_violation(const std::vector<LyapunovViolation>& violations) {
+  std::optional<LyapunovViolation> worst;
+  for (const LyapunovViolation& v : violations)
+    if (!worst || v.vdot > worst->vdot) worst = v;
   return worst;
+}
+
+std::optional<LyapunovViolation> worst_lyapunov_violation(const ScalarField& V, double c,
+                                                          const VectorField& f,
+                                                          const LyapunovCheckOptions& o) {
+  return worst_violation(lyapunov_violations(V, c, f, o));
 }
 
 }  // namespace lyapkit

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include "lib/units.h"
 #include "solvers/critical_level.h"
@@ -28,9 +29,17 @@ struct LyapunovCheckOptions {
 };
 inline constexpr int kMaxCheckSamples = 10001;  // samples² grid points are stored
 
-// The sample of the origin's connected part of {V < c} (on a grid of the box) with the
-// largest positive V̇ = ∇V·f (central differences along f), or empty when V̇ ≤ 0 at every
-// sample of that region. Throws Error for invalid options (validate).
+// Every sample of the origin's connected part of {V < c} (on a grid of the box) where
+// V̇ = ∇V·f (central differences along f) is positive, in flood-fill order from the origin;
+// empty when V̇ ≤ 0 at every sample of that region. Throws Error for invalid options (validate).
+std::vector<LyapunovViolation> lyapunov_violations(const ScalarField& V, double c,
+                                                   const VectorField& f,
+                                                   const LyapunovCheckOptions& options = {});
+
+// The violation with the largest V̇ (the first such in the list), or empty for none.
+std::optional<LyapunovViolation> worst_violation(const std::vector<LyapunovViolation>& violations);
+
+// worst_violation(lyapunov_violations(V, c, f, options)).
 std::optional<LyapunovViolation> worst_lyapunov_violation(const ScalarField& V, double c,
                                                           const VectorField& f,
                                                           const LyapunovCheckOptions& options = {});

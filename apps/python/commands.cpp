@@ -47,6 +47,16 @@ py::list pair(double a, double b) {
   return l;
 }
 
+// The star-shaped part of {V < c} about the SEP (sublevel_boundary) as an (n, 2) array of
+// absolute (δ rad, ω rad/s): `region` of zubov and of each ATRM expansion.
+py::array_t<double> region_table(const Polynomial2& V, double c, double sep_delta, int rays) {
+  CriticalLevelOptions lo;
+  lo.rays = rays;
+  std::vector<Eigen::Vector2d> boundary = sublevel_boundary(V, c, lo);
+  for (Eigen::Vector2d& x : boundary) x[0] += sep_delta;
+  return point_table(boundary);
+}
+
 py::dict stage_dict(const StageModel& s) {
   py::dict d;
   d["Zl_eff"] = pair(s.Zl_eff.real(), s.Zl_eff.imag());
@@ -243,14 +253,8 @@ Result zubov_command(int degree, const std::vector<double>& phi, const std::opti
   d["coefficients"] = coefficient_table(build->zu.V);
   d["V"] = py::cast(build->zu.V);
   d["sep_delta"] = model.sep_delta();
-  d["region"] = py::none();  // {V < c}'s star-shaped part: (n, 2) array of absolute (δ, ω)
-  if (level.c) {
-    CriticalLevelOptions lo;
-    lo.rays = rays;
-    std::vector<Eigen::Vector2d> boundary = sublevel_boundary(build->zu.V, *level.c, lo);
-    for (Eigen::Vector2d& x : boundary) x[0] += model.sep_delta();
-    d["region"] = point_table(boundary);
-  }
+  d["region"] = level.c ? py::object(region_table(build->zu.V, *level.c, model.sep_delta(), rays))
+                        : py::none();
   d["rf_ohm"] = p.Rf_ohm;
   d["trm_area"] = optional_number(exact.area);
   d["seconds"] = seconds;
@@ -274,13 +278,14 @@ Result ablm_command(const std::string& approx, const std::optional<double>& rf,
   const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(), approximation);
   const double c = V.critical_level();
   EcctResult e;
-  std::optional<LyapunovViolation> violation;
+  std::vector<LyapunovViolation> violations;
   {
     py::gil_scoped_release release;
     const ScalarField value = [&V](const Vec2& x) { return V.value(x); };
     e = ecct(model, value, c);
-    violation = worst_lyapunov_violation(value, c, post_fault_field(model));
+    violations = lyapunov_violations(value, c, post_fault_field(model));
   }
+  const std::optional<LyapunovViolation> violation = worst_violation(violations);
   py::dict d;
   d["approx"] = ablm_approximation_name(approximation);
   d["rf_ohm"] = p.Rf_ohm;
@@ -300,6 +305,17 @@ Result ablm_command(const std::string& approx, const std::optional<double>& rf,
   } else {
     d["lyapunov_violation"] = py::none();
   }
+  // Every sample of the origin's part of {V < c} where V̇ > 0: rows (x1 rad, x2 rad/s, V̇).
+  py::array_t<double> table({static_cast<py::ssize_t>(violations.size()), py::ssize_t{3}});
+  auto rows = table.mutable_unchecked<2>();
+  for (size_t k = 0; k < violations.size(); ++k) {
+    rows(k, 0) = violations[k].x[0];
+    rows(k, 1) = violations[k].x[1];
+    rows(k, 2) = violations[k].vdot;
+  }
+  d["violations"] = table;
+  d["V"] = py::cast(V);
+  d["sep_delta"] = model.sep_delta();
   d["seconds"] = clock.seconds();
   return Result("Ablm", d);
 }
@@ -417,6 +433,7 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
     row["error"] = optional_number(x.error);
     row["conservative"] = x.conservative;
     row["V"] = py::cast(x.V);
+    row["region"] = region_table(x.V, x.level, model.sep_delta(), CriticalLevelOptions{}.rays);
     row["seconds"] = x.seconds;
     rows.append(row);
   }
@@ -577,6 +594,16 @@ Result simulate_command(double fault_duration, const std::string& reset, const s
 void bind_commands(py::module_& m) {
   using py::arg;
   const py::none none;
+  py::class_<AblmFunction>(m, "AblmFunction",
+                           "An ABLM V(x1, x2) (eq. (5) with (7) or (8)) in shifted coordinates "
+                           "x1 = delta - delta_s (rad), x2 = omega (rad/s).")
+      .def("__call__",
+           // Non-const: pybind11 2.10's vectorize cannot pass a const reference through.
+           py::vectorize([](AblmFunction& V, double x1, double x2) {
+             return V.value(Eigen::Vector2d(x1, x2));
+           }),
+           arg("x1"), arg("x2"), "V at (x1, x2); broadcasts over NumPy arrays (C++)")
+      .def_property_readonly("critical_level", &AblmFunction::critical_level);
   m.def("model", &model_command, arg("params") = none,
         "Stages, equilibria and SCR of the GFL model (`lyapkit model`).");
   m.def("cct", &cct_command, py::kw_only(), arg("rf") = none, arg("params") = none,
@@ -596,7 +623,9 @@ void bind_commands(py::module_& m) {
         "Zubov V^(M), its critical level c and the eCCT (`lyapkit zubov`); V is a Polynomial "
         "in shifted coordinates.");
   m.def("ablm", &ablm_command, py::kw_only(), arg("approx") = "ray", arg("rf") = none,
-        arg("params") = none, "ABLM V, level and eCCT (`lyapkit ablm`); never conservative.");
+        arg("params") = none,
+        "ABLM V, level and eCCT (`lyapkit ablm`); never conservative. V is callable; violations "
+        "holds every sampled point of {V < c} with dV/dt > 0 as rows (x1, x2, dV/dt).");
   m.def("codegen", &codegen_command, py::kw_only(), arg("degree") = zo.degree,
         arg("phi") = default_phi, arg("rf") = none, arg("params") = none, arg("lang") = "c",
         arg("precision") = "double", arg("name") = "lyapkit_v", arg("scheme") = "horner2",

@@ -153,3 +153,43 @@ def test_zubov_region_lies_on_the_level(lyapkit):
     at_radius = np.isclose((x1 / (2 * np.pi)) ** 2 + (x2 / 60.0) ** 2, 1.0)
     assert np.all(on_level | at_radius)
     assert on_level.mean() > 0.5
+
+
+def test_atrm_regions_lie_on_each_expansions_level(lyapkit):
+    r = lyapkit.atrm(degrees=[4, 8])
+    for row in r.expansions:
+        region = row["region"]
+        x1, x2 = region[:, 0] - r.sep_delta, region[:, 1]
+        np.testing.assert_array_equal(region[0], region[-1])  # closed
+        # As zubov's region: the first crossing of the level on each ray, or the search radius.
+        on_level = np.isclose(row["V"](x1, x2), row["level"], rtol=1e-9)
+        at_radius = np.isclose((x1 / (2 * np.pi)) ** 2 + (x2 / 60.0) ** 2, 1.0)
+        assert np.all(on_level | at_radius)
+        assert on_level.mean() > 0.5
+
+
+def test_ablm_function_and_violations_against_eq_5_and_7(lyapkit):
+    r = lyapkit.ablm(approx="ray")
+    post = lyapkit.model().stages["post-fault"]
+    Pm, Pe, D, th, ds = post["Pm"], post["Pe"], post["D"], post["theta1"], r.sep_delta
+
+    def V(x1, x2):  # eq. (5) with the ray damping term (7), typed here independently
+        d = ds + x1
+        return (0.5 * x2 ** 2 - Pm * x1 - Pe * (np.cos(d - th) - np.cos(ds - th))
+                + D * x2 * np.sin(d - th) + D * (np.cos(d - th) - np.cos(ds - th)) * x2 / x1)
+
+    def vdot(x1, x2):  # ∇V·F with F of eq. (3), central differences
+        d = ds + x1
+        f1, f2 = x2, Pm - Pe * np.sin(d - th) - D * np.cos(d - th) * x2
+        h = 1e-6
+        return (V(x1 + h * f1, x2 + h * f2) - V(x1 - h * f1, x2 - h * f2)) / (2 * h)
+
+    x1, x2 = np.array([0.3, -1.0, 2.0]), np.array([2.0, -5.0, 10.0])
+    np.testing.assert_allclose(r.V(x1, x2), V(x1, x2), rtol=1e-12)
+    assert r.violations.shape[1] == 3 and len(r.violations) > 0  # SPEC §4: ABLM is radical
+    v = r.violations
+    assert np.all(V(v[:, 0], v[:, 1]) < r.c)
+    np.testing.assert_allclose(v[:, 2], vdot(v[:, 0], v[:, 1]), rtol=1e-4)
+    assert np.all(v[:, 2] > 0)
+    worst = r.lyapunov_violation
+    assert worst["vdot"] == v[:, 2].max()

@@ -46,5 +46,28 @@ TEST(LyapunovCheck, VerifiedZubovFunctionHasNoViolation) {
           .has_value());
 }
 
+TEST(LyapunovCheck, ListsEveryViolationOfTheOriginsRegion) {
+  // V = x1² + x2² grows along f(x) = x: V̇ = 2V > 0 at every sample of {V < 1} but the origin,
+  // and {V < 1} is one disc, so the list holds exactly those grid points.
+  LyapunovCheckOptions o;
+  o.delta_max = o.omega_max = 2.0;
+  o.samples = 41;
+  const auto violations = lyapunov_violations([](const Vec2& x) { return x.squaredNorm(); }, 1.0,
+                                              [](const Vec2& x) { return Vec2(x); }, o);
+  int inside = 0;
+  for (int a = 0; a < o.samples; ++a)
+    for (int b = 0; b < o.samples; ++b)
+      if (Vec2(2.0 * (2.0 * a / 40 - 1.0), 2.0 * (2.0 * b / 40 - 1.0)).squaredNorm() < 1.0)
+        ++inside;
+  EXPECT_EQ(violations.size(), static_cast<size_t>(inside - 1));
+  for (const LyapunovViolation& v : violations) {
+    EXPECT_NEAR(v.vdot, 2.0 * v.x.squaredNorm(), 1e-8);
+    EXPECT_LT(v.value, 1.0);
+  }
+  const auto worst = worst_violation(violations);
+  ASSERT_TRUE(worst.has_value());
+  for (const LyapunovViolation& v : violations) EXPECT_LE(v.vdot, worst->vdot);
+}
+
 }  // namespace
 }  // namespace lyapkit
