@@ -75,4 +75,33 @@ ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& buil
   return a;
 }
 
+EvaluatorSpecN zubov_evaluator_spec(const ModelFile& model, const ZubovLyapunovN& build,
+                                    const ZubovLyapunovNOptions& options) {
+  std::string phi;
+  for (size_t k = 0; k < build.phi.size(); ++k)
+    phi += (k ? ", " : "") + fmt::format("{}", build.phi[k]);
+  EvaluatorSpecN spec;
+  spec.level = verified_level(
+      build.level.c, build.level.verified,
+      fmt::format("Zubov V^({}) of model {} with phi = ({})", options.degree, model.name(), phi),
+      build.level.message);
+  spec.V = build.zu.V;
+  spec.equilibrium = model.scenario().post_fault_equilibrium();
+  const System& post = model.scenario().stage(Stage::kPostFault);
+  spec.model = {model.name(), model.description(), post.states()};
+  spec.method = "zubov";
+  spec.inputs = {
+      {"model file", model.source()},
+      {"phi", fmt::format("coefficients of x_i x_j (i <= j, graded order) = ({})", phi)},
+      {"arithmetic", options.arithmetic == Arithmetic::kDouble ? "double" : "exact"},
+      {"level status",
+       fmt::format("{} (verified: yes)", critical_level_status_name(build.level.status))},
+      {"level directions", std::to_string(options.level.directions)},
+  };
+  if (build.zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build.zu.message);
+  for (const auto& p : post.parameters())
+    spec.parameters.emplace_back(p.name, fmt::format("{}", p.value));
+  return spec;
+}
+
 }  // namespace lyapkit

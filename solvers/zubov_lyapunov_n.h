@@ -12,6 +12,7 @@
 #include "solvers/ecct.h"
 #include "solvers/reference_domain_n.h"
 #include "solvers/zubov_lyapunov.h"
+#include "symbolic/evaluator_codegen.h"
 #include "symbolic/model_file.h"
 #include "symbolic/zubov_n.h"
 
@@ -66,5 +67,13 @@ struct ZubovAssessmentN {
 // Throws Error as sample_reference_domain and ecct (scenario_ecct.h) do for invalid options.
 ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& build,
                               const ZubovAssessmentNOptions& options = {});
+
+// The evaluator header's spec (symbolic/evaluator_codegen.h, SPEC §7) of `build` built with
+// `options` for `model`: V, its verified level, the post-fault SEP, the model's states and
+// parameters, and the banner inputs (model file, φ, arithmetic, level status and directions).
+// Name "lyapkit_v" until the caller sets spec.name. Throws Error as verified_level when the
+// level is not verified.
+EvaluatorSpecN zubov_evaluator_spec(const ModelFile& model, const ZubovLyapunovN& build,
+                                    const ZubovLyapunovNOptions& options);
 
 }  // namespace lyapkit

@@ -150,30 +150,7 @@ EvaluatorSpecN model_spec(const ModelFile& model, const CodegenCommand& cmd) {
   o.degree = cmd.degree;
   if (cmd.phi_given) o.phi = cmd.phi;
   o.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
-  const ZubovLyapunovN build = build_zubov_lyapunov(model, o, "codegen");
-  EvaluatorSpecN spec;
-  spec.level = verified_level(build.level.c, build.level.verified,
-                              fmt::format("Zubov V^({}) of model {} with phi = ({})", cmd.degree,
-                                          model.name(), join(build.phi)),
-                              build.level.message);
-  spec.V = build.zu.V;
-  spec.equilibrium = model.scenario().post_fault_equilibrium();
-  const System& post = model.scenario().stage(Stage::kPostFault);
-  spec.model = {model.name(), model.description(), post.states()};
-  spec.method = "zubov";
-  spec.inputs = {
-      {"model file", model.source()},
-      {"phi",
-       fmt::format("coefficients of x_i x_j (i <= j, graded order) = ({})", join(build.phi))},
-      {"arithmetic", cmd.use_double ? "double" : "exact"},
-      {"level status",
-       fmt::format("{} (verified: yes)", critical_level_status_name(build.level.status))},
-      {"level directions", std::to_string(o.level.directions)},
-  };
-  if (build.zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build.zu.message);
-  for (const auto& p : post.parameters())
-    spec.parameters.emplace_back(p.name, fmt::format("{}", p.value));
-  return spec;
+  return zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "codegen"), o);
 }
 
 void run(const CodegenCommand& cmd) {

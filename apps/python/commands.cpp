@@ -23,6 +23,7 @@
 #include "solvers/zubov_lyapunov.h"
 #include "symbolic/ablm.h"
 #include "symbolic/evaluator_codegen.h"
+#include "symbolic/model_file.h"
 
 namespace lyapkit::python {
 
@@ -38,6 +39,24 @@ Params with_rf(const OptionalParams& params, const std::optional<double>& rf, co
     p.Rf_ohm = *rf;
   }
   return p;
+}
+
+// With model= (a model file), the built-in GFL model's options that were given are refused,
+// as the CLI refuses them with --model.
+void refuse_gfl_options(const char* command, const ModelFile& model,
+                        std::initializer_list<std::pair<const char*, bool>> given) {
+  for (const auto& [name, is_given] : given)
+    if (is_given)
+      throw Error(fmt::format(
+          "{}: {} is an option of the built-in GFL model, not of model {} (set its parameters "
+          "with ModelFile.load(path, ['KEY=VALUE']))",
+          command, name, model.name()));
+}
+
+// The built-in model's default φ = (1, 0, 0.05) (ZubovOptions::q).
+std::vector<double> gfl_default_phi() {
+  const ZubovLyapunovOptions o;
+  return {o.phi.begin(), o.phi.end()};
 }
 
 py::list pair(double a, double b) {
@@ -90,8 +109,12 @@ Result model_command(const OptionalParams& params) {
   return Result("Model", d);
 }
 
-Result cct_command(const std::optional<double>& rf, const OptionalParams& params, bool no_jump,
-                   double tolerance, double t_max) {
+Result cct_command(const ModelFile* file, const std::optional<double>& rf,
+                   const OptionalParams& params, bool no_jump, double tolerance, double t_max) {
+  if (file) {
+    refuse_gfl_options("cct", *file, {{"rf", rf.has_value()}, {"params", params.has_value()}});
+    return cct_model_command(*file, no_jump, tolerance, t_max);
+  }
   const Params p = with_rf(params, rf, "cct");
   CctOptions options;
   options.switching_jumps = !no_jump;
@@ -203,9 +226,19 @@ ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,
   return o;
 }
 
-Result zubov_command(int degree, const std::vector<double>& phi, const std::optional<double>& rf,
-                     const OptionalParams& params, const std::string& form,
-                     const std::string& arithmetic, int rays) {
+Result zubov_command(const ModelFile* file, int degree,
+                     const std::optional<std::vector<double>>& phi_given,
+                     const std::optional<double>& rf, const OptionalParams& params,
+                     const std::string& form, const std::string& arithmetic,
+                     const std::optional<int>& rays_given) {
+  if (file) {
+    refuse_gfl_options(
+        "zubov", *file,
+        {{"rf", rf.has_value()}, {"params", params.has_value()}, {"rays", rays_given.has_value()}});
+    return zubov_model_command(*file, degree, phi_given, form, arithmetic);
+  }
+  const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
+  const int rays = rays_given.value_or(ZubovLyapunovOptions{}.rays);
   const Params p = with_rf(params, rf, "zubov");
   const ZubovLyapunovOptions o = zubov_options(degree, phi, form, arithmetic, rays, "zubov");
   const GflModel model(p);
@@ -322,32 +355,29 @@ Result ablm_command(const std::string& approx, const std::optional<double>& rf,
 
 // `codegen --method zubov`: the evaluator header (SPEC §7) as text, also written to `out`
 // when given; the same banner inputs as the CLI's.
-std::string codegen_command(int degree, const std::vector<double>& phi,
+std::string codegen_command(const ModelFile* file, int degree,
+                            const std::optional<std::vector<double>>& phi_given,
                             const std::optional<double>& rf, const OptionalParams& params,
                             const std::string& lang, const std::string& precision,
-                            const std::string& name, const std::string& scheme, bool wrap,
-                            const std::string& arithmetic, int rays,
+                            const std::string& name, const std::optional<std::string>& scheme_given,
+                            const std::optional<bool>& wrap_given, const std::string& arithmetic,
+                            const std::optional<int>& rays_given,
                             const std::optional<std::string>& out) {
+  if (file) {
+    refuse_gfl_options("codegen", *file,
+                       {{"rf", rf.has_value()},
+                        {"params", params.has_value()},
+                        {"scheme", scheme_given.has_value()},
+                        {"wrap", wrap_given.has_value()},
+                        {"rays", rays_given.has_value()}});
+    return codegen_model_command(*file, degree, phi_given, lang, precision, name, arithmetic, out);
+  }
+  const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
+  const std::string scheme = scheme_given.value_or("horner2");
+  const bool wrap = wrap_given.value_or(true);
+  const int rays = rays_given.value_or(ZubovLyapunovOptions{}.rays);
   const Params p = with_rf(params, rf, "codegen");
-  CodegenOptions options;
-  if (lang == "c")
-    options.language = CodegenLanguage::kC;
-  else if (lang == "cpp")
-    options.language = CodegenLanguage::kCpp;
-  else
-    throw Error(fmt::format("codegen: --lang must be c or cpp, got '{}'", lang));
-  if (precision == "double")
-    options.precision = CodegenPrecision::kDouble;
-  else if (precision == "float")
-    options.precision = CodegenPrecision::kFloat;
-  else
-    throw Error(fmt::format("codegen: --precision must be double or float, got '{}'", precision));
-  if (scheme == "horner")
-    options.scheme = EvaluationScheme::kHorner;
-  else if (scheme == "horner2")
-    options.scheme = EvaluationScheme::kSecondOrderHorner;
-  else
-    throw Error(fmt::format("codegen: --scheme must be horner or horner2, got '{}'", scheme));
+  const CodegenOptions options = codegen_options(lang, precision, scheme);
   validate_evaluator_name(name);
   const ZubovLyapunovOptions o = zubov_options(degree, phi, "v", arithmetic, rays, "codegen");
   const GflModel model(p);
@@ -591,6 +621,30 @@ Result simulate_command(double fault_duration, const std::string& reset, const s
 
 }  // namespace
 
+CodegenOptions codegen_options(const std::string& lang, const std::string& precision,
+                               const std::string& scheme) {
+  CodegenOptions options;
+  if (lang == "c")
+    options.language = CodegenLanguage::kC;
+  else if (lang == "cpp")
+    options.language = CodegenLanguage::kCpp;
+  else
+    throw Error(fmt::format("codegen: --lang must be c or cpp, got '{}'", lang));
+  if (precision == "double")
+    options.precision = CodegenPrecision::kDouble;
+  else if (precision == "float")
+    options.precision = CodegenPrecision::kFloat;
+  else
+    throw Error(fmt::format("codegen: --precision must be double or float, got '{}'", precision));
+  if (scheme == "horner")
+    options.scheme = EvaluationScheme::kHorner;
+  else if (scheme == "horner2")
+    options.scheme = EvaluationScheme::kSecondOrderHorner;
+  else
+    throw Error(fmt::format("codegen: --scheme must be horner or horner2, got '{}'", scheme));
+  return options;
+}
+
 void bind_commands(py::module_& m) {
   using py::arg;
   const py::none none;
@@ -606,32 +660,36 @@ void bind_commands(py::module_& m) {
       .def_property_readonly("critical_level", &AblmFunction::critical_level);
   m.def("model", &model_command, arg("params") = none,
         "Stages, equilibria and SCR of the GFL model (`lyapkit model`).");
-  m.def("cct", &cct_command, py::kw_only(), arg("rf") = none, arg("params") = none,
-        arg("no_jump") = false, arg("tolerance") = CctOptions{}.tolerance,
+  m.def("cct", &cct_command, py::kw_only(), arg("model") = none, arg("rf") = none,
+        arg("params") = none, arg("no_jump") = false, arg("tolerance") = CctOptions{}.tolerance,
         arg("t_max") = CctOptions{}.t_max,
-        "Real CCT by simulation, s (`lyapkit cct --rf OHM`); rf in ohm, default params.Rf_ohm.");
+        "Real CCT by simulation, s (`lyapkit cct --rf OHM`); rf in ohm, default params.Rf_ohm. "
+        "With model=ModelFile: that model's fault scenario (`lyapkit cct --model FILE`).");
   m.def("sd", &sd_command, py::kw_only(), arg("params") = none, arg("delta_left") = none,
         arg("delta_right") = none, arg("omega_lo") = none, arg("omega_hi") = none,
         arg("step") = none, arg("los_tolerance") = none,
         "Exact stability domain by TRM, omega_cr and area (`lyapkit sd`); boundary is a list "
         "of (n, 2) arrays of (delta rad, omega rad/s).");
   const ZubovLyapunovOptions zo;
-  const std::vector<double> default_phi(zo.phi.begin(), zo.phi.end());
-  m.def("zubov", &zubov_command, py::kw_only(), arg("degree") = zo.degree, arg("phi") = default_phi,
-        arg("rf") = none, arg("params") = none, arg("form") = "v", arg("arithmetic") = "exact",
-        arg("rays") = zo.rays,
+  m.def("zubov", &zubov_command, py::kw_only(), arg("model") = none, arg("degree") = zo.degree,
+        arg("phi") = none, arg("rf") = none, arg("params") = none, arg("form") = "v",
+        arg("arithmetic") = "exact", arg("rays") = none,
         "Zubov V^(M), its critical level c and the eCCT (`lyapkit zubov`); V is a Polynomial "
-        "in shifted coordinates.");
+        "in shifted coordinates. phi: q0, q1, q2 (default 1, 0, 0.05); rays default 720. With "
+        "model=ModelFile (`lyapkit zubov --model FILE`): the n(n+1)/2 phi coefficients "
+        "(default x1^2 + 0.05 (x2^2 + ...)), coverage of the simulated reference sample "
+        "(reference_points, reference_settled); V is a PolynomialN of y = x - sep.");
   m.def("ablm", &ablm_command, py::kw_only(), arg("approx") = "ray", arg("rf") = none,
         arg("params") = none,
         "ABLM V, level and eCCT (`lyapkit ablm`); never conservative. V is callable; violations "
         "holds every sampled point of {V < c} with dV/dt > 0 as rows (x1, x2, dV/dt).");
-  m.def("codegen", &codegen_command, py::kw_only(), arg("degree") = zo.degree,
-        arg("phi") = default_phi, arg("rf") = none, arg("params") = none, arg("lang") = "c",
-        arg("precision") = "double", arg("name") = "lyapkit_v", arg("scheme") = "horner2",
-        arg("wrap") = true, arg("arithmetic") = "exact", arg("rays") = zo.rays, arg("out") = none,
+  m.def("codegen", &codegen_command, py::kw_only(), arg("model") = none, arg("degree") = zo.degree,
+        arg("phi") = none, arg("rf") = none, arg("params") = none, arg("lang") = "c",
+        arg("precision") = "double", arg("name") = "lyapkit_v", arg("scheme") = none,
+        arg("wrap") = none, arg("arithmetic") = "exact", arg("rays") = none, arg("out") = none,
         "Evaluator header of Zubov's V (`lyapkit codegen --method zubov`) as text; written to "
-        "`out` too when given.");
+        "`out` too when given. scheme horner2 (or horner), wrap True, rays 720 by default. With "
+        "model=ModelFile (`codegen --model FILE`): the header for that model's states.");
   m.def("atrm", &atrm_command, py::kw_only(), arg("v0") = none, arg("k0") = none,
         arg("degrees") = none, arg("rf") = none, arg("params") = none, arg("margin") = none,
         "ATRM expansions, t_s and eCCT (`lyapkit atrm`); sound default start without v0.");
@@ -639,7 +697,8 @@ void bind_commands(py::module_& m) {
   m.def("simulate", &simulate_command, py::kw_only(), arg("fault_duration"), arg("reset") = "none",
         arg("lvrt") = "on", arg("limiter") = none, arg("fault_start") = so.fault_start,
         arg("t_end") = so.t_end, arg("omega_reset") = so.reset.omega_cr, arg("degree") = zo.degree,
-        arg("phi") = default_phi, arg("rays") = zo.rays, arg("params") = none, arg("trace") = none,
+        arg("phi") = gfl_default_phi(), arg("rays") = zo.rays, arg("params") = none,
+        arg("trace") = none,
         "Time-domain run with LVRT and Zubov-triggered PLL reset (`lyapkit simulate`); "
         "trace holds NumPy columns t, U_c, delta, omega, f_hz, reset, lvrt, fault, i_d, i_q.");
 }

@@ -1,6 +1,7 @@
 // lyapkit.ModelFile: a model file (SPEC §8) read by symbolic/model_file.h — its states,
-// parameters, equilibria and right-hand side per stage. The n-state methods are bound when
-// they land; until then the GFL commands take Params.
+// parameters, equilibria, right-hand side per stage, and its fault scenario's clearing state
+// and fate (solvers/scenario_cct.h). zubov, cct and codegen take it as model=
+// (apps/python/model_commands.cpp).
 #include "symbolic/model_file.h"
 
 #include <pybind11/eigen.h>
@@ -8,6 +9,7 @@
 
 #include "apps/python/result.h"
 #include "lib/error.h"
+#include "solvers/scenario_cct.h"
 
 namespace lyapkit::python {
 
@@ -75,6 +77,26 @@ void bind_model_file(py::module_& m) {
             return dx;
           },
           py::arg("x"), py::arg("stage") = "post-fault", "dx/dt at state x in the stage.")
+      .def(
+          "clearing_state",
+          [](const ModelFile& f, double t_c, bool no_jump) {
+            CctOptions o;
+            o.switching_jumps = !no_jump;
+            py::gil_scoped_release release;
+            return Eigen::VectorXd(clearing_state_n(f.scenario(), t_c, o));
+          },
+          py::arg("t_c"), py::arg("no_jump") = false,
+          "The absolute state just after clearing a fault of t_c s (jumps applied).")
+      .def(
+          "stable_after_clearing",
+          [](const ModelFile& f, double t_c, bool no_jump) {
+            CctOptions o;
+            o.switching_jumps = !no_jump;
+            py::gil_scoped_release release;
+            return stable_after_clearing_n(f.scenario(), t_c, o);
+          },
+          py::arg("t_c"), py::arg("no_jump") = false,
+          "Whether the post-fault trajectory after clearing at t_c s settles on the SEP itself.")
       .def("__repr__", [](const ModelFile& f) {
         return "ModelFile(name='" + f.name() + "', states=" + std::to_string(f.dimension()) + ")";
       });

@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "lib/polynomial.h"
+#include "symbolic/evaluator_codegen.h"
+#include "symbolic/model_file.h"
 
 namespace lyapkit::python {
 
@@ -37,11 +39,29 @@ py::array_t<double> coefficient_table(const Polynomial2& V);
 // Points (δ, ω) as an (n, 2) float array.
 py::array_t<double> point_table(const std::vector<Eigen::Vector2d>& points);
 
-// Registers Result, Polynomial, Params and lyapkit.Error on the module.
+// The generator options of codegen's lang ("c", "cpp"), precision ("double", "float") and
+// scheme ("horner", "horner2"); throws Error naming the one that is neither, as the CLI does.
+CodegenOptions codegen_options(const std::string& lang, const std::string& precision,
+                               const std::string& scheme);
+
+// Registers Result, Polynomial, PolynomialN, Params and lyapkit.Error on the module.
 void bind_types(py::module_& m);
-// Registers the commands: model, cct, sd, zubov, ablm, atrm, codegen, simulate.
+// Registers the commands: model, cct, sd, zubov, ablm, atrm, codegen, simulate (zubov, cct
+// and codegen also on a model file, model=).
 void bind_commands(py::module_& m);
 // Registers ModelFile (symbolic/model_file.h).
 void bind_model_file(py::module_& m);
+
+// What zubov, cct and codegen run when given model= (apps/python/model_commands.cpp): the
+// CLI's `--model FILE` forms; phi empty means default_phi(n).
+Result zubov_model_command(const ModelFile& model, int degree,
+                           const std::optional<std::vector<double>>& phi, const std::string& form,
+                           const std::string& arithmetic);
+Result cct_model_command(const ModelFile& model, bool no_jump, double tolerance, double t_max);
+std::string codegen_model_command(const ModelFile& model, int degree,
+                                  const std::optional<std::vector<double>>& phi,
+                                  const std::string& lang, const std::string& precision,
+                                  const std::string& name, const std::string& arithmetic,
+                                  const std::optional<std::string>& out);
 
 }  // namespace lyapkit::python

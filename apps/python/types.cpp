@@ -5,6 +5,7 @@
 #include "apps/python/result.h"
 #include "lib/error.h"
 #include "lib/params.h"
+#include "lib/polynomial_n.h"
 
 namespace lyapkit::python {
 
@@ -129,6 +130,37 @@ void bind_polynomial(py::module_& m) {
       });
 }
 
+void bind_polynomial_n(py::module_& m) {
+  py::class_<PolynomialN>(m, "PolynomialN",
+                          "A polynomial V(y) of a model file's n states, y = x - sep (the "
+                          "post-fault SEP; the states' units).")
+      .def_property_readonly("dimension", &PolynomialN::dimension)
+      .def_property_readonly("degree", &PolynomialN::degree)
+      .def(
+          "__call__",
+          [](const PolynomialN& V,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& y) {
+            const py::ssize_t n = V.dimension();
+            if (y.ndim() < 1 || y.shape(y.ndim() - 1) != n)
+              throw Error("PolynomialN: y must have " + std::to_string(n) +
+                          " entries along its last axis");
+            py::array_t<double> out(std::vector<py::ssize_t>(y.shape(), y.shape() + y.ndim() - 1));
+            const double* in = y.data();
+            double* v = out.mutable_data();
+            Eigen::VectorXd point(n);
+            for (py::ssize_t k = 0; k < out.size(); ++k) {
+              for (py::ssize_t j = 0; j < n; ++j) point[j] = in[k * n + j];
+              v[k] = V.value(point);
+            }
+            return out;
+          },
+          py::arg("y"), "V at y, an array whose last axis holds the n states (C++)")
+      .def("__repr__", [](const PolynomialN& V) {
+        return "PolynomialN(states=" + std::to_string(V.dimension()) +
+               ", degree=" + std::to_string(V.degree()) + ")";
+      });
+}
+
 }  // namespace
 
 void bind_types(py::module_& m) {
@@ -139,6 +171,7 @@ void bind_types(py::module_& m) {
       .def("__repr__", &Result::repr);
   bind_params(m);
   bind_polynomial(m);
+  bind_polynomial_n(m);
 }
 
 }  // namespace lyapkit::python

@@ -1,0 +1,161 @@
+// The commands on a model file (SPEC §8), `lyapkit COMMAND --model FILE` from Python: what
+// zubov, cct and codegen run when given model=ModelFile, each a Result with the CLI's --json
+// fields (plus V and the reference sample for zubov). The GIL is released while computing.
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+#include "apps/python/result.h"
+#include "lib/error.h"
+#include "lib/stopwatch.h"
+#include "solvers/scenario_cct.h"
+#include "solvers/zubov_lyapunov_n.h"
+#include "symbolic/evaluator_codegen.h"
+
+namespace lyapkit::python {
+
+namespace {
+
+py::list vector_list(const Eigen::VectorXd& v) {
+  py::list l;
+  for (double x : v) l.append(x);
+  return l;
+}
+
+// The options of `zubov --model` / `codegen --model` (phi empty: default_phi(n)).
+ZubovLyapunovNOptions model_zubov_options(int degree, const std::optional<std::vector<double>>& phi,
+                                          const std::string& form, const std::string& arithmetic,
+                                          const char* where) {
+  if (form != "v" && form != "w")
+    throw Error(fmt::format("{}: --form must be v or w, got '{}'", where, form));
+  if (arithmetic != "exact" && arithmetic != "double")
+    throw Error(fmt::format("{}: arithmetic must be exact or double, got '{}'", where, arithmetic));
+  ZubovLyapunovNOptions o;
+  o.degree = degree;
+  if (phi) o.phi = *phi;
+  o.arithmetic = arithmetic == "double" ? Arithmetic::kDouble : Arithmetic::kExact;
+  o.form = form == "w" ? ZubovForm::kW : ZubovForm::kV;
+  return o;
+}
+
+}  // namespace
+
+Result zubov_model_command(const ModelFile& model, int degree,
+                           const std::optional<std::vector<double>>& phi, const std::string& form,
+                           const std::string& arithmetic) {
+  const ZubovLyapunovNOptions o = model_zubov_options(degree, phi, form, arithmetic, "zubov");
+  std::optional<ZubovLyapunovN> build;
+  std::optional<ZubovAssessmentN> assessment;
+  double seconds = 0;
+  {
+    py::gil_scoped_release release;
+    Stopwatch clock;
+    build.emplace(build_zubov_lyapunov(model, o, "zubov"));
+    assessment.emplace(assess_zubov(model, *build));
+    seconds = clock.seconds();
+  }
+  const CriticalLevelNResult& level = build->level;
+  const std::optional<EcctResult>& e = assessment->ecct;
+  const DomainSample& reference = assessment->reference;
+  const bool fault = model.scenario().has_fault();
+  const auto& states = model.scenario().stage(Stage::kPostFault).states();
+  py::list names, units, terms;
+  for (const auto& s : states) {
+    names.append(s.name);
+    units.append(s.unit);
+  }
+  for (const auto& t : build->zu.V.terms()) terms.append(py::make_tuple(t.alpha, t.value));
+  py::dict ref;
+  ref["method"] = reference.method;
+  ref["points"] = reference.count;
+  ref["settled"] = reference.settled_count;
+  const auto n = static_cast<py::ssize_t>(model.dimension());
+  const auto count = static_cast<py::ssize_t>(reference.points.size());
+  py::array_t<double> points({count, n});
+  py::array_t<bool> settled(count);
+  auto p = points.mutable_unchecked<2>();
+  for (py::ssize_t k = 0; k < count; ++k) {
+    for (py::ssize_t j = 0; j < n; ++j) p(k, j) = reference.points[static_cast<size_t>(k)][j];
+    settled.mutable_at(k) = reference.settled[static_cast<size_t>(k)] != 0;
+  }
+  py::dict d;
+  d["model"] = model.name();
+  d["states"] = names;
+  d["units"] = units;
+  d["sep"] = vector_list(model.scenario().post_fault_equilibrium());
+  d["degree"] = degree;
+  d["phi"] = build->phi;
+  d["form"] = form;
+  d["arithmetic"] = arithmetic;
+  d["c"] = optional_number(level.c);
+  d["x_star"] = vector_list(level.x_star);
+  d["verified"] = assessment->verdict.verified;
+  d["level_status"] = critical_level_status_name(level.status);
+  d["level_message"] = level.message;
+  d["ecct"] = e ? optional_number(e->ecct) : py::none();
+  d["cct"] = e ? optional_number(e->cct) : py::none();
+  d["error"] = e ? optional_number(e->error) : py::none();
+  d["ecct_message"] = e       ? e->message
+                      : fault ? "no verified level"
+                              : "the model has no [fault] stage";
+  d["conservative"] = fault ? py::object(py::bool_(assessment->verdict.conservative)) : py::none();
+  d["coverage"] = optional_number(assessment->coverage.value);
+  d["coverage_note"] = assessment->coverage.note;
+  d["reference"] = ref;
+  d["zubov_status"] = build->zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned";
+  d["coefficients"] = terms;
+  d["V"] = py::cast(build->zu.V);  // in x − SEP
+  d["reference_points"] = points;  // the sample's absolute states, one row each
+  d["reference_settled"] = settled;
+  d["seconds"] = seconds;
+  return Result("ZubovModel", d);
+}
+
+Result cct_model_command(const ModelFile& model, bool no_jump, double tolerance, double t_max) {
+  CctOptions options;
+  options.switching_jumps = !no_jump;
+  options.tolerance = tolerance;
+  options.t_max = t_max;
+  options.validate();
+  CctResult r;
+  double seconds = 0;
+  {
+    py::gil_scoped_release release;
+    Stopwatch clock;
+    r = real_cct(model.scenario(), options);
+    seconds = clock.seconds();
+  }
+  py::dict d;
+  d["model"] = model.name();
+  d["source"] = model.source();
+  d["states"] = model.dimension();
+  d["cct"] = optional_number(r.cct);
+  d["bracket"] =
+      py::make_tuple(r.stable_tc, r.cct ? py::object(py::float_(r.unstable_tc)) : py::none());
+  d["switching_jumps"] = options.switching_jumps && model.scenario().has_jump();
+  d["simulations"] = r.simulations;
+  d["message"] = r.message;
+  d["seconds"] = seconds;
+  return Result("CctModel", d);
+}
+
+// `codegen --method zubov --model FILE`: the header for the model's states, as text (also
+// written to `out` when given).
+std::string codegen_model_command(const ModelFile& model, int degree,
+                                  const std::optional<std::vector<double>>& phi,
+                                  const std::string& lang, const std::string& precision,
+                                  const std::string& name, const std::string& arithmetic,
+                                  const std::optional<std::string>& out) {
+  const CodegenOptions options = codegen_options(lang, precision, "horner2");
+  validate_evaluator_name(name);
+  const ZubovLyapunovNOptions o = model_zubov_options(degree, phi, "v", arithmetic, "codegen");
+  std::optional<EvaluatorSpecN> spec;
+  {
+    py::gil_scoped_release release;
+    spec.emplace(zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "codegen"), o));
+  }
+  spec->name = name;
+  if (out) write_evaluator(*out, *spec, options);
+  return generate_evaluator(*spec, options);
+}
+
+}  // namespace lyapkit::python
