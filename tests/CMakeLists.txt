@@ -46,11 +46,12 @@ if(TARGET lyapkit_python)
 endif()
 
 # The notebooks (notebooks/*.ipynb) execute and export with their figures (Debian's nbconvert,
-# nbclient, ipykernel and matplotlib, installed by scripts/setup.sh).
+# nbclient, ipykernel and matplotlib, installed by scripts/setup.sh). CI runs it with the suite;
+# the timeout is issue 12's budget for the export: under 3 minutes on 2 cores.
 if(TARGET lyapkit_python)
   add_test(NAME Notebooks.ExportRunsAndHoldsFigures
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/notebooks/check_export.py
                    ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR} ${CMAKE_BINARY_DIR}/notebooks_export)
   set_tests_properties(Notebooks.ExportRunsAndHoldsFigures PROPERTIES LABELS python
-    TIMEOUT 300 ENVIRONMENT "${lyapkit_lsan_options}")
+    TIMEOUT 180 ENVIRONMENT "${lyapkit_lsan_options}")
 endif()

@@ -1,6 +1,7 @@
-"""Runs scripts/export_notebooks.sh BUILD OUT and checks that every notebooks/*.ipynb was
-executed without error into OUT/NAME.md with its do-not-edit banner and one well-formed SVG
-file per figure the notebook draws; and that notebooks_export/ holds every notebook's export.
+"""Runs scripts/export_notebooks.sh BUILD OUT and checks that the seven notebooks are there, that
+every notebooks/*.ipynb was executed without error into OUT/NAME.md with its do-not-edit banner
+and one well-formed SVG file per figure the notebook draws; and that notebooks_export/ holds
+every notebook's export.
 Usage: check_export.py SOURCE_DIR BUILD_DIR OUT_DIR"""
 import json
 import os
@@ -13,10 +14,15 @@ source, build, out = sys.argv[1:4]
 run = subprocess.run(["bash", os.path.join(source, "scripts", "export_notebooks.sh"), build, out],
                      capture_output=True, text=True)
 assert run.returncode == 0, f"export failed:\n{run.stdout}\n{run.stderr}"
+print(run.stdout, end="")
 
+# The seven studies of issue 12 (README "Python and notebooks"); a further notebook is checked too.
+EXPECTED = ["01_case_study", "02_parameters", "03_truncation_degree", "04_atrm_ablm", "05_reset",
+            "06_controller_header", "07_your_model"]
 notebooks = sorted(f[:-6] for f in os.listdir(os.path.join(source, "notebooks"))
                    if f.endswith(".ipynb"))
-assert notebooks, "no notebooks"
+missing = sorted(set(EXPECTED) - set(notebooks))
+assert not missing, f"notebooks missing: {missing}"
 for name in notebooks:
     with open(os.path.join(source, "notebooks", name + ".ipynb")) as f:
         cells = json.load(f)["cells"]
