@@ -124,6 +124,19 @@ void AtrmTimeSearch::validate(const char* where) const {
   require(t_tol >= 1e-9 && t_tol <= t_max, "t_tol", "in [1e-9 s, t_max]", t_tol);
 }
 
+double sound_start_k0(std::optional<double> start_level, const std::string& why,
+                      std::optional<double> k0, std::optional<double> margin) {
+  if (!start_level)
+    throw Error("atrm: the start function's critical level could not be verified (" + why + ")");
+  const double k = k0 ? *k0 : margin.value_or(AtrmOptions::kDefaultMargin) * *start_level;
+  if (k >= *start_level)
+    throw Error(fmt::format(
+        "atrm: k0 {} is at or above the start function's critical level {:.6g}; choose k0 "
+        "below it",
+        k, *start_level));
+  return k;
+}
+
 TimeBracket first_failing_time(const AtrmTimeSearch& search, bool check_start,
                                const std::function<bool(double)>& passes) {
   double lo = 0, hi = -1;
@@ -224,16 +237,8 @@ void choose_start(AtrmRun& run) {
   const CriticalLevelResult start = critical_level(result.V0, run.f, options.final_level);
   result.start_level = start.c;
   result.start_verified = start.c && start.verified;
-  if (!result.start_verified)
-    throw Error("atrm: the start function's critical level could not be verified (" +
-                start.message + ")");
-  result.k0 =
-      options.k0 ? *options.k0 : options.margin.value_or(AtrmOptions::kDefaultMargin) * *start.c;
-  if (result.k0 >= *start.c)
-    throw Error(fmt::format(
-        "atrm: k0 {} is at or above the start function's critical level {:.6g}; choose k0 "
-        "below it",
-        result.k0, *start.c));
+  result.k0 = sound_start_k0(result.start_verified ? start.c : std::nullopt, start.message,
+                             options.k0, options.margin);
   result.sound_start = true;
 }
 

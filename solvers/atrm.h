@@ -40,6 +40,12 @@ struct TimeBracket {
 TimeBracket first_failing_time(const AtrmTimeSearch& search, bool check_start,
                                const std::function<bool(double)>& passes);
 
+// k0 of the sound default start (paper §IV.D, our default): `k0` when given, else margin ·
+// start_level (kDefaultMargin without a margin). Throws Error("atrm: ...") when the start's level
+// is not verified (`why` says why) or k0 is at or above it.
+double sound_start_k0(std::optional<double> start_level, const std::string& why,
+                      std::optional<double> k0, std::optional<double> margin);
+
 struct AtrmOptions : AtrmTimeSearch {
   // Start V0 = a x1² + b x1x2 + c x2² with level k0 (the paper: {1, 0, 0.01}, 0.8). Empty: the
   // sound default V0 = xᵀPx, AᵀP + PA = −I, k0 = margin · (critical level of V0).

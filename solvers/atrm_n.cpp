@@ -56,16 +56,7 @@ void choose_start(AtrmNRun& run) {
     result.sound_start = result.start_level && result.k0 < *result.start_level;
     return;
   }
-  if (!result.start_level)
-    throw Error("atrm: the start function's critical level could not be verified (" +
-                start.message + ")");
-  result.k0 =
-      options.k0 ? *options.k0 : options.margin.value_or(AtrmOptions::kDefaultMargin) * *start.c;
-  if (result.k0 >= *start.c)
-    throw Error(fmt::format(
-        "atrm: k0 {} is at or above the start function's critical level {:.6g}; choose k0 "
-        "below it",
-        result.k0, *start.c));
+  result.k0 = sound_start_k0(result.start_level, start.message, options.k0, options.margin);
   result.sound_start = true;
 }
 

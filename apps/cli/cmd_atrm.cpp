@@ -37,6 +37,26 @@ struct AtrmCommand {
 // The options that only the built-in GFL converter takes.
 const std::vector<std::string> kGflOnlyOptions = {"--rf", "--config", "--certify"};
 
+// The --json fields of one expansion that the 2-state (AtrmExpansion) and the n-state
+// (AtrmExpansionN) ATRM share.
+template <class Expansion>
+nlohmann::json expansion_row(const Expansion& x) {
+  return {{"degree", x.degree},
+          {"t_s", x.t_s},
+          {"t_used", x.t_used},
+          {"t_s_found", x.t_s_found},
+          {"fell_back", x.fell_back},
+          {"check_c", optional_json(x.check.c)},
+          {"check_verified", x.check.verified},
+          {"certified", x.certified},
+          {"reason", x.reason.empty() ? nlohmann::json() : nlohmann::json(x.reason)},
+          {"t_s_reason", x.t_s_reason},
+          {"closed_form_residual", x.closed_form_residual},
+          {"ecct", optional_json(x.ecct)},
+          {"level_evaluations", x.level_evaluations},
+          {"seconds", x.seconds}};
+}
+
 nlohmann::json vector_json(const Eigen::VectorXd& x) {
   return std::vector<double>(x.data(), x.data() + x.size());
 }
@@ -74,20 +94,7 @@ void run_model(const AtrmCommand& cmd) {
     nlohmann::json ts = nlohmann::json::array(), rows = nlohmann::json::array();
     for (const auto& x : r.expansions) {
       ts.push_back(x.t_s);
-      rows.push_back({{"degree", x.degree},
-                      {"t_s", x.t_s},
-                      {"t_used", x.t_used},
-                      {"t_s_found", x.t_s_found},
-                      {"fell_back", x.fell_back},
-                      {"check_c", optional_json(x.check.c)},
-                      {"check_verified", x.check.verified},
-                      {"certified", x.certified},
-                      {"reason", x.reason.empty() ? nlohmann::json() : nlohmann::json(x.reason)},
-                      {"t_s_reason", x.t_s_reason},
-                      {"closed_form_residual", x.closed_form_residual},
-                      {"ecct", optional_json(x.ecct)},
-                      {"level_evaluations", x.level_evaluations},
-                      {"seconds", x.seconds}});
+      rows.push_back(expansion_row(x));
     }
     nlohmann::json terms = nlohmann::json::array();
     for (const auto& t : shown.V.terms()) terms.push_back({t.alpha, t.value});
@@ -208,31 +215,19 @@ void run(const AtrmCommand& cmd) {
     nlohmann::json ts = nlohmann::json::array(), rows = nlohmann::json::array();
     for (const auto& x : r.expansions) {
       ts.push_back(x.t_s);
-      rows.push_back({{"degree", x.degree},
-                      {"t_s", x.t_s},
-                      {"t_used", x.t_used},
-                      {"t_s_found", x.t_s_found},
-                      {"fell_back", x.fell_back},
-                      {"level", x.level},
-                      {"check_c", optional_json(x.check.c)},
-                      {"check_verified", x.check.verified},
-                      {"certified", x.certified},
-                      {"status", status(r, x)},
-                      {"reason", x.reason.empty() ? nlohmann::json() : nlohmann::json(x.reason)},
-                      {"t_s_reason", x.t_s_reason},
-                      {"closed_form_residual", x.closed_form_residual},
-                      {"area", optional_json(x.area)},
-                      {"ecct", optional_json(x.ecct)},
-                      {"error", optional_json(x.error)},
-                      {"conservative", x.conservative},
-                      {"adaptive",
-                       {{"t", x.adaptive_t},
-                        {"level", x.adaptive_level},
-                        {"certified", x.adaptive_certified},
-                        {"area", optional_json(x.adaptive_area)},
-                        {"ecct", optional_json(x.adaptive_ecct)}}},
-                      {"level_evaluations", x.level_evaluations},
-                      {"seconds", x.seconds}});
+      nlohmann::json row = expansion_row(x);
+      row.update({{"level", x.level},
+                  {"status", status(r, x)},
+                  {"area", optional_json(x.area)},
+                  {"error", optional_json(x.error)},
+                  {"conservative", x.conservative},
+                  {"adaptive",
+                   {{"t", x.adaptive_t},
+                    {"level", x.adaptive_level},
+                    {"certified", x.adaptive_certified},
+                    {"area", optional_json(x.adaptive_area)},
+                    {"ecct", optional_json(x.adaptive_ecct)}}}});
+      rows.push_back(std::move(row));
     }
     nlohmann::json coefficients = nlohmann::json::array();
     for (const auto& t : shown.V.terms()) coefficients.push_back({t.i, t.j, t.value});
