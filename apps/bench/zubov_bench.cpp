@@ -24,7 +24,7 @@ lyapkit::ZubovResult build(int degree, lyapkit::Arithmetic arithmetic) {
 }
 
 void degrees(benchmark::internal::Benchmark* b) {
-  b->ArgName("M")->DenseRange(4, 20, 4)->Unit(benchmark::kMillisecond);
+  b->ArgName("M")->DenseRange(4, 24, 4)->Unit(benchmark::kMillisecond);
 }
 
 void BM_ZubovExact(benchmark::State& state) {
