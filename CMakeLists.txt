@@ -85,7 +85,7 @@ target_link_libraries(lyapkit_symbolic PUBLIC lyapkit::core PRIVATE PkgConfig::G
 
 lyapkit_layer(solvers solvers)
 target_link_libraries(lyapkit_solvers PUBLIC lyapkit::symbolic Boost::boost
-                      PRIVATE PkgConfig::NLOPT fmt::fmt ${ARB_LIBRARIES})
+                      PRIVATE PkgConfig::NLOPT fmt::fmt nlohmann_json::nlohmann_json ${ARB_LIBRARIES})
 target_include_directories(lyapkit_solvers PRIVATE ${ARB_INCLUDE_DIR})
 
 add_subdirectory(apps)

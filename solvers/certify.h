@@ -111,6 +111,12 @@ struct CertifyResult {
   std::string message;
 };
 
+// The certificate as one JSON object (text): level, c_verified, certified, c_certified,
+// c_refuted, box, cells, grid, boxes, depth, proved, discarded, local, failing_count, failing,
+// proof_message, local_certificate, pm_defect, arithmetic, proofs, ecct, cct, error,
+// conservative, message, seconds; what `lyapkit certify --json` prints (with the candidate).
+std::string to_json(const CertifyResult& r);
+
 // Proves R for V (degree ≥ 2, shifted coordinates of model's post-fault SEP) at options.level
 // or c_verified, then (options.search) bisects to the largest certified level within
 // options.tolerance, downward if the level fails and upward if it holds. Throws Error for bad

@@ -14,6 +14,8 @@
 #include "lib/units.h"
 #include "solvers/atrm.h"
 #include "solvers/cct.h"
+#include "solvers/certify.h"
+#include "solvers/certify_method.h"
 #include "solvers/coverage.h"
 #include "solvers/ecct.h"
 #include "solvers/lyapunov_check.h"
@@ -421,6 +423,48 @@ const char* expansion_status(const AtrmResult& r, const AtrmExpansion& x) {
   return &x != &r.expansions.front() && x.t_used == 0 ? "certified, no growth" : "certified";
 }
 
+// `lyapkit certify`: the candidate (Zubov or ATRM, as the CLI builds it) and its certificate;
+// the fields are the CLI's --json object (solvers/certify.h to_json, parsed by Python's json).
+Result certify_command(const std::string& method, int degree, const std::vector<double>& phi,
+                       const std::optional<std::vector<double>>& v0,
+                       const std::optional<double>& k0,
+                       const std::optional<std::vector<int>>& degrees,
+                       const std::optional<double>& level, const std::optional<double>& rf,
+                       const OptionalParams& params, bool search) {
+  const Params p = with_rf(params, rf, "certify");
+  if (method != "zubov" && method != "atrm")
+    throw Error(fmt::format("certify: --method must be zubov or atrm, got '{}'", method));
+  CertifyOptions o;
+  o.level = level;
+  o.search = search;
+  o.validate();
+  const GflModel model(p);
+  ZubovLyapunovOptions zo;
+  AtrmOptions ao;
+  if (method == "zubov") {
+    if (phi.size() != 3) throw Error("certify: --phi takes three numbers q0,q1,q2");
+    zo.degree = degree;
+    zo.phi = {phi[0], phi[1], phi[2]};
+  } else {
+    if (v0 && v0->size() != 3) throw Error("certify: --v0 takes three numbers a,b,c");
+    if (v0) ao.v0 = std::array<double, 3>{(*v0)[0], (*v0)[1], (*v0)[2]};
+    ao.k0 = k0;
+    if (degrees) ao.degrees = *degrees;
+    ao.validate();
+  }
+  std::optional<CertifiedCandidate> c;
+  {
+    py::gil_scoped_release release;
+    c.emplace(method == "zubov" ? certify_zubov(model, zo, o) : certify_atrm(model, ao, o));
+  }
+  py::dict fields = py::module_::import("json").attr("loads")(to_json(c->result));
+  fields["method"] = c->method;
+  fields["candidate"] = c->note;
+  fields["rf_ohm"] = p.Rf_ohm;
+  fields["V"] = py::cast(c->V);
+  return {"certify", fields};
+}
+
 Result atrm_command(const std::optional<std::vector<double>>& v0, const std::optional<double>& k0,
                     const std::optional<std::vector<int>>& degrees, const std::optional<double>& rf,
                     const OptionalParams& params, const std::optional<double>& margin) {
@@ -693,6 +737,12 @@ void bind_commands(py::module_& m) {
   m.def("atrm", &atrm_command, py::kw_only(), arg("v0") = none, arg("k0") = none,
         arg("degrees") = none, arg("rf") = none, arg("params") = none, arg("margin") = none,
         "ATRM expansions, t_s and eCCT (`lyapkit atrm`); sound default start without v0.");
+  m.def("certify", &certify_command, py::kw_only(), arg("method") = "zubov",
+        arg("degree") = zo.degree, arg("phi") = gfl_default_phi(), arg("v0") = none,
+        arg("k0") = none, arg("degrees") = none, arg("level") = none, arg("rf") = none,
+        arg("params") = none, arg("search") = true,
+        "Interval (Arb) proof of {x in B : V <= c} and the largest certified level "
+        "(`lyapkit certify`; search=False is --no-search).");
   const SimulationOptions so;
   m.def("simulate", &simulate_command, py::kw_only(), arg("fault_duration"), arg("reset") = "none",
         arg("lvrt") = "on", arg("limiter") = none, arg("fault_start") = so.fault_start,

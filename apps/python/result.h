@@ -46,7 +46,7 @@ CodegenOptions codegen_options(const std::string& lang, const std::string& preci
 
 // Registers Result, Polynomial, PolynomialN, Params and lyapkit.Error on the module.
 void bind_types(py::module_& m);
-// Registers the commands: model, cct, sd, zubov, ablm, atrm, codegen, simulate (zubov, cct
+// Registers the commands: model, cct, sd, zubov, ablm, atrm, certify, codegen, simulate (zubov, cct
 // and codegen also on a model file, model=).
 void bind_commands(py::module_& m);
 // Registers ModelFile (symbolic/model_file.h).
