@@ -35,11 +35,24 @@ void OmegaCrOptions::validate(double omega_lo, double omega_hi) const {
                     step, lines, omega_lo, top, kMaxScanLines));
 }
 
+namespace {
+
+void require_periodic(const StabilityDomain& domain, const char* where) {
+  if (!domain.period())
+    throw Error(fmt::format(
+        "{}: the LOS/omega_cr analysis needs a periodic first state (a PLL or machine angle); "
+        "this domain's first state is not periodic",
+        where));
+}
+
+}  // namespace
+
 LineLos line_los(const StabilityDomain& domain, double omega, double zero_gap) {
   if (!std::isfinite(omega))
     throw Error(fmt::format("line_los: omega must be a finite number (rad/s), got {:g}", omega));
   if (!(std::isfinite(zero_gap) && zero_gap >= 0 && zero_gap < 1e-2))
     throw Error(fmt::format("line_los: zero_gap must be in [0, 0.01) rad, got {:g}", zero_gap));
+  require_periodic(domain, "line_los");
   const DomainLine line = domain.line(omega);
   LineLos out;
   out.omega = omega;
@@ -49,7 +62,7 @@ LineLos line_los(const StabilityDomain& domain, double omega, double zero_gap) {
     if (a.fate.los) missing += a.hi - a.lo;
   if (missing < zero_gap || line.widest_los < 0) return out;
   const Arc& widest = line.arcs[static_cast<size_t>(line.widest_los)];
-  out.fraction = missing / (2 * kPi);
+  out.fraction = missing / *domain.period();
   out.widest_gap = widest.hi - widest.lo;
   out.gap_center = 0.5 * (widest.lo + widest.hi);
   out.witness = line.widest_los_outcome;
@@ -72,6 +85,7 @@ std::pair<double, double> refine(const std::function<bool(double)>& good, double
 
 OmegaCrResult omega_cr(const StabilityDomain& domain, const OmegaCrOptions& options) {
   options.validate(domain.box().omega_lo, domain.box().omega_hi);
+  require_periodic(domain, "omega_cr");
   OmegaCrResult result;
   const double bottom = domain.box().omega_lo + options.step;
   const double top = options.omega_top.value_or(domain.box().omega_hi - 0.5 * options.step);

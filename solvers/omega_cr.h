@@ -47,11 +47,13 @@ struct OmegaCrResult {
   int simulations = 0;  // trajectories simulated in the scan and the bisections
 };
 
-// LOS on one line ω = omega of the domain. Throws Error for a non-finite omega or a zero_gap
-// outside [0, 0.01) rad.
+// LOS on one line ω = omega of the domain (fraction: of one period of the first state). Throws
+// Error for a non-finite omega, a zero_gap outside [0, 0.01) rad, or a domain whose first state
+// is not periodic.
 LineLos line_los(const StabilityDomain& domain, double omega, double zero_gap = 1e-6);
 
-// Scans the lines and bisects both brackets; validates options against the domain's box.
+// Scans the lines and bisects both brackets; validates options against the domain's box. Throws
+// Error as line_los for a domain whose first state is not periodic.
 OmegaCrResult omega_cr(const StabilityDomain& domain, const OmegaCrOptions& options = {});
 
 }  // namespace lyapkit

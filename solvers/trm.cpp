@@ -10,6 +10,7 @@
 
 #include "lib/error.h"
 #include "lib/units.h"
+#include "solvers/scenario_fate.h"
 
 namespace lyapkit {
 
@@ -138,8 +139,8 @@ struct Saddle {
 };
 
 // The saddle at the UEP u; throws Error when it is not one (degenerate or non-finite dynamics).
-Saddle saddle_at(const StageModel& stage, const Vec2& u) {
-  const Eigen::Matrix2d j = stage.jacobian(u);
+Saddle saddle_at(const TrmDynamics& dynamics, const Vec2& u) {
+  const Eigen::Matrix2d j = dynamics.jacobian(u);
   if (!j.allFinite())
     throw Error("trm: the post-fault dynamics are not finite at the UEP (parameters overflow)");
   Eigen::EigenSolver<Eigen::Matrix2d> eig(j);
@@ -149,22 +150,25 @@ Saddle saddle_at(const StageModel& stage, const Vec2& u) {
   // Both rates must be resolvable against each other in double precision.
   if (!(ls < 0 && lu > 0 && std::max(-ls, lu) < 1e10 * std::min(-ls, lu)))
     throw Error(fmt::format(
-        "trm: the UEP at {:.6g} rad is not a resolvable saddle of the post-fault dynamics "
+        "trm: the UEP ({:.6g}, {:.6g}) is not a resolvable saddle of the post-fault dynamics "
         "(eigenvalues {:.3g} and {:.3g} 1/s)",
-        u[0], values[0], values[1]));
+        u[0], u[1], values[0], values[1]));
   return {{ls, lu},
           eig.eigenvectors().col(stable).real().normalized(),
           eig.eigenvectors().col(1 - stable).real().normalized()};
 }
 
-ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep, int shift,
-                            int side, const std::vector<double>& equilibria,
+// Branch `side` of the stable manifold of the saddle u (UEP `index`, shifted by `shift` periods),
+// traced in reversed time until it leaves `box`, comes within equilibrium_radius of another of
+// the `equilibria`, or t_max passes.
+ManifoldBranch trace_branch(const TrmDynamics& dynamics, const Box& box, const Vec2& u, int index,
+                            int shift, int side, const std::vector<Vec2>& equilibria,
                             const std::array<Fate, 2>& unstable_fates, const TrmOptions& options) {
-  const Vec2 u(uep, 0.0);
-  const Saddle saddle = saddle_at(stage, u);
+  const Saddle saddle = saddle_at(dynamics, u);
   const Vec2 v = saddle.stable;
 
   ManifoldBranch branch;
+  branch.uep_index = index;
   branch.uep_shift = shift;
   branch.side = side;
   // The states left of the outward direction side·v leave along the unstable branch there.
@@ -172,7 +176,7 @@ ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep,
   const bool plus_left = saddle.unstable.dot(left_normal) > 0;
   branch.left = unstable_fates[plus_left ? 0 : 1].shifted(shift);
   branch.right = unstable_fates[plus_left ? 1 : 0].shifted(shift);
-  auto reversed = [&stage](const Vec2& x) -> Vec2 { return -stage.rhs(x); };
+  auto reversed = [&dynamics](const Vec2& x) -> Vec2 { return -dynamics.rhs(x); };
   auto add = [&branch, &reversed](double t, const Vec2& x) {
     branch.points.push_back(x);
     branch.times.push_back(t);
@@ -195,8 +199,8 @@ ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep,
       return false;
     }
     const double r2 = options.equilibrium_radius * options.equilibrium_radius;
-    for (double e : equilibria)
-      if (e != uep && (x[0] - e) * (x[0] - e) + x[1] * x[1] < r2) return false;
+    for (const Vec2& e : equilibria)
+      if (e != u && (x[0] - e[0]) * (x[0] - e[0]) + (x[1] - e[1]) * (x[1] - e[1]) < r2) return false;
     return true;
   };
   const auto end =
@@ -218,38 +222,76 @@ ManifoldBranch trace_branch(const StageModel& stage, const Box& box, double uep,
   return branch;
 }
 
-// Poincaré iteration in the direction `time_sign` (+1 forward, −1 reversed) from (δ_ref, omega0):
+// One turn of a Poincaré map from x (on its section) back to the section, recording the turn's
+// trajectory in `record` when given; false when the turn fails.
+using OrbitTurn = std::function<bool(Vec2& x, PeriodicOrbit* record)>;
+
+// Poincaré iteration x ← turn(x) from x until the section coordinate x[c] changes by at most
+// kOrbitTol (relative) in one turn; then the orbit, one turn from on_section(x) recorded. Empty
+// when a turn fails, or the contraction is too slow to converge within kOrbitPeriods turns.
+std::optional<PeriodicOrbit> iterate_to_orbit(Vec2 x, int c, const OrbitTurn& turn,
+                                              const std::function<void(Vec2&)>& on_section) {
+  constexpr int kOrbitPeriods = 400;
+  constexpr double kOrbitTol = 1e-8;  // relative change per turn at convergence (rtol 1e-10)
+  constexpr double kSlowContraction = 0.98;
+  double change = INFINITY;
+  for (int k = 0; k < kOrbitPeriods; ++k) {
+    const double before = x[c];
+    if (!turn(x, nullptr)) return std::nullopt;
+    const double next = std::abs(x[c] - before);
+    // Too slow a contraction to converge within the turns left: no orbit to report.
+    if (k >= 40 && next < 1e-3 * std::abs(x[c]) && next > kSlowContraction * change)
+      return std::nullopt;
+    change = next;
+    if (change <= kOrbitTol * std::abs(x[c])) {
+      PeriodicOrbit orbit;
+      on_section(x);
+      if (!turn(x, &orbit)) return std::nullopt;
+      return orbit;
+    }
+  }
+  return std::nullopt;
+}
+
+// Starts `record` at (0, x) for the field f.
+void start_record(PeriodicOrbit* record, const Vec2& x, const Rhs& f) {
+  if (!record) return;
+  record->points = {x};
+  record->times = {0.0};
+  record->velocities = {f(x)};
+}
+
+// An observer appending every step to `record` (none without one), up to kMaxBranchSteps.
+StepObserver record_steps(PeriodicOrbit* record, const Rhs& f) {
+  if (!record) return {};
+  return [record, f](double t, const Vec2& y) {
+    record->points.push_back(y);
+    record->times.push_back(t);
+    record->velocities.push_back(f(y));
+    return static_cast<long>(record->points.size()) < kMaxBranchSteps;
+  };
+}
+
+// Poincaré iteration in the direction `time_sign` (+1 forward, −1 reversed) from (δ_s, omega0):
 // the rotating orbit it converges to (kept as one traced period), if any, within kOrbitPeriods
 // turns without ω reaching 0 or running beyond 1.5 |omega0|.
-std::optional<RotatingOrbit> find_orbit(const StageModel& stage, double delta_ref, double omega0,
+std::optional<PeriodicOrbit> find_orbit(const TrmDynamics& dynamics, double omega0,
                                         int time_sign, const TrmOptions& options) {
-  constexpr int kOrbitPeriods = 400;
-  constexpr double kOrbitTol = 1e-8;  // relative change of ω per turn at convergence (rtol 1e-10)
-  constexpr double kSlowContraction = 0.98;
   const int sign = omega0 > 0 ? 1 : -1;
-  auto f = [&stage, time_sign](const Vec2& x) -> Vec2 { return time_sign * stage.rhs(x); };
-  const double step = 2 * kPi * sign * time_sign;  // δ advance per turn
+  const double delta_ref = dynamics.sep[0];
+  const Rhs f = [&dynamics, time_sign](const Vec2& x) -> Vec2 {
+    return time_sign * dynamics.rhs(x);
+  };
+  const double step = *dynamics.period * sign * time_sign;  // δ advance per turn
   // One turn from x; false if ω reaches 0 or leaves the plausible range first.
-  auto turn = [&](Vec2& x, RotatingOrbit* record) {
+  const OrbitTurn turn = [&](Vec2& x, PeriodicOrbit* record) {
     const double target = x[0] + step;
     auto reached = [&](double, const Vec2& y) { return (target - y[0]) * sign * time_sign; };
     auto stalls = [&](double, const Vec2& y) { return y[1] * sign; };
     auto runs_away = [&](double, const Vec2& y) { return 1.5 * std::abs(omega0) - std::abs(y[1]); };
-    double t0 = 0;
-    StepObserver observe;
-    if (record) {
-      record->points = {x};
-      record->times = {0.0};
-      record->velocities = {f(x)};
-      observe = [&](double t, const Vec2& y) {
-        record->points.push_back(y);
-        record->times.push_back(t);
-        record->velocities.push_back(f(y));
-        return static_cast<long>(record->points.size()) < kMaxBranchSteps;
-      };
-    }
-    const auto end =
-        integrate(f, x, t0, options.t_max, options.ode, {reached, stalls, runs_away}, observe);
+    start_record(record, x, f);
+    const auto end = integrate(f, x, 0.0, options.t_max, options.ode, {reached, stalls, runs_away},
+                               record_steps(record, f));
     if (end.event != 0) return false;
     x = end.x;
     if (record) {
@@ -259,25 +301,51 @@ std::optional<RotatingOrbit> find_orbit(const StageModel& stage, double delta_re
     }
     return true;
   };
-  Vec2 x(delta_ref, omega0);
-  double change = INFINITY;
-  for (int k = 0; k < kOrbitPeriods; ++k) {
-    const double before = x[1];
-    if (!turn(x, nullptr)) return std::nullopt;
-    const double next = std::abs(x[1] - before);
-    // Too slow a contraction to converge within the turns left: no orbit to report.
-    if (k >= 40 && next < 1e-3 * std::abs(x[1]) && next > kSlowContraction * change)
-      return std::nullopt;
-    change = next;
-    if (change <= kOrbitTol * std::abs(x[1])) {
-      RotatingOrbit orbit;
-      orbit.sign = sign;
-      x[0] = delta_ref;
-      if (!turn(x, &orbit)) return std::nullopt;
-      return orbit;
+  auto orbit = iterate_to_orbit(Vec2(delta_ref, omega0), 1, turn,
+                                [delta_ref](Vec2& x) { x[0] = delta_ref; });
+  if (orbit) orbit->sign = sign;
+  return orbit;
+}
+
+// A closed orbit about the SEP that the reversed flow from SEP + (r, 0) converges to (an
+// unstable limit cycle of the forward flow: the boundary of A), by Poincaré iteration on the
+// half-line {x2 = x2_s, x1 > x1_s}; empty when the reversed trajectory leaves `box`, stops
+// winding about the SEP, or does not converge.
+std::optional<PeriodicOrbit> find_closed_orbit(const TrmDynamics& dynamics, const Box& box,
+                                               double r, const TrmOptions& options) {
+  const Vec2 sep = dynamics.sep;
+  const Rhs f = [&dynamics](const Vec2& x) -> Vec2 { return -dynamics.rhs(x); };
+  auto crosses = [&sep](double, const Vec2& y) { return y[1] - sep[1]; };
+  auto leaves_box = [&box](double, const Vec2& x) {
+    return std::min(
+        {x[0] - box.delta_lo, box.delta_hi - x[0], x[1] - box.omega_lo, box.omega_hi - x[1]});
+  };
+  // Half a turn: from one crossing of x2 = x2_s to the next, which must be on the other side.
+  auto half = [&](Vec2& x, double& t, PeriodicOrbit* record, int side) {
+    const auto end = integrate(f, x, t, t + options.t_max, options.ode, {crosses, leaves_box},
+                               record_steps(record, f));
+    if (end.event != 0 || (end.x[0] - sep[0]) * side <= 0) return false;
+    x = end.x;
+    t = end.t;
+    if (record) {
+      record->points.push_back(x);
+      record->times.push_back(t);
+      record->velocities.push_back(f(x));
     }
-  }
-  return std::nullopt;
+    return true;
+  };
+  const OrbitTurn turn = [&](Vec2& x, PeriodicOrbit* record) {
+    double t = 0;
+    start_record(record, x, f);
+    return half(x, t, record, -1) && half(x, t, record, 1);
+  };
+  Vec2 x = sep + Vec2(r, 0.0);
+  const double v = f(x)[1];
+  if (!(v != 0 && std::isfinite(v))) return std::nullopt;
+  x[1] += std::copysign(1e-9 * r, v);  // just past the section, the way the flow crosses it
+  auto orbit = iterate_to_orbit(x, 0, turn, [](Vec2&) {});
+  if (orbit) orbit->sign = 0;
+  return orbit;
 }
 
 }  // namespace
@@ -318,16 +386,39 @@ void TrmOptions::validate() const {
   ode.validate("trm");
 }
 
+namespace {
+
+TrmDynamics gfl_trm_dynamics(const StageModel& stage, double sep_delta) {
+  TrmDynamics d;
+  d.name = "the GFL post-fault stage";
+  d.rhs = [stage](const Vec2& x) { return stage.rhs(x); };
+  d.jacobian = [stage](const Vec2& x) { return stage.jacobian(x); };
+  d.classify = [stage, sep_delta](const Vec2& x, const ClassifyOptions& o) {
+    return classify(stage, sep_delta, x, o);
+  };
+  d.sep = Vec2(sep_delta, 0.0);
+  d.period = 2 * kPi;
+  return d;
+}
+
+}  // namespace
+
 StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, const StageModel& stage,
                                  double sep_delta, double uep_delta,
                                  std::vector<ManifoldBranch> branches,
-                                 std::vector<RotatingOrbit> orbits,
+                                 std::vector<PeriodicOrbit> orbits,
+                                 const ClassifyOptions& classify_options)
+    : StabilityDomain(box, trace_box, gfl_trm_dynamics(stage, sep_delta), {Vec2(uep_delta, 0.0)},
+                      std::move(branches), std::move(orbits), classify_options) {}
+
+StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, TrmDynamics dynamics,
+                                 std::vector<Vec2> ueps, std::vector<ManifoldBranch> branches,
+                                 std::vector<PeriodicOrbit> orbits,
                                  const ClassifyOptions& classify_options)
     : box_(box),
       trace_box_(trace_box),
-      stage_(stage),
-      sep_(sep_delta),
-      uep_(uep_delta),
+      dynamics_(std::move(dynamics)),
+      ueps_(std::move(ueps)),
       branches_(std::move(branches)),
       orbits_(std::move(orbits)),
       classify_(classify_options) {
@@ -346,23 +437,52 @@ StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, const Sta
     }
     return out;
   };
-  // Branches of one side are 2π shifts of one trajectory from the same start: label lines with
-  // the copy traced furthest (longest reversed time), which contains the others.
+  // Branches of one side of one UEP are period shifts of one trajectory from the same start:
+  // label lines with the copy traced furthest (longest reversed time), which contains the others.
   for (const ManifoldBranch& b : branches_) {
     const bool longest = std::none_of(branches_.begin(), branches_.end(), [&](const auto& o) {
-      return &o != &b && o.side == b.side && o.times.size() == o.points.size() &&
-             b.times.size() == b.points.size() &&
+      return &o != &b && o.uep_index == b.uep_index && o.side == b.side &&
+             o.times.size() == o.points.size() && b.times.size() == b.points.size() &&
              (o.times.back() > b.times.back() ||
               (o.times.back() == b.times.back() && o.uep_shift > b.uep_shift));
     });
     if (longest)
       curves_.push_back({b.points, tangents_of(b.points, b.times, b.velocities), b.left, b.right});
   }
-  for (const RotatingOrbit& o : orbits_) {
-    Curve c{o.points, tangents_of(o.points, o.times, o.velocities), {}, {}, o.sign};
-    c.delta_direction = o.points.back()[0] > o.points.front()[0] ? 1.0 : -1.0;
+  const Fate los{true, 0}, in_a{false, 0};
+  for (const PeriodicOrbit& o : orbits_) {
+    Curve c{o.points, tangents_of(o.points, o.times, o.velocities), {}, {}};
+    if (o.sign != 0) {
+      // Travelling towards +δ, the left of the curve is above it: LOS lies beyond (|ω| larger).
+      const double delta_direction = o.points.back()[0] > o.points.front()[0] ? 1.0 : -1.0;
+      (o.sign * delta_direction > 0 ? c.left : c.right) = los;
+    } else {
+      // A counter-clockwise closed curve has its inside on its left (shoelace sign).
+      double twice_area = 0;
+      for (size_t i = 0; i + 1 < o.points.size(); ++i)
+        twice_area += o.points[i][0] * o.points[i + 1][1] - o.points[i + 1][0] * o.points[i][1];
+      c.left = twice_area > 0 ? in_a : los;
+      c.right = twice_area > 0 ? los : in_a;
+    }
     curves_.push_back(std::move(c));
   }
+  curves_omega_lo_ = INFINITY;
+  curves_omega_hi_ = -INFINITY;
+  for (const Curve& c : curves_)
+    for (size_t k = 0; k < c.points.size(); ++k) {
+      // A Hermite segment stays within its control polygon's hull.
+      double y[3] = {c.points[k][1], c.points[k][1], c.points[k][1]};
+      if (k + 1 < c.points.size()) {
+        y[1] = c.points[k][1] + c.tangents[k][0][1] / 3.0;
+        y[2] = c.points[k + 1][1] - c.tangents[k][1][1] / 3.0;
+      }
+      curves_omega_lo_ = std::min({curves_omega_lo_, y[0], y[1], y[2]});
+      curves_omega_hi_ = std::max({curves_omega_hi_, y[0], y[1], y[2]});
+    }
+}
+
+double StabilityDomain::uep_delta() const {
+  return ueps_.empty() ? std::numeric_limits<double>::quiet_NaN() : ueps_.front()[0];
 }
 
 Outcome StabilityDomain::simulate(const Vec2& x) const {
@@ -371,7 +491,18 @@ Outcome StabilityDomain::simulate(const Vec2& x) const {
         "trm: the traced boundary leaves more than {} trajectories to simulate: the domain is not "
         "resolved (widen trace_margin_delta / trace_margin_omega)",
         kDomainSimulationBudget));
-  return classify(stage_, sep_, x, classify_);
+  return dynamics_.classify(x, classify_);
+}
+
+Fate StabilityDomain::uncrossed_fate(double omega, double delta) const {
+  // Above (below) every curve, the states of the box form one connected set without boundary.
+  const int side = curves_.empty() || omega > curves_omega_hi_ ? 1 : omega < curves_omega_lo_ ? 0
+                                                                                              : -1;
+  if (side >= 0 && uncrossed_[side]) return *uncrossed_[side];
+  const Outcome o = simulate({delta, omega});
+  const Fate f{!o.settled, o.sep_index};
+  if (side >= 0) uncrossed_[side] = f;
+  return f;
 }
 
 std::vector<std::vector<StabilityDomain::Crossing>> StabilityDomain::crossings(
@@ -379,7 +510,6 @@ std::vector<std::vector<StabilityDomain::Crossing>> StabilityDomain::crossings(
   LYAPKIT_ASSERT(std::is_sorted(omegas.begin(), omegas.end()));
   std::vector<std::vector<Crossing>> out(omegas.size());
   std::vector<std::pair<double, bool>> xs;
-  const Fate los{true, 0};
   for (const Curve& c : curves_) {
     for (size_t k = 0; k + 1 < c.points.size(); ++k) {
       const Vec2& p = c.points[k];
@@ -394,21 +524,10 @@ std::vector<std::vector<StabilityDomain::Crossing>> StabilityDomain::crossings(
       for (; i < omegas.size() && omegas[i] <= hi; ++i) {
         xs.clear();
         edge.cross(omegas[i], xs);
-        for (const auto& [delta, rising] : xs) {
-          if (c.orbit_sign != 0) {
-            // W rises through ω where ω and δ advance together along the curve; the states
-            // right of the crossing are beyond the orbit where sign·W' < 0.
-            const double slope = rising ? c.delta_direction : -c.delta_direction;
-            if (c.orbit_sign * slope < 0)
-              out[i].push_back({delta, std::nullopt, los});
-            else
-              out[i].push_back({delta, los, std::nullopt});
-          } else {
-            // Rising along the outward curve, the states right of the crossing are on its right.
-            out[i].push_back(rising ? Crossing{delta, c.left, c.right}
-                                    : Crossing{delta, c.right, c.left});
-          }
-        }
+        for (const auto& [delta, rising] : xs)
+          // Rising along the curve, the states right of the crossing are on its right.
+          out[i].push_back(rising ? Crossing{delta, c.left, c.right}
+                                  : Crossing{delta, c.right, c.left});
       }
     }
   }
@@ -421,24 +540,32 @@ DomainLine StabilityDomain::line(double omega, bool verify) const {
 
 DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool verify) const {
   DomainLine line;
-  const double period = 2 * kPi, x0 = sep_ - kPi;
+  // One period about the SEP; without a periodic first state, the box's δ range.
+  const bool periodic = dynamics_.period.has_value();
+  const double period = periodic ? *dynamics_.period : box_.delta_hi - box_.delta_lo;
+  const double x0 = periodic ? sep_delta() - 0.5 * period : box_.delta_lo;
   using MaybeFate = std::optional<Fate>;
   auto shift = [](const MaybeFate& f, int k) { return f ? MaybeFate(f->shifted(k)) : f; };
-  // Fates are 2π-equivariant: the state δ − 2πm ends on SEP k − m when δ ends on SEP k.
+  // Fates are period-equivariant: the state δ − Pm ends on SEP k − m when δ ends on SEP k.
+  // Without a period, crossings outside the box's δ range are dropped.
+  std::vector<Crossing> kept;
   for (Crossing& c : xs) {
     const int m = static_cast<int>(std::floor((c.delta - x0) / period));
+    if (!periodic && m != 0) continue;
     c.delta -= period * m;
     c.below = shift(c.below, -m);
     c.above = shift(c.above, -m);
+    kept.push_back(c);
   }
-  std::sort(xs.begin(), xs.end(),
+  std::sort(kept.begin(), kept.end(),
             [](const Crossing& a, const Crossing& b) { return a.delta < b.delta; });
   std::vector<Crossing> unique;
-  for (const Crossing& c : xs)
+  for (const Crossing& c : kept)
     if (unique.empty() || c.delta - unique.back().delta >= kSameCrossing ||
         c.below != unique.back().below || c.above != unique.back().above)
       unique.push_back(c);
-  if (unique.size() > 1 && unique.front().delta + period - unique.back().delta < kSameCrossing &&
+  if (periodic && unique.size() > 1 &&
+      unique.front().delta + period - unique.back().delta < kSameCrossing &&
       shift(unique.front().below, 1) == unique.back().below &&
       shift(unique.front().above, 1) == unique.back().above)
     unique.pop_back();
@@ -451,7 +578,9 @@ DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool v
   auto disagreements = [&] {
     int bad = 0;
     for (size_t i = 0; i < n; ++i)
-      bad += !agree(unique[i].above, i + 1 < n ? unique[i + 1].below : shift(unique[0].below, 1));
+      bad += !agree(unique[i].above, i + 1 < n   ? unique[i + 1].below
+                                     : periodic ? shift(unique[0].below, 1)
+                                                : MaybeFate());
     return bad;
   };
   std::vector<size_t> pairs;
@@ -513,16 +642,24 @@ DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool v
     resolve(a, fa ? *fa : *fb, b, fb ? *fb : *fa);
   };
   if (unique.empty()) {
-    // No boundary: one fate throughout, which 2π-equivariance allows only for LOS (a line the
-    // tracing missed entirely fails the verification below).
-    arcs.push_back({x0, x0 + period, Fate{true, 0}});
-  } else {
+    // No boundary: one fate throughout, which period-equivariance allows only for LOS (a line
+    // the tracing missed entirely fails the verification below); without a period, the fate of
+    // the states above or below every curve.
+    arcs.push_back({x0, x0 + period,
+                    periodic ? Fate{true, 0} : uncrossed_fate(omega, x0 + 0.5 * period)});
+  } else if (periodic) {
     for (size_t i = 0; i < unique.size(); ++i) {
       const bool last = i + 1 == unique.size();
       const double b = last ? unique.front().delta + period : unique[i + 1].delta;
       arc(unique[i].delta, unique[i].above, b,
           last ? shift(unique.front().below, 1) : unique[i + 1].below);
     }
+  } else {
+    // The line's ends carry no fate: the arcs next to them take their crossing's.
+    arc(x0, std::nullopt, unique.front().delta, unique.front().below);
+    for (size_t i = 0; i + 1 < unique.size(); ++i)
+      arc(unique[i].delta, unique[i].above, unique[i + 1].delta, unique[i + 1].below);
+    arc(unique.back().delta, unique.back().above, x0 + period, std::nullopt);
   }
   auto merge = [](std::vector<Arc>& v) {
     std::vector<Arc> out;
@@ -570,11 +707,12 @@ DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool v
 
 Intervals StabilityDomain::part_of_a(const DomainLine& line) const {
   Intervals out;
-  // Basin k is A + 2πk: an arc ending on SEP k, moved by −2πk, is part of A.
+  // Basin k is A + Pk: an arc ending on SEP k, moved by −Pk, is part of A.
+  const double period = dynamics_.period.value_or(0.0);
   for (const Arc& a : line.arcs) {
     if (a.fate.los) continue;
-    const double lo = std::max(a.lo - 2 * kPi * a.fate.sep, box_.delta_lo);
-    const double hi = std::min(a.hi - 2 * kPi * a.fate.sep, box_.delta_hi);
+    const double lo = std::max(a.lo - period * a.fate.sep, box_.delta_lo);
+    const double hi = std::min(a.hi - period * a.fate.sep, box_.delta_hi);
     if (lo < hi) out.emplace_back(lo, hi);
   }
   std::sort(out.begin(), out.end());
@@ -600,15 +738,16 @@ double StabilityDomain::area(int rows) const {
     for (const auto& [lo, hi] : part_of_a(line)) sum += hi - lo;
     return sum;
   };
-  // Nodes on both sides of ω = 0, so that the line through the SEP (always in A) is one of
+  // Nodes on both sides of the SEP's ω, so that the line through the SEP (always in A) is one of
   // them, and the cells' midpoints: all labelled in one pass over the curves.
-  const double span = box_.omega_hi - box_.omega_lo;
+  const double span = box_.omega_hi - box_.omega_lo, w = sep()[1];
   const int below =
-      std::clamp(static_cast<int>(std::lround(rows * -box_.omega_lo / span)), 1, rows - 1);
+      std::clamp(static_cast<int>(std::lround(rows * (w - box_.omega_lo) / span)), 1, rows - 1);
   std::vector<double> grid;
-  for (int i = 0; i < 2 * below; ++i) grid.push_back(box_.omega_lo * (1.0 - 0.5 * i / below));
+  for (int i = 0; i < 2 * below; ++i)
+    grid.push_back(w + (box_.omega_lo - w) * (1.0 - 0.5 * i / below));
   for (int i = 0; i <= 2 * (rows - below); ++i)
-    grid.push_back(box_.omega_hi * 0.5 * i / (rows - below));
+    grid.push_back(w + (box_.omega_hi - w) * 0.5 * i / (rows - below));
   auto xs = crossings(grid);
   std::vector<double> lengths(grid.size());
   for (size_t i = 0; i < grid.size(); ++i)
@@ -633,6 +772,90 @@ double StabilityDomain::area(int rows) const {
   return area;
 }
 
+namespace {
+
+// The box of `options` about the SEP, and the trace box around it.
+std::pair<Box, Box> trm_boxes(const Vec2& sep, const TrmOptions& options) {
+  const Box box{sep[0] - options.delta_left, sep[0] + options.delta_right, options.omega_lo,
+                options.omega_hi};
+  const Box trace{
+      box.delta_lo - options.trace_margin_delta, box.delta_hi + options.trace_margin_delta,
+      box.omega_lo - options.trace_margin_omega, box.omega_hi + options.trace_margin_omega};
+  return {box, trace};
+}
+
+// Classification that resolves the SEP's basin, whose size is about `gap` (the distance to the
+// nearest other equilibrium), and its settling (a_sep: the Jacobian there). Throws Error when
+// the SEP is damped too lightly or too heavily; `lighter` and `heavier` end those messages.
+ClassifyOptions domain_classification(const Eigen::Matrix2d& a_sep, double gap,
+                                      const std::string& lighter, const std::string& heavier) {
+  ClassifyOptions classify_options;
+  classify_options.capture_radius = std::min(classify_options.capture_radius, 0.2 * gap);
+  // ... and near a saddle-node the SEP's decay rate (half the Jacobian's trace) is slow.
+  const double decay = -0.5 * a_sep.trace();
+  if (decay > 0) classify_options.t_max = std::max(classify_options.t_max, 10.0 / decay);
+  const double omega_n = std::sqrt(std::max(0.0, a_sep.determinant()));
+  if (!(decay > 0) || classify_options.t_max * omega_n > kMaxSettlePhase)
+    throw Error(fmt::format(
+        "trm: the SEP is too lightly damped to classify trajectories (decay rate {:.3g} 1/s, "
+        "natural frequency {:.3g} rad/s: settling takes about {:.3g} rad of oscillation, more "
+        "than {:g}){}",
+        decay, omega_n, classify_options.t_max * omega_n, kMaxSettlePhase, lighter));
+  if (decay > kMaxDampingRatio * omega_n)
+    throw Error(fmt::format(
+        "trm: the SEP is too heavily damped to trace its domain (damping ratio {:.3g}, more than "
+        "{:g}: the stable manifolds follow the slow manifold too closely){}",
+        decay / omega_n, kMaxDampingRatio, heavier));
+  return classify_options;
+}
+
+// Traces the domain of dynamics.sep: both branches of each UEP (and, with a period, of its copy
+// one period left), the rotating orbits (with a period) and a closed orbit about the SEP.
+// equilibria: every equilibrium in the trace box (branches stop near them); gap: the SEP's
+// distance to the nearest.
+StabilityDomain trace_domain(TrmDynamics dynamics, const std::vector<Vec2>& ueps,
+                             const std::vector<Vec2>& equilibria, const Box& box, const Box& trace,
+                             double gap, const ClassifyOptions& classify_options,
+                             const TrmOptions& options) {
+  TrmOptions trace_options = options;
+  trace_options.equilibrium_radius = std::min(options.equilibrium_radius, 0.1 * gap);
+  const double offset = std::min(1e-5, 1e-2 * gap);
+  std::vector<ManifoldBranch> branches;
+  for (size_t i = 0; i < ueps.size(); ++i) {
+    // The fates of the UEP's two unstable branches give the fates on both sides of its stable
+    // manifold (and, shifted, of every shifted copy's).
+    const Saddle saddle = saddle_at(dynamics, ueps[i]);
+    std::array<Fate, 2> unstable;
+    for (int k = 0; k < 2; ++k) {
+      const Outcome o = dynamics.classify(
+          ueps[i] + (k == 0 ? 1 : -1) * offset * saddle.unstable, classify_options);
+      unstable[k] = Fate{!o.settled, o.sep_index};
+    }
+    // With a period, ∂A holds the stable manifolds of the UEPs on both sides of the SEP: u and
+    // u − P (for the GFL model the neighbours δ_u, δ_u − 2π).
+    const std::vector<int> shifts =
+        dynamics.period ? std::vector<int>{-1, 0} : std::vector<int>{0};
+    for (int k : shifts)
+      for (int side : {1, -1})
+        branches.push_back(trace_branch(
+            dynamics, trace, ueps[i] + Vec2(dynamics.period.value_or(0.0) * k, 0.0),
+            static_cast<int>(i), k, side, equilibria, unstable, trace_options));
+  }
+  // LOS lies beyond any rotating orbit; the repelling ones bound basins. They attract in
+  // reversed time: look for one from the trace box's top and bottom.
+  std::vector<PeriodicOrbit> orbits;
+  if (dynamics.period)
+    for (double omega0 : {trace.omega_hi, trace.omega_lo})
+      if (auto orbit = find_orbit(dynamics, omega0, -1, options)) orbits.push_back(std::move(*orbit));
+  // A repelling closed orbit about the SEP bounds A: the reversed flow from the SEP goes to it.
+  if (auto orbit = find_closed_orbit(dynamics, trace, 10 * classify_options.capture_radius, options))
+    orbits.push_back(std::move(*orbit));
+  return StabilityDomain(box, trace, std::move(dynamics), ueps, std::move(branches),
+                         std::move(orbits), classify_options);
+}
+
+}  // namespace
+
 StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
   options.validate();
   const double sep = model.sep_delta(), uep = model.uep_delta();
@@ -643,63 +866,124 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
         "trm: the SEP and UEP are only {:.3g} rad apart (1 - P_m/P_e = {:.3g}): too close to the "
         "saddle-node to resolve the domain (needs >= {:g} rad)",
         gap, 1.0 - stage.Pm / stage.Pe, kMinEquilibriumGap));
-  const Box box{sep - options.delta_left, sep + options.delta_right, options.omega_lo,
-                options.omega_hi};
-  const Box trace{
-      box.delta_lo - options.trace_margin_delta, box.delta_hi + options.trace_margin_delta,
-      box.omega_lo - options.trace_margin_omega, box.omega_hi + options.trace_margin_omega};
+  const auto [box, trace] = trm_boxes(Vec2(sep, 0.0), options);
   // Every equilibrium near the box, to stop branches that run into one.
-  std::vector<double> equilibria;
+  std::vector<Vec2> equilibria;
   const int k_lo = static_cast<int>(std::floor((trace.delta_lo - uep) / (2 * kPi)));
   const int k_hi = static_cast<int>(std::ceil((trace.delta_hi - uep) / (2 * kPi)));
   for (int k = k_lo; k <= k_hi; ++k)
     for (double e : {uep + 2 * kPi * k, sep + 2 * kPi * k})
-      if (e > trace.delta_lo && e < trace.delta_hi) equilibria.push_back(e);
-  TrmOptions trace_options = options;
-  trace_options.equilibrium_radius = std::min(options.equilibrium_radius, 0.1 * gap);
-  // Classification near the SEP must stay well inside its basin, whose size is about the gap.
-  ClassifyOptions classify_options;
-  classify_options.capture_radius = std::min(classify_options.capture_radius, 0.2 * gap);
-  // ... and near a saddle-node the SEP's decay rate (half the Jacobian's trace) is slow.
-  const double decay = -0.5 * stage.jacobian({sep, 0.0}).trace();
-  if (decay > 0) classify_options.t_max = std::max(classify_options.t_max, 10.0 / decay);
-  const double omega_n = std::sqrt(std::max(0.0, stage.jacobian({sep, 0.0}).determinant()));
-  if (!(decay > 0) || classify_options.t_max * omega_n > kMaxSettlePhase)
+      if (e > trace.delta_lo && e < trace.delta_hi) equilibria.emplace_back(e, 0.0);
+  const ClassifyOptions classify_options = domain_classification(
+      stage.jacobian({sep, 0.0}), gap, "; raise Kp or lower Ki", "; lower Kp or raise Ki");
+  return trace_domain(gfl_trm_dynamics(stage, sep), {Vec2(uep, 0.0)}, equilibria, box, trace, gap,
+                      classify_options, options);
+}
+
+namespace {
+
+// The post-fault stage of `scenario` as TRM dynamics about its SEP; the lambdas share one copy
+// of the scenario.
+TrmDynamics scenario_trm_dynamics(const FaultScenario& scenario) {
+  const auto kept = std::make_shared<const FaultScenario>(scenario);
+  const System* system = &kept->stage(Stage::kPostFault);
+  const Eigen::VectorXd sep = kept->post_fault_equilibrium();
+  TrmDynamics d;
+  d.name = system->name();
+  d.rhs = [kept, system](const Vec2& x) {
+    Vec2 dx;
+    system->rhs(x.data(), dx.data());
+    return dx;
+  };
+  d.jacobian = [kept, system](const Vec2& x) -> Eigen::Matrix2d {
+    return system->jacobian(Eigen::VectorXd(x));
+  };
+  d.classify = [kept, system, sep](const Vec2& x, const ClassifyOptions& o) {
+    return classify_n(*system, sep, Eigen::VectorXd(x), o);
+  };
+  d.sep = Vec2(sep[0], sep[1]);
+  d.period = system->states()[0].period;
+  return d;
+}
+
+// Every equilibrium Newton finds from a kUepStarts × kUepStarts grid over one period of the
+// first state about the SEP (over the trace box without a period) and the trace box's range of
+// the second, without repeats; with a period, each is reduced to (δ_s − P/2, δ_s + P/2].
+std::vector<Vec2> find_equilibria(const System& system, const TrmDynamics& d, const Box& trace) {
+  constexpr double kSameEquilibrium = 1e-8;  // relative distance of one equilibrium found twice
+  const double lo0 = d.period ? d.sep[0] - 0.5 * *d.period : trace.delta_lo;
+  const double span0 = d.period ? *d.period : trace.delta_hi - trace.delta_lo;
+  const double span1 = trace.omega_hi - trace.omega_lo;
+  std::vector<Vec2> found;
+  for (int i = 0; i < kUepStarts; ++i)
+    for (int j = 0; j < kUepStarts; ++j) {
+      const Eigen::Vector2d guess(lo0 + span0 * (i + 0.5) / kUepStarts,
+                                  trace.omega_lo + span1 * (j + 0.5) / kUepStarts);
+      const auto x = newton_equilibrium(system, guess);
+      if (!x) continue;
+      Vec2 e((*x)[0], (*x)[1]);
+      if (d.period) e[0] -= *d.period * std::ceil((e[0] - d.sep[0]) / *d.period - 0.5);
+      const bool repeated = std::any_of(found.begin(), found.end(), [&](const Vec2& f) {
+        return (f - e).norm() <= kSameEquilibrium * (1.0 + e.norm());
+      });
+      if (!repeated) found.push_back(e);
+    }
+  return found;
+}
+
+}  // namespace
+
+StabilityDomain trm(const FaultScenario& scenario, const TrmOptions& options) {
+  options.validate();
+  if (scenario.dimension() != 2)
     throw Error(fmt::format(
-        "trm: the SEP is too lightly damped to classify trajectories (decay rate {:.3g} 1/s, "
-        "natural frequency {:.3g} rad/s: settling takes about {:.3g} rad of oscillation, more "
-        "than {:g}); raise Kp or lower Ki",
-        decay, omega_n, classify_options.t_max * omega_n, kMaxSettlePhase));
-  if (decay > kMaxDampingRatio * omega_n)
+        "trm: trajectory reversing needs a 2-state model, {} has {} states",
+        scenario.stage(Stage::kPostFault).name(), scenario.dimension()));
+  const System& post = scenario.stage(Stage::kPostFault);
+  if (post.states()[1].period)
     throw Error(fmt::format(
-        "trm: the SEP is too heavily damped to trace its domain (damping ratio {:.3g}, more than "
-        "{:g}: the stable manifolds follow the slow manifold too closely); lower Kp or raise Ki",
-        decay / omega_n, kMaxDampingRatio));
-  // The fates of the UEP's two unstable branches give the fates on both sides of its stable
-  // manifold (and, shifted, of every UEP's).
-  const Saddle saddle = saddle_at(stage, {uep, 0.0});
-  const double offset = std::min(1e-5, 1e-2 * gap);
-  std::array<Fate, 2> unstable;
-  for (int k = 0; k < 2; ++k) {
-    const Outcome o =
-        classify(stage, sep, Vec2(uep, 0.0) + (k == 0 ? 1 : -1) * offset * saddle.unstable,
-                 classify_options);
-    unstable[k] = Fate{!o.settled, o.sep_index};
+        "trm: {}: only the first state may be periodic (its second state '{}' has a period)",
+        post.name(), post.states()[1].name));
+  TrmDynamics dynamics = scenario_trm_dynamics(scenario);
+  const Vec2 sep = dynamics.sep;
+  if (!(options.omega_lo < sep[1] && sep[1] < options.omega_hi))
+    throw Error(fmt::format(
+        "trm: the box must contain the SEP: omega_lo < {:g} < omega_hi ({}), got {:g} and {:g}",
+        sep[1], post.states()[1].name, options.omega_lo, options.omega_hi));
+  const auto [box, trace] = trm_boxes(sep, options);
+  // The UEPs are the saddles among the equilibria (det J < 0); with a period, one period's, in
+  // (δ_s, δ_s + P]. Branches stop near every equilibrium (and its period shifts) in the box.
+  const std::vector<Vec2> found = find_equilibria(post, dynamics, trace);
+  std::vector<Vec2> ueps, equilibria;
+  double gap = INFINITY;
+  for (const Vec2& e : found) {
+    if ((e - sep).norm() <= 1e-8 * (1.0 + sep.norm())) continue;  // the SEP itself
+    gap = std::min(gap, (e - sep).norm());
+    if (dynamics.jacobian(e).determinant() < 0)
+      ueps.push_back(dynamics.period && e[0] <= sep[0] ? Vec2(e[0] + *dynamics.period, e[1]) : e);
   }
-  // ∂A is the union of the stable manifolds of the UEPs on it: the neighbours δ_u, δ_u − 2π.
-  std::vector<ManifoldBranch> branches;
-  for (int k : {-1, 0})
-    for (int side : {1, -1})
-      branches.push_back(trace_branch(stage, trace, uep + 2 * kPi * k, k, side, equilibria,
-                                      unstable, trace_options));
-  // LOS lies beyond any rotating orbit; the repelling ones bound basins. They attract in
-  // reversed time: look for one from the trace box's top and bottom.
-  std::vector<RotatingOrbit> orbits;
-  for (double omega0 : {trace.omega_hi, trace.omega_lo})
-    if (auto orbit = find_orbit(stage, sep, omega0, -1, options))
-      orbits.push_back(std::move(*orbit));
-  return StabilityDomain(box, trace, stage, sep, uep, std::move(branches), std::move(orbits),
-                         classify_options);
+  std::sort(ueps.begin(), ueps.end(), [](const Vec2& a, const Vec2& b) { return a[0] < b[0]; });
+  if (dynamics.period) {
+    const double p = *dynamics.period;
+    for (const Vec2& e : found) {
+      const int k_lo = static_cast<int>(std::floor((trace.delta_lo - e[0]) / p));
+      const int k_hi = static_cast<int>(std::ceil((trace.delta_hi - e[0]) / p));
+      for (int k = k_lo; k <= k_hi; ++k)
+        if (e[0] + p * k > trace.delta_lo && e[0] + p * k < trace.delta_hi)
+          equilibria.emplace_back(e[0] + p * k, e[1]);
+    }
+  } else {
+    equilibria = found;
+  }
+  if (!(gap >= kMinEquilibriumGap))
+    throw Error(fmt::format(
+        "trm: {}: the SEP and the nearest other equilibrium are only {:.3g} apart: too close to "
+        "the saddle-node to resolve the domain (needs >= {:g})",
+        post.name(), gap, kMinEquilibriumGap));
+  const ClassifyOptions classify_options =
+      domain_classification(dynamics.jacobian(sep), gap, "", "");
+  return trace_domain(std::move(dynamics), ueps, equilibria, box, trace, gap, classify_options,
+                      options);
 }
 
 }  // namespace lyapkit

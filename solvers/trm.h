@@ -1,24 +1,32 @@
-// Exact stability domain of the SEP by trajectory reversing (TRM, paper §III.A, SPEC §2):
-// the boundary is the union of the stable manifolds of the UEPs on it, traced by integrating
-// the reversed system (4) from each UEP along its stable eigenvector. Which basin lies on each
-// side of a traced branch is known from the fates of the UEP's unstable branches, so every
-// line ω = c is cut into arcs of known fate without closing the curves along a box.
+// Exact stability domain of the SEP by trajectory reversing (TRM, paper §III.A, SPEC §2) of
+// any 2-state system: the built-in GFL model or the post-fault stage of a FaultScenario. The
+// boundary is the union of the stable manifolds of the UEPs (saddles) on it, traced by
+// integrating the reversed system (4) from each UEP along its stable eigenvector, and of the
+// closed orbits about the SEP that the reversed flow from the SEP converges to (the limit cycle
+// of a reversed van der Pol oscillator). Which basin lies on each side of a traced branch is
+// known from the fates of the UEP's unstable branches, so every line x2 = c is cut into arcs of
+// known fate without closing the curves along a box. Where the first state is periodic (δ of a
+// PLL or a machine, SPEC §8 `periodic`), the basin of the SEP shifted by k periods is A shifted.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "lib/model.h"
+#include "lib/system.h"
 #include "lib/units.h"
 #include "solvers/classify.h"
 #include "solvers/integrator.h"
 
 namespace lyapkit {
 
-// An axis-aligned box in absolute coordinates: δ in rad, ω in rad/s.
+// An axis-aligned box in absolute coordinates: δ in rad, ω in rad/s (for a model file: its
+// first and second state, each in its unit).
 struct Box {
   double delta_lo, delta_hi, omega_lo, omega_hi;
   bool contains(const Vec2& x) const {
@@ -44,7 +52,8 @@ inline constexpr double kMaxSettlePhase = 2e4;
 inline constexpr double kMaxDampingRatio = 10.0;
 
 struct TrmOptions {
-  // Box relative to the SEP: δ ∈ [δ_s − delta_left, δ_s + delta_right], ω ∈ [omega_lo, omega_hi].
+  // Box relative to the SEP: δ ∈ [δ_s − delta_left, δ_s + delta_right], ω ∈ [omega_lo, omega_hi]
+  // (for a model file: its first state about the SEP's, its second state absolute).
   double delta_left = 3.0 * kPi;             // rad
   double delta_right = 5.0 * kPi;            // rad
   double omega_lo = -40.0, omega_hi = 40.0;  // rad/s
@@ -66,7 +75,8 @@ struct TrmOptions {
   void validate() const;
 };
 
-// Where a state ends (SPEC §2): settles on SEP k (δ_s + 2πk), or loss of synchronism.
+// Where a state ends (SPEC §2): settles on SEP k (δ_s + kP, P the period of the first state; k = 0
+// without one), or loss of synchronism (for a non-periodic model: does not settle on the SEP).
 struct Fate {
   bool los = false;
   int sep = 0;  // k, when not LOS
@@ -77,7 +87,8 @@ struct Fate {
 
 // One branch of a UEP's stable manifold, ordered from the UEP outward (reversed time).
 struct ManifoldBranch {
-  int uep_shift = 0;  // the UEP is δ_u + 2π·uep_shift
+  int uep_index = 0;  // which of the domain's UEPs (StabilityDomain::ueps)
+  int uep_shift = 0;  // the UEP is that one shifted by uep_shift periods (δ_u + 2π·uep_shift)
   int side = 1;       // +1 / −1 along the stable eigenvector
   std::vector<Vec2> points;
   // Optional, parallel to `points`: the reversed time (s) of each point and dx/dt of the
@@ -93,12 +104,13 @@ struct ManifoldBranch {
 };
 const char* branch_end_name(ManifoldBranch::End end);
 
-// A rotating periodic orbit ω = W(δ), W(δ + 2π) = W(δ) ≠ 0: the states beyond it (ω > W > 0,
-// or ω < W < 0) rotate for ever (LOS); those on the SEPs' side may settle. One period of the
-// trajectory, Hermite-interpolated like a branch (points, reversed-or-forward times, velocities
-// d/dt along the traced direction).
-struct RotatingOrbit {
-  int sign = 1;  // sign of ω on the orbit
+// A periodic orbit, one period of the trajectory, Hermite-interpolated like a branch (points,
+// reversed-or-forward times, velocities d/dt along the traced direction). Either rotating
+// (sign ±1): ω = W(δ), W(δ + 2π) = W(δ) ≠ 0, the states beyond it (ω > W > 0, or ω < W < 0)
+// rotate for ever (LOS) and those on the SEPs' side may settle; or closed about the SEP (sign 0):
+// its inside is A and the states outside it do not settle on the SEP (labelled LOS).
+struct PeriodicOrbit {
+  int sign = 1;  // sign of ω on a rotating orbit; 0 for a closed orbit about the SEP
   std::vector<Vec2> points;
   std::vector<double> times;
   std::vector<Vec2> velocities;
@@ -110,9 +122,10 @@ struct Arc {
   Fate fate;
 };
 
-// One line ω = c cut into arcs over one 2π period, with what it cost.
+// One line ω = c cut into arcs over one 2π period (over the box's δ range when the first state is
+// not periodic), with what it cost.
 struct DomainLine {
-  std::vector<Arc> arcs;  // sorted, contiguous, spanning exactly 2π
+  std::vector<Arc> arcs;  // sorted, contiguous, spanning exactly one period (or the box)
   int simulations = 0;    // trajectories simulated to settle arcs the curves left open
   // The widest LOS arc (index into arcs, −1 if none) and the simulated outcome of its
   // midpoint, which loses synchronism.
@@ -120,25 +133,50 @@ struct DomainLine {
   Outcome widest_los_outcome;
 };
 
-// The domain A of the SEP (δ_s, 0), reported inside a box.
+// The dynamics a domain is traced for: a 2-state field (the post-fault stage), its Jacobian, its
+// SEP, the period of the first state (if periodic), and the simulated fate of a state.
+struct TrmDynamics {
+  std::string name;  // for messages
+  std::function<Vec2(const Vec2&)> rhs;
+  std::function<Eigen::Matrix2d(const Vec2&)> jacobian;
+  // Simulated fate of x (absolute states): classify for the GFL stage, classify_n for a System.
+  std::function<Outcome(const Vec2& x, const ClassifyOptions&)> classify;
+  Vec2 sep = Vec2::Zero();
+  std::optional<double> period;  // of the first state
+};
+// The domain A of the SEP, reported inside a box.
 class StabilityDomain {
  public:
-  // box: where results are reported; trace_box ⊇ box: where the branches were traced; stage:
-  // the dynamics whose SEP δ_s and UEP δ_u are given, for the simulations that check arcs.
+  // box: where results are reported; trace_box ⊇ box: where the branches were traced;
+  // dynamics: those whose SEP is given, for the simulations that check arcs; ueps: the saddles
+  // whose branches are given (ManifoldBranch::uep_index).
+  StabilityDomain(const Box& box, const Box& trace_box, TrmDynamics dynamics,
+                  std::vector<Vec2> ueps, std::vector<ManifoldBranch> branches,
+                  std::vector<PeriodicOrbit> orbits = {},
+                  const ClassifyOptions& classify_options = {});
+  // The GFL stage's domain of (δ_s, 0) with the one UEP (δ_u, 0).
   StabilityDomain(const Box& box, const Box& trace_box, const StageModel& stage, double sep_delta,
                   double uep_delta, std::vector<ManifoldBranch> branches,
-                  std::vector<RotatingOrbit> orbits = {},
+                  std::vector<PeriodicOrbit> orbits = {},
                   const ClassifyOptions& classify_options = {});
 
   const Box& box() const { return box_; }
   const Box& trace_box() const { return trace_box_; }
-  double sep_delta() const { return sep_; }
-  double uep_delta() const { return uep_; }
-  // The four branches of the neighbouring UEPs δ_u and δ_u − 2π (SPEC §2), each traced
-  // until it leaves the trace box.
+  const Vec2& sep() const { return dynamics_.sep; }
+  double sep_delta() const { return dynamics_.sep[0]; }
+  // The UEPs whose stable manifolds were traced (for a periodic first state: one period's, in
+  // (δ_s, δ_s + P]); uep_delta() is the first one's δ, NaN when there is none.
+  const std::vector<Vec2>& ueps() const { return ueps_; }
+  double uep_delta() const;
+  // The first state's period; empty when it is not periodic.
+  const std::optional<double>& period() const { return dynamics_.period; }
+  // Both branches of each UEP u and, with a periodic first state, of u − P (for the GFL model
+  // the four branches of the neighbouring UEPs δ_u and δ_u − 2π, SPEC §2), each traced until it
+  // leaves the trace box.
   const std::vector<ManifoldBranch>& boundary() const { return branches_; }
-  // Rotating periodic orbits found above and below the SEPs: LOS lies beyond each.
-  const std::vector<RotatingOrbit>& orbits() const { return orbits_; }
+  // Periodic orbits found: rotating ones above and below the SEPs (LOS lies beyond each), and a
+  // closed one about the SEP (A is its inside).
+  const std::vector<PeriodicOrbit>& orbits() const { return orbits_; }
 
   // The line ω = omega over one period: arcs between the curves' crossings, each with the fate
   // its bounding curves give; an arc whose two ends disagree (a crossing the tracing missed),
@@ -158,15 +196,12 @@ class StabilityDomain {
   Outcome simulate(const Vec2& x) const;
 
  private:
-  // One traced branch as Hermite/straight edges, with its side fates.
-  // A rotating orbit's curve carries orbit_sign ≠ 0 and no side fates: LOS beyond it, the
-  // other side's fate comes from the next crossing.
+  // One traced branch or orbit as Hermite/straight edges, with the fates on its sides where they
+  // are known (an orbit's: LOS beyond it; the other side's comes from the next crossing).
   struct Curve {
     std::vector<Vec2> points;
     std::vector<std::array<Vec2, 2>> tangents;
-    Fate left, right;
-    int orbit_sign = 0;
-    double delta_direction = 0;  // sign of dδ along an orbit's curve
+    std::optional<Fate> left, right;
   };
   struct Crossing {
     double delta;
@@ -179,14 +214,20 @@ class StabilityDomain {
   // A ∩ line inside the box's δ range, sorted.
   std::vector<std::pair<double, double>> part_of_a(const DomainLine& line) const;
 
+  // The fate shared by every state of a line that no curve crosses, above (index 1) or below (0)
+  // every curve, for a non-periodic first state: one simulation each, kept.
+  Fate uncrossed_fate(double omega, double delta) const;
+
   Box box_, trace_box_;
-  StageModel stage_;
-  double sep_, uep_;
+  TrmDynamics dynamics_;
+  std::vector<Vec2> ueps_;
   std::vector<ManifoldBranch> branches_;
-  std::vector<RotatingOrbit> orbits_;
+  std::vector<PeriodicOrbit> orbits_;
   std::vector<Curve> curves_;
+  double curves_omega_lo_ = 0, curves_omega_hi_ = 0;  // ω range of every curve's points
   ClassifyOptions classify_;
   mutable long simulations_ = 0;  // all simulate() calls so far, against the budget
+  mutable std::optional<Fate> uncrossed_[2];
 };
 
 // Traces the domain of the pre-/post-fault system's SEP. Throws Error for invalid options, when
@@ -195,5 +236,17 @@ class StabilityDomain {
 // settling takes more than kMaxSettlePhase radians of its oscillation, or so heavily that its
 // damping ratio exceeds kMaxDampingRatio.
 StabilityDomain trm(const GflModel& model, const TrmOptions& options = {});
+
+// Most Newton starts of the UEP search of a System's domain (kUepStarts per state, on a grid).
+inline constexpr int kUepStarts = 24;
+
+// The domain of the post-fault SEP of a 2-state scenario (a model file, SPEC §8). Its UEPs are
+// the saddles found by Newton from a kUepStarts × kUepStarts grid over one period of the first
+// state about the SEP (over the box without a periodic state) and the trace box's range of the
+// second; fates are those of classify_n (solvers/scenario_fate.h). The domain keeps a copy of
+// the scenario. Throws
+// Error as trm above, and for a scenario that has not 2 states or a periodic second state, and
+// a box (omega_lo, omega_hi) that does not hold the SEP's second state.
+StabilityDomain trm(const FaultScenario& scenario, const TrmOptions& options = {});
 
 }  // namespace lyapkit
