@@ -10,50 +10,19 @@
 
 #include "symbolic/model_file.h"
 #include "tests/expect_error.h"
+#include "tests/vanderpol_cycle.h"
 
 namespace lyapkit {
 namespace {
+
+using test::distance_to;
+using test::inside_polygon;
+using test::limit_cycle;
 
 const double kNan = std::numeric_limits<double>::quiet_NaN();
 
 ModelFile shipped(const std::string& name) {
   return ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/" + name + ".toml");
-}
-
-// The limit cycle of the forward van der Pol system x1' = x2, x2' = −x1 + (1 − x1²) x2 (μ = 1),
-// by RK4: 60 s from (2, 0) onto the cycle, then one lap sampled every step. Reversed in time
-// (models/vanderpol.toml) the cycle bounds the origin's region of attraction exactly.
-std::vector<Eigen::Vector2d> limit_cycle() {
-  const double h = 1e-3;
-  auto f = [](const Eigen::Vector2d& x) {
-    return Eigen::Vector2d(x[1], -x[0] + (1 - x[0] * x[0]) * x[1]);
-  };
-  auto step = [&](const Eigen::Vector2d& x) {
-    const Eigen::Vector2d k1 = f(x), k2 = f(x + h / 2 * k1), k3 = f(x + h / 2 * k2),
-                          k4 = f(x + h * k3);
-    return Eigen::Vector2d(x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4));
-  };
-  Eigen::Vector2d x(2.0, 0.0);
-  for (int k = 0; k < 60000; ++k) x = step(x);
-  std::vector<Eigen::Vector2d> lap;
-  for (int k = 0; k < 7000; ++k) lap.push_back(x = step(x));  // period 6.66 s
-  return lap;
-}
-
-bool inside_polygon(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
-  bool in = false;
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
-    if ((poly[i][1] > p[1]) != (poly[j][1] > p[1]) &&
-        p[0] < (poly[j][0] - poly[i][0]) * (p[1] - poly[i][1]) / (poly[j][1] - poly[i][1]) +
-                   poly[i][0])
-      in = !in;
-  return in;
-}
-
-double distance_to(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& p) {
-  double d = HUGE_VAL;
-  for (const auto& q : poly) d = std::min(d, (q - p).norm());
-  return d;
 }
 
 // Points this close to the cycle are left out: the reversed flow leaves it slowly, and the
