@@ -49,6 +49,12 @@ Eigen::VectorXd System::rhs(const Eigen::VectorXd& x) const {
   return dx;
 }
 
+std::string volume_unit(const System& system) {
+  std::vector<std::string> units;
+  for (const StateInfo& s : system.states()) units.push_back(s.unit.empty() ? "1" : s.unit);
+  return fmt::format("{}", fmt::join(units, "*"));
+}
+
 std::optional<Eigen::VectorXd> newton_equilibrium(const System& system,
                                                   const Eigen::VectorXd& guess,
                                                   const NewtonOptions& options) {

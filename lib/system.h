@@ -63,6 +63,10 @@ class System {
   std::vector<NamedValue> parameters_, derived_;
 };
 
+// The product of the states' units, "u1*u2*…" ("1" for a state without one): the unit of a
+// volume (for 2 states an area) of states.
+std::string volume_unit(const System& system);
+
 struct NewtonOptions {
   int max_iterations = 100;
   double tolerance = 1e-12;  // max |F_i(x)| accepted as an equilibrium

@@ -15,6 +15,14 @@ ExactArea exact_domain_area(const GflModel& model) {
   }
 }
 
+ExactArea exact_domain_area(const FaultScenario& scenario) {
+  try {
+    return {trm(scenario).area(), ""};
+  } catch (const Error& e) {
+    return {std::nullopt, e.what()};
+  }
+}
+
 Coverage coverage(double region_area, const ExactArea& exact) {
   if (!exact.area) return {std::nullopt, "no coverage: " + exact.note};
   if (!(*exact.area > 0))

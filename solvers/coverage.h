@@ -6,6 +6,7 @@
 #include <string>
 
 #include "lib/model.h"
+#include "lib/system.h"
 
 namespace lyapkit {
 
@@ -16,6 +17,9 @@ struct ExactArea {
   std::string note;
 };
 ExactArea exact_domain_area(const GflModel& model);
+// The same for a 2-state scenario's post-fault SEP (solvers/trm.h; area in the product of the
+// two states' units); empty, with `note`, also for a scenario TRM does not apply to.
+ExactArea exact_domain_area(const FaultScenario& scenario);
 
 // region_area / exact area, in [0, 1]; empty, with `note`, when the exact area is unknown or
 // the region's area exceeds it (then the region is not inside A and no share is claimed).

@@ -296,4 +296,30 @@ CriticalLevelNResult critical_level_n(const PolynomialN& V, const VectorFieldN& 
   return result;
 }
 
+double sublevel_area_n(const PolynomialN& V, double c, const CriticalLevelNOptions& options) {
+  options.validate();
+  if (V.dimension() != 2)
+    throw Error(fmt::format("sublevel_area_n: V must have 2 states, got {}", V.dimension()));
+  const Eigen::MatrixXd t = metric_map(V);
+  const std::vector<double> radii = radial_grid(options);
+  const int n = options.verify_directions;
+  double sum = 0;
+  for (const Eigen::VectorXd& u : sphere_directions(2, n, 0.5)) {
+    const RayPolynomialN ray = V.along(t * u);
+    double rc = options.radius;
+    for (size_t k = 0; k < radii.size(); ++k) {
+      if (ray.value(radii[k]) < c) continue;
+      double lo = k == 0 ? 0.0 : radii[k - 1], hi = radii[k];
+      for (int it = 0; it < 60 && hi - lo > 1e-14 * hi; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (ray.value(mid) < c ? lo : hi) = mid;
+      }
+      rc = 0.5 * (lo + hi);
+      break;
+    }
+    sum += rc * rc;
+  }
+  return 0.5 * std::abs(t.determinant()) * sum * (2.0 * kPi / n);
+}
+
 }  // namespace lyapkit

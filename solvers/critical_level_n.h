@@ -51,6 +51,13 @@ struct CriticalLevelNResult {
 CriticalLevelNResult critical_level_n(const PolynomialN& V, const VectorFieldN& f,
                                       const CriticalLevelNOptions& options = {});
 
+// Area (product of the two states' units) of the origin's star-shaped part of {V < c} for a
+// 2-state V: ½·|det T|·∫ r_c(θ)² dθ over options.verify_directions rays x = r·T u(θ) of the
+// metric above, r_c the first crossing of c (bisected; options.radius if never reached). Throws
+// Error for bad options, a V that has not 2 states, or a quadratic part that is not positive
+// definite.
+double sublevel_area_n(const PolynomialN& V, double c, const CriticalLevelNOptions& options = {});
+
 // `count` deterministic quasi-uniform unit vectors of R^n (n = 2: angles 2π(k + offset)/count;
 // n = 3: the spherical Fibonacci lattice; n ≥ 4: Roberts' R_n low-discrepancy sequence through
 // the inverse normal distribution).

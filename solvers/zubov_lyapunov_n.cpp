@@ -62,7 +62,23 @@ ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& buil
     a.ecct = ecct(scenario, build.zu.V, *build.level.c, options.ecct);
     a.verdict = build.verdict(a.ecct->conservative);
   }
+  if (model.dimension() == 2) {
+    a.exact = exact_domain_area(scenario);
+    a.reference_method = a.exact.area
+                             ? fmt::format("exact domain by trajectory reversing (TRM): area {:.6g} "
+                                           "{} in its default box",
+                                           *a.exact.area, volume_unit(post))
+                             : "exact domain by trajectory reversing (TRM): not resolved";
+    if (!build.level.c) {
+      a.coverage.note = "no critical level";
+      return a;
+    }
+    a.area = sublevel_area_n(build.zu.V, *build.level.c, options.region);
+    a.coverage = coverage(*a.area, a.exact);
+    return a;
+  }
   a.reference = sample_reference_domain(post, scenario.post_fault_equilibrium(), options.reference);
+  a.reference_method = a.reference.method;
   if (!build.level.c) {
     a.coverage.note = "no critical level";
     return a;

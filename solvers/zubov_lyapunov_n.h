@@ -50,20 +50,28 @@ ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovN
 
 struct ZubovAssessmentNOptions {
   EcctOptions ecct;               // eCCT and real CCT (solvers/scenario_ecct.h)
-  DomainSampleOptions reference;  // the simulated reference domain (reference_domain_n.h)
+  DomainSampleOptions reference;  // n > 2: the simulated reference domain (reference_domain_n.h)
+  CriticalLevelNOptions region;   // n = 2: the rays of the region's area (sublevel_area_n)
 };
 
 // What a Zubov estimate of a model file is worth: eCCT against the real CCT (with a [fault]
-// stage and a verified level), the share of the simulated reference domain it covers, and the
-// verdicts (ZubovVerdict; conservative needs the eCCT).
+// stage and a verified level), its coverage of the reference domain, and the verdicts
+// (ZubovVerdict; conservative needs the eCCT). The reference is, for 2 states, the exact domain
+// by trajectory reversing (solvers/trm.h, default box): coverage is the region's share of its
+// area (solvers/coverage.h); for n > 2 states, the simulated sample: coverage is the share of
+// its settled points inside the region.
 struct ZubovAssessmentN {
   std::optional<EcctResult> ecct;  // empty: no [fault] stage, or no verified level
-  Coverage coverage;       // of the region {V ≤ c} (star-shaped part about the SEP, not wrapped)
-  DomainSample reference;  // the sample the coverage is of
+  Coverage coverage;  // of the region {V ≤ c} (star-shaped part about the SEP, not wrapped)
+  std::string reference_method;   // how the reference was made, for reports
+  std::optional<double> area;     // n = 2: the region's area (product of the states' units)
+  ExactArea exact;                // n = 2: the exact domain's area, or why there is none
+  DomainSample reference;         // n > 2: the sample the coverage is of (empty for n = 2)
   ZubovVerdict verdict;
 };
 
-// Throws Error as sample_reference_domain and ecct (scenario_ecct.h) do for invalid options.
+// Throws Error as sample_reference_domain, sublevel_area_n and ecct (scenario_ecct.h) do for
+// invalid options.
 ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& build,
                               const ZubovAssessmentNOptions& options = {});
 

@@ -129,6 +129,18 @@ nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd
   return j;
 }
 
+// The reference a model's coverage is of: for 2 states the exact domain (TRM) and its area, for
+// more the simulated sample.
+nlohmann::json reference_json(const ZubovAssessmentN& a) {
+  if (!a.reference.count)
+    return {{"method", a.reference_method},
+            {"area", optional_json(a.exact.area)},
+            {"region_area", optional_json(a.area)}};
+  return {{"method", a.reference.method},
+          {"points", a.reference.count},
+          {"settled", a.reference.settled_count}};
+}
+
 // `--model`: V^(M) for a model file's post-fault SEP, its verified level, eCCT against the real
 // CCT (with a [fault] stage) and the coverage of the simulated reference domain.
 void run_model(const ZubovCommand& cmd) {
@@ -194,10 +206,7 @@ void run_model(const ZubovCommand& cmd) {
                 {"conservative", fault ? nlohmann::json(verdict.conservative) : nullptr},
                 {"coverage", optional_json(assessment.coverage.value)},
                 {"coverage_note", assessment.coverage.note},
-                {"reference",
-                 {{"method", reference.method},
-                  {"points", reference.count},
-                  {"settled", reference.settled_count}}},
+                {"reference", reference_json(assessment)},
                 {"zubov_status", build.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
                 {"coefficients", terms},
                 {"seconds", seconds}});
@@ -217,12 +226,18 @@ void run_model(const ZubovCommand& cmd) {
              critical_level_status_name(level.status));
   fmt::print("              {}\n", level.message);
   fmt::print("verified      {}\n", verdict.verified ? "yes" : "no");
-  fmt::print("coverage      {}\n",
-             assessment.coverage.value
-                 ? fmt::format("{:.1f}% of the settled reference points ({}; {} of {} settled)",
-                               100 * *assessment.coverage.value, reference.method,
-                               reference.settled_count, reference.count)
-                 : assessment.coverage.note);
+  fmt::print("coverage      {}\n", !assessment.coverage.value ? assessment.coverage.note
+                                   : model.dimension() == 2
+                                       ? fmt::format("{:.1f}% of the exact domain's area ({}; the "
+                                                     "region's {:.6g} {})",
+                                                     100 * *assessment.coverage.value,
+                                                     assessment.reference_method, *assessment.area,
+                                                     volume_unit(model.stage(Stage::kPostFault)))
+                                       : fmt::format("{:.1f}% of the settled reference points ({}; "
+                                                     "{} of {} settled)",
+                                                     100 * *assessment.coverage.value,
+                                                     reference.method, reference.settled_count,
+                                                     reference.count));
   if (e) {
     fmt::print("eCCT          {}\n", optional_text(e->ecct, "{:.5f} s"));
     fmt::print("real CCT      {}\n", optional_text(e->cct, "{:.5f} s"));
