@@ -301,15 +301,26 @@ double sublevel_area_n(const PolynomialN& V, double c, const CriticalLevelNOptio
   if (V.dimension() != 2)
     throw Error(fmt::format("sublevel_area_n: V must have 2 states, got {}", V.dimension()));
   const Eigen::MatrixXd t = metric_map(V);
-  const std::vector<double> radii = radial_grid(options);
+  // A ray through the pass of V at the critical level (x_star) grazes c: a local maximum of V
+  // this close below c is the region's edge there, not a way out into a far valley.
+  constexpr double kGraze = 1e-3;
+  const int steps = static_cast<int>(std::ceil(1.0 / options.radial_resolution));
   const int n = options.verify_directions;
   double sum = 0;
   for (const Eigen::VectorXd& u : sphere_directions(2, n, 0.5)) {
     const RayPolynomialN ray = V.along(t * u);
-    double rc = options.radius;
-    for (size_t k = 0; k < radii.size(); ++k) {
-      if (ray.value(radii[k]) < c) continue;
-      double lo = k == 0 ? 0.0 : radii[k - 1], hi = radii[k];
+    double rc = options.radius, before = 0;
+    for (int k = 1; k <= steps; ++k) {
+      double lo = options.radius * (k - 1) / steps, hi = options.radius * k / steps;
+      const double v = ray.value(hi);
+      if (v < c) {
+        if (v < before && before >= (1 - kGraze) * c) {
+          rc = lo;
+          break;
+        }
+        before = v;
+        continue;
+      }
       for (int it = 0; it < 60 && hi - lo > 1e-14 * hi; ++it) {
         const double mid = 0.5 * (lo + hi);
         (ray.value(mid) < c ? lo : hi) = mid;

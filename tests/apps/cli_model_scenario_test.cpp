@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tests/apps/cli_runner.h"
+#include "tests/vanderpol_cycle.h"
 
 namespace {
 
@@ -267,30 +268,98 @@ double radical_inverse(int index, int base) {
   return v;
 }
 
-TEST(CliModelSd, SampledReferenceMatchesAnIndependentClassification) {
-  const int count = 200;
-  const json j =
-      run_json("sd --model smib --box 3,15 --samples " + std::to_string(count) + " --json");
+TEST(CliModelSd, SampledReferenceOfAThreeStateModelMatchesAnIndependentClassification) {
+  const int count = 120;
+  const json j = run_json("sd --model gfl_pll_lpf --box 3,30,1 --samples " +
+                          std::to_string(count) + " --json");
   EXPECT_NE(j["method"].get<std::string>().find("Halton"), std::string::npos);
   EXPECT_NE(j["reference"].get<std::string>().find("simulation"), std::string::npos);
   EXPECT_EQ(j["samples"].get<int>(), count);
-  const Scenario s = smib();
+  const Scenario s = gfl_pll_lpf();
+  const double half[3] = {3.0, 30.0, 1.0};
+  const int bases[3] = {2, 3, 5};
   int settled = 0;
   for (int k = 1; k <= count; ++k) {
-    const State x0{s.sep[0] + (2 * radical_inverse(k, 2) - 1) * 3.0,
-                   (2 * radical_inverse(k, 3) - 1) * 15.0};
+    State x0(3);
+    for (int i = 0; i < 3; ++i)
+      x0[static_cast<size_t>(i)] =
+          s.sep[static_cast<size_t>(i)] + (2 * radical_inverse(k, bases[i]) - 1) * half[i];
     const State x = rk4(s.post, x0, kSettleTime, kStep);
-    settled += std::abs(x[0] - s.sep[0]) < kNearSep && std::abs(x[1]) < kNearSep;
+    bool near = std::isfinite(x[0]);
+    for (size_t i = 0; i < 3; ++i) near = near && std::abs(x[i] - s.sep[i]) < kNearSep;
+    settled += near;
   }
   // A point within integration error of the domain's boundary may go either way: allow one.
   EXPECT_NEAR(j["settled"].get<int>(), settled, 1);
+  EXPECT_GT(settled, 0);
+  EXPECT_LT(settled, count);
   EXPECT_NEAR(j["settled_share"].get<double>(), j["settled"].get<double>() / count, 1e-15);
-  EXPECT_NEAR(j["box_volume"].get<double>(), 6.0 * 30.0, 1e-9);
-  EXPECT_EQ(j["volume_unit"], "rad*rad/s");
+  EXPECT_NEAR(j["box_volume"].get<double>(), 6.0 * 60.0 * 2.0, 1e-9);
+  EXPECT_EQ(j["volume_unit"], "rad*rad/s*p.u.");
   const RunResult text = run_lyapkit("sd --model gfl_pll_lpf --samples 20");
   EXPECT_EQ(text.status, 0) << text.err;
   EXPECT_NE(text.out.find("reference domain by simulation"), std::string::npos);
   EXPECT_NE(text.out.find("rad/s"), std::string::npos);
+}
+
+TEST(CliModelSd, TracedDomainOfSmibHoldsWhatTheTestsSimulationSettles) {
+  // A box small enough for a Monte-Carlo check by the test's RK4.
+  const json j = run_json(
+      "sd --model smib --delta-left 3 --delta-right 3 --omega-lo -12 --omega-hi 12 --json");
+  EXPECT_EQ(j["reference"], "trajectory reversing (TRM)");
+  EXPECT_NEAR(j["period"].get<double>(), 2 * kPi, 1e-15);
+  // One UEP per period: δ_u = π − asin(Pm/Pmax), its stable manifolds the boundary (4 branches).
+  const double delta_u = kPi - std::asin(0.9 / 2.0);
+  ASSERT_EQ(j["ueps"].size(), 1u);
+  EXPECT_NEAR(j["ueps"][0][0].get<double>(), delta_u, 1e-10);
+  ASSERT_EQ(j["boundary"].size(), 4u);
+  for (const json& curve : j["boundary_curves"]) {
+    const double u = curve["uep"][0].get<double>();
+    EXPECT_NEAR(std::remainder(u - delta_u, 2 * kPi), 0.0, 1e-10);
+  }
+  EXPECT_EQ(j["area_unit"], "rad*rad/s");
+  EXPECT_TRUE(j["los_fraction"].is_array());
+  EXPECT_FALSE(j["los_fraction"].empty());  // periodic δ: the LOS/ω_cr analysis ran
+  // The area against the settled share of 200 Halton points of the box (4 standard errors).
+  const Scenario s = smib();
+  const int count = 200;
+  int settled = 0;
+  for (int k = 1; k <= count; ++k) {
+    const State x0{s.sep[0] + (2 * radical_inverse(k, 2) - 1) * 3.0,
+                   (2 * radical_inverse(k, 3) - 1) * 12.0};
+    const State x = rk4(s.post, x0, kSettleTime, kStep);
+    settled += std::abs(x[0] - s.sep[0]) < kNearSep && std::abs(x[1]) < kNearSep;
+  }
+  const double box = 6.0 * 24.0, p = static_cast<double>(settled) / count;
+  EXPECT_NEAR(j["area"].get<double>(), p * box, 4 * std::sqrt(p * (1 - p) / count) * box);
+  EXPECT_GT(settled, 20);
+}
+
+TEST(CliModelSd, TracedDomainOfVanDerPolIsInsideItsLimitCycle) {
+  const json j = run_json("sd --model vanderpol --json");
+  EXPECT_TRUE(j["period"].is_null());
+  EXPECT_TRUE(j["ueps"].empty());
+  ASSERT_EQ(j["boundary"].size(), 1u);  // the closed orbit about the SEP
+  EXPECT_TRUE(j["boundary_curves"][0]["closed_orbit"].get<bool>());
+  const std::vector<Eigen::Vector2d> cycle = lyapkit::test::limit_cycle();
+  for (const json& p : j["boundary"][0])
+    EXPECT_LT(lyapkit::test::distance_to(
+                  cycle, Eigen::Vector2d(p[0].get<double>(), p[1].get<double>())),
+              3e-3);  // the test's cycle is sampled every 1e-3 s at speeds up to 3.5
+  const double area = lyapkit::test::polygon_area(cycle);
+  EXPECT_NEAR(j["area"].get<double>(), area, 1e-3 * area);
+  EXPECT_TRUE(j["omega_cr"].is_null());
+  EXPECT_NE(j["omega_cr_note"].get<std::string>().find("not periodic"), std::string::npos);
+  const RunResult text = run_lyapkit("sd --model vanderpol");
+  EXPECT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("closed orbit about the SEP"), std::string::npos);
+}
+
+TEST(CliModelSd, OptionsOfTheOtherReferenceAreRefused) {
+  expect_refused("sd --model smib --samples 20", "--samples applies to models of more than 2");
+  expect_refused("sd --model smib --box 3,15", "--box");
+  expect_refused("sd --model gfl_pll_lpf --delta-left 2", "--delta-left");
+  expect_refused("sd --model vanderpol --svg /tmp/x.svg", "--svg");
 }
 
 }  // namespace

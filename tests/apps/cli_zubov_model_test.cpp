@@ -4,6 +4,8 @@
 // temporary folder and its compiled header decides like the library.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -179,6 +181,57 @@ TEST(CliZubovModel, ThreeStatePllWithFilterGivesAVerifiedLevel) {
   // c is the library's level for the same V (the same computation, deterministic).
   const EvaluatorSpecN spec = library_spec(kLpf, 10);
   EXPECT_NEAR(j.at("c").get<double>(), spec.level, 1e-12 * spec.level);
+}
+
+TEST(CliZubovModel, TwoStateCoverageIsTheRegionsShareOfTheTracedDomain) {
+  const nlohmann::json j = run_json("zubov --model smib --degree 8 --double --json");
+  ASSERT_TRUE(j.at("verified").get<bool>()) << j.at("level_message");
+  const nlohmann::json& ref = j.at("reference");
+  EXPECT_NE(ref.at("method").get<std::string>().find("trajectory reversing"), std::string::npos);
+  // The exact domain is sd's (the same default box).
+  const nlohmann::json sd = run_json("sd --model smib --json");
+  EXPECT_NEAR(ref.at("area").get<double>(), sd.at("area").get<double>(),
+              1e-12 * sd.at("area").get<double>());
+  ASSERT_TRUE(j.at("coverage").is_number()) << j.at("coverage_note");
+  const double region = ref.at("region_area").get<double>();
+  EXPECT_NEAR(j.at("coverage").get<double>(), region / ref.at("area").get<double>(), 1e-12);
+  // The region's area by the test's own count: grid cells whose centre x has V(s·x) < c at 512
+  // points s of the segment from the SEP (V from the printed coefficients, in x − SEP, collapsed
+  // to a polynomial in s on each segment).
+  const double c = j.at("c").get<double>();
+  std::vector<std::array<double, 3>> terms;  // i, j, value
+  int degree = 0;
+  for (const nlohmann::json& t : j.at("coefficients")) {
+    terms.push_back({t[0][0].get<double>(), t[0][1].get<double>(), t[1].get<double>()});
+    degree = std::max(degree, t[0][0].get<int>() + t[0][1].get<int>());
+  }
+  constexpr int kCells = 200, kSamples = 512;
+  constexpr double kHalf1 = 4.0, kHalf2 = 25.0;  // rad, rad/s: beyond the region (checked)
+  const double h1 = 2 * kHalf1 / kCells, h2 = 2 * kHalf2 / kCells;
+  int inside = 0;
+  bool on_edge = false;
+  std::vector<double> by_degree(static_cast<size_t>(degree) + 1);
+  for (int a = 0; a < kCells; ++a)
+    for (int b = 0; b < kCells; ++b) {
+      const double x1 = -kHalf1 + (a + 0.5) * h1, x2 = -kHalf2 + (b + 0.5) * h2;
+      std::fill(by_degree.begin(), by_degree.end(), 0.0);
+      for (const auto& [i, k, v] : terms)
+        by_degree[static_cast<size_t>(i + k)] += v * std::pow(x1, i) * std::pow(x2, k);
+      bool in = true;
+      for (int m = 1; m <= kSamples && in; ++m) {
+        const double s = static_cast<double>(m) / kSamples;
+        double v = 0;
+        for (size_t d = by_degree.size(); d-- > 0;) v = v * s + by_degree[d];
+        in = v < c;
+      }
+      inside += in;
+      on_edge = on_edge || (in && (a == 0 || b == 0 || a == kCells - 1 || b == kCells - 1));
+    }
+  EXPECT_FALSE(on_edge);
+  // Relative: the boundary cells of a 200 × 200 grid, and the thin channel of {V < c} through
+  // the pass of V at the critical level, which sampled segments leave partly open.
+  constexpr double kGridTolerance = 0.02;
+  EXPECT_NEAR(region, inside * h1 * h2, kGridTolerance * region);
 }
 
 TEST(CliZubovModel, ThreeStateHeaderCompilesAndAgreesWithTheLibrary) {
