@@ -1,6 +1,7 @@
-// Event location shared by integrate (2 states) and integrate_n: the earliest sign change of
-// the event functions within one accepted step [t_prev, t_now], bisected on the stepper's dense
-// output to event_tol (or until the bracket is one ulp wide).
+// The step-end decision shared by integrate (2 states) and integrate_n: after each accepted
+// step [t_prev, t_now], the earliest sign change of the event functions within it, bisected on
+// the stepper's dense output to event_tol (or until the bracket is one ulp wide); else t_end
+// reached; else the observer's stop.
 #pragma once
 
 #include <cstddef>
@@ -38,6 +39,36 @@ StepEvent first_event_in_step(const Events& events, std::vector<double>& g_prev,
     g_prev[k] = g_now;
   }
   return fired;
+}
+
+// How an accepted step ends the integration, applied to `end` (an IntegrationEnd or
+// IntegrationEndN: t, x, event, observer_stop): at the first event in the step if it is at or
+// before t_end, else at t_end once the step reaches it, else at t_now if the observer asks.
+// Otherwise (t, x) become the step's end and false is returned: integrate on.
+template <class End, class Events, class State, class StateAt, class Observer>
+bool end_of_step(End& end, const Events& events, std::vector<double>& g_prev, double t_prev,
+                 double t_now, double t_end, const State& x_now, StateAt&& state_at,
+                 double event_tol, const Observer& observer) {
+  const StepEvent fired =
+      first_event_in_step(events, g_prev, t_prev, t_now, x_now, state_at, event_tol);
+  if (fired.index >= 0 && fired.t <= t_end) {
+    end.t = fired.t;
+    end.x = state_at(fired.t);
+    end.event = fired.index;
+    return true;
+  }
+  if (t_now >= t_end) {
+    end.t = t_end;
+    end.x = state_at(t_end);
+    return true;
+  }
+  end.t = t_now;
+  end.x = x_now;
+  if (observer && !observer(t_now, x_now)) {
+    end.observer_stop = true;
+    return true;
+  }
+  return false;
 }
 
 }  // namespace lyapkit

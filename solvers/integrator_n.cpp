@@ -77,26 +77,9 @@ IntegrationEndN integrate_n(const System& system, const Eigen::VectorXd& x0, dou
       return end;  // (t, x) of the last accepted finite step
     }
 
-    // Earliest sign change among the events in this step, bisected on the dense output.
-    const StepEvent fired =
-        first_event_in_step(events, g_prev, t_prev, t_now, x_now, state_at, options.event_tol);
-    if (fired.index >= 0 && fired.t <= t_end) {
-      end.t = fired.t;
-      end.x = state_at(fired.t);
-      end.event = fired.index;
+    if (end_of_step(end, events, g_prev, t_prev, t_now, t_end, x_now, state_at,
+                    options.event_tol, observer))
       return end;
-    }
-    if (t_now >= t_end) {
-      end.t = t_end;
-      end.x = state_at(t_end);
-      return end;
-    }
-    end.t = t_now;
-    end.x = x_now;
-    if (observer && !observer(t_now, x_now)) {
-      end.observer_stop = true;
-      return end;
-    }
   }
 }
 

@@ -12,10 +12,6 @@
 
 namespace lyapkit {
 
-// Work budget of one integration: accepted steps, so that no accepted options (a tiny
-// max_step, a stiff model) run for minutes.
-inline constexpr long kMaxIntegrationSteps = 2'000'000;
-
 // Integration stops at the first t where g(t, x(t)) changes sign; the crossing is located on
 // the dense output to OdeOptions::event_tol.
 using EventFnN = std::function<double(double t, const Eigen::VectorXd& x)>;

@@ -80,6 +80,17 @@ TEST(EntryPointContract, Integrate) {
   rejects("integrate: ode.first_step", with(&OdeOptions::first_step));
   rejects("integrate: ode.event_tol", with(&OdeOptions::event_tol));
   rejects("t_end", [&](double t_end) { integrate(f, Vec2(1, 0), 0.0, t_end, {}); });
+  // A positive step bound below kMinOdeMaxStep is refused too.
+  rejects("integrate: ode.max_step must be a finite number >= 1e-06 s", with(&OdeOptions::max_step),
+          {0.5 * kMinOdeMaxStep});
+  // More steps of max_step than the budget: refused before any work.
+  OdeOptions fine;
+  fine.max_step = 1e-3;
+  test::expect_error([&] { integrate(f, Vec2(1, 0), 0.0, 1e4, fine); }, "exceeds the budget");
+  // Too stiff for an explicit method: the step budget ends the run (dopri5 is stable for
+  // |λ h| < 3.3, so λ = −1e7 1/s needs 3e6 steps per second).
+  const Rhs stiff = [](const Vec2& x) { return Vec2(-1e7 * x); };
+  test::expect_error([&] { integrate(stiff, Vec2(1, 0), 0.0, 1.0, {}); }, "too stiff");
 }
 
 TEST(EntryPointContract, Classify) {

@@ -90,8 +90,10 @@ TEST(IntegrateN, RejectsBadInput) {
   test::expect_error([&] { integrate_n(s, Eigen::Vector3d(kNan, 0, 0), 0.0, 1.0, OdeOptions{}); },
                      "not finite");
   OdeOptions tiny;
-  tiny.max_step = 1e-9;
+  tiny.max_step = 1e-5;  // 6e6 steps of at most 1e-5 s in 60 s: over the budget
   test::expect_error([&] { integrate_n(s, x0, 0.0, 60.0, tiny); }, "budget");
+  tiny.max_step = 1e-9;  // below kMinOdeMaxStep
+  test::expect_error([&] { integrate_n(s, x0, 0.0, 60.0, tiny); }, "ode.max_step");
 }
 
 TEST(LyapunovMatrix, SolvesTheLyapunovEquation) {
