@@ -53,11 +53,10 @@ CriticalLevelNResult critical_level_n(const PolynomialN& V, const VectorFieldN& 
 
 // Area (product of the two states' units) of the origin's star-shaped part of {V < c} for a
 // 2-state V: ½·|det T|·∫ r_c(θ)² dθ over options.verify_directions rays x = r·T u(θ) of the
-// metric above, r_c the first crossing of c (a march in steps of radial_resolution·radius, bisected),
-// or a local maximum of V within 0.1% below c (a ray grazing the level's critical point);
-// options.radius if neither is reached. Throws
-// Error for bad options, a V that has not 2 states, or a quadratic part that is not positive
-// definite.
+// metric above, r_c the first crossing of c (a march in steps of radial_resolution·radius,
+// bisected), or a local maximum of V within 0.1% below c (a ray grazing the level's critical
+// point); options.radius if neither is reached. Throws Error for bad options, a V that has not 2
+// states, or a quadratic part that is not positive definite.
 double sublevel_area_n(const PolynomialN& V, double c, const CriticalLevelNOptions& options = {});
 
 // `count` deterministic quasi-uniform unit vectors of R^n (n = 2: angles 2π(k + offset)/count;

@@ -86,8 +86,8 @@ IntegrationEnd integrate(const Rhs& f, const Vec2& x0, double t0, double t_end,
     const Vec2 x_now = to_vec(stepper.current_state());
     if (!std::isfinite(x_now[0]) || !std::isfinite(x_now[1]))
       throw Error("integrate: state became non-finite (tolerances too loose or model invalid)");
-    if (end_of_step(end, events, g_prev, t_prev, t_now, t_end, x_now, state_at,
-                    options.event_tol, observer))
+    if (end_of_step(end, events, g_prev, t_prev, t_now, t_end, x_now, state_at, options.event_tol,
+                    observer))
       return end;
   }
 }

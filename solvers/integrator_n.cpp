@@ -77,8 +77,8 @@ IntegrationEndN integrate_n(const System& system, const Eigen::VectorXd& x0, dou
       return end;  // (t, x) of the last accepted finite step
     }
 
-    if (end_of_step(end, events, g_prev, t_prev, t_now, t_end, x_now, state_at,
-                    options.event_tol, observer))
+    if (end_of_step(end, events, g_prev, t_prev, t_now, t_end, x_now, state_at, options.event_tol,
+                    observer))
       return end;
   }
 }

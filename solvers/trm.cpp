@@ -200,7 +200,8 @@ ManifoldBranch trace_branch(const TrmDynamics& dynamics, const Box& box, const V
     }
     const double r2 = options.equilibrium_radius * options.equilibrium_radius;
     for (const Vec2& e : equilibria)
-      if (e != u && (x[0] - e[0]) * (x[0] - e[0]) + (x[1] - e[1]) * (x[1] - e[1]) < r2) return false;
+      if (e != u && (x[0] - e[0]) * (x[0] - e[0]) + (x[1] - e[1]) * (x[1] - e[1]) < r2)
+        return false;
     return true;
   };
   const auto end =
@@ -275,8 +276,8 @@ StepObserver record_steps(PeriodicOrbit* record, const Rhs& f) {
 // Poincaré iteration in the direction `time_sign` (+1 forward, −1 reversed) from (δ_s, omega0):
 // the rotating orbit it converges to (kept as one traced period), if any, within kOrbitPeriods
 // turns without ω reaching 0 or running beyond 1.5 |omega0|.
-std::optional<PeriodicOrbit> find_orbit(const TrmDynamics& dynamics, double omega0,
-                                        int time_sign, const TrmOptions& options) {
+std::optional<PeriodicOrbit> find_orbit(const TrmDynamics& dynamics, double omega0, int time_sign,
+                                        const TrmOptions& options) {
   const int sign = omega0 > 0 ? 1 : -1;
   const double delta_ref = dynamics.sep[0];
   const Rhs f = [&dynamics, time_sign](const Vec2& x) -> Vec2 {
@@ -496,8 +497,9 @@ Outcome StabilityDomain::simulate(const Vec2& x) const {
 
 Fate StabilityDomain::uncrossed_fate(double omega, double delta) const {
   // Above (below) every curve, the states of the box form one connected set without boundary.
-  const int side = curves_.empty() || omega > curves_omega_hi_ ? 1 : omega < curves_omega_lo_ ? 0
-                                                                                              : -1;
+  const int side = curves_.empty() || omega > curves_omega_hi_ ? 1
+                   : omega < curves_omega_lo_                  ? 0
+                                                               : -1;
   if (side >= 0 && uncrossed_[side]) return *uncrossed_[side];
   const Outcome o = simulate({delta, omega});
   const Fate f{!o.settled, o.sep_index};
@@ -578,7 +580,7 @@ DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool v
   auto disagreements = [&] {
     int bad = 0;
     for (size_t i = 0; i < n; ++i)
-      bad += !agree(unique[i].above, i + 1 < n   ? unique[i + 1].below
+      bad += !agree(unique[i].above, i + 1 < n  ? unique[i + 1].below
                                      : periodic ? shift(unique[0].below, 1)
                                                 : MaybeFate());
     return bad;
@@ -645,8 +647,8 @@ DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool v
     // No boundary: one fate throughout, which period-equivariance allows only for LOS (a line
     // the tracing missed entirely fails the verification below); without a period, the fate of
     // the states above or below every curve.
-    arcs.push_back({x0, x0 + period,
-                    periodic ? Fate{true, 0} : uncrossed_fate(omega, x0 + 0.5 * period)});
+    arcs.push_back(
+        {x0, x0 + period, periodic ? Fate{true, 0} : uncrossed_fate(omega, x0 + 0.5 * period)});
   } else if (periodic) {
     for (size_t i = 0; i < unique.size(); ++i) {
       const bool last = i + 1 == unique.size();
@@ -827,28 +829,29 @@ StabilityDomain trace_domain(TrmDynamics dynamics, const std::vector<Vec2>& ueps
     const Saddle saddle = saddle_at(dynamics, ueps[i]);
     std::array<Fate, 2> unstable;
     for (int k = 0; k < 2; ++k) {
-      const Outcome o = dynamics.classify(
-          ueps[i] + (k == 0 ? 1 : -1) * offset * saddle.unstable, classify_options);
+      const Outcome o = dynamics.classify(ueps[i] + (k == 0 ? 1 : -1) * offset * saddle.unstable,
+                                          classify_options);
       unstable[k] = Fate{!o.settled, o.sep_index};
     }
     // With a period, ∂A holds the stable manifolds of the UEPs on both sides of the SEP: u and
     // u − P (for the GFL model the neighbours δ_u, δ_u − 2π).
-    const std::vector<int> shifts =
-        dynamics.period ? std::vector<int>{-1, 0} : std::vector<int>{0};
+    const std::vector<int> shifts = dynamics.period ? std::vector<int>{-1, 0} : std::vector<int>{0};
     for (int k : shifts)
       for (int side : {1, -1})
-        branches.push_back(trace_branch(
-            dynamics, trace, ueps[i] + Vec2(dynamics.period.value_or(0.0) * k, 0.0),
-            static_cast<int>(i), k, side, equilibria, unstable, trace_options));
+        branches.push_back(
+            trace_branch(dynamics, trace, ueps[i] + Vec2(dynamics.period.value_or(0.0) * k, 0.0),
+                         static_cast<int>(i), k, side, equilibria, unstable, trace_options));
   }
   // LOS lies beyond any rotating orbit; the repelling ones bound basins. They attract in
   // reversed time: look for one from the trace box's top and bottom.
   std::vector<PeriodicOrbit> orbits;
   if (dynamics.period)
     for (double omega0 : {trace.omega_hi, trace.omega_lo})
-      if (auto orbit = find_orbit(dynamics, omega0, -1, options)) orbits.push_back(std::move(*orbit));
+      if (auto orbit = find_orbit(dynamics, omega0, -1, options))
+        orbits.push_back(std::move(*orbit));
   // A repelling closed orbit about the SEP bounds A: the reversed flow from the SEP goes to it.
-  if (auto orbit = find_closed_orbit(dynamics, trace, 10 * classify_options.capture_radius, options))
+  if (auto orbit =
+          find_closed_orbit(dynamics, trace, 10 * classify_options.capture_radius, options))
     orbits.push_back(std::move(*orbit));
   return StabilityDomain(box, trace, std::move(dynamics), ueps, std::move(branches),
                          std::move(orbits), classify_options);
@@ -936,9 +939,8 @@ std::vector<Vec2> find_equilibria(const System& system, const TrmDynamics& d, co
 StabilityDomain trm(const FaultScenario& scenario, const TrmOptions& options) {
   options.validate();
   if (scenario.dimension() != 2)
-    throw Error(fmt::format(
-        "trm: trajectory reversing needs a 2-state model, {} has {} states",
-        scenario.stage(Stage::kPostFault).name(), scenario.dimension()));
+    throw Error(fmt::format("trm: trajectory reversing needs a 2-state model, {} has {} states",
+                            scenario.stage(Stage::kPostFault).name(), scenario.dimension()));
   const System& post = scenario.stage(Stage::kPostFault);
   if (post.states()[1].period)
     throw Error(fmt::format(

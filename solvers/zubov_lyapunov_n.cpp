@@ -65,9 +65,10 @@ ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& buil
   if (model.dimension() == 2) {
     a.exact = exact_domain_area(scenario);
     a.reference_method = a.exact.area
-                             ? fmt::format("exact domain by trajectory reversing (TRM): area {:.6g} "
-                                           "{} in its default box",
-                                           *a.exact.area, volume_unit(post))
+                             ? fmt::format(
+                                   "exact domain by trajectory reversing (TRM): area {:.6g} "
+                                   "{} in its default box",
+                                   *a.exact.area, volume_unit(post))
                              : "exact domain by trajectory reversing (TRM): not resolved";
     if (!build.level.c) {
       a.coverage.note = "no critical level";

@@ -63,10 +63,10 @@ struct ZubovAssessmentNOptions {
 struct ZubovAssessmentN {
   std::optional<EcctResult> ecct;  // empty: no [fault] stage, or no verified level
   Coverage coverage;  // of the region {V ≤ c} (star-shaped part about the SEP, not wrapped)
-  std::string reference_method;   // how the reference was made, for reports
-  std::optional<double> area;     // n = 2: the region's area (product of the states' units)
-  ExactArea exact;                // n = 2: the exact domain's area, or why there is none
-  DomainSample reference;         // n > 2: the sample the coverage is of (empty for n = 2)
+  std::string reference_method;  // how the reference was made, for reports
+  std::optional<double> area;    // n = 2: the region's area (product of the states' units)
+  ExactArea exact;               // n = 2: the exact domain's area, or why there is none
+  DomainSample reference;        // n > 2: the sample the coverage is of (empty for n = 2)
   ZubovVerdict verdict;
 };
 

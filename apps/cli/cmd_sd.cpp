@@ -112,24 +112,25 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
                                {"slips", l.witness->slips},
                                {"fate", l.witness->reason}});
       }
-      j.update({{"omega_cr", optional_json(cr->strict)},
-                {"omega_cr_bracket",
-                 {optional_json(cr->strict_bracket[0]), optional_json(cr->strict_bracket[1])}},
-                {"omega_cr_practical", optional_json(cr->practical)},
-                {"omega_cr_practical_bracket",
-                 {optional_json(cr->practical_bracket[0]), optional_json(cr->practical_bracket[1])}},
-                {"los_tolerance", omega.los_tolerance},
-                {"los_fraction", los},
-                {"los_witnesses", witnesses},
-                {"simulations", cr->simulations}});
+      j.update(
+          {{"omega_cr", optional_json(cr->strict)},
+           {"omega_cr_bracket",
+            {optional_json(cr->strict_bracket[0]), optional_json(cr->strict_bracket[1])}},
+           {"omega_cr_practical", optional_json(cr->practical)},
+           {"omega_cr_practical_bracket",
+            {optional_json(cr->practical_bracket[0]), optional_json(cr->practical_bracket[1])}},
+           {"los_tolerance", omega.los_tolerance},
+           {"los_fraction", los},
+           {"los_witnesses", witnesses},
+           {"simulations", cr->simulations}});
     } else {
-      j.update({{"omega_cr", nullptr},
-                {"omega_cr_bracket", {nullptr, nullptr}},
-                {"omega_cr_practical", nullptr},
-                {"omega_cr_practical_bracket", {nullptr, nullptr}},
-                {"omega_cr_note",
-                 "no LOS/omega_cr analysis: the model's first state is not periodic"},
-                {"los_fraction", nlohmann::json::array()}});
+      j.update(
+          {{"omega_cr", nullptr},
+           {"omega_cr_bracket", {nullptr, nullptr}},
+           {"omega_cr_practical", nullptr},
+           {"omega_cr_practical_bracket", {nullptr, nullptr}},
+           {"omega_cr_note", "no LOS/omega_cr analysis: the model's first state is not periodic"},
+           {"los_fraction", nlohmann::json::array()}});
     }
     print_json(j);
     return;
@@ -151,9 +152,10 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
                ueps.empty() ? "" : " and ", last);
   }
   for (const ManifoldBranch& b : domain.boundary())
-    fmt::print("  UEP {:9.5f} {}, branch {:+d}: {:5d} points, ends at ({:.4f} {}, {:.4f} {}) [{}]\n",
-               b.points.front()[0], u0, b.side, b.points.size(), b.points.back()[0], u0,
-               b.points.back()[1], u1, branch_end_name(b.end));
+    fmt::print(
+        "  UEP {:9.5f} {}, branch {:+d}: {:5d} points, ends at ({:.4f} {}, {:.4f} {}) [{}]\n",
+        b.points.front()[0], u0, b.side, b.points.size(), b.points.back()[0], u0,
+        b.points.back()[1], u1, branch_end_name(b.end));
   for (const PeriodicOrbit* o : closed_orbits(domain))
     fmt::print("Boundary: the closed orbit about the SEP ({} points; A is its inside)\n",
                o->points.size());
@@ -174,9 +176,8 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
   show("omega_cr (strict)", cr->strict, cr->strict_bracket);
   show(fmt::format("omega_cr (LOS<{:g}%)", 100 * omega.los_tolerance).c_str(), cr->practical,
        cr->practical_bracket);
-  fmt::print(
-      "\nLOS fraction per line (share of one {} period of {} that loses synchronism):\n",
-      labels.period, n0);
+  fmt::print("\nLOS fraction per line (share of one {} period of {} that loses synchronism):\n",
+             labels.period, n0);
   fmt::print("{:>12} {:>12} {:>14} {:>14}  {}\n{:>12} {:>12} {:>14} {:>14}\n", n1, "LOS",
              "widest gap", "gap centre", "simulated fate of the gap centre", u1, "%", u0, u0);
   const size_t every = std::max<size_t>(1, cr->lines.size() / 20);
@@ -235,12 +236,11 @@ void run_model(const SdCommand& cmd) {
                                   {"period", optional_json(states[0].period)},
                                   {"ueps", ueps},
                                   {"area_unit", volume}};
-    const DomainLabels labels{
-        fmt::format("the SEP of model {} (2 states)", file.name()),
-        {names[0], names[1]},
-        {units[0], units[1]},
-        volume,
-        periodic ? fmt::format("{:g} {}", *states[0].period, units[0]) : ""};
+    const DomainLabels labels{fmt::format("the SEP of model {} (2 states)", file.name()),
+                              {names[0], names[1]},
+                              {units[0], units[1]},
+                              volume,
+                              periodic ? fmt::format("{:g} {}", *states[0].period, units[0]) : ""};
     print_domain(cmd, domain, labels, area, cr, trm_seconds, seconds, extra);
     return;
   }
@@ -306,11 +306,12 @@ void run(const SdCommand& cmd) {
 void register_sd(CLI::App& app) {
   auto* command = app.add_subcommand(
       "sd",
-      fmt::format("Exact stability domain (TRM), omega_cr and area (the built-in GFL converter "
-                  "or a 2-state --model; a sampled reference for more states). Work bounds: at most {} "
-                  "scanned lines, {} steps per traced branch, {} simulated trajectories; beyond "
-                  "them sd stops with a message",
-                  kMaxScanLines, kMaxBranchSteps, kDomainSimulationBudget));
+      fmt::format(
+          "Exact stability domain (TRM), omega_cr and area (the built-in GFL converter "
+          "or a 2-state --model; a sampled reference for more states). Work bounds: at most {} "
+          "scanned lines, {} steps per traced branch, {} simulated trajectories; beyond "
+          "them sd stops with a message",
+          kMaxScanLines, kMaxBranchSteps, kDomainSimulationBudget));
   auto cmd = std::make_shared<SdCommand>();
   add_common_options(*command, cmd->common);
   auto& trm_flags = cmd->trm_flags;

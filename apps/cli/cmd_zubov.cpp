@@ -226,18 +226,17 @@ void run_model(const ZubovCommand& cmd) {
              critical_level_status_name(level.status));
   fmt::print("              {}\n", level.message);
   fmt::print("verified      {}\n", verdict.verified ? "yes" : "no");
-  fmt::print("coverage      {}\n", !assessment.coverage.value ? assessment.coverage.note
-                                   : model.dimension() == 2
-                                       ? fmt::format("{:.1f}% of the exact domain's area ({}; the "
-                                                     "region's {:.6g} {})",
-                                                     100 * *assessment.coverage.value,
-                                                     assessment.reference_method, *assessment.area,
-                                                     volume_unit(model.stage(Stage::kPostFault)))
-                                       : fmt::format("{:.1f}% of the settled reference points ({}; "
-                                                     "{} of {} settled)",
-                                                     100 * *assessment.coverage.value,
-                                                     reference.method, reference.settled_count,
-                                                     reference.count));
+  fmt::print("coverage      {}\n",
+             !assessment.coverage.value ? assessment.coverage.note
+             : model.dimension() == 2
+                 ? fmt::format("{:.1f}% of the exact domain's area ({}; the "
+                               "region's {:.6g} {})",
+                               100 * *assessment.coverage.value, assessment.reference_method,
+                               *assessment.area, volume_unit(model.stage(Stage::kPostFault)))
+                 : fmt::format("{:.1f}% of the settled reference points ({}; "
+                               "{} of {} settled)",
+                               100 * *assessment.coverage.value, reference.method,
+                               reference.settled_count, reference.count));
   if (e) {
     fmt::print("eCCT          {}\n", optional_text(e->ecct, "{:.5f} s"));
     fmt::print("real CCT      {}\n", optional_text(e->cct, "{:.5f} s"));

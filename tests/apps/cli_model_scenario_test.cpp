@@ -270,8 +270,8 @@ double radical_inverse(int index, int base) {
 
 TEST(CliModelSd, SampledReferenceOfAThreeStateModelMatchesAnIndependentClassification) {
   const int count = 120;
-  const json j = run_json("sd --model gfl_pll_lpf --box 3,30,1 --samples " +
-                          std::to_string(count) + " --json");
+  const json j = run_json("sd --model gfl_pll_lpf --box 3,30,1 --samples " + std::to_string(count) +
+                          " --json");
   EXPECT_NE(j["method"].get<std::string>().find("Halton"), std::string::npos);
   EXPECT_NE(j["reference"].get<std::string>().find("simulation"), std::string::npos);
   EXPECT_EQ(j["samples"].get<int>(), count);
@@ -343,9 +343,9 @@ TEST(CliModelSd, TracedDomainOfVanDerPolIsInsideItsLimitCycle) {
   EXPECT_TRUE(j["boundary_curves"][0]["closed_orbit"].get<bool>());
   const std::vector<Eigen::Vector2d> cycle = lyapkit::test::limit_cycle();
   for (const json& p : j["boundary"][0])
-    EXPECT_LT(lyapkit::test::distance_to(
-                  cycle, Eigen::Vector2d(p[0].get<double>(), p[1].get<double>())),
-              3e-3);  // the test's cycle is sampled every 1e-3 s at speeds up to 3.5
+    EXPECT_LT(
+        lyapkit::test::distance_to(cycle, Eigen::Vector2d(p[0].get<double>(), p[1].get<double>())),
+        3e-3);  // the test's cycle is sampled every 1e-3 s at speeds up to 3.5
   const double area = lyapkit::test::polygon_area(cycle);
   EXPECT_NEAR(j["area"].get<double>(), area, 1e-3 * area);
   EXPECT_TRUE(j["omega_cr"].is_null());

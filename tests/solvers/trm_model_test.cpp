@@ -26,9 +26,7 @@ ModelFile shipped(const std::string& name) {
 
 // models/smib.toml's post-fault dynamics, typed in: M δ'' = Pm − Pmax sin δ − D δ'.
 constexpr double kPm = 0.9, kPmax = 2.0, kD = 0.15, kM = 0.1;
-Vec2 smib_field(const Vec2& x) {
-  return {x[1], (kPm - kPmax * std::sin(x[0]) - kD * x[1]) / kM};
-}
+Vec2 smib_field(const Vec2& x) { return {x[1], (kPm - kPmax * std::sin(x[0]) - kD * x[1]) / kM}; }
 
 // Classical RK4 with step h for time t (t ≥ 0) of the field f (sign −1: reversed).
 template <class F>
@@ -87,7 +85,8 @@ TEST(TrmModel, SmibMembershipAgreesWithTheTestsSimulation) {
     const Vec2 x(delta(rng), omega(rng));
     double near = INFINITY;
     for (const ManifoldBranch& b : domain.boundary())
-      for (const Vec2& p : b.points) near = std::min(near, std::hypot(p[0] - x[0], (p[1] - x[1]) / 10));
+      for (const Vec2& p : b.points)
+        near = std::min(near, std::hypot(p[0] - x[0], (p[1] - x[1]) / 10));
     if (near < kMargin) continue;
     ++checked;
     const bool in = domain.contains(x);
@@ -114,7 +113,8 @@ TEST(TrmModel, VanDerPolBoundaryIsTheForwardLimitCycle) {
   const std::vector<Eigen::Vector2d> cycle = test::limit_cycle();
   // The test's cycle is sampled every 1e-3 s (|ẋ| ≤ 3.5): within 2e-3 of any point on it.
   constexpr double kOnCycle = 3e-3;
-  for (const Vec2& p : orbit.points) EXPECT_LT(test::distance_to(cycle, p), kOnCycle) << p.transpose();
+  for (const Vec2& p : orbit.points)
+    EXPECT_LT(test::distance_to(cycle, p), kOnCycle) << p.transpose();
   // Area of A = the cycle's inside (the box holds it).
   constexpr double kAreaTolerance = 1e-3;  // relative: the polygon's chord error and the refinement
   EXPECT_NEAR(domain.area(), test::polygon_area(cycle), kAreaTolerance * test::polygon_area(cycle));
