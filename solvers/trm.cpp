@@ -391,7 +391,6 @@ namespace {
 
 TrmDynamics gfl_trm_dynamics(const StageModel& stage, double sep_delta) {
   TrmDynamics d;
-  d.name = "the GFL post-fault stage";
   d.rhs = [stage](const Vec2& x) { return stage.rhs(x); };
   d.jacobian = [stage](const Vec2& x) { return stage.jacobian(x); };
   d.classify = [stage, sep_delta](const Vec2& x, const ClassifyOptions& o) {
@@ -892,7 +891,6 @@ TrmDynamics scenario_trm_dynamics(const FaultScenario& scenario) {
   const System* system = &kept->stage(Stage::kPostFault);
   const Eigen::VectorXd sep = kept->post_fault_equilibrium();
   TrmDynamics d;
-  d.name = system->name();
   d.rhs = [kept, system](const Vec2& x) {
     Vec2 dx;
     system->rhs(x.data(), dx.data());

@@ -136,7 +136,6 @@ struct DomainLine {
 // The dynamics a domain is traced for: a 2-state field (the post-fault stage), its Jacobian, its
 // SEP, the period of the first state (if periodic), and the simulated fate of a state.
 struct TrmDynamics {
-  std::string name;  // for messages
   std::function<Vec2(const Vec2&)> rhs;
   std::function<Eigen::Matrix2d(const Vec2&)> jacobian;
   // Simulated fate of x (absolute states): classify for the GFL stage, classify_n for a System.
@@ -144,6 +143,7 @@ struct TrmDynamics {
   Vec2 sep = Vec2::Zero();
   std::optional<double> period;  // of the first state
 };
+
 // The domain A of the SEP, reported inside a box.
 class StabilityDomain {
  public:
@@ -188,7 +188,8 @@ class StabilityDomain {
   // A ∩ {ω = omega} inside the box's δ range, as sorted disjoint δ-intervals (rad); empty for
   // ω outside the box.
   std::vector<std::pair<double, double>> slice(double omega) const;
-  // Area of A inside the box (rad²/s): trapezoid rule on `rows` lines (one through the SEP),
+  // Area of A inside the box (rad²/s; for a model file the product of its states' units):
+  // trapezoid rule on `rows` lines (one through the SEP),
   // each cell refined where it does not resolve A (a small domain between two lines, a tip).
   double area(int rows = 2000) const;
   // Simulated fate of x under the stage's dynamics (SPEC §2). Throws Error once the domain
@@ -214,8 +215,9 @@ class StabilityDomain {
   // A ∩ line inside the box's δ range, sorted.
   std::vector<std::pair<double, double>> part_of_a(const DomainLine& line) const;
 
-  // The fate shared by every state of a line that no curve crosses, above (index 1) or below (0)
-  // every curve, for a non-periodic first state: one simulation each, kept.
+  // The fate of a line ω = omega that no curve crosses, for a non-periodic first state, by
+  // simulating its state at delta; above (uncrossed_[1]) or below (uncrossed_[0]) every curve
+  // the states form one connected set without boundary: one simulation each, kept.
   Fate uncrossed_fate(double omega, double delta) const;
 
   Box box_, trace_box_;

@@ -17,6 +17,7 @@
 #include "solvers/certify.h"
 #include "solvers/classify.h"
 #include "solvers/critical_level.h"
+#include "solvers/critical_level_n.h"
 #include "solvers/ecct.h"
 #include "solvers/integrator.h"
 #include "solvers/lyapunov_check.h"
@@ -31,6 +32,7 @@
 #include "solvers/zubov_lyapunov.h"
 #include "symbolic/ablm.h"
 #include "symbolic/dynamics.h"
+#include "symbolic/model_file.h"
 #include "symbolic/zubov.h"
 #include "tests/expect_error.h"
 
@@ -351,6 +353,36 @@ TEST(EntryPointContract, TrmOmegaCrAndLineLos) {
   rejects("line_los: omega", [&](double v) { line_los(domain, v); }, {kNaN});
   rejects(
       "line_los: zero_gap", [&](double v) { line_los(domain, 0.0, v); }, kNegativeNaN);
+}
+
+TEST(EntryPointContract, TrmOfAScenarioAndTheRegionArea) {
+  const ModelFile smib = ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
+  const auto with = [&smib](const std::function<void(TrmOptions&, double)>& set) {
+    return [&smib, set](double v) {
+      TrmOptions o;
+      set(o, v);
+      trm(smib.scenario(), o);
+    };
+  };
+  rejects("trm: delta_left", with([](auto& o, double v) { o.delta_left = v; }));
+  rejects("trm: t_max", with([](auto& o, double v) { o.t_max = v; }));
+  rejects("trm: ode.max_step", with([](auto& o, double v) { o.ode.max_step = v; }),
+          {0.0, -1.0, kNaN, 0.5 * kMinOdeMaxStep});
+  Polynomial2 V2 = quadratic();
+  PolynomialN V(2, 2);
+  V.at({2, 0}) = V2.at(2, 0);
+  V.at({0, 2}) = V2.at(0, 2);
+  const auto area = [&V](const std::function<void(CriticalLevelNOptions&, double)>& set) {
+    return [&V, set](double v) {
+      CriticalLevelNOptions o;
+      set(o, v);
+      sublevel_area_n(V, 1.0, o);
+    };
+  };
+  rejects("radius", area([](auto& o, double v) { o.radius = v; }));
+  rejects("radial_resolution", area([](auto& o, double v) { o.radial_resolution = v; }));
+  rejects("verify_directions", area([](auto& o, double v) { o.verify_directions = int(v); }),
+          kInts);
 }
 
 TEST(EntryPointContract, Simulate) {

@@ -148,9 +148,13 @@ TEST(TrmModel, GflFileGivesTheBuiltInDomain) {
   EXPECT_NEAR(from_file.area(), built_in.area(), kFileTolerance * built_in.area());
   const OmegaCrResult a = omega_cr(from_file), b = omega_cr(built_in);
   ASSERT_EQ(a.practical.has_value(), b.practical.has_value());
-  if (a.practical) EXPECT_NEAR(*a.practical, *b.practical, kFileTolerance);
+  if (a.practical) {
+    EXPECT_NEAR(*a.practical, *b.practical, kFileTolerance);
+  }
   ASSERT_EQ(a.strict.has_value(), b.strict.has_value());
-  if (a.strict) EXPECT_NEAR(*a.strict, *b.strict, kFileTolerance);
+  if (a.strict) {
+    EXPECT_NEAR(*a.strict, *b.strict, kFileTolerance);
+  }
   ASSERT_EQ(a.lines.size(), b.lines.size());
   for (size_t k = 0; k < a.lines.size(); ++k)
     EXPECT_NEAR(a.lines[k].fraction, b.lines[k].fraction, kFileTolerance) << a.lines[k].omega;
