@@ -18,6 +18,7 @@
 #include "solvers/certify.h"
 #include "solvers/classify.h"
 #include "solvers/critical_level.h"
+#include "solvers/critical_level_n.h"
 #include "solvers/ecct.h"
 #include "solvers/integrator.h"
 #include "solvers/lyapunov_check.h"
@@ -32,6 +33,7 @@
 #include "solvers/zubov_lyapunov.h"
 #include "symbolic/ablm.h"
 #include "symbolic/dynamics.h"
+#include "symbolic/model_file.h"
 #include "symbolic/zubov.h"
 #include "tests/expect_error.h"
 
@@ -81,6 +83,17 @@ TEST(EntryPointContract, Integrate) {
   rejects("integrate: ode.first_step", with(&OdeOptions::first_step));
   rejects("integrate: ode.event_tol", with(&OdeOptions::event_tol));
   rejects("t_end", [&](double t_end) { integrate(f, Vec2(1, 0), 0.0, t_end, {}); });
+  // A positive step bound below kMinOdeMaxStep is refused too.
+  rejects("integrate: ode.max_step must be a finite number >= 1e-06 s", with(&OdeOptions::max_step),
+          {0.5 * kMinOdeMaxStep});
+  // More steps of max_step than the budget: refused before any work.
+  OdeOptions fine;
+  fine.max_step = 1e-3;
+  test::expect_error([&] { integrate(f, Vec2(1, 0), 0.0, 1e4, fine); }, "exceeds the budget");
+  // Too stiff for an explicit method: the step budget ends the run (dopri5 is stable for
+  // |λ h| < 3.3, so λ = −1e7 1/s needs 3e6 steps per second).
+  const Rhs stiff = [](const Vec2& x) { return Vec2(-1e7 * x); };
+  test::expect_error([&] { integrate(stiff, Vec2(1, 0), 0.0, 1.0, {}); }, "too stiff");
 }
 
 TEST(EntryPointContract, Classify) {
@@ -379,6 +392,36 @@ TEST(EntryPointContract, TrmOmegaCrAndLineLos) {
   rejects("line_los: omega", [&](double v) { line_los(domain, v); }, {kNaN});
   rejects(
       "line_los: zero_gap", [&](double v) { line_los(domain, 0.0, v); }, kNegativeNaN);
+}
+
+TEST(EntryPointContract, TrmOfAScenarioAndTheRegionArea) {
+  const ModelFile smib = ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
+  const auto with = [&smib](const std::function<void(TrmOptions&, double)>& set) {
+    return [&smib, set](double v) {
+      TrmOptions o;
+      set(o, v);
+      trm(smib.scenario(), o);
+    };
+  };
+  rejects("trm: delta_left", with([](auto& o, double v) { o.delta_left = v; }));
+  rejects("trm: t_max", with([](auto& o, double v) { o.t_max = v; }));
+  rejects("trm: ode.max_step", with([](auto& o, double v) { o.ode.max_step = v; }),
+          {0.0, -1.0, kNaN, 0.5 * kMinOdeMaxStep});
+  Polynomial2 V2 = quadratic();
+  PolynomialN V(2, 2);
+  V.at({2, 0}) = V2.at(2, 0);
+  V.at({0, 2}) = V2.at(0, 2);
+  const auto area = [&V](const std::function<void(CriticalLevelNOptions&, double)>& set) {
+    return [&V, set](double v) {
+      CriticalLevelNOptions o;
+      set(o, v);
+      sublevel_area_n(V, 1.0, o);
+    };
+  };
+  rejects("radius", area([](auto& o, double v) { o.radius = v; }));
+  rejects("radial_resolution", area([](auto& o, double v) { o.radial_resolution = v; }));
+  rejects("verify_directions", area([](auto& o, double v) { o.verify_directions = int(v); }),
+          kInts);
 }
 
 TEST(EntryPointContract, Simulate) {
