@@ -23,6 +23,9 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
+# `lyapkit serve` (apps/explorer) and its tests: Debian's compiled cpp-httplib.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
+find_package(Threads REQUIRED)
 # Arb (outward-rounded ball arithmetic) for solvers/certify*: no pkg-config file on Debian.
 find_path(ARB_INCLUDE_DIR arb.h REQUIRED)
 find_library(ARB_LIBRARY NAMES flint-arb arb REQUIRED)
@@ -117,6 +120,7 @@ install(EXPORT lyapkitTargets NAMESPACE lyapkit:: DESTINATION ${CMAKE_INSTALL_LI
 install(FILES cmake/lyapkitConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/lyapkit)
 # Data the commands read (networks/wscc9.m is `network`'s default case); BIN/../share/lyapkit.
 install(DIRECTORY networks DESTINATION share/lyapkit)
+install(DIRECTORY apps/explorer/static apps/explorer/vendor DESTINATION share/lyapkit/explorer)
 if(EXISTS ${CMAKE_SOURCE_DIR}/models)
   install(DIRECTORY models DESTINATION share/lyapkit)
 endif()

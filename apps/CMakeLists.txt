@@ -1,6 +1,11 @@
 file(GLOB lyapkit_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(lyapkit ${lyapkit_cli_sources})
-target_link_libraries(lyapkit PRIVATE lyapkit::solvers CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+# `lyapkit serve` (apps/explorer): the HTTP server on Debian's cpp-httplib, confined to that
+# folder; the page it serves is apps/explorer/static and vendor (installed to share/lyapkit).
+file(GLOB lyapkit_explorer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/explorer/*.cpp)
+add_executable(lyapkit ${lyapkit_cli_sources} ${lyapkit_explorer_sources})
+target_link_libraries(lyapkit PRIVATE lyapkit::solvers CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt
+                      PkgConfig::HTTPLIB Threads::Threads)
+target_compile_definitions(lyapkit PRIVATE LYAPKIT_EXPLORER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/explorer")
 
 # The Python module (LYAPKIT_BUILD_PYTHON; top-level CMakeLists.txt finds Python and pybind11).
 if(LYAPKIT_BUILD_PYTHON)

@@ -11,6 +11,7 @@ packages=(
   libboost-dev                     # Boost.Odeint (header-only)
   libflint-arb-dev libmpfi-dev     # certify: ball arithmetic; its test's independent replay
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
+  libcpp-httplib-dev               # lyapkit serve (apps/explorer), its tests and benchmark
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox                      # SVG figures (--svg), via its svg terminal
   parallel slurm-wlm munge         # sweeps on GNU parallel and Slurm (scripts/sweep_*.sh, tests)

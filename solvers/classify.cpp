@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <utility>
 
 #include "lib/error.h"
 #include "lib/units.h"
@@ -31,9 +32,12 @@ Outcome classify(const StageModel& stage, double sep_delta, const Vec2& x0,
   const double omega_n = std::sqrt(-stage.jacobian({sep_delta, 0.0})(1, 0));
   const double slip_limit = 2.0 * kPi * options.max_revolutions;
   Outcome out;
+  std::vector<Vec2> path;
+  if (options.record_path) path.push_back(x0);
   double last_delta = x0[0];
   auto observe = [&](double t, const Vec2& x) {
     last_delta = x[0];
+    if (options.record_path) path.push_back(x);
     const double k = std::round((x[0] - sep_delta) / (2.0 * kPi));
     if (std::abs(x[0] - sep_delta - 2.0 * kPi * k) < options.capture_radius &&
         std::abs(x[1]) < options.capture_radius * omega_n) {
@@ -54,6 +58,7 @@ Outcome classify(const StageModel& stage, double sep_delta, const Vec2& x0,
     out = {false, 0, end.t,
            fmt::format("loss of synchronism: not settled within {} s", options.t_max)};
   out.slips = static_cast<int>(std::trunc((last_delta - x0[0]) / (2.0 * kPi)));
+  out.path = std::move(path);
   return out;
 }
 

@@ -18,6 +18,7 @@ struct ClassifyOptions {
   // linearised basin, from where convergence is certain.
   double capture_radius = 1e-2;
   OdeOptions ode;
+  bool record_path = false;  // keep the trajectory in Outcome::path
 
   // Throws Error("WHERE: FIELD must be ..., got X") unless t_max is in (0, kMaxClassifyTime]
   // s, max_revolutions in [1, kMaxRevolutions], capture_radius finite and > 0, and ode valid.
@@ -35,6 +36,9 @@ struct Outcome {
   // classify_n (solvers/scenario_fate.h) only: per state, the whole periods by which the SEP it
   // settled on is shifted (0 for a non-periodic state); empty when not settled.
   std::vector<int> shifts = {};
+  // With ClassifyOptions::record_path: x0 and the state after every accepted step, to the
+  // decision (absolute δ in rad, ω in rad/s).
+  std::vector<Vec2> path = {};
 };
 
 // Integrates the stage's eq. (3) from x0 (absolute δ in rad, ω in rad/s) and classifies.

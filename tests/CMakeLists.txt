@@ -28,6 +28,11 @@ foreach(src ${test_sources})
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${layer})
 endforeach()
 
+# The explorer's server tests talk HTTP to `lyapkit serve` (cpp-httplib's client).
+foreach(target apps_cli_serve_test apps_serve_load_test)
+  target_link_libraries(${target} PRIVATE PkgConfig::HTTPLIB Threads::Threads)
+endforeach()
+
 # find_package(lyapkit) from an outside project, after installing this build.
 add_test(NAME Install.FindPackageFromAnOutsideProject
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check.sh ${CMAKE_BINARY_DIR})

@@ -1,6 +1,8 @@
 // `lyapkit simulate --reset none|omega|omega-delta --fault-duration S [--lvrt on|off]
 // [--limiter on|off] ...`: time-domain run of Fig. 1 with the PLL as built, LVRT, frequency
 // limiter and the Zubov-triggered PLL reset (SPEC §5), with an optional CSV trace.
+// `simulate --from DELTA,OMEGA`: the post-fault dynamics of SPEC §1 from that state instead (the
+// explorer's click on the plane): the trajectory, where it settles, and the trigger's decision.
 #include <fmt/format.h>
 
 #include "apps/cli/common.h"
@@ -8,6 +10,7 @@
 #include "apps/cli/model_option.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
+#include "solvers/classify.h"
 #include "solvers/simulation.h"
 #include "solvers/zubov_lyapunov.h"
 
@@ -26,7 +29,15 @@ struct SimulateCommand {
   SimulationOptions options;
   ZubovLyapunovOptions trigger;
   std::vector<double> phi = {1.0, 0.0, 0.05};
+  std::vector<double> from;              // --from DELTA,OMEGA
+  std::vector<std::string> fault_given;  // the fault-scenario options given with it
 };
+
+// The options of the fault scenario, which --from replaces.
+const std::vector<std::string> kScenarioOptions = {
+    "--fault-duration", "--fault-start", "--t-end",  "--lvrt",      "--limiter",
+    "--omega-reset",    "--trace",       "--lvrt-k", "--lvrt-imax", "--lvrt-ramp",
+    "--lvrt-threshold", "--f-max",       "--f-min",  "--dt",        "--svg"};
 
 bool parse_on_off(const std::string& text, const char* option) {
   if (text == "on") return true;
@@ -171,7 +182,57 @@ void print_table(const Report& report) {
   fmt::print("seconds       {:.2f}\n", seconds);
 }
 
+// `--from`: classify (solvers/classify.h) the post-fault trajectory from the state, and the
+// trigger's V and decision there (V <= c: inside, the generated evaluator's is_inside).
+void run_from(const SimulateCommand& cmd) {
+  Stopwatch clock;
+  if (cmd.from.size() != 2) throw Error("simulate: --from takes two numbers delta,omega");
+  if (!cmd.fault_given.empty())
+    throw Error(
+        fmt::format("simulate: {} does not apply with --from (a run of the post-fault "
+                    "dynamics from that state)",
+                    cmd.fault_given.front()));
+  if (cmd.reset != "none") throw Error("simulate: --reset does not apply with --from");
+  const GflModel model(load_params(cmd.common));
+  const ZubovLyapunovOptions zb = trigger_options(cmd);
+  const ResetTrigger trigger =
+      make_reset_trigger(build_zubov_lyapunov(model, zb, "simulate"), model.sep_delta());
+  ClassifyOptions co;
+  co.record_path = true;
+  const Outcome fate =
+      classify(model.stage(Stage::kPostFault), model.sep_delta(), {cmd.from[0], cmd.from[1]}, co);
+  const double v = trigger.value(cmd.from[0], cmd.from[1]);
+  const bool inside = !trigger.fires(cmd.from[0], cmd.from[1]);
+  if (cmd.common.json) {
+    nlohmann::json path = nlohmann::json::array();
+    for (const Vec2& x : fate.path) path.push_back({x[0], x[1]});
+    print_json({{"from", cmd.from},
+                {"v", v},
+                {"level", trigger.region.c},
+                {"level_verified", trigger.level_verified},
+                {"inside", inside},
+                {"settled", fate.settled},
+                {"settled_sep_k", fate.settled ? nlohmann::json(fate.sep_index) : nullptr},
+                {"synchronized", fate.settled && fate.sep_index == 0},
+                {"outcome", fate.reason},
+                {"t_decided", fate.t},
+                {"trajectory", path},
+                {"sep_delta", model.sep_delta()},
+                {"zubov_degree", zb.degree},
+                {"phi", cmd.phi},
+                {"seconds", clock.seconds()}});
+    return;
+  }
+  fmt::print("post-fault run from delta = {:g} rad, omega = {:g} rad/s (SPEC §1)\n", cmd.from[0],
+             cmd.from[1]);
+  fmt::print("V             {:.6g}  (level c = {:.6f}, Zubov M = {}) -> {}\n", v, trigger.region.c,
+             zb.degree, inside ? "inside" : "outside: a reset would fire");
+  fmt::print("outcome       {} (at t = {:.3f} s)\n", fate.reason, fate.t);
+  fmt::print("seconds       {:.2f}\n", clock.seconds());
+}
+
 void run(const SimulateCommand& cmd) {
+  if (!cmd.from.empty()) return run_from(cmd);
   require_builtin_gfl(cmd.model, "simulate", "the LVRT and PLL-reset simulation (Fig. 5/6)");
   Stopwatch clock;
   const Params params = load_params(cmd.common);
@@ -235,9 +296,15 @@ void register_simulate(CLI::App& app) {
   add_integer_option(*command, "--degree", cmd->trigger.degree, "Zubov degree M of the trigger");
   add_number_list_option(*command, "--phi", cmd->phi, "Zubov phi as q0,q1,q2");
   add_integer_option(*command, "--rays", cmd->trigger.rays, "Rays of the critical-level search");
+  add_number_list_option(*command, "--from", cmd->from,
+                         "Instead of the fault scenario: the post-fault dynamics from this state "
+                         "delta,omega (rad, rad/s), its fate and the trigger's V there");
   const auto svg = add_svg_option(*command, "Write the delta, omega, U_c traces as SVG here");
-  command->callback([cmd, svg] {
+  command->callback([cmd, command, svg] {
+    for (const auto& name : kScenarioOptions)
+      if (command->count(name) > 0) cmd->fault_given.push_back(name);
     run(*cmd);
+    if (!cmd->from.empty()) return;
     write_simulate_figure(*svg, cmd->common, simulation_options(*cmd), trigger_options(*cmd));
   });
 }

@@ -72,23 +72,6 @@ std::vector<std::string> command_arguments(const SweepCommand& cmd, const PointC
   return args;
 }
 
-// Parses `args` into a fresh program holding only `command`; with `run`, its callback runs.
-// Thrown by the parse-complete callback of a check-only parse: every option has been read and
-// checked, and the command's own callback (which owns the state its options write to) is kept
-// alive but never reached.
-struct ParsedOnly {};
-
-void parse_command(const std::string& name, std::vector<std::string> args, bool run) {
-  CLI::App app;
-  point_commands().at(name)(app);
-  if (!run) app.get_subcommand(name)->parse_complete_callback([] { throw ParsedOnly{}; });
-  std::reverse(args.begin(), args.end());  // CLI11 takes the arguments last first
-  try {
-    app.parse(args);
-  } catch (const ParsedOnly&) {
-  }
-}
-
 // Splits the options the sweep does not know into groups (an option and the values after it)
 // and gives each group to every --what command that has the option. Throws Error naming an
 // option no chosen command takes, or one the sweep sets itself.
@@ -158,7 +141,8 @@ std::string point_record(const SweepCommand& cmd, const std::vector<PointCommand
     std::string error;
     try {
       JsonCapture capture([&printed](const nlohmann::json& j) { printed.push_back(j); });
-      parse_command(command.name, command_arguments(cmd, command, point_sets(points, i)), true);
+      parse_command(point_commands().at(command.name),
+                    command_arguments(cmd, command, point_sets(points, i)), true);
     } catch (const ExitCode&) {
       // `certify --require-certified` on an uncertified point: its JSON (certified: false) is
       // the record; the exit code is the single command's, not the sweep's.
@@ -274,7 +258,8 @@ void run(const SweepCommand& cmd, const std::vector<std::string>& extras) {
   // Options every point shares are checked once, before any point runs.
   for (const PointCommand& command : commands) {
     try {
-      parse_command(command.name, command_arguments(cmd, command, point_sets(points, 0)), false);
+      parse_command(point_commands().at(command.name),
+                    command_arguments(cmd, command, point_sets(points, 0)), false);
     } catch (const CLI::ParseError& e) {
       throw Error(fmt::format("sweep: {} options: {}", command.name, e.what()));
     } catch (const lyapkit::Error& e) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <utility>
@@ -162,6 +163,26 @@ JsonCapture::JsonCapture(std::function<void(const nlohmann::json&)> sink)
     : previous_(std::exchange(json_sink(), std::move(sink))) {}
 
 JsonCapture::~JsonCapture() { json_sink() = std::move(previous_); }
+
+namespace {
+
+// Thrown by the parse-complete callback of a check-only parse: every option has been read and
+// checked, and the command's own callback (which owns the state its options write to) is kept
+// alive but never reached.
+struct ParsedOnly {};
+
+}  // namespace
+
+void parse_command(void (*add)(CLI::App&), std::vector<std::string> args, bool run) {
+  CLI::App app;
+  add(app);
+  if (!run) app.get_subcommand(args.front())->parse_complete_callback([] { throw ParsedOnly{}; });
+  std::reverse(args.begin(), args.end());  // CLI11 takes the arguments last first
+  try {
+    app.parse(args);
+  } catch (const ParsedOnly&) {
+  }
+}
 
 // Invalid UTF-8 (e.g. in a file name the user gave) is replaced, never an exception.
 void print_json(const nlohmann::json& object) {

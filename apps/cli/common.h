@@ -72,6 +72,12 @@ class JsonCapture {
   std::function<void(const nlohmann::json&)> previous_;
 };
 
+// Parses `args` (the command's name first, then its options) into a fresh program holding only
+// the command `add` registers; with `run`, the command's callback runs (its --json object goes
+// to print_json). Without `run` every option is read and checked but the command does not run.
+// Throws what the parse or the command throws (CLI::ParseError, Error, ...).
+void parse_command(void (*add)(CLI::App&), std::vector<std::string> args, bool run);
+
 // Thrown by a command after its output to make lyapkit exit with `code` (e.g. 3: `certify
 // --require-certified` on an uncertified result); main prints nothing more.
 struct ExitCode {
@@ -93,5 +99,6 @@ void register_network(CLI::App& app);
 void register_sweep(CLI::App& app);
 void register_sweep_merge(CLI::App& app);
 void register_sweep_report(CLI::App& app);
+void register_serve(CLI::App& app);
 
 }  // namespace lyapkit::cli

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   lyapkit::cli::register_sweep(app);
   lyapkit::cli::register_sweep_merge(app);
   lyapkit::cli::register_sweep_report(app);
+  lyapkit::cli::register_serve(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {

@@ -1,0 +1,219 @@
+#include "apps/explorer/api.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "lib/error.h"
+#include "lib/number_text.h"
+#include "lib/polynomial.h"
+#include "solvers/critical_level.h"
+
+namespace lyapkit::explorer {
+
+namespace {
+
+// Options that name a file on the server (read or written) or that the API sets itself.
+const std::vector<std::string> kRefusedOptions = {"config", "out",      "svg",  "csv",
+                                                  "trace",  "progress", "json", "help"};
+
+// `text` with every comma-separated item that is a number in lib/number_text.h's grammar
+// written as its shortest round-trip decimal; other items (names, ranges like 4:20) as given.
+std::string normalise_value(const std::string& text) {
+  std::string out;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', begin);
+    const std::string item = text.substr(begin, comma - begin);
+    try {
+      out += fmt::format("{}", parse_decimal(item, "value"));
+    } catch (const Error&) {
+      out += item;
+    }
+    if (comma == std::string::npos) break;
+    out += ',';
+    begin = comma + 1;
+  }
+  return out;
+}
+
+// A shipped model's name: letters, digits, '_' and '-' (never a path on the server).
+bool is_model_name(const std::string& text) {
+  return !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+}
+
+// The region's polyline in absolute coordinates: sep + x along the boundary of {V < level}.
+nlohmann::json region_json(const Polynomial2& V, double level, const std::vector<double>& sep,
+                           int rays) {
+  CriticalLevelOptions lo;
+  lo.rays = rays;
+  nlohmann::json points = nlohmann::json::array();
+  for (const Eigen::Vector2d& x : sublevel_boundary(V, level, lo))
+    points.push_back({sep[0] + x[0], sep[1] + x[1]});
+  return points;
+}
+
+// V from the --json `coefficients` of the built-in model ([i, j, value]) or of a 2-state model
+// file ([[i, j], value]); empty when the model has another number of states.
+std::optional<Polynomial2> polynomial_of(const nlohmann::json& coefficients) {
+  struct Term {
+    int i, j;
+    double value;
+  };
+  std::vector<Term> terms;
+  int degree = 0;
+  for (const auto& t : coefficients) {
+    if (t.size() == 3)
+      terms.push_back({t[0].get<int>(), t[1].get<int>(), t[2].get<double>()});
+    else if (t[0].size() == 2)
+      terms.push_back({t[0][0].get<int>(), t[0][1].get<int>(), t[1].get<double>()});
+    else
+      return std::nullopt;
+    degree = std::max(degree, terms.back().i + terms.back().j);
+  }
+  Polynomial2 V(degree);
+  for (const Term& t : terms) V.at(t.i, t.j) = t.value;
+  return V;
+}
+
+std::string option_value(const CanonicalRequest& request, const std::string& name) {
+  for (const auto& [n, v] : request.options)
+    if (n == name) return v;
+  return "";
+}
+
+// Adds `region` and `sep_delta` to a zubov or atrm answer (see compute()).
+void add_region(const CanonicalRequest& request, const CommandRunner& run, nlohmann::json& j) {
+  const nlohmann::json* level = j.contains("c")       ? &j["c"]
+                                : j.contains("level") ? &j["level"]
+                                                      : nullptr;
+  if (level == nullptr || !j.contains("coefficients")) return;
+  const std::optional<Polynomial2> V = polynomial_of(j["coefficients"]);
+  if (!V) return;
+  std::vector<double> sep;
+  if (j.contains("sep")) {
+    sep = j["sep"].get<std::vector<double>>();
+  } else {  // the built-in model: its SEP from `model`, for the same parameters
+    std::vector<std::string> args = {"model", "--json"};
+    for (const auto& [name, value] : request.options)
+      if (name == "set" || name == "model") args.insert(args.end(), {"--" + name, value});
+    sep = run(args)["sep"].get<std::vector<double>>();
+  }
+  const std::string rays = option_value(request, "rays");
+  j["sep_delta"] = sep[0];
+  j["region"] = level->is_number() ? region_json(*V, level->get<double>(), sep,
+                                                 rays.empty() ? 720 : parse_integer(rays, "rays"))
+                                   : nlohmann::json();
+}
+
+// The header `codegen` writes, read back from a private temporary file.
+Response codegen_header(const CanonicalRequest& request, const CommandRunner& run) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / fmt::format("lyapkit-serve-{}", ::getpid());
+  fs::create_directories(dir);
+  const fs::path file = dir / "header.h";
+  std::vector<std::string> args = request.arguments();
+  args.insert(args.end(), {"--out", file.string()});
+  const nlohmann::json j = run(args);
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::error_code ec;
+  fs::remove_all(dir, ec);
+  Response r;
+  r.content_type = "text/x-c; charset=utf-8";
+  r.body = text.str();
+  r.filename = j["name"].get<std::string>() + ".h";
+  return r;
+}
+
+}  // namespace
+
+Response error_response(const ApiError& error) {
+  Response r;
+  r.status = error.status;
+  r.body = nlohmann::json{{"error", error.message}, {"status", error.status}}.dump(
+      -1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return r;
+}
+
+std::string CanonicalRequest::key() const {
+  std::string k = command + "?";
+  for (std::size_t i = 0; i < options.size(); ++i)
+    k += fmt::format("{}{}={}", i ? "&" : "", options[i].first, options[i].second);
+  return k;
+}
+
+std::vector<std::string> CanonicalRequest::arguments() const {
+  std::vector<std::string> args = {command, "--json"};
+  for (const auto& [name, value] : options) {
+    args.push_back("--" + name);
+    if (!value.empty()) args.push_back(value);
+  }
+  return args;
+}
+
+const std::vector<std::string>& api_commands() {
+  static const std::vector<std::string> names = {"model", "models",   "sd",     "zubov",
+                                                 "atrm",  "simulate", "codegen"};
+  return names;
+}
+
+CanonicalRequest canonical_request(const std::string& command, const QueryParams& params) {
+  const auto& names = api_commands();
+  if (std::find(names.begin(), names.end(), command) == names.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw ApiError{400, fmt::format("unknown API command '{}' (commands: {})", command, list)};
+  }
+  std::map<std::string, std::string> options, sets;
+  for (const auto& [name, value] : params) {
+    if (std::find(kRefusedOptions.begin(), kRefusedOptions.end(), name) != kRefusedOptions.end())
+      throw ApiError{400, fmt::format("{}: option '{}' is not offered by the API (it names a "
+                                      "file on the server, or the API sets it itself)",
+                                      command, name)};
+    if (name.empty() || name.rfind('-', 0) == 0)
+      throw ApiError{
+          400, fmt::format("{}: bad option name '{}' (give it without dashes)", command, name)};
+    if (name == "set") {
+      const std::size_t eq = value.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw ApiError{400, fmt::format("{}: set: expected KEY=VALUE, got '{}'", command, value)};
+      sets[value.substr(0, eq)] = normalise_value(value.substr(eq + 1));
+      continue;
+    }
+    if (name == "model" && !is_model_name(value))
+      throw ApiError{400, fmt::format("{}: model: '{}' is not a model name (see /api/models)",
+                                      command, value)};
+    if (!options.emplace(name, normalise_value(value)).second)
+      throw ApiError{400, fmt::format("{}: option '{}' is given twice", command, name)};
+  }
+  CanonicalRequest request{command, {options.begin(), options.end()}};
+  for (const auto& [key, v] : sets) request.options.emplace_back("set", key + "=" + v);
+  std::stable_sort(request.options.begin(), request.options.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  return request;
+}
+
+Response compute(const CanonicalRequest& request, const CommandRunner& run) {
+  try {
+    if (request.command == "codegen") return codegen_header(request, run);
+    nlohmann::json j = run(request.arguments());
+    if (request.command == "zubov" || request.command == "atrm") add_region(request, run, j);
+    Response r;
+    r.body = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    return r;
+  } catch (const Error& e) {
+    throw ApiError{400, e.what()};
+  }
+}
+
+}  // namespace lyapkit::explorer

@@ -1,0 +1,68 @@
+// The explorer's JSON API (issue 13, README "Explorer"): GET /api/COMMAND?OPTION=VALUE&...
+// runs `lyapkit COMMAND --OPTION VALUE ... --json` and answers with that command's --json
+// object. Options are the CLI's without the dashes, an empty value is a flag (`double`), and
+// `set` may repeat: /api/zubov?degree=12&phi=1,0,0.05&set=Xc=0.3.
+#pragma once
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace lyapkit::explorer {
+
+// An answer: HTTP status, content type and body (and, for a header, its file name).
+struct Response {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::string body;
+  std::string filename;  // set: the body is a download (Content-Disposition)
+};
+
+// A request that gets no computed answer: its HTTP status (400 bad parameter, 503 over the
+// time budget, 500 a computation that failed) and the message the page shows.
+struct ApiError {
+  int status;
+  std::string message;
+};
+
+// The error answer: {"error": message, "status": status}.
+Response error_response(const ApiError& error);
+
+// The query parameters as given, in order: name (no dashes) and value ("" for a flag).
+using QueryParams = std::vector<std::pair<std::string, std::string>>;
+
+// A request in canonical form: numbers normalised to their shortest round-trip decimal
+// (`0.30` → `0.3`, `1,0,0.050` → `1,0,0.05`), `set` reduced to the last value per key, every
+// option sorted by name. Equal canonical forms run the same command line: the cache key.
+struct CanonicalRequest {
+  std::string command;
+  std::vector<std::pair<std::string, std::string>> options;
+
+  std::string key() const;  // "command?name=value&..."
+  // `command --json --name value ...` (a flag without a value), for the command runner.
+  std::vector<std::string> arguments() const;
+};
+
+// The commands the API runs: model, models, sd, zubov, atrm, simulate, codegen.
+const std::vector<std::string>& api_commands();
+
+// Throws ApiError 400 for a command not in api_commands(), an option that reads or writes a
+// server-side file (config, out, svg, csv, trace) or that the API sets itself (json), a model
+// that is not a shipped name, an option given twice (other than set), or a set without KEY=.
+// Unknown options and bad values are left to the command, whose message names them.
+CanonicalRequest canonical_request(const std::string& command, const QueryParams& params);
+
+// Runs `lyapkit ARGS...` (ARGS[0] the command) in this process and returns its --json object.
+// Throws lyapkit::Error for bad input (a parse failure included, as the command's message).
+using CommandRunner = std::function<nlohmann::json(const std::vector<std::string>& args)>;
+
+// The answer to `request`, computed with `run` in the calling process. The body is the
+// command's --json object, with for zubov and atrm on a 2-state model also `region`: the
+// boundary of the origin's star-shaped part of {V < level} as [[δ (rad, absolute), ω (rad/s)],
+// ...] (sublevel_boundary of solvers/critical_level.h; null without a level) and `sep_delta`.
+// codegen answers the header text (NAME.h). An Error gives status 400 with its message.
+Response compute(const CanonicalRequest& request, const CommandRunner& run);
+
+}  // namespace lyapkit::explorer

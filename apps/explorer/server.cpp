@@ -1,0 +1,151 @@
+#include "apps/explorer/server.h"
+
+#include <fmt/format.h>
+#include <httplib.h>
+
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+
+#include "apps/explorer/isolated_run.h"
+#include "apps/explorer/response_cache.h"
+#include "lib/error.h"
+
+namespace lyapkit::explorer {
+
+namespace {
+
+bool is_local_host(const std::string& host) {
+  return host == "127.0.0.1" || host == "localhost" || host == "::1";
+}
+
+// The query of `target` ("/api/x?a=1&set=Xc=0.3") in order, each item split at its first '='
+// (httplib's own parse splits `set=Xc=0.3` at the last one) and URL-decoded.
+QueryParams query_params(const std::string& target) {
+  QueryParams params;
+  const std::size_t q = target.find('?');
+  if (q == std::string::npos) return params;
+  std::size_t begin = q + 1;
+  while (begin <= target.size()) {
+    std::size_t end = target.find('&', begin);
+    if (end == std::string::npos) end = target.size();
+    const std::string item = target.substr(begin, end - begin);
+    if (!item.empty()) {
+      const std::size_t eq = item.find('=');
+      params.emplace_back(httplib::detail::decode_url(item.substr(0, eq), true),
+                          eq == std::string::npos
+                              ? std::string()
+                              : httplib::detail::decode_url(item.substr(eq + 1), true));
+    }
+    begin = end + 1;
+  }
+  return params;
+}
+
+void send(httplib::Response& res, const Response& r, const char* cache) {
+  res.status = r.status;
+  res.set_content(r.body, r.content_type.c_str());
+  res.set_header("Cache-Control", "no-store");
+  res.set_header("X-Lyapkit-Cache", cache);
+  if (!r.filename.empty())
+    res.set_header("Content-Disposition", fmt::format("attachment; filename=\"{}\"", r.filename));
+}
+
+// The API's handler: canonical request, cache, else one computation at a time.
+class Api {
+ public:
+  Api(const ServerOptions& options, const CommandRunner& run)
+      : options_(options), run_(run), cache_(options.cache_entries) {}
+
+  void handle(const httplib::Request& req, httplib::Response& res) {
+    try {
+      const CanonicalRequest request = canonical_request(req.matches[1], query_params(req.target));
+      const std::string key = request.key();
+      if (auto hit = cache_.find(key)) return send(res, *hit, "hit");
+      std::lock_guard<std::mutex> lock(compute_mutex_);
+      if (auto hit = cache_.find(key)) return send(res, *hit, "hit");  // computed meanwhile
+      const Response r =
+          run_isolated([&] { return compute(request, run_); }, options_.budget_seconds);
+      if (r.status == 200 || r.status == 400) cache_.store(key, r);  // deterministic answers
+      send(res, r, "miss");
+    } catch (const ApiError& e) {
+      send(res, error_response(e), "none");
+    }
+  }
+
+ private:
+  const ServerOptions& options_;
+  const CommandRunner& run_;
+  ResponseCache cache_;
+  std::mutex compute_mutex_;
+};
+
+}  // namespace
+
+void ServerOptions::validate() const {
+  if (host.empty()) throw Error("serve: host must not be empty");
+  if (!is_local_host(host) && !allow_remote)
+    throw Error(fmt::format(
+        "serve: host {} is not local; the explorer runs computations for anyone who can reach "
+        "it, so a non-local host needs allow_remote (--allow-remote)",
+        host));
+  if (port < 0 || port > 65535)
+    throw Error(fmt::format("serve: port must be in [0, 65535], got {}", port));
+  if (!(budget_seconds > 0 && budget_seconds <= 3600))
+    throw Error(
+        fmt::format("serve: budget_seconds must be in (0, 3600] s, got {:g}", budget_seconds));
+  if (threads < 1 || threads > 256)
+    throw Error(fmt::format("serve: threads must be in [1, 256], got {}", threads));
+  if (cache_entries < 1) throw Error("serve: cache_entries must be >= 1");
+  for (const char* sub : {"static", "vendor"})
+    if (!std::filesystem::is_directory(std::filesystem::path(page_dir) / sub))
+      throw Error(fmt::format("serve: page_dir {} has no {}/ folder", page_dir, sub));
+}
+
+void serve(const ServerOptions& options, const CommandRunner& run) {
+  options.validate();
+  std::signal(SIGPIPE, SIG_IGN);  // a client (or stdout's reader) gone is not the server's end
+  httplib::Server server;
+  const int threads = options.threads;
+  server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  Api api(options, run);
+  server.Get(R"(/api/([a-z]+))",
+             [&api](const httplib::Request& req, httplib::Response& res) { api.handle(req, res); });
+  server.set_mount_point("/", (std::filesystem::path(options.page_dir) / "static").string());
+  server.set_mount_point("/vendor", (std::filesystem::path(options.page_dir) / "vendor").string());
+  server.set_exception_handler(
+      [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+        std::string message = "unexpected error";
+        try {
+          std::rethrow_exception(ep);
+        } catch (const std::exception& e) {
+          message += std::string(": ") + e.what();
+        } catch (...) {
+        }
+        send(res, error_response({500, message}), "none");
+      });
+  server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (res.body.empty())
+      send(res,
+           error_response(
+               {res.status, fmt::format("{} {}: HTTP {}", req.method, req.path, res.status)}),
+           "none");
+  });
+  int port = options.port;
+  if (port == 0)
+    port = server.bind_to_any_port(options.host);
+  else if (!server.bind_to_port(options.host, port))
+    port = -1;
+  if (port < 0)
+    throw Error(fmt::format("serve: cannot listen on {}:{} (in use, or not an address here)",
+                            options.host, options.port));
+  const bool v6 = options.host.find(':') != std::string::npos;
+  std::cout << fmt::format("lyapkit serve: http://{}{}{}:{}/", v6 ? "[" : "", options.host,
+                           v6 ? "]" : "", port)
+            << std::endl;
+  if (!server.listen_after_bind())
+    throw Error(fmt::format("serve: the server on {}:{} stopped", options.host, port));
+}
+
+}  // namespace lyapkit::explorer

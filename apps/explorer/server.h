@@ -1,0 +1,33 @@
+// `lyapkit serve`: the explorer's HTTP server (issue 13, README "Explorer"). Serves the page
+// (static/ and vendor/) and the JSON API of apps/explorer/api.h from a thread pool: cached
+// answers, files and refusals concurrently, computations one at a time in a child process
+// under a time budget (apps/explorer/isolated_run.h).
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "apps/explorer/api.h"
+
+namespace lyapkit::explorer {
+
+struct ServerOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;             // 0: any free port (the one taken is printed)
+  bool allow_remote = false;   // a host other than 127.0.0.1/localhost/::1 needs it
+  double budget_seconds = 60;  // s per computation, in (0, 3600]
+  int threads = 8;             // HTTP worker threads, 1..256
+  std::size_t cache_entries = 1024;
+  std::string page_dir;  // the folder holding static/ and vendor/
+
+  // Throws Error("serve: FIELD ...") naming the first bad field.
+  void validate() const;
+};
+
+// Binds, prints "lyapkit serve: http://HOST:PORT/" on stdout, then serves until the process
+// ends. Throws Error for invalid options or when the address cannot be bound.
+void serve(const ServerOptions& options, const CommandRunner& run);
+
+}  // namespace lyapkit::explorer
