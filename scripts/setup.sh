@@ -17,13 +17,35 @@ packages=(
   parallel slurm-wlm munge         # sweeps on GNU parallel and Slurm (scripts/sweep_*.sh, tests)
   pybind11-dev python3-pybind11 python3-numpy python3-pytest   # the Python module and its tests
   jupyter-nbconvert python3-nbclient python3-ipykernel python3-matplotlib  # notebooks
+  chromium                         # the explorer's browser test (tests/browser)
 )
+# Node.js and npm for that test's playwright-core, unless a Node.js is already installed (e.g.
+# NodeSource's nodejs, which holds npm and conflicts with Debian's npm package).
+command -v npm >/dev/null || packages+=(nodejs npm)
+
+# The browser test's npm packages (tests/browser/package-lock.json): `npm ci` when missing.
+browser_packages() {
+  local dir
+  dir="$(dirname "$0")/../tests/browser"
+  [ -d "$dir/node_modules/playwright-core" ] && return 0
+  local log
+  log=$(mktemp)
+  if ! (cd "$dir" && npm ci --no-audit --no-fund) >"$log" 2>&1; then
+    cat "$log" >&2
+    echo "setup.sh: npm ci failed in tests/browser" >&2
+    exit 1
+  fi
+  rm -f "$log"
+}
 
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
+if [ ${#missing[@]} -eq 0 ]; then
+  browser_packages
+  exit 0
+fi
 
 if [ "$(id -u)" -ne 0 ]; then
   echo "setup.sh: missing packages (${missing[*]}); run as root to install them" >&2
@@ -36,3 +58,4 @@ if ! { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -
   exit 1
 fi
 rm -f "$log"
+browser_packages

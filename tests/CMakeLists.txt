@@ -33,6 +33,15 @@ foreach(target apps_cli_serve_test apps_serve_load_test)
   target_link_libraries(${target} PRIVATE PkgConfig::HTTPLIB Threads::Threads)
 endforeach()
 
+# The explorer page end to end in Debian's chromium (tests/browser: playwright-core, installed by
+# scripts/setup.sh with `npm ci`); the screenshot is build/explorer_screenshot.png.
+find_program(NODE_EXECUTABLE node REQUIRED)
+add_test(NAME Browser.ExplorerPageAgreesWithTheCli
+         COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/explorer_test.mjs
+                 $<TARGET_FILE:lyapkit> ${CMAKE_BINARY_DIR})
+set_tests_properties(Browser.ExplorerPageAgreesWithTheCli PROPERTIES LABELS browser TIMEOUT 120
+  ENVIRONMENT "${lyapkit_lsan_options}")
+
 # find_package(lyapkit) from an outside project, after installing this build.
 add_test(NAME Install.FindPackageFromAnOutsideProject
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/check.sh ${CMAKE_BINARY_DIR})
