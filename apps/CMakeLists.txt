@@ -20,6 +20,10 @@ if(LYAPKIT_BUILD_BENCHMARKS)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE lyapkit::solvers benchmark::benchmark_main)
   endforeach()
+  # /api/zubov of a `lyapkit serve` child process.
+  target_link_libraries(explorer_bench PRIVATE PkgConfig::HTTPLIB Threads::Threads)
+  target_compile_definitions(explorer_bench PRIVATE LYAPKIT_BIN="$<TARGET_FILE:lyapkit>")
+  add_dependencies(explorer_bench lyapkit)
 endif()
 
 # Evaluator headers written at build time by `lyapkit codegen` (SPEC §7), for the example

@@ -109,6 +109,7 @@ void serve(const ServerOptions& options, const CommandRunner& run) {
   httplib::Server server;
   const int threads = options.threads;
   server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  server.set_tcp_nodelay(true);  // answers of tens of kB: no Nagle stalls against delayed ACKs
   Api api(options, run);
   server.Get(R"(/api/([a-z]+))",
              [&api](const httplib::Request& req, httplib::Response& res) { api.handle(req, res); });

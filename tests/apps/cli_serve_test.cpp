@@ -7,11 +7,13 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "apps/explorer/serve_process.h"
 #include "tests/apps/cli_runner.h"
-#include "tests/apps/serve_process.h"
 
 namespace lyapkit::test {
 namespace {
+
+using explorer::ServeProcess;
 
 // The answer's --json object without its timings (which differ between two runs).
 nlohmann::json without_seconds(nlohmann::json j) {
@@ -29,7 +31,7 @@ double evaluate(const nlohmann::json& coefficients, double x1, double x2) {
 
 class Serve : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { server_ = new ServeProcess(); }
+  static void SetUpTestSuite() { server_ = new ServeProcess(LYAPKIT_BIN); }
   static void TearDownTestSuite() { delete server_; }
   static ServeProcess* server_;
 };
@@ -150,7 +152,7 @@ TEST_F(Serve, StaticPageAndVendoredPlotLibraryAreServed) {
 }
 
 TEST(ServeBudget, AComputationOverTheBudgetIsStoppedWith503AndTheServerLivesOn) {
-  ServeProcess server({"--budget", "0.05"});
+  ServeProcess server(LYAPKIT_BIN, {"--budget", "0.05"});
   ASSERT_GT(server.port(), 0);
   auto client = server.client();
   const auto res = client.Get("/api/zubov?degree=30");  // seconds of work (exact, M = 30)

@@ -8,10 +8,12 @@
 #include <thread>
 #include <vector>
 
-#include "tests/apps/serve_process.h"
+#include "apps/explorer/serve_process.h"
 
 namespace lyapkit::test {
 namespace {
+
+using explorer::ServeProcess;
 
 struct Case {
   std::string query;
@@ -19,7 +21,7 @@ struct Case {
 };
 
 TEST(ServeLoad, TwoHundredMixedRequestsFromEightClients) {
-  ServeProcess server;
+  ServeProcess server(LYAPKIT_BIN);
   ASSERT_GT(server.port(), 0);
   const std::vector<Case> mix = {
       {"/api/zubov?degree=4&phi=1,0,0.05", 200},

@@ -1,8 +1,8 @@
-// `lyapkit serve` as a child process for the explorer's tests: started on a free port (--port
-// 0, the port read from its first stdout line), killed (by its pid) when the handle goes.
+// `lyapkit serve` as a child process, for the explorer's tests and benchmark: started on a free
+// port (--port 0, the port read from its first stdout line), stopped (by its pid, SIGTERM) when
+// the handle goes.
 #pragma once
 
-#include <gtest/gtest.h>
 #include <httplib.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -12,14 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "tests/apps/cli_runner.h"
-
-namespace lyapkit::test {
+namespace lyapkit::explorer {
 
 class ServeProcess {
  public:
-  // Starts `lyapkit serve --port 0 EXTRA...`; port() is 0 if it did not come up.
-  explicit ServeProcess(const std::vector<std::string>& extra = {}) {
+  // Starts `LYAPKIT serve --port 0 EXTRA...` (LYAPKIT the program's path); port() is 0 if it
+  // did not come up.
+  explicit ServeProcess(const std::string& lyapkit, const std::vector<std::string>& extra = {}) {
     int fds[2];
     if (::pipe(fds) != 0) return;
     pid_ = ::fork();
@@ -27,12 +26,12 @@ class ServeProcess {
       ::dup2(fds[1], 1);
       ::close(fds[0]);
       ::close(fds[1]);
-      std::vector<std::string> args = {LYAPKIT_BIN, "serve", "--port", "0"};
+      std::vector<std::string> args = {lyapkit, "serve", "--port", "0"};
       args.insert(args.end(), extra.begin(), extra.end());
       std::vector<char*> argv;
       for (auto& a : args) argv.push_back(a.data());
       argv.push_back(nullptr);
-      ::execv(LYAPKIT_BIN, argv.data());
+      ::execv(lyapkit.c_str(), argv.data());
       std::_Exit(127);
     }
     ::close(fds[1]);
@@ -69,4 +68,4 @@ class ServeProcess {
   int port_ = 0;
 };
 
-}  // namespace lyapkit::test
+}  // namespace lyapkit::explorer

@@ -1,0 +1,58 @@
+// Latency of the explorer's /api/zubov (issue 13) against a `lyapkit serve` child process, for
+// M = 8, 16, 24 on Table VI: cold (a query never asked before: fork, construction, level, eCCT,
+// area, region) and cached (the same query again). Benchmarks only.
+#include <benchmark/benchmark.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "apps/explorer/serve_process.h"
+
+namespace {
+
+lyapkit::explorer::ServeProcess& server() {
+  static lyapkit::explorer::ServeProcess s(LYAPKIT_BIN);
+  if (s.port() == 0) throw std::runtime_error("explorer_bench: lyapkit serve did not start");
+  return s;
+}
+
+std::string zubov_query(int degree, int variant) {
+  // A different fault resistance per variant: a new canonical query of the same cost.
+  return "/api/zubov?degree=" + std::to_string(degree) +
+         "&phi=1,0,0.05&rf=" + std::to_string(1.0 + 1e-6 * variant);
+}
+
+void get(httplib::Client& client, const std::string& query, benchmark::State& state) {
+  const auto res = client.Get(query);
+  if (!res || res->status != 200) state.SkipWithError("the request failed");
+}
+
+void BM_ApiZubovCold(benchmark::State& state) {
+  auto client = server().client();
+  static int variant = 0;
+  for (auto _ : state) get(client, zubov_query(static_cast<int>(state.range(0)), ++variant), state);
+}
+BENCHMARK(BM_ApiZubovCold)
+    ->ArgName("M")
+    ->Arg(8)
+    ->Arg(16)
+    ->Arg(24)
+    ->Iterations(5)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_ApiZubovCached(benchmark::State& state) {
+  auto client = server().client();
+  const std::string query = zubov_query(static_cast<int>(state.range(0)), 0);
+  get(client, query, state);  // computed once, before the timing
+  for (auto _ : state) get(client, query, state);
+}
+BENCHMARK(BM_ApiZubovCached)
+    ->ArgName("M")
+    ->Arg(8)
+    ->Arg(16)
+    ->Arg(24)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
