@@ -73,7 +73,7 @@ function showResult(r, times) {
   const level = zubov ? r.c : r.level;
   showNumber("n-c", level, fixed(level, 6));
   $("n-verified").textContent = zubov
-      ? (r.level_verified ? "verified" : `not verified (${r.level_status})`)
+      ? ((r.level_verified ?? r.verified) ? "verified" : `not verified (${r.level_status})`)
       : (r.certified ? "certified" : "not certified");
   showNumber("n-area", r.area, fixed(r.area, 3));
   const coverage = zubov ? r.coverage : (view.sd && r.area ? r.area / view.sd.area : null);
@@ -89,8 +89,21 @@ function showResult(r, times) {
 }
 
 function showDomain(sd) {
-  const text = (x) => (x === null ? "none" : x.toFixed(3));
-  $("n-omega-cr").textContent = `${text(sd.omega_cr)} / ${text(sd.omega_cr_practical)}`;
+  const text = (x) => (x === null || x === undefined ? "none" : x.toFixed(3));
+  $("n-omega-cr").textContent = sd.boundary
+      ? `${text(sd.omega_cr)} / ${text(sd.omega_cr_practical)}`
+      : "– (a model file: its domain is a simulated sample)";
+}
+
+// The plane's box: the TRM box of the built-in model, centre ± half widths of a model file's
+// sample, or a default before the first answer.
+function box() {
+  const b = view.sd && view.sd.box;
+  if (b && b.delta) return b;
+  if (b && b.center)
+    return { delta: [b.center[0] - b.half_widths[0], b.center[0] + b.half_widths[0]],
+             omega: [b.center[1] - b.half_widths[1], b.center[1] + b.half_widths[1]] };
+  return { delta: [-Math.PI, 2 * Math.PI], omega: [-40, 40] };
 }
 
 function timing(name, answer) {
@@ -103,10 +116,10 @@ function timing(name, answer) {
 
 function frame() {
   const canvas = $("plane");
-  const box = view.sd ? view.sd.box : { delta: [-Math.PI, 2 * Math.PI], omega: [-40, 40] };
+  const { delta, omega } = box();
   const pad = { left: 55, right: 15, top: 15, bottom: 40 };
   const w = canvas.width - pad.left - pad.right, h = canvas.height - pad.top - pad.bottom;
-  const [x0, x1] = box.delta, [y0, y1] = box.omega;
+  const [x0, x1] = delta, [y0, y1] = omega;
   return {
     canvas, pad, w, h, x0, x1, y0, y1,
     px: (d) => pad.left + ((d - x0) / (x1 - x0)) * w,
@@ -151,7 +164,7 @@ function draw() {
   g.rect(f.pad.left, f.pad.top, f.w, f.h);
   g.clip();
   const sd = view.sd;
-  if (sd) {
+  if (sd && sd.boundary) {
     for (const curve of sd.boundary) polyline(g, f, curve, "#333", 1.5);
     g.fillStyle = "rgba(221, 0, 0, 0.35)";  // LOS states of the scanned ω lines, band-wide
     for (const w of sd.los_witnesses || [])
