@@ -25,7 +25,7 @@ TEST(ServeLoad, TwoHundredMixedRequestsFromEightClients) {
   ASSERT_GT(server.port(), 0);
   const std::vector<Case> mix = {
       {"/api/zubov?degree=4&phi=1,0,0.05", 200},
-      {"/api/zubov?degree=6&phi=1,0,0.05&set=Xc=0.3", 200},
+      {"/api/zubov?degree=6&phi=1,0,0.05&set=Ki=120", 200},
       {"/api/zubov?degree=8", 200},
       {"/api/model?set=Xc=0.24", 200},
       {"/api/models", 200},
