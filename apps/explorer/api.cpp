@@ -130,7 +130,7 @@ Response codegen_header(const CanonicalRequest& request, const CommandRunner& ru
   std::error_code ec;
   fs::remove_all(dir, ec);
   Response r;
-  r.content_type = "text/x-c; charset=utf-8";
+  r.content_type = "text/x-c; charset=utf-8";  // small: compressed when the browser accepts
   r.body = text.str();
   r.filename = j["name"].get<std::string>() + ".h";
   return r;

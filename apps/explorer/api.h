@@ -15,7 +15,10 @@ namespace lyapkit::explorer {
 // An answer: HTTP status, content type and body (and, for a header, its file name).
 struct Response {
   int status = 200;
-  std::string content_type = "application/json";
+  // With a charset parameter: cpp-httplib 0.11 brotli-compresses (quality 11) bodies of the
+  // bare types application/json and application/javascript when the browser accepts it, 0.7 s
+  // for a 60 kB zubov answer here; the explorer is served locally, uncompressed.
+  std::string content_type = "application/json; charset=utf-8";
   std::string body;
   std::string filename;  // set: the body is a download (Content-Disposition)
 };

@@ -113,6 +113,8 @@ void serve(const ServerOptions& options, const CommandRunner& run) {
   Api api(options, run);
   server.Get(R"(/api/([a-z]+))",
              [&api](const httplib::Request& req, httplib::Response& res) { api.handle(req, res); });
+  // Uncompressed, as the API's answers (see Response::content_type).
+  server.set_file_extension_and_mimetype_mapping("js", "application/javascript; charset=utf-8");
   server.set_mount_point("/", (std::filesystem::path(options.page_dir) / "static").string());
   server.set_mount_point("/vendor", (std::filesystem::path(options.page_dir) / "vendor").string());
   server.set_exception_handler(
