@@ -14,7 +14,7 @@ endif()
 # scripts/sanitize.sh builds only lib, apps and slurm: the CLI tests drive every command, and so
 # all the library's code, through the instrumented program, while the symbolic and solvers
 # units' numeric pins run in the normal build.
-set(LYAPKIT_TEST_LAYERS "" CACHE STRING "Test layers to build (lib;symbolic;solvers;network;apps;slurm), empty for all")
+set(LYAPKIT_TEST_LAYERS "" CACHE STRING "Test layers to build (lib;symbolic;solvers;network;apps;slurm;browser), empty for all")
 
 # One GoogleTest executable per unit: tests/<layer>/<unit>_test.cpp.
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
@@ -42,17 +42,22 @@ endforeach()
 
 # The explorer's server tests talk HTTP to `lyapkit serve` (cpp-httplib's client).
 foreach(target apps_cli_serve_test apps_serve_load_test)
-  target_link_libraries(${target} PRIVATE PkgConfig::HTTPLIB Threads::Threads)
+  if(TARGET ${target})
+    target_link_libraries(${target} PRIVATE PkgConfig::HTTPLIB Threads::Threads)
+  endif()
 endforeach()
 
 # The explorer page end to end in Debian's chromium (tests/browser: playwright-core, installed by
 # scripts/setup.sh with `npm ci`); the screenshot is build/explorer_screenshot.png.
-find_program(NODE_EXECUTABLE node REQUIRED)
-add_test(NAME Browser.ExplorerPageAgreesWithTheCli
-         COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/explorer_test.mjs
-                 $<TARGET_FILE:lyapkit> ${CMAKE_BINARY_DIR})
-set_tests_properties(Browser.ExplorerPageAgreesWithTheCli PROPERTIES LABELS browser TIMEOUT 120
-  ENVIRONMENT "${lyapkit_lsan_options}")
+# A layer of its own for LYAPKIT_TEST_LAYERS (the sanitizer build leaves it out).
+if(NOT LYAPKIT_TEST_LAYERS OR "browser" IN_LIST LYAPKIT_TEST_LAYERS)
+  find_program(NODE_EXECUTABLE node REQUIRED)
+  add_test(NAME Browser.ExplorerPageAgreesWithTheCli
+           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/explorer_test.mjs
+                   $<TARGET_FILE:lyapkit> ${CMAKE_BINARY_DIR})
+  set_tests_properties(Browser.ExplorerPageAgreesWithTheCli PROPERTIES LABELS browser TIMEOUT 120
+    ENVIRONMENT "${lyapkit_lsan_options}")
+endif()
 
 # find_package(lyapkit) from an outside project, after installing this build.
 add_test(NAME Install.FindPackageFromAnOutsideProject

@@ -64,10 +64,16 @@ Result zubov_model_command(const ModelFile& model, int degree,
     units.append(s.unit);
   }
   for (const auto& t : build->zu.V.terms()) terms.append(py::make_tuple(t.alpha, t.value));
-  py::dict ref;
-  ref["method"] = reference.method;
-  ref["points"] = reference.count;
-  ref["settled"] = reference.settled_count;
+  py::dict ref;  // the CLI's reference_json: the exact domain for 2 states, else the sample
+  if (!reference.count) {
+    ref["method"] = assessment->reference_method;
+    ref["area"] = optional_number(assessment->exact.area);
+    ref["region_area"] = optional_number(assessment->area);
+  } else {
+    ref["method"] = reference.method;
+    ref["points"] = reference.count;
+    ref["settled"] = reference.settled_count;
+  }
   const auto n = static_cast<py::ssize_t>(model.dimension());
   const auto count = static_cast<py::ssize_t>(reference.points.size());
   py::array_t<double> points({count, n});

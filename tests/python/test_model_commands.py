@@ -26,9 +26,12 @@ def test_zubov_model_equals_the_cli(lyapkit, smib):
     want = cli_json("zubov", "--model", SMIB, "--set", "D=0.2", "--degree", "6", "--phi",
                     "1,0,0.1")
     assert_same(want, r.to_dict())
-    # The reference sample behind the coverage, and V as a callable of y = x - sep.
-    assert r.reference_points.shape == (want["reference"]["points"], 2)
-    assert r.reference_settled.sum() == want["reference"]["settled"]
+    # A 2-state model's coverage is of its exact domain (TRM area), so no sample is drawn; and
+    # V is a callable of y = x - sep.
+    assert math.isclose(want["coverage"],
+                        want["reference"]["region_area"] / want["reference"]["area"],
+                        rel_tol=1e-12)
+    assert r.reference_points.shape == (0, 2) and r.reference_settled.size == 0
     y = np.array([[0.2, -1.0], [-0.1, 0.5]])
     value = sum(c * y[:, 0] ** a[0] * y[:, 1] ** a[1] for a, c in want["coefficients"])
     np.testing.assert_allclose(r.V(y), value, rtol=1e-12)
