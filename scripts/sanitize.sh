@@ -30,6 +30,10 @@ cmake --build "$build" -j2
 built=$SECONDS
 echo "sanitize.sh: build $((built - start)) s"
 status=0
-ctest --test-dir "$build" --output-on-failure -j2 || status=$?
+# Not the explorer server's tests: it forks each computation from its thread pool, and GCC 12's
+# ASan allocator takes no lock around fork(), so a child can inherit its mutex held by another
+# thread and hang (seen: the child blocked in SizeClassAllocator64::GetFromAllocator); glibc's
+# malloc, in the normal build, is fork-safe, and they run there.
+ctest --test-dir "$build" --output-on-failure -j2 -E '^Serve(\.|Budget\.|Load\.)' || status=$?
 echo "sanitize.sh: suite $((SECONDS - built)) s"
 exit $status

@@ -65,6 +65,21 @@ TaylorSystemN::TaylorSystemN(std::shared_ptr<const TaylorSystemNData> data)
         p.part(k)[m] = internal::to_double(data_->parts[i][k][m]);
     truncated_.push_back(std::move(p));
   }
+  if (n == 2) {
+    auto two = std::make_shared<TaylorSystemData>();
+    for (int i = 0; i < 2; ++i)
+      for (int k = 0; k <= order; ++k) {
+        HomogeneousForm<cln::cl_RA> form(static_cast<size_t>(k + 1), 0);
+        for (int a = 0; a <= k; ++a)  // x1^a x2^(k−a)
+          form[a] = data_->parts[i][k][data_->order->index(MultiIndex{a, k - a})];
+        two->parts[i].push_back(std::move(form));
+      }
+    two->rhs = [f1 = truncated_[0], f2 = truncated_[1]](const Eigen::Vector2d& x) {
+      return Eigen::Vector2d(f1.value(x), f2.value(x));
+    };
+    two->description = data_->description;
+    two_state_ = std::make_shared<const TaylorSystem>(std::move(two));
+  }
 }
 
 int TaylorSystemN::dimension() const { return data_->order->dimension(); }

@@ -40,12 +40,17 @@ class TaylorSystemN {
   std::vector<RationalTermN> exact_terms(int component) const;
   // What system this is (for banners and messages).
   const std::string& description() const;
+  // For n = 2, the same system as a TaylorSystem (made once, with the doubles of its parts; its
+  // rhs is the Taylor polynomial): the 2-state recursion of symbolic/zubov.h runs on it.
+  // Null for n ≠ 2.
+  const std::shared_ptr<const TaylorSystem>& two_state() const { return two_state_; }
 
   const TaylorSystemNData& data() const { return *data_; }
 
  private:
   std::shared_ptr<const TaylorSystemNData> data_;
   std::vector<PolynomialN> truncated_;
+  std::shared_ptr<const TaylorSystem> two_state_;
 };
 
 // The same Taylor data as a 2-state TaylorSystem (exact coefficients copied).

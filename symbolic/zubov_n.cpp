@@ -14,6 +14,7 @@
 #include "symbolic/rational_internal.h"
 #include "symbolic/scalar_internal.h"
 #include "symbolic/taylor_n_internal.h"
+#include "symbolic/zubov.h"
 
 namespace lyapkit {
 namespace {
@@ -291,11 +292,30 @@ void validate(const TaylorSystemN& system, const ZubovNOptions& options) {
 
 const char* form_name(ZubovForm form) { return form == ZubovForm::kV ? "V" : "W"; }
 
+// Double arithmetic for n = 2: the 2-state recursion, whose L_m is tridiagonal (today's 2-state
+// numbers and speed, where the general sparse-to-dense LU is twice as slow), in n-state types.
+ZubovNResult zubov_two_state(const TaylorSystemN& system, const ZubovNOptions& options) {
+  ZubovOptions o;
+  static_cast<ZubovSettings&>(o) = options;
+  o.q = {options.q[0], options.q[1], options.q[2]};
+  for (const auto& t : options.phi_higher)
+    o.phi_higher.push_back({t.alpha[0], t.alpha[1], t.value});
+  const ZubovResult r = zubov(*system.two_state(), o);
+  ZubovNResult out;
+  out.V = PolynomialN(2, options.degree);
+  for (int m = 2; m <= options.degree; ++m)
+    for (int k = 0; k <= m; ++k) out.V.part(m)[k] = r.V.at(m - k, k);  // x1^(m−k) x2^k
+  out.status = r.status;
+  out.message = "2 states (the 2-state recursion): " + r.message;
+  return out;
+}
+
 }  // namespace
 
 ZubovNResult zubov_n(const TaylorSystemN& system, const ZubovNOptions& options) {
   validate(system, options);
   const int n = system.dimension(), degree = options.degree;
+  if (n == 2 && options.arithmetic == Arithmetic::kDouble) return zubov_two_state(system, options);
   const MonomialOrder order(n, degree);
   ZubovNResult result;
   if (options.arithmetic == Arithmetic::kExact) {
