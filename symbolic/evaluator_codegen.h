@@ -49,7 +49,8 @@ struct EvaluatorSpec {
   // A model file's 2 states (delta, omega are then its x1, x2); empty: the GFL converter's PLL.
   std::optional<EvaluatorModel> model;
   // Emits NAME_is_inside_certified, NAME_certified_level and the grid of B (banner: add the
-  // proof's summary to `inputs`).
+  // proof's summary to `inputs`); NAME_is_inside is then the certified test and the segment
+  // test is NAME_is_inside_segment.
   std::optional<CertifiedRegionSpec> certified;
 };
 
@@ -138,8 +139,8 @@ bool evaluator_is_inside(const EvaluatorSpecN& spec, CodegenPrecision precision,
                          const Eigen::VectorXd& x);
 
 // The library's membership decision that NAME_is_inside reproduces: inside evaluator_range and
-// LyapunovRegion::contains (V ≤ c along the segment from the SEP; lib/lyapunov_region.h).
-// NAME_x1 is shifted_delta.
+// LyapunovRegion::contains (V ≤ c along the segment from the SEP; lib/lyapunov_region.h), or,
+// with spec.certified, evaluator_is_inside_certified. NAME_x1 is shifted_delta.
 bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision, double delta,
                          double omega);
 

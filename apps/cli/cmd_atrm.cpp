@@ -57,6 +57,21 @@ nlohmann::json expansion_row(const Expansion& x) {
           {"seconds", x.seconds}};
 }
 
+// The --json fields of the whole run that both ATRMs share: the start, the degrees, each
+// expansion's t_s and which expansion is reported.
+template <class Result, class Options>
+nlohmann::json run_fields(const Result& r, const Options& o) {
+  nlohmann::json ts = nlohmann::json::array();
+  for (const auto& x : r.expansions) ts.push_back(x.t_s);
+  return {{"k0", r.k0},
+          {"start_level", optional_json(r.start_level)},
+          {"sound_start", r.sound_start},
+          {"degrees", o.degrees},
+          {"t_s", ts},
+          {"degree", r.reported().degree},
+          {"reported", r.best ? "best certified expansion" : "last expansion (none certified)"}};
+}
+
 nlohmann::json vector_json(const Eigen::VectorXd& x) {
   return std::vector<double>(x.data(), x.data() + x.size());
 }
@@ -91,47 +106,38 @@ void run_model(const AtrmCommand& cmd) {
       names.push_back(st.name);
       units.push_back(st.unit);
     }
-    nlohmann::json ts = nlohmann::json::array(), rows = nlohmann::json::array();
-    for (const auto& x : r.expansions) {
-      ts.push_back(x.t_s);
-      rows.push_back(expansion_row(x));
-    }
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& x : r.expansions) rows.push_back(expansion_row(x));
     nlohmann::json terms = nlohmann::json::array();
     for (const auto& t : shown.V.terms()) terms.push_back({t.alpha, t.value});
-    print_json(
-        {{"model", model.name()},
-         {"states", names},
-         {"units", units},
-         {"sep", vector_json(model.scenario().post_fault_equilibrium())},
-         {"v0", r.V0.part(2)},
-         {"k0", r.k0},
-         {"start_level", optional_json(r.start_level)},
-         {"sound_start", r.sound_start},
-         {"degrees", o.degrees},
-         {"t_s", ts},
-         {"degree", shown.degree},
-         {"reported", r.best ? "best certified expansion" : "last expansion (none certified)"},
-         {"level", r.k0},
-         {"check_c", optional_json(shown.check.c)},
-         {"level_verified", shown.check.verified},
-         {"ecct", e ? optional_json(e->ecct) : nullptr},
-         {"cct", e ? optional_json(e->cct) : nullptr},
-         {"error", e ? optional_json(e->error) : nullptr},
-         {"ecct_message", e       ? e->message
-                          : fault ? "no certified expansion"
-                                  : "the model has no [fault] stage"},
-         {"certified", a.certified},
-         {"conservative", fault ? nlohmann::json(a.conservative) : nullptr},
-         {"coverage", optional_json(a.coverage.value)},
-         {"coverage_note", a.coverage.note},
-         {"reference",
-          {{"method", a.reference.method},
-           {"points", a.reference.count},
-           {"settled", a.reference.settled_count}}},
-         {"expansions", rows},
-         {"message", r.message},
-         {"coefficients", terms},
-         {"seconds", seconds}});
+    nlohmann::json j = {{"model", model.name()},
+                        {"states", names},
+                        {"units", units},
+                        {"sep", vector_json(model.scenario().post_fault_equilibrium())},
+                        {"v0", r.V0.part(2)},
+                        {"level", r.k0},
+                        {"check_c", optional_json(shown.check.c)},
+                        {"level_verified", shown.check.verified},
+                        {"ecct", e ? optional_json(e->ecct) : nullptr},
+                        {"cct", e ? optional_json(e->cct) : nullptr},
+                        {"error", e ? optional_json(e->error) : nullptr},
+                        {"ecct_message", e       ? e->message
+                                         : fault ? "no certified expansion"
+                                                 : "the model has no [fault] stage"},
+                        {"certified", a.certified},
+                        {"conservative", fault ? nlohmann::json(a.conservative) : nullptr},
+                        {"coverage", optional_json(a.coverage.value)},
+                        {"coverage_note", a.coverage.note},
+                        {"reference",
+                         {{"method", a.reference.method},
+                          {"points", a.reference.count},
+                          {"settled", a.reference.settled_count}}},
+                        {"expansions", rows},
+                        {"message", r.message},
+                        {"coefficients", terms},
+                        {"seconds", seconds}};
+    j.update(run_fields(r, o));
+    print_json(j);
     return;
   }
   std::string state_text;
@@ -212,9 +218,8 @@ void run(const AtrmCommand& cmd) {
                          {"max_vdot", a.max_vdot}});
 
   if (cmd.common.json) {
-    nlohmann::json ts = nlohmann::json::array(), rows = nlohmann::json::array();
+    nlohmann::json rows = nlohmann::json::array();
     for (const auto& x : r.expansions) {
-      ts.push_back(x.t_s);
       nlohmann::json row = expansion_row(x);
       row.update({{"level", x.level},
                   {"status", status(r, x)},
@@ -231,28 +236,21 @@ void run(const AtrmCommand& cmd) {
     }
     nlohmann::json coefficients = nlohmann::json::array();
     for (const auto& t : shown.V.terms()) coefficients.push_back({t.i, t.j, t.value});
-    nlohmann::json j = {
-        {"rf_ohm", params.Rf_ohm},
-        {"v0", {r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2)}},
-        {"k0", r.k0},
-        {"start_level", optional_json(r.start_level)},
-        {"sound_start", r.sound_start},
-        {"degrees", o.degrees},
-        {"t_s", ts},
-        {"degree", shown.degree},
-        {"reported", r.best ? "best certified expansion" : "last expansion (none certified)"},
-        {"level", shown.level},
-        {"area", optional_json(shown.area)},
-        {"ecct", optional_json(shown.ecct)},
-        {"cct", optional_json(r.cct)},
-        {"error", optional_json(shown.error)},
-        {"certified", r.certified},
-        {"conservative", r.conservative},
-        {"expansions", rows},
-        {"message", r.message},
-        {"start_vdot_positive_arcs", arcs_json},
-        {"coefficients", coefficients},
-        {"seconds", seconds}};
+    nlohmann::json j = {{"rf_ohm", params.Rf_ohm},
+                        {"v0", {r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2)}},
+                        {"level", shown.level},
+                        {"area", optional_json(shown.area)},
+                        {"ecct", optional_json(shown.ecct)},
+                        {"cct", optional_json(r.cct)},
+                        {"error", optional_json(shown.error)},
+                        {"certified", r.certified},
+                        {"conservative", r.conservative},
+                        {"expansions", rows},
+                        {"message", r.message},
+                        {"start_vdot_positive_arcs", arcs_json},
+                        {"coefficients", coefficients},
+                        {"seconds", seconds}};
+    j.update(run_fields(r, o));
     // As zubov's: the certificate only when --certify asked for it (null if none was found).
     if (cmd.certify) j["certify"] = certified ? certify_json(*certified) : nlohmann::json();
     print_json(j);
