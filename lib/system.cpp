@@ -51,8 +51,13 @@ Eigen::VectorXd System::rhs(const Eigen::VectorXd& x) const {
 
 std::string volume_unit(const System& system) {
   std::vector<std::string> units;
-  for (const StateInfo& s : system.states()) units.push_back(s.unit.empty() ? "1" : s.unit);
-  return fmt::format("{}", fmt::join(units, "*"));
+  for (const StateInfo& s : system.states())
+    if (!s.unit.empty() && s.unit != "1") units.push_back(s.unit);
+  return units.empty() ? "1" : fmt::format("{}", fmt::join(units, "*"));
+}
+
+std::string unit_suffix(const std::string& unit) {
+  return unit.empty() || unit == "1" ? "" : " " + unit;
 }
 
 std::optional<Eigen::VectorXd> newton_equilibrium(const System& system,

@@ -63,9 +63,11 @@ class System {
   std::vector<NamedValue> parameters_, derived_;
 };
 
-// The product of the states' units, "u1*u2*…" ("1" for a state without one): the unit of a
-// volume (for 2 states an area) of states.
+// The product of the states' units, "u1*u2*…", dimensionless states left out ("1" when every
+// state is dimensionless): the unit of a volume (for 2 states an area) of states.
 std::string volume_unit(const System& system);
+// " UNIT" to print after a number, or "" for the dimensionless unit "1" (or none).
+std::string unit_suffix(const std::string& unit);
 
 struct NewtonOptions {
   int max_iterations = 100;

@@ -66,9 +66,9 @@ ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& buil
     a.exact = exact_domain_area(scenario);
     a.reference_method = a.exact.area
                              ? fmt::format(
-                                   "exact domain by trajectory reversing (TRM): area {:.6g} "
+                                   "exact domain by trajectory reversing (TRM): area {:.6g}"
                                    "{} in its default box",
-                                   *a.exact.area, volume_unit(post))
+                                   *a.exact.area, unit_suffix(volume_unit(post)))
                              : "exact domain by trajectory reversing (TRM): not resolved";
     if (!build.level.c) {
       a.coverage.note = "no critical level";

@@ -159,7 +159,7 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
   for (const PeriodicOrbit* o : closed_orbits(domain))
     fmt::print("Boundary: the closed orbit about the SEP ({} points; A is its inside)\n",
                o->points.size());
-  fmt::print("Area of the domain inside the box: {:.4f} {}\n", area, labels.area_unit);
+  fmt::print("Area of the domain inside the box: {:.4f}{}\n", area, unit_suffix(labels.area_unit));
   if (!cr) {
     fmt::print("No LOS/omega_cr analysis: the first state ({}) is not periodic\n", n0);
     fmt::print("\nTRM {:.2f} ms, total {:.2f} ms\n", 1e3 * trm_seconds, 1e3 * seconds);
@@ -279,10 +279,10 @@ void run_model(const SdCommand& cmd) {
       "states;\n{}\n",
       file.name(), file.dimension(), d.method);
   fmt::print(
-      "Settled on the SEP: {} of {} sample points ({:.2f}%); box volume {:.6g} {}, "
-      "domain volume in the box about {:.6g} {}\n",
-      d.settled_count, d.count, 100.0 * d.settled_share(), d.box_volume(), volume,
-      d.settled_share() * d.box_volume(), volume);
+      "Settled on the SEP: {} of {} sample points ({:.2f}%); box volume {:.6g}{}, "
+      "domain volume in the box about {:.6g}{}\n",
+      d.settled_count, d.count, 100.0 * d.settled_share(), d.box_volume(), unit_suffix(volume),
+      d.settled_share() * d.box_volume(), unit_suffix(volume));
 }
 
 void run(const SdCommand& cmd) {

@@ -230,9 +230,10 @@ void run_model(const ZubovCommand& cmd) {
              !assessment.coverage.value ? assessment.coverage.note
              : model.dimension() == 2
                  ? fmt::format("{:.1f}% of the exact domain's area ({}; the "
-                               "region's {:.6g} {})",
+                               "region's {:.6g}{})",
                                100 * *assessment.coverage.value, assessment.reference_method,
-                               *assessment.area, volume_unit(model.stage(Stage::kPostFault)))
+                               *assessment.area,
+                               unit_suffix(volume_unit(model.stage(Stage::kPostFault))))
                  : fmt::format("{:.1f}% of the settled reference points ({}; "
                                "{} of {} settled)",
                                100 * *assessment.coverage.value, reference.method,

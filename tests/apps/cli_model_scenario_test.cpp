@@ -2,6 +2,7 @@
 // checked against independent integrations written here: the model equations typed in again,
 // a fixed-step RK4, the clearing time bisected. Commands whose method needs the built-in GFL
 // converter refuse other models in one line.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -353,6 +354,11 @@ TEST(CliModelSd, TracedDomainOfVanDerPolIsInsideItsLimitCycle) {
   const RunResult text = run_lyapkit("sd --model vanderpol");
   EXPECT_EQ(text.status, 0) << text.err;
   EXPECT_NE(text.out.find("closed orbit about the SEP"), std::string::npos);
+  // Dimensionless states: the area has the unit "1" and is printed without one.
+  EXPECT_EQ(j["area_unit"], "1");
+  EXPECT_NE(text.out.find(fmt::format("inside the box: {:.4f}\n", j["area"].get<double>())),
+            std::string::npos)
+      << text.out;
 }
 
 TEST(CliModelSd, OptionsOfTheOtherReferenceAreRefused) {
