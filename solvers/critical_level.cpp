@@ -186,6 +186,46 @@ class RaySearch {
   std::vector<double> radii_;
 };
 
+// The first r where along(r) (V on one ray, r in the units of CriticalLevelOptions) reaches c,
+// bisected; empty when V < c up to r = 1. The radii of radial_grid(), generated in place (this
+// runs once per ray in hot loops).
+template <class Along>
+std::optional<double> first_crossing(const Along& along, double c,
+                                     const CriticalLevelOptions& options) {
+  double r_prev = 0;
+  for (double r = options.r_min;;
+       r = std::min(1.0, r + std::min(options.radial_growth * r, options.radial_resolution))) {
+    if (along(r) >= c) {
+      double lo = r_prev, hi = r;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (along(mid) >= c ? hi : lo) = mid;
+      }
+      return lo;
+    }
+    if (r >= 1.0) return std::nullopt;
+    r_prev = r;
+  }
+}
+
+// The closed polyline r_c(θ)·(delta_max cos θ, omega_max sin θ) on options.verify_rays rays,
+// r_c = crossing(θ) or 1 (see sublevel_boundary).
+template <class Crossing>
+std::vector<Eigen::Vector2d> star_boundary(const CriticalLevelOptions& options,
+                                           const Crossing& crossing) {
+  const int n = options.verify_rays;
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(static_cast<size_t>(n) + 1);
+  for (int k = 0; k < n; ++k) {
+    const double theta = 2.0 * kPi * (k + 0.5) / n;
+    const double rc = crossing(theta).value_or(1.0);
+    points.emplace_back(rc * options.delta_max * std::cos(theta),
+                        rc * options.omega_max * std::sin(theta));
+  }
+  points.push_back(points.front());
+  return points;
+}
+
 }  // namespace
 
 VectorField post_fault_field(const GflModel& model) {
@@ -305,21 +345,7 @@ std::optional<double> level_crossing(const Polynomial2& V, double c, double thet
   options.validate("level_crossing");
   const RayPolynomial along =
       V.along(options.delta_max * std::cos(theta), options.omega_max * std::sin(theta));
-  // The radii of radial_grid(), generated in place (this runs once per ray in hot loops).
-  double r_prev = 0;
-  for (double r = options.r_min;;
-       r = std::min(1.0, r + std::min(options.radial_growth * r, options.radial_resolution))) {
-    if (along.value(r) >= c) {
-      double lo = r_prev, hi = r;
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (along.value(mid) >= c ? hi : lo) = mid;
-      }
-      return lo;
-    }
-    if (r >= 1.0) return std::nullopt;
-    r_prev = r;
-  }
+  return first_crossing([&along](double r) { return along.value(r); }, c, options);
 }
 
 double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions& options) {
@@ -336,17 +362,19 @@ double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions&
 std::vector<Eigen::Vector2d> sublevel_boundary(const Polynomial2& V, double c,
                                                const CriticalLevelOptions& options) {
   options.validate("sublevel_boundary");
-  const int n = options.verify_rays;
-  std::vector<Eigen::Vector2d> points;
-  points.reserve(static_cast<size_t>(n) + 1);
-  for (int k = 0; k < n; ++k) {
-    const double theta = 2.0 * kPi * (k + 0.5) / n;
-    const double rc = level_crossing(V, c, theta, options).value_or(1.0);
-    points.emplace_back(rc * options.delta_max * std::cos(theta),
-                        rc * options.omega_max * std::sin(theta));
-  }
-  points.push_back(points.front());
-  return points;
+  return star_boundary(options, [&](double theta) { return level_crossing(V, c, theta, options); });
+}
+
+std::vector<Eigen::Vector2d> sublevel_boundary(
+    const std::function<double(const Eigen::Vector2d&)>& V, double c,
+    const CriticalLevelOptions& options) {
+  options.validate("sublevel_boundary");
+  if (!V) throw Error("sublevel_boundary: no function V given");
+  return star_boundary(options, [&](double theta) {
+    const Eigen::Vector2d u(options.delta_max * std::cos(theta),
+                            options.omega_max * std::sin(theta));
+    return first_crossing([&](double r) { return V(r * u); }, c, options);
+  });
 }
 
 }  // namespace lyapkit

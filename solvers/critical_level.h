@@ -79,8 +79,13 @@ double sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions&
 
 // The boundary of that star-shaped part as a closed polyline in shifted coordinates (x1 rad,
 // x2 rad/s): r_c(θ) on the same options.verify_rays rays (the search radius where c is never
-// reached), the first point repeated at the end.
+// reached), the first point repeated at the end. Throws Error for bad options.
 std::vector<Eigen::Vector2d> sublevel_boundary(const Polynomial2& V, double c,
                                                const CriticalLevelOptions& options = {});
+// The same for any V(x) in shifted coordinates (e.g. ABLM's, symbolic/ablm.h, which is not a
+// polynomial), by the same ray march and bisection of the first crossing of c.
+std::vector<Eigen::Vector2d> sublevel_boundary(
+    const std::function<double(const Eigen::Vector2d&)>& V, double c,
+    const CriticalLevelOptions& options = {});
 
 }  // namespace lyapkit

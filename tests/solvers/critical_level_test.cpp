@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <functional>
 
 #include "lib/error.h"
 #include "solvers/trm.h"
@@ -126,6 +127,38 @@ TEST(CriticalLevel, SublevelBoundaryOfAnEllipseLiesOnIt) {
     EXPECT_LE(std::abs(x[0]), 1.0 + 1e-12);
   EXPECT_NEAR(sublevel_boundary(U, 1.0, o)[16][1], o.omega_max * std::sin(2 * kPi * 16.5 / 64),
               1e-12);
+}
+
+TEST(CriticalLevel, SublevelBoundaryOfAnyFunctionLiesOnItsLevel) {
+  // V = exp(x1² + x2²/100) − 1, not a polynomial: {V < c} is the ellipse
+  // x1² + x2²/100 < ln(1 + c), which every boundary point must lie on (the bisection's 60
+  // halvings of r leave ~1e-15 relative), closed.
+  const std::function<double(const Eigen::Vector2d&)> V = [](const Eigen::Vector2d& x) {
+    return std::exp(x[0] * x[0] + x[1] * x[1] / 100) - 1;
+  };
+  CriticalLevelOptions o;
+  o.verify_rays = 90;
+  const double c = 2.0;
+  const std::vector<Eigen::Vector2d> b = sublevel_boundary(V, c, o);
+  ASSERT_EQ(b.size(), 91u);
+  EXPECT_EQ(b.front(), b.back());
+  for (const Eigen::Vector2d& x : b)
+    EXPECT_NEAR(x[0] * x[0] + x[1] * x[1] / 100, std::log(1 + c), 1e-12);
+  // A polynomial given as a function: the polynomial version's points (same rays, same march).
+  Polynomial2 P(4);
+  P.at(2, 0) = 1.0;
+  P.at(0, 2) = 0.01;
+  P.at(4, 0) = -0.1;
+  P.at(1, 1) = 0.05;
+  const auto p = sublevel_boundary(P, 0.5, o);
+  const auto q =
+      sublevel_boundary([&P](const Eigen::Vector2d& x) { return P.value(x[0], x[1]); }, 0.5, o);
+  ASSERT_EQ(p.size(), q.size());
+  for (size_t k = 0; k < p.size(); ++k) EXPECT_LT((p[k] - q[k]).norm(), 1e-12) << k;
+  // Bad options and a missing function are refused, naming the function.
+  o.rays = 1;
+  EXPECT_THROW(sublevel_boundary(V, c, o), Error);
+  EXPECT_THROW(sublevel_boundary(std::function<double(const Eigen::Vector2d&)>(), c), Error);
 }
 
 TEST(CriticalLevel, RejectsBadOptions) {
