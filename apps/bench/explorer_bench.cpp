@@ -1,6 +1,8 @@
 // Latency of the explorer's /api/zubov (issue 13) against a `lyapkit serve` child process, for
-// M = 8, 16, 24 on Table VI: cold (a query never asked before: fork, construction, level, eCCT,
-// area, region) and cached (the same query again). Benchmarks only.
+// M = 8, 16, 24 on Table VI, with the exact construction (the CLI's default) and the double one
+// the page asks for (`double`, the CLI's --double): cold (a query never asked before: fork,
+// construction, level, eCCT, area, coverage, region) and cached (the same query again).
+// Benchmarks only.
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
@@ -16,10 +18,12 @@ lyapkit::explorer::ServeProcess& server() {
   return s;
 }
 
-std::string zubov_query(int degree, int variant) {
+// The page's query for degree M (range 0) in exact (range 1 = 0) or double (1) arithmetic.
+std::string zubov_query(const benchmark::State& state, int variant) {
   // A different fault resistance per variant: a new canonical query of the same cost.
-  return "/api/zubov?degree=" + std::to_string(degree) +
-         "&phi=1,0,0.05&rf=" + std::to_string(1.0 + 1e-6 * variant);
+  return "/api/zubov?degree=" + std::to_string(state.range(0)) +
+         "&phi=1,0,0.05&rf=" + std::to_string(1.0 + 1e-6 * variant) +
+         (state.range(1) ? "&double=" : "");
 }
 
 void get(httplib::Client& client, const std::string& query, benchmark::State& state) {
@@ -30,28 +34,24 @@ void get(httplib::Client& client, const std::string& query, benchmark::State& st
 void BM_ApiZubovCold(benchmark::State& state) {
   auto client = server().client();
   static int variant = 0;
-  for (auto _ : state) get(client, zubov_query(static_cast<int>(state.range(0)), ++variant), state);
+  for (auto _ : state) get(client, zubov_query(state, ++variant), state);
 }
 BENCHMARK(BM_ApiZubovCold)
-    ->ArgName("M")
-    ->Arg(8)
-    ->Arg(16)
-    ->Arg(24)
+    ->ArgNames({"M", "double"})
+    ->ArgsProduct({{8, 16, 24}, {0, 1}})
     ->Iterations(5)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
 void BM_ApiZubovCached(benchmark::State& state) {
   auto client = server().client();
-  const std::string query = zubov_query(static_cast<int>(state.range(0)), 0);
+  const std::string query = zubov_query(state, 0);
   get(client, query, state);  // computed once, before the timing
   for (auto _ : state) get(client, query, state);
 }
 BENCHMARK(BM_ApiZubovCached)
-    ->ArgName("M")
-    ->Arg(8)
-    ->Arg(16)
-    ->Arg(24)
+    ->ArgNames({"M", "double"})
+    ->ArgsProduct({{8, 16, 24}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

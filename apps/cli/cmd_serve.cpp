@@ -1,7 +1,7 @@
 // `lyapkit serve [--port 8080] [--host 127.0.0.1] [--allow-remote] [--budget S] [--threads N]`:
 // the interactive explorer (apps/explorer/server.h): the page and the JSON API whose answers are
-// the --json objects of model, models, sd, zubov, atrm, simulate and codegen, each run through
-// its own command code here.
+// the --json objects of model, models, sd, zubov, ablm, atrm, simulate and codegen, each run
+// through its own command code here.
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -22,9 +22,9 @@ namespace {
 // The commands of the API (explorer::api_commands()) by name.
 const std::map<std::string, void (*)(CLI::App&)>& serve_commands() {
   static const std::map<std::string, void (*)(CLI::App&)> table = {
-      {"model", register_model},    {"models", register_models}, {"sd", register_sd},
-      {"zubov", register_zubov},    {"atrm", register_atrm},     {"simulate", register_simulate},
-      {"codegen", register_codegen}};
+      {"model", register_model},       {"models", register_models},  {"sd", register_sd},
+      {"zubov", register_zubov},       {"ablm", register_ablm},      {"atrm", register_atrm},
+      {"simulate", register_simulate}, {"codegen", register_codegen}};
   return table;
 }
 

@@ -11,10 +11,12 @@
 #include <optional>
 #include <sstream>
 
+#include "apps/cli/common.h"
 #include "lib/error.h"
 #include "lib/number_text.h"
 #include "lib/polynomial.h"
 #include "solvers/critical_level.h"
+#include "symbolic/ablm.h"
 
 namespace lyapkit::explorer {
 
@@ -51,14 +53,13 @@ bool is_model_name(const std::string& text) {
   });
 }
 
-// The region's polyline in absolute coordinates: sep + x along the boundary of {V < level}.
-nlohmann::json region_json(const Polynomial2& V, double level, const std::vector<double>& sep,
-                           int rays) {
-  CriticalLevelOptions lo;
-  lo.rays = rays;
+// The region's polyline in absolute coordinates: sep + x along the boundary of {V < level}
+// (either sublevel_boundary of solvers/critical_level.h).
+template <class Function>
+nlohmann::json region_json(const Function& V, double level, double sep_delta) {
   nlohmann::json points = nlohmann::json::array();
-  for (const Eigen::Vector2d& x : sublevel_boundary(V, level, lo))
-    points.push_back({sep[0] + x[0], sep[1] + x[1]});
+  for (const Eigen::Vector2d& x : sublevel_boundary(V, level))
+    points.push_back({sep_delta + x[0], x[1]});
   return points;
 }
 
@@ -85,34 +86,44 @@ std::optional<Polynomial2> polynomial_of(const nlohmann::json& coefficients) {
   return V;
 }
 
-std::string option_value(const CanonicalRequest& request, const std::string& name) {
-  for (const auto& [n, v] : request.options)
-    if (n == name) return v;
-  return "";
+// The built-in model for the request's parameters (Table VI, then each `set`), as the command
+// that has just run on them built it.
+GflModel builtin_model(const CanonicalRequest& request) {
+  cli::CommonOptions common;
+  for (const auto& [name, value] : request.options)
+    if (name == "set") common.sets.push_back(value);
+  return GflModel(cli::load_params(common));
 }
 
 // Adds `region` and `sep_delta` to a zubov or atrm answer (see compute()).
-void add_region(const CanonicalRequest& request, const CommandRunner& run, nlohmann::json& j) {
+void add_polynomial_region(const CanonicalRequest& request, nlohmann::json& j) {
   const nlohmann::json* level = j.contains("c")       ? &j["c"]
                                 : j.contains("level") ? &j["level"]
                                                       : nullptr;
   if (level == nullptr || !j.contains("coefficients")) return;
   const std::optional<Polynomial2> V = polynomial_of(j["coefficients"]);
   if (!V) return;
-  std::vector<double> sep;
-  if (j.contains("sep")) {
-    sep = j["sep"].get<std::vector<double>>();
-  } else {  // the built-in model: its SEP from `model`, for the same parameters
-    std::vector<std::string> args = {"model", "--json"};
-    for (const auto& [name, value] : request.options)
-      if (name == "set" || name == "model") args.insert(args.end(), {"--" + name, value});
-    sep = run(args)["sep"].get<std::vector<double>>();
+  const double sep_delta =
+      j.contains("sep") ? j["sep"][0].get<double>() : builtin_model(request).sep_delta();
+  j["sep_delta"] = sep_delta;
+  j["region"] =
+      level->is_number() ? region_json(*V, level->get<double>(), sep_delta) : nlohmann::json();
+}
+
+// Adds `region` and `sep_delta` to an ablm answer: ABLM's V (symbolic/ablm.h, not a
+// polynomial) rebuilt for the same parameters and approximation, below its level c.
+void add_ablm_region(const CanonicalRequest& request, nlohmann::json& j) {
+  const GflModel model = builtin_model(request);
+  const std::string approx = j["approx"].get<std::string>();
+  for (AblmApproximation a :
+       {AblmApproximation::kRay, AblmApproximation::kTrapezoid, AblmApproximation::kNone}) {
+    if (approx != ablm_approximation_name(a)) continue;
+    const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(), a);
+    j["sep_delta"] = model.sep_delta();
+    j["region"] = region_json(std::function<double(const Eigen::Vector2d&)>(
+                                  [&V](const Eigen::Vector2d& x) { return V.value(x); }),
+                              j["c"].get<double>(), model.sep_delta());
   }
-  const std::string rays = option_value(request, "rays");
-  j["sep_delta"] = sep[0];
-  j["region"] = level->is_number() ? region_json(*V, level->get<double>(), sep,
-                                                 rays.empty() ? 720 : parse_integer(rays, "rays"))
-                                   : nlohmann::json();
 }
 
 // The header `codegen` writes, read back from a private temporary file.
@@ -163,8 +174,8 @@ std::vector<std::string> CanonicalRequest::arguments() const {
 }
 
 const std::vector<std::string>& api_commands() {
-  static const std::vector<std::string> names = {"model", "models",   "sd",     "zubov",
-                                                 "atrm",  "simulate", "codegen"};
+  static const std::vector<std::string> names = {"model", "models", "sd",       "zubov",
+                                                 "ablm",  "atrm",   "simulate", "codegen"};
   return names;
 }
 
@@ -208,7 +219,8 @@ Response compute(const CanonicalRequest& request, const CommandRunner& run) {
   try {
     if (request.command == "codegen") return codegen_header(request, run);
     nlohmann::json j = run(request.arguments());
-    if (request.command == "zubov" || request.command == "atrm") add_region(request, run, j);
+    if (request.command == "zubov" || request.command == "atrm") add_polynomial_region(request, j);
+    if (request.command == "ablm") add_ablm_region(request, j);
     Response r;
     r.body = j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     return r;

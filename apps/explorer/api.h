@@ -48,7 +48,7 @@ struct CanonicalRequest {
   std::vector<std::string> arguments() const;
 };
 
-// The commands the API runs: model, models, sd, zubov, atrm, simulate, codegen.
+// The commands the API runs: model, models, sd, zubov, ablm, atrm, simulate, codegen.
 const std::vector<std::string>& api_commands();
 
 // Throws ApiError 400 for a command not in api_commands(), an option that reads or writes a
@@ -62,10 +62,11 @@ CanonicalRequest canonical_request(const std::string& command, const QueryParams
 using CommandRunner = std::function<nlohmann::json(const std::vector<std::string>& args)>;
 
 // The answer to `request`, computed with `run` in the calling process. The body is the
-// command's --json object, with for zubov and atrm on a 2-state model also `region`: the
-// boundary of the origin's star-shaped part of {V < level} as [[δ (rad, absolute), ω (rad/s)],
-// ...] (sublevel_boundary of solvers/critical_level.h; null without a level) and `sep_delta`.
-// codegen answers the header text (NAME.h). An Error gives status 400 with its message.
+// command's --json object, with for zubov and atrm on a 2-state model, and for ablm, also
+// `region`: the boundary of the origin's star-shaped part of {V < level} as [[δ (rad,
+// absolute), ω (rad/s)], ...] (sublevel_boundary of solvers/critical_level.h; null without a
+// level) and `sep_delta`. codegen answers the header text (NAME.h). An
+// Error gives status 400 with its message.
 Response compute(const CanonicalRequest& request, const CommandRunner& run);
 
 }  // namespace lyapkit::explorer

@@ -1,9 +1,11 @@
 // End-to-end test of the explorer page (issue 13) in Debian's chromium, driven by playwright-core
 // (no browser download). Starts `lyapkit serve` on a free port, moves the M slider from 4 to 16
-// and compares c and eCCT on the page with `lyapkit zubov --json`, clicks a state inside and one
-// outside the region and checks the decision against `lyapkit simulate --from`, downloads the
-// header and compiles and runs it, and checks that a bad parameter shows the command's message
-// and no stack trace. Saves a screenshot into the build folder.
+// and compares c and eCCT on the page with `lyapkit zubov --double --json` (the page's double
+// pipeline), clicks a state inside and one outside the region and checks the decision against
+// `lyapkit simulate --from`, downloads the header and compiles and runs it, selects ABLM (ray and
+// trapezoid) and compares c, eCCT and the warning with `lyapkit ablm --json`, and checks that a
+// bad parameter shows the command's message and no stack trace. Saves a screenshot into the
+// build folder.
 //
 //   node explorer_test.mjs LYAPKIT_BIN BUILD_DIR
 import { execFileSync, spawn } from "node:child_process";
@@ -35,7 +37,8 @@ function cliError(args) {
 
 // The page's system parameters as --set options (the Table VI defaults it starts with).
 const sets = ["--set", "Xc=0.36", "--set", "Ki=100", "--set", "Kp=10", "--set", "Ic=1"];
-const zubovArgs = (m) => ["zubov", "--degree", String(m), "--phi", "1,0,0.05", "--rf", "1", ...sets];
+const zubovArgs = (m) =>
+  ["zubov", "--degree", String(m), "--phi", "1,0,0.05", "--rf", "1", "--double", ...sets];
 
 const server = spawn(lyapkit, ["serve", "--port", "0"], { stdio: ["ignore", "pipe", "inherit"] });
 const url = await new Promise((resolve, reject) => {
@@ -67,18 +70,22 @@ try {
   await idle();
   await page.focus("#degree");
   for (let k = 4; k < 16; ++k) await page.keyboard.press("ArrowRight");
+  const moved = Date.now();
   await page.waitForSelector('#numbers[data-degree="16"]', { timeout: 60000 });
   await idle();
+  console.log(`info: M = 16 drawn ${Date.now() - moved} ms after the last key press ` +
+              `(${await page.textContent("#n-times")})`);
   const want = cli(zubovArgs(16));
   const shown = async (id) => ({
     text: await page.textContent(`#${id}`),
     value: Number(await page.getAttribute(`#${id}`, "data-value")),
   });
   const c = await shown("n-c"), ecct = await shown("n-ecct");
-  check(c.value === want.c && c.text === want.c.toFixed(6), "M = 16: c on the page is the CLI's",
-        `${c.text} (${c.value}) vs ${want.c}`);
+  check(c.value === want.c && c.text === want.c.toFixed(6),
+        "M = 16: c on the page is the CLI's (--double)", `${c.text} (${c.value}) vs ${want.c}`);
   check(ecct.value === want.ecct && ecct.text === want.ecct.toFixed(5),
-        "M = 16: eCCT on the page is the CLI's", `${ecct.text} (${ecct.value}) vs ${want.ecct}`);
+        "M = 16: eCCT on the page is the CLI's (--double)",
+        `${ecct.text} (${ecct.value}) vs ${want.ecct}`);
 
   // A state inside the region and one outside: the decision text against `simulate --from`.
   const sep = cli(["model", ...sets]).sep[0];
@@ -117,6 +124,33 @@ try {
                       main, "-o", exe, "-lm"]);
   check(execFileSync(exe, { encoding: "utf8" }).trim() === "1 0",
         "the downloaded header compiles and is_inside accepts/rejects the two states");
+
+  // ABLM: c, eCCT and the warning against `lyapkit ablm`, a region drawn, no header offered.
+  for (const approx of ["ray", "trapezoid"]) {
+    await page.selectOption("#method", `ablm-${approx}`);
+    await page.waitForFunction((a) => {
+      const t = document.getElementById("n-times").textContent;
+      return t.startsWith("ablm") && document.getElementById("status").dataset.state === "idle";
+    }, approx, { timeout: 60000 });
+    const ablm = cli(["ablm", "--approx", approx, "--rf", "1", ...sets]);
+    const c = await shown("n-c"), ecct = await shown("n-ecct");
+    check(c.value === ablm.c && c.text === ablm.c.toFixed(6), `ABLM ${approx}: c is the CLI's`,
+          `${c.text} (${c.value}) vs ${ablm.c}`);
+    check(ecct.value === ablm.ecct && ecct.text === ablm.ecct.toFixed(5),
+          `ABLM ${approx}: eCCT is the CLI's`, `${ecct.text} (${ecct.value}) vs ${ablm.ecct}`);
+    check(await page.isVisible("#warning") &&
+          (await page.textContent("#warning")) === ablm.warning &&
+          /not conservative/.test(ablm.warning), `ABLM ${approx}: the page says it is not conservative`,
+          await page.textContent("#warning"));
+    check((await page.textContent("#n-conservative")).startsWith("no"),
+          `ABLM ${approx}: conservative says no`);
+    const region = await page.evaluate(() => view.result.region.length);
+    check(region > 100, `ABLM ${approx}: its region is drawn`, `${region} points`);
+    check(await page.isDisabled("#download"), `ABLM ${approx}: no header offered`);
+  }
+  await page.selectOption("#method", "zubov");
+  await idle();
+  check(!(await page.isVisible("#warning")), "back to Zubov: no ABLM warning");
 
   // A bad parameter: the command's message, no stack trace.
   await page.fill("#Ki", "abc");

@@ -10,6 +10,17 @@ const history = new Map();  // settings without M -> Map(M -> {c, coverage, ecct
 let generation = 0;         // answers of an older generation are dropped
 let versusPlot = null;
 
+// The method selector's choices: the API command and its fixed options. Zubov's V^(M) is built
+// in double arithmetic (the CLI's --double), the fast pipeline a slider move needs.
+const METHODS = {
+  zubov: { command: "zubov", options: { double: "" } },
+  "ablm-ray": { command: "ablm", options: { approx: "ray" } },
+  "ablm-trapezoid": { command: "ablm", options: { approx: "trapezoid" } },
+  atrm: { command: "atrm", options: {} },
+};
+function method() { return METHODS[$("method").value]; }
+function isZubov() { return method().command === "zubov"; }
+
 // ---- requests ---------------------------------------------------------------------------
 
 class ApiError extends Error {}
@@ -38,14 +49,15 @@ function phiText() { return `1,${$("q1").value},${$("q2").value}`; }
 // The options of the chosen method, without the degree.
 function methodQuery() {
   const q = systemQuery();
-  if ($("method").value === "zubov") q.set("phi", phiText());
+  for (const [name, value] of Object.entries(method().options)) q.set(name, value);
+  if (isZubov()) q.set("phi", phiText());
   if (isBuiltin()) q.set("rf", $("Rf").value.trim());
   return q;
 }
 
-function zubovQuery(degree) {
+function resultQuery(degree) {
   const q = methodQuery();
-  if ($("method").value === "zubov") q.set("degree", String(degree));
+  if (isZubov()) q.set("degree", String(degree));
   return q;
 }
 
@@ -69,16 +81,20 @@ function showError(message) {
 function clearError() { $("error").hidden = true; $("error").textContent = ""; }
 
 function showResult(r, times) {
-  const zubov = $("method").value === "zubov";
-  const level = zubov ? r.c : r.level;
+  const command = method().command, zubov = command === "zubov";
+  const level = command === "atrm" ? r.level : r.c;
   showNumber("n-c", level, fixed(level, 6));
-  $("n-verified").textContent = zubov
-      ? ((r.level_verified ?? r.verified) ? "verified" : `not verified (${r.level_status})`)
+  $("n-verified").textContent =
+      zubov ? ((r.level_verified ?? r.verified) ? "verified" : `not verified (${r.level_status})`)
+      : command === "ablm" ? `closest UEP's potential (δ_u = ${r.closest_uep.toFixed(4)} rad), ` +
+                             "not checked"
       : (r.certified ? "certified" : "not certified");
-  showNumber("n-area", r.area, fixed(r.area, 3));
+  $("warning").textContent = r.warning || "";
+  $("warning").hidden = !r.warning;
+  showNumber("n-area", r.area, command === "ablm" ? "– (not computed for ABLM)" : fixed(r.area, 3));
   const coverage = zubov ? r.coverage : (view.sd && r.area ? r.area / view.sd.area : null);
-  showNumber("n-coverage", coverage, coverage === null ? (r.coverage_note || "–")
-                                                       : `${(100 * coverage).toFixed(1)} %`);
+  showNumber("n-coverage", coverage, coverage !== null ? `${(100 * coverage).toFixed(1)} %`
+                                     : r.coverage_note || "–");
   showNumber("n-ecct", r.ecct, fixed(r.ecct, 5));
   showNumber("n-cct", r.cct, fixed(r.cct, 5));
   showNumber("n-error", r.error, r.error === null || r.error === undefined
@@ -189,7 +205,7 @@ function draw() {
 function settingsKey() { const q = methodQuery(); q.delete("degree"); return q.toString(); }
 
 function remember(r) {
-  if ($("method").value !== "zubov" || r.c === null) return;
+  if (!isZubov() || r.c === null) return;
   if (!history.has(settingsKey())) history.set(settingsKey(), new Map());
   history.get(settingsKey()).set(r.degree, { c: r.c, coverage: r.coverage, ecct: r.ecct });
 }
@@ -225,19 +241,20 @@ async function refresh(withDomain) {
       showDomain(sd.body);
       times.push(timing("sd", sd));
     }
-    const method = $("method").value;
-    const answer = await api(method, zubovQuery($("degree").value));
+    const command = method().command;
+    const answer = await api(command, resultQuery($("degree").value));
     if (mine !== generation) return;
     view.result = answer.body;
     view.path = null;
     view.click = null;
     $("decision").textContent = "Click the plane to simulate from a state.";
-    times.push(timing(method, answer));
+    times.push(timing(command, answer));
     clearError();
     showResult(answer.body, times);
     remember(answer.body);
     drawVersusM();
     draw();
+    if (pending) return;  // a newer setting is asked next: not idle yet
     $("status").textContent = "ready";
     $("status").dataset.state = "idle";
   } catch (e) {
@@ -246,11 +263,21 @@ async function refresh(withDomain) {
   }
 }
 
-let timer = null;
-function schedule(withDomain) {
-  clearTimeout(timer);
+// One refresh at a time, without a debounce: a move starts its request at once, moves during it
+// are gathered, and only the newest setting is asked next (the server computes one at a time,
+// so intermediate settings would only queue ahead of it).
+let pending = null, running = false;
+async function schedule(withDomain) {
+  pending = { withDomain: withDomain || (pending !== null && pending.withDomain) };
   $("status").dataset.state = "busy";
-  timer = setTimeout(() => refresh(withDomain), 120);
+  if (running) return;
+  running = true;
+  while (pending) {
+    const next = pending;
+    pending = null;
+    await refresh(next.withDomain);
+  }
+  running = false;
 }
 
 async function simulateFrom(delta, omega) {
@@ -286,8 +313,8 @@ async function simulateFrom(delta, omega) {
 
 async function downloadHeader() {
   const q = methodQuery();
-  q.set("method", $("method").value);
-  if ($("method").value === "zubov") q.set("degree", $("degree").value);
+  q.set("method", method().command);
+  if (isZubov()) q.set("degree", $("degree").value);
   q.set("lang", $("lang").value);
   q.set("name", "lyapkit_v");
   try {
@@ -321,6 +348,14 @@ async function sweepM() {
 
 // ---- wiring -----------------------------------------------------------------------------
 
+// The buttons a method has: codegen writes Zubov and ATRM evaluators only, the sweep is Zubov's.
+function methodChanged() {
+  const ablm = method().command === "ablm";
+  $("download").disabled = ablm;
+  $("download").title = ablm ? "codegen writes Zubov and ATRM evaluators, not ABLM's" : "";
+  $("sweep").disabled = !isZubov();
+}
+
 async function start() {
   try {
     const models = (await api("models", new URLSearchParams())).body.models;
@@ -340,11 +375,15 @@ async function start() {
     });
   for (const id of ["Xc", "Ki", "Kp", "Ic"]) $(id).addEventListener("change", () => schedule(true));
   $("Rf").addEventListener("change", () => schedule(false));
-  $("method").addEventListener("change", () => schedule(false));
+  $("method").addEventListener("change", () => {
+    methodChanged();
+    schedule(false);
+  });
   $("model").addEventListener("change", () => {
     $("params").disabled = !isBuiltin();
     $("method").value = "zubov";
     $("method").disabled = !isBuiltin();
+    methodChanged();
     view.sd = null;
     schedule(true);
   });
@@ -358,7 +397,7 @@ async function start() {
   $("download").addEventListener("click", downloadHeader);
   $("sweep").addEventListener("click", sweepM);
   draw();
-  refresh(true);
+  schedule(true);
 }
 
 start();
