@@ -2,7 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <deque>
+#include <map>
+#include <mutex>
+#include <vector>
+
 #include "lib/error.h"
+#include "lib/params.h"
 #include "solvers/trm.h"
 
 namespace lyapkit {
@@ -13,6 +19,50 @@ ExactArea exact_domain_area(const GflModel& model) {
   } catch (const Error& e) {
     return {std::nullopt, e.what()};
   }
+}
+
+namespace {
+
+// The parameters the post-fault domain depends on (all but Rf_ohm), in param_table() order.
+std::vector<double> domain_key(const Params& params) {
+  std::vector<double> key;
+  for (const ParamInfo& info : param_table())
+    if (info.member != &Params::Rf_ohm) key.push_back(params.*info.member);
+  return key;
+}
+
+struct AreaRecord {
+  std::mutex mutex;
+  std::map<std::vector<double>, double> areas;
+  std::deque<std::vector<double>> order;  // oldest first
+};
+
+AreaRecord& area_record() {
+  static AreaRecord record;
+  return record;
+}
+
+}  // namespace
+
+void record_exact_domain_area(const Params& params, double area) {
+  AreaRecord& r = area_record();
+  std::lock_guard<std::mutex> lock(r.mutex);
+  std::vector<double> key = domain_key(params);
+  if (r.areas.insert_or_assign(key, area).second) r.order.push_back(std::move(key));
+  if (r.order.size() > kExactAreaRecords) {
+    r.areas.erase(r.order.front());
+    r.order.pop_front();
+  }
+}
+
+ExactArea recorded_exact_domain_area(const GflModel& model) {
+  {
+    AreaRecord& r = area_record();
+    std::lock_guard<std::mutex> lock(r.mutex);
+    const auto it = r.areas.find(domain_key(model.params()));
+    if (it != r.areas.end()) return {it->second, ""};
+  }
+  return exact_domain_area(model);
 }
 
 ExactArea exact_domain_area(const FaultScenario& scenario) {

@@ -2,6 +2,7 @@
 // the default box (SPEC §2, §4), or no figure with the reason when there is none to give.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 
@@ -17,6 +18,16 @@ struct ExactArea {
   std::string note;
 };
 ExactArea exact_domain_area(const GflModel& model);
+// A process-wide record of exact areas by parameter point, for a process that asks for one point
+// many times: `lyapkit serve` records each zubov answer's trm_area, and the computations it forks
+// afterwards (one point's V at many degrees and φ) inherit the record. The domain is the
+// post-fault stage's, so every parameter but Rf_ohm is the key. At most kExactAreaRecords
+// points, the oldest dropped first; thread-safe (a fork must not overlap a record: the server
+// does both under one lock).
+inline constexpr std::size_t kExactAreaRecords = 256;
+void record_exact_domain_area(const Params& params, double area);
+// The recorded area of the model's domain, else exact_domain_area(model) (not recorded).
+ExactArea recorded_exact_domain_area(const GflModel& model);
 // The same for a 2-state scenario's post-fault SEP (solvers/trm.h; area in the product of the
 // two states' units); empty, with `note`, also for a scenario TRM does not apply to.
 ExactArea exact_domain_area(const FaultScenario& scenario);

@@ -291,7 +291,8 @@ void run(const ZubovCommand& cmd) {
     phi = tuned->q;
   }
   if (cmd.certify && degrees.size() != 1) throw Error("zubov: --certify takes one --degree");
-  const ExactArea exact = exact_domain_area(model);  // the exact domain, for coverage figures
+  // The exact domain, for coverage figures (once per parameter point in `lyapkit serve`).
+  const ExactArea exact = recorded_exact_domain_area(model);
 
   std::vector<Row> rows;
   for (int m : degrees) rows.push_back(run_one(model, cmd, phi, m, exact, total));

@@ -15,6 +15,7 @@
 #include "lib/error.h"
 #include "lib/number_text.h"
 #include "lib/polynomial.h"
+#include "solvers/coverage.h"
 #include "solvers/critical_level.h"
 #include "symbolic/ablm.h"
 
@@ -86,13 +87,13 @@ std::optional<Polynomial2> polynomial_of(const nlohmann::json& coefficients) {
   return V;
 }
 
-// The built-in model for the request's parameters (Table VI, then each `set`), as the command
-// that has just run on them built it.
-GflModel builtin_model(const CanonicalRequest& request) {
+// The built-in model's parameters for the request (Table VI, then each `set`), as the command
+// that ran on them read them.
+Params builtin_params(const CanonicalRequest& request) {
   cli::CommonOptions common;
   for (const auto& [name, value] : request.options)
     if (name == "set") common.sets.push_back(value);
-  return GflModel(cli::load_params(common));
+  return cli::load_params(common);
 }
 
 // Adds `region` and `sep_delta` to a zubov or atrm answer (see compute()).
@@ -104,7 +105,7 @@ void add_polynomial_region(const CanonicalRequest& request, nlohmann::json& j) {
   const std::optional<Polynomial2> V = polynomial_of(j["coefficients"]);
   if (!V) return;
   const double sep_delta =
-      j.contains("sep") ? j["sep"][0].get<double>() : builtin_model(request).sep_delta();
+      j.contains("sep") ? j["sep"][0].get<double>() : GflModel(builtin_params(request)).sep_delta();
   j["sep_delta"] = sep_delta;
   j["region"] =
       level->is_number() ? region_json(*V, level->get<double>(), sep_delta) : nlohmann::json();
@@ -113,7 +114,7 @@ void add_polynomial_region(const CanonicalRequest& request, nlohmann::json& j) {
 // Adds `region` and `sep_delta` to an ablm answer: ABLM's V (symbolic/ablm.h, not a
 // polynomial) rebuilt for the same parameters and approximation, below its level c.
 void add_ablm_region(const CanonicalRequest& request, nlohmann::json& j) {
-  const GflModel model = builtin_model(request);
+  const GflModel model(builtin_params(request));
   const std::string approx = j["approx"].get<std::string>();
   for (AblmApproximation a :
        {AblmApproximation::kRay, AblmApproximation::kTrapezoid, AblmApproximation::kNone}) {
@@ -213,6 +214,13 @@ CanonicalRequest canonical_request(const std::string& command, const QueryParams
   std::stable_sort(request.options.begin(), request.options.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   return request;
+}
+
+void record_answer(const CanonicalRequest& request, const Response& response) {
+  if (request.command != "zubov" || response.status != 200) return;
+  const nlohmann::json j = nlohmann::json::parse(response.body);
+  if (j.contains("trm_area") && j["trm_area"].is_number())  // the built-in model's answers
+    record_exact_domain_area(builtin_params(request), j["trm_area"].get<double>());
 }
 
 Response compute(const CanonicalRequest& request, const CommandRunner& run) {

@@ -67,6 +67,7 @@ class Api {
       if (auto hit = cache_.find(key)) return send(res, *hit, "hit");  // computed meanwhile
       const Response r =
           run_isolated([&] { return compute(request, run_); }, options_.budget_seconds);
+      record_answer(request, r);
       if (r.status == 200 || r.status == 400) cache_.store(key, r);  // deterministic answers
       send(res, r, "miss");
     } catch (const ApiError& e) {

@@ -3,11 +3,16 @@
 // over the budget is stopped with a 503, and the server lives on.
 #include <gtest/gtest.h>
 
+// Before httplib.h (serve_process.h): its <resolv.h> defines `_res`, a name Eigen uses.
+#include <Eigen/Core>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "apps/explorer/serve_process.h"
+#include "lib/model.h"
+#include "lib/units.h"
+#include "symbolic/ablm.h"
 #include "tests/apps/cli_runner.h"
 
 namespace lyapkit::test {
@@ -61,6 +66,61 @@ TEST_F(Serve, ZubovAnswerIsTheCliJsonAndItsRegionLiesOnTheLevel) {
     if (std::abs(evaluate(cli["coefficients"], x1, x2) - c) < 1e-6 * c) ++on_level;
   }
   EXPECT_EQ(on_level, static_cast<int>(region.size()));
+}
+
+TEST_F(Serve, AblmAnswerIsTheCliJsonAndItsRegionLiesOnTheLevel) {
+  auto client = server_->client();
+  for (const std::string approx : {"ray", "trapezoid"}) {
+    const auto res = client.Get("/api/ablm?approx=" + approx + "&set=Xc=0.3");
+    ASSERT_TRUE(res);
+    ASSERT_EQ(res->status, 200) << res->body;
+    nlohmann::json api = nlohmann::json::parse(res->body);
+    const nlohmann::json cli = run_json("ablm --approx " + approx + " --set Xc=0.3 --json");
+    const nlohmann::json region = api["region"];
+    const double sep = api["sep_delta"].get<double>();
+    api.erase("region");
+    api.erase("sep_delta");
+    EXPECT_EQ(without_seconds(api), without_seconds(cli)) << approx;
+    EXPECT_EQ(sep, run_json("model --set Xc=0.3 --json")["sep"][0].get<double>());
+    // Each point lies on ABLM's V = c (V rebuilt here by the library for the same model), or
+    // at the search radius of the rays (|x1/2π|² + |x2/60|² = 1) where V stays below c: past
+    // the closest UEP, where ABLM's sublevel set is not bounded.
+    Params params;
+    params.Xc = 0.3;
+    const GflModel model(params);
+    const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(),
+                         approx == "ray" ? AblmApproximation::kRay : AblmApproximation::kTrapezoid);
+    const double c = cli["c"].get<double>();
+    ASSERT_GT(region.size(), 100u);
+    int on_level = 0, at_radius = 0;
+    for (const auto& p : region) {
+      const Eigen::Vector2d x(p[0].get<double>() - sep, p[1].get<double>());
+      if (std::abs(V.value(x) - c) < 1e-9 * c) ++on_level;
+      if (std::abs(std::hypot(x[0] / (2 * kPi), x[1] / 60.0) - 1) < 1e-12 && V.value(x) < c)
+        ++at_radius;
+    }
+    EXPECT_EQ(on_level + at_radius, static_cast<int>(region.size())) << approx;
+    EXPECT_GT(on_level, static_cast<int>(region.size()) / 2) << approx;
+  }
+}
+
+TEST_F(Serve, ZubovAtAnotherDegreeOfTheSamePointIsTheCliJson) {
+  // The second degree at a parameter point reuses the exact domain's area the first answer
+  // recorded (solvers/coverage.h); its answer, coverage included, is still the CLI's.
+  auto client = server_->client();
+  for (const char* degree : {"6", "10"}) {
+    const auto res =
+        client.Get(std::string("/api/zubov?degree=") + degree + "&double=&set=Xc=0.3&rf=3");
+    ASSERT_TRUE(res);
+    ASSERT_EQ(res->status, 200) << res->body;
+    nlohmann::json api = nlohmann::json::parse(res->body);
+    api.erase("region");
+    api.erase("sep_delta");
+    EXPECT_EQ(without_seconds(api),
+              without_seconds(run_json(std::string("zubov --degree ") + degree +
+                                       " --double --set Xc=0.3 --rf 3 --json")))
+        << degree;
+  }
 }
 
 TEST_F(Serve, EqualCanonicalQueriesAreOneCacheEntry) {
