@@ -33,7 +33,7 @@ std::vector<double> domain_key(const Params& params) {
 
 struct AreaRecord {
   std::mutex mutex;
-  std::map<std::vector<double>, double> areas;
+  std::map<std::vector<double>, ExactArea> areas;
   std::deque<std::vector<double>> order;  // oldest first
 };
 
@@ -44,7 +44,7 @@ AreaRecord& area_record() {
 
 }  // namespace
 
-void record_exact_domain_area(const Params& params, double area) {
+void record_exact_domain_area(const Params& params, const ExactArea& area) {
   AreaRecord& r = area_record();
   std::lock_guard<std::mutex> lock(r.mutex);
   std::vector<double> key = domain_key(params);
@@ -60,7 +60,7 @@ ExactArea recorded_exact_domain_area(const GflModel& model) {
     AreaRecord& r = area_record();
     std::lock_guard<std::mutex> lock(r.mutex);
     const auto it = r.areas.find(domain_key(model.params()));
-    if (it != r.areas.end()) return {it->second, ""};
+    if (it != r.areas.end()) return it->second;
   }
   return exact_domain_area(model);
 }

@@ -18,14 +18,14 @@ struct ExactArea {
   std::string note;
 };
 ExactArea exact_domain_area(const GflModel& model);
-// A process-wide record of exact areas by parameter point, for a process that asks for one point
-// many times: `lyapkit serve` records each zubov answer's trm_area, and the computations it forks
-// afterwards (one point's V at many degrees and φ) inherit the record. The domain is the
-// post-fault stage's, so every parameter but Rf_ohm is the key. At most kExactAreaRecords
-// points, the oldest dropped first; thread-safe (a fork must not overlap a record: the server
-// does both under one lock).
+// A process-wide record of exact areas by parameter point (or why there is none), for a process
+// that asks for one point many times: `lyapkit serve` records each zubov answer's trm_area, and
+// the computations it forks afterwards (one point's V at many degrees and φ) inherit the record.
+// The domain is the post-fault stage's, so every parameter but Rf_ohm is the key. At most
+// kExactAreaRecords points, the oldest dropped first; thread-safe (a fork must not overlap a
+// record: the server does both under one lock).
 inline constexpr std::size_t kExactAreaRecords = 256;
-void record_exact_domain_area(const Params& params, double area);
+void record_exact_domain_area(const Params& params, const ExactArea& area);
 // The recorded area of the model's domain, else exact_domain_area(model) (not recorded).
 ExactArea recorded_exact_domain_area(const GflModel& model);
 // The same for a 2-state scenario's post-fault SEP (solvers/trm.h; area in the product of the

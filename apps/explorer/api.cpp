@@ -219,8 +219,13 @@ CanonicalRequest canonical_request(const std::string& command, const QueryParams
 void record_answer(const CanonicalRequest& request, const Response& response) {
   if (request.command != "zubov" || response.status != 200) return;
   const nlohmann::json j = nlohmann::json::parse(response.body);
-  if (j.contains("trm_area") && j["trm_area"].is_number())  // the built-in model's answers
-    record_exact_domain_area(builtin_params(request), j["trm_area"].get<double>());
+  if (!j.contains("trm_area")) return;  // a model file's answer
+  if (j["trm_area"].is_number())
+    return record_exact_domain_area(builtin_params(request), {j["trm_area"].get<double>(), ""});
+  // No area: coverage() wrote down why, after this prefix (solvers/coverage.cpp).
+  const std::string prefix = "no coverage: ", note = j["coverage_note"].get<std::string>();
+  if (note.rfind(prefix, 0) == 0)
+    record_exact_domain_area(builtin_params(request), {std::nullopt, note.substr(prefix.size())});
 }
 
 Response compute(const CanonicalRequest& request, const CommandRunner& run) {

@@ -70,9 +70,10 @@ using CommandRunner = std::function<nlohmann::json(const std::vector<std::string
 Response compute(const CanonicalRequest& request, const CommandRunner& run);
 
 // What a computed answer tells the server for the computations it forks later: a zubov answer's
-// trm_area (the built-in model's exact domain) is recorded for its parameter point
-// (record_exact_domain_area of solvers/coverage.h), so that the other degrees and φ there skip
-// that domain. Call it where no computation is being forked (the server: under its lock).
+// trm_area (the built-in model's exact domain), or why it has none, is recorded for its
+// parameter point (record_exact_domain_area of solvers/coverage.h), so that the other degrees
+// and φ there skip that domain. Call it where no computation is being forked (the server: under its
+// lock).
 void record_answer(const CanonicalRequest& request, const Response& response);
 
 }  // namespace lyapkit::explorer

@@ -110,7 +110,7 @@ TEST_F(Serve, ZubovAtAnotherDegreeOfTheSamePointIsTheCliJson) {
   auto client = server_->client();
   for (const char* degree : {"6", "10"}) {
     const auto res =
-        client.Get(std::string("/api/zubov?degree=") + degree + "&double=&set=Xc=0.3&rf=3");
+        client.Get(std::string("/api/zubov?degree=") + degree + "&double=&set=Ki=110&rf=3");
     ASSERT_TRUE(res);
     ASSERT_EQ(res->status, 200) << res->body;
     nlohmann::json api = nlohmann::json::parse(res->body);
@@ -118,7 +118,7 @@ TEST_F(Serve, ZubovAtAnotherDegreeOfTheSamePointIsTheCliJson) {
     api.erase("sep_delta");
     EXPECT_EQ(without_seconds(api),
               without_seconds(run_json(std::string("zubov --degree ") + degree +
-                                       " --double --set Xc=0.3 --rf 3 --json")))
+                                       " --double --set Ki=110 --rf 3 --json")))
         << degree;
   }
 }

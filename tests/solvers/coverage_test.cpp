@@ -23,7 +23,7 @@ TEST(Coverage, RecordedAreaIsFoundForItsPointWhateverTheFaultResistance) {
   Params recorded;
   recorded.Xc = 0.3;
   // A value TRM never gives, so that finding it proves the record was used.
-  record_exact_domain_area(recorded, 123.5);
+  record_exact_domain_area(recorded, {123.5, ""});
   Params other_fault = recorded;
   other_fault.Rf_ohm = 3.0;  // the post-fault domain does not depend on R_f
   EXPECT_EQ(recorded_exact_domain_area(GflModel(recorded)).area, 123.5);
@@ -33,16 +33,23 @@ TEST(Coverage, RecordedAreaIsFoundForItsPointWhateverTheFaultResistance) {
   other_point.Ki = 110.0;
   EXPECT_EQ(recorded_exact_domain_area(GflModel(other_point)).area,
             trm(GflModel(other_point)).area());
+  // A point whose domain TRM cannot resolve is recorded with the reason.
+  Params unresolved;
+  unresolved.Xc = 0.31;
+  record_exact_domain_area(unresolved, {std::nullopt, "not resolved"});
+  const ExactArea again = recorded_exact_domain_area(GflModel(unresolved));
+  EXPECT_FALSE(again.area);
+  EXPECT_EQ(again.note, "not resolved");
 }
 
 TEST(Coverage, RecordKeepsTheNewestPointsOnly) {
   Params first;
   first.Xc = 0.25;
-  record_exact_domain_area(first, 1.0);
+  record_exact_domain_area(first, {1.0, ""});
   for (std::size_t k = 0; k < kExactAreaRecords; ++k) {
     Params p;
     p.Ki = 50.0 + static_cast<double>(k) * 0.1;
-    record_exact_domain_area(p, 2.0);
+    record_exact_domain_area(p, {2.0, ""});
   }
   // The oldest point has been dropped: its area is TRM's again.
   EXPECT_EQ(recorded_exact_domain_area(GflModel(first)).area, trm(GflModel(first)).area());
