@@ -138,10 +138,10 @@ try {
           `${c.text} (${c.value}) vs ${ablm.c}`);
     check(ecct.value === ablm.ecct && ecct.text === ablm.ecct.toFixed(5),
           `ABLM ${approx}: eCCT is the CLI's`, `${ecct.text} (${ecct.value}) vs ${ablm.ecct}`);
-    check(await page.isVisible("#warning") &&
-          (await page.textContent("#warning")) === ablm.warning &&
-          /not conservative/.test(ablm.warning), `ABLM ${approx}: the page says it is not conservative`,
-          await page.textContent("#warning"));
+    const warning = await page.textContent("#warning");
+    check(await page.isVisible("#warning") && warning === ablm.warning &&
+          /not conservative/.test(ablm.warning),
+          `ABLM ${approx}: the page says it is not conservative`, warning);
     check((await page.textContent("#n-conservative")).startsWith("no"),
           `ABLM ${approx}: conservative says no`);
     const region = await page.evaluate(() => view.result.region.length);
