@@ -27,6 +27,9 @@ TEST(ServeLoad, TwoHundredMixedRequestsFromEightClients) {
       {"/api/zubov?degree=4&phi=1,0,0.05", 200},
       {"/api/zubov?degree=6&phi=1,0,0.05&set=Ki=120", 200},
       {"/api/zubov?degree=8", 200},
+      {"/api/zubov?degree=10&double=", 200},
+      {"/api/ablm?approx=ray", 200},
+      {"/api/ablm?approx=trapezoid&set=Xc=0.24", 200},
       {"/api/model?set=Xc=0.24", 200},
       {"/api/models", 200},
       {"/api/sd?set=Xc=0.36", 200},
@@ -38,6 +41,7 @@ TEST(ServeLoad, TwoHundredMixedRequestsFromEightClients) {
       {"/api/model?set=Ic=5", 400},
       {"/api/model?set=Ki=abc", 400},
       {"/api/nope", 400},
+      {"/api/ablm?approx=bogus", 400},
   };
   constexpr int kClients = 8, kRequests = 200;
   std::atomic<int> next{0}, unexpected{0}, bad_requests{0};
