@@ -11,23 +11,31 @@
 #include "lib/error.h"
 #include "symbolic/rational_internal.h"
 #include "symbolic/scalar_internal.h"
+#include "symbolic/scaled_form_internal.h"
 #include "symbolic/taylor_system_internal.h"
 
 namespace lyapkit {
 namespace {
 
 using Rational = cln::cl_RA;
+using internal::ScaledForm;
+// A homogeneous form in arithmetic S: exact forms are integers over a common denominator.
 template <class S>
-using Form = HomogeneousForm<S>;
+struct FormOf {
+  using type = HomogeneousForm<S>;
+};
+template <>
+struct FormOf<Rational> {
+  using type = ScaledForm;
+};
+template <class S>
+using Form = typename FormOf<S>::type;
 template <class S>
 using Matrix2 = std::array<std::array<S, 2>, 2>;
 
 constexpr double kIllConditionedRcond = 1e-12;
 
-template <class S>
-int degree_of(const Form<S>& f) {
-  return static_cast<int>(f.size()) - 1;
-}
+int degree_of(const Form<double>& f) { return static_cast<int>(f.size()) - 1; }
 
 // Coefficient of x1^i x2^(k−i) in F_k of component n.
 template <class S>
@@ -39,9 +47,9 @@ S taylor_coefficient(const TaylorSystem& system, int n, int k, int i) {
   }
 }
 
-// out += sign · a · b (truncated coefficient arrays; zero coefficients skipped).
-template <class S>
-void accumulate(Form<S>& out, const Form<S>& a, const Form<S>& b, int sign) {
+// out += sign · a · b (truncated coefficient arrays; zero coefficients skipped). The exact
+// overload is internal::accumulate.
+void accumulate(Form<double>& out, const Form<double>& a, const Form<double>& b, int sign) {
   LYAPKIT_ASSERT(degree_of(out) == degree_of(a) + degree_of(b));
   for (size_t j = 0; j < b.size(); ++j) {
     if (internal::is_zero(b[j])) continue;
@@ -56,18 +64,23 @@ void accumulate(Form<S>& out, const Form<S>& a, const Form<S>& b, int sign) {
   }
 }
 
-// out += sign · ∇v·(g1, g2).
-template <class S>
-void accumulate_gradient(Form<S>& out, const Form<S>& v, const Form<S>& g1, const Form<S>& g2,
-                         int sign) {
+// ∂v/∂x1 and ∂v/∂x2, degree k − 1. The exact overload is internal::gradient.
+std::array<Form<double>, 2> gradient(const Form<double>& v) {
   const int k = degree_of(v);
-  Form<S> d1(k), d2(k);  // ∂v/∂x1 and ∂v/∂x2, degree k − 1
+  std::array<Form<double>, 2> d{Form<double>(k), Form<double>(k)};
   for (int i = 0; i < k; ++i) {
-    d1[i] = S(i + 1) * v[i + 1];
-    d2[i] = S(k - i) * v[i];
+    d[0][i] = (i + 1) * v[i + 1];
+    d[1][i] = (k - i) * v[i];
   }
-  accumulate(out, d1, g1, sign);
-  accumulate(out, d2, g2, sign);
+  return d;
+}
+
+// out += sign · ∇v·(g1, g2); exact forms find internal::gradient and accumulate by ADL.
+template <class F>
+void accumulate_gradient(F& out, const F& v, const F& g1, const F& g2, int sign) {
+  const auto d = gradient(v);
+  accumulate(out, d[0], g1, sign);
+  accumulate(out, d[1], g2, sign);
 }
 
 // L_m in the basis x1^i x2^(m−i), i = 0..m: row i reads sub[i − 1]·v[i − 1] + diag[i]·v[i]
@@ -88,36 +101,68 @@ Tridiagonal<S> lie_operator(const Matrix2<S>& a, int m) {
   return l;
 }
 
-// Exact Gaussian elimination; a row swap (upper bandwidth 2) only where a pivot is zero.
-Form<Rational> solve(const Tridiagonal<Rational>& l, Form<Rational> b) {
-  const int n = static_cast<int>(b.size());
-  std::vector<Rational> d = l.diag, du = l.super, du2(n, 0);
+// det L_m (the continuant recurrence; no division, so zero leading minors are fine).
+cln::cl_I determinant(const Tridiagonal<cln::cl_I>& l) {
+  cln::cl_I before = 1, det = l.diag[0];
+  for (size_t k = 1; k < l.diag.size(); ++k) {
+    const cln::cl_I next = l.diag[k] * det - l.sub[k - 1] * l.super[k - 1] * before;
+    before = det;
+    det = next;
+  }
+  return det;
+}
+
+// Fraction-free Gaussian elimination: row k + 1 becomes pivot·(row k + 1) − sub·(row k), in
+// integers, with a row swap (upper bandwidth 2) only where a pivot is zero. Each row is scaled
+// once, so the numbers grow linearly. Back substitution runs on det·x, an integer vector
+// (Cramer), so every division in it is exact.
+ScaledForm solve(const Tridiagonal<Rational>& rational_l, const ScaledForm& b) {
+  // λ L_m in integers, λ the common denominator of its entries.
+  cln::cl_I lambda = 1;
+  for (const auto* entries : {&rational_l.sub, &rational_l.diag, &rational_l.super})
+    for (const auto& e : *entries) lambda = cln::lcm(lambda, cln::denominator(e));
+  const auto integers = [&](const std::vector<Rational>& entries) {
+    std::vector<cln::cl_I> out;
+    for (const auto& e : entries) out.push_back(cln::the<cln::cl_I>(e * lambda));
+    return out;
+  };
+  const Tridiagonal<cln::cl_I> l{integers(rational_l.sub), integers(rational_l.diag),
+                                 integers(rational_l.super)};
+  const cln::cl_I det = determinant(l);
+  LYAPKIT_ASSERT(!cln::zerop(det));  // L_m is nonsingular when A is Hurwitz
+  const int n = static_cast<int>(b.num.size());
+  std::vector<cln::cl_I> d = l.diag, du = l.super, du2(n, 0), c = b.num;
   du.push_back(0);
   for (int k = 0; k + 1 < n; ++k) {
     if (cln::zerop(d[k])) {
-      LYAPKIT_ASSERT(!cln::zerop(l.sub[k]));  // L_m is nonsingular when A is Hurwitz
+      LYAPKIT_ASSERT(!cln::zerop(l.sub[k]));
       // Swap rows k and k + 1; the old row k has nothing left to eliminate in column k.
-      const Rational old_du = du[k];
+      const cln::cl_I old_du = du[k];
       d[k] = l.sub[k];
       du[k] = d[k + 1];
       du2[k] = du[k + 1];
       d[k + 1] = old_du;
       du[k + 1] = 0;
-      std::swap(b[k], b[k + 1]);
+      std::swap(c[k], c[k + 1]);
     } else {
-      const Rational factor = l.sub[k] / d[k];
-      d[k + 1] = d[k + 1] - factor * du[k];
-      b[k + 1] = b[k + 1] - factor * b[k];
+      d[k + 1] = d[k] * d[k + 1] - l.sub[k] * du[k];
+      du[k + 1] = d[k] * du[k + 1];
+      c[k + 1] = d[k] * c[k + 1] - l.sub[k] * c[k];
     }
   }
-  LYAPKIT_ASSERT(!cln::zerop(d[n - 1]));
-  Form<Rational> x(n);
+  // L_m x = b.num / b.den ⇔ (λ L_m) x = λ b.num / b.den: x = λ X / (det · b.den) with
+  // X = det·x̃, (λ L_m) x̃ = b.num.
+  ScaledForm x{std::vector<cln::cl_I>(n), cln::abs(det) * b.den};
   for (int k = n - 1; k >= 0; --k) {
-    Rational s = b[k];
-    if (k + 1 < n) s = s - du[k] * x[k + 1];
-    if (k + 2 < n) s = s - du2[k] * x[k + 2];
-    x[k] = s / d[k];
+    LYAPKIT_ASSERT(!cln::zerop(d[k]));
+    cln::cl_I s = det * c[k];
+    if (k + 1 < n) s = s - du[k] * x.num[k + 1];
+    if (k + 2 < n) s = s - du2[k] * x.num[k + 2];
+    x.num[k] = cln::exquo(s, d[k]);
   }
+  const cln::cl_I factor = cln::minusp(det) ? -lambda : lambda;
+  for (auto& c_k : x.num) c_k = factor * c_k;
+  internal::reduce(x);
   return x;
 }
 
@@ -154,22 +199,52 @@ struct Problem {
   Matrix2<S> a;  // A: (Ax)_n = a[n][0] x1 + a[n][1] x2
 };
 
+// f in the form type of its arithmetic.
+const Form<double>& as_form(const Form<double>& f) { return f; }
+ScaledForm as_form(const HomogeneousForm<Rational>& f) { return internal::scaled(f); }
+
 template <class S>
 Problem<S> make_problem(const TaylorSystem& system, const ZubovOptions& options) {
   const int degree = options.degree;
   Problem<S> p;
   for (int n = 0; n < 2; ++n) {
     p.f[n].resize(degree);
-    for (int k = 1; k < degree; ++k)
-      for (int i = 0; i <= k; ++i) p.f[n][k].push_back(taylor_coefficient<S>(system, n, k, i));
-    p.a[n] = {p.f[n][1][1], p.f[n][1][0]};
+    for (int k = 1; k < degree; ++k) {
+      HomogeneousForm<S> part;
+      for (int i = 0; i <= k; ++i) part.push_back(taylor_coefficient<S>(system, n, k, i));
+      p.f[n][k] = as_form(part);
+    }
+    p.a[n] = {taylor_coefficient<S>(system, n, 1, 1), taylor_coefficient<S>(system, n, 1, 0)};
   }
-  for (int k = 0; k <= degree; ++k) p.phi.emplace_back(k + 1, S(0));
-  p.phi[2] = {internal::from_double<S>(options.q[2]), internal::from_double<S>(options.q[1]),
-              internal::from_double<S>(options.q[0])};
+  std::vector<HomogeneousForm<S>> phi;
+  for (int k = 0; k <= degree; ++k) phi.emplace_back(k + 1, S(0));
+  phi[2] = {internal::from_double<S>(options.q[2]), internal::from_double<S>(options.q[1]),
+            internal::from_double<S>(options.q[0])};
   for (const auto& t : options.phi_higher)
-    p.phi[t.i + t.j][t.i] = p.phi[t.i + t.j][t.i] + internal::from_double<S>(t.value);
+    phi[t.i + t.j][t.i] = phi[t.i + t.j][t.i] + internal::from_double<S>(t.value);
+  for (const auto& part : phi) p.phi.push_back(as_form(part));
   return p;
+}
+
+// −φ_m, the start of R_m.
+Form<double> minus_phi(const Problem<double>& p, const std::vector<Form<double>>&, int m) {
+  Form<double> r(m + 1);
+  for (int i = 0; i <= m; ++i) r[i] = -p.phi[m][i];
+  return r;
+}
+
+// Exact: over a denominator that every product of R_m's sums divides, the lcm of V_2..V_{m−1}'s
+// denominators times that of φ_2..φ_m's and F_1..F_{m−1}'s.
+ScaledForm minus_phi(const Problem<Rational>& p, const std::vector<ScaledForm>& v, int m) {
+  cln::cl_I values = 1, data = 1;
+  for (int k = 2; k < m; ++k) values = cln::lcm(values, v[k].den);
+  for (int k = 2; k <= m; ++k) data = cln::lcm(data, p.phi[k].den);
+  for (const auto& f : p.f)
+    for (int k = 1; k < m; ++k) data = cln::lcm(data, f[k].den);
+  ScaledForm r{{}, values * data};
+  const cln::cl_I factor = cln::exquopos(r.den, p.phi[m].den);
+  for (const auto& c : p.phi[m].num) r.num.push_back(-factor * c);
+  return r;
 }
 
 template <class S>
@@ -183,8 +258,7 @@ template <class S, class Solve>
 std::vector<Form<S>> recursion(const Problem<S>& p, int degree, ZubovForm form, Solve&& solve_l) {
   std::vector<Form<S>> v(degree + 1);
   for (int m = 2; m <= degree; ++m) {
-    Form<S> r(m + 1);
-    for (int i = 0; i <= m; ++i) r[i] = -p.phi[m][i];
+    Form<S> r = minus_phi(p, v, m);
     if (form == ZubovForm::kV)
       for (int k = 2; k <= m - 2; ++k) accumulate(r, p.phi[m - k], v[k], +1);
     for (int k = 2; k <= m - 1; ++k)
@@ -195,7 +269,7 @@ std::vector<Form<S>> recursion(const Problem<S>& p, int degree, ZubovForm form, 
 }
 
 template <class S>
-Polynomial2 to_polynomial(const std::vector<Form<S>>& v, int degree) {
+Polynomial2 to_polynomial(const std::vector<HomogeneousForm<S>>& v, int degree) {
   Polynomial2 out(degree);
   for (int m = 2; m <= degree; ++m)
     for (int i = 0; i <= m; ++i) out.at(i, m - i) = internal::to_double(v[m][i]);
@@ -259,9 +333,11 @@ ZubovResult zubov(const TaylorSystem& system, const ZubovOptions& options) {
   if (options.arithmetic == Arithmetic::kExact) {
     const Problem<Rational> p = make_problem<Rational>(system, options);
     if (!is_hurwitz(p.a)) throw_not_hurwitz(system);
-    const auto v = recursion(
-        p, degree, options.form,
-        [](const Tridiagonal<Rational>& l, Form<Rational> r) { return solve(l, std::move(r)); });
+    const auto scaled_v =
+        recursion(p, degree, options.form,
+                  [](const Tridiagonal<Rational>& l, const ScaledForm& r) { return solve(l, r); });
+    std::vector<HomogeneousForm<Rational>> v(degree + 1);
+    for (int m = 2; m <= degree; ++m) v[m] = internal::rationals(scaled_v[m]);
     result.V = to_polynomial(v, degree);
     for (int m = 2; m <= degree; ++m)
       for (int i = m; i >= 0; --i)

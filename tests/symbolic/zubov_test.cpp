@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -130,6 +131,109 @@ TEST(Zubov, ExactSolverPivotsPastZeroDiagonal) {
   const GiNaC::ex phi = GiNaC::pow(exact.x1, 2) + GiNaC::pow(exact.x2, 2);
   EXPECT_EQ(low_degree_residual(system, r, phi, kDegree, ZubovForm::kV, exact),
             std::vector<std::string>{});
+}
+
+// V^(M)'s exact terms by GiNaC alone, independently of the recursion and its fraction-free solve:
+// degree by degree, the m + 1 unknown coefficients of V_m from GiNaC's lsolve of the degree-m
+// terms of ∇V^(m)·F_T + φ(1 − V^(m)) (form kW: + φ) = 0, F_T and φ truncated to what they reach.
+std::vector<RationalTerm> ginac_zubov(const TaylorSystem& system, const GiNaC::ex& phi, int degree,
+                                      ZubovForm form, Exact& exact) {
+  const GiNaC::symbol &x1 = exact.x1, &x2 = exact.x2;
+  const auto up_to = [](std::vector<RationalTerm> terms, int d) {
+    terms.erase(std::remove_if(terms.begin(), terms.end(),
+                               [d](const RationalTerm& t) { return t.i + t.j > d; }),
+                terms.end());
+    return terms;
+  };
+  GiNaC::ex v = 0;
+  std::vector<RationalTerm> out;
+  for (int m = 2; m <= degree; ++m) {
+    GiNaC::lst unknowns, equations;
+    GiNaC::ex v_m = 0;
+    for (int i = 0; i <= m; ++i) {
+      const GiNaC::symbol c("c" + std::to_string(i));
+      unknowns.append(c);
+      v_m += c * GiNaC::pow(x1, i) * GiNaC::pow(x2, m - i);
+    }
+    const GiNaC::ex w = v + v_m;
+    const GiNaC::ex f1 = exact.polynomial(up_to(system.exact_terms(0), m - 1));
+    const GiNaC::ex f2 = exact.polynomial(up_to(system.exact_terms(1), m - 1));
+    GiNaC::ex residual = w.diff(x1) * f1 + w.diff(x2) * f2 + phi;
+    if (form == ZubovForm::kV) residual -= phi * w;
+    residual = residual.expand();
+    for (int i = 0; i <= m; ++i) equations.append(residual.coeff(x1, i).coeff(x2, m - i) == 0);
+    const GiNaC::ex solution = GiNaC::lsolve(equations, unknowns);
+    v += v_m.subs(solution);
+    for (int i = m; i >= 0; --i) {
+      const GiNaC::ex c = unknowns.op(i).subs(solution);
+      std::ostringstream text;
+      text << c;
+      if (!c.is_zero()) out.push_back({i, m - i, text.str()});
+    }
+  }
+  return out;
+}
+
+// "value*x1^i*x2^j" per term, in order.
+std::vector<std::string> texts(const std::vector<RationalTerm>& terms) {
+  std::vector<std::string> out;
+  for (const auto& t : terms)
+    out.push_back(t.value + "*x1^" + std::to_string(t.i) + "*x2^" + std::to_string(t.j));
+  return out;
+}
+
+TEST(Zubov, ExactCoefficientsEqualGinacLinearSolves) {
+  // Canonical rationals (lowest terms, positive denominator) are unique, so the fraction-free
+  // recursion must print exactly GiNaC's numbers: same terms, same text.
+  Exact exact;
+  const GiNaC::symbol &x1 = exact.x1, &x2 = exact.x2;
+  const GiNaC::ex phi_gfl = x1 * x1 + x2 * x2 / 20;  // q = 1, 0, 0.05
+  const GiNaC::ex phi_unit = x1 * x1 + x2 * x2;
+  const GiNaC::ex phi_vdp = x1 * x1 + x1 * x2 / 2 + 2 * x2 * x2 + GiNaC::pow(x1, 3) / 4 -
+                            GiNaC::numeric(3, 2) * x1 * GiNaC::pow(x2, 3);
+  struct Case {
+    const char* name;
+    TaylorSystem system;
+    int degree;
+    std::array<double, 3> q;
+    std::vector<Polynomial2::Term> phi_higher;
+    GiNaC::ex phi;
+  };
+  const std::vector<Case> cases = {
+      {"GFL", gfl(11), 12, {1.0, 0.0, 0.05}, {}, phi_gfl},
+      {"van der Pol, higher phi",
+       van_der_pol(9),
+       10,
+       {1.0, 0.5, 2.0},
+       {{3, 0, 0.25}, {1, 3, -1.5}},
+       phi_vdp},
+      // a22 = 0: every L_m's first pivot is zero, the elimination swaps rows.
+      {"zero pivot",
+       taylor_from_strings("-x1 + x2 + x1*x2", "-x1 - x1^3", {9}),
+       10,
+       {1.0, 0.0, 1.0},
+       {},
+       phi_unit},
+      // a11 = 1 > 0 > a22: L_m's diagonal 3i − 2m vanishes inside the band.
+      {"zero diagonal",
+       taylor_from_strings("x1 + 2*x2 + x1^2*x2", "-3*x1 - 2*x2 + x2^3", {8}),
+       9,
+       {1.0, 0.0, 1.0},
+       {},
+       phi_unit},
+  };
+  for (const Case& c : cases)
+    for (const ZubovForm form : {ZubovForm::kV, ZubovForm::kW}) {
+      ZubovOptions options;
+      options.degree = c.degree;
+      options.q = c.q;
+      options.phi_higher = c.phi_higher;
+      options.form = form;
+      const std::vector<RationalTerm> want = ginac_zubov(c.system, c.phi, c.degree, form, exact);
+      EXPECT_EQ(texts(zubov(c.system, options).exact_terms), texts(want))
+          << c.name << (form == ZubovForm::kV ? ", V-form" : ", W-form");
+      EXPECT_GT(want.size(), static_cast<size_t>(c.degree)) << c.name;  // not vacuous
+    }
 }
 
 // Largest coefficient-wise difference of a and b, each degree relative to the largest |coefficient|
