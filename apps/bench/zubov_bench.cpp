@@ -47,15 +47,25 @@ void BM_CriticalLevel(benchmark::State& state) {
 }
 BENCHMARK(BM_CriticalLevel)->Unit(benchmark::kMillisecond);
 
-// What `lyapkit zubov --degree 16 --double` computes: construction, level, eCCT and real CCT.
-void BM_ZubovPipelineDouble(benchmark::State& state) {
+// What `lyapkit zubov --degree 16` (exact) or `--double` computes: construction, level, eCCT
+// and real CCT.
+void pipeline(benchmark::State& state, lyapkit::Arithmetic arithmetic) {
   const auto f = lyapkit::post_fault_field(model());
   for (auto _ : state) {
-    const auto V = build(16, lyapkit::Arithmetic::kDouble).V;
+    const auto V = build(16, arithmetic).V;
     const auto level = lyapkit::critical_level(V, f);
     benchmark::DoNotOptimize(lyapkit::ecct(model(), V, *level.c));
   }
 }
+
+void BM_ZubovPipelineDouble(benchmark::State& state) {
+  pipeline(state, lyapkit::Arithmetic::kDouble);
+}
 BENCHMARK(BM_ZubovPipelineDouble)->Unit(benchmark::kMillisecond);
+
+void BM_ZubovPipelineExact(benchmark::State& state) {
+  pipeline(state, lyapkit::Arithmetic::kExact);
+}
+BENCHMARK(BM_ZubovPipelineExact)->Unit(benchmark::kMillisecond);
 
 }  // namespace
