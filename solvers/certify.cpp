@@ -3,11 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <thread>
 
 #include "lib/error.h"
 #include "lib/stopwatch.h"
 #include "solvers/ball_internal.h"
+#include "solvers/certify_search_internal.h"
 #include "solvers/critical_level.h"
 
 namespace lyapkit {
@@ -29,7 +32,13 @@ void CertifyOptions::validate() const {
     throw Error(fmt::format("certify: max_boxes must be >= 1000, got {}", max_boxes));
   if (max_failing < 1 || max_failing > 10000)
     throw Error(fmt::format("certify: max_failing must be 1..10000, got {}", max_failing));
+  if (threads < 0 || threads > 64)
+    throw Error(fmt::format("certify: threads must be 0..64, got {}", threads));
   ecct.validate("certify: ecct");
+}
+
+int CertifyOptions::threads_or_default() const {
+  return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 namespace {
@@ -168,10 +177,7 @@ class Prover {
         });
         if (first != order.end()) std::rotate(order.begin(), first, first + 1);
       }
-      for (size_t k = 0; k < order.size() && more(); ++k)
-        prove_cell(order[k],
-                   cell(b, static_cast<int>(order[k]) / b.n2, static_cast<int>(order[k]) % b.n2), c,
-                   proof, stop_at_first_failure);
+      prove_cells(order, b, c, proof, stop_at_first_failure, more);
       if (!proof.failing.empty())
         last_failure_ = {proof.failing[0].centre[0], proof.failing[0].centre[1]};
       proof.certified = proof.failing_count == 0 && proof.message.empty();
@@ -223,8 +229,68 @@ class Prover {
   }
 
  private:
-  // (b) on one cell of B, from the memo when it decides.
-  void prove_cell(size_t id, const Cell& x, double c, CertifyProof& proof, bool stop) {
+  // A cell's branch-and-bound on its own: its counts and boxes, and the least V bound of its
+  // discarded boxes.
+  struct Part {
+    CertifyProof proof;
+    double min_discard = HUGE_VAL;
+    bool done = false;
+  };
+
+  // Whether the memo decides cell id at level c: resolved (true, *failed false) or failed.
+  bool memo_decides(size_t id, double c, bool* failed) const {
+    if (!memo_on()) return false;
+    const CellMemo& m = memo_[id];
+    *failed = c >= m.failed_from;
+    return c < m.resolved_below || *failed;
+  }
+
+  // (b) on the cells of B in `order` while more(). The cells that the memo does not decide are
+  // proved on up to options.threads threads, each on its own (Part); the parts are merged in
+  // `order` as the one-thread loop would have made them: a part whose own run could differ from
+  // that loop's (it met the failing-box cap or the box budget the loop would have had left) is
+  // proved again in the loop. With stop_at_first_failure no part after the first failure in
+  // `order` is merged, nor its memo kept: counts, box lists and the memo do not depend on the
+  // threads.
+  template <class More>
+  void prove_cells(const std::vector<size_t>& order, const CellSet& b, double c,
+                   CertifyProof& proof, bool stop, const More& more) {
+    auto at = [&](size_t k) {
+      return cell(b, static_cast<int>(order[k]) / b.n2, static_cast<int>(order[k]) % b.n2);
+    };
+    std::vector<Part> parts(order.size());
+    std::atomic<size_t> next{0}, first_failure{order.size()};
+    bool failed = false;
+    for (size_t k = 0; k < order.size() && stop; ++k)
+      if (memo_decides(order[k], c, &failed) && failed) {
+        first_failure = k;
+        break;
+      }
+    auto work = [&] {
+      for (size_t k = next++; k < order.size(); k = next++) {
+        bool memo_failed = false;
+        if ((stop && k > first_failure.load()) || memo_decides(order[k], c, &memo_failed)) continue;
+        Part& part = parts[k];
+        branch_and_bound(at(k), c, part.proof, stop, part.min_discard);
+        part.done = true;
+        if (stop && part.proof.failing_count > 0) {
+          size_t seen = first_failure.load();
+          while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {
+          }
+        }
+      }
+    };
+    const int threads =
+        std::max(1, std::min(o_.threads_or_default(), static_cast<int>(order.size())));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    for (size_t k = 0; k < order.size() && more(); ++k) merge(order[k], at(k), c, proof, stop, parts[k]);
+  }
+
+  // (b) on one cell of B: from the memo when it decides, else its part (or the loop's own run).
+  void merge(size_t id, const Cell& x, double c, CertifyProof& proof, bool stop, Part& part) {
     if (memo_on()) {
       const CellMemo& m = memo_[id];
       if (c < m.resolved_below) {
@@ -245,16 +311,31 @@ class Prover {
     const long boxes = proof.boxes, proved = proof.proved, discarded = proof.discarded,
                local = proof.local, failing = proof.failing_count;
     const int depth = proof.depth;
+    const long cap = std::max<long>(1, o_.max_failing - static_cast<long>(proof.failing.size()));
+    const CertifyProof& own = part.proof;
+    double min_discard = part.min_discard;
     proof.depth = 0;
-    min_discard_ = HUGE_VAL;
-    branch_and_bound(x, c, proof, stop);
+    if (!part.done || !own.message.empty() || boxes + own.boxes > o_.max_boxes ||
+        own.failing_count >= cap) {
+      min_discard = HUGE_VAL;
+      branch_and_bound(x, c, proof, stop, min_discard);
+    } else {
+      proof.boxes += own.boxes;
+      proof.proved += own.proved;
+      proof.discarded += own.discarded;
+      proof.local += own.local;
+      proof.depth = own.depth;
+      proof.failing_count += own.failing_count;
+      proof.failing.insert(proof.failing.end(), own.failing.begin(), own.failing.end());
+      proof.leaves.insert(proof.leaves.end(), own.leaves.begin(), own.leaves.end());
+    }
     if (memo_on()) {
       CellMemo& m = memo_[id];
       if (proof.failing_count > failing) {
         m.failed_from = std::min(m.failed_from, c);
         m.failure = proof.failing.empty() ? CertifyBox{} : proof.failing.back();
       } else if (proof.message.empty()) {
-        m.resolved_below = min_discard_;
+        m.resolved_below = min_discard;
         m.boxes = proof.boxes - boxes;
         m.proved = proof.proved - proved;
         m.discarded = proof.discarded - discarded;
@@ -290,7 +371,7 @@ class Prover {
     return above_c;
   }
 
-  void record(CertifyProof& proof, const Cell& x, const Ball& enclosure, const char* kind) {
+  void record(CertifyProof& proof, const Cell& x, const Ball& enclosure, const char* kind) const {
     ++proof.failing_count;
     if (static_cast<int>(proof.failing.size()) < o_.max_failing)
       proof.failing.push_back({{x.mid[0], x.mid[1]},
@@ -406,7 +487,8 @@ class Prover {
   }
 
   // (b): every box of B with V ≤ c somewhere is proved (V̇ < 0), inside N, or split.
-  void branch_and_bound(const Cell& b, double c, CertifyProof& proof, bool stop_at_first_failure) {
+  void branch_and_bound(const Cell& b, double c, CertifyProof& proof, bool stop_at_first_failure,
+                        double& min_discard) const {
     const Shifted v(V_.balls, b);
     std::vector<Cell> stack = {b};
     while (!stack.empty()) {
@@ -430,7 +512,7 @@ class Prover {
       const Ball v_mid = v.p.value(h1, h2);
       const double v_lo = centred(v_mid, g[0], g[1], x).lower();
       if (v_lo > c) {
-        min_discard_ = std::min(min_discard_, v_lo);
+        min_discard = std::min(min_discard, v_lo);
         ++proof.discarded;
         leaf(proof, CertifyLeaf::kDiscarded, x);
         continue;
@@ -476,7 +558,6 @@ class Prover {
   std::optional<CellSet> grid_;    // fixed by the first level whose flood closed
   std::vector<CellMemo> memo_;     // per cell of grid_
   std::vector<size_t> excluded_;   // the cells next to the last flood, proved V > c
-  double min_discard_ = HUGE_VAL;  // least V bound of the boxes discarded by one branch_and_bound
   const BallField& field_;
   const LocalCertificate& local_;
   const CertifyOptions& o_;
@@ -550,52 +631,25 @@ CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_veri
     r.best = r.proof;
   }
   if (options.search) {
-    // Bracket [lo certified, hi not certified], then bisect to the tolerance.
-    // A certified proof also holds up to prover.valid_below(): `reach` is that level (below
-    // the cap), proved again from the memo at once.
-    double reach = 0;
-    auto attempt = [&](double c) {
-      CertifyProof p;
-      prover.prove(c, p, true);
-      ++r.proofs;
-      if (p.certified) {
-        r.c_certified = c;
-        r.best = p;
-        reach = prover.valid_below(p);
-      } else {
-        r.c_refuted = c;
-      }
-      return p.certified;
-    };
-    auto jump = [&](double& lo, double hi) {
-      const double up = std::min(reach, hi) * (1 - 1e-9);
-      if (up > lo && attempt(up)) lo = up;
-    };
-    double lo = 0, hi = 0;
-    bool bracketed = true;
-    if (r.certified) {
-      lo = r.level;
-      hi = r.level * (1 + options.max_raise);
-      reach = prover.valid_below(r.proof);
-      if (options.max_raise == 0 || attempt(hi)) bracketed = false;  // certified at the cap
-    } else {
-      r.c_refuted = hi = r.level;
-      lo = 0.5 * hi;
-      while (!attempt(lo)) {
-        hi = lo;
-        lo *= 0.5;
-        if (lo < r.level * 1e-3) {
-          bracketed = false;
-          break;
-        }
-      }
-    }
-    while (bracketed && hi - lo > options.tolerance * hi) {
-      jump(lo, hi);
-      if (hi - lo <= options.tolerance * hi) break;
-      const double mid = 0.5 * (lo + hi);
-      (attempt(mid) ? lo : hi) = mid;
-    }
+    // A certified proof also holds up to prover.valid_below(): `reach` is that level.
+    double reach = r.certified ? prover.valid_below(r.proof) : 0;
+    if (!r.certified) r.c_refuted = r.level;
+    internal::search_level(
+        r.level, r.certified, options,
+        [&](double c) {
+          CertifyProof p;
+          prover.prove(c, p, true);
+          ++r.proofs;
+          if (p.certified) {
+            r.c_certified = c;
+            r.best = p;
+            reach = prover.valid_below(p);
+          } else {
+            r.c_refuted = c;
+          }
+          return p.certified;
+        },
+        [&] { return reach; });
   }
   if (r.c_certified) {
     if (options.estimate_cct) r.ecct = ecct(model, V, *r.c_certified, options.ecct);

@@ -1,34 +1,101 @@
-// The JSON object of a certificate (solvers/certify.h: to_json).
+// The JSON object of a certificate (solvers/certify.h, solvers/certify_n.h: to_json), one
+// writer for both: the 2-state certificate goes through as_n.
 #include <nlohmann/json.hpp>
 
 #include "solvers/certify.h"
+#include "solvers/certify_n.h"
 
 namespace lyapkit {
 
 namespace {
 
-nlohmann::json box_json(const std::array<double, 4>& b) {
-  return {{"x1", {b[0], b[1]}}, {"x2", {b[2], b[3]}}};
+std::string axis(size_t d) { return "x" + std::to_string(d + 1); }
+
+nlohmann::json box_json(const std::vector<std::array<double, 2>>& b) {
+  nlohmann::json j = nlohmann::json::object();
+  for (size_t d = 0; d < b.size(); ++d) j[axis(d)] = {b[d][0], b[d][1]};
+  return j;
 }
 
 nlohmann::json optional_json(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json();
 }
 
-nlohmann::json failing_json(const CertifyProof& p) {
+nlohmann::json failing_json(const CertifyProofN& p) {
   nlohmann::json list = nlohmann::json::array();
-  for (const CertifyBox& b : p.failing)
-    list.push_back({{"centre", {b.centre[0], b.centre[1]}},
-                    {"width", {b.width[0], b.width[1]}},
+  for (const CertifyBoxN& b : p.failing)
+    list.push_back({{"centre", b.centre},
+                    {"width", b.width},
                     {b.kind == "vdot" ? "vdot" : "v", {b.lo, b.hi}},
                     {"kind", b.kind}});
   return list;
 }
 
+nlohmann::json grid_json(const CellGridN& g) {
+  nlohmann::json j = nlohmann::json::object();
+  for (size_t d = 0; d < g.min.size(); ++d) j[axis(d) + "_min"] = g.min[d];
+  j["h"] = g.h;
+  j["n"] = g.n;
+  return j;
+}
+
+// P's upper triangle, row by row (P11, P12, P22 for 2 states).
+std::vector<double> upper_triangle(const Eigen::MatrixXd& P) {
+  std::vector<double> out;
+  for (Eigen::Index i = 0; i < P.rows(); ++i)
+    for (Eigen::Index j = i; j < P.cols(); ++j) out.push_back(P(i, j));
+  return out;
+}
+
+CertifyProofN proof_n(const CertifyProof& p) {
+  CertifyProofN q;
+  q.level = p.level;
+  q.certified = p.certified;
+  q.cells.min = {p.cells.x1_min, p.cells.x2_min};
+  q.cells.h = {p.cells.h1, p.cells.h2};
+  q.cells.n = {p.cells.n1, p.cells.n2};
+  q.cells.in = p.cells.in;
+  q.box = {{p.box[0], p.box[1]}, {p.box[2], p.box[3]}};
+  q.box_found = p.box_found;
+  q.boxes = p.boxes;
+  q.proved = p.proved;
+  q.discarded = p.discarded;
+  q.local = p.local;
+  q.depth = p.depth;
+  q.failing_count = p.failing_count;
+  for (const CertifyBox& b : p.failing)
+    q.failing.push_back({{b.centre[0], b.centre[1]}, {b.width[0], b.width[1]}, b.lo, b.hi, b.kind});
+  q.message = p.message;
+  return q;
+}
+
 }  // namespace
 
-std::string to_json(const CertifyResult& r) {
-  const CertifyProof& shown = r.c_certified ? r.best : r.proof;
+CertifyResultN as_n(const CertifyResult& r) {
+  CertifyResultN q;
+  q.level = r.level;
+  q.c_verified = r.c_verified;
+  q.certified = r.certified;
+  q.c_certified = r.c_certified;
+  q.c_refuted = r.c_refuted;
+  q.proof = proof_n(r.proof);
+  q.best = proof_n(r.best);
+  q.local.P = r.local.P;
+  q.local.w0 = r.local.w0;
+  q.local.n = {r.local.n1, r.local.n2};
+  q.local.rho = r.local.rho;
+  q.pm_defect = r.pm_defect;
+  q.proofs = r.proofs;
+  q.ecct = r.ecct;
+  q.seconds = r.seconds;
+  q.message = r.message;
+  return q;
+}
+
+std::string to_json(const CertifyResult& r) { return to_json(as_n(r)); }
+
+std::string to_json(const CertifyResultN& r) {
+  const CertifyProofN& shown = r.c_certified ? r.best : r.proof;
   const EcctResult e = r.ecct.value_or(EcctResult{});
   const std::optional<double> ecct = e.ecct, cct = e.cct, error = e.error;
   const nlohmann::json j = {{"level", r.level},
@@ -38,11 +105,7 @@ std::string to_json(const CertifyResult& r) {
                             {"c_refuted", optional_json(r.c_refuted)},
                             {"box", box_json(shown.box)},
                             {"cells", shown.cells.count()},
-                            {"grid",
-                             {{"x1_min", shown.cells.x1_min},
-                              {"x2_min", shown.cells.x2_min},
-                              {"h", {shown.cells.h1, shown.cells.h2}},
-                              {"n", {shown.cells.n1, shown.cells.n2}}}},
+                            {"grid", grid_json(shown.cells)},
                             {"boxes", shown.boxes},
                             {"depth", shown.depth},
                             {"proved", shown.proved},
@@ -52,9 +115,9 @@ std::string to_json(const CertifyResult& r) {
                             {"failing", failing_json(r.proof)},
                             {"proof_message", r.proof.message},
                             {"local_certificate",
-                             {{"P", {r.local.P(0, 0), r.local.P(0, 1), r.local.P(1, 1)}},
+                             {{"P", upper_triangle(r.local.P)},
                               {"w0", r.local.w0},
-                              {"n", {r.local.n1, r.local.n2}},
+                              {"n", r.local.n},
                               {"rho", r.local.rho}}},
                             {"pm_defect", r.pm_defect},
                             {"arithmetic", "Arb balls, 64-bit midpoints"},

@@ -6,7 +6,9 @@
 
 #include "solvers/atrm.h"
 #include "solvers/certify.h"
+#include "solvers/certify_n.h"
 #include "solvers/zubov_lyapunov.h"
+#include "solvers/zubov_lyapunov_n.h"
 
 namespace lyapkit {
 
@@ -22,6 +24,20 @@ struct CertifiedCandidate {
 // options and when V has no finite critical level.
 CertifiedCandidate certify_zubov(const GflModel& model, const ZubovLyapunovOptions& zubov,
                                  const CertifyOptions& options);
+
+struct CertifiedCandidateN {
+  PolynomialN V;          // x = state − post-fault SEP
+  double c_verified = 0;  // the critical level (critical_level_n)
+  std::string method;     // "zubov"
+  std::string note;
+  CertifyResultN result;
+};
+
+// The same for a model file (n ≤ kMaxCertifyStates states): V^(M) of build_zubov_lyapunov
+// (zubov_lyapunov_n.h) and its certificate with the model's true dynamics. Throws Error as
+// certify (certify_n.h), and when V has no finite critical level.
+CertifiedCandidateN certify_zubov(const ModelFile& model, const ZubovLyapunovNOptions& zubov,
+                                  const CertifyOptions& options);
 
 // Runs ATRM (its eCCT skipped) and certifies the reported expansion's V at its level k0.
 CertifiedCandidate certify_atrm(const GflModel& model, AtrmOptions atrm,

@@ -42,6 +42,18 @@ Eigen::VectorXd ExpressionSystem::rhs_by_evalf(const Eigen::VectorXd& x) const {
   return out;
 }
 
+const ExpressionTape& ExpressionSystem::rhs_tape() const { return data_->rhs; }
+
+const ExpressionTape& ExpressionSystem::jacobian_tape() const { return data_->jacobian; }
+
+ExpressionTape ExpressionSystem::second_derivative_tape() const {
+  std::vector<GiNaC::ex> second;
+  for (const auto& fi : data_->f)
+    for (const auto& xj : data_->states)
+      for (const auto& xk : data_->states) second.push_back(fi.diff(xj).diff(xk));
+  return compile_tape(second, data_->states, name() + ": second derivatives");
+}
+
 std::vector<std::string> ExpressionSystem::equations() const {
   std::vector<std::string> out;
   for (const auto& f : data_->f) out.push_back(fmt::format("{}", fmt::streamed(f)));

@@ -30,6 +30,13 @@ class ExpressionSystem : public System {
   // dx_i/dt as text, parameters substituted (for messages and banners).
   std::vector<std::string> equations() const;
 
+  // The compiled F (output i: dF_i/dt) and ∂F/∂x (output i·n + j: ∂F_i/∂x_j).
+  const ExpressionTape& rhs_tape() const;
+  const ExpressionTape& jacobian_tape() const;
+  // ∂²F_i/∂x_j∂x_k at output (i·n + j)·n + k, compiled on each call (certified regions need it
+  // once per proof: solvers/certify_n.h).
+  ExpressionTape second_derivative_tape() const;
+
   const ExpressionSystemData& data() const { return *data_; }
 
  private:

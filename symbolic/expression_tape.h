@@ -51,6 +51,10 @@ class ExpressionTape {
   };
   // Used by the compiler (symbolic/expression_tape_internal.h).
   ExpressionTape(int inputs, std::vector<Instruction> code, std::vector<int> outputs);
+  // The instructions and the slot of each output, for other arithmetics (solvers/certify_n's
+  // ball evaluation).
+  const std::vector<Instruction>& code() const { return code_; }
+  const std::vector<int>& output_slots() const { return outputs_; }
 
  private:
   int inputs_ = 0;

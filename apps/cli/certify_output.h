@@ -1,15 +1,23 @@
-// How a certificate (solvers/certify.h) is printed, by `certify` and by `zubov --certify` and
-// `atrm --certify`: one JSON object, or the human lines.
+// How a certificate (solvers/certify.h, solvers/certify_n.h) is printed, by `certify` and by
+// `zubov --certify` and `atrm --certify`: one JSON object, or the human lines.
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "solvers/certify.h"
+#include "solvers/certify_n.h"
 
 namespace lyapkit::cli {
 
 // level, c_verified, certified, c_certified, c_refuted, box, cells, boxes, depth, failing, ...
 nlohmann::json certify_json(const CertifyResult& r);
+nlohmann::json certify_json(const CertifyResultN& r);
+// The built-in GFL's certificate (x1 in rad, x2 in rad/s).
 void print_certify(const CertifyResult& r);
+// `units[d]`: the unit of state d (may be empty); `defect_line`: the line of pm_defect.
+void print_certify(const CertifyResultN& r, const std::vector<std::string>& units,
+                   const std::string& defect_line);
 
 }  // namespace lyapkit::cli

@@ -1,12 +1,16 @@
 // `lyapkit certify --method zubov|atrm [--degree M] [--phi q0,q1,q2] [--v0 a,b,c --k0 K]
 // [--degrees N1,..] [--level C] [--require-certified]`: an interval proof (Arb) that the
 // region {x ∈ B : V ≤ c} is safe (solvers/certify.h), the largest certified level and its eCCT.
+// With `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n ≤ 3
+// states, Zubov only (solvers/certify_n.h).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 
 #include "apps/cli/certify_output.h"
 #include "apps/cli/common.h"
+#include "apps/cli/model_option.h"
 #include "lib/error.h"
 #include "solvers/certify_method.h"
 
@@ -26,9 +30,71 @@ struct CertifyCommand {
   std::optional<double> rf_ohm;
   bool no_search = false;
   bool require_certified = false;
+  std::optional<std::string> model;
+  std::vector<std::string> given;  // the options given on the command line
 };
 
+// The options that only the built-in GFL converter takes.
+const std::vector<std::string> kGflOnlyOptions = {"--rf", "--config", "--v0", "--k0", "--degrees"};
+
+void require_certified(const CertifyCommand& cmd, bool certified, double level) {
+  if (cmd.require_certified && !certified) {
+    std::cerr << fmt::format(
+        "lyapkit: certify: not certified at c = {:.6g} (--require-certified)\n", level);
+    throw ExitCode{3};
+  }
+}
+
+// `--model`: V^(M) of a model file and its certificate with the model's true dynamics.
+void run_model(const CertifyCommand& cmd) {
+  for (const auto& name : cmd.given)
+    if (std::find(kGflOnlyOptions.begin(), kGflOnlyOptions.end(), name) != kGflOnlyOptions.end())
+      throw Error(fmt::format(
+          "certify: {} is an option of the built-in GFL model, not of --model {} (set parameters "
+          "with --set KEY=VALUE)",
+          name, *cmd.model));
+  if (cmd.method != "zubov")
+    throw Error(fmt::format(
+        "certify: --model {}: --method must be zubov (ATRM certificates are for the built-in GFL "
+        "model), got '{}'",
+        *cmd.model, cmd.method));
+  CertifyOptions o;
+  o.level = cmd.level;
+  o.search = !cmd.no_search;
+  o.validate();
+  const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
+  require_certify_states(model);
+  ZubovLyapunovNOptions zo;
+  zo.degree = cmd.degree;
+  if (std::find(cmd.given.begin(), cmd.given.end(), "--phi") != cmd.given.end()) zo.phi = cmd.phi;
+  const CertifiedCandidateN c = certify_zubov(model, zo, o);
+  const CertifyResultN& r = c.result;
+  const auto& states = model.stage(Stage::kPostFault).states();
+  std::vector<std::string> units;
+  for (const auto& s : states) units.push_back(s.unit);
+  if (cmd.common.json) {
+    nlohmann::json names = nlohmann::json::array();
+    for (const auto& s : states) names.push_back(s.name);
+    nlohmann::json j = {{"method", c.method},
+                        {"candidate", c.note},
+                        {"model", model.name()},
+                        {"states", names},
+                        {"units", units},
+                        {"degree", cmd.degree}};
+    j.update(certify_json(r));
+    print_json(j);
+  } else {
+    fmt::print("certify {}: {}\n", c.method, c.note);
+    print_certify(r, units,
+                  fmt::format("SEP defect    |F(SEP)| <= {:.3g} (per second, in the states' "
+                              "units; F shifted by it so the SEP is exact)",
+                              r.pm_defect));
+  }
+  require_certified(cmd, r.certified, r.level);
+}
+
 void run(const CertifyCommand& cmd) {
+  if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
   Params params = load_params(cmd.common, cmd.rf_ohm, "certify");
   if (cmd.method != "zubov" && cmd.method != "atrm")
     throw Error(fmt::format("certify: --method must be zubov or atrm, got '{}'", cmd.method));
@@ -63,11 +129,7 @@ void run(const CertifyCommand& cmd) {
     fmt::print("certify {}: {}, R_f = {:g} ohm\n", c.method, c.note, params.Rf_ohm);
     print_certify(r);
   }
-  if (cmd.require_certified && !r.certified) {
-    std::cerr << fmt::format(
-        "lyapkit: certify: not certified at c = {:.6g} (--require-certified)\n", r.level);
-    throw ExitCode{3};
-  }
+  require_certified(cmd, r.certified, r.level);
 }
 
 }  // namespace
@@ -93,7 +155,12 @@ void register_certify(CLI::App& app) {
                     "Prove the level only; no search for the largest certified level");
   command->add_flag("--require-certified", cmd->require_certified,
                     "Exit 3 when the level is not certified");
-  command->callback([cmd] { run(*cmd); });
+  add_model_option(*command, cmd->model);
+  command->callback([cmd, command] {
+    for (const auto* option : command->get_options())
+      if (option->count() > 0) cmd->given.push_back(option->get_name());
+    run(*cmd);
+  });
 }
 
 }  // namespace lyapkit::cli
