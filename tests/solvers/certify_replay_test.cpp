@@ -2,7 +2,7 @@
 // Zubov M = 16 region is re-evaluated in MPFI interval arithmetic (not Arb), with this file's
 // own derivative tables and Horner loops: the boundary segments and discarded boxes have V > c,
 // the proved boxes V̇ < 0 (true dynamics, MPFI sin/cos), the local boxes lie in N, and the
-// leaves tile B.
+// leaves tile B. The same for a model file's certificate (models/smib.toml).
 #include <gtest/gtest.h>
 #include <mpfi.h>
 
@@ -15,6 +15,7 @@
 #include "lib/model.h"
 #include "solvers/certify.h"
 #include "solvers/certify_method.h"
+#include "symbolic/model_file.h"
 
 namespace lyapkit {
 namespace {
@@ -128,6 +129,36 @@ struct Table {
   }
 };
 
+// V, V1, V2, V11, V12, V22 in h = x − (centre of the grid cell holding x), per cell.
+class CellTables {
+ public:
+  struct Tables {
+    std::vector<Table> t;
+    Interval c1, c2;
+  };
+  CellTables(const Polynomial2& V, std::array<double, 2> min, std::array<double, 2> h)
+      : V_(V), min_(min), h_(h) {}
+  const Tables& operator()(double x1, double x2) {
+    const int i = static_cast<int>(std::floor((x1 - min_[0]) / h_[0]));
+    const int j = static_cast<int>(std::floor((x2 - min_[1]) / h_[1]));
+    auto it = cells_.find({i, j});
+    if (it != cells_.end()) return it->second;
+    const Interval c1(min_[0] + (i + 0.5) * h_[0]), c2(min_[1] + (j + 0.5) * h_[1]);
+    const std::vector<Interval> b = shifted(V_, c1, c2);
+    const int M = V_.degree();
+    Tables t{{Table(b, M, 0, 0), Table(b, M, 1, 0), Table(b, M, 0, 1), Table(b, M, 2, 0),
+              Table(b, M, 1, 1), Table(b, M, 0, 2)},
+             c1,
+             c2};
+    return cells_.emplace(std::make_pair(i, j), std::move(t)).first->second;
+  }
+
+ private:
+  const Polynomial2& V_;
+  std::array<double, 2> min_, h_;
+  std::map<std::pair<int, int>, Tables> cells_;
+};
+
 TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
   const GflModel model{Params{}};
   ZubovLyapunovOptions z;
@@ -144,26 +175,8 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
 
   // Each leaf lies in one cell of B's grid (or of a cell next to B); the prover expands V about
   // that cell's centre, and so does the replay.
-  struct Tables {
-    std::vector<Table> t;  // V, V1, V2, V11, V12, V22 in h = x − centre
-    Interval c1, c2;
-  };
-  std::map<std::pair<int, int>, Tables> by_cell;
   const CellSet& g = p.cells;
-  auto tables = [&](double x1, double x2) -> const Tables& {
-    const int i = static_cast<int>(std::floor((x1 - g.x1_min) / g.h1));
-    const int j = static_cast<int>(std::floor((x2 - g.x2_min) / g.h2));
-    auto it = by_cell.find({i, j});
-    if (it != by_cell.end()) return it->second;
-    const Interval c1(g.x1_min + (i + 0.5) * g.h1), c2(g.x2_min + (j + 0.5) * g.h2);
-    const std::vector<Interval> b = shifted(cand.V, c1, c2);
-    const int M = cand.V.degree();
-    Tables t{{Table(b, M, 0, 0), Table(b, M, 1, 0), Table(b, M, 0, 1), Table(b, M, 2, 0),
-              Table(b, M, 1, 1), Table(b, M, 0, 2)},
-             c1,
-             c2};
-    return by_cell.emplace(std::make_pair(i, j), std::move(t)).first->second;
-  };
+  CellTables by_cell(cand.V, {g.x1_min, g.x2_min}, {g.h1, g.h2});
   // f2 = P_e (sin α − sin(x1 + α)) − D cos(x1 + α) x2, the dynamics the proof certifies.
   const StageModel& post = model.stage(Stage::kPostFault);
   const Interval Pe(post.Pe), D(post.D),
@@ -188,7 +201,7 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
     ASSERT_LE(m2 + r2, b[3]);
     const Interval M1(m1), M2(m2), X1(m1 - r1, m1 + r1), X2(m2 - r2, m2 + r2);
     const Interval H1(-r1, r1), H2(-r2, r2);
-    const Tables& T = tables(m1, m2);
+    const CellTables::Tables& T = by_cell(m1, m2);
     const Table &V = T.t[0], &V1 = T.t[1], &V2 = T.t[2], &V11 = T.t[3], &V12 = T.t[4],
                 &V22 = T.t[5];
     const Interval h1 = M1 - T.c1, h2 = M2 - T.c2, Y1 = X1 - T.c1, Y2 = X2 - T.c2;
@@ -237,6 +250,97 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
                 std::count_if(p.leaves.begin(), p.leaves.end(), [](const CertifyLeaf& l) {
                   return l.kind == CertifyLeaf::kBoundary;
                 }));
+}
+
+// The same replay for a model file's certificate (solvers/certify_n.h), models/smib.toml: its
+// dynamics written out here from the file's parameters (not the model's compiled tape),
+// f = F(SEP + x) − F(SEP) with F = (ω, (P_m − P_max sin δ − D ω)/M).
+TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
+  const ModelFile model =
+      ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
+  CertifyOptions o;
+  o.search = false;
+  o.estimate_cct = false;
+  o.record_leaves = true;
+  const CertifiedCandidateN cand = certify_zubov(model, ZubovLyapunovNOptions{}, o);
+  const CertifyResultN& r = cand.result;
+  ASSERT_TRUE(r.certified) << r.proof.message;
+  const CertifyProofN& p = r.proof;
+  ASSERT_FALSE(p.leaves.empty());
+  const double c = p.level;
+  Polynomial2 V(cand.V.degree());
+  for (int i = 0; i <= V.degree(); ++i)
+    for (int j = 0; i + j <= V.degree(); ++j) V.at(i, j) = cand.V.at({i, j});
+  const CellGridN& g = p.cells;
+  CellTables by_cell(V, {g.min[0], g.min[1]}, {g.h[0], g.h[1]});
+
+  const System& post = model.stage(Stage::kPostFault);
+  const Eigen::VectorXd& sep = model.scenario().post_fault_equilibrium();
+  const Interval Pm(post.value_of("Pm")), Pmax(post.value_of("Pmax")), D(post.value_of("D")),
+      Mi(post.value_of("M")), ds(sep[0]), ws(sep[1]);
+  auto f2 = [&](const Interval& x1, const Interval& x2) {
+    Interval s;
+    mpfi_sin(s.get(), (ds + x1).get());
+    Interval v = Pm - Pmax * s - D * (ws + x2);
+    mpfi_div(v.get(), v.get(), Mi.get());
+    return v;
+  };
+  const Interval f2_sep = f2(Interval(0.0), Interval(0.0));
+  auto d1f2 = [&](const Interval& x1) {  // ∂f2/∂x1 = −P_max cos(δ_s + x1)/M
+    Interval co;
+    mpfi_cos(co.get(), (ds + x1).get());
+    Interval v = Interval(0.0) - Pmax * co;
+    mpfi_div(v.get(), v.get(), Mi.get());
+    return v;
+  };
+  Interval d2f2 = Interval(0.0) - D;  // −D/M
+  mpfi_div(d2f2.get(), d2f2.get(), Mi.get());
+
+  double area = 0;
+  for (const CertifyLeafN& leaf : p.leaves) {
+    const double m1 = leaf.mid[0], m2 = leaf.mid[1], r1 = leaf.rad[0], r2 = leaf.rad[1];
+    const Interval M1(m1), M2(m2), X1(m1 - r1, m1 + r1), X2(m2 - r2, m2 + r2);
+    const Interval H1(-r1, r1), H2(-r2, r2);
+    const CellTables::Tables& T = by_cell(m1, m2);
+    const Table &V0 = T.t[0], &V1 = T.t[1], &V2 = T.t[2], &V11 = T.t[3], &V12 = T.t[4],
+                &V22 = T.t[5];
+    const Interval h1 = M1 - T.c1, h2 = M2 - T.c2, Y1 = X1 - T.c1, Y2 = X2 - T.c2;
+    switch (leaf.kind) {
+      case CertifyLeaf::kBoundary:
+      case CertifyLeaf::kDiscarded: {
+        const Interval v = V0(h1, h2) + V1(Y1, Y2) * H1 + V2(Y1, Y2) * H2;
+        EXPECT_GT(v.lower(), c) << m1 << ", " << m2;
+        break;
+      }
+      case CertifyLeaf::kLocal:
+        EXPECT_LE(std::abs(m1) + r1, r.local.n[0]);
+        EXPECT_LE(std::abs(m2) + r2, r.local.n[1]);
+        break;
+      case CertifyLeaf::kProved: {
+        const Interval f2m = f2(M1, M2) - f2_sep, f2x = f2(X1, X2) - f2_sep;
+        const Interval g1 = V1(Y1, Y2), g2 = V2(Y1, Y2), h12 = V12(Y1, Y2);
+        const Interval vdot_mid = V1(h1, h2) * M2 + V2(h1, h2) * f2m;
+        const Interval d1 = V11(Y1, Y2) * X2 + h12 * f2x + g2 * d1f2(X1);
+        const Interval d2 = h12 * X2 + g1 + V22(Y1, Y2) * f2x + g2 * d2f2;
+        const Interval vdot = vdot_mid + d1 * H1 + d2 * H2;
+        EXPECT_LT(vdot.upper(), 0) << m1 << ", " << m2;
+        break;
+      }
+    }
+    const double x[2] = {m1, m2};
+    if (leaf.kind != CertifyLeaf::kBoundary) {
+      area += 4 * r1 * r2;
+      EXPECT_TRUE(g.contains(x));
+    } else {
+      EXPECT_FALSE(g.contains(x));
+    }
+  }
+  const double b_area = static_cast<double>(g.count()) * g.h[0] * g.h[1];
+  EXPECT_NEAR(area, b_area, 1e-12 * b_area);
+  EXPECT_EQ(p.proved + p.discarded + p.local,
+            std::count_if(p.leaves.begin(), p.leaves.end(), [](const CertifyLeafN& l) {
+              return l.kind != CertifyLeaf::kBoundary;
+            }));
 }
 
 }  // namespace
