@@ -96,7 +96,7 @@ add_subdirectory(apps)
 # installed in BIN/../share/lyapkit, else in the source tree.
 target_compile_definitions(lyapkit PRIVATE LYAPKIT_NETWORKS_DIR="${CMAKE_SOURCE_DIR}/networks"
                                            LYAPKIT_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
-foreach(bench network_bench model_bench atrm_bench)  # read the files of networks/ and models/
+foreach(bench network_bench model_bench atrm_bench certify_bench)  # read networks/ and models/
   if(TARGET ${bench})
     target_compile_definitions(${bench} PRIVATE LYAPKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endif()

@@ -25,7 +25,7 @@ using internal::BallPolynomialN;
 namespace {
 
 constexpr int kRays[4] = {0, 0, 720, 2000};        // rays of the extent of {V ≤ c}, by n
-constexpr int kGridCells[4] = {0, 0, 64, 32};  // cells of B's grid per axis, by n
+constexpr int kGridCells[4] = {0, 0, 64, 64};  // cells of B's grid per axis, by n
 constexpr std::array<double, 2> kGridMargins = {0.25, 1.0};  // of the extent, each side, in turn
 constexpr int kExcludeDepth[4] = {0, 0, 8, 12};  // halvings of a cell to prove V > c on it, by n
 constexpr double kRayStep = 0.01, kRayReach = 30;  // ray march, in units of sqrt(c) of V₂
@@ -453,10 +453,15 @@ class ProverN {
       if (proof.cells.in[id]) cells.push_back(id);
     std::vector<Outcome> outcomes(cells.size());
     std::atomic<size_t> next{0}, first_failure{cells.size()};
+    // Boxes of the flood and of the cells done: once over max_boxes the merge stops before any
+    // cell taken later, so those are skipped.
+    std::atomic<long> boxes{proof.boxes};
     auto work = [&] {
       for (size_t k = next++; k < cells.size(); k = next++) {
-        if (stop_at_first_failure && k > first_failure.load()) continue;
+        if ((stop_at_first_failure && k > first_failure.load()) || boxes.load() >= o_.max_boxes)
+          continue;
         outcomes[k] = branch_and_bound(cell(proof.cells, cells[k]), c, stop_at_first_failure);
+        boxes += outcomes[k].boxes;
         if (outcomes[k].failing_count > 0 || outcomes[k].out_of_boxes) {
           size_t seen = first_failure.load();
           while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {

@@ -1,10 +1,15 @@
 // Timings of certified regions (solvers/certify.h, issue 11) on Table VI, Zubov M = 16,
 // φ = (1, 0, 0.05): one proof at the default level (the acceptance certificate), and the whole
-// `certify` run with the level search. Benchmarks only; the target is < 2 s for the first.
+// `certify` run with the level search (the target: < 2 s wall); one proof of the model file
+// models/smib.toml at its default level (solvers/certify_n.h).
 #include <benchmark/benchmark.h>
 
+#include <string>
+
 #include "solvers/certify.h"
+#include "solvers/certify_n.h"
 #include "solvers/zubov_lyapunov.h"
+#include "solvers/zubov_lyapunov_n.h"
 
 namespace {
 
@@ -19,9 +24,11 @@ const lyapkit::ZubovLyapunov& candidate() {
   return z;
 }
 
+// state.range(0): threads (CertifyOptions::threads).
 void run(benchmark::State& state, bool search) {
   lyapkit::CertifyOptions o;
   o.search = search;
+  o.threads = static_cast<int>(state.range(0));
   o.estimate_cct = false;
   long boxes = 0;
   for (auto _ : state) {
@@ -35,9 +42,33 @@ void run(benchmark::State& state, bool search) {
 }
 
 void BM_CertifyZubov16Proof(benchmark::State& state) { run(state, false); }
-BENCHMARK(BM_CertifyZubov16Proof)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_CertifyZubov16Proof)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 void BM_CertifyZubov16WithLevelSearch(benchmark::State& state) { run(state, true); }
-BENCHMARK(BM_CertifyZubov16WithLevelSearch)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_CertifyZubov16WithLevelSearch)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+void BM_CertifySmibModelFileProof(benchmark::State& state) {
+  static const lyapkit::ModelFile model =
+      lyapkit::ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
+  static const lyapkit::ZubovLyapunovN z =
+      lyapkit::build_zubov_lyapunov(model, lyapkit::ZubovLyapunovNOptions{}, "bench");
+  lyapkit::CertifyOptions o;
+  o.search = false;
+  o.estimate_cct = false;
+  long boxes = 0;
+  for (auto _ : state) {
+    const lyapkit::CertifyResultN r = lyapkit::certify(model, z.zu.V, *z.level.c, o);
+    if (!r.certified) state.SkipWithError("not certified");
+    boxes = r.proof.boxes;
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["boxes"] = static_cast<double>(boxes);
+}
+BENCHMARK(BM_CertifySmibModelFileProof)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
 }  // namespace

@@ -50,5 +50,42 @@ TEST(CliCertify, BadInputIsOneLineAndNonZero) {
   }
 }
 
+// `--model`: a model file's certificate with n numbers per box; twice the level fails with the
+// failing boxes named, exit 3 under --require-certified.
+TEST(CliCertify, ModelFileSmib) {
+  const nlohmann::json j = run_json("certify --model smib --no-search --json");
+  EXPECT_EQ(j["model"], "smib");
+  EXPECT_TRUE(j["certified"].get<bool>()) << j["proof_message"];
+  EXPECT_EQ(j["box"].size(), 2u);
+  EXPECT_EQ(j["grid"]["n"].size(), 2u);
+  EXPECT_EQ(j["local_certificate"]["n"].size(), 2u);
+  EXPECT_EQ(j["local_certificate"]["P"].size(), 3u);
+  EXPECT_GT(j["boxes"].get<long>(), 0);
+  const std::string twice =
+      "certify --model smib --no-search --json --level " +
+      std::to_string(2 * j["level"].get<double>());
+  const nlohmann::json f = run_json(twice);
+  EXPECT_FALSE(f["certified"].get<bool>());
+  ASSERT_FALSE(f["failing"].empty());
+  EXPECT_EQ(f["failing"][0]["centre"].size(), 2u);
+  const RunResult r = run_lyapkit(twice + " --require-certified");
+  EXPECT_EQ(r.status, 3);
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+}
+
+TEST(CliCertify, ModelFileBadInputIsOneLineAndNonZero) {
+  for (const std::string args :
+       {"certify --model smib_one_axis", "certify --model smib --method atrm",
+        "certify --model smib --rf 2", "certify --model smib --phi 1,0",
+        "certify --model smib --level 0", "certify --model nosuch"}) {
+    const RunResult r = run_lyapkit(args);
+    EXPECT_NE(r.status, 0) << args;
+    EXPECT_EQ(r.out, "") << args;
+    EXPECT_EQ(line_count(r.err), 1) << args << ": " << r.err;
+  }
+  const RunResult four = run_lyapkit("certify --model smib_one_axis");
+  EXPECT_NE(four.err.find("4 states"), std::string::npos) << four.err;
+}
+
 }  // namespace
 }  // namespace lyapkit::test

@@ -132,6 +132,24 @@ TEST(CertifyN, VanderpolCertifiesBelowItsUnboundedDefaultLevel) {
   expect_sampled_decrease(model, z.V, *r.c_certified, r.best);
 }
 
+// The 3-state model (a stiff low-pass filter, 1/T_f = 100 1/s) is beyond the proof's budget
+// even at a small level (README: more than 4e6 boxes at c = 0.02, M = 6): it stops with the
+// budget named and reports no certificate.
+TEST(CertifyN, ThreeStateModelStopsAtTheBoxBudgetWithoutACertificate) {
+  const ModelFile model = model_file("gfl_pll_lpf");
+  ZubovLyapunovNOptions z;
+  z.degree = 6;
+  CertifyOptions o = no_search();
+  o.level = 0.02;
+  o.max_boxes = 20000;
+  const CertifiedCandidateN r = certify_zubov(model, z, o);
+  EXPECT_FALSE(r.result.certified);
+  EXPECT_FALSE(r.result.c_certified);
+  EXPECT_NE(r.result.proof.message.find("stopped after max_boxes = 20000"), std::string::npos)
+      << r.result.proof.message;
+  EXPECT_EQ(r.result.local.n.size(), 3u);
+}
+
 TEST(CertifyN, ThreadsDoNotChangeTheCertificate) {
   const ModelFile model = model_file("smib");
   const ZubovLyapunovN build = build_zubov_lyapunov(model, ZubovLyapunovNOptions{}, "test");
