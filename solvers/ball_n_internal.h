@@ -42,8 +42,8 @@ class BallPolynomialN {
               Ball& out) const;
 
   int n_ = 0, degree_ = 0;
-  std::vector<int> stride_;           // index of x^α: Σ α_d stride_[d]
-  std::vector<int> terms_;            // indices of the α with |α| ≤ M
+  std::vector<int> stride_;              // index of x^α: Σ α_d stride_[d]
+  std::vector<int> terms_;               // indices of the α with |α| ≤ M
   std::vector<std::vector<int>> alpha_;  // alpha_[t]: the exponents of terms_[t]
   // c_[0]: V; c_[1 + j]: ∂_j V; then ∂_j∂_k for j ≤ k in lexicographic order.
   std::vector<std::vector<Ball>> c_;

@@ -286,7 +286,8 @@ class Prover {
     for (int t = 1; t < threads; ++t) pool.emplace_back(work);
     work();
     for (std::thread& t : pool) t.join();
-    for (size_t k = 0; k < order.size() && more(); ++k) merge(order[k], at(k), c, proof, stop, parts[k]);
+    for (size_t k = 0; k < order.size() && more(); ++k)
+      merge(order[k], at(k), c, proof, stop, parts[k]);
   }
 
   // (b) on one cell of B: from the memo when it decides, else its part (or the loop's own run).
@@ -555,9 +556,9 @@ class Prover {
 
   Poly V_;
   std::optional<std::array<double, 2>> last_failure_;  // centre of the last proof's first failure
-  std::optional<CellSet> grid_;    // fixed by the first level whose flood closed
-  std::vector<CellMemo> memo_;     // per cell of grid_
-  std::vector<size_t> excluded_;   // the cells next to the last flood, proved V > c
+  std::optional<CellSet> grid_;   // fixed by the first level whose flood closed
+  std::vector<CellMemo> memo_;    // per cell of grid_
+  std::vector<size_t> excluded_;  // the cells next to the last flood, proved V > c
   const BallField& field_;
   const LocalCertificate& local_;
   const CertifyOptions& o_;

@@ -36,8 +36,8 @@ CertifiedCandidateN certify_zubov(const ModelFile& model, const ZubovLyapunovNOp
   out.c_verified = *built.level.c;
   out.method = "zubov";
   out.note = fmt::format("Zubov V^({}) of model {}, critical level {} by the ray check ({})",
-                         zubov.degree, model.name(),
-                         critical_level_status_name(built.level.status), built.level.message);
+                         zubov.degree, model.name(), critical_level_status_name(built.level.status),
+                         built.level.message);
   out.result = certify(model, out.V, out.c_verified, options);
   return out;
 }

@@ -24,10 +24,10 @@ using internal::BallPolynomialN;
 
 namespace {
 
-constexpr int kRays[4] = {0, 0, 720, 2000};        // rays of the extent of {V ≤ c}, by n
+constexpr int kRays[4] = {0, 0, 720, 2000};    // rays of the extent of {V ≤ c}, by n
 constexpr int kGridCells[4] = {0, 0, 64, 64};  // cells of B's grid per axis, by n
 constexpr std::array<double, 2> kGridMargins = {0.25, 1.0};  // of the extent, each side, in turn
-constexpr int kExcludeDepth[4] = {0, 0, 8, 12};  // halvings of a cell to prove V > c on it, by n
+constexpr int kExcludeDepth[4] = {0, 0, 8, 12};    // halvings of a cell to prove V > c on it, by n
 constexpr double kRayStep = 0.01, kRayReach = 30;  // ray march, in units of sqrt(c) of V₂
 
 // F(SEP + x) − F(SEP) and its Jacobian, in balls.
@@ -127,8 +127,9 @@ LocalCertificateN local_certificate(const FieldN& field, const ExpressionTape& s
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) a[at(i, j)] = a[at(i, j)] * D[j] / D[i];
   const std::vector<double> a_mid = ball_means(a);
-  const Eigen::MatrixXd A = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                                           Eigen::RowMajor>>(a_mid.data(), n, n);
+  const Eigen::MatrixXd A =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          a_mid.data(), n, n);
   if (!A.allFinite())
     throw Error("certify: the Jacobian at the SEP is not finite; no local certificate");
   Eigen::MatrixXd P = lyapunov_matrix(A, Eigen::MatrixXd::Identity(n, n), "certify");
@@ -143,8 +144,9 @@ LocalCertificateN local_certificate(const FieldN& field, const ExpressionTape& s
       s[at(i, j)] = -e;
     }
   const std::vector<double> s_mid = ball_means(s);
-  const Eigen::MatrixXd S = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic,
-                                                           Eigen::RowMajor>>(s_mid.data(), n, n);
+  const Eigen::MatrixXd S =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          s_mid.data(), n, n);
   const Eigen::VectorXd s_eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S).eigenvalues();
   const Eigen::VectorXd p_eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues();
   const double s_min = eigenvalue_bound(s, n, s_eig[0], 1);
@@ -163,8 +165,8 @@ LocalCertificateN local_certificate(const FieldN& field, const ExpressionTape& s
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j)
         for (int k = 0; k < n; ++k) {
-          const Ball e = h[at(i, j) * static_cast<size_t>(n) + static_cast<size_t>(k)] * D[j] *
-                         D[k] / D[i];
+          const Ball e =
+              h[at(i, j) * static_cast<size_t>(n) + static_cast<size_t>(k)] * D[j] * D[k] / D[i];
           const Ball m(e.mag_upper());
           sum = sum + m * m;
         }
@@ -285,9 +287,9 @@ class ProverN {
         for (int d = 0; d < n_; ++d) end.mid[static_cast<size_t>(d)] = b * w[d];
         record(proof.failing, proof.failing_count, end, Shifted(balls_, end).value(end),
                "boundary");
-        proof.message = fmt::format(
-            "V < {} up to {} sqrt(c) along a ray (direction {}): no bounded region", c,
-            kRayReach, fmt::join(u.data(), u.data() + n_, ", "));
+        proof.message =
+            fmt::format("V < {} up to {} sqrt(c) along a ray (direction {}): no bounded region", c,
+                        kRayReach, fmt::join(u.data(), u.data() + n_, ", "));
         return false;
       }
       for (int it = 0; it < 40; ++it) {
@@ -309,7 +311,8 @@ class ProverN {
     int n;
     Shifted(const BallPolynomialN& V, const Box& cell)
         : p(V.shifted(cell.mid.data())), n(V.dimension()) {
-      for (int d = 0; d < n; ++d) centre[static_cast<size_t>(d)] = Ball(cell.mid[static_cast<size_t>(d)]);
+      for (int d = 0; d < n; ++d)
+        centre[static_cast<size_t>(d)] = Ball(cell.mid[static_cast<size_t>(d)]);
     }
     // h at y's centre (a point up to rounding) and over y.
     void offsets(const Box& y, Ball* h, Ball* H) const {
@@ -372,9 +375,11 @@ class ProverN {
     Box half = y;
     half.rad[static_cast<size_t>(d)] *= 0.5;
     half.depth = y.depth + 1;
-    half.mid[static_cast<size_t>(d)] = y.mid[static_cast<size_t>(d)] - half.rad[static_cast<size_t>(d)];
+    half.mid[static_cast<size_t>(d)] =
+        y.mid[static_cast<size_t>(d)] - half.rad[static_cast<size_t>(d)];
     stack.push_back(half);
-    half.mid[static_cast<size_t>(d)] = y.mid[static_cast<size_t>(d)] + half.rad[static_cast<size_t>(d)];
+    half.mid[static_cast<size_t>(d)] =
+        y.mid[static_cast<size_t>(d)] + half.rad[static_cast<size_t>(d)];
     stack.push_back(half);
   }
 
@@ -404,12 +409,14 @@ class ProverN {
   bool flood(CellGridN& g, double c, CertifyProofN& proof) {
     std::vector<size_t> stride(static_cast<size_t>(n_), 1);
     for (int d = n_ - 2; d >= 0; --d)
-      stride[static_cast<size_t>(d)] = stride[static_cast<size_t>(d) + 1] * static_cast<size_t>(g.n[static_cast<size_t>(d) + 1]);
+      stride[static_cast<size_t>(d)] =
+          stride[static_cast<size_t>(d) + 1] * static_cast<size_t>(g.n[static_cast<size_t>(d) + 1]);
     size_t total = 1, start = 0;
     for (int d = 0; d < n_; ++d) {
       total *= static_cast<size_t>(g.n[static_cast<size_t>(d)]);
       start += stride[static_cast<size_t>(d)] *
-               static_cast<size_t>(std::floor(-g.min[static_cast<size_t>(d)] / g.h[static_cast<size_t>(d)]));
+               static_cast<size_t>(
+                   std::floor(-g.min[static_cast<size_t>(d)] / g.h[static_cast<size_t>(d)]));
     }
     g.in.assign(total, 0);
     std::vector<char> seen(total, 0);
@@ -419,14 +426,16 @@ class ProverN {
       const size_t id = queue.back();
       queue.pop_back();
       for (int d = 0; d < n_; ++d) {
-        const int k = static_cast<int>(id / stride[static_cast<size_t>(d)] % static_cast<size_t>(g.n[static_cast<size_t>(d)]));
+        const int k = static_cast<int>(id / stride[static_cast<size_t>(d)] %
+                                       static_cast<size_t>(g.n[static_cast<size_t>(d)]));
         for (int step : {1, -1}) {
           if (k + step < 0 || k + step >= g.n[static_cast<size_t>(d)]) {
             const Box x = cell(g, id);
             record(proof.failing, proof.failing_count, x, Shifted(balls_, x).value(x), "boundary");
             return false;
           }
-          const size_t next = step > 0 ? id + stride[static_cast<size_t>(d)] : id - stride[static_cast<size_t>(d)];
+          const size_t next =
+              step > 0 ? id + stride[static_cast<size_t>(d)] : id - stride[static_cast<size_t>(d)];
           if (seen[next]) continue;
           seen[next] = 1;
           if (above(cell(g, next), c, proof)) continue;
@@ -440,7 +449,9 @@ class ProverN {
 
   bool inside_local(const Box& x) const {
     for (int d = 0; d < n_; ++d)
-      if (std::abs(x.mid[static_cast<size_t>(d)]) + x.rad[static_cast<size_t>(d)] > local_.n[static_cast<size_t>(d)]) return false;
+      if (std::abs(x.mid[static_cast<size_t>(d)]) + x.rad[static_cast<size_t>(d)] >
+          local_.n[static_cast<size_t>(d)])
+        return false;
     return true;
   }
 
@@ -469,7 +480,8 @@ class ProverN {
         }
       }
     };
-    const int threads = std::max(1, std::min<int>(o_.threads_or_default(), static_cast<int>(cells.size())));
+    const int threads =
+        std::max(1, std::min<int>(o_.threads_or_default(), static_cast<int>(cells.size())));
     std::vector<std::thread> pool;
     for (int t = 1; t < threads; ++t) pool.emplace_back(work);
     work();
@@ -589,8 +601,8 @@ void check_inputs(const ModelFile& model, const PolynomialN& V, double level, co
   require_certify_states(model);
   const int n = model.dimension();
   if (V.dimension() != n)
-    throw Error(fmt::format("certify: V has {} variables, model {} has {} states",
-                            V.dimension(), model.name(), n));
+    throw Error(fmt::format("certify: V has {} variables, model {} has {} states", V.dimension(),
+                            model.name(), n));
   if (V.degree() < 2)
     throw Error(fmt::format("certify: V must have degree >= 2, got {}", V.degree()));
   if (!(std::isfinite(level) && level > 0))

@@ -1,6 +1,6 @@
-#include "solvers/certify_search_internal.h"
-
 #include <algorithm>
+
+#include "solvers/certify_search_internal.h"
 
 namespace lyapkit::internal {
 

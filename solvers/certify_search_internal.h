@@ -14,7 +14,6 @@ namespace lyapkit::internal {
 // holds; reach() is the level up to which the last certified proof (or the one at `level`) also
 // holds (its own level when nothing is known beyond it), tried at once below the bracket's top.
 void search_level(double level, bool certified, const CertifyOptions& options,
-                  const std::function<bool(double)>& attempt,
-                  const std::function<double()>& reach);
+                  const std::function<bool(double)>& attempt, const std::function<double()>& reach);
 
 }  // namespace lyapkit::internal

@@ -42,7 +42,12 @@ void run(benchmark::State& state, bool search) {
 }
 
 void BM_CertifyZubov16Proof(benchmark::State& state) { run(state, false); }
-BENCHMARK(BM_CertifyZubov16Proof)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+BENCHMARK(BM_CertifyZubov16Proof)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
 
 void BM_CertifyZubov16WithLevelSearch(benchmark::State& state) { run(state, true); }
 BENCHMARK(BM_CertifyZubov16WithLevelSearch)
@@ -69,6 +74,9 @@ void BM_CertifySmibModelFileProof(benchmark::State& state) {
   }
   state.counters["boxes"] = static_cast<double>(boxes);
 }
-BENCHMARK(BM_CertifySmibModelFileProof)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_CertifySmibModelFileProof)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 }  // namespace

@@ -24,7 +24,8 @@ nlohmann::json certify_json(const CertifyResult& r) { return nlohmann::json::par
 nlohmann::json certify_json(const CertifyResultN& r) { return nlohmann::json::parse(to_json(r)); }
 
 void print_certify(const CertifyResult& r) {
-  print_certify(as_n(r), {"rad", "rad/s"}, fmt::format("P_m defect    {:.3g} rad/s^2", r.pm_defect));
+  print_certify(as_n(r), {"rad", "rad/s"},
+                fmt::format("P_m defect    {:.3g} rad/s^2", r.pm_defect));
 }
 
 void print_certify(const CertifyResultN& r, const std::vector<std::string>& units,

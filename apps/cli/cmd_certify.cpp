@@ -75,12 +75,8 @@ void run_model(const CertifyCommand& cmd) {
   if (cmd.common.json) {
     nlohmann::json names = nlohmann::json::array();
     for (const auto& s : states) names.push_back(s.name);
-    nlohmann::json j = {{"method", c.method},
-                        {"candidate", c.note},
-                        {"model", model.name()},
-                        {"states", names},
-                        {"units", units},
-                        {"degree", cmd.degree}};
+    nlohmann::json j = {{"method", c.method}, {"candidate", c.note}, {"model", model.name()},
+                        {"states", names},    {"units", units},      {"degree", cmd.degree}};
     j.update(certify_json(r));
     print_json(j);
   } else {

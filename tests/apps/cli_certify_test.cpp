@@ -61,9 +61,8 @@ TEST(CliCertify, ModelFileSmib) {
   EXPECT_EQ(j["local_certificate"]["n"].size(), 2u);
   EXPECT_EQ(j["local_certificate"]["P"].size(), 3u);
   EXPECT_GT(j["boxes"].get<long>(), 0);
-  const std::string twice =
-      "certify --model smib --no-search --json --level " +
-      std::to_string(2 * j["level"].get<double>());
+  const std::string twice = "certify --model smib --no-search --json --level " +
+                            std::to_string(2 * j["level"].get<double>());
   const nlohmann::json f = run_json(twice);
   EXPECT_FALSE(f["certified"].get<bool>());
   ASSERT_FALSE(f["failing"].empty());

@@ -256,8 +256,7 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
 // dynamics written out here from the file's parameters (not the model's compiled tape),
 // f = F(SEP + x) − F(SEP) with F = (ω, (P_m − P_max sin δ − D ω)/M).
 TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
-  const ModelFile model =
-      ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
+  const ModelFile model = ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
   CertifyOptions o;
   o.search = false;
   o.estimate_cct = false;
@@ -338,9 +337,8 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
   const double b_area = static_cast<double>(g.count()) * g.h[0] * g.h[1];
   EXPECT_NEAR(area, b_area, 1e-12 * b_area);
   EXPECT_EQ(p.proved + p.discarded + p.local,
-            std::count_if(p.leaves.begin(), p.leaves.end(), [](const CertifyLeafN& l) {
-              return l.kind != CertifyLeaf::kBoundary;
-            }));
+            std::count_if(p.leaves.begin(), p.leaves.end(),
+                          [](const CertifyLeafN& l) { return l.kind != CertifyLeaf::kBoundary; }));
 }
 
 }  // namespace
