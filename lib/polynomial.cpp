@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "lib/error.h"
 
 namespace lyapkit {
@@ -112,6 +114,29 @@ std::pair<double, Eigen::Vector2d> RayPolynomial::value_and_gradient(double r) c
     g2 = g2 * r + g2_[m];
   }
   return {v, {g1, g2}};
+}
+
+void RayPolynomial::values_and_gradients(int n, const double* r, double* v, double* g1,
+                                         double* g2) const {
+  // Lanes of kLanes radii, each the Horner recursion of value_and_gradient: independent chains
+  // that GCC keeps in vector registers (the tail lane repeats its last radius).
+  constexpr int kLanes = 4;
+  for (int k0 = 0; k0 < n; k0 += kLanes) {
+    const int width = std::min(kLanes, n - k0);
+    double x[kLanes], a[kLanes] = {}, b[kLanes] = {}, c[kLanes] = {};
+    for (int l = 0; l < kLanes; ++l) x[l] = r[k0 + std::min(l, width - 1)];
+    for (size_t m = v_.size(); m-- > 0;)
+      for (int l = 0; l < kLanes; ++l) {
+        a[l] = a[l] * x[l] + v_[m];
+        b[l] = b[l] * x[l] + g1_[m];
+        c[l] = c[l] * x[l] + g2_[m];
+      }
+    for (int l = 0; l < width; ++l) {
+      v[k0 + l] = a[l];
+      g1[k0 + l] = b[l];
+      g2[k0 + l] = c[l];
+    }
+  }
 }
 
 }  // namespace lyapkit

@@ -52,6 +52,9 @@ class RayPolynomial {
   double value(double r) const;
   // V(r u) and ∇V(r u).
   std::pair<double, Eigen::Vector2d> value_and_gradient(double r) const;
+  // The same at n radii r[k] into v[k], g1[k], g2[k]: bit-identical to value_and_gradient,
+  // vectorised across the radii.
+  void values_and_gradients(int n, const double* r, double* v, double* g1, double* g2) const;
 
  private:
   std::vector<double> v_, g1_, g2_;  // coefficients of r^m in V, ∂V/∂x1, ∂V/∂x2

@@ -38,18 +38,38 @@ class RaySearch {
   RaySearch(const Polynomial2& V, const VectorField& f, const CriticalLevelOptions& options)
       : V_(V), f_(f), o_(options), radii_(radial_grid(options)) {}
 
-  Eigen::Vector2d point(double theta, double r) const {
-    return {r * o_.delta_max * std::cos(theta), r * o_.omega_max * std::sin(theta)};
+  // The ray at angle theta: its direction's cos and sin, and V along it (r in the units of
+  // point()).
+  struct Ray {
+    double cos, sin;
+    RayPolynomial V;
+  };
+  Ray ray(double theta) const {
+    const double c = std::cos(theta), s = std::sin(theta);
+    return {c, s, V_.along(o_.delta_max * c, o_.omega_max * s)};
+  }
+  Eigen::Vector2d point(const Ray& ray, double r) const {
+    return {r * o_.delta_max * ray.cos, r * o_.omega_max * ray.sin};
   }
   double vdot(const Eigen::Vector2d& x) const { return V_.gradient(x[0], x[1]).dot(f_(x)); }
   double value(const Eigen::Vector2d& x) const { return V_.value(x[0], x[1]); }
-  // V restricted to the ray at angle theta (r in the units of point()).
-  RayPolynomial ray(double theta) const {
-    return V_.along(o_.delta_max * std::cos(theta), o_.omega_max * std::sin(theta));
-  }
   // V̇ at radius r of a ray.
-  double vdot(const RayPolynomial& ray, double theta, double r) const {
-    return ray.value_and_gradient(r).second.dot(f_(point(theta, r)));
+  double vdot(const Ray& ray, double r) const {
+    return ray.V.value_and_gradient(r).second.dot(f_(point(ray, r)));
+  }
+  // V and V̇ at radii_[k + i], i < n ≤ kRayBlock, of a ray: V by Horner across the radii, the
+  // field in one batch.
+  void samples(const Ray& ray, size_t k, int n, double* v, double* d) const {
+    double x1[internal::kRayBlock], x2[internal::kRayBlock], g1[internal::kRayBlock],
+        g2[internal::kRayBlock], f1[internal::kRayBlock], f2[internal::kRayBlock];
+    const double* r = radii_.data() + k;
+    ray.V.values_and_gradients(n, r, v, g1, g2);
+    for (int i = 0; i < n; ++i) {
+      x1[i] = r[i] * o_.delta_max * ray.cos;
+      x2[i] = r[i] * o_.omega_max * ray.sin;
+    }
+    f_(n, x1, x2, f1, f2);
+    for (int i = 0; i < n; ++i) d[i] = g1[i] * f1[i] + g2[i] * f2[i];
   }
 
   // The largest level whose first crossing on the ray comes before the first root of V̇ (or
@@ -59,18 +79,15 @@ class RaySearch {
   Candidate first_root(double theta, double cap = kInf) const {
     Candidate c;
     c.theta = theta;
-    const RayPolynomial along = ray(theta);
+    const Ray along = ray(theta);
     const internal::RayMarch march = internal::march_to_first_root(
         radii_, cap,
-        [&](double r) {
-          const auto [v, grad] = along.value_and_gradient(r);
-          return std::pair{v, grad.dot(f_(point(theta, r)))};
-        },
-        [&](double r) { return vdot(along, theta, r); }, [&](double r) { return along.value(r); });
+        [&](size_t k, int n, double* v, double* d) { samples(along, k, n, v, d); },
+        [&](double r) { return vdot(along, r); }, [&](double r) { return along.V.value(r); });
     c.value = march.value;
     if (std::isfinite(march.value) && !march.capped) {
       c.r = march.r;
-      c.x = point(theta, march.r);
+      c.x = point(along, march.r);
     }
     return c;
   }
@@ -150,28 +167,35 @@ class RaySearch {
     const double rel = 1e-9 * std::max(1.0, std::abs(c));
     for (int k = 0; k < n; ++k) {
       const double theta = 2.0 * kPi * (k + 0.5) / n;
+      const Ray along = ray(theta);
       bool reached = false;
-      const RayPolynomial along = ray(theta);
-      for (const double r : radii_) {
-        const Eigen::Vector2d x = point(theta, r);
-        const double v = along.value(r);
-        if (v >= c - rel) {
-          reached = true;
-          break;
-        }
-        if (!(v > 0)) return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x[0], x[1]);
-        if (vdot(along, theta, r) >= 0) {
-          // Between samples V may touch c at the V̇ root itself (the tangency): decide by the
-          // bisected root, not by the sample past it.
-          if (first_root(theta).value >= c - rel) {
+      std::string problem;
+      double vs[internal::kRayBlock], ds[internal::kRayBlock];
+      for (size_t k0 = 0; k0 < radii_.size() && !reached && problem.empty();
+           k0 += internal::kRayBlock) {
+        const int m = static_cast<int>(std::min<size_t>(internal::kRayBlock, radii_.size() - k0));
+        samples(along, k0, m, vs, ds);
+        for (int i = 0; i < m && !reached && problem.empty(); ++i) {
+          const double v = vs[i];
+          const Eigen::Vector2d x = point(along, radii_[k0 + static_cast<size_t>(i)]);
+          if (v >= c - rel) {
             reached = true;
-            break;
+          } else if (!(v > 0)) {
+            problem = fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x[0], x[1]);
+          } else if (ds[i] >= 0) {
+            // Between samples V may touch c at the V̇ root itself (the tangency): decide by the
+            // bisected root, not by the sample past it.
+            if (first_root(theta).value >= c - rel) {
+              reached = true;
+            } else {
+              *violation = theta;
+              problem = fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x[0],
+                                    x[1], v);
+            }
           }
-          *violation = theta;
-          return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x[0], x[1],
-                             v);
         }
       }
+      if (!problem.empty()) return problem;
       if (!reached)
         return fmt::format("{{V < c}} is not bounded in the search box along θ = {:.4f} rad",
                            theta);
@@ -191,9 +215,19 @@ class RaySearch {
 VectorField post_fault_field(const GflModel& model) {
   const StageModel stage = model.stage(Stage::kPostFault);
   const double sep = model.sep_delta();
-  return [stage, sep](const Eigen::Vector2d& x) {
+  auto point = [stage, sep](const Eigen::Vector2d& x) {
     return Eigen::Vector2d(stage.rhs(Eigen::Vector2d(x[0] + sep, x[1])));
   };
+  auto batch = [stage, sep](int n, const double* x1, const double* x2, double* f1, double* f2) {
+    constexpr int kChunk = 64;
+    double delta[kChunk];
+    for (int k0 = 0; k0 < n; k0 += kChunk) {
+      const int m = std::min(kChunk, n - k0);
+      for (int k = 0; k < m; ++k) delta[k] = x1[k0 + k] + sep;
+      stage.rhs_batch(m, delta, x2 + k0, f1 + k0, f2 + k0);
+    }
+  };
+  return VectorField(point, batch);
 }
 
 void CriticalLevelOptions::validate(const char* where) const {

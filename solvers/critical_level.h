@@ -6,7 +6,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,13 +13,12 @@
 #include "lib/model.h"
 #include "lib/polynomial.h"
 #include "lib/units.h"
+#include "solvers/vector_field.h"
 
 namespace lyapkit {
 
-// ẋ = f(x) in shifted coordinates (x1 = δ − δ_s, x2 = ω).
-using VectorField = std::function<Eigen::Vector2d(const Eigen::Vector2d&)>;
-
-// The post-fault stage of the model as a vector field in shifted coordinates.
+// The post-fault stage of the model as a vector field in shifted coordinates, with its batch
+// form (StageModel::rhs_batch).
 VectorField post_fault_field(const GflModel& model);
 
 // Bounds of CriticalLevelOptions::rays and verify_rays: the work is linear in them.

@@ -2,10 +2,12 @@
 // solvers/.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "solvers/critical_level.h"
@@ -22,37 +24,54 @@ struct RayMarch {
   bool capped = false;
 };
 
-// Marches r over `radii` with sample(r) = {V, V̇} until V̇ ≥ 0 or V ≤ 0, then bisects that
-// root (80 halvings at most, to 1e-14 relative) with vdot(r) = V̇ and value(r) = V.
-template <class Sample, class Vdot, class Value>
-RayMarch march_to_first_root(const std::vector<double>& radii, double cap, const Sample& sample,
+// Samples of a ray are taken in blocks of at most kRayBlock radii: samples(k, n, v, d) sets
+// v[i] = V and d[i] = V̇ at radii[k + i] for i < n, so a block vectorises across radii.
+inline constexpr int kRayBlock = 16;
+
+// Marches r over `radii` with `samples` until V̇ ≥ 0 or V ≤ 0, then bisects that root (80
+// halvings at most, to 1e-14 relative) with vdot(r) = V̇ and value(r) = V.
+template <class Samples, class Vdot, class Value>
+RayMarch march_to_first_root(const std::vector<double>& radii, double cap, const Samples& samples,
                              const Vdot& vdot, const Value& value) {
   double r_prev = radii.front(), vmax = -std::numeric_limits<double>::infinity(), r_at_max = r_prev;
-  for (size_t k = 0; k < radii.size(); ++k) {
-    const double r = radii[k];
-    const auto [v, d] = sample(r);
-    if (!std::isfinite(d) || !std::isfinite(v)) return {};
-    if (d >= 0 || v <= 0) {
-      double lo = k == 0 ? r : r_prev, hi = r;
-      for (int it = 0; it < 80 && hi - lo > 1e-14 * hi; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (vdot(mid) >= 0 || value(mid) <= 0 ? hi : lo) = mid;
+  double vs[kRayBlock], ds[kRayBlock];
+  for (size_t k0 = 0; k0 < radii.size(); k0 += kRayBlock) {
+    const int n = static_cast<int>(std::min<size_t>(kRayBlock, radii.size() - k0));
+    samples(k0, n, vs, ds);
+    for (int i = 0; i < n; ++i) {
+      const size_t k = k0 + static_cast<size_t>(i);
+      const double r = radii[k], v = vs[i], d = ds[i];
+      if (!std::isfinite(d) || !std::isfinite(v)) return {};
+      if (d >= 0 || v <= 0) {
+        double lo = k == 0 ? r : r_prev, hi = r;
+        for (int it = 0; it < 80 && hi - lo > 1e-14 * hi; ++it) {
+          const double mid = 0.5 * (lo + hi);
+          (vdot(mid) >= 0 || value(mid) <= 0 ? hi : lo) = mid;
+        }
+        const double v_end = value(lo);
+        if (v_end > vmax) {
+          vmax = v_end;
+          r_at_max = lo;
+        }
+        return {r_at_max, vmax, false};
       }
-      const double v_end = value(lo);
-      if (v_end > vmax) {
-        vmax = v_end;
-        r_at_max = lo;
+      if (v > vmax) {
+        vmax = v;
+        r_at_max = r;
       }
-      return {r_at_max, vmax, false};
+      if (v > cap) return {0.0, v, true};
+      r_prev = r;
     }
-    if (v > vmax) {
-      vmax = v;
-      r_at_max = r;
-    }
-    if (v > cap) return {0.0, v, true};
-    r_prev = r;
   }
   return {};
+}
+
+// `samples` for march_to_first_root from sample(r) = {V, V̇}, one radius at a time.
+template <class Sample>
+auto pointwise_samples(const std::vector<double>& radii, const Sample& sample) {
+  return [&radii, &sample](size_t k, int n, double* v, double* d) {
+    for (int i = 0; i < n; ++i) std::tie(v[i], d[i]) = sample(radii[k + static_cast<size_t>(i)]);
+  };
 }
 
 template <class Candidate>

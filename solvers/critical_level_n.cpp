@@ -56,12 +56,9 @@ class RaySearch {
     const RayPolynomialN ray = V_.along(w);
     const auto vdot_at = [&](double r) { return ray.value_and_gradient(r).second.dot(f_(r * w)); };
     const auto value = [&](double r) { return ray.value(r); };
+    const auto sample = [&](double r) { return std::pair{value(r), vdot_at(r)}; };
     const internal::RayMarch march = internal::march_to_first_root(
-        radii_, cap,
-        [&](double r) {
-          return std::pair{value(r), vdot_at(r)};
-        },
-        vdot_at, value);
+        radii_, cap, internal::pointwise_samples(radii_, sample), vdot_at, value);
     c.value = march.value;
     c.capped = march.capped;
     if (std::isfinite(march.value) && !march.capped) {
