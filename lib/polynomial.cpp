@@ -120,7 +120,7 @@ void RayPolynomial::values_and_gradients(int n, const double* r, double* v, doub
                                          double* g2) const {
   // Lanes of kLanes radii, each the Horner recursion of value_and_gradient: independent chains
   // that GCC keeps in vector registers (the tail lane repeats its last radius).
-  constexpr int kLanes = 4;
+  constexpr int kLanes = 16;
   for (int k0 = 0; k0 < n; k0 += kLanes) {
     const int width = std::min(kLanes, n - k0);
     double x[kLanes], a[kLanes] = {}, b[kLanes] = {}, c[kLanes] = {};

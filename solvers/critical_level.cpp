@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <nlopt.hpp>
@@ -160,47 +161,57 @@ class RaySearch {
 
   // Checks the origin's star-shaped part of {V < c} along rays: V reaches c before the search
   // radius, with V > 0 and V̇ < 0 before it. Returns an empty string when it passes; on a
-  // V̇ ≥ 0 point inside, *violation is set to its ray's angle (a missed, lower candidate).
+  // V̇ ≥ 0 point inside, *violation is set to its ray's angle (a missed, lower candidate). The
+  // rays are shared out among the threads; the problem reported is that of the first failing
+  // ray, as in a pass in order.
   std::string verify(double c, std::optional<double>* violation) const {
     *violation = std::nullopt;
     const int n = o_.verify_rays;
+    const auto angle = [n](int k) { return 2.0 * kPi * (k + 0.5) / n; };
+    std::vector<std::string> problems(static_cast<size_t>(n));
+    std::vector<char> vdot_violations(static_cast<size_t>(n), 0);
+    std::atomic<int> first_failure{n};
+    internal::parallel_for(n, o_.threads, [&](int k) {
+      if (k > first_failure) return;  // a ray before k already failed
+      bool vdot_violation = false;
+      problems[static_cast<size_t>(k)] = verify_ray(angle(k), c, &vdot_violation);
+      vdot_violations[static_cast<size_t>(k)] = vdot_violation;
+      if (problems[static_cast<size_t>(k)].empty()) return;
+      int seen = first_failure;
+      while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {
+      }
+    });
+    const int k = first_failure;
+    if (k == n) return {};
+    if (vdot_violations[static_cast<size_t>(k)]) *violation = angle(k);
+    return problems[static_cast<size_t>(k)];
+  }
+
+  // The check of verify() on the ray at angle theta; *vdot_violation is set when it fails with
+  // V̇ ≥ 0 inside.
+  std::string verify_ray(double theta, double c, bool* vdot_violation) const {
     const double rel = 1e-9 * std::max(1.0, std::abs(c));
-    for (int k = 0; k < n; ++k) {
-      const double theta = 2.0 * kPi * (k + 0.5) / n;
-      const Ray along = ray(theta);
-      bool reached = false;
-      std::string problem;
-      double vs[internal::kRayBlock], ds[internal::kRayBlock];
-      for (size_t k0 = 0; k0 < radii_.size() && !reached && problem.empty();
-           k0 += internal::kRayBlock) {
-        const int m = static_cast<int>(std::min<size_t>(internal::kRayBlock, radii_.size() - k0));
-        samples(along, k0, m, vs, ds);
-        for (int i = 0; i < m && !reached && problem.empty(); ++i) {
-          const double v = vs[i];
-          const Eigen::Vector2d x = point(along, radii_[k0 + static_cast<size_t>(i)]);
-          if (v >= c - rel) {
-            reached = true;
-          } else if (!(v > 0)) {
-            problem = fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x[0], x[1]);
-          } else if (ds[i] >= 0) {
-            // Between samples V may touch c at the V̇ root itself (the tangency): decide by the
-            // bisected root, not by the sample past it.
-            if (first_root(theta).value >= c - rel) {
-              reached = true;
-            } else {
-              *violation = theta;
-              problem = fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x[0],
-                                    x[1], v);
-            }
-          }
+    const Ray along = ray(theta);
+    double vs[internal::kRayBlock], ds[internal::kRayBlock];
+    for (size_t k0 = 0; k0 < radii_.size(); k0 += internal::kRayBlock) {
+      const int m = static_cast<int>(std::min<size_t>(internal::kRayBlock, radii_.size() - k0));
+      samples(along, k0, m, vs, ds);
+      for (int i = 0; i < m; ++i) {
+        const double v = vs[i];
+        if (v >= c - rel) return {};
+        const Eigen::Vector2d x = point(along, radii_[k0 + static_cast<size_t>(i)]);
+        if (!(v > 0)) return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x[0], x[1]);
+        if (ds[i] >= 0) {
+          // Between samples V may touch c at the V̇ root itself (the tangency): decide by the
+          // bisected root, not by the sample past it.
+          if (first_root(theta).value >= c - rel) return {};
+          *vdot_violation = true;
+          return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x[0], x[1],
+                             v);
         }
       }
-      if (!problem.empty()) return problem;
-      if (!reached)
-        return fmt::format("{{V < c}} is not bounded in the search box along θ = {:.4f} rad",
-                           theta);
     }
-    return {};
+    return fmt::format("{{V < c}} is not bounded in the search box along θ = {:.4f} rad", theta);
   }
 
  private:
@@ -246,6 +257,7 @@ void CriticalLevelOptions::validate(const char* where) const {
   require(radial_resolution >= 1e-6 && radial_resolution <= 0.1, "radial_resolution",
           "in [1e-6, 0.1]", radial_resolution);
   require(refine_starts >= 0 && refine_starts <= rays, "refine_starts", "0..rays", refine_starts);
+  require(threads >= 1 && threads <= kMaxLevelThreads, "threads", "1..64", threads);
 }
 
 const char* critical_level_status_name(CriticalLevelStatus status) {
@@ -270,14 +282,17 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
   const RaySearch search(V, f, options);
   // A coarse pass (every 8th ray) gives a cap; the remaining rays stop marching above it.
   std::vector<Candidate> rays(static_cast<size_t>(options.rays));
+  const int coarse = (options.rays + 7) / 8, fine = options.rays - coarse;
+  const auto angle = [&](int k) { return 2.0 * kPi * k / options.rays; };
+  internal::parallel_for(coarse, options.threads, [&](int i) {
+    rays[static_cast<size_t>(8 * i)] = search.first_root(angle(8 * i));
+  });
   double cap = kInf;
-  for (int pass : {0, 1})
-    for (int k = 0; k < options.rays; ++k) {
-      if ((k % 8 == 0) != (pass == 0)) continue;
-      rays[static_cast<size_t>(k)] =
-          search.first_root(2.0 * kPi * k / options.rays, pass ? cap : kInf);
-      cap = std::min(cap, rays[static_cast<size_t>(k)].value);
-    }
+  for (int i = 0; i < coarse; ++i) cap = std::min(cap, rays[static_cast<size_t>(8 * i)].value);
+  internal::parallel_for(fine, options.threads, [&](int i) {
+    const int k = i / 7 * 8 + i % 7 + 1;  // the i-th ray not in the coarse pass
+    rays[static_cast<size_t>(k)] = search.first_root(angle(k), cap);
+  });
 
   CriticalLevelResult result;
   std::vector<int> order(rays.size());
@@ -311,11 +326,13 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
     const Candidate n = search.refine_nlopt(c);
     return n.value < c.value ? n : c;
   };
-  for (int k : starts) {
-    const Candidate& ray = rays[static_cast<size_t>(k)];
-    const Candidate c = refine(ray.theta, dtheta, ray);
+  std::vector<Candidate> refined(starts.size());
+  internal::parallel_for(static_cast<int>(starts.size()), options.threads, [&](int i) {
+    const Candidate& ray = rays[static_cast<size_t>(starts[static_cast<size_t>(i)])];
+    refined[static_cast<size_t>(i)] = refine(ray.theta, dtheta, ray);
+  });
+  for (const Candidate& c : refined)
     if (c.value < best.value) best = c;
-  }
   if (best.value < ray_best) result.nlopt_improvements = 1;
 
   const double dverify = 2.0 * kPi / options.verify_rays;

@@ -23,6 +23,7 @@ VectorField post_fault_field(const GflModel& model);
 
 // Bounds of CriticalLevelOptions::rays and verify_rays: the work is linear in them.
 inline constexpr int kMinLevelRays = 8, kMaxLevelRays = 100000;
+inline constexpr int kMaxLevelThreads = 64;
 
 struct CriticalLevelOptions {
   int rays = 720;  // angles of the candidate search, kMinLevelRays..kMaxLevelRays
@@ -36,10 +37,14 @@ struct CriticalLevelOptions {
   double radial_resolution = 5e-4;  // largest step (units of r: 3e-3 rad, 0.03 rad/s)
   int refine_starts = 8;            // best rays refined over the angle and by NLopt
   int verify_rays = 1440;  // rays (offset from the search rays) of the sublevel check, as rays
+  // Threads of critical_level (the rays, the refinements and the check rays are shared out; the
+  // result does not depend on it), 1..kMaxLevelThreads.
+  int threads = 2;
 
   // Throws Error("WHERE: FIELD must be ..., got X") unless rays and verify_rays are in
   // kMinLevelRays..kMaxLevelRays, delta_max and omega_max finite and > 0, r_min in (0, 1),
-  // radial_growth in (0, 1], radial_resolution in [1e-6, 0.1] and refine_starts in 0..rays.
+  // radial_growth in (0, 1], radial_resolution in [1e-6, 0.1], refine_starts in 0..rays and
+  // threads in 1..kMaxLevelThreads.
   void validate(const char* where) const;
 };
 
@@ -61,7 +66,7 @@ struct CriticalLevelResult {
 };
 
 // Throws Error for bad options (validate) or a V of degree < 2; NLopt failures are translated to
-// Error.
+// Error. f is called from options.threads threads at once.
 CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
                                    const CriticalLevelOptions& options = {});
 

@@ -39,13 +39,22 @@ void BM_ZubovDouble(benchmark::State& state) {
 }
 BENCHMARK(BM_ZubovDouble)->Apply(degrees);
 
-// Critical level (ray search, NLopt refinement, verification) of V^(16).
+// Critical level (ray search, NLopt refinement, verification) of V^(16), on threads:1 and 2 (the
+// default); CPU is the process's, both threads.
 void BM_CriticalLevel(benchmark::State& state) {
   const auto V = build(16, lyapkit::Arithmetic::kDouble).V;
   const auto f = lyapkit::post_fault_field(model());
-  for (auto _ : state) benchmark::DoNotOptimize(lyapkit::critical_level(V, f));
+  lyapkit::CriticalLevelOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(lyapkit::critical_level(V, f, options));
 }
-BENCHMARK(BM_CriticalLevel)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CriticalLevel)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 // What `lyapkit zubov --degree 16 --double` computes: construction, level, eCCT and real CCT.
 void BM_ZubovPipelineDouble(benchmark::State& state) {
