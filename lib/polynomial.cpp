@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "lib/error.h"
+#include "lib/simd_clone.h"
 
 namespace lyapkit {
 
@@ -116,8 +117,8 @@ std::pair<double, Eigen::Vector2d> RayPolynomial::value_and_gradient(double r) c
   return {v, {g1, g2}};
 }
 
-void RayPolynomial::values_and_gradients(int n, const double* r, double* v, double* g1,
-                                         double* g2) const {
+LYAPKIT_SIMD_CLONE void RayPolynomial::values_and_gradients(int n, const double* r, double* v,
+                                                            double* g1, double* g2) const {
   // Lanes of kLanes radii, each the Horner recursion of value_and_gradient: independent chains
   // that GCC keeps in vector registers (the tail lane repeats its last radius).
   constexpr int kLanes = 16;

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "lib/simd_clone.h"
+
 namespace lyapkit {
 
 namespace {
@@ -35,7 +37,7 @@ double from_bits(uint64_t u) {
 
 }  // namespace
 
-void sincos_batch(int n, const double* x, double* s, double* c) {
+LYAPKIT_SIMD_CLONE void sincos_batch(int n, const double* x, double* s, double* c) {
   for (int k = 0; k < n; ++k) {
     // x = q·π/2 + y, |y| ≤ π/4; q mod 4 is in the low bits of the shifted sum.
     const double shifted = x[k] * kTwoOverPi + kRoundShift;

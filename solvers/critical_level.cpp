@@ -82,8 +82,7 @@ class RaySearch {
     c.theta = theta;
     const Ray along = ray(theta);
     const internal::RayMarch march = internal::march_to_first_root(
-        radii_, cap,
-        [&](size_t k, int n, double* v, double* d) { samples(along, k, n, v, d); },
+        radii_, cap, [&](size_t k, int n, double* v, double* d) { samples(along, k, n, v, d); },
         [&](double r) { return vdot(along, r); }, [&](double r) { return along.V.value(r); });
     c.value = march.value;
     if (std::isfinite(march.value) && !march.capped) {

@@ -93,7 +93,8 @@ void parallel_for(int n, int threads, const Body& body) {
     }
   };
   std::vector<std::thread> helpers;
-  for (size_t t = 1; t < errors.size() && static_cast<int>(t) < n; ++t) helpers.emplace_back(work, t);
+  for (size_t t = 1; t < errors.size() && static_cast<int>(t) < n; ++t)
+    helpers.emplace_back(work, t);
   work(0);
   for (std::thread& helper : helpers) helper.join();
   for (const std::exception_ptr& error : errors)

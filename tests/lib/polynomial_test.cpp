@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "tests/expect_error.h"
 
@@ -24,6 +25,26 @@ TEST(Polynomial2, HornerValueAndGradientMatchTermSums) {
   EXPECT_NEAR(v.value(x1, x2), value, 1e-13);
   EXPECT_NEAR(v.gradient(x1, x2)[0], g1, 1e-13);
   EXPECT_NEAR(v.gradient(x1, x2)[1], g2, 1e-13);
+}
+
+// The level search's batch form: the same Horner recursion per radius, so the same bits, for
+// every count of radii (whole lanes and a tail).
+TEST(RayPolynomial, BatchValuesAndGradientsEqualTheOneRadiusCalls) {
+  Polynomial2 v(16);
+  for (int d = 0; d <= 16; ++d)
+    for (int i = 0; i <= d; ++i) v.at(i, d - i) = std::sin(1.0 + 3 * i + 7 * d) / (1 + d);
+  const RayPolynomial ray = v.along(2.1, -0.4);
+  for (int n = 1; n <= 19; ++n) {
+    std::vector<double> r(n), value(n), g1(n), g2(n);
+    for (int k = 0; k < n; ++k) r[k] = 0.05 + 0.061 * k;
+    ray.values_and_gradients(n, r.data(), value.data(), g1.data(), g2.data());
+    for (int k = 0; k < n; ++k) {
+      const auto [want, grad] = ray.value_and_gradient(r[k]);
+      EXPECT_EQ(value[k], want) << "n = " << n << ", k = " << k;
+      EXPECT_EQ(g1[k], grad[0]) << "n = " << n << ", k = " << k;
+      EXPECT_EQ(g2[k], grad[1]) << "n = " << n << ", k = " << k;
+    }
+  }
 }
 
 TEST(Polynomial2, TermsAreOrderedByDegreeAndSkipZeros) {

@@ -158,6 +158,22 @@ TEST(CriticalLevel, GflZubovLevelIsPositiveVerifiedAndInsideTheTrmDomain) {
   EXPECT_NEAR(g.dot(fx) / (g.norm() * fx.norm()), 0.0, 1e-6);
   EXPECT_NEAR(zu.V.value(r.x_star[0], r.x_star[1]), *r.c, 1e-9);
 
+  // The batch field (vectorised sin/cos) against the same field point by point through glibc's
+  // sin and cos, and two threads against one: the same level to 1e-9.
+  const VectorField batch = post_fault_field(model);
+  const VectorField pointwise = [&batch](const Eigen::Vector2d& x) { return batch(x); };
+  CriticalLevelOptions one_thread;
+  one_thread.threads = 1;
+  const CriticalLevelResult scalar = critical_level(zu.V, pointwise, one_thread);
+  ASSERT_TRUE(scalar.c.has_value()) << scalar.message;
+  EXPECT_NEAR(*r.c, *scalar.c, 1e-9 * *scalar.c);
+  EXPECT_EQ(scalar.status, CriticalLevelStatus::kOk);
+  // Per-ray results do not depend on the thread that computed them: bit-identical.
+  CriticalLevelOptions three_threads;
+  three_threads.threads = 3;
+  EXPECT_EQ(*critical_level(zu.V, batch, one_thread).c, *r.c);
+  EXPECT_EQ(*critical_level(zu.V, batch, three_threads).c, *r.c);
+
   // Conservativeness against the exact domain: every sampled point of {V < c} (along rays,
   // up to the first crossing of c) lies inside the TRM domain.
   const StabilityDomain domain = trm(model);

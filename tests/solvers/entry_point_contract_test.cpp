@@ -184,6 +184,8 @@ void rejects_ray_options(const std::string& where,
           with([](CriticalLevelOptions& o, double v) { o.radial_growth = v; }));
   rejects(where + ": radial_resolution",
           with([](CriticalLevelOptions& o, double v) { o.radial_resolution = v; }));
+  rejects(where + ": threads", with([](CriticalLevelOptions& o, double v) { o.threads = int(v); }),
+          {0.0, -1.0, 65.0});
 }
 
 TEST(EntryPointContract, CriticalLevelSublevelAreaLevelCrossingAndBoundary) {
