@@ -279,7 +279,8 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
   options.validate("critical_level");
 
   const RaySearch search(V, f, options);
-  // A coarse pass (every 8th ray) gives a cap; the remaining rays stop marching above it.
+  // A coarse pass (every 8th ray) gives a cap, its minimum; the remaining rays stop marching
+  // above it. Every ray's result depends on its angle and that cap only, not on the threads.
   std::vector<Candidate> rays(static_cast<size_t>(options.rays));
   const int coarse = (options.rays + 7) / 8, fine = options.rays - coarse;
   const auto angle = [&](int k) { return 2.0 * kPi * k / options.rays; };
