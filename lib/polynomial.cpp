@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstring>
 
 #include "lib/error.h"
 #include "lib/simd_clone.h"
@@ -117,25 +118,48 @@ std::pair<double, Eigen::Vector2d> RayPolynomial::value_and_gradient(double r) c
   return {v, {g1, g2}};
 }
 
+namespace {
+
+// Four doubles: one AVX2 register, two SSE2 ones (GCC's vector extension).
+using Lanes = double __attribute__((vector_size(4 * sizeof(double))));
+constexpr int kGroups = 4, kRadii = 4 * kGroups;
+
+// acc[p][g] = Horner of coefficients c[p] (low degree first, `size` of them) at the radii x[g]:
+// kPolys·kGroups independent chains, the same operations per radius as the one-radius Horner.
+template <int kPolys>
+__attribute__((always_inline)) inline void horner(const double* const (&c)[kPolys], size_t size,
+                                                  const Lanes (&x)[kGroups],
+                                                  Lanes (&acc)[kPolys][kGroups]) {
+  for (int p = 0; p < kPolys; ++p)
+    for (int g = 0; g < kGroups; ++g) acc[p][g] = Lanes{};
+  for (size_t m = size; m-- > 0;)
+    for (int p = 0; p < kPolys; ++p)
+      for (int g = 0; g < kGroups; ++g) acc[p][g] = acc[p][g] * x[g] + c[p][m];
+}
+
+}  // namespace
+
 LYAPKIT_SIMD_CLONE void RayPolynomial::values_and_gradients(int n, const double* r, double* v,
                                                             double* g1, double* g2) const {
-  // Lanes of kLanes radii, each the Horner recursion of value_and_gradient: independent chains
-  // that GCC keeps in vector registers (the tail lane repeats its last radius).
-  constexpr int kLanes = 16;
-  for (int k0 = 0; k0 < n; k0 += kLanes) {
-    const int width = std::min(kLanes, n - k0);
-    double x[kLanes], a[kLanes] = {}, b[kLanes] = {}, c[kLanes] = {};
-    for (int l = 0; l < kLanes; ++l) x[l] = r[k0 + std::min(l, width - 1)];
-    for (size_t m = v_.size(); m-- > 0;)
-      for (int l = 0; l < kLanes; ++l) {
-        a[l] = a[l] * x[l] + v_[m];
-        b[l] = b[l] * x[l] + g1_[m];
-        c[l] = c[l] * x[l] + g2_[m];
-      }
+  // kRadii radii at a time (the tail repeats the last radius), V with ∂V/∂x1 in one pass and
+  // ∂V/∂x2 in a second: 8 and 4 chains, enough to hide the latency without spilling registers.
+  for (int k0 = 0; k0 < n; k0 += kRadii) {
+    const int width = std::min(kRadii, n - k0);
+    double padded[kRadii];
+    for (int l = 0; l < kRadii; ++l) padded[l] = r[k0 + std::min(l, width - 1)];
+    Lanes x[kGroups];
+    std::memcpy(x, padded, sizeof x);
+    Lanes first[2][kGroups], second[1][kGroups];
+    horner<2>({v_.data(), g1_.data()}, v_.size(), x, first);
+    horner<1>({g2_.data()}, v_.size(), x, second);
+    double out[3][kRadii];
+    std::memcpy(out[0], first[0], sizeof out[0]);
+    std::memcpy(out[1], first[1], sizeof out[1]);
+    std::memcpy(out[2], second[0], sizeof out[2]);
     for (int l = 0; l < width; ++l) {
-      v[k0 + l] = a[l];
-      g1[k0 + l] = b[l];
-      g2[k0 + l] = c[l];
+      v[k0 + l] = out[0][l];
+      g1[k0 + l] = out[1][l];
+      g2[k0 + l] = out[2][l];
     }
   }
 }
