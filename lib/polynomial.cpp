@@ -90,7 +90,7 @@ RayPolynomial::RayPolynomial(const Polynomial2& p, double u1, double u2)
   }
   for (int i = 0; i <= n; ++i)
     for (int j = 0; i + j <= n; ++j) {
-      const double c = p.at(i, j);
+      const double c = p.c_[static_cast<size_t>(i * (n + 1) + j)];
       if (c == 0.0) continue;
       const auto m = static_cast<size_t>(i + j);
       v_[m] += c * pow1[static_cast<size_t>(i)] * pow2[static_cast<size_t>(j)];

@@ -38,6 +38,7 @@ class Polynomial2 {
   std::vector<Term> terms() const;
 
  private:
+  friend class RayPolynomial;        // reads c_ row by row
   size_t index(int i, int j) const;  // throws Error for a term outside the degree
   int degree_ = 0;
   std::vector<double> c_;  // c_[i * (degree_ + 1) + j]

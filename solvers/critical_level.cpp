@@ -198,15 +198,16 @@ class RaySearch {
       for (int i = 0; i < m; ++i) {
         const double v = vs[i];
         if (v >= c - rel) return {};
-        const Eigen::Vector2d x = point(along, radii_[k0 + static_cast<size_t>(i)]);
-        if (!(v > 0)) return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x[0], x[1]);
+        const auto x = [&] { return point(along, radii_[k0 + static_cast<size_t>(i)]); };
+        if (!(v > 0))
+          return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x()[0], x()[1]);
         if (ds[i] >= 0) {
           // Between samples V may touch c at the V̇ root itself (the tangency): decide by the
           // bisected root, not by the sample past it.
           if (first_root(theta).value >= c - rel) return {};
           *vdot_violation = true;
-          return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x[0], x[1],
-                             v);
+          return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x()[0],
+                             x()[1], v);
         }
       }
     }
