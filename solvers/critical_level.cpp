@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <nlopt.hpp>
@@ -38,18 +39,38 @@ class RaySearch {
   RaySearch(const Polynomial2& V, const VectorField& f, const CriticalLevelOptions& options)
       : V_(V), f_(f), o_(options), radii_(radial_grid(options)) {}
 
-  Eigen::Vector2d point(double theta, double r) const {
-    return {r * o_.delta_max * std::cos(theta), r * o_.omega_max * std::sin(theta)};
+  // The ray at angle theta: its direction's cos and sin, and V along it (r in the units of
+  // point()).
+  struct Ray {
+    double cos, sin;
+    RayPolynomial V;
+  };
+  Ray ray(double theta) const {
+    const double c = std::cos(theta), s = std::sin(theta);
+    return {c, s, V_.along(o_.delta_max * c, o_.omega_max * s)};
+  }
+  Eigen::Vector2d point(const Ray& ray, double r) const {
+    return {r * o_.delta_max * ray.cos, r * o_.omega_max * ray.sin};
   }
   double vdot(const Eigen::Vector2d& x) const { return V_.gradient(x[0], x[1]).dot(f_(x)); }
   double value(const Eigen::Vector2d& x) const { return V_.value(x[0], x[1]); }
-  // V restricted to the ray at angle theta (r in the units of point()).
-  RayPolynomial ray(double theta) const {
-    return V_.along(o_.delta_max * std::cos(theta), o_.omega_max * std::sin(theta));
-  }
   // V̇ at radius r of a ray.
-  double vdot(const RayPolynomial& ray, double theta, double r) const {
-    return ray.value_and_gradient(r).second.dot(f_(point(theta, r)));
+  double vdot(const Ray& ray, double r) const {
+    return ray.V.value_and_gradient(r).second.dot(f_(point(ray, r)));
+  }
+  // V and V̇ at radii_[k + i], i < n ≤ kRayBlock, of a ray: V by Horner across the radii, the
+  // field in one batch.
+  void samples(const Ray& ray, size_t k, int n, double* v, double* d) const {
+    double x1[internal::kRayBlock], x2[internal::kRayBlock], g1[internal::kRayBlock],
+        g2[internal::kRayBlock], f1[internal::kRayBlock], f2[internal::kRayBlock];
+    const double* r = radii_.data() + k;
+    ray.V.values_and_gradients(n, r, v, g1, g2);
+    for (int i = 0; i < n; ++i) {
+      x1[i] = r[i] * o_.delta_max * ray.cos;
+      x2[i] = r[i] * o_.omega_max * ray.sin;
+    }
+    f_(n, x1, x2, f1, f2);
+    for (int i = 0; i < n; ++i) d[i] = g1[i] * f1[i] + g2[i] * f2[i];
   }
 
   // The largest level whose first crossing on the ray comes before the first root of V̇ (or
@@ -59,18 +80,14 @@ class RaySearch {
   Candidate first_root(double theta, double cap = kInf) const {
     Candidate c;
     c.theta = theta;
-    const RayPolynomial along = ray(theta);
+    const Ray along = ray(theta);
     const internal::RayMarch march = internal::march_to_first_root(
-        radii_, cap,
-        [&](double r) {
-          const auto [v, grad] = along.value_and_gradient(r);
-          return std::pair{v, grad.dot(f_(point(theta, r)))};
-        },
-        [&](double r) { return vdot(along, theta, r); }, [&](double r) { return along.value(r); });
+        radii_, cap, [&](size_t k, int n, double* v, double* d) { samples(along, k, n, v, d); },
+        [&](double r) { return vdot(along, r); }, [&](double r) { return along.V.value(r); });
     c.value = march.value;
     if (std::isfinite(march.value) && !march.capped) {
       c.r = march.r;
-      c.x = point(theta, march.r);
+      c.x = point(along, march.r);
     }
     return c;
   }
@@ -143,40 +160,58 @@ class RaySearch {
 
   // Checks the origin's star-shaped part of {V < c} along rays: V reaches c before the search
   // radius, with V > 0 and V̇ < 0 before it. Returns an empty string when it passes; on a
-  // V̇ ≥ 0 point inside, *violation is set to its ray's angle (a missed, lower candidate).
+  // V̇ ≥ 0 point inside, *violation is set to its ray's angle (a missed, lower candidate). The
+  // rays are shared out among the threads; the problem reported is that of the first failing
+  // ray, as in a pass in order.
   std::string verify(double c, std::optional<double>* violation) const {
     *violation = std::nullopt;
     const int n = o_.verify_rays;
+    const auto angle = [n](int k) { return 2.0 * kPi * (k + 0.5) / n; };
+    std::vector<std::string> problems(static_cast<size_t>(n));
+    std::vector<char> vdot_violations(static_cast<size_t>(n), 0);
+    std::atomic<int> first_failure{n};
+    internal::parallel_for(n, o_.threads, [&](int k) {
+      if (k > first_failure) return;  // a ray before k already failed
+      bool vdot_violation = false;
+      problems[static_cast<size_t>(k)] = verify_ray(angle(k), c, &vdot_violation);
+      vdot_violations[static_cast<size_t>(k)] = vdot_violation;
+      if (problems[static_cast<size_t>(k)].empty()) return;
+      int seen = first_failure;
+      while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {
+      }
+    });
+    const int k = first_failure;
+    if (k == n) return {};
+    if (vdot_violations[static_cast<size_t>(k)]) *violation = angle(k);
+    return problems[static_cast<size_t>(k)];
+  }
+
+  // The check of verify() on the ray at angle theta; *vdot_violation is set when it fails with
+  // V̇ ≥ 0 inside.
+  std::string verify_ray(double theta, double c, bool* vdot_violation) const {
     const double rel = 1e-9 * std::max(1.0, std::abs(c));
-    for (int k = 0; k < n; ++k) {
-      const double theta = 2.0 * kPi * (k + 0.5) / n;
-      bool reached = false;
-      const RayPolynomial along = ray(theta);
-      for (const double r : radii_) {
-        const Eigen::Vector2d x = point(theta, r);
-        const double v = along.value(r);
-        if (v >= c - rel) {
-          reached = true;
-          break;
-        }
-        if (!(v > 0)) return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x[0], x[1]);
-        if (vdot(along, theta, r) >= 0) {
+    const Ray along = ray(theta);
+    double vs[internal::kRayBlock], ds[internal::kRayBlock];
+    for (size_t k0 = 0; k0 < radii_.size(); k0 += internal::kRayBlock) {
+      const int m = static_cast<int>(std::min<size_t>(internal::kRayBlock, radii_.size() - k0));
+      samples(along, k0, m, vs, ds);
+      for (int i = 0; i < m; ++i) {
+        const double v = vs[i];
+        if (v >= c - rel) return {};
+        const auto x = [&] { return point(along, radii_[k0 + static_cast<size_t>(i)]); };
+        if (!(v > 0))
+          return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x()[0], x()[1]);
+        if (ds[i] >= 0) {
           // Between samples V may touch c at the V̇ root itself (the tangency): decide by the
           // bisected root, not by the sample past it.
-          if (first_root(theta).value >= c - rel) {
-            reached = true;
-            break;
-          }
-          *violation = theta;
-          return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x[0], x[1],
-                             v);
+          if (first_root(theta).value >= c - rel) return {};
+          *vdot_violation = true;
+          return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x()[0],
+                             x()[1], v);
         }
       }
-      if (!reached)
-        return fmt::format("{{V < c}} is not bounded in the search box along θ = {:.4f} rad",
-                           theta);
     }
-    return {};
+    return fmt::format("{{V < c}} is not bounded in the search box along θ = {:.4f} rad", theta);
   }
 
  private:
@@ -231,9 +266,19 @@ std::vector<Eigen::Vector2d> star_boundary(const CriticalLevelOptions& options,
 VectorField post_fault_field(const GflModel& model) {
   const StageModel stage = model.stage(Stage::kPostFault);
   const double sep = model.sep_delta();
-  return [stage, sep](const Eigen::Vector2d& x) {
+  auto point = [stage, sep](const Eigen::Vector2d& x) {
     return Eigen::Vector2d(stage.rhs(Eigen::Vector2d(x[0] + sep, x[1])));
   };
+  auto batch = [stage, sep](int n, const double* x1, const double* x2, double* f1, double* f2) {
+    constexpr int kChunk = 64;
+    double delta[kChunk];
+    for (int k0 = 0; k0 < n; k0 += kChunk) {
+      const int m = std::min(kChunk, n - k0);
+      for (int k = 0; k < m; ++k) delta[k] = x1[k0 + k] + sep;
+      stage.rhs_batch(m, delta, x2 + k0, f1 + k0, f2 + k0);
+    }
+  };
+  return VectorField(point, batch);
 }
 
 void CriticalLevelOptions::validate(const char* where) const {
@@ -252,6 +297,7 @@ void CriticalLevelOptions::validate(const char* where) const {
   require(radial_resolution >= 1e-6 && radial_resolution <= 0.1, "radial_resolution",
           "in [1e-6, 0.1]", radial_resolution);
   require(refine_starts >= 0 && refine_starts <= rays, "refine_starts", "0..rays", refine_starts);
+  require(threads >= 1 && threads <= kMaxLevelThreads, "threads", "1..64", threads);
 }
 
 const char* critical_level_status_name(CriticalLevelStatus status) {
@@ -274,16 +320,20 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
   options.validate("critical_level");
 
   const RaySearch search(V, f, options);
-  // A coarse pass (every 8th ray) gives a cap; the remaining rays stop marching above it.
+  // A coarse pass (every 8th ray) gives a cap, its minimum; the remaining rays stop marching
+  // above it. Every ray's result depends on its angle and that cap only, not on the threads.
   std::vector<Candidate> rays(static_cast<size_t>(options.rays));
+  const int coarse = (options.rays + 7) / 8, fine = options.rays - coarse;
+  const auto angle = [&](int k) { return 2.0 * kPi * k / options.rays; };
+  internal::parallel_for(coarse, options.threads, [&](int i) {
+    rays[static_cast<size_t>(8 * i)] = search.first_root(angle(8 * i));
+  });
   double cap = kInf;
-  for (int pass : {0, 1})
-    for (int k = 0; k < options.rays; ++k) {
-      if ((k % 8 == 0) != (pass == 0)) continue;
-      rays[static_cast<size_t>(k)] =
-          search.first_root(2.0 * kPi * k / options.rays, pass ? cap : kInf);
-      cap = std::min(cap, rays[static_cast<size_t>(k)].value);
-    }
+  for (int i = 0; i < coarse; ++i) cap = std::min(cap, rays[static_cast<size_t>(8 * i)].value);
+  internal::parallel_for(fine, options.threads, [&](int i) {
+    const int k = i / 7 * 8 + i % 7 + 1;  // the i-th ray not in the coarse pass
+    rays[static_cast<size_t>(k)] = search.first_root(angle(k), cap);
+  });
 
   CriticalLevelResult result;
   std::vector<int> order(rays.size());
@@ -317,11 +367,13 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
     const Candidate n = search.refine_nlopt(c);
     return n.value < c.value ? n : c;
   };
-  for (int k : starts) {
-    const Candidate& ray = rays[static_cast<size_t>(k)];
-    const Candidate c = refine(ray.theta, dtheta, ray);
+  std::vector<Candidate> refined(starts.size());
+  internal::parallel_for(static_cast<int>(starts.size()), options.threads, [&](int i) {
+    const Candidate& ray = rays[static_cast<size_t>(starts[static_cast<size_t>(i)])];
+    refined[static_cast<size_t>(i)] = refine(ray.theta, dtheta, ray);
+  });
+  for (const Candidate& c : refined)
     if (c.value < best.value) best = c;
-  }
   if (best.value < ray_best) result.nlopt_improvements = 1;
 
   const double dverify = 2.0 * kPi / options.verify_rays;
