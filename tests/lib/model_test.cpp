@@ -88,7 +88,8 @@ INSTANTIATE_TEST_SUITE_P(PaperGrids, ModelGridStrength, ::testing::Values(0.24, 
 // The batch right-hand side (vectorised sin/cos) against the one-state eq. (3), over a grid of
 // angles of several turns and frequencies of both signs.
 TEST(Model, BatchRightHandSideAgreesWithTheOneStateOne) {
-  const StageModel& post = GflModel(Params{}).stage(Stage::kPostFault);
+  const GflModel model{Params{}};
+  const StageModel& post = model.stage(Stage::kPostFault);
   std::vector<double> delta, omega;
   for (int i = -200; i <= 200; ++i)
     for (int j = -3; j <= 3; ++j) {
