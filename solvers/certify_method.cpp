@@ -6,40 +6,41 @@
 
 namespace lyapkit {
 
-CertifiedCandidate certify_zubov(const GflModel& model, const ZubovLyapunovOptions& zubov,
-                                 const CertifyOptions& options) {
-  options.validate();
-  ZubovLyapunov built = build_zubov_lyapunov(model, zubov, "certify");
+namespace {
+
+// V^(M) of `built` (build_zubov_lyapunov, either model kind) and its critical level, certified
+// on `model`. `of` names the model in the candidate's note ("" for the built-in GFL).
+template <class Candidate, class Model, class Built>
+Candidate certified_zubov(const Model& model, Built built, int degree, const std::string& of,
+                          const CertifyOptions& options) {
   if (!built.level.c)
-    throw Error(fmt::format("certify: V^({}) has no critical level: {}", zubov.degree,
-                            built.level.message));
-  CertifiedCandidate out;
+    throw Error(
+        fmt::format("certify: V^({}) has no critical level: {}", degree, built.level.message));
+  Candidate out;
   out.V = std::move(built.zu.V);
   out.c_verified = *built.level.c;
   out.method = "zubov";
-  out.note = fmt::format("Zubov V^({}), critical level {} by the ray check ({})", zubov.degree,
+  out.note = fmt::format("Zubov V^({}){}, critical level {} by the ray check ({})", degree, of,
                          critical_level_status_name(built.level.status), built.level.message);
   out.result = certify(model, out.V, out.c_verified, options);
   return out;
+}
+
+}  // namespace
+
+CertifiedCandidate certify_zubov(const GflModel& model, const ZubovLyapunovOptions& zubov,
+                                 const CertifyOptions& options) {
+  options.validate();
+  return certified_zubov<CertifiedCandidate>(
+      model, build_zubov_lyapunov(model, zubov, "certify"), zubov.degree, "", options);
 }
 
 CertifiedCandidateN certify_zubov(const ModelFile& model, const ZubovLyapunovNOptions& zubov,
                                   const CertifyOptions& options) {
   options.validate();
   require_certify_states(model);  // before V is built: that alone takes long for n = 4
-  ZubovLyapunovN built = build_zubov_lyapunov(model, zubov, "certify");
-  if (!built.level.c)
-    throw Error(fmt::format("certify: V^({}) has no critical level: {}", zubov.degree,
-                            built.level.message));
-  CertifiedCandidateN out;
-  out.V = std::move(built.zu.V);
-  out.c_verified = *built.level.c;
-  out.method = "zubov";
-  out.note = fmt::format("Zubov V^({}) of model {}, critical level {} by the ray check ({})",
-                         zubov.degree, model.name(), critical_level_status_name(built.level.status),
-                         built.level.message);
-  out.result = certify(model, out.V, out.c_verified, options);
-  return out;
+  return certified_zubov<CertifiedCandidateN>(model, build_zubov_lyapunov(model, zubov, "certify"),
+                                              zubov.degree, " of model " + model.name(), options);
 }
 
 CertifiedCandidate certify_atrm(const GflModel& model, AtrmOptions atrm,
@@ -56,6 +57,25 @@ CertifiedCandidate certify_atrm(const GflModel& model, AtrmOptions atrm,
                          shown.certified ? "ray check passed" : "ray check failed", r.message);
   out.result = certify(model, out.V, out.c_verified, options);
   return out;
+}
+
+CertifiedCandidate certify_method(const GflModel& model, const std::string& method,
+                                  const ZubovLyapunovOptions& zubov, const AtrmOptions& atrm,
+                                  const CertifyOptions& options) {
+  if (method == "zubov") return certify_zubov(model, zubov, options);
+  if (method == "atrm") return certify_atrm(model, atrm, options);
+  throw Error(fmt::format("certify: method must be zubov or atrm, got '{}'", method));
+}
+
+CertifiedCandidateN certify_method(const ModelFile& model, const std::string& method,
+                                   const ZubovLyapunovNOptions& zubov,
+                                   const CertifyOptions& options) {
+  if (method != "zubov")
+    throw Error(fmt::format(
+        "certify: model {}: method must be zubov (ATRM certificates are for the built-in GFL "
+        "model), got '{}'",
+        model.name(), method));
+  return certify_zubov(model, zubov, options);
 }
 
 }  // namespace lyapkit

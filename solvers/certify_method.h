@@ -43,4 +43,16 @@ CertifiedCandidateN certify_zubov(const ModelFile& model, const ZubovLyapunovNOp
 CertifiedCandidate certify_atrm(const GflModel& model, AtrmOptions atrm,
                                 const CertifyOptions& options);
 
+// `certify` by method name, as the CLI and Python take it: "zubov" (certify_zubov with `zubov`)
+// or "atrm" (certify_atrm with `atrm`). Throws Error("certify: method must be zubov or atrm,
+// got 'X'") before anything is computed.
+CertifiedCandidate certify_method(const GflModel& model, const std::string& method,
+                                  const ZubovLyapunovOptions& zubov, const AtrmOptions& atrm,
+                                  const CertifyOptions& options);
+// The same for a model file, where the method is "zubov" only (ATRM's candidate is the built-in
+// GFL model's). Throws Error("certify: model NAME: method must be zubov ..., got 'X'").
+CertifiedCandidateN certify_method(const ModelFile& model, const std::string& method,
+                                   const ZubovLyapunovNOptions& zubov,
+                                   const CertifyOptions& options);
+
 }  // namespace lyapkit

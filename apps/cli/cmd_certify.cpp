@@ -53,21 +53,14 @@ void run_model(const CertifyCommand& cmd) {
           "certify: {} is an option of the built-in GFL model, not of --model {} (set parameters "
           "with --set KEY=VALUE)",
           name, *cmd.model));
-  if (cmd.method != "zubov")
-    throw Error(fmt::format(
-        "certify: --model {}: --method must be zubov (ATRM certificates are for the built-in GFL "
-        "model), got '{}'",
-        *cmd.model, cmd.method));
   CertifyOptions o;
   o.level = cmd.level;
   o.search = !cmd.no_search;
-  o.validate();
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
-  require_certify_states(model);
   ZubovLyapunovNOptions zo;
   zo.degree = cmd.degree;
   if (std::find(cmd.given.begin(), cmd.given.end(), "--phi") != cmd.given.end()) zo.phi = cmd.phi;
-  const CertifiedCandidateN c = certify_zubov(model, zo, o);
+  const CertifiedCandidateN c = certify_method(model, cmd.method, zo, o);
   const CertifyResultN& r = c.result;
   const auto& states = model.stage(Stage::kPostFault).states();
   std::vector<std::string> units;
@@ -92,30 +85,19 @@ void run_model(const CertifyCommand& cmd) {
 void run(const CertifyCommand& cmd) {
   if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
   Params params = load_params(cmd.common, cmd.rf_ohm, "certify");
-  if (cmd.method != "zubov" && cmd.method != "atrm")
-    throw Error(fmt::format("certify: --method must be zubov or atrm, got '{}'", cmd.method));
   CertifyOptions o;
   o.level = cmd.level;
   o.search = !cmd.no_search;
-  o.validate();
-  const GflModel model(params);
-  CertifiedCandidate c;
-  if (cmd.method == "zubov") {
-    if (cmd.phi.size() != 3) throw Error("certify: --phi takes three numbers q0,q1,q2");
-    ZubovLyapunovOptions zo;
-    zo.degree = cmd.degree;
-    zo.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
-    c = certify_zubov(model, zo, o);
-  } else {
-    AtrmOptions ao;
-    if (!cmd.v0.empty() && cmd.v0.size() != 3)
-      throw Error("certify: --v0 takes three numbers a,b,c");
-    if (!cmd.v0.empty()) ao.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
-    ao.k0 = cmd.k0;
-    if (!cmd.degrees.empty()) ao.degrees = cmd.degrees;
-    ao.validate();
-    c = certify_atrm(model, ao, o);
-  }
+  if (cmd.phi.size() != 3) throw Error("certify: --phi takes three numbers q0,q1,q2");
+  ZubovLyapunovOptions zo;
+  zo.degree = cmd.degree;
+  zo.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
+  AtrmOptions ao;
+  if (!cmd.v0.empty() && cmd.v0.size() != 3) throw Error("certify: --v0 takes three numbers a,b,c");
+  if (!cmd.v0.empty()) ao.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
+  ao.k0 = cmd.k0;
+  if (!cmd.degrees.empty()) ao.degrees = cmd.degrees;
+  const CertifiedCandidate c = certify_method(GflModel(params), cmd.method, zo, ao, o);
   const CertifyResult& r = c.result;
   if (cmd.common.json) {
     nlohmann::json j = {{"method", c.method}, {"candidate", c.note}, {"rf_ohm", params.Rf_ohm}};

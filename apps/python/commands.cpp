@@ -425,37 +425,41 @@ const char* expansion_status(const AtrmResult& r, const AtrmExpansion& x) {
 
 // `lyapkit certify`: the candidate (Zubov or ATRM, as the CLI builds it) and its certificate;
 // the fields are the CLI's --json object (solvers/certify.h to_json, parsed by Python's json).
-Result certify_command(const std::string& method, int degree, const std::vector<double>& phi,
+// With model= (`certify --model FILE`): Zubov's V^(M) of the model file (certify_model_command).
+Result certify_command(const ModelFile* file, const std::string& method, int degree,
+                       const std::optional<std::vector<double>>& phi_given,
                        const std::optional<std::vector<double>>& v0,
                        const std::optional<double>& k0,
                        const std::optional<std::vector<int>>& degrees,
                        const std::optional<double>& level, const std::optional<double>& rf,
                        const OptionalParams& params, bool search) {
+  if (file) {
+    refuse_gfl_options("certify", *file,
+                       {{"rf", rf.has_value()},
+                        {"params", params.has_value()},
+                        {"v0", v0.has_value()},
+                        {"k0", k0.has_value()},
+                        {"degrees", degrees.has_value()}});
+    return certify_model_command(*file, method, degree, phi_given, level, search);
+  }
+  const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
   const Params p = with_rf(params, rf, "certify");
-  if (method != "zubov" && method != "atrm")
-    throw Error(fmt::format("certify: --method must be zubov or atrm, got '{}'", method));
   CertifyOptions o;
   o.level = level;
   o.search = search;
-  o.validate();
-  const GflModel model(p);
+  if (phi.size() != 3) throw Error("certify: --phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions zo;
+  zo.degree = degree;
+  zo.phi = {phi[0], phi[1], phi[2]};
   AtrmOptions ao;
-  if (method == "zubov") {
-    if (phi.size() != 3) throw Error("certify: --phi takes three numbers q0,q1,q2");
-    zo.degree = degree;
-    zo.phi = {phi[0], phi[1], phi[2]};
-  } else {
-    if (v0 && v0->size() != 3) throw Error("certify: --v0 takes three numbers a,b,c");
-    if (v0) ao.v0 = std::array<double, 3>{(*v0)[0], (*v0)[1], (*v0)[2]};
-    ao.k0 = k0;
-    if (degrees) ao.degrees = *degrees;
-    ao.validate();
-  }
+  if (v0 && v0->size() != 3) throw Error("certify: --v0 takes three numbers a,b,c");
+  if (v0) ao.v0 = std::array<double, 3>{(*v0)[0], (*v0)[1], (*v0)[2]};
+  ao.k0 = k0;
+  if (degrees) ao.degrees = *degrees;
   std::optional<CertifiedCandidate> c;
   {
     py::gil_scoped_release release;
-    c.emplace(method == "zubov" ? certify_zubov(model, zo, o) : certify_atrm(model, ao, o));
+    c.emplace(certify_method(GflModel(p), method, zo, ao, o));
   }
   py::dict fields = py::module_::import("json").attr("loads")(to_json(c->result));
   fields["method"] = c->method;
@@ -737,12 +741,15 @@ void bind_commands(py::module_& m) {
   m.def("atrm", &atrm_command, py::kw_only(), arg("v0") = none, arg("k0") = none,
         arg("degrees") = none, arg("rf") = none, arg("params") = none, arg("margin") = none,
         "ATRM expansions, t_s and eCCT (`lyapkit atrm`); sound default start without v0.");
-  m.def("certify", &certify_command, py::kw_only(), arg("method") = "zubov",
-        arg("degree") = zo.degree, arg("phi") = gfl_default_phi(), arg("v0") = none,
+  m.def("certify", &certify_command, py::kw_only(), arg("model") = none, arg("method") = "zubov",
+        arg("degree") = zo.degree, arg("phi") = none, arg("v0") = none,
         arg("k0") = none, arg("degrees") = none, arg("level") = none, arg("rf") = none,
         arg("params") = none, arg("search") = true,
         "Interval (Arb) proof of {x in B : V <= c} and the largest certified level "
-        "(`lyapkit certify`; search=False is --no-search).");
+        "(`lyapkit certify`; search=False is --no-search). phi: q0, q1, q2 (default 1, 0, 0.05). "
+        "With model=ModelFile (`certify --model FILE`, n <= 3 states, method zubov): Zubov's "
+        "V^(M) of the model with its n(n+1)/2 phi coefficients, proved with the model's own "
+        "dynamics; V is a PolynomialN of y = x - sep.");
   const SimulationOptions so;
   m.def("simulate", &simulate_command, py::kw_only(), arg("fault_duration"), arg("reset") = "none",
         arg("lvrt") = "on", arg("limiter") = none, arg("fault_start") = so.fault_start,

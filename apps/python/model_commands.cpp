@@ -1,5 +1,5 @@
 // The commands on a model file (SPEC §8), `lyapkit COMMAND --model FILE` from Python: what
-// zubov, cct and codegen run when given model=ModelFile, each a Result with the CLI's --json
+// zubov, cct, codegen and certify run when given model=ModelFile, each a Result with the CLI's --json
 // fields (plus V and the reference sample for zubov). The GIL is released while computing.
 #include <fmt/format.h>
 #include <pybind11/stl.h>
@@ -7,6 +7,7 @@
 #include "apps/python/result.h"
 #include "lib/error.h"
 #include "lib/stopwatch.h"
+#include "solvers/certify_method.h"
 #include "solvers/scenario_cct.h"
 #include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/evaluator_codegen.h"
@@ -162,6 +163,38 @@ std::string codegen_model_command(const ModelFile& model, int degree,
   spec->name = name;
   if (out) write_evaluator(*out, *spec, options);
   return generate_evaluator(*spec, options);
+}
+
+// `certify --model FILE`: Zubov's V^(M) of the model and its certificate; the fields are the
+// CLI's --json object (model, states, units, degree, then to_json of the certificate) and V.
+Result certify_model_command(const ModelFile& model, const std::string& method, int degree,
+                             const std::optional<std::vector<double>>& phi,
+                             const std::optional<double>& level, bool search) {
+  CertifyOptions o;
+  o.level = level;
+  o.search = search;
+  ZubovLyapunovNOptions zo;
+  zo.degree = degree;
+  if (phi) zo.phi = *phi;
+  std::optional<CertifiedCandidateN> c;
+  {
+    py::gil_scoped_release release;
+    c.emplace(certify_method(model, method, zo, o));
+  }
+  py::list names, units;
+  for (const auto& s : model.stage(Stage::kPostFault).states()) {
+    names.append(s.name);
+    units.append(s.unit);
+  }
+  py::dict fields = py::module_::import("json").attr("loads")(to_json(c->result));
+  fields["method"] = c->method;
+  fields["candidate"] = c->note;
+  fields["model"] = model.name();
+  fields["states"] = names;
+  fields["units"] = units;
+  fields["degree"] = degree;
+  fields["V"] = py::cast(c->V);  // in y = x − SEP
+  return {"certify", fields};
 }
 
 }  // namespace lyapkit::python

@@ -46,13 +46,13 @@ CodegenOptions codegen_options(const std::string& lang, const std::string& preci
 
 // Registers Result, Polynomial, PolynomialN, Params and lyapkit.Error on the module.
 void bind_types(py::module_& m);
-// Registers the commands: model, cct, sd, zubov, ablm, atrm, certify, codegen, simulate (zubov, cct
-// and codegen also on a model file, model=).
+// Registers the commands: model, cct, sd, zubov, ablm, atrm, certify, codegen, simulate (zubov, cct,
+// codegen and certify also on a model file, model=).
 void bind_commands(py::module_& m);
 // Registers ModelFile (symbolic/model_file.h).
 void bind_model_file(py::module_& m);
 
-// What zubov, cct and codegen run when given model= (apps/python/model_commands.cpp): the
+// What zubov, cct, codegen and certify run when given model= (apps/python/model_commands.cpp): the
 // CLI's `--model FILE` forms; phi empty means default_phi(n).
 Result zubov_model_command(const ModelFile& model, int degree,
                            const std::optional<std::vector<double>>& phi, const std::string& form,
@@ -63,5 +63,8 @@ std::string codegen_model_command(const ModelFile& model, int degree,
                                   const std::string& lang, const std::string& precision,
                                   const std::string& name, const std::string& arithmetic,
                                   const std::optional<std::string>& out);
+Result certify_model_command(const ModelFile& model, const std::string& method, int degree,
+                             const std::optional<std::vector<double>>& phi,
+                             const std::optional<double>& level, bool search);
 
 }  // namespace lyapkit::python

@@ -1,4 +1,4 @@
-"""zubov, cct and codegen with model=ModelFile equal `lyapkit COMMAND --model FILE`'s JSON; the
+"""zubov, cct, codegen and certify with model=ModelFile equal `lyapkit COMMAND --model FILE`'s JSON; the
 clearing state and fate of a model's fault scenario against an integration in this test."""
 import math
 import os
@@ -55,6 +55,16 @@ def test_codegen_model_writes_the_clis_header(lyapkit, smib):
         assert text == want
 
 
+def test_certify_model_equals_the_cli(lyapkit, smib):
+    want = cli_json("certify", "--model", SMIB, "--set", "D=0.2", "--method", "zubov",
+                    "--degree", "6", "--no-search")
+    r = lyapkit.certify(model=smib, degree=6, search=False)
+    assert_same(want, r.to_dict())
+    # At its default level, (1 - backoff) of the ray-checked one, the region is proved.
+    assert r.certified and r.level < r.c_verified
+    assert r.states == ["delta", "omega"] and r.V([0.0, 0.0]) == 0.0
+
+
 def test_clearing_state_and_fate_against_an_integration(lyapkit, smib):
     p = smib.parameters("fault")
 
@@ -82,6 +92,8 @@ def test_clearing_state_and_fate_against_an_integration(lyapkit, smib):
     (lambda m, f: m.codegen(model=f, precision="half"),
      ["codegen", "--method", "zubov", "--precision", "half", "--out", "x.h"]),
     (lambda m, f: m.cct(model=f, tolerance=1.0), ["cct", "--tolerance", "1"]),
+    (lambda m, f: m.certify(model=f, method="atrm"), ["certify", "--method", "atrm"]),
+    (lambda m, f: m.certify(model=f, level=0.0), ["certify", "--level", "0"]),
 ])
 def test_bad_model_argument_raises_the_clis_message(lyapkit, smib, call, args):
     with pytest.raises(lyapkit.Error) as error:
@@ -94,6 +106,7 @@ def test_bad_model_argument_raises_the_clis_message(lyapkit, smib, call, args):
     (lambda m, f: m.zubov(model=f, rays=100), "rays"),
     (lambda m, f: m.cct(model=f, params=m.Params()), "params"),
     (lambda m, f: m.codegen(model=f, scheme="horner"), "scheme"),
+    (lambda m, f: m.certify(model=f, v0=[1, 0, 1]), "v0"),
 ])
 def test_gfl_options_with_a_model_file_are_refused(lyapkit, smib, call, field):
     # As the CLI refuses --rf, --rays, --config and --scheme with --model.
