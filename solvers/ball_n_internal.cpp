@@ -171,6 +171,34 @@ BallPolynomialN BallPolynomialN::shifted(const double* m) const {
   return s;
 }
 
+BallPolynomialN BallPolynomialN::along_linear(const double* A) const {
+  BallPolynomialN s;
+  s.n_ = n_;
+  s.degree_ = degree_;
+  s.stride_ = stride_;
+  s.terms_ = terms_;
+  s.alpha_ = alpha_;
+  s.c_.emplace_back(c_[0].size(), Ball(0.0));
+  std::vector<Ball>& c = s.c_[0];
+  // Σ_i Σ_j A_ij x_j ∂_i p: the term x^α of ∂_i p (|α| ≤ M − 1) moves to x^(α + e_j).
+  for (size_t t = 0; t < terms_.size(); ++t) {
+    int used = 0;
+    for (int e = 0; e < n_; ++e) used += alpha_[t][static_cast<size_t>(e)];
+    if (used >= degree_) continue;
+    for (int i = 0; i < n_; ++i) {
+      const Ball& d = c_[static_cast<size_t>(1 + i)][static_cast<size_t>(terms_[t])];
+      for (int j = 0; j < n_; ++j) {
+        const double a = A[i * n_ + j];
+        if (a == 0) continue;
+        const size_t up = static_cast<size_t>(terms_[t] + stride_[static_cast<size_t>(j)]);
+        arb_addmul(c[up].get(), Ball(a).get(), d.get(), kBallPrecision);
+      }
+    }
+  }
+  s.derive();
+  return s;
+}
+
 void BallPolynomialN::horner(const std::vector<Ball>& c, int level, int offset, int rem,
                              const Ball* x, Ball& out) const {
   const int step = stride_[static_cast<size_t>(level)];

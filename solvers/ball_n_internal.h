@@ -26,6 +26,9 @@ class BallPolynomialN {
   // The same polynomial in h = x − m: coefficients of V(m + h), enclosed (Taylor shift), as
   // BallPolynomial::shifted.
   BallPolynomialN shifted(const double* m) const;
+  // ∇p(x)·(A x) for the n×n matrix A (row-major doubles, taken as exact): the derivative of p
+  // along the linear field, degree M, its coefficients enclosed.
+  BallPolynomialN along_linear(const double* A) const;
 
   int dimension() const { return n_; }
   // Enclosures on the box x_d ∈ x[d] (n balls).

@@ -30,6 +30,12 @@ constexpr std::array<double, 2> kGridMargins = {0.25, 1.0};  // of the extent, e
 constexpr int kExcludeDepth[4] = {0, 0, 8, 12};    // halvings of a cell to prove V > c on it, by n
 constexpr double kRayStep = 0.01, kRayReach = 30;  // ray march, in units of sqrt(c) of V₂
 
+std::vector<double> ball_means(const std::vector<Ball>& m) {
+  std::vector<double> out;
+  for (const Ball& b : m) out.push_back(0.5 * (b.lower() + b.upper()));
+  return out;
+}
+
 // F(SEP + x) − F(SEP) and its Jacobian, in balls.
 class FieldN {
  public:
@@ -53,6 +59,12 @@ class FieldN {
   void second(const ExpressionTape& tape, const Ball* x, Ball* out) const {
     const std::vector<Ball> at = absolute(x);
     internal::evaluate(tape, at.data(), out);
+  }
+  // ∂f_i/∂x_j at the SEP, row-major: the midpoints of its balls.
+  std::vector<double> linear() const {
+    std::vector<Ball> zero(static_cast<size_t>(n_), Ball(0.0)), J(static_cast<size_t>(n_ * n_));
+    jacobian(zero.data(), J.data());
+    return ball_means(J);
   }
   double defect() const {
     double m = 0;
@@ -103,12 +115,6 @@ double eigenvalue_bound(const std::vector<Ball>& m, int n, double guess, int sig
     if (positive_definite(s, n)) return t;
   }
   return std::nan("");
-}
-
-std::vector<double> ball_means(const std::vector<Ball>& m) {
-  std::vector<double> out;
-  for (const Ball& b : m) out.push_back(0.5 * (b.lower() + b.upper()));
-  return out;
 }
 
 // (c) in scaled coordinates z = D⁻¹x (D_d = 1/sqrt(Q_dd), Q V's quadratic part, so that every z_d
@@ -222,7 +228,14 @@ class ProverN {
  public:
   ProverN(const PolynomialN& V, const FieldN& field, const LocalCertificateN& local,
           const CertifyOptions& options)
-      : V_(V), balls_(V), field_(field), local_(local), o_(options), n_(V.dimension()) {}
+      : V_(V),
+        balls_(V),
+        A_(field.linear()),
+        flow_(balls_.along_linear(A_.data())),
+        field_(field),
+        local_(local),
+        o_(options),
+        n_(V.dimension()) {}
 
   void prove(double c, CertifyProofN& proof, bool stop_at_first_failure) {
     proof.level = c;
@@ -508,10 +521,10 @@ class ProverN {
   // (b) on one cell b: every box with V ≤ c somewhere is proved (V̇ < 0), inside N, or split.
   Outcome branch_and_bound(const Box& b, double c, bool stop_at_first_failure) const {
     Outcome out;
-    const Shifted v(balls_, b);
+    const Shifted v(balls_, b), w(flow_, b);
     const size_t n = static_cast<size_t>(n_);
-    std::array<Ball, kMaxCertifyStates> h, H, X, m, g, gm, fm, fx, d;
-    std::vector<Ball> J(n * n);
+    std::array<Ball, kMaxCertifyStates> h, H, X, m, g, gm, fm, fx, d, gmid, gx, dq;
+    std::vector<Ball> J(n * n), Jg(n * n);
     std::vector<Box> stack = {b};
     while (!stack.empty()) {
       if (out.boxes >= o_.max_boxes) {
@@ -538,7 +551,13 @@ class ProverN {
         leaf(out.leaves, CertifyLeaf::kDiscarded, x);
         continue;
       }
-      // V̇ = Σ_i ∂_iV f_i; ∂V̇/∂x_j = Σ_i ∂_j∂_iV f_i + Σ_i ∂_iV ∂_j f_i (centred form).
+      // Two enclosures of V̇ on the box, intersected. (i) The centred form of V̇ = ∇V·f:
+      // V̇(m) + Σ_j ∂_jV̇(X)·[±r_j], ∂_jV̇ = Σ_i ∂_j∂_iV f_i + ∂_iV ∂_jf_i. (ii) V̇ = p + q with
+      // p = ∇V·(A x) (A = ∂f(0), exact doubles), a polynomial whose exact coefficients keep the
+      // cancellations of a stiff A (its quadratic part is −φ), by its centred form; and
+      // q = ∇V·g, g(x) = f(x) − A x = O(|x|²), by the mean-value form with
+      // g(X) ⊂ g(m) + (J(X) − A)·[±r]. Near the SEP (ii) is far tighter: what (i) loses to the
+      // products of ∂²V with a stiff f is then O(|x|)·r, not O(|x|³)·r/|x|.
       for (size_t e = 0; e < n; ++e) {
         m[e] = Ball(x.mid[e]);
         X[e] = Ball(x.mid[e], x.rad[e]);
@@ -547,16 +566,32 @@ class ProverN {
       field_.f(m.data(), fm.data());
       field_.f(X.data(), fx.data());
       field_.jacobian(X.data(), J.data());
-      Ball vdot_mid(0.0);
-      for (size_t i = 0; i < n; ++i) vdot_mid = vdot_mid + gm[i] * fm[i];
-      Ball vdot = vdot_mid;
+      Ball vdot_mid(0.0), q(0.0);
+      for (size_t i = 0; i < n; ++i) {
+        vdot_mid = vdot_mid + gm[i] * fm[i];
+        gmid[i] = fm[i];
+        for (size_t j = 0; j < n; ++j) gmid[i] = gmid[i] - Ball(A_[i * n + j]) * m[j];
+        gx[i] = gmid[i];
+        for (size_t j = 0; j < n; ++j) {
+          Jg[i * n + j] = J[i * n + j] - Ball(A_[i * n + j]);
+          gx[i] = gx[i] + Jg[i * n + j] * Ball(0.0, x.rad[j]);
+        }
+        q = q + gm[i] * gmid[i];
+      }
+      Ball vdot = vdot_mid, split_form = w.value(x) + q;
       for (size_t j = 0; j < n; ++j) {
         d[j] = Ball(0.0);
-        for (size_t i = 0; i < n; ++i)
-          d[j] = d[j] + v.p.second(static_cast<int>(j), static_cast<int>(i), H.data()) * fx[i] +
-                 g[i] * J[i * n + j];
+        dq[j] = Ball(0.0);
+        for (size_t i = 0; i < n; ++i) {
+          const Ball second = v.p.second(static_cast<int>(j), static_cast<int>(i), H.data());
+          d[j] = d[j] + second * fx[i] + g[i] * J[i * n + j];
+          dq[j] = dq[j] + second * gx[i] + g[i] * Jg[i * n + j];
+        }
         vdot = vdot + d[j] * Ball(0.0, x.rad[j]);
+        split_form = split_form + dq[j] * Ball(0.0, x.rad[j]);
       }
+      if (!arb_intersection(vdot.get(), vdot.get(), split_form.get(), internal::kBallPrecision))
+        LYAPKIT_ASSERT(false);  // two enclosures of the same range cannot be disjoint
       if (vdot.upper() < 0) {
         ++out.proved;
         leaf(out.leaves, CertifyLeaf::kProved, x);
@@ -580,6 +615,8 @@ class ProverN {
 
   const PolynomialN& V_;
   BallPolynomialN balls_;
+  std::vector<double> A_;  // ∂f(0), row-major (the Jacobian's midpoints, taken as exact)
+  BallPolynomialN flow_;   // ∇V·(A x)
   std::optional<CellGridN> grid_;  // fixed by the first level whose flood closed
   const FieldN& field_;
   const LocalCertificateN& local_;
