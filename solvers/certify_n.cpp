@@ -222,6 +222,20 @@ struct Outcome {
   std::vector<CertifyBoxN> failing;
   std::vector<CertifyLeafN> leaves;
   bool out_of_boxes = false;
+  double min_discard = HUGE_VAL;  // the least lower bound of V on the discarded boxes
+};
+
+// What is known of one cell of the fixed grid from earlier levels of a search. Each fact is
+// monotone in c: V > c proved on the cell's pieces holds below their least lower bound, and an
+// exclusion that failed (a point with V ≤ c, or a piece at kExcludeDepth) fails at every higher
+// level; a branch-and-bound tree whose leaves are all proved, local or discarded holds below its
+// discarded boxes' least V bound, and a failing box fails at every higher level. So a level
+// decided by the memo gets the answer a fresh proof would give.
+struct CellMemo {
+  double excluded_below = -HUGE_VAL, included_from = HUGE_VAL;
+  double resolved_below = -HUGE_VAL, failed_from = HUGE_VAL;
+  long exclude_boxes = 0;
+  Outcome outcome;  // the resolved tree's counts, or the failure
 };
 
 class ProverN {
@@ -261,8 +275,13 @@ class ProverN {
       proof.leaves.clear();
       proof.failing.clear();
       proof.failing_count = 0;
+      if (!grid_ && !o_.record_leaves) {
+        size_t total = 1;
+        for (int k : g.n) total *= static_cast<size_t>(k);
+        memo_.assign(total, CellMemo{});
+      }
       if (!flood(proof.cells, c, proof)) continue;
-      if (!grid_) grid_ = g;  // later levels of this search reuse the grid
+      if (!grid_) grid_ = g;  // later levels of this search reuse the grid and the memo
       proof.box_found = true;
       proof.box = proof.cells.bounding_box();
       branch_and_bound_cells(c, proof, stop_at_first_failure);
@@ -280,6 +299,18 @@ class ProverN {
         "no B: the cells with V <= c possible reach the border of the grid (margins up to {}x the "
         "extent of {{V <= c}} on rays)",
         kGridMargins.back());
+  }
+
+  // After a certified proof: the level below which the same B and the same trees prove R too
+  // (the least resolved_below of B's cells and excluded_below of the cells next to it); the
+  // proof's own level without the memo.
+  double valid_below(const CertifyProofN& proof) const {
+    if (memo_.empty() || !proof.certified) return proof.level;
+    double up = HUGE_VAL;
+    for (size_t id = 0; id < proof.cells.in.size(); ++id)
+      if (proof.cells.in[id]) up = std::min(up, memo_[id].resolved_below);
+    for (size_t id : excluded_) up = std::min(up, memo_[id].excluded_below);
+    return std::max(up, proof.level);
   }
 
  private:
@@ -396,15 +427,43 @@ class ProverN {
     stack.push_back(half);
   }
 
-  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth).
-  bool above(const Box& x, double c, CertifyProofN& proof) {
+  // Whether V > c on the grid's cell id (from the memo when it decides).
+  bool excluded(const CellGridN& g, size_t id, double c, CertifyProofN& proof) {
+    if (!memo_.empty()) {
+      const CellMemo& m = memo_[id];
+      if (c < m.excluded_below) {
+        proof.boxes += m.exclude_boxes;
+        return true;
+      }
+      if (c >= m.included_from) return false;
+    }
+    const long boxes = proof.boxes;
+    double least = HUGE_VAL;
+    const bool above_c = above(cell(g, id), c, proof, least);
+    if (!memo_.empty()) {
+      CellMemo& m = memo_[id];
+      if (above_c) {
+        m.excluded_below = least;
+        m.exclude_boxes = proof.boxes - boxes;
+      } else {
+        m.included_from = std::min(m.included_from, c);
+      }
+    }
+    return above_c;
+  }
+
+  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth); `least`: the least
+  // lower bound of V on its pieces.
+  bool above(const Box& x, double c, CertifyProofN& proof, double& least) {
     const Shifted v(balls_, x);
     std::vector<Box> stack = {x}, pieces;
     while (!stack.empty()) {
       const Box y = stack.back();
       stack.pop_back();
       ++proof.boxes;
-      if (v.value(y).lower() > c) {
+      const double lower = v.value(y).lower();
+      if (lower > c) {
+        least = std::min(least, lower);
         pieces.push_back(y);
         continue;
       }
@@ -432,6 +491,7 @@ class ProverN {
                    std::floor(-g.min[static_cast<size_t>(d)] / g.h[static_cast<size_t>(d)]));
     }
     g.in.assign(total, 0);
+    excluded_.clear();
     std::vector<char> seen(total, 0);
     std::vector<size_t> queue = {start};
     seen[start] = g.in[start] = 1;
@@ -451,7 +511,10 @@ class ProverN {
               step > 0 ? id + stride[static_cast<size_t>(d)] : id - stride[static_cast<size_t>(d)];
           if (seen[next]) continue;
           seen[next] = 1;
-          if (above(cell(g, next), c, proof)) continue;
+          if (excluded(g, next, c, proof)) {
+            excluded_.push_back(next);
+            continue;
+          }
           g.in[next] = 1;
           queue.push_back(next);
         }
@@ -476,13 +539,23 @@ class ProverN {
     for (size_t id = 0; id < proof.cells.in.size(); ++id)
       if (proof.cells.in[id]) cells.push_back(id);
     std::vector<Outcome> outcomes(cells.size());
+    // 1: the memo resolves cell k at c, 2: it fails there, 0: not known.
+    std::vector<char> known(cells.size(), 0);
+    if (!memo_.empty())
+      for (size_t k = 0; k < cells.size(); ++k) {
+        const CellMemo& m = memo_[cells[k]];
+        known[k] = c < m.resolved_below ? 1 : c >= m.failed_from ? 2 : 0;
+      }
     std::atomic<size_t> next{0}, first_failure{cells.size()};
+    if (stop_at_first_failure)
+      first_failure = static_cast<size_t>(std::find(known.begin(), known.end(), 2) - known.begin());
     // Boxes of the flood and of the cells done: once over max_boxes the merge stops before any
     // cell taken later, so those are skipped.
     std::atomic<long> boxes{proof.boxes};
     auto work = [&] {
       for (size_t k = next++; k < cells.size(); k = next++) {
-        if ((stop_at_first_failure && k > first_failure.load()) || boxes.load() >= o_.max_boxes)
+        if ((stop_at_first_failure && k > first_failure.load()) || boxes.load() >= o_.max_boxes ||
+            known[k] != 0)
           continue;
         outcomes[k] = branch_and_bound(cell(proof.cells, cells[k]), c, stop_at_first_failure);
         boxes += outcomes[k].boxes;
@@ -500,7 +573,18 @@ class ProverN {
     work();
     for (std::thread& t : pool) t.join();
     for (size_t k = 0; k < cells.size(); ++k) {
+      if (known[k] != 0) outcomes[k] = memo_[cells[k]].outcome;
       const Outcome& o = outcomes[k];
+      if (!memo_.empty() && known[k] == 0 && !o.out_of_boxes &&
+          proof.boxes + o.boxes < o_.max_boxes) {
+        CellMemo& m = memo_[cells[k]];
+        if (o.failing_count > 0) {
+          m.failed_from = std::min(m.failed_from, c);
+        } else {
+          m.resolved_below = o.min_discard;
+        }
+        m.outcome = o;
+      }
       proof.boxes += o.boxes;
       proof.proved += o.proved;
       proof.discarded += o.discarded;
@@ -547,6 +631,7 @@ class ProverN {
         v_box = v_box + g[e] * Ball(0.0, x.rad[e]);
       }
       if (v_box.lower() > c) {
+        out.min_discard = std::min(out.min_discard, v_box.lower());
         ++out.discarded;
         leaf(out.leaves, CertifyLeaf::kDiscarded, x);
         continue;
@@ -618,6 +703,8 @@ class ProverN {
   std::vector<double> A_;  // ∂f(0), row-major (the Jacobian's midpoints, taken as exact)
   BallPolynomialN flow_;   // ∇V·(A x)
   std::optional<CellGridN> grid_;  // fixed by the first level whose flood closed
+  std::vector<CellMemo> memo_;     // per cell of grid_ (none with CertifyOptions::record_leaves)
+  std::vector<size_t> excluded_;   // the cells next to the last flood's B, proved V > c
   const FieldN& field_;
   const LocalCertificateN& local_;
   const CertifyOptions& o_;
@@ -659,6 +746,8 @@ void require_certify_states(const ModelFile& model) {
         "grow as (cells per axis)^n: over the time budget)",
         model.name(), model.dimension(), kMaxCertifyStates));
 }
+
+int default_certify_degree(const ModelFile& model) { return model.dimension() <= 2 ? 16 : 6; }
 
 bool CellGridN::contains(const double* x) const {
   size_t id = 0;
@@ -714,13 +803,14 @@ CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_ve
   prover.prove(r.level, r.proof, false);
   r.proofs = 1;
   r.certified = r.proof.certified;
+  const double first_reach = prover.valid_below(r.proof);
   if (r.certified) {
     r.c_certified = r.level;
     r.best = r.proof;
   }
   if (options.search) {
     if (!r.certified) r.c_refuted = r.level;
-    double reach = r.level;
+    double reach = first_reach;
     internal::search_level(
         r.level, r.certified, options,
         [&](double c) {
@@ -728,7 +818,8 @@ CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_ve
           prover.prove(c, p, true);
           ++r.proofs;
           if (p.certified) {
-            r.c_certified = reach = c;
+            r.c_certified = c;
+            reach = prover.valid_below(p);
             r.best = std::move(p);
             return true;
           }

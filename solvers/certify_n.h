@@ -107,6 +107,12 @@ std::string to_json(const CertifyResultN& r);
 CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_verified,
                        const CertifyOptions& options = {});
 
+// The Zubov degree M certified when none is given: the paper's 16 up to 2 states, 6 for 3.
+// models/gfl_pll_lpf.toml (README "Model files"): V^(6) certifies at 0.99·c_verified; at M = 10
+// {x ∈ B : V ≤ c} reaches a far dip of V (δ − δ_s ≈ −4 rad) where V̇ < 0 is not proved, and at
+// M = 16 B's flood leaks into far regions where V < 0.
+int default_certify_degree(const ModelFile& model);
+
 // Throws Error("certify: model NAME has N states; ...") for more than kMaxCertifyStates states.
 void require_certify_states(const ModelFile& model);
 

@@ -64,9 +64,12 @@ void run_model(const CertifyCommand& cmd) {
   o.validate();
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
   require_certify_states(model);
+  auto given = [&](const char* name) {
+    return std::find(cmd.given.begin(), cmd.given.end(), name) != cmd.given.end();
+  };
   ZubovLyapunovNOptions zo;
-  zo.degree = cmd.degree;
-  if (std::find(cmd.given.begin(), cmd.given.end(), "--phi") != cmd.given.end()) zo.phi = cmd.phi;
+  zo.degree = given("--degree") ? cmd.degree : default_certify_degree(model);
+  if (given("--phi")) zo.phi = cmd.phi;
   const CertifiedCandidateN c = certify_zubov(model, zo, o);
   const CertifyResultN& r = c.result;
   const auto& states = model.stage(Stage::kPostFault).states();
@@ -76,7 +79,7 @@ void run_model(const CertifyCommand& cmd) {
     nlohmann::json names = nlohmann::json::array();
     for (const auto& s : states) names.push_back(s.name);
     nlohmann::json j = {{"method", c.method}, {"candidate", c.note}, {"model", model.name()},
-                        {"states", names},    {"units", units},      {"degree", cmd.degree}};
+                        {"states", names},    {"units", units},      {"degree", zo.degree}};
     j.update(certify_json(r));
     print_json(j);
   } else {
@@ -136,7 +139,8 @@ void register_certify(CLI::App& app) {
   auto cmd = std::make_shared<CertifyCommand>();
   add_common_options(*command, cmd->common);
   command->add_option("--method", cmd->method, "zubov or atrm")->capture_default_str();
-  add_integer_option(*command, "--degree", cmd->degree, "Zubov truncation degree M (2..40)");
+  add_integer_option(*command, "--degree", cmd->degree,
+                     "Zubov truncation degree M (2..40; --model with 3 states: default 6)");
   add_number_list_option(*command, "--phi", cmd->phi,
                          "Zubov phi = q0 x1^2 + q1 x1 x2 + q2 x2^2, as q0,q1,q2");
   add_number_list_option(*command, "--v0", cmd->v0,

@@ -72,6 +72,19 @@ TEST(CliCertify, ModelFileSmib) {
   EXPECT_EQ(line_count(r.err), 1) << r.err;
 }
 
+// A 3-state model without --degree certifies V^(6) (certify_n.h: default_certify_degree), here at
+// a low level so that the proof is short; --degree overrides it.
+TEST(CliCertify, ThreeStateModelDefaultsToDegreeSix) {
+  const nlohmann::json j = run_json("certify --model gfl_pll_lpf --no-search --level 0.02 --json");
+  EXPECT_EQ(j["degree"].get<int>(), 6);
+  EXPECT_TRUE(j["certified"].get<bool>()) << j["proof_message"];
+  EXPECT_EQ(j["box"].size(), 3u);
+  EXPECT_EQ(j["states"].size(), 3u);
+  const nlohmann::json four =
+      run_json("certify --model gfl_pll_lpf --degree 4 --no-search --level 0.02 --json");
+  EXPECT_EQ(four["degree"].get<int>(), 4);
+}
+
 TEST(CliCertify, ModelFileBadInputIsOneLineAndNonZero) {
   for (const std::string args :
        {"certify --model smib_one_axis", "certify --model smib --method atrm",

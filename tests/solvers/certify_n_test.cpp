@@ -1,12 +1,13 @@
 // Certified regions of model files (solvers/certify_n.h, issue 11 item 5): the 2-state model
 // files' default Zubov regions, the model gfl.toml against the built-in GFL, wrong levels, the
-// 3-state model at a lower level, and bad input; checked against independent computations
-// (the model's double right-hand side sampled on R, V by its double polynomial).
+// 3-state filter model, and bad input; checked against independent computations (the model's
+// double right-hand side sampled on R, V by its double polynomial).
 #include "solvers/certify_n.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "lib/model.h"
 #include "solvers/certify_method.h"
@@ -50,6 +51,19 @@ void expect_sampled_decrease(const ModelFile& model, const PolynomialN& V, doubl
     if (d == n) break;
   }
   EXPECT_GT(inside, 500);
+  // And at random points of B's bounding box (a fixed seed).
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int drawn = 0;
+  for (int k = 0; k < 200000; ++k) {
+    Eigen::VectorXd x(n);
+    for (int d = 0; d < n; ++d)
+      x[d] = proof.box[d][0] + (proof.box[d][1] - proof.box[d][0]) * unit(random);
+    if (x.norm() < 1e-6 || !proof.cells.contains(x.data()) || !(V.value(x) <= c)) continue;
+    ++drawn;
+    EXPECT_LT(V.gradient(x).dot(post.rhs(Eigen::VectorXd(x + sep))), 0) << x.transpose();
+  }
+  EXPECT_GT(drawn, 500);
 }
 
 // A failing box matters: a "vdot" box's V̇ enclosure reaches 0, a "boundary" box admits V ≤ c.
@@ -132,22 +146,24 @@ TEST(CertifyN, VanderpolCertifiesBelowItsUnboundedDefaultLevel) {
   expect_sampled_decrease(model, z.V, *r.c_certified, r.best);
 }
 
-// The 3-state model (a stiff low-pass filter, 1/T_f = 100 1/s) is beyond the proof's budget
-// even at a small level (README: more than 4e6 boxes at c = 0.02, M = 6): it stops with the
-// budget named and reports no certificate.
-TEST(CertifyN, ThreeStateModelStopsAtTheBoxBudgetWithoutACertificate) {
+// The 3-state model (a stiff low-pass filter, 1/T_f = 100 1/s) at its certify degree: the
+// proof holds at 0.99·c_verified, checked on a grid and at random points of R with the model's
+// double right-hand side; twice that level fails with its boxes named.
+TEST(CertifyN, ThreeStateFilterModelIsCertified) {
   const ModelFile model = model_file("gfl_pll_lpf");
   ZubovLyapunovNOptions z;
-  z.degree = 6;
+  z.degree = default_certify_degree(model);
   CertifyOptions o = no_search();
-  o.level = 0.02;
-  o.max_boxes = 20000;
-  const CertifiedCandidateN r = certify_zubov(model, z, o);
-  EXPECT_FALSE(r.result.certified);
-  EXPECT_FALSE(r.result.c_certified);
-  EXPECT_NE(r.result.proof.message.find("stopped after max_boxes = 20000"), std::string::npos)
-      << r.result.proof.message;
-  EXPECT_EQ(r.result.local.n.size(), 3u);
+  o.threads = 2;
+  const CertifiedCandidateN c = certify_zubov(model, z, o);
+  const CertifyResultN& r = c.result;
+  EXPECT_TRUE(r.certified) << r.proof.message;
+  ASSERT_TRUE(r.c_certified);
+  EXPECT_DOUBLE_EQ(*r.c_certified, (1 - CertifyOptions::kDefaultBackoff) * r.c_verified);
+  EXPECT_EQ(r.local.n.size(), 3u);
+  expect_sampled_decrease(model, c.V, *r.c_certified, r.proof);
+  o.level = 2 * *r.c_certified;
+  expect_named_failures(certify(model, c.V, r.c_verified, o));
 }
 
 TEST(CertifyN, ThreadsDoNotChangeTheCertificate) {
