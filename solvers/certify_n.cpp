@@ -455,6 +455,16 @@ class ProverN {
   // Whether V > c on the whole closed cell x (halved down to kExcludeDepth); `least`: the least
   // lower bound of V on its pieces.
   bool above(const Box& x, double c, CertifyProofN& proof, double& least) {
+    // A corner or the centre with V ≤ c (in doubles: joining B is always safe) settles it
+    // before any ball arithmetic.
+    for (int corner = 0; corner <= 1 << n_; ++corner) {
+      Eigen::VectorXd point(n_);
+      for (int d = 0; d < n_; ++d)
+        point[d] =
+            x.mid[static_cast<size_t>(d)] +
+            (corner == 1 << n_ ? 0.0 : (corner >> d & 1 ? 1 : -1)) * x.rad[static_cast<size_t>(d)];
+      if (V_.value(point) <= c) return false;
+    }
     const Shifted v(balls_, x);
     std::vector<Box> stack = {x}, pieces;
     while (!stack.empty()) {
@@ -700,8 +710,8 @@ class ProverN {
 
   const PolynomialN& V_;
   BallPolynomialN balls_;
-  std::vector<double> A_;  // ∂f(0), row-major (the Jacobian's midpoints, taken as exact)
-  BallPolynomialN flow_;   // ∇V·(A x)
+  std::vector<double> A_;          // ∂f(0), row-major (the Jacobian's midpoints, taken as exact)
+  BallPolynomialN flow_;           // ∇V·(A x)
   std::optional<CellGridN> grid_;  // fixed by the first level whose flood closed
   std::vector<CellMemo> memo_;     // per cell of grid_ (none with CertifyOptions::record_leaves)
   std::vector<size_t> excluded_;   // the cells next to the last flood's B, proved V > c

@@ -2,7 +2,8 @@
 // Zubov M = 16 region is re-evaluated in MPFI interval arithmetic (not Arb), with this file's
 // own derivative tables and Horner loops: the boundary segments and discarded boxes have V > c,
 // the proved boxes V̇ < 0 (true dynamics, MPFI sin/cos), the local boxes lie in N, and the
-// leaves tile B. The same for a model file's certificate (models/smib.toml).
+// leaves tile B. The same for a model file's certificate (models/smib.toml), whose V̇ enclosure
+// also uses the split form V̇ = ∇V·(A x) + ∇V·(f − A x) (solvers/certify_n.cpp).
 #include <gtest/gtest.h>
 #include <mpfi.h>
 
@@ -10,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "lib/model.h"
@@ -129,15 +131,43 @@ struct Table {
   }
 };
 
-// V, V1, V2, V11, V12, V22 in h = x − (centre of the grid cell holding x), per cell.
+// The coefficients in h of p = ∇V·(A x), x = c + h, from V's coefficients b in h:
+// Σ_i ∂_iV(h)·((A c)_i + A_i1 h1 + A_i2 h2), multiplied out here (the prover forms p in x and
+// shifts it).
+std::vector<Interval> along_linear(const std::vector<Interval>& b, int M,
+                                   const std::array<double, 4>& A, const Interval& c1,
+                                   const Interval& c2) {
+  const int n = M + 1;
+  std::vector<Interval> p(static_cast<size_t>(n * n), Interval(0.0));
+  for (int row = 0; row < 2; ++row) {
+    const Table d(b, M, row == 0 ? 1 : 0, row == 1 ? 1 : 0);
+    const Interval a1(A[static_cast<size_t>(2 * row)]), a2(A[static_cast<size_t>(2 * row + 1)]);
+    const Interval ac = a1 * c1 + a2 * c2;
+    for (int i = 0; i < M; ++i)
+      for (int j = 0; i + j < M; ++j) {
+        const Interval& t = d.c[static_cast<size_t>(i * n + j)];
+        Interval& p0 = p[static_cast<size_t>(i * n + j)];
+        Interval& p1 = p[static_cast<size_t>((i + 1) * n + j)];
+        Interval& p2 = p[static_cast<size_t>(i * n + j + 1)];
+        p0 = p0 + t * ac;
+        p1 = p1 + t * a1;
+        p2 = p2 + t * a2;
+      }
+  }
+  return p;
+}
+
+// V, V1, V2, V11, V12, V22 in h = x − (centre of the grid cell holding x), per cell; with a
+// matrix A also p = ∇V·(A x), p1, p2.
 class CellTables {
  public:
   struct Tables {
-    std::vector<Table> t;
+    std::vector<Table> t, p;
     Interval c1, c2;
   };
-  CellTables(const Polynomial2& V, std::array<double, 2> min, std::array<double, 2> h)
-      : V_(V), min_(min), h_(h) {}
+  CellTables(const Polynomial2& V, std::array<double, 2> min, std::array<double, 2> h,
+             std::optional<std::array<double, 4>> A = std::nullopt)
+      : V_(V), min_(min), h_(h), A_(A) {}
   const Tables& operator()(double x1, double x2) {
     const int i = static_cast<int>(std::floor((x1 - min_[0]) / h_[0]));
     const int j = static_cast<int>(std::floor((x2 - min_[1]) / h_[1]));
@@ -148,14 +178,20 @@ class CellTables {
     const int M = V_.degree();
     Tables t{{Table(b, M, 0, 0), Table(b, M, 1, 0), Table(b, M, 0, 1), Table(b, M, 2, 0),
               Table(b, M, 1, 1), Table(b, M, 0, 2)},
+             {},
              c1,
              c2};
+    if (A_) {
+      const std::vector<Interval> pb = along_linear(b, M, *A_, c1, c2);
+      t.p = {Table(pb, M, 0, 0), Table(pb, M, 1, 0), Table(pb, M, 0, 1)};
+    }
     return cells_.emplace(std::make_pair(i, j), std::move(t)).first->second;
   }
 
  private:
   const Polynomial2& V_;
   std::array<double, 2> min_, h_;
+  std::optional<std::array<double, 4>> A_;
   std::map<std::pair<int, int>, Tables> cells_;
 };
 
@@ -271,8 +307,6 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
   for (int i = 0; i <= V.degree(); ++i)
     for (int j = 0; i + j <= V.degree(); ++j) V.at(i, j) = cand.V.at({i, j});
   const CellGridN& g = p.cells;
-  CellTables by_cell(V, {g.min[0], g.min[1]}, {g.h[0], g.h[1]});
-
   const System& post = model.stage(Stage::kPostFault);
   const Eigen::VectorXd& sep = model.scenario().post_fault_equilibrium();
   const Interval Pm(post.value_of("Pm")), Pmax(post.value_of("Pmax")), D(post.value_of("D")),
@@ -294,8 +328,13 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
   };
   Interval d2f2 = Interval(0.0) - D;  // −D/M
   mpfi_div(d2f2.get(), d2f2.get(), Mi.get());
+  // The split V̇ = ∇V·(A x) + ∇V·g, g = f − A x, with A ≈ ∂f(0) (this test's own doubles).
+  auto mid = [](const Interval& v) { return 0.5 * (v.lower() + v.upper()); };
+  const std::array<double, 4> A = {0.0, 1.0, mid(d1f2(Interval(0.0))), mid(d2f2)};
+  CellTables by_cell(V, {g.min[0], g.min[1]}, {g.h[0], g.h[1]}, A);
 
   double area = 0;
+  long split_only = 0;  // proved leaves whose centred form alone reaches 0
   for (const CertifyLeafN& leaf : p.leaves) {
     const double m1 = leaf.mid[0], m2 = leaf.mid[1], r1 = leaf.rad[0], r2 = leaf.rad[1];
     const Interval M1(m1), M2(m2), X1(m1 - r1, m1 + r1), X2(m2 - r2, m2 + r2);
@@ -321,7 +360,17 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
         const Interval vdot_mid = V1(h1, h2) * M2 + V2(h1, h2) * f2m;
         const Interval d1 = V11(Y1, Y2) * X2 + h12 * f2x + g2 * d1f2(X1);
         const Interval d2 = h12 * X2 + g1 + V22(Y1, Y2) * f2x + g2 * d2f2;
-        const Interval vdot = vdot_mid + d1 * H1 + d2 * H2;
+        Interval vdot = vdot_mid + d1 * H1 + d2 * H2;
+        // The split form: p by its centred form; q = ∇V·g by the mean-value form with
+        // g(X) ⊂ g(m) + (J(X) − A)·H (g1 = 0: f1 = x2 is linear).
+        const Interval a21(A[2]), a22(A[3]);
+        const Interval g2m = f2m - a21 * M1 - a22 * M2, j21 = d1f2(X1) - a21, j22 = d2f2 - a22;
+        const Interval g2x = g2m + j21 * H1 + j22 * H2;
+        const Interval q =
+            V2(h1, h2) * g2m + (h12 * g2x + g2 * j21) * H1 + (V22(Y1, Y2) * g2x + g2 * j22) * H2;
+        const Interval split = T.p[0](h1, h2) + T.p[1](Y1, Y2) * H1 + T.p[2](Y1, Y2) * H2 + q;
+        if (!(vdot.upper() < 0)) ++split_only;
+        mpfi_intersect(vdot.get(), vdot.get(), split.get());
         EXPECT_LT(vdot.upper(), 0) << m1 << ", " << m2;
         break;
       }
@@ -334,6 +383,7 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
       EXPECT_FALSE(g.contains(x));
     }
   }
+  EXPECT_GT(split_only, 0);  // the split form proves boxes the centred form cannot
   const double b_area = static_cast<double>(g.count()) * g.h[0] * g.h[1];
   EXPECT_NEAR(area, b_area, 1e-12 * b_area);
   EXPECT_EQ(p.proved + p.discarded + p.local,
