@@ -84,8 +84,8 @@ void expect_named_failures(const CertifyResultN& r) {
 
 // The model file gfl.toml is the built-in GFL as data: the same critical level, and the
 // built-in's certified level certified again with the model's own tapes. The two level
-// searches take different steps (the built-in also jumps to what its per-cell memo proves), so
-// their c_certified agree within the search's tolerance, not to 1e-6.
+// searches take different steps (other enclosures of V̇, each jumping to what its own per-cell
+// memo proves), so their c_certified agree within the search's tolerance, not to 1e-6.
 TEST(CertifyN, GflModelFileAgreesWithTheBuiltInGfl) {
   CertifyOptions o;
   o.estimate_cct = false;
