@@ -36,6 +36,15 @@ std::vector<double> ball_means(const std::vector<Ball>& m) {
   return out;
 }
 
+// Runs work() on `threads` threads, the caller's among them, and joins them.
+template <class Work>
+void run_on_threads(int threads, const Work& work) {
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+}
+
 // F(SEP + x) − F(SEP) and its Jacobian, in balls.
 class FieldN {
  public:
@@ -486,8 +495,10 @@ class ProverN {
     return true;
   }
 
-  // (a): floods g.in from the SEP's cell through the cells not proved V > c (face neighbours);
-  // false when the flood reaches the grid's border.
+  // (a): floods g.in from the SEP's cell through the cells not proved V > c (face neighbours),
+  // layer by layer: a layer's new neighbours are proved on up to options.threads threads, each
+  // on its own, and merged in order (B, counts and leaves do not depend on the threads); false
+  // when the flood reaches the grid's border.
   bool flood(CellGridN& g, double c, CertifyProofN& proof) {
     std::vector<size_t> stride(static_cast<size_t>(n_), 1);
     for (int d = n_ - 2; d >= 0; --d)
@@ -503,30 +514,46 @@ class ProverN {
     g.in.assign(total, 0);
     excluded_.clear();
     std::vector<char> seen(total, 0);
-    std::vector<size_t> queue = {start};
+    std::vector<size_t> layer = {start};
     seen[start] = g.in[start] = 1;
-    while (!queue.empty()) {
-      const size_t id = queue.back();
-      queue.pop_back();
-      for (int d = 0; d < n_; ++d) {
-        const int k = static_cast<int>(id / stride[static_cast<size_t>(d)] %
-                                       static_cast<size_t>(g.n[static_cast<size_t>(d)]));
-        for (int step : {1, -1}) {
-          if (k + step < 0 || k + step >= g.n[static_cast<size_t>(d)]) {
-            const Box x = cell(g, id);
-            record(proof.failing, proof.failing_count, x, Shifted(balls_, x).value(x), "boundary");
-            return false;
+    while (!layer.empty()) {
+      std::vector<size_t> candidates;
+      for (size_t id : layer)
+        for (int d = 0; d < n_; ++d) {
+          const int k = static_cast<int>(id / stride[static_cast<size_t>(d)] %
+                                         static_cast<size_t>(g.n[static_cast<size_t>(d)]));
+          for (int step : {1, -1}) {
+            if (k + step < 0 || k + step >= g.n[static_cast<size_t>(d)]) {
+              const Box x = cell(g, id);
+              record(proof.failing, proof.failing_count, x, Shifted(balls_, x).value(x),
+                     "boundary");
+              return false;
+            }
+            const size_t next = step > 0 ? id + stride[static_cast<size_t>(d)]
+                                         : id - stride[static_cast<size_t>(d)];
+            if (seen[next]) continue;
+            seen[next] = 1;
+            candidates.push_back(next);
           }
-          const size_t next =
-              step > 0 ? id + stride[static_cast<size_t>(d)] : id - stride[static_cast<size_t>(d)];
-          if (seen[next]) continue;
-          seen[next] = 1;
-          if (excluded(g, next, c, proof)) {
-            excluded_.push_back(next);
-            continue;
-          }
-          g.in[next] = 1;
-          queue.push_back(next);
+        }
+      std::vector<CertifyProofN> parts(candidates.size());
+      std::vector<char> above_c(candidates.size(), 0);
+      std::atomic<size_t> taken{0};
+      run_on_threads(
+          std::max(1, std::min<int>(o_.threads_or_default(), static_cast<int>(candidates.size()))),
+          [&] {
+            for (size_t k = taken++; k < candidates.size(); k = taken++)
+              above_c[k] = excluded(g, candidates[k], c, parts[k]);
+          });
+      layer.clear();
+      for (size_t k = 0; k < candidates.size(); ++k) {
+        proof.boxes += parts[k].boxes;
+        proof.leaves.insert(proof.leaves.end(), parts[k].leaves.begin(), parts[k].leaves.end());
+        if (above_c[k]) {
+          excluded_.push_back(candidates[k]);
+        } else {
+          g.in[candidates[k]] = 1;
+          layer.push_back(candidates[k]);
         }
       }
     }
@@ -576,12 +603,8 @@ class ProverN {
         }
       }
     };
-    const int threads =
-        std::max(1, std::min<int>(o_.threads_or_default(), static_cast<int>(cells.size())));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
+    run_on_threads(
+        std::max(1, std::min<int>(o_.threads_or_default(), static_cast<int>(cells.size()))), work);
     for (size_t k = 0; k < cells.size(); ++k) {
       if (known[k] != 0) outcomes[k] = memo_[cells[k]].outcome;
       const Outcome& o = outcomes[k];
