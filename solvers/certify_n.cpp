@@ -30,6 +30,21 @@ constexpr std::array<double, 2> kGridMargins = {0.25, 1.0};  // of the extent, e
 constexpr int kExcludeDepth[4] = {0, 0, 8, 12};    // halvings of a cell to prove V > c on it, by n
 constexpr double kRayStep = 0.01, kRayReach = 30;  // ray march, in units of sqrt(c) of V₂
 
+std::vector<double> ball_means(const std::vector<Ball>& m) {
+  std::vector<double> out;
+  for (const Ball& b : m) out.push_back(0.5 * (b.lower() + b.upper()));
+  return out;
+}
+
+// Runs work() on `threads` threads, the caller's among them, and joins them.
+template <class Work>
+void run_on_threads(int threads, const Work& work) {
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+}
+
 // F(SEP + x) − F(SEP) and its Jacobian, in balls.
 class FieldN {
  public:
@@ -53,6 +68,12 @@ class FieldN {
   void second(const ExpressionTape& tape, const Ball* x, Ball* out) const {
     const std::vector<Ball> at = absolute(x);
     internal::evaluate(tape, at.data(), out);
+  }
+  // ∂f_i/∂x_j at the SEP, row-major: the midpoints of its balls.
+  std::vector<double> linear() const {
+    std::vector<Ball> zero(static_cast<size_t>(n_), Ball(0.0)), J(static_cast<size_t>(n_ * n_));
+    jacobian(zero.data(), J.data());
+    return ball_means(J);
   }
   double defect() const {
     double m = 0;
@@ -103,12 +124,6 @@ double eigenvalue_bound(const std::vector<Ball>& m, int n, double guess, int sig
     if (positive_definite(s, n)) return t;
   }
   return std::nan("");
-}
-
-std::vector<double> ball_means(const std::vector<Ball>& m) {
-  std::vector<double> out;
-  for (const Ball& b : m) out.push_back(0.5 * (b.lower() + b.upper()));
-  return out;
 }
 
 // (c) in scaled coordinates z = D⁻¹x (D_d = 1/sqrt(Q_dd), Q V's quadratic part, so that every z_d
@@ -216,13 +231,34 @@ struct Outcome {
   std::vector<CertifyBoxN> failing;
   std::vector<CertifyLeafN> leaves;
   bool out_of_boxes = false;
+  double min_discard = HUGE_VAL;  // the least lower bound of V on the discarded boxes
+};
+
+// What is known of one cell of the fixed grid from earlier levels of a search. Each fact is
+// monotone in c: V > c proved on the cell's pieces holds below their least lower bound, and an
+// exclusion that failed (a point with V ≤ c, or a piece at kExcludeDepth) fails at every higher
+// level; a branch-and-bound tree whose leaves are all proved, local or discarded holds below its
+// discarded boxes' least V bound, and a failing box fails at every higher level. So a level
+// decided by the memo gets the answer a fresh proof would give.
+struct CellMemo {
+  double excluded_below = -HUGE_VAL, included_from = HUGE_VAL;
+  double resolved_below = -HUGE_VAL, failed_from = HUGE_VAL;
+  long exclude_boxes = 0;
+  Outcome outcome;  // the resolved tree's counts, or the failure
 };
 
 class ProverN {
  public:
   ProverN(const PolynomialN& V, const FieldN& field, const LocalCertificateN& local,
           const CertifyOptions& options)
-      : V_(V), balls_(V), field_(field), local_(local), o_(options), n_(V.dimension()) {}
+      : V_(V),
+        balls_(V),
+        A_(field.linear()),
+        flow_(balls_.along_linear(A_.data())),
+        field_(field),
+        local_(local),
+        o_(options),
+        n_(V.dimension()) {}
 
   void prove(double c, CertifyProofN& proof, bool stop_at_first_failure) {
     proof.level = c;
@@ -248,8 +284,13 @@ class ProverN {
       proof.leaves.clear();
       proof.failing.clear();
       proof.failing_count = 0;
+      if (!grid_ && !o_.record_leaves) {
+        size_t total = 1;
+        for (int k : g.n) total *= static_cast<size_t>(k);
+        memo_.assign(total, CellMemo{});
+      }
       if (!flood(proof.cells, c, proof)) continue;
-      if (!grid_) grid_ = g;  // later levels of this search reuse the grid
+      if (!grid_) grid_ = g;  // later levels of this search reuse the grid and the memo
       proof.box_found = true;
       proof.box = proof.cells.bounding_box();
       branch_and_bound_cells(c, proof, stop_at_first_failure);
@@ -267,6 +308,18 @@ class ProverN {
         "no B: the cells with V <= c possible reach the border of the grid (margins up to {}x the "
         "extent of {{V <= c}} on rays)",
         kGridMargins.back());
+  }
+
+  // After a certified proof: the level below which the same B and the same trees prove R too
+  // (the least resolved_below of B's cells and excluded_below of the cells next to it); the
+  // proof's own level without the memo.
+  double valid_below(const CertifyProofN& proof) const {
+    if (memo_.empty() || !proof.certified) return proof.level;
+    double up = HUGE_VAL;
+    for (size_t id = 0; id < proof.cells.in.size(); ++id)
+      if (proof.cells.in[id]) up = std::min(up, memo_[id].resolved_below);
+    for (size_t id : excluded_) up = std::min(up, memo_[id].excluded_below);
+    return std::max(up, proof.level);
   }
 
  private:
@@ -383,15 +436,53 @@ class ProverN {
     stack.push_back(half);
   }
 
-  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth).
-  bool above(const Box& x, double c, CertifyProofN& proof) {
+  // Whether V > c on the grid's cell id (from the memo when it decides).
+  bool excluded(const CellGridN& g, size_t id, double c, CertifyProofN& proof) {
+    if (!memo_.empty()) {
+      const CellMemo& m = memo_[id];
+      if (c < m.excluded_below) {
+        proof.boxes += m.exclude_boxes;
+        return true;
+      }
+      if (c >= m.included_from) return false;
+    }
+    const long boxes = proof.boxes;
+    double least = HUGE_VAL;
+    const bool above_c = above(cell(g, id), c, proof, least);
+    if (!memo_.empty()) {
+      CellMemo& m = memo_[id];
+      if (above_c) {
+        m.excluded_below = least;
+        m.exclude_boxes = proof.boxes - boxes;
+      } else {
+        m.included_from = std::min(m.included_from, c);
+      }
+    }
+    return above_c;
+  }
+
+  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth); `least`: the least
+  // lower bound of V on its pieces.
+  bool above(const Box& x, double c, CertifyProofN& proof, double& least) {
+    // A corner or the centre with V ≤ c (in doubles: joining B is always safe) settles it
+    // before any ball arithmetic.
+    for (int corner = 0; corner <= 1 << n_; ++corner) {
+      Eigen::VectorXd point(n_);
+      for (int d = 0; d < n_; ++d)
+        point[d] =
+            x.mid[static_cast<size_t>(d)] +
+            (corner == 1 << n_ ? 0.0 : (corner >> d & 1 ? 1 : -1)) * x.rad[static_cast<size_t>(d)];
+      if (V_.value(point) <= c) return false;
+    }
     const Shifted v(balls_, x);
     std::vector<Box> stack = {x}, pieces;
     while (!stack.empty()) {
       const Box y = stack.back();
       stack.pop_back();
       ++proof.boxes;
-      if (v.value(y).lower() > c) {
+      const double lower = v.value(y).lower();
+      if (lower > c) {
+        least = std::min(least, lower);
         pieces.push_back(y);
         continue;
       }
@@ -404,8 +495,10 @@ class ProverN {
     return true;
   }
 
-  // (a): floods g.in from the SEP's cell through the cells not proved V > c (face neighbours);
-  // false when the flood reaches the grid's border.
+  // (a): floods g.in from the SEP's cell through the cells not proved V > c (face neighbours),
+  // layer by layer: a layer's new neighbours are proved on up to options.threads threads, each
+  // on its own, and merged in order (B, counts and leaves do not depend on the threads); false
+  // when the flood reaches the grid's border.
   bool flood(CellGridN& g, double c, CertifyProofN& proof) {
     std::vector<size_t> stride(static_cast<size_t>(n_), 1);
     for (int d = n_ - 2; d >= 0; --d)
@@ -419,28 +512,48 @@ class ProverN {
                    std::floor(-g.min[static_cast<size_t>(d)] / g.h[static_cast<size_t>(d)]));
     }
     g.in.assign(total, 0);
+    excluded_.clear();
     std::vector<char> seen(total, 0);
-    std::vector<size_t> queue = {start};
+    std::vector<size_t> layer = {start};
     seen[start] = g.in[start] = 1;
-    while (!queue.empty()) {
-      const size_t id = queue.back();
-      queue.pop_back();
-      for (int d = 0; d < n_; ++d) {
-        const int k = static_cast<int>(id / stride[static_cast<size_t>(d)] %
-                                       static_cast<size_t>(g.n[static_cast<size_t>(d)]));
-        for (int step : {1, -1}) {
-          if (k + step < 0 || k + step >= g.n[static_cast<size_t>(d)]) {
-            const Box x = cell(g, id);
-            record(proof.failing, proof.failing_count, x, Shifted(balls_, x).value(x), "boundary");
-            return false;
+    while (!layer.empty()) {
+      std::vector<size_t> candidates;
+      for (size_t id : layer)
+        for (int d = 0; d < n_; ++d) {
+          const int k = static_cast<int>(id / stride[static_cast<size_t>(d)] %
+                                         static_cast<size_t>(g.n[static_cast<size_t>(d)]));
+          for (int step : {1, -1}) {
+            if (k + step < 0 || k + step >= g.n[static_cast<size_t>(d)]) {
+              const Box x = cell(g, id);
+              record(proof.failing, proof.failing_count, x, Shifted(balls_, x).value(x),
+                     "boundary");
+              return false;
+            }
+            const size_t next = step > 0 ? id + stride[static_cast<size_t>(d)]
+                                         : id - stride[static_cast<size_t>(d)];
+            if (seen[next]) continue;
+            seen[next] = 1;
+            candidates.push_back(next);
           }
-          const size_t next =
-              step > 0 ? id + stride[static_cast<size_t>(d)] : id - stride[static_cast<size_t>(d)];
-          if (seen[next]) continue;
-          seen[next] = 1;
-          if (above(cell(g, next), c, proof)) continue;
-          g.in[next] = 1;
-          queue.push_back(next);
+        }
+      std::vector<CertifyProofN> parts(candidates.size());
+      std::vector<char> above_c(candidates.size(), 0);
+      std::atomic<size_t> taken{0};
+      run_on_threads(
+          std::max(1, std::min<int>(o_.threads_or_default(), static_cast<int>(candidates.size()))),
+          [&] {
+            for (size_t k = taken++; k < candidates.size(); k = taken++)
+              above_c[k] = excluded(g, candidates[k], c, parts[k]);
+          });
+      layer.clear();
+      for (size_t k = 0; k < candidates.size(); ++k) {
+        proof.boxes += parts[k].boxes;
+        proof.leaves.insert(proof.leaves.end(), parts[k].leaves.begin(), parts[k].leaves.end());
+        if (above_c[k]) {
+          excluded_.push_back(candidates[k]);
+        } else {
+          g.in[candidates[k]] = 1;
+          layer.push_back(candidates[k]);
         }
       }
     }
@@ -463,13 +576,23 @@ class ProverN {
     for (size_t id = 0; id < proof.cells.in.size(); ++id)
       if (proof.cells.in[id]) cells.push_back(id);
     std::vector<Outcome> outcomes(cells.size());
+    // 1: the memo resolves cell k at c, 2: it fails there, 0: not known.
+    std::vector<char> known(cells.size(), 0);
+    if (!memo_.empty())
+      for (size_t k = 0; k < cells.size(); ++k) {
+        const CellMemo& m = memo_[cells[k]];
+        known[k] = c < m.resolved_below ? 1 : c >= m.failed_from ? 2 : 0;
+      }
     std::atomic<size_t> next{0}, first_failure{cells.size()};
+    if (stop_at_first_failure)
+      first_failure = static_cast<size_t>(std::find(known.begin(), known.end(), 2) - known.begin());
     // Boxes of the flood and of the cells done: once over max_boxes the merge stops before any
     // cell taken later, so those are skipped.
     std::atomic<long> boxes{proof.boxes};
     auto work = [&] {
       for (size_t k = next++; k < cells.size(); k = next++) {
-        if ((stop_at_first_failure && k > first_failure.load()) || boxes.load() >= o_.max_boxes)
+        if ((stop_at_first_failure && k > first_failure.load()) || boxes.load() >= o_.max_boxes ||
+            known[k] != 0)
           continue;
         outcomes[k] = branch_and_bound(cell(proof.cells, cells[k]), c, stop_at_first_failure);
         boxes += outcomes[k].boxes;
@@ -480,14 +603,21 @@ class ProverN {
         }
       }
     };
-    const int threads =
-        std::max(1, std::min<int>(o_.threads_or_default(), static_cast<int>(cells.size())));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
+    run_on_threads(
+        std::max(1, std::min<int>(o_.threads_or_default(), static_cast<int>(cells.size()))), work);
     for (size_t k = 0; k < cells.size(); ++k) {
+      if (known[k] != 0) outcomes[k] = memo_[cells[k]].outcome;
       const Outcome& o = outcomes[k];
+      if (!memo_.empty() && known[k] == 0 && !o.out_of_boxes &&
+          proof.boxes + o.boxes < o_.max_boxes) {
+        CellMemo& m = memo_[cells[k]];
+        if (o.failing_count > 0) {
+          m.failed_from = std::min(m.failed_from, c);
+        } else {
+          m.resolved_below = o.min_discard;
+        }
+        m.outcome = o;
+      }
       proof.boxes += o.boxes;
       proof.proved += o.proved;
       proof.discarded += o.discarded;
@@ -508,10 +638,10 @@ class ProverN {
   // (b) on one cell b: every box with V ≤ c somewhere is proved (V̇ < 0), inside N, or split.
   Outcome branch_and_bound(const Box& b, double c, bool stop_at_first_failure) const {
     Outcome out;
-    const Shifted v(balls_, b);
+    const Shifted v(balls_, b), w(flow_, b);
     const size_t n = static_cast<size_t>(n_);
-    std::array<Ball, kMaxCertifyStates> h, H, X, m, g, gm, fm, fx, d;
-    std::vector<Ball> J(n * n);
+    std::array<Ball, kMaxCertifyStates> h, H, X, m, g, gm, fm, fx, d, gmid, gx, dq;
+    std::vector<Ball> J(n * n), Jg(n * n);
     std::vector<Box> stack = {b};
     while (!stack.empty()) {
       if (out.boxes >= o_.max_boxes) {
@@ -534,11 +664,18 @@ class ProverN {
         v_box = v_box + g[e] * Ball(0.0, x.rad[e]);
       }
       if (v_box.lower() > c) {
+        out.min_discard = std::min(out.min_discard, v_box.lower());
         ++out.discarded;
         leaf(out.leaves, CertifyLeaf::kDiscarded, x);
         continue;
       }
-      // V̇ = Σ_i ∂_iV f_i; ∂V̇/∂x_j = Σ_i ∂_j∂_iV f_i + Σ_i ∂_iV ∂_j f_i (centred form).
+      // Two enclosures of V̇ on the box, intersected. (i) The centred form of V̇ = ∇V·f:
+      // V̇(m) + Σ_j ∂_jV̇(X)·[±r_j], ∂_jV̇ = Σ_i ∂_j∂_iV f_i + ∂_iV ∂_jf_i. (ii) V̇ = p + q with
+      // p = ∇V·(A x) (A = ∂f(0), exact doubles), a polynomial whose exact coefficients keep the
+      // cancellations of a stiff A (its quadratic part is −φ), by its centred form; and
+      // q = ∇V·g, g(x) = f(x) − A x = O(|x|²), by the mean-value form with
+      // g(X) ⊂ g(m) + (J(X) − A)·[±r]. Near the SEP (ii) is far tighter: what (i) loses to the
+      // products of ∂²V with a stiff f is then O(|x|)·r, not O(|x|³)·r/|x|.
       for (size_t e = 0; e < n; ++e) {
         m[e] = Ball(x.mid[e]);
         X[e] = Ball(x.mid[e], x.rad[e]);
@@ -547,16 +684,32 @@ class ProverN {
       field_.f(m.data(), fm.data());
       field_.f(X.data(), fx.data());
       field_.jacobian(X.data(), J.data());
-      Ball vdot_mid(0.0);
-      for (size_t i = 0; i < n; ++i) vdot_mid = vdot_mid + gm[i] * fm[i];
-      Ball vdot = vdot_mid;
+      Ball vdot_mid(0.0), q(0.0);
+      for (size_t i = 0; i < n; ++i) {
+        vdot_mid = vdot_mid + gm[i] * fm[i];
+        gmid[i] = fm[i];
+        for (size_t j = 0; j < n; ++j) gmid[i] = gmid[i] - Ball(A_[i * n + j]) * m[j];
+        gx[i] = gmid[i];
+        for (size_t j = 0; j < n; ++j) {
+          Jg[i * n + j] = J[i * n + j] - Ball(A_[i * n + j]);
+          gx[i] = gx[i] + Jg[i * n + j] * Ball(0.0, x.rad[j]);
+        }
+        q = q + gm[i] * gmid[i];
+      }
+      Ball vdot = vdot_mid, split_form = w.value(x) + q;
       for (size_t j = 0; j < n; ++j) {
         d[j] = Ball(0.0);
-        for (size_t i = 0; i < n; ++i)
-          d[j] = d[j] + v.p.second(static_cast<int>(j), static_cast<int>(i), H.data()) * fx[i] +
-                 g[i] * J[i * n + j];
+        dq[j] = Ball(0.0);
+        for (size_t i = 0; i < n; ++i) {
+          const Ball second = v.p.second(static_cast<int>(j), static_cast<int>(i), H.data());
+          d[j] = d[j] + second * fx[i] + g[i] * J[i * n + j];
+          dq[j] = dq[j] + second * gx[i] + g[i] * Jg[i * n + j];
+        }
         vdot = vdot + d[j] * Ball(0.0, x.rad[j]);
+        split_form = split_form + dq[j] * Ball(0.0, x.rad[j]);
       }
+      if (!arb_intersection(vdot.get(), vdot.get(), split_form.get(), internal::kBallPrecision))
+        LYAPKIT_ASSERT(false);  // two enclosures of the same range cannot be disjoint
       if (vdot.upper() < 0) {
         ++out.proved;
         leaf(out.leaves, CertifyLeaf::kProved, x);
@@ -580,7 +733,11 @@ class ProverN {
 
   const PolynomialN& V_;
   BallPolynomialN balls_;
+  std::vector<double> A_;          // ∂f(0), row-major (the Jacobian's midpoints, taken as exact)
+  BallPolynomialN flow_;           // ∇V·(A x)
   std::optional<CellGridN> grid_;  // fixed by the first level whose flood closed
+  std::vector<CellMemo> memo_;     // per cell of grid_ (none with CertifyOptions::record_leaves)
+  std::vector<size_t> excluded_;   // the cells next to the last flood's B, proved V > c
   const FieldN& field_;
   const LocalCertificateN& local_;
   const CertifyOptions& o_;
@@ -622,6 +779,8 @@ void require_certify_states(const ModelFile& model) {
         "grow as (cells per axis)^n: over the time budget)",
         model.name(), model.dimension(), kMaxCertifyStates));
 }
+
+int default_certify_degree(const ModelFile& model) { return model.dimension() <= 2 ? 16 : 6; }
 
 bool CellGridN::contains(const double* x) const {
   size_t id = 0;
@@ -677,13 +836,14 @@ CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_ve
   prover.prove(r.level, r.proof, false);
   r.proofs = 1;
   r.certified = r.proof.certified;
+  const double first_reach = prover.valid_below(r.proof);
   if (r.certified) {
     r.c_certified = r.level;
     r.best = r.proof;
   }
   if (options.search) {
     if (!r.certified) r.c_refuted = r.level;
-    double reach = r.level;
+    double reach = first_reach;
     internal::search_level(
         r.level, r.certified, options,
         [&](double c) {
@@ -691,7 +851,8 @@ CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_ve
           prover.prove(c, p, true);
           ++r.proofs;
           if (p.certified) {
-            r.c_certified = reach = c;
+            r.c_certified = c;
+            reach = prover.valid_below(p);
             r.best = std::move(p);
             return true;
           }

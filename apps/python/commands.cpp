@@ -426,7 +426,8 @@ const char* expansion_status(const AtrmResult& r, const AtrmExpansion& x) {
 // `lyapkit certify`: the candidate (Zubov or ATRM, as the CLI builds it) and its certificate;
 // the fields are the CLI's --json object (solvers/certify.h to_json, parsed by Python's json).
 // With model= (`certify --model FILE`): Zubov's V^(M) of the model file (certify_model_command).
-Result certify_command(const ModelFile* file, const std::string& method, int degree,
+Result certify_command(const ModelFile* file, const std::string& method,
+                       const std::optional<int>& degree,
                        const std::optional<std::vector<double>>& phi_given,
                        const std::optional<std::vector<double>>& v0,
                        const std::optional<double>& k0,
@@ -440,7 +441,8 @@ Result certify_command(const ModelFile* file, const std::string& method, int deg
                         {"v0", v0.has_value()},
                         {"k0", k0.has_value()},
                         {"degrees", degrees.has_value()}});
-    return certify_model_command(*file, method, degree, phi_given, level, search);
+    return certify_model_command(*file, method, degree.value_or(default_certify_degree(*file)),
+                                 phi_given, level, search);
   }
   const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
   const Params p = with_rf(params, rf, "certify");
@@ -449,7 +451,7 @@ Result certify_command(const ModelFile* file, const std::string& method, int deg
   o.search = search;
   if (phi.size() != 3) throw Error("certify: --phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions zo;
-  zo.degree = degree;
+  zo.degree = degree.value_or(zo.degree);
   zo.phi = {phi[0], phi[1], phi[2]};
   AtrmOptions ao;
   if (v0 && v0->size() != 3) throw Error("certify: --v0 takes three numbers a,b,c");
@@ -742,14 +744,15 @@ void bind_commands(py::module_& m) {
         arg("degrees") = none, arg("rf") = none, arg("params") = none, arg("margin") = none,
         "ATRM expansions, t_s and eCCT (`lyapkit atrm`); sound default start without v0.");
   m.def("certify", &certify_command, py::kw_only(), arg("model") = none, arg("method") = "zubov",
-        arg("degree") = zo.degree, arg("phi") = none, arg("v0") = none,
+        arg("degree") = none, arg("phi") = none, arg("v0") = none,
         arg("k0") = none, arg("degrees") = none, arg("level") = none, arg("rf") = none,
         arg("params") = none, arg("search") = true,
         "Interval (Arb) proof of {x in B : V <= c} and the largest certified level "
-        "(`lyapkit certify`; search=False is --no-search). phi: q0, q1, q2 (default 1, 0, 0.05). "
+        "(`lyapkit certify`; search=False is --no-search). degree default 16; phi: q0, q1, q2 "
+        "(default 1, 0, 0.05). "
         "With model=ModelFile (`certify --model FILE`, n <= 3 states, method zubov): Zubov's "
-        "V^(M) of the model with its n(n+1)/2 phi coefficients, proved with the model's own "
-        "dynamics; V is a PolynomialN of y = x - sep.");
+        "V^(M) of the model (degree default 16 for 2 states, 6 for 3) with its n(n+1)/2 phi "
+        "coefficients, proved with the model's own dynamics; V is a PolynomialN of y = x - sep.");
   const SimulationOptions so;
   m.def("simulate", &simulate_command, py::kw_only(), arg("fault_duration"), arg("reset") = "none",
         arg("lvrt") = "on", arg("limiter") = none, arg("fault_start") = so.fault_start,
