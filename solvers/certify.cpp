@@ -96,6 +96,18 @@ struct Cell {
   int depth;
 };
 
+// A box of a cell's tree of halvings (the root is the cell; node `child` and `child + 1` are its
+// lower and upper halves) with its enclosures, which do not depend on c: a later level walks the
+// tree and evaluates only the boxes no level has reached, examining the same boxes in the same
+// order as a fresh run.
+struct TreeNode {
+  bool has_v = false, has_vdot = false;
+  double v_lo = 0, v_mid_hi = 0;                     // V on the box (centred form), at its centre
+  double vdot_lo = 0, vdot_hi = 0, vdot_mid_lo = 0;  // V̇ on the box, at its centre
+  int child = -1;
+};
+using Tree = std::vector<TreeNode>;
+
 // The enclosure m + g1·[±r1] + g2·[±r2] (centred form).
 Ball centred(const Ball& at_mid, const Ball& g1, const Ball& g2, const Cell& x) {
   return at_mid + g1 * Ball(0.0, x.rad[0]) + g2 * Ball(0.0, x.rad[1]);
@@ -150,6 +162,10 @@ class Prover {
       }
     }
     for (CellSet& g : grids) {
+      if (!grid_) {
+        cell_trees_.assign(static_cast<size_t>(g.n1 * g.n2), Tree{});
+        exclusion_trees_.assign(cell_trees_.size(), Tree{});
+      }
       proof.cells = g;
       proof.leaves.clear();
       proof.failing.clear();
@@ -271,7 +287,7 @@ class Prover {
         bool memo_failed = false;
         if ((stop && k > first_failure.load()) || memo_decides(order[k], c, &memo_failed)) continue;
         Part& part = parts[k];
-        branch_and_bound(at(k), c, part.proof, stop, part.min_discard);
+        branch_and_bound(at(k), c, part.proof, stop, part.min_discard, cell_trees_[order[k]]);
         part.done = true;
         if (stop && part.proof.failing_count > 0) {
           size_t seen = first_failure.load();
@@ -319,7 +335,7 @@ class Prover {
     if (!part.done || !own.message.empty() || boxes + own.boxes > o_.max_boxes ||
         own.failing_count >= cap) {
       min_discard = HUGE_VAL;
-      branch_and_bound(x, c, proof, stop, min_discard);
+      branch_and_bound(x, c, proof, stop, min_discard, cell_trees_[id]);
     } else {
       proof.boxes += own.boxes;
       proof.proved += own.proved;
@@ -359,7 +375,7 @@ class Prover {
     }
     const long boxes = proof.boxes;
     double least = HUGE_VAL;
-    const bool above_c = above(x, c, proof, least);
+    const bool above_c = above(x, c, proof, least, exclusion_trees_[id]);
     if (memo_on()) {
       CellMemo& m = memo_[id];
       if (above_c) {
@@ -372,14 +388,14 @@ class Prover {
     return above_c;
   }
 
-  void record(CertifyProof& proof, const Cell& x, const Ball& enclosure, const char* kind) const {
+  // A failing box x whose enclosure (of V̇ or V, per kind) is [lo, hi].
+  void record(CertifyProof& proof, const Cell& x, double lo, double hi, const char* kind) const {
     ++proof.failing_count;
     if (static_cast<int>(proof.failing.size()) < o_.max_failing)
-      proof.failing.push_back({{x.mid[0], x.mid[1]},
-                               {2 * x.rad[0], 2 * x.rad[1]},
-                               enclosure.lower(),
-                               enclosure.upper(),
-                               kind});
+      proof.failing.push_back({{x.mid[0], x.mid[1]}, {2 * x.rad[0], 2 * x.rad[1]}, lo, hi, kind});
+  }
+  void record(CertifyProof& proof, const Cell& x, const Ball& enclosure, const char* kind) const {
+    record(proof, x, enclosure.lower(), enclosure.upper(), kind);
   }
 
   void leaf(CertifyProof& proof, CertifyLeaf::Kind kind, const Cell& x) const {
@@ -397,30 +413,49 @@ class Prover {
     return x;
   }
 
-  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth); its pieces become
-  // kBoundary leaves only when it is.
-  bool above(const Cell& x, double c, CertifyProof& proof, double& least) {
-    const Shifted v(V_.balls, x);
-    std::vector<Cell> stack = {x}, pieces;
+  // The halves of box y of cell x along the side that is longer relative to x, and their nodes
+  // in y's tree (created when y is first split), pushed lower half first.
+  static void split(const Cell& x, const Cell& y, int node, Tree& tree,
+                    std::vector<std::pair<Cell, int>>& stack) {
+    if (tree[static_cast<size_t>(node)].child < 0) {
+      tree[static_cast<size_t>(node)].child = static_cast<int>(tree.size());
+      tree.resize(tree.size() + 2);
+    }
+    const int child = tree[static_cast<size_t>(node)].child;
+    const int d = y.rad[0] / x.rad[0] >= y.rad[1] / x.rad[1] ? 0 : 1;
+    Cell half = y;
+    half.rad[d] *= 0.5;
+    half.depth = y.depth + 1;
+    half.mid[d] = y.mid[d] - half.rad[d];
+    stack.push_back({half, child});
+    half.mid[d] = y.mid[d] + half.rad[d];
+    stack.push_back({half, child + 1});
+  }
+
+  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth; `tree`: x's halvings
+  // known from earlier levels); its pieces become kBoundary leaves only when it is.
+  bool above(const Cell& x, double c, CertifyProof& proof, double& least, Tree& tree) const {
+    std::optional<Shifted> v;
+    if (tree.empty()) tree.emplace_back();
+    std::vector<std::pair<Cell, int>> stack = {{x, 0}};
+    std::vector<Cell> pieces;
     while (!stack.empty()) {
-      const Cell y = stack.back();
+      const auto [y, node] = stack.back();
       stack.pop_back();
       ++proof.boxes;
-      const double v_lo = v.value(y).lower();
-      if (v_lo > c) {
-        least = std::min(least, v_lo);
+      TreeNode& n = tree[static_cast<size_t>(node)];
+      if (!n.has_v) {
+        if (!v) v.emplace(V_.balls, x);
+        n.v_lo = v->value(y).lower();
+        n.has_v = true;
+      }
+      if (n.v_lo > c) {
+        least = std::min(least, n.v_lo);
         pieces.push_back(y);
         continue;
       }
       if (y.depth >= kExcludeDepth || V_.polynomial.value(y.mid[0], y.mid[1]) <= c) return false;
-      const int d = y.rad[0] / x.rad[0] >= y.rad[1] / x.rad[1] ? 0 : 1;
-      Cell half = y;
-      half.rad[d] *= 0.5;
-      half.depth = y.depth + 1;
-      half.mid[d] = y.mid[d] - half.rad[d];
-      stack.push_back(half);
-      half.mid[d] = y.mid[d] + half.rad[d];
-      stack.push_back(half);
+      split(x, y, node, tree, stack);
     }
     for (const Cell& y : pieces) leaf(proof, CertifyLeaf::kBoundary, y);
     return true;
@@ -487,17 +522,49 @@ class Prover {
     return std::abs(x.mid[0]) + x.rad[0] <= local_.n1 && std::abs(x.mid[1]) + x.rad[1] <= local_.n2;
   }
 
-  // (b): every box of B with V ≤ c somewhere is proved (V̇ < 0), inside N, or split.
+  // The enclosures of node n for box x (v: V shifted to x's cell): V's when not known, and V̇'s
+  // when not known and V ≤ c is possible on x.
+  void evaluate(const Shifted& v, const Cell& x, double c, TreeNode& n) const {
+    Ball h1, h2, H1, H2;
+    v.offsets(x, h1, h2, H1, H2);
+    const auto g = v.p.gradient(H1, H2);
+    if (!n.has_v) {
+      const Ball v_mid = v.p.value(h1, h2);
+      n.v_lo = centred(v_mid, g[0], g[1], x).lower();
+      n.v_mid_hi = v_mid.upper();
+      n.has_v = true;
+    }
+    if (n.has_vdot || n.v_lo > c) return;
+    // V̇ = V1 f1 + V2 f2; ∂V̇/∂x1 = V11 f1 + V12 f2 + V2 ∂1f2, ∂V̇/∂x2 = V12 f1 + V1 + V22 f2 + V2
+    // ∂2f2.
+    const Ball m1(x.mid[0]), m2(x.mid[1]), X1(x.mid[0], x.rad[0]), X2(x.mid[1], x.rad[1]);
+    const auto gm = v.p.gradient(h1, h2);
+    const BallField::Jet jm = field_.jet(m1, m2);
+    const Ball vdot_mid = gm[0] * jm.f[0] + gm[1] * jm.f[1];
+    const auto h = v.p.hessian(H1, H2);
+    const BallField::Jet jx = field_.jet(X1, X2);
+    const Ball d1 = h[0] * jx.f[0] + h[1] * jx.f[1] + g[1] * jx.df2[0];
+    const Ball d2 = h[1] * jx.f[0] + g[0] + h[2] * jx.f[1] + g[1] * jx.df2[1];
+    const Ball vdot = centred(vdot_mid, d1, d2, x);
+    n.vdot_lo = vdot.lower();
+    n.vdot_hi = vdot.upper();
+    n.vdot_mid_lo = vdot_mid.lower();
+    n.has_vdot = true;
+  }
+
+  // (b): every box of cell b with V ≤ c somewhere is proved (V̇ < 0), inside N, or split
+  // (`tree`: b's boxes known from earlier levels).
   void branch_and_bound(const Cell& b, double c, CertifyProof& proof, bool stop_at_first_failure,
-                        double& min_discard) const {
-    const Shifted v(V_.balls, b);
-    std::vector<Cell> stack = {b};
+                        double& min_discard, Tree& tree) const {
+    std::optional<Shifted> v;
+    if (tree.empty()) tree.emplace_back();
+    std::vector<std::pair<Cell, int>> stack = {{b, 0}};
     while (!stack.empty()) {
       if (proof.boxes >= o_.max_boxes) {
         proof.message = fmt::format("stopped after max_boxes = {} boxes", o_.max_boxes);
         return;
       }
-      const Cell x = stack.back();
+      const auto [x, node] = stack.back();
       stack.pop_back();
       ++proof.boxes;
       proof.depth = std::max(proof.depth, x.depth);
@@ -506,51 +573,32 @@ class Prover {
         leaf(proof, CertifyLeaf::kLocal, x);
         continue;
       }
-      const Ball m1(x.mid[0]), m2(x.mid[1]), X1(x.mid[0], x.rad[0]), X2(x.mid[1], x.rad[1]);
-      Ball h1, h2, H1, H2;
-      v.offsets(x, h1, h2, H1, H2);
-      const auto g = v.p.gradient(H1, H2);
-      const Ball v_mid = v.p.value(h1, h2);
-      const double v_lo = centred(v_mid, g[0], g[1], x).lower();
-      if (v_lo > c) {
-        min_discard = std::min(min_discard, v_lo);
+      TreeNode& n = tree[static_cast<size_t>(node)];
+      if (!n.has_v || (!n.has_vdot && n.v_lo <= c)) {
+        if (!v) v.emplace(V_.balls, b);
+        evaluate(*v, x, c, n);
+      }
+      if (n.v_lo > c) {
+        min_discard = std::min(min_discard, n.v_lo);
         ++proof.discarded;
         leaf(proof, CertifyLeaf::kDiscarded, x);
         continue;
       }
-      // V̇ = V1 f1 + V2 f2; ∂V̇/∂x1 = V11 f1 + V12 f2 + V2 ∂1f2, ∂V̇/∂x2 = V12 f1 + V1 + V22 f2 + V2
-      // ∂2f2.
-      const auto gm = v.p.gradient(h1, h2);
-      const BallField::Jet jm = field_.jet(m1, m2);
-      const Ball vdot_mid = gm[0] * jm.f[0] + gm[1] * jm.f[1];
-      const auto h = v.p.hessian(H1, H2);
-      const BallField::Jet jx = field_.jet(X1, X2);
-      const Ball d1 = h[0] * jx.f[0] + h[1] * jx.f[1] + g[1] * jx.df2[0];
-      const Ball d2 = h[1] * jx.f[0] + g[0] + h[2] * jx.f[1] + g[1] * jx.df2[1];
-      const Ball vdot = centred(vdot_mid, d1, d2, x);
-      if (vdot.upper() < 0) {
+      if (n.vdot_hi < 0) {
         ++proof.proved;
         leaf(proof, CertifyLeaf::kProved, x);
         continue;
       }
       // The centre itself is in R with V̇ ≥ 0 (and outside N): a counterexample, no need to split.
       const bool centre_in_n = std::abs(x.mid[0]) <= local_.n1 && std::abs(x.mid[1]) <= local_.n2;
-      const bool refuted = !centre_in_n && vdot_mid.lower() >= 0 && v_mid.upper() <= c;
+      const bool refuted = !centre_in_n && n.vdot_mid_lo >= 0 && n.v_mid_hi <= c;
       if (refuted || x.depth >= o_.max_depth) {
-        record(proof, x, vdot, "vdot");
+        record(proof, x, n.vdot_lo, n.vdot_hi, "vdot");
         if (stop_at_first_failure || static_cast<int>(proof.failing.size()) >= o_.max_failing)
           return;
         continue;
       }
-      // Split the side that is longer relative to B.
-      const int d = x.rad[0] / b.rad[0] >= x.rad[1] / b.rad[1] ? 0 : 1;
-      Cell half = x;
-      half.rad[d] *= 0.5;
-      half.depth = x.depth + 1;
-      half.mid[d] = x.mid[d] - half.rad[d];
-      stack.push_back(half);
-      half.mid[d] = x.mid[d] + half.rad[d];
-      stack.push_back(half);
+      split(b, x, node, tree, stack);
     }
   }
 
@@ -559,6 +607,8 @@ class Prover {
   std::optional<CellSet> grid_;   // fixed by the first level whose flood closed
   std::vector<CellMemo> memo_;    // per cell of grid_
   std::vector<size_t> excluded_;  // the cells next to the last flood, proved V > c
+  // Per cell of the grid: its boxes' enclosures, from every level so far (b) and (a).
+  std::vector<Tree> cell_trees_, exclusion_trees_;
   const BallField& field_;
   const LocalCertificate& local_;
   const CertifyOptions& o_;
