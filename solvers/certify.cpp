@@ -5,6 +5,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
 #include <thread>
 
 #include "lib/error.h"
@@ -96,17 +100,17 @@ struct Cell {
   int depth;
 };
 
-// A box of a cell's tree of halvings (the root is the cell; node `child` and `child + 1` are its
-// lower and upper halves) with its enclosures, which do not depend on c: a later level walks the
-// tree and evaluates only the boxes no level has reached, examining the same boxes in the same
-// order as a fresh run.
+// A box of a cell's tree of halvings (the root is the cell) with its enclosures, which do not
+// depend on c: a later level walks the tree and evaluates only the boxes no level has reached,
+// examining the same boxes in the same order as a fresh run. (a) and (b) split alike and share it.
 struct TreeNode {
   bool has_v = false, has_vdot = false;
   double v_lo = 0, v_mid_hi = 0;                     // V on the box (centred form), at its centre
   double vdot_lo = 0, vdot_hi = 0, vdot_mid_lo = 0;  // V̇ on the box, at its centre
-  int child = -1;
+  std::unique_ptr<std::array<TreeNode, 2>> halves;   // lower, upper; made by the first split
 };
-using Tree = std::vector<TreeNode>;
+// A box to examine and its node.
+using Entry = std::pair<Cell, TreeNode*>;
 
 // The enclosure m + g1·[±r1] + g2·[±r2] (centred form).
 Ball centred(const Ball& at_mid, const Ball& g1, const Ball& g2, const Cell& x) {
@@ -162,10 +166,7 @@ class Prover {
       }
     }
     for (CellSet& g : grids) {
-      if (!grid_) {
-        cell_trees_.assign(static_cast<size_t>(g.n1 * g.n2), Tree{});
-        exclusion_trees_.assign(cell_trees_.size(), Tree{});
-      }
+      if (!grid_) cell_trees_ = std::vector<TreeNode>(static_cast<size_t>(g.n1 * g.n2));
       proof.cells = g;
       proof.leaves.clear();
       proof.failing.clear();
@@ -245,14 +246,6 @@ class Prover {
   }
 
  private:
-  // A cell's branch-and-bound on its own: its counts and boxes, and the least V bound of its
-  // discarded boxes.
-  struct Part {
-    CertifyProof proof;
-    double min_discard = HUGE_VAL;
-    bool done = false;
-  };
-
   // Whether the memo decides cell id at level c: resolved (true, *failed false) or failed.
   bool memo_decides(size_t id, double c, bool* failed) const {
     if (!memo_on()) return false;
@@ -261,53 +254,86 @@ class Prover {
     return c < m.resolved_below || *failed;
   }
 
-  // (b) on the cells of B in `order` while more(). The cells that the memo does not decide are
-  // proved on up to options.threads threads, each on its own (Part); the parts are merged in
-  // `order` as the one-thread loop would have made them: a part whose own run could differ from
-  // that loop's (it met the failing-box cap or the box budget the loop would have had left) is
-  // proved again in the loop. With stop_at_first_failure no part after the first failure in
-  // `order` is merged, nor its memo kept: counts, box lists and the memo do not depend on the
-  // threads.
+  // (b) on the cells of B in `order` while more(), on this thread from the cells' trees, after
+  // warm_up has evaluated their boxes on options.threads threads: counts, box lists and the memo
+  // do not depend on the threads.
   template <class More>
   void prove_cells(const std::vector<size_t>& order, const CellSet& b, double c,
                    CertifyProof& proof, bool stop, const More& more) {
-    auto at = [&](size_t k) {
-      return cell(b, static_cast<int>(order[k]) / b.n2, static_cast<int>(order[k]) % b.n2);
-    };
-    std::vector<Part> parts(order.size());
-    std::atomic<size_t> next{0}, first_failure{order.size()};
-    bool failed = false;
-    for (size_t k = 0; k < order.size() && stop; ++k)
-      if (memo_decides(order[k], c, &failed) && failed) {
-        first_failure = k;
-        break;
-      }
-    auto work = [&] {
-      for (size_t k = next++; k < order.size(); k = next++) {
-        bool memo_failed = false;
-        if ((stop && k > first_failure.load()) || memo_decides(order[k], c, &memo_failed)) continue;
-        Part& part = parts[k];
-        branch_and_bound(at(k), c, part.proof, stop, part.min_discard, cell_trees_[order[k]]);
-        part.done = true;
-        if (stop && part.proof.failing_count > 0) {
-          size_t seen = first_failure.load();
-          while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {
-          }
-        }
-      }
-    };
-    const int threads =
-        std::max(1, std::min(o_.threads_or_default(), static_cast<int>(order.size())));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
+    if (o_.threads_or_default() > 1) warm_up(order, b, c, stop);
     for (size_t k = 0; k < order.size() && more(); ++k)
-      merge(order[k], at(k), c, proof, stop, parts[k]);
+      prove_cell(order[k], cell(b, order[k]), c, proof, stop);
   }
 
-  // (b) on one cell of B: from the memo when it decides, else its part (or the loop's own run).
-  void merge(size_t id, const Cell& x, double c, CertifyProof& proof, bool stop, Part& part) {
+  // Evaluates into the trees, on options.threads threads, the boxes that (b) at level c examines
+  // in the cells of `order` that the memo does not decide: each cell's branch-and-bound as on its
+  // own (with its own failing-box cap and box budget), a thread out of work taking the largest
+  // pending box of a busy one. With stop, no cell after a failing one in `order` is started.
+  void warm_up(const std::vector<size_t>& order, const CellSet& b, double c, bool stop) {
+    struct Task {
+      size_t k;  // in order
+      std::vector<Entry> stack;
+      std::shared_ptr<const Shifted> v;
+    };
+    std::deque<Task> tasks;
+    for (size_t k = 0; k < order.size(); ++k) {
+      bool failed = false;
+      if (!memo_decides(order[k], c, &failed)) {
+        tasks.push_back({k, {{cell(b, order[k]), &cell_trees_[order[k]]}}, nullptr});
+      } else if (failed && stop) {
+        break;
+      }
+    }
+    const int threads = o_.threads_or_default();
+    std::mutex mutex;
+    std::condition_variable wake;
+    int idle = 0;                // threads without a task (under mutex)
+    std::atomic<int> hungry{0};  // threads waiting for one
+    std::atomic<size_t> first_failure{order.size()};
+    auto work = [&] {
+      std::unique_lock<std::mutex> lock(mutex);
+      for (;;) {
+        if (tasks.empty()) {
+          if (++idle == threads) {
+            wake.notify_all();
+            return;
+          }
+          ++hungry;
+          wake.wait(lock, [&] { return !tasks.empty() || idle == threads; });
+          --hungry;
+          if (tasks.empty()) return;
+          --idle;
+        }
+        Task task = std::move(tasks.front());
+        tasks.pop_front();
+        lock.unlock();
+        if (!(stop && task.k > first_failure.load())) {
+          auto share = [&](std::vector<Entry>& stack, const std::shared_ptr<const Shifted>& v) {
+            if (hungry.load(std::memory_order_relaxed) == 0 || stack.size() < 2) return;
+            const std::lock_guard<std::mutex> guard(mutex);
+            if (!tasks.empty()) return;
+            tasks.push_back({task.k, {stack.front()}, v});
+            stack.erase(stack.begin());
+            wake.notify_one();
+          };
+          CertifyProof scratch;
+          double min_discard = HUGE_VAL;
+          branch_and_bound(cell(b, order[task.k]), std::move(task.stack), std::move(task.v), c,
+                           scratch, stop, min_discard, share);
+          if (stop && scratch.failing_count > 0) {
+            size_t seen = first_failure.load();
+            while (task.k < seen && !first_failure.compare_exchange_weak(seen, task.k)) {
+            }
+          }
+        }
+        lock.lock();
+      }
+    };
+    run_on_threads(work);
+  }
+
+  // (b) on one cell of B: from the memo when it decides, else by branch-and-bound.
+  void prove_cell(size_t id, const Cell& x, double c, CertifyProof& proof, bool stop) {
     if (memo_on()) {
       const CellMemo& m = memo_[id];
       if (c < m.resolved_below) {
@@ -328,24 +354,10 @@ class Prover {
     const long boxes = proof.boxes, proved = proof.proved, discarded = proof.discarded,
                local = proof.local, failing = proof.failing_count;
     const int depth = proof.depth;
-    const long cap = std::max<long>(1, o_.max_failing - static_cast<long>(proof.failing.size()));
-    const CertifyProof& own = part.proof;
-    double min_discard = part.min_discard;
+    double min_discard = HUGE_VAL;
     proof.depth = 0;
-    if (!part.done || !own.message.empty() || boxes + own.boxes > o_.max_boxes ||
-        own.failing_count >= cap) {
-      min_discard = HUGE_VAL;
-      branch_and_bound(x, c, proof, stop, min_discard, cell_trees_[id]);
-    } else {
-      proof.boxes += own.boxes;
-      proof.proved += own.proved;
-      proof.discarded += own.discarded;
-      proof.local += own.local;
-      proof.depth = own.depth;
-      proof.failing_count += own.failing_count;
-      proof.failing.insert(proof.failing.end(), own.failing.begin(), own.failing.end());
-      proof.leaves.insert(proof.leaves.end(), own.leaves.begin(), own.leaves.end());
-    }
+    branch_and_bound(x, {{x, &cell_trees_[id]}}, nullptr, c, proof, stop, min_discard,
+                     [](std::vector<Entry>&, const std::shared_ptr<const Shifted>&) {});
     if (memo_on()) {
       CellMemo& m = memo_[id];
       if (proof.failing_count > failing) {
@@ -363,19 +375,24 @@ class Prover {
     proof.depth = std::max(proof.depth, depth);
   }
 
+  // Whether the memo decides (a) on cell id at level c: V > c on it (true, *above_c true) or not.
+  bool memo_decides_above(size_t id, double c, bool* above_c) const {
+    if (!memo_on()) return false;
+    const CellMemo& m = memo_[id];
+    *above_c = c < m.excluded_below;
+    return *above_c || c >= m.included_from;
+  }
+
   // (a) on one cell next to the flood: V > c on it, from the memo when it decides.
   bool excluded(size_t id, const Cell& x, double c, CertifyProof& proof) {
-    if (memo_on()) {
-      const CellMemo& m = memo_[id];
-      if (c < m.excluded_below) {
-        proof.boxes += m.exclude_boxes;
-        return true;
-      }
-      if (c >= m.included_from) return false;
+    bool above_memo = false;
+    if (memo_decides_above(id, c, &above_memo)) {
+      if (above_memo) proof.boxes += memo_[id].exclude_boxes;
+      return above_memo;
     }
     const long boxes = proof.boxes;
     double least = HUGE_VAL;
-    const bool above_c = above(x, c, proof, least, exclusion_trees_[id]);
+    const bool above_c = above(x, c, proof, least, cell_trees_[id]);
     if (memo_on()) {
       CellMemo& m = memo_[id];
       if (above_c) {
@@ -403,6 +420,9 @@ class Prover {
       proof.leaves.push_back({kind, {x.mid[0], x.mid[1]}, {x.rad[0], x.rad[1]}});
   }
 
+  static Cell cell(const CellSet& g, size_t id) {
+    return cell(g, static_cast<int>(id) / g.n2, static_cast<int>(id) % g.n2);
+  }
   static Cell cell(const CellSet& g, int i, int j) {
     Cell x;
     x.rad[0] = 0.5 * g.h1;
@@ -413,41 +433,34 @@ class Prover {
     return x;
   }
 
-  // The halves of box y of cell x along the side that is longer relative to x, and their nodes
-  // in y's tree (created when y is first split), pushed lower half first.
-  static void split(const Cell& x, const Cell& y, int node, Tree& tree,
-                    std::vector<std::pair<Cell, int>>& stack) {
-    if (tree[static_cast<size_t>(node)].child < 0) {
-      tree[static_cast<size_t>(node)].child = static_cast<int>(tree.size());
-      tree.resize(tree.size() + 2);
-    }
-    const int child = tree[static_cast<size_t>(node)].child;
+  // The halves of box y of cell x along the side that is longer relative to x, with their nodes,
+  // pushed lower half first.
+  static void split(const Cell& x, const Cell& y, TreeNode& node, std::vector<Entry>& stack) {
+    if (!node.halves) node.halves = std::make_unique<std::array<TreeNode, 2>>();
     const int d = y.rad[0] / x.rad[0] >= y.rad[1] / x.rad[1] ? 0 : 1;
     Cell half = y;
     half.rad[d] *= 0.5;
     half.depth = y.depth + 1;
     half.mid[d] = y.mid[d] - half.rad[d];
-    stack.push_back({half, child});
+    stack.push_back({half, &(*node.halves)[0]});
     half.mid[d] = y.mid[d] + half.rad[d];
-    stack.push_back({half, child + 1});
+    stack.push_back({half, &(*node.halves)[1]});
   }
 
-  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth; `tree`: x's halvings
-  // known from earlier levels); its pieces become kBoundary leaves only when it is.
-  bool above(const Cell& x, double c, CertifyProof& proof, double& least, Tree& tree) const {
+  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth; `tree`: x's
+  // tree); its pieces become kBoundary leaves only when it is.
+  bool above(const Cell& x, double c, CertifyProof& proof, double& least, TreeNode& tree) const {
     std::optional<Shifted> v;
-    if (tree.empty()) tree.emplace_back();
-    std::vector<std::pair<Cell, int>> stack = {{x, 0}};
+    std::vector<Entry> stack = {{x, &tree}};
     std::vector<Cell> pieces;
     while (!stack.empty()) {
       const auto [y, node] = stack.back();
       stack.pop_back();
       ++proof.boxes;
-      TreeNode& n = tree[static_cast<size_t>(node)];
+      TreeNode& n = *node;
       if (!n.has_v) {
         if (!v) v.emplace(V_.balls, x);
-        n.v_lo = v->value(y).lower();
-        n.has_v = true;
+        evaluate(*v, y, -HUGE_VAL, n);
       }
       if (n.v_lo > c) {
         least = std::min(least, n.v_lo);
@@ -455,7 +468,7 @@ class Prover {
         continue;
       }
       if (y.depth >= kExcludeDepth || V_.polynomial.value(y.mid[0], y.mid[1]) <= c) return false;
-      split(x, y, node, tree, stack);
+      split(x, y, n, stack);
     }
     for (const Cell& y : pieces) leaf(proof, CertifyLeaf::kBoundary, y);
     return true;
@@ -464,37 +477,96 @@ class Prover {
   // (a): floods g.in from the SEP's cell through the cells not proved V > c. False when the
   // flood reaches the grid's border (a failing "boundary" box is recorded).
   bool flood(CellSet& g, double c, CertifyProof& proof) {
-    const int i0 = static_cast<int>(std::floor(-g.x1_min / g.h1));
-    const int j0 = static_cast<int>(std::floor(-g.x2_min / g.h2));
+    if (o_.threads_or_default() > 1) warm_up_flood(g, c);
+    const size_t start = sep_cell(g);
     g.in.assign(static_cast<size_t>(g.n1 * g.n2), 0);
     excluded_.clear();
     std::vector<char> seen(g.in.size(), 0);
-    std::vector<std::pair<int, int>> queue = {{i0, j0}};
-    seen[static_cast<size_t>(i0 * g.n2 + j0)] = 1;
-    g.in[static_cast<size_t>(i0 * g.n2 + j0)] = 1;
+    std::vector<size_t> queue = {start};
+    seen[start] = 1;
+    g.in[start] = 1;
     while (!queue.empty()) {
-      const auto [i, j] = queue.back();
+      const size_t at = queue.back();
       queue.pop_back();
-      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-      for (int k = 0; k < 4; ++k) {
-        const int a = i + di[k], b = j + dj[k];
-        if (a < 0 || b < 0 || a >= g.n1 || b >= g.n2) {
-          const Cell x = cell(g, i, j);
+      for (const long id : neighbours(g, at)) {
+        if (id < 0) {
+          const Cell x = cell(g, at);
           record(proof, x, Shifted(V_.balls, x).value(x), "boundary");
           return false;
         }
-        const size_t id = static_cast<size_t>(a * g.n2 + b);
-        if (seen[id]) continue;
-        seen[id] = 1;
-        if (excluded(id, cell(g, a, b), c, proof)) {
-          excluded_.push_back(id);
+        if (seen[static_cast<size_t>(id)]) continue;
+        seen[static_cast<size_t>(id)] = 1;
+        if (excluded(static_cast<size_t>(id), cell(g, static_cast<size_t>(id)), c, proof)) {
+          excluded_.push_back(static_cast<size_t>(id));
           continue;
         }
-        g.in[id] = 1;
-        queue.push_back({a, b});
+        g.in[static_cast<size_t>(id)] = 1;
+        queue.push_back(static_cast<size_t>(id));
       }
     }
     return true;
+  }
+
+  // Evaluates into the trees, on options.threads threads, the cells that flood(g, c) tests (the
+  // same set when it closes): wave by wave from the SEP's cell, the untested cells next to the
+  // wave at once. Reads the memo, writes only the trees.
+  void warm_up_flood(const CellSet& g, double c) {
+    std::vector<char> seen(static_cast<size_t>(g.n1 * g.n2), 0);
+    std::vector<size_t> wave = {sep_cell(g)};
+    seen[wave[0]] = 1;
+    while (!wave.empty()) {
+      std::vector<size_t> next;
+      for (const size_t at : wave)
+        for (const long id : neighbours(g, at)) {
+          if (id < 0) return;
+          if (!seen[static_cast<size_t>(id)]) next.push_back(static_cast<size_t>(id));
+          seen[static_cast<size_t>(id)] = 1;
+        }
+      std::vector<char> out(next.size(), 0);
+      std::atomic<size_t> todo{0};
+      run_on_threads([&] {
+        for (size_t k = todo++; k < next.size(); k = todo++) {
+          const size_t id = next[k];
+          bool above_c = false;
+          if (!memo_decides_above(id, c, &above_c)) {
+            CertifyProof scratch;
+            double least = HUGE_VAL;
+            above_c = above(cell(g, id), c, scratch, least, cell_trees_[id]);
+          }
+          out[k] = above_c;
+        }
+      });
+      wave.clear();
+      for (size_t k = 0; k < next.size(); ++k)
+        if (!out[k]) wave.push_back(next[k]);
+    }
+  }
+
+  // f() on options.threads threads (this one included).
+  template <class F>
+  void run_on_threads(const F& f) const {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < o_.threads_or_default(); ++t) pool.emplace_back(f);
+    f();
+    for (std::thread& t : pool) t.join();
+  }
+
+  static size_t sep_cell(const CellSet& g) {
+    const int i0 = static_cast<int>(std::floor(-g.x1_min / g.h1));
+    const int j0 = static_cast<int>(std::floor(-g.x2_min / g.h2));
+    return static_cast<size_t>(i0 * g.n2 + j0);
+  }
+
+  // The cells right of, left of, above and below cell id, in this order; −1 past the border.
+  static std::array<long, 4> neighbours(const CellSet& g, size_t id) {
+    const int i = static_cast<int>(id) / g.n2, j = static_cast<int>(id) % g.n2;
+    const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+    std::array<long, 4> n;
+    for (int k = 0; k < 4; ++k) {
+      const int a = i + di[k], b = j + dj[k];
+      n[static_cast<size_t>(k)] = a < 0 || b < 0 || a >= g.n1 || b >= g.n2 ? -1 : a * g.n2 + b;
+    }
+    return n;
   }
 
   // V in h = x − (centre of a grid cell): boxes y of the cell are evaluated at h = y − centre.
@@ -523,7 +595,7 @@ class Prover {
   }
 
   // The enclosures of node n for box x (v: V shifted to x's cell): V's when not known, and V̇'s
-  // when not known and V ≤ c is possible on x.
+  // when not known and V ≤ c is possible on x (c: the level in (b), −∞ in (a)).
   void evaluate(const Shifted& v, const Cell& x, double c, TreeNode& n) const {
     Ball h1, h2, H1, H2;
     v.offsets(x, h1, h2, H1, H2);
@@ -552,14 +624,15 @@ class Prover {
     n.has_vdot = true;
   }
 
-  // (b): every box of cell b with V ≤ c somewhere is proved (V̇ < 0), inside N, or split
-  // (`tree`: b's boxes known from earlier levels).
-  void branch_and_bound(const Cell& b, double c, CertifyProof& proof, bool stop_at_first_failure,
-                        double& min_discard, Tree& tree) const {
-    std::optional<Shifted> v;
-    if (tree.empty()) tree.emplace_back();
-    std::vector<std::pair<Cell, int>> stack = {{b, 0}};
+  // (b): every box of cell b from `stack` on with V ≤ c somewhere is proved (V̇ < 0), inside N,
+  // or split (v: V shifted to b, made when first needed); share(stack, v) may take boxes off the
+  // stack's bottom.
+  template <class Share>
+  void branch_and_bound(const Cell& b, std::vector<Entry> stack, std::shared_ptr<const Shifted> v,
+                        double c, CertifyProof& proof, bool stop_at_first_failure,
+                        double& min_discard, const Share& share) const {
     while (!stack.empty()) {
+      share(stack, v);
       if (proof.boxes >= o_.max_boxes) {
         proof.message = fmt::format("stopped after max_boxes = {} boxes", o_.max_boxes);
         return;
@@ -573,9 +646,9 @@ class Prover {
         leaf(proof, CertifyLeaf::kLocal, x);
         continue;
       }
-      TreeNode& n = tree[static_cast<size_t>(node)];
+      TreeNode& n = *node;
       if (!n.has_v || (!n.has_vdot && n.v_lo <= c)) {
-        if (!v) v.emplace(V_.balls, b);
+        if (!v) v = std::make_shared<const Shifted>(V_.balls, b);
         evaluate(*v, x, c, n);
       }
       if (n.v_lo > c) {
@@ -598,17 +671,16 @@ class Prover {
           return;
         continue;
       }
-      split(b, x, node, tree, stack);
+      split(b, x, n, stack);
     }
   }
 
   Poly V_;
   std::optional<std::array<double, 2>> last_failure_;  // centre of the last proof's first failure
-  std::optional<CellSet> grid_;   // fixed by the first level whose flood closed
-  std::vector<CellMemo> memo_;    // per cell of grid_
-  std::vector<size_t> excluded_;  // the cells next to the last flood, proved V > c
-  // Per cell of the grid: its boxes' enclosures, from every level so far (b) and (a).
-  std::vector<Tree> cell_trees_, exclusion_trees_;
+  std::optional<CellSet> grid_;       // fixed by the first level whose flood closed
+  std::vector<CellMemo> memo_;        // per cell of grid_
+  std::vector<size_t> excluded_;      // the cells next to the last flood, proved V > c
+  std::vector<TreeNode> cell_trees_;  // per cell of the grid, from every level so far
   const BallField& field_;
   const LocalCertificate& local_;
   const CertifyOptions& o_;

@@ -39,8 +39,8 @@ struct CertifyOptions {
   int max_failing = 20;        // failing boxes reported, 1..10000
   bool estimate_cct = true;    // eCCT at c_certified
   bool record_leaves = false;  // keep every leaf of the proofs (CertifyProof::leaves)
-  // Threads proving the cells of B, 0..64; 0: std::thread::hardware_concurrency(). The results
-  // (levels, counts, box lists) do not depend on it.
+  // Threads of the proofs (B's flood and cells), 0..64; 0: std::thread::hardware_concurrency().
+  // The results (levels, counts, box lists) do not depend on it.
   int threads = 0;
   int threads_or_default() const;
   EcctOptions ecct;
