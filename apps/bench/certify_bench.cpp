@@ -1,12 +1,14 @@
 // Timings of certified regions (solvers/certify.h, issue 11) on Table VI, Zubov M = 16,
-// φ = (1, 0, 0.05): one proof at the default level (the acceptance certificate), and the whole
-// `certify` run with the level search (the target: < 2 s wall); one proof of the model file
-// models/smib.toml at its default level (solvers/certify_n.h).
+// φ = (1, 0, 0.05): one proof at the default level (the acceptance certificate), certify() with
+// the level search, and what `lyapkit certify --method zubov --degree 16 --phi 1,0,0.05` does
+// (V and its verified level built, the search, the eCCT; default threads; the target: < 2 s
+// wall); one proof of the model file models/smib.toml at its default level (solvers/certify_n.h).
 #include <benchmark/benchmark.h>
 
 #include <string>
 
 #include "solvers/certify.h"
+#include "solvers/certify_method.h"
 #include "solvers/certify_n.h"
 #include "solvers/zubov_lyapunov.h"
 #include "solvers/zubov_lyapunov_n.h"
@@ -56,6 +58,19 @@ BENCHMARK(BM_CertifyZubov16WithLevelSearch)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->UseRealTime();
+
+void BM_CertifyZubov16Command(benchmark::State& state) {
+  long boxes = 0;
+  for (auto _ : state) {
+    const lyapkit::CertifiedCandidate z =
+        lyapkit::certify_zubov(model(), lyapkit::ZubovLyapunovOptions{}, lyapkit::CertifyOptions{});
+    if (!z.result.certified || !z.result.ecct) state.SkipWithError("not certified");
+    boxes = z.result.best.boxes;
+    benchmark::DoNotOptimize(z);
+  }
+  state.counters["boxes"] = static_cast<double>(boxes);
+}
+BENCHMARK(BM_CertifyZubov16Command)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 void BM_CertifySmibModelFileProof(benchmark::State& state) {
   static const lyapkit::ModelFile model =

@@ -165,6 +165,49 @@ TEST(Certify, ZubovWithPhi101AtDegree4FailsAboveItsVerifiedLevel) {
   expect_named_failures(certify(model, z.V, z.result.c_verified, o));
 }
 
+// CertifyOptions::threads: one thread and two give the same proofs, box for box (the threads
+// only evaluate boxes ahead of the proof), whether it holds or fails.
+void expect_same_proof(const CertifyProof& a, const CertifyProof& b) {
+  EXPECT_EQ(a.certified, b.certified);
+  EXPECT_EQ(a.cells.in, b.cells.in);
+  EXPECT_EQ(a.boxes, b.boxes);
+  EXPECT_EQ(a.proved, b.proved);
+  EXPECT_EQ(a.discarded, b.discarded);
+  EXPECT_EQ(a.local, b.local);
+  EXPECT_EQ(a.depth, b.depth);
+  EXPECT_EQ(a.failing_count, b.failing_count);
+  ASSERT_EQ(a.failing.size(), b.failing.size());
+  for (size_t k = 0; k < a.failing.size(); ++k) {
+    EXPECT_EQ(a.failing[k].centre, b.failing[k].centre);
+    EXPECT_EQ(a.failing[k].lo, b.failing[k].lo);
+    EXPECT_EQ(a.failing[k].hi, b.failing[k].hi);
+  }
+}
+
+TEST(Certify, ThreadsDoNotChangeTheProof) {
+  const GflModel model{Params{}};
+  // M = 16 at its default level (certified), and M = 4, φ = (1, 0, 1) from above its verified
+  // level (failing), with the search down to the certified level.
+  const CertifiedCandidate z = certify_zubov(model, zubov_options(16, {1, 0, 0.05}), fast());
+  const CertifiedCandidate poor = certify_zubov(model, zubov_options(4, {1, 0, 1}), fast());
+  CertifyOptions searching;
+  searching.estimate_cct = false;
+  searching.level = 1.01 * poor.result.c_verified;
+  for (const auto& [c, o] : {std::pair{&z, fast()}, std::pair{&poor, searching}}) {
+    CertifyOptions threads = o;
+    threads.threads = 1;
+    const CertifyResult one = certify(model, c->V, c->result.c_verified, threads);
+    threads.threads = 2;
+    const CertifyResult two = certify(model, c->V, c->result.c_verified, threads);
+    EXPECT_EQ(one.certified, c == &z);
+    EXPECT_EQ(one.c_certified, two.c_certified);
+    EXPECT_EQ(one.c_refuted, two.c_refuted);
+    EXPECT_EQ(one.proofs, two.proofs);
+    expect_same_proof(one.proof, two.proof);
+    expect_same_proof(one.best, two.best);
+  }
+}
+
 TEST(Certify, AtrmPaperStartFails) {
   const GflModel model{Params{}};
   AtrmOptions a;
