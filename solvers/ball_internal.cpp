@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace lyapkit::internal {
 
@@ -77,6 +78,11 @@ BallPolynomial::BallPolynomial(const Polynomial2& p) : degree_(p.degree()) {
   c_[0].assign(static_cast<size_t>((degree_ + 1) * (degree_ + 1)), Ball(0.0));
   for (int i = 0; i <= degree_; ++i)
     for (int j = 0; i + j <= degree_; ++j) arb_set_d(at(0, i, j).get(), p.at(i, j));
+  derive();
+}
+
+BallPolynomial::BallPolynomial(int degree, std::vector<Ball> coefficients) : degree_(degree) {
+  c_[0] = std::move(coefficients);
   derive();
 }
 

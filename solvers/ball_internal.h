@@ -54,6 +54,11 @@ void sin_cos(const Ball& x, Ball& s, Ball& c);
 class BallPolynomial {
  public:
   explicit BallPolynomial(const Polynomial2& p);
+  // The polynomial of degree `degree` with the coefficients of coefficients().
+  BallPolynomial(int degree, std::vector<Ball> coefficients);
+  // c[i * (degree + 1) + j]: the coefficient of x1^i x2^j (zero for i + j > degree).
+  const std::vector<Ball>& coefficients() const { return c_[0]; }
+  int degree() const { return degree_; }
   // The same polynomial in h = x − (m1, m2): coefficients of V(m + h), enclosed (Taylor shift).
   // Evaluated on small boxes around m it avoids the cancellation of the monomial basis far from
   // the origin.

@@ -112,6 +112,13 @@ struct TreeNode {
 // A box to examine and its node.
 using Entry = std::pair<Cell, TreeNode*>;
 
+// What the proofs keep of one cell of the grid across levels: its tree, and the coefficients of V
+// shifted to its centre (empty until first needed).
+struct CellCache {
+  TreeNode tree;
+  std::vector<Ball> shift;
+};
+
 // The enclosure m + g1·[±r1] + g2·[±r2] (centred form).
 Ball centred(const Ball& at_mid, const Ball& g1, const Ball& g2, const Cell& x) {
   return at_mid + g1 * Ball(0.0, x.rad[0]) + g2 * Ball(0.0, x.rad[1]);
@@ -166,7 +173,7 @@ class Prover {
       }
     }
     for (CellSet& g : grids) {
-      if (!grid_) cell_trees_ = std::vector<TreeNode>(static_cast<size_t>(g.n1 * g.n2));
+      if (!grid_) cells_ = std::vector<CellCache>(static_cast<size_t>(g.n1 * g.n2));
       proof.cells = g;
       proof.leaves.clear();
       proof.failing.clear();
@@ -279,7 +286,7 @@ class Prover {
     for (size_t k = 0; k < order.size(); ++k) {
       bool failed = false;
       if (!memo_decides(order[k], c, &failed)) {
-        tasks.push_back({k, {{cell(b, order[k]), &cell_trees_[order[k]]}}, nullptr});
+        tasks.push_back({k, {{cell(b, order[k]), &cells_[order[k]].tree}}, nullptr});
       } else if (failed && stop) {
         break;
       }
@@ -318,8 +325,8 @@ class Prover {
           };
           CertifyProof scratch;
           double min_discard = HUGE_VAL;
-          branch_and_bound(cell(b, order[task.k]), std::move(task.stack), std::move(task.v), c,
-                           scratch, stop, min_discard, share);
+          branch_and_bound(cell(b, order[task.k]), cells_[order[task.k]], std::move(task.stack),
+                           std::move(task.v), c, scratch, stop, min_discard, share);
           if (stop && scratch.failing_count > 0) {
             size_t seen = first_failure.load();
             while (task.k < seen && !first_failure.compare_exchange_weak(seen, task.k)) {
@@ -356,7 +363,7 @@ class Prover {
     const int depth = proof.depth;
     double min_discard = HUGE_VAL;
     proof.depth = 0;
-    branch_and_bound(x, {{x, &cell_trees_[id]}}, nullptr, c, proof, stop, min_discard,
+    branch_and_bound(x, cells_[id], {{x, &cells_[id].tree}}, nullptr, c, proof, stop, min_discard,
                      [](std::vector<Entry>&, const std::shared_ptr<const Shifted>&) {});
     if (memo_on()) {
       CellMemo& m = memo_[id];
@@ -392,7 +399,7 @@ class Prover {
     }
     const long boxes = proof.boxes;
     double least = HUGE_VAL;
-    const bool above_c = above(x, c, proof, least, cell_trees_[id]);
+    const bool above_c = above(x, c, proof, least, cells_[id]);
     if (memo_on()) {
       CellMemo& m = memo_[id];
       if (above_c) {
@@ -447,11 +454,11 @@ class Prover {
     stack.push_back({half, &(*node.halves)[1]});
   }
 
-  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth; `tree`: x's
-  // tree); its pieces become kBoundary leaves only when it is.
-  bool above(const Cell& x, double c, CertifyProof& proof, double& least, TreeNode& tree) const {
-    std::optional<Shifted> v;
-    std::vector<Entry> stack = {{x, &tree}};
+  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth); its pieces become
+  // kBoundary leaves only when it is.
+  bool above(const Cell& x, double c, CertifyProof& proof, double& least, CellCache& cache) const {
+    std::shared_ptr<const Shifted> v;
+    std::vector<Entry> stack = {{x, &cache.tree}};
     std::vector<Cell> pieces;
     while (!stack.empty()) {
       const auto [y, node] = stack.back();
@@ -459,7 +466,7 @@ class Prover {
       ++proof.boxes;
       TreeNode& n = *node;
       if (!n.has_v) {
-        if (!v) v.emplace(V_.balls, x);
+        if (!v) v = shift(x, cache);
         evaluate(*v, y, -HUGE_VAL, n);
       }
       if (n.v_lo > c) {
@@ -531,7 +538,7 @@ class Prover {
           if (!memo_decides_above(id, c, &above_c)) {
             CertifyProof scratch;
             double least = HUGE_VAL;
-            above_c = above(cell(g, id), c, scratch, least, cell_trees_[id]);
+            above_c = above(cell(g, id), c, scratch, least, cells_[id]);
           }
           out[k] = above_c;
         }
@@ -574,7 +581,10 @@ class Prover {
     BallPolynomial p;
     Ball c1, c2;
     Shifted(const BallPolynomial& V, const Cell& cell)
-        : p(V.shifted(cell.mid[0], cell.mid[1])), c1(cell.mid[0]), c2(cell.mid[1]) {}
+        : Shifted(cell, V.shifted(cell.mid[0], cell.mid[1])) {}
+    // From V already shifted to the cell's centre.
+    Shifted(const Cell& cell, BallPolynomial shifted)
+        : p(std::move(shifted)), c1(cell.mid[0]), c2(cell.mid[1]) {}
     // h at y's centre (a point up to rounding) and over y.
     void offsets(const Cell& y, Ball& h1, Ball& h2, Ball& H1, Ball& H2) const {
       h1 = Ball(y.mid[0]) - c1;
@@ -589,6 +599,22 @@ class Prover {
       return centred(p.value(h1, h2), g[0], g[1], y);
     }
   };
+
+  // V shifted to cell x, from the coefficients in its cache (kept there when first shifted).
+  std::shared_ptr<const Shifted> shift(const Cell& x, CellCache& cache) const {
+    std::vector<Ball> known;
+    {
+      const std::lock_guard<std::mutex> lock(shift_mutex_);
+      known = cache.shift;
+    }
+    if (!known.empty())
+      return std::make_shared<const Shifted>(x,
+                                             BallPolynomial(V_.balls.degree(), std::move(known)));
+    auto v = std::make_shared<const Shifted>(V_.balls, x);
+    const std::lock_guard<std::mutex> lock(shift_mutex_);
+    if (cache.shift.empty()) cache.shift = v->p.coefficients();
+    return v;
+  }
 
   bool inside_local(const Cell& x) const {
     return std::abs(x.mid[0]) + x.rad[0] <= local_.n1 && std::abs(x.mid[1]) + x.rad[1] <= local_.n2;
@@ -628,9 +654,9 @@ class Prover {
   // or split (v: V shifted to b, made when first needed); share(stack, v) may take boxes off the
   // stack's bottom.
   template <class Share>
-  void branch_and_bound(const Cell& b, std::vector<Entry> stack, std::shared_ptr<const Shifted> v,
-                        double c, CertifyProof& proof, bool stop_at_first_failure,
-                        double& min_discard, const Share& share) const {
+  void branch_and_bound(const Cell& b, CellCache& cache, std::vector<Entry> stack,
+                        std::shared_ptr<const Shifted> v, double c, CertifyProof& proof,
+                        bool stop_at_first_failure, double& min_discard, const Share& share) const {
     while (!stack.empty()) {
       share(stack, v);
       if (proof.boxes >= o_.max_boxes) {
@@ -648,7 +674,7 @@ class Prover {
       }
       TreeNode& n = *node;
       if (!n.has_v || (!n.has_vdot && n.v_lo <= c)) {
-        if (!v) v = std::make_shared<const Shifted>(V_.balls, b);
+        if (!v) v = shift(b, cache);
         evaluate(*v, x, c, n);
       }
       if (n.v_lo > c) {
@@ -677,10 +703,11 @@ class Prover {
 
   Poly V_;
   std::optional<std::array<double, 2>> last_failure_;  // centre of the last proof's first failure
-  std::optional<CellSet> grid_;       // fixed by the first level whose flood closed
-  std::vector<CellMemo> memo_;        // per cell of grid_
-  std::vector<size_t> excluded_;      // the cells next to the last flood, proved V > c
-  std::vector<TreeNode> cell_trees_;  // per cell of the grid, from every level so far
+  std::optional<CellSet> grid_;     // fixed by the first level whose flood closed
+  std::vector<CellMemo> memo_;      // per cell of grid_
+  std::vector<size_t> excluded_;    // the cells next to the last flood, proved V > c
+  std::vector<CellCache> cells_;    // per cell of the grid, from every level so far
+  mutable std::mutex shift_mutex_;  // guards CellCache::shift
   const BallField& field_;
   const LocalCertificate& local_;
   const CertifyOptions& o_;
