@@ -124,6 +124,63 @@ Ball centred(const Ball& at_mid, const Ball& g1, const Ball& g2, const Cell& x) 
   return at_mid + g1 * Ball(0.0, x.rad[0]) + g2 * Ball(0.0, x.rad[1]);
 }
 
+// Tasks run on a fixed number of threads (the caller's included) until none is left and none is
+// running: a task may add more (add), e.g. when a thread waits for one (starving).
+template <class Task>
+class TaskPool {
+ public:
+  explicit TaskPool(std::deque<Task> tasks) : tasks_(std::move(tasks)) {}
+
+  // work(task) on `threads` threads; returns when every task has run.
+  template <class Work>
+  void run(int threads, const Work& work) {
+    auto loop = [&] {
+      std::unique_lock<std::mutex> lock(mutex_);
+      for (;;) {
+        if (tasks_.empty()) {
+          if (++idle_ == threads) {
+            wake_.notify_all();
+            return;
+          }
+          ++starving_;
+          wake_.wait(lock, [&] { return !tasks_.empty() || idle_ == threads; });
+          --starving_;
+          if (tasks_.empty()) return;
+          --idle_;
+        }
+        Task task = std::move(tasks_.front());
+        tasks_.pop_front();
+        lock.unlock();
+        work(task);
+        lock.lock();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(loop);
+    loop();
+    for (std::thread& t : pool) t.join();
+  }
+
+  void add(Task task) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    tasks_.push_back(std::move(task));
+    wake_.notify_one();
+  }
+  // Whether a thread waits and no task does.
+  bool starving() {
+    if (starving_.load(std::memory_order_relaxed) == 0) return false;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return tasks_.empty();
+  }
+
+ private:
+  std::deque<Task> tasks_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  int idle_ = 0;                  // threads without a task (under mutex_)
+  std::atomic<int> starving_{0};  // threads waiting for one
+};
+
 class Prover {
  public:
   Prover(const Polynomial2& V, const BallField& field, const LocalCertificate& local,
@@ -291,52 +348,25 @@ class Prover {
         break;
       }
     }
-    const int threads = o_.threads_or_default();
-    std::mutex mutex;
-    std::condition_variable wake;
-    int idle = 0;                // threads without a task (under mutex)
-    std::atomic<int> hungry{0};  // threads waiting for one
+    TaskPool<Task> pool(std::move(tasks));
     std::atomic<size_t> first_failure{order.size()};
-    auto work = [&] {
-      std::unique_lock<std::mutex> lock(mutex);
-      for (;;) {
-        if (tasks.empty()) {
-          if (++idle == threads) {
-            wake.notify_all();
-            return;
-          }
-          ++hungry;
-          wake.wait(lock, [&] { return !tasks.empty() || idle == threads; });
-          --hungry;
-          if (tasks.empty()) return;
-          --idle;
+    pool.run(o_.threads_or_default(), [&](Task& task) {
+      if (stop && task.k > first_failure.load()) return;
+      auto share = [&](std::vector<Entry>& stack, const std::shared_ptr<const Shifted>& v) {
+        if (stack.size() < 2 || !pool.starving()) return;
+        pool.add({task.k, {stack.front()}, v});
+        stack.erase(stack.begin());
+      };
+      CertifyProof scratch;
+      double min_discard = HUGE_VAL;
+      branch_and_bound(cell(b, order[task.k]), cells_[order[task.k]], std::move(task.stack),
+                       std::move(task.v), c, scratch, stop, min_discard, share);
+      if (stop && scratch.failing_count > 0) {
+        size_t seen = first_failure.load();
+        while (task.k < seen && !first_failure.compare_exchange_weak(seen, task.k)) {
         }
-        Task task = std::move(tasks.front());
-        tasks.pop_front();
-        lock.unlock();
-        if (!(stop && task.k > first_failure.load())) {
-          auto share = [&](std::vector<Entry>& stack, const std::shared_ptr<const Shifted>& v) {
-            if (hungry.load(std::memory_order_relaxed) == 0 || stack.size() < 2) return;
-            const std::lock_guard<std::mutex> guard(mutex);
-            if (!tasks.empty()) return;
-            tasks.push_back({task.k, {stack.front()}, v});
-            stack.erase(stack.begin());
-            wake.notify_one();
-          };
-          CertifyProof scratch;
-          double min_discard = HUGE_VAL;
-          branch_and_bound(cell(b, order[task.k]), cells_[order[task.k]], std::move(task.stack),
-                           std::move(task.v), c, scratch, stop, min_discard, share);
-          if (stop && scratch.failing_count > 0) {
-            size_t seen = first_failure.load();
-            while (task.k < seen && !first_failure.compare_exchange_weak(seen, task.k)) {
-            }
-          }
-        }
-        lock.lock();
       }
-    };
-    run_on_threads(work);
+    });
   }
 
   // (b) on one cell of B: from the memo when it decides, else by branch-and-bound.
@@ -515,47 +545,32 @@ class Prover {
   }
 
   // Evaluates into the trees, on options.threads threads, the cells that flood(g, c) tests (the
-  // same set when it closes): wave by wave from the SEP's cell, the untested cells next to the
-  // wave at once. Reads the memo, writes only the trees.
+  // same set when it closes), in any order: each cell not proved V > c adds its untested
+  // neighbours. Reads the memo, writes only the trees.
   void warm_up_flood(const CellSet& g, double c) {
-    std::vector<char> seen(static_cast<size_t>(g.n1 * g.n2), 0);
-    std::vector<size_t> wave = {sep_cell(g)};
-    seen[wave[0]] = 1;
-    while (!wave.empty()) {
-      std::vector<size_t> next;
-      for (const size_t at : wave)
-        for (const long id : neighbours(g, at)) {
-          if (id < 0) return;
-          if (!seen[static_cast<size_t>(id)]) next.push_back(static_cast<size_t>(id));
-          seen[static_cast<size_t>(id)] = 1;
-        }
-      std::vector<char> out(next.size(), 0);
-      std::atomic<size_t> todo{0};
-      run_on_threads([&] {
-        for (size_t k = todo++; k < next.size(); k = todo++) {
-          const size_t id = next[k];
-          bool above_c = false;
-          if (!memo_decides_above(id, c, &above_c)) {
-            CertifyProof scratch;
-            double least = HUGE_VAL;
-            above_c = above(cell(g, id), c, scratch, least, cells_[id]);
-          }
-          out[k] = above_c;
-        }
-      });
-      wave.clear();
-      for (size_t k = 0; k < next.size(); ++k)
-        if (!out[k]) wave.push_back(next[k]);
-    }
-  }
-
-  // f() on options.threads threads (this one included).
-  template <class F>
-  void run_on_threads(const F& f) const {
-    std::vector<std::thread> pool;
-    for (int t = 1; t < o_.threads_or_default(); ++t) pool.emplace_back(f);
-    f();
-    for (std::thread& t : pool) t.join();
+    std::vector<std::atomic<bool>> seen(static_cast<size_t>(g.n1 * g.n2));
+    std::atomic<bool> border{false};
+    // Marks the untested neighbours of cell id of B tested and hands them to `add`.
+    auto next_to = [&](size_t id, const auto& add) {
+      for (const long n : neighbours(g, id)) {
+        if (n < 0) border = true;
+        if (n >= 0 && !seen[static_cast<size_t>(n)].exchange(true)) add(static_cast<size_t>(n));
+      }
+    };
+    std::deque<size_t> first;
+    seen[sep_cell(g)] = true;
+    next_to(sep_cell(g), [&](size_t n) { first.push_back(n); });
+    TaskPool<size_t> pool(std::move(first));
+    pool.run(o_.threads_or_default(), [&](size_t id) {
+      if (border) return;
+      bool above_c = false;
+      if (!memo_decides_above(id, c, &above_c)) {
+        CertifyProof scratch;
+        double least = HUGE_VAL;
+        above_c = above(cell(g, id), c, scratch, least, cells_[id]);
+      }
+      if (!above_c) next_to(id, [&](size_t n) { pool.add(n); });
+    });
   }
 
   static size_t sep_cell(const CellSet& g) {
