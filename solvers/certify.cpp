@@ -5,6 +5,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
 #include <thread>
 
 #include "lib/error.h"
@@ -96,10 +100,86 @@ struct Cell {
   int depth;
 };
 
+// A box of a cell's tree of halvings (the root is the cell) with its enclosures, which do not
+// depend on c: a later level walks the tree and evaluates only the boxes no level has reached,
+// examining the same boxes in the same order as a fresh run. (a) and (b) split alike and share it.
+struct TreeNode {
+  bool has_v = false, has_vdot = false;
+  double v_lo = 0, v_mid_hi = 0;                     // V on the box (centred form), at its centre
+  double vdot_lo = 0, vdot_hi = 0, vdot_mid_lo = 0;  // V̇ on the box, at its centre
+  std::unique_ptr<std::array<TreeNode, 2>> halves;   // lower, upper; made by the first split
+};
+// A box to examine and its node.
+using Entry = std::pair<Cell, TreeNode*>;
+
+// What the proofs keep of one cell of the grid across levels: its tree, and the coefficients of V
+// shifted to its centre (empty until first needed).
+struct CellCache {
+  TreeNode tree;
+  std::vector<Ball> shift;
+};
+
 // The enclosure m + g1·[±r1] + g2·[±r2] (centred form).
 Ball centred(const Ball& at_mid, const Ball& g1, const Ball& g2, const Cell& x) {
   return at_mid + g1 * Ball(0.0, x.rad[0]) + g2 * Ball(0.0, x.rad[1]);
 }
+
+// Tasks run on a fixed number of threads (the caller's included) until none is left and none is
+// running: a task may add more (add), e.g. when a thread waits for one (starving).
+template <class Task>
+class TaskPool {
+ public:
+  explicit TaskPool(std::deque<Task> tasks) : tasks_(std::move(tasks)) {}
+
+  // work(task) on `threads` threads; returns when every task has run.
+  template <class Work>
+  void run(int threads, const Work& work) {
+    auto loop = [&] {
+      std::unique_lock<std::mutex> lock(mutex_);
+      for (;;) {
+        if (tasks_.empty()) {
+          if (++idle_ == threads) {
+            wake_.notify_all();
+            return;
+          }
+          ++starving_;
+          wake_.wait(lock, [&] { return !tasks_.empty() || idle_ == threads; });
+          --starving_;
+          if (tasks_.empty()) return;
+          --idle_;
+        }
+        Task task = std::move(tasks_.front());
+        tasks_.pop_front();
+        lock.unlock();
+        work(task);
+        lock.lock();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(loop);
+    loop();
+    for (std::thread& t : pool) t.join();
+  }
+
+  void add(Task task) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    tasks_.push_back(std::move(task));
+    wake_.notify_one();
+  }
+  // Whether a thread waits and no task does.
+  bool starving() {
+    if (starving_.load(std::memory_order_relaxed) == 0) return false;
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return tasks_.empty();
+  }
+
+ private:
+  std::deque<Task> tasks_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  int idle_ = 0;                  // threads without a task (under mutex_)
+  std::atomic<int> starving_{0};  // threads waiting for one
+};
 
 class Prover {
  public:
@@ -150,6 +230,7 @@ class Prover {
       }
     }
     for (CellSet& g : grids) {
+      if (!grid_) cells_ = std::vector<CellCache>(static_cast<size_t>(g.n1 * g.n2));
       proof.cells = g;
       proof.leaves.clear();
       proof.failing.clear();
@@ -229,14 +310,6 @@ class Prover {
   }
 
  private:
-  // A cell's branch-and-bound on its own: its counts and boxes, and the least V bound of its
-  // discarded boxes.
-  struct Part {
-    CertifyProof proof;
-    double min_discard = HUGE_VAL;
-    bool done = false;
-  };
-
   // Whether the memo decides cell id at level c: resolved (true, *failed false) or failed.
   bool memo_decides(size_t id, double c, bool* failed) const {
     if (!memo_on()) return false;
@@ -245,53 +318,59 @@ class Prover {
     return c < m.resolved_below || *failed;
   }
 
-  // (b) on the cells of B in `order` while more(). The cells that the memo does not decide are
-  // proved on up to options.threads threads, each on its own (Part); the parts are merged in
-  // `order` as the one-thread loop would have made them: a part whose own run could differ from
-  // that loop's (it met the failing-box cap or the box budget the loop would have had left) is
-  // proved again in the loop. With stop_at_first_failure no part after the first failure in
-  // `order` is merged, nor its memo kept: counts, box lists and the memo do not depend on the
-  // threads.
+  // (b) on the cells of B in `order` while more(), on this thread from the cells' trees, after
+  // warm_up has evaluated their boxes on options.threads threads: counts, box lists and the memo
+  // do not depend on the threads.
   template <class More>
   void prove_cells(const std::vector<size_t>& order, const CellSet& b, double c,
                    CertifyProof& proof, bool stop, const More& more) {
-    auto at = [&](size_t k) {
-      return cell(b, static_cast<int>(order[k]) / b.n2, static_cast<int>(order[k]) % b.n2);
-    };
-    std::vector<Part> parts(order.size());
-    std::atomic<size_t> next{0}, first_failure{order.size()};
-    bool failed = false;
-    for (size_t k = 0; k < order.size() && stop; ++k)
-      if (memo_decides(order[k], c, &failed) && failed) {
-        first_failure = k;
-        break;
-      }
-    auto work = [&] {
-      for (size_t k = next++; k < order.size(); k = next++) {
-        bool memo_failed = false;
-        if ((stop && k > first_failure.load()) || memo_decides(order[k], c, &memo_failed)) continue;
-        Part& part = parts[k];
-        branch_and_bound(at(k), c, part.proof, stop, part.min_discard);
-        part.done = true;
-        if (stop && part.proof.failing_count > 0) {
-          size_t seen = first_failure.load();
-          while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {
-          }
-        }
-      }
-    };
-    const int threads =
-        std::max(1, std::min(o_.threads_or_default(), static_cast<int>(order.size())));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
+    if (o_.threads_or_default() > 1) warm_up(order, b, c, stop);
     for (size_t k = 0; k < order.size() && more(); ++k)
-      merge(order[k], at(k), c, proof, stop, parts[k]);
+      prove_cell(order[k], cell(b, order[k]), c, proof, stop);
   }
 
-  // (b) on one cell of B: from the memo when it decides, else its part (or the loop's own run).
-  void merge(size_t id, const Cell& x, double c, CertifyProof& proof, bool stop, Part& part) {
+  // Evaluates into the trees, on options.threads threads, the boxes that (b) at level c examines
+  // in the cells of `order` that the memo does not decide: each cell's branch-and-bound as on its
+  // own (with its own failing-box cap and box budget), a thread out of work taking the largest
+  // pending box of a busy one. With stop, no cell after a failing one in `order` is started.
+  void warm_up(const std::vector<size_t>& order, const CellSet& b, double c, bool stop) {
+    struct Task {
+      size_t k;  // in order
+      std::vector<Entry> stack;
+      std::shared_ptr<const Shifted> v;
+    };
+    std::deque<Task> tasks;
+    for (size_t k = 0; k < order.size(); ++k) {
+      bool failed = false;
+      if (!memo_decides(order[k], c, &failed)) {
+        tasks.push_back({k, {{cell(b, order[k]), &cells_[order[k]].tree}}, nullptr});
+      } else if (failed && stop) {
+        break;
+      }
+    }
+    TaskPool<Task> pool(std::move(tasks));
+    std::atomic<size_t> first_failure{order.size()};
+    pool.run(o_.threads_or_default(), [&](Task& task) {
+      if (stop && task.k > first_failure.load()) return;
+      auto share = [&](std::vector<Entry>& stack, const std::shared_ptr<const Shifted>& v) {
+        if (stack.size() < 2 || !pool.starving()) return;
+        pool.add({task.k, {stack.front()}, v});
+        stack.erase(stack.begin());
+      };
+      CertifyProof scratch;
+      double min_discard = HUGE_VAL;
+      branch_and_bound(cell(b, order[task.k]), cells_[order[task.k]], std::move(task.stack),
+                       std::move(task.v), c, scratch, stop, min_discard, share);
+      if (stop && scratch.failing_count > 0) {
+        size_t seen = first_failure.load();
+        while (task.k < seen && !first_failure.compare_exchange_weak(seen, task.k)) {
+        }
+      }
+    });
+  }
+
+  // (b) on one cell of B: from the memo when it decides, else by branch-and-bound.
+  void prove_cell(size_t id, const Cell& x, double c, CertifyProof& proof, bool stop) {
     if (memo_on()) {
       const CellMemo& m = memo_[id];
       if (c < m.resolved_below) {
@@ -312,24 +391,10 @@ class Prover {
     const long boxes = proof.boxes, proved = proof.proved, discarded = proof.discarded,
                local = proof.local, failing = proof.failing_count;
     const int depth = proof.depth;
-    const long cap = std::max<long>(1, o_.max_failing - static_cast<long>(proof.failing.size()));
-    const CertifyProof& own = part.proof;
-    double min_discard = part.min_discard;
+    double min_discard = HUGE_VAL;
     proof.depth = 0;
-    if (!part.done || !own.message.empty() || boxes + own.boxes > o_.max_boxes ||
-        own.failing_count >= cap) {
-      min_discard = HUGE_VAL;
-      branch_and_bound(x, c, proof, stop, min_discard);
-    } else {
-      proof.boxes += own.boxes;
-      proof.proved += own.proved;
-      proof.discarded += own.discarded;
-      proof.local += own.local;
-      proof.depth = own.depth;
-      proof.failing_count += own.failing_count;
-      proof.failing.insert(proof.failing.end(), own.failing.begin(), own.failing.end());
-      proof.leaves.insert(proof.leaves.end(), own.leaves.begin(), own.leaves.end());
-    }
+    branch_and_bound(x, cells_[id], {{x, &cells_[id].tree}}, nullptr, c, proof, stop, min_discard,
+                     [](std::vector<Entry>&, const std::shared_ptr<const Shifted>&) {});
     if (memo_on()) {
       CellMemo& m = memo_[id];
       if (proof.failing_count > failing) {
@@ -347,19 +412,24 @@ class Prover {
     proof.depth = std::max(proof.depth, depth);
   }
 
+  // Whether the memo decides (a) on cell id at level c: V > c on it (true, *above_c true) or not.
+  bool memo_decides_above(size_t id, double c, bool* above_c) const {
+    if (!memo_on()) return false;
+    const CellMemo& m = memo_[id];
+    *above_c = c < m.excluded_below;
+    return *above_c || c >= m.included_from;
+  }
+
   // (a) on one cell next to the flood: V > c on it, from the memo when it decides.
   bool excluded(size_t id, const Cell& x, double c, CertifyProof& proof) {
-    if (memo_on()) {
-      const CellMemo& m = memo_[id];
-      if (c < m.excluded_below) {
-        proof.boxes += m.exclude_boxes;
-        return true;
-      }
-      if (c >= m.included_from) return false;
+    bool above_memo = false;
+    if (memo_decides_above(id, c, &above_memo)) {
+      if (above_memo) proof.boxes += memo_[id].exclude_boxes;
+      return above_memo;
     }
     const long boxes = proof.boxes;
     double least = HUGE_VAL;
-    const bool above_c = above(x, c, proof, least);
+    const bool above_c = above(x, c, proof, least, cells_[id]);
     if (memo_on()) {
       CellMemo& m = memo_[id];
       if (above_c) {
@@ -372,14 +442,14 @@ class Prover {
     return above_c;
   }
 
-  void record(CertifyProof& proof, const Cell& x, const Ball& enclosure, const char* kind) const {
+  // A failing box x whose enclosure (of V̇ or V, per kind) is [lo, hi].
+  void record(CertifyProof& proof, const Cell& x, double lo, double hi, const char* kind) const {
     ++proof.failing_count;
     if (static_cast<int>(proof.failing.size()) < o_.max_failing)
-      proof.failing.push_back({{x.mid[0], x.mid[1]},
-                               {2 * x.rad[0], 2 * x.rad[1]},
-                               enclosure.lower(),
-                               enclosure.upper(),
-                               kind});
+      proof.failing.push_back({{x.mid[0], x.mid[1]}, {2 * x.rad[0], 2 * x.rad[1]}, lo, hi, kind});
+  }
+  void record(CertifyProof& proof, const Cell& x, const Ball& enclosure, const char* kind) const {
+    record(proof, x, enclosure.lower(), enclosure.upper(), kind);
   }
 
   void leaf(CertifyProof& proof, CertifyLeaf::Kind kind, const Cell& x) const {
@@ -387,6 +457,9 @@ class Prover {
       proof.leaves.push_back({kind, {x.mid[0], x.mid[1]}, {x.rad[0], x.rad[1]}});
   }
 
+  static Cell cell(const CellSet& g, size_t id) {
+    return cell(g, static_cast<int>(id) / g.n2, static_cast<int>(id) % g.n2);
+  }
   static Cell cell(const CellSet& g, int i, int j) {
     Cell x;
     x.rad[0] = 0.5 * g.h1;
@@ -397,30 +470,42 @@ class Prover {
     return x;
   }
 
+  // The halves of box y of cell x along the side that is longer relative to x, with their nodes,
+  // pushed lower half first.
+  static void split(const Cell& x, const Cell& y, TreeNode& node, std::vector<Entry>& stack) {
+    if (!node.halves) node.halves = std::make_unique<std::array<TreeNode, 2>>();
+    const int d = y.rad[0] / x.rad[0] >= y.rad[1] / x.rad[1] ? 0 : 1;
+    Cell half = y;
+    half.rad[d] *= 0.5;
+    half.depth = y.depth + 1;
+    half.mid[d] = y.mid[d] - half.rad[d];
+    stack.push_back({half, &(*node.halves)[0]});
+    half.mid[d] = y.mid[d] + half.rad[d];
+    stack.push_back({half, &(*node.halves)[1]});
+  }
+
   // Whether V > c on the whole closed cell x (halved down to kExcludeDepth); its pieces become
   // kBoundary leaves only when it is.
-  bool above(const Cell& x, double c, CertifyProof& proof, double& least) {
-    const Shifted v(V_.balls, x);
-    std::vector<Cell> stack = {x}, pieces;
+  bool above(const Cell& x, double c, CertifyProof& proof, double& least, CellCache& cache) const {
+    std::shared_ptr<const Shifted> v;
+    std::vector<Entry> stack = {{x, &cache.tree}};
+    std::vector<Cell> pieces;
     while (!stack.empty()) {
-      const Cell y = stack.back();
+      const auto [y, node] = stack.back();
       stack.pop_back();
       ++proof.boxes;
-      const double v_lo = v.value(y).lower();
-      if (v_lo > c) {
-        least = std::min(least, v_lo);
+      TreeNode& n = *node;
+      if (!n.has_v) {
+        if (!v) v = shift(x, cache);
+        evaluate(*v, y, -HUGE_VAL, n);
+      }
+      if (n.v_lo > c) {
+        least = std::min(least, n.v_lo);
         pieces.push_back(y);
         continue;
       }
       if (y.depth >= kExcludeDepth || V_.polynomial.value(y.mid[0], y.mid[1]) <= c) return false;
-      const int d = y.rad[0] / x.rad[0] >= y.rad[1] / x.rad[1] ? 0 : 1;
-      Cell half = y;
-      half.rad[d] *= 0.5;
-      half.depth = y.depth + 1;
-      half.mid[d] = y.mid[d] - half.rad[d];
-      stack.push_back(half);
-      half.mid[d] = y.mid[d] + half.rad[d];
-      stack.push_back(half);
+      split(x, y, n, stack);
     }
     for (const Cell& y : pieces) leaf(proof, CertifyLeaf::kBoundary, y);
     return true;
@@ -429,37 +514,81 @@ class Prover {
   // (a): floods g.in from the SEP's cell through the cells not proved V > c. False when the
   // flood reaches the grid's border (a failing "boundary" box is recorded).
   bool flood(CellSet& g, double c, CertifyProof& proof) {
-    const int i0 = static_cast<int>(std::floor(-g.x1_min / g.h1));
-    const int j0 = static_cast<int>(std::floor(-g.x2_min / g.h2));
+    if (o_.threads_or_default() > 1) warm_up_flood(g, c);
+    const size_t start = sep_cell(g);
     g.in.assign(static_cast<size_t>(g.n1 * g.n2), 0);
     excluded_.clear();
     std::vector<char> seen(g.in.size(), 0);
-    std::vector<std::pair<int, int>> queue = {{i0, j0}};
-    seen[static_cast<size_t>(i0 * g.n2 + j0)] = 1;
-    g.in[static_cast<size_t>(i0 * g.n2 + j0)] = 1;
+    std::vector<size_t> queue = {start};
+    seen[start] = 1;
+    g.in[start] = 1;
     while (!queue.empty()) {
-      const auto [i, j] = queue.back();
+      const size_t at = queue.back();
       queue.pop_back();
-      const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
-      for (int k = 0; k < 4; ++k) {
-        const int a = i + di[k], b = j + dj[k];
-        if (a < 0 || b < 0 || a >= g.n1 || b >= g.n2) {
-          const Cell x = cell(g, i, j);
+      for (const long id : neighbours(g, at)) {
+        if (id < 0) {
+          const Cell x = cell(g, at);
           record(proof, x, Shifted(V_.balls, x).value(x), "boundary");
           return false;
         }
-        const size_t id = static_cast<size_t>(a * g.n2 + b);
-        if (seen[id]) continue;
-        seen[id] = 1;
-        if (excluded(id, cell(g, a, b), c, proof)) {
-          excluded_.push_back(id);
+        if (seen[static_cast<size_t>(id)]) continue;
+        seen[static_cast<size_t>(id)] = 1;
+        if (excluded(static_cast<size_t>(id), cell(g, static_cast<size_t>(id)), c, proof)) {
+          excluded_.push_back(static_cast<size_t>(id));
           continue;
         }
-        g.in[id] = 1;
-        queue.push_back({a, b});
+        g.in[static_cast<size_t>(id)] = 1;
+        queue.push_back(static_cast<size_t>(id));
       }
     }
     return true;
+  }
+
+  // Evaluates into the trees, on options.threads threads, the cells that flood(g, c) tests (the
+  // same set when it closes), in any order: each cell not proved V > c adds its untested
+  // neighbours. Reads the memo, writes only the trees.
+  void warm_up_flood(const CellSet& g, double c) {
+    std::vector<std::atomic<bool>> seen(static_cast<size_t>(g.n1 * g.n2));
+    std::atomic<bool> border{false};
+    // Marks the untested neighbours of cell id of B tested and hands them to `add`.
+    auto next_to = [&](size_t id, const auto& add) {
+      for (const long n : neighbours(g, id)) {
+        if (n < 0) border = true;
+        if (n >= 0 && !seen[static_cast<size_t>(n)].exchange(true)) add(static_cast<size_t>(n));
+      }
+    };
+    std::deque<size_t> first;
+    seen[sep_cell(g)] = true;
+    next_to(sep_cell(g), [&](size_t n) { first.push_back(n); });
+    TaskPool<size_t> pool(std::move(first));
+    pool.run(o_.threads_or_default(), [&](size_t id) {
+      if (border) return;
+      bool above_c = false;
+      if (!memo_decides_above(id, c, &above_c)) {
+        CertifyProof scratch;
+        double least = HUGE_VAL;
+        above_c = above(cell(g, id), c, scratch, least, cells_[id]);
+      }
+      if (!above_c) next_to(id, [&](size_t n) { pool.add(n); });
+    });
+  }
+
+  static size_t sep_cell(const CellSet& g) {
+    const int i0 = static_cast<int>(std::floor(-g.x1_min / g.h1));
+    const int j0 = static_cast<int>(std::floor(-g.x2_min / g.h2));
+    return static_cast<size_t>(i0 * g.n2 + j0);
+  }
+
+  // The cells right of, left of, above and below cell id, in this order; −1 past the border.
+  static std::array<long, 4> neighbours(const CellSet& g, size_t id) {
+    const int i = static_cast<int>(id) / g.n2, j = static_cast<int>(id) % g.n2;
+    const int di[4] = {1, -1, 0, 0}, dj[4] = {0, 0, 1, -1};
+    std::array<long, 4> n;
+    for (int k = 0; k < 4; ++k) {
+      const int a = i + di[k], b = j + dj[k];
+      n[static_cast<size_t>(k)] = a < 0 || b < 0 || a >= g.n1 || b >= g.n2 ? -1 : a * g.n2 + b;
+    }
+    return n;
   }
 
   // V in h = x − (centre of a grid cell): boxes y of the cell are evaluated at h = y − centre.
@@ -467,7 +596,10 @@ class Prover {
     BallPolynomial p;
     Ball c1, c2;
     Shifted(const BallPolynomial& V, const Cell& cell)
-        : p(V.shifted(cell.mid[0], cell.mid[1])), c1(cell.mid[0]), c2(cell.mid[1]) {}
+        : Shifted(cell, V.shifted(cell.mid[0], cell.mid[1])) {}
+    // From V already shifted to the cell's centre.
+    Shifted(const Cell& cell, BallPolynomial shifted)
+        : p(std::move(shifted)), c1(cell.mid[0]), c2(cell.mid[1]) {}
     // h at y's centre (a point up to rounding) and over y.
     void offsets(const Cell& y, Ball& h1, Ball& h2, Ball& H1, Ball& H2) const {
       h1 = Ball(y.mid[0]) - c1;
@@ -483,21 +615,70 @@ class Prover {
     }
   };
 
+  // V shifted to cell x, from the coefficients in its cache (kept there when first shifted).
+  std::shared_ptr<const Shifted> shift(const Cell& x, CellCache& cache) const {
+    std::vector<Ball> known;
+    {
+      const std::lock_guard<std::mutex> lock(shift_mutex_);
+      known = cache.shift;
+    }
+    if (!known.empty())
+      return std::make_shared<const Shifted>(x,
+                                             BallPolynomial(V_.balls.degree(), std::move(known)));
+    auto v = std::make_shared<const Shifted>(V_.balls, x);
+    const std::lock_guard<std::mutex> lock(shift_mutex_);
+    if (cache.shift.empty()) cache.shift = v->p.coefficients();
+    return v;
+  }
+
   bool inside_local(const Cell& x) const {
     return std::abs(x.mid[0]) + x.rad[0] <= local_.n1 && std::abs(x.mid[1]) + x.rad[1] <= local_.n2;
   }
 
-  // (b): every box of B with V ≤ c somewhere is proved (V̇ < 0), inside N, or split.
-  void branch_and_bound(const Cell& b, double c, CertifyProof& proof, bool stop_at_first_failure,
-                        double& min_discard) const {
-    const Shifted v(V_.balls, b);
-    std::vector<Cell> stack = {b};
+  // The enclosures of node n for box x (v: V shifted to x's cell): V's when not known, and V̇'s
+  // when not known and V ≤ c is possible on x (c: the level in (b), −∞ in (a)).
+  void evaluate(const Shifted& v, const Cell& x, double c, TreeNode& n) const {
+    Ball h1, h2, H1, H2;
+    v.offsets(x, h1, h2, H1, H2);
+    const auto g = v.p.gradient(H1, H2);
+    if (!n.has_v) {
+      const Ball v_mid = v.p.value(h1, h2);
+      n.v_lo = centred(v_mid, g[0], g[1], x).lower();
+      n.v_mid_hi = v_mid.upper();
+      n.has_v = true;
+    }
+    if (n.has_vdot || n.v_lo > c) return;
+    // V̇ = V1 f1 + V2 f2; ∂V̇/∂x1 = V11 f1 + V12 f2 + V2 ∂1f2, ∂V̇/∂x2 = V12 f1 + V1 + V22 f2 + V2
+    // ∂2f2.
+    const Ball m1(x.mid[0]), m2(x.mid[1]), X1(x.mid[0], x.rad[0]), X2(x.mid[1], x.rad[1]);
+    const auto gm = v.p.gradient(h1, h2);
+    const BallField::Jet jm = field_.jet(m1, m2);
+    const Ball vdot_mid = gm[0] * jm.f[0] + gm[1] * jm.f[1];
+    const auto h = v.p.hessian(H1, H2);
+    const BallField::Jet jx = field_.jet(X1, X2);
+    const Ball d1 = h[0] * jx.f[0] + h[1] * jx.f[1] + g[1] * jx.df2[0];
+    const Ball d2 = h[1] * jx.f[0] + g[0] + h[2] * jx.f[1] + g[1] * jx.df2[1];
+    const Ball vdot = centred(vdot_mid, d1, d2, x);
+    n.vdot_lo = vdot.lower();
+    n.vdot_hi = vdot.upper();
+    n.vdot_mid_lo = vdot_mid.lower();
+    n.has_vdot = true;
+  }
+
+  // (b): every box of cell b from `stack` on with V ≤ c somewhere is proved (V̇ < 0), inside N,
+  // or split (v: V shifted to b, made when first needed); share(stack, v) may take boxes off the
+  // stack's bottom.
+  template <class Share>
+  void branch_and_bound(const Cell& b, CellCache& cache, std::vector<Entry> stack,
+                        std::shared_ptr<const Shifted> v, double c, CertifyProof& proof,
+                        bool stop_at_first_failure, double& min_discard, const Share& share) const {
     while (!stack.empty()) {
+      share(stack, v);
       if (proof.boxes >= o_.max_boxes) {
         proof.message = fmt::format("stopped after max_boxes = {} boxes", o_.max_boxes);
         return;
       }
-      const Cell x = stack.back();
+      const auto [x, node] = stack.back();
       stack.pop_back();
       ++proof.boxes;
       proof.depth = std::max(proof.depth, x.depth);
@@ -506,59 +687,42 @@ class Prover {
         leaf(proof, CertifyLeaf::kLocal, x);
         continue;
       }
-      const Ball m1(x.mid[0]), m2(x.mid[1]), X1(x.mid[0], x.rad[0]), X2(x.mid[1], x.rad[1]);
-      Ball h1, h2, H1, H2;
-      v.offsets(x, h1, h2, H1, H2);
-      const auto g = v.p.gradient(H1, H2);
-      const Ball v_mid = v.p.value(h1, h2);
-      const double v_lo = centred(v_mid, g[0], g[1], x).lower();
-      if (v_lo > c) {
-        min_discard = std::min(min_discard, v_lo);
+      TreeNode& n = *node;
+      if (!n.has_v || (!n.has_vdot && n.v_lo <= c)) {
+        if (!v) v = shift(b, cache);
+        evaluate(*v, x, c, n);
+      }
+      if (n.v_lo > c) {
+        min_discard = std::min(min_discard, n.v_lo);
         ++proof.discarded;
         leaf(proof, CertifyLeaf::kDiscarded, x);
         continue;
       }
-      // V̇ = V1 f1 + V2 f2; ∂V̇/∂x1 = V11 f1 + V12 f2 + V2 ∂1f2, ∂V̇/∂x2 = V12 f1 + V1 + V22 f2 + V2
-      // ∂2f2.
-      const auto gm = v.p.gradient(h1, h2);
-      const BallField::Jet jm = field_.jet(m1, m2);
-      const Ball vdot_mid = gm[0] * jm.f[0] + gm[1] * jm.f[1];
-      const auto h = v.p.hessian(H1, H2);
-      const BallField::Jet jx = field_.jet(X1, X2);
-      const Ball d1 = h[0] * jx.f[0] + h[1] * jx.f[1] + g[1] * jx.df2[0];
-      const Ball d2 = h[1] * jx.f[0] + g[0] + h[2] * jx.f[1] + g[1] * jx.df2[1];
-      const Ball vdot = centred(vdot_mid, d1, d2, x);
-      if (vdot.upper() < 0) {
+      if (n.vdot_hi < 0) {
         ++proof.proved;
         leaf(proof, CertifyLeaf::kProved, x);
         continue;
       }
       // The centre itself is in R with V̇ ≥ 0 (and outside N): a counterexample, no need to split.
       const bool centre_in_n = std::abs(x.mid[0]) <= local_.n1 && std::abs(x.mid[1]) <= local_.n2;
-      const bool refuted = !centre_in_n && vdot_mid.lower() >= 0 && v_mid.upper() <= c;
+      const bool refuted = !centre_in_n && n.vdot_mid_lo >= 0 && n.v_mid_hi <= c;
       if (refuted || x.depth >= o_.max_depth) {
-        record(proof, x, vdot, "vdot");
+        record(proof, x, n.vdot_lo, n.vdot_hi, "vdot");
         if (stop_at_first_failure || static_cast<int>(proof.failing.size()) >= o_.max_failing)
           return;
         continue;
       }
-      // Split the side that is longer relative to B.
-      const int d = x.rad[0] / b.rad[0] >= x.rad[1] / b.rad[1] ? 0 : 1;
-      Cell half = x;
-      half.rad[d] *= 0.5;
-      half.depth = x.depth + 1;
-      half.mid[d] = x.mid[d] - half.rad[d];
-      stack.push_back(half);
-      half.mid[d] = x.mid[d] + half.rad[d];
-      stack.push_back(half);
+      split(b, x, n, stack);
     }
   }
 
   Poly V_;
   std::optional<std::array<double, 2>> last_failure_;  // centre of the last proof's first failure
-  std::optional<CellSet> grid_;   // fixed by the first level whose flood closed
-  std::vector<CellMemo> memo_;    // per cell of grid_
-  std::vector<size_t> excluded_;  // the cells next to the last flood, proved V > c
+  std::optional<CellSet> grid_;     // fixed by the first level whose flood closed
+  std::vector<CellMemo> memo_;      // per cell of grid_
+  std::vector<size_t> excluded_;    // the cells next to the last flood, proved V > c
+  std::vector<CellCache> cells_;    // per cell of the grid, from every level so far
+  mutable std::mutex shift_mutex_;  // guards CellCache::shift
   const BallField& field_;
   const LocalCertificate& local_;
   const CertifyOptions& o_;
