@@ -1,6 +1,7 @@
 #include "solvers/ball_n_internal.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "lib/error.h"
 
@@ -142,15 +143,20 @@ void BallPolynomialN::derive() {
   }
 }
 
-BallPolynomialN BallPolynomialN::shifted(const double* m) const {
+BallPolynomialN BallPolynomialN::with_values(std::vector<Ball> values) const {
   BallPolynomialN s;
   s.n_ = n_;
   s.degree_ = degree_;
   s.stride_ = stride_;
   s.terms_ = terms_;
   s.alpha_ = alpha_;
-  s.c_.push_back(c_[0]);
-  std::vector<Ball>& c = s.c_[0];
+  s.c_.push_back(std::move(values));
+  s.derive();
+  return s;
+}
+
+BallPolynomialN BallPolynomialN::shifted(const double* m) const {
+  std::vector<Ball> c = c_[0];
   // p(h + m) by repeated synthetic division along each axis d, on every line of exponents
   // α + k e_d (α_d = 0, k = 0..M − |α|): for r = 0..L−1, for k = L−1 down to r, a_k += m·a_{k+1}.
   for (int d = 0; d < n_; ++d) {
@@ -167,19 +173,11 @@ BallPolynomialN BallPolynomialN::shifted(const double* m) const {
                      c[static_cast<size_t>(base + (k + 1) * step)].get(), kBallPrecision);
     }
   }
-  s.derive();
-  return s;
+  return with_values(std::move(c));
 }
 
 BallPolynomialN BallPolynomialN::along_linear(const double* A) const {
-  BallPolynomialN s;
-  s.n_ = n_;
-  s.degree_ = degree_;
-  s.stride_ = stride_;
-  s.terms_ = terms_;
-  s.alpha_ = alpha_;
-  s.c_.emplace_back(c_[0].size(), Ball(0.0));
-  std::vector<Ball>& c = s.c_[0];
+  std::vector<Ball> c(c_[0].size(), Ball(0.0));
   // Σ_i Σ_j A_ij x_j ∂_i p: the term x^α of ∂_i p (|α| ≤ M − 1) moves to x^(α + e_j).
   for (size_t t = 0; t < terms_.size(); ++t) {
     int used = 0;
@@ -195,8 +193,7 @@ BallPolynomialN BallPolynomialN::along_linear(const double* A) const {
       }
     }
   }
-  s.derive();
-  return s;
+  return with_values(std::move(c));
 }
 
 void BallPolynomialN::horner(const std::vector<Ball>& c, int level, int offset, int rem,

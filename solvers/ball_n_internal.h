@@ -38,6 +38,9 @@ class BallPolynomialN {
 
  private:
   BallPolynomialN() = default;
+  // A polynomial of the same variables and degree whose table 0 is `values` (indexed as c_[0]),
+  // its derivative tables derived.
+  BallPolynomialN with_values(std::vector<Ball> values) const;
   void derive();  // tables 1.. from table 0
   int second_table(int j, int k) const;
   Ball eval(int table, const Ball* x) const;

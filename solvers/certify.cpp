@@ -14,6 +14,7 @@
 #include "lib/error.h"
 #include "lib/stopwatch.h"
 #include "solvers/ball_internal.h"
+#include "solvers/certify_memo_internal.h"
 #include "solvers/certify_search_internal.h"
 #include "solvers/critical_level.h"
 
@@ -283,14 +284,10 @@ class Prover {
     BallPolynomial balls;
   };
 
-  // What is known of one cell of the fixed grid, from earlier levels. Each fact is monotone in
-  // c: V > c proved on the cell's pieces holds below their least lower bound; a cell's
-  // branch-and-bound tree that resolved every box holds below its discarded boxes' least V
-  // bound; a failure (a box never discarded nor proved) repeats at every higher level.
-  struct CellMemo {
-    double excluded_below = -HUGE_VAL, included_from = HUGE_VAL;
-    double resolved_below = -HUGE_VAL, failed_from = HUGE_VAL;
-    long boxes = 0, proved = 0, discarded = 0, local = 0, exclude_boxes = 0;
+  // What is known of one cell of the fixed grid from earlier levels (certify_memo_internal.h),
+  // with the resolved tree's counts and the failure.
+  struct CellMemo : internal::CellFacts {
+    long boxes = 0, proved = 0, discarded = 0, local = 0;
     int depth = 0;
     CertifyBox failure;
   };
@@ -302,20 +299,13 @@ class Prover {
   // proof's own level when nothing is memoised.
   double valid_below(const CertifyProof& proof) const {
     if (!memo_on() || !proof.certified) return proof.level;
-    double up = HUGE_VAL;
-    for (size_t id = 0; id < proof.cells.in.size(); ++id)
-      if (proof.cells.in[id]) up = std::min(up, memo_[id].resolved_below);
-    for (size_t id : excluded_) up = std::min(up, memo_[id].excluded_below);
-    return std::max(up, proof.level);
+    return internal::valid_below(proof.level, proof.cells.in, excluded_, memo_);
   }
 
  private:
   // Whether the memo decides cell id at level c: resolved (true, *failed false) or failed.
   bool memo_decides(size_t id, double c, bool* failed) const {
-    if (!memo_on()) return false;
-    const CellMemo& m = memo_[id];
-    *failed = c >= m.failed_from;
-    return c < m.resolved_below || *failed;
+    return memo_on() && memo_[id].decides_tree(c, failed);
   }
 
   // (b) on the cells of B in `order` while more(), on this thread from the cells' trees, after
@@ -371,22 +361,21 @@ class Prover {
 
   // (b) on one cell of B: from the memo when it decides, else by branch-and-bound.
   void prove_cell(size_t id, const Cell& x, double c, CertifyProof& proof, bool stop) {
-    if (memo_on()) {
+    bool failed = false;
+    if (memo_decides(id, c, &failed)) {
       const CellMemo& m = memo_[id];
-      if (c < m.resolved_below) {
+      if (failed) {
+        ++proof.failing_count;
+        if (static_cast<int>(proof.failing.size()) < o_.max_failing)
+          proof.failing.push_back(m.failure);
+      } else {
         proof.boxes += m.boxes;
         proof.proved += m.proved;
         proof.discarded += m.discarded;
         proof.local += m.local;
         proof.depth = std::max(proof.depth, m.depth);
-        return;
       }
-      if (c >= m.failed_from) {
-        ++proof.failing_count;
-        if (static_cast<int>(proof.failing.size()) < o_.max_failing)
-          proof.failing.push_back(m.failure);
-        return;
-      }
+      return;
     }
     const long boxes = proof.boxes, proved = proof.proved, discarded = proof.discarded,
                local = proof.local, failing = proof.failing_count;
@@ -398,10 +387,10 @@ class Prover {
     if (memo_on()) {
       CellMemo& m = memo_[id];
       if (proof.failing_count > failing) {
-        m.failed_from = std::min(m.failed_from, c);
+        m.record_tree(c, true, min_discard);
         m.failure = proof.failing.empty() ? CertifyBox{} : proof.failing.back();
       } else if (proof.message.empty()) {
-        m.resolved_below = min_discard;
+        m.record_tree(c, false, min_discard);
         m.boxes = proof.boxes - boxes;
         m.proved = proof.proved - proved;
         m.discarded = proof.discarded - discarded;
@@ -414,10 +403,7 @@ class Prover {
 
   // Whether the memo decides (a) on cell id at level c: V > c on it (true, *above_c true) or not.
   bool memo_decides_above(size_t id, double c, bool* above_c) const {
-    if (!memo_on()) return false;
-    const CellMemo& m = memo_[id];
-    *above_c = c < m.excluded_below;
-    return *above_c || c >= m.included_from;
+    return memo_on() && memo_[id].decides_exclusion(c, above_c);
   }
 
   // (a) on one cell next to the flood: V > c on it, from the memo when it decides.
@@ -430,15 +416,7 @@ class Prover {
     const long boxes = proof.boxes;
     double least = HUGE_VAL;
     const bool above_c = above(x, c, proof, least, cells_[id]);
-    if (memo_on()) {
-      CellMemo& m = memo_[id];
-      if (above_c) {
-        m.excluded_below = least;
-        m.exclude_boxes = proof.boxes - boxes;
-      } else {
-        m.included_from = std::min(m.included_from, c);
-      }
-    }
+    if (memo_on()) memo_[id].record_exclusion(c, above_c, least, proof.boxes - boxes);
     return above_c;
   }
 

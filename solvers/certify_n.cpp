@@ -13,6 +13,7 @@
 #include "lib/error.h"
 #include "lib/stopwatch.h"
 #include "solvers/ball_n_internal.h"
+#include "solvers/certify_memo_internal.h"
 #include "solvers/certify_search_internal.h"
 #include "solvers/critical_level_n.h"
 #include "solvers/scenario_ecct.h"
@@ -234,17 +235,10 @@ struct Outcome {
   double min_discard = HUGE_VAL;  // the least lower bound of V on the discarded boxes
 };
 
-// What is known of one cell of the fixed grid from earlier levels of a search. Each fact is
-// monotone in c: V > c proved on the cell's pieces holds below their least lower bound, and an
-// exclusion that failed (a point with V ≤ c, or a piece at kExcludeDepth) fails at every higher
-// level; a branch-and-bound tree whose leaves are all proved, local or discarded holds below its
-// discarded boxes' least V bound, and a failing box fails at every higher level. So a level
-// decided by the memo gets the answer a fresh proof would give.
-struct CellMemo {
-  double excluded_below = -HUGE_VAL, included_from = HUGE_VAL;
-  double resolved_below = -HUGE_VAL, failed_from = HUGE_VAL;
-  long exclude_boxes = 0;
-  Outcome outcome;  // the resolved tree's counts, or the failure
+// What is known of one cell of the fixed grid from earlier levels of a search
+// (certify_memo_internal.h), with the resolved tree's counts or the failure.
+struct CellMemo : internal::CellFacts {
+  Outcome outcome;
 };
 
 class ProverN {
@@ -315,11 +309,7 @@ class ProverN {
   // proof's own level without the memo.
   double valid_below(const CertifyProofN& proof) const {
     if (memo_.empty() || !proof.certified) return proof.level;
-    double up = HUGE_VAL;
-    for (size_t id = 0; id < proof.cells.in.size(); ++id)
-      if (proof.cells.in[id]) up = std::min(up, memo_[id].resolved_below);
-    for (size_t id : excluded_) up = std::min(up, memo_[id].excluded_below);
-    return std::max(up, proof.level);
+    return internal::valid_below(proof.level, proof.cells.in, excluded_, memo_);
   }
 
  private:
@@ -438,26 +428,15 @@ class ProverN {
 
   // Whether V > c on the grid's cell id (from the memo when it decides).
   bool excluded(const CellGridN& g, size_t id, double c, CertifyProofN& proof) {
-    if (!memo_.empty()) {
-      const CellMemo& m = memo_[id];
-      if (c < m.excluded_below) {
-        proof.boxes += m.exclude_boxes;
-        return true;
-      }
-      if (c >= m.included_from) return false;
+    bool above_c = false;
+    if (!memo_.empty() && memo_[id].decides_exclusion(c, &above_c)) {
+      if (above_c) proof.boxes += memo_[id].exclude_boxes;
+      return above_c;
     }
     const long boxes = proof.boxes;
     double least = HUGE_VAL;
-    const bool above_c = above(cell(g, id), c, proof, least);
-    if (!memo_.empty()) {
-      CellMemo& m = memo_[id];
-      if (above_c) {
-        m.excluded_below = least;
-        m.exclude_boxes = proof.boxes - boxes;
-      } else {
-        m.included_from = std::min(m.included_from, c);
-      }
-    }
+    above_c = above(cell(g, id), c, proof, least);
+    if (!memo_.empty()) memo_[id].record_exclusion(c, above_c, least, proof.boxes - boxes);
     return above_c;
   }
 
@@ -580,8 +559,8 @@ class ProverN {
     std::vector<char> known(cells.size(), 0);
     if (!memo_.empty())
       for (size_t k = 0; k < cells.size(); ++k) {
-        const CellMemo& m = memo_[cells[k]];
-        known[k] = c < m.resolved_below ? 1 : c >= m.failed_from ? 2 : 0;
+        bool failed = false;
+        if (memo_[cells[k]].decides_tree(c, &failed)) known[k] = failed ? 2 : 1;
       }
     std::atomic<size_t> next{0}, first_failure{cells.size()};
     if (stop_at_first_failure)
@@ -611,11 +590,7 @@ class ProverN {
       if (!memo_.empty() && known[k] == 0 && !o.out_of_boxes &&
           proof.boxes + o.boxes < o_.max_boxes) {
         CellMemo& m = memo_[cells[k]];
-        if (o.failing_count > 0) {
-          m.failed_from = std::min(m.failed_from, c);
-        } else {
-          m.resolved_below = o.min_discard;
-        }
+        m.record_tree(c, o.failing_count > 0, o.min_discard);
         m.outcome = o;
       }
       proof.boxes += o.boxes;
