@@ -31,8 +31,8 @@ Candidate certified_zubov(const Model& model, Built built, int degree, const std
 CertifiedCandidate certify_zubov(const GflModel& model, const ZubovLyapunovOptions& zubov,
                                  const CertifyOptions& options) {
   options.validate();
-  return certified_zubov<CertifiedCandidate>(
-      model, build_zubov_lyapunov(model, zubov, "certify"), zubov.degree, "", options);
+  return certified_zubov<CertifiedCandidate>(model, build_zubov_lyapunov(model, zubov, "certify"),
+                                             zubov.degree, "", options);
 }
 
 CertifiedCandidateN certify_zubov(const ModelFile& model, const ZubovLyapunovNOptions& zubov,

@@ -28,6 +28,15 @@ void print_certify(const CertifyResult& r) {
                 fmt::format("P_m defect    {:.3g} rad/s^2", r.pm_defect));
 }
 
+void print_certify(const CertifyResultN& r, const ModelFile& model) {
+  std::vector<std::string> units;
+  for (const auto& s : model.stage(Stage::kPostFault).states()) units.push_back(s.unit);
+  print_certify(r, units,
+                fmt::format("SEP defect    |F(SEP)| <= {:.3g} (per second, in the states' units; "
+                            "F shifted by it so the SEP is exact)",
+                            r.pm_defect));
+}
+
 void print_certify(const CertifyResultN& r, const std::vector<std::string>& units,
                    const std::string& defect_line) {
   const CertifyProofN& shown = r.c_certified ? r.best : r.proof;

@@ -19,5 +19,7 @@ void print_certify(const CertifyResult& r);
 // `units[d]`: the unit of state d (may be empty); `defect_line`: the line of pm_defect.
 void print_certify(const CertifyResultN& r, const std::vector<std::string>& units,
                    const std::string& defect_line);
+// A model file's certificate: its post-fault states' units and its SEP defect.
+void print_certify(const CertifyResultN& r, const ModelFile& model);
 
 }  // namespace lyapkit::cli

@@ -66,21 +66,19 @@ void run_model(const CertifyCommand& cmd) {
   const CertifiedCandidateN c = certify_method(model, cmd.method, zo, o);
   const CertifyResultN& r = c.result;
   const auto& states = model.stage(Stage::kPostFault).states();
-  std::vector<std::string> units;
-  for (const auto& s : states) units.push_back(s.unit);
   if (cmd.common.json) {
-    nlohmann::json names = nlohmann::json::array();
-    for (const auto& s : states) names.push_back(s.name);
+    nlohmann::json names = nlohmann::json::array(), units = nlohmann::json::array();
+    for (const auto& s : states) {
+      names.push_back(s.name);
+      units.push_back(s.unit);
+    }
     nlohmann::json j = {{"method", c.method}, {"candidate", c.note}, {"model", model.name()},
                         {"states", names},    {"units", units},      {"degree", zo.degree}};
     j.update(certify_json(r));
     print_json(j);
   } else {
     fmt::print("certify {}: {}\n", c.method, c.note);
-    print_certify(r, units,
-                  fmt::format("SEP defect    |F(SEP)| <= {:.3g} (per second, in the states' "
-                              "units; F shifted by it so the SEP is exact)",
-                              r.pm_defect));
+    print_certify(r, model);
   }
   require_certified(cmd, r.certified, r.level);
 }

@@ -16,6 +16,7 @@
 #include "lib/number_text.h"
 #include "lib/paper_reference.h"
 #include "solvers/certify.h"
+#include "solvers/certify_n.h"
 #include "solvers/coverage.h"
 #include "solvers/critical_level.h"
 #include "solvers/ecct.h"
@@ -47,8 +48,8 @@ struct ZubovCommand {
 };
 
 // The options that only the built-in GFL converter takes.
-const std::vector<std::string> kGflOnlyOptions = {
-    "--rf", "--degrees", "--rays", "--config", "--tune-phi", "--phi-terms", "--certify", "--svg"};
+const std::vector<std::string> kGflOnlyOptions = {"--rf",       "--degrees",   "--rays", "--config",
+                                                  "--tune-phi", "--phi-terms", "--svg"};
 
 struct Row {
   int degree;
@@ -142,7 +143,8 @@ nlohmann::json reference_json(const ZubovAssessmentN& a) {
 }
 
 // `--model`: V^(M) for a model file's post-fault SEP, its verified level, eCCT against the real
-// CCT (with a [fault] stage) and the coverage of the simulated reference domain.
+// CCT (with a [fault] stage) and the coverage of the simulated reference domain; with
+// `--certify` (n ≤ 3 states) its certificate with the model's true dynamics (certify_n.h).
 void run_model(const ZubovCommand& cmd) {
   Stopwatch total;
   for (const auto& name : cmd.given)
@@ -155,6 +157,7 @@ void run_model(const ZubovCommand& cmd) {
     throw Error(fmt::format("zubov: --form must be v or w, got '{}'", cmd.form));
   if (cmd.exact && cmd.use_double) throw Error("zubov: --exact and --double exclude each other");
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
+  if (cmd.certify) require_certify_states(model);  // before V is built
   ZubovLyapunovNOptions options;
   options.degree = cmd.degree;
   if (std::find(cmd.given.begin(), cmd.given.end(), "--phi") != cmd.given.end())
@@ -170,6 +173,11 @@ void run_model(const ZubovCommand& cmd) {
   const std::optional<EcctResult>& e = assessment.ecct;
   const CriticalLevelNResult& level = build.level;
   const DomainSample& reference = assessment.reference;
+  std::optional<CertifyResultN> certified;
+  if (cmd.certify && level.c) {
+    progress(cmd, total, "proving the region with interval arithmetic");
+    certified = certify(model, build.zu.V, *level.c);
+  }
   const double seconds = total.seconds();
   const bool fault = model.scenario().has_fault();
 
@@ -183,33 +191,36 @@ void run_model(const ZubovCommand& cmd) {
     nlohmann::json terms = nlohmann::json::array();
     for (const auto& t : build.zu.V.terms()) terms.push_back({t.alpha, t.value});
     const Eigen::VectorXd& sep = model.scenario().post_fault_equilibrium();
-    print_json({{"model", model.name()},
-                {"states", names},
-                {"units", units},
-                {"sep", std::vector<double>(sep.data(), sep.data() + sep.size())},
-                {"degree", cmd.degree},
-                {"phi", build.phi},
-                {"form", cmd.form},
-                {"arithmetic", cmd.use_double ? "double" : "exact"},
-                {"c", optional_json(level.c)},
-                {"x_star", std::vector<double>(level.x_star.data(),
-                                               level.x_star.data() + level.x_star.size())},
-                {"verified", verdict.verified},
-                {"level_status", critical_level_status_name(level.status)},
-                {"level_message", level.message},
-                {"ecct", e ? optional_json(e->ecct) : nullptr},
-                {"cct", e ? optional_json(e->cct) : nullptr},
-                {"error", e ? optional_json(e->error) : nullptr},
-                {"ecct_message", e       ? e->message
-                                 : fault ? "no verified level"
-                                         : "the model has no [fault] stage"},
-                {"conservative", fault ? nlohmann::json(verdict.conservative) : nullptr},
-                {"coverage", optional_json(assessment.coverage.value)},
-                {"coverage_note", assessment.coverage.note},
-                {"reference", reference_json(assessment)},
-                {"zubov_status", build.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
-                {"coefficients", terms},
-                {"seconds", seconds}});
+    nlohmann::json j = {
+        {"model", model.name()},
+        {"states", names},
+        {"units", units},
+        {"sep", std::vector<double>(sep.data(), sep.data() + sep.size())},
+        {"degree", cmd.degree},
+        {"phi", build.phi},
+        {"form", cmd.form},
+        {"arithmetic", cmd.use_double ? "double" : "exact"},
+        {"c", optional_json(level.c)},
+        {"x_star",
+         std::vector<double>(level.x_star.data(), level.x_star.data() + level.x_star.size())},
+        {"verified", verdict.verified},
+        {"level_status", critical_level_status_name(level.status)},
+        {"level_message", level.message},
+        {"ecct", e ? optional_json(e->ecct) : nullptr},
+        {"cct", e ? optional_json(e->cct) : nullptr},
+        {"error", e ? optional_json(e->error) : nullptr},
+        {"ecct_message", e       ? e->message
+                         : fault ? "no verified level"
+                                 : "the model has no [fault] stage"},
+        {"conservative", fault ? nlohmann::json(verdict.conservative) : nullptr},
+        {"coverage", optional_json(assessment.coverage.value)},
+        {"coverage_note", assessment.coverage.note},
+        {"reference", reference_json(assessment)},
+        {"zubov_status", build.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
+        {"coefficients", terms},
+        {"seconds", seconds}};
+    if (cmd.certify) j["certify"] = certified ? certify_json(*certified) : nlohmann::json();
+    print_json(j);
     return;
   }
   std::string state_text;
@@ -226,18 +237,18 @@ void run_model(const ZubovCommand& cmd) {
              critical_level_status_name(level.status));
   fmt::print("              {}\n", level.message);
   fmt::print("verified      {}\n", verdict.verified ? "yes" : "no");
-  fmt::print("coverage      {}\n",
-             !assessment.coverage.value ? assessment.coverage.note
-             : model.dimension() == 2
-                 ? fmt::format("{:.1f}% of the exact domain's area ({}; the "
-                               "region's {:.6g}{})",
-                               100 * *assessment.coverage.value, assessment.reference_method,
-                               *assessment.area,
-                               unit_suffix(volume_unit(model.stage(Stage::kPostFault))))
-                 : fmt::format("{:.1f}% of the settled reference points ({}; "
-                               "{} of {} settled)",
-                               100 * *assessment.coverage.value, reference.method,
-                               reference.settled_count, reference.count));
+  fmt::print(
+      "coverage      {}\n",
+      !assessment.coverage.value ? assessment.coverage.note
+      : model.dimension() == 2
+          ? fmt::format("{:.1f}% of the exact domain's area ({}; the "
+                        "region's {:.6g}{})",
+                        100 * *assessment.coverage.value, assessment.reference_method,
+                        *assessment.area, unit_suffix(volume_unit(model.stage(Stage::kPostFault))))
+          : fmt::format("{:.1f}% of the settled reference points ({}; "
+                        "{} of {} settled)",
+                        100 * *assessment.coverage.value, reference.method, reference.settled_count,
+                        reference.count));
   if (e) {
     fmt::print("eCCT          {}\n", optional_text(e->ecct, "{:.5f} s"));
     fmt::print("real CCT      {}\n", optional_text(e->cct, "{:.5f} s"));
@@ -248,6 +259,10 @@ void run_model(const ZubovCommand& cmd) {
                                                           : "no");
   fmt::print("seconds       {:.2f}\n", seconds);
   if (build.zu.status != ZubovStatus::kOk) fmt::print("warning: {}\n", build.zu.message);
+  if (certified) {
+    fmt::print("certificate (Arb interval proof, lyapkit certify --model):\n");
+    print_certify(*certified, model);
+  }
 }
 
 void run(const ZubovCommand& cmd) {

@@ -744,9 +744,9 @@ void bind_commands(py::module_& m) {
         arg("degrees") = none, arg("rf") = none, arg("params") = none, arg("margin") = none,
         "ATRM expansions, t_s and eCCT (`lyapkit atrm`); sound default start without v0.");
   m.def("certify", &certify_command, py::kw_only(), arg("model") = none, arg("method") = "zubov",
-        arg("degree") = none, arg("phi") = none, arg("v0") = none,
-        arg("k0") = none, arg("degrees") = none, arg("level") = none, arg("rf") = none,
-        arg("params") = none, arg("search") = true,
+        arg("degree") = none, arg("phi") = none, arg("v0") = none, arg("k0") = none,
+        arg("degrees") = none, arg("level") = none, arg("rf") = none, arg("params") = none,
+        arg("search") = true,
         "Interval (Arb) proof of {x in B : V <= c} and the largest certified level "
         "(`lyapkit certify`; search=False is --no-search). degree default 16; phi: q0, q1, q2 "
         "(default 1, 0, 0.05). "

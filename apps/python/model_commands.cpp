@@ -1,6 +1,6 @@
 // The commands on a model file (SPEC §8), `lyapkit COMMAND --model FILE` from Python: what
-// zubov, cct, codegen and certify run when given model=ModelFile, each a Result with the CLI's --json
-// fields (plus V and the reference sample for zubov). The GIL is released while computing.
+// zubov, cct, codegen and certify run when given model=ModelFile, each a Result with the CLI's
+// --json fields (plus V and the reference sample for zubov). The GIL is released while computing.
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 
