@@ -5,6 +5,8 @@
 // k0 (--v0, --k0, --degrees, --margin; solvers/atrm.h). The other method's options are refused.
 // With `--model NAME|FILE.toml` (SPEC §8): Zubov's V^(M) of the model file's post-fault SEP
 // (solvers/zubov_lyapunov_n.h); n ≠ 2 states give the array functions NAME_value(x) etc.
+// `--certify` proves the region (solvers/certified_evaluator.h) and adds NAME_is_inside_certified,
+// for the built-in model and 2-state model files.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -17,7 +19,7 @@
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/atrm.h"
-#include "solvers/certify.h"
+#include "solvers/certified_evaluator.h"
 #include "solvers/zubov_lyapunov.h"
 #include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/evaluator_codegen.h"
@@ -48,8 +50,8 @@ struct CodegenCommand {
 };
 
 // The options that only the built-in GFL converter takes.
-const std::vector<std::string> kGflOnlyOptions = {"--rf",      "--rays",   "--config",
-                                                  "--no-wrap", "--scheme", "--certify"};
+const std::vector<std::string> kGflOnlyOptions = {"--rf", "--rays", "--config", "--no-wrap",
+                                                  "--scheme"};
 
 const std::vector<std::string> kZubovOptions = {"--degree", "--phi", "--double", "--rays"};
 const std::vector<std::string> kAtrmOptions = {"--v0", "--k0", "--degrees", "--margin"};
@@ -202,13 +204,21 @@ void run(const CodegenCommand& cmd) {
   Stopwatch clock;
   if (!builtin) {
     const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
+    if (cmd.certify) require_certified_header_states(model);
     EvaluatorSpecN spec = model_spec(model, cmd);
     spec.name = cmd.name;
+    std::optional<CertifiedEvaluator> certified;
+    if (cmd.certify) certified = certified_evaluator(model, spec);
+    const std::string text = certified ? generate_evaluator(certified->spec, options)
+                                       : generate_evaluator(spec, options);
     if (to_stdout)
-      fmt::print("{}", generate_evaluator(spec, options));
+      fmt::print("{}", text);
     else
-      write_evaluator(cmd.out, spec, options);
+      write_file_atomically(cmd.out, text, "codegen");
     const Eigen::VectorXd& sep = spec.equilibrium;
+    // Set when certified (certified_evaluator throws without a certified level).
+    const nlohmann::json c_certified =
+        certified ? nlohmann::json(*certified->certificate.c_certified) : nlohmann::json();
     if (cmd.common.json) {
       print_json({{"out", cmd.out},
                   {"name", cmd.name},
@@ -220,11 +230,13 @@ void run(const CodegenCommand& cmd) {
                   {"degree", spec.V.degree()},
                   {"critical_level", spec.level},
                   {"equilibrium", std::vector<double>(sep.data(), sep.data() + sep.size())},
+                  {"certified_level", c_certified},
                   {"seconds", clock.seconds()}});
     } else if (!to_stdout) {
-      fmt::print("wrote {} ({} {}, zubov V^({}) of model {} ({} states), c = {:.6f})\n", cmd.out,
+      fmt::print("wrote {} ({} {}, zubov V^({}) of model {} ({} states), c = {:.6f}{})\n", cmd.out,
                  cmd.lang == "c" ? "C99" : "C++17", cmd.precision, spec.V.degree(), model.name(),
-                 model.dimension(), spec.level);
+                 model.dimension(), spec.level,
+                 certified ? fmt::format(", certified c = {:.6f}", c_certified.get<double>()) : "");
     }
     return;
   }
@@ -234,28 +246,11 @@ void run(const CodegenCommand& cmd) {
   spec.name = cmd.name;
   spec.wrap = !cmd.no_wrap;
   spec.inputs.emplace_back("rf", fmt::format("{} ohm", params.Rf_ohm));
-  std::optional<CertifyResult> certified;
+  std::optional<double> c_certified;
   if (cmd.certify) {
-    CertifyOptions co;
-    co.estimate_cct = false;
-    certified = certify(model, spec.V, spec.level, co);
-    if (!certified->c_certified)
-      throw Error("codegen: --certify: no level certified: " + certified->message);
-    const CertifyProof& p = certified->best;
-    spec.certified = CertifiedRegionSpec{*certified->c_certified,
-                                         p.cells.x1_min,
-                                         p.cells.x2_min,
-                                         p.cells.h1,
-                                         p.cells.h2,
-                                         p.cells.n1,
-                                         p.cells.n2,
-                                         p.cells.in};
-    spec.inputs.emplace_back("certified level", fmt::format("{:.9g}", *certified->c_certified));
-    spec.inputs.emplace_back(
-        "certificate",
-        fmt::format("B = {} cells of {:.4g} rad x {:.4g} rad/s; {} boxes, depth "
-                    "{}; Arb balls (64-bit); {} level proofs",
-                    p.cells.count(), p.cells.h1, p.cells.h2, p.boxes, p.depth, certified->proofs));
+    CertifiedEvaluator certified = certified_evaluator(model, std::move(spec));
+    spec = std::move(certified.spec);
+    c_certified = certified.certificate.c_certified;
   }
   add_parameters(spec, params);
   if (to_stdout)  // not through a temporary file: that would replace the /dev/stdout link
@@ -273,8 +268,7 @@ void run(const CodegenCommand& cmd) {
                 {"degree", spec.V.degree()},
                 {"critical_level", spec.level},
                 {"sep_delta", spec.sep_delta},
-                {"certified_level",
-                 certified ? nlohmann::json(*certified->c_certified) : nlohmann::json()},
+                {"certified_level", c_certified ? nlohmann::json(*c_certified) : nlohmann::json()},
                 {"seconds", clock.seconds()}});
     return;
   }
