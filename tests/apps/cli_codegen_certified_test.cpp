@@ -2,16 +2,25 @@
 // with the library's certified region, V ≤ c_certified inside B (solvers/certify.h), on 10^5
 // random states, and is the header's default NAME_is_inside (the segment test stays as
 // NAME_is_inside_segment, deciding as LyapunovRegion::contains); the header compiles strictly and
-// its banner carries the proof's summary.
+// its banner carries the proof's summary. The same for a 2-state model file (smib: its
+// certificate with the file's true dynamics, solvers/certify_n.h); more states are refused.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
 
+#include "lib/error.h"
 #include "lib/lyapunov_region.h"
 #include "lib/model.h"
+#include "solvers/certified_evaluator.h"
 #include "solvers/certify.h"
+#include "solvers/certify_n.h"
 #include "solvers/zubov_lyapunov.h"
+#include "solvers/zubov_lyapunov_n.h"
 #include "tests/apps/cli_runner.h"
 
 namespace lyapkit::test {
@@ -28,6 +37,42 @@ constexpr const char* kLcg =
 double next(uint64_t& s) {
   s = s * 6364136223846793005ull + 1442695040888963407ull;
   return static_cast<double>(s >> 11) / 9007199254740992.0;
+}
+
+// The random states of both sides: delta = centre + 2 hd next() - hd (centre printed with 6
+// decimals, as in the program), omega = 2 hw next() - hw.
+struct StateBox {
+  double centre, hd, hw;
+  std::string centre_text() const { return std::to_string(centre); }
+};
+
+// Compiles a C99 program (strictly) that prints, for each of kStates random states of `box`,
+// NAME_is_inside_certified, NAME_is_inside and NAME_is_inside_segment as '0'/'1'; returns them.
+std::string run_header(const TempDir& dir, const std::string& header, const std::string& name,
+                       const StateBox& box) {
+  const std::string program = dir.file("main.c").string(), exe = dir.file("main").string();
+  write_text(program, std::string("#include <stdio.h>\n#include \"") + header + "\"\n" + kLcg +
+                          "int main(void) { int k; for (k = 0; k < " + std::to_string(kStates) +
+                          "; ++k) { const double d = " + box.centre_text() + " + " +
+                          std::to_string(2 * box.hd) + "*next() - " + std::to_string(box.hd) +
+                          "; const double w = " + std::to_string(2 * box.hw) + "*next() - " +
+                          std::to_string(box.hw) + ";\n  putchar(" + name +
+                          "_is_inside_certified(d, w) ? '1' : '0');\n  putchar(" + name +
+                          "_is_inside(d, w) ? '1' : '0');\n  putchar(" + name +
+                          "_is_inside_segment(d, w) ? '1' : '0'); }\n  return 0; }\n");
+  const RunResult cc = run_shell("gcc -std=c99 -O2 -Wall -Wextra -Werror -pedantic -o '" + exe +
+                                 "' '" + program + "' -lm");
+  EXPECT_EQ(cc.status, 0) << cc.err;
+  const RunResult run = run_shell("'" + exe + "'");
+  EXPECT_EQ(run.status, 0);
+  EXPECT_EQ(run.out.size(), static_cast<size_t>(3 * kStates));
+  return run.out;
+}
+
+// x1 = delta - sep wrapped to (−π, π], as the header does.
+double wrapped(double x1) {
+  if (x1 > kPi || x1 <= -kPi) x1 -= 2 * kPi * std::ceil((x1 - kPi) / (2 * kPi));
+  return x1;
 }
 
 TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
@@ -55,34 +100,21 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
   EXPECT_DOUBLE_EQ(j.at("certified_level").get<double>(), *cert.c_certified);
   const double c = *cert.c_certified, sep = model.sep_delta();
 
-  const std::string program = dir.file("main.c").string(), exe = dir.file("main").string();
-  write_text(program, std::string("#include <stdio.h>\n#include \"") + header + "\"\n" + kLcg +
-                          "int main(void) { int k; for (k = 0; k < " + std::to_string(kStates) +
-                          "; ++k) { const double d = " + std::to_string(sep) +
-                          " + 7.0*next() - 3.5; const double w = 80.0*next() - 40.0;\n"
-                          "  putchar(lkc_is_inside_certified(d, w) ? '1' : '0');\n"
-                          "  putchar(lkc_is_inside(d, w) ? '1' : '0');\n"
-                          "  putchar(lkc_is_inside_segment(d, w) ? '1' : '0'); }\n"
-                          "  return 0; }\n");
-  const RunResult cc = run_shell("gcc -std=c99 -O2 -Wall -Wextra -Werror -pedantic -o '" + exe +
-                                 "' '" + program + "' -lm");
-  ASSERT_EQ(cc.status, 0) << cc.err;
-  const RunResult run = run_shell("'" + exe + "'");
-  ASSERT_EQ(run.status, 0);
-  ASSERT_EQ(run.out.size(), static_cast<size_t>(3 * kStates));
+  const StateBox box{sep, 3.5, 40.0};
+  const std::string out = run_header(dir, header, "lkc", box);
+  ASSERT_EQ(out.size(), static_cast<size_t>(3 * kStates));
   const LyapunovRegion segment{z.zu.V, *z.level.c, model.sep_delta(), true};
 
   uint64_t s = 12345u;
   int inside = 0, disagree = 0, not_default = 0, segment_disagree = 0;
   for (int k = 0; k < kStates; ++k) {
-    const double d = std::stod(std::to_string(sep)) + 7.0 * next(s) - 3.5;
-    const double w = 80.0 * next(s) - 40.0;
-    double x1 = d - sep;  // wrapped to (−π, π], as the header does
-    if (x1 > kPi || x1 <= -kPi) x1 -= 2 * kPi * std::ceil((x1 - kPi) / (2 * kPi));
+    const double d = std::stod(box.centre_text()) + 2 * box.hd * next(s) - box.hd;
+    const double w = 2 * box.hw * next(s) - box.hw;
+    const double x1 = wrapped(d - sep);
     const bool want = cert.best.cells.contains(x1, w) && z.zu.V.value(x1, w) <= c;
     inside += want;
     // A state within rounding of V = c may fall either way.
-    const char* got = run.out.c_str() + 3 * static_cast<size_t>(k);
+    const char* got = out.c_str() + 3 * static_cast<size_t>(k);
     if (want != (got[0] == '1') && std::abs(z.zu.V.value(x1, w) - c) > 1e-9) ++disagree;
     if (got[1] != got[0]) ++not_default;
     if ((got[2] == '1') != segment.contains(d, w)) ++segment_disagree;
@@ -91,6 +123,102 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
   EXPECT_EQ(not_default, 0);
   EXPECT_EQ(segment_disagree, 0);
   EXPECT_GT(inside, kStates / 100);  // the sample reaches into the region
+}
+
+// A 2-state model file: the header's certified test decides as the library's certificate of the
+// file's V^(16) (B's cells and V ≤ c_certified, x1 wrapped with smib's period 2π), and its banner
+// names the certificate's level, cells and boxes.
+TEST(CliCodegenCertified, ModelFileHeaderAgreesWithItsCertificate) {
+  const TempDir dir;
+  const std::string header = dir.file("lks.h").string();
+  const RunResult r = run_lyapkit(
+      "codegen --method zubov --model smib --certify --lang c "
+      "--name lks --json --out '" +
+      header + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+
+  const ModelFile model = ModelFile::load(LYAPKIT_SOURCE_DIR "/models/smib.toml");
+  ZubovLyapunovNOptions zo;
+  zo.degree = 16;  // codegen's default, and the certify default of a 2-state model
+  ASSERT_EQ(default_certify_degree(model), zo.degree);
+  const ZubovLyapunovN z = build_zubov_lyapunov(model, zo, "test");
+  ASSERT_TRUE(z.level.c && z.level.verified);
+  CertifyOptions o;
+  o.estimate_cct = false;
+  const CertifyResultN cert = certify(model, z.zu.V, *z.level.c, o);
+  ASSERT_TRUE(cert.c_certified);
+  const double c = *cert.c_certified;
+  EXPECT_DOUBLE_EQ(j.at("certified_level").get<double>(), c);
+  EXPECT_LE(c, *z.level.c);  // a proof holds below where V̇ = 0 touches {V ≤ c}
+
+  const std::string text = read_text(header);
+  for (const std::string& key :
+       {fmt::format("certified level   {:.9g}", c),
+        fmt::format("B = {} cells of", cert.best.cells.count()),
+        fmt::format("; {} boxes, depth {}", cert.best.boxes, cert.best.depth),
+        fmt::format("{} level proofs", cert.proofs), std::string("lks_is_inside_certified"),
+        std::string("lks_certified_level"), std::string("lks_is_inside_segment"),
+        std::string("model             smib")})
+    EXPECT_NE(text.find(key), std::string::npos) << key;
+
+  const double sep = model.scenario().post_fault_equilibrium()[0];
+  ASSERT_EQ(model.scenario().post_fault_equilibrium()[1], 0.0);
+  const StateBox box{sep, 3.5, 10.0};  // B's box is about ±2 rad × ±7 rad/s
+  const std::string out = run_header(dir, header, "lks", box);
+  ASSERT_EQ(out.size(), static_cast<size_t>(3 * kStates));
+  uint64_t s = 12345u;
+  int inside = 0, disagree = 0, not_default = 0;
+  for (int k = 0; k < kStates; ++k) {
+    const double d = std::stod(box.centre_text()) + 2 * box.hd * next(s) - box.hd;
+    const double w = 2 * box.hw * next(s) - box.hw;
+    Eigen::VectorXd x(2);
+    x << wrapped(d - sep), w;
+    const double v = z.zu.V.value(x);
+    const bool want = cert.best.cells.contains(x.data()) && v <= c;
+    inside += want;
+    const char* got = out.c_str() + 3 * static_cast<size_t>(k);
+    if (want != (got[0] == '1') && std::abs(v - c) > 1e-9) ++disagree;  // rounding at V = c
+    if (got[1] != got[0]) ++not_default;
+  }
+  EXPECT_EQ(disagree, 0);
+  EXPECT_EQ(not_default, 0);
+  EXPECT_GT(inside, kStates / 100);
+  EXPECT_LT(inside, kStates - kStates / 100);  // and out of it
+}
+
+// The library's verdict when no level is certified: no region, the certificate's reason named.
+TEST(CliCodegenCertified, NoCertifiedLevelIsRefusedByTheLibrary) {
+  CertifyResultN none;
+  none.message = "no level certified: B not found";
+  EvaluatorSpec spec;
+  try {
+    add_certified_region(spec, none);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "codegen: no certified region for the header: no level certified: B not found");
+  }
+  EXPECT_FALSE(spec.certified);
+}
+
+// --certify with a model of 3 or 4 states: one stderr line naming the model and its states,
+// non-zero exit, no header written.
+TEST(CliCodegenCertified, MoreThanTwoStatesIsOneClearLine) {
+  const TempDir dir;
+  for (const auto& [name, states] :
+       {std::pair<std::string, int>{"smib_one_axis", 4}, {"gfl_pll_lpf", 3}}) {
+    const std::string header = dir.file(name + ".h").string();
+    const RunResult r =
+        run_lyapkit("codegen --method zubov --model " + name + " --certify --out '" + header + "'");
+    EXPECT_NE(r.status, 0) << name;
+    EXPECT_EQ(line_count(r.err), 1) << r.err;
+    EXPECT_NE(
+        r.err.find(fmt::format("covers 2-state models; model {} has {} states", name, states)),
+        std::string::npos)
+        << r.err;
+    EXPECT_FALSE(std::filesystem::exists(header)) << name;
+  }
 }
 
 }  // namespace
