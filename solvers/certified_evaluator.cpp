@@ -3,37 +3,40 @@
 #include <fmt/format.h>
 
 #include <string>
+#include <vector>
 
 #include "lib/error.h"
 
 namespace lyapkit {
 
-void add_certified_region(EvaluatorSpec& spec, const CertifyResultN& r) {
+namespace {
+
+// spec.certified and the banner rows of r, for a spec whose states have `units` ("" for none).
+template <class Spec>
+void add_region(Spec& spec, const CertifyResultN& r, const std::vector<std::string>& units) {
   if (!r.c_certified) throw Error("codegen: no certified region for the header: " + r.message);
   const CertifyProofN& p = r.best;
   const CellGridN& g = p.cells;
-  if (g.min.size() != 2 || g.h.size() != 2 || g.n.size() != 2)
-    throw Error(
-        fmt::format("codegen: the certified region of the 2-state header from a {}-state "
-                    "certificate",
-                    g.n.size()));
-  spec.certified =
-      CertifiedRegionSpec{*r.c_certified, g.min[0], g.min[1], g.h[0], g.h[1], g.n[0], g.n[1], g.in};
-  // " rad", or the model's unit of state i ("" when it has none).
-  const auto unit = [&](size_t i) {
-    if (!spec.model) return std::string(i == 0 ? " rad" : " rad/s");
-    const std::string& u = spec.model->states[i].unit;
-    return u.empty() ? u : " " + u;
-  };
+  if (g.n.size() != units.size() || g.min.size() != units.size() || g.h.size() != units.size())
+    throw Error(fmt::format("codegen: a certificate of {} states for a header of {}", g.n.size(),
+                            units.size()));
+  spec.certified = CertifiedRegionSpec{*r.c_certified, g.min, g.h, g.n, g.in};
+  std::string size;
+  for (size_t d = 0; d < units.size(); ++d)
+    size +=
+        fmt::format("{}{:.4g}{}", d ? " x " : "", g.h[d], units[d].empty() ? "" : " " + units[d]);
   spec.inputs.emplace_back("certified level", fmt::format("{:.9g}", *r.c_certified));
   spec.inputs.emplace_back(
-      "certificate",
-      fmt::format("B = {} cells of {:.4g}{} x {:.4g}{}; {} boxes, depth {}; Arb "
-                  "balls (64-bit); {} level proofs",
-                  g.count(), g.h[0], unit(0), g.h[1], unit(1), p.boxes, p.depth, r.proofs));
+      "certificate", fmt::format("B = {} cells of {}; {} boxes, depth {}; Arb balls (64-bit); {} "
+                                 "level proofs",
+                                 g.count(), size, p.boxes, p.depth, r.proofs));
 }
 
-namespace {
+std::vector<std::string> units_of(const EvaluatorModel& model) {
+  std::vector<std::string> units;
+  for (const auto& s : model.states) units.push_back(s.unit);
+  return units;
+}
 
 // The header never needs the certificate's eCCT.
 CertifyOptions without_ecct(CertifyOptions options) {
@@ -43,28 +46,27 @@ CertifyOptions without_ecct(CertifyOptions options) {
 
 }  // namespace
 
-CertifiedEvaluator certified_evaluator(const GflModel& model, EvaluatorSpec spec,
-                                       CertifyOptions options) {
-  CertifiedEvaluator out{std::move(spec), {}};
-  out.certificate = as_n(certify(model, out.spec.V, out.spec.level, without_ecct(options)));
-  add_certified_region(out.spec, out.certificate);
-  return out;
+void add_certified_region(EvaluatorSpec& spec, const CertifyResultN& r) {
+  add_region(spec, r,
+             spec.model ? units_of(*spec.model) : std::vector<std::string>{"rad", "rad/s"});
 }
 
-void require_certified_header_states(const ModelFile& model) {
-  if (model.dimension() != 2)
-    throw Error(
-        fmt::format("codegen: a certified header covers 2-state models; model {} has {} states",
-                    model.name(), model.dimension()));
+void add_certified_region(EvaluatorSpecN& spec, const CertifyResultN& r) {
+  add_region(spec, r, units_of(spec.model));
 }
 
-CertifiedEvaluator certified_evaluator(const ModelFile& model, const EvaluatorSpecN& spec,
-                                       CertifyOptions options) {
-  require_certified_header_states(model);
-  CertifiedEvaluator out{spec.two_state(), {}};
-  out.certificate = certify(model, spec.V, spec.level, without_ecct(options));
-  add_certified_region(out.spec, out.certificate);
-  return out;
+CertifyResultN certify_evaluator(const GflModel& model, EvaluatorSpec& spec,
+                                 CertifyOptions options) {
+  CertifyResultN r = as_n(certify(model, spec.V, spec.level, without_ecct(options)));
+  add_certified_region(spec, r);
+  return r;
+}
+
+CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec,
+                                 CertifyOptions options) {
+  CertifyResultN r = certify(model, spec.V, spec.level, without_ecct(options));
+  add_certified_region(spec, r);
+  return r;
 }
 
 }  // namespace lyapkit

@@ -1,7 +1,8 @@
 // The certified region of an evaluator header (symbolic/evaluator_codegen.h, issue 11): V's
 // certificate (solvers/certify.h, certify_n.h) at the header's level turned into
 // NAME_is_inside_certified, NAME_certified_* and the banner's summary of the proof, for the
-// built-in GFL model and for 2-state model files (SPEC §8) by one conversion.
+// built-in GFL model and for model files (SPEC §8) of up to kMaxCertifyStates states by one
+// conversion.
 #pragma once
 
 #include "lib/model.h"
@@ -12,33 +13,25 @@
 
 namespace lyapkit {
 
-// A 2-state header spec with its certified region, and the certificate it came from.
-struct CertifiedEvaluator {
-  EvaluatorSpec spec;          // spec.certified set; banner rows "certified level", "certificate"
-  CertifyResultN certificate;  // the 2-state built-in's in the n-state types (as_n)
-};
-
-// Adds r's region {x ∈ B : V ≤ c_certified} to the 2-state spec: spec.certified (B's grid and
-// cells, c_certified) and the banner rows naming the level, B's cells with their size in the
-// states' units, the boxes, depth, arithmetic and level proofs. Throws Error("codegen: no certified
-// region for the header: MESSAGE") when r has no certified level, and Error for a certificate that
-// is not of 2 states.
+// Adds r's region {x ∈ B : V ≤ c_certified} to the spec: spec.certified (B's grid and cells,
+// c_certified) and the banner rows "certified level" and "certificate" (B's cells with their
+// size in the states' units, the boxes, depth, arithmetic and level proofs). Throws
+// Error("codegen: no certified region for the header: MESSAGE") when r has no certified level,
+// and Error when r's states are not the spec's.
 void add_certified_region(EvaluatorSpec& spec, const CertifyResultN& r);
+void add_certified_region(EvaluatorSpecN& spec, const CertifyResultN& r);
 
 // Certifies spec.V at spec.level (the verified critical level, or ATRM's k0) with the built-in
-// model's true dynamics (certify(); its eCCT skipped, options.estimate_cct ignored) and adds the
-// region. Throws Error as certify() and add_certified_region.
-CertifiedEvaluator certified_evaluator(const GflModel& model, EvaluatorSpec spec,
-                                       CertifyOptions options = {});
+// model's true dynamics (certify(), with its level search; its eCCT skipped, whatever
+// options.estimate_cct says), adds the region and returns the certificate (as_n). Throws Error
+// as certify() and add_certified_region.
+CertifyResultN certify_evaluator(const GflModel& model, EvaluatorSpec& spec,
+                                 CertifyOptions options = {});
 
-// Throws Error("codegen: a certified header covers 2-state models; model NAME has N states")
-// unless the model has 2 states (call it before V is built: that alone takes long for n = 4).
-void require_certified_header_states(const ModelFile& model);
-
-// The same for a model file's spec (zubov_evaluator_spec): the certificate of spec.V with the
-// model's true dynamics (certify_n.h), added to spec.two_state(). Throws Error as
-// require_certified_header_states, two_state(), certify() and add_certified_region.
-CertifiedEvaluator certified_evaluator(const ModelFile& model, const EvaluatorSpecN& spec,
-                                       CertifyOptions options = {});
+// The same for a model file's spec (zubov_evaluator_spec) with the model's true dynamics
+// (certify_n.h). Throws Error as require_certify_states (call that before V is built: for 4
+// states that alone takes long), certify() and add_certified_region.
+CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec,
+                                 CertifyOptions options = {});
 
 }  // namespace lyapkit

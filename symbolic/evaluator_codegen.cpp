@@ -437,33 +437,45 @@ EvaluatorRange evaluator_range(const EvaluatorSpec& spec, CodegenPrecision preci
 
 namespace {
 
-// NAME_is_inside_certified: the cell of B (a bit of NAME_certified_cells), then V ≤ c.
-std::string certified_region(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
-                             bool options_float) {
-  const CertifiedRegionSpec& r = *spec.certified;
-  const std::string& n = spec.name;
-  const std::string real = pr.real();
-  for (double v : {r.level, r.x1_min, r.x2_min, r.h1, r.h2})
-    require_finite(v, "the certified region");
-  if (r.n1 <= 0 || r.n2 <= 0 ||
-      r.cells.size() != static_cast<size_t>(r.n1) * static_cast<size_t>(r.n2))
+// The constants of the certified region r of `dim` states (NAME_certified_level, the grid and
+// the bitmap NAME_certified_cells), after a comment naming the coordinates; `min_names` are the
+// names of the grid's lower corner.
+std::string certified_constants(const CertifiedRegionSpec& r, size_t dim, const std::string& n,
+                                const std::vector<std::string>& min_names,
+                                const std::string& coordinates, const CFamilyPrinter& pr) {
+  require_finite(r.level, "the certified region");
+  size_t count = 1;
+  bool grid_ok = r.min.size() == dim && r.h.size() == dim && r.n.size() == dim;
+  for (size_t d = 0; grid_ok && d < dim; ++d) {
+    require_finite(r.min[d], "the certified region");
+    require_finite(r.h[d], "the certified region");
+    grid_ok = r.n[d] > 0 && r.h[d] > 0;
+    count *= grid_ok ? static_cast<size_t>(r.n[d]) : 0;
+  }
+  if (!grid_ok || r.cells.size() != count)
     throw Error("codegen: the certified region's grid is inconsistent (a bug)");
   std::string out = "\n/* The certified region (lyapkit certify; see the banner): V <= ";
-  out += n + "_certified_level inside B, a union of grid cells\n * in (x1, omega). */\n";
+  out += n + "_certified_level inside B, a union of grid cells\n * in " + coordinates + ". */\n";
   // Rounded down to the header's type: the constant never exceeds the certified level.
   double level = r.level;
-  if (options_float && static_cast<double>(static_cast<float>(level)) > level)
+  if (pr.precision() == CodegenPrecision::kFloat &&
+      static_cast<double>(static_cast<float>(level)) > level)
     level = static_cast<double>(std::nextafter(static_cast<float>(level), 0.0f));
   out += pr.real_constant(n + "_certified_level", level);
-  out += pr.real_constant(n + "_certified_x1_min", r.x1_min);
-  out += pr.real_constant(n + "_certified_omega_min", r.x2_min);
-  out += pr.real_constant(n + "_certified_h1", r.h1);
-  out += pr.real_constant(n + "_certified_h2", r.h2);
-  out += pr.int_constant(n + "_certified_n1", r.n1);
-  out += pr.int_constant(n + "_certified_n2", r.n2);
+  for (size_t d = 0; d < dim; ++d) out += pr.real_constant(min_names[d], r.min[d]);
+  for (size_t d = 0; d < dim; ++d)
+    out += pr.real_constant(fmt::format("{}_certified_h{}", n, d + 1), r.h[d]);
+  for (size_t d = 0; d < dim; ++d)
+    out += pr.int_constant(fmt::format("{}_certified_n{}", n, d + 1), r.n[d]);
   const size_t bytes = (r.cells.size() + 7) / 8;
-  out += fmt::format(
-      "/* Bit k = i*{}_certified_n2 + j (byte k/8, bit k%8): cell (i, j) is in B. */\n", n);
+  if (dim == 2)
+    out += fmt::format(
+        "/* Bit k = i*{}_certified_n2 + j (byte k/8, bit k%8): cell (i, j) is in B. */\n", n);
+  else
+    out += fmt::format(
+        "/* Bit k (byte k/8, bit k%8) of cell (i1, .., i{0}), k = (..(i1*{1}_certified_n2 + i2)..)"
+        "*{1}_certified_n{0} + i{0}: in B. */\n",
+        dim, n);
   out += fmt::format("static const unsigned char {}_certified_cells[{}] = {{", n, bytes);
   for (size_t b = 0; b < bytes; ++b) {
     unsigned v = 0;
@@ -471,7 +483,16 @@ std::string certified_region(const EvaluatorSpec& spec, const CFamilyPrinter& pr
       if (r.cells[8 * b + k]) v |= 1u << k;
     out += fmt::format("{}{}{}", b % 16 == 0 ? "\n  " : " ", v, b + 1 < bytes ? "," : "");
   }
-  out += "\n};\n";
+  return out + "\n};\n";
+}
+
+// NAME_is_inside_certified: the cell of B (a bit of NAME_certified_cells), then V ≤ c.
+std::string certified_region(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+  const std::string& n = spec.name;
+  const std::string real = pr.real();
+  std::string out =
+      certified_constants(*spec.certified, 2, n,
+                          {n + "_certified_x1_min", n + "_certified_omega_min"}, "(x1, omega)", pr);
   out += "\n/* Inside the certified region: every state here settles on the SEP (a proof). */\n";
   out += pr.function_head(pr.bool_type(), n + "_is_inside_certified",
                           fmt::format("{0} delta, {0} omega", real)) +
@@ -638,7 +659,7 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
     out += is_inside_function(spec, pr, n + "_is_inside");
   } else {
     out += is_inside_function(spec, pr, n + "_is_inside_segment");
-    out += certified_region(spec, pr, !is_double);
+    out += certified_region(spec, pr);
     out += fmt::format(
         "\n/* The default decision when the region is certified: {0}_is_inside_certified. */\n", n);
     out += pr.function_head(pr.bool_type(), n + "_is_inside", args) +
@@ -726,6 +747,18 @@ std::vector<std::optional<double>> periods_of(const EvaluatorModel& model) {
   return periods;
 }
 
+// y (shifted coordinates) in a cell of B, by the header's operations: u_d = (y_d − min_d)/h_d in
+// [0, n_d), k = (..(u_1 n_2 + u_2)..) n_n + u_n, bit k.
+bool in_certified_cell(const CertifiedRegionSpec& r, const double* y) {
+  size_t k = 0;
+  for (size_t d = 0; d < r.n.size(); ++d) {
+    const double u = (y[d] - r.min[d]) / r.h[d];
+    if (!(u >= 0 && u < r.n[d])) return false;
+    k = k * static_cast<size_t>(r.n[d]) + static_cast<size_t>(u);
+  }
+  return r.cells[k] != 0;
+}
+
 }  // namespace
 
 EvaluatorSpec EvaluatorSpecN::two_state() const {
@@ -754,6 +787,7 @@ EvaluatorSpec EvaluatorSpecN::two_state() const {
   two.parameters = parameters;
   two.wrap = s[0].period.has_value();
   two.model = model;
+  two.certified = certified;
   return two;
 }
 
@@ -810,14 +844,24 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
       " *   {}\n"
       " *   {n}_value(x)          V\n"
       " *   {n}_gradient(x, g)    g[i] = dV/dx[i]\n"
-      " *   {n}_is_inside(x)      V <= {n}_critical_level from the SEP to the state\n"
+      "{inside}"
       " *   {n}_in_range(x)       finite and within {n}_range of the SEP\n"
       " * x holds the absolute states, in order and in the model's units; V is a polynomial\n"
       " * in y = x - {n}_equilibrium{} (nested Horner).\n"
       " * {n}_is_inside is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
       " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n",
       spec.model.name, dim, spec.method, pr.language_name(), real, spec.model.description,
-      periodic_text.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]", fmt::arg("n", n));
+      periodic_text.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]", fmt::arg("n", n),
+      fmt::arg("inside",
+               spec.certified
+                   ? fmt::format(" *   {0}_is_inside(x)      {0}_is_inside_certified (the proved "
+                                 "region)\n"
+                                 " *   {0}_is_inside_segment(x) V <= {0}_critical_level from the "
+                                 "SEP to the state\n",
+                                 n)
+                   : fmt::format(" *   {0}_is_inside(x)      V <= {0}_critical_level from the SEP "
+                                 "to the state\n",
+                                 n)));
   std::vector<std::pair<std::string, std::string>> rows = {
       {"model", spec.model.name},
       {"states", states_text},
@@ -909,7 +953,9 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
       " * k = 1..{1}, along the segment from the SEP to the state (the origin's star-shaped part\n"
       " * of {{V <= c}}; a truncated V also dips below c far outside it). */\n",
       n, LyapunovRegionN::kRaySamples);
-  out += pr.function_head(pr.bool_type(), n + "_is_inside", xs) + " {\n";
+  out += pr.function_head(pr.bool_type(),
+                          n + (spec.certified ? "_is_inside_segment" : "_is_inside"), xs) +
+         " {\n";
   out += fmt::format(
       "  {0} y[{3}], z[{3}];\n"
       "  int i, k;\n"
@@ -922,6 +968,32 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
       "  }}\n"
       "  return 1;\n}}\n",
       real, n, LyapunovRegionN::kRaySamples, dim);
+
+  if (spec.certified) {
+    std::vector<std::string> min_names;
+    for (int d = 0; d < dim; ++d)
+      min_names.push_back(fmt::format("{}_certified_x{}_min", n, d + 1));
+    out += certified_constants(*spec.certified, static_cast<size_t>(dim), n, min_names, "y", pr);
+    out += "\n/* Inside the certified region: every state here settles on the SEP (a proof). */\n";
+    out += pr.function_head(pr.bool_type(), n + "_is_inside_certified", xs) + " {\n";
+    out += fmt::format("  {} y[{}], u;\n  int k = 0;\n  if (!{}_in_range(x)) return 0;\n", real,
+                       dim, n);
+    out += fmt::format("  {}_shift(x, y);\n", n);
+    for (int d = 1; d <= dim; ++d)
+      out += fmt::format(
+          "  u = (y[{0}] - {1}_certified_x{2}_min) / {1}_certified_h{2};\n"
+          "  if (!(u >= 0 && u < {1}_certified_n{2})) return 0;\n"
+          "  k = k * {1}_certified_n{2} + (int)u;\n",
+          d - 1, n, d);
+    out += fmt::format(
+        "  if (!(({0}_certified_cells[k / 8] >> (k % 8)) & 1)) return 0;\n"
+        "  return {0}_polynomial(y) <= {0}_certified_level;\n}}\n",
+        n);
+    out += fmt::format(
+        "\n/* The default decision when the region is certified: {0}_is_inside_certified. */\n", n);
+    out += pr.function_head(pr.bool_type(), n + "_is_inside", xs) +
+           fmt::format(" {{\n  return {}_is_inside_certified(x);\n}}\n", n);
+  }
 
   out += pr.close_scope();
   out += fmt::format("\n#endif /* {} */\n", guard);
@@ -943,17 +1015,23 @@ bool evaluator_is_inside(const EvaluatorSpecN& spec, CodegenPrecision precision,
   const double range = std::ldexp(1.0, evaluator_range_exponent(spec, precision));
   for (Eigen::Index i = 0; i < x.size(); ++i)
     if (!(std::isfinite(x[i]) && std::abs(x[i] - spec.equilibrium[i]) < range)) return false;
+  if (spec.certified) return evaluator_is_inside_certified(spec, x);
   return LyapunovRegionN{spec.V, spec.level, spec.equilibrium, periods_of(spec.model)}.contains(x);
 }
 
 bool evaluator_is_inside_certified(const EvaluatorSpec& spec, double delta, double omega) {
   if (!spec.certified) return false;
-  const CertifiedRegionSpec& r = *spec.certified;
   const double x1 = shifted_delta(delta, spec.sep_delta, spec.wrap);
-  const double u = (x1 - r.x1_min) / r.h1, w = (omega - r.x2_min) / r.h2;
-  if (!(u >= 0 && u < r.n1 && w >= 0 && w < r.n2)) return false;
-  const size_t k = static_cast<size_t>(u) * static_cast<size_t>(r.n2) + static_cast<size_t>(w);
-  return r.cells[k] && spec.V.value(x1, omega) <= r.level;
+  const double y[2] = {x1, omega};
+  return in_certified_cell(*spec.certified, y) && spec.V.value(x1, omega) <= spec.certified->level;
+}
+
+bool evaluator_is_inside_certified(const EvaluatorSpecN& spec, const Eigen::VectorXd& x) {
+  check_n_state(spec);
+  if (spec.V.dimension() == 2) return evaluator_is_inside_certified(spec.two_state(), x[0], x[1]);
+  if (!spec.certified) return false;
+  const Eigen::VectorXd y = shifted_state(x, spec.equilibrium, periods_of(spec.model));
+  return in_certified_cell(*spec.certified, y.data()) && spec.V.value(y) <= spec.certified->level;
 }
 
 }  // namespace lyapkit

@@ -27,13 +27,13 @@ struct EvaluatorModel {
   std::vector<StateInfo> states;  // names, units, periods
 };
 
-// A certified region (solvers/certify.h): {x ∈ B : V(x) ≤ level}, B the cells of a uniform
-// grid in shifted coordinates; cell (i, j) = [x1_min + i h1, +h1) × [x2_min + j h2, +h2).
+// A certified region (solvers/certify.h, certify_n.h): {x ∈ B : V(x) ≤ level}, B the cells of
+// a uniform grid in shifted coordinates; cell (i_1, .., i_n) = ∏ [min_d + i_d h_d, +h_d).
 struct CertifiedRegionSpec {
   double level = 0;
-  double x1_min = 0, x2_min = 0, h1 = 0, h2 = 0;  // rad, rad/s
-  int n1 = 0, n2 = 0;
-  std::vector<char> cells;  // cells[i * n2 + j] = 1: in B
+  std::vector<double> min, h;  // per state, in its unit
+  std::vector<int> n;          // cells per state
+  std::vector<char> cells;     // cells[Σ i_d stride_d] = 1: in B (row-major, the last fastest)
 };
 
 struct EvaluatorSpec {
@@ -65,6 +65,10 @@ struct EvaluatorSpecN {
   std::string method;
   std::vector<std::pair<std::string, std::string>> inputs;      // as EvaluatorSpec
   std::vector<std::pair<std::string, std::string>> parameters;  // name, "value"
+  // As EvaluatorSpec::certified, in y: NAME_is_inside_certified(x), NAME_certified_level, the
+  // grid NAME_certified_x<d>_min, _h<d>, _n<d> and NAME_certified_cells; NAME_is_inside is then
+  // the certified test and the segment test is NAME_is_inside_segment.
+  std::optional<CertifiedRegionSpec> certified;
 
   // The 2-state spec of a 2-state model (delta = x1, omega = x2). Throws Error("codegen: ...")
   // unless the second state's equilibrium is 0, it is not periodic, and the first state is
@@ -134,9 +138,13 @@ void write_evaluator(const std::string& path, const EvaluatorSpecN& spec,
 // The n-state NAME_range exponent e (see above).
 int evaluator_range_exponent(const EvaluatorSpecN& spec, CodegenPrecision precision);
 // NAME_is_inside's decision: every |x_i − equilibrium_i| < NAME_range and
-// LyapunovRegionN::contains; for n = 2 the 2-state evaluator_is_inside of two_state().
+// LyapunovRegionN::contains (with spec.certified: evaluator_is_inside_certified); for n = 2 the
+// 2-state evaluator_is_inside of two_state().
 bool evaluator_is_inside(const EvaluatorSpecN& spec, CodegenPrecision precision,
                          const Eigen::VectorXd& x);
+// NAME_is_inside_certified's decision: y = shifted_state(x) in a cell of B and V(y) ≤ the
+// certified level (n = 2: that of two_state()). False without spec.certified.
+bool evaluator_is_inside_certified(const EvaluatorSpecN& spec, const Eigen::VectorXd& x);
 
 // The library's membership decision that NAME_is_inside reproduces: inside evaluator_range and
 // LyapunovRegion::contains (V ≤ c along the segment from the SEP; lib/lyapunov_region.h), or,

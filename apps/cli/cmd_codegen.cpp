@@ -6,7 +6,7 @@
 // With `--model NAME|FILE.toml` (SPEC §8): Zubov's V^(M) of the model file's post-fault SEP
 // (solvers/zubov_lyapunov_n.h); n ≠ 2 states give the array functions NAME_value(x) etc.
 // `--certify` proves the region (solvers/certified_evaluator.h) and adds NAME_is_inside_certified,
-// for the built-in model and 2-state model files.
+// for the built-in model and model files of up to 3 states (M: default_certify_degree).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -149,7 +149,9 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
 // `--model`: Zubov's V^(M) of a model file, the header for its states.
 EvaluatorSpecN model_spec(const ModelFile& model, const CodegenCommand& cmd) {
   ZubovLyapunovNOptions o;
-  o.degree = cmd.degree;
+  const bool degree_given =
+      std::find(cmd.given.begin(), cmd.given.end(), "--degree") != cmd.given.end();
+  o.degree = cmd.certify && !degree_given ? default_certify_degree(model) : cmd.degree;
   if (cmd.phi_given) o.phi = cmd.phi;
   o.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   return zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "codegen"), o);
@@ -204,21 +206,16 @@ void run(const CodegenCommand& cmd) {
   Stopwatch clock;
   if (!builtin) {
     const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
-    if (cmd.certify) require_certified_header_states(model);
+    if (cmd.certify) require_certify_states(model);  // before V is built
     EvaluatorSpecN spec = model_spec(model, cmd);
     spec.name = cmd.name;
-    std::optional<CertifiedEvaluator> certified;
-    if (cmd.certify) certified = certified_evaluator(model, spec);
-    const std::string text = certified ? generate_evaluator(certified->spec, options)
-                                       : generate_evaluator(spec, options);
+    nlohmann::json c_certified;  // null unless --certify
+    if (cmd.certify) c_certified = *certify_evaluator(model, spec).c_certified;
     if (to_stdout)
-      fmt::print("{}", text);
+      fmt::print("{}", generate_evaluator(spec, options));
     else
-      write_file_atomically(cmd.out, text, "codegen");
+      write_evaluator(cmd.out, spec, options);
     const Eigen::VectorXd& sep = spec.equilibrium;
-    // Set when certified (certified_evaluator throws without a certified level).
-    const nlohmann::json c_certified =
-        certified ? nlohmann::json(*certified->certificate.c_certified) : nlohmann::json();
     if (cmd.common.json) {
       print_json({{"out", cmd.out},
                   {"name", cmd.name},
@@ -233,10 +230,11 @@ void run(const CodegenCommand& cmd) {
                   {"certified_level", c_certified},
                   {"seconds", clock.seconds()}});
     } else if (!to_stdout) {
-      fmt::print("wrote {} ({} {}, zubov V^({}) of model {} ({} states), c = {:.6f}{})\n", cmd.out,
-                 cmd.lang == "c" ? "C99" : "C++17", cmd.precision, spec.V.degree(), model.name(),
-                 model.dimension(), spec.level,
-                 certified ? fmt::format(", certified c = {:.6f}", c_certified.get<double>()) : "");
+      fmt::print(
+          "wrote {} ({} {}, zubov V^({}) of model {} ({} states), c = {:.6f}{})\n", cmd.out,
+          cmd.lang == "c" ? "C99" : "C++17", cmd.precision, spec.V.degree(), model.name(),
+          model.dimension(), spec.level,
+          cmd.certify ? fmt::format(", certified c = {:.6f}", c_certified.get<double>()) : "");
     }
     return;
   }
@@ -246,12 +244,8 @@ void run(const CodegenCommand& cmd) {
   spec.name = cmd.name;
   spec.wrap = !cmd.no_wrap;
   spec.inputs.emplace_back("rf", fmt::format("{} ohm", params.Rf_ohm));
-  std::optional<double> c_certified;
-  if (cmd.certify) {
-    CertifiedEvaluator certified = certified_evaluator(model, std::move(spec));
-    spec = std::move(certified.spec);
-    c_certified = certified.certificate.c_certified;
-  }
+  nlohmann::json c_certified;  // null unless --certify
+  if (cmd.certify) c_certified = *certify_evaluator(model, spec).c_certified;
   add_parameters(spec, params);
   if (to_stdout)  // not through a temporary file: that would replace the /dev/stdout link
     fmt::print("{}", generate_evaluator(spec, options));
@@ -268,7 +262,7 @@ void run(const CodegenCommand& cmd) {
                 {"degree", spec.V.degree()},
                 {"critical_level", spec.level},
                 {"sep_delta", spec.sep_delta},
-                {"certified_level", c_certified ? nlohmann::json(*c_certified) : nlohmann::json()},
+                {"certified_level", c_certified},
                 {"seconds", clock.seconds()}});
     return;
   }

@@ -3,7 +3,8 @@
 // random states, and is the header's default NAME_is_inside (the segment test stays as
 // NAME_is_inside_segment, deciding as LyapunovRegion::contains); the header compiles strictly and
 // its banner carries the proof's summary. The same for a 2-state model file (smib: its
-// certificate with the file's true dynamics, solvers/certify_n.h); more states are refused.
+// certificate with the file's true dynamics, solvers/certify_n.h), and a 3-state model file's
+// array header; 4 states are refused.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "lib/error.h"
 #include "lib/lyapunov_region.h"
@@ -39,27 +41,39 @@ double next(uint64_t& s) {
   return static_cast<double>(s >> 11) / 9007199254740992.0;
 }
 
-// The random states of both sides: delta = centre + 2 hd next() - hd (centre printed with 6
-// decimals, as in the program), omega = 2 hw next() - hw.
+// The random states of both sides: x_d = centre_d + 2 half_d next() - half_d, drawn in order
+// (centre_d printed with 6 decimals, as in the program).
 struct StateBox {
-  double centre, hd, hw;
-  std::string centre_text() const { return std::to_string(centre); }
+  std::vector<std::pair<double, double>> axes;  // centre, half-width per state
+  std::string text(double v) const { return std::to_string(v); }
+  std::vector<double> draw(uint64_t& s) const {
+    std::vector<double> x;
+    for (const auto& [centre, half] : axes)
+      x.push_back(std::stod(text(centre)) + std::stod(text(2 * half)) * next(s) -
+                  std::stod(text(half)));
+    return x;
+  }
 };
 
 // Compiles a C99 program (strictly) that prints, for each of kStates random states of `box`,
 // NAME_is_inside_certified, NAME_is_inside and NAME_is_inside_segment as '0'/'1'; returns them.
+// Two states call the 2-argument functions, more the array ones.
 std::string run_header(const TempDir& dir, const std::string& header, const std::string& name,
                        const StateBox& box) {
+  const size_t n = box.axes.size();
+  std::string draw;
+  for (size_t d = 0; d < n; ++d)
+    draw += fmt::format("    x[{}] = {} + {}*next() - {};\n", d, box.text(box.axes[d].first),
+                        box.text(2 * box.axes[d].second), box.text(box.axes[d].second));
+  const std::string args = n == 2 ? "(x[0], x[1])" : "(x)";
+  std::string print;
+  for (const char* f : {"_is_inside_certified", "_is_inside", "_is_inside_segment"})
+    print += fmt::format("    putchar({}{}{} ? '1' : '0');\n", name, f, args);
   const std::string program = dir.file("main.c").string(), exe = dir.file("main").string();
-  write_text(program, std::string("#include <stdio.h>\n#include \"") + header + "\"\n" + kLcg +
-                          "int main(void) { int k; for (k = 0; k < " + std::to_string(kStates) +
-                          "; ++k) { const double d = " + box.centre_text() + " + " +
-                          std::to_string(2 * box.hd) + "*next() - " + std::to_string(box.hd) +
-                          "; const double w = " + std::to_string(2 * box.hw) + "*next() - " +
-                          std::to_string(box.hw) + ";\n  putchar(" + name +
-                          "_is_inside_certified(d, w) ? '1' : '0');\n  putchar(" + name +
-                          "_is_inside(d, w) ? '1' : '0');\n  putchar(" + name +
-                          "_is_inside_segment(d, w) ? '1' : '0'); }\n  return 0; }\n");
+  write_text(program, fmt::format("#include <stdio.h>\n#include \"{}\"\n{}"
+                                  "int main(void) {{\n  int k;\n  double x[{}];\n"
+                                  "  for (k = 0; k < {}; ++k) {{\n{}{}  }}\n  return 0;\n}}\n",
+                                  header, kLcg, n, kStates, draw, print));
   const RunResult cc = run_shell("gcc -std=c99 -O2 -Wall -Wextra -Werror -pedantic -o '" + exe +
                                  "' '" + program + "' -lm");
   EXPECT_EQ(cc.status, 0) << cc.err;
@@ -100,7 +114,7 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
   EXPECT_DOUBLE_EQ(j.at("certified_level").get<double>(), *cert.c_certified);
   const double c = *cert.c_certified, sep = model.sep_delta();
 
-  const StateBox box{sep, 3.5, 40.0};
+  const StateBox box{{{sep, 3.5}, {0.0, 40.0}}};
   const std::string out = run_header(dir, header, "lkc", box);
   ASSERT_EQ(out.size(), static_cast<size_t>(3 * kStates));
   const LyapunovRegion segment{z.zu.V, *z.level.c, model.sep_delta(), true};
@@ -108,9 +122,8 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
   uint64_t s = 12345u;
   int inside = 0, disagree = 0, not_default = 0, segment_disagree = 0;
   for (int k = 0; k < kStates; ++k) {
-    const double d = std::stod(box.centre_text()) + 2 * box.hd * next(s) - box.hd;
-    const double w = 2 * box.hw * next(s) - box.hw;
-    const double x1 = wrapped(d - sep);
+    const std::vector<double> x = box.draw(s);
+    const double d = x[0], w = x[1], x1 = wrapped(d - sep);
     const bool want = cert.best.cells.contains(x1, w) && z.zu.V.value(x1, w) <= c;
     inside += want;
     // A state within rounding of V = c may fall either way.
@@ -164,16 +177,15 @@ TEST(CliCodegenCertified, ModelFileHeaderAgreesWithItsCertificate) {
 
   const double sep = model.scenario().post_fault_equilibrium()[0];
   ASSERT_EQ(model.scenario().post_fault_equilibrium()[1], 0.0);
-  const StateBox box{sep, 3.5, 10.0};  // B's box is about ±2 rad × ±7 rad/s
+  const StateBox box{{{sep, 3.5}, {0.0, 10.0}}};  // B's box is about ±2 rad × ±7 rad/s
   const std::string out = run_header(dir, header, "lks", box);
   ASSERT_EQ(out.size(), static_cast<size_t>(3 * kStates));
   uint64_t s = 12345u;
   int inside = 0, disagree = 0, not_default = 0;
   for (int k = 0; k < kStates; ++k) {
-    const double d = std::stod(box.centre_text()) + 2 * box.hd * next(s) - box.hd;
-    const double w = 2 * box.hw * next(s) - box.hw;
+    const std::vector<double> state = box.draw(s);
     Eigen::VectorXd x(2);
-    x << wrapped(d - sep), w;
+    x << wrapped(state[0] - sep), state[1];
     const double v = z.zu.V.value(x);
     const bool want = cert.best.cells.contains(x.data()) && v <= c;
     inside += want;
@@ -202,23 +214,92 @@ TEST(CliCodegenCertified, NoCertifiedLevelIsRefusedByTheLibrary) {
   EXPECT_FALSE(spec.certified);
 }
 
-// --certify with a model of 3 or 4 states: one stderr line naming the model and its states,
-// non-zero exit, no header written.
-TEST(CliCodegenCertified, MoreThanTwoStatesIsOneClearLine) {
+// A 3-state model of the test's own (a pendulum with a filtered feedback, θ periodic; V^(4)
+// certifies in seconds): the n-state header's NAME_is_inside_certified(x) decides as the
+// library's certificate (y = x − SEP with θ wrapped, y in B's cells and V(y) ≤ c_certified) and
+// is the default NAME_is_inside; the banner names the level, cells and boxes.
+TEST(CliCodegenCertified, ThreeStateHeaderAgreesWithItsCertificate) {
   const TempDir dir;
-  for (const auto& [name, states] :
-       {std::pair<std::string, int>{"smib_one_axis", 4}, {"gfl_pll_lpf", 3}}) {
-    const std::string header = dir.file(name + ".h").string();
-    const RunResult r =
-        run_lyapkit("codegen --method zubov --model " + name + " --certify --out '" + header + "'");
-    EXPECT_NE(r.status, 0) << name;
-    EXPECT_EQ(line_count(r.err), 1) << r.err;
-    EXPECT_NE(
-        r.err.find(fmt::format("covers 2-state models; model {} has {} states", name, states)),
-        std::string::npos)
-        << r.err;
-    EXPECT_FALSE(std::filesystem::exists(header)) << name;
+  const std::string file = dir.file("p3.toml").string(), header = dir.file("p3.h").string();
+  write_text(file,
+             "name = \"pendulum_filter\"\n"
+             "description = \"damped pendulum with a filtered damping feedback\"\n"
+             "states = [\"theta\", \"omega\", \"z\"]\n"
+             "units = [\"rad\", \"rad/s\", \"\"]\n"
+             "periodic = { theta = 6.283185307179586 }\n"
+             "[parameters]\na = 4.0\nb = 1.0\n"
+             "[dynamics]\ntheta = \"omega\"\nomega = \"1 - a*sin(theta) - b*omega - z\"\n"
+             "z = \"-4*z + omega\"\n"
+             "[equilibrium]\ntheta = 0.25\nomega = 0.0\nz = 0.0\n");
+  const RunResult r =
+      run_lyapkit("codegen --method zubov --model '" + file +
+                  "' --degree 4 --certify --lang c --name p3 --json --out '" + header + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+
+  const ModelFile model = ModelFile::load(file);
+  ZubovLyapunovNOptions zo;
+  zo.degree = 4;
+  const ZubovLyapunovN z = build_zubov_lyapunov(model, zo, "test");
+  ASSERT_TRUE(z.level.c && z.level.verified);
+  CertifyOptions o;
+  o.estimate_cct = false;
+  const CertifyResultN cert = certify(model, z.zu.V, *z.level.c, o);
+  ASSERT_TRUE(cert.c_certified);
+  const double c = *cert.c_certified;
+  EXPECT_DOUBLE_EQ(j.at("certified_level").get<double>(), c);
+  EXPECT_EQ(j.at("degree").get<int>(), 4);
+
+  const std::string text = read_text(header);
+  for (const std::string& key :
+       {fmt::format("certified level   {:.9g}", c),
+        fmt::format("B = {} cells of", cert.best.cells.count()),
+        fmt::format("; {} boxes, depth {}", cert.best.boxes, cert.best.depth),
+        std::string("p3_is_inside_certified(const double x[3])"),
+        std::string("p3_certified_x3_min"), std::string("p3_is_inside_segment(const double x[3])")})
+    EXPECT_NE(text.find(key), std::string::npos) << key;
+
+  EvaluatorSpecN spec = zubov_evaluator_spec(model, z, zo);  // the library's decision
+  add_certified_region(spec, cert);
+  const Eigen::VectorXd sep = model.scenario().post_fault_equilibrium();
+  // B's box is about ±1.2 rad × ±3.1 rad/s × ±8.9; θ over more than a period tests the wrap.
+  const StateBox box{{{sep[0], 4.0}, {sep[1], 4.0}, {sep[2], 11.0}}};
+  const std::string out = run_header(dir, header, "p3", box);
+  ASSERT_EQ(out.size(), static_cast<size_t>(3 * kStates));
+  uint64_t s = 12345u;
+  int inside = 0, disagree = 0, not_default = 0, library_disagree = 0;
+  for (int k = 0; k < kStates; ++k) {
+    const std::vector<double> state = box.draw(s);
+    const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(state.data(), 3);
+    Eigen::VectorXd y(3);
+    y << wrapped(state[0] - sep[0]), state[1] - sep[1], state[2] - sep[2];
+    const double v = z.zu.V.value(y);
+    const bool want = cert.best.cells.contains(y.data()) && v <= c;
+    inside += want;
+    const char* got = out.c_str() + 3 * static_cast<size_t>(k);
+    if (want != (got[0] == '1') && std::abs(v - c) > 1e-9) ++disagree;  // rounding at V = c
+    if (got[1] != got[0]) ++not_default;
+    if (evaluator_is_inside_certified(spec, x) != want && std::abs(v - c) > 1e-9)
+      ++library_disagree;
   }
+  EXPECT_EQ(disagree, 0);
+  EXPECT_EQ(not_default, 0);
+  EXPECT_EQ(library_disagree, 0);
+  EXPECT_GT(inside, kStates / 100);
+  EXPECT_LT(inside, kStates - kStates / 100);
+}
+
+// --certify with a model of 4 states: one stderr line naming the model and its states, before
+// V is built; non-zero exit, no header written.
+TEST(CliCodegenCertified, FourStatesIsOneClearLine) {
+  const TempDir dir;
+  const std::string header = dir.file("x.h").string();
+  const RunResult r =
+      run_lyapkit("codegen --method zubov --model smib_one_axis --certify --out '" + header + "'");
+  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("model smib_one_axis has 4 states"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(header));
 }
 
 }  // namespace
