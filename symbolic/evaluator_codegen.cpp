@@ -748,8 +748,12 @@ std::vector<std::optional<double>> periods_of(const EvaluatorModel& model) {
 }
 
 // y (shifted coordinates) in a cell of B, by the header's operations: u_d = (y_d − min_d)/h_d in
-// [0, n_d), k = (..(u_1 n_2 + u_2)..) n_n + u_n, bit k.
-bool in_certified_cell(const CertifiedRegionSpec& r, const double* y) {
+// [0, n_d), k = (..(u_1 n_2 + u_2)..) n_n + u_n, bit k. Throws Error for an inconsistent grid.
+bool in_certified_cell(const CertifiedRegionSpec& r, const double* y, size_t dim) {
+  size_t count = 1;
+  for (int m : r.n) count *= m > 0 ? static_cast<size_t>(m) : 0;
+  if (r.n.size() != dim || r.min.size() != dim || r.h.size() != dim || r.cells.size() != count)
+    throw Error("codegen: the certified region's grid is inconsistent (a bug)");
   size_t k = 0;
   for (size_t d = 0; d < r.n.size(); ++d) {
     const double u = (y[d] - r.min[d]) / r.h[d];
@@ -1023,15 +1027,20 @@ bool evaluator_is_inside_certified(const EvaluatorSpec& spec, double delta, doub
   if (!spec.certified) return false;
   const double x1 = shifted_delta(delta, spec.sep_delta, spec.wrap);
   const double y[2] = {x1, omega};
-  return in_certified_cell(*spec.certified, y) && spec.V.value(x1, omega) <= spec.certified->level;
+  return in_certified_cell(*spec.certified, y, 2) &&
+         spec.V.value(x1, omega) <= spec.certified->level;
 }
 
 bool evaluator_is_inside_certified(const EvaluatorSpecN& spec, const Eigen::VectorXd& x) {
   check_n_state(spec);
+  if (x.size() != spec.V.dimension())
+    throw Error(
+        fmt::format("codegen: a state of {} numbers for {} states", x.size(), spec.V.dimension()));
   if (spec.V.dimension() == 2) return evaluator_is_inside_certified(spec.two_state(), x[0], x[1]);
   if (!spec.certified) return false;
   const Eigen::VectorXd y = shifted_state(x, spec.equilibrium, periods_of(spec.model));
-  return in_certified_cell(*spec.certified, y.data()) && spec.V.value(y) <= spec.certified->level;
+  return in_certified_cell(*spec.certified, y.data(), static_cast<size_t>(y.size())) &&
+         spec.V.value(y) <= spec.certified->level;
 }
 
 }  // namespace lyapkit

@@ -280,7 +280,9 @@ void register_codegen(CLI::App& app) {
   auto cmd = std::make_shared<CodegenCommand>();
   add_common_options(*command, cmd->common);
   command->add_option("--method", cmd->method, "zubov or atrm")->required();
-  add_integer_option(*command, "--degree", cmd->degree, "Zubov truncation degree M (2..40)");
+  add_integer_option(*command, "--degree", cmd->degree,
+                     "Zubov truncation degree M (2..40; default 16, with --model and --certify "
+                     "the certify default: 16 for 2 states, 6 for 3)");
   add_number_list_option(*command, "--phi", cmd->phi,
                          "Zubov phi = q0 x1^2 + q1 x1 x2 + q2 x2^2, as q0,q1,q2");
   add_number_list_option(*command, "--v0", cmd->v0,
