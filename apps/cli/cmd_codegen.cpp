@@ -5,6 +5,8 @@
 // k0 (--v0, --k0, --degrees, --margin; solvers/atrm.h). The other method's options are refused.
 // With `--model NAME|FILE.toml` (SPEC §8): Zubov's V^(M) of the model file's post-fault SEP
 // (solvers/zubov_lyapunov_n.h); n ≠ 2 states give the array functions NAME_value(x) etc.
+// `--certify` proves the region (solvers/certified_evaluator.h) and adds NAME_is_inside_certified,
+// for the built-in model and model files of up to 3 states (M: default_certify_degree).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -17,7 +19,7 @@
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/atrm.h"
-#include "solvers/certify.h"
+#include "solvers/certified_evaluator.h"
 #include "solvers/zubov_lyapunov.h"
 #include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/evaluator_codegen.h"
@@ -48,8 +50,8 @@ struct CodegenCommand {
 };
 
 // The options that only the built-in GFL converter takes.
-const std::vector<std::string> kGflOnlyOptions = {"--rf",      "--rays",   "--config",
-                                                  "--no-wrap", "--scheme", "--certify"};
+const std::vector<std::string> kGflOnlyOptions = {"--rf", "--rays", "--config", "--no-wrap",
+                                                  "--scheme"};
 
 const std::vector<std::string> kZubovOptions = {"--degree", "--phi", "--double", "--rays"};
 const std::vector<std::string> kAtrmOptions = {"--v0", "--k0", "--degrees", "--margin"};
@@ -147,7 +149,9 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
 // `--model`: Zubov's V^(M) of a model file, the header for its states.
 EvaluatorSpecN model_spec(const ModelFile& model, const CodegenCommand& cmd) {
   ZubovLyapunovNOptions o;
-  o.degree = cmd.degree;
+  const bool degree_given =
+      std::find(cmd.given.begin(), cmd.given.end(), "--degree") != cmd.given.end();
+  o.degree = cmd.certify && !degree_given ? default_certify_degree(model) : cmd.degree;
   if (cmd.phi_given) o.phi = cmd.phi;
   o.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   return zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "codegen"), o);
@@ -202,8 +206,11 @@ void run(const CodegenCommand& cmd) {
   Stopwatch clock;
   if (!builtin) {
     const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
+    if (cmd.certify) require_certify_states(model);  // before V is built
     EvaluatorSpecN spec = model_spec(model, cmd);
     spec.name = cmd.name;
+    nlohmann::json c_certified;  // null unless --certify
+    if (cmd.certify) c_certified = *certify_evaluator(model, spec).c_certified;
     if (to_stdout)
       fmt::print("{}", generate_evaluator(spec, options));
     else
@@ -220,11 +227,14 @@ void run(const CodegenCommand& cmd) {
                   {"degree", spec.V.degree()},
                   {"critical_level", spec.level},
                   {"equilibrium", std::vector<double>(sep.data(), sep.data() + sep.size())},
+                  {"certified_level", c_certified},
                   {"seconds", clock.seconds()}});
     } else if (!to_stdout) {
-      fmt::print("wrote {} ({} {}, zubov V^({}) of model {} ({} states), c = {:.6f})\n", cmd.out,
-                 cmd.lang == "c" ? "C99" : "C++17", cmd.precision, spec.V.degree(), model.name(),
-                 model.dimension(), spec.level);
+      fmt::print(
+          "wrote {} ({} {}, zubov V^({}) of model {} ({} states), c = {:.6f}{})\n", cmd.out,
+          cmd.lang == "c" ? "C99" : "C++17", cmd.precision, spec.V.degree(), model.name(),
+          model.dimension(), spec.level,
+          cmd.certify ? fmt::format(", certified c = {:.6f}", c_certified.get<double>()) : "");
     }
     return;
   }
@@ -234,29 +244,8 @@ void run(const CodegenCommand& cmd) {
   spec.name = cmd.name;
   spec.wrap = !cmd.no_wrap;
   spec.inputs.emplace_back("rf", fmt::format("{} ohm", params.Rf_ohm));
-  std::optional<CertifyResult> certified;
-  if (cmd.certify) {
-    CertifyOptions co;
-    co.estimate_cct = false;
-    certified = certify(model, spec.V, spec.level, co);
-    if (!certified->c_certified)
-      throw Error("codegen: --certify: no level certified: " + certified->message);
-    const CertifyProof& p = certified->best;
-    spec.certified = CertifiedRegionSpec{*certified->c_certified,
-                                         p.cells.x1_min,
-                                         p.cells.x2_min,
-                                         p.cells.h1,
-                                         p.cells.h2,
-                                         p.cells.n1,
-                                         p.cells.n2,
-                                         p.cells.in};
-    spec.inputs.emplace_back("certified level", fmt::format("{:.9g}", *certified->c_certified));
-    spec.inputs.emplace_back(
-        "certificate",
-        fmt::format("B = {} cells of {:.4g} rad x {:.4g} rad/s; {} boxes, depth "
-                    "{}; Arb balls (64-bit); {} level proofs",
-                    p.cells.count(), p.cells.h1, p.cells.h2, p.boxes, p.depth, certified->proofs));
-  }
+  nlohmann::json c_certified;  // null unless --certify
+  if (cmd.certify) c_certified = *certify_evaluator(model, spec).c_certified;
   add_parameters(spec, params);
   if (to_stdout)  // not through a temporary file: that would replace the /dev/stdout link
     fmt::print("{}", generate_evaluator(spec, options));
@@ -273,8 +262,7 @@ void run(const CodegenCommand& cmd) {
                 {"degree", spec.V.degree()},
                 {"critical_level", spec.level},
                 {"sep_delta", spec.sep_delta},
-                {"certified_level",
-                 certified ? nlohmann::json(*certified->c_certified) : nlohmann::json()},
+                {"certified_level", c_certified},
                 {"seconds", clock.seconds()}});
     return;
   }
@@ -292,7 +280,9 @@ void register_codegen(CLI::App& app) {
   auto cmd = std::make_shared<CodegenCommand>();
   add_common_options(*command, cmd->common);
   command->add_option("--method", cmd->method, "zubov or atrm")->required();
-  add_integer_option(*command, "--degree", cmd->degree, "Zubov truncation degree M (2..40)");
+  add_integer_option(*command, "--degree", cmd->degree,
+                     "Zubov truncation degree M (2..40; default 16, with --model and --certify "
+                     "the certify default: 16 for 2 states, 6 for 3)");
   add_number_list_option(*command, "--phi", cmd->phi,
                          "Zubov phi = q0 x1^2 + q1 x1 x2 + q2 x2^2, as q0,q1,q2");
   add_number_list_option(*command, "--v0", cmd->v0,
