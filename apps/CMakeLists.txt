@@ -52,9 +52,9 @@ if(TARGET codegen_bench)
   lyapkit_generate_evaluator(bench_double_header lkbench_d cpp double horner2)
   lyapkit_generate_evaluator(bench_float_header lkbench_f cpp float horner2)
   lyapkit_generate_evaluator(bench_horner_header lkbench_h cpp double horner)
-  lyapkit_generate_evaluator(bench_certified_header lkbench_c cpp double horner2 --certify)
+  lyapkit_generate_evaluator(bench_sampled_header lkbench_s cpp double horner2 --uncertified)
   target_sources(codegen_bench PRIVATE ${bench_double_header} ${bench_float_header}
-                 ${bench_horner_header} ${bench_certified_header})
+                 ${bench_horner_header} ${bench_sampled_header})
   target_include_directories(codegen_bench PRIVATE ${lyapkit_generated_evaluators})
   target_compile_options(codegen_bench PRIVATE -march=native)  # the header as built for this CPU
 endif()

@@ -60,15 +60,18 @@ EcctResult compare_with_real_cct(const std::optional<double>& ecct, const CctRes
     result.message = fmt::format("eCCT {:.6f} s, real CCT {:.6f} s, error {:+.3f}%", *result.ecct,
                                  *result.cct, 100.0 * *result.error);
   } else if (!result.ecct) {
-    // "Stable for every duration searched": conservative only if the simulation agrees.
-    result.conservative = !result.cct && options.t_max <= options.cct.t_max;
-    result.message =
-        fmt::format("V stays below c = {:g} for fault durations up to {:g} s{}", c, options.t_max,
-                    result.cct ? "" : "; the real system is stable that long too");
+    // Conservative is said only of an eCCT and a real CCT that are both known.
+    result.message = fmt::format(
+        "no eCCT: V stays below c = {:g} for fault durations up to t_max = {:g} s{}; not known "
+        "to be conservative (raise t_max)",
+        c, options.t_max,
+        result.cct ? fmt::format(" (real CCT {:.6f} s)", *result.cct)
+                   : fmt::format(", and the real system is stable up to {:g} s", options.cct.t_max));
   } else {
-    result.conservative = true;  // no real instability up to its t_max, the estimate is below
-    result.message =
-        fmt::format("no real CCT up to {:g} s; eCCT {:.6f} s", options.cct.t_max, *result.ecct);
+    result.message = fmt::format(
+        "eCCT {:.6f} s; no real CCT up to t_max = {:g} s: not known to be conservative (raise "
+        "t_max)",
+        *result.ecct, options.cct.t_max);
   }
   return result;
 }

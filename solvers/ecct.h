@@ -31,7 +31,7 @@ struct EcctResult {
   std::optional<double> ecct;   // s; empty when V < c up to t_max
   std::optional<double> cct;    // s, real CCT by simulation; empty when none up to its t_max
   std::optional<double> error;  // (real − estimated)/real
-  bool conservative = false;    // ecct ≤ cct
+  bool conservative = false;    // both known and ecct ≤ cct
   std::string message;
 };
 
@@ -40,9 +40,9 @@ struct EcctResult {
 std::optional<double> estimated_cct(const GflModel& model, const ScalarField& V, double c,
                                     const EcctOptions& options = {});
 
-// An estimate beside the real CCT: error = (real − estimated)/real and `conservative`
-// (ecct ≤ cct; an estimate "stable up to options.t_max" is conservative only if the real system
-// is stable that long), with the message. `c` is the level, for the message.
+// An estimate beside the real CCT: error = (real − estimated)/real and `conservative` (both the
+// eCCT and the real CCT known and ecct ≤ cct: an eCCT or CCT beyond its t_max is not known to be
+// conservative), with the message. `c` is the level, for the message.
 EcctResult compare_with_real_cct(const std::optional<double>& ecct, const CctResult& real, double c,
                                  const EcctOptions& options);
 

@@ -212,7 +212,7 @@ class Simulator {
     y_ = State(sep_, 0.0, 0.0);
     y_[2] = std::abs(evaluate(y_, in, pll_).uc);
     r_.pre_fault_uc = y_[2];
-    r_.level = trigger_.region.c;
+    r_.level = trigger_.level();
     i_d_ = id0_;
   }
 

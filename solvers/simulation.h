@@ -97,7 +97,7 @@ struct SimulationResult {
   double t_exit = 0;                 // s, the decision instant: first LVRT exit at/after clearing
   Eigen::Vector2d state_at_exit = Eigen::Vector2d::Zero();  // (δ absolute, ω) at t_exit
   double v_at_exit = 0;
-  double level = 0;
+  std::optional<double> level;  // the trigger's decision level (ResetTrigger::level)
   bool judged_unstable = false;  // trigger.fires() at the decision instant
   bool reset_fired = false;
   std::optional<double> reset_time;

@@ -54,9 +54,36 @@ double verified_level(const std::optional<double>& c, bool level_verified, const
                       const std::string& level_message) {
   if (!zubov_verdict(c, level_verified, false).verified)
     throw Error(fmt::format(
-        "codegen: no verified critical level for {}, so no trigger a controller could trust: {}",
+        "codegen: the critical level of {} failed its sampled check, so there is no level to "
+        "prove or to decide with: {}",
         what, level_message));
   return *c;
+}
+
+EvaluatorSpec zubov_evaluator_spec(const GflModel& model, const ZubovLyapunov& build,
+                                   const ZubovLyapunovOptions& options) {
+  const auto& q = options.phi;
+  EvaluatorSpec spec;
+  spec.level = verified_level(
+      build.level.c, build.level.verified,
+      fmt::format("Zubov V^({}) with phi = ({:g}, {:g}, {:g})", options.degree, q[0], q[1], q[2]),
+      build.level.message);
+  spec.V = build.zu.V;
+  spec.sep_delta = model.sep_delta();
+  spec.method = "zubov";
+  spec.inputs = {
+      {"phi", fmt::format("q0 x1^2 + q1 x1 x2 + q2 x2^2, (q0, q1, q2) = ({}, {}, {})", q[0], q[1],
+                          q[2])},
+      {"arithmetic", options.arithmetic == Arithmetic::kDouble ? "double" : "exact"},
+      {"level status", fmt::format("{} (sampled check on rays: {})",
+                                   critical_level_status_name(build.level.status),
+                                   build.level.verified ? "passed" : "failed")},
+      {"level rays", std::to_string(options.rays)},
+  };
+  if (build.zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build.zu.message);
+  spec.inputs.emplace_back("rf", fmt::format("{} ohm", model.params().Rf_ohm));
+  add_parameters(spec, model.params());
+  return spec;
 }
 
 std::vector<int> zubov_degree_sweep(int first, int last, int step, const char* where) {

@@ -11,6 +11,7 @@
 
 #include "lib/model.h"
 #include "solvers/critical_level.h"
+#include "symbolic/evaluator_codegen.h"
 #include "symbolic/zubov.h"
 
 namespace lyapkit {
@@ -51,11 +52,19 @@ struct ZubovVerdict {
 ZubovVerdict zubov_verdict(const std::optional<double>& c, bool level_verified,
                            bool ecct_conservative);
 
-// The level an evaluator may be generated for: c when it is verified (a controller's reset
-// trigger must be trustworthy, Fig. 6); else throws Error("codegen: no verified critical level
-// for WHAT, so no trigger a controller could trust: LEVEL_MESSAGE").
+// The level a header's certificate is proved at (and the sampled header's level): c when it
+// passed its sampled check on rays; else throws Error("codegen: the critical level of WHAT
+// failed its sampled check ...: LEVEL_MESSAGE").
 double verified_level(const std::optional<double>& c, bool level_verified, const std::string& what,
                       const std::string& level_message);
+
+// The evaluator header's spec (symbolic/evaluator_codegen.h, SPEC §7) of the built-in model's
+// `build` made with `options`: V, its sampled level (verified_level), δ_s, the banner inputs (φ,
+// arithmetic, level status, rays, R_f) and the model parameters; no certified region yet
+// (solvers/certified_evaluator.h adds it). Name "lyapkit_v" until the caller sets spec.name.
+// Throws Error as verified_level.
+EvaluatorSpec zubov_evaluator_spec(const GflModel& model, const ZubovLyapunov& build,
+                                   const ZubovLyapunovOptions& options);
 
 // The degrees first, first + step, ... up to last of a sweep (`zubov --degrees A:B:S`).
 // Throws Error("WHERE: degrees ...") unless kMinZubovDegree <= first <= last <=

@@ -112,7 +112,8 @@ EvaluatorSpecN zubov_evaluator_spec(const ModelFile& model, const ZubovLyapunovN
       {"phi", fmt::format("coefficients of x_i x_j (i <= j, graded order) = ({})", phi)},
       {"arithmetic", options.arithmetic == Arithmetic::kDouble ? "double" : "exact"},
       {"level status",
-       fmt::format("{} (verified: yes)", critical_level_status_name(build.level.status))},
+       fmt::format("{} (sampled check on rays: passed)",
+                   critical_level_status_name(build.level.status))},
       {"level directions", std::to_string(options.level.directions)},
   };
   if (build.zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build.zu.message);

@@ -156,6 +156,23 @@ std::string state_text(const StateInfo& state) {
   return state.unit.empty() ? state.name : fmt::format("{} ({})", state.name, state.unit);
 }
 
+// The decision function's suffix: NAME_is_inside (certified) or NAME_is_inside_sampled.
+const char* decision_suffix(const std::optional<CertifiedRegionSpec>& certified) {
+  return certified ? "_is_inside" : "_is_inside_sampled";
+}
+
+// The banner's warning of a header without a certified region ("" with one).
+std::string sampled_warning(const std::optional<CertifiedRegionSpec>& certified,
+                            const std::string& n) {
+  if (certified) return "";
+  return fmt::format(
+      " * WARNING: SAMPLED REGION, NOT PROVED. {0}_is_inside_sampled checks V on samples of the\n"
+      " * segment from the SEP (lyapkit codegen --uncertified); no interval proof backs it, and\n"
+      " * states it accepts may lose synchronism. A controller's reset decision should use the\n"
+      " * certified header's {0}_is_inside (lyapkit codegen without --uncertified).\n *\n",
+      n);
+}
+
 // The banner's rows of inputs and model parameters, aligned, and its end.
 std::string banner_table(const std::vector<std::pair<std::string, std::string>>& rows,
                          const std::vector<std::pair<std::string, std::string>>& parameters) {
@@ -184,19 +201,19 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
     const std::string& u = spec.model->states[static_cast<size_t>(i)].unit;
     return u.empty() ? u : " " + u;
   };
-  // The is_inside rows: the segment test, or the certified region's test and the segment test.
-  const auto segment_row = [&](const char* suffix) {
-    return fmt::format(
-        " *   {0}_is_inside{1}(delta, omega){2}V <= {0}_critical_level from the SEP to the state\n",
-        spec.name, suffix, *suffix ? " " : "     ");
-  };
+  // The decision rows: the certified region's test, or (on explicit request) the sampled one.
   const std::string inside =
-      spec.certified ? fmt::format(
-                           " *   {0}_is_inside(delta, omega)     {0}_is_inside_certified "
-                           "(the proved region)\n",
-                           spec.name) +
-                           segment_row("_segment")
-                     : segment_row("");
+      spec.certified
+          ? fmt::format(
+                " *   {0}_is_inside(delta, omega)     {0}_is_inside_certified (the proved "
+                "region)\n",
+                spec.name)
+          : fmt::format(
+                " *   {0}_is_inside_sampled(delta, omega)  V <= {0}_critical_level from the SEP to "
+                "the state,\n"
+                " *                                   SAMPLED, NOT PROVED (see the warning "
+                "below)\n",
+                spec.name);
   const std::string inputs =
       spec.model ? fmt::format("the model's states: delta = {}, omega = {}",
                                state_text(spec.model->states[0]), state_text(spec.model->states[1]))
@@ -212,15 +229,16 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
       " *   {n}_in_range(delta, omega)      finite and within the ranges below\n"
       " * Inputs are {inputs}; V is a polynomial\n"
       " * in x1 = delta - {n}_sep_delta{} and x2 = omega ({}).\n"
-      " * {n}_is_inside is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
-      " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n",
+      " * {n}{decision} is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
+      " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n{warning}",
       spec.method, pr.language_name(), pr.real(),
       spec.wrap    ? " wrapped to (-pi, pi]"
       : spec.model ? " (not wrapped)"
                    : " (not wrapped: --no-wrap)",
       options.scheme == EvaluationScheme::kHorner ? "nested Horner" : "nested second-order Horner",
       fmt::arg("n", spec.name), fmt::arg("of", of), fmt::arg("inputs", inputs),
-      fmt::arg("inside", inside));
+      fmt::arg("inside", inside), fmt::arg("decision", decision_suffix(spec.certified)),
+      fmt::arg("warning", sampled_warning(spec.certified, spec.name)));
   std::vector<std::pair<std::string, std::string>> rows = {
       {"method", spec.method}, {"degree", std::to_string(spec.V.degree())}};
   if (spec.model) rows.insert(rows.begin(), {"model", spec.model->name});
@@ -653,12 +671,12 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
       pr, n, "gradient", fmt::format("{0}* g_delta, {0}* g_omega", real),
       v_statements(pr, options.scheme, rows, {"", "g_delta[b + k] = ", "g_omega[b + k] = "}));
 
-  // With a certified region, its test is NAME_is_inside (issue 11: one V and a box test, and a
-  // proof) and the segment test stays as NAME_is_inside_segment.
+  // The decision: with a certified region its test is NAME_is_inside (one V and a cell test,
+  // backed by a proof); without one only the sampled segment test, named NAME_is_inside_sampled
+  // so that no controller takes it for a proved decision (SPEC §7).
   if (!spec.certified) {
-    out += is_inside_function(spec, pr, n + "_is_inside");
+    out += is_inside_function(spec, pr, n + "_is_inside_sampled");
   } else {
-    out += is_inside_function(spec, pr, n + "_is_inside_segment");
     out += certified_region(spec, pr);
     out += fmt::format(
         "\n/* The default decision when the region is certified: {0}_is_inside_certified. */\n", n);
@@ -852,19 +870,21 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
       " *   {n}_in_range(x)       finite and within {n}_range of the SEP\n"
       " * x holds the absolute states, in order and in the model's units; V is a polynomial\n"
       " * in y = x - {n}_equilibrium{} (nested Horner).\n"
-      " * {n}_is_inside is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
-      " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n",
+      " * {n}{decision} is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
+      " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n{warning}",
       spec.model.name, dim, spec.method, pr.language_name(), real, spec.model.description,
       periodic_text.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]", fmt::arg("n", n),
+      fmt::arg("decision", decision_suffix(spec.certified)),
+      fmt::arg("warning", sampled_warning(spec.certified, n)),
       fmt::arg("inside",
                spec.certified
                    ? fmt::format(" *   {0}_is_inside(x)      {0}_is_inside_certified (the proved "
-                                 "region)\n"
-                                 " *   {0}_is_inside_segment(x) V <= {0}_critical_level from the "
-                                 "SEP to the state\n",
+                                 "region)\n",
                                  n)
-                   : fmt::format(" *   {0}_is_inside(x)      V <= {0}_critical_level from the SEP "
-                                 "to the state\n",
+                   : fmt::format(" *   {0}_is_inside_sampled(x)  V <= {0}_critical_level from "
+                                 "the SEP to the state,\n"
+                                 " *                         SAMPLED, NOT PROVED (see the "
+                                 "warning below)\n",
                                  n)));
   std::vector<std::pair<std::string, std::string>> rows = {
       {"model", spec.model.name},
@@ -952,28 +972,27 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
         fmt::format("  g[{}] = {};\n", i, nested_horner(derivative(V, static_cast<size_t>(i)), pr));
   out += "}\n";
 
-  out += fmt::format(
-      "\n/* Inside the estimated stability domain: V <= {0}_critical_level at s = k/{1},\n"
-      " * k = 1..{1}, along the segment from the SEP to the state (the origin's star-shaped part\n"
-      " * of {{V <= c}}; a truncated V also dips below c far outside it). */\n",
-      n, LyapunovRegionN::kRaySamples);
-  out += pr.function_head(pr.bool_type(),
-                          n + (spec.certified ? "_is_inside_segment" : "_is_inside"), xs) +
-         " {\n";
-  out += fmt::format(
-      "  {0} y[{3}], z[{3}];\n"
-      "  int i, k;\n"
-      "  if (!{1}_in_range(x)) return 0;\n"
-      "  {1}_shift(x, y);\n"
-      "  for (k = 1; k <= {2}; ++k) {{\n"
-      "    const {0} s = ({0})k / ({0}){2};\n"
-      "    for (i = 0; i < {3}; ++i) z[i] = s*y[i];\n"
-      "    if (!({1}_polynomial(z) <= {1}_critical_level)) return 0;\n"
-      "  }}\n"
-      "  return 1;\n}}\n",
-      real, n, LyapunovRegionN::kRaySamples, dim);
-
-  if (spec.certified) {
+  if (!spec.certified) {
+    out += fmt::format(
+        "\n/* Inside the estimated stability domain: V <= {0}_critical_level at s = k/{1},\n"
+        " * k = 1..{1}, along the segment from the SEP to the state (the origin's star-shaped "
+        "part\n"
+        " * of {{V <= c}}; a truncated V also dips below c far outside it). */\n",
+        n, LyapunovRegionN::kRaySamples);
+    out += pr.function_head(pr.bool_type(), n + "_is_inside_sampled", xs) + " {\n";
+    out += fmt::format(
+        "  {0} y[{3}], z[{3}];\n"
+        "  int i, k;\n"
+        "  if (!{1}_in_range(x)) return 0;\n"
+        "  {1}_shift(x, y);\n"
+        "  for (k = 1; k <= {2}; ++k) {{\n"
+        "    const {0} s = ({0})k / ({0}){2};\n"
+        "    for (i = 0; i < {3}; ++i) z[i] = s*y[i];\n"
+        "    if (!({1}_polynomial(z) <= {1}_critical_level)) return 0;\n"
+        "  }}\n"
+        "  return 1;\n}}\n",
+        real, n, LyapunovRegionN::kRaySamples, dim);
+  } else {
     std::vector<std::string> min_names;
     for (int d = 0; d < dim; ++d)
       min_names.push_back(fmt::format("{}_certified_x{}_min", n, d + 1));

@@ -1,6 +1,7 @@
 // The generated evaluator of SPEC §7: one self-contained C99 or C++17 header with
-// NAME_value, NAME_gradient, NAME_value_gradient, NAME_is_inside (lib/lyapunov_region.h),
-// NAME_in_range, NAME_x1 and the constants NAME_critical_level, NAME_sep_delta, NAME_degree,
+// NAME_value, NAME_gradient, NAME_value_gradient, the decision NAME_is_inside (the certified
+// region; without one, only the sampled segment test NAME_is_inside_sampled of
+// lib/lyapunov_region.h, with a warning in the banner), NAME_in_range, NAME_x1 and the constants NAME_critical_level, NAME_sep_delta, NAME_degree,
 // NAME_delta_range, NAME_omega_range, for any polynomial V in shifted coordinates (Zubov,
 // ATRM, ...), printed by symbolic/c_printer.h. For a model file's V of n ≠ 2 states
 // (EvaluatorSpecN) the functions take the states as an array: NAME_value(const double x[n]),
@@ -49,8 +50,8 @@ struct EvaluatorSpec {
   // A model file's 2 states (delta, omega are then its x1, x2); empty: the GFL converter's PLL.
   std::optional<EvaluatorModel> model;
   // Emits NAME_is_inside_certified, NAME_certified_level and the grid of B (banner: add the
-  // proof's summary to `inputs`); NAME_is_inside is then the certified test and the segment
-  // test is NAME_is_inside_segment.
+  // proof's summary to `inputs`), and NAME_is_inside, the certified test. Empty: the header has
+  // only the sampled segment test, NAME_is_inside_sampled, and says so in its banner.
   std::optional<CertifiedRegionSpec> certified;
 };
 
@@ -66,8 +67,8 @@ struct EvaluatorSpecN {
   std::vector<std::pair<std::string, std::string>> inputs;      // as EvaluatorSpec
   std::vector<std::pair<std::string, std::string>> parameters;  // name, "value"
   // As EvaluatorSpec::certified, in y: NAME_is_inside_certified(x), NAME_certified_level, the
-  // grid NAME_certified_x<d>_min, _h<d>, _n<d> and NAME_certified_cells; NAME_is_inside is then
-  // the certified test and the segment test is NAME_is_inside_segment.
+  // grid NAME_certified_x<d>_min, _h<d>, _n<d> and NAME_certified_cells, and NAME_is_inside, the
+  // certified test. Empty: only NAME_is_inside_sampled (the segment test), said in the banner.
   std::optional<CertifiedRegionSpec> certified;
 
   // The 2-state spec of a 2-state model (delta = x1, omega = x2). Throws Error("codegen: ...")

@@ -2,7 +2,8 @@
 // φ = (1, 0, 0.05): one proof at the default level (the acceptance certificate), certify() with
 // the level search, and what `lyapkit certify --method zubov --degree 16 --phi 1,0,0.05` does
 // (V and its verified level built, the search, the eCCT; default threads; the target: < 2 s
-// wall); one proof of the model file models/smib.toml at its default level (solvers/certify_n.h).
+// wall); what `lyapkit zubov --degree 16 --json` does with its certificate (< 2 s wall); one
+// proof of the model file models/smib.toml at its default level (solvers/certify_n.h).
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -10,6 +11,7 @@
 #include "solvers/certify.h"
 #include "solvers/certify_method.h"
 #include "solvers/certify_n.h"
+#include "solvers/zubov_assessment.h"
 #include "solvers/zubov_lyapunov.h"
 #include "solvers/zubov_lyapunov_n.h"
 
@@ -71,6 +73,25 @@ void BM_CertifyZubov16Command(benchmark::State& state) {
   state.counters["boxes"] = static_cast<double>(boxes);
 }
 BENCHMARK(BM_CertifyZubov16Command)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
+
+// What `lyapkit zubov --degree 16 --json` does since its figures are the certified level's
+// (solvers/zubov_assessment.h): the exact domain's area (coverage), V^(16) and its sampled level,
+// the certificate with its level search, and eCCT, area and coverage at both levels. The
+// target: < 2 s wall.
+void BM_ZubovWithCertificateCommand(benchmark::State& state) {
+  for (auto _ : state) {
+    const lyapkit::ExactArea exact = lyapkit::exact_domain_area(model());
+    const lyapkit::ZubovLyapunov z =
+        lyapkit::build_zubov_lyapunov(model(), lyapkit::ZubovLyapunovOptions{}, "bench");
+    const lyapkit::ZubovAssessment a = lyapkit::assess_zubov(model(), z, exact);
+    if (!a.certified.c || !a.certified.e.ecct) state.SkipWithError("not certified");
+    benchmark::DoNotOptimize(a);
+  }
+}
+BENCHMARK(BM_ZubovWithCertificateCommand)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime();
 
 void BM_CertifySmibModelFileProof(benchmark::State& state) {
   static const lyapkit::ModelFile model =

@@ -1,18 +1,18 @@
 // Cost per call of the generated evaluator (SPEC §7): Zubov V^(16) headers written at build time
 // by `lyapkit codegen --lang cpp` (apps/CMakeLists.txt): second-order Horner (the default) in
-// double and float, plain nested Horner in double, the batch forms, the certified region's test
-// (a --certify header), and the library's Polynomial2 loop. Compiled -O3 -march=native, as a
-// controller's build for its own CPU would.
+// double and float, plain nested Horner in double, the batch forms, the default (certified)
+// is_inside and the sampled test of an --uncertified header, and the library's Polynomial2 loop.
+// Compiled -O3 -march=native, as a controller's build for its own CPU would.
 #include <benchmark/benchmark.h>
 
 #include <random>
 #include <vector>
 
 #include "lib/polynomial.h"
-#include "lkbench_c.h"
 #include "lkbench_d.h"
 #include "lkbench_f.h"
 #include "lkbench_h.h"
+#include "lkbench_s.h"
 
 namespace {
 
@@ -86,6 +86,7 @@ void BM_GeneratedValueGradientDouble(benchmark::State& state) {
 }
 BENCHMARK(BM_GeneratedValueGradientDouble);
 
+// The default header's decision: the range, the cell of the certified region, one V.
 void BM_GeneratedIsInsideDouble(benchmark::State& state) {
   const States& s = states();
   size_t k = 0;
@@ -96,16 +97,16 @@ void BM_GeneratedIsInsideDouble(benchmark::State& state) {
 }
 BENCHMARK(BM_GeneratedIsInsideDouble);
 
-// `codegen --certify`: one V and a box test (the header's default is_inside when certified).
-void BM_GeneratedIsInsideCertifiedDouble(benchmark::State& state) {
+// `codegen --uncertified`: the sampled segment test (range test + 128 values of V).
+void BM_GeneratedIsInsideSampledDouble(benchmark::State& state) {
   const States& s = states();
   size_t k = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(lkbench_c_is_inside_certified(s.delta[k], s.omega[k]));
+    benchmark::DoNotOptimize(lkbench_s_is_inside_sampled(s.delta[k], s.omega[k]));
     k = (k + 1) & (kStates - 1);
   }
 }
-BENCHMARK(BM_GeneratedIsInsideCertifiedDouble);
+BENCHMARK(BM_GeneratedIsInsideSampledDouble);
 
 // The batch forms over all kStates states per iteration; `per_state` is the time per state.
 void BM_GeneratedValueBatchDouble(benchmark::State& state) {

@@ -5,8 +5,10 @@
 // k0 (--v0, --k0, --degrees, --margin; solvers/atrm.h). The other method's options are refused.
 // With `--model NAME|FILE.toml` (SPEC §8): Zubov's V^(M) of the model file's post-fault SEP
 // (solvers/zubov_lyapunov_n.h); n ≠ 2 states give the array functions NAME_value(x) etc.
-// `--certify` proves the region (solvers/certified_evaluator.h) and adds NAME_is_inside_certified,
-// for the built-in model and model files of up to 3 states (M: default_certify_degree).
+// NAME_is_inside is the certified region (solvers/certified_evaluator.h: the interval proof), for
+// the built-in model and model files of up to 3 states (M: default_certify_degree); when no level
+// certifies the command fails, unless `--uncertified` asks for the sampled header
+// (NAME_is_inside_sampled, SPEC §7).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -38,7 +40,7 @@ struct CodegenCommand {
   int rays = 720;
   std::string lang = "c", precision = "double", name = "lyapkit_v", out, scheme = "horner2";
   bool no_wrap = false;
-  bool certify = false;
+  bool uncertified = false;
   // --method atrm
   std::vector<double> v0;
   std::optional<double> k0;
@@ -72,31 +74,20 @@ EvaluatorSpec zubov_spec(const GflModel& model, const CodegenCommand& cmd) {
   bo.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   bo.rays = cmd.rays;
-  const ZubovLyapunov build = build_zubov_lyapunov(model, bo, "codegen");
-  EvaluatorSpec spec;
-  spec.level = verified_level(build.level.c, build.level.verified,
-                              fmt::format("Zubov V^({}) with --phi {:g},{:g},{:g}", cmd.degree,
-                                          cmd.phi[0], cmd.phi[1], cmd.phi[2]),
-                              build.level.message);
-  spec.V = build.zu.V;
-  spec.method = "zubov";
-  spec.inputs = {
-      {"phi", fmt::format("q0 x1^2 + q1 x1 x2 + q2 x2^2, (q0, q1, q2) = ({}, {}, {})", cmd.phi[0],
-                          cmd.phi[1], cmd.phi[2])},
-      {"arithmetic", cmd.use_double ? "double" : "exact"},
-      {"level status",
-       fmt::format("{} (verified: {})", critical_level_status_name(build.level.status),
-                   build.level.verified ? "yes" : "no")},
-      {"level rays", std::to_string(cmd.rays)},
-  };
-  if (build.zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build.zu.message);
-  return spec;
+  return zubov_evaluator_spec(model, build_zubov_lyapunov(model, bo, "codegen"), bo);
 }
 
 std::string join(const std::vector<double>& v) {
   std::string s;
   for (size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + fmt::format("{}", v[k]);
   return s;
+}
+
+// "certified c = C (NAME_is_inside)" or, without a certificate, the sampled level and its name.
+std::string region_text(double level, const nlohmann::json& c_certified, const std::string& name) {
+  if (c_certified.is_null())
+    return fmt::format("sampled c = {:.6f}, {}_is_inside_sampled: NOT PROVED", level, name);
+  return fmt::format("certified c = {:.6f} ({}_is_inside)", c_certified.get<double>(), name);
 }
 
 // The ATRM options of the command line (validated by the library).
@@ -141,8 +132,10 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
       {"t_s", join(t_s) + " s (one per expansion)"},
       {"used",
        fmt::format("N = {}, the best certified expansion, at t = {} s", used.degree, used.t_used)},
-      {"certified", "yes (level check of V passed, c >= k0)"},
+      {"sampled check", "passed (level check of V on rays, c >= k0)"},
+      {"rf", fmt::format("{} ohm", model.params().Rf_ohm)},
   };
+  add_parameters(spec, model.params());
   return spec;
 }
 
@@ -151,7 +144,7 @@ EvaluatorSpecN model_spec(const ModelFile& model, const CodegenCommand& cmd) {
   ZubovLyapunovNOptions o;
   const bool degree_given =
       std::find(cmd.given.begin(), cmd.given.end(), "--degree") != cmd.given.end();
-  o.degree = cmd.certify && !degree_given ? default_certify_degree(model) : cmd.degree;
+  o.degree = !cmd.uncertified && !degree_given ? default_certify_degree(model) : cmd.degree;
   if (cmd.phi_given) o.phi = cmd.phi;
   o.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   return zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "codegen"), o);
@@ -206,11 +199,15 @@ void run(const CodegenCommand& cmd) {
   Stopwatch clock;
   if (!builtin) {
     const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
-    if (cmd.certify) require_certify_states(model);  // before V is built
+    if (!cmd.uncertified && model.dimension() > kMaxCertifyStates)  // before V is built
+      throw Error(fmt::format(
+          "codegen: model {} has {} states; the interval proof covers n <= {}, so there is no "
+          "certified header (--uncertified writes the sampled one, not proved)",
+          model.name(), model.dimension(), kMaxCertifyStates));
     EvaluatorSpecN spec = model_spec(model, cmd);
     spec.name = cmd.name;
-    nlohmann::json c_certified;  // null unless --certify
-    if (cmd.certify) c_certified = *certify_evaluator(model, spec).c_certified;
+    nlohmann::json c_certified;  // null with --uncertified
+    if (!cmd.uncertified) c_certified = *certify_evaluator(model, spec).c_certified;
     if (to_stdout)
       fmt::print("{}", generate_evaluator(spec, options));
     else
@@ -228,13 +225,12 @@ void run(const CodegenCommand& cmd) {
                   {"critical_level", spec.level},
                   {"equilibrium", std::vector<double>(sep.data(), sep.data() + sep.size())},
                   {"certified_level", c_certified},
+                  {"decision", cmd.uncertified ? "sampled" : "certified"},
                   {"seconds", clock.seconds()}});
     } else if (!to_stdout) {
-      fmt::print(
-          "wrote {} ({} {}, zubov V^({}) of model {} ({} states), c = {:.6f}{})\n", cmd.out,
-          cmd.lang == "c" ? "C99" : "C++17", cmd.precision, spec.V.degree(), model.name(),
-          model.dimension(), spec.level,
-          cmd.certify ? fmt::format(", certified c = {:.6f}", c_certified.get<double>()) : "");
+      fmt::print("wrote {} ({} {}, zubov V^({}) of model {} ({} states), {})\n", cmd.out,
+                 cmd.lang == "c" ? "C99" : "C++17", cmd.precision, spec.V.degree(), model.name(),
+                 model.dimension(), region_text(spec.level, c_certified, cmd.name));
     }
     return;
   }
@@ -243,10 +239,8 @@ void run(const CodegenCommand& cmd) {
   spec.sep_delta = model.sep_delta();
   spec.name = cmd.name;
   spec.wrap = !cmd.no_wrap;
-  spec.inputs.emplace_back("rf", fmt::format("{} ohm", params.Rf_ohm));
-  nlohmann::json c_certified;  // null unless --certify
-  if (cmd.certify) c_certified = *certify_evaluator(model, spec).c_certified;
-  add_parameters(spec, params);
+  nlohmann::json c_certified;  // null with --uncertified
+  if (!cmd.uncertified) c_certified = *certify_evaluator(model, spec).c_certified;
   if (to_stdout)  // not through a temporary file: that would replace the /dev/stdout link
     fmt::print("{}", generate_evaluator(spec, options));
   else
@@ -263,26 +257,29 @@ void run(const CodegenCommand& cmd) {
                 {"critical_level", spec.level},
                 {"sep_delta", spec.sep_delta},
                 {"certified_level", c_certified},
+                {"decision", cmd.uncertified ? "sampled" : "certified"},
                 {"seconds", clock.seconds()}});
     return;
   }
   if (to_stdout) return;  // the header alone on stdout
-  fmt::print("wrote {} ({} {}, {} V^({}), c = {:.6f}, delta_s = {:.6f} rad{})\n", cmd.out,
+  fmt::print("wrote {} ({} {}, {} V^({}), {}, delta_s = {:.6f} rad{})\n", cmd.out,
              cmd.lang == "c" ? "C99" : "C++17", cmd.precision, cmd.method, spec.V.degree(),
-             spec.level, spec.sep_delta, spec.wrap ? "" : ", no wrap");
+             region_text(spec.level, c_certified, cmd.name), spec.sep_delta,
+             spec.wrap ? "" : ", no wrap");
 }
 
 }  // namespace
 
 void register_codegen(CLI::App& app) {
   auto* command = app.add_subcommand(
-      "codegen", "Self-contained C99/C++17 evaluator header of V, its gradient and V <= c");
+      "codegen",
+      "Self-contained C99/C++17 evaluator header of V, its gradient and its certified region");
   auto cmd = std::make_shared<CodegenCommand>();
   add_common_options(*command, cmd->common);
   command->add_option("--method", cmd->method, "zubov or atrm")->required();
   add_integer_option(*command, "--degree", cmd->degree,
-                     "Zubov truncation degree M (2..40; default 16, with --model and --certify "
-                     "the certify default: 16 for 2 states, 6 for 3)");
+                     "Zubov truncation degree M (2..40; default 16; with --model the certify "
+                     "default: 16 for 2 states, 6 for 3)");
   add_number_list_option(*command, "--phi", cmd->phi,
                          "Zubov phi = q0 x1^2 + q1 x1 x2 + q2 x2^2, as q0,q1,q2");
   add_number_list_option(*command, "--v0", cmd->v0,
@@ -307,8 +304,9 @@ void register_codegen(CLI::App& app) {
       ->capture_default_str();
   command->add_flag("--no-wrap", cmd->no_wrap, "Do not wrap delta - delta_s to (-pi, pi]");
   add_model_option(*command, cmd->model);
-  command->add_flag("--certify", cmd->certify,
-                    "Prove the region (lyapkit certify) and emit NAME_is_inside_certified");
+  command->add_flag("--uncertified", cmd->uncertified,
+                    "Skip the interval proof: only the sampled test NAME_is_inside_sampled, not "
+                    "proved (the default header's NAME_is_inside is the certified region)");
   command->callback([cmd, command] {
     for (const auto* names : {&kZubovOptions, &kAtrmOptions, &kGflOnlyOptions})
       for (const auto& name : *names)

@@ -160,7 +160,7 @@ void run(NetworkCommand cmd) {
     if (r.decision)
       j["decision"] = {{"fire", r.decision->fire},
                        {"value", r.decision->value},
-                       {"level", r.decision->level},
+                       {"level", optional_json(r.decision->level)},
                        {"message", r.decision->message}};
     print_json(j);
     return;

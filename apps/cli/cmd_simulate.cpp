@@ -3,6 +3,8 @@
 // limiter and the Zubov-triggered PLL reset (SPEC §5), with an optional CSV trace.
 // `simulate --from DELTA,OMEGA`: the post-fault dynamics of SPEC §1 from that state instead (the
 // explorer's click on the plane): the trajectory, where it settles, and the trigger's decision.
+// The trigger decides with the certified region (solvers/reset_trigger.h), the generated header's
+// NAME_is_inside; `--uncertified` decides with the sampled segment test instead, labelled so.
 #include <fmt/format.h>
 
 #include "apps/cli/common.h"
@@ -31,7 +33,17 @@ struct SimulateCommand {
   std::vector<double> phi = {1.0, 0.0, 0.05};
   std::vector<double> from;              // --from DELTA,OMEGA
   std::vector<std::string> fault_given;  // the fault-scenario options given with it
+  bool uncertified = false;              // decide with the sampled region (not proved)
 };
+
+TriggerRegion trigger_region(const SimulateCommand& cmd) {
+  return cmd.uncertified ? TriggerRegion::kSampled : TriggerRegion::kCertified;
+}
+
+// "certified" or "sampled, not proved": the kind of region a decision was made with.
+const char* region_word(const ResetTrigger& trigger) {
+  return trigger.region == TriggerRegion::kSampled ? "sampled, not proved" : "certified";
+}
 
 // The options of the fault scenario, which --from replaces.
 const std::vector<std::string> kScenarioOptions = {
@@ -97,8 +109,12 @@ nlohmann::json report_json(const Report& report) {
       {"t_exit", r.t_exit},
       {"v_at_exit", r.decided ? nlohmann::json(r.v_at_exit) : nlohmann::json(nullptr)},
       {"decided", r.decided},
-      {"level", r.level},
-      {"level_verified", trigger.level_verified},
+      {"level", optional_json(r.level)},
+      {"decision", trigger.region == TriggerRegion::kSampled ? "sampled" : "certified"},
+      {"certified", trigger.certified()},
+      {"certificate", trigger.certificate_message},
+      {"level_sampled", trigger.spec.level},
+      {"level_sampled_check", trigger.level_verified},
       {"reset", reset_mode_name(options.reset.mode)},
       {"judged_unstable", r.judged_unstable},
       {"reset_fired", r.reset_fired},
@@ -163,14 +179,18 @@ void print_table(const Report& report) {
                r.t_exit - options.fault_start - options.fault_duration);
     fmt::print("state         delta = {:.4f} rad (shifted {:.4f}), omega = {:.4f} rad/s\n",
                r.state_at_exit[0], r.state_at_exit[0] - sep, r.state_at_exit[1]);
-    fmt::print("V             {:.6g}  (level c = {:.6f}, Zubov M = {}) -> {}\n", r.v_at_exit,
-               r.level, zb.degree, r.judged_unstable ? "unstable" : "inside");
+    fmt::print("V             {:.6g}  ({} level c = {}, Zubov M = {}) -> {}\n", r.v_at_exit,
+               region_word(trigger), optional_text(r.level, "{:.6f}"), zb.degree,
+               r.judged_unstable ? "outside: judged unstable"
+                                 : fmt::format("inside the {} region", region_word(trigger)));
+    fmt::print("region        {}\n", trigger.certificate_message);
     if (r.reset_fired)
       fmt::print("reset         fired at t = {:.4f} s -> delta = {:.4f}, omega = {:.4f}\n",
                  *r.reset_time, r.state_after_reset[0], r.state_after_reset[1]);
     else
       fmt::print("reset         not fired ({})\n",
-                 r.judged_unstable ? "judged unstable, reset none" : "judged inside the SD");
+                 r.judged_unstable ? "judged unstable, reset none"
+                                   : fmt::format("inside the {} region", region_word(trigger)));
   }
   fmt::print("outcome       {}\n", r.outcome);
   fmt::print("synchronised  {}\n", r.synchronized ? "yes" : "no");
@@ -183,7 +203,8 @@ void print_table(const Report& report) {
 }
 
 // `--from`: classify (solvers/classify.h) the post-fault trajectory from the state, and the
-// trigger's V and decision there (V <= c: inside, the generated evaluator's is_inside).
+// trigger's V and decision there (the generated header's NAME_is_inside), with the sampled
+// segment test beside it.
 void run_from(const SimulateCommand& cmd) {
   Stopwatch clock;
   if (cmd.from.size() != 2) throw Error("simulate: --from takes two numbers delta,omega");
@@ -196,21 +217,27 @@ void run_from(const SimulateCommand& cmd) {
   const GflModel model(load_params(cmd.common));
   const ZubovLyapunovOptions zb = trigger_options(cmd);
   const ResetTrigger trigger =
-      make_reset_trigger(build_zubov_lyapunov(model, zb, "simulate"), model.sep_delta());
+      make_reset_trigger(model, build_zubov_lyapunov(model, zb, "simulate"), trigger_region(cmd));
   ClassifyOptions co;
   co.record_path = true;
   const Outcome fate =
       classify(model.stage(Stage::kPostFault), model.sep_delta(), {cmd.from[0], cmd.from[1]}, co);
   const double v = trigger.value(cmd.from[0], cmd.from[1]);
-  const bool inside = !trigger.fires(cmd.from[0], cmd.from[1]);
+  const bool inside = trigger.inside(cmd.from[0], cmd.from[1]);
+  const bool inside_sampled = trigger.inside_sampled(cmd.from[0], cmd.from[1]);
   if (cmd.common.json) {
     nlohmann::json path = nlohmann::json::array();
     for (const Vec2& x : fate.path) path.push_back({x[0], x[1]});
     print_json({{"from", cmd.from},
                 {"v", v},
-                {"level", trigger.region.c},
-                {"level_verified", trigger.level_verified},
+                {"level", optional_json(trigger.level())},
+                {"decision", trigger.region == TriggerRegion::kSampled ? "sampled" : "certified"},
+                {"certified", trigger.certified()},
+                {"certificate", trigger.certificate_message},
                 {"inside", inside},
+                {"level_sampled", trigger.spec.level},
+                {"level_sampled_check", trigger.level_verified},
+                {"inside_sampled", inside_sampled},
                 {"settled", fate.settled},
                 {"settled_sep_k", fate.settled ? nlohmann::json(fate.sep_index) : nullptr},
                 {"synchronized", fate.settled && fate.sep_index == 0},
@@ -225,8 +252,13 @@ void run_from(const SimulateCommand& cmd) {
   }
   fmt::print("post-fault run from delta = {:g} rad, omega = {:g} rad/s (SPEC §1)\n", cmd.from[0],
              cmd.from[1]);
-  fmt::print("V             {:.6g}  (level c = {:.6f}, Zubov M = {}) -> {}\n", v, trigger.region.c,
-             zb.degree, inside ? "inside" : "outside: a reset would fire");
+  fmt::print("V             {:.6g}  ({} level c = {}, Zubov M = {}) -> {}\n", v,
+             region_word(trigger), optional_text(trigger.level(), "{:.6f}"), zb.degree,
+             inside ? fmt::format("inside the {} region", region_word(trigger))
+                    : "outside: a reset would fire");
+  fmt::print("region        {}\n", trigger.certificate_message);
+  fmt::print("sampled       V <= {:.6f} on the segment from the SEP: {} (not proved)\n",
+             trigger.spec.level, inside_sampled ? "yes" : "no");
   fmt::print("outcome       {} (at t = {:.3f} s)\n", fate.reason, fate.t);
   fmt::print("seconds       {:.2f}\n", clock.seconds());
 }
@@ -241,7 +273,7 @@ void run(const SimulateCommand& cmd) {
   const GflModel model(params);
   // Once per run, through the same pipeline as `lyapkit zubov` and `codegen --method zubov`.
   const ResetTrigger trigger =
-      make_reset_trigger(build_zubov_lyapunov(model, zb, "simulate"), model.sep_delta());
+      make_reset_trigger(model, build_zubov_lyapunov(model, zb, "simulate"), trigger_region(cmd));
   const SimulationResult r = simulate(model, trigger, options);
   if (!cmd.trace.empty()) write_file_atomically(cmd.trace, trace_csv(r.trace), "simulate --trace");
   const Report report{cmd, options, zb, trigger, r, model.sep_delta(), clock.seconds()};
@@ -299,13 +331,16 @@ void register_simulate(CLI::App& app) {
   add_number_list_option(*command, "--from", cmd->from,
                          "Instead of the fault scenario: the post-fault dynamics from this state "
                          "delta,omega (rad, rad/s), its fate and the trigger's V there");
+  command->add_flag("--uncertified", cmd->uncertified,
+                    "Decide with the sampled region (not proved) instead of the certified one");
   const auto svg = add_svg_option(*command, "Write the delta, omega, U_c traces as SVG here");
   command->callback([cmd, command, svg] {
     for (const auto& name : kScenarioOptions)
       if (command->count(name) > 0) cmd->fault_given.push_back(name);
     run(*cmd);
     if (!cmd->from.empty()) return;
-    write_simulate_figure(*svg, cmd->common, simulation_options(*cmd), trigger_options(*cmd));
+    write_simulate_figure(*svg, cmd->common, simulation_options(*cmd), trigger_options(*cmd),
+                          trigger_region(*cmd));
   });
 }
 

@@ -1,7 +1,9 @@
 // `lyapkit zubov --degree M --phi q0,q1,q2 [--rf OHM] [--form v|w] [--exact|--double]`:
-// Zubov's V^(M) (SPEC §4), its critical level and the estimated CCT against the real one.
+// Zubov's V^(M) (SPEC §4), its certified level (the interval proof, solvers/certify.h) with the
+// region's area, coverage and estimated CCT against the real one, and beside them, labelled, the
+// sampled critical level's (solvers/zubov_assessment.h). `--uncertified` skips the proof.
 // With `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n states
-// (solvers/zubov_lyapunov_n.h).
+// (solvers/zubov_lyapunov_n.h; the proof for n <= 3).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -21,6 +23,7 @@
 #include "solvers/critical_level.h"
 #include "solvers/ecct.h"
 #include "solvers/phi_tuning.h"
+#include "solvers/zubov_assessment.h"
 #include "solvers/zubov_lyapunov.h"
 #include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/dynamics.h"
@@ -44,7 +47,8 @@ struct ZubovCommand {
   std::string phi_terms;
   std::optional<std::string> model;
   std::vector<std::string> given;  // the options given on the command line
-  bool certify = false;
+  bool uncertified = false;
+  std::optional<double> t_max;  // s, of the eCCT and the real CCT
 };
 
 // The options that only the built-in GFL converter takes.
@@ -55,13 +59,21 @@ struct Row {
   int degree;
   std::array<double, 3> phi;
   ZubovResult zu;
-  CriticalLevelResult level;
-  EcctResult e;
-  std::optional<double> area;  // rad²/s, star-shaped part of {V < c}
+  CriticalLevelResult level;  // the sampled level (rays)
+  ZubovAssessment a;          // the certified figures, and the sampled ones beside
   double seconds;
-  Coverage coverage;  // area / area of the exact (TRM) domain in its box, or why none
-  ZubovVerdict verdict() const { return zubov_verdict(level.c, level.verified, e.conservative); }
 };
+
+// eCCT and real CCT options of the command (--t-max).
+EcctOptions ecct_options(const ZubovCommand& cmd) {
+  EcctOptions o;
+  if (cmd.t_max) {
+    o.t_max = *cmd.t_max;
+    o.cct.t_max = std::max(o.cct.t_max, *cmd.t_max);
+  }
+  o.validate("zubov");
+  return o;
+}
 
 // Prints a progress line to stderr once the run has taken more than a second (tables; with
 // --json only when --progress is given, so that stderr stays empty for scripts).
@@ -88,40 +100,28 @@ Row run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<dou
   const ZubovLyapunovOptions bo = lyapunov_options(cmd, phi, degree);
   ZubovLyapunov build = build_zubov_lyapunov(
       model, bo, "zubov", [&](const std::string& what) { progress(cmd, total, what); });
-  Row row{degree, phi, std::move(build.zu), std::move(build.level), {}, {}, 0, {}};
-  progress(cmd, total, fmt::format("M = {}: c found, estimating the CCT", degree));
-  if (row.level.c) {
-    CriticalLevelOptions lo;
-    lo.rays = cmd.rays;
-    row.e = ecct(model, row.zu.V, *row.level.c);
-    row.area = sublevel_area(row.zu.V, *row.level.c, lo);
-    row.coverage = coverage(*row.area, exact);
-  }
-  row.seconds = clock.seconds();
-  return row;
+  progress(cmd, total,
+           fmt::format("M = {}: c found, {}estimating the CCT", degree,
+                       cmd.uncertified ? "" : "proving the region with interval arithmetic, "));
+  ZubovAssessmentOptions ao;
+  ao.prove = !cmd.uncertified;
+  ao.ecct = ecct_options(cmd);
+  ao.area.rays = cmd.rays;
+  ZubovAssessment a = assess_zubov(model, build, exact, ao);
+  return {degree, phi, std::move(build.zu), std::move(build.level), std::move(a), clock.seconds()};
 }
 
 nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd) {
-  nlohmann::json j = {{"degree", r.degree},
-                      {"phi", r.phi},
-                      {"phi_terms", cmd.phi_terms},
-                      {"form", cmd.form},
-                      {"arithmetic", cmd.use_double ? "double" : "exact"},
-                      {"c", optional_json(r.level.c)},
-                      {"x_star", {r.level.x_star[0], r.level.x_star[1]}},
-                      {"level_verified", r.level.verified},
-                      {"level_status", critical_level_status_name(r.level.status)},
-                      {"level_message", r.level.message},
-                      {"ecct", optional_json(r.e.ecct)},
-                      {"cct", optional_json(r.e.cct)},
-                      {"error", optional_json(r.e.error)},
-                      {"area", optional_json(r.area)},
-                      {"coverage", optional_json(r.coverage.value)},
-                      {"coverage_note", r.coverage.note},
-                      {"conservative", r.verdict().conservative},
-                      {"zubov_status", r.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
-                      {"seconds", r.seconds}};
-  if (cmd.form == "w" && r.level.c) j["c_v"] = 1.0 - std::exp(-*r.level.c);
+  const ZubovLevelFigures& cert = r.a.certified;
+  nlohmann::json j = nlohmann::json::parse(to_json(r.a, r.level));
+  j.update({{"degree", r.degree},
+            {"phi", r.phi},
+            {"phi_terms", cmd.phi_terms},
+            {"form", cmd.form},
+            {"arithmetic", cmd.use_double ? "double" : "exact"},
+            {"zubov_status", r.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
+            {"seconds", r.seconds}});
+  if (cmd.form == "w" && cert.c) j["c_v"] = 1.0 - std::exp(-*cert.c);
   if (coefficients) {
     nlohmann::json terms = nlohmann::json::array();
     for (const auto& t : r.zu.V.terms()) terms.push_back({t.i, t.j, t.value});
@@ -130,21 +130,21 @@ nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd
   return j;
 }
 
-// The reference a model's coverage is of: for 2 states the exact domain (TRM) and its area, for
-// more the simulated sample.
-nlohmann::json reference_json(const ZubovAssessmentN& a) {
-  if (!a.reference.count)
-    return {{"method", a.reference_method},
-            {"area", optional_json(a.exact.area)},
-            {"region_area", optional_json(a.area)}};
-  return {{"method", a.reference.method},
-          {"points", a.reference.count},
-          {"settled", a.reference.settled_count}};
+// The coverage line of a model file's figures.
+std::string coverage_text(const ModelFile& model, const ZubovAssessmentN& a) {
+  if (!a.coverage.value) return a.coverage.note;
+  if (model.dimension() == 2)
+    return fmt::format("{:.1f}% of the exact domain's area ({}; the region's {:.6g}{})",
+                       100 * *a.coverage.value, a.reference_method, *a.area,
+                       unit_suffix(volume_unit(model.stage(Stage::kPostFault))));
+  return fmt::format("{:.1f}% of the settled reference points ({}; {} of {} settled)",
+                     100 * *a.coverage.value, a.reference.method, a.reference.settled_count,
+                     a.reference.count);
 }
 
-// `--model`: V^(M) for a model file's post-fault SEP, its verified level, eCCT against the real
-// CCT (with a [fault] stage) and the coverage of the simulated reference domain; with
-// `--certify` (n ≤ 3 states) its certificate with the model's true dynamics (certify_n.h).
+// `--model`: V^(M) for a model file's post-fault SEP; for n <= 3 states its certificate with the
+// model's true dynamics (certify_n.h) and, at the certified level, eCCT against the real CCT
+// (with a [fault] stage) and the coverage of the reference domain; the sampled level's beside.
 void run_model(const ZubovCommand& cmd) {
   Stopwatch total;
   for (const auto& name : cmd.given)
@@ -156,28 +156,29 @@ void run_model(const ZubovCommand& cmd) {
   if (cmd.form != "v" && cmd.form != "w")
     throw Error(fmt::format("zubov: --form must be v or w, got '{}'", cmd.form));
   if (cmd.exact && cmd.use_double) throw Error("zubov: --exact and --double exclude each other");
+  ZubovAssessmentNOptions ao;
+  ao.ecct = ecct_options(cmd);
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
-  if (cmd.certify) require_certify_states(model);  // before V is built
+  const bool prove = !cmd.uncertified;
+  const bool provable = prove && model.dimension() <= kMaxCertifyStates;
+  const auto given = [&](const char* name) {
+    return std::find(cmd.given.begin(), cmd.given.end(), name) != cmd.given.end();
+  };
   ZubovLyapunovNOptions options;
-  options.degree = cmd.degree;
-  if (std::find(cmd.given.begin(), cmd.given.end(), "--phi") != cmd.given.end())
-    options.phi = cmd.phi;
+  options.degree = provable && !given("--degree") ? default_certify_degree(model) : cmd.degree;
+  if (given("--phi")) options.phi = cmd.phi;
   options.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   options.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
   const ZubovLyapunovN build = build_zubov_lyapunov(
       model, options, "zubov", [&](const std::string& what) { progress(cmd, total, what); });
   progress(cmd, total,
-           fmt::format("M = {}: c found, estimating the CCT and the coverage", cmd.degree));
-  const ZubovAssessmentN assessment = assess_zubov(model, build);
-  const ZubovVerdict& verdict = assessment.verdict;
-  const std::optional<EcctResult>& e = assessment.ecct;
+           fmt::format("M = {}: c found, estimating the CCT and the coverage", options.degree));
+  if (prove) progress(cmd, total, "proving the region with interval arithmetic");
+  const ZubovAssessmentFile a = assess_zubov(model, build, prove, ao);
+  const ZubovAssessmentN& sampled = a.sampled;
+  const std::optional<ZubovAssessmentN>& certified = a.certified;
+  const std::optional<CertifyResultN>& cert = a.certificate;
   const CriticalLevelNResult& level = build.level;
-  const DomainSample& reference = assessment.reference;
-  std::optional<CertifyResultN> certified;
-  if (cmd.certify && level.c) {
-    progress(cmd, total, "proving the region with interval arithmetic");
-    certified = certify(model, build.zu.V, *level.c);
-  }
   const double seconds = total.seconds();
   const bool fault = model.scenario().has_fault();
 
@@ -191,35 +192,18 @@ void run_model(const ZubovCommand& cmd) {
     nlohmann::json terms = nlohmann::json::array();
     for (const auto& t : build.zu.V.terms()) terms.push_back({t.alpha, t.value});
     const Eigen::VectorXd& sep = model.scenario().post_fault_equilibrium();
-    nlohmann::json j = {
-        {"model", model.name()},
-        {"states", names},
-        {"units", units},
-        {"sep", std::vector<double>(sep.data(), sep.data() + sep.size())},
-        {"degree", cmd.degree},
-        {"phi", build.phi},
-        {"form", cmd.form},
-        {"arithmetic", cmd.use_double ? "double" : "exact"},
-        {"c", optional_json(level.c)},
-        {"x_star",
-         std::vector<double>(level.x_star.data(), level.x_star.data() + level.x_star.size())},
-        {"verified", verdict.verified},
-        {"level_status", critical_level_status_name(level.status)},
-        {"level_message", level.message},
-        {"ecct", e ? optional_json(e->ecct) : nullptr},
-        {"cct", e ? optional_json(e->cct) : nullptr},
-        {"error", e ? optional_json(e->error) : nullptr},
-        {"ecct_message", e       ? e->message
-                         : fault ? "no verified level"
-                                 : "the model has no [fault] stage"},
-        {"conservative", fault ? nlohmann::json(verdict.conservative) : nullptr},
-        {"coverage", optional_json(assessment.coverage.value)},
-        {"coverage_note", assessment.coverage.note},
-        {"reference", reference_json(assessment)},
-        {"zubov_status", build.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
-        {"coefficients", terms},
-        {"seconds", seconds}};
-    if (cmd.certify) j["certify"] = certified ? certify_json(*certified) : nlohmann::json();
+    nlohmann::json j = nlohmann::json::parse(to_json(a, model, level));
+    j.update({{"model", model.name()},
+              {"states", names},
+              {"units", units},
+              {"sep", std::vector<double>(sep.data(), sep.data() + sep.size())},
+              {"degree", options.degree},
+              {"phi", build.phi},
+              {"form", cmd.form},
+              {"arithmetic", cmd.use_double ? "double" : "exact"},
+              {"zubov_status", build.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
+              {"coefficients", terms},
+              {"seconds", seconds}});
     print_json(j);
     return;
   }
@@ -232,37 +216,35 @@ void run_model(const ZubovCommand& cmd) {
   fmt::print("Zubov V^(M) of model {} ({} states: {}), phi = ({}), form {}, {} arithmetic\n",
              model.name(), states.size(), state_text, phi_text, cmd.form,
              cmd.use_double ? "double" : "exact");
-  fmt::print("degree        {}\n", cmd.degree);
-  fmt::print("c             {}  ({})\n", optional_text(level.c, "{:.6f}"),
-             critical_level_status_name(level.status));
-  fmt::print("              {}\n", level.message);
-  fmt::print("verified      {}\n", verdict.verified ? "yes" : "no");
-  fmt::print(
-      "coverage      {}\n",
-      !assessment.coverage.value ? assessment.coverage.note
-      : model.dimension() == 2
-          ? fmt::format("{:.1f}% of the exact domain's area ({}; the "
-                        "region's {:.6g}{})",
-                        100 * *assessment.coverage.value, assessment.reference_method,
-                        *assessment.area, unit_suffix(volume_unit(model.stage(Stage::kPostFault))))
-          : fmt::format("{:.1f}% of the settled reference points ({}; "
-                        "{} of {} settled)",
-                        100 * *assessment.coverage.value, reference.method, reference.settled_count,
-                        reference.count));
-  if (e) {
-    fmt::print("eCCT          {}\n", optional_text(e->ecct, "{:.5f} s"));
-    fmt::print("real CCT      {}\n", optional_text(e->cct, "{:.5f} s"));
-    fmt::print("error         {} %\n", e->error ? fmt::format("{:+.3f}", 100 * *e->error) : "-");
+  fmt::print("degree        {}\n", options.degree);
+  fmt::print("c             {}  (certified: {})\n",
+             cert ? optional_text(cert->c_certified, "{:.6f}") : "-", a.certificate_message);
+  fmt::print("coverage      {}\n", certified ? coverage_text(model, *certified) : "-");
+  // eCCT of the figures at one level ("-" without them).
+  const auto ecct_text = [](const std::optional<ZubovAssessmentN>& a) {
+    return a && a->ecct ? optional_text(a->ecct->ecct, "{:.5f} s") : std::string("-");
+  };
+  if (fault) {
+    fmt::print("eCCT          {}\n", ecct_text(certified));
+    fmt::print("real CCT      {}\n",
+               sampled.ecct ? optional_text(sampled.ecct->cct, "{:.5f} s") : "-");
+    const std::optional<EcctResult>& ce = certified ? certified->ecct : std::nullopt;
+    fmt::print("error         {} %\n",
+               ce && ce->error ? fmt::format("{:+.3f}", 100 * *ce->error) : "-");
   }
-  fmt::print("conservative  {}\n", !fault ? "- (the model has no [fault] stage: no CCT)"
-                                   : verdict.conservative ? "yes"
-                                                          : "no");
+  fmt::print("conservative  {}\n",
+             !fault ? "- (the model has no [fault] stage: no CCT)"
+             : a.conservative()
+                 ? "yes"
+                 : "no" + (certified && certified->ecct ? " (" + certified->ecct->message + ")"
+                                                        : std::string(" (no certified level)")));
+  fmt::print("sampled c     {}  ({}; checked on rays, not proved)\n",
+             optional_text(level.c, "{:.6f}"), critical_level_status_name(level.status));
+  fmt::print("              {}\n", level.message);
+  fmt::print("sampled cover {}\n", coverage_text(model, sampled));
+  if (fault) fmt::print("sampled eCCT  {}\n", ecct_text(sampled));
   fmt::print("seconds       {:.2f}\n", seconds);
   if (build.zu.status != ZubovStatus::kOk) fmt::print("warning: {}\n", build.zu.message);
-  if (certified) {
-    fmt::print("certificate (Arb interval proof, lyapkit certify --model):\n");
-    print_certify(*certified, model);
-  }
 }
 
 void run(const ZubovCommand& cmd) {
@@ -306,14 +288,12 @@ void run(const ZubovCommand& cmd) {
     if (tuned->area <= 0) throw Error("zubov: --tune-phi: " + tuned->message);
     phi = tuned->q;
   }
-  if (cmd.certify && degrees.size() != 1) throw Error("zubov: --certify takes one --degree");
+  ecct_options(cmd);  // --t-max, before any work
   // The exact domain, for coverage figures (once per parameter point in `lyapkit serve`).
   const ExactArea exact = recorded_exact_domain_area(model);
 
   std::vector<Row> rows;
   for (int m : degrees) rows.push_back(run_one(model, cmd, phi, m, exact, total));
-  std::optional<CertifyResult> certified;
-  if (cmd.certify && rows[0].level.c) certified = certify(model, rows[0].zu.V, *rows[0].level.c);
   const double seconds = total.seconds();
   const nlohmann::json tuning = tuned ? nlohmann::json{{"phi", tuned->q},
                                                        {"trials", tuned->evaluations},
@@ -326,7 +306,6 @@ void run(const ZubovCommand& cmd) {
       j["rf_ohm"] = params.Rf_ohm;
       j["trm_area"] = optional_json(exact.area);
       j["tuned_phi"] = tuning;
-      if (cmd.certify) j["certify"] = certified ? certify_json(*certified) : nlohmann::json();
       j["seconds"] = seconds;
       print_json(j);
     } else {
@@ -345,42 +324,54 @@ void run(const ZubovCommand& cmd) {
              cmd.use_double ? "double" : "exact", params.Rf_ohm);
   if (rows.size() == 1) {
     const Row& r = rows[0];
+    const ZubovLevelFigures& cert = r.a.certified;
+    const ZubovLevelFigures& sampled = r.a.sampled;
+    const auto area_text = [&](const ZubovLevelFigures& f) {
+      return fmt::format(
+          "{} rad^2/s ({} of the exact domain's {} rad^2/s)", optional_text(f.area, "{:.4f}"),
+          f.coverage.value ? fmt::format("{:.1f}%", 100 * *f.coverage.value) : f.coverage.note,
+          optional_text(exact.area, "{:.4f}"));
+    };
     fmt::print("degree        {}\n", r.degree);
-    fmt::print("c             {}  ({})\n", optional_text(r.level.c, "{:.6f}"),
-               critical_level_status_name(r.level.status));
+    fmt::print("c             {}  (certified: {})\n", optional_text(cert.c, "{:.6f}"),
+               r.a.certificate_message);
+    fmt::print("area          {}\n", cert.c ? area_text(cert) : "-");
+    fmt::print("eCCT          {}\n", optional_text(cert.e.ecct, "{:.5f} s"));
+    fmt::print("real CCT      {}\n", optional_text(sampled.e.cct, "{:.5f} s"));
+    fmt::print("error         {} %\n",
+               cert.e.error ? fmt::format("{:+.3f}", 100 * *cert.e.error) : "-");
+    fmt::print("conservative  {}\n", r.a.conservative() ? "yes"
+                                     : cert.c           ? "no (" + cert.e.message + ")"
+                                                        : "no (no certified level)");
+    fmt::print("sampled c     {}  ({}; checked on rays, not proved)\n",
+               optional_text(r.level.c, "{:.6f}"), critical_level_status_name(r.level.status));
     fmt::print("              {}\n", r.level.message);
-    fmt::print(
-        "area          {} rad^2/s (star-shaped part of {{V < c}}; {} of the exact domain's "
-        "{} rad^2/s)\n",
-        optional_text(r.area, "{:.4f}"),
-        r.coverage.value ? fmt::format("{:.1f}%", 100 * *r.coverage.value) : r.coverage.note,
-        optional_text(exact.area, "{:.4f}"));
-    fmt::print("eCCT          {}\n", optional_text(r.e.ecct, "{:.5f} s"));
-    fmt::print("real CCT      {}\n", optional_text(r.e.cct, "{:.5f} s"));
-    fmt::print("error         {} %\n", r.e.error ? fmt::format("{:+.3f}", 100 * *r.e.error) : "-");
-    fmt::print("conservative  {}\n", r.verdict().conservative ? "yes" : "no");
+    fmt::print("sampled area  {}\n", r.level.c ? area_text(sampled) : "-");
+    fmt::print("sampled eCCT  {}\n", optional_text(sampled.e.ecct, "{:.5f} s"));
     const int k = paper::fault_index(params.Rf_ohm);
     if (k >= 0 && paper::is_table_vi(params) && r.degree == 16)
       fmt::print("paper eCCT    {:.4f} s (Table III)\n", paper::kZubovCct[static_cast<size_t>(k)]);
     fmt::print("seconds       {:.2f}\n", seconds);
     if (r.zu.status != ZubovStatus::kOk) fmt::print("warning: {}\n", r.zu.message);
-    if (certified) {
-      fmt::print("certificate (Arb interval proof, lyapkit certify):\n");
-      print_certify(*certified);
-    }
     return;
   }
-  fmt::print("{:>6} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8}\n", "M", "c", "area",
-             "cover", "eCCT", "CCT", "error", "cons", "time");
-  fmt::print("{:>6} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8}\n", "", "", "rad^2/s", "%",
-             "s", "s", "%", "", "s");
-  for (const auto& r : rows)
-    fmt::print("{:>6} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8.2f}\n", r.degree,
-               optional_text(r.level.c, "{:.5f}"), optional_text(r.area, "{:.3f}"),
-               r.coverage.value ? fmt::format("{:.1f}", 100 * *r.coverage.value) : "-",
-               optional_text(r.e.ecct, "{:.5f}"), optional_text(r.e.cct, "{:.5f}"),
-               r.e.error ? fmt::format("{:+.3f}", 100 * *r.e.error) : "-",
-               r.verdict().conservative ? "yes" : "no", r.seconds);
+  fmt::print("{:>6} {:>10} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8}\n", "M", "c certif.",
+             "c sampled", "area", "cover", "eCCT", "CCT", "error", "cons", "time");
+  fmt::print("{:>6} {:>10} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8}\n", "", "", "",
+             "rad^2/s", "%", "s", "s", "%", "", "s");
+  for (const auto& r : rows) {
+    const ZubovLevelFigures& cert = r.a.certified;
+    fmt::print("{:>6} {:>10} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8.2f}\n", r.degree,
+               optional_text(cert.c, "{:.5f}"), optional_text(r.level.c, "{:.5f}"),
+               optional_text(cert.area, "{:.3f}"),
+               cert.coverage.value ? fmt::format("{:.1f}", 100 * *cert.coverage.value) : "-",
+               optional_text(cert.e.ecct, "{:.5f}"), optional_text(r.a.sampled.e.cct, "{:.5f}"),
+               cert.e.error ? fmt::format("{:+.3f}", 100 * *cert.e.error) : "-",
+               r.a.conservative() ? "yes" : "no", r.seconds);
+  }
+  fmt::print(
+      "(c certif., area, cover, eCCT, error, cons: at the certified level; c sampled: "
+      "checked on rays, not proved)\n");
 }
 
 }  // namespace
@@ -407,9 +398,11 @@ void register_zubov(CLI::App& app) {
   command->add_option("--phi-terms", cmd->phi_terms,
                       "Further phi terms c x1^i x2^j (i + j >= 3), as i,j,c;i,j,c;...");
   command->add_flag("--tune-phi", cmd->tune_phi,
-                    "Search q1, q2 (q0 = 1, from --phi) for the largest verified region; print it");
-  command->add_flag("--certify", cmd->certify,
-                    "Also prove the region with interval arithmetic (as `lyapkit certify`)");
+                    "Search q1, q2 (q0 = 1, from --phi) for the largest sampled region; print it");
+  command->add_flag("--uncertified", cmd->uncertified,
+                    "Skip the interval proof: only the sampled figures (not proved)");
+  add_number_option(*command, "--t-max", cmd->t_max,
+                    "Longest fault duration of the eCCT and real-CCT searches, s (default 2)");
   add_model_option(*command, cmd->model);
   const auto svg = add_svg_option(
       *command, "Write the region of --degree, --phi over the exact domain as SVG here");
@@ -419,7 +412,8 @@ void register_zubov(CLI::App& app) {
     run(*cmd);
     write_zubov_figure(
         *svg, cmd->common, cmd->rf_ohm,
-        lyapunov_options(*cmd, {cmd->phi[0], cmd->phi[1], cmd->phi[2]}, cmd->degree));
+        lyapunov_options(*cmd, {cmd->phi[0], cmd->phi[1], cmd->phi[2]}, cmd->degree),
+        !cmd->uncertified);
   });
 }
 

@@ -65,19 +65,29 @@ void write_sd_figure(const std::string& path, const CommonOptions& common,
 }
 
 void write_zubov_figure(const std::string& path, const CommonOptions& common,
-                        const std::optional<double>& rf_ohm, const ZubovLyapunovOptions& options) {
+                        const std::optional<double>& rf_ohm, const ZubovLyapunovOptions& options,
+                        bool prove) {
   if (path.empty()) return;
   const GflModel model(load_params(common, rf_ohm, "zubov"));
   const ZubovLyapunov built = build_zubov_lyapunov(model, options, "zubov");
   const StabilityDomain domain = trm(model, TrmOptions{});
   PlotPanel panel{"ω (rad/s)", {}};
   add_boundary(domain, panel);
-  if (built.level.c) {
+  // The certified level (the decision), or with `prove` false the sampled one, labelled so.
+  std::optional<double> c = built.level.c;
+  if (c && prove) {
+    CertifyOptions co;
+    co.estimate_cct = false;
+    c = certify(model, built.zu.V, *c, co).c_certified;
+  }
+  if (c) {
     CriticalLevelOptions lo;
     lo.rays = options.rays;
-    PlotSeries region{
-        fmt::format("Zubov V^({}) < c = {:.4f}", options.degree, *built.level.c), {}, {}};
-    for (const Eigen::Vector2d& x : sublevel_boundary(built.zu.V, *built.level.c, lo)) {
+    PlotSeries region{fmt::format("Zubov V^({}) < c = {:.4f} ({})", options.degree, *c,
+                                  prove ? "certified" : "sampled, not proved"),
+                      {},
+                      {}};
+    for (const Eigen::Vector2d& x : sublevel_boundary(built.zu.V, *c, lo)) {
       region.x.push_back(model.sep_delta() + x[0]);
       region.y.push_back(x[1]);
     }
@@ -92,12 +102,13 @@ void write_zubov_figure(const std::string& path, const CommonOptions& common,
 }
 
 void write_simulate_figure(const std::string& path, const CommonOptions& common,
-                           const SimulationOptions& options, const ZubovLyapunovOptions& trigger) {
+                           const SimulationOptions& options, const ZubovLyapunovOptions& trigger,
+                           TriggerRegion region) {
   if (path.empty()) return;
   const GflModel model(load_params(common));
   const SimulationResult r = simulate(
       model,
-      make_reset_trigger(build_zubov_lyapunov(model, trigger, "simulate"), model.sep_delta()),
+      make_reset_trigger(model, build_zubov_lyapunov(model, trigger, "simulate"), region),
       options);
   const struct {
     const char* label;

@@ -25,10 +25,13 @@ std::shared_ptr<std::string> add_svg_option(CLI::App& command, const std::string
 void write_sd_figure(const std::string& path, const CommonOptions& common,
                      const TrmOptions& trm_options, const OmegaCrOptions& omega_options);
 // Fig. 7 analogue: the Zubov region {V^(M) < c} over the exact (TRM) domain.
+// `prove`: the region at the certified level (solvers/certify.h), else at the sampled one.
 void write_zubov_figure(const std::string& path, const CommonOptions& common,
-                        const std::optional<double>& rf_ohm, const ZubovLyapunovOptions& options);
+                        const std::optional<double>& rf_ohm, const ZubovLyapunovOptions& options,
+                        bool prove);
 // Fig. 10/11 analogue: δ, ω and U_c against time, with the fault and LVRT flags.
 void write_simulate_figure(const std::string& path, const CommonOptions& common,
-                           const SimulationOptions& options, const ZubovLyapunovOptions& trigger);
+                           const SimulationOptions& options, const ZubovLyapunovOptions& trigger,
+                           TriggerRegion region);
 
 }  // namespace lyapkit::cli

@@ -15,6 +15,7 @@
 #include "solvers/atrm.h"
 #include "solvers/cct.h"
 #include "solvers/certify.h"
+#include "solvers/certified_evaluator.h"
 #include "solvers/certify_method.h"
 #include "solvers/coverage.h"
 #include "solvers/ecct.h"
@@ -22,6 +23,7 @@
 #include "solvers/omega_cr.h"
 #include "solvers/simulation.h"
 #include "solvers/trm.h"
+#include "solvers/zubov_assessment.h"
 #include "solvers/zubov_lyapunov.h"
 #include "symbolic/ablm.h"
 #include "symbolic/evaluator_codegen.h"
@@ -228,17 +230,18 @@ ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,
   return o;
 }
 
-Result zubov_command(const ModelFile* file, int degree,
+Result zubov_command(const ModelFile* file, const std::optional<int>& degree_given,
                      const std::optional<std::vector<double>>& phi_given,
                      const std::optional<double>& rf, const OptionalParams& params,
                      const std::string& form, const std::string& arithmetic,
-                     const std::optional<int>& rays_given) {
+                     const std::optional<int>& rays_given, bool uncertified) {
   if (file) {
     refuse_gfl_options(
         "zubov", *file,
         {{"rf", rf.has_value()}, {"params", params.has_value()}, {"rays", rays_given.has_value()}});
-    return zubov_model_command(*file, degree, phi_given, form, arithmetic);
+    return zubov_model_command(*file, degree_given, phi_given, form, arithmetic, uncertified);
   }
+  const int degree = degree_given.value_or(ZubovLyapunovOptions{}.degree);
   const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
   const int rays = rays_given.value_or(ZubovLyapunovOptions{}.rays);
   const Params p = with_rf(params, rf, "zubov");
@@ -246,9 +249,7 @@ Result zubov_command(const ModelFile* file, int degree,
   const GflModel model(p);
   o.validate("zubov");
   std::optional<ZubovLyapunov> build;
-  EcctResult e;
-  std::optional<double> area;
-  Coverage cover;
+  std::optional<ZubovAssessment> a;
   ExactArea exact;
   double seconds = 0;
   {
@@ -256,40 +257,26 @@ Result zubov_command(const ModelFile* file, int degree,
     Stopwatch clock;
     exact = exact_domain_area(model);
     build.emplace(build_zubov_lyapunov(model, o, "zubov"));
-    if (build->level.c) {
-      CriticalLevelOptions lo;
-      lo.rays = rays;
-      e = ecct(model, build->zu.V, *build->level.c);
-      area = sublevel_area(build->zu.V, *build->level.c, lo);
-      cover = coverage(*area, exact);
-    }
+    ZubovAssessmentOptions ao;
+    ao.prove = !uncertified;
+    ao.area.rays = rays;
+    a.emplace(assess_zubov(model, *build, exact, ao));
     seconds = clock.seconds();
   }
-  const CriticalLevelResult& level = build->level;
-  py::dict d;
+  // The library's fields (solvers/zubov_assessment.h: certified level and figures, `sampled`).
+  py::dict d = py::module_::import("json").attr("loads")(to_json(*a, build->level));
+  const std::optional<double>& c = a->certified.c;
   d["degree"] = degree;
   d["phi"] = py::make_tuple(o.phi[0], o.phi[1], o.phi[2]);
   d["form"] = form;
   d["arithmetic"] = arithmetic;
-  d["c"] = optional_number(level.c);
-  d["x_star"] = pair(level.x_star[0], level.x_star[1]);
-  d["level_verified"] = level.verified;
-  d["level_status"] = critical_level_status_name(level.status);
-  d["level_message"] = level.message;
-  d["ecct"] = optional_number(e.ecct);
-  d["cct"] = optional_number(e.cct);
-  d["error"] = optional_number(e.error);
-  d["area"] = optional_number(area);
-  d["coverage"] = optional_number(cover.value);
-  d["coverage_note"] = cover.note;
-  d["conservative"] = level.c && level.verified && e.conservative;
   d["zubov_status"] = build->zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned";
-  if (form == "w" && level.c) d["c_v"] = 1.0 - std::exp(-*level.c);
+  if (form == "w" && c) d["c_v"] = 1.0 - std::exp(-*c);
   d["coefficients"] = coefficient_table(build->zu.V);
   d["V"] = py::cast(build->zu.V);
   d["sep_delta"] = model.sep_delta();
-  d["region"] = level.c ? py::object(region_table(build->zu.V, *level.c, model.sep_delta(), rays))
-                        : py::none();
+  d["region"] =
+      c ? py::object(region_table(build->zu.V, *c, model.sep_delta(), rays)) : py::none();
   d["rf_ohm"] = p.Rf_ohm;
   d["trm_area"] = optional_number(exact.area);
   d["seconds"] = seconds;
@@ -357,14 +344,14 @@ Result ablm_command(const std::string& approx, const std::optional<double>& rf,
 
 // `codegen --method zubov`: the evaluator header (SPEC §7) as text, also written to `out`
 // when given; the same banner inputs as the CLI's.
-std::string codegen_command(const ModelFile* file, int degree,
+std::string codegen_command(const ModelFile* file, const std::optional<int>& degree_given,
                             const std::optional<std::vector<double>>& phi_given,
                             const std::optional<double>& rf, const OptionalParams& params,
                             const std::string& lang, const std::string& precision,
                             const std::string& name, const std::optional<std::string>& scheme_given,
                             const std::optional<bool>& wrap_given, const std::string& arithmetic,
                             const std::optional<int>& rays_given,
-                            const std::optional<std::string>& out) {
+                            const std::optional<std::string>& out, bool uncertified) {
   if (file) {
     refuse_gfl_options("codegen", *file,
                        {{"rf", rf.has_value()},
@@ -372,8 +359,10 @@ std::string codegen_command(const ModelFile* file, int degree,
                         {"scheme", scheme_given.has_value()},
                         {"wrap", wrap_given.has_value()},
                         {"rays", rays_given.has_value()}});
-    return codegen_model_command(*file, degree, phi_given, lang, precision, name, arithmetic, out);
+    return codegen_model_command(*file, degree_given, phi_given, lang, precision, name, arithmetic,
+                                 out, uncertified);
   }
+  const int degree = degree_given.value_or(ZubovLyapunovOptions{}.degree);
   const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
   const std::string scheme = scheme_given.value_or("horner2");
   const bool wrap = wrap_given.value_or(true);
@@ -388,30 +377,13 @@ std::string codegen_command(const ModelFile* file, int degree,
     py::gil_scoped_release release;
     build.emplace(build_zubov_lyapunov(model, o, "codegen"));
   }
-  if (!build->level.c || !build->level.verified)
-    throw Error(fmt::format(
-        "codegen: no verified critical level for Zubov V^({}) with --phi {:g},{:g},{:g}, so no "
-        "trigger a controller could trust: {}",
-        degree, phi[0], phi[1], phi[2], build->level.message));
-  EvaluatorSpec spec;
-  spec.V = build->zu.V;
-  spec.level = *build->level.c;
-  spec.method = "zubov";
-  spec.inputs = {
-      {"phi", fmt::format("q0 x1^2 + q1 x1 x2 + q2 x2^2, (q0, q1, q2) = ({}, {}, {})", phi[0],
-                          phi[1], phi[2])},
-      {"arithmetic", arithmetic},
-      {"level status",
-       fmt::format("{} (verified: {})", critical_level_status_name(build->level.status),
-                   build->level.verified ? "yes" : "no")},
-      {"level rays", std::to_string(rays)},
-  };
-  if (build->zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build->zu.message);
-  spec.sep_delta = model.sep_delta();
+  EvaluatorSpec spec = zubov_evaluator_spec(model, *build, o);
   spec.name = name;
   spec.wrap = wrap;
-  spec.inputs.emplace_back("rf", fmt::format("{} ohm", p.Rf_ohm));
-  add_parameters(spec, p);
+  if (!uncertified) {
+    py::gil_scoped_release release;
+    certify_evaluator(model, spec);
+  }
   if (out) write_evaluator(*out, spec, options);
   return generate_evaluator(spec, options);
 }
@@ -611,8 +583,7 @@ Result simulate_command(double fault_duration, const std::string& reset, const s
   SimulationResult r;
   {
     py::gil_scoped_release release;
-    trigger.emplace(
-        make_reset_trigger(build_zubov_lyapunov(model, zb, "simulate"), model.sep_delta()));
+    trigger.emplace(make_reset_trigger(model, build_zubov_lyapunov(model, zb, "simulate")));
     r = simulate(model, *trigger, options);
   }
   if (trace) write_file_atomically(*trace, trace_csv(r.trace), "simulate --trace");
@@ -630,8 +601,12 @@ Result simulate_command(double fault_duration, const std::string& reset, const s
   d["t_exit"] = r.t_exit;
   d["v_at_exit"] = r.decided ? py::object(py::float_(r.v_at_exit)) : py::none();
   d["decided"] = r.decided;
-  d["level"] = r.level;
-  d["level_verified"] = trigger->level_verified;
+  d["level"] = optional_number(r.level);
+  d["decision"] = "certified";
+  d["certified"] = trigger->certified();
+  d["certificate"] = trigger->certificate_message;
+  d["level_sampled"] = trigger->spec.level;
+  d["level_sampled_check"] = trigger->level_verified;
   d["reset"] = reset_mode_name(options.reset.mode);
   d["judged_unstable"] = r.judged_unstable;
   d["reset_fired"] = r.reset_fired;
@@ -721,10 +696,13 @@ void bind_commands(py::module_& m) {
         "Exact stability domain by TRM, omega_cr and area (`lyapkit sd`); boundary is a list "
         "of (n, 2) arrays of (delta rad, omega rad/s).");
   const ZubovLyapunovOptions zo;
-  m.def("zubov", &zubov_command, py::kw_only(), arg("model") = none, arg("degree") = zo.degree,
+  m.def("zubov", &zubov_command, py::kw_only(), arg("model") = none, arg("degree") = none,
         arg("phi") = none, arg("rf") = none, arg("params") = none, arg("form") = "v",
-        arg("arithmetic") = "exact", arg("rays") = none,
-        "Zubov V^(M), its critical level c and the eCCT (`lyapkit zubov`); V is a Polynomial "
+        arg("arithmetic") = "exact", arg("rays") = none, arg("uncertified") = false,
+        "Zubov V^(M), its certified level c (interval proof) with the region's area, coverage "
+        "and eCCT (`lyapkit zubov`), the sampled level's figures in `sampled` (not proved; "
+        "uncertified=True skips the proof); region: the certified level's star-shaped boundary "
+        "(absolute delta rad, omega rad/s). V is a Polynomial "
         "in shifted coordinates. phi: q0, q1, q2 (default 1, 0, 0.05); rays default 720. With "
         "model=ModelFile (`lyapkit zubov --model FILE`): the n(n+1)/2 phi coefficients "
         "(default x1^2 + 0.05 (x2^2 + ...)), coverage of the simulated reference sample "
@@ -733,11 +711,13 @@ void bind_commands(py::module_& m) {
         arg("params") = none,
         "ABLM V, level and eCCT (`lyapkit ablm`); never conservative. V is callable; violations "
         "holds every sampled point of {V < c} with dV/dt > 0 as rows (x1, x2, dV/dt).");
-  m.def("codegen", &codegen_command, py::kw_only(), arg("model") = none, arg("degree") = zo.degree,
+  m.def("codegen", &codegen_command, py::kw_only(), arg("model") = none, arg("degree") = none,
         arg("phi") = none, arg("rf") = none, arg("params") = none, arg("lang") = "c",
         arg("precision") = "double", arg("name") = "lyapkit_v", arg("scheme") = none,
-        arg("wrap") = none, arg("arithmetic") = "exact", arg("rays") = none, arg("out") = none,
-        "Evaluator header of Zubov's V (`lyapkit codegen --method zubov`) as text; written to "
+        arg("wrap") = none, arg("arithmetic") = "exact", arg("rays") = none, arg("out") = none, arg("uncertified") = false,
+        "Evaluator header of Zubov's V (`lyapkit codegen --method zubov`) as text, its "
+        "is_inside the certified region (uncertified=True: only the sampled is_inside_sampled, "
+        "not proved); written to "
         "`out` too when given. scheme horner2 (or horner), wrap True, rays 720 by default. With "
         "model=ModelFile (`codegen --model FILE`): the header for that model's states.");
   m.def("atrm", &atrm_command, py::kw_only(), arg("v0") = none, arg("k0") = none,

@@ -7,8 +7,10 @@
 #include "apps/python/result.h"
 #include "lib/error.h"
 #include "lib/stopwatch.h"
+#include "solvers/certified_evaluator.h"
 #include "solvers/certify_method.h"
 #include "solvers/scenario_cct.h"
+#include "solvers/zubov_assessment.h"
 #include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/evaluator_codegen.h"
 
@@ -40,24 +42,23 @@ ZubovLyapunovNOptions model_zubov_options(int degree, const std::optional<std::v
 
 }  // namespace
 
-Result zubov_model_command(const ModelFile& model, int degree,
+Result zubov_model_command(const ModelFile& model, const std::optional<int>& degree,
                            const std::optional<std::vector<double>>& phi, const std::string& form,
-                           const std::string& arithmetic) {
-  const ZubovLyapunovNOptions o = model_zubov_options(degree, phi, form, arithmetic, "zubov");
+                           const std::string& arithmetic, bool uncertified) {
+  const bool provable = !uncertified && model.dimension() <= kMaxCertifyStates;
+  const int m = degree.value_or(provable ? default_certify_degree(model) : ZubovSettings{}.degree);
+  const ZubovLyapunovNOptions o = model_zubov_options(m, phi, form, arithmetic, "zubov");
   std::optional<ZubovLyapunovN> build;
-  std::optional<ZubovAssessmentN> assessment;
+  std::optional<ZubovAssessmentFile> a;
   double seconds = 0;
   {
     py::gil_scoped_release release;
     Stopwatch clock;
     build.emplace(build_zubov_lyapunov(model, o, "zubov"));
-    assessment.emplace(assess_zubov(model, *build));
+    a.emplace(assess_zubov(model, *build, !uncertified));
     seconds = clock.seconds();
   }
-  const CriticalLevelNResult& level = build->level;
-  const std::optional<EcctResult>& e = assessment->ecct;
-  const DomainSample& reference = assessment->reference;
-  const bool fault = model.scenario().has_fault();
+  const DomainSample& reference = a->sampled.reference;
   const auto& states = model.scenario().stage(Stage::kPostFault).states();
   py::list names, units, terms;
   for (const auto& s : states) {
@@ -65,16 +66,6 @@ Result zubov_model_command(const ModelFile& model, int degree,
     units.append(s.unit);
   }
   for (const auto& t : build->zu.V.terms()) terms.append(py::make_tuple(t.alpha, t.value));
-  py::dict ref;  // the CLI's reference_json: the exact domain for 2 states, else the sample
-  if (!reference.count) {
-    ref["method"] = assessment->reference_method;
-    ref["area"] = optional_number(assessment->exact.area);
-    ref["region_area"] = optional_number(assessment->area);
-  } else {
-    ref["method"] = reference.method;
-    ref["points"] = reference.count;
-    ref["settled"] = reference.settled_count;
-  }
   const auto n = static_cast<py::ssize_t>(model.dimension());
   const auto count = static_cast<py::ssize_t>(reference.points.size());
   py::array_t<double> points({count, n});
@@ -84,30 +75,16 @@ Result zubov_model_command(const ModelFile& model, int degree,
     for (py::ssize_t j = 0; j < n; ++j) p(k, j) = reference.points[static_cast<size_t>(k)][j];
     settled.mutable_at(k) = reference.settled[static_cast<size_t>(k)] != 0;
   }
-  py::dict d;
+  // The library's fields (solvers/zubov_assessment.h), then the model's and V's.
+  py::dict d = py::module_::import("json").attr("loads")(to_json(*a, model, build->level));
   d["model"] = model.name();
   d["states"] = names;
   d["units"] = units;
   d["sep"] = vector_list(model.scenario().post_fault_equilibrium());
-  d["degree"] = degree;
+  d["degree"] = m;
   d["phi"] = build->phi;
   d["form"] = form;
   d["arithmetic"] = arithmetic;
-  d["c"] = optional_number(level.c);
-  d["x_star"] = vector_list(level.x_star);
-  d["verified"] = assessment->verdict.verified;
-  d["level_status"] = critical_level_status_name(level.status);
-  d["level_message"] = level.message;
-  d["ecct"] = e ? optional_number(e->ecct) : py::none();
-  d["cct"] = e ? optional_number(e->cct) : py::none();
-  d["error"] = e ? optional_number(e->error) : py::none();
-  d["ecct_message"] = e       ? e->message
-                      : fault ? "no verified level"
-                              : "the model has no [fault] stage";
-  d["conservative"] = fault ? py::object(py::bool_(assessment->verdict.conservative)) : py::none();
-  d["coverage"] = optional_number(assessment->coverage.value);
-  d["coverage_note"] = assessment->coverage.note;
-  d["reference"] = ref;
   d["zubov_status"] = build->zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned";
   d["coefficients"] = terms;
   d["V"] = py::cast(build->zu.V);  // in x − SEP
@@ -147,18 +124,26 @@ Result cct_model_command(const ModelFile& model, bool no_jump, double tolerance,
 
 // `codegen --method zubov --model FILE`: the header for the model's states, as text (also
 // written to `out` when given).
-std::string codegen_model_command(const ModelFile& model, int degree,
+std::string codegen_model_command(const ModelFile& model, const std::optional<int>& degree,
                                   const std::optional<std::vector<double>>& phi,
                                   const std::string& lang, const std::string& precision,
                                   const std::string& name, const std::string& arithmetic,
-                                  const std::optional<std::string>& out) {
+                                  const std::optional<std::string>& out, bool uncertified) {
   const CodegenOptions options = codegen_options(lang, precision, "horner2");
   validate_evaluator_name(name);
-  const ZubovLyapunovNOptions o = model_zubov_options(degree, phi, "v", arithmetic, "codegen");
+  if (!uncertified && model.dimension() > kMaxCertifyStates)
+    throw Error(fmt::format(
+        "codegen: model {} has {} states; the interval proof covers n <= {}, so there is no "
+        "certified header (uncertified writes the sampled one, not proved)",
+        model.name(), model.dimension(), kMaxCertifyStates));
+  const int m = degree.value_or(uncertified ? ZubovSettings{}.degree
+                                            : default_certify_degree(model));
+  const ZubovLyapunovNOptions o = model_zubov_options(m, phi, "v", arithmetic, "codegen");
   std::optional<EvaluatorSpecN> spec;
   {
     py::gil_scoped_release release;
     spec.emplace(zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "codegen"), o));
+    if (!uncertified) certify_evaluator(model, *spec);
   }
   spec->name = name;
   if (out) write_evaluator(*out, *spec, options);

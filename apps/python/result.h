@@ -54,15 +54,15 @@ void bind_model_file(py::module_& m);
 
 // What zubov, cct, codegen and certify run when given model= (apps/python/model_commands.cpp): the
 // CLI's `--model FILE` forms; phi empty means default_phi(n).
-Result zubov_model_command(const ModelFile& model, int degree,
+Result zubov_model_command(const ModelFile& model, const std::optional<int>& degree,
                            const std::optional<std::vector<double>>& phi, const std::string& form,
-                           const std::string& arithmetic);
+                           const std::string& arithmetic, bool uncertified);
 Result cct_model_command(const ModelFile& model, bool no_jump, double tolerance, double t_max);
-std::string codegen_model_command(const ModelFile& model, int degree,
+std::string codegen_model_command(const ModelFile& model, const std::optional<int>& degree,
                                   const std::optional<std::vector<double>>& phi,
                                   const std::string& lang, const std::string& precision,
                                   const std::string& name, const std::string& arithmetic,
-                                  const std::optional<std::string>& out);
+                                  const std::optional<std::string>& out, bool uncertified);
 Result certify_model_command(const ModelFile& model, const std::string& method, int degree,
                              const std::optional<std::vector<double>>& phi,
                              const std::optional<double>& level, bool search);

@@ -72,7 +72,8 @@ struct NetworkTraceRow {
 // The decision of the Lyapunov trigger, as it is told the state at the reset instant.
 struct TriggerDecision {
   bool fire = true;
-  double value = 0, level = 0;  // V at the state and the critical level c
+  double value = 0;              // V at the state
+  std::optional<double> level;   // the certified level; empty: none certified (then fire)
   std::string message;
 };
 // Called at clearing + delay with the state at clearing (machines' EMFs) and the PLL state at

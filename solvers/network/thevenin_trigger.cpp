@@ -34,16 +34,18 @@ TriggerRule make_thevenin_zubov_rule(const NetworkStudy& study, const ZubovLyapu
     }
     const GflModel model(sm.params);
     const ResetTrigger trigger =
-        make_reset_trigger(build_zubov_lyapunov(model, zubov, "network"), model.sep_delta());
+        make_reset_trigger(model, build_zubov_lyapunov(model, zubov, "network"));
     const double delta = delta_c - sm.angle_offset;
     d.value = trigger.value(delta, omega_c);
-    d.level = trigger.region.c;
+    d.level = trigger.level();
     d.fire = trigger.fires(delta, omega_c);
     d.message = fmt::format(
         "Thevenin U_th = {:.4f} p.u., Z_th = {:.4f}{:+.4f}j p.u.; state ({:.4f} rad, {:.4f} "
-        "rad/s) from U_th; V = {:.4g}, c = {:.4f} ({}, Zubov M = {})",
-        std::abs(th.u_th), th.z_th.real(), th.z_th.imag(), delta, omega_c, d.value, d.level,
-        d.fire ? "outside: reset" : "inside: no reset", zubov.degree);
+        "rad/s) from U_th; V = {:.4g}, {} ({}, Zubov M = {})",
+        std::abs(th.u_th), th.z_th.real(), th.z_th.imag(), delta, omega_c, d.value,
+        trigger.certificate_message,
+        d.fire ? "outside the certified region: reset" : "inside the certified region: no reset",
+        zubov.degree);
     return d;
   };
 }

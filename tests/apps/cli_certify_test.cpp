@@ -85,22 +85,6 @@ TEST(CliCertify, ThreeStateModelDefaultsToDegreeSix) {
   EXPECT_EQ(four["degree"].get<int>(), 4);
 }
 
-// `zubov --model --certify` adds the certificate of `certify --model` for the same V^(M).
-TEST(CliCertify, ZubovOnAModelFileCarriesTheCertificate) {
-  const nlohmann::json z = run_json("zubov --model smib --degree 8 --certify --json");
-  const nlohmann::json c = run_json("certify --model smib --degree 8 --json");
-  ASSERT_TRUE(z["certify"].is_object());
-  EXPECT_EQ(z["certify"]["c_verified"].get<double>(), z["c"].get<double>());
-  EXPECT_EQ(z["certify"]["c_verified"].get<double>(), c["c_verified"].get<double>());
-  EXPECT_EQ(z["certify"]["certified"].get<bool>(), c["certified"].get<bool>());
-  EXPECT_EQ(z["certify"]["c_certified"].get<double>(), c["c_certified"].get<double>());
-  EXPECT_EQ(z["certify"]["boxes"].get<long>(), c["boxes"].get<long>());
-  const RunResult four = run_lyapkit("zubov --model smib_one_axis --certify");
-  EXPECT_NE(four.status, 0);
-  EXPECT_EQ(line_count(four.err), 1) << four.err;
-  EXPECT_NE(four.err.find("4 states"), std::string::npos) << four.err;
-}
-
 TEST(CliCertify, ModelFileBadInputIsOneLineAndNonZero) {
   for (const std::string args :
        {"certify --model smib_one_axis", "certify --model smib --method atrm",

@@ -1,10 +1,10 @@
-// `codegen --certify` (issue 11): NAME_is_inside_certified of the generated C99 header agrees
-// with the library's certified region, V ≤ c_certified inside B (solvers/certify.h), on 10^5
-// random states, and is the header's default NAME_is_inside (the segment test stays as
-// NAME_is_inside_segment, deciding as LyapunovRegion::contains); the header compiles strictly and
-// its banner carries the proof's summary. The same for a 2-state model file (smib: its
-// certificate with the file's true dynamics, solvers/certify_n.h), and a 3-state model file's
-// array header; 4 states are refused.
+// `codegen`'s default header (SPEC §7): NAME_is_inside_certified of the generated C99 header
+// agrees with the library's certified region, V ≤ c_certified inside B (solvers/certify.h), on
+// 10^5 random states, and is the header's NAME_is_inside; the header compiles strictly and its
+// banner carries the proof's summary. `--uncertified` writes only the sampled segment test,
+// NAME_is_inside_sampled (deciding as LyapunovRegion::contains), with a NOT PROVED banner. The
+// same for a 2-state model file (smib: its certificate with the file's true dynamics,
+// solvers/certify_n.h), and a 3-state model file's array header; 4 states are refused.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -55,11 +55,15 @@ struct StateBox {
   }
 };
 
+// The certified header's two decisions, printed per state by run_header.
+const std::vector<std::string> kCertifiedFunctions = {"_is_inside_certified", "_is_inside"};
+
 // Compiles a C99 program (strictly) that prints, for each of kStates random states of `box`,
-// NAME_is_inside_certified, NAME_is_inside and NAME_is_inside_segment as '0'/'1'; returns them.
-// Two states call the 2-argument functions, more the array ones.
+// NAME + each of `functions` as '0'/'1'; returns them. Two states call the 2-argument
+// functions, more the array ones.
 std::string run_header(const TempDir& dir, const std::string& header, const std::string& name,
-                       const StateBox& box) {
+                       const StateBox& box,
+                       const std::vector<std::string>& functions = kCertifiedFunctions) {
   const size_t n = box.axes.size();
   std::string draw;
   for (size_t d = 0; d < n; ++d)
@@ -67,7 +71,7 @@ std::string run_header(const TempDir& dir, const std::string& header, const std:
                         box.text(2 * box.axes[d].second), box.text(box.axes[d].second));
   const std::string args = n == 2 ? "(x[0], x[1])" : "(x)";
   std::string print;
-  for (const char* f : {"_is_inside_certified", "_is_inside", "_is_inside_segment"})
+  for (const std::string& f : functions)
     print += fmt::format("    putchar({}{}{} ? '1' : '0');\n", name, f, args);
   const std::string program = dir.file("main.c").string(), exe = dir.file("main").string();
   write_text(program, fmt::format("#include <stdio.h>\n#include \"{}\"\n{}"
@@ -79,7 +83,7 @@ std::string run_header(const TempDir& dir, const std::string& header, const std:
   EXPECT_EQ(cc.status, 0) << cc.err;
   const RunResult run = run_shell("'" + exe + "'");
   EXPECT_EQ(run.status, 0);
-  EXPECT_EQ(run.out.size(), static_cast<size_t>(3 * kStates));
+  EXPECT_EQ(run.out.size(), functions.size() * kStates);
   return run.out;
 }
 
@@ -93,16 +97,18 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
   const TempDir dir;
   const std::string header = dir.file("lkc.h").string();
   const RunResult r = run_lyapkit(
-      "codegen --method zubov --degree 16 --phi 1,0,0.05 --certify "
-      "--lang c --name lkc --json --out '" +
+      "codegen --method zubov --degree 16 --phi 1,0,0.05 --lang c --name lkc --json --out '" +
       header + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   const std::string text = read_text(header);
-  for (const char* key :
-       {"certified level", "certificate", "cells of", "boxes, depth", "Arb balls",
-        "lkc_is_inside_certified", "lkc_certified_level", "lkc_is_inside_segment"})
+  for (const char* key : {"certified level", "certificate", "cells of", "boxes, depth", "Arb balls",
+                          "lkc_is_inside_certified", "lkc_certified_level"})
     EXPECT_NE(text.find(key), std::string::npos) << key;
+  // No sampled test in a certified header, so none can be called by mistake.
+  EXPECT_EQ(text.find("_is_inside_sampled"), std::string::npos);
+  EXPECT_EQ(text.find("NOT PROVED"), std::string::npos);
+  EXPECT_EQ(j.at("decision"), "certified");
 
   // The library's region, built the same way as the command does.
   const GflModel model{Params{}};
@@ -116,26 +122,57 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
 
   const StateBox box{{{sep, 3.5}, {0.0, 40.0}}};
   const std::string out = run_header(dir, header, "lkc", box);
-  ASSERT_EQ(out.size(), static_cast<size_t>(3 * kStates));
-  const LyapunovRegion segment{z.zu.V, *z.level.c, model.sep_delta(), true};
+  ASSERT_EQ(out.size(), static_cast<size_t>(2 * kStates));
 
   uint64_t s = 12345u;
-  int inside = 0, disagree = 0, not_default = 0, segment_disagree = 0;
+  int inside = 0, disagree = 0, not_default = 0;
   for (int k = 0; k < kStates; ++k) {
     const std::vector<double> x = box.draw(s);
     const double d = x[0], w = x[1], x1 = wrapped(d - sep);
     const bool want = cert.best.cells.contains(x1, w) && z.zu.V.value(x1, w) <= c;
     inside += want;
     // A state within rounding of V = c may fall either way.
-    const char* got = out.c_str() + 3 * static_cast<size_t>(k);
+    const char* got = out.c_str() + 2 * static_cast<size_t>(k);
     if (want != (got[0] == '1') && std::abs(z.zu.V.value(x1, w) - c) > 1e-9) ++disagree;
     if (got[1] != got[0]) ++not_default;
-    if ((got[2] == '1') != segment.contains(d, w)) ++segment_disagree;
   }
   EXPECT_EQ(disagree, 0);
   EXPECT_EQ(not_default, 0);
-  EXPECT_EQ(segment_disagree, 0);
   EXPECT_GT(inside, kStates / 100);  // the sample reaches into the region
+}
+
+// `--uncertified`: only NAME_is_inside_sampled, the segment test (LyapunovRegion::contains) at
+// the sampled level, and a banner that says it is not proved; no NAME_is_inside to call.
+TEST(CliCodegenCertified, UncertifiedHeaderHasOnlyTheSampledTest) {
+  const TempDir dir;
+  const std::string header = dir.file("lks.h").string();
+  const RunResult r = run_lyapkit(
+      "codegen --method zubov --degree 16 --phi 1,0,0.05 --uncertified --lang c --name lks "
+      "--json --out '" +
+      header + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("decision"), "sampled");
+  EXPECT_TRUE(j.at("certified_level").is_null());
+  const std::string text = read_text(header);
+  EXPECT_NE(text.find("WARNING: SAMPLED REGION, NOT PROVED"), std::string::npos);
+  EXPECT_NE(text.find("lks_is_inside_sampled(double delta, double omega)"), std::string::npos);
+  EXPECT_EQ(text.find("lks_is_inside("), std::string::npos);
+  EXPECT_EQ(text.find("_certified"), std::string::npos);
+
+  const GflModel model{Params{}};
+  const ZubovLyapunov z = build_zubov_lyapunov(model, ZubovLyapunovOptions{}, "test");
+  const LyapunovRegion segment{z.zu.V, *z.level.c, model.sep_delta(), true};
+  const StateBox box{{{model.sep_delta(), 3.5}, {0.0, 40.0}}};
+  const std::string out = run_header(dir, header, "lks", box, {"_is_inside_sampled"});
+  ASSERT_EQ(out.size(), static_cast<size_t>(kStates));
+  uint64_t s = 12345u;
+  int disagree = 0;
+  for (int k = 0; k < kStates; ++k) {
+    const std::vector<double> x = box.draw(s);
+    if ((out[static_cast<size_t>(k)] == '1') != segment.contains(x[0], x[1])) ++disagree;
+  }
+  EXPECT_EQ(disagree, 0);
 }
 
 // A 2-state model file: the header's certified test decides as the library's certificate of the
@@ -145,7 +182,7 @@ TEST(CliCodegenCertified, ModelFileHeaderAgreesWithItsCertificate) {
   const TempDir dir;
   const std::string header = dir.file("lks.h").string();
   const RunResult r = run_lyapkit(
-      "codegen --method zubov --model smib --certify --lang c "
+      "codegen --method zubov --model smib --lang c "
       "--name lks --json --out '" +
       header + "'");
   ASSERT_EQ(r.status, 0) << r.err;
@@ -171,15 +208,14 @@ TEST(CliCodegenCertified, ModelFileHeaderAgreesWithItsCertificate) {
         fmt::format("B = {} cells of", cert.best.cells.count()),
         fmt::format("; {} boxes, depth {}", cert.best.boxes, cert.best.depth),
         fmt::format("{} level proofs", cert.proofs), std::string("lks_is_inside_certified"),
-        std::string("lks_certified_level"), std::string("lks_is_inside_segment"),
-        std::string("model             smib")})
+        std::string("lks_certified_level"), std::string("model             smib")})
     EXPECT_NE(text.find(key), std::string::npos) << key;
 
   const double sep = model.scenario().post_fault_equilibrium()[0];
   ASSERT_EQ(model.scenario().post_fault_equilibrium()[1], 0.0);
   const StateBox box{{{sep, 3.5}, {0.0, 10.0}}};  // B's box is about ±2 rad × ±7 rad/s
   const std::string out = run_header(dir, header, "lks", box);
-  ASSERT_EQ(out.size(), static_cast<size_t>(3 * kStates));
+  ASSERT_EQ(out.size(), static_cast<size_t>(2 * kStates));
   uint64_t s = 12345u;
   int inside = 0, disagree = 0, not_default = 0;
   for (int k = 0; k < kStates; ++k) {
@@ -189,7 +225,7 @@ TEST(CliCodegenCertified, ModelFileHeaderAgreesWithItsCertificate) {
     const double v = z.zu.V.value(x);
     const bool want = cert.best.cells.contains(x.data()) && v <= c;
     inside += want;
-    const char* got = out.c_str() + 3 * static_cast<size_t>(k);
+    const char* got = out.c_str() + 2 * static_cast<size_t>(k);
     if (want != (got[0] == '1') && std::abs(v - c) > 1e-9) ++disagree;  // rounding at V = c
     if (got[1] != got[0]) ++not_default;
   }
@@ -231,9 +267,8 @@ TEST(CliCodegenCertified, ThreeStateHeaderAgreesWithItsCertificate) {
              "[dynamics]\ntheta = \"omega\"\nomega = \"1 - a*sin(theta) - b*omega - z\"\n"
              "z = \"-4*z + omega\"\n"
              "[equilibrium]\ntheta = 0.25\nomega = 0.0\nz = 0.0\n");
-  const RunResult r =
-      run_lyapkit("codegen --method zubov --model '" + file +
-                  "' --degree 4 --certify --lang c --name p3 --json --out '" + header + "'");
+  const RunResult r = run_lyapkit("codegen --method zubov --model '" + file +
+                                  "' --degree 4 --lang c --name p3 --json --out '" + header + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
 
@@ -256,7 +291,7 @@ TEST(CliCodegenCertified, ThreeStateHeaderAgreesWithItsCertificate) {
         fmt::format("B = {} cells of", cert.best.cells.count()),
         fmt::format("; {} boxes, depth {}", cert.best.boxes, cert.best.depth),
         std::string("p3_is_inside_certified(const double x[3])"),
-        std::string("p3_certified_x3_min"), std::string("p3_is_inside_segment(const double x[3])")})
+        std::string("p3_certified_x3_min")})
     EXPECT_NE(text.find(key), std::string::npos) << key;
 
   EvaluatorSpecN spec = zubov_evaluator_spec(model, z, zo);  // the library's decision
@@ -265,7 +300,7 @@ TEST(CliCodegenCertified, ThreeStateHeaderAgreesWithItsCertificate) {
   // B's box is about ±1.2 rad × ±3.1 rad/s × ±8.9; θ over more than a period tests the wrap.
   const StateBox box{{{sep[0], 4.0}, {sep[1], 4.0}, {sep[2], 11.0}}};
   const std::string out = run_header(dir, header, "p3", box);
-  ASSERT_EQ(out.size(), static_cast<size_t>(3 * kStates));
+  ASSERT_EQ(out.size(), static_cast<size_t>(2 * kStates));
   uint64_t s = 12345u;
   int inside = 0, disagree = 0, not_default = 0, library_disagree = 0;
   for (int k = 0; k < kStates; ++k) {
@@ -276,7 +311,7 @@ TEST(CliCodegenCertified, ThreeStateHeaderAgreesWithItsCertificate) {
     const double v = z.zu.V.value(y);
     const bool want = cert.best.cells.contains(y.data()) && v <= c;
     inside += want;
-    const char* got = out.c_str() + 3 * static_cast<size_t>(k);
+    const char* got = out.c_str() + 2 * static_cast<size_t>(k);
     if (want != (got[0] == '1') && std::abs(v - c) > 1e-9) ++disagree;  // rounding at V = c
     if (got[1] != got[0]) ++not_default;
     if (evaluator_is_inside_certified(spec, x) != want && std::abs(v - c) > 1e-9)
@@ -289,13 +324,13 @@ TEST(CliCodegenCertified, ThreeStateHeaderAgreesWithItsCertificate) {
   EXPECT_LT(inside, kStates - kStates / 100);
 }
 
-// --certify with a model of 4 states: one stderr line naming the model and its states, before
-// V is built; non-zero exit, no header written.
+// A model of 4 states has no certified header: one stderr line naming the model and its states,
+// before V is built; non-zero exit, no header written.
 TEST(CliCodegenCertified, FourStatesIsOneClearLine) {
   const TempDir dir;
   const std::string header = dir.file("x.h").string();
   const RunResult r =
-      run_lyapkit("codegen --method zubov --model smib_one_axis --certify --out '" + header + "'");
+      run_lyapkit("codegen --method zubov --model smib_one_axis --out '" + header + "'");
   EXPECT_NE(r.status, 0);
   EXPECT_EQ(line_count(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("model smib_one_axis has 4 states"), std::string::npos) << r.err;

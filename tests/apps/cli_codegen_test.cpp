@@ -118,8 +118,10 @@ TEST(CliCodegen, AtrmHeaderCompilesAsStrictC99AndCpp17) {
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_EQ(r.err, "");
     const std::string text = read_text(header);
-    for (const char* key : {"method          atrm", "degree          10", "V0", "k0", "t_s",
-                            "certified", "best certified expansion", "lka_critical_level"})
+    // The rows aligned to the widest key, the certificate's "certified level".
+    for (const char* key :
+         {"method           atrm", "degree           10", "V0", "k0", "t_s", "certified level",
+          "best certified expansion", "lka_critical_level", "lka_is_inside_certified"})
       EXPECT_NE(text.find(key), std::string::npos) << key;
     const RunResult cc =
         run_shell(std::string(lang[1] ? "g++ -std=c++17 -x c++" : "gcc -std=c99 -x c") +

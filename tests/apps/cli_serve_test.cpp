@@ -21,8 +21,10 @@ namespace {
 using explorer::ServeProcess;
 
 // The answer's --json object without its timings (which differ between two runs).
+// The answer without its wall-clock fields ("seconds", also the certificate's own).
 nlohmann::json without_seconds(nlohmann::json j) {
   j.erase("seconds");
+  if (j.contains("certify") && j["certify"].is_object()) j["certify"].erase("seconds");
   return j;
 }
 

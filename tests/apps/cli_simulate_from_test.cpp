@@ -46,6 +46,21 @@ TEST(SimulateFrom, ReportsVAndTheDecisionOfTheZubovTrigger) {
   EXPECT_FALSE(run_json(from_args(2.6, 12.0))["inside"].get<bool>());
 }
 
+// The states of the safe-decisions issue that the sampled region accepted although they settle a
+// pole away or never settle: the default decision (the certified region) rejects each, and the
+// command's own simulation shows the fate that makes that right.
+TEST(SimulateFrom, TheCertifiedDecisionRejectsStatesThatSlip) {
+  for (const char* args :
+       {"--from 3.45,-3.85 --degree 20", "--from 0.95,-45 --degree 16 --phi 1,0,0.5",
+        "--from -2.5087,19.0608 --degree 18", "--from -2.7959,19.9842 --degree 12 --set Xc=0.24"}) {
+    const nlohmann::json j = run_json(std::string("simulate --json ") + args);
+    EXPECT_FALSE(j["synchronized"].get<bool>()) << args;  // the truth, by simulation
+    EXPECT_TRUE(j["certified"].get<bool>()) << args << ": " << j["certificate"];
+    EXPECT_EQ(j["decision"], "certified");
+    EXPECT_FALSE(j["inside"].get<bool>()) << args;
+  }
+}
+
 TEST(SimulateFrom, SettlesOnTheEquilibriumItStartsNear) {
   const double sep = run_json("model --json")["sep"][0].get<double>();
   // Next to the SEP and next to the SEP one turn on: settled on k = 0 and k = 1, the

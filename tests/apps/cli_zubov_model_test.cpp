@@ -1,7 +1,8 @@
-// `zubov --model` and `codegen --model` (SPEC §8) as separate processes: the 3-state PLL with a
-// low-pass filter gives a verified level; its header compiles strictly and agrees with the
-// library's V, ∇V and region test on random states; README's own-model workflow runs from a
-// temporary folder and its compiled header decides like the library.
+// `zubov --model` and `codegen --model` (SPEC §8) as separate processes: a 2-state model is
+// certified by default, with the certificate of `certify --model`; the 3-state PLL with a
+// low-pass filter gives a sampled level (--uncertified); its sampled header compiles strictly and
+// agrees with the library's V, ∇V and segment test on random states; README's own-model workflow
+// runs from a temporary folder and its compiled (certified) header decides like the library.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "lib/lyapunov_region.h"
+#include "solvers/certified_evaluator.h"
 #include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/evaluator_codegen.h"
 #include "tests/apps/cli_runner.h"
@@ -33,9 +35,11 @@ struct Evaluated {
 };
 
 // Compiles a driver of header `name`.h in `dir` with g++ -std=c++17 strictly, runs it on
-// `states` and returns what it printed; n = 2 uses the 2-argument functions.
+// `states` and returns what it printed (the decision NAME + `decision`); n = 2 uses the
+// 2-argument functions.
 std::vector<Evaluated> compile_and_run(const TempDir& dir, const std::string& name, int n,
-                                       const std::vector<Eigen::VectorXd>& states) {
+                                       const std::vector<Eigen::VectorXd>& states,
+                                       const std::string& decision = "_is_inside") {
   std::string args, array;
   for (int i = 0; i < n; ++i) args += (i ? ", x[" : "x[") + std::to_string(i) + "]";
   const std::string call = n == 2 ? "(" + args + ")" : "(x)";
@@ -58,7 +62,7 @@ std::vector<Evaluated> compile_and_run(const TempDir& dir, const std::string& na
                              name + "_gradient" + gradient +
                              ";\n"
                              "    std::printf(\"%d %.17g\", (int)" +
-                             name + "_is_inside" + call + ", " + name + "_value" + call +
+                             name + decision + call + ", " + name + "_value" + call +
                              ");\n"
                              "    for (int i = 0; i < " +
                              std::to_string(n) +
@@ -92,18 +96,15 @@ std::vector<Evaluated> compile_and_run(const TempDir& dir, const std::string& na
   return got;
 }
 
-// The library's V for a model file and its header spec (the CLI's default options).
-EvaluatorSpecN library_spec(const std::string& path, int degree) {
+// The library's V for a model file and its header spec (the CLI's default options), with the
+// certified region when `certified` (as codegen writes it without --uncertified).
+EvaluatorSpecN library_spec(const std::string& path, int degree, bool certified) {
   const ModelFile model = ModelFile::load(path);
   ZubovLyapunovNOptions options;
   options.degree = degree;
-  const ZubovLyapunovN build = build_zubov_lyapunov(model, options, "test");
-  EvaluatorSpecN spec;
-  spec.V = build.zu.V;
-  spec.level = verified_level(build.level.c, build.level.verified, "test", build.level.message);
-  spec.equilibrium = model.scenario().post_fault_equilibrium();
-  spec.model = {model.name(), model.description(),
-                model.scenario().stage(Stage::kPostFault).states()};
+  EvaluatorSpecN spec =
+      zubov_evaluator_spec(model, build_zubov_lyapunov(model, options, "test"), options);
+  if (certified) certify_evaluator(model, spec);
   return spec;
 }
 
@@ -158,47 +159,80 @@ void expect_header_agrees(const EvaluatorSpecN& spec, const std::vector<Evaluate
   }
 }
 
-TEST(CliZubovModel, ThreeStatePllWithFilterGivesAVerifiedLevel) {
-  const nlohmann::json j = run_json("zubov --model '" + kLpf + "' --degree 10 --json");
+// --uncertified: the sampled figures of the 3-state model (M = 10 does not certify: README).
+TEST(CliZubovModel, ThreeStatePllWithFilterGivesASampledLevel) {
+  const nlohmann::json j =
+      run_json("zubov --model '" + kLpf + "' --degree 10 --uncertified --json");
   EXPECT_EQ(j.at("model"), "gfl_pll_lpf");
   EXPECT_EQ(j.at("states").size(), 3u);
   EXPECT_EQ(j.at("phi"), (std::vector<double>{1, 0, 0, 0.05, 0, 0.05}));  // the default
-  ASSERT_TRUE(j.at("c").is_number()) << j.dump();
-  EXPECT_GT(j.at("c").get<double>(), 0.0);
-  EXPECT_TRUE(j.at("verified").get<bool>()) << j.at("level_message");
+  // Not proved: no certified figure, and the decision says so.
+  EXPECT_EQ(j.at("decision"), "sampled");
+  EXPECT_FALSE(j.at("certified").get<bool>());
+  EXPECT_TRUE(j.at("c").is_null());
+  EXPECT_TRUE(j.at("ecct").is_null());
+  EXPECT_FALSE(j.at("conservative").get<bool>());
+  const nlohmann::json& sampled = j.at("sampled");
+  ASSERT_TRUE(sampled.at("c").is_number()) << j.dump();
+  EXPECT_GT(sampled.at("c").get<double>(), 0.0);
+  EXPECT_TRUE(sampled.at("check_passed").get<bool>()) << sampled.at("level_message");
   // It has a [fault] stage: eCCT below the real CCT, both from the scenario API.
-  ASSERT_TRUE(j.at("ecct").is_number()) << j.at("ecct_message");
-  ASSERT_TRUE(j.at("cct").is_number()) << j.at("ecct_message");
-  EXPECT_LE(j.at("ecct").get<double>(), j.at("cct").get<double>());
-  EXPECT_TRUE(j.at("conservative").get<bool>());
+  ASSERT_TRUE(sampled.at("ecct").is_number()) << sampled.at("ecct_message");
+  ASSERT_TRUE(j.at("cct").is_number()) << sampled.at("ecct_message");
+  EXPECT_LE(sampled.at("ecct").get<double>(), j.at("cct").get<double>());
   // Coverage: a share of the settled points of the simulated reference sample.
-  ASSERT_TRUE(j.at("coverage").is_number()) << j.at("coverage_note");
-  EXPECT_GT(j.at("coverage").get<double>(), 0.0);
-  EXPECT_LE(j.at("coverage").get<double>(), 1.0);
+  ASSERT_TRUE(sampled.at("coverage").is_number()) << sampled.at("coverage_note");
+  EXPECT_GT(sampled.at("coverage").get<double>(), 0.0);
+  EXPECT_LE(sampled.at("coverage").get<double>(), 1.0);
   EXPECT_GT(j.at("reference").at("settled").get<int>(), 0);
   EXPECT_NE(j.at("reference").at("method").get<std::string>().find("simulation"),
             std::string::npos);
   // c is the library's level for the same V (the same computation, deterministic).
-  const EvaluatorSpecN spec = library_spec(kLpf, 10);
-  EXPECT_NEAR(j.at("c").get<double>(), spec.level, 1e-12 * spec.level);
+  const EvaluatorSpecN spec = library_spec(kLpf, 10, false);
+  EXPECT_NEAR(sampled.at("c").get<double>(), spec.level, 1e-12 * spec.level);
+}
+
+// By default a model of up to 3 states is proved: the certificate is `certify --model`'s for the
+// same V^(M), its level is the decision's c, and a 4-state model says it is not proved.
+TEST(CliZubovModel, ZubovOnAModelFileIsCertifiedByDefault) {
+  const nlohmann::json z = run_json("zubov --model smib --degree 8 --json");
+  const nlohmann::json c = run_json("certify --model smib --degree 8 --json");
+  EXPECT_EQ(z.at("decision"), "certified");
+  ASSERT_TRUE(z.at("certify").is_object());
+  ASSERT_TRUE(z.at("certified").get<bool>()) << z.at("certificate_message");
+  EXPECT_EQ(z.at("c").get<double>(), c.at("c_certified").get<double>());
+  EXPECT_EQ(z.at("certify").at("boxes").get<long>(), c.at("boxes").get<long>());
+  EXPECT_LE(z.at("c").get<double>(), z.at("sampled").at("c").get<double>());
+  // At the certified level: eCCT below the real CCT (a [fault] stage), and not above the
+  // sampled level's eCCT (a smaller region is left earlier).
+  ASSERT_TRUE(z.at("ecct").is_number()) << z.at("ecct_message");
+  EXPECT_LE(z.at("ecct").get<double>(), z.at("cct").get<double>());
+  EXPECT_LE(z.at("ecct").get<double>(), z.at("sampled").at("ecct").get<double>());
+  EXPECT_TRUE(z.at("conservative").get<bool>());
+  const nlohmann::json four = run_json("zubov --model smib_one_axis --degree 4 --json");
+  EXPECT_FALSE(four.at("certified").get<bool>());
+  EXPECT_TRUE(four.at("c").is_null());
+  EXPECT_NE(four.at("certificate_message").get<std::string>().find("4 states"), std::string::npos)
+      << four.at("certificate_message");
 }
 
 TEST(CliZubovModel, TwoStateCoverageIsTheRegionsShareOfTheTracedDomain) {
-  const nlohmann::json j = run_json("zubov --model smib --degree 8 --double --json");
-  ASSERT_TRUE(j.at("verified").get<bool>()) << j.at("level_message");
+  const nlohmann::json j = run_json("zubov --model smib --degree 8 --double --uncertified --json");
+  const nlohmann::json& sampled = j.at("sampled");
+  ASSERT_TRUE(sampled.at("check_passed").get<bool>()) << sampled.at("level_message");
   const nlohmann::json& ref = j.at("reference");
   EXPECT_NE(ref.at("method").get<std::string>().find("trajectory reversing"), std::string::npos);
   // The exact domain is sd's (the same default box).
   const nlohmann::json sd = run_json("sd --model smib --json");
   EXPECT_NEAR(ref.at("area").get<double>(), sd.at("area").get<double>(),
               1e-12 * sd.at("area").get<double>());
-  ASSERT_TRUE(j.at("coverage").is_number()) << j.at("coverage_note");
+  ASSERT_TRUE(sampled.at("coverage").is_number()) << sampled.at("coverage_note");
   const double region = ref.at("region_area").get<double>();
-  EXPECT_NEAR(j.at("coverage").get<double>(), region / ref.at("area").get<double>(), 1e-12);
+  EXPECT_NEAR(sampled.at("coverage").get<double>(), region / ref.at("area").get<double>(), 1e-12);
   // The region's area by the test's own count: grid cells whose centre x has V(s·x) < c at 512
   // points s of the segment from the SEP (V from the printed coefficients, in x − SEP, collapsed
   // to a polynomial in s on each segment).
-  const double c = j.at("c").get<double>();
+  const double c = sampled.at("c").get<double>();
   std::vector<std::array<double, 3>> terms;  // i, j, value
   int degree = 0;
   for (const nlohmann::json& t : j.at("coefficients")) {
@@ -236,24 +270,25 @@ TEST(CliZubovModel, TwoStateCoverageIsTheRegionsShareOfTheTracedDomain) {
 
 TEST(CliZubovModel, ThreeStateHeaderCompilesAndAgreesWithTheLibrary) {
   const TempDir dir;
-  const RunResult r =
-      run_lyapkit("codegen --method zubov --model '" + kLpf +
-                  "' --degree 10 --lang cpp --name lpf --out '" + dir.file("lpf.h").string() + "'");
+  const RunResult r = run_lyapkit("codegen --method zubov --model '" + kLpf +
+                                  "' --degree 10 --uncertified --lang cpp --name lpf --out '" +
+                                  dir.file("lpf.h").string() + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string header = read_text(dir.file("lpf.h"));
   for (const char* text :
        {"lpf_value(const double x[3])", "lpf_gradient(const double x[3], double g[3])",
-        "lpf_is_inside(const double x[3])", "model gfl_pll_lpf (3 states",
+        "lpf_is_inside_sampled(const double x[3])", "model gfl_pll_lpf (3 states",
         "x[0] = delta (rad), x[1] = omega (rad/s), x[2] = uf (p.u.)",
         "LYAPKIT_EVALUATOR_lpf_CPP17_DOUBLE_H"})
     EXPECT_NE(header.find(text), std::string::npos) << text;
   EXPECT_EQ(header.find("GFL converter's PLL ("), std::string::npos);  // not the built-in banner
-  const EvaluatorSpecN spec = library_spec(kLpf, 10);
+  const EvaluatorSpecN spec = library_spec(kLpf, 10, false);
   Eigen::VectorXd half(3);
   half << 2.5, 40.0, 5.0;  // a box around the SEP larger than the region in every state
   const auto states = random_states(spec.equilibrium, half, 400);
   int inside = 0;
-  expect_header_agrees(spec, compile_and_run(dir, "lpf", 3, states), states, &inside);
+  expect_header_agrees(spec, compile_and_run(dir, "lpf", 3, states, "_is_inside_sampled"), states,
+                       &inside);
   EXPECT_GT(inside, 20);  // both decisions occur
   EXPECT_LT(inside, 380);
 }
@@ -291,7 +326,7 @@ TEST(CliZubovModel, ReadmeOwnModelGoesToACompiledHeaderThatDecidesLikeTheLibrary
     ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
     EXPECT_FALSE(r.out.empty()) << args;
   }
-  const EvaluatorSpecN spec = library_spec(dir.file("pendulum.toml").string(), 10);
+  const EvaluatorSpecN spec = library_spec(dir.file("pendulum.toml").string(), 10, true);
   Eigen::VectorXd half(2);
   half << 3.5, 8.0;
   const auto states = random_states(spec.equilibrium, half, 400);

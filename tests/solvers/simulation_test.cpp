@@ -92,9 +92,14 @@ TEST_F(Simulation, LvrtOffStateAtClearingIsTheSectionOneClearingState) {
 }
 
 TEST_F(Simulation, TriggerLevelIsThatOfTheZubovPipeline) {
-  // Paper: c_zu = 0.558 (X_c = 0.36) and 0.334 (X_c = 0.6); ours comes from critical_level.
-  EXPECT_GT(system(0.36).trigger->region.c, 0.0);
-  EXPECT_GT(system(0.6).trigger->region.c, 0.0);
+  // Paper: c_zu = 0.558 (X_c = 0.36) and 0.334 (X_c = 0.6); ours comes from critical_level, and
+  // the decision's level is the certified one, at most the sampled level.
+  for (double xc : {0.36, 0.6}) {
+    const ResetTrigger& t = *system(xc).trigger;
+    ASSERT_TRUE(t.certified()) << t.certificate_message;
+    EXPECT_GT(*t.level(), 0.0);
+    EXPECT_LE(*t.level(), t.spec.level);
+  }
   EXPECT_LT(system(0.36).trigger->value(system(0.36).model->sep_delta(), 0.0), 1e-12);
 }
 

@@ -71,13 +71,21 @@ std::string tiny_banner(const char* language) {
          " *   t_value_gradient(...)         both, sharing the Horner rows\n"
          " *   t_value_batch(n, delta, omega, value)               V of n states (arrays)\n"
          " *   t_gradient_batch(n, delta, omega, g_delta, g_omega) their gradients\n"
-         " *   t_is_inside(delta, omega)     V <= t_critical_level from the SEP to the state\n"
+         " *   t_is_inside_sampled(delta, omega)  V <= t_critical_level from the SEP to the "
+         "state,\n"
+         " *                                   SAMPLED, NOT PROVED (see the warning below)\n"
          " *   t_in_range(delta, omega)      finite and within the ranges below\n"
          " * Inputs are absolute PLL coordinates: delta in rad, omega in rad/s; V is a polynomial\n"
          " * in x1 = delta - t_sep_delta wrapped to (-pi, pi] and x2 = omega (nested "
          "second-order Horner).\n"
-         " * t_is_inside is 0 outside t_in_range (NaN, inf, huge states; also under\n"
+         " * t_is_inside_sampled is 0 outside t_in_range (NaN, inf, huge states; also under\n"
          " * -ffast-math); t_value and t_gradient are unspecified there.\n"
+         " *\n"
+         " * WARNING: SAMPLED REGION, NOT PROVED. t_is_inside_sampled checks V on samples of the\n"
+         " * segment from the SEP (lyapkit codegen --uncertified); no interval proof backs it, "
+         "and\n"
+         " * states it accepts may lose synchronism. A controller's reset decision should use the\n"
+         " * certified header's t_is_inside (lyapkit codegen without --uncertified).\n"
          " *\n";
 }
 
@@ -200,7 +208,7 @@ static inline void t_gradient_batch(size_t n, const double* delta, const double*
  * at s = k/128, k = 1..128, along the segment from the SEP to the state (the origin's
  * star-shaped part of {V <= c}; a truncated V also dips below c far outside it).
  * V(s x) = sum_m s^m v[m], v[m] the degree-m part of V at x; 16 values of s at a time. */
-static inline int t_is_inside(double delta, double omega) {
+static inline int t_is_inside_sampled(double delta, double omega) {
   double p1[3], p2[3], v[3];
   int k, b, ok;
   if (!t_in_range(delta, omega)) return 0;
@@ -351,7 +359,7 @@ inline void t_gradient_batch(std::size_t n, const float* delta, const float* ome
  * at s = k/128, k = 1..128, along the segment from the SEP to the state (the origin's
  * star-shaped part of {V <= c}; a truncated V also dips below c far outside it).
  * V(s x) = sum_m s^m v[m], v[m] the degree-m part of V at x; 16 values of s at a time. */
-inline bool t_is_inside(float delta, float omega) noexcept {
+inline bool t_is_inside_sampled(float delta, float omega) noexcept {
   float p1[3], p2[3], v[3];
   int k, b, ok;
   if (!t_in_range(delta, omega)) return 0;
@@ -591,7 +599,7 @@ std::vector<Evaluated> compile_and_run(const EvaluatorSpec& spec, const CodegenO
       "    {0} g[2];\n"
       "    const {0} v = {1}_value(D[i], W[i]);\n"
       "    {1}_gradient(D[i], W[i], g);\n"
-      "    printf(\"%d %d %.17g %.17g %.17g %.17g\\n\", (int){1}_is_inside(D[i], W[i]),\n"
+      "    printf(\"%d %d %.17g %.17g %.17g %.17g\\n\", (int){1}_is_inside_sampled(D[i], W[i]),\n"
       "           memcmp(&v, &V[i], sizeof v) == 0 && memcmp(&g[0], &G1[i], sizeof v) == 0 &&\n"
       "               memcmp(&g[1], &G2[i], sizeof v) == 0,\n"
       "           (double){1}_x1(D[i]), (double)v, (double)g[0], (double)g[1]);\n"
@@ -964,12 +972,14 @@ TEST(EvaluatorCodegen, IncludeGuardIsUniquePerNameLanguageAndPrecision) {
       includes += "#include \"" + file + "\"\n";
     }
   const fs::path source = dir / "both.cpp", log = dir / "log.txt";
-  std::ofstream(source) << includes
-                        << "int main() {\n"
-                           "  return abc_is_inside(0.75, 0.0) + ABC_is_inside(0.75, 0.0) +\n"
-                           "         lyapkit::generated::abc_is_inside(0.75, 0.0) +\n"
-                           "         lyapkit::generated::ABC_is_inside(0.75, 0.0) == 4 ? 0 : 1;\n"
-                           "}\n";
+  std::ofstream(source)
+      << includes
+      << "int main() {\n"
+         "  return abc_is_inside_sampled(0.75, 0.0) + ABC_is_inside_sampled(0.75, 0.0) +\n"
+         "         lyapkit::generated::abc_is_inside_sampled(0.75, 0.0) +\n"
+         "         lyapkit::generated::ABC_is_inside_sampled(0.75, 0.0) == 4 ? 0 "
+         ": 1;\n"
+         "}\n";
   const int built =
       run("g++ -std=c++17 -Wall -Wextra -Werror -pedantic -I'" + dir.string() + "' '" +
           source.string() + "' -o '" + (dir / "both").string() + "' 2>'" + log.string() + "'");
@@ -1009,7 +1019,7 @@ TEST(EvaluatorCodegen, PrintsTinyThreeStatePolynomialAsNestedHorner) {
   for (const char* text :
        {"static inline double t3_value(const double x[3]) {",
         "static inline void t3_gradient(const double x[3], double g[3]) {",
-        "static inline int t3_is_inside(const double x[3]) {",
+        "static inline int t3_is_inside_sampled(const double x[3]) {",
         "static const double t3_equilibrium[3] = {0.5, 0.0, 0.0};\n", "enum { t3_states = 3 };\n",
         "  y[0] = x[0] - t3_equilibrium[0];\n"
         "  if (y[0] > 3.1415926535897931 || y[0] <= -3.1415926535897931) y[0] -= "

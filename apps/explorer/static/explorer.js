@@ -85,7 +85,9 @@ function showResult(r, times) {
   const level = command === "atrm" ? r.level : r.c;
   showNumber("n-c", level, fixed(level, 6));
   $("n-verified").textContent =
-      zubov ? ((r.level_verified ?? r.verified) ? "verified" : `not verified (${r.level_status})`)
+      zubov ? (r.certified ? "certified (interval proof)"
+                           : `not certified: ${r.certificate_message}; sampled c = ` +
+                             `${fixed(r.sampled.c, 6)}, not proved`)
       : command === "ablm" ? `closest UEP's potential (δ_u = ${r.closest_uep.toFixed(4)} rad), ` +
                              "not checked"
       : (r.certified ? "certified" : "not certified");

@@ -184,7 +184,7 @@ TEST(MultiMachine, LyapunovTriggerResetsOnlyOutsideTheRegion) {
   const MultiMachineResult r = simulate_multi_machine(s, mo, make_thevenin_zubov_rule(s, zubov));
   ASSERT_TRUE(r.decision.has_value());
   EXPECT_TRUE(r.decision->fire) << r.decision->message;
-  EXPECT_GT(r.decision->value, r.decision->level);
+  if (r.decision->level) EXPECT_GT(r.decision->value, *r.decision->level);
   EXPECT_TRUE(r.reset_time.has_value());
   EXPECT_TRUE(r.synchronized) << r.outcome;
   // A negligible fault leaves the state at the SEP: inside, so no reset.
