@@ -44,7 +44,7 @@ bool is_straight(const Tangents& m) {
 // split at its interior extrema into monotone pieces [s_k, s_k+1] (ω values y_k; the end values
 // are exactly p[1], q[1], so that the half-open rule matches the neighbouring edges).
 struct Edge {
-  Vec2 p, c1, c2, c3;
+  Vec2 p, c1 = Vec2::Zero(), c2 = Vec2::Zero(), c3 = Vec2::Zero();  // c: zero when straight
   bool straight;
   int pieces = 1;
   double s[4], y[4];
@@ -158,11 +158,40 @@ Saddle saddle_at(const TrmDynamics& dynamics, const Vec2& u) {
           eig.eigenvectors().col(1 - stable).real().normalized()};
 }
 
+// Where the branch's last step (a cubic Hermite segment) crosses the section δ ≡ δ_s (mod P) of
+// the rotating orbits (they start on it, PeriodicOrbit::points.front()): ω there, if it does.
+std::optional<double> section_omega(const ManifoldBranch& b, double delta_s, double period) {
+  const size_t n = b.points.size();
+  if (n < 3) return std::nullopt;  // the first step starts at the UEP (no time there)
+  const Vec2 &p = b.points[n - 2], &q = b.points[n - 1];
+  const double kp = std::floor((p[0] - delta_s) / period),
+               kq = std::floor((q[0] - delta_s) / period);
+  if (kp == kq) return std::nullopt;
+  const double target = delta_s + period * std::max(kp, kq), h = b.times[n - 1] - b.times[n - 2];
+  const Edge edge(p, q, {Vec2(h * b.velocities[n - 2]), Vec2(h * b.velocities[n - 1])});
+  double lo = 0, hi = 1;
+  const bool rising = q[0] > p[0];
+  for (int it = 0; it < 60; ++it) {
+    const double m = 0.5 * (lo + hi);
+    ((edge.delta_at(m) < target) == rising ? lo : hi) = m;
+  }
+  return edge.omega_at(0.5 * (lo + hi));
+}
+
+// A branch this close to a rotating orbit at its section (relative to the orbit's ω there) stops:
+// the orbit attracts it in reversed time (about 25-80x per turn near X_c = 0.3), so its further
+// turns lie within the tracing error (about 1e-6 rad/s there) of the orbit, whose own traced curve
+// bounds the LOS side. Their crossings would fall on the wrong side of the orbit's, and every line
+// they cut would be bisected by simulation; the states between the last turn and the orbit take
+// the fate of the last turn's orbit side (they settle on a neighbouring SEP: no LOS is lost).
+constexpr double kOrbitContact = 1e-5;
+
 // Branch `side` of the stable manifold of the saddle u (UEP `index`, shifted by `shift` periods),
 // traced in reversed time until it leaves `box`, comes within equilibrium_radius of another of
-// the `equilibria`, or t_max passes.
+// the `equilibria`, within kOrbitContact of one of the rotating `orbits`, or t_max passes.
 ManifoldBranch trace_branch(const TrmDynamics& dynamics, const Box& box, const Vec2& u, int index,
                             int shift, int side, const std::vector<Vec2>& equilibria,
+                            const std::vector<PeriodicOrbit>& orbits,
                             const std::array<Fate, 2>& unstable_fates, const TrmOptions& options) {
   const Saddle saddle = saddle_at(dynamics, u);
   const Vec2 v = saddle.stable;
@@ -191,7 +220,7 @@ ManifoldBranch trace_branch(const TrmDynamics& dynamics, const Box& box, const V
     return std::min(
         {x[0] - box.delta_lo, box.delta_hi - x[0], x[1] - box.omega_lo, box.omega_hi - x[1]});
   };
-  bool over_budget = false;
+  bool over_budget = false, on_orbit = false;
   auto observe = [&](double t, const Vec2& x) {
     add(t, x);
     if (static_cast<long>(branch.points.size()) > kMaxBranchSteps) {
@@ -202,6 +231,15 @@ ManifoldBranch trace_branch(const TrmDynamics& dynamics, const Box& box, const V
     for (const Vec2& e : equilibria)
       if (e != u && (x[0] - e[0]) * (x[0] - e[0]) + (x[1] - e[1]) * (x[1] - e[1]) < r2)
         return false;
+    for (const PeriodicOrbit& o : orbits) {
+      if (o.sign == 0) continue;
+      const double w = o.points.front()[1];
+      const auto at = section_omega(branch, o.points.front()[0], *dynamics.period);
+      if (at && std::abs(*at - w) <= kOrbitContact * std::abs(w)) {
+        on_orbit = true;
+        return false;
+      }
+    }
     return true;
   };
   const auto end =
@@ -217,8 +255,9 @@ ManifoldBranch trace_branch(const TrmDynamics& dynamics, const Box& box, const V
     add(end.t, Vec2(std::clamp(end.x[0], box.delta_lo, box.delta_hi),
                     std::clamp(end.x[1], box.omega_lo, box.omega_hi)));
   } else {
-    branch.end =
-        end.observer_stop ? ManifoldBranch::End::kEquilibrium : ManifoldBranch::End::kTimeLimit;
+    branch.end = on_orbit            ? ManifoldBranch::End::kOrbit
+                 : end.observer_stop ? ManifoldBranch::End::kEquilibrium
+                                     : ManifoldBranch::End::kTimeLimit;
   }
   return branch;
 }
@@ -359,6 +398,8 @@ const char* branch_end_name(ManifoldBranch::End end) {
       return "equilibrium";
     case ManifoldBranch::End::kTimeLimit:
       return "time limit";
+    case ManifoldBranch::End::kOrbit:
+      return "orbit";
   }
   return "?";
 }
@@ -818,6 +859,14 @@ StabilityDomain trace_domain(TrmDynamics dynamics, const std::vector<Vec2>& ueps
                              const std::vector<Vec2>& equilibria, const Box& box, const Box& trace,
                              double gap, const ClassifyOptions& classify_options,
                              const TrmOptions& options) {
+  // LOS lies beyond any rotating orbit; the repelling ones bound basins (and stop the branches
+  // that converge onto them). They attract in reversed time: look for one from the trace box's top
+  // and bottom.
+  std::vector<PeriodicOrbit> orbits;
+  if (dynamics.period)
+    for (double omega0 : {trace.omega_hi, trace.omega_lo})
+      if (auto orbit = find_orbit(dynamics, omega0, -1, options))
+        orbits.push_back(std::move(*orbit));
   TrmOptions trace_options = options;
   trace_options.equilibrium_radius = std::min(options.equilibrium_radius, 0.1 * gap);
   const double offset = std::min(1e-5, 1e-2 * gap);
@@ -837,17 +886,10 @@ StabilityDomain trace_domain(TrmDynamics dynamics, const std::vector<Vec2>& ueps
     const std::vector<int> shifts = dynamics.period ? std::vector<int>{-1, 0} : std::vector<int>{0};
     for (int k : shifts)
       for (int side : {1, -1})
-        branches.push_back(
-            trace_branch(dynamics, trace, ueps[i] + Vec2(dynamics.period.value_or(0.0) * k, 0.0),
-                         static_cast<int>(i), k, side, equilibria, unstable, trace_options));
+        branches.push_back(trace_branch(
+            dynamics, trace, ueps[i] + Vec2(dynamics.period.value_or(0.0) * k, 0.0),
+            static_cast<int>(i), k, side, equilibria, orbits, unstable, trace_options));
   }
-  // LOS lies beyond any rotating orbit; the repelling ones bound basins. They attract in
-  // reversed time: look for one from the trace box's top and bottom.
-  std::vector<PeriodicOrbit> orbits;
-  if (dynamics.period)
-    for (double omega0 : {trace.omega_hi, trace.omega_lo})
-      if (auto orbit = find_orbit(dynamics, omega0, -1, options))
-        orbits.push_back(std::move(*orbit));
   // A repelling closed orbit about the SEP bounds A: the reversed flow from the SEP goes to it.
   if (auto orbit =
           find_closed_orbit(dynamics, trace, 10 * classify_options.capture_radius, options))

@@ -97,7 +97,8 @@ struct ManifoldBranch {
   // the branch is a polyline.
   std::vector<double> times;
   std::vector<Vec2> velocities;
-  enum class End { kBox, kEquilibrium, kTimeLimit } end = End::kBox;
+  // kOrbit: converged onto a rotating orbit (its further turns follow the orbit's curve).
+  enum class End { kBox, kEquilibrium, kTimeLimit, kOrbit } end = End::kBox;
   // Fates of the states just left and right of the branch, looking outward from the UEP: those
   // of the UEP's unstable branches on either side.
   Fate left, right;
