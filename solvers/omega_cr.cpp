@@ -57,12 +57,28 @@ LineLos line_los(const StabilityDomain& domain, double omega, double zero_gap) {
   LineLos out;
   out.omega = omega;
   out.simulations = line.simulations;
-  double missing = 0;
-  for (const Arc& a : line.arcs)
-    if (a.fate.los) missing += a.hi - a.lo;
-  if (missing < zero_gap || line.widest_los < 0) return out;
+  if (line.widest_los < 0) return out;  // no LOS arc (the widest one's centre is simulated)
+  double los = 0;
+  int simulated = 0;  // thin arcs' centres simulated here
+  for (size_t k = 0; k < line.arcs.size(); ++k) {
+    const Arc& a = line.arcs[k];
+    if (!a.fate.los) continue;
+    if (a.hi - a.lo < zero_gap) {
+      ThinLosArc thin{a.lo, a.hi, std::nullopt};
+      if (static_cast<int>(k) == line.widest_los) {
+        thin.centre = line.widest_los_outcome;
+      } else if (simulated < kMaxThinArcSimulations) {
+        thin.centre = domain.simulate({0.5 * (a.lo + a.hi), omega});
+        ++simulated;
+      }
+      out.thin_arcs.push_back(thin);
+      if (!thin.counted()) continue;
+    }
+    los += a.hi - a.lo;
+  }
+  out.simulations += simulated;
   const Arc& widest = line.arcs[static_cast<size_t>(line.widest_los)];
-  out.fraction = missing / *domain.period();
+  out.fraction = los / *domain.period();
   out.widest_gap = widest.hi - widest.lo;
   out.gap_center = 0.5 * (widest.lo + widest.hi);
   out.witness = line.widest_los_outcome;

@@ -2,7 +2,9 @@
 // every state settles on some SEP; below a practical one every line's LOS fraction is under a
 // tolerance. Each line ω = c is cut by the traced stable manifolds into arcs of known fate
 // (StabilityDomain::line): the LOS fraction is the LOS arcs' share of one 2π period, with no
-// grid in δ, and every reported LOS witness has been simulated.
+// grid in δ, and every reported LOS witness has been simulated. Every LOS arc the tracing finds
+// counts, however thin (issue 21): a thin one is excluded only when its simulated centre
+// settles (tracing error), and every thin arc is reported with its simulated fate.
 #pragma once
 
 #include <optional>
@@ -14,31 +16,45 @@ namespace lyapkit {
 
 // Most lines one scan may cover (the lines' simulations bound sd's run time).
 inline constexpr long kMaxScanLines = 4000;
+// Most thin LOS arcs simulated per line; the others count as LOS unsimulated.
+inline constexpr int kMaxThinArcSimulations = 32;
 
 struct OmegaCrOptions {
   double step = 0.5;                // rad/s between scanned lines, from the box bottom upward
   std::optional<double> omega_top;  // rad/s, highest line scanned (default: the box top)
   double los_tolerance = 0.01;      // LOS fraction allowed below the practical ω_cr
-  double zero_gap = 1e-6;           // rad; LOS arcs narrower than this in total are tracing error
-  double refine_tol = 1e-3;         // rad/s, bisection of each bracket
+  // rad; an LOS arc narrower than this is thin: its centre is simulated, and it is excluded as
+  // tracing error only when that settles (0: no arc is thin, every LOS arc counts unsimulated)
+  double zero_gap = 1e-6;
+  double refine_tol = 1e-3;  // rad/s, bisection of each bracket
 
   // Throws Error naming the field (with units) when an option is out of range, or when the
   // lines from omega_lo + step to the top of [omega_lo, omega_hi] (rad/s) exceed kMaxScanLines.
   void validate(double omega_lo, double omega_hi) const;
 };
 
+// An LOS arc of a line narrower than OmegaCrOptions::zero_gap, and the simulated fate of its
+// centre (empty beyond kMaxThinArcSimulations on the line: then it counts unsimulated).
+struct ThinLosArc {
+  double lo, hi;  // rad, absolute δ on the line
+  std::optional<Outcome> centre;
+  // Counts as LOS unless its centre was simulated and settles (then it is tracing error).
+  bool counted() const { return !centre || !centre->settled; }
+};
+
 struct LineLos {
   double omega;           // rad/s
-  double fraction = 0;    // LOS share of one 2π period of δ
+  double fraction = 0;    // LOS share of one 2π period of δ (excluded thin arcs left out)
   double widest_gap = 0;  // rad, widest LOS arc on the line (per period)
   double gap_center = 0;  // rad, absolute δ at its centre (an LOS witness)
   // The witness's simulated fate (when the line has LOS): loses synchronism.
   std::optional<Outcome> witness;
-  int simulations = 0;  // trajectories simulated for this line
+  std::vector<ThinLosArc> thin_arcs;  // every thin LOS arc of the line, counted or not
+  int simulations = 0;                // trajectories simulated for this line
 };
 
 struct OmegaCrResult {
-  std::optional<double> strict;     // rad/s; no LOS state on any line below it
+  std::optional<double> strict;     // rad/s; no counted LOS arc on any line below it
   std::optional<double> practical;  // rad/s; LOS fraction < tolerance on every line below it
   // [highest line without LOS, lowest line with LOS above it]; a side is empty when there is
   // no such line (strict = null: LOS on the lowest line already).
@@ -47,7 +63,8 @@ struct OmegaCrResult {
   int simulations = 0;  // trajectories simulated in the scan and the bisections
 };
 
-// LOS on one line ω = omega of the domain (fraction: of one period of the first state). Throws
+// LOS on one line ω = omega of the domain (fraction: of one period of the first state); the
+// centre of every LOS arc narrower than zero_gap (rad) is simulated (thin_arcs). Throws
 // Error for a non-finite omega, a zero_gap outside [0, 0.01) rad, or a domain whose first state
 // is not periodic.
 LineLos line_los(const StabilityDomain& domain, double omega, double zero_gap = 1e-6);

@@ -61,6 +61,41 @@ std::vector<const PeriodicOrbit*> closed_orbits(const StabilityDomain& domain) {
   return out;
 }
 
+std::string thin_note(const OmegaCrOptions& omega) {
+  return fmt::format(
+      "an LOS arc narrower than {:g} rad counts for omega_cr unless its centre, simulated, "
+      "settles (then it is tracing error and excluded)",
+      omega.zero_gap);
+}
+
+// The thin LOS arcs of the scanned lines: how many count, and the first few with their fates.
+void print_thin_arcs(const OmegaCrResult& cr, const OmegaCrOptions& omega, const std::string& u0,
+                     const std::string& u1) {
+  constexpr int kShown = 10;
+  int total = 0, counted = 0, unsimulated = 0;
+  for (const LineLos& l : cr.lines)
+    for (const ThinLosArc& a : l.thin_arcs) {
+      ++total;
+      counted += a.counted();
+      unsimulated += !a.centre;
+    }
+  if (total == 0) return;
+  fmt::print(
+      "\nThin LOS arcs on the scanned lines: {} ({} counted, {} of them unsimulated; {} "
+      "excluded);\n{}\n",
+      total, counted, unsimulated, total - counted, thin_note(omega));
+  fmt::print("{:>12} {:>15} {:>11} {:>6}  {}\n", u1, "centre " + u0, "width " + u0, "counts",
+             "simulated fate of the centre");
+  int shown = 0;
+  for (const LineLos& l : cr.lines)
+    for (const ThinLosArc& a : l.thin_arcs)
+      if (shown++ < kShown)
+        fmt::print("{:12.3f} {:15.9f} {:11.3e} {:>6}  {}\n", l.omega, 0.5 * (a.lo + a.hi),
+                   a.hi - a.lo, a.counted() ? "yes" : "no",
+                   a.centre ? a.centre->reason : std::string("not simulated"));
+  if (total > kShown) fmt::print("  ... and {} more (all in --json)\n", total - kShown);
+}
+
 // Prints a traced domain (json or table); `cr` is empty when the first state is not periodic,
 // `extra` holds the model file's keys.
 void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const DomainLabels& labels,
@@ -101,7 +136,8 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
               {"trm_seconds", trm_seconds},
               {"seconds", seconds}});
     if (cr) {
-      nlohmann::json los = nlohmann::json::array(), witnesses = nlohmann::json::array();
+      nlohmann::json los = nlohmann::json::array(), witnesses = nlohmann::json::array(),
+                     thin = nlohmann::json::array();
       for (const LineLos& l : cr->lines) {
         los.push_back({l.omega, l.fraction});
         if (l.witness)
@@ -111,6 +147,20 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
                                {"settled", l.witness->settled},
                                {"slips", l.witness->slips},
                                {"fate", l.witness->reason}});
+        for (const ThinLosArc& a : l.thin_arcs) {
+          nlohmann::json arc = {{"omega", l.omega},
+                                {"lo", a.lo},
+                                {"hi", a.hi},
+                                {"width", a.hi - a.lo},
+                                {"delta", 0.5 * (a.lo + a.hi)},
+                                {"simulated", a.centre.has_value()},
+                                {"counted", a.counted()}};
+          if (a.centre)
+            arc.update({{"settled", a.centre->settled},
+                        {"slips", a.centre->slips},
+                        {"fate", a.centre->reason}});
+          thin.push_back(arc);
+        }
       }
       j.update(
           {{"omega_cr", optional_json(cr->strict)},
@@ -122,6 +172,9 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
            {"los_tolerance", omega.los_tolerance},
            {"los_fraction", los},
            {"los_witnesses", witnesses},
+           {"thin_los_arcs", thin},
+           {"thin_los_width", omega.zero_gap},
+           {"thin_los_note", thin_note(omega)},
            {"simulations", cr->simulations}});
     } else {
       j.update(
@@ -176,6 +229,7 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
   show("omega_cr (strict)", cr->strict, cr->strict_bracket);
   show(fmt::format("omega_cr (LOS<{:g}%)", 100 * omega.los_tolerance).c_str(), cr->practical,
        cr->practical_bracket);
+  print_thin_arcs(*cr, omega, u0, u1);
   fmt::print("\nLOS fraction per line (share of one {} period of {} that loses synchronism):\n",
              labels.period, n0);
   fmt::print("{:>12} {:>12} {:>14} {:>14}  {}\n{:>12} {:>12} {:>14} {:>14}\n", n1, "LOS",
@@ -183,9 +237,10 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
   const size_t every = std::max<size_t>(1, cr->lines.size() / 20);
   for (size_t k = 0; k < cr->lines.size(); k += every) {
     const LineLos& l = cr->lines[k];
-    fmt::print("{:12.3f} {:>12} {:14.3e} {:14.5f}  {}\n", l.omega,
-               fmt::format("{:.4f}", 100 * l.fraction), l.widest_gap, l.gap_center,
-               l.witness ? l.witness->reason : std::string());
+    fmt::print(
+        "{:12.3f} {:>12} {:14.3e} {:14.5f}  {}\n", l.omega,
+        fmt::format(l.fraction > 0 && l.fraction < 5e-7 ? "{:.2e}" : "{:.4f}", 100 * l.fraction),
+        l.widest_gap, l.gap_center, l.witness ? l.witness->reason : std::string());
   }
   fmt::print("\nTRM {:.2f} ms, total {:.2f} ms ({} trajectories simulated to check arcs)\n",
              1e3 * trm_seconds, 1e3 * seconds, cr->simulations);
