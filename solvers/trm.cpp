@@ -23,6 +23,9 @@ using Intervals = std::vector<std::pair<double, double>>;
 constexpr double kSameCrossing = 1e-7;
 // Crossings closer than this (rad) may be out of order by tracing error.
 constexpr double kSwapWidth = 1e-6;
+// An arc wider than this (rad) whose ends disagree shows a crossing the tracing missed (a branch
+// stopped at the trace box before it crossed the line again), not an ordering error.
+constexpr double kMissedCrossingWidth = 1e-3;
 constexpr size_t kMaxSwapPairs = 10;
 // An arc whose ends disagree is bisected by simulation down to this width (rad).
 constexpr double kResolveWidth = 1e-7;
@@ -529,9 +532,12 @@ double StabilityDomain::uep_delta() const {
 Outcome StabilityDomain::simulate(const Vec2& x) const {
   if (++simulations_ > kDomainSimulationBudget)
     throw Error(fmt::format(
-        "trm: the traced boundary leaves more than {} trajectories to simulate: the domain is not "
-        "resolved (widen trace_margin_delta / trace_margin_omega)",
-        kDomainSimulationBudget));
+        "trm: the traced boundary leaves more than {} trajectories to simulate (arcs of lines "
+        "whose "
+        "ends disagree; traced with margins {:g} rad and {:g} rad/s about the box): the domain is "
+        "not resolved; narrow the box's omega range (omega_lo, omega_hi)",
+        kDomainSimulationBudget, box_.delta_lo - trace_box_.delta_lo,
+        box_.omega_lo - trace_box_.omega_lo));
   return dynamics_.classify(x, classify_);
 }
 
@@ -580,8 +586,7 @@ DomainLine StabilityDomain::line(double omega, bool verify) const {
   return label(std::move(crossings({omega})[0]), omega, verify);
 }
 
-DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool verify) const {
-  DomainLine line;
+std::vector<StabilityDomain::Crossing> StabilityDomain::ordered(std::vector<Crossing> xs) const {
   // One period about the SEP; without a periodic first state, the box's δ range.
   const bool periodic = dynamics_.period.has_value();
   const double period = periodic ? *dynamics_.period : box_.delta_hi - box_.delta_lo;
@@ -651,6 +656,44 @@ DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool v
     }
     swap_fates(best);
   }
+  return unique;
+}
+
+int StabilityDomain::lines_missing_crossings(int lines) const {
+  LYAPKIT_ASSERT(lines > 0);
+  const bool periodic = dynamics_.period.has_value();
+  std::vector<double> omegas;
+  for (int i = 0; i < lines; ++i)
+    omegas.push_back(box_.omega_lo + (box_.omega_hi - box_.omega_lo) * (i + 0.5) / lines);
+  auto xs = crossings(omegas);
+  int missing = 0;
+  for (auto& x : xs) {
+    const std::vector<Crossing> c = ordered(std::move(x));
+    const size_t n = c.size();
+    for (size_t i = 0; i < n && (periodic || i + 1 < n); ++i) {
+      const bool last = i + 1 == n;
+      const std::optional<Fate> next = last && c[0].below
+                                           ? std::optional<Fate>(c[0].below->shifted(1))
+                                           : c[last ? 0 : i + 1].below;
+      const double width = (last ? c[0].delta + *dynamics_.period : c[i + 1].delta) - c[i].delta;
+      if (c[i].above && next && *c[i].above != *next && width > kMissedCrossingWidth) {
+        ++missing;
+        break;
+      }
+    }
+  }
+  return missing;
+}
+
+DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool verify) const {
+  DomainLine line;
+  // One period about the SEP; without a periodic first state, the box's δ range.
+  const bool periodic = dynamics_.period.has_value();
+  const double period = periodic ? *dynamics_.period : box_.delta_hi - box_.delta_lo;
+  const double x0 = periodic ? sep_delta() - 0.5 * period : box_.delta_lo;
+  using MaybeFate = std::optional<Fate>;
+  auto shift = [](const MaybeFate& f, int k) { return f ? MaybeFate(f->shifted(k)) : f; };
+  const std::vector<Crossing> unique = ordered(std::move(xs));
 
   auto fate_at = [&](double delta) {
     ++line.simulations;
@@ -734,8 +777,10 @@ DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool v
     const Fate fm{false, o.sep_index};
     std::vector<Arc> tail(arcs.begin() + widest + 1, arcs.end());
     arcs.resize(static_cast<size_t>(widest));
-    if (line.simulations >= kLineSimulationBudget) {
-      arcs.push_back({los.lo, los.hi, fm});  // budget spent: the simulated fate stands
+    // Budget spent, or an arc the bisection cannot split (it would halve it without end): the
+    // simulated fate stands.
+    if (line.simulations >= kLineSimulationBudget || los.hi - los.lo <= kResolveWidth) {
+      arcs.push_back({los.lo, los.hi, fm});
     } else {
       resolve(los.lo, los.fate, m, fm);
       resolve(m, fm, los.hi, los.fate);
@@ -898,9 +943,64 @@ StabilityDomain trace_domain(TrmDynamics dynamics, const std::vector<Vec2>& ueps
                          std::move(orbits), classify_options);
 }
 
-}  // namespace
+// Retraces with wider trace margins (both doubled, at least to the defaults, within their
+// bounds), at most this many
+// times, while the traced curves miss crossings of the box's lines.
+constexpr int kMaxTraceWidenings = 3;
+constexpr int kProbeLines = 64;
 
-StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
+// The domain `trace` gives for `options`, or for wider trace margins where those miss fewer
+// crossings: a branch that leaves a too small trace box and would come back into the box's lines
+// is followed further. A retrace that fails (a branch beyond kMaxBranchSteps) keeps the last one.
+StabilityDomain widened(const TrmOptions& options,
+                        const std::function<StabilityDomain(const TrmOptions&)>& trace) {
+  // A branch that left the trace box among the box's lines (through a δ edge, or through an ω
+  // edge without margin) would cross them again, unless it was winding onto a rotating orbit
+  // (its later turns only approach the orbit); a missed crossing also shows on a probe line.
+  const auto gaps = [](const StabilityDomain& d) {
+    auto along_orbit = [&d](double w) {
+      return std::any_of(d.orbits().begin(), d.orbits().end(), [w](const PeriodicOrbit& o) {
+        const auto [lo, hi] =
+            std::minmax_element(o.points.begin(), o.points.end(),
+                                [](const Vec2& a, const Vec2& b) { return a[1] < b[1]; });
+        return o.sign != 0 && w >= (*lo)[1] && w <= (*hi)[1];
+      });
+    };
+    int n = d.lines_missing_crossings(kProbeLines);
+    for (const ManifoldBranch& b : d.boundary()) {
+      const double w = b.points.back()[1];
+      n += b.end == ManifoldBranch::End::kBox && w >= d.box().omega_lo && w <= d.box().omega_hi &&
+           !along_orbit(w);
+    }
+    return n;
+  };
+  StabilityDomain domain = trace(options);
+  int missing = gaps(domain);
+  TrmOptions wider = options;
+  for (int k = 0; k < kMaxTraceWidenings && missing > 0; ++k) {
+    const TrmOptions defaults;
+    const double delta =
+        std::min(std::max(2 * wider.trace_margin_delta, defaults.trace_margin_delta), kMaxBoxDelta);
+    const double omega =
+        std::min(std::max(2 * wider.trace_margin_omega, defaults.trace_margin_omega), kMaxBoxOmega);
+    if (delta == wider.trace_margin_delta && omega == wider.trace_margin_omega) break;
+    wider.trace_margin_delta = delta;
+    wider.trace_margin_omega = omega;
+    try {
+      StabilityDomain next = trace(wider);
+      const int next_missing = gaps(next);
+      if (next_missing < missing) {
+        domain = std::move(next);
+        missing = next_missing;
+      }
+    } catch (const Error&) {
+      break;
+    }
+  }
+  return domain;
+}
+
+StabilityDomain trace_gfl(const GflModel& model, const TrmOptions& options) {
   options.validate();
   const double sep = model.sep_delta(), uep = model.uep_delta();
   const StageModel& stage = model.stage(Stage::kPostFault);
@@ -923,8 +1023,6 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
   return trace_domain(gfl_trm_dynamics(stage, sep), {Vec2(uep, 0.0)}, equilibria, box, trace, gap,
                       classify_options, options);
 }
-
-namespace {
 
 // The post-fault stage of `scenario` as TRM dynamics about its SEP; the lambdas share one copy
 // of the scenario.
@@ -974,9 +1072,7 @@ std::vector<Vec2> find_equilibria(const System& system, const TrmDynamics& d, co
   return found;
 }
 
-}  // namespace
-
-StabilityDomain trm(const FaultScenario& scenario, const TrmOptions& options) {
+StabilityDomain trace_scenario(const FaultScenario& scenario, const TrmOptions& options) {
   options.validate();
   if (scenario.dimension() != 2)
     throw Error(fmt::format("trm: trajectory reversing needs a 2-state model, {} has {} states",
@@ -1026,6 +1122,16 @@ StabilityDomain trm(const FaultScenario& scenario, const TrmOptions& options) {
       domain_classification(dynamics.jacobian(sep), gap, "", "");
   return trace_domain(std::move(dynamics), ueps, equilibria, box, trace, gap, classify_options,
                       options);
+}
+
+}  // namespace
+
+StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
+  return widened(options, [&model](const TrmOptions& o) { return trace_gfl(model, o); });
+}
+
+StabilityDomain trm(const FaultScenario& scenario, const TrmOptions& options) {
+  return widened(options, [&scenario](const TrmOptions& o) { return trace_scenario(scenario, o); });
 }
 
 }  // namespace lyapkit

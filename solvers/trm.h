@@ -58,9 +58,11 @@ struct TrmOptions {
   double delta_right = 5.0 * kPi;            // rad
   double omega_lo = -40.0, omega_hi = 40.0;  // rad/s
   // The manifolds are traced in the box widened by these margins, so that a branch that dips
-  // out of the box (they oscillate as they descend) and comes back is still followed. The
-  // results do not depend on them: a crossing missed by the tracing shows as an arc whose two
-  // ends disagree, and such arcs are classified by simulation.
+  // out of the box (they oscillate as they descend) and comes back is still followed. A
+  // crossing missed by the tracing shows as an arc whose two ends disagree, and such arcs are
+  // classified by simulation; trm() retraces with wider margins (StabilityDomain::trace_box())
+  // when a branch left the trace box among the box's lines or a line misses a crossing. A dip
+  // beyond a margin chosen smaller than its default is not seen.
   double trace_margin_delta = 4.0 * kPi;  // rad
   double trace_margin_omega = 30.0;       // rad/s
   double epsilon = 1e-7;                  // start offset from the UEP along the stable eigenvector
@@ -173,7 +175,7 @@ class StabilityDomain {
   const std::optional<double>& period() const { return dynamics_.period; }
   // Both branches of each UEP u and, with a periodic first state, of u − P (for the GFL model
   // the four branches of the neighbouring UEPs δ_u and δ_u − 2π, SPEC §2), each traced until it
-  // leaves the trace box.
+  // leaves the trace box or converges onto a rotating orbit.
   const std::vector<ManifoldBranch>& boundary() const { return branches_; }
   // Periodic orbits found: rotating ones above and below the SEPs (LOS lies beyond each), and a
   // closed one about the SEP (A is its inside).
@@ -193,6 +195,10 @@ class StabilityDomain {
   // trapezoid rule on `rows` lines (one through the SEP),
   // each cell refined where it does not resolve A (a small domain between two lines, a tip).
   double area(int rows = 2000) const;
+  // How many of `lines` lines evenly spaced over the box's ω range have an arc wider than 1e-3
+  // rad whose two ends disagree: a crossing the tracing missed (a branch left the trace box
+  // before it crossed the line again). Found without simulation.
+  int lines_missing_crossings(int lines) const;
   // Simulated fate of x under the stage's dynamics (SPEC §2). Throws Error once the domain
   // has simulated kDomainSimulationBudget trajectories (not thread-safe: counts them).
   Outcome simulate(const Vec2& x) const;
@@ -211,6 +217,9 @@ class StabilityDomain {
   };
   // Crossings of each line in `omegas` (ascending), in one pass over the curves' edges.
   std::vector<std::vector<Crossing>> crossings(const std::vector<double>& omegas) const;
+  // The crossings of one line reduced to one period (the box's δ range without a period),
+  // sorted, without repeats, the near pairs put in their most consistent order.
+  std::vector<Crossing> ordered(std::vector<Crossing> xs) const;
   // The arcs of the line ω = omega with these crossings (see line()).
   DomainLine label(std::vector<Crossing> xs, double omega, bool verify) const;
   // A ∩ line inside the box's δ range, sorted.
@@ -233,7 +242,9 @@ class StabilityDomain {
   mutable std::optional<Fate> uncrossed_[2];
 };
 
-// Traces the domain of the pre-/post-fault system's SEP. Throws Error for invalid options, when
+// Traces the domain of the pre-/post-fault system's SEP; where the traced curves miss crossings
+// of the box's lines, again with both trace margins doubled (at least to their defaults, within
+// kMaxBoxDelta / kMaxBoxOmega, at most 3 times). Throws Error for invalid options, when
 // the SEP and UEP are closer than kMinEquilibriumGap (too near a saddle-node to resolve), or when
 // a branch needs more than kMaxBranchSteps (too stiff), or the SEP is damped so lightly that
 // settling takes more than kMaxSettlePhase radians of its oscillation, or so heavily that its
