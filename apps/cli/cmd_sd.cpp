@@ -68,6 +68,24 @@ std::string thin_note(const OmegaCrOptions& omega) {
       omega.zero_gap);
 }
 
+// Why a figure of `cr` is null (LOS on the lowest scanned line already); empty when both exist.
+std::string omega_cr_note(const OmegaCrResult& cr, const OmegaCrOptions& omega) {
+  if (cr.lines.empty() || (cr.strict && cr.practical)) return "";
+  const LineLos& first = cr.lines.front();
+  std::vector<std::string> notes;
+  if (!cr.strict)
+    notes.push_back(
+        fmt::format("no strict omega_cr: the lowest scanned line, omega = {:g} rad/s, has LOS "
+                    "(fraction {:.3g})",
+                    first.omega, first.fraction));
+  if (!cr.practical)
+    notes.push_back(fmt::format(
+        "no practical omega_cr: the LOS fraction {:.3g} of the lowest scanned line is not below "
+        "los_tolerance = {:g}",
+        first.fraction, omega.los_tolerance));
+  return fmt::format("{}", fmt::join(notes, "; "));
+}
+
 // The thin LOS arcs of the scanned lines: how many count, and the first few with their fates.
 void print_thin_arcs(const OmegaCrResult& cr, const OmegaCrOptions& omega, const std::string& u0,
                      const std::string& u1) {
@@ -169,6 +187,9 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
            {"omega_cr_practical", optional_json(cr->practical)},
            {"omega_cr_practical_bracket",
             {optional_json(cr->practical_bracket[0]), optional_json(cr->practical_bracket[1])}},
+           {"omega_cr_note", omega_cr_note(*cr, omega).empty()
+                                 ? nlohmann::json()
+                                 : nlohmann::json(omega_cr_note(*cr, omega))},
            {"los_tolerance", omega.los_tolerance},
            {"los_fraction", los},
            {"los_witnesses", witnesses},
@@ -229,6 +250,7 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
   show("omega_cr (strict)", cr->strict, cr->strict_bracket);
   show(fmt::format("omega_cr (LOS<{:g}%)", 100 * omega.los_tolerance).c_str(), cr->practical,
        cr->practical_bracket);
+  if (const std::string note = omega_cr_note(*cr, omega); !note.empty()) fmt::print("({})\n", note);
   print_thin_arcs(*cr, omega, u0, u1);
   fmt::print("\nLOS fraction per line (share of one {} period of {} that loses synchronism):\n",
              labels.period, n0);
@@ -370,24 +392,28 @@ void register_sd(CLI::App& app) {
   auto cmd = std::make_shared<SdCommand>();
   add_common_options(*command, cmd->common);
   auto& trm_flags = cmd->trm_flags;
-  trm_flags.push_back(add_number_option(*command, "--delta-left", cmd->trm.delta_left,
-                                        "Box extent left of the SEP, rad, in (0, 100]"));
-  trm_flags.push_back(add_number_option(*command, "--delta-right", cmd->trm.delta_right,
-                                        "Box extent right of the SEP, rad, in (0, 100]"));
-  trm_flags.push_back(add_number_option(*command, "--omega-lo", cmd->trm.omega_lo,
-                                        "Box bottom, rad/s, in [-1000, 0)"));
   trm_flags.push_back(
-      add_number_option(*command, "--omega-hi", cmd->trm.omega_hi, "Box top, rad/s, in (0, 1000]"));
+      add_number_option(*command, "--delta-left", cmd->trm.delta_left,
+                        "Box extent left of the SEP (delta_left), rad, in (0, 100]"));
+  trm_flags.push_back(
+      add_number_option(*command, "--delta-right", cmd->trm.delta_right,
+                        "Box extent right of the SEP (delta_right), rad, in (0, 100]"));
+  trm_flags.push_back(add_number_option(*command, "--omega-lo", cmd->trm.omega_lo,
+                                        "Box bottom (omega_lo), rad/s, in [-1000, 0)"));
+  trm_flags.push_back(add_number_option(*command, "--omega-hi", cmd->trm.omega_hi,
+                                        "Box top (omega_hi), rad/s, in (0, 1000]"));
   trm_flags.push_back(add_number_option(
       *command, "--trace-margin", cmd->trm.trace_margin_omega,
-      "Extra omega range above and below the box in which branches are traced, rad/s, in [0, "
-      "1000]"));
+      "Extra omega range above and below the box in which branches are traced "
+      "(trace_margin_omega), rad/s, in [0, 1000]; sd widens it (and the delta margin) itself "
+      "where a branch leaves the trace box among the box's lines"));
   trm_flags.push_back(add_number_option(
       *command, "--step", cmd->omega.step,
-      "Spacing of the scanned omega lines, rad/s, >= 0.001 and at most 4000 lines in the box"));
+      "Spacing of the scanned omega lines (step), rad/s, >= 0.001 and at most 4000 lines in the "
+      "box"));
   trm_flags.push_back(add_number_option(*command, "--los-tolerance", cmd->omega.los_tolerance,
-                                        "LOS fraction allowed below the practical omega_cr, in "
-                                        "(0, 1)"));
+                                        "LOS fraction allowed below the practical omega_cr "
+                                        "(los_tolerance), in (0, 1)"));
   add_model_option(*command, cmd->model);
   auto& sample_flags = cmd->sample_flags;
   sample_flags.push_back(add_number_list_option(

@@ -47,6 +47,15 @@ TEST(CliHardeningSd, EveryCaseEndsWithOneClearLineOrARightAnswer) {
       // A message with a readable bound, not DBL_MAX in 309 digits.
       {"sd --trace-margin -1",
        "trace_margin_omega must be a finite number in [0, 1000] rad/s, got -1"},
+      // Issue 21: X_c = 0.3 ran out of the simulation budget (exit 1, naming options that do
+      // not exist), with any --trace-margin; it resolves (its omega_cr is checked against
+      // simulation in cli_sd_exact_domain_test.cpp), and so does a box taller than the default
+      // trace box.
+      {"sd --set Xc=0.3 --json", "", [](const json& j) { EXPECT_TRUE(j["omega_cr"].is_number()); }},
+      {"sd --set Xc=0.3 --trace-margin 100 --json", "",
+       [](const json& j) { EXPECT_TRUE(j["omega_cr"].is_number()); }},
+      {"sd --omega-lo -80 --omega-hi 80 --json", "",
+       [](const json& j) { EXPECT_GT(j["area"].get<double>(), 0.0); }},
       // Too near the saddle-node to resolve: said so, no claim.
       {"sd --set Ic=2.25153712", "too close to the saddle-node"},
       {"zubov --set Ic=2.25153712 --double --json", "",
