@@ -533,9 +533,8 @@ Outcome StabilityDomain::simulate(const Vec2& x) const {
   if (++simulations_ > kDomainSimulationBudget)
     throw Error(fmt::format(
         "trm: the traced boundary leaves more than {} trajectories to simulate (arcs of lines "
-        "whose "
-        "ends disagree; traced with margins {:g} rad and {:g} rad/s about the box): the domain is "
-        "not resolved; narrow the box's omega range (omega_lo, omega_hi)",
+        "whose ends disagree; traced with margins {:g} rad and {:g} rad/s about the box): the "
+        "domain is not resolved; narrow the box's omega range (omega_lo, omega_hi)",
         kDomainSimulationBudget, box_.delta_lo - trace_box_.delta_lo,
         box_.omega_lo - trace_box_.omega_lo));
   return dynamics_.classify(x, classify_);
@@ -944,8 +943,8 @@ StabilityDomain trace_domain(TrmDynamics dynamics, const std::vector<Vec2>& ueps
 }
 
 // Retraces with wider trace margins (both doubled, at least to the defaults, within their
-// bounds), at most this many
-// times, while the traced curves miss crossings of the box's lines.
+// bounds), at most this many times, while the traced curves miss crossings of the box's lines;
+// kProbeLines lines of the box are checked for a missed crossing.
 constexpr int kMaxTraceWidenings = 3;
 constexpr int kProbeLines = 64;
 
