@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake
+  build-essential cmake ccache      # ccache: .ci/run and scripts/sanitize.sh rebuild through it
   libginac-dev libcln-dev          # symbolic layer, exact rationals
   libeigen3-dev                    # linear algebra, MatrixFunctions
   libnlopt-dev libnlopt-cxx-dev    # critical levels, phi tuning

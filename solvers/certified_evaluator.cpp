@@ -46,6 +46,12 @@ CertifyOptions without_ecct(CertifyOptions options) {
 
 }  // namespace
 
+CertifyOptions decision_certify_options(int states) {
+  CertifyOptions o;
+  if (states <= 2) o.max_boxes = kDecisionBoxes;
+  return o;
+}
+
 void add_certified_region(EvaluatorSpec& spec, const CertifyResultN& r) {
   add_region(spec, r,
              spec.model ? units_of(*spec.model) : std::vector<std::string>{"rad", "rad/s"});
@@ -60,6 +66,10 @@ CertifyResultN certify_evaluator(const GflModel& model, EvaluatorSpec& spec,
   CertifyResultN r = as_n(certify(model, spec.V, spec.level, without_ecct(options)));
   add_certified_region(spec, r);
   return r;
+}
+
+CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec) {
+  return certify_evaluator(model, spec, decision_certify_options(model.dimension()));
 }
 
 CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec,

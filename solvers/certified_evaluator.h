@@ -13,6 +13,14 @@
 
 namespace lyapkit {
 
+// The proof options of a default decision (the header of `codegen`, the trigger of `simulate`,
+// the certified figures of `zubov`): certify()'s, with at most kDecisionBoxes boxes per proof for
+// 2 states (the paper's M = 16 takes about 2·10⁴; near a saddle-node the proof would run for
+// minutes: over the budget the level is not certified, "not decided") and certify()'s own budget
+// for 3 (gfl_pll_lpf takes 4·10⁵).
+inline constexpr long kDecisionBoxes = 200000;
+CertifyOptions decision_certify_options(int states);
+
 // Adds r's region {x ∈ B : V ≤ c_certified} to the spec: spec.certified (B's grid and cells,
 // c_certified) and the banner rows "certified level" and "certificate" (B's cells with their
 // size in the states' units, the boxes, depth, arithmetic and level proofs). Throws
@@ -26,12 +34,14 @@ void add_certified_region(EvaluatorSpecN& spec, const CertifyResultN& r);
 // options.estimate_cct says), adds the region and returns the certificate (as_n). Throws Error
 // as certify() and add_certified_region.
 CertifyResultN certify_evaluator(const GflModel& model, EvaluatorSpec& spec,
-                                 CertifyOptions options = {});
+                                 CertifyOptions options = decision_certify_options(2));
 
 // The same for a model file's spec (zubov_evaluator_spec) with the model's true dynamics
 // (certify_n.h). Throws Error as require_certify_states (call that before V is built: for 4
 // states that alone takes long), certify() and add_certified_region.
 CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec,
-                                 CertifyOptions options = {});
+                                 CertifyOptions options);
+// With decision_certify_options(model.dimension()).
+CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec);
 
 }  // namespace lyapkit

@@ -9,6 +9,7 @@
 
 #include "lib/lyapunov_region.h"
 #include "lib/model.h"
+#include "solvers/certified_evaluator.h"
 #include "solvers/certify.h"
 #include "solvers/zubov_lyapunov.h"
 #include "symbolic/evaluator_codegen.h"
@@ -47,7 +48,7 @@ struct ResetTrigger {
 // V has no finite critical level, and as certify() for bad options.
 ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubov,
                                 TriggerRegion region = TriggerRegion::kCertified,
-                                CertifyOptions certify_options = {});
+                                CertifyOptions certify_options = decision_certify_options(2));
 
 // Builds the Zubov function of `model` (build_zubov_lyapunov) and its trigger.
 ResetTrigger make_zubov_trigger(const GflModel& model, const ZubovLyapunovOptions& options = {},

@@ -41,6 +41,7 @@ ZubovAssessment assess_zubov(const GflModel& model, const ZubovLyapunov& build,
   a.proved = options.prove;
   a.certificate_message = options.prove ? "no sampled level to prove"
                                         : "not proved: the sampled figures were asked for";
+  a.certified.e.message = a.certified.coverage.note = "no certified level";
   if (!build.level.c) return a;
   options.ecct.validate("zubov");
   const CctResult real = real_cct(model, options.ecct.cct);
@@ -51,7 +52,7 @@ ZubovAssessment assess_zubov(const GflModel& model, const ZubovLyapunov& build,
   a.certificate = certify(model, build.zu.V, *build.level.c, co);
   const CertifyResult& r = *a.certificate;
   if (!r.c_certified) {
-    a.certificate_message = "no level certified: " + r.message;
+    a.certificate_message = r.message;
     return a;
   }
   a.certified = figures_at(model, build.zu.V, *r.c_certified, real, exact, options);
@@ -131,12 +132,12 @@ ZubovAssessmentFile assess_zubov(const ModelFile& model, const ZubovLyapunovN& b
     a.certificate_message = "no sampled level to prove";
     return a;
   }
-  CertifyOptions co;
+  CertifyOptions co = decision_certify_options(model.dimension());
   co.estimate_cct = false;  // the assessment at the certified level holds it
   a.certificate = certify(model, build.zu.V, *build.level.c, co);
   const CertifyResultN& r = *a.certificate;
   if (!r.c_certified) {
-    a.certificate_message = "no level certified: " + r.message;
+    a.certificate_message = r.message;
     return a;
   }
   ZubovLyapunovN at = build;  // the same V at the certified level, which passed its proof

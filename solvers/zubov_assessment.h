@@ -8,6 +8,7 @@
 #include <string>
 
 #include "lib/model.h"
+#include "solvers/certified_evaluator.h"
 #include "solvers/certify.h"
 #include "solvers/certify_n.h"
 #include "solvers/coverage.h"
@@ -29,7 +30,7 @@ struct ZubovLevelFigures {
 
 struct ZubovAssessmentOptions {
   bool prove = true;  // false: no certificate, the certified figures empty (`--uncertified`)
-  CertifyOptions certify;
+  CertifyOptions certify = decision_certify_options(2);
   EcctOptions ecct;
   CriticalLevelOptions area;  // the rays of the areas (verify_rays)
 };

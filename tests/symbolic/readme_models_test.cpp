@@ -45,7 +45,7 @@ lyapkit::CriticalLevelNResult run_example() {
   const lyapkit::CriticalLevelNResult level = lyapkit::critical_level_n(
       zubov.V, lyapkit::shifted_field(model.stage(lyapkit::Stage::kPostFault),
                                       model.scenario().post_fault_equilibrium()));
-  // level.c is the critical level, level.verified says the dense check passed
+  // level.c is the sampled critical level, level.verified says the dense (sampled) check passed
 
   return level;
 }
