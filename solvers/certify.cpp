@@ -42,6 +42,20 @@ void CertifyOptions::validate() const {
   ecct.validate("certify: ecct");
 }
 
+const char* decision_name(CertifyDecision d) {
+  switch (d) {
+    case CertifyDecision::kCertified:
+      return "certified";
+    case CertifyDecision::kRefuted:
+      return "refuted";
+    case CertifyDecision::kNotDecided:
+      break;
+  }
+  return "not decided";
+}
+
+CertifyDecision CertifyProof::decision() const { return internal::decision_of(*this); }
+
 int CertifyOptions::threads_or_default() const {
   return threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
@@ -76,21 +90,31 @@ LocalCertificate local_certificate(const BallField& field) {
   const Ball S22 = -(Ball(2.0) * (P12 + b_ball * P22));
   const double s_min = eigenvalues(S11, S12, S22)[0].lower();
   const auto p_eig = eigenvalues(P11, P12, P22);
-  const double p_min = p_eig[0].lower(), p_max = p_eig[1].upper();
+  const double p_min = p_eig[0].lower();
   if (!(s_min > 0 && p_min > 0))
     throw Error("certify: the quadratic local certificate is not positive definite (a bug?)");
-  // Ẇ ≤ −s_min|x|² + 2 p_max K |x|³ < 0 for 0 < |x| < ρ; E = {W ≤ w0} has |x| ≤ ρ/2.
-  const Ball rho = Ball(s_min) / (Ball(2.0) * Ball(p_max) * field.remainder_constant());
+  // f1 = x2 exactly, so f − Ax = (0, r) with |r| ≤ K|x|²: Ẇ = −xᵀSx + 2 (Px)₂ r ≤ −s_min|x|² +
+  // 2 |P₂| K |x|³ < 0 for 0 < |x| < ρ, |P₂| = |(P12, P22)| the row that meets r; E = {W ≤ w0}
+  // has |x| ≤ ρ/2.
+  const Ball p2 = internal::sqrt(P12 * P12 + P22 * P22);
+  const Ball rho = Ball(s_min) / (Ball(2.0) * p2 * field.remainder_constant());
   const Ball half = rho * Ball(0.5);
   const double w0 = (Ball(p_min) * half * half).lower();
-  // N = [−n, n]²: |x|² ≤ 2n² ≤ w0/p_max, so W ≤ w0 on N.
-  const double n = 0.999 * internal::sqrt(Ball(w0) / (Ball(2.0) * Ball(p_max))).lower();
-  if (!(w0 > 0 && n > 0 && (Ball(2.0 * n) * Ball(n) * Ball(p_max)).upper() <= w0))
+  // N = [−n1, n1] × [−n2, n2] with n_d = t/√P_dd, the box of E's shape: W ≤ t²(2 + 2|P12|/√(P11
+  // P22)) ≤ w0 at its corners, hence on N (W is convex).
+  const Ball r11 = internal::sqrt(P11), r22 = internal::sqrt(P22);
+  const Ball spread = Ball(2.0) + Ball(2.0) * Ball(std::abs(q)) / (r11 * r22);
+  const double t = 0.999 * internal::sqrt(Ball(w0) / spread).lower();
+  const double n1 = (Ball(t) / r11).lower(), n2 = (Ball(t) / r22).lower();
+  const Ball corner = P11 * Ball(n1) * Ball(n1) + Ball(2.0 * std::abs(q)) * Ball(n1) * Ball(n2) +
+                      P22 * Ball(n2) * Ball(n2);
+  if (!(w0 > 0 && n1 > 0 && n2 > 0 && corner.upper() <= w0))
     throw Error("certify: the local certificate's neighbourhood is empty (a bug?)");
   LocalCertificate local;
   local.P << p, q, q, s;
   local.w0 = w0;
-  local.n1 = local.n2 = n;
+  local.n1 = n1;
+  local.n2 = n2;
   local.rho = rho.lower();
   return local;
 }
@@ -206,9 +230,11 @@ class Prover {
           // The ray's end, where V < c still: a failing "boundary" point.
           const Cell end{
               {rays.delta_max * std::cos(theta), rays.omega_max * std::sin(theta)}, {0.0, 0.0}, 0};
-          record(proof, end, Shifted(V_.balls, end).value(end), "boundary");
+          record(proof, end, Shifted(V_.balls, end).value(end), "boundary",
+                 "V < c up to the search box on its ray");
           proof.message = fmt::format(
-              "V < {} up to the search box (|x1| <= {} rad, |x2| <= {} rad/s) at angle {:.4f} "
+              "not decided: V < {} up to the search box (|x1| <= {} rad, |x2| <= {} rad/s) at "
+              "angle {:.4f} "
               "rad: no bounded region",
               c, rays.delta_max, rays.omega_max, theta);
           return;
@@ -269,11 +295,12 @@ class Prover {
             "inside the local neighbourhood",
             b.count(), proof.proved, proof.discarded, proof.local);
       else if (proof.message.empty())
-        proof.message = fmt::format("V' < 0 not proved on {} box(es) of R", proof.failing_count);
+        proof.message = internal::failure_message(proof, o_.max_depth);
       return;
     }
     proof.message = fmt::format(
-        "no B: the cells with V <= c possible reach the border of the grid (margins up to {}x the "
+        "not decided: no B: the cells with V <= c possible reach the border of the grid (margins "
+        "up to {}x the "
         "extent of the first level)",
         kGridMargins.back());
   }
@@ -290,6 +317,7 @@ class Prover {
     long boxes = 0, proved = 0, discarded = 0, local = 0;
     int depth = 0;
     CertifyBox failure;
+    std::optional<CertifyCounterexample> counterexample;  // the failure's, if it is one
   };
   bool memo_on() const { return !memo_.empty() && !o_.record_leaves; }
 
@@ -368,6 +396,7 @@ class Prover {
         ++proof.failing_count;
         if (static_cast<int>(proof.failing.size()) < o_.max_failing)
           proof.failing.push_back(m.failure);
+        if (!proof.counterexample) proof.counterexample = m.counterexample;
       } else {
         proof.boxes += m.boxes;
         proof.proved += m.proved;
@@ -382,6 +411,8 @@ class Prover {
     const int depth = proof.depth;
     double min_discard = HUGE_VAL;
     proof.depth = 0;
+    std::optional<CertifyCounterexample> earlier = std::move(proof.counterexample);
+    proof.counterexample.reset();  // this cell's own, for the memo
     branch_and_bound(x, cells_[id], {{x, &cells_[id].tree}}, nullptr, c, proof, stop, min_discard,
                      [](std::vector<Entry>&, const std::shared_ptr<const Shifted>&) {});
     if (memo_on()) {
@@ -389,6 +420,7 @@ class Prover {
       if (proof.failing_count > failing) {
         m.record_tree(c, true, min_discard);
         m.failure = proof.failing.empty() ? CertifyBox{} : proof.failing.back();
+        m.counterexample = proof.counterexample;
       } else if (proof.message.empty()) {
         m.record_tree(c, false, min_discard);
         m.boxes = proof.boxes - boxes;
@@ -398,6 +430,7 @@ class Prover {
         m.depth = proof.depth;
       }
     }
+    if (earlier) proof.counterexample = std::move(earlier);
     proof.depth = std::max(proof.depth, depth);
   }
 
@@ -420,14 +453,17 @@ class Prover {
     return above_c;
   }
 
-  // A failing box x whose enclosure (of V̇ or V, per kind) is [lo, hi].
-  void record(CertifyProof& proof, const Cell& x, double lo, double hi, const char* kind) const {
+  // A failing box x whose enclosure (of V̇ or V, per kind) is [lo, hi], not decided for `why`.
+  void record(CertifyProof& proof, const Cell& x, double lo, double hi, const char* kind,
+              std::string why) const {
     ++proof.failing_count;
     if (static_cast<int>(proof.failing.size()) < o_.max_failing)
-      proof.failing.push_back({{x.mid[0], x.mid[1]}, {2 * x.rad[0], 2 * x.rad[1]}, lo, hi, kind});
+      proof.failing.push_back(
+          {{x.mid[0], x.mid[1]}, {2 * x.rad[0], 2 * x.rad[1]}, lo, hi, kind, std::move(why)});
   }
-  void record(CertifyProof& proof, const Cell& x, const Ball& enclosure, const char* kind) const {
-    record(proof, x, enclosure.lower(), enclosure.upper(), kind);
+  void record(CertifyProof& proof, const Cell& x, const Ball& enclosure, const char* kind,
+              std::string why) const {
+    record(proof, x, enclosure.lower(), enclosure.upper(), kind, std::move(why));
   }
 
   void leaf(CertifyProof& proof, CertifyLeaf::Kind kind, const Cell& x) const {
@@ -506,7 +542,8 @@ class Prover {
       for (const long id : neighbours(g, at)) {
         if (id < 0) {
           const Cell x = cell(g, at);
-          record(proof, x, Shifted(V_.balls, x).value(x), "boundary");
+          record(proof, x, Shifted(V_.balls, x).value(x), "boundary",
+                 "B's flood reaches the grid's border here");
           return false;
         }
         if (seen[static_cast<size_t>(id)]) continue;
@@ -643,6 +680,21 @@ class Prover {
     n.has_vdot = true;
   }
 
+  // A counterexample at box x's centre when V ≤ c and V̇ ≥ 0 hold there in balls (V̇ for the
+  // model's P_m: widened by ∂V/∂x2·[±pm_defect]).
+  std::optional<CertifyCounterexample> counterexample(const Shifted& v, const Cell& x,
+                                                      double c) const {
+    Ball h1, h2, H1, H2;
+    v.offsets(x, h1, h2, H1, H2);
+    const Ball value = v.p.value(h1, h2);
+    const auto g = v.p.gradient(h1, h2);
+    const BallField::Jet j = field_.jet(Ball(x.mid[0]), Ball(x.mid[1]));
+    const Ball vdot = g[0] * j.f[0] + g[1] * j.f[1] + g[1] * Ball(0.0, field_.pm_defect());
+    if (!(value.upper() <= c && vdot.lower() >= 0)) return std::nullopt;
+    return CertifyCounterexample{
+        c, {x.mid[0], x.mid[1]}, value.lower(), value.upper(), vdot.lower(), vdot.upper()};
+  }
+
   // (b): every box of cell b from `stack` on with V ≤ c somewhere is proved (V̇ < 0), inside N,
   // or split (v: V shifted to b, made when first needed); share(stack, v) may take boxes off the
   // stack's bottom.
@@ -653,7 +705,7 @@ class Prover {
     while (!stack.empty()) {
       share(stack, v);
       if (proof.boxes >= o_.max_boxes) {
-        proof.message = fmt::format("stopped after max_boxes = {} boxes", o_.max_boxes);
+        proof.message = internal::budget_message(o_.max_boxes);
         return;
       }
       const auto [x, node] = stack.back();
@@ -681,11 +733,20 @@ class Prover {
         leaf(proof, CertifyLeaf::kProved, x);
         continue;
       }
-      // The centre itself is in R with V̇ ≥ 0 (and outside N): a counterexample, no need to split.
+      // The centre itself in R with V̇ ≥ 0 (and outside N), checked at the exact point: a
+      // counterexample, no need to split.
       const bool centre_in_n = std::abs(x.mid[0]) <= local_.n1 && std::abs(x.mid[1]) <= local_.n2;
-      const bool refuted = !centre_in_n && n.vdot_mid_lo >= 0 && n.v_mid_hi <= c;
-      if (refuted || x.depth >= o_.max_depth) {
-        record(proof, x, n.vdot_lo, n.vdot_hi, "vdot");
+      std::optional<CertifyCounterexample> found;
+      if (!centre_in_n && n.vdot_mid_lo >= 0 && n.v_mid_hi <= c) {
+        if (!v) v = shift(b, cache);
+        found = counterexample(*v, x, c);
+      }
+      if (found || x.depth >= o_.max_depth) {
+        const double n_box[2] = {local_.n1, local_.n2};
+        record(proof, x, n.vdot_lo, n.vdot_hi, "vdot",
+               found ? internal::kCounterexampleWhy
+                     : internal::undecided_why(x.mid, x.rad, n_box, 2, o_.max_depth));
+        if (found && !proof.counterexample) proof.counterexample = std::move(found);
         if (stop_at_first_failure || static_cast<int>(proof.failing.size()) >= o_.max_failing)
           return;
         continue;
@@ -776,7 +837,7 @@ CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_veri
   if (options.search) {
     // A certified proof also holds up to prover.valid_below(): `reach` is that level.
     double reach = r.certified ? prover.valid_below(r.proof) : 0;
-    if (!r.certified) r.c_refuted = r.level;
+    if (!r.certified) internal::note_failure(r, r.proof);
     internal::search_level(
         r.level, r.certified, options,
         [&](double c) {
@@ -788,19 +849,15 @@ CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_veri
             r.best = p;
             reach = prover.valid_below(p);
           } else {
-            r.c_refuted = c;
+            internal::note_failure(r, p);
           }
           return p.certified;
         },
         [&] { return reach; });
   }
-  if (r.c_certified) {
-    if (options.estimate_cct) r.ecct = ecct(model, V, *r.c_certified, options.ecct);
-    r.message = fmt::format("certified up to c = {:.6g}{}", *r.c_certified,
-                            r.c_refuted ? fmt::format(" (not at {:.6g})", *r.c_refuted) : "");
-  } else {
-    r.message = "no level certified: " + r.proof.message;
-  }
+  if (!options.search && !r.certified) internal::note_failure(r, r.proof);
+  if (r.c_certified && options.estimate_cct) r.ecct = ecct(model, V, *r.c_certified, options.ecct);
+  internal::finish_decision(r);
   r.seconds = clock.seconds();
   return r;
 }

@@ -49,11 +49,28 @@ struct CertifyOptions {
   void validate() const;
 };
 
+// What a proof says of a level (SPEC §7's outcome words): certified (proved), refuted (a
+// counterexample exhibited and checked in ball arithmetic) or not decided (neither: the budget,
+// the depth limit or the grid ran out first).
+enum class CertifyDecision { kCertified, kNotDecided, kRefuted };
+const char* decision_name(CertifyDecision d);  // "certified", "not decided", "refuted"
+
+// A point of R = {x ∈ B : V ≤ c} where no proof can hold: V(point) ≤ level and V̇(point) ≥ 0,
+// both enclosed in Arb balls at the exact point, V̇ for the model's own P_m (the certified
+// dynamics' V̇ widened by |∂V/∂x2|·pm_defect; n states: by |∇V|₁·|F(SEP)|). Outside N.
+struct CertifyCounterexample {
+  double level = 0;
+  std::vector<double> point;        // shifted coordinates
+  double v_lo = 0, v_hi = 0;        // V at the point, v_hi ≤ level
+  double vdot_lo = 0, vdot_hi = 0;  // V̇ at the point, vdot_lo ≥ 0
+};
+
 // A box of the proof, shifted coordinates: x1 ∈ centre[0] ± width[0]/2 (rad), x2 likewise (rad/s).
 struct CertifyBox {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero(), width = Eigen::Vector2d::Zero();
   double lo = 0, hi = 0;  // enclosure of V̇ (kind "vdot") or of V (kind "boundary")
   std::string kind;       // "vdot": V̇ < 0 not proved; "boundary": B reaches its grid's border
+  std::string why;        // why it is not decided (or "a counterexample at its centre")
 };
 
 // A leaf of a proof, for an independent replay: x_d ∈ mid[d] ± rad[d] (shifted coordinates).
@@ -86,9 +103,12 @@ struct CertifyProof {
   long proved = 0, discarded = 0, local = 0;  // leaves: V̇ < 0, V > c, inside N
   int depth = 0;                              // deepest split
   long failing_count = 0;
-  std::vector<CertifyBox> failing;  // the first max_failing failing boxes
-  std::vector<CertifyLeaf> leaves;  // with CertifyOptions::record_leaves
-  std::string message;
+  std::vector<CertifyBox> failing;                      // the first max_failing failing boxes
+  std::vector<CertifyLeaf> leaves;                      // with CertifyOptions::record_leaves
+  std::optional<CertifyCounterexample> counterexample;  // the first one found
+  std::string message;  // "not decided: ..." or "refuted: ..." when not certified
+
+  CertifyDecision decision() const;
 };
 
 // The local certificate (c): W = xᵀPx, E = {W ≤ w0}, N = [−n1, n1] × [−n2, n2] ⊂ E.
@@ -101,12 +121,20 @@ struct LocalCertificate {
 
 struct CertifyResult {
   double level = 0;  // the level asked for (options.level or (1 − kDefaultBackoff)·c_verified)
-  double c_verified = 0;              // the sampled (ray) critical level
-  bool certified = false;             // the proof at `level` holds
+  double c_verified = 0;                                    // the sampled (ray) critical level
+  bool certified = false;                                   // the proof at `level` holds
+  CertifyDecision decision = CertifyDecision::kNotDecided;  // at `level`
   std::optional<double> c_certified;  // the largest certified level found; empty: none
-  std::optional<double> c_refuted;    // the lowest level tried that failed (bracket top)
-  CertifyProof proof;                 // at `level`
-  CertifyProof best;                  // at c_certified (== proof when that is `level`)
+  // The lowest level tried with a counterexample (CertifyCounterexample): no proof holds at or
+  // above it. Empty when none was exhibited.
+  std::optional<double> c_refuted;
+  std::optional<CertifyCounterexample> counterexample;  // at c_refuted
+  // The lowest level tried that failed without a counterexample (the bracket top when it is
+  // below c_refuted): V̇ < 0 neither proved nor refuted there; not_decided says where and why.
+  std::optional<double> c_not_decided;
+  std::string not_decided;  // the proof's message at c_not_decided
+  CertifyProof proof;       // at `level`
+  CertifyProof best;        // at c_certified (== proof when that is `level`)
   LocalCertificate local;
   double pm_defect = 0;            // rad/s², |P_m − P_e sin(δ_s − θ1)| bound
   int proofs = 0;                  // levels tried
@@ -115,10 +143,12 @@ struct CertifyResult {
   std::string message;
 };
 
-// The certificate as one JSON object (text): level, c_verified, certified, c_certified,
-// c_refuted, box, cells, grid, boxes, depth, proved, discarded, local, failing_count, failing,
-// proof_message, local_certificate, pm_defect, arithmetic, proofs, ecct, cct, error,
-// conservative, message, seconds; what `lyapkit certify --json` prints (with the candidate).
+// The certificate as one JSON object (text): level, c_verified (and c_sampled, its name by
+// SPEC §7's words: the ray level), certified, decision, c_certified, c_refuted (with
+// counterexample), c_not_decided (with not_decided), box, cells, grid, boxes, depth, proved,
+// discarded, local, failing_count, failing, proof_message, local_certificate, pm_defect,
+// arithmetic, proofs, ecct, cct, error, conservative, message, seconds; what `lyapkit certify
+// --json` prints (with the candidate).
 std::string to_json(const CertifyResult& r);
 
 // Proves R for V (degree ≥ 2, shifted coordinates of model's post-fault SEP) at options.level

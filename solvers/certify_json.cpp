@@ -27,8 +27,18 @@ nlohmann::json failing_json(const CertifyProofN& p) {
     list.push_back({{"centre", b.centre},
                     {"width", b.width},
                     {b.kind == "vdot" ? "vdot" : "v", {b.lo, b.hi}},
-                    {"kind", b.kind}});
+                    {"kind", b.kind},
+                    {"why", b.why}});
   return list;
+}
+
+nlohmann::json counterexample_json(const std::optional<CertifyCounterexample>& x) {
+  if (!x) return nullptr;
+  return {{"level", x->level},
+          {"point", x->point},
+          {"v", {x->v_lo, x->v_hi}},
+          {"vdot", {x->vdot_lo, x->vdot_hi}},
+          {"arithmetic", "Arb balls at the exact point; vdot with the model's own P_m"}};
 }
 
 nlohmann::json grid_json(const CellGridN& g) {
@@ -64,7 +74,9 @@ CertifyProofN proof_n(const CertifyProof& p) {
   q.depth = p.depth;
   q.failing_count = p.failing_count;
   for (const CertifyBox& b : p.failing)
-    q.failing.push_back({{b.centre[0], b.centre[1]}, {b.width[0], b.width[1]}, b.lo, b.hi, b.kind});
+    q.failing.push_back(
+        {{b.centre[0], b.centre[1]}, {b.width[0], b.width[1]}, b.lo, b.hi, b.kind, b.why});
+  q.counterexample = p.counterexample;
   q.message = p.message;
   return q;
 }
@@ -77,7 +89,11 @@ CertifyResultN as_n(const CertifyResult& r) {
   q.c_verified = r.c_verified;
   q.certified = r.certified;
   q.c_certified = r.c_certified;
+  q.decision = r.decision;
   q.c_refuted = r.c_refuted;
+  q.counterexample = r.counterexample;
+  q.c_not_decided = r.c_not_decided;
+  q.not_decided = r.not_decided;
   q.proof = proof_n(r.proof);
   q.best = proof_n(r.best);
   q.local.P = r.local.P;
@@ -98,36 +114,42 @@ std::string to_json(const CertifyResultN& r) {
   const CertifyProofN& shown = r.c_certified ? r.best : r.proof;
   const EcctResult e = r.ecct.value_or(EcctResult{});
   const std::optional<double> ecct = e.ecct, cct = e.cct, error = e.error;
-  const nlohmann::json j = {{"level", r.level},
-                            {"c_verified", r.c_verified},
-                            {"certified", r.certified},
-                            {"c_certified", optional_json(r.c_certified)},
-                            {"c_refuted", optional_json(r.c_refuted)},
-                            {"box", box_json(shown.box)},
-                            {"cells", shown.cells.count()},
-                            {"grid", grid_json(shown.cells)},
-                            {"boxes", shown.boxes},
-                            {"depth", shown.depth},
-                            {"proved", shown.proved},
-                            {"discarded", shown.discarded},
-                            {"local", shown.local},
-                            {"failing_count", r.proof.failing_count},
-                            {"failing", failing_json(r.proof)},
-                            {"proof_message", r.proof.message},
-                            {"local_certificate",
-                             {{"P", upper_triangle(r.local.P)},
-                              {"w0", r.local.w0},
-                              {"n", r.local.n},
-                              {"rho", r.local.rho}}},
-                            {"pm_defect", r.pm_defect},
-                            {"arithmetic", "Arb balls, 64-bit midpoints"},
-                            {"proofs", r.proofs},
-                            {"ecct", optional_json(ecct)},
-                            {"cct", optional_json(cct)},
-                            {"error", optional_json(error)},
-                            {"conservative", r.ecct && r.ecct->conservative},
-                            {"message", r.message},
-                            {"seconds", r.seconds}};
+  const nlohmann::json j = {
+      {"level", r.level},
+      {"c_verified", r.c_verified},
+      {"c_sampled", r.c_verified},
+      {"certified", r.certified},
+      {"decision", decision_name(r.decision)},
+      {"c_certified", optional_json(r.c_certified)},
+      {"c_refuted", optional_json(r.c_refuted)},
+      {"counterexample", counterexample_json(r.counterexample)},
+      {"c_not_decided", optional_json(r.c_not_decided)},
+      {"not_decided", r.c_not_decided ? nlohmann::json(r.not_decided) : nlohmann::json()},
+      {"box", box_json(shown.box)},
+      {"cells", shown.cells.count()},
+      {"grid", grid_json(shown.cells)},
+      {"boxes", shown.boxes},
+      {"depth", shown.depth},
+      {"proved", shown.proved},
+      {"discarded", shown.discarded},
+      {"local", shown.local},
+      {"failing_count", r.proof.failing_count},
+      {"failing", failing_json(r.proof)},
+      {"proof_message", r.proof.message},
+      {"local_certificate",
+       {{"P", upper_triangle(r.local.P)},
+        {"w0", r.local.w0},
+        {"n", r.local.n},
+        {"rho", r.local.rho}}},
+      {"pm_defect", r.pm_defect},
+      {"arithmetic", "Arb balls, 64-bit midpoints"},
+      {"proofs", r.proofs},
+      {"ecct", optional_json(ecct)},
+      {"cct", optional_json(cct)},
+      {"error", optional_json(error)},
+      {"conservative", r.ecct && r.ecct->conservative},
+      {"message", r.message},
+      {"seconds", r.seconds}};
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 

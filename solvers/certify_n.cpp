@@ -231,6 +231,7 @@ struct Outcome {
   int depth = 0;
   std::vector<CertifyBoxN> failing;
   std::vector<CertifyLeafN> leaves;
+  std::optional<CertifyCounterexample> counterexample;  // the first one in the cell
   bool out_of_boxes = false;
   double min_discard = HUGE_VAL;  // the least lower bound of V on the discarded boxes
 };
@@ -295,11 +296,12 @@ class ProverN {
             "inside the local neighbourhood",
             proof.cells.count(), proof.proved, proof.discarded, proof.local);
       else if (proof.message.empty())
-        proof.message = fmt::format("V' < 0 not proved on {} box(es) of R", proof.failing_count);
+        proof.message = internal::failure_message(proof, o_.max_depth);
       return;
     }
     proof.message = fmt::format(
-        "no B: the cells with V <= c possible reach the border of the grid (margins up to {}x the "
+        "not decided: no B: the cells with V <= c possible reach the border of the grid (margins "
+        "up to {}x the "
         "extent of {{V <= c}} on rays)",
         kGridMargins.back());
   }
@@ -328,11 +330,11 @@ class ProverN {
       if (!(ray.value(b) > c)) {
         Box end;
         for (int d = 0; d < n_; ++d) end.mid[static_cast<size_t>(d)] = b * w[d];
-        record(proof.failing, proof.failing_count, end, Shifted(balls_, end).value(end),
-               "boundary");
-        proof.message =
-            fmt::format("V < {} up to {} sqrt(c) along a ray (direction {}): no bounded region", c,
-                        kRayReach, fmt::join(u.data(), u.data() + n_, ", "));
+        record(proof.failing, proof.failing_count, end, Shifted(balls_, end).value(end), "boundary",
+               "V < c up to the search reach on its ray");
+        proof.message = fmt::format(
+            "not decided: V < {} up to {} sqrt(c) along a ray (direction {}): no bounded region", c,
+            kRayReach, fmt::join(u.data(), u.data() + n_, ", "));
         return false;
       }
       for (int it = 0; it < 40; ++it) {
@@ -387,8 +389,9 @@ class ProverN {
     return x;
   }
 
+  // A failing box x whose enclosure (of V̇ or V, per kind) is `enclosure`, not decided for `why`.
   void record(std::vector<CertifyBoxN>& failing, long& count, const Box& x, const Ball& enclosure,
-              const char* kind) const {
+              const char* kind, std::string why) const {
     ++count;
     if (static_cast<int>(failing.size()) >= o_.max_failing) return;
     CertifyBoxN b;
@@ -399,6 +402,7 @@ class ProverN {
     b.lo = enclosure.lower();
     b.hi = enclosure.upper();
     b.kind = kind;
+    b.why = std::move(why);
     failing.push_back(std::move(b));
   }
 
@@ -504,8 +508,8 @@ class ProverN {
           for (int step : {1, -1}) {
             if (k + step < 0 || k + step >= g.n[static_cast<size_t>(d)]) {
               const Box x = cell(g, id);
-              record(proof.failing, proof.failing_count, x, Shifted(balls_, x).value(x),
-                     "boundary");
+              record(proof.failing, proof.failing_count, x, Shifted(balls_, x).value(x), "boundary",
+                     "B's flood reaches the grid's border here");
               return false;
             }
             const size_t next = step > 0 ? id + stride[static_cast<size_t>(d)]
@@ -601,9 +605,10 @@ class ProverN {
       proof.failing_count += o.failing_count;
       for (const CertifyBoxN& b : o.failing)
         if (static_cast<int>(proof.failing.size()) < o_.max_failing) proof.failing.push_back(b);
+      if (!proof.counterexample) proof.counterexample = o.counterexample;
       proof.leaves.insert(proof.leaves.end(), o.leaves.begin(), o.leaves.end());
       if (o.out_of_boxes || proof.boxes >= o_.max_boxes) {
-        proof.message = fmt::format("stopped after max_boxes = {} boxes", o_.max_boxes);
+        proof.message = internal::budget_message(o_.max_boxes);
         return;
       }
       if (stop_at_first_failure && o.failing_count > 0) return;
@@ -694,9 +699,23 @@ class ProverN {
       bool centre_in_n = true;
       for (size_t e = 0; e < n; ++e) centre_in_n = centre_in_n && std::abs(x.mid[e]) <= local_.n[e];
       const Ball v_mid = v.p.value(h.data());
-      const bool refuted = !centre_in_n && vdot_mid.lower() >= 0 && v_mid.upper() <= c;
+      // V̇ at the centre for the model's own F: widened by Σ ∂_iV·[±|F(SEP)|].
+      Ball vdot_model = vdot_mid;
+      for (size_t e = 0; e < n; ++e) vdot_model = vdot_model + gm[e] * Ball(0.0, field_.defect());
+      const bool refuted = !centre_in_n && vdot_model.lower() >= 0 && v_mid.upper() <= c;
+      if (refuted && !out.counterexample)
+        out.counterexample =
+            CertifyCounterexample{c,
+                                  std::vector<double>(x.mid.begin(), x.mid.begin() + n_),
+                                  v_mid.lower(),
+                                  v_mid.upper(),
+                                  vdot_model.lower(),
+                                  vdot_model.upper()};
       if (refuted || x.depth >= o_.max_depth) {
-        record(out.failing, out.failing_count, x, vdot, "vdot");
+        record(out.failing, out.failing_count, x, vdot, "vdot",
+               refuted ? internal::kCounterexampleWhy
+                       : internal::undecided_why(x.mid.data(), x.rad.data(), local_.n.data(), n_,
+                                                 o_.max_depth));
         if (stop_at_first_failure || static_cast<int>(out.failing.size()) >= o_.max_failing)
           return out;
         continue;
@@ -756,6 +775,8 @@ void require_certify_states(const ModelFile& model) {
 }
 
 int default_certify_degree(const ModelFile& model) { return model.dimension() <= 2 ? 16 : 6; }
+
+CertifyDecision CertifyProofN::decision() const { return internal::decision_of(*this); }
 
 bool CellGridN::contains(const double* x) const {
   size_t id = 0;
@@ -817,7 +838,7 @@ CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_ve
     r.best = r.proof;
   }
   if (options.search) {
-    if (!r.certified) r.c_refuted = r.level;
+    if (!r.certified) internal::note_failure(r, r.proof);
     double reach = first_reach;
     internal::search_level(
         r.level, r.certified, options,
@@ -831,19 +852,15 @@ CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_ve
             r.best = std::move(p);
             return true;
           }
-          r.c_refuted = c;
+          internal::note_failure(r, p);
           return false;
         },
         [&] { return reach; });
   }
-  if (r.c_certified) {
-    if (options.estimate_cct && model.scenario().has_fault())
-      r.ecct = ecct(model.scenario(), V, *r.c_certified, options.ecct);
-    r.message = fmt::format("certified up to c = {:.6g}{}", *r.c_certified,
-                            r.c_refuted ? fmt::format(" (not at {:.6g})", *r.c_refuted) : "");
-  } else {
-    r.message = "no level certified: " + r.proof.message;
-  }
+  if (!options.search && !r.certified) internal::note_failure(r, r.proof);
+  if (r.c_certified && options.estimate_cct && model.scenario().has_fault())
+    r.ecct = ecct(model.scenario(), V, *r.c_certified, options.ecct);
+  internal::finish_decision(r);
   r.seconds = clock.seconds();
   return r;
 }

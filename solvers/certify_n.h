@@ -32,6 +32,7 @@ struct CertifyBoxN {
   std::vector<double> centre, width;
   double lo = 0, hi = 0;  // enclosure of V̇ (kind "vdot") or of V (kind "boundary")
   std::string kind;       // "vdot": V̇ < 0 not proved; "boundary": B reaches its grid's border
+  std::string why;        // why it is not decided (or "a counterexample at its centre")
 };
 
 // A leaf of a proof, for an independent replay: x_d ∈ mid[d] ± rad[d].
@@ -62,9 +63,12 @@ struct CertifyProofN {
   long proved = 0, discarded = 0, local = 0;
   int depth = 0;
   long failing_count = 0;
-  std::vector<CertifyBoxN> failing;  // the first max_failing
-  std::vector<CertifyLeafN> leaves;  // with CertifyOptions::record_leaves
-  std::string message;
+  std::vector<CertifyBoxN> failing;                     // the first max_failing
+  std::vector<CertifyLeafN> leaves;                     // with CertifyOptions::record_leaves
+  std::optional<CertifyCounterexample> counterexample;  // the first one found
+  std::string message;  // "not decided: ..." or "refuted: ..." when not certified
+
+  CertifyDecision decision() const;
 };
 
 // (c): W = xᵀPx, E = {W ≤ w0}, N = ∏[−n_d, n_d] ⊂ E; Ẇ < 0 for 0 < |z| < rho (z = D⁻¹x).
@@ -79,8 +83,12 @@ struct CertifyResultN {
   double level = 0;
   double c_verified = 0;
   bool certified = false;
+  CertifyDecision decision = CertifyDecision::kNotDecided;
   std::optional<double> c_certified;
-  std::optional<double> c_refuted;
+  std::optional<double> c_refuted;  // as CertifyResult's
+  std::optional<CertifyCounterexample> counterexample;
+  std::optional<double> c_not_decided;
+  std::string not_decided;
   CertifyProofN proof;  // at `level`
   CertifyProofN best;   // at c_certified
   LocalCertificateN local;

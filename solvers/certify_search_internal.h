@@ -2,7 +2,11 @@
 // provers. Internal to solvers/.
 #pragma once
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <functional>
+#include <string>
 
 #include "solvers/certify.h"
 
@@ -15,5 +19,87 @@ namespace lyapkit::internal {
 // holds (its own level when nothing is known beyond it), tried at once below the bracket's top.
 void search_level(double level, bool certified, const CertifyOptions& options,
                   const std::function<bool(double)>& attempt, const std::function<double()>& reach);
+
+// CertifyProof::decision and CertifyProofN::decision.
+template <class Proof>
+CertifyDecision decision_of(const Proof& p) {
+  if (p.certified) return CertifyDecision::kCertified;
+  return p.counterexample ? CertifyDecision::kRefuted : CertifyDecision::kNotDecided;
+}
+
+inline constexpr const char* kCounterexampleWhy = "a counterexample at its centre";
+
+// Why a box x_d ∈ mid[d] ± rad[d] (n states) is not decided: split to the depth limit, and
+// whether it lies next to N = ∏[−n_d, n_d] (within its own width of it).
+inline std::string undecided_why(const double* mid, const double* rad, const double* n, int dims,
+                                 int max_depth) {
+  bool near = true;
+  for (int d = 0; d < dims; ++d) near = near && std::abs(mid[d]) - rad[d] <= n[d] + 2 * rad[d];
+  return fmt::format("V' neither < 0 nor >= 0 at max_depth = {}{}", max_depth,
+                     near ? ", next to the local neighbourhood N" : "");
+}
+
+// The message of a proof stopped by options.max_boxes.
+inline std::string budget_message(long max_boxes) {
+  return fmt::format("not decided: budget of {} boxes reached", max_boxes);
+}
+
+// The message of a proof that failed on p.failing_count boxes of R: refuted (with its
+// counterexample) or not decided (where: how many boxes, how many next to N, listed in
+// p.failing).
+template <class Proof>
+std::string failure_message(const Proof& p, int max_depth) {
+  if (p.counterexample) {
+    std::string at;
+    for (double x : p.counterexample->point)
+      at += fmt::format("{}{:.9g}", at.empty() ? "" : ", ", x);
+    return fmt::format(
+        "refuted: V' >= 0 at x = ({}) where V <= c (Arb balls at the point: V in [{:.6g}, {:.6g}], "
+        "V' in [{:.3g}, {:.3g}]); {} failing box(es) of R",
+        at, p.counterexample->v_lo, p.counterexample->v_hi, p.counterexample->vdot_lo,
+        p.counterexample->vdot_hi, p.failing_count);
+  }
+  long near = 0;
+  for (const auto& b : p.failing) near += b.why.find("local neighbourhood") != std::string::npos;
+  return fmt::format(
+      "not decided: V' < 0 neither proved nor refuted on {} box(es) of R, split to max_depth = "
+      "{}{}",
+      p.failing_count, max_depth,
+      near ? fmt::format(" ({} of those listed next to the local neighbourhood N)", near) : "");
+}
+
+// A failed proof p of the search (CertifyResult or CertifyResultN r): its level becomes
+// c_refuted (with the counterexample) when it is the lowest one refuted, else c_not_decided
+// (with the proof's message) when it is the lowest one not decided.
+template <class Result, class Proof>
+void note_failure(Result& r, const Proof& p) {
+  if (p.counterexample) {
+    if (!r.c_refuted || p.level < *r.c_refuted) {
+      r.c_refuted = p.level;
+      r.counterexample = p.counterexample;
+    }
+  } else if (!r.c_not_decided || p.level < *r.c_not_decided) {
+    r.c_not_decided = p.level;
+    r.not_decided = p.message;
+  }
+}
+
+// After the search: c_not_decided only below c_refuted (at and above it the counterexample
+// decides), the decision at r.level and the result's message.
+template <class Result>
+void finish_decision(Result& r) {
+  if (r.c_refuted && r.c_not_decided && *r.c_not_decided >= *r.c_refuted) {
+    r.c_not_decided.reset();
+    r.not_decided.clear();
+  }
+  r.decision = r.proof.decision();
+  if (!r.c_certified) {
+    r.message = fmt::format("no level certified; at c = {:.6g}: {}", r.level, r.proof.message);
+    return;
+  }
+  r.message = fmt::format("certified up to c = {:.6g}", *r.c_certified);
+  if (r.c_not_decided) r.message += fmt::format("; not decided at {:.6g}", *r.c_not_decided);
+  if (r.c_refuted) r.message += fmt::format("; refuted at {:.6g}", *r.c_refuted);
+}
 
 }  // namespace lyapkit::internal

@@ -43,16 +43,23 @@ void print_certify(const CertifyResultN& r, const std::vector<std::string>& unit
   const EcctResult e = r.ecct.value_or(EcctResult{});
   const std::optional<double> ecct = e.ecct, cct = e.cct, error = e.error;
   fmt::print("level         {:.6f}\n", r.level);
-  fmt::print("certified     {}  ({})\n", r.certified ? "yes" : "no", r.proof.message);
+  fmt::print("decision      {}  ({})\n", decision_name(r.decision), r.proof.message);
   for (const CertifyBoxN& b : r.proof.failing)
-    fmt::print("  failing {:>8}: centre ({}), width ({}), {} in [{:.4g}, {:.4g}]\n", b.kind,
-               with_units(b.centre, units, "{:.6f}"), with_units(b.width, units, "{:.3g}"),
-               b.kind == "vdot" ? "V'" : "V", b.lo, b.hi);
+    fmt::print("  failing {:>8}: centre ({}), width ({}), {} in [{:.4g}, {:.4g}]: {}\n", b.kind,
+               with_units(b.centre, units, "{:.6g}"), with_units(b.width, units, "{:.3g}"),
+               b.kind == "vdot" ? "V'" : "V", b.lo, b.hi, b.why);
   if (r.proof.failing_count > static_cast<long>(r.proof.failing.size()))
     fmt::print("  ... {} failing boxes in all\n", r.proof.failing_count);
-  fmt::print("c_verified    {:.6f}\n", r.c_verified);
+  fmt::print("c_sampled     {:.6f}  (the ray level: sampled, not proved)\n", r.c_verified);
   fmt::print("c_certified   {}  ({} proofs; {})\n", optional_text(r.c_certified, "{:.6f}"),
              r.proofs, r.message);
+  if (r.c_not_decided) fmt::print("c_not_decided {:.6f}  ({})\n", *r.c_not_decided, r.not_decided);
+  if (r.c_refuted && r.counterexample)
+    fmt::print(
+        "c_refuted     {:.6f}  (counterexample x = ({}): V in [{:.6g}, {:.6g}], V' in "
+        "[{:.3g}, {:.3g}], Arb)\n",
+        *r.c_refuted, with_units(r.counterexample->point, units, "{:.9g}"), r.counterexample->v_lo,
+        r.counterexample->v_hi, r.counterexample->vdot_lo, r.counterexample->vdot_hi);
   fmt::print("B             {} cells of {}\n", shown.cells.count(),
              with_units(shown.cells.h, units, "{:.4g}", " x "));
   std::string box;

@@ -11,7 +11,8 @@
 
 namespace lyapkit::cli {
 
-// level, c_verified, certified, c_certified, c_refuted, box, cells, boxes, depth, failing, ...
+// level, c_verified, c_sampled, certified, decision, c_certified, c_refuted, counterexample,
+// c_not_decided, not_decided, box, cells, boxes, depth, failing, ...
 nlohmann::json certify_json(const CertifyResult& r);
 nlohmann::json certify_json(const CertifyResultN& r);
 // The built-in GFL's certificate (x1 in rad, x2 in rad/s).

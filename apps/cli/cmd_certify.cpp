@@ -1,6 +1,8 @@
 // `lyapkit certify --method zubov|atrm [--degree M] [--phi q0,q1,q2] [--v0 a,b,c --k0 K]
 // [--degrees N1,..] [--level C] [--require-certified]`: an interval proof (Arb) that the
-// region {x ∈ B : V ≤ c} is safe (solvers/certify.h), the largest certified level and its eCCT.
+// region {x ∈ B : V ≤ c} settles on the SEP (solvers/certify.h) — certified, refuted with a
+// ball-checked counterexample, or not decided (where and why) — the largest certified level and
+// its eCCT.
 // With `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n ≤ 3
 // states, Zubov only (solvers/certify_n.h).
 #include <fmt/format.h>
@@ -37,10 +39,11 @@ struct CertifyCommand {
 // The options that only the built-in GFL converter takes.
 const std::vector<std::string> kGflOnlyOptions = {"--rf", "--config", "--v0", "--k0", "--degrees"};
 
-void require_certified(const CertifyCommand& cmd, bool certified, double level) {
-  if (cmd.require_certified && !certified) {
+void require_certified(const CertifyCommand& cmd, CertifyDecision decision, double level) {
+  if (cmd.require_certified && decision != CertifyDecision::kCertified) {
     std::cerr << fmt::format(
-        "lyapkit: certify: not certified at c = {:.6g} (--require-certified)\n", level);
+        "lyapkit: certify: not certified at c = {:.6g}: {} (--require-certified)\n", level,
+        decision_name(decision));
     throw ExitCode{3};
   }
 }
@@ -80,7 +83,7 @@ void run_model(const CertifyCommand& cmd) {
     fmt::print("certify {}: {}\n", c.method, c.note);
     print_certify(r, model);
   }
-  require_certified(cmd, r.certified, r.level);
+  require_certified(cmd, r.decision, r.level);
 }
 
 void run(const CertifyCommand& cmd) {
@@ -108,14 +111,16 @@ void run(const CertifyCommand& cmd) {
     fmt::print("certify {}: {}, R_f = {:g} ohm\n", c.method, c.note, params.Rf_ohm);
     print_certify(r);
   }
-  require_certified(cmd, r.certified, r.level);
+  require_certified(cmd, r.decision, r.level);
 }
 
 }  // namespace
 
 void register_certify(CLI::App& app) {
   auto* command = app.add_subcommand(
-      "certify", "Interval (Arb) proof that {x in B : V <= c} is safe; largest certified level");
+      "certify",
+      "Interval (Arb) proof that {x in B : V <= c} settles on the SEP: certified, refuted (with a "
+      "counterexample) or not decided; the largest certified level");
   auto cmd = std::make_shared<CertifyCommand>();
   add_common_options(*command, cmd->common);
   command->add_option("--method", cmd->method, "zubov or atrm")->capture_default_str();
@@ -129,7 +134,7 @@ void register_certify(CLI::App& app) {
   add_integer_list_option(*command, "--degrees", cmd->degrees,
                           "ATRM expansion degrees N1,N2,.. (default 6,10,14,18,22)");
   add_number_option(*command, "--level", cmd->level,
-                    "Level c to prove (default: the verified critical level)");
+                    "Level c to prove (default: 0.99 x the sampled critical level)");
   add_number_option(*command, "--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
   command->add_flag("--no-search", cmd->no_search,
                     "Prove the level only; no search for the largest certified level");

@@ -29,14 +29,59 @@ TEST(CliCertify, UncertifiedIsAnAnalysisResultUnlessRequired) {
       "certify --method zubov --degree 4 --phi 1,0,1 --level 0.6 --no-search --json";
   const nlohmann::json j = run_json(args);
   EXPECT_FALSE(j["certified"].get<bool>());
+  EXPECT_EQ(j["decision"], "not decided");  // no bounded B: no counterexample either
+  EXPECT_TRUE(j["c_refuted"].is_null());
+  EXPECT_EQ(j["c_not_decided"].get<double>(), 0.6);
   EXPECT_GT(j["failing_count"].get<long>(), 0);
   ASSERT_FALSE(j["failing"].empty());
   EXPECT_TRUE(j["failing"][0].contains("centre"));
   EXPECT_TRUE(j["failing"][0].contains("width"));
+  EXPECT_TRUE(j["failing"][0].contains("why"));
   const RunResult r = run_lyapkit(args + " --require-certified");
   EXPECT_EQ(r.status, 3);
   EXPECT_EQ(line_count(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("not certified"), std::string::npos) << r.err;
+}
+
+// Issue 21: K_p = 5's ATRM expansion certifies (it was "c_refuted: 0.0015", boxes next to the SEP
+// that the prover could not decide). c_refuted comes only with its counterexample, and a failing
+// level without one is c_not_decided, with why.
+TEST(CliCertify, AtrmAtKp5IsCertified) {
+  const nlohmann::json j = run_json("certify --method atrm --set Kp=5 --json");
+  EXPECT_TRUE(j["certified"].get<bool>()) << j["proof_message"];
+  EXPECT_EQ(j["decision"], "certified");
+  EXPECT_EQ(j["failing_count"].get<long>(), 0);
+  ASSERT_TRUE(j["c_certified"].is_number());
+  EXPECT_GE(j["c_certified"].get<double>(), kAcceptedShare * j["c_sampled"].get<double>());
+  EXPECT_EQ(j["c_sampled"], j["c_verified"]);
+  EXPECT_EQ(j["c_refuted"].is_null(), j["counterexample"].is_null());
+  EXPECT_EQ(j["c_not_decided"].is_null(), j["not_decided"].is_null());
+  if (j["counterexample"].is_object()) {
+    EXPECT_LE(j["counterexample"]["v"][1].get<double>(), j["c_refuted"].get<double>());
+    EXPECT_GE(j["counterexample"]["vdot"][0].get<double>(), 0);
+  }
+}
+
+// Above V^(16)'s sampled level 0.8546 a point of the region has V̇ > 0: "refuted", with it, in the
+// JSON and in the text.
+TEST(CliCertify, RefutedNamesItsCounterexample) {
+  const std::string args = "certify --method zubov --degree 16 --level 0.86 --no-search";
+  const nlohmann::json j = run_json(args + " --json");
+  EXPECT_FALSE(j["certified"].get<bool>());
+  EXPECT_EQ(j["decision"], "refuted");
+  EXPECT_EQ(j["c_refuted"].get<double>(), 0.86);
+  EXPECT_TRUE(j["c_not_decided"].is_null());
+  const nlohmann::json& x = j["counterexample"];
+  ASSERT_TRUE(x.is_object());
+  EXPECT_EQ(x["point"].size(), 2u);
+  EXPECT_LE(x["v"][1].get<double>(), 0.86);
+  EXPECT_GT(x["vdot"][0].get<double>(), 0);
+  const RunResult text = run_lyapkit(args);
+  EXPECT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("decision      refuted"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("c_refuted     0.860000  (counterexample x = ("), std::string::npos)
+      << text.out;
+  EXPECT_EQ(text.out.find("verified"), std::string::npos) << text.out;
 }
 
 TEST(CliCertify, BadInputIsOneLineAndNonZero) {

@@ -63,11 +63,14 @@ TEST(Certify, ZubovDegree16IsCertifiedNearItsVerifiedLevel) {
   EXPECT_GE(*r.c_certified, kAcceptedShare * r.c_verified);
   EXPECT_GT(r.best.boxes, 0);
   EXPECT_EQ(r.best.failing_count, 0);
-  // The upward search ends in a bracket of the requested tolerance (or at the cap).
-  if (r.c_refuted) {
-    EXPECT_GT(*r.c_refuted, *r.c_certified);
-    EXPECT_LE(*r.c_refuted - *r.c_certified, o.tolerance * *r.c_refuted);
+  // The upward search ends in a bracket of the requested tolerance (or at the cap): its top is
+  // the lowest failing level, refuted or not decided.
+  const std::optional<double> top = r.c_not_decided ? r.c_not_decided : r.c_refuted;
+  if (top) {
+    EXPECT_GT(*top, *r.c_certified);
+    EXPECT_LE(*top - *r.c_certified, o.tolerance * *top);
   }
+  EXPECT_EQ(r.decision, CertifyDecision::kCertified);
   expect_sampled_decrease(model, z.V, *r.c_certified, r.best);
   // B holds the region: V > c on a sampling of every edge between a cell of B and one outside.
   const CellSet& g = r.best.cells;
@@ -217,15 +220,72 @@ TEST(Certify, AtrmPaperStartFails) {
   expect_named_failures(c.result);
 }
 
-TEST(Certify, LocalCertificateSolvesTheLyapunovEquation) {
+// A counterexample is a point of R: V ≤ c and V̇ ≥ 0 there with the model's double dynamics
+// too (an independent evaluation), outside N and in B.
+void expect_counterexample(const GflModel& model, const Polynomial2& V, const CertifyResult& r) {
+  ASSERT_TRUE(r.c_refuted && r.counterexample);
+  const CertifyCounterexample& x = *r.counterexample;
+  ASSERT_EQ(x.point.size(), 2u);
+  EXPECT_LE(x.level, *r.c_refuted);
+  EXPECT_LE(x.v_hi, x.level);
+  EXPECT_GE(x.vdot_lo, 0);
+  const Eigen::Vector2d p(x.point[0], x.point[1]);
+  EXPECT_LE(V.value(p[0], p[1]), x.level);
+  EXPECT_GT(V.gradient(p[0], p[1]).dot(post_fault_field(model)(p)), 0);
+  EXPECT_FALSE(std::abs(p[0]) <= r.local.n1 && std::abs(p[1]) <= r.local.n2);
+}
+
+// Above its sampled level (0.8546) the region of V^(16) holds points where V̇ > 0: refuted, with
+// the point; the same proof stopped by its box budget is not decided, with no counterexample.
+TEST(Certify, RefutedOnlyWithACounterexampleElseNotDecided) {
   const GflModel model{Params{}};
-  const CertifiedCandidate z = certify_zubov(model, zubov_options(8, {1, 0, 0.05}), fast());
-  const LocalCertificate& l = z.result.local;
+  const CertifiedCandidate z = certify_zubov(model, zubov_options(16, {1, 0, 0.05}), fast());
+  CertifyOptions o = fast();
+  o.level = 0.86;
+  const CertifyResult refuted = certify(model, z.V, z.result.c_verified, o);
+  EXPECT_EQ(refuted.decision, CertifyDecision::kRefuted);
+  EXPECT_FALSE(refuted.c_not_decided);
+  EXPECT_EQ(*refuted.c_refuted, 0.86);
+  expect_counterexample(model, z.V, refuted);
+  EXPECT_EQ(refuted.proof.message.rfind("refuted: V' >= 0 at x = (", 0), 0u)
+      << refuted.proof.message;
+  EXPECT_TRUE(refuted.proof.cells.contains(refuted.counterexample->point[0],
+                                           refuted.counterexample->point[1]));
+  o.level.reset();
+  o.max_boxes = 1000;
+  const CertifyResult budget = certify(model, z.V, z.result.c_verified, o);
+  EXPECT_EQ(budget.decision, CertifyDecision::kNotDecided);
+  EXPECT_FALSE(budget.certified);
+  EXPECT_FALSE(budget.c_refuted);
+  EXPECT_FALSE(budget.counterexample);
+  ASSERT_TRUE(budget.c_not_decided);
+  EXPECT_EQ(*budget.c_not_decided, budget.level);
+  EXPECT_EQ(budget.proof.message, "not decided: budget of 1000 boxes reached");
+  EXPECT_EQ(budget.not_decided, budget.proof.message);
+}
+
+// Issue 21: at K_p = 5 ATRM's expansion was not decided in boxes next to the SEP, just outside
+// a square N sized by P's largest eigenvalue; N shaped as E = {W ≤ w0} proves it, at 0.99·k0 and
+// at k0 itself.
+TEST(Certify, AtrmAtKp5IsCertified) {
+  Params p;
+  p.Kp = 5;
+  const GflModel model{p};
+  const CertifiedCandidate a = certify_atrm(model, AtrmOptions{}, fast());
+  EXPECT_EQ(a.result.decision, CertifyDecision::kCertified) << a.result.proof.message;
+  EXPECT_EQ(a.result.proof.failing_count, 0);
+  expect_sampled_decrease(model, a.V, *a.result.c_certified, a.result.best);
+  CertifyOptions at_k0 = fast();
+  at_k0.level = a.c_verified;
+  EXPECT_TRUE(certify(model, a.V, a.c_verified, at_k0).certified);
+}
+
+// N lies in E = {xᵀPx ≤ w0}, and Ẇ < 0 on E \ {0} on a sampling of its boundary.
+void expect_local_certificate(const GflModel& model, const LocalCertificate& l) {
   const Eigen::Matrix2d A =
       model.stage(Stage::kPostFault).jacobian(Eigen::Vector2d(model.sep_delta(), 0));
   const Eigen::Matrix2d residual = A.transpose() * l.P + l.P * A + Eigen::Matrix2d::Identity();
   EXPECT_LT(residual.norm(), 1e-9);
-  // N lies in E = {xᵀPx ≤ w0}, and Ẇ < 0 on E \ {0} on a sampling of its boundary.
   for (int sx = -1; sx <= 1; sx += 2)
     for (int sy = -1; sy <= 1; sy += 2) {
       const Eigen::Vector2d x(sx * l.n1, sy * l.n2);
@@ -238,7 +298,21 @@ TEST(Certify, LocalCertificateSolvesTheLyapunovEquation) {
     x *= std::sqrt(l.w0 / x.dot(l.P * x));
     EXPECT_LT(2 * x.dot(l.P * f(x)), 0);
   }
+}
+
+TEST(Certify, LocalCertificateSolvesTheLyapunovEquation) {
+  const GflModel model{Params{}};
+  const CertifiedCandidate z = certify_zubov(model, zubov_options(8, {1, 0, 0.05}), fast());
+  expect_local_certificate(model, z.result.local);
   EXPECT_LT(z.result.pm_defect, 1e-10);
+  // K_p = 5: P is far from round (P11/P22 ≈ 100); N follows E's shape, longer along x2.
+  Params p;
+  p.Kp = 5;
+  const GflModel stiff{p};
+  const CertifyResult r = certify(stiff, z.V, 0.01, fast());
+  expect_local_certificate(stiff, r.local);
+  EXPECT_GT(r.local.P(0, 0), 50 * r.local.P(1, 1));
+  EXPECT_NEAR(r.local.n2 / r.local.n1, std::sqrt(r.local.P(0, 0) / r.local.P(1, 1)), 1e-9);
 }
 
 TEST(Certify, RejectsBadInput) {
