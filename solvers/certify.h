@@ -7,8 +7,10 @@
 //  (b) V̇ < 0 on R outside a small box N around the SEP, by branch-and-bound: a box is
 //      discarded when V > c on it, proved when V̇ < 0 on it, else split down to a minimum width;
 //  (c) N lies in E = {W ≤ w0}, W = xᵀPx with AᵀP + PA = −I from the linearisation, on which
-//      Ẇ ≤ −λmin|x|² + 2λmax(P) K |x|³ < 0 (K bounds the Taylor remainder): trajectories that
-//      reach N stay in E and converge.
+//      Ẇ ≤ −λmin(S)|x|² + 2|(P12, P22)| K |x|³ < 0 (S = −(AᵀP + PA) in balls; K bounds the
+//      Taylor remainder, which only f2 has): trajectories that reach N stay in E and converge.
+//      N is the box of E's shape, n_d ∝ 1/√P_dd (a square N fails for a stiff A: at K_p = 5,
+//      P11/P22 ≈ 100 and boxes just outside a square N were not decided).
 // Enclosures are centred forms (value at the box centre plus the derivative's enclosure times
 // the half-width). The dynamics are certified with P_m = P_e sin(δ_s − θ1) at the double δ_s
 // (so the SEP is exactly the origin); `pm_defect` bounds the change of P_m that this makes.
@@ -27,7 +29,7 @@
 namespace lyapkit {
 
 struct CertifyOptions {
-  // The level c to prove; empty: (1 − kDefaultBackoff)·c_verified. The verified level is where
+  // The level c to prove; empty: (1 − kDefaultBackoff)·c_verified. The sampled level is where
   // V̇ = 0 first touches {V ≤ c} (x_star): no strict proof holds at it.
   std::optional<double> level;
   static constexpr double kDefaultBackoff = 0.01;
