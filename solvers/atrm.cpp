@@ -127,7 +127,8 @@ void AtrmTimeSearch::validate(const char* where) const {
 double sound_start_k0(std::optional<double> start_level, const std::string& why,
                       std::optional<double> k0, std::optional<double> margin) {
   if (!start_level)
-    throw Error("atrm: the start function's critical level could not be verified (" + why + ")");
+    throw Error("atrm: the start function's critical level did not pass the ray check (" + why +
+                ")");
   const double k = k0 ? *k0 : margin.value_or(AtrmOptions::kDefaultMargin) * *start_level;
   if (k >= *start_level)
     throw Error(fmt::format(
@@ -236,8 +237,8 @@ void choose_start(AtrmRun& run) {
   }
   const CriticalLevelResult start = critical_level(result.V0, run.f, options.final_level);
   result.start_level = start.c;
-  result.start_verified = start.c && start.verified;
-  result.k0 = sound_start_k0(result.start_verified ? start.c : std::nullopt, start.message,
+  result.start_sampled = start.c && start.verified;
+  result.k0 = sound_start_k0(result.start_sampled ? start.c : std::nullopt, start.message,
                              options.k0, options.margin);
   result.sound_start = true;
 }
@@ -327,14 +328,13 @@ void finish_expansion(const AtrmRun& run, AtrmExpansion& x, double t_used,
   x.V = V_at(t_used);
   x.check = critical_level(x.V, run.f, check_level);
   x.reason = level_failure(x.check, k0);
-  x.certified = x.reason.empty();
+  x.sampled = x.reason.empty();
   x.area = sublevel_area(x.V, k0, check_level);
   const auto field = [&V = x.V](const Vec2& y) { return V.value(y[0], y[1]); };
   if (options.estimate_cct) {
     x.ecct = estimated_cct(run.model, field, k0, options.ecct);
     const auto& cct = run.result.cct;
     if (x.ecct && cct) x.error = (*cct - *x.ecct) / *cct;
-    x.conservative = x.certified && x.ecct && cct && *x.ecct <= *cct;
   }
 }
 
@@ -358,7 +358,7 @@ void adaptive_level(const AtrmRun& run, AtrmExpansion& x, const std::vector<Visi
     x.adaptive_area.reset();
     return;
   }
-  x.adaptive_certified = true;
+  x.adaptive_sampled = true;
   x.adaptive_level = *c.c;
   x.adaptive_area = sublevel_area(best->V, *c.c, check_level);
   if (options.estimate_cct) {
@@ -400,7 +400,7 @@ AtrmExpansion expand(AtrmRun& run, size_t e, const Polynomial2& V_start) {
     const AtrmExpansion& prev = run.result.expansions.back();
     const bool shrank =
         options.estimate_cct ? prev.ecct && (!x.ecct || *x.ecct < *prev.ecct) : x.area < prev.area;
-    if ((prev.certified && !x.certified) || shrank) {
+    if ((prev.sampled && !x.sampled) || shrank) {
       finish_expansion(run, x, 0.0, V_at, check_level);
       x.fell_back = true;
     }
@@ -410,17 +410,17 @@ AtrmExpansion expand(AtrmRun& run, size_t e, const Polynomial2& V_start) {
   return x;
 }
 
-// The best certified expansion (largest eCCT, or area without eCCTs); an expansion that did not
+// The best sampled expansion (largest eCCT, or area without eCCTs); an expansion that did not
 // grow holds its start, the previous expansion's V, and is not counted twice.
-std::optional<size_t> best_certified(const AtrmResult& result, const AtrmOptions& options) {
+std::optional<size_t> best_sampled(const AtrmResult& result, const AtrmOptions& options) {
   const auto score = [&](const AtrmExpansion& y) {
     return options.estimate_cct ? y.ecct.value_or(-1.0) : y.area.value_or(-1.0);
   };
   std::optional<size_t> best;
   for (size_t e = 0; e < result.expansions.size(); ++e) {
     const AtrmExpansion& x = result.expansions[e];
-    const bool copy = e > 0 && x.t_used == 0 && result.expansions[e - 1].certified;
-    if (!x.certified || copy) continue;
+    const bool copy = e > 0 && x.t_used == 0 && result.expansions[e - 1].sampled;
+    if (!x.sampled || copy) continue;
     if (!best || score(x) > score(result.expansions[*best])) best = e;
   }
   return best;
@@ -436,8 +436,21 @@ std::string run_message(const AtrmRun& run) {
       "{{V̇_t = 0}} anew (more sign changes of V̇_t along the level curve than the {} "
       "at the start); {}",
       positive_vdot_arcs(result.V0, result.k0, run.f).size(), run.start_changes,
-      result.certified ? "a region passes the level check"
-                       : "no region passes the level check: uncertified");
+      result.sampled ? "a region passes the sampled level check"
+                     : "no region passes the sampled level check");
+}
+
+// The interval prover on the reported expansion's region {V ≤ k0} (level k0, no search), and
+// the verdicts that rest on it.
+void certify_reported(const GflModel& model, AtrmResult& result) {
+  const AtrmExpansion& shown = result.reported();
+  CertifyOptions o;
+  o.level = shown.level;
+  o.search = false;
+  o.estimate_cct = false;
+  result.certificate = certify(model, shown.V, shown.level, o);
+  result.certified = result.certificate->certified;
+  result.conservative = result.certified && shown.ecct && result.cct && *shown.ecct <= *result.cct;
 }
 
 }  // namespace
@@ -458,9 +471,9 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
     V_start = run.result.expansions.back().V;
   }
   AtrmResult& result = run.result;
-  result.best = best_certified(result, options);
-  result.certified = result.best.has_value();
-  result.conservative = result.reported().conservative;
+  result.best = best_sampled(result, options);
+  result.sampled = result.best.has_value();
+  if (options.certify) certify_reported(model, result);
   result.message = run_message(run);
   require_finite(result);
   return result;

@@ -1,7 +1,9 @@
 // ATRM (paper §IV.D, SPEC §4 "ATRM"): grow an estimate {V0 ≤ k0} of the stability domain by
 // trajectory reversing, V(x, t) = V0(Φ_t(x)) truncated at degree N (symbolic/atrm.h), with
-// the time t_s at which the truncated V_t stops being certified on {V_t ≤ k0}, and the
-// expansions of eq. (17) over a list of degrees. The result is the best certified expansion.
+// the time t_s at which the truncated V_t stops passing its level check on {V_t ≤ k0} (a check on
+// rays: *sampled*, not proved), and the expansions of eq. (17) over a list of degrees. The
+// result is the sampled expansion with the largest eCCT; the interval prover (solvers/certify.h)
+// then decides its region {V ≤ k0}: *certified* is the prover's word only.
 #pragma once
 
 #include <array>
@@ -12,6 +14,7 @@
 
 #include "lib/model.h"
 #include "lib/polynomial.h"
+#include "solvers/certify.h"
 #include "solvers/critical_level.h"
 #include "solvers/ecct.h"
 
@@ -60,6 +63,9 @@ struct AtrmOptions : AtrmTimeSearch {
   CriticalLevelOptions final_level;  // the full check of the last expansion's final V
   bool adaptive = true;              // also report the adaptive-level variant (extra level checks)
   bool estimate_cct = true;
+  // Prove the reported expansion's region {V ≤ k0} with the interval prover (certify at level
+  // k0, no level search; SPEC §7's `certified`). false: AtrmResult::certified stays false.
+  bool certify = true;
   EcctOptions ecct;
 
   static CriticalLevelOptions cheap_level_options();
@@ -86,18 +92,20 @@ struct AtrmExpansion {
   double level = 0;            // k0
   std::optional<double> area;  // of {V < k0}, rad²/s
   std::optional<double> ecct, error;
-  bool certified = false;     // check verified and c ≥ k0
-  bool conservative = false;  // certified and ecct ≤ cct
-  std::string reason;         // why V is not certified ("level check failed: ..."); "" if it is
-  std::string t_s_reason;     // what failed at t_s (or "passed up to t_max")
+  // The level check passed: V's critical level, found on rays, is verified by the ray check and
+  // c ≥ k0. Sampled, not proved (the interval prover decides the reported expansion only:
+  // AtrmResult::certified).
+  bool sampled = false;
+  std::string reason;  // why V fails the sampled check ("level check failed: ..."); "" if it passes
+  std::string t_s_reason;  // what failed at t_s (or "passed up to t_max")
   // max|p(0) − p0| / max|p0| of the closed form: its cancellation error (large when A is close
   // to a repeated eigenvalue). V at t = 0 is the start itself, not the closed form's value.
   double closed_form_residual = 0;
   // Adaptive variant: over the t visited, the region {V_t < c*(t)} of largest area.
   double adaptive_t = 0, adaptive_level = 0;
   std::optional<double> adaptive_area, adaptive_ecct;
-  bool adaptive_certified = false;
-  int level_evaluations = 0;  // critical_level calls of the t_s search
+  bool adaptive_sampled = false;  // {V_t < c*(t)} passed the (sampled) level check
+  int level_evaluations = 0;      // critical_level calls of the t_s search
   int closed_form_terms = 0;
   double seconds = 0;
 };
@@ -106,18 +114,22 @@ struct AtrmResult {
   Polynomial2 V0;
   double k0 = 0;
   std::optional<double> start_level;  // critical level of V0 (search options)
-  bool start_verified = false;        // V0 passes the level check at its own level
+  bool start_sampled = false;         // V0 passes the (sampled) level check at its own level
   bool sound_start = false;  // the default start (a strict Lyapunov function, k0 below its level)
   std::vector<AtrmExpansion> expansions;
   std::optional<double> cct;  // real CCT by simulation
-  // The result: the certified expansion with the largest eCCT (the largest area without
-  // eCCTs; on a tie the lower degree). Empty when no expansion is certified.
+  // The result: the sampled expansion with the largest eCCT (the largest area without eCCTs; on
+  // a tie the lower degree). Empty when no expansion passes the sampled check.
   std::optional<size_t> best;
-  bool certified = false;     // some expansion is certified (the reported one)
-  bool conservative = false;  // the reported expansion is certified and its ecct ≤ cct
+  bool sampled = false;  // some expansion passes the sampled check (the reported one)
+  // The interval prover's decision on the reported expansion's {V ≤ k0} (options.certify).
+  std::optional<CertifyResult> certificate;
+  bool certified = false;  // certificate->certified: the region {V ≤ k0} is proved
+  // certified, and its ecct and the real cct both known with ecct ≤ cct.
+  bool conservative = false;
   std::string message;
 
-  // The reported expansion: expansions[*best], or the last one when none is certified.
+  // The reported expansion: expansions[*best], or the last one when none passes.
   const AtrmExpansion& reported() const;
 };
 

@@ -86,7 +86,7 @@ void finish_expansion(const AtrmNRun& run, AtrmExpansionN& x, double t_used,
   x.V = V_at(t_used);
   x.check = critical_level_n(x.V, run.f, check_level);
   x.reason = level_failure(x.check, k0);
-  x.certified = x.reason.empty();
+  x.sampled = x.reason.empty();
   if (run.options.estimate_cct && run.model.scenario().has_fault())
     x.ecct = estimated_cct(run.model.scenario(), x.V, k0, run.options.ecct);
 }
@@ -129,12 +129,12 @@ AtrmExpansionN expand(AtrmNRun& run, size_t e, const PolynomialN& V_start) {
   const CriticalLevelNOptions& check_level =
       e + 1 == options.degrees.size() ? options.final_level : options.search_level;
   finish_expansion(run, x, x.t_used, V_at, check_level);
-  // Monotone guard, as in 2 states: a region that fails the full check after a certified start,
+  // Monotone guard, as in 2 states: a region that fails the full check after a sampled start,
   // or estimates a shorter CCT than the previous expansion, falls back to t = 0.
   if (e > 0 && x.t_used > 0) {
     const AtrmExpansionN& prev = run.result.expansions.back();
     const bool shrank = prev.ecct && (!x.ecct || *x.ecct < *prev.ecct);
-    if ((prev.certified && !x.certified) || shrank) {
+    if ((prev.sampled && !x.sampled) || shrank) {
       finish_expansion(run, x, 0.0, V_at, check_level);
       x.fell_back = true;
     }
@@ -143,12 +143,12 @@ AtrmExpansionN expand(AtrmNRun& run, size_t e, const PolynomialN& V_start) {
   return x;
 }
 
-std::optional<size_t> best_certified(const AtrmNResult& result) {
+std::optional<size_t> best_sampled(const AtrmNResult& result) {
   std::optional<size_t> best;
   for (size_t e = 0; e < result.expansions.size(); ++e) {
     const AtrmExpansionN& x = result.expansions[e];
-    const bool copy = e > 0 && x.t_used == 0 && result.expansions[e - 1].certified;
-    if (!x.certified || copy) continue;
+    const bool copy = e > 0 && x.t_used == 0 && result.expansions[e - 1].sampled;
+    if (!x.sampled || copy) continue;
     if (!best || !x.ecct || x.ecct.value_or(-1.0) > result.expansions[*best].ecct.value_or(-1.0))
       best = e;
   }
@@ -227,8 +227,8 @@ AtrmNResult atrm_n(const ModelFile& model, const AtrmNOptions& options) {
     V_start = run.result.expansions.back().V;
   }
   AtrmNResult& result = run.result;
-  result.best = best_certified(result);
-  result.certified = result.best.has_value();
+  result.best = best_sampled(result);
+  result.sampled = result.best.has_value();
   result.message =
       result.sound_start
           ? fmt::format(
@@ -237,8 +237,8 @@ AtrmNResult atrm_n(const ModelFile& model, const AtrmNOptions& options) {
                 result.k0, *result.start_level)
           : fmt::format("V0 with k0 = {:.6g} is not a verified Lyapunov start ({}); {}", result.k0,
                         result.start_level ? "k0 at or above its level" : "its level is unverified",
-                        result.certified ? "a region passes the level check"
-                                         : "no region passes the level check: uncertified");
+                        result.sampled ? "a region passes the sampled level check"
+                                       : "no region passes the sampled level check");
   for (const auto& x : result.expansions)
     for (const auto& t : x.V.terms())
       if (!std::isfinite(t.value))
@@ -254,10 +254,19 @@ AtrmAssessmentN assess_atrm(const ModelFile& model, const AtrmNResult& result,
   const FaultScenario& scenario = model.scenario();
   const AtrmExpansionN& shown = result.reported();
   AtrmAssessmentN a;
-  a.certified = result.certified;
-  if (a.certified && scenario.has_fault()) {
+  a.sampled = result.sampled;
+  if (model.dimension() <= kMaxCertifyStates) {
+    CertifyOptions o;
+    o.level = result.k0;
+    o.search = false;
+    o.estimate_cct = false;
+    o.max_boxes = kAtrmProofBoxes;
+    a.certificate = certify(model, shown.V, result.k0, o);
+    a.certified = a.certificate->certified;
+  }
+  if (a.sampled && scenario.has_fault()) {
     a.ecct = ecct(scenario, shown.V, result.k0, options.ecct);
-    a.conservative = a.ecct->conservative;
+    a.conservative = a.certified && a.ecct->conservative;
   }
   a.reference = sample_reference_domain(scenario.stage(Stage::kPostFault),
                                         scenario.post_fault_equilibrium(), options.reference);

@@ -1,8 +1,9 @@
 // ATRM for the post-fault SEP of a model file (paper §IV.D, SPEC §4 "ATRM", SPEC §8), the
 // n-state counterpart of solvers/atrm.h: from {V0 ≤ k0}, the expansions V_t = V0∘Φ_t truncated
 // at each degree N (symbolic/atrm_n.h, closed form), t_s of each by the n-state level check
-// (critical_level_n: a verified critical level ≥ k0), the best certified expansion, and what it is
-// worth (assess_atrm: eCCT against the real CCT, coverage of the simulated reference domain).
+// (critical_level_n on rays: sampled, not proved), the best sampled expansion, and what it is
+// worth (assess_atrm: the interval prover's decision on its region for n ≤ kMaxCertifyStates,
+// eCCT against the real CCT, coverage of the simulated reference domain).
 #pragma once
 
 #include <optional>
@@ -11,6 +12,7 @@
 
 #include "lib/polynomial_n.h"
 #include "solvers/atrm.h"
+#include "solvers/certify_n.h"
 #include "solvers/critical_level_n.h"
 #include "solvers/ecct.h"
 #include "solvers/zubov_lyapunov_n.h"
@@ -54,8 +56,8 @@ struct AtrmExpansionN {
   bool fell_back = false;           // V_{t_used} ended worse than its start: t_used reset to 0
   PolynomialN V;                    // V(·, p(t_used)), degree N, shifted coordinates
   CriticalLevelNResult check;       // its level check (final_level for the last expansion)
-  bool certified = false;           // check verified and c ≥ k0
-  std::string reason;               // why V is not certified; "" if it is
+  bool sampled = false;             // the level check on rays passed: c ≥ k0 (not proved)
+  std::string reason;               // why V fails the sampled check; "" if it passes
   std::string t_s_reason;           // what failed at t_s (or "passed up to t_max")
   std::optional<double> ecct;       // s, first fault duration leaving {V ≤ k0} (with a [fault])
   double closed_form_residual = 0;  // max|p(0) − p0| / max|p0| of the closed form
@@ -69,13 +71,13 @@ struct AtrmNResult {
   std::optional<double> start_level;  // verified critical level of V0 (final_level), if any
   bool sound_start = false;  // V0's level verified and k0 below it (the default start always)
   std::vector<AtrmExpansionN> expansions;
-  // The certified expansion with the largest eCCT (with a [fault] stage and estimate_cct), else
-  // the last certified one; empty when none is certified. An expansion that did not grow holds
-  // the previous one's V and is not counted twice.
+  // The sampled expansion with the largest eCCT (with a [fault] stage and estimate_cct), else
+  // the last sampled one; empty when none passes the sampled check. An expansion that did not grow
+  // holds the previous one's V and is not counted twice.
   std::optional<size_t> best;
-  bool certified = false;  // some expansion is certified (the reported one)
+  bool sampled = false;  // some expansion passes the sampled check (the reported one)
   std::string message;
-  // expansions[*best], or the last one when none is certified.
+  // expansions[*best], or the last one when none passes.
   const AtrmExpansionN& reported() const;
 };
 
@@ -84,15 +86,23 @@ struct AtrmNResult {
 // closed form's errors (A not Hurwitz, an L_m with a repeated eigenvalue).
 AtrmNResult atrm_n(const ModelFile& model, const AtrmNOptions& options = {});
 
-// What the reported expansion is worth: its eCCT against the real CCT (with a [fault] stage and
-// a certified expansion), the share of the simulated reference domain its region {V ≤ k0} (the
-// star-shaped part about the SEP) covers, and the verdicts.
+// The box budget of assess_atrm's proof: a 2-state region is decided well within it (smib: about
+// 5 000 boxes, 0.2 s); the 3-state LPF model's degree-10 region is not decided after it (6 s).
+inline constexpr long kAtrmProofBoxes = 100000;
+
+// What the reported expansion is worth: the interval prover's decision on its region {V ≤ k0}
+// (certify_n at level k0, no search, kAtrmProofBoxes boxes; n ≤ kMaxCertifyStates, else not
+// run), its eCCT against
+// the real CCT (with a [fault] stage and a sampled expansion), the share of the simulated reference
+// domain its region {V ≤ k0} (the star-shaped part about the SEP) covers, and the verdicts.
 struct AtrmAssessmentN {
-  std::optional<EcctResult> ecct;  // empty: no [fault] stage, or nothing certified
+  std::optional<EcctResult> ecct;  // empty: no [fault] stage, or nothing sampled
   Coverage coverage;
   DomainSample reference;
-  bool certified = false;     // the reported region passes the level check at k0
-  bool conservative = false;  // certified and eCCT ≤ real CCT
+  bool sampled = false;                       // the reported region passes the sampled check
+  std::optional<CertifyResultN> certificate;  // empty: more than kMaxCertifyStates states
+  bool certified = false;                     // certificate->certified: {V ≤ k0} is proved
+  bool conservative = false;                  // certified and eCCT ≤ real CCT, both known
 };
 
 // Throws Error as sample_reference_domain and ecct (scenario_ecct.h) for invalid options.

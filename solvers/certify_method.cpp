@@ -47,14 +47,16 @@ CertifiedCandidate certify_atrm(const GflModel& model, AtrmOptions atrm,
                                 const CertifyOptions& options) {
   options.validate();
   atrm.estimate_cct = false;
+  atrm.certify = false;  // proved below, with `options`
   const AtrmResult r = lyapkit::atrm(model, atrm);
   const AtrmExpansion& shown = r.reported();
   CertifiedCandidate out;
   out.V = shown.V;
   out.c_verified = shown.level;
   out.method = "atrm";
-  out.note = fmt::format("ATRM expansion N = {} at k0 = {:.6g} ({}: {})", shown.degree, shown.level,
-                         shown.certified ? "ray check passed" : "ray check failed", r.message);
+  out.note = fmt::format(
+      "ATRM expansion N = {} at k0 = {:.6g} ({}: {})", shown.degree, shown.level,
+      shown.sampled ? "sampled level check passed" : "sampled level check failed", r.message);
   out.result = certify(model, out.V, out.c_verified, options);
   return out;
 }

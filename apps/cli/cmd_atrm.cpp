@@ -1,9 +1,11 @@
 // `lyapkit atrm [--v0 a,b,c --k0 K] [--degrees N1,N2,..] [--rf OHM]`: ATRM (SPEC §4) — the
-// trajectory-reversing expansions, t_s of each with what stopped it, each region's level check,
-// and the best certified expansion's estimated CCT against the real one. With
+// trajectory-reversing expansions, t_s of each with what stopped it, each region's level check
+// on rays (sampled), the best sampled expansion's estimated CCT against the real one, and the
+// interval prover's decision on its region {V ≤ k0} (`certified`, solvers/certify.h). With
 // `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n states
 // (solvers/atrm_n.h), with the coverage of the simulated reference domain.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <array>
@@ -30,12 +32,11 @@ struct AtrmCommand {
   std::vector<int> degrees;
   std::optional<double> rf_ohm;
   std::optional<double> margin;
-  bool certify = false;
   std::vector<std::string> given;  // the options given on the command line
 };
 
 // The options that only the built-in GFL converter takes.
-const std::vector<std::string> kGflOnlyOptions = {"--rf", "--config", "--certify"};
+const std::vector<std::string> kGflOnlyOptions = {"--rf", "--config"};
 
 // The --json fields of one expansion that the 2-state (AtrmExpansion) and the n-state
 // (AtrmExpansionN) ATRM share.
@@ -47,8 +48,8 @@ nlohmann::json expansion_row(const Expansion& x) {
           {"t_s_found", x.t_s_found},
           {"fell_back", x.fell_back},
           {"check_c", optional_json(x.check.c)},
-          {"check_verified", x.check.verified},
-          {"certified", x.certified},
+          {"check_sampled", x.check.verified},
+          {"sampled", x.sampled},
           {"reason", x.reason.empty() ? nlohmann::json() : nlohmann::json(x.reason)},
           {"t_s_reason", x.t_s_reason},
           {"closed_form_residual", x.closed_form_residual},
@@ -69,7 +70,29 @@ nlohmann::json run_fields(const Result& r, const Options& o) {
           {"degrees", o.degrees},
           {"t_s", ts},
           {"degree", r.reported().degree},
-          {"reported", r.best ? "best certified expansion" : "last expansion (none certified)"}};
+          {"reported", r.best ? "best sampled expansion" : "last expansion (none sampled)"}};
+}
+
+// The prover's word on the reported region: "certified", "refuted" or "not decided" (also when
+// it did not run).
+template <class Certificate>
+const char* decision_text(const std::optional<Certificate>& c) {
+  return c ? decision_name(c->decision) : "not decided";
+}
+
+// The lines of the prover's decision on the reported region {V <= k0}: the word, why, and the
+// boxes it could not decide (or its counterexample); `not_run` says why there is none (c null).
+void print_decision(const CertifyResultN* c, const std::string& not_run) {
+  fmt::print("certified     {}\n", c && c->certified ? "yes" : "no");
+  if (!c) {
+    fmt::print("decision      not decided  ({})\n", not_run);
+    return;
+  }
+  fmt::print("decision      {}  (interval proof of {{V <= k0}}: {})\n", decision_name(c->decision),
+             c->proof.message);
+  for (const CertifyBoxN& b : c->proof.failing)
+    fmt::print("  failing {:>8}: centre ({:.6g}), width ({:.3g}): {}\n", b.kind,
+               fmt::join(b.centre, ", "), fmt::join(b.width, ", "), b.why);
 }
 
 nlohmann::json vector_json(const Eigen::VectorXd& x) {
@@ -117,14 +140,17 @@ void run_model(const AtrmCommand& cmd) {
                         {"v0", r.V0.part(2)},
                         {"level", r.k0},
                         {"check_c", optional_json(shown.check.c)},
-                        {"level_verified", shown.check.verified},
+                        {"level_sampled", shown.check.verified},
                         {"ecct", e ? optional_json(e->ecct) : nullptr},
                         {"cct", e ? optional_json(e->cct) : nullptr},
                         {"error", e ? optional_json(e->error) : nullptr},
                         {"ecct_message", e       ? e->message
-                                         : fault ? "no certified expansion"
+                                         : fault ? "no sampled expansion"
                                                  : "the model has no [fault] stage"},
+                        {"sampled", a.sampled},
                         {"certified", a.certified},
+                        {"decision", decision_text(a.certificate)},
+                        {"certify", a.certificate ? certify_json(*a.certificate) : nullptr},
                         {"conservative", fault ? nlohmann::json(a.conservative) : nullptr},
                         {"coverage", optional_json(a.coverage.value)},
                         {"coverage_note", a.coverage.note},
@@ -147,24 +173,26 @@ void run_model(const AtrmCommand& cmd) {
   fmt::print("ATRM of model {} ({} states: {}), k0 = {:.6g}{}\n", model.name(), states.size(),
              state_text, r.k0,
              r.sound_start
-                 ? fmt::format(" (below the start's verified level {:.6g})", *r.start_level)
-                 : std::string(" (not a verified start: uncertified unless the check "
-                               "passes)"));
-  fmt::print("  {:>4} {:>9} {:>10} {:>9} {:>5} {:>7}\n", "N", "t_s s", "check c", "eCCT s", "cert",
-             "time s");
+                 ? fmt::format(" (below the start's sampled level {:.6g})", *r.start_level)
+                 : std::string(" (not a sampled Lyapunov start)"));
+  fmt::print("  {:>4} {:>9} {:>10} {:>9} {:>7} {:>7}\n", "N", "t_s s", "check c", "eCCT s",
+             "sampled", "time s");
   for (const auto& x : r.expansions)
-    fmt::print("{} {:>4} {:>9} {:>10} {:>9} {:>5} {:>7.2f}\n", &x == &shown ? '*' : ' ', x.degree,
+    fmt::print("{} {:>4} {:>9} {:>10} {:>9} {:>7} {:>7.2f}\n", &x == &shown ? '*' : ' ', x.degree,
                x.t_s_found ? fmt::format("{:.5f}", x.t_s) : fmt::format(">{:.3g}", x.t_s),
                optional_text(x.check.c, "{:.5f}"), optional_text(x.ecct, "{:.5f}"),
-               x.certified ? "yes" : "no", x.seconds);
+               x.sampled ? "yes" : "no", x.seconds);
   for (const auto& x : r.expansions) {
-    fmt::print("N = {:>2} {}: t_s {}\n", x.degree, x.certified ? "certified" : "uncertified",
+    fmt::print("N = {:>2} {}: t_s {}\n", x.degree, x.sampled ? "sampled" : "level check failed",
                x.t_s_reason);
-    if (!x.certified) fmt::print("        {}\n", x.reason);
+    if (!x.sampled) fmt::print("        {}\n", x.reason);
   }
-  fmt::print("result        N = {} (* above; {})\n", shown.degree,
-             r.best ? "the best certified expansion" : "the last expansion: none is certified");
-  fmt::print("certified     {}\n", a.certified ? "yes" : "no");
+  fmt::print(
+      "result        N = {} (* above; {})\n", shown.degree,
+      r.best ? "the best sampled expansion" : "the last expansion: none passes the sampled check");
+  print_decision(
+      a.certificate ? &*a.certificate : nullptr,
+      fmt::format("more than {} states: the interval prover does not run", kMaxCertifyStates));
   fmt::print("coverage      {}\n",
              a.coverage.value
                  ? fmt::format("{:.1f}% of the settled reference points ({}; {} of {} settled)",
@@ -183,11 +211,11 @@ void run_model(const AtrmCommand& cmd) {
   fmt::print("seconds       {:.2f}\n", seconds);
 }
 
-// "certified", "certified, no growth" (t_used = 0: V is the previous expansion's) or
-// "uncertified".
+// "sampled", "sampled, no growth" (t_used = 0: V is the previous expansion's) or "level check
+// failed": the expansion's sampled level check (only the reported one is proved).
 const char* status(const AtrmResult& r, const AtrmExpansion& x) {
-  if (!x.certified) return "uncertified";
-  return &x != &r.expansions.front() && x.t_used == 0 ? "certified, no growth" : "certified";
+  if (!x.sampled) return "level check failed";
+  return &x != &r.expansions.front() && x.t_used == 0 ? "sampled, no growth" : "sampled";
 }
 
 void run(const AtrmCommand& cmd) {
@@ -204,8 +232,6 @@ void run(const AtrmCommand& cmd) {
   const GflModel model(params);
   const AtrmResult r = atrm(model, o);
   const AtrmExpansion& shown = r.reported();
-  std::optional<CertifyResult> certified;
-  if (cmd.certify) certified = certify(model, shown.V, shown.level);
   const double seconds = clock.seconds();
   // Where the start is not a Lyapunov function: V̇0 ≥ 0 arcs of {V0 = k0}.
   const auto arcs = positive_vdot_arcs(r.V0, r.k0, post_fault_field(model));
@@ -225,11 +251,10 @@ void run(const AtrmCommand& cmd) {
                   {"status", status(r, x)},
                   {"area", optional_json(x.area)},
                   {"error", optional_json(x.error)},
-                  {"conservative", x.conservative},
                   {"adaptive",
                    {{"t", x.adaptive_t},
                     {"level", x.adaptive_level},
-                    {"certified", x.adaptive_certified},
+                    {"sampled", x.adaptive_sampled},
                     {"area", optional_json(x.adaptive_area)},
                     {"ecct", optional_json(x.adaptive_ecct)}}}});
       rows.push_back(std::move(row));
@@ -243,7 +268,9 @@ void run(const AtrmCommand& cmd) {
                         {"ecct", optional_json(shown.ecct)},
                         {"cct", optional_json(r.cct)},
                         {"error", optional_json(shown.error)},
+                        {"sampled", r.sampled},
                         {"certified", r.certified},
+                        {"decision", decision_text(r.certificate)},
                         {"conservative", r.conservative},
                         {"expansions", rows},
                         {"message", r.message},
@@ -251,50 +278,46 @@ void run(const AtrmCommand& cmd) {
                         {"coefficients", coefficients},
                         {"seconds", seconds}};
     j.update(run_fields(r, o));
-    // As zubov's: the certificate only when --certify asked for it (null if none was found).
-    if (cmd.certify) j["certify"] = certified ? certify_json(*certified) : nlohmann::json();
+    j["certify"] = certify_json(*r.certificate);
     print_json(j);
     return;
   }
   fmt::print("ATRM, V0 = {:.6g} x1^2 {:+.6g} x1 x2 {:+.6g} x2^2, k0 = {:.6g}{}, R_f = {:g} ohm\n",
              r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2), r.k0,
-             r.sound_start
-                 ? fmt::format(" (sound start, its level {:.6g})", *r.start_level)
-                 : std::string(" (not a Lyapunov start: uncertified unless the check passes)"),
+             r.sound_start ? fmt::format(" (sound start, its sampled level {:.6g})", *r.start_level)
+                           : std::string(" (not a Lyapunov start)"),
              params.Rf_ohm);
-  fmt::print("  {:>4} {:>9} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>5} {:>7}\n", "N", "t_s s",
-             "level", "check c", "area", "eCCT s", "CCT s", "error %", "cert", "time s");
+  fmt::print("  {:>4} {:>9} {:>10} {:>10} {:>9} {:>9} {:>9} {:>9} {:>7} {:>7}\n", "N", "t_s s",
+             "level", "check c", "area", "eCCT s", "CCT s", "error %", "sampled", "time s");
   for (const auto& x : r.expansions)
-    fmt::print("{} {:>4} {:>9} {:>10.5f} {:>10} {:>9} {:>9} {:>9} {:>9} {:>5} {:>7.2f}\n",
+    fmt::print("{} {:>4} {:>9} {:>10.5f} {:>10} {:>9} {:>9} {:>9} {:>9} {:>7} {:>7.2f}\n",
                &x == &shown ? '*' : ' ', x.degree,
                x.t_s_found ? fmt::format("{:.5f}", x.t_s) : fmt::format(">{:.3g}", x.t_s), x.level,
                optional_text(x.check.c, "{:.5f}"), optional_text(x.area, "{:.3f}"),
                optional_text(x.ecct, "{:.5f}"), optional_text(r.cct, "{:.5f}"),
-               x.error ? fmt::format("{:+.3f}", 100 * *x.error) : "-", x.certified ? "yes" : "no",
+               x.error ? fmt::format("{:+.3f}", 100 * *x.error) : "-", x.sampled ? "yes" : "no",
                x.seconds);
   for (const auto& x : r.expansions)
-    if (x.adaptive_certified)
+    if (x.adaptive_sampled)
       fmt::print("adaptive N = {}: t = {:.5f}, level {:.5f}, area {}, eCCT {} s\n", x.degree,
                  x.adaptive_t, x.adaptive_level, optional_text(x.adaptive_area, "{:.3f}"),
                  optional_text(x.adaptive_ecct, "{:.5f}"));
   for (const auto& x : r.expansions) {
     fmt::print("N = {:>2} {}: t_s {}\n", x.degree, status(r, x), x.t_s_reason);
-    if (!x.certified) fmt::print("        {}\n", x.reason);
+    if (!x.sampled) fmt::print("        {}\n", x.reason);
   }
   for (const auto& a : arcs)
     fmt::print(
         "V0dot >= 0 on {{V0 = k0}} from ({:.4f} rad, {:.4f} rad/s) to ({:.4f} rad, {:.4f} rad/s), "
         "max {:.4g} at ({:.4f} rad, {:.4f} rad/s)\n",
         a.begin[0], a.begin[1], a.end[0], a.end[1], a.max_vdot, a.worst[0], a.worst[1]);
-  fmt::print("result        N = {} (* above; {})\n", shown.degree,
-             r.best ? "the best certified expansion" : "the last expansion: none is certified");
-  fmt::print("certified     {}\n", r.certified ? "yes" : "no");
+  fmt::print(
+      "result        N = {} (* above; {})\n", shown.degree,
+      r.best ? "the best sampled expansion" : "the last expansion: none passes the sampled check");
+  const CertifyResultN proof = as_n(*r.certificate);
+  print_decision(&proof, "");
   fmt::print("conservative  {}\n", r.conservative ? "yes" : "no");
   fmt::print("              {}\n", r.message);
-  if (certified) {
-    fmt::print("certificate (Arb interval proof of the result at k0, lyapkit certify):\n");
-    print_certify(*certified);
-  }
   fmt::print("seconds       {:.2f}\n", seconds);
 }
 
@@ -315,8 +338,6 @@ void register_atrm(CLI::App& app) {
   add_number_option(*command, "--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
   add_number_option(*command, "--margin", cmd->margin,
                     "Sound start: k0 = margin x critical level of V0 (default 0.9)");
-  command->add_flag("--certify", cmd->certify,
-                    "Also prove the result's region with interval arithmetic (lyapkit certify)");
   command->callback([cmd, command] {
     for (const auto* option : command->get_options())
       if (option->count() > 0) cmd->given.push_back(option->get_name());

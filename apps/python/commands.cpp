@@ -416,11 +416,11 @@ std::string codegen_command(const ModelFile* file, int degree,
   return generate_evaluator(spec, options);
 }
 
-// "certified", "certified, no growth" (t_used = 0: V is the previous expansion's) or
-// "uncertified", as `lyapkit atrm` labels an expansion.
+// "sampled", "sampled, no growth" (t_used = 0: V is the previous expansion's) or "level check
+// failed", as `lyapkit atrm` labels an expansion.
 const char* expansion_status(const AtrmResult& r, const AtrmExpansion& x) {
-  if (!x.certified) return "uncertified";
-  return &x != &r.expansions.front() && x.t_used == 0 ? "certified, no growth" : "certified";
+  if (!x.sampled) return "level check failed";
+  return &x != &r.expansions.front() && x.t_used == 0 ? "sampled, no growth" : "sampled";
 }
 
 // `lyapkit certify`: the candidate (Zubov or ATRM, as the CLI builds it) and its certificate;
@@ -502,8 +502,8 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
     row["fell_back"] = x.fell_back;
     row["level"] = x.level;
     row["check_c"] = optional_number(x.check.c);
-    row["check_verified"] = x.check.verified;
-    row["certified"] = x.certified;
+    row["check_sampled"] = x.check.verified;
+    row["sampled"] = x.sampled;
     row["status"] = expansion_status(r, x);
     row["reason"] = x.reason.empty() ? py::object(py::none()) : py::object(py::str(x.reason));
     row["t_s_reason"] = x.t_s_reason;
@@ -511,7 +511,6 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
     row["area"] = optional_number(x.area);
     row["ecct"] = optional_number(x.ecct);
     row["error"] = optional_number(x.error);
-    row["conservative"] = x.conservative;
     row["V"] = py::cast(x.V);
     row["region"] = region_table(x.V, x.level, model.sep_delta(), CriticalLevelOptions{}.rays);
     row["seconds"] = x.seconds;
@@ -526,17 +525,20 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
   d["degrees"] = o.degrees;
   d["t_s"] = ts;
   d["degree"] = shown.degree;
-  d["reported"] = r.best ? "best certified expansion" : "last expansion (none certified)";
+  d["reported"] = r.best ? "best sampled expansion" : "last expansion (none sampled)";
   d["level"] = shown.level;
   d["area"] = optional_number(shown.area);
   d["ecct"] = optional_number(shown.ecct);
   d["cct"] = optional_number(r.cct);
   d["error"] = optional_number(shown.error);
+  d["sampled"] = r.sampled;
   d["certified"] = r.certified;
+  d["decision"] = decision_name(r.certificate->decision);
   d["conservative"] = r.conservative;
   d["expansions"] = rows;
   d["message"] = r.message;
   d["coefficients"] = coefficient_table(shown.V);
+  d["certify"] = py::module_::import("json").attr("loads")(to_json(*r.certificate));
   d["V"] = py::cast(shown.V);
   d["sep_delta"] = model.sep_delta();
   d["seconds"] = clock.seconds();

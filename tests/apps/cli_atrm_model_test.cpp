@@ -1,7 +1,8 @@
 // `lyapkit atrm --model NAME|FILE.toml` (solvers/atrm_n.h): the 3-state LPF PLL and the SMIB give
-// a certified region with a verified level check, a conservative eCCT against the real CCT, and
-// a coverage of the simulated reference domain; the numbers are the library's; options of the
-// built-in GFL converter and bad values are one stderr line.
+// a region that passes the sampled level check, the prover's decision on it (certified only when
+// proved, conservative only then), an eCCT below the real CCT, and a coverage of the simulated
+// reference domain; the numbers are the library's; options of the built-in GFL converter and
+// bad values are one stderr line.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -16,16 +17,28 @@ using namespace test;
 
 const std::string kModels = std::string(LYAPKIT_SOURCE_DIR) + "/models/";
 
-void expect_certified_and_conservative(const nlohmann::json& j, size_t states) {
+void expect_sampled_and_decided(const nlohmann::json& j, size_t states) {
   EXPECT_EQ(j.at("states").size(), states);
-  EXPECT_TRUE(j.at("certified").get<bool>()) << j.at("message");
-  EXPECT_TRUE(j.at("level_verified").get<bool>());
+  EXPECT_TRUE(j.at("sampled").get<bool>()) << j.at("message");
+  EXPECT_TRUE(j.at("level_sampled").get<bool>());
   ASSERT_TRUE(j.at("check_c").is_number());
   EXPECT_GE(j.at("check_c").get<double>(), j.at("level").get<double>());
   ASSERT_TRUE(j.at("ecct").is_number()) << j.at("ecct_message");
   ASSERT_TRUE(j.at("cct").is_number()) << j.at("ecct_message");
   EXPECT_LE(j.at("ecct").get<double>(), j.at("cct").get<double>());
-  EXPECT_TRUE(j.at("conservative").get<bool>());
+  // `certified` is the prover's decision on {V <= level}, the certificate's at that level.
+  ASSERT_TRUE(j.at("certify").is_object());
+  EXPECT_EQ(j.at("certify").at("level").get<double>(), j.at("level").get<double>());
+  EXPECT_EQ(j.at("decision"), j.at("certify").at("decision"));
+  EXPECT_EQ(j.at("certified").get<bool>(), j.at("decision") == "certified");
+  if (!j.at("certified").get<bool>()) {
+    EXPECT_FALSE(j.at("conservative").get<bool>());
+    EXPECT_EQ(j.at("certify")
+                  .at("proof_message")
+                  .get<std::string>()
+                  .rfind(j.at("decision").get<std::string>() + ": ", 0),
+              0u);
+  }
   ASSERT_TRUE(j.at("coverage").is_number()) << j.at("coverage_note");
   EXPECT_GT(j.at("coverage").get<double>(), 0.0);
   EXPECT_LE(j.at("coverage").get<double>(), 1.0);
@@ -33,27 +46,26 @@ void expect_certified_and_conservative(const nlohmann::json& j, size_t states) {
   EXPECT_EQ(j.at("expansions").size(), j.at("degrees").size());
 }
 
-TEST(CliAtrmModel, ThreeStatePllWithFilterIsCertifiedAndConservative) {
+TEST(CliAtrmModel, ThreeStatePllWithFilterIsSampledAndDecided) {
   const std::string lpf = kModels + "gfl_pll_lpf.toml";
   const nlohmann::json j = run_json("atrm --model '" + lpf + "' --json");
   EXPECT_EQ(j.at("model"), "gfl_pll_lpf");
-  expect_certified_and_conservative(j, 3);
+  expect_sampled_and_decided(j, 3);
   // The level and the reported expansion are the library's (the same deterministic computation).
   const AtrmNResult r = atrm_n(ModelFile::load(lpf));
   EXPECT_EQ(j.at("k0").get<double>(), r.k0);
   EXPECT_EQ(j.at("degree").get<int>(), r.reported().degree);
 }
 
-TEST(CliAtrmModel, SmibIsCertifiedAndConservative) {
+TEST(CliAtrmModel, SmibIsSampledAndDecided) {
   const nlohmann::json j = run_json("atrm --model smib --degrees 4,6 --json");
   EXPECT_EQ(j.at("model"), "smib");
-  expect_certified_and_conservative(j, 2);
+  expect_sampled_and_decided(j, 2);
 }
 
 TEST(CliAtrmModel, BadInputIsOneStderrLineNamingIt) {
   for (const auto& [args, what] : std::vector<std::pair<std::string, std::string>>{
            {"atrm --model smib --rf 2", "--rf"},
-           {"atrm --model smib --certify", "--certify"},
            {"atrm --model smib --config '" + kModels + "smib.toml'", "--config"},
            {"atrm --model smib --v0 1,0", "v0 takes the 3 coefficients"},
            {"atrm --model smib --v0 1,0,1", "v0 needs k0"},

@@ -86,6 +86,19 @@ std::vector<State> points_inside(const LyapunovRegionN& region, const State& sca
   return out;
 }
 
+// The verdicts rest on the prover (n ≤ 3 states): certified is its decision, conservative needs
+// it, and what it did not prove is said as "not decided" or "refuted" (with a counterexample).
+void expect_proved_verdicts(const AtrmAssessmentN& a) {
+  ASSERT_TRUE(a.certificate);
+  const CertifyResultN& c = *a.certificate;
+  EXPECT_EQ(a.certified, c.decision == CertifyDecision::kCertified);
+  EXPECT_EQ(a.conservative, a.certified && a.ecct && a.ecct->conservative);
+  if (c.decision == CertifyDecision::kCertified) return;
+  const std::string word = decision_name(c.decision);
+  EXPECT_EQ(c.proof.message.rfind(word + ": ", 0), 0u) << c.proof.message;
+  EXPECT_EQ(c.counterexample.has_value(), c.decision == CertifyDecision::kRefuted);
+}
+
 AtrmNOptions fast_options() {
   AtrmNOptions o;
   o.degrees = {4, 6};
@@ -95,7 +108,7 @@ AtrmNOptions fast_options() {
 TEST(AtrmN, ThreeStateRegionIsALyapunovRegionWhosePointsSettle) {
   const ModelFile model = load("gfl_pll_lpf");
   const AtrmNResult r = atrm_n(model, fast_options());
-  ASSERT_TRUE(r.certified) << r.reported().reason;
+  ASSERT_TRUE(r.sampled) << r.reported().reason;
   EXPECT_TRUE(r.sound_start);
   const AtrmExpansionN& x = r.reported();
   EXPECT_TRUE(x.check.verified);
@@ -137,15 +150,15 @@ TEST(AtrmN, FirstExpansionIsTheStartComposedWithTheFlow) {
   }
 }
 
-TEST(AtrmN, ThreeStateEcctIsConservativeByOwnSimulation) {
+TEST(AtrmN, ThreeStateEcctIsBelowTheCctByOwnSimulation) {
   const ModelFile model = load("gfl_pll_lpf");
   const AtrmNResult r = atrm_n(model, fast_options());
   ZubovAssessmentNOptions o;
   o.reference.count = 200;
   const AtrmAssessmentN a = assess_atrm(model, r, o);
   ASSERT_TRUE(a.ecct && a.ecct->ecct && a.ecct->cct);
-  EXPECT_TRUE(a.certified);
-  EXPECT_TRUE(a.conservative);
+  EXPECT_TRUE(a.sampled);
+  expect_proved_verdicts(a);
   EXPECT_LE(*a.ecct->ecct, *a.ecct->cct);
   EXPECT_TRUE(a.coverage.value) << a.coverage.note;
   // A fault lasting the eCCT, simulated here: from the pre-fault SEP (the same as post-fault),
@@ -155,15 +168,16 @@ TEST(AtrmN, ThreeStateEcctIsConservativeByOwnSimulation) {
   EXPECT_TRUE(settles(lpf_field(Stage::kPostFault), cleared, sep));
 }
 
-TEST(AtrmN, SmibIsCertifiedAndConservativeByOwnSimulation) {
+TEST(AtrmN, SmibEcctIsBelowTheCctByOwnSimulation) {
   const ModelFile model = load("smib");
   const AtrmNResult r = atrm_n(model, fast_options());
-  ASSERT_TRUE(r.certified) << r.reported().reason;
+  ASSERT_TRUE(r.sampled) << r.reported().reason;
   ZubovAssessmentNOptions o;
   o.reference.count = 200;
   const AtrmAssessmentN a = assess_atrm(model, r, o);
   ASSERT_TRUE(a.ecct && a.ecct->ecct && a.ecct->cct);
-  EXPECT_TRUE(a.conservative);
+  expect_proved_verdicts(a);
+  EXPECT_LE(*a.ecct->ecct, *a.ecct->cct);
   const State pre = (State(2) << std::asin(0.9 / 2.0), 0.0).finished();
   const State cleared = rk4(smib_field(0.4), pre, *a.ecct->ecct, kStep);
   EXPECT_TRUE(settles(smib_field(2.0), cleared, pre));

@@ -9,6 +9,7 @@
 #include "lib/error.h"
 #include "lib/model.h"
 #include "solvers/cct.h"
+#include "solvers/certify.h"
 #include "solvers/critical_level.h"
 #include "tests/table_vi.h"
 
@@ -19,7 +20,7 @@ using test::model_with_rf;
 using test::table_vi_with;
 
 // The paper's unsound one-expansion ATRM is 8–9 % low (Table IV); the sound default must beat
-// it while certified.
+// it while certified (proved by the interval prover, not only sampled).
 constexpr double kPaperAtrmError = 0.08;
 
 TEST(Atrm, SoundDefaultIsCertifiedAndConservativeForEveryFaultResistance) {
@@ -28,7 +29,10 @@ TEST(Atrm, SoundDefaultIsCertifiedAndConservativeForEveryFaultResistance) {
     const AtrmResult r = atrm(model);
     const double cct = *real_cct(model).cct;  // independent of atrm's own CCT
     ASSERT_TRUE(r.sound_start);
-    ASSERT_TRUE(r.certified) << "R_f " << rf;
+    ASSERT_TRUE(r.sampled) << "R_f " << rf;
+    ASSERT_TRUE(r.certificate);
+    EXPECT_EQ(r.certificate->level, r.k0);  // the region {V ≤ k0} itself is proved
+    ASSERT_TRUE(r.certified) << "R_f " << rf << ": " << r.certificate->proof.message;
     const AtrmExpansion& last = r.expansions.back();
     ASSERT_TRUE(last.ecct);
     EXPECT_TRUE(last.check.verified);
@@ -43,15 +47,18 @@ TEST(Atrm, EveryExpansionIsConservativeAndNoWorseThanTheOneBefore) {
   const GflModel model = model_with_rf(1.0);
   AtrmOptions o;
   o.degrees = {4, 8, 12};
+  o.certify = false;  // the expansions' sampled checks are the subject
   const AtrmResult r = atrm(model, o);
   const double cct = *real_cct(model).cct;
   ASSERT_EQ(r.expansions.size(), 3u);
+  EXPECT_FALSE(r.certificate);
+  EXPECT_FALSE(r.certified);
+  EXPECT_FALSE(r.conservative);  // not without the proof
   double previous = 0;
   for (const auto& x : r.expansions) {
-    EXPECT_TRUE(x.certified) << "N " << x.degree;
+    EXPECT_TRUE(x.sampled) << "N " << x.degree;
     ASSERT_TRUE(x.ecct);
     EXPECT_LE(*x.ecct, cct) << "N " << x.degree;
-    EXPECT_TRUE(x.conservative);
     EXPECT_FALSE(x.fell_back) << "N " << x.degree;  // the growth is real, not the guard's
     EXPECT_GE(*x.ecct, previous) << "N " << x.degree;
     EXPECT_GT(x.t_s, x.t_used);
@@ -64,14 +71,17 @@ TEST(Atrm, TsIsWhereTheLevelCheckFirstFails) {
   const GflModel model = model_with_rf(1.0);
   AtrmOptions o;
   o.degrees = {6};
+  o.certify = false;
   const AtrmResult r = atrm(model, o);
   const AtrmExpansion& x = r.expansions[0];
   ASSERT_TRUE(x.t_s_found);
   EXPECT_LE(x.t_s - x.t_used, o.t_tol);
   EXPECT_GT(x.t_s, 0.0);
-  EXPECT_TRUE(x.certified);
+  EXPECT_TRUE(x.sampled);
 }
 
+// The paper's start fails the sampled check, and the prover refutes its region: a point with
+// V ≤ k0 and V̇ > 0, here checked with the model's double dynamics.
 TEST(Atrm, PaperStartRunsButIsReportedUncertified) {
   const GflModel model = model_with_rf(1.0);
   AtrmOptions o;
@@ -80,9 +90,18 @@ TEST(Atrm, PaperStartRunsButIsReportedUncertified) {
   o.degrees = {4, 8, 12};
   const AtrmResult r = atrm(model, o);
   EXPECT_FALSE(r.sound_start);
+  EXPECT_FALSE(r.sampled);
   EXPECT_FALSE(r.certified);
   EXPECT_FALSE(r.conservative);
-  for (const auto& x : r.expansions) EXPECT_FALSE(x.conservative);
+  for (const auto& x : r.expansions) EXPECT_FALSE(x.sampled);
+  ASSERT_TRUE(r.certificate);
+  EXPECT_EQ(r.certificate->decision, CertifyDecision::kRefuted) << r.certificate->proof.message;
+  ASSERT_TRUE(r.certificate->counterexample);
+  const std::vector<double>& p = r.certificate->counterexample->point;
+  const Eigen::Vector2d x(p[0], p[1]);
+  const Polynomial2& V = r.reported().V;
+  EXPECT_LE(V.value(x[0], x[1]), r.k0);
+  EXPECT_GT(V.gradient(x[0], x[1]).dot(post_fault_field(model)(x)), 0);
   EXPECT_GT(r.expansions[0].t_s, 0.0);
   EXPECT_NE(r.message.find("not a Lyapunov function"), std::string::npos);
 }
@@ -147,25 +166,27 @@ TEST(Atrm, PaperStartHasIncreasingVdotOnTwoArcsOfItsEllipse) {
   EXPECT_NEAR(arcs[1].end[1], 0.0, kReadmeDigits);
 }
 
-TEST(Atrm, ReportsTheBestCertifiedExpansionWhenLaterOnesCannotGrow) {
+TEST(Atrm, ReportsTheBestSampledExpansionWhenLaterOnesCannotGrow) {
   // K_p = 20: A = −9.6 ± 1.9i is close to a repeated eigenvalue, the closed forms of degrees
-  // 14..22 cancel badly and no t > 0 passes their level check. The degree-10 expansion is
-  // certified on its own; the result must be it or a better certified one.
+  // 14..22 cancel badly and no t > 0 passes their level check. The degree-10 expansion passes
+  // it on its own; the result must be it or a better one, and the prover certifies it.
   const GflModel model = table_vi_with(&Params::Kp, 20.0);
   AtrmOptions up_to_10;
   up_to_10.degrees = {6, 10};
+  up_to_10.certify = false;
   const AtrmResult ten = atrm(model, up_to_10);
-  ASSERT_TRUE(ten.expansions.back().certified);
+  ASSERT_TRUE(ten.expansions.back().sampled);
   const double ecct10 = *ten.expansions.back().ecct;
 
   const AtrmResult r = atrm(model);
-  ASSERT_TRUE(r.certified);
+  ASSERT_TRUE(r.sampled);
+  EXPECT_TRUE(r.certified) << r.certificate->proof.message;
   ASSERT_TRUE(r.best);
   const AtrmExpansion& best = r.reported();
-  EXPECT_TRUE(best.certified);
+  EXPECT_TRUE(best.sampled);
   EXPECT_GE(best.degree, 10);
   EXPECT_GE(*best.ecct, ecct10);
-  // Certified independently: the full level check of the reported V reaches k0.
+  // Sampled independently: the full level check of the reported V reaches k0.
   const CriticalLevelResult check = critical_level(best.V, post_fault_field(model));
   ASSERT_TRUE(check.c && check.verified) << check.message;
   EXPECT_GE(*check.c, r.k0);
@@ -174,7 +195,7 @@ TEST(Atrm, ReportsTheBestCertifiedExpansionWhenLaterOnesCannotGrow) {
   EXPECT_TRUE(r.conservative);
   // No expansion is better than the reported one, and each says what stopped its growth.
   for (const auto& x : r.expansions) {
-    if (x.certified) {
+    if (x.sampled) {
       EXPECT_LE(*x.ecct, *best.ecct) << "N " << x.degree;
     } else {
       EXPECT_NE(x.reason.find("level check failed"), std::string::npos);
@@ -189,12 +210,30 @@ TEST(Atrm, AnExpansionThatCannotGrowKeepsItsStartExactly) {
   AtrmOptions o;
   o.degrees = {6, 10, 14};
   o.estimate_cct = false;
+  o.certify = false;
   const AtrmResult r = atrm(model, o);
   const AtrmExpansion &ten = r.expansions[1], &fourteen = r.expansions[2];
   ASSERT_EQ(fourteen.t_used, 0.0);
   for (int i = 0; i <= 14; ++i)
     for (int j = 0; i + j <= 14; ++j)
       EXPECT_EQ(fourteen.V.at(i, j), i + j <= 10 ? ten.V.at(i, j) : 0.0) << i << "," << j;
+}
+
+// Issue 21: at K_p = 5 `atrm` said certified while `certify --method atrm` could not decide boxes
+// next to the SEP. Now the prover certifies the region {V ≤ k0}, and its eCCT is conservative
+// against the real CCT simulated here.
+TEST(Atrm, Kp5RegionIsCertifiedByTheProver) {
+  const GflModel model = table_vi_with(&Params::Kp, 5.0);
+  const AtrmResult r = atrm(model);
+  ASSERT_TRUE(r.sampled);
+  ASSERT_TRUE(r.certificate);
+  EXPECT_EQ(r.certificate->decision, CertifyDecision::kCertified) << r.certificate->proof.message;
+  EXPECT_TRUE(r.certified);
+  EXPECT_EQ(r.certificate->level, r.k0);
+  const double cct = *real_cct(model).cct;
+  ASSERT_TRUE(r.reported().ecct);
+  EXPECT_LE(*r.reported().ecct, cct);
+  EXPECT_TRUE(r.conservative);
 }
 
 TEST(Atrm, RefusesALevelAtOrAboveTheStartFunctionsCriticalLevel) {
