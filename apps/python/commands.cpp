@@ -744,13 +744,18 @@ void bind_commands(py::module_& m) {
         "model=ModelFile (`codegen --model FILE`): the header for that model's states.");
   m.def("atrm", &atrm_command, py::kw_only(), arg("v0") = none, arg("k0") = none,
         arg("degrees") = none, arg("rf") = none, arg("params") = none, arg("margin") = none,
-        "ATRM expansions, t_s and eCCT (`lyapkit atrm`); sound default start without v0.");
+        "ATRM expansions, t_s and eCCT (`lyapkit atrm`); sound default start without v0. "
+        "sampled: an expansion passes the level check on rays (not proved); certified: the "
+        "interval proof of the reported region {V <= k0}, decision 'certified', 'refuted' or "
+        "'not decided', certify: its certificate.");
   m.def("certify", &certify_command, py::kw_only(), arg("model") = none, arg("method") = "zubov",
         arg("degree") = none, arg("phi") = none, arg("v0") = none, arg("k0") = none,
         arg("degrees") = none, arg("level") = none, arg("rf") = none, arg("params") = none,
         arg("search") = true,
         "Interval (Arb) proof of {x in B : V <= c} and the largest certified level "
-        "(`lyapkit certify`; search=False is --no-search). degree default 16; phi: q0, q1, q2 "
+        "(`lyapkit certify`; search=False is --no-search): decision 'certified', 'refuted' (with "
+        "counterexample, at c_refuted) or 'not decided' (c_not_decided, not_decided: where and "
+        "why). degree default 16; phi: q0, q1, q2 "
         "(default 1, 0, 0.05). "
         "With model=ModelFile (`certify --model FILE`, n <= 3 states, method zubov): Zubov's "
         "V^(M) of the model (degree default 16 for 2 states, 6 for 3) with its n(n+1)/2 phi "
