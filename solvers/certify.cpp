@@ -829,6 +829,7 @@ CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_veri
   r.pm_defect = setup.field.pm_defect();
   prover.prove(r.level, r.proof, false);
   r.proofs = 1;
+  internal::Failures failures;
   r.certified = r.proof.certified;
   if (r.certified) {
     r.c_certified = r.level;
@@ -837,7 +838,6 @@ CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_veri
   if (options.search) {
     // A certified proof also holds up to prover.valid_below(): `reach` is that level.
     double reach = r.certified ? prover.valid_below(r.proof) : 0;
-    if (!r.certified) internal::note_failure(r, r.proof);
     internal::search_level(
         r.level, r.certified, options,
         [&](double c) {
@@ -849,15 +849,15 @@ CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_veri
             r.best = p;
             reach = prover.valid_below(p);
           } else {
-            internal::note_failure(r, p);
+            failures.add(p);
           }
           return p.certified;
         },
         [&] { return reach; });
   }
-  if (!options.search && !r.certified) internal::note_failure(r, r.proof);
+  if (!r.certified) failures.add(r.proof);
   if (r.c_certified && options.estimate_cct) r.ecct = ecct(model, V, *r.c_certified, options.ecct);
-  internal::finish_decision(r);
+  failures.finish(r);
   r.seconds = clock.seconds();
   return r;
 }

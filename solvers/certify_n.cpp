@@ -831,6 +831,7 @@ CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_ve
   r.pm_defect = setup.field.defect();
   prover.prove(r.level, r.proof, false);
   r.proofs = 1;
+  internal::Failures failures;
   r.certified = r.proof.certified;
   const double first_reach = prover.valid_below(r.proof);
   if (r.certified) {
@@ -838,7 +839,6 @@ CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_ve
     r.best = r.proof;
   }
   if (options.search) {
-    if (!r.certified) internal::note_failure(r, r.proof);
     double reach = first_reach;
     internal::search_level(
         r.level, r.certified, options,
@@ -852,15 +852,15 @@ CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_ve
             r.best = std::move(p);
             return true;
           }
-          internal::note_failure(r, p);
+          failures.add(p);
           return false;
         },
         [&] { return reach; });
   }
-  if (!options.search && !r.certified) internal::note_failure(r, r.proof);
+  if (!r.certified) failures.add(r.proof);
   if (r.c_certified && options.estimate_cct && model.scenario().has_fault())
     r.ecct = ecct(model.scenario(), V, *r.c_certified, options.ecct);
-  internal::finish_decision(r);
+  failures.finish(r);
   r.seconds = clock.seconds();
   return r;
 }

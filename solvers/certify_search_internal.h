@@ -6,7 +6,9 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "solvers/certify.h"
 
@@ -68,38 +70,54 @@ std::string failure_message(const Proof& p, int max_depth) {
       near ? fmt::format(" ({} of those listed next to the local neighbourhood N)", near) : "");
 }
 
-// A failed proof p of the search (CertifyResult or CertifyResultN r): its level becomes
-// c_refuted (with the counterexample) when it is the lowest one refuted, else c_not_decided
-// (with the proof's message) when it is the lowest one not decided.
-template <class Result, class Proof>
-void note_failure(Result& r, const Proof& p) {
-  if (p.counterexample) {
-    if (!r.c_refuted || p.level < *r.c_refuted) {
-      r.c_refuted = p.level;
-      r.counterexample = p.counterexample;
-    }
-  } else if (!r.c_not_decided || p.level < *r.c_not_decided) {
-    r.c_not_decided = p.level;
-    r.not_decided = p.message;
+// The failed proofs of a search (CertifyResult or CertifyResultN), for the result's words: the
+// lowest failing levels above c_certified (the search's bracket top; below it a higher level
+// is proved, so a failure there is moot), refuted (with a counterexample) or not decided.
+class Failures {
+ public:
+  template <class Proof>
+  void add(const Proof& p) {
+    list_.push_back({p.level, p.message, p.counterexample});
   }
-}
 
-// After the search: c_not_decided only below c_refuted (at and above it the counterexample
-// decides), the decision at r.level and the result's message.
-template <class Result>
-void finish_decision(Result& r) {
-  if (r.c_refuted && r.c_not_decided && *r.c_not_decided >= *r.c_refuted) {
-    r.c_not_decided.reset();
-    r.not_decided.clear();
+  // c_refuted and its counterexample, c_not_decided (only below c_refuted: at and above it the
+  // counterexample decides) and its message, the decision at r.level and the message.
+  template <class Result>
+  void finish(Result& r) const {
+    const double floor = r.c_certified.value_or(-HUGE_VAL);
+    for (const Failure& f : list_) {
+      if (!(f.level > floor)) continue;
+      if (f.counterexample) {
+        if (!r.c_refuted || f.level < *r.c_refuted) {
+          r.c_refuted = f.level;
+          r.counterexample = f.counterexample;
+        }
+      } else if (!r.c_not_decided || f.level < *r.c_not_decided) {
+        r.c_not_decided = f.level;
+        r.not_decided = f.message;
+      }
+    }
+    if (r.c_refuted && r.c_not_decided && *r.c_not_decided >= *r.c_refuted) {
+      r.c_not_decided.reset();
+      r.not_decided.clear();
+    }
+    r.decision = r.proof.decision();
+    if (!r.c_certified) {
+      r.message = fmt::format("no level certified; at c = {:.6g}: {}", r.level, r.proof.message);
+      return;
+    }
+    r.message = fmt::format("certified up to c = {:.6g}", *r.c_certified);
+    if (r.c_not_decided) r.message += fmt::format("; not decided at {:.6g}", *r.c_not_decided);
+    if (r.c_refuted) r.message += fmt::format("; refuted at {:.6g}", *r.c_refuted);
   }
-  r.decision = r.proof.decision();
-  if (!r.c_certified) {
-    r.message = fmt::format("no level certified; at c = {:.6g}: {}", r.level, r.proof.message);
-    return;
-  }
-  r.message = fmt::format("certified up to c = {:.6g}", *r.c_certified);
-  if (r.c_not_decided) r.message += fmt::format("; not decided at {:.6g}", *r.c_not_decided);
-  if (r.c_refuted) r.message += fmt::format("; refuted at {:.6g}", *r.c_refuted);
-}
+
+ private:
+  struct Failure {
+    double level;
+    std::string message;
+    std::optional<CertifyCounterexample> counterexample;
+  };
+  std::vector<Failure> list_;
+};
 
 }  // namespace lyapkit::internal

@@ -71,6 +71,9 @@ TEST(Certify, ZubovDegree16IsCertifiedNearItsVerifiedLevel) {
     EXPECT_LE(*top - *r.c_certified, o.tolerance * *top);
   }
   EXPECT_EQ(r.decision, CertifyDecision::kCertified);
+  // Failures below c_certified are moot (a higher level is proved): none is reported.
+  if (r.c_refuted) EXPECT_GT(*r.c_refuted, *r.c_certified);
+  if (r.c_not_decided) EXPECT_GT(*r.c_not_decided, *r.c_certified);
   expect_sampled_decrease(model, z.V, *r.c_certified, r.best);
   // B holds the region: V > c on a sampling of every edge between a cell of B and one outside.
   const CellSet& g = r.best.cells;
