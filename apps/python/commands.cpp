@@ -388,11 +388,11 @@ std::string codegen_command(const ModelFile* file, const std::optional<int>& deg
   return generate_evaluator(spec, options);
 }
 
-// "certified", "certified, no growth" (t_used = 0: V is the previous expansion's) or
-// "uncertified", as `lyapkit atrm` labels an expansion.
+// "sampled", "sampled, no growth" (t_used = 0: V is the previous expansion's) or "level check
+// failed", as `lyapkit atrm` labels an expansion.
 const char* expansion_status(const AtrmResult& r, const AtrmExpansion& x) {
-  if (!x.certified) return "uncertified";
-  return &x != &r.expansions.front() && x.t_used == 0 ? "certified, no growth" : "certified";
+  if (!x.sampled) return "level check failed";
+  return &x != &r.expansions.front() && x.t_used == 0 ? "sampled, no growth" : "sampled";
 }
 
 // `lyapkit certify`: the candidate (Zubov or ATRM, as the CLI builds it) and its certificate;
@@ -474,8 +474,8 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
     row["fell_back"] = x.fell_back;
     row["level"] = x.level;
     row["check_c"] = optional_number(x.check.c);
-    row["check_verified"] = x.check.verified;
-    row["certified"] = x.certified;
+    row["check_sampled"] = x.check.verified;
+    row["sampled"] = x.sampled;
     row["status"] = expansion_status(r, x);
     row["reason"] = x.reason.empty() ? py::object(py::none()) : py::object(py::str(x.reason));
     row["t_s_reason"] = x.t_s_reason;
@@ -483,7 +483,6 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
     row["area"] = optional_number(x.area);
     row["ecct"] = optional_number(x.ecct);
     row["error"] = optional_number(x.error);
-    row["conservative"] = x.conservative;
     row["V"] = py::cast(x.V);
     row["region"] = region_table(x.V, x.level, model.sep_delta(), CriticalLevelOptions{}.rays);
     row["seconds"] = x.seconds;
@@ -498,17 +497,20 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
   d["degrees"] = o.degrees;
   d["t_s"] = ts;
   d["degree"] = shown.degree;
-  d["reported"] = r.best ? "best certified expansion" : "last expansion (none certified)";
+  d["reported"] = r.best ? "best sampled expansion" : "last expansion (none sampled)";
   d["level"] = shown.level;
   d["area"] = optional_number(shown.area);
   d["ecct"] = optional_number(shown.ecct);
   d["cct"] = optional_number(r.cct);
   d["error"] = optional_number(shown.error);
+  d["sampled"] = r.sampled;
   d["certified"] = r.certified;
+  d["decision"] = decision_name(r.certificate->decision);
   d["conservative"] = r.conservative;
   d["expansions"] = rows;
   d["message"] = r.message;
   d["coefficients"] = coefficient_table(shown.V);
+  d["certify"] = py::module_::import("json").attr("loads")(to_json(*r.certificate));
   d["V"] = py::cast(shown.V);
   d["sep_delta"] = model.sep_delta();
   d["seconds"] = clock.seconds();
@@ -722,13 +724,18 @@ void bind_commands(py::module_& m) {
         "model=ModelFile (`codegen --model FILE`): the header for that model's states.");
   m.def("atrm", &atrm_command, py::kw_only(), arg("v0") = none, arg("k0") = none,
         arg("degrees") = none, arg("rf") = none, arg("params") = none, arg("margin") = none,
-        "ATRM expansions, t_s and eCCT (`lyapkit atrm`); sound default start without v0.");
+        "ATRM expansions, t_s and eCCT (`lyapkit atrm`); sound default start without v0. "
+        "sampled: an expansion passes the level check on rays (not proved); certified: the "
+        "interval proof of the reported region {V <= k0}, decision 'certified', 'refuted' or "
+        "'not decided', certify: its certificate.");
   m.def("certify", &certify_command, py::kw_only(), arg("model") = none, arg("method") = "zubov",
         arg("degree") = none, arg("phi") = none, arg("v0") = none, arg("k0") = none,
         arg("degrees") = none, arg("level") = none, arg("rf") = none, arg("params") = none,
         arg("search") = true,
         "Interval (Arb) proof of {x in B : V <= c} and the largest certified level "
-        "(`lyapkit certify`; search=False is --no-search). degree default 16; phi: q0, q1, q2 "
+        "(`lyapkit certify`; search=False is --no-search): decision 'certified', 'refuted' (with "
+        "counterexample, at c_refuted) or 'not decided' (c_not_decided, not_decided: where and "
+        "why). degree default 16; phi: q0, q1, q2 "
         "(default 1, 0, 0.05). "
         "With model=ModelFile (`certify --model FILE`, n <= 3 states, method zubov): Zubov's "
         "V^(M) of the model (degree default 16 for 2 states, 6 for 3) with its n(n+1)/2 phi "
