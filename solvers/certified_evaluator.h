@@ -18,7 +18,7 @@ namespace lyapkit {
 // 2 states (the paper's M = 16 takes about 2·10⁴; near a saddle-node the proof would run for
 // minutes: over the budget the level is not certified, "not decided") and certify()'s own budget
 // for 3 (gfl_pll_lpf takes 4·10⁵).
-inline constexpr long kDecisionBoxes = 200000;
+inline constexpr long kDecisionBoxes = 100000;
 CertifyOptions decision_certify_options(int states);
 
 // Adds r's region {x ∈ B : V ≤ c_certified} to the spec: spec.certified (B's grid and cells,

@@ -838,6 +838,7 @@ CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_veri
   if (options.search) {
     // A certified proof also holds up to prover.valid_below(): `reach` is that level.
     double reach = r.certified ? prover.valid_below(r.proof) : 0;
+    bool exhausted = !r.certified && r.proof.boxes >= options.max_boxes;
     internal::search_level(
         r.level, r.certified, options,
         [&](double c) {
@@ -849,11 +850,12 @@ CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_veri
             r.best = p;
             reach = prover.valid_below(p);
           } else {
+            exhausted = p.boxes >= options.max_boxes;
             failures.add(p);
           }
           return p.certified;
         },
-        [&] { return reach; });
+        [&] { return reach; }, [&] { return exhausted; });
   }
   if (!r.certified) failures.add(r.proof);
   if (r.c_certified && options.estimate_cct) r.ecct = ecct(model, V, *r.c_certified, options.ecct);

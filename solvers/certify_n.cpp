@@ -840,6 +840,7 @@ CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_ve
   }
   if (options.search) {
     double reach = first_reach;
+    bool exhausted = !r.certified && r.proof.boxes >= options.max_boxes;
     internal::search_level(
         r.level, r.certified, options,
         [&](double c) {
@@ -852,10 +853,11 @@ CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_ve
             r.best = std::move(p);
             return true;
           }
+          exhausted = p.boxes >= options.max_boxes;
           failures.add(p);
           return false;
         },
-        [&] { return reach; });
+        [&] { return reach; }, [&] { return exhausted; });
   }
   if (!r.certified) failures.add(r.proof);
   if (r.c_certified && options.estimate_cct && model.scenario().has_fault())

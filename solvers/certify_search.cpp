@@ -5,13 +5,14 @@
 namespace lyapkit::internal {
 
 void search_level(double level, bool certified, const CertifyOptions& options,
-                  const std::function<bool(double)>& attempt,
-                  const std::function<double()>& reach) {
+                  const std::function<bool(double)>& attempt, const std::function<double()>& reach,
+                  const std::function<bool()>& exhausted) {
   // Bracket [lo certified, hi not certified], then bisect to the tolerance.
   auto jump = [&](double& lo, double hi) {
     const double up = std::min(reach(), hi) * (1 - 1e-9);
     if (up > lo && attempt(up)) lo = up;
   };
+  if (!certified && exhausted()) return;  // the first proof ran out of boxes
   double lo = 0, hi = 0;
   bool bracketed = true;
   if (certified) {
@@ -24,15 +25,15 @@ void search_level(double level, bool certified, const CertifyOptions& options,
     while (!attempt(lo)) {
       hi = lo;
       lo *= 0.5;
-      if (lo < level * 1e-3) {
+      if (lo < level * 1e-3 || exhausted()) {
         bracketed = false;
         break;
       }
     }
   }
-  while (bracketed && hi - lo > options.tolerance * hi) {
+  while (bracketed && hi - lo > options.tolerance * hi && !exhausted()) {
     jump(lo, hi);
-    if (hi - lo <= options.tolerance * hi) break;
+    if (hi - lo <= options.tolerance * hi || exhausted()) break;
     const double mid = 0.5 * (lo + hi);
     (attempt(mid) ? lo : hi) = mid;
   }

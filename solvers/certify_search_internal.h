@@ -19,8 +19,12 @@ namespace lyapkit::internal {
 // halving down to 1e-3·level when it does not. attempt(c) proves c and returns whether it
 // holds; reach() is the level up to which the last certified proof (or the one at `level`) also
 // holds (its own level when nothing is known beyond it), tried at once below the bracket's top.
+// The search ends early when exhausted() says that the last failed proof stopped on
+// options.max_boxes: more proofs would only spend the budget again (not decided), as near a
+// saddle-node, where each takes seconds.
 void search_level(double level, bool certified, const CertifyOptions& options,
-                  const std::function<bool(double)>& attempt, const std::function<double()>& reach);
+                  const std::function<bool(double)>& attempt, const std::function<double()>& reach,
+                  const std::function<bool()>& exhausted);
 
 // CertifyProof::decision and CertifyProofN::decision.
 template <class Proof>

@@ -1,10 +1,10 @@
 // `lyapkit codegen --method zubov|atrm [method options] --lang c|cpp --precision double|float
 // --name NAME --out FILE [--no-wrap]` (SPEC §7): writes the self-contained evaluator header of
 // symbolic/evaluator_codegen.h for the method's V and level: Zubov's V^(M) with its critical
-// level c (--degree, --phi, --double, --rays), or ATRM's best certified expansion V^(N) with
-// k0 (--v0, --k0, --degrees, --margin; solvers/atrm.h). The other method's options are refused.
-// With `--model NAME|FILE.toml` (SPEC §8): Zubov's V^(M) of the model file's post-fault SEP
-// (solvers/zubov_lyapunov_n.h); n ≠ 2 states give the array functions NAME_value(x) etc.
+// level c (--degree, --phi, --double, --rays), or ATRM's best sampled expansion (proved here) V^(N)
+// with k0 (--v0, --k0, --degrees, --margin; solvers/atrm.h). The other method's options are
+// refused. With `--model NAME|FILE.toml` (SPEC §8): Zubov's V^(M) of the model file's post-fault
+// SEP (solvers/zubov_lyapunov_n.h); n ≠ 2 states give the array functions NAME_value(x) etc.
 // NAME_is_inside is the certified region (solvers/certified_evaluator.h: the interval proof), for
 // the built-in model and model files of up to 3 states (M: default_certify_degree); when no level
 // certifies the command fails, unless `--uncertified` asks for the sampled header
@@ -99,19 +99,21 @@ AtrmOptions atrm_options(const CodegenCommand& cmd) {
   o.margin = cmd.margin;
   if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
   o.estimate_cct = false;
+  o.certify = false;  // the header's region is proved once, by certify_evaluator
   o.validate();
   return o;
 }
 
-// The best certified expansion's V and its level k0; refused when no expansion is certified.
+// The best sampled expansion's V and its level k0 (proved by the caller); refused when no
+// expansion passes the sampled check.
 EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
   const AtrmOptions o = atrm_options(cmd);
   const AtrmResult r = atrm(model, o);
   const AtrmExpansion& used = r.reported();
-  if (!r.certified)
+  if (!r.sampled)
     throw Error(fmt::format(
-        "codegen: no ATRM expansion is certified on {{V <= k0 = {:.6g}}} (last, N = {}: {}); "
-        "no evaluator written",
+        "codegen: no ATRM expansion passes its sampled check on {{V <= k0 = {:.6g}}} (last, N = "
+        "{}: {}); no evaluator written",
         used.level, used.degree, used.reason));
   EvaluatorSpec spec;
   spec.V = used.V;
@@ -131,7 +133,7 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
       {"degrees", join(degrees)},
       {"t_s", join(t_s) + " s (one per expansion)"},
       {"used",
-       fmt::format("N = {}, the best certified expansion, at t = {} s", used.degree, used.t_used)},
+       fmt::format("N = {}, the best sampled expansion, at t = {} s", used.degree, used.t_used)},
       {"sampled check", "passed (level check of V on rays, c >= k0)"},
       {"rf", fmt::format("{} ohm", model.params().Rf_ohm)},
   };

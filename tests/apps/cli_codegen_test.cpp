@@ -121,7 +121,7 @@ TEST(CliCodegen, AtrmHeaderCompilesAsStrictC99AndCpp17) {
     // The rows aligned to the widest key, the certificate's "certified level".
     for (const char* key :
          {"method           atrm", "degree           10", "V0", "k0", "t_s", "certified level",
-          "best certified expansion", "lka_critical_level", "lka_is_inside_certified"})
+          "best sampled expansion", "lka_critical_level", "lka_is_inside_certified"})
       EXPECT_NE(text.find(key), std::string::npos) << key;
     const RunResult cc =
         run_shell(std::string(lang[1] ? "g++ -std=c++17 -x c++" : "gcc -std=c99 -x c") +
@@ -144,7 +144,7 @@ TEST(CliCodegen, AtrmUsesTheBestCertifiedExpansionWhenLaterOnesCannotGrow) {
   const nlohmann::json a = nlohmann::json::parse(atrm.out);
   EXPECT_EQ(j.at("degree"), a.at("degree"));
   EXPECT_EQ(j.at("critical_level"), a.at("level"));
-  EXPECT_NE(read_text(header).find("the best certified expansion"), std::string::npos);
+  EXPECT_NE(read_text(header).find("the best sampled expansion"), std::string::npos);
 }
 
 TEST(CliCodegen, HeaderOnStdoutAloneWithoutJson) {

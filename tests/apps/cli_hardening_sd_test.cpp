@@ -29,6 +29,8 @@ TEST(CliHardeningSd, EveryCaseEndsWithOneClearLineOrARightAnswer) {
          EXPECT_TRUE(j["trm_area"].is_null());  // no exact domain: no coverage claimed
          EXPECT_TRUE(j["coverage"].is_null());
          EXPECT_FALSE(j["coverage_note"].get<std::string>().empty());
+         EXPECT_TRUE(j["sampled"]["coverage"].is_null());
+         EXPECT_FALSE(j["sampled"]["coverage_note"].get<std::string>().empty());
        }},
       // Resource bounds, checked before or during the work.
       {"sd --omega-lo -1000 --omega-hi 1000 --step 0.001", "at most 4000 are allowed"},
@@ -58,24 +60,28 @@ TEST(CliHardeningSd, EveryCaseEndsWithOneClearLineOrARightAnswer) {
        [](const json& j) { EXPECT_GT(j["area"].get<double>(), 0.0); }},
       // Too near the saddle-node to resolve: said so, no claim.
       {"sd --set Ic=2.25153712", "too close to the saddle-node"},
-      {"zubov --set Ic=2.25153712 --double --json", "",
+      // The TRM and CCT figures near the saddle-node; the proof there is not decided within its
+      // budget (tests/solvers/certified_decision_test.cpp), so these look at the sampled figures.
+      {"zubov --set Ic=2.25153712 --double --uncertified --json", "",
        [](const json& j) {
          EXPECT_TRUE(j["trm_area"].is_null());
-         EXPECT_TRUE(j["coverage"].is_null());
-         EXPECT_NE(j["coverage_note"].get<std::string>().find("saddle-node"), std::string::npos);
+         const json& s = j["sampled"];
+         EXPECT_TRUE(s["coverage"].is_null());
+         EXPECT_NE(s["coverage_note"].get<std::string>().find("saddle-node"), std::string::npos);
          // No fault can be ridden through (real CCT 0 s): no relative error, not -inf.
          EXPECT_LT(j["cct"].get<double>(), 1e-4);
-         EXPECT_TRUE(j["error"].is_null());
+         EXPECT_TRUE(s["error"].is_null());
        }},
       // Near it but resolvable: a coverage is a share, never above 1.
-      {"zubov --set Ic=2.2515 --double --json", "",
+      {"zubov --set Ic=2.2515 --double --uncertified --json", "",
        [](const json& j) {
          ASSERT_TRUE(j["trm_area"].is_number());
-         if (!j["coverage"].is_null()) {
-           EXPECT_GE(j["coverage"].get<double>(), 0.0);
-           EXPECT_LE(j["coverage"].get<double>(), 1.0);
+         const json& s = j["sampled"];
+         if (!s["coverage"].is_null()) {
+           EXPECT_GE(s["coverage"].get<double>(), 0.0);
+           EXPECT_LE(s["coverage"].get<double>(), 1.0);
          } else {
-           EXPECT_FALSE(j["coverage_note"].get<std::string>().empty());
+           EXPECT_FALSE(s["coverage_note"].get<std::string>().empty());
          }
        }},
       {"sd --set Ic=2.2515 --json", "",

@@ -61,7 +61,10 @@ def test_sd_equals_the_cli_with_arrays(lyapkit):
     p = lyapkit.Params(Xc=0.24)
     r = lyapkit.sd(params=p, step=1.0)
     want = cli_json("sd", "--set", "Xc=0.24", "--step", "1")
-    want.pop("los_witnesses")
+    # Not bound: the witnesses, the thin LOS arcs and the null figures' note (the CLI's text).
+    for unbound in ("los_witnesses", "thin_los_arcs", "thin_los_width", "thin_los_note",
+                    "omega_cr_note"):
+        want.pop(unbound)
     for curve in want["boundary_curves"]:  # fates are not bound
         curve.pop("left")
         curve.pop("right")

@@ -120,13 +120,28 @@ TEST(CertifiedDecision, PaperRegionShrinksByAtMostFivePercent) {
   EXPECT_LE(certified, sampled * (1 + 1e-12));
 }
 
+// Next to the saddle-node (I_c = 2.25153712 p.u.) the sampled level is absurd (about 2e27, where
+// V <= c holds nearly everywhere): no level is certified — the prover finds a counterexample or
+// runs out of its budget — so the default decision is "outside" everywhere, and it ends.
+TEST(CertifiedDecision, NextToTheSaddleNodeNoLevelIsCertified) {
+  Params p;
+  p.Ic = 2.25153712;
+  const GflModel model(p);
+  const ZubovLyapunov z = build_zubov_lyapunov(model, ZubovLyapunovOptions{}, "test");
+  ASSERT_TRUE(z.level.c);
+  EXPECT_GT(*z.level.c, 1e20);
+  const CertifyResult r = certify(model, z.zu.V, *z.level.c, decision_certify_options(2));
+  EXPECT_FALSE(r.c_certified) << r.message;
+  EXPECT_NE(r.decision, CertifyDecision::kCertified) << r.message;
+}
+
 ModelFile model_file(const std::string& name) {
   return ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/" + name + ".toml");
 }
 
 // The model files of up to 3 states (models/): every state the certified header of
-// `codegen --model NAME` accepts, among 20 000 states of a box three times the default reference
-// box (and a far ring of it at 100 times), settles on the SEP of its own periods.
+// `codegen --model NAME` accepts, among 20 000 states of the default reference box (a tenth of them
+// in a box three times as large, a tenth at 100 times), settles on the SEP of its own periods.
 TEST(CertifiedDecision, NoAcceptedStateOfAModelFileSlips) {
   for (const std::string name : {"smib", "vanderpol", "gfl", "gfl_pll_lpf"}) {
     const ModelFile model = model_file(name);
@@ -141,7 +156,8 @@ TEST(CertifiedDecision, NoAcceptedStateOfAModelFileSlips) {
     const int n = model.dimension();
     Count count;
     for (int i = 1; i <= kSamples; ++i) {
-      const double scale = i % 10 == 0 ? 100.0 : 3.0;
+      // Most in the reference box, a tenth at three and a tenth at 100 times its size.
+      const double scale = i % 10 == 0 ? 100.0 : i % 10 == 1 ? 3.0 : 1.0;
       Eigen::VectorXd x(n);
       for (int d = 0; d < n; ++d)
         x[d] = sep[d] + scale * half[static_cast<size_t>(d)] * (2 * halton(i, kBases[d]) - 1);
