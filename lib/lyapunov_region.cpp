@@ -2,12 +2,115 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "lib/error.h"
 #include "lib/units.h"
 
 namespace lyapkit {
+
+namespace {
+
+// b[i] = Σ_{j ≤ i} C(i, j)/C(n, j) a[j]: the Bernstein coefficients on [0, 1] of Σ a[j] s^j
+// (a Pascal triangle over a[j]/C(n, j)).
+void to_bernstein(double* a, int n) {
+  for (int j = 0; j <= n; ++j) a[j] /= binomial(n, j);
+  for (int k = 1; k <= n; ++k)
+    for (int i = n; i >= k; --i) a[i] += a[i - 1];
+}
+
+// de Casteljau at s = 1/2: the Bernstein coefficients of b (degree n) on the left and right
+// halves; w is scratch of n + 1 numbers.
+void split(const double* b, int n, double* left, double* right, double* w) {
+  for (int i = 0; i <= n; ++i) w[i] = b[i];
+  left[0] = w[0];
+  right[n] = w[n];
+  for (int k = 1; k <= n; ++k) {
+    for (int i = 0; i <= n - k; ++i) w[i] = (w[i] + w[i + 1]) * 0.5;
+    left[k] = w[0];
+    right[n - k] = w[n - k];
+  }
+}
+
+void require_vanishing_to_second_order(bool low_terms, const char* what) {
+  if (low_terms)
+    throw Error(fmt::format(
+        "{}: V must vanish to second order at the SEP (no terms of degree 0 or 1)", what));
+}
+
+}  // namespace
+
+double binomial(int n, int k) {
+  LYAPKIT_ASSERT(n >= 0 && n <= 62 && k >= 0 && k <= n);
+  std::uint64_t r = 1;
+  for (int i = 1; i <= k; ++i) r = r * static_cast<std::uint64_t>(n - k + i) / i;
+  return static_cast<double>(r);
+}
+
+std::vector<double> box_domain(double delta_max, double omega_max) {
+  return {1.0 / (delta_max * delta_max), 0.0, 0.0, 1.0 / (omega_max * omega_max)};
+}
+
+std::vector<double> level_domain(const PolynomialN& V, double radius) {
+  const int n = V.dimension();
+  if (n < 2) throw Error(fmt::format("region: V must have >= 2 variables, got {}", n));
+  const Eigen::MatrixXd p = quadratic_form(n, V.part(2));
+  std::vector<double> d(static_cast<size_t>(n * n));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) d[static_cast<size_t>(i * n + j)] = p(i, j) / (radius * radius);
+  return d;
+}
+
+bool in_domain(const std::vector<double>& domain, const double* y, int n) {
+  LYAPKIT_ASSERT(domain.size() == static_cast<size_t>(n * n));
+  double r = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) r += domain[static_cast<size_t>(i * n + j)] * y[i] * y[j];
+  return r <= 1;
+}
+
+SegmentVerdict segment_verdict(const std::vector<double>& v, double c) {
+  const int m = static_cast<int>(v.size()) - 1, d = m - 2;
+  LYAPKIT_ASSERT(m >= 2 && m <= 62);
+  const size_t width = static_cast<size_t>(2 * m);  // p − c: m + 1 numbers, q: m − 1
+  // The depth-first stack of subintervals (at most one pending right half per level).
+  constexpr size_t kWidth = 2 * 62;
+  double stack[kWidth * (kSegmentDepth + 1)], w[kWidth], node[kWidth];
+  int depth[kSegmentDepth + 1];
+  stack[0] = v[0] - c;
+  for (int i = 1; i <= m; ++i) stack[i] = v[static_cast<size_t>(i)];
+  for (int i = 0; i <= d; ++i) stack[m + 1 + i] = v[static_cast<size_t>(i + 2)];
+  to_bernstein(stack, m);
+  to_bernstein(stack + m + 1, d);
+  depth[0] = 0;
+  int top = 1, nodes = 0;
+  while (top > 0) {
+    --top;
+    const double* b = stack + width * static_cast<size_t>(top);
+    std::copy(b, b + width, node);
+    const double* p = node;
+    const double* q = node + m + 1;
+    if (++nodes > kSegmentNodes) return SegmentVerdict::kUndecided;
+    if (!(p[0] <= 0) || !(p[m] <= 0)) return SegmentVerdict::kAboveLevel;
+    if (!(q[0] > 0) || !(q[d] > 0)) return SegmentVerdict::kNotPositive;
+    bool clear = true;
+    for (int i = 0; i <= m; ++i) clear = clear && p[i] <= 0;
+    for (int i = 0; i <= d; ++i) clear = clear && q[i] > 0;
+    if (clear) continue;
+    const int next = depth[top] + 1;
+    if (next > kSegmentDepth) return SegmentVerdict::kUndecided;
+    // The right half below the left one: the left is examined first.
+    double* right = stack + width * static_cast<size_t>(top);
+    double* left = right + width;
+    split(p, m, left, right, w);
+    split(q, d, left + m + 1, right + m + 1, w);
+    depth[top] = depth[top + 1] = next;
+    top += 2;
+  }
+  return SegmentVerdict::kInside;
+}
 
 double shifted_delta(double delta, double sep_delta, bool wrap) {
   double x1 = delta - sep_delta;
@@ -20,10 +123,12 @@ double LyapunovRegion::value(double delta, double omega) const {
 }
 
 bool LyapunovRegion::contains(double delta, double omega) const {
-  const RayPolynomial ray = V.along(shifted_delta(delta, sep_delta, wrap), omega);
-  for (int k = 1; k <= kRaySamples; ++k)
-    if (!(ray.value(static_cast<double>(k) / kRaySamples) <= c)) return false;
-  return true;
+  require_vanishing_to_second_order(
+      V.degree() < 2 || V.at(0, 0) != 0 || V.at(1, 0) != 0 || V.at(0, 1) != 0, "region");
+  const double y[2] = {shifted_delta(delta, sep_delta, wrap), omega};
+  if (!in_domain(domain, y, 2)) return false;
+  if (y[0] == 0 && y[1] == 0) return true;
+  return segment_verdict(V.along(y[0], y[1]).coefficients(), c) == SegmentVerdict::kInside;
 }
 
 Eigen::VectorXd shifted_state(const Eigen::VectorXd& x, const Eigen::VectorXd& equilibrium,
@@ -47,10 +152,14 @@ double LyapunovRegionN::value(const Eigen::VectorXd& x) const {
 }
 
 bool LyapunovRegionN::contains(const Eigen::VectorXd& x) const {
-  const RayPolynomialN ray = V.along(shifted_state(x, equilibrium, periods));
-  for (int k = 1; k <= kRaySamples; ++k)
-    if (!(ray.value(static_cast<double>(k) / kRaySamples) <= c)) return false;
-  return true;
+  bool low = V.degree() < 2;
+  for (int d = 0; d < 2 && !low; ++d)
+    for (const double t : V.part(d)) low = low || t != 0;
+  require_vanishing_to_second_order(low, "region");
+  const Eigen::VectorXd y = shifted_state(x, equilibrium, periods);
+  if (!in_domain(level_domain(V, radius), y.data(), static_cast<int>(y.size()))) return false;
+  if (y.isZero(0)) return true;
+  return segment_verdict(V.along(y).coefficients(), c) == SegmentVerdict::kInside;
 }
 
 }  // namespace lyapkit

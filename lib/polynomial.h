@@ -56,6 +56,8 @@ class RayPolynomial {
   // The same at n radii r[k] into v[k], g1[k], g2[k]: bit-identical to value_and_gradient,
   // vectorised across the radii.
   void values_and_gradients(int n, const double* r, double* v, double* g1, double* g2) const;
+  // v[m] = V_m(u), the coefficient of r^m in V(r u).
+  const std::vector<double>& coefficients() const { return v_; }
 
  private:
   std::vector<double> v_, g1_, g2_;  // coefficients of r^m in V, ∂V/∂x1, ∂V/∂x2

@@ -65,6 +65,8 @@ class RayPolynomialN {
   double value(double r) const;
   // V(r w) and ∇V(r w).
   std::pair<double, Eigen::VectorXd> value_and_gradient(double r) const;
+  // v[m] = V_m(w), the coefficient of r^m in V(r w).
+  const std::vector<double>& coefficients() const { return v_; }
 
  private:
   std::vector<double> v_;           // v_[m] = V_m(w)

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "lib/lyapunov_region.h"
 #include "lib/model.h"
 #include "lib/polynomial.h"
 #include "lib/units.h"
@@ -30,12 +31,12 @@ struct CriticalLevelOptions {
   // A ray is r·(delta_max cos θ, omega_max sin θ), r ∈ [r_min, 1], sampled with steps
   // min(radial_growth·r, radial_resolution): coarse near the origin, where V̇ ≈ −φ < 0, and
   // uniformly fine where the V̇ = 0 set and thin slivers live. Sign changes are bisected.
-  double delta_max = 2.0 * kPi;     // rad
-  double omega_max = 60.0;          // rad/s
-  double r_min = 1e-3;              // below this V̇ < 0 is left to the quadratic part
-  double radial_growth = 0.05;      // relative step near the origin
-  double radial_resolution = 5e-4;  // largest step (units of r: 3e-3 rad, 0.03 rad/s)
-  int refine_starts = 8;            // best rays refined over the angle and by NLopt
+  double delta_max = kLevelDeltaMax;  // rad
+  double omega_max = kLevelOmegaMax;  // rad/s
+  double r_min = 1e-3;                // below this V̇ < 0 is left to the quadratic part
+  double radial_growth = 0.05;        // relative step near the origin
+  double radial_resolution = 5e-4;    // largest step (units of r: 3e-3 rad, 0.03 rad/s)
+  int refine_starts = 8;              // best rays refined over the angle and by NLopt
   int verify_rays = 1440;  // rays (offset from the search rays) of the sublevel check, as rays
   // Threads of critical_level (the rays, the refinements and the check rays are shared out; the
   // result does not depend on it), 1..kMaxLevelThreads.

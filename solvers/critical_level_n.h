@@ -26,7 +26,7 @@ VectorFieldN shifted_field(const System& system, const Eigen::VectorXd& equilibr
 
 struct CriticalLevelNOptions {
   // Rays x = r·T u with |u| = 1 and xᵀP x = r² (P from V's quadratic part), r ≤ radius.
-  double radius = 10.0;             // search radius, in units of sqrt(V_2)
+  double radius = kLevelRadius;     // search radius, in units of sqrt(V_2)
   int directions = 2000;            // search directions (2 states: evenly spaced angles)
   int verify_directions = 8000;     // check directions, a different quasi-uniform set
   double r_min = 1e-3;              // relative to radius; below it V̇ < 0 is left to V_2

@@ -104,6 +104,7 @@ EvaluatorSpecN zubov_evaluator_spec(const ModelFile& model, const ZubovLyapunovN
       build.level.message);
   spec.V = build.zu.V;
   spec.equilibrium = model.scenario().post_fault_equilibrium();
+  spec.level_radius = options.level.radius;
   const System& post = model.scenario().stage(Stage::kPostFault);
   spec.model = {model.name(), model.description(), post.states()};
   spec.method = "zubov";

@@ -511,39 +511,143 @@ std::string certified_region(const EvaluatorSpec& spec, const CFamilyPrinter& pr
   return out;
 }
 
-// The values of s that NAME_is_inside tests at once, without a branch (gcc -O3 vectorises them).
-constexpr int kInsideBlock = 16;
-static_assert(LyapunovRegion::kRaySamples % kInsideBlock == 0, "whole blocks of s");
+// The segment test's constants and helper, before the function that uses them: the domain D
+// of the level search, the binomials of the Bernstein conversion and NAME_segment_split (the
+// de Casteljau halving of lib/lyapunov_region.cpp).
+std::string segment_helpers(const CFamilyPrinter& pr, const std::string& n, int m,
+                            const std::vector<double>& domain) {
+  std::vector<double> bp, bq;
+  for (int i = 0; i <= m; ++i) bp.push_back(binomial(m, i));
+  for (int i = 0; i <= m - 2; ++i) bq.push_back(binomial(m - 2, i));
+  const std::string real = pr.real();
+  std::string out = "\n/* The domain the critical level was searched on: y^T D y <= 1. */\n";
+  out += pr.real_array_constant(n + "_domain", domain);
+  out += "/* C(m, i) and C(m - 2, i): the Bernstein conversion of the segment test. */\n";
+  out += pr.real_array_constant(n + "_segment_binomial_p", bp);
+  out += pr.real_array_constant(n + "_segment_binomial_q", bq);
+  out +=
+      "\n/* de Casteljau at 1/2: the Bernstein coefficients of b (degree d) on both halves. */\n";
+  out += pr.function_head("void", n + "_segment_split",
+                          fmt::format("const {0}* b, int d, {0}* left, {0}* right, {0}* w", real));
+  out += fmt::format(
+      " {{\n"
+      "  int i, k;\n"
+      "  for (i = 0; i <= d; ++i) w[i] = b[i];\n"
+      "  left[0] = w[0];\n"
+      "  right[d] = w[d];\n"
+      "  for (k = 1; k <= d; ++k) {{\n"
+      "    for (i = 0; i <= d - k; ++i) w[i] = (w[i] + w[i + 1])*{};\n"
+      "    left[k] = w[0];\n"
+      "    right[d - k] = w[d - k];\n"
+      "  }}\n}}\n",
+      pr.literal(0.5));
+  return out;
+}
+
+// The statements of segment_verdict (lib/lyapunov_region.h) on v[0..m], operation for operation:
+// return 1 for kInside, 0 otherwise. Declares st, w, b, dp, top, nodes, next, clear; uses i, k.
+std::string segment_statements(const std::string& n, int m) {
+  const int d = m - 2, width = 2 * m;
+  return fmt::format(
+      "  for (i = 0; i <= {m}; ++i) st[i] = v[i];\n"
+      "  st[0] -= {n}_critical_level;\n"
+      "  for (i = 0; i <= {d}; ++i) st[{m1} + i] = v[i + 2];\n"
+      "  for (i = 0; i <= {m}; ++i) st[i] /= {n}_segment_binomial_p[i];\n"
+      "  for (k = 1; k <= {m}; ++k)\n"
+      "    for (i = {m}; i >= k; --i) st[i] += st[i - 1];\n"
+      "  for (i = 0; i <= {d}; ++i) st[{m1} + i] /= {n}_segment_binomial_q[i];\n"
+      "  for (k = 1; k <= {d}; ++k)\n"
+      "    for (i = {d}; i >= k; --i) st[{m1} + i] += st[{m} + i];\n"
+      "  dp[0] = 0;\n"
+      "  top = 1;\n"
+      "  nodes = 0;\n"
+      "  while (top > 0) {{\n"
+      "    --top;\n"
+      "    for (i = 0; i < {w}; ++i) b[i] = st[{w}*top + i];\n"
+      "    if (++nodes > {nodes}) return 0;\n"
+      "    if (!(b[0] <= 0) || !(b[{m}] <= 0)) return 0;\n"
+      "    if (!(b[{m1}] > 0) || !(b[{m1} + {d}] > 0)) return 0;\n"
+      "    clear = 1;\n"
+      "    for (i = 0; i <= {m}; ++i) clear = clear && b[i] <= 0;\n"
+      "    for (i = 0; i <= {d}; ++i) clear = clear && b[{m1} + i] > 0;\n"
+      "    if (clear) continue;\n"
+      "    next = dp[top] + 1;\n"
+      "    if (next > {depth}) return 0;\n"
+      "    {n}_segment_split(b, {m}, st + {w}*(top + 1), st + {w}*top, w);\n"
+      "    {n}_segment_split(b + {m1}, {d}, st + {w}*(top + 1) + {m1}, st + {w}*top + {m1}, w);\n"
+      "    dp[top] = dp[top + 1] = next;\n"
+      "    top += 2;\n"
+      "  }}\n"
+      "  return 1;\n}}\n",
+      fmt::arg("m", m), fmt::arg("m1", m + 1), fmt::arg("d", d), fmt::arg("w", width),
+      fmt::arg("n", n), fmt::arg("nodes", kSegmentNodes), fmt::arg("depth", kSegmentDepth));
+}
+
+// The declarations segment_statements needs.
+std::string segment_locals(const CFamilyPrinter& pr, int m) {
+  return fmt::format(
+      "  {0} st[{1}], w[{2}], b[{3}];\n"
+      "  int dp[{4}];\n"
+      "  int top, nodes, next, clear;\n",
+      pr.real(), 2 * m * (kSegmentDepth + 1), m + 1, 2 * m, kSegmentDepth + 1);
+}
+
+// The comment above the segment test.
+std::string segment_comment(const std::string& n, const char* y) {
+  return fmt::format(
+      "\n/* Inside the estimated stability domain as the level search sampled it (not a proof):\n"
+      " * {1} within {0}_domain (y^T D y <= 1: where the level was searched), and\n"
+      " * V <= {0}_critical_level and V > 0 on the whole segment from the SEP to the state (the\n"
+      " * origin's star-shaped part of {{V <= c}}; a truncated V dips below c, and below 0, far\n"
+      " * outside it). V(s y) - c and V(s y)/s^2 in Bernstein form on [0, 1], halved depth first\n"
+      " * until their coefficients show both, an end violates one, or the budget runs out (then\n"
+      " * 0): at most {2} subintervals down to width 2^-{3}, each O(degree^2) operations. */\n",
+      n, y, kSegmentNodes, kSegmentDepth);
+}
+
+void require_second_order(const std::vector<std::pair<int, double>>& low) {
+  for (const auto& [degree, value] : low)
+    if (value != 0.0)
+      throw Error(fmt::format(
+          "codegen: V must vanish to second order at the SEP for the segment test, but it has a "
+          "term of degree {} ({})",
+          degree, value));
+}
 
 // NAME_is_inside: LyapunovRegion::contains (lib/lyapunov_region.h) operation for operation, so
-// the same decisions in double: the degree-m parts V_m(x) from the powers of x1 and x2 (the
-// terms in the library's order), then V(s x) = Σ_m s^m V_m(x) by Horner in s, ≤ c at every s.
+// the same decisions in double: the domain, the degree-m parts v[m] = V_m(y) from the powers of
+// x1 and x2 (the terms in the library's order), then segment_verdict's Bernstein test.
 std::string is_inside_function(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
                                const std::string& function) {
   const std::string& n = spec.name;
   const std::string real = pr.real();
   const int m = spec.V.degree();
-  std::string out = fmt::format(
-      "\n/* Inside the estimated stability domain (Fig. 6: no reset): V <= {0}_critical_level\n"
-      " * at s = k/{1}, k = 1..{1}, along the segment from the SEP to the state (the origin's\n"
-      " * star-shaped part of {{V <= c}}; a truncated V also dips below c far outside it).\n"
-      " * V(s x) = sum_m s^m v[m], v[m] the degree-m part of V at x; {2} values of s at a time. "
-      "*/\n",
-      n, LyapunovRegion::kRaySamples, kInsideBlock);
+  if (m < 2) throw Error("codegen: the segment test needs a V of degree >= 2");
+  require_second_order({{0, spec.V.at(0, 0)}, {1, spec.V.at(1, 0)}, {1, spec.V.at(0, 1)}});
+  std::string out = segment_helpers(pr, n, m, spec.domain);
+  out += segment_comment(n, "y = (x1, omega)");
   out += pr.function_head(pr.bool_type(), function, fmt::format("{0} delta, {0} omega", real));
   out += fmt::format(
       " {{\n"
-      "  {0} p1[{2}], p2[{2}], v[{2}];\n"
-      "  int k, b, ok;\n"
+      "  {0} p1[{2}], p2[{2}], v[{2}], y[2], r;\n"
+      "{4}"
+      "  int i, k;\n"
       "  if (!{1}_in_range(delta, omega)) return 0;\n"
-      "  p1[1] = {1}_x1(delta);\n"
-      "  p2[1] = omega;\n"
+      "  y[0] = {1}_x1(delta);\n"
+      "  y[1] = omega;\n"
+      "  r = 0;\n"
+      "  for (i = 0; i < 2; ++i)\n"
+      "    for (k = 0; k < 2; ++k) r += {1}_domain[i*2 + k]*y[i]*y[k];\n"
+      "  if (!(r <= 1)) return 0;\n"
+      "  if (y[0] == 0 && y[1] == 0) return 1;\n"
+      "  p1[1] = y[0];\n"
+      "  p2[1] = y[1];\n"
       "  for (k = 2; k <= {3}; ++k) {{\n"
       "    p1[k] = p1[k - 1]*p1[1];\n"
       "    p2[k] = p2[k - 1]*p2[1];\n"
       "  }}\n"
       "  for (k = 0; k <= {3}; ++k) v[k] = 0;\n",
-      real, n, m + 1, m);
+      real, n, m + 1, m, segment_locals(pr, m));
   for (int i = 0; i <= m; ++i)  // RayPolynomial's loops: each v[i + j] sums in ascending i
     for (int j = 0; i + j <= m; ++j) {
       const double c = spec.V.at(i, j);
@@ -554,20 +658,7 @@ std::string is_inside_function(const EvaluatorSpec& spec, const CFamilyPrinter& 
       if (j > 0) term += fmt::format("*p2[{}]", j);
       out += fmt::format("  v[{}] += {};\n", i + j, term);
     }
-  std::vector<std::string> v;
-  for (int k = 0; k <= m; ++k) v.push_back(fmt::format("v[{}]", k));
-  out += fmt::format(
-      "  for (b = 0; b < {2}; b += {3}) {{\n"
-      "    ok = 1;\n"
-      "    for (k = b + 1; k <= b + {3}; ++k) {{\n"
-      "      const {0} s = ({0})k / ({0}){2};\n"
-      "      ok &= ({4} <= {1}_critical_level);\n"
-      "    }}\n"
-      "    if (!ok) return 0;\n"
-      "  }}\n"
-      "  return 1;\n}}\n",
-      real, n, LyapunovRegion::kRaySamples, kInsideBlock, pr.horner("s", v));
-  return out;
+  return out + segment_statements(n, m);
 }
 
 }  // namespace
@@ -683,7 +774,8 @@ bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision, 
         std::abs(omega) < range.omega))
     return false;
   if (spec.certified) return evaluator_is_inside_certified(spec, delta, omega);
-  return LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap}.contains(delta, omega);
+  return LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap, spec.domain}.contains(delta,
+                                                                                             omega);
 }
 
 // ---- n states (EvaluatorSpecN) ----
@@ -792,6 +884,7 @@ EvaluatorSpec EvaluatorSpecN::two_state() const {
   two.wrap = s[0].period.has_value();
   two.model = model;
   two.certified = certified;
+  two.domain = level_domain(V, level_radius);
   return two;
 }
 
@@ -952,26 +1045,43 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
         fmt::format("  g[{}] = {};\n", i, nested_horner(derivative(V, static_cast<size_t>(i)), pr));
   out += "}\n";
 
-  out += fmt::format(
-      "\n/* Inside the estimated stability domain: V <= {0}_critical_level at s = k/{1},\n"
-      " * k = 1..{1}, along the segment from the SEP to the state (the origin's star-shaped part\n"
-      " * of {{V <= c}}; a truncated V also dips below c far outside it). */\n",
-      n, LyapunovRegionN::kRaySamples);
+  const int m = spec.V.degree();
+  if (m < 2) throw Error("codegen: the segment test needs a V of degree >= 2");
+  std::vector<std::pair<int, double>> low;
+  for (const auto& t : spec.V.terms())
+    if (total_degree(t.alpha) < 2) low.emplace_back(total_degree(t.alpha), t.value);
+  require_second_order(low);
+  out += segment_helpers(pr, n, m, level_domain(spec.V, spec.level_radius));
+  out += segment_comment(n, "y = x - equilibrium (wrapped)");
   out += pr.function_head(pr.bool_type(),
                           n + (spec.certified ? "_is_inside_segment" : "_is_inside"), xs) +
          " {\n";
   out += fmt::format(
-      "  {0} y[{3}], z[{3}];\n"
-      "  int i, k;\n"
+      "  {0} y[{2}], pw[{2}][{3}], v[{3}], r;\n"
+      "{4}"
+      "  int i, k, zero = 1;\n"
       "  if (!{1}_in_range(x)) return 0;\n"
       "  {1}_shift(x, y);\n"
-      "  for (k = 1; k <= {2}; ++k) {{\n"
-      "    const {0} s = ({0})k / ({0}){2};\n"
-      "    for (i = 0; i < {3}; ++i) z[i] = s*y[i];\n"
-      "    if (!({1}_polynomial(z) <= {1}_critical_level)) return 0;\n"
+      "  r = 0;\n"
+      "  for (i = 0; i < {2}; ++i)\n"
+      "    for (k = 0; k < {2}; ++k) r += {1}_domain[i*{2} + k]*y[i]*y[k];\n"
+      "  if (!(r <= 1)) return 0;\n"
+      "  for (i = 0; i < {2}; ++i) zero = zero && y[i] == 0;\n"
+      "  if (zero) return 1;\n"
+      "  for (i = 0; i < {2}; ++i) {{\n"
+      "    pw[i][0] = 1;\n"
+      "    for (k = 1; k <= {5}; ++k) pw[i][k] = pw[i][k - 1]*y[i];\n"
       "  }}\n"
-      "  return 1;\n}}\n",
-      real, n, LyapunovRegionN::kRaySamples, dim);
+      "  for (k = 0; k <= {5}; ++k) v[k] = 0;\n",
+      real, n, dim, m + 1, segment_locals(pr, m), m);
+  for (const auto& t : spec.V.terms()) {  // RayPolynomialN's order: by degree, graded order
+    std::string term = pr.literal(t.value);
+    for (int i = 0; i < dim; ++i)
+      if (t.alpha[static_cast<size_t>(i)] > 0)
+        term += fmt::format("*pw[{}][{}]", i, t.alpha[static_cast<size_t>(i)]);
+    out += fmt::format("  v[{}] += {};\n", total_degree(t.alpha), term);
+  }
+  out += segment_statements(n, m);
 
   if (spec.certified) {
     std::vector<std::string> min_names;
@@ -1020,7 +1130,9 @@ bool evaluator_is_inside(const EvaluatorSpecN& spec, CodegenPrecision precision,
   for (Eigen::Index i = 0; i < x.size(); ++i)
     if (!(std::isfinite(x[i]) && std::abs(x[i] - spec.equilibrium[i]) < range)) return false;
   if (spec.certified) return evaluator_is_inside_certified(spec, x);
-  return LyapunovRegionN{spec.V, spec.level, spec.equilibrium, periods_of(spec.model)}.contains(x);
+  return LyapunovRegionN{spec.V, spec.level, spec.equilibrium, periods_of(spec.model),
+                         spec.level_radius}
+      .contains(x);
 }
 
 bool evaluator_is_inside_certified(const EvaluatorSpec& spec, double delta, double omega) {

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "lib/lyapunov_region.h"
 #include "lib/params.h"
 #include "lib/polynomial.h"
 #include "lib/polynomial_n.h"
@@ -52,6 +53,10 @@ struct EvaluatorSpec {
   // proof's summary to `inputs`); NAME_is_inside is then the certified test and the segment
   // test is NAME_is_inside_segment.
   std::optional<CertifiedRegionSpec> certified;
+  // The domain {y : yᵀ D y ≤ 1} (row-major D, y = (x1, x2)) the level was searched on, outside
+  // which the segment test rejects (lib/lyapunov_region.h): default the built-in level search's
+  // box; a model file's two_state() sets its search ellipsoid.
+  std::vector<double> domain = box_domain(kLevelDeltaMax, kLevelOmegaMax);
 };
 
 // V of a model file (symbolic/model_file.h) in y = x − equilibrium, each periodic state
@@ -69,6 +74,9 @@ struct EvaluatorSpecN {
   // grid NAME_certified_x<d>_min, _h<d>, _n<d> and NAME_certified_cells; NAME_is_inside is then
   // the certified test and the segment test is NAME_is_inside_segment.
   std::optional<CertifiedRegionSpec> certified;
+  // CriticalLevelNOptions::radius of the level search: the segment test's domain is
+  // level_domain(V, level_radius) (lib/lyapunov_region.h).
+  double level_radius = kLevelRadius;
 
   // The 2-state spec of a 2-state model (delta = x1, omega = x2). Throws Error("codegen: ...")
   // unless the second state's equilibrium is 0, it is not periodic, and the first state is

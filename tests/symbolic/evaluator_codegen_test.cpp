@@ -196,16 +196,48 @@ static inline void t_gradient_batch(size_t n, const double* delta, const double*
   }
 }
 
-/* Inside the estimated stability domain (Fig. 6: no reset): V <= t_critical_level
- * at s = k/128, k = 1..128, along the segment from the SEP to the state (the origin's
- * star-shaped part of {V <= c}; a truncated V also dips below c far outside it).
- * V(s x) = sum_m s^m v[m], v[m] the degree-m part of V at x; 16 values of s at a time. */
+/* The domain the critical level was searched on: y^T D y <= 1. */
+static const double t_domain[4] = {0.025330295910584444, 0.0, 0.0, 0.00027777777777777778};
+/* C(m, i) and C(m - 2, i): the Bernstein conversion of the segment test. */
+static const double t_segment_binomial_p[3] = {1.0, 2.0, 1.0};
+static const double t_segment_binomial_q[1] = {1.0};
+
+/* de Casteljau at 1/2: the Bernstein coefficients of b (degree d) on both halves. */
+static inline void t_segment_split(const double* b, int d, double* left, double* right, double* w) {
+  int i, k;
+  for (i = 0; i <= d; ++i) w[i] = b[i];
+  left[0] = w[0];
+  right[d] = w[d];
+  for (k = 1; k <= d; ++k) {
+    for (i = 0; i <= d - k; ++i) w[i] = (w[i] + w[i + 1])*0.5;
+    left[k] = w[0];
+    right[d - k] = w[d - k];
+  }
+}
+
+/* Inside the estimated stability domain as the level search sampled it (not a proof):
+ * y = (x1, omega) within t_domain (y^T D y <= 1: where the level was searched), and
+ * V <= t_critical_level and V > 0 on the whole segment from the SEP to the state (the
+ * origin's star-shaped part of {V <= c}; a truncated V dips below c, and below 0, far
+ * outside it). V(s y) - c and V(s y)/s^2 in Bernstein form on [0, 1], halved depth first
+ * until their coefficients show both, an end violates one, or the budget runs out (then
+ * 0): at most 256 subintervals down to width 2^-24, each O(degree^2) operations. */
 static inline int t_is_inside(double delta, double omega) {
-  double p1[3], p2[3], v[3];
-  int k, b, ok;
+  double p1[3], p2[3], v[3], y[2], r;
+  double st[100], w[3], b[4];
+  int dp[25];
+  int top, nodes, next, clear;
+  int i, k;
   if (!t_in_range(delta, omega)) return 0;
-  p1[1] = t_x1(delta);
-  p2[1] = omega;
+  y[0] = t_x1(delta);
+  y[1] = omega;
+  r = 0;
+  for (i = 0; i < 2; ++i)
+    for (k = 0; k < 2; ++k) r += t_domain[i*2 + k]*y[i]*y[k];
+  if (!(r <= 1)) return 0;
+  if (y[0] == 0 && y[1] == 0) return 1;
+  p1[1] = y[0];
+  p2[1] = y[1];
   for (k = 2; k <= 2; ++k) {
     p1[k] = p1[k - 1]*p1[1];
     p2[k] = p2[k - 1]*p2[1];
@@ -214,13 +246,34 @@ static inline int t_is_inside(double delta, double omega) {
   v[2] += 3.0*p2[2];
   v[2] += -0.10000000000000001*p1[1]*p2[1];
   v[2] += 0.5*p1[2];
-  for (b = 0; b < 128; b += 16) {
-    ok = 1;
-    for (k = b + 1; k <= b + 16; ++k) {
-      const double s = (double)k / (double)128;
-      ok &= (v[0] + s*(v[1] + s*v[2]) <= t_critical_level);
-    }
-    if (!ok) return 0;
+  for (i = 0; i <= 2; ++i) st[i] = v[i];
+  st[0] -= t_critical_level;
+  for (i = 0; i <= 0; ++i) st[3 + i] = v[i + 2];
+  for (i = 0; i <= 2; ++i) st[i] /= t_segment_binomial_p[i];
+  for (k = 1; k <= 2; ++k)
+    for (i = 2; i >= k; --i) st[i] += st[i - 1];
+  for (i = 0; i <= 0; ++i) st[3 + i] /= t_segment_binomial_q[i];
+  for (k = 1; k <= 0; ++k)
+    for (i = 0; i >= k; --i) st[3 + i] += st[2 + i];
+  dp[0] = 0;
+  top = 1;
+  nodes = 0;
+  while (top > 0) {
+    --top;
+    for (i = 0; i < 4; ++i) b[i] = st[4*top + i];
+    if (++nodes > 256) return 0;
+    if (!(b[0] <= 0) || !(b[2] <= 0)) return 0;
+    if (!(b[3] > 0) || !(b[3 + 0] > 0)) return 0;
+    clear = 1;
+    for (i = 0; i <= 2; ++i) clear = clear && b[i] <= 0;
+    for (i = 0; i <= 0; ++i) clear = clear && b[3 + i] > 0;
+    if (clear) continue;
+    next = dp[top] + 1;
+    if (next > 24) return 0;
+    t_segment_split(b, 2, st + 4*(top + 1), st + 4*top, w);
+    t_segment_split(b + 3, 0, st + 4*(top + 1) + 3, st + 4*top + 3, w);
+    dp[top] = dp[top + 1] = next;
+    top += 2;
   }
   return 1;
 }
@@ -347,16 +400,48 @@ inline void t_gradient_batch(std::size_t n, const float* delta, const float* ome
   }
 }
 
-/* Inside the estimated stability domain (Fig. 6: no reset): V <= t_critical_level
- * at s = k/128, k = 1..128, along the segment from the SEP to the state (the origin's
- * star-shaped part of {V <= c}; a truncated V also dips below c far outside it).
- * V(s x) = sum_m s^m v[m], v[m] the degree-m part of V at x; 16 values of s at a time. */
+/* The domain the critical level was searched on: y^T D y <= 1. */
+inline constexpr float t_domain[4] = {0.0253302958f, 0.0f, 0.0f, 0.000277777785f};
+/* C(m, i) and C(m - 2, i): the Bernstein conversion of the segment test. */
+inline constexpr float t_segment_binomial_p[3] = {1.0f, 2.0f, 1.0f};
+inline constexpr float t_segment_binomial_q[1] = {1.0f};
+
+/* de Casteljau at 1/2: the Bernstein coefficients of b (degree d) on both halves. */
+inline void t_segment_split(const float* b, int d, float* left, float* right, float* w) noexcept {
+  int i, k;
+  for (i = 0; i <= d; ++i) w[i] = b[i];
+  left[0] = w[0];
+  right[d] = w[d];
+  for (k = 1; k <= d; ++k) {
+    for (i = 0; i <= d - k; ++i) w[i] = (w[i] + w[i + 1])*0.5f;
+    left[k] = w[0];
+    right[d - k] = w[d - k];
+  }
+}
+
+/* Inside the estimated stability domain as the level search sampled it (not a proof):
+ * y = (x1, omega) within t_domain (y^T D y <= 1: where the level was searched), and
+ * V <= t_critical_level and V > 0 on the whole segment from the SEP to the state (the
+ * origin's star-shaped part of {V <= c}; a truncated V dips below c, and below 0, far
+ * outside it). V(s y) - c and V(s y)/s^2 in Bernstein form on [0, 1], halved depth first
+ * until their coefficients show both, an end violates one, or the budget runs out (then
+ * 0): at most 256 subintervals down to width 2^-24, each O(degree^2) operations. */
 inline bool t_is_inside(float delta, float omega) noexcept {
-  float p1[3], p2[3], v[3];
-  int k, b, ok;
+  float p1[3], p2[3], v[3], y[2], r;
+  float st[100], w[3], b[4];
+  int dp[25];
+  int top, nodes, next, clear;
+  int i, k;
   if (!t_in_range(delta, omega)) return 0;
-  p1[1] = t_x1(delta);
-  p2[1] = omega;
+  y[0] = t_x1(delta);
+  y[1] = omega;
+  r = 0;
+  for (i = 0; i < 2; ++i)
+    for (k = 0; k < 2; ++k) r += t_domain[i*2 + k]*y[i]*y[k];
+  if (!(r <= 1)) return 0;
+  if (y[0] == 0 && y[1] == 0) return 1;
+  p1[1] = y[0];
+  p2[1] = y[1];
   for (k = 2; k <= 2; ++k) {
     p1[k] = p1[k - 1]*p1[1];
     p2[k] = p2[k - 1]*p2[1];
@@ -365,13 +450,34 @@ inline bool t_is_inside(float delta, float omega) noexcept {
   v[2] += 3.0f*p2[2];
   v[2] += -0.100000001f*p1[1]*p2[1];
   v[2] += 0.5f*p1[2];
-  for (b = 0; b < 128; b += 16) {
-    ok = 1;
-    for (k = b + 1; k <= b + 16; ++k) {
-      const float s = (float)k / (float)128;
-      ok &= (v[0] + s*(v[1] + s*v[2]) <= t_critical_level);
-    }
-    if (!ok) return 0;
+  for (i = 0; i <= 2; ++i) st[i] = v[i];
+  st[0] -= t_critical_level;
+  for (i = 0; i <= 0; ++i) st[3 + i] = v[i + 2];
+  for (i = 0; i <= 2; ++i) st[i] /= t_segment_binomial_p[i];
+  for (k = 1; k <= 2; ++k)
+    for (i = 2; i >= k; --i) st[i] += st[i - 1];
+  for (i = 0; i <= 0; ++i) st[3 + i] /= t_segment_binomial_q[i];
+  for (k = 1; k <= 0; ++k)
+    for (i = 0; i >= k; --i) st[3 + i] += st[2 + i];
+  dp[0] = 0;
+  top = 1;
+  nodes = 0;
+  while (top > 0) {
+    --top;
+    for (i = 0; i < 4; ++i) b[i] = st[4*top + i];
+    if (++nodes > 256) return 0;
+    if (!(b[0] <= 0) || !(b[2] <= 0)) return 0;
+    if (!(b[3] > 0) || !(b[3 + 0] > 0)) return 0;
+    clear = 1;
+    for (i = 0; i <= 2; ++i) clear = clear && b[i] <= 0;
+    for (i = 0; i <= 0; ++i) clear = clear && b[3 + i] > 0;
+    if (clear) continue;
+    next = dp[top] + 1;
+    if (next > 24) return 0;
+    t_segment_split(b, 2, st + 4*(top + 1), st + 4*top, w);
+    t_segment_split(b + 3, 0, st + 4*(top + 1) + 3, st + 4*top + 3, w);
+    dp[top] = dp[top + 1] = next;
+    top += 2;
   }
   return 1;
 }
