@@ -159,52 +159,88 @@ class RaySearch {
   }
 
   // Checks the origin's star-shaped part of {V < c} along rays: V reaches c before the search
-  // radius, with V > 0 and V̇ < 0 before it. Returns an empty string when it passes; on a
-  // V̇ ≥ 0 point inside, *violation is set to its ray's angle (a missed, lower candidate). The
-  // rays are shared out among the threads; the problem reported is that of the first failing
-  // ray, as in a pass in order.
-  std::string verify(double c, std::optional<double>* violation) const {
+  // radius, with V > 0 and V̇ < 0 before it (V̇ at the samples, V on the whole segment up to the
+  // last sample below c). Between neighbouring rays whose crossings differ by more than
+  // kThinJump, kThinRays more rays. Returns an empty string when it passes; on a V̇ ≥ 0 point
+  // inside, *violation is set to its ray's angle (a missed, lower candidate). The rays are
+  // shared out among the threads; the problem reported is that of the first failing ray, as
+  // in a pass in order. *thin_rays is set to the number of rays added.
+  std::string verify(double c, std::optional<double>* violation, int* thin_rays) const {
     *violation = std::nullopt;
+    *thin_rays = 0;
     const int n = o_.verify_rays;
-    const auto angle = [n](int k) { return 2.0 * kPi * (k + 0.5) / n; };
+    std::vector<double> angles(static_cast<size_t>(n)), reached;
+    for (int k = 0; k < n; ++k) angles[static_cast<size_t>(k)] = 2.0 * kPi * (k + 0.5) / n;
+    std::string problem = verify_rays(angles, c, violation, &reached);
+    if (!problem.empty()) return problem;
+    std::vector<double> thin;
+    for (int k = 0; k < n; ++k) {
+      const double a = reached[static_cast<size_t>(k)],
+                   b = reached[static_cast<size_t>((k + 1) % n)];
+      if (!(std::abs(a - b) > internal::kThinJump * std::min(a, b))) continue;
+      for (int i = 1; i <= internal::kThinRays; ++i)
+        thin.push_back(angles[static_cast<size_t>(k)] +
+                       2.0 * kPi / n * i / (internal::kThinRays + 1));
+    }
+    *thin_rays = static_cast<int>(thin.size());
+    if (thin.empty()) return {};
+    return verify_rays(thin, c, violation, &reached);
+  }
+
+  // verify() on the rays at `angles`, in order: the first failing ray's problem (empty: all
+  // passed) and *reached[k] the radius of the first sample with V ≥ c on ray k.
+  std::string verify_rays(const std::vector<double>& angles, double c,
+                          std::optional<double>* violation, std::vector<double>* reached) const {
+    const int n = static_cast<int>(angles.size());
     std::vector<std::string> problems(static_cast<size_t>(n));
     std::vector<char> vdot_violations(static_cast<size_t>(n), 0);
+    reached->assign(static_cast<size_t>(n), 1.0);
     std::atomic<int> first_failure{n};
     internal::parallel_for(n, o_.threads, [&](int k) {
       if (k > first_failure) return;  // a ray before k already failed
       bool vdot_violation = false;
-      problems[static_cast<size_t>(k)] = verify_ray(angle(k), c, &vdot_violation);
-      vdot_violations[static_cast<size_t>(k)] = vdot_violation;
-      if (problems[static_cast<size_t>(k)].empty()) return;
+      const size_t i = static_cast<size_t>(k);
+      problems[i] = verify_ray(angles[i], c, &vdot_violation, &(*reached)[i]);
+      vdot_violations[i] = vdot_violation;
+      if (problems[i].empty()) return;
       int seen = first_failure;
       while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {
       }
     });
     const int k = first_failure;
     if (k == n) return {};
-    if (vdot_violations[static_cast<size_t>(k)]) *violation = angle(k);
+    if (vdot_violations[static_cast<size_t>(k)]) *violation = angles[static_cast<size_t>(k)];
     return problems[static_cast<size_t>(k)];
   }
 
   // The check of verify() on the ray at angle theta; *vdot_violation is set when it fails with
-  // V̇ ≥ 0 inside.
-  std::string verify_ray(double theta, double c, bool* vdot_violation) const {
+  // V̇ ≥ 0 inside, *reached to the radius of the first sample with V ≥ c.
+  std::string verify_ray(double theta, double c, bool* vdot_violation, double* reached) const {
     const double rel = 1e-9 * std::max(1.0, std::abs(c));
     const Ray along = ray(theta);
     double vs[internal::kRayBlock], ds[internal::kRayBlock];
+    // Passed at radius r (the first sample with V ≥ c): V on the segment below it.
+    const auto passed = [&](size_t k) {
+      *reached = radii_[k];
+      const std::string problem = k == 0 ? std::string()
+                                         : internal::segment_problem(internal::ray_segment(
+                                               along.V.coefficients(), radii_[k - 1], c));
+      return problem.empty() ? problem : fmt::format("{} along θ = {:.6f} rad", problem, theta);
+    };
     for (size_t k0 = 0; k0 < radii_.size(); k0 += internal::kRayBlock) {
       const int m = static_cast<int>(std::min<size_t>(internal::kRayBlock, radii_.size() - k0));
       samples(along, k0, m, vs, ds);
       for (int i = 0; i < m; ++i) {
+        const size_t k = k0 + static_cast<size_t>(i);
         const double v = vs[i];
-        if (v >= c - rel) return {};
-        const auto x = [&] { return point(along, radii_[k0 + static_cast<size_t>(i)]); };
+        if (v >= c - rel) return passed(k);
+        const auto x = [&] { return point(along, radii_[k]); };
         if (!(v > 0))
           return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x()[0], x()[1]);
         if (ds[i] >= 0) {
           // Between samples V may touch c at the V̇ root itself (the tangency): decide by the
           // bisected root, not by the sample past it.
-          if (first_root(theta).value >= c - rel) return {};
+          if (first_root(theta).value >= c - rel) return passed(k);
           *vdot_violation = true;
           return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x()[0],
                              x()[1], v);
@@ -377,8 +413,12 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
   if (best.value < ray_best) result.nlopt_improvements = 1;
 
   const double dverify = 2.0 * kPi / options.verify_rays;
+  int thin_rays = 0;
   const auto checked = internal::check_level<double>(
-      best, [&](double c, std::optional<double>* violation) { return search.verify(c, violation); },
+      best,
+      [&](double c, std::optional<double>* violation) {
+        return search.verify(c, violation, &thin_rays);
+      },
       [&](double theta) { return refine(theta, dverify, search.first_root(theta)); });
   internal::set_verdict(result, checked);
   const std::string& problem = checked.problem;
@@ -387,8 +427,11 @@ CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,
       "min of V on V̇=0 (first root on rays) at ({:.6g}, {:.6g}); {} rays, best ray {:.8g}, "
       "refined {:.8g}, {} re-check(s); {}",
       best.x[0], best.x[1], options.rays, ray_best, best.value, checked.rechecks,
-      result.verified ? "sublevel set bounded with V > 0, V̇ < 0 on the check rays"
-                      : (best.value > 0 ? "check failed: " + problem : std::string("c ≤ 0")));
+      result.verified
+          ? fmt::format("sublevel set bounded with V > 0, V̇ < 0 on the check rays ({} more "
+                        "where the region is thin)",
+                        thin_rays)
+          : (best.value > 0 ? "check failed: " + problem : std::string("c ≤ 0")));
   return result;
 }
 

@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "lib/lyapunov_region.h"
 #include "solvers/critical_level.h"
 
 namespace lyapkit::internal {
@@ -100,6 +101,39 @@ void parallel_for(int n, int threads, const Body& body) {
   for (const std::exception_ptr& error : errors)
     if (error) std::rethrow_exception(error);
 }
+
+// The segment of a check ray r·w, r ∈ [0, r_end], from V(r w) = Σ coefficients[m] r^m:
+// segment_verdict of V(s·r_end·w), i.e. V ≤ c and V > 0 on the whole segment, not only at the
+// ray's samples (lib/lyapunov_region.h).
+inline SegmentVerdict ray_segment(const std::vector<double>& coefficients, double r_end, double c) {
+  std::vector<double> v(coefficients);
+  double power = 1;
+  for (double& x : v) {
+    x *= power;
+    power *= r_end;
+  }
+  return segment_verdict(v, c);
+}
+
+// Where the check of a ray failed on the whole segment below its last sample under c: empty
+// when it passed (kInside, or kAboveLevel: V reaches c between samples before that sample, so
+// the ray's region ends earlier and its samples checked more than needed).
+inline std::string segment_problem(SegmentVerdict verdict) {
+  switch (verdict) {
+    case SegmentVerdict::kNotPositive:
+      return "V <= 0 between the samples inside {V < c}";
+    case SegmentVerdict::kUndecided:
+      return "V < c and V > 0 not decided between the samples (segment budget)";
+    default:
+      return {};
+  }
+}
+
+// Rays whose first crossings of c differ by more than this fraction of the smaller one have a
+// thin part of the region between them (a sliver or a finger): the check adds kThinRays rays
+// between them.
+inline constexpr double kThinJump = 0.25;
+inline constexpr int kThinRays = 16;
 
 template <class Candidate>
 struct CheckedLevel {

@@ -22,6 +22,13 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaxDirections = 1000000;
 constexpr int kMaxRefineEvaluations = 400;
+constexpr int kMaxCriticalPointEvaluations = 1000;
+// The constrained refinement replaces a level only when it lowers it by more than this
+// fraction: below it the gain is the optimiser's noise (it sees the field's last bits, which
+// may differ between runs with the memory alignment of the vectorised field), and the level
+// stays the ray search's, bit for bit.
+constexpr double kSignificantDrop = 1e-12;
+constexpr double kDistinctSpacings = 4.0;
 
 struct Candidate {
   Eigen::VectorXd u;  // direction on the unit sphere
@@ -29,6 +36,10 @@ struct Candidate {
   Eigen::VectorXd x;    // the point of the level (empty when capped)
   bool capped = false;  // the march stopped above the cap: value is only a lower bound
 };
+
+bool significantly_lower(const Candidate& a, const Candidate& b) {
+  return a.value < b.value - kSignificantDrop * std::abs(b.value);
+}
 
 std::vector<double> radial_grid(const CriticalLevelNOptions& o) {
   std::vector<double> radii;
@@ -46,6 +57,10 @@ class RaySearch {
 
   Eigen::VectorXd point(const Eigen::VectorXd& u, double r) const { return r * (t_ * u); }
   double vdot(const Eigen::VectorXd& x) const { return V_.gradient(x).dot(f_(x)); }
+  // x = T z.
+  Eigen::VectorXd from_metric(const double* z, int n) const {
+    return t_ * Eigen::Map<const Eigen::VectorXd>(z, n);
+  }
 
   // The largest level whose first crossing on the ray comes before the first root of V̇ (or
   // the first V ≤ 0), bisected; value ∞ when V̇ < 0 and V > 0 on the whole ray. Stops once V
@@ -113,9 +128,59 @@ class RaySearch {
     return data.best;
   }
 
+  // NLopt (COBYLA): min V(T z) s.t. V̇(T z) = 0 for z within 10% of |z0| of the candidate's
+  // z0 = T⁻¹x (the metric's coordinates), then snapped back to the first root on the ray
+  // through the result, so only a genuine first-root value is returned (as in 2 states).
+  Candidate refine_critical_point(const Candidate& start) const {
+    if (start.capped || !std::isfinite(start.value) || start.x.size() == 0) return start;
+    const int n = static_cast<int>(start.u.size());
+    const Eigen::VectorXd z0 = start.r * start.u;
+    struct Data {
+      const RaySearch* self;
+    } data{this};
+    auto objective = [](unsigned m, const double* z, double*, void* p) {
+      const auto* self = static_cast<const Data*>(p)->self;
+      return self->V_.value(self->from_metric(z, static_cast<int>(m)));
+    };
+    auto constraint = [](unsigned m, const double* z, double*, void* p) {
+      const auto* self = static_cast<const Data*>(p)->self;
+      return self->vdot(self->from_metric(z, static_cast<int>(m)));
+    };
+    try {
+      nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(n));
+      opt.set_min_objective(objective, &data);
+      opt.add_equality_constraint(constraint, &data, 1e-12);
+      const double h = 0.1 * z0.norm();
+      std::vector<double> lo(static_cast<size_t>(n)), hi(lo), z(lo);
+      for (int i = 0; i < n; ++i) {
+        z[static_cast<size_t>(i)] = z0[i];
+        lo[static_cast<size_t>(i)] = z0[i] - h;
+        hi[static_cast<size_t>(i)] = z0[i] + h;
+      }
+      opt.set_lower_bounds(lo);
+      opt.set_upper_bounds(hi);
+      opt.set_initial_step(std::vector<double>(static_cast<size_t>(n), 0.1 * h));
+      opt.set_xtol_rel(1e-12);
+      opt.set_maxeval(kMaxCriticalPointEvaluations);
+      double fz = 0;
+      try {
+        opt.optimize(z, fz);
+      } catch (const nlopt::roundoff_limited&) {
+        // z holds the best point found; still usable.
+      }
+      const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(z.data(), n).normalized();
+      if (!u.allFinite()) return start;
+      const Candidate c = first_root(u);
+      return significantly_lower(c, start) ? c : start;
+    } catch (const std::exception& e) {
+      throw Error(fmt::format("critical_level_n: NLopt failed: {}", e.what()));
+    }
+  }
+
   // The star-shaped part of {V < c} on the check directions: V reaches c within the radius,
-  // with V > 0 and V̇ < 0 before it. Empty string when it passes; on V̇ ≥ 0 inside,
-  // *violation is that direction (a lower candidate between the search rays).
+  // with V̇ < 0 at the samples before it and V > 0 on the whole segment (segment_verdict). Empty
+  // string when it passes; on V̇ ≥ 0 inside, *violation is that direction (a lower candidate between
+  // the search rays).
   std::string verify(double c, const std::vector<Eigen::VectorXd>& directions,
                      std::optional<Eigen::VectorXd>* violation) const {
     *violation = std::nullopt;
@@ -124,8 +189,9 @@ class RaySearch {
       const Eigen::VectorXd w = t_ * u;
       const RayPolynomialN ray = V_.along(w);
       bool reached = false;
-      for (const double r : radii_) {
-        const double v = ray.value(r);
+      size_t k = 0;
+      for (; k < radii_.size(); ++k) {
+        const double r = radii_[k], v = ray.value(r);
         if (v >= c - rel) {
           reached = true;
           break;
@@ -145,6 +211,11 @@ class RaySearch {
       if (!reached)
         return fmt::format("{{V < c}} is not bounded within the search radius along ({:.4f})",
                            fmt::join(u, ", "));
+      // V on the whole segment below the last sample under c.
+      const std::string problem = k == 0 ? std::string()
+                                         : internal::segment_problem(internal::ray_segment(
+                                               ray.coefficients(), radii_[k - 1], c));
+      if (!problem.empty()) return fmt::format("{} along ({:.4f})", problem, fmt::join(u, ", "));
     }
     return {};
   }
@@ -267,9 +338,32 @@ CriticalLevelNResult critical_level_n(const PolynomialN& V, const VectorFieldN& 
   // Angular spacing of the search directions: (area of the unit sphere / count)^(1/(n−1)).
   const double area = 2.0 * std::pow(kPi, 0.5 * n) / std::tgamma(0.5 * n);
   const double spacing = std::pow(area / options.directions, 1.0 / (n - 1));
+  // A start refined over the direction, then as a constrained minimum of V on V̇ = 0.
+  const auto refine = [&](const Candidate& start) {
+    const Candidate directed = search.refine(start, spacing);
+    const Candidate constrained = search.refine_critical_point(directed);
+    return significantly_lower(constrained, directed) ? constrained : directed;
+  };
   for (int k = 0; k < options.refine_starts && std::isfinite(rays[k].value); ++k) {
     const Candidate c = search.refine(rays[k], spacing);
     if (c.value < best.value) best = c;
+  }
+  if (const Candidate c = search.refine_critical_point(best); significantly_lower(c, best))
+    best = c;
+  // The best rays often share one basin: the constrained search also starts from the best ray
+  // of up to refine_starts others, each more than kDistinctSpacings search spacings from every
+  // start before it (a critical point between the search rays, below the rays' levels).
+  std::vector<const Candidate*> distinct;
+  for (const Candidate& ray : rays) {
+    if (static_cast<int>(distinct.size()) >= options.refine_starts || !std::isfinite(ray.value))
+      break;
+    bool far = true;
+    for (const Candidate* s : distinct)
+      far = far && std::acos(std::clamp(ray.u.dot(s->u), -1.0, 1.0)) > kDistinctSpacings * spacing;
+    if (!far) continue;
+    distinct.push_back(&ray);
+    const Candidate c = search.refine_critical_point(ray);
+    if (significantly_lower(c, best)) best = c;
   }
 
   const auto check = sphere_directions(n, options.verify_directions, 0.5);
@@ -278,7 +372,7 @@ CriticalLevelNResult critical_level_n(const PolynomialN& V, const VectorFieldN& 
       [&](double c, std::optional<Eigen::VectorXd>* violation) {
         return search.verify(c, check, violation);
       },
-      [&](const Eigen::VectorXd& u) { return search.refine(search.first_root(u), spacing); });
+      [&](const Eigen::VectorXd& u) { return refine(search.first_root(u)); });
   internal::set_verdict(result, checked);
   const std::string& problem = checked.problem;
   best = checked.best;

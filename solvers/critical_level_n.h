@@ -32,7 +32,7 @@ struct CriticalLevelNOptions {
   double r_min = 1e-3;              // relative to radius; below it V̇ < 0 is left to V_2
   double radial_growth = 0.05;      // relative step near the origin
   double radial_resolution = 1e-3;  // largest step, relative to radius
-  int refine_starts = 8;            // best directions refined by NLopt
+  int refine_starts = 8;  // best directions refined by NLopt (direction, then min V on V̇ = 0)
   // Throws Error naming the field for a value out of range (non-finite, ≤ 0, too few rays).
   void validate() const;
 };
