@@ -27,7 +27,9 @@
 #include "lib/version.h"
 #include "solvers/atrm.h"
 #include "solvers/critical_level.h"
+#include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/dynamics.h"
+#include "symbolic/model_file.h"
 #include "symbolic/zubov.h"
 
 namespace lyapkit {
@@ -1100,6 +1102,55 @@ EvaluatorSpecN tiny_three_state() {
   spec.name = "t3";
   spec.method = "zubov";
   return spec;
+}
+
+// Issue 21: the segment tests of the model files' headers (V^(16), sampled level) accepted
+// (δ_s, 5000) for smib (V on the segment reaches 1.027 > c = 0.720, and every |ω| in
+// [2e3, 1e6]), and for vanderpol (2.8149208734124187, 0.6260585432884449), where V = −6605
+// between two of the 128 samples' peaks, and (−1e4, 3e4). Compiled in C and C++, the headers
+// reject them, and decide as the library on far and ordinary states.
+TEST(EvaluatorCodegen, ModelFileHeadersRejectTheStatesOfIssue21AndAgreeWithTheLibrary) {
+  struct Case {
+    std::string model, name;
+    std::vector<Sample> quoted;
+  };
+  const double smib_sep = ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml")
+                              .scenario()
+                              .post_fault_equilibrium()[0];
+  const Case cases[] = {
+      {"smib", "smn", {{smib_sep, 5000.0}, {smib_sep, 2e3}, {smib_sep, -2e3}, {smib_sep, 1e6}}},
+      {"vanderpol", "vdp", {{2.8149208734124187, 0.6260585432884449}, {-1e4, 3e4}}}};
+  for (const Case& c : cases) {
+    const ModelFile model =
+        ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/" + c.model + ".toml");
+    const ZubovLyapunovNOptions zo;
+    const ZubovLyapunovN build = build_zubov_lyapunov(model, zo, "test");
+    EvaluatorSpecN spec_n = zubov_evaluator_spec(model, build, zo);
+    spec_n.name = c.name;
+    const EvaluatorSpec spec = spec_n.two_state();
+    std::vector<Sample> states = c.quoted;
+    std::mt19937_64 rng(21);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), exponent(1.0, 6.0);
+    for (int k = 0; k < 500; ++k)
+      states.push_back(
+          {spec.sep_delta + 4 * u(rng), std::copysign(std::pow(10.0, exponent(rng)), u(rng))});
+    for (const Sample& s : samples(spec.sep_delta, 2000)) states.push_back(s);
+    for (const CodegenLanguage language : {CodegenLanguage::kC, CodegenLanguage::kCpp}) {
+      const std::vector<Evaluated> got =
+          compile_and_run(spec, {language, CodegenPrecision::kDouble}, states);
+      ASSERT_EQ(got.size(), states.size());
+      int inside = 0;
+      for (size_t k = 0; k < states.size(); ++k) {
+        const bool library =
+            evaluator_is_inside(spec, CodegenPrecision::kDouble, states[k].delta, states[k].omega);
+        EXPECT_EQ(got[k].inside != 0, library)
+            << c.model << " (" << states[k].delta << ", " << states[k].omega << ")";
+        if (k < c.quoted.size()) EXPECT_EQ(got[k].inside, 0) << c.model << " quoted state " << k;
+        inside += library;
+      }
+      EXPECT_GT(inside, 20) << c.model;
+    }
+  }
 }
 
 TEST(EvaluatorCodegen, PrintsTinyThreeStatePolynomialAsNestedHorner) {
