@@ -1,13 +1,18 @@
 #include "solvers/critical_level_n.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include "lib/error.h"
+#include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/model_file.h"
 #include "symbolic/zubov_n.h"
 
@@ -154,6 +159,110 @@ TEST(CriticalLevelN, ThreeStateRegionConvergesUnderSimulation) {
     for (int k = 0; k < 40000; ++k) x = rk4_step(shifted, x, 1e-4);  // 4 s
     EXPECT_LT(x.norm(), 1e-3) << "from direction (" << u.transpose() << ")";
   }
+}
+
+// Issue 21 (6 states): the level must not lie above a critical point (V̇ = 0) that a local
+// search finds inside its region. Three machines against an infinite bus, V^(4) with the
+// default φ; the test's own search: from random starts, Newton onto V̇ = 0 (∇V̇ by central
+// differences) and steepest descent of V projected on that surface. Every point it finds with
+// V < c must lie outside the region (V ≥ c or V ≤ 0 somewhere on the segment from the SEP, on
+// 4000 samples), and it must find the level's own critical point (V = c).
+TEST(CriticalLevelN, SixStateLevelIsNotAboveACriticalPointInItsRegion) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() /
+      ("lyapkit_three_machines_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(path) << R"(name = "three_machines"
+description = "three swing equations against an infinite bus"
+states = ["d1", "w1", "d2", "w2", "d3", "w3"]
+[parameters]
+P1 = 0.8
+P2 = 0.6
+P3 = 0.7
+B = 1.5
+K = 0.4
+D = 0.2
+M = 0.15
+[dynamics]
+d1 = "w1"
+w1 = "(P1 - B*sin(d1) - K*sin(d1 - d2) - K*sin(d1 - d3) - D*w1)/M"
+d2 = "w2"
+w2 = "(P2 - B*sin(d2) - K*sin(d2 - d1) - K*sin(d2 - d3) - D*w2)/M"
+d3 = "w3"
+w3 = "(P3 - B*sin(d3) - K*sin(d3 - d1) - K*sin(d3 - d2) - D*w3)/M"
+[equilibrium]
+d1 = 0.5
+w1 = 0.0
+d2 = 0.4
+w2 = 0.0
+d3 = 0.45
+w3 = 0.0
+)";
+  const ModelFile file = ModelFile::load(path.string());
+  std::filesystem::remove(path);
+  const ZubovNResult zu = zubov_of(file, 4, default_phi(6), Arithmetic::kExact);
+  const FaultScenario& scenario = file.scenario();
+  const VectorFieldN f =
+      shifted_field(scenario.stage(Stage::kPostFault), scenario.post_fault_equilibrium());
+  const CriticalLevelNResult r = critical_level_n(zu.V, f);
+  ASSERT_TRUE(r.c && r.verified) << r.message;
+  const double c = *r.c;
+  const PolynomialN& V = zu.V;
+  const auto vdot = [&](const Eigen::VectorXd& y) { return V.gradient(y).dot(f(y)); };
+  const auto vdot_gradient = [&](const Eigen::VectorXd& y) {
+    Eigen::VectorXd g(6);
+    for (int i = 0; i < 6; ++i) {
+      const double h = 1e-6 * std::max(1.0, std::abs(y[i]));
+      Eigen::VectorXd a = y, b = y;
+      a[i] += h;
+      b[i] -= h;
+      g[i] = (vdot(a) - vdot(b)) / (2 * h);
+    }
+    return g;
+  };
+  const auto project = [&](Eigen::VectorXd y) {
+    for (int it = 0; it < 4; ++it) {
+      const Eigen::VectorXd g = vdot_gradient(y);
+      y -= vdot(y) / g.squaredNorm() * g;
+    }
+    return y;
+  };
+  const auto in_region = [&](const Eigen::VectorXd& y) {
+    for (int k = 1; k <= 4000; ++k) {
+      const double v = V.value(k / 4000.0 * y);
+      if (!(v < c && v > 0)) return false;
+    }
+    return true;
+  };
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> normal(0.0, 0.6);
+  int found = 0, at_level = 0;
+  for (int start = 0; start < 60; ++start) {
+    Eigen::VectorXd y(6);
+    for (int i = 0; i < 6; ++i) y[i] = normal(rng);
+    y = project(y);
+    double step = 0.05;
+    for (int it = 0; it < 150 && y.allFinite() && step > 1e-12; ++it) {
+      const Eigen::VectorXd n = vdot_gradient(y).normalized(), g = V.gradient(y);
+      const Eigen::VectorXd d = g - g.dot(n) * n;
+      const Eigen::VectorXd next = project(y - step * d);
+      if (next.allFinite() && V.value(next) < V.value(y)) {
+        y = next;
+        step *= 1.5;
+      } else {
+        step *= 0.5;
+      }
+    }
+    if (!y.allFinite() || y.norm() < 1e-3 ||
+        std::abs(vdot(y)) > 1e-9 * V.gradient(y).norm() * f(y).norm())
+      continue;
+    ++found;
+    const double v = V.value(y);
+    if (std::abs(v - c) < 1e-6 * c) ++at_level;
+    if (v < c * (1 - 1e-9))
+      EXPECT_FALSE(in_region(y)) << "V̇ = 0 at V = " << v << " < c = " << c << " inside the region";
+  }
+  EXPECT_GT(found, 10);
+  EXPECT_GE(at_level, 1);
 }
 
 TEST(CriticalLevelN, RejectsInvalidOptions) {
