@@ -23,6 +23,9 @@ using Intervals = std::vector<std::pair<double, double>>;
 constexpr double kSameCrossing = 1e-7;
 // Crossings closer than this (rad) may be out of order by tracing error.
 constexpr double kSwapWidth = 1e-6;
+// An arc wider than this (rad) whose ends disagree shows a crossing the tracing missed (a branch
+// stopped at the trace box before it crossed the line again), not an ordering error.
+constexpr double kMissedCrossingWidth = 1e-3;
 constexpr size_t kMaxSwapPairs = 10;
 // An arc whose ends disagree is bisected by simulation down to this width (rad).
 constexpr double kResolveWidth = 1e-7;
@@ -44,7 +47,7 @@ bool is_straight(const Tangents& m) {
 // split at its interior extrema into monotone pieces [s_k, s_k+1] (ω values y_k; the end values
 // are exactly p[1], q[1], so that the half-open rule matches the neighbouring edges).
 struct Edge {
-  Vec2 p, c1, c2, c3;
+  Vec2 p, c1 = Vec2::Zero(), c2 = Vec2::Zero(), c3 = Vec2::Zero();  // c: zero when straight
   bool straight;
   int pieces = 1;
   double s[4], y[4];
@@ -158,11 +161,40 @@ Saddle saddle_at(const TrmDynamics& dynamics, const Vec2& u) {
           eig.eigenvectors().col(1 - stable).real().normalized()};
 }
 
+// Where the branch's last step (a cubic Hermite segment) crosses the section δ ≡ δ_s (mod P) of
+// the rotating orbits (they start on it, PeriodicOrbit::points.front()): ω there, if it does.
+std::optional<double> section_omega(const ManifoldBranch& b, double delta_s, double period) {
+  const size_t n = b.points.size();
+  if (n < 3) return std::nullopt;  // the first step starts at the UEP (no time there)
+  const Vec2 &p = b.points[n - 2], &q = b.points[n - 1];
+  const double kp = std::floor((p[0] - delta_s) / period),
+               kq = std::floor((q[0] - delta_s) / period);
+  if (kp == kq) return std::nullopt;
+  const double target = delta_s + period * std::max(kp, kq), h = b.times[n - 1] - b.times[n - 2];
+  const Edge edge(p, q, {Vec2(h * b.velocities[n - 2]), Vec2(h * b.velocities[n - 1])});
+  double lo = 0, hi = 1;
+  const bool rising = q[0] > p[0];
+  for (int it = 0; it < 60; ++it) {
+    const double m = 0.5 * (lo + hi);
+    ((edge.delta_at(m) < target) == rising ? lo : hi) = m;
+  }
+  return edge.omega_at(0.5 * (lo + hi));
+}
+
+// A branch this close to a rotating orbit at its section (relative to the orbit's ω there) stops:
+// the orbit attracts it in reversed time (about 25-80x per turn near X_c = 0.3), so its further
+// turns lie within the tracing error (about 1e-6 rad/s there) of the orbit, whose own traced curve
+// bounds the LOS side. Their crossings would fall on the wrong side of the orbit's, and every line
+// they cut would be bisected by simulation; the states between the last turn and the orbit take
+// the fate of the last turn's orbit side (they settle on a neighbouring SEP: no LOS is lost).
+constexpr double kOrbitContact = 1e-5;
+
 // Branch `side` of the stable manifold of the saddle u (UEP `index`, shifted by `shift` periods),
 // traced in reversed time until it leaves `box`, comes within equilibrium_radius of another of
-// the `equilibria`, or t_max passes.
+// the `equilibria`, within kOrbitContact of one of the rotating `orbits`, or t_max passes.
 ManifoldBranch trace_branch(const TrmDynamics& dynamics, const Box& box, const Vec2& u, int index,
                             int shift, int side, const std::vector<Vec2>& equilibria,
+                            const std::vector<PeriodicOrbit>& orbits,
                             const std::array<Fate, 2>& unstable_fates, const TrmOptions& options) {
   const Saddle saddle = saddle_at(dynamics, u);
   const Vec2 v = saddle.stable;
@@ -191,7 +223,7 @@ ManifoldBranch trace_branch(const TrmDynamics& dynamics, const Box& box, const V
     return std::min(
         {x[0] - box.delta_lo, box.delta_hi - x[0], x[1] - box.omega_lo, box.omega_hi - x[1]});
   };
-  bool over_budget = false;
+  bool over_budget = false, on_orbit = false;
   auto observe = [&](double t, const Vec2& x) {
     add(t, x);
     if (static_cast<long>(branch.points.size()) > kMaxBranchSteps) {
@@ -202,6 +234,15 @@ ManifoldBranch trace_branch(const TrmDynamics& dynamics, const Box& box, const V
     for (const Vec2& e : equilibria)
       if (e != u && (x[0] - e[0]) * (x[0] - e[0]) + (x[1] - e[1]) * (x[1] - e[1]) < r2)
         return false;
+    for (const PeriodicOrbit& o : orbits) {
+      if (o.sign == 0) continue;
+      const double w = o.points.front()[1];
+      const auto at = section_omega(branch, o.points.front()[0], *dynamics.period);
+      if (at && std::abs(*at - w) <= kOrbitContact * std::abs(w)) {
+        on_orbit = true;
+        return false;
+      }
+    }
     return true;
   };
   const auto end =
@@ -217,8 +258,9 @@ ManifoldBranch trace_branch(const TrmDynamics& dynamics, const Box& box, const V
     add(end.t, Vec2(std::clamp(end.x[0], box.delta_lo, box.delta_hi),
                     std::clamp(end.x[1], box.omega_lo, box.omega_hi)));
   } else {
-    branch.end =
-        end.observer_stop ? ManifoldBranch::End::kEquilibrium : ManifoldBranch::End::kTimeLimit;
+    branch.end = on_orbit            ? ManifoldBranch::End::kOrbit
+                 : end.observer_stop ? ManifoldBranch::End::kEquilibrium
+                                     : ManifoldBranch::End::kTimeLimit;
   }
   return branch;
 }
@@ -359,6 +401,8 @@ const char* branch_end_name(ManifoldBranch::End end) {
       return "equilibrium";
     case ManifoldBranch::End::kTimeLimit:
       return "time limit";
+    case ManifoldBranch::End::kOrbit:
+      return "orbit";
   }
   return "?";
 }
@@ -488,9 +532,11 @@ double StabilityDomain::uep_delta() const {
 Outcome StabilityDomain::simulate(const Vec2& x) const {
   if (++simulations_ > kDomainSimulationBudget)
     throw Error(fmt::format(
-        "trm: the traced boundary leaves more than {} trajectories to simulate: the domain is not "
-        "resolved (widen trace_margin_delta / trace_margin_omega)",
-        kDomainSimulationBudget));
+        "trm: the traced boundary leaves more than {} trajectories to simulate (arcs of lines "
+        "whose ends disagree; traced with margins {:g} rad and {:g} rad/s about the box): the "
+        "domain is not resolved; narrow the box's omega range (omega_lo, omega_hi)",
+        kDomainSimulationBudget, box_.delta_lo - trace_box_.delta_lo,
+        box_.omega_lo - trace_box_.omega_lo));
   return dynamics_.classify(x, classify_);
 }
 
@@ -539,8 +585,7 @@ DomainLine StabilityDomain::line(double omega, bool verify) const {
   return label(std::move(crossings({omega})[0]), omega, verify);
 }
 
-DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool verify) const {
-  DomainLine line;
+std::vector<StabilityDomain::Crossing> StabilityDomain::ordered(std::vector<Crossing> xs) const {
   // One period about the SEP; without a periodic first state, the box's δ range.
   const bool periodic = dynamics_.period.has_value();
   const double period = periodic ? *dynamics_.period : box_.delta_hi - box_.delta_lo;
@@ -610,6 +655,44 @@ DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool v
     }
     swap_fates(best);
   }
+  return unique;
+}
+
+int StabilityDomain::lines_missing_crossings(int lines) const {
+  LYAPKIT_ASSERT(lines > 0);
+  const bool periodic = dynamics_.period.has_value();
+  std::vector<double> omegas;
+  for (int i = 0; i < lines; ++i)
+    omegas.push_back(box_.omega_lo + (box_.omega_hi - box_.omega_lo) * (i + 0.5) / lines);
+  auto xs = crossings(omegas);
+  int missing = 0;
+  for (auto& x : xs) {
+    const std::vector<Crossing> c = ordered(std::move(x));
+    const size_t n = c.size();
+    for (size_t i = 0; i < n && (periodic || i + 1 < n); ++i) {
+      const bool last = i + 1 == n;
+      const std::optional<Fate> next = last && c[0].below
+                                           ? std::optional<Fate>(c[0].below->shifted(1))
+                                           : c[last ? 0 : i + 1].below;
+      const double width = (last ? c[0].delta + *dynamics_.period : c[i + 1].delta) - c[i].delta;
+      if (c[i].above && next && *c[i].above != *next && width > kMissedCrossingWidth) {
+        ++missing;
+        break;
+      }
+    }
+  }
+  return missing;
+}
+
+DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool verify) const {
+  DomainLine line;
+  // One period about the SEP; without a periodic first state, the box's δ range.
+  const bool periodic = dynamics_.period.has_value();
+  const double period = periodic ? *dynamics_.period : box_.delta_hi - box_.delta_lo;
+  const double x0 = periodic ? sep_delta() - 0.5 * period : box_.delta_lo;
+  using MaybeFate = std::optional<Fate>;
+  auto shift = [](const MaybeFate& f, int k) { return f ? MaybeFate(f->shifted(k)) : f; };
+  const std::vector<Crossing> unique = ordered(std::move(xs));
 
   auto fate_at = [&](double delta) {
     ++line.simulations;
@@ -693,8 +776,10 @@ DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool v
     const Fate fm{false, o.sep_index};
     std::vector<Arc> tail(arcs.begin() + widest + 1, arcs.end());
     arcs.resize(static_cast<size_t>(widest));
-    if (line.simulations >= kLineSimulationBudget) {
-      arcs.push_back({los.lo, los.hi, fm});  // budget spent: the simulated fate stands
+    // Budget spent, or an arc the bisection cannot split (it would halve it without end): the
+    // simulated fate stands.
+    if (line.simulations >= kLineSimulationBudget || los.hi - los.lo <= kResolveWidth) {
+      arcs.push_back({los.lo, los.hi, fm});
     } else {
       resolve(los.lo, los.fate, m, fm);
       resolve(m, fm, los.hi, los.fate);
@@ -818,6 +903,14 @@ StabilityDomain trace_domain(TrmDynamics dynamics, const std::vector<Vec2>& ueps
                              const std::vector<Vec2>& equilibria, const Box& box, const Box& trace,
                              double gap, const ClassifyOptions& classify_options,
                              const TrmOptions& options) {
+  // LOS lies beyond any rotating orbit; the repelling ones bound basins (and stop the branches
+  // that converge onto them). They attract in reversed time: look for one from the trace box's top
+  // and bottom.
+  std::vector<PeriodicOrbit> orbits;
+  if (dynamics.period)
+    for (double omega0 : {trace.omega_hi, trace.omega_lo})
+      if (auto orbit = find_orbit(dynamics, omega0, -1, options))
+        orbits.push_back(std::move(*orbit));
   TrmOptions trace_options = options;
   trace_options.equilibrium_radius = std::min(options.equilibrium_radius, 0.1 * gap);
   const double offset = std::min(1e-5, 1e-2 * gap);
@@ -837,17 +930,10 @@ StabilityDomain trace_domain(TrmDynamics dynamics, const std::vector<Vec2>& ueps
     const std::vector<int> shifts = dynamics.period ? std::vector<int>{-1, 0} : std::vector<int>{0};
     for (int k : shifts)
       for (int side : {1, -1})
-        branches.push_back(
-            trace_branch(dynamics, trace, ueps[i] + Vec2(dynamics.period.value_or(0.0) * k, 0.0),
-                         static_cast<int>(i), k, side, equilibria, unstable, trace_options));
+        branches.push_back(trace_branch(
+            dynamics, trace, ueps[i] + Vec2(dynamics.period.value_or(0.0) * k, 0.0),
+            static_cast<int>(i), k, side, equilibria, orbits, unstable, trace_options));
   }
-  // LOS lies beyond any rotating orbit; the repelling ones bound basins. They attract in
-  // reversed time: look for one from the trace box's top and bottom.
-  std::vector<PeriodicOrbit> orbits;
-  if (dynamics.period)
-    for (double omega0 : {trace.omega_hi, trace.omega_lo})
-      if (auto orbit = find_orbit(dynamics, omega0, -1, options))
-        orbits.push_back(std::move(*orbit));
   // A repelling closed orbit about the SEP bounds A: the reversed flow from the SEP goes to it.
   if (auto orbit =
           find_closed_orbit(dynamics, trace, 10 * classify_options.capture_radius, options))
@@ -856,9 +942,64 @@ StabilityDomain trace_domain(TrmDynamics dynamics, const std::vector<Vec2>& ueps
                          std::move(orbits), classify_options);
 }
 
-}  // namespace
+// Retraces with wider trace margins (both doubled, at least to the defaults, within their
+// bounds), at most this many times, while the traced curves miss crossings of the box's lines;
+// kProbeLines lines of the box are checked for a missed crossing.
+constexpr int kMaxTraceWidenings = 3;
+constexpr int kProbeLines = 64;
 
-StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
+// The domain `trace` gives for `options`, or for wider trace margins where those miss fewer
+// crossings: a branch that leaves a too small trace box and would come back into the box's lines
+// is followed further. A retrace that fails (a branch beyond kMaxBranchSteps) keeps the last one.
+StabilityDomain widened(const TrmOptions& options,
+                        const std::function<StabilityDomain(const TrmOptions&)>& trace) {
+  // A branch that left the trace box among the box's lines (through a δ edge, or through an ω
+  // edge without margin) would cross them again, unless it was winding onto a rotating orbit
+  // (its later turns only approach the orbit); a missed crossing also shows on a probe line.
+  const auto gaps = [](const StabilityDomain& d) {
+    auto along_orbit = [&d](double w) {
+      return std::any_of(d.orbits().begin(), d.orbits().end(), [w](const PeriodicOrbit& o) {
+        const auto [lo, hi] =
+            std::minmax_element(o.points.begin(), o.points.end(),
+                                [](const Vec2& a, const Vec2& b) { return a[1] < b[1]; });
+        return o.sign != 0 && w >= (*lo)[1] && w <= (*hi)[1];
+      });
+    };
+    int n = d.lines_missing_crossings(kProbeLines);
+    for (const ManifoldBranch& b : d.boundary()) {
+      const double w = b.points.back()[1];
+      n += b.end == ManifoldBranch::End::kBox && w >= d.box().omega_lo && w <= d.box().omega_hi &&
+           !along_orbit(w);
+    }
+    return n;
+  };
+  StabilityDomain domain = trace(options);
+  int missing = gaps(domain);
+  TrmOptions wider = options;
+  for (int k = 0; k < kMaxTraceWidenings && missing > 0; ++k) {
+    const TrmOptions defaults;
+    const double delta =
+        std::min(std::max(2 * wider.trace_margin_delta, defaults.trace_margin_delta), kMaxBoxDelta);
+    const double omega =
+        std::min(std::max(2 * wider.trace_margin_omega, defaults.trace_margin_omega), kMaxBoxOmega);
+    if (delta == wider.trace_margin_delta && omega == wider.trace_margin_omega) break;
+    wider.trace_margin_delta = delta;
+    wider.trace_margin_omega = omega;
+    try {
+      StabilityDomain next = trace(wider);
+      const int next_missing = gaps(next);
+      if (next_missing < missing) {
+        domain = std::move(next);
+        missing = next_missing;
+      }
+    } catch (const Error&) {
+      break;
+    }
+  }
+  return domain;
+}
+
+StabilityDomain trace_gfl(const GflModel& model, const TrmOptions& options) {
   options.validate();
   const double sep = model.sep_delta(), uep = model.uep_delta();
   const StageModel& stage = model.stage(Stage::kPostFault);
@@ -881,8 +1022,6 @@ StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
   return trace_domain(gfl_trm_dynamics(stage, sep), {Vec2(uep, 0.0)}, equilibria, box, trace, gap,
                       classify_options, options);
 }
-
-namespace {
 
 // The post-fault stage of `scenario` as TRM dynamics about its SEP; the lambdas share one copy
 // of the scenario.
@@ -932,9 +1071,7 @@ std::vector<Vec2> find_equilibria(const System& system, const TrmDynamics& d, co
   return found;
 }
 
-}  // namespace
-
-StabilityDomain trm(const FaultScenario& scenario, const TrmOptions& options) {
+StabilityDomain trace_scenario(const FaultScenario& scenario, const TrmOptions& options) {
   options.validate();
   if (scenario.dimension() != 2)
     throw Error(fmt::format("trm: trajectory reversing needs a 2-state model, {} has {} states",
@@ -984,6 +1121,16 @@ StabilityDomain trm(const FaultScenario& scenario, const TrmOptions& options) {
       domain_classification(dynamics.jacobian(sep), gap, "", "");
   return trace_domain(std::move(dynamics), ueps, equilibria, box, trace, gap, classify_options,
                       options);
+}
+
+}  // namespace
+
+StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
+  return widened(options, [&model](const TrmOptions& o) { return trace_gfl(model, o); });
+}
+
+StabilityDomain trm(const FaultScenario& scenario, const TrmOptions& options) {
+  return widened(options, [&scenario](const TrmOptions& o) { return trace_scenario(scenario, o); });
 }
 
 }  // namespace lyapkit

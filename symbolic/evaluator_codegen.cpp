@@ -156,6 +156,23 @@ std::string state_text(const StateInfo& state) {
   return state.unit.empty() ? state.name : fmt::format("{} ({})", state.name, state.unit);
 }
 
+// The decision function's suffix: NAME_is_inside (certified) or NAME_is_inside_sampled.
+const char* decision_suffix(const std::optional<CertifiedRegionSpec>& certified) {
+  return certified ? "_is_inside" : "_is_inside_sampled";
+}
+
+// The banner's warning of a header without a certified region ("" with one).
+std::string sampled_warning(const std::optional<CertifiedRegionSpec>& certified,
+                            const std::string& n) {
+  if (certified) return "";
+  return fmt::format(
+      " * WARNING: SAMPLED REGION, NOT PROVED. {0}_is_inside_sampled checks V on samples of the\n"
+      " * segment from the SEP (lyapkit codegen --uncertified); no interval proof backs it, and\n"
+      " * states it accepts may lose synchronism. A controller's reset decision should use the\n"
+      " * certified header's {0}_is_inside (lyapkit codegen without --uncertified).\n *\n",
+      n);
+}
+
 // The banner's rows of inputs and model parameters, aligned, and its end.
 std::string banner_table(const std::vector<std::pair<std::string, std::string>>& rows,
                          const std::vector<std::pair<std::string, std::string>>& parameters) {
@@ -184,19 +201,19 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
     const std::string& u = spec.model->states[static_cast<size_t>(i)].unit;
     return u.empty() ? u : " " + u;
   };
-  // The is_inside rows: the segment test, or the certified region's test and the segment test.
-  const auto segment_row = [&](const char* suffix) {
-    return fmt::format(
-        " *   {0}_is_inside{1}(delta, omega){2}V <= {0}_critical_level from the SEP to the state\n",
-        spec.name, suffix, *suffix ? " " : "     ");
-  };
+  // The decision rows: the certified region's test, or (on explicit request) the sampled one.
   const std::string inside =
-      spec.certified ? fmt::format(
-                           " *   {0}_is_inside(delta, omega)     {0}_is_inside_certified "
-                           "(the proved region)\n",
-                           spec.name) +
-                           segment_row("_segment")
-                     : segment_row("");
+      spec.certified
+          ? fmt::format(
+                " *   {0}_is_inside(delta, omega)     {0}_is_inside_certified (the proved "
+                "region)\n",
+                spec.name)
+          : fmt::format(
+                " *   {0}_is_inside_sampled(delta, omega)  V <= {0}_critical_level from the SEP to "
+                "the state,\n"
+                " *                                   SAMPLED, NOT PROVED (see the warning "
+                "below)\n",
+                spec.name);
   const std::string inputs =
       spec.model ? fmt::format("the model's states: delta = {}, omega = {}",
                                state_text(spec.model->states[0]), state_text(spec.model->states[1]))
@@ -212,15 +229,16 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
       " *   {n}_in_range(delta, omega)      finite and within the ranges below\n"
       " * Inputs are {inputs}; V is a polynomial\n"
       " * in x1 = delta - {n}_sep_delta{} and x2 = omega ({}).\n"
-      " * {n}_is_inside is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
-      " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n",
+      " * {n}{decision} is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
+      " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n{warning}",
       spec.method, pr.language_name(), pr.real(),
       spec.wrap    ? " wrapped to (-pi, pi]"
       : spec.model ? " (not wrapped)"
                    : " (not wrapped: --no-wrap)",
       options.scheme == EvaluationScheme::kHorner ? "nested Horner" : "nested second-order Horner",
       fmt::arg("n", spec.name), fmt::arg("of", of), fmt::arg("inputs", inputs),
-      fmt::arg("inside", inside));
+      fmt::arg("inside", inside), fmt::arg("decision", decision_suffix(spec.certified)),
+      fmt::arg("warning", sampled_warning(spec.certified, spec.name)));
   std::vector<std::pair<std::string, std::string>> rows = {
       {"method", spec.method}, {"degree", std::to_string(spec.V.degree())}};
   if (spec.model) rows.insert(rows.begin(), {"model", spec.model->name});
@@ -744,12 +762,12 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
       pr, n, "gradient", fmt::format("{0}* g_delta, {0}* g_omega", real),
       v_statements(pr, options.scheme, rows, {"", "g_delta[b + k] = ", "g_omega[b + k] = "}));
 
-  // With a certified region, its test is NAME_is_inside (issue 11: one V and a box test, and a
-  // proof) and the segment test stays as NAME_is_inside_segment.
+  // The decision: with a certified region its test is NAME_is_inside (one V and a cell test,
+  // backed by a proof); without one only the sampled segment test, named NAME_is_inside_sampled
+  // so that no controller takes it for a proved decision (SPEC §7).
   if (!spec.certified) {
-    out += is_inside_function(spec, pr, n + "_is_inside");
+    out += is_inside_function(spec, pr, n + "_is_inside_sampled");
   } else {
-    out += is_inside_function(spec, pr, n + "_is_inside_segment");
     out += certified_region(spec, pr);
     out += fmt::format(
         "\n/* The default decision when the region is certified: {0}_is_inside_certified. */\n", n);
@@ -945,19 +963,21 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
       " *   {n}_in_range(x)       finite and within {n}_range of the SEP\n"
       " * x holds the absolute states, in order and in the model's units; V is a polynomial\n"
       " * in y = x - {n}_equilibrium{} (nested Horner).\n"
-      " * {n}_is_inside is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
-      " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n",
+      " * {n}{decision} is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
+      " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n{warning}",
       spec.model.name, dim, spec.method, pr.language_name(), real, spec.model.description,
       periodic_text.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]", fmt::arg("n", n),
+      fmt::arg("decision", decision_suffix(spec.certified)),
+      fmt::arg("warning", sampled_warning(spec.certified, n)),
       fmt::arg("inside",
                spec.certified
                    ? fmt::format(" *   {0}_is_inside(x)      {0}_is_inside_certified (the proved "
-                                 "region)\n"
-                                 " *   {0}_is_inside_segment(x) V <= {0}_critical_level from the "
-                                 "SEP to the state\n",
+                                 "region)\n",
                                  n)
-                   : fmt::format(" *   {0}_is_inside(x)      V <= {0}_critical_level from the SEP "
-                                 "to the state\n",
+                   : fmt::format(" *   {0}_is_inside_sampled(x)  V <= {0}_critical_level from "
+                                 "the SEP to the state,\n"
+                                 " *                         SAMPLED, NOT PROVED (see the "
+                                 "warning below)\n",
                                  n)));
   std::vector<std::pair<std::string, std::string>> rows = {
       {"model", spec.model.name},
@@ -1045,45 +1065,43 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
         fmt::format("  g[{}] = {};\n", i, nested_horner(derivative(V, static_cast<size_t>(i)), pr));
   out += "}\n";
 
-  const int m = spec.V.degree();
-  if (m < 2) throw Error("codegen: the segment test needs a V of degree >= 2");
-  std::vector<std::pair<int, double>> low;
-  for (const auto& t : spec.V.terms())
-    if (total_degree(t.alpha) < 2) low.emplace_back(total_degree(t.alpha), t.value);
-  require_second_order(low);
-  out += segment_helpers(pr, n, m, level_domain(spec.V, spec.level_radius));
-  out += segment_comment(n, "y = x - equilibrium (wrapped)");
-  out += pr.function_head(pr.bool_type(),
-                          n + (spec.certified ? "_is_inside_segment" : "_is_inside"), xs) +
-         " {\n";
-  out += fmt::format(
-      "  {0} y[{2}], pw[{2}][{3}], v[{3}], r;\n"
-      "{4}"
-      "  int i, k, zero = 1;\n"
-      "  if (!{1}_in_range(x)) return 0;\n"
-      "  {1}_shift(x, y);\n"
-      "  r = 0;\n"
-      "  for (i = 0; i < {2}; ++i)\n"
-      "    for (k = 0; k < {2}; ++k) r += {1}_domain[i*{2} + k]*y[i]*y[k];\n"
-      "  if (!(r <= 1)) return 0;\n"
-      "  for (i = 0; i < {2}; ++i) zero = zero && y[i] == 0;\n"
-      "  if (zero) return 1;\n"
-      "  for (i = 0; i < {2}; ++i) {{\n"
-      "    pw[i][0] = 1;\n"
-      "    for (k = 1; k <= {5}; ++k) pw[i][k] = pw[i][k - 1]*y[i];\n"
-      "  }}\n"
-      "  for (k = 0; k <= {5}; ++k) v[k] = 0;\n",
-      real, n, dim, m + 1, segment_locals(pr, m), m);
-  for (const auto& t : spec.V.terms()) {  // RayPolynomialN's order: by degree, graded order
-    std::string term = pr.literal(t.value);
-    for (int i = 0; i < dim; ++i)
-      if (t.alpha[static_cast<size_t>(i)] > 0)
-        term += fmt::format("*pw[{}][{}]", i, t.alpha[static_cast<size_t>(i)]);
-    out += fmt::format("  v[{}] += {};\n", total_degree(t.alpha), term);
-  }
-  out += segment_statements(n, m);
-
-  if (spec.certified) {
+  if (!spec.certified) {
+    const int m = spec.V.degree();
+    if (m < 2) throw Error("codegen: the segment test needs a V of degree >= 2");
+    std::vector<std::pair<int, double>> low;
+    for (const auto& t : spec.V.terms())
+      if (total_degree(t.alpha) < 2) low.emplace_back(total_degree(t.alpha), t.value);
+    require_second_order(low);
+    out += segment_helpers(pr, n, m, level_domain(spec.V, spec.level_radius));
+    out += segment_comment(n, "y = x - equilibrium (wrapped)");
+    out += pr.function_head(pr.bool_type(), n + "_is_inside_sampled", xs) + " {\n";
+    out += fmt::format(
+        "  {0} y[{2}], pw[{2}][{3}], v[{3}], r;\n"
+        "{4}"
+        "  int i, k, zero = 1;\n"
+        "  if (!{1}_in_range(x)) return 0;\n"
+        "  {1}_shift(x, y);\n"
+        "  r = 0;\n"
+        "  for (i = 0; i < {2}; ++i)\n"
+        "    for (k = 0; k < {2}; ++k) r += {1}_domain[i*{2} + k]*y[i]*y[k];\n"
+        "  if (!(r <= 1)) return 0;\n"
+        "  for (i = 0; i < {2}; ++i) zero = zero && y[i] == 0;\n"
+        "  if (zero) return 1;\n"
+        "  for (i = 0; i < {2}; ++i) {{\n"
+        "    pw[i][0] = 1;\n"
+        "    for (k = 1; k <= {5}; ++k) pw[i][k] = pw[i][k - 1]*y[i];\n"
+        "  }}\n"
+        "  for (k = 0; k <= {5}; ++k) v[k] = 0;\n",
+        real, n, dim, m + 1, segment_locals(pr, m), m);
+    for (const auto& t : spec.V.terms()) {  // RayPolynomialN's order: by degree, graded order
+      std::string term = pr.literal(t.value);
+      for (int i = 0; i < dim; ++i)
+        if (t.alpha[static_cast<size_t>(i)] > 0)
+          term += fmt::format("*pw[{}][{}]", i, t.alpha[static_cast<size_t>(i)]);
+      out += fmt::format("  v[{}] += {};\n", total_degree(t.alpha), term);
+    }
+    out += segment_statements(n, m);
+  } else {
     std::vector<std::string> min_names;
     for (int d = 0; d < dim; ++d)
       min_names.push_back(fmt::format("{}_certified_x{}_min", n, d + 1));

@@ -61,6 +61,59 @@ std::vector<const PeriodicOrbit*> closed_orbits(const StabilityDomain& domain) {
   return out;
 }
 
+std::string thin_note(const OmegaCrOptions& omega) {
+  return fmt::format(
+      "an LOS arc narrower than {:g} rad counts for omega_cr unless its centre, simulated, "
+      "settles (then it is tracing error and excluded)",
+      omega.zero_gap);
+}
+
+// Why a figure of `cr` is null (LOS on the lowest scanned line already); empty when both exist.
+std::string omega_cr_note(const OmegaCrResult& cr, const OmegaCrOptions& omega) {
+  if (cr.lines.empty() || (cr.strict && cr.practical)) return "";
+  const LineLos& first = cr.lines.front();
+  std::vector<std::string> notes;
+  if (!cr.strict)
+    notes.push_back(
+        fmt::format("no strict omega_cr: the lowest scanned line, omega = {:g} rad/s, has LOS "
+                    "(fraction {:.3g})",
+                    first.omega, first.fraction));
+  if (!cr.practical)
+    notes.push_back(fmt::format(
+        "no practical omega_cr: the LOS fraction {:.3g} of the lowest scanned line is not below "
+        "los_tolerance = {:g}",
+        first.fraction, omega.los_tolerance));
+  return fmt::format("{}", fmt::join(notes, "; "));
+}
+
+// The thin LOS arcs of the scanned lines: how many count, and the first few with their fates.
+void print_thin_arcs(const OmegaCrResult& cr, const OmegaCrOptions& omega, const std::string& u0,
+                     const std::string& u1) {
+  constexpr int kShown = 10;
+  int total = 0, counted = 0, unsimulated = 0;
+  for (const LineLos& l : cr.lines)
+    for (const ThinLosArc& a : l.thin_arcs) {
+      ++total;
+      counted += a.counted();
+      unsimulated += !a.centre;
+    }
+  if (total == 0) return;
+  fmt::print(
+      "\nThin LOS arcs on the scanned lines: {} ({} counted, {} of them unsimulated; {} "
+      "excluded);\n{}\n",
+      total, counted, unsimulated, total - counted, thin_note(omega));
+  fmt::print("{:>12} {:>15} {:>11} {:>6}  {}\n", u1, "centre " + u0, "width " + u0, "counts",
+             "simulated fate of the centre");
+  int shown = 0;
+  for (const LineLos& l : cr.lines)
+    for (const ThinLosArc& a : l.thin_arcs)
+      if (shown++ < kShown)
+        fmt::print("{:12.3f} {:15.9f} {:11.3e} {:>6}  {}\n", l.omega, 0.5 * (a.lo + a.hi),
+                   a.hi - a.lo, a.counted() ? "yes" : "no",
+                   a.centre ? a.centre->reason : std::string("not simulated"));
+  if (total > kShown) fmt::print("  ... and {} more (all in --json)\n", total - kShown);
+}
+
 // Prints a traced domain (json or table); `cr` is empty when the first state is not periodic,
 // `extra` holds the model file's keys.
 void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const DomainLabels& labels,
@@ -101,7 +154,8 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
               {"trm_seconds", trm_seconds},
               {"seconds", seconds}});
     if (cr) {
-      nlohmann::json los = nlohmann::json::array(), witnesses = nlohmann::json::array();
+      nlohmann::json los = nlohmann::json::array(), witnesses = nlohmann::json::array(),
+                     thin = nlohmann::json::array();
       for (const LineLos& l : cr->lines) {
         los.push_back({l.omega, l.fraction});
         if (l.witness)
@@ -111,6 +165,20 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
                                {"settled", l.witness->settled},
                                {"slips", l.witness->slips},
                                {"fate", l.witness->reason}});
+        for (const ThinLosArc& a : l.thin_arcs) {
+          nlohmann::json arc = {{"omega", l.omega},
+                                {"lo", a.lo},
+                                {"hi", a.hi},
+                                {"width", a.hi - a.lo},
+                                {"delta", 0.5 * (a.lo + a.hi)},
+                                {"simulated", a.centre.has_value()},
+                                {"counted", a.counted()}};
+          if (a.centre)
+            arc.update({{"settled", a.centre->settled},
+                        {"slips", a.centre->slips},
+                        {"fate", a.centre->reason}});
+          thin.push_back(arc);
+        }
       }
       j.update(
           {{"omega_cr", optional_json(cr->strict)},
@@ -119,9 +187,15 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
            {"omega_cr_practical", optional_json(cr->practical)},
            {"omega_cr_practical_bracket",
             {optional_json(cr->practical_bracket[0]), optional_json(cr->practical_bracket[1])}},
+           {"omega_cr_note", omega_cr_note(*cr, omega).empty()
+                                 ? nlohmann::json()
+                                 : nlohmann::json(omega_cr_note(*cr, omega))},
            {"los_tolerance", omega.los_tolerance},
            {"los_fraction", los},
            {"los_witnesses", witnesses},
+           {"thin_los_arcs", thin},
+           {"thin_los_width", omega.zero_gap},
+           {"thin_los_note", thin_note(omega)},
            {"simulations", cr->simulations}});
     } else {
       j.update(
@@ -176,6 +250,8 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
   show("omega_cr (strict)", cr->strict, cr->strict_bracket);
   show(fmt::format("omega_cr (LOS<{:g}%)", 100 * omega.los_tolerance).c_str(), cr->practical,
        cr->practical_bracket);
+  if (const std::string note = omega_cr_note(*cr, omega); !note.empty()) fmt::print("({})\n", note);
+  print_thin_arcs(*cr, omega, u0, u1);
   fmt::print("\nLOS fraction per line (share of one {} period of {} that loses synchronism):\n",
              labels.period, n0);
   fmt::print("{:>12} {:>12} {:>14} {:>14}  {}\n{:>12} {:>12} {:>14} {:>14}\n", n1, "LOS",
@@ -183,9 +259,10 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
   const size_t every = std::max<size_t>(1, cr->lines.size() / 20);
   for (size_t k = 0; k < cr->lines.size(); k += every) {
     const LineLos& l = cr->lines[k];
-    fmt::print("{:12.3f} {:>12} {:14.3e} {:14.5f}  {}\n", l.omega,
-               fmt::format("{:.4f}", 100 * l.fraction), l.widest_gap, l.gap_center,
-               l.witness ? l.witness->reason : std::string());
+    fmt::print(
+        "{:12.3f} {:>12} {:14.3e} {:14.5f}  {}\n", l.omega,
+        fmt::format(l.fraction > 0 && l.fraction < 5e-7 ? "{:.2e}" : "{:.4f}", 100 * l.fraction),
+        l.widest_gap, l.gap_center, l.witness ? l.witness->reason : std::string());
   }
   fmt::print("\nTRM {:.2f} ms, total {:.2f} ms ({} trajectories simulated to check arcs)\n",
              1e3 * trm_seconds, 1e3 * seconds, cr->simulations);
@@ -315,24 +392,28 @@ void register_sd(CLI::App& app) {
   auto cmd = std::make_shared<SdCommand>();
   add_common_options(*command, cmd->common);
   auto& trm_flags = cmd->trm_flags;
-  trm_flags.push_back(add_number_option(*command, "--delta-left", cmd->trm.delta_left,
-                                        "Box extent left of the SEP, rad, in (0, 100]"));
-  trm_flags.push_back(add_number_option(*command, "--delta-right", cmd->trm.delta_right,
-                                        "Box extent right of the SEP, rad, in (0, 100]"));
-  trm_flags.push_back(add_number_option(*command, "--omega-lo", cmd->trm.omega_lo,
-                                        "Box bottom, rad/s, in [-1000, 0)"));
   trm_flags.push_back(
-      add_number_option(*command, "--omega-hi", cmd->trm.omega_hi, "Box top, rad/s, in (0, 1000]"));
+      add_number_option(*command, "--delta-left", cmd->trm.delta_left,
+                        "Box extent left of the SEP (delta_left), rad, in (0, 100]"));
+  trm_flags.push_back(
+      add_number_option(*command, "--delta-right", cmd->trm.delta_right,
+                        "Box extent right of the SEP (delta_right), rad, in (0, 100]"));
+  trm_flags.push_back(add_number_option(*command, "--omega-lo", cmd->trm.omega_lo,
+                                        "Box bottom (omega_lo), rad/s, in [-1000, 0)"));
+  trm_flags.push_back(add_number_option(*command, "--omega-hi", cmd->trm.omega_hi,
+                                        "Box top (omega_hi), rad/s, in (0, 1000]"));
   trm_flags.push_back(add_number_option(
       *command, "--trace-margin", cmd->trm.trace_margin_omega,
-      "Extra omega range above and below the box in which branches are traced, rad/s, in [0, "
-      "1000]"));
+      "Extra omega range above and below the box in which branches are traced "
+      "(trace_margin_omega), rad/s, in [0, 1000]; sd widens it (and the delta margin) itself "
+      "where a branch leaves the trace box among the box's lines"));
   trm_flags.push_back(add_number_option(
       *command, "--step", cmd->omega.step,
-      "Spacing of the scanned omega lines, rad/s, >= 0.001 and at most 4000 lines in the box"));
+      "Spacing of the scanned omega lines (step), rad/s, >= 0.001 and at most 4000 lines in the "
+      "box"));
   trm_flags.push_back(add_number_option(*command, "--los-tolerance", cmd->omega.los_tolerance,
-                                        "LOS fraction allowed below the practical omega_cr, in "
-                                        "(0, 1)"));
+                                        "LOS fraction allowed below the practical omega_cr "
+                                        "(los_tolerance), in (0, 1)"));
   add_model_option(*command, cmd->model);
   auto& sample_flags = cmd->sample_flags;
   sample_flags.push_back(add_number_list_option(
