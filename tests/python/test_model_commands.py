@@ -28,9 +28,11 @@ def test_zubov_model_equals_the_cli(lyapkit, smib):
     assert_same(want, r.to_dict())
     # A 2-state model's coverage is of its exact domain (TRM area), so no sample is drawn; and
     # V is a callable of y = x - sep.
-    assert math.isclose(want["coverage"],
+    # (the reference's region_area is the sampled level's region; the certified one is smaller)
+    assert math.isclose(want["sampled"]["coverage"],
                         want["reference"]["region_area"] / want["reference"]["area"],
                         rel_tol=1e-12)
+    assert want["certified"] and want["coverage"] <= want["sampled"]["coverage"]
     assert r.reference_points.shape == (0, 2) and r.reference_settled.size == 0
     y = np.array([[0.2, -1.0], [-0.1, 0.5]])
     value = sum(c * y[:, 0] ** a[0] * y[:, 1] ** a[1] for a, c in want["coefficients"])
