@@ -34,7 +34,10 @@ status=0
 # Not the explorer server's tests: it forks each computation from its thread pool, and GCC 12's
 # ASan allocator takes no lock around fork(), so a child can inherit its mutex held by another
 # thread and hang (seen: the child blocked in SizeClassAllocator64::GetFromAllocator); glibc's
-# malloc, in the normal build, is fork-safe, and they run there.
-ctest --test-dir "$build" --output-on-failure -j2 -E '^Serve(\.|Budget\.|Load\.)' || status=$?
+# malloc, in the normal build, is fork-safe, and they run there. Nor ReadmeExamples: it runs the
+# README's command lines, whose code paths the CLI tests already drive here, and it is the
+# slowest test under the sanitizers (each line proves its region); it runs in the normal build.
+ctest --test-dir "$build" --output-on-failure -j2 -E '^(Serve(\.|Budget\.|Load\.)|ReadmeExamples\.)' ||
+  status=$?
 echo "sanitize.sh: suite $((SECONDS - built)) s"
 exit $status
