@@ -10,7 +10,6 @@
 #include <cmath>
 #include <iostream>
 
-#include "apps/cli/certify_output.h"
 #include "apps/cli/common.h"
 #include "apps/cli/figures.h"
 #include "apps/cli/model_option.h"
