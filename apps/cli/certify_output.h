@@ -1,5 +1,5 @@
 // How a certificate (solvers/certify.h, solvers/certify_n.h) is printed, by `certify` and by
-// `zubov --certify` and `atrm --certify`: one JSON object, or the human lines.
+// `atrm` (the proof of its region): one JSON object, or the human lines.
 #pragma once
 
 #include <nlohmann/json.hpp>
