@@ -8,6 +8,13 @@ namespace lyapkit {
 
 namespace {
 
+// What a certificate with a certified level proved (CertifyResult or CertifyResultN).
+template <class Result>
+std::string proof_summary(const Result& r) {
+  return fmt::format("Arb interval proof: {} level proofs, B = {} cells, {} boxes", r.proofs,
+                     r.best.cells.count(), r.best.boxes);
+}
+
 ZubovLevelFigures figures_at(const GflModel& model, const Polynomial2& V, double c,
                              const CctResult& real, const ExactArea& exact,
                              const ZubovAssessmentOptions& options) {
@@ -56,8 +63,7 @@ ZubovAssessment assess_zubov(const GflModel& model, const ZubovLyapunov& build,
     return a;
   }
   a.certified = figures_at(model, build.zu.V, *r.c_certified, real, exact, options);
-  a.certificate_message = fmt::format("Arb interval proof: {} level proofs, B = {} cells, {} boxes",
-                                      r.proofs, r.best.cells.count(), r.best.boxes);
+  a.certificate_message = proof_summary(r);
   return a;
 }
 
@@ -144,8 +150,7 @@ ZubovAssessmentFile assess_zubov(const ModelFile& model, const ZubovLyapunovN& b
   at.level.c = *r.c_certified;
   at.level.verified = true;
   a.certified = assess_zubov(model, at, options);
-  a.certificate_message = fmt::format("Arb interval proof: {} level proofs, B = {} cells, {} boxes",
-                                      r.proofs, r.best.cells.count(), r.best.boxes);
+  a.certificate_message = proof_summary(r);
   return a;
 }
 
