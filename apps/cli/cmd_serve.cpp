@@ -1,7 +1,7 @@
-// `lyapkit serve [--port 8080] [--host 127.0.0.1] [--allow-remote] [--budget S] [--threads N]`:
-// the interactive explorer (apps/explorer/server.h): the page and the JSON API whose answers are
-// the --json objects of model, models, sd, zubov, ablm, atrm, simulate and codegen, each run
-// through its own command code here.
+// `lyapkit serve [--port 8080] [--host 127.0.0.1] [--allow-remote] [--budget S] [--threads N]
+// [--cache-mb MB] [--models DIR]`: the interactive explorer (apps/explorer/server.h): the page
+// and the JSON API whose answers are the --json objects of model, models, sd, zubov, ablm, atrm,
+// simulate and codegen, each run through its own command code here.
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -72,6 +72,8 @@ void register_serve(CLI::App& app) {
                     "Wall-clock budget per computation, s (default 60; over it: HTTP 503)");
   add_integer_option(*command, "--threads", options->threads,
                      "HTTP worker threads (default 8; computations run one at a time)");
+  add_number_option(*command, "--cache-mb", options->cache_mb,
+                    "Answers kept in memory, MB (default 128; the least recently used go first)");
   command->callback([options] {
     options->page_dir = page_dir();
     explorer::serve(*options, run_command);

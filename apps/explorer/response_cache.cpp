@@ -4,8 +4,13 @@
 
 namespace lyapkit::explorer {
 
-ResponseCache::ResponseCache(std::size_t capacity) : capacity_(capacity) {
-  LYAPKIT_ASSERT(capacity >= 1);
+ResponseCache::ResponseCache(std::size_t capacity_bytes) : capacity_(capacity_bytes) {
+  LYAPKIT_ASSERT(capacity_bytes >= 1);
+}
+
+std::size_t ResponseCache::entry_bytes(const std::string& key, const Response& response) {
+  return key.size() + response.body.size() + response.content_type.size() +
+         response.filename.size();
 }
 
 std::optional<Response> ResponseCache::find(const std::string& key) {
@@ -16,24 +21,21 @@ std::optional<Response> ResponseCache::find(const std::string& key) {
   return it->second->second;
 }
 
-void ResponseCache::store(const std::string& key, const Response& response) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (const auto it = index_.find(key); it != index_.end()) {
-    it->second->second = response;
-    entries_.splice(entries_.begin(), entries_, it->second);
-    return;
-  }
-  entries_.emplace_front(key, response);
-  index_[key] = entries_.begin();
-  if (entries_.size() > capacity_) {
-    index_.erase(entries_.back().first);
-    entries_.pop_back();
-  }
+void ResponseCache::drop(std::list<Entry>::iterator it) {
+  bytes_ -= entry_bytes(it->first, it->second);
+  index_.erase(it->first);
+  entries_.erase(it);
 }
 
-std::size_t ResponseCache::size() const {
+void ResponseCache::store(const std::string& key, const Response& response) {
   std::lock_guard<std::mutex> lock(mutex_);
-  return entries_.size();
+  if (const auto it = index_.find(key); it != index_.end()) drop(it->second);
+  const std::size_t size = entry_bytes(key, response);
+  if (size > capacity_) return;
+  while (bytes_ + size > capacity_) drop(std::prev(entries_.end()));
+  entries_.emplace_front(key, response);
+  index_[key] = entries_.begin();
+  bytes_ += size;
 }
 
 }  // namespace lyapkit::explorer

@@ -56,7 +56,7 @@ void send(httplib::Response& res, const Response& r, const char* cache) {
 class Api {
  public:
   Api(const ServerOptions& options, const CommandRunner& run)
-      : options_(options), run_(run), cache_(options.cache_entries) {}
+      : options_(options), run_(run), cache_(static_cast<std::size_t>(options.cache_mb * 1e6)) {}
 
   void handle(const httplib::Request& req, httplib::Response& res) {
     try {
@@ -98,7 +98,8 @@ void ServerOptions::validate() const {
         fmt::format("serve: budget_seconds must be in (0, 3600] s, got {:g}", budget_seconds));
   if (threads < 1 || threads > 256)
     throw Error(fmt::format("serve: threads must be in [1, 256], got {}", threads));
-  if (cache_entries < 1) throw Error("serve: cache_entries must be >= 1");
+  if (!(cache_mb > 0 && cache_mb <= 65536))
+    throw Error(fmt::format("serve: cache_mb must be in (0, 65536] MB, got {:g}", cache_mb));
   for (const char* sub : {"static", "vendor"})
     if (!std::filesystem::is_directory(std::filesystem::path(page_dir) / sub))
       throw Error(fmt::format("serve: page_dir {} has no {}/ folder", page_dir, sub));

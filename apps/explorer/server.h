@@ -19,7 +19,7 @@ struct ServerOptions {
   bool allow_remote = false;   // a host other than 127.0.0.1/localhost/::1 needs it
   double budget_seconds = 60;  // s per computation, in (0, 3600]
   int threads = 8;             // HTTP worker threads, 1..256
-  std::size_t cache_entries = 1024;
+  double cache_mb = 128;       // answers kept, MB (10^6 bytes), in (0, 65536]
   std::string page_dir;  // the folder holding static/ and vendor/
 
   // Throws Error("serve: FIELD ...") naming the first bad field.
