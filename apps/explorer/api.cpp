@@ -1,7 +1,6 @@
 #include "apps/explorer/api.h"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -127,20 +126,16 @@ void add_ablm_region(const CanonicalRequest& request, nlohmann::json& j) {
   }
 }
 
-// The header `codegen` writes, read back from a private temporary file.
-Response codegen_header(const CanonicalRequest& request, const CommandRunner& run) {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / fmt::format("lyapkit-serve-{}", ::getpid());
-  fs::create_directories(dir);
-  const fs::path file = dir / "header.h";
+// The header `codegen` writes into the private folder `scratch`, read back.
+Response codegen_header(const CanonicalRequest& request, const CommandRunner& run,
+                        const std::filesystem::path& scratch) {
+  const std::filesystem::path file = scratch / "header.h";
   std::vector<std::string> args = request.arguments();
   args.insert(args.end(), {"--out", file.string()});
   const nlohmann::json j = run(args);
   std::ifstream in(file);
   std::stringstream text;
   text << in.rdbuf();
-  std::error_code ec;
-  fs::remove_all(dir, ec);
   Response r;
   r.content_type = "text/x-c; charset=utf-8";  // small: compressed when the browser accepts
   r.body = text.str();
@@ -228,9 +223,10 @@ void record_answer(const CanonicalRequest& request, const Response& response) {
     record_exact_domain_area(builtin_params(request), {std::nullopt, note.substr(prefix.size())});
 }
 
-Response compute(const CanonicalRequest& request, const CommandRunner& run) {
+Response compute(const CanonicalRequest& request, const CommandRunner& run,
+                 const std::filesystem::path& scratch) {
   try {
-    if (request.command == "codegen") return codegen_header(request, run);
+    if (request.command == "codegen") return codegen_header(request, run, scratch);
     nlohmann::json j = run(request.arguments());
     if (request.command == "zubov" || request.command == "atrm") add_polynomial_region(request, j);
     if (request.command == "ablm") add_ablm_region(request, j);

@@ -4,6 +4,7 @@
 // `set` may repeat: /api/zubov?degree=12&phi=1,0,0.05&set=Xc=0.3.
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -65,9 +66,11 @@ using CommandRunner = std::function<nlohmann::json(const std::vector<std::string
 // command's --json object, with for zubov and atrm on a 2-state model, and for ablm, also
 // `region`: the boundary of the origin's star-shaped part of {V < level} as [[δ (rad,
 // absolute), ω (rad/s)], ...] (sublevel_boundary of solvers/critical_level.h; null without a
-// level) and `sep_delta`. codegen answers the header text (NAME.h). An
-// Error gives status 400 with its message.
-Response compute(const CanonicalRequest& request, const CommandRunner& run);
+// level) and `sep_delta`. codegen answers the header text (NAME.h), written to `scratch`, a
+// private folder the caller made for this computation and removes. An Error gives status 400
+// with its message.
+Response compute(const CanonicalRequest& request, const CommandRunner& run,
+                 const std::filesystem::path& scratch);
 
 // What a computed answer tells the server for the computations it forks later: a zubov answer's
 // trm_area (the built-in model's exact domain), or why it has none, is recorded for its

@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "apps/explorer/isolated_run.h"
+#include "apps/explorer/private_dir.h"
 #include "apps/explorer/response_cache.h"
 #include "lib/error.h"
 
@@ -65,8 +66,10 @@ class Api {
       if (auto hit = cache_.find(key)) return send(res, *hit, "hit");
       std::lock_guard<std::mutex> lock(compute_mutex_);
       if (auto hit = cache_.find(key)) return send(res, *hit, "hit");  // computed meanwhile
-      const Response r =
-          run_isolated([&] { return compute(request, run_); }, options_.budget_seconds);
+      // Removed after the child, whether it answered, failed or was killed.
+      const PrivateDir scratch;
+      const Response r = run_isolated([&] { return compute(request, run_, scratch.path()); },
+                                      options_.budget_seconds);
       record_answer(request, r);
       if (r.status == 200 || r.status == 400) cache_.store(key, r);  // deterministic answers
       send(res, r, "miss");
