@@ -74,6 +74,8 @@ void register_serve(CLI::App& app) {
                      "HTTP worker threads (default 8; computations run one at a time)");
   add_number_option(*command, "--cache-mb", options->cache_mb,
                     "Answers kept in memory, MB (default 128; the least recently used go first)");
+  command->add_option("--models", options->models_dir,
+                      "Folder of model files the API may load: model=FILE.toml, relative to it");
   command->callback([options] {
     options->page_dir = page_dir();
     explorer::serve(*options, run_command);

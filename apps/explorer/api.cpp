@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -11,6 +10,8 @@
 #include <sstream>
 
 #include "apps/cli/common.h"
+#include "apps/explorer/model_folder.h"
+#include "apps/explorer/offered_options.h"
 #include "lib/error.h"
 #include "lib/number_text.h"
 #include "lib/polynomial.h"
@@ -21,10 +22,6 @@
 namespace lyapkit::explorer {
 
 namespace {
-
-// Options that name a file on the server (read or written) or that the API sets itself.
-const std::vector<std::string> kRefusedOptions = {"config", "out",      "svg",  "csv",
-                                                  "trace",  "progress", "json", "help"};
 
 // `text` with every comma-separated item that is a number in lib/number_text.h's grammar
 // written as its shortest round-trip decimal; other items (names, ranges like 4:20) as given.
@@ -44,13 +41,6 @@ std::string normalise_value(const std::string& text) {
     begin = comma + 1;
   }
   return out;
-}
-
-// A shipped model's name: letters, digits, '_' and '-' (never a path on the server).
-bool is_model_name(const std::string& text) {
-  return !text.empty() && std::all_of(text.begin(), text.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
-  });
 }
 
 // The region's polyline in absolute coordinates: sep + x along the boundary of {V < level}
@@ -131,7 +121,7 @@ Response codegen_header(const CanonicalRequest& request, const CommandRunner& ru
                         const std::filesystem::path& scratch) {
   const std::filesystem::path file = scratch / "header.h";
   std::vector<std::string> args = request.arguments();
-  args.insert(args.end(), {"--out", file.string()});
+  args.push_back("--out=" + file.string());
   const nlohmann::json j = run(args);
   std::ifstream in(file);
   std::stringstream text;
@@ -154,43 +144,46 @@ Response error_response(const ApiError& error) {
 }
 
 std::string CanonicalRequest::key() const {
-  std::string k = command + "?";
-  for (std::size_t i = 0; i < options.size(); ++i)
-    k += fmt::format("{}{}={}", i ? "&" : "", options[i].first, options[i].second);
-  return k;
+  std::string k = command;
+  for (const auto& [name, value] : options)
+    k += fmt::format(" {}:{}{}:{}", name.size(), name, value.size(), value);
+  return k + fmt::format(" {}:{}", revision.size(), revision);
 }
 
 std::vector<std::string> CanonicalRequest::arguments() const {
   std::vector<std::string> args = {command, "--json"};
-  for (const auto& [name, value] : options) {
-    args.push_back("--" + name);
-    if (!value.empty()) args.push_back(value);
-  }
+  for (const auto& [name, value] : options)
+    args.push_back(value.empty() ? "--" + name : "--" + name + "=" + value);
   return args;
 }
 
-const std::vector<std::string>& api_commands() {
-  static const std::vector<std::string> names = {"model", "models", "sd",       "zubov",
-                                                 "ablm",  "atrm",   "simulate", "codegen"};
-  return names;
-}
-
-CanonicalRequest canonical_request(const std::string& command, const QueryParams& params) {
+CanonicalRequest canonical_request(const std::string& command, const QueryParams& params,
+                                   const std::filesystem::path& models_folder) {
   const auto& names = api_commands();
   if (std::find(names.begin(), names.end(), command) == names.end()) {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
     throw ApiError{400, fmt::format("unknown API command '{}' (commands: {})", command, list)};
   }
+  const std::vector<OfferedOption>& offered = offered_options(command);
   std::map<std::string, std::string> options, sets;
+  std::string revision;
   for (const auto& [name, value] : params) {
-    if (std::find(kRefusedOptions.begin(), kRefusedOptions.end(), name) != kRefusedOptions.end())
-      throw ApiError{400, fmt::format("{}: option '{}' is not offered by the API (it names a "
-                                      "file on the server, or the API sets it itself)",
-                                      command, name)};
-    if (name.empty() || name.rfind('-', 0) == 0)
-      throw ApiError{
-          400, fmt::format("{}: bad option name '{}' (give it without dashes)", command, name)};
+    const auto option = std::find_if(offered.begin(), offered.end(),
+                                     [&](const OfferedOption& o) { return o.name == name; });
+    if (option == offered.end()) {
+      std::string list;
+      for (const OfferedOption& o : offered) list += (list.empty() ? "" : ", ") + o.name;
+      throw ApiError{400,
+                     fmt::format("{}: option '{}' is not offered by the API ({})", command, name,
+                                 list.empty() ? "it takes no options" : "options: " + list)};
+    }
+    if (option->flag && !value.empty())
+      throw ApiError{400, fmt::format("{}: option '{}' is a flag and takes no value, got '{}'",
+                                      command, name, value)};
+    if (!option->flag && value.empty())
+      throw ApiError{400,
+                     fmt::format("{}: option '{}' needs a value ({}=VALUE)", command, name, name)};
     if (name == "set") {
       const std::size_t eq = value.find('=');
       if (eq == std::string::npos || eq == 0)
@@ -198,13 +191,16 @@ CanonicalRequest canonical_request(const std::string& command, const QueryParams
       sets[value.substr(0, eq)] = normalise_value(value.substr(eq + 1));
       continue;
     }
-    if (name == "model" && !is_model_name(value))
-      throw ApiError{400, fmt::format("{}: model: '{}' is not a model name (see /api/models)",
-                                      command, value)};
-    if (!options.emplace(name, normalise_value(value)).second)
+    std::string canonical = normalise_value(value);
+    if (name == "model") {
+      RequestedModel model = resolve_model(command, value, models_folder);
+      canonical = std::move(model.argument);
+      revision = std::move(model.revision);
+    }
+    if (!options.emplace(name, canonical).second)
       throw ApiError{400, fmt::format("{}: option '{}' is given twice", command, name)};
   }
-  CanonicalRequest request{command, {options.begin(), options.end()}};
+  CanonicalRequest request{command, {options.begin(), options.end()}, revision};
   for (const auto& [key, v] : sets) request.options.emplace_back("set", key + "=" + v);
   std::stable_sort(request.options.begin(), request.options.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });

@@ -1,7 +1,8 @@
 // The explorer's JSON API (issue 13, README "Explorer"): GET /api/COMMAND?OPTION=VALUE&...
-// runs `lyapkit COMMAND --OPTION VALUE ... --json` and answers with that command's --json
-// object. Options are the CLI's without the dashes, an empty value is a flag (`double`), and
-// `set` may repeat: /api/zubov?degree=12&phi=1,0,0.05&set=Xc=0.3.
+// runs `lyapkit COMMAND --OPTION=VALUE ... --json` and answers with that command's --json
+// object. Options are the CLI's without the dashes, only those apps/explorer/offered_options.h
+// lists, each passed as a value (never as option text); an empty value is a flag (`double`),
+// and `set` may repeat: /api/zubov?degree=12&phi=1,0,0.05&set=Xc=0.3.
 #pragma once
 
 #include <filesystem>
@@ -24,8 +25,10 @@ struct Response {
   std::string filename;  // set: the body is a download (Content-Disposition)
 };
 
-// A request that gets no computed answer: its HTTP status (400 bad parameter, 503 over the
-// time budget, 500 a computation that failed) and the message the page shows.
+// A request that gets no computed answer: its HTTP status (400 bad parameter, 403 a request
+// from elsewhere than this server's page or a local client, 405/413 a method or a body the
+// server does not take, 503 over the time budget, 500 a computation that failed) and the
+// message the page shows.
 struct ApiError {
   int status;
   std::string message;
@@ -39,24 +42,28 @@ using QueryParams = std::vector<std::pair<std::string, std::string>>;
 
 // A request in canonical form: numbers normalised to their shortest round-trip decimal
 // (`0.30` → `0.3`, `1,0,0.050` → `1,0,0.05`), `set` reduced to the last value per key, every
-// option sorted by name. Equal canonical forms run the same command line: the cache key.
+// option sorted by name, `model` a NAME or a file's canonical path (apps/explorer/model_folder.h).
+// Equal canonical forms run the same command line: the cache key.
 struct CanonicalRequest {
   std::string command;
-  std::vector<std::pair<std::string, std::string>> options;
+  std::vector<std::pair<std::string, std::string>> options;  // value "" for a flag
+  std::string revision;  // the model file's modification time, if a file
 
-  std::string key() const;  // "command?name=value&..."
-  // `command --json --name value ...` (a flag without a value), for the command runner.
+  // "command 4:name5:value ... 9:revision", each text after its length: no value can read as
+  // another option.
+  std::string key() const;
+  // `command --json --name=value ... --flag`, for the command runner: each value is one token
+  // after "=", so that no value is ever read as an option.
   std::vector<std::string> arguments() const;
 };
 
-// The commands the API runs: model, models, sd, zubov, ablm, atrm, simulate, codegen.
-const std::vector<std::string>& api_commands();
-
-// Throws ApiError 400 for a command not in api_commands(), an option that reads or writes a
-// server-side file (config, out, svg, csv, trace) or that the API sets itself (json), a model
-// that is not a shipped name, an option given twice (other than set), or a set without KEY=.
-// Unknown options and bad values are left to the command, whose message names them.
-CanonicalRequest canonical_request(const std::string& command, const QueryParams& params);
+// Throws ApiError 400 for a command not in api_commands(), an option it does not offer
+// (offered_options.h: none names a file on the server), a value given to a flag or none to an
+// option that takes one, an option given twice (other than set), a set without KEY=, and a
+// model refused by resolve_model (`models_folder`: the canonical folder of serve --models, or
+// empty). Bad values are left to the command, whose message names them.
+CanonicalRequest canonical_request(const std::string& command, const QueryParams& params,
+                                   const std::filesystem::path& models_folder);
 
 // Runs `lyapkit ARGS...` (ARGS[0] the command) in this process and returns its --json object.
 // Throws lyapkit::Error for bad input (a parse failure included, as the command's message).

@@ -17,6 +17,8 @@ namespace lyapkit::explorer {
 
 namespace {
 
+namespace fs = std::filesystem;
+
 bool is_local_host(const std::string& host) {
   return host == "127.0.0.1" || host == "localhost" || host == "::1";
 }
@@ -56,12 +58,17 @@ void send(httplib::Response& res, const Response& r, const char* cache) {
 // The API's handler: canonical request, cache, else one computation at a time.
 class Api {
  public:
-  Api(const ServerOptions& options, const CommandRunner& run)
-      : options_(options), run_(run), cache_(static_cast<std::size_t>(options.cache_mb * 1e6)) {}
+  // `models_folder`: the canonical folder of serve --models, or empty.
+  Api(const ServerOptions& options, const CommandRunner& run, fs::path models_folder)
+      : options_(options),
+        run_(run),
+        models_folder_(std::move(models_folder)),
+        cache_(static_cast<std::size_t>(options.cache_mb * 1e6)) {}
 
   void handle(const httplib::Request& req, httplib::Response& res) {
     try {
-      const CanonicalRequest request = canonical_request(req.matches[1], query_params(req.target));
+      const CanonicalRequest request =
+          canonical_request(req.matches[1], query_params(req.target), models_folder_);
       const std::string key = request.key();
       if (auto hit = cache_.find(key)) return send(res, *hit, "hit");
       std::lock_guard<std::mutex> lock(compute_mutex_);
@@ -81,6 +88,7 @@ class Api {
  private:
   const ServerOptions& options_;
   const CommandRunner& run_;
+  const fs::path models_folder_;
   ResponseCache cache_;
   std::mutex compute_mutex_;
 };
@@ -103,8 +111,10 @@ void ServerOptions::validate() const {
     throw Error(fmt::format("serve: threads must be in [1, 256], got {}", threads));
   if (!(cache_mb > 0 && cache_mb <= 65536))
     throw Error(fmt::format("serve: cache_mb must be in (0, 65536] MB, got {:g}", cache_mb));
+  if (!models_dir.empty() && !fs::is_directory(models_dir))
+    throw Error(fmt::format("serve: models_dir {} is not a folder", models_dir));
   for (const char* sub : {"static", "vendor"})
-    if (!std::filesystem::is_directory(std::filesystem::path(page_dir) / sub))
+    if (!fs::is_directory(fs::path(page_dir) / sub))
       throw Error(fmt::format("serve: page_dir {} has no {}/ folder", page_dir, sub));
 }
 
@@ -115,13 +125,14 @@ void serve(const ServerOptions& options, const CommandRunner& run) {
   const int threads = options.threads;
   server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   server.set_tcp_nodelay(true);  // answers of tens of kB: no Nagle stalls against delayed ACKs
-  Api api(options, run);
+  Api api(options, run,
+          options.models_dir.empty() ? fs::path() : fs::canonical(options.models_dir));
   server.Get(R"(/api/([a-z]+))",
              [&api](const httplib::Request& req, httplib::Response& res) { api.handle(req, res); });
   // Uncompressed, as the API's answers (see Response::content_type).
   server.set_file_extension_and_mimetype_mapping("js", "application/javascript; charset=utf-8");
-  server.set_mount_point("/", (std::filesystem::path(options.page_dir) / "static").string());
-  server.set_mount_point("/vendor", (std::filesystem::path(options.page_dir) / "vendor").string());
+  server.set_mount_point("/", (fs::path(options.page_dir) / "static").string());
+  server.set_mount_point("/vendor", (fs::path(options.page_dir) / "vendor").string());
   server.set_exception_handler(
       [](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
         std::string message = "unexpected error";

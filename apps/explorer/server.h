@@ -20,7 +20,8 @@ struct ServerOptions {
   double budget_seconds = 60;  // s per computation, in (0, 3600]
   int threads = 8;             // HTTP worker threads, 1..256
   double cache_mb = 128;       // answers kept, MB (10^6 bytes), in (0, 65536]
-  std::string page_dir;  // the folder holding static/ and vendor/
+  std::string models_dir;      // a folder whose FILE.toml requests may name; "" for none
+  std::string page_dir;        // the folder holding static/ and vendor/
 
   // Throws Error("serve: FIELD ...") naming the first bad field.
   void validate() const;

@@ -155,6 +155,8 @@ TEST_F(Serve, BadParametersGive400WithTheCommandsMessage) {
       {"/api/zubov?degree=4&degree=5", "zubov: option 'degree' is given twice"},
       {"/api/zubov?set=Xc", "zubov: set: expected KEY=VALUE, got 'Xc'"},
       {"/api/certify?degree=4", "unknown API command 'certify'"},
+      {"/api/zubov?bogus=1", "zubov: option 'bogus' is not offered by the API (options: "},
+      {"/api/zubov?degree=", "zubov: option 'degree' needs a value (degree=VALUE)"},
   };
   for (const auto& c : cases) {
     const auto res = client.Get(c.query);
@@ -165,11 +167,6 @@ TEST_F(Serve, BadParametersGive400WithTheCommandsMessage) {
     if (want.rfind("lyapkit: ", 0) == 0) want = want.substr(9, want.size() - 10);  // CLI line
     EXPECT_EQ(error.substr(0, want.size()), want) << c.query;
   }
-  // An unknown option: the command's own parse message.
-  const auto res = client.Get("/api/zubov?bogus=1");
-  ASSERT_TRUE(res);
-  EXPECT_EQ(res->status, 400);
-  EXPECT_NE(res->body.find("--bogus"), std::string::npos) << res->body;
 }
 
 TEST_F(Serve, CodegenAnswersTheHeaderTheCliWrites) {
