@@ -10,6 +10,7 @@
 
 #include "apps/explorer/isolated_run.h"
 #include "apps/explorer/private_dir.h"
+#include "apps/explorer/request_guard.h"
 #include "apps/explorer/response_cache.h"
 #include "lib/error.h"
 
@@ -18,6 +19,14 @@ namespace lyapkit::explorer {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Every answer's: no content sniffing, and for the page only its own scripts, styles, images
+// and API (no inline script or style, no frames, no forms).
+const httplib::Headers kSecurityHeaders = {
+    {"X-Content-Type-Options", "nosniff"},
+    {"Content-Security-Policy",
+     "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
+     "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'"}};
 
 bool is_local_host(const std::string& host) {
   return host == "127.0.0.1" || host == "localhost" || host == "::1";
@@ -122,9 +131,22 @@ void serve(const ServerOptions& options, const CommandRunner& run) {
   options.validate();
   std::signal(SIGPIPE, SIG_IGN);  // a client (or stdout's reader) gone is not the server's end
   httplib::Server server;
+  int port = options.port;  // the bound one, below, before any connection is taken
   const int threads = options.threads;
   server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  // One request per connection: a refused request's body, never read, ends with its
+  // connection instead of being read as the next request.
+  server.set_keep_alive_max_count(1);
   server.set_tcp_nodelay(true);  // answers of tens of kB: no Nagle stalls against delayed ACKs
+  server.set_default_headers(kSecurityHeaders);
+  server.set_pre_routing_handler(
+      [&port, &options](const httplib::Request& req, httplib::Response& res) {
+        const std::optional<ApiError> refused = refusal(req, port, options.allow_remote);
+        if (!refused) return httplib::Server::HandlerResponse::Unhandled;
+        send(res, error_response(*refused), "none");
+        if (refused->status == 405) res.set_header("Allow", "GET, HEAD");
+        return httplib::Server::HandlerResponse::Handled;
+      });
   Api api(options, run,
           options.models_dir.empty() ? fs::path() : fs::canonical(options.models_dir));
   server.Get(R"(/api/([a-z]+))",
@@ -151,7 +173,6 @@ void serve(const ServerOptions& options, const CommandRunner& run) {
                {res.status, fmt::format("{} {}: HTTP {}", req.method, req.path, res.status)}),
            "none");
   });
-  int port = options.port;
   if (port == 0)
     port = server.bind_to_any_port(options.host);
   else if (!server.bind_to_port(options.host, port))

@@ -1,7 +1,8 @@
 // `lyapkit serve`: the explorer's HTTP server (issue 13, README "Explorer"). Serves the page
 // (static/ and vendor/) and the JSON API of apps/explorer/api.h from a thread pool: cached
 // answers, files and refusals concurrently, computations one at a time in a child process
-// under a time budget (apps/explorer/isolated_run.h).
+// under a time budget (apps/explorer/isolated_run.h). What it takes and refuses (issue 22):
+// apps/explorer/request_guard.h, offered_options.h and model_folder.h.
 #pragma once
 
 #include <atomic>
@@ -15,8 +16,9 @@ namespace lyapkit::explorer {
 
 struct ServerOptions {
   std::string host = "127.0.0.1";
-  int port = 8080;             // 0: any free port (the one taken is printed)
-  bool allow_remote = false;   // a host other than 127.0.0.1/localhost/::1 needs it
+  int port = 8080;  // 0: any free port (the one taken is printed)
+  // A host other than 127.0.0.1/localhost/::1 needs it; with it any Host header is answered.
+  bool allow_remote = false;
   double budget_seconds = 60;  // s per computation, in (0, 3600]
   int threads = 8;             // HTTP worker threads, 1..256
   double cache_mb = 128;       // answers kept, MB (10^6 bytes), in (0, 65536]

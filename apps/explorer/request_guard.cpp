@@ -1,0 +1,52 @@
+#include "apps/explorer/request_guard.h"
+
+#include <fmt/format.h>
+
+#include <cctype>
+#include <string>
+
+namespace lyapkit::explorer {
+
+namespace {
+
+// Whether `host` (a Host header, any case) is a local name, bare or with `port`.
+bool is_local_name(std::string host, int port) {
+  for (char& c : host) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* name : {"localhost", "127.0.0.1", "[::1]"})
+    if (host == name || host == fmt::format("{}:{}", name, port)) return true;
+  return false;
+}
+
+}  // namespace
+
+std::optional<ApiError> refusal(const httplib::Request& req, int port, bool allow_remote) {
+  const std::string host = req.get_header_value("Host");
+  if (!allow_remote && host.empty())
+    return ApiError{403, fmt::format("{} {}: no Host header; this server answers requests for "
+                                     "localhost, 127.0.0.1 or [::1] (port {})",
+                                     req.method, req.path, port)};
+  if (!allow_remote && !is_local_name(host, port))
+    return ApiError{403, fmt::format("Host '{}' is not a local name of this server (localhost, "
+                                     "127.0.0.1 or [::1], port {}); serve --allow-remote "
+                                     "answers any Host",
+                                     host, port)};
+  const std::string site = req.get_header_value("Sec-Fetch-Site");
+  if (req.path.rfind("/api/", 0) == 0 && (site == "cross-site" || site == "same-site"))
+    return ApiError{403, fmt::format("{}: Sec-Fetch-Site: {}: the API answers its own page, not "
+                                     "a page of another origin",
+                                     req.path, site)};
+  if (req.method != "GET" && req.method != "HEAD")
+    return ApiError{405, fmt::format("{} {}: the server takes GET (and HEAD) requests only",
+                                     req.method, req.path)};
+  const std::string length = req.get_header_value("Content-Length");
+  const std::string body = req.has_header("Transfer-Encoding")
+                               ? "Transfer-Encoding: " + req.get_header_value("Transfer-Encoding")
+                           : !length.empty() && length != "0" ? "Content-Length: " + length
+                                                              : "";
+  if (!body.empty())
+    return ApiError{413, fmt::format("{} {}: the server takes no request body ({})", req.method,
+                                     req.path, body)};
+  return std::nullopt;
+}
+
+}  // namespace lyapkit::explorer
