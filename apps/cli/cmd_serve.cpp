@@ -71,7 +71,7 @@ void register_serve(CLI::App& app) {
   add_number_option(*command, "--budget", options->budget_seconds,
                     "Wall-clock budget per computation, s (default 60; over it: HTTP 503)");
   add_integer_option(*command, "--threads", options->threads,
-                     "HTTP worker threads (default 8; computations run one at a time)");
+                     "HTTP worker threads (default 32; computations run one at a time)");
   add_number_option(*command, "--cache-mb", options->cache_mb,
                     "Answers kept in memory, MB (default 128; the least recently used go first)");
   command->add_option("--models", options->models_dir,

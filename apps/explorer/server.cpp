@@ -8,6 +8,7 @@
 #include <iostream>
 #include <mutex>
 
+#include "apps/explorer/connection_gate.h"
 #include "apps/explorer/isolated_run.h"
 #include "apps/explorer/private_dir.h"
 #include "apps/explorer/request_guard.h"
@@ -132,10 +133,10 @@ void serve(const ServerOptions& options, const CommandRunner& run) {
   std::signal(SIGPIPE, SIG_IGN);  // a client (or stdout's reader) gone is not the server's end
   httplib::Server server;
   int port = options.port;  // the bound one, below, before any connection is taken
-  const int threads = options.threads;
-  server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-  // One request per connection: a refused request's body, never read, ends with its
-  // connection instead of being read as the next request.
+  const std::size_t threads = static_cast<std::size_t>(options.threads);
+  server.new_task_queue = [threads, &port] { return new GatedThreadPool(threads, port); };
+  // One request per connection: each passes the gate, and a refused request's body, never
+  // read, ends with its connection instead of being read as the next request.
   server.set_keep_alive_max_count(1);
   server.set_tcp_nodelay(true);  // answers of tens of kB: no Nagle stalls against delayed ACKs
   server.set_default_headers(kSecurityHeaders);
