@@ -37,7 +37,7 @@ status=0
 # malloc, in the normal build, is fork-safe, and they run there. Nor ReadmeExamples: it runs the
 # README's command lines, whose code paths the CLI tests already drive here, and it is the
 # slowest test under the sanitizers (each line proves its region); it runs in the normal build.
-ctest --test-dir "$build" --output-on-failure -j2 -E '^(Serve(\.|Budget\.|Load\.)|ReadmeExamples\.)' ||
+ctest --test-dir "$build" --output-on-failure -j2 -E '^(Serve(\.|Budget\.|Load\.|Security[A-Za-z]*\.)|ReadmeExamples\.)' ||
   status=$?
 echo "sanitize.sh: suite $((SECONDS - built)) s"
 exit $status

@@ -41,7 +41,7 @@ foreach(src ${test_sources})
 endforeach()
 
 # The explorer's server tests talk HTTP to `lyapkit serve` (cpp-httplib's client).
-foreach(target apps_cli_serve_test apps_serve_load_test)
+foreach(target apps_cli_serve_test apps_serve_load_test apps_serve_security_test)
   if(TARGET ${target})
     target_link_libraries(${target} PRIVATE PkgConfig::HTTPLIB Threads::Threads)
   endif()

@@ -16,9 +16,26 @@ namespace lyapkit::explorer {
 
 class ServeProcess {
  public:
-  // Starts `LYAPKIT serve --port 0 EXTRA...` (LYAPKIT the program's path); port() is 0 if it
-  // did not come up.
-  explicit ServeProcess(const std::string& lyapkit, const std::vector<std::string>& extra = {}) {
+  // Starts `LYAPKIT serve --port 0 EXTRA...` (LYAPKIT the program's path) with the environment
+  // variables `env` ("NAME=VALUE") set; port() is 0 if it did not come up.
+  explicit ServeProcess(const std::string& lyapkit, const std::vector<std::string>& extra = {},
+                        const std::vector<std::string>& env = {}) {
+    // Built before fork(): the child only execs.
+    std::vector<std::string> args = {lyapkit, "serve", "--port", "0"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    std::vector<std::string> environment = env;
+    for (char** e = environ; *e != nullptr; ++e) {
+      const std::string variable = *e;
+      const std::string name = variable.substr(0, variable.find('=') + 1);
+      bool replaced = false;
+      for (const std::string& given : env) replaced = replaced || given.rfind(name, 0) == 0;
+      if (!replaced) environment.push_back(variable);
+    }
+    std::vector<char*> argv, envp;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    for (auto& v : environment) envp.push_back(v.data());
+    envp.push_back(nullptr);
     int fds[2];
     if (::pipe(fds) != 0) return;
     pid_ = ::fork();
@@ -26,12 +43,7 @@ class ServeProcess {
       ::dup2(fds[1], 1);
       ::close(fds[0]);
       ::close(fds[1]);
-      std::vector<std::string> args = {lyapkit, "serve", "--port", "0"};
-      args.insert(args.end(), extra.begin(), extra.end());
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(lyapkit.c_str(), argv.data());
+      ::execve(lyapkit.c_str(), argv.data(), envp.data());
       std::_Exit(127);
     }
     ::close(fds[1]);
@@ -55,6 +67,7 @@ class ServeProcess {
   ServeProcess& operator=(const ServeProcess&) = delete;
 
   int port() const { return port_; }
+  pid_t pid() const { return pid_; }
   // Whether the process is still running (not exited or killed).
   bool alive() const { return pid_ > 0 && ::waitpid(pid_, nullptr, WNOHANG) == 0; }
   httplib::Client client() const {
