@@ -8,13 +8,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
-#include <cstring>
 #include <string_view>
-#include <thread>
 #include <vector>
 
 namespace lyapkit::explorer {
@@ -51,32 +48,44 @@ void reset_unread(int fd) {
   ::close(null);
 }
 
+// Sets the bytes queued on `fd` before poll() calls it readable.
+void set_low_water(int fd, int bytes) {
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVLOWAT, &bytes, sizeof bytes);
+}
+
 // Waits until the request head on `fd` has arrived whole (peeked, not read: cpp-httplib reads
-// it), the peer closed, or the gate refuses it: over kHeadSeconds, or kMaxHeadBytes without the
-// blank line. A refused connection is reset unread.
+// it), or the peer stopped sending, or the gate refuses it: over kHeadSeconds, or kMaxHeadBytes
+// without the blank line. A refused connection is reset unread. Between two looks it sleeps
+// until more bytes than it saw are queued (SO_RCVLOWAT, put back to 1 before it returns).
 void gate(int fd) {
   using Clock = std::chrono::steady_clock;
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                            std::chrono::duration<double>(kHeadSeconds));
   std::vector<char> head(kMaxHeadBytes);
-  while (Clock::now() < deadline) {
+  bool refused = true;
+  for (auto now = Clock::now(); now < deadline; now = Clock::now()) {
     const ssize_t n = ::recv(fd, head.data(), head.size(), MSG_PEEK | MSG_DONTWAIT);
-    if (n == 0) return;  // closed by the peer: nothing to serve
-    if (n > 0 && std::string_view(head.data(), static_cast<std::size_t>(n)).find("\r\n\r\n") !=
-                     std::string_view::npos)
-      return;
-    if (n == static_cast<ssize_t>(head.size())) break;  // too long
-    if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return;
-    if (n < 0) {  // nothing yet: wait for the first bytes
-      const auto left =
-          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-      pollfd p{fd, POLLIN, 0};
-      ::poll(&p, 1, static_cast<int>(std::max<long long>(left, 0)));
-    } else {  // part of it: unread bytes keep the socket readable, so look again shortly
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) {
+      refused = false;  // a failed connection: cpp-httplib's read fails too
+      break;
+    }
+    const std::size_t seen = n > 0 ? static_cast<std::size_t>(n) : 0;
+    if (n == 0 || std::string_view(head.data(), seen).find("\r\n\r\n") != std::string_view::npos) {
+      refused = false;  // closed by the peer (nothing to serve), or the whole head
+      break;
+    }
+    if (seen == head.size()) break;  // too long
+    set_low_water(fd, static_cast<int>(seen) + 1);
+    pollfd p{fd, POLLIN | POLLRDHUP, 0};
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now);
+    if (::poll(&p, 1, static_cast<int>(left.count()) + 1) > 0 &&
+        (p.revents & (POLLRDHUP | POLLHUP | POLLERR)) != 0) {
+      refused = false;  // the peer stopped sending: its head is what cpp-httplib gets
+      break;
     }
   }
-  reset_unread(fd);
+  set_low_water(fd, 1);
+  if (refused) reset_unread(fd);
 }
 
 }  // namespace
