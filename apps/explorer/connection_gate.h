@@ -2,9 +2,9 @@
 // waits for each byte of a request head anew (its read timeout is per read, so a client that
 // trickles bytes holds a worker thread for ever) and reads a request or header line into memory
 // without a length bound. A connection reaches cpp-httplib only once its head (through the blank
-// line) has arrived whole, within kHeadSeconds of a worker taking it and in at most kMaxHeadBytes;
-// otherwise it is shut down unread. The server lets a connection carry one request, so that
-// every request passes the gate.
+// line) has arrived whole, or its peer stopped sending, within kHeadSeconds of a worker taking
+// it and in at most kMaxHeadBytes; otherwise it is reset unread. The server lets a connection
+// carry one request, so that every request passes the gate.
 #pragma once
 
 #include <httplib.h>
