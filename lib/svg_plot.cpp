@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "lib/error.h"
+#include "lib/private_folder.h"
 
 extern char** environ;
 
@@ -24,28 +25,6 @@ namespace lyapkit {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A private temporary folder, removed with everything in it.
-class TempFolder {
- public:
-  explicit TempFolder(const std::string& figure) {
-    std::string name = (fs::temp_directory_path() / "lyapkit-plot-XXXXXX").string();
-    if (::mkdtemp(name.data()) == nullptr)
-      throw Error(fmt::format("{}: cannot create a temporary folder for gnuplot: {}", figure,
-                              std::strerror(errno)));
-    path_ = name;
-  }
-  ~TempFolder() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempFolder(const TempFolder&) = delete;
-  TempFolder& operator=(const TempFolder&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 // `text` as a gnuplot double-quoted string (noenhanced: only \ and " are special).
 std::string quoted(const std::string& text) {
@@ -191,7 +170,7 @@ std::string render_svg_plot(const SvgPlot& plot, const std::string& figure) {
         fmt::format("{}: the plot must be at least 100 px wide and 50 px per panel, "
                     "got {} and {}",
                     figure, plot.width, plot.panel_height));
-  const TempFolder folder(figure);
+  const PrivateFolder folder("lyapkit-plot", figure);
   for (size_t k = 0; k < plot.panels.size(); ++k) {
     if (plot.panels[k].series.empty())
       throw Error(fmt::format("{}: panel '{}' has no series", figure, plot.panels[k].y_label));

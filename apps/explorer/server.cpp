@@ -10,14 +10,23 @@
 
 #include "apps/explorer/connection_gate.h"
 #include "apps/explorer/isolated_run.h"
-#include "apps/explorer/private_dir.h"
 #include "apps/explorer/request_guard.h"
 #include "apps/explorer/response_cache.h"
 #include "lib/error.h"
+#include "lib/private_folder.h"
 
 namespace lyapkit::explorer {
 
 namespace {
+
+// The computation's private folder (lib/private_folder.h); a failure is the server's (500).
+PrivateFolder private_folder() {
+  try {
+    return PrivateFolder("lyapkit-serve", "serve");
+  } catch (const Error& e) {
+    throw ApiError{500, e.what()};
+  }
+}
 
 namespace fs = std::filesystem;
 
@@ -84,7 +93,7 @@ class Api {
       std::lock_guard<std::mutex> lock(compute_mutex_);
       if (auto hit = cache_.find(key)) return send(res, *hit, "hit");  // computed meanwhile
       // Removed after the child, whether it answered, failed or was killed.
-      const PrivateDir scratch;
+      const PrivateFolder scratch = private_folder();
       const Response r = run_isolated([&] { return compute(request, run_, scratch.path()); },
                                       options_.budget_seconds);
       record_answer(request, r);
