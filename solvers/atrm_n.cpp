@@ -88,7 +88,9 @@ void finish_expansion(const AtrmNRun& run, AtrmExpansionN& x, double t_used,
   x.reason = level_failure(x.check, k0);
   x.sampled = x.reason.empty();
   if (run.options.estimate_cct && run.model.scenario().has_fault())
-    x.ecct = estimated_cct(run.model.scenario(), x.V, k0, run.options.ecct);
+    x.ecct = estimated_cct(run.model.scenario(),
+                           sampled_ecct_region(run.model.scenario(), x.V, k0, check_level.radius),
+                           run.options.ecct);
 }
 
 // Expansion number e (degree options.degrees[e]) from V_start, eq. (17)-(20) in closed form.
@@ -265,7 +267,11 @@ AtrmAssessmentN assess_atrm(const ModelFile& model, const AtrmNResult& result,
     a.certified = a.certificate->certified;
   }
   if (a.sampled && scenario.has_fault()) {
-    a.ecct = ecct(scenario, shown.V, result.k0, options.ecct);
+    a.ecct =
+        ecct(scenario,
+             a.certified ? certified_ecct_region(scenario, shown.V, *a.certificate)
+                         : sampled_ecct_region(scenario, shown.V, result.k0, options.region.radius),
+             options.ecct);
     a.conservative = a.certified && a.ecct->conservative;
   }
   a.reference = sample_reference_domain(scenario.stage(Stage::kPostFault),

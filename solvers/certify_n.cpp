@@ -788,6 +788,27 @@ bool CellGridN::contains(const double* x) const {
   return in[id] != 0;
 }
 
+EcctRegionN certified_ecct_region(const FaultScenario& scenario, const PolynomialN& V,
+                                  const CertifyResultN& r) {
+  const size_t n = static_cast<size_t>(scenario.dimension());
+  if (!r.c_certified)
+    throw Error("ecct: the certificate has no certified level, so no certified region");
+  const CellGridN& b = r.best.cells;
+  if (V.dimension() != scenario.dimension() || b.n.size() != n || b.min.size() != n ||
+      b.h.size() != n)
+    throw Error(fmt::format("ecct: a certificate of {} states and V of {} for a model of {}",
+                            b.n.size(), V.dimension(), n));
+  std::vector<std::optional<double>> periods;
+  for (const StateInfo& s : scenario.stage(Stage::kPostFault).states()) periods.push_back(s.period);
+  const double c = *r.c_certified;
+  const Eigen::VectorXd sep = scenario.post_fault_equilibrium();
+  return {[V, b, c, sep, periods](const Eigen::VectorXd& x) {
+            const Eigen::VectorXd y = shifted_state(x, sep, periods);
+            return b.contains(y.data()) && V.value(y) <= c;
+          },
+          fmt::format("the certified region {{x in B : V <= {:g}}} ({} cells)", c, b.count())};
+}
+
 long CellGridN::count() const { return static_cast<long>(std::count(in.begin(), in.end(), 1)); }
 
 std::vector<std::array<double, 2>> CellGridN::bounding_box() const {
@@ -861,7 +882,7 @@ CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_ve
   }
   if (!r.certified) failures.add(r.proof);
   if (r.c_certified && options.estimate_cct && model.scenario().has_fault())
-    r.ecct = ecct(model.scenario(), V, *r.c_certified, options.ecct);
+    r.ecct = ecct(model.scenario(), certified_ecct_region(model.scenario(), V, r), options.ecct);
   failures.finish(r);
   r.seconds = clock.seconds();
   return r;

@@ -40,11 +40,13 @@ std::optional<double> estimated_cct(const GflModel& model, const ScalarField& V,
 
 EcctResult ecct(const GflModel& model, const ScalarField& V, double c, const EcctOptions& options) {
   const std::optional<double> estimate = estimated_cct(model, V, c, options);
-  return compare_with_real_cct(estimate, real_cct(model, options.cct), c, options);
+  return compare_with_real_cct(estimate, real_cct(model, options.cct), below_level(c), options);
 }
 
-EcctResult compare_with_real_cct(const std::optional<double>& ecct, const CctResult& real, double c,
-                                 const EcctOptions& options) {
+std::string below_level(double c) { return fmt::format("V stays below c = {:g}", c); }
+
+EcctResult compare_with_real_cct(const std::optional<double>& ecct, const CctResult& real,
+                                 const std::string& stays, const EcctOptions& options) {
   EcctResult result;
   result.ecct = ecct;
   result.cct = real.cct;
@@ -62,11 +64,12 @@ EcctResult compare_with_real_cct(const std::optional<double>& ecct, const CctRes
   } else if (!result.ecct) {
     // Conservative is said only of an eCCT and a real CCT that are both known.
     result.message = fmt::format(
-        "no eCCT: V stays below c = {:g} for fault durations up to t_max = {:g} s{}; not known "
-        "to be conservative (raise t_max)",
-        c, options.t_max,
-        result.cct ? fmt::format(" (real CCT {:.6f} s)", *result.cct)
-                   : fmt::format(", and the real system is stable up to {:g} s", options.cct.t_max));
+        "no eCCT: {} for fault durations up to t_max = {:g} s{}; not known to be conservative "
+        "(raise t_max)",
+        stays, options.t_max,
+        result.cct
+            ? fmt::format(" (real CCT {:.6f} s)", *result.cct)
+            : fmt::format(", and the real system is stable up to {:g} s", options.cct.t_max));
   } else {
     result.message = fmt::format(
         "eCCT {:.6f} s; no real CCT up to t_max = {:g} s: not known to be conservative (raise "

@@ -42,9 +42,12 @@ std::optional<double> estimated_cct(const GflModel& model, const ScalarField& V,
 
 // An estimate beside the real CCT: error = (real − estimated)/real and `conservative` (both the
 // eCCT and the real CCT known and ecct ≤ cct: an eCCT or CCT beyond its t_max is not known to be
-// conservative), with the message. `c` is the level, for the message.
-EcctResult compare_with_real_cct(const std::optional<double>& ecct, const CctResult& real, double c,
-                                 const EcctOptions& options);
+// conservative), with the message. `stays` says, for the message, what holds for every fault
+// duration up to t_max when there is no eCCT (e.g. "V stays below c = 0.85").
+EcctResult compare_with_real_cct(const std::optional<double>& ecct, const CctResult& real,
+                                 const std::string& stays, const EcctOptions& options);
+// The built-in's `stays`: "V stays below c = C".
+std::string below_level(double c);
 
 // estimated_cct and real_cct side by side.
 EcctResult ecct(const GflModel& model, const ScalarField& V, double c,

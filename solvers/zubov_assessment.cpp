@@ -21,7 +21,8 @@ ZubovLevelFigures figures_at(const GflModel& model, const Polynomial2& V, double
   ZubovLevelFigures f;
   f.c = c;
   const ScalarField field = [&V](const Vec2& x) { return V.value(x[0], x[1]); };
-  f.e = compare_with_real_cct(estimated_cct(model, field, c, options.ecct), real, c, options.ecct);
+  f.e = compare_with_real_cct(estimated_cct(model, field, c, options.ecct), real, below_level(c),
+                              options.ecct);
   f.area = sublevel_area(V, c, options.area);
   f.coverage = coverage(*f.area, exact);
   return f;
@@ -149,7 +150,8 @@ ZubovAssessmentFile assess_zubov(const ModelFile& model, const ZubovLyapunovN& b
   ZubovLyapunovN at = build;  // the same V at the certified level, which passed its proof
   at.level.c = *r.c_certified;
   at.level.verified = true;
-  a.certified = assess_zubov(model, at, options);
+  a.certified =
+      assess_zubov(model, at, options, certified_ecct_region(model.scenario(), build.zu.V, r));
   a.certificate_message = proof_summary(r);
   return a;
 }

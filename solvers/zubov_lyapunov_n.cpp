@@ -6,7 +6,6 @@
 
 #include "lib/error.h"
 #include "lib/lyapunov_region.h"
-#include "solvers/scenario_ecct.h"
 
 namespace lyapkit {
 
@@ -53,13 +52,18 @@ ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovN
 }
 
 ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& build,
-                              const ZubovAssessmentNOptions& options) {
+                              const ZubovAssessmentNOptions& options,
+                              const std::optional<EcctRegionN>& ecct_region) {
   const FaultScenario& scenario = model.scenario();
   const System& post = scenario.stage(Stage::kPostFault);
   ZubovAssessmentN a;
   a.verdict = build.verdict();
   if (a.verdict.verified && scenario.has_fault()) {
-    a.ecct = ecct(scenario, build.zu.V, *build.level.c, options.ecct);
+    a.ecct = ecct(scenario,
+                  ecct_region ? *ecct_region
+                              : sampled_ecct_region(scenario, build.zu.V, *build.level.c,
+                                                    options.region.radius),
+                  options.ecct);
     a.verdict = build.verdict(a.ecct->conservative);
   }
   if (model.dimension() == 2) {
@@ -112,9 +116,8 @@ EvaluatorSpecN zubov_evaluator_spec(const ModelFile& model, const ZubovLyapunovN
       {"model file", model.source()},
       {"phi", fmt::format("coefficients of x_i x_j (i <= j, graded order) = ({})", phi)},
       {"arithmetic", options.arithmetic == Arithmetic::kDouble ? "double" : "exact"},
-      {"level status",
-       fmt::format("{} (sampled check on rays: passed)",
-                   critical_level_status_name(build.level.status))},
+      {"level status", fmt::format("{} (sampled check on rays: passed)",
+                                   critical_level_status_name(build.level.status))},
       {"level directions", std::to_string(options.level.directions)},
   };
   if (build.zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build.zu.message);

@@ -11,6 +11,7 @@
 #include "solvers/critical_level_n.h"
 #include "solvers/ecct.h"
 #include "solvers/reference_domain_n.h"
+#include "solvers/scenario_ecct.h"
 #include "solvers/zubov_lyapunov.h"
 #include "symbolic/evaluator_codegen.h"
 #include "symbolic/model_file.h"
@@ -71,10 +72,12 @@ struct ZubovAssessmentN {
   ZubovVerdict verdict;
 };
 
-// Throws Error as sample_reference_domain, sublevel_area_n and ecct (scenario_ecct.h) do for
-// invalid options.
+// The eCCT is of `ecct_region` (solvers/scenario_ecct.h): empty, the sampled region of V at the
+// level (sampled_ecct_region with options.region.radius). Throws Error as
+// sample_reference_domain, sublevel_area_n and ecct (scenario_ecct.h) do for invalid options.
 ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& build,
-                              const ZubovAssessmentNOptions& options = {});
+                              const ZubovAssessmentNOptions& options = {},
+                              const std::optional<EcctRegionN>& ecct_region = std::nullopt);
 
 // The evaluator header's spec (symbolic/evaluator_codegen.h, SPEC §7) of `build` built with
 // `options` for `model`: V, its verified level, the post-fault SEP, the model's states and

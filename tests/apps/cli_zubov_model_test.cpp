@@ -19,6 +19,7 @@
 #include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/evaluator_codegen.h"
 #include "tests/apps/cli_runner.h"
+#include "tests/kick_model.h"
 
 namespace lyapkit {
 namespace {
@@ -214,6 +215,27 @@ TEST(CliZubovModel, ZubovOnAModelFileIsCertifiedByDefault) {
   EXPECT_TRUE(four.at("c").is_null());
   EXPECT_NE(four.at("certificate_message").get<std::string>().find("4 states"), std::string::npos)
       << four.at("certificate_message");
+}
+
+// A clearing jump into a far valley of V below c (tests/kick_model.h, W = 20 rad/s): the state
+// after clearing is outside the region at once, and the real system loses synchronism for every
+// fault duration (real CCT 0, by simulation). zubov says eCCT 0 at both levels, not "V stays
+// below c".
+TEST(CliZubovModel, AClearingJumpOutOfTheRegionHasEcctZero) {
+  const TempDir dir;
+  write_text(dir.file("kick.toml"), kKickModel);
+  const nlohmann::json z =
+      run_json("zubov --model '" + dir.file("kick.toml").string() + "' --set W=20 --json");
+  ASSERT_TRUE(z.at("certified").get<bool>()) << z.at("certificate_message");
+  ASSERT_TRUE(z.at("cct").is_number());
+  EXPECT_EQ(z.at("cct").get<double>(), 0.0);
+  for (const nlohmann::json& at : {z, z.at("sampled")}) {
+    ASSERT_TRUE(at.at("ecct").is_number()) << at.at("ecct_message");
+    EXPECT_EQ(at.at("ecct").get<double>(), 0.0);
+    EXPECT_EQ(at.at("ecct_message").get<std::string>().find("stays"), std::string::npos)
+        << at.at("ecct_message");
+  }
+  EXPECT_TRUE(z.at("conservative").get<bool>());
 }
 
 TEST(CliZubovModel, TwoStateCoverageIsTheRegionsShareOfTheTracedDomain) {

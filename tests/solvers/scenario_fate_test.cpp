@@ -1,12 +1,9 @@
 #include "solvers/scenario_fate.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <limits>
 #include <string>
 
@@ -14,6 +11,7 @@
 #include "solvers/integrator_n.h"
 #include "symbolic/model_file.h"
 #include "tests/expect_error.h"
+#include "tests/temp_model.h"
 
 namespace lyapkit {
 namespace {
@@ -24,20 +22,7 @@ ModelFile shipped(const std::string& name) {
   return ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/" + name + ".toml");
 }
 
-// A model file written for the test, removed at scope exit.
-class TempModel {
- public:
-  explicit TempModel(const std::string& text)
-      : path_(std::filesystem::temp_directory_path() /
-              ("lyapkit_fate_test_" + std::to_string(::getpid()) + ".toml")) {
-    std::ofstream(path_) << text;
-  }
-  ~TempModel() { std::filesystem::remove(path_); }
-  std::string path() const { return path_.string(); }
-
- private:
-  std::filesystem::path path_;
-};
+using test::TempModel;
 
 // a' = −a, b' = −2b + a, c' = −c/2: a = a0 e^{−t}, b = (b0 − a0) e^{−2t} + a0 e^{−t},
 // c = c0 e^{−t/2}.
