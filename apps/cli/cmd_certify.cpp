@@ -1,8 +1,9 @@
 // `lyapkit certify --method zubov|atrm [--degree M] [--phi q0,q1,q2] [--v0 a,b,c --k0 K]
-// [--degrees N1,..] [--level C] [--require-certified]`: an interval proof (Arb) that the
-// region {x ∈ B : V ≤ c} settles on the SEP (solvers/certify.h) — certified, refuted with a
-// ball-checked counterexample, or not decided (where and why) — the largest certified level and
-// its eCCT.
+// [--degrees N1,..] [--level C] [--require-certified] [--out CERT.json]`: an interval proof
+// (Arb) that the region {x ∈ B : V ≤ c} settles on the SEP (solvers/certify.h) — certified,
+// refuted with a ball-checked counterexample, or not decided (where and why) — the largest
+// certified level and its eCCT. `--out` stores the proof for `codegen --certificate`
+// (solvers/certificate_file.h).
 // With `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n ≤ 3
 // states, Zubov only (solvers/certify_n.h).
 #include <fmt/format.h>
@@ -14,6 +15,7 @@
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
 #include "lib/error.h"
+#include "solvers/certificate_file.h"
 #include "solvers/certify_method.h"
 
 namespace lyapkit::cli {
@@ -34,6 +36,7 @@ struct CertifyCommand {
   bool require_certified = false;
   std::optional<std::string> model;
   std::vector<std::string> given;  // the options given on the command line
+  std::string out;                 // --out: the certificate file
 };
 
 // The options that only the built-in GFL converter takes.
@@ -84,6 +87,10 @@ void run_model(const CertifyCommand& cmd) {
     print_certify(r, model);
   }
   require_certified(cmd, r.decision, r.level);
+  if (!cmd.out.empty())
+    write_certificate(cmd.out,
+                      fmt::format("{} V^({}) of model {}", c.method, zo.degree, model.name()), r,
+                      fingerprint(c.V), fingerprint(model), "certify --out");
 }
 
 void run(const CertifyCommand& cmd) {
@@ -101,7 +108,8 @@ void run(const CertifyCommand& cmd) {
   if (!cmd.v0.empty()) ao.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
   ao.k0 = cmd.k0;
   if (!cmd.degrees.empty()) ao.degrees = cmd.degrees;
-  const CertifiedCandidate c = certify_method(GflModel(params), cmd.method, zo, ao, o);
+  const GflModel model(params);
+  const CertifiedCandidate c = certify_method(model, cmd.method, zo, ao, o);
   const CertifyResult& r = c.result;
   if (cmd.common.json) {
     nlohmann::json j = {{"method", c.method}, {"candidate", c.note}, {"rf_ohm", params.Rf_ohm}};
@@ -112,6 +120,9 @@ void run(const CertifyCommand& cmd) {
     print_certify(r);
   }
   require_certified(cmd, r.decision, r.level);
+  if (!cmd.out.empty())
+    write_certificate(cmd.out, fmt::format("{} V^({}) of the built-in gfl", c.method, c.V.degree()),
+                      as_n(r), fingerprint(c.V), fingerprint(model), "certify --out");
 }
 
 }  // namespace
@@ -140,6 +151,8 @@ void register_certify(CLI::App& app) {
                     "Prove the level only; no search for the largest certified level");
   command->add_flag("--require-certified", cmd->require_certified,
                     "Exit 3 when the level is not certified");
+  command->add_option("--out", cmd->out,
+                      "Write the proof to this file (JSON) for codegen --certificate");
   add_model_option(*command, cmd->model);
   command->callback([cmd, command] {
     for (const auto* option : command->get_options())

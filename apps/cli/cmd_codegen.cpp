@@ -8,7 +8,8 @@
 // NAME_is_inside is the certified region (solvers/certified_evaluator.h: the interval proof), for
 // the built-in model and model files of up to 3 states (M: default_certify_degree); when no level
 // certifies the command fails, unless `--uncertified` asks for the sampled header
-// (NAME_is_inside_sampled, SPEC §7).
+// (NAME_is_inside_sampled, SPEC §7). `--certificate CERT.json` reuses the proof of `certify
+// --out` (solvers/certificate_file.h) after checking it was made for this V and model.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -21,6 +22,7 @@
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/atrm.h"
+#include "solvers/certificate_file.h"
 #include "solvers/certified_evaluator.h"
 #include "solvers/zubov_lyapunov.h"
 #include "solvers/zubov_lyapunov_n.h"
@@ -41,6 +43,7 @@ struct CodegenCommand {
   std::string lang = "c", precision = "double", name = "lyapkit_v", out, scheme = "horner2";
   bool no_wrap = false;
   bool uncertified = false;
+  std::string certificate;  // --certificate: a stored proof to reuse
   // --method atrm
   std::vector<double> v0;
   std::optional<double> k0;
@@ -192,6 +195,8 @@ void run(const CodegenCommand& cmd) {
   refuse_other_method_options(cmd);
   validate_evaluator_name(cmd.name);
   if (cmd.out.empty()) throw Error("codegen: --out FILE is required");
+  if (cmd.uncertified && !cmd.certificate.empty())
+    throw Error("codegen: --certificate and --uncertified exclude each other");
   const bool to_stdout = names_stdout(cmd.out);
   if (to_stdout && cmd.common.json)
     throw Error(fmt::format(
@@ -199,6 +204,11 @@ void run(const CodegenCommand& cmd) {
         cmd.out));
 
   Stopwatch clock;
+  // Read and checked before V is built; matched to V after.
+  const std::optional<StoredCertificate> stored =
+      cmd.certificate.empty()
+          ? std::nullopt
+          : std::optional(read_certificate(cmd.certificate, "codegen --certificate"));
   if (!builtin) {
     const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
     if (!cmd.uncertified && model.dimension() > kMaxCertifyStates)  // before V is built
@@ -209,7 +219,10 @@ void run(const CodegenCommand& cmd) {
     EvaluatorSpecN spec = model_spec(model, cmd);
     spec.name = cmd.name;
     nlohmann::json c_certified;  // null with --uncertified
-    if (!cmd.uncertified) c_certified = *certify_evaluator(model, spec).c_certified;
+    if (stored)
+      c_certified = *add_stored_region(model, spec, *stored, cmd.certificate).c_certified;
+    else if (!cmd.uncertified)
+      c_certified = *certify_evaluator(model, spec).c_certified;
     if (to_stdout)
       fmt::print("{}", generate_evaluator(spec, options));
     else
@@ -242,7 +255,10 @@ void run(const CodegenCommand& cmd) {
   spec.name = cmd.name;
   spec.wrap = !cmd.no_wrap;
   nlohmann::json c_certified;  // null with --uncertified
-  if (!cmd.uncertified) c_certified = *certify_evaluator(model, spec).c_certified;
+  if (stored)
+    c_certified = *add_stored_region(model, spec, *stored, cmd.certificate).c_certified;
+  else if (!cmd.uncertified)
+    c_certified = *certify_evaluator(model, spec).c_certified;
   if (to_stdout)  // not through a temporary file: that would replace the /dev/stdout link
     fmt::print("{}", generate_evaluator(spec, options));
   else
@@ -309,6 +325,9 @@ void register_codegen(CLI::App& app) {
   command->add_flag("--uncertified", cmd->uncertified,
                     "Skip the interval proof: only the sampled test NAME_is_inside_sampled, not "
                     "proved (the default header's NAME_is_inside is the certified region)");
+  command->add_option("--certificate", cmd->certificate,
+                      "Reuse the proof of certify --out (checked to match this V and model) "
+                      "instead of proving again");
   command->callback([cmd, command] {
     for (const auto* names : {&kZubovOptions, &kAtrmOptions, &kGflOnlyOptions})
       for (const auto& name : *names)
