@@ -464,7 +464,11 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
   AtrmRun run{model, options, post_fault_field(model), std::move(system), A, {}};
   choose_start(run);
   require_start_in_box(run.result.V0, run.result.k0, options.search_level);
-  if (options.estimate_cct) run.result.cct = real_cct(model, options.ecct.cct).cct;
+  std::optional<CctResult> real;
+  if (options.estimate_cct) {
+    real = real_cct(model, options.ecct.cct);
+    run.result.cct = real->cct;
+  }
   Polynomial2 V_start = run.result.V0;
   for (size_t e = 0; e < options.degrees.size(); ++e) {
     run.result.expansions.push_back(expand(run, e, V_start));
@@ -474,6 +478,10 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
   result.best = best_sampled(result, options);
   result.sampled = result.best.has_value();
   if (options.certify) certify_reported(model, result);
+  if (real)
+    result.ecct_message =
+        compare_with_real_cct(result.reported().ecct, *real, below_level(result.k0), options.ecct)
+            .message;
   result.message = run_message(run);
   require_finite(result);
   return result;

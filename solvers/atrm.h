@@ -127,6 +127,9 @@ struct AtrmResult {
   bool certified = false;  // certificate->certified: the region {V ≤ k0} is proved
   // certified, and its ecct and the real cct both known with ecct ≤ cct.
   bool conservative = false;
+  // The reported expansion's eCCT against the real CCT (compare_with_real_cct: why one is
+  // missing, up to which t_max); empty without options.estimate_cct.
+  std::string ecct_message;
   std::string message;
 
   // The reported expansion: expansions[*best], or the last one when none passes.

@@ -149,8 +149,8 @@ struct CertifyResult {
 // SPEC §7's words: the ray level), certified, decision, c_certified, c_refuted (with
 // counterexample), c_not_decided (with not_decided), box, cells, grid, boxes, depth, proved,
 // discarded, local, failing_count, failing, proof_message, local_certificate, pm_defect,
-// arithmetic, proofs, ecct, cct, error, conservative, message, seconds; what `lyapkit certify
-// --json` prints (with the candidate).
+// arithmetic, proofs, ecct, cct, error, conservative, ecct_message, message, seconds; what
+// `lyapkit certify --json` prints (with the candidate).
 std::string to_json(const CertifyResult& r);
 
 // Proves R for V (degree ≥ 2, shifted coordinates of model's post-fault SEP) at options.level

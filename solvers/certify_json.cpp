@@ -148,6 +148,7 @@ std::string to_json(const CertifyResultN& r) {
       {"cct", optional_json(cct)},
       {"error", optional_json(error)},
       {"conservative", r.ecct && r.ecct->conservative},
+      {"ecct_message", r.ecct ? nlohmann::json(r.ecct->message) : nlohmann::json(nullptr)},
       {"message", r.message},
       {"seconds", r.seconds}};
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "lib/error.h"
@@ -15,6 +16,16 @@ void EcctOptions::validate(const char* where) const {
         fmt::format("{}: t_max must be in (0, {:g}] s, got {:g}", where, kMaxClearingTime, t_max));
   ode.validate(where);
   cct.validate();
+}
+
+EcctOptions ecct_options(const std::optional<double>& t_max, const char* where) {
+  EcctOptions o;
+  if (t_max) {
+    o.t_max = *t_max;
+    o.cct.t_max = std::max(o.cct.t_max, *t_max);
+  }
+  o.validate(where);
+  return o;
 }
 
 std::optional<double> estimated_cct(const GflModel& model, const ScalarField& V, double c,

@@ -27,6 +27,11 @@ struct EcctOptions {
   void validate(const char* where) const;
 };
 
+// The options of a command's t_max (`--t-max S`, Python's t_max=): the eCCT searched up to S and
+// the real CCT up to max(S, its default 2 s); empty: the defaults. Throws Error("WHERE: t_max
+// must be in (0, kMaxClearingTime] s, got X") (validate).
+EcctOptions ecct_options(const std::optional<double>& t_max, const char* where);
+
 struct EcctResult {
   std::optional<double> ecct;   // s; empty when V < c up to t_max
   std::optional<double> cct;    // s, real CCT by simulation; empty when none up to its t_max

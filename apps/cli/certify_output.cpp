@@ -78,6 +78,7 @@ void print_certify(const CertifyResultN& r, const std::vector<std::string>& unit
   fmt::print("eCCT          {} at c_certified\n", optional_text(ecct, "{:.5f} s"));
   fmt::print("real CCT      {}\n", optional_text(cct, "{:.5f} s"));
   fmt::print("error         {} %\n", error ? fmt::format("{:+.3f}", 100 * *error) : "-");
+  if (r.ecct) fmt::print("              {}\n", r.ecct->message);
   fmt::print("seconds       {:.2f}\n", r.seconds);
 }
 

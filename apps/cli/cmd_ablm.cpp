@@ -1,5 +1,5 @@
-// `lyapkit ablm --approx ray|trapezoid [--rf OHM]`: the approximation-based Lyapunov method
-// (SPEC §4, paper §IV.B), its closest-UEP level and estimated CCT. Both approximations are
+// `lyapkit ablm --approx ray|trapezoid [--rf OHM] [--t-max S]`: the approximation-based Lyapunov
+// method (SPEC §4, paper §IV.B), its closest-UEP level and estimated CCT. Both approximations are
 // radical (not conservative), and every output says so.
 #include <fmt/format.h>
 
@@ -26,12 +26,14 @@ struct AblmCommand {
   std::optional<std::string> model;  // refused unless the built-in GFL converter
   std::string approx = "ray";
   std::optional<double> rf_ohm;
+  std::optional<double> t_max;  // s, of the eCCT and the real CCT
 };
 
 void run(const AblmCommand& cmd) {
   require_builtin_gfl(cmd.model, "ablm", "ABLM (eq. 7, 8)");
   Stopwatch clock;
   Params params = load_params(cmd.common, cmd.rf_ohm, "ablm");
+  const EcctOptions eo = ecct_options(cmd.t_max, "ablm");
   AblmApproximation approximation;
   if (cmd.approx == "ray")
     approximation = AblmApproximation::kRay;
@@ -45,7 +47,7 @@ void run(const AblmCommand& cmd) {
   const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(), approximation);
   const double c = V.critical_level();
   const ScalarField value = [&V](const Vec2& x) { return V.value(x); };
-  const EcctResult e = ecct(model, value, c);
+  const EcctResult e = ecct(model, value, c, eo);
   // Where the function fails to decrease inside its own region (negative damping, §IV.A).
   const auto violation = worst_lyapunov_violation(value, c, post_fault_field(model));
   const char* warning = approximation == AblmApproximation::kNone ? kEnergyWarning : kAblmWarning;
@@ -67,6 +69,7 @@ void run(const AblmCommand& cmd) {
         {"ecct", optional_json(e.ecct)},
         {"cct", optional_json(e.cct)},
         {"error", optional_json(e.error)},
+        {"ecct_message", e.message},
         {"conservative", false},
         {"estimate_below_real", e.ecct && e.cct && *e.ecct <= *e.cct},
         {"warning", warning},
@@ -85,6 +88,7 @@ void run(const AblmCommand& cmd) {
   fmt::print("eCCT          {}\n", e.ecct ? fmt::format("{:.5f} s", *e.ecct) : "none");
   fmt::print("real CCT      {}\n", e.cct ? fmt::format("{:.5f} s", *e.cct) : "none");
   fmt::print("error         {}\n", e.error ? fmt::format("{:+.3f} %", 100 * *e.error) : "-");
+  fmt::print("              {}\n", e.message);
   if (paper_ecct) fmt::print("paper eCCT    {:.4f} s (Table II)\n", *paper_ecct);
   if (violation)
     fmt::print(
@@ -110,6 +114,8 @@ void register_ablm(CLI::App& app) {
           "Damping-term approximation: ray, trapezoid, or none (the plain energy function)")
       ->capture_default_str();
   add_number_option(*command, "--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
+  add_number_option(*command, "--t-max", cmd->t_max,
+                    "Longest fault duration of the eCCT and real-CCT searches, s (default 2)");
   command->callback([cmd] { run(*cmd); });
 }
 

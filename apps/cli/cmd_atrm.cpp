@@ -1,5 +1,5 @@
-// `lyapkit atrm [--v0 a,b,c --k0 K] [--degrees N1,N2,..] [--rf OHM]`: ATRM (SPEC §4) — the
-// trajectory-reversing expansions, t_s of each with what stopped it, each region's level check
+// `lyapkit atrm [--v0 a,b,c --k0 K] [--degrees N1,N2,..] [--rf OHM] [--t-max S]`: ATRM (SPEC §4) —
+// the trajectory-reversing expansions, t_s of each with what stopped it, each region's level check
 // on rays (sampled), the best sampled expansion's estimated CCT against the real one, and the
 // interval prover's decision on its region {V ≤ k0} (`certified`, solvers/certify.h). With
 // `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n states
@@ -33,6 +33,7 @@ struct AtrmCommand {
   std::optional<double> rf_ohm;
   std::optional<double> margin;
   std::vector<std::string> given;  // the options given on the command line
+  std::optional<double> t_max;     // s, of the eCCT and the real CCT
 };
 
 // The options that only the built-in GFL converter takes.
@@ -115,8 +116,11 @@ void run_model(const AtrmCommand& cmd) {
   o.k0 = cmd.k0;
   o.margin = cmd.margin;
   if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
+  o.ecct = ecct_options(cmd.t_max, "atrm");
+  ZubovAssessmentNOptions ao;
+  ao.ecct = o.ecct;
   const AtrmNResult r = atrm_n(model, o);
-  const AtrmAssessmentN a = assess_atrm(model, r);
+  const AtrmAssessmentN a = assess_atrm(model, r, ao);
   const AtrmExpansionN& shown = r.reported();
   const double seconds = clock.seconds();
   const bool fault = model.scenario().has_fault();
@@ -203,6 +207,7 @@ void run_model(const AtrmCommand& cmd) {
     fmt::print("eCCT          {}\n", optional_text(e->ecct, "{:.5f} s"));
     fmt::print("real CCT      {}\n", optional_text(e->cct, "{:.5f} s"));
     fmt::print("error         {} %\n", e->error ? fmt::format("{:+.3f}", 100 * *e->error) : "-");
+    fmt::print("              {}\n", e->message);
   }
   fmt::print("conservative  {}\n", !fault           ? "- (the model has no [fault] stage: no CCT)"
                                    : a.conservative ? "yes"
@@ -228,6 +233,7 @@ void run(const AtrmCommand& cmd) {
   o.k0 = cmd.k0;
   o.margin = cmd.margin;
   if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
+  o.ecct = ecct_options(cmd.t_max, "atrm");
   o.validate();
   const GflModel model(params);
   const AtrmResult r = atrm(model, o);
@@ -268,6 +274,7 @@ void run(const AtrmCommand& cmd) {
                         {"ecct", optional_json(shown.ecct)},
                         {"cct", optional_json(r.cct)},
                         {"error", optional_json(shown.error)},
+                        {"ecct_message", r.ecct_message},
                         {"sampled", r.sampled},
                         {"certified", r.certified},
                         {"decision", decision_text(r.certificate)},
@@ -316,6 +323,7 @@ void run(const AtrmCommand& cmd) {
       r.best ? "the best sampled expansion" : "the last expansion: none passes the sampled check");
   const CertifyResultN proof = as_n(*r.certificate);
   print_decision(&proof, "");
+  fmt::print("eCCT          {}\n", r.ecct_message);
   fmt::print("conservative  {}\n", r.conservative ? "yes" : "no");
   fmt::print("              {}\n", r.message);
   fmt::print("seconds       {:.2f}\n", seconds);
@@ -338,6 +346,8 @@ void register_atrm(CLI::App& app) {
   add_number_option(*command, "--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
   add_number_option(*command, "--margin", cmd->margin,
                     "Sound start: k0 = margin x critical level of V0 (default 0.9)");
+  add_number_option(*command, "--t-max", cmd->t_max,
+                    "Longest fault duration of the eCCT and real-CCT searches, s (default 2)");
   command->callback([cmd, command] {
     for (const auto* option : command->get_options())
       if (option->count() > 0) cmd->given.push_back(option->get_name());

@@ -1,6 +1,6 @@
 // `lyapkit certify --method zubov|atrm [--degree M] [--phi q0,q1,q2] [--v0 a,b,c --k0 K]
-// [--degrees N1,..] [--level C] [--require-certified] [--out CERT.json]`: an interval proof
-// (Arb) that the region {x ∈ B : V ≤ c} settles on the SEP (solvers/certify.h) — certified,
+// [--degrees N1,..] [--level C] [--t-max S] [--require-certified] [--out CERT.json]`: an interval
+// proof (Arb) that the region {x ∈ B : V ≤ c} settles on the SEP (solvers/certify.h) — certified,
 // refuted with a ball-checked counterexample, or not decided (where and why) — the largest
 // certified level and its eCCT. `--out` stores the proof for `codegen --certificate`
 // (solvers/certificate_file.h).
@@ -37,6 +37,7 @@ struct CertifyCommand {
   std::optional<std::string> model;
   std::vector<std::string> given;  // the options given on the command line
   std::string out;                 // --out: the certificate file
+  std::optional<double> t_max;     // s, of the eCCT and the real CCT
 };
 
 // The options that only the built-in GFL converter takes.
@@ -62,6 +63,7 @@ void run_model(const CertifyCommand& cmd) {
   CertifyOptions o;
   o.level = cmd.level;
   o.search = !cmd.no_search;
+  o.ecct = ecct_options(cmd.t_max, "certify");
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
   auto given = [&](const char* name) {
     return std::find(cmd.given.begin(), cmd.given.end(), name) != cmd.given.end();
@@ -99,6 +101,7 @@ void run(const CertifyCommand& cmd) {
   CertifyOptions o;
   o.level = cmd.level;
   o.search = !cmd.no_search;
+  o.ecct = ecct_options(cmd.t_max, "certify");
   if (cmd.phi.size() != 3) throw Error("certify: --phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions zo;
   zo.degree = cmd.degree;
@@ -151,6 +154,8 @@ void register_certify(CLI::App& app) {
                     "Prove the level only; no search for the largest certified level");
   command->add_flag("--require-certified", cmd->require_certified,
                     "Exit 3 when the level is not certified");
+  add_number_option(*command, "--t-max", cmd->t_max,
+                    "Longest fault duration of the eCCT and real-CCT searches, s (default 2)");
   command->add_option("--out", cmd->out,
                       "Write the proof to this file (JSON) for codegen --certificate");
   add_model_option(*command, cmd->model);

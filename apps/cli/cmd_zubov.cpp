@@ -63,17 +63,6 @@ struct Row {
   double seconds;
 };
 
-// eCCT and real CCT options of the command (--t-max).
-EcctOptions ecct_options(const ZubovCommand& cmd) {
-  EcctOptions o;
-  if (cmd.t_max) {
-    o.t_max = *cmd.t_max;
-    o.cct.t_max = std::max(o.cct.t_max, *cmd.t_max);
-  }
-  o.validate("zubov");
-  return o;
-}
-
 // Prints a progress line to stderr once the run has taken more than a second (tables; with
 // --json only when --progress is given, so that stderr stays empty for scripts).
 void progress(const ZubovCommand& cmd, const Stopwatch& clock, const std::string& what) {
@@ -104,7 +93,7 @@ Row run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<dou
                        cmd.uncertified ? "" : "proving the region with interval arithmetic, "));
   ZubovAssessmentOptions ao;
   ao.prove = !cmd.uncertified;
-  ao.ecct = ecct_options(cmd);
+  ao.ecct = ecct_options(cmd.t_max, "zubov");
   ao.area.rays = cmd.rays;
   ZubovAssessment a = assess_zubov(model, build, exact, ao);
   return {degree, phi, std::move(build.zu), std::move(build.level), std::move(a), clock.seconds()};
@@ -156,7 +145,7 @@ void run_model(const ZubovCommand& cmd) {
     throw Error(fmt::format("zubov: --form must be v or w, got '{}'", cmd.form));
   if (cmd.exact && cmd.use_double) throw Error("zubov: --exact and --double exclude each other");
   ZubovAssessmentNOptions ao;
-  ao.ecct = ecct_options(cmd);
+  ao.ecct = ecct_options(cmd.t_max, "zubov");
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
   const bool prove = !cmd.uncertified;
   const bool provable = prove && model.dimension() <= kMaxCertifyStates;
@@ -287,7 +276,7 @@ void run(const ZubovCommand& cmd) {
     if (tuned->area <= 0) throw Error("zubov: --tune-phi: " + tuned->message);
     phi = tuned->q;
   }
-  ecct_options(cmd);  // --t-max, before any work
+  ecct_options(cmd.t_max, "zubov");  // --t-max, before any work
   // The exact domain, for coverage figures (once per parameter point in `lyapkit serve`).
   const ExactArea exact = recorded_exact_domain_area(model);
 

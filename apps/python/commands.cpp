@@ -234,12 +234,14 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
                      const std::optional<std::vector<double>>& phi_given,
                      const std::optional<double>& rf, const OptionalParams& params,
                      const std::string& form, const std::string& arithmetic,
-                     const std::optional<int>& rays_given, bool uncertified) {
+                     const std::optional<int>& rays_given, bool uncertified,
+                     const std::optional<double>& t_max) {
   if (file) {
     refuse_gfl_options(
         "zubov", *file,
         {{"rf", rf.has_value()}, {"params", params.has_value()}, {"rays", rays_given.has_value()}});
-    return zubov_model_command(*file, degree_given, phi_given, form, arithmetic, uncertified);
+    return zubov_model_command(*file, degree_given, phi_given, form, arithmetic, uncertified,
+                               t_max);
   }
   const int degree = degree_given.value_or(ZubovLyapunovOptions{}.degree);
   const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
@@ -248,6 +250,7 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
   const ZubovLyapunovOptions o = zubov_options(degree, phi, form, arithmetic, rays, "zubov");
   const GflModel model(p);
   o.validate("zubov");
+  const EcctOptions ecct = ecct_options(t_max, "zubov");
   std::optional<ZubovLyapunov> build;
   std::optional<ZubovAssessment> a;
   ExactArea exact;
@@ -259,6 +262,7 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
     build.emplace(build_zubov_lyapunov(model, o, "zubov"));
     ZubovAssessmentOptions ao;
     ao.prove = !uncertified;
+    ao.ecct = ecct;
     ao.area.rays = rays;
     a.emplace(assess_zubov(model, *build, exact, ao));
     seconds = clock.seconds();
@@ -284,9 +288,10 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
 }
 
 Result ablm_command(const std::string& approx, const std::optional<double>& rf,
-                    const OptionalParams& params) {
+                    const OptionalParams& params, const std::optional<double>& t_max) {
   Stopwatch clock;
   const Params p = with_rf(params, rf, "ablm");
+  const EcctOptions eo = ecct_options(t_max, "ablm");
   AblmApproximation approximation;
   if (approx == "ray")
     approximation = AblmApproximation::kRay;
@@ -304,7 +309,7 @@ Result ablm_command(const std::string& approx, const std::optional<double>& rf,
   {
     py::gil_scoped_release release;
     const ScalarField value = [&V](const Vec2& x) { return V.value(x); };
-    e = ecct(model, value, c);
+    e = ecct(model, value, c, eo);
     violations = lyapunov_violations(value, c, post_fault_field(model));
   }
   const std::optional<LyapunovViolation> violation = worst_violation(violations);
@@ -316,6 +321,7 @@ Result ablm_command(const std::string& approx, const std::optional<double>& rf,
   d["ecct"] = optional_number(e.ecct);
   d["cct"] = optional_number(e.cct);
   d["error"] = optional_number(e.error);
+  d["ecct_message"] = e.message;
   d["conservative"] = false;  // SPEC §4: ABLM estimates are radical
   d["estimate_below_real"] = e.ecct && e.cct && *e.ecct <= *e.cct;
   if (violation) {
@@ -405,7 +411,8 @@ Result certify_command(const ModelFile* file, const std::string& method,
                        const std::optional<double>& k0,
                        const std::optional<std::vector<int>>& degrees,
                        const std::optional<double>& level, const std::optional<double>& rf,
-                       const OptionalParams& params, bool search) {
+                       const OptionalParams& params, bool search,
+                       const std::optional<double>& t_max) {
   if (file) {
     refuse_gfl_options("certify", *file,
                        {{"rf", rf.has_value()},
@@ -414,13 +421,14 @@ Result certify_command(const ModelFile* file, const std::string& method,
                         {"k0", k0.has_value()},
                         {"degrees", degrees.has_value()}});
     return certify_model_command(*file, method, degree.value_or(default_certify_degree(*file)),
-                                 phi_given, level, search);
+                                 phi_given, level, search, t_max);
   }
   const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
   const Params p = with_rf(params, rf, "certify");
   CertifyOptions o;
   o.level = level;
   o.search = search;
+  o.ecct = ecct_options(t_max, "certify");
   if (phi.size() != 3) throw Error("certify: --phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions zo;
   zo.degree = degree.value_or(zo.degree);
@@ -445,7 +453,8 @@ Result certify_command(const ModelFile* file, const std::string& method,
 
 Result atrm_command(const std::optional<std::vector<double>>& v0, const std::optional<double>& k0,
                     const std::optional<std::vector<int>>& degrees, const std::optional<double>& rf,
-                    const OptionalParams& params, const std::optional<double>& margin) {
+                    const OptionalParams& params, const std::optional<double>& margin,
+                    const std::optional<double>& t_max) {
   Stopwatch clock;
   const Params p = with_rf(params, rf, "atrm");
   AtrmOptions o;
@@ -454,6 +463,7 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
   o.k0 = k0;
   o.margin = margin;
   if (degrees) o.degrees = *degrees;
+  o.ecct = ecct_options(t_max, "atrm");
   o.validate();
   const GflModel model(p);
   std::optional<AtrmResult> result;
@@ -503,6 +513,7 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
   d["ecct"] = optional_number(shown.ecct);
   d["cct"] = optional_number(r.cct);
   d["error"] = optional_number(shown.error);
+  d["ecct_message"] = r.ecct_message;
   d["sampled"] = r.sampled;
   d["certified"] = r.certified;
   d["decision"] = decision_name(r.certificate->decision);
@@ -701,8 +712,10 @@ void bind_commands(py::module_& m) {
   m.def("zubov", &zubov_command, py::kw_only(), arg("model") = none, arg("degree") = none,
         arg("phi") = none, arg("rf") = none, arg("params") = none, arg("form") = "v",
         arg("arithmetic") = "exact", arg("rays") = none, arg("uncertified") = false,
+        arg("t_max") = none,
         "Zubov V^(M), its certified level c (interval proof) with the region's area, coverage "
-        "and eCCT (`lyapkit zubov`), the sampled level's figures in `sampled` (not proved; "
+        "and eCCT (`lyapkit zubov`; t_max: the longest fault duration searched, s, default 2), "
+        "the sampled level's figures in `sampled` (not proved; "
         "uncertified=True skips the proof); region: the certified level's star-shaped boundary "
         "(absolute delta rad, omega rad/s). V is a Polynomial "
         "in shifted coordinates. phi: q0, q1, q2 (default 1, 0, 0.05); rays default 720. With "
@@ -710,8 +723,9 @@ void bind_commands(py::module_& m) {
         "(default x1^2 + 0.05 (x2^2 + ...)), coverage of the simulated reference sample "
         "(reference_points, reference_settled); V is a PolynomialN of y = x - sep.");
   m.def("ablm", &ablm_command, py::kw_only(), arg("approx") = "ray", arg("rf") = none,
-        arg("params") = none,
-        "ABLM V, level and eCCT (`lyapkit ablm`); never conservative. V is callable; violations "
+        arg("params") = none, arg("t_max") = none,
+        "ABLM V, level and eCCT (`lyapkit ablm`; t_max as zubov's); never conservative. V is "
+        "callable; violations "
         "holds every sampled point of {V < c} with dV/dt > 0 as rows (x1, x2, dV/dt).");
   m.def("codegen", &codegen_command, py::kw_only(), arg("model") = none, arg("degree") = none,
         arg("phi") = none, arg("rf") = none, arg("params") = none, arg("lang") = "c",
@@ -724,16 +738,19 @@ void bind_commands(py::module_& m) {
         "model=ModelFile (`codegen --model FILE`): the header for that model's states.");
   m.def("atrm", &atrm_command, py::kw_only(), arg("v0") = none, arg("k0") = none,
         arg("degrees") = none, arg("rf") = none, arg("params") = none, arg("margin") = none,
-        "ATRM expansions, t_s and eCCT (`lyapkit atrm`); sound default start without v0. "
+        arg("t_max") = none,
+        "ATRM expansions, t_s and eCCT (`lyapkit atrm`; t_max as zubov's); sound default start "
+        "without v0. "
         "sampled: an expansion passes the level check on rays (not proved); certified: the "
         "interval proof of the reported region {V <= k0}, decision 'certified', 'refuted' or "
         "'not decided', certify: its certificate.");
   m.def("certify", &certify_command, py::kw_only(), arg("model") = none, arg("method") = "zubov",
         arg("degree") = none, arg("phi") = none, arg("v0") = none, arg("k0") = none,
         arg("degrees") = none, arg("level") = none, arg("rf") = none, arg("params") = none,
-        arg("search") = true,
+        arg("search") = true, arg("t_max") = none,
         "Interval (Arb) proof of {x in B : V <= c} and the largest certified level "
-        "(`lyapkit certify`; search=False is --no-search): decision 'certified', 'refuted' (with "
+        "(`lyapkit certify`; search=False is --no-search; t_max as zubov's, for the eCCT): "
+        "decision 'certified', 'refuted' (with "
         "counterexample, at c_refuted) or 'not decided' (c_not_decided, not_decided: where and "
         "why). degree default 16; phi: q0, q1, q2 "
         "(default 1, 0, 0.05). "

@@ -44,7 +44,10 @@ ZubovLyapunovNOptions model_zubov_options(int degree, const std::optional<std::v
 
 Result zubov_model_command(const ModelFile& model, const std::optional<int>& degree,
                            const std::optional<std::vector<double>>& phi, const std::string& form,
-                           const std::string& arithmetic, bool uncertified) {
+                           const std::string& arithmetic, bool uncertified,
+                           const std::optional<double>& t_max) {
+  ZubovAssessmentNOptions ao;
+  ao.ecct = ecct_options(t_max, "zubov");
   const bool provable = !uncertified && model.dimension() <= kMaxCertifyStates;
   const int m = degree.value_or(provable ? default_certify_degree(model) : ZubovSettings{}.degree);
   const ZubovLyapunovNOptions o = model_zubov_options(m, phi, form, arithmetic, "zubov");
@@ -55,7 +58,7 @@ Result zubov_model_command(const ModelFile& model, const std::optional<int>& deg
     py::gil_scoped_release release;
     Stopwatch clock;
     build.emplace(build_zubov_lyapunov(model, o, "zubov"));
-    a.emplace(assess_zubov(model, *build, !uncertified));
+    a.emplace(assess_zubov(model, *build, !uncertified, ao));
     seconds = clock.seconds();
   }
   const DomainSample& reference = a->sampled.reference;
@@ -154,10 +157,12 @@ std::string codegen_model_command(const ModelFile& model, const std::optional<in
 // CLI's --json object (model, states, units, degree, then to_json of the certificate) and V.
 Result certify_model_command(const ModelFile& model, const std::string& method, int degree,
                              const std::optional<std::vector<double>>& phi,
-                             const std::optional<double>& level, bool search) {
+                             const std::optional<double>& level, bool search,
+                             const std::optional<double>& t_max) {
   CertifyOptions o;
   o.level = level;
   o.search = search;
+  o.ecct = ecct_options(t_max, "certify");
   ZubovLyapunovNOptions zo;
   zo.degree = degree;
   if (phi) zo.phi = *phi;

@@ -56,7 +56,8 @@ void bind_model_file(py::module_& m);
 // CLI's `--model FILE` forms; phi empty means default_phi(n).
 Result zubov_model_command(const ModelFile& model, const std::optional<int>& degree,
                            const std::optional<std::vector<double>>& phi, const std::string& form,
-                           const std::string& arithmetic, bool uncertified);
+                           const std::string& arithmetic, bool uncertified,
+                           const std::optional<double>& t_max);
 Result cct_model_command(const ModelFile& model, bool no_jump, double tolerance, double t_max);
 std::string codegen_model_command(const ModelFile& model, const std::optional<int>& degree,
                                   const std::optional<std::vector<double>>& phi,
@@ -65,6 +66,7 @@ std::string codegen_model_command(const ModelFile& model, const std::optional<in
                                   const std::optional<std::string>& out, bool uncertified);
 Result certify_model_command(const ModelFile& model, const std::string& method, int degree,
                              const std::optional<std::vector<double>>& phi,
-                             const std::optional<double>& level, bool search);
+                             const std::optional<double>& level, bool search,
+                             const std::optional<double>& t_max);
 
 }  // namespace lyapkit::python
