@@ -1,10 +1,13 @@
 #include "solvers/omega_cr.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
 
 #include "lib/error.h"
 #include "lib/units.h"
@@ -147,6 +150,56 @@ OmegaCrResult omega_cr(const StabilityDomain& domain, const OmegaCrOptions& opti
   find([&](const LineLos& l) { return l.fraction < options.los_tolerance; }, practical_ok,
        result.practical, result.practical_bracket);
   return result;
+}
+
+std::string omega_cr_note(const OmegaCrResult& cr, const OmegaCrOptions& options) {
+  if (cr.lines.empty() || (cr.strict && cr.practical)) return "";
+  const LineLos& first = cr.lines.front();
+  std::vector<std::string> notes;
+  if (!cr.strict)
+    notes.push_back(
+        fmt::format("no strict omega_cr: the lowest scanned line, omega = {:g} rad/s, has LOS "
+                    "(fraction {:.3g})",
+                    first.omega, first.fraction));
+  if (!cr.practical)
+    notes.push_back(fmt::format(
+        "no practical omega_cr: the LOS fraction {:.3g} of the lowest scanned line is not below "
+        "los_tolerance = {:g}",
+        first.fraction, options.los_tolerance));
+  return fmt::format("{}", fmt::join(notes, "; "));
+}
+
+std::string thin_los_note(const OmegaCrOptions& options) {
+  return fmt::format(
+      "an LOS arc narrower than {:g} rad counts for omega_cr unless its centre, simulated, "
+      "settles (then it is tracing error and excluded)",
+      options.zero_gap);
+}
+
+std::string thin_los_json(const OmegaCrResult& cr, const OmegaCrOptions& options) {
+  nlohmann::json thin = nlohmann::json::array();
+  for (const LineLos& l : cr.lines)
+    for (const ThinLosArc& a : l.thin_arcs) {
+      nlohmann::json arc = {{"omega", l.omega},
+                            {"lo", a.lo},
+                            {"hi", a.hi},
+                            {"width", a.hi - a.lo},
+                            {"delta", 0.5 * (a.lo + a.hi)},
+                            {"simulated", a.centre.has_value()},
+                            {"counted", a.counted()}};
+      if (a.centre)
+        arc.update({{"settled", a.centre->settled},
+                    {"slips", a.centre->slips},
+                    {"fate", a.centre->reason}});
+      thin.push_back(arc);
+    }
+  const std::string note = omega_cr_note(cr, options);
+  const nlohmann::json j = {
+      {"omega_cr_note", note.empty() ? nlohmann::json() : nlohmann::json(note)},
+      {"thin_los_arcs", thin},
+      {"thin_los_width", options.zero_gap},
+      {"thin_los_note", thin_los_note(options)}};
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace lyapkit

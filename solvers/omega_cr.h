@@ -8,6 +8,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "solvers/trm.h"
@@ -72,5 +73,16 @@ LineLos line_los(const StabilityDomain& domain, double omega, double zero_gap = 
 // Scans the lines and bisects both brackets; validates options against the domain's box. Throws
 // Error as line_los for a domain whose first state is not periodic.
 OmegaCrResult omega_cr(const StabilityDomain& domain, const OmegaCrOptions& options = {});
+
+// Why a figure of `cr` is null (LOS on the lowest scanned line already: no strict, or no
+// practical ω_cr, with that line's ω and LOS fraction); empty when both figures exist.
+std::string omega_cr_note(const OmegaCrResult& cr, const OmegaCrOptions& options);
+// The rule that decides whether a thin LOS arc counts (options.zero_gap), for reports.
+std::string thin_los_note(const OmegaCrOptions& options);
+// The fields of `sd --json` (and Python's sd) on the thin arcs and the null figures, as the text
+// of one JSON object: omega_cr_note (null when empty), thin_los_arcs (every line's thin arcs:
+// omega, lo, hi, width, delta = the centre, simulated, counted, and for a simulated centre
+// settled, slips, fate), thin_los_width (zero_gap, rad) and thin_los_note.
+std::string thin_los_json(const OmegaCrResult& cr, const OmegaCrOptions& options);
 
 }  // namespace lyapkit

@@ -61,31 +61,6 @@ std::vector<const PeriodicOrbit*> closed_orbits(const StabilityDomain& domain) {
   return out;
 }
 
-std::string thin_note(const OmegaCrOptions& omega) {
-  return fmt::format(
-      "an LOS arc narrower than {:g} rad counts for omega_cr unless its centre, simulated, "
-      "settles (then it is tracing error and excluded)",
-      omega.zero_gap);
-}
-
-// Why a figure of `cr` is null (LOS on the lowest scanned line already); empty when both exist.
-std::string omega_cr_note(const OmegaCrResult& cr, const OmegaCrOptions& omega) {
-  if (cr.lines.empty() || (cr.strict && cr.practical)) return "";
-  const LineLos& first = cr.lines.front();
-  std::vector<std::string> notes;
-  if (!cr.strict)
-    notes.push_back(
-        fmt::format("no strict omega_cr: the lowest scanned line, omega = {:g} rad/s, has LOS "
-                    "(fraction {:.3g})",
-                    first.omega, first.fraction));
-  if (!cr.practical)
-    notes.push_back(fmt::format(
-        "no practical omega_cr: the LOS fraction {:.3g} of the lowest scanned line is not below "
-        "los_tolerance = {:g}",
-        first.fraction, omega.los_tolerance));
-  return fmt::format("{}", fmt::join(notes, "; "));
-}
-
 // The thin LOS arcs of the scanned lines: how many count, and the first few with their fates.
 void print_thin_arcs(const OmegaCrResult& cr, const OmegaCrOptions& omega, const std::string& u0,
                      const std::string& u1) {
@@ -101,7 +76,7 @@ void print_thin_arcs(const OmegaCrResult& cr, const OmegaCrOptions& omega, const
   fmt::print(
       "\nThin LOS arcs on the scanned lines: {} ({} counted, {} of them unsimulated; {} "
       "excluded);\n{}\n",
-      total, counted, unsimulated, total - counted, thin_note(omega));
+      total, counted, unsimulated, total - counted, thin_los_note(omega));
   fmt::print("{:>12} {:>15} {:>11} {:>6}  {}\n", u1, "centre " + u0, "width " + u0, "counts",
              "simulated fate of the centre");
   int shown = 0;
@@ -154,8 +129,7 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
               {"trm_seconds", trm_seconds},
               {"seconds", seconds}});
     if (cr) {
-      nlohmann::json los = nlohmann::json::array(), witnesses = nlohmann::json::array(),
-                     thin = nlohmann::json::array();
+      nlohmann::json los = nlohmann::json::array(), witnesses = nlohmann::json::array();
       for (const LineLos& l : cr->lines) {
         los.push_back({l.omega, l.fraction});
         if (l.witness)
@@ -165,20 +139,6 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
                                {"settled", l.witness->settled},
                                {"slips", l.witness->slips},
                                {"fate", l.witness->reason}});
-        for (const ThinLosArc& a : l.thin_arcs) {
-          nlohmann::json arc = {{"omega", l.omega},
-                                {"lo", a.lo},
-                                {"hi", a.hi},
-                                {"width", a.hi - a.lo},
-                                {"delta", 0.5 * (a.lo + a.hi)},
-                                {"simulated", a.centre.has_value()},
-                                {"counted", a.counted()}};
-          if (a.centre)
-            arc.update({{"settled", a.centre->settled},
-                        {"slips", a.centre->slips},
-                        {"fate", a.centre->reason}});
-          thin.push_back(arc);
-        }
       }
       j.update(
           {{"omega_cr", optional_json(cr->strict)},
@@ -187,16 +147,11 @@ void print_domain(const SdCommand& cmd, const StabilityDomain& domain, const Dom
            {"omega_cr_practical", optional_json(cr->practical)},
            {"omega_cr_practical_bracket",
             {optional_json(cr->practical_bracket[0]), optional_json(cr->practical_bracket[1])}},
-           {"omega_cr_note", omega_cr_note(*cr, omega).empty()
-                                 ? nlohmann::json()
-                                 : nlohmann::json(omega_cr_note(*cr, omega))},
            {"los_tolerance", omega.los_tolerance},
            {"los_fraction", los},
            {"los_witnesses", witnesses},
-           {"thin_los_arcs", thin},
-           {"thin_los_width", omega.zero_gap},
-           {"thin_los_note", thin_note(omega)},
            {"simulations", cr->simulations}});
+      j.update(nlohmann::json::parse(thin_los_json(*cr, omega)));
     } else {
       j.update(
           {{"omega_cr", nullptr},

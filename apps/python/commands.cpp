@@ -206,6 +206,8 @@ Result sd_command(const OptionalParams& params, const std::optional<double>& del
   d["los_tolerance"] = omega.los_tolerance;
   d["los_fraction"] = point_table(los);
   d["simulations"] = cr.simulations;
+  // The library's thin_los_arcs, thin_los_width, thin_los_note and omega_cr_note (as the CLI's).
+  d.attr("update")(py::module_::import("json").attr("loads")(thin_los_json(cr, omega)));
   d["area"] = area;
   d["trm_seconds"] = trm_seconds;
   d["seconds"] = seconds;

@@ -58,19 +58,19 @@ def test_ablm_equals_the_cli(lyapkit):
 
 
 def test_sd_equals_the_cli_with_arrays(lyapkit):
-    p = lyapkit.Params(Xc=0.24)
-    r = lyapkit.sd(params=p, step=1.0)
-    want = cli_json("sd", "--set", "Xc=0.24", "--step", "1")
-    # Not bound: the witnesses, the thin LOS arcs and the null figures' note (the CLI's text).
-    for unbound in ("los_witnesses", "thin_los_arcs", "thin_los_width", "thin_los_note",
-                    "omega_cr_note"):
-        want.pop(unbound)
-    for curve in want["boundary_curves"]:  # fates are not bound
-        curve.pop("left")
-        curve.pop("right")
-    assert_same(want, r.to_dict())
-    assert all(isinstance(b, np.ndarray) and b.shape[1] == 2 for b in r.boundary)
-    assert r.los_fraction.shape == (len(want["los_fraction"]), 2)
+    # X_c = 0.31: thin LOS arcs on the lines and no strict omega_cr (its note) — as the CLI's.
+    for xc, thin in ((0.24, False), (0.31, True)):
+        r = lyapkit.sd(params=lyapkit.Params(Xc=xc), step=1.0)
+        want = cli_json("sd", "--set", f"Xc={xc}", "--step", "1")
+        want.pop("los_witnesses")  # not bound
+        for curve in want["boundary_curves"]:  # fates are not bound
+            curve.pop("left")
+            curve.pop("right")
+        assert_same(want, r.to_dict())
+        assert all(isinstance(b, np.ndarray) and b.shape[1] == 2 for b in r.boundary)
+        assert r.los_fraction.shape == (len(want["los_fraction"]), 2)
+        assert (len(r.thin_los_arcs) > 0) == thin and (r.omega_cr_note is not None) == thin
+        assert r.omega_cr is None or not thin
 
 
 def test_codegen_writes_the_clis_header(lyapkit):
