@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -45,7 +46,10 @@ const json& field(const json& j, const char* key, const char* want, Check check,
   return *it;
 }
 
-bool is_count(const json& v) { return v.is_number_integer() && v.get<long long>() >= 0; }
+bool is_count(const json& v) {
+  return v.is_number_integer() && v.get<long long>() >= 0 &&
+         v.get<long long>() <= std::numeric_limits<int>::max();
+}
 
 }  // namespace
 

@@ -48,8 +48,8 @@ void write_certificate(const std::string& path, const std::string& subject, cons
 
 // Reads and validates a certificate file: JSON of format kCertificateFormat and version
 // kCertificateVersion; subject and fingerprints strings; c_certified finite and > 0; proofs,
-// boxes, depth integers ≥ 0; grid.min, grid.h, grid.n of one length (the states, 1..3), h
-// finite > 0, n ≥ 1; cells a string of '0'/'1' of length ∏ n with at least one '1'. Throws
+// boxes, depth integers in [0, INT_MAX]; grid.min, grid.h, grid.n of one length (the states, 1..3),
+// h finite > 0, n ≥ 1; cells a string of '0'/'1' of length ∏ n with at least one '1'. Throws
 // Error("WHAT PATH: ...") naming the field for anything else, and when the file cannot be read.
 StoredCertificate read_certificate(const std::string& path, const std::string& what);
 

@@ -14,6 +14,7 @@
 #include "apps/cli/certify_output.h"
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
+#include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/certificate_file.h"
 #include "solvers/certify_method.h"
@@ -96,6 +97,10 @@ void run_model(const CertifyCommand& cmd) {
 }
 
 void run(const CertifyCommand& cmd) {
+  if (!cmd.out.empty() && cmd.common.json && names_stdout(cmd.out))
+    throw Error(fmt::format(
+        "certify: --out {} is stdout, where --json prints its object; write the proof to a file",
+        cmd.out));
   if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
   Params params = load_params(cmd.common, cmd.rf_ohm, "certify");
   CertifyOptions o;

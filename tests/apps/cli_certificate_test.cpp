@@ -146,7 +146,7 @@ TEST(CliCertificate, ACorruptFileIsRefusedNamingTheField) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("x.h")));
 }
 
-TEST(CliCertificate, NoCertifiedLevelWritesNoFile) {
+TEST(CliCertificate, NoCertifiedLevelWritesNoFileAndStdoutIsRefused) {
   const TempDir dir;
   const RunResult r =
       run_lyapkit("certify --level 3 --no-search --json --out " + quoted(dir.file("cert.json")));
@@ -155,6 +155,8 @@ TEST(CliCertificate, NoCertifiedLevelWritesNoFile) {
   EXPECT_NE(r.err.find("certify --out: no level is certified"), std::string::npos) << r.err;
   EXPECT_FALSE(nlohmann::json::parse(r.out).at("certified").get<bool>());
   EXPECT_FALSE(std::filesystem::exists(dir.file("cert.json")));
+  // Not onto stdout, where --json prints.
+  expect_refused("certify --model smib --out /dev/stdout --json", {"--out /dev/stdout is stdout"});
 }
 
 }  // namespace
