@@ -27,6 +27,11 @@ struct EcctOptions {
   void validate(const char* where) const;
 };
 
+// The options of a command's t_max (`--t-max S`, Python's t_max=): the eCCT searched up to S and
+// the real CCT up to max(S, its default 2 s); empty: the defaults. Throws Error("WHERE: t_max
+// must be in (0, kMaxClearingTime] s, got X") (validate).
+EcctOptions ecct_options(const std::optional<double>& t_max, const char* where);
+
 struct EcctResult {
   std::optional<double> ecct;   // s; empty when V < c up to t_max
   std::optional<double> cct;    // s, real CCT by simulation; empty when none up to its t_max
@@ -42,9 +47,12 @@ std::optional<double> estimated_cct(const GflModel& model, const ScalarField& V,
 
 // An estimate beside the real CCT: error = (real − estimated)/real and `conservative` (both the
 // eCCT and the real CCT known and ecct ≤ cct: an eCCT or CCT beyond its t_max is not known to be
-// conservative), with the message. `c` is the level, for the message.
-EcctResult compare_with_real_cct(const std::optional<double>& ecct, const CctResult& real, double c,
-                                 const EcctOptions& options);
+// conservative), with the message. `stays` says, for the message, what holds for every fault
+// duration up to t_max when there is no eCCT (e.g. "V stays below c = 0.85").
+EcctResult compare_with_real_cct(const std::optional<double>& ecct, const CctResult& real,
+                                 const std::string& stays, const EcctOptions& options);
+// The built-in's `stays`: "V stays below c = C".
+std::string below_level(double c);
 
 // estimated_cct and real_cct side by side.
 EcctResult ecct(const GflModel& model, const ScalarField& V, double c,

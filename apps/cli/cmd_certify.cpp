@@ -1,8 +1,9 @@
 // `lyapkit certify --method zubov|atrm [--degree M] [--phi q0,q1,q2] [--v0 a,b,c --k0 K]
-// [--degrees N1,..] [--level C] [--require-certified]`: an interval proof (Arb) that the
-// region {x ∈ B : V ≤ c} settles on the SEP (solvers/certify.h) — certified, refuted with a
-// ball-checked counterexample, or not decided (where and why) — the largest certified level and
-// its eCCT.
+// [--degrees N1,..] [--level C] [--t-max S] [--require-certified] [--out CERT.json]`: an interval
+// proof (Arb) that the region {x ∈ B : V ≤ c} settles on the SEP (solvers/certify.h) — certified,
+// refuted with a ball-checked counterexample, or not decided (where and why) — the largest
+// certified level and its eCCT. `--out` stores the proof for `codegen --certificate`
+// (solvers/certificate_file.h).
 // With `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n ≤ 3
 // states, Zubov only (solvers/certify_n.h).
 #include <fmt/format.h>
@@ -13,7 +14,9 @@
 #include "apps/cli/certify_output.h"
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
+#include "lib/atomic_file.h"
 #include "lib/error.h"
+#include "solvers/certificate_file.h"
 #include "solvers/certify_method.h"
 
 namespace lyapkit::cli {
@@ -34,6 +37,8 @@ struct CertifyCommand {
   bool require_certified = false;
   std::optional<std::string> model;
   std::vector<std::string> given;  // the options given on the command line
+  std::string out;                 // --out: the certificate file
+  std::optional<double> t_max;     // s, of the eCCT and the real CCT
 };
 
 // The options that only the built-in GFL converter takes.
@@ -59,6 +64,7 @@ void run_model(const CertifyCommand& cmd) {
   CertifyOptions o;
   o.level = cmd.level;
   o.search = !cmd.no_search;
+  o.ecct = ecct_options(cmd.t_max, "certify");
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
   auto given = [&](const char* name) {
     return std::find(cmd.given.begin(), cmd.given.end(), name) != cmd.given.end();
@@ -84,14 +90,23 @@ void run_model(const CertifyCommand& cmd) {
     print_certify(r, model);
   }
   require_certified(cmd, r.decision, r.level);
+  if (!cmd.out.empty())
+    write_certificate(cmd.out,
+                      fmt::format("{} V^({}) of model {}", c.method, zo.degree, model.name()), r,
+                      fingerprint(c.V), fingerprint(model), "certify --out");
 }
 
 void run(const CertifyCommand& cmd) {
+  if (!cmd.out.empty() && cmd.common.json && names_stdout(cmd.out))
+    throw Error(fmt::format(
+        "certify: --out {} is stdout, where --json prints its object; write the proof to a file",
+        cmd.out));
   if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
   Params params = load_params(cmd.common, cmd.rf_ohm, "certify");
   CertifyOptions o;
   o.level = cmd.level;
   o.search = !cmd.no_search;
+  o.ecct = ecct_options(cmd.t_max, "certify");
   if (cmd.phi.size() != 3) throw Error("certify: --phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions zo;
   zo.degree = cmd.degree;
@@ -101,7 +116,8 @@ void run(const CertifyCommand& cmd) {
   if (!cmd.v0.empty()) ao.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
   ao.k0 = cmd.k0;
   if (!cmd.degrees.empty()) ao.degrees = cmd.degrees;
-  const CertifiedCandidate c = certify_method(GflModel(params), cmd.method, zo, ao, o);
+  const GflModel model(params);
+  const CertifiedCandidate c = certify_method(model, cmd.method, zo, ao, o);
   const CertifyResult& r = c.result;
   if (cmd.common.json) {
     nlohmann::json j = {{"method", c.method}, {"candidate", c.note}, {"rf_ohm", params.Rf_ohm}};
@@ -112,6 +128,9 @@ void run(const CertifyCommand& cmd) {
     print_certify(r);
   }
   require_certified(cmd, r.decision, r.level);
+  if (!cmd.out.empty())
+    write_certificate(cmd.out, fmt::format("{} V^({}) of the built-in gfl", c.method, c.V.degree()),
+                      as_n(r), fingerprint(c.V), fingerprint(model), "certify --out");
 }
 
 }  // namespace
@@ -140,6 +159,10 @@ void register_certify(CLI::App& app) {
                     "Prove the level only; no search for the largest certified level");
   command->add_flag("--require-certified", cmd->require_certified,
                     "Exit 3 when the level is not certified");
+  add_number_option(*command, "--t-max", cmd->t_max,
+                    "Longest fault duration of the eCCT and real-CCT searches, s (default 2)");
+  command->add_option("--out", cmd->out,
+                      "Write the proof to this file (JSON) for codegen --certificate");
   add_model_option(*command, cmd->model);
   command->callback([cmd, command] {
     for (const auto* option : command->get_options())
