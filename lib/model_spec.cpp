@@ -4,6 +4,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +19,21 @@ enum class Kind { kNumber, kText };
 
 int line_of(const toml::node& node) { return static_cast<int>(node.source().begin.line); }
 
+bool has_control_character(const std::string& text) {
+  return std::any_of(text.begin(), text.end(),
+                     [](char c) { return std::iscntrl(static_cast<unsigned char>(c)) != 0; });
+}
+
+// A one-line text (name, description, a unit): it is printed in reports, messages and the
+// banners of generated headers.
+std::string one_line_text(const ModelSpec& spec, const toml::node& node, const std::string& key) {
+  if (!node.is_string()) spec.fail(line_of(node), key, "must be a string");
+  std::string text = *node.value<std::string>();
+  if (has_control_character(text))
+    spec.fail(line_of(node), key, "must be one line of text (no control characters)");
+  return text;
+}
+
 void read_section(const ModelSpec& spec, const toml::node& node, const std::string& name, Kind kind,
                   ModelSpec::Section& section) {
   const toml::table* table = node.as_table();
@@ -29,8 +45,8 @@ void read_section(const ModelSpec& spec, const toml::node& node, const std::stri
     const std::string where = name + "." + entry.key;
     if (kind == Kind::kNumber) {
       const auto number = value.value<double>();
-      if (!value.is_number() || !number || !std::isfinite(*number))
-        spec.fail(entry.line, where, "must be a finite number");
+      if (!value.is_number() || !number || !is_model_number(*number))
+        spec.fail(entry.line, where, std::string("must be ") + kModelNumberRule);
       entry.number = *number;
     } else {
       const auto text = value.value<std::string>();
@@ -51,7 +67,7 @@ std::vector<std::string> read_strings(const ModelSpec& spec, const toml::node& n
   std::vector<std::string> out;
   for (const auto& item : *array) {
     if (!item.is_string()) spec.fail(line_of(item), name, "must be an array of strings");
-    out.push_back(*item.value<std::string>());
+    out.push_back(one_line_text(spec, item, name));
   }
   return out;
 }
@@ -61,14 +77,10 @@ ModelSpec from_table(const toml::table& table, const std::string& source) {
   spec.source = source;
   for (const auto& [key_view, node] : table) {
     const std::string key(key_view.str());
-    const auto text = [&] {
-      if (!node.is_string()) spec.fail(line_of(node), key, "must be a string");
-      return *node.value<std::string>();
-    };
     if (key == "name") {
-      spec.name = text();
+      spec.name = one_line_text(spec, node, key);
     } else if (key == "description") {
-      spec.description = text();
+      spec.description = one_line_text(spec, node, key);
     } else if (key == "states") {
       spec.states = read_strings(spec, node, key);
       spec.states_line = line_of(node);
@@ -103,8 +115,24 @@ ModelSpec from_table(const toml::table& table, const std::string& source) {
 
 }  // namespace
 
+bool is_model_number(double x) {
+  return std::isfinite(x) && (x == 0.0 || std::fpclassify(x) == FP_NORMAL);
+}
+
+std::string message_text(const std::string& text, size_t max_chars) {
+  std::string out;
+  for (char c : text) {
+    if (out.size() >= max_chars) return out + "...";
+    if (std::iscntrl(static_cast<unsigned char>(c)))
+      out += fmt::format("\\x{:02x}", static_cast<unsigned char>(c));
+    else
+      out += c;
+  }
+  return out;
+}
+
 void ModelSpec::fail(int line, const std::string& key, const std::string& message) const {
-  throw Error(fmt::format("{}:{}: {}: {}", source, line, key, message));
+  throw Error(fmt::format("{}:{}: {}: {}", source, line, message_text(key), message));
 }
 
 ModelSpec parse_model_spec(const std::string& text, const std::string& source) {
@@ -112,17 +140,23 @@ ModelSpec parse_model_spec(const std::string& text, const std::string& source) {
     return from_table(toml::parse(text, source), source);
   } catch (const toml::parse_error& e) {
     throw Error(fmt::format("{}:{}: TOML syntax error: {}", source, e.source().begin.line,
-                            e.description()));
+                            message_text(std::string(e.description()), 200)));
   }
 }
 
 ModelSpec read_model_spec(const std::string& path) {
   std::ifstream in(path);
-  if (!std::filesystem::is_regular_file(path) || !in.good())
+  std::error_code ec;
+  const bool regular = std::filesystem::is_regular_file(path, ec);
+  const auto bytes = regular ? std::filesystem::file_size(path, ec) : 0;
+  if (!regular || ec || !in.good())
     throw Error(
         fmt::format("{}: cannot open model file (missing, unreadable or not a regular "
                     "file)",
                     path));
+  if (bytes > static_cast<std::uintmax_t>(kMaxModelFileBytes))
+    throw Error(fmt::format("{}: {} bytes; a model file holds at most {}", path, bytes,
+                            kMaxModelFileBytes));
   std::ostringstream text;
   text << in.rdbuf();
   return parse_model_spec(text.str(), path);

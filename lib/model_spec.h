@@ -33,10 +33,25 @@ struct ModelSpec {
   [[noreturn]] void fail(int line, const std::string& key, const std::string& message) const;
 };
 
+// A model file is read whole; a longer one is refused before its text is read (the shipped
+// models are under 3 KiB; a bigger file is not a hand-written model).
+inline constexpr long kMaxModelFileBytes = 1L << 20;
+
+// A number a model may hold: finite, and 0 or normal (|x| >= 2.2250738585072014e-308). GiNaC's
+// numbers (CLN double-floats) have no subnormals: one stops CLN with "floating point underflow".
+bool is_model_number(double x);
+inline constexpr const char* kModelNumberRule =
+    "a finite number, 0 or of magnitude >= 2.2250738585072014e-308 (a normal double)";
+
+// `text` for a one-line error message: control characters as \xNN, at most `max_chars`
+// characters (then "...").
+std::string message_text(const std::string& text, size_t max_chars = 60);
+
 // Reads a model file. Throws Error naming file, line and key for a missing or unreadable file,
-// a TOML syntax error, an unknown top-level key, or a value of the wrong type (numbers in
-// periodic, parameters, equilibrium, fault, post_fault; strings in derived, dynamics, jump;
-// states and units arrays of strings; non-finite numbers).
+// one larger than kMaxModelFileBytes, a TOML syntax error, an unknown top-level key, or a value
+// of the wrong type (numbers in periodic, parameters, equilibrium, fault, post_fault, each
+// is_model_number; strings in derived, dynamics, jump; states and units arrays of strings;
+// name, description and units without control characters).
 ModelSpec read_model_spec(const std::string& path);
 // The same from text; `source` names it in messages.
 ModelSpec parse_model_spec(const std::string& text, const std::string& source);

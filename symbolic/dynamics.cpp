@@ -9,6 +9,7 @@
 
 #include "lib/error.h"
 #include "symbolic/dynamics_internal.h"
+#include "symbolic/expression_text_internal.h"
 #include "symbolic/message_internal.h"
 #include "symbolic/rational_internal.h"
 #include "symbolic/taylor_system_internal.h"
@@ -124,6 +125,9 @@ TaylorSystem taylor_from_strings(const std::string& f1, const std::string& f2,
   symbols["x2"] = system.x2;
   GiNaC::parser reader(symbols, /*strict=*/true);
   const auto parse = [&](const std::string& text, const char* name) {
+    const std::string problem = internal::expression_text_problem(text);
+    if (!problem.empty())
+      throw Error(fmt::format("{}: cannot parse {} = {}", kWhere, name, problem));
     try {
       return reader(text);
     } catch (const std::exception& e) {

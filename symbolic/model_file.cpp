@@ -11,8 +11,11 @@
 #include <set>
 
 #include "lib/error.h"
+#include "lib/multi_index.h"
+#include "lib/number_text.h"
 #include "symbolic/expression_system_internal.h"
 #include "symbolic/expression_tape_internal.h"
+#include "symbolic/expression_text_internal.h"
 #include "symbolic/message_internal.h"
 
 namespace lyapkit {
@@ -46,11 +49,18 @@ class Builder {
     std::vector<GiNaC::ex> f;
     for (size_t i = 0; i < states_.size(); ++i) {
       const int line = dynamics_line_[i];
-      f.push_back(substitute(dynamics_[i], values, line, "dynamics." + spec_.states[i], label));
+      const std::string key = "dynamics." + spec_.states[i];
+      f.push_back(substitute(dynamics_[i], values, line, key, label));
+      // The equation and its row of the Jacobian, so that an error names this line.
       try {
-        compile_tape({f.back()}, states_, "x");
+        std::vector<GiNaC::ex> row = {f.back()};
+        for (const auto& x : states_) row.push_back(f.back().diff(x));
+        compile_tape(row, states_, "x");
       } catch (const Error& e) {
-        spec_.fail(line, "dynamics." + spec_.states[i], strip(e.what()));
+        spec_.fail(line, key, strip(e.what()));
+      } catch (const std::exception& e) {
+        spec_.fail(line, key,
+                   fmt::format("cannot evaluate in the {} stage: {}", label, first_line(e.what())));
       }
     }
     return make_expression_system(fmt::format("{} ({})", model_name(), label), state_info(), params,
@@ -73,6 +83,8 @@ class Builder {
       return compile_tape(out, states_, "jump");
     } catch (const Error& e) {
       spec_.fail(spec_.jump.line, "jump", strip(e.what()));
+    } catch (const std::exception& e) {
+      spec_.fail(spec_.jump.line, "jump", first_line(e.what()));
     }
   }
 
@@ -95,11 +107,18 @@ class Builder {
     return colon == std::string::npos ? text : text.substr(colon + 2);
   }
 
+  // A name of GiNaC's parser: a letter, then letters, digits and _.
   void declare(const std::string& name, int line, const std::string& key) {
-    static const std::regex kIdentifier("[A-Za-z_][A-Za-z0-9_]*");
+    static const std::regex kIdentifier("[A-Za-z][A-Za-z0-9_]*");
     static const std::set<std::string> kReserved = {"Pi", "Euler", "Catalan", "I", "t"};
     if (!std::regex_match(name, kIdentifier))
-      spec_.fail(line, key, fmt::format("'{}' is not a name (letters, digits, _)", name));
+      spec_.fail(line, key,
+                 fmt::format("'{}' is not a name (a letter, then letters, digits, _)",
+                             message_text(name)));
+    if (name.size() > static_cast<size_t>(kMaxNameChars))
+      spec_.fail(line, key,
+                 fmt::format("'{}' has {} characters; a name has at most {}", message_text(name),
+                             name.size(), kMaxNameChars));
     if (kReserved.count(name) || name.rfind("old_", 0) == 0 || name.rfind("new_", 0) == 0)
       spec_.fail(line, key, fmt::format("'{}' is reserved", name));
     if (!names_.insert(name).second)
@@ -110,6 +129,11 @@ class Builder {
   }
 
   void declare_names() {
+    if (spec_.states.size() > static_cast<size_t>(kMaxStates))
+      spec_.fail(spec_.states_line, "states",
+                 fmt::format("{} states; a model has at most {} (the n-state polynomials of "
+                             "zubov, atrm and codegen; every command keeps the same bound)",
+                             spec_.states.size(), kMaxStates));
     for (const auto& s : spec_.states) {
       declare(s, spec_.states_line, "states");
       states_.emplace_back(s);
@@ -120,9 +144,11 @@ class Builder {
                  fmt::format("{} units for {} states", spec_.units.size(), spec_.states.size()));
     for (const auto& p : spec_.periodic.entries) {
       state_index(p.key, p.line, "periodic." + p.key);
-      if (!(p.number > 0.0))
+      if (!(p.number >= kMinPeriod && p.number <= kMaxPeriod))
         spec_.fail(p.line, "periodic." + p.key,
-                   fmt::format("period must be > 0, got {}", p.number));
+                   fmt::format("period must be in [{:g}, {:g}] (one turn, in the state's unit), "
+                               "got {}",
+                               kMinPeriod, kMaxPeriod, p.number));
     }
     for (const auto& p : spec_.parameters.entries) {
       declare(p.key, p.line, "parameters." + p.key);
@@ -158,6 +184,8 @@ class Builder {
 
   GiNaC::ex parse(const std::string& text, const std::string& key, int line,
                   GiNaC::symtab scope) const {
+    const std::string problem = internal::expression_text_problem(text);
+    if (!problem.empty()) spec_.fail(line, key, "cannot parse " + problem);
     if (key.rfind("jump.", 0) == 0)
       for (const auto& s : states_) scope[s.get_name()] = s;
     GiNaC::parser reader(scope, /*strict=*/true);
@@ -168,8 +196,10 @@ class Builder {
       std::smatch unknown;
       static const std::regex kUnknown("symbol \"([^\"]*)\" not found");
       if (std::regex_search(why, unknown, kUnknown))
-        spec_.fail(line, key, fmt::format("unknown symbol '{}' in '{}'", unknown[1].str(), text));
-      spec_.fail(line, key, fmt::format("cannot parse '{}': {}", text, why));
+        spec_.fail(
+            line, key,
+            fmt::format("unknown symbol '{}' in '{}'", unknown[1].str(), message_text(text)));
+      spec_.fail(line, key, fmt::format("cannot parse '{}': {}", message_text(text), why));
     }
   }
 
@@ -181,8 +211,8 @@ class Builder {
       const auto it = std::find(spec_.states.begin(), spec_.states.end(), e.key);
       if (it == spec_.states.end())
         spec_.fail(e.line, "dynamics." + e.key,
-                   fmt::format("wrong number of equations: '{}' is not a state (states: {})", e.key,
-                               fmt::join(spec_.states, ", ")));
+                   fmt::format("wrong number of equations: '{}' is not a state (states: {})",
+                               message_text(e.key), fmt::join(spec_.states, ", ")));
       const size_t i = it - spec_.states.begin();
       dynamics_[i] = parse(e.text, "dynamics." + e.key, e.line, scope_);
       dynamics_line_[i] = e.line;
@@ -198,9 +228,9 @@ class Builder {
   int state_index(const std::string& name, int line, const std::string& key) const {
     const auto it = std::find(spec_.states.begin(), spec_.states.end(), name);
     if (it == spec_.states.end())
-      spec_.fail(
-          line, key,
-          fmt::format("'{}' is not a state (states: {})", name, fmt::join(spec_.states, ", ")));
+      spec_.fail(line, key,
+                 fmt::format("'{}' is not a state (states: {})", message_text(name),
+                             fmt::join(spec_.states, ", ")));
     return static_cast<int>(it - spec_.states.begin());
   }
 
@@ -213,9 +243,9 @@ class Builder {
       }
     std::vector<std::string> names;
     for (const auto& p : params) names.push_back(p.name);
-    spec_.fail(
-        line, std::string(where) + "." + key,
-        fmt::format("'{}' is not a parameter (parameters: {})", key, fmt::join(names, ", ")));
+    spec_.fail(line, std::string(where) + "." + key,
+               fmt::format("'{}' is not a parameter (parameters: {})", message_text(key),
+                           fmt::join(names, ", ")));
   }
 
   Values parameter_values(const std::vector<std::string>& overrides) const {
@@ -226,14 +256,13 @@ class Builder {
       const std::string key = o.substr(0, eq);
       double value = NAN;
       try {
-        size_t used = 0;
-        value = std::stod(o.substr(eq + 1), &used);
-        if (used != o.size() - eq - 1) value = NAN;
-      } catch (const std::exception&) {
+        if (eq != std::string::npos) value = parse_decimal(o.substr(eq + 1), "override");
+      } catch (const Error&) {
       }
-      if (eq == std::string::npos || eq == 0 || !std::isfinite(value))
+      if (eq == std::string::npos || eq == 0 || !is_model_number(value))
         spec_.fail(spec_.parameters.line, "parameters",
-                   fmt::format("override '{}' must be KEY=VALUE with a finite number", o));
+                   fmt::format("override '{}' must be KEY=VALUE with VALUE {}", message_text(o),
+                               kModelNumberRule));
       set_parameter(params, key, value, spec_.parameters.line, "override");
     }
     return params;
@@ -244,23 +273,25 @@ class Builder {
     for (size_t k = 0; k < derived_.size(); ++k) {
       const auto& entry = spec_.derived.entries[k];
       const GiNaC::ex v = substitute(derived_[k], substitution(params, derived, ""), entry.line,
-                                     "derived." + entry.key, label)
-                              .evalf();
+                                     "derived." + entry.key, label, /*evalf=*/true);
       if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real() ||
-          !std::isfinite(GiNaC::ex_to<GiNaC::numeric>(v).to_double()))
-        spec_.fail(entry.line, "derived." + entry.key,
-                   fmt::format("'{}' is not a real number in the {} stage (got {})", entry.text,
-                               label, fmt::streamed(v)));
+          !is_model_number(GiNaC::ex_to<GiNaC::numeric>(v).to_double()))
+        spec_.fail(
+            entry.line, "derived." + entry.key,
+            fmt::format("'{}' is not a real number in the {} stage (got {}; a value is {})",
+                        message_text(entry.text), label,
+                        message_text(fmt::format("{}", fmt::streamed(v))), kModelNumberRule));
       derived.push_back({entry.key, GiNaC::ex_to<GiNaC::numeric>(v).to_double()});
     }
     return derived;
   }
 
-  // e with the stage's numbers in; GiNaC's errors (division by zero...) become the file's.
+  // e with the stage's numbers in (and evaluated to a number if `evalf`); GiNaC's and CLN's
+  // errors (division by zero, floating point overflow...) become the file's.
   GiNaC::ex substitute(const GiNaC::ex& e, const GiNaC::lst& values, int line,
-                       const std::string& key, const char* label) const {
+                       const std::string& key, const char* label, bool evalf = false) const {
     try {
-      return e.subs(values);
+      return evalf ? e.subs(values).evalf() : e.subs(values);
     } catch (const std::exception& error) {
       spec_.fail(
           line, key,

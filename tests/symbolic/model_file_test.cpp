@@ -9,7 +9,9 @@
 
 #include "lib/error.h"
 #include "lib/gfl_system.h"
+#include "lib/multi_index.h"
 #include "lib/units.h"
+#include "tests/expect_error.h"
 #include "tests/table_vi.h"
 
 namespace lyapkit {
@@ -238,11 +240,121 @@ TEST(ModelFile, BadFilesNameFileLineAndKey) {
   }
 }
 
+// One state x' = F: a file whose only formula is F.
+std::string one_state(const std::string& f) {
+  return "states = [\"x\"]\n[parameters]\na = 2.0\n[dynamics]\nx = \"" + f + "\"\n";
+}
+
+std::string repeated(const std::string& text, int times) {
+  std::string out;
+  for (int k = 0; k < times; ++k) out += text;
+  return out;
+}
+
+// Issue 22: every limit is checked before GiNaC sees the text, and each refusal names the file,
+// the line and the key.
+TEST(ModelFile, LimitsAreCheckedBeforeAnyWork) {
+  std::string many_states = "states = [";
+  for (int i = 0; i <= kMaxStates; ++i) many_states += fmt::format("{}\"x{}\"", i ? ", " : "", i);
+  many_states += "]\n[dynamics]\n";
+  for (int i = 0; i <= kMaxStates; ++i) many_states += fmt::format("x{0} = \"-x{0}\"\n", i);
+  const std::string deep = repeated("(", 200) + "-x" + repeated(")", 200);
+  const std::vector<BadCase> cases = {
+      {"one state more than the polynomials take", many_states, "1: states",
+       fmt::format("{} states; a model has at most {}", kMaxStates + 1, kMaxStates)},
+      {"8000 nested parentheses (GiNaC's parser overflowed the stack)",
+       one_state(repeated("(", 8000) + "-x" + repeated(")", 8000)), "5: dynamics.x",
+       "characters; a formula has at most 10000"},
+      {"200 nested parentheses", one_state(deep), "5: dynamics.x", "nested deeper than 100"},
+      {"200 unary minus signs", one_state(repeated("-", 201) + "x"), "5: dynamics.x",
+       "nested deeper than 100"},
+      {"a power tower in the exponent (GMP ran out of memory)", one_state("0*10^(10^10) - x"),
+       "5: dynamics.x", "an exponent is a number, a name or"},
+      {"an exponent beyond 100", one_state("x^101 - x"), "5: dynamics.x", "at most 100"},
+      {"an exact number of more than 1000 digits", one_state("(10^100)^11*0 - x"), "5: dynamics.x",
+       "more than 1000 digits"},
+      {"a literal CLN would compute digit by digit", one_state("1e1000000000*0 - x"),
+       "5: dynamics.x", "beyond the range of a double"},
+      {"a subnormal literal", one_state("1e-310*x - x"), "5: dynamics.x", "normal double"},
+      {"a sign after an operator (GiNaC reads x - -x + x as x)", one_state("x - -x + x"),
+       "5: dynamics.x", "a sign right after '-'"},
+      {"a sign after '*' (GiNaC reads 2*-x+1 as 2 - 2x)", one_state("2*-x+1"), "5: dynamics.x",
+       "a sign right after '*'"},
+      {"a sign after '^' (GiNaC reads x^-1*a as x^(-a))", one_state("-x^-1*a"), "5: dynamics.x",
+       "a sign right after '^'"},
+      {"a^b^c", one_state("-x^2^3"), "5: dynamics.x", "a^b^c"},
+      {"abs (its derivative needs conjugate)", one_state("-abs(x)*x - x"), "5: dynamics.x",
+       "function 'abs' is not supported: it has no derivative"},
+      {"pow evades the exponent rule", one_state("pow(10, 100) - x"), "5: dynamics.x",
+       "function 'pow' is not supported"},
+      {"a function GiNaC computes exactly", one_state("factorial(100000) - x"), "5: dynamics.x",
+       "function 'factorial' is not supported"},
+      {"atan2 with one argument", one_state("atan2(x) - x"), "5: dynamics.x",
+       "atan2 takes 2 arguments, got 1"},
+      {"a character outside the grammar", one_state("-x # a comment"), "5: dynamics.x",
+       "unexpected '#'"},
+      {"a parameter that is subnormal (CLN: floating point underflow)",
+       "states = [\"x\"]\n[parameters]\nM = 1e-308\n[dynamics]\nx = \"-x/M\"\n", "3: parameters.M",
+       "normal double"},
+      {"a tiny period", "states = [\"x\"]\nperiodic = { x = 1e-300 }\n[dynamics]\nx = \"-x\"\n",
+       "2: periodic.x", "period must be in [1e-06, 1e+06]"},
+      {"a huge period", "states = [\"x\"]\nperiodic = { x = 1e308 }\n[dynamics]\nx = \"-x\"\n",
+       "2: periodic.x", "period must be in [1e-06, 1e+06]"},
+      {"a name beyond 63 characters",
+       "states = [\"" + std::string(64, 'x') + "\"]\n[dynamics]\n" + std::string(64, 'x') +
+           " = \"-1\"\n",
+       "1: states", "a name has at most 63"},
+      {"a name GiNaC cannot read", "states = [\"_x\"]\n[dynamics]\n_x = \"-_x\"\n", "1: states",
+       "is not a name"},
+      {"a description of two lines",
+       "description = \"a\\nb\"\nstates = [\"x\"]\n[dynamics]\nx = \"-x\"\n", "1: description",
+       "one line of text"},
+      {"a unit with a control character",
+       "states = [\"x\"]\nunits = [\"rad\\u0007\"]\n[dynamics]\nx = \"-x\"\n", "2: units",
+       "one line of text"},
+      {"a key with a newline is quoted on one line",
+       "states = [\"x\"]\n[dynamics]\nx = \"-x\"\n\"y\\nz\" = \"1\"\n", "4: dynamics.y\\x0az",
+       "is not a state"},
+  };
+  for (const auto& c : cases) {
+    try {
+      ModelFile::from_spec(parse_model_spec(c.text, "bad.toml"));
+      ADD_FAILURE() << c.what << ": no error";
+    } catch (const Error& e) {
+      const std::string message = e.what();
+      EXPECT_EQ(message.rfind("bad.toml:" + c.location, 0), 0u) << c.what << ": " << message;
+      EXPECT_NE(message.find(c.says), std::string::npos) << c.what << ": " << message;
+      EXPECT_EQ(message.find('\n'), std::string::npos) << c.what << ": " << message;
+      EXPECT_LT(message.size(), 400u) << c.what << ": " << message;
+    }
+  }
+}
+
+// Formulas at the limits, and the forms the limits leave, read as GiNaC reads them: the text
+// check refuses, it never changes a formula.
+TEST(ModelFile, FormulasWithinTheLimitsKeepTheirValue) {
+  const auto rhs = [](const std::string& f, double x) {
+    const ModelFile file = ModelFile::from_spec(parse_model_spec(one_state(f), "ok.toml"));
+    return file.stage(Stage::kPostFault).rhs(Eigen::VectorXd::Constant(1, x))[0];
+  };
+  const double x = 0.3, a = 2.0;  // a: the parameter of one_state
+  EXPECT_DOUBLE_EQ(rhs(repeated("(", 99) + "-x" + repeated(")", 99), x), -x);
+  EXPECT_DOUBLE_EQ(rhs("-(x) - x^(-1)*x^2 + x^(1/2)*x^(1/2) - x", x), -x - x + x - x);
+  EXPECT_DOUBLE_EQ(rhs("-x^100*0 - x^a + x^2 - a*x", x), -std::pow(x, a) + x * x - a * x);
+  EXPECT_NEAR(rhs("-atan2(x, 1) + tanh(0) - sqrt(1 + x^2) + 1", x),
+              -std::atan(x) - std::sqrt(1 + x * x) + 1, 1e-15);
+  EXPECT_DOUBLE_EQ(rhs("2.5e-3*x - 1.5*x", x), 2.5e-3 * x - 1.5 * x);
+  EXPECT_DOUBLE_EQ(rhs("x + -2*x + -x^2 + x^2 - x", x), -2 * x);  // a sign after '+' keeps it
+}
+
 TEST(ModelFile, MissingFileAndBadOverrideAreErrors) {
   EXPECT_THROW(ModelFile::load("/nonexistent/model.toml"), Error);
   EXPECT_THROW(ModelFile::load(model_path("smib"), {"Pq=1"}), Error);
   EXPECT_THROW(ModelFile::load(model_path("smib"), {"Pm=abc"}), Error);
   EXPECT_THROW(ModelFile::load(model_path("smib"), {"Pm"}), Error);
+  test::expect_error([] { ModelFile::load(model_path("smib"), {"M=1e-308"}); },
+                     "override 'M=1e-308' must be KEY=VALUE with VALUE a finite number");
+  test::expect_error([] { ModelFile::load(model_path("smib"), {"Pm=0x1"}); }, "override 'Pm=0x1'");
 }
 
 }  // namespace
