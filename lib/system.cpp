@@ -4,6 +4,7 @@
 #include <fmt/ranges.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 #include "lib/error.h"
@@ -16,6 +17,22 @@ constexpr double kMinJacobianRcond = 1e-14;
 
 double residual_norm(const Eigen::VectorXd& f) {
   return f.allFinite() ? f.lpNorm<Eigen::Infinity>() : HUGE_VAL;
+}
+
+// The eigenvalues of a (finite, non-empty) with |Re λ| < threshold (all: threshold = inf).
+std::vector<std::complex<double>> eigenvalues_below(const Eigen::MatrixXd& a, double threshold) {
+  std::vector<std::complex<double>> out;
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
+  for (const auto& e : ev)
+    if (!(std::abs(e.real()) >= threshold)) out.push_back(e);
+  return out;
+}
+
+std::string text_of(const std::vector<std::complex<double>>& eigenvalues) {
+  std::vector<std::string> text;
+  for (const auto& e : eigenvalues)
+    text.push_back(fmt::format("{:.6g}{:+.6g}i", e.real(), e.imag()));
+  return fmt::format("{}", fmt::join(text, ", "));
 }
 
 }  // namespace
@@ -111,12 +128,26 @@ bool is_hurwitz(const Eigen::MatrixXd& a) {
   return (Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues().real().array() < 0.0).all();
 }
 
+double hyperbolic_threshold(const Eigen::MatrixXd& a) {
+  if (a.size() == 0 || !a.allFinite()) return HUGE_VAL;
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
+  return kHyperbolicTolerance * std::max(1.0, ev.cwiseAbs().maxCoeff());
+}
+
+bool is_hyperbolic(const Eigen::MatrixXd& a) {
+  const double threshold = hyperbolic_threshold(a);
+  return std::isfinite(threshold) && eigenvalues_below(a, threshold).empty();
+}
+
+std::string near_axis_eigenvalues_text(const Eigen::MatrixXd& a) {
+  const double threshold = hyperbolic_threshold(a);
+  if (!std::isfinite(threshold)) return "(not finite)";
+  return text_of(eigenvalues_below(a, threshold));
+}
+
 std::string eigenvalues_text(const Eigen::MatrixXd& a) {
   if (a.size() == 0 || !a.allFinite()) return "(not finite)";
-  std::vector<std::string> text;
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
-  for (const auto& e : ev) text.push_back(fmt::format("{:.6g}{:+.6g}i", e.real(), e.imag()));
-  return fmt::format("{}", fmt::join(text, ", "));
+  return text_of(eigenvalues_below(a, HUGE_VAL));
 }
 
 Eigen::MatrixXd lyapunov_matrix(const Eigen::MatrixXd& a, const Eigen::MatrixXd& q,

@@ -352,12 +352,24 @@ ModelFile ModelFile::from_spec(const ModelSpec& spec, const std::vector<std::str
   // Equilibria and stability first, so errors point at the file.
   const Eigen::VectorXd guess = builder.guess();
   const int line = spec.equilibrium.present ? spec.equilibrium.line : spec.dynamics.line;
-  for (const ExpressionSystem* s : {m.pre_.get(), m.post_.get()})
-    if (!newton_equilibrium(*s, guess))
-      spec.fail(line, spec.equilibrium.present ? "equilibrium" : "dynamics",
+  const char* key = spec.equilibrium.present ? "equilibrium" : "dynamics";
+  for (const ExpressionSystem* s : {m.pre_.get(), m.post_.get()}) {
+    const auto x = newton_equilibrium(*s, guess);
+    if (!x)
+      spec.fail(line, key,
                 fmt::format("no equilibrium found for the {} by Newton from {} (give a closer "
                             "guess in [equilibrium])",
                             s->name(), format_vector(guess)));
+    const Eigen::MatrixXd a = s->jacobian(*x);
+    if (!is_hyperbolic(a))
+      spec.fail(line, key,
+                fmt::format("the equilibrium {} of the {} is not hyperbolic: eigenvalue {} of "
+                            "its linearisation has |Re| < {:g}*max(1, largest |eigenvalue|) = "
+                            "{:.3g} (a saddle-node or a higher-order zero, whose stability its "
+                            "linearisation does not decide)",
+                            format_vector(*x), s->name(), near_axis_eigenvalues_text(a),
+                            kHyperbolicTolerance, hyperbolic_threshold(a)));
+  }
   const Eigen::VectorXd sep = *newton_equilibrium(*m.post_, guess);
   const Eigen::MatrixXd a = m.post_->jacobian(sep);
   if (!is_hurwitz(a)) {

@@ -33,7 +33,8 @@ class ModelFile {
   // exponents, functions: symbolic/expression_text_internal.h); then for an expression that does
   // not parse or names an unknown symbol, a missing or extra equation (not one per state), a
   // stage or override that sets an unknown parameter, a derived value that is not a real number
-  // (is_model_number), no equilibrium found by Newton, and a post-fault equilibrium whose
+  // (is_model_number), no equilibrium found by Newton, a pre- or post-fault equilibrium that is
+  // not hyperbolic (lib/system.h: kHyperbolicTolerance), and a post-fault equilibrium whose
   // linearisation is not Hurwitz.
   static ModelFile load(const std::string& path, const std::vector<std::string>& overrides = {});
   static ModelFile from_spec(const ModelSpec& spec, const std::vector<std::string>& overrides = {});

@@ -347,6 +347,24 @@ TEST(ModelFile, FormulasWithinTheLimitsKeepTheirValue) {
   EXPECT_DOUBLE_EQ(rhs("x + -2*x + -x^2 + x^2 - x", x), -2 * x);  // a sign after '+' keeps it
 }
 
+// A non-hyperbolic equilibrium is refused although Newton stops near it with a Hurwitz-looking
+// linearisation (issue 22: x' = -x^3 gave eigenvalue -2.44e-08, "Hurwitz"; smib at P_m = P_max
+// gave c = -4.5e14).
+TEST(ModelFile, NonHyperbolicEquilibriaAreRefused) {
+  const std::string cubic =
+      "states = [\"x\", \"y\"]\n[dynamics]\nx = \"-x^3\"\ny = \"-y\"\n[equilibrium]\nx = 0.1\n"
+      "y = 0.0\n";
+  test::expect_error([&] { ModelFile::from_spec(parse_model_spec(cubic, "cubic.toml")); },
+                     "cubic.toml:5: equilibrium: the equilibrium (");
+  test::expect_error([&] { ModelFile::from_spec(parse_model_spec(cubic, "cubic.toml")); },
+                     "is not hyperbolic");
+  test::expect_error([&] { ModelFile::load(model_path("smib"), {"Pm=2.0"}); },
+                     "smib.toml:18: equilibrium: the equilibrium (1.57");
+  // Close to the saddle-node, but hyperbolic: accepted, at the SEP asin(P_m/P_max).
+  const ModelFile near = ModelFile::load(model_path("smib"), {"Pm=1.99"});
+  EXPECT_NEAR(near.scenario().post_fault_equilibrium()[0], std::asin(1.99 / 2.0), 1e-12);
+}
+
 TEST(ModelFile, MissingFileAndBadOverrideAreErrors) {
   EXPECT_THROW(ModelFile::load("/nonexistent/model.toml"), Error);
   EXPECT_THROW(ModelFile::load(model_path("smib"), {"Pq=1"}), Error);
