@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <set>
 
 #include "lib/error.h"
 
@@ -25,7 +27,61 @@ std::string literal_list(const CFamilyPrinter& pr, const std::vector<double>& va
   return s;
 }
 
+// The length of the UTF-8 sequence at text[i], or 0 for an invalid one (overlong forms,
+// surrogates and code points above U+10FFFF included).
+size_t utf8_length(const std::string& text, size_t i) {
+  const auto byte = [&](size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned char b = byte(i);
+  const size_t n = b < 0x80                 ? 1
+                   : b >= 0xC2 && b <= 0xDF ? 2
+                   : b >= 0xE0 && b <= 0xEF ? 3
+                   : b >= 0xF0 && b <= 0xF4 ? 4
+                                            : 0;
+  if (n == 0 || i + n > text.size()) return 0;
+  for (size_t k = 1; k < n; ++k)
+    if ((byte(i + k) & 0xC0) != 0x80) return 0;
+  if ((b == 0xE0 && byte(i + 1) < 0xA0) || (b == 0xED && byte(i + 1) >= 0xA0) ||
+      (b == 0xF0 && byte(i + 1) < 0x90) || (b == 0xF4 && byte(i + 1) >= 0x90))
+    return 0;
+  return n;
+}
+
+// U+061C, U+200E, U+200F, U+2028..U+202E and U+2066..U+2069 in UTF-8.
+bool is_layout_control(const std::string& sequence) {
+  static const std::set<std::string> kControls = {
+      "\xD8\x9C",     "\xE2\x80\x8E", "\xE2\x80\x8F", "\xE2\x80\xA8", "\xE2\x80\xA9",
+      "\xE2\x80\xAA", "\xE2\x80\xAB", "\xE2\x80\xAC", "\xE2\x80\xAD", "\xE2\x80\xAE",
+      "\xE2\x81\xA6", "\xE2\x81\xA7", "\xE2\x81\xA8", "\xE2\x81\xA9"};
+  return kControls.count(sequence) > 0;
+}
+
 }  // namespace
+
+std::string comment_text(const std::string& text) {
+  std::string out;
+  const auto put = [&](char c) {
+    if (!out.empty() && ((out.back() == '*' && c == '/') || (out.back() == '/' && c == '*') ||
+                         (out.back() == '?' && c == '?')))
+      out += ' ';
+    out += c;
+  };
+  for (size_t i = 0; i < text.size();) {
+    const size_t n = utf8_length(text, i);
+    const char c = text[i];
+    if (n == 0) {
+      put('?');
+      ++i;
+    } else if (n > 1) {
+      const std::string sequence = text.substr(i, n);
+      if (!is_layout_control(sequence)) out += sequence;
+      i += n;
+    } else {
+      put(c == '\\' ? '/' : c != '\n' && std::iscntrl(static_cast<unsigned char>(c)) ? ' ' : c);
+      ++i;
+    }
+  }
+  return out;
+}
 
 const char* CFamilyPrinter::real() const {
   return precision_ == CodegenPrecision::kDouble ? "double" : "float";

@@ -100,6 +100,13 @@ class Cpp17Printer final : public CFamilyPrinter {
   const char* std_prefix() const override { return "std::"; }
 };
 
+// `text` made safe inside a /* */ comment of C99 and C++17 (generated banners hold model files'
+// names and descriptions): no "*/" or "/*" (a blank between), no "??" (a C99 trigraph), no
+// backslash (a line splice; written '/'), no control character but '\n' (a blank), no invalid
+// UTF-8 byte (written '?'), and no Unicode bidirectional or line-separator control (dropped:
+// they can make a comment look like code).
+std::string comment_text(const std::string& text);
+
 // The printer for a language and precision.
 std::unique_ptr<CFamilyPrinter> make_printer(CodegenLanguage language, CodegenPrecision precision);
 

@@ -1,11 +1,12 @@
 // The generated evaluator of SPEC §7: one self-contained C99 or C++17 header with
 // NAME_value, NAME_gradient, NAME_value_gradient, the decision NAME_is_inside (the certified
 // region; without one, only the sampled segment test NAME_is_inside_sampled of
-// lib/lyapunov_region.h, with a warning in the banner), NAME_in_range, NAME_x1 and the constants NAME_critical_level, NAME_sep_delta, NAME_degree,
-// NAME_delta_range, NAME_omega_range, for any polynomial V in shifted coordinates (Zubov,
-// ATRM, ...), printed by symbolic/c_printer.h. For a model file's V of n ≠ 2 states
-// (EvaluatorSpecN) the functions take the states as an array: NAME_value(const double x[n]),
-// NAME_gradient(x, g), NAME_is_inside(x); a 2-state model keeps the 2-argument functions.
+// lib/lyapunov_region.h, with a warning in the banner), NAME_in_range, NAME_x1 and the constants
+// NAME_critical_level, NAME_sep_delta, NAME_degree, NAME_delta_range, NAME_omega_range, for any
+// polynomial V in shifted coordinates (Zubov, ATRM, ...), printed by symbolic/c_printer.h. For a
+// model file's V of n ≠ 2 states (EvaluatorSpecN) the functions take the states as an array:
+// NAME_value(const double x[n]), NAME_gradient(x, g), NAME_is_inside(x); a 2-state model keeps the
+// 2-argument functions.
 #pragma once
 
 #include <Eigen/Core>
@@ -125,8 +126,10 @@ EvaluatorRange evaluator_range(const EvaluatorSpec& spec, CodegenPrecision preci
 // The header text. Polynomials are nested (second-order) Horner, rows in x2 then x1, the rows
 // shared by the value and ∂V/∂x1. NAME_is_inside is 0 outside NAME_in_range; NAME_value and
 // NAME_gradient are not checked there (their result is unspecified: inf, NaN or a collapsed
-// wrap). The include guard holds the name (case kept), the language and the precision. Throws
-// Error naming the input for a bad name (validate_evaluator_name) or a non-finite number.
+// wrap). The include guard holds the name (case kept), the language and the precision; every
+// other text (the model's name, description and units, the inputs) is in the banner, through
+// comment_text (symbolic/c_printer.h). Throws Error naming the input for a bad name
+// (validate_evaluator_name) or a non-finite number.
 std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& options);
 
 // Writes generate_evaluator(...) to `path` atomically (lib/atomic_file.h: a failure leaves the

@@ -1222,5 +1222,57 @@ TEST(EvaluatorCodegen, RefusesThreeStateSpecsThatDoNotMatch) {
   EXPECT_EQ(h.find("GFL converter's PLL"), std::string::npos);
 }
 
+TEST(EvaluatorCodegen, CommentTextCannotCloseSpliceOrDisguiseTheComment) {
+  EXPECT_EQ(comment_text("a */ int injected = 1; /* b"), "a * / int injected = 1; / * b");
+  EXPECT_EQ(comment_text("/*/"), "/ * /");
+  EXPECT_EQ(comment_text("x ??/"), "x ? ?/");             // a C99 trigraph for a backslash
+  EXPECT_EQ(comment_text("C:\\models\\"), "C:/models/");  // a splice at the end of a line
+  EXPECT_EQ(comment_text("a\tb\rc\x01" "d\ne"), "a b c d\ne");
+  EXPECT_EQ(comment_text("\xCE\xB4 \xE2\x80\x94 \xC2\xA7"),
+            "\xCE\xB4 \xE2\x80\x94 \xC2\xA7");                       // δ — §
+  EXPECT_EQ(comment_text("a\xE2\x80\xAE*/b\xE2\x81\xA6"), "a* /b");  // bidirectional overrides
+  EXPECT_EQ(comment_text("a\xFF\xC3"), "a? ?");                      // invalid UTF-8
+  EXPECT_EQ(comment_text("\xED\xA0\x80"), "? ? ?");                  // a surrogate
+}
+
+// Issue 22: a model file's description "a */ int injected = 1; /* b" defined `injected` in the
+// compiled header, and the name "x */ #error /*" broke it. Every text of the banner is hostile
+// here; the headers (2 and 3 states, C and C++) compile strictly and declare none of it.
+TEST(EvaluatorCodegen, ModelTextInTheBannerCannotInjectCode) {
+  EvaluatorSpecN three = tiny_three_state();
+  three.model.name = "x */ #error /*";
+  three.model.description = "a */ int injected = 1; /* b";
+  three.model.states[1].unit = "rad/s */ int unit_injected; /*";
+  three.inputs = {{"model file", "/tmp/m*/ int input_injected; /*.toml\\"}};
+  three.parameters = {{"k */ int key_injected; /*", "1 */ int value_injected; /*"}};
+  EvaluatorSpecN two = three;
+  two.V = PolynomialN(2, 2);
+  two.V.at({2, 0}) = 1.0;
+  two.V.at({0, 2}) = 1.0;
+  two.equilibrium = Eigen::Vector2d(0.5, 0.0);
+  two.model.states.pop_back();
+  const fs::path dir = temp_dir("injection");
+  for (const EvaluatorSpecN* spec : {&two, &three})
+    for (CodegenLanguage language : {CodegenLanguage::kC, CodegenLanguage::kCpp}) {
+      CodegenOptions options;
+      options.language = language;
+      const std::string h = generate_evaluator(*spec, options);
+      EXPECT_NE(h.find("a * / int injected = 1; / * b"), std::string::npos) << h;
+      const fs::path header = dir / "injected.h", unit = dir / "unit.c";
+      std::ofstream(header) << h;
+      // Each name below is free only if the header declares nothing of the injected text.
+      std::ofstream(unit) << "#include \"injected.h\"\n"
+                          << "typedef char injected, unit_injected, input_injected, key_injected, "
+                             "value_injected;\nint main(void) { return 0; }\n";
+      const fs::path log = dir / "cc.log";
+      EXPECT_EQ(run(std::string(compiler(language)) + " -Wall -Wextra -Werror -pedantic -x " +
+                    (language == CodegenLanguage::kC ? "c" : "c++") + " -I'" + dir.string() +
+                    "' -fsyntax-only '" + unit.string() + "' 2>'" + log.string() + "'"),
+                0)
+          << spec->V.dimension() << " states: " << read_text(log);
+    }
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace lyapkit
