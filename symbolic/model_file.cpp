@@ -4,10 +4,11 @@
 #include <fmt/ostream.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <map>
-#include <regex>
 #include <set>
 
 #include "lib/error.h"
@@ -107,11 +108,20 @@ class Builder {
     return colon == std::string::npos ? text : text.substr(colon + 2);
   }
 
-  // A name of GiNaC's parser: a letter, then letters, digits and _.
+  // A name of GiNaC's parser: a letter, then letters, digits and _ (by a loop: std::regex
+  // recurses once per character and overflowed the stack on a key of 100 000 characters).
+  static bool is_name(const std::string& name) {
+    const auto is = [](char c, bool first) {
+      const auto u = static_cast<unsigned char>(c);
+      return u < 0x80 && (std::isalpha(u) || (!first && (std::isdigit(u) || c == '_')));
+    };
+    if (name.empty() || !is(name[0], true)) return false;
+    return std::all_of(name.begin() + 1, name.end(), [&](char c) { return is(c, false); });
+  }
+
   void declare(const std::string& name, int line, const std::string& key) {
-    static const std::regex kIdentifier("[A-Za-z][A-Za-z0-9_]*");
     static const std::set<std::string> kReserved = {"Pi", "Euler", "Catalan", "I", "t"};
-    if (!std::regex_match(name, kIdentifier))
+    if (!is_name(name))
       spec_.fail(line, key,
                  fmt::format("'{}' is not a name (a letter, then letters, digits, _)",
                              message_text(name)));
@@ -193,12 +203,13 @@ class Builder {
       return reader(text);
     } catch (const std::exception& e) {
       const std::string why = first_line(e.what());
-      std::smatch unknown;
-      static const std::regex kUnknown("symbol \"([^\"]*)\" not found");
-      if (std::regex_search(why, unknown, kUnknown))
+      // GiNaC: ... symbol "NAME" not found
+      const size_t open = why.find("symbol \""), close = why.find("\" not found");
+      if (open != std::string::npos && close != std::string::npos && close > open + 8)
         spec_.fail(
             line, key,
-            fmt::format("unknown symbol '{}' in '{}'", unknown[1].str(), message_text(text)));
+            fmt::format("unknown symbol '{}' in '{}'",
+                        message_text(why.substr(open + 8, close - open - 8)), message_text(text)));
       spec_.fail(line, key, fmt::format("cannot parse '{}': {}", message_text(text), why));
     }
   }

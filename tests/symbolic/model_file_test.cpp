@@ -304,6 +304,10 @@ TEST(ModelFile, LimitsAreCheckedBeforeAnyWork) {
        "states = [\"" + std::string(64, 'x') + "\"]\n[dynamics]\n" + std::string(64, 'x') +
            " = \"-1\"\n",
        "1: states", "a name has at most 63"},
+      {"a name of 100 000 characters (std::regex overflowed the stack)",
+       "states = [\"x\"]\n[parameters]\n" + std::string(100000, 'k') +
+           " = 1.0\n[dynamics]\nx = \"-x\"\n",
+       "3: parameters.kkkk", "a name has at most 63"},
       {"a name GiNaC cannot read", "states = [\"_x\"]\n[dynamics]\n_x = \"-_x\"\n", "1: states",
        "is not a name"},
       {"a description of two lines",
