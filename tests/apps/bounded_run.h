@@ -28,12 +28,22 @@ struct BoundedRun {
   bool timed_out = false;
 };
 
-// Runs `lyapkit ARGS` (shell text) under `timeout -s KILL`, measuring time and peak memory.
-inline BoundedRun run_lyapkit_bounded(const std::string& args, int seconds = kCaseSeconds) {
+// Runs `lyapkit ARGS` (shell text) under `timeout -s KILL`, measuring time and peak memory;
+// with `address_space_kib` > 0 also under that address-space limit (`ulimit -v`), except in an
+// AddressSanitizer build, whose shadow memory reserves terabytes of address space: there the
+// peak memory measured is the bound to check.
+inline BoundedRun run_lyapkit_bounded(const std::string& args, int seconds = kCaseSeconds,
+                                      long address_space_kib = 0) {
   const TempDir dir;
   const std::string out = dir.file("stdout").string(), err = dir.file("stderr").string();
-  const std::string command = "exec timeout -s KILL " + std::to_string(seconds) + " '" LYAPKIT_BIN
-                              "' " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
+#if defined(__SANITIZE_ADDRESS__)
+  address_space_kib = 0;
+#endif
+  const std::string limit =
+      address_space_kib > 0 ? "ulimit -v " + std::to_string(address_space_kib) + " && " : "";
+  const std::string command = limit + "exec timeout -s KILL " + std::to_string(seconds) +
+                              " '" LYAPKIT_BIN "' " + args + " >'" + out + "' 2>'" + err +
+                              "' </dev/null";
   BoundedRun b;
   const auto start = std::chrono::steady_clock::now();
   const pid_t pid = ::fork();
