@@ -376,8 +376,7 @@ ModelFile ModelFile::from_spec(const ModelSpec& spec, const std::vector<std::str
       spec.fail(line, key,
                 fmt::format("the equilibrium {} of the {} is not hyperbolic: eigenvalue {} of "
                             "its linearisation has |Re| < {:g}*max(1, largest |eigenvalue|) = "
-                            "{:.3g} (a saddle-node or a higher-order zero, whose stability its "
-                            "linearisation does not decide)",
+                            "{:.3g}, which does not decide its stability",
                             format_vector(*x), s->name(), near_axis_eigenvalues_text(a),
                             kHyperbolicTolerance, hyperbolic_threshold(a)));
   }
