@@ -28,14 +28,14 @@ inline constexpr double kMaxExponent = 100;
 inline constexpr long kMaxExactDigits = 1000;
 
 // The first reason `text` is refused, quoting it ("'TEXT' at character N: why"), or "" when it
-// may go to GiNaC's parser. Refused: longer than
-// kMaxExpressionChars; a character outside + - * / ^ ( ) , . _ letters, digits and blanks; a
-// number outside lib/number_text.h's grammar or not lib/model_spec.h's is_model_number; a sign
-// after an operator but '+' (write 2*(-x)); nesting deeper than kMaxExpressionDepth; an exponent that
-// is not a number, a name or a fraction (p/q) of numbers with |p|, |q| <= kMaxExponent; a^b^c;
-// exact numbers beyond kMaxExactDigits; a function other than sin cos tan exp log sqrt sinh
-// cosh tanh asin acos atan (one argument) and atan2 (two) — abs among them, whose derivative
-// GiNaC writes with conjugate() and which has no Taylor series at 0.
+// may go to GiNaC's parser. Refused: more than kMaxExpressionChars characters; a character
+// outside + - * / ^ ( ) , . _ letters, digits and blanks; a number outside lib/number_text.h's
+// grammar or not lib/model_spec.h's is_model_number; a sign after an operator but '+' (write
+// 2*(-x)); nesting deeper than kMaxExpressionDepth; an exponent that is not a number, a name
+// or a fraction (p/q) of numbers with |p|, |q| <= kMaxExponent; a^b^c; exact numbers beyond
+// kMaxExactDigits; a function other than sin cos tan exp log sqrt sinh cosh tanh asin acos
+// atan (one argument) and atan2 (two): abs among them, whose derivative GiNaC writes with
+// conjugate() and which has no Taylor series at 0.
 std::string expression_text_problem(const std::string& text);
 
 }  // namespace lyapkit::internal

@@ -1227,7 +1227,9 @@ TEST(EvaluatorCodegen, CommentTextCannotCloseSpliceOrDisguiseTheComment) {
   EXPECT_EQ(comment_text("/*/"), "/ * /");
   EXPECT_EQ(comment_text("x ??/"), "x ? ?/");             // a C99 trigraph for a backslash
   EXPECT_EQ(comment_text("C:\\models\\"), "C:/models/");  // a splice at the end of a line
-  EXPECT_EQ(comment_text("a\tb\rc\x01" "d\ne"), "a b c d\ne");
+  EXPECT_EQ(comment_text("a\tb\rc\x01"
+                         "d\ne"),
+            "a b c d\ne");
   EXPECT_EQ(comment_text("\xCE\xB4 \xE2\x80\x94 \xC2\xA7"),
             "\xCE\xB4 \xE2\x80\x94 \xC2\xA7");                       // δ — §
   EXPECT_EQ(comment_text("a\xE2\x80\xAE*/b\xE2\x81\xA6"), "a* /b");  // bidirectional overrides
