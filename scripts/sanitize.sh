@@ -37,8 +37,8 @@ status=0
 # malloc, in the normal build, is fork-safe, and they run there. Nor ReadmeExamples: it runs the
 # README's command lines, whose code paths the CLI tests already drive here, and it is the
 # slowest test under the sanitizers (each line proves its region); it runs in the normal build.
-# Nor CliModelFuzz: it starts the program about 700 times, and an instrumented start takes
-# 0.8 s (9 minutes in all; 40 ms each in the normal build, where it runs); the loading
+# Nor CliModelFuzz: it starts the program 476 times, and an instrumented start takes 0.8 s
+# (6 minutes in all; 40 ms each in the normal build, where it runs); the loading
 # paths it drives run instrumented in the model-file and CLI hardening tests.
 ctest --test-dir "$build" --output-on-failure -j2 \
   -E '^(Serve(\.|Budget\.|Load\.|Security[A-Za-z]*\.)|ReadmeExamples\.|CliModelFuzz\.)' ||

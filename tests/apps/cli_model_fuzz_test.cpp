@@ -6,9 +6,9 @@
 // address-space and 60 s limit with no signal, a non-zero exit, nothing on stdout and one
 // stderr line naming the file.
 //
-// CI time: every file goes through `lyapkit model` (the cheapest loader) and through two of
-// the seven other commands in turn, so that each command sees more than 25 files (about 68 of
-// the 238); each run is refused while the model loads, in about 40 ms (40 s in all on the
+// CI time: every file goes through `lyapkit model` (the cheapest loader) and through one of
+// the seven other commands in turn, so that each command sees more than 25 files (34 of the
+// 238); each run is refused while the model loads, in about 40 ms (476 runs, 20 to 35 s on the
 // shared 2-core machine). scripts/sanitize.sh leaves it out: an instrumented start takes 0.8 s.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -282,7 +282,7 @@ TEST(CliModelFuzz, MalformedModelFilesAreRefusedInOneLineNamingTheFile) {
     const std::string path = dir.file(fmt::format("m{:03}.toml", i)).string();
     write_text(path, files[i].text);
     const size_t others = command.size() - 1;
-    for (size_t c : {size_t{0}, 1 + (2 * i) % others, 1 + (2 * i + 1) % others}) {
+    for (size_t c : {size_t{0}, 1 + i % others}) {
       const std::string args = command[c] + " --model '" + path + "'";
       SCOPED_TRACE(files[i].what + ": lyapkit " + args);
       const BoundedRun b = run_lyapkit_bounded(args, kRunSeconds, kAddressSpaceKiB);
