@@ -40,7 +40,7 @@ class Reader {
 
   void read() {
     expression(0);
-    if (peek() != '\0') fail(fmt::format("unexpected '{}'", shown(peek())));
+    if (!at_end()) fail(fmt::format("unexpected '{}'", shown(peek())));
   }
 
  private:
@@ -52,10 +52,15 @@ class Reader {
                : fmt::format("\\x{:02x}", static_cast<unsigned char>(c));
   }
 
-  // The next non-blank character ('\0' at the end).
+  // The next non-blank character ('\0' at the end, and for a NUL byte: at_end tells them apart).
   char peek() {
     while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
     return pos_ < text_.size() ? text_[pos_] : '\0';
+  }
+
+  bool at_end() {
+    peek();
+    return pos_ >= text_.size();
   }
 
   void expect(char c) {
@@ -181,7 +186,7 @@ class Reader {
                                                                : 0;
     }
     if (!std::isalpha(static_cast<unsigned char>(c)))
-      fail(c == '\0' ? std::string("unexpected end") : fmt::format("unexpected '{}'", shown(c)));
+      fail(at_end() ? std::string("unexpected end") : fmt::format("unexpected '{}'", shown(c)));
     const size_t start = pos_;
     const std::string name = identifier();
     if (peek() != '(') return 0;

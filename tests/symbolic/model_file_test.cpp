@@ -293,6 +293,8 @@ TEST(ModelFile, LimitsAreCheckedBeforeAnyWork) {
        "atan2 takes 2 arguments, got 1"},
       {"a character outside the grammar", one_state("-x # a comment"), "5: dynamics.x",
        "unexpected '#'"},
+      {"a NUL byte", one_state("-x\\u0000 + 10^(10^10)"), "5: dynamics.x",
+       "at character 3: unexpected '\\x00'"},
       {"a parameter that is subnormal (CLN: floating point underflow)",
        "states = [\"x\"]\n[parameters]\nM = 1e-308\n[dynamics]\nx = \"-x/M\"\n", "3: parameters.M",
        "normal double"},
