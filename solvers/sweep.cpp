@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 
@@ -85,6 +86,11 @@ SweepPoints sweep_grid(const std::vector<SweepAxis>& axes) {
 
 SweepPoints read_sweep_points_csv(const std::string& path) {
   const std::string where = fmt::format("sweep: points {}", path);
+  // Before opening it: opening a FIFO blocks until a writer comes, a device may never end.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw Error(where + ": not a regular file (a FIFO, device or folder is refused)");
   std::ifstream in(path);
   if (!in) throw Error(where + ": cannot open the file");
   SweepPoints points;

@@ -34,9 +34,10 @@ SweepAxis parse_sweep_axis(const std::string& text);
 SweepPoints sweep_grid(const std::vector<SweepAxis>& axes);
 
 // Points of a CSV file: a header row of keys, then one row of numbers per point (blank lines
-// skipped). Throws Error("sweep: points FILE line N: ...") for a missing file, an unknown or
-// repeated key, a row of the wrong width, a value that is not a number or outside the
-// parameter's range, no rows, or more than kMaxSweepPoints rows.
+// skipped). Throws Error("sweep: points FILE: ...") for a missing file or one that is not a
+// regular file (checked before opening it: a FIFO would block), and Error("sweep: points FILE
+// line N: ...") for an unknown or repeated key, a row of the wrong width, a value that is not
+// a number or outside the parameter's range, no rows, or more than kMaxSweepPoints rows.
 SweepPoints read_sweep_points_csv(const std::string& path);
 
 // The indices i < count with i mod n = k, in order (SPEC §9 --shard K/N). Throws Error

@@ -4,6 +4,8 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -19,6 +21,7 @@
 #include "apps/cli/common.h"
 #include "apps/cli/sweep_records.h"
 #include "apps/cli/worker_pool.h"
+#include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "lib/number_text.h"
 #include "solvers/sweep.h"
@@ -204,31 +207,131 @@ class Progress {
   double last_ = -1e9;
 };
 
-// Opens --out for appending; with --resume, first drops a truncated last line and adds the
-// points already there to `done`. Without --resume an existing non-empty file is refused.
-int open_output(const SweepCommand& cmd, std::set<std::string>& done) {
+// Opens `path` for appending (created 0644) and takes an exclusive lock (flock) on it, so that
+// a second sweep on the same file is refused at once rather than doubling its points.
+int open_locked(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw Error(fmt::format("sweep: --out {}: cannot open: {}", path, std::strerror(errno)));
+  const auto refuse = [&](const std::string& why) {
+    ::close(fd);
+    throw Error(fmt::format("sweep: --out {}: {}", path, why));
+  };
+  const std::string locked =
+      "another sweep is writing it (the file is locked); wait for it to end or give another "
+      "--out";
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0)
+    refuse(errno == EWOULDBLOCK ? locked : std::string("cannot lock: ") + std::strerror(errno));
+  // Locked, but maybe an old inode: another sweep's resume replaces the file (to drop records)
+  // and locks the new one.
+  struct stat opened {};
+  struct stat named {};
+  if (::fstat(fd, &opened) != 0 || ::stat(path.c_str(), &named) != 0 ||
+      opened.st_dev != named.st_dev || opened.st_ino != named.st_ino)
+    refuse(locked);
+  return fd;
+}
+
+// Why `record` is not one of this sweep's: its point is not the point at its index (keys and
+// values), its index is not in the shard, or its results are not those of `what`. Empty when
+// it is one. (The per-command options and --set are not in a record, so they are not checked.)
+std::string foreign_record(const nlohmann::json& record, const SweepPoints& points, int k, int n,
+                           const std::vector<std::string>& what) {
+  const auto i = record["index"].get<std::size_t>();
+  if (i >= points.values.size())
+    return fmt::format("its index {} is past this sweep's {} points", i, points.values.size());
+  const nlohmann::json want = point_object(points, i);
+  if (record["point"] != want)
+    return fmt::format("its point {} is not this sweep's point {}, {}", record["point"].dump(), i,
+                       want.dump());
+  if (i % static_cast<std::size_t>(n) != static_cast<std::size_t>(k))
+    return fmt::format("its index {} is not in --shard {}/{}", i, k, n);
+  const std::set<std::string> commands(what.begin(), what.end());
+  if (record["status"] == "error") {
+    if (!record.contains("command") || !record["command"].is_string() ||
+        !commands.count(record["command"].get<std::string>()))
+      return fmt::format("it is an error of {}, not of --what {}",
+                         record.value("command", nlohmann::json()).dump(), fmt::join(what, ","));
+    return "";
+  }
+  if (record["status"] != "ok")
+    return fmt::format("its status {} is neither \"ok\" nor \"error\"", record["status"].dump());
+  std::set<std::string> results;
+  for (const auto& [key, value] : record.items())
+    if (key != "point" && key != "index" && key != "status") results.insert(key);
+  if (results != commands)
+    return fmt::format("it holds the results of {}, not of --what {}", fmt::join(results, ","),
+                       fmt::join(what, ","));
+  return "";
+}
+
+// Opens --out for appending, locked (open_locked). Without --resume a non-empty file is refused.
+// With --resume every record already there must be one of this sweep's (foreign_record) or the
+// file is refused, untouched, naming the line; the points of its records go to `done`, and a
+// truncated last line and records of a point already seen are dropped (the file rewritten).
+int open_output(const SweepCommand& cmd, const SweepPoints& points, int k, int n,
+                const std::vector<std::string>& what, std::set<std::size_t>& done) {
   if (!cmd.out) {
     if (cmd.resume) throw Error("sweep: --resume needs --out FILE (the file to complete)");
     return 1;
   }
   const std::string& path = *cmd.out;
   std::error_code ec;
-  const bool exists = std::filesystem::exists(path, ec);
-  if (exists && !cmd.resume && std::filesystem::file_size(path, ec) > 0)
-    throw Error(
-        fmt::format("sweep: --out {} already holds records; pass --resume to complete "
-                    "it, or remove it",
-                    path));
-  if (exists && cmd.resume) {
-    const SweepFile file = read_sweep_file(path, "sweep: --out");
-    for (const auto& record : file.records) done.insert(point_key(record["point"]));
-    if (file.truncated && ::truncate(path.c_str(), static_cast<off_t>(file.complete_bytes)) != 0)
-      throw Error(fmt::format("sweep: --out {}: cannot drop its truncated last line: {}", path,
-                              std::strerror(errno)));
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    if (cmd.resume)
+      throw Error(
+          fmt::format("sweep: --out {} is not a regular file: --resume completes a file", path));
+    const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);  // /dev/stdout, a FIFO
+    if (fd < 0)
+      throw Error(fmt::format("sweep: --out {}: cannot open: {}", path, std::strerror(errno)));
+    return fd;
   }
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw Error(fmt::format("sweep: --out {}: cannot open: {}", path, std::strerror(errno)));
+  int fd = open_locked(path);
+  if (!cmd.resume) {
+    struct stat opened {};
+    if (::fstat(fd, &opened) == 0 && opened.st_size > 0) {
+      ::close(fd);
+      throw Error(
+          fmt::format("sweep: --out {} already holds records; pass --resume to complete "
+                      "it, or remove it",
+                      path));
+    }
+    return fd;
+  }
+  try {
+    const SweepFile file = read_sweep_file(path, "sweep: --out");
+    std::string kept;
+    std::size_t repeated = 0, first_repeat = 0;
+    for (std::size_t r = 0; r < file.records.size(); ++r) {
+      const std::string why = foreign_record(file.records[r], points, k, n, what);
+      if (!why.empty())
+        throw Error(fmt::format(
+            "sweep: --out {} line {}: not a record of this sweep: {} (resume with the sweep's "
+            "own points, --shard and --what, or give another --out)",
+            path, r + 1, why));
+      if (done.insert(file.records[r]["index"].get<std::size_t>()).second) {
+        kept += file.lines[r] + "\n";
+      } else if (repeated++ == 0) {
+        first_repeat = r + 1;
+      }
+    }
+    if (repeated > 0)
+      std::cerr << fmt::format(
+          "sweep: --out {}: dropped {} record(s) of a point already there (the first at line "
+          "{})\n",
+          path, repeated, first_repeat);
+    // Each kept line with its newline: the file's own length means nothing is dropped.
+    if (kept.size() != file.bytes) {
+      write_file_atomically(path, kept, "sweep: --out");
+      const int replaced = open_locked(path);
+      ::close(fd);
+      fd = replaced;
+    }
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
   return fd;
 }
 
@@ -267,11 +370,11 @@ void run(const SweepCommand& cmd, const std::vector<std::string>& extras) {
     }
   }
 
-  std::set<std::string> done;
-  const int fd = open_output(cmd, done);
+  std::set<std::size_t> done;
+  const int fd = open_output(cmd, points, k, n, what, done);
   std::vector<std::size_t> todo;
   for (std::size_t i : shard)
-    if (!done.count(point_key(point_object(points, i)))) todo.push_back(i);
+    if (!done.count(i)) todo.push_back(i);
 
   Progress progress(cmd.progress, todo.size());
   std::size_t written = 0, errors = 0;

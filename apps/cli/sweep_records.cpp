@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -16,6 +17,13 @@ bool is_record(const nlohmann::json& j) {
          j["index"].is_number_unsigned() && j.contains("status") && j["status"].is_string();
 }
 
+// Whether `text` is how a record `lyapkit sweep` writes begins (`{"point":`), or a part of that.
+bool begins_as_record(const std::string& text) {
+  const std::string start = "{\"point\":";
+  const std::size_t n = std::min(text.size(), start.size());
+  return text.compare(0, n, start, 0, n) == 0;
+}
+
 }  // namespace
 
 SweepFile read_sweep_file(const std::string& path, const std::string& what) {
@@ -25,23 +33,24 @@ SweepFile read_sweep_file(const std::string& path, const std::string& what) {
   buffer << in.rdbuf();
   const std::string text = buffer.str();
   SweepFile file;
+  file.bytes = text.size();
   std::size_t begin = 0;
   for (int line = 1; begin < text.size(); ++line) {
     const std::size_t end = text.find('\n', begin);
-    const bool last = end == std::string::npos || end + 1 == text.size();
     const std::string body =
         text.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
     nlohmann::json j = nlohmann::json::parse(body, nullptr, false);
-    if (end == std::string::npos || !is_record(j)) {
-      if (!last)
-        throw Error(fmt::format("{}: {} line {}: not a sweep record (SPEC §9)", what, path, line));
-      file.truncated = true;
-      break;
+    if (!is_record(j)) {
+      if (end == std::string::npos && j.is_discarded() && begins_as_record(body)) {
+        file.truncated = true;
+        break;
+      }
+      throw Error(fmt::format("{}: {} line {}: not a sweep record (SPEC §9)", what, path, line));
     }
     file.records.push_back(std::move(j));
     file.lines.push_back(body);
+    if (end == std::string::npos) break;
     begin = end + 1;
-    file.complete_bytes = begin;
   }
   return file;
 }

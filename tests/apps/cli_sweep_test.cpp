@@ -196,6 +196,130 @@ TEST(CliSweep, AKilledRunResumedLosesAndDoublesNoPoint) {
   EXPECT_EQ(read_records(dir.file("run.jsonl")).size(), kPoints);
 }
 
+// The lines of `path` (each without its newline).
+std::vector<std::string> lines_of(const std::filesystem::path& path) {
+  std::istringstream text(read_text(path));
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(text, line);) lines.push_back(line);
+  return lines;
+}
+
+// Issue 22, item 7: --resume completes only a file of the same sweep (its points, --shard and
+// --what); anything else is refused with one line naming the file and the line, and the file
+// is left as it was.
+TEST(CliSweep, ResumeRefusesAFileOfAnotherSweepAndLeavesItUntouched) {
+  TempDir dir;
+  sweep_to("--grid Xc=0.3:0.4:0.1 --what zubov --degree 6 --uncertified", dir.file("zubov.jsonl"));
+  sweep_to("--grid Ki=100:300:100 --shard 0/2", dir.file("shard0.jsonl"));  // indices 0 and 2
+  const std::string zubov_line = lines_of(dir.file("zubov.jsonl")).at(0);
+  const std::string ki_line = lines_of(dir.file("shard0.jsonl")).at(0);  // point 0, Ki = 100
+  struct Case {
+    std::string content, args, fragment;
+  };
+  const std::vector<Case> cases = {
+      {"hello world\n", "--grid Xc=0.3:0.4:0.1", "line 1: not a sweep record"},
+      {"hello world", "--grid Xc=0.3:0.4:0.1", "line 1: not a sweep record"},
+      {ki_line + "\n{\"point\": 1}\n", "--grid Ki=100:300:100", "line 2: not a sweep record"},
+      {read_text(dir.file("zubov.jsonl")), "--grid Xc=0.3:0.4:0.1 --what cct",
+       "line 1: not a record of this sweep: it holds the results of zubov, not of --what cct"},
+      {zubov_line + "\n", "--grid Xc=0.3:0.4:0.1 --what cct,zubov",
+       "it holds the results of zubov, not of --what cct,zubov"},
+      {R"({"point":{"Ki":100.0},"index":0,"status":"error","command":"zubov","error":"x"})"
+       "\n",
+       "--grid Ki=100:300:100", "line 1: not a record of this sweep: it is an error of \"zubov\""},
+      {read_text(dir.file("shard0.jsonl")), "--grid Xc=0.3:0.5:0.1",
+       "line 1: not a record of this sweep: its point {\"Ki\":100.0} is not this sweep's point 0, "
+       "{\"Xc\":0.3}"},
+      {read_text(dir.file("shard0.jsonl")), "--grid Ki=100:200:100",
+       "line 2: not a record of this sweep: its index 2 is past this sweep's 2 points"},
+      {read_text(dir.file("shard0.jsonl")), "--grid Ki=100:300:100 --shard 1/2",
+       "line 1: not a record of this sweep: its index 0 is not in --shard 1/2"},
+      {ki_line + "\n", "--grid Ki=100:300:50",  // point 0 is Ki = 100 here too, but ...
+       ""},                                     // ... accepted: the same point at its index
+  };
+  for (const Case& c : cases) {
+    const std::filesystem::path out = dir.file("resume.jsonl");
+    write_text(out, c.content);
+    const RunResult r =
+        run_lyapkit("sweep " + c.args + " --threads 1 --resume --out " + quoted(out));
+    if (c.fragment.empty()) {
+      EXPECT_EQ(r.status, 0) << c.args << "\n" << r.err;
+      EXPECT_EQ(lines_of(out).size(), 5u) << c.args;
+      EXPECT_EQ(lines_of(out).at(0), ki_line) << c.args;
+      continue;
+    }
+    EXPECT_NE(r.status, 0) << c.args;
+    EXPECT_EQ(line_count(r.err), 1) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(out.string()), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.fragment), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(read_text(out), c.content) << c.args;  // nothing refused is deleted
+  }
+}
+
+TEST(CliSweep, ResumeDropsRepeatedRecordsAndKeepsOneWithoutItsNewline) {
+  TempDir dir;
+  sweep_to(kGrid + " --threads 1", dir.file("whole.jsonl"));
+  const std::vector<std::string> whole = lines_of(dir.file("whole.jsonl"));
+  // Lines 1-5, lines 2 and 3 again (as two sweeps on one file wrote them), then line 6 whose
+  // newline is missing.
+  std::string text;
+  for (int k : {0, 1, 2, 3, 4, 1, 2}) text += whole[k] + "\n";
+  text += whole[5];
+  write_text(dir.file("run.jsonl"), text);
+  const RunResult r = run_lyapkit("sweep " + kGrid + " --threads 2 --resume --out " +
+                                  quoted(dir.file("run.jsonl")));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("dropped 2 record(s) of a point already there (the first at line 6)"),
+            std::string::npos)
+      << r.err;
+  const std::vector<std::string> lines = lines_of(dir.file("run.jsonl"));
+  ASSERT_EQ(lines.size(), whole.size());
+  for (std::size_t k = 0; k < 6; ++k) EXPECT_EQ(lines[k], whole[k]) << "line " << k + 1;
+  auto records = read_records(dir.file("run.jsonl"));
+  std::sort(records.begin(), records.end(),
+            [](const auto& a, const auto& b) { return a["index"] < b["index"]; });
+  expect_same_records(records, read_records(dir.file("whole.jsonl")));
+}
+
+// A sweep locks --out: a second one on the same file, resuming or not, fails at once while
+// the first runs on.
+TEST(CliSweep, ASecondSweepOnTheSameOutFailsAtOnce) {
+  TempDir dir;
+  const std::string grid = "--grid Xc=0.2:0.6:0.002 --grid Ki=50:250:5";  // 8241 points, ~30 s
+  const std::string out = quoted(dir.file("run.jsonl"));
+  const std::string second = "'" LYAPKIT_BIN "' sweep " + grid + " --threads 1 --out " + out;
+  const RunResult r = run_shell("{ " + second + " & pid=$!; " + "until [ -s " + out +
+                                " ] || ! kill -0 $pid; do sleep 0.005; done; " + second +
+                                " --resume; echo resume=$?; " + second + "; echo fresh=$?; " +
+                                "kill -0 $pid && echo first running; kill -9 $pid; wait $pid; }");
+  EXPECT_NE(r.out.find("resume=1\nfresh=1\nfirst running\n"), std::string::npos) << r.out << r.err;
+  // Two lines, each naming the file and the lock (the shell adds its own "Killed" line).
+  const std::string locked = "lyapkit: sweep: --out " + dir.file("run.jsonl").string() +
+                             ": another sweep is writing it (the file is locked); wait for it to "
+                             "end or give another --out\n";
+  EXPECT_EQ(r.err.rfind(locked + locked, 0), 0u) << r.err;
+  // Each point the first sweep wrote is there once.
+  std::set<std::size_t> indices;
+  for (const auto& rec : read_records(dir.file("run.jsonl")))
+    EXPECT_TRUE(indices.insert(rec["index"].get<std::size_t>()).second) << rec["index"];
+}
+
+// A FIFO, a device or a folder as --points is refused before it is opened (opening a FIFO
+// blocks until a writer comes); `timeout` turns a block into a failure, not a hung test.
+TEST(CliSweep, PointsThatAreNotARegularFileAreRefusedWithoutBlocking) {
+  TempDir dir;
+  ASSERT_EQ(run_shell("mkfifo " + quoted(dir.file("fifo"))).status, 0);
+  std::filesystem::create_directory(dir.file("folder"));
+  for (const std::string& points :
+       {dir.file("fifo").string(), std::string("/dev/zero"), dir.file("folder").string()}) {
+    const RunResult r =
+        run_shell("{ timeout 20 '" LYAPKIT_BIN "' sweep --points '" + points + "'; echo rc=$?; }");
+    EXPECT_NE(r.out.find("rc=1"), std::string::npos) << points << ": " << r.out;
+    EXPECT_EQ(r.err, "lyapkit: sweep: points " + points +
+                         ": not a regular file (a FIFO, device or folder is refused)\n");
+  }
+}
+
 TEST(CliSweep, MergeRefusesDuplicatesAndTruncatedShards) {
   TempDir dir;
   sweep_to("--grid Ki=100:200:100 --threads 1", dir.file("a.jsonl"));
