@@ -246,6 +246,13 @@ class Prover {
           hi[d] = std::max(hi[d], x[d]);
         }
       }
+      if (!(hi[0] > lo[0] && hi[1] > lo[1])) {  // the crossings at r = 0: cells of width 0
+        proof.message = fmt::format(
+            "not decided: {{V <= {}}} is too small for the grid: its extent on the rays, {} rad "
+            "by {} rad/s, is below their resolution",
+            c, hi[0] - lo[0], hi[1] - lo[1]);
+        return;
+      }
       for (double margin : kGridMargins) {
         CellSet g;
         g.n1 = g.n2 = kGridCells;

@@ -318,6 +318,21 @@ TEST(Certify, LocalCertificateSolvesTheLyapunovEquation) {
   EXPECT_NEAR(r.local.n2 / r.local.n1, std::sqrt(r.local.P(0, 0) / r.local.P(1, 1)), 1e-9);
 }
 
+// A level far below the ray search's resolution gives B no extent (issue 22: the flood then
+// indexed a grid of zero-width cells and crashed): not decided, with no counterexample.
+TEST(Certify, ALevelTooSmallForTheGridIsNotDecided) {
+  const GflModel model{Params{}};
+  Polynomial2 V(2);
+  V.at(2, 0) = 1;
+  V.at(0, 2) = 0.01;
+  for (double level : {1e-50, 1e-300}) {
+    const CertifyProof p = certify_level(model, V, level, fast());
+    EXPECT_FALSE(p.certified) << level;
+    EXPECT_EQ(p.decision(), CertifyDecision::kNotDecided) << level;
+    EXPECT_NE(p.message.find("too small for the grid"), std::string::npos) << p.message;
+  }
+}
+
 TEST(Certify, RejectsBadInput) {
   const GflModel model{Params{}};
   Polynomial2 V(2);
