@@ -210,12 +210,18 @@ class Prover {
  public:
   Prover(const Polynomial2& V, const BallField& field, const LocalCertificate& local,
          const CertifyOptions& options)
-      : V_{V, BallPolynomial(V)}, field_(field), local_(local), o_(options) {}
+      : V_{V, BallPolynomial(V)},
+        field_(field),
+        local_(local),
+        o_(options),
+        stop_(options.should_stop) {}
 
   // B at level c: the cells of a kGridCells² grid over the extent of the star-shaped part of
   // {V ≤ c} (kBoxRays rays, widened by a margin) reached from the SEP's cell through cells not
   // proved V > c. The cells next to B are proved V > c, so V > c on ∂B (a); then (b) on B.
+  // Throws Cancelled once options.should_stop says so.
   void prove(double c, CertifyProof& proof, bool stop_at_first_failure) {
+    stop_.check();
     proof.level = c;
     std::vector<CellSet> grids;
     if (grid_) {
@@ -350,6 +356,7 @@ class Prover {
   void prove_cells(const std::vector<size_t>& order, const CellSet& b, double c,
                    CertifyProof& proof, bool stop, const More& more) {
     if (o_.threads_or_default() > 1) warm_up(order, b, c, stop);
+    stop_.check();
     for (size_t k = 0; k < order.size() && more(); ++k)
       prove_cell(order[k], cell(b, order[k]), c, proof, stop);
   }
@@ -376,7 +383,7 @@ class Prover {
     TaskPool<Task> pool(std::move(tasks));
     std::atomic<size_t> first_failure{order.size()};
     pool.run(o_.threads_or_default(), [&](Task& task) {
-      if (stop && task.k > first_failure.load()) return;
+      if ((stop && task.k > first_failure.load()) || stop_.stopping()) return;
       auto share = [&](std::vector<Entry>& stack, const std::shared_ptr<const Shifted>& v) {
         if (stack.size() < 2 || !pool.starving()) return;
         pool.add({task.k, {stack.front()}, v});
@@ -422,6 +429,7 @@ class Prover {
     proof.counterexample.reset();  // this cell's own, for the memo
     branch_and_bound(x, cells_[id], {{x, &cells_[id].tree}}, nullptr, c, proof, stop, min_discard,
                      [](std::vector<Entry>&, const std::shared_ptr<const Shifted>&) {});
+    stop_.check();  // before a cell stopped halfway is memoised
     if (memo_on()) {
       CellMemo& m = memo_[id];
       if (proof.failing_count > failing) {
@@ -544,6 +552,7 @@ class Prover {
     seen[start] = 1;
     g.in[start] = 1;
     while (!queue.empty()) {
+      stop_.check();
       const size_t at = queue.back();
       queue.pop_back();
       for (const long id : neighbours(g, at)) {
@@ -584,7 +593,7 @@ class Prover {
     next_to(sep_cell(g), [&](size_t n) { first.push_back(n); });
     TaskPool<size_t> pool(std::move(first));
     pool.run(o_.threads_or_default(), [&](size_t id) {
-      if (border) return;
+      if (border || stop_.stopping()) return;
       bool above_c = false;
       if (!memo_decides_above(id, c, &above_c)) {
         CertifyProof scratch;
@@ -704,12 +713,12 @@ class Prover {
 
   // (b): every box of cell b from `stack` on with V ≤ c somewhere is proved (V̇ < 0), inside N,
   // or split (v: V shifted to b, made when first needed); share(stack, v) may take boxes off the
-  // stack's bottom.
+  // stack's bottom. Cut short, its counts moot, once stop_ is stopping.
   template <class Share>
   void branch_and_bound(const Cell& b, CellCache& cache, std::vector<Entry> stack,
                         std::shared_ptr<const Shifted> v, double c, CertifyProof& proof,
                         bool stop_at_first_failure, double& min_discard, const Share& share) const {
-    while (!stack.empty()) {
+    while (!stack.empty() && !stop_.stopping()) {
       share(stack, v);
       if (proof.boxes >= o_.max_boxes) {
         proof.message = internal::budget_message(o_.max_boxes);
@@ -772,6 +781,7 @@ class Prover {
   const BallField& field_;
   const LocalCertificate& local_;
   const CertifyOptions& o_;
+  internal::StopFlag stop_;
 };
 
 // Everything one certify() call shares across levels.

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +47,10 @@ struct CertifyOptions {
   int threads = 0;
   int threads_or_default() const;
   EcctOptions ecct;
+  // Polled by the proofs' loops every box or cell, from any of their threads (so it must be
+  // thread-safe and cheap); once it returns true certify() stops within a box's work and throws
+  // Cancelled. Empty: never stops. (Python's Ctrl-C, issue 22.)
+  std::function<bool()> should_stop;
 
   // Throws Error("certify: FIELD ...") for a value out of range (ecct: EcctOptions::validate).
   void validate() const;
@@ -157,7 +162,8 @@ std::string to_json(const CertifyResult& r);
 // or c_verified, then (options.search) bisects to the largest certified level within
 // options.tolerance, downward if the level fails and upward if it holds. Throws Error for bad
 // options, a level or c_verified that is not a finite number > 0, a V without a positive
-// definite quadratic part, or a local certificate that cannot be built.
+// definite quadratic part, or a local certificate that cannot be built; Cancelled once
+// options.should_stop says so.
 CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_verified,
                       const CertifyOptions& options = {});
 

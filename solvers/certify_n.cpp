@@ -253,9 +253,12 @@ class ProverN {
         field_(field),
         local_(local),
         o_(options),
+        stop_(options.should_stop),
         n_(V.dimension()) {}
 
+  // Throws Cancelled once options.should_stop says so (here, and after each threaded phase).
   void prove(double c, CertifyProofN& proof, bool stop_at_first_failure) {
+    stop_.check();
     proof.level = c;
     std::vector<CellGridN> grids;
     if (grid_) {
@@ -525,9 +528,10 @@ class ProverN {
       run_on_threads(
           std::max(1, std::min<int>(o_.threads_or_default(), static_cast<int>(candidates.size()))),
           [&] {
-            for (size_t k = taken++; k < candidates.size(); k = taken++)
+            for (size_t k = taken++; k < candidates.size() && !stop_.stopping(); k = taken++)
               above_c[k] = excluded(g, candidates[k], c, parts[k]);
           });
+      stop_.check();
       layer.clear();
       for (size_t k = 0; k < candidates.size(); ++k) {
         proof.boxes += parts[k].boxes;
@@ -575,7 +579,7 @@ class ProverN {
     auto work = [&] {
       for (size_t k = next++; k < cells.size(); k = next++) {
         if ((stop_at_first_failure && k > first_failure.load()) || boxes.load() >= o_.max_boxes ||
-            known[k] != 0)
+            known[k] != 0 || stop_.stopping())
           continue;
         outcomes[k] = branch_and_bound(cell(proof.cells, cells[k]), c, stop_at_first_failure);
         boxes += outcomes[k].boxes;
@@ -588,6 +592,7 @@ class ProverN {
     };
     run_on_threads(
         std::max(1, std::min<int>(o_.threads_or_default(), static_cast<int>(cells.size()))), work);
+    stop_.check();  // before any cell stopped halfway is merged or memoised
     for (size_t k = 0; k < cells.size(); ++k) {
       if (known[k] != 0) outcomes[k] = memo_[cells[k]].outcome;
       const Outcome& o = outcomes[k];
@@ -615,7 +620,8 @@ class ProverN {
     }
   }
 
-  // (b) on one cell b: every box with V ≤ c somewhere is proved (V̇ < 0), inside N, or split.
+  // (b) on one cell b: every box with V ≤ c somewhere is proved (V̇ < 0), inside N, or split;
+  // cut short, its outcome moot, once stop_ is stopping.
   Outcome branch_and_bound(const Box& b, double c, bool stop_at_first_failure) const {
     Outcome out;
     const Shifted v(balls_, b), w(flow_, b);
@@ -623,7 +629,7 @@ class ProverN {
     std::array<Ball, kMaxCertifyStates> h, H, X, m, g, gm, fm, fx, d, gmid, gx, dq;
     std::vector<Ball> J(n * n), Jg(n * n);
     std::vector<Box> stack = {b};
-    while (!stack.empty()) {
+    while (!stack.empty() && !stop_.stopping()) {
       if (out.boxes >= o_.max_boxes) {
         out.out_of_boxes = true;
         return out;
@@ -735,6 +741,7 @@ class ProverN {
   const FieldN& field_;
   const LocalCertificateN& local_;
   const CertifyOptions& o_;
+  internal::StopFlag stop_;
   int n_;
 };
 

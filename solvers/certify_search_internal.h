@@ -4,12 +4,14 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "lib/error.h"
 #include "solvers/certify.h"
 
 namespace lyapkit::internal {
@@ -25,6 +27,26 @@ namespace lyapkit::internal {
 void search_level(double level, bool certified, const CertifyOptions& options,
                   const std::function<bool(double)>& attempt, const std::function<double()>& reach,
                   const std::function<bool()>& exhausted);
+
+// CertifyOptions::should_stop for one prover: stopping() polls it (from any thread) and latches
+// a true answer, so that check() on the calling thread, after the workers are joined, throws
+// Cancelled even for a should_stop that said true only once.
+class StopFlag {
+ public:
+  explicit StopFlag(const std::function<bool()>& should_stop) : should_stop_(should_stop) {}
+  bool stopping() const {
+    if (!stopped_.load(std::memory_order_relaxed) && should_stop_ && should_stop_())
+      stopped_.store(true, std::memory_order_relaxed);
+    return stopped_.load(std::memory_order_relaxed);
+  }
+  void check() const {
+    if (stopping()) throw Cancelled("certify: stopped by its caller (CertifyOptions::should_stop)");
+  }
+
+ private:
+  const std::function<bool()>& should_stop_;
+  mutable std::atomic<bool> stopped_{false};
+};
 
 // CertifyProof::decision and CertifyProofN::decision.
 template <class Proof>

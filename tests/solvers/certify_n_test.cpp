@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <random>
 
@@ -177,6 +178,27 @@ TEST(CertifyN, ThreadsDoNotChangeTheCertificate) {
   CertifyResultN two = certify(model, build.zu.V, *build.level.c, o);
   two.seconds = one.seconds;
   EXPECT_EQ(to_json(one), to_json(two));
+}
+
+// CertifyOptions::should_stop (issue 22), as for the 2-state prover (certify_test.cpp).
+TEST(CertifyN, ShouldStopCancelsAndFalseChangesNothing) {
+  const ModelFile model = model_file("smib");
+  const ZubovLyapunovN build = build_zubov_lyapunov(model, ZubovLyapunovNOptions{}, "test");
+  const CertifyResultN plain = certify(model, build.zu.V, *build.level.c, no_search());
+  for (int threads : {1, 2}) {
+    CertifyOptions o = no_search();
+    o.threads = threads;
+    std::atomic<long> polls{0};
+    o.should_stop = [&polls] { return ++polls > 100; };
+    EXPECT_THROW(certify(model, build.zu.V, *build.level.c, o), Cancelled);
+    EXPECT_LE(polls.load(), 100 + threads) << threads;
+    polls = 0;
+    o.should_stop = [&polls] { return ++polls < 0; };
+    CertifyResultN r = certify(model, build.zu.V, *build.level.c, o);
+    EXPECT_GE(polls.load(), r.proof.boxes) << threads;
+    r.seconds = plain.seconds;
+    EXPECT_EQ(to_json(r), to_json(plain)) << threads;
+  }
 }
 
 TEST(CertifyN, LocalCertificateHoldsOnItsNeighbourhood) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <random>
 
@@ -316,6 +317,28 @@ TEST(Certify, LocalCertificateSolvesTheLyapunovEquation) {
   expect_local_certificate(stiff, r.local);
   EXPECT_GT(r.local.P(0, 0), 50 * r.local.P(1, 1));
   EXPECT_NEAR(r.local.n2 / r.local.n1, std::sqrt(r.local.P(0, 0) / r.local.P(1, 1)), 1e-9);
+}
+
+// CertifyOptions::should_stop (issue 22): polled while the proofs run, on each of their threads;
+// once it says true, certify() throws Cancelled and polls no more (the answer is latched); one
+// that says false throughout polls at least once a box and changes nothing.
+TEST(Certify, ShouldStopCancelsAndFalseChangesNothing) {
+  const GflModel model{Params{}};
+  const CertifiedCandidate plain = certify_zubov(model, zubov_options(8, {1, 0, 0.05}), fast());
+  for (int threads : {1, 2}) {
+    CertifyOptions o = fast();
+    o.threads = threads;
+    std::atomic<long> polls{0};
+    o.should_stop = [&polls] { return ++polls > 100; };
+    EXPECT_THROW(certify(model, plain.V, plain.c_verified, o), Cancelled);
+    EXPECT_LE(polls.load(), 100 + threads) << threads;
+    polls = 0;
+    o.should_stop = [&polls] { return ++polls < 0; };
+    CertifyResult r = certify(model, plain.V, plain.c_verified, o);
+    EXPECT_GE(polls.load(), r.proof.boxes) << threads;
+    r.seconds = plain.result.seconds;
+    EXPECT_EQ(to_json(r), to_json(plain.result)) << threads;
+  }
 }
 
 // A level far below the ray search's resolution gives B no extent (issue 22: the flood then
