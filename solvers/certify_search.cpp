@@ -22,7 +22,7 @@ void search_level(double level, bool certified, const CertifyOptions& options,
   } else {
     hi = level;
     lo = 0.5 * hi;
-    while (!attempt(lo)) {
+    while (lo > 0 && !attempt(lo)) {
       hi = lo;
       lo *= 0.5;
       if (lo < level * 1e-3 || exhausted()) {
@@ -30,6 +30,7 @@ void search_level(double level, bool certified, const CertifyOptions& options,
         break;
       }
     }
+    if (!(lo > 0)) bracketed = false;  // a level of a few denormals: halving it reaches 0
   }
   while (bracketed && hi - lo > options.tolerance * hi && !exhausted()) {
     jump(lo, hi);

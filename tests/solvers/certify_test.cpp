@@ -354,6 +354,13 @@ TEST(Certify, ALevelTooSmallForTheGridIsNotDecided) {
     EXPECT_EQ(p.decision(), CertifyDecision::kNotDecided) << level;
     EXPECT_NE(p.message.find("too small for the grid"), std::string::npos) << p.message;
   }
+  // The search down from the least positive double ends too (halving it gives 0, no level).
+  CertifyOptions o = fast();
+  o.search = true;
+  o.level = 5e-324;
+  const CertifyResult r = certify(model, V, 1.0, o);
+  EXPECT_FALSE(r.c_certified);
+  EXPECT_EQ(r.decision, CertifyDecision::kNotDecided);
 }
 
 TEST(Certify, RejectsBadInput) {
