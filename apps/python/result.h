@@ -44,7 +44,8 @@ py::array_t<double> point_table(const std::vector<Eigen::Vector2d>& points);
 CodegenOptions codegen_options(const std::string& lang, const std::string& precision,
                                const std::string& scheme);
 
-// Registers Result, Polynomial, PolynomialN, Params and lyapkit.Error on the module.
+// Registers Result, Polynomial, PolynomialN, Params and lyapkit.Error on the module, and the
+// translation of every library exception to lyapkit.Error.
 void bind_types(py::module_& m);
 // Registers the commands: model, cct, sd, zubov, ablm, atrm, certify, codegen, simulate (zubov, cct,
 // codegen and certify also on a model file, model=).

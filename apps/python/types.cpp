@@ -1,5 +1,6 @@
 // The module's value types: Result, Polynomial (a V callable on NumPy arrays), Params, and
-// lyapkit.Error (a ValueError carrying lyapkit::Error's message).
+// lyapkit.Error (a ValueError carrying lyapkit::Error's message, or another library
+// exception's).
 #include <pybind11/stl.h>
 
 #include "apps/python/result.h"
@@ -164,7 +165,23 @@ void bind_polynomial_n(py::module_& m) {
 }  // namespace
 
 void bind_types(py::module_& m) {
-  py::register_exception<Error>(m, "Error", PyExc_ValueError);
+  static py::handle error_type = py::register_exception<Error>(m, "Error", PyExc_ValueError);
+  // Every other exception of the library (GiNaC's and CLN's too: "floating point underflow")
+  // is a lyapkit.Error as well, with the CLI's words; pybind11's own (TypeError, ...) and
+  // MemoryError stay what they are. Tried before the translators registered earlier.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const py::builtin_exception&) {
+      throw;
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const Error&) {
+      throw;
+    } catch (const std::exception& e) {
+      PyErr_SetString(error_type.ptr(), (std::string("unexpected error: ") + e.what()).c_str());
+    }
+  });
   py::class_<Result>(m, "Result", "A command's result: one attribute per --json field.")
       .def("__getattr__", &Result::get)
       .def("to_dict", &Result::to_dict)

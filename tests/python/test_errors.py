@@ -1,4 +1,6 @@
 """Bad arguments raise lyapkit.Error (a ValueError) with the CLI's message."""
+import os
+
 import pytest
 
 from conftest import cli
@@ -59,3 +61,22 @@ def test_bad_override_raises_the_librarys_message(lyapkit, call, args):
         call(lyapkit)
     assert str(error.value).startswith("parameter override '")
     assert_cli_message(error, *args, option="--set: ")
+
+
+# Issue 22, item 8: an exception of the library that is not a lyapkit::Error (here CLN's
+# floating-point underflow) reaches Python as lyapkit.Error with the CLI's message, not as
+# RuntimeError.
+def test_other_library_exceptions_raise_lyapkit_error(lyapkit, tmp_path):
+    with pytest.raises(lyapkit.Error) as error:
+        lyapkit.zubov(phi=[1e-308, 0, 1e-308], degree=4, uncertified=True)
+    assert_cli_message(error, "zubov", "--phi", "1e-308,0,1e-308", "--degree", "4",
+                       "--uncertified")
+    smib = os.path.join(os.path.dirname(__file__), "..", "..", "models", "smib.toml")
+    with open(smib) as f:
+        text = f.read()
+    assert "\nM = 0.1 " in text
+    path = tmp_path / "tiny_inertia.toml"
+    path.write_text(text.replace("\nM = 0.1 ", "\nM = 1e-308 "))
+    with pytest.raises(lyapkit.Error) as error:
+        lyapkit.ModelFile.load(str(path))
+    assert_cli_message(error, "zubov", "--model", str(path))
