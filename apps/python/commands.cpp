@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "apps/python/interrupt.h"
 #include "apps/python/result.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
@@ -431,10 +432,10 @@ Result certify_command(const ModelFile* file, const std::string& method,
   ao.k0 = k0;
   if (degrees) ao.degrees = *degrees;
   std::optional<CertifiedCandidate> c;
-  {
-    py::gil_scoped_release release;
+  run_interruptible([&](const std::function<bool()>& should_stop) {
+    o.should_stop = should_stop;
     c.emplace(certify_method(GflModel(p), method, zo, ao, o));
-  }
+  });
   py::dict fields = py::module_::import("json").attr("loads")(to_json(c->result));
   fields["method"] = c->method;
   fields["candidate"] = c->note;

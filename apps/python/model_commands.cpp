@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 
+#include "apps/python/interrupt.h"
 #include "apps/python/result.h"
 #include "lib/error.h"
 #include "lib/stopwatch.h"
@@ -162,10 +163,10 @@ Result certify_model_command(const ModelFile& model, const std::string& method, 
   zo.degree = degree;
   if (phi) zo.phi = *phi;
   std::optional<CertifiedCandidateN> c;
-  {
-    py::gil_scoped_release release;
+  run_interruptible([&](const std::function<bool()>& should_stop) {
+    o.should_stop = should_stop;
     c.emplace(certify_method(model, method, zo, o));
-  }
+  });
   py::list names, units;
   for (const auto& s : model.stage(Stage::kPostFault).states()) {
     names.append(s.name);
