@@ -679,18 +679,23 @@ void bind_commands(py::module_& m) {
   py::class_<AblmFunction>(m, "AblmFunction",
                            "An ABLM V(x1, x2) (eq. (5) with (7) or (8)) in shifted coordinates "
                            "x1 = delta - delta_s (rad), x2 = omega (rad/s).")
-      .def("__call__",
-           // Non-const: pybind11 2.10's vectorize cannot pass a const reference through.
-           py::vectorize([](AblmFunction& V, double x1, double x2) {
-             return V.value(Eigen::Vector2d(x1, x2));
-           }),
-           arg("x1"), arg("x2"), "V at (x1, x2); broadcasts over NumPy arrays (C++)")
+      .def(
+          "__call__",
+          [](AblmFunction& V, const py::object& x1, const py::object& x2) {
+            // Non-const: pybind11 2.10's vectorize cannot pass a const reference through.
+            static auto value = py::vectorize([](AblmFunction& V, double x1, double x2) {
+              return V.value(Eigen::Vector2d(x1, x2));
+            });
+            const auto [a, b] = point_arrays(x1, x2, "AblmFunction");
+            return value(V, a, b);
+          },
+          arg("x1"), arg("x2"), "V at (x1, x2); broadcasts over NumPy arrays (C++)")
       .def_property_readonly("critical_level", &AblmFunction::critical_level);
   m.def("model", &model_command, arg("params") = none,
         "Stages, equilibria and SCR of the GFL model (`lyapkit model`).");
   m.def("cct", &cct_command, py::kw_only(), arg("model") = none, arg("rf") = none,
-        arg("params") = none, arg("no_jump") = false, arg("tolerance") = CctOptions{}.tolerance,
-        arg("t_max") = CctOptions{}.t_max,
+        arg("params") = none, arg("no_jump").noconvert() = false,
+        arg("tolerance") = CctOptions{}.tolerance, arg("t_max") = CctOptions{}.t_max,
         "Real CCT by simulation, s (`lyapkit cct --rf OHM`); rf in ohm, default params.Rf_ohm. "
         "With model=ModelFile: that model's fault scenario (`lyapkit cct --model FILE`).");
   m.def("sd", &sd_command, py::kw_only(), arg("params") = none, arg("delta_left") = none,
@@ -701,7 +706,7 @@ void bind_commands(py::module_& m) {
   const ZubovLyapunovOptions zo;
   m.def("zubov", &zubov_command, py::kw_only(), arg("model") = none, arg("degree") = none,
         arg("phi") = none, arg("rf") = none, arg("params") = none, arg("form") = "v",
-        arg("arithmetic") = "exact", arg("rays") = none, arg("uncertified") = false,
+        arg("arithmetic") = "exact", arg("rays") = none, arg("uncertified").noconvert() = false,
         "Zubov V^(M), its certified level c (interval proof) with the region's area, coverage "
         "and eCCT (`lyapkit zubov`), the sampled level's figures in `sampled` (not proved; "
         "uncertified=True skips the proof); region: the certified level's star-shaped boundary "
@@ -717,7 +722,8 @@ void bind_commands(py::module_& m) {
   m.def("codegen", &codegen_command, py::kw_only(), arg("model") = none, arg("degree") = none,
         arg("phi") = none, arg("rf") = none, arg("params") = none, arg("lang") = "c",
         arg("precision") = "double", arg("name") = "lyapkit_v", arg("scheme") = none,
-        arg("wrap") = none, arg("arithmetic") = "exact", arg("rays") = none, arg("out") = none, arg("uncertified") = false,
+        arg("wrap").noconvert() = none, arg("arithmetic") = "exact", arg("rays") = none,
+        arg("out") = none, arg("uncertified").noconvert() = false,
         "Evaluator header of Zubov's V (`lyapkit codegen --method zubov`) as text, its "
         "is_inside the certified region (uncertified=True: only the sampled is_inside_sampled, "
         "not proved); written to "
@@ -732,7 +738,7 @@ void bind_commands(py::module_& m) {
   m.def("certify", &certify_command, py::kw_only(), arg("model") = none, arg("method") = "zubov",
         arg("degree") = none, arg("phi") = none, arg("v0") = none, arg("k0") = none,
         arg("degrees") = none, arg("level") = none, arg("rf") = none, arg("params") = none,
-        arg("search") = true,
+        arg("search").noconvert() = true,
         "Interval (Arb) proof of {x in B : V <= c} and the largest certified level "
         "(`lyapkit certify`; search=False is --no-search): decision 'certified', 'refuted' (with "
         "counterexample, at c_refuted) or 'not decided' (c_not_decided, not_decided: where and "

@@ -25,7 +25,18 @@ py::list vector_list(const Eigen::VectorXd& v) {
   return l;
 }
 
-// The options of `zubov --model` / `codegen --model` (phi empty: default_phi(n)).
+// phi as given, empty for None (the library's default_phi(n)); an empty list is refused, not
+// read as that default.
+std::vector<double> given_phi(const std::optional<std::vector<double>>& phi, const char* where) {
+  if (phi && phi->empty())
+    throw Error(fmt::format(
+        "{}: phi takes the n(n+1)/2 coefficients of x_i x_j (i <= j), got none (None: the "
+        "default)",
+        where));
+  return phi.value_or(std::vector<double>{});
+}
+
+// The options of `zubov --model` / `codegen --model` (phi None: default_phi(n)).
 ZubovLyapunovNOptions model_zubov_options(int degree, const std::optional<std::vector<double>>& phi,
                                           const std::string& form, const std::string& arithmetic,
                                           const char* where) {
@@ -35,7 +46,7 @@ ZubovLyapunovNOptions model_zubov_options(int degree, const std::optional<std::v
     throw Error(fmt::format("{}: arithmetic must be exact or double, got '{}'", where, arithmetic));
   ZubovLyapunovNOptions o;
   o.degree = degree;
-  if (phi) o.phi = *phi;
+  o.phi = given_phi(phi, where);
   o.arithmetic = arithmetic == "double" ? Arithmetic::kDouble : Arithmetic::kExact;
   o.form = form == "w" ? ZubovForm::kW : ZubovForm::kV;
   return o;
@@ -137,8 +148,8 @@ std::string codegen_model_command(const ModelFile& model, const std::optional<in
         "codegen: model {} has {} states; the interval proof covers n <= {}, so there is no "
         "certified header (uncertified writes the sampled one, not proved)",
         model.name(), model.dimension(), kMaxCertifyStates));
-  const int m = degree.value_or(uncertified ? ZubovSettings{}.degree
-                                            : default_certify_degree(model));
+  const int m =
+      degree.value_or(uncertified ? ZubovSettings{}.degree : default_certify_degree(model));
   const ZubovLyapunovNOptions o = model_zubov_options(m, phi, "v", arithmetic, "codegen");
   std::optional<EvaluatorSpecN> spec;
   {
@@ -161,7 +172,7 @@ Result certify_model_command(const ModelFile& model, const std::string& method, 
   o.search = search;
   ZubovLyapunovNOptions zo;
   zo.degree = degree;
-  if (phi) zo.phi = *phi;
+  zo.phi = given_phi(phi, "certify");
   std::optional<CertifiedCandidateN> c;
   run_interruptible([&](const std::function<bool()>& should_stop) {
     o.should_stop = should_stop;

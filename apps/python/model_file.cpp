@@ -67,13 +67,17 @@ void bind_model_file(py::module_& m) {
           [](const ModelFile& f) { return Eigen::VectorXd(f.scenario().post_fault_equilibrium()); })
       .def(
           "rhs",
-          [](const ModelFile& f, const Eigen::VectorXd& x, const std::string& stage) {
+          [](const ModelFile& f, const py::object& state, const std::string& stage) {
+            const NumberArray x = number_array(state, "model file: rhs: x");
             const System& s = f.stage(stage_named(stage));
-            if (x.size() != s.dimension())
+            if (x.ndim() != 1 || x.shape(0) != s.dimension())
               throw Error("model file: rhs: state must have " + std::to_string(s.dimension()) +
-                          " entries, got " + std::to_string(x.size()));
-            Eigen::VectorXd dx(x.size());
-            s.rhs(x.data(), dx.data());
+                          " entries, got " +
+                          (x.ndim() == 1 ? std::to_string(x.shape(0))
+                                         : "an array of shape " +
+                                               py::str(x.attr("shape")).cast<std::string>()));
+            Eigen::VectorXd dx(s.dimension());
+            s.rhs(Eigen::VectorXd(x.cast<Eigen::VectorXd>()).data(), dx.data());
             return dx;
           },
           py::arg("x"), py::arg("stage") = "post-fault", "dx/dt at state x in the stage.")
@@ -85,7 +89,7 @@ void bind_model_file(py::module_& m) {
             py::gil_scoped_release release;
             return Eigen::VectorXd(clearing_state_n(f.scenario(), t_c, o));
           },
-          py::arg("t_c"), py::arg("no_jump") = false,
+          py::arg("t_c"), py::arg("no_jump").noconvert() = false,
           "The absolute state just after clearing a fault of t_c s (jumps applied).")
       .def(
           "stable_after_clearing",
@@ -95,7 +99,7 @@ void bind_model_file(py::module_& m) {
             py::gil_scoped_release release;
             return stable_after_clearing_n(f.scenario(), t_c, o);
           },
-          py::arg("t_c"), py::arg("no_jump") = false,
+          py::arg("t_c"), py::arg("no_jump").noconvert() = false,
           "Whether the post-fault trajectory after clearing at t_c s settles on the SEP itself.")
       .def("__repr__", [](const ModelFile& f) {
         return "ModelFile(name='" + f.name() + "', states=" + std::to_string(f.dimension()) + ")";

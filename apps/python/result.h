@@ -7,6 +7,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "lib/polynomial.h"
@@ -39,6 +40,15 @@ py::array_t<double> coefficient_table(const Polynomial2& V);
 // Points (δ, ω) as an (n, 2) float array.
 py::array_t<double> point_table(const std::vector<Eigen::Vector2d>& points);
 
+// `x` as a float array (a number as a 0-d one) for a function of arrays of numbers; TypeError
+// naming `what` for None, text or other objects, which NumPy's own conversion reads as NaN.
+using NumberArray = py::array_t<double, py::array::forcecast>;
+NumberArray number_array(const py::object& x, const std::string& what);
+// x1 and x2 of a vectorized V(x1, x2), each by number_array; ValueError (NumPy's) unless their
+// shapes broadcast to one.
+std::pair<NumberArray, NumberArray> point_arrays(const py::object& x1, const py::object& x2,
+                                                 const std::string& what);
+
 // The generator options of codegen's lang ("c", "cpp"), precision ("double", "float") and
 // scheme ("horner", "horner2"); throws Error naming the one that is neither, as the CLI does.
 CodegenOptions codegen_options(const std::string& lang, const std::string& precision,
@@ -47,8 +57,8 @@ CodegenOptions codegen_options(const std::string& lang, const std::string& preci
 // Registers Result, Polynomial, PolynomialN, Params and lyapkit.Error on the module, and the
 // translation of every library exception to lyapkit.Error.
 void bind_types(py::module_& m);
-// Registers the commands: model, cct, sd, zubov, ablm, atrm, certify, codegen, simulate (zubov, cct,
-// codegen and certify also on a model file, model=).
+// Registers the commands: model, cct, sd, zubov, ablm, atrm, certify, codegen, simulate (zubov,
+// cct, codegen and certify also on a model file, model=).
 void bind_commands(py::module_& m);
 // Registers ModelFile (symbolic/model_file.h).
 void bind_model_file(py::module_& m);

@@ -48,6 +48,24 @@ py::array_t<double> point_table(const std::vector<Eigen::Vector2d>& points) {
   return out;
 }
 
+NumberArray number_array(const py::object& x, const std::string& what) {
+  const py::array a = py::array::ensure(x);  // no dtype asked: None stays an object
+  if (!a || std::string("biuf").find(a.dtype().kind()) == std::string::npos)
+    throw py::type_error(
+        what + " must be a number or an array of numbers, got " +
+        (x.is_none() ? std::string("None")
+                     : Py_TYPE(x.ptr())->tp_name +
+                           (a ? " of dtype " + py::str(a.dtype()).cast<std::string>() : "")));
+  return NumberArray::ensure(a);
+}
+
+std::pair<NumberArray, NumberArray> point_arrays(const py::object& x1, const py::object& x2,
+                                                 const std::string& what) {
+  NumberArray a = number_array(x1, what + ": x1"), b = number_array(x2, what + ": x2");
+  py::module_::import("numpy").attr("broadcast_shapes")(a.attr("shape"), b.attr("shape"));
+  return {std::move(a), std::move(b)};
+}
+
 namespace {
 
 // A parameter value as Params::set reads it: text as given (the --set grammar), a number by
@@ -113,11 +131,16 @@ void bind_polynomial(py::module_& m) {
       .def_property_readonly("degree", &Polynomial2::degree)
       .def_property_readonly("coefficients", &coefficient_table,
                              "(n, 3) array of rows (i, j, value): value x1^i x2^j")
-      .def("__call__",
-           // Non-const: pybind11 2.10's vectorize cannot pass a const reference through.
-           py::vectorize([](Polynomial2& V, double x1, double x2) { return V.value(x1, x2); }),
-           py::arg("x1"), py::arg("x2"),
-           "V at (x1, x2); broadcasts over NumPy arrays (Horner, C++)")
+      .def(
+          "__call__",
+          [](Polynomial2& V, const py::object& x1, const py::object& x2) {
+            // Non-const: pybind11 2.10's vectorize cannot pass a const reference through.
+            static auto value =
+                py::vectorize([](Polynomial2& V, double x1, double x2) { return V.value(x1, x2); });
+            const auto [a, b] = point_arrays(x1, x2, "Polynomial");
+            return value(V, a, b);
+          },
+          py::arg("x1"), py::arg("x2"), "V at (x1, x2); broadcasts over NumPy arrays (Horner, C++)")
       .def(
           "gradient",
           [](const Polynomial2& V, double x1, double x2) {
@@ -139,8 +162,9 @@ void bind_polynomial_n(py::module_& m) {
       .def_property_readonly("degree", &PolynomialN::degree)
       .def(
           "__call__",
-          [](const PolynomialN& V,
-             const py::array_t<double, py::array::c_style | py::array::forcecast>& y) {
+          [](const PolynomialN& V, const py::object& states) {
+            const auto y = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(
+                number_array(states, "PolynomialN: y"));
             const py::ssize_t n = V.dimension();
             if (y.ndim() < 1 || y.shape(y.ndim() - 1) != n)
               throw Error("PolynomialN: y must have " + std::to_string(n) +
