@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "apps/python/interrupt.h"
 #include "apps/python/result.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
@@ -441,10 +442,10 @@ Result certify_command(const ModelFile* file, const std::string& method,
   ao.k0 = k0;
   if (degrees) ao.degrees = *degrees;
   std::optional<CertifiedCandidate> c;
-  {
-    py::gil_scoped_release release;
+  run_interruptible([&](const std::function<bool()>& should_stop) {
+    o.should_stop = should_stop;
     c.emplace(certify_method(GflModel(p), method, zo, ao, o));
-  }
+  });
   py::dict fields = py::module_::import("json").attr("loads")(to_json(c->result));
   fields["method"] = c->method;
   fields["candidate"] = c->note;
@@ -691,18 +692,23 @@ void bind_commands(py::module_& m) {
   py::class_<AblmFunction>(m, "AblmFunction",
                            "An ABLM V(x1, x2) (eq. (5) with (7) or (8)) in shifted coordinates "
                            "x1 = delta - delta_s (rad), x2 = omega (rad/s).")
-      .def("__call__",
-           // Non-const: pybind11 2.10's vectorize cannot pass a const reference through.
-           py::vectorize([](AblmFunction& V, double x1, double x2) {
-             return V.value(Eigen::Vector2d(x1, x2));
-           }),
-           arg("x1"), arg("x2"), "V at (x1, x2); broadcasts over NumPy arrays (C++)")
+      .def(
+          "__call__",
+          [](AblmFunction& V, const py::object& x1, const py::object& x2) {
+            // Non-const: pybind11 2.10's vectorize cannot pass a const reference through.
+            static auto value = py::vectorize([](AblmFunction& V, double x1, double x2) {
+              return V.value(Eigen::Vector2d(x1, x2));
+            });
+            const auto [a, b] = point_arrays(x1, x2, "AblmFunction");
+            return value(V, a, b);
+          },
+          arg("x1"), arg("x2"), "V at (x1, x2); broadcasts over NumPy arrays (C++)")
       .def_property_readonly("critical_level", &AblmFunction::critical_level);
   m.def("model", &model_command, arg("params") = none,
         "Stages, equilibria and SCR of the GFL model (`lyapkit model`).");
   m.def("cct", &cct_command, py::kw_only(), arg("model") = none, arg("rf") = none,
-        arg("params") = none, arg("no_jump") = false, arg("tolerance") = CctOptions{}.tolerance,
-        arg("t_max") = CctOptions{}.t_max,
+        arg("params") = none, arg("no_jump").noconvert() = false,
+        arg("tolerance") = CctOptions{}.tolerance, arg("t_max") = CctOptions{}.t_max,
         "Real CCT by simulation, s (`lyapkit cct --rf OHM`); rf in ohm, default params.Rf_ohm. "
         "With model=ModelFile: that model's fault scenario (`lyapkit cct --model FILE`).");
   m.def("sd", &sd_command, py::kw_only(), arg("params") = none, arg("delta_left") = none,
@@ -713,7 +719,7 @@ void bind_commands(py::module_& m) {
   const ZubovLyapunovOptions zo;
   m.def("zubov", &zubov_command, py::kw_only(), arg("model") = none, arg("degree") = none,
         arg("phi") = none, arg("rf") = none, arg("params") = none, arg("form") = "v",
-        arg("arithmetic") = "exact", arg("rays") = none, arg("uncertified") = false,
+        arg("arithmetic") = "exact", arg("rays") = none, arg("uncertified").noconvert() = false,
         arg("t_max") = none,
         "Zubov V^(M), its certified level c (interval proof) with the region's area, coverage "
         "and eCCT (`lyapkit zubov`; t_max: the longest fault duration searched, s, default 2), "
@@ -732,7 +738,8 @@ void bind_commands(py::module_& m) {
   m.def("codegen", &codegen_command, py::kw_only(), arg("model") = none, arg("degree") = none,
         arg("phi") = none, arg("rf") = none, arg("params") = none, arg("lang") = "c",
         arg("precision") = "double", arg("name") = "lyapkit_v", arg("scheme") = none,
-        arg("wrap") = none, arg("arithmetic") = "exact", arg("rays") = none, arg("out") = none, arg("uncertified") = false,
+        arg("wrap").noconvert() = none, arg("arithmetic") = "exact", arg("rays") = none,
+        arg("out") = none, arg("uncertified").noconvert() = false,
         "Evaluator header of Zubov's V (`lyapkit codegen --method zubov`) as text, its "
         "is_inside the certified region (uncertified=True: only the sampled is_inside_sampled, "
         "not proved); written to "
@@ -749,7 +756,7 @@ void bind_commands(py::module_& m) {
   m.def("certify", &certify_command, py::kw_only(), arg("model") = none, arg("method") = "zubov",
         arg("degree") = none, arg("phi") = none, arg("v0") = none, arg("k0") = none,
         arg("degrees") = none, arg("level") = none, arg("rf") = none, arg("params") = none,
-        arg("search") = true, arg("t_max") = none,
+        arg("search").noconvert() = true, arg("t_max") = none,
         "Interval (Arb) proof of {x in B : V <= c} and the largest certified level "
         "(`lyapkit certify`; search=False is --no-search; t_max as zubov's, for the eCCT): "
         "decision 'certified', 'refuted' (with "

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 
+#include "apps/python/interrupt.h"
 #include "apps/python/result.h"
 #include "lib/error.h"
 #include "lib/stopwatch.h"
@@ -24,7 +25,18 @@ py::list vector_list(const Eigen::VectorXd& v) {
   return l;
 }
 
-// The options of `zubov --model` / `codegen --model` (phi empty: default_phi(n)).
+// phi as given, empty for None (the library's default_phi(n)); an empty list is refused, not
+// read as that default.
+std::vector<double> given_phi(const std::optional<std::vector<double>>& phi, const char* where) {
+  if (phi && phi->empty())
+    throw Error(fmt::format(
+        "{}: phi takes the n(n+1)/2 coefficients of x_i x_j (i <= j), got none (None: the "
+        "default)",
+        where));
+  return phi.value_or(std::vector<double>{});
+}
+
+// The options of `zubov --model` / `codegen --model` (phi None: default_phi(n)).
 ZubovLyapunovNOptions model_zubov_options(int degree, const std::optional<std::vector<double>>& phi,
                                           const std::string& form, const std::string& arithmetic,
                                           const char* where) {
@@ -34,7 +46,7 @@ ZubovLyapunovNOptions model_zubov_options(int degree, const std::optional<std::v
     throw Error(fmt::format("{}: arithmetic must be exact or double, got '{}'", where, arithmetic));
   ZubovLyapunovNOptions o;
   o.degree = degree;
-  if (phi) o.phi = *phi;
+  o.phi = given_phi(phi, where);
   o.arithmetic = arithmetic == "double" ? Arithmetic::kDouble : Arithmetic::kExact;
   o.form = form == "w" ? ZubovForm::kW : ZubovForm::kV;
   return o;
@@ -139,8 +151,8 @@ std::string codegen_model_command(const ModelFile& model, const std::optional<in
         "codegen: model {} has {} states; the interval proof covers n <= {}, so there is no "
         "certified header (uncertified writes the sampled one, not proved)",
         model.name(), model.dimension(), kMaxCertifyStates));
-  const int m = degree.value_or(uncertified ? ZubovSettings{}.degree
-                                            : default_certify_degree(model));
+  const int m =
+      degree.value_or(uncertified ? ZubovSettings{}.degree : default_certify_degree(model));
   const ZubovLyapunovNOptions o = model_zubov_options(m, phi, "v", arithmetic, "codegen");
   std::optional<EvaluatorSpecN> spec;
   {
@@ -165,12 +177,12 @@ Result certify_model_command(const ModelFile& model, const std::string& method, 
   o.ecct = ecct_options(t_max, "certify");
   ZubovLyapunovNOptions zo;
   zo.degree = degree;
-  if (phi) zo.phi = *phi;
+  zo.phi = given_phi(phi, "certify");
   std::optional<CertifiedCandidateN> c;
-  {
-    py::gil_scoped_release release;
+  run_interruptible([&](const std::function<bool()>& should_stop) {
+    o.should_stop = should_stop;
     c.emplace(certify_method(model, method, zo, o));
-  }
+  });
   py::list names, units;
   for (const auto& s : model.stage(Stage::kPostFault).states()) {
     names.append(s.name);

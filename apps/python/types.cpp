@@ -1,5 +1,6 @@
 // The module's value types: Result, Polynomial (a V callable on NumPy arrays), Params, and
-// lyapkit.Error (a ValueError carrying lyapkit::Error's message).
+// lyapkit.Error (a ValueError carrying lyapkit::Error's message, or another library
+// exception's).
 #include <pybind11/stl.h>
 
 #include "apps/python/result.h"
@@ -45,6 +46,24 @@ py::array_t<double> point_table(const std::vector<Eigen::Vector2d>& points) {
     a(k, 1) = points[k][1];
   }
   return out;
+}
+
+NumberArray number_array(const py::object& x, const std::string& what) {
+  const py::array a = py::array::ensure(x);  // no dtype asked: None stays an object
+  if (!a || std::string("biuf").find(a.dtype().kind()) == std::string::npos)
+    throw py::type_error(
+        what + " must be a number or an array of numbers, got " +
+        (x.is_none() ? std::string("None")
+                     : Py_TYPE(x.ptr())->tp_name +
+                           (a ? " of dtype " + py::str(a.dtype()).cast<std::string>() : "")));
+  return NumberArray::ensure(a);
+}
+
+std::pair<NumberArray, NumberArray> point_arrays(const py::object& x1, const py::object& x2,
+                                                 const std::string& what) {
+  NumberArray a = number_array(x1, what + ": x1"), b = number_array(x2, what + ": x2");
+  py::module_::import("numpy").attr("broadcast_shapes")(a.attr("shape"), b.attr("shape"));
+  return {std::move(a), std::move(b)};
 }
 
 namespace {
@@ -112,11 +131,16 @@ void bind_polynomial(py::module_& m) {
       .def_property_readonly("degree", &Polynomial2::degree)
       .def_property_readonly("coefficients", &coefficient_table,
                              "(n, 3) array of rows (i, j, value): value x1^i x2^j")
-      .def("__call__",
-           // Non-const: pybind11 2.10's vectorize cannot pass a const reference through.
-           py::vectorize([](Polynomial2& V, double x1, double x2) { return V.value(x1, x2); }),
-           py::arg("x1"), py::arg("x2"),
-           "V at (x1, x2); broadcasts over NumPy arrays (Horner, C++)")
+      .def(
+          "__call__",
+          [](Polynomial2& V, const py::object& x1, const py::object& x2) {
+            // Non-const: pybind11 2.10's vectorize cannot pass a const reference through.
+            static auto value =
+                py::vectorize([](Polynomial2& V, double x1, double x2) { return V.value(x1, x2); });
+            const auto [a, b] = point_arrays(x1, x2, "Polynomial");
+            return value(V, a, b);
+          },
+          py::arg("x1"), py::arg("x2"), "V at (x1, x2); broadcasts over NumPy arrays (Horner, C++)")
       .def(
           "gradient",
           [](const Polynomial2& V, double x1, double x2) {
@@ -138,8 +162,9 @@ void bind_polynomial_n(py::module_& m) {
       .def_property_readonly("degree", &PolynomialN::degree)
       .def(
           "__call__",
-          [](const PolynomialN& V,
-             const py::array_t<double, py::array::c_style | py::array::forcecast>& y) {
+          [](const PolynomialN& V, const py::object& states) {
+            const auto y = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(
+                number_array(states, "PolynomialN: y"));
             const py::ssize_t n = V.dimension();
             if (y.ndim() < 1 || y.shape(y.ndim() - 1) != n)
               throw Error("PolynomialN: y must have " + std::to_string(n) +
@@ -164,7 +189,23 @@ void bind_polynomial_n(py::module_& m) {
 }  // namespace
 
 void bind_types(py::module_& m) {
-  py::register_exception<Error>(m, "Error", PyExc_ValueError);
+  static py::handle error_type = py::register_exception<Error>(m, "Error", PyExc_ValueError);
+  // Every other exception of the library (GiNaC's and CLN's too: "floating point underflow")
+  // is a lyapkit.Error as well, with the CLI's words; pybind11's own (TypeError, ...) and
+  // MemoryError stay what they are. Tried before the translators registered earlier.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const py::builtin_exception&) {
+      throw;
+    } catch (const std::bad_alloc&) {
+      throw;
+    } catch (const Error&) {
+      throw;
+    } catch (const std::exception& e) {
+      PyErr_SetString(error_type.ptr(), (std::string("unexpected error: ") + e.what()).c_str());
+    }
+  });
   py::class_<Result>(m, "Result", "A command's result: one attribute per --json field.")
       .def("__getattr__", &Result::get)
       .def("to_dict", &Result::to_dict)

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <random>
 
@@ -316,6 +317,50 @@ TEST(Certify, LocalCertificateSolvesTheLyapunovEquation) {
   expect_local_certificate(stiff, r.local);
   EXPECT_GT(r.local.P(0, 0), 50 * r.local.P(1, 1));
   EXPECT_NEAR(r.local.n2 / r.local.n1, std::sqrt(r.local.P(0, 0) / r.local.P(1, 1)), 1e-9);
+}
+
+// CertifyOptions::should_stop (issue 22): polled while the proofs run, on each of their threads;
+// once it says true, certify() throws Cancelled and polls no more (the answer is latched); one
+// that says false throughout polls at least once a box and changes nothing.
+TEST(Certify, ShouldStopCancelsAndFalseChangesNothing) {
+  const GflModel model{Params{}};
+  const CertifiedCandidate plain = certify_zubov(model, zubov_options(8, {1, 0, 0.05}), fast());
+  for (int threads : {1, 2}) {
+    CertifyOptions o = fast();
+    o.threads = threads;
+    std::atomic<long> polls{0};
+    o.should_stop = [&polls] { return ++polls > 100; };
+    EXPECT_THROW(certify(model, plain.V, plain.c_verified, o), Cancelled);
+    EXPECT_LE(polls.load(), 100 + threads) << threads;
+    polls = 0;
+    o.should_stop = [&polls] { return ++polls < 0; };
+    CertifyResult r = certify(model, plain.V, plain.c_verified, o);
+    EXPECT_GE(polls.load(), r.proof.boxes) << threads;
+    r.seconds = plain.result.seconds;
+    EXPECT_EQ(to_json(r), to_json(plain.result)) << threads;
+  }
+}
+
+// A level far below the ray search's resolution gives B no extent (issue 22: the flood then
+// indexed a grid of zero-width cells and crashed): not decided, with no counterexample.
+TEST(Certify, ALevelTooSmallForTheGridIsNotDecided) {
+  const GflModel model{Params{}};
+  Polynomial2 V(2);
+  V.at(2, 0) = 1;
+  V.at(0, 2) = 0.01;
+  for (double level : {1e-50, 1e-300}) {
+    const CertifyProof p = certify_level(model, V, level, fast());
+    EXPECT_FALSE(p.certified) << level;
+    EXPECT_EQ(p.decision(), CertifyDecision::kNotDecided) << level;
+    EXPECT_NE(p.message.find("too small for the grid"), std::string::npos) << p.message;
+  }
+  // The search down from the least positive double ends too (halving it gives 0, no level).
+  CertifyOptions o = fast();
+  o.search = true;
+  o.level = 5e-324;
+  const CertifyResult r = certify(model, V, 1.0, o);
+  EXPECT_FALSE(r.c_certified);
+  EXPECT_EQ(r.decision, CertifyDecision::kNotDecided);
 }
 
 TEST(Certify, RejectsBadInput) {
