@@ -70,6 +70,7 @@ def cases():
         lambda m, c, v: m.zubov(arithmetic=v, degree=4, uncertified=True))
     add("zubov", "rays", COUNT, lambda m, c, v: m.zubov(rays=v, degree=4, uncertified=True))
     add("zubov", "uncertified", FLAG, lambda m, c, v: m.zubov(degree=4, uncertified=v))
+    add("zubov", "t_max", POSITIVE, lambda m, c, v: m.zubov(degree=4, uncertified=True, t_max=v))
     add("zubov(model)", "degree", COUNT,
         lambda m, c, v: m.zubov(model=c["smib"], degree=v, uncertified=True))
     add("zubov(model)", "phi", VECTOR3[:2] + [[NAN, 0.0, 0.05], [1.0, 0.0, -1.0]],
@@ -79,6 +80,7 @@ def cases():
     add("ablm", "approx", WORD, lambda m, c, v: m.ablm(approx=v))
     add("ablm", "rf", POSITIVE, lambda m, c, v: m.ablm(rf=v))
     add("ablm", "params", PARAMS, lambda m, c, v: m.ablm(params=v))
+    add("ablm", "t_max", POSITIVE, lambda m, c, v: m.ablm(t_max=v))
     codegen = dict(degree=4, uncertified=True)
     add("codegen", "model", MODEL_FILE, lambda m, c, v: m.codegen(model=v, **codegen))
     add("codegen", "degree", COUNT, lambda m, c, v: m.codegen(degree=v, uncertified=True))
@@ -101,6 +103,7 @@ def cases():
         lambda m, c, v: m.atrm(degrees=v))
     add("atrm", "rf", POSITIVE, lambda m, c, v: m.atrm(rf=v, degrees=[4]))
     add("atrm", "margin", POSITIVE, lambda m, c, v: m.atrm(margin=v, degrees=[4]))
+    add("atrm", "t_max", POSITIVE, lambda m, c, v: m.atrm(degrees=[4], t_max=v))
     add("certify", "model", MODEL_FILE, lambda m, c, v: m.certify(model=v))
     add("certify", "method", WORD, lambda m, c, v: m.certify(method=v))
     add("certify", "degree", COUNT, lambda m, c, v: m.certify(degree=v))
@@ -117,6 +120,7 @@ def cases():
     add("certify", "rf", POSITIVE, lambda m, c, v: m.certify(rf=v, degree=4))
     add("certify", "params", PARAMS, lambda m, c, v: m.certify(params=v, degree=4))
     add("certify", "search", FLAG, lambda m, c, v: m.certify(search=v, degree=4))
+    add("certify", "t_max", POSITIVE, lambda m, c, v: m.certify(degree=4, t_max=v))
     add("certify(model)", "method", WORD, lambda m, c, v: m.certify(model=c["smib"], method=v))
     add("certify(model)", "degree", COUNT, lambda m, c, v: m.certify(model=c["smib"], degree=v))
     add("certify(model)", "level", NUMBER + [-1.0, 0.0],
