@@ -103,7 +103,10 @@ void run_model_file(const ModelCommand& cmd) {
           {"equations", r.system->equations()},
           {"equilibrium", eq},
           {"eigenvalues", r.equilibrium ? eig : nlohmann::json(nullptr)},
-          {"hurwitz", r.equilibrium && is_hurwitz(r.system->jacobian(*r.equilibrium))}};
+          {"hyperbolic", r.equilibrium && is_hyperbolic(r.system->jacobian(*r.equilibrium))},
+          // Stable by its linearisation: Hurwitz and far enough from the imaginary axis.
+          {"hurwitz", r.equilibrium && is_hyperbolic(r.system->jacobian(*r.equilibrium)) &&
+                          is_hurwitz(r.system->jacobian(*r.equilibrium))}};
     }
     const Eigen::VectorXd& sep = scenario.post_fault_equilibrium();
     nlohmann::json j = {{"model", file.name()},
@@ -148,10 +151,12 @@ void run_model_file(const ModelCommand& cmd) {
     std::vector<std::string> eig;
     for (const auto& e : r.eigenvalues)
       eig.push_back(fmt::format("{:.6g}{:+.6g}i", e.real(), e.imag()));
-    fmt::print(
-        "  equilibrium: {}\n  eigenvalues of the linearisation there: {} 1/s{}\n",
-        fmt::join(at, ", "), fmt::join(eig, ", "),
-        is_hurwitz(r.system->jacobian(*r.equilibrium)) ? " (Hurwitz: stable)" : " (not Hurwitz)");
+    const Eigen::MatrixXd a = r.system->jacobian(*r.equilibrium);
+    fmt::print("  equilibrium: {}\n  eigenvalues of the linearisation there: {} 1/s{}\n",
+               fmt::join(at, ", "), fmt::join(eig, ", "),
+               !is_hyperbolic(a) ? " (not hyperbolic: the linearisation does not decide stability)"
+               : is_hurwitz(a)   ? " (Hurwitz: stable)"
+                                 : " (not Hurwitz)");
   }
   if (scenario.has_fault()) {
     const Eigen::VectorXd x = scenario.fault_start();

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "tests/apps/cli_runner.h"
+#include "tests/temp_model.h"
 #include "tests/vanderpol_cycle.h"
 
 namespace {
@@ -260,6 +261,34 @@ TEST(CliModelCommand, PrintsStagesEquilibriaAndEigenvalues) {
   EXPECT_NE(text.out.find("eigenvalues of the linearisation there"), std::string::npos);
   EXPECT_NE(text.out.find("1/s"), std::string::npos);
   EXPECT_NE(text.out.find("p.u."), std::string::npos);
+}
+
+// Issue 22 item 5: only the pre- and post-fault equilibria must be hyperbolic; the fault
+// stage's is printed, and one whose linearisation has an eigenvalue 0 (x' = -k x - x³ with
+// k = 0 during the fault: eigenvalues 0 and -1 at the origin) is not called Hurwitz or stable.
+TEST(CliModelCommand, AFaultEquilibriumOnTheImaginaryAxisIsNotCalledStable) {
+  const lyapkit::test::TempModel model(R"(name = "cubic_fault"
+states = ["x", "y"]
+[parameters]
+k = 1.0
+[dynamics]
+x = "-k*x - x^3"
+y = "-y"
+[fault]
+k = 0.0
+)");
+  const json j = run_json("model --model " + model.path() + " --json");
+  const json& fault = j["stages"]["fault"];
+  ASSERT_FALSE(fault["equilibrium"].is_null());
+  EXPECT_FALSE(fault["hyperbolic"].get<bool>());
+  EXPECT_FALSE(fault["hurwitz"].get<bool>());
+  EXPECT_TRUE(j["stages"]["post-fault"]["hyperbolic"].get<bool>());
+  EXPECT_TRUE(j["stages"]["post-fault"]["hurwitz"].get<bool>());
+  const RunResult text = run_lyapkit("model --model " + model.path());
+  EXPECT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("(not hyperbolic: the linearisation does not decide stability)"),
+            std::string::npos)
+      << text.out;
 }
 
 // Halton radical inverse, to regenerate the sample the CLI classifies.

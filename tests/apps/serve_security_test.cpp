@@ -328,8 +328,9 @@ TEST_F(ServeSecurity, AModelFileOfTheServedFolderIsServedAndAnEditIsANewAnswer) 
 }
 
 TEST_F(ServeSecurity, EveryOfferedOptionIsTheCommandsOwnAndNoneNamesAFile) {
-  const std::set<std::string> not_offered = {"config", "out",  "svg",      "csv",
-                                             "trace",  "json", "progress", "help"};
+  // Options naming a file to write or read (codegen's --certificate) and output formats.
+  const std::set<std::string> not_offered = {"config", "out",      "svg",  "csv",        "trace",
+                                             "json",   "progress", "help", "certificate"};
   for (const std::string command :
        {"model", "models", "sd", "zubov", "ablm", "atrm", "simulate", "codegen"}) {
     const RawAnswer a = get("/api/" + command + "?zz-none=1");
