@@ -20,11 +20,14 @@ double residual_norm(const Eigen::VectorXd& f) {
 }
 
 // The eigenvalues of a (finite, non-empty) with |Re λ| < threshold (all: threshold = inf).
-std::vector<std::complex<double>> eigenvalues_below(const Eigen::MatrixXd& a, double threshold) {
+// a's eigenvalues; with `near_axis_only`, those with |Re λ| < kHyperbolicTolerance·max(1, |λ|).
+std::vector<std::complex<double>> eigenvalues_of(const Eigen::MatrixXd& a, bool near_axis_only) {
   std::vector<std::complex<double>> out;
   const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
   for (const auto& e : ev)
-    if (!(std::abs(e.real()) >= threshold)) out.push_back(e);
+    if (!near_axis_only ||
+        !(std::abs(e.real()) >= kHyperbolicTolerance * std::max(1.0, std::abs(e))))
+      out.push_back(e);
   return out;
 }
 
@@ -128,26 +131,18 @@ bool is_hurwitz(const Eigen::MatrixXd& a) {
   return (Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues().real().array() < 0.0).all();
 }
 
-double hyperbolic_threshold(const Eigen::MatrixXd& a) {
-  if (a.size() == 0 || !a.allFinite()) return HUGE_VAL;
-  const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(a, false).eigenvalues();
-  return kHyperbolicTolerance * std::max(1.0, ev.cwiseAbs().maxCoeff());
-}
-
 bool is_hyperbolic(const Eigen::MatrixXd& a) {
-  const double threshold = hyperbolic_threshold(a);
-  return std::isfinite(threshold) && eigenvalues_below(a, threshold).empty();
+  return a.size() > 0 && a.allFinite() && eigenvalues_of(a, true).empty();
 }
 
 std::string near_axis_eigenvalues_text(const Eigen::MatrixXd& a) {
-  const double threshold = hyperbolic_threshold(a);
-  if (!std::isfinite(threshold)) return "(not finite)";
-  return text_of(eigenvalues_below(a, threshold));
+  if (a.size() == 0 || !a.allFinite()) return "(not finite)";
+  return text_of(eigenvalues_of(a, true));
 }
 
 std::string eigenvalues_text(const Eigen::MatrixXd& a) {
   if (a.size() == 0 || !a.allFinite()) return "(not finite)";
-  return text_of(eigenvalues_below(a, HUGE_VAL));
+  return text_of(eigenvalues_of(a, false));
 }
 
 Eigen::MatrixXd lyapunov_matrix(const Eigen::MatrixXd& a, const Eigen::MatrixXd& q,

@@ -88,16 +88,16 @@ Eigen::VectorXd find_equilibrium(const System& system, const Eigen::VectorXd& gu
 // Every eigenvalue of a has a negative real part.
 bool is_hurwitz(const Eigen::MatrixXd& a);
 // An eigenvalue λ of an equilibrium's linearisation counts as on the imaginary axis when
-// |Re λ| < kHyperbolicTolerance·max(1, ρ(a)), ρ(a) the largest |λ| (time in the model's unit).
-// Newton stops at |F| <= 1e-12 (NewtonOptions), where a double root of F (a saddle-node, the SMIB
-// at P_m = P_max) leaves Re λ ~ 1e-6 and a triple one (x' = -x^3) ~ 1e-8: the tolerance sits
-// two orders above the first; the shipped models' smallest ratio |Re λ|/max(1, ρ) is 0.05.
+// |Re λ| < kHyperbolicTolerance·max(1, |λ|) (time in the model's unit): relative to the
+// eigenvalue's own size, so that a slow mode beside a fast one (a stiff model) is decided, and
+// absolute for slow ones. Newton stops at |F| <= 1e-12 (NewtonOptions), where a double root of F
+// (a saddle-node, the SMIB at P_m = P_max) leaves Re λ ~ 1e-6 and a triple one (x' = -x^3)
+// ~ 1e-8: the tolerance sits two orders above the first; the shipped models' smallest ratio
+// |Re λ|/max(1, |λ|) is 0.05.
 inline constexpr double kHyperbolicTolerance = 1e-4;
-// kHyperbolicTolerance·max(1, ρ(a)); infinity for an empty or non-finite a.
-double hyperbolic_threshold(const Eigen::MatrixXd& a);
-// Every eigenvalue of a has |Re λ| >= hyperbolic_threshold(a).
+// a is finite and no eigenvalue of it is on the imaginary axis (above).
 bool is_hyperbolic(const Eigen::MatrixXd& a);
-// The eigenvalues with |Re λ| < hyperbolic_threshold(a), as eigenvalues_text writes them.
+// The eigenvalues on the imaginary axis (above), as eigenvalues_text writes them.
 std::string near_axis_eigenvalues_text(const Eigen::MatrixXd& a);
 // a's eigenvalues as text for messages: "-1.5+2i, -1.5-2i".
 std::string eigenvalues_text(const Eigen::MatrixXd& a);
