@@ -12,6 +12,7 @@
 #include "symbolic/expression_text_internal.h"
 #include "symbolic/message_internal.h"
 #include "symbolic/rational_internal.h"
+#include "symbolic/real_constant_internal.h"
 #include "symbolic/taylor_system_internal.h"
 
 namespace lyapkit {
@@ -37,20 +38,20 @@ cln::cl_RA coefficient(const GiNaC::ex& c, double tolerance, const char* where,
                        const char* component) {
   if (GiNaC::is_a<GiNaC::numeric>(c) && GiNaC::ex_to<GiNaC::numeric>(c).is_rational())
     return cln::the<cln::cl_RA>(GiNaC::ex_to<GiNaC::numeric>(c).to_cl_N());
-  const GiNaC::ex value = c.evalf();
-  if (!GiNaC::is_a<GiNaC::numeric>(value) || !GiNaC::ex_to<GiNaC::numeric>(value).is_real())
-    throw Error(fmt::format("{}: {} has a Taylor coefficient that is not a real number: {}", where,
-                            component, fmt::streamed(c)));
-  return internal::rationalize(GiNaC::ex_to<GiNaC::numeric>(value).to_double(), tolerance);
+  const std::optional<double> value = internal::real_constant(c);
+  if (!value)
+    throw Error(fmt::format(
+        "{}: {} has a Taylor coefficient that is not a real number of a double's range: {}", where,
+        component, fmt::streamed(c)));
+  return internal::rationalize(*value, tolerance);
 }
 
 // F(0) = 0: exactly for an exact number, to kEquilibriumTolerance for anything else.
 bool vanishes(const GiNaC::ex& c) {
   if (GiNaC::is_a<GiNaC::numeric>(c) && GiNaC::ex_to<GiNaC::numeric>(c).is_rational())
     return c.is_zero();
-  const GiNaC::ex value = c.evalf();
-  return GiNaC::is_a<GiNaC::numeric>(value) && GiNaC::ex_to<GiNaC::numeric>(value).is_real() &&
-         std::abs(GiNaC::ex_to<GiNaC::numeric>(value).to_double()) <= kEquilibriumTolerance;
+  const std::optional<double> value = internal::real_constant(c);
+  return value && std::abs(*value) <= kEquilibriumTolerance;
 }
 
 double evaluate(const GiNaC::ex& f, const ExprSystem& system, const Eigen::Vector2d& x) {

@@ -4,11 +4,14 @@
 #include <fmt/ostream.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
+#include <optional>
 #include <unordered_map>
 
 #include "lib/error.h"
 #include "symbolic/expression_tape_internal.h"
+#include "symbolic/real_constant_internal.h"
 
 namespace lyapkit {
 
@@ -154,10 +157,13 @@ class Compiler {
       return emit(Op::kInput, found->second);
     }
     if (is_constant(e)) {
-      const GiNaC::ex v = e.evalf();
-      if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real())
-        throw Error(fmt::format("{}: '{}' is not a real number", where_, fmt::streamed(e)));
-      return constant(GiNaC::ex_to<GiNaC::numeric>(v).to_double());
+      const std::optional<double> v = internal::real_constant(e);
+      if (!v)
+        throw Error(fmt::format(
+            "{}: '{}' is not a real number of a double's range (magnitude at most {:g}, and so "
+            "is each part of it; exp, sinh, cosh, tanh of at most 709)",
+            where_, fmt::streamed(e), std::numeric_limits<double>::max()));
+      return constant(*v);
     }
     if (GiNaC::is_a<GiNaC::add>(e)) {
       int sum = compile(e.op(0));

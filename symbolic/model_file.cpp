@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "lib/error.h"
@@ -18,6 +19,7 @@
 #include "symbolic/expression_tape_internal.h"
 #include "symbolic/expression_text_internal.h"
 #include "symbolic/message_internal.h"
+#include "symbolic/real_constant_internal.h"
 
 namespace lyapkit {
 namespace {
@@ -283,26 +285,33 @@ class Builder {
     Values derived;
     for (size_t k = 0; k < derived_.size(); ++k) {
       const auto& entry = spec_.derived.entries[k];
-      const GiNaC::ex v = substitute(derived_[k], substitution(params, derived, ""), entry.line,
-                                     "derived." + entry.key, label, /*evalf=*/true);
-      if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real() ||
-          !is_model_number(GiNaC::ex_to<GiNaC::numeric>(v).to_double()))
+      const std::string key = "derived." + entry.key;
+      const GiNaC::ex e =
+          substitute(derived_[k], substitution(params, derived, ""), entry.line, key, label);
+      std::optional<double> v;
+      try {
+        v = internal::real_constant(e);
+      } catch (const std::exception& error) {
         spec_.fail(
-            entry.line, "derived." + entry.key,
-            fmt::format("'{}' is not a real number in the {} stage (got {}; a value is {})",
-                        message_text(entry.text), label,
-                        message_text(fmt::format("{}", fmt::streamed(v))), kModelNumberRule));
-      derived.push_back({entry.key, GiNaC::ex_to<GiNaC::numeric>(v).to_double()});
+            entry.line, key,
+            fmt::format("cannot evaluate in the {} stage: {}", label, first_line(error.what())));
+      }
+      if (!v || !is_model_number(*v))
+        spec_.fail(entry.line, key,
+                   fmt::format("'{}' is not a real number in the {} stage ({}a value is {})",
+                               message_text(entry.text), label,
+                               v ? fmt::format("got {:g}; ", *v) : "", kModelNumberRule));
+      derived.push_back({entry.key, *v});
     }
     return derived;
   }
 
-  // e with the stage's numbers in (and evaluated to a number if `evalf`); GiNaC's and CLN's
+  // e with the stage's numbers in; GiNaC's and CLN's
   // errors (division by zero, floating point overflow...) become the file's.
   GiNaC::ex substitute(const GiNaC::ex& e, const GiNaC::lst& values, int line,
-                       const std::string& key, const char* label, bool evalf = false) const {
+                       const std::string& key, const char* label) const {
     try {
-      return evalf ? e.subs(values).evalf() : e.subs(values);
+      return e.subs(values);
     } catch (const std::exception& error) {
       spec_.fail(
           line, key,
@@ -372,13 +381,18 @@ ModelFile ModelFile::from_spec(const ModelSpec& spec, const std::vector<std::str
                             "guess in [equilibrium])",
                             s->name(), format_vector(guess)));
     const Eigen::MatrixXd a = s->jacobian(*x);
+    if (!a.allFinite())
+      spec.fail(line, key,
+                fmt::format("the linearisation of the {} at its equilibrium {} is not finite (a "
+                            "derivative of the dynamics is infinite or undefined there)",
+                            s->name(), format_vector(*x)));
     if (!is_hyperbolic(a))
       spec.fail(line, key,
                 fmt::format("the equilibrium {} of the {} is not hyperbolic: eigenvalue {} of "
-                            "its linearisation has |Re| < {:g}*max(1, largest |eigenvalue|) = "
-                            "{:.3g}, which does not decide its stability",
+                            "its linearisation has |Re| < {:g}*max(1, |eigenvalue|), which does "
+                            "not decide its stability",
                             format_vector(*x), s->name(), near_axis_eigenvalues_text(a),
-                            kHyperbolicTolerance, hyperbolic_threshold(a)));
+                            kHyperbolicTolerance));
   }
   const Eigen::VectorXd sep = *newton_equilibrium(*m.post_, guess);
   const Eigen::MatrixXd a = m.post_->jacobian(sep);

@@ -12,6 +12,7 @@
 #include "symbolic/expression_system_internal.h"
 #include "symbolic/message_internal.h"
 #include "symbolic/rational_internal.h"
+#include "symbolic/real_constant_internal.h"
 #include "symbolic/taylor_n_internal.h"
 #include "symbolic/taylor_system_internal.h"
 
@@ -22,18 +23,10 @@ using internal::first_line;
 
 constexpr double kEquilibriumResidual = 1e-9;  // |F_i(point)| accepted as 0 (Newton: 1e-12)
 
-// A real number, or empty.
-std::optional<double> real_value(const GiNaC::ex& c) {
-  const GiNaC::ex v = c.evalf();
-  if (!GiNaC::is_a<GiNaC::numeric>(v) || !GiNaC::ex_to<GiNaC::numeric>(v).is_real())
-    return std::nullopt;
-  return GiNaC::ex_to<GiNaC::numeric>(v).to_double();
-}
-
 cln::cl_RA coefficient(const GiNaC::ex& c, double tolerance, const char* where, int component) {
   if (GiNaC::is_a<GiNaC::numeric>(c) && GiNaC::ex_to<GiNaC::numeric>(c).is_rational())
     return cln::the<cln::cl_RA>(GiNaC::ex_to<GiNaC::numeric>(c).to_cl_N());
-  const auto v = real_value(c);
+  const auto v = internal::real_constant(c);
   if (!v || !std::isfinite(*v))
     throw Error(
         fmt::format("{}: component {} has a Taylor coefficient that is not a real "
@@ -132,7 +125,7 @@ TaylorSystemN taylor_expand_n(const std::vector<GiNaC::ex>& f, const std::vector
       if (poly.ldegree(t) < 0)
         throw Error(
             fmt::format("{}: component {} is singular at the expansion point", where, i + 1));
-      const auto f0 = real_value(poly.coeff(t, 0));
+      const auto f0 = internal::real_constant(poly.coeff(t, 0));
       if (!f0 || !(std::abs(*f0) <= kEquilibriumResidual))
         throw Error(fmt::format("{}: the expansion point is not an equilibrium: F_{} = {}", where,
                                 i + 1, fmt::streamed(poly.coeff(t, 0))));

@@ -295,6 +295,14 @@ TEST(ModelFile, LimitsAreCheckedBeforeAnyWork) {
        "unexpected '#'"},
       {"a NUL byte", one_state("-x\\u0000 + 10^(10^10)"), "5: dynamics.x",
        "at character 3: unexpected '\\x00'"},
+      // GiNaC's evalf beyond CLN's float range gave these the values 1, 0 and 1, silently.
+      {"a constant beyond CLN's floats", one_state("x^2*exp(exp(exp(10))) - x"), "5: dynamics.x",
+       "not a real number of a double's range"},
+      {"a part beyond a double", one_state("sinh(exp(exp(10)))*x^2 - x"), "5: dynamics.x",
+       "not a real number of a double's range"},
+      {"a derived value beyond CLN's floats",
+       "states = [\"x\"]\n[derived]\nb = \"exp(exp(exp(10)))\"\n[dynamics]\nx = \"-b*x\"\n",
+       "3: derived.b", "not a real number"},
       {"a parameter that is subnormal (CLN: floating point underflow)",
        "states = [\"x\"]\n[parameters]\nM = 1e-308\n[dynamics]\nx = \"-x/M\"\n", "3: parameters.M",
        "normal double"},
@@ -369,6 +377,15 @@ TEST(ModelFile, NonHyperbolicEquilibriaAreRefused) {
   // Close to the saddle-node, but hyperbolic: accepted, at the SEP asin(P_m/P_max).
   const ModelFile near = ModelFile::load(model_path("smib"), {"Pm=1.99"});
   EXPECT_NEAR(near.scenario().post_fault_equilibrium()[0], std::asin(1.99 / 2.0), 1e-12);
+  // Stiff, eigenvalues -1e5 and -5 at the origin: each is far from the axis for its size.
+  const std::string stiff =
+      "states = [\"x\", \"y\"]\n[dynamics]\nx = \"-100000*x + y^2\"\ny = \"-5*y + x*y\"\n";
+  const ModelFile s = ModelFile::from_spec(parse_model_spec(stiff, "stiff.toml"));
+  EXPECT_EQ(s.scenario().post_fault_equilibrium().norm(), 0.0);
+  // d/dx x^(1/3) is infinite at the equilibrium 0: named as such, not as an eigenvalue.
+  const std::string cusp = "states = [\"x\"]\n[dynamics]\nx = \"-x + (x + 0.0)^(1/3)\"\n";
+  test::expect_error([&] { ModelFile::from_spec(parse_model_spec(cusp, "cusp.toml")); },
+                     "cusp.toml:2: dynamics: the linearisation of the");
 }
 
 TEST(ModelFile, MissingFileAndBadOverrideAreErrors) {
