@@ -9,9 +9,14 @@ namespace lyapkit::explorer {
 
 namespace {
 
+std::string lower(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
 // Whether `host` (a Host header, any case) is a local name, bare or with `port`.
-bool is_local_name(std::string host, int port) {
-  for (char& c : host) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+bool is_local_name(const std::string& header, int port) {
+  const std::string host = lower(header);
   for (const char* name : {"localhost", "127.0.0.1", "[::1]"})
     if (host == name || host == fmt::format("{}:{}", name, port)) return true;
   return false;
@@ -30,7 +35,7 @@ std::optional<ApiError> refusal(const httplib::Request& req, int port, bool allo
                                      "127.0.0.1 or [::1], port {}); serve --allow-remote "
                                      "answers any Host",
                                      host, port)};
-  const std::string site = req.get_header_value("Sec-Fetch-Site");
+  const std::string site = lower(req.get_header_value("Sec-Fetch-Site"));  // any case
   if (req.path.rfind("/api/", 0) == 0 && (site == "cross-site" || site == "same-site"))
     return ApiError{403, fmt::format("{}: Sec-Fetch-Site: {}: the API answers its own page, not "
                                      "a page of another origin",

@@ -408,11 +408,16 @@ TEST_F(ServeSecurity, AForeignHostOrAnotherSitesPageIsRefused) {
       {"/", local, "", 200, ""},
       {"/api/models", "evil.example:" + port, "", 403, "Host 'evil.example:" + port + "'"},
       {"/api/models", "127.0.0.1.evil.example:" + port, "", 403, "Host '127.0.0.1.evil.example"},
+      {"/api/models", "localhost.evil.example:" + port, "", 403, "Host 'localhost.evil.example"},
+      {"/api/models", "127.0.0.1.nip.io:" + port, "", 403, "Host '127.0.0.1.nip.io"},
+      {"/api/models", "localhost.:" + port, "", 403, "Host 'localhost.:"},
+      {"/api/models", "[0:0:0:0:0:0:0:1]:" + port, "", 403, "Host '[0:0:0:0:0:0:0:1]"},
       {"/api/models", "localhost:1", "", 403, "Host 'localhost:1' is not a local name"},
       {"/api/models", "", "", 403, "GET /api/models: no Host header"},
       {"/", "evil.example", "", 403, "Host 'evil.example'"},  // the page too
       {"/api/models", local, "Sec-Fetch-Site: cross-site\r\n", 403, "Sec-Fetch-Site: cross-site"},
       {"/api/models", local, "Sec-Fetch-Site: same-site\r\n", 403, "Sec-Fetch-Site: same-site"},
+      {"/api/models", local, "Sec-Fetch-Site: Cross-Site\r\n", 403, "Sec-Fetch-Site: cross-site"},
       {"/api/models", local, "Sec-Fetch-Site: same-origin\r\n", 200, ""},
       {"/api/models", local, "Sec-Fetch-Site: none\r\n", 200, ""},
       {"/", local, "Sec-Fetch-Site: cross-site\r\n", 200, ""},  // a link to the page
