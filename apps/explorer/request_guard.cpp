@@ -14,15 +14,23 @@ std::string lower(std::string text) {
   return text;
 }
 
-// Whether `host` (a Host header, any case) is a local name, bare or with `port`.
+// Whether `header` (a Host header, any case) names a local host, bare or with `port`; an IPv6
+// address is written in brackets there ([::1]).
 bool is_local_name(const std::string& header, int port) {
-  const std::string host = lower(header);
-  for (const char* name : {"localhost", "127.0.0.1", "[::1]"})
-    if (host == name || host == fmt::format("{}:{}", name, port)) return true;
-  return false;
+  std::string host = lower(header);
+  const std::string suffix = fmt::format(":{}", port);
+  if (host.size() > suffix.size() &&
+      host.compare(host.size() - suffix.size(), suffix.size(), suffix) == 0)
+    host.resize(host.size() - suffix.size());
+  if (host.size() > 2 && host.front() == '[' && host.back() == ']') return host == "[::1]";
+  return host != "::1" && is_local_host(host);
 }
 
 }  // namespace
+
+bool is_local_host(const std::string& host) {
+  return host == "127.0.0.1" || host == "localhost" || host == "::1";
+}
 
 std::optional<ApiError> refusal(const httplib::Request& req, int port, bool allow_remote) {
   const std::string host = req.get_header_value("Host");

@@ -5,13 +5,18 @@
 #include <httplib.h>
 
 #include <optional>
+#include <string>
 
 #include "apps/explorer/api.h"
 
 namespace lyapkit::explorer {
 
+// The names of this machine's loopback interface: localhost, 127.0.0.1, ::1 (as `serve --host`
+// takes them; a Host header writes the last [::1]).
+bool is_local_host(const std::string& host);
+
 // The refusal of `req` by a server on `port`, or nullopt to serve it:
-//  - 403 when `Host` is not one of this machine's local names (localhost, 127.0.0.1, [::1]),
+//  - 403 when `Host` is not one of this machine's local names (is_local_host; [::1] in brackets),
 //    bare or with `port`, unless `allow_remote`: a page elsewhere that reaches 127.0.0.1 by DNS
 //    rebinding sends its own name;
 //  - 403 for /api/ when `Sec-Fetch-Site` says a page of another origin sent it (cross-site,

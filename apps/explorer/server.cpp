@@ -38,10 +38,6 @@ const httplib::Headers kSecurityHeaders = {
      "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self' data:; "
      "connect-src 'self'; base-uri 'none'; form-action 'none'; frame-ancestors 'none'"}};
 
-bool is_local_host(const std::string& host) {
-  return host == "127.0.0.1" || host == "localhost" || host == "::1";
-}
-
 // The query of `target` ("/api/x?a=1&set=Xc=0.3") in order, each item split at its first '='
 // (httplib's own parse splits `set=Xc=0.3` at the last one) and URL-decoded.
 QueryParams query_params(const std::string& target) {
