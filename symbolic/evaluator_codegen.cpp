@@ -10,6 +10,7 @@
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "lib/lyapunov_region.h"
+#include "lib/model_spec.h"
 #include "lib/units.h"
 #include "lib/version.h"
 
@@ -411,8 +412,8 @@ bool is_c_identifier(const std::string& name) {
 
 void validate_evaluator_name(const std::string& name) {
   const auto refuse = [&](const char* why) {
-    throw Error(
-        fmt::format("codegen: name must be a C/C++ identifier prefix, got '{}': {}", name, why));
+    throw Error(fmt::format("codegen: name must be a C/C++ identifier prefix, got '{}': {}",
+                            message_text(name), why));  // one line, however the name is made
   };
   if (name.empty()) refuse("it is empty");
   if (!is_c_identifier(name)) {

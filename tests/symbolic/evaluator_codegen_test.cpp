@@ -547,6 +547,14 @@ TEST(EvaluatorCodegen, RejectsNamesThatAreNotCIdentifiers) {
     EXPECT_NE(std::string(e.what()).find("codegen: name"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("9lives"), std::string::npos) << e.what();
   }
+  spec.name = "a\n#error b";  // quoted on one line, escaped
+  try {
+    generate_evaluator(spec, {});
+    FAIL() << "no Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a\\x0a#error b"), std::string::npos) << e.what();
+  }
 }
 
 TEST(EvaluatorCodegen, WrapsShiftedAngleToHalfOpenInterval) {
