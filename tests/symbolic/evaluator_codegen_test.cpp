@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <ostream>
 #include <random>
 #include <sstream>
 #include <string>
@@ -31,6 +32,7 @@
 #include "symbolic/dynamics.h"
 #include "symbolic/model_file.h"
 #include "symbolic/zubov.h"
+#include "tests/expect_error.h"
 
 namespace lyapkit {
 namespace {
@@ -91,413 +93,41 @@ std::string tiny_banner(const char* language) {
          " *\n";
 }
 
-TEST(EvaluatorCodegen, PrintsTinyPolynomialAsExactC99Double) {
-  const std::string want = tiny_banner("C99 double") + R"( *   method          test
- *   degree          2
- *   phi             tiny
- *   critical level  1.5
- *   sep delta       0.75 rad
- *   wrap            yes
- *   delta range     |delta - sep delta| < 2^26 = 67108864 rad (wrap error <= 3e-08 rad)
- *   omega range     |omega| < 2^26 = 67108864 rad/s
- *   language        C99, double
- * Model parameters:
- *   Ki              100 (PLL integral gain)
- */
-#ifndef LYAPKIT_EVALUATOR_t_C99_DOUBLE_H
-#define LYAPKIT_EVALUATOR_t_C99_DOUBLE_H
+// The expected header after the banner is a golden file: tests/symbolic/golden/NAME.golden.
+struct TinyText {
+  const char* name;      // golden file and test name
+  const char* language;  // as the banner names it
+  CodegenOptions options;
+};
+void PrintTo(const TinyText& c, std::ostream* os) { *os << c.name; }
 
-#include <math.h>
-#include <stdint.h>
-#include <string.h>
-
-static const double t_critical_level = 1.5;
-static const double t_sep_delta = 0.75;
-enum { t_degree = 2 };
-static const double t_delta_range = 67108864.0;
-static const double t_omega_range = 67108864.0;
-
-/* The biased exponent of x, from its bits (inf and NaN have the largest). */
-static inline int t_exponent(double x) {
-  uint64_t bits;
-  memcpy(&bits, &x, sizeof bits);
-  return (int)((bits >> 52) & 0x7ffu);
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
-/* 1 when delta and omega are finite, |delta - t_sep_delta| < t_delta_range and
- * |omega| < t_omega_range (read from the exponent bits: holds under -ffast-math). */
-static inline int t_in_range(double delta, double omega) {
-  return t_exponent(delta) < 2047 && t_exponent(delta - t_sep_delta) < 1049 &&
-         t_exponent(omega) < 1049;
+std::string golden_text(const std::string& name) {
+  return read_text(fs::path(LYAPKIT_SOURCE_DIR) / "tests/symbolic/golden" / (name + ".golden"));
 }
 
-/* x1 = delta - delta_s, wrapped to (-pi, pi]. */
-static inline double t_x1(double delta) {
-  double x1 = delta - t_sep_delta;
-  if (x1 > 3.1415926535897931 || x1 <= -3.1415926535897931) x1 -= 6.2831853071795862*ceil((x1 - 3.1415926535897931)/6.2831853071795862);
-  return x1;
+class TinyTextTest : public testing::TestWithParam<TinyText> {};
+
+TEST_P(TinyTextTest, PrintsTinyPolynomialAsExactText) {
+  const TinyText& c = GetParam();
+  const std::string want = tiny_banner(c.language) + golden_text(c.name);
+  ASSERT_GT(want.size(), tiny_banner(c.language).size()) << "missing golden file " << c.name;
+  EXPECT_EQ(generate_evaluator(tiny_spec(), c.options), want);
 }
 
-/* V(delta, omega) = sum_i x1^i p_i(x2). */
-static inline double t_value(double delta, double omega) {
-  const double x1 = t_x1(delta);
-  const double x2 = omega;
-  const double p0 = x2*(x2*3.0);
-  const double p1 = x2*(-0.10000000000000001);
-  const double p2 = 0.5;
-  return p0 + x1*(p1 + x1*p2);
-}
-
-/* Returns V and sets g = (dV/d delta, dV/d omega); p_i shared by V and dV/dx1. */
-static inline double t_value_gradient(double delta, double omega, double g[2]) {
-  const double x1 = t_x1(delta);
-  const double x2 = omega;
-  const double p0 = x2*(x2*3.0);
-  const double p1 = x2*(-0.10000000000000001);
-  const double p2 = 0.5;
-  const double dp0 = x2*6.0;
-  const double dp1 = -0.10000000000000001;
-  g[0] = p1 + x1*(2.0*p2);
-  g[1] = dp0 + x1*dp1;
-  return p0 + x1*(p1 + x1*p2);
-}
-
-/* g = (dV/d delta, dV/d omega). */
-static inline void t_gradient(double delta, double omega, double g[2]) {
-  (void)t_value_gradient(delta, omega, g);
-}
-
-/* value[i] = t_value(delta[i], omega[i]) for i < n (the same numbers but under
- * -ffast-math), in a loop that gcc -O3 vectorises: x1 of 64 states, then V over them. */
-static inline void t_value_batch(size_t n, const double* delta, const double* omega, double* value) {
-  double x1s[64];
-  size_t b, k, m;
-  for (b = 0; b < n; b += 64) {
-    m = n - b < 64 ? n - b : 64;
-    for (k = 0; k < m; ++k) x1s[k] = t_x1(delta[b + k]);
-    for (k = 0; k < m; ++k) {
-      const double x1 = x1s[k];
-      const double x2 = omega[b + k];
-      const double p0 = x2*(x2*3.0);
-      const double p1 = x2*(-0.10000000000000001);
-      const double p2 = 0.5;
-      value[b + k] = p0 + x1*(p1 + x1*p2);
-    }
-  }
-}
-
-/* (g_delta[i], g_omega[i]) = t_gradient(delta[i], omega[i]) for i < n, likewise. */
-static inline void t_gradient_batch(size_t n, const double* delta, const double* omega, double* g_delta, double* g_omega) {
-  double x1s[64];
-  size_t b, k, m;
-  for (b = 0; b < n; b += 64) {
-    m = n - b < 64 ? n - b : 64;
-    for (k = 0; k < m; ++k) x1s[k] = t_x1(delta[b + k]);
-    for (k = 0; k < m; ++k) {
-      const double x1 = x1s[k];
-      const double x2 = omega[b + k];
-      const double p1 = x2*(-0.10000000000000001);
-      const double p2 = 0.5;
-      const double dp0 = x2*6.0;
-      const double dp1 = -0.10000000000000001;
-      g_delta[b + k] = p1 + x1*(2.0*p2);
-      g_omega[b + k] = dp0 + x1*dp1;
-    }
-  }
-}
-
-/* The domain the critical level was searched on: y^T D y <= 1. */
-static const double t_domain[4] = {0.025330295910584444, 0.0, 0.0, 0.00027777777777777778};
-/* C(m, i) and C(m - 2, i): the Bernstein conversion of the segment test. */
-static const double t_segment_binomial_p[3] = {1.0, 2.0, 1.0};
-static const double t_segment_binomial_q[1] = {1.0};
-
-/* de Casteljau at 1/2: the Bernstein coefficients of b (degree d) on both halves. */
-static inline void t_segment_split(const double* b, int d, double* left, double* right, double* w) {
-  int i, k;
-  for (i = 0; i <= d; ++i) w[i] = b[i];
-  left[0] = w[0];
-  right[d] = w[d];
-  for (k = 1; k <= d; ++k) {
-    for (i = 0; i <= d - k; ++i) w[i] = (w[i] + w[i + 1])*0.5;
-    left[k] = w[0];
-    right[d - k] = w[d - k];
-  }
-}
-
-/* Inside the estimated stability domain as the level search sampled it (not a proof):
- * y = (x1, omega) within t_domain (y^T D y <= 1: where the level was searched), and
- * V <= t_critical_level and V > 0 on the whole segment from the SEP to the state (the
- * origin's star-shaped part of {V <= c}; a truncated V dips below c, and below 0, far
- * outside it). V(s y) - c and V(s y)/s^2 in Bernstein form on [0, 1], halved depth first
- * until their coefficients show both, an end violates one, or the budget runs out (then
- * 0): at most 256 subintervals down to width 2^-24, each O(degree^2) operations. */
-static inline int t_is_inside_sampled(double delta, double omega) {
-  double p1[3], p2[3], v[3], y[2], r;
-  double st[100], w[3], b[4];
-  int dp[25];
-  int top, nodes, next, clear;
-  int i, k;
-  if (!t_in_range(delta, omega)) return 0;
-  y[0] = t_x1(delta);
-  y[1] = omega;
-  r = 0;
-  for (i = 0; i < 2; ++i)
-    for (k = 0; k < 2; ++k) r += t_domain[i*2 + k]*y[i]*y[k];
-  if (!(r <= 1)) return 0;
-  if (y[0] == 0 && y[1] == 0) return 1;
-  p1[1] = y[0];
-  p2[1] = y[1];
-  for (k = 2; k <= 2; ++k) {
-    p1[k] = p1[k - 1]*p1[1];
-    p2[k] = p2[k - 1]*p2[1];
-  }
-  for (k = 0; k <= 2; ++k) v[k] = 0;
-  v[2] += 3.0*p2[2];
-  v[2] += -0.10000000000000001*p1[1]*p2[1];
-  v[2] += 0.5*p1[2];
-  for (i = 0; i <= 2; ++i) st[i] = v[i];
-  st[0] -= t_critical_level;
-  for (i = 0; i <= 0; ++i) st[3 + i] = v[i + 2];
-  for (i = 0; i <= 2; ++i) st[i] /= t_segment_binomial_p[i];
-  for (k = 1; k <= 2; ++k)
-    for (i = 2; i >= k; --i) st[i] += st[i - 1];
-  for (i = 0; i <= 0; ++i) st[3 + i] /= t_segment_binomial_q[i];
-  for (k = 1; k <= 0; ++k)
-    for (i = 0; i >= k; --i) st[3 + i] += st[2 + i];
-  dp[0] = 0;
-  top = 1;
-  nodes = 0;
-  while (top > 0) {
-    --top;
-    for (i = 0; i < 4; ++i) b[i] = st[4*top + i];
-    if (++nodes > 256) return 0;
-    if (!(b[0] <= 0) || !(b[2] <= 0)) return 0;
-    if (!(b[3] > 0) || !(b[3 + 0] > 0)) return 0;
-    clear = 1;
-    for (i = 0; i <= 2; ++i) clear = clear && b[i] <= 0;
-    for (i = 0; i <= 0; ++i) clear = clear && b[3 + i] > 0;
-    if (clear) continue;
-    next = dp[top] + 1;
-    if (next > 24) return 0;
-    t_segment_split(b, 2, st + 4*(top + 1), st + 4*top, w);
-    t_segment_split(b + 3, 0, st + 4*(top + 1) + 3, st + 4*top + 3, w);
-    dp[top] = dp[top + 1] = next;
-    top += 2;
-  }
-  return 1;
-}
-
-#endif /* LYAPKIT_EVALUATOR_t_C99_DOUBLE_H */
-)";
-  EXPECT_EQ(generate_evaluator(tiny_spec(), {CodegenLanguage::kC, CodegenPrecision::kDouble}),
-            want);
-}
-
-TEST(EvaluatorCodegen, PrintsTinyPolynomialAsExactCpp17Float) {
-  const std::string want = tiny_banner("C++17 float") + R"( *   method          test
- *   degree          2
- *   phi             tiny
- *   critical level  1.5
- *   sep delta       0.75 rad
- *   wrap            yes
- *   delta range     |delta - sep delta| < 2^12 = 4096 rad (wrap error <= 0.00098 rad)
- *   omega range     |omega| < 2^12 = 4096 rad/s
- *   language        C++17, float
- * Model parameters:
- *   Ki              100 (PLL integral gain)
- */
-#ifndef LYAPKIT_EVALUATOR_t_CPP17_FLOAT_H
-#define LYAPKIT_EVALUATOR_t_CPP17_FLOAT_H
-
-#include <cmath>
-#include <cstdint>
-#include <cstring>
-
-namespace lyapkit::generated {
-inline constexpr float t_critical_level = 1.5f;
-inline constexpr float t_sep_delta = 0.75f;
-inline constexpr int t_degree = 2;
-inline constexpr float t_delta_range = 4096.0f;
-inline constexpr float t_omega_range = 4096.0f;
-
-/* The biased exponent of x, from its bits (inf and NaN have the largest). */
-inline int t_exponent(float x) noexcept {
-  std::uint32_t bits;
-  std::memcpy(&bits, &x, sizeof bits);
-  return (int)((bits >> 23) & 0xffu);
-}
-
-/* 1 when delta and omega are finite, |delta - t_sep_delta| < t_delta_range and
- * |omega| < t_omega_range (read from the exponent bits: holds under -ffast-math). */
-inline bool t_in_range(float delta, float omega) noexcept {
-  return t_exponent(delta) < 255 && t_exponent(delta - t_sep_delta) < 139 &&
-         t_exponent(omega) < 139;
-}
-
-/* x1 = delta - delta_s, wrapped to (-pi, pi]. */
-inline float t_x1(float delta) noexcept {
-  float x1 = delta - t_sep_delta;
-  if (x1 > 3.14159274f || x1 <= -3.14159274f) x1 -= 6.28318548f*std::ceil((x1 - 3.14159274f)/6.28318548f);
-  return x1;
-}
-
-/* V(delta, omega) = sum_i x1^i p_i(x2). */
-inline float t_value(float delta, float omega) noexcept {
-  const float x1 = t_x1(delta);
-  const float x2 = omega;
-  const float p0 = x2*(x2*3.0f);
-  const float p1 = x2*(-0.100000001f);
-  const float p2 = 0.5f;
-  return p0 + x1*(p1 + x1*p2);
-}
-
-/* Returns V and sets g = (dV/d delta, dV/d omega); p_i shared by V and dV/dx1. */
-inline float t_value_gradient(float delta, float omega, float g[2]) noexcept {
-  const float x1 = t_x1(delta);
-  const float x2 = omega;
-  const float p0 = x2*(x2*3.0f);
-  const float p1 = x2*(-0.100000001f);
-  const float p2 = 0.5f;
-  const float dp0 = x2*6.0f;
-  const float dp1 = -0.100000001f;
-  g[0] = p1 + x1*(2.0f*p2);
-  g[1] = dp0 + x1*dp1;
-  return p0 + x1*(p1 + x1*p2);
-}
-
-/* g = (dV/d delta, dV/d omega). */
-inline void t_gradient(float delta, float omega, float g[2]) noexcept {
-  (void)t_value_gradient(delta, omega, g);
-}
-
-/* value[i] = t_value(delta[i], omega[i]) for i < n (the same numbers but under
- * -ffast-math), in a loop that gcc -O3 vectorises: x1 of 64 states, then V over them. */
-inline void t_value_batch(std::size_t n, const float* delta, const float* omega, float* value) noexcept {
-  float x1s[64];
-  std::size_t b, k, m;
-  for (b = 0; b < n; b += 64) {
-    m = n - b < 64 ? n - b : 64;
-    for (k = 0; k < m; ++k) x1s[k] = t_x1(delta[b + k]);
-    for (k = 0; k < m; ++k) {
-      const float x1 = x1s[k];
-      const float x2 = omega[b + k];
-      const float p0 = x2*(x2*3.0f);
-      const float p1 = x2*(-0.100000001f);
-      const float p2 = 0.5f;
-      value[b + k] = p0 + x1*(p1 + x1*p2);
-    }
-  }
-}
-
-/* (g_delta[i], g_omega[i]) = t_gradient(delta[i], omega[i]) for i < n, likewise. */
-inline void t_gradient_batch(std::size_t n, const float* delta, const float* omega, float* g_delta, float* g_omega) noexcept {
-  float x1s[64];
-  std::size_t b, k, m;
-  for (b = 0; b < n; b += 64) {
-    m = n - b < 64 ? n - b : 64;
-    for (k = 0; k < m; ++k) x1s[k] = t_x1(delta[b + k]);
-    for (k = 0; k < m; ++k) {
-      const float x1 = x1s[k];
-      const float x2 = omega[b + k];
-      const float p1 = x2*(-0.100000001f);
-      const float p2 = 0.5f;
-      const float dp0 = x2*6.0f;
-      const float dp1 = -0.100000001f;
-      g_delta[b + k] = p1 + x1*(2.0f*p2);
-      g_omega[b + k] = dp0 + x1*dp1;
-    }
-  }
-}
-
-/* The domain the critical level was searched on: y^T D y <= 1. */
-inline constexpr float t_domain[4] = {0.0253302958f, 0.0f, 0.0f, 0.000277777785f};
-/* C(m, i) and C(m - 2, i): the Bernstein conversion of the segment test. */
-inline constexpr float t_segment_binomial_p[3] = {1.0f, 2.0f, 1.0f};
-inline constexpr float t_segment_binomial_q[1] = {1.0f};
-
-/* de Casteljau at 1/2: the Bernstein coefficients of b (degree d) on both halves. */
-inline void t_segment_split(const float* b, int d, float* left, float* right, float* w) noexcept {
-  int i, k;
-  for (i = 0; i <= d; ++i) w[i] = b[i];
-  left[0] = w[0];
-  right[d] = w[d];
-  for (k = 1; k <= d; ++k) {
-    for (i = 0; i <= d - k; ++i) w[i] = (w[i] + w[i + 1])*0.5f;
-    left[k] = w[0];
-    right[d - k] = w[d - k];
-  }
-}
-
-/* Inside the estimated stability domain as the level search sampled it (not a proof):
- * y = (x1, omega) within t_domain (y^T D y <= 1: where the level was searched), and
- * V <= t_critical_level and V > 0 on the whole segment from the SEP to the state (the
- * origin's star-shaped part of {V <= c}; a truncated V dips below c, and below 0, far
- * outside it). V(s y) - c and V(s y)/s^2 in Bernstein form on [0, 1], halved depth first
- * until their coefficients show both, an end violates one, or the budget runs out (then
- * 0): at most 256 subintervals down to width 2^-24, each O(degree^2) operations. */
-inline bool t_is_inside_sampled(float delta, float omega) noexcept {
-  float p1[3], p2[3], v[3], y[2], r;
-  float st[100], w[3], b[4];
-  int dp[25];
-  int top, nodes, next, clear;
-  int i, k;
-  if (!t_in_range(delta, omega)) return 0;
-  y[0] = t_x1(delta);
-  y[1] = omega;
-  r = 0;
-  for (i = 0; i < 2; ++i)
-    for (k = 0; k < 2; ++k) r += t_domain[i*2 + k]*y[i]*y[k];
-  if (!(r <= 1)) return 0;
-  if (y[0] == 0 && y[1] == 0) return 1;
-  p1[1] = y[0];
-  p2[1] = y[1];
-  for (k = 2; k <= 2; ++k) {
-    p1[k] = p1[k - 1]*p1[1];
-    p2[k] = p2[k - 1]*p2[1];
-  }
-  for (k = 0; k <= 2; ++k) v[k] = 0;
-  v[2] += 3.0f*p2[2];
-  v[2] += -0.100000001f*p1[1]*p2[1];
-  v[2] += 0.5f*p1[2];
-  for (i = 0; i <= 2; ++i) st[i] = v[i];
-  st[0] -= t_critical_level;
-  for (i = 0; i <= 0; ++i) st[3 + i] = v[i + 2];
-  for (i = 0; i <= 2; ++i) st[i] /= t_segment_binomial_p[i];
-  for (k = 1; k <= 2; ++k)
-    for (i = 2; i >= k; --i) st[i] += st[i - 1];
-  for (i = 0; i <= 0; ++i) st[3 + i] /= t_segment_binomial_q[i];
-  for (k = 1; k <= 0; ++k)
-    for (i = 0; i >= k; --i) st[3 + i] += st[2 + i];
-  dp[0] = 0;
-  top = 1;
-  nodes = 0;
-  while (top > 0) {
-    --top;
-    for (i = 0; i < 4; ++i) b[i] = st[4*top + i];
-    if (++nodes > 256) return 0;
-    if (!(b[0] <= 0) || !(b[2] <= 0)) return 0;
-    if (!(b[3] > 0) || !(b[3 + 0] > 0)) return 0;
-    clear = 1;
-    for (i = 0; i <= 2; ++i) clear = clear && b[i] <= 0;
-    for (i = 0; i <= 0; ++i) clear = clear && b[3 + i] > 0;
-    if (clear) continue;
-    next = dp[top] + 1;
-    if (next > 24) return 0;
-    t_segment_split(b, 2, st + 4*(top + 1), st + 4*top, w);
-    t_segment_split(b + 3, 0, st + 4*(top + 1) + 3, st + 4*top + 3, w);
-    dp[top] = dp[top + 1] = next;
-    top += 2;
-  }
-  return 1;
-}
-}  // namespace lyapkit::generated
-
-#endif /* LYAPKIT_EVALUATOR_t_CPP17_FLOAT_H */
-)";
-  EXPECT_EQ(generate_evaluator(tiny_spec(), {CodegenLanguage::kCpp, CodegenPrecision::kFloat}),
-            want);
-}
+INSTANTIATE_TEST_SUITE_P(
+    EvaluatorCodegen, TinyTextTest,
+    testing::Values(
+        TinyText{"tiny_c99_double", "C99 double", {CodegenLanguage::kC, CodegenPrecision::kDouble}},
+        TinyText{
+            "tiny_cpp17_float", "C++17 float", {CodegenLanguage::kCpp, CodegenPrecision::kFloat}}),
+    [](const testing::TestParamInfo<TinyText>& info) { return std::string(info.param.name); });
 
 TEST(EvaluatorCodegen, PrintsNoWrapShiftAndCpp17DoubleNames) {
   EvaluatorSpec spec = tiny_spec();
@@ -539,22 +169,12 @@ TEST(EvaluatorCodegen, RejectsNamesThatAreNotCIdentifiers) {
   for (const char* bad : {"", "2v", "my-v", "a b", "double", "namespace", "v\xc3\xa9"})
     EXPECT_FALSE(is_c_identifier(bad)) << bad;
   EvaluatorSpec spec = tiny_spec();
+  const auto generate = [&spec] { generate_evaluator(spec, {}); };
   spec.name = "9lives";
-  try {
-    generate_evaluator(spec, {});
-    FAIL() << "no Error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("codegen: name"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("9lives"), std::string::npos) << e.what();
-  }
-  spec.name = "a\n#error b";  // quoted on one line, escaped
-  try {
-    generate_evaluator(spec, {});
-    FAIL() << "no Error";
-  } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("a\\x0a#error b"), std::string::npos) << e.what();
-  }
+  test::expect_error(generate, "codegen: name");
+  test::expect_error(generate, "9lives");
+  spec.name = "a\n#error b";  // quoted on one line (expect_error checks), escaped
+  test::expect_error(generate, "a\\x0a#error b");
 }
 
 TEST(EvaluatorCodegen, WrapsShiftedAngleToHalfOpenInterval) {
@@ -632,13 +252,6 @@ struct Evaluated {
   double v, g1, g2, x1;
   int inside, batch_same;  // batch_same: the batch forms gave the scalar calls' bits
 };
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 int run(const std::string& command) {
   const int raw = std::system(command.c_str());
@@ -857,15 +470,40 @@ void expect_membership_sampled(const Agreement& a, double decided = 0.9) {
   EXPECT_GE(a.outside, 50);
 }
 
-TEST(EvaluatorCodegen, Zubov16C99DoubleCompilesStrictlyAndMatchesLibrary) {
-  expect_membership_sampled(
-      check_against_library(zubov16(), {CodegenLanguage::kC, CodegenPrecision::kDouble}));
+// A header compiled strictly and run against the library (value, gradient and membership
+// within the derived bound; `decided` as for expect_membership_sampled).
+struct LibraryCase {
+  const char* name;
+  const EvaluatorSpec& (*spec)();
+  CodegenOptions options;
+  double decided = 0.9;
+};
+void PrintTo(const LibraryCase& c, std::ostream* os) { *os << c.name; }
+
+class LibraryAgreementTest : public testing::TestWithParam<LibraryCase> {};
+
+TEST_P(LibraryAgreementTest, CompilesStrictlyAndStaysWithinDerivedBound) {
+  const LibraryCase& c = GetParam();
+  expect_membership_sampled(check_against_library(c.spec(), c.options), c.decided);
 }
 
-TEST(EvaluatorCodegen, Zubov16Cpp17DoubleCompilesStrictlyAndMatchesLibrary) {
-  expect_membership_sampled(
-      check_against_library(zubov16(), {CodegenLanguage::kCpp, CodegenPrecision::kDouble}));
-}
+// Atrm22Cpp17Float: degree 22 up to |ω| = 25: Σ|terms| is large against c, so the float bound
+// straddles the level set on ~1/5 of the states (membership compared on the rest).
+INSTANTIATE_TEST_SUITE_P(
+    EvaluatorCodegen, LibraryAgreementTest,
+    testing::Values(
+        LibraryCase{"Zubov16C99Double", zubov16, {CodegenLanguage::kC, CodegenPrecision::kDouble}},
+        LibraryCase{
+            "Zubov16Cpp17Double", zubov16, {CodegenLanguage::kCpp, CodegenPrecision::kDouble}},
+        LibraryCase{"Zubov16C99Float", zubov16, {CodegenLanguage::kC, CodegenPrecision::kFloat}},
+        LibraryCase{
+            "Zubov16Cpp17Float", zubov16, {CodegenLanguage::kCpp, CodegenPrecision::kFloat}},
+        LibraryCase{"Zubov16Cpp17FloatPlainHorner",
+                    zubov16,
+                    {CodegenLanguage::kCpp, CodegenPrecision::kFloat, EvaluationScheme::kHorner}},
+        LibraryCase{
+            "Atrm22Cpp17Float", atrm22, {CodegenLanguage::kCpp, CodegenPrecision::kFloat}, 0.75}),
+    [](const testing::TestParamInfo<LibraryCase>& info) { return std::string(info.param.name); });
 
 // The faster is_inside (ray form) and the batch forms (issue 15): on 10^5 random
 // states the compiled is_inside decides as the library's LyapunovRegion::contains, every one,
@@ -878,26 +516,11 @@ TEST(EvaluatorCodegen, Zubov16IsInsideAndBatchFormsAgreeExactlyOnAHundredThousan
   EXPECT_GE(a.outside, 1000);
 }
 
-TEST(EvaluatorCodegen, Zubov16C99FloatStaysWithinDerivedBound) {
-  expect_membership_sampled(
-      check_against_library(zubov16(), {CodegenLanguage::kC, CodegenPrecision::kFloat}));
-}
-
-TEST(EvaluatorCodegen, Zubov16Cpp17FloatStaysWithinDerivedBound) {
-  expect_membership_sampled(
-      check_against_library(zubov16(), {CodegenLanguage::kCpp, CodegenPrecision::kFloat}));
-}
-
 TEST(EvaluatorCodegen, Zubov16PlainHornerReproducesLibraryBitForBit) {
   const Agreement a = check_against_library(
       zubov16(), {CodegenLanguage::kC, CodegenPrecision::kDouble, EvaluationScheme::kHorner});
   expect_membership_sampled(a);
   EXPECT_EQ(a.worst_value, 0.0) << "the same operations in the same order as Polynomial2::value";
-}
-
-TEST(EvaluatorCodegen, Zubov16Cpp17FloatPlainHornerStaysWithinDerivedBound) {
-  expect_membership_sampled(check_against_library(
-      zubov16(), {CodegenLanguage::kCpp, CodegenPrecision::kFloat, EvaluationScheme::kHorner}));
 }
 
 TEST(EvaluatorCodegen, PrintsSecondOrderHornerOnlyFromFiveCoefficients) {
@@ -913,13 +536,6 @@ TEST(EvaluatorCodegen, Atrm22C99DoubleCompilesStrictlyAndMatchesLibrary) {
   ASSERT_EQ(atrm22().V.degree(), 22);
   expect_membership_sampled(
       check_against_library(atrm22(), {CodegenLanguage::kC, CodegenPrecision::kDouble}));
-}
-
-TEST(EvaluatorCodegen, Atrm22Cpp17FloatStaysWithinDerivedBound) {
-  // Degree 22 up to |ω| = 25: Σ|terms| is large against c, so the float bound straddles the
-  // level set on ~1/5 of the states (membership compared on the rest).
-  expect_membership_sampled(
-      check_against_library(atrm22(), {CodegenLanguage::kCpp, CodegenPrecision::kFloat}), 0.75);
 }
 
 TEST(EvaluatorCodegen, Zubov16NoWrapUsesShiftAsIs) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -184,6 +185,21 @@ struct BadCase {
   std::string says;
 };
 
+// The error ModelFile gives for c.text, checked to start with the file and c.location and to
+// say c.says; none (and a failure) when the text is accepted.
+std::optional<std::string> refusal(const BadCase& c) {
+  try {
+    ModelFile::from_spec(parse_model_spec(c.text, "bad.toml"));
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.rfind("bad.toml:" + c.location, 0), 0u) << c.what << ": " << message;
+    EXPECT_NE(message.find(c.says), std::string::npos) << c.what << ": " << message;
+    return message;
+  }
+  ADD_FAILURE() << c.what << ": no error";
+  return std::nullopt;
+}
+
 constexpr const char* kSmibHead = R"(states = ["delta", "omega"]
 [parameters]
 Pm = 0.9
@@ -228,16 +244,7 @@ TEST(ModelFile, BadFilesNameFileLineAndKey) {
        "\"-b*x\"\n",
        "5: derived.b", "not a real number"},
   };
-  for (const auto& c : cases) {
-    try {
-      ModelFile::from_spec(parse_model_spec(c.text, "bad.toml"));
-      ADD_FAILURE() << c.what << ": no error";
-    } catch (const Error& e) {
-      const std::string message = e.what();
-      EXPECT_EQ(message.rfind("bad.toml:" + c.location, 0), 0u) << c.what << ": " << message;
-      EXPECT_NE(message.find(c.says), std::string::npos) << c.what << ": " << message;
-    }
-  }
+  for (const auto& c : cases) refusal(c);
 }
 
 // One state x' = F: a file whose only formula is F.
@@ -259,47 +266,9 @@ TEST(ModelFile, LimitsAreCheckedBeforeAnyWork) {
   many_states += "]\n[dynamics]\n";
   for (int i = 0; i <= kMaxStates; ++i) many_states += fmt::format("x{0} = \"-x{0}\"\n", i);
   const std::string deep = repeated("(", 200) + "-x" + repeated(")", 200);
-  const std::vector<BadCase> cases = {
+  std::vector<BadCase> cases = {
       {"one state more than the polynomials take", many_states, "1: states",
        fmt::format("{} states; a model has at most {}", kMaxStates + 1, kMaxStates)},
-      {"8000 nested parentheses (GiNaC's parser overflowed the stack)",
-       one_state(repeated("(", 8000) + "-x" + repeated(")", 8000)), "5: dynamics.x",
-       "characters; a formula has at most 10000"},
-      {"200 nested parentheses", one_state(deep), "5: dynamics.x", "nested deeper than 100"},
-      {"200 unary minus signs", one_state(repeated("-", 201) + "x"), "5: dynamics.x",
-       "nested deeper than 100"},
-      {"a power tower in the exponent (GMP ran out of memory)", one_state("0*10^(10^10) - x"),
-       "5: dynamics.x", "an exponent is a number, a name or"},
-      {"an exponent beyond 100", one_state("x^101 - x"), "5: dynamics.x", "at most 100"},
-      {"an exact number of more than 1000 digits", one_state("(10^100)^11*0 - x"), "5: dynamics.x",
-       "more than 1000 digits"},
-      {"a literal CLN would compute digit by digit", one_state("1e1000000000*0 - x"),
-       "5: dynamics.x", "beyond the range of a double"},
-      {"a subnormal literal", one_state("1e-310*x - x"), "5: dynamics.x", "normal double"},
-      {"a sign after an operator (GiNaC reads x - -x + x as x)", one_state("x - -x + x"),
-       "5: dynamics.x", "a sign right after '-'"},
-      {"a sign after '*' (GiNaC reads 2*-x+1 as 2 - 2x)", one_state("2*-x+1"), "5: dynamics.x",
-       "a sign right after '*'"},
-      {"a sign after '^' (GiNaC reads x^-1*a as x^(-a))", one_state("-x^-1*a"), "5: dynamics.x",
-       "a sign right after '^'"},
-      {"a^b^c", one_state("-x^2^3"), "5: dynamics.x", "a^b^c"},
-      {"abs (its derivative needs conjugate)", one_state("-abs(x)*x - x"), "5: dynamics.x",
-       "function 'abs' is not supported: it has no derivative"},
-      {"pow evades the exponent rule", one_state("pow(10, 100) - x"), "5: dynamics.x",
-       "function 'pow' is not supported"},
-      {"a function GiNaC computes exactly", one_state("factorial(100000) - x"), "5: dynamics.x",
-       "function 'factorial' is not supported"},
-      {"atan2 with one argument", one_state("atan2(x) - x"), "5: dynamics.x",
-       "atan2 takes 2 arguments, got 1"},
-      {"a character outside the grammar", one_state("-x # a comment"), "5: dynamics.x",
-       "unexpected '#'"},
-      {"a NUL byte", one_state("-x\\u0000 + 10^(10^10)"), "5: dynamics.x",
-       "at character 3: unexpected '\\x00'"},
-      // GiNaC's evalf beyond CLN's float range gave these the values 1, 0 and 1, silently.
-      {"a constant beyond CLN's floats", one_state("x^2*exp(exp(exp(10))) - x"), "5: dynamics.x",
-       "not a real number of a double's range"},
-      {"a part beyond a double", one_state("sinh(exp(exp(10)))*x^2 - x"), "5: dynamics.x",
-       "not a real number of a double's range"},
       {"a derived value beyond CLN's floats",
        "states = [\"x\"]\n[derived]\nb = \"exp(exp(exp(10)))\"\n[dynamics]\nx = \"-b*x\"\n",
        "3: derived.b", "not a real number"},
@@ -330,17 +299,51 @@ TEST(ModelFile, LimitsAreCheckedBeforeAnyWork) {
        "states = [\"x\"]\n[dynamics]\nx = \"-x\"\n\"y\\nz\" = \"1\"\n", "4: dynamics.y\\x0az",
        "is not a state"},
   };
+  // One state x' = FORMULA (one_state): each refusal names line 5, dynamics.x.
+  const struct {
+    const char* what;
+    std::string formula;
+    const char* says;
+  } formulas[] = {
+      {"200 nested parentheses", deep, "nested deeper than 100"},
+      {"200 unary minus signs", repeated("-", 201) + "x", "nested deeper than 100"},
+      {"an exponent beyond 100", "x^101 - x", "at most 100"},
+      {"an exact number of more than 1000 digits", "(10^100)^11*0 - x", "more than 1000 digits"},
+      {"a subnormal literal", "1e-310*x - x", "normal double"},
+      {"a sign after '*' (GiNaC reads 2*-x+1 as 2 - 2x)", "2*-x+1", "a sign right after '*'"},
+      {"a sign after '^' (GiNaC reads x^-1*a as x^(-a))", "-x^-1*a", "a sign right after '^'"},
+      {"a^b^c", "-x^2^3", "a^b^c"},
+      {"pow evades the exponent rule", "pow(10, 100) - x", "function 'pow' is not supported"},
+      {"atan2 with one argument", "atan2(x) - x", "atan2 takes 2 arguments, got 1"},
+      {"a character outside the grammar", "-x # a comment", "unexpected '#'"},
+      {"8000 nested parentheses (GiNaC's parser overflowed the stack)",
+       repeated("(", 8000) + "-x" + repeated(")", 8000), "characters; a formula has at most 10000"},
+      {"a power tower in the exponent (GMP ran out of memory)", "0*10^(10^10) - x",
+       "an exponent is a number, a name or"},
+      {"a literal CLN would compute digit by digit", "1e1000000000*0 - x",
+       "beyond the range of a double"},
+      {"a sign after an operator (GiNaC reads x - -x + x as x)", "x - -x + x",
+       "a sign right after '-'"},
+      {"abs (its derivative needs conjugate)", "-abs(x)*x - x",
+       "function 'abs' is not supported: it has no derivative"},
+      {"a function GiNaC computes exactly", "factorial(100000) - x",
+       "function 'factorial' is not supported"},
+      {"a NUL byte", "-x\\u0000 + 10^(10^10)", "at character 3: unexpected '\\x00'"},
+      // GiNaC's evalf beyond CLN's float range gave these the values 1 and 0 (and "a derived
+      // value beyond CLN's floats" above 1), silently.
+      {"a constant beyond CLN's floats", "x^2*exp(exp(exp(10))) - x",
+       "not a real number of a double's range"},
+      {"a part beyond a double", "sinh(exp(exp(10)))*x^2 - x",
+       "not a real number of a double's range"},
+  };
+  for (const auto& f : formulas) {
+    cases.push_back({f.what, one_state(f.formula), "5: dynamics.x", f.says});
+  }
   for (const auto& c : cases) {
-    try {
-      ModelFile::from_spec(parse_model_spec(c.text, "bad.toml"));
-      ADD_FAILURE() << c.what << ": no error";
-    } catch (const Error& e) {
-      const std::string message = e.what();
-      EXPECT_EQ(message.rfind("bad.toml:" + c.location, 0), 0u) << c.what << ": " << message;
-      EXPECT_NE(message.find(c.says), std::string::npos) << c.what << ": " << message;
-      EXPECT_EQ(message.find('\n'), std::string::npos) << c.what << ": " << message;
-      EXPECT_LT(message.size(), 400u) << c.what << ": " << message;
-    }
+    const std::optional<std::string> message = refusal(c);
+    if (!message) continue;
+    EXPECT_EQ(message->find('\n'), std::string::npos) << c.what << ": " << *message;
+    EXPECT_LT(message->size(), 400u) << c.what << ": " << *message;
   }
 }
 
