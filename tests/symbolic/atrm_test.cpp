@@ -11,14 +11,12 @@
 #include "lib/error.h"
 #include "lib/model.h"
 #include "symbolic/dynamics.h"
+#include "tests/taylor_gfl.h"
 
 namespace lyapkit {
 namespace {
 
-TaylorSystem gfl(int order) {
-  const StageModel stage = make_stage(Params{}, Stage::kPostFault);
-  return taylor_gfl(stage, *stage.sep_delta(), {order});
-}
+using test::gfl;
 
 // Real distinct eigenvalues −1, −2: L_2 has −4, −3, −2 and L_3 has −6, ..., −3, so the
 // blocks resonate (Jordan chains across degrees) and the closed form needs t·e^{μt} terms.

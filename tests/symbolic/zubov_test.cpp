@@ -5,8 +5,10 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -15,14 +17,12 @@
 #include "lib/model.h"
 #include "symbolic/dynamics.h"
 #include "tests/expect_error.h"
+#include "tests/taylor_gfl.h"
 
 namespace lyapkit {
 namespace {
 
-TaylorSystem gfl(int order) {
-  const StageModel stage = make_stage(Params{}, Stage::kPostFault);
-  return taylor_gfl(stage, *stage.sep_delta(), {order});
-}
+using test::gfl;
 
 // Reversed van der Pol (μ = 1): stable origin, the limit cycle bounds its domain.
 TaylorSystem van_der_pol(int order) {
@@ -72,52 +72,64 @@ std::vector<std::string> low_degree_residual(const TaylorSystem& system, const Z
   return nonzero;
 }
 
-TEST(Zubov, GflExactResidualHasNoTermUpToDegree16) {
-  constexpr int kDegree = 16;
-  const TaylorSystem system = gfl(kDegree - 1);
-  ZubovOptions options;
-  options.degree = kDegree;
-  options.q = {1.0, 0.0, 0.05};
-  const ZubovResult r = zubov(system, options);
-  ASSERT_EQ(r.status, ZubovStatus::kOk);
-  Exact exact;
-  // 0.05 rationalises to 1/20 within kRationalTolerance.
-  const GiNaC::ex phi = GiNaC::pow(exact.x1, 2) + GiNaC::pow(exact.x2, 2) / 20;
-  EXPECT_EQ(low_degree_residual(system, r, phi, kDegree, ZubovForm::kV, exact),
-            std::vector<std::string>{});
+// The cases' φ, exact: q = (1, 0, 0.05) (0.05 rationalises to 1/20 within kRationalTolerance),
+// q = (1, 0, 1), and van der Pol's q = (1, 0.5, 2) with phi_higher 0.25 x1³ − 1.5 x1 x2³.
+GiNaC::ex gfl_phi(const GiNaC::symbol& x1, const GiNaC::symbol& x2) {
+  return x1 * x1 + x2 * x2 / 20;
+}
+GiNaC::ex unit_phi(const GiNaC::symbol& x1, const GiNaC::symbol& x2) { return x1 * x1 + x2 * x2; }
+GiNaC::ex vdp_phi(const GiNaC::symbol& x1, const GiNaC::symbol& x2) {
+  return x1 * x1 + x1 * x2 / 2 + 2 * x2 * x2 + GiNaC::pow(x1, 3) / 4 -
+         GiNaC::numeric(3, 2) * x1 * GiNaC::pow(x2, 3);
 }
 
-TEST(Zubov, VanDerPolExactResidualVanishesWithHigherPhiTerms) {
-  constexpr int kDegree = 12;
-  const TaylorSystem system = van_der_pol(kDegree - 1);
+// The exact residual of V^(M) for a system, φ (given as options and as the exact `phi`) and
+// each of `forms`: no term up to degree M.
+struct ResidualCase {
+  const char* name;
+  TaylorSystem (*system)(int order);  // called with order M − 1
+  int degree;
+  std::array<double, 3> q;
+  std::vector<Polynomial2::Term> phi_higher;
+  std::vector<ZubovForm> forms;
+  GiNaC::ex (*phi)(const GiNaC::symbol& x1, const GiNaC::symbol& x2);
+};
+void PrintTo(const ResidualCase& c, std::ostream* os) { *os << c.name; }
+
+class ExactResidualTest : public testing::TestWithParam<ResidualCase> {};
+
+TEST_P(ExactResidualTest, HasNoTermUpToTheDegree) {
+  const ResidualCase& c = GetParam();
+  const TaylorSystem system = c.system(c.degree - 1);
   ZubovOptions options;
-  options.degree = kDegree;
-  options.q = {1.0, 0.5, 2.0};
-  options.phi_higher = {{3, 0, 0.25}, {1, 3, -1.5}};
+  options.degree = c.degree;
+  options.q = c.q;
+  options.phi_higher = c.phi_higher;
   Exact exact;
-  const GiNaC::symbol &x1 = exact.x1, &x2 = exact.x2;
-  const GiNaC::ex phi = x1 * x1 + x1 * x2 / 2 + 2 * x2 * x2 + GiNaC::pow(x1, 3) / 4 -
-                        GiNaC::numeric(3, 2) * x1 * GiNaC::pow(x2, 3);
-  for (const ZubovForm form : {ZubovForm::kV, ZubovForm::kW}) {
+  const GiNaC::ex phi = c.phi(exact.x1, exact.x2);
+  for (const ZubovForm form : c.forms) {
     options.form = form;
     const ZubovResult r = zubov(system, options);
-    EXPECT_EQ(low_degree_residual(system, r, phi, kDegree, form, exact), std::vector<std::string>{})
+    ASSERT_EQ(r.status, ZubovStatus::kOk);
+    EXPECT_EQ(low_degree_residual(system, r, phi, c.degree, form, exact),
+              std::vector<std::string>{})
         << (form == ZubovForm::kV ? "V-form" : "W-form");
   }
 }
 
-TEST(Zubov, SmibExactResidualVanishesInWForm) {
-  constexpr int kDegree = 10;
-  const TaylorSystem system = smib(kDegree - 1);
-  ZubovOptions options;
-  options.degree = kDegree;
-  options.q = {1.0, 0.0, 1.0};
-  options.form = ZubovForm::kW;
-  Exact exact;
-  const GiNaC::ex phi = GiNaC::pow(exact.x1, 2) + GiNaC::pow(exact.x2, 2);
-  EXPECT_EQ(low_degree_residual(system, zubov(system, options), phi, kDegree, ZubovForm::kW, exact),
-            std::vector<std::string>{});
-}
+INSTANTIATE_TEST_SUITE_P(
+    Zubov, ExactResidualTest,
+    testing::Values(ResidualCase{"Gfl16", gfl, 16, {1.0, 0.0, 0.05}, {}, {ZubovForm::kV}, gfl_phi},
+                    ResidualCase{"VanDerPolWithHigherPhiTerms",
+                                 van_der_pol,
+                                 12,
+                                 {1.0, 0.5, 2.0},
+                                 {{3, 0, 0.25}, {1, 3, -1.5}},
+                                 {ZubovForm::kV, ZubovForm::kW},
+                                 vdp_phi},
+                    ResidualCase{
+                        "SmibWForm", smib, 10, {1.0, 0.0, 1.0}, {}, {ZubovForm::kW}, unit_phi}),
+    [](const testing::TestParamInfo<ResidualCase>& info) { return std::string(info.param.name); });
 
 TEST(Zubov, ExactSolverPivotsPastZeroDiagonal) {
   // a22 = 0 makes the first diagonal entry of every L_m zero: the exact elimination must swap.
@@ -128,7 +140,7 @@ TEST(Zubov, ExactSolverPivotsPastZeroDiagonal) {
   options.q = {1.0, 0.0, 1.0};
   const ZubovResult r = zubov(system, options);
   Exact exact;
-  const GiNaC::ex phi = GiNaC::pow(exact.x1, 2) + GiNaC::pow(exact.x2, 2);
+  const GiNaC::ex phi = unit_phi(exact.x1, exact.x2);
   EXPECT_EQ(low_degree_residual(system, r, phi, kDegree, ZubovForm::kV, exact),
             std::vector<std::string>{});
 }
@@ -187,10 +199,7 @@ TEST(Zubov, ExactCoefficientsEqualGinacLinearSolves) {
   // recursion must print exactly GiNaC's numbers: same terms, same text.
   Exact exact;
   const GiNaC::symbol &x1 = exact.x1, &x2 = exact.x2;
-  const GiNaC::ex phi_gfl = x1 * x1 + x2 * x2 / 20;  // q = 1, 0, 0.05
-  const GiNaC::ex phi_unit = x1 * x1 + x2 * x2;
-  const GiNaC::ex phi_vdp = x1 * x1 + x1 * x2 / 2 + 2 * x2 * x2 + GiNaC::pow(x1, 3) / 4 -
-                            GiNaC::numeric(3, 2) * x1 * GiNaC::pow(x2, 3);
+  const GiNaC::ex phi_gfl = gfl_phi(x1, x2), phi_unit = unit_phi(x1, x2), phi_vdp = vdp_phi(x1, x2);
   struct Case {
     const char* name;
     TaylorSystem system;
