@@ -23,10 +23,15 @@ ModelFile model_file(const std::string& name) {
   return ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/" + name + ".toml");
 }
 
-CertifyOptions no_search() {
+// The prover's options of these tests: no CCT estimate; with or without the level search.
+CertifyOptions searching() {
   CertifyOptions o;
-  o.search = false;
   o.estimate_cct = false;
+  return o;
+}
+CertifyOptions no_search() {
+  CertifyOptions o = searching();
+  o.search = false;
   return o;
 }
 
@@ -83,13 +88,20 @@ void expect_named_failures(const CertifyResultN& r) {
   }
 }
 
+// At `level` (no search) the proof of V fails, with the failing boxes named.
+void expect_fails_at(const ModelFile& model, const PolynomialN& V, double c_verified,
+                     double level) {
+  CertifyOptions o = no_search();
+  o.level = level;
+  expect_named_failures(certify(model, V, c_verified, o));
+}
+
 // The model file gfl.toml is the built-in GFL as data: the same critical level, and the
 // built-in's certified level certified again with the model's own tapes. The two level
 // searches take different steps (other enclosures of V̇, each jumping to what its own per-cell
 // memo proves), so their c_certified agree within the search's tolerance, not to 1e-6.
 TEST(CertifyN, GflModelFileAgreesWithTheBuiltInGfl) {
-  CertifyOptions o;
-  o.estimate_cct = false;
+  CertifyOptions o = searching();
   const CertifiedCandidate builtin = certify_zubov(GflModel{Params{}}, ZubovLyapunovOptions{}, o);
   ASSERT_TRUE(builtin.result.c_certified);
   const ModelFile model = model_file("gfl");
@@ -101,14 +113,12 @@ TEST(CertifyN, GflModelFileAgreesWithTheBuiltInGfl) {
   expect_sampled_decrease(model, file.V, *o.level, file.result.proof);
   // The built-in's refuted level holds a point of R with V̇ ≥ 0: the model file fails there too.
   ASSERT_TRUE(builtin.result.c_refuted);
-  o.level = *builtin.result.c_refuted;
-  expect_named_failures(certify(model, file.V, file.c_verified, o));
+  expect_fails_at(model, file.V, file.c_verified, *builtin.result.c_refuted);
 }
 
 TEST(CertifyN, SmibDefaultRegionIsCertified) {
   const ModelFile model = model_file("smib");
-  CertifyOptions o;
-  o.estimate_cct = false;
+  CertifyOptions o = searching();
   const CertifiedCandidateN z = certify_zubov(model, ZubovLyapunovNOptions{}, o);
   const CertifyResultN& r = z.result;
   EXPECT_TRUE(r.certified) << r.proof.message;
@@ -120,9 +130,7 @@ TEST(CertifyN, SmibDefaultRegionIsCertified) {
   }
   expect_sampled_decrease(model, z.V, *r.c_certified, r.best);
   // Twice the certified level fails, with the failing boxes named.
-  o = no_search();
-  o.level = 2 * *r.c_certified;
-  expect_named_failures(certify(model, z.V, r.c_verified, o));
+  expect_fails_at(model, z.V, r.c_verified, 2 * *r.c_certified);
 }
 
 // Van der Pol's V^(16) dips far below c outside its star-shaped region, and at 0.99·c_verified
@@ -131,8 +139,7 @@ TEST(CertifyN, SmibDefaultRegionIsCertified) {
 // level search then certifies a lower level.
 TEST(CertifyN, VanderpolCertifiesBelowItsUnboundedDefaultLevel) {
   const ModelFile model = model_file("vanderpol");
-  CertifyOptions o;
-  o.estimate_cct = false;
+  CertifyOptions o = searching();
   const CertifiedCandidateN z = certify_zubov(model, ZubovLyapunovNOptions{}, o);
   const CertifyResultN& r = z.result;
   expect_named_failures(r);

@@ -37,22 +37,8 @@ class Interval {
   ~Interval() { mpfi_clear(v_); }
   mpfi_ptr get() { return v_; }
   mpfi_srcptr get() const { return v_; }
-  double lower() const {
-    mpfr_t x;
-    mpfr_init2(x, kPrecision);
-    mpfi_get_left(x, v_);
-    const double d = mpfr_get_d(x, MPFR_RNDD);
-    mpfr_clear(x);
-    return d;
-  }
-  double upper() const {
-    mpfr_t x;
-    mpfr_init2(x, kPrecision);
-    mpfi_get_right(x, v_);
-    const double d = mpfr_get_d(x, MPFR_RNDU);
-    mpfr_clear(x);
-    return d;
-  }
+  double lower() const { return end(true); }
+  double upper() const { return end(false); }
   friend Interval operator+(const Interval& a, const Interval& b) {
     Interval r;
     mpfi_add(r.v_, a.v_, b.v_);
@@ -70,6 +56,20 @@ class Interval {
   }
 
  private:
+  // The left or right end, rounded outward to a double.
+  double end(bool left) const {
+    mpfr_t x;
+    mpfr_init2(x, kPrecision);
+    if (left) {
+      mpfi_get_left(x, v_);
+    } else {
+      mpfi_get_right(x, v_);
+    }
+    const double d = mpfr_get_d(x, left ? MPFR_RNDD : MPFR_RNDU);
+    mpfr_clear(x);
+    return d;
+  }
+
   mpfi_t v_;
 };
 
@@ -195,6 +195,58 @@ class CellTables {
   std::map<std::pair<int, int>, Tables> cells_;
 };
 
+// One leaf (midpoint m, half-widths r) in the intervals of the centred forms: M the midpoint,
+// X the box, H = X − M, and h = M − c, Y = X − c from the centre c of the leaf's grid cell,
+// whose tables are T.
+struct LeafForms {
+  LeafForms(CellTables& by_cell, double m1, double m2, double r1, double r2)
+      : m{m1, m2},
+        r{r1, r2},
+        M1(m1),
+        M2(m2),
+        X1(m1 - r1, m1 + r1),
+        X2(m2 - r2, m2 + r2),
+        H1(-r1, r1),
+        H2(-r2, r2),
+        T(by_cell(m1, m2)),
+        h1(M1 - T.c1),
+        h2(M2 - T.c2),
+        Y1(X1 - T.c1),
+        Y2(X2 - T.c2) {}
+  const double m[2], r[2];
+  const Interval M1, M2, X1, X2, H1, H2;
+  const CellTables::Tables& T;
+  const Interval h1, h2, Y1, Y2;
+
+  // V on the box: V(h) + ∇V(Y)·H.
+  Interval value() const { return T.t[0](h1, h2) + T.t[1](Y1, Y2) * H1 + T.t[2](Y1, Y2) * H2; }
+  // V̇ on the box for f = (x2, f2): V̇(M) + ∇V̇(X)·H, from f2 at the midpoint (f2m) and on the box
+  // (f2x) and ∂f2/∂x1, ∂f2/∂x2 on the box.
+  Interval vdot(const Interval& f2m, const Interval& f2x, const Interval& d1f2,
+                const Interval& d2f2) const {
+    const Table &V1 = T.t[1], &V2 = T.t[2], &V11 = T.t[3], &V12 = T.t[4], &V22 = T.t[5];
+    const Interval g1 = V1(Y1, Y2), g2 = V2(Y1, Y2), h12 = V12(Y1, Y2);
+    const Interval vdot_mid = V1(h1, h2) * M2 + V2(h1, h2) * f2m;
+    const Interval d1 = V11(Y1, Y2) * X2 + h12 * f2x + g2 * d1f2;
+    const Interval d2 = h12 * X2 + g1 + V22(Y1, Y2) * f2x + g2 * d2f2;
+    return vdot_mid + d1 * H1 + d2 * H2;
+  }
+};
+
+// The check of a leaf that is not proved: a boundary or discarded leaf lies above the level c
+// (V > c on the box); a local one within the local certificate's N = [−n1, n1] × [−n2, n2].
+void expect_unproved_leaf(const LeafForms& L, CertifyLeaf::Kind kind, double c, double n1,
+                          double n2) {
+  const double m1 = L.m[0], m2 = L.m[1], r1 = L.r[0], r2 = L.r[1];
+  if (kind == CertifyLeaf::kLocal) {
+    EXPECT_LE(std::abs(m1) + r1, n1);
+    EXPECT_LE(std::abs(m2) + r2, n2);
+  } else {
+    const Interval v = L.value();
+    EXPECT_GT(v.lower(), c) << m1 << ", " << m2;
+  }
+}
+
 TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
   const GflModel model{Params{}};
   ZubovLyapunovOptions z;
@@ -235,38 +287,18 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
     ASSERT_LE(m1 + r1, b[1]);
     ASSERT_GE(m2 - r2, b[2]);
     ASSERT_LE(m2 + r2, b[3]);
-    const Interval M1(m1), M2(m2), X1(m1 - r1, m1 + r1), X2(m2 - r2, m2 + r2);
-    const Interval H1(-r1, r1), H2(-r2, r2);
-    const CellTables::Tables& T = by_cell(m1, m2);
-    const Table &V = T.t[0], &V1 = T.t[1], &V2 = T.t[2], &V11 = T.t[3], &V12 = T.t[4],
-                &V22 = T.t[5];
-    const Interval h1 = M1 - T.c1, h2 = M2 - T.c2, Y1 = X1 - T.c1, Y2 = X2 - T.c2;
-    switch (leaf.kind) {
-      case CertifyLeaf::kBoundary:
-      case CertifyLeaf::kDiscarded: {
-        const Interval v = V(h1, h2) + V1(Y1, Y2) * H1 + V2(Y1, Y2) * H2;
-        EXPECT_GT(v.lower(), c) << m1 << ", " << m2;
-        break;
-      }
-      case CertifyLeaf::kLocal:
-        EXPECT_LE(std::abs(m1) + r1, r.local.n1);
-        EXPECT_LE(std::abs(m2) + r2, r.local.n2);
-        break;
-      case CertifyLeaf::kProved: {
-        Interval sm, cm, sx, cx;
-        trig(M1, sm, cm);
-        trig(X1, sx, cx);
-        const Interval f2m = Pe * (sin_alpha - sm) - D * cm * M2;
-        const Interval f2x = Pe * (sin_alpha - sx) - D * cx * X2;
-        const Interval d1f2 = D * sx * X2 - Pe * cx, d2f2 = Interval(0.0) - D * cx;
-        const Interval g1 = V1(Y1, Y2), g2 = V2(Y1, Y2), h12 = V12(Y1, Y2);
-        const Interval vdot_mid = V1(h1, h2) * M2 + V2(h1, h2) * f2m;
-        const Interval d1 = V11(Y1, Y2) * X2 + h12 * f2x + g2 * d1f2;
-        const Interval d2 = h12 * X2 + g1 + V22(Y1, Y2) * f2x + g2 * d2f2;
-        const Interval vdot = vdot_mid + d1 * H1 + d2 * H2;
-        EXPECT_LT(vdot.upper(), 0) << m1 << ", " << m2;
-        break;
-      }
+    const LeafForms L(by_cell, m1, m2, r1, r2);
+    if (leaf.kind != CertifyLeaf::kProved) {
+      expect_unproved_leaf(L, leaf.kind, c, r.local.n1, r.local.n2);
+    } else {
+      Interval sm, cm, sx, cx;
+      trig(L.M1, sm, cm);
+      trig(L.X1, sx, cx);
+      const Interval f2m = Pe * (sin_alpha - sm) - D * cm * L.M2;
+      const Interval f2x = Pe * (sin_alpha - sx) - D * cx * L.X2;
+      const Interval d1f2 = D * sx * L.X2 - Pe * cx, d2f2 = Interval(0.0) - D * cx;
+      const Interval vdot = L.vdot(f2m, f2x, d1f2, d2f2);
+      EXPECT_LT(vdot.upper(), 0) << m1 << ", " << m2;
     }
     if (leaf.kind != CertifyLeaf::kBoundary) {
       area += 4 * r1 * r2;
@@ -337,43 +369,28 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
   long split_only = 0;  // proved leaves whose centred form alone reaches 0
   for (const CertifyLeafN& leaf : p.leaves) {
     const double m1 = leaf.mid[0], m2 = leaf.mid[1], r1 = leaf.rad[0], r2 = leaf.rad[1];
-    const Interval M1(m1), M2(m2), X1(m1 - r1, m1 + r1), X2(m2 - r2, m2 + r2);
-    const Interval H1(-r1, r1), H2(-r2, r2);
-    const CellTables::Tables& T = by_cell(m1, m2);
-    const Table &V0 = T.t[0], &V1 = T.t[1], &V2 = T.t[2], &V11 = T.t[3], &V12 = T.t[4],
-                &V22 = T.t[5];
-    const Interval h1 = M1 - T.c1, h2 = M2 - T.c2, Y1 = X1 - T.c1, Y2 = X2 - T.c2;
-    switch (leaf.kind) {
-      case CertifyLeaf::kBoundary:
-      case CertifyLeaf::kDiscarded: {
-        const Interval v = V0(h1, h2) + V1(Y1, Y2) * H1 + V2(Y1, Y2) * H2;
-        EXPECT_GT(v.lower(), c) << m1 << ", " << m2;
-        break;
-      }
-      case CertifyLeaf::kLocal:
-        EXPECT_LE(std::abs(m1) + r1, r.local.n[0]);
-        EXPECT_LE(std::abs(m2) + r2, r.local.n[1]);
-        break;
-      case CertifyLeaf::kProved: {
-        const Interval f2m = f2(M1, M2) - f2_sep, f2x = f2(X1, X2) - f2_sep;
-        const Interval g1 = V1(Y1, Y2), g2 = V2(Y1, Y2), h12 = V12(Y1, Y2);
-        const Interval vdot_mid = V1(h1, h2) * M2 + V2(h1, h2) * f2m;
-        const Interval d1 = V11(Y1, Y2) * X2 + h12 * f2x + g2 * d1f2(X1);
-        const Interval d2 = h12 * X2 + g1 + V22(Y1, Y2) * f2x + g2 * d2f2;
-        Interval vdot = vdot_mid + d1 * H1 + d2 * H2;
-        // The split form: p by its centred form; q = ∇V·g by the mean-value form with
-        // g(X) ⊂ g(m) + (J(X) − A)·H (g1 = 0: f1 = x2 is linear).
-        const Interval a21(A[2]), a22(A[3]);
-        const Interval g2m = f2m - a21 * M1 - a22 * M2, j21 = d1f2(X1) - a21, j22 = d2f2 - a22;
-        const Interval g2x = g2m + j21 * H1 + j22 * H2;
-        const Interval q =
-            V2(h1, h2) * g2m + (h12 * g2x + g2 * j21) * H1 + (V22(Y1, Y2) * g2x + g2 * j22) * H2;
-        const Interval split = T.p[0](h1, h2) + T.p[1](Y1, Y2) * H1 + T.p[2](Y1, Y2) * H2 + q;
-        if (!(vdot.upper() < 0)) ++split_only;
-        mpfi_intersect(vdot.get(), vdot.get(), split.get());
-        EXPECT_LT(vdot.upper(), 0) << m1 << ", " << m2;
-        break;
-      }
+    const LeafForms L(by_cell, m1, m2, r1, r2);
+    const Interval &M1 = L.M1, &M2 = L.M2, &X1 = L.X1, &X2 = L.X2, &H1 = L.H1, &H2 = L.H2;
+    const Interval &h1 = L.h1, &h2 = L.h2, &Y1 = L.Y1, &Y2 = L.Y2;
+    const CellTables::Tables& T = L.T;
+    if (leaf.kind != CertifyLeaf::kProved) {
+      expect_unproved_leaf(L, leaf.kind, c, r.local.n[0], r.local.n[1]);
+    } else {
+      const Interval f2m = f2(M1, M2) - f2_sep, f2x = f2(X1, X2) - f2_sep;
+      Interval vdot = L.vdot(f2m, f2x, d1f2(X1), d2f2);
+      const Table &V2 = T.t[2], &V12 = T.t[4], &V22 = T.t[5];
+      const Interval g2 = V2(Y1, Y2), h12 = V12(Y1, Y2);
+      // The split form: p by its centred form; q = ∇V·g by the mean-value form with
+      // g(X) ⊂ g(m) + (J(X) − A)·H (g1 = 0: f1 = x2 is linear).
+      const Interval a21(A[2]), a22(A[3]);
+      const Interval g2m = f2m - a21 * M1 - a22 * M2, j21 = d1f2(X1) - a21, j22 = d2f2 - a22;
+      const Interval g2x = g2m + j21 * H1 + j22 * H2;
+      const Interval q =
+          V2(h1, h2) * g2m + (h12 * g2x + g2 * j21) * H1 + (V22(Y1, Y2) * g2x + g2 * j22) * H2;
+      const Interval split = T.p[0](h1, h2) + T.p[1](Y1, Y2) * H1 + T.p[2](Y1, Y2) * H2 + q;
+      if (!(vdot.upper() < 0)) ++split_only;
+      mpfi_intersect(vdot.get(), vdot.get(), split.get());
+      EXPECT_LT(vdot.upper(), 0) << m1 << ", " << m2;
     }
     const double x[2] = {m1, m2};
     if (leaf.kind != CertifyLeaf::kBoundary) {

@@ -96,25 +96,32 @@ TEST(CriticalLevel, ThinSliverBetweenSearchRaysIsFound) {
   EXPECT_TRUE(r.verified) << r.message;
 }
 
-TEST(CriticalLevel, SublevelAreaOfAnEllipseIsPiAb) {
-  // {x1²/4 + x2²/9 < 1} has area π·2·3; ray quadrature of the exact r_c is accurate to ~1e-9.
+// V = x1²/4 + x2²/9, whose {V < 1} is the ellipse of half-axes 2 and 3, and options that
+// search it on |δ|, |ω| ≤ 5.
+Polynomial2 ellipse() {
   Polynomial2 V(2);
   V.at(2, 0) = 0.25;
   V.at(0, 2) = 1.0 / 9.0;
+  return V;
+}
+CriticalLevelOptions around_ellipse() {
   CriticalLevelOptions o;
   o.delta_max = 5.0;
   o.omega_max = 5.0;
+  return o;
+}
+
+TEST(CriticalLevel, SublevelAreaOfAnEllipseIsPiAb) {
+  // {x1²/4 + x2²/9 < 1} has area π·2·3; ray quadrature of the exact r_c is accurate to ~1e-9.
+  const Polynomial2 V = ellipse();
+  const CriticalLevelOptions o = around_ellipse();
   EXPECT_NEAR(sublevel_area(V, 1.0, o), 6.0 * kPi, 1e-6);
 }
 
 TEST(CriticalLevel, SublevelBoundaryOfAnEllipseLiesOnIt) {
   // {x1²/4 + x2²/9 < 1}: every point on x1²/4 + x2²/9 = 1 (bisection to ~1e-15 in r), closed.
-  Polynomial2 V(2);
-  V.at(2, 0) = 0.25;
-  V.at(0, 2) = 1.0 / 9.0;
-  CriticalLevelOptions o;
-  o.delta_max = 5.0;
-  o.omega_max = 5.0;
+  const Polynomial2 V = ellipse();
+  CriticalLevelOptions o = around_ellipse();
   o.verify_rays = 64;
   const std::vector<Eigen::Vector2d> b = sublevel_boundary(V, 1.0, o);
   ASSERT_EQ(b.size(), 65u);

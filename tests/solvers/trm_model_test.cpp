@@ -13,6 +13,7 @@
 #include "solvers/trm.h"
 #include "symbolic/model_file.h"
 #include "tests/expect_error.h"
+#include "tests/traced_membership.h"
 #include "tests/vanderpol_cycle.h"
 
 namespace lyapkit {
@@ -80,19 +81,8 @@ TEST(TrmModel, SmibMembershipAgreesWithTheTestsSimulation) {
   std::uniform_real_distribution<double> delta(delta_s - 2 * kPi, delta_s + 2 * kPi),
       omega(-15.0, 15.0);
   constexpr double kMargin = 0.05;  // (rad, rad/s / 10) from every traced point: tracing error
-  int checked = 0, inside = 0;
-  while (checked < 300) {
-    const Vec2 x(delta(rng), omega(rng));
-    double near = INFINITY;
-    for (const ManifoldBranch& b : domain.boundary())
-      for (const Vec2& p : b.points)
-        near = std::min(near, std::hypot(p[0] - x[0], (p[1] - x[1]) / 10));
-    if (near < kMargin) continue;
-    ++checked;
-    const bool in = domain.contains(x);
-    inside += in;
-    EXPECT_EQ(in, smib_settles(x)) << "state (" << x[0] << ", " << x[1] << ")";
-  }
+  const int inside = test::expect_membership_away_from_curves(domain, rng, delta, omega, 300,
+                                                              kMargin, false, smib_settles);
   EXPECT_GT(inside, 20);  // both sides are probed
   EXPECT_LT(inside, 280);
   // A periodic first state: the LOS/ω_cr analysis applies.

@@ -11,6 +11,7 @@
 #include "solvers/omega_cr.h"
 #include "solvers/trm.h"
 #include "tests/table_vi.h"
+#include "tests/traced_membership.h"
 
 namespace lyapkit {
 namespace {
@@ -51,24 +52,11 @@ TEST(TrmOrbitContact, BranchesWindingOntoTheRotatingOrbitAtXc030) {
   std::uniform_real_distribution<double> delta(model.sep_delta() - 2 * kPi,
                                                model.sep_delta() + 2 * kPi);
   std::uniform_real_distribution<double> omega(-30.0, 30.0);
-  int checked = 0, inside = 0;
-  while (checked < 200) {
-    const Vec2 x(delta(rng), omega(rng));
-    double near = INFINITY;
-    for (const ManifoldBranch& b : domain.boundary())
-      for (const Vec2& p : b.points)
-        near = std::min(near, std::hypot(p[0] - x[0], (p[1] - x[1]) / 10.0));
-    for (const PeriodicOrbit& o : domain.orbits())
-      for (const Vec2& p : o.points)
-        for (int k = -3; k <= 3; ++k)
-          near = std::min(near, std::hypot(p[0] + 2 * kPi * k - x[0], (p[1] - x[1]) / 10.0));
-    if (near < 0.05) continue;
-    ++checked;
-    const bool in = domain.contains(x);
-    inside += in;
-    const Outcome o = simulate(model, x);
-    EXPECT_EQ(in, o.settled && o.sep_index == 0) << "state (" << x[0] << ", " << x[1] << ")";
-  }
+  const int inside = test::expect_membership_away_from_curves(
+      domain, rng, delta, omega, 200, 0.05, true, [&](const Vec2& x) {
+        const Outcome o = simulate(model, x);
+        return o.settled && o.sep_index == 0;
+      });
   EXPECT_GT(inside, 10);
   EXPECT_LT(inside, 190);
 }
