@@ -38,15 +38,30 @@ Header codegen(const TempDir& dir, const std::string& args, const std::string& n
   return h;
 }
 
+// A stored proof: `certify MODEL --out DIR/FILE`, certified; codegen's Zubov header from it
+// (`reused`) is the header codegen proves itself (`proved`), at the stored level.
+struct StoredProof {
+  std::string cert;  // the file, quoted
+  nlohmann::json certify;
+  Header reused, proved;
+};
+void reuse_stored_proof(const TempDir& dir, const std::string& model, const std::string& file,
+                        StoredProof& s) {
+  s.cert = quoted(dir.file(file));
+  s.certify = run_json("certify" + model + " --out " + s.cert + " --json");
+  ASSERT_TRUE(s.certify.at("certified").get<bool>());
+  s.reused = codegen(dir, "--method zubov" + model + " --certificate " + s.cert, "reused.h");
+  s.proved = codegen(dir, "--method zubov" + model, "proved.h");
+  EXPECT_EQ(s.reused.text, s.proved.text);
+  EXPECT_EQ(s.reused.json.at("certified_level"), s.certify.at("c_certified"));
+}
+
 TEST(CliCertificate, BuiltInHeaderFromTheStoredProofIsTheProvedOne) {
   const TempDir dir;
-  const std::string cert = quoted(dir.file("cert.json"));
-  const nlohmann::json c = run_json("certify --out " + cert + " --json");
-  ASSERT_TRUE(c.at("certified").get<bool>());
-  const Header reused = codegen(dir, "--method zubov --certificate " + cert, "reused.h");
-  const Header proved = codegen(dir, "--method zubov", "proved.h");
-  EXPECT_EQ(reused.text, proved.text);
-  EXPECT_EQ(reused.json.at("certified_level"), c.at("c_certified"));
+  StoredProof s;
+  ASSERT_NO_FATAL_FAILURE(reuse_stored_proof(dir, "", "cert.json", s));
+  const std::string& cert = s.cert;
+  const Header &reused = s.reused, &proved = s.proved;
   EXPECT_EQ(reused.json.at("certified_level"), proved.json.at("certified_level"));
   EXPECT_EQ(reused.json.at("decision"), "certified");
   // ATRM: its own certificate, and not Zubov's.
@@ -61,13 +76,8 @@ TEST(CliCertificate, BuiltInHeaderFromTheStoredProofIsTheProvedOne) {
 
 TEST(CliCertificate, ModelFileHeaderFromTheStoredProofIsTheProvedOne) {
   const TempDir dir;
-  const std::string cert = quoted(dir.file("smib.json"));
-  const nlohmann::json c = run_json("certify --model smib --out " + cert + " --json");
-  ASSERT_TRUE(c.at("certified").get<bool>());
-  const Header reused = codegen(dir, "--method zubov --model smib --certificate " + cert, "r.h");
-  const Header proved = codegen(dir, "--method zubov --model smib", "p.h");
-  EXPECT_EQ(reused.text, proved.text);
-  EXPECT_EQ(reused.json.at("certified_level"), c.at("c_certified"));
+  StoredProof s;
+  reuse_stored_proof(dir, " --model smib", "smib.json", s);
 }
 
 TEST(CliCertificate, AProofOfAnotherVOrOtherDynamicsIsRefused) {

@@ -23,7 +23,7 @@
 #include "solvers/certify_n.h"
 #include "solvers/zubov_lyapunov.h"
 #include "solvers/zubov_lyapunov_n.h"
-#include "tests/apps/cli_runner.h"
+#include "tests/apps/codegen_run.h"
 
 namespace lyapkit::test {
 namespace {
@@ -93,12 +93,53 @@ double wrapped(double x1) {
   return x1;
 }
 
+// Per state of `box` (kStates, in order), the header's two characters of `out` (certified, then
+// the default is_inside) against the library's decision `decide(state)` = {want, V}.
+struct Decision {
+  bool want;
+  double v;
+};
+struct HeaderAgreement {
+  int inside = 0, disagree = 0, not_default = 0;
+};
+template <class Decide>
+HeaderAgreement compare_header(const std::string& out, const StateBox& box, double c,
+                               Decide decide) {
+  HeaderAgreement a;
+  uint64_t s = 12345u;
+  for (int k = 0; k < kStates; ++k) {
+    const Decision d = decide(box.draw(s));
+    a.inside += d.want;
+    // A state within rounding of V = c may fall either way.
+    const char* got = out.c_str() + 2 * static_cast<size_t>(k);
+    if (d.want != (got[0] == '1') && std::abs(d.v - c) > 1e-9) ++a.disagree;
+    if (got[1] != got[0]) ++a.not_default;
+  }
+  return a;
+}
+
+// The library's certificate of a model file's V^(zo.degree), built as the command builds it,
+// and its level c, which the command's --json `j` reports.
+struct FileCertificate {
+  ZubovLyapunovN z;
+  CertifyResultN cert;
+  double c = 0;
+};
+void certify_file(const ModelFile& model, const ZubovLyapunovNOptions& zo, const nlohmann::json& j,
+                  FileCertificate& f) {
+  f.z = build_zubov_lyapunov(model, zo, "test");
+  ASSERT_TRUE(f.z.level.c && f.z.level.verified);
+  CertifyOptions o;
+  o.estimate_cct = false;
+  f.cert = certify(model, f.z.zu.V, *f.z.level.c, o);
+  ASSERT_TRUE(f.cert.c_certified);
+  f.c = *f.cert.c_certified;
+  EXPECT_DOUBLE_EQ(j.at("certified_level").get<double>(), f.c);
+}
+
 TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
   const TempDir dir;
-  const std::string header = dir.file("lkc.h").string();
-  const RunResult r = run_lyapkit(
-      "codegen --method zubov --degree 16 --phi 1,0,0.05 --lang c --name lkc --json --out '" +
-      header + "'");
+  const auto [header, r] = run_codegen(dir, "lkc.h", kZubov16 + " --lang c --name lkc --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   const std::string text = read_text(header);
@@ -124,32 +165,22 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
   const std::string out = run_header(dir, header, "lkc", box);
   ASSERT_EQ(out.size(), static_cast<size_t>(2 * kStates));
 
-  uint64_t s = 12345u;
-  int inside = 0, disagree = 0, not_default = 0;
-  for (int k = 0; k < kStates; ++k) {
-    const std::vector<double> x = box.draw(s);
+  const HeaderAgreement a = compare_header(out, box, c, [&](const std::vector<double>& x) {
     const double d = x[0], w = x[1], x1 = wrapped(d - sep);
-    const bool want = cert.best.cells.contains(x1, w) && z.zu.V.value(x1, w) <= c;
-    inside += want;
-    // A state within rounding of V = c may fall either way.
-    const char* got = out.c_str() + 2 * static_cast<size_t>(k);
-    if (want != (got[0] == '1') && std::abs(z.zu.V.value(x1, w) - c) > 1e-9) ++disagree;
-    if (got[1] != got[0]) ++not_default;
-  }
-  EXPECT_EQ(disagree, 0);
-  EXPECT_EQ(not_default, 0);
-  EXPECT_GT(inside, kStates / 100);  // the sample reaches into the region
+    return Decision{cert.best.cells.contains(x1, w) && z.zu.V.value(x1, w) <= c,
+                    z.zu.V.value(x1, w)};
+  });
+  EXPECT_EQ(a.disagree, 0);
+  EXPECT_EQ(a.not_default, 0);
+  EXPECT_GT(a.inside, kStates / 100);  // the sample reaches into the region
 }
 
 // `--uncertified`: only NAME_is_inside_sampled, the segment test (LyapunovRegion::contains) at
 // the sampled level, and a banner that says it is not proved; no NAME_is_inside to call.
 TEST(CliCodegenCertified, UncertifiedHeaderHasOnlyTheSampledTest) {
   const TempDir dir;
-  const std::string header = dir.file("lks.h").string();
-  const RunResult r = run_lyapkit(
-      "codegen --method zubov --degree 16 --phi 1,0,0.05 --uncertified --lang c --name lks "
-      "--json --out '" +
-      header + "'");
+  const auto [header, r] =
+      run_codegen(dir, "lks.h", kZubov16 + " --uncertified --lang c --name lks --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("decision"), "sampled");
@@ -180,11 +211,8 @@ TEST(CliCodegenCertified, UncertifiedHeaderHasOnlyTheSampledTest) {
 // names the certificate's level, cells and boxes.
 TEST(CliCodegenCertified, ModelFileHeaderAgreesWithItsCertificate) {
   const TempDir dir;
-  const std::string header = dir.file("lks.h").string();
-  const RunResult r = run_lyapkit(
-      "codegen --method zubov --model smib --lang c "
-      "--name lks --json --out '" +
-      header + "'");
+  const auto [header, r] =
+      run_codegen(dir, "lks.h", "--method zubov --model smib --lang c --name lks --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
 
@@ -192,14 +220,11 @@ TEST(CliCodegenCertified, ModelFileHeaderAgreesWithItsCertificate) {
   ZubovLyapunovNOptions zo;
   zo.degree = 16;  // codegen's default, and the certify default of a 2-state model
   ASSERT_EQ(default_certify_degree(model), zo.degree);
-  const ZubovLyapunovN z = build_zubov_lyapunov(model, zo, "test");
-  ASSERT_TRUE(z.level.c && z.level.verified);
-  CertifyOptions o;
-  o.estimate_cct = false;
-  const CertifyResultN cert = certify(model, z.zu.V, *z.level.c, o);
-  ASSERT_TRUE(cert.c_certified);
-  const double c = *cert.c_certified;
-  EXPECT_DOUBLE_EQ(j.at("certified_level").get<double>(), c);
+  FileCertificate f;
+  ASSERT_NO_FATAL_FAILURE(certify_file(model, zo, j, f));
+  const ZubovLyapunovN& z = f.z;
+  const CertifyResultN& cert = f.cert;
+  const double c = f.c;
   EXPECT_LE(c, *z.level.c);  // a proof holds below where V̇ = 0 touches {V ≤ c}
 
   const std::string text = read_text(header);
@@ -216,23 +241,16 @@ TEST(CliCodegenCertified, ModelFileHeaderAgreesWithItsCertificate) {
   const StateBox box{{{sep, 3.5}, {0.0, 10.0}}};  // B's box is about ±2 rad × ±7 rad/s
   const std::string out = run_header(dir, header, "lks", box);
   ASSERT_EQ(out.size(), static_cast<size_t>(2 * kStates));
-  uint64_t s = 12345u;
-  int inside = 0, disagree = 0, not_default = 0;
-  for (int k = 0; k < kStates; ++k) {
-    const std::vector<double> state = box.draw(s);
+  const HeaderAgreement a = compare_header(out, box, c, [&](const std::vector<double>& state) {
     Eigen::VectorXd x(2);
     x << wrapped(state[0] - sep), state[1];
     const double v = z.zu.V.value(x);
-    const bool want = cert.best.cells.contains(x.data()) && v <= c;
-    inside += want;
-    const char* got = out.c_str() + 2 * static_cast<size_t>(k);
-    if (want != (got[0] == '1') && std::abs(v - c) > 1e-9) ++disagree;  // rounding at V = c
-    if (got[1] != got[0]) ++not_default;
-  }
-  EXPECT_EQ(disagree, 0);
-  EXPECT_EQ(not_default, 0);
-  EXPECT_GT(inside, kStates / 100);
-  EXPECT_LT(inside, kStates - kStates / 100);  // and out of it
+    return Decision{cert.best.cells.contains(x.data()) && v <= c, v};
+  });
+  EXPECT_EQ(a.disagree, 0);
+  EXPECT_EQ(a.not_default, 0);
+  EXPECT_GT(a.inside, kStates / 100);
+  EXPECT_LT(a.inside, kStates - kStates / 100);  // and out of it
 }
 
 // The library's verdict when no level is certified: no region, the certificate's reason named.
@@ -256,7 +274,7 @@ TEST(CliCodegenCertified, NoCertifiedLevelIsRefusedByTheLibrary) {
 // is the default NAME_is_inside; the banner names the level, cells and boxes.
 TEST(CliCodegenCertified, ThreeStateHeaderAgreesWithItsCertificate) {
   const TempDir dir;
-  const std::string file = dir.file("p3.toml").string(), header = dir.file("p3.h").string();
+  const std::string file = dir.file("p3.toml").string();
   write_text(file,
              "name = \"pendulum_filter\"\n"
              "description = \"damped pendulum with a filtered damping feedback\"\n"
@@ -267,22 +285,19 @@ TEST(CliCodegenCertified, ThreeStateHeaderAgreesWithItsCertificate) {
              "[dynamics]\ntheta = \"omega\"\nomega = \"1 - a*sin(theta) - b*omega - z\"\n"
              "z = \"-4*z + omega\"\n"
              "[equilibrium]\ntheta = 0.25\nomega = 0.0\nz = 0.0\n");
-  const RunResult r = run_lyapkit("codegen --method zubov --model '" + file +
-                                  "' --degree 4 --lang c --name p3 --json --out '" + header + "'");
+  const auto [header, r] = run_codegen(
+      dir, "p3.h", "--method zubov --model '" + file + "' --degree 4 --lang c --name p3 --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
 
   const ModelFile model = ModelFile::load(file);
   ZubovLyapunovNOptions zo;
   zo.degree = 4;
-  const ZubovLyapunovN z = build_zubov_lyapunov(model, zo, "test");
-  ASSERT_TRUE(z.level.c && z.level.verified);
-  CertifyOptions o;
-  o.estimate_cct = false;
-  const CertifyResultN cert = certify(model, z.zu.V, *z.level.c, o);
-  ASSERT_TRUE(cert.c_certified);
-  const double c = *cert.c_certified;
-  EXPECT_DOUBLE_EQ(j.at("certified_level").get<double>(), c);
+  FileCertificate f;
+  ASSERT_NO_FATAL_FAILURE(certify_file(model, zo, j, f));
+  const ZubovLyapunovN& z = f.z;
+  const CertifyResultN& cert = f.cert;
+  const double c = f.c;
   EXPECT_EQ(j.at("degree").get<int>(), 4);
 
   const std::string text = read_text(header);
@@ -301,36 +316,29 @@ TEST(CliCodegenCertified, ThreeStateHeaderAgreesWithItsCertificate) {
   const StateBox box{{{sep[0], 4.0}, {sep[1], 4.0}, {sep[2], 11.0}}};
   const std::string out = run_header(dir, header, "p3", box);
   ASSERT_EQ(out.size(), static_cast<size_t>(2 * kStates));
-  uint64_t s = 12345u;
-  int inside = 0, disagree = 0, not_default = 0, library_disagree = 0;
-  for (int k = 0; k < kStates; ++k) {
-    const std::vector<double> state = box.draw(s);
+  int library_disagree = 0;
+  const HeaderAgreement a = compare_header(out, box, c, [&](const std::vector<double>& state) {
     const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(state.data(), 3);
     Eigen::VectorXd y(3);
     y << wrapped(state[0] - sep[0]), state[1] - sep[1], state[2] - sep[2];
     const double v = z.zu.V.value(y);
     const bool want = cert.best.cells.contains(y.data()) && v <= c;
-    inside += want;
-    const char* got = out.c_str() + 2 * static_cast<size_t>(k);
-    if (want != (got[0] == '1') && std::abs(v - c) > 1e-9) ++disagree;  // rounding at V = c
-    if (got[1] != got[0]) ++not_default;
     if (evaluator_is_inside_certified(spec, x) != want && std::abs(v - c) > 1e-9)
       ++library_disagree;
-  }
-  EXPECT_EQ(disagree, 0);
-  EXPECT_EQ(not_default, 0);
+    return Decision{want, v};
+  });
+  EXPECT_EQ(a.disagree, 0);
+  EXPECT_EQ(a.not_default, 0);
   EXPECT_EQ(library_disagree, 0);
-  EXPECT_GT(inside, kStates / 100);
-  EXPECT_LT(inside, kStates - kStates / 100);
+  EXPECT_GT(a.inside, kStates / 100);
+  EXPECT_LT(a.inside, kStates - kStates / 100);
 }
 
 // A model of 4 states has no certified header: one stderr line naming the model and its states,
 // before V is built; non-zero exit, no header written.
 TEST(CliCodegenCertified, FourStatesIsOneClearLine) {
   const TempDir dir;
-  const std::string header = dir.file("x.h").string();
-  const RunResult r =
-      run_lyapkit("codegen --method zubov --model smib_one_axis --out '" + header + "'");
+  const auto [header, r] = run_codegen(dir, "x.h", "--method zubov --model smib_one_axis");
   EXPECT_NE(r.status, 0);
   EXPECT_EQ(line_count(r.err), 1) << r.err;
   EXPECT_NE(r.err.find("model smib_one_axis has 4 states"), std::string::npos) << r.err;

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "tests/apps/cli_runner.h"
+#include "tests/apps/codegen_run.h"
 
 namespace {
 
@@ -19,11 +19,8 @@ using namespace lyapkit::test;
 
 TEST(CliCodegen, AcceptanceHeaderCompilesAsStrictC99) {
   const TempDir dir;
-  const std::string header = dir.file("lkv.h").string();
-  const RunResult r = run_lyapkit(
-      "codegen --method zubov --degree 16 --phi 1,0,0.05 --lang c "
-      "--precision double --name lkv --out '" +
-      header + "'");
+  const auto [header, r] =
+      run_codegen(dir, "lkv.h", kZubov16 + " --lang c --precision double --name lkv");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
   EXPECT_NE(r.out.find("wrote"), std::string::npos) << r.out;
@@ -53,12 +50,10 @@ TEST(CliCodegen, AcceptanceHeaderCompilesAsStrictC99) {
 
 TEST(CliCodegen, BannerNamesEveryInputAndJsonReportsTheFile) {
   const TempDir dir;
-  const std::string header = dir.file("v4.hpp").string();
-  const RunResult r = run_lyapkit(
-      "codegen --method zubov --degree 4 --phi 1,0,0.1 --rf 2 "
-      "--set Ki=120 --lang cpp --precision float --name v4 --no-wrap "
-      "--json --out '" +
-      header + "'");
+  const auto [header, r] =
+      run_codegen(dir, "v4.hpp",
+                  "--method zubov --degree 4 --phi 1,0,0.1 --rf 2 --set Ki=120 --lang cpp "
+                  "--precision float --name v4 --no-wrap --json");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err, "");
   const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -133,9 +128,7 @@ TEST(CliCodegen, AtrmHeaderCompilesAsStrictC99AndCpp17) {
 TEST(CliCodegen, AtrmUsesTheBestCertifiedExpansionWhenLaterOnesCannotGrow) {
   // K_p = 20: the degree-10 expansion is certified, 14..22 cannot grow (solvers/atrm_test).
   const TempDir dir;
-  const std::string header = dir.file("k20.h").string();
-  const RunResult r =
-      run_lyapkit("codegen --method atrm --set Kp=20 --json --name k20 --out '" + header + "'");
+  const auto [header, r] = run_codegen(dir, "k20.h", "--method atrm --set Kp=20 --json --name k20");
   ASSERT_EQ(r.status, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_GE(j.at("degree").get<int>(), 10);

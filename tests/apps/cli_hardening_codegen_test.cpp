@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/apps/bounded_run.h"
@@ -20,7 +21,7 @@ TEST(CliHardeningCodegen, EveryCaseEndsWithARightAnswerOrOneClearLine) {
   const std::string out = "'" + dir.file("v.h").string() + "'";
   const std::string zubov = "codegen --method zubov --degree 4 --double --out " + out;
   const std::string atrm_gen = "codegen --method atrm --degrees 4 --out " + out;
-  const std::vector<HardeningCase> cases = {
+  std::vector<HardeningCase> cases = {
       // Non-finite inputs and results of atrm: an error naming the field, never JSON null.
       {"atrm --v0 1e308,0,1e308 --json", "atrm: v0"},
       {"atrm --v0 1e308,0,1e308 --k0 0.8 --json", "atrm: v0"},
@@ -52,34 +53,10 @@ TEST(CliHardeningCodegen, EveryCaseEndsWithARightAnswerOrOneClearLine) {
          EXPECT_TRUE(j.at("certified").get<bool>());
          EXPECT_EQ(j.at("degree"), 10);
        }},
-      // codegen: the other method's options are refused, not ignored.
-      {"codegen --method atrm --phi 1,0,1 --out " + out, "--phi is an option of --method zubov"},
-      {"codegen --method atrm --degree 8 --out " + out, "--degree is an option of --method zubov"},
-      {"codegen --method atrm --double --out " + out, "--double is an option of --method zubov"},
-      {"codegen --method atrm --rays 100 --out " + out, "--rays is an option of --method zubov"},
-      {zubov + " --v0 1,0,1", "--v0 is an option of --method atrm"},
-      {zubov + " --k0 1", "--k0 is an option of --method atrm"},
-      {zubov + " --degrees 4,8", "--degrees is an option of --method atrm"},
-      {zubov + " --margin 0.5", "--margin is an option of --method atrm"},
+      // codegen: atrm's checks hold in it; numbers follow the grammar (more cases below).
       {atrm_gen + " --v0 1e308,0,1e308 --k0 1", "atrm: v0"},
       {atrm_gen + " --k0 inf", "--k0: expected a decimal number"},
       {"codegen --method zubov --degree 0x10 --out " + out, "--degree: expected an integer"},
-      {zubov + " --phi 1,,0.05", "--phi: empty item in '1,,0.05'"},
-      {zubov + " --phi '1,0, 0.05'", "--phi: expected a decimal number"},
-      {zubov + " --phi 1,nan,0.05", "--phi: expected a decimal number"},
-      {zubov + " --rays 0x100", "--rays: expected an integer"},
-      {zubov + " --rf inf", "--rf: expected a decimal number"},
-      {"codegen --method atrm --degrees 4,,8 --out " + out, "--degrees: empty item"},
-      {"codegen --method atrm --k0 0x1 --out " + out, "--k0: expected a decimal number"},
-      // Names: reserved identifiers and keywords.
-      {zubov + " --name _X", "'_X'"},
-      {zubov + " --name __x", "'__x'"},
-      {zubov + " --name a__b", "'a__b'"},
-      {zubov + " --name _lower", "'_lower'"},
-      {zubov + " --name trailing_", "'trailing_'"},
-      {zubov + " --name double", "keyword"},
-      {zubov + " --name class", "keyword"},
-      {zubov + " --name abc", ""},
       // The header and the JSON never share stdout; the output file is written atomically.
       {"codegen --method zubov --degree 4 --double --json --out /dev/stdout", "stdout"},
       {"codegen --method zubov --degree 4 --double --json --out /dev/fd/1", "stdout"},
@@ -89,6 +66,40 @@ TEST(CliHardeningCodegen, EveryCaseEndsWithARightAnswerOrOneClearLine) {
       {"codegen --method zubov --degree 4 --double --json --out " + out, "",
        [](const json& j) { EXPECT_EQ(j.at("degree"), 4); }},
   };
+  // codegen --method atrm ARGS --out: the other method's options are refused, not ignored, and
+  // every number follows the grammar.
+  const std::pair<const char*, const char*> atrm_cases[] = {
+      {"--phi 1,0,1", "--phi is an option of --method zubov"},
+      {"--degree 8", "--degree is an option of --method zubov"},
+      {"--double", "--double is an option of --method zubov"},
+      {"--rays 100", "--rays is an option of --method zubov"},
+      {"--degrees 4,,8", "--degrees: empty item"},
+      {"--k0 0x1", "--k0: expected a decimal number"},
+  };
+  for (const auto& [args, message] : atrm_cases)
+    cases.push_back({"codegen --method atrm " + std::string(args) + " --out " + out, message});
+  // codegen --method zubov (degree 4, double) + ARGS: atrm's options refused; numbers; names
+  // (reserved identifiers and keywords refused, "abc" accepted).
+  const std::pair<const char*, const char*> zubov_cases[] = {
+      {" --v0 1,0,1", "--v0 is an option of --method atrm"},
+      {" --k0 1", "--k0 is an option of --method atrm"},
+      {" --degrees 4,8", "--degrees is an option of --method atrm"},
+      {" --margin 0.5", "--margin is an option of --method atrm"},
+      {" --phi 1,,0.05", "--phi: empty item in '1,,0.05'"},
+      {" --phi '1,0, 0.05'", "--phi: expected a decimal number"},
+      {" --phi 1,nan,0.05", "--phi: expected a decimal number"},
+      {" --rays 0x100", "--rays: expected an integer"},
+      {" --rf inf", "--rf: expected a decimal number"},
+      {" --name _X", "'_X'"},
+      {" --name __x", "'__x'"},
+      {" --name a__b", "'a__b'"},
+      {" --name _lower", "'_lower'"},
+      {" --name trailing_", "'trailing_'"},
+      {" --name double", "keyword"},
+      {" --name class", "keyword"},
+      {" --name abc", ""},
+  };
+  for (const auto& [args, message] : zubov_cases) cases.push_back({zubov + args, message});
   for (const HardeningCase& c : cases) check_hardening_case(c);
 }
 
