@@ -13,6 +13,36 @@
 
 namespace {
 
+// Per iteration: B exactly at `degree` and its closed-form Solution from p0, then p(t) at the
+// 100 times t = k·dt.
+template <class Solution, class System, class Matrix>
+void time_closed_form(benchmark::State& state, const System& system, int degree, const Matrix& A,
+                      const Eigen::VectorXd& p0, double dt) {
+  for (auto _ : state) {
+    const lyapkit::AtrmMatrix B = lyapkit::atrm_matrix_exact(system, degree);
+    const Solution sol(B, A, p0);
+    double sum = 0;
+    for (int k = 0; k < 100; ++k) sum += sol.coefficients(dt * k)[0];
+    benchmark::DoNotOptimize(sum);
+  }
+}
+
+// Per iteration: run(), its result kept.
+template <class Run>
+void time_runs(benchmark::State& state, Run run) {
+  for (auto _ : state) {
+    auto r = run();
+    benchmark::DoNotOptimize(r);
+  }
+}
+
+// The built-in's expansions 4, 8, 12.
+lyapkit::AtrmOptions three_expansions() {
+  lyapkit::AtrmOptions o;
+  o.degrees = {4, 8, 12};
+  return o;
+}
+
 // B exactly and its closed-form solution at degree range(0), then p(t) at 100 times.
 void BM_AtrmClosedForm(benchmark::State& state) {
   const int degree = static_cast<int>(state.range(0));
@@ -22,33 +52,20 @@ void BM_AtrmClosedForm(benchmark::State& state) {
   const Eigen::Matrix2d A = system.linear_part();
   const Eigen::VectorXd p0 =
       lyapkit::atrm_pack(lyapkit::quadratic_lyapunov(A, Eigen::Matrix2d::Identity()), degree);
-  for (auto _ : state) {
-    const lyapkit::AtrmMatrix B = lyapkit::atrm_matrix_exact(system, degree);
-    const lyapkit::AtrmSolution sol(B, A, p0);
-    double sum = 0;
-    for (int k = 0; k < 100; ++k) sum += sol.coefficients(0.002 * k)[0];
-    benchmark::DoNotOptimize(sum);
-  }
+  time_closed_form<lyapkit::AtrmSolution>(state, system, degree, A, p0, 0.002);
 }
 BENCHMARK(BM_AtrmClosedForm)
     ->ArgName("N")
-    ->Arg(4)
-    ->Arg(8)
-    ->Arg(12)
-    ->Arg(22)
+    ->ArgsProduct({{4, 8, 12, 22}})
     ->Unit(benchmark::kMillisecond);
 
 // Three expansions 4, 8, 12: closed forms, t_s searches, final checks and areas (no CCT).
 void BM_AtrmThreeExpansions(benchmark::State& state) {
   const lyapkit::GflModel model{lyapkit::Params{}};
-  lyapkit::AtrmOptions o;
-  o.degrees = {4, 8, 12};
+  lyapkit::AtrmOptions o = three_expansions();
   o.estimate_cct = false;
   o.adaptive = state.range(0) != 0;
-  for (auto _ : state) {
-    lyapkit::AtrmResult r = lyapkit::atrm(model, o);
-    benchmark::DoNotOptimize(r);
-  }
+  time_runs(state, [&] { return lyapkit::atrm(model, o); });
 }
 BENCHMARK(BM_AtrmThreeExpansions)
     ->ArgName("adaptive")
@@ -59,12 +76,8 @@ BENCHMARK(BM_AtrmThreeExpansions)
 // The same with the estimated CCT of every expansion and the real CCT (what the CLI does).
 void BM_AtrmThreeExpansionsWithCct(benchmark::State& state) {
   const lyapkit::GflModel model{lyapkit::Params{}};
-  lyapkit::AtrmOptions o;
-  o.degrees = {4, 8, 12};
-  for (auto _ : state) {
-    lyapkit::AtrmResult r = lyapkit::atrm(model, o);
-    benchmark::DoNotOptimize(r);
-  }
+  const lyapkit::AtrmOptions o = three_expansions();
+  time_runs(state, [&] { return lyapkit::atrm(model, o); });
 }
 BENCHMARK(BM_AtrmThreeExpansionsWithCct)->Unit(benchmark::kMillisecond);
 
@@ -81,21 +94,11 @@ void BM_AtrmNClosedForm(benchmark::State& state) {
   const lyapkit::AtrmLayoutN layout(3, degree);
   const Eigen::VectorXd p0 =
       layout.pack(lyapkit::quadratic_lyapunov_n(A, Eigen::MatrixXd::Identity(3, 3)));
-  for (auto _ : state) {
-    const lyapkit::AtrmMatrix B = lyapkit::atrm_matrix_exact(system, degree);
-    const lyapkit::AtrmSolutionN sol(B, A, p0);
-    double sum = 0;
-    for (int k = 0; k < 100; ++k) sum += sol.coefficients(0.0002 * k)[0];
-    benchmark::DoNotOptimize(sum);
-  }
+  time_closed_form<lyapkit::AtrmSolutionN>(state, system, degree, A, p0, 0.0002);
 }
 BENCHMARK(BM_AtrmNClosedForm)
     ->ArgName("N")
-    ->Arg(4)
-    ->Arg(6)
-    ->Arg(8)
-    ->Arg(10)
-    ->Arg(14)
+    ->ArgsProduct({{4, 6, 8, 10, 14}})
     ->Unit(benchmark::kMillisecond);
 
 // n = 3: atrm_n with the default expansions 4, 6, 8, 10 (Taylor expansion, closed forms, t_s
@@ -104,10 +107,7 @@ void BM_AtrmNDefaultExpansions(benchmark::State& state) {
   const lyapkit::ModelFile model = lpf_model();
   lyapkit::AtrmNOptions o;
   o.estimate_cct = false;
-  for (auto _ : state) {
-    lyapkit::AtrmNResult r = lyapkit::atrm_n(model, o);
-    benchmark::DoNotOptimize(r);
-  }
+  time_runs(state, [&] { return lyapkit::atrm_n(model, o); });
 }
 BENCHMARK(BM_AtrmNDefaultExpansions)->Unit(benchmark::kMillisecond);
 

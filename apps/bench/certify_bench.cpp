@@ -45,21 +45,16 @@ void run(benchmark::State& state, bool search) {
   state.counters["boxes"] = static_cast<double>(boxes);
 }
 
+// 1 and 2 threads, wall time.
+void one_and_two_threads(benchmark::internal::Benchmark* b) {
+  b->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
 void BM_CertifyZubov16Proof(benchmark::State& state) { run(state, false); }
-BENCHMARK(BM_CertifyZubov16Proof)
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(3)
-    ->UseRealTime();
+BENCHMARK(BM_CertifyZubov16Proof)->Apply(one_and_two_threads)->Iterations(3);
 
 void BM_CertifyZubov16WithLevelSearch(benchmark::State& state) { run(state, true); }
-BENCHMARK(BM_CertifyZubov16WithLevelSearch)
-    ->Arg(1)
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1)
-    ->UseRealTime();
+BENCHMARK(BM_CertifyZubov16WithLevelSearch)->Apply(one_and_two_threads)->Iterations(1);
 
 void BM_CertifyZubov16Command(benchmark::State& state) {
   long boxes = 0;

@@ -40,124 +40,88 @@ const States& states() {
   return s;
 }
 
-void BM_GeneratedValueDouble(benchmark::State& state) {
-  const States& s = states();
-  size_t k = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(lkbench_d_value(s.delta[k], s.omega[k]));
-    k = (k + 1) & (kStates - 1);
-  }
+// Registers NAME: per iteration, call(s, k) on the next of the kStates states k (cycled).
+template <class Call>
+void per_state(const char* name, Call call) {
+  benchmark::RegisterBenchmark(name, [call](benchmark::State& state) mutable {
+    const States& s = states();
+    size_t k = 0;
+    for (auto _ : state) {
+      call(s, k);
+      k = (k + 1) & (kStates - 1);
+    }
+  });
 }
-BENCHMARK(BM_GeneratedValueDouble);
 
-void BM_GeneratedValueDoublePlainHorner(benchmark::State& state) {
-  const States& s = states();
-  size_t k = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(lkbench_h_value(s.delta[k], s.omega[k]));
-    k = (k + 1) & (kStates - 1);
-  }
+// Registers NAME: per iteration, call(s) on all kStates states (the batch forms); the counter
+// "per_state" is the time per state.
+template <class Call>
+void all_states(const char* name, Call call) {
+  benchmark::RegisterBenchmark(name, [call](benchmark::State& state) mutable {
+    const States& s = states();
+    for (auto _ : state) {
+      call(s);
+      benchmark::ClobberMemory();
+    }
+    state.counters["per_state"] = benchmark::Counter(
+        kStates, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  });
 }
-BENCHMARK(BM_GeneratedValueDoublePlainHorner);
 
-void BM_GeneratedGradientDouble(benchmark::State& state) {
-  const States& s = states();
-  size_t k = 0;
-  double g[2];
-  for (auto _ : state) {
+// Registers NAME: F(delta, omega) of the next state per iteration (a double header's V or
+// decision).
+template <auto F>
+void scalar(const char* name) {
+  per_state(name,
+            [](const States& s, size_t k) { benchmark::DoNotOptimize(F(s.delta[k], s.omega[k])); });
+}
+
+// A gradient call's output, kept from the optimiser.
+template <class T>
+void keep(const T (&g)[2]) {
+  benchmark::DoNotOptimize(g);
+  benchmark::ClobberMemory();
+}
+
+const bool kRegistered = [] {
+  scalar<lkbench_d_value>("BM_GeneratedValueDouble");
+  scalar<lkbench_h_value>("BM_GeneratedValueDoublePlainHorner");
+  per_state("BM_GeneratedGradientDouble", [](const States& s, size_t k) {
+    double g[2];
     lkbench_d_gradient(s.delta[k], s.omega[k], g);
-    benchmark::DoNotOptimize(g);
-    benchmark::ClobberMemory();
-    k = (k + 1) & (kStates - 1);
-  }
-}
-BENCHMARK(BM_GeneratedGradientDouble);
-
-void BM_GeneratedValueGradientDouble(benchmark::State& state) {
-  const States& s = states();
-  size_t k = 0;
-  double g[2];
-  for (auto _ : state) {
+    keep(g);
+  });
+  per_state("BM_GeneratedValueGradientDouble", [](const States& s, size_t k) {
+    double g[2];
     benchmark::DoNotOptimize(lkbench_d_value_gradient(s.delta[k], s.omega[k], g));
-    benchmark::DoNotOptimize(g);
-    benchmark::ClobberMemory();
-    k = (k + 1) & (kStates - 1);
-  }
-}
-BENCHMARK(BM_GeneratedValueGradientDouble);
-
-// The default header's decision: the range, the cell of the certified region, one V.
-void BM_GeneratedIsInsideDouble(benchmark::State& state) {
-  const States& s = states();
-  size_t k = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(lkbench_d_is_inside(s.delta[k], s.omega[k]));
-    k = (k + 1) & (kStates - 1);
-  }
-}
-BENCHMARK(BM_GeneratedIsInsideDouble);
-
-// `codegen --uncertified`: the sampled segment test (range test + 128 values of V).
-void BM_GeneratedIsInsideSampledDouble(benchmark::State& state) {
-  const States& s = states();
-  size_t k = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(lkbench_s_is_inside_sampled(s.delta[k], s.omega[k]));
-    k = (k + 1) & (kStates - 1);
-  }
-}
-BENCHMARK(BM_GeneratedIsInsideSampledDouble);
-
-// The batch forms over all kStates states per iteration; `per_state` is the time per state.
-void BM_GeneratedValueBatchDouble(benchmark::State& state) {
-  const States& s = states();
-  std::vector<double> v(kStates);
-  for (auto _ : state) {
-    lkbench_d_value_batch(kStates, s.delta.data(), s.omega.data(), v.data());
-    benchmark::DoNotOptimize(v.data());
-    benchmark::ClobberMemory();
-  }
-  state.counters["per_state"] = benchmark::Counter(
-      kStates, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-}
-BENCHMARK(BM_GeneratedValueBatchDouble);
-
-void BM_GeneratedGradientBatchDouble(benchmark::State& state) {
-  const States& s = states();
-  std::vector<double> g1(kStates), g2(kStates);
-  for (auto _ : state) {
+    keep(g);
+  });
+  // The default header's decision: the range, the cell of the certified region, one V.
+  scalar<lkbench_d_is_inside>("BM_GeneratedIsInsideDouble");
+  // `codegen --uncertified`: the sampled segment test (range test + 128 values of V).
+  scalar<lkbench_s_is_inside_sampled>("BM_GeneratedIsInsideSampledDouble");
+  all_states("BM_GeneratedValueBatchDouble",
+             [v = std::vector<double>(kStates)](const States& s) mutable {
+               lkbench_d_value_batch(kStates, s.delta.data(), s.omega.data(), v.data());
+               benchmark::DoNotOptimize(v.data());
+             });
+  all_states("BM_GeneratedGradientBatchDouble", [g1 = std::vector<double>(kStates),
+                                                 g2 = std::vector<double>(kStates)](
+                                                    const States& s) mutable {
     lkbench_d_gradient_batch(kStates, s.delta.data(), s.omega.data(), g1.data(), g2.data());
     benchmark::DoNotOptimize(g1.data());
     benchmark::DoNotOptimize(g2.data());
-    benchmark::ClobberMemory();
-  }
-  state.counters["per_state"] = benchmark::Counter(
-      kStates, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-}
-BENCHMARK(BM_GeneratedGradientBatchDouble);
-
-void BM_GeneratedValueFloat(benchmark::State& state) {
-  const States& s = states();
-  size_t k = 0;
-  for (auto _ : state) {
+  });
+  per_state("BM_GeneratedValueFloat", [](const States& s, size_t k) {
     benchmark::DoNotOptimize(lkbench_f_value(s.delta_f[k], s.omega_f[k]));
-    k = (k + 1) & (kStates - 1);
-  }
-}
-BENCHMARK(BM_GeneratedValueFloat);
-
-void BM_GeneratedGradientFloat(benchmark::State& state) {
-  const States& s = states();
-  size_t k = 0;
-  float g[2];
-  for (auto _ : state) {
+  });
+  per_state("BM_GeneratedGradientFloat", [](const States& s, size_t k) {
+    float g[2];
     lkbench_f_gradient(s.delta_f[k], s.omega_f[k], g);
-    benchmark::DoNotOptimize(g);
-    benchmark::ClobberMemory();
-    k = (k + 1) & (kStates - 1);
-  }
-}
-BENCHMARK(BM_GeneratedGradientFloat);
+    keep(g);
+  });
+  return true;
+}();
 
 // The library's Horner loop (Polynomial2::value) on a dense polynomial of the same degree and
 // shape (terms of degree 2..16, random coefficients), for comparison.

@@ -35,29 +35,32 @@ void get(httplib::Client& client, const std::string& query, benchmark::State& st
   if (!res || res->status != 200) state.SkipWithError("the request failed");
 }
 
-void BM_ApiZubovCold(benchmark::State& state) {
-  auto client = server().client();
-  static int variant = 0;
-  for (auto _ : state) get(client, zubov_query(state, ++variant), state);
+// The page's queries, M = 8, 16, 20, 24 in exact and double arithmetic; wall time.
+void page_queries(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"M", "double"})
+      ->ArgsProduct({{8, 16, 20, 24}, {0, 1}})
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
 }
-BENCHMARK(BM_ApiZubovCold)
-    ->ArgNames({"M", "double"})
-    ->ArgsProduct({{8, 16, 20, 24}, {0, 1}})
-    ->Iterations(5)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+
+// A query never asked before per iteration (the caller's `variant` counts them): at the
+// parameter point visited before, or with `new_point` at a new one.
+void new_queries(benchmark::State& state, int& variant, bool new_point) {
+  auto client = server().client();
+  for (auto _ : state) get(client, zubov_query(state, ++variant, new_point), state);
+}
+
+void BM_ApiZubovCold(benchmark::State& state) {
+  static int variant = 0;
+  new_queries(state, variant, false);
+}
+BENCHMARK(BM_ApiZubovCold)->Apply(page_queries)->Iterations(5);
 
 void BM_ApiZubovFirstVisit(benchmark::State& state) {
-  auto client = server().client();
   static int variant = 0;
-  for (auto _ : state) get(client, zubov_query(state, ++variant, true), state);
+  new_queries(state, variant, true);
 }
-BENCHMARK(BM_ApiZubovFirstVisit)
-    ->ArgNames({"M", "double"})
-    ->ArgsProduct({{8, 16, 20, 24}, {0, 1}})
-    ->Iterations(5)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_ApiZubovFirstVisit)->Apply(page_queries)->Iterations(5);
 
 void BM_ApiZubovCached(benchmark::State& state) {
   auto client = server().client();
@@ -65,10 +68,6 @@ void BM_ApiZubovCached(benchmark::State& state) {
   get(client, query, state);  // computed once, before the timing
   for (auto _ : state) get(client, query, state);
 }
-BENCHMARK(BM_ApiZubovCached)
-    ->ArgNames({"M", "double"})
-    ->ArgsProduct({{8, 16, 20, 24}, {0, 1}})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_ApiZubovCached)->Apply(page_queries);
 
 }  // namespace

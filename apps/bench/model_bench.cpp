@@ -62,18 +62,30 @@ void BM_BuiltInGflRhs(benchmark::State& state) {
 }
 BENCHMARK(BM_BuiltInGflRhs);
 
-lyapkit::Arithmetic arithmetic(const benchmark::State& state) {
-  return state.range(1) ? lyapkit::Arithmetic::kExact : lyapkit::Arithmetic::kDouble;
+// Zubov options of degree M = range(0), exact (range(1) = 1) or double.
+template <class Options>
+Options from_args(const benchmark::State& state) {
+  Options options;
+  options.degree = static_cast<int>(state.range(0));
+  options.arithmetic = state.range(1) ? lyapkit::Arithmetic::kExact : lyapkit::Arithmetic::kDouble;
+  return options;
+}
+
+// The 3-state runs' φ: q = (1, 0, 0, 0.05, 0, 1).
+lyapkit::ZubovNOptions with_lpf_phi(lyapkit::ZubovNOptions options) {
+  options.q = {1.0, 0.0, 0.0, 0.05, 0.0, 1.0};
+  return options;
+}
+
+// The 2-state runs' arguments: M = 16, double and exact.
+void m16_double_and_exact(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"M", "exact"})->Args({16, 0})->Args({16, 1})->Unit(benchmark::kMillisecond);
 }
 
 // n = 3: the PLL with a low-pass filter, M = range(0), exact (range(1) = 1) or double.
 void BM_ZubovN3(benchmark::State& state) {
-  const int degree = static_cast<int>(state.range(0));
-  const auto system = model("gfl_pll_lpf").taylor({degree - 1});
-  lyapkit::ZubovNOptions options;
-  options.degree = degree;
-  options.q = {1.0, 0.0, 0.0, 0.05, 0.0, 1.0};
-  options.arithmetic = arithmetic(state);
+  const lyapkit::ZubovNOptions options = with_lpf_phi(from_args<lyapkit::ZubovNOptions>(state));
+  const auto system = model("gfl_pll_lpf").taylor({options.degree - 1});
   for (auto _ : state) benchmark::DoNotOptimize(lyapkit::zubov_n(system, options));
 }
 BENCHMARK(BM_ZubovN3)
@@ -91,30 +103,18 @@ lyapkit::TaylorSystem gfl_taylor() {
 
 void BM_ZubovN2(benchmark::State& state) {
   const auto system = lyapkit::taylor_n(gfl_taylor());
-  lyapkit::ZubovNOptions options;
-  options.degree = static_cast<int>(state.range(0));
+  lyapkit::ZubovNOptions options = from_args<lyapkit::ZubovNOptions>(state);
   options.q = {1.0, 0.0, 0.05};
-  options.arithmetic = arithmetic(state);
   for (auto _ : state) benchmark::DoNotOptimize(lyapkit::zubov_n(system, options));
 }
-BENCHMARK(BM_ZubovN2)
-    ->ArgNames({"M", "exact"})
-    ->Args({16, 0})
-    ->Args({16, 1})
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ZubovN2)->Apply(m16_double_and_exact);
 
 void BM_Zubov2(benchmark::State& state) {
   const auto system = gfl_taylor();
-  lyapkit::ZubovOptions options;
-  options.degree = static_cast<int>(state.range(0));
-  options.arithmetic = arithmetic(state);
+  const lyapkit::ZubovOptions options = from_args<lyapkit::ZubovOptions>(state);
   for (auto _ : state) benchmark::DoNotOptimize(lyapkit::zubov(system, options));
 }
-BENCHMARK(BM_Zubov2)
-    ->ArgNames({"M", "exact"})
-    ->Args({16, 0})
-    ->Args({16, 1})
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Zubov2)->Apply(m16_double_and_exact);
 
 // The 3-state critical level (default options: 2000 search and 8000 check directions) of the
 // double M = 10 Zubov function.
@@ -122,9 +122,8 @@ void BM_CriticalLevelN3(benchmark::State& state) {
   const auto& file = model("gfl_pll_lpf");
   lyapkit::ZubovNOptions options;
   options.degree = 10;
-  options.q = {1.0, 0.0, 0.0, 0.05, 0.0, 1.0};
   options.arithmetic = lyapkit::Arithmetic::kDouble;
-  const auto z = lyapkit::zubov_n(file.taylor({9}), options);
+  const auto z = lyapkit::zubov_n(file.taylor({9}), with_lpf_phi(options));
   const auto f = lyapkit::shifted_field(file.stage(Stage::kPostFault),
                                         file.scenario().post_fault_equilibrium());
   for (auto _ : state) benchmark::DoNotOptimize(lyapkit::critical_level_n(z.V, f));
