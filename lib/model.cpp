@@ -18,18 +18,6 @@ constexpr double kMaxEquivalentImpedance = 1e3;
 
 }  // namespace
 
-const char* stage_name(Stage stage) {
-  switch (stage) {
-    case Stage::kPreFault:
-      return "pre-fault";
-    case Stage::kFault:
-      return "fault";
-    case Stage::kPostFault:
-      return "post-fault";
-  }
-  return "?";
-}
-
 double StageModel::ucq(double delta) const {
   return Zeq1 * Ug * std::sin(theta1 - delta) + Zeq2 * Ic * std::sin(theta2 + phi_I);
 }
@@ -103,7 +91,7 @@ GflModel::GflModel(const Params& params)
     : params_(params),
       normal_(make_stage(params, Stage::kPreFault)),
       fault_(make_stage(params, Stage::kFault)) {
-  params_.validate();
+  params_.validate("model");
   for (const StageModel* s : {&normal_, &fault_})
     if (!(s->Zeq1 > 0 && s->Zeq1 <= kMaxEquivalentImpedance && s->Zeq2 <= kMaxEquivalentImpedance))
       throw Error(fmt::format(

@@ -8,11 +8,9 @@
 #include <string>
 
 #include "lib/params.h"
+#include "lib/system.h"
 
 namespace lyapkit {
-
-enum class Stage { kPreFault, kFault, kPostFault };
-const char* stage_name(Stage stage);
 
 // One stage's network reduced to the PLL's view, eq. (1)-(3). Angles in rad, ω in rad/s.
 struct StageModel {

@@ -86,10 +86,10 @@ void Params::load_toml(const std::string& path) {
   }
 }
 
-void Params::validate() const {
-  for (const auto& info : param_table()) check_param_range(info, this->*info.member, "model");
-  auto require = [](bool ok, const char* key, const char* rule, double got) {
-    if (!ok) throw Error(fmt::format("model: {} must be {}, got {}", key, rule, got));
+void Params::validate(const char* where) const {
+  for (const auto& info : param_table()) check_param_range(info, this->*info.member, where);
+  auto require = [where](bool ok, const char* key, const char* rule, double got) {
+    if (!ok) throw Error(fmt::format("{}: {} must be {}, got {}", where, key, rule, got));
   };
   require(std::hypot(Rg, Xg) > 0, "Zg = Rg + jXg", "non-zero", std::hypot(Rg, Xg));
   require(std::hypot(Rl, Xl) > 0, "Zl = Rl + jXl", "non-zero", std::hypot(Rl, Xl));

@@ -29,7 +29,7 @@ struct Params {
   // Throws Error naming the parameter, its range and unit if a value lies outside its
   // plausible range (param_table()) or the impedances cannot describe a network (Z_g = 0,
   // Z_l = 0).
-  void validate() const;
+  void validate(const char* where) const;
 };
 
 // One parameter and its plausible range [min, max]: physically meaningful values for a

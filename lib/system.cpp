@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "lib/enum_names.h"
 #include "lib/error.h"
 
 namespace lyapkit {
@@ -39,6 +40,13 @@ std::string text_of(const std::vector<std::complex<double>>& eigenvalues) {
 }
 
 }  // namespace
+
+const char* stage_name(Stage stage) {
+  static constexpr EnumNames<Stage, 3> kNames{{{Stage::kPreFault, "pre-fault"},
+                                               {Stage::kFault, "fault"},
+                                               {Stage::kPostFault, "post-fault"}}};
+  return enum_name(kNames, stage);
+}
 
 System::System(std::string name, std::vector<StateInfo> states, std::vector<NamedValue> parameters,
                std::vector<NamedValue> derived)

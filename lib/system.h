@@ -11,9 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "lib/model.h"
-
 namespace lyapkit {
+
+// The three stages of a fault scenario.
+enum class Stage { kPreFault, kFault, kPostFault };
+const char* stage_name(Stage stage);  // "pre-fault", "fault", "post-fault"
 
 struct StateInfo {
   std::string name;

@@ -161,31 +161,32 @@ TimeBracket first_failing_time(const AtrmTimeSearch& search, bool check_start,
   return {lo, hi};
 }
 
-void AtrmOptions::validate() const {
-  validate_atrm_degrees(degrees, "atrm");
+void AtrmOptions::validate(const char* where) const {
+  validate_atrm_degrees(degrees, where);
   if (v0) {
     const auto& [a, b, c] = *v0;
     const double discriminant = 4 * a * c - b * b;
     if (!(std::isfinite(a) && std::isfinite(b) && std::isfinite(c)))
       throw Error(
-          fmt::format("atrm: v0 = (a, b, c) must be finite numbers, got {},{},{}", a, b, c));
+          fmt::format("{}: v0 = (a, b, c) must be finite numbers, got {},{},{}", where, a, b, c));
     if (!(a > 0 && std::isfinite(discriminant) && discriminant > 0))
       throw Error(fmt::format(
-          "atrm: v0 = (a, b, c) must be positive definite (a > 0, 4ac − b² > 0 and finite), got "
+          "{}: v0 = (a, b, c) must be positive definite (a > 0, 4ac − b² > 0 and finite), got "
           "{},{},{}",
-          a, b, c));
-    if (!k0) throw Error("atrm: v0 needs k0 (the level of the start region)");
+          where, a, b, c));
+    if (!k0) throw Error(fmt::format("{}: v0 needs k0 (the level of the start region)", where));
   }
   if (k0 && !(std::isfinite(*k0) && *k0 > 0))
-    throw Error(fmt::format("atrm: k0 must be a finite number > 0, got {}", *k0));
+    throw Error(fmt::format("{}: k0 must be a finite number > 0, got {}", where, *k0));
   if (margin && !(*margin > 0 && *margin < 1))
-    throw Error(fmt::format("atrm: margin must be in (0, 1), got {}", *margin));
+    throw Error(fmt::format("{}: margin must be in (0, 1), got {}", where, *margin));
   if (margin && k0)
-    throw Error("atrm: margin and k0 both given; margin sets k0 of the sound start, give one");
-  AtrmTimeSearch::validate("atrm");
-  search_level.validate("atrm: search_level");
-  final_level.validate("atrm: final_level");
-  ecct.validate("atrm: ecct");
+    throw Error(fmt::format(
+        "{}: margin and k0 both given; margin sets k0 of the sound start, give one", where));
+  AtrmTimeSearch::validate(where);
+  search_level.validate(fmt::format("{}: search_level", where).c_str());
+  final_level.validate(fmt::format("{}: final_level", where).c_str());
+  ecct.validate(fmt::format("{}: ecct", where).c_str());
 }
 
 const AtrmExpansion& AtrmResult::reported() const {
@@ -456,7 +457,7 @@ void certify_reported(const GflModel& model, AtrmResult& result) {
 }  // namespace
 
 AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
-  options.validate();
+  options.validate("atrm");
   const StageModel& post = model.stage(Stage::kPostFault);
   const int max_degree = options.degrees.back();
   TaylorSystem system = taylor_gfl(post, model.sep_delta(), {std::max(1, max_degree - 1)});

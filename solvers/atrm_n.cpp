@@ -168,41 +168,44 @@ CriticalLevelNOptions AtrmNOptions::cheap_level_options() {
   return o;
 }
 
-void AtrmNOptions::validate(int n) const {
-  validate_atrm_degrees(degrees, "atrm");
-  const auto require_form = [n](const std::vector<double>& q, const char* field) {
+namespace {
+
+// The start forms of `options` as n(n+1)/2 finite numbers forming a positive definite form.
+void check_start_forms(const AtrmNOptions& options, const char* where, int n) {
+  const auto require_form = [where, n](const std::vector<double>& q, const char* field) {
     const size_t size = static_cast<size_t>(n * (n + 1) / 2);
     if (q.size() != size)
       throw Error(fmt::format(
-          "atrm: {} takes the {} coefficients of x_i x_j (i <= j) of {} states, got {} numbers",
-          field, size, n, q.size()));
+          "{}: {} takes the {} coefficients of x_i x_j (i <= j) of {} states, got {} numbers",
+          where, field, size, n, q.size()));
     const Eigen::MatrixXd P = quadratic_form(n, q);
     if (!P.allFinite() || Eigen::LLT<Eigen::MatrixXd>(P).info() != Eigen::Success ||
         !(P.diagonal().minCoeff() > 0))
-      throw Error(fmt::format("atrm: {} must be a finite positive definite quadratic form, got {}",
-                              field, fmt::join(q, ",")));
+      throw Error(fmt::format("{}: {} must be a finite positive definite quadratic form, got {}",
+                              where, field, fmt::join(q, ",")));
   };
-  if (!start_q.empty()) require_form(start_q, "start_q");
-  if (!v0.empty()) {
-    require_form(v0, "v0");
-    if (!k0) throw Error("atrm: v0 needs k0 (the level of the start region)");
-  }
+  if (!options.start_q.empty()) require_form(options.start_q, "start_q");
+  if (!options.v0.empty()) require_form(options.v0, "v0");
+}
+
+}  // namespace
+
+void AtrmNOptions::validate(const char* where) const {
+  validate_atrm_degrees(degrees, where);
+  if (!v0.empty() && !k0)
+    throw Error(fmt::format("{}: v0 needs k0 (the level of the start region)", where));
   if (k0 && !(std::isfinite(*k0) && *k0 > 0))
-    throw Error(fmt::format("atrm: k0 must be a finite number > 0, got {}", *k0));
+    throw Error(fmt::format("{}: k0 must be a finite number > 0, got {}", where, *k0));
   if (margin && !(*margin > 0 && *margin < 1))
-    throw Error(fmt::format("atrm: margin must be in (0, 1), got {}", *margin));
+    throw Error(fmt::format("{}: margin must be in (0, 1), got {}", where, *margin));
   if (margin && k0)
-    throw Error("atrm: margin and k0 both given; margin sets k0 of the sound start, give one");
-  AtrmTimeSearch::validate("atrm");
+    throw Error(fmt::format(
+        "{}: margin and k0 both given; margin sets k0 of the sound start, give one", where));
+  AtrmTimeSearch::validate(where);
   for (const auto& [level, name] :
-       {std::pair{&search_level, "search_level"}, {&final_level, "final_level"}}) {
-    try {
-      level->validate();
-    } catch (const Error& e) {
-      throw Error(fmt::format("atrm: {}: {}", name, e.what()));
-    }
-  }
-  ecct.validate("atrm: ecct");
+       {std::pair{&search_level, "search_level"}, {&final_level, "final_level"}})
+    level->validate(fmt::format("{}: {}: critical_level_n", where, name).c_str());
+  ecct.validate(fmt::format("{}: ecct", where).c_str());
 }
 
 const AtrmExpansionN& AtrmNResult::reported() const {
@@ -211,7 +214,8 @@ const AtrmExpansionN& AtrmNResult::reported() const {
 }
 
 AtrmNResult atrm_n(const ModelFile& model, const AtrmNOptions& options) {
-  options.validate(model.dimension());
+  options.validate("atrm");
+  check_start_forms(options, "atrm", model.dimension());
   const FaultScenario& scenario = model.scenario();
   TaylorSystemN system = model.taylor({std::max(1, options.degrees.back() - 1)});
   const Eigen::MatrixXd A = system.linear_part();

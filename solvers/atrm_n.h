@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "lib/polynomial_n.h"
-#include "solvers/atrm.h"
+#include "solvers/atrm_time_search.h"
 #include "solvers/certify_n.h"
 #include "solvers/critical_level_n.h"
 #include "solvers/ecct.h"
@@ -41,11 +41,11 @@ struct AtrmNOptions : AtrmTimeSearch {
 
   static CriticalLevelNOptions cheap_level_options();
 
-  // Throws Error("atrm: FIELD ...") for degrees not non-decreasing in 2..30, a v0 without k0, a
-  // v0 or start_q not of n(n+1)/2 finite numbers forming a positive definite form, k0 not a finite
-  // number > 0, margin outside (0, 1) or given with k0, a bad t_s search (AtrmTimeSearch), or bad
-  // search_level, final_level or ecct.
-  void validate(int n) const;
+  // Throws Error("WHERE: FIELD ...") for degrees not non-decreasing in 2..30, a v0 without k0,
+  // k0 not a finite number > 0, margin outside (0, 1) or given with k0, a bad t_s search
+  // (AtrmTimeSearch), or bad search_level, final_level or ecct. atrm_n also refuses a v0 or
+  // start_q not of n(n+1)/2 finite numbers forming a positive definite form.
+  void validate(const char* where) const;
 };
 
 // One expansion (eq. (16) at degree N, then t_s).

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "lib/polynomial_n.h"
-#include "solvers/ball_internal.h"
+#include "solvers/ball_arithmetic_internal.h"
 #include "symbolic/expression_tape.h"
 
 namespace lyapkit::internal {

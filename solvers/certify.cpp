@@ -5,13 +5,14 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <condition_variable>
 #include <deque>
 #include <memory>
 #include <mutex>
 #include <thread>
 
+#include "lib/enum_names.h"
 #include "lib/error.h"
+#include "lib/parallel_internal.h"
 #include "lib/stopwatch.h"
 #include "solvers/ball_internal.h"
 #include "solvers/certify_memo_internal.h"
@@ -24,34 +25,30 @@ using internal::Ball;
 using internal::BallField;
 using internal::BallPolynomial;
 
-void CertifyOptions::validate() const {
+void CertifyOptions::validate(const char* where) const {
   if (level && !(std::isfinite(*level) && *level > 0))
-    throw Error(fmt::format("certify: level must be a finite number > 0, got {}", *level));
+    throw Error(fmt::format("{}: level must be a finite number > 0, got {}", where, *level));
   if (!(tolerance > 0 && tolerance <= 0.1))
-    throw Error(fmt::format("certify: tolerance must be in (0, 0.1], got {}", tolerance));
+    throw Error(fmt::format("{}: tolerance must be in (0, 0.1], got {}", where, tolerance));
   if (!(max_raise >= 0 && max_raise <= 1))
-    throw Error(fmt::format("certify: max_raise must be in [0, 1], got {}", max_raise));
+    throw Error(fmt::format("{}: max_raise must be in [0, 1], got {}", where, max_raise));
   if (max_depth < 8 || max_depth > 60)
-    throw Error(fmt::format("certify: max_depth must be 8..60, got {}", max_depth));
+    throw Error(fmt::format("{}: max_depth must be 8..60, got {}", where, max_depth));
   if (max_boxes < 1000)
-    throw Error(fmt::format("certify: max_boxes must be >= 1000, got {}", max_boxes));
+    throw Error(fmt::format("{}: max_boxes must be >= 1000, got {}", where, max_boxes));
   if (max_failing < 1 || max_failing > 10000)
-    throw Error(fmt::format("certify: max_failing must be 1..10000, got {}", max_failing));
+    throw Error(fmt::format("{}: max_failing must be 1..10000, got {}", where, max_failing));
   if (threads < 0 || threads > 64)
-    throw Error(fmt::format("certify: threads must be 0..64, got {}", threads));
-  ecct.validate("certify: ecct");
+    throw Error(fmt::format("{}: threads must be 0..64, got {}", where, threads));
+  ecct.validate(fmt::format("{}: ecct", where).c_str());
 }
 
 const char* decision_name(CertifyDecision d) {
-  switch (d) {
-    case CertifyDecision::kCertified:
-      return "certified";
-    case CertifyDecision::kRefuted:
-      return "refuted";
-    case CertifyDecision::kNotDecided:
-      break;
-  }
-  return "not decided";
+  static constexpr EnumNames<CertifyDecision, 3> kNames{
+      {{CertifyDecision::kCertified, "certified"},
+       {CertifyDecision::kRefuted, "refuted"},
+       {CertifyDecision::kNotDecided, "not decided"}}};
+  return enum_name(kNames, d);
 }
 
 CertifyDecision CertifyProof::decision() const { return internal::decision_of(*this); }
@@ -148,63 +145,6 @@ struct CellCache {
 Ball centred(const Ball& at_mid, const Ball& g1, const Ball& g2, const Cell& x) {
   return at_mid + g1 * Ball(0.0, x.rad[0]) + g2 * Ball(0.0, x.rad[1]);
 }
-
-// Tasks run on a fixed number of threads (the caller's included) until none is left and none is
-// running: a task may add more (add), e.g. when a thread waits for one (starving).
-template <class Task>
-class TaskPool {
- public:
-  explicit TaskPool(std::deque<Task> tasks) : tasks_(std::move(tasks)) {}
-
-  // work(task) on `threads` threads; returns when every task has run.
-  template <class Work>
-  void run(int threads, const Work& work) {
-    auto loop = [&] {
-      std::unique_lock<std::mutex> lock(mutex_);
-      for (;;) {
-        if (tasks_.empty()) {
-          if (++idle_ == threads) {
-            wake_.notify_all();
-            return;
-          }
-          ++starving_;
-          wake_.wait(lock, [&] { return !tasks_.empty() || idle_ == threads; });
-          --starving_;
-          if (tasks_.empty()) return;
-          --idle_;
-        }
-        Task task = std::move(tasks_.front());
-        tasks_.pop_front();
-        lock.unlock();
-        work(task);
-        lock.lock();
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(loop);
-    loop();
-    for (std::thread& t : pool) t.join();
-  }
-
-  void add(Task task) {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    tasks_.push_back(std::move(task));
-    wake_.notify_one();
-  }
-  // Whether a thread waits and no task does.
-  bool starving() {
-    if (starving_.load(std::memory_order_relaxed) == 0) return false;
-    const std::lock_guard<std::mutex> lock(mutex_);
-    return tasks_.empty();
-  }
-
- private:
-  std::deque<Task> tasks_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  int idle_ = 0;                  // threads without a task (under mutex_)
-  std::atomic<int> starving_{0};  // threads waiting for one
-};
 
 class Prover {
  public:
@@ -380,7 +320,7 @@ class Prover {
         break;
       }
     }
-    TaskPool<Task> pool(std::move(tasks));
+    internal::TaskPool<Task> pool(std::move(tasks));
     std::atomic<size_t> first_failure{order.size()};
     pool.run(o_.threads_or_default(), [&](Task& task) {
       if ((stop && task.k > first_failure.load()) || stop_.stopping()) return;
@@ -591,7 +531,7 @@ class Prover {
     std::deque<size_t> first;
     seen[sep_cell(g)] = true;
     next_to(sep_cell(g), [&](size_t n) { first.push_back(n); });
-    TaskPool<size_t> pool(std::move(first));
+    internal::TaskPool<size_t> pool(std::move(first));
     pool.run(o_.threads_or_default(), [&](size_t id) {
       if (border || stop_.stopping()) return;
       bool above_c = false;
@@ -823,7 +763,7 @@ std::array<double, 4> CellSet::bounding_box() const {
 
 CertifyProof certify_level(const GflModel& model, const Polynomial2& V, double level,
                            const CertifyOptions& options) {
-  options.validate();
+  options.validate("certify");
   check_inputs(V, level, "level");
   const Setup setup(model);
   Prover prover(V, setup.field, setup.local, options);
@@ -835,7 +775,7 @@ CertifyProof certify_level(const GflModel& model, const Polynomial2& V, double l
 CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_verified,
                       const CertifyOptions& options) {
   Stopwatch clock;
-  options.validate();
+  options.validate("certify");
   check_inputs(V, c_verified, "c_verified");
   const Setup setup(model);
   Prover prover(V, setup.field, setup.local, options);

@@ -30,14 +30,14 @@ Candidate certified_zubov(const Model& model, Built built, int degree, const std
 
 CertifiedCandidate certify_zubov(const GflModel& model, const ZubovLyapunovOptions& zubov,
                                  const CertifyOptions& options) {
-  options.validate();
+  options.validate("certify");
   return certified_zubov<CertifiedCandidate>(model, build_zubov_lyapunov(model, zubov, "certify"),
                                              zubov.degree, "", options);
 }
 
 CertifiedCandidateN certify_zubov(const ModelFile& model, const ZubovLyapunovNOptions& zubov,
                                   const CertifyOptions& options) {
-  options.validate();
+  options.validate("certify");
   require_certify_states(model);  // before V is built: that alone takes long for n = 4
   return certified_zubov<CertifiedCandidateN>(model, build_zubov_lyapunov(model, zubov, "certify"),
                                               zubov.degree, " of model " + model.name(), options);
@@ -45,7 +45,7 @@ CertifiedCandidateN certify_zubov(const ModelFile& model, const ZubovLyapunovNOp
 
 CertifiedCandidate certify_atrm(const GflModel& model, AtrmOptions atrm,
                                 const CertifyOptions& options) {
-  options.validate();
+  options.validate("certify");
   atrm.estimate_cct = false;
   atrm.certify = false;  // proved below, with `options`
   const AtrmResult r = lyapkit::atrm(model, atrm);

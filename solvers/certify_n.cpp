@@ -8,9 +8,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <thread>
 
 #include "lib/error.h"
+#include "lib/parallel_internal.h"
 #include "lib/stopwatch.h"
 #include "solvers/ball_n_internal.h"
 #include "solvers/certify_memo_internal.h"
@@ -35,15 +35,6 @@ std::vector<double> ball_means(const std::vector<Ball>& m) {
   std::vector<double> out;
   for (const Ball& b : m) out.push_back(0.5 * (b.lower() + b.upper()));
   return out;
-}
-
-// Runs work() on `threads` threads, the caller's among them, and joins them.
-template <class Work>
-void run_on_threads(int threads, const Work& work) {
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
 }
 
 // F(SEP + x) − F(SEP) and its Jacobian, in balls.
@@ -524,13 +515,12 @@ class ProverN {
         }
       std::vector<CertifyProofN> parts(candidates.size());
       std::vector<char> above_c(candidates.size(), 0);
-      std::atomic<size_t> taken{0};
-      run_on_threads(
-          std::max(1, std::min<int>(o_.threads_or_default(), static_cast<int>(candidates.size()))),
-          [&] {
-            for (size_t k = taken++; k < candidates.size() && !stop_.stopping(); k = taken++)
-              above_c[k] = excluded(g, candidates[k], c, parts[k]);
-          });
+      internal::parallel_for(static_cast<int>(candidates.size()), o_.threads_or_default(),
+                             [&](int i) {
+                               const size_t k = static_cast<size_t>(i);
+                               if (!stop_.stopping())
+                                 above_c[k] = excluded(g, candidates[k], c, parts[k]);
+                             });
       stop_.check();
       layer.clear();
       for (size_t k = 0; k < candidates.size(); ++k) {
@@ -570,28 +560,25 @@ class ProverN {
         bool failed = false;
         if (memo_[cells[k]].decides_tree(c, &failed)) known[k] = failed ? 2 : 1;
       }
-    std::atomic<size_t> next{0}, first_failure{cells.size()};
+    std::atomic<size_t> first_failure{cells.size()};
     if (stop_at_first_failure)
       first_failure = static_cast<size_t>(std::find(known.begin(), known.end(), 2) - known.begin());
     // Boxes of the flood and of the cells done: once over max_boxes the merge stops before any
     // cell taken later, so those are skipped.
     std::atomic<long> boxes{proof.boxes};
-    auto work = [&] {
-      for (size_t k = next++; k < cells.size(); k = next++) {
-        if ((stop_at_first_failure && k > first_failure.load()) || boxes.load() >= o_.max_boxes ||
-            known[k] != 0 || stop_.stopping())
-          continue;
-        outcomes[k] = branch_and_bound(cell(proof.cells, cells[k]), c, stop_at_first_failure);
-        boxes += outcomes[k].boxes;
-        if (outcomes[k].failing_count > 0 || outcomes[k].out_of_boxes) {
-          size_t seen = first_failure.load();
-          while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {
-          }
+    internal::parallel_for(static_cast<int>(cells.size()), o_.threads_or_default(), [&](int i) {
+      const size_t k = static_cast<size_t>(i);
+      if ((stop_at_first_failure && k > first_failure.load()) || boxes.load() >= o_.max_boxes ||
+          known[k] != 0 || stop_.stopping())
+        return;
+      outcomes[k] = branch_and_bound(cell(proof.cells, cells[k]), c, stop_at_first_failure);
+      boxes += outcomes[k].boxes;
+      if (outcomes[k].failing_count > 0 || outcomes[k].out_of_boxes) {
+        size_t seen = first_failure.load();
+        while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {
         }
       }
-    };
-    run_on_threads(
-        std::max(1, std::min<int>(o_.threads_or_default(), static_cast<int>(cells.size()))), work);
+    });
     stop_.check();  // before any cell stopped halfway is merged or memoised
     for (size_t k = 0; k < cells.size(); ++k) {
       if (known[k] != 0) outcomes[k] = memo_[cells[k]].outcome;
@@ -835,7 +822,7 @@ std::vector<std::array<double, 2>> CellGridN::bounding_box() const {
 
 CertifyProofN certify_level(const ModelFile& model, const PolynomialN& V, double level,
                             const CertifyOptions& options) {
-  options.validate();
+  options.validate("certify");
   check_inputs(model, V, level, "level");
   const SetupN setup(model, V);
   ProverN prover(V, setup.field, setup.local, options);
@@ -847,7 +834,7 @@ CertifyProofN certify_level(const ModelFile& model, const PolynomialN& V, double
 CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_verified,
                        const CertifyOptions& options) {
   Stopwatch clock;
-  options.validate();
+  options.validate("certify");
   check_inputs(model, V, c_verified, "c_verified");
   if (options.level) check_inputs(model, V, *options.level, "level");
   const SetupN setup(model, V);

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "lib/polynomial_n.h"
-#include "solvers/certify.h"
+#include "solvers/certify_options.h"
 #include "solvers/scenario_ecct.h"
 #include "symbolic/model_file.h"
 
@@ -99,6 +99,8 @@ struct CertifyResultN {
   double seconds = 0;
   std::string message;
 };
+
+struct CertifyResult;  // solvers/certify.h
 
 // The 2-state certificate in the n-state types (leaves left out).
 CertifyResultN as_n(const CertifyResult& r);

@@ -10,7 +10,9 @@
 #include <utility>
 #include <vector>
 
+#include "lib/enum_names.h"
 #include "lib/error.h"
+#include "lib/parallel_internal.h"
 #include "lib/units.h"
 #include "solvers/critical_level_internal.h"
 
@@ -337,15 +339,11 @@ void CriticalLevelOptions::validate(const char* where) const {
 }
 
 const char* critical_level_status_name(CriticalLevelStatus status) {
-  switch (status) {
-    case CriticalLevelStatus::kOk:
-      return "ok";
-    case CriticalLevelStatus::kUnverified:
-      return "unverified";
-    case CriticalLevelStatus::kNoCriticalPoint:
-      return "no-critical-point";
-  }
-  return "?";
+  static constexpr EnumNames<CriticalLevelStatus, 3> kNames{
+      {{CriticalLevelStatus::kOk, "ok"},
+       {CriticalLevelStatus::kUnverified, "unverified"},
+       {CriticalLevelStatus::kNoCriticalPoint, "no-critical-point"}}};
+  return enum_name(kNames, status);
 }
 
 CriticalLevelResult critical_level(const Polynomial2& V, const VectorField& f,

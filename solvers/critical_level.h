@@ -14,6 +14,7 @@
 #include "lib/model.h"
 #include "lib/polynomial.h"
 #include "lib/units.h"
+#include "solvers/critical_level_status.h"
 #include "solvers/vector_field.h"
 
 namespace lyapkit {
@@ -48,13 +49,6 @@ struct CriticalLevelOptions {
   // threads in 1..kMaxLevelThreads.
   void validate(const char* where) const;
 };
-
-enum class CriticalLevelStatus {
-  kOk,               // c found and the sublevel set passed the check
-  kUnverified,       // c found but the check failed (see message)
-  kNoCriticalPoint,  // V̇ < 0 on every ray up to the search radius: no finite level found
-};
-const char* critical_level_status_name(CriticalLevelStatus status);
 
 struct CriticalLevelResult {
   std::optional<double> c;                           // empty with kNoCriticalPoint

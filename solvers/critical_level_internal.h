@@ -3,13 +3,10 @@
 #pragma once
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <optional>
 #include <string>
-#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -76,30 +73,6 @@ auto pointwise_samples(const std::vector<double>& radii, const Sample& sample) {
   return [&radii, &sample](size_t k, int n, double* v, double* d) {
     for (int i = 0; i < n; ++i) std::tie(v[i], d[i]) = sample(radii[k + static_cast<size_t>(i)]);
   };
-}
-
-// Calls body(k) for every k < n on min(threads, n) threads, the calling one included; body(k)
-// must write only results of its own k, so they do not depend on the threads. An exception
-// thrown by body stops the handing out of k and is rethrown here.
-template <class Body>
-void parallel_for(int n, int threads, const Body& body) {
-  std::atomic<int> next{0};
-  std::vector<std::exception_ptr> errors(static_cast<size_t>(std::max(1, threads)));
-  const auto work = [&](size_t t) {
-    try {
-      for (int k; (k = next.fetch_add(1)) < n;) body(k);
-    } catch (...) {
-      errors[t] = std::current_exception();
-      next = n;
-    }
-  };
-  std::vector<std::thread> helpers;
-  for (size_t t = 1; t < errors.size() && static_cast<int>(t) < n; ++t)
-    helpers.emplace_back(work, t);
-  work(0);
-  for (std::thread& helper : helpers) helper.join();
-  for (const std::exception_ptr& error : errors)
-    if (error) std::rethrow_exception(error);
 }
 
 // The segment of a check ray r·w, r ∈ [0, r_end], from V(r w) = Σ coefficients[m] r^m:

@@ -240,9 +240,9 @@ Eigen::MatrixXd metric_map(const PolynomialN& V) {
 
 }  // namespace
 
-void CriticalLevelNOptions::validate() const {
-  const auto require = [](bool ok, const char* field, const char* rule, double got) {
-    if (!ok) throw Error(fmt::format("critical_level_n: {} must be {}, got {}", field, rule, got));
+void CriticalLevelNOptions::validate(const char* where) const {
+  const auto require = [where](bool ok, const char* field, const char* rule, double got) {
+    if (!ok) throw Error(fmt::format("{}: {} must be {}, got {}", where, field, rule, got));
   };
   require(std::isfinite(radius) && radius > 0, "radius", "a finite number > 0 (sqrt of V_2)",
           radius);
@@ -302,7 +302,7 @@ std::vector<Eigen::VectorXd> sphere_directions(int n, int count, double offset) 
 
 CriticalLevelNResult critical_level_n(const PolynomialN& V, const VectorFieldN& f,
                                       const CriticalLevelNOptions& options) {
-  options.validate();
+  options.validate("critical_level_n");
   if (V.degree() < 2 || V.dimension() < 2)
     throw Error(
         fmt::format("critical_level_n: V must have >= 2 variables and degree >= 2, got {} "
@@ -388,7 +388,7 @@ CriticalLevelNResult critical_level_n(const PolynomialN& V, const VectorFieldN& 
 }
 
 double sublevel_area_n(const PolynomialN& V, double c, const CriticalLevelNOptions& options) {
-  options.validate();
+  options.validate("critical_level_n");
   if (V.dimension() != 2)
     throw Error(fmt::format("sublevel_area_n: V must have 2 states, got {}", V.dimension()));
   const Eigen::MatrixXd t = metric_map(V);

@@ -11,9 +11,10 @@
 #include <optional>
 #include <string>
 
+#include "lib/lyapunov_region.h"
 #include "lib/polynomial_n.h"
 #include "lib/system.h"
-#include "solvers/critical_level.h"
+#include "solvers/critical_level_status.h"
 
 namespace lyapkit {
 
@@ -34,7 +35,7 @@ struct CriticalLevelNOptions {
   double radial_resolution = 1e-3;  // largest step, relative to radius
   int refine_starts = 8;  // best directions refined by NLopt (direction, then min V on V̇ = 0)
   // Throws Error naming the field for a value out of range (non-finite, ≤ 0, too few rays).
-  void validate() const;
+  void validate(const char* where) const;
 };
 
 struct CriticalLevelNResult {

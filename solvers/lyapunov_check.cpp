@@ -9,9 +9,9 @@
 
 namespace lyapkit {
 
-void LyapunovCheckOptions::validate() const {
-  const auto require = [](bool ok, const char* field, const char* rule, double got) {
-    if (!ok) throw Error(fmt::format("lyapunov_check: {} must be {}, got {:g}", field, rule, got));
+void LyapunovCheckOptions::validate(const char* where) const {
+  const auto require = [where](bool ok, const char* field, const char* rule, double got) {
+    if (!ok) throw Error(fmt::format("{}: {} must be {}, got {:g}", where, field, rule, got));
   };
   require(std::isfinite(delta_max) && delta_max > 0, "delta_max", "a finite number > 0 (rad)",
           delta_max);
@@ -24,7 +24,7 @@ void LyapunovCheckOptions::validate() const {
 std::vector<LyapunovViolation> lyapunov_violations(const ScalarField& V, double c,
                                                    const VectorField& f,
                                                    const LyapunovCheckOptions& o) {
-  o.validate();
+  o.validate("lyapunov_check");
   const int n = o.samples;
   auto point = [&](int a, int b) {
     return Vec2(o.delta_max * (2.0 * a / (n - 1) - 1.0), o.omega_max * (2.0 * b / (n - 1) - 1.0));

@@ -23,9 +23,9 @@ struct LyapunovCheckOptions {
   double omega_max = 40.0;  // rad/s
   int samples = 201;        // per axis, odd, 3..kMaxCheckSamples
 
-  // Throws Error("lyapunov_check: FIELD must be ..., got X") unless delta_max and omega_max
+  // Throws Error("WHERE: FIELD must be ..., got X") unless delta_max and omega_max
   // are finite and > 0 and samples is odd in 3..kMaxCheckSamples.
-  void validate() const;
+  void validate(const char* where) const;
 };
 inline constexpr int kMaxCheckSamples = 10001;  // samples² grid points are stored
 

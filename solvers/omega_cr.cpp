@@ -14,28 +14,31 @@
 
 namespace lyapkit {
 
-void OmegaCrOptions::validate(double omega_lo, double omega_hi) const {
+void OmegaCrOptions::validate(const char* where) const {
   if (!(std::isfinite(step) && step >= 1e-3))
     throw Error(
-        fmt::format("omega_cr: step must be a finite number >= 0.001 rad/s, got {:g}", step));
+        fmt::format("{}: step must be a finite number >= 0.001 rad/s, got {:g}", where, step));
   if (omega_top && !std::isfinite(*omega_top))
     throw Error(
-        fmt::format("omega_cr: omega_top must be a finite number (rad/s), got {:g}", *omega_top));
+        fmt::format("{}: omega_top must be a finite number (rad/s), got {:g}", where, *omega_top));
   if (!(los_tolerance > 0 && los_tolerance < 1))
-    throw Error(fmt::format("omega_cr: los_tolerance must be in (0, 1), got {:g}", los_tolerance));
+    throw Error(fmt::format("{}: los_tolerance must be in (0, 1), got {:g}", where, los_tolerance));
   if (!(std::isfinite(zero_gap) && zero_gap >= 0 && zero_gap < 1e-2))
-    throw Error(fmt::format("omega_cr: zero_gap must be in [0, 0.01) rad, got {:g}", zero_gap));
+    throw Error(fmt::format("{}: zero_gap must be in [0, 0.01) rad, got {:g}", where, zero_gap));
   if (!(std::isfinite(refine_tol) && refine_tol >= 1e-9))
-    throw Error(fmt::format("omega_cr: refine_tol must be a finite number >= 1e-9 rad/s, got {:g}",
+    throw Error(fmt::format("{}: refine_tol must be a finite number >= 1e-9 rad/s, got {:g}", where,
                             refine_tol));
+}
+
+void OmegaCrOptions::check_scan_lines(const char* where, double omega_lo, double omega_hi) const {
   const double top = omega_top.value_or(omega_hi - 0.5 * step);
   const double lines = std::floor((top - omega_lo) / step);
   if (lines > kMaxScanLines)
     throw Error(
-        fmt::format("omega_cr: step {:g} rad/s gives {:.0f} scanned lines over omega in [{:g}, "
+        fmt::format("{}: step {:g} rad/s gives {:.0f} scanned lines over omega in [{:g}, "
                     "{:g}] rad/s; at most "
                     "{} are allowed (raise step or narrow the box)",
-                    step, lines, omega_lo, top, kMaxScanLines));
+                    where, step, lines, omega_lo, top, kMaxScanLines));
 }
 
 namespace {
@@ -103,7 +106,8 @@ std::pair<double, double> refine(const std::function<bool(double)>& good, double
 }  // namespace
 
 OmegaCrResult omega_cr(const StabilityDomain& domain, const OmegaCrOptions& options) {
-  options.validate(domain.box().omega_lo, domain.box().omega_hi);
+  options.validate("omega_cr");
+  options.check_scan_lines("omega_cr", domain.box().omega_lo, domain.box().omega_hi);
   require_periodic(domain, "omega_cr");
   OmegaCrResult result;
   const double bottom = domain.box().omega_lo + options.step;

@@ -29,9 +29,11 @@ struct OmegaCrOptions {
   double zero_gap = 1e-6;
   double refine_tol = 1e-3;  // rad/s, bisection of each bracket
 
-  // Throws Error naming the field (with units) when an option is out of range, or when the
-  // lines from omega_lo + step to the top of [omega_lo, omega_hi] (rad/s) exceed kMaxScanLines.
-  void validate(double omega_lo, double omega_hi) const;
+  // Throws Error("WHERE: FIELD ...", with units) when an option is out of range.
+  void validate(const char* where) const;
+  // Throws Error("WHERE: step ...") when the lines from omega_lo + step to the top of
+  // [omega_lo, omega_hi] (rad/s, the TRM box) exceed kMaxScanLines.
+  void check_scan_lines(const char* where, double omega_lo, double omega_hi) const;
 };
 
 // An LOS arc of a line narrower than OmegaCrOptions::zero_gap, and the simulated fate of its

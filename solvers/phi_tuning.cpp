@@ -56,14 +56,14 @@ struct Search {
 
 }  // namespace
 
-void PhiTuningOptions::validate() const {
+void PhiTuningOptions::validate(const char* where) const {
   if (max_evaluations < 4 || max_evaluations > kMaxPhiTuningEvaluations)
-    throw Error(fmt::format("tune-phi: max_evaluations must be 4..{}, got {}",
+    throw Error(fmt::format("{}: max_evaluations must be 4..{}, got {}", where,
                             kMaxPhiTuningEvaluations, max_evaluations));
   if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
-    throw Error(fmt::format("tune-phi: degree must be {}..{}, got {}", kMinZubovDegree,
+    throw Error(fmt::format("{}: degree must be {}..{}, got {}", where, kMinZubovDegree,
                             kMaxZubovDegree, degree));
-  level.validate("tune-phi: level");
+  level.validate(fmt::format("{}: level", where).c_str());
 }
 
 PhiTuningResult tune_phi(const TaylorSystem& system, const VectorField& f,
@@ -71,7 +71,7 @@ PhiTuningResult tune_phi(const TaylorSystem& system, const VectorField& f,
                          const std::function<void(const PhiTuningResult&)>& progress) {
   if (!phi_positive_definite(q_start))
     throw Error("tune-phi: the starting phi must be positive definite");
-  options.validate();
+  options.validate("tune-phi");
   const double q1 = q_start[1] / q_start[0], q2 = q_start[2] / q_start[0];
   std::vector<double> u = {q1, std::log(q2 - 0.25 * q1 * q1)};
   Search search{system, f, options, progress, {}, 0};

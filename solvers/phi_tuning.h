@@ -27,9 +27,9 @@ struct PhiTuningOptions {
     return o;
   }();
 
-  // Throws Error("tune-phi: FIELD must be ..., got X") for degree, max_evaluations or level
+  // Throws Error("WHERE: FIELD must be ..., got X") for degree, max_evaluations or level
   // (CriticalLevelOptions::validate) out of range.
-  void validate() const;
+  void validate(const char* where) const;
 };
 
 struct PhiTuningResult {

@@ -36,19 +36,14 @@ double radical_inverse(long index, int base) {
 
 }  // namespace
 
-void DomainSampleOptions::validate(int n) const {
+void DomainSampleOptions::validate(const char* where) const {
   if (count < 1 || count > kMaxDomainSamples)
-    throw Error(fmt::format("{}: count must be in [1, {}] sample points, got {}", kWhere,
+    throw Error(fmt::format("{}: count must be in [1, {}] sample points, got {}", where,
                             kMaxDomainSamples, count));
-  if (!half_widths.empty()) {
-    if (static_cast<int>(half_widths.size()) != n)
-      throw Error(fmt::format("{}: half_widths must have one number per state ({}), got {}", kWhere,
-                              n, half_widths.size()));
-    for (double w : half_widths)
-      if (!(w > 0 && std::isfinite(w)))
-        throw Error(fmt::format("{}: half_widths must be finite numbers > 0, got {:g}", kWhere, w));
-  }
-  classify.validate(kWhere);
+  for (double w : half_widths)
+    if (!(w > 0 && std::isfinite(w)))
+      throw Error(fmt::format("{}: half_widths must be finite numbers > 0, got {:g}", where, w));
+  classify.validate(where);
 }
 
 std::vector<double> default_half_widths(const System& post, const Eigen::VectorXd& sep) {
@@ -78,7 +73,10 @@ double DomainSample::box_volume() const { return (2.0 * half_widths).prod(); }
 DomainSample sample_reference_domain(const System& post, const Eigen::VectorXd& sep,
                                      const DomainSampleOptions& options) {
   const int n = post.dimension();
-  options.validate(n);
+  options.validate(kWhere);
+  if (!options.half_widths.empty() && static_cast<int>(options.half_widths.size()) != n)
+    throw Error(fmt::format("{}: half_widths must have one number per state ({}), got {}", kWhere,
+                            n, options.half_widths.size()));
   post.require_state(sep, kWhere);
   if (!sep.allFinite()) throw Error(fmt::format("{}: the SEP is not finite", kWhere));
   const std::vector<double> widths =

@@ -24,10 +24,10 @@ struct DomainSampleOptions {
   std::vector<double> half_widths;
   int count = 2000;  // sample points (Halton sequence)
   ClassifyOptions classify;
-  // Throws Error("sample_reference_domain: FIELD ...") unless count is in
-  // [1, kMaxDomainSamples], half_widths is empty or has n finite numbers > 0, and classify is
-  // valid.
-  void validate(int n) const;
+  // Throws Error("WHERE: FIELD ...") unless count is in [1, kMaxDomainSamples], half_widths are
+  // finite numbers > 0, and classify is valid (sample_reference_domain also refuses half_widths
+  // that are not one per state).
+  void validate(const char* where) const;
 };
 
 // A default box, from the linearisation: the bounding box of the Lyapunov ellipsoid eᵀPe ≤ ρ

@@ -8,26 +8,23 @@
 #include <cmath>
 #include <complex>
 
+#include "lib/enum_names.h"
 #include "lib/error.h"
 
 namespace lyapkit {
 
-const char* reset_mode_name(ResetMode mode) {
-  switch (mode) {
-    case ResetMode::kNone:
-      return "none";
-    case ResetMode::kOmega:
-      return "omega";
-    case ResetMode::kOmegaDelta:
-      return "omega-delta";
-  }
-  return "?";
-}
+namespace {
+
+constexpr EnumNames<ResetMode, 3> kResetModeNames{{{ResetMode::kNone, "none"},
+                                                   {ResetMode::kOmega, "omega"},
+                                                   {ResetMode::kOmegaDelta, "omega-delta"}}};
+
+}  // namespace
+
+const char* reset_mode_name(ResetMode mode) { return enum_name(kResetModeNames, mode); }
 
 ResetMode parse_reset_mode(const std::string& text, const std::string& where) {
-  for (ResetMode mode : {ResetMode::kNone, ResetMode::kOmega, ResetMode::kOmegaDelta})
-    if (text == reset_mode_name(mode)) return mode;
-  throw Error(fmt::format("{} must be none, omega or omega-delta, got '{}'", where, text));
+  return parse_enum(kResetModeNames, text, where);
 }
 
 namespace {
@@ -35,45 +32,48 @@ namespace {
 // ω = 2π(f − 50), rad/s.
 double omega_of_hz(double f_hz) { return 2.0 * kPi * (f_hz - 50.0); }
 
-// Throws "simulate: FIELD must be RULE, got VALUE" unless `value` is finite and `ok`.
-void require(bool ok, double value, const char* field, const std::string& rule) {
+// Throws "WHERE: FIELD must be RULE, got VALUE" unless `value` is finite and `ok`.
+void require(const char* where, bool ok, double value, const char* field, const std::string& rule) {
   if (!ok || !std::isfinite(value))
-    throw Error(fmt::format("simulate: {} must be {}, got {}", field, rule, value));
+    throw Error(fmt::format("{}: {} must be {}, got {}", where, field, rule, value));
 }
 
 }  // namespace
 
-void SimulationOptions::validate() const {
+void SimulationOptions::validate(const char* where) const {
   const std::string within_run = fmt::format("<= t_end's limit {} s", kMaxSimulationTime);
-  require(fault_start >= 0 && fault_start <= kMaxSimulationTime, fault_start, "fault_start",
+  require(where, fault_start >= 0 && fault_start <= kMaxSimulationTime, fault_start, "fault_start",
           "a finite number >= 0 s and " + within_run);
-  require(fault_duration > 0 && fault_duration <= kMaxSimulationTime, fault_duration,
+  require(where, fault_duration > 0 && fault_duration <= kMaxSimulationTime, fault_duration,
           "fault_duration", "a finite number > 0 s and " + within_run);
-  require(settle.window > 0, settle.window, "settle.window", "a finite number > 0 s");
-  require(settle.omega_tol > 0, settle.omega_tol, "settle.omega_tol", "a finite number > 0 rad/s");
-  require(settle.delta_tol > 0, settle.delta_tol, "settle.delta_tol", "a finite number > 0 rad");
+  require(where, settle.window > 0, settle.window, "settle.window", "a finite number > 0 s");
+  require(where, settle.omega_tol > 0, settle.omega_tol, "settle.omega_tol",
+          "a finite number > 0 rad/s");
+  require(where, settle.delta_tol > 0, settle.delta_tol, "settle.delta_tol",
+          "a finite number > 0 rad");
   const double t_clear = fault_start + fault_duration;
-  require(t_end <= kMaxSimulationTime, t_end, "t_end",
+  require(where, t_end <= kMaxSimulationTime, t_end, "t_end",
           fmt::format("a finite number <= {} s", kMaxSimulationTime));
-  require(t_end >= t_clear + settle.window, t_end, "t_end",
+  require(where, t_end >= t_clear + settle.window, t_end, "t_end",
           fmt::format("at least settle.window = {} s after the clearing instant {} s",
                       settle.window, t_clear));
-  require(dt >= kMinSimulationStep && dt <= kMaxSimulationStep, dt, "dt",
+  require(where, dt >= kMinSimulationStep && dt <= kMaxSimulationStep, dt, "dt",
           fmt::format("a finite number in [{}, {}] s", kMinSimulationStep, kMaxSimulationStep));
   const double steps = t_end / dt;
   if (steps > kMaxSimulationSteps)
     throw Error(
-        fmt::format("simulate: t_end / dt = {:.3g} steps exceeds the work budget of {:.0e} steps "
+        fmt::format("{}: t_end / dt = {:.3g} steps exceeds the work budget of {:.0e} steps "
                     "(raise dt or shorten t_end)",
-                    steps, kMaxSimulationSteps));
-  require(trace_interval >= dt && trace_interval <= t_end, trace_interval, "trace_interval",
+                    where, steps, kMaxSimulationSteps));
+  require(where, trace_interval >= dt && trace_interval <= t_end, trace_interval, "trace_interval",
           fmt::format("a finite number in [dt, t_end] = [{}, {}] s", dt, t_end));
-  require(t_end / trace_interval <= kMaxTraceRows, trace_interval, "trace_interval",
+  require(where, t_end / trace_interval <= kMaxTraceRows, trace_interval, "trace_interval",
           fmt::format("at least t_end / {:.0e} rows = {} s", kMaxTraceRows, t_end / kMaxTraceRows));
 
-  require(limiter.f_max_hz > 50.0, limiter.f_max_hz, "limiter.f_max_hz", "a finite number > 50 Hz");
-  require(limiter.f_min_hz >= 0.0 && limiter.f_min_hz < 50.0, limiter.f_min_hz, "limiter.f_min_hz",
-          "a finite number in [0, 50) Hz");
+  require(where, limiter.f_max_hz > 50.0, limiter.f_max_hz, "limiter.f_max_hz",
+          "a finite number > 50 Hz");
+  require(where, limiter.f_min_hz >= 0.0 && limiter.f_min_hz < 50.0, limiter.f_min_hz,
+          "limiter.f_min_hz", "a finite number in [0, 50) Hz");
   const double w_reach = omega_of_hz(kMaxResetFrequencyHz);
   const double w_max = limiter.enabled ? omega_of_hz(limiter.f_max_hz) : w_reach;
   const double w_min = limiter.enabled ? omega_of_hz(limiter.f_min_hz) : -w_reach;
@@ -81,18 +81,18 @@ void SimulationOptions::validate() const {
       fmt::format("a finite number in [{:.4g}, {:.4g}] rad/s ({}, {} Hz{})", w_min, w_max,
                   50.0 + w_min / (2.0 * kPi), 50.0 + w_max / (2.0 * kPi),
                   limiter.enabled ? ": the frequency limiter" : "");
-  require(reset.omega_cr >= w_min && reset.omega_cr <= w_max, reset.omega_cr, "reset.omega_cr",
-          target_rule);
-  require(reset.omega_after_delta >= w_min && reset.omega_after_delta <= w_max,
+  require(where, reset.omega_cr >= w_min && reset.omega_cr <= w_max, reset.omega_cr,
+          "reset.omega_cr", target_rule);
+  require(where, reset.omega_after_delta >= w_min && reset.omega_after_delta <= w_max,
           reset.omega_after_delta, "reset.omega_after_delta", target_rule);
 
-  require(lvrt.u_threshold > 0 && lvrt.u_threshold <= 2.0, lvrt.u_threshold, "lvrt.u_threshold",
-          "a finite number in (0, 2] p.u.");
-  require(lvrt.k_q >= 0, lvrt.k_q, "lvrt.k_q", "a finite number >= 0 p.u. per p.u. of dip");
-  require(lvrt.i_max > 0 && lvrt.i_max <= 10.0, lvrt.i_max, "lvrt.i_max",
+  require(where, lvrt.u_threshold > 0 && lvrt.u_threshold <= 2.0, lvrt.u_threshold,
+          "lvrt.u_threshold", "a finite number in (0, 2] p.u.");
+  require(where, lvrt.k_q >= 0, lvrt.k_q, "lvrt.k_q", "a finite number >= 0 p.u. per p.u. of dip");
+  require(where, lvrt.i_max > 0 && lvrt.i_max <= 10.0, lvrt.i_max, "lvrt.i_max",
           "a finite number in (0, 10] p.u.");
-  require(lvrt.id_ramp > 0, lvrt.id_ramp, "lvrt.id_ramp", "a finite number > 0 p.u./s");
-  require(lvrt.t_measure >= kMinFilterSteps * dt, lvrt.t_measure, "lvrt.t_measure",
+  require(where, lvrt.id_ramp > 0, lvrt.id_ramp, "lvrt.id_ramp", "a finite number > 0 p.u./s");
+  require(where, lvrt.t_measure >= kMinFilterSteps * dt, lvrt.t_measure, "lvrt.t_measure",
           fmt::format("a finite number >= {} time steps = {} s", kMinFilterSteps,
                       kMinFilterSteps * dt));
 }
@@ -339,7 +339,7 @@ class Simulator {
 
 SimulationResult simulate(const GflModel& model, const ResetTrigger& trigger,
                           const SimulationOptions& options) {
-  options.validate();
+  options.validate("simulate");
   return Simulator(model, trigger, options).run();
 }
 

@@ -67,11 +67,11 @@ struct SimulationOptions {
   ResetOptions reset;
   SettleOptions settle;
 
-  // Throws Error("simulate: FIELD must be ..., got VALUE") naming the first field (as
+  // Throws Error("WHERE: FIELD must be ..., got VALUE") naming the first field (as
   // written here, e.g. lvrt.k_q) that is not finite or is out of its range, or when
   // t_end / dt exceeds kMaxSimulationSteps (or t_end / trace_interval kMaxTraceRows).
   // Checked by simulate() before any work.
-  void validate() const;
+  void validate(const char* where) const;
 };
 
 // One row of the trace: time, PCC voltage, PLL angle (absolute, rad) and frequency.
@@ -112,7 +112,7 @@ struct SimulationResult {
 
 // Runs pre-fault steady state from the post-fault SEP (t = 0), the fault from fault_start for
 // fault_duration, then post-fault to t_end. Throws Error for invalid options
-// (options.validate()) and if the state or V at the decision instant becomes non-finite.
+// (options.validate("simulate")) and if the state or V at the decision instant becomes non-finite.
 SimulationResult simulate(const GflModel& model, const ResetTrigger& trigger,
                           const SimulationOptions& options);
 

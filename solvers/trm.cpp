@@ -8,6 +8,7 @@
 #include <functional>
 #include <limits>
 
+#include "lib/enum_names.h"
 #include "lib/error.h"
 #include "lib/units.h"
 #include "solvers/scenario_fate.h"
@@ -394,25 +395,20 @@ std::optional<PeriodicOrbit> find_closed_orbit(const TrmDynamics& dynamics, cons
 }  // namespace
 
 const char* branch_end_name(ManifoldBranch::End end) {
-  switch (end) {
-    case ManifoldBranch::End::kBox:
-      return "box";
-    case ManifoldBranch::End::kEquilibrium:
-      return "equilibrium";
-    case ManifoldBranch::End::kTimeLimit:
-      return "time limit";
-    case ManifoldBranch::End::kOrbit:
-      return "orbit";
-  }
-  return "?";
+  using End = ManifoldBranch::End;
+  static constexpr EnumNames<End, 4> kNames{{{End::kBox, "box"},
+                                             {End::kEquilibrium, "equilibrium"},
+                                             {End::kTimeLimit, "time limit"},
+                                             {End::kOrbit, "orbit"}}};
+  return enum_name(kNames, end);
 }
 
-void TrmOptions::validate() const {
-  auto check = [](const char* field, double value, double lo, double hi, const char* unit,
-                  bool open_lo) {
+void TrmOptions::validate(const char* where) const {
+  auto check = [where](const char* field, double value, double lo, double hi, const char* unit,
+                       bool open_lo) {
     const bool ok = std::isfinite(value) && (open_lo ? value > lo : value >= lo) && value <= hi;
     if (!ok)
-      throw Error(fmt::format("trm: {} must be a finite number in {}{:g}, {:g}] {}, got {:g}",
+      throw Error(fmt::format("{}: {} must be a finite number in {}{:g}, {:g}] {}, got {:g}", where,
                               field, open_lo ? "(" : "[", lo, hi, unit, value));
   };
   check("delta_left", delta_left, 0, kMaxBoxDelta, "rad", true);
@@ -421,14 +417,14 @@ void TrmOptions::validate() const {
   check("omega_hi", omega_hi, -kMaxBoxOmega, kMaxBoxOmega, "rad/s", false);
   if (!(omega_lo < 0 && 0 < omega_hi))
     throw Error(fmt::format(
-        "trm: the box must contain the SEP: omega_lo < 0 < omega_hi rad/s, got {:g} and {:g}",
+        "{}: the box must contain the SEP: omega_lo < 0 < omega_hi rad/s, got {:g} and {:g}", where,
         omega_lo, omega_hi));
   check("trace_margin_delta", trace_margin_delta, 0, kMaxBoxDelta, "rad", false);
   check("trace_margin_omega", trace_margin_omega, 0, kMaxBoxOmega, "rad/s", false);
   check("epsilon", epsilon, 0, 1e-3, "rad", true);
   check("t_max", t_max, 0, 1e3, "s", true);
   check("equilibrium_radius", equilibrium_radius, 0, 1, "rad", true);
-  ode.validate("trm");
+  ode.validate(where);
 }
 
 namespace {
@@ -1000,7 +996,7 @@ StabilityDomain widened(const TrmOptions& options,
 }
 
 StabilityDomain trace_gfl(const GflModel& model, const TrmOptions& options) {
-  options.validate();
+  options.validate("trm");
   const double sep = model.sep_delta(), uep = model.uep_delta();
   const StageModel& stage = model.stage(Stage::kPostFault);
   const double gap = std::abs(uep - sep);
@@ -1072,7 +1068,7 @@ std::vector<Vec2> find_equilibria(const System& system, const TrmDynamics& d, co
 }
 
 StabilityDomain trace_scenario(const FaultScenario& scenario, const TrmOptions& options) {
-  options.validate();
+  options.validate("trm");
   if (scenario.dimension() != 2)
     throw Error(fmt::format("trm: trajectory reversing needs a 2-state model, {} has {} states",
                             scenario.stage(Stage::kPostFault).name(), scenario.dimension()));

@@ -74,7 +74,7 @@ struct TrmOptions {
 
   // Throws Error naming the field (with units) when an option is out of range (ode:
   // OdeOptions::validate).
-  void validate() const;
+  void validate(const char* where) const;
 };
 
 // Where a state ends (SPEC §2): settles on SEP k (δ_s + kP, P the period of the first state; k = 0

@@ -72,12 +72,12 @@ EvaluatorSpec zubov_evaluator_spec(const GflModel& model, const ZubovLyapunov& b
   spec.sep_delta = model.sep_delta();
   spec.method = "zubov";
   spec.inputs = {
-      {"phi", fmt::format("q0 x1^2 + q1 x1 x2 + q2 x2^2, (q0, q1, q2) = ({}, {}, {})", q[0], q[1],
-                          q[2])},
-      {"arithmetic", options.arithmetic == Arithmetic::kDouble ? "double" : "exact"},
-      {"level status", fmt::format("{} (sampled check on rays: {})",
-                                   critical_level_status_name(build.level.status),
-                                   build.level.verified ? "passed" : "failed")},
+      {"phi",
+       fmt::format("q0 x1^2 + q1 x1 x2 + q2 x2^2, (q0, q1, q2) = ({}, {}, {})", q[0], q[1], q[2])},
+      {"arithmetic", arithmetic_name(options.arithmetic)},
+      {"level status",
+       fmt::format("{} (sampled check on rays: {})", critical_level_status_name(build.level.status),
+                   build.level.verified ? "passed" : "failed")},
       {"level rays", std::to_string(options.rays)},
   };
   if (build.zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build.zu.message);

@@ -11,6 +11,7 @@
 
 #include "lib/model.h"
 #include "solvers/critical_level.h"
+#include "solvers/zubov_verdict.h"
 #include "symbolic/evaluator_codegen.h"
 #include "symbolic/zubov.h"
 
@@ -40,23 +41,6 @@ struct ZubovLyapunov {
 ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOptions& options,
                                    const char* where,
                                    const std::function<void(const std::string&)>& progress = {});
-
-// The verdicts on a Zubov estimate (V, c), the same for every model: `verified` when the
-// critical level exists and passed its check on the denser ray set; `conservative` when it is
-// verified and its estimated CCT is at most the real CCT (SPEC §4, "Estimated CCT").
-struct ZubovVerdict {
-  bool verified = false;
-  bool conservative = false;
-};
-// `ecct_conservative`: EcctResult::conservative (false when the model has no fault).
-ZubovVerdict zubov_verdict(const std::optional<double>& c, bool level_verified,
-                           bool ecct_conservative);
-
-// The level a header's certificate is proved at (and the sampled header's level): c when it
-// passed its sampled check on rays; else throws Error("codegen: the critical level of WHAT
-// failed its sampled check ...: LEVEL_MESSAGE").
-double verified_level(const std::optional<double>& c, bool level_verified, const std::string& what,
-                      const std::string& level_message);
 
 // The evaluator header's spec (symbolic/evaluator_codegen.h, SPEC §7) of the built-in model's
 // `build` made with `options`: V, its sampled level (verified_level), δ_s, the banner inputs (φ,

@@ -9,16 +9,11 @@
 
 namespace lyapkit {
 
-void ZubovLyapunovNOptions::validate(const char* where, int n) const {
+void ZubovLyapunovNOptions::validate(const char* where) const {
   if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
     throw Error(fmt::format("{}: degree must be {}..{}, got {}", where, kMinZubovDegree,
                             kMaxZubovDegree, degree));
-  const size_t size = static_cast<size_t>(n * (n + 1) / 2);
-  if (!phi.empty() && phi.size() != size)
-    throw Error(fmt::format(
-        "{}: phi takes the {} coefficients of x_i x_j (i <= j) of {} states, got {} numbers", where,
-        size, n, phi.size()));
-  level.validate();
+  level.validate("critical_level_n");
 }
 
 std::vector<double> default_phi(int n) {
@@ -32,7 +27,12 @@ ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovN
                                     const char* where,
                                     const std::function<void(const std::string&)>& progress) {
   const int n = model.dimension();
-  options.validate(where, n);
+  options.validate(where);
+  const size_t size = static_cast<size_t>(n * (n + 1) / 2);
+  if (!options.phi.empty() && options.phi.size() != size)
+    throw Error(fmt::format(
+        "{}: phi takes the {} coefficients of x_i x_j (i <= j) of {} states, got {} numbers", where,
+        size, n, options.phi.size()));
   ZubovNOptions zo;
   static_cast<ZubovSettings&>(zo) = options;
   zo.q = options.phi.empty() ? default_phi(n) : options.phi;
@@ -115,7 +115,7 @@ EvaluatorSpecN zubov_evaluator_spec(const ModelFile& model, const ZubovLyapunovN
   spec.inputs = {
       {"model file", model.source()},
       {"phi", fmt::format("coefficients of x_i x_j (i <= j, graded order) = ({})", phi)},
-      {"arithmetic", options.arithmetic == Arithmetic::kDouble ? "double" : "exact"},
+      {"arithmetic", arithmetic_name(options.arithmetic)},
       {"level status", fmt::format("{} (sampled check on rays: passed)",
                                    critical_level_status_name(build.level.status))},
       {"level directions", std::to_string(options.level.directions)},

@@ -12,7 +12,7 @@
 #include "solvers/ecct.h"
 #include "solvers/reference_domain_n.h"
 #include "solvers/scenario_ecct.h"
-#include "solvers/zubov_lyapunov.h"
+#include "solvers/zubov_verdict.h"
 #include "symbolic/evaluator_codegen.h"
 #include "symbolic/model_file.h"
 #include "symbolic/zubov_n.h"
@@ -26,9 +26,10 @@ struct ZubovLyapunovNOptions : ZubovSettings {
   std::vector<PolynomialN::Term> phi_higher;  // further φ terms, total degree 3..M
   CriticalLevelNOptions level;
 
-  // Throws Error prefixed by `where` for a degree out of range, a φ of the wrong size for n
-  // states, or bad level options (φ's definiteness is checked by zubov_n).
-  void validate(const char* where, int n) const;
+  // Throws Error prefixed by `where` for a degree out of range or bad level options
+  // (build_zubov_lyapunov also refuses a φ of the wrong size for the model's n states, and zubov_n
+  // one that is not definite).
+  void validate(const char* where) const;
 };
 
 // The default φ: x1² + 0.05 (x2² + … + xn²), i.e. the built-in GFL default q = (1, 0, 0.05)

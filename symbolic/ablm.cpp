@@ -2,20 +2,17 @@
 
 #include <cmath>
 
+#include "lib/enum_names.h"
 #include "lib/units.h"
 
 namespace lyapkit {
 
 const char* ablm_approximation_name(AblmApproximation approximation) {
-  switch (approximation) {
-    case AblmApproximation::kRay:
-      return "ray";
-    case AblmApproximation::kTrapezoid:
-      return "trapezoid";
-    case AblmApproximation::kNone:
-      return "none";
-  }
-  return "?";
+  static constexpr EnumNames<AblmApproximation, 3> kNames{
+      {{AblmApproximation::kRay, "ray"},
+       {AblmApproximation::kTrapezoid, "trapezoid"},
+       {AblmApproximation::kNone, "none"}}};
+  return enum_name(kNames, approximation);
 }
 
 AblmFunction::AblmFunction(const StageModel& stage, double sep_delta,

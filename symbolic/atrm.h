@@ -8,12 +8,11 @@
 #include <vector>
 
 #include "lib/polynomial.h"
+#include "symbolic/atrm_matrix.h"
 #include "symbolic/block_exponential.h"
 #include "symbolic/taylor_system.h"
 
 namespace lyapkit {
-
-inline constexpr int kMinAtrmDegree = 2, kMaxAtrmDegree = 30;
 
 // Layout of p: homogeneous degrees m = 2..N in order, inside degree m the coefficient of
 // x1^i x2^(m−i) at atrm_index(m, i), i = 0..m (degree-0/1 terms are invariant and left out).
@@ -24,20 +23,6 @@ int atrm_dimension(int degree);
 Eigen::VectorXd atrm_pack(const Polynomial2& V, int degree);
 // The polynomial of degree `degree` with coefficients p.
 Polynomial2 atrm_unpack(const Eigen::VectorXd& p, int degree);
-
-// One nonzero entry of B, exactly: B(row, col) = value ("p/q").
-struct RationalEntry {
-  int row, col;
-  std::string value;
-};
-
-// B of eq. (16): (B p) at degree m = Σ_{j=2}^{m} ∇V_j·F_{m+1−j}, block lower-triangular by
-// degree, diagonal block m = L_m (V_m ↦ ∇V_m·Ax).
-struct AtrmMatrix {
-  int degree = 0;
-  Eigen::MatrixXd B;                 // doubles (rounded from the exact entries when exact)
-  std::vector<RationalEntry> exact;  // nonzero entries exactly (atrm_matrix_exact only)
-};
 
 // B with exact CLN rationals from the system's exact Taylor parts, then rounded.
 // Throws Error for a degree outside 2..30 or a Taylor order below N − 1.

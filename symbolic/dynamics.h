@@ -5,16 +5,10 @@
 #include <string>
 
 #include "lib/model.h"
+#include "symbolic/taylor_options.h"
 #include "symbolic/taylor_system.h"
 
 namespace lyapkit {
-
-inline constexpr int kMaxTaylorOrder = 60;
-
-struct TaylorOptions {
-  int order = 15;  // highest degree kept, 1..kMaxTaylorOrder; Zubov degree M needs M − 1
-  double rational_tolerance = kRationalTolerance;  // see kRationalTolerance
-};
 
 // Throws Error (message prefixed by `where`) unless δ is an equilibrium of eq. (3) for the
 // stage: |P_m − P_e sin(δ − θ1)| ≤ 1e-9·max(1, P_e).

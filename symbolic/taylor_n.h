@@ -8,10 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "lib/model.h"
 #include "lib/polynomial_n.h"
-#include "symbolic/dynamics.h"
-#include "symbolic/taylor_system.h"
+#include "symbolic/taylor_options.h"
 
 namespace lyapkit {
 
@@ -23,6 +21,8 @@ struct RationalTermN {
 
 struct TaylorSystemNData;  // the exact parts; symbolic/taylor_n_internal.h
 class ExpressionSystem;
+class TaylorSystem;  // symbolic/taylor_system.h
+struct StageModel;   // lib/model.h
 
 class TaylorSystemN {
  public:

@@ -10,13 +10,9 @@
 #include <vector>
 
 #include "lib/polynomial.h"
+#include "symbolic/taylor_options.h"
 
 namespace lyapkit {
-
-// Numeric parameters (P_m, P_e cos(δ_s − θ1), floats in a formula, φ's q) enter the exact
-// arithmetic as the first continued-fraction convergent within this relative distance of the
-// double: exact binary doubles would carry denominators of thousands of digits.
-inline constexpr double kRationalTolerance = 1e-15;
 
 // One exact coefficient value·x1^i x2^j, value as text "p/q" (or "p").
 struct RationalTerm {

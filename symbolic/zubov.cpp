@@ -305,8 +305,6 @@ void validate(const TaylorSystem& system, const ZubovOptions& options) {
       ev[0].real(), ev[0].imag(), ev[1].real(), ev[1].imag(), a(0, 0), a(0, 1), a(1, 0), a(1, 1)));
 }
 
-const char* form_name(ZubovForm form) { return form == ZubovForm::kV ? "V" : "W"; }
-
 // Throws Error naming the first coefficient of V^(M) that is not finite.
 void require_finite(const Polynomial2& V, const ZubovOptions& options) {
   for (const auto& t : V.terms())

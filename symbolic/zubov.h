@@ -8,51 +8,15 @@
 
 #include "lib/polynomial.h"
 #include "symbolic/taylor_system.h"
+#include "symbolic/zubov_options.h"
 
 namespace lyapkit {
-
-inline constexpr int kMinZubovDegree = 2, kMaxZubovDegree = 40;
-
-enum class ZubovForm {
-  kV,  // eq. (9): ∇V·F = −φ(1 − V)
-  kW,  // ∇W·F = −φ, the same V through V = 1 − exp(−W)
-};
-
-enum class Arithmetic {
-  kExact,   // CLN rationals; doubles only at the end
-  kDouble,  // Eigen LU per degree
-};
-
-// The choices of Zubov's construction in any dimension; ZubovOptions (here) and ZubovNOptions
-// (symbolic/zubov_n.h) add φ, whose coefficients are laid out per dimension.
-struct ZubovSettings {
-  int degree = 16;                             // M, kMinZubovDegree..kMaxZubovDegree
-  Arithmetic arithmetic = Arithmetic::kExact;  // numbers rationalised to kRationalTolerance
-  ZubovForm form = ZubovForm::kV;
-};
 
 struct ZubovOptions : ZubovSettings {
   // φ = q0 x1² + q1 x1x2 + q2 x2² + phi_higher; the quadratic part must be positive definite.
   std::array<double, 3> q = {1.0, 0.0, 0.05};
   // Optional further terms of φ (i + j in 3..M), e.g. from a `coefficients` list.
   std::vector<Polynomial2::Term> phi_higher;
-};
-
-enum class ZubovStatus {
-  kOk,
-  kIllConditioned,  // double arithmetic: some L_m is close to singular; prefer kExact
-};
-
-// Zubov's output in the polynomial types of its dimension (ZubovResult here, ZubovNResult in
-// symbolic/zubov_n.h).
-template <class Poly, class ExactTerm>
-struct BasicZubovResult {
-  // V^(M) (form kV) or W^(M) (form kW, V = 1 − exp(−W)): degree M, homogeneous parts 2..M,
-  // shifted coordinates.
-  Poly V;
-  std::vector<ExactTerm> exact_terms;  // the same coefficients exactly (kExact only)
-  ZubovStatus status = ZubovStatus::kOk;
-  std::string message;
 };
 using ZubovResult = BasicZubovResult<Polynomial2, RationalTerm>;
 

@@ -290,8 +290,6 @@ void validate(const TaylorSystemN& system, const ZubovNOptions& options) {
                     eigenvalues_text(system.linear_part())));
 }
 
-const char* form_name(ZubovForm form) { return form == ZubovForm::kV ? "V" : "W"; }
-
 // Double arithmetic for n = 2: the 2-state recursion, whose L_m is tridiagonal (today's 2-state
 // numbers and speed, where the general sparse-to-dense LU is twice as slow), in n-state types.
 ZubovNResult zubov_two_state(const TaylorSystemN& system, const ZubovNOptions& options) {

@@ -8,7 +8,7 @@
 
 #include "lib/polynomial_n.h"
 #include "symbolic/taylor_n.h"
-#include "symbolic/zubov.h"
+#include "symbolic/zubov_options.h"
 
 namespace lyapkit {
 

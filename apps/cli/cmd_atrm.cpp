@@ -234,7 +234,7 @@ void run(const AtrmCommand& cmd) {
   o.margin = cmd.margin;
   if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
   o.ecct = ecct_options(cmd.t_max, "atrm");
-  o.validate();
+  o.validate("atrm");
   const GflModel model(params);
   const AtrmResult r = atrm(model, o);
   const AtrmExpansion& shown = r.reported();

@@ -103,7 +103,7 @@ AtrmOptions atrm_options(const CodegenCommand& cmd) {
   if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
   o.estimate_cct = false;
   o.certify = false;  // the header's region is proved once, by certify_evaluator
-  o.validate();
+  o.validate("atrm");
   return o;
 }
 

@@ -247,9 +247,12 @@ void run_model(const SdCommand& cmd) {
                  "applies to models of more than 2 states (a sampled reference); a 2-state "
                  "model's domain is traced by TRM (box: --delta-left, --delta-right, --omega-lo, "
                  "--omega-hi)");
-    cmd.trm.validate();
+    cmd.trm.validate("trm");
     const bool periodic = states[0].period.has_value();
-    if (periodic) cmd.omega.validate(cmd.trm.omega_lo, cmd.trm.omega_hi);
+    if (periodic) {
+      cmd.omega.validate("omega_cr");
+      cmd.omega.check_scan_lines("omega_cr", cmd.trm.omega_lo, cmd.trm.omega_hi);
+    }
     Stopwatch clock;
     const StabilityDomain domain = trm(file.scenario(), cmd.trm);
     const double trm_seconds = clock.seconds();
@@ -320,8 +323,9 @@ void run_model(const SdCommand& cmd) {
 void run(const SdCommand& cmd) {
   if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
   const GflModel model(load_params(cmd.common));
-  cmd.trm.validate();
-  cmd.omega.validate(cmd.trm.omega_lo, cmd.trm.omega_hi);
+  cmd.trm.validate("trm");
+  cmd.omega.validate("omega_cr");
+  cmd.omega.check_scan_lines("omega_cr", cmd.trm.omega_lo, cmd.trm.omega_hi);
   Stopwatch clock;
   const StabilityDomain domain = trm(model, cmd.trm);
   const double trm_seconds = clock.seconds();

@@ -68,7 +68,7 @@ SimulationOptions simulation_options(const SimulateCommand& cmd) {
   options.limiter.enabled =
       cmd.limiter ? parse_on_off(*cmd.limiter, "--limiter") : options.lvrt.enabled;
   options.reset.mode = parse_reset_mode(cmd.reset);
-  options.validate();
+  options.validate("simulate");
   if (cmd.common.json && !cmd.trace.empty() && names_stdout(cmd.trace))
     throw Error("simulate: --trace must not be stdout with --json (stdout holds the JSON alone)");
   return options;

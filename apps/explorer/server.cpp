@@ -110,31 +110,31 @@ class Api {
 
 }  // namespace
 
-void ServerOptions::validate() const {
-  if (host.empty()) throw Error("serve: host must not be empty");
+void ServerOptions::validate(const char* where) const {
+  if (host.empty()) throw Error(fmt::format("{}: host must not be empty", where));
   if (!is_local_host(host) && !allow_remote)
     throw Error(fmt::format(
-        "serve: host {} is not local; the explorer runs computations for anyone who can reach "
+        "{}: host {} is not local; the explorer runs computations for anyone who can reach "
         "it, so a non-local host needs allow_remote (--allow-remote)",
-        host));
+        where, host));
   if (port < 0 || port > 65535)
-    throw Error(fmt::format("serve: port must be in [0, 65535], got {}", port));
+    throw Error(fmt::format("{}: port must be in [0, 65535], got {}", where, port));
   if (!(budget_seconds > 0 && budget_seconds <= 3600))
     throw Error(
-        fmt::format("serve: budget_seconds must be in (0, 3600] s, got {:g}", budget_seconds));
+        fmt::format("{}: budget_seconds must be in (0, 3600] s, got {:g}", where, budget_seconds));
   if (threads < 1 || threads > 256)
-    throw Error(fmt::format("serve: threads must be in [1, 256], got {}", threads));
+    throw Error(fmt::format("{}: threads must be in [1, 256], got {}", where, threads));
   if (!(cache_mb > 0 && cache_mb <= 65536))
-    throw Error(fmt::format("serve: cache_mb must be in (0, 65536] MB, got {:g}", cache_mb));
+    throw Error(fmt::format("{}: cache_mb must be in (0, 65536] MB, got {:g}", where, cache_mb));
   if (!models_dir.empty() && !fs::is_directory(models_dir))
-    throw Error(fmt::format("serve: models_dir {} is not a folder", models_dir));
+    throw Error(fmt::format("{}: models_dir {} is not a folder", where, models_dir));
   for (const char* sub : {"static", "vendor"})
     if (!fs::is_directory(fs::path(page_dir) / sub))
-      throw Error(fmt::format("serve: page_dir {} has no {}/ folder", page_dir, sub));
+      throw Error(fmt::format("{}: page_dir {} has no {}/ folder", where, page_dir, sub));
 }
 
 void serve(const ServerOptions& options, const CommandRunner& run) {
-  options.validate();
+  options.validate("serve");
   std::signal(SIGPIPE, SIG_IGN);  // a client (or stdout's reader) gone is not the server's end
   httplib::Server server;
   int port = options.port;  // the bound one, below, before any connection is taken

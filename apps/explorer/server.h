@@ -25,8 +25,8 @@ struct ServerOptions {
   std::string models_dir;      // a folder whose FILE.toml requests may name; "" for none
   std::string page_dir;        // the folder holding static/ and vendor/
 
-  // Throws Error("serve: FIELD ...") naming the first bad field.
-  void validate() const;
+  // Throws Error("WHERE: FIELD ...") naming the first bad field.
+  void validate(const char* where) const;
 };
 
 // Binds, prints "lyapkit serve: http://HOST:PORT/" on stdout, then serves until the process

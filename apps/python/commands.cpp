@@ -163,8 +163,9 @@ Result sd_command(const OptionalParams& params, const std::optional<double>& del
   OmegaCrOptions omega;
   if (step) omega.step = *step;
   if (los_tolerance) omega.los_tolerance = *los_tolerance;
-  trm_options.validate();
-  omega.validate(trm_options.omega_lo, trm_options.omega_hi);
+  trm_options.validate("trm");
+  omega.validate("omega_cr");
+  omega.check_scan_lines("omega_cr", trm_options.omega_lo, trm_options.omega_hi);
   std::optional<StabilityDomain> domain;
   OmegaCrResult cr;
   double area = 0, trm_seconds = 0, seconds = 0;
@@ -467,7 +468,7 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
   o.margin = margin;
   if (degrees) o.degrees = *degrees;
   o.ecct = ecct_options(t_max, "atrm");
-  o.validate();
+  o.validate("atrm");
   const GflModel model(p);
   std::optional<AtrmResult> result;
   {
@@ -587,7 +588,7 @@ Result simulate_command(double fault_duration, const std::string& reset, const s
   options.lvrt.enabled = on_off(lvrt, "--lvrt");
   options.limiter.enabled = limiter ? on_off(*limiter, "--limiter") : options.lvrt.enabled;
   options.reset.mode = parse_reset_mode(reset);
-  options.validate();
+  options.validate("simulate");
   if (phi.size() != 3) throw Error("simulate: --phi takes three numbers q0,q1,q2");
   if (rays < 8) throw Error(fmt::format("simulate: --rays must be >= 8, got {}", rays));
   ZubovLyapunovOptions zb;

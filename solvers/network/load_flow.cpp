@@ -9,11 +9,11 @@
 
 namespace lyapkit {
 
-void LoadFlowOptions::validate() const {
+void LoadFlowOptions::validate(const char* where) const {
   if (max_iterations < 1 || max_iterations > 1000)
-    throw Error(fmt::format("load flow: max_iterations must be 1..1000, got {}", max_iterations));
+    throw Error(fmt::format("{}: max_iterations must be 1..1000, got {}", where, max_iterations));
   if (!(tolerance > 0 && tolerance < 1))
-    throw Error(fmt::format("load flow: tolerance must be in (0, 1) p.u., got {}", tolerance));
+    throw Error(fmt::format("{}: tolerance must be in (0, 1) p.u., got {}", where, tolerance));
 }
 
 namespace {
@@ -37,7 +37,7 @@ Unknowns number_unknowns(const Grid& grid) {
 }  // namespace
 
 LoadFlowResult solve_load_flow(const Grid& grid, const LoadFlowOptions& options) {
-  options.validate();
+  options.validate("load flow");
   const int n = static_cast<int>(grid.nodes.size());
   const Eigen::SparseMatrix<Complex> y = admittance_matrix(grid);
   const Unknowns u = number_unknowns(grid);

@@ -13,7 +13,7 @@ struct LoadFlowOptions {
   int max_iterations = 30;
   double tolerance = 1e-10;  // largest P or Q mismatch, p.u.
   // Throws Error naming the field unless 1 ≤ max_iterations ≤ 1000 and 0 < tolerance < 1.
-  void validate() const;
+  void validate(const char* where) const;
 };
 
 struct LoadFlowResult {

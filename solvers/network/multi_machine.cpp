@@ -7,6 +7,7 @@
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <cmath>
 
+#include "lib/enum_names.h"
 #include "lib/error.h"
 #include "lib/lyapunov_region.h"
 #include "lib/units.h"
@@ -14,19 +15,24 @@
 
 namespace lyapkit {
 
+namespace {
+
+constexpr EnumNames<NetworkTrigger, 2> kTriggerNames{
+    {{NetworkTrigger::kDelay, "delay"}, {NetworkTrigger::kLyapunov, "lyapunov"}}};
+
+}  // namespace
+
 const char* network_trigger_name(NetworkTrigger trigger) {
-  return trigger == NetworkTrigger::kDelay ? "delay" : "lyapunov";
+  return enum_name(kTriggerNames, trigger);
 }
 
 NetworkTrigger parse_network_trigger(const std::string& text) {
-  if (text == "delay") return NetworkTrigger::kDelay;
-  if (text == "lyapunov") return NetworkTrigger::kLyapunov;
-  throw Error(fmt::format("network: trigger must be delay or lyapunov, got '{}'", text));
+  return parse_enum(kTriggerNames, text, "network: trigger");
 }
 
-void MultiMachineOptions::validate() const {
-  auto need = [](bool ok, const std::string& what) {
-    if (!ok) throw Error("network: " + what);
+void MultiMachineOptions::validate(const char* where) const {
+  auto need = [where](bool ok, const std::string& what) {
+    if (!ok) throw Error(fmt::format("{}: {}", where, what));
   };
   need(fault.start >= 0 && std::isfinite(fault.start),
        fmt::format("fault.start must be >= 0 s, got {}", fault.start));
@@ -157,7 +163,7 @@ double wrap(double angle) { return std::remainder(angle, 2.0 * kPi); }
 
 MultiMachineResult simulate_multi_machine(const NetworkStudy& study, const MultiMachineOptions& o,
                                           const TriggerRule& rule) {
-  o.validate();
+  o.validate("network");
   const ConverterOptions& converter = study.options.converter;
   const double w_max = 2.0 * kPi * (converter.limiter.f_max_hz - 50.0);
   const double w_min = 2.0 * kPi * (converter.limiter.f_min_hz - 50.0);

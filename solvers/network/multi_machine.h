@@ -57,7 +57,7 @@ struct MultiMachineOptions {
   double trace_interval = 1e-3;  // s between trace rows
   double deviation_delay = 0.1;  // s after clearing from which deviations are measured
   // Throws Error naming the field, with units.
-  void validate() const;
+  void validate(const char* where) const;
 };
 
 // One trace row. Angles rad (synchronous frame at 50 Hz, pre-fault slack at 0), ω rad/s.

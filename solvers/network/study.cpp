@@ -4,37 +4,33 @@
 
 #include <cmath>
 
+#include "lib/enum_names.h"
 #include "lib/error.h"
 #include "lib/units.h"
 
 namespace lyapkit {
 
+namespace {
+
+constexpr EnumNames<ExtraImpedance, 4> kExtraImpedanceNames{
+    {{ExtraImpedance::kSeries, "series"},
+     {ExtraImpedance::kSeriesConverterBase, "series-converter-base"},
+     {ExtraImpedance::kParallel, "parallel"},
+     {ExtraImpedance::kNone, "none"}}};
+
+}  // namespace
+
 const char* extra_impedance_name(ExtraImpedance reading) {
-  switch (reading) {
-    case ExtraImpedance::kSeries:
-      return "series";
-    case ExtraImpedance::kSeriesConverterBase:
-      return "series-converter-base";
-    case ExtraImpedance::kParallel:
-      return "parallel";
-    case ExtraImpedance::kNone:
-      return "none";
-  }
-  return "?";
+  return enum_name(kExtraImpedanceNames, reading);
 }
 
 ExtraImpedance parse_extra_impedance(const std::string& text) {
-  for (ExtraImpedance r : {ExtraImpedance::kSeries, ExtraImpedance::kSeriesConverterBase,
-                           ExtraImpedance::kParallel, ExtraImpedance::kNone})
-    if (text == extra_impedance_name(r)) return r;
-  throw Error(fmt::format(
-      "network: extra impedance must be series, series-converter-base, parallel or none, got '{}'",
-      text));
+  return parse_enum(kExtraImpedanceNames, text, "network: extra impedance");
 }
 
-void StudyOptions::validate() const {
-  auto need = [](bool ok, const std::string& what) {
-    if (!ok) throw Error("network: " + what);
+void StudyOptions::validate(const char* where) const {
+  auto need = [where](bool ok, const std::string& what) {
+    if (!ok) throw Error(fmt::format("{}: {}", where, what));
   };
   const ConverterOptions& c = converter;
   need(c.rating_mva > 0 && std::isfinite(c.rating_mva),
@@ -78,7 +74,7 @@ void StudyOptions::validate() const {
            std::abs(extra_z) > 0,
        fmt::format("extra_z must be a non-zero impedance with R >= 0 p.u., got {}{:+}j",
                    extra_z.real(), extra_z.imag()));
-  load_flow.validate();
+  load_flow.validate("load flow");
 }
 
 namespace {
@@ -124,7 +120,7 @@ void add_extra_impedance(const StudyOptions& o, int node, int new_id, NetworkStu
 }  // namespace
 
 NetworkStudy prepare_study(const PowerCase& pc, const StudyOptions& o) {
-  o.validate();
+  o.validate("network");
   NetworkStudy s;
   s.options = o;
   s.grid = make_grid(pc);

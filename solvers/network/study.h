@@ -62,7 +62,7 @@ struct StudyOptions {
   Complex extra_z = {0.03, 0.3};  // p.u. (Table VII "Z_7")
   LoadFlowOptions load_flow;
   // Throws Error naming the field (with units) for a non-physical value.
-  void validate() const;
+  void validate(const char* where) const;
 };
 
 struct Machine {

@@ -163,7 +163,7 @@ TEST(Params, RejectsInvalidValuesNamingTheParameter) {
     Params p;
     p.*c.member = c.value;
     try {
-      p.validate();
+      p.validate("model");
       ADD_FAILURE() << c.name << " accepted";
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(c.name), std::string::npos) << e.what();
@@ -171,7 +171,7 @@ TEST(Params, RejectsInvalidValuesNamingTheParameter) {
   }
   Params zero_grid;
   zero_grid.Xg = 0;
-  EXPECT_THROW(zero_grid.validate(), Error);
+  EXPECT_THROW(zero_grid.validate("model"), Error);
 }
 
 TEST(Params, OverridesParseStrictly) {
@@ -194,9 +194,9 @@ TEST(Params, EveryParameterHasAPlausibleRangeNamedInTheMessage) {
     for (double outside : {info.max * 2 + 1, info.min - 1, std::nan(""), HUGE_VAL}) {
       Params p;
       p.*info.member = outside;
-      test::expect_error([&] { p.validate(); },
+      test::expect_error([&] { p.validate("model"); },
                          std::string("model: ") + info.key + " must be in [");
-      test::expect_error([&] { p.validate(); }, info.unit);
+      test::expect_error([&] { p.validate("model"); }, info.unit);
     }
   }
 }
@@ -204,11 +204,11 @@ TEST(Params, EveryParameterHasAPlausibleRangeNamedInTheMessage) {
 TEST(Params, SubnormalAndHugeGainsAreReadThenRefusedForTheirRange) {
   Params p;
   p.apply_override("Ki=1e-308");  // a number, if a useless one
-  test::expect_error([&] { p.validate(); },
+  test::expect_error([&] { p.validate("model"); },
                      "model: Ki must be in [0.1, 10000] 1/s^2 per p.u. (PLL integral gain), got "
                      "1e-308");
   p.apply_override("Ki=1e308");
-  test::expect_error([&] { p.validate(); }, "got 1e+308");
+  test::expect_error([&] { p.validate("model"); }, "got 1e+308");
 }
 
 TEST(Model, ResonantNetworkIsNamedAsSuch) {

@@ -428,7 +428,7 @@ TEST_F(Simulation, ValidateNamesTheFieldForEveryBadValue) {
     SimulationOptions o;
     bad.set(o);
     SCOPED_TRACE(bad.message);
-    test::expect_error([&] { o.validate(); }, "simulate: " + bad.message);
+    test::expect_error([&] { o.validate("simulate"); }, "simulate: " + bad.message);
     test::expect_error([&] { simulate(*c.model, *c.trigger, o); }, bad.message);
   }
   EXPECT_THROW(parse_reset_mode("both"), Error);
@@ -441,12 +441,12 @@ TEST_F(Simulation, DocumentedStepLimitsAreAccepted) {
     o.dt = dt;
     o.fault_duration = 0.27;
     o.reset.mode = ResetMode::kOmega;
-    EXPECT_NO_THROW(o.validate()) << dt;
+    EXPECT_NO_THROW(o.validate("simulate")) << dt;
     EXPECT_TRUE(simulate(*c.model, *c.trigger, o).synchronized) << dt;
   }
   SimulationOptions o;
   o.dt = kMinSimulationStep;
-  EXPECT_NO_THROW(o.validate());  // 6e6 steps: within the budget
+  EXPECT_NO_THROW(o.validate("simulate"));  // 6e6 steps: within the budget
 }
 
 TEST(SimulationTrace, CsvHasTheHeaderAndOneLinePerRow) {

@@ -5,10 +5,24 @@
 
 #include <cmath>
 
+#include "lib/params.h"
+#include "solvers/atrm.h"
+#include "solvers/atrm_n.h"
 #include "solvers/cct.h"
+#include "solvers/certify_options.h"
 #include "solvers/critical_level.h"
+#include "solvers/critical_level_n.h"
+#include "solvers/lyapunov_check.h"
+#include "solvers/network/load_flow.h"
+#include "solvers/network/multi_machine.h"
+#include "solvers/network/study.h"
+#include "solvers/omega_cr.h"
 #include "solvers/phi_tuning.h"
+#include "solvers/reference_domain_n.h"
+#include "solvers/simulation.h"
+#include "solvers/trm.h"
 #include "solvers/zubov_lyapunov.h"
+#include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/dynamics.h"
 #include "tests/expect_error.h"
 
@@ -43,6 +57,73 @@ TEST(CctOptions, TheDefaultsAndTheBudgetEdgeAreAccepted) {
   CctOptions edge;
   edge.scan_step = edge.t_max / kMaxCctScanSteps;
   EXPECT_NO_THROW(edge.validate());
+}
+
+// One signature: every options struct's validate(where) names the caller's `where` and the field.
+TEST(OptionsValidate, EveryStructNamesWhereAndTheField) {
+  const auto refused = [](const auto& options, const std::string& field) {
+    expect_error([&] { options.validate("here"); }, "here: " + field);
+  };
+  Params params;
+  params.Ki = -1;
+  refused(params, "Ki");
+  CertifyOptions certify;
+  certify.max_depth = 3;
+  refused(certify, "max_depth");
+  certify = {};
+  certify.ecct.t_max = -1;
+  refused(certify, "ecct: t_max");
+  AtrmOptions atrm;
+  atrm.margin = 2;
+  refused(atrm, "margin");
+  AtrmNOptions atrm_n;
+  atrm_n.k0 = -1;
+  refused(atrm_n, "k0");
+  CriticalLevelNOptions level_n;
+  level_n.radius = 0;
+  refused(level_n, "radius");
+  LyapunovCheckOptions check;
+  check.samples = 4;
+  refused(check, "samples");
+  LoadFlowOptions load_flow;
+  load_flow.tolerance = 0;
+  refused(load_flow, "tolerance");
+  MultiMachineOptions machines;
+  machines.dt = 0;
+  refused(machines, "dt");
+  StudyOptions study;
+  study.converter.kp = 0;
+  refused(study, "converter.kp");
+  OmegaCrOptions omega;
+  omega.step = 0;
+  refused(omega, "step");
+  PhiTuningOptions phi;
+  phi.degree = 1;
+  refused(phi, "degree");
+  DomainSampleOptions samples;
+  samples.count = 0;
+  refused(samples, "count");
+  SimulationOptions simulation;
+  simulation.dt = 0;
+  refused(simulation, "dt");
+  TrmOptions trm;
+  trm.epsilon = 0;
+  refused(trm, "epsilon");
+  ZubovLyapunovNOptions zubov_n;
+  zubov_n.degree = 1;
+  refused(zubov_n, "degree");
+  ZubovLyapunovOptions zubov;
+  zubov.degree = 1;
+  refused(zubov, "degree");
+}
+
+// The checks that need the box: ω_cr's scan lines over [omega_lo, omega_hi].
+TEST(OmegaCrOptions, TheScanLinesAreCheckedAgainstTheBox) {
+  OmegaCrOptions omega;
+  omega.step = 1e-3;
+  EXPECT_NO_THROW(omega.validate("here"));
+  expect_error([&] { omega.check_scan_lines("here", -1e6, 1e6); }, "here: step 0.001 rad/s gives");
+  EXPECT_NO_THROW(omega.check_scan_lines("here", -1, 1));
 }
 
 TEST(ZubovLyapunovOptions, RefuseRayCountsOutsideTheirRangeBeforeAnyWork) {

@@ -82,10 +82,10 @@ TEST(LoadFlow, SaysWhenThereIsNoOperatingPoint) {
 TEST(LoadFlow, OptionsValidateThemselves) {
   LoadFlowOptions o;
   o.tolerance = 0;
-  expect_error([&] { o.validate(); }, "tolerance must be in (0, 1) p.u.");
+  expect_error([&] { o.validate("load flow"); }, "tolerance must be in (0, 1) p.u.");
   o = {};
   o.max_iterations = 0;
-  expect_error([&] { o.validate(); }, "max_iterations must be 1..1000");
+  expect_error([&] { o.validate("load flow"); }, "max_iterations must be 1..1000");
 }
 
 }  // namespace

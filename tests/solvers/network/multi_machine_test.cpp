@@ -216,22 +216,22 @@ TEST(MultiMachine, BadBusesAreOneClearError) {
 TEST(MultiMachine, OptionsValidateThemselvesWithUnits) {
   MultiMachineOptions mo;
   mo.fault.duration = 0;
-  expect_error([&] { mo.validate(); }, "fault.duration must be in (0, 10] s, got 0");
+  expect_error([&] { mo.validate("network"); }, "fault.duration must be in (0, 10] s, got 0");
   mo = {};
   mo.dt = 0.01;
-  expect_error([&] { mo.validate(); }, "dt must be in (0, 1e-3] s");
+  expect_error([&] { mo.validate("network"); }, "dt must be in (0, 1e-3] s");
   mo = {};
   mo.fault.rf_ohm = -1;
-  expect_error([&] { mo.validate(); }, "fault.rf_ohm must be > 0 ohm");
+  expect_error([&] { mo.validate("network"); }, "fault.rf_ohm must be > 0 ohm");
   StudyOptions so;
   so.machines.inertia_s = 0;
-  expect_error([&] { so.validate(); }, "machines.inertia_s must be > 0 s");
+  expect_error([&] { so.validate("network"); }, "machines.inertia_s must be > 0 s");
   so = {};
   so.converter.lvrt.i_max = NAN;
-  expect_error([&] { so.validate(); }, "converter.lvrt.i_max must be > 0 p.u.");
+  expect_error([&] { so.validate("network"); }, "converter.lvrt.i_max must be > 0 p.u.");
   so = {};
   so.machines.xd_prime[3] = -0.1;
-  expect_error([&] { so.validate(); }, "machines.xd_prime at bus 3 must be > 0 p.u.");
+  expect_error([&] { so.validate("network"); }, "machines.xd_prime at bus 3 must be > 0 p.u.");
   expect_error([] { parse_extra_impedance("diagonal"); }, "got 'diagonal'");
   const NetworkStudy s = prepare_study(wscc9(), {});
   mo = {};
