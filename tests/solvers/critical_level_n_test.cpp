@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "solvers/critical_level.h"
 #include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/model_file.h"
 #include "symbolic/zubov_n.h"
