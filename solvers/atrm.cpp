@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "lib/error.h"
+#include "lib/gfl_system.h"
 #include "lib/stopwatch.h"
 #include "lib/units.h"
 #include "solvers/cct.h"
@@ -332,7 +333,8 @@ void finish_expansion(const AtrmRun& run, AtrmExpansion& x, double t_used,
   x.area = sublevel_area(x.V, k0, check_level);
   const auto field = [&V = x.V](const Vec2& y) { return V.value(y[0], y[1]); };
   if (options.estimate_cct) {
-    x.ecct = estimated_cct(run.model, field, k0, options.ecct);
+    x.ecct =
+        estimated_cct(gfl_scenario(run.model), EcctRegion::level_crossing(field, k0), options.ecct);
     const auto& cct = run.result.cct;
     if (x.ecct && cct) x.error = (*cct - *x.ecct) / *cct;
   }
@@ -364,7 +366,9 @@ void adaptive_level(const AtrmRun& run, AtrmExpansion& x, const std::vector<Visi
   if (options.estimate_cct) {
     const Polynomial2& W = best->V;
     x.adaptive_ecct = estimated_cct(
-        run.model, [&W](const Vec2& y) { return W.value(y[0], y[1]); }, *c.c, options.ecct);
+        gfl_scenario(run.model),
+        EcctRegion::level_crossing([&W](const Vec2& y) { return W.value(y[0], y[1]); }, *c.c),
+        options.ecct);
   }
 }
 
@@ -466,7 +470,7 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
   require_start_in_box(run.result.V0, run.result.k0, options.search_level);
   std::optional<CctResult> real;
   if (options.estimate_cct) {
-    real = real_cct(model, options.ecct.cct);
+    real = real_cct(gfl_scenario(model), options.ecct.cct);
     run.result.cct = real->cct;
   }
   Polynomial2 V_start = run.result.V0;

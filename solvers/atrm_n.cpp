@@ -9,7 +9,7 @@
 #include "lib/error.h"
 #include "lib/lyapunov_region.h"
 #include "lib/stopwatch.h"
-#include "solvers/scenario_ecct.h"
+#include "solvers/ecct.h"
 #include "symbolic/atrm_n.h"
 
 namespace lyapkit {

@@ -105,7 +105,7 @@ struct AtrmAssessmentN {
   bool conservative = false;                  // certified and eCCT ≤ real CCT, both known
 };
 
-// Throws Error as sample_reference_domain and ecct (scenario_ecct.h) for invalid options.
+// Throws Error as sample_reference_domain and ecct (solvers/ecct.h) for invalid options.
 AtrmAssessmentN assess_atrm(const ModelFile& model, const AtrmNResult& result,
                             const ZubovAssessmentNOptions& options = {});
 

@@ -2,7 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "lib/error.h"
+#include "lib/stopwatch.h"
+#include "solvers/integrator.h"
 
 namespace lyapkit {
 
@@ -22,30 +26,82 @@ void CctOptions::validate() const {
   classify.validate("cct");
 }
 
-Vec2 fault_on_state(const GflModel& model, double t, const CctOptions& options) {
-  const Vec2 start = options.switching_jumps ? model.fault_start() : Vec2(model.sep_delta(), 0.0);
-  if (t <= 0) return start;
-  const StageModel& fault = model.stage(Stage::kFault);
-  return integrate([&fault](const Vec2& x) { return fault.rhs(x); }, start, 0.0, t,
-                   options.classify.ode)
-      .x;
+namespace {
+
+void validate(const FaultScenario& scenario, const CctOptions& options, const char* where) {
+  options.validate();
+  options.classify.validate(where);
+  if (!scenario.has_fault())
+    throw Error(
+        fmt::format("{}: {} has no fault stage (no [fault] in its model file), so it has "
+                    "no clearing time",
+                    where, scenario.stage(Stage::kPreFault).name()));
 }
 
-Vec2 clearing_state(const GflModel& model, double t_c, const CctOptions& options) {
-  Vec2 x = fault_on_state(model, t_c, options);
-  if (options.switching_jumps) x[1] = model.jump(x[0], x[1], Stage::kFault, Stage::kPostFault);
-  return x;
+void check_clearing_time(double t_c, const char* where) {
+  if (!(t_c >= 0 && t_c <= kMaxClearingTime))
+    throw Error(fmt::format("{}: the clearing time must be in [0, {:g}] s, got {:g}", where,
+                            kMaxClearingTime, t_c));
 }
 
-bool stable_after_clearing(const GflModel& model, double t_c, const CctOptions& options) {
-  const Outcome outcome = classify(model.stage(Stage::kPostFault), model.sep_delta(),
-                                   clearing_state(model, t_c, options), options.classify);
-  return outcome.settled && outcome.sep_index == 0;
+Eigen::VectorXd fault_on_checked(const FaultScenario& scenario, double t, const CctOptions& options,
+                                 const char* where) {
+  const Eigen::VectorXd start =
+      options.switching_jumps ? scenario.fault_start() : scenario.pre_fault_equilibrium();
+  if (!(t > 0)) return start;
+  const IntegrationEnd end =
+      integrate(scenario.stage(Stage::kFault), start, 0.0, t, options.classify.ode, {}, {}, where);
+  if (end.non_finite)
+    throw Error(fmt::format("{}: the fault-on state became non-finite at {:g} s", where, end.t));
+  return end.x;
 }
 
-CctResult real_cct(const GflModel& model, const CctOptions& options) {
-  return first_instability([&](double t_c) { return stable_after_clearing(model, t_c, options); },
-                           options);
+Eigen::VectorXd clearing_checked(const FaultScenario& scenario, double t_c,
+                                 const CctOptions& options, const char* where) {
+  const Eigen::VectorXd x = fault_on_checked(scenario, t_c, options, where);
+  return options.switching_jumps ? scenario.jump(x, Stage::kFault, Stage::kPostFault) : x;
+}
+
+bool stable_checked(const FaultScenario& scenario, double t_c, const CctOptions& options,
+                    const char* where) {
+  const Outcome outcome =
+      classify(scenario.stage(Stage::kPostFault), scenario.post_fault_equilibrium(),
+               clearing_checked(scenario, t_c, options, where), options.classify);
+  if (!outcome.settled) return false;
+  for (int k : outcome.shifts)
+    if (k != 0) return false;
+  return true;
+}
+
+}  // namespace
+
+Eigen::VectorXd fault_on_state(const FaultScenario& scenario, double t, const CctOptions& options) {
+  validate(scenario, options, "fault_on_state");
+  check_clearing_time(t, "fault_on_state");
+  return fault_on_checked(scenario, t, options, "fault_on_state");
+}
+
+Eigen::VectorXd clearing_state(const FaultScenario& scenario, double t_c,
+                               const CctOptions& options) {
+  validate(scenario, options, "clearing_state");
+  check_clearing_time(t_c, "clearing_state");
+  return clearing_checked(scenario, t_c, options, "clearing_state");
+}
+
+bool stable_after_clearing(const FaultScenario& scenario, double t_c, const CctOptions& options) {
+  validate(scenario, options, "stable_after_clearing");
+  check_clearing_time(t_c, "stable_after_clearing");
+  return stable_checked(scenario, t_c, options, "stable_after_clearing");
+}
+
+CctResult real_cct(const FaultScenario& scenario, const CctOptions& options) {
+  validate(scenario, options, "real_cct");
+  const Stopwatch clock;
+  CctResult r = first_instability(
+      [&](double t_c) { return stable_checked(scenario, t_c, options, "real_cct"); }, options);
+  r.switching_jumps = options.switching_jumps && scenario.has_jump();
+  r.seconds = clock.seconds();
+  return r;
 }
 
 CctResult first_instability(const std::function<bool(double)>& is_stable,

@@ -1,13 +1,15 @@
-// Real critical clearing time by simulation (SPEC §3): from the pre-fault SEP, the inception
-// jump, fault-on dynamics for t_c, the clearing jump, post-fault dynamics; stable means the
-// post-fault trajectory settles on the original SEP (a 2π slip is LOS).
+// Real critical clearing time of any FaultScenario (lib/system.h) by simulation (SPEC §3): from
+// the pre-fault SEP, the inception jump, the fault stage for t_c, the clearing jump, the
+// post-fault stage; stable means settling on the post-fault SEP itself (classify with every
+// period shift 0: a slip of a periodic state, the GFL's 2π, is loss of synchronism).
 #pragma once
 
+#include <Eigen/Core>
 #include <functional>
 #include <optional>
 #include <string>
 
-#include "lib/model.h"
+#include "lib/system.h"
 #include "solvers/classify.h"
 
 namespace lyapkit {
@@ -22,7 +24,7 @@ struct CctOptions {
   double t_max = 2.0;           // s, longest clearing time searched
   double scan_step = 0.02;      // s, forward scan that finds the first unstable clearing time
   double tolerance = 1e-5;      // s, width of the final bisection bracket
-  bool switching_jumps = true;  // apply the ω jumps at inception and clearing (SPEC §1)
+  bool switching_jumps = true;  // apply the jumps at inception and clearing (SPEC §1)
   ClassifyOptions classify;
 
   // Throws Error("cct: FIELD must be ..., got X") unless t_max is in (0, kMaxClearingTime] s,
@@ -31,24 +33,38 @@ struct CctOptions {
   void validate() const;
 };
 
-// Fault-on state at t (absolute δ, ω) starting from the pre-fault SEP.
-Vec2 fault_on_state(const GflModel& model, double t, const CctOptions& options = {});
-// Post-fault initial state after clearing at t_c (clearing jump applied when enabled).
-Vec2 clearing_state(const GflModel& model, double t_c, const CctOptions& options = {});
-// Whether clearing at t_c keeps the converter on its original SEP.
-bool stable_after_clearing(const GflModel& model, double t_c, const CctOptions& options = {});
-
 struct CctResult {
   std::optional<double> cct;  // s; empty when every t_c ≤ t_max is stable
   double stable_tc = 0;       // s, largest clearing time proved stable
   double unstable_tc = 0;     // s, smallest clearing time proved unstable (cct bracket)
   int simulations = 0;
   std::string message;
+  bool switching_jumps = false;  // real_cct: the jumps were applied (option and a jump map)
+  double seconds = 0;            // real_cct: wall time
+
+  // The JSON object of one CCT (SPEC §3): cct (null when none), bracket [stable_tc,
+  // unstable_tc or null], switching_jumps, simulations, message, seconds.
+  std::string to_json() const;
+  // "CCT = … s, bracket […] s, N simulations" or "no CCT: MESSAGE (N simulations)", one line.
+  std::string report() const;
 };
 
-// First instability in t_c: forward scan, then bisection to options.tolerance. Validates the
-// options first.
-CctResult real_cct(const GflModel& model, const CctOptions& options = {});
+// The fault-on state at t (absolute states) from the pre-fault SEP (inception jump applied
+// when options.switching_jumps), and the post-fault initial state after clearing at t_c
+// (clearing jump applied too). Throws Error for invalid options (CctOptions::validate), t not
+// in [0, kMaxClearingTime] s, a scenario without a fault stage (naming it), and a fault-on
+// trajectory that becomes non-finite.
+Eigen::VectorXd fault_on_state(const FaultScenario& scenario, double t,
+                               const CctOptions& options = {});
+Eigen::VectorXd clearing_state(const FaultScenario& scenario, double t_c,
+                               const CctOptions& options = {});
+// Whether clearing at t_c leads back to the post-fault SEP (same errors as clearing_state).
+bool stable_after_clearing(const FaultScenario& scenario, double t_c,
+                           const CctOptions& options = {});
+
+// First instability in t_c (first_instability on stable_after_clearing). Throws Error as
+// clearing_state; a scenario without a fault stage has no CCT.
+CctResult real_cct(const FaultScenario& scenario, const CctOptions& options = {});
 
 // The search of real_cct for any test `stable(t_c)`: scan t_c = scan_step, 2 scan_step, ... ≤
 // t_max to the first unstable clearing time (so a later window of stability is never taken for

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "lib/error.h"
+#include "lib/gfl_system.h"
 #include "lib/stopwatch.h"
 #include "solvers/ball_internal.h"
 #include "solvers/certify_memo_internal.h"
@@ -875,7 +876,11 @@ CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_veri
         [&] { return reach; }, [&] { return exhausted; });
   }
   if (!r.certified) failures.add(r.proof);
-  if (r.c_certified && options.estimate_cct) r.ecct = ecct(model, V, *r.c_certified, options.ecct);
+  if (r.c_certified && options.estimate_cct)
+    r.ecct = ecct(gfl_scenario(model),
+                  EcctRegion::level_crossing([&V](const Vec2& x) { return V.value(x[0], x[1]); },
+                                             *r.c_certified),
+                  options.ecct);
   failures.finish(r);
   r.seconds = clock.seconds();
   return r;

@@ -16,7 +16,7 @@
 #include "solvers/certify_memo_internal.h"
 #include "solvers/certify_search_internal.h"
 #include "solvers/critical_level_n.h"
-#include "solvers/scenario_ecct.h"
+#include "solvers/ecct.h"
 
 namespace lyapkit {
 
@@ -795,8 +795,8 @@ bool CellGridN::contains(const double* x) const {
   return in[id] != 0;
 }
 
-EcctRegionN certified_ecct_region(const FaultScenario& scenario, const PolynomialN& V,
-                                  const CertifyResultN& r) {
+EcctRegion certified_ecct_region(const FaultScenario& scenario, const PolynomialN& V,
+                                 const CertifyResultN& r) {
   const size_t n = static_cast<size_t>(scenario.dimension());
   if (!r.c_certified)
     throw Error("ecct: the certificate has no certified level, so no certified region");

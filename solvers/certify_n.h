@@ -21,7 +21,7 @@
 
 #include "lib/polynomial_n.h"
 #include "solvers/certify.h"
-#include "solvers/scenario_ecct.h"
+#include "solvers/ecct.h"
 #include "symbolic/model_file.h"
 
 namespace lyapkit {
@@ -121,8 +121,8 @@ CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_ve
 // V(y) ≤ c_certified — the decision of NAME_is_inside of the header with r's region
 // (evaluator_is_inside_certified). Throws Error("ecct: ...") when r has no certified level or
 // its grid or V is not of the scenario's dimension.
-EcctRegionN certified_ecct_region(const FaultScenario& scenario, const PolynomialN& V,
-                                  const CertifyResultN& r);
+EcctRegion certified_ecct_region(const FaultScenario& scenario, const PolynomialN& V,
+                                 const CertifyResultN& r);
 
 // The Zubov degree M certified when none is given: the paper's 16 up to 2 states, 6 for 3.
 // models/gfl_pll_lpf.toml (README "Model files"): V^(6) certifies at 0.99·c_verified; at M = 10

@@ -1,7 +1,7 @@
-// The step-end decision shared by integrate (2 states) and integrate_n: after each accepted
-// step [t_prev, t_now], the earliest sign change of the event functions within it, bisected on
-// the stepper's dense output to event_tol (or until the bracket is one ulp wide); else t_end
-// reached; else the observer's stop.
+// The step-end decision of the integration kernel (solvers/integrator_internal.h): after each
+// accepted step [t_prev, t_now], the earliest sign change of the event functions within it,
+// bisected on the stepper's dense output to event_tol (or until the bracket is one ulp wide); else
+// t_end reached; else the observer's stop.
 #pragma once
 
 #include <cstddef>
@@ -42,8 +42,8 @@ StepEvent first_event_in_step(const Events& events, std::vector<double>& g_prev,
 }
 
 // How an accepted step ends the integration, applied to `end` (an IntegrationEnd or
-// IntegrationEndN: t, x, event, observer_stop): at the first event in the step if it is at or
-// before t_end, else at t_end once the step reaches it, else at t_now if the observer asks.
+// internal::IntegrationEndOf: t, x, event, observer_stop): at the first event in the step if it is
+// at or before t_end, else at t_end once the step reaches it, else at t_now if the observer asks.
 // Otherwise (t, x) become the step's end and false is returned: integrate on.
 template <class End, class Events, class State, class StateAt, class Observer>
 bool end_of_step(End& end, const Events& events, std::vector<double>& g_prev, double t_prev,

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "lib/error.h"
-#include "solvers/scenario_fate.h"
+#include "solvers/classify.h"
 
 namespace lyapkit {
 
@@ -93,7 +93,7 @@ DomainSample sample_reference_domain(const System& post, const Eigen::VectorXd& 
     for (int i = 0; i < n; ++i)
       x[i] = sep[i] + (2.0 * radical_inverse(j, bases[static_cast<size_t>(i)]) - 1.0) *
                           widths[static_cast<size_t>(i)];
-    const Outcome o = classify_n(post, sep, x, options.classify);
+    const Outcome o = classify(post, sep, x, options.classify);
     bool on_sep = o.settled;
     for (int k : o.shifts) on_sep = on_sep && k == 0;
     sample.points.push_back(x);

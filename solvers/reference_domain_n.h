@@ -1,6 +1,6 @@
 // A reference for the stability domain of any System by simulation (for n > 2, where no
 // trajectory reversing is offered; works for any n): a deterministic low-discrepancy sample of
-// a box about the SEP, each point classified by classify_n (solvers/scenario_fate.h) as settling
+// a box about the SEP, each point classified by classify (solvers/classify.h) as settling
 // on the SEP itself or not. An estimate's coverage is the share of the settled points it holds.
 #pragma once
 
@@ -48,7 +48,7 @@ struct DomainSample {
 };
 
 // Simulates `count` points of the Halton sequence (bases 2, 3, 5, ...; index 1, 2, ...) mapped
-// to the box, each with classify_n from the point. Throws Error for invalid options, sep of the
+// to the box, each with classify from the point. Throws Error for invalid options, sep of the
 // wrong size, or a sep whose linearisation is not Hurwitz.
 DomainSample sample_reference_domain(const System& post, const Eigen::VectorXd& sep,
                                      const DomainSampleOptions& options);

@@ -10,7 +10,8 @@
 
 #include "lib/error.h"
 #include "lib/units.h"
-#include "solvers/scenario_fate.h"
+#include "solvers/classify_internal.h"
+#include "solvers/integrator_internal.h"
 
 namespace lyapkit {
 
@@ -245,8 +246,8 @@ ManifoldBranch trace_branch(const TrmDynamics& dynamics, const Box& box, const V
     }
     return true;
   };
-  const auto end =
-      integrate(reversed, start, 0.0, options.t_max, options.ode, {leaves_box}, observe);
+  const auto end = internal::integrate_field(reversed, start, 0.0, options.t_max, options.ode,
+                                             {leaves_box}, observe);
   if (over_budget)
     throw Error(fmt::format(
         "trm: a boundary branch needs more than {} integration steps: the post-fault dynamics are "
@@ -297,7 +298,7 @@ std::optional<PeriodicOrbit> iterate_to_orbit(Vec2 x, int c, const OrbitTurn& tu
 }
 
 // Starts `record` at (0, x) for the field f.
-void start_record(PeriodicOrbit* record, const Vec2& x, const Rhs& f) {
+void start_record(PeriodicOrbit* record, const Vec2& x, const internal::Field2& f) {
   if (!record) return;
   record->points = {x};
   record->times = {0.0};
@@ -305,7 +306,7 @@ void start_record(PeriodicOrbit* record, const Vec2& x, const Rhs& f) {
 }
 
 // An observer appending every step to `record` (none without one), up to kMaxBranchSteps.
-StepObserver record_steps(PeriodicOrbit* record, const Rhs& f) {
+internal::StepObserver2 record_steps(PeriodicOrbit* record, const internal::Field2& f) {
   if (!record) return {};
   return [record, f](double t, const Vec2& y) {
     record->points.push_back(y);
@@ -322,7 +323,7 @@ std::optional<PeriodicOrbit> find_orbit(const TrmDynamics& dynamics, double omeg
                                         const TrmOptions& options) {
   const int sign = omega0 > 0 ? 1 : -1;
   const double delta_ref = dynamics.sep[0];
-  const Rhs f = [&dynamics, time_sign](const Vec2& x) -> Vec2 {
+  const internal::Field2 f = [&dynamics, time_sign](const Vec2& x) -> Vec2 {
     return time_sign * dynamics.rhs(x);
   };
   const double step = *dynamics.period * sign * time_sign;  // δ advance per turn
@@ -333,8 +334,9 @@ std::optional<PeriodicOrbit> find_orbit(const TrmDynamics& dynamics, double omeg
     auto stalls = [&](double, const Vec2& y) { return y[1] * sign; };
     auto runs_away = [&](double, const Vec2& y) { return 1.5 * std::abs(omega0) - std::abs(y[1]); };
     start_record(record, x, f);
-    const auto end = integrate(f, x, 0.0, options.t_max, options.ode, {reached, stalls, runs_away},
-                               record_steps(record, f));
+    const auto end =
+        internal::integrate_field(f, x, 0.0, options.t_max, options.ode,
+                                  {reached, stalls, runs_away}, record_steps(record, f));
     if (end.event != 0) return false;
     x = end.x;
     if (record) {
@@ -357,7 +359,7 @@ std::optional<PeriodicOrbit> find_orbit(const TrmDynamics& dynamics, double omeg
 std::optional<PeriodicOrbit> find_closed_orbit(const TrmDynamics& dynamics, const Box& box,
                                                double r, const TrmOptions& options) {
   const Vec2 sep = dynamics.sep;
-  const Rhs f = [&dynamics](const Vec2& x) -> Vec2 { return -dynamics.rhs(x); };
+  const internal::Field2 f = [&dynamics](const Vec2& x) -> Vec2 { return -dynamics.rhs(x); };
   auto crosses = [&sep](double, const Vec2& y) { return y[1] - sep[1]; };
   auto leaves_box = [&box](double, const Vec2& x) {
     return std::min(
@@ -365,8 +367,8 @@ std::optional<PeriodicOrbit> find_closed_orbit(const TrmDynamics& dynamics, cons
   };
   // Half a turn: from one crossing of x2 = x2_s to the next, which must be on the other side.
   auto half = [&](Vec2& x, double& t, PeriodicOrbit* record, int side) {
-    const auto end = integrate(f, x, t, t + options.t_max, options.ode, {crosses, leaves_box},
-                               record_steps(record, f));
+    const auto end = internal::integrate_field(f, x, t, t + options.t_max, options.ode,
+                                               {crosses, leaves_box}, record_steps(record, f));
     if (end.event != 0 || (end.x[0] - sep[0]) * side <= 0) return false;
     x = end.x;
     t = end.t;
@@ -438,7 +440,7 @@ TrmDynamics gfl_trm_dynamics(const StageModel& stage, double sep_delta) {
   d.rhs = [stage](const Vec2& x) { return stage.rhs(x); };
   d.jacobian = [stage](const Vec2& x) { return stage.jacobian(x); };
   d.classify = [stage, sep_delta](const Vec2& x, const ClassifyOptions& o) {
-    return classify(stage, sep_delta, x, o);
+    return internal::classify_swing(stage, sep_delta, x, o);
   };
   d.sep = Vec2(sep_delta, 0.0);
   d.period = 2 * kPi;
@@ -1039,7 +1041,7 @@ TrmDynamics scenario_trm_dynamics(const FaultScenario& scenario) {
     return system->jacobian(Eigen::VectorXd(x));
   };
   d.classify = [kept, system, sep](const Vec2& x, const ClassifyOptions& o) {
-    return classify_n(*system, sep, Eigen::VectorXd(x), o);
+    return classify(*system, sep, Eigen::VectorXd(x), o);
   };
   d.sep = Vec2(sep[0], sep[1]);
   d.period = system->states()[0].period;

@@ -141,7 +141,8 @@ struct DomainLine {
 struct TrmDynamics {
   std::function<Vec2(const Vec2&)> rhs;
   std::function<Eigen::Matrix2d(const Vec2&)> jacobian;
-  // Simulated fate of x (absolute states): classify for the GFL stage, classify_n for a System.
+  // Simulated fate of x (absolute states): classify (solvers/classify.h; its swing kernel for the
+  // GFL stage).
   std::function<Outcome(const Vec2& x, const ClassifyOptions&)> classify;
   Vec2 sep = Vec2::Zero();
   std::optional<double> period;  // of the first state
@@ -257,7 +258,7 @@ inline constexpr int kUepStarts = 24;
 // The domain of the post-fault SEP of a 2-state scenario (a model file, SPEC §8). Its UEPs are
 // the saddles found by Newton from a kUepStarts × kUepStarts grid over one period of the first
 // state about the SEP (over the box without a periodic state) and the trace box's range of the
-// second; fates are those of classify_n (solvers/scenario_fate.h). The domain keeps a copy of
+// second; fates are those of classify (solvers/classify.h). The domain keeps a copy of
 // the scenario. Throws
 // Error as trm above, and for a scenario that has not 2 states or a periodic second state, and
 // a box (omega_lo, omega_hi) that does not hold the SEP's second state.

@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "lib/gfl_system.h"
+
 namespace lyapkit {
 
 namespace {
@@ -21,8 +23,9 @@ ZubovLevelFigures figures_at(const GflModel& model, const Polynomial2& V, double
   ZubovLevelFigures f;
   f.c = c;
   const ScalarField field = [&V](const Vec2& x) { return V.value(x[0], x[1]); };
-  f.e = compare_with_real_cct(estimated_cct(model, field, c, options.ecct), real, below_level(c),
-                              options.ecct);
+  f.e = compare_with_real_cct(
+      estimated_cct(gfl_scenario(model), EcctRegion::level_crossing(field, c), options.ecct), real,
+      below_level(c), options.ecct);
   f.area = sublevel_area(V, c, options.area);
   f.coverage = coverage(*f.area, exact);
   return f;
@@ -52,7 +55,7 @@ ZubovAssessment assess_zubov(const GflModel& model, const ZubovLyapunov& build,
   a.certified.e.message = a.certified.coverage.note = "no certified level";
   if (!build.level.c) return a;
   options.ecct.validate("zubov");
-  const CctResult real = real_cct(model, options.ecct.cct);
+  const CctResult real = real_cct(gfl_scenario(model), options.ecct.cct);
   a.sampled = figures_at(model, build.zu.V, *build.level.c, real, exact, options);
   if (!options.prove) return a;
   CertifyOptions co = options.certify;

@@ -53,7 +53,7 @@ ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovN
 
 ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& build,
                               const ZubovAssessmentNOptions& options,
-                              const std::optional<EcctRegionN>& ecct_region) {
+                              const std::optional<EcctRegion>& ecct_region) {
   const FaultScenario& scenario = model.scenario();
   const System& post = scenario.stage(Stage::kPostFault);
   ZubovAssessmentN a;

@@ -11,7 +11,6 @@
 #include "solvers/critical_level_n.h"
 #include "solvers/ecct.h"
 #include "solvers/reference_domain_n.h"
-#include "solvers/scenario_ecct.h"
 #include "solvers/zubov_lyapunov.h"
 #include "symbolic/evaluator_codegen.h"
 #include "symbolic/model_file.h"
@@ -51,7 +50,7 @@ ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovN
                                     const std::function<void(const std::string&)>& progress = {});
 
 struct ZubovAssessmentNOptions {
-  EcctOptions ecct;               // eCCT and real CCT (solvers/scenario_ecct.h)
+  EcctOptions ecct;               // eCCT and real CCT (solvers/ecct.h)
   DomainSampleOptions reference;  // n > 2: the simulated reference domain (reference_domain_n.h)
   CriticalLevelNOptions region;   // n = 2: the rays of the region's area (sublevel_area_n)
 };
@@ -72,12 +71,12 @@ struct ZubovAssessmentN {
   ZubovVerdict verdict;
 };
 
-// The eCCT is of `ecct_region` (solvers/scenario_ecct.h): empty, the sampled region of V at the
+// The eCCT is of `ecct_region` (solvers/ecct.h): empty, the sampled region of V at the
 // level (sampled_ecct_region with options.region.radius). Throws Error as
-// sample_reference_domain, sublevel_area_n and ecct (scenario_ecct.h) do for invalid options.
+// sample_reference_domain, sublevel_area_n and ecct (solvers/ecct.h) do for invalid options.
 ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& build,
                               const ZubovAssessmentNOptions& options = {},
-                              const std::optional<EcctRegionN>& ecct_region = std::nullopt);
+                              const std::optional<EcctRegion>& ecct_region = std::nullopt);
 
 // The evaluator header's spec (symbolic/evaluator_codegen.h, SPEC §7) of `build` built with
 // `options` for `model`: V, its verified level, the post-fault SEP, the model's states and

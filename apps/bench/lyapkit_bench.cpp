@@ -2,6 +2,7 @@
 // (SPEC §1-3). Benchmarks only: nothing here fails a build.
 #include <benchmark/benchmark.h>
 
+#include "lib/gfl_system.h"
 #include "lib/model.h"
 #include "solvers/cct.h"
 #include "solvers/classify.h"
@@ -47,9 +48,10 @@ BENCHMARK(BM_TrmWithOmegaCr)->Apply(grid_strengths);
 
 // Real CCT for R_f = 1 ohm: forward scan and the full bisection to the default tolerance.
 void BM_RealCct(benchmark::State& state) {
-  const lyapkit::GflModel model{lyapkit::Params{}};
+  const lyapkit::FaultScenario scenario =
+      lyapkit::gfl_scenario(lyapkit::GflModel{lyapkit::Params{}});
   for (auto _ : state) {
-    lyapkit::CctResult r = lyapkit::real_cct(model);
+    lyapkit::CctResult r = lyapkit::real_cct(scenario);
     benchmark::DoNotOptimize(r);
   }
 }
@@ -58,13 +60,14 @@ BENCHMARK(BM_RealCct)->Unit(benchmark::kMillisecond);
 // One post-fault classification from the state at clearing after range(0) ms of fault
 // (200 ms settles on the SEP, 250 ms loses synchronism; the paper's CCT is 223.5 ms).
 void BM_Classify(benchmark::State& state) {
-  const lyapkit::GflModel model{lyapkit::Params{}};
+  const lyapkit::FaultScenario scenario =
+      lyapkit::gfl_scenario(lyapkit::GflModel{lyapkit::Params{}});
   const double t_c = static_cast<double>(state.range(0)) / 1000.0;
-  const lyapkit::Vec2 x0 = lyapkit::clearing_state(model, t_c);
-  const lyapkit::StageModel& post = model.stage(lyapkit::Stage::kPostFault);
+  const Eigen::VectorXd x0 = lyapkit::clearing_state(scenario, t_c);
+  const lyapkit::System& post = scenario.stage(lyapkit::Stage::kPostFault);
   bool settled = false;
   for (auto _ : state) {
-    lyapkit::Outcome outcome = lyapkit::classify(post, model.sep_delta(), x0);
+    lyapkit::Outcome outcome = lyapkit::classify(post, scenario.post_fault_equilibrium(), x0);
     settled = outcome.settled;
     benchmark::DoNotOptimize(outcome);
   }

@@ -2,6 +2,7 @@
 // and double arithmetic, the critical level, and the estimated CCT. Benchmarks only.
 #include <benchmark/benchmark.h>
 
+#include "lib/gfl_system.h"
 #include "solvers/critical_level.h"
 #include "solvers/ecct.h"
 #include "symbolic/dynamics.h"
@@ -63,7 +64,10 @@ void pipeline(benchmark::State& state, lyapkit::Arithmetic arithmetic) {
   for (auto _ : state) {
     const auto V = build(16, arithmetic).V;
     const auto level = lyapkit::critical_level(V, f);
-    benchmark::DoNotOptimize(lyapkit::ecct(model(), V, *level.c));
+    benchmark::DoNotOptimize(
+        lyapkit::ecct(lyapkit::gfl_scenario(model()),
+                      lyapkit::EcctRegion::level_crossing(
+                          [&V](const lyapkit::Vec2& x) { return V.value(x[0], x[1]); }, *level.c)));
   }
 }
 

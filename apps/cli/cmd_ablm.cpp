@@ -6,6 +6,7 @@
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
 #include "lib/error.h"
+#include "lib/gfl_system.h"
 #include "lib/paper_reference.h"
 #include "solvers/ecct.h"
 #include "solvers/lyapunov_check.h"
@@ -47,7 +48,7 @@ void run(const AblmCommand& cmd) {
   const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(), approximation);
   const double c = V.critical_level();
   const ScalarField value = [&V](const Vec2& x) { return V.value(x); };
-  const EcctResult e = ecct(model, value, c, eo);
+  const EcctResult e = ecct(gfl_scenario(model), EcctRegion::level_crossing(value, c), eo);
   // Where the function fails to decrease inside its own region (negative damping, §IV.A).
   const auto violation = worst_lyapunov_violation(value, c, post_fault_field(model));
   const char* warning = approximation == AblmApproximation::kNone ? kEnergyWarning : kAblmWarning;

@@ -1,13 +1,14 @@
 // `lyapkit cct --rf OHM[,OHM...]`: real critical clearing time by simulation (SPEC §3); with
-// `--model NAME|FILE.toml`, of that model's fault scenario (solvers/scenario_cct.h).
+// `--model NAME|FILE.toml`, of that model's fault scenario (solvers/cct.h, the report
+// solvers/cct_report.h).
 #include <fmt/format.h>
 
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
 #include "lib/error.h"
-#include "lib/paper_reference.h"
+#include "lib/gfl_system.h"
 #include "solvers/cct.h"
-#include "solvers/scenario_cct.h"
+#include "solvers/cct_report.h"
 
 namespace lyapkit::cli {
 
@@ -24,106 +25,62 @@ struct CctCommand {
   CctOptions options;
 };
 
-nlohmann::json bracket_json(const CctResult& r) {
-  return {r.stable_tc, r.cct ? nlohmann::json(r.unstable_tc) : nlohmann::json(nullptr)};
-}
+// What the command computes: the report's cases (results to fill) and a scenario for each.
+struct CctRun {
+  CctReport report;
+  std::vector<FaultScenario> scenarios;
+  std::optional<ModelFile> file;  // keeps a model file's stages alive
+};
 
-// The CCT of a model file's scenario.
-void run_model(const CctCommand& cmd) {
+// The model file's scenario; --rf and --config apply only to the built-in.
+CctRun model_file_run(const CctCommand& cmd, CctRun run) {
   if (!cmd.rf_ohm.empty())
     throw Error(
         fmt::format("cct: --rf applies only to the built-in GFL converter; set model {}'s "
                     "own parameters with --set KEY=VALUE",
                     *cmd.model));
   refuse_config_with_model(cmd.common.config);
-  const ModelFile file = load_model_file(*cmd.model, cmd.common.sets);
-  CctOptions options = cmd.options;
-  options.switching_jumps = !cmd.no_jump;
-  Stopwatch clock;
-  const CctResult r = real_cct(file.scenario(), options);
-  const double seconds = clock.seconds();
-  const bool jumps = options.switching_jumps && file.scenario().has_jump();
-  if (cmd.common.json) {
-    print_json({{"model", file.name()},
-                {"source", file.source()},
-                {"states", file.dimension()},
-                {"cct", optional_json(r.cct)},
-                {"bracket", bracket_json(r)},
-                {"switching_jumps", jumps},
-                {"simulations", r.simulations},
-                {"message", r.message},
-                {"seconds", seconds}});
-    return;
-  }
-  fmt::print("Real CCT by simulation of model {} ({} states), {}, bisection to {:g} s\n",
-             file.name(), file.dimension(),
-             file.scenario().has_jump()
-                 ? fmt::format("switching jumps {}", options.switching_jumps ? "on" : "OFF")
-                 : std::string("no jump map (states continuous at the switches)"),
-             options.tolerance);
-  if (r.cct)
-    fmt::print("CCT = {:.5f} s, bracket [{:.6f}, {:.6f}] s, {} simulations\n", *r.cct, r.stable_tc,
-               r.unstable_tc, r.simulations);
-  else
-    fmt::print("no CCT: {} ({} simulations)\n", r.message, r.simulations);
+  const ModelFile& file = run.file.emplace(load_model_file(*cmd.model, cmd.common.sets));
+  run.report.model =
+      CctModelFile{file.name(), file.source(), file.dimension(), file.scenario().has_jump()};
+  run.report.cases.emplace_back();
+  run.scenarios.push_back(file.scenario());
+  return run;
 }
 
-void run(const CctCommand& cmd) {
-  if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
-  Params base = load_params(cmd.common);
-  std::vector<double> rfs = cmd.rf_ohm.empty() ? std::vector<double>{base.Rf_ohm} : cmd.rf_ohm;
+// The built-in at each --rf (default: the parameters' Rf_ohm), all validated first.
+CctRun builtin_run(const CctCommand& cmd, const CctOptions& options, CctRun run) {
+  const Params base = load_params(cmd.common);
+  const std::vector<double> rfs =
+      cmd.rf_ohm.empty() ? std::vector<double>{base.Rf_ohm} : cmd.rf_ohm;
   if (rfs.size() > kMaxCctRuns)
     throw Error(fmt::format("cct: at most {} fault resistances (--rf) per run, got {}", kMaxCctRuns,
                             rfs.size()));
-  CctOptions options = cmd.options;
-  options.switching_jumps = !cmd.no_jump;
   options.validate();
-  std::vector<GflModel> models;  // all validated before anything is printed
   for (double rf : rfs) {
     Params p = base;
     check_param_range(param_info("Rf_ohm", "cct"), rf, "cct: --rf");
     p.Rf_ohm = rf;
-    models.emplace_back(p);
+    run.scenarios.push_back(gfl_scenario(GflModel(p)));
+    run.report.cases.push_back(gfl_cct_case(p, options));
   }
+  return run;
+}
 
-  nlohmann::json rows = nlohmann::json::array();
-  if (!cmd.common.json)
-    fmt::print(
-        "Real CCT by simulation (SPEC §3), switching jumps {}, bisection to {:g} s\n"
-        "{:>8} {:>10} {:>22} {:>8} {:>10} {:>8}\n{:>8} {:>10} {:>22} {:>8} {:>10} {:>8}\n",
-        options.switching_jumps ? "on" : "OFF", options.tolerance, "R_f", "CCT", "bracket", "sims",
-        "paper", "diff", "ohm", "s", "s", "", "s", "%");
-  for (const GflModel& model : models) {
-    const Params& p = model.params();
-    const double rf = p.Rf_ohm;
-    Stopwatch clock;
-    const CctResult r = real_cct(model, options);
-    const double seconds = clock.seconds();
-    const int k = paper::fault_index(rf);
-    const bool paper_row = k >= 0 && paper::is_table_vi(p) && options.switching_jumps;
-    nlohmann::json row = {{"rf_ohm", rf},
-                          {"cct", r.cct ? nlohmann::json(*r.cct) : nlohmann::json(nullptr)},
-                          {"bracket", bracket_json(r)},
-                          {"switching_jumps", options.switching_jumps},
-                          {"simulations", r.simulations},
-                          {"message", r.message},
-                          {"seconds", seconds}};
-    if (paper_row) row["paper_cct"] = paper::kRealCct[static_cast<size_t>(k)];
-    rows.push_back(row);
-    if (cmd.common.json) continue;
-    const std::string cct = r.cct ? fmt::format("{:.5f}", *r.cct) : std::string("none");
-    const std::string bracket = r.cct ? fmt::format("[{:.6f}, {:.6f}]", r.stable_tc, r.unstable_tc)
-                                      : fmt::format("stable to {:g}", r.stable_tc);
-    std::string paper = "-", diff = "-";
-    if (paper_row && r.cct) {
-      const double ref = paper::kRealCct[static_cast<size_t>(k)];
-      paper = fmt::format("{:.4f}", ref);
-      diff = fmt::format("{:+.2f}", 100.0 * (*r.cct - ref) / ref);
-    }
-    fmt::print("{:>8g} {:>10} {:>22} {:>8} {:>10} {:>8}\n", rf, cct, bracket, r.simulations, paper,
-               diff);
-  }
-  if (cmd.common.json) print_json(rows.size() == 1 ? rows[0] : nlohmann::json{{"results", rows}});
+void run(const CctCommand& cmd) {
+  CctOptions options = cmd.options;
+  options.switching_jumps = !cmd.no_jump;
+  CctRun start;
+  start.report.switching_jumps = options.switching_jumps;
+  start.report.tolerance = options.tolerance;
+  CctRun r = is_builtin_gfl(cmd.model) ? builtin_run(cmd, options, std::move(start))
+                                       : model_file_run(cmd, std::move(start));
+  for (std::size_t i = 0; i < r.scenarios.size(); ++i)
+    r.report.cases[i].result = real_cct(r.scenarios[i], options);
+  if (cmd.common.json)
+    print_json_text(r.report.to_json());
+  else
+    fmt::print("{}", r.report.report());
 }
 
 }  // namespace

@@ -12,8 +12,8 @@
 #include "apps/cli/model_option.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
-#include "solvers/classify.h"
 #include "solvers/simulation.h"
+#include "solvers/simulation_report.h"
 #include "solvers/zubov_lyapunov.h"
 
 namespace lyapkit::cli {
@@ -38,11 +38,6 @@ struct SimulateCommand {
 
 TriggerRegion trigger_region(const SimulateCommand& cmd) {
   return cmd.uncertified ? TriggerRegion::kSampled : TriggerRegion::kCertified;
-}
-
-// "certified" or "sampled, not proved": the kind of region a decision was made with.
-const char* region_word(const ResetTrigger& trigger) {
-  return trigger.region == TriggerRegion::kSampled ? "sampled, not proved" : "certified";
 }
 
 // The options of the fault scenario, which --from replaces.
@@ -82,129 +77,17 @@ ZubovLyapunovOptions trigger_options(const SimulateCommand& cmd) {
   return zb;
 }
 
-// One run's printed result: its options, the trigger and the outcome.
-struct Report {
-  const SimulateCommand& cmd;
-  const SimulationOptions& options;
-  const ZubovLyapunovOptions& zb;
-  const ResetTrigger& trigger;
-  const SimulationResult& r;
-  double sep;
-  double seconds;
-};
-
-nlohmann::json report_json(const Report& report) {
-  const auto& [cmd, options, zb, trigger, r, sep, seconds] = report;
-  nlohmann::json j = {
-      {"synchronized", r.synchronized},
-      {"outcome", r.outcome},
-      {"slips", r.slips},
-      {"slips_from", r.slips_from_reset ? "reset" : "clearing"},
-      {"settled_sep_k", r.settled_sep_k ? nlohmann::json(*r.settled_sep_k) : nlohmann::json()},
-      {"state_at_exit", r.decided ? nlohmann::json{r.state_at_exit[0], r.state_at_exit[1]}
-                                  : nlohmann::json(nullptr)},
-      {"state_at_exit_shifted", r.decided
-                                    ? nlohmann::json{r.state_at_exit[0] - sep, r.state_at_exit[1]}
-                                    : nlohmann::json(nullptr)},
-      {"t_exit", r.t_exit},
-      {"v_at_exit", r.decided ? nlohmann::json(r.v_at_exit) : nlohmann::json(nullptr)},
-      {"decided", r.decided},
-      {"level", optional_json(r.level)},
-      {"decision", trigger.region == TriggerRegion::kSampled ? "sampled" : "certified"},
-      {"certified", trigger.certified()},
-      {"certificate", trigger.certificate_message},
-      {"level_sampled", trigger.spec.level},
-      {"level_sampled_check", trigger.level_verified},
-      {"reset", reset_mode_name(options.reset.mode)},
-      {"judged_unstable", r.judged_unstable},
-      {"reset_fired", r.reset_fired},
-      {"reset_time", optional_json(r.reset_time)},
-      {"state_after_reset", r.reset_fired
-                                ? nlohmann::json({r.state_after_reset[0], r.state_after_reset[1]})
-                                : nlohmann::json(nullptr)},
-      {"limiter_reached", r.limiter_reached},
-      {"final_state", {r.final_state[0], r.final_state[1]}},
-      {"final_offset", r.final_offset},
-      {"lvrt_at_end", r.lvrt_at_end},
-      {"pre_fault_uc", r.pre_fault_uc},
-      {"sep_delta", sep},
-      {"trace_csv", cmd.trace.empty() ? nlohmann::json(nullptr) : nlohmann::json(cmd.trace)},
-      {"lvrt", options.lvrt.enabled ? "on" : "off"},
-      {"limiter", options.limiter.enabled ? "on" : "off"},
-      {"fault_start", options.fault_start},
-      {"fault_duration", options.fault_duration},
-      {"t_end", options.t_end},
-      {"f_max_hz", options.limiter.f_max_hz},
-      {"f_min_hz", options.limiter.f_min_hz},
-      {"omega_reset", options.reset.omega_cr},
-      {"zubov_degree", zb.degree},
-      {"phi", cmd.phi},
-      {"seconds", seconds}};
-  if (options.lvrt.enabled)
-    j["lvrt_rule"] = {{"u_threshold", options.lvrt.u_threshold},
-                      {"k_q", options.lvrt.k_q},
-                      {"i_max", options.lvrt.i_max},
-                      {"id_ramp", options.lvrt.id_ramp},
-                      {"t_measure", options.lvrt.t_measure}};
-  return j;
-}
-
-void print_table(const Report& report) {
-  const auto& [cmd, options, zb, trigger, r, sep, seconds] = report;
-  fmt::print(
-      "PLL-reset simulation (SPEC §5): reset {}, LVRT {}, limiter {}, fault at {:g} s for {:g} "
-      "s\n",
-      reset_mode_name(options.reset.mode), options.lvrt.enabled ? "on" : "off",
-      options.limiter.enabled ? "on" : "off", options.fault_start, options.fault_duration);
-  if (options.lvrt.enabled)
-    fmt::print(
-        "LVRT rule     I_q = {:g}*({:g} - U) below {:g} p.u., I_max = {:g} p.u., "
-        "I_d ramp {:g} p.u./s\n",
-        options.lvrt.k_q, options.lvrt.u_threshold, options.lvrt.u_threshold, options.lvrt.i_max,
-        options.lvrt.id_ramp);
-  if (options.limiter.enabled)
-    fmt::print("limiter       {:g} .. {:g} Hz\n", options.limiter.f_min_hz,
-               options.limiter.f_max_hz);
+// Prints a report: its JSON object with --json, else its text.
+template <class Report>
+void print_report(const Report& report, const SimulateCommand& cmd) {
+  if (cmd.common.json)
+    print_json_text(report.to_json());
   else
-    fmt::print("limiter       off (SPEC §1: the PLL frequency is not bounded)\n");
-  if (options.lvrt.enabled && r.pre_fault_uc < options.lvrt.u_threshold)
-    fmt::print(
-        "note          pre-fault |U_c| = {:.4f} p.u. is below the LVRT threshold: LVRT is "
-        "active in steady state\n",
-        r.pre_fault_uc);
-  if (!r.decided) {
-    fmt::print("decision      none: LVRT never exited after clearing\n");
-  } else {
-    fmt::print("decision at   t = {:.4f} s ({:.4f} s after clearing)\n", r.t_exit,
-               r.t_exit - options.fault_start - options.fault_duration);
-    fmt::print("state         delta = {:.4f} rad (shifted {:.4f}), omega = {:.4f} rad/s\n",
-               r.state_at_exit[0], r.state_at_exit[0] - sep, r.state_at_exit[1]);
-    fmt::print("V             {:.6g}  ({} level c = {}, Zubov M = {}) -> {}\n", r.v_at_exit,
-               region_word(trigger), optional_text(r.level, "{:.6f}"), zb.degree,
-               r.judged_unstable ? "outside: judged unstable"
-                                 : fmt::format("inside the {} region", region_word(trigger)));
-    fmt::print("region        {}\n", trigger.certificate_message);
-    if (r.reset_fired)
-      fmt::print("reset         fired at t = {:.4f} s -> delta = {:.4f}, omega = {:.4f}\n",
-                 *r.reset_time, r.state_after_reset[0], r.state_after_reset[1]);
-    else
-      fmt::print("reset         not fired ({})\n",
-                 r.judged_unstable ? "judged unstable, reset none"
-                                   : fmt::format("inside the {} region", region_word(trigger)));
-  }
-  fmt::print("outcome       {}\n", r.outcome);
-  fmt::print("synchronised  {}\n", r.synchronized ? "yes" : "no");
-  fmt::print("settled on    {}\n", r.settled_sep_k ? fmt::format("delta_s {:+d}*2pi (k = {})",
-                                                                 *r.settled_sep_k, *r.settled_sep_k)
-                                                   : std::string("no SEP"));
-  fmt::print("slips         {} after {}\n", r.slips, r.slips_from_reset ? "the reset" : "clearing");
-  if (!cmd.trace.empty()) fmt::print("trace         {}\n", cmd.trace);
-  fmt::print("seconds       {:.2f}\n", seconds);
+    fmt::print("{}", report.report());
 }
 
-// `--from`: classify (solvers/classify.h) the post-fault trajectory from the state, and the
-// trigger's V and decision there (the generated header's NAME_is_inside), with the sampled
-// segment test beside it.
+// `--from`: the post-fault run from the state (solvers/simulation_report.h), with the trigger's
+// V and decision there (the generated header's NAME_is_inside) and the sampled segment test.
 void run_from(const SimulateCommand& cmd) {
   Stopwatch clock;
   if (cmd.from.size() != 2) throw Error("simulate: --from takes two numbers delta,omega");
@@ -218,49 +101,9 @@ void run_from(const SimulateCommand& cmd) {
   const ZubovLyapunovOptions zb = trigger_options(cmd);
   const ResetTrigger trigger =
       make_reset_trigger(model, build_zubov_lyapunov(model, zb, "simulate"), trigger_region(cmd));
-  ClassifyOptions co;
-  co.record_path = true;
-  const Outcome fate =
-      classify(model.stage(Stage::kPostFault), model.sep_delta(), {cmd.from[0], cmd.from[1]}, co);
-  const double v = trigger.value(cmd.from[0], cmd.from[1]);
-  const bool inside = trigger.inside(cmd.from[0], cmd.from[1]);
-  const bool inside_sampled = trigger.inside_sampled(cmd.from[0], cmd.from[1]);
-  if (cmd.common.json) {
-    nlohmann::json path = nlohmann::json::array();
-    for (const Vec2& x : fate.path) path.push_back({x[0], x[1]});
-    print_json({{"from", cmd.from},
-                {"v", v},
-                {"level", optional_json(trigger.level())},
-                {"decision", trigger.region == TriggerRegion::kSampled ? "sampled" : "certified"},
-                {"certified", trigger.certified()},
-                {"certificate", trigger.certificate_message},
-                {"inside", inside},
-                {"level_sampled", trigger.spec.level},
-                {"level_sampled_check", trigger.level_verified},
-                {"inside_sampled", inside_sampled},
-                {"settled", fate.settled},
-                {"settled_sep_k", fate.settled ? nlohmann::json(fate.sep_index) : nullptr},
-                {"synchronized", fate.settled && fate.sep_index == 0},
-                {"outcome", fate.reason},
-                {"t_decided", fate.t},
-                {"trajectory", path},
-                {"sep_delta", model.sep_delta()},
-                {"zubov_degree", zb.degree},
-                {"phi", cmd.phi},
-                {"seconds", clock.seconds()}});
-    return;
-  }
-  fmt::print("post-fault run from delta = {:g} rad, omega = {:g} rad/s (SPEC §1)\n", cmd.from[0],
-             cmd.from[1]);
-  fmt::print("V             {:.6g}  ({} level c = {}, Zubov M = {}) -> {}\n", v,
-             region_word(trigger), optional_text(trigger.level(), "{:.6f}"), zb.degree,
-             inside ? fmt::format("inside the {} region", region_word(trigger))
-                    : "outside: a reset would fire");
-  fmt::print("region        {}\n", trigger.certificate_message);
-  fmt::print("sampled       V <= {:.6f} on the segment from the SEP: {} (not proved)\n",
-             trigger.spec.level, inside_sampled ? "yes" : "no");
-  fmt::print("outcome       {} (at t = {:.3f} s)\n", fate.reason, fate.t);
-  fmt::print("seconds       {:.2f}\n", clock.seconds());
+  PostFaultRunReport report = post_fault_run(model, zb, trigger, Vec2(cmd.from[0], cmd.from[1]));
+  report.seconds = clock.seconds();
+  print_report(report, cmd);
 }
 
 void run(const SimulateCommand& cmd) {
@@ -268,19 +111,18 @@ void run(const SimulateCommand& cmd) {
   require_builtin_gfl(cmd.model, "simulate", "the LVRT and PLL-reset simulation (Fig. 5/6)");
   Stopwatch clock;
   const Params params = load_params(cmd.common);
-  const SimulationOptions options = simulation_options(cmd);
-  const ZubovLyapunovOptions zb = trigger_options(cmd);
+  SimulationReport report{simulation_options(cmd), trigger_options(cmd)};
   const GflModel model(params);
   // Once per run, through the same pipeline as `lyapkit zubov` and `codegen --method zubov`.
-  const ResetTrigger trigger =
-      make_reset_trigger(model, build_zubov_lyapunov(model, zb, "simulate"), trigger_region(cmd));
-  const SimulationResult r = simulate(model, trigger, options);
-  if (!cmd.trace.empty()) write_file_atomically(cmd.trace, trace_csv(r.trace), "simulate --trace");
-  const Report report{cmd, options, zb, trigger, r, model.sep_delta(), clock.seconds()};
-  if (cmd.common.json)
-    print_json(report_json(report));
-  else
-    print_table(report);
+  report.trigger = make_reset_trigger(model, build_zubov_lyapunov(model, report.zubov, "simulate"),
+                                      trigger_region(cmd));
+  report.result = simulate(model, report.trigger, report.options);
+  if (!cmd.trace.empty())
+    write_file_atomically(cmd.trace, trace_csv(report.result.trace), "simulate --trace");
+  report.sep_delta = model.sep_delta();
+  report.trace_path = cmd.trace;
+  report.seconds = clock.seconds();
+  print_report(report, cmd);
 }
 
 }  // namespace

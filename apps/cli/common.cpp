@@ -191,4 +191,6 @@ void print_json(const nlohmann::json& object) {
   std::cout << object.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
 }
 
+void print_json_text(const std::string& json) { print_json(nlohmann::json::parse(json)); }
+
 }  // namespace lyapkit::cli

@@ -58,6 +58,8 @@ std::string optional_text(const std::optional<double>& v, const char* spec);
 // number in it is not finite, before anything is printed: a result lyapkit cannot compute is
 // an error, never a silent null.
 void print_json(const nlohmann::json& object);
+// print_json of a library result's to_json() text (one JSON object).
+void print_json_text(const std::string& json);
 
 // While one lives, print_json hands each object to `sink` instead of printing it: `lyapkit
 // sweep` runs a command per point through the command's own code and keeps its --json object.

@@ -10,13 +10,14 @@
 #include "apps/python/result.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
+#include "lib/gfl_system.h"
 #include "lib/paper_reference.h"
 #include "lib/stopwatch.h"
 #include "lib/units.h"
 #include "solvers/atrm.h"
 #include "solvers/cct.h"
-#include "solvers/certify.h"
 #include "solvers/certified_evaluator.h"
+#include "solvers/certify.h"
 #include "solvers/certify_method.h"
 #include "solvers/coverage.h"
 #include "solvers/ecct.h"
@@ -132,7 +133,7 @@ Result cct_command(const ModelFile* file, const std::optional<double>& rf,
   {
     py::gil_scoped_release release;
     Stopwatch clock;
-    r = real_cct(model, options);
+    r = real_cct(gfl_scenario(model), options);
     seconds = clock.seconds();
   }
   py::dict d;
@@ -282,8 +283,7 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
   d["coefficients"] = coefficient_table(build->zu.V);
   d["V"] = py::cast(build->zu.V);
   d["sep_delta"] = model.sep_delta();
-  d["region"] =
-      c ? py::object(region_table(build->zu.V, *c, model.sep_delta(), rays)) : py::none();
+  d["region"] = c ? py::object(region_table(build->zu.V, *c, model.sep_delta(), rays)) : py::none();
   d["rf_ohm"] = p.Rf_ohm;
   d["trm_area"] = optional_number(exact.area);
   d["seconds"] = seconds;
@@ -312,7 +312,7 @@ Result ablm_command(const std::string& approx, const std::optional<double>& rf,
   {
     py::gil_scoped_release release;
     const ScalarField value = [&V](const Vec2& x) { return V.value(x); };
-    e = ecct(model, value, c, eo);
+    e = ecct(gfl_scenario(model), EcctRegion::level_crossing(value, c), eo);
     violations = lyapunov_violations(value, c, post_fault_field(model));
   }
   const std::optional<LyapunovViolation> violation = worst_violation(violations);

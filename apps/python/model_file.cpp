@@ -1,6 +1,6 @@
 // lyapkit.ModelFile: a model file (SPEC §8) read by symbolic/model_file.h — its states,
 // parameters, equilibria, right-hand side per stage, and its fault scenario's clearing state
-// and fate (solvers/scenario_cct.h). zubov, cct and codegen take it as model=
+// and fate (solvers/cct.h). zubov, cct and codegen take it as model=
 // (apps/python/model_commands.cpp).
 #include "symbolic/model_file.h"
 
@@ -9,7 +9,7 @@
 
 #include "apps/python/result.h"
 #include "lib/error.h"
-#include "solvers/scenario_cct.h"
+#include "solvers/cct.h"
 
 namespace lyapkit::python {
 
@@ -87,7 +87,7 @@ void bind_model_file(py::module_& m) {
             CctOptions o;
             o.switching_jumps = !no_jump;
             py::gil_scoped_release release;
-            return Eigen::VectorXd(clearing_state_n(f.scenario(), t_c, o));
+            return Eigen::VectorXd(clearing_state(f.scenario(), t_c, o));
           },
           py::arg("t_c"), py::arg("no_jump").noconvert() = false,
           "The absolute state just after clearing a fault of t_c s (jumps applied).")
@@ -97,7 +97,7 @@ void bind_model_file(py::module_& m) {
             CctOptions o;
             o.switching_jumps = !no_jump;
             py::gil_scoped_release release;
-            return stable_after_clearing_n(f.scenario(), t_c, o);
+            return stable_after_clearing(f.scenario(), t_c, o);
           },
           py::arg("t_c"), py::arg("no_jump").noconvert() = false,
           "Whether the post-fault trajectory after clearing at t_c s settles on the SEP itself.")

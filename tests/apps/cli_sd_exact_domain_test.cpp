@@ -10,6 +10,7 @@
 #include "lib/units.h"
 #include "solvers/classify.h"
 #include "tests/apps/bounded_run.h"
+#include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"
 
 namespace lyapkit::test {
@@ -18,7 +19,7 @@ namespace {
 using nlohmann::json;
 
 Outcome simulate(const GflModel& model, double delta, double omega) {
-  return classify(model.stage(Stage::kPostFault), model.sep_delta(), {delta, omega});
+  return test::classify_post_fault(model, {delta, omega});
 }
 
 // LOS states among n evenly spaced states over one 2π period of the line ω = omega.

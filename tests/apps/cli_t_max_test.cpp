@@ -12,6 +12,7 @@
 #include "lib/model.h"
 #include "solvers/cct.h"
 #include "tests/apps/cli_runner.h"
+#include "tests/flow_fixtures.h"
 
 namespace lyapkit {
 namespace {
@@ -32,8 +33,8 @@ double long_cct() {
   CctOptions o;
   o.t_max = 5.0;
   EXPECT_GT(cct, 2.0);
-  EXPECT_TRUE(stable_after_clearing(model, cct - kSimulationStep, o));
-  EXPECT_FALSE(stable_after_clearing(model, cct + kSimulationStep, o));
+  EXPECT_TRUE(stable_after_clearing(gfl_scenario(model), cct - kSimulationStep, o));
+  EXPECT_FALSE(stable_after_clearing(gfl_scenario(model), cct + kSimulationStep, o));
   return cct;
 }
 

@@ -20,6 +20,7 @@
 #include "solvers/cct.h"
 #include "solvers/classify.h"
 #include "tests/apps/cli_runner.h"
+#include "tests/flow_fixtures.h"
 
 namespace {
 
@@ -108,10 +109,10 @@ Outcome section1_fate(const Cell& c) {
   Params p;
   p.Xc = c.xc;
   const GflModel model(p);
-  Vec2 x = clearing_state(model, c.fault);
+  Vec2 x = clearing_state(gfl_scenario(model), c.fault);
   if (c.judged_unstable && c.reset == "omega") x[1] = -2.0 * kPi;
   if (c.judged_unstable && c.reset == "omega-delta") x = Vec2(0.0, 0.0);
-  return classify(model.stage(Stage::kPostFault), model.sep_delta(), x);
+  return test::classify_post_fault(model, x);
 }
 
 TEST(ReadmeSimulateTable, HasEveryStatedScenarioInFourModes) {
@@ -162,7 +163,7 @@ TEST_P(ReadmeSimulateCell, ProgramPrintsWhatTheReadmeSays) {
   if (!c.lvrt && !c.limiter) {  // SPEC §1 exactly: an independent verdict
     Params p;
     p.Xc = c.xc;
-    const Vec2 x_clear = clearing_state(GflModel(p), c.fault);
+    const Vec2 x_clear = clearing_state(gfl_scenario(GflModel(p)), c.fault);
     EXPECT_NEAR(j["state_at_exit"][0].get<double>(), x_clear[0], kSameModelTolerance);
     EXPECT_NEAR(j["state_at_exit"][1].get<double>(), x_clear[1], kSameModelTolerance);
     const Outcome fate = section1_fate(c);

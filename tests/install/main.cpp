@@ -6,5 +6,5 @@
 #include <cstdio>
 int main() {
   const lyapkit::GflModel model{lyapkit::Params{}};
-  std::printf("%.5f\n", *lyapkit::real_cct(model).cct);
+  std::printf("%.5f\n", *lyapkit::real_cct(lyapkit::gfl_scenario(model)).cct);
 }

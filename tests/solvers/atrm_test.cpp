@@ -11,6 +11,7 @@
 #include "solvers/cct.h"
 #include "solvers/certify.h"
 #include "solvers/critical_level.h"
+#include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"
 
 namespace lyapkit {
@@ -27,7 +28,7 @@ TEST(Atrm, SoundDefaultIsCertifiedAndConservativeForEveryFaultResistance) {
   for (double rf : {3.0, 1.0, 0.5, 0.1}) {
     const GflModel model = model_with_rf(rf);
     const AtrmResult r = atrm(model);
-    const double cct = *real_cct(model).cct;  // independent of atrm's own CCT
+    const double cct = *real_cct(gfl_scenario(model)).cct;  // independent of atrm's own CCT
     ASSERT_TRUE(r.sound_start);
     ASSERT_TRUE(r.sampled) << "R_f " << rf;
     ASSERT_TRUE(r.certificate);
@@ -49,7 +50,7 @@ TEST(Atrm, EveryExpansionIsConservativeAndNoWorseThanTheOneBefore) {
   o.degrees = {4, 8, 12};
   o.certify = false;  // the expansions' sampled checks are the subject
   const AtrmResult r = atrm(model, o);
-  const double cct = *real_cct(model).cct;
+  const double cct = *real_cct(gfl_scenario(model)).cct;
   ASSERT_EQ(r.expansions.size(), 3u);
   EXPECT_FALSE(r.certificate);
   EXPECT_FALSE(r.certified);
@@ -190,7 +191,7 @@ TEST(Atrm, ReportsTheBestSampledExpansionWhenLaterOnesCannotGrow) {
   const CriticalLevelResult check = critical_level(best.V, post_fault_field(model));
   ASSERT_TRUE(check.c && check.verified) << check.message;
   EXPECT_GE(*check.c, r.k0);
-  const double cct = *real_cct(model).cct;
+  const double cct = *real_cct(gfl_scenario(model)).cct;
   EXPECT_LE(*best.ecct, cct);
   EXPECT_TRUE(r.conservative);
   // No expansion is better than the reported one, and each says what stopped its growth.
@@ -230,7 +231,7 @@ TEST(Atrm, Kp5RegionIsCertifiedByTheProver) {
   EXPECT_EQ(r.certificate->decision, CertifyDecision::kCertified) << r.certificate->proof.message;
   EXPECT_TRUE(r.certified);
   EXPECT_EQ(r.certificate->level, r.k0);
-  const double cct = *real_cct(model).cct;
+  const double cct = *real_cct(gfl_scenario(model)).cct;
   ASSERT_TRUE(r.reported().ecct);
   EXPECT_LE(*r.reported().ecct, cct);
   EXPECT_TRUE(r.conservative);

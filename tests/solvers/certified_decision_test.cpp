@@ -2,7 +2,7 @@
 // certified region). For the settings where the sampled region used to accept states that settle
 // a pole away or never settle, every state the certified decision accepts among ≥ 20 000 states
 // of a wide box is simulated, and each must settle on the SEP of its own 2π period. The truth is
-// the simulation (classify / classify_n), not the prover.
+// the simulation (classify), not the prover.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -14,10 +14,10 @@
 #include "solvers/certified_evaluator.h"
 #include "solvers/classify.h"
 #include "solvers/reference_domain_n.h"
-#include "solvers/scenario_fate.h"
 #include "solvers/zubov_lyapunov.h"
 #include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/model_file.h"
+#include "tests/flow_fixtures.h"
 
 namespace lyapkit {
 namespace {
@@ -76,8 +76,7 @@ Count check_gfl(const Setting& s) {
     ++n.accepted;
     // The header wraps δ − δ_s into (−π, π]: the state's own SEP is δ_s + 2πk.
     const int k = static_cast<int>(std::lround((delta - model.sep_delta()) / (2 * kPi)));
-    const Outcome fate =
-        classify(model.stage(Stage::kPostFault), model.sep_delta(), {delta, omega});
+    const Outcome fate = test::classify_post_fault(model, {delta, omega});
     if (!(fate.settled && fate.sep_index == k)) {
       if (!n.slipped++)
         n.first_slip =
@@ -167,7 +166,7 @@ TEST(CertifiedDecision, NoAcceptedStateOfAModelFileSlips) {
       // shifted by its own whole periods, however many (up to about 100 in the far ring).
       ClassifyOptions co;
       co.max_revolutions = kMaxRevolutions;
-      const Outcome fate = classify_n(post, sep, x, co);
+      const Outcome fate = classify(post, sep, x, co);
       bool own = fate.settled;
       for (int d = 0; own && d < n; ++d) {
         const auto& period = post.states()[static_cast<size_t>(d)].period;

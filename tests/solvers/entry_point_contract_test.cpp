@@ -36,6 +36,7 @@
 #include "symbolic/model_file.h"
 #include "symbolic/zubov.h"
 #include "tests/expect_error.h"
+#include "tests/flow_fixtures.h"
 
 namespace lyapkit {
 namespace {
@@ -69,7 +70,7 @@ Polynomial2 quadratic() {
 }
 
 TEST(EntryPointContract, Integrate) {
-  const Rhs f = [](const Vec2& x) { return Vec2(-x); };
+  const test::FieldSystem f([](const Vec2& x) { return Vec2(-x); });
   const auto with = [&](double OdeOptions::*field) {
     return [&f, field](double v) {
       OdeOptions o;
@@ -92,13 +93,13 @@ TEST(EntryPointContract, Integrate) {
   test::expect_error([&] { integrate(f, Vec2(1, 0), 0.0, 1e4, fine); }, "exceeds the budget");
   // Too stiff for an explicit method: the step budget ends the run (dopri5 is stable for
   // |λ h| < 3.3, so λ = −1e7 1/s needs 3e6 steps per second).
-  const Rhs stiff = [](const Vec2& x) { return Vec2(-1e7 * x); };
+  const test::FieldSystem stiff([](const Vec2& x) { return Vec2(-1e7 * x); });
   test::expect_error([&] { integrate(stiff, Vec2(1, 0), 0.0, 1.0, {}); }, "too stiff");
 }
 
 TEST(EntryPointContract, Classify) {
   const Vec2 x0(model().sep_delta(), 1.0);
-  const auto run = [&](const ClassifyOptions& o) { classify(post(), model().sep_delta(), x0, o); };
+  const auto run = [&](const ClassifyOptions& o) { test::classify_post_fault(model(), x0, o); };
   rejects("classify: classify.t_max", [&](double v) {
     ClassifyOptions o;
     o.t_max = v;
@@ -129,7 +130,7 @@ TEST(EntryPointContract, RealCct) {
     return [set](double v) {
       CctOptions o;
       set(o, v);
-      real_cct(model(), o);
+      real_cct(gfl_scenario(model()), o);
     };
   };
   rejects("cct: t_max", with([](CctOptions& o, double v) { o.t_max = v; }));
@@ -145,7 +146,7 @@ TEST(EntryPointContract, EstimatedCctAndEcct) {
     return [&V, set](double v) {
       EcctOptions o;
       set(o, v);
-      ecct(model(), V, 0.5, o);
+      ecct(gfl_scenario(model()), test::level_region(V, 0.5), o);
     };
   };
   rejects("ecct: t_max", with([](EcctOptions& o, double v) { o.t_max = v; }));
@@ -153,10 +154,7 @@ TEST(EntryPointContract, EstimatedCctAndEcct) {
   rejects("ecct: ode.event_tol", with([](EcctOptions& o, double v) { o.ode.event_tol = v; }));
   rejects("cct: scan_step", with([](EcctOptions& o, double v) { o.cct.scan_step = v; }));
   rejects("ecct: critical level must be finite",
-          [&](double c) {
-            estimated_cct(
-                model(), [&V](const Vec2& x) { return V.value(x[0], x[1]); }, c);
-          },
+          [&](double c) { estimated_cct(gfl_scenario(model()), test::level_region(V, c)); },
           {kNaN});  // 0 and −1 are levels V never reaches from outside: a valid, empty estimate
 }
 

@@ -16,11 +16,11 @@
 
 #include "lib/units.h"
 #include "solvers/classify.h"
-#include "solvers/scenario_fate.h"
 #include "solvers/trm.h"
 #include "solvers/zubov_lyapunov.h"
 #include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/model_file.h"
+#include "tests/flow_fixtures.h"
 
 namespace lyapkit {
 namespace {
@@ -141,7 +141,6 @@ TEST(LyapunovRegion, GflSettingsOfIssue21AcceptOnlyStatesThatSettle) {
     const ZubovLyapunov zubov = build_zubov_lyapunov(model, zo, "test");
     ASSERT_TRUE(zubov.level.c) << zubov.level.message;
     const LyapunovRegion region{zubov.zu.V, *zubov.level.c, model.sep_delta(), true};
-    const StageModel& post = model.stage(Stage::kPostFault);
     EXPECT_FALSE(region.contains(setting.quoted[0], setting.quoted[1]))
         << "M = " << setting.degree << ": (" << setting.quoted.transpose() << ")";
     std::mt19937_64 rng(setting.degree);
@@ -152,7 +151,7 @@ TEST(LyapunovRegion, GflSettingsOfIssue21AcceptOnlyStatesThatSettle) {
       if (!region.contains(delta, omega)) continue;
       ++accepted;
       const double start = model.sep_delta() + shifted_delta(delta, model.sep_delta());
-      const Outcome fate = classify(post, model.sep_delta(), {start, omega});
+      const Outcome fate = test::classify_post_fault(model, {start, omega});
       EXPECT_TRUE(fate.settled && fate.sep_index == 0)
           << "M = " << setting.degree << ": (" << delta << ", " << omega << ") accepted, "
           << fate.reason << ", SEP " << fate.sep_index;
@@ -211,7 +210,7 @@ void expect_accepted_states_settle(const std::string& name, const Eigen::Vector2
     // Simulated from the state read modulo the periods (the dynamics are periodic in them): it
     // must settle on the SEP itself.
     const Eigen::VectorXd y = shifted_state(x, sep, periods);
-    const Outcome fate = classify_n(post, sep, sep + y);
+    const Outcome fate = classify(post, sep, sep + y);
     ASSERT_TRUE(fate.settled) << name << ": (" << x[0] << ", " << x[1] << ") accepted, "
                               << fate.reason;
     for (const int shift : fate.shifts)

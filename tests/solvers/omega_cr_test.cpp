@@ -7,6 +7,7 @@
 
 #include "lib/units.h"
 #include "solvers/classify.h"
+#include "tests/flow_fixtures.h"
 
 namespace lyapkit {
 namespace {
@@ -27,7 +28,7 @@ Case run(double xc) {
 }
 
 Outcome simulate(const GflModel& model, const Vec2& x) {
-  return classify(model.stage(Stage::kPostFault), model.sep_delta(), x);
+  return test::classify_post_fault(model, x);
 }
 
 // Simulated LOS share of `n` evenly spaced states over one 2π period on the line ω.

@@ -8,6 +8,7 @@
 #include "lib/units.h"
 #include "solvers/classify.h"
 #include "solvers/omega_cr.h"
+#include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"
 
 namespace lyapkit {
@@ -16,7 +17,7 @@ namespace {
 using test::model_with_xc;
 
 bool settles(const GflModel& model, double delta, double omega) {
-  return classify(model.stage(Stage::kPostFault), model.sep_delta(), {delta, omega}).settled;
+  return test::classify_post_fault(model, {delta, omega}).settled;
 }
 
 TEST(OmegaCrThinArcs, ThinLosArcsAtXc031CountAndAreReported) {

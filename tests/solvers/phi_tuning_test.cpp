@@ -7,6 +7,7 @@
 #include "lib/error.h"
 #include "solvers/ecct.h"
 #include "symbolic/dynamics.h"
+#include "tests/flow_fixtures.h"
 
 namespace lyapkit {
 namespace {
@@ -32,7 +33,7 @@ TEST(PhiTuning, ImprovesOnAPoorPhiAndStaysConservative) {
   const Polynomial2 V = zubov(system, zo).V;
   const CriticalLevelResult level = critical_level(V, f);
   ASSERT_TRUE(level.verified);
-  const EcctResult e = ecct(model, V, *level.c);
+  const EcctResult e = ecct(gfl_scenario(model), test::level_region(V, *level.c));
   ASSERT_TRUE(e.ecct && e.cct);
   EXPECT_TRUE(e.conservative);
   EXPECT_LT(*e.error, 0.05);

@@ -22,6 +22,7 @@
 #include "solvers/classify.h"
 #include "solvers/integrator.h"
 #include "tests/expect_error.h"
+#include "tests/flow_fixtures.h"
 
 namespace lyapkit {
 namespace {
@@ -71,7 +72,7 @@ class Simulation : public ::testing::Test {
   static Outcome section1_fate(double xc, const SimulationResult& r) {
     const Case& c = system(xc);
     const Vec2 x0 = r.reset_fired ? Vec2(r.state_after_reset) : Vec2(r.state_at_exit);
-    return classify(c.model->stage(Stage::kPostFault), c.model->sep_delta(), x0);
+    return test::classify_post_fault(*c.model, x0);
   }
   static bool section1_settles(double xc, const SimulationResult& r) {
     return section1_fate(xc, r).settled;
@@ -81,7 +82,7 @@ class Simulation : public ::testing::Test {
 TEST_F(Simulation, LvrtOffStateAtClearingIsTheSectionOneClearingState) {
   const Case& c = system(0.36);
   const SimulationResult r = run(0.36, ResetMode::kNone, 0.27, false);
-  const Vec2 want = clearing_state(*c.model, 0.27);
+  const Vec2 want = clearing_state(gfl_scenario(*c.model), 0.27);
   EXPECT_NEAR(r.t_exit, 0.47, 1e-12);
   EXPECT_NEAR(r.state_at_exit[0], want[0], kSameModelTolerance);
   EXPECT_NEAR(r.state_at_exit[1], want[1], kSameModelTolerance);
@@ -224,14 +225,13 @@ TEST_F(Simulation, LvrtOffPostFaultTrajectoryIsSectionOnesEquationThree) {
   // Below the limiter, ω = K_p U_cq + x_I with a constant current is exactly eq. (3).
   const Case& c = system(0.36);
   const SimulationResult r = run(0.36, ResetMode::kNone, 0.1, false);
-  const StageModel& post = c.model->stage(Stage::kPostFault);
-  const Vec2 x0 = clearing_state(*c.model, 0.1);
+  const FaultScenario scenario = gfl_scenario(*c.model);
+  const Vec2 x0 = clearing_state(scenario, 0.1);
   int compared = 0;
   for (const auto& row : r.trace) {
     if (std::abs(row.t - 1.3) > 1e-6 && std::abs(row.t - 0.8) > 1e-6) continue;
     ++compared;
-    const Vec2 want =
-        integrate([&post](const Vec2& x) { return post.rhs(x); }, x0, 0.3, row.t, {}).x;
+    const Vec2 want = integrate(scenario.stage(Stage::kPostFault), x0, 0.3, row.t, {}).x;
     EXPECT_NEAR(row.delta, want[0], kSameModelTolerance) << "t = " << row.t;
     EXPECT_NEAR(row.omega, want[1], kSameModelTolerance) << "t = " << row.t;
   }

@@ -10,6 +10,7 @@
 #include "solvers/classify.h"
 #include "solvers/omega_cr.h"
 #include "solvers/trm.h"
+#include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"
 
 namespace lyapkit {
@@ -18,7 +19,7 @@ namespace {
 using test::model_with_xc;
 
 Outcome simulate(const GflModel& model, const Vec2& x) {
-  return classify(model.stage(Stage::kPostFault), model.sep_delta(), x);
+  return test::classify_post_fault(model, x);
 }
 
 // Simulated LOS share of n evenly spaced states over one 2π period of the line ω.

@@ -7,6 +7,7 @@
 
 #include "lib/error.h"
 #include "solvers/trm.h"
+#include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"
 
 namespace lyapkit {
@@ -22,7 +23,7 @@ double simulated_area(const GflModel& model) {
   o.capture_radius = 0.2 * gap;  // inside the tiny basin
   o.t_max = 400;                 // the SEP's decay rate is only 0.03 1/s here
   auto in_a = [&](double d, double w) {
-    const Outcome r = classify(model.stage(Stage::kPostFault), model.sep_delta(), {d, w}, o);
+    const Outcome r = test::classify_post_fault(model, {d, w}, o);
     return r.settled && r.sep_index == 0;
   };
   constexpr double kDeltaLo = 1.54, kDeltaHi = 1.66, kCoarse = 2e-3, kFine = 1e-6;  // rad

@@ -8,6 +8,7 @@
 
 #include "lib/units.h"
 #include "solvers/classify.h"
+#include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"
 
 namespace lyapkit {
@@ -25,7 +26,7 @@ double distance_to_boundary(const StabilityDomain& domain, const Vec2& x) {
 }
 
 bool settles_on_original_sep(const GflModel& model, const Vec2& x) {
-  const Outcome o = classify(model.stage(Stage::kPostFault), model.sep_delta(), x);
+  const Outcome o = test::classify_post_fault(model, x);
   return o.settled && o.sep_index == 0;
 }
 

@@ -1,4 +1,6 @@
-#include "solvers/scenario_fate.h"
+// Fate of a trajectory (solvers/classify.h): the Lyapunov capture of a System against RK4
+// typed in again, and the input contract.
+#include "solvers/classify.h"
 
 #include <gtest/gtest.h>
 
@@ -8,10 +10,8 @@
 #include <string>
 
 #include "lib/units.h"
-#include "solvers/integrator_n.h"
 #include "symbolic/model_file.h"
 #include "tests/expect_error.h"
-#include "tests/temp_model.h"
 
 namespace lyapkit {
 namespace {
@@ -20,65 +20,6 @@ const double kNan = std::numeric_limits<double>::quiet_NaN();
 
 ModelFile shipped(const std::string& name) {
   return ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/" + name + ".toml");
-}
-
-using test::TempModel;
-
-// a' = −a, b' = −2b + a, c' = −c/2: a = a0 e^{−t}, b = (b0 − a0) e^{−2t} + a0 e^{−t},
-// c = c0 e^{−t/2}.
-constexpr const char* kLinear = R"(
-name = "linear3"
-states = ["a", "b", "c"]
-[dynamics]
-a = "-a"
-b = "-2*b + a"
-c = "-0.5*c"
-)";
-
-// rtol 1e-9 / atol 1e-10 (OdeOptions defaults) over a few time constants.
-constexpr double kOdeAccuracy = 1e-8;
-
-TEST(IntegrateN, FollowsTheClosedFormAndLocatesEvents) {
-  const TempModel file(kLinear);
-  const ModelFile m = ModelFile::load(file.path());
-  const System& s = m.stage(Stage::kPreFault);
-  const Eigen::Vector3d x0(1.0, 3.0, -2.0);
-  const double t = 2.0;
-  const IntegrationEndN end = integrate_n(s, x0, 0.0, t, OdeOptions{});
-  EXPECT_EQ(end.t, t);
-  EXPECT_NEAR(end.x[0], std::exp(-t), kOdeAccuracy);
-  EXPECT_NEAR(end.x[1], (3.0 - 1.0) * std::exp(-2 * t) + std::exp(-t), kOdeAccuracy);
-  EXPECT_NEAR(end.x[2], -2.0 * std::exp(-t / 2), kOdeAccuracy);
-  // a(t) = 0.5 at t = ln 2.
-  const EventFnN half = [](double, const Eigen::VectorXd& x) { return x[0] - 0.5; };
-  const IntegrationEndN hit = integrate_n(s, x0, 0.0, t, OdeOptions{}, {half});
-  EXPECT_EQ(hit.event, 0);
-  EXPECT_NEAR(hit.t, std::log(2.0), kOdeAccuracy);
-}
-
-TEST(IntegrateN, RejectsBadInput) {
-  const TempModel file(kLinear);
-  const ModelFile m = ModelFile::load(file.path());
-  const System& s = m.stage(Stage::kPreFault);
-  const Eigen::Vector3d x0(1.0, 3.0, -2.0);
-  for (double bad : {0.0, -1.0, kNan}) {
-    for (double OdeOptions::*field : {&OdeOptions::rtol, &OdeOptions::atol, &OdeOptions::max_step,
-                                      &OdeOptions::first_step, &OdeOptions::event_tol}) {
-      OdeOptions o;
-      o.*field = bad;
-      test::expect_error([&] { integrate_n(s, x0, 0.0, 1.0, o); }, "ode.");
-    }
-    test::expect_error([&] { integrate_n(s, x0, 0.0, bad, OdeOptions{}); }, "time span");
-  }
-  test::expect_error([&] { integrate_n(s, Eigen::Vector2d(1, 2), 0.0, 1.0, OdeOptions{}); },
-                     "3 states");
-  test::expect_error([&] { integrate_n(s, Eigen::Vector3d(kNan, 0, 0), 0.0, 1.0, OdeOptions{}); },
-                     "not finite");
-  OdeOptions tiny;
-  tiny.max_step = 1e-5;  // 6e6 steps of at most 1e-5 s in 60 s: over the budget
-  test::expect_error([&] { integrate_n(s, x0, 0.0, 60.0, tiny); }, "budget");
-  tiny.max_step = 1e-9;  // below kMinOdeMaxStep
-  test::expect_error([&] { integrate_n(s, x0, 0.0, 60.0, tiny); }, "ode.max_step");
 }
 
 TEST(LyapunovMatrix, SolvesTheLyapunovEquation) {
@@ -106,14 +47,14 @@ Eigen::Vector2d smib_rk4(Eigen::Vector2d x, double t, double D) {
   return x;
 }
 
-TEST(ClassifyN, SettlesOnTheSepShiftedByTheSlipsOfTheRk4Trajectory) {
+TEST(Classify, SettlesOnTheSepShiftedByTheSlipsOfTheRk4Trajectory) {
   // With D = 0.4 a slipping machine loses speed and pulls in again, a whole number of turns on.
   const double D = 0.4;
   const ModelFile m = ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml",
                                       {"D=" + std::to_string(D)});
   const System& post = m.stage(Stage::kPostFault);
   const Eigen::VectorXd& sep = m.scenario().post_fault_equilibrium();
-  const Outcome near = classify_n(post, sep, sep + Eigen::Vector2d(0.3, 0.0));
+  const Outcome near = classify(post, sep, sep + Eigen::Vector2d(0.3, 0.0));
   EXPECT_TRUE(near.settled);
   EXPECT_EQ(near.sep_index, 0);
   EXPECT_EQ(near.shifts, std::vector<int>({0, 0}));
@@ -123,7 +64,7 @@ TEST(ClassifyN, SettlesOnTheSepShiftedByTheSlipsOfTheRk4Trajectory) {
     ASSERT_LT(std::abs(end[1]), 1e-6) << "RK4 has not settled from omega0 = " << omega0;
     const int k = static_cast<int>(std::round((end[0] - sep[0]) / (2 * kPi)));
     ASSERT_GE(k, 1) << omega0;
-    const Outcome o = classify_n(post, sep, x0);
+    const Outcome o = classify(post, sep, x0);
     EXPECT_TRUE(o.settled) << o.reason;
     EXPECT_EQ(o.sep_index, k) << omega0;
     EXPECT_EQ(o.shifts, std::vector<int>({k, 0}));
@@ -131,37 +72,37 @@ TEST(ClassifyN, SettlesOnTheSepShiftedByTheSlipsOfTheRk4Trajectory) {
     if (k >= 2) {
       ClassifyOptions one;
       one.max_revolutions = 1;
-      const Outcome los = classify_n(post, sep, x0, one);
+      const Outcome los = classify(post, sep, x0, one);
       EXPECT_FALSE(los.settled);
       EXPECT_NE(los.reason.find("periods from the SEP"), std::string::npos) << los.reason;
     }
   }
 }
 
-TEST(ClassifyN, RunningMachineIsLossOfSynchronism) {
+TEST(Classify, RunningMachineIsLossOfSynchronism) {
   // With the shipped D = 0.15 a machine started at 12 rad/s keeps running (D ω ≈ P_m on
-  // average): RK4 counts more than 12 turns in 40 s, and classify_n calls it LOS.
+  // average): RK4 counts more than 12 turns in 40 s, and classify calls it LOS.
   const ModelFile m = shipped("smib");
   const Eigen::VectorXd& sep = m.scenario().post_fault_equilibrium();
   const Eigen::Vector2d x0(sep[0], 12.0);
   const Eigen::Vector2d end = smib_rk4(x0, 40.0, 0.15);
   ASSERT_GT((end[0] - sep[0]) / (2 * kPi), 12.0);
-  const Outcome o = classify_n(m.stage(Stage::kPostFault), sep, x0);
+  const Outcome o = classify(m.stage(Stage::kPostFault), sep, x0);
   EXPECT_FALSE(o.settled);
   EXPECT_TRUE(o.shifts.empty());
   EXPECT_EQ(o.slips, 12);
   EXPECT_NE(o.reason.find("more than 12 periods"), std::string::npos) << o.reason;
 }
 
-TEST(ClassifyN, VanDerPolOutsideTheCycleDiverges) {
+TEST(Classify, VanDerPolOutsideTheCycleDiverges) {
   const ModelFile m = shipped("vanderpol");
   const Outcome o =
-      classify_n(m.stage(Stage::kPostFault), Eigen::Vector2d::Zero(), Eigen::Vector2d(3.0, 3.0));
+      classify(m.stage(Stage::kPostFault), Eigen::Vector2d::Zero(), Eigen::Vector2d(3.0, 3.0));
   EXPECT_FALSE(o.settled);
   EXPECT_NE(o.reason.find("diverged"), std::string::npos) << o.reason;
 }
 
-TEST(ClassifyN, RejectsBadInput) {
+TEST(Classify, RejectsBadInput) {
   const ModelFile m = shipped("smib");
   const System& post = m.stage(Stage::kPostFault);
   const Eigen::VectorXd sep = m.scenario().post_fault_equilibrium();
@@ -169,27 +110,27 @@ TEST(ClassifyN, RejectsBadInput) {
   for (double bad : {0.0, -1.0, kNan}) {
     ClassifyOptions o;
     o.t_max = bad;
-    test::expect_error([&] { classify_n(post, sep, x0, o); }, "classify.t_max");
+    test::expect_error([&] { classify(post, sep, x0, o); }, "classify.t_max");
     o = {};
     o.capture_radius = bad;
-    test::expect_error([&] { classify_n(post, sep, x0, o); }, "classify.capture_radius");
+    test::expect_error([&] { classify(post, sep, x0, o); }, "classify.capture_radius");
     test::expect_error([&] { capture_ellipsoid(post, sep, bad); }, "capture_radius");
     o = {};
     o.ode.rtol = bad;
-    test::expect_error([&] { classify_n(post, sep, x0, o); }, "ode.rtol");
+    test::expect_error([&] { classify(post, sep, x0, o); }, "ode.rtol");
     o = {};
     o.ode.event_tol = bad;
-    test::expect_error([&] { classify_n(post, sep, x0, o); }, "ode.event_tol");
+    test::expect_error([&] { classify(post, sep, x0, o); }, "ode.event_tol");
   }
   for (int bad : {0, -1}) {
     ClassifyOptions o;
     o.max_revolutions = bad;
-    test::expect_error([&] { classify_n(post, sep, x0, o); }, "classify.max_revolutions");
+    test::expect_error([&] { classify(post, sep, x0, o); }, "classify.max_revolutions");
   }
-  test::expect_error([&] { classify_n(post, Eigen::Vector3d::Zero(), x0); }, "2 states");
-  test::expect_error([&] { classify_n(post, sep, Eigen::Vector2d(kNan, 0)); }, "finite");
+  test::expect_error([&] { classify(post, Eigen::Vector3d::Zero(), x0); }, "2 states");
+  test::expect_error([&] { classify(post, sep, Eigen::Vector2d(kNan, 0)); }, "finite");
   const Eigen::Vector2d uep(kPi - sep[0], 0.0);  // the saddle: not asymptotically stable
-  test::expect_error([&] { classify_n(post, uep, x0); }, "not asymptotically stable");
+  test::expect_error([&] { classify(post, uep, x0); }, "not asymptotically stable");
 }
 
 }  // namespace
