@@ -265,10 +265,43 @@ std::string foreign_record(const nlohmann::json& record, const SweepPoints& poin
   return "";
 }
 
-// Opens --out for appending, locked (open_locked). Without --resume a non-empty file is refused.
-// With --resume every record already there must be one of this sweep's (foreign_record) or the
-// file is refused, untouched, naming the line; the points of its records go to `done`, and a
-// truncated last line and records of a point already seen are dropped (the file rewritten).
+// With --resume: every record already in `path` (open and locked as `fd`) must be one of this
+// sweep's (foreign_record) or the file is refused, untouched, naming the line; the points of its
+// records go to `done`, and a truncated last line and records of a point already seen are
+// dropped (the file rewritten and locked again). Returns the descriptor to append to.
+int resume_output(const std::string& path, int fd, const SweepPoints& points, int k, int n,
+                  const std::vector<std::string>& what, std::set<std::size_t>& done) {
+  const SweepFile file = read_sweep_file(path, "sweep: --out");
+  std::string kept;
+  std::size_t repeated = 0, first_repeat = 0;
+  for (std::size_t r = 0; r < file.records.size(); ++r) {
+    const std::string why = foreign_record(file.records[r], points, k, n, what);
+    if (!why.empty())
+      throw Error(fmt::format(
+          "sweep: --out {} line {}: not a record of this sweep: {} (resume with the sweep's "
+          "own points, --shard and --what, or give another --out)",
+          path, r + 1, why));
+    if (done.insert(file.records[r]["index"].get<std::size_t>()).second) {
+      kept += file.lines[r] + "\n";
+    } else if (repeated++ == 0) {
+      first_repeat = r + 1;
+    }
+  }
+  if (repeated > 0)
+    std::cerr << fmt::format(
+        "sweep: --out {}: dropped {} record(s) of a point already there (the first at line "
+        "{})\n",
+        path, repeated, first_repeat);
+  // Each kept line with its newline: the file's own length means nothing is dropped.
+  if (kept.size() == file.bytes) return fd;
+  write_file_atomically(path, kept, "sweep: --out");
+  const int replaced = open_locked(path);
+  ::close(fd);
+  return replaced;
+}
+
+// Opens --out for appending, locked (open_locked); stdout without --out, and a FIFO or device
+// as it is. Without --resume a non-empty file is refused; with it, resume_output.
 int open_output(const SweepCommand& cmd, const SweepPoints& points, int k, int n,
                 const std::vector<std::string>& what, std::set<std::size_t>& done) {
   if (!cmd.out) {
@@ -287,52 +320,38 @@ int open_output(const SweepCommand& cmd, const SweepPoints& points, int k, int n
       throw Error(fmt::format("sweep: --out {}: cannot open: {}", path, std::strerror(errno)));
     return fd;
   }
-  int fd = open_locked(path);
-  if (!cmd.resume) {
-    struct stat opened {};
-    if (::fstat(fd, &opened) == 0 && opened.st_size > 0) {
+  const int fd = open_locked(path);
+  if (cmd.resume) {
+    try {
+      return resume_output(path, fd, points, k, n, what, done);
+    } catch (...) {
       ::close(fd);
-      throw Error(
-          fmt::format("sweep: --out {} already holds records; pass --resume to complete "
-                      "it, or remove it",
-                      path));
+      throw;
     }
-    return fd;
   }
-  try {
-    const SweepFile file = read_sweep_file(path, "sweep: --out");
-    std::string kept;
-    std::size_t repeated = 0, first_repeat = 0;
-    for (std::size_t r = 0; r < file.records.size(); ++r) {
-      const std::string why = foreign_record(file.records[r], points, k, n, what);
-      if (!why.empty())
-        throw Error(fmt::format(
-            "sweep: --out {} line {}: not a record of this sweep: {} (resume with the sweep's "
-            "own points, --shard and --what, or give another --out)",
-            path, r + 1, why));
-      if (done.insert(file.records[r]["index"].get<std::size_t>()).second) {
-        kept += file.lines[r] + "\n";
-      } else if (repeated++ == 0) {
-        first_repeat = r + 1;
-      }
-    }
-    if (repeated > 0)
-      std::cerr << fmt::format(
-          "sweep: --out {}: dropped {} record(s) of a point already there (the first at line "
-          "{})\n",
-          path, repeated, first_repeat);
-    // Each kept line with its newline: the file's own length means nothing is dropped.
-    if (kept.size() != file.bytes) {
-      write_file_atomically(path, kept, "sweep: --out");
-      const int replaced = open_locked(path);
-      ::close(fd);
-      fd = replaced;
-    }
-  } catch (...) {
+  struct stat opened {};
+  if (::fstat(fd, &opened) == 0 && opened.st_size > 0) {
     ::close(fd);
-    throw;
+    throw Error(
+        fmt::format("sweep: --out {} already holds records; pass --resume to complete "
+                    "it, or remove it",
+                    path));
   }
   return fd;
+}
+
+// The commands of --what, in order; throws Error for an unknown or repeated one.
+std::vector<std::string> parse_what(const std::string& text) {
+  std::vector<std::string> what;
+  for (const std::string& name : split_items(text, "sweep: --what", ',')) {
+    if (!point_commands().count(name))
+      throw Error(
+          fmt::format("sweep: --what: unknown command '{}' (commands: {})", name, command_names()));
+    if (std::find(what.begin(), what.end(), name) != what.end())
+      throw Error(fmt::format("sweep: --what: {} is given twice", name));
+    what.push_back(name);
+  }
+  return what;
 }
 
 void run(const SweepCommand& cmd, const std::vector<std::string>& extras) {
@@ -342,15 +361,7 @@ void run(const SweepCommand& cmd, const std::vector<std::string>& extras) {
     throw Error("sweep: no points (give --grid KEY=START:STOP:STEP or --points FILE.csv)");
   if (cmd.threads < 1)
     throw Error(fmt::format("sweep: --threads must be >= 1, got {}", cmd.threads));
-  std::vector<std::string> what;
-  for (const std::string& name : split_items(cmd.what, "sweep: --what", ',')) {
-    if (!point_commands().count(name))
-      throw Error(
-          fmt::format("sweep: --what: unknown command '{}' (commands: {})", name, command_names()));
-    if (std::find(what.begin(), what.end(), name) != what.end())
-      throw Error(fmt::format("sweep: --what: {} is given twice", name));
-    what.push_back(name);
-  }
+  const std::vector<std::string> what = parse_what(cmd.what);
   std::vector<SweepAxis> axes;
   for (const std::string& g : cmd.grids) axes.push_back(parse_sweep_axis(g));
   const SweepPoints points =

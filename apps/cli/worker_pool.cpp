@@ -59,15 +59,11 @@ bool write_all(int fd, const std::string& text) {
   return true;
 }
 
-void run_in_processes(std::size_t count, int workers,
-                      const std::function<std::string(std::size_t)>& produce,
-                      const std::function<void(const std::string&)>& consume) {
-  LYAPKIT_ASSERT(workers >= 1);
-  if (workers == 1 || count <= 1) {
-    for (std::size_t j = 0; j < count; ++j) consume(produce(j));
-    return;
-  }
-  const auto stride = static_cast<std::size_t>(workers);
+namespace {
+
+// Forks min(workers, count) workers, worker w computing j = w, w + workers, ...
+std::vector<Worker> spawn_workers(std::size_t count, std::size_t stride,
+                                  const std::function<std::string(std::size_t)>& produce) {
   std::cout.flush();
   std::fflush(nullptr);
   std::vector<Worker> pool;
@@ -85,8 +81,26 @@ void run_in_processes(std::size_t count, int workers,
     ::close(fds[1]);
     pool.push_back({pid, fds[0], {}});
   }
-  std::size_t open = pool.size();
+  return pool;
+}
+
+// Reads one chunk from `w`, handing each complete line to consume; false at its end.
+bool read_lines(Worker& w, const std::function<void(const std::string&)>& consume) {
   char buffer[65536];
+  const ssize_t n = ::read(w.fd, buffer, sizeof buffer);
+  if (n < 0 && errno == EINTR) return true;
+  if (n <= 0) return false;
+  w.pending.append(buffer, static_cast<std::size_t>(n));
+  std::size_t start = 0;
+  for (std::size_t nl; (nl = w.pending.find('\n', start)) != std::string::npos; start = nl + 1)
+    consume(w.pending.substr(start, nl - start));
+  w.pending.erase(0, start);
+  return true;
+}
+
+// Hands the workers' lines to consume as they arrive, until every pipe is closed.
+void drain(std::vector<Worker>& pool, const std::function<void(const std::string&)>& consume) {
+  std::size_t open = pool.size();
   while (open > 0) {
     std::vector<pollfd> polls;
     for (const Worker& w : pool)
@@ -99,21 +113,16 @@ void run_in_processes(std::size_t count, int workers,
       if (p.revents == 0) continue;
       Worker& w =
           *std::find_if(pool.begin(), pool.end(), [&](const Worker& x) { return x.fd == p.fd; });
-      const ssize_t n = ::read(w.fd, buffer, sizeof buffer);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) {
-        ::close(w.fd);
-        w.fd = -1;
-        --open;
-        continue;
-      }
-      w.pending.append(buffer, static_cast<std::size_t>(n));
-      std::size_t start = 0;
-      for (std::size_t nl; (nl = w.pending.find('\n', start)) != std::string::npos; start = nl + 1)
-        consume(w.pending.substr(start, nl - start));
-      w.pending.erase(0, start);
+      if (read_lines(w, consume)) continue;
+      ::close(w.fd);
+      w.fd = -1;
+      --open;
     }
   }
+}
+
+// Waits for every worker; throws Error naming those that ended abnormally.
+void reap(const std::vector<Worker>& pool) {
   std::string failures;
   for (std::size_t k = 0; k < pool.size(); ++k) {
     int status = 0;
@@ -127,6 +136,21 @@ void run_in_processes(std::size_t count, int workers,
   }
   if (!failures.empty())
     throw Error("sweep: " + failures + "; its points are missing (run again with --resume)");
+}
+
+}  // namespace
+
+void run_in_processes(std::size_t count, int workers,
+                      const std::function<std::string(std::size_t)>& produce,
+                      const std::function<void(const std::string&)>& consume) {
+  LYAPKIT_ASSERT(workers >= 1);
+  if (workers == 1 || count <= 1) {
+    for (std::size_t j = 0; j < count; ++j) consume(produce(j));
+    return;
+  }
+  std::vector<Worker> pool = spawn_workers(count, static_cast<std::size_t>(workers), produce);
+  drain(pool, consume);
+  reap(pool);
 }
 
 }  // namespace lyapkit::cli
