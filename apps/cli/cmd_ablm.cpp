@@ -6,20 +6,11 @@
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
 #include "lib/error.h"
-#include "lib/paper_reference.h"
-#include "solvers/ecct.h"
-#include "solvers/lyapunov_check.h"
-#include "symbolic/ablm.h"
+#include "solvers/ablm_report.h"
 
 namespace lyapkit::cli {
 
 namespace {
-
-constexpr const char* kAblmWarning =
-    "ABLM is radical (not conservative) per the paper: its estimate may exceed the real CCT";
-constexpr const char* kEnergyWarning =
-    "the energy function without its damping term is not a Lyapunov function here: "
-    "V' = -D cos(delta - theta1) omega^2 > 0 where the damping is negative";
 
 struct AblmCommand {
   CommonOptions common;
@@ -29,85 +20,29 @@ struct AblmCommand {
   std::optional<double> t_max;  // s, of the eCCT and the real CCT
 };
 
+// --approx: ray, trapezoid or none.
+AblmApproximation approximation(const std::string& approx) {
+  if (approx == "ray") return AblmApproximation::kRay;
+  if (approx == "trapezoid") return AblmApproximation::kTrapezoid;
+  if (approx == "none") return AblmApproximation::kNone;
+  throw Error(fmt::format("ablm: --approx must be ray, trapezoid or none, got '{}'", approx));
+}
+
 void run(const AblmCommand& cmd) {
   require_builtin_gfl(cmd.model, "ablm", "ABLM (eq. 7, 8)");
-  Stopwatch clock;
-  Params params = load_params(cmd.common, cmd.rf_ohm, "ablm");
-  const EcctOptions eo = ecct_options(cmd.t_max, "ablm");
-  AblmApproximation approximation;
-  if (cmd.approx == "ray")
-    approximation = AblmApproximation::kRay;
-  else if (cmd.approx == "trapezoid")
-    approximation = AblmApproximation::kTrapezoid;
-  else if (cmd.approx == "none")
-    approximation = AblmApproximation::kNone;
-  else
-    throw Error(fmt::format("ablm: --approx must be ray, trapezoid or none, got '{}'", cmd.approx));
-  const GflModel model(params);
-  const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(), approximation);
-  const double c = V.critical_level();
-  const ScalarField value = [&V](const Vec2& x) { return V.value(x); };
-  const EcctResult e = ecct(model, value, c, eo);
-  // Where the function fails to decrease inside its own region (negative damping, §IV.A).
-  const auto violation = worst_lyapunov_violation(value, c, post_fault_field(model));
-  const char* warning = approximation == AblmApproximation::kNone ? kEnergyWarning : kAblmWarning;
-  const double seconds = clock.seconds();
-  const int k = paper::fault_index(params.Rf_ohm);
-  const bool paper_row = k >= 0 && paper::is_table_vi(params);
-  std::optional<double> paper_ecct;
-  if (paper_row && approximation != AblmApproximation::kNone)
-    paper_ecct =
-        (approximation == AblmApproximation::kRay ? paper::kRayCct
-                                                  : paper::kTrapezoidCct)[static_cast<size_t>(k)];
-
-  if (cmd.common.json) {
-    nlohmann::json j = {
-        {"approx", ablm_approximation_name(approximation)},
-        {"rf_ohm", params.Rf_ohm},
-        {"c", c},
-        {"closest_uep", V.closest_uep()},
-        {"ecct", optional_json(e.ecct)},
-        {"cct", optional_json(e.cct)},
-        {"error", optional_json(e.error)},
-        {"ecct_message", e.message},
-        {"conservative", false},
-        {"estimate_below_real", e.ecct && e.cct && *e.ecct <= *e.cct},
-        {"warning", warning},
-        {"lyapunov_violation", violation ? nlohmann::json{{"x", {violation->x[0], violation->x[1]}},
-                                                          {"vdot", violation->vdot},
-                                                          {"value", violation->value}}
-                                         : nlohmann::json(nullptr)},
-        {"seconds", seconds}};
-    if (paper_ecct) j["paper_ecct"] = *paper_ecct;
-    print_json(j);
-    return;
-  }
-  fmt::print("ABLM ({} approximation), R_f = {:g} ohm\n", ablm_approximation_name(approximation),
-             params.Rf_ohm);
-  fmt::print("c (closest UEP, delta_u = {:.6f} rad)  {:.6f} rad^2/s^2\n", V.closest_uep(), c);
-  fmt::print("eCCT          {}\n", e.ecct ? fmt::format("{:.5f} s", *e.ecct) : "none");
-  fmt::print("real CCT      {}\n", e.cct ? fmt::format("{:.5f} s", *e.cct) : "none");
-  fmt::print("error         {}\n", e.error ? fmt::format("{:+.3f} %", 100 * *e.error) : "-");
-  fmt::print("              {}\n", e.message);
-  if (paper_ecct) fmt::print("paper eCCT    {:.4f} s (Table II)\n", *paper_ecct);
-  if (violation)
-    fmt::print(
-        "V' > 0 inside {{V < c}}: {:.4g} rad^2/s^3 at (delta - delta_s, omega) = ({:.4f} rad, "
-        "{:.4f} "
-        "rad/s)\n",
-        violation->vdot, violation->x[0], violation->x[1]);
-  fmt::print("conservative  NO\nwarning: {}\n", warning);
-  fmt::print("seconds       {:.2f}\n", seconds);
+  const Params params = load_params(cmd.common, cmd.rf_ohm, "ablm");
+  const EcctOptions options = ecct_options(cmd.t_max, "ablm");
+  const AblmApproximation approx = approximation(cmd.approx);
+  print_result(ablm(GflModel(params), approx, options), cmd.common.json);
 }
 
 }  // namespace
 
 void register_ablm(CLI::App& app) {
-  auto* command = app.add_subcommand(
-      "ablm", "ABLM Lyapunov function, level and estimated CCT (not conservative)");
   auto cmd = std::make_shared<AblmCommand>();
-  add_model_option(*command, cmd->model);
-  add_common_options(*command, cmd->common);
+  CLI::App* command = add_model_command(
+      app, "ablm", "ABLM Lyapunov function, level and estimated CCT (not conservative)", cmd->model,
+      cmd->common);
   command
       ->add_option(
           "--approx", cmd->approx,

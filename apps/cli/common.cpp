@@ -8,6 +8,7 @@
 #include <iostream>
 #include <utility>
 
+#include "apps/cli/model_option.h"
 #include "lib/error.h"
 #include "lib/number_text.h"
 
@@ -20,6 +21,20 @@ void add_common_options(CLI::App& command, CommonOptions& options) {
                      "Override one parameter, KEY=VALUE (keys: Xc Rc Xg Rg Rl Xl Ug Ki Kp Ic phi_I "
                      "Rf_ohm; p.u., rad, ohm); repeatable");
   command.add_flag("--json", options.json, "Print one JSON object on stdout instead of tables");
+}
+
+CLI::App* add_model_command(CLI::App& app, const std::string& name, const std::string& help,
+                            std::optional<std::string>& model) {
+  CLI::App* command = app.add_subcommand(name, help);
+  add_model_option(*command, model);
+  return command;
+}
+
+CLI::App* add_model_command(CLI::App& app, const std::string& name, const std::string& help,
+                            std::optional<std::string>& model, CommonOptions& common) {
+  CLI::App* command = add_model_command(app, name, help, model);
+  add_common_options(*command, common);
+  return command;
 }
 
 CLI::Option* add_number_option(CLI::App& command, const std::string& name, double& target,

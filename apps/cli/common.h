@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -23,6 +24,13 @@ struct CommonOptions {
 
 // Adds --config, --set and --json to a subcommand.
 void add_common_options(CLI::App& command, CommonOptions& options);
+
+// Adds the subcommand NAME to `app` with --model (apps/cli/model_option.h) and, in the second
+// form, the common options; the command adds its own options and callback.
+CLI::App* add_model_command(CLI::App& app, const std::string& name, const std::string& help,
+                            std::optional<std::string>& model);
+CLI::App* add_model_command(CLI::App& app, const std::string& name, const std::string& help,
+                            std::optional<std::string>& model, CommonOptions& common);
 
 // Numeric options read with the one grammar of lib/number_text.h (CLI11's own conversion
 // takes hex and spaces and drops empty list items), so `--rf ''`, `--rf 1,,2` or `0x10` fail
@@ -58,6 +66,14 @@ std::string optional_text(const std::optional<double>& v, const char* spec);
 // number in it is not finite, before anything is printed: a result lyapkit cannot compute is
 // an error, never a silent null.
 void print_json(const nlohmann::json& object);
+
+// Prints a library result (parse → call → print): with --json its to_json() through
+// print_json, else its report() text.
+template <class Result>
+void print_result(const Result& result, bool json) {
+  if (json) return print_json(nlohmann::json::parse(to_json(result)));
+  std::cout << report(result) << std::flush;
+}
 
 // While one lives, print_json hands each object to `sink` instead of printing it: `lyapkit
 // sweep` runs a command per point through the command's own code and keeps its --json object.
