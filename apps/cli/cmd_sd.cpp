@@ -27,44 +27,40 @@ struct SdCommand {
   std::vector<const CLI::Option*> sample_flags, trm_flags;  // to refuse those that do not apply
 };
 
-// Writes the boundary polylines to --csv (atomically) when given.
-void write_csv(const TracedDomain& d, const std::string& path) {
-  if (!path.empty()) write_file_atomically(path, boundary_csv(d.domain), "--csv");
-}
+// Why a sampled reference's flag (--box ...) does not apply to a traced domain, and a traced
+// domain's flag (--delta-left ...) not to a sampled reference.
+constexpr const char* kSampleFlagsWhy =
+    "applies to models of more than 2 states (a sampled reference); a 2-state model's domain is "
+    "traced by TRM (box: --delta-left, --delta-right, --omega-lo, --omega-hi)";
+constexpr const char* kTraceFlagsWhy =
+    "applies to the traced domain of the built-in GFL converter or a 2-state model; a model of "
+    "more than 2 states has a sampled reference (--box, --samples, --t-max)";
 
 // Throws Error naming the first of `flags` given: they do not apply to this model.
-void refuse_flags(const std::vector<const CLI::Option*>& flags, const std::string& why) {
+void refuse_flags(const std::vector<const CLI::Option*>& flags, const char* why) {
   for (const CLI::Option* f : flags)
     if (f->count() > 0) throw Error(fmt::format("sd: {} {}", f->get_name(), why));
 }
 
-// A model file's domain: traced (TRM) for 2 states, else the sampled share that settles on the
-// post-fault SEP.
-void run_file(const SdCommand& cmd) {
-  refuse_config_with_model(cmd.common.config);
-  const ModelFile file = load_model_file(*cmd.model, cmd.common.sets);
-  if (file.dimension() != 2) {
-    refuse_flags(cmd.trm_flags,
-                 "applies to the traced domain of the built-in GFL converter or a 2-state model; "
-                 "a model of more than 2 states has a sampled reference (--box, --samples, "
-                 "--t-max)");
-    return print_result(sampled_domain(file, cmd.sample), cmd.common.json);
-  }
-  refuse_flags(cmd.sample_flags,
-               "applies to models of more than 2 states (a sampled reference); a 2-state "
-               "model's domain is traced by TRM (box: --delta-left, --delta-right, --omega-lo, "
-               "--omega-hi)");
-  const TracedDomain d = traced_domain(file, cmd.trm, cmd.omega);
-  write_csv(d, cmd.csv);
+// Writes the boundary polylines to --csv (atomically) when given, then prints the domain.
+void print_traced(const TracedDomain& d, const SdCommand& cmd) {
+  if (!cmd.csv.empty()) write_file_atomically(cmd.csv, boundary_csv(d.domain), "--csv");
   print_result(d, cmd.common.json);
 }
 
+// The built-in GFL converter's or a 2-state model file's domain is traced (TRM); a model of more
+// than 2 states has the sampled share that settles on the post-fault SEP.
 void run(const SdCommand& cmd) {
-  if (!is_builtin_gfl(cmd.model)) return run_file(cmd);
-  const GflModel model(load_params(cmd.common));
-  const TracedDomain d = traced_domain(model, cmd.trm, cmd.omega);
-  write_csv(d, cmd.csv);
-  print_result(d, cmd.common.json);
+  if (is_builtin_gfl(cmd.model))
+    return print_traced(traced_domain(GflModel(load_params(cmd.common)), cmd.trm, cmd.omega), cmd);
+  refuse_config_with_model(cmd.common.config);
+  const ModelFile file = load_model_file(*cmd.model, cmd.common.sets);
+  if (file.dimension() != 2) {
+    refuse_flags(cmd.trm_flags, kTraceFlagsWhy);
+    return print_result(sampled_domain(file, cmd.sample), cmd.common.json);
+  }
+  refuse_flags(cmd.sample_flags, kSampleFlagsWhy);
+  print_traced(traced_domain(file, cmd.trm, cmd.omega), cmd);
 }
 
 // The traced domain's box and ω_cr scan options (--delta-left ... --los-tolerance).
