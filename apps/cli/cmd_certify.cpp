@@ -8,16 +8,16 @@
 // states, Zubov only (solvers/certify_n.h).
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <iostream>
 
-#include "apps/cli/certify_output.h"
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
-#include "lib/atomic_file.h"
+#include "apps/cli/shared_options.h"
 #include "lib/error.h"
 #include "solvers/certificate_file.h"
 #include "solvers/certify_method.h"
+#include "solvers/certify_report.h"
+#include "solvers/state_fields.h"
 
 namespace lyapkit::cli {
 
@@ -55,39 +55,28 @@ void require_certified(const CertifyCommand& cmd, CertifyDecision decision, doub
 
 // `--model`: V^(M) of a model file and its certificate with the model's true dynamics.
 void run_model(const CertifyCommand& cmd) {
-  for (const auto& name : cmd.given)
-    if (std::find(kGflOnlyOptions.begin(), kGflOnlyOptions.end(), name) != kGflOnlyOptions.end())
-      throw Error(fmt::format(
-          "certify: {} is an option of the built-in GFL model, not of --model {} (set parameters "
-          "with --set KEY=VALUE)",
-          name, *cmd.model));
+  refuse_gfl_only_options("certify", cmd.given, kGflOnlyOptions, *cmd.model);
   CertifyOptions o;
   o.level = cmd.level;
   o.search = !cmd.no_search;
   o.ecct = ecct_options(cmd.t_max, "certify");
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
-  auto given = [&](const char* name) {
-    return std::find(cmd.given.begin(), cmd.given.end(), name) != cmd.given.end();
-  };
   ZubovLyapunovNOptions zo;
-  zo.degree = given("--degree") ? cmd.degree : default_certify_degree(model);
-  if (given("--phi")) zo.phi = cmd.phi;
+  zo.degree = was_given(cmd.given, "--degree") ? cmd.degree : default_certify_degree(model);
+  if (was_given(cmd.given, "--phi")) zo.phi = cmd.phi;
   const CertifiedCandidateN c = certify_method(model, cmd.method, zo, o);
   const CertifyResultN& r = c.result;
-  const auto& states = model.stage(Stage::kPostFault).states();
   if (cmd.common.json) {
-    nlohmann::json names = nlohmann::json::array(), units = nlohmann::json::array();
-    for (const auto& s : states) {
-      names.push_back(s.name);
-      units.push_back(s.unit);
-    }
-    nlohmann::json j = {{"method", c.method}, {"candidate", c.note}, {"model", model.name()},
-                        {"states", names},    {"units", units},      {"degree", zo.degree}};
-    j.update(certify_json(r));
+    nlohmann::json j = {{"method", c.method},
+                        {"candidate", c.note},
+                        {"model", model.name()},
+                        {"degree", zo.degree}};
+    add_state_fields(j, model.stage(Stage::kPostFault).states());
+    j.update(nlohmann::json::parse(to_json(r)));
     print_json(j);
   } else {
     fmt::print("certify {}: {}\n", c.method, c.note);
-    print_certify(r, model);
+    fmt::print("{}", report(r, model));
   }
   require_certified(cmd, r.decision, r.level);
   if (!cmd.out.empty())
@@ -97,23 +86,18 @@ void run_model(const CertifyCommand& cmd) {
 }
 
 void run(const CertifyCommand& cmd) {
-  if (!cmd.out.empty() && cmd.common.json && names_stdout(cmd.out))
-    throw Error(fmt::format(
-        "certify: --out {} is stdout, where --json prints its object; write the proof to a file",
-        cmd.out));
+  refuse_json_on_stdout("certify", cmd.common.json, cmd.out, "proof");
   if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
   Params params = load_params(cmd.common, cmd.rf_ohm, "certify");
   CertifyOptions o;
   o.level = cmd.level;
   o.search = !cmd.no_search;
   o.ecct = ecct_options(cmd.t_max, "certify");
-  if (cmd.phi.size() != 3) throw Error("certify: --phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions zo;
   zo.degree = cmd.degree;
-  zo.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
+  zo.phi = gfl_phi(cmd.phi, "certify");
   AtrmOptions ao;
-  if (!cmd.v0.empty() && cmd.v0.size() != 3) throw Error("certify: --v0 takes three numbers a,b,c");
-  if (!cmd.v0.empty()) ao.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
+  if (const auto v0 = gfl_v0(cmd.v0, "certify")) ao.v0 = *v0;
   ao.k0 = cmd.k0;
   if (!cmd.degrees.empty()) ao.degrees = cmd.degrees;
   const GflModel model(params);
@@ -121,11 +105,11 @@ void run(const CertifyCommand& cmd) {
   const CertifyResult& r = c.result;
   if (cmd.common.json) {
     nlohmann::json j = {{"method", c.method}, {"candidate", c.note}, {"rf_ohm", params.Rf_ohm}};
-    j.update(certify_json(r));
+    j.update(nlohmann::json::parse(to_json(r)));
     print_json(j);
   } else {
     fmt::print("certify {}: {}, R_f = {:g} ohm\n", c.method, c.note, params.Rf_ohm);
-    print_certify(r);
+    fmt::print("{}", report(r));
   }
   require_certified(cmd, r.decision, r.level);
   if (!cmd.out.empty())
@@ -145,11 +129,7 @@ void register_certify(CLI::App& app) {
   command->add_option("--method", cmd->method, "zubov or atrm")->capture_default_str();
   add_integer_option(*command, "--degree", cmd->degree,
                      "Zubov truncation degree M (2..40; --model with 3 states: default 6)");
-  add_number_list_option(*command, "--phi", cmd->phi,
-                         "Zubov phi = q0 x1^2 + q1 x1 x2 + q2 x2^2, as q0,q1,q2");
-  add_number_list_option(*command, "--v0", cmd->v0,
-                         "ATRM start V0 = a x1^2 + b x1 x2 + c x2^2, as a,b,c");
-  add_number_option(*command, "--k0", cmd->k0, "ATRM level of the start region {V0 <= k0}");
+  add_method_options(*command, cmd->phi, cmd->v0, cmd->k0);
   add_integer_list_option(*command, "--degrees", cmd->degrees,
                           "ATRM expansion degrees N1,N2,.. (default 6,10,14,18,22)");
   add_number_option(*command, "--level", cmd->level,
@@ -165,8 +145,7 @@ void register_certify(CLI::App& app) {
                       "Write the proof to this file (JSON) for codegen --certificate");
   add_model_option(*command, cmd->model);
   command->callback([cmd, command] {
-    for (const auto* option : command->get_options())
-      if (option->count() > 0) cmd->given.push_back(option->get_name());
+    cmd->given = given_options(*command);
     run(*cmd);
   });
 }

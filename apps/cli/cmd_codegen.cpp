@@ -19,6 +19,7 @@
 
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
+#include "apps/cli/shared_options.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/atrm.h"
@@ -71,10 +72,9 @@ void refuse_other_method_options(const CodegenCommand& cmd) {
 }
 
 EvaluatorSpec zubov_spec(const GflModel& model, const CodegenCommand& cmd) {
-  if (cmd.phi.size() != 3) throw Error("codegen: --phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions bo;
   bo.degree = cmd.degree;
-  bo.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
+  bo.phi = gfl_phi(cmd.phi, "codegen");
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   bo.rays = cmd.rays;
   return zubov_evaluator_spec(model, build_zubov_lyapunov(model, bo, "codegen"), bo);
@@ -96,8 +96,7 @@ std::string region_text(double level, const nlohmann::json& c_certified, const s
 // The ATRM options of the command line (validated by the library).
 AtrmOptions atrm_options(const CodegenCommand& cmd) {
   AtrmOptions o;
-  if (!cmd.v0.empty() && cmd.v0.size() != 3) throw Error("codegen: --v0 takes three numbers a,b,c");
-  if (!cmd.v0.empty()) o.v0 = std::array<double, 3>{cmd.v0[0], cmd.v0[1], cmd.v0[2]};
+  if (const auto v0 = gfl_v0(cmd.v0, "codegen")) o.v0 = *v0;
   o.k0 = cmd.k0;
   o.margin = cmd.margin;
   if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
@@ -147,24 +146,15 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
 // `--model`: Zubov's V^(M) of a model file, the header for its states.
 EvaluatorSpecN model_spec(const ModelFile& model, const CodegenCommand& cmd) {
   ZubovLyapunovNOptions o;
-  const bool degree_given =
-      std::find(cmd.given.begin(), cmd.given.end(), "--degree") != cmd.given.end();
-  o.degree = !cmd.uncertified && !degree_given ? default_certify_degree(model) : cmd.degree;
+  o.degree = !cmd.uncertified && !was_given(cmd.given, "--degree") ? default_certify_degree(model)
+                                                                   : cmd.degree;
   if (cmd.phi_given) o.phi = cmd.phi;
   o.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   return zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "codegen"), o);
 }
 
-void run(const CodegenCommand& cmd) {
-  const bool builtin = is_builtin_gfl(cmd.model);
-  if (!builtin)
-    for (const auto& name : cmd.given)
-      if (std::find(kGflOnlyOptions.begin(), kGflOnlyOptions.end(), name) != kGflOnlyOptions.end())
-        throw Error(fmt::format(
-            "codegen: {} is an option of the built-in GFL model, not of --model {} (set "
-            "parameters with --set KEY=VALUE)",
-            name, *cmd.model));
-  Params params = builtin ? load_params(cmd.common, cmd.rf_ohm, "codegen") : Params{};
+// The checks of the command line before any work, in the order the user meets them.
+void check_command(const CodegenCommand& cmd, bool builtin) {
   if (cmd.method != "zubov" && cmd.method != "atrm")
     throw Error(fmt::format("codegen: --method must be zubov or atrm, got '{}'", cmd.method));
   if (!builtin && cmd.method != "zubov")
@@ -172,6 +162,10 @@ void run(const CodegenCommand& cmd) {
         fmt::format("codegen: --model {} takes --method zubov (ATRM is the built-in "
                     "GFL model's)",
                     *cmd.model));
+}
+
+// --lang, --precision and --scheme.
+CodegenOptions generator_options(const CodegenCommand& cmd) {
   CodegenOptions options;
   if (cmd.lang == "c")
     options.language = CodegenLanguage::kC;
@@ -192,98 +186,127 @@ void run(const CodegenCommand& cmd) {
     options.scheme = EvaluationScheme::kSecondOrderHorner;
   else
     throw Error(fmt::format("codegen: --scheme must be horner or horner2, got '{}'", cmd.scheme));
+  return options;
+}
+
+// The other method's options, --name, --out, --certificate against --uncertified, and --json
+// with the header on stdout.
+void check_output(const CodegenCommand& cmd) {
   refuse_other_method_options(cmd);
   validate_evaluator_name(cmd.name);
   if (cmd.out.empty()) throw Error("codegen: --out FILE is required");
   if (cmd.uncertified && !cmd.certificate.empty())
     throw Error("codegen: --certificate and --uncertified exclude each other");
-  const bool to_stdout = names_stdout(cmd.out);
-  if (to_stdout && cmd.common.json)
-    throw Error(fmt::format(
-        "codegen: --out {} is stdout, where --json prints its object; write the header to a file",
-        cmd.out));
+  refuse_json_on_stdout("codegen", cmd.common.json, cmd.out, "header");
+}
 
+// Where and how the header is written, and the proof to reuse.
+struct Output {
+  CodegenOptions options;
+  bool to_stdout;                           // --out names stdout (decided before writing)
+  std::optional<StoredCertificate> stored;  // --certificate, read and checked before V is built
   Stopwatch clock;
-  // Read and checked before V is built; matched to V after.
-  const std::optional<StoredCertificate> stored =
-      cmd.certificate.empty()
-          ? std::nullopt
-          : std::optional(read_certificate(cmd.certificate, "codegen --certificate"));
-  if (!builtin) {
-    const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
-    if (!cmd.uncertified && model.dimension() > kMaxCertifyStates)  // before V is built
-      throw Error(fmt::format(
-          "codegen: model {} has {} states; the interval proof covers n <= {}, so there is no "
-          "certified header (--uncertified writes the sampled one, not proved)",
-          model.name(), model.dimension(), kMaxCertifyStates));
-    EvaluatorSpecN spec = model_spec(model, cmd);
-    spec.name = cmd.name;
-    nlohmann::json c_certified;  // null with --uncertified
-    if (stored)
-      c_certified = *add_stored_region(model, spec, *stored, cmd.certificate).c_certified;
-    else if (!cmd.uncertified)
-      c_certified = *certify_evaluator(model, spec).c_certified;
-    if (to_stdout)
-      fmt::print("{}", generate_evaluator(spec, options));
-    else
-      write_evaluator(cmd.out, spec, options);
-    const Eigen::VectorXd& sep = spec.equilibrium;
-    if (cmd.common.json) {
-      print_json({{"out", cmd.out},
-                  {"name", cmd.name},
-                  {"method", cmd.method},
-                  {"model", model.name()},
-                  {"states", model.dimension()},
-                  {"lang", cmd.lang},
-                  {"precision", cmd.precision},
-                  {"degree", spec.V.degree()},
-                  {"critical_level", spec.level},
-                  {"equilibrium", std::vector<double>(sep.data(), sep.data() + sep.size())},
-                  {"certified_level", c_certified},
-                  {"decision", cmd.uncertified ? "sampled" : "certified"},
-                  {"seconds", clock.seconds()}});
-    } else if (!to_stdout) {
-      fmt::print("wrote {} ({} {}, zubov V^({}) of model {} ({} states), {})\n", cmd.out,
-                 cmd.lang == "c" ? "C99" : "C++17", cmd.precision, spec.V.degree(), model.name(),
-                 model.dimension(), region_text(spec.level, c_certified, cmd.name));
-    }
-    return;
+};
+
+// The header's certified level: the stored proof's (--certificate) or a new proof's; null with
+// --uncertified. `Model`, `Spec`: GflModel and EvaluatorSpec, or ModelFile and EvaluatorSpecN.
+template <class Model, class Spec>
+nlohmann::json certified_level(const Model& model, Spec& spec, const CodegenCommand& cmd,
+                               const std::optional<StoredCertificate>& stored) {
+  if (stored) return *add_stored_region(model, spec, *stored, cmd.certificate).c_certified;
+  if (!cmd.uncertified) return *certify_evaluator(model, spec).c_certified;
+  return nullptr;
+}
+
+// Writes the header to --out, or prints it when --out is stdout (not through a temporary file:
+// that would replace the /dev/stdout link).
+template <class Spec>
+void write_header(const CodegenCommand& cmd, const Spec& spec, const Output& output) {
+  if (output.to_stdout)
+    fmt::print("{}", generate_evaluator(spec, output.options));
+  else
+    write_evaluator(cmd.out, spec, output.options);
+}
+
+// The --json fields of both models' headers.
+nlohmann::json header_json(const CodegenCommand& cmd, int degree, double level,
+                           const nlohmann::json& c_certified, const Stopwatch& clock) {
+  return {{"out", cmd.out},
+          {"name", cmd.name},
+          {"method", cmd.method},
+          {"lang", cmd.lang},
+          {"precision", cmd.precision},
+          {"degree", degree},
+          {"critical_level", level},
+          {"certified_level", c_certified},
+          {"decision", cmd.uncertified ? "sampled" : "certified"},
+          {"seconds", clock.seconds()}};
+}
+
+// `--model`: the header of Zubov's V^(M) of a model file (n <= 3 states unless --uncertified).
+void run_model(const CodegenCommand& cmd, const Output& output) {
+  const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
+  if (!cmd.uncertified && model.dimension() > kMaxCertifyStates)  // before V is built
+    throw Error(fmt::format(
+        "codegen: model {} has {} states; the interval proof covers n <= {}, so there is no "
+        "certified header (--uncertified writes the sampled one, not proved)",
+        model.name(), model.dimension(), kMaxCertifyStates));
+  EvaluatorSpecN spec = model_spec(model, cmd);
+  spec.name = cmd.name;
+  const nlohmann::json c_certified = certified_level(model, spec, cmd, output.stored);
+  write_header(cmd, spec, output);
+  const Eigen::VectorXd& sep = spec.equilibrium;
+  if (cmd.common.json) {
+    nlohmann::json j = header_json(cmd, spec.V.degree(), spec.level, c_certified, output.clock);
+    j.update({{"model", model.name()},
+              {"states", model.dimension()},
+              {"equilibrium", std::vector<double>(sep.data(), sep.data() + sep.size())}});
+    print_json(j);
+  } else if (!output.to_stdout) {
+    fmt::print("wrote {} ({} {}, zubov V^({}) of model {} ({} states), {})\n", cmd.out,
+               cmd.lang == "c" ? "C99" : "C++17", cmd.precision, spec.V.degree(), model.name(),
+               model.dimension(), region_text(spec.level, c_certified, cmd.name));
   }
+}
+
+// The built-in GFL's header of Zubov's V^(M) or ATRM's best sampled expansion.
+void run_builtin(const CodegenCommand& cmd, const Params& params, const Output& output) {
   const GflModel model(params);
   EvaluatorSpec spec = cmd.method == "zubov" ? zubov_spec(model, cmd) : atrm_spec(model, cmd);
   spec.sep_delta = model.sep_delta();
   spec.name = cmd.name;
   spec.wrap = !cmd.no_wrap;
-  nlohmann::json c_certified;  // null with --uncertified
-  if (stored)
-    c_certified = *add_stored_region(model, spec, *stored, cmd.certificate).c_certified;
-  else if (!cmd.uncertified)
-    c_certified = *certify_evaluator(model, spec).c_certified;
-  if (to_stdout)  // not through a temporary file: that would replace the /dev/stdout link
-    fmt::print("{}", generate_evaluator(spec, options));
-  else
-    write_evaluator(cmd.out, spec, options);
-
+  const nlohmann::json c_certified = certified_level(model, spec, cmd, output.stored);
+  write_header(cmd, spec, output);
   if (cmd.common.json) {
-    print_json({{"out", cmd.out},
-                {"name", cmd.name},
-                {"method", cmd.method},
-                {"lang", cmd.lang},
-                {"precision", cmd.precision},
-                {"wrap", spec.wrap},
-                {"degree", spec.V.degree()},
-                {"critical_level", spec.level},
-                {"sep_delta", spec.sep_delta},
-                {"certified_level", c_certified},
-                {"decision", cmd.uncertified ? "sampled" : "certified"},
-                {"seconds", clock.seconds()}});
+    nlohmann::json j = header_json(cmd, spec.V.degree(), spec.level, c_certified, output.clock);
+    j.update({{"wrap", spec.wrap}, {"sep_delta", spec.sep_delta}});
+    print_json(j);
     return;
   }
-  if (to_stdout) return;  // the header alone on stdout
+  if (output.to_stdout) return;  // the header alone on stdout
   fmt::print("wrote {} ({} {}, {} V^({}), {}, delta_s = {:.6f} rad{})\n", cmd.out,
              cmd.lang == "c" ? "C99" : "C++17", cmd.precision, cmd.method, spec.V.degree(),
              region_text(spec.level, c_certified, cmd.name), spec.sep_delta,
              spec.wrap ? "" : ", no wrap");
+}
+
+void run(const CodegenCommand& cmd) {
+  const bool builtin = is_builtin_gfl(cmd.model);
+  if (!builtin) refuse_gfl_only_options("codegen", cmd.given, kGflOnlyOptions, *cmd.model);
+  const Params params = builtin ? load_params(cmd.common, cmd.rf_ohm, "codegen") : Params{};
+  check_command(cmd, builtin);
+  const CodegenOptions options = generator_options(cmd);
+  check_output(cmd);
+  const Output output{options, names_stdout(cmd.out),
+                      cmd.certificate.empty() ? std::nullopt
+                                              : std::optional(read_certificate(
+                                                    cmd.certificate, "codegen --certificate")),
+                      Stopwatch{}};
+  if (builtin)
+    run_builtin(cmd, params, output);
+  else
+    run_model(cmd, output);
 }
 
 }  // namespace
@@ -298,11 +321,7 @@ void register_codegen(CLI::App& app) {
   add_integer_option(*command, "--degree", cmd->degree,
                      "Zubov truncation degree M (2..40; default 16; with --model the certify "
                      "default: 16 for 2 states, 6 for 3)");
-  add_number_list_option(*command, "--phi", cmd->phi,
-                         "Zubov phi = q0 x1^2 + q1 x1 x2 + q2 x2^2, as q0,q1,q2");
-  add_number_list_option(*command, "--v0", cmd->v0,
-                         "ATRM start V0 = a x1^2 + b x1 x2 + c x2^2, as a,b,c");
-  add_number_option(*command, "--k0", cmd->k0, "ATRM level of the start region {V0 <= k0}");
+  add_method_options(*command, cmd->phi, cmd->v0, cmd->k0);
   add_integer_list_option(*command, "--degrees", cmd->degrees,
                           "ATRM expansion degrees N1,N2,.. (default 6,10,14,18,22; the best "
                           "certified expansion is used)");
