@@ -90,8 +90,7 @@ void register_atrm(CLI::App& app) {
   add_number_option(*command, "--rf", cmd->rf_ohm, "Fault resistance, ohm (default: Rf_ohm)");
   add_number_option(*command, "--margin", cmd->margin,
                     "Sound start: k0 = margin x critical level of V0 (default 0.9)");
-  add_number_option(*command, "--t-max", cmd->t_max,
-                    "Longest fault duration of the eCCT and real-CCT searches, s (default 2)");
+  add_t_max_option(*command, cmd->t_max);
   command->callback([cmd, command] {
     cmd->given = given_options(*command);
     run(*cmd);

@@ -139,8 +139,7 @@ void register_certify(CLI::App& app) {
                     "Prove the level only; no search for the largest certified level");
   command->add_flag("--require-certified", cmd->require_certified,
                     "Exit 3 when the level is not certified");
-  add_number_option(*command, "--t-max", cmd->t_max,
-                    "Longest fault duration of the eCCT and real-CCT searches, s (default 2)");
+  add_t_max_option(*command, cmd->t_max);
   command->add_option("--out", cmd->out,
                       "Write the proof to this file (JSON) for codegen --certificate");
   add_model_option(*command, cmd->model);

@@ -28,6 +28,7 @@
 #include "solvers/zubov_lyapunov.h"
 #include "solvers/zubov_lyapunov_n.h"
 #include "symbolic/evaluator_codegen.h"
+#include "symbolic/option_words.h"
 
 namespace lyapkit::cli {
 
@@ -167,25 +168,9 @@ void check_command(const CodegenCommand& cmd, bool builtin) {
 // --lang, --precision and --scheme.
 CodegenOptions generator_options(const CodegenCommand& cmd) {
   CodegenOptions options;
-  if (cmd.lang == "c")
-    options.language = CodegenLanguage::kC;
-  else if (cmd.lang == "cpp")
-    options.language = CodegenLanguage::kCpp;
-  else
-    throw Error(fmt::format("codegen: --lang must be c or cpp, got '{}'", cmd.lang));
-  if (cmd.precision == "double")
-    options.precision = CodegenPrecision::kDouble;
-  else if (cmd.precision == "float")
-    options.precision = CodegenPrecision::kFloat;
-  else
-    throw Error(
-        fmt::format("codegen: --precision must be double or float, got '{}'", cmd.precision));
-  if (cmd.scheme == "horner")
-    options.scheme = EvaluationScheme::kHorner;
-  else if (cmd.scheme == "horner2")
-    options.scheme = EvaluationScheme::kSecondOrderHorner;
-  else
-    throw Error(fmt::format("codegen: --scheme must be horner or horner2, got '{}'", cmd.scheme));
+  options.language = codegen_language(cmd.lang, "codegen", "--lang");
+  options.precision = codegen_precision(cmd.precision, "codegen", "--precision");
+  options.scheme = evaluation_scheme(cmd.scheme, "codegen", "--scheme");
   return options;
 }
 

@@ -28,6 +28,7 @@
 #include "solvers/zubov_lyapunov_n.h"
 #include "solvers/zubov_report.h"
 #include "symbolic/dynamics.h"
+#include "symbolic/option_words.h"
 #include "symbolic/zubov.h"
 
 namespace lyapkit::cli {
@@ -122,8 +123,7 @@ nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd
 
 // --form and --exact/--double, as both models take them.
 void check_form(const ZubovCommand& cmd) {
-  if (cmd.form != "v" && cmd.form != "w")
-    throw Error(fmt::format("zubov: --form must be v or w, got '{}'", cmd.form));
+  zubov_form(cmd.form, "zubov", "--form");
   if (cmd.exact && cmd.use_double) throw Error("zubov: --exact and --double exclude each other");
 }
 
@@ -348,8 +348,7 @@ void register_zubov(CLI::App& app) {
                     "Search q1, q2 (q0 = 1, from --phi) for the largest sampled region; print it");
   command->add_flag("--uncertified", cmd->uncertified,
                     "Skip the interval proof: only the sampled figures (not proved)");
-  add_number_option(*command, "--t-max", cmd->t_max,
-                    "Longest fault duration of the eCCT and real-CCT searches, s (default 2)");
+  add_t_max_option(*command, cmd->t_max);
   add_model_option(*command, cmd->model);
   const auto svg = add_svg_option(
       *command, "Write the region of --degree, --phi over the exact domain as SVG here");

@@ -59,4 +59,9 @@ void add_method_options(CLI::App& command, std::vector<double>& phi, std::vector
   add_number_option(command, "--k0", k0, "ATRM level of the start region {V0 <= k0}");
 }
 
+void add_t_max_option(CLI::App& command, std::optional<double>& t_max) {
+  add_number_option(command, "--t-max", t_max,
+                    "Longest fault duration of the eCCT and real-CCT searches, s (default 2)");
+}
+
 }  // namespace lyapkit::cli

@@ -1,5 +1,6 @@
-// What the method commands (zubov, atrm, certify, codegen) read and check the same way: the
-// options given, the built-in GFL's options refused with --model, the GFL's three-number φ and V0.
+// What the method commands (zubov, atrm, certify, codegen) read, check and register the same
+// way: the options given, the built-in GFL's options refused with --model, the GFL's
+// three-number φ and V0, --json with --out on stdout, and the options they share.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -35,5 +36,8 @@ void refuse_json_on_stdout(const char* command, bool json, const std::string& ou
 // --phi, --v0 and --k0 of the methods (certify, codegen), with their help lines.
 void add_method_options(CLI::App& command, std::vector<double>& phi, std::vector<double>& v0,
                         std::optional<double>& k0);
+
+// --t-max S: the longest fault duration of the eCCT and real-CCT searches (zubov, atrm, certify).
+void add_t_max_option(CLI::App& command, std::optional<double>& t_max);
 
 }  // namespace lyapkit::cli

@@ -1,7 +1,7 @@
 // lyapkit.ModelFile: a model file (SPEC §8) read by symbolic/model_file.h — its states,
 // parameters, equilibria, right-hand side per stage, and its fault scenario's clearing state
-// and fate (solvers/scenario_cct.h). zubov, cct and codegen take it as model=
-// (apps/python/model_commands.cpp).
+// and fate (solvers/scenario_cct.h). zubov, cct, codegen and certify take it as model= (their
+// binding files).
 #include "symbolic/model_file.h"
 
 #include <pybind11/eigen.h>
@@ -25,6 +25,35 @@ py::dict named_values(const std::vector<NamedValue>& values) {
   py::dict d;
   for (const NamedValue& v : values) d[v.name.c_str()] = v.value;
   return d;
+}
+
+// dx/dt at state x in the stage; Error naming the entries x must have.
+Eigen::VectorXd rhs_at(const ModelFile& f, const py::object& state, const std::string& stage) {
+  const NumberArray x = number_array(state, "model file: rhs: x");
+  const System& s = f.stage(stage_named(stage));
+  if (x.ndim() != 1 || x.shape(0) != s.dimension())
+    throw Error(
+        "model file: rhs: state must have " + std::to_string(s.dimension()) + " entries, got " +
+        (x.ndim() == 1 ? std::to_string(x.shape(0))
+                       : "an array of shape " + py::str(x.attr("shape")).cast<std::string>()));
+  Eigen::VectorXd dx(s.dimension());
+  s.rhs(Eigen::VectorXd(x.cast<Eigen::VectorXd>()).data(), dx.data());
+  return dx;
+}
+
+// The scenario's clearing state and fate after a fault of t_c s (the GIL released).
+Eigen::VectorXd clearing_state(const ModelFile& f, double t_c, bool no_jump) {
+  CctOptions o;
+  o.switching_jumps = !no_jump;
+  py::gil_scoped_release release;
+  return Eigen::VectorXd(clearing_state_n(f.scenario(), t_c, o));
+}
+
+bool stable_after_clearing(const ModelFile& f, double t_c, bool no_jump) {
+  CctOptions o;
+  o.switching_jumps = !no_jump;
+  py::gil_scoped_release release;
+  return stable_after_clearing_n(f.scenario(), t_c, o);
 }
 
 }  // namespace
@@ -65,42 +94,14 @@ void bind_model_file(py::module_& m) {
       .def_property_readonly(
           "post_fault_equilibrium",
           [](const ModelFile& f) { return Eigen::VectorXd(f.scenario().post_fault_equilibrium()); })
-      .def(
-          "rhs",
-          [](const ModelFile& f, const py::object& state, const std::string& stage) {
-            const NumberArray x = number_array(state, "model file: rhs: x");
-            const System& s = f.stage(stage_named(stage));
-            if (x.ndim() != 1 || x.shape(0) != s.dimension())
-              throw Error("model file: rhs: state must have " + std::to_string(s.dimension()) +
-                          " entries, got " +
-                          (x.ndim() == 1 ? std::to_string(x.shape(0))
-                                         : "an array of shape " +
-                                               py::str(x.attr("shape")).cast<std::string>()));
-            Eigen::VectorXd dx(s.dimension());
-            s.rhs(Eigen::VectorXd(x.cast<Eigen::VectorXd>()).data(), dx.data());
-            return dx;
-          },
-          py::arg("x"), py::arg("stage") = "post-fault", "dx/dt at state x in the stage.")
-      .def(
-          "clearing_state",
-          [](const ModelFile& f, double t_c, bool no_jump) {
-            CctOptions o;
-            o.switching_jumps = !no_jump;
-            py::gil_scoped_release release;
-            return Eigen::VectorXd(clearing_state_n(f.scenario(), t_c, o));
-          },
-          py::arg("t_c"), py::arg("no_jump").noconvert() = false,
-          "The absolute state just after clearing a fault of t_c s (jumps applied).")
-      .def(
-          "stable_after_clearing",
-          [](const ModelFile& f, double t_c, bool no_jump) {
-            CctOptions o;
-            o.switching_jumps = !no_jump;
-            py::gil_scoped_release release;
-            return stable_after_clearing_n(f.scenario(), t_c, o);
-          },
-          py::arg("t_c"), py::arg("no_jump").noconvert() = false,
-          "Whether the post-fault trajectory after clearing at t_c s settles on the SEP itself.")
+      .def("rhs", &rhs_at, py::arg("x"), py::arg("stage") = "post-fault",
+           "dx/dt at state x in the stage.")
+      .def("clearing_state", &clearing_state, py::arg("t_c"),
+           py::arg("no_jump").noconvert() = false,
+           "The absolute state just after clearing a fault of t_c s (jumps applied).")
+      .def("stable_after_clearing", &stable_after_clearing, py::arg("t_c"),
+           py::arg("no_jump").noconvert() = false,
+           "Whether the post-fault trajectory after clearing at t_c s settles on the SEP itself.")
       .def("__repr__", [](const ModelFile& f) {
         return "ModelFile(name='" + f.name() + "', states=" + std::to_string(f.dimension()) + ")";
       });

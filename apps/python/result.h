@@ -49,35 +49,22 @@ NumberArray number_array(const py::object& x, const std::string& what);
 std::pair<NumberArray, NumberArray> point_arrays(const py::object& x1, const py::object& x2,
                                                  const std::string& what);
 
-// The generator options of codegen's lang ("c", "cpp"), precision ("double", "float") and
-// scheme ("horner", "horner2"); throws Error naming the one that is neither, as the CLI does.
-CodegenOptions codegen_options(const std::string& lang, const std::string& precision,
-                               const std::string& scheme);
-
 // Registers Result, Polynomial, PolynomialN, Params and lyapkit.Error on the module, and the
 // translation of every library exception to lyapkit.Error.
 void bind_types(py::module_& m);
-// Registers the commands: model, cct, sd, zubov, ablm, atrm, certify, codegen, simulate (zubov,
-// cct, codegen and certify also on a model file, model=).
-void bind_commands(py::module_& m);
+// Registers the commands, one binding file each: model, cct, sd, zubov, ablm (and
+// AblmFunction), codegen, atrm, certify, simulate (zubov, cct, codegen and certify also on a
+// model file, model=).
+void bind_model(py::module_& m);
+void bind_cct(py::module_& m);
+void bind_sd(py::module_& m);
+void bind_zubov(py::module_& m);
+void bind_ablm(py::module_& m);
+void bind_codegen(py::module_& m);
+void bind_atrm(py::module_& m);
+void bind_certify(py::module_& m);
+void bind_simulate(py::module_& m);
 // Registers ModelFile (symbolic/model_file.h).
 void bind_model_file(py::module_& m);
-
-// What zubov, cct, codegen and certify run when given model= (apps/python/model_commands.cpp): the
-// CLI's `--model FILE` forms; phi empty means default_phi(n).
-Result zubov_model_command(const ModelFile& model, const std::optional<int>& degree,
-                           const std::optional<std::vector<double>>& phi, const std::string& form,
-                           const std::string& arithmetic, bool uncertified,
-                           const std::optional<double>& t_max);
-Result cct_model_command(const ModelFile& model, bool no_jump, double tolerance, double t_max);
-std::string codegen_model_command(const ModelFile& model, const std::optional<int>& degree,
-                                  const std::optional<std::vector<double>>& phi,
-                                  const std::string& lang, const std::string& precision,
-                                  const std::string& name, const std::string& arithmetic,
-                                  const std::optional<std::string>& out, bool uncertified);
-Result certify_model_command(const ModelFile& model, const std::string& method, int degree,
-                             const std::optional<std::vector<double>>& phi,
-                             const std::optional<double>& level, bool search,
-                             const std::optional<double>& t_max);
 
 }  // namespace lyapkit::python

@@ -120,10 +120,6 @@ def test_params_round_trip_and_toml(lyapkit):
 def test_atrm_equals_the_cli(lyapkit):
     r = lyapkit.atrm(degrees=[6, 10], rf=1)
     want = cli_json("atrm", "--degrees", "6,10", "--rf", "1")
-    want.pop("start_vdot_positive_arcs")  # not bound
-    for row in want["expansions"]:
-        row.pop("adaptive")
-        row.pop("level_evaluations")
     assert_same(want, r.to_dict())
     assert len(r.expansions) == 2 and r.expansions[-1]["V"].degree == 10
 

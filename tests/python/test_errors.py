@@ -1,4 +1,5 @@
-"""Bad arguments raise lyapkit.Error (a ValueError) with the CLI's message."""
+"""Bad arguments raise lyapkit.Error (a ValueError) with the CLI's message, naming the argument
+where the CLI names its flag."""
 import os
 
 import pytest
@@ -6,42 +7,51 @@ import pytest
 from conftest import cli
 
 
-def assert_cli_message(error, *args, option=""):
+def assert_cli_message(error, *args, option="", field=None):
     """The CLI's stderr line is the library's message, after `option: ` where the CLI names
-    the flag that carried the input (the library names the parameter, not the flag)."""
+    the flag that carried the input (the library names the parameter, not the flag). Where the
+    binding's message names its argument `field` ("COMMAND: lang must be ..."), the CLI's names
+    the flag ("COMMAND: --lang must be ...") in the same words."""
     run = cli(*args, expect_ok=False)
     assert run.returncode != 0
-    assert run.stderr.strip() == f"lyapkit: {option}{error.value}"
+    message = str(error.value)
+    if field:
+        assert f": {field} " in message or f": {field}:" in message, message
+        message = message.replace(f": {field}", f": --{field}", 1)
+    assert run.stderr.strip() == f"lyapkit: {option}{message}"
 
 
-@pytest.mark.parametrize("call, args", [
-    (lambda m: m.zubov(degree=50), ["zubov", "--degree", "50"]),
-    (lambda m: m.zubov(phi=[1, 0]), ["zubov", "--phi", "1,0"]),
-    (lambda m: m.zubov(form="u"), ["zubov", "--form", "u"]),
-    (lambda m: m.cct(rf=-1), ["cct", "--rf", "-1"]),
-    (lambda m: m.cct(tolerance=1.0), ["cct", "--tolerance", "1"]),
-    (lambda m: m.ablm(approx="bad"), ["ablm", "--approx", "bad"]),
-    (lambda m: m.codegen(lang="x"), ["codegen", "--method", "zubov", "--lang", "x", "--out", "x.h"]),
-    (lambda m: m.codegen(name="int"), ["codegen", "--method", "zubov", "--name", "int", "--out", "x.h"]),
-    (lambda m: m.sd(omega_lo=5.0), ["sd", "--omega-lo", "5"]),
-    (lambda m: m.atrm(v0=[1, 2]), ["atrm", "--v0", "1,2"]),
-    (lambda m: m.certify(method="sos"), ["certify", "--method", "sos"]),
-    (lambda m: m.certify(phi=[1, 0]), ["certify", "--phi", "1,0"]),
-    (lambda m: m.certify(level=-1.0), ["certify", "--level", "-1"]),
-    (lambda m: m.certify(method="atrm", v0=[1, 2]), ["certify", "--method", "atrm", "--v0", "1,2"]),
-    (lambda m: m.atrm(degrees=[6, 60]), ["atrm", "--degrees", "6,60"]),
-    (lambda m: m.simulate(fault_duration=-1), ["simulate", "--fault-duration", "-1"]),
+@pytest.mark.parametrize("call, args, field", [
+    (lambda m: m.zubov(degree=50), ["zubov", "--degree", "50"], None),
+    (lambda m: m.zubov(phi=[1, 0]), ["zubov", "--phi", "1,0"], "phi"),
+    (lambda m: m.zubov(form="u"), ["zubov", "--form", "u"], "form"),
+    (lambda m: m.cct(rf=-1), ["cct", "--rf", "-1"], "rf"),
+    (lambda m: m.cct(tolerance=1.0), ["cct", "--tolerance", "1"], None),
+    (lambda m: m.ablm(approx="bad"), ["ablm", "--approx", "bad"], "approx"),
+    (lambda m: m.codegen(lang="x"), ["codegen", "--method", "zubov", "--lang", "x", "--out", "x.h"],
+     "lang"),
+    (lambda m: m.codegen(name="int"), ["codegen", "--method", "zubov", "--name", "int", "--out", "x.h"],
+     None),
+    (lambda m: m.sd(omega_lo=5.0), ["sd", "--omega-lo", "5"], None),
+    (lambda m: m.atrm(v0=[1, 2]), ["atrm", "--v0", "1,2"], "v0"),
+    (lambda m: m.certify(method="sos"), ["certify", "--method", "sos"], None),
+    (lambda m: m.certify(phi=[1, 0]), ["certify", "--phi", "1,0"], "phi"),
+    (lambda m: m.certify(level=-1.0), ["certify", "--level", "-1"], None),
+    (lambda m: m.certify(method="atrm", v0=[1, 2]), ["certify", "--method", "atrm", "--v0", "1,2"],
+     "v0"),
+    (lambda m: m.atrm(degrees=[6, 60]), ["atrm", "--degrees", "6,60"], None),
+    (lambda m: m.simulate(fault_duration=-1), ["simulate", "--fault-duration", "-1"], None),
     (lambda m: m.simulate(fault_duration=0.1, lvrt="maybe"),
-     ["simulate", "--fault-duration", "0.1", "--lvrt", "maybe"]),
+     ["simulate", "--fault-duration", "0.1", "--lvrt", "maybe"], "lvrt"),
     (lambda m: m.simulate(fault_duration=0.1, reset="both"),
-     ["simulate", "--fault-duration", "0.1", "--reset", "both"]),
-    (lambda m: m.model(m.Params(Ic=3.5)), ["model", "--set", "Ic=3.5"]),
+     ["simulate", "--fault-duration", "0.1", "--reset", "both"], None),
+    (lambda m: m.model(m.Params(Ic=3.5)), ["model", "--set", "Ic=3.5"], None),
 ])
-def test_bad_argument_raises_the_clis_message(lyapkit, call, args):
+def test_bad_argument_raises_the_clis_message(lyapkit, call, args, field):
     with pytest.raises(lyapkit.Error) as error:
         call(lyapkit)
     assert isinstance(error.value, ValueError)
-    assert_cli_message(error, *args)
+    assert_cli_message(error, *args, field=field)
 
 
 def test_missing_result_field_is_an_attribute_error(lyapkit):

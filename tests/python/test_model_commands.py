@@ -88,19 +88,20 @@ def test_clearing_state_and_fate_against_an_integration(lyapkit, smib):
     assert not smib.stable_after_clearing(unstable)
 
 
-@pytest.mark.parametrize("call, args", [
-    (lambda m, f: m.zubov(model=f, degree=50), ["zubov", "--degree", "50"]),
-    (lambda m, f: m.zubov(model=f, phi=[1, 0]), ["zubov", "--phi", "1,0"]),
+# field: where the binding names its argument and the CLI its flag (test_errors.assert_cli_message).
+@pytest.mark.parametrize("call, args, field", [
+    (lambda m, f: m.zubov(model=f, degree=50), ["zubov", "--degree", "50"], None),
+    (lambda m, f: m.zubov(model=f, phi=[1, 0]), ["zubov", "--phi", "1,0"], None),
     (lambda m, f: m.codegen(model=f, precision="half"),
-     ["codegen", "--method", "zubov", "--precision", "half", "--out", "x.h"]),
-    (lambda m, f: m.cct(model=f, tolerance=1.0), ["cct", "--tolerance", "1"]),
-    (lambda m, f: m.certify(model=f, method="atrm"), ["certify", "--method", "atrm"]),
-    (lambda m, f: m.certify(model=f, level=0.0), ["certify", "--level", "0"]),
+     ["codegen", "--method", "zubov", "--precision", "half", "--out", "x.h"], "precision"),
+    (lambda m, f: m.cct(model=f, tolerance=1.0), ["cct", "--tolerance", "1"], None),
+    (lambda m, f: m.certify(model=f, method="atrm"), ["certify", "--method", "atrm"], None),
+    (lambda m, f: m.certify(model=f, level=0.0), ["certify", "--level", "0"], None),
 ])
-def test_bad_model_argument_raises_the_clis_message(lyapkit, smib, call, args):
+def test_bad_model_argument_raises_the_clis_message(lyapkit, smib, call, args, field):
     with pytest.raises(lyapkit.Error) as error:
         call(lyapkit, smib)
-    assert_cli_message(error, *args, "--model", SMIB, "--set", "D=0.2")
+    assert_cli_message(error, *args, "--model", SMIB, "--set", "D=0.2", field=field)
 
 
 @pytest.mark.parametrize("call, field", [

@@ -40,10 +40,6 @@ def test_t_max_finds_a_cct_beyond_two_seconds_as_the_cli(lyapkit):
 
 def test_atrm_t_max_equals_the_cli(lyapkit):
     want = cli_json("atrm", "--degrees", "6", "--rf", "23.2", "--t-max", "5")
-    want.pop("start_vdot_positive_arcs")  # not bound
-    for row in want["expansions"]:
-        row.pop("adaptive")
-        row.pop("level_evaluations")
     got = lyapkit.atrm(degrees=[6], rf=23.2, t_max=5)
     assert_same(want, got.to_dict())
     assert got.cct > 2 and got.ecct > 2 and got.conservative

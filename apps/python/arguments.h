@@ -1,0 +1,63 @@
+// What several bindings read and build alike: the built-in GFL's parameters with `rf`, the
+// built-in's options refused with model=, φ as given, the Zubov options of both models, and
+// the library's JSON text as a dict.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "lib/model.h"
+#include "solvers/zubov_lyapunov.h"
+#include "solvers/zubov_lyapunov_n.h"
+#include "symbolic/model_file.h"
+
+namespace lyapkit::python {
+
+namespace py = pybind11;
+
+using OptionalParams = std::optional<Params>;
+
+// The model's parameters with a command's `rf` (ohm) applied, checked as the CLI's --rf is.
+Params with_rf(const OptionalParams& params, const std::optional<double>& rf, const char* command);
+
+// With model= (a model file), the built-in GFL model's options that were given are refused,
+// as the CLI refuses them with --model.
+void refuse_gfl_options(const char* command, const ModelFile& model,
+                        std::initializer_list<std::pair<const char*, bool>> given);
+
+// The built-in model's default φ = (1, 0, 0.05) (ZubovOptions::q).
+std::vector<double> gfl_default_phi();
+
+// [a, b].
+py::list pair(double a, double b);
+// The entries of v.
+py::list vector_list(const Eigen::VectorXd& v);
+
+// The star-shaped part of {V < c} about the SEP (sublevel_boundary) as an (n, 2) array of
+// absolute (δ rad, ω rad/s): `region` of zubov and of each ATRM expansion.
+py::array_t<double> region_table(const Polynomial2& V, double c, double sep_delta, int rays);
+
+// A library to_json text as a dict (Python's json).
+py::dict json_dict(const std::string& text);
+
+// The built-in's Zubov options as the CLI reads them; throws Error with the CLI's messages.
+ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,
+                                   const std::string& form, const std::string& arithmetic, int rays,
+                                   const char* where);
+
+// phi as given, empty for None (the library's default_phi(n)); an empty list is refused, not
+// read as that default.
+std::vector<double> given_phi(const std::optional<std::vector<double>>& phi, const char* where);
+
+// The options of `zubov --model` / `codegen --model` (phi None: default_phi(n)).
+ZubovLyapunovNOptions model_zubov_options(int degree, const std::optional<std::vector<double>>& phi,
+                                          const std::string& form, const std::string& arithmetic,
+                                          const char* where);
+
+}  // namespace lyapkit::python

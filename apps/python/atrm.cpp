@@ -1,0 +1,72 @@
+// lyapkit.atrm (`lyapkit atrm`): the built-in GFL's ATRM expansions, t_s, eCCT and the interval
+// proof of the reported region. The GIL is released while computing.
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+#include "apps/python/arguments.h"
+#include "apps/python/result.h"
+#include "lib/error.h"
+#include "lib/stopwatch.h"
+#include "solvers/atrm_report.h"
+#include "solvers/critical_level.h"
+
+namespace lyapkit::python {
+
+namespace {
+
+// `lyapkit atrm`: the library's fields (solvers/atrm_report.h), each expansion with its V and
+// region, coefficients as a table, V and the SEP.
+Result atrm_command(const std::optional<std::vector<double>>& v0, const std::optional<double>& k0,
+                    const std::optional<std::vector<int>>& degrees, const std::optional<double>& rf,
+                    const OptionalParams& params, const std::optional<double>& margin,
+                    const std::optional<double>& t_max) {
+  Stopwatch clock;
+  const Params p = with_rf(params, rf, "atrm");
+  AtrmOptions o;
+  if (v0 && v0->size() != 3) throw Error("atrm: v0 takes three numbers a,b,c");
+  if (v0) o.v0 = std::array<double, 3>{(*v0)[0], (*v0)[1], (*v0)[2]};
+  o.k0 = k0;
+  o.margin = margin;
+  if (degrees) o.degrees = *degrees;
+  o.ecct = ecct_options(t_max, "atrm");
+  o.validate();
+  const GflModel model(p);
+  std::optional<AtrmResult> result;
+  std::string json;
+  {
+    py::gil_scoped_release release;
+    result.emplace(atrm(model, o));
+    json = to_json(*result, o, model, clock.seconds());
+  }
+  const AtrmResult& r = *result;
+  py::dict d = json_dict(json);
+  py::list rows = d["expansions"];
+  for (size_t k = 0; k < r.expansions.size(); ++k) {
+    const AtrmExpansion& x = r.expansions[k];
+    py::dict row = rows[k];
+    row["V"] = py::cast(x.V);
+    row["region"] = region_table(x.V, x.level, model.sep_delta(), CriticalLevelOptions{}.rays);
+  }
+  d["coefficients"] = coefficient_table(r.reported().V);
+  d["V"] = py::cast(r.reported().V);
+  d["sep_delta"] = model.sep_delta();
+  d["seconds"] = clock.seconds();
+  return Result("Atrm", d);
+}
+
+}  // namespace
+
+void bind_atrm(py::module_& m) {
+  using py::arg;
+  const py::none none;
+  m.def("atrm", &atrm_command, py::kw_only(), arg("v0") = none, arg("k0") = none,
+        arg("degrees") = none, arg("rf") = none, arg("params") = none, arg("margin") = none,
+        arg("t_max") = none,
+        "ATRM expansions, t_s and eCCT (`lyapkit atrm`; t_max as zubov's); sound default start "
+        "without v0. "
+        "sampled: an expansion passes the level check on rays (not proved); certified: the "
+        "interval proof of the reported region {V <= k0}, decision 'certified', 'refuted' or "
+        "'not decided', certify: its certificate.");
+}
+
+}  // namespace lyapkit::python

@@ -1,0 +1,122 @@
+// lyapkit.codegen (`lyapkit codegen --method zubov`): the evaluator header (SPEC §7) of Zubov's
+// V of the built-in GFL or of a model file (model=), as text. The GIL is released while
+// computing.
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+#include "apps/python/arguments.h"
+#include "apps/python/result.h"
+#include "lib/error.h"
+#include "solvers/certified_evaluator.h"
+#include "solvers/zubov_lyapunov.h"
+#include "solvers/zubov_lyapunov_n.h"
+#include "symbolic/evaluator_codegen.h"
+#include "symbolic/option_words.h"
+
+namespace lyapkit::python {
+
+namespace {
+
+// The generator options of codegen's lang ("c", "cpp"), precision ("double", "float") and
+// scheme ("horner", "horner2"); throws Error naming the field that is neither.
+CodegenOptions codegen_options(const std::string& lang, const std::string& precision,
+                               const std::string& scheme) {
+  CodegenOptions options;
+  options.language = codegen_language(lang, "codegen", "lang");
+  options.precision = codegen_precision(precision, "codegen", "precision");
+  options.scheme = evaluation_scheme(scheme, "codegen", "scheme");
+  return options;
+}
+
+// `codegen --method zubov --model FILE`: the header for the model's states, as text (also
+// written to `out` when given).
+std::string codegen_model_command(const ModelFile& model, const std::optional<int>& degree,
+                                  const std::optional<std::vector<double>>& phi,
+                                  const std::string& lang, const std::string& precision,
+                                  const std::string& name, const std::string& arithmetic,
+                                  const std::optional<std::string>& out, bool uncertified) {
+  const CodegenOptions options = codegen_options(lang, precision, "horner2");
+  validate_evaluator_name(name);
+  if (!uncertified && model.dimension() > kMaxCertifyStates)
+    throw Error(fmt::format(
+        "codegen: model {} has {} states; the interval proof covers n <= {}, so there is no "
+        "certified header (uncertified writes the sampled one, not proved)",
+        model.name(), model.dimension(), kMaxCertifyStates));
+  const int m =
+      degree.value_or(uncertified ? ZubovSettings{}.degree : default_certify_degree(model));
+  const ZubovLyapunovNOptions o = model_zubov_options(m, phi, "v", arithmetic, "codegen");
+  std::optional<EvaluatorSpecN> spec;
+  {
+    py::gil_scoped_release release;
+    spec.emplace(zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "codegen"), o));
+    if (!uncertified) certify_evaluator(model, *spec);
+  }
+  spec->name = name;
+  if (out) write_evaluator(*out, *spec, options);
+  return generate_evaluator(*spec, options);
+}
+
+// `codegen --method zubov`: the evaluator header (SPEC §7) as text, also written to `out`
+// when given; the same banner inputs as the CLI's.
+std::string codegen_command(const ModelFile* file, const std::optional<int>& degree_given,
+                            const std::optional<std::vector<double>>& phi_given,
+                            const std::optional<double>& rf, const OptionalParams& params,
+                            const std::string& lang, const std::string& precision,
+                            const std::string& name, const std::optional<std::string>& scheme_given,
+                            const std::optional<bool>& wrap_given, const std::string& arithmetic,
+                            const std::optional<int>& rays_given,
+                            const std::optional<std::string>& out, bool uncertified) {
+  if (file) {
+    refuse_gfl_options("codegen", *file,
+                       {{"rf", rf.has_value()},
+                        {"params", params.has_value()},
+                        {"scheme", scheme_given.has_value()},
+                        {"wrap", wrap_given.has_value()},
+                        {"rays", rays_given.has_value()}});
+    return codegen_model_command(*file, degree_given, phi_given, lang, precision, name, arithmetic,
+                                 out, uncertified);
+  }
+  const int degree = degree_given.value_or(ZubovLyapunovOptions{}.degree);
+  const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
+  const std::string scheme = scheme_given.value_or("horner2");
+  const bool wrap = wrap_given.value_or(true);
+  const int rays = rays_given.value_or(ZubovLyapunovOptions{}.rays);
+  const Params p = with_rf(params, rf, "codegen");
+  const CodegenOptions options = codegen_options(lang, precision, scheme);
+  validate_evaluator_name(name);
+  const ZubovLyapunovOptions o = zubov_options(degree, phi, "v", arithmetic, rays, "codegen");
+  const GflModel model(p);
+  std::optional<ZubovLyapunov> build;
+  {
+    py::gil_scoped_release release;
+    build.emplace(build_zubov_lyapunov(model, o, "codegen"));
+  }
+  EvaluatorSpec spec = zubov_evaluator_spec(model, *build, o);
+  spec.name = name;
+  spec.wrap = wrap;
+  if (!uncertified) {
+    py::gil_scoped_release release;
+    certify_evaluator(model, spec);
+  }
+  if (out) write_evaluator(*out, spec, options);
+  return generate_evaluator(spec, options);
+}
+
+}  // namespace
+
+void bind_codegen(py::module_& m) {
+  using py::arg;
+  const py::none none;
+  m.def("codegen", &codegen_command, py::kw_only(), arg("model") = none, arg("degree") = none,
+        arg("phi") = none, arg("rf") = none, arg("params") = none, arg("lang") = "c",
+        arg("precision") = "double", arg("name") = "lyapkit_v", arg("scheme") = none,
+        arg("wrap").noconvert() = none, arg("arithmetic") = "exact", arg("rays") = none,
+        arg("out") = none, arg("uncertified").noconvert() = false,
+        "Evaluator header of Zubov's V (`lyapkit codegen --method zubov`) as text, its "
+        "is_inside the certified region (uncertified=True: only the sampled is_inside_sampled, "
+        "not proved); written to "
+        "`out` too when given. scheme horner2 (or horner), wrap True, rays 720 by default. With "
+        "model=ModelFile (`codegen --model FILE`): the header for that model's states.");
+}
+
+}  // namespace lyapkit::python
