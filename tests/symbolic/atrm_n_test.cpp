@@ -15,6 +15,7 @@
 
 #include "lib/error.h"
 #include "lib/model.h"
+#include "symbolic/atrm.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/model_file.h"
 

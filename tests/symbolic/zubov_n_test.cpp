@@ -10,6 +10,7 @@
 #include "lib/error.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/model_file.h"
+#include "symbolic/zubov.h"
 #include "tests/table_vi.h"
 
 namespace lyapkit {
