@@ -214,8 +214,8 @@ const AtrmExpansionN& AtrmNResult::reported() const {
 }
 
 AtrmNResult atrm_n(const ModelFile& model, const AtrmNOptions& options) {
+  check_start_forms(options, "atrm", model.dimension());  // first: a v0 of the wrong size
   options.validate("atrm");
-  check_start_forms(options, "atrm", model.dimension());
   const FaultScenario& scenario = model.scenario();
   TaylorSystemN system = model.taylor({std::max(1, options.degrees.back() - 1)});
   const Eigen::MatrixXd A = system.linear_part();
