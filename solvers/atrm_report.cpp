@@ -6,6 +6,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "solvers/report_json_internal.h"
 #include "solvers/state_fields.h"
 
 namespace lyapkit {
@@ -163,7 +164,7 @@ std::string to_json(const AtrmResult& r, const AtrmOptions& options, const GflMo
                       {"seconds", seconds}};
   j.update(run_fields(r, options));
   j["certify"] = nlohmann::json::parse(to_json(*r.certificate));
-  return j.dump();
+  return internal::json_text(j);
 }
 
 namespace {
@@ -256,7 +257,7 @@ std::string to_json(const AtrmNResult& r, const AtrmNOptions& options, const Atr
       {"seconds", seconds}};
   j.update(run_fields(r, options));
   add_state_fields(j, model.scenario().stage(Stage::kPostFault).states());
-  return j.dump();
+  return internal::json_text(j);
 }
 
 namespace {

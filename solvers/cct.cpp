@@ -10,26 +10,26 @@
 
 namespace lyapkit {
 
-void CctOptions::validate() const {
+void CctOptions::validate(const char* where) const {
   if (!(t_max > 0 && t_max <= kMaxClearingTime))
     throw Error(
-        fmt::format("cct: t_max must be in (0, {:g}] s, got {:g}", kMaxClearingTime, t_max));
+        fmt::format("{}: t_max must be in (0, {:g}] s, got {:g}", where, kMaxClearingTime, t_max));
   const double min_step = t_max / kMaxCctScanSteps;
   if (!(scan_step >= min_step && scan_step <= t_max))
     throw Error(
-        fmt::format("cct: scan_step must be in [t_max/{} = {:g}, t_max = {:g}] s (at most {} scan "
+        fmt::format("{}: scan_step must be in [t_max/{} = {:g}, t_max = {:g}] s (at most {} scan "
                     "simulations), got {:g}",
-                    kMaxCctScanSteps, min_step, t_max, kMaxCctScanSteps, scan_step));
+                    where, kMaxCctScanSteps, min_step, t_max, kMaxCctScanSteps, scan_step));
   if (!(tolerance >= kMinCctTolerance && tolerance <= kMaxCctTolerance))
-    throw Error(fmt::format("cct: tolerance must be in [{:g}, {:g}] s, got {:g}", kMinCctTolerance,
-                            kMaxCctTolerance, tolerance));
-  classify.validate("cct");
+    throw Error(fmt::format("{}: tolerance must be in [{:g}, {:g}] s, got {:g}", where,
+                            kMinCctTolerance, kMaxCctTolerance, tolerance));
+  classify.validate(where);
 }
 
 namespace {
 
 void validate(const FaultScenario& scenario, const CctOptions& options, const char* where) {
-  options.validate();
+  options.validate("cct");
   options.classify.validate(where);
   if (!scenario.has_fault())
     throw Error(
@@ -106,7 +106,7 @@ CctResult real_cct(const FaultScenario& scenario, const CctOptions& options) {
 
 CctResult first_instability(const std::function<bool(double)>& is_stable,
                             const CctOptions& options) {
-  options.validate();
+  options.validate("cct");
   CctResult result;
   auto stable = [&](double t_c) {
     ++result.simulations;

@@ -30,7 +30,7 @@ struct CctOptions {
   // Throws Error("cct: FIELD must be ..., got X") unless t_max is in (0, kMaxClearingTime] s,
   // scan_step in [t_max / kMaxCctScanSteps, t_max] s and tolerance in
   // [kMinCctTolerance, kMaxCctTolerance] s, and classify is valid (ClassifyOptions::validate).
-  void validate() const;
+  void validate(const char* where) const;
 };
 
 struct CctResult {

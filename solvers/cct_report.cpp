@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "solvers/report_json_internal.h"
 #include "lib/paper_reference.h"
 
 namespace lyapkit {
@@ -47,7 +48,7 @@ std::string table_row(const CctCase& c) {
 }  // namespace
 
 std::string CctResult::to_json() const {
-  return result_json(*this).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return internal::json_text(result_json(*this));
 }
 
 std::string CctResult::report() const {
@@ -70,7 +71,7 @@ std::string CctReport::to_json() const {
     j = {{"results", nlohmann::json::array()}};
     for (const CctCase& c : cases) j["results"].push_back(case_json(c));
   }
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return internal::json_text(j);
 }
 
 std::string CctReport::report() const {

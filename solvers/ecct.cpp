@@ -16,7 +16,7 @@ void EcctOptions::validate(const char* where) const {
     throw Error(
         fmt::format("{}: t_max must be in (0, {:g}] s, got {:g}", where, kMaxClearingTime, t_max));
   ode.validate(where);
-  cct.validate();
+  cct.validate("cct");
 }
 
 EcctOptions ecct_options(const std::optional<double>& t_max, const char* where) {

@@ -5,6 +5,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "solvers/report_json_internal.h"
 #include "lib/gfl_system.h"
 
 namespace lyapkit {
@@ -20,7 +21,7 @@ std::string number_text(const std::optional<double>& v) {
 }
 
 std::string dump(const nlohmann::json& j) {
-  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return internal::json_text(j);
 }
 
 nlohmann::json pair(const Vec2& x) { return {x[0], x[1]}; }

@@ -5,6 +5,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "solvers/report_json_internal.h"
 #include "solvers/state_fields.h"
 
 namespace lyapkit {
@@ -91,7 +92,7 @@ std::string to_json(const ZubovLyapunovN& build, const ZubovLyapunovNOptions& op
             {"zubov_status", build.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
             {"coefficients", terms}});
   add_state_fields(j, model.scenario().stage(Stage::kPostFault).states());
-  return j.dump();
+  return internal::json_text(j);
 }
 
 std::string report(const ZubovLyapunovN& build, const ZubovLyapunovNOptions& options,

@@ -56,7 +56,7 @@ CctRun builtin_run(const CctCommand& cmd, const CctOptions& options, CctRun run)
   if (rfs.size() > kMaxCctRuns)
     throw Error(fmt::format("cct: at most {} fault resistances (--rf) per run, got {}", kMaxCctRuns,
                             rfs.size()));
-  options.validate();
+  options.validate("cct");
   for (double rf : rfs) {
     Params p = base;
     check_param_range(param_info("Rf_ohm", "cct"), rf, "cct: --rf");

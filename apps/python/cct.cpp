@@ -21,7 +21,7 @@ Result cct_model_command(const ModelFile& model, bool no_jump, double tolerance,
   options.switching_jumps = !no_jump;
   options.tolerance = tolerance;
   options.t_max = t_max;
-  options.validate();
+  options.validate("cct");
   CctResult r;
   double seconds = 0;
   {
@@ -55,7 +55,7 @@ Result cct_command(const ModelFile* file, const std::optional<double>& rf,
   options.switching_jumps = !no_jump;
   options.tolerance = tolerance;
   options.t_max = t_max;
-  options.validate();
+  options.validate("cct");
   const GflModel model(p);
   CctResult r;
   double seconds = 0;

@@ -55,10 +55,10 @@ TEST(CctOptions, RealCctRefusesOptionsThatCannotEnd) {
 }
 
 TEST(CctOptions, TheDefaultsAndTheBudgetEdgeAreAccepted) {
-  EXPECT_NO_THROW(CctOptions{}.validate());
+  EXPECT_NO_THROW(CctOptions{}.validate("cct"));
   CctOptions edge;
   edge.scan_step = edge.t_max / kMaxCctScanSteps;
-  EXPECT_NO_THROW(edge.validate());
+  EXPECT_NO_THROW(edge.validate("cct"));
 }
 
 // One signature: every options struct's validate(where) names the caller's `where` and the field.
