@@ -50,13 +50,13 @@ endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 
 # One library target per layer; sources are the layer's *.cpp files, subfolders included
-# (solvers/network/).
+# (solvers/flow/, solvers/network/, ...).
 function(lyapkit_layer name folder)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
   add_library(lyapkit_${name} ${sources})
   add_library(lyapkit::${name} ALIAS lyapkit_${name})
   set_target_properties(lyapkit_${name} PROPERTIES EXPORT_NAME ${name})  # lyapkit::${name} installed too
-  # Installed: <lyapkit/solvers/cct.h> (or <lyapkit/lyapkit.h>); include/lyapkit stays on the
+  # Installed: <lyapkit/solvers/flow/cct.h> (or <lyapkit/lyapkit.h>); include/lyapkit stays on the
   # path so that the headers' own "lib/..." includes resolve.
   target_include_directories(lyapkit_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:include>

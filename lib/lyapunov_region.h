@@ -1,20 +1,20 @@
 // The estimated stability region of a polynomial Lyapunov function V with critical level c
-// (Fig. 6: inside → no reset), as the level search sampled it (solvers/critical_level.h; not a
-// proof, see solvers/certify.h): the states y (shifted coordinates) of the domain the level
-// was searched on with V(s·y) ≤ c and V(s·y) > 0 for every s ∈ (0, 1], i.e. the origin's
+// (Fig. 6: inside → no reset), as the level search sampled it (solvers/level/critical_level.h; not
+// a proof, see solvers/certify/certify.h): the states y (shifted coordinates) of the domain the
+// level was searched on with V(s·y) ≤ c and V(s·y) > 0 for every s ∈ (0, 1], i.e. the origin's
 // star-shaped part of {V ≤ c} where V is positive definite. A plain V ≤ c test would also
 // accept the far-away valleys where a truncated polynomial dips below c (or below 0) outside
 // its domain. The whole segment is tested, not samples of it (segment_verdict), so a narrow
 // peak of V above c between samples rejects too. The generated evaluator's segment test
-// performs the same operations (symbolic/evaluator_codegen.h).
+// performs the same operations (solvers/emit/evaluator_codegen.h).
 #pragma once
 
 #include <Eigen/Core>
 #include <optional>
 #include <vector>
 
-#include "lib/polynomial.h"
-#include "lib/polynomial_n.h"
+#include "lib/poly/polynomial.h"
+#include "lib/poly/polynomial_n.h"
 #include "lib/units.h"
 
 namespace lyapkit {

@@ -1,5 +1,5 @@
 // A model file (SPEC §8, TOML) as data: its sections and entries with their source lines,
-// before any expression is parsed (symbolic/model_file.h turns it into Systems). Messages
+// before any expression is parsed (symbolic/model/model_file.h turns it into Systems). Messages
 // name the file, the line and the key: "models/smib.toml:12: dynamics.omega: ...".
 #pragma once
 

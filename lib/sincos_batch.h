@@ -1,5 +1,5 @@
 // sin and cos of many angles at once, in a form GCC vectorises (the level search evaluates the
-// GFL field at whole blocks of points of a ray, solvers/critical_level.cpp).
+// GFL field at whole blocks of points of a ray, solvers/level/critical_level.cpp).
 #pragma once
 
 namespace lyapkit {

@@ -1,7 +1,7 @@
 // The model interface: an autonomous system ẋ = F(x) with named states and parameters
 // (System), and a fault scenario of three such stages with the jump map applied at each
-// switching instant (FaultScenario). The built-in GFL model (lib/gfl_system.h) and every
-// model file (symbolic/model_file.h) are Systems.
+// switching instant (FaultScenario). The built-in GFL model (lib/gfl/gfl_system.h) and every
+// model file (symbolic/model/model_file.h) are Systems.
 #pragma once
 
 #include <Eigen/Core>

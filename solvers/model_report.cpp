@@ -10,7 +10,7 @@
 #include <optional>
 #include <vector>
 
-#include "lib/paper_reference.h"
+#include "lib/gfl/paper_reference.h"
 #include "lib/units.h"
 #include "solvers/report_json_internal.h"
 

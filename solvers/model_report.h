@@ -6,8 +6,8 @@
 
 #include <string>
 
-#include "lib/model.h"
-#include "symbolic/model_file.h"
+#include "lib/gfl/model.h"
+#include "symbolic/model/model_file.h"
 
 namespace lyapkit {
 

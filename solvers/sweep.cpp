@@ -8,8 +8,8 @@
 #include <set>
 
 #include "lib/error.h"
+#include "lib/gfl/params.h"
 #include "lib/number_text.h"
-#include "lib/params.h"
 
 namespace lyapkit {
 

@@ -1,5 +1,5 @@
 // The point list of a parameter sweep (SPEC §9): values of built-in GFL parameters (the --set
-// keys of lib/params.h), from a grid or a CSV file, and its deterministic split into shards.
+// keys of lib/gfl/params.h), from a grid or a CSV file, and its deterministic split into shards.
 #pragma once
 
 #include <cstddef>

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/polynomial.h"
+#include "lib/poly/polynomial.h"
 #include "symbolic/atrm_matrix.h"
 #include "symbolic/block_exponential.h"
 #include "symbolic/taylor_system.h"

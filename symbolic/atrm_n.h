@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "lib/polynomial_n.h"
+#include "lib/poly/polynomial_n.h"
 #include "symbolic/atrm_matrix.h"
 #include "symbolic/block_exponential.h"
 #include "symbolic/taylor_n.h"

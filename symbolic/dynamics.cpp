@@ -9,10 +9,10 @@
 
 #include "lib/error.h"
 #include "symbolic/dynamics_internal.h"
-#include "symbolic/expression_text_internal.h"
 #include "symbolic/message_internal.h"
+#include "symbolic/model/expression_text_internal.h"
+#include "symbolic/model/real_constant_internal.h"
 #include "symbolic/rational_internal.h"
-#include "symbolic/real_constant_internal.h"
 #include "symbolic/taylor_system_internal.h"
 
 namespace lyapkit {

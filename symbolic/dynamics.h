@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "lib/model.h"
+#include "lib/gfl/model.h"
 #include "symbolic/taylor_options.h"
 #include "symbolic/taylor_system.h"
 
@@ -24,9 +24,10 @@ TaylorSystem taylor_gfl(const StageModel& stage, double sep_delta, const TaylorO
 // dx1/dt = f1(x1, x2), dx2/dt = f2(x1, x2), formulas in GiNaC syntax (e.g. "-x2" and
 // "x1 + (x1^2 - 1)*x2", or "x2" and "0.8 - 2*sin(x1 + asin(2/5)) - 0.3*x2"), expanded by series
 // about the origin. Exact numbers stay exact; floats and constants such as sin(1/2) are
-// rationalised. Throws Error for a formula beyond the limits of symbolic/expression_text_internal.h
-// (size, nesting, exponents, functions), one that does not parse, uses other symbols, is not
-// analytic or not real at the origin, or when the origin is not an equilibrium
+// rationalised. Throws Error for a formula beyond the limits of
+// symbolic/model/expression_text_internal.h (size, nesting, exponents, functions), one that does
+// not parse, uses other symbols, is not analytic or not real at the origin, or when the origin is
+// not an equilibrium
 // (|F(0)| > 1e-12).
 TaylorSystem taylor_from_strings(const std::string& f1, const std::string& f2,
                                  const TaylorOptions& options);

@@ -7,12 +7,12 @@
 #include <exception>
 
 #include "lib/error.h"
-#include "lib/gfl_system.h"
+#include "lib/gfl/gfl_system.h"
 #include "symbolic/dynamics_internal.h"
-#include "symbolic/expression_system_internal.h"
 #include "symbolic/message_internal.h"
+#include "symbolic/model/expression_system_internal.h"
+#include "symbolic/model/real_constant_internal.h"
 #include "symbolic/rational_internal.h"
-#include "symbolic/real_constant_internal.h"
 #include "symbolic/taylor_n_internal.h"
 #include "symbolic/taylor_system_internal.h"
 

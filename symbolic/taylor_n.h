@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/polynomial_n.h"
+#include "lib/poly/polynomial_n.h"
 #include "symbolic/taylor_options.h"
 
 namespace lyapkit {
@@ -22,7 +22,7 @@ struct RationalTermN {
 struct TaylorSystemNData;  // the exact parts; symbolic/taylor_n_internal.h
 class ExpressionSystem;
 class TaylorSystem;  // symbolic/taylor_system.h
-struct StageModel;   // lib/model.h
+struct StageModel;   // lib/gfl/model.h
 
 class TaylorSystemN {
  public:
@@ -57,7 +57,7 @@ class TaylorSystemN {
 TaylorSystemN taylor_n(const TaylorSystem& system);
 
 // Eq. (3) of `stage` about δ_s, from the templated right-hand side gfl_rhs<GiNaC::ex>
-// (lib/gfl_system.h). Coefficients are rationalised to options.rational_tolerance. Throws Error
+// (lib/gfl/gfl_system.h). Coefficients are rationalised to options.rational_tolerance. Throws Error
 // if δ_s is not an equilibrium of the stage or the options are out of range.
 TaylorSystemN taylor_gfl_n(const StageModel& stage, double sep_delta, const TaylorOptions& options);
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/polynomial.h"
+#include "lib/poly/polynomial.h"
 #include "symbolic/taylor_options.h"
 
 namespace lyapkit {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/polynomial.h"
+#include "lib/poly/polynomial.h"
 #include "symbolic/taylor_system.h"
 #include "symbolic/zubov_options.h"
 

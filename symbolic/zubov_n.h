@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/polynomial_n.h"
+#include "lib/poly/polynomial_n.h"
 #include "symbolic/taylor_n.h"
 #include "symbolic/zubov_options.h"
 
@@ -27,8 +27,8 @@ using ZubovNResult = BasicZubovResult<PolynomialN, RationalTermN>;
 // (form kW drops the φV sum), so ∇V^(M)·F + φ(1 − V^(M)) has no term of degree ≤ M. Exact: sparse
 // Gaussian elimination over CLN rationals; double: LU of L_m balanced by a diagonal scaling of
 // the states (for n = 2 the 2-state recursion of symbolic/zubov.h, whose L_m is tridiagonal, on
-// system.two_state()). Throws Error for a degree outside 2..40, a q of the wrong size, not finite or not
-// positive definite, a bad φ term, a Taylor order below M − 1, or A not Hurwitz.
+// system.two_state()). Throws Error for a degree outside 2..40, a q of the wrong size, not finite
+// or not positive definite, a bad φ term, a Taylor order below M − 1, or A not Hurwitz.
 ZubovNResult zubov_n(const TaylorSystemN& system, const ZubovNOptions& options);
 
 }  // namespace lyapkit

@@ -1,5 +1,5 @@
-// Test fixtures of the flow API (solvers/integrator.h, classify.h, cct.h, ecct.h): a System of a
-// 2-state vector field written as a lambda, and the built-in GFL model's post-fault fate and
+// Test fixtures of the flow API (solvers/flow/integrator.h, classify.h, cct.h, ecct.h): a System of
+// a 2-state vector field written as a lambda, and the built-in GFL model's post-fault fate and
 // level-crossing region.
 #pragma once
 
@@ -8,11 +8,11 @@
 #include <string>
 #include <utility>
 
-#include "lib/gfl_system.h"
-#include "lib/polynomial.h"
+#include "lib/gfl/gfl_system.h"
+#include "lib/poly/polynomial.h"
 #include "lib/system.h"
-#include "solvers/classify.h"
-#include "solvers/ecct.h"
+#include "solvers/flow/classify.h"
+#include "solvers/flow/ecct.h"
 
 namespace lyapkit::test {
 

@@ -1,7 +1,7 @@
 // Shared test fixtures: the paper's Table VI system with one parameter changed.
 #pragma once
 
-#include "lib/model.h"
+#include "lib/gfl/model.h"
 
 namespace lyapkit::test {
 

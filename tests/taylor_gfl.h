@@ -2,7 +2,7 @@
 // a 2-state Taylor system of the given order.
 #pragma once
 
-#include "lib/model.h"
+#include "lib/gfl/model.h"
 #include "symbolic/dynamics.h"
 
 namespace lyapkit::test {

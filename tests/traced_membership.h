@@ -10,7 +10,7 @@
 #include <random>
 
 #include "lib/units.h"
-#include "solvers/trm.h"
+#include "solvers/domain/trm.h"
 
 namespace lyapkit::test {
 

@@ -4,9 +4,9 @@
 // nothing here fails a build.
 #include <benchmark/benchmark.h>
 
-#include "lib/model.h"
-#include "solvers/atrm.h"
-#include "solvers/atrm_n.h"
+#include "lib/gfl/model.h"
+#include "solvers/methods/atrm.h"
+#include "solvers/methods/atrm_n.h"
 #include "symbolic/atrm.h"
 #include "symbolic/atrm_n.h"
 #include "symbolic/dynamics.h"

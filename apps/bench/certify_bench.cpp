@@ -1,19 +1,19 @@
-// Timings of certified regions (solvers/certify.h, issue 11) on Table VI, Zubov M = 16,
+// Timings of certified regions (solvers/certify/certify.h, issue 11) on Table VI, Zubov M = 16,
 // φ = (1, 0, 0.05): one proof at the default level (the acceptance certificate), certify() with
 // the level search, and what `lyapkit certify --method zubov --degree 16 --phi 1,0,0.05` does
 // (V and its verified level built, the search, the eCCT; default threads; the target: < 2 s
 // wall); what `lyapkit zubov --degree 16 --json` does with its certificate (< 2 s wall); one
-// proof of the model file models/smib.toml at its default level (solvers/certify_n.h).
+// proof of the model file models/smib.toml at its default level (solvers/certify/certify_n.h).
 #include <benchmark/benchmark.h>
 
 #include <string>
 
-#include "solvers/certify.h"
-#include "solvers/certify_method.h"
-#include "solvers/certify_n.h"
-#include "solvers/zubov_assessment.h"
-#include "solvers/zubov_lyapunov.h"
-#include "solvers/zubov_lyapunov_n.h"
+#include "solvers/certify/certify.h"
+#include "solvers/certify/certify_n.h"
+#include "solvers/methods/certify_method.h"
+#include "solvers/methods/zubov_assessment.h"
+#include "solvers/methods/zubov_lyapunov.h"
+#include "solvers/methods/zubov_lyapunov_n.h"
 
 namespace {
 
@@ -70,8 +70,8 @@ void BM_CertifyZubov16Command(benchmark::State& state) {
 BENCHMARK(BM_CertifyZubov16Command)->Unit(benchmark::kMillisecond)->Iterations(3)->UseRealTime();
 
 // What `lyapkit zubov --degree 16 --json` does since its figures are the certified level's
-// (solvers/zubov_assessment.h): the exact domain's area (coverage), V^(16) and its sampled level,
-// the certificate with its level search, and eCCT, area and coverage at both levels. The
+// (solvers/methods/zubov_assessment.h): the exact domain's area (coverage), V^(16) and its sampled
+// level, the certificate with its level search, and eCCT, area and coverage at both levels. The
 // target: < 2 s wall.
 void BM_ZubovWithCertificateCommand(benchmark::State& state) {
   for (auto _ : state) {

@@ -2,12 +2,12 @@
 // (SPEC §1-3). Benchmarks only: nothing here fails a build.
 #include <benchmark/benchmark.h>
 
-#include "lib/gfl_system.h"
-#include "lib/model.h"
-#include "solvers/cct.h"
-#include "solvers/classify.h"
-#include "solvers/omega_cr.h"
-#include "solvers/trm.h"
+#include "lib/gfl/gfl_system.h"
+#include "lib/gfl/model.h"
+#include "solvers/domain/omega_cr.h"
+#include "solvers/domain/trm.h"
+#include "solvers/flow/cct.h"
+#include "solvers/flow/classify.h"
 
 namespace {
 

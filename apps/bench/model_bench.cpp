@@ -7,10 +7,10 @@
 #include <map>
 #include <string>
 
-#include "solvers/critical_level_n.h"
-#include "solvers/zubov_lyapunov_n.h"
+#include "solvers/level/critical_level_n.h"
+#include "solvers/methods/zubov_lyapunov_n.h"
 #include "symbolic/dynamics.h"
-#include "symbolic/model_file.h"
+#include "symbolic/model/model_file.h"
 #include "symbolic/zubov.h"
 #include "symbolic/zubov_n.h"
 
@@ -130,8 +130,8 @@ void BM_CriticalLevelN3(benchmark::State& state) {
 }
 BENCHMARK(BM_CriticalLevelN3)->Unit(benchmark::kMillisecond);
 
-// What `zubov --model gfl_pll_lpf --degree 10` computes (solvers/zubov_lyapunov_n.h): Taylor
-// data, zubov_n with the default φ, exact (range(0) = 1) or double, and the critical level.
+// What `zubov --model gfl_pll_lpf --degree 10` computes (solvers/methods/zubov_lyapunov_n.h):
+// Taylor data, zubov_n with the default φ, exact (range(0) = 1) or double, and the critical level.
 void BM_ZubovLyapunovN3(benchmark::State& state) {
   const auto& file = model("gfl_pll_lpf");
   lyapkit::ZubovLyapunovNOptions options;

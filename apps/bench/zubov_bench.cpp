@@ -2,9 +2,9 @@
 // and double arithmetic, the critical level, and the estimated CCT. Benchmarks only.
 #include <benchmark/benchmark.h>
 
-#include "lib/gfl_system.h"
-#include "solvers/critical_level.h"
-#include "solvers/ecct.h"
+#include "lib/gfl/gfl_system.h"
+#include "solvers/flow/ecct.h"
+#include "solvers/level/critical_level.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
 

@@ -6,7 +6,7 @@
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
 #include "lib/error.h"
-#include "solvers/ablm_report.h"
+#include "solvers/gfl/ablm_report.h"
 
 namespace lyapkit::cli {
 

@@ -1,15 +1,15 @@
 // `lyapkit atrm [--v0 a,b,c --k0 K] [--degrees N1,N2,..] [--rf OHM] [--t-max S]`: ATRM (SPEC §4) —
 // the trajectory-reversing expansions, t_s of each with what stopped it, each region's level check
 // on rays (sampled), the best sampled expansion's estimated CCT against the real one, and the
-// interval prover's decision on its region {V ≤ k0} (`certified`, solvers/certify.h). With
+// interval prover's decision on its region {V ≤ k0} (`certified`, solvers/certify/certify.h). With
 // `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n states
-// (solvers/atrm_n.h), with the coverage of the simulated reference domain.
+// (solvers/methods/atrm_n.h), with the coverage of the simulated reference domain.
 #include <fmt/format.h>
 
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
 #include "apps/cli/shared_options.h"
-#include "solvers/atrm_report.h"
+#include "solvers/methods/atrm_report.h"
 
 namespace lyapkit::cli {
 

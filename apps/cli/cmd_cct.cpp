@@ -1,14 +1,14 @@
 // `lyapkit cct --rf OHM[,OHM...]`: real critical clearing time by simulation (SPEC §3); with
-// `--model NAME|FILE.toml`, of that model's fault scenario (solvers/cct.h, the report
-// solvers/cct_report.h).
+// `--model NAME|FILE.toml`, of that model's fault scenario (solvers/flow/cct.h, the report
+// solvers/flow/cct_report.h).
 #include <fmt/format.h>
 
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
 #include "lib/error.h"
-#include "lib/gfl_system.h"
-#include "solvers/cct.h"
-#include "solvers/cct_report.h"
+#include "lib/gfl/gfl_system.h"
+#include "solvers/flow/cct.h"
+#include "solvers/flow/cct_report.h"
 
 namespace lyapkit::cli {
 

@@ -1,11 +1,11 @@
 // `lyapkit certify --method zubov|atrm [--degree M] [--phi q0,q1,q2] [--v0 a,b,c --k0 K]
 // [--degrees N1,..] [--level C] [--t-max S] [--require-certified] [--out CERT.json]`: an interval
-// proof (Arb) that the region {x ∈ B : V ≤ c} settles on the SEP (solvers/certify.h) — certified,
-// refuted with a ball-checked counterexample, or not decided (where and why) — the largest
-// certified level and its eCCT. `--out` stores the proof for `codegen --certificate`
-// (solvers/certificate_file.h).
+// proof (Arb) that the region {x ∈ B : V ≤ c} settles on the SEP (solvers/certify/certify.h) —
+// certified, refuted with a ball-checked counterexample, or not decided (where and why) — the
+// largest certified level and its eCCT. `--out` stores the proof for `codegen --certificate`
+// (solvers/certify/certificate_file.h).
 // With `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n ≤ 3
-// states, Zubov only (solvers/certify_n.h).
+// states, Zubov only (solvers/certify/certify_n.h).
 #include <fmt/format.h>
 
 #include <iostream>
@@ -14,9 +14,9 @@
 #include "apps/cli/model_option.h"
 #include "apps/cli/shared_options.h"
 #include "lib/error.h"
-#include "solvers/certificate_file.h"
-#include "solvers/certify_method.h"
-#include "solvers/certify_report.h"
+#include "solvers/certify/certificate_file.h"
+#include "solvers/certify/certify_report.h"
+#include "solvers/methods/certify_method.h"
 #include "solvers/state_fields.h"
 
 namespace lyapkit::cli {

@@ -1,15 +1,15 @@
 // `lyapkit codegen --method zubov|atrm [method options] --lang c|cpp --precision double|float
 // --name NAME --out FILE [--no-wrap]` (SPEC §7): writes the self-contained evaluator header of
-// symbolic/evaluator_codegen.h for the method's V and level: Zubov's V^(M) with its critical
+// solvers/emit/evaluator_codegen.h for the method's V and level: Zubov's V^(M) with its critical
 // level c (--degree, --phi, --double, --rays), or ATRM's best sampled expansion (proved here) V^(N)
-// with k0 (--v0, --k0, --degrees, --margin; solvers/atrm.h). The other method's options are
+// with k0 (--v0, --k0, --degrees, --margin; solvers/methods/atrm.h). The other method's options are
 // refused. With `--model NAME|FILE.toml` (SPEC §8): Zubov's V^(M) of the model file's post-fault
-// SEP (solvers/zubov_lyapunov_n.h); n ≠ 2 states give the array functions NAME_value(x) etc.
-// NAME_is_inside is the certified region (solvers/certified_evaluator.h: the interval proof), for
-// the built-in model and model files of up to 3 states (M: default_certify_degree); when no level
-// certifies the command fails, unless `--uncertified` asks for the sampled header
+// SEP (solvers/methods/zubov_lyapunov_n.h); n ≠ 2 states give the array functions NAME_value(x)
+// etc. NAME_is_inside is the certified region (solvers/certify/certified_evaluator.h: the interval
+// proof), for the built-in model and model files of up to 3 states (M: default_certify_degree);
+// when no level certifies the command fails, unless `--uncertified` asks for the sampled header
 // (NAME_is_inside_sampled, SPEC §7). `--certificate CERT.json` reuses the proof of `certify
-// --out` (solvers/certificate_file.h) after checking it was made for this V and model.
+// --out` (solvers/certify/certificate_file.h) after checking it was made for this V and model.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -22,13 +22,13 @@
 #include "apps/cli/shared_options.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
-#include "solvers/atrm.h"
-#include "solvers/certificate_file.h"
-#include "solvers/certified_evaluator.h"
-#include "solvers/zubov_lyapunov.h"
-#include "solvers/zubov_lyapunov_n.h"
-#include "symbolic/evaluator_codegen.h"
-#include "symbolic/option_words.h"
+#include "solvers/certify/certificate_file.h"
+#include "solvers/certify/certified_evaluator.h"
+#include "solvers/emit/evaluator_codegen.h"
+#include "solvers/methods/atrm.h"
+#include "solvers/methods/zubov_lyapunov.h"
+#include "solvers/methods/zubov_lyapunov_n.h"
+#include "solvers/option_words.h"
 
 namespace lyapkit::cli {
 

@@ -3,8 +3,9 @@
 // limiter and the Zubov-triggered PLL reset (SPEC §5), with an optional CSV trace.
 // `simulate --from DELTA,OMEGA`: the post-fault dynamics of SPEC §1 from that state instead (the
 // explorer's click on the plane): the trajectory, where it settles, and the trigger's decision.
-// The trigger decides with the certified region (solvers/reset_trigger.h), the generated header's
-// NAME_is_inside; `--uncertified` decides with the sampled segment test instead, labelled so.
+// The trigger decides with the certified region (solvers/gfl/reset_trigger.h), the generated
+// header's NAME_is_inside; `--uncertified` decides with the sampled segment test instead, labelled
+// so.
 #include <fmt/format.h>
 
 #include "apps/cli/common.h"
@@ -12,9 +13,9 @@
 #include "apps/cli/model_option.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
-#include "solvers/simulation.h"
-#include "solvers/simulation_report.h"
-#include "solvers/zubov_lyapunov.h"
+#include "solvers/gfl/simulation.h"
+#include "solvers/gfl/simulation_report.h"
+#include "solvers/methods/zubov_lyapunov.h"
 
 namespace lyapkit::cli {
 
@@ -86,7 +87,7 @@ void print_report(const Report& report, const SimulateCommand& cmd) {
     fmt::print("{}", report.report());
 }
 
-// `--from`: the post-fault run from the state (solvers/simulation_report.h), with the trigger's
+// `--from`: the post-fault run from the state (solvers/gfl/simulation_report.h), with the trigger's
 // V and decision there (the generated header's NAME_is_inside) and the sampled segment test.
 void run_from(const SimulateCommand& cmd) {
   Stopwatch clock;

@@ -11,7 +11,7 @@
 #include "apps/cli/sweep_records.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
-#include "lib/params.h"
+#include "lib/gfl/params.h"
 #include "lib/svg_plot.h"
 
 namespace lyapkit::cli {

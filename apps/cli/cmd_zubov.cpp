@@ -1,9 +1,9 @@
 // `lyapkit zubov --degree M --phi q0,q1,q2 [--rf OHM] [--form v|w] [--exact|--double]`:
-// Zubov's V^(M) (SPEC §4), its certified level (the interval proof, solvers/certify.h) with the
-// region's area, coverage and estimated CCT against the real one, and beside them, labelled, the
-// sampled critical level's (solvers/zubov_assessment.h). `--uncertified` skips the proof.
-// With `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n states
-// (solvers/zubov_lyapunov_n.h; the proof for n <= 3).
+// Zubov's V^(M) (SPEC §4), its certified level (the interval proof, solvers/certify/certify.h) with
+// the region's area, coverage and estimated CCT against the real one, and beside them, labelled,
+// the sampled critical level's (solvers/methods/zubov_assessment.h). `--uncertified` skips the
+// proof. With `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n
+// states (solvers/methods/zubov_lyapunov_n.h; the proof for n <= 3).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -15,20 +15,20 @@
 #include "apps/cli/model_option.h"
 #include "apps/cli/shared_options.h"
 #include "lib/error.h"
+#include "lib/gfl/paper_reference.h"
 #include "lib/number_text.h"
-#include "lib/paper_reference.h"
-#include "solvers/certify.h"
-#include "solvers/certify_n.h"
-#include "solvers/coverage.h"
-#include "solvers/critical_level.h"
-#include "solvers/ecct.h"
-#include "solvers/phi_tuning.h"
-#include "solvers/zubov_assessment.h"
-#include "solvers/zubov_lyapunov.h"
-#include "solvers/zubov_lyapunov_n.h"
-#include "solvers/zubov_report.h"
+#include "solvers/certify/certify.h"
+#include "solvers/certify/certify_n.h"
+#include "solvers/domain/coverage.h"
+#include "solvers/flow/ecct.h"
+#include "solvers/level/critical_level.h"
+#include "solvers/methods/phi_tuning.h"
+#include "solvers/methods/zubov_assessment.h"
+#include "solvers/methods/zubov_lyapunov.h"
+#include "solvers/methods/zubov_lyapunov_n.h"
+#include "solvers/methods/zubov_report.h"
+#include "solvers/option_words.h"
 #include "symbolic/dynamics.h"
-#include "symbolic/option_words.h"
 #include "symbolic/zubov.h"
 
 namespace lyapkit::cli {

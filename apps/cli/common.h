@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "lib/model.h"
-#include "lib/polynomial.h"
+#include "lib/gfl/model.h"
+#include "lib/poly/polynomial.h"
 #include "lib/stopwatch.h"
 
 namespace lyapkit::cli {

@@ -6,7 +6,7 @@
 #include "lib/atomic_file.h"
 #include "lib/svg_plot.h"
 #include "lib/units.h"
-#include "solvers/reset_trigger.h"
+#include "solvers/gfl/reset_trigger.h"
 
 namespace lyapkit::cli {
 
@@ -107,8 +107,7 @@ void write_simulate_figure(const std::string& path, const CommonOptions& common,
   if (path.empty()) return;
   const GflModel model(load_params(common));
   const SimulationResult r = simulate(
-      model,
-      make_reset_trigger(model, build_zubov_lyapunov(model, trigger, "simulate"), region),
+      model, make_reset_trigger(model, build_zubov_lyapunov(model, trigger, "simulate"), region),
       options);
   const struct {
     const char* label;

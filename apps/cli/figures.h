@@ -11,10 +11,10 @@
 #include <string>
 
 #include "apps/cli/common.h"
-#include "solvers/omega_cr.h"
-#include "solvers/simulation.h"
-#include "solvers/trm.h"
-#include "solvers/zubov_lyapunov.h"
+#include "solvers/domain/omega_cr.h"
+#include "solvers/domain/trm.h"
+#include "solvers/gfl/simulation.h"
+#include "solvers/methods/zubov_lyapunov.h"
 
 namespace lyapkit::cli {
 
@@ -25,7 +25,7 @@ std::shared_ptr<std::string> add_svg_option(CLI::App& command, const std::string
 void write_sd_figure(const std::string& path, const CommonOptions& common,
                      const TrmOptions& trm_options, const OmegaCrOptions& omega_options);
 // Fig. 7 analogue: the Zubov region {V^(M) < c} over the exact (TRM) domain.
-// `prove`: the region at the certified level (solvers/certify.h), else at the sampled one.
+// `prove`: the region at the certified level (solvers/certify/certify.h), else at the sampled one.
 void write_zubov_figure(const std::string& path, const CommonOptions& common,
                         const std::optional<double>& rf_ohm, const ZubovLyapunovOptions& options,
                         bool prove);

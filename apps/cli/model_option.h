@@ -1,5 +1,5 @@
 // `--model NAME|FILE.toml` (SPEC §8): which model a command runs on. No --model, or
-// `--model gfl`, is the built-in GFL converter (lib/model.h, the paper's system, unchanged);
+// `--model gfl`, is the built-in GFL converter (lib/gfl/model.h, the paper's system, unchanged);
 // another NAME is a model file shipped in models/ (installed in BIN/../share/lyapkit/models,
 // else the source tree's); anything containing '/' or ending in ".toml" is a model file path.
 #pragma once
@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "symbolic/model_file.h"
+#include "symbolic/model/model_file.h"
 
 namespace lyapkit::cli {
 

@@ -14,10 +14,10 @@
 #include "apps/explorer/offered_options.h"
 #include "lib/error.h"
 #include "lib/number_text.h"
-#include "lib/polynomial.h"
-#include "solvers/coverage.h"
-#include "solvers/critical_level.h"
-#include "symbolic/ablm.h"
+#include "lib/poly/polynomial.h"
+#include "solvers/domain/coverage.h"
+#include "solvers/gfl/ablm.h"
+#include "solvers/level/critical_level.h"
 
 namespace lyapkit::explorer {
 
@@ -44,7 +44,7 @@ std::string normalise_value(const std::string& text) {
 }
 
 // The region's polyline in absolute coordinates: sep + x along the boundary of {V < level}
-// (either sublevel_boundary of solvers/critical_level.h).
+// (either sublevel_boundary of solvers/level/critical_level.h).
 template <class Function>
 nlohmann::json region_json(const Function& V, double level, double sep_delta) {
   nlohmann::json points = nlohmann::json::array();
@@ -100,7 +100,7 @@ void add_polynomial_region(const CanonicalRequest& request, nlohmann::json& j) {
       level->is_number() ? region_json(*V, level->get<double>(), sep_delta) : nlohmann::json();
 }
 
-// Adds `region` and `sep_delta` to an ablm answer: ABLM's V (symbolic/ablm.h, not a
+// Adds `region` and `sep_delta` to an ablm answer: ABLM's V (solvers/gfl/ablm.h, not a
 // polynomial) rebuilt for the same parameters and approximation, below its level c.
 void add_ablm_region(const CanonicalRequest& request, nlohmann::json& j) {
   const GflModel model(builtin_params(request));
@@ -213,7 +213,7 @@ void record_answer(const CanonicalRequest& request, const Response& response) {
   if (!j.contains("trm_area")) return;  // a model file's answer
   if (j["trm_area"].is_number())
     return record_exact_domain_area(builtin_params(request), {j["trm_area"].get<double>(), ""});
-  // No area: coverage() wrote down why, after this prefix (solvers/coverage.cpp).
+  // No area: coverage() wrote down why, after this prefix (solvers/domain/coverage.cpp).
   const std::string prefix = "no coverage: ", note = j["coverage_note"].get<std::string>();
   if (note.rfind(prefix, 0) == 0)
     record_exact_domain_area(builtin_params(request), {std::nullopt, note.substr(prefix.size())});

@@ -72,7 +72,7 @@ using CommandRunner = std::function<nlohmann::json(const std::vector<std::string
 // The answer to `request`, computed with `run` in the calling process. The body is the
 // command's --json object, with for zubov and atrm on a 2-state model, and for ablm, also
 // `region`: the boundary of the origin's star-shaped part of {V < level} as [[δ (rad,
-// absolute), ω (rad/s)], ...] (sublevel_boundary of solvers/critical_level.h; null without a
+// absolute), ω (rad/s)], ...] (sublevel_boundary of solvers/level/critical_level.h; null without a
 // level) and `sep_delta`. codegen answers the header text (NAME.h), written to `scratch`, a
 // private folder the caller made for this computation and removes. An Error gives status 400
 // with its message.
@@ -81,9 +81,9 @@ Response compute(const CanonicalRequest& request, const CommandRunner& run,
 
 // What a computed answer tells the server for the computations it forks later: a zubov answer's
 // trm_area (the built-in model's exact domain), or why it has none, is recorded for its
-// parameter point (record_exact_domain_area of solvers/coverage.h), so that the other degrees
-// and φ there skip that domain. Call it where no computation is being forked (the server: under its
-// lock).
+// parameter point (record_exact_domain_area of solvers/domain/coverage.h), so that the other
+// degrees and φ there skip that domain. Call it where no computation is being forked (the server:
+// under its lock).
 void record_answer(const CanonicalRequest& request, const Response& response);
 
 }  // namespace lyapkit::explorer

@@ -1,7 +1,7 @@
 // lyapkit.ablm (`lyapkit ablm`) and lyapkit.AblmFunction: the built-in GFL's ABLM V, its level,
 // eCCT and the sampled points where it is not a Lyapunov function. The GIL is released while
 // computing.
-#include "symbolic/ablm.h"
+#include "solvers/gfl/ablm.h"
 
 #include <fmt/format.h>
 #include <pybind11/stl.h>
@@ -9,10 +9,10 @@
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
 #include "lib/error.h"
-#include "lib/gfl_system.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/stopwatch.h"
-#include "solvers/ecct.h"
-#include "solvers/lyapunov_check.h"
+#include "solvers/flow/ecct.h"
+#include "solvers/level/lyapunov_check.h"
 
 namespace lyapkit::python {
 

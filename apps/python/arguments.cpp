@@ -5,8 +5,8 @@
 #include "apps/python/result.h"
 #include "lib/error.h"
 #include "lib/units.h"
-#include "solvers/critical_level.h"
-#include "symbolic/option_words.h"
+#include "solvers/level/critical_level.h"
+#include "solvers/option_words.h"
 
 namespace lyapkit::python {
 

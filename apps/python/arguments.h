@@ -12,10 +12,10 @@
 #include <utility>
 #include <vector>
 
-#include "lib/model.h"
-#include "solvers/zubov_lyapunov.h"
-#include "solvers/zubov_lyapunov_n.h"
-#include "symbolic/model_file.h"
+#include "lib/gfl/model.h"
+#include "solvers/methods/zubov_lyapunov.h"
+#include "solvers/methods/zubov_lyapunov_n.h"
+#include "symbolic/model/model_file.h"
 
 namespace lyapkit::python {
 

@@ -7,15 +7,15 @@
 #include "apps/python/result.h"
 #include "lib/error.h"
 #include "lib/stopwatch.h"
-#include "solvers/atrm_report.h"
-#include "solvers/critical_level.h"
+#include "solvers/level/critical_level.h"
+#include "solvers/methods/atrm_report.h"
 
 namespace lyapkit::python {
 
 namespace {
 
-// `lyapkit atrm`: the library's fields (solvers/atrm_report.h), each expansion with its V and
-// region, coefficients as a table, V and the SEP.
+// `lyapkit atrm`: the library's fields (solvers/methods/atrm_report.h), each expansion with its V
+// and region, coefficients as a table, V and the SEP.
 Result atrm_command(const std::optional<std::vector<double>>& v0, const std::optional<double>& k0,
                     const std::optional<std::vector<int>>& degrees, const std::optional<double>& rf,
                     const OptionalParams& params, const std::optional<double>& margin,

@@ -1,14 +1,14 @@
 // lyapkit.cct (`lyapkit cct`): the real CCT by simulation of the built-in GFL or of a model
 // file's fault scenario (model=). The GIL is released while computing.
-#include "solvers/cct.h"
+#include "solvers/flow/cct.h"
 
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
-#include "lib/gfl_system.h"
-#include "lib/paper_reference.h"
+#include "lib/gfl/gfl_system.h"
+#include "lib/gfl/paper_reference.h"
 #include "lib/stopwatch.h"
 
 namespace lyapkit::python {

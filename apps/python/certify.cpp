@@ -8,7 +8,7 @@
 #include "apps/python/interrupt.h"
 #include "apps/python/result.h"
 #include "lib/error.h"
-#include "solvers/certify_method.h"
+#include "solvers/methods/certify_method.h"
 
 namespace lyapkit::python {
 
@@ -49,8 +49,9 @@ Result certify_model_command(const ModelFile& model, const std::string& method, 
 }
 
 // `lyapkit certify`: the candidate (Zubov or ATRM, as the CLI builds it) and its certificate;
-// the fields are the CLI's --json object (solvers/certify.h to_json, parsed by Python's json).
-// With model= (`certify --model FILE`): Zubov's V^(M) of the model file (certify_model_command).
+// the fields are the CLI's --json object (solvers/certify/certify.h to_json, parsed by Python's
+// json). With model= (`certify --model FILE`): Zubov's V^(M) of the model file
+// (certify_model_command).
 Result certify_command(const ModelFile* file, const std::string& method,
                        const std::optional<int>& degree,
                        const std::optional<std::vector<double>>& phi_given,

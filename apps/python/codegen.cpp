@@ -7,11 +7,11 @@
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
 #include "lib/error.h"
-#include "solvers/certified_evaluator.h"
-#include "solvers/zubov_lyapunov.h"
-#include "solvers/zubov_lyapunov_n.h"
-#include "symbolic/evaluator_codegen.h"
-#include "symbolic/option_words.h"
+#include "solvers/certify/certified_evaluator.h"
+#include "solvers/emit/evaluator_codegen.h"
+#include "solvers/methods/zubov_lyapunov.h"
+#include "solvers/methods/zubov_lyapunov_n.h"
+#include "solvers/option_words.h"
 
 namespace lyapkit::python {
 

@@ -4,7 +4,7 @@
 
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
-#include "lib/paper_reference.h"
+#include "lib/gfl/paper_reference.h"
 
 namespace lyapkit::python {
 

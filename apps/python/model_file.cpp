@@ -1,15 +1,15 @@
-// lyapkit.ModelFile: a model file (SPEC §8) read by symbolic/model_file.h — its states,
+// lyapkit.ModelFile: a model file (SPEC §8) read by symbolic/model/model_file.h — its states,
 // parameters, equilibria, right-hand side per stage, and its fault scenario's clearing state
-// and fate (solvers/cct.h). zubov, cct, codegen and certify take it as model= (their
+// and fate (solvers/flow/cct.h). zubov, cct, codegen and certify take it as model= (their
 // binding files).
-#include "symbolic/model_file.h"
+#include "symbolic/model/model_file.h"
 
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
 #include "apps/python/result.h"
 #include "lib/error.h"
-#include "solvers/cct.h"
+#include "solvers/flow/cct.h"
 
 namespace lyapkit::python {
 

@@ -10,9 +10,9 @@
 #include <utility>
 #include <vector>
 
-#include "lib/polynomial.h"
-#include "symbolic/evaluator_codegen.h"
-#include "symbolic/model_file.h"
+#include "lib/poly/polynomial.h"
+#include "solvers/emit/evaluator_codegen.h"
+#include "symbolic/model/model_file.h"
 
 namespace lyapkit::python {
 
@@ -64,7 +64,7 @@ void bind_codegen(py::module_& m);
 void bind_atrm(py::module_& m);
 void bind_certify(py::module_& m);
 void bind_simulate(py::module_& m);
-// Registers ModelFile (symbolic/model_file.h).
+// Registers ModelFile (symbolic/model/model_file.h).
 void bind_model_file(py::module_& m);
 
 }  // namespace lyapkit::python

@@ -7,8 +7,8 @@
 #include "apps/python/result.h"
 #include "lib/stopwatch.h"
 #include "lib/units.h"
-#include "solvers/omega_cr.h"
-#include "solvers/trm.h"
+#include "solvers/domain/omega_cr.h"
+#include "solvers/domain/trm.h"
 
 namespace lyapkit::python {
 

@@ -9,8 +9,8 @@
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "lib/stopwatch.h"
-#include "solvers/reset_trigger.h"
-#include "solvers/simulation.h"
+#include "solvers/gfl/reset_trigger.h"
+#include "solvers/gfl/simulation.h"
 
 namespace lyapkit::python {
 

@@ -5,8 +5,8 @@
 
 #include "apps/python/result.h"
 #include "lib/error.h"
-#include "lib/params.h"
-#include "lib/polynomial_n.h"
+#include "lib/gfl/params.h"
+#include "lib/poly/polynomial_n.h"
 
 namespace lyapkit::python {
 

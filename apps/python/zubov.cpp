@@ -1,7 +1,7 @@
 // lyapkit.zubov (`lyapkit zubov`): Zubov's V^(M) of the built-in GFL or of a model file
-// (model=), its certified and sampled levels' figures (solvers/zubov_assessment.h); the fields
-// are the library's to_json, plus V, its region and the reference sample. The GIL is released
-// while computing.
+// (model=), its certified and sampled levels' figures (solvers/methods/zubov_assessment.h); the
+// fields are the library's to_json, plus V, its region and the reference sample. The GIL is
+// released while computing.
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 
@@ -10,10 +10,10 @@
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
 #include "lib/stopwatch.h"
-#include "solvers/coverage.h"
-#include "solvers/ecct.h"
-#include "solvers/zubov_assessment.h"
-#include "solvers/zubov_report.h"
+#include "solvers/domain/coverage.h"
+#include "solvers/flow/ecct.h"
+#include "solvers/methods/zubov_assessment.h"
+#include "solvers/methods/zubov_report.h"
 
 namespace lyapkit::python {
 
@@ -34,7 +34,7 @@ std::pair<py::array_t<double>, py::array_t<bool>> reference_arrays(const DomainS
   return {points, settled};
 }
 
-// `zubov --model FILE`: the library's fields (solvers/zubov_report.h), V and the reference
+// `zubov --model FILE`: the library's fields (solvers/methods/zubov_report.h), V and the reference
 // sample.
 Result zubov_model_command(const ModelFile& model, const std::optional<int>& degree,
                            const std::optional<std::vector<double>>& phi, const std::string& form,
@@ -101,7 +101,8 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
     a.emplace(assess_zubov(model, *build, exact, ao));
     seconds = clock.seconds();
   }
-  // The library's fields (solvers/zubov_assessment.h: certified level and figures, `sampled`).
+  // The library's fields (solvers/methods/zubov_assessment.h: certified level and figures,
+  // `sampled`).
   py::dict d = json_dict(to_json(*a, build->level));
   const std::optional<double>& c = a->certified.c;
   d["degree"] = degree;

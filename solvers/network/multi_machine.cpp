@@ -11,7 +11,7 @@
 #include "lib/error.h"
 #include "lib/lyapunov_region.h"
 #include "lib/units.h"
-#include "solvers/converter_control.h"
+#include "solvers/gfl/converter_control.h"
 
 namespace lyapkit {
 

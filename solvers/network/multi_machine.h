@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "solvers/gfl/simulation.h"
 #include "solvers/network/study.h"
-#include "solvers/simulation.h"
 
 namespace lyapkit {
 
@@ -72,8 +72,8 @@ struct NetworkTraceRow {
 // The decision of the Lyapunov trigger, as it is told the state at the reset instant.
 struct TriggerDecision {
   bool fire = true;
-  double value = 0;              // V at the state
-  std::optional<double> level;   // the certified level; empty: none certified (then fire)
+  double value = 0;             // V at the state
+  std::optional<double> level;  // the certified level; empty: none certified (then fire)
   std::string message;
 };
 // Called at clearing + delay with the state at clearing (machines' EMFs) and the PLL state at

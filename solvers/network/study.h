@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "solvers/gfl/simulation.h"
 #include "solvers/network/grid.h"
 #include "solvers/network/load_flow.h"
-#include "solvers/simulation.h"
 
 namespace lyapkit {
 

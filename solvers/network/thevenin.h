@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "lib/params.h"
+#include "lib/gfl/params.h"
 #include "solvers/network/study.h"
 
 namespace lyapkit {

@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include "lib/error.h"
-#include "lib/model.h"
+#include "lib/gfl/model.h"
+#include "solvers/gfl/reset_trigger.h"
 #include "solvers/network/thevenin.h"
-#include "solvers/reset_trigger.h"
 
 namespace lyapkit {
 

@@ -1,11 +1,11 @@
 // `--trigger lyapunov` of the multi-machine study: at clearing, the Thevenin equivalent seen
 // from the converter bus becomes a single-machine model (solvers/network/thevenin.h), whose
 // Zubov region is built by the same pipeline as `lyapkit zubov` and `simulate`
-// (solvers/reset_trigger.h); the reset fires only when the PLL state is outside it.
+// (solvers/gfl/reset_trigger.h); the reset fires only when the PLL state is outside it.
 #pragma once
 
+#include "solvers/methods/zubov_lyapunov.h"
 #include "solvers/network/multi_machine.h"
-#include "solvers/zubov_lyapunov.h"
 
 namespace lyapkit {
 

@@ -1,13 +1,13 @@
-// `lyapkit atrm --model NAME|FILE.toml` (solvers/atrm_n.h): the 3-state LPF PLL and the SMIB give
-// a region that passes the sampled level check, the prover's decision on it (certified only when
-// proved, conservative only then), an eCCT below the real CCT, and a coverage of the simulated
-// reference domain; the numbers are the library's; options of the built-in GFL converter and
-// bad values are one stderr line.
+// `lyapkit atrm --model NAME|FILE.toml` (solvers/methods/atrm_n.h): the 3-state LPF PLL and the
+// SMIB give a region that passes the sampled level check, the prover's decision on it (certified
+// only when proved, conservative only then), an eCCT below the real CCT, and a coverage of the
+// simulated reference domain; the numbers are the library's; options of the built-in GFL converter
+// and bad values are one stderr line.
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "solvers/atrm_n.h"
+#include "solvers/methods/atrm_n.h"
 #include "tests/apps/cli_runner.h"
 
 namespace lyapkit {

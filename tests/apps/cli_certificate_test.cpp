@@ -1,7 +1,8 @@
-// `certify --out CERT.json` and `codegen --certificate CERT.json` (solvers/certificate_file.h) as
-// separate processes: the stored proof gives the header codegen writes when it proves itself,
-// for the built-in model and a model file; a proof of another V or other dynamics, a corrupt
-// file and a level that is not certified are refused with one stderr line naming the file.
+// `certify --out CERT.json` and `codegen --certificate CERT.json`
+// (solvers/certify/certificate_file.h) as separate processes: the stored proof gives the header
+// codegen writes when it proves itself, for the built-in model and a model file; a proof of another
+// V or other dynamics, a corrupt file and a level that is not certified are refused with one stderr
+// line naming the file.
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -1,10 +1,10 @@
 // `codegen`'s default header (SPEC §7): NAME_is_inside_certified of the generated C99 header
-// agrees with the library's certified region, V ≤ c_certified inside B (solvers/certify.h), on
-// 10^5 random states, and is the header's NAME_is_inside; the header compiles strictly and its
+// agrees with the library's certified region, V ≤ c_certified inside B (solvers/certify/certify.h),
+// on 10^5 random states, and is the header's NAME_is_inside; the header compiles strictly and its
 // banner carries the proof's summary. `--uncertified` writes only the sampled segment test,
 // NAME_is_inside_sampled (deciding as LyapunovRegion::contains), with a NOT PROVED banner. The
 // same for a 2-state model file (smib: its certificate with the file's true dynamics,
-// solvers/certify_n.h), and a 3-state model file's array header; 4 states are refused.
+// solvers/certify/certify_n.h), and a 3-state model file's array header; 4 states are refused.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -16,13 +16,13 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
-#include "lib/model.h"
-#include "solvers/certified_evaluator.h"
-#include "solvers/certify.h"
-#include "solvers/certify_n.h"
-#include "solvers/zubov_lyapunov.h"
-#include "solvers/zubov_lyapunov_n.h"
+#include "solvers/certify/certified_evaluator.h"
+#include "solvers/certify/certify.h"
+#include "solvers/certify/certify_n.h"
+#include "solvers/methods/zubov_lyapunov.h"
+#include "solvers/methods/zubov_lyapunov_n.h"
 #include "tests/apps/codegen_run.h"
 
 namespace lyapkit::test {

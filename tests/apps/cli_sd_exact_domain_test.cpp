@@ -8,7 +8,7 @@
 #include <limits>
 
 #include "lib/units.h"
-#include "solvers/classify.h"
+#include "solvers/flow/classify.h"
 #include "tests/apps/bounded_run.h"
 #include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"

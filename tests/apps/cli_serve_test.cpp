@@ -10,9 +10,9 @@
 #include <string>
 
 #include "apps/explorer/serve_process.h"
-#include "lib/model.h"
+#include "lib/gfl/model.h"
 #include "lib/units.h"
-#include "symbolic/ablm.h"
+#include "solvers/gfl/ablm.h"
 #include "tests/apps/cli_runner.h"
 
 namespace lyapkit::test {
@@ -108,7 +108,7 @@ TEST_F(Serve, AblmAnswerIsTheCliJsonAndItsRegionLiesOnTheLevel) {
 
 TEST_F(Serve, ZubovAtAnotherDegreeOfTheSamePointIsTheCliJson) {
   // The second degree at a parameter point reuses the exact domain's area the first answer
-  // recorded (solvers/coverage.h); its answer, coverage included, is still the CLI's.
+  // recorded (solvers/domain/coverage.h); its answer, coverage included, is still the CLI's.
   auto client = server_->client();
   for (const char* degree : {"6", "10"}) {
     const auto res =

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "lib/model.h"
-#include "solvers/cct.h"
+#include "lib/gfl/model.h"
+#include "solvers/flow/cct.h"
 #include "tests/apps/cli_runner.h"
 #include "tests/flow_fixtures.h"
 

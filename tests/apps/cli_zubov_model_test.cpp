@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "lib/lyapunov_region.h"
-#include "solvers/certified_evaluator.h"
-#include "solvers/zubov_lyapunov_n.h"
-#include "symbolic/evaluator_codegen.h"
+#include "solvers/certify/certified_evaluator.h"
+#include "solvers/emit/evaluator_codegen.h"
+#include "solvers/methods/zubov_lyapunov_n.h"
 #include "tests/apps/cli_runner.h"
 #include "tests/kick_model.h"
 

@@ -15,10 +15,10 @@
 #include <string>
 #include <vector>
 
-#include "lib/model.h"
+#include "lib/gfl/model.h"
 #include "lib/units.h"
-#include "solvers/cct.h"
-#include "solvers/classify.h"
+#include "solvers/flow/cct.h"
+#include "solvers/flow/classify.h"
 #include "tests/apps/cli_runner.h"
 #include "tests/flow_fixtures.h"
 

@@ -1,7 +1,7 @@
 // Links the installed lyapkit::solvers through the umbrella header and prints the real CCT of
 // the Table VI system (s).
 #include <lyapkit/lyapkit.h>
-#include <lyapkit/solvers/cct.h>  // the prefixed form of a single header resolves too
+#include <lyapkit/solvers/flow/cct.h>  // the prefixed form of a single header resolves too
 
 #include <cstdio>
 int main() {

@@ -5,13 +5,13 @@
 #include <gtest/gtest.h>
 
 #include "lib/system.h"
-#include "solvers/certify_options.h"
-#include "solvers/critical_level_status.h"
+#include "solvers/certify/certify_options.h"
+#include "solvers/domain/trm.h"
+#include "solvers/gfl/ablm.h"
+#include "solvers/gfl/simulation.h"
+#include "solvers/level/critical_level_status.h"
 #include "solvers/network/multi_machine.h"
 #include "solvers/network/study.h"
-#include "solvers/simulation.h"
-#include "solvers/trm.h"
-#include "symbolic/ablm.h"
 #include "tests/expect_error.h"
 
 namespace lyapkit {

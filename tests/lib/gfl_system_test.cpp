@@ -1,4 +1,4 @@
-#include "lib/gfl_system.h"
+#include "lib/gfl/gfl_system.h"
 
 #include <gtest/gtest.h>
 

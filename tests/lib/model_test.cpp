@@ -1,5 +1,5 @@
 // The model of SPEC §1 against an independent complex-arithmetic computation.
-#include "lib/model.h"
+#include "lib/gfl/model.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "lib/error.h"
-#include "lib/params.h"
+#include "lib/gfl/params.h"
 #include "lib/units.h"
 #include "tests/expect_error.h"
 

@@ -1,11 +1,11 @@
-#include "lib/polynomial_n.h"
+#include "lib/poly/polynomial_n.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "lib/error.h"
-#include "lib/polynomial.h"
+#include "lib/poly/polynomial.h"
 
 namespace lyapkit {
 namespace {

@@ -1,5 +1,5 @@
 // Horner evaluation of Polynomial2 against term-by-term sums.
-#include "lib/polynomial.h"
+#include "lib/poly/polynomial.h"
 
 #include <gtest/gtest.h>
 

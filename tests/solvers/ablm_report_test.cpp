@@ -1,11 +1,12 @@
-// The ABLM result (solvers/ablm_report.h) is what `lyapkit ablm` prints, and says it is radical.
-#include "solvers/ablm_report.h"
+// The ABLM result (solvers/gfl/ablm_report.h) is what `lyapkit ablm` prints, and says it is
+// radical.
+#include "solvers/gfl/ablm_report.h"
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
-#include "lib/paper_reference.h"
+#include "lib/gfl/paper_reference.h"
 #include "tests/report_check.h"
 
 namespace lyapkit {

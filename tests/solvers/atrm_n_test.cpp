@@ -1,9 +1,9 @@
-// ATRM for model files (solvers/atrm_n.h): on the 3-state LPF PLL the reported region is checked
-// with the test's own dynamics (V̇ < 0 inside, every sampled point settles on the SEP by the
+// ATRM for model files (solvers/methods/atrm_n.h): on the 3-state LPF PLL the reported region is
+// checked with the test's own dynamics (V̇ < 0 inside, every sampled point settles on the SEP by the
 // test's own integration), the first expansion obeys ATRM's defining relation V_t = V0∘Φ_t near
 // the origin, and eCCT is conservative by the test's own fault simulation; the SMIB estimate is
 // certified and conservative by its own integration; bad options throw.
-#include "solvers/atrm_n.h"
+#include "solvers/methods/atrm_n.h"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +13,8 @@
 #include <string>
 
 #include "lib/error.h"
+#include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
-#include "lib/model.h"
 #include "tests/expect_error.h"
 
 namespace lyapkit {
@@ -27,7 +27,7 @@ ModelFile load(const std::string& name) {
   return ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/" + name + ".toml");
 }
 
-// The LPF PLL of models/gfl_pll_lpf.toml written out from the GFL network of lib/model.h (Table
+// The LPF PLL of models/gfl_pll_lpf.toml written out from the GFL network of lib/gfl/model.h (Table
 // VI, R_f = 1 ohm), independently of the model file's parser: δ̇ = ω, T_f u̇_f = U_cq(δ) − u_f,
 // ω̇ = K_p u̇_f + K_i u_f.
 Field lpf_field(Stage stage) {

@@ -1,4 +1,4 @@
-#include "solvers/atrm.h"
+#include "solvers/methods/atrm.h"
 
 #include <gtest/gtest.h>
 
@@ -7,10 +7,10 @@
 #include <string>
 
 #include "lib/error.h"
-#include "lib/model.h"
-#include "solvers/cct.h"
-#include "solvers/certify.h"
-#include "solvers/critical_level.h"
+#include "lib/gfl/model.h"
+#include "solvers/certify/certify.h"
+#include "solvers/flow/cct.h"
+#include "solvers/level/critical_level.h"
 #include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"
 

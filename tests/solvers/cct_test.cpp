@@ -1,5 +1,5 @@
 // Real CCT by simulation against the paper's Table II (SPEC §3).
-#include "solvers/cct.h"
+#include "solvers/flow/cct.h"
 
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 #include <limits>
 #include <string>
 
-#include "lib/gfl_system.h"
-#include "lib/paper_reference.h"
-#include "symbolic/model_file.h"
+#include "lib/gfl/gfl_system.h"
+#include "lib/gfl/paper_reference.h"
+#include "symbolic/model/model_file.h"
 #include "tests/expect_error.h"
 #include "tests/table_vi.h"
 

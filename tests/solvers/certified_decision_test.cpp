@@ -10,13 +10,13 @@
 #include <string>
 #include <vector>
 
-#include "lib/model.h"
-#include "solvers/certified_evaluator.h"
-#include "solvers/classify.h"
-#include "solvers/reference_domain_n.h"
-#include "solvers/zubov_lyapunov.h"
-#include "solvers/zubov_lyapunov_n.h"
-#include "symbolic/model_file.h"
+#include "lib/gfl/model.h"
+#include "solvers/certify/certified_evaluator.h"
+#include "solvers/domain/reference_domain_n.h"
+#include "solvers/flow/classify.h"
+#include "solvers/methods/zubov_lyapunov.h"
+#include "solvers/methods/zubov_lyapunov_n.h"
+#include "symbolic/model/model_file.h"
 #include "tests/flow_fixtures.h"
 
 namespace lyapkit {

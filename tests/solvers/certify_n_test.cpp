@@ -1,8 +1,8 @@
-// Certified regions of model files (solvers/certify_n.h, issue 11 item 5): the 2-state model
-// files' default Zubov regions, the model gfl.toml against the built-in GFL, wrong levels, the
-// 3-state filter model, and bad input; checked against independent computations (the model's
+// Certified regions of model files (solvers/certify/certify_n.h, issue 11 item 5): the 2-state
+// model files' default Zubov regions, the model gfl.toml against the built-in GFL, wrong levels,
+// the 3-state filter model, and bad input; checked against independent computations (the model's
 // double right-hand side sampled on R, V by its double polynomial).
-#include "solvers/certify_n.h"
+#include "solvers/certify/certify_n.h"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <cmath>
 #include <random>
 
-#include "lib/model.h"
-#include "solvers/certify_method.h"
+#include "lib/gfl/model.h"
+#include "solvers/methods/certify_method.h"
 #include "tests/expect_error.h"
 
 namespace lyapkit {

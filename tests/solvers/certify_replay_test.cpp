@@ -3,7 +3,7 @@
 // own derivative tables and Horner loops: the boundary segments and discarded boxes have V > c,
 // the proved boxes V̇ < 0 (true dynamics, MPFI sin/cos), the local boxes lie in N, and the
 // leaves tile B. The same for a model file's certificate (models/smib.toml), whose V̇ enclosure
-// also uses the split form V̇ = ∇V·(A x) + ∇V·(f − A x) (solvers/certify_n.cpp).
+// also uses the split form V̇ = ∇V·(A x) + ∇V·(f − A x) (solvers/certify/certify_n.cpp).
 #include <gtest/gtest.h>
 #include <mpfi.h>
 
@@ -14,10 +14,10 @@
 #include <optional>
 #include <vector>
 
-#include "lib/model.h"
-#include "solvers/certify.h"
-#include "solvers/certify_method.h"
-#include "symbolic/model_file.h"
+#include "lib/gfl/model.h"
+#include "solvers/certify/certify.h"
+#include "solvers/methods/certify_method.h"
+#include "symbolic/model/model_file.h"
 
 namespace lyapkit {
 namespace {
@@ -320,9 +320,9 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
                 }));
 }
 
-// The same replay for a model file's certificate (solvers/certify_n.h), models/smib.toml: its
-// dynamics written out here from the file's parameters (not the model's compiled tape),
-// f = F(SEP + x) − F(SEP) with F = (ω, (P_m − P_max sin δ − D ω)/M).
+// The same replay for a model file's certificate (solvers/certify/certify_n.h), models/smib.toml:
+// its dynamics written out here from the file's parameters (not the model's compiled tape), f =
+// F(SEP + x) − F(SEP) with F = (ω, (P_m − P_max sin δ − D ω)/M).
 TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
   const ModelFile model = ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
   CertifyOptions o;

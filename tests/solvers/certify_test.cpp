@@ -1,7 +1,7 @@
-// Certified regions (solvers/certify.h, issue 11): the acceptance cases, the negative cases and
-// the local certificate, checked against independent computations (sampling of V̇ with the
+// Certified regions (solvers/certify/certify.h, issue 11): the acceptance cases, the negative cases
+// and the local certificate, checked against independent computations (sampling of V̇ with the
 // model's own double dynamics, the linearisation's Lyapunov equation).
-#include "solvers/certify.h"
+#include "solvers/certify/certify.h"
 
 #include <gtest/gtest.h>
 
@@ -9,9 +9,9 @@
 #include <cmath>
 #include <random>
 
-#include "lib/model.h"
-#include "solvers/certify_method.h"
-#include "solvers/critical_level.h"
+#include "lib/gfl/model.h"
+#include "solvers/level/critical_level.h"
+#include "solvers/methods/certify_method.h"
 #include "tests/expect_error.h"
 #include "tests/table_vi.h"
 

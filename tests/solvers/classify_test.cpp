@@ -1,6 +1,6 @@
-// Fate of a trajectory (solvers/classify.h): the Lyapunov capture of a System against RK4
+// Fate of a trajectory (solvers/flow/classify.h): the Lyapunov capture of a System against RK4
 // typed in again, and the input contract.
-#include "solvers/classify.h"
+#include "solvers/flow/classify.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <string>
 
 #include "lib/units.h"
-#include "symbolic/model_file.h"
+#include "symbolic/model/model_file.h"
 #include "tests/expect_error.h"
 
 namespace lyapkit {

@@ -1,6 +1,6 @@
-// solvers/converter_control.h: the PLL limiter with anti-windup and the LVRT current rule of
+// solvers/gfl/converter_control.h: the PLL limiter with anti-windup and the LVRT current rule of
 // SPEC §5, shared by `simulate` and `network`, against the rule worked out by hand.
-#include "solvers/converter_control.h"
+#include "solvers/gfl/converter_control.h"
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
-// Coverage against the exact (TRM) domain (solvers/coverage.h): the share of its area, refused
-// when the region is larger, and the record of areas by parameter point that `lyapkit serve`
-// keeps (every parameter but the fault resistance is the key).
-#include "solvers/coverage.h"
+// Coverage against the exact (TRM) domain (solvers/domain/coverage.h): the share of its area,
+// refused when the region is larger, and the record of areas by parameter point that `lyapkit
+// serve` keeps (every parameter but the fault resistance is the key).
+#include "solvers/domain/coverage.h"
 
 #include <gtest/gtest.h>
 
-#include "lib/model.h"
-#include "solvers/trm.h"
+#include "lib/gfl/model.h"
+#include "solvers/domain/trm.h"
 
 namespace lyapkit {
 namespace {

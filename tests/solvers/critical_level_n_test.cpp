@@ -1,4 +1,4 @@
-#include "solvers/critical_level_n.h"
+#include "solvers/level/critical_level_n.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "lib/error.h"
-#include "solvers/critical_level.h"
-#include "solvers/zubov_lyapunov_n.h"
-#include "symbolic/model_file.h"
+#include "solvers/level/critical_level.h"
+#include "solvers/methods/zubov_lyapunov_n.h"
+#include "symbolic/model/model_file.h"
 #include "symbolic/zubov_n.h"
 
 namespace lyapkit {

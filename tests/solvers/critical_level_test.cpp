@@ -1,7 +1,7 @@
 // Critical level of a polynomial Lyapunov function (SPEC §4): no level for a global Lyapunov
 // function, and for the GFL Zubov V^(16) a positive, verified level whose sublevel set lies
 // inside the exact (TRM) domain.
-#include "solvers/critical_level.h"
+#include "solvers/level/critical_level.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <functional>
 
 #include "lib/error.h"
-#include "solvers/trm.h"
+#include "solvers/domain/trm.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
 

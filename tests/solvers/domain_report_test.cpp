@@ -1,5 +1,5 @@
-// The stability domain's reports (solvers/domain_report.h) are what `lyapkit sd` prints.
-#include "solvers/domain_report.h"
+// The stability domain's reports (solvers/domain/domain_report.h) are what `lyapkit sd` prints.
+#include "solvers/domain/domain_report.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // Estimated CCT (SPEC §4) against the real CCT: Table III for Zubov M = 16, φ = (1, 0, 0.05),
 // conservative and within 1%; the ABLM approximations radical by about 5% and 65% (Table II).
-#include "solvers/ecct.h"
+#include "solvers/flow/ecct.h"
 
 #include <gtest/gtest.h>
 
@@ -8,16 +8,16 @@
 #include <limits>
 
 #include "lib/error.h"
-#include "lib/gfl_system.h"
-#include "lib/paper_reference.h"
-#include "lib/polynomial.h"
-#include "solvers/certified_evaluator.h"
-#include "solvers/certify_n.h"
-#include "solvers/critical_level.h"
-#include "solvers/zubov_lyapunov_n.h"
-#include "symbolic/ablm.h"
+#include "lib/gfl/gfl_system.h"
+#include "lib/gfl/paper_reference.h"
+#include "lib/poly/polynomial.h"
+#include "solvers/certify/certified_evaluator.h"
+#include "solvers/certify/certify_n.h"
+#include "solvers/gfl/ablm.h"
+#include "solvers/level/critical_level.h"
+#include "solvers/methods/zubov_lyapunov_n.h"
 #include "symbolic/dynamics.h"
-#include "symbolic/model_file.h"
+#include "symbolic/model/model_file.h"
 #include "symbolic/zubov.h"
 #include "tests/expect_error.h"
 #include "tests/flow_fixtures.h"

@@ -1,12 +1,12 @@
 // Dormand–Prince integration and event location against closed-form solutions.
-#include "solvers/integrator.h"
+#include "solvers/flow/integrator.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "symbolic/model_file.h"
+#include "symbolic/model/model_file.h"
 #include "tests/expect_error.h"
 #include "tests/flow_fixtures.h"
 #include "tests/temp_model.h"

@@ -1,12 +1,12 @@
 // The negative-damping problem (paper §IV.A) shown, not hidden: the energy function without
 // its damping term increases inside its own closest-UEP region; a verified Zubov V does not.
-#include "solvers/lyapunov_check.h"
+#include "solvers/level/lyapunov_check.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "symbolic/ablm.h"
+#include "solvers/gfl/ablm.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
 

@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "lib/units.h"
-#include "solvers/classify.h"
-#include "solvers/trm.h"
-#include "solvers/zubov_lyapunov.h"
-#include "solvers/zubov_lyapunov_n.h"
-#include "symbolic/model_file.h"
+#include "solvers/domain/trm.h"
+#include "solvers/flow/classify.h"
+#include "solvers/methods/zubov_lyapunov.h"
+#include "solvers/methods/zubov_lyapunov_n.h"
+#include "symbolic/model/model_file.h"
 #include "tests/flow_fixtures.h"
 
 namespace lyapkit {
@@ -119,7 +119,7 @@ TEST(SegmentVerdict, AgreesWithADenseSamplingOfTheSegment) {
 // The GFL settings of issue 21 whose quoted state the sampled region accepted although it
 // settles one pole away or never: each setting's region rejects its state, and every one of
 // 3000 states over δ − δ_s ∈ [−4, 8] rad, ω ∈ [−60, 60] rad/s that it accepts settles on the
-// SEP itself when simulated from δ read modulo 2π (solvers/classify.h).
+// SEP itself when simulated from δ read modulo 2π (solvers/flow/classify.h).
 TEST(LyapunovRegion, GflSettingsOfIssue21AcceptOnlyStatesThatSettle) {
   struct Setting {
     int degree;

@@ -1,12 +1,12 @@
 // The three stability-domain forms of Fig. 2 (SPEC §2): strict ω_cr at X_c = 0.24, only a
 // practical one at 0.36 (a thin LOS band crosses every negative-ω line), none at 0.6.
 // Every claim is checked against direct simulation.
-#include "solvers/omega_cr.h"
+#include "solvers/domain/omega_cr.h"
 
 #include <gtest/gtest.h>
 
 #include "lib/units.h"
-#include "solvers/classify.h"
+#include "solvers/flow/classify.h"
 #include "tests/flow_fixtures.h"
 
 namespace lyapkit {

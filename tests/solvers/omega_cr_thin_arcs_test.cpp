@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "lib/units.h"
-#include "solvers/classify.h"
-#include "solvers/omega_cr.h"
+#include "solvers/domain/omega_cr.h"
+#include "solvers/flow/classify.h"
 #include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "lib/units.h"
-#include "solvers/omega_cr.h"
+#include "solvers/domain/omega_cr.h"
 #include "tests/table_vi.h"
 
 namespace lyapkit {

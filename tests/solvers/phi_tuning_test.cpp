@@ -1,11 +1,11 @@
 // φ tuning (SPEC §4): starting from the poor φ = (1, 0, 1), the search finds a φ whose
 // verified region is much larger and whose estimate is conservative and closer to the real CCT.
-#include "solvers/phi_tuning.h"
+#include "solvers/methods/phi_tuning.h"
 
 #include <gtest/gtest.h>
 
 #include "lib/error.h"
-#include "solvers/ecct.h"
+#include "solvers/flow/ecct.h"
 #include "symbolic/dynamics.h"
 #include "tests/flow_fixtures.h"
 

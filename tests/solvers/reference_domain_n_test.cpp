@@ -1,4 +1,4 @@
-#include "solvers/reference_domain_n.h"
+#include "solvers/domain/reference_domain_n.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "symbolic/model_file.h"
+#include "symbolic/model/model_file.h"
 #include "tests/expect_error.h"
 #include "tests/vanderpol_cycle.h"
 

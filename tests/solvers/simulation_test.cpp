@@ -1,7 +1,7 @@
 // PLL-reset simulation (SPEC §5, paper Fig. 10/11) in both LVRT modes, checked against the
-// §1 model (solvers/cct.h, solvers/classify.h, and an integration of SPEC §1 written here)
-// where the dynamics are those of §1 (LVRT off, limiter off).
-#include "solvers/simulation.h"
+// §1 model (solvers/flow/cct.h, solvers/flow/classify.h, and an integration of SPEC §1 written
+// here) where the dynamics are those of §1 (LVRT off, limiter off).
+#include "solvers/gfl/simulation.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -18,9 +18,9 @@
 
 #include "lib/error.h"
 #include "lib/units.h"
-#include "solvers/cct.h"
-#include "solvers/classify.h"
-#include "solvers/integrator.h"
+#include "solvers/flow/cct.h"
+#include "solvers/flow/classify.h"
+#include "solvers/flow/integrator.h"
 #include "tests/expect_error.h"
 #include "tests/flow_fixtures.h"
 
@@ -274,7 +274,7 @@ TEST_F(Simulation, WithoutTheLimiterTheSectionOneFrequencyRunsAway) {
   EXPECT_FALSE(section1_settles(0.36, r));
 }
 
-// SPEC §1 written out here from the text (not from lib/model.cpp): the stage quantities of
+// SPEC §1 written out here from the text (not from lib/gfl/model.cpp): the stage quantities of
 // eq. (2)/(3), RK4 on eq. (3) and the switching jumps at inception and clearing.
 struct Section1Stage {
   double z1, t1, z2, t2, pm, pe, d, ug, ic, kp;

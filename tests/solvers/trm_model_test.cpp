@@ -8,10 +8,10 @@
 #include <random>
 #include <string>
 
-#include "lib/model.h"
-#include "solvers/omega_cr.h"
-#include "solvers/trm.h"
-#include "symbolic/model_file.h"
+#include "lib/gfl/model.h"
+#include "solvers/domain/omega_cr.h"
+#include "solvers/domain/trm.h"
+#include "symbolic/model/model_file.h"
 #include "tests/expect_error.h"
 #include "tests/traced_membership.h"
 #include "tests/vanderpol_cycle.h"

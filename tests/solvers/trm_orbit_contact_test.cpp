@@ -7,9 +7,9 @@
 #include <random>
 
 #include "lib/units.h"
-#include "solvers/classify.h"
-#include "solvers/omega_cr.h"
-#include "solvers/trm.h"
+#include "solvers/domain/omega_cr.h"
+#include "solvers/domain/trm.h"
+#include "solvers/flow/classify.h"
 #include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"
 #include "tests/traced_membership.h"

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "lib/error.h"
-#include "solvers/trm.h"
+#include "solvers/domain/trm.h"
 #include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"
 

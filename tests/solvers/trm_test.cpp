@@ -1,5 +1,5 @@
 // TRM stability domain (SPEC §2): boundary curves, membership against direct simulation, area.
-#include "solvers/trm.h"
+#include "solvers/domain/trm.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <random>
 
 #include "lib/units.h"
-#include "solvers/classify.h"
+#include "solvers/flow/classify.h"
 #include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"
 

@@ -1,6 +1,6 @@
-// The Zubov pipeline for model files (solvers/zubov_lyapunov_n.h): van der Pol's regions against
-// the limit cycle this test integrates itself, the default φ, the verdicts, bad options.
-#include "solvers/zubov_lyapunov_n.h"
+// The Zubov pipeline for model files (solvers/methods/zubov_lyapunov_n.h): van der Pol's regions
+// against the limit cycle this test integrates itself, the default φ, the verdicts, bad options.
+#include "solvers/methods/zubov_lyapunov_n.h"
 
 #include <gtest/gtest.h>
 

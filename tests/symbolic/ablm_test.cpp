@@ -1,13 +1,13 @@
-#include "symbolic/ablm.h"
+#include "solvers/gfl/ablm.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "lib/error.h"
-#include "lib/model.h"
+#include "lib/gfl/model.h"
 #include "lib/units.h"
-#include "symbolic/energy.h"
+#include "solvers/gfl/energy.h"
 
 namespace lyapkit {
 namespace {

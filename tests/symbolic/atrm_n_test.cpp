@@ -14,10 +14,10 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "lib/error.h"
-#include "lib/model.h"
+#include "lib/gfl/model.h"
 #include "symbolic/atrm.h"
 #include "symbolic/dynamics.h"
-#include "symbolic/model_file.h"
+#include "symbolic/model/model_file.h"
 
 namespace lyapkit {
 namespace {

@@ -9,7 +9,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "lib/error.h"
-#include "lib/model.h"
+#include "lib/gfl/model.h"
 #include "symbolic/dynamics.h"
 #include "tests/taylor_gfl.h"
 

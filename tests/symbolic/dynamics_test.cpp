@@ -10,7 +10,7 @@
 #include <string>
 
 #include "lib/error.h"
-#include "lib/model.h"
+#include "lib/gfl/model.h"
 #include "tests/expect_error.h"
 
 namespace lyapkit {

@@ -1,4 +1,4 @@
-#include "symbolic/energy.h"
+#include "solvers/gfl/energy.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "lib/error.h"
-#include "lib/model.h"
+#include "lib/gfl/model.h"
 #include "lib/units.h"
 
 namespace lyapkit {

@@ -2,7 +2,7 @@
 // the printers on a tiny polynomial; Zubov V^(16) headers compiled with gcc -std=c99 and
 // g++ -std=c++17 (-Wall -Wextra -Werror -pedantic); and a compiled driver run on random states
 // against the library's Polynomial2 and membership decision.
-#include "symbolic/evaluator_codegen.h"
+#include "solvers/emit/evaluator_codegen.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -22,15 +22,15 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
-#include "lib/model.h"
 #include "lib/units.h"
 #include "lib/version.h"
-#include "solvers/atrm.h"
-#include "solvers/critical_level.h"
-#include "solvers/zubov_lyapunov_n.h"
+#include "solvers/level/critical_level.h"
+#include "solvers/methods/atrm.h"
+#include "solvers/methods/zubov_lyapunov_n.h"
 #include "symbolic/dynamics.h"
-#include "symbolic/model_file.h"
+#include "symbolic/model/model_file.h"
 #include "symbolic/zubov.h"
 #include "tests/expect_error.h"
 

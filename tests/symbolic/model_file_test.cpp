@@ -1,4 +1,4 @@
-#include "symbolic/model_file.h"
+#include "symbolic/model/model_file.h"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "lib/error.h"
-#include "lib/gfl_system.h"
-#include "lib/multi_index.h"
+#include "lib/gfl/gfl_system.h"
+#include "lib/poly/multi_index.h"
 #include "lib/units.h"
 #include "tests/expect_error.h"
 #include "tests/table_vi.h"

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "solvers/critical_level_n.h"
-#include "symbolic/model_file.h"
+#include "solvers/level/critical_level_n.h"
+#include "symbolic/model/model_file.h"
 #include "symbolic/zubov_n.h"
 
 namespace {

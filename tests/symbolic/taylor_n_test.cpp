@@ -6,7 +6,7 @@
 
 #include "lib/error.h"
 #include "symbolic/dynamics.h"
-#include "symbolic/model_file.h"
+#include "symbolic/model/model_file.h"
 #include "tests/table_vi.h"
 
 namespace lyapkit {

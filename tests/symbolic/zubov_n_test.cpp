@@ -9,7 +9,7 @@
 
 #include "lib/error.h"
 #include "symbolic/dynamics.h"
-#include "symbolic/model_file.h"
+#include "symbolic/model/model_file.h"
 #include "symbolic/zubov.h"
 #include "tests/table_vi.h"
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "lib/error.h"
-#include "lib/model.h"
+#include "lib/gfl/model.h"
 #include "symbolic/dynamics.h"
 #include "tests/expect_error.h"
 #include "tests/taylor_gfl.h"

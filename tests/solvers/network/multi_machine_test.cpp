@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "lib/model.h"
+#include "lib/gfl/model.h"
 #include "lib/units.h"
 #include "solvers/network/case_file.h"
 #include "solvers/network/thevenin.h"

@@ -1,0 +1,885 @@
+#include "solvers/certify/certify_n.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+
+#include "lib/error.h"
+#include "lib/parallel_internal.h"
+#include "lib/stopwatch.h"
+#include "solvers/certify/ball_n_internal.h"
+#include "solvers/certify/certify_memo_internal.h"
+#include "solvers/certify/certify_search_internal.h"
+#include "solvers/flow/ecct.h"
+#include "solvers/level/critical_level_n.h"
+
+namespace lyapkit {
+
+using internal::Ball;
+using internal::BallPolynomialN;
+
+namespace {
+
+constexpr int kRays[4] = {0, 0, 720, 2000};    // rays of the extent of {V ≤ c}, by n
+constexpr int kGridCells[4] = {0, 0, 64, 64};  // cells of B's grid per axis, by n
+constexpr std::array<double, 2> kGridMargins = {0.25, 1.0};  // of the extent, each side, in turn
+constexpr int kExcludeDepth[4] = {0, 0, 8, 12};    // halvings of a cell to prove V > c on it, by n
+constexpr double kRayStep = 0.01, kRayReach = 30;  // ray march, in units of sqrt(c) of V₂
+
+std::vector<double> ball_means(const std::vector<Ball>& m) {
+  std::vector<double> out;
+  for (const Ball& b : m) out.push_back(0.5 * (b.lower() + b.upper()));
+  return out;
+}
+
+// F(SEP + x) − F(SEP) and its Jacobian, in balls.
+class FieldN {
+ public:
+  FieldN(const ExpressionSystem& post, const Eigen::VectorXd& sep)
+      : rhs_(post.rhs_tape()), jacobian_(post.jacobian_tape()), n_(post.dimension()) {
+    for (int d = 0; d < n_; ++d) sep_.emplace_back(sep[d]);
+    f0_.resize(static_cast<size_t>(n_));
+    internal::evaluate(rhs_, sep_.data(), f0_.data());
+  }
+  int dimension() const { return n_; }
+  void f(const Ball* x, Ball* out) const {
+    const std::vector<Ball> at = absolute(x);
+    internal::evaluate(rhs_, at.data(), out);
+    for (int d = 0; d < n_; ++d) out[d] = out[d] - f0_[static_cast<size_t>(d)];
+  }
+  // out[i·n + j] = ∂f_i/∂x_j.
+  void jacobian(const Ball* x, Ball* out) const {
+    const std::vector<Ball> at = absolute(x);
+    internal::evaluate(jacobian_, at.data(), out);
+  }
+  void second(const ExpressionTape& tape, const Ball* x, Ball* out) const {
+    const std::vector<Ball> at = absolute(x);
+    internal::evaluate(tape, at.data(), out);
+  }
+  // ∂f_i/∂x_j at the SEP, row-major: the midpoints of its balls.
+  std::vector<double> linear() const {
+    std::vector<Ball> zero(static_cast<size_t>(n_), Ball(0.0)), J(static_cast<size_t>(n_ * n_));
+    jacobian(zero.data(), J.data());
+    return ball_means(J);
+  }
+  double defect() const {
+    double m = 0;
+    for (const Ball& b : f0_) m = std::max(m, b.mag_upper());
+    return m;
+  }
+
+ private:
+  std::vector<Ball> absolute(const Ball* x) const {
+    std::vector<Ball> at;
+    at.reserve(static_cast<size_t>(n_));
+    for (int d = 0; d < n_; ++d) at.push_back(sep_[static_cast<size_t>(d)] + x[d]);
+    return at;
+  }
+  const ExpressionTape &rhs_, &jacobian_;
+  int n_;
+  std::vector<Ball> sep_, f0_;
+};
+
+// Whether the symmetric n×n ball matrix s (row-major) is positive definite: every pivot of its
+// elimination, a ratio of leading principal minors, is > 0 (Sylvester's criterion).
+bool positive_definite(std::vector<Ball> s, int n) {
+  for (int k = 0; k < n; ++k) {
+    const Ball pivot = s[static_cast<size_t>(k * n + k)];
+    if (!(pivot.lower() > 0)) return false;
+    for (int i = k + 1; i < n; ++i) {
+      const Ball l = s[static_cast<size_t>(i * n + k)] / pivot;
+      for (int j = k + 1; j < n; ++j)
+        s[static_cast<size_t>(i * n + j)] =
+            s[static_cast<size_t>(i * n + j)] - l * s[static_cast<size_t>(k * n + j)];
+    }
+  }
+  return true;
+}
+
+// A proved bound t of an eigenvalue of the symmetric ball matrix m: the largest of
+// guess·factors with sign·(m − t I) positive definite (sign 1: t ≤ λmin, −1: t ≥ λmax); NaN if
+// none.
+double eigenvalue_bound(const std::vector<Ball>& m, int n, double guess, int sign) {
+  for (double factor : {0.999, 0.99, 0.9, 0.5}) {
+    const double t = sign > 0 ? guess * factor : guess / factor;
+    std::vector<Ball> s(m.size());
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const Ball e = m[static_cast<size_t>(i * n + j)] - (i == j ? Ball(t) : Ball(0.0));
+        s[static_cast<size_t>(i * n + j)] = sign > 0 ? e : -e;
+      }
+    if (positive_definite(s, n)) return t;
+  }
+  return std::nan("");
+}
+
+// (c) in scaled coordinates z = D⁻¹x (D_d = 1/sqrt(Q_dd), Q V's quadratic part, so that every z_d
+// is of the region's size): W = zᵀPz with A_zᵀP + PA_z = −I, A_z = D⁻¹AD (P in doubles, every
+// bound proved in balls). On |z_d| ≤ r0, |f_z(z) − A_z z| ≤ K|z|² with K = ½ (Σ_ijk sup
+// |∂_j∂_k f_z,i|²)^½, f_z(z) = D⁻¹f(Dz); so Ẇ ≤ −s_min|z|² + 2 p_max K |z|³.
+LocalCertificateN local_certificate(const FieldN& field, const ExpressionTape& second,
+                                    const std::vector<double>& scale) {
+  const int n = field.dimension();
+  const size_t nn = static_cast<size_t>(n * n);
+  auto at = [n](int i, int j) { return static_cast<size_t>(i * n + j); };
+  std::vector<Ball> D;
+  for (double d : scale) D.emplace_back(d);
+  std::vector<Ball> zero(static_cast<size_t>(n), Ball(0.0)), a(nn);
+  field.jacobian(zero.data(), a.data());
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) a[at(i, j)] = a[at(i, j)] * D[j] / D[i];
+  const std::vector<double> a_mid = ball_means(a);
+  const Eigen::MatrixXd A =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          a_mid.data(), n, n);
+  if (!A.allFinite())
+    throw Error("certify: the Jacobian at the SEP is not finite; no local certificate");
+  Eigen::MatrixXd P = lyapunov_matrix(A, Eigen::MatrixXd::Identity(n, n), "certify");
+  P = 0.5 * (P + P.transpose()).eval();
+  std::vector<Ball> pb(nn), s(nn);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) pb[at(i, j)] = Ball(P(i, j));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      Ball e(0.0);  // (AᵀP + PA)_ij = Σ_k A_ki P_kj + P_ik A_kj
+      for (int k = 0; k < n; ++k) e = e + a[at(k, i)] * pb[at(k, j)] + pb[at(i, k)] * a[at(k, j)];
+      s[at(i, j)] = -e;
+    }
+  const std::vector<double> s_mid = ball_means(s);
+  const Eigen::MatrixXd S =
+      Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+          s_mid.data(), n, n);
+  const Eigen::VectorXd s_eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(S).eigenvalues();
+  const Eigen::VectorXd p_eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues();
+  const double s_min = eigenvalue_bound(s, n, s_eig[0], 1);
+  const double p_min = eigenvalue_bound(pb, n, p_eig[0], 1);
+  const double p_max = eigenvalue_bound(pb, n, p_eig[n - 1], -1);
+  if (!(s_min > 0 && p_min > 0 && p_max > 0))
+    throw Error("certify: the quadratic local certificate is not positive definite (a bug?)");
+  // ρ = min(r0, s_min/(2 p_max K(r0))), r0 shrunk to ρ while that helps.
+  double r0 = 1.0;
+  Ball rho;
+  for (int it = 0; it < 8; ++it) {
+    std::vector<Ball> box, h(nn * static_cast<size_t>(n));
+    for (int d = 0; d < n; ++d) box.push_back(Ball(0.0, r0) * D[d]);
+    field.second(second, box.data(), h.data());
+    Ball sum(0.0);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k) {
+          const Ball e =
+              h[at(i, j) * static_cast<size_t>(n) + static_cast<size_t>(k)] * D[j] * D[k] / D[i];
+          const Ball m(e.mag_upper());
+          sum = sum + m * m;
+        }
+    const Ball K = internal::sqrt(sum) * Ball(0.5);
+    rho = Ball(s_min) / (Ball(2.0) * Ball(p_max) * K);
+    if (!(rho.upper() < r0)) {
+      rho = Ball(r0);
+      break;
+    }
+    r0 = rho.lower();
+  }
+  const Ball half = rho * Ball(0.5);
+  const double w0 = (Ball(p_min) * half * half).lower();
+  // N = ∏[−m D_d, m D_d]: |z|² ≤ n m² ≤ w0/p_max, so W ≤ w0 on N.
+  const double m = 0.999 * internal::sqrt(Ball(w0) / (Ball(n) * Ball(p_max))).lower();
+  if (!(w0 > 0 && m > 0 && (Ball(n) * Ball(m) * Ball(m) * Ball(p_max)).upper() <= w0))
+    throw Error(
+        "certify: the local certificate's neighbourhood is empty (the second derivatives of the "
+        "dynamics are not finite near the SEP)");
+  LocalCertificateN local;
+  const Eigen::VectorXd inverse = Eigen::Map<const Eigen::VectorXd>(scale.data(), n).cwiseInverse();
+  local.P = inverse.asDiagonal() * P * inverse.asDiagonal();  // W in x, rounded (reported)
+  local.w0 = w0;
+  for (int d = 0; d < n; ++d) local.n.push_back((Ball(m) * D[d]).lower());
+  local.rho = rho.lower();
+  return local;
+}
+
+// D_d = 1/sqrt(Q_dd), Q the quadratic part of V.
+std::vector<double> state_scale(const PolynomialN& V) {
+  const Eigen::MatrixXd Q = quadratic_form(V.dimension(), V.part(2));
+  std::vector<double> D;
+  for (int d = 0; d < V.dimension(); ++d) D.push_back(1.0 / std::sqrt(Q(d, d)));
+  return D;
+}
+
+// One box: x_d ∈ mid[d] ± rad[d].
+struct Box {
+  std::array<double, kMaxCertifyStates> mid{}, rad{};
+  int depth = 0;
+};
+
+// What one cell of B's branch-and-bound found; merged in the cells' order.
+struct Outcome {
+  long boxes = 0, proved = 0, discarded = 0, local = 0, failing_count = 0;
+  int depth = 0;
+  std::vector<CertifyBoxN> failing;
+  std::vector<CertifyLeafN> leaves;
+  std::optional<CertifyCounterexample> counterexample;  // the first one in the cell
+  bool out_of_boxes = false;
+  double min_discard = HUGE_VAL;  // the least lower bound of V on the discarded boxes
+};
+
+// What is known of one cell of the fixed grid from earlier levels of a search
+// (certify_memo_internal.h), with the resolved tree's counts or the failure.
+struct CellMemo : internal::CellFacts {
+  Outcome outcome;
+};
+
+class ProverN {
+ public:
+  ProverN(const PolynomialN& V, const FieldN& field, const LocalCertificateN& local,
+          const CertifyOptions& options)
+      : V_(V),
+        balls_(V),
+        A_(field.linear()),
+        flow_(balls_.along_linear(A_.data())),
+        field_(field),
+        local_(local),
+        o_(options),
+        stop_(options.should_stop),
+        n_(V.dimension()) {}
+
+  // Throws Cancelled once options.should_stop says so (here, and after each threaded phase).
+  void prove(double c, CertifyProofN& proof, bool stop_at_first_failure) {
+    stop_.check();
+    proof.level = c;
+    std::vector<CellGridN> grids;
+    if (grid_) {
+      grids.push_back(*grid_);
+    } else {
+      std::vector<double> lo(static_cast<size_t>(n_), 0.0), hi = lo;
+      if (!extent(c, proof, lo, hi)) return;
+      for (double margin : kGridMargins) {
+        CellGridN g;
+        for (int d = 0; d < n_; ++d) {
+          const double w = hi[static_cast<size_t>(d)] - lo[static_cast<size_t>(d)];
+          g.n.push_back(kGridCells[n_]);
+          g.h.push_back(w * (1 + 2 * margin) / kGridCells[n_]);
+          g.min.push_back(lo[static_cast<size_t>(d)] - margin * w);
+        }
+        grids.push_back(g);
+      }
+    }
+    for (CellGridN& g : grids) {
+      proof.cells = g;
+      proof.leaves.clear();
+      proof.failing.clear();
+      proof.failing_count = 0;
+      if (!grid_ && !o_.record_leaves) {
+        size_t total = 1;
+        for (int k : g.n) total *= static_cast<size_t>(k);
+        memo_.assign(total, CellMemo{});
+      }
+      if (!flood(proof.cells, c, proof)) continue;
+      if (!grid_) grid_ = g;  // later levels of this search reuse the grid and the memo
+      proof.box_found = true;
+      proof.box = proof.cells.bounding_box();
+      branch_and_bound_cells(c, proof, stop_at_first_failure);
+      proof.certified = proof.failing_count == 0 && proof.message.empty();
+      if (proof.certified)
+        proof.message = fmt::format(
+            "V > c next to B ({} cells); V' < 0 proved on {} boxes, {} discarded (V > c), {} "
+            "inside the local neighbourhood",
+            proof.cells.count(), proof.proved, proof.discarded, proof.local);
+      else if (proof.message.empty())
+        proof.message = internal::failure_message(proof, o_.max_depth);
+      return;
+    }
+    proof.message = fmt::format(
+        "not decided: no B: the cells with V <= c possible reach the border of the grid (margins "
+        "up to {}x the "
+        "extent of {{V <= c}} on rays)",
+        kGridMargins.back());
+  }
+
+  // After a certified proof: the level below which the same B and the same trees prove R too
+  // (the least resolved_below of B's cells and excluded_below of the cells next to it); the
+  // proof's own level without the memo.
+  double valid_below(const CertifyProofN& proof) const {
+    if (memo_.empty() || !proof.certified) return proof.level;
+    return internal::valid_below(proof.level, proof.cells.in, excluded_, memo_);
+  }
+
+ private:
+  // The extent of the star-shaped part of {V ≤ c}: first crossings of c on rays x = r·L⁻ᵀu
+  // (V₂ = xᵀQx, Q = LLᵀ). False (a failing "boundary" point) when a ray stays below c.
+  bool extent(double c, CertifyProofN& proof, std::vector<double>& lo, std::vector<double>& hi) {
+    const Eigen::MatrixXd Q = quadratic_form(n_, V_.part(2));
+    const Eigen::LLT<Eigen::MatrixXd> llt(Q);
+    const Eigen::MatrixXd T = llt.matrixU().solve(Eigen::MatrixXd::Identity(n_, n_));  // L⁻ᵀ
+    const double step = kRayStep * std::sqrt(c);
+    for (const Eigen::VectorXd& u : sphere_directions(n_, kRays[n_], 0.0)) {
+      const Eigen::VectorXd w = T * u;
+      const RayPolynomialN ray = V_.along(w);
+      double a = 0, b = step;
+      while (b <= kRayReach * std::sqrt(c) && ray.value(b) <= c) a = b, b += step;
+      if (!(ray.value(b) > c)) {
+        Box end;
+        for (int d = 0; d < n_; ++d) end.mid[static_cast<size_t>(d)] = b * w[d];
+        record(proof.failing, proof.failing_count, end, Shifted(balls_, end).value(end), "boundary",
+               "V < c up to the search reach on its ray");
+        proof.message = fmt::format(
+            "not decided: V < {} up to {} sqrt(c) along a ray (direction {}): no bounded region", c,
+            kRayReach, fmt::join(u.data(), u.data() + n_, ", "));
+        return false;
+      }
+      for (int it = 0; it < 40; ++it) {
+        const double mid = 0.5 * (a + b);
+        (ray.value(mid) <= c ? a : b) = mid;
+      }
+      for (int d = 0; d < n_; ++d) {
+        lo[static_cast<size_t>(d)] = std::min(lo[static_cast<size_t>(d)], b * w[d]);
+        hi[static_cast<size_t>(d)] = std::max(hi[static_cast<size_t>(d)], b * w[d]);
+      }
+    }
+    return true;
+  }
+
+  // V in h = x − (centre of a grid cell).
+  struct Shifted {
+    BallPolynomialN p;
+    std::array<Ball, kMaxCertifyStates> centre;
+    int n;
+    Shifted(const BallPolynomialN& V, const Box& cell)
+        : p(V.shifted(cell.mid.data())), n(V.dimension()) {
+      for (int d = 0; d < n; ++d)
+        centre[static_cast<size_t>(d)] = Ball(cell.mid[static_cast<size_t>(d)]);
+    }
+    // h at y's centre (a point up to rounding) and over y.
+    void offsets(const Box& y, Ball* h, Ball* H) const {
+      for (int d = 0; d < n; ++d) {
+        h[d] = Ball(y.mid[static_cast<size_t>(d)]) - centre[static_cast<size_t>(d)];
+        H[d] = h[d] + Ball(0.0, y.rad[static_cast<size_t>(d)]);
+      }
+    }
+    // The centred form V(h) + Σ ∂_d V(H)·[±r_d].
+    Ball value(const Box& y) const {
+      std::array<Ball, kMaxCertifyStates> h, H;
+      offsets(y, h.data(), H.data());
+      Ball v = p.value(h.data());
+      for (int d = 0; d < n; ++d)
+        v = v + p.derivative(d, H.data()) * Ball(0.0, y.rad[static_cast<size_t>(d)]);
+      return v;
+    }
+  };
+
+  Box cell(const CellGridN& g, size_t id) const {
+    Box x;
+    for (int d = n_ - 1; d >= 0; --d) {
+      const int k = static_cast<int>(id % static_cast<size_t>(g.n[static_cast<size_t>(d)]));
+      id /= static_cast<size_t>(g.n[static_cast<size_t>(d)]);
+      x.rad[static_cast<size_t>(d)] = 0.5 * g.h[static_cast<size_t>(d)];
+      x.mid[static_cast<size_t>(d)] =
+          g.min[static_cast<size_t>(d)] + (k + 0.5) * g.h[static_cast<size_t>(d)];
+    }
+    return x;
+  }
+
+  // A failing box x whose enclosure (of V̇ or V, per kind) is `enclosure`, not decided for `why`.
+  void record(std::vector<CertifyBoxN>& failing, long& count, const Box& x, const Ball& enclosure,
+              const char* kind, std::string why) const {
+    ++count;
+    if (static_cast<int>(failing.size()) >= o_.max_failing) return;
+    CertifyBoxN b;
+    for (int d = 0; d < n_; ++d) {
+      b.centre.push_back(x.mid[static_cast<size_t>(d)]);
+      b.width.push_back(2 * x.rad[static_cast<size_t>(d)]);
+    }
+    b.lo = enclosure.lower();
+    b.hi = enclosure.upper();
+    b.kind = kind;
+    b.why = std::move(why);
+    failing.push_back(std::move(b));
+  }
+
+  void leaf(std::vector<CertifyLeafN>& leaves, CertifyLeaf::Kind kind, const Box& x) const {
+    if (!o_.record_leaves) return;
+    leaves.push_back({kind, std::vector<double>(x.mid.begin(), x.mid.begin() + n_),
+                      std::vector<double>(x.rad.begin(), x.rad.begin() + n_)});
+  }
+
+  // Halves the longest side of y relative to `ref` into the stack.
+  void split(const Box& y, const Box& ref, std::vector<Box>& stack) const {
+    int d = 0;
+    for (int e = 1; e < n_; ++e)
+      if (y.rad[static_cast<size_t>(e)] / ref.rad[static_cast<size_t>(e)] >
+          y.rad[static_cast<size_t>(d)] / ref.rad[static_cast<size_t>(d)])
+        d = e;
+    Box half = y;
+    half.rad[static_cast<size_t>(d)] *= 0.5;
+    half.depth = y.depth + 1;
+    half.mid[static_cast<size_t>(d)] =
+        y.mid[static_cast<size_t>(d)] - half.rad[static_cast<size_t>(d)];
+    stack.push_back(half);
+    half.mid[static_cast<size_t>(d)] =
+        y.mid[static_cast<size_t>(d)] + half.rad[static_cast<size_t>(d)];
+    stack.push_back(half);
+  }
+
+  // Whether V > c on the grid's cell id (from the memo when it decides).
+  bool excluded(const CellGridN& g, size_t id, double c, CertifyProofN& proof) {
+    bool above_c = false;
+    if (!memo_.empty() && memo_[id].decides_exclusion(c, &above_c)) {
+      if (above_c) proof.boxes += memo_[id].exclude_boxes;
+      return above_c;
+    }
+    const long boxes = proof.boxes;
+    double least = HUGE_VAL;
+    above_c = above(cell(g, id), c, proof, least);
+    if (!memo_.empty()) memo_[id].record_exclusion(c, above_c, least, proof.boxes - boxes);
+    return above_c;
+  }
+
+  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth); `least`: the least
+  // lower bound of V on its pieces.
+  bool above(const Box& x, double c, CertifyProofN& proof, double& least) {
+    // A corner or the centre with V ≤ c (in doubles: joining B is always safe) settles it
+    // before any ball arithmetic.
+    for (int corner = 0; corner <= 1 << n_; ++corner) {
+      Eigen::VectorXd point(n_);
+      for (int d = 0; d < n_; ++d)
+        point[d] =
+            x.mid[static_cast<size_t>(d)] +
+            (corner == 1 << n_ ? 0.0 : (corner >> d & 1 ? 1 : -1)) * x.rad[static_cast<size_t>(d)];
+      if (V_.value(point) <= c) return false;
+    }
+    const Shifted v(balls_, x);
+    std::vector<Box> stack = {x}, pieces;
+    while (!stack.empty()) {
+      const Box y = stack.back();
+      stack.pop_back();
+      ++proof.boxes;
+      const double lower = v.value(y).lower();
+      if (lower > c) {
+        least = std::min(least, lower);
+        pieces.push_back(y);
+        continue;
+      }
+      Eigen::VectorXd mid(n_);
+      for (int d = 0; d < n_; ++d) mid[d] = y.mid[static_cast<size_t>(d)];
+      if (y.depth >= kExcludeDepth[n_] || V_.value(mid) <= c) return false;
+      split(y, x, stack);
+    }
+    for (const Box& y : pieces) leaf(proof.leaves, CertifyLeaf::kBoundary, y);
+    return true;
+  }
+
+  // (a): floods g.in from the SEP's cell through the cells not proved V > c (face neighbours),
+  // layer by layer: a layer's new neighbours are proved on up to options.threads threads, each
+  // on its own, and merged in order (B, counts and leaves do not depend on the threads); false
+  // when the flood reaches the grid's border.
+  bool flood(CellGridN& g, double c, CertifyProofN& proof) {
+    std::vector<size_t> stride(static_cast<size_t>(n_), 1);
+    for (int d = n_ - 2; d >= 0; --d)
+      stride[static_cast<size_t>(d)] =
+          stride[static_cast<size_t>(d) + 1] * static_cast<size_t>(g.n[static_cast<size_t>(d) + 1]);
+    size_t total = 1, start = 0;
+    for (int d = 0; d < n_; ++d) {
+      total *= static_cast<size_t>(g.n[static_cast<size_t>(d)]);
+      start += stride[static_cast<size_t>(d)] *
+               static_cast<size_t>(
+                   std::floor(-g.min[static_cast<size_t>(d)] / g.h[static_cast<size_t>(d)]));
+    }
+    g.in.assign(total, 0);
+    excluded_.clear();
+    std::vector<char> seen(total, 0);
+    std::vector<size_t> layer = {start};
+    seen[start] = g.in[start] = 1;
+    while (!layer.empty()) {
+      std::vector<size_t> candidates;
+      for (size_t id : layer)
+        for (int d = 0; d < n_; ++d) {
+          const int k = static_cast<int>(id / stride[static_cast<size_t>(d)] %
+                                         static_cast<size_t>(g.n[static_cast<size_t>(d)]));
+          for (int step : {1, -1}) {
+            if (k + step < 0 || k + step >= g.n[static_cast<size_t>(d)]) {
+              const Box x = cell(g, id);
+              record(proof.failing, proof.failing_count, x, Shifted(balls_, x).value(x), "boundary",
+                     "B's flood reaches the grid's border here");
+              return false;
+            }
+            const size_t next = step > 0 ? id + stride[static_cast<size_t>(d)]
+                                         : id - stride[static_cast<size_t>(d)];
+            if (seen[next]) continue;
+            seen[next] = 1;
+            candidates.push_back(next);
+          }
+        }
+      std::vector<CertifyProofN> parts(candidates.size());
+      std::vector<char> above_c(candidates.size(), 0);
+      internal::parallel_for(static_cast<int>(candidates.size()), o_.threads_or_default(),
+                             [&](int i) {
+                               const size_t k = static_cast<size_t>(i);
+                               if (!stop_.stopping())
+                                 above_c[k] = excluded(g, candidates[k], c, parts[k]);
+                             });
+      stop_.check();
+      layer.clear();
+      for (size_t k = 0; k < candidates.size(); ++k) {
+        proof.boxes += parts[k].boxes;
+        proof.leaves.insert(proof.leaves.end(), parts[k].leaves.begin(), parts[k].leaves.end());
+        if (above_c[k]) {
+          excluded_.push_back(candidates[k]);
+        } else {
+          g.in[candidates[k]] = 1;
+          layer.push_back(candidates[k]);
+        }
+      }
+    }
+    return true;
+  }
+
+  bool inside_local(const Box& x) const {
+    for (int d = 0; d < n_; ++d)
+      if (std::abs(x.mid[static_cast<size_t>(d)]) + x.rad[static_cast<size_t>(d)] >
+          local_.n[static_cast<size_t>(d)])
+        return false;
+    return true;
+  }
+
+  // (b) on every cell of B, on up to options.threads threads; the outcomes are merged in the
+  // cells' order (with stop_at_first_failure, up to the first failing cell), so counts and box
+  // lists do not depend on the threads.
+  void branch_and_bound_cells(double c, CertifyProofN& proof, bool stop_at_first_failure) {
+    std::vector<size_t> cells;
+    for (size_t id = 0; id < proof.cells.in.size(); ++id)
+      if (proof.cells.in[id]) cells.push_back(id);
+    std::vector<Outcome> outcomes(cells.size());
+    // 1: the memo resolves cell k at c, 2: it fails there, 0: not known.
+    std::vector<char> known(cells.size(), 0);
+    if (!memo_.empty())
+      for (size_t k = 0; k < cells.size(); ++k) {
+        bool failed = false;
+        if (memo_[cells[k]].decides_tree(c, &failed)) known[k] = failed ? 2 : 1;
+      }
+    std::atomic<size_t> first_failure{cells.size()};
+    if (stop_at_first_failure)
+      first_failure = static_cast<size_t>(std::find(known.begin(), known.end(), 2) - known.begin());
+    // Boxes of the flood and of the cells done: once over max_boxes the merge stops before any
+    // cell taken later, so those are skipped.
+    std::atomic<long> boxes{proof.boxes};
+    internal::parallel_for(static_cast<int>(cells.size()), o_.threads_or_default(), [&](int i) {
+      const size_t k = static_cast<size_t>(i);
+      if ((stop_at_first_failure && k > first_failure.load()) || boxes.load() >= o_.max_boxes ||
+          known[k] != 0 || stop_.stopping())
+        return;
+      outcomes[k] = branch_and_bound(cell(proof.cells, cells[k]), c, stop_at_first_failure);
+      boxes += outcomes[k].boxes;
+      if (outcomes[k].failing_count > 0 || outcomes[k].out_of_boxes) {
+        size_t seen = first_failure.load();
+        while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {
+        }
+      }
+    });
+    stop_.check();  // before any cell stopped halfway is merged or memoised
+    for (size_t k = 0; k < cells.size(); ++k) {
+      if (known[k] != 0) outcomes[k] = memo_[cells[k]].outcome;
+      const Outcome& o = outcomes[k];
+      if (!memo_.empty() && known[k] == 0 && !o.out_of_boxes &&
+          proof.boxes + o.boxes < o_.max_boxes) {
+        CellMemo& m = memo_[cells[k]];
+        m.record_tree(c, o.failing_count > 0, o.min_discard);
+        m.outcome = o;
+      }
+      proof.boxes += o.boxes;
+      proof.proved += o.proved;
+      proof.discarded += o.discarded;
+      proof.local += o.local;
+      proof.depth = std::max(proof.depth, o.depth);
+      proof.failing_count += o.failing_count;
+      for (const CertifyBoxN& b : o.failing)
+        if (static_cast<int>(proof.failing.size()) < o_.max_failing) proof.failing.push_back(b);
+      if (!proof.counterexample) proof.counterexample = o.counterexample;
+      proof.leaves.insert(proof.leaves.end(), o.leaves.begin(), o.leaves.end());
+      if (o.out_of_boxes || proof.boxes >= o_.max_boxes) {
+        proof.message = internal::budget_message(o_.max_boxes);
+        return;
+      }
+      if (stop_at_first_failure && o.failing_count > 0) return;
+    }
+  }
+
+  // (b) on one cell b: every box with V ≤ c somewhere is proved (V̇ < 0), inside N, or split;
+  // cut short, its outcome moot, once stop_ is stopping.
+  Outcome branch_and_bound(const Box& b, double c, bool stop_at_first_failure) const {
+    Outcome out;
+    const Shifted v(balls_, b), w(flow_, b);
+    const size_t n = static_cast<size_t>(n_);
+    std::array<Ball, kMaxCertifyStates> h, H, X, m, g, gm, fm, fx, d, gmid, gx, dq;
+    std::vector<Ball> J(n * n), Jg(n * n);
+    std::vector<Box> stack = {b};
+    while (!stack.empty() && !stop_.stopping()) {
+      if (out.boxes >= o_.max_boxes) {
+        out.out_of_boxes = true;
+        return out;
+      }
+      const Box x = stack.back();
+      stack.pop_back();
+      ++out.boxes;
+      out.depth = std::max(out.depth, x.depth);
+      if (inside_local(x)) {
+        ++out.local;
+        leaf(out.leaves, CertifyLeaf::kLocal, x);
+        continue;
+      }
+      v.offsets(x, h.data(), H.data());
+      Ball v_box = v.p.value(h.data());
+      for (size_t e = 0; e < n; ++e) {
+        g[e] = v.p.derivative(static_cast<int>(e), H.data());
+        v_box = v_box + g[e] * Ball(0.0, x.rad[e]);
+      }
+      if (v_box.lower() > c) {
+        out.min_discard = std::min(out.min_discard, v_box.lower());
+        ++out.discarded;
+        leaf(out.leaves, CertifyLeaf::kDiscarded, x);
+        continue;
+      }
+      // Two enclosures of V̇ on the box, intersected. (i) The centred form of V̇ = ∇V·f:
+      // V̇(m) + Σ_j ∂_jV̇(X)·[±r_j], ∂_jV̇ = Σ_i ∂_j∂_iV f_i + ∂_iV ∂_jf_i. (ii) V̇ = p + q with
+      // p = ∇V·(A x) (A = ∂f(0), exact doubles), a polynomial whose exact coefficients keep the
+      // cancellations of a stiff A (its quadratic part is −φ), by its centred form; and
+      // q = ∇V·g, g(x) = f(x) − A x = O(|x|²), by the mean-value form with
+      // g(X) ⊂ g(m) + (J(X) − A)·[±r]. Near the SEP (ii) is far tighter: what (i) loses to the
+      // products of ∂²V with a stiff f is then O(|x|)·r, not O(|x|³)·r/|x|.
+      for (size_t e = 0; e < n; ++e) {
+        m[e] = Ball(x.mid[e]);
+        X[e] = Ball(x.mid[e], x.rad[e]);
+        gm[e] = v.p.derivative(static_cast<int>(e), h.data());
+      }
+      field_.f(m.data(), fm.data());
+      field_.f(X.data(), fx.data());
+      field_.jacobian(X.data(), J.data());
+      Ball vdot_mid(0.0), q(0.0);
+      for (size_t i = 0; i < n; ++i) {
+        vdot_mid = vdot_mid + gm[i] * fm[i];
+        gmid[i] = fm[i];
+        for (size_t j = 0; j < n; ++j) gmid[i] = gmid[i] - Ball(A_[i * n + j]) * m[j];
+        gx[i] = gmid[i];
+        for (size_t j = 0; j < n; ++j) {
+          Jg[i * n + j] = J[i * n + j] - Ball(A_[i * n + j]);
+          gx[i] = gx[i] + Jg[i * n + j] * Ball(0.0, x.rad[j]);
+        }
+        q = q + gm[i] * gmid[i];
+      }
+      Ball vdot = vdot_mid, split_form = w.value(x) + q;
+      for (size_t j = 0; j < n; ++j) {
+        d[j] = Ball(0.0);
+        dq[j] = Ball(0.0);
+        for (size_t i = 0; i < n; ++i) {
+          const Ball second = v.p.second(static_cast<int>(j), static_cast<int>(i), H.data());
+          d[j] = d[j] + second * fx[i] + g[i] * J[i * n + j];
+          dq[j] = dq[j] + second * gx[i] + g[i] * Jg[i * n + j];
+        }
+        vdot = vdot + d[j] * Ball(0.0, x.rad[j]);
+        split_form = split_form + dq[j] * Ball(0.0, x.rad[j]);
+      }
+      if (!arb_intersection(vdot.get(), vdot.get(), split_form.get(), internal::kBallPrecision))
+        LYAPKIT_ASSERT(false);  // two enclosures of the same range cannot be disjoint
+      if (vdot.upper() < 0) {
+        ++out.proved;
+        leaf(out.leaves, CertifyLeaf::kProved, x);
+        continue;
+      }
+      // The centre itself is in R with V̇ ≥ 0 (and outside N): a counterexample.
+      bool centre_in_n = true;
+      for (size_t e = 0; e < n; ++e) centre_in_n = centre_in_n && std::abs(x.mid[e]) <= local_.n[e];
+      const Ball v_mid = v.p.value(h.data());
+      // V̇ at the centre for the model's own F: widened by Σ ∂_iV·[±|F(SEP)|].
+      Ball vdot_model = vdot_mid;
+      for (size_t e = 0; e < n; ++e) vdot_model = vdot_model + gm[e] * Ball(0.0, field_.defect());
+      const bool refuted = !centre_in_n && vdot_model.lower() >= 0 && v_mid.upper() <= c;
+      if (refuted && !out.counterexample)
+        out.counterexample =
+            CertifyCounterexample{c,
+                                  std::vector<double>(x.mid.begin(), x.mid.begin() + n_),
+                                  v_mid.lower(),
+                                  v_mid.upper(),
+                                  vdot_model.lower(),
+                                  vdot_model.upper()};
+      if (refuted || x.depth >= o_.max_depth) {
+        record(out.failing, out.failing_count, x, vdot, "vdot",
+               refuted ? internal::kCounterexampleWhy
+                       : internal::undecided_why(x.mid.data(), x.rad.data(), local_.n.data(), n_,
+                                                 o_.max_depth));
+        if (stop_at_first_failure || static_cast<int>(out.failing.size()) >= o_.max_failing)
+          return out;
+        continue;
+      }
+      split(x, b, stack);
+    }
+    return out;
+  }
+
+  const PolynomialN& V_;
+  BallPolynomialN balls_;
+  std::vector<double> A_;          // ∂f(0), row-major (the Jacobian's midpoints, taken as exact)
+  BallPolynomialN flow_;           // ∇V·(A x)
+  std::optional<CellGridN> grid_;  // fixed by the first level whose flood closed
+  std::vector<CellMemo> memo_;     // per cell of grid_ (none with CertifyOptions::record_leaves)
+  std::vector<size_t> excluded_;   // the cells next to the last flood's B, proved V > c
+  const FieldN& field_;
+  const LocalCertificateN& local_;
+  const CertifyOptions& o_;
+  internal::StopFlag stop_;
+  int n_;
+};
+
+// Everything one certify() call shares across levels.
+struct SetupN {
+  FieldN field;
+  LocalCertificateN local;
+  SetupN(const ModelFile& model, const PolynomialN& V)
+      : field(model.stage(Stage::kPostFault), model.scenario().post_fault_equilibrium()),
+        local(local_certificate(field, model.stage(Stage::kPostFault).second_derivative_tape(),
+                                state_scale(V))) {}
+};
+
+void check_inputs(const ModelFile& model, const PolynomialN& V, double level, const char* what) {
+  require_certify_states(model);
+  const int n = model.dimension();
+  if (V.dimension() != n)
+    throw Error(fmt::format("certify: V has {} variables, model {} has {} states", V.dimension(),
+                            model.name(), n));
+  if (V.degree() < 2)
+    throw Error(fmt::format("certify: V must have degree >= 2, got {}", V.degree()));
+  if (!(std::isfinite(level) && level > 0))
+    throw Error(fmt::format("certify: {} must be a finite number > 0, got {}", what, level));
+  const Eigen::MatrixXd Q = quadratic_form(n, V.part(2));
+  if (Eigen::LLT<Eigen::MatrixXd>(Q).info() != Eigen::Success ||
+      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q).eigenvalues()[0] <= 0)
+    throw Error("certify: V's quadratic part is not positive definite");
+}
+
+}  // namespace
+
+void require_certify_states(const ModelFile& model) {
+  if (model.dimension() > kMaxCertifyStates)
+    throw Error(fmt::format(
+        "certify: model {} has {} states; the interval proof covers n <= {} states (its boxes "
+        "grow as (cells per axis)^n: over the time budget)",
+        model.name(), model.dimension(), kMaxCertifyStates));
+}
+
+int default_certify_degree(const ModelFile& model) { return model.dimension() <= 2 ? 16 : 6; }
+
+CertifyDecision CertifyProofN::decision() const { return internal::decision_of(*this); }
+
+bool CellGridN::contains(const double* x) const {
+  size_t id = 0;
+  for (size_t d = 0; d < n.size(); ++d) {
+    const double i = std::floor((x[d] - min[d]) / h[d]);
+    if (!(i >= 0 && i < n[d])) return false;
+    id = id * static_cast<size_t>(n[d]) + static_cast<size_t>(i);
+  }
+  return in[id] != 0;
+}
+
+EcctRegion certified_ecct_region(const FaultScenario& scenario, const PolynomialN& V,
+                                 const CertifyResultN& r) {
+  const size_t n = static_cast<size_t>(scenario.dimension());
+  if (!r.c_certified)
+    throw Error("ecct: the certificate has no certified level, so no certified region");
+  const CellGridN& b = r.best.cells;
+  if (V.dimension() != scenario.dimension() || b.n.size() != n || b.min.size() != n ||
+      b.h.size() != n)
+    throw Error(fmt::format("ecct: a certificate of {} states and V of {} for a model of {}",
+                            b.n.size(), V.dimension(), n));
+  std::vector<std::optional<double>> periods;
+  for (const StateInfo& s : scenario.stage(Stage::kPostFault).states()) periods.push_back(s.period);
+  const double c = *r.c_certified;
+  const Eigen::VectorXd sep = scenario.post_fault_equilibrium();
+  return {[V, b, c, sep, periods](const Eigen::VectorXd& x) {
+            const Eigen::VectorXd y = shifted_state(x, sep, periods);
+            return b.contains(y.data()) && V.value(y) <= c;
+          },
+          fmt::format("the certified region {{x in B : V <= {:g}}} ({} cells)", c, b.count())};
+}
+
+long CellGridN::count() const { return static_cast<long>(std::count(in.begin(), in.end(), 1)); }
+
+std::vector<std::array<double, 2>> CellGridN::bounding_box() const {
+  std::vector<std::array<double, 2>> b(n.size(), {HUGE_VAL, -HUGE_VAL});
+  for (size_t id = 0; id < in.size(); ++id) {
+    if (!in[id]) continue;
+    size_t rest = id;
+    for (size_t d = n.size(); d-- > 0;) {
+      const int k = static_cast<int>(rest % static_cast<size_t>(n[d]));
+      rest /= static_cast<size_t>(n[d]);
+      b[d][0] = std::min(b[d][0], min[d] + k * h[d]);
+      b[d][1] = std::max(b[d][1], min[d] + (k + 1) * h[d]);
+    }
+  }
+  return b;
+}
+
+CertifyProofN certify_level(const ModelFile& model, const PolynomialN& V, double level,
+                            const CertifyOptions& options) {
+  options.validate("certify");
+  check_inputs(model, V, level, "level");
+  const SetupN setup(model, V);
+  ProverN prover(V, setup.field, setup.local, options);
+  CertifyProofN proof;
+  prover.prove(level, proof, false);
+  return proof;
+}
+
+CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_verified,
+                       const CertifyOptions& options) {
+  Stopwatch clock;
+  options.validate("certify");
+  check_inputs(model, V, c_verified, "c_verified");
+  if (options.level) check_inputs(model, V, *options.level, "level");
+  const SetupN setup(model, V);
+  ProverN prover(V, setup.field, setup.local, options);
+  CertifyResultN r;
+  r.c_verified = c_verified;
+  r.level = options.level.value_or((1 - CertifyOptions::kDefaultBackoff) * c_verified);
+  r.local = setup.local;
+  r.pm_defect = setup.field.defect();
+  prover.prove(r.level, r.proof, false);
+  r.proofs = 1;
+  internal::Failures failures;
+  r.certified = r.proof.certified;
+  const double first_reach = prover.valid_below(r.proof);
+  if (r.certified) {
+    r.c_certified = r.level;
+    r.best = r.proof;
+  }
+  if (options.search) {
+    double reach = first_reach;
+    bool exhausted = !r.certified && r.proof.boxes >= options.max_boxes;
+    internal::search_level(
+        r.level, r.certified, options,
+        [&](double c) {
+          CertifyProofN p;
+          prover.prove(c, p, true);
+          ++r.proofs;
+          if (p.certified) {
+            r.c_certified = c;
+            reach = prover.valid_below(p);
+            r.best = std::move(p);
+            return true;
+          }
+          exhausted = p.boxes >= options.max_boxes;
+          failures.add(p);
+          return false;
+        },
+        [&] { return reach; }, [&] { return exhausted; });
+  }
+  if (!r.certified) failures.add(r.proof);
+  if (r.c_certified && options.estimate_cct && model.scenario().has_fault())
+    r.ecct = ecct(model.scenario(), certified_ecct_region(model.scenario(), V, r), options.ecct);
+  failures.finish(r);
+  r.seconds = clock.seconds();
+  return r;
+}
+
+}  // namespace lyapkit

@@ -1,0 +1,1185 @@
+#include "solvers/emit/evaluator_codegen.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <set>
+
+#include "lib/atomic_file.h"
+#include "lib/error.h"
+#include "lib/lyapunov_region.h"
+#include "lib/model_spec.h"
+#include "lib/units.h"
+#include "lib/version.h"
+
+namespace lyapkit {
+
+namespace {
+
+// Row polynomials of V = Σ_i x1^i p_i(x2): p_i's coefficients (index j), and those of p_i'.
+struct Rows {
+  std::vector<std::vector<std::string>> p, dp;
+};
+
+Rows print_rows(const Polynomial2& V, const CFamilyPrinter& pr) {
+  const int m = V.degree();
+  Rows rows;
+  for (int i = 0; i <= m; ++i) {
+    std::vector<std::string> p, dp;
+    for (int j = 0; j <= m - i; ++j) {
+      const double c = V.at(i, j);
+      p.push_back(c == 0.0 ? "" : pr.literal(c));
+      if (j > 0) dp.push_back(c == 0.0 ? "" : pr.literal(j * c));
+    }
+    rows.p.push_back(p);
+    rows.dp.push_back(dp);
+  }
+  return rows;
+}
+
+bool all_zero(const std::vector<std::string>& coeffs) {
+  for (const auto& c : coeffs)
+    if (!c.empty()) return false;
+  return true;
+}
+
+// The polynomials of one generated function, in the chosen scheme; remembers which squares
+// (x1sq = x1*x1, x2sq = x2*x2) the function must declare.
+struct Body {
+  const CFamilyPrinter& pr;
+  EvaluationScheme scheme;
+  std::string text;
+  bool x1sq = false, x2sq = false;
+
+  std::string poly(const std::string& var, const std::vector<std::string>& coeffs) {
+    if (scheme == EvaluationScheme::kHorner || !CFamilyPrinter::uses_square(coeffs))
+      return pr.horner(var, coeffs);
+    (var == "x1" ? x1sq : x2sq) = true;
+    return pr.horner2(var, var + "sq", coeffs);
+  }
+
+  // "  const double p3 = ...;" for every nonzero row; returns the names ("" for a zero row).
+  std::vector<std::string> declare(const char* prefix,
+                                   const std::vector<std::vector<std::string>>& rows) {
+    std::vector<std::string> names;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      if (all_zero(rows[i])) {
+        names.emplace_back();
+        continue;
+      }
+      names.push_back(fmt::format("{}{}", prefix, i));
+      text += fmt::format("  const {} {} = {};\n", pr.real(), names.back(), poly("x2", rows[i]));
+    }
+    return names;
+  }
+
+  // The function's statements after x1, x2 (from the expressions given) and the squares it uses.
+  std::string finish(const std::string& n) const { return finish(n + "_x1(delta)", "omega"); }
+  std::string finish(const std::string& x1, const std::string& x2) const {
+    std::string head =
+        fmt::format("  const {0} x1 = {1};\n  const {0} x2 = {2};\n", pr.real(), x1, x2);
+    if (x1sq) head += fmt::format("  const {} x1sq = x1*x1;\n", pr.real());
+    if (x2sq) head += fmt::format("  const {} x2sq = x2*x2;\n", pr.real());
+    return head + text;
+  }
+};
+
+// i·p_i for i ≥ 1 (names of rows, "" for a zero row): the coefficients of dV/dx1 in x1^(i−1).
+std::vector<std::string> index_times(const std::vector<std::string>& p, const CFamilyPrinter& pr) {
+  std::vector<std::string> ip;
+  for (size_t i = 1; i < p.size(); ++i)
+    ip.push_back(p[i].empty() ? ""
+                 : i == 1     ? p[i]
+                              : pr.literal(static_cast<double>(i)) + "*" + p[i]);
+  return ip;
+}
+
+// The statements of V and, with three targets, its gradient, from the rows: targets[0] receives
+// V ("return " in a scalar function; "" leaves V out), targets[1] and targets[2] dV/dx1 and
+// dV/dx2; p_i are shared by V and dV/dx1.
+Body v_statements(const CFamilyPrinter& pr, EvaluationScheme scheme, const Rows& rows,
+                  const std::vector<std::string>& targets) {
+  Body body{pr, scheme, "", false, false};
+  std::vector<std::vector<std::string>> p_rows = rows.p;
+  if (targets[0].empty()) p_rows.front().clear();  // p_0 is in V only
+  const std::vector<std::string> p = body.declare("p", p_rows);
+  if (targets.size() == 3) {
+    const std::vector<std::string> dp = body.declare("dp", rows.dp);
+    body.text += fmt::format("  {}{};\n", targets[1], body.poly("x1", index_times(p, pr)));
+    body.text += fmt::format("  {}{};\n", targets[2], body.poly("x1", dp));
+  }
+  if (!targets[0].empty()) body.text += fmt::format("  {}{};\n", targets[0], body.poly("x1", p));
+  return body;
+}
+
+// `text` with every line indented by `extra` more spaces.
+std::string indented(const std::string& text, int extra) {
+  const std::string pad(static_cast<size_t>(extra), ' ');
+  std::string out;
+  size_t begin = 0;
+  while (begin < text.size()) {
+    const size_t end = text.find('\n', begin);
+    const size_t stop = end == std::string::npos ? text.size() : end + 1;
+    out += pad + text.substr(begin, stop - begin);
+    begin = stop;
+  }
+  return out;
+}
+
+// The states a batch function treats at once: their x1 first (the wrap branches), then V over
+// them in a loop without a branch, which gcc -O3 vectorises.
+constexpr int kBatchBlock = 64;
+
+// NAME_<what>_batch(n, delta, omega, outputs): the loop over blocks of kBatchBlock states
+// around `body`'s statements, with x1 = x1s[k] and x2 = omega[b + k].
+std::string batch_function(const CFamilyPrinter& pr, const std::string& n, const std::string& what,
+                           const std::string& outputs, const Body& body) {
+  const std::string real = pr.real(), size = std::string(pr.std_prefix()) + "size_t";
+  std::string out = pr.function_head(
+      "void", n + "_" + what + "_batch",
+      fmt::format("{0} n, const {1}* delta, const {1}* omega, {2}", size, real, outputs));
+  out += fmt::format(
+      " {{\n"
+      "  {0} x1s[{2}];\n"
+      "  {1} b, k, m;\n"
+      "  for (b = 0; b < n; b += {2}) {{\n"
+      "    m = n - b < {2} ? n - b : {2};\n"
+      "    for (k = 0; k < m; ++k) x1s[k] = {3}_x1(delta[b + k]);\n"
+      "    for (k = 0; k < m; ++k) {{\n",
+      real, size, kBatchBlock, n);
+  return out + indented(body.finish("x1s[k]", "omega[b + k]"), 4) + "    }\n  }\n}\n";
+}
+
+// "delta (rad)", "x1" (no unit).
+std::string state_text(const StateInfo& state) {
+  return state.unit.empty() ? state.name : fmt::format("{} ({})", state.name, state.unit);
+}
+
+// The decision function's suffix: NAME_is_inside (certified) or NAME_is_inside_sampled.
+const char* decision_suffix(const std::optional<CertifiedRegionSpec>& certified) {
+  return certified ? "_is_inside" : "_is_inside_sampled";
+}
+
+// The banner's warning of a header without a certified region ("" with one).
+std::string sampled_warning(const std::optional<CertifiedRegionSpec>& certified,
+                            const std::string& n) {
+  if (certified) return "";
+  return fmt::format(
+      " * WARNING: SAMPLED REGION, NOT PROVED. {0}_is_inside_sampled checks V on samples of the\n"
+      " * segment from the SEP (lyapkit codegen --uncertified); no interval proof backs it, and\n"
+      " * states it accepts may lose synchronism. A controller's reset decision should use the\n"
+      " * certified header's {0}_is_inside (lyapkit codegen without --uncertified).\n *\n",
+      n);
+}
+
+// The banner's rows of inputs and model parameters, aligned.
+std::string banner_table(const std::vector<std::pair<std::string, std::string>>& rows,
+                         const std::vector<std::pair<std::string, std::string>>& parameters) {
+  size_t width = 0;
+  for (const auto& r : rows) width = std::max(width, r.first.size());
+  for (const auto& r : parameters) width = std::max(width, r.first.size());
+  std::string b;
+  for (const auto& r : rows) b += fmt::format(" *   {:<{}}  {}\n", r.first, width, r.second);
+  if (!parameters.empty()) {
+    b += " * Model parameters:\n";
+    for (const auto& r : parameters)
+      b += fmt::format(" *   {:<{}}  {}\n", r.first, width, r.second);
+  }
+  return b;
+}
+
+// The banner, a comment of `body` (its lines after "/*"): every text in it, a model file's
+// included, goes through comment_text.
+std::string banner_comment(const std::string& body) {
+  return "/*" +
+         comment_text(fmt::format(" Generated by lyapkit {} — do not edit.\n *\n", kVersion) +
+                      body) +
+         " */\n";
+}
+
+std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
+                   const CFamilyPrinter& pr, const EvaluatorRange& range) {
+  std::string b;
+  const std::string of =
+      spec.model ? fmt::format("model {}\n *   ({})", spec.model->name, spec.model->description)
+                 : "the GFL converter's PLL";
+  // The units of the two states in the rows below.
+  const auto unit = [&](int i, const char* gfl) {
+    if (!spec.model) return std::string(" ") + gfl;
+    const std::string& u = spec.model->states[static_cast<size_t>(i)].unit;
+    return u.empty() ? u : " " + u;
+  };
+  // The decision rows: the certified region's test, or (on explicit request) the sampled one.
+  const std::string inside =
+      spec.certified
+          ? fmt::format(
+                " *   {0}_is_inside(delta, omega)     {0}_is_inside_certified (the proved "
+                "region)\n",
+                spec.name)
+          : fmt::format(
+                " *   {0}_is_inside_sampled(delta, omega)  V <= {0}_critical_level from the SEP to "
+                "the state,\n"
+                " *                                   SAMPLED, NOT PROVED (see the warning "
+                "below)\n",
+                spec.name);
+  const std::string inputs =
+      spec.model ? fmt::format("the model's states: delta = {}, omega = {}",
+                               state_text(spec.model->states[0]), state_text(spec.model->states[1]))
+                 : "absolute PLL coordinates: delta in rad, omega in rad/s";
+  b += fmt::format(
+      " * Lyapunov function V of {of} ({} V, {} {}), SPEC §7.\n"
+      " *   {n}_value(delta, omega)         V\n"
+      " *   {n}_gradient(delta, omega, g)   g = (dV/d delta, dV/d omega)\n"
+      " *   {n}_value_gradient(...)         both, sharing the Horner rows\n"
+      " *   {n}_value_batch(n, delta, omega, value)               V of n states (arrays)\n"
+      " *   {n}_gradient_batch(n, delta, omega, g_delta, g_omega) their gradients\n"
+      "{inside}"
+      " *   {n}_in_range(delta, omega)      finite and within the ranges below\n"
+      " * Inputs are {inputs}; V is a polynomial\n"
+      " * in x1 = delta - {n}_sep_delta{} and x2 = omega ({}).\n"
+      " * {n}{decision} is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
+      " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n{warning}",
+      spec.method, pr.language_name(), pr.real(),
+      spec.wrap    ? " wrapped to (-pi, pi]"
+      : spec.model ? " (not wrapped)"
+                   : " (not wrapped: --no-wrap)",
+      options.scheme == EvaluationScheme::kHorner ? "nested Horner" : "nested second-order Horner",
+      fmt::arg("n", spec.name), fmt::arg("of", of), fmt::arg("inputs", inputs),
+      fmt::arg("inside", inside), fmt::arg("decision", decision_suffix(spec.certified)),
+      fmt::arg("warning", sampled_warning(spec.certified, spec.name)));
+  std::vector<std::pair<std::string, std::string>> rows = {
+      {"method", spec.method}, {"degree", std::to_string(spec.V.degree())}};
+  if (spec.model) rows.insert(rows.begin(), {"model", spec.model->name});
+  rows.insert(rows.end(), spec.inputs.begin(), spec.inputs.end());
+  rows.emplace_back("critical level", fmt::format("{}", spec.level));
+  rows.emplace_back("sep delta", fmt::format("{}{}", spec.sep_delta, unit(0, "rad")));
+  rows.emplace_back("wrap", spec.wrap ? "yes" : "no");
+  rows.emplace_back(
+      "delta range",
+      spec.wrap ? fmt::format("|delta - sep delta| < 2^{} = {}{u} (wrap error <= {:.2g}{u})",
+                              range.delta_exponent, range.delta, range.wrap_error,
+                              fmt::arg("u", unit(0, "rad")))
+                : fmt::format("|delta - sep delta| < 2^{} = {}{}", range.delta_exponent,
+                              range.delta, unit(0, "rad")));
+  rows.emplace_back("omega range", fmt::format("|omega| < 2^{} = {}{}", range.omega_exponent,
+                                               range.omega, unit(1, "rad/s")));
+  rows.emplace_back("language", fmt::format("{}, {}", pr.language_name(), pr.real()));
+  return banner_comment(b + banner_table(rows, spec.parameters));
+}
+
+// Unique per name (case kept), language and precision: a C and a C++ header, or abc and ABC,
+// can be included together.
+std::string include_guard(const std::string& name, const CodegenOptions& options) {
+  return fmt::format("LYAPKIT_EVALUATOR_{}_{}_{}_H", name,
+                     options.language == CodegenLanguage::kC ? "C99" : "CPP17",
+                     options.precision == CodegenPrecision::kDouble ? "DOUBLE" : "FLOAT");
+}
+
+// NAME_exponent: the range test on the exponent bits (|x| < 2^k ⇔ biased exponent < bias + k;
+// inf and NaN have the largest exponent). Integer operations: -ffast-math cannot assume them
+// away.
+std::string exponent_function(const CFamilyPrinter& pr, const std::string& n) {
+  const bool is_double = pr.precision() == CodegenPrecision::kDouble;
+  std::string out =
+      "\n/* The biased exponent of x, from its bits (inf and NaN have the largest). */\n";
+  out += pr.function_head("int", n + "_exponent", std::string(pr.real()) + " x") + " {\n";
+  out += fmt::format(
+      "  {0} bits;\n  {1}memcpy(&bits, &x, sizeof bits);\n  return (int)((bits >> {2}) & "
+      "{3}u);\n}}\n",
+      pr.bits_type(), pr.std_prefix(), is_double ? 52 : 23, is_double ? "0x7ff" : "0xff");
+  return out;
+}
+
+void require_finite(double v, const char* what) {
+  if (!std::isfinite(v)) throw Error(fmt::format("codegen: {} must be finite, got {}", what, v));
+}
+
+}  // namespace
+
+void add_parameters(EvaluatorSpec& spec, const Params& params) {
+  for (const auto& info : param_table())
+    spec.parameters.emplace_back(info.key, fmt::format("{} {}", params.*(info.member), info.unit));
+}
+
+bool is_c_identifier(const std::string& name) {
+  static const std::set<std::string> keywords = {"auto",
+                                                 "break",
+                                                 "case",
+                                                 "char",
+                                                 "const",
+                                                 "continue",
+                                                 "default",
+                                                 "do",
+                                                 "double",
+                                                 "else",
+                                                 "enum",
+                                                 "extern",
+                                                 "float",
+                                                 "for",
+                                                 "goto",
+                                                 "if",
+                                                 "inline",
+                                                 "int",
+                                                 "long",
+                                                 "register",
+                                                 "restrict",
+                                                 "return",
+                                                 "short",
+                                                 "signed",
+                                                 "sizeof",
+                                                 "static",
+                                                 "struct",
+                                                 "switch",
+                                                 "typedef",
+                                                 "union",
+                                                 "unsigned",
+                                                 "void",
+                                                 "volatile",
+                                                 "while",
+                                                 "_Bool",
+                                                 "_Complex",
+                                                 "_Imaginary",
+                                                 "alignas",
+                                                 "alignof",
+                                                 "and",
+                                                 "and_eq",
+                                                 "asm",
+                                                 "bitand",
+                                                 "bitor",
+                                                 "bool",
+                                                 "catch",
+                                                 "char16_t",
+                                                 "char32_t",
+                                                 "class",
+                                                 "compl",
+                                                 "constexpr",
+                                                 "const_cast",
+                                                 "decltype",
+                                                 "delete",
+                                                 "dynamic_cast",
+                                                 "explicit",
+                                                 "export",
+                                                 "false",
+                                                 "friend",
+                                                 "mutable",
+                                                 "namespace",
+                                                 "new",
+                                                 "noexcept",
+                                                 "not",
+                                                 "not_eq",
+                                                 "nullptr",
+                                                 "operator",
+                                                 "or",
+                                                 "or_eq",
+                                                 "private",
+                                                 "protected",
+                                                 "public",
+                                                 "reinterpret_cast",
+                                                 "static_assert",
+                                                 "static_cast",
+                                                 "template",
+                                                 "this",
+                                                 "thread_local",
+                                                 "throw",
+                                                 "true",
+                                                 "try",
+                                                 "typeid",
+                                                 "typename",
+                                                 "using",
+                                                 "virtual",
+                                                 "wchar_t",
+                                                 "xor",
+                                                 "xor_eq",
+                                                 "char8_t",
+                                                 "concept",
+                                                 "consteval",
+                                                 "constinit",
+                                                 "co_await",
+                                                 "co_return",
+                                                 "co_yield",
+                                                 "requires",
+                                                 "typeof",
+                                                 "typeof_unqual"};
+  if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0]))) return false;
+  for (char ch : name)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_') ||
+        static_cast<unsigned char>(ch) > 127)
+      return false;
+  return keywords.count(name) == 0;
+}
+
+void validate_evaluator_name(const std::string& name) {
+  const auto refuse = [&](const char* why) {
+    throw Error(fmt::format("codegen: name must be a C/C++ identifier prefix, got '{}': {}",
+                            message_text(name), why));  // one line, however the name is made
+  };
+  if (name.empty()) refuse("it is empty");
+  if (!is_c_identifier(name)) {
+    const bool word = std::all_of(name.begin(), name.end(), [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+    });
+    refuse(word && !std::isdigit(static_cast<unsigned char>(name[0]))
+               ? "it is a C/C++ keyword"
+               : "use letters, digits and '_' (ASCII), not starting with a digit");
+  }
+  if (name[0] == '_') refuse("a leading underscore is reserved to the implementation");
+  if (name.find("__") != std::string::npos) refuse("a double underscore is reserved");
+  if (name.back() == '_') refuse("a trailing underscore makes NAME__value (reserved)");
+}
+
+EvaluatorRange evaluator_range(const EvaluatorSpec& spec, CodegenPrecision precision) {
+  const bool is_double = precision == CodegenPrecision::kDouble;
+  const int wrap_exponent = is_double ? 26 : 12;  // the wrap's range: 2^26 rad / 2^12 rad
+  const double unit = is_double ? 0x1p-53 : 0x1p-24;
+  // log2 of the largest term of V and of its gradient (i·c, j·c) at |x1| < 2^a, |x2| < 2^b, plus
+  // log2 of the number of terms: a bound on log2 of every partial sum the header computes.
+  const auto terms = spec.V.terms();
+  const double limit = (is_double ? 1024 : 128) - 16;
+  const auto fits = [&](int a, int b) {
+    double worst = -1e300;
+    for (const auto& t : terms) {
+      if (t.value == 0.0) continue;
+      const double size =
+          std::log2(std::abs(t.value) * std::max(1, std::max(t.i, t.j))) + t.i * a + t.j * b;
+      worst = std::max(worst, size);
+    }
+    return worst + std::log2(static_cast<double>(terms.size()) + 1) <= limit;
+  };
+  EvaluatorRange r;
+  r.delta_exponent = wrap_exponent;
+  if (!spec.wrap)
+    while (r.delta_exponent >= 2 && !fits(r.delta_exponent, r.delta_exponent)) --r.delta_exponent;
+  const int x1_exponent = spec.wrap ? 2 : r.delta_exponent;  // wrapped: |x1| ≤ π < 2^2
+  r.omega_exponent = wrap_exponent;
+  while (r.omega_exponent >= 2 && !fits(x1_exponent, r.omega_exponent)) --r.omega_exponent;
+  if (r.delta_exponent < 2 || r.omega_exponent < 2)
+    throw Error(fmt::format("codegen: V overflows {} already for |x| < 4 (coefficients too large)",
+                            is_double ? "double" : "float"));
+  r.delta = std::ldexp(1.0, r.delta_exponent);
+  r.omega = std::ldexp(1.0, r.omega_exponent);
+  r.wrap_error = spec.wrap ? 4 * unit * r.delta : 0.0;
+  return r;
+}
+
+namespace {
+
+// The constants of the certified region r of `dim` states (NAME_certified_level, the grid and
+// the bitmap NAME_certified_cells), after a comment naming the coordinates; `min_names` are the
+// names of the grid's lower corner.
+std::string certified_constants(const CertifiedRegionSpec& r, size_t dim, const std::string& n,
+                                const std::vector<std::string>& min_names,
+                                const std::string& coordinates, const CFamilyPrinter& pr) {
+  require_finite(r.level, "the certified region");
+  size_t count = 1;
+  bool grid_ok = r.min.size() == dim && r.h.size() == dim && r.n.size() == dim;
+  for (size_t d = 0; grid_ok && d < dim; ++d) {
+    require_finite(r.min[d], "the certified region");
+    require_finite(r.h[d], "the certified region");
+    grid_ok = r.n[d] > 0 && r.h[d] > 0;
+    count *= grid_ok ? static_cast<size_t>(r.n[d]) : 0;
+  }
+  if (!grid_ok || r.cells.size() != count)
+    throw Error("codegen: the certified region's grid is inconsistent (a bug)");
+  std::string out = "\n/* The certified region (lyapkit certify; see the banner): V <= ";
+  out += n + "_certified_level inside B, a union of grid cells\n * in " + coordinates + ". */\n";
+  // Rounded down to the header's type: the constant never exceeds the certified level.
+  double level = r.level;
+  if (pr.precision() == CodegenPrecision::kFloat &&
+      static_cast<double>(static_cast<float>(level)) > level)
+    level = static_cast<double>(std::nextafter(static_cast<float>(level), 0.0f));
+  out += pr.real_constant(n + "_certified_level", level);
+  for (size_t d = 0; d < dim; ++d) out += pr.real_constant(min_names[d], r.min[d]);
+  for (size_t d = 0; d < dim; ++d)
+    out += pr.real_constant(fmt::format("{}_certified_h{}", n, d + 1), r.h[d]);
+  for (size_t d = 0; d < dim; ++d)
+    out += pr.int_constant(fmt::format("{}_certified_n{}", n, d + 1), r.n[d]);
+  const size_t bytes = (r.cells.size() + 7) / 8;
+  if (dim == 2)
+    out += fmt::format(
+        "/* Bit k = i*{}_certified_n2 + j (byte k/8, bit k%8): cell (i, j) is in B. */\n", n);
+  else
+    out += fmt::format(
+        "/* Bit k (byte k/8, bit k%8) of cell (i1, .., i{0}), k = (..(i1*{1}_certified_n2 + i2)..)"
+        "*{1}_certified_n{0} + i{0}: in B. */\n",
+        dim, n);
+  out += fmt::format("static const unsigned char {}_certified_cells[{}] = {{", n, bytes);
+  for (size_t b = 0; b < bytes; ++b) {
+    unsigned v = 0;
+    for (size_t k = 0; k < 8 && 8 * b + k < r.cells.size(); ++k)
+      if (r.cells[8 * b + k]) v |= 1u << k;
+    out += fmt::format("{}{}{}", b % 16 == 0 ? "\n  " : " ", v, b + 1 < bytes ? "," : "");
+  }
+  return out + "\n};\n";
+}
+
+// NAME_is_inside_certified: the cell of B (a bit of NAME_certified_cells), then V ≤ c.
+std::string certified_region(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+  const std::string& n = spec.name;
+  const std::string real = pr.real();
+  std::string out =
+      certified_constants(*spec.certified, 2, n,
+                          {n + "_certified_x1_min", n + "_certified_omega_min"}, "(x1, omega)", pr);
+  out += "\n/* Inside the certified region: every state here settles on the SEP (a proof). */\n";
+  out += pr.function_head(pr.bool_type(), n + "_is_inside_certified",
+                          fmt::format("{0} delta, {0} omega", real)) +
+         " {\n";
+  out += fmt::format(
+      "  {0} u, w;\n"
+      "  int k;\n"
+      "  if (!{1}_in_range(delta, omega)) return 0;\n"
+      "  u = ({1}_x1(delta) - {1}_certified_x1_min) / {1}_certified_h1;\n"
+      "  w = (omega - {1}_certified_omega_min) / {1}_certified_h2;\n"
+      "  if (!(u >= 0 && u < {1}_certified_n1 && w >= 0 && w < {1}_certified_n2)) return 0;\n"
+      "  k = (int)u * {1}_certified_n2 + (int)w;\n"
+      "  if (!(({1}_certified_cells[k / 8] >> (k % 8)) & 1)) return 0;\n"
+      "  return {1}_value(delta, omega) <= {1}_certified_level;\n}}\n",
+      real, n);
+  return out;
+}
+
+// The segment test's constants and helper, before the function that uses them: the domain D
+// of the level search, the binomials of the Bernstein conversion and NAME_segment_split (the
+// de Casteljau halving of lib/lyapunov_region.cpp).
+std::string segment_helpers(const CFamilyPrinter& pr, const std::string& n, int m,
+                            const std::vector<double>& domain) {
+  std::vector<double> bp, bq;
+  for (int i = 0; i <= m; ++i) bp.push_back(binomial(m, i));
+  for (int i = 0; i <= m - 2; ++i) bq.push_back(binomial(m - 2, i));
+  const std::string real = pr.real();
+  std::string out = "\n/* The domain the critical level was searched on: y^T D y <= 1. */\n";
+  out += pr.real_array_constant(n + "_domain", domain);
+  out += "/* C(m, i) and C(m - 2, i): the Bernstein conversion of the segment test. */\n";
+  out += pr.real_array_constant(n + "_segment_binomial_p", bp);
+  out += pr.real_array_constant(n + "_segment_binomial_q", bq);
+  out +=
+      "\n/* de Casteljau at 1/2: the Bernstein coefficients of b (degree d) on both halves. */\n";
+  out += pr.function_head("void", n + "_segment_split",
+                          fmt::format("const {0}* b, int d, {0}* left, {0}* right, {0}* w", real));
+  out += fmt::format(
+      " {{\n"
+      "  int i, k;\n"
+      "  for (i = 0; i <= d; ++i) w[i] = b[i];\n"
+      "  left[0] = w[0];\n"
+      "  right[d] = w[d];\n"
+      "  for (k = 1; k <= d; ++k) {{\n"
+      "    for (i = 0; i <= d - k; ++i) w[i] = (w[i] + w[i + 1])*{};\n"
+      "    left[k] = w[0];\n"
+      "    right[d - k] = w[d - k];\n"
+      "  }}\n}}\n",
+      pr.literal(0.5));
+  return out;
+}
+
+// The statements of segment_verdict (lib/lyapunov_region.h) on v[0..m], operation for operation:
+// return 1 for kInside, 0 otherwise. Declares st, w, b, dp, top, nodes, next, clear; uses i, k.
+std::string segment_statements(const std::string& n, int m) {
+  const int d = m - 2, width = 2 * m;
+  return fmt::format(
+      "  for (i = 0; i <= {m}; ++i) st[i] = v[i];\n"
+      "  st[0] -= {n}_critical_level;\n"
+      "  for (i = 0; i <= {d}; ++i) st[{m1} + i] = v[i + 2];\n"
+      "  for (i = 0; i <= {m}; ++i) st[i] /= {n}_segment_binomial_p[i];\n"
+      "  for (k = 1; k <= {m}; ++k)\n"
+      "    for (i = {m}; i >= k; --i) st[i] += st[i - 1];\n"
+      "  for (i = 0; i <= {d}; ++i) st[{m1} + i] /= {n}_segment_binomial_q[i];\n"
+      "  for (k = 1; k <= {d}; ++k)\n"
+      "    for (i = {d}; i >= k; --i) st[{m1} + i] += st[{m} + i];\n"
+      "  dp[0] = 0;\n"
+      "  top = 1;\n"
+      "  nodes = 0;\n"
+      "  while (top > 0) {{\n"
+      "    --top;\n"
+      "    for (i = 0; i < {w}; ++i) b[i] = st[{w}*top + i];\n"
+      "    if (++nodes > {nodes}) return 0;\n"
+      "    if (!(b[0] <= 0) || !(b[{m}] <= 0)) return 0;\n"
+      "    if (!(b[{m1}] > 0) || !(b[{m1} + {d}] > 0)) return 0;\n"
+      "    clear = 1;\n"
+      "    for (i = 0; i <= {m}; ++i) clear = clear && b[i] <= 0;\n"
+      "    for (i = 0; i <= {d}; ++i) clear = clear && b[{m1} + i] > 0;\n"
+      "    if (clear) continue;\n"
+      "    next = dp[top] + 1;\n"
+      "    if (next > {depth}) return 0;\n"
+      "    {n}_segment_split(b, {m}, st + {w}*(top + 1), st + {w}*top, w);\n"
+      "    {n}_segment_split(b + {m1}, {d}, st + {w}*(top + 1) + {m1}, st + {w}*top + {m1}, w);\n"
+      "    dp[top] = dp[top + 1] = next;\n"
+      "    top += 2;\n"
+      "  }}\n"
+      "  return 1;\n}}\n",
+      fmt::arg("m", m), fmt::arg("m1", m + 1), fmt::arg("d", d), fmt::arg("w", width),
+      fmt::arg("n", n), fmt::arg("nodes", kSegmentNodes), fmt::arg("depth", kSegmentDepth));
+}
+
+// The declarations segment_statements needs.
+std::string segment_locals(const CFamilyPrinter& pr, int m) {
+  return fmt::format(
+      "  {0} st[{1}], w[{2}], b[{3}];\n"
+      "  int dp[{4}];\n"
+      "  int top, nodes, next, clear;\n",
+      pr.real(), 2 * m * (kSegmentDepth + 1), m + 1, 2 * m, kSegmentDepth + 1);
+}
+
+// The comment above the segment test.
+std::string segment_comment(const std::string& n, const char* y) {
+  return fmt::format(
+      "\n/* Inside the estimated stability domain as the level search sampled it (not a proof):\n"
+      " * {1} within {0}_domain (y^T D y <= 1: where the level was searched), and\n"
+      " * V <= {0}_critical_level and V > 0 on the whole segment from the SEP to the state (the\n"
+      " * origin's star-shaped part of {{V <= c}}; a truncated V dips below c, and below 0, far\n"
+      " * outside it). V(s y) - c and V(s y)/s^2 in Bernstein form on [0, 1], halved depth first\n"
+      " * until their coefficients show both, an end violates one, or the budget runs out (then\n"
+      " * 0): at most {2} subintervals down to width 2^-{3}, each O(degree^2) operations. */\n",
+      n, y, kSegmentNodes, kSegmentDepth);
+}
+
+void require_second_order(const std::vector<std::pair<int, double>>& low) {
+  for (const auto& [degree, value] : low)
+    if (value != 0.0)
+      throw Error(fmt::format(
+          "codegen: V must vanish to second order at the SEP for the segment test, but it has a "
+          "term of degree {} ({})",
+          degree, value));
+}
+
+// NAME_is_inside: LyapunovRegion::contains (lib/lyapunov_region.h) operation for operation, so
+// the same decisions in double: the domain, the degree-m parts v[m] = V_m(y) from the powers of
+// x1 and x2 (the terms in the library's order), then segment_verdict's Bernstein test.
+std::string is_inside_function(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
+                               const std::string& function) {
+  const std::string& n = spec.name;
+  const std::string real = pr.real();
+  const int m = spec.V.degree();
+  if (m < 2) throw Error("codegen: the segment test needs a V of degree >= 2");
+  require_second_order({{0, spec.V.at(0, 0)}, {1, spec.V.at(1, 0)}, {1, spec.V.at(0, 1)}});
+  std::string out = segment_helpers(pr, n, m, spec.domain);
+  out += segment_comment(n, "y = (x1, omega)");
+  out += pr.function_head(pr.bool_type(), function, fmt::format("{0} delta, {0} omega", real));
+  out += fmt::format(
+      " {{\n"
+      "  {0} p1[{2}], p2[{2}], v[{2}], y[2], r;\n"
+      "{4}"
+      "  int i, k;\n"
+      "  if (!{1}_in_range(delta, omega)) return 0;\n"
+      "  y[0] = {1}_x1(delta);\n"
+      "  y[1] = omega;\n"
+      "  r = 0;\n"
+      "  for (i = 0; i < 2; ++i)\n"
+      "    for (k = 0; k < 2; ++k) r += {1}_domain[i*2 + k]*y[i]*y[k];\n"
+      "  if (!(r <= 1)) return 0;\n"
+      "  if (y[0] == 0 && y[1] == 0) return 1;\n"
+      "  p1[1] = y[0];\n"
+      "  p2[1] = y[1];\n"
+      "  for (k = 2; k <= {3}; ++k) {{\n"
+      "    p1[k] = p1[k - 1]*p1[1];\n"
+      "    p2[k] = p2[k - 1]*p2[1];\n"
+      "  }}\n"
+      "  for (k = 0; k <= {3}; ++k) v[k] = 0;\n",
+      real, n, m + 1, m, segment_locals(pr, m));
+  for (int i = 0; i <= m; ++i)  // RayPolynomial's loops: each v[i + j] sums in ascending i
+    for (int j = 0; i + j <= m; ++j) {
+      const double c = spec.V.at(i, j);
+      if (c == 0.0) continue;
+      // c·x1^i·x2^j as the library rounds it, (c·x1^i)·x2^j, with its exact factors 1 left out.
+      std::string term = pr.literal(c);
+      if (i > 0) term += fmt::format("*p1[{}]", i);
+      if (j > 0) term += fmt::format("*p2[{}]", j);
+      out += fmt::format("  v[{}] += {};\n", i + j, term);
+    }
+  return out + segment_statements(n, m);
+}
+
+}  // namespace
+
+std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& options) {
+  validate_evaluator_name(spec.name);
+  if (spec.V.degree() < 1) throw Error("codegen: the polynomial V has degree 0");
+  require_finite(spec.level, "the critical level");
+  require_finite(spec.sep_delta, "sep delta");
+  const auto printer = make_printer(options.language, options.precision);
+  const CFamilyPrinter& pr = *printer;
+  const std::string& n = spec.name;
+  const std::string real = pr.real();
+  const bool is_double = options.precision == CodegenPrecision::kDouble;
+  const EvaluatorRange range = evaluator_range(spec, options.precision);
+  const std::string guard = include_guard(n, options);
+
+  std::string out = banner(spec, options, pr, range);
+  out += fmt::format("#ifndef {0}\n#define {0}\n\n", guard);
+  out += pr.preamble() + "\n" + pr.open_scope();
+  out += pr.real_constant(n + "_critical_level", spec.level);
+  out += pr.real_constant(n + "_sep_delta", spec.sep_delta);
+  out += pr.int_constant(n + "_degree", spec.V.degree());
+  out += pr.real_constant(n + "_delta_range", range.delta);
+  out += pr.real_constant(n + "_omega_range", range.omega);
+
+  const int bias = is_double ? 1023 : 127;
+  out += exponent_function(pr, n);
+  out += fmt::format(
+      "\n/* 1 when delta and omega are finite, |delta - {0}_sep_delta| < {0}_delta_range and\n"
+      " * |omega| < {0}_omega_range (read from the exponent bits: holds under -ffast-math). */\n",
+      n);
+  out +=
+      pr.function_head(pr.bool_type(), n + "_in_range", fmt::format("{0} delta, {0} omega", real)) +
+      " {\n";
+  out += fmt::format(
+      "  return {0}_exponent(delta) < {1} && {0}_exponent(delta - {0}_sep_delta) < {2} &&\n"
+      "         {0}_exponent(omega) < {3};\n}}\n",
+      n, 2 * bias + 1, bias + range.delta_exponent, bias + range.omega_exponent);
+
+  // x1 = δ − δ_s, wrapped to (−π, π] (the same operations as shifted_delta).
+  out += fmt::format("\n/* x1 = delta - delta_s{}. */\n",
+                     spec.wrap ? ", wrapped to (-pi, pi]" : " (not wrapped)");
+  out += pr.function_head(real, n + "_x1", real + " delta") + " {\n";
+  if (spec.wrap) {
+    const std::string pi = pr.literal(kPi), two_pi = pr.literal(2 * kPi);
+    out += fmt::format("  {} x1 = delta - {}_sep_delta;\n", real, n);
+    out += fmt::format("  if (x1 > {0} || x1 <= -{0}) x1 -= {1}*{2};\n", pi, two_pi,
+                       pr.ceil_call(fmt::format("(x1 - {})/{}", pi, two_pi)));
+    out += "  return x1;\n}\n";
+  } else {
+    out += fmt::format("  return delta - {}_sep_delta;\n}}\n", n);
+  }
+
+  const Rows rows = print_rows(spec.V, pr);
+  const std::string args = fmt::format("{0} delta, {0} omega", real);
+
+  out += "\n/* V(delta, omega) = sum_i x1^i p_i(x2). */\n";
+  out += pr.function_head(real, n + "_value", args) + " {\n";
+  out += v_statements(pr, options.scheme, rows, {"return "}).finish(n) + "}\n";
+
+  out += "\n/* Returns V and sets g = (dV/d delta, dV/d omega); p_i shared by V and dV/dx1. */\n";
+  out += pr.function_head(real, n + "_value_gradient", args + ", " + real + " g[2]") + " {\n";
+  out +=
+      v_statements(pr, options.scheme, rows, {"return ", "g[0] = ", "g[1] = "}).finish(n) + "}\n";
+
+  out += "\n/* g = (dV/d delta, dV/d omega). */\n";
+  out += pr.function_head("void", n + "_gradient", args + ", " + real + " g[2]") + " {\n";
+  out += fmt::format("  (void){}_value_gradient(delta, omega, g);\n}}\n", n);
+
+  // The batch forms: the same statements per state, so the same numbers as a call each.
+  out += fmt::format(
+      "\n/* value[i] = {0}_value(delta[i], omega[i]) for i < n (the same numbers but under\n"
+      " * -ffast-math), in a loop that gcc -O3 vectorises: x1 of {1} states, then V over them. "
+      "*/\n",
+      n, kBatchBlock);
+  out += batch_function(pr, n, "value", real + "* value",
+                        v_statements(pr, options.scheme, rows, {"value[b + k] = "}));
+  out += fmt::format(
+      "\n/* (g_delta[i], g_omega[i]) = {}_gradient(delta[i], omega[i]) for i < n, likewise. */\n",
+      n);
+  out += batch_function(
+      pr, n, "gradient", fmt::format("{0}* g_delta, {0}* g_omega", real),
+      v_statements(pr, options.scheme, rows, {"", "g_delta[b + k] = ", "g_omega[b + k] = "}));
+
+  // The decision: with a certified region its test is NAME_is_inside (one V and a cell test,
+  // backed by a proof); without one only the sampled segment test, named NAME_is_inside_sampled
+  // so that no controller takes it for a proved decision (SPEC §7).
+  if (!spec.certified) {
+    out += is_inside_function(spec, pr, n + "_is_inside_sampled");
+  } else {
+    out += certified_region(spec, pr);
+    out += fmt::format(
+        "\n/* The default decision when the region is certified: {0}_is_inside_certified. */\n", n);
+    out += pr.function_head(pr.bool_type(), n + "_is_inside", args) +
+           fmt::format(" {{\n  return {}_is_inside_certified(delta, omega);\n}}\n", n);
+  }
+
+  out += pr.close_scope();
+  out += fmt::format("\n#endif /* {} */\n", guard);
+  return out;
+}
+
+void write_evaluator(const std::string& path, const EvaluatorSpec& spec,
+                     const CodegenOptions& options) {
+  write_file_atomically(path, generate_evaluator(spec, options), "codegen");
+}
+
+bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision, double delta,
+                         double omega) {
+  const EvaluatorRange range = evaluator_range(spec, precision);
+  if (!(std::isfinite(delta) && std::abs(delta - spec.sep_delta) < range.delta &&
+        std::abs(omega) < range.omega))
+    return false;
+  if (spec.certified) return evaluator_is_inside_certified(spec, delta, omega);
+  return LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap, spec.domain}.contains(delta,
+                                                                                             omega);
+}
+
+// ---- n states (EvaluatorSpecN) ----
+
+namespace {
+
+using Monomials = std::vector<std::pair<MultiIndex, double>>;
+
+Monomials monomials_of(const PolynomialN& p) {
+  Monomials m;
+  for (const auto& t : p.terms())
+    if (t.value != 0.0) m.emplace_back(t.alpha, t.value);
+  return m;
+}
+
+// ∂p/∂x_i of the monomials.
+Monomials derivative(const Monomials& p, size_t i) {
+  Monomials d;
+  for (const auto& [alpha, c] : p) {
+    if (alpha[i] == 0) continue;
+    MultiIndex beta = alpha;
+    --beta[i];
+    d.emplace_back(beta, alpha[i] * c);
+  }
+  return d;
+}
+
+// Σ c x^α in nested Horner form: in x{k+1} with coefficients of the same form in x{k+2}, ...
+// "" for no terms.
+std::string nested_horner(const Monomials& terms, size_t k, const CFamilyPrinter& pr) {
+  if (terms.empty()) return "";
+  if (k == terms.front().first.size()) return pr.literal(terms.front().second);  // one term
+  int top = 0;
+  for (const auto& t : terms) top = std::max(top, t.first[k]);
+  std::vector<Monomials> rows(static_cast<size_t>(top) + 1);
+  for (const auto& t : terms) rows[static_cast<size_t>(t.first[k])].push_back(t);
+  std::vector<std::string> coeffs;
+  for (const auto& row : rows) coeffs.push_back(nested_horner(row, k + 1, pr));
+  return pr.horner(fmt::format("x{}", k + 1), coeffs);
+}
+
+std::string nested_horner(const Monomials& terms, const CFamilyPrinter& pr) {
+  const std::string e = nested_horner(terms, 0, pr);
+  return e.empty() ? pr.literal(0.0) : e;
+}
+
+void check_n_state(const EvaluatorSpecN& spec) {
+  const int n = spec.V.dimension();
+  if (n < 1) throw Error("codegen: the polynomial V is empty");
+  if (spec.equilibrium.size() != n || static_cast<int>(spec.model.states.size()) != n)
+    throw Error(
+        fmt::format("codegen: V has {} states but the equilibrium {} and the model {} numbers", n,
+                    spec.equilibrium.size(), spec.model.states.size()));
+  for (Eigen::Index i = 0; i < spec.equilibrium.size(); ++i)
+    require_finite(spec.equilibrium[i], "the equilibrium");
+}
+
+std::vector<std::optional<double>> periods_of(const EvaluatorModel& model) {
+  std::vector<std::optional<double>> periods;
+  for (const auto& s : model.states) periods.push_back(s.period);
+  return periods;
+}
+
+// y (shifted coordinates) in a cell of B, by the header's operations: u_d = (y_d − min_d)/h_d in
+// [0, n_d), k = (..(u_1 n_2 + u_2)..) n_n + u_n, bit k. Throws Error for an inconsistent grid.
+bool in_certified_cell(const CertifiedRegionSpec& r, const double* y, size_t dim) {
+  size_t count = 1;
+  for (int m : r.n) count *= m > 0 ? static_cast<size_t>(m) : 0;
+  if (r.n.size() != dim || r.min.size() != dim || r.h.size() != dim || r.cells.size() != count)
+    throw Error("codegen: the certified region's grid is inconsistent (a bug)");
+  size_t k = 0;
+  for (size_t d = 0; d < r.n.size(); ++d) {
+    const double u = (y[d] - r.min[d]) / r.h[d];
+    if (!(u >= 0 && u < r.n[d])) return false;
+    k = k * static_cast<size_t>(r.n[d]) + static_cast<size_t>(u);
+  }
+  return r.cells[k] != 0;
+}
+
+}  // namespace
+
+EvaluatorSpec EvaluatorSpecN::two_state() const {
+  check_n_state(*this);
+  if (V.dimension() != 2)
+    throw Error(fmt::format("codegen: two_state() of a {}-state V", V.dimension()));
+  const auto& s = model.states;
+  if (equilibrium[1] != 0.0 || s[1].period)
+    throw Error(fmt::format(
+        "codegen: the 2-argument header takes x2 = omega as is: state {} of model {} must be "
+        "0 at the equilibrium (it is {}) and not periodic",
+        s[1].name, model.name, equilibrium[1]));
+  if (s[0].period && std::abs(*s[0].period - 2 * kPi) > 1e-12)
+    throw Error(fmt::format(
+        "codegen: the 2-argument header wraps delta with period 2 pi; state {} of model {} has "
+        "period {}",
+        s[0].name, model.name, *s[0].period));
+  EvaluatorSpec two;
+  two.V = Polynomial2(V.degree());
+  for (const auto& t : V.terms()) two.V.at(t.alpha[0], t.alpha[1]) = t.value;
+  two.level = level;
+  two.sep_delta = equilibrium[0];
+  two.name = name;
+  two.method = method;
+  two.inputs = inputs;
+  two.parameters = parameters;
+  two.wrap = s[0].period.has_value();
+  two.model = model;
+  two.certified = certified;
+  two.domain = level_domain(V, level_radius);
+  return two;
+}
+
+int evaluator_range_exponent(const EvaluatorSpecN& spec, CodegenPrecision precision) {
+  check_n_state(spec);
+  const bool is_double = precision == CodegenPrecision::kDouble;
+  const double limit = (is_double ? 1024 : 128) - 16;
+  const Monomials terms = monomials_of(spec.V);
+  // As evaluator_range: log2 of the largest term of V and ∇V at |x_i| < 2^e, plus log2 of the
+  // number of terms.
+  const auto fits = [&](int e) {
+    double worst = -1e300;
+    for (const auto& [alpha, c] : terms) {
+      const int top = *std::max_element(alpha.begin(), alpha.end());
+      worst = std::max(worst, std::log2(std::abs(c) * std::max(1, top)) + total_degree(alpha) * e);
+    }
+    return worst + std::log2(static_cast<double>(terms.size()) + 1) <= limit;
+  };
+  int e = is_double ? 26 : 12;
+  while (e >= 2 && !fits(e)) --e;
+  if (e < 2)
+    throw Error(fmt::format("codegen: V overflows {} already for |x| < 4 (coefficients too large)",
+                            is_double ? "double" : "float"));
+  return e;
+}
+
+std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions& options) {
+  validate_evaluator_name(spec.name);
+  check_n_state(spec);
+  if (spec.V.dimension() == 2) return generate_evaluator(spec.two_state(), options);
+  if (spec.V.degree() < 1) throw Error("codegen: the polynomial V has degree 0");
+  require_finite(spec.level, "the critical level");
+  const auto printer = make_printer(options.language, options.precision);
+  const CFamilyPrinter& pr = *printer;
+  const std::string& n = spec.name;
+  const std::string real = pr.real();
+  const int dim = spec.V.dimension();
+  const bool is_double = options.precision == CodegenPrecision::kDouble;
+  const int e = evaluator_range_exponent(spec, options.precision);
+  const double range = std::ldexp(1.0, e);
+  const auto& states = spec.model.states;
+
+  // Banner.
+  std::string states_text, periodic_text;
+  for (int i = 0; i < dim; ++i) {
+    states_text += fmt::format("{}x[{}] = {}", i ? ", " : "", i, state_text(states[i]));
+    if (states[i].period)
+      periodic_text += fmt::format("{}{} (period {})", periodic_text.empty() ? "" : ", ",
+                                   states[i].name, *states[i].period);
+  }
+  std::string body = fmt::format(
+      " * Lyapunov function V of model {} ({} states; {} V, {} {}), SPEC §7:\n"
+      " *   {}\n"
+      " *   {n}_value(x)          V\n"
+      " *   {n}_gradient(x, g)    g[i] = dV/dx[i]\n"
+      "{inside}"
+      " *   {n}_in_range(x)       finite and within {n}_range of the SEP\n"
+      " * x holds the absolute states, in order and in the model's units; V is a polynomial\n"
+      " * in y = x - {n}_equilibrium{} (nested Horner).\n"
+      " * {n}{decision} is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
+      " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n{warning}",
+      spec.model.name, dim, spec.method, pr.language_name(), real, spec.model.description,
+      periodic_text.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]", fmt::arg("n", n),
+      fmt::arg("decision", decision_suffix(spec.certified)),
+      fmt::arg("warning", sampled_warning(spec.certified, n)),
+      fmt::arg("inside",
+               spec.certified
+                   ? fmt::format(" *   {0}_is_inside(x)      {0}_is_inside_certified (the proved "
+                                 "region)\n",
+                                 n)
+                   : fmt::format(" *   {0}_is_inside_sampled(x)  V <= {0}_critical_level from "
+                                 "the SEP to the state,\n"
+                                 " *                         SAMPLED, NOT PROVED (see the "
+                                 "warning below)\n",
+                                 n)));
+  std::vector<std::pair<std::string, std::string>> rows = {
+      {"model", spec.model.name},
+      {"states", states_text},
+      {"method", spec.method},
+      {"degree", std::to_string(spec.V.degree())}};
+  rows.insert(rows.end(), spec.inputs.begin(), spec.inputs.end());
+  rows.emplace_back("critical level", fmt::format("{}", spec.level));
+  std::string eq;
+  for (int i = 0; i < dim; ++i) eq += fmt::format("{}{}", i ? ", " : "", spec.equilibrium[i]);
+  rows.emplace_back("equilibrium", eq);
+  rows.emplace_back("periodic", periodic_text.empty() ? "none" : periodic_text);
+  rows.emplace_back("range",
+                    fmt::format("|x[i] - equilibrium[i]| < 2^{} = {}{}", e, range,
+                                periodic_text.empty()
+                                    ? std::string()
+                                    : fmt::format(" (wrap error <= {:.2g})",
+                                                  4 * (is_double ? 0x1p-53 : 0x1p-24) * range)));
+  rows.emplace_back("language", fmt::format("{}, {}", pr.language_name(), real));
+  std::string out = banner_comment(body + banner_table(rows, spec.parameters));
+
+  const std::string guard = include_guard(n, options);
+  out += fmt::format("#ifndef {0}\n#define {0}\n\n", guard);
+  out += pr.preamble() + "\n" + pr.open_scope();
+  out += pr.real_constant(n + "_critical_level", spec.level);
+  out += pr.int_constant(n + "_degree", spec.V.degree());
+  out += pr.int_constant(n + "_states", dim);
+  out += pr.real_constant(n + "_range", range);
+  out += pr.real_array_constant(
+      n + "_equilibrium",
+      std::vector<double>(spec.equilibrium.data(), spec.equilibrium.data() + dim));
+  out += exponent_function(pr, n);
+
+  const std::string xs = fmt::format("const {} x[{}]", real, dim);
+  const int bias = is_double ? 1023 : 127;
+  out += fmt::format(
+      "\n/* 1 when every x[i] is finite and |x[i] - {0}_equilibrium[i]| < {0}_range (read from\n"
+      " * the exponent bits: holds under -ffast-math). */\n",
+      n);
+  out += pr.function_head(pr.bool_type(), n + "_in_range", xs) + " {\n";
+  out += fmt::format(
+      "  int i;\n"
+      "  for (i = 0; i < {1}; ++i)\n"
+      "    if (!({0}_exponent(x[i]) < {2} && {0}_exponent(x[i] - {0}_equilibrium[i]) < {3}))\n"
+      "      return 0;\n"
+      "  return 1;\n}}\n",
+      n, dim, 2 * bias + 1, bias + e);
+
+  // y = x − equilibrium, wrapped (the operations of shifted_state, lib/lyapunov_region.h).
+  out += fmt::format("\n/* y = x - {}_equilibrium{}. */\n", n,
+                     periodic_text.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]");
+  out +=
+      pr.function_head("void", n + "_shift", fmt::format("{}, {} y[{}]", xs, real, dim)) + " {\n";
+  for (int i = 0; i < dim; ++i) {
+    out += fmt::format("  y[{0}] = x[{0}] - {1}_equilibrium[{0}];\n", i, n);
+    if (states[i].period) {
+      const double p = *states[i].period;
+      out += fmt::format(
+          "  if (y[{0}] > {1} || y[{0}] <= -{1}) y[{0}] -= {2}*{3};\n", i, pr.literal(p / 2),
+          pr.literal(p),
+          pr.ceil_call(fmt::format("(y[{}] - {})/{}", i, pr.literal(p / 2), pr.literal(p))));
+    }
+  }
+  out += "}\n";
+
+  std::string locals;
+  for (int i = 0; i < dim; ++i) locals += fmt::format("  const {} x{} = y[{}];\n", real, i + 1, i);
+  const Monomials V = monomials_of(spec.V);
+  out += "\n/* V at shifted states y: nested Horner in x1 = y[0], then x2 = y[1], ... */\n";
+  out += pr.function_head(real, n + "_polynomial", fmt::format("const {} y[{}]", real, dim)) +
+         " {\n" + locals + fmt::format("  return {};\n}}\n", nested_horner(V, pr));
+
+  out += "\n/* V(x). */\n";
+  out += pr.function_head(real, n + "_value", xs) + " {\n";
+  out += fmt::format("  {0} y[{1}];\n  {2}_shift(x, y);\n  return {2}_polynomial(y);\n}}\n", real,
+                     dim, n);
+
+  out += "\n/* g[i] = dV/dx[i]. */\n";
+  out += pr.function_head("void", n + "_gradient", fmt::format("{}, {} g[{}]", xs, real, dim)) +
+         " {\n";
+  out += fmt::format("  {} y[{}];\n", real, dim);
+  out += fmt::format("  {}_shift(x, y);\n", n) + locals;
+  for (int i = 0; i < dim; ++i)
+    out +=
+        fmt::format("  g[{}] = {};\n", i, nested_horner(derivative(V, static_cast<size_t>(i)), pr));
+  out += "}\n";
+
+  if (!spec.certified) {
+    const int m = spec.V.degree();
+    if (m < 2) throw Error("codegen: the segment test needs a V of degree >= 2");
+    std::vector<std::pair<int, double>> low;
+    for (const auto& t : spec.V.terms())
+      if (total_degree(t.alpha) < 2) low.emplace_back(total_degree(t.alpha), t.value);
+    require_second_order(low);
+    out += segment_helpers(pr, n, m, level_domain(spec.V, spec.level_radius));
+    out += segment_comment(n, "y = x - equilibrium (wrapped)");
+    out += pr.function_head(pr.bool_type(), n + "_is_inside_sampled", xs) + " {\n";
+    out += fmt::format(
+        "  {0} y[{2}], pw[{2}][{3}], v[{3}], r;\n"
+        "{4}"
+        "  int i, k, zero = 1;\n"
+        "  if (!{1}_in_range(x)) return 0;\n"
+        "  {1}_shift(x, y);\n"
+        "  r = 0;\n"
+        "  for (i = 0; i < {2}; ++i)\n"
+        "    for (k = 0; k < {2}; ++k) r += {1}_domain[i*{2} + k]*y[i]*y[k];\n"
+        "  if (!(r <= 1)) return 0;\n"
+        "  for (i = 0; i < {2}; ++i) zero = zero && y[i] == 0;\n"
+        "  if (zero) return 1;\n"
+        "  for (i = 0; i < {2}; ++i) {{\n"
+        "    pw[i][0] = 1;\n"
+        "    for (k = 1; k <= {5}; ++k) pw[i][k] = pw[i][k - 1]*y[i];\n"
+        "  }}\n"
+        "  for (k = 0; k <= {5}; ++k) v[k] = 0;\n",
+        real, n, dim, m + 1, segment_locals(pr, m), m);
+    for (const auto& t : spec.V.terms()) {  // RayPolynomialN's order: by degree, graded order
+      std::string term = pr.literal(t.value);
+      for (int i = 0; i < dim; ++i)
+        if (t.alpha[static_cast<size_t>(i)] > 0)
+          term += fmt::format("*pw[{}][{}]", i, t.alpha[static_cast<size_t>(i)]);
+      out += fmt::format("  v[{}] += {};\n", total_degree(t.alpha), term);
+    }
+    out += segment_statements(n, m);
+  } else {
+    std::vector<std::string> min_names;
+    for (int d = 0; d < dim; ++d)
+      min_names.push_back(fmt::format("{}_certified_x{}_min", n, d + 1));
+    out += certified_constants(*spec.certified, static_cast<size_t>(dim), n, min_names, "y", pr);
+    out += "\n/* Inside the certified region: every state here settles on the SEP (a proof). */\n";
+    out += pr.function_head(pr.bool_type(), n + "_is_inside_certified", xs) + " {\n";
+    out += fmt::format("  {} y[{}], u;\n  int k = 0;\n  if (!{}_in_range(x)) return 0;\n", real,
+                       dim, n);
+    out += fmt::format("  {}_shift(x, y);\n", n);
+    for (int d = 1; d <= dim; ++d)
+      out += fmt::format(
+          "  u = (y[{0}] - {1}_certified_x{2}_min) / {1}_certified_h{2};\n"
+          "  if (!(u >= 0 && u < {1}_certified_n{2})) return 0;\n"
+          "  k = k * {1}_certified_n{2} + (int)u;\n",
+          d - 1, n, d);
+    out += fmt::format(
+        "  if (!(({0}_certified_cells[k / 8] >> (k % 8)) & 1)) return 0;\n"
+        "  return {0}_polynomial(y) <= {0}_certified_level;\n}}\n",
+        n);
+    out += fmt::format(
+        "\n/* The default decision when the region is certified: {0}_is_inside_certified. */\n", n);
+    out += pr.function_head(pr.bool_type(), n + "_is_inside", xs) +
+           fmt::format(" {{\n  return {}_is_inside_certified(x);\n}}\n", n);
+  }
+
+  out += pr.close_scope();
+  out += fmt::format("\n#endif /* {} */\n", guard);
+  return out;
+}
+
+void write_evaluator(const std::string& path, const EvaluatorSpecN& spec,
+                     const CodegenOptions& options) {
+  write_file_atomically(path, generate_evaluator(spec, options), "codegen");
+}
+
+bool evaluator_is_inside(const EvaluatorSpecN& spec, CodegenPrecision precision,
+                         const Eigen::VectorXd& x) {
+  check_n_state(spec);
+  if (spec.V.dimension() == 2) return evaluator_is_inside(spec.two_state(), precision, x[0], x[1]);
+  if (x.size() != spec.V.dimension())
+    throw Error(
+        fmt::format("codegen: a state of {} numbers for {} states", x.size(), spec.V.dimension()));
+  const double range = std::ldexp(1.0, evaluator_range_exponent(spec, precision));
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    if (!(std::isfinite(x[i]) && std::abs(x[i] - spec.equilibrium[i]) < range)) return false;
+  if (spec.certified) return evaluator_is_inside_certified(spec, x);
+  return LyapunovRegionN{spec.V, spec.level, spec.equilibrium, periods_of(spec.model),
+                         spec.level_radius}
+      .contains(x);
+}
+
+bool evaluator_is_inside_certified(const EvaluatorSpec& spec, double delta, double omega) {
+  if (!spec.certified) return false;
+  const double x1 = shifted_delta(delta, spec.sep_delta, spec.wrap);
+  const double y[2] = {x1, omega};
+  return in_certified_cell(*spec.certified, y, 2) &&
+         spec.V.value(x1, omega) <= spec.certified->level;
+}
+
+bool evaluator_is_inside_certified(const EvaluatorSpecN& spec, const Eigen::VectorXd& x) {
+  check_n_state(spec);
+  if (x.size() != spec.V.dimension())
+    throw Error(
+        fmt::format("codegen: a state of {} numbers for {} states", x.size(), spec.V.dimension()));
+  if (spec.V.dimension() == 2) return evaluator_is_inside_certified(spec.two_state(), x[0], x[1]);
+  if (!spec.certified) return false;
+  const Eigen::VectorXd y = shifted_state(x, spec.equilibrium, periods_of(spec.model));
+  return in_certified_cell(*spec.certified, y.data(), static_cast<size_t>(y.size())) &&
+         spec.V.value(y) <= spec.certified->level;
+}
+
+}  // namespace lyapkit

@@ -1,0 +1,61 @@
+#include "solvers/gfl/reset_trigger.h"
+
+#include <fmt/format.h>
+
+#include "lib/error.h"
+#include "solvers/certify/certified_evaluator.h"
+
+namespace lyapkit {
+
+std::optional<double> ResetTrigger::level() const {
+  if (region == TriggerRegion::kSampled) return spec.level;
+  if (spec.certified) return spec.certified->level;
+  return std::nullopt;
+}
+
+double ResetTrigger::value(double delta, double omega) const {
+  return spec.V.value(shifted_delta(delta, spec.sep_delta, spec.wrap), omega);
+}
+
+bool ResetTrigger::inside(double delta, double omega) const {
+  if (region == TriggerRegion::kCertified && !spec.certified) return false;
+  return evaluator_is_inside(spec, CodegenPrecision::kDouble, delta, omega);
+}
+
+bool ResetTrigger::inside_sampled(double delta, double omega) const {
+  return LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap}.contains(delta, omega);
+}
+
+ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubov,
+                                TriggerRegion region, CertifyOptions certify_options) {
+  if (!zubov.level.c)
+    throw Error("simulate: the Zubov V has no finite critical level: " + zubov.level.message);
+  ResetTrigger trigger;
+  trigger.spec.V = zubov.zu.V;
+  trigger.spec.level = *zubov.level.c;
+  trigger.spec.sep_delta = model.sep_delta();
+  trigger.region = region;
+  trigger.level_verified = zubov.level.verified;
+  trigger.level_message = zubov.level.message;
+  if (region == TriggerRegion::kSampled) {
+    trigger.certificate_message = "not proved: the sampled region was asked for";
+    return trigger;
+  }
+  certify_options.estimate_cct = false;
+  const CertifyResultN r = as_n(certify(model, zubov.zu.V, *zubov.level.c, certify_options));
+  if (r.c_certified) {
+    add_certified_region(trigger.spec, r);
+    trigger.certificate_message =
+        fmt::format("certified level {:.6f} ({} level proofs)", *r.c_certified, r.proofs);
+  } else {
+    trigger.certificate_message = "no certified level, every state judged outside: " + r.message;
+  }
+  return trigger;
+}
+
+ResetTrigger make_zubov_trigger(const GflModel& model, const ZubovLyapunovOptions& options,
+                                TriggerRegion region) {
+  return make_reset_trigger(model, build_zubov_lyapunov(model, options, "simulate"), region);
+}
+
+}  // namespace lyapkit

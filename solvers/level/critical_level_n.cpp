@@ -1,0 +1,427 @@
+#include "solvers/level/critical_level_n.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <boost/math/special_functions/erf.hpp>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <utility>
+#include <vector>
+
+#include "lib/error.h"
+#include "lib/units.h"
+#include "solvers/level/critical_level_internal.h"
+
+namespace lyapkit {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kMaxDirections = 1000000;
+constexpr int kMaxRefineEvaluations = 400;
+constexpr int kMaxCriticalPointEvaluations = 1000;
+// The constrained refinement replaces a level only when it lowers it by more than this
+// fraction: below it the gain is the optimiser's noise (it sees the field's last bits, which
+// may differ between runs with the memory alignment of the vectorised field), and the level
+// stays the ray search's, bit for bit.
+constexpr double kSignificantDrop = 1e-12;
+constexpr double kDistinctSpacings = 4.0;
+
+struct Candidate {
+  Eigen::VectorXd u;  // direction on the unit sphere
+  double r = 0, value = kInf;
+  Eigen::VectorXd x;    // the point of the level (empty when capped)
+  bool capped = false;  // the march stopped above the cap: value is only a lower bound
+};
+
+bool significantly_lower(const Candidate& a, const Candidate& b) {
+  return a.value < b.value - kSignificantDrop * std::abs(b.value);
+}
+
+std::vector<double> radial_grid(const CriticalLevelNOptions& o) {
+  std::vector<double> radii;
+  for (double r = o.r_min; r < 1.0; r += std::min(o.radial_growth * r, o.radial_resolution))
+    radii.push_back(r * o.radius);
+  radii.push_back(o.radius);
+  return radii;
+}
+
+class RaySearch {
+ public:
+  RaySearch(const PolynomialN& V, const VectorFieldN& f, const Eigen::MatrixXd& t,
+            const CriticalLevelNOptions& o)
+      : V_(V), f_(f), t_(t), radii_(radial_grid(o)) {}
+
+  Eigen::VectorXd point(const Eigen::VectorXd& u, double r) const { return r * (t_ * u); }
+  double vdot(const Eigen::VectorXd& x) const { return V_.gradient(x).dot(f_(x)); }
+  // x = T z.
+  Eigen::VectorXd from_metric(const double* z, int n) const {
+    return t_ * Eigen::Map<const Eigen::VectorXd>(z, n);
+  }
+
+  // The largest level whose first crossing on the ray comes before the first root of V̇ (or
+  // the first V ≤ 0), bisected; value ∞ when V̇ < 0 and V > 0 on the whole ray. Stops once V
+  // exceeds `cap` (the value is then only a lower bound above cap).
+  Candidate first_root(const Eigen::VectorXd& u, double cap = kInf) const {
+    Candidate c{u, 0.0, kInf, {}};
+    const Eigen::VectorXd w = t_ * u;
+    const RayPolynomialN ray = V_.along(w);
+    const auto vdot_at = [&](double r) { return ray.value_and_gradient(r).second.dot(f_(r * w)); };
+    const auto value = [&](double r) { return ray.value(r); };
+    const auto sample = [&](double r) { return std::pair{value(r), vdot_at(r)}; };
+    const internal::RayMarch march = internal::march_to_first_root(
+        radii_, cap, internal::pointwise_samples(radii_, sample), vdot_at, value);
+    c.value = march.value;
+    c.capped = march.capped;
+    if (std::isfinite(march.value) && !march.capped) {
+      c.r = march.r;
+      c.x = march.r * w;
+    }
+    return c;
+  }
+
+  // NLopt (Nelder-Mead) over the direction: min of the first-root level on rays
+  // u(t) = normalize(u0 + Σ t_i e_i), e_i an orthonormal basis of the tangent space at u0 and
+  // |t_i| ≤ the search spacing. Every value it sees is a genuine first-root level.
+  Candidate refine(const Candidate& start, double spacing) const {
+    if (start.capped || !std::isfinite(start.value)) return start;
+    const int n = static_cast<int>(start.u.size());
+    // Householder-free tangent basis: the last n − 1 columns of a QR of u0.
+    const Eigen::HouseholderQR<Eigen::MatrixXd> qr(Eigen::MatrixXd(start.u));
+    const Eigen::MatrixXd basis = Eigen::MatrixXd(qr.householderQ()).rightCols(n - 1);
+    struct Data {
+      const RaySearch* self;
+      const Eigen::VectorXd* u0;
+      const Eigen::MatrixXd* basis;
+      Candidate best;
+    } data{this, &start.u, &basis, start};
+    auto objective = [](unsigned m, const double* t, double*, void* p) {
+      auto* d = static_cast<Data*>(p);
+      const Eigen::VectorXd u =
+          (*d->u0 + *d->basis * Eigen::Map<const Eigen::VectorXd>(t, m)).normalized();
+      const Candidate c = d->self->first_root(u);
+      if (c.value < d->best.value) d->best = c;
+      return std::isfinite(c.value) ? c.value : HUGE_VAL;
+    };
+    try {
+      nlopt::opt opt(nlopt::LN_NELDERMEAD, n - 1);
+      opt.set_min_objective(objective, &data);
+      opt.set_lower_bounds(std::vector<double>(n - 1, -spacing));
+      opt.set_upper_bounds(std::vector<double>(n - 1, spacing));
+      opt.set_initial_step(std::vector<double>(n - 1, 0.25 * spacing));
+      opt.set_xtol_abs(1e-10);
+      opt.set_ftol_rel(1e-13);
+      opt.set_maxeval(kMaxRefineEvaluations);
+      std::vector<double> t(n - 1, 0.0);
+      double ft = 0;
+      try {
+        opt.optimize(t, ft);
+      } catch (const nlopt::roundoff_limited&) {
+        // data.best holds the best first root seen.
+      }
+    } catch (const std::exception& e) {
+      throw Error(fmt::format("critical_level_n: NLopt failed: {}", e.what()));
+    }
+    return data.best;
+  }
+
+  // NLopt (COBYLA): min V(T z) s.t. V̇(T z) = 0 for z within 10% of |z0| of the candidate's
+  // z0 = T⁻¹x (the metric's coordinates), then snapped back to the first root on the ray
+  // through the result, so only a genuine first-root value is returned (as in 2 states).
+  Candidate refine_critical_point(const Candidate& start) const {
+    if (start.capped || !std::isfinite(start.value) || start.x.size() == 0) return start;
+    const int n = static_cast<int>(start.u.size());
+    const Eigen::VectorXd z0 = start.r * start.u;
+    struct Data {
+      const RaySearch* self;
+    } data{this};
+    auto objective = [](unsigned m, const double* z, double*, void* p) {
+      const auto* self = static_cast<const Data*>(p)->self;
+      return self->V_.value(self->from_metric(z, static_cast<int>(m)));
+    };
+    auto constraint = [](unsigned m, const double* z, double*, void* p) {
+      const auto* self = static_cast<const Data*>(p)->self;
+      return self->vdot(self->from_metric(z, static_cast<int>(m)));
+    };
+    try {
+      nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(n));
+      opt.set_min_objective(objective, &data);
+      opt.add_equality_constraint(constraint, &data, 1e-12);
+      const double h = 0.1 * z0.norm();
+      std::vector<double> lo(static_cast<size_t>(n)), hi(lo), z(lo);
+      for (int i = 0; i < n; ++i) {
+        z[static_cast<size_t>(i)] = z0[i];
+        lo[static_cast<size_t>(i)] = z0[i] - h;
+        hi[static_cast<size_t>(i)] = z0[i] + h;
+      }
+      opt.set_lower_bounds(lo);
+      opt.set_upper_bounds(hi);
+      opt.set_initial_step(std::vector<double>(static_cast<size_t>(n), 0.1 * h));
+      opt.set_xtol_rel(1e-12);
+      opt.set_maxeval(kMaxCriticalPointEvaluations);
+      double fz = 0;
+      try {
+        opt.optimize(z, fz);
+      } catch (const nlopt::roundoff_limited&) {
+        // z holds the best point found; still usable.
+      }
+      const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(z.data(), n).normalized();
+      if (!u.allFinite()) return start;
+      const Candidate c = first_root(u);
+      return significantly_lower(c, start) ? c : start;
+    } catch (const std::exception& e) {
+      throw Error(fmt::format("critical_level_n: NLopt failed: {}", e.what()));
+    }
+  }
+
+  // The star-shaped part of {V < c} on the check directions: V reaches c within the radius,
+  // with V̇ < 0 at the samples before it and V > 0 on the whole segment (segment_verdict). Empty
+  // string when it passes; on V̇ ≥ 0 inside, *violation is that direction (a lower candidate between
+  // the search rays).
+  std::string verify(double c, const std::vector<Eigen::VectorXd>& directions,
+                     std::optional<Eigen::VectorXd>* violation) const {
+    *violation = std::nullopt;
+    const double rel = 1e-9 * std::max(1.0, std::abs(c));
+    for (const auto& u : directions) {
+      const Eigen::VectorXd w = t_ * u;
+      const RayPolynomialN ray = V_.along(w);
+      bool reached = false;
+      size_t k = 0;
+      for (; k < radii_.size(); ++k) {
+        const double r = radii_[k], v = ray.value(r);
+        if (v >= c - rel) {
+          reached = true;
+          break;
+        }
+        const Eigen::VectorXd x = r * w;
+        if (!(v > 0)) return fmt::format("V <= 0 inside {{V < c}} at ({:.6g})", fmt::join(x, ", "));
+        if (ray.value_and_gradient(r).second.dot(f_(x)) >= 0) {
+          if (first_root(u).value >= c - rel) {  // tangency at the root itself
+            reached = true;
+            break;
+          }
+          *violation = u;
+          return fmt::format("V̇ >= 0 inside {{V < c}} at ({:.6g}), V = {:.6g}", fmt::join(x, ", "),
+                             v);
+        }
+      }
+      if (!reached)
+        return fmt::format("{{V < c}} is not bounded within the search radius along ({:.4f})",
+                           fmt::join(u, ", "));
+      // V on the whole segment below the last sample under c.
+      const std::string problem = k == 0 ? std::string()
+                                         : internal::segment_problem(internal::ray_segment(
+                                               ray.coefficients(), radii_[k - 1], c));
+      if (!problem.empty()) return fmt::format("{} along ({:.4f})", problem, fmt::join(u, ", "));
+    }
+    return {};
+  }
+
+ private:
+  const PolynomialN& V_;
+  const VectorFieldN& f_;
+  const Eigen::MatrixXd& t_;
+  std::vector<double> radii_;
+};
+
+// T with xᵀ P x = |u|² for x = T u, P the symmetric matrix of V's quadratic part.
+Eigen::MatrixXd metric_map(const PolynomialN& V) {
+  const int n = V.dimension();
+  const Eigen::MatrixXd p = quadratic_form(n, V.part(2));
+  const Eigen::LLT<Eigen::MatrixXd> llt(p);
+  if (!p.allFinite() || llt.info() != Eigen::Success)
+    throw Error("critical_level_n: V's quadratic part must be positive definite");
+  // P = L Lᵀ, T = L⁻ᵀ.
+  return llt.matrixU().solve(Eigen::MatrixXd::Identity(n, n));
+}
+
+}  // namespace
+
+void CriticalLevelNOptions::validate(const char* where) const {
+  const auto require = [where](bool ok, const char* field, const char* rule, double got) {
+    if (!ok) throw Error(fmt::format("{}: {} must be {}, got {}", where, field, rule, got));
+  };
+  require(std::isfinite(radius) && radius > 0, "radius", "a finite number > 0 (sqrt of V_2)",
+          radius);
+  require(directions >= 8 && directions <= kMaxDirections, "directions", "8..1000000", directions);
+  require(verify_directions >= 8 && verify_directions <= kMaxDirections, "verify_directions",
+          "8..1000000", verify_directions);
+  require(r_min > 0 && r_min < 1, "r_min", "in (0, 1)", r_min);
+  require(radial_growth > 0 && radial_growth <= 1, "radial_growth", "in (0, 1]", radial_growth);
+  require(radial_resolution >= 1e-6 && radial_resolution <= 0.1, "radial_resolution",
+          "in [1e-6, 0.1]", radial_resolution);
+  require(refine_starts >= 0 && refine_starts <= directions, "refine_starts", "0..directions",
+          refine_starts);
+}
+
+VectorFieldN shifted_field(const System& system, const Eigen::VectorXd& equilibrium) {
+  if (equilibrium.size() != system.dimension())
+    throw Error(fmt::format("shifted_field: equilibrium has {} numbers, {} has {} states",
+                            equilibrium.size(), system.name(), system.dimension()));
+  return [&system, equilibrium](const Eigen::VectorXd& x) { return system.rhs(x + equilibrium); };
+}
+
+std::vector<Eigen::VectorXd> sphere_directions(int n, int count, double offset) {
+  LYAPKIT_ASSERT(n >= 2 && count >= 1 && offset >= 0 && offset < 1);
+  std::vector<Eigen::VectorXd> out;
+  if (n == 2) {
+    for (int k = 0; k < count; ++k) {
+      const double theta = 2.0 * kPi * (k + offset) / count;
+      out.push_back(Eigen::Vector2d(std::cos(theta), std::sin(theta)));
+    }
+    return out;
+  }
+  if (n == 3) {  // the spherical Fibonacci lattice
+    const double golden = 0.5 * (1.0 + std::sqrt(5.0));
+    for (int k = 0; k < count; ++k) {
+      const double z = 1.0 - 2.0 * (k + 0.5) / count, rho = std::sqrt(1.0 - z * z);
+      const double phi = 2.0 * kPi * std::fmod(k / golden + offset, 1.0);
+      out.push_back(Eigen::Vector3d(rho * std::cos(phi), rho * std::sin(phi), z));
+    }
+    return out;
+  }
+  // Roberts' R_n: alpha_j = φ_n^-(j+1), φ_n the positive root of x^(n+1) = x + 1.
+  double phi = 2.0;
+  for (int it = 0; it < 64; ++it) phi = std::pow(1.0 + phi, 1.0 / (n + 1));
+  Eigen::VectorXd alpha(n);
+  for (int j = 0; j < n; ++j) alpha[j] = std::pow(1.0 / phi, j + 1);
+  for (int k = 0; k < count; ++k) {
+    Eigen::VectorXd g(n);
+    for (int j = 0; j < n; ++j) {
+      double s = std::fmod(offset + alpha[j] * (k + 1), 1.0);
+      s = std::clamp(s, 1e-12, 1.0 - 1e-12);
+      g[j] = std::sqrt(2.0) * boost::math::erf_inv(2.0 * s - 1.0);  // inverse normal CDF
+    }
+    out.push_back(g.normalized());
+  }
+  return out;
+}
+
+CriticalLevelNResult critical_level_n(const PolynomialN& V, const VectorFieldN& f,
+                                      const CriticalLevelNOptions& options) {
+  options.validate("critical_level_n");
+  if (V.degree() < 2 || V.dimension() < 2)
+    throw Error(
+        fmt::format("critical_level_n: V must have >= 2 variables and degree >= 2, got {} "
+                    "and {}",
+                    V.dimension(), V.degree()));
+  if (!f) throw Error("critical_level_n: no vector field given");
+  const int n = V.dimension();
+  const Eigen::MatrixXd t = metric_map(V);
+  const RaySearch search(V, f, t, options);
+
+  // A coarse pass (every 8th direction) gives a cap; the rest stop marching above it.
+  const auto directions = sphere_directions(n, options.directions, 0.0);
+  std::vector<Candidate> rays(directions.size());
+  double cap = kInf;
+  for (int pass : {0, 1})
+    for (size_t k = 0; k < directions.size(); ++k) {
+      if ((k % 8 == 0) != (pass == 0)) continue;
+      rays[k] = search.first_root(directions[k], pass ? cap : kInf);
+      cap = std::min(cap, rays[k].value);
+    }
+  std::sort(rays.begin(), rays.end(),
+            [](const Candidate& a, const Candidate& b) { return a.value < b.value; });
+  CriticalLevelNResult result;
+  if (!std::isfinite(rays.front().value)) {
+    result.message = fmt::format(
+        "V̇ < 0 on all {} directions up to the search radius {:g}: no finite critical level "
+        "there",
+        options.directions, options.radius);
+    return result;
+  }
+  const double ray_best = rays.front().value;
+  Candidate best = rays.front();
+  // Angular spacing of the search directions: (area of the unit sphere / count)^(1/(n−1)).
+  const double area = 2.0 * std::pow(kPi, 0.5 * n) / std::tgamma(0.5 * n);
+  const double spacing = std::pow(area / options.directions, 1.0 / (n - 1));
+  // A start refined over the direction, then as a constrained minimum of V on V̇ = 0.
+  const auto refine = [&](const Candidate& start) {
+    const Candidate directed = search.refine(start, spacing);
+    const Candidate constrained = search.refine_critical_point(directed);
+    return significantly_lower(constrained, directed) ? constrained : directed;
+  };
+  for (int k = 0; k < options.refine_starts && std::isfinite(rays[k].value); ++k) {
+    const Candidate c = search.refine(rays[k], spacing);
+    if (c.value < best.value) best = c;
+  }
+  if (const Candidate c = search.refine_critical_point(best); significantly_lower(c, best))
+    best = c;
+  // The best rays often share one basin: the constrained search also starts from the best ray
+  // of up to refine_starts others, each more than kDistinctSpacings search spacings from every
+  // start before it (a critical point between the search rays, below the rays' levels).
+  std::vector<const Candidate*> distinct;
+  for (const Candidate& ray : rays) {
+    if (static_cast<int>(distinct.size()) >= options.refine_starts || !std::isfinite(ray.value))
+      break;
+    bool far = true;
+    for (const Candidate* s : distinct)
+      far = far && std::acos(std::clamp(ray.u.dot(s->u), -1.0, 1.0)) > kDistinctSpacings * spacing;
+    if (!far) continue;
+    distinct.push_back(&ray);
+    const Candidate c = search.refine_critical_point(ray);
+    if (significantly_lower(c, best)) best = c;
+  }
+
+  const auto check = sphere_directions(n, options.verify_directions, 0.5);
+  const auto checked = internal::check_level<Eigen::VectorXd>(
+      best,
+      [&](double c, std::optional<Eigen::VectorXd>* violation) {
+        return search.verify(c, check, violation);
+      },
+      [&](const Eigen::VectorXd& u) { return refine(search.first_root(u)); });
+  internal::set_verdict(result, checked);
+  const std::string& problem = checked.problem;
+  best = checked.best;
+  result.message = fmt::format(
+      "min of V on V̇=0 (first root on rays) at ({:.6g}); {} directions, best ray {:.8g}, "
+      "refined {:.8g}, {} re-check(s); {}",
+      fmt::join(best.x, ", "), options.directions, ray_best, best.value, checked.rechecks,
+      result.verified ? fmt::format("sublevel set bounded with V > 0, V̇ < 0 on {} check "
+                                    "directions",
+                                    options.verify_directions)
+                      : (best.value > 0 ? "check failed: " + problem : std::string("c <= 0")));
+  return result;
+}
+
+double sublevel_area_n(const PolynomialN& V, double c, const CriticalLevelNOptions& options) {
+  options.validate("critical_level_n");
+  if (V.dimension() != 2)
+    throw Error(fmt::format("sublevel_area_n: V must have 2 states, got {}", V.dimension()));
+  const Eigen::MatrixXd t = metric_map(V);
+  // A ray through the pass of V at the critical level (x_star) grazes c: a local maximum of V
+  // this close below c is the region's edge there, not a way out into a far valley.
+  constexpr double kGraze = 1e-3;
+  const int steps = static_cast<int>(std::ceil(1.0 / options.radial_resolution));
+  const int n = options.verify_directions;
+  double sum = 0;
+  for (const Eigen::VectorXd& u : sphere_directions(2, n, 0.5)) {
+    const RayPolynomialN ray = V.along(t * u);
+    double rc = options.radius, before = 0;
+    for (int k = 1; k <= steps; ++k) {
+      double lo = options.radius * (k - 1) / steps, hi = options.radius * k / steps;
+      const double v = ray.value(hi);
+      if (v < c) {
+        if (v < before && before >= (1 - kGraze) * c) {
+          rc = lo;
+          break;
+        }
+        before = v;
+        continue;
+      }
+      for (int it = 0; it < 60 && hi - lo > 1e-14 * hi; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (ray.value(mid) < c ? lo : hi) = mid;
+      }
+      rc = 0.5 * (lo + hi);
+      break;
+    }
+    sum += rc * rc;
+  }
+  return 0.5 * std::abs(t.determinant()) * sum * (2.0 * kPi / n);
+}
+
+}  // namespace lyapkit

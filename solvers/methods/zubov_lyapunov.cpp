@@ -1,0 +1,102 @@
+#include "solvers/methods/zubov_lyapunov.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "lib/error.h"
+#include "symbolic/dynamics.h"
+
+namespace lyapkit {
+
+void ZubovLyapunovOptions::validate(const char* where) const {
+  if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
+    throw Error(fmt::format("{}: degree must be {}..{}, got {}", where, kMinZubovDegree,
+                            kMaxZubovDegree, degree));
+  if (rays < kMinLevelRays || rays > kMaxLevelRays)
+    throw Error(
+        fmt::format("{}: rays must be {}..{}, got {}", where, kMinLevelRays, kMaxLevelRays, rays));
+}
+
+ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOptions& options,
+                                   const char* where,
+                                   const std::function<void(const std::string&)>& progress) {
+  options.validate(where);
+  const StageModel& post = model.stage(Stage::kPostFault);
+  ZubovOptions zo;
+  zo.degree = options.degree;
+  zo.q = options.phi;
+  zo.phi_higher = options.phi_higher;
+  zo.arithmetic = options.arithmetic;
+  zo.form = options.form;
+  const TaylorSystem system = taylor_gfl(post, model.sep_delta(), {options.degree - 1});
+  ZubovLyapunov build{zubov(system, zo), {}};
+  if (progress)
+    progress(fmt::format("M = {}: V built, finding the critical level", options.degree));
+  CriticalLevelOptions lo;
+  lo.rays = options.rays;
+  build.level = critical_level(build.zu.V, post_fault_field(model), lo);
+  if (build.level.c && !std::isfinite(*build.level.c))
+    throw Error(fmt::format("{}: the critical level of V^({}) is not finite ({})", where,
+                            options.degree, *build.level.c));
+  return build;
+}
+
+ZubovVerdict zubov_verdict(const std::optional<double>& c, bool level_verified,
+                           bool ecct_conservative) {
+  ZubovVerdict v;
+  v.verified = c.has_value() && level_verified;
+  v.conservative = v.verified && ecct_conservative;
+  return v;
+}
+
+double verified_level(const std::optional<double>& c, bool level_verified, const std::string& what,
+                      const std::string& level_message) {
+  if (!zubov_verdict(c, level_verified, false).verified)
+    throw Error(fmt::format(
+        "codegen: the critical level of {} failed its sampled check, so there is no level to "
+        "prove or to decide with: {}",
+        what, level_message));
+  return *c;
+}
+
+EvaluatorSpec zubov_evaluator_spec(const GflModel& model, const ZubovLyapunov& build,
+                                   const ZubovLyapunovOptions& options) {
+  const auto& q = options.phi;
+  EvaluatorSpec spec;
+  spec.level = verified_level(
+      build.level.c, build.level.verified,
+      fmt::format("Zubov V^({}) with phi = ({:g}, {:g}, {:g})", options.degree, q[0], q[1], q[2]),
+      build.level.message);
+  spec.V = build.zu.V;
+  spec.sep_delta = model.sep_delta();
+  spec.method = "zubov";
+  spec.inputs = {
+      {"phi",
+       fmt::format("q0 x1^2 + q1 x1 x2 + q2 x2^2, (q0, q1, q2) = ({}, {}, {})", q[0], q[1], q[2])},
+      {"arithmetic", arithmetic_name(options.arithmetic)},
+      {"level status",
+       fmt::format("{} (sampled check on rays: {})", critical_level_status_name(build.level.status),
+                   build.level.verified ? "passed" : "failed")},
+      {"level rays", std::to_string(options.rays)},
+  };
+  if (build.zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build.zu.message);
+  spec.inputs.emplace_back("rf", fmt::format("{} ohm", model.params().Rf_ohm));
+  add_parameters(spec, model.params());
+  return spec;
+}
+
+std::vector<int> zubov_degree_sweep(int first, int last, int step, const char* where) {
+  if (!(kMinZubovDegree <= first && first <= last && last <= kMaxZubovDegree && step >= 1))
+    throw Error(
+        fmt::format("{}: degrees A:B:S must have {} <= A <= B <= {} and S >= 1, got {}:{}:{}",
+                    where, kMinZubovDegree, kMaxZubovDegree, first, last, step));
+  std::vector<int> degrees;
+  for (int m = first; m <= last; m += step) {
+    degrees.push_back(m);
+    if (last - m < step) break;  // m + step would pass last (or overflow)
+  }
+  return degrees;
+}
+
+}  // namespace lyapkit
