@@ -209,8 +209,10 @@ std::vector<std::string> lines_of(const std::filesystem::path& path) {
 // is left as it was.
 TEST(CliSweep, ResumeRefusesAFileOfAnotherSweepAndLeavesItUntouched) {
   TempDir dir;
-  sweep_to("--grid Xc=0.3:0.4:0.1 --what zubov --degree 6 --uncertified", dir.file("zubov.jsonl"));
-  sweep_to("--grid Ki=100:300:100 --shard 0/2", dir.file("shard0.jsonl"));  // indices 0 and 2
+  // One worker each, so that the records are in point order (with more, in order of completion).
+  sweep_to("--grid Xc=0.3:0.4:0.1 --what zubov --degree 6 --uncertified --threads 1",
+           dir.file("zubov.jsonl"));
+  sweep_to("--grid Ki=100:300:100 --shard 0/2 --threads 1", dir.file("shard0.jsonl"));  // 0, 2
   const std::string zubov_line = lines_of(dir.file("zubov.jsonl")).at(0);
   const std::string ki_line = lines_of(dir.file("shard0.jsonl")).at(0);  // point 0, Ki = 100
   struct Case {
