@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
 # AddressSanitizer + UndefinedBehaviorSanitizer build of the project in its own folder (default
-# build-sanitize/), then its ctest suite there: the lib, CLI (apps) and Slurm tests, which run
-# every command and so the library code behind each one instrumented, and the install test,
-# whose outside project is linked with the same flags. The symbolic and solvers unit tests (numeric pins) run
-# in the normal build only, to keep CI's time. Usage: scripts/sanitize.sh [BUILD_DIR]
+# build-sanitize/), then its ctest suite there: the tests that feed the program untrusted input —
+# the lib units, the CLI's argument and bad-input tests, the hardening suites (every command on
+# hostile and on good input), the certificate files, the case files and the sweep's resume files —
+# and the install test, whose outside project is linked with the same flags. The numeric suites
+# (symbolic, solvers, the per-command CLI tests, Slurm) run in the normal build only, to keep CI's
+# time: they drive the same library code through the same entry points.
+# Usage: scripts/sanitize.sh [BUILD_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build-sanitize}
@@ -18,6 +21,12 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -
 export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$PWD}"  # paths relative to the tree: reused across clones
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)
+# Not the explorer server's tests: it forks each computation from its thread pool, and GCC 12's
+# ASan allocator takes no lock around fork(), so a child can inherit its mutex held by another
+# thread and hang; glibc's malloc, in the normal build, is fork-safe, and they run there. Nor
+# CliModelFuzz: it starts the program 476 times, 0.8 s each instrumented; the loading paths it
+# drives run here in the model-file hardening tests.
+units='^(lib_.*|apps_cli_test|apps_cli_hardening_.*|apps_cli_certificate_test|apps_cli_network_test|apps_cli_sweep_test)$'
 start=$SECONDS
 # -O1 without -g keeps the instrumented build and suite fast enough for CI (reports still name
 # functions); benchmarks are not tests.
@@ -25,23 +34,12 @@ cmake -S . -B "$build" "${generator[@]}" "${launcher[@]}" -DCMAKE_BUILD_TYPE=Rel
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1" \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_C_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" \
   -DCMAKE_SHARED_LINKER_FLAGS="$flags" -DLYAPKIT_BUILD_BENCHMARKS=OFF \
-  -DLYAPKIT_TEST_LAYERS="lib;apps;slurm" \
+  -DLYAPKIT_TEST_LAYERS="lib;apps" -DLYAPKIT_TEST_UNITS="$units" \
   -DLYAPKIT_BUILD_PYTHON=OFF >/dev/null  # an instrumented module cannot load into python3
 cmake --build "$build" -j2
 built=$SECONDS
 echo "sanitize.sh: build $((built - start)) s"
 status=0
-# Not the explorer server's tests: it forks each computation from its thread pool, and GCC 12's
-# ASan allocator takes no lock around fork(), so a child can inherit its mutex held by another
-# thread and hang (seen: the child blocked in SizeClassAllocator64::GetFromAllocator); glibc's
-# malloc, in the normal build, is fork-safe, and they run there. Nor ReadmeExamples: it runs the
-# README's command lines, whose code paths the CLI tests already drive here, and it is the
-# slowest test under the sanitizers (each line proves its region); it runs in the normal build.
-# Nor CliModelFuzz: it starts the program 476 times, and an instrumented start takes 0.8 s
-# (6 minutes in all; 40 ms each in the normal build, where it runs); the loading
-# paths it drives run instrumented in the model-file and CLI hardening tests.
-ctest --test-dir "$build" --output-on-failure -j2 \
-  -E '^(Serve(\.|Budget\.|Load\.|Security[A-Za-z]*\.)|ReadmeExamples\.|CliModelFuzz\.)' ||
-  status=$?
+ctest --test-dir "$build" --output-on-failure -j2 || status=$?
 echo "sanitize.sh: suite $((SECONDS - built)) s"
 exit $status

@@ -11,10 +11,12 @@ if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
 endif()
 
 # The layers whose tests are built (tests/<layer>/, also their ctest label); empty means all.
-# scripts/sanitize.sh builds only lib, apps and slurm: the CLI tests drive every command, and so
-# all the library's code, through the instrumented program, while the symbolic and solvers
-# units' numeric pins run in the normal build.
+# scripts/sanitize.sh builds only lib and apps (and of apps the untrusted-input units, below): the
+# numeric pins of symbolic and solvers run in the normal build.
 set(LYAPKIT_TEST_LAYERS "" CACHE STRING "Test layers to build (lib;symbolic;solvers;network;apps;slurm;browser), empty for all")
+# Within those layers, the units (target names <layer>_<unit>) built: a regular expression,
+# empty for all. scripts/sanitize.sh builds the units that feed the program untrusted input.
+set(LYAPKIT_TEST_UNITS "" CACHE STRING "Regular expression of the test targets to build, empty for all")
 
 # One GoogleTest executable per unit: tests/<layer>/<unit>_test.cpp.
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
@@ -26,6 +28,9 @@ foreach(src ${test_sources})
     continue()
   endif()
   set(target ${layer}_${name})
+  if(LYAPKIT_TEST_UNITS AND NOT target MATCHES "${LYAPKIT_TEST_UNITS}")
+    continue()
+  endif()
   add_executable(${target} ${src})
   # The test code's own compile time (GoogleTest's and nlohmann-json's templates) dominates the
   # build, not its speed: -O1 in optimised builds; the code under test keeps its -O3.
