@@ -1,9 +1,9 @@
 #include "symbolic/model/expression_system.h"
 
 #include <fmt/format.h>
-#include <fmt/ostream.h>
 
 #include "lib/error.h"
+#include "symbolic/model/canonical_text_internal.h"
 #include "symbolic/model/expression_system_internal.h"
 #include "symbolic/model/expression_tape_internal.h"
 
@@ -55,8 +55,9 @@ ExpressionTape ExpressionSystem::second_derivative_tape() const {
 }
 
 std::vector<std::string> ExpressionSystem::equations() const {
+  internal::CanonicalText canonical;
   std::vector<std::string> out;
-  for (const auto& f : data_->f) out.push_back(fmt::format("{}", fmt::streamed(f)));
+  for (const auto& f : data_->f) out.push_back(canonical.text(f));
   return out;
 }
 

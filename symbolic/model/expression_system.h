@@ -27,7 +27,8 @@ class ExpressionSystem : public System {
   // F(x) by GiNaC substitution and evalf: the slow reference the tape is checked against (tests
   // and benchmarks only). Throws Error where F is not real.
   Eigen::VectorXd rhs_by_evalf(const Eigen::VectorXd& x) const;
-  // dx_i/dt as text, parameters substituted (for messages and banners).
+  // dx_i/dt as text, parameters substituted, terms in canonical order (canonical_text_internal.h;
+  // for messages and banners).
   std::vector<std::string> equations() const;
 
   // The compiled F (output i: dF_i/dt) and ∂F/∂x (output i·n + j: ∂F_i/∂x_j).

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "lib/error.h"
+#include "symbolic/model/canonical_text_internal.h"
 #include "symbolic/model/expression_tape_internal.h"
 #include "symbolic/model/real_constant_internal.h"
 
@@ -165,16 +166,17 @@ class Compiler {
             where_, fmt::streamed(e), std::numeric_limits<double>::max()));
       return constant(*v);
     }
+    // Sums and products in canonical operand order, so the rounding is the same in every run.
     if (GiNaC::is_a<GiNaC::add>(e)) {
-      int sum = compile(e.op(0));
-      for (size_t i = 1; i < e.nops(); ++i) sum = emit(Op::kAdd, sum, compile(e.op(i)));
+      const std::vector<GiNaC::ex> terms = canonical_.operands(e);
+      int sum = compile(terms[0]);
+      for (size_t i = 1; i < terms.size(); ++i) sum = emit(Op::kAdd, sum, compile(terms[i]));
       return sum;
     }
     if (GiNaC::is_a<GiNaC::mul>(e)) {
       // Factors with negative integer exponents form one denominator.
       int numerator = -1, denominator = -1;
-      for (size_t i = 0; i < e.nops(); ++i) {
-        const GiNaC::ex& f = e.op(i);
+      for (const GiNaC::ex& f : canonical_.operands(e)) {
         const bool inverse = GiNaC::is_a<GiNaC::power>(f) && GiNaC::is_a<GiNaC::numeric>(f.op(1)) &&
                              GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_integer() &&
                              GiNaC::ex_to<GiNaC::numeric>(f.op(1)).is_negative();
@@ -221,6 +223,7 @@ class Compiler {
   std::string where_;
   std::map<GiNaC::ex, int, GiNaC::ex_is_less> input_index_, memo_;
   std::map<double, int> constants_;
+  internal::CanonicalText canonical_;
 };
 
 }  // namespace
