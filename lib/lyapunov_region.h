@@ -21,7 +21,7 @@ namespace lyapkit {
 
 // The default domain of the level search, shared with solvers/critical_level*.h: the 2-state
 // search rays r·(delta_max cos θ, omega_max sin θ), r ≤ 1 (CriticalLevelOptions), and the
-// n-state rays yᵀP y ≤ radius² with P V's quadratic part (CriticalLevelNOptions).
+// n-state rays yᵀP y ≤ radius² with P V's quadratic part (CriticalLevelOptions, metric rays).
 inline constexpr double kLevelDeltaMax = 2.0 * kPi;  // rad
 inline constexpr double kLevelOmegaMax = 60.0;       // rad/s
 inline constexpr double kLevelRadius = 10.0;         // in units of sqrt(V_2)
@@ -87,7 +87,7 @@ struct LyapunovRegionN {
   double c = 0;
   Eigen::VectorXd equilibrium;                 // absolute states of the SEP
   std::vector<std::optional<double>> periods;  // per state; empty: no state is periodic
-  double radius = kLevelRadius;  // the level's search radius (CriticalLevelNOptions::radius)
+  double radius = kLevelRadius;  // the level's search radius (CriticalLevelOptions::radius)
 
   // V at absolute states x.
   double value(const Eigen::VectorXd& x) const;

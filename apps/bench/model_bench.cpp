@@ -7,7 +7,7 @@
 #include <map>
 #include <string>
 
-#include "solvers/level/critical_level_n.h"
+#include "solvers/level/critical_level.h"
 #include "solvers/methods/zubov_lyapunov_n.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/model/model_file.h"
@@ -126,7 +126,9 @@ void BM_CriticalLevelN3(benchmark::State& state) {
   const auto z = lyapkit::zubov_n(file.taylor({9}), with_lpf_phi(options));
   const auto f = lyapkit::shifted_field(file.stage(Stage::kPostFault),
                                         file.scenario().post_fault_equilibrium());
-  for (auto _ : state) benchmark::DoNotOptimize(lyapkit::critical_level_n(z.V, f));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        lyapkit::critical_level(z.V, f, lyapkit::CriticalLevelOptions::metric_rays()));
 }
 BENCHMARK(BM_CriticalLevelN3)->Unit(benchmark::kMillisecond);
 

@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "lib/gfl/gfl_system.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
 #include "symbolic/dynamics.h"
@@ -43,7 +44,7 @@ BENCHMARK(BM_ZubovDouble)->Apply(degrees);
 // Critical level (ray search, NLopt refinement, verification) of V^(16), on threads:1 and 2 (the
 // default); CPU is the process's, both threads.
 void BM_CriticalLevel(benchmark::State& state) {
-  const auto V = build(16, lyapkit::Arithmetic::kDouble).V;
+  const auto V = lyapkit::graded(build(16, lyapkit::Arithmetic::kDouble).V);
   const auto f = lyapkit::post_fault_field(model());
   lyapkit::CriticalLevelOptions options;
   options.threads = static_cast<int>(state.range(0));
@@ -63,7 +64,7 @@ void pipeline(benchmark::State& state, lyapkit::Arithmetic arithmetic) {
   const auto f = lyapkit::post_fault_field(model());
   for (auto _ : state) {
     const auto V = build(16, arithmetic).V;
-    const auto level = lyapkit::critical_level(V, f);
+    const auto level = lyapkit::critical_level(lyapkit::graded(V), f);
     benchmark::DoNotOptimize(
         lyapkit::ecct(lyapkit::gfl_scenario(model()),
                       lyapkit::EcctRegion::level_crossing(

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "lib/atomic_file.h"
+#include "lib/poly/two_variable.h"
 #include "lib/svg_plot.h"
 #include "lib/units.h"
 #include "solvers/gfl/reset_trigger.h"
@@ -87,7 +88,7 @@ void write_zubov_figure(const std::string& path, const CommonOptions& common,
                                   prove ? "certified" : "sampled, not proved"),
                       {},
                       {}};
-    for (const Eigen::Vector2d& x : sublevel_boundary(built.zu.V, *c, lo)) {
+    for (const Eigen::Vector2d& x : sublevel_boundary(graded(built.zu.V), *c, lo)) {
       region.x.push_back(model.sep_delta() + x[0]);
       region.y.push_back(x[1]);
     }

@@ -15,6 +15,7 @@
 #include "lib/error.h"
 #include "lib/number_text.h"
 #include "lib/poly/polynomial.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/domain/coverage.h"
 #include "solvers/gfl/ablm.h"
 #include "solvers/level/critical_level.h"
@@ -96,8 +97,8 @@ void add_polynomial_region(const CanonicalRequest& request, nlohmann::json& j) {
   const double sep_delta =
       j.contains("sep") ? j["sep"][0].get<double>() : GflModel(builtin_params(request)).sep_delta();
   j["sep_delta"] = sep_delta;
-  j["region"] =
-      level->is_number() ? region_json(*V, level->get<double>(), sep_delta) : nlohmann::json();
+  j["region"] = level->is_number() ? region_json(graded(*V), level->get<double>(), sep_delta)
+                                   : nlohmann::json();
 }
 
 // Adds `region` and `sep_delta` to an ablm answer: ABLM's V (solvers/gfl/ablm.h, not a

@@ -4,6 +4,7 @@
 
 #include "apps/python/result.h"
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 #include "lib/units.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/option_words.h"
@@ -50,7 +51,7 @@ py::list vector_list(const Eigen::VectorXd& v) {
 py::array_t<double> region_table(const Polynomial2& V, double c, double sep_delta, int rays) {
   CriticalLevelOptions lo;
   lo.rays = rays;
-  std::vector<Eigen::Vector2d> boundary = sublevel_boundary(V, c, lo);
+  std::vector<Eigen::Vector2d> boundary = sublevel_boundary(graded(V), c, lo);
   for (Eigen::Vector2d& x : boundary) x[0] += sep_delta;
   return point_table(boundary);
 }

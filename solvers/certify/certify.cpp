@@ -14,6 +14,7 @@
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
 #include "lib/parallel_internal.h"
+#include "lib/poly/two_variable.h"
 #include "lib/stopwatch.h"
 #include "solvers/certify/ball_internal.h"
 #include "solvers/certify/certify_memo_internal.h"
@@ -168,11 +169,12 @@ class Prover {
     if (grid_) {
       grids.push_back(*grid_);
     } else {
-      CriticalLevelOptions rays;
+      const CriticalLevelOptions rays;
+      const PolynomialN graded_V = graded(V_.polynomial);
       double lo[2] = {0, 0}, hi[2] = {0, 0};
       for (int k = 0; k < kBoxRays; ++k) {
         const double theta = 2.0 * kPi * k / kBoxRays;
-        const std::optional<double> r = level_crossing(V_.polynomial, c, theta, rays);
+        const std::optional<double> r = level_crossing(graded_V, c, theta, rays);
         if (!r) {
           // The ray's end, where V < c still: a failing "boundary" point.
           const Cell end{

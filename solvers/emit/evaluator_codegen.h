@@ -76,7 +76,7 @@ struct EvaluatorSpecN {
   // grid NAME_certified_x<d>_min, _h<d>, _n<d> and NAME_certified_cells, and NAME_is_inside, the
   // certified test. Empty: only NAME_is_inside_sampled (the segment test), said in the banner.
   std::optional<CertifiedRegionSpec> certified;
-  // CriticalLevelNOptions::radius of the level search: the segment test's domain is
+  // CriticalLevelOptions::radius of the level search: the segment test's domain is
   // level_domain(V, level_radius) (lib/lyapunov_region.h).
   double level_radius = kLevelRadius;
 

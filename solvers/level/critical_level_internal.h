@@ -1,5 +1,6 @@
-// The ray march, the thread split and the closing check shared by critical_level (2 states) and
-// critical_level_n. Internal to solvers/.
+// The two kernels of critical_level (box rays: box_rays_internal.cpp, metric rays:
+// metric_rays_internal.cpp) and the ray march and closing check they share. Internal to
+// solvers/.
 #pragma once
 
 #include <algorithm>
@@ -11,9 +12,25 @@
 #include <vector>
 
 #include "lib/lyapunov_region.h"
+#include "lib/poly/polynomial.h"
 #include "solvers/level/critical_level.h"
 
 namespace lyapkit::internal {
+
+// The kernels behind critical_level.h's entry points, which validate the options and V first.
+CriticalLevelResult box_critical_level(const Polynomial2& V, const VectorField& f,
+                                       const CriticalLevelOptions& options);
+std::optional<double> box_level_crossing(const Polynomial2& V, double c, double theta,
+                                         const CriticalLevelOptions& options);
+double box_sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions& options);
+std::vector<Eigen::Vector2d> box_sublevel_boundary(const Polynomial2& V, double c,
+                                                   const CriticalLevelOptions& options);
+std::vector<Eigen::Vector2d> box_sublevel_boundary(
+    const std::function<double(const Eigen::Vector2d&)>& V, double c,
+    const CriticalLevelOptions& options);
+CriticalLevelResult metric_critical_level(const PolynomialN& V, const VectorField& f,
+                                          const CriticalLevelOptions& options);
+double metric_sublevel_area(const PolynomialN& V, double c, const CriticalLevelOptions& options);
 
 inline constexpr int kMaxRechecks = 10;
 

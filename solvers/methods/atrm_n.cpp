@@ -19,14 +19,14 @@ namespace {
 struct AtrmNRun {
   const ModelFile& model;
   const AtrmNOptions& options;
-  VectorFieldN f;  // the true post-fault dynamics, shifted
+  VectorField f;  // the true post-fault dynamics, shifted
   TaylorSystemN system;
   Eigen::MatrixXd A;
   AtrmNResult result;
 };
 
 // Why V fails the level check at k0; "" when it passes (a verified critical level ≥ k0).
-std::string level_failure(const CriticalLevelNResult& c, double k0) {
+std::string level_failure(const CriticalLevelResult& c, double k0) {
   if (!c.c) return "level check failed: " + c.message;
   if (!c.verified) return "level check failed: " + c.message;
   if (*c.c < k0)
@@ -49,7 +49,7 @@ void choose_start(AtrmNRun& run) {
     result.V0 = quadratic_lyapunov_n(
         run.A, quadratic_form(n, options.start_q.empty() ? default_phi(n) : options.start_q));
   }
-  const CriticalLevelNResult start = critical_level_n(result.V0, run.f, options.final_level);
+  const CriticalLevelResult start = critical_level(result.V0, run.f, options.final_level);
   if (start.c && start.verified) result.start_level = start.c;
   if (!options.v0.empty()) {
     result.k0 = *options.k0;
@@ -62,7 +62,7 @@ void choose_start(AtrmNRun& run) {
 
 // The start region {V0 ≤ k0} is r ≤ sqrt(k0) in V0's metric: it must lie inside the level
 // search's radius and reach past its resolution.
-void require_start_in_radius(double k0, const CriticalLevelNOptions& o) {
+void require_start_in_radius(double k0, const CriticalLevelOptions& o) {
   const double r = std::sqrt(k0);
   if (!(r < o.radius))
     throw Error(fmt::format(
@@ -80,11 +80,11 @@ using PolynomialOfTimeN = std::function<PolynomialN(double)>;
 
 // The expansion's region at t_used: V, its level check at k0, and its eCCT.
 void finish_expansion(const AtrmNRun& run, AtrmExpansionN& x, double t_used,
-                      const PolynomialOfTimeN& V_at, const CriticalLevelNOptions& check_level) {
+                      const PolynomialOfTimeN& V_at, const CriticalLevelOptions& check_level) {
   const double k0 = run.result.k0;
   x.t_used = t_used;
   x.V = V_at(t_used);
-  x.check = critical_level_n(x.V, run.f, check_level);
+  x.check = critical_level(x.V, run.f, check_level);
   x.reason = level_failure(x.check, k0);
   x.sampled = x.reason.empty();
   if (run.options.estimate_cct && run.model.scenario().has_fault())
@@ -115,7 +115,7 @@ AtrmExpansionN expand(AtrmNRun& run, size_t e, const PolynomialN& V_start) {
   const auto passes = [&](double t) {
     ++x.level_evaluations;
     const std::string why =
-        level_failure(critical_level_n(V_at(t), run.f, options.search_level), run.result.k0);
+        level_failure(critical_level(V_at(t), run.f, options.search_level), run.result.k0);
     if (!why.empty() && (failing_t < 0 || t < failing_t)) {
       failing_t = t;
       failure_at_s = why;
@@ -128,7 +128,7 @@ AtrmExpansionN expand(AtrmNRun& run, size_t e, const PolynomialN& V_start) {
   x.t_s = x.t_s_found ? bracket.t_s : bracket.t_used;
   x.t_s_reason = x.t_s_found ? fmt::format("at t = {:.5g} s: {}", x.t_s, failure_at_s)
                              : fmt::format("V_t passed every check up to t = {:.4g} s", x.t_used);
-  const CriticalLevelNOptions& check_level =
+  const CriticalLevelOptions& check_level =
       e + 1 == options.degrees.size() ? options.final_level : options.search_level;
   finish_expansion(run, x, x.t_used, V_at, check_level);
   // Monotone guard, as in 2 states: a region that fails the full check after a sampled start,
@@ -159,8 +159,8 @@ std::optional<size_t> best_sampled(const AtrmNResult& result) {
 
 }  // namespace
 
-CriticalLevelNOptions AtrmNOptions::cheap_level_options() {
-  CriticalLevelNOptions o;
+CriticalLevelOptions AtrmNOptions::cheap_level_options() {
+  CriticalLevelOptions o = CriticalLevelOptions::metric_rays();
   o.directions = 600;
   o.verify_directions = 2400;
   o.refine_starts = 3;
@@ -204,7 +204,7 @@ void AtrmNOptions::validate(const char* where) const {
   AtrmTimeSearch::validate(where);
   for (const auto& [level, name] :
        {std::pair{&search_level, "search_level"}, {&final_level, "final_level"}})
-    level->validate(fmt::format("{}: {}: critical_level_n", where, name).c_str());
+    level->validate(fmt::format("{}: {}: critical_level", where, name).c_str());
   ecct.validate(fmt::format("{}: ecct", where).c_str());
 }
 

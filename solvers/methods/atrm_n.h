@@ -1,8 +1,8 @@
 // ATRM for the post-fault SEP of a model file (paper §IV.D, SPEC §4 "ATRM", SPEC §8), the
 // n-state counterpart of solvers/methods/atrm.h: from {V0 ≤ k0}, the expansions V_t = V0∘Φ_t
 // truncated at each degree N (symbolic/atrm_n.h, closed form), t_s of each by the n-state level
-// check (critical_level_n on rays: sampled, not proved), the best sampled expansion, and what it is
-// worth (assess_atrm: the interval prover's decision on its region for n ≤ kMaxCertifyStates,
+// check (critical_level on metric rays: sampled, not proved), the best sampled expansion, and what
+// it is worth (assess_atrm: the interval prover's decision on its region for n ≤ kMaxCertifyStates,
 // eCCT against the real CCT, coverage of the simulated reference domain).
 #pragma once
 
@@ -13,7 +13,7 @@
 #include "lib/poly/polynomial_n.h"
 #include "solvers/certify/certify_n.h"
 #include "solvers/flow/ecct.h"
-#include "solvers/level/critical_level_n.h"
+#include "solvers/level/critical_level.h"
 #include "solvers/methods/atrm_time_search.h"
 #include "solvers/methods/zubov_lyapunov_n.h"
 #include "symbolic/model/model_file.h"
@@ -34,12 +34,13 @@ struct AtrmNOptions : AtrmTimeSearch {
   // One expansion each, non-decreasing, 2..30. The dimension of p grows like N^n/n!: for 3
   // states {4, 6, 8, 10} is 282 coefficients at the last expansion.
   std::vector<int> degrees = {4, 6, 8, 10};
-  CriticalLevelNOptions search_level = cheap_level_options();  // inside the t_s search
-  CriticalLevelNOptions final_level;  // the full check of the last expansion's final V
-  bool estimate_cct = true;           // eCCT of each expansion (with a [fault] stage)
+  CriticalLevelOptions search_level = cheap_level_options();  // inside the t_s search
+  CriticalLevelOptions final_level =
+      CriticalLevelOptions::metric_rays();  // the full check of the last expansion's final V
+  bool estimate_cct = true;                 // eCCT of each expansion (with a [fault] stage)
   EcctOptions ecct;
 
-  static CriticalLevelNOptions cheap_level_options();
+  static CriticalLevelOptions cheap_level_options();
 
   // Throws Error("WHERE: FIELD ...") for degrees not non-decreasing in 2..30, a v0 without k0,
   // k0 not a finite number > 0, margin outside (0, 1) or given with k0, a bad t_s search
@@ -55,7 +56,7 @@ struct AtrmExpansionN {
   bool t_s_found = false;           // false: V_t passed every step up to t_max (t_s = t_used)
   bool fell_back = false;           // V_{t_used} ended worse than its start: t_used reset to 0
   PolynomialN V;                    // V(·, p(t_used)), degree N, shifted coordinates
-  CriticalLevelNResult check;       // its level check (final_level for the last expansion)
+  CriticalLevelResult check;        // its level check (final_level for the last expansion)
   bool sampled = false;             // the level check on rays passed: c ≥ k0 (not proved)
   std::string reason;               // why V fails the sampled check; "" if it passes
   std::string t_s_reason;           // what failed at t_s (or "passed up to t_max")

@@ -27,7 +27,7 @@ CertifiedCandidate certify_zubov(const GflModel& model, const ZubovLyapunovOptio
 
 struct CertifiedCandidateN {
   PolynomialN V;          // x = state − post-fault SEP
-  double c_verified = 0;  // the critical level (critical_level_n)
+  double c_verified = 0;  // the critical level (critical_level, metric rays)
   std::string method;     // "zubov"
   std::string note;
   CertifyResultN result;

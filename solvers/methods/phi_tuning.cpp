@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 
 namespace lyapkit {
 
@@ -32,10 +33,11 @@ struct Search {
     zo.q = q;
     zo.arithmetic = Arithmetic::kDouble;
     const ZubovResult zu = zubov(system, zo);
-    const CriticalLevelResult level = critical_level(zu.V, f, options.level);
+    const PolynomialN V = graded(zu.V);
+    const CriticalLevelResult level = critical_level(V, f, options.level);
     if (!level.verified || !level.c) return 0.0;
     *c = *level.c;
-    return sublevel_area(zu.V, *level.c, options.level);
+    return sublevel_area(V, *level.c, options.level);
   }
 
   double operator()(const std::vector<double>& u) {

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lib/gfl/gfl_system.h"
+#include "lib/poly/two_variable.h"
 
 namespace lyapkit {
 
@@ -26,7 +27,7 @@ ZubovLevelFigures figures_at(const GflModel& model, const Polynomial2& V, double
   f.e = compare_with_real_cct(
       estimated_cct(gfl_scenario(model), EcctRegion::level_crossing(field, c), options.ecct), real,
       below_level(c), options.ecct);
-  f.area = sublevel_area(V, c, options.area);
+  f.area = sublevel_area(graded(V), c, options.area);
   f.coverage = coverage(*f.area, exact);
   return f;
 }
@@ -160,7 +161,7 @@ ZubovAssessmentFile assess_zubov(const ModelFile& model, const ZubovLyapunovN& b
 }
 
 std::string to_json(const ZubovAssessmentFile& a, const ModelFile& model,
-                    const CriticalLevelNResult& level) {
+                    const CriticalLevelResult& level) {
   const bool fault = model.scenario().has_fault();
   nlohmann::json sampled = figures_json(a.sampled, fault);
   sampled.update({{"c", number(level.c)},

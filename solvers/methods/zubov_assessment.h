@@ -85,6 +85,6 @@ ZubovAssessmentFile assess_zubov(const ModelFile& model, const ZubovLyapunovN& b
 // sampled {…}) and `reference` (method, and for 2 states area and region_area, for more points
 // and settled).
 std::string to_json(const ZubovAssessmentFile& a, const ModelFile& model,
-                    const CriticalLevelNResult& level);
+                    const CriticalLevelResult& level);
 
 }  // namespace lyapkit

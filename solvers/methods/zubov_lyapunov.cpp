@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 #include "symbolic/dynamics.h"
 
 namespace lyapkit {
@@ -35,7 +36,7 @@ ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOpt
     progress(fmt::format("M = {}: V built, finding the critical level", options.degree));
   CriticalLevelOptions lo;
   lo.rays = options.rays;
-  build.level = critical_level(build.zu.V, post_fault_field(model), lo);
+  build.level = critical_level(graded(build.zu.V), post_fault_field(model), lo);
   if (build.level.c && !std::isfinite(*build.level.c))
     throw Error(fmt::format("{}: the critical level of V^({}) is not finite ({})", where,
                             options.degree, *build.level.c));

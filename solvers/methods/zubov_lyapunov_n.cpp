@@ -13,7 +13,7 @@ void ZubovLyapunovNOptions::validate(const char* where) const {
   if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
     throw Error(fmt::format("{}: degree must be {}..{}, got {}", where, kMinZubovDegree,
                             kMaxZubovDegree, degree));
-  level.validate("critical_level_n");
+  level.validate("critical_level");
 }
 
 std::vector<double> default_phi(int n) {
@@ -41,7 +41,7 @@ ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovN
   if (progress)
     progress(fmt::format("M = {}: V built, finding the critical level", options.degree));
   const FaultScenario& scenario = model.scenario();
-  build.level = critical_level_n(
+  build.level = critical_level(
       build.zu.V,
       shifted_field(scenario.stage(Stage::kPostFault), scenario.post_fault_equilibrium()),
       options.level);
@@ -78,7 +78,7 @@ ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& buil
       a.coverage.note = "no critical level";
       return a;
     }
-    a.area = sublevel_area_n(build.zu.V, *build.level.c, options.region);
+    a.area = sublevel_area(build.zu.V, *build.level.c, options.region);
     a.coverage = coverage(*a.area, a.exact);
     return a;
   }

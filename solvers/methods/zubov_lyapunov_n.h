@@ -1,7 +1,7 @@
 // Zubov's Lyapunov function for the post-fault stage of a model file (SPEC §8), the n-state
 // counterpart of solvers/methods/zubov_lyapunov.h: Taylor data about the post-fault SEP, V^(M) by
 // zubov_n (SPEC §4, eq. (9)-(12)) and its critical level with the true dynamics
-// (critical_level_n), in coordinates x = state − SEP.
+// (critical_level, metric rays), in coordinates x = state − SEP.
 #pragma once
 
 #include <functional>
@@ -11,7 +11,7 @@
 #include "solvers/domain/reference_domain_n.h"
 #include "solvers/emit/evaluator_codegen.h"
 #include "solvers/flow/ecct.h"
-#include "solvers/level/critical_level_n.h"
+#include "solvers/level/critical_level.h"
 #include "solvers/methods/zubov_verdict.h"
 #include "symbolic/model/model_file.h"
 #include "symbolic/zubov_n.h"
@@ -23,7 +23,7 @@ struct ZubovLyapunovNOptions : ZubovSettings {
   // x1x2, …, x1xn, x2², …); empty: default_phi(n).
   std::vector<double> phi;
   std::vector<PolynomialN::Term> phi_higher;  // further φ terms, total degree 3..M
-  CriticalLevelNOptions level;
+  CriticalLevelOptions level = CriticalLevelOptions::metric_rays();
 
   // Throws Error prefixed by `where` for a degree out of range or bad level options
   // (build_zubov_lyapunov also refuses a φ of the wrong size for the model's n states, and zubov_n
@@ -38,7 +38,7 @@ std::vector<double> default_phi(int n);
 struct ZubovLyapunovN {
   std::vector<double> phi;  // the quadratic φ used
   ZubovNResult zu;
-  CriticalLevelNResult level;
+  CriticalLevelResult level;
   ZubovVerdict verdict(bool ecct_conservative = false) const {
     return zubov_verdict(level.c, level.verified, ecct_conservative);
   }
@@ -53,7 +53,8 @@ ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovN
 struct ZubovAssessmentNOptions {
   EcctOptions ecct;               // eCCT and real CCT (solvers/flow/ecct.h)
   DomainSampleOptions reference;  // n > 2: the simulated reference domain (reference_domain_n.h)
-  CriticalLevelNOptions region;   // n = 2: the rays of the region's area (sublevel_area_n)
+  CriticalLevelOptions region =
+      CriticalLevelOptions::metric_rays();  // n = 2: the rays of the region's area (sublevel_area)
 };
 
 // What a Zubov estimate of a model file is worth: eCCT against the real CCT (with a [fault]
@@ -74,7 +75,7 @@ struct ZubovAssessmentN {
 
 // The eCCT is of `ecct_region` (solvers/flow/ecct.h): empty, the sampled region of V at the
 // level (sampled_ecct_region with options.region.radius). Throws Error as
-// sample_reference_domain, sublevel_area_n and ecct (solvers/flow/ecct.h) do for invalid options.
+// sample_reference_domain, sublevel_area and ecct (solvers/flow/ecct.h) do for invalid options.
 ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& build,
                               const ZubovAssessmentNOptions& options = {},
                               const std::optional<EcctRegion>& ecct_region = std::nullopt);

@@ -99,7 +99,7 @@ std::string report(const ZubovLyapunovN& build, const ZubovLyapunovNOptions& opt
                    const ZubovAssessmentFile& a, const ModelFile& model, double seconds) {
   std::string out = title(build, options, model);
   const auto o = std::back_inserter(out);
-  const CriticalLevelNResult& level = build.level;
+  const CriticalLevelResult& level = build.level;
   fmt::format_to(o, "degree        {}\n", options.degree);
   certified_lines(out, a, model);
   fmt::format_to(o, "sampled c     {}  ({}; checked on rays, not proved)\n",

@@ -8,6 +8,7 @@
 
 #include "lib/error.h"
 #include "lib/gfl/model.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certify.h"
 #include "solvers/flow/cct.h"
 #include "solvers/level/critical_level.h"
@@ -188,7 +189,7 @@ TEST(Atrm, ReportsTheBestSampledExpansionWhenLaterOnesCannotGrow) {
   EXPECT_GE(best.degree, 10);
   EXPECT_GE(*best.ecct, ecct10);
   // Sampled independently: the full level check of the reported V reaches k0.
-  const CriticalLevelResult check = critical_level(best.V, post_fault_field(model));
+  const CriticalLevelResult check = critical_level(graded(best.V), post_fault_field(model));
   ASSERT_TRUE(check.c && check.verified) << check.message;
   EXPECT_GE(*check.c, r.k0);
   const double cct = *real_cct(gfl_scenario(model)).cct;

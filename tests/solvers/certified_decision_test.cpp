@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "lib/gfl/model.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/domain/reference_domain_n.h"
 #include "solvers/flow/classify.h"
@@ -113,8 +114,8 @@ TEST(CertifiedDecision, PaperRegionShrinksByAtMostFivePercent) {
   const GflModel model{Params{}};
   const EvaluatorSpec spec = certified_spec(model, {"M = 16", 16, {1, 0, 0.05}, {}});
   ASSERT_TRUE(spec.certified.has_value());
-  const double sampled = sublevel_area(spec.V, spec.level);
-  const double certified = sublevel_area(spec.V, spec.certified->level);
+  const double sampled = sublevel_area(graded(spec.V), spec.level);
+  const double certified = sublevel_area(graded(spec.V), spec.certified->level);
   EXPECT_GE(certified, 0.95 * sampled) << certified << " vs " << sampled << " rad^2/s";
   EXPECT_LE(certified, sampled * (1 + 1e-12));
 }

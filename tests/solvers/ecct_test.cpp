@@ -11,6 +11,7 @@
 #include "lib/gfl/gfl_system.h"
 #include "lib/gfl/paper_reference.h"
 #include "lib/poly/polynomial.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify_n.h"
 #include "solvers/gfl/ablm.h"
@@ -48,7 +49,7 @@ const ZubovLevel& zubov16() {
     zo.q = {1.0, 0.0, 0.05};
     const ZubovResult zu =
         zubov(taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15}), zo);
-    const CriticalLevelResult r = critical_level(zu.V, post_fault_field(model));
+    const CriticalLevelResult r = critical_level(graded(zu.V), post_fault_field(model));
     EXPECT_TRUE(r.verified) << r.message;
     return ZubovLevel{zu.V, r.c.value_or(0.0)};
   }();

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "lib/gfl/model.h"
+#include "lib/poly/two_variable.h"
 #include "lib/units.h"
 #include "solvers/certify/certify.h"
 #include "solvers/domain/omega_cr.h"
@@ -23,7 +24,6 @@
 #include "solvers/gfl/reset_trigger.h"
 #include "solvers/gfl/simulation.h"
 #include "solvers/level/critical_level.h"
-#include "solvers/level/critical_level_n.h"
 #include "solvers/level/lyapunov_check.h"
 #include "solvers/methods/atrm.h"
 #include "solvers/methods/atrm_n.h"
@@ -187,7 +187,7 @@ void rejects_ray_options(const std::string& where,
 }
 
 TEST(EntryPointContract, CriticalLevelSublevelAreaLevelCrossingAndBoundary) {
-  const Polynomial2 V = quadratic();
+  const PolynomialN V = graded(quadratic());
   const VectorField f = post_fault_field(model());
   rejects_ray_options("critical_level",
                       [&](const CriticalLevelOptions& o) { critical_level(V, f, o); });
@@ -340,9 +340,9 @@ TEST(EntryPointContract, AtrmN) {
   rejects("atrm: growth", with([](auto& o, double v) { o.growth = v; }));
   rejects("atrm: t_max", with([](auto& o, double v) { o.t_max = v; }));
   rejects("atrm: t_tol", with([](auto& o, double v) { o.t_tol = v; }));
-  rejects("atrm: search_level: critical_level_n: directions",
+  rejects("atrm: search_level: critical_level: directions",
           with([](auto& o, double v) { o.search_level.directions = int(v); }), kInts);
-  rejects("atrm: final_level: critical_level_n: radial_resolution",
+  rejects("atrm: final_level: critical_level: radial_resolution",
           with([](auto& o, double v) { o.final_level.radial_resolution = v; }));
   rejects("atrm: ecct: t_max", with([](auto& o, double v) { o.ecct.t_max = v; }));
 }
@@ -407,15 +407,12 @@ TEST(EntryPointContract, TrmOfAScenarioAndTheRegionArea) {
   rejects("trm: t_max", with([](auto& o, double v) { o.t_max = v; }));
   rejects("trm: ode.max_step", with([](auto& o, double v) { o.ode.max_step = v; }),
           {0.0, -1.0, kNaN, 0.5 * kMinOdeMaxStep});
-  Polynomial2 V2 = quadratic();
-  PolynomialN V(2, 2);
-  V.at({2, 0}) = V2.at(2, 0);
-  V.at({0, 2}) = V2.at(0, 2);
-  const auto area = [&V](const std::function<void(CriticalLevelNOptions&, double)>& set) {
+  const PolynomialN V = graded(quadratic());
+  const auto area = [&V](const std::function<void(CriticalLevelOptions&, double)>& set) {
     return [&V, set](double v) {
-      CriticalLevelNOptions o;
+      CriticalLevelOptions o = CriticalLevelOptions::metric_rays();
       set(o, v);
-      sublevel_area_n(V, 1.0, o);
+      sublevel_area(V, 1.0, o);
     };
   };
   rejects("radius", area([](auto& o, double v) { o.radius = v; }));

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "lib/poly/two_variable.h"
 #include "solvers/gfl/ablm.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
@@ -39,7 +40,7 @@ TEST(LyapunovCheck, VerifiedZubovFunctionHasNoViolation) {
   options.arithmetic = Arithmetic::kDouble;
   const Polynomial2 V =
       zubov(taylor_gfl(model().stage(Stage::kPostFault), model().sep_delta(), {15}), options).V;
-  const CriticalLevelResult level = critical_level(V, f);
+  const CriticalLevelResult level = critical_level(graded(V), f);
   ASSERT_TRUE(level.verified);
   EXPECT_FALSE(
       worst_lyapunov_violation([&](const Vec2& x) { return V.value(x[0], x[1]); }, *level.c, f)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/flow/ecct.h"
 #include "symbolic/dynamics.h"
 #include "tests/flow_fixtures.h"
@@ -31,7 +32,7 @@ TEST(PhiTuning, ImprovesOnAPoorPhiAndStaysConservative) {
   ZubovOptions zo;
   zo.q = tuned.q;
   const Polynomial2 V = zubov(system, zo).V;
-  const CriticalLevelResult level = critical_level(V, f);
+  const CriticalLevelResult level = critical_level(graded(V), f);
   ASSERT_TRUE(level.verified);
   const EcctResult e = ecct(gfl_scenario(model), test::level_region(V, *level.c));
   ASSERT_TRUE(e.ecct && e.cct);

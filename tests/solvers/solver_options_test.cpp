@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "lib/gfl/params.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certify_options.h"
 #include "solvers/domain/omega_cr.h"
 #include "solvers/domain/reference_domain_n.h"
@@ -13,7 +14,6 @@
 #include "solvers/flow/cct.h"
 #include "solvers/gfl/simulation.h"
 #include "solvers/level/critical_level.h"
-#include "solvers/level/critical_level_n.h"
 #include "solvers/level/lyapunov_check.h"
 #include "solvers/methods/atrm.h"
 #include "solvers/methods/atrm_n.h"
@@ -81,7 +81,7 @@ TEST(OptionsValidate, EveryStructNamesWhereAndTheField) {
   AtrmNOptions atrm_n;
   atrm_n.k0 = -1;
   refused(atrm_n, "k0");
-  CriticalLevelNOptions level_n;
+  CriticalLevelOptions level_n = CriticalLevelOptions::metric_rays();
   level_n.radius = 0;
   refused(level_n, "radius");
   LyapunovCheckOptions check;
@@ -139,7 +139,7 @@ TEST(ZubovLyapunovOptions, RefuseRayCountsOutsideTheirRangeBeforeAnyWork) {
   CriticalLevelOptions lo;
   lo.verify_rays = 2147483647;
   const Polynomial2 V(2);
-  expect_error([&] { sublevel_area(V, 1.0, lo); }, "verify_rays must be 8..100000");
+  expect_error([&] { sublevel_area(graded(V), 1.0, lo); }, "verify_rays must be 8..100000");
 }
 
 TEST(ZubovDegreeSweep, StepsFromFirstToLastWithoutOverflow) {

@@ -24,6 +24,7 @@
 #include "lib/error.h"
 #include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
+#include "lib/poly/two_variable.h"
 #include "lib/units.h"
 #include "lib/version.h"
 #include "solvers/level/critical_level.h"
@@ -197,7 +198,7 @@ struct Zubov16 {
     zo.degree = 16;
     const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
     spec.V = zubov(system, zo).V;
-    const CriticalLevelResult level = critical_level(spec.V, post_fault_field(model));
+    const CriticalLevelResult level = critical_level(graded(spec.V), post_fault_field(model));
     LYAPKIT_ASSERT(level.c.has_value());
     spec.level = *level.c;
     spec.sep_delta = model.sep_delta();

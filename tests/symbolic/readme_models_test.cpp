@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/level/critical_level_n.h"
+#include "solvers/level/critical_level.h"
 #include "symbolic/model/model_file.h"
 #include "symbolic/zubov_n.h"
 
@@ -35,16 +35,18 @@ std::vector<std::string> block(const std::string& text, const std::string& first
   return out;
 }
 
-lyapkit::CriticalLevelNResult run_example() {
+lyapkit::CriticalLevelResult run_example() {
   // models-as-data example
   const lyapkit::ModelFile model = lyapkit::ModelFile::load("models/gfl_pll_lpf.toml", {"Tf=0.02"});
   lyapkit::ZubovNOptions options;
   options.degree = 10;
   options.q = {1, 0, 0, 0.05, 0, 1};  // phi = x1^2 + 0.05 x2^2 + x3^2, graded order
   const lyapkit::ZubovNResult zubov = lyapkit::zubov_n(model.taylor({9}), options);
-  const lyapkit::CriticalLevelNResult level = lyapkit::critical_level_n(
-      zubov.V, lyapkit::shifted_field(model.stage(lyapkit::Stage::kPostFault),
-                                      model.scenario().post_fault_equilibrium()));
+  const lyapkit::CriticalLevelResult level =
+      lyapkit::critical_level(zubov.V,
+                              lyapkit::shifted_field(model.stage(lyapkit::Stage::kPostFault),
+                                                     model.scenario().post_fault_equilibrium()),
+                              lyapkit::CriticalLevelOptions::metric_rays());
   // level.c is the sampled critical level, level.verified says the dense (sampled) check passed
 
   return level;
@@ -58,7 +60,7 @@ TEST(ReadmeModels, ExampleIsThisCodeAndGivesAVerifiedLevel) {
   ASSERT_GE(readme.size(), 5u);
   EXPECT_EQ(readme, here);
   std::filesystem::current_path(LYAPKIT_SOURCE_DIR);
-  const lyapkit::CriticalLevelNResult level = run_example();
+  const lyapkit::CriticalLevelResult level = run_example();
   ASSERT_TRUE(level.c.has_value()) << level.message;
   EXPECT_GT(*level.c, 0.0);
   EXPECT_TRUE(level.verified) << level.message;

@@ -1,5 +1,5 @@
-#include "solvers/level/critical_level_n.h"
-
+// The metric-ray kernel of critical_level (any n): rays x = r·T u in the metric of V's
+// quadratic part, on quasi-uniform directions of the sphere.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -20,7 +20,6 @@ namespace lyapkit {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kMaxDirections = 1000000;
 constexpr int kMaxRefineEvaluations = 400;
 constexpr int kMaxCriticalPointEvaluations = 1000;
 // The constrained refinement replaces a level only when it lowers it by more than this
@@ -41,7 +40,7 @@ bool significantly_lower(const Candidate& a, const Candidate& b) {
   return a.value < b.value - kSignificantDrop * std::abs(b.value);
 }
 
-std::vector<double> radial_grid(const CriticalLevelNOptions& o) {
+std::vector<double> radial_grid(const CriticalLevelOptions& o) {
   std::vector<double> radii;
   for (double r = o.r_min; r < 1.0; r += std::min(o.radial_growth * r, o.radial_resolution))
     radii.push_back(r * o.radius);
@@ -51,8 +50,8 @@ std::vector<double> radial_grid(const CriticalLevelNOptions& o) {
 
 class RaySearch {
  public:
-  RaySearch(const PolynomialN& V, const VectorFieldN& f, const Eigen::MatrixXd& t,
-            const CriticalLevelNOptions& o)
+  RaySearch(const PolynomialN& V, const VectorField& f, const Eigen::MatrixXd& t,
+            const CriticalLevelOptions& o)
       : V_(V), f_(f), t_(t), radii_(radial_grid(o)) {}
 
   Eigen::VectorXd point(const Eigen::VectorXd& u, double r) const { return r * (t_ * u); }
@@ -123,7 +122,7 @@ class RaySearch {
         // data.best holds the best first root seen.
       }
     } catch (const std::exception& e) {
-      throw Error(fmt::format("critical_level_n: NLopt failed: {}", e.what()));
+      throw Error(fmt::format("critical_level: NLopt failed: {}", e.what()));
     }
     return data.best;
   }
@@ -173,7 +172,7 @@ class RaySearch {
       const Candidate c = first_root(u);
       return significantly_lower(c, start) ? c : start;
     } catch (const std::exception& e) {
-      throw Error(fmt::format("critical_level_n: NLopt failed: {}", e.what()));
+      throw Error(fmt::format("critical_level: NLopt failed: {}", e.what()));
     }
   }
 
@@ -222,47 +221,23 @@ class RaySearch {
 
  private:
   const PolynomialN& V_;
-  const VectorFieldN& f_;
+  const VectorField& f_;
   const Eigen::MatrixXd& t_;
   std::vector<double> radii_;
 };
 
 // T with xᵀ P x = |u|² for x = T u, P the symmetric matrix of V's quadratic part.
-Eigen::MatrixXd metric_map(const PolynomialN& V) {
+Eigen::MatrixXd metric_map(const PolynomialN& V, const char* where) {
   const int n = V.dimension();
   const Eigen::MatrixXd p = quadratic_form(n, V.part(2));
   const Eigen::LLT<Eigen::MatrixXd> llt(p);
   if (!p.allFinite() || llt.info() != Eigen::Success)
-    throw Error("critical_level_n: V's quadratic part must be positive definite");
+    throw Error(fmt::format("{}: V's quadratic part must be positive definite", where));
   // P = L Lᵀ, T = L⁻ᵀ.
   return llt.matrixU().solve(Eigen::MatrixXd::Identity(n, n));
 }
 
 }  // namespace
-
-void CriticalLevelNOptions::validate(const char* where) const {
-  const auto require = [where](bool ok, const char* field, const char* rule, double got) {
-    if (!ok) throw Error(fmt::format("{}: {} must be {}, got {}", where, field, rule, got));
-  };
-  require(std::isfinite(radius) && radius > 0, "radius", "a finite number > 0 (sqrt of V_2)",
-          radius);
-  require(directions >= 8 && directions <= kMaxDirections, "directions", "8..1000000", directions);
-  require(verify_directions >= 8 && verify_directions <= kMaxDirections, "verify_directions",
-          "8..1000000", verify_directions);
-  require(r_min > 0 && r_min < 1, "r_min", "in (0, 1)", r_min);
-  require(radial_growth > 0 && radial_growth <= 1, "radial_growth", "in (0, 1]", radial_growth);
-  require(radial_resolution >= 1e-6 && radial_resolution <= 0.1, "radial_resolution",
-          "in [1e-6, 0.1]", radial_resolution);
-  require(refine_starts >= 0 && refine_starts <= directions, "refine_starts", "0..directions",
-          refine_starts);
-}
-
-VectorFieldN shifted_field(const System& system, const Eigen::VectorXd& equilibrium) {
-  if (equilibrium.size() != system.dimension())
-    throw Error(fmt::format("shifted_field: equilibrium has {} numbers, {} has {} states",
-                            equilibrium.size(), system.name(), system.dimension()));
-  return [&system, equilibrium](const Eigen::VectorXd& x) { return system.rhs(x + equilibrium); };
-}
 
 std::vector<Eigen::VectorXd> sphere_directions(int n, int count, double offset) {
   LYAPKIT_ASSERT(n >= 2 && count >= 1 && offset >= 0 && offset < 1);
@@ -300,17 +275,12 @@ std::vector<Eigen::VectorXd> sphere_directions(int n, int count, double offset) 
   return out;
 }
 
-CriticalLevelNResult critical_level_n(const PolynomialN& V, const VectorFieldN& f,
-                                      const CriticalLevelNOptions& options) {
-  options.validate("critical_level_n");
-  if (V.degree() < 2 || V.dimension() < 2)
-    throw Error(
-        fmt::format("critical_level_n: V must have >= 2 variables and degree >= 2, got {} "
-                    "and {}",
-                    V.dimension(), V.degree()));
-  if (!f) throw Error("critical_level_n: no vector field given");
+namespace internal {
+
+CriticalLevelResult metric_critical_level(const PolynomialN& V, const VectorField& f,
+                                          const CriticalLevelOptions& options) {
   const int n = V.dimension();
-  const Eigen::MatrixXd t = metric_map(V);
+  const Eigen::MatrixXd t = metric_map(V, "critical_level");
   const RaySearch search(V, f, t, options);
 
   // A coarse pass (every 8th direction) gives a cap; the rest stop marching above it.
@@ -325,7 +295,7 @@ CriticalLevelNResult critical_level_n(const PolynomialN& V, const VectorFieldN& 
     }
   std::sort(rays.begin(), rays.end(),
             [](const Candidate& a, const Candidate& b) { return a.value < b.value; });
-  CriticalLevelNResult result;
+  CriticalLevelResult result;
   if (!std::isfinite(rays.front().value)) {
     result.message = fmt::format(
         "V̇ < 0 on all {} directions up to the search radius {:g}: no finite critical level "
@@ -387,11 +357,8 @@ CriticalLevelNResult critical_level_n(const PolynomialN& V, const VectorFieldN& 
   return result;
 }
 
-double sublevel_area_n(const PolynomialN& V, double c, const CriticalLevelNOptions& options) {
-  options.validate("critical_level_n");
-  if (V.dimension() != 2)
-    throw Error(fmt::format("sublevel_area_n: V must have 2 states, got {}", V.dimension()));
-  const Eigen::MatrixXd t = metric_map(V);
+double metric_sublevel_area(const PolynomialN& V, double c, const CriticalLevelOptions& options) {
+  const Eigen::MatrixXd t = metric_map(V, "sublevel_area");
   // A ray through the pass of V at the critical level (x_star) grazes c: a local maximum of V
   // this close below c is the region's edge there, not a way out into a far valley.
   constexpr double kGraze = 1e-3;
@@ -424,4 +391,5 @@ double sublevel_area_n(const PolynomialN& V, double c, const CriticalLevelNOptio
   return 0.5 * std::abs(t.determinant()) * sum * (2.0 * kPi / n);
 }
 
+}  // namespace internal
 }  // namespace lyapkit

@@ -1,0 +1,422 @@
+// The box-ray kernel of critical_level (2 states): rays r·(delta_max cos θ, omega_max sin θ)
+// of a Polynomial2, the field in batches along each ray.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <utility>
+#include <vector>
+
+#include "lib/error.h"
+#include "lib/parallel_internal.h"
+#include "lib/units.h"
+#include "solvers/level/critical_level_internal.h"
+
+namespace lyapkit {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Candidate {
+  double theta = 0, r = 0, value = kInf;
+  Eigen::Vector2d x = Eigen::Vector2d::Zero();
+};
+
+// The sample radii of every ray (see CriticalLevelOptions).
+std::vector<double> radial_grid(const CriticalLevelOptions& o) {
+  std::vector<double> radii;
+  for (double r = o.r_min; r < 1.0; r += std::min(o.radial_growth * r, o.radial_resolution))
+    radii.push_back(r);
+  radii.push_back(1.0);
+  return radii;
+}
+
+class RaySearch {
+ public:
+  RaySearch(const Polynomial2& V, const VectorField& f, const CriticalLevelOptions& options)
+      : V_(V), f_(f), o_(options), radii_(radial_grid(options)) {}
+
+  // The ray at angle theta: its direction's cos and sin, and V along it (r in the units of
+  // point()).
+  struct Ray {
+    double cos, sin;
+    RayPolynomial V;
+  };
+  Ray ray(double theta) const {
+    const double c = std::cos(theta), s = std::sin(theta);
+    return {c, s, V_.along(o_.delta_max * c, o_.omega_max * s)};
+  }
+  Eigen::Vector2d point(const Ray& ray, double r) const {
+    return {r * o_.delta_max * ray.cos, r * o_.omega_max * ray.sin};
+  }
+  double vdot(const Eigen::Vector2d& x) const { return V_.gradient(x[0], x[1]).dot(f_(x)); }
+  double value(const Eigen::Vector2d& x) const { return V_.value(x[0], x[1]); }
+  // V̇ at radius r of a ray.
+  double vdot(const Ray& ray, double r) const {
+    return ray.V.value_and_gradient(r).second.dot(f_(point(ray, r)));
+  }
+  // V and V̇ at radii_[k + i], i < n ≤ kRayBlock, of a ray: V by Horner across the radii, the
+  // field in one batch.
+  void samples(const Ray& ray, size_t k, int n, double* v, double* d) const {
+    double x[2 * internal::kRayBlock], g1[internal::kRayBlock], g2[internal::kRayBlock],
+        f[2 * internal::kRayBlock];
+    const double* r = radii_.data() + k;
+    ray.V.values_and_gradients(n, r, v, g1, g2);
+    for (int i = 0; i < n; ++i) {
+      x[i] = r[i] * o_.delta_max * ray.cos;
+      x[n + i] = r[i] * o_.omega_max * ray.sin;
+    }
+    f_(2, n, x, f);
+    for (int i = 0; i < n; ++i) d[i] = g1[i] * f[i] + g2[i] * f[n + i];
+  }
+
+  // The largest level whose first crossing on the ray comes before the first root of V̇ (or
+  // the first V ≤ 0): max of V on [r_min, r_end], r_end = that root (bisected). Empty
+  // (value ∞) when V̇ < 0 and V > 0 on the whole ray. Once V exceeds `cap` the ray cannot
+  // beat it: the march stops and the value returned is only a lower bound above cap.
+  Candidate first_root(double theta, double cap = kInf) const {
+    Candidate c;
+    c.theta = theta;
+    const Ray along = ray(theta);
+    const internal::RayMarch march = internal::march_to_first_root(
+        radii_, cap, [&](size_t k, int n, double* v, double* d) { samples(along, k, n, v, d); },
+        [&](double r) { return vdot(along, r); }, [&](double r) { return along.V.value(r); });
+    c.value = march.value;
+    if (std::isfinite(march.value) && !march.capped) {
+      c.r = march.r;
+      c.x = point(along, march.r);
+    }
+    return c;
+  }
+
+  // Golden-section minimisation of θ ↦ (candidate level on θ) on [a, b].
+  Candidate refine_angle(double a, double b, Candidate best) const {
+    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+    double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    Candidate c1 = first_root(x1), c2 = first_root(x2);
+    for (int it = 0; it < 40; ++it) {
+      if (c1.value < best.value) best = c1;
+      if (c2.value < best.value) best = c2;
+      if (c1.value <= c2.value) {
+        b = x2;
+        x2 = x1;
+        c2 = c1;
+        x1 = b - g * (b - a);
+        c1 = first_root(x1);
+      } else {
+        a = x1;
+        x1 = x2;
+        c1 = c2;
+        x2 = a + g * (b - a);
+        c2 = first_root(x2);
+      }
+    }
+    if (c1.value < best.value) best = c1;
+    if (c2.value < best.value) best = c2;
+    return best;
+  }
+
+  // NLopt: min V s.t. V̇ = 0 in a small box around the candidate; the result is snapped back to
+  // the first root on its own ray, so only a genuine first-root value can be returned.
+  Candidate refine_nlopt(const Candidate& start) const {
+    struct Data {
+      const RaySearch* self;
+    } data{this};
+    auto objective = [](unsigned, const double* x, double*, void* p) {
+      const auto* d = static_cast<const Data*>(p);
+      return d->self->value({x[0], x[1]});
+    };
+    auto constraint = [](unsigned, const double* x, double*, void* p) {
+      const auto* d = static_cast<const Data*>(p);
+      return d->self->vdot({x[0], x[1]});
+    };
+    try {
+      nlopt::opt opt(nlopt::LN_COBYLA, 2);
+      opt.set_min_objective(objective, &data);
+      opt.add_equality_constraint(constraint, &data, 1e-12);
+      const double hx = 0.05 * o_.delta_max * std::max(start.r, 0.05);
+      const double hy = 0.05 * o_.omega_max * std::max(start.r, 0.05);
+      opt.set_lower_bounds({start.x[0] - hx, start.x[1] - hy});
+      opt.set_upper_bounds({start.x[0] + hx, start.x[1] + hy});
+      opt.set_initial_step({0.1 * hx, 0.1 * hy});
+      opt.set_xtol_rel(1e-12);
+      opt.set_maxeval(2000);
+      std::vector<double> x = {start.x[0], start.x[1]};
+      double fx = 0;
+      try {
+        opt.optimize(x, fx);
+      } catch (const nlopt::roundoff_limited&) {
+        // x holds the best point found; still usable.
+      }
+      const double theta = std::atan2(x[1] / o_.omega_max, x[0] / o_.delta_max);
+      return first_root(theta);
+    } catch (const std::exception& e) {
+      throw Error(fmt::format("critical_level: NLopt failed: {}", e.what()));
+    }
+  }
+
+  // Checks the origin's star-shaped part of {V < c} along rays: V reaches c before the search
+  // radius, with V > 0 and V̇ < 0 before it (V̇ at the samples, V on the whole segment up to the
+  // last sample below c). Between neighbouring rays whose crossings differ by more than
+  // kThinJump, kThinRays more rays. Returns an empty string when it passes; on a V̇ ≥ 0 point
+  // inside, *violation is set to its ray's angle (a missed, lower candidate). The rays are
+  // shared out among the threads; the problem reported is that of the first failing ray, as
+  // in a pass in order. *thin_rays is set to the number of rays added.
+  std::string verify(double c, std::optional<double>* violation, int* thin_rays) const {
+    *violation = std::nullopt;
+    *thin_rays = 0;
+    const int n = o_.verify_rays;
+    std::vector<double> angles(static_cast<size_t>(n)), reached;
+    for (int k = 0; k < n; ++k) angles[static_cast<size_t>(k)] = 2.0 * kPi * (k + 0.5) / n;
+    std::string problem = verify_rays(angles, c, violation, &reached);
+    if (!problem.empty()) return problem;
+    std::vector<double> thin;
+    for (int k = 0; k < n; ++k) {
+      const double a = reached[static_cast<size_t>(k)],
+                   b = reached[static_cast<size_t>((k + 1) % n)];
+      if (!(std::abs(a - b) > internal::kThinJump * std::min(a, b))) continue;
+      for (int i = 1; i <= internal::kThinRays; ++i)
+        thin.push_back(angles[static_cast<size_t>(k)] +
+                       2.0 * kPi / n * i / (internal::kThinRays + 1));
+    }
+    *thin_rays = static_cast<int>(thin.size());
+    if (thin.empty()) return {};
+    return verify_rays(thin, c, violation, &reached);
+  }
+
+  // verify() on the rays at `angles`, in order: the first failing ray's problem (empty: all
+  // passed) and *reached[k] the radius of the first sample with V ≥ c on ray k.
+  std::string verify_rays(const std::vector<double>& angles, double c,
+                          std::optional<double>* violation, std::vector<double>* reached) const {
+    const int n = static_cast<int>(angles.size());
+    std::vector<std::string> problems(static_cast<size_t>(n));
+    std::vector<char> vdot_violations(static_cast<size_t>(n), 0);
+    reached->assign(static_cast<size_t>(n), 1.0);
+    std::atomic<int> first_failure{n};
+    internal::parallel_for(n, o_.threads, [&](int k) {
+      if (k > first_failure) return;  // a ray before k already failed
+      bool vdot_violation = false;
+      const size_t i = static_cast<size_t>(k);
+      problems[i] = verify_ray(angles[i], c, &vdot_violation, &(*reached)[i]);
+      vdot_violations[i] = vdot_violation;
+      if (problems[i].empty()) return;
+      int seen = first_failure;
+      while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {
+      }
+    });
+    const int k = first_failure;
+    if (k == n) return {};
+    if (vdot_violations[static_cast<size_t>(k)]) *violation = angles[static_cast<size_t>(k)];
+    return problems[static_cast<size_t>(k)];
+  }
+
+  // The check of verify() on the ray at angle theta; *vdot_violation is set when it fails with
+  // V̇ ≥ 0 inside, *reached to the radius of the first sample with V ≥ c.
+  std::string verify_ray(double theta, double c, bool* vdot_violation, double* reached) const {
+    const double rel = 1e-9 * std::max(1.0, std::abs(c));
+    const Ray along = ray(theta);
+    double vs[internal::kRayBlock], ds[internal::kRayBlock];
+    // Passed at radius r (the first sample with V ≥ c): V on the segment below it.
+    const auto passed = [&](size_t k) {
+      *reached = radii_[k];
+      const std::string problem = k == 0 ? std::string()
+                                         : internal::segment_problem(internal::ray_segment(
+                                               along.V.coefficients(), radii_[k - 1], c));
+      return problem.empty() ? problem : fmt::format("{} along θ = {:.6f} rad", problem, theta);
+    };
+    for (size_t k0 = 0; k0 < radii_.size(); k0 += internal::kRayBlock) {
+      const int m = static_cast<int>(std::min<size_t>(internal::kRayBlock, radii_.size() - k0));
+      samples(along, k0, m, vs, ds);
+      for (int i = 0; i < m; ++i) {
+        const size_t k = k0 + static_cast<size_t>(i);
+        const double v = vs[i];
+        if (v >= c - rel) return passed(k);
+        const auto x = [&] { return point(along, radii_[k]); };
+        if (!(v > 0))
+          return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x()[0], x()[1]);
+        if (ds[i] >= 0) {
+          // Between samples V may touch c at the V̇ root itself (the tangency): decide by the
+          // bisected root, not by the sample past it.
+          if (first_root(theta).value >= c - rel) return passed(k);
+          *vdot_violation = true;
+          return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x()[0],
+                             x()[1], v);
+        }
+      }
+    }
+    return fmt::format("{{V < c}} is not bounded in the search box along θ = {:.4f} rad", theta);
+  }
+
+ private:
+  const Polynomial2& V_;
+  const VectorField& f_;
+  const CriticalLevelOptions& o_;
+  std::vector<double> radii_;
+};
+
+// The first r where along(r) (V on one ray, r in the units of CriticalLevelOptions) reaches c,
+// bisected; empty when V < c up to r = 1. The radii of radial_grid(), generated in place (this
+// runs once per ray in hot loops).
+template <class Along>
+std::optional<double> first_crossing(const Along& along, double c,
+                                     const CriticalLevelOptions& options) {
+  double r_prev = 0;
+  for (double r = options.r_min;;
+       r = std::min(1.0, r + std::min(options.radial_growth * r, options.radial_resolution))) {
+    if (along(r) >= c) {
+      double lo = r_prev, hi = r;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (along(mid) >= c ? hi : lo) = mid;
+      }
+      return lo;
+    }
+    if (r >= 1.0) return std::nullopt;
+    r_prev = r;
+  }
+}
+
+// The closed polyline r_c(θ)·(delta_max cos θ, omega_max sin θ) on options.verify_rays rays,
+// r_c = crossing(θ) or 1 (see sublevel_boundary).
+template <class Crossing>
+std::vector<Eigen::Vector2d> star_boundary(const CriticalLevelOptions& options,
+                                           const Crossing& crossing) {
+  const int n = options.verify_rays;
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(static_cast<size_t>(n) + 1);
+  for (int k = 0; k < n; ++k) {
+    const double theta = 2.0 * kPi * (k + 0.5) / n;
+    const double rc = crossing(theta).value_or(1.0);
+    points.emplace_back(rc * options.delta_max * std::cos(theta),
+                        rc * options.omega_max * std::sin(theta));
+  }
+  points.push_back(points.front());
+  return points;
+}
+
+}  // namespace
+
+namespace internal {
+
+CriticalLevelResult box_critical_level(const Polynomial2& V, const VectorField& f,
+                                       const CriticalLevelOptions& options) {
+  const RaySearch search(V, f, options);
+  // A coarse pass (every 8th ray) gives a cap, its minimum; the remaining rays stop marching
+  // above it. Every ray's result depends on its angle and that cap only, not on the threads.
+  std::vector<Candidate> rays(static_cast<size_t>(options.rays));
+  const int coarse = (options.rays + 7) / 8, fine = options.rays - coarse;
+  const auto angle = [&](int k) { return 2.0 * kPi * k / options.rays; };
+  internal::parallel_for(coarse, options.threads, [&](int i) {
+    rays[static_cast<size_t>(8 * i)] = search.first_root(angle(8 * i));
+  });
+  double cap = kInf;
+  for (int i = 0; i < coarse; ++i) cap = std::min(cap, rays[static_cast<size_t>(8 * i)].value);
+  internal::parallel_for(fine, options.threads, [&](int i) {
+    const int k = i / 7 * 8 + i % 7 + 1;  // the i-th ray not in the coarse pass
+    rays[static_cast<size_t>(k)] = search.first_root(angle(k), cap);
+  });
+
+  CriticalLevelResult result;
+  result.x_star = Eigen::Vector2d::Zero();
+  std::vector<int> order(rays.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return rays[a].value < rays[b].value; });
+  if (!std::isfinite(rays[static_cast<size_t>(order[0])].value)) {
+    result.status = CriticalLevelStatus::kNoCriticalPoint;
+    result.message = fmt::format(
+        "V̇ < 0 on all {} rays up to the search box (|δ−δs| ≤ {:g}, |ω| ≤ {:g}): no finite "
+        "critical level there",
+        options.rays, options.delta_max, options.omega_max);
+    return result;
+  }
+
+  const double ray_best = rays[static_cast<size_t>(order[0])].value;
+  Candidate best = rays[static_cast<size_t>(order[0])];
+  const double dtheta = 2.0 * kPi / options.rays;
+  std::vector<int> starts;  // local minima over the ray index, best first
+  for (int k : order) {
+    if (static_cast<int>(starts.size()) >= options.refine_starts) break;
+    if (!std::isfinite(rays[static_cast<size_t>(k)].value)) break;
+    const int n = options.rays;
+    const double here = rays[static_cast<size_t>(k)].value;
+    if (here <= rays[static_cast<size_t>((k + 1) % n)].value &&
+        here <= rays[static_cast<size_t>((k + n - 1) % n)].value)
+      starts.push_back(k);
+  }
+  auto refine = [&](double theta, double half_width, Candidate c) {
+    c = search.refine_angle(theta - half_width, theta + half_width, c);
+    const Candidate n = search.refine_nlopt(c);
+    return n.value < c.value ? n : c;
+  };
+  std::vector<Candidate> refined(starts.size());
+  internal::parallel_for(static_cast<int>(starts.size()), options.threads, [&](int i) {
+    const Candidate& ray = rays[static_cast<size_t>(starts[static_cast<size_t>(i)])];
+    refined[static_cast<size_t>(i)] = refine(ray.theta, dtheta, ray);
+  });
+  for (const Candidate& c : refined)
+    if (c.value < best.value) best = c;
+  if (best.value < ray_best) result.nlopt_improvements = 1;
+
+  const double dverify = 2.0 * kPi / options.verify_rays;
+  int thin_rays = 0;
+  const auto checked = internal::check_level<double>(
+      best,
+      [&](double c, std::optional<double>* violation) {
+        return search.verify(c, violation, &thin_rays);
+      },
+      [&](double theta) { return refine(theta, dverify, search.first_root(theta)); });
+  internal::set_verdict(result, checked);
+  const std::string& problem = checked.problem;
+  best = checked.best;
+  result.message = fmt::format(
+      "min of V on V̇=0 (first root on rays) at ({:.6g}, {:.6g}); {} rays, best ray {:.8g}, "
+      "refined {:.8g}, {} re-check(s); {}",
+      best.x[0], best.x[1], options.rays, ray_best, best.value, checked.rechecks,
+      result.verified
+          ? fmt::format("sublevel set bounded with V > 0, V̇ < 0 on the check rays ({} more "
+                        "where the region is thin)",
+                        thin_rays)
+          : (best.value > 0 ? "check failed: " + problem : std::string("c ≤ 0")));
+  return result;
+}
+
+std::optional<double> box_level_crossing(const Polynomial2& V, double c, double theta,
+                                         const CriticalLevelOptions& options) {
+  const RayPolynomial along =
+      V.along(options.delta_max * std::cos(theta), options.omega_max * std::sin(theta));
+  return first_crossing([&along](double r) { return along.value(r); }, c, options);
+}
+
+double box_sublevel_area(const Polynomial2& V, double c, const CriticalLevelOptions& options) {
+  const int n = options.verify_rays;
+  double sum = 0;
+  for (int k = 0; k < n; ++k) {
+    const double rc = box_level_crossing(V, c, 2.0 * kPi * (k + 0.5) / n, options).value_or(1.0);
+    sum += rc * rc;
+  }
+  return 0.5 * options.delta_max * options.omega_max * sum * (2.0 * kPi / n);
+}
+
+std::vector<Eigen::Vector2d> box_sublevel_boundary(const Polynomial2& V, double c,
+                                                   const CriticalLevelOptions& options) {
+  return star_boundary(options,
+                       [&](double theta) { return box_level_crossing(V, c, theta, options); });
+}
+
+std::vector<Eigen::Vector2d> box_sublevel_boundary(
+    const std::function<double(const Eigen::Vector2d&)>& V, double c,
+    const CriticalLevelOptions& options) {
+  return star_boundary(options, [&](double theta) {
+    const Eigen::Vector2d u(options.delta_max * std::cos(theta),
+                            options.omega_max * std::sin(theta));
+    return first_crossing([&](double r) { return V(r * u); }, c, options);
+  });
+}
+
+}  // namespace internal
+}  // namespace lyapkit
