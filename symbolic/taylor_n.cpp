@@ -7,7 +7,6 @@
 #include <exception>
 
 #include "lib/error.h"
-#include "lib/gfl/gfl_system.h"
 #include "symbolic/dynamics_internal.h"
 #include "symbolic/message_internal.h"
 #include "symbolic/model/expression_system_internal.h"
@@ -57,21 +56,6 @@ TaylorSystemN::TaylorSystemN(std::shared_ptr<const TaylorSystemNData> data)
       for (int m = 0; m < data_->order->size(k); ++m)
         p.part(k)[m] = internal::to_double(data_->parts[i][k][m]);
     truncated_.push_back(std::move(p));
-  }
-  if (n == 2) {
-    auto two = std::make_shared<TaylorSystemData>();
-    for (int i = 0; i < 2; ++i)
-      for (int k = 0; k <= order; ++k) {
-        HomogeneousForm<cln::cl_RA> form(static_cast<size_t>(k + 1), 0);
-        for (int a = 0; a <= k; ++a)  // x1^a x2^(k−a)
-          form[a] = data_->parts[i][k][data_->order->index(MultiIndex{a, k - a})];
-        two->parts[i].push_back(std::move(form));
-      }
-    two->rhs = [f1 = truncated_[0], f2 = truncated_[1]](const Eigen::Vector2d& x) {
-      return Eigen::Vector2d(f1.value(x), f2.value(x));
-    };
-    two->description = data_->description;
-    two_state_ = std::make_shared<const TaylorSystem>(std::move(two));
   }
 }
 
@@ -161,12 +145,7 @@ TaylorSystemN taylor_n(const TaylorSystem& system) {
 
 TaylorSystemN taylor_gfl_n(const StageModel& stage, double sep_delta,
                            const TaylorOptions& options) {
-  constexpr const char* kWhere = "taylor_gfl_n";
-  require_equilibrium(stage, sep_delta, kWhere);
-  const GiNaC::symbol delta("x1"), omega("x2");
-  const auto f = gfl_rhs<GiNaC::ex>(stage, delta, omega);
-  return taylor_expand_n({f[0], f[1]}, {delta, omega}, Eigen::Vector2d(sep_delta, 0.0), options,
-                         fmt::format("GFL eq. (3) about delta_s = {:.17g} rad", sep_delta), kWhere);
+  return taylor_n(taylor_gfl(stage, sep_delta, options));
 }
 
 TaylorSystemN taylor_n(const ExpressionSystem& system, const Eigen::VectorXd& point,

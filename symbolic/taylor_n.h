@@ -1,6 +1,6 @@
 // Taylor data of an n-state autonomous system ẋ = F(x) about an equilibrium moved to the origin
 // (paper eq. (10)): F = Ax + Σ_{k≥2} F_k, held exactly (rationals) and as doubles. The n-state
-// counterpart of TaylorSystem; the input of zubov_n (symbolic/zubov_n.h).
+// counterpart of TaylorSystem; the input of zubov (symbolic/zubov.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -40,25 +40,20 @@ class TaylorSystemN {
   std::vector<RationalTermN> exact_terms(int component) const;
   // What system this is (for banners and messages).
   const std::string& description() const;
-  // For n = 2, the same system as a TaylorSystem (made once, with the doubles of its parts; its
-  // rhs is the Taylor polynomial): the 2-state recursion of symbolic/zubov.h runs on it.
-  // Null for n ≠ 2.
-  const std::shared_ptr<const TaylorSystem>& two_state() const { return two_state_; }
 
   const TaylorSystemNData& data() const { return *data_; }
 
  private:
   std::shared_ptr<const TaylorSystemNData> data_;
   std::vector<PolynomialN> truncated_;
-  std::shared_ptr<const TaylorSystem> two_state_;
 };
 
 // The same Taylor data as a 2-state TaylorSystem (exact coefficients copied).
 TaylorSystemN taylor_n(const TaylorSystem& system);
 
-// Eq. (3) of `stage` about δ_s, from the templated right-hand side gfl_rhs<GiNaC::ex>
-// (lib/gfl/gfl_system.h). Coefficients are rationalised to options.rational_tolerance. Throws Error
-// if δ_s is not an equilibrium of the stage or the options are out of range.
+// Eq. (3) of `stage` about δ_s in closed form: taylor_gfl's exact coefficients
+// (symbolic/dynamics.h), copied, so the built-in's Zubov V keeps its bits. Throws Error as
+// taylor_gfl.
 TaylorSystemN taylor_gfl_n(const StageModel& stage, double sep_delta, const TaylorOptions& options);
 
 // `system` about `point` (an equilibrium), in x − point. Floats are rationalised. Throws Error

@@ -1,364 +1,364 @@
 #include "symbolic/zubov.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <complex>
+#include <map>
 #include <type_traits>
 
 #include "lib/error.h"
+#include "lib/system.h"
 #include "symbolic/rational_internal.h"
 #include "symbolic/scalar_internal.h"
-#include "symbolic/scaled_form_internal.h"
-#include "symbolic/taylor_system_internal.h"
+#include "symbolic/taylor_n_internal.h"
+#include "symbolic/zubov_tridiagonal_internal.h"
 
 namespace lyapkit {
 namespace {
 
 using Rational = cln::cl_RA;
-using internal::ScaledForm;
-// A homogeneous form in arithmetic S: exact forms are integers over a common denominator.
 template <class S>
-struct FormOf {
-  using type = HomogeneousForm<S>;
-};
-template <>
-struct FormOf<Rational> {
-  using type = ScaledForm;
-};
-template <class S>
-using Form = typename FormOf<S>::type;
-template <class S>
-using Matrix2 = std::array<std::array<S, 2>, 2>;
+using Form = std::vector<S>;  // a homogeneous part, coefficients in graded order
 
 constexpr double kIllConditionedRcond = 1e-12;
+constexpr int kBalanceSweeps = 20;
 
-int degree_of(const Form<double>& f) { return static_cast<int>(f.size()) - 1; }
-
-// Coefficient of x1^i x2^(k−i) in F_k of component n.
 template <class S>
-S taylor_coefficient(const TaylorSystem& system, int n, int k, int i) {
+S taylor_coefficient(const TaylorSystemN& system, int i, int k, int m) {
   if constexpr (std::is_same_v<S, Rational>) {
-    return system.data().parts[n][k][i];
+    return system.data().parts[i][k][m];
   } else {
-    return system.part(n, k).at(i, k - i);
+    return system.truncated(i).part(k)[m];
   }
 }
 
-// out += sign · a · b (truncated coefficient arrays; zero coefficients skipped). The exact
-// overload is internal::accumulate.
-void accumulate(Form<double>& out, const Form<double>& a, const Form<double>& b, int sign) {
-  LYAPKIT_ASSERT(degree_of(out) == degree_of(a) + degree_of(b));
-  for (size_t j = 0; j < b.size(); ++j) {
-    if (internal::is_zero(b[j])) continue;
-    for (size_t i = 0; i < a.size(); ++i) {
-      if (internal::is_zero(a[i])) continue;
-      if (sign > 0) {
-        out[i + j] = out[i + j] + a[i] * b[j];
-      } else {
-        out[i + j] = out[i + j] - a[i] * b[j];
-      }
-    }
-  }
-}
-
-// ∂v/∂x1 and ∂v/∂x2, degree k − 1. The exact overload is internal::gradient.
-std::array<Form<double>, 2> gradient(const Form<double>& v) {
-  const int k = degree_of(v);
-  std::array<Form<double>, 2> d{Form<double>(k), Form<double>(k)};
-  for (int i = 0; i < k; ++i) {
-    d[0][i] = (i + 1) * v[i + 1];
-    d[1][i] = (k - i) * v[i];
-  }
-  return d;
-}
-
-// out += sign · ∇v·(g1, g2); exact forms find internal::gradient and accumulate by ADL.
-template <class F>
-void accumulate_gradient(F& out, const F& v, const F& g1, const F& g2, int sign) {
-  const auto d = gradient(v);
-  accumulate(out, d[0], g1, sign);
-  accumulate(out, d[1], g2, sign);
-}
-
-// L_m in the basis x1^i x2^(m−i), i = 0..m: row i reads sub[i − 1]·v[i − 1] + diag[i]·v[i]
-// + super[i]·v[i + 1].
-template <class S>
-struct Tridiagonal {
-  std::vector<S> sub, diag, super;
-};
-
-template <class S>
-Tridiagonal<S> lie_operator(const Matrix2<S>& a, int m) {
-  Tridiagonal<S> l;
-  for (int i = 0; i <= m; ++i) {
-    l.diag.push_back(S(i) * a[0][0] + S(m - i) * a[1][1]);
-    if (i < m) l.super.push_back(S(i + 1) * a[0][1]);
-    if (i > 0) l.sub.push_back(S(m - i + 1) * a[1][0]);
-  }
-  return l;
-}
-
-// det L_m (the continuant recurrence; no division, so zero leading minors are fine).
-cln::cl_I determinant(const Tridiagonal<cln::cl_I>& l) {
-  cln::cl_I before = 1, det = l.diag[0];
-  for (size_t k = 1; k < l.diag.size(); ++k) {
-    const cln::cl_I next = l.diag[k] * det - l.sub[k - 1] * l.super[k - 1] * before;
-    before = det;
-    det = next;
-  }
-  return det;
-}
-
-// Fraction-free Gaussian elimination: row k + 1 becomes pivot·(row k + 1) − sub·(row k), in
-// integers, with a row swap (upper bandwidth 2) only where a pivot is zero. Each row is scaled
-// once, so the numbers grow linearly. Back substitution runs on det·x, an integer vector
-// (Cramer), so every division in it is exact.
-ScaledForm solve(const Tridiagonal<Rational>& rational_l, const ScaledForm& b) {
-  // λ L_m in integers, λ the common denominator of its entries.
-  cln::cl_I lambda = 1;
-  for (const auto* entries : {&rational_l.sub, &rational_l.diag, &rational_l.super})
-    for (const auto& e : *entries) lambda = cln::lcm(lambda, cln::denominator(e));
-  const auto integers = [&](const std::vector<Rational>& entries) {
-    std::vector<cln::cl_I> out;
-    for (const auto& e : entries) out.push_back(cln::the<cln::cl_I>(e * lambda));
-    return out;
-  };
-  const Tridiagonal<cln::cl_I> l{integers(rational_l.sub), integers(rational_l.diag),
-                                 integers(rational_l.super)};
-  const cln::cl_I det = determinant(l);
-  LYAPKIT_ASSERT(!cln::zerop(det));  // L_m is nonsingular when A is Hurwitz
-  const int n = static_cast<int>(b.num.size());
-  std::vector<cln::cl_I> d = l.diag, du = l.super, du2(n, 0), c = b.num;
-  du.push_back(0);
-  for (int k = 0; k + 1 < n; ++k) {
-    if (cln::zerop(d[k])) {
-      LYAPKIT_ASSERT(!cln::zerop(l.sub[k]));
-      // Swap rows k and k + 1; the old row k has nothing left to eliminate in column k.
-      const cln::cl_I old_du = du[k];
-      d[k] = l.sub[k];
-      du[k] = d[k + 1];
-      du2[k] = du[k + 1];
-      d[k + 1] = old_du;
-      du[k + 1] = 0;
-      std::swap(c[k], c[k + 1]);
-    } else {
-      d[k + 1] = d[k] * d[k + 1] - l.sub[k] * du[k];
-      du[k + 1] = d[k] * du[k + 1];
-      c[k + 1] = d[k] * c[k + 1] - l.sub[k] * c[k];
-    }
-  }
-  // L_m x = b.num / b.den ⇔ (λ L_m) x = λ b.num / b.den: x = λ X / (det · b.den) with
-  // X = det·x̃, (λ L_m) x̃ = b.num.
-  ScaledForm x{std::vector<cln::cl_I>(n), cln::abs(det) * b.den};
-  for (int k = n - 1; k >= 0; --k) {
-    LYAPKIT_ASSERT(!cln::zerop(d[k]));
-    cln::cl_I s = det * c[k];
-    if (k + 1 < n) s = s - du[k] * x.num[k + 1];
-    if (k + 2 < n) s = s - du2[k] * x.num[k + 2];
-    x.num[k] = cln::exquo(s, d[k]);
-  }
-  const cln::cl_I factor = cln::minusp(det) ? -lambda : lambda;
-  for (auto& c_k : x.num) c_k = factor * c_k;
-  internal::reduce(x);
-  return x;
-}
-
-// Scale s of the similarity diag(s^i) that balances L_m's off-diagonals (|a12| s = |a21| / s):
-// the monomial basis is badly scaled when x1 and x2 are (|a21| ≫ |a12| for eq. (3)).
-double balance_scale(const Matrix2<double>& a) {
-  return a[0][1] != 0.0 && a[1][0] != 0.0 ? std::sqrt(std::abs(a[1][0] / a[0][1])) : 1.0;
-}
-
-// Partial-pivoting LU of the balanced L_m; records the smallest reciprocal condition number.
-Form<double> solve(const Tridiagonal<double>& l, const Form<double>& b, double scale,
-                   double& min_rcond) {
-  const int n = static_cast<int>(b.size());
-  Eigen::VectorXd d(n);  // diag(s^i)
-  for (int i = 0; i < n; ++i) d[i] = std::pow(scale, i);
-  Eigen::MatrixXd balanced = Eigen::MatrixXd::Zero(n, n);
-  for (int i = 0; i < n; ++i) {
-    balanced(i, i) = l.diag[i];
-    if (i + 1 < n) balanced(i, i + 1) = l.super[i] * scale;
-    if (i > 0) balanced(i, i - 1) = l.sub[i - 1] / scale;
-  }
-  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(balanced);
-  min_rcond = std::min(min_rcond, lu.rcond());
-  const Eigen::VectorXd x =
-      d.cwiseProduct(lu.solve(Eigen::Map<const Eigen::VectorXd>(b.data(), n).cwiseQuotient(d)));
-  return Form<double>(x.data(), x.data() + n);
-}
-
-// The recursion's inputs in one arithmetic: F_k (k = 1..M − 1) and φ_k (k = 0..M).
+// The recursion's inputs in one arithmetic: F_k (k = 1..M − 1), φ_k (k = 0..M), A.
 template <class S>
 struct Problem {
-  std::array<std::vector<Form<S>>, 2> f;
+  const MonomialOrder* order;
+  std::vector<std::vector<Form<S>>> f;  // f[i][k]
   std::vector<Form<S>> phi;
-  Matrix2<S> a;  // A: (Ax)_n = a[n][0] x1 + a[n][1] x2
+  std::vector<std::vector<S>> a;  // a[i][j] = ∂F_i/∂x_j at 0
 };
 
-// f in the form type of its arithmetic.
-const Form<double>& as_form(const Form<double>& f) { return f; }
-ScaledForm as_form(const HomogeneousForm<Rational>& f) { return internal::scaled(f); }
-
 template <class S>
-Problem<S> make_problem(const TaylorSystem& system, const ZubovOptions& options) {
-  const int degree = options.degree;
-  Problem<S> p;
-  for (int n = 0; n < 2; ++n) {
-    p.f[n].resize(degree);
-    for (int k = 1; k < degree; ++k) {
-      HomogeneousForm<S> part;
-      for (int i = 0; i <= k; ++i) part.push_back(taylor_coefficient<S>(system, n, k, i));
-      p.f[n][k] = as_form(part);
-    }
-    p.a[n] = {taylor_coefficient<S>(system, n, 1, 1), taylor_coefficient<S>(system, n, 1, 0)};
+Problem<S> make_problem(const TaylorSystemN& system, const MonomialOrder& order,
+                        const ZubovOptions& options) {
+  const int n = system.dimension(), degree = options.degree;
+  Problem<S> p{&order, {}, {}, {}};
+  p.f.resize(n);
+  for (int i = 0; i < n; ++i) {
+    p.f[i].resize(degree);
+    for (int k = 1; k < degree; ++k)
+      for (int m = 0; m < order.size(k); ++m)
+        p.f[i][k].push_back(taylor_coefficient<S>(system, i, k, m));
+    p.a.push_back(p.f[i][1]);  // degree-1 monomials are x1..xn
   }
-  std::vector<HomogeneousForm<S>> phi;
-  for (int k = 0; k <= degree; ++k) phi.emplace_back(k + 1, S(0));
-  phi[2] = {internal::from_double<S>(options.q[2]), internal::from_double<S>(options.q[1]),
-            internal::from_double<S>(options.q[0])};
-  for (const auto& t : options.phi_higher)
-    phi[t.i + t.j][t.i] = phi[t.i + t.j][t.i] + internal::from_double<S>(t.value);
-  for (const auto& part : phi) p.phi.push_back(as_form(part));
+  for (int k = 0; k <= degree; ++k) p.phi.emplace_back(order.size(k), S(0));
+  for (int m = 0; m < order.size(2); ++m) p.phi[2][m] = internal::from_double<S>(options.q[m]);
+  for (const auto& t : options.phi_higher) {
+    S& c = p.phi[total_degree(t.alpha)][order.index(t.alpha)];
+    c = c + internal::from_double<S>(t.value);
+  }
   return p;
 }
 
-// −φ_m, the start of R_m.
-Form<double> minus_phi(const Problem<double>& p, const std::vector<Form<double>>&, int m) {
-  Form<double> r(m + 1);
-  for (int i = 0; i <= m; ++i) r[i] = -p.phi[m][i];
-  return r;
-}
-
-// Exact: over a denominator that every product of R_m's sums divides, the lcm of V_2..V_{m−1}'s
-// denominators times that of φ_2..φ_m's and F_1..F_{m−1}'s.
-ScaledForm minus_phi(const Problem<Rational>& p, const std::vector<ScaledForm>& v, int m) {
-  cln::cl_I values = 1, data = 1;
-  for (int k = 2; k < m; ++k) values = cln::lcm(values, v[k].den);
-  for (int k = 2; k <= m; ++k) data = cln::lcm(data, p.phi[k].den);
-  for (const auto& f : p.f)
-    for (int k = 1; k < m; ++k) data = cln::lcm(data, f[k].den);
-  ScaledForm r{{}, values * data};
-  const cln::cl_I factor = cln::exquopos(r.den, p.phi[m].den);
-  for (const auto& c : p.phi[m].num) r.num.push_back(-factor * c);
-  return r;
-}
-
+// out += sign · a · b.
 template <class S>
-bool is_hurwitz(const Matrix2<S>& a) {
-  // Both eigenvalues in the open left half-plane ⇔ trace < 0 and det > 0.
-  return a[0][0] + a[1][1] < S(0) && a[0][0] * a[1][1] - a[0][1] * a[1][0] > S(0);
+void accumulate(const MonomialOrder& order, Form<S>& out, const Form<S>& a, int da,
+                const Form<S>& b, int db, int sign) {
+  const int n = order.dimension();
+  int sum[kMaxStates];
+  for (size_t kb = 0; kb < b.size(); ++kb) {
+    if (internal::is_zero(b[kb])) continue;
+    const MultiIndex& beta = order.monomial(db, kb);
+    for (size_t ka = 0; ka < a.size(); ++ka) {
+      if (internal::is_zero(a[ka])) continue;
+      const MultiIndex& alpha = order.monomial(da, ka);
+      for (int j = 0; j < n; ++j) sum[j] = alpha[j] + beta[j];
+      S& c = out[order.index(sum)];
+      c = sign > 0 ? c + a[ka] * b[kb] : c - a[ka] * b[kb];
+    }
+  }
+}
+
+// out += sign · ∇v·g, v of degree dv, each g[j] of degree dg.
+template <class S>
+void accumulate_gradient(const MonomialOrder& order, Form<S>& out, const Form<S>& v, int dv,
+                         const std::vector<const Form<S>*>& g, int dg, int sign) {
+  const int n = order.dimension();
+  for (int j = 0; j < n; ++j) {
+    Form<S> dj(order.size(dv - 1), S(0));  // ∂v/∂x_j
+    int lowered[kMaxStates];
+    for (int k = 0; k < order.size(dv); ++k) {
+      const MultiIndex& alpha = order.monomial(dv, k);
+      if (alpha[j] == 0 || internal::is_zero(v[k])) continue;
+      std::copy(alpha.begin(), alpha.end(), lowered);
+      --lowered[j];
+      dj[order.index(lowered)] = S(alpha[j]) * v[k];
+    }
+    accumulate(order, out, dj, dv - 1, *g[j], dg, sign);
+  }
+}
+
+// One nonzero contribution to L_m; entries at the same place add up.
+template <class S>
+struct Entry {
+  int row, col;
+  S value;
+};
+
+// L_m V = ∇V·(Ax) on degree-m forms: column α gets α_j A_jk at the row of α − e_j + e_k.
+template <class S>
+std::vector<Entry<S>> lie_operator(const Problem<S>& p, int m) {
+  const MonomialOrder& order = *p.order;
+  const int n = order.dimension();
+  std::vector<Entry<S>> entries;
+  int shifted[kMaxStates];
+  for (int col = 0; col < order.size(m); ++col) {
+    const MultiIndex& alpha = order.monomial(m, col);
+    for (int j = 0; j < n; ++j) {
+      if (alpha[j] == 0) continue;
+      for (int k = 0; k < n; ++k) {
+        if (internal::is_zero(p.a[j][k])) continue;
+        std::copy(alpha.begin(), alpha.end(), shifted);
+        --shifted[j];
+        ++shifted[k];
+        entries.push_back({order.index(shifted), col, S(alpha[j]) * p.a[j][k]});
+      }
+    }
+  }
+  return entries;
+}
+
+// Sparse exact Gaussian elimination: per column, the pivot is the remaining row with the
+// fewest entries (limits fill-in). Throws Error if L_m is singular.
+Form<Rational> solve_exact(const std::vector<Entry<Rational>>& entries, Form<Rational> b, int m) {
+  const int size = static_cast<int>(b.size());
+  std::vector<std::map<int, Rational>> rows(size);
+  for (const auto& e : entries) rows[e.row][e.col] = rows[e.row][e.col] + e.value;
+  for (auto& row : rows)
+    for (auto it = row.begin(); it != row.end();)
+      it = cln::zerop(it->second) ? row.erase(it) : ++it;
+  std::vector<int> pivot_row(size, -1);
+  std::vector<bool> used(size, false);
+  for (int c = 0; c < size; ++c) {
+    int best = -1;
+    for (int r = 0; r < size; ++r)
+      if (!used[r] && rows[r].count(c) && (best < 0 || rows[r].size() < rows[best].size()))
+        best = r;
+    if (best < 0)
+      throw Error(fmt::format("zubov: L_{} is singular (eigenvalues of A in resonance)", m));
+    used[best] = true;
+    pivot_row[c] = best;
+    const Rational pivot = rows[best].at(c);
+    for (int r = 0; r < size; ++r) {
+      if (used[r]) continue;
+      const auto hit = rows[r].find(c);
+      if (hit == rows[r].end()) continue;
+      const Rational factor = hit->second / pivot;
+      for (const auto& [col, value] : rows[best]) {
+        Rational& target = rows[r][col];
+        target = target - factor * value;
+        if (cln::zerop(target)) rows[r].erase(col);
+      }
+      b[r] = b[r] - factor * b[best];
+    }
+  }
+  Form<Rational> x(size, 0);
+  for (int c = size - 1; c >= 0; --c) {
+    const auto& row = rows[pivot_row[c]];  // columns ≥ c only
+    Rational s = b[pivot_row[c]];
+    for (const auto& [col, value] : row)
+      if (col > c) s = s - value * x[col];
+    x[c] = s / row.at(c);
+  }
+  return x;
+}
+
+// Scales s_j of the states (x_j = s_j y_j) that balance A (Osborne's iteration on
+// S A S⁻¹): the monomial basis is badly scaled when the states are. For n = 2 this is
+// s1/s2 = sqrt(|a21/a12|), the scaling of symbolic/zubov.cpp.
+std::vector<double> balance_scales(const std::vector<std::vector<double>>& a) {
+  const int n = static_cast<int>(a.size());
+  std::vector<double> s(n, 1.0);
+  for (int sweep = 0; sweep < kBalanceSweeps; ++sweep)
+    for (int i = 0; i < n; ++i) {
+      double col = 0.0, row = 0.0;  // off-diagonal norms of column and row i of S A S⁻¹
+      for (int j = 0; j < n; ++j) {
+        if (j == i) continue;
+        col += std::pow(a[j][i] * s[j] / s[i], 2);
+        row += std::pow(a[i][j] * s[i] / s[j], 2);
+      }
+      if (col > 0.0 && row > 0.0) s[i] *= std::pow(col / row, 0.25);
+    }
+  for (int i = 0; i < n; ++i) s[i] /= s[n - 1];
+  return s;
+}
+
+// LU of the balanced D⁻¹ L_m D, D = diag(Π s_j^α_j); records the smallest reciprocal
+// condition number.
+Form<double> solve_double(const std::vector<Entry<double>>& entries, const Form<double>& b,
+                          const MonomialOrder& order, int m, const std::vector<double>& scales,
+                          double& min_rcond) {
+  const int size = static_cast<int>(b.size());
+  Eigen::VectorXd d(size);
+  for (int k = 0; k < size; ++k) {
+    d[k] = 1.0;
+    const MultiIndex& alpha = order.monomial(m, k);
+    for (int j = 0; j < order.dimension(); ++j) d[k] *= std::pow(scales[j], alpha[j]);
+  }
+  // Factored in the reverse of the graded order (x_n^m first): for n = 2 symbolic/zubov.cpp's
+  // layout, whose pivot sequence loses fewer digits on eq. (3) than the forward one.
+  const auto rev = [size](int k) { return size - 1 - k; };
+  Eigen::MatrixXd balanced = Eigen::MatrixXd::Zero(size, size);
+  Eigen::VectorXd rhs(size);
+  for (const auto& e : entries) balanced(rev(e.row), rev(e.col)) += e.value * d[e.col] / d[e.row];
+  for (int k = 0; k < size; ++k) rhs[rev(k)] = b[k] / d[k];
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(balanced);
+  min_rcond = std::min(min_rcond, lu.rcond());
+  const Eigen::VectorXd y = lu.solve(rhs);
+  Form<double> x(size);
+  for (int k = 0; k < size; ++k) x[k] = d[k] * y[rev(k)];
+  return x;
 }
 
 // V_2..V_M of eq. (11)-(12) (form kW: without the φ·V sum).
 template <class S, class Solve>
-std::vector<Form<S>> recursion(const Problem<S>& p, int degree, ZubovForm form, Solve&& solve_l) {
+std::vector<Form<S>> recursion(const Problem<S>& p, int degree, ZubovForm form, Solve&& solve) {
+  const MonomialOrder& order = *p.order;
+  const int n = order.dimension();
   std::vector<Form<S>> v(degree + 1);
   for (int m = 2; m <= degree; ++m) {
-    Form<S> r = minus_phi(p, v, m);
+    Form<S> r(order.size(m));
+    for (size_t k = 0; k < r.size(); ++k) r[k] = -p.phi[m][k];
     if (form == ZubovForm::kV)
-      for (int k = 2; k <= m - 2; ++k) accumulate(r, p.phi[m - k], v[k], +1);
-    for (int k = 2; k <= m - 1; ++k)
-      accumulate_gradient(r, v[k], p.f[0][m + 1 - k], p.f[1][m + 1 - k], -1);
-    v[m] = solve_l(lie_operator(p.a, m), std::move(r));
+      for (int k = 2; k <= m - 2; ++k) accumulate(order, r, p.phi[m - k], m - k, v[k], k, +1);
+    for (int k = 2; k <= m - 1; ++k) {
+      std::vector<const Form<S>*> g;
+      for (int i = 0; i < n; ++i) g.push_back(&p.f[i][m + 1 - k]);
+      accumulate_gradient(order, r, v[k], k, g, m + 1 - k, -1);
+    }
+    v[m] = solve(lie_operator(p, m), std::move(r), m);
   }
   return v;
 }
 
 template <class S>
-Polynomial2 to_polynomial(const std::vector<HomogeneousForm<S>>& v, int degree) {
-  Polynomial2 out(degree);
+PolynomialN to_polynomial(const std::vector<Form<S>>& v, int n, int degree) {
+  PolynomialN out(n, degree);
   for (int m = 2; m <= degree; ++m)
-    for (int i = 0; i <= m; ++i) out.at(i, m - i) = internal::to_double(v[m][i]);
+    for (size_t k = 0; k < v[m].size(); ++k) out.part(m)[k] = internal::to_double(v[m][k]);
   return out;
 }
 
-void validate(const TaylorSystem& system, const ZubovOptions& options) {
-  const int degree = options.degree;
+// The quadratic part of φ that options select for n states.
+std::vector<double> quadratic_phi(const ZubovOptions& options, int n) {
+  return options.q.empty() ? default_phi(n) : options.q;
+}
+
+void validate(const TaylorSystemN& system, const ZubovOptions& options) {
+  const int n = system.dimension(), degree = options.degree;
   if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
     throw Error(fmt::format("zubov: degree must be {}..{}, got {}", kMinZubovDegree,
                             kMaxZubovDegree, degree));
-  const auto& q = options.q;
-  if (!phi_positive_definite(q))
-    throw Error(fmt::format(
-        "zubov: phi must be positive definite (q0 > 0 and 4*q0*q2 > q1^2), got q = {},{},{}", q[0],
-        q[1], q[2]));
-  for (const auto& t : options.phi_higher)
-    if (t.i < 0 || t.j < 0 || t.i + t.j < 3 || t.i + t.j > degree || !std::isfinite(t.value))
-      throw Error(fmt::format(
-          "zubov: phi term {}*x1^{}*x2^{} must be finite with degree 3..{} (the degree M)", t.value,
-          t.i, t.j, degree));
+  const size_t quadratic = static_cast<size_t>(n * (n + 1) / 2);
+  if (!options.q.empty() && options.q.size() != quadratic)
+    throw Error(
+        fmt::format("zubov: q must hold the {} coefficients of x_i x_j (i <= j) for {} "
+                    "states, got {}",
+                    quadratic, n, options.q.size()));
+  if (!phi_positive_definite(quadratic_phi(options, n), n))
+    throw Error(
+        fmt::format("zubov: phi must be positive definite, got q = {}", fmt::join(options.q, ",")));
+  for (const auto& t : options.phi_higher) {
+    bool valid = static_cast<int>(t.alpha.size()) == n && std::isfinite(t.value);
+    for (int e : t.alpha) valid = valid && e >= 0;
+    if (!valid || total_degree(t.alpha) < 3 || total_degree(t.alpha) > degree)
+      throw Error(
+          fmt::format("zubov: phi term {}*x^({}) must be finite with {} exponents of "
+                      "total degree 3..{} (the degree M)",
+                      t.value, fmt::join(t.alpha, ","), n, degree));
+  }
   if (system.order() < degree - 1)
     throw Error(fmt::format("zubov: degree {} needs Taylor order >= {}, the system has {}", degree,
                             degree - 1, system.order()));
-}
-
-[[noreturn]] void throw_not_hurwitz(const TaylorSystem& system) {
-  const Eigen::Matrix2d a = system.linear_part();
-  const Eigen::Vector2cd ev = Eigen::EigenSolver<Eigen::Matrix2d>(a, false).eigenvalues();
-  throw Error(fmt::format(
-      "zubov: linearisation is not Hurwitz (eigenvalues {:.6g}{:+.6g}i, {:.6g}{:+.6g}i of "
-      "A = [[{:.6g}, {:.6g}], [{:.6g}, {:.6g}]]); the origin must be asymptotically stable",
-      ev[0].real(), ev[0].imag(), ev[1].real(), ev[1].imag(), a(0, 0), a(0, 1), a(1, 0), a(1, 1)));
+  if (!is_hurwitz(system.linear_part()))
+    throw Error(
+        fmt::format("zubov: linearisation is not Hurwitz (eigenvalues {} of A); the origin "
+                    "must be asymptotically stable",
+                    eigenvalues_text(system.linear_part())));
 }
 
 // Throws Error naming the first coefficient of V^(M) that is not finite.
-void require_finite(const Polynomial2& V, const ZubovOptions& options) {
-  for (const auto& t : V.terms())
+void require_finite(const ZubovResult& result, const ZubovOptions& options) {
+  for (const auto& t : result.V.terms())
     if (!std::isfinite(t.value))
       throw Error(fmt::format(
-          "zubov: the coefficient of x1^{}*x2^{} in {}^({}) is not finite ({}): it overflows "
-          "double; phi (q = {},{},{} and its higher terms) is far too large",
-          t.i, t.j, form_name(options.form), options.degree, t.value, options.q[0], options.q[1],
-          options.q[2]));
+          "zubov: the coefficient of x^({}) in {}^({}) is not finite ({}): it overflows double; "
+          "phi (q = {} and its higher terms) is far too large",
+          fmt::join(t.alpha, ","), form_name(options.form), options.degree, t.value,
+          fmt::join(options.q, ",")));
 }
 
 }  // namespace
 
-bool phi_positive_definite(const std::array<double, 3>& q) {
-  // 4 q0 q2 > q1² as |q1| < 2 √q0 √q2: no product of two large numbers.
-  return std::isfinite(q[0]) && std::isfinite(q[1]) && std::isfinite(q[2]) && q[0] > 0.0 &&
-         q[2] > 0.0 && std::abs(q[1]) < 2.0 * std::sqrt(q[0]) * std::sqrt(q[2]);
+std::vector<double> default_phi(int n) {
+  std::vector<double> q;
+  for (int i = 0; i < n; ++i)
+    for (int j = i; j < n; ++j) q.push_back(i != j ? 0.0 : i == 0 ? 1.0 : 0.05);
+  return q;
 }
 
-ZubovResult zubov(const TaylorSystem& system, const ZubovOptions& options) {
-  validate(system, options);
-  const int degree = options.degree;
+bool phi_positive_definite(const std::vector<double>& q, int n) {
+  if (q.size() != static_cast<size_t>(n * (n + 1) / 2)) return false;
+  const Eigen::MatrixXd form = quadratic_form(n, q);
+  return form.allFinite() && form.diagonal().minCoeff() > 0.0 &&
+         Eigen::LLT<Eigen::MatrixXd>(form).info() == Eigen::Success;
+}
+
+ZubovResult zubov(const TaylorSystemN& system, const ZubovOptions& given) {
+  validate(system, given);
+  const int n = system.dimension(), degree = given.degree;
+  ZubovOptions options = given;
+  options.q = quadratic_phi(given, n);
+  if (n == 2) {
+    ZubovResult two = internal::zubov_tridiagonal(system, options);
+    require_finite(two, options);
+    return two;
+  }
+  const MonomialOrder order(n, degree);
   ZubovResult result;
   if (options.arithmetic == Arithmetic::kExact) {
-    const Problem<Rational> p = make_problem<Rational>(system, options);
-    if (!is_hurwitz(p.a)) throw_not_hurwitz(system);
-    const auto scaled_v =
-        recursion(p, degree, options.form,
-                  [](const Tridiagonal<Rational>& l, const ScaledForm& r) { return solve(l, r); });
-    std::vector<HomogeneousForm<Rational>> v(degree + 1);
-    for (int m = 2; m <= degree; ++m) v[m] = internal::rationals(scaled_v[m]);
-    result.V = to_polynomial(v, degree);
+    const auto p = make_problem<Rational>(system, order, options);
+    const auto v = recursion(p, degree, options.form, [](const auto& l, Form<Rational> r, int m) {
+      return solve_exact(l, std::move(r), m);
+    });
+    result.V = to_polynomial(v, n, degree);
     for (int m = 2; m <= degree; ++m)
-      for (int i = m; i >= 0; --i)
-        if (!cln::zerop(v[m][i]))
-          result.exact_terms.push_back({i, m - i, internal::to_string(v[m][i])});
-    result.message =
-        fmt::format("{}-form degree {}, exact rational recursion", form_name(options.form), degree);
+      for (int k = 0; k < order.size(m); ++k)
+        if (!cln::zerop(v[m][k]))
+          result.exact_terms.push_back({order.monomial(m, k), internal::to_string(v[m][k])});
+    result.message = fmt::format("{}-form degree {}, {} states, exact rational recursion",
+                                 form_name(options.form), degree, n);
   } else {
-    const Problem<double> p = make_problem<double>(system, options);
-    if (!is_hurwitz(p.a)) throw_not_hurwitz(system);
-    const double scale = balance_scale(p.a);
+    const auto p = make_problem<double>(system, order, options);
+    const std::vector<double> scales = balance_scales(p.a);
     double min_rcond = 1.0;
-    const auto v = recursion(p, degree, options.form,
-                             [&](const Tridiagonal<double>& l, const Form<double>& r) {
-                               return solve(l, r, scale, min_rcond);
-                             });
-    result.V = to_polynomial(v, degree);
+    const auto v = recursion(p, degree, options.form, [&](const auto& l, Form<double> r, int m) {
+      return solve_double(l, r, order, m, scales, min_rcond);
+    });
+    result.V = to_polynomial(v, n, degree);
     if (min_rcond < kIllConditionedRcond) result.status = ZubovStatus::kIllConditioned;
-    result.message = fmt::format("{}-form degree {}, double recursion, min rcond(L_m) = {:.3g}{}",
-                                 form_name(options.form), degree, min_rcond,
-                                 result.status == ZubovStatus::kOk ? "" : " (ill-conditioned)");
+    result.message =
+        fmt::format("{}-form degree {}, {} states, double recursion, min rcond(L_m) = {:.3g}{}",
+                    form_name(options.form), degree, n, min_rcond,
+                    result.status == ZubovStatus::kOk ? "" : " (ill-conditioned)");
   }
-  require_finite(result.V, options);
+  require_finite(result, options);
   return result;
 }
 

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certify.h"
 #include "solvers/certify/certify_n.h"
 #include "solvers/methods/certify_method.h"
@@ -35,9 +36,9 @@ void run(benchmark::State& state, bool search) {
   o.threads = static_cast<int>(state.range(0));
   o.estimate_cct = false;
   long boxes = 0;
+  const lyapkit::Polynomial2 V = lyapkit::dense2(candidate().zu.V, "bench");
   for (auto _ : state) {
-    const lyapkit::CertifyResult r =
-        lyapkit::certify(model(), candidate().zu.V, *candidate().level.c, o);
+    const lyapkit::CertifyResult r = lyapkit::certify(model(), V, *candidate().level.c, o);
     if (!r.certified) state.SkipWithError("not certified");
     boxes = r.best.boxes;
     benchmark::DoNotOptimize(r);

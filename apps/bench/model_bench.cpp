@@ -1,7 +1,7 @@
 // Timings of models as data: one right-hand-side call on the compiled expression tape against
-// GiNaC substitution + evalf and against the built-in GFL model, and the n-state Zubov
-// recursion (symbolic/zubov_n.h) for n = 2 (against symbolic/zubov.h) and n = 3, and the n-state
-// critical level. Benchmarks only.
+// GiNaC substitution + evalf and against the built-in GFL model, Zubov's construction
+// (symbolic/zubov.h) for n = 2 (the tridiagonal kernel) and n = 3, and the n-state critical
+// level. Benchmarks only.
 #include <benchmark/benchmark.h>
 
 #include <map>
@@ -9,10 +9,8 @@
 
 #include "solvers/level/critical_level_n.h"
 #include "solvers/methods/zubov_lyapunov_n.h"
-#include "symbolic/dynamics.h"
 #include "symbolic/model/model_file.h"
 #include "symbolic/zubov.h"
-#include "symbolic/zubov_n.h"
 
 namespace {
 
@@ -72,7 +70,7 @@ Options from_args(const benchmark::State& state) {
 }
 
 // The 3-state runs' φ: q = (1, 0, 0, 0.05, 0, 1).
-lyapkit::ZubovNOptions with_lpf_phi(lyapkit::ZubovNOptions options) {
+lyapkit::ZubovOptions with_lpf_phi(lyapkit::ZubovOptions options) {
   options.q = {1.0, 0.0, 0.0, 0.05, 0.0, 1.0};
   return options;
 }
@@ -84,9 +82,9 @@ void m16_double_and_exact(benchmark::internal::Benchmark* b) {
 
 // n = 3: the PLL with a low-pass filter, M = range(0), exact (range(1) = 1) or double.
 void BM_ZubovN3(benchmark::State& state) {
-  const lyapkit::ZubovNOptions options = with_lpf_phi(from_args<lyapkit::ZubovNOptions>(state));
+  const lyapkit::ZubovOptions options = with_lpf_phi(from_args<lyapkit::ZubovOptions>(state));
   const auto system = model("gfl_pll_lpf").taylor({options.degree - 1});
-  for (auto _ : state) benchmark::DoNotOptimize(lyapkit::zubov_n(system, options));
+  for (auto _ : state) benchmark::DoNotOptimize(lyapkit::zubov(system, options));
 }
 BENCHMARK(BM_ZubovN3)
     ->ArgNames({"M", "exact"})
@@ -95,22 +93,10 @@ BENCHMARK(BM_ZubovN3)
     ->Args({16, 0})
     ->Unit(benchmark::kMillisecond);
 
-// n = 2: Table VI's GFL at M = 16 through the n-state recursion and through symbolic/zubov.h.
-lyapkit::TaylorSystem gfl_taylor() {
-  const lyapkit::GflModel m{lyapkit::Params{}};
-  return lyapkit::taylor_gfl(m.stage(Stage::kPostFault), m.sep_delta(), {15});
-}
-
-void BM_ZubovN2(benchmark::State& state) {
-  const auto system = lyapkit::taylor_n(gfl_taylor());
-  lyapkit::ZubovNOptions options = from_args<lyapkit::ZubovNOptions>(state);
-  options.q = {1.0, 0.0, 0.05};
-  for (auto _ : state) benchmark::DoNotOptimize(lyapkit::zubov_n(system, options));
-}
-BENCHMARK(BM_ZubovN2)->Apply(m16_double_and_exact);
-
+// n = 2: Table VI's GFL at M = 16 (the tridiagonal kernel).
 void BM_Zubov2(benchmark::State& state) {
-  const auto system = gfl_taylor();
+  const lyapkit::GflModel m{lyapkit::Params{}};
+  const auto system = lyapkit::taylor_gfl_n(m.stage(Stage::kPostFault), m.sep_delta(), {15});
   const lyapkit::ZubovOptions options = from_args<lyapkit::ZubovOptions>(state);
   for (auto _ : state) benchmark::DoNotOptimize(lyapkit::zubov(system, options));
 }
@@ -120,10 +106,10 @@ BENCHMARK(BM_Zubov2)->Apply(m16_double_and_exact);
 // double M = 10 Zubov function.
 void BM_CriticalLevelN3(benchmark::State& state) {
   const auto& file = model("gfl_pll_lpf");
-  lyapkit::ZubovNOptions options;
+  lyapkit::ZubovOptions options;
   options.degree = 10;
   options.arithmetic = lyapkit::Arithmetic::kDouble;
-  const auto z = lyapkit::zubov_n(file.taylor({9}), with_lpf_phi(options));
+  const auto z = lyapkit::zubov(file.taylor({9}), with_lpf_phi(options));
   const auto f = lyapkit::shifted_field(file.stage(Stage::kPostFault),
                                         file.scenario().post_fault_equilibrium());
   for (auto _ : state) benchmark::DoNotOptimize(lyapkit::critical_level_n(z.V, f));
@@ -131,7 +117,7 @@ void BM_CriticalLevelN3(benchmark::State& state) {
 BENCHMARK(BM_CriticalLevelN3)->Unit(benchmark::kMillisecond);
 
 // What `zubov --model gfl_pll_lpf --degree 10` computes (solvers/methods/zubov_lyapunov_n.h):
-// Taylor data, zubov_n with the default φ, exact (range(0) = 1) or double, and the critical level.
+// Taylor data, zubov with the default φ, exact (range(0) = 1) or double, and the critical level.
 void BM_ZubovLyapunovN3(benchmark::State& state) {
   const auto& file = model("gfl_pll_lpf");
   lyapkit::ZubovLyapunovNOptions options;

@@ -3,9 +3,9 @@
 #include <benchmark/benchmark.h>
 
 #include "lib/gfl/gfl_system.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
-#include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
 
 namespace {
@@ -16,8 +16,8 @@ const lyapkit::GflModel& model() {
 }
 
 lyapkit::ZubovResult build(int degree, lyapkit::Arithmetic arithmetic) {
-  const auto system = lyapkit::taylor_gfl(model().stage(lyapkit::Stage::kPostFault),
-                                          model().sep_delta(), {degree - 1});
+  const auto system = lyapkit::taylor_gfl_n(model().stage(lyapkit::Stage::kPostFault),
+                                            model().sep_delta(), {degree - 1});
   lyapkit::ZubovOptions options;
   options.degree = degree;
   options.arithmetic = arithmetic;
@@ -43,7 +43,7 @@ BENCHMARK(BM_ZubovDouble)->Apply(degrees);
 // Critical level (ray search, NLopt refinement, verification) of V^(16), on threads:1 and 2 (the
 // default); CPU is the process's, both threads.
 void BM_CriticalLevel(benchmark::State& state) {
-  const auto V = build(16, lyapkit::Arithmetic::kDouble).V;
+  const auto V = lyapkit::dense2(build(16, lyapkit::Arithmetic::kDouble).V, "bench");
   const auto f = lyapkit::post_fault_field(model());
   lyapkit::CriticalLevelOptions options;
   options.threads = static_cast<int>(state.range(0));
@@ -62,7 +62,7 @@ BENCHMARK(BM_CriticalLevel)
 void pipeline(benchmark::State& state, lyapkit::Arithmetic arithmetic) {
   const auto f = lyapkit::post_fault_field(model());
   for (auto _ : state) {
-    const auto V = build(16, arithmetic).V;
+    const auto V = lyapkit::dense2(build(16, arithmetic).V, "bench");
     const auto level = lyapkit::critical_level(V, f);
     benchmark::DoNotOptimize(
         lyapkit::ecct(lyapkit::gfl_scenario(model()),

@@ -28,7 +28,6 @@
 #include "solvers/methods/zubov_lyapunov_n.h"
 #include "solvers/methods/zubov_report.h"
 #include "solvers/option_words.h"
-#include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
 
 namespace lyapkit::cli {
@@ -115,7 +114,7 @@ nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd
   if (cmd.form == "w" && cert.c) j["c_v"] = 1.0 - std::exp(-*cert.c);
   if (coefficients) {
     nlohmann::json terms = nlohmann::json::array();
-    for (const auto& t : r.zu.V.terms()) terms.push_back({t.i, t.j, t.value});
+    for (const auto& t : r.zu.V.terms()) terms.push_back({t.alpha[0], t.alpha[1], t.value});
     j["coefficients"] = terms;
   }
   return j;
@@ -190,7 +189,7 @@ std::optional<PhiTuningResult> tuned_phi(const GflModel& model, const ZubovComma
   PhiTuningOptions to;
   to.degree = degree;
   PhiTuningResult tuned =
-      tune_phi(taylor_gfl(post, model.sep_delta(), {to.degree - 1}), post_fault_field(model), phi,
+      tune_phi(taylor_gfl_n(post, model.sep_delta(), {to.degree - 1}), post_fault_field(model), phi,
                to, [&](const PhiTuningResult& best) {
                  if (best.evaluations % 10 == 0)
                    progress(cmd, total,

@@ -128,17 +128,17 @@ Params load_params(const CommonOptions& options, const std::optional<double>& rf
   return params;
 }
 
-std::vector<Polynomial2::Term> parse_phi_terms(const std::string& text) {
-  std::vector<Polynomial2::Term> terms;
+std::vector<PolynomialN::Term> parse_phi_terms(const std::string& text) {
+  std::vector<PolynomialN::Term> terms;
   if (text.empty()) return terms;
   for (const std::string& item : split_items(text, "--phi-terms", ';')) {
     const auto parts = split_items(item, "--phi-terms", ',');
     if (parts.size() != 3)
       throw Error(
           fmt::format("--phi-terms: expected i,j,c;i,j,c;... with integer powers, got '{}'", item));
-    terms.push_back({parse_integer(parts[0], "--phi-terms i"),
-                     parse_integer(parts[1], "--phi-terms j"),
-                     parse_decimal(parts[2], "--phi-terms c")});
+    terms.push_back(
+        {{parse_integer(parts[0], "--phi-terms i"), parse_integer(parts[1], "--phi-terms j")},
+         parse_decimal(parts[2], "--phi-terms c")});
   }
   return terms;
 }

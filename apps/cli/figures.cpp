@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "lib/atomic_file.h"
+#include "lib/poly/two_variable.h"
 #include "lib/svg_plot.h"
 #include "lib/units.h"
 #include "solvers/gfl/reset_trigger.h"
@@ -75,10 +76,11 @@ void write_zubov_figure(const std::string& path, const CommonOptions& common,
   add_boundary(domain, panel);
   // The certified level (the decision), or with `prove` false the sampled one, labelled so.
   std::optional<double> c = built.level.c;
+  const Polynomial2 V = dense2(built.zu.V, "zubov");
   if (c && prove) {
     CertifyOptions co;
     co.estimate_cct = false;
-    c = certify(model, built.zu.V, *c, co).c_certified;
+    c = certify(model, V, *c, co).c_certified;
   }
   if (c) {
     CriticalLevelOptions lo;
@@ -87,7 +89,7 @@ void write_zubov_figure(const std::string& path, const CommonOptions& common,
                                   prove ? "certified" : "sampled, not proved"),
                       {},
                       {}};
-    for (const Eigen::Vector2d& x : sublevel_boundary(built.zu.V, *c, lo)) {
+    for (const Eigen::Vector2d& x : sublevel_boundary(V, *c, lo)) {
       region.x.push_back(model.sep_delta() + x[0]);
       region.y.push_back(x[1]);
     }

@@ -43,7 +43,7 @@ std::string codegen_model_command(const ModelFile& model, const std::optional<in
         "certified header (uncertified writes the sampled one, not proved)",
         model.name(), model.dimension(), kMaxCertifyStates));
   const int m =
-      degree.value_or(uncertified ? ZubovSettings{}.degree : default_certify_degree(model));
+      degree.value_or(uncertified ? ZubovOptions{}.degree : default_certify_degree(model));
   const ZubovLyapunovNOptions o = model_zubov_options(m, phi, "v", arithmetic, "codegen");
   std::optional<EvaluatorSpecN> spec;
   {

@@ -9,6 +9,7 @@
 
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
+#include "lib/poly/two_variable.h"
 #include "lib/stopwatch.h"
 #include "solvers/domain/coverage.h"
 #include "solvers/flow/ecct.h"
@@ -43,7 +44,7 @@ Result zubov_model_command(const ModelFile& model, const std::optional<int>& deg
   ZubovAssessmentNOptions ao;
   ao.ecct = ecct_options(t_max, "zubov");
   const bool provable = !uncertified && model.dimension() <= kMaxCertifyStates;
-  const int m = degree.value_or(provable ? default_certify_degree(model) : ZubovSettings{}.degree);
+  const int m = degree.value_or(provable ? default_certify_degree(model) : ZubovOptions{}.degree);
   const ZubovLyapunovNOptions o = model_zubov_options(m, phi, form, arithmetic, "zubov");
   std::optional<ZubovLyapunovN> build;
   std::optional<ZubovAssessmentFile> a;
@@ -111,10 +112,11 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
   d["arithmetic"] = arithmetic;
   d["zubov_status"] = build->zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned";
   if (form == "w" && c) d["c_v"] = 1.0 - std::exp(-*c);
-  d["coefficients"] = coefficient_table(build->zu.V);
-  d["V"] = py::cast(build->zu.V);
+  const Polynomial2 V = dense2(build->zu.V, "zubov");
+  d["coefficients"] = coefficient_table(V);
+  d["V"] = py::cast(V);
   d["sep_delta"] = model.sep_delta();
-  d["region"] = c ? py::object(region_table(build->zu.V, *c, model.sep_delta(), rays)) : py::none();
+  d["region"] = c ? py::object(region_table(V, *c, model.sep_delta(), rays)) : py::none();
   d["rf_ohm"] = p.Rf_ohm;
   d["trm_area"] = optional_number(exact.area);
   d["seconds"] = seconds;

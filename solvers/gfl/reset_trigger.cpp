@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 
 namespace lyapkit {
@@ -31,7 +32,7 @@ ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubo
   if (!zubov.level.c)
     throw Error("simulate: the Zubov V has no finite critical level: " + zubov.level.message);
   ResetTrigger trigger;
-  trigger.spec.V = zubov.zu.V;
+  trigger.spec.V = dense2(zubov.zu.V, "simulate");
   trigger.spec.level = *zubov.level.c;
   trigger.spec.sep_delta = model.sep_delta();
   trigger.region = region;
@@ -42,7 +43,7 @@ ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubo
     return trigger;
   }
   certify_options.estimate_cct = false;
-  const CertifyResultN r = as_n(certify(model, zubov.zu.V, *zubov.level.c, certify_options));
+  const CertifyResultN r = as_n(certify(model, trigger.spec.V, *zubov.level.c, certify_options));
   if (r.c_certified) {
     add_certified_region(trigger.spec, r);
     trigger.certificate_message =

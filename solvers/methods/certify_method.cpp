@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <type_traits>
+
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 
 namespace lyapkit {
 
@@ -17,7 +20,11 @@ Candidate certified_zubov(const Model& model, Built built, int degree, const std
     throw Error(
         fmt::format("certify: V^({}) has no critical level: {}", degree, built.level.message));
   Candidate out;
-  out.V = std::move(built.zu.V);
+  if constexpr (std::is_same_v<decltype(out.V), Polynomial2>) {
+    out.V = dense2(built.zu.V, "certify");  // the 2-state prover's layout
+  } else {
+    out.V = std::move(built.zu.V);
+  }
   out.c_verified = *built.level.c;
   out.method = "zubov";
   out.note = fmt::format("Zubov V^({}){}, critical level {} by the ray check ({})", degree, of,

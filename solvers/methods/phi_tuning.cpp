@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 
 namespace lyapkit {
 
@@ -19,7 +20,7 @@ std::array<double, 3> phi_of(const std::vector<double>& u) {
 }
 
 struct Search {
-  const TaylorSystem& system;
+  const TaylorSystemN& system;
   const VectorField& f;
   const PhiTuningOptions& options;
   const std::function<void(const PhiTuningResult&)>& progress;
@@ -29,13 +30,13 @@ struct Search {
   double area(const std::array<double, 3>& q, double* c) {
     ZubovOptions zo;
     zo.degree = options.degree;
-    zo.q = q;
+    zo.q = {q.begin(), q.end()};
     zo.arithmetic = Arithmetic::kDouble;
-    const ZubovResult zu = zubov(system, zo);
-    const CriticalLevelResult level = critical_level(zu.V, f, options.level);
+    const Polynomial2 V = dense2(zubov(system, zo).V, "tune-phi");
+    const CriticalLevelResult level = critical_level(V, f, options.level);
     if (!level.verified || !level.c) return 0.0;
     *c = *level.c;
-    return sublevel_area(zu.V, *level.c, options.level);
+    return sublevel_area(V, *level.c, options.level);
   }
 
   double operator()(const std::vector<double>& u) {
@@ -66,10 +67,10 @@ void PhiTuningOptions::validate(const char* where) const {
   level.validate(fmt::format("{}: level", where).c_str());
 }
 
-PhiTuningResult tune_phi(const TaylorSystem& system, const VectorField& f,
+PhiTuningResult tune_phi(const TaylorSystemN& system, const VectorField& f,
                          const std::array<double, 3>& q_start, const PhiTuningOptions& options,
                          const std::function<void(const PhiTuningResult&)>& progress) {
-  if (!phi_positive_definite(q_start))
+  if (!phi_positive_definite({q_start.begin(), q_start.end()}, 2))
     throw Error("tune-phi: the starting phi must be positive definite");
   options.validate("tune-phi");
   const double q1 = q_start[1] / q_start[0], q2 = q_start[2] / q_start[0];

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lib/gfl/gfl_system.h"
+#include "lib/poly/two_variable.h"
 
 namespace lyapkit {
 
@@ -56,17 +57,18 @@ ZubovAssessment assess_zubov(const GflModel& model, const ZubovLyapunov& build,
   if (!build.level.c) return a;
   options.ecct.validate("zubov");
   const CctResult real = real_cct(gfl_scenario(model), options.ecct.cct);
-  a.sampled = figures_at(model, build.zu.V, *build.level.c, real, exact, options);
+  const Polynomial2 V = dense2(build.zu.V, "zubov");
+  a.sampled = figures_at(model, V, *build.level.c, real, exact, options);
   if (!options.prove) return a;
   CertifyOptions co = options.certify;
   co.estimate_cct = false;  // the figures below hold it
-  a.certificate = certify(model, build.zu.V, *build.level.c, co);
+  a.certificate = certify(model, V, *build.level.c, co);
   const CertifyResult& r = *a.certificate;
   if (!r.c_certified) {
     a.certificate_message = r.message;
     return a;
   }
-  a.certified = figures_at(model, build.zu.V, *r.c_certified, real, exact, options);
+  a.certified = figures_at(model, V, *r.c_certified, real, exact, options);
   a.certificate_message = proof_summary(r);
   return a;
 }

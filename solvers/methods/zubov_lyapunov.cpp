@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "lib/error.h"
-#include "symbolic/dynamics.h"
+#include "lib/poly/two_variable.h"
 
 namespace lyapkit {
 
@@ -25,17 +25,16 @@ ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOpt
   const StageModel& post = model.stage(Stage::kPostFault);
   ZubovOptions zo;
   zo.degree = options.degree;
-  zo.q = options.phi;
+  zo.q = {options.phi.begin(), options.phi.end()};
   zo.phi_higher = options.phi_higher;
   zo.arithmetic = options.arithmetic;
   zo.form = options.form;
-  const TaylorSystem system = taylor_gfl(post, model.sep_delta(), {options.degree - 1});
-  ZubovLyapunov build{zubov(system, zo), {}};
+  ZubovLyapunov build{zubov(taylor_gfl_n(post, model.sep_delta(), {options.degree - 1}), zo), {}};
   if (progress)
     progress(fmt::format("M = {}: V built, finding the critical level", options.degree));
   CriticalLevelOptions lo;
   lo.rays = options.rays;
-  build.level = critical_level(build.zu.V, post_fault_field(model), lo);
+  build.level = critical_level(dense2(build.zu.V, where), post_fault_field(model), lo);
   if (build.level.c && !std::isfinite(*build.level.c))
     throw Error(fmt::format("{}: the critical level of V^({}) is not finite ({})", where,
                             options.degree, *build.level.c));
@@ -68,7 +67,7 @@ EvaluatorSpec zubov_evaluator_spec(const GflModel& model, const ZubovLyapunov& b
       build.level.c, build.level.verified,
       fmt::format("Zubov V^({}) with phi = ({:g}, {:g}, {:g})", options.degree, q[0], q[1], q[2]),
       build.level.message);
-  spec.V = build.zu.V;
+  spec.V = dense2(build.zu.V, "codegen");
   spec.sep_delta = model.sep_delta();
   spec.method = "zubov";
   spec.inputs = {

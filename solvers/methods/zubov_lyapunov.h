@@ -20,7 +20,7 @@ namespace lyapkit {
 struct ZubovLyapunovOptions {
   int degree = 16;
   std::array<double, 3> phi = {1.0, 0.0, 0.05};
-  std::vector<Polynomial2::Term> phi_higher;  // further φ terms c·x1^i x2^j, i + j ≥ 3
+  std::vector<PolynomialN::Term> phi_higher;  // further φ terms c·x1^i x2^j, i + j ≥ 3
   Arithmetic arithmetic = Arithmetic::kExact;
   ZubovForm form = ZubovForm::kV;
   int rays = 720;  // of the critical-level search, kMinLevelRays..kMaxLevelRays

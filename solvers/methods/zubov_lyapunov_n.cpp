@@ -16,13 +16,6 @@ void ZubovLyapunovNOptions::validate(const char* where) const {
   level.validate("critical_level_n");
 }
 
-std::vector<double> default_phi(int n) {
-  std::vector<double> q;
-  for (int i = 0; i < n; ++i)
-    for (int j = i; j < n; ++j) q.push_back(i != j ? 0.0 : i == 0 ? 1.0 : 0.05);
-  return q;
-}
-
 ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovNOptions& options,
                                     const char* where,
                                     const std::function<void(const std::string&)>& progress) {
@@ -33,11 +26,13 @@ ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovN
     throw Error(fmt::format(
         "{}: phi takes the {} coefficients of x_i x_j (i <= j) of {} states, got {} numbers", where,
         size, n, options.phi.size()));
-  ZubovNOptions zo;
-  static_cast<ZubovSettings&>(zo) = options;
+  ZubovOptions zo;
+  zo.degree = options.degree;
+  zo.arithmetic = options.arithmetic;
+  zo.form = options.form;
   zo.q = options.phi.empty() ? default_phi(n) : options.phi;
   zo.phi_higher = options.phi_higher;
-  ZubovLyapunovN build{zo.q, zubov_n(model.taylor({options.degree - 1}), zo), {}};
+  ZubovLyapunovN build{zo.q, zubov(model.taylor({options.degree - 1}), zo), {}};
   if (progress)
     progress(fmt::format("M = {}: V built, finding the critical level", options.degree));
   const FaultScenario& scenario = model.scenario();

@@ -1,6 +1,6 @@
 // Zubov's Lyapunov function for the post-fault stage of a model file (SPEC §8), the n-state
 // counterpart of solvers/methods/zubov_lyapunov.h: Taylor data about the post-fault SEP, V^(M) by
-// zubov_n (SPEC §4, eq. (9)-(12)) and its critical level with the true dynamics
+// zubov (SPEC §4, eq. (9)-(12)) and its critical level with the true dynamics
 // (critical_level_n), in coordinates x = state − SEP.
 #pragma once
 
@@ -14,11 +14,14 @@
 #include "solvers/level/critical_level_n.h"
 #include "solvers/methods/zubov_verdict.h"
 #include "symbolic/model/model_file.h"
-#include "symbolic/zubov_n.h"
+#include "symbolic/zubov.h"
 
 namespace lyapkit {
 
-struct ZubovLyapunovNOptions : ZubovSettings {
+struct ZubovLyapunovNOptions {
+  int degree = 16;  // M, kMinZubovDegree..kMaxZubovDegree
+  Arithmetic arithmetic = Arithmetic::kExact;
+  ZubovForm form = ZubovForm::kV;
   // φ's quadratic part: the n(n+1)/2 coefficients of x_i x_j (i ≤ j) in graded order (x1²,
   // x1x2, …, x1xn, x2², …); empty: default_phi(n).
   std::vector<double> phi;
@@ -26,18 +29,14 @@ struct ZubovLyapunovNOptions : ZubovSettings {
   CriticalLevelNOptions level;
 
   // Throws Error prefixed by `where` for a degree out of range or bad level options
-  // (build_zubov_lyapunov also refuses a φ of the wrong size for the model's n states, and zubov_n
+  // (build_zubov_lyapunov also refuses a φ of the wrong size for the model's n states, and zubov
   // one that is not definite).
   void validate(const char* where) const;
 };
 
-// The default φ: x1² + 0.05 (x2² + … + xn²), i.e. the built-in GFL default q = (1, 0, 0.05)
-// (x1 = δ, x2 = ω) with every further state weighted like the second.
-std::vector<double> default_phi(int n);
-
 struct ZubovLyapunovN {
   std::vector<double> phi;  // the quadratic φ used
-  ZubovNResult zu;
+  ZubovResult zu;
   CriticalLevelNResult level;
   ZubovVerdict verdict(bool ecct_conservative = false) const {
     return zubov_verdict(level.c, level.verified, ecct_conservative);
@@ -45,7 +44,7 @@ struct ZubovLyapunovN {
 };
 
 // Validates the options, then throws Error prefixed by `where` for a level that is not finite,
-// and zubov_n's errors (bad φ, A not Hurwitz). `progress` (if set) is told when V is built.
+// and zubov()'s errors (bad φ, A not Hurwitz). `progress` (if set) is told when V is built.
 ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovNOptions& options,
                                     const char* where,
                                     const std::function<void(const std::string&)>& progress = {});

@@ -18,6 +18,7 @@
 #include "lib/error.h"
 #include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify.h"
 #include "solvers/certify/certify_n.h"
@@ -154,9 +155,10 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
   // The library's region, built the same way as the command does.
   const GflModel model{Params{}};
   const ZubovLyapunov z = build_zubov_lyapunov(model, ZubovLyapunovOptions{}, "test");
+  const Polynomial2 V = dense2(z.zu.V, "test");
   CertifyOptions o;
   o.estimate_cct = false;
-  const CertifyResult cert = certify(model, z.zu.V, *z.level.c, o);
+  const CertifyResult cert = certify(model, V, *z.level.c, o);
   ASSERT_TRUE(cert.c_certified);
   EXPECT_DOUBLE_EQ(j.at("certified_level").get<double>(), *cert.c_certified);
   const double c = *cert.c_certified, sep = model.sep_delta();
@@ -167,8 +169,7 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
 
   const HeaderAgreement a = compare_header(out, box, c, [&](const std::vector<double>& x) {
     const double d = x[0], w = x[1], x1 = wrapped(d - sep);
-    return Decision{cert.best.cells.contains(x1, w) && z.zu.V.value(x1, w) <= c,
-                    z.zu.V.value(x1, w)};
+    return Decision{cert.best.cells.contains(x1, w) && V.value(x1, w) <= c, V.value(x1, w)};
   });
   EXPECT_EQ(a.disagree, 0);
   EXPECT_EQ(a.not_default, 0);
@@ -193,7 +194,8 @@ TEST(CliCodegenCertified, UncertifiedHeaderHasOnlyTheSampledTest) {
 
   const GflModel model{Params{}};
   const ZubovLyapunov z = build_zubov_lyapunov(model, ZubovLyapunovOptions{}, "test");
-  const LyapunovRegion segment{z.zu.V, *z.level.c, model.sep_delta(), true};
+  const Polynomial2 V = dense2(z.zu.V, "test");
+  const LyapunovRegion segment{V, *z.level.c, model.sep_delta(), true};
   const StateBox box{{{model.sep_delta(), 3.5}, {0.0, 40.0}}};
   const std::string out = run_header(dir, header, "lks", box, {"_is_inside_sampled"});
   ASSERT_EQ(out.size(), static_cast<size_t>(kStates));

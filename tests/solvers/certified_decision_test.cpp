@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "lib/gfl/model.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/domain/reference_domain_n.h"
 #include "solvers/flow/classify.h"
@@ -51,7 +52,7 @@ EvaluatorSpec certified_spec(const GflModel& model, const Setting& s) {
   o.phi = s.phi;
   const ZubovLyapunov build = build_zubov_lyapunov(model, o, "test");
   EvaluatorSpec spec;
-  spec.V = build.zu.V;
+  spec.V = dense2(build.zu.V, "test");
   spec.level = verified_level(build.level.c, build.level.verified, s.name, build.level.message);
   spec.sep_delta = model.sep_delta();
   certify_evaluator(model, spec);
@@ -129,7 +130,8 @@ TEST(CertifiedDecision, NextToTheSaddleNodeNoLevelIsCertified) {
   const ZubovLyapunov z = build_zubov_lyapunov(model, ZubovLyapunovOptions{}, "test");
   ASSERT_TRUE(z.level.c);
   EXPECT_GT(*z.level.c, 1e20);
-  const CertifyResult r = certify(model, z.zu.V, *z.level.c, decision_certify_options(2));
+  const CertifyResult r =
+      certify(model, dense2(z.zu.V, "test"), *z.level.c, decision_certify_options(2));
   EXPECT_FALSE(r.c_certified) << r.message;
   EXPECT_NE(r.decision, CertifyDecision::kCertified) << r.message;
 }

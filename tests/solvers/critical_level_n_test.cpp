@@ -15,7 +15,7 @@
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/zubov_lyapunov_n.h"
 #include "symbolic/model/model_file.h"
-#include "symbolic/zubov_n.h"
+#include "symbolic/zubov.h"
 
 namespace lyapkit {
 namespace {
@@ -61,13 +61,13 @@ bool reaches(const PolynomialN& V, const Eigen::VectorXd& p, double c) {
   return false;
 }
 
-ZubovNResult zubov_of(const ModelFile& file, int degree, std::vector<double> q,
-                      Arithmetic arithmetic) {
-  ZubovNOptions options;
+ZubovResult zubov_of(const ModelFile& file, int degree, std::vector<double> q,
+                     Arithmetic arithmetic) {
+  ZubovOptions options;
   options.degree = degree;
   options.q = std::move(q);
   options.arithmetic = arithmetic;
-  return zubov_n(file.taylor({degree - 1}), options);
+  return zubov(file.taylor({degree - 1}), options);
 }
 
 TEST(SphereDirections, AreUnitAndQuasiUniform) {
@@ -111,7 +111,7 @@ TEST(CriticalLevelN, VanDerPolRegionsLieInsideTheLimitCycle) {
   options.directions = 720;
   options.verify_directions = 1440;
   for (int degree : {4, 8, 12, 16}) {
-    const ZubovNResult z = zubov_of(file, degree, {1.0, 0.0, 1.0}, Arithmetic::kExact);
+    const ZubovResult z = zubov_of(file, degree, {1.0, 0.0, 1.0}, Arithmetic::kExact);
     const CriticalLevelNResult level = critical_level_n(z.V, f, options);
     ASSERT_TRUE(level.c.has_value()) << level.message;
     EXPECT_TRUE(level.verified) << level.message;
@@ -138,7 +138,7 @@ TEST(CriticalLevelN, VanDerPolRegionsLieInsideTheLimitCycle) {
 // The 3-state PLL with a low-pass filter: the verified region's points converge to the SEP.
 TEST(CriticalLevelN, ThreeStateRegionConvergesUnderSimulation) {
   const ModelFile file = ModelFile::load(model_path("gfl_pll_lpf"));
-  const ZubovNResult z = zubov_of(file, 8, {1.0, 0.0, 0.0, 0.05, 0.0, 1.0}, Arithmetic::kDouble);
+  const ZubovResult z = zubov_of(file, 8, {1.0, 0.0, 0.0, 0.05, 0.0, 1.0}, Arithmetic::kDouble);
   const Eigen::VectorXd sep = file.scenario().post_fault_equilibrium();
   const VectorFieldN f = shifted_field(file.stage(Stage::kPostFault), sep);
   CriticalLevelNOptions options;
@@ -200,7 +200,7 @@ w3 = 0.0
 )";
   const ModelFile file = ModelFile::load(path.string());
   std::filesystem::remove(path);
-  const ZubovNResult zu = zubov_of(file, 4, default_phi(6), Arithmetic::kExact);
+  const ZubovResult zu = zubov_of(file, 4, default_phi(6), Arithmetic::kExact);
   const FaultScenario& scenario = file.scenario();
   const VectorFieldN f =
       shifted_field(scenario.stage(Stage::kPostFault), scenario.post_fault_equilibrium());

@@ -10,8 +10,8 @@
 #include <functional>
 
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/domain/trm.h"
-#include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
 
 namespace lyapkit {
@@ -185,18 +185,18 @@ TEST(CriticalLevel, GflZubovLevelIsPositiveVerifiedAndInsideTheTrmDomain) {
   ZubovOptions zo;
   zo.degree = 16;
   zo.q = {1.0, 0.0, 0.05};
-  const ZubovResult zu = zubov(taylor_gfl(post, model.sep_delta(), {15}), zo);
-  const CriticalLevelResult r = critical_level(zu.V, post_fault_field(model));
+  const Polynomial2 V = dense2(zubov(taylor_gfl_n(post, model.sep_delta(), {15}), zo).V, "test");
+  const CriticalLevelResult r = critical_level(V, post_fault_field(model));
   ASSERT_TRUE(r.c.has_value()) << r.message;
   EXPECT_GT(*r.c, 0.0);
   EXPECT_LT(*r.c, 1.0);  // V^(M) approximates a function with values in [0, 1)
   EXPECT_TRUE(r.verified) << r.message;
   EXPECT_EQ(r.status, CriticalLevelStatus::kOk);
   // The minimiser is a tangency: V̇ = 0 there.
-  const Eigen::Vector2d g = zu.V.gradient(r.x_star[0], r.x_star[1]);
+  const Eigen::Vector2d g = V.gradient(r.x_star[0], r.x_star[1]);
   const Eigen::Vector2d fx = post_fault_field(model)(r.x_star);
   EXPECT_NEAR(g.dot(fx) / (g.norm() * fx.norm()), 0.0, 1e-6);
-  EXPECT_NEAR(zu.V.value(r.x_star[0], r.x_star[1]), *r.c, 1e-9);
+  EXPECT_NEAR(V.value(r.x_star[0], r.x_star[1]), *r.c, 1e-9);
 
   // The batch field (vectorised sin/cos) against the same field point by point through glibc's
   // sin and cos, and two threads against one: the same level to 1e-9.
@@ -204,15 +204,15 @@ TEST(CriticalLevel, GflZubovLevelIsPositiveVerifiedAndInsideTheTrmDomain) {
   const VectorField pointwise = [&batch](const Eigen::Vector2d& x) { return batch(x); };
   CriticalLevelOptions one_thread;
   one_thread.threads = 1;
-  const CriticalLevelResult scalar = critical_level(zu.V, pointwise, one_thread);
+  const CriticalLevelResult scalar = critical_level(V, pointwise, one_thread);
   ASSERT_TRUE(scalar.c.has_value()) << scalar.message;
   EXPECT_NEAR(*r.c, *scalar.c, 1e-9 * *scalar.c);
   EXPECT_EQ(scalar.status, CriticalLevelStatus::kOk);
   // Per-ray results do not depend on the thread that computed them: bit-identical.
   CriticalLevelOptions three_threads;
   three_threads.threads = 3;
-  EXPECT_EQ(*critical_level(zu.V, batch, one_thread).c, *r.c);
-  EXPECT_EQ(*critical_level(zu.V, batch, three_threads).c, *r.c);
+  EXPECT_EQ(*critical_level(V, batch, one_thread).c, *r.c);
+  EXPECT_EQ(*critical_level(V, batch, three_threads).c, *r.c);
 
   // Conservativeness against the exact domain: every sampled point of {V < c} (along rays,
   // up to the first crossing of c) lies inside the TRM domain.
@@ -223,7 +223,7 @@ TEST(CriticalLevel, GflZubovLevelIsPositiveVerifiedAndInsideTheTrmDomain) {
     const Eigen::Vector2d u(2 * kPi * std::cos(theta), 60 * std::sin(theta));
     for (double s = 1e-3; s <= 1.0; s *= 1.01) {
       const Eigen::Vector2d x = s * u;
-      if (zu.V.value(x[0], x[1]) >= *r.c) break;
+      if (V.value(x[0], x[1]) >= *r.c) break;
       ASSERT_TRUE(domain.contains(Vec2(x[0] + model.sep_delta(), x[1])))
           << "point (" << x[0] << ", " << x[1] << ") of {V < c} outside the TRM domain";
       ++checked;

@@ -11,6 +11,7 @@
 #include "lib/gfl/gfl_system.h"
 #include "lib/gfl/paper_reference.h"
 #include "lib/poly/polynomial.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify_n.h"
 #include "solvers/gfl/ablm.h"
@@ -46,11 +47,11 @@ const ZubovLevel& zubov16() {
     ZubovOptions zo;
     zo.degree = 16;
     zo.q = {1.0, 0.0, 0.05};
-    const ZubovResult zu =
-        zubov(taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15}), zo);
-    const CriticalLevelResult r = critical_level(zu.V, post_fault_field(model));
+    const Polynomial2 V = dense2(
+        zubov(taylor_gfl_n(model.stage(Stage::kPostFault), model.sep_delta(), {15}), zo).V, "test");
+    const CriticalLevelResult r = critical_level(V, post_fault_field(model));
     EXPECT_TRUE(r.verified) << r.message;
-    return ZubovLevel{zu.V, r.c.value_or(0.0)};
+    return ZubovLevel{V, r.c.value_or(0.0)};
   }();
   return level;
 }

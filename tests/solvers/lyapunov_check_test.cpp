@@ -6,8 +6,8 @@
 
 #include <cmath>
 
+#include "lib/poly/two_variable.h"
 #include "solvers/gfl/ablm.h"
-#include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
 
 namespace lyapkit {
@@ -37,8 +37,9 @@ TEST(LyapunovCheck, VerifiedZubovFunctionHasNoViolation) {
   const VectorField f = post_fault_field(model());
   ZubovOptions options;  // M = 16, φ = (1, 0, 0.05)
   options.arithmetic = Arithmetic::kDouble;
-  const Polynomial2 V =
-      zubov(taylor_gfl(model().stage(Stage::kPostFault), model().sep_delta(), {15}), options).V;
+  const Polynomial2 V = dense2(
+      zubov(taylor_gfl_n(model().stage(Stage::kPostFault), model().sep_delta(), {15}), options).V,
+      "test");
   const CriticalLevelResult level = critical_level(V, f);
   ASSERT_TRUE(level.verified);
   EXPECT_FALSE(

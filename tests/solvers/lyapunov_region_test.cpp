@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "lib/poly/two_variable.h"
 #include "lib/units.h"
 #include "solvers/domain/trm.h"
 #include "solvers/flow/classify.h"
@@ -29,7 +30,7 @@ TEST(LyapunovRegion, IsInsideTheExactDomainAndRejectsFarValleys) {
   const GflModel model{Params{}};
   const ZubovLyapunov zubov = build_zubov_lyapunov(model, {}, "test");  // M = 16, φ = (1, 0, 0.05)
   ASSERT_TRUE(zubov.level.verified);
-  const LyapunovRegion region{zubov.zu.V, *zubov.level.c, model.sep_delta(), true};
+  const LyapunovRegion region{dense2(zubov.zu.V, "test"), *zubov.level.c, model.sep_delta(), true};
   const StabilityDomain domain = trm(model);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> dx(-kPi, kPi), w(-40.0, 40.0);
@@ -140,7 +141,8 @@ TEST(LyapunovRegion, GflSettingsOfIssue21AcceptOnlyStatesThatSettle) {
     zo.phi = setting.phi;
     const ZubovLyapunov zubov = build_zubov_lyapunov(model, zo, "test");
     ASSERT_TRUE(zubov.level.c) << zubov.level.message;
-    const LyapunovRegion region{zubov.zu.V, *zubov.level.c, model.sep_delta(), true};
+    const LyapunovRegion region{dense2(zubov.zu.V, "test"), *zubov.level.c, model.sep_delta(),
+                                true};
     EXPECT_FALSE(region.contains(setting.quoted[0], setting.quoted[1]))
         << "M = " << setting.degree << ": (" << setting.quoted.transpose() << ")";
     std::mt19937_64 rng(setting.degree);

@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/flow/ecct.h"
-#include "symbolic/dynamics.h"
 #include "tests/flow_fixtures.h"
 
 namespace lyapkit {
@@ -14,7 +14,8 @@ namespace {
 
 TEST(PhiTuning, ImprovesOnAPoorPhiAndStaysConservative) {
   const GflModel model{Params{}};
-  const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
+  const TaylorSystemN system =
+      taylor_gfl_n(model.stage(Stage::kPostFault), model.sep_delta(), {15});
   const VectorField f = post_fault_field(model);
   PhiTuningOptions options;
   const PhiTuningResult start = [&] {
@@ -29,8 +30,8 @@ TEST(PhiTuning, ImprovesOnAPoorPhiAndStaysConservative) {
 
   // The winner, rebuilt exactly and re-verified with the full level search.
   ZubovOptions zo;
-  zo.q = tuned.q;
-  const Polynomial2 V = zubov(system, zo).V;
+  zo.q = {tuned.q.begin(), tuned.q.end()};
+  const Polynomial2 V = dense2(zubov(system, zo).V, "test");
   const CriticalLevelResult level = critical_level(V, f);
   ASSERT_TRUE(level.verified);
   const EcctResult e = ecct(gfl_scenario(model), test::level_region(V, *level.c));
@@ -41,7 +42,8 @@ TEST(PhiTuning, ImprovesOnAPoorPhiAndStaysConservative) {
 
 TEST(PhiTuning, RejectsAnIndefiniteStart) {
   const GflModel model{Params{}};
-  const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
+  const TaylorSystemN system =
+      taylor_gfl_n(model.stage(Stage::kPostFault), model.sep_delta(), {15});
   EXPECT_THROW(tune_phi(system, post_fault_field(model), {1.0, 3.0, 1.0}, {}), Error);
 }
 

@@ -157,7 +157,7 @@ TEST(ZubovDegreeSweep, StepsFromFirstToLastWithoutOverflow) {
 TEST(PhiTuningOptions, RefuseABudgetOrDegreeOutOfRange) {
   const GflModel model{Params{}};
   const StageModel& post = model.stage(Stage::kPostFault);
-  const TaylorSystem system = taylor_gfl(post, model.sep_delta(), {3});
+  const TaylorSystemN system = taylor_gfl_n(post, model.sep_delta(), {3});
   PhiTuningOptions many;
   many.max_evaluations = 1000000000;
   expect_error(
@@ -175,13 +175,17 @@ TEST(PhiTuningOptions, RefuseABudgetOrDegreeOutOfRange) {
 }
 
 TEST(PhiPositiveDefinite, HoldsWithoutOverflowForHugeFiniteCoefficients) {
-  EXPECT_TRUE(phi_positive_definite({1, 0, 0.05}));
-  EXPECT_TRUE(phi_positive_definite({1e308, 0, 1e308}));        // 4 q0 q2 would be inf
-  EXPECT_FALSE(phi_positive_definite({1e308, 1e308, 1e-308}));  // q1² ≫ 4 q0 q2
-  EXPECT_FALSE(phi_positive_definite({1, 2, 1}));               // semidefinite
-  EXPECT_FALSE(phi_positive_definite({1, 0, HUGE_VAL}));
-  EXPECT_FALSE(phi_positive_definite({1, std::nan(""), 1}));
-  EXPECT_FALSE(phi_positive_definite({-1, 0, -1}));
+  EXPECT_TRUE(phi_positive_definite({1, 0, 0.05}, 2));
+  EXPECT_TRUE(phi_positive_definite({1e308, 0, 1e308}, 2));        // 4 q0 q2 would be inf
+  EXPECT_FALSE(phi_positive_definite({1e308, 1e308, 1e-308}, 2));  // q1² ≫ 4 q0 q2
+  EXPECT_FALSE(phi_positive_definite({1, 2, 1}, 2));               // semidefinite
+  EXPECT_FALSE(phi_positive_definite({1, 0, HUGE_VAL}, 2));
+  EXPECT_FALSE(phi_positive_definite({1, std::nan(""), 1}, 2));
+  EXPECT_FALSE(phi_positive_definite({-1, 0, -1}, 2));
+  // n states: n(n+1)/2 graded coefficients.
+  EXPECT_TRUE(phi_positive_definite(default_phi(3), 3));
+  EXPECT_FALSE(phi_positive_definite({1, 0, 0.05}, 3));            // the wrong size
+  EXPECT_FALSE(phi_positive_definite({1, 0, 0, 1, 0, -1e-3}, 3));  // x3² weight negative
 }
 
 }  // namespace

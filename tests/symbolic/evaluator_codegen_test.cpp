@@ -24,6 +24,7 @@
 #include "lib/error.h"
 #include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
+#include "lib/poly/two_variable.h"
 #include "lib/units.h"
 #include "lib/version.h"
 #include "solvers/level/critical_level.h"
@@ -195,8 +196,9 @@ struct Zubov16 {
     const GflModel model{Params{}};
     ZubovOptions zo;
     zo.degree = 16;
-    const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
-    spec.V = zubov(system, zo).V;
+    const TaylorSystemN system =
+        taylor_gfl_n(model.stage(Stage::kPostFault), model.sep_delta(), {15});
+    spec.V = dense2(zubov(system, zo).V, "test");
     const CriticalLevelResult level = critical_level(spec.V, post_fault_field(model));
     LYAPKIT_ASSERT(level.c.has_value());
     spec.level = *level.c;

@@ -10,7 +10,7 @@
 
 #include "solvers/level/critical_level_n.h"
 #include "symbolic/model/model_file.h"
-#include "symbolic/zubov_n.h"
+#include "symbolic/zubov.h"
 
 namespace {
 
@@ -38,10 +38,10 @@ std::vector<std::string> block(const std::string& text, const std::string& first
 lyapkit::CriticalLevelNResult run_example() {
   // models-as-data example
   const lyapkit::ModelFile model = lyapkit::ModelFile::load("models/gfl_pll_lpf.toml", {"Tf=0.02"});
-  lyapkit::ZubovNOptions options;
+  lyapkit::ZubovOptions options;
   options.degree = 10;
   options.q = {1, 0, 0, 0.05, 0, 1};  // phi = x1^2 + 0.05 x2^2 + x3^2, graded order
-  const lyapkit::ZubovNResult zubov = lyapkit::zubov_n(model.taylor({9}), options);
+  const lyapkit::ZubovResult zubov = lyapkit::zubov(model.taylor({9}), options);
   const lyapkit::CriticalLevelNResult level = lyapkit::critical_level_n(
       zubov.V, lyapkit::shifted_field(model.stage(lyapkit::Stage::kPostFault),
                                       model.scenario().post_fault_equilibrium()));

@@ -5,15 +5,17 @@
 #include <cmath>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/model/model_file.h"
+#include "symbolic/taylor_n_internal.h"
 #include "tests/table_vi.h"
 
 namespace lyapkit {
 namespace {
 
-// The GiNaC instantiation of gfl_rhs, expanded by series, against symbolic/taylor_system's
-// closed-form derivatives of eq. (3).
+// The GiNaC instantiation of gfl_rhs, expanded by series, against taylor_gfl_n's closed-form
+// derivatives of eq. (3); taylor_gfl_n's exact coefficients are taylor_gfl's.
 TEST(TaylorN, TemplateRhsExpansionEqualsTaylorGfl) {
   constexpr int kOrder = 15;
   // Both round P_e sin a, P_e cos a, … to rationals within 1e-15, from slightly different
@@ -23,11 +25,23 @@ TEST(TaylorN, TemplateRhsExpansionEqualsTaylorGfl) {
     const GflModel model = test::model_with_xc(xc);
     for (Stage s : {Stage::kPostFault}) {
       const StageModel& stage = model.stage(s);
+      const TaylorSystemN closed = taylor_gfl_n(stage, model.sep_delta(), {kOrder});
       const TaylorSystem want = taylor_gfl(stage, model.sep_delta(), {kOrder});
-      const TaylorSystemN got = taylor_gfl_n(stage, model.sep_delta(), {kOrder});
+      const GiNaC::symbol delta("x1"), omega("x2");
+      const auto f = gfl_rhs<GiNaC::ex>(stage, delta, omega);
+      const TaylorSystemN got =
+          taylor_expand_n({f[0], f[1]}, {delta, omega}, Eigen::Vector2d(model.sep_delta(), 0.0),
+                          {kOrder}, "GFL series", "test");
       ASSERT_EQ(got.dimension(), 2);
       ASSERT_EQ(got.order(), kOrder);
       for (int c = 0; c < 2; ++c) {
+        const auto exact = closed.exact_terms(c);
+        const auto exact_want = want.exact_terms(c);
+        ASSERT_EQ(exact.size(), exact_want.size());
+        for (size_t k = 0; k < exact.size(); ++k) {
+          EXPECT_EQ(exact[k].alpha, (MultiIndex{exact_want[k].i, exact_want[k].j}));
+          EXPECT_EQ(exact[k].value, exact_want[k].value);
+        }
         const Polynomial2 w = want.truncated(c);
         for (int i = 0; i <= kOrder; ++i)
           for (int j = 0; i + j <= kOrder; ++j) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <ostream>
 #include <sstream>
@@ -16,30 +17,38 @@
 #include "lib/error.h"
 #include "lib/gfl/model.h"
 #include "symbolic/dynamics.h"
+#include "symbolic/model/model_file.h"
 #include "tests/expect_error.h"
-#include "tests/taylor_gfl.h"
 
 namespace lyapkit {
 namespace {
 
-using test::gfl;
-
-// Reversed van der Pol (μ = 1): stable origin, the limit cycle bounds its domain.
-TaylorSystem van_der_pol(int order) {
-  return taylor_from_strings("-x2", "x1 + (x1^2 - 1)*x2", {order});
+// The built-in GFL's post-fault dynamics about its SEP (the closed form), of the given order.
+TaylorSystemN gfl(int order) {
+  const StageModel stage = make_stage(Params{}, Stage::kPostFault);
+  return taylor_gfl_n(stage, *stage.sep_delta(), {order});
 }
 
+// dx1/dt = f1, dx2/dt = f2 (formulas in x1, x2) about the origin.
+TaylorSystemN formulas(const char* f1, const char* f2, int order) {
+  return taylor_n(taylor_from_strings(f1, f2, {order}));
+}
+
+// Reversed van der Pol (μ = 1): stable origin, the limit cycle bounds its domain.
+TaylorSystemN van_der_pol(int order) { return formulas("-x2", "x1 + (x1^2 - 1)*x2", order); }
+
 // SMIB swing equation dx2/dt = Pm − Pmax sin(x1 + δs) − d x2, Pm = 0.8, Pmax = 2, d = 0.3.
-TaylorSystem smib(int order) {
-  return taylor_from_strings("x2", "0.8 - 2*sin(x1 + asin(2/5)) - 0.3*x2", {order});
+TaylorSystemN smib(int order) {
+  return formulas("x2", "0.8 - 2*sin(x1 + asin(2/5)) - 0.3*x2", order);
 }
 
 // Builds Σ value·x1^i x2^j from exact terms, independently of lyapkit's own arithmetic.
 class Exact {
  public:
-  GiNaC::ex polynomial(const std::vector<RationalTerm>& terms) {
+  GiNaC::ex polynomial(const std::vector<RationalTermN>& terms) {
     GiNaC::ex sum = 0;
-    for (const auto& t : terms) sum += number(t.value) * GiNaC::pow(x1, t.i) * GiNaC::pow(x2, t.j);
+    for (const auto& t : terms)
+      sum += number(t.value) * GiNaC::pow(x1, t.alpha[0]) * GiNaC::pow(x2, t.alpha[1]);
     return sum;
   }
   GiNaC::ex number(const std::string& text) {
@@ -52,7 +61,7 @@ class Exact {
 // The residual ∇V·F_T + φ(1 − V) (form kV) or ∇W·F_T + φ (form kW), F_T = system's Taylor
 // polynomial, expanded exactly; returns the terms of degree ≤ degree that do not vanish and
 // checks that the construction is not vacuous (some higher term survives).
-std::vector<std::string> low_degree_residual(const TaylorSystem& system, const ZubovResult& r,
+std::vector<std::string> low_degree_residual(const TaylorSystemN& system, const ZubovResult& r,
                                              const GiNaC::ex& phi, int degree, ZubovForm form,
                                              Exact& exact) {
   const GiNaC::ex v = exact.polynomial(r.exact_terms);
@@ -87,10 +96,10 @@ GiNaC::ex vdp_phi(const GiNaC::symbol& x1, const GiNaC::symbol& x2) {
 // each of `forms`: no term up to degree M.
 struct ResidualCase {
   const char* name;
-  TaylorSystem (*system)(int order);  // called with order M − 1
+  TaylorSystemN (*system)(int order);  // called with order M − 1
   int degree;
-  std::array<double, 3> q;
-  std::vector<Polynomial2::Term> phi_higher;
+  std::vector<double> q;
+  std::vector<PolynomialN::Term> phi_higher;
   std::vector<ZubovForm> forms;
   GiNaC::ex (*phi)(const GiNaC::symbol& x1, const GiNaC::symbol& x2);
 };
@@ -100,7 +109,7 @@ class ExactResidualTest : public testing::TestWithParam<ResidualCase> {};
 
 TEST_P(ExactResidualTest, HasNoTermUpToTheDegree) {
   const ResidualCase& c = GetParam();
-  const TaylorSystem system = c.system(c.degree - 1);
+  const TaylorSystemN system = c.system(c.degree - 1);
   ZubovOptions options;
   options.degree = c.degree;
   options.q = c.q;
@@ -124,7 +133,7 @@ INSTANTIATE_TEST_SUITE_P(
                                  van_der_pol,
                                  12,
                                  {1.0, 0.5, 2.0},
-                                 {{3, 0, 0.25}, {1, 3, -1.5}},
+                                 {{{3, 0}, 0.25}, {{1, 3}, -1.5}},
                                  {ZubovForm::kV, ZubovForm::kW},
                                  vdp_phi},
                     ResidualCase{
@@ -134,7 +143,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Zubov, ExactSolverPivotsPastZeroDiagonal) {
   // a22 = 0 makes the first diagonal entry of every L_m zero: the exact elimination must swap.
   constexpr int kDegree = 8;
-  const TaylorSystem system = taylor_from_strings("-x1 + x2 + x1*x2", "-x1 - x1^3", {kDegree});
+  const TaylorSystemN system = formulas("-x1 + x2 + x1*x2", "-x1 - x1^3", kDegree);
   ZubovOptions options;
   options.degree = kDegree;
   options.q = {1.0, 0.0, 1.0};
@@ -148,17 +157,17 @@ TEST(Zubov, ExactSolverPivotsPastZeroDiagonal) {
 // V^(M)'s exact terms by GiNaC alone, independently of the recursion and its fraction-free solve:
 // degree by degree, the m + 1 unknown coefficients of V_m from GiNaC's lsolve of the degree-m
 // terms of ∇V^(m)·F_T + φ(1 − V^(m)) (form kW: + φ) = 0, F_T and φ truncated to what they reach.
-std::vector<RationalTerm> ginac_zubov(const TaylorSystem& system, const GiNaC::ex& phi, int degree,
-                                      ZubovForm form, Exact& exact) {
+std::vector<RationalTermN> ginac_zubov(const TaylorSystemN& system, const GiNaC::ex& phi,
+                                       int degree, ZubovForm form, Exact& exact) {
   const GiNaC::symbol &x1 = exact.x1, &x2 = exact.x2;
-  const auto up_to = [](std::vector<RationalTerm> terms, int d) {
+  const auto up_to = [](std::vector<RationalTermN> terms, int d) {
     terms.erase(std::remove_if(terms.begin(), terms.end(),
-                               [d](const RationalTerm& t) { return t.i + t.j > d; }),
+                               [d](const RationalTermN& t) { return total_degree(t.alpha) > d; }),
                 terms.end());
     return terms;
   };
   GiNaC::ex v = 0;
-  std::vector<RationalTerm> out;
+  std::vector<RationalTermN> out;
   for (int m = 2; m <= degree; ++m) {
     GiNaC::lst unknowns, equations;
     GiNaC::ex v_m = 0;
@@ -180,17 +189,18 @@ std::vector<RationalTerm> ginac_zubov(const TaylorSystem& system, const GiNaC::e
       const GiNaC::ex c = unknowns.op(i).subs(solution);
       std::ostringstream text;
       text << c;
-      if (!c.is_zero()) out.push_back({i, m - i, text.str()});
+      if (!c.is_zero()) out.push_back({{i, m - i}, text.str()});
     }
   }
   return out;
 }
 
 // "value*x1^i*x2^j" per term, in order.
-std::vector<std::string> texts(const std::vector<RationalTerm>& terms) {
+std::vector<std::string> texts(const std::vector<RationalTermN>& terms) {
   std::vector<std::string> out;
   for (const auto& t : terms)
-    out.push_back(t.value + "*x1^" + std::to_string(t.i) + "*x2^" + std::to_string(t.j));
+    out.push_back(t.value + "*x1^" + std::to_string(t.alpha[0]) + "*x2^" +
+                  std::to_string(t.alpha[1]));
   return out;
 }
 
@@ -202,10 +212,10 @@ TEST(Zubov, ExactCoefficientsEqualGinacLinearSolves) {
   const GiNaC::ex phi_gfl = gfl_phi(x1, x2), phi_unit = unit_phi(x1, x2), phi_vdp = vdp_phi(x1, x2);
   struct Case {
     const char* name;
-    TaylorSystem system;
+    TaylorSystemN system;
     int degree;
-    std::array<double, 3> q;
-    std::vector<Polynomial2::Term> phi_higher;
+    std::vector<double> q;
+    std::vector<PolynomialN::Term> phi_higher;
     GiNaC::ex phi;
   };
   const std::vector<Case> cases = {
@@ -214,18 +224,18 @@ TEST(Zubov, ExactCoefficientsEqualGinacLinearSolves) {
        van_der_pol(9),
        10,
        {1.0, 0.5, 2.0},
-       {{3, 0, 0.25}, {1, 3, -1.5}},
+       {{{3, 0}, 0.25}, {{1, 3}, -1.5}},
        phi_vdp},
       // a22 = 0: every L_m's first pivot is zero, the elimination swaps rows.
       {"zero pivot",
-       taylor_from_strings("-x1 + x2 + x1*x2", "-x1 - x1^3", {9}),
+       formulas("-x1 + x2 + x1*x2", "-x1 - x1^3", 9),
        10,
        {1.0, 0.0, 1.0},
        {},
        phi_unit},
       // a11 = 1 > 0 > a22: L_m's diagonal 3i − 2m vanishes inside the band.
       {"zero diagonal",
-       taylor_from_strings("x1 + 2*x2 + x1^2*x2", "-3*x1 - 2*x2 + x2^3", {8}),
+       formulas("x1 + 2*x2 + x1^2*x2", "-3*x1 - 2*x2 + x2^3", 8),
        9,
        {1.0, 0.0, 1.0},
        {},
@@ -238,7 +248,7 @@ TEST(Zubov, ExactCoefficientsEqualGinacLinearSolves) {
       options.q = c.q;
       options.phi_higher = c.phi_higher;
       options.form = form;
-      const std::vector<RationalTerm> want = ginac_zubov(c.system, c.phi, c.degree, form, exact);
+      const std::vector<RationalTermN> want = ginac_zubov(c.system, c.phi, c.degree, form, exact);
       EXPECT_EQ(texts(zubov(c.system, options).exact_terms), texts(want))
           << c.name << (form == ZubovForm::kV ? ", V-form" : ", W-form");
       EXPECT_GT(want.size(), static_cast<size_t>(c.degree)) << c.name;  // not vacuous
@@ -246,14 +256,15 @@ TEST(Zubov, ExactCoefficientsEqualGinacLinearSolves) {
 }
 
 // Largest coefficient-wise difference of a and b, each degree relative to the largest |coefficient|
-// of that degree in a.
-double max_relative_difference(const Polynomial2& a, const Polynomial2& b) {
+// of that degree in a: a coefficient far below the others of its degree carries the cancellation
+// error of its neighbours.
+double max_relative_difference(const PolynomialN& a, const PolynomialN& b) {
   double worst = 0.0;
   for (int d = 2; d <= a.degree(); ++d) {
     double scale = 0.0;
-    for (int i = 0; i <= d; ++i) scale = std::max(scale, std::abs(a.at(i, d - i)));
-    for (int i = 0; i <= d; ++i)
-      worst = std::max(worst, std::abs(a.at(i, d - i) - b.at(i, d - i)) / scale);
+    for (double c : a.part(d)) scale = std::max(scale, std::abs(c));
+    for (size_t k = 0; k < a.part(d).size(); ++k)
+      worst = std::max(worst, std::abs(a.part(d)[k] - b.part(d)[k]) / scale);
   }
   return worst;
 }
@@ -263,7 +274,7 @@ TEST(Zubov, DoubleAgreesWithExactAtDegree16) {
   // LU solves with rcond ≥ 1e-3 lose a few digits, measured 2e-14. The tolerance leaves
   // margin for other parameters without hiding a wrong index (which gives O(1) differences).
   constexpr double kDoubleVsExactTolerance = 1e-9;
-  const TaylorSystem system = gfl(15);
+  const TaylorSystemN system = gfl(15);
   for (const ZubovForm form : {ZubovForm::kV, ZubovForm::kW}) {
     ZubovOptions options;
     options.degree = 16;
@@ -280,12 +291,12 @@ TEST(Zubov, DoubleAgreesWithExactAtDegree16) {
 TEST(Zubov, DegreeTwoSolvesTheLyapunovEquation) {
   // V_2 = xᵀPx with AᵀP + PA = −Q, solved independently through the Kronecker form.
   constexpr double kLinearSolveTolerance = 1e-12;
-  for (const TaylorSystem& system : {gfl(1), van_der_pol(1), smib(1)}) {
+  for (const TaylorSystemN& system : {gfl(1), van_der_pol(1), smib(1)}) {
     ZubovOptions options;
     options.degree = 2;
     options.q = {1.0, 0.4, 0.05};
     options.arithmetic = Arithmetic::kDouble;
-    const Polynomial2 v = zubov(system, options).V;
+    const PolynomialN v = zubov(system, options).V;
     const Eigen::Matrix2d a = system.linear_part();
     Eigen::Matrix2d q;
     q << 1.0, 0.2, 0.2, 0.05;
@@ -299,9 +310,9 @@ TEST(Zubov, DegreeTwoSolvesTheLyapunovEquation) {
     const Eigen::Vector4d p_vec = op.lu().solve(-Eigen::Map<const Eigen::Vector4d>(q.data()));
     const Eigen::Matrix2d p = Eigen::Map<const Eigen::Matrix2d>(p_vec.data());
     const double scale = p.norm();
-    EXPECT_NEAR(v.at(2, 0), p(0, 0), kLinearSolveTolerance * scale);
-    EXPECT_NEAR(v.at(1, 1), 2 * p(0, 1), kLinearSolveTolerance * scale);
-    EXPECT_NEAR(v.at(0, 2), p(1, 1), kLinearSolveTolerance * scale);
+    EXPECT_NEAR(v.at({2, 0}), p(0, 0), kLinearSolveTolerance * scale);
+    EXPECT_NEAR(v.at({1, 1}), 2 * p(0, 1), kLinearSolveTolerance * scale);
+    EXPECT_NEAR(v.at({0, 2}), p(1, 1), kLinearSolveTolerance * scale);
     EXPECT_GT(p.determinant(), 0.0);  // V_2 is positive definite
     EXPECT_GT(p(0, 0), 0.0);
   }
@@ -310,7 +321,7 @@ TEST(Zubov, DegreeTwoSolvesTheLyapunovEquation) {
 using test::expect_error;
 
 TEST(Zubov, RejectsBadInputWithClearErrors) {
-  const TaylorSystem system = van_der_pol(40);
+  const TaylorSystemN system = van_der_pol(40);
   const auto run = [&](ZubovOptions options) { return [=, &system] { zubov(system, options); }; };
   ZubovOptions options;
   options.degree = 1;
@@ -323,7 +334,7 @@ TEST(Zubov, RejectsBadInputWithClearErrors) {
   options.q = {1.0, 3.0, 1.0};
   expect_error(run(options), "zubov: phi must be positive definite");
   options.q = {1.0, 0.0, 1.0};
-  options.phi_higher = {{1, 1, 0.5}};
+  options.phi_higher = {{{1, 1}, 0.5}};
   expect_error(run(options), "zubov: phi term");
   options.phi_higher = {};
   expect_error([] { zubov(van_der_pol(4), ZubovOptions{}); },
@@ -332,11 +343,150 @@ TEST(Zubov, RejectsBadInputWithClearErrors) {
     ZubovOptions o;
     o.degree = 4;
     o.arithmetic = arithmetic;
-    expect_error([&] { zubov(taylor_from_strings("x2", "x1 - x2", {3}), o); },
+    expect_error([&] { zubov(formulas("x2", "x1 - x2", 3), o); },
                  "zubov: linearisation is not Hurwitz (eigenvalues");
-    expect_error([&] { zubov(taylor_from_strings("x2", "-x1", {3}), o); },  // a centre
+    expect_error([&] { zubov(formulas("x2", "-x1", 3), o); },  // a centre
                  "not Hurwitz");
   }
+}
+
+// The 2-state system with a third, decoupled state dx3/dt = −x3 and φ + x3²: V's terms free of x3
+// are the 2-state V, since ∂V/∂x3·(−x3) vanishes at x3 = 0. So the 3-state sparse elimination
+// checks the 2-state tridiagonal kernel, exactly (the rationals are unique) and in double to 1e-12.
+TEST(Zubov, TwoStateKernelEqualsTheSparseEliminationOfADecoupledThirdState) {
+  // The same balanced L_m, LU-factored in another monomial order.
+  constexpr double kDoubleAgreement = 1e-12;
+  const std::string path = testing::TempDir() + "/zubov_vdp3.toml";
+  {
+    std::ofstream file(path);
+    file << "name = \"vdp3\"\nstates = [\"x1\", \"x2\", \"x3\"]\n[dynamics]\n"
+            "x1 = \"-x2\"\nx2 = \"x1 + (x1^2 - 1)*x2\"\nx3 = \"-x3\"\n";
+  }
+  const ModelFile three = ModelFile::load(path);
+  for (const ZubovForm form : {ZubovForm::kV, ZubovForm::kW}) {
+    for (const int degree : {6, 12}) {
+      ZubovOptions two;
+      two.degree = degree;
+      two.form = form;
+      two.q = {1.0, 0.0, 0.05};
+      ZubovOptions n = two;
+      n.q = {1.0, 0.0, 0.0, 0.05, 0.0, 1.0};
+      const ZubovResult want = zubov(van_der_pol(degree - 1), two);
+      ZubovResult got = zubov(three.taylor({degree - 1}), n);
+      auto& terms = got.exact_terms;
+      terms.erase(std::remove_if(terms.begin(), terms.end(),
+                                 [](const RationalTermN& t) { return t.alpha[2] != 0; }),
+                  terms.end());
+      ASSERT_EQ(got.exact_terms.size(), want.exact_terms.size());
+      for (size_t k = 0; k < got.exact_terms.size(); ++k) {
+        EXPECT_EQ(got.exact_terms[k].alpha,
+                  (MultiIndex{want.exact_terms[k].alpha[0], want.exact_terms[k].alpha[1], 0}));
+        EXPECT_EQ(got.exact_terms[k].value, want.exact_terms[k].value);
+      }
+      two.arithmetic = Arithmetic::kDouble;
+      n.arithmetic = Arithmetic::kDouble;
+      const ZubovResult want_d = zubov(van_der_pol(degree - 1), two);
+      const ZubovResult got_d = zubov(three.taylor({degree - 1}), n);
+      EXPECT_EQ(got_d.status, want_d.status);
+      PolynomialN got_2(2, degree);
+      for (const auto& t : got_d.V.terms())
+        if (t.alpha[2] == 0) got_2.at({t.alpha[0], t.alpha[1]}) = t.value;
+      EXPECT_LT(max_relative_difference(want_d.V, got_2), kDoubleAgreement) << "degree " << degree;
+    }
+  }
+}
+
+// Σ value·x^alpha from exact terms, independently of lyapkit's arithmetic.
+GiNaC::ex polynomial(const std::vector<RationalTermN>& terms, const std::vector<GiNaC::symbol>& x) {
+  GiNaC::ex sum = 0;
+  GiNaC::parser reader;
+  for (const auto& t : terms) {
+    GiNaC::ex term = reader(t.value);
+    for (size_t j = 0; j < x.size(); ++j) term *= GiNaC::pow(x[j], t.alpha[j]);
+    sum += term;
+  }
+  return sum;
+}
+
+// ∇V·F_T + φ(1 − V) (or ∇W·F_T + φ) for the 3-state LPF model, expanded exactly: no term of
+// degree ≤ M survives, and some higher term does (the check is not vacuous).
+TEST(Zubov, ThreeStateResidualHasNoTermOfDegreeAtMostM) {
+  constexpr int kDegree = 8;
+  const ModelFile file =
+      ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/gfl_pll_lpf.toml");
+  const TaylorSystemN system = file.taylor({kDegree - 1});
+  const std::vector<GiNaC::symbol> x = {GiNaC::symbol("x1"), GiNaC::symbol("x2"),
+                                        GiNaC::symbol("x3")};
+  ZubovOptions options;
+  options.degree = kDegree;
+  options.q = {1.0, 0.0, 0.0, 0.05, 0.0, 2.0};  // x1² + 0.05 x2² + 2 x3²
+  options.phi_higher = {{{0, 1, 2}, 0.5}};      // + 0.5 x2 x3²
+  GiNaC::parser reader;
+  const GiNaC::ex phi = GiNaC::pow(x[0], 2) + reader("1/20") * GiNaC::pow(x[1], 2) +
+                        2 * GiNaC::pow(x[2], 2) + reader("1/2") * x[1] * GiNaC::pow(x[2], 2);
+  for (const ZubovForm form : {ZubovForm::kV, ZubovForm::kW}) {
+    options.form = form;
+    const ZubovResult r = zubov(system, options);
+    ASSERT_FALSE(r.exact_terms.empty());
+    const GiNaC::ex v = polynomial(r.exact_terms, x);
+    GiNaC::ex residual = form == ZubovForm::kV ? phi * (1 - v) : phi;
+    for (int i = 0; i < 3; ++i) residual += v.diff(x[i]) * polynomial(system.exact_terms(i), x);
+    residual = residual.expand();
+    const GiNaC::symbol t("t");
+    const GiNaC::ex graded =
+        residual.subs(GiNaC::lst{x[0] == t * x[0], x[1] == t * x[1], x[2] == t * x[2]}).expand();
+    for (int k = 0; k <= kDegree; ++k) EXPECT_TRUE(graded.coeff(t, k).is_zero()) << "degree " << k;
+    EXPECT_FALSE(graded.coeff(t, kDegree + 1).is_zero());
+    // The double recursion agrees with the exact one.
+    ZubovOptions d = options;
+    d.arithmetic = Arithmetic::kDouble;
+    constexpr double kDoubleVsExact = 1e-9;  // as the 2-state bound (DoubleAgreesWithExact...)
+    EXPECT_LT(max_relative_difference(r.V, zubov(system, d).V), kDoubleVsExact);
+  }
+}
+
+TEST(Zubov, RejectsInvalidOptions) {
+  const TaylorSystemN system = gfl(10);
+  const auto with = [](auto change) {
+    ZubovOptions o;
+    o.degree = 8;
+    o.q = {1.0, 0.0, 0.05};
+    change(o);
+    return o;
+  };
+  const std::vector<ZubovOptions> bad = {
+      with([](ZubovOptions& o) { o.degree = 1; }),
+      with([](ZubovOptions& o) { o.degree = 41; }),
+      with([](ZubovOptions& o) { o.degree = 12; }),  // Taylor order 10 < 11
+      with([](ZubovOptions& o) {
+        o.q = {1.0, 0.0};
+      }),
+      with([](ZubovOptions& o) {
+        o.q = {1.0, 3.0, 1.0};
+      }),  // indefinite
+      with([](ZubovOptions& o) {
+        o.q = {-1.0, 0.0, -1.0};
+      }),
+      with([](ZubovOptions& o) {
+        o.q = {std::nan(""), 0.0, 1.0};
+      }),
+      with([](ZubovOptions& o) {
+        o.phi_higher = {{{1, 1}, 1.0}};
+      }),  // degree 2
+      with([](ZubovOptions& o) {
+        o.phi_higher = {{{9, 0}, 1.0}};
+      }),  // above M
+      with([](ZubovOptions& o) {
+        o.phi_higher = {{{1, 2, 0}, 1.0}};
+      }),
+      with([](ZubovOptions& o) {
+        o.phi_higher = {{{1, 2}, INFINITY}};
+      }),
+  };
+  for (const auto& o : bad) EXPECT_THROW(zubov(system, o), Error);
+  // Forward van der Pol: an unstable origin.
+  const TaylorSystemN unstable = formulas("x2", "-x1 + (1 - x1^2)*x2", 8);
+  EXPECT_THROW(zubov(unstable, with([](ZubovOptions&) {})), Error);
 }
 
 }  // namespace
