@@ -20,7 +20,7 @@ std::array<double, 3> phi_of(const std::vector<double>& u) {
 }
 
 struct Search {
-  const TaylorSystem& system;
+  const TaylorSystemN& system;
   const VectorField& f;
   const PhiTuningOptions& options;
   const std::function<void(const PhiTuningResult&)>& progress;
@@ -30,10 +30,9 @@ struct Search {
   double area(const std::array<double, 3>& q, double* c) {
     ZubovOptions zo;
     zo.degree = options.degree;
-    zo.q = q;
+    zo.q = {q.begin(), q.end()};
     zo.arithmetic = Arithmetic::kDouble;
-    const ZubovResult zu = zubov(system, zo);
-    const PolynomialN V = graded(zu.V);
+    const PolynomialN V = zubov(system, zo).V;
     const CriticalLevelResult level = critical_level(V, f, options.level);
     if (!level.verified || !level.c) return 0.0;
     *c = *level.c;
@@ -68,10 +67,10 @@ void PhiTuningOptions::validate(const char* where) const {
   level.validate(fmt::format("{}: level", where).c_str());
 }
 
-PhiTuningResult tune_phi(const TaylorSystem& system, const VectorField& f,
+PhiTuningResult tune_phi(const TaylorSystemN& system, const VectorField& f,
                          const std::array<double, 3>& q_start, const PhiTuningOptions& options,
                          const std::function<void(const PhiTuningResult&)>& progress) {
-  if (!phi_positive_definite(q_start))
+  if (!phi_positive_definite({q_start.begin(), q_start.end()}, 2))
     throw Error("tune-phi: the starting phi must be positive definite");
   options.validate("tune-phi");
   const double q1 = q_start[1] / q_start[0], q2 = q_start[2] / q_start[0];

@@ -47,11 +47,11 @@ const ZubovLevel& zubov16() {
     ZubovOptions zo;
     zo.degree = 16;
     zo.q = {1.0, 0.0, 0.05};
-    const ZubovResult zu =
-        zubov(taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15}), zo);
-    const CriticalLevelResult r = critical_level(graded(zu.V), post_fault_field(model));
+    const Polynomial2 V = dense2(
+        zubov(taylor_gfl_n(model.stage(Stage::kPostFault), model.sep_delta(), {15}), zo).V, "test");
+    const CriticalLevelResult r = critical_level(graded(V), post_fault_field(model));
     EXPECT_TRUE(r.verified) << r.message;
-    return ZubovLevel{zu.V, r.c.value_or(0.0)};
+    return ZubovLevel{V, r.c.value_or(0.0)};
   }();
   return level;
 }

@@ -196,8 +196,9 @@ struct Zubov16 {
     const GflModel model{Params{}};
     ZubovOptions zo;
     zo.degree = 16;
-    const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
-    spec.V = zubov(system, zo).V;
+    const TaylorSystemN system =
+        taylor_gfl_n(model.stage(Stage::kPostFault), model.sep_delta(), {15});
+    spec.V = dense2(zubov(system, zo).V, "test");
     const CriticalLevelResult level = critical_level(graded(spec.V), post_fault_field(model));
     LYAPKIT_ASSERT(level.c.has_value());
     spec.level = *level.c;
