@@ -3,13 +3,14 @@
 // the level search, and what `lyapkit certify --method zubov --degree 16 --phi 1,0,0.05` does
 // (V and its verified level built, the search, the eCCT; default threads; the target: < 2 s
 // wall); what `lyapkit zubov --degree 16 --json` does with its certificate (< 2 s wall); one
-// proof of the model file models/smib.toml at its default level (solvers/certify/certify_n.h).
+// proof of the model file models/smib.toml at its default level (solvers/certify/certify.h).
 #include <benchmark/benchmark.h>
 
 #include <string>
 
+#include "lib/gfl/gfl_system.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certify.h"
-#include "solvers/certify/certify_n.h"
 #include "solvers/methods/certify_method.h"
 #include "solvers/methods/zubov_assessment.h"
 #include "solvers/methods/zubov_lyapunov.h"
@@ -35,9 +36,10 @@ void run(benchmark::State& state, bool search) {
   o.threads = static_cast<int>(state.range(0));
   o.estimate_cct = false;
   long boxes = 0;
+  const lyapkit::FaultScenario scenario = lyapkit::gfl_scenario(model());
+  const lyapkit::PolynomialN V = lyapkit::graded(candidate().zu.V);
   for (auto _ : state) {
-    const lyapkit::CertifyResult r =
-        lyapkit::certify(model(), candidate().zu.V, *candidate().level.c, o);
+    const lyapkit::CertifyResult r = lyapkit::certify(scenario, V, *candidate().level.c, o);
     if (!r.certified) state.SkipWithError("not certified");
     boxes = r.best.boxes;
     benchmark::DoNotOptimize(r);
@@ -98,7 +100,7 @@ void BM_CertifySmibModelFileProof(benchmark::State& state) {
   o.estimate_cct = false;
   long boxes = 0;
   for (auto _ : state) {
-    const lyapkit::CertifyResultN r = lyapkit::certify(model, z.zu.V, *z.level.c, o);
+    const lyapkit::CertifyResult r = lyapkit::certify(model.scenario(), z.zu.V, *z.level.c, o);
     if (!r.certified) state.SkipWithError("not certified");
     boxes = r.proof.boxes;
     benchmark::DoNotOptimize(r);

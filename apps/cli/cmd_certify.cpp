@@ -5,7 +5,7 @@
 // largest certified level and its eCCT. `--out` stores the proof for `codegen --certificate`
 // (solvers/certify/certificate_file.h).
 // With `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n ≤ 3
-// states, Zubov only (solvers/certify/certify_n.h).
+// states, Zubov only (solvers/certify/certify.h).
 #include <fmt/format.h>
 
 #include <iostream>
@@ -14,6 +14,7 @@
 #include "apps/cli/model_option.h"
 #include "apps/cli/shared_options.h"
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "solvers/certify/certificate_file.h"
 #include "solvers/certify/certify_report.h"
 #include "solvers/methods/certify_method.h"
@@ -62,10 +63,11 @@ void run_model(const CertifyCommand& cmd) {
   o.ecct = ecct_options(cmd.t_max, "certify");
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
   ZubovLyapunovNOptions zo;
-  zo.degree = was_given(cmd.given, "--degree") ? cmd.degree : default_certify_degree(model);
+  zo.degree =
+      was_given(cmd.given, "--degree") ? cmd.degree : default_certify_degree(model.dimension());
   if (was_given(cmd.given, "--phi")) zo.phi = cmd.phi;
   const CertifiedCandidateN c = certify_method(model, cmd.method, zo, o);
-  const CertifyResultN& r = c.result;
+  const CertifyResult& r = c.result;
   if (cmd.common.json) {
     nlohmann::json j = {{"method", c.method},
                         {"candidate", c.note},
@@ -76,7 +78,7 @@ void run_model(const CertifyCommand& cmd) {
     print_json(j);
   } else {
     fmt::print("certify {}: {}\n", c.method, c.note);
-    fmt::print("{}", report(r, model));
+    fmt::print("{}", report(r, model.scenario()));
   }
   require_certified(cmd, r.decision, r.level);
   if (!cmd.out.empty())
@@ -109,12 +111,12 @@ void run(const CertifyCommand& cmd) {
     print_json(j);
   } else {
     fmt::print("certify {}: {}, R_f = {:g} ohm\n", c.method, c.note, params.Rf_ohm);
-    fmt::print("{}", report(r));
+    fmt::print("{}", report(r, gfl_scenario(model)));
   }
   require_certified(cmd, r.decision, r.level);
   if (!cmd.out.empty())
     write_certificate(cmd.out, fmt::format("{} V^({}) of the built-in gfl", c.method, c.V.degree()),
-                      as_n(r), fingerprint(c.V), fingerprint(model), "certify --out");
+                      r, fingerprint(c.V), fingerprint(model), "certify --out");
 }
 
 }  // namespace

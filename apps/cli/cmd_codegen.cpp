@@ -147,8 +147,9 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
 // `--model`: Zubov's V^(M) of a model file, the header for its states.
 EvaluatorSpecN model_spec(const ModelFile& model, const CodegenCommand& cmd) {
   ZubovLyapunovNOptions o;
-  o.degree = !cmd.uncertified && !was_given(cmd.given, "--degree") ? default_certify_degree(model)
-                                                                   : cmd.degree;
+  o.degree = !cmd.uncertified && !was_given(cmd.given, "--degree")
+                 ? default_certify_degree(model.dimension())
+                 : cmd.degree;
   if (cmd.phi_given) o.phi = cmd.phi;
   o.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   return zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "codegen"), o);

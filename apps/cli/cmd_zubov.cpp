@@ -18,7 +18,6 @@
 #include "lib/gfl/paper_reference.h"
 #include "lib/number_text.h"
 #include "solvers/certify/certify.h"
-#include "solvers/certify/certify_n.h"
 #include "solvers/domain/coverage.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
@@ -132,8 +131,9 @@ void check_form(const ZubovCommand& cmd) {
 ZubovLyapunovNOptions model_options(const ZubovCommand& cmd, const ModelFile& model) {
   const bool provable = !cmd.uncertified && model.dimension() <= kMaxCertifyStates;
   ZubovLyapunovNOptions options;
-  options.degree =
-      provable && !was_given(cmd.given, "--degree") ? default_certify_degree(model) : cmd.degree;
+  options.degree = provable && !was_given(cmd.given, "--degree")
+                       ? default_certify_degree(model.dimension())
+                       : cmd.degree;
   if (was_given(cmd.given, "--phi")) options.phi = cmd.phi;
   options.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   options.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
@@ -141,7 +141,7 @@ ZubovLyapunovNOptions model_options(const ZubovCommand& cmd, const ModelFile& mo
 }
 
 // `--model`: V^(M) for a model file's post-fault SEP; for n <= 3 states its certificate with the
-// model's true dynamics (certify_n.h) and, at the certified level, eCCT against the real CCT
+// model's true dynamics (certify.h) and, at the certified level, eCCT against the real CCT
 // (with a [fault] stage) and the coverage of the reference domain; the sampled level's beside.
 void run_model(const ZubovCommand& cmd) {
   Stopwatch total;

@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include "lib/atomic_file.h"
+#include "lib/gfl/gfl_system.h"
+#include "lib/poly/two_variable.h"
 #include "lib/svg_plot.h"
 #include "lib/units.h"
 #include "solvers/gfl/reset_trigger.h"
@@ -78,7 +80,7 @@ void write_zubov_figure(const std::string& path, const CommonOptions& common,
   if (c && prove) {
     CertifyOptions co;
     co.estimate_cct = false;
-    c = certify(model, built.zu.V, *c, co).c_certified;
+    c = certify(gfl_scenario(model), graded(built.zu.V), *c, co).c_certified;
   }
   if (c) {
     CriticalLevelOptions lo;

@@ -68,7 +68,8 @@ Result certify_command(const ModelFile* file, const std::string& method,
                         {"v0", v0.has_value()},
                         {"k0", k0.has_value()},
                         {"degrees", degrees.has_value()}});
-    return certify_model_command(*file, method, degree.value_or(default_certify_degree(*file)),
+    return certify_model_command(*file, method,
+                                 degree.value_or(default_certify_degree(file->dimension())),
                                  phi_given, level, search, t_max);
   }
   const std::vector<double> phi = phi_given.value_or(gfl_default_phi());

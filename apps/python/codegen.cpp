@@ -42,8 +42,8 @@ std::string codegen_model_command(const ModelFile& model, const std::optional<in
         "codegen: model {} has {} states; the interval proof covers n <= {}, so there is no "
         "certified header (uncertified writes the sampled one, not proved)",
         model.name(), model.dimension(), kMaxCertifyStates));
-  const int m =
-      degree.value_or(uncertified ? ZubovSettings{}.degree : default_certify_degree(model));
+  const int m = degree.value_or(uncertified ? ZubovSettings{}.degree
+                                            : default_certify_degree(model.dimension()));
   const ZubovLyapunovNOptions o = model_zubov_options(m, phi, "v", arithmetic, "codegen");
   std::optional<EvaluatorSpecN> spec;
   {

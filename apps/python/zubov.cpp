@@ -43,7 +43,8 @@ Result zubov_model_command(const ModelFile& model, const std::optional<int>& deg
   ZubovAssessmentNOptions ao;
   ao.ecct = ecct_options(t_max, "zubov");
   const bool provable = !uncertified && model.dimension() <= kMaxCertifyStates;
-  const int m = degree.value_or(provable ? default_certify_degree(model) : ZubovSettings{}.degree);
+  const int m = degree.value_or(provable ? default_certify_degree(model.dimension())
+                                         : ZubovSettings{}.degree);
   const ZubovLyapunovNOptions o = model_zubov_options(m, phi, form, arithmetic, "zubov");
   std::optional<ZubovLyapunovN> build;
   std::optional<ZubovAssessmentFile> a;

@@ -1,5 +1,5 @@
 // Outward-rounded ball arithmetic (Arb) for the interval provers (solvers/certify/certify.h,
-// solvers/certify/certify_n.h): a Ball value type whose every operation encloses the exact result,
+// solvers/certify/certify.h): a Ball value type whose every operation encloses the exact result,
 // with sqrt and rigorous sin/cos. Internal to solvers/: Arb types stay in the ball headers and the
 // certify sources.
 #pragma once

@@ -90,13 +90,13 @@ std::string fingerprint(const ModelFile& model) {
   return fnv1a64(s);
 }
 
-void write_certificate(const std::string& path, const std::string& subject, const CertifyResultN& r,
+void write_certificate(const std::string& path, const std::string& subject, const CertifyResult& r,
                        const std::string& v_fingerprint, const std::string& dynamics_fingerprint,
                        const std::string& what) {
   if (!r.c_certified)
     throw Error(fmt::format("{}: no level is certified ({}), so there is no proof to write to {}",
                             what, r.message, path));
-  const CellGridN& b = r.best.cells;
+  const CellGrid& b = r.best.cells;
   std::string cells(b.in.size(), '0');
   for (size_t k = 0; k < b.in.size(); ++k)
     if (b.in[k]) cells[k] = '1';
@@ -139,7 +139,7 @@ StoredCertificate read_certificate(const std::string& path, const std::string& w
   s.v_fingerprint = field(j, "v_fingerprint", "a string", is_string, where).get<std::string>();
   s.dynamics_fingerprint =
       field(j, "dynamics_fingerprint", "a string", is_string, where).get<std::string>();
-  CertifyResultN& r = s.result;
+  CertifyResult& r = s.result;
   r.c_certified =
       field(
           j, "c_certified", "a finite number > 0",
@@ -169,7 +169,7 @@ StoredCertificate read_certificate(const std::string& path, const std::string& w
     };
   };
   const char* states = "of 1..3 numbers (one per state)";
-  CellGridN& b = r.best.cells;
+  CellGrid& b = r.best.cells;
   b.min = field(grid, "min", fmt::format("a list {}", states).c_str(), numbers(false), grid_where)
               .get<std::vector<double>>();
   b.h = field(grid, "h", fmt::format("a list {}, each > 0", states).c_str(), numbers(true),
@@ -226,8 +226,8 @@ void require_match(const StoredCertificate& stored, const std::string& v_fingerp
 namespace {
 
 template <class Model, class Spec>
-CertifyResultN add_stored(const Model& model, Spec& spec, const StoredCertificate& stored,
-                          const std::string& path) {
+CertifyResult add_stored(const Model& model, Spec& spec, const StoredCertificate& stored,
+                         const std::string& path) {
   require_match(stored, fingerprint(spec.V), fingerprint(model), path, "codegen --certificate");
   add_certified_region(spec, stored.result);
   return stored.result;
@@ -235,13 +235,13 @@ CertifyResultN add_stored(const Model& model, Spec& spec, const StoredCertificat
 
 }  // namespace
 
-CertifyResultN add_stored_region(const GflModel& model, EvaluatorSpec& spec,
-                                 const StoredCertificate& stored, const std::string& path) {
+CertifyResult add_stored_region(const GflModel& model, EvaluatorSpec& spec,
+                                const StoredCertificate& stored, const std::string& path) {
   return add_stored(model, spec, stored, path);
 }
 
-CertifyResultN add_stored_region(const ModelFile& model, EvaluatorSpecN& spec,
-                                 const StoredCertificate& stored, const std::string& path) {
+CertifyResult add_stored_region(const ModelFile& model, EvaluatorSpecN& spec,
+                                const StoredCertificate& stored, const std::string& path) {
   return add_stored(model, spec, stored, path);
 }
 

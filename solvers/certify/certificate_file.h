@@ -13,7 +13,7 @@
 #include "lib/poly/polynomial.h"
 #include "lib/poly/polynomial_n.h"
 #include "solvers/certify/certified_evaluator.h"
-#include "solvers/certify/certify_n.h"
+#include "solvers/certify/certify.h"
 #include "symbolic/model/model_file.h"
 
 namespace lyapkit {
@@ -36,13 +36,13 @@ struct StoredCertificate {
   std::string v_fingerprint, dynamics_fingerprint;
   // c_certified, best.cells (B), best.boxes, best.depth and proofs: all that
   // add_certified_region uses; certified and decision set, the rest empty.
-  CertifyResultN result;
+  CertifyResult result;
 };
 
 // The certificate file (JSON) of a certified result r for V and the dynamics' fingerprint,
 // written atomically (lib/atomic_file.h). Throws Error("WHAT: ...") when r has no certified
 // level (nothing to store) and when the file cannot be written (naming it).
-void write_certificate(const std::string& path, const std::string& subject, const CertifyResultN& r,
+void write_certificate(const std::string& path, const std::string& subject, const CertifyResult& r,
                        const std::string& v_fingerprint, const std::string& dynamics_fingerprint,
                        const std::string& what);
 
@@ -62,9 +62,9 @@ void require_match(const StoredCertificate& stored, const std::string& v_fingerp
 // Requires `stored` (read from `path`) to match spec.V and the model's dynamics and adds its
 // region to the spec (add_certified_region) instead of proving again; returns its certificate.
 // Throws Error("codegen --certificate PATH: ...") as require_match.
-CertifyResultN add_stored_region(const GflModel& model, EvaluatorSpec& spec,
-                                 const StoredCertificate& stored, const std::string& path);
-CertifyResultN add_stored_region(const ModelFile& model, EvaluatorSpecN& spec,
-                                 const StoredCertificate& stored, const std::string& path);
+CertifyResult add_stored_region(const GflModel& model, EvaluatorSpec& spec,
+                                const StoredCertificate& stored, const std::string& path);
+CertifyResult add_stored_region(const ModelFile& model, EvaluatorSpecN& spec,
+                                const StoredCertificate& stored, const std::string& path);
 
 }  // namespace lyapkit

@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
+#include "lib/poly/two_variable.h"
 
 namespace lyapkit {
 
@@ -13,10 +15,10 @@ namespace {
 
 // spec.certified and the banner rows of r, for a spec whose states have `units` ("" for none).
 template <class Spec>
-void add_region(Spec& spec, const CertifyResultN& r, const std::vector<std::string>& units) {
+void add_region(Spec& spec, const CertifyResult& r, const std::vector<std::string>& units) {
   if (!r.c_certified) throw Error("codegen: no certified region for the header: " + r.message);
-  const CertifyProofN& p = r.best;
-  const CellGridN& g = p.cells;
+  const CertifyProof& p = r.best;
+  const CellGrid& g = p.cells;
   if (g.n.size() != units.size() || g.min.size() != units.size() || g.h.size() != units.size())
     throw Error(fmt::format("codegen: a certificate of {} states for a header of {}", g.n.size(),
                             units.size()));
@@ -52,29 +54,29 @@ CertifyOptions decision_certify_options(int states) {
   return o;
 }
 
-void add_certified_region(EvaluatorSpec& spec, const CertifyResultN& r) {
+void add_certified_region(EvaluatorSpec& spec, const CertifyResult& r) {
   add_region(spec, r,
              spec.model ? units_of(*spec.model) : std::vector<std::string>{"rad", "rad/s"});
 }
 
-void add_certified_region(EvaluatorSpecN& spec, const CertifyResultN& r) {
+void add_certified_region(EvaluatorSpecN& spec, const CertifyResult& r) {
   add_region(spec, r, units_of(spec.model));
 }
 
-CertifyResultN certify_evaluator(const GflModel& model, EvaluatorSpec& spec,
-                                 CertifyOptions options) {
-  CertifyResultN r = as_n(certify(model, spec.V, spec.level, without_ecct(options)));
+CertifyResult certify_evaluator(const GflModel& model, EvaluatorSpec& spec,
+                                CertifyOptions options) {
+  CertifyResult r = certify(gfl_scenario(model), graded(spec.V), spec.level, without_ecct(options));
   add_certified_region(spec, r);
   return r;
 }
 
-CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec) {
+CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec) {
   return certify_evaluator(model, spec, decision_certify_options(model.dimension()));
 }
 
-CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec,
-                                 CertifyOptions options) {
-  CertifyResultN r = certify(model, spec.V, spec.level, without_ecct(options));
+CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec,
+                                CertifyOptions options) {
+  CertifyResult r = certify(model.scenario(), spec.V, spec.level, without_ecct(options));
   add_certified_region(spec, r);
   return r;
 }

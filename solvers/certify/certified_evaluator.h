@@ -1,5 +1,5 @@
 // The certified region of an evaluator header (solvers/emit/evaluator_codegen.h, issue 11): V's
-// certificate (solvers/certify/certify.h, certify_n.h) at the header's level turned into
+// certificate (solvers/certify/certify.h) at the header's level turned into
 // NAME_is_inside_certified, NAME_certified_* and the banner's summary of the proof, for the
 // built-in GFL model and for model files (SPEC §8) of up to kMaxCertifyStates states by one
 // conversion.
@@ -7,7 +7,6 @@
 
 #include "lib/gfl/model.h"
 #include "solvers/certify/certify.h"
-#include "solvers/certify/certify_n.h"
 #include "solvers/emit/evaluator_codegen.h"
 #include "symbolic/model/model_file.h"
 
@@ -26,22 +25,22 @@ CertifyOptions decision_certify_options(int states);
 // size in the states' units, the boxes, depth, arithmetic and level proofs). Throws
 // Error("codegen: no certified region for the header: MESSAGE") when r has no certified level,
 // and Error when r's states are not the spec's.
-void add_certified_region(EvaluatorSpec& spec, const CertifyResultN& r);
-void add_certified_region(EvaluatorSpecN& spec, const CertifyResultN& r);
+void add_certified_region(EvaluatorSpec& spec, const CertifyResult& r);
+void add_certified_region(EvaluatorSpecN& spec, const CertifyResult& r);
 
 // Certifies spec.V at spec.level (the verified critical level, or ATRM's k0) with the built-in
 // model's true dynamics (certify(), with its level search; its eCCT skipped, whatever
-// options.estimate_cct says), adds the region and returns the certificate (as_n). Throws Error
+// options.estimate_cct says), adds the region and returns the certificate. Throws Error
 // as certify() and add_certified_region.
-CertifyResultN certify_evaluator(const GflModel& model, EvaluatorSpec& spec,
-                                 CertifyOptions options = decision_certify_options(2));
+CertifyResult certify_evaluator(const GflModel& model, EvaluatorSpec& spec,
+                                CertifyOptions options = decision_certify_options(2));
 
 // The same for a model file's spec (zubov_evaluator_spec) with the model's true dynamics
-// (certify_n.h). Throws Error as require_certify_states (call that before V is built: for 4
+// (certify.h). Throws Error as require_certify_states (call that before V is built: for 4
 // states that alone takes long), certify() and add_certified_region.
-CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec,
-                                 CertifyOptions options);
+CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec,
+                                CertifyOptions options);
 // With decision_certify_options(model.dimension()).
-CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec);
+CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec);
 
 }  // namespace lyapkit

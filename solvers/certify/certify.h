@@ -1,68 +1,69 @@
-// Certified regions (issue 11): a proof in outward-rounded ball arithmetic (Arb) that every
-// state of R = {x ∈ B : V(x) ≤ c} settles on the SEP, for a polynomial V in shifted
-// coordinates and the TRUE post-fault dynamics of SPEC §1 eq. (3) (rigorous sin/cos, not the
-// Taylor truncation):
-//  (a) V > c on the whole boundary of B, a union of grid cells (the cells next to B are proved
-//      V > c), so R is forward invariant while V decreases;
-//  (b) V̇ < 0 on R outside a small box N around the SEP, by branch-and-bound: a box is
-//      discarded when V > c on it, proved when V̇ < 0 on it, else split down to a minimum width;
-//  (c) N lies in E = {W ≤ w0}, W = xᵀPx with AᵀP + PA = −I from the linearisation, on which
-//      Ẇ ≤ −λmin(S)|x|² + 2|(P12, P22)| K |x|³ < 0 (S = −(AᵀP + PA) in balls; K bounds the
-//      Taylor remainder, which only f2 has): trajectories that reach N stay in E and converge.
-//      N is the box of E's shape, n_d ∝ 1/√P_dd (a square N fails for a stiff A: at K_p = 5,
-//      P11/P22 ≈ 100 and boxes just outside a square N were not decided).
-// Enclosures are centred forms (value at the box centre plus the derivative's enclosure times
-// the half-width). The dynamics are certified with P_m = P_e sin(δ_s − θ1) at the double δ_s
-// (so the SEP is exactly the origin); `pm_defect` bounds the change of P_m that this makes.
+// Certified regions (issue 11, SPEC §7/§8): a proof in outward-rounded ball arithmetic (Arb) that
+// every state of R = {x ∈ B : V(x) ≤ c} settles on the post-fault SEP, for a polynomial V in
+// x = state − SEP and the TRUE post-fault dynamics (not the Taylor truncation):
+//  (a) B, a union of cells of a uniform grid reached from the SEP's cell through cells not
+//      proved V > c; the cells next to B are proved V > c, so V > c on ∂B and R is forward
+//      invariant while V decreases;
+//  (b) V̇ < 0 on R outside a small box N around the SEP, by branch-and-bound (boxes discarded
+//      when V > c, proved when V̇ < 0, else split down to max_depth);
+//  (c) N lies in E = {W ≤ w0}, W = xᵀPx from the linearisation, on which Ẇ < 0 (the Taylor
+//      remainder bounded in balls): trajectories that reach N stay in E and converge.
+// The dynamics certified are f(x) = F(SEP + x) − F(SEP) (the SEP exactly the origin);
+// `pm_defect` bounds |F(SEP)|, the constant change this makes (the built-in GFL's P_m change).
+//
+// The ball enclosure of F is the post-fault System's capability, and it chooses the prover:
+// the built-in GFL's swing form (GflSystem, n = 2) gets the 2-D certificate trees with the
+// analytic ball field (rigorous sin/cos of paper eq. (3)); a model file's stage
+// (ExpressionSystem, n ≤ kMaxCertifyStates) gets the n-state prover on its compiled tapes.
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "lib/gfl/model.h"
-#include "lib/poly/polynomial.h"
+#include "lib/poly/polynomial_n.h"
+#include "lib/system.h"
 #include "solvers/certify/certify_options.h"
 #include "solvers/flow/ecct.h"
 
 namespace lyapkit {
 
-// A box of the proof, shifted coordinates: x1 ∈ centre[0] ± width[0]/2 (rad), x2 likewise (rad/s).
+inline constexpr int kMaxCertifyStates = 3;
+
+// A box of the proof: x_d ∈ centre[d] ± width[d]/2 (shifted coordinates, the states' units).
 struct CertifyBox {
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero(), width = Eigen::Vector2d::Zero();
+  std::vector<double> centre, width;
   double lo = 0, hi = 0;  // enclosure of V̇ (kind "vdot") or of V (kind "boundary")
   std::string kind;       // "vdot": V̇ < 0 not proved; "boundary": B reaches its grid's border
   std::string why;        // why it is not decided (or "a counterexample at its centre")
 };
 
-// B: the cells of a uniform grid that belong to it; cell (i, j) is [x1_min + i h1, x1_min +
-// (i + 1) h1] × [x2_min + j h2, x2_min + (j + 1) h2] (shifted coordinates, rad and rad/s).
-struct CellSet {
-  double x1_min = 0, x2_min = 0, h1 = 0, h2 = 0;
-  int n1 = 0, n2 = 0;
-  std::vector<char> in;  // in[i * n2 + j] = 1: the cell belongs to B
+// B: cells of a uniform grid; cell (i_1, .., i_n) is ∏ [min_d + i_d h_d, min_d + (i_d + 1) h_d].
+struct CellGrid {
+  std::vector<double> min, h;
+  std::vector<int> n;
+  std::vector<char> in;  // in[Σ i_d · stride_d] = 1 (row-major, the last index fastest)
 
-  bool contains(double x1, double x2) const;  // half-open cells
+  bool contains(const double* x) const;  // half-open cells
   long count() const;
-  std::array<double, 4> bounding_box() const;  // of B's cells: x1_min, x1_max, x2_min, x2_max
+  // B's bounding box: [lo, hi] per state.
+  std::vector<std::array<double, 2>> bounding_box() const;
 };
 
 // The outcome of one proof at one level.
 struct CertifyProof {
   double level = 0;
   bool certified = false;
-  CellSet cells;  // B
-  std::array<double, 4> box = {
-      0, 0, 0, 0};         // B's bounding box: x1_min, x1_max (rad), x2_min, x2_max (rad/s)
-  bool box_found = false;  // a B with V > c next to it was found
-  long boxes = 0;          // boxes examined (boundary segments included)
+  CellGrid cells;                             // B
+  std::vector<std::array<double, 2>> box;     // B's bounding box per state
+  bool box_found = false;                     // a B with V > c next to it was found
+  long boxes = 0;                             // boxes examined (boundary segments included)
   long proved = 0, discarded = 0, local = 0;  // leaves: V̇ < 0, V > c, inside N
   int depth = 0;                              // deepest split
   long failing_count = 0;
-  std::vector<CertifyBox> failing;                      // the first max_failing failing boxes
+  std::vector<CertifyBox> failing;                      // the first max_failing
   std::vector<CertifyLeaf> leaves;                      // with CertifyOptions::record_leaves
   std::optional<CertifyCounterexample> counterexample;  // the first one found
   std::string message;  // "not decided: ..." or "refuted: ..." when not certified
@@ -70,12 +71,13 @@ struct CertifyProof {
   CertifyDecision decision() const;
 };
 
-// The local certificate (c): W = xᵀPx, E = {W ≤ w0}, N = [−n1, n1] × [−n2, n2] ⊂ E.
+// (c): W = xᵀPx, E = {W ≤ w0}, N = ∏[−n_d, n_d] ⊂ E; Ẇ < 0 for 0 < |x| < rho (the 2-D prover:
+// Euclidean in x; the n-state prover: in z = D⁻¹x, D_d = 1/sqrt(Q_dd), Q V's quadratic part).
 struct LocalCertificate {
-  Eigen::Matrix2d P = Eigen::Matrix2d::Zero();
+  Eigen::MatrixXd P;  // in x (n-state prover: D⁻¹P_zD⁻¹, rounded; the proof holds for P_z)
   double w0 = 0;
-  double n1 = 0, n2 = 0;  // rad, rad/s
-  double rho = 0;         // Ẇ < 0 for 0 < |x| < rho (Euclidean, shifted coordinates)
+  std::vector<double> n;
+  double rho = 0;
 };
 
 struct CertifyResult {
@@ -95,32 +97,51 @@ struct CertifyResult {
   CertifyProof proof;       // at `level`
   CertifyProof best;        // at c_certified (== proof when that is `level`)
   LocalCertificate local;
-  double pm_defect = 0;            // rad/s², |P_m − P_e sin(δ_s − θ1)| bound
-  int proofs = 0;                  // levels tried
-  std::optional<EcctResult> ecct;  // at c_certified
+  double pm_defect = 0;  // |F(SEP)| bound (the built-in GFL: |P_m − P_e sin α|), state units/s
+  int proofs = 0;        // levels tried
+  std::optional<EcctResult> ecct;  // at c_certified, for a scenario with a fault stage
   double seconds = 0;
   std::string message;
 };
 
-// The certificate as one JSON object (text): level, c_verified (and c_sampled, its name by
-// SPEC §7's words: the ray level), certified, decision, c_certified, c_refuted (with
-// counterexample), c_not_decided (with not_decided), box, cells, grid, boxes, depth, proved,
-// discarded, local, failing_count, failing, proof_message, local_certificate, pm_defect,
-// arithmetic, proofs, ecct, cct, error, conservative, ecct_message, message, seconds; what
-// `lyapkit certify --json` prints (with the candidate).
+// The certificate as one JSON object (text), what `lyapkit certify --json` prints (with the
+// candidate): level, c_verified (and c_sampled, its name by SPEC §7's words: the ray level),
+// certified, decision, c_certified, c_refuted (with counterexample), c_not_decided (with
+// not_decided), box ({"x1": [lo, hi], ..}), cells, grid ({"x1_min", .., "h", "n"}), boxes,
+// depth, proved, discarded, local, failing_count, failing, proof_message, local_certificate,
+// pm_defect, arithmetic, proofs, ecct, cct, error, conservative, ecct_message, message, seconds.
 std::string to_json(const CertifyResult& r);
 
-// Proves R for V (degree ≥ 2, shifted coordinates of model's post-fault SEP) at options.level
-// or c_verified, then (options.search) bisects to the largest certified level within
-// options.tolerance, downward if the level fails and upward if it holds. Throws Error for bad
-// options, a level or c_verified that is not a finite number > 0, a V without a positive
-// definite quadratic part, or a local certificate that cannot be built; Cancelled once
-// options.should_stop says so.
-CertifyResult certify(const GflModel& model, const Polynomial2& V, double c_verified,
+// Proves R for V (degree ≥ 2, coordinates x = state − scenario's post-fault SEP) at options.level
+// or (1 − kDefaultBackoff)·c_verified, then (options.search) bisects to the largest certified
+// level within options.tolerance, downward if the level fails and upward if it holds; the eCCT
+// at c_certified (options.estimate_cct, a scenario with a fault stage). Throws
+// Error("certify: ...") for bad options, a level or c_verified that is not a finite number > 0,
+// a V of another dimension or without a positive definite quadratic part, a post-fault stage
+// without a ball enclosure or of more than kMaxCertifyStates states, or a local certificate that
+// cannot be built; Cancelled once options.should_stop says so.
+CertifyResult certify(const FaultScenario& scenario, const PolynomialN& V, double c_verified,
                       const CertifyOptions& options = {});
 
 // The proof at one level (no search).
-CertifyProof certify_level(const GflModel& model, const Polynomial2& V, double level,
+CertifyProof certify_level(const FaultScenario& scenario, const PolynomialN& V, double level,
                            const CertifyOptions& options = {});
+
+// r's region {x ∈ B : V ≤ c_certified} (r.best's B) as the region of an eCCT: y = x − SEP, each
+// state of the post-fault stage with a period wrapped (shifted_state), in a cell of B and
+// V(y) ≤ c_certified — the decision of NAME_is_inside of the header with r's region
+// (evaluator_is_inside_certified). Throws Error("ecct: ...") when r has no certified level or
+// its grid or V is not of the scenario's dimension.
+EcctRegion certified_ecct_region(const FaultScenario& scenario, const PolynomialN& V,
+                                 const CertifyResult& r);
+
+// The Zubov degree M certified when none is given: the paper's 16 up to 2 states, 6 for 3.
+// models/gfl_pll_lpf.toml (README "Model files"): V^(6) certifies at 0.99·c_verified; at M = 10
+// {x ∈ B : V ≤ c} reaches a far dip of V (δ − δ_s ≈ −4 rad) where V̇ < 0 is not proved, and at
+// M = 16 B's flood leaks into far regions where V < 0.
+int default_certify_degree(int states);
+
+// Throws Error("certify: model NAME has N states; ...") for more than kMaxCertifyStates states.
+void require_certify_states(int states, const std::string& model);
 
 }  // namespace lyapkit

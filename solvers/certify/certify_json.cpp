@@ -1,9 +1,7 @@
-// The JSON object of a certificate (solvers/certify/certify.h, solvers/certify/certify_n.h:
-// to_json), one writer for both: the 2-state certificate goes through as_n.
+// The JSON object of a certificate (solvers/certify/certify.h: to_json), whichever prover made it.
 #include <nlohmann/json.hpp>
 
 #include "solvers/certify/certify.h"
-#include "solvers/certify/certify_n.h"
 
 namespace lyapkit {
 
@@ -21,9 +19,9 @@ nlohmann::json optional_json(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json();
 }
 
-nlohmann::json failing_json(const CertifyProofN& p) {
+nlohmann::json failing_json(const CertifyProof& p) {
   nlohmann::json list = nlohmann::json::array();
-  for (const CertifyBoxN& b : p.failing)
+  for (const CertifyBox& b : p.failing)
     list.push_back({{"centre", b.centre},
                     {"width", b.width},
                     {b.kind == "vdot" ? "vdot" : "v", {b.lo, b.hi}},
@@ -41,7 +39,7 @@ nlohmann::json counterexample_json(const std::optional<CertifyCounterexample>& x
           {"arithmetic", "Arb balls at the exact point; vdot with the model's own P_m"}};
 }
 
-nlohmann::json grid_json(const CellGridN& g) {
+nlohmann::json grid_json(const CellGrid& g) {
   nlohmann::json j = nlohmann::json::object();
   for (size_t d = 0; d < g.min.size(); ++d) j[axis(d) + "_min"] = g.min[d];
   j["h"] = g.h;
@@ -57,61 +55,10 @@ std::vector<double> upper_triangle(const Eigen::MatrixXd& P) {
   return out;
 }
 
-CertifyProofN proof_n(const CertifyProof& p) {
-  CertifyProofN q;
-  q.level = p.level;
-  q.certified = p.certified;
-  q.cells.min = {p.cells.x1_min, p.cells.x2_min};
-  q.cells.h = {p.cells.h1, p.cells.h2};
-  q.cells.n = {p.cells.n1, p.cells.n2};
-  q.cells.in = p.cells.in;
-  q.box = {{p.box[0], p.box[1]}, {p.box[2], p.box[3]}};
-  q.box_found = p.box_found;
-  q.boxes = p.boxes;
-  q.proved = p.proved;
-  q.discarded = p.discarded;
-  q.local = p.local;
-  q.depth = p.depth;
-  q.failing_count = p.failing_count;
-  for (const CertifyBox& b : p.failing)
-    q.failing.push_back(
-        {{b.centre[0], b.centre[1]}, {b.width[0], b.width[1]}, b.lo, b.hi, b.kind, b.why});
-  q.counterexample = p.counterexample;
-  q.message = p.message;
-  return q;
-}
-
 }  // namespace
 
-CertifyResultN as_n(const CertifyResult& r) {
-  CertifyResultN q;
-  q.level = r.level;
-  q.c_verified = r.c_verified;
-  q.certified = r.certified;
-  q.c_certified = r.c_certified;
-  q.decision = r.decision;
-  q.c_refuted = r.c_refuted;
-  q.counterexample = r.counterexample;
-  q.c_not_decided = r.c_not_decided;
-  q.not_decided = r.not_decided;
-  q.proof = proof_n(r.proof);
-  q.best = proof_n(r.best);
-  q.local.P = r.local.P;
-  q.local.w0 = r.local.w0;
-  q.local.n = {r.local.n1, r.local.n2};
-  q.local.rho = r.local.rho;
-  q.pm_defect = r.pm_defect;
-  q.proofs = r.proofs;
-  q.ecct = r.ecct;
-  q.seconds = r.seconds;
-  q.message = r.message;
-  return q;
-}
-
-std::string to_json(const CertifyResult& r) { return to_json(as_n(r)); }
-
-std::string to_json(const CertifyResultN& r) {
-  const CertifyProofN& shown = r.c_certified ? r.best : r.proof;
+std::string to_json(const CertifyResult& r) {
+  const CertifyProof& shown = r.c_certified ? r.best : r.proof;
   const EcctResult e = r.ecct.value_or(EcctResult{});
   const std::optional<double> ecct = e.ecct, cct = e.cct, error = e.error;
   const nlohmann::json j = {

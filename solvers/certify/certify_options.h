@@ -1,5 +1,5 @@
-// The vocabulary of the interval prover (solvers/certify/certify.h, solvers/certify/certify_n.h) in
-// any dimension: its options, the decision words of SPEC §7, a counterexample and a proof's leaf.
+// The vocabulary of the interval prover (solvers/certify/certify.h) in any dimension: its options,
+// the decision words of SPEC §7, a counterexample and a proof's leaf.
 #pragma once
 
 #include <functional>
@@ -57,7 +57,7 @@ struct CertifyCounterexample {
 // A leaf of a proof, for an independent replay: x_d ∈ mid[d] ± rad[d] (shifted coordinates).
 struct CertifyLeaf {
   enum Kind { kProved, kDiscarded, kLocal, kBoundary } kind;  // V̇ < 0, V > c, ⊂ N, V > c on ∂B
-  double mid[2], rad[2];
+  std::vector<double> mid, rad;
 };
 
 }  // namespace lyapkit

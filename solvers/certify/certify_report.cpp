@@ -4,6 +4,8 @@
 
 #include <iterator>
 
+#include "lib/gfl/gfl_system.h"
+
 namespace lyapkit {
 
 namespace {
@@ -24,16 +26,16 @@ std::string with_units(const std::vector<double>& v, const std::vector<std::stri
 }
 
 // `units[d]`: the unit of state d (may be empty); `defect_line`: the line of pm_defect.
-std::string report(const CertifyResultN& r, const std::vector<std::string>& units,
+std::string report(const CertifyResult& r, const std::vector<std::string>& units,
                    const std::string& defect_line) {
   std::string out;
   const auto o = std::back_inserter(out);
-  const CertifyProofN& shown = r.c_certified ? r.best : r.proof;
+  const CertifyProof& shown = r.c_certified ? r.best : r.proof;
   const EcctResult e = r.ecct.value_or(EcctResult{});
   const std::optional<double> ecct = e.ecct, cct = e.cct, error = e.error;
   fmt::format_to(o, "level         {:.6f}\n", r.level);
   fmt::format_to(o, "decision      {}  ({})\n", decision_name(r.decision), r.proof.message);
-  for (const CertifyBoxN& b : r.proof.failing)
+  for (const CertifyBox& b : r.proof.failing)
     fmt::format_to(o, "  failing {:>8}: centre ({}), width ({}), {} in [{:.4g}, {:.4g}]: {}\n",
                    b.kind, with_units(b.centre, units, "{:.6g}"),
                    with_units(b.width, units, "{:.3g}"), b.kind == "vdot" ? "V'" : "V", b.lo, b.hi,
@@ -77,18 +79,17 @@ std::string report(const CertifyResultN& r, const std::vector<std::string>& unit
 
 }  // namespace
 
-std::string report(const CertifyResult& r) {
-  return report(as_n(r), {"rad", "rad/s"},
-                fmt::format("P_m defect    {:.3g} rad/s^2", r.pm_defect));
-}
-
-std::string report(const CertifyResultN& r, const ModelFile& model) {
+std::string report(const CertifyResult& r, const FaultScenario& scenario) {
+  const System& post = scenario.stage(Stage::kPostFault);
   std::vector<std::string> units;
-  for (const auto& s : model.stage(Stage::kPostFault).states()) units.push_back(s.unit);
+  for (const auto& s : post.states()) units.push_back(s.unit);
+  // The 2-D prover shifts P_m (certify.h); the n-state prover shifts F by F(SEP).
   return report(r, units,
-                fmt::format("SEP defect    |F(SEP)| <= {:.3g} (per second, in the states' units; "
-                            "F shifted by it so the SEP is exact)",
-                            r.pm_defect));
+                dynamic_cast<const GflSystem*>(&post)
+                    ? fmt::format("P_m defect    {:.3g} rad/s^2", r.pm_defect)
+                    : fmt::format("SEP defect    |F(SEP)| <= {:.3g} (per second, in the states' "
+                                  "units; F shifted by it so the SEP is exact)",
+                                  r.pm_defect));
 }
 
 }  // namespace lyapkit

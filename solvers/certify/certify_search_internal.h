@@ -48,7 +48,7 @@ class StopFlag {
   mutable std::atomic<bool> stopped_{false};
 };
 
-// CertifyProof::decision and CertifyProofN::decision.
+// CertifyProof::decision and CertifyProof::decision.
 template <class Proof>
 CertifyDecision decision_of(const Proof& p) {
   if (p.certified) return CertifyDecision::kCertified;
@@ -96,7 +96,7 @@ std::string failure_message(const Proof& p, int max_depth) {
       near ? fmt::format(" ({} of those listed next to the local neighbourhood N)", near) : "");
 }
 
-// The failed proofs of a search (CertifyResult or CertifyResultN), for the result's words: the
+// The failed proofs of a search (CertifyResult or CertifyResult), for the result's words: the
 // lowest failing levels above c_certified (the search's bracket top; below it a higher level
 // is proved, so a failure there is moot), refuted (with a counterexample) or not decided.
 class Failures {

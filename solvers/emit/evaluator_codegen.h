@@ -30,7 +30,7 @@ struct EvaluatorModel {
   std::vector<StateInfo> states;  // names, units, periods
 };
 
-// A certified region (solvers/certify/certify.h, certify_n.h): {x ∈ B : V(x) ≤ level}, B the cells
+// A certified region (solvers/certify/certify.h): {x ∈ B : V(x) ≤ level}, B the cells
 // of a uniform grid in shifted coordinates; cell (i_1, .., i_n) = ∏ [min_d + i_d h_d, +h_d).
 struct CertifiedRegionSpec {
   double level = 0;

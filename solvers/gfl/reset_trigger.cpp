@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 
 namespace lyapkit {
@@ -42,7 +44,8 @@ ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubo
     return trigger;
   }
   certify_options.estimate_cct = false;
-  const CertifyResultN r = as_n(certify(model, zubov.zu.V, *zubov.level.c, certify_options));
+  const CertifyResult r =
+      certify(gfl_scenario(model), graded(zubov.zu.V), *zubov.level.c, certify_options);
   if (r.c_certified) {
     add_certified_region(trigger.spec, r);
     trigger.certificate_message =

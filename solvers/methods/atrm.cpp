@@ -9,6 +9,7 @@
 
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
+#include "lib/poly/two_variable.h"
 #include "lib/stopwatch.h"
 #include "lib/units.h"
 #include "solvers/flow/cct.h"
@@ -453,7 +454,7 @@ void certify_reported(const GflModel& model, AtrmResult& result) {
   o.level = shown.level;
   o.search = false;
   o.estimate_cct = false;
-  result.certificate = certify(model, shown.V, shown.level, o);
+  result.certificate = certify(gfl_scenario(model), graded(shown.V), shown.level, o);
   result.certified = result.certificate->certified;
   result.conservative = result.certified && shown.ecct && result.cct && *shown.ecct <= *result.cct;
 }

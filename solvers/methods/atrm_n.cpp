@@ -267,7 +267,7 @@ AtrmAssessmentN assess_atrm(const ModelFile& model, const AtrmNResult& result,
     o.search = false;
     o.estimate_cct = false;
     o.max_boxes = kAtrmProofBoxes;
-    a.certificate = certify(model, shown.V, result.k0, o);
+    a.certificate = certify(scenario, shown.V, result.k0, o);
     a.certified = a.certificate->certified;
   }
   if (a.sampled && scenario.has_fault()) {

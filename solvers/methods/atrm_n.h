@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "lib/poly/polynomial_n.h"
-#include "solvers/certify/certify_n.h"
+#include "solvers/certify/certify.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level_n.h"
 #include "solvers/methods/atrm_time_search.h"
@@ -99,10 +99,10 @@ struct AtrmAssessmentN {
   std::optional<EcctResult> ecct;  // empty: no [fault] stage, or nothing sampled
   Coverage coverage;
   DomainSample reference;
-  bool sampled = false;                       // the reported region passes the sampled check
-  std::optional<CertifyResultN> certificate;  // empty: more than kMaxCertifyStates states
-  bool certified = false;                     // certificate->certified: {V ≤ k0} is proved
-  bool conservative = false;                  // certified and eCCT ≤ real CCT, both known
+  bool sampled = false;                      // the reported region passes the sampled check
+  std::optional<CertifyResult> certificate;  // empty: more than kMaxCertifyStates states
+  bool certified = false;                    // certificate->certified: {V ≤ k0} is proved
+  bool conservative = false;                 // certified and eCCT ≤ real CCT, both known
 };
 
 // Throws Error as sample_reference_domain and ecct (solvers/flow/ecct.h) for invalid options.

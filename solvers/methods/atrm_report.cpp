@@ -70,7 +70,7 @@ const char* decision_text(const std::optional<Certificate>& c) {
 
 // The lines of the prover's decision on the reported region {V <= k0}: the word, why, and the
 // boxes it could not decide (or its counterexample); `not_run` says why there is none (c null).
-void decision_lines(std::string& out, const CertifyResultN* c, const std::string& not_run) {
+void decision_lines(std::string& out, const CertifyResult* c, const std::string& not_run) {
   const auto o = std::back_inserter(out);
   fmt::format_to(o, "certified     {}\n", c && c->certified ? "yes" : "no");
   if (!c) {
@@ -79,7 +79,7 @@ void decision_lines(std::string& out, const CertifyResultN* c, const std::string
   }
   fmt::format_to(o, "decision      {}  (interval proof of {{V <= k0}}: {})\n",
                  decision_name(c->decision), c->proof.message);
-  for (const CertifyBoxN& b : c->proof.failing)
+  for (const CertifyBox& b : c->proof.failing)
     fmt::format_to(o, "  failing {:>8}: centre ({:.6g}), width ({:.3g}): {}\n", b.kind,
                    fmt::join(b.centre, ", "), fmt::join(b.width, ", "), b.why);
 }
@@ -210,7 +210,7 @@ std::string report(const AtrmResult& r, const GflModel& model, double seconds) {
                    "{:.4f} rad/s), max {:.4g} at ({:.4f} rad, {:.4f} rad/s)\n",
                    a.begin[0], a.begin[1], a.end[0], a.end[1], a.max_vdot, a.worst[0], a.worst[1]);
   out += result_line(r);
-  const CertifyResultN proof = as_n(*r.certificate);
+  const CertifyResult& proof = *r.certificate;
   decision_lines(out, &proof, "");
   fmt::format_to(o, "eCCT          {}\n", r.ecct_message);
   fmt::format_to(o, "conservative  {}\n", r.conservative ? "yes" : "no");

@@ -3,10 +3,22 @@
 #include <fmt/format.h>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
+#include "lib/poly/two_variable.h"
 
 namespace lyapkit {
 
 namespace {
+
+// V's certificate on either model kind (certify() takes the scenario and a PolynomialN).
+CertifyResult certify_on(const GflModel& model, const Polynomial2& V, double c,
+                         const CertifyOptions& options) {
+  return certify(gfl_scenario(model), graded(V), c, options);
+}
+CertifyResult certify_on(const ModelFile& model, const PolynomialN& V, double c,
+                         const CertifyOptions& options) {
+  return certify(model.scenario(), V, c, options);
+}
 
 // V^(M) of `built` (build_zubov_lyapunov, either model kind) and its critical level, certified
 // on `model`. `of` names the model in the candidate's note ("" for the built-in GFL).
@@ -22,7 +34,7 @@ Candidate certified_zubov(const Model& model, Built built, int degree, const std
   out.method = "zubov";
   out.note = fmt::format("Zubov V^({}){}, critical level {} by the ray check ({})", degree, of,
                          critical_level_status_name(built.level.status), built.level.message);
-  out.result = certify(model, out.V, out.c_verified, options);
+  out.result = certify_on(model, out.V, out.c_verified, options);
   return out;
 }
 
@@ -38,7 +50,8 @@ CertifiedCandidate certify_zubov(const GflModel& model, const ZubovLyapunovOptio
 CertifiedCandidateN certify_zubov(const ModelFile& model, const ZubovLyapunovNOptions& zubov,
                                   const CertifyOptions& options) {
   options.validate("certify");
-  require_certify_states(model);  // before V is built: that alone takes long for n = 4
+  require_certify_states(model.dimension(),
+                         model.name());  // before V is built: that alone takes long for n = 4
   return certified_zubov<CertifiedCandidateN>(model, build_zubov_lyapunov(model, zubov, "certify"),
                                               zubov.degree, " of model " + model.name(), options);
 }
@@ -57,7 +70,7 @@ CertifiedCandidate certify_atrm(const GflModel& model, AtrmOptions atrm,
   out.note = fmt::format(
       "ATRM expansion N = {} at k0 = {:.6g} ({}: {})", shown.degree, shown.level,
       shown.sampled ? "sampled level check passed" : "sampled level check failed", r.message);
-  out.result = certify(model, out.V, out.c_verified, options);
+  out.result = certify_on(model, out.V, out.c_verified, options);
   return out;
 }
 

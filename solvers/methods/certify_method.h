@@ -5,7 +5,6 @@
 #include <string>
 
 #include "solvers/certify/certify.h"
-#include "solvers/certify/certify_n.h"
 #include "solvers/methods/atrm.h"
 #include "solvers/methods/zubov_lyapunov.h"
 #include "solvers/methods/zubov_lyapunov_n.h"
@@ -30,12 +29,12 @@ struct CertifiedCandidateN {
   double c_verified = 0;  // the critical level (critical_level_n)
   std::string method;     // "zubov"
   std::string note;
-  CertifyResultN result;
+  CertifyResult result;
 };
 
 // The same for a model file (n ≤ kMaxCertifyStates states): V^(M) of build_zubov_lyapunov
 // (zubov_lyapunov_n.h) and its certificate with the model's true dynamics. Throws Error as
-// certify (certify_n.h), and when V has no finite critical level.
+// certify (certify.h), and when V has no finite critical level.
 CertifiedCandidateN certify_zubov(const ModelFile& model, const ZubovLyapunovNOptions& zubov,
                                   const CertifyOptions& options);
 

@@ -5,14 +5,14 @@
 #include <nlohmann/json.hpp>
 
 #include "lib/gfl/gfl_system.h"
+#include "lib/poly/two_variable.h"
 
 namespace lyapkit {
 
 namespace {
 
-// What a certificate with a certified level proved (CertifyResult or CertifyResultN).
-template <class Result>
-std::string proof_summary(const Result& r) {
+// What a certificate with a certified level proved.
+std::string proof_summary(const CertifyResult& r) {
   return fmt::format("Arb interval proof: {} level proofs, B = {} cells, {} boxes", r.proofs,
                      r.best.cells.count(), r.best.boxes);
 }
@@ -60,7 +60,7 @@ ZubovAssessment assess_zubov(const GflModel& model, const ZubovLyapunov& build,
   if (!options.prove) return a;
   CertifyOptions co = options.certify;
   co.estimate_cct = false;  // the figures below hold it
-  a.certificate = certify(model, build.zu.V, *build.level.c, co);
+  a.certificate = certify(gfl_scenario(model), graded(build.zu.V), *build.level.c, co);
   const CertifyResult& r = *a.certificate;
   if (!r.c_certified) {
     a.certificate_message = r.message;
@@ -144,8 +144,8 @@ ZubovAssessmentFile assess_zubov(const ModelFile& model, const ZubovLyapunovN& b
   }
   CertifyOptions co = decision_certify_options(model.dimension());
   co.estimate_cct = false;  // the assessment at the certified level holds it
-  a.certificate = certify(model, build.zu.V, *build.level.c, co);
-  const CertifyResultN& r = *a.certificate;
+  a.certificate = certify(model.scenario(), build.zu.V, *build.level.c, co);
+  const CertifyResult& r = *a.certificate;
   if (!r.c_certified) {
     a.certificate_message = r.message;
     return a;

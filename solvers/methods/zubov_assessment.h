@@ -10,7 +10,6 @@
 #include "lib/gfl/model.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify.h"
-#include "solvers/certify/certify_n.h"
 #include "solvers/domain/coverage.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
@@ -60,12 +59,12 @@ ZubovAssessment assess_zubov(const GflModel& model, const ZubovLyapunov& build,
 std::string to_json(const ZubovAssessment& a, const CriticalLevelResult& level);
 
 // The same for a model file (SPEC §8): the sampled level's assessment (assess_zubov of
-// zubov_lyapunov_n.h) and, for n <= kMaxCertifyStates states, the certificate (certify_n.h) and
+// zubov_lyapunov_n.h) and, for n <= kMaxCertifyStates states, the certificate (certify.h) and
 // the assessment at the certified level.
 struct ZubovAssessmentFile {
   ZubovAssessmentN sampled;
   std::optional<ZubovAssessmentN> certified;  // at c_certified; empty: none
-  std::optional<CertifyResultN> certificate;  // empty: not proved
+  std::optional<CertifyResult> certificate;   // empty: not proved
   bool proved = false;                        // the proof was asked for and n <= 3
   std::string certificate_message;
   // The certified level's eCCT and the real CCT both known, eCCT ≤ CCT.
@@ -75,7 +74,7 @@ struct ZubovAssessmentFile {
 };
 
 // Certifies V at the sampled level when `prove` and the model has at most kMaxCertifyStates
-// states, and assesses both levels. Throws Error as assess_zubov and certify (certify_n.h).
+// states, and assesses both levels. Throws Error as assess_zubov and certify (certify.h).
 ZubovAssessmentFile assess_zubov(const ModelFile& model, const ZubovLyapunovN& build, bool prove,
                                  const ZubovAssessmentNOptions& options = {});
 

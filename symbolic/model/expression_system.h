@@ -34,7 +34,7 @@ class ExpressionSystem : public System {
   const ExpressionTape& rhs_tape() const;
   const ExpressionTape& jacobian_tape() const;
   // ∂²F_i/∂x_j∂x_k at output (i·n + j)·n + k, compiled on each call (certified regions need it
-  // once per proof: solvers/certify/certify_n.h).
+  // once per proof: solvers/certify/certify.h).
   ExpressionTape second_derivative_tape() const;
 
   const ExpressionSystemData& data() const { return *data_; }

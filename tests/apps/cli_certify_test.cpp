@@ -117,7 +117,7 @@ TEST(CliCertify, ModelFileSmib) {
   EXPECT_EQ(line_count(r.err), 1) << r.err;
 }
 
-// A 3-state model without --degree certifies V^(6) (certify_n.h: default_certify_degree), here at
+// A 3-state model without --degree certifies V^(6) (certify.h: default_certify_degree), here at
 // a low level so that the proof is short; --degree overrides it.
 TEST(CliCertify, ThreeStateModelDefaultsToDegreeSix) {
   const nlohmann::json j = run_json("certify --model gfl_pll_lpf --no-search --level 0.02 --json");

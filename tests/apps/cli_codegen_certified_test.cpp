@@ -4,7 +4,7 @@
 // banner carries the proof's summary. `--uncertified` writes only the sampled segment test,
 // NAME_is_inside_sampled (deciding as LyapunovRegion::contains), with a NOT PROVED banner. The
 // same for a 2-state model file (smib: its certificate with the file's true dynamics,
-// solvers/certify/certify_n.h), and a 3-state model file's array header; 4 states are refused.
+// solvers/certify/certify.h), and a 3-state model file's array header; 4 states are refused.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -16,11 +16,12 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify.h"
-#include "solvers/certify/certify_n.h"
 #include "solvers/methods/zubov_lyapunov.h"
 #include "solvers/methods/zubov_lyapunov_n.h"
 #include "tests/apps/codegen_run.h"
@@ -122,7 +123,7 @@ HeaderAgreement compare_header(const std::string& out, const StateBox& box, doub
 // and its level c, which the command's --json `j` reports.
 struct FileCertificate {
   ZubovLyapunovN z;
-  CertifyResultN cert;
+  CertifyResult cert;
   double c = 0;
 };
 void certify_file(const ModelFile& model, const ZubovLyapunovNOptions& zo, const nlohmann::json& j,
@@ -131,7 +132,7 @@ void certify_file(const ModelFile& model, const ZubovLyapunovNOptions& zo, const
   ASSERT_TRUE(f.z.level.c && f.z.level.verified);
   CertifyOptions o;
   o.estimate_cct = false;
-  f.cert = certify(model, f.z.zu.V, *f.z.level.c, o);
+  f.cert = certify(model.scenario(), f.z.zu.V, *f.z.level.c, o);
   ASSERT_TRUE(f.cert.c_certified);
   f.c = *f.cert.c_certified;
   EXPECT_DOUBLE_EQ(j.at("certified_level").get<double>(), f.c);
@@ -156,7 +157,7 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
   const ZubovLyapunov z = build_zubov_lyapunov(model, ZubovLyapunovOptions{}, "test");
   CertifyOptions o;
   o.estimate_cct = false;
-  const CertifyResult cert = certify(model, z.zu.V, *z.level.c, o);
+  const CertifyResult cert = certify(gfl_scenario(model), graded(z.zu.V), *z.level.c, o);
   ASSERT_TRUE(cert.c_certified);
   EXPECT_DOUBLE_EQ(j.at("certified_level").get<double>(), *cert.c_certified);
   const double c = *cert.c_certified, sep = model.sep_delta();
@@ -167,8 +168,8 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
 
   const HeaderAgreement a = compare_header(out, box, c, [&](const std::vector<double>& x) {
     const double d = x[0], w = x[1], x1 = wrapped(d - sep);
-    return Decision{cert.best.cells.contains(x1, w) && z.zu.V.value(x1, w) <= c,
-                    z.zu.V.value(x1, w)};
+    const double y[2] = {x1, w};
+    return Decision{cert.best.cells.contains(y) && z.zu.V.value(x1, w) <= c, z.zu.V.value(x1, w)};
   });
   EXPECT_EQ(a.disagree, 0);
   EXPECT_EQ(a.not_default, 0);
@@ -219,11 +220,11 @@ TEST(CliCodegenCertified, ModelFileHeaderAgreesWithItsCertificate) {
   const ModelFile model = ModelFile::load(LYAPKIT_SOURCE_DIR "/models/smib.toml");
   ZubovLyapunovNOptions zo;
   zo.degree = 16;  // codegen's default, and the certify default of a 2-state model
-  ASSERT_EQ(default_certify_degree(model), zo.degree);
+  ASSERT_EQ(default_certify_degree(model.dimension()), zo.degree);
   FileCertificate f;
   ASSERT_NO_FATAL_FAILURE(certify_file(model, zo, j, f));
   const ZubovLyapunovN& z = f.z;
-  const CertifyResultN& cert = f.cert;
+  const CertifyResult& cert = f.cert;
   const double c = f.c;
   EXPECT_LE(c, *z.level.c);  // a proof holds below where V̇ = 0 touches {V ≤ c}
 
@@ -255,7 +256,7 @@ TEST(CliCodegenCertified, ModelFileHeaderAgreesWithItsCertificate) {
 
 // The library's verdict when no level is certified: no region, the certificate's reason named.
 TEST(CliCodegenCertified, NoCertifiedLevelIsRefusedByTheLibrary) {
-  CertifyResultN none;
+  CertifyResult none;
   none.message = "no level certified: B not found";
   EvaluatorSpec spec;
   try {
@@ -296,7 +297,7 @@ TEST(CliCodegenCertified, ThreeStateHeaderAgreesWithItsCertificate) {
   FileCertificate f;
   ASSERT_NO_FATAL_FAILURE(certify_file(model, zo, j, f));
   const ZubovLyapunovN& z = f.z;
-  const CertifyResultN& cert = f.cert;
+  const CertifyResult& cert = f.cert;
   const double c = f.c;
   EXPECT_EQ(j.at("degree").get<int>(), 4);
 

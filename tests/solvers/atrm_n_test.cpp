@@ -90,7 +90,7 @@ std::vector<State> points_inside(const LyapunovRegionN& region, const State& sca
 // it, and what it did not prove is said as "not decided" or "refuted" (with a counterexample).
 void expect_proved_verdicts(const AtrmAssessmentN& a) {
   ASSERT_TRUE(a.certificate);
-  const CertifyResultN& c = *a.certificate;
+  const CertifyResult& c = *a.certificate;
   EXPECT_EQ(a.certified, c.decision == CertifyDecision::kCertified);
   EXPECT_EQ(a.conservative, a.certified && a.ecct && a.ecct->conservative);
   if (c.decision == CertifyDecision::kCertified) return;

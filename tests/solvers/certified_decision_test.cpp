@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/domain/reference_domain_n.h"
 #include "solvers/flow/classify.h"
@@ -129,7 +131,8 @@ TEST(CertifiedDecision, NextToTheSaddleNodeNoLevelIsCertified) {
   const ZubovLyapunov z = build_zubov_lyapunov(model, ZubovLyapunovOptions{}, "test");
   ASSERT_TRUE(z.level.c);
   EXPECT_GT(*z.level.c, 1e20);
-  const CertifyResult r = certify(model, z.zu.V, *z.level.c, decision_certify_options(2));
+  const CertifyResult r =
+      certify(gfl_scenario(model), graded(z.zu.V), *z.level.c, decision_certify_options(2));
   EXPECT_FALSE(r.c_certified) << r.message;
   EXPECT_NE(r.decision, CertifyDecision::kCertified) << r.message;
 }
@@ -145,7 +148,7 @@ TEST(CertifiedDecision, NoAcceptedStateOfAModelFileSlips) {
   for (const std::string name : {"smib", "vanderpol", "gfl", "gfl_pll_lpf"}) {
     const ModelFile model = model_file(name);
     ZubovLyapunovNOptions o;
-    o.degree = default_certify_degree(model);
+    o.degree = default_certify_degree(model.dimension());
     EvaluatorSpecN spec = zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "test"), o);
     certify_evaluator(model, spec);
     const FaultScenario& scenario = model.scenario();

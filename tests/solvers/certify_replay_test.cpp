@@ -3,7 +3,7 @@
 // own derivative tables and Horner loops: the boundary segments and discarded boxes have V > c,
 // the proved boxes V̇ < 0 (true dynamics, MPFI sin/cos), the local boxes lie in N, and the
 // leaves tile B. The same for a model file's certificate (models/smib.toml), whose V̇ enclosure
-// also uses the split form V̇ = ∇V·(A x) + ∇V·(f − A x) (solvers/certify/certify_n.cpp).
+// also uses the split form V̇ = ∇V·(A x) + ∇V·(f − A x) (solvers/certify/certify_tapes.cpp).
 #include <gtest/gtest.h>
 #include <mpfi.h>
 
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "lib/gfl/model.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certify.h"
 #include "solvers/methods/certify_method.h"
 #include "symbolic/model/model_file.h"
@@ -263,8 +264,8 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
 
   // Each leaf lies in one cell of B's grid (or of a cell next to B); the prover expands V about
   // that cell's centre, and so does the replay.
-  const CellSet& g = p.cells;
-  CellTables by_cell(cand.V, {g.x1_min, g.x2_min}, {g.h1, g.h2});
+  const CellGrid& g = p.cells;
+  CellTables by_cell(cand.V, {g.min[0], g.min[1]}, {g.h[0], g.h[1]});
   // f2 = P_e (sin α − sin(x1 + α)) − D cos(x1 + α) x2, the dynamics the proof certifies.
   const StageModel& post = model.stage(Stage::kPostFault);
   const Interval Pe(post.Pe), D(post.D),
@@ -279,8 +280,8 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
 
   double area = 0;
   long replayed = 0;
-  const std::array<double, 4> b = {g.x1_min, g.x1_min + g.n1 * g.h1, g.x2_min,
-                                   g.x2_min + g.n2 * g.h2};
+  const std::array<double, 4> b = {g.min[0], g.min[0] + g.n[0] * g.h[0], g.min[1],
+                                   g.min[1] + g.n[1] * g.h[1]};
   for (const CertifyLeaf& leaf : p.leaves) {
     const double m1 = leaf.mid[0], m2 = leaf.mid[1], r1 = leaf.rad[0], r2 = leaf.rad[1];
     ASSERT_GE(m1 - r1, b[0]);
@@ -289,7 +290,7 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
     ASSERT_LE(m2 + r2, b[3]);
     const LeafForms L(by_cell, m1, m2, r1, r2);
     if (leaf.kind != CertifyLeaf::kProved) {
-      expect_unproved_leaf(L, leaf.kind, c, r.local.n1, r.local.n2);
+      expect_unproved_leaf(L, leaf.kind, c, r.local.n[0], r.local.n[1]);
     } else {
       Interval sm, cm, sx, cx;
       trig(L.M1, sm, cm);
@@ -300,17 +301,18 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
       const Interval vdot = L.vdot(f2m, f2x, d1f2, d2f2);
       EXPECT_LT(vdot.upper(), 0) << m1 << ", " << m2;
     }
+    const double x[2] = {m1, m2};
     if (leaf.kind != CertifyLeaf::kBoundary) {
       area += 4 * r1 * r2;
-      EXPECT_TRUE(g.contains(m1, m2));
+      EXPECT_TRUE(g.contains(x));
     } else {
-      EXPECT_FALSE(g.contains(m1, m2));
+      EXPECT_FALSE(g.contains(x));
     }
     ++replayed;
   }
   // The 2-D leaves tile B: dyadic boxes of B's cells that do not overlap (a DFS of halvings),
   // so their areas add up to B's.
-  const double b_area = static_cast<double>(g.count()) * g.h1 * g.h2;
+  const double b_area = static_cast<double>(g.count()) * g.h[0] * g.h[1];
   EXPECT_NEAR(area, b_area, 1e-12 * b_area);
   EXPECT_EQ(replayed, static_cast<long>(p.leaves.size()));
   EXPECT_EQ(p.proved + p.discarded + p.local,
@@ -320,7 +322,7 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
                 }));
 }
 
-// The same replay for a model file's certificate (solvers/certify/certify_n.h), models/smib.toml:
+// The same replay for a model file's certificate (solvers/certify/certify.h), models/smib.toml:
 // its dynamics written out here from the file's parameters (not the model's compiled tape), f =
 // F(SEP + x) − F(SEP) with F = (ω, (P_m − P_max sin δ − D ω)/M).
 TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
@@ -330,15 +332,13 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
   o.estimate_cct = false;
   o.record_leaves = true;
   const CertifiedCandidateN cand = certify_zubov(model, ZubovLyapunovNOptions{}, o);
-  const CertifyResultN& r = cand.result;
+  const CertifyResult& r = cand.result;
   ASSERT_TRUE(r.certified) << r.proof.message;
-  const CertifyProofN& p = r.proof;
+  const CertifyProof& p = r.proof;
   ASSERT_FALSE(p.leaves.empty());
   const double c = p.level;
-  Polynomial2 V(cand.V.degree());
-  for (int i = 0; i <= V.degree(); ++i)
-    for (int j = 0; i + j <= V.degree(); ++j) V.at(i, j) = cand.V.at({i, j});
-  const CellGridN& g = p.cells;
+  const Polynomial2 V = dense2(cand.V, "replay");
+  const CellGrid& g = p.cells;
   const System& post = model.stage(Stage::kPostFault);
   const Eigen::VectorXd& sep = model.scenario().post_fault_equilibrium();
   const Interval Pm(post.value_of("Pm")), Pmax(post.value_of("Pmax")), D(post.value_of("D")),
@@ -367,7 +367,7 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
 
   double area = 0;
   long split_only = 0;  // proved leaves whose centred form alone reaches 0
-  for (const CertifyLeafN& leaf : p.leaves) {
+  for (const CertifyLeaf& leaf : p.leaves) {
     const double m1 = leaf.mid[0], m2 = leaf.mid[1], r1 = leaf.rad[0], r2 = leaf.rad[1];
     const LeafForms L(by_cell, m1, m2, r1, r2);
     const Interval &M1 = L.M1, &M2 = L.M2, &X1 = L.X1, &X2 = L.X2, &H1 = L.H1, &H2 = L.H2;
@@ -405,7 +405,7 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
   EXPECT_NEAR(area, b_area, 1e-12 * b_area);
   EXPECT_EQ(p.proved + p.discarded + p.local,
             std::count_if(p.leaves.begin(), p.leaves.end(),
-                          [](const CertifyLeafN& l) { return l.kind != CertifyLeaf::kBoundary; }));
+                          [](const CertifyLeaf& l) { return l.kind != CertifyLeaf::kBoundary; }));
 }
 
 }  // namespace

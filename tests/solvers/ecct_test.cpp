@@ -12,7 +12,7 @@
 #include "lib/gfl/paper_reference.h"
 #include "lib/poly/polynomial.h"
 #include "solvers/certify/certified_evaluator.h"
-#include "solvers/certify/certify_n.h"
+#include "solvers/certify/certify.h"
 #include "solvers/gfl/ablm.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/zubov_lyapunov_n.h"
@@ -158,7 +158,7 @@ TEST(Ecct, RejectsBadInput) {
   test::expect_error([&] { sampled_ecct_region(s, PolynomialN(3, 2), 0.3); }, "variables");
   test::expect_error([&] { sampled_ecct_region(s, v, nan); }, "critical level");
   test::expect_error([&] { ecct(s, EcctRegion{}); }, "no region");
-  test::expect_error([&] { certified_ecct_region(s, v, CertifyResultN{}); }, "no certified level");
+  test::expect_error([&] { certified_ecct_region(s, v, CertifyResult{}); }, "no certified level");
   for (double bad : {0.0, -1.0, nan}) {
     EcctOptions o;
     o.t_max = bad;
@@ -184,11 +184,11 @@ TEST(Ecct, RejectsBadInput) {
 // The header `codegen --model` writes for a model file (certified region) and its certificate.
 struct CertifiedHeader {
   EvaluatorSpecN spec;
-  CertifyResultN certificate;
+  CertifyResult certificate;
 };
 CertifiedHeader certified_header(const ModelFile& model) {
   ZubovLyapunovNOptions o;
-  o.degree = default_certify_degree(model);
+  o.degree = default_certify_degree(model.dimension());
   CertifiedHeader h{zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "test"), o), {}};
   h.certificate = certify_evaluator(model, h.spec);
   return h;

@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
+#include "lib/poly/two_variable.h"
 #include "lib/units.h"
 #include "solvers/certify/certify.h"
 #include "solvers/domain/omega_cr.h"
@@ -460,7 +462,7 @@ TEST(EntryPointContract, Certify) {
     return [&V, set](double v) {
       CertifyOptions o;
       set(o, v);
-      certify(model(), V, 0.5, o);
+      certify(gfl_scenario(model()), graded(V), 0.5, o);
     };
   };
   rejects("certify: level", with([](auto& o, double v) { o.level = v; }));
@@ -471,7 +473,7 @@ TEST(EntryPointContract, Certify) {
   rejects("certify: max_boxes", with([](auto& o, double v) { o.max_boxes = long(v); }), kInts);
   rejects("certify: max_failing", with([](auto& o, double v) { o.max_failing = int(v); }), kInts);
   rejects("certify: ecct: t_max", with([](auto& o, double v) { o.ecct.t_max = v; }));
-  rejects("c_verified", [&](double c) { certify(model(), V, c); });
+  rejects("c_verified", [&](double c) { certify(gfl_scenario(model()), graded(V), c); });
 }
 
 TEST(EntryPointContract, NetworkStudyAndMultiMachine) {

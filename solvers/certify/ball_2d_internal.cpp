@@ -1,4 +1,4 @@
-#include "solvers/certify/ball_internal.h"
+#include "solvers/certify/ball_2d_internal.h"
 
 #include <algorithm>
 #include <cmath>
@@ -85,11 +85,10 @@ std::array<Ball, 3> BallPolynomial::hessian(const Ball& x1, const Ball& x2) cons
   return {eval(3, x1, x2), eval(4, x1, x2), eval(5, x1, x2)};
 }
 
-BallField::BallField(const GflModel& model) {
-  const StageModel& post = model.stage(Stage::kPostFault);
+BallField::BallField(const StageModel& post, double sep_delta) {
   Pe_ = Ball(post.Pe);
   D_ = Ball(post.D);
-  alpha_ = Ball(model.sep_delta()) - Ball(post.theta1);
+  alpha_ = Ball(sep_delta) - Ball(post.theta1);
   sin_cos(alpha_, sin_alpha_, cos_alpha_);
   const Ball defect = Ball(post.Pm) - Pe_ * sin_alpha_;
   pm_defect_ = defect.mag_upper();

@@ -1,5 +1,5 @@
-#include "solvers/certify/certify_n.h"
-
+// The n-state prover of certify() (solvers/certify/certify.h) for a model file's post-fault stage:
+// its compiled tapes evaluated in balls, n ≤ kMaxCertifyStates.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
@@ -12,10 +12,10 @@
 #include "lib/error.h"
 #include "lib/parallel_internal.h"
 #include "lib/stopwatch.h"
-#include "solvers/certify/ball_n_internal.h"
+#include "solvers/certify/ball_tape_internal.h"
+#include "solvers/certify/certify_kernel_internal.h"
 #include "solvers/certify/certify_memo_internal.h"
 #include "solvers/certify/certify_search_internal.h"
-#include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level_n.h"
 
 namespace lyapkit {
@@ -122,8 +122,8 @@ double eigenvalue_bound(const std::vector<Ball>& m, int n, double guess, int sig
 // is of the region's size): W = zᵀPz with A_zᵀP + PA_z = −I, A_z = D⁻¹AD (P in doubles, every
 // bound proved in balls). On |z_d| ≤ r0, |f_z(z) − A_z z| ≤ K|z|² with K = ½ (Σ_ijk sup
 // |∂_j∂_k f_z,i|²)^½, f_z(z) = D⁻¹f(Dz); so Ẇ ≤ −s_min|z|² + 2 p_max K |z|³.
-LocalCertificateN local_certificate(const FieldN& field, const ExpressionTape& second,
-                                    const std::vector<double>& scale) {
+LocalCertificate local_certificate(const FieldN& field, const ExpressionTape& second,
+                                   const std::vector<double>& scale) {
   const int n = field.dimension();
   const size_t nn = static_cast<size_t>(n * n);
   auto at = [n](int i, int j) { return static_cast<size_t>(i * n + j); };
@@ -193,7 +193,7 @@ LocalCertificateN local_certificate(const FieldN& field, const ExpressionTape& s
     throw Error(
         "certify: the local certificate's neighbourhood is empty (the second derivatives of the "
         "dynamics are not finite near the SEP)");
-  LocalCertificateN local;
+  LocalCertificate local;
   const Eigen::VectorXd inverse = Eigen::Map<const Eigen::VectorXd>(scale.data(), n).cwiseInverse();
   local.P = inverse.asDiagonal() * P * inverse.asDiagonal();  // W in x, rounded (reported)
   local.w0 = w0;
@@ -220,8 +220,8 @@ struct Box {
 struct Outcome {
   long boxes = 0, proved = 0, discarded = 0, local = 0, failing_count = 0;
   int depth = 0;
-  std::vector<CertifyBoxN> failing;
-  std::vector<CertifyLeafN> leaves;
+  std::vector<CertifyBox> failing;
+  std::vector<CertifyLeaf> leaves;
   std::optional<CertifyCounterexample> counterexample;  // the first one in the cell
   bool out_of_boxes = false;
   double min_discard = HUGE_VAL;  // the least lower bound of V on the discarded boxes
@@ -235,7 +235,7 @@ struct CellMemo : internal::CellFacts {
 
 class ProverN {
  public:
-  ProverN(const PolynomialN& V, const FieldN& field, const LocalCertificateN& local,
+  ProverN(const PolynomialN& V, const FieldN& field, const LocalCertificate& local,
           const CertifyOptions& options)
       : V_(V),
         balls_(V),
@@ -248,17 +248,17 @@ class ProverN {
         n_(V.dimension()) {}
 
   // Throws Cancelled once options.should_stop says so (here, and after each threaded phase).
-  void prove(double c, CertifyProofN& proof, bool stop_at_first_failure) {
+  void prove(double c, CertifyProof& proof, bool stop_at_first_failure) {
     stop_.check();
     proof.level = c;
-    std::vector<CellGridN> grids;
+    std::vector<CellGrid> grids;
     if (grid_) {
       grids.push_back(*grid_);
     } else {
       std::vector<double> lo(static_cast<size_t>(n_), 0.0), hi = lo;
       if (!extent(c, proof, lo, hi)) return;
       for (double margin : kGridMargins) {
-        CellGridN g;
+        CellGrid g;
         for (int d = 0; d < n_; ++d) {
           const double w = hi[static_cast<size_t>(d)] - lo[static_cast<size_t>(d)];
           g.n.push_back(kGridCells[n_]);
@@ -268,7 +268,7 @@ class ProverN {
         grids.push_back(g);
       }
     }
-    for (CellGridN& g : grids) {
+    for (CellGrid& g : grids) {
       proof.cells = g;
       proof.leaves.clear();
       proof.failing.clear();
@@ -303,7 +303,7 @@ class ProverN {
   // After a certified proof: the level below which the same B and the same trees prove R too
   // (the least resolved_below of B's cells and excluded_below of the cells next to it); the
   // proof's own level without the memo.
-  double valid_below(const CertifyProofN& proof) const {
+  double valid_below(const CertifyProof& proof) const {
     if (memo_.empty() || !proof.certified) return proof.level;
     return internal::valid_below(proof.level, proof.cells.in, excluded_, memo_);
   }
@@ -311,7 +311,7 @@ class ProverN {
  private:
   // The extent of the star-shaped part of {V ≤ c}: first crossings of c on rays x = r·L⁻ᵀu
   // (V₂ = xᵀQx, Q = LLᵀ). False (a failing "boundary" point) when a ray stays below c.
-  bool extent(double c, CertifyProofN& proof, std::vector<double>& lo, std::vector<double>& hi) {
+  bool extent(double c, CertifyProof& proof, std::vector<double>& lo, std::vector<double>& hi) {
     const Eigen::MatrixXd Q = quadratic_form(n_, V_.part(2));
     const Eigen::LLT<Eigen::MatrixXd> llt(Q);
     const Eigen::MatrixXd T = llt.matrixU().solve(Eigen::MatrixXd::Identity(n_, n_));  // L⁻ᵀ
@@ -371,7 +371,7 @@ class ProverN {
     }
   };
 
-  Box cell(const CellGridN& g, size_t id) const {
+  Box cell(const CellGrid& g, size_t id) const {
     Box x;
     for (int d = n_ - 1; d >= 0; --d) {
       const int k = static_cast<int>(id % static_cast<size_t>(g.n[static_cast<size_t>(d)]));
@@ -384,11 +384,11 @@ class ProverN {
   }
 
   // A failing box x whose enclosure (of V̇ or V, per kind) is `enclosure`, not decided for `why`.
-  void record(std::vector<CertifyBoxN>& failing, long& count, const Box& x, const Ball& enclosure,
+  void record(std::vector<CertifyBox>& failing, long& count, const Box& x, const Ball& enclosure,
               const char* kind, std::string why) const {
     ++count;
     if (static_cast<int>(failing.size()) >= o_.max_failing) return;
-    CertifyBoxN b;
+    CertifyBox b;
     for (int d = 0; d < n_; ++d) {
       b.centre.push_back(x.mid[static_cast<size_t>(d)]);
       b.width.push_back(2 * x.rad[static_cast<size_t>(d)]);
@@ -400,7 +400,7 @@ class ProverN {
     failing.push_back(std::move(b));
   }
 
-  void leaf(std::vector<CertifyLeafN>& leaves, CertifyLeaf::Kind kind, const Box& x) const {
+  void leaf(std::vector<CertifyLeaf>& leaves, CertifyLeaf::Kind kind, const Box& x) const {
     if (!o_.record_leaves) return;
     leaves.push_back({kind, std::vector<double>(x.mid.begin(), x.mid.begin() + n_),
                       std::vector<double>(x.rad.begin(), x.rad.begin() + n_)});
@@ -425,7 +425,7 @@ class ProverN {
   }
 
   // Whether V > c on the grid's cell id (from the memo when it decides).
-  bool excluded(const CellGridN& g, size_t id, double c, CertifyProofN& proof) {
+  bool excluded(const CellGrid& g, size_t id, double c, CertifyProof& proof) {
     bool above_c = false;
     if (!memo_.empty() && memo_[id].decides_exclusion(c, &above_c)) {
       if (above_c) proof.boxes += memo_[id].exclude_boxes;
@@ -440,7 +440,7 @@ class ProverN {
 
   // Whether V > c on the whole closed cell x (halved down to kExcludeDepth); `least`: the least
   // lower bound of V on its pieces.
-  bool above(const Box& x, double c, CertifyProofN& proof, double& least) {
+  bool above(const Box& x, double c, CertifyProof& proof, double& least) {
     // A corner or the centre with V ≤ c (in doubles: joining B is always safe) settles it
     // before any ball arithmetic.
     for (int corner = 0; corner <= 1 << n_; ++corner) {
@@ -476,7 +476,7 @@ class ProverN {
   // layer by layer: a layer's new neighbours are proved on up to options.threads threads, each
   // on its own, and merged in order (B, counts and leaves do not depend on the threads); false
   // when the flood reaches the grid's border.
-  bool flood(CellGridN& g, double c, CertifyProofN& proof) {
+  bool flood(CellGrid& g, double c, CertifyProof& proof) {
     std::vector<size_t> stride(static_cast<size_t>(n_), 1);
     for (int d = n_ - 2; d >= 0; --d)
       stride[static_cast<size_t>(d)] =
@@ -513,7 +513,7 @@ class ProverN {
             candidates.push_back(next);
           }
         }
-      std::vector<CertifyProofN> parts(candidates.size());
+      std::vector<CertifyProof> parts(candidates.size());
       std::vector<char> above_c(candidates.size(), 0);
       internal::parallel_for(static_cast<int>(candidates.size()), o_.threads_or_default(),
                              [&](int i) {
@@ -548,7 +548,7 @@ class ProverN {
   // (b) on every cell of B, on up to options.threads threads; the outcomes are merged in the
   // cells' order (with stop_at_first_failure, up to the first failing cell), so counts and box
   // lists do not depend on the threads.
-  void branch_and_bound_cells(double c, CertifyProofN& proof, bool stop_at_first_failure) {
+  void branch_and_bound_cells(double c, CertifyProof& proof, bool stop_at_first_failure) {
     std::vector<size_t> cells;
     for (size_t id = 0; id < proof.cells.in.size(); ++id)
       if (proof.cells.in[id]) cells.push_back(id);
@@ -595,7 +595,7 @@ class ProverN {
       proof.local += o.local;
       proof.depth = std::max(proof.depth, o.depth);
       proof.failing_count += o.failing_count;
-      for (const CertifyBoxN& b : o.failing)
+      for (const CertifyBox& b : o.failing)
         if (static_cast<int>(proof.failing.size()) < o_.max_failing) proof.failing.push_back(b);
       if (!proof.counterexample) proof.counterexample = o.counterexample;
       proof.leaves.insert(proof.leaves.end(), o.leaves.begin(), o.leaves.end());
@@ -720,166 +720,55 @@ class ProverN {
 
   const PolynomialN& V_;
   BallPolynomialN balls_;
-  std::vector<double> A_;          // ∂f(0), row-major (the Jacobian's midpoints, taken as exact)
-  BallPolynomialN flow_;           // ∇V·(A x)
-  std::optional<CellGridN> grid_;  // fixed by the first level whose flood closed
-  std::vector<CellMemo> memo_;     // per cell of grid_ (none with CertifyOptions::record_leaves)
-  std::vector<size_t> excluded_;   // the cells next to the last flood's B, proved V > c
+  std::vector<double> A_;         // ∂f(0), row-major (the Jacobian's midpoints, taken as exact)
+  BallPolynomialN flow_;          // ∇V·(A x)
+  std::optional<CellGrid> grid_;  // fixed by the first level whose flood closed
+  std::vector<CellMemo> memo_;    // per cell of grid_ (none with CertifyOptions::record_leaves)
+  std::vector<size_t> excluded_;  // the cells next to the last flood's B, proved V > c
   const FieldN& field_;
-  const LocalCertificateN& local_;
+  const LocalCertificate& local_;
   const CertifyOptions& o_;
   internal::StopFlag stop_;
   int n_;
 };
 
-// Everything one certify() call shares across levels.
-struct SetupN {
-  FieldN field;
-  LocalCertificateN local;
-  SetupN(const ModelFile& model, const PolynomialN& V)
-      : field(model.stage(Stage::kPostFault), model.scenario().post_fault_equilibrium()),
-        local(local_certificate(field, model.stage(Stage::kPostFault).second_derivative_tape(),
-                                state_scale(V))) {}
-};
+// The n-state prover on the stage's tapes, with what it shares across levels.
+class TapeKernel : public internal::CertifyKernel {
+ public:
+  TapeKernel(const ExpressionSystem& post, const Eigen::VectorXd& sep, const PolynomialN& V,
+             const CertifyOptions& options)
+      : V_(V),
+        field_(post, sep),
+        local_(local_certificate(field_, post.second_derivative_tape(), state_scale(V))),
+        prover_(V_, field_, local_, options) {}
+  void prove(double c, CertifyProof& proof, bool stop_at_first_failure) override {
+    prover_.prove(c, proof, stop_at_first_failure);
+  }
+  double valid_below(const CertifyProof& proof) const override {
+    return prover_.valid_below(proof);
+  }
+  // The certified region {x ∈ B : V ≤ c_certified} (certified_ecct_region).
+  EcctRegion ecct_region(const FaultScenario& scenario, const PolynomialN& V,
+                         const CertifyResult& r) const override {
+    return certified_ecct_region(scenario, V, r);
+  }
+  const LocalCertificate& local() const override { return local_; }
+  double pm_defect() const override { return field_.defect(); }
 
-void check_inputs(const ModelFile& model, const PolynomialN& V, double level, const char* what) {
-  require_certify_states(model);
-  const int n = model.dimension();
-  if (V.dimension() != n)
-    throw Error(fmt::format("certify: V has {} variables, model {} has {} states", V.dimension(),
-                            model.name(), n));
-  if (V.degree() < 2)
-    throw Error(fmt::format("certify: V must have degree >= 2, got {}", V.degree()));
-  if (!(std::isfinite(level) && level > 0))
-    throw Error(fmt::format("certify: {} must be a finite number > 0, got {}", what, level));
-  const Eigen::MatrixXd Q = quadratic_form(n, V.part(2));
-  if (Eigen::LLT<Eigen::MatrixXd>(Q).info() != Eigen::Success ||
-      Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q).eigenvalues()[0] <= 0)
-    throw Error("certify: V's quadratic part is not positive definite");
-}
+ private:
+  PolynomialN V_;
+  FieldN field_;
+  LocalCertificate local_;
+  ProverN prover_;
+};
 
 }  // namespace
 
-void require_certify_states(const ModelFile& model) {
-  if (model.dimension() > kMaxCertifyStates)
-    throw Error(fmt::format(
-        "certify: model {} has {} states; the interval proof covers n <= {} states (its boxes "
-        "grow as (cells per axis)^n: over the time budget)",
-        model.name(), model.dimension(), kMaxCertifyStates));
-}
-
-int default_certify_degree(const ModelFile& model) { return model.dimension() <= 2 ? 16 : 6; }
-
-CertifyDecision CertifyProofN::decision() const { return internal::decision_of(*this); }
-
-bool CellGridN::contains(const double* x) const {
-  size_t id = 0;
-  for (size_t d = 0; d < n.size(); ++d) {
-    const double i = std::floor((x[d] - min[d]) / h[d]);
-    if (!(i >= 0 && i < n[d])) return false;
-    id = id * static_cast<size_t>(n[d]) + static_cast<size_t>(i);
-  }
-  return in[id] != 0;
-}
-
-EcctRegion certified_ecct_region(const FaultScenario& scenario, const PolynomialN& V,
-                                 const CertifyResultN& r) {
-  const size_t n = static_cast<size_t>(scenario.dimension());
-  if (!r.c_certified)
-    throw Error("ecct: the certificate has no certified level, so no certified region");
-  const CellGridN& b = r.best.cells;
-  if (V.dimension() != scenario.dimension() || b.n.size() != n || b.min.size() != n ||
-      b.h.size() != n)
-    throw Error(fmt::format("ecct: a certificate of {} states and V of {} for a model of {}",
-                            b.n.size(), V.dimension(), n));
-  std::vector<std::optional<double>> periods;
-  for (const StateInfo& s : scenario.stage(Stage::kPostFault).states()) periods.push_back(s.period);
-  const double c = *r.c_certified;
-  const Eigen::VectorXd sep = scenario.post_fault_equilibrium();
-  return {[V, b, c, sep, periods](const Eigen::VectorXd& x) {
-            const Eigen::VectorXd y = shifted_state(x, sep, periods);
-            return b.contains(y.data()) && V.value(y) <= c;
-          },
-          fmt::format("the certified region {{x in B : V <= {:g}}} ({} cells)", c, b.count())};
-}
-
-long CellGridN::count() const { return static_cast<long>(std::count(in.begin(), in.end(), 1)); }
-
-std::vector<std::array<double, 2>> CellGridN::bounding_box() const {
-  std::vector<std::array<double, 2>> b(n.size(), {HUGE_VAL, -HUGE_VAL});
-  for (size_t id = 0; id < in.size(); ++id) {
-    if (!in[id]) continue;
-    size_t rest = id;
-    for (size_t d = n.size(); d-- > 0;) {
-      const int k = static_cast<int>(rest % static_cast<size_t>(n[d]));
-      rest /= static_cast<size_t>(n[d]);
-      b[d][0] = std::min(b[d][0], min[d] + k * h[d]);
-      b[d][1] = std::max(b[d][1], min[d] + (k + 1) * h[d]);
-    }
-  }
-  return b;
-}
-
-CertifyProofN certify_level(const ModelFile& model, const PolynomialN& V, double level,
-                            const CertifyOptions& options) {
-  options.validate("certify");
-  check_inputs(model, V, level, "level");
-  const SetupN setup(model, V);
-  ProverN prover(V, setup.field, setup.local, options);
-  CertifyProofN proof;
-  prover.prove(level, proof, false);
-  return proof;
-}
-
-CertifyResultN certify(const ModelFile& model, const PolynomialN& V, double c_verified,
-                       const CertifyOptions& options) {
-  Stopwatch clock;
-  options.validate("certify");
-  check_inputs(model, V, c_verified, "c_verified");
-  if (options.level) check_inputs(model, V, *options.level, "level");
-  const SetupN setup(model, V);
-  ProverN prover(V, setup.field, setup.local, options);
-  CertifyResultN r;
-  r.c_verified = c_verified;
-  r.level = options.level.value_or((1 - CertifyOptions::kDefaultBackoff) * c_verified);
-  r.local = setup.local;
-  r.pm_defect = setup.field.defect();
-  prover.prove(r.level, r.proof, false);
-  r.proofs = 1;
-  internal::Failures failures;
-  r.certified = r.proof.certified;
-  const double first_reach = prover.valid_below(r.proof);
-  if (r.certified) {
-    r.c_certified = r.level;
-    r.best = r.proof;
-  }
-  if (options.search) {
-    double reach = first_reach;
-    bool exhausted = !r.certified && r.proof.boxes >= options.max_boxes;
-    internal::search_level(
-        r.level, r.certified, options,
-        [&](double c) {
-          CertifyProofN p;
-          prover.prove(c, p, true);
-          ++r.proofs;
-          if (p.certified) {
-            r.c_certified = c;
-            reach = prover.valid_below(p);
-            r.best = std::move(p);
-            return true;
-          }
-          exhausted = p.boxes >= options.max_boxes;
-          failures.add(p);
-          return false;
-        },
-        [&] { return reach; }, [&] { return exhausted; });
-  }
-  if (!r.certified) failures.add(r.proof);
-  if (r.c_certified && options.estimate_cct && model.scenario().has_fault())
-    r.ecct = ecct(model.scenario(), certified_ecct_region(model.scenario(), V, r), options.ecct);
-  failures.finish(r);
-  r.seconds = clock.seconds();
-  return r;
+std::unique_ptr<internal::CertifyKernel> internal::tape_kernel(const ExpressionSystem& post,
+                                                               const Eigen::VectorXd& sep,
+                                                               const PolynomialN& V,
+                                                               const CertifyOptions& options) {
+  return std::make_unique<TapeKernel>(post, sep, V, options);
 }
 
 }  // namespace lyapkit

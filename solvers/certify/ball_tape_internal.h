@@ -1,4 +1,4 @@
-// Ball arithmetic (Arb) for n-state certified regions (solvers/certify/certify_n.h): enclosures of
+// Ball arithmetic (Arb) for n-state certified regions (solvers/certify/certify.h): enclosures of
 // a PolynomialN and its first and second partial derivatives over a box, and a ball evaluation of
 // a model file's compiled tape (symbolic/model/expression_tape.h). Internal to solvers/.
 #pragma once

@@ -50,7 +50,8 @@ class BallPolynomial {
 // P_m differs from that by pm_defect().
 class BallField {
  public:
-  explicit BallField(const GflModel& model);
+  // `post`: the post-fault stage; sep_delta: its SEP's δ_s (as a double).
+  BallField(const StageModel& post, double sep_delta);
 
   struct Jet {
     std::array<Ball, 2> f;    // (f1, f2)

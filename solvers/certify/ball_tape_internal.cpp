@@ -1,4 +1,4 @@
-#include "solvers/certify/ball_n_internal.h"
+#include "solvers/certify/ball_tape_internal.h"
 
 #include <algorithm>
 #include <utility>
