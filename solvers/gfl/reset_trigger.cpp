@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 
@@ -43,7 +44,8 @@ ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubo
     return trigger;
   }
   certify_options.estimate_cct = false;
-  const CertifyResultN r = as_n(certify(model, trigger.spec.V, *zubov.level.c, certify_options));
+  const CertifyResult r =
+      certify(gfl_scenario(model), zubov.zu.V, *zubov.level.c, certify_options);
   if (r.c_certified) {
     add_certified_region(trigger.spec, r);
     trigger.certificate_message =

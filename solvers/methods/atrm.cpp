@@ -455,7 +455,7 @@ void certify_reported(const GflModel& model, AtrmResult& result) {
   o.level = shown.level;
   o.search = false;
   o.estimate_cct = false;
-  result.certificate = certify(model, shown.V, shown.level, o);
+  result.certificate = certify(gfl_scenario(model), graded(shown.V), shown.level, o);
   result.certified = result.certificate->certified;
   result.conservative = result.certified && shown.ecct && result.cct && *shown.ecct <= *result.cct;
 }

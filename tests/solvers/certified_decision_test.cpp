@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
 #include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
@@ -131,7 +132,7 @@ TEST(CertifiedDecision, NextToTheSaddleNodeNoLevelIsCertified) {
   ASSERT_TRUE(z.level.c);
   EXPECT_GT(*z.level.c, 1e20);
   const CertifyResult r =
-      certify(model, dense2(z.zu.V, "test"), *z.level.c, decision_certify_options(2));
+      certify(gfl_scenario(model), z.zu.V, *z.level.c, decision_certify_options(2));
   EXPECT_FALSE(r.c_certified) << r.message;
   EXPECT_NE(r.decision, CertifyDecision::kCertified) << r.message;
 }
@@ -147,7 +148,7 @@ TEST(CertifiedDecision, NoAcceptedStateOfAModelFileSlips) {
   for (const std::string name : {"smib", "vanderpol", "gfl", "gfl_pll_lpf"}) {
     const ModelFile model = model_file(name);
     ZubovLyapunovNOptions o;
-    o.degree = default_certify_degree(model);
+    o.degree = default_certify_degree(model.dimension());
     EvaluatorSpecN spec = zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "test"), o);
     certify_evaluator(model, spec);
     const FaultScenario& scenario = model.scenario();
