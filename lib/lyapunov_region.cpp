@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 #include "lib/units.h"
 
 namespace lyapkit {
@@ -112,23 +113,12 @@ SegmentVerdict segment_verdict(const std::vector<double>& v, double c) {
   return SegmentVerdict::kInside;
 }
 
-double shifted_delta(double delta, double sep_delta, bool wrap) {
-  double x1 = delta - sep_delta;
-  if (wrap && (x1 > kPi || x1 <= -kPi)) x1 -= 2 * kPi * std::ceil((x1 - kPi) / (2 * kPi));
-  return x1;
-}
-
-double LyapunovRegion::value(double delta, double omega) const {
-  return V.value(shifted_delta(delta, sep_delta, wrap), omega);
-}
-
-bool LyapunovRegion::contains(double delta, double omega) const {
-  require_vanishing_to_second_order(
-      V.degree() < 2 || V.at(0, 0) != 0 || V.at(1, 0) != 0 || V.at(0, 1) != 0, "region");
-  const double y[2] = {shifted_delta(delta, sep_delta, wrap), omega};
-  if (!in_domain(domain, y, 2)) return false;
-  if (y[0] == 0 && y[1] == 0) return true;
-  return segment_verdict(V.along(y[0], y[1]).coefficients(), c) == SegmentVerdict::kInside;
+double shifted_coordinate(double x, double equilibrium, const std::optional<double>& period) {
+  double y = x - equilibrium;
+  if (!period) return y;
+  const double p = *period, half = p / 2;
+  if (y > half || y <= -half) y -= p * std::ceil((y - half) / p);
+  return y;
 }
 
 Eigen::VectorXd shifted_state(const Eigen::VectorXd& x, const Eigen::VectorXd& equilibrium,
@@ -137,29 +127,38 @@ Eigen::VectorXd shifted_state(const Eigen::VectorXd& x, const Eigen::VectorXd& e
       (!periods.empty() && periods.size() != static_cast<size_t>(x.size())))
     throw Error(
         fmt::format("region: a state of {} numbers for {} states", x.size(), equilibrium.size()));
-  Eigen::VectorXd y = x - equilibrium;
-  for (size_t i = 0; i < periods.size(); ++i) {
-    if (!periods[i]) continue;
-    const double p = *periods[i], half = p / 2;
-    double& v = y[static_cast<Eigen::Index>(i)];
-    if (v > half || v <= -half) v -= p * std::ceil((v - half) / p);
-  }
+  Eigen::VectorXd y(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i)
+    y[i] = shifted_coordinate(x[i], equilibrium[i],
+                              periods.empty() ? std::nullopt : periods[static_cast<size_t>(i)]);
   return y;
 }
 
-double LyapunovRegionN::value(const Eigen::VectorXd& x) const {
-  return V.value(shifted_state(x, equilibrium, periods));
+double LyapunovRegion::value(const Eigen::VectorXd& x) const {
+  const Eigen::VectorXd y = shifted_state(x, equilibrium, periods);
+  if (V.dimension() == 2) return dense2(V, "region").value(y[0], y[1]);
+  return V.value(y);
 }
 
-bool LyapunovRegionN::contains(const Eigen::VectorXd& x) const {
+bool LyapunovRegion::contains(const Eigen::VectorXd& x) const {
+  const int n = V.dimension();
   bool low = V.degree() < 2;
   for (int d = 0; d < 2 && !low; ++d)
     for (const double t : V.part(d)) low = low || t != 0;
   require_vanishing_to_second_order(low, "region");
+  if (equilibrium.size() != n)
+    throw Error(fmt::format("region: equilibrium has {} numbers for the {} states of V",
+                            equilibrium.size(), n));
+  if (domain.size() != static_cast<size_t>(n * n))
+    throw Error(fmt::format("region: domain has {} numbers for the {} states of V (need {})",
+                            domain.size(), n, n * n));
   const Eigen::VectorXd y = shifted_state(x, equilibrium, periods);
-  if (!in_domain(level_domain(V, radius), y.data(), static_cast<int>(y.size()))) return false;
+  if (!in_domain(domain, y.data(), n)) return false;
   if (y.isZero(0)) return true;
-  return segment_verdict(V.along(y).coefficients(), c) == SegmentVerdict::kInside;
+  // The 2-state kernel's ray coefficients for n = 2 (the 2-argument header's operations).
+  const std::vector<double> v =
+      n == 2 ? dense2(V, "region").along(y[0], y[1]).coefficients() : V.along(y).coefficients();
+  return segment_verdict(v, c) == SegmentVerdict::kInside;
 }
 
 }  // namespace lyapkit

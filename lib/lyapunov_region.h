@@ -13,7 +13,6 @@
 #include <optional>
 #include <vector>
 
-#include "lib/poly/polynomial.h"
 #include "lib/poly/polynomial_n.h"
 #include "lib/units.h"
 
@@ -58,41 +57,30 @@ SegmentVerdict segment_verdict(const std::vector<double>& v, double c);
 // conversion of segment_verdict divides.
 double binomial(int n, int k);
 
-// δ − δ_s, wrapped to (−π, π] when `wrap` (the generated NAME_x1 does the same operations).
-double shifted_delta(double delta, double sep_delta, bool wrap = true);
-
-struct LyapunovRegion {
-  Polynomial2 V;         // shifted coordinates x1 = δ − δ_s, x2 = ω; no terms of degree < 2
-  double c = 0;          // critical level
-  double sep_delta = 0;  // δ_s, rad
-  bool wrap = true;      // δ − δ_s wrapped to (−π, π]
-  // The domain the level was searched on, in (x1, x2) (default: CriticalLevelOptions' box).
-  std::vector<double> domain = box_domain(kLevelDeltaMax, kLevelOmegaMax);
-
-  // V at absolute PLL coordinates (δ rad, ω rad/s).
-  double value(double delta, double omega) const;
-  // Whether (δ, ω) lies in the region: y = (x1, ω) in the domain, and the SEP itself or
-  // segment_verdict(V along y) = kInside. Throws Error if V has terms of degree < 2.
-  bool contains(double delta, double omega) const;
-};
-
-// x − equilibrium, each state with a period P wrapped to (−P/2, P/2] (the generated
-// NAME_shift does the same operations).
+// x − equilibrium, wrapped to (−P/2, P/2] when the state has a period P (the generated
+// NAME_x1 and NAME_shift do the same operations).
+double shifted_coordinate(double x, double equilibrium, const std::optional<double>& period);
+// shifted_coordinate of every state (periods empty: none is periodic).
 Eigen::VectorXd shifted_state(const Eigen::VectorXd& x, const Eigen::VectorXd& equilibrium,
                               const std::vector<std::optional<double>>& periods);
 
-// The same region for n states (a model file's V, shifted coordinates y = x − equilibrium).
-struct LyapunovRegionN {
-  PolynomialN V;  // no terms of degree < 2
-  double c = 0;
+// The region of V at level c in shifted coordinates y = shifted_state(x): the built-in GFL is
+// equilibrium (δ_s, 0), periods {2π, none} (none without the wrap) and the level search's box
+// domain; a model file's V its SEP, its states' periods and level_domain(V, radius). For 2 states
+// V is evaluated by the 2-state kernel (Polynomial2, lib/poly/two_variable.h: the 2-argument
+// header's arithmetic, bit for bit), otherwise by PolynomialN.
+struct LyapunovRegion {
+  PolynomialN V;                               // no terms of degree < 2
+  double c = 0;                                // critical level
   Eigen::VectorXd equilibrium;                 // absolute states of the SEP
   std::vector<std::optional<double>> periods;  // per state; empty: no state is periodic
-  double radius = kLevelRadius;  // the level's search radius (CriticalLevelNOptions::radius)
+  std::vector<double> domain;  // {y : yᵀ D y ≤ 1}, row-major n × n (box_domain, level_domain)
 
   // V at absolute states x.
   double value(const Eigen::VectorXd& x) const;
-  // y in level_domain(V, radius), and the SEP itself or segment_verdict(V along y) = kInside.
-  // Throws Error if V has terms of degree < 2.
+  // y in the domain, and the SEP itself or segment_verdict(V along y) = kInside. Throws Error
+  // naming the field if V has terms of degree < 2 or the equilibrium, periods or domain do not
+  // match V's states.
   bool contains(const Eigen::VectorXd& x) const;
 };
 

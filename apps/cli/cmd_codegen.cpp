@@ -22,6 +22,7 @@
 #include "apps/cli/shared_options.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certificate_file.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/emit/evaluator_codegen.h"
@@ -118,9 +119,7 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
         "codegen: no ATRM expansion passes its sampled check on {{V <= k0 = {:.6g}}} (last, N = "
         "{}: {}); no evaluator written",
         used.level, used.degree, used.reason));
-  EvaluatorSpec spec;
-  spec.V = used.V;
-  spec.level = used.level;
+  EvaluatorSpec spec = gfl_evaluator_spec(graded(used.V), used.level, model.sep_delta());
   spec.method = "atrm";
   std::string v0;
   for (const auto& t : r.V0.terms())
@@ -145,7 +144,7 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
 }
 
 // `--model`: Zubov's V^(M) of a model file, the header for its states.
-EvaluatorSpecN model_spec(const ModelFile& model, const CodegenCommand& cmd) {
+EvaluatorSpec model_spec(const ModelFile& model, const CodegenCommand& cmd) {
   ZubovLyapunovNOptions o;
   o.degree = !cmd.uncertified && !was_given(cmd.given, "--degree") ? default_certify_degree(model)
                                                                    : cmd.degree;
@@ -194,9 +193,9 @@ struct Output {
 };
 
 // The header's certified level: the stored proof's (--certificate) or a new proof's; null with
-// --uncertified. `Model`, `Spec`: GflModel and EvaluatorSpec, or ModelFile and EvaluatorSpecN.
-template <class Model, class Spec>
-nlohmann::json certified_level(const Model& model, Spec& spec, const CodegenCommand& cmd,
+// --uncertified. `Model`: GflModel or ModelFile.
+template <class Model>
+nlohmann::json certified_level(const Model& model, EvaluatorSpec& spec, const CodegenCommand& cmd,
                                const std::optional<StoredCertificate>& stored) {
   if (stored) return *add_stored_region(model, spec, *stored, cmd.certificate).c_certified;
   if (!cmd.uncertified) return *certify_evaluator(model, spec).c_certified;
@@ -205,8 +204,7 @@ nlohmann::json certified_level(const Model& model, Spec& spec, const CodegenComm
 
 // Writes the header to --out, or prints it when --out is stdout (not through a temporary file:
 // that would replace the /dev/stdout link).
-template <class Spec>
-void write_header(const CodegenCommand& cmd, const Spec& spec, const Output& output) {
+void write_header(const CodegenCommand& cmd, const EvaluatorSpec& spec, const Output& output) {
   if (output.to_stdout)
     fmt::print("{}", generate_evaluator(spec, output.options));
   else
@@ -236,7 +234,7 @@ void run_model(const CodegenCommand& cmd, const Output& output) {
         "codegen: model {} has {} states; the interval proof covers n <= {}, so there is no "
         "certified header (--uncertified writes the sampled one, not proved)",
         model.name(), model.dimension(), kMaxCertifyStates));
-  EvaluatorSpecN spec = model_spec(model, cmd);
+  EvaluatorSpec spec = model_spec(model, cmd);
   spec.name = cmd.name;
   const nlohmann::json c_certified = certified_level(model, spec, cmd, output.stored);
   write_header(cmd, spec, output);
@@ -258,22 +256,22 @@ void run_model(const CodegenCommand& cmd, const Output& output) {
 void run_builtin(const CodegenCommand& cmd, const Params& params, const Output& output) {
   const GflModel model(params);
   EvaluatorSpec spec = cmd.method == "zubov" ? zubov_spec(model, cmd) : atrm_spec(model, cmd);
-  spec.sep_delta = model.sep_delta();
   spec.name = cmd.name;
-  spec.wrap = !cmd.no_wrap;
+  if (cmd.no_wrap) spec.states[0].period.reset();
+  const bool wrap = spec.states[0].period.has_value();
+  const double sep_delta = spec.equilibrium[0];
   const nlohmann::json c_certified = certified_level(model, spec, cmd, output.stored);
   write_header(cmd, spec, output);
   if (cmd.common.json) {
     nlohmann::json j = header_json(cmd, spec.V.degree(), spec.level, c_certified, output.clock);
-    j.update({{"wrap", spec.wrap}, {"sep_delta", spec.sep_delta}});
+    j.update({{"wrap", wrap}, {"sep_delta", sep_delta}});
     print_json(j);
     return;
   }
   if (output.to_stdout) return;  // the header alone on stdout
   fmt::print("wrote {} ({} {}, {} V^({}), {}, delta_s = {:.6f} rad{})\n", cmd.out,
              cmd.lang == "c" ? "C99" : "C++17", cmd.precision, cmd.method, spec.V.degree(),
-             region_text(spec.level, c_certified, cmd.name), spec.sep_delta,
-             spec.wrap ? "" : ", no wrap");
+             region_text(spec.level, c_certified, cmd.name), sep_delta, wrap ? "" : ", no wrap");
 }
 
 void run(const CodegenCommand& cmd) {

@@ -45,7 +45,7 @@ std::string codegen_model_command(const ModelFile& model, const std::optional<in
   const int m =
       degree.value_or(uncertified ? ZubovSettings{}.degree : default_certify_degree(model));
   const ZubovLyapunovNOptions o = model_zubov_options(m, phi, "v", arithmetic, "codegen");
-  std::optional<EvaluatorSpecN> spec;
+  std::optional<EvaluatorSpec> spec;
   {
     py::gil_scoped_release release;
     spec.emplace(zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "codegen"), o));
@@ -93,7 +93,7 @@ std::string codegen_command(const ModelFile* file, const std::optional<int>& deg
   }
   EvaluatorSpec spec = zubov_evaluator_spec(model, *build, o);
   spec.name = name;
-  spec.wrap = wrap;
+  if (!wrap) spec.states[0].period.reset();
   if (!uncertified) {
     py::gil_scoped_release release;
     certify_evaluator(model, spec);

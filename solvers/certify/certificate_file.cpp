@@ -13,6 +13,7 @@
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "lib/gfl/params.h"
+#include "lib/poly/two_variable.h"
 
 namespace lyapkit {
 
@@ -225,24 +226,25 @@ void require_match(const StoredCertificate& stored, const std::string& v_fingerp
 
 namespace {
 
-template <class Model, class Spec>
-CertifyResultN add_stored(const Model& model, Spec& spec, const StoredCertificate& stored,
+CertifyResultN add_stored(EvaluatorSpec& spec, const std::string& v_fingerprint,
+                          const std::string& dynamics_fingerprint, const StoredCertificate& stored,
                           const std::string& path) {
-  require_match(stored, fingerprint(spec.V), fingerprint(model), path, "codegen --certificate");
+  require_match(stored, v_fingerprint, dynamics_fingerprint, path, "codegen --certificate");
   add_certified_region(spec, stored.result);
   return stored.result;
 }
 
 }  // namespace
 
+// The built-in's certificates carry the fingerprint of its V in the 2-state layout.
 CertifyResultN add_stored_region(const GflModel& model, EvaluatorSpec& spec,
                                  const StoredCertificate& stored, const std::string& path) {
-  return add_stored(model, spec, stored, path);
+  return add_stored(spec, fingerprint(dense2(spec.V, "codegen")), fingerprint(model), stored, path);
 }
 
-CertifyResultN add_stored_region(const ModelFile& model, EvaluatorSpecN& spec,
+CertifyResultN add_stored_region(const ModelFile& model, EvaluatorSpec& spec,
                                  const StoredCertificate& stored, const std::string& path) {
-  return add_stored(model, spec, stored, path);
+  return add_stored(spec, fingerprint(spec.V), fingerprint(model), stored, path);
 }
 
 }  // namespace lyapkit

@@ -64,7 +64,7 @@ void require_match(const StoredCertificate& stored, const std::string& v_fingerp
 // Throws Error("codegen --certificate PATH: ...") as require_match.
 CertifyResultN add_stored_region(const GflModel& model, EvaluatorSpec& spec,
                                  const StoredCertificate& stored, const std::string& path);
-CertifyResultN add_stored_region(const ModelFile& model, EvaluatorSpecN& spec,
+CertifyResultN add_stored_region(const ModelFile& model, EvaluatorSpec& spec,
                                  const StoredCertificate& stored, const std::string& path);
 
 }  // namespace lyapkit

@@ -6,14 +6,15 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 
 namespace lyapkit {
 
 namespace {
 
 // spec.certified and the banner rows of r, for a spec whose states have `units` ("" for none).
-template <class Spec>
-void add_region(Spec& spec, const CertifyResultN& r, const std::vector<std::string>& units) {
+void add_region(EvaluatorSpec& spec, const CertifyResultN& r,
+                const std::vector<std::string>& units) {
   if (!r.c_certified) throw Error("codegen: no certified region for the header: " + r.message);
   const CertifyProofN& p = r.best;
   const CellGridN& g = p.cells;
@@ -32,9 +33,9 @@ void add_region(Spec& spec, const CertifyResultN& r, const std::vector<std::stri
                                  g.count(), size, p.boxes, p.depth, r.proofs));
 }
 
-std::vector<std::string> units_of(const EvaluatorModel& model) {
+std::vector<std::string> units_of(const std::vector<StateInfo>& states) {
   std::vector<std::string> units;
-  for (const auto& s : model.states) units.push_back(s.unit);
+  for (const auto& s : states) units.push_back(s.unit);
   return units;
 }
 
@@ -53,26 +54,22 @@ CertifyOptions decision_certify_options(int states) {
 }
 
 void add_certified_region(EvaluatorSpec& spec, const CertifyResultN& r) {
-  add_region(spec, r,
-             spec.model ? units_of(*spec.model) : std::vector<std::string>{"rad", "rad/s"});
-}
-
-void add_certified_region(EvaluatorSpecN& spec, const CertifyResultN& r) {
-  add_region(spec, r, units_of(spec.model));
+  add_region(spec, r, units_of(spec.states));
 }
 
 CertifyResultN certify_evaluator(const GflModel& model, EvaluatorSpec& spec,
                                  CertifyOptions options) {
-  CertifyResultN r = as_n(certify(model, spec.V, spec.level, without_ecct(options)));
+  CertifyResultN r =
+      as_n(certify(model, dense2(spec.V, "codegen"), spec.level, without_ecct(options)));
   add_certified_region(spec, r);
   return r;
 }
 
-CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec) {
+CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpec& spec) {
   return certify_evaluator(model, spec, decision_certify_options(model.dimension()));
 }
 
-CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec,
+CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpec& spec,
                                  CertifyOptions options) {
   CertifyResultN r = certify(model, spec.V, spec.level, without_ecct(options));
   add_certified_region(spec, r);

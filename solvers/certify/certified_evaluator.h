@@ -27,7 +27,6 @@ CertifyOptions decision_certify_options(int states);
 // Error("codegen: no certified region for the header: MESSAGE") when r has no certified level,
 // and Error when r's states are not the spec's.
 void add_certified_region(EvaluatorSpec& spec, const CertifyResultN& r);
-void add_certified_region(EvaluatorSpecN& spec, const CertifyResultN& r);
 
 // Certifies spec.V at spec.level (the verified critical level, or ATRM's k0) with the built-in
 // model's true dynamics (certify(), with its level search; its eCCT skipped, whatever
@@ -39,9 +38,9 @@ CertifyResultN certify_evaluator(const GflModel& model, EvaluatorSpec& spec,
 // The same for a model file's spec (zubov_evaluator_spec) with the model's true dynamics
 // (certify_n.h). Throws Error as require_certify_states (call that before V is built: for 4
 // states that alone takes long), certify() and add_certified_region.
-CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec,
+CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpec& spec,
                                  CertifyOptions options);
 // With decision_certify_options(model.dimension()).
-CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec);
+CertifyResultN certify_evaluator(const ModelFile& model, EvaluatorSpec& spec);
 
 }  // namespace lyapkit

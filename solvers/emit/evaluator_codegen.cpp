@@ -11,12 +11,43 @@
 #include "lib/error.h"
 #include "lib/lyapunov_region.h"
 #include "lib/model_spec.h"
+#include "lib/poly/two_variable.h"
 #include "lib/units.h"
 #include "lib/version.h"
 
 namespace lyapkit {
 
 namespace {
+
+// The 2-argument header's data (the kernel of generate_evaluator for 2 states): V in the
+// 2-state kernels' dense layout (dense2, exact), x1 = δ − δ_s (wrapped to (−π, π] when the first
+// state is periodic), x2 = ω.
+struct TwoState {
+  Polynomial2 V;
+  double level = 0.0, sep_delta = 0.0;
+  std::string name, method;
+  std::vector<std::pair<std::string, std::string>> inputs, parameters;
+  bool wrap = true;
+  std::optional<EvaluatorModel> model;
+  std::vector<StateInfo> states;
+  std::optional<CertifiedRegionSpec> certified;
+  std::vector<double> domain;
+};
+
+TwoState two_argument(const EvaluatorSpec& spec) {
+  return {dense2(spec.V, "codegen"),
+          spec.level,
+          spec.equilibrium[0],
+          spec.name,
+          spec.method,
+          spec.inputs,
+          spec.parameters,
+          spec.states[0].period.has_value(),
+          spec.model,
+          spec.states,
+          spec.certified,
+          spec.domain};
+}
 
 // Row polynomials of V = Σ_i x1^i p_i(x2): p_i's coefficients (index j), and those of p_i'.
 struct Rows {
@@ -199,8 +230,8 @@ std::string banner_comment(const std::string& body) {
          " */\n";
 }
 
-std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
-                   const CFamilyPrinter& pr, const EvaluatorRange& range) {
+std::string banner(const TwoState& spec, const CodegenOptions& options, const CFamilyPrinter& pr,
+                   const EvaluatorRange& range) {
   std::string b;
   const std::string of =
       spec.model ? fmt::format("model {}\n *   ({})", spec.model->name, spec.model->description)
@@ -208,7 +239,7 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
   // The units of the two states in the rows below.
   const auto unit = [&](int i, const char* gfl) {
     if (!spec.model) return std::string(" ") + gfl;
-    const std::string& u = spec.model->states[static_cast<size_t>(i)].unit;
+    const std::string& u = spec.states[static_cast<size_t>(i)].unit;
     return u.empty() ? u : " " + u;
   };
   // The decision rows: the certified region's test, or (on explicit request) the sampled one.
@@ -226,7 +257,7 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
                 spec.name);
   const std::string inputs =
       spec.model ? fmt::format("the model's states: delta = {}, omega = {}",
-                               state_text(spec.model->states[0]), state_text(spec.model->states[1]))
+                               state_text(spec.states[0]), state_text(spec.states[1]))
                  : "absolute PLL coordinates: delta in rad, omega in rad/s";
   b += fmt::format(
       " * Lyapunov function V of {of} ({} V, {} {}), SPEC §7.\n"
@@ -259,12 +290,12 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
   rows.emplace_back(
       "delta range",
       spec.wrap ? fmt::format("|delta - sep delta| < 2^{} = {}{u} (wrap error <= {:.2g}{u})",
-                              range.delta_exponent, range.delta, range.wrap_error,
+                              range.exponents[0], range.bounds[0], range.wrap_error,
                               fmt::arg("u", unit(0, "rad")))
-                : fmt::format("|delta - sep delta| < 2^{} = {}{}", range.delta_exponent,
-                              range.delta, unit(0, "rad")));
-  rows.emplace_back("omega range", fmt::format("|omega| < 2^{} = {}{}", range.omega_exponent,
-                                               range.omega, unit(1, "rad/s")));
+                : fmt::format("|delta - sep delta| < 2^{} = {}{}", range.exponents[0],
+                              range.bounds[0], unit(0, "rad")));
+  rows.emplace_back("omega range", fmt::format("|omega| < 2^{} = {}{}", range.exponents[1],
+                                               range.bounds[1], unit(1, "rad/s")));
   rows.emplace_back("language", fmt::format("{}, {}", pr.language_name(), pr.real()));
   return banner_comment(b + banner_table(rows, spec.parameters));
 }
@@ -429,13 +460,26 @@ void validate_evaluator_name(const std::string& name) {
   if (name.back() == '_') refuse("a trailing underscore makes NAME__value (reserved)");
 }
 
-EvaluatorRange evaluator_range(const EvaluatorSpec& spec, CodegenPrecision precision) {
+EvaluatorSpec gfl_evaluator_spec(const PolynomialN& V, double level, double sep_delta) {
+  EvaluatorSpec spec;
+  spec.V = V;
+  spec.level = level;
+  spec.equilibrium = Eigen::Vector2d(sep_delta, 0.0);
+  spec.states = {{"delta", "rad", 2 * kPi}, {"omega", "rad/s", std::nullopt}};
+  spec.domain = box_domain(kLevelDeltaMax, kLevelOmegaMax);
+  return spec;
+}
+
+namespace {
+
+// evaluator_range of the 2-argument header.
+EvaluatorRange range2(const Polynomial2& V, bool wrap, CodegenPrecision precision) {
   const bool is_double = precision == CodegenPrecision::kDouble;
   const int wrap_exponent = is_double ? 26 : 12;  // the wrap's range: 2^26 rad / 2^12 rad
   const double unit = is_double ? 0x1p-53 : 0x1p-24;
   // log2 of the largest term of V and of its gradient (i·c, j·c) at |x1| < 2^a, |x2| < 2^b, plus
   // log2 of the number of terms: a bound on log2 of every partial sum the header computes.
-  const auto terms = spec.V.terms();
+  const auto terms = V.terms();
   const double limit = (is_double ? 1024 : 128) - 16;
   const auto fits = [&](int a, int b) {
     double worst = -1e300;
@@ -447,23 +491,21 @@ EvaluatorRange evaluator_range(const EvaluatorSpec& spec, CodegenPrecision preci
     }
     return worst + std::log2(static_cast<double>(terms.size()) + 1) <= limit;
   };
-  EvaluatorRange r;
-  r.delta_exponent = wrap_exponent;
-  if (!spec.wrap)
-    while (r.delta_exponent >= 2 && !fits(r.delta_exponent, r.delta_exponent)) --r.delta_exponent;
-  const int x1_exponent = spec.wrap ? 2 : r.delta_exponent;  // wrapped: |x1| ≤ π < 2^2
-  r.omega_exponent = wrap_exponent;
-  while (r.omega_exponent >= 2 && !fits(x1_exponent, r.omega_exponent)) --r.omega_exponent;
-  if (r.delta_exponent < 2 || r.omega_exponent < 2)
+  int delta_exponent = wrap_exponent;
+  if (!wrap)
+    while (delta_exponent >= 2 && !fits(delta_exponent, delta_exponent)) --delta_exponent;
+  const int x1_exponent = wrap ? 2 : delta_exponent;  // wrapped: |x1| ≤ π < 2^2
+  int omega_exponent = wrap_exponent;
+  while (omega_exponent >= 2 && !fits(x1_exponent, omega_exponent)) --omega_exponent;
+  if (delta_exponent < 2 || omega_exponent < 2)
     throw Error(fmt::format("codegen: V overflows {} already for |x| < 4 (coefficients too large)",
                             is_double ? "double" : "float"));
-  r.delta = std::ldexp(1.0, r.delta_exponent);
-  r.omega = std::ldexp(1.0, r.omega_exponent);
-  r.wrap_error = spec.wrap ? 4 * unit * r.delta : 0.0;
+  EvaluatorRange r;
+  r.exponents = {delta_exponent, omega_exponent};
+  r.bounds = {std::ldexp(1.0, delta_exponent), std::ldexp(1.0, omega_exponent)};
+  r.wrap_error = wrap ? 4 * unit * r.bounds[0] : 0.0;
   return r;
 }
-
-namespace {
 
 // The constants of the certified region r of `dim` states (NAME_certified_level, the grid and
 // the bitmap NAME_certified_cells), after a comment naming the coordinates; `min_names` are the
@@ -515,7 +557,7 @@ std::string certified_constants(const CertifiedRegionSpec& r, size_t dim, const 
 }
 
 // NAME_is_inside_certified: the cell of B (a bit of NAME_certified_cells), then V ≤ c.
-std::string certified_region(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+std::string certified_region(const TwoState& spec, const CFamilyPrinter& pr) {
   const std::string& n = spec.name;
   const std::string real = pr.real();
   std::string out =
@@ -645,7 +687,7 @@ void require_second_order(const std::vector<std::pair<int, double>>& low) {
 // NAME_is_inside: LyapunovRegion::contains (lib/lyapunov_region.h) operation for operation, so
 // the same decisions in double: the domain, the degree-m parts v[m] = V_m(y) from the powers of
 // x1 and x2 (the terms in the library's order), then segment_verdict's Bernstein test.
-std::string is_inside_function(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
+std::string is_inside_function(const TwoState& spec, const CFamilyPrinter& pr,
                                const std::string& function) {
   const std::string& n = spec.name;
   const std::string real = pr.real();
@@ -689,19 +731,14 @@ std::string is_inside_function(const EvaluatorSpec& spec, const CFamilyPrinter& 
   return out + segment_statements(n, m);
 }
 
-}  // namespace
-
-std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& options) {
-  validate_evaluator_name(spec.name);
-  if (spec.V.degree() < 1) throw Error("codegen: the polynomial V has degree 0");
-  require_finite(spec.level, "the critical level");
-  require_finite(spec.sep_delta, "sep delta");
+// The 2-argument header (a validated spec of 2 states).
+std::string generate2(const TwoState& spec, const CodegenOptions& options) {
   const auto printer = make_printer(options.language, options.precision);
   const CFamilyPrinter& pr = *printer;
   const std::string& n = spec.name;
   const std::string real = pr.real();
   const bool is_double = options.precision == CodegenPrecision::kDouble;
-  const EvaluatorRange range = evaluator_range(spec, options.precision);
+  const EvaluatorRange range = range2(spec.V, spec.wrap, options.precision);
   const std::string guard = include_guard(n, options);
 
   std::string out = banner(spec, options, pr, range);
@@ -710,8 +747,8 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
   out += pr.real_constant(n + "_critical_level", spec.level);
   out += pr.real_constant(n + "_sep_delta", spec.sep_delta);
   out += pr.int_constant(n + "_degree", spec.V.degree());
-  out += pr.real_constant(n + "_delta_range", range.delta);
-  out += pr.real_constant(n + "_omega_range", range.omega);
+  out += pr.real_constant(n + "_delta_range", range.bounds[0]);
+  out += pr.real_constant(n + "_omega_range", range.bounds[1]);
 
   const int bias = is_double ? 1023 : 127;
   out += exponent_function(pr, n);
@@ -725,9 +762,9 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
   out += fmt::format(
       "  return {0}_exponent(delta) < {1} && {0}_exponent(delta - {0}_sep_delta) < {2} &&\n"
       "         {0}_exponent(omega) < {3};\n}}\n",
-      n, 2 * bias + 1, bias + range.delta_exponent, bias + range.omega_exponent);
+      n, 2 * bias + 1, bias + range.exponents[0], bias + range.exponents[1]);
 
-  // x1 = δ − δ_s, wrapped to (−π, π] (the same operations as shifted_delta).
+  // x1 = δ − δ_s, wrapped to (−π, π] (the same operations as shifted_coordinate).
   out += fmt::format("\n/* x1 = delta - delta_s{}. */\n",
                      spec.wrap ? ", wrapped to (-pi, pi]" : " (not wrapped)");
   out += pr.function_head(real, n + "_x1", real + " delta") + " {\n";
@@ -790,26 +827,6 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
   return out;
 }
 
-void write_evaluator(const std::string& path, const EvaluatorSpec& spec,
-                     const CodegenOptions& options) {
-  write_file_atomically(path, generate_evaluator(spec, options), "codegen");
-}
-
-bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision, double delta,
-                         double omega) {
-  const EvaluatorRange range = evaluator_range(spec, precision);
-  if (!(std::isfinite(delta) && std::abs(delta - spec.sep_delta) < range.delta &&
-        std::abs(omega) < range.omega))
-    return false;
-  if (spec.certified) return evaluator_is_inside_certified(spec, delta, omega);
-  return LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap, spec.domain}.contains(delta,
-                                                                                             omega);
-}
-
-// ---- n states (EvaluatorSpecN) ----
-
-namespace {
-
 using Monomials = std::vector<std::pair<MultiIndex, double>>;
 
 Monomials monomials_of(const PolynomialN& p) {
@@ -850,21 +867,45 @@ std::string nested_horner(const Monomials& terms, const CFamilyPrinter& pr) {
   return e.empty() ? pr.literal(0.0) : e;
 }
 
-void check_n_state(const EvaluatorSpecN& spec) {
+// The states of V, the equilibrium and the states' infos agree (every public entry point).
+void check_states(const EvaluatorSpec& spec) {
   const int n = spec.V.dimension();
   if (n < 1) throw Error("codegen: the polynomial V is empty");
-  if (spec.equilibrium.size() != n || static_cast<int>(spec.model.states.size()) != n)
+  if (spec.equilibrium.size() != n || static_cast<int>(spec.states.size()) != n)
     throw Error(
-        fmt::format("codegen: V has {} states but the equilibrium {} and the model {} numbers", n,
-                    spec.equilibrium.size(), spec.model.states.size()));
+        fmt::format("codegen: V has {} states but the equilibrium {} and the states {} numbers", n,
+                    spec.equilibrium.size(), spec.states.size()));
   for (Eigen::Index i = 0; i < spec.equilibrium.size(); ++i)
     require_finite(spec.equilibrium[i], "the equilibrium");
 }
 
-std::vector<std::optional<double>> periods_of(const EvaluatorModel& model) {
+std::vector<std::optional<double>> periods_of(const std::vector<StateInfo>& states) {
   std::vector<std::optional<double>> periods;
-  for (const auto& s : model.states) periods.push_back(s.period);
+  for (const auto& s : states) periods.push_back(s.period);
   return periods;
+}
+
+// The n-state NAME_range exponent e (see evaluator_range).
+int range_exponent(const PolynomialN& V, CodegenPrecision precision) {
+  const bool is_double = precision == CodegenPrecision::kDouble;
+  const double limit = (is_double ? 1024 : 128) - 16;
+  const Monomials terms = monomials_of(V);
+  // As range2: log2 of the largest term of V and ∇V at |x_i| < 2^e, plus log2 of the number of
+  // terms.
+  const auto fits = [&](int e) {
+    double worst = -1e300;
+    for (const auto& [alpha, c] : terms) {
+      const int top = *std::max_element(alpha.begin(), alpha.end());
+      worst = std::max(worst, std::log2(std::abs(c) * std::max(1, top)) + total_degree(alpha) * e);
+    }
+    return worst + std::log2(static_cast<double>(terms.size()) + 1) <= limit;
+  };
+  int e = is_double ? 26 : 12;
+  while (e >= 2 && !fits(e)) --e;
+  if (e < 2)
+    throw Error(fmt::format("codegen: V overflows {} already for |x| < 4 (coefficients too large)",
+                            is_double ? "double" : "float"));
+  return e;
 }
 
 // y (shifted coordinates) in a cell of B, by the header's operations: u_d = (y_d − min_d)/h_d in
@@ -885,75 +926,56 @@ bool in_certified_cell(const CertifiedRegionSpec& r, const double* y, size_t dim
 
 }  // namespace
 
-EvaluatorSpec EvaluatorSpecN::two_state() const {
-  check_n_state(*this);
-  if (V.dimension() != 2)
-    throw Error(fmt::format("codegen: two_state() of a {}-state V", V.dimension()));
-  const auto& s = model.states;
-  if (equilibrium[1] != 0.0 || s[1].period)
+void EvaluatorSpec::validate() const {
+  validate_evaluator_name(name);
+  check_states(*this);
+  if (V.degree() < 1) throw Error("codegen: the polynomial V has degree 0");
+  require_finite(level, "the critical level");
+  const int n = V.dimension();
+  if (n != 2 && !model)
     throw Error(fmt::format(
-        "codegen: the 2-argument header takes x2 = omega as is: state {} of model {} must be "
-        "0 at the equilibrium (it is {}) and not periodic",
-        s[1].name, model.name, equilibrium[1]));
-  if (s[0].period && std::abs(*s[0].period - 2 * kPi) > 1e-12)
+        "codegen: model (its name and description) must be given for a V of {} states", n));
+  if (n != 2) return;
+  const std::string of = model ? "model " + model->name : std::string("the GFL converter's PLL");
+  if (equilibrium[1] != 0.0 || states[1].period)
     throw Error(fmt::format(
-        "codegen: the 2-argument header wraps delta with period 2 pi; state {} of model {} has "
-        "period {}",
-        s[0].name, model.name, *s[0].period));
-  EvaluatorSpec two;
-  two.V = Polynomial2(V.degree());
-  for (const auto& t : V.terms()) two.V.at(t.alpha[0], t.alpha[1]) = t.value;
-  two.level = level;
-  two.sep_delta = equilibrium[0];
-  two.name = name;
-  two.method = method;
-  two.inputs = inputs;
-  two.parameters = parameters;
-  two.wrap = s[0].period.has_value();
-  two.model = model;
-  two.certified = certified;
-  two.domain = level_domain(V, level_radius);
-  return two;
+        "codegen: the 2-argument header takes x2 = omega as is: state {} of {} must be 0 at the "
+        "equilibrium (it is {}) and not periodic",
+        states[1].name, of, equilibrium[1]));
+  if (states[0].period && std::abs(*states[0].period - 2 * kPi) > 1e-12)
+    throw Error(fmt::format(
+        "codegen: the 2-argument header wraps delta with period 2 pi; state {} of {} has period {}",
+        states[0].name, of, *states[0].period));
 }
 
-int evaluator_range_exponent(const EvaluatorSpecN& spec, CodegenPrecision precision) {
-  check_n_state(spec);
-  const bool is_double = precision == CodegenPrecision::kDouble;
-  const double limit = (is_double ? 1024 : 128) - 16;
-  const Monomials terms = monomials_of(spec.V);
-  // As evaluator_range: log2 of the largest term of V and ∇V at |x_i| < 2^e, plus log2 of the
-  // number of terms.
-  const auto fits = [&](int e) {
-    double worst = -1e300;
-    for (const auto& [alpha, c] : terms) {
-      const int top = *std::max_element(alpha.begin(), alpha.end());
-      worst = std::max(worst, std::log2(std::abs(c) * std::max(1, top)) + total_degree(alpha) * e);
-    }
-    return worst + std::log2(static_cast<double>(terms.size()) + 1) <= limit;
-  };
-  int e = is_double ? 26 : 12;
-  while (e >= 2 && !fits(e)) --e;
-  if (e < 2)
-    throw Error(fmt::format("codegen: V overflows {} already for |x| < 4 (coefficients too large)",
-                            is_double ? "double" : "float"));
-  return e;
+EvaluatorRange evaluator_range(const EvaluatorSpec& spec, CodegenPrecision precision) {
+  check_states(spec);
+  const int n = spec.V.dimension();
+  if (n == 2)
+    return range2(dense2(spec.V, "codegen"), spec.states[0].period.has_value(), precision);
+  const int e = range_exponent(spec.V, precision);
+  EvaluatorRange r;
+  r.exponents.assign(static_cast<size_t>(n), e);
+  r.bounds.assign(static_cast<size_t>(n), std::ldexp(1.0, e));
+  bool periodic = false;
+  for (const auto& s : spec.states) periodic = periodic || s.period.has_value();
+  if (periodic)
+    r.wrap_error = 4 * (precision == CodegenPrecision::kDouble ? 0x1p-53 : 0x1p-24) * r.bounds[0];
+  return r;
 }
 
-std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions& options) {
-  validate_evaluator_name(spec.name);
-  check_n_state(spec);
-  if (spec.V.dimension() == 2) return generate_evaluator(spec.two_state(), options);
-  if (spec.V.degree() < 1) throw Error("codegen: the polynomial V has degree 0");
-  require_finite(spec.level, "the critical level");
+std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& options) {
+  spec.validate();
+  if (spec.V.dimension() == 2) return generate2(two_argument(spec), options);
   const auto printer = make_printer(options.language, options.precision);
   const CFamilyPrinter& pr = *printer;
   const std::string& n = spec.name;
   const std::string real = pr.real();
   const int dim = spec.V.dimension();
   const bool is_double = options.precision == CodegenPrecision::kDouble;
-  const int e = evaluator_range_exponent(spec, options.precision);
+  const int e = range_exponent(spec.V, options.precision);
   const double range = std::ldexp(1.0, e);
-  const auto& states = spec.model.states;
+  const auto& states = spec.states;
 
   // Banner.
   std::string states_text, periodic_text;
@@ -974,7 +996,7 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
       " * in y = x - {n}_equilibrium{} (nested Horner).\n"
       " * {n}{decision} is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
       " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n{warning}",
-      spec.model.name, dim, spec.method, pr.language_name(), real, spec.model.description,
+      spec.model->name, dim, spec.method, pr.language_name(), real, spec.model->description,
       periodic_text.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]", fmt::arg("n", n),
       fmt::arg("decision", decision_suffix(spec.certified)),
       fmt::arg("warning", sampled_warning(spec.certified, n)),
@@ -989,7 +1011,7 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
                                  "warning below)\n",
                                  n)));
   std::vector<std::pair<std::string, std::string>> rows = {
-      {"model", spec.model.name},
+      {"model", spec.model->name},
       {"states", states_text},
       {"method", spec.method},
       {"degree", std::to_string(spec.V.degree())}};
@@ -1081,7 +1103,7 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
     for (const auto& t : spec.V.terms())
       if (total_degree(t.alpha) < 2) low.emplace_back(total_degree(t.alpha), t.value);
     require_second_order(low);
-    out += segment_helpers(pr, n, m, level_domain(spec.V, spec.level_radius));
+    out += segment_helpers(pr, n, m, spec.domain);
     out += segment_comment(n, "y = x - equilibrium (wrapped)");
     out += pr.function_head(pr.bool_type(), n + "_is_inside_sampled", xs) + " {\n";
     out += fmt::format(
@@ -1141,45 +1163,43 @@ std::string generate_evaluator(const EvaluatorSpecN& spec, const CodegenOptions&
   return out;
 }
 
-void write_evaluator(const std::string& path, const EvaluatorSpecN& spec,
+void write_evaluator(const std::string& path, const EvaluatorSpec& spec,
                      const CodegenOptions& options) {
   write_file_atomically(path, generate_evaluator(spec, options), "codegen");
 }
 
-bool evaluator_is_inside(const EvaluatorSpecN& spec, CodegenPrecision precision,
+LyapunovRegion evaluator_region(const EvaluatorSpec& spec) {
+  check_states(spec);
+  std::vector<std::optional<double>> periods = periods_of(spec.states);
+  if (spec.V.dimension() == 2 && periods[0]) periods[0] = 2 * kPi;  // the 2-argument NAME_x1
+  return {spec.V, spec.level, spec.equilibrium, periods, spec.domain};
+}
+
+bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision,
                          const Eigen::VectorXd& x) {
-  check_n_state(spec);
-  if (spec.V.dimension() == 2) return evaluator_is_inside(spec.two_state(), precision, x[0], x[1]);
+  check_states(spec);
   if (x.size() != spec.V.dimension())
     throw Error(
         fmt::format("codegen: a state of {} numbers for {} states", x.size(), spec.V.dimension()));
-  const double range = std::ldexp(1.0, evaluator_range_exponent(spec, precision));
+  const EvaluatorRange range = evaluator_range(spec, precision);
   for (Eigen::Index i = 0; i < x.size(); ++i)
-    if (!(std::isfinite(x[i]) && std::abs(x[i] - spec.equilibrium[i]) < range)) return false;
+    if (!(std::isfinite(x[i]) &&
+          std::abs(x[i] - spec.equilibrium[i]) < range.bounds[static_cast<size_t>(i)]))
+      return false;
   if (spec.certified) return evaluator_is_inside_certified(spec, x);
-  return LyapunovRegionN{spec.V, spec.level, spec.equilibrium, periods_of(spec.model),
-                         spec.level_radius}
-      .contains(x);
+  return evaluator_region(spec).contains(x);
 }
 
-bool evaluator_is_inside_certified(const EvaluatorSpec& spec, double delta, double omega) {
-  if (!spec.certified) return false;
-  const double x1 = shifted_delta(delta, spec.sep_delta, spec.wrap);
-  const double y[2] = {x1, omega};
-  return in_certified_cell(*spec.certified, y, 2) &&
-         spec.V.value(x1, omega) <= spec.certified->level;
-}
-
-bool evaluator_is_inside_certified(const EvaluatorSpecN& spec, const Eigen::VectorXd& x) {
-  check_n_state(spec);
+bool evaluator_is_inside_certified(const EvaluatorSpec& spec, const Eigen::VectorXd& x) {
+  check_states(spec);
   if (x.size() != spec.V.dimension())
     throw Error(
         fmt::format("codegen: a state of {} numbers for {} states", x.size(), spec.V.dimension()));
-  if (spec.V.dimension() == 2) return evaluator_is_inside_certified(spec.two_state(), x[0], x[1]);
   if (!spec.certified) return false;
-  const Eigen::VectorXd y = shifted_state(x, spec.equilibrium, periods_of(spec.model));
+  const LyapunovRegion region = evaluator_region(spec);
+  const Eigen::VectorXd y = shifted_state(x, region.equilibrium, region.periods);
   return in_certified_cell(*spec.certified, y.data(), static_cast<size_t>(y.size())) &&
-         spec.V.value(y) <= spec.certified->level;
+         region.value(x) <= spec.certified->level;
 }
 
 }  // namespace lyapkit

@@ -44,7 +44,8 @@ EcctRegion sampled_ecct_region(const FaultScenario& scenario, const PolynomialN&
   if (!std::isfinite(c)) throw Error(fmt::format("ecct: critical level must be finite, got {}", c));
   std::vector<std::optional<double>> periods;
   for (const StateInfo& s : scenario.stage(Stage::kPostFault).states()) periods.push_back(s.period);
-  const LyapunovRegionN region{V, c, scenario.post_fault_equilibrium(), periods, radius};
+  const LyapunovRegion region{V, c, scenario.post_fault_equilibrium(), periods,
+                              level_domain(V, radius)};
   return {[region](const Eigen::VectorXd& x) { return region.contains(x); },
           fmt::format("the sampled region {{V <= {:g}}} (segment test, not proved)", c)};
 }

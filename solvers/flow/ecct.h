@@ -60,7 +60,7 @@ struct EcctRegion {
   static EcctRegion level_crossing(ScalarField V, double c);
 };
 
-// The sampled region of V at c (LyapunovRegionN::contains with the post-fault stage's periods
+// The sampled region of V at c (LyapunovRegion::contains with the post-fault stage's periods
 // and the level search's radius: the decision of NAME_is_inside_sampled). Throws Error for V of
 // another dimension or c not finite.
 EcctRegion sampled_ecct_region(const FaultScenario& scenario, const PolynomialN& V, double c,

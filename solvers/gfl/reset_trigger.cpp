@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 
 namespace lyapkit {
@@ -14,16 +15,16 @@ std::optional<double> ResetTrigger::level() const {
 }
 
 double ResetTrigger::value(double delta, double omega) const {
-  return spec.V.value(shifted_delta(delta, spec.sep_delta, spec.wrap), omega);
+  return evaluator_region(spec).value(Eigen::Vector2d(delta, omega));
 }
 
 bool ResetTrigger::inside(double delta, double omega) const {
   if (region == TriggerRegion::kCertified && !spec.certified) return false;
-  return evaluator_is_inside(spec, CodegenPrecision::kDouble, delta, omega);
+  return evaluator_is_inside(spec, CodegenPrecision::kDouble, Eigen::Vector2d(delta, omega));
 }
 
 bool ResetTrigger::inside_sampled(double delta, double omega) const {
-  return LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap}.contains(delta, omega);
+  return evaluator_region(spec).contains(Eigen::Vector2d(delta, omega));
 }
 
 ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubov,
@@ -31,9 +32,7 @@ ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubo
   if (!zubov.level.c)
     throw Error("simulate: the Zubov V has no finite critical level: " + zubov.level.message);
   ResetTrigger trigger;
-  trigger.spec.V = zubov.zu.V;
-  trigger.spec.level = *zubov.level.c;
-  trigger.spec.sep_delta = model.sep_delta();
+  trigger.spec = gfl_evaluator_spec(graded(zubov.zu.V), *zubov.level.c, model.sep_delta());
   trigger.region = region;
   trigger.level_verified = zubov.level.verified;
   trigger.level_message = zubov.level.message;

@@ -288,7 +288,7 @@ class Simulator {
     r_.final_state = {y_[0], r_.trace.back().omega};
     const int k_end = sep_index(y_[0]);
     r_.slips = std::abs(k_end - slip_reference_.value_or(0));
-    r_.final_offset = shifted_delta(y_[0], sep_);
+    r_.final_offset = shifted_coordinate(y_[0], sep_, 2 * kPi);
     r_.lvrt_at_end = lvrt_active_;
     r_.decided = decided_;
     r_.synchronized = window_ok_;

@@ -282,7 +282,11 @@ AtrmAssessmentN assess_atrm(const ModelFile& model, const AtrmNResult& result,
                                         scenario.post_fault_equilibrium(), options.reference);
   // Not wrapped: the reference counts a point settling on the SEP shifted by a period as not
   // settled (as assess_zubov).
-  const LyapunovRegionN region{shown.V, result.k0, scenario.post_fault_equilibrium(), {}};
+  const LyapunovRegion region{shown.V,
+                              result.k0,
+                              scenario.post_fault_equilibrium(),
+                              {},
+                              level_domain(shown.V, kLevelRadius)};
   a.coverage =
       sample_coverage(a.reference, [&](const Eigen::VectorXd& x) { return region.contains(x); });
   return a;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 #include "symbolic/dynamics.h"
 
 namespace lyapkit {
@@ -63,13 +64,13 @@ double verified_level(const std::optional<double>& c, bool level_verified, const
 EvaluatorSpec zubov_evaluator_spec(const GflModel& model, const ZubovLyapunov& build,
                                    const ZubovLyapunovOptions& options) {
   const auto& q = options.phi;
-  EvaluatorSpec spec;
-  spec.level = verified_level(
-      build.level.c, build.level.verified,
-      fmt::format("Zubov V^({}) with phi = ({:g}, {:g}, {:g})", options.degree, q[0], q[1], q[2]),
-      build.level.message);
-  spec.V = build.zu.V;
-  spec.sep_delta = model.sep_delta();
+  EvaluatorSpec spec =
+      gfl_evaluator_spec(graded(build.zu.V),
+                         verified_level(build.level.c, build.level.verified,
+                                        fmt::format("Zubov V^({}) with phi = ({:g}, {:g}, {:g})",
+                                                    options.degree, q[0], q[1], q[2]),
+                                        build.level.message),
+                         model.sep_delta());
   spec.method = "zubov";
   spec.inputs = {
       {"phi",

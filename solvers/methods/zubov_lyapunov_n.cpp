@@ -90,27 +90,32 @@ ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& buil
   }
   // Not wrapped: the reference counts a point settling on the SEP shifted by a period as not
   // settled, so the region is the star-shaped part about the SEP itself.
-  const LyapunovRegionN region{build.zu.V, *build.level.c, scenario.post_fault_equilibrium(), {}};
+  const LyapunovRegion region{build.zu.V,
+                              *build.level.c,
+                              scenario.post_fault_equilibrium(),
+                              {},
+                              level_domain(build.zu.V, kLevelRadius)};
   a.coverage =
       sample_coverage(a.reference, [&](const Eigen::VectorXd& x) { return region.contains(x); });
   return a;
 }
 
-EvaluatorSpecN zubov_evaluator_spec(const ModelFile& model, const ZubovLyapunovN& build,
-                                    const ZubovLyapunovNOptions& options) {
+EvaluatorSpec zubov_evaluator_spec(const ModelFile& model, const ZubovLyapunovN& build,
+                                   const ZubovLyapunovNOptions& options) {
   std::string phi;
   for (size_t k = 0; k < build.phi.size(); ++k)
     phi += (k ? ", " : "") + fmt::format("{}", build.phi[k]);
-  EvaluatorSpecN spec;
+  EvaluatorSpec spec;
   spec.level = verified_level(
       build.level.c, build.level.verified,
       fmt::format("Zubov V^({}) of model {} with phi = ({})", options.degree, model.name(), phi),
       build.level.message);
   spec.V = build.zu.V;
   spec.equilibrium = model.scenario().post_fault_equilibrium();
-  spec.level_radius = options.level.radius;
+  spec.domain = level_domain(spec.V, options.level.radius);
   const System& post = model.scenario().stage(Stage::kPostFault);
-  spec.model = {model.name(), model.description(), post.states()};
+  spec.states = post.states();
+  spec.model = EvaluatorModel{model.name(), model.description()};
   spec.method = "zubov";
   spec.inputs = {
       {"model file", model.source()},

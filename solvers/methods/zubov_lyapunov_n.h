@@ -84,7 +84,7 @@ ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunovN& buil
 // parameters, and the banner inputs (model file, φ, arithmetic, level status and directions).
 // Name "lyapkit_v" until the caller sets spec.name. Throws Error as verified_level when the
 // level is not verified.
-EvaluatorSpecN zubov_evaluator_spec(const ModelFile& model, const ZubovLyapunovN& build,
-                                    const ZubovLyapunovNOptions& options);
+EvaluatorSpec zubov_evaluator_spec(const ModelFile& model, const ZubovLyapunovN& build,
+                                   const ZubovLyapunovNOptions& options);
 
 }  // namespace lyapkit

@@ -18,6 +18,7 @@
 #include "lib/error.h"
 #include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify.h"
 #include "solvers/certify/certify_n.h"
@@ -193,7 +194,8 @@ TEST(CliCodegenCertified, UncertifiedHeaderHasOnlyTheSampledTest) {
 
   const GflModel model{Params{}};
   const ZubovLyapunov z = build_zubov_lyapunov(model, ZubovLyapunovOptions{}, "test");
-  const LyapunovRegion segment{z.zu.V, *z.level.c, model.sep_delta(), true};
+  const LyapunovRegion segment =
+      evaluator_region(gfl_evaluator_spec(graded(z.zu.V), *z.level.c, model.sep_delta()));
   const StateBox box{{{model.sep_delta(), 3.5}, {0.0, 40.0}}};
   const std::string out = run_header(dir, header, "lks", box, {"_is_inside_sampled"});
   ASSERT_EQ(out.size(), static_cast<size_t>(kStates));
@@ -201,7 +203,8 @@ TEST(CliCodegenCertified, UncertifiedHeaderHasOnlyTheSampledTest) {
   int disagree = 0;
   for (int k = 0; k < kStates; ++k) {
     const std::vector<double> x = box.draw(s);
-    if ((out[static_cast<size_t>(k)] == '1') != segment.contains(x[0], x[1])) ++disagree;
+    if ((out[static_cast<size_t>(k)] == '1') != segment.contains(Eigen::Vector2d(x[0], x[1])))
+      ++disagree;
   }
   EXPECT_EQ(disagree, 0);
 }
@@ -309,7 +312,7 @@ TEST(CliCodegenCertified, ThreeStateHeaderAgreesWithItsCertificate) {
         std::string("p3_certified_x3_min")})
     EXPECT_NE(text.find(key), std::string::npos) << key;
 
-  EvaluatorSpecN spec = zubov_evaluator_spec(model, z, zo);  // the library's decision
+  EvaluatorSpec spec = zubov_evaluator_spec(model, z, zo);  // the library's decision
   add_certified_region(spec, cert);
   const Eigen::VectorXd sep = model.scenario().post_fault_equilibrium();
   // B's box is about ±1.2 rad × ±3.1 rad/s × ±8.9; θ over more than a period tests the wrap.

@@ -99,11 +99,11 @@ std::vector<Evaluated> compile_and_run(const TempDir& dir, const std::string& na
 
 // The library's V for a model file and its header spec (the CLI's default options), with the
 // certified region when `certified` (as codegen writes it without --uncertified).
-EvaluatorSpecN library_spec(const std::string& path, int degree, bool certified) {
+EvaluatorSpec library_spec(const std::string& path, int degree, bool certified) {
   const ModelFile model = ModelFile::load(path);
   ZubovLyapunovNOptions options;
   options.degree = degree;
-  EvaluatorSpecN spec =
+  EvaluatorSpec spec =
       zubov_evaluator_spec(model, build_zubov_lyapunov(model, options, "test"), options);
   if (certified) certify_evaluator(model, spec);
   return spec;
@@ -142,11 +142,11 @@ std::vector<Eigen::VectorXd> random_states(const Eigen::VectorXd& sep, const Eig
 
 // The header agrees with the library: value and gradient to 1e-12 Σ|terms| (double rounding
 // over at most a few hundred operations), and the same is_inside decision.
-void expect_header_agrees(const EvaluatorSpecN& spec, const std::vector<Evaluated>& got,
+void expect_header_agrees(const EvaluatorSpec& spec, const std::vector<Evaluated>& got,
                           const std::vector<Eigen::VectorXd>& states, int* inside_count) {
   constexpr double kRounding = 1e-12;
   std::vector<std::optional<double>> periods;
-  for (const auto& s : spec.model.states) periods.push_back(s.period);
+  for (const auto& s : spec.states) periods.push_back(s.period);
   for (size_t k = 0; k < got.size() && k < states.size(); ++k) {
     const Eigen::VectorXd y = shifted_state(states[k], spec.equilibrium, periods);
     const auto [v, g] = spec.V.value_and_gradient(y);
@@ -189,7 +189,7 @@ TEST(CliZubovModel, ThreeStatePllWithFilterGivesASampledLevel) {
   EXPECT_NE(j.at("reference").at("method").get<std::string>().find("simulation"),
             std::string::npos);
   // c is the library's level for the same V (the same computation, deterministic).
-  const EvaluatorSpecN spec = library_spec(kLpf, 10, false);
+  const EvaluatorSpec spec = library_spec(kLpf, 10, false);
   EXPECT_NEAR(sampled.at("c").get<double>(), spec.level, 1e-12 * spec.level);
 }
 
@@ -304,7 +304,7 @@ TEST(CliZubovModel, ThreeStateHeaderCompilesAndAgreesWithTheLibrary) {
         "LYAPKIT_EVALUATOR_lpf_CPP17_DOUBLE_H"})
     EXPECT_NE(header.find(text), std::string::npos) << text;
   EXPECT_EQ(header.find("GFL converter's PLL ("), std::string::npos);  // not the built-in banner
-  const EvaluatorSpecN spec = library_spec(kLpf, 10, false);
+  const EvaluatorSpec spec = library_spec(kLpf, 10, false);
   Eigen::VectorXd half(3);
   half << 2.5, 40.0, 5.0;  // a box around the SEP larger than the region in every state
   const auto states = random_states(spec.equilibrium, half, 400);
@@ -348,7 +348,7 @@ TEST(CliZubovModel, ReadmeOwnModelGoesToACompiledHeaderThatDecidesLikeTheLibrary
     ASSERT_EQ(r.status, 0) << args << "\n" << r.err;
     EXPECT_FALSE(r.out.empty()) << args;
   }
-  const EvaluatorSpecN spec = library_spec(dir.file("pendulum.toml").string(), 10, true);
+  const EvaluatorSpec spec = library_spec(dir.file("pendulum.toml").string(), 10, true);
   Eigen::VectorXd half(2);
   half << 3.5, 8.0;
   const auto states = random_states(spec.equilibrium, half, 400);

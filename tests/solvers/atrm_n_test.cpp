@@ -68,7 +68,7 @@ bool settles(const Field& post, const State& x0, const State& sep) {
 
 // Points of the region {V ≤ k0} (star-shaped part about the SEP): on `rays` random directions
 // (scaled by the box), fractions 0.3, 0.6, 0.95 of the way to the region's edge.
-std::vector<State> points_inside(const LyapunovRegionN& region, const State& scale, int rays) {
+std::vector<State> points_inside(const LyapunovRegion& region, const State& scale, int rays) {
   std::mt19937 rng(11);
   std::normal_distribution<double> g;
   std::vector<State> out;
@@ -116,7 +116,7 @@ TEST(AtrmN, ThreeStateRegionIsALyapunovRegionWhosePointsSettle) {
   const State sep = model.scenario().post_fault_equilibrium();
   const Field post = lpf_field(Stage::kPostFault);
   EXPECT_LT(post(sep).norm(), 1e-9);  // the file's SEP is the test's equilibrium
-  const LyapunovRegionN region{x.V, r.k0, sep, {}};
+  const LyapunovRegion region{x.V, r.k0, sep, {}, level_domain(x.V, kLevelRadius)};
   const auto points = points_inside(region, State((State(3) << 1.0, 100.0, 10.0).finished()), 20);
   for (const State& p : points) {
     // V̇ by a central difference along the test's own field (not the library's gradient).
@@ -138,7 +138,7 @@ TEST(AtrmN, FirstExpansionIsTheStartComposedWithTheFlow) {
   // Near the origin the degree-N truncation error of V_t = V0∘Φ_t is O(|x|^(N+1)): on
   // {V0 = 1e-4 k0} (1 % of the start region's size) it is about 1e-2^(N−1) of V.
   constexpr double kRelation = 1e-4;
-  const LyapunovRegionN start{r.V0, r.k0, sep, {}};
+  const LyapunovRegion start{r.V0, r.k0, sep, {}, level_domain(r.V0, kLevelRadius)};
   std::mt19937 rng(5);
   std::normal_distribution<double> g;
   for (int k = 0; k < 20; ++k) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "lib/gfl/model.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/domain/reference_domain_n.h"
 #include "solvers/flow/classify.h"
@@ -50,10 +51,10 @@ EvaluatorSpec certified_spec(const GflModel& model, const Setting& s) {
   o.degree = s.degree;
   o.phi = s.phi;
   const ZubovLyapunov build = build_zubov_lyapunov(model, o, "test");
-  EvaluatorSpec spec;
-  spec.V = build.zu.V;
-  spec.level = verified_level(build.level.c, build.level.verified, s.name, build.level.message);
-  spec.sep_delta = model.sep_delta();
+  EvaluatorSpec spec = gfl_evaluator_spec(
+      graded(build.zu.V),
+      verified_level(build.level.c, build.level.verified, s.name, build.level.message),
+      model.sep_delta());
   certify_evaluator(model, spec);
   return spec;
 }
@@ -72,7 +73,8 @@ Count check_gfl(const Setting& s) {
   for (int i = 1; i <= kSamples; ++i) {
     const double delta = kDeltaLo + (kDeltaHi - kDeltaLo) * halton(i, 2);
     const double omega = kOmegaLo + (kOmegaHi - kOmegaLo) * halton(i, 3);
-    if (!evaluator_is_inside(spec, CodegenPrecision::kDouble, delta, omega)) continue;
+    if (!evaluator_is_inside(spec, CodegenPrecision::kDouble, Eigen::Vector2d(delta, omega)))
+      continue;
     ++n.accepted;
     // The header wraps δ − δ_s into (−π, π]: the state's own SEP is δ_s + 2πk.
     const int k = static_cast<int>(std::lround((delta - model.sep_delta()) / (2 * kPi)));
@@ -113,8 +115,9 @@ TEST(CertifiedDecision, PaperRegionShrinksByAtMostFivePercent) {
   const GflModel model{Params{}};
   const EvaluatorSpec spec = certified_spec(model, {"M = 16", 16, {1, 0, 0.05}, {}});
   ASSERT_TRUE(spec.certified.has_value());
-  const double sampled = sublevel_area(spec.V, spec.level);
-  const double certified = sublevel_area(spec.V, spec.certified->level);
+  const Polynomial2 V = dense2(spec.V, "test");
+  const double sampled = sublevel_area(V, spec.level);
+  const double certified = sublevel_area(V, spec.certified->level);
   EXPECT_GE(certified, 0.95 * sampled) << certified << " vs " << sampled << " rad^2/s";
   EXPECT_LE(certified, sampled * (1 + 1e-12));
 }
@@ -146,7 +149,7 @@ TEST(CertifiedDecision, NoAcceptedStateOfAModelFileSlips) {
     const ModelFile model = model_file(name);
     ZubovLyapunovNOptions o;
     o.degree = default_certify_degree(model);
-    EvaluatorSpecN spec = zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "test"), o);
+    EvaluatorSpec spec = zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "test"), o);
     certify_evaluator(model, spec);
     const FaultScenario& scenario = model.scenario();
     const System& post = scenario.stage(Stage::kPostFault);

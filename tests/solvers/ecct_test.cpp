@@ -183,7 +183,7 @@ TEST(Ecct, RejectsBadInput) {
 
 // The header `codegen --model` writes for a model file (certified region) and its certificate.
 struct CertifiedHeader {
-  EvaluatorSpecN spec;
+  EvaluatorSpec spec;
   CertifyResultN certificate;
 };
 CertifiedHeader certified_header(const ModelFile& model) {

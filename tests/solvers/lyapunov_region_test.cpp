@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "lib/poly/two_variable.h"
 #include "lib/units.h"
 #include "solvers/domain/trm.h"
 #include "solvers/flow/classify.h"
@@ -25,21 +26,32 @@
 namespace lyapkit {
 namespace {
 
+// The built-in GFL's region of V at c: x1 = δ − δ_s wrapped with period 2π, x2 = ω, the level
+// search's box domain.
+LyapunovRegion gfl_region(const Polynomial2& V, double c, double sep_delta) {
+  return {graded(V),
+          c,
+          Eigen::Vector2d(sep_delta, 0.0),
+          {2 * kPi, std::nullopt},
+          box_domain(kLevelDeltaMax, kLevelOmegaMax)};
+}
+
 TEST(LyapunovRegion, IsInsideTheExactDomainAndRejectsFarValleys) {
   const GflModel model{Params{}};
   const ZubovLyapunov zubov = build_zubov_lyapunov(model, {}, "test");  // M = 16, φ = (1, 0, 0.05)
   ASSERT_TRUE(zubov.level.verified);
-  const LyapunovRegion region{zubov.zu.V, *zubov.level.c, model.sep_delta(), true};
+  const LyapunovRegion region = gfl_region(zubov.zu.V, *zubov.level.c, model.sep_delta());
   const StabilityDomain domain = trm(model);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> dx(-kPi, kPi), w(-40.0, 40.0);
   int inside = 0, valleys = 0;
   for (int k = 0; k < 20000; ++k) {
     const double delta = model.sep_delta() + dx(rng), omega = w(rng);
-    if (region.contains(delta, omega)) {
+    if (region.contains(Eigen::Vector2d(delta, omega))) {
       ++inside;
       EXPECT_TRUE(domain.contains({delta, omega})) << delta << ", " << omega;
-    } else if (region.value(delta, omega) <= region.c && !domain.contains({delta, omega})) {
+    } else if (region.value(Eigen::Vector2d(delta, omega)) <= region.c &&
+               !domain.contains({delta, omega})) {
       ++valleys;  // V ≤ c, yet outside the true domain: a plain sublevel test would be wrong
     }
   }
@@ -48,10 +60,10 @@ TEST(LyapunovRegion, IsInsideTheExactDomainAndRejectsFarValleys) {
 }
 
 TEST(LyapunovRegion, WrapsTheAngleToMinusPiPi) {
-  EXPECT_NEAR(shifted_delta(1.0 + kPi, 1.0), kPi, 1e-15);
-  EXPECT_NEAR(shifted_delta(1.0 + kPi + 1e-9, 1.0), -kPi + 1e-9, 1e-12);
-  EXPECT_NEAR(shifted_delta(1.0 + 0.5 + 4 * kPi, 1.0), 0.5, 1e-14);
-  EXPECT_DOUBLE_EQ(shifted_delta(5.0, 1.0, false), 4.0);
+  EXPECT_NEAR(shifted_coordinate(1.0 + kPi, 1.0, 2 * kPi), kPi, 1e-15);
+  EXPECT_NEAR(shifted_coordinate(1.0 + kPi + 1e-9, 1.0, 2 * kPi), -kPi + 1e-9, 1e-12);
+  EXPECT_NEAR(shifted_coordinate(1.0 + 0.5 + 4 * kPi, 1.0, 2 * kPi), 0.5, 1e-14);
+  EXPECT_DOUBLE_EQ(shifted_coordinate(5.0, 1.0, std::nullopt), 4.0);
 }
 
 // The extreme of p on [0, 1]: 10001 samples, each interior local extreme of the samples then
@@ -140,17 +152,18 @@ TEST(LyapunovRegion, GflSettingsOfIssue21AcceptOnlyStatesThatSettle) {
     zo.phi = setting.phi;
     const ZubovLyapunov zubov = build_zubov_lyapunov(model, zo, "test");
     ASSERT_TRUE(zubov.level.c) << zubov.level.message;
-    const LyapunovRegion region{zubov.zu.V, *zubov.level.c, model.sep_delta(), true};
-    EXPECT_FALSE(region.contains(setting.quoted[0], setting.quoted[1]))
+    const LyapunovRegion region = gfl_region(zubov.zu.V, *zubov.level.c, model.sep_delta());
+    EXPECT_FALSE(region.contains(setting.quoted))
         << "M = " << setting.degree << ": (" << setting.quoted.transpose() << ")";
     std::mt19937_64 rng(setting.degree);
     std::uniform_real_distribution<double> dx(-4.0, 8.0), w(-60.0, 60.0);
     int accepted = 0;
     for (int k = 0; k < 3000; ++k) {
       const double delta = model.sep_delta() + dx(rng), omega = w(rng);
-      if (!region.contains(delta, omega)) continue;
+      if (!region.contains(Eigen::Vector2d(delta, omega))) continue;
       ++accepted;
-      const double start = model.sep_delta() + shifted_delta(delta, model.sep_delta());
+      const double start =
+          model.sep_delta() + shifted_coordinate(delta, model.sep_delta(), 2 * kPi);
       const Outcome fate = test::classify_post_fault(model, {start, omega});
       EXPECT_TRUE(fate.settled && fate.sep_index == 0)
           << "M = " << setting.degree << ": (" << delta << ", " << omega << ") accepted, "
@@ -198,8 +211,9 @@ void expect_accepted_states_settle(const std::string& name, const Eigen::Vector2
   const Eigen::VectorXd& sep = scenario.post_fault_equilibrium();
   std::vector<std::optional<double>> periods;
   for (const StateInfo& s : post.states()) periods.push_back(s.period);
-  const LyapunovRegionN region{build.zu.V, *build.level.c, sep, periods, zo.level.radius};
-  const EvaluatorSpecN spec = zubov_evaluator_spec(model, build, zo);
+  const LyapunovRegion region{build.zu.V, *build.level.c, sep, periods,
+                              level_domain(build.zu.V, zo.level.radius)};
+  const EvaluatorSpec spec = zubov_evaluator_spec(model, build, zo);
   int accepted = 0;
   for (const Eigen::VectorXd& x : model_states(sep, half, quoted)) {
     const bool inside = region.contains(x);
@@ -224,14 +238,14 @@ void expect_accepted_states_settle(const std::string& name, const Eigen::Vector2
   }
 }
 
-TEST(LyapunovRegionN, SmibAcceptsOnlyStatesThatSettleAndNoFarOnes) {
+TEST(LyapunovRegion, SmibAcceptsOnlyStatesThatSettleAndNoFarOnes) {
   // (δ_s, 5000): V on the segment reaches 1.027 > c = 0.720; |ω| in [2e3, 1e6] was accepted.
   const double sep = ModelFile::load(model_path("smib")).scenario().post_fault_equilibrium()[0];
   expect_accepted_states_settle("smib", {6.0, 15.0},
                                 {{sep, 5000.0}, {sep, 2e3}, {sep, -2e3}, {sep, 1e6}}, 500);
 }
 
-TEST(LyapunovRegionN, VanDerPolAcceptsOnlyStatesThatSettleAndNoFarOnes) {
+TEST(LyapunovRegion, VanDerPolAcceptsOnlyStatesThatSettleAndNoFarOnes) {
   // V = −6605 at the first (its trajectory reaches |x| = 100 at t = 1.19 s); the second far
   // outside the level's domain.
   expect_accepted_states_settle("vanderpol", {4.0, 4.0},

@@ -73,7 +73,11 @@ TEST(ZubovLyapunovN, VanDerPolRegionsLieInsideTheLimitCycle) {
     options.degree = degree;
     const ZubovLyapunovN build = build_zubov_lyapunov(model, options, "test");
     ASSERT_TRUE(build.verdict().verified) << "M = " << degree << ": " << build.level.message;
-    const LyapunovRegionN region{build.zu.V, *build.level.c, Eigen::Vector2d::Zero(), {}};
+    const LyapunovRegion region{build.zu.V,
+                                *build.level.c,
+                                Eigen::Vector2d::Zero(),
+                                {},
+                                level_domain(build.zu.V, kLevelRadius)};
     // The boundary of the star-shaped region on 720 rays: the first exit from V <= c.
     for (int k = 0; k < 720; ++k) {
       const double angle = 2 * M_PI * k / 720;

@@ -24,6 +24,7 @@
 #include "lib/error.h"
 #include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
+#include "lib/poly/two_variable.h"
 #include "lib/units.h"
 #include "lib/version.h"
 #include "solvers/level/critical_level.h"
@@ -50,13 +51,11 @@ constexpr int kStates = 1500;
 // Exact text on a tiny polynomial: V = 0.5 x1² − 0.1 x1 x2 + 3 x2², c = 1.5, δ_s = 0.75.
 
 EvaluatorSpec tiny_spec() {
-  EvaluatorSpec spec;
-  spec.V = Polynomial2(2);
-  spec.V.at(2, 0) = 0.5;
-  spec.V.at(1, 1) = -0.1;
-  spec.V.at(0, 2) = 3.0;
-  spec.level = 1.5;
-  spec.sep_delta = 0.75;
+  PolynomialN V(2, 2);
+  V.at({2, 0}) = 0.5;
+  V.at({1, 1}) = -0.1;
+  V.at({0, 2}) = 3.0;
+  EvaluatorSpec spec = gfl_evaluator_spec(V, 1.5, 0.75);
   spec.name = "t";
   spec.method = "test";
   spec.inputs = {{"phi", "tiny"}};
@@ -131,7 +130,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(EvaluatorCodegen, PrintsNoWrapShiftAndCpp17DoubleNames) {
   EvaluatorSpec spec = tiny_spec();
-  spec.wrap = false;
+  spec.states[0].period.reset();
   const std::string text =
       generate_evaluator(spec, {CodegenLanguage::kCpp, CodegenPrecision::kDouble});
   EXPECT_NE(text.find("inline double t_x1(double delta) noexcept {\n"
@@ -179,11 +178,11 @@ TEST(EvaluatorCodegen, RejectsNamesThatAreNotCIdentifiers) {
 
 TEST(EvaluatorCodegen, WrapsShiftedAngleToHalfOpenInterval) {
   const double pi = 3.14159265358979323846;
-  EXPECT_DOUBLE_EQ(shifted_delta(1.0 + pi, 1.0, true), pi);
-  EXPECT_NEAR(shifted_delta(1.0 - pi, 1.0, true), pi, 1e-15);
-  EXPECT_NEAR(shifted_delta(1.0 + 0.5 + 4 * pi, 1.0, true), 0.5, 1e-14);
-  EXPECT_NEAR(shifted_delta(1.0 - 0.5 - 6 * pi, 1.0, true), -0.5, 1e-14);
-  EXPECT_DOUBLE_EQ(shifted_delta(1.0 + 4.0, 1.0, false), 4.0);
+  EXPECT_DOUBLE_EQ(shifted_coordinate(1.0 + pi, 1.0, 2 * kPi), pi);
+  EXPECT_NEAR(shifted_coordinate(1.0 - pi, 1.0, 2 * kPi), pi, 1e-15);
+  EXPECT_NEAR(shifted_coordinate(1.0 + 0.5 + 4 * pi, 1.0, 2 * kPi), 0.5, 1e-14);
+  EXPECT_NEAR(shifted_coordinate(1.0 - 0.5 - 6 * pi, 1.0, 2 * kPi), -0.5, 1e-14);
+  EXPECT_DOUBLE_EQ(shifted_coordinate(1.0 + 4.0, 1.0, std::nullopt), 4.0);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -196,11 +195,10 @@ struct Zubov16 {
     ZubovOptions zo;
     zo.degree = 16;
     const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
-    spec.V = zubov(system, zo).V;
-    const CriticalLevelResult level = critical_level(spec.V, post_fault_field(model));
+    const Polynomial2 V = zubov(system, zo).V;
+    const CriticalLevelResult level = critical_level(V, post_fault_field(model));
     LYAPKIT_ASSERT(level.c.has_value());
-    spec.level = *level.c;
-    spec.sep_delta = model.sep_delta();
+    spec = gfl_evaluator_spec(graded(V), *level.c, model.sep_delta());
     spec.name = "lkz";
     spec.method = "zubov";
     spec.inputs = {{"phi", "1, 0, 0.05"}};
@@ -221,9 +219,8 @@ struct Atrm22 {
     AtrmOptions o;
     o.estimate_cct = false;
     const AtrmResult r = atrm(model, o);
-    spec.V = r.expansions.back().V;
-    spec.level = r.expansions.back().level;
-    spec.sep_delta = model.sep_delta();
+    spec = gfl_evaluator_spec(graded(r.expansions.back().V), r.expansions.back().level,
+                              model.sep_delta());
     spec.name = "lka";
     spec.method = "atrm";
     add_parameters(spec, Params{});
@@ -392,21 +389,22 @@ struct Agreement {
 // Float: the bound B derived in the test log below, and is_inside compared where |V − c| > B.
 Agreement check_against_library(const EvaluatorSpec& spec, const CodegenOptions& options,
                                 const std::string& extra_flags = "", int count = kStates) {
-  const std::vector<Sample> states = samples(spec.sep_delta, count);
+  const std::vector<Sample> states = samples(spec.equilibrium[0], count);
   const std::vector<Evaluated> got = compile_and_run(spec, options, states, extra_flags);
   Agreement a;
   if (got.size() != states.size()) return a;
+  const Polynomial2 V = dense2(spec.V, "test");  // the library's 2-state arithmetic
   const bool is_float = options.precision == CodegenPrecision::kFloat;
   const int m = spec.V.degree();
   const double pi = 3.14159265358979323846;
   for (size_t k = 0; k < states.size(); ++k) {
     const Sample& s = states[k];
-    const double x1 = shifted_delta(s.delta, spec.sep_delta, spec.wrap);
-    const double raw = s.delta - spec.sep_delta;
-    const double want = spec.V.value(x1, s.omega);
-    const Eigen::Vector2d grad = spec.V.gradient(x1, s.omega);
-    const double S = abs_sum(spec.V, x1, s.omega, 0, 0), S1 = abs_sum(spec.V, x1, s.omega, 1, 0),
-                 S2 = abs_sum(spec.V, x1, s.omega, 0, 1);
+    const double x1 = shifted_coordinate(s.delta, spec.equilibrium[0], spec.states[0].period);
+    const double raw = s.delta - spec.equilibrium[0];
+    const double want = V.value(x1, s.omega);
+    const Eigen::Vector2d grad = V.gradient(x1, s.omega);
+    const double S = abs_sum(V, x1, s.omega, 0, 0), S1 = abs_sum(V, x1, s.omega, 1, 0),
+                 S2 = abs_sum(V, x1, s.omega, 0, 1);
     double bound_v, bound_g1, bound_g2;
     if (!is_float) {
       bound_v = kDoubleTolerance * S;
@@ -424,12 +422,11 @@ Agreement check_against_library(const EvaluatorSpec& spec, const CodegenOptions&
       //   B_g1 = (2M+6)u·S_1 + S_11·Δx1 + S_12·Δx2,  B_g2 likewise,
       // each times 2 for second-order terms and γ_n = nu/(1 − nu) (a margin, not an estimate).
       const double k_wraps = std::abs(std::round((raw - x1) / (2 * pi)));
-      const double dx1 = kUnitFloat * (std::abs(s.delta) + std::abs(spec.sep_delta) +
+      const double dx1 = kUnitFloat * (std::abs(s.delta) + std::abs(spec.equilibrium[0]) +
                                        2 * std::abs(x1) + 4 * pi * k_wraps);
       const double dx2 = kUnitFloat * std::abs(s.omega);
-      const double S11 = abs_sum(spec.V, x1, s.omega, 2, 0),
-                   S12 = abs_sum(spec.V, x1, s.omega, 1, 1),
-                   S22 = abs_sum(spec.V, x1, s.omega, 0, 2);
+      const double S11 = abs_sum(V, x1, s.omega, 2, 0), S12 = abs_sum(V, x1, s.omega, 1, 1),
+                   S22 = abs_sum(V, x1, s.omega, 0, 2);
       bound_v = 2 * ((2 * m + 5) * kUnitFloat * S + S1 * dx1 + S2 * dx2);
       bound_g1 = 2 * ((2 * m + 6) * kUnitFloat * S1 + S11 * dx1 + S12 * dx2);
       bound_g2 = 2 * ((2 * m + 6) * kUnitFloat * S2 + S12 * dx1 + S22 * dx2);
@@ -448,7 +445,8 @@ Agreement check_against_library(const EvaluatorSpec& spec, const CodegenOptions&
     // the library's; in float or under -ffast-math, away from the level set (the margin is the
     // value bound).
     if ((!is_float && extra_flags.empty()) || std::abs(want - spec.level) > bound_v) {
-      const bool library = evaluator_is_inside(spec, options.precision, s.delta, s.omega);
+      const bool library =
+          evaluator_is_inside(spec, options.precision, Eigen::Vector2d(s.delta, s.omega));
       EXPECT_EQ(got[k].inside != 0, library) << "is_inside at " << s.delta << ", " << s.omega;
       ++a.compared;
       (library ? a.inside : a.outside)++;
@@ -540,7 +538,7 @@ TEST(EvaluatorCodegen, Atrm22C99DoubleCompilesStrictlyAndMatchesLibrary) {
 
 TEST(EvaluatorCodegen, Zubov16NoWrapUsesShiftAsIs) {
   EvaluatorSpec spec = zubov16();
-  spec.wrap = false;
+  spec.states[0].period.reset();
   spec.name = "lkz_nowrap";
   expect_membership_sampled(
       check_against_library(spec, {CodegenLanguage::kC, CodegenPrecision::kDouble}));
@@ -558,7 +556,7 @@ std::vector<Sample> unsafe_states(const EvaluatorSpec& spec, CodegenPrecision pr
   const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
   const double largest = precision == CodegenPrecision::kDouble ? std::numeric_limits<double>::max()
                                                                 : std::numeric_limits<float>::max();
-  const double s = spec.sep_delta;
+  const double s = spec.equilibrium[0];
   std::vector<Sample> states = {{nan, 0.0},
                                 {s, nan},
                                 {nan, nan},
@@ -567,12 +565,12 @@ std::vector<Sample> unsafe_states(const EvaluatorSpec& spec, CodegenPrecision pr
                                 {s, inf},
                                 {s, -inf},
                                 {inf, -inf},
-                                {s + 1.5 * range.delta, 0.0},
-                                {s - 1.5 * range.delta, 0.0},
-                                {s, 1.5 * range.omega},
-                                {s, -1.5 * range.omega}};
+                                {s + 1.5 * range.bounds[0], 0.0},
+                                {s - 1.5 * range.bounds[0], 0.0},
+                                {s, 1.5 * range.bounds[1]},
+                                {s, -1.5 * range.bounds[1]}};
   std::mt19937_64 rng(4262);
-  std::uniform_real_distribution<double> exponent(std::log10(1.5 * range.delta),
+  std::uniform_real_distribution<double> exponent(std::log10(1.5 * range.bounds[0]),
                                                   std::log10(largest));
   std::uniform_real_distribution<double> small(-2.0, 2.0);
   for (int k = 0; k < 4262; ++k) {
@@ -597,10 +595,9 @@ void expect_unsafe_states_rejected(CodegenLanguage language) {
       int collapsed = 0;  // states the plain segment test (no range check) would accept
       for (size_t k = 0; k < states.size(); ++k) {
         EXPECT_EQ(got[k].inside, 0) << "delta " << states[k].delta << ", omega " << states[k].omega;
-        EXPECT_FALSE(evaluator_is_inside(spec, precision, states[k].delta, states[k].omega));
-        if (LyapunovRegion{spec.V, spec.level, spec.sep_delta, spec.wrap}.contains(states[k].delta,
-                                                                                   states[k].omega))
-          ++collapsed;
+        const Eigen::Vector2d x(states[k].delta, states[k].omega);
+        EXPECT_FALSE(evaluator_is_inside(spec, precision, x));
+        if (evaluator_region(spec).contains(x)) ++collapsed;
       }
       // The check matters: without it many huge δ would read as inside.
       EXPECT_GT(collapsed, 100);
@@ -631,9 +628,9 @@ TEST(EvaluatorCodegen, WrapErrorStaysWithinTheStatedBoundUpToTheRange) {
   for (const auto precision : {CodegenPrecision::kDouble, CodegenPrecision::kFloat}) {
     const EvaluatorRange range = evaluator_range(spec, precision);
     const bool is_double = precision == CodegenPrecision::kDouble;
-    const double sep = is_double ? spec.sep_delta : static_cast<float>(spec.sep_delta);
+    const double sep = is_double ? spec.equilibrium[0] : static_cast<float>(spec.equilibrium[0]);
     std::mt19937_64 rng(26);
-    std::uniform_real_distribution<double> exponent(0.0, std::log2(range.delta));
+    std::uniform_real_distribution<double> exponent(0.0, std::log2(range.bounds[0]));
     std::vector<Sample> states;
     for (int k = 0; k < 2000; ++k) {
       double d = std::exp2(exponent(rng)) * 0.999 * (k % 2 ? 1 : -1);
@@ -656,7 +653,7 @@ TEST(EvaluatorCodegen, WrapErrorStaysWithinTheStatedBoundUpToTheRange) {
       EXPECT_LE(std::abs(got[k].x1), 3.1416) << "delta " << states[k].delta;
     }
     std::printf("[ codegen ] %s wrap up to 2^%d rad: worst error %.3g rad, bound %.3g rad\n",
-                is_double ? "double" : "float", range.delta_exponent, worst, range.wrap_error);
+                is_double ? "double" : "float", range.exponents[0], worst, range.wrap_error);
   }
 }
 
@@ -666,13 +663,13 @@ TEST(EvaluatorCodegen, OmegaRangeCoversTheLevelCheckBoxAndKeepsVFinite) {
   for (const EvaluatorSpec* spec : {&zubov16(), &atrm22()})
     for (const auto precision : {CodegenPrecision::kDouble, CodegenPrecision::kFloat}) {
       const EvaluatorRange range = evaluator_range(*spec, precision);
-      EXPECT_GE(range.omega, CriticalLevelOptions{}.omega_max);
+      EXPECT_GE(range.bounds[1], CriticalLevelOptions{}.omega_max);
       const double largest = precision == CodegenPrecision::kDouble
                                  ? std::numeric_limits<double>::max()
                                  : std::numeric_limits<float>::max();
       for (const double x1 : {-3.1416, 3.1416})
-        for (const double x2 : {-range.omega, range.omega})
-          EXPECT_LT(abs_sum(spec->V, x1, x2, 0, 0), largest) << spec->name;
+        for (const double x2 : {-range.bounds[1], range.bounds[1]})
+          EXPECT_LT(abs_sum(dense2(spec->V, "test"), x1, x2, 0, 0), largest) << spec->name;
     }
 }
 
@@ -722,8 +719,8 @@ TEST(EvaluatorCodegen, IncludeGuardIsUniquePerNameLanguageAndPrecision) {
 }
 
 // A tiny 3-state V = x1² + x2² + x3² + x1 x2 x3 (δ periodic, 2π) about (0.5, 0, 0).
-EvaluatorSpecN tiny_three_state() {
-  EvaluatorSpecN spec;
+EvaluatorSpec tiny_three_state() {
+  EvaluatorSpec spec;
   spec.V = PolynomialN(3, 3);
   spec.V.at({2, 0, 0}) = 1.0;
   spec.V.at({0, 2, 0}) = 1.0;
@@ -731,8 +728,9 @@ EvaluatorSpecN tiny_three_state() {
   spec.V.at({1, 1, 1}) = 1.0;
   spec.level = 0.5;
   spec.equilibrium = Eigen::Vector3d(0.5, 0.0, 0.0);
-  spec.model = {
-      "tiny", "a tiny model", {{"delta", "rad", 2 * kPi}, {"omega", "rad/s", {}}, {"u", "", {}}}};
+  spec.states = {{"delta", "rad", 2 * kPi}, {"omega", "rad/s", {}}, {"u", "", {}}};
+  spec.model = EvaluatorModel{"tiny", "a tiny model"};
+  spec.domain = level_domain(spec.V, kLevelRadius);
   spec.name = "t3";
   spec.method = "zubov";
   return spec;
@@ -759,24 +757,23 @@ TEST(EvaluatorCodegen, ModelFileHeadersRejectTheStatesOfIssue21AndAgreeWithTheLi
         ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/" + c.model + ".toml");
     const ZubovLyapunovNOptions zo;
     const ZubovLyapunovN build = build_zubov_lyapunov(model, zo, "test");
-    EvaluatorSpecN spec_n = zubov_evaluator_spec(model, build, zo);
-    spec_n.name = c.name;
-    const EvaluatorSpec spec = spec_n.two_state();
+    EvaluatorSpec spec = zubov_evaluator_spec(model, build, zo);
+    spec.name = c.name;
     std::vector<Sample> states = c.quoted;
     std::mt19937_64 rng(21);
     std::uniform_real_distribution<double> u(-1.0, 1.0), exponent(1.0, 6.0);
     for (int k = 0; k < 500; ++k)
       states.push_back(
-          {spec.sep_delta + 4 * u(rng), std::copysign(std::pow(10.0, exponent(rng)), u(rng))});
-    for (const Sample& s : samples(spec.sep_delta, 2000)) states.push_back(s);
+          {spec.equilibrium[0] + 4 * u(rng), std::copysign(std::pow(10.0, exponent(rng)), u(rng))});
+    for (const Sample& s : samples(spec.equilibrium[0], 2000)) states.push_back(s);
     for (const CodegenLanguage language : {CodegenLanguage::kC, CodegenLanguage::kCpp}) {
       const std::vector<Evaluated> got =
           compile_and_run(spec, {language, CodegenPrecision::kDouble}, states);
       ASSERT_EQ(got.size(), states.size());
       int inside = 0;
       for (size_t k = 0; k < states.size(); ++k) {
-        const bool library =
-            evaluator_is_inside(spec, CodegenPrecision::kDouble, states[k].delta, states[k].omega);
+        const bool library = evaluator_is_inside(spec, CodegenPrecision::kDouble,
+                                                 Eigen::Vector2d(states[k].delta, states[k].omega));
         EXPECT_EQ(got[k].inside != 0, library)
             << c.model << " (" << states[k].delta << ", " << states[k].omega << ")";
         if (k < c.quoted.size()) EXPECT_EQ(got[k].inside, 0) << c.model << " quoted state " << k;
@@ -812,7 +809,7 @@ TEST(EvaluatorCodegen, PrintsTinyThreeStatePolynomialAsNestedHorner) {
 }
 
 TEST(EvaluatorCodegen, ThreeStateRegionTestIsTheStarShapedPartWithTheWrap) {
-  const EvaluatorSpecN spec = tiny_three_state();
+  const EvaluatorSpec spec = tiny_three_state();
   // On the x1 axis V = x1², so the region reaches |x1| = sqrt(0.5) about δ = 0.5.
   EXPECT_TRUE(evaluator_is_inside(spec, CodegenPrecision::kDouble, Eigen::Vector3d(1.2, 0, 0)));
   EXPECT_FALSE(evaluator_is_inside(spec, CodegenPrecision::kDouble, Eigen::Vector3d(1.3, 0, 0)));
@@ -824,20 +821,22 @@ TEST(EvaluatorCodegen, ThreeStateRegionTestIsTheStarShapedPartWithTheWrap) {
 }
 
 TEST(EvaluatorCodegen, RefusesThreeStateSpecsThatDoNotMatch) {
-  EvaluatorSpecN spec = tiny_three_state();
+  EvaluatorSpec spec = tiny_three_state();
   spec.equilibrium = Eigen::Vector2d(0.5, 0.0);
   EXPECT_THROW(generate_evaluator(spec, {}), Error);
   spec = tiny_three_state();
   spec.name = "t3_";
   EXPECT_THROW(generate_evaluator(spec, {}), Error);
   // Two states with the second not 0 at the SEP: the 2-argument header cannot take it.
-  EvaluatorSpecN two;
+  EvaluatorSpec two;
   two.V = PolynomialN(2, 2);
   two.V.at({2, 0}) = 1.0;
   two.V.at({0, 2}) = 1.0;
   two.level = 0.5;
   two.equilibrium = Eigen::Vector2d(0.0, 1.0);
-  two.model = {"two", "", {{"a", "", {}}, {"b", "", {}}}};
+  two.states = {{"a", "", {}}, {"b", "", {}}};
+  two.model = EvaluatorModel{"two", ""};
+  two.domain = level_domain(two.V, kLevelRadius);
   EXPECT_THROW(generate_evaluator(two, {}), Error);
   two.equilibrium = Eigen::Vector2d(0.0, 0.0);
   const std::string h = generate_evaluator(two, {});
@@ -865,20 +864,21 @@ TEST(EvaluatorCodegen, CommentTextCannotCloseSpliceOrDisguiseTheComment) {
 // compiled header, and the name "x */ #error /*" broke it. Every text of the banner is hostile
 // here; the headers (2 and 3 states, C and C++) compile strictly and declare none of it.
 TEST(EvaluatorCodegen, ModelTextInTheBannerCannotInjectCode) {
-  EvaluatorSpecN three = tiny_three_state();
-  three.model.name = "x */ #error /*";
-  three.model.description = "a */ int injected = 1; /* b";
-  three.model.states[1].unit = "rad/s */ int unit_injected; /*";
+  EvaluatorSpec three = tiny_three_state();
+  three.model->name = "x */ #error /*";
+  three.model->description = "a */ int injected = 1; /* b";
+  three.states[1].unit = "rad/s */ int unit_injected; /*";
   three.inputs = {{"model file", "/tmp/m*/ int input_injected; /*.toml\\"}};
   three.parameters = {{"k */ int key_injected; /*", "1 */ int value_injected; /*"}};
-  EvaluatorSpecN two = three;
+  EvaluatorSpec two = three;
   two.V = PolynomialN(2, 2);
   two.V.at({2, 0}) = 1.0;
   two.V.at({0, 2}) = 1.0;
   two.equilibrium = Eigen::Vector2d(0.5, 0.0);
-  two.model.states.pop_back();
+  two.states.pop_back();
+  two.domain = level_domain(two.V, kLevelRadius);
   const fs::path dir = temp_dir("injection");
-  for (const EvaluatorSpecN* spec : {&two, &three})
+  for (const EvaluatorSpec* spec : {&two, &three})
     for (CodegenLanguage language : {CodegenLanguage::kC, CodegenLanguage::kCpp}) {
       CodegenOptions options;
       options.language = language;
