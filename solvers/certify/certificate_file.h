@@ -63,8 +63,8 @@ void require_match(const StoredCertificate& stored, const std::string& v_fingerp
 // region to the spec (add_certified_region) instead of proving again; returns its certificate.
 // Throws Error("codegen --certificate PATH: ...") as require_match.
 CertifyResult add_stored_region(const GflModel& model, EvaluatorSpec& spec,
-                                const StoredCertificate& stored, const std::string& path);
-CertifyResult add_stored_region(const ModelFile& model, EvaluatorSpecN& spec,
-                                const StoredCertificate& stored, const std::string& path);
+                                 const StoredCertificate& stored, const std::string& path);
+CertifyResult add_stored_region(const ModelFile& model, EvaluatorSpec& spec,
+                                 const StoredCertificate& stored, const std::string& path);
 
 }  // namespace lyapkit

@@ -14,8 +14,8 @@ namespace lyapkit {
 namespace {
 
 // spec.certified and the banner rows of r, for a spec whose states have `units` ("" for none).
-template <class Spec>
-void add_region(Spec& spec, const CertifyResult& r, const std::vector<std::string>& units) {
+void add_region(EvaluatorSpec& spec, const CertifyResult& r,
+                const std::vector<std::string>& units) {
   if (!r.c_certified) throw Error("codegen: no certified region for the header: " + r.message);
   const CertifyProof& p = r.best;
   const CellGrid& g = p.cells;
@@ -34,9 +34,9 @@ void add_region(Spec& spec, const CertifyResult& r, const std::vector<std::strin
                                  g.count(), size, p.boxes, p.depth, r.proofs));
 }
 
-std::vector<std::string> units_of(const EvaluatorModel& model) {
+std::vector<std::string> units_of(const std::vector<StateInfo>& states) {
   std::vector<std::string> units;
-  for (const auto& s : model.states) units.push_back(s.unit);
+  for (const auto& s : states) units.push_back(s.unit);
   return units;
 }
 
@@ -55,27 +55,23 @@ CertifyOptions decision_certify_options(int states) {
 }
 
 void add_certified_region(EvaluatorSpec& spec, const CertifyResult& r) {
-  add_region(spec, r,
-             spec.model ? units_of(*spec.model) : std::vector<std::string>{"rad", "rad/s"});
-}
-
-void add_certified_region(EvaluatorSpecN& spec, const CertifyResult& r) {
-  add_region(spec, r, units_of(spec.model));
+  add_region(spec, r, units_of(spec.states));
 }
 
 CertifyResult certify_evaluator(const GflModel& model, EvaluatorSpec& spec,
-                                CertifyOptions options) {
-  CertifyResult r = certify(gfl_scenario(model), graded(spec.V), spec.level, without_ecct(options));
+                                 CertifyOptions options) {
+  CertifyResult r =
+      certify(gfl_scenario(model), spec.V, spec.level, without_ecct(options));
   add_certified_region(spec, r);
   return r;
 }
 
-CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec) {
+CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpec& spec) {
   return certify_evaluator(model, spec, decision_certify_options(model.dimension()));
 }
 
-CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec,
-                                CertifyOptions options) {
+CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpec& spec,
+                                 CertifyOptions options) {
   CertifyResult r = certify(model.scenario(), spec.V, spec.level, without_ecct(options));
   add_certified_region(spec, r);
   return r;

@@ -26,7 +26,6 @@ CertifyOptions decision_certify_options(int states);
 // Error("codegen: no certified region for the header: MESSAGE") when r has no certified level,
 // and Error when r's states are not the spec's.
 void add_certified_region(EvaluatorSpec& spec, const CertifyResult& r);
-void add_certified_region(EvaluatorSpecN& spec, const CertifyResult& r);
 
 // Certifies spec.V at spec.level (the verified critical level, or ATRM's k0) with the built-in
 // model's true dynamics (certify(), with its level search; its eCCT skipped, whatever
@@ -38,9 +37,9 @@ CertifyResult certify_evaluator(const GflModel& model, EvaluatorSpec& spec,
 // The same for a model file's spec (zubov_evaluator_spec) with the model's true dynamics
 // (certify.h). Throws Error as require_certify_states (call that before V is built: for 4
 // states that alone takes long), certify() and add_certified_region.
-CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec,
-                                CertifyOptions options);
+CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpec& spec,
+                                 CertifyOptions options);
 // With decision_certify_options(model.dimension()).
-CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpecN& spec);
+CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpec& spec);
 
 }  // namespace lyapkit

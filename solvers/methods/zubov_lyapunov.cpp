@@ -63,13 +63,13 @@ double verified_level(const std::optional<double>& c, bool level_verified, const
 EvaluatorSpec zubov_evaluator_spec(const GflModel& model, const ZubovLyapunov& build,
                                    const ZubovLyapunovOptions& options) {
   const auto& q = options.phi;
-  EvaluatorSpec spec;
-  spec.level = verified_level(
-      build.level.c, build.level.verified,
-      fmt::format("Zubov V^({}) with phi = ({:g}, {:g}, {:g})", options.degree, q[0], q[1], q[2]),
-      build.level.message);
-  spec.V = dense2(build.zu.V, "codegen");
-  spec.sep_delta = model.sep_delta();
+  EvaluatorSpec spec =
+      gfl_evaluator_spec(build.zu.V,
+                         verified_level(build.level.c, build.level.verified,
+                                        fmt::format("Zubov V^({}) with phi = ({:g}, {:g}, {:g})",
+                                                    options.degree, q[0], q[1], q[2]),
+                                        build.level.message),
+                         model.sep_delta());
   spec.method = "zubov";
   spec.inputs = {
       {"phi",
