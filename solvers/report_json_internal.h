@@ -13,6 +13,8 @@ namespace lyapkit::internal {
 // `j` as compact JSON text. Throws Error naming the field (a JSON pointer) of the first number
 // that is not finite: a result lyapkit cannot compute is an error, never a silent null.
 std::string json_text(const nlohmann::json& j);
+// The same, keys in the order they were inserted (a sweep record's, SPEC §9).
+std::string ordered_json_text(const nlohmann::ordered_json& j);
 
 // A number or JSON null.
 inline nlohmann::json optional_json(const std::optional<double>& v) {

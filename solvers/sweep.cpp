@@ -5,11 +5,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "lib/error.h"
 #include "lib/gfl/params.h"
 #include "lib/number_text.h"
+#include "solvers/report_json_internal.h"
 
 namespace lyapkit {
 
@@ -135,6 +137,34 @@ std::vector<std::size_t> shard_indices(std::size_t count, int k, int n) {
   for (std::size_t i = static_cast<std::size_t>(k); i < count; i += static_cast<std::size_t>(n))
     indices.push_back(i);
   return indices;
+}
+
+namespace {
+
+// A record's first fields: `point` and `index`.
+nlohmann::ordered_json record_head(const SweepPoints& points, std::size_t i) {
+  nlohmann::ordered_json point = nlohmann::ordered_json::object();
+  for (std::size_t k = 0; k < points.keys.size(); ++k) point[points.keys[k]] = points.values[i][k];
+  return {{"point", point}, {"index", i}};
+}
+
+}  // namespace
+
+std::string sweep_record(const SweepPoints& points, std::size_t i,
+                         const std::vector<std::pair<std::string, std::string>>& results) {
+  nlohmann::ordered_json record = record_head(points, i);
+  record["status"] = "ok";
+  for (const auto& [name, json] : results) record[name] = nlohmann::ordered_json::parse(json);
+  return internal::ordered_json_text(record);
+}
+
+std::string sweep_error_record(const SweepPoints& points, std::size_t i, const std::string& command,
+                               const std::string& error) {
+  nlohmann::ordered_json record = record_head(points, i);
+  record["status"] = "error";
+  record["command"] = command;
+  record["error"] = error;
+  return internal::ordered_json_text(record);
 }
 
 }  // namespace lyapkit

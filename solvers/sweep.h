@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lyapkit {
@@ -43,5 +44,15 @@ SweepPoints read_sweep_points_csv(const std::string& path);
 // The indices i < count with i mod n = k, in order (SPEC §9 --shard K/N). Throws Error
 // ("sweep: shard ...") unless 0 ≤ k < n.
 std::vector<std::size_t> shard_indices(std::size_t count, int k, int n);
+
+// The record of point i (SPEC §9), one JSON line: `point` (the swept keys in order), `index` (in
+// the full point list), `status` "ok", then each command's --json text (one JSON object) under
+// its name, in order. Throws Error naming the field of a number that is not finite.
+std::string sweep_record(const SweepPoints& points, std::size_t i,
+                         const std::vector<std::pair<std::string, std::string>>& results);
+// The record of point i whose `command` failed: `point`, `index`, `status` "error", `command`
+// and `error` (invalid UTF-8 in it replaced).
+std::string sweep_error_record(const SweepPoints& points, std::size_t i, const std::string& command,
+                               const std::string& error);
 
 }  // namespace lyapkit

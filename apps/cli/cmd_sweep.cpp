@@ -128,17 +128,11 @@ nlohmann::json point_object(const SweepPoints& points, std::size_t i) {
   return point;
 }
 
-// The record of point i, one line: `point` (the swept keys in order), `index` (in the full
-// point list), `status`, then each command's --json object, or `error` and the failed command.
+// The record of point i (sweep_record): each command's --json object, or the error of the
+// command that failed.
 std::string point_record(const SweepCommand& cmd, const std::vector<PointCommand>& commands,
                          const SweepPoints& points, std::size_t i) {
-  std::string point = "{";
-  for (std::size_t k = 0; k < points.keys.size(); ++k)
-    point += fmt::format("{}{}:{}", k ? "," : "", nlohmann::json(points.keys[k]).dump(),
-                         nlohmann::json(points.values[i][k]).dump());
-  point += "}";
-  const std::string head = fmt::format("{{\"point\":{},\"index\":{},", point, i);
-  std::string results;
+  std::vector<std::pair<std::string, std::string>> results;
   for (const PointCommand& command : commands) {
     std::vector<nlohmann::json> printed;
     std::string error;
@@ -156,17 +150,13 @@ std::string point_record(const SweepCommand& cmd, const std::vector<PointCommand
     } catch (const std::exception& e) {
       error = fmt::format("{}: unexpected error: {}", command.name, e.what());
     }
-    if (!error.empty())
-      return head + fmt::format("\"status\":\"error\",\"command\":{},\"error\":{}}}",
-                                nlohmann::json(command.name).dump(),
-                                nlohmann::json(error).dump(
-                                    -1, ' ', false, nlohmann::json::error_handler_t::replace));
+    if (!error.empty()) return sweep_error_record(points, i, command.name, error);
     LYAPKIT_ASSERT(printed.size() == 1);
-    results +=
-        fmt::format(",{}:{}", nlohmann::json(command.name).dump(),
-                    printed.front().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+    results.emplace_back(
+        command.name,
+        printed.front().dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   }
-  return head + "\"status\":\"ok\"" + results + "}";
+  return sweep_record(points, i, results);
 }
 
 // "K/N" of --shard.

@@ -7,7 +7,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 #include <iostream>
 
 #include "apps/cli/common.h"
@@ -15,7 +14,6 @@
 #include "apps/cli/model_option.h"
 #include "apps/cli/shared_options.h"
 #include "lib/error.h"
-#include "lib/gfl/paper_reference.h"
 #include "lib/number_text.h"
 #include "solvers/certify/certify.h"
 #include "solvers/certify/certify_n.h"
@@ -57,15 +55,6 @@ struct ZubovCommand {
 const std::vector<std::string> kGflOnlyOptions = {"--rf",       "--degrees",   "--rays", "--config",
                                                   "--tune-phi", "--phi-terms", "--svg"};
 
-struct Row {
-  int degree;
-  std::array<double, 3> phi;
-  ZubovResult zu;
-  CriticalLevelResult level;  // the sampled level (rays)
-  ZubovAssessment a;          // the certified figures, and the sampled ones beside
-  double seconds;
-};
-
 // Prints a progress line to stderr once the run has taken more than a second (tables; with
 // --json only when --progress is given, so that stderr stays empty for scripts).
 void progress(const ZubovCommand& cmd, const Stopwatch& clock, const std::string& what) {
@@ -85,8 +74,8 @@ ZubovLyapunovOptions lyapunov_options(const ZubovCommand& cmd, const std::array<
   return bo;
 }
 
-Row run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<double, 3>& phi,
-            int degree, const ExactArea& exact, const Stopwatch& total) {
+ZubovRow run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<double, 3>& phi,
+                 int degree, const ExactArea& exact, const Stopwatch& total) {
   Stopwatch clock;
   const ZubovLyapunovOptions bo = lyapunov_options(cmd, phi, degree);
   ZubovLyapunov build = build_zubov_lyapunov(
@@ -100,25 +89,6 @@ Row run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<dou
   ao.area.rays = cmd.rays;
   ZubovAssessment a = assess_zubov(model, build, exact, ao);
   return {degree, phi, std::move(build.zu), std::move(build.level), std::move(a), clock.seconds()};
-}
-
-nlohmann::json row_json(const Row& r, bool coefficients, const ZubovCommand& cmd) {
-  const ZubovLevelFigures& cert = r.a.certified;
-  nlohmann::json j = nlohmann::json::parse(to_json(r.a, r.level));
-  j.update({{"degree", r.degree},
-            {"phi", r.phi},
-            {"phi_terms", cmd.phi_terms},
-            {"form", cmd.form},
-            {"arithmetic", cmd.use_double ? "double" : "exact"},
-            {"zubov_status", r.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
-            {"seconds", r.seconds}});
-  if (cmd.form == "w" && cert.c) j["c_v"] = 1.0 - std::exp(-*cert.c);
-  if (coefficients) {
-    nlohmann::json terms = nlohmann::json::array();
-    for (const auto& t : r.zu.V.terms()) terms.push_back({t.i, t.j, t.value});
-    j["coefficients"] = terms;
-  }
-  return j;
 }
 
 // --form and --exact/--double, as both models take them.
@@ -202,102 +172,6 @@ std::optional<PhiTuningResult> tuned_phi(const GflModel& model, const ZubovComma
   return tuned;
 }
 
-// What the built-in's rows were computed with, for their output.
-struct Sweep {
-  const ZubovCommand& cmd;
-  const Params& params;
-  const std::optional<PhiTuningResult>& tuned;
-  const ExactArea& exact;
-  double seconds;
-};
-
-void print_sweep_json(const Sweep& s, const std::vector<Row>& rows) {
-  const PhiTuningResult* t = s.tuned ? &*s.tuned : nullptr;
-  const nlohmann::json tuning =
-      t ? nlohmann::json{{"phi", t->q}, {"trials", t->evaluations}, {"message", t->message}}
-        : nlohmann::json(nullptr);
-  if (rows.size() == 1) {
-    nlohmann::json j = row_json(rows[0], true, s.cmd);
-    j["rf_ohm"] = s.params.Rf_ohm;
-    j["trm_area"] = optional_json(s.exact.area);
-    j["tuned_phi"] = tuning;
-    j["seconds"] = s.seconds;
-    print_json(j);
-    return;
-  }
-  nlohmann::json list = nlohmann::json::array();
-  for (const auto& r : rows) list.push_back(row_json(r, false, s.cmd));
-  print_json({{"rf_ohm", s.params.Rf_ohm},
-              {"rows", list},
-              {"trm_area", optional_json(s.exact.area)},
-              {"tuned_phi", tuning},
-              {"seconds", s.seconds}});
-}
-
-// The lines of one degree: both levels' figures, the paper's eCCT where it has one.
-void print_row(const Sweep& s, const Row& r) {
-  const ZubovLevelFigures& cert = r.a.certified;
-  const ZubovLevelFigures& sampled = r.a.sampled;
-  const auto area_text = [&](const ZubovLevelFigures& f) {
-    return fmt::format(
-        "{} rad^2/s ({} of the exact domain's {} rad^2/s)", optional_text(f.area, "{:.4f}"),
-        f.coverage.value ? fmt::format("{:.1f}%", 100 * *f.coverage.value) : f.coverage.note,
-        optional_text(s.exact.area, "{:.4f}"));
-  };
-  fmt::print("degree        {}\n", r.degree);
-  fmt::print("c             {}  (certified: {})\n", optional_text(cert.c, "{:.6f}"),
-             r.a.certificate_message);
-  fmt::print("area          {}\n", cert.c ? area_text(cert) : "-");
-  fmt::print("eCCT          {}\n", optional_text(cert.e.ecct, "{:.5f} s"));
-  fmt::print("real CCT      {}\n", optional_text(sampled.e.cct, "{:.5f} s"));
-  fmt::print("error         {} %\n",
-             cert.e.error ? fmt::format("{:+.3f}", 100 * *cert.e.error) : "-");
-  fmt::print("conservative  {}\n", r.a.conservative() ? "yes"
-                                   : cert.c           ? "no (" + cert.e.message + ")"
-                                                      : "no (no certified level)");
-  fmt::print("sampled c     {}  ({}; checked on rays, not proved)\n",
-             optional_text(r.level.c, "{:.6f}"), critical_level_status_name(r.level.status));
-  fmt::print("              {}\n", r.level.message);
-  fmt::print("sampled area  {}\n", r.level.c ? area_text(sampled) : "-");
-  fmt::print("sampled eCCT  {}\n", optional_text(sampled.e.ecct, "{:.5f} s"));
-  const int k = paper::fault_index(s.params.Rf_ohm);
-  if (k >= 0 && paper::is_table_vi(s.params) && r.degree == 16)
-    fmt::print("paper eCCT    {:.4f} s (Table III)\n", paper::kZubovCct[static_cast<size_t>(k)]);
-  fmt::print("seconds       {:.2f}\n", s.seconds);
-  if (r.zu.status != ZubovStatus::kOk) fmt::print("warning: {}\n", r.zu.message);
-}
-
-// The table of a degree sweep, one row each.
-void print_table(const std::vector<Row>& rows) {
-  fmt::print("{:>6} {:>10} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8}\n", "M", "c certif.",
-             "c sampled", "area", "cover", "eCCT", "CCT", "error", "cons", "time");
-  fmt::print("{:>6} {:>10} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8}\n", "", "", "",
-             "rad^2/s", "%", "s", "s", "%", "", "s");
-  for (const auto& r : rows) {
-    const ZubovLevelFigures& cert = r.a.certified;
-    fmt::print("{:>6} {:>10} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8.2f}\n", r.degree,
-               optional_text(cert.c, "{:.5f}"), optional_text(r.level.c, "{:.5f}"),
-               optional_text(cert.area, "{:.3f}"),
-               cert.coverage.value ? fmt::format("{:.1f}", 100 * *cert.coverage.value) : "-",
-               optional_text(cert.e.ecct, "{:.5f}"), optional_text(r.a.sampled.e.cct, "{:.5f}"),
-               cert.e.error ? fmt::format("{:+.3f}", 100 * *cert.e.error) : "-",
-               r.a.conservative() ? "yes" : "no", r.seconds);
-  }
-  fmt::print(
-      "(c certif., area, cover, eCCT, error, cons: at the certified level; c sampled: "
-      "checked on rays, not proved)\n");
-}
-
-void print_text(const Sweep& s, const std::array<double, 3>& phi, const std::vector<Row>& rows) {
-  fmt::print("Zubov V^(M), phi = ({:g}, {:g}, {:g}){}, form {}, {} arithmetic, R_f = {:g} ohm\n",
-             phi[0], phi[1], phi[2], s.tuned ? " (tuned: " + s.tuned->message + ")" : "",
-             s.cmd.form, s.cmd.use_double ? "double" : "exact", s.params.Rf_ohm);
-  if (rows.size() == 1)
-    print_row(s, rows[0]);
-  else
-    print_table(rows);
-}
-
 void run(const ZubovCommand& cmd) {
   if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
   Stopwatch total;
@@ -312,13 +186,16 @@ void run(const ZubovCommand& cmd) {
   ecct_options(cmd.t_max, "zubov");  // --t-max, before any work
   // The exact domain, for coverage figures (once per parameter point in `lyapkit serve`).
   const ExactArea exact = recorded_exact_domain_area(model);
-  std::vector<Row> rows;
-  for (int m : degrees) rows.push_back(run_one(model, cmd, phi, m, exact, total));
-  const Sweep s{cmd, params, tuned, exact, total.seconds()};
-  if (cmd.common.json)
-    print_sweep_json(s, rows);
-  else
-    print_text(s, phi, rows);
+  ZubovRows run{params,
+                {},
+                cmd.phi_terms,
+                zubov_form(cmd.form, "zubov", "--form"),
+                cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact,
+                tuned,
+                exact};
+  for (int m : degrees) run.rows.push_back(run_one(model, cmd, phi, m, exact, total));
+  run.seconds = total.seconds();
+  print_result(run, cmd.common.json);
 }
 
 }  // namespace

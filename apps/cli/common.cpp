@@ -4,7 +4,6 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <cmath>
 #include <iostream>
 #include <utility>
 
@@ -153,19 +152,6 @@ std::string optional_text(const std::optional<double>& v, const char* spec) {
 
 namespace {
 
-// Throws Error naming the first non-finite number below `j` (at JSON pointer `path`).
-void require_finite(const nlohmann::json& j, const std::string& path) {
-  if (j.is_number_float() && !std::isfinite(j.get<double>()))
-    throw Error(
-        fmt::format("result {} is not a finite number ({}); this input lies beyond what "
-                    "lyapkit can compute",
-                    path.empty() ? "/" : path, j.get<double>()));
-  if (j.is_object())
-    for (const auto& [key, value] : j.items()) require_finite(value, path + "/" + key);
-  if (j.is_array())
-    for (std::size_t k = 0; k < j.size(); ++k) require_finite(j[k], path + "/" + std::to_string(k));
-}
-
 // print_json's destination while a JsonCapture lives; empty means stdout.
 std::function<void(const nlohmann::json&)>& json_sink() {
   static std::function<void(const nlohmann::json&)> sink;
@@ -201,7 +187,6 @@ void parse_command(void (*add)(CLI::App&), std::vector<std::string> args, bool r
 
 // Invalid UTF-8 (e.g. in a file name the user gave) is replaced, never an exception.
 void print_json(const nlohmann::json& object) {
-  require_finite(object, "");
   if (json_sink()) return json_sink()(object);
   std::cout << object.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
 }

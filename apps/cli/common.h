@@ -62,18 +62,18 @@ nlohmann::json optional_json(const std::optional<double>& v);
 // fmt `spec` applied to v, or "none".
 std::string optional_text(const std::optional<double>& v, const char* spec);
 
-// Prints one JSON object on stdout. Throws Error naming the field (a JSON pointer) if any
-// number in it is not finite, before anything is printed: a result lyapkit cannot compute is
-// an error, never a silent null.
+// Prints one JSON object on stdout: a library result's to_json() fields, whose numbers the
+// library checked (solvers/report_json_internal.h: one that is not finite is an Error naming
+// its field, never a silent null), beside at most the command's own options and timing.
 void print_json(const nlohmann::json& object);
 // print_json of a library result's to_json() text (one JSON object).
 void print_json_text(const std::string& json);
 
 // Prints a library result (parse → call → print): with --json its to_json() through
-// print_json, else its report() text.
+// print_json_text, else its report() text.
 template <class Result>
 void print_result(const Result& result, bool json) {
-  if (json) return print_json(nlohmann::json::parse(to_json(result)));
+  if (json) return print_json_text(to_json(result));
   std::cout << report(result) << std::flush;
 }
 

@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "lib/gfl/paper_reference.h"
 #include "solvers/report_json_internal.h"
 #include "solvers/state_fields.h"
 
@@ -75,6 +77,84 @@ void certified_lines(std::string& out, const ZubovAssessmentFile& a, const Model
                                                   : std::string(" (no certified level)")));
 }
 
+// One row's fields of the built-in's JSON; V's terms with `coefficients`.
+nlohmann::json row_json(const ZubovRows& run, const ZubovRow& r, bool coefficients) {
+  const ZubovLevelFigures& cert = r.a.certified;
+  nlohmann::json j = nlohmann::json::parse(to_json(r.a, r.level));
+  j.update({{"degree", r.degree},
+            {"phi", r.phi},
+            {"phi_terms", run.phi_terms},
+            {"form", form_text(run.form)},
+            {"arithmetic", arithmetic_text(run.arithmetic)},
+            {"zubov_status", r.zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned"},
+            {"seconds", r.seconds}});
+  if (run.form == ZubovForm::kW && cert.c) j["c_v"] = 1.0 - std::exp(-*cert.c);
+  if (coefficients) {
+    nlohmann::json terms = nlohmann::json::array();
+    for (const auto& t : r.zu.V.terms()) terms.push_back({t.i, t.j, t.value});
+    j["coefficients"] = terms;
+  }
+  return j;
+}
+
+// The lines of one degree: both levels' figures, the paper's eCCT where it has one.
+void row_lines(std::string& out, const ZubovRows& run, const ZubovRow& r) {
+  const auto o = std::back_inserter(out);
+  const ZubovLevelFigures& cert = r.a.certified;
+  const ZubovLevelFigures& sampled = r.a.sampled;
+  const auto area_text = [&](const ZubovLevelFigures& f) {
+    return fmt::format(
+        "{} rad^2/s ({} of the exact domain's {} rad^2/s)", optional_text(f.area, "{:.4f}"),
+        f.coverage.value ? fmt::format("{:.1f}%", 100 * *f.coverage.value) : f.coverage.note,
+        optional_text(run.exact.area, "{:.4f}"));
+  };
+  fmt::format_to(o, "degree        {}\n", r.degree);
+  fmt::format_to(o, "c             {}  (certified: {})\n", optional_text(cert.c, "{:.6f}"),
+                 r.a.certificate_message);
+  fmt::format_to(o, "area          {}\n", cert.c ? area_text(cert) : "-");
+  fmt::format_to(o, "eCCT          {}\n", optional_text(cert.e.ecct, "{:.5f} s"));
+  fmt::format_to(o, "real CCT      {}\n", optional_text(sampled.e.cct, "{:.5f} s"));
+  fmt::format_to(o, "error         {} %\n",
+                 cert.e.error ? fmt::format("{:+.3f}", 100 * *cert.e.error) : "-");
+  fmt::format_to(o, "conservative  {}\n",
+                 r.a.conservative() ? "yes"
+                 : cert.c           ? "no (" + cert.e.message + ")"
+                                    : "no (no certified level)");
+  fmt::format_to(o, "sampled c     {}  ({}; checked on rays, not proved)\n",
+                 optional_text(r.level.c, "{:.6f}"), critical_level_status_name(r.level.status));
+  fmt::format_to(o, "              {}\n", r.level.message);
+  fmt::format_to(o, "sampled area  {}\n", r.level.c ? area_text(sampled) : "-");
+  fmt::format_to(o, "sampled eCCT  {}\n", optional_text(sampled.e.ecct, "{:.5f} s"));
+  const int k = paper::fault_index(run.params.Rf_ohm);
+  if (k >= 0 && paper::is_table_vi(run.params) && r.degree == 16)
+    fmt::format_to(o, "paper eCCT    {:.4f} s (Table III)\n",
+                   paper::kZubovCct[static_cast<size_t>(k)]);
+  fmt::format_to(o, "seconds       {:.2f}\n", run.seconds);
+  if (r.zu.status != ZubovStatus::kOk) fmt::format_to(o, "warning: {}\n", r.zu.message);
+}
+
+// The table of a degree sweep, one row each.
+void table_lines(std::string& out, const std::vector<ZubovRow>& rows) {
+  const auto o = std::back_inserter(out);
+  fmt::format_to(o, "{:>6} {:>10} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8}\n", "M",
+                 "c certif.", "c sampled", "area", "cover", "eCCT", "CCT", "error", "cons", "time");
+  fmt::format_to(o, "{:>6} {:>10} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8}\n", "", "",
+                 "", "rad^2/s", "%", "s", "s", "%", "", "s");
+  for (const auto& r : rows) {
+    const ZubovLevelFigures& cert = r.a.certified;
+    fmt::format_to(o, "{:>6} {:>10} {:>10} {:>10} {:>8} {:>10} {:>10} {:>9} {:>6} {:>8.2f}\n",
+                   r.degree, optional_text(cert.c, "{:.5f}"), optional_text(r.level.c, "{:.5f}"),
+                   optional_text(cert.area, "{:.3f}"),
+                   cert.coverage.value ? fmt::format("{:.1f}", 100 * *cert.coverage.value) : "-",
+                   optional_text(cert.e.ecct, "{:.5f}"), optional_text(r.a.sampled.e.cct, "{:.5f}"),
+                   cert.e.error ? fmt::format("{:+.3f}", 100 * *cert.e.error) : "-",
+                   r.a.conservative() ? "yes" : "no", r.seconds);
+  }
+  out +=
+      "(c certif., area, cover, eCCT, error, cons: at the certified level; c sampled: "
+      "checked on rays, not proved)\n";
+}
+
 }  // namespace
 
 std::string to_json(const ZubovLyapunovN& build, const ZubovLyapunovNOptions& options,
@@ -109,6 +189,41 @@ std::string report(const ZubovLyapunovN& build, const ZubovLyapunovNOptions& opt
   if (model.scenario().has_fault()) fmt::format_to(o, "sampled eCCT  {}\n", ecct_text(a.sampled));
   fmt::format_to(o, "seconds       {:.2f}\n", seconds);
   if (build.zu.status != ZubovStatus::kOk) fmt::format_to(o, "warning: {}\n", build.zu.message);
+  return out;
+}
+
+std::string to_json(const ZubovRows& run) {
+  const PhiTuningResult* t = run.tuned ? &*run.tuned : nullptr;
+  const nlohmann::json tuning =
+      t ? nlohmann::json{{"phi", t->q}, {"trials", t->evaluations}, {"message", t->message}}
+        : nlohmann::json(nullptr);
+  if (run.rows.size() == 1) {
+    nlohmann::json j = row_json(run, run.rows[0], true);
+    j["rf_ohm"] = run.params.Rf_ohm;
+    j["trm_area"] = internal::optional_json(run.exact.area);
+    j["tuned_phi"] = tuning;
+    j["seconds"] = run.seconds;
+    return internal::json_text(j);
+  }
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& r : run.rows) list.push_back(row_json(run, r, false));
+  return internal::json_text({{"rf_ohm", run.params.Rf_ohm},
+                              {"rows", list},
+                              {"trm_area", internal::optional_json(run.exact.area)},
+                              {"tuned_phi", tuning},
+                              {"seconds", run.seconds}});
+}
+
+std::string report(const ZubovRows& run) {
+  const std::array<double, 3>& phi = run.rows.front().phi;
+  std::string out = fmt::format(
+      "Zubov V^(M), phi = ({:g}, {:g}, {:g}){}, form {}, {} arithmetic, R_f = {:g} ohm\n", phi[0],
+      phi[1], phi[2], run.tuned ? " (tuned: " + run.tuned->message + ")" : "", form_text(run.form),
+      arithmetic_text(run.arithmetic), run.params.Rf_ohm);
+  if (run.rows.size() == 1)
+    row_lines(out, run, run.rows[0]);
+  else
+    table_lines(out, run.rows);
   return out;
 }
 

@@ -3,8 +3,13 @@
 // and the options it was built with; as one JSON object or as the command's lines.
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
+#include <vector>
 
+#include "lib/gfl/params.h"
+#include "solvers/methods/phi_tuning.h"
 #include "solvers/methods/zubov_assessment.h"
 
 namespace lyapkit {
@@ -17,5 +22,38 @@ std::string to_json(const ZubovLyapunovN& build, const ZubovLyapunovNOptions& op
 // The same as the lines of `lyapkit zubov --model` (ending with the run's `seconds`).
 std::string report(const ZubovLyapunovN& build, const ZubovLyapunovNOptions& options,
                    const ZubovAssessmentFile& a, const ModelFile& model, double seconds);
+
+// One degree of the built-in GFL's `lyapkit zubov`: V^(M), its sampled level and its assessment.
+struct ZubovRow {
+  int degree = 0;
+  std::array<double, 3> phi{};
+  ZubovResult zu;
+  CriticalLevelResult level;  // the sampled level (rays)
+  ZubovAssessment a;          // the certified figures, and the sampled ones beside
+  double seconds = 0;         // of this degree
+};
+
+// The built-in GFL's `lyapkit zubov` run: one row, or one per degree of a sweep, with what they
+// were computed with.
+struct ZubovRows {
+  Params params;
+  std::vector<ZubovRow> rows;
+  std::string phi_terms;  // the further φ terms as given ("i,j,c;..."), empty if none
+  ZubovForm form = ZubovForm::kV;
+  Arithmetic arithmetic = Arithmetic::kExact;
+  std::optional<PhiTuningResult> tuned;  // φ searched (tune_phi) before the rows
+  ExactArea exact;                       // the exact domain, for the coverage figures
+  double seconds = 0;                    // of the whole run
+};
+
+// `lyapkit zubov --json`: one row's fields (to_json(a, level), degree, phi, phi_terms, form,
+// arithmetic, zubov_status, seconds, c_v for form w, coefficients [i, j, value]) with rf_ohm,
+// trm_area, tuned_phi and the run's seconds; for several rows {rf_ohm, rows (without
+// coefficients), trm_area, tuned_phi, seconds}.
+std::string to_json(const ZubovRows& run);
+
+// The same as `lyapkit zubov`'s lines: the title, then one row's figures (with the paper's
+// Table III eCCT where it has one) or the table of a degree sweep.
+std::string report(const ZubovRows& run);
 
 }  // namespace lyapkit
