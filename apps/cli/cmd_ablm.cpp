@@ -1,11 +1,8 @@
 // `lyapkit ablm --approx ray|trapezoid [--rf OHM] [--t-max S]`: the approximation-based Lyapunov
 // method (SPEC §4, paper §IV.B), its closest-UEP level and estimated CCT. Both approximations are
 // radical (not conservative), and every output says so.
-#include <fmt/format.h>
-
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
-#include "lib/error.h"
 #include "solvers/gfl/ablm_report.h"
 
 namespace lyapkit::cli {
@@ -20,19 +17,11 @@ struct AblmCommand {
   std::optional<double> t_max;  // s, of the eCCT and the real CCT
 };
 
-// --approx: ray, trapezoid or none.
-AblmApproximation approximation(const std::string& approx) {
-  if (approx == "ray") return AblmApproximation::kRay;
-  if (approx == "trapezoid") return AblmApproximation::kTrapezoid;
-  if (approx == "none") return AblmApproximation::kNone;
-  throw Error(fmt::format("ablm: --approx must be ray, trapezoid or none, got '{}'", approx));
-}
-
 void run(const AblmCommand& cmd) {
   require_builtin_gfl(cmd.model, "ablm", "ABLM (eq. 7, 8)");
   const Params params = load_params(cmd.common, cmd.rf_ohm, "ablm");
   const EcctOptions options = ecct_options(cmd.t_max, "ablm");
-  const AblmApproximation approx = approximation(cmd.approx);
+  const AblmApproximation approx = ablm_approximation(cmd.approx, "ablm", "--approx");
   print_result(ablm(GflModel(params), approx, options), cmd.common.json);
 }
 

@@ -1,18 +1,14 @@
 // lyapkit.ablm (`lyapkit ablm`) and lyapkit.AblmFunction: the built-in GFL's ABLM V, its level,
 // eCCT and the sampled points where it is not a Lyapunov function. The GIL is released while
 // computing.
-#include "solvers/gfl/ablm.h"
-
-#include <fmt/format.h>
 #include <pybind11/stl.h>
+
+#include <optional>
 
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
-#include "lib/error.h"
-#include "lib/gfl/gfl_system.h"
 #include "lib/stopwatch.h"
-#include "solvers/flow/ecct.h"
-#include "solvers/level/lyapunov_check.h"
+#include "solvers/gfl/ablm_report.h"
 
 namespace lyapkit::python {
 
@@ -23,48 +19,16 @@ Result ablm_command(const std::string& approx, const std::optional<double>& rf,
   Stopwatch clock;
   const Params p = with_rf(params, rf, "ablm");
   const EcctOptions eo = ecct_options(t_max, "ablm");
-  AblmApproximation approximation;
-  if (approx == "ray")
-    approximation = AblmApproximation::kRay;
-  else if (approx == "trapezoid")
-    approximation = AblmApproximation::kTrapezoid;
-  else if (approx == "none")
-    approximation = AblmApproximation::kNone;
-  else
-    throw Error(fmt::format("ablm: approx must be ray, trapezoid or none, got '{}'", approx));
+  const AblmApproximation approximation = ablm_approximation(approx, "ablm", "approx");
   const GflModel model(p);
-  const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(), approximation);
-  const double c = V.critical_level();
-  EcctResult e;
-  std::vector<LyapunovViolation> violations;
+  std::optional<AblmResult> r;
   {
     py::gil_scoped_release release;
-    const ScalarField value = [&V](const Vec2& x) { return V.value(x); };
-    e = ecct(gfl_scenario(model), EcctRegion::level_crossing(value, c), eo);
-    violations = lyapunov_violations(value, c, post_fault_field(model));
+    r.emplace(ablm(model, approximation, eo));
   }
-  const std::optional<LyapunovViolation> violation = worst_violation(violations);
-  py::dict d;
-  d["approx"] = ablm_approximation_name(approximation);
-  d["rf_ohm"] = p.Rf_ohm;
-  d["c"] = c;
-  d["closest_uep"] = V.closest_uep();
-  d["ecct"] = optional_number(e.ecct);
-  d["cct"] = optional_number(e.cct);
-  d["error"] = optional_number(e.error);
-  d["ecct_message"] = e.message;
-  d["conservative"] = false;  // SPEC §4: ABLM estimates are radical
-  d["estimate_below_real"] = e.ecct && e.cct && *e.ecct <= *e.cct;
-  if (violation) {
-    py::dict v;
-    v["x"] = pair(violation->x[0], violation->x[1]);
-    v["vdot"] = violation->vdot;
-    v["value"] = violation->value;
-    d["lyapunov_violation"] = v;
-  } else {
-    d["lyapunov_violation"] = py::none();
-  }
+  py::dict d = json_dict(to_json(*r));  // the library's fields (solvers/gfl/ablm_report.h)
   // Every sample of the origin's part of {V < c} where V̇ > 0: rows (x1 rad, x2 rad/s, V̇).
+  const std::vector<LyapunovViolation>& violations = r->violations;
   py::array_t<double> table({static_cast<py::ssize_t>(violations.size()), py::ssize_t{3}});
   auto rows = table.mutable_unchecked<2>();
   for (size_t k = 0; k < violations.size(); ++k) {
@@ -73,7 +37,7 @@ Result ablm_command(const std::string& approx, const std::optional<double>& rf,
     rows(k, 2) = violations[k].vdot;
   }
   d["violations"] = table;
-  d["V"] = py::cast(V);
+  d["V"] = py::cast(r->V);
   d["sep_delta"] = model.sep_delta();
   d["seconds"] = clock.seconds();
   return Result("Ablm", d);

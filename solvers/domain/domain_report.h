@@ -1,59 +1,13 @@
-// What `lyapkit sd` reports (SPEC §2, §8): a traced stability domain with its area and ω_cr
-// (the built-in GFL converter or a 2-state model file), or the sampled reference domain of a
-// model of more than 2 states; each as one JSON object (to_json, the keys of `sd --json`) or as
-// text (report).
+// What `lyapkit sd` reports (SPEC §2, §8) of a stability domain (solvers/domain/domain.h): a
+// traced one with its area and ω_cr, or a sampled one; each as one JSON object (to_json, the
+// keys of `sd --json`) or as text (report).
 #pragma once
 
-#include <Eigen/Core>
-#include <optional>
 #include <string>
-#include <vector>
 
-#include "solvers/domain/omega_cr.h"
-#include "solvers/domain/reference_domain_n.h"
-#include "solvers/domain/trm.h"
-#include "symbolic/model/model_file.h"
+#include "solvers/domain/domain.h"
 
 namespace lyapkit {
-
-// A model file's names in a domain's report: its states and their units ("1" for a state
-// without one), the unit of a volume (area) of states, and the first state's period.
-struct DomainModel {
-  std::string name, source;
-  std::vector<std::string> states, units;
-  std::string volume_unit;
-  std::optional<double> period;
-};
-DomainModel domain_model(const ModelFile& file);
-
-// A traced domain (TRM) inside its box, its area and, where the first state is periodic, ω_cr.
-struct TracedDomain {
-  StabilityDomain domain;
-  double area = 0;  // of the domain inside the box (rad²/s; a model file's volume unit)
-  std::optional<OmegaCrResult> omega_cr;  // empty when the first state is not periodic
-  OmegaCrOptions omega;                   // the options ω_cr was found with
-  double trm_seconds = 0, seconds = 0;    // the tracing's, and the whole run's
-  std::optional<DomainModel> model;       // empty for the built-in GFL converter
-};
-
-// Validates the options (ω_cr's against the box), then traces the domain, its area and ω_cr.
-// Throws Error as trm, omega_cr and the options' validate.
-TracedDomain traced_domain(const GflModel& model, const TrmOptions& trm,
-                           const OmegaCrOptions& omega);
-// The same for a 2-state model file; ω_cr only where its first state is periodic.
-TracedDomain traced_domain(const ModelFile& file, const TrmOptions& trm,
-                           const OmegaCrOptions& omega);
-
-// The sampled reference domain of a model file's post-fault SEP
-// (solvers/domain/reference_domain_n.h).
-struct SampledDomain {
-  DomainSample sample;
-  Eigen::VectorXd sep;
-  double seconds = 0;
-  DomainModel model;
-};
-// Throws Error as sample_reference_domain.
-SampledDomain sampled_domain(const ModelFile& file, const DomainSampleOptions& options);
 
 // The boundary polylines as CSV (curve, uep_delta_rad, side, delta_rad, omega_rad_s).
 std::string boundary_csv(const StabilityDomain& domain);

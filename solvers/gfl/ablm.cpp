@@ -1,18 +1,32 @@
 #include "solvers/gfl/ablm.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "lib/enum_names.h"
+#include "lib/gfl/gfl_system.h"
+#include "lib/gfl/paper_reference.h"
+#include "lib/stopwatch.h"
 #include "lib/units.h"
 
 namespace lyapkit {
 
+namespace {
+
+constexpr EnumNames<AblmApproximation, 3> kNames{{{AblmApproximation::kRay, "ray"},
+                                                  {AblmApproximation::kTrapezoid, "trapezoid"},
+                                                  {AblmApproximation::kNone, "none"}}};
+
+}  // namespace
+
 const char* ablm_approximation_name(AblmApproximation approximation) {
-  static constexpr EnumNames<AblmApproximation, 3> kNames{
-      {{AblmApproximation::kRay, "ray"},
-       {AblmApproximation::kTrapezoid, "trapezoid"},
-       {AblmApproximation::kNone, "none"}}};
   return enum_name(kNames, approximation);
+}
+
+AblmApproximation ablm_approximation(const std::string& word, const char* where,
+                                     const char* field) {
+  return parse_enum(kNames, word, fmt::format("{}: {}", where, field));
 }
 
 AblmFunction::AblmFunction(const StageModel& stage, double sep_delta,
@@ -41,5 +55,50 @@ double AblmFunction::value(const Eigen::Vector2d& x) const {
 }
 
 double AblmFunction::critical_level() const { return energy_.potential(uep_); }
+
+namespace {
+
+constexpr const char* kAblmWarning =
+    "ABLM is radical (not conservative) per the paper: its estimate may exceed the real CCT";
+constexpr const char* kEnergyWarning =
+    "the energy function without its damping term is not a Lyapunov function here: "
+    "V' = -D cos(delta - theta1) omega^2 > 0 where the damping is negative";
+
+// The paper's eCCT of this approximation at this system, if it is one of Table II's rows.
+std::optional<double> paper_ecct(const Params& params, AblmApproximation approximation) {
+  const int k = paper::fault_index(params.Rf_ohm);
+  if (k < 0 || !paper::is_table_vi(params) || approximation == AblmApproximation::kNone)
+    return std::nullopt;
+  return (approximation == AblmApproximation::kRay ? paper::kRayCct
+                                                   : paper::kTrapezoidCct)[static_cast<size_t>(k)];
+}
+
+}  // namespace
+
+const char* AblmResult::warning() const {
+  return approximation == AblmApproximation::kNone ? kEnergyWarning : kAblmWarning;
+}
+
+AblmResult ablm(const GflModel& model, AblmApproximation approximation,
+                const EcctOptions& options) {
+  Stopwatch clock;
+  const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(), approximation);
+  const double c = V.critical_level();
+  const ScalarField value = [&V](const Vec2& x) { return V.value(x); };
+  EcctResult e = ecct(gfl_scenario(model), EcctRegion::level_crossing(value, c), options);
+  std::vector<LyapunovViolation> violations =
+      lyapunov_violations(value, c, post_fault_field(model));
+  std::optional<LyapunovViolation> worst = worst_violation(violations);
+  return {V,
+          approximation,
+          model.params().Rf_ohm,
+          c,
+          V.closest_uep(),
+          std::move(e),
+          std::move(violations),
+          worst,
+          paper_ecct(model.params(), approximation),
+          clock.seconds()};
+}
 
 }  // namespace lyapkit

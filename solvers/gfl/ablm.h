@@ -5,9 +5,14 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "lib/gfl/model.h"
+#include "solvers/flow/ecct.h"
 #include "solvers/gfl/energy.h"
+#include "solvers/level/lyapunov_check.h"
 
 namespace lyapkit {
 
@@ -19,6 +24,9 @@ enum class AblmApproximation {
 };
 
 const char* ablm_approximation_name(AblmApproximation approximation);
+// The approximation named `word` ("ray", "trapezoid", "none"); throws Error("WHERE: FIELD must
+// be ray, trapezoid or none, got 'WORD'") for any other word.
+AblmApproximation ablm_approximation(const std::string& word, const char* where, const char* field);
 
 class AblmFunction {
  public:
@@ -41,5 +49,30 @@ class AblmFunction {
   AblmApproximation approximation_;
   double uep_;
 };
+
+// The method at the built-in GFL's post-fault stage (what `lyapkit ablm` reports,
+// solvers/gfl/ablm_report.h).
+struct AblmResult {
+  AblmFunction V;
+  AblmApproximation approximation;
+  double rf_ohm;
+  double c;            // rad²/s², V.critical_level()
+  double closest_uep;  // rad, V.closest_uep()
+  EcctResult ecct;
+  // Every sample of the origin's part of {V < c} where V̇ > 0 (negative damping, §IV.A:
+  // lyapunov_violations), and the worst of them (empty when there is none).
+  std::vector<LyapunovViolation> violations;
+  std::optional<LyapunovViolation> violation;
+  // The paper's eCCT (Table II) for a Table VI system at one of its fault resistances.
+  std::optional<double> paper_ecct;
+  double seconds;
+  // Why the estimate is not to be trusted: radical (ray, trapezoid), or not a Lyapunov function
+  // (none, the plain energy function).
+  const char* warning() const;
+};
+
+// The ABLM function of the post-fault stage, its level c, eCCT against the real CCT and where it
+// is not a Lyapunov function. Throws Error as ecct for invalid options.
+AblmResult ablm(const GflModel& model, AblmApproximation approximation, const EcctOptions& options);
 
 }  // namespace lyapkit

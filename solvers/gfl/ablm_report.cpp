@@ -5,56 +5,12 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
-#include "lib/gfl/gfl_system.h"
-#include "lib/gfl/paper_reference.h"
-#include "lib/stopwatch.h"
-#include "solvers/level/critical_level.h"
 #include "solvers/report_json_internal.h"
 
 namespace lyapkit {
 
 using internal::optional_json;
 using nlohmann::json;
-
-namespace {
-
-constexpr const char* kAblmWarning =
-    "ABLM is radical (not conservative) per the paper: its estimate may exceed the real CCT";
-constexpr const char* kEnergyWarning =
-    "the energy function without its damping term is not a Lyapunov function here: "
-    "V' = -D cos(delta - theta1) omega^2 > 0 where the damping is negative";
-
-// The paper's eCCT of this approximation at this system, if it is one of Table II's rows.
-std::optional<double> paper_ecct(const Params& params, AblmApproximation approximation) {
-  const int k = paper::fault_index(params.Rf_ohm);
-  if (k < 0 || !paper::is_table_vi(params) || approximation == AblmApproximation::kNone)
-    return std::nullopt;
-  return (approximation == AblmApproximation::kRay ? paper::kRayCct
-                                                   : paper::kTrapezoidCct)[static_cast<size_t>(k)];
-}
-
-}  // namespace
-
-const char* AblmResult::warning() const {
-  return approximation == AblmApproximation::kNone ? kEnergyWarning : kAblmWarning;
-}
-
-AblmResult ablm(const GflModel& model, AblmApproximation approximation,
-                const EcctOptions& options) {
-  Stopwatch clock;
-  const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(), approximation);
-  AblmResult r;
-  r.approximation = approximation;
-  r.rf_ohm = model.params().Rf_ohm;
-  r.c = V.critical_level();
-  r.closest_uep = V.closest_uep();
-  const ScalarField value = [&V](const Vec2& x) { return V.value(x); };
-  r.ecct = ecct(gfl_scenario(model), EcctRegion::level_crossing(value, r.c), options);
-  r.violation = worst_lyapunov_violation(value, r.c, post_fault_field(model));
-  r.paper_ecct = paper_ecct(model.params(), approximation);
-  r.seconds = clock.seconds();
-  return r;
-}
 
 std::string to_json(const AblmResult& r) {
   const EcctResult& e = r.ecct;
