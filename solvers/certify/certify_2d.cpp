@@ -157,11 +157,12 @@ class Prover {
     if (grid_) {
       grids.push_back(*grid_);
     } else {
-      CriticalLevelOptions rays;
+      const CriticalLevelOptions rays;
+      const PolynomialN graded_V = graded(V_.polynomial);
       double lo[2] = {0, 0}, hi[2] = {0, 0};
       for (int k = 0; k < kBoxRays; ++k) {
         const double theta = 2.0 * kPi * k / kBoxRays;
-        const std::optional<double> r = level_crossing(V_.polynomial, c, theta, rays);
+        const std::optional<double> r = level_crossing(graded_V, c, theta, rays);
         if (!r) {
           // The ray's end, where V < c still: a failing "boundary" point.
           const Cell end{

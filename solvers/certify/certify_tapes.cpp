@@ -16,7 +16,7 @@
 #include "solvers/certify/certify_kernel_internal.h"
 #include "solvers/certify/certify_memo_internal.h"
 #include "solvers/certify/certify_search_internal.h"
-#include "solvers/level/critical_level_n.h"
+#include "solvers/level/critical_level.h"
 
 namespace lyapkit {
 
