@@ -295,13 +295,17 @@ void validate(const TaylorSystemN& system, const ZubovOptions& options) {
 
 // Throws Error naming the first coefficient of V^(M) that is not finite.
 void require_finite(const ZubovResult& result, const ZubovOptions& options) {
-  for (const auto& t : result.V.terms())
-    if (!std::isfinite(t.value))
-      throw Error(fmt::format(
-          "zubov: the coefficient of x^({}) in {}^({}) is not finite ({}): it overflows double; "
-          "phi (q = {} and its higher terms) is far too large",
-          fmt::join(t.alpha, ","), form_name(options.form), options.degree, t.value,
-          fmt::join(options.q, ",")));
+  for (const auto& t : result.V.terms()) {
+    if (std::isfinite(t.value)) continue;
+    std::vector<std::string> powers;  // x1^i*x2^j*...
+    for (size_t j = 0; j < t.alpha.size(); ++j)
+      powers.push_back(fmt::format("x{}^{}", j + 1, t.alpha[j]));
+    throw Error(fmt::format(
+        "zubov: the coefficient of {} in {}^({}) is not finite ({}): it overflows double; phi "
+        "(q = {} and its higher terms) is far too large",
+        fmt::join(powers, "*"), form_name(options.form), options.degree, t.value,
+        fmt::join(options.q, ",")));
+  }
 }
 
 }  // namespace

@@ -46,7 +46,7 @@ class ModelFile {
   const FaultScenario& scenario() const { return *scenario_; }
   // The stage's system; Stage::kFault throws Error when the file has no [fault].
   const ExpressionSystem& stage(Stage stage) const;
-  // The post-fault stage's Taylor data about its SEP (the input of zubov_n).
+  // The post-fault stage's Taylor data about its SEP (the input of zubov).
   TaylorSystemN taylor(const TaylorOptions& options) const;
 
  private:
