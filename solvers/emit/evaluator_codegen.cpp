@@ -1168,8 +1168,20 @@ void write_evaluator(const std::string& path, const EvaluatorSpec& spec,
   write_file_atomically(path, generate_evaluator(spec, options), "codegen");
 }
 
+namespace {
+
+// spec.validate(), and x has a number per state.
+void check_state(const EvaluatorSpec& spec, const Eigen::VectorXd& x) {
+  spec.validate();
+  if (x.size() != spec.V.dimension())
+    throw Error(
+        fmt::format("codegen: a state of {} numbers for {} states", x.size(), spec.V.dimension()));
+}
+
+}  // namespace
+
 LyapunovRegion evaluator_region(const EvaluatorSpec& spec) {
-  check_states(spec);
+  spec.validate();
   std::vector<std::optional<double>> periods = periods_of(spec.states);
   if (spec.V.dimension() == 2 && periods[0]) periods[0] = 2 * kPi;  // the 2-argument NAME_x1
   return {spec.V, spec.level, spec.equilibrium, periods, spec.domain};
@@ -1177,10 +1189,7 @@ LyapunovRegion evaluator_region(const EvaluatorSpec& spec) {
 
 bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision,
                          const Eigen::VectorXd& x) {
-  check_states(spec);
-  if (x.size() != spec.V.dimension())
-    throw Error(
-        fmt::format("codegen: a state of {} numbers for {} states", x.size(), spec.V.dimension()));
+  check_state(spec, x);
   const EvaluatorRange range = evaluator_range(spec, precision);
   for (Eigen::Index i = 0; i < x.size(); ++i)
     if (!(std::isfinite(x[i]) &&
@@ -1191,10 +1200,7 @@ bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision,
 }
 
 bool evaluator_is_inside_certified(const EvaluatorSpec& spec, const Eigen::VectorXd& x) {
-  check_states(spec);
-  if (x.size() != spec.V.dimension())
-    throw Error(
-        fmt::format("codegen: a state of {} numbers for {} states", x.size(), spec.V.dimension()));
+  check_state(spec, x);
   if (!spec.certified) return false;
   const LyapunovRegion region = evaluator_region(spec);
   const Eigen::VectorXd y = shifted_state(x, region.equilibrium, region.periods);

@@ -133,7 +133,8 @@ void write_evaluator(const std::string& path, const EvaluatorSpec& spec,
                      const CodegenOptions& options);
 
 // The region NAME_is_inside_sampled decides (lib/lyapunov_region.h): V, level, equilibrium,
-// the states' periods (2 states: the 2-argument header's wrap, period 2π) and the domain.
+// the states' periods (2 states: the 2-argument header's wrap, period 2π) and the domain. Throws
+// as spec.validate(), as do the decisions below (and for x of another size).
 LyapunovRegion evaluator_region(const EvaluatorSpec& spec);
 
 // The library's membership decision that NAME_is_inside reproduces: inside evaluator_range and
