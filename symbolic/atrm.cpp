@@ -2,90 +2,124 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/Dense>
-#include <algorithm>
 #include <cmath>
-#include <type_traits>
 
 #include "lib/error.h"
+#include "lib/system.h"
 #include "symbolic/rational_internal.h"
-#include "symbolic/taylor_system_internal.h"
+#include "symbolic/taylor_n_internal.h"
 
 namespace lyapkit {
 namespace {
 
 using Rational = cln::cl_RA;
 
-void validate(const TaylorSystem& system, int degree, const char* where) {
+constexpr int kBalanceSweeps = 20;
+// Osborne updates closer to 1 than this are skipped: the balancing is for conditioning only, and
+// for n = 2 one sweep is exact (σ_2 = sqrt(|a21|/|a12|)).
+constexpr double kBalanceChange = 0.01;
+
+int checked_degree(int degree, const char* where) {
   if (degree < kMinAtrmDegree || degree > kMaxAtrmDegree)
     throw Error(fmt::format("{}: degree must be {}..{}, got {}", where, kMinAtrmDegree,
                             kMaxAtrmDegree, degree));
-  if (system.order() < degree - 1)
-    throw Error(fmt::format("{}: degree {} needs Taylor order >= {}, the system has {}", where,
-                            degree, degree - 1, system.order()));
+  return degree;
 }
 
-template <class S>
-S coefficient(const TaylorSystem& system, int n, int k, int a) {
-  if constexpr (std::is_same_v<S, Rational>) {
-    return system.data().parts[n][k][a];
-  } else {
-    return system.part(n, k).at(a, k - a);
-  }
-}
-
-// Dense B in scalar S: column (j, l) is the image of x1^l x2^(j−l) under V ↦ [∇V·F]_{≤N}.
-template <class S>
-std::vector<std::vector<S>> build(const TaylorSystem& system, int degree) {
-  const int n = atrm_dimension(degree);
-  std::vector<std::vector<S>> b(n, std::vector<S>(n, S(0)));
-  for (int j = 2; j <= degree; ++j)
-    for (int l = 0; l <= j; ++l) {
-      const int col = atrm_index(j, l);
-      for (int m = j; m <= degree; ++m) {
-        const int k = m + 1 - j;  // degree of the F part that lifts degree j to m
-        for (int a = 0; a <= k; ++a) {
-          // ∂/∂x1 (l x1^(l−1) x2^(j−l)) · F_k[0] term x1^a x2^(k−a) → x1^(l−1+a)
-          const S f0 = coefficient<S>(system, 0, k, a), f1 = coefficient<S>(system, 1, k, a);
-          if (l > 0)
-            b[atrm_index(m, l - 1 + a)][col] = b[atrm_index(m, l - 1 + a)][col] + S(l) * f0;
-          if (j - l > 0)
-            b[atrm_index(m, l + a)][col] = b[atrm_index(m, l + a)][col] + S(j - l) * f1;
-        }
+// σ of x_j = σ_j u_j balancing u̇ = S⁻¹AS u (Osborne: the off-diagonal norms of row and column
+// j equal), σ_1 = 1.
+std::vector<double> balance(const Eigen::MatrixXd& a) {
+  const int n = static_cast<int>(a.rows());
+  std::vector<double> s(n, 1.0);
+  for (int sweep = 0; sweep < kBalanceSweeps; ++sweep) {
+    bool changed = false;
+    for (int i = 1; i < n; ++i) {
+      double col = 0.0, row = 0.0;  // (S⁻¹AS)_ij = a_ij σ_j/σ_i
+      for (int j = 0; j < n; ++j) {
+        if (j == i) continue;
+        const double c = a(j, i) * s[i] / s[j], r = a(i, j) * s[j] / s[i];
+        col += c * c;
+        row += r * r;
       }
+      if (!(col > 0.0 && row > 0.0)) continue;
+      const double factor = std::sqrt(std::sqrt(row) / std::sqrt(col));
+      if (std::abs(factor - 1.0) < kBalanceChange) continue;
+      s[i] *= factor;
+      changed = true;
     }
-  return b;
+    if (!changed) break;
+  }
+  return s;
 }
 
 }  // namespace
 
-int atrm_index(int m, int i) { return (m - 2) * (m + 3) / 2 + i; }
-int atrm_dimension(int degree) { return atrm_index(degree + 1, 0); }
+AtrmLayout::AtrmLayout(int n, int degree) : order_(n, checked_degree(degree, "atrm")) {
+  offsets_.assign(degree + 2, 0);
+  for (int m = 2; m <= degree; ++m) offsets_[m + 1] = offsets_[m] + order_.size(m);
+  dimension_ = offsets_[degree + 1];
+}
 
-Eigen::VectorXd atrm_pack(const Polynomial2& V, int degree) {
-  Eigen::VectorXd p = Eigen::VectorXd::Zero(atrm_dimension(degree));
-  for (int m = 2; m <= std::min(degree, V.degree()); ++m)
-    for (int i = 0; i <= m; ++i) p[atrm_index(m, i)] = V.at(i, m - i);
+std::vector<int> AtrmLayout::blocks() const {
+  std::vector<int> sizes;
+  for (int m = 2; m <= degree(); ++m) sizes.push_back(order_.size(m));
+  return sizes;
+}
+
+Eigen::VectorXd AtrmLayout::pack(const PolynomialN& V) const {
+  if (V.dimension() != order_.dimension())
+    throw Error(
+        fmt::format("atrm: V has {} variables, the layout {}", V.dimension(), order_.dimension()));
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(dimension_);
+  for (int m = 2; m <= std::min(degree(), V.degree()); ++m)
+    for (int k = 0; k < order_.size(m); ++k) p[index(m, k)] = V.part(m)[k];
   return p;
 }
 
-Polynomial2 atrm_unpack(const Eigen::VectorXd& p, int degree) {
-  LYAPKIT_ASSERT(p.size() == atrm_dimension(degree));
-  Polynomial2 V(degree);
-  for (int m = 2; m <= degree; ++m)
-    for (int i = 0; i <= m; ++i) V.at(i, m - i) = p[atrm_index(m, i)];
+PolynomialN AtrmLayout::unpack(const Eigen::VectorXd& p) const {
+  LYAPKIT_ASSERT(p.size() == dimension_);
+  PolynomialN V(order_.dimension(), degree());
+  for (int m = 2; m <= degree(); ++m)
+    for (int k = 0; k < order_.size(m); ++k) V.part(m)[k] = p[index(m, k)];
   return V;
 }
 
-AtrmMatrix atrm_matrix_exact(const TaylorSystem& system, int degree) {
-  validate(system, degree, "atrm_matrix_exact");
-  const auto b = build<Rational>(system, degree);
+AtrmMatrix atrm_matrix_exact(const TaylorSystemN& system, int degree) {
+  checked_degree(degree, "atrm_matrix_exact");
+  if (system.order() < degree - 1)
+    throw Error(
+        fmt::format("atrm_matrix_exact: degree {} needs Taylor order >= {}, the system has {}",
+                    degree, degree - 1, system.order()));
+  const int n = system.dimension();
+  const AtrmLayout layout(n, degree);
+  const MonomialOrder& order = layout.order();
+  const auto& parts = system.data().parts;  // parts[i][k][b]: x^β_b of F_k[i]
+  const MonomialOrder& f_order = *system.data().order;
+  const int size = layout.dimension();
+  std::vector<std::vector<Rational>> b(size, std::vector<Rational>(size, Rational(0)));
+  int target[kMaxStates];
+  for (int j = 2; j <= degree; ++j)
+    for (int l = 0; l < order.size(j); ++l) {
+      const MultiIndex& alpha = order.monomial(j, l);
+      const int col = layout.index(j, l);
+      for (int i = 0; i < n; ++i) {
+        if (alpha[i] == 0) continue;
+        for (int k = 1; k <= degree + 1 - j; ++k)  // F_k lifts degree j to j − 1 + k
+          for (int t = 0; t < f_order.size(k); ++t) {
+            const Rational& f = parts[i][k][t];
+            if (cln::zerop(f)) continue;
+            const MultiIndex& beta = f_order.monomial(k, t);
+            for (int s = 0; s < n; ++s) target[s] = alpha[s] + beta[s] - (s == i ? 1 : 0);
+            const int row = layout.index(j - 1 + k, order.index(target));
+            b[row][col] = b[row][col] + Rational(alpha[i]) * f;
+          }
+      }
+    }
   AtrmMatrix out;
   out.degree = degree;
-  const int n = atrm_dimension(degree);
-  out.B = Eigen::MatrixXd::Zero(n, n);
-  for (int r = 0; r < n; ++r)
-    for (int c = 0; c < n; ++c)
+  out.B = Eigen::MatrixXd::Zero(size, size);
+  for (int r = 0; r < size; ++r)
+    for (int c = 0; c < size; ++c)
       if (!cln::zerop(b[r][c])) {
         out.B(r, c) = internal::to_double(b[r][c]);
         out.exact.push_back({r, c, internal::to_string(b[r][c])});
@@ -93,63 +127,45 @@ AtrmMatrix atrm_matrix_exact(const TaylorSystem& system, int degree) {
   return out;
 }
 
-AtrmMatrix atrm_matrix_double(const TaylorSystem& system, int degree) {
-  validate(system, degree, "atrm_matrix_double");
-  const auto b = build<double>(system, degree);
-  AtrmMatrix out;
-  out.degree = degree;
-  const int n = atrm_dimension(degree);
-  out.B.resize(n, n);
-  for (int r = 0; r < n; ++r)
-    for (int c = 0; c < n; ++c) out.B(r, c) = b[r][c];
-  return out;
-}
-
-AtrmSolution::AtrmSolution(const AtrmMatrix& matrix, const Eigen::Matrix2d& A,
+AtrmSolution::AtrmSolution(const AtrmMatrix& matrix, const Eigen::MatrixXd& A,
                            const Eigen::VectorXd& p0)
-    : degree_(matrix.degree) {
-  const int n = atrm_dimension(degree_);
-  if (matrix.B.rows() != n || matrix.B.cols() != n || p0.size() != n)
-    throw Error(fmt::format("atrm: p0 and B must have size {} for degree {}, got {} and {}x{}", n,
-                            degree_, p0.size(), matrix.B.rows(), matrix.B.cols()));
-  if (!(A.trace() < 0 && A.determinant() > 0))
+    : layout_(static_cast<int>(A.rows()), matrix.degree) {
+  const int size = layout_.dimension();
+  if (A.rows() != A.cols())
+    throw Error(fmt::format("atrm: A must be square, got {}x{}", A.rows(), A.cols()));
+  if (matrix.B.rows() != size || matrix.B.cols() != size || p0.size() != size)
+    throw Error(fmt::format(
+        "atrm: p0 and B must have size {} for {} states and degree {}, got {} and {}x{}", size,
+        A.rows(), matrix.degree, p0.size(), matrix.B.rows(), matrix.B.cols()));
+  if (!is_hurwitz(A))
     throw Error(
-        "atrm: the linearisation A is not Hurwitz; the origin must be asymptotically stable");
-  // Balanced coefficients q = T p, T = diag(s^(m−i)) for x1^i x2^(m−i) (x2 = s u2).
-  const double s = A(0, 1) != 0.0 && A(1, 0) != 0.0 ? std::sqrt(std::abs(A(1, 0) / A(0, 1))) : 1.0;
-  Eigen::VectorXd scale(n);
-  std::vector<int> blocks;
-  for (int m = 2; m <= degree_; ++m) {
-    blocks.push_back(m + 1);
-    for (int i = 0; i <= m; ++i) scale[atrm_index(m, i)] = std::pow(s, m - i);
-  }
-  closed_ = BlockExponential(matrix.B, blocks, scale, p0);
-}
-
-Polynomial2 AtrmSolution::polynomial(double t) const {
-  return atrm_unpack(coefficients(t), degree_);
-}
-
-Polynomial2 quadratic_lyapunov(const Eigen::Matrix2d& A, const Eigen::Matrix2d& Q) {
-  if (!(A.trace() < 0 && A.determinant() > 0))
-    throw Error("quadratic_lyapunov: A is not Hurwitz, AᵀP + PA = −Q has no positive solution");
-  // vec(AᵀP + PA) = (I ⊗ Aᵀ + Aᵀ ⊗ I) vec(P).
-  Eigen::Matrix4d K = Eigen::Matrix4d::Zero();
-  const Eigen::Matrix2d At = A.transpose(), I = Eigen::Matrix2d::Identity();
-  for (int a = 0; a < 2; ++a)
-    for (int b = 0; b < 2; ++b) {
-      K.block<2, 2>(2 * a, 2 * b) += I(a, b) * At;
-      K.block<2, 2>(2 * a, 2 * b) += At(a, b) * I;
+        fmt::format("atrm: the linearisation A is not Hurwitz (eigenvalues {}); the origin must be "
+                    "asymptotically stable",
+                    eigenvalues_text(A)));
+  const std::vector<double> sigma = balance(A);
+  const MonomialOrder& order = layout_.order();
+  Eigen::VectorXd scale(size);
+  for (int m = 2; m <= layout_.degree(); ++m)
+    for (int k = 0; k < order.size(m); ++k) {
+      const MultiIndex& alpha = order.monomial(m, k);
+      double s = 1.0;
+      for (size_t j = 0; j < alpha.size(); ++j) s *= std::pow(sigma[j], alpha[j]);
+      scale[layout_.index(m, k)] = s;
     }
-  const Eigen::Vector4d vq(Q(0, 0), Q(1, 0), Q(0, 1), Q(1, 1));
-  const Eigen::Vector4d vp = K.fullPivLu().solve(-vq);
-  Eigen::Matrix2d P;
-  P << vp[0], vp[2], vp[1], vp[3];
-  P = 0.5 * (P + P.transpose());
-  Polynomial2 V(2);
-  V.at(2, 0) = P(0, 0);
-  V.at(1, 1) = 2 * P(0, 1);
-  V.at(0, 2) = P(1, 1);
+  closed_ = BlockExponential(matrix.B, layout_.blocks(), scale, p0);
+}
+
+PolynomialN quadratic_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q) {
+  const Eigen::MatrixXd P = lyapunov_matrix(A, Q, "quadratic_lyapunov");
+  const int n = static_cast<int>(P.rows());
+  PolynomialN V(n, 2);
+  for (int k = 0; k < V.order().size(2); ++k) {
+    const MultiIndex& alpha = V.order().monomial(2, k);
+    int i = -1, j = -1;
+    for (int s = 0; s < n; ++s)
+      for (int e = 0; e < alpha[s]; ++e) (i < 0 ? i : j) = s;
+    V.part(2)[k] = i == j ? P(i, i) : 2 * P(i, j);
+  }
   return V;
 }
 

@@ -8,19 +8,22 @@
 #include "solvers/methods/atrm.h"
 #include "solvers/methods/atrm_n.h"
 #include "symbolic/atrm.h"
-#include "symbolic/atrm_n.h"
 #include "symbolic/dynamics.h"
 
 namespace {
 
 // Per iteration: B exactly at `degree` and its closed-form Solution from p0, then p(t) at the
 // 100 times t = k·dt.
-template <class Solution, class System, class Matrix>
-void time_closed_form(benchmark::State& state, const System& system, int degree, const Matrix& A,
-                      const Eigen::VectorXd& p0, double dt) {
+// p0 is the sound start xᵀPx (AᵀP + PA = −I) of the system's linear part.
+void time_closed_form(benchmark::State& state, const lyapkit::TaylorSystemN& system, int degree,
+                      double dt) {
+  const Eigen::MatrixXd A = system.linear_part();
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(A.rows(), A.cols());
+  const Eigen::VectorXd p0 = lyapkit::AtrmLayout(static_cast<int>(A.rows()), degree)
+                                 .pack(lyapkit::quadratic_lyapunov(A, I));
   for (auto _ : state) {
     const lyapkit::AtrmMatrix B = lyapkit::atrm_matrix_exact(system, degree);
-    const Solution sol(B, A, p0);
+    const lyapkit::AtrmSolution sol(B, A, p0);
     double sum = 0;
     for (int k = 0; k < 100; ++k) sum += sol.coefficients(dt * k)[0];
     benchmark::DoNotOptimize(sum);
@@ -48,11 +51,9 @@ void BM_AtrmClosedForm(benchmark::State& state) {
   const int degree = static_cast<int>(state.range(0));
   const lyapkit::StageModel stage =
       lyapkit::make_stage(lyapkit::Params{}, lyapkit::Stage::kPostFault);
-  const lyapkit::TaylorSystem system = lyapkit::taylor_gfl(stage, *stage.sep_delta(), {degree - 1});
-  const Eigen::Matrix2d A = system.linear_part();
-  const Eigen::VectorXd p0 =
-      lyapkit::atrm_pack(lyapkit::quadratic_lyapunov(A, Eigen::Matrix2d::Identity()), degree);
-  time_closed_form<lyapkit::AtrmSolution>(state, system, degree, A, p0, 0.002);
+  time_closed_form(state,
+                   lyapkit::taylor_n(lyapkit::taylor_gfl(stage, *stage.sep_delta(), {degree - 1})),
+                   degree, 0.002);
 }
 BENCHMARK(BM_AtrmClosedForm)
     ->ArgName("N")
@@ -89,12 +90,7 @@ lyapkit::ModelFile lpf_model() {
 // times.
 void BM_AtrmNClosedForm(benchmark::State& state) {
   const int degree = static_cast<int>(state.range(0));
-  const lyapkit::TaylorSystemN system = lpf_model().taylor({degree - 1});
-  const Eigen::MatrixXd A = system.linear_part();
-  const lyapkit::AtrmLayoutN layout(3, degree);
-  const Eigen::VectorXd p0 =
-      layout.pack(lyapkit::quadratic_lyapunov_n(A, Eigen::MatrixXd::Identity(3, 3)));
-  time_closed_form<lyapkit::AtrmSolutionN>(state, system, degree, A, p0, 0.0002);
+  time_closed_form(state, lpf_model().taylor({degree - 1}), degree, 0.0002);
 }
 BENCHMARK(BM_AtrmNClosedForm)
     ->ArgName("N")

@@ -9,6 +9,7 @@
 
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
+#include "lib/poly/two_variable.h"
 #include "lib/stopwatch.h"
 #include "lib/units.h"
 #include "solvers/flow/cct.h"
@@ -211,7 +212,7 @@ struct AtrmRun {
   const GflModel& model;
   const AtrmOptions& options;
   VectorField f;  // the true post-fault dynamics, shifted
-  TaylorSystem system;
+  TaylorSystemN system;
   Eigen::Matrix2d A;
   AtrmResult result;
   int start_changes = 0;  // paper mode: sign changes of V̇ on {V_t = k0} at the very start
@@ -228,7 +229,7 @@ void choose_start(AtrmRun& run) {
     result.V0.at(1, 1) = (*options.v0)[1];
     result.V0.at(0, 2) = (*options.v0)[2];
   } else {
-    result.V0 = quadratic_lyapunov(run.A, Eigen::Matrix2d::Identity());
+    result.V0 = dense2(quadratic_lyapunov(run.A, Eigen::Matrix2d::Identity()), "atrm");
   }
   // Strict Lyapunov near the origin: −(AᵀP + PA) positive definite.
   const Eigen::Matrix2d P = gram(result.V0);
@@ -382,7 +383,8 @@ AtrmExpansion expand(AtrmRun& run, size_t e, const Polynomial2& V_start) {
   x.degree = N;
   x.level = run.result.k0;
   const AtrmMatrix B = atrm_matrix_exact(run.system, N);
-  const Eigen::VectorXd p0 = atrm_pack(V_start, N);  // eq. (17): padded with zeros
+  const AtrmLayout layout(2, N);
+  const Eigen::VectorXd p0 = layout.pack(graded(V_start));  // eq. (17): padded with zeros
   const AtrmSolution sol(B, run.A, p0);
   x.closed_form_terms = sol.terms();
   x.closed_form_residual =
@@ -390,7 +392,7 @@ AtrmExpansion expand(AtrmRun& run, size_t e, const Polynomial2& V_start) {
   // V(·, t): at t = 0 the start itself (the closed form's value there carries its
   // cancellation error, which would make a "no growth" expansion worse than its start).
   const PolynomialOfTime V_at = [&](double t) {
-    return t == 0.0 ? atrm_unpack(p0, N) : sol.polynomial(t);
+    return dense2(t == 0.0 ? layout.unpack(p0) : sol.polynomial(t), "atrm");
   };
   std::vector<Visit> visits;
   search_t_s(run, x, e == 0, V_at, visits);
@@ -464,7 +466,8 @@ AtrmResult atrm(const GflModel& model, const AtrmOptions& options) {
   options.validate("atrm");
   const StageModel& post = model.stage(Stage::kPostFault);
   const int max_degree = options.degrees.back();
-  TaylorSystem system = taylor_gfl(post, model.sep_delta(), {std::max(1, max_degree - 1)});
+  TaylorSystemN system =
+      taylor_n(taylor_gfl(post, model.sep_delta(), {std::max(1, max_degree - 1)}));
   const Eigen::Matrix2d A = system.linear_part();
   AtrmRun run{model, options, post_fault_field(model), std::move(system), A, {}};
   choose_start(run);

@@ -10,7 +10,7 @@
 #include "lib/lyapunov_region.h"
 #include "lib/stopwatch.h"
 #include "solvers/flow/ecct.h"
-#include "symbolic/atrm_n.h"
+#include "symbolic/atrm.h"
 
 namespace lyapkit {
 namespace {
@@ -46,7 +46,7 @@ void choose_start(AtrmNRun& run) {
     result.V0 = PolynomialN(n, 2);
     result.V0.part(2) = options.v0;
   } else {
-    result.V0 = quadratic_lyapunov_n(
+    result.V0 = quadratic_lyapunov(
         run.A, quadratic_form(n, options.start_q.empty() ? default_phi(n) : options.start_q));
   }
   const CriticalLevelNResult start = critical_level_n(result.V0, run.f, options.final_level);
@@ -100,9 +100,9 @@ AtrmExpansionN expand(AtrmNRun& run, size_t e, const PolynomialN& V_start) {
   AtrmExpansionN x;
   x.degree = options.degrees[e];
   const AtrmMatrix B = atrm_matrix_exact(run.system, x.degree);
-  const AtrmLayoutN layout(static_cast<int>(run.A.rows()), x.degree);
+  const AtrmLayout layout(static_cast<int>(run.A.rows()), x.degree);
   const Eigen::VectorXd p0 = layout.pack(V_start);  // eq. (17): padded with zeros
-  const AtrmSolutionN sol(B, run.A, p0);
+  const AtrmSolution sol(B, run.A, p0);
   x.closed_form_terms = sol.terms();
   x.closed_form_residual =
       (sol.coefficients(0.0) - p0).cwiseAbs().maxCoeff() / p0.cwiseAbs().maxCoeff();

@@ -1,6 +1,6 @@
 // ATRM for the post-fault SEP of a model file (paper §IV.D, SPEC §4 "ATRM", SPEC §8), the
 // n-state counterpart of solvers/methods/atrm.h: from {V0 ≤ k0}, the expansions V_t = V0∘Φ_t
-// truncated at each degree N (symbolic/atrm_n.h, closed form), t_s of each by the n-state level
+// truncated at each degree N (symbolic/atrm.h, closed form), t_s of each by the n-state level
 // check (critical_level_n on rays: sampled, not proved), the best sampled expansion, and what it is
 // worth (assess_atrm: the interval prover's decision on its region for n ≤ kMaxCertifyStates,
 // eCCT against the real CCT, coverage of the simulated reference domain).
