@@ -3,7 +3,7 @@
 // by block (variation of constants in the eigenbasis of each diagonal block). An eigenvalue that
 // coincides with one of an earlier block (a resonance: a Jordan chain across blocks) gets
 // t^n e^{μt} terms instead of a division by zero. The closed form of the ATRM coefficient ODE
-// (paper eq. (16)) for 2 states (symbolic/atrm.h) and n states (symbolic/atrm_n.h).
+// (paper eq. (16)), symbolic/atrm.h.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,12 +1,11 @@
 // Timings of ATRM (SPEC §4, `lyapkit atrm`): the closed form of eq. (16) alone, and three
 // expansions (degrees 4, 8, 12) with the t_s search and the final level checks; for n = 3 (the
-// LPF PLL of models/gfl_pll_lpf.toml) the closed form and atrm_n's expansions. Benchmarks only:
-// nothing here fails a build.
+// LPF PLL of models/gfl_pll_lpf.toml) the closed form and the model file's expansions. Benchmarks
+// only: nothing here fails a build.
 #include <benchmark/benchmark.h>
 
 #include "lib/gfl/model.h"
 #include "solvers/methods/atrm.h"
-#include "solvers/methods/atrm_n.h"
 #include "symbolic/atrm.h"
 #include "symbolic/dynamics.h"
 
@@ -97,13 +96,14 @@ BENCHMARK(BM_AtrmNClosedForm)
     ->ArgsProduct({{4, 6, 8, 10, 14}})
     ->Unit(benchmark::kMillisecond);
 
-// n = 3: atrm_n with the default expansions 4, 6, 8, 10 (Taylor expansion, closed forms, t_s
-// searches, level checks), without eCCTs.
+// n = 3: atrm with the default expansions 4, 6, 8, 10 (Taylor expansion, closed forms, t_s
+// searches, level checks) and the coverage of the reference domain, without eCCTs or the proof.
 void BM_AtrmNDefaultExpansions(benchmark::State& state) {
   const lyapkit::ModelFile model = lpf_model();
-  lyapkit::AtrmNOptions o;
+  lyapkit::AtrmOptions o;
   o.estimate_cct = false;
-  time_runs(state, [&] { return lyapkit::atrm_n(model, o); });
+  o.certify = false;
+  time_runs(state, [&] { return lyapkit::atrm(model, o); });
 }
 BENCHMARK(BM_AtrmNDefaultExpansions)->Unit(benchmark::kMillisecond);
 

@@ -1,9 +1,9 @@
 // `lyapkit atrm [--v0 a,b,c --k0 K] [--degrees N1,N2,..] [--rf OHM] [--t-max S]`: ATRM (SPEC §4) —
 // the trajectory-reversing expansions, t_s of each with what stopped it, each region's level check
 // on rays (sampled), the best sampled expansion's estimated CCT against the real one, and the
-// interval prover's decision on its region {V ≤ k0} (`certified`, solvers/certify/certify.h). With
-// `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n states
-// (solvers/methods/atrm_n.h), with the coverage of the simulated reference domain.
+// interval prover's decision on its region {V ≤ k0} (`certified`, solvers/certify/). With
+// `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n states, with the
+// coverage of the simulated reference domain (solvers/methods/atrm.h).
 #include <fmt/format.h>
 
 #include "apps/cli/common.h"
@@ -30,45 +30,27 @@ struct AtrmCommand {
 // The options that only the built-in GFL converter takes.
 const std::vector<std::string> kGflOnlyOptions = {"--rf", "--config"};
 
-// `--model`: ATRM expansions for a model file's post-fault SEP, the reported expansion's level
-// check, eCCT against the real CCT (with a [fault] stage) and coverage of the reference domain.
-void run_model(const AtrmCommand& cmd) {
-  Stopwatch clock;
-  refuse_gfl_only_options("atrm", cmd.given, kGflOnlyOptions, *cmd.model);
-  const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
-  AtrmNOptions o;
-  o.v0 = cmd.v0;
-  o.k0 = cmd.k0;
-  o.margin = cmd.margin;
-  if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
-  o.ecct = ecct_options(cmd.t_max, "atrm");
-  ZubovAssessmentNOptions ao;
-  ao.ecct = o.ecct;
-  const AtrmNResult r = atrm_n(model, o);
-  const AtrmAssessmentN a = assess_atrm(model, r, ao);
-  const double seconds = clock.seconds();
-  if (cmd.common.json)
-    print_json(nlohmann::json::parse(to_json(r, o, a, model, seconds)));
-  else
-    fmt::print("{}", report(r, a, model, seconds));
-}
-
 void run(const AtrmCommand& cmd) {
-  if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
   Stopwatch clock;
-  Params params = load_params(cmd.common, cmd.rf_ohm, "atrm");
   AtrmOptions o;
-  if (const auto v0 = gfl_v0(cmd.v0, "atrm")) o.v0 = *v0;
+  if (!cmd.v0.empty()) o.v0 = cmd.v0;
   o.k0 = cmd.k0;
   o.margin = cmd.margin;
-  if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
+  o.degrees = cmd.degrees;
   o.ecct = ecct_options(cmd.t_max, "atrm");
-  o.validate("atrm");
-  const GflModel model(params);
+  std::optional<GflModel> gfl;
+  std::optional<ModelFile> file;
+  if (is_builtin_gfl(cmd.model)) {
+    gfl.emplace(load_params(cmd.common, cmd.rf_ohm, "atrm"));
+  } else {
+    refuse_gfl_only_options("atrm", cmd.given, kGflOnlyOptions, *cmd.model);
+    file.emplace(load_model_file(*cmd.model, cmd.common.sets));
+  }
+  const AtrmModel model = gfl ? AtrmModel(*gfl) : AtrmModel(*file);
   const AtrmResult r = atrm(model, o);
   const double seconds = clock.seconds();
   if (cmd.common.json)
-    print_json(nlohmann::json::parse(to_json(r, o, model, seconds)));
+    print_json(nlohmann::json::parse(to_json(r, model, seconds)));
   else
     fmt::print("{}", report(r, model, seconds));
 }

@@ -97,7 +97,7 @@ void run(const CertifyCommand& cmd) {
   zo.degree = cmd.degree;
   zo.phi = gfl_phi(cmd.phi, "certify");
   AtrmOptions ao;
-  if (const auto v0 = gfl_v0(cmd.v0, "certify")) ao.v0 = *v0;
+  if (!cmd.v0.empty()) ao.v0 = cmd.v0;
   ao.k0 = cmd.k0;
   if (!cmd.degrees.empty()) ao.degrees = cmd.degrees;
   const GflModel model(params);

@@ -22,6 +22,7 @@
 #include "apps/cli/shared_options.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/certify/certificate_file.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/emit/evaluator_codegen.h"
@@ -97,7 +98,7 @@ std::string region_text(double level, const nlohmann::json& c_certified, const s
 // The ATRM options of the command line (validated by the library).
 AtrmOptions atrm_options(const CodegenCommand& cmd) {
   AtrmOptions o;
-  if (const auto v0 = gfl_v0(cmd.v0, "codegen")) o.v0 = *v0;
+  if (!cmd.v0.empty()) o.v0 = cmd.v0;
   o.k0 = cmd.k0;
   o.margin = cmd.margin;
   if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
@@ -119,11 +120,11 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
         "{}: {}); no evaluator written",
         used.level, used.degree, used.reason));
   EvaluatorSpec spec;
-  spec.V = used.V;
+  spec.V = dense2(used.V, "codegen");
   spec.level = used.level;
   spec.method = "atrm";
   std::string v0;
-  for (const auto& t : r.V0.terms())
+  for (const auto& t : dense2(r.V0, "codegen").terms())
     v0 += fmt::format("{}{} x1^{} x2^{}", v0.empty() ? "" : " + ", t.value, t.i, t.j);
   std::vector<double> degrees, t_s;
   for (const auto& x : r.expansions) {

@@ -36,12 +36,6 @@ std::array<double, 3> gfl_phi(const std::vector<double>& phi, const char* comman
   return {phi[0], phi[1], phi[2]};
 }
 
-std::optional<std::array<double, 3>> gfl_v0(const std::vector<double>& v0, const char* command) {
-  if (v0.empty()) return std::nullopt;
-  if (v0.size() != 3) throw Error(fmt::format("{}: --v0 takes three numbers a,b,c", command));
-  return std::array<double, 3>{v0[0], v0[1], v0[2]};
-}
-
 void refuse_json_on_stdout(const char* command, bool json, const std::string& out,
                            const char* what) {
   if (json && names_stdout(out))

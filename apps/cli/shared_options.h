@@ -24,9 +24,6 @@ void refuse_gfl_only_options(const char* command, const std::vector<std::string>
 // --phi of the built-in GFL: q0,q1,q2; throws Error "COMMAND: --phi takes three numbers
 // q0,q1,q2" otherwise.
 std::array<double, 3> gfl_phi(const std::vector<double>& phi, const char* command);
-// --v0 of the built-in GFL: empty (the sound start) or a,b,c; throws Error "COMMAND: --v0 takes
-// three numbers a,b,c" otherwise.
-std::optional<std::array<double, 3>> gfl_v0(const std::vector<double>& v0, const char* command);
 
 // Throws Error "COMMAND: --out OUT is stdout, where --json prints its object; write the WHAT to a
 // file" when --json and --out name stdout together.

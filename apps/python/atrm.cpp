@@ -6,6 +6,7 @@
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 #include "lib/stopwatch.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/atrm_report.h"
@@ -23,20 +24,20 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
   Stopwatch clock;
   const Params p = with_rf(params, rf, "atrm");
   AtrmOptions o;
-  if (v0 && v0->size() != 3) throw Error("atrm: v0 takes three numbers a,b,c");
-  if (v0) o.v0 = std::array<double, 3>{(*v0)[0], (*v0)[1], (*v0)[2]};
+  o.v0 = v0;
   o.k0 = k0;
   o.margin = margin;
+  // An empty list is a bad value here, not the library's "the model's default" (degrees=None).
+  if (degrees && degrees->empty()) throw Error("atrm: degrees needs at least one degree");
   if (degrees) o.degrees = *degrees;
   o.ecct = ecct_options(t_max, "atrm");
-  o.validate("atrm");
   const GflModel model(p);
   std::optional<AtrmResult> result;
   std::string json;
   {
     py::gil_scoped_release release;
     result.emplace(atrm(model, o));
-    json = to_json(*result, o, model, clock.seconds());
+    json = to_json(*result, model, clock.seconds());
   }
   const AtrmResult& r = *result;
   py::dict d = json_dict(json);
@@ -44,11 +45,13 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
   for (size_t k = 0; k < r.expansions.size(); ++k) {
     const AtrmExpansion& x = r.expansions[k];
     py::dict row = rows[k];
-    row["V"] = py::cast(x.V);
-    row["region"] = region_table(x.V, x.level, model.sep_delta(), CriticalLevelOptions{}.rays);
+    const Polynomial2 V = dense2(x.V, "atrm");
+    row["V"] = py::cast(V);
+    row["region"] = region_table(V, x.level, model.sep_delta(), CriticalLevelOptions{}.rays);
   }
-  d["coefficients"] = coefficient_table(r.reported().V);
-  d["V"] = py::cast(r.reported().V);
+  const Polynomial2 V = dense2(r.reported().V, "atrm");
+  d["coefficients"] = coefficient_table(V);
+  d["V"] = py::cast(V);
   d["sep_delta"] = model.sep_delta();
   d["seconds"] = clock.seconds();
   return Result("Atrm", d);

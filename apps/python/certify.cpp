@@ -82,9 +82,10 @@ Result certify_command(const ModelFile* file, const std::string& method,
   zo.degree = degree.value_or(zo.degree);
   zo.phi = {phi[0], phi[1], phi[2]};
   AtrmOptions ao;
-  if (v0 && v0->size() != 3) throw Error("certify: v0 takes three numbers a,b,c");
-  if (v0) ao.v0 = std::array<double, 3>{(*v0)[0], (*v0)[1], (*v0)[2]};
+  ao.v0 = v0;
   ao.k0 = k0;
+  // An empty list is a bad value here, not the library's "the model's default" (degrees=None).
+  if (degrees && degrees->empty()) throw Error("certify: degrees needs at least one degree");
   if (degrees) ao.degrees = *degrees;
   std::optional<CertifiedCandidate> c;
   run_interruptible([&](const std::function<bool()>& should_stop) {

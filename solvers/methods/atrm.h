@@ -1,70 +1,116 @@
-// ATRM (paper §IV.D, SPEC §4 "ATRM"): grow an estimate {V0 ≤ k0} of the stability domain by
-// trajectory reversing, V(x, t) = V0(Φ_t(x)) truncated at degree N (symbolic/atrm.h), with
-// the time t_s at which the truncated V_t stops passing its level check on {V_t ≤ k0} (a check on
-// rays: *sampled*, not proved), and the expansions of eq. (17) over a list of degrees. The
+// ATRM (paper §IV.D, SPEC §4 "ATRM", SPEC §8): grow an estimate {V0 ≤ k0} of the stability
+// domain by trajectory reversing, V(x, t) = V0(Φ_t(x)) truncated at degree N (symbolic/atrm.h,
+// closed form), with the time t_s at which the truncated V_t stops passing its level check on
+// {V_t ≤ k0} (a check on rays: *sampled*, not proved), over a list of degrees (eq. (17)). The
 // result is the sampled expansion with the largest eCCT; the interval prover
-// (solvers/certify/certify.h) then decides its region {V ≤ k0}: *certified* is the prover's word
-// only.
+// (solvers/certify/) then decides its region {V ≤ k0}: *certified* is the prover's word only.
+// The built-in GFL converter runs the 2-state kernel (solvers/methods/atrm_2d_internal.h: rays in
+// its box, the paper's level-curve reading of t_s for a start that is not a Lyapunov function,
+// the adaptive level, areas); a model file the n-state steps, with the coverage of its simulated
+// reference domain.
 #pragma once
 
-#include <array>
 #include <functional>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "lib/gfl/model.h"
-#include "lib/poly/polynomial.h"
-#include "solvers/certify/certify.h"
+#include "lib/poly/polynomial_n.h"
+#include "solvers/certify/certify_n.h"
+#include "solvers/domain/reference_domain_n.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
-#include "solvers/methods/atrm_time_search.h"
+#include "solvers/level/critical_level_n.h"
+#include "symbolic/model/model_file.h"
 
 namespace lyapkit {
 
-struct AtrmOptions : AtrmTimeSearch {
-  // Start V0 = a x1² + b x1x2 + c x2² with level k0 (the paper: {1, 0, 0.01}, 0.8). Empty: the
-  // sound default V0 = xᵀPx, AᵀP + PA = −I, k0 = margin · (critical level of V0).
-  std::optional<std::array<double, 3>> v0;
-  std::optional<double> k0;      // required with v0; refused at or above the start's level
-  std::optional<double> margin;  // sound start without k0 only; empty: kDefaultMargin
-  static constexpr double kDefaultMargin = 0.9;
-  // One expansion each, non-decreasing, 2..30. {6, .., 22}: 4.3-4.6 % error in under a second;
-  // {6, 10, .., 30} reaches about 3.1 % in about 1.5 s.
-  std::vector<int> degrees = {6, 10, 14, 18, 22};
-  CriticalLevelOptions search_level = cheap_level_options();  // used inside the t_s search
-  CriticalLevelOptions final_level;  // the full check of the last expansion's final V
-  bool adaptive = true;              // also report the adaptive-level variant (extra level checks)
-  bool estimate_cct = true;
-  // Prove the reported expansion's region {V ≤ k0} with the interval prover (certify at level
-  // k0, no level search; SPEC §7's `certified`). false: AtrmResult::certified stays false.
-  bool certify = true;
-  EcctOptions ecct;
+// What ATRM runs on: the built-in GFL converter or a model file's post-fault SEP.
+using AtrmModel =
+    std::variant<std::reference_wrapper<const GflModel>, std::reference_wrapper<const ModelFile>>;
 
-  static CriticalLevelOptions cheap_level_options();
-
-  // Throws Error naming the field for a bad value: degrees not non-decreasing in 2..30, a v0
-  // that is not finite or not a positive definite quadratic form (4ac − b² finite and > 0),
-  // a v0 without k0, a k0 that is not a finite number > 0, margin outside (0, 1) or given with
-  // k0, a t_s search out of its bounds (t_max in (0, 100] s, t_first in [1e-6 s, t_max),
-  // growth in [1.01, 100], t_tol in [1e-9 s, t_max]), or bad search_level, final_level or ecct.
+// The t_s search of one expansion (paper §IV.D): steps t_first·growth^k while V_t passes its
+// level check, then bisection of the first failure to t_tol. All in s of reversed time.
+struct AtrmTimeSearch {
+  double t_first = 0.02, growth = 1.6, t_max = 5.0, t_tol = 2e-4;
+  // Throws Error("WHERE: FIELD must be ...") unless t_max is in (0, 100] s, t_first in
+  // [1e-6 s, t_max), growth in [1.01, 100] and t_tol in [1e-9 s, t_max] (bounds that keep the
+  // search finite: at most log(t_max/t_first)/log(growth) steps and log2(t_max/t_tol) halvings).
   void validate(const char* where) const;
 };
+
+struct AtrmOptions : AtrmTimeSearch {
+  // Start V0: the n(n+1)/2 coefficients of x_i x_j (i ≤ j) in graded order (2 states: a, b, c of
+  // a x1² + b x1x2 + c x2²; the paper's {1, 0, 0.01} with k0 = 0.8), with k0. None: the sound
+  // start V0 = xᵀPx, AᵀP + PA = −Q, k0 = margin · (its critical level).
+  std::optional<std::vector<double>> v0;
+  // Q of a model file's sound start, graded coefficients as v0; empty: default_phi(n)
+  // (x1² + 0.05 (x2² + … + xn²); Q = I shrinks the start region of the 3-state LPF model to a thin
+  // ellipsoid, eCCT about 4x shorter). The built-in's sound start has Q = I and takes none.
+  std::vector<double> start_q;
+  std::optional<double> k0;      // required with v0; refused at or above the sound start's level
+  std::optional<double> margin;  // sound start without k0 only; empty: kDefaultMargin
+  static constexpr double kDefaultMargin = 0.9;
+  // One expansion each, non-decreasing, 2..30; empty: the model's (below). The dimension of p
+  // grows like N^n/n!.
+  std::vector<int> degrees;
+  // The built-in's: {6, .., 22} gives 4.3-4.6 % error in under a second; {6, 10, .., 30} about
+  // 3.1 % in about 1.5 s.
+  static inline const std::vector<int> kBuiltinDegrees = {6, 10, 14, 18, 22};
+  // A model file's: for 3 states 282 coefficients at the last expansion.
+  static inline const std::vector<int> kModelDegrees = {4, 6, 8, 10};
+  // The built-in's level checks (rays in its box): inside the t_s search, and the full check of
+  // the last expansion's final V.
+  CriticalLevelOptions box_search_level = cheap_box_level_options();
+  CriticalLevelOptions box_final_level;
+  // A model file's (directions in V0's metric), the same two.
+  CriticalLevelNOptions search_level = cheap_level_options();
+  CriticalLevelNOptions final_level;
+  bool adaptive = true;      // the built-in: also the adaptive-level variant (extra level checks)
+  bool estimate_cct = true;  // eCCT of each expansion (a model file: with a [fault] stage)
+  // Prove the reported expansion's region {V ≤ k0} with the interval prover (level k0, no level
+  // search; SPEC §7's `certified`; a model file: n ≤ kMaxCertifyStates, kAtrmProofBoxes boxes).
+  // false: AtrmResult::certified stays false.
+  bool certify = true;
+  EcctOptions ecct;
+  DomainSampleOptions reference;  // a model file: the simulated reference domain of the coverage
+
+  static CriticalLevelOptions cheap_box_level_options();
+  static CriticalLevelNOptions cheap_level_options();
+  // The degrees of a run on `model`: degrees, or the model's default when empty.
+  const std::vector<int>& degrees_for(const AtrmModel& model) const;
+
+  // Throws Error("WHERE: FIELD ...") for degrees not non-decreasing in 2..30, a v0 without k0,
+  // k0 not a finite number > 0, margin outside (0, 1) or given with k0, a bad t_s search
+  // (AtrmTimeSearch), or bad level options or ecct. atrm also refuses a v0 or start_q not of
+  // n(n+1)/2 finite numbers forming a positive definite form, and a start_q for the built-in.
+  void validate(const char* where) const;
+};
+
+// The box budget of a model file's proof: a 2-state region is decided well within it (smib:
+// about 5 000 boxes, 0.2 s); the 3-state LPF model's degree-10 region is not decided after it
+// (6 s).
+inline constexpr long kAtrmProofBoxes = 100000;
 
 // One expansion (eq. (16) at degree N, then t_s).
 struct AtrmExpansion {
   int degree = 0;
-  double t_s = 0;              // first t at which the check of V_t fails (bracket top), s
-  double t_used = 0;           // t_s − ε: the last t that passed (bracket bottom), s
-  bool t_s_found = false;      // false: V_t passed at every step up to t_max (t_s = t_used =
-                               // the last step tried)
-  bool fell_back = false;      // V_{t_used} ended worse than the start: t_used reset to 0
-  Polynomial2 V;               // V(·, p(t_used)), degree N
-  CriticalLevelResult check;   // critical level of V (final_level for the last expansion,
-                               // search_level for earlier ones)
-  double level = 0;            // k0
-  std::optional<double> area;  // of {V < k0}, rad²/s
-  std::optional<double> ecct, error;
+  double t_s = 0;             // first t at which the check of V_t fails (bracket top), s
+  double t_used = 0;          // t_s − ε: the last t that passed (bracket bottom), s
+  bool t_s_found = false;     // false: V_t passed at every step up to t_max (t_s = t_used =
+                              // the last step tried)
+  bool fell_back = false;     // V_{t_used} ended worse than the start: t_used reset to 0
+  PolynomialN V;              // V(·, p(t_used)), degree N, shifted coordinates
+  struct LevelCheck {         // critical level of V (final options for the last expansion,
+    std::optional<double> c;  // search options for earlier ones), found on rays
+    bool verified = false;    // and verified by the ray check
+  } check;
+  double level = 0;             // k0
+  std::optional<double> area;   // the built-in: of {V < k0}, rad²/s
+  std::optional<double> ecct;   // s
+  std::optional<double> error;  // the built-in: (cct − ecct)/cct
   // The level check passed: V's critical level, found on rays, is verified by the ray check and
   // c ≥ k0. Sampled, not proved (the interval prover decides the reported expansion only:
   // AtrmResult::certified).
@@ -74,7 +120,8 @@ struct AtrmExpansion {
   // max|p(0) − p0| / max|p0| of the closed form: its cancellation error (large when A is close
   // to a repeated eigenvalue). V at t = 0 is the start itself, not the closed form's value.
   double closed_form_residual = 0;
-  // Adaptive variant: over the t visited, the region {V_t < c*(t)} of largest area.
+  // The built-in's adaptive variant: over the t visited, the region {V_t < c*(t)} of largest
+  // area.
   double adaptive_t = 0, adaptive_level = 0;
   std::optional<double> adaptive_area, adaptive_ecct;
   bool adaptive_sampled = false;  // {V_t < c*(t)} passed the (sampled) level check
@@ -84,50 +131,44 @@ struct AtrmExpansion {
 };
 
 struct AtrmResult {
-  Polynomial2 V0;
+  PolynomialN V0;
   double k0 = 0;
-  std::optional<double> start_level;  // critical level of V0 (search options)
+  std::optional<double> start_level;  // critical level of V0 (verified, for a model file)
   bool start_sampled = false;         // V0 passes the (sampled) level check at its own level
-  bool sound_start = false;  // the default start (a strict Lyapunov function, k0 below its level)
+  bool sound_start = false;  // V0's level verified and k0 below it (the default start always)
   std::vector<AtrmExpansion> expansions;
-  std::optional<double> cct;  // real CCT by simulation
+  std::optional<double> cct;  // the built-in: real CCT by simulation
   // The result: the sampled expansion with the largest eCCT (the largest area without eCCTs; on
-  // a tie the lower degree). Empty when no expansion passes the sampled check.
+  // a tie the lower degree). Empty when no expansion passes the sampled check. An expansion that
+  // did not grow holds the previous one's V and is not counted twice.
   std::optional<size_t> best;
   bool sampled = false;  // some expansion passes the sampled check (the reported one)
-  // The interval prover's decision on the reported expansion's {V ≤ k0} (options.certify).
-  std::optional<CertifyResult> certificate;
+  // The interval prover's decision on the reported expansion's {V ≤ k0} (options.certify; a
+  // model file: n ≤ kMaxCertifyStates).
+  std::optional<CertifyResultN> certificate;
   bool certified = false;  // certificate->certified: the region {V ≤ k0} is proved
   // certified, and its ecct and the real cct both known with ecct ≤ cct.
   bool conservative = false;
-  // The reported expansion's eCCT against the real CCT (compare_with_real_cct: why one is
-  // missing, up to which t_max); empty without options.estimate_cct.
+  // The built-in: the reported expansion's eCCT against the real CCT (compare_with_real_cct:
+  // why one is missing, up to which t_max); empty without options.estimate_cct.
   std::string ecct_message;
+  // A model file: the reported region's eCCT against the real CCT (with a [fault] stage and a
+  // sampled expansion; from the certified region when certified), the share of the simulated
+  // reference domain its region {V ≤ k0} (the star-shaped part about the SEP) covers.
+  std::optional<EcctResult> ecct;
+  Coverage coverage;
+  DomainSample reference;
   std::string message;
 
   // The reported expansion: expansions[*best], or the last one when none passes.
   const AtrmExpansion& reported() const;
 };
 
-// Throws Error for bad options (AtrmOptions::validate), for k0 at or above the start
-// function's critical level for the sound start ("k0 must be below ..."), for a start region
-// {V0 ≤ k0} beyond the level search's box (search_level.delta_max, omega_max) or below its
-// resolution (r_min of the box), and for a result
-// that is not finite (naming the quantity: inputs whose scale overflows double).
-AtrmResult atrm(const GflModel& model, const AtrmOptions& options = {});
-
-// Where V0̇ = ∇V0·f ≥ 0 on the level curve {V0 = k0} (the paper's start is not a Lyapunov
-// function there): arcs of θ, x(θ) = r(θ)(cos θ, σ sin θ) on the curve, σ = √(a/c), found on
-// `samples` angles and with their ends bisected on the sign of V̇0, each with its end points
-// and the point of largest V̇0. Throws Error unless V0 is quadratic positive definite and
-// k0 a finite number > 0.
-struct PositiveArc {
-  double theta_begin, theta_end;  // rad, increasing (an arc through θ = 0 may begin below 0)
-  Eigen::Vector2d begin, end;     // x(θ_begin), x(θ_end), shifted coordinates
-  Eigen::Vector2d worst;          // shifted coordinates
-  double max_vdot;
-};
-std::vector<PositiveArc> positive_vdot_arcs(const Polynomial2& V0, double k0, const VectorField& f,
-                                            int samples = 3600);
+// Validates the options, then throws Error for a start form of the wrong size or not positive
+// definite, a sound start whose level cannot be verified or with k0 at or above it, a start
+// region {V0 ≤ k0} beyond the level search's box or radius or below its resolution, the closed
+// form's errors (A not Hurwitz, an L_m with a repeated eigenvalue), and for a result that is not
+// finite (naming the quantity: inputs whose scale overflows double).
+AtrmResult atrm(const AtrmModel& model, const AtrmOptions& options = {});
 
 }  // namespace lyapkit

@@ -6,6 +6,8 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "lib/poly/two_variable.h"
+#include "solvers/methods/atrm_2d_internal.h"
 #include "solvers/report_json_internal.h"
 #include "solvers/state_fields.h"
 
@@ -26,10 +28,8 @@ nlohmann::json vector_json(const Eigen::VectorXd& x) {
   return std::vector<double>(x.data(), x.data() + x.size());
 }
 
-// The fields of one expansion that the 2-state (AtrmExpansion) and the n-state (AtrmExpansionN)
-// ATRM share.
-template <class Expansion>
-nlohmann::json expansion_row(const Expansion& x) {
+// The fields of one expansion that the built-in and a model file share.
+nlohmann::json expansion_row(const AtrmExpansion& x) {
   return {{"degree", x.degree},
           {"t_s", x.t_s},
           {"t_used", x.t_used},
@@ -46,16 +46,18 @@ nlohmann::json expansion_row(const Expansion& x) {
           {"seconds", x.seconds}};
 }
 
-// The fields of the whole run that both ATRMs share: the start, the degrees, each expansion's
-// t_s and which expansion is reported.
-template <class Result, class Options>
-nlohmann::json run_fields(const Result& r, const Options& o) {
-  nlohmann::json ts = nlohmann::json::array();
-  for (const auto& x : r.expansions) ts.push_back(x.t_s);
+// The fields of the whole run that the built-in and a model file share: the start, the degrees,
+// each expansion's t_s and which expansion is reported.
+nlohmann::json run_fields(const AtrmResult& r) {
+  nlohmann::json ts = nlohmann::json::array(), degrees = nlohmann::json::array();
+  for (const auto& x : r.expansions) {
+    ts.push_back(x.t_s);
+    degrees.push_back(x.degree);
+  }
   return {{"k0", r.k0},
           {"start_level", number(r.start_level)},
           {"sound_start", r.sound_start},
-          {"degrees", o.degrees},
+          {"degrees", degrees},
           {"t_s", ts},
           {"degree", r.reported().degree},
           {"reported", r.best ? "best sampled expansion" : "last expansion (none sampled)"}};
@@ -63,8 +65,7 @@ nlohmann::json run_fields(const Result& r, const Options& o) {
 
 // The prover's word on the reported region: "certified", "refuted" or "not decided" (also when
 // it did not run).
-template <class Certificate>
-const char* decision_text(const std::optional<Certificate>& c) {
+const char* decision_text(const std::optional<CertifyResultN>& c) {
   return c ? decision_name(c->decision) : "not decided";
 }
 
@@ -85,14 +86,12 @@ void decision_lines(std::string& out, const CertifyResultN* c, const std::string
 }
 
 // "t_s" of the table: the time found, or ">t" when the search ran to its end.
-template <class Expansion>
-std::string t_s_text(const Expansion& x) {
+std::string t_s_text(const AtrmExpansion& x) {
   return x.t_s_found ? fmt::format("{:.5f}", x.t_s) : fmt::format(">{:.3g}", x.t_s);
 }
 
 // The line naming the reported expansion.
-template <class Result>
-std::string result_line(const Result& r) {
+std::string result_line(const AtrmResult& r) {
   return fmt::format(
       "result        N = {} (* above; {})\n", r.reported().degree,
       r.best ? "the best sampled expansion" : "the last expansion: none passes the sampled check");
@@ -121,11 +120,11 @@ nlohmann::json builtin_row(const AtrmResult& r, const AtrmExpansion& x) {
 }
 
 // Where the start is not a Lyapunov function: V̇0 ≥ 0 arcs of {V0 = k0}.
-std::vector<PositiveArc> start_arcs(const AtrmResult& r, const GflModel& model) {
-  return positive_vdot_arcs(r.V0, r.k0, post_fault_field(model));
+std::vector<internal::PositiveArc> start_arcs(const AtrmResult& r, const GflModel& model) {
+  return internal::positive_vdot_arcs(dense2(r.V0, "atrm"), r.k0, post_fault_field(model));
 }
 
-nlohmann::json arcs_json(const std::vector<PositiveArc>& arcs) {
+nlohmann::json arcs_json(const std::vector<internal::PositiveArc>& arcs) {
   nlohmann::json j = nlohmann::json::array();
   for (const auto& a : arcs)
     j.push_back({{"theta", {a.theta_begin, a.theta_end}},
@@ -136,17 +135,14 @@ nlohmann::json arcs_json(const std::vector<PositiveArc>& arcs) {
   return j;
 }
 
-}  // namespace
-
-std::string to_json(const AtrmResult& r, const AtrmOptions& options, const GflModel& model,
-                    double seconds) {
+std::string builtin_json(const AtrmResult& r, const GflModel& model, double seconds) {
   const AtrmExpansion& shown = r.reported();
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& x : r.expansions) rows.push_back(builtin_row(r, x));
   nlohmann::json coefficients = nlohmann::json::array();
-  for (const auto& t : shown.V.terms()) coefficients.push_back({t.i, t.j, t.value});
+  for (const auto& t : dense2(shown.V, "atrm").terms()) coefficients.push_back({t.i, t.j, t.value});
   nlohmann::json j = {{"rf_ohm", model.params().Rf_ohm},
-                      {"v0", {r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2)}},
+                      {"v0", {r.V0.at({2, 0}), r.V0.at({1, 1}), r.V0.at({0, 2})}},
                       {"level", shown.level},
                       {"area", number(shown.area)},
                       {"ecct", number(shown.ecct)},
@@ -162,12 +158,10 @@ std::string to_json(const AtrmResult& r, const AtrmOptions& options, const GflMo
                       {"start_vdot_positive_arcs", arcs_json(start_arcs(r, model))},
                       {"coefficients", coefficients},
                       {"seconds", seconds}};
-  j.update(run_fields(r, options));
+  j.update(run_fields(r));
   j["certify"] = nlohmann::json::parse(to_json(*r.certificate));
   return internal::json_text(j);
 }
-
-namespace {
 
 // The built-in's table of expansions, the adaptive runs and each expansion's reason.
 void builtin_expansion_lines(std::string& out, const AtrmResult& r) {
@@ -193,12 +187,10 @@ void builtin_expansion_lines(std::string& out, const AtrmResult& r) {
   }
 }
 
-}  // namespace
-
-std::string report(const AtrmResult& r, const GflModel& model, double seconds) {
+std::string builtin_report(const AtrmResult& r, const GflModel& model, double seconds) {
   std::string out = fmt::format(
       "ATRM, V0 = {:.6g} x1^2 {:+.6g} x1 x2 {:+.6g} x2^2, k0 = {:.6g}{}, R_f = {:g} ohm\n",
-      r.V0.at(2, 0), r.V0.at(1, 1), r.V0.at(0, 2), r.k0,
+      r.V0.at({2, 0}), r.V0.at({1, 1}), r.V0.at({0, 2}), r.k0,
       r.sound_start ? fmt::format(" (sound start, its sampled level {:.6g})", *r.start_level)
                     : std::string(" (not a Lyapunov start)"),
       model.params().Rf_ohm);
@@ -210,8 +202,7 @@ std::string report(const AtrmResult& r, const GflModel& model, double seconds) {
                    "{:.4f} rad/s), max {:.4g} at ({:.4f} rad, {:.4f} rad/s)\n",
                    a.begin[0], a.begin[1], a.end[0], a.end[1], a.max_vdot, a.worst[0], a.worst[1]);
   out += result_line(r);
-  const CertifyResultN proof = as_n(*r.certificate);
-  decision_lines(out, &proof, "");
+  decision_lines(out, &*r.certificate, "");
   fmt::format_to(o, "eCCT          {}\n", r.ecct_message);
   fmt::format_to(o, "conservative  {}\n", r.conservative ? "yes" : "no");
   fmt::format_to(o, "              {}\n", r.message);
@@ -219,10 +210,9 @@ std::string report(const AtrmResult& r, const GflModel& model, double seconds) {
   return out;
 }
 
-std::string to_json(const AtrmNResult& r, const AtrmNOptions& options, const AtrmAssessmentN& a,
-                    const ModelFile& model, double seconds) {
+std::string model_json(const AtrmResult& r, const ModelFile& model, double seconds) {
   const bool fault = model.scenario().has_fault();
-  const std::optional<EcctResult>& e = a.ecct;
+  const std::optional<EcctResult>& e = r.ecct;
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& x : r.expansions) rows.push_back(expansion_row(x));
   nlohmann::json terms = nlohmann::json::array();
@@ -240,30 +230,28 @@ std::string to_json(const AtrmNResult& r, const AtrmNOptions& options, const Atr
       {"ecct_message", e       ? e->message
                        : fault ? "no sampled expansion"
                                : "the model has no [fault] stage"},
-      {"sampled", a.sampled},
-      {"certified", a.certified},
-      {"decision", decision_text(a.certificate)},
-      {"certify", a.certificate ? nlohmann::json::parse(to_json(*a.certificate)) : nullptr},
-      {"conservative", fault ? nlohmann::json(a.conservative) : nullptr},
-      {"coverage", number(a.coverage.value)},
-      {"coverage_note", a.coverage.note},
+      {"sampled", r.sampled},
+      {"certified", r.certified},
+      {"decision", decision_text(r.certificate)},
+      {"certify", r.certificate ? nlohmann::json::parse(to_json(*r.certificate)) : nullptr},
+      {"conservative", fault ? nlohmann::json(r.conservative) : nullptr},
+      {"coverage", number(r.coverage.value)},
+      {"coverage_note", r.coverage.note},
       {"reference",
-       {{"method", a.reference.method},
-        {"points", a.reference.count},
-        {"settled", a.reference.settled_count}}},
+       {{"method", r.reference.method},
+        {"points", r.reference.count},
+        {"settled", r.reference.settled_count}}},
       {"expansions", rows},
       {"message", r.message},
       {"coefficients", terms},
       {"seconds", seconds}};
-  j.update(run_fields(r, options));
+  j.update(run_fields(r));
   add_state_fields(j, model.scenario().stage(Stage::kPostFault).states());
   return internal::json_text(j);
 }
 
-namespace {
-
 // A model file's first line: its states and the start.
-std::string model_title(const AtrmNResult& r, const ModelFile& model) {
+std::string model_title(const AtrmResult& r, const ModelFile& model) {
   const auto& states = model.scenario().stage(Stage::kPostFault).states();
   const std::string state_text = state_list_text(states);
   return fmt::format("ATRM of model {} ({} states: {}), k0 = {:.6g}{}\n", model.name(),
@@ -273,7 +261,7 @@ std::string model_title(const AtrmNResult& r, const ModelFile& model) {
                          : std::string(" (not a sampled Lyapunov start)"));
 }
 
-void model_expansion_lines(std::string& out, const AtrmNResult& r) {
+void model_expansion_lines(std::string& out, const AtrmResult& r) {
   const auto o = std::back_inserter(out);
   fmt::format_to(o, "  {:>4} {:>9} {:>10} {:>9} {:>7} {:>7}\n", "N", "t_s s", "check c", "eCCT s",
                  "sampled", "time s");
@@ -289,24 +277,21 @@ void model_expansion_lines(std::string& out, const AtrmNResult& r) {
   }
 }
 
-}  // namespace
-
-std::string report(const AtrmNResult& r, const AtrmAssessmentN& a, const ModelFile& model,
-                   double seconds) {
+std::string model_report(const AtrmResult& r, const ModelFile& model, double seconds) {
   std::string out = model_title(r, model);
   const auto o = std::back_inserter(out);
   model_expansion_lines(out, r);
   out += result_line(r);
   decision_lines(
-      out, a.certificate ? &*a.certificate : nullptr,
+      out, r.certificate ? &*r.certificate : nullptr,
       fmt::format("more than {} states: the interval prover does not run", kMaxCertifyStates));
   fmt::format_to(o, "coverage      {}\n",
-                 a.coverage.value
+                 r.coverage.value
                      ? fmt::format("{:.1f}% of the settled reference points ({}; {} of {} settled)",
-                                   100 * *a.coverage.value, a.reference.method,
-                                   a.reference.settled_count, a.reference.count)
-                     : a.coverage.note);
-  if (const std::optional<EcctResult>& e = a.ecct) {
+                                   100 * *r.coverage.value, r.reference.method,
+                                   r.reference.settled_count, r.reference.count)
+                     : r.coverage.note);
+  if (const std::optional<EcctResult>& e = r.ecct) {
     fmt::format_to(o, "eCCT          {}\n", optional_text(e->ecct, "{:.5f} s"));
     fmt::format_to(o, "real CCT      {}\n", optional_text(e->cct, "{:.5f} s"));
     fmt::format_to(o, "error         {} %\n",
@@ -316,11 +301,25 @@ std::string report(const AtrmNResult& r, const AtrmAssessmentN& a, const ModelFi
   const bool fault = model.scenario().has_fault();
   fmt::format_to(o, "conservative  {}\n",
                  !fault           ? "- (the model has no [fault] stage: no CCT)"
-                 : a.conservative ? "yes"
+                 : r.conservative ? "yes"
                                   : "no");
   fmt::format_to(o, "              {}\n", r.message);
   fmt::format_to(o, "seconds       {:.2f}\n", seconds);
   return out;
+}
+
+}  // namespace
+
+std::string to_json(const AtrmResult& r, const AtrmModel& model, double seconds) {
+  if (const auto* gfl = std::get_if<std::reference_wrapper<const GflModel>>(&model))
+    return builtin_json(r, *gfl, seconds);
+  return model_json(r, std::get<std::reference_wrapper<const ModelFile>>(model), seconds);
+}
+
+std::string report(const AtrmResult& r, const AtrmModel& model, double seconds) {
+  if (const auto* gfl = std::get_if<std::reference_wrapper<const GflModel>>(&model))
+    return builtin_report(r, *gfl, seconds);
+  return model_report(r, std::get<std::reference_wrapper<const ModelFile>>(model), seconds);
 }
 
 }  // namespace lyapkit

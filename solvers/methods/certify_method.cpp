@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 
 namespace lyapkit {
 
@@ -51,7 +52,7 @@ CertifiedCandidate certify_atrm(const GflModel& model, AtrmOptions atrm,
   const AtrmResult r = lyapkit::atrm(model, atrm);
   const AtrmExpansion& shown = r.reported();
   CertifiedCandidate out;
-  out.V = shown.V;
+  out.V = dense2(shown.V, "certify");
   out.c_verified = shown.level;
   out.method = "atrm";
   out.note = fmt::format(

@@ -1,4 +1,4 @@
-// `lyapkit atrm --model NAME|FILE.toml` (solvers/methods/atrm_n.h): the 3-state LPF PLL and the
+// `lyapkit atrm --model NAME|FILE.toml` (solvers/methods/atrm.h): the 3-state LPF PLL and the
 // SMIB give a region that passes the sampled level check, the prover's decision on it (certified
 // only when proved, conservative only then), an eCCT below the real CCT, and a coverage of the
 // simulated reference domain; the numbers are the library's; options of the built-in GFL converter
@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "solvers/methods/atrm_n.h"
+#include "solvers/methods/atrm.h"
 #include "tests/apps/cli_runner.h"
 
 namespace lyapkit {
@@ -52,7 +52,11 @@ TEST(CliAtrmModel, ThreeStatePllWithFilterIsSampledAndDecided) {
   EXPECT_EQ(j.at("model"), "gfl_pll_lpf");
   expect_sampled_and_decided(j, 3);
   // The level and the reported expansion are the library's (the same deterministic computation).
-  const AtrmNResult r = atrm_n(ModelFile::load(lpf));
+  AtrmOptions o;
+  o.estimate_cct = false;  // k0 and the reported expansion do not depend on the eCCT or the proof
+  o.certify = false;
+  const ModelFile model = ModelFile::load(lpf);
+  const AtrmResult r = atrm(model, o);
   EXPECT_EQ(j.at("k0").get<double>(), r.k0);
   EXPECT_EQ(j.at("degree").get<int>(), r.reported().degree);
 }

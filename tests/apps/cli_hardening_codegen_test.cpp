@@ -43,7 +43,7 @@ TEST(CliHardeningCodegen, EveryCaseEndsWithARightAnswerOrOneClearLine) {
       {"atrm --k0 ' 0.8'", "--k0: expected a decimal number"},
       {"atrm --margin '0.9 '", "--margin: expected a decimal number"},
       {"atrm --v0 1,,0.01", "--v0: empty item in '1,,0.01'"},
-      {"atrm --v0 1,0", "atrm: --v0 takes three numbers a,b,c"},
+      {"atrm --v0 1,0", "atrm: v0 takes the 3 coefficients of x_i x_j (i <= j) of 2 states"},
       {"atrm --degrees 6,,10", "--degrees: empty item in '6,,10'"},
       {"atrm --degrees 0x6", "--degrees: expected an integer"},
       {"atrm --degrees '6, 10'", "--degrees: expected an integer"},

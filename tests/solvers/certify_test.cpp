@@ -218,7 +218,7 @@ TEST(Certify, ThreadsDoNotChangeTheProof) {
 TEST(Certify, AtrmPaperStartFails) {
   const GflModel model{Params{}};
   AtrmOptions a;
-  a.v0 = std::array<double, 3>{1, 0, 0.01};
+  a.v0 = {1, 0, 0.01};
   a.k0 = 0.8;
   const CertifiedCandidate c = certify_atrm(model, a, fast());
   expect_named_failures(c.result);

@@ -26,7 +26,6 @@
 #include "solvers/level/critical_level_n.h"
 #include "solvers/level/lyapunov_check.h"
 #include "solvers/methods/atrm.h"
-#include "solvers/methods/atrm_n.h"
 #include "solvers/methods/phi_tuning.h"
 #include "solvers/methods/zubov_lyapunov.h"
 #include "solvers/network/case_file.h"
@@ -304,28 +303,28 @@ TEST(EntryPointContract, Atrm) {
   rejects("atrm: k0", with([](auto& o, double v) { o.k0 = v; }));
   rejects("atrm: margin", with([](auto& o, double v) { o.margin = v; }));
   rejects("atrm: v0", with([](auto& o, double v) {
-            o.v0 = {{v, 0, 0.01}};
+            o.v0 = {v, 0, 0.01};
             o.k0 = 0.8;
           }));
   rejects("atrm: t_first", with([](auto& o, double v) { o.t_first = v; }));
   rejects("atrm: growth", with([](auto& o, double v) { o.growth = v; }));
   rejects("atrm: t_max", with([](auto& o, double v) { o.t_max = v; }));
   rejects("atrm: t_tol", with([](auto& o, double v) { o.t_tol = v; }));
-  rejects("atrm: search_level: rays", with([](auto& o, double v) { o.search_level.rays = int(v); }),
-          kInts);
-  rejects("atrm: final_level: radial_resolution",
-          with([](auto& o, double v) { o.final_level.radial_resolution = v; }));
+  rejects("atrm: box_search_level: rays",
+          with([](auto& o, double v) { o.box_search_level.rays = int(v); }), kInts);
+  rejects("atrm: box_final_level: radial_resolution",
+          with([](auto& o, double v) { o.box_final_level.radial_resolution = v; }));
   rejects("atrm: ecct: t_max", with([](auto& o, double v) { o.ecct.t_max = v; }));
 }
 
-TEST(EntryPointContract, AtrmN) {
+TEST(EntryPointContract, AtrmModelFile) {
   static const ModelFile smib =
       ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
-  const auto with = [](const std::function<void(AtrmNOptions&, double)>& set) {
+  const auto with = [](const std::function<void(AtrmOptions&, double)>& set) {
     return [set](double v) {
-      AtrmNOptions o;
+      AtrmOptions o;
       set(o, v);
-      atrm_n(smib, o);
+      atrm(smib, o);
     };
   };
   rejects("atrm: degrees", with([](auto& o, double v) { o.degrees = {int(v)}; }), kInts);

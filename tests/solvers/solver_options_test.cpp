@@ -16,7 +16,6 @@
 #include "solvers/level/critical_level_n.h"
 #include "solvers/level/lyapunov_check.h"
 #include "solvers/methods/atrm.h"
-#include "solvers/methods/atrm_n.h"
 #include "solvers/methods/phi_tuning.h"
 #include "solvers/methods/zubov_lyapunov.h"
 #include "solvers/methods/zubov_lyapunov_n.h"
@@ -78,9 +77,9 @@ TEST(OptionsValidate, EveryStructNamesWhereAndTheField) {
   AtrmOptions atrm;
   atrm.margin = 2;
   refused(atrm, "margin");
-  AtrmNOptions atrm_n;
-  atrm_n.k0 = -1;
-  refused(atrm_n, "k0");
+  atrm = {};
+  atrm.k0 = -1;
+  refused(atrm, "k0");
   CriticalLevelNOptions level_n;
   level_n.radius = 0;
   refused(level_n, "radius");

@@ -24,6 +24,7 @@
 #include "lib/error.h"
 #include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
+#include "lib/poly/two_variable.h"
 #include "lib/units.h"
 #include "lib/version.h"
 #include "solvers/level/critical_level.h"
@@ -221,7 +222,7 @@ struct Atrm22 {
     AtrmOptions o;
     o.estimate_cct = false;
     const AtrmResult r = atrm(model, o);
-    spec.V = r.expansions.back().V;
+    spec.V = dense2(r.expansions.back().V, "test");
     spec.level = r.expansions.back().level;
     spec.sep_delta = model.sep_delta();
     spec.name = "lka";
