@@ -1,26 +1,28 @@
 // Timings of ATRM (SPEC §4, `lyapkit atrm`): the closed form of eq. (16) alone, and three
 // expansions (degrees 4, 8, 12) with the t_s search and the final level checks; for n = 3 (the
-// LPF PLL of models/gfl_pll_lpf.toml) the closed form and atrm_n's expansions. Benchmarks only:
-// nothing here fails a build.
+// LPF PLL of models/gfl_pll_lpf.toml) the closed form and the model file's expansions. Benchmarks
+// only: nothing here fails a build.
 #include <benchmark/benchmark.h>
 
 #include "lib/gfl/model.h"
 #include "solvers/methods/atrm.h"
-#include "solvers/methods/atrm_n.h"
 #include "symbolic/atrm.h"
-#include "symbolic/atrm_n.h"
 #include "symbolic/dynamics.h"
 
 namespace {
 
 // Per iteration: B exactly at `degree` and its closed-form Solution from p0, then p(t) at the
 // 100 times t = k·dt.
-template <class Solution, class System, class Matrix>
-void time_closed_form(benchmark::State& state, const System& system, int degree, const Matrix& A,
-                      const Eigen::VectorXd& p0, double dt) {
+// p0 is the sound start xᵀPx (AᵀP + PA = −I) of the system's linear part.
+void time_closed_form(benchmark::State& state, const lyapkit::TaylorSystemN& system, int degree,
+                      double dt) {
+  const Eigen::MatrixXd A = system.linear_part();
+  const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(A.rows(), A.cols());
+  const Eigen::VectorXd p0 = lyapkit::AtrmLayout(static_cast<int>(A.rows()), degree)
+                                 .pack(lyapkit::quadratic_lyapunov(A, I));
   for (auto _ : state) {
     const lyapkit::AtrmMatrix B = lyapkit::atrm_matrix_exact(system, degree);
-    const Solution sol(B, A, p0);
+    const lyapkit::AtrmSolution sol(B, A, p0);
     double sum = 0;
     for (int k = 0; k < 100; ++k) sum += sol.coefficients(dt * k)[0];
     benchmark::DoNotOptimize(sum);
@@ -48,11 +50,9 @@ void BM_AtrmClosedForm(benchmark::State& state) {
   const int degree = static_cast<int>(state.range(0));
   const lyapkit::StageModel stage =
       lyapkit::make_stage(lyapkit::Params{}, lyapkit::Stage::kPostFault);
-  const lyapkit::TaylorSystem system = lyapkit::taylor_gfl(stage, *stage.sep_delta(), {degree - 1});
-  const Eigen::Matrix2d A = system.linear_part();
-  const Eigen::VectorXd p0 =
-      lyapkit::atrm_pack(lyapkit::quadratic_lyapunov(A, Eigen::Matrix2d::Identity()), degree);
-  time_closed_form<lyapkit::AtrmSolution>(state, system, degree, A, p0, 0.002);
+  time_closed_form(state,
+                   lyapkit::taylor_n(lyapkit::taylor_gfl(stage, *stage.sep_delta(), {degree - 1})),
+                   degree, 0.002);
 }
 BENCHMARK(BM_AtrmClosedForm)
     ->ArgName("N")
@@ -89,25 +89,21 @@ lyapkit::ModelFile lpf_model() {
 // times.
 void BM_AtrmNClosedForm(benchmark::State& state) {
   const int degree = static_cast<int>(state.range(0));
-  const lyapkit::TaylorSystemN system = lpf_model().taylor({degree - 1});
-  const Eigen::MatrixXd A = system.linear_part();
-  const lyapkit::AtrmLayoutN layout(3, degree);
-  const Eigen::VectorXd p0 =
-      layout.pack(lyapkit::quadratic_lyapunov_n(A, Eigen::MatrixXd::Identity(3, 3)));
-  time_closed_form<lyapkit::AtrmSolutionN>(state, system, degree, A, p0, 0.0002);
+  time_closed_form(state, lpf_model().taylor({degree - 1}), degree, 0.0002);
 }
 BENCHMARK(BM_AtrmNClosedForm)
     ->ArgName("N")
     ->ArgsProduct({{4, 6, 8, 10, 14}})
     ->Unit(benchmark::kMillisecond);
 
-// n = 3: atrm_n with the default expansions 4, 6, 8, 10 (Taylor expansion, closed forms, t_s
-// searches, level checks), without eCCTs.
+// n = 3: atrm with the default expansions 4, 6, 8, 10 (Taylor expansion, closed forms, t_s
+// searches, level checks) and the coverage of the reference domain, without eCCTs or the proof.
 void BM_AtrmNDefaultExpansions(benchmark::State& state) {
   const lyapkit::ModelFile model = lpf_model();
-  lyapkit::AtrmNOptions o;
+  lyapkit::AtrmOptions o;
   o.estimate_cct = false;
-  time_runs(state, [&] { return lyapkit::atrm_n(model, o); });
+  o.certify = false;
+  time_runs(state, [&] { return lyapkit::atrm(model, o); });
 }
 BENCHMARK(BM_AtrmNDefaultExpansions)->Unit(benchmark::kMillisecond);
 

@@ -98,7 +98,7 @@ std::string region_text(double level, const nlohmann::json& c_certified, const s
 // The ATRM options of the command line (validated by the library).
 AtrmOptions atrm_options(const CodegenCommand& cmd) {
   AtrmOptions o;
-  if (const auto v0 = gfl_v0(cmd.v0, "codegen")) o.v0 = *v0;
+  if (!cmd.v0.empty()) o.v0 = cmd.v0;
   o.k0 = cmd.k0;
   o.margin = cmd.margin;
   if (!cmd.degrees.empty()) o.degrees = cmd.degrees;
@@ -119,10 +119,10 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
         "codegen: no ATRM expansion passes its sampled check on {{V <= k0 = {:.6g}}} (last, N = "
         "{}: {}); no evaluator written",
         used.level, used.degree, used.reason));
-  EvaluatorSpec spec = gfl_evaluator_spec(graded(used.V), used.level, model.sep_delta());
+  EvaluatorSpec spec = gfl_evaluator_spec(used.V, used.level, model.sep_delta());
   spec.method = "atrm";
   std::string v0;
-  for (const auto& t : r.V0.terms())
+  for (const auto& t : dense2(r.V0, "codegen").terms())
     v0 += fmt::format("{}{} x1^{} x2^{}", v0.empty() ? "" : " + ", t.value, t.i, t.j);
   std::vector<double> degrees, t_s;
   for (const auto& x : r.expansions) {

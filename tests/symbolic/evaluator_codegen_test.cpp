@@ -220,7 +220,7 @@ struct Atrm22 {
     AtrmOptions o;
     o.estimate_cct = false;
     const AtrmResult r = atrm(model, o);
-    spec = gfl_evaluator_spec(graded(r.expansions.back().V), r.expansions.back().level,
+    spec = gfl_evaluator_spec(r.expansions.back().V, r.expansions.back().level,
                               model.sep_delta());
     spec.name = "lka";
     spec.method = "atrm";
