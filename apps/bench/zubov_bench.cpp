@@ -64,10 +64,11 @@ void pipeline(benchmark::State& state, lyapkit::Arithmetic arithmetic) {
   for (auto _ : state) {
     const auto V = build(16, arithmetic).V;
     const auto level = lyapkit::critical_level(V, f);
-    benchmark::DoNotOptimize(
-        lyapkit::ecct(lyapkit::gfl_scenario(model()),
-                      lyapkit::EcctRegion::level_crossing(
-                          [&V](const lyapkit::Vec2& x) { return V.value(x[0], x[1]); }, *level.c)));
+    const lyapkit::Polynomial2 V2 = lyapkit::dense2(V, "bench");  // as the built-in's eCCT
+    benchmark::DoNotOptimize(lyapkit::ecct(
+        lyapkit::gfl_scenario(model()),
+        lyapkit::EcctRegion::level_crossing(
+            [&V2](const lyapkit::Vec2& x) { return V2.value(x[0], x[1]); }, *level.c)));
   }
 }
 

@@ -80,7 +80,7 @@ void write_zubov_figure(const std::string& path, const CommonOptions& common,
   if (c && prove) {
     CertifyOptions co;
     co.estimate_cct = false;
-    c = certify(gfl_scenario(model), graded(built.zu.V), *c, co).c_certified;
+    c = certify(gfl_scenario(model), built.zu.V, *c, co).c_certified;
   }
   if (c) {
     CriticalLevelOptions lo;

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "lib/gfl/model.h"
+#include "lib/poly/polynomial.h"
 #include "solvers/methods/zubov_lyapunov.h"
 #include "solvers/methods/zubov_lyapunov_n.h"
 #include "symbolic/model/model_file.h"

@@ -22,14 +22,14 @@ struct AtrmNRun {
   const ModelFile& model;
   const AtrmOptions& options;
   const std::vector<int>& degrees;  // options.degrees_for(model)
-  VectorFieldN f;                   // the true post-fault dynamics, shifted
+  VectorField f;                    // the true post-fault dynamics, shifted
   TaylorSystemN system;
   Eigen::MatrixXd A;
   AtrmResult result;
 };
 
 // Why V fails the level check at k0; "" when it passes (a verified critical level ≥ k0).
-std::string level_failure(const CriticalLevelNResult& c, double k0) {
+std::string level_failure(const CriticalLevelResult& c, double k0) {
   if (!c.c) return "level check failed: " + c.message;
   if (!c.verified) return "level check failed: " + c.message;
   if (*c.c < k0)
@@ -52,7 +52,7 @@ void choose_start(AtrmNRun& run) {
     result.V0 = quadratic_lyapunov(
         run.A, quadratic_form(n, options.start_q.empty() ? default_phi(n) : options.start_q));
   }
-  const CriticalLevelNResult start = critical_level_n(result.V0, run.f, options.final_level);
+  const CriticalLevelResult start = critical_level(result.V0, run.f, options.final_level);
   if (start.c && start.verified) result.start_level = start.c;
   if (options.v0) {
     result.k0 = *options.k0;
@@ -66,7 +66,7 @@ void choose_start(AtrmNRun& run) {
 
 // The start region {V0 ≤ k0} is r ≤ sqrt(k0) in V0's metric: it must lie inside the level
 // search's radius and reach past its resolution.
-void require_start_in_radius(double k0, const CriticalLevelNOptions& o) {
+void require_start_in_radius(double k0, const CriticalLevelOptions& o) {
   const double r = std::sqrt(k0);
   if (!(r < o.radius))
     throw Error(fmt::format(
@@ -84,11 +84,11 @@ using PolynomialOfTimeN = std::function<PolynomialN(double)>;
 
 // The expansion's region at t_used: V, its level check at k0, and its eCCT.
 void finish_expansion(const AtrmNRun& run, AtrmExpansion& x, double t_used,
-                      const PolynomialOfTimeN& V_at, const CriticalLevelNOptions& check_level) {
+                      const PolynomialOfTimeN& V_at, const CriticalLevelOptions& check_level) {
   const double k0 = run.result.k0;
   x.t_used = t_used;
   x.V = V_at(t_used);
-  const CriticalLevelNResult check = critical_level_n(x.V, run.f, check_level);
+  const CriticalLevelResult check = critical_level(x.V, run.f, check_level);
   x.check = {check.c, check.verified};
   x.reason = level_failure(check, k0);
   x.sampled = x.reason.empty();
@@ -121,7 +121,7 @@ AtrmExpansion expand(AtrmNRun& run, size_t e, const PolynomialN& V_start) {
   const auto passes = [&](double t) {
     ++x.level_evaluations;
     const std::string why =
-        level_failure(critical_level_n(V_at(t), run.f, options.search_level), run.result.k0);
+        level_failure(critical_level(V_at(t), run.f, options.search_level), run.result.k0);
     if (!why.empty() && (failing_t < 0 || t < failing_t)) {
       failing_t = t;
       failure_at_s = why;
@@ -134,7 +134,7 @@ AtrmExpansion expand(AtrmNRun& run, size_t e, const PolynomialN& V_start) {
   x.t_s = x.t_s_found ? bracket.t_s : bracket.t_used;
   x.t_s_reason = x.t_s_found ? fmt::format("at t = {:.5g} s: {}", x.t_s, failure_at_s)
                              : fmt::format("V_t passed every check up to t = {:.4g} s", x.t_used);
-  const CriticalLevelNOptions& check_level =
+  const CriticalLevelOptions& check_level =
       e + 1 == run.degrees.size() ? options.final_level : options.search_level;
   finish_expansion(run, x, x.t_used, V_at, check_level);
   // Monotone guard, as in 2 states: a region that fails the full check after a sampled start,
@@ -176,23 +176,26 @@ void assess(const ModelFile& model, const AtrmOptions& options, AtrmResult& resu
     o.search = false;
     o.estimate_cct = false;
     o.max_boxes = kAtrmProofBoxes;
-    result.certificate = certify(model, shown.V, result.k0, o);
+    result.certificate = certify(model.scenario(), shown.V, result.k0, o);
     result.certified = result.certificate->certified;
   }
   if (options.estimate_cct && result.sampled && scenario.has_fault()) {
-    result.ecct = ecct(
-        scenario,
-        result.certified
-            ? certified_ecct_region(scenario, shown.V, *result.certificate)
-            : sampled_ecct_region(scenario, shown.V, result.k0, CriticalLevelNOptions{}.radius),
-        options.ecct);
+    result.ecct =
+        ecct(scenario,
+             result.certified ? certified_ecct_region(scenario, shown.V, *result.certificate)
+                              : sampled_ecct_region(scenario, shown.V, result.k0, kLevelRadius),
+             options.ecct);
     result.conservative = result.certified && result.ecct->conservative;
   }
   result.reference = sample_reference_domain(scenario.stage(Stage::kPostFault),
                                              scenario.post_fault_equilibrium(), options.reference);
   // Not wrapped: the reference counts a point settling on the SEP shifted by a period as not
   // settled (as assess_zubov).
-  const LyapunovRegionN region{shown.V, result.k0, scenario.post_fault_equilibrium(), {}};
+  const LyapunovRegion region{shown.V,
+                              result.k0,
+                              scenario.post_fault_equilibrium(),
+                              {},
+                              level_domain(shown.V, kLevelRadius)};
   result.coverage = sample_coverage(result.reference,
                                     [&](const Eigen::VectorXd& x) { return region.contains(x); });
 }
@@ -296,8 +299,8 @@ CriticalLevelOptions AtrmOptions::cheap_box_level_options() {
   return o;
 }
 
-CriticalLevelNOptions AtrmOptions::cheap_level_options() {
-  CriticalLevelNOptions o;
+CriticalLevelOptions AtrmOptions::cheap_level_options() {
+  CriticalLevelOptions o = CriticalLevelOptions::metric_rays();
   o.directions = 600;
   o.verify_directions = 2400;
   o.refine_starts = 3;
@@ -326,7 +329,7 @@ void AtrmOptions::validate(const char* where) const {
   box_final_level.validate(fmt::format("{}: box_final_level", where).c_str());
   for (const auto& [level, name] :
        {std::pair{&search_level, "search_level"}, {&final_level, "final_level"}})
-    level->validate(fmt::format("{}: {}: critical_level_n", where, name).c_str());
+    level->validate(fmt::format("{}: {}: critical_level", where, name).c_str());
   ecct.validate(fmt::format("{}: ecct", where).c_str());
   reference.validate(fmt::format("{}: reference", where).c_str());
 }

@@ -18,11 +18,10 @@
 
 #include "lib/gfl/model.h"
 #include "lib/poly/polynomial_n.h"
-#include "solvers/certify/certify_n.h"
+#include "solvers/certify/certify.h"
 #include "solvers/domain/reference_domain_n.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
-#include "solvers/level/critical_level_n.h"
 #include "symbolic/model/model_file.h"
 
 namespace lyapkit {
@@ -66,8 +65,8 @@ struct AtrmOptions : AtrmTimeSearch {
   CriticalLevelOptions box_search_level = cheap_box_level_options();
   CriticalLevelOptions box_final_level;
   // A model file's (directions in V0's metric), the same two.
-  CriticalLevelNOptions search_level = cheap_level_options();
-  CriticalLevelNOptions final_level;
+  CriticalLevelOptions search_level = cheap_level_options();
+  CriticalLevelOptions final_level = CriticalLevelOptions::metric_rays();
   bool adaptive = true;      // the built-in: also the adaptive-level variant (extra level checks)
   bool estimate_cct = true;  // eCCT of each expansion (a model file: with a [fault] stage)
   // Prove the reported expansion's region {V ≤ k0} with the interval prover (level k0, no level
@@ -78,7 +77,7 @@ struct AtrmOptions : AtrmTimeSearch {
   DomainSampleOptions reference;  // a model file: the simulated reference domain of the coverage
 
   static CriticalLevelOptions cheap_box_level_options();
-  static CriticalLevelNOptions cheap_level_options();
+  static CriticalLevelOptions cheap_level_options();
   // The degrees of a run on `model`: degrees, or the model's default when empty.
   const std::vector<int>& degrees_for(const AtrmModel& model) const;
 
@@ -145,7 +144,7 @@ struct AtrmResult {
   bool sampled = false;  // some expansion passes the sampled check (the reported one)
   // The interval prover's decision on the reported expansion's {V ≤ k0} (options.certify; a
   // model file: n ≤ kMaxCertifyStates).
-  std::optional<CertifyResultN> certificate;
+  std::optional<CertifyResult> certificate;
   bool certified = false;  // certificate->certified: the region {V ≤ k0} is proved
   // certified, and its ecct and the real cct both known with ecct ≤ cct.
   bool conservative = false;

@@ -35,10 +35,11 @@ Eigen::Matrix2d gram(const Polynomial2& V) {
 // bisected). A tangency that touches {V̇_t = 0} adds two; −1 when the curve leaves the box.
 int level_curve_sign_changes(const Polynomial2& V, const VectorField& f, double k0,
                              const CriticalLevelOptions& o) {
+  const PolynomialN graded_V = graded(V);
   int changes = 0, first = -1, last = -1;
   for (int k = 0; k < o.rays; ++k) {
     const double theta = 2.0 * kPi * k / o.rays;
-    const auto r = level_crossing(V, k0, theta, o);
+    const auto r = level_crossing(graded_V, k0, theta, o);
     if (!r) return -1;
     const Eigen::Vector2d x(*r * o.delta_max * std::cos(theta), *r * o.omega_max * std::sin(theta));
     const int sign = V.gradient(x[0], x[1]).dot(f(x)) >= 0 ? 1 : 0;
@@ -177,7 +178,7 @@ void choose_start(AtrmRun& run) {
     result.k0 = *options.k0;
     return;
   }
-  const CriticalLevelResult start = critical_level(V0, run.f, options.box_final_level);
+  const CriticalLevelResult start = critical_level(graded(V0), run.f, options.box_final_level);
   result.start_level = start.c;
   result.start_sampled = start.c && start.verified;
   result.k0 = sound_start_k0(result.start_sampled ? start.c : std::nullopt, start.message,
@@ -209,7 +210,7 @@ Visit check_level_of(AtrmRun& run, double t, Polynomial2 V, bool is_start) {
   const double k0 = run.result.k0;
   Visit v{t, false, std::nullopt, std::move(V), ""};
   if (run.result.sound_start) {
-    const CriticalLevelResult c = critical_level(v.V, run.f, run.options.box_search_level);
+    const CriticalLevelResult c = critical_level(graded(v.V), run.f, run.options.box_search_level);
     if (c.c && c.verified && *c.c > 0) v.c = c.c;
     v.failure = level_failure(c, k0);
     v.pass = v.failure.empty();
@@ -269,11 +270,11 @@ void finish_expansion(const AtrmRun& run, AtrmExpansion& x, double t_used,
   x.t_used = t_used;
   const Polynomial2 V = V_at(t_used);
   x.V = graded(V);
-  const CriticalLevelResult check = critical_level(V, run.f, check_level);
+  const CriticalLevelResult check = critical_level(graded(V), run.f, check_level);
   x.check = {check.c, check.verified};
   x.reason = level_failure(check, k0);
   x.sampled = x.reason.empty();
-  x.area = sublevel_area(V, k0, check_level);
+  x.area = sublevel_area(graded(V), k0, check_level);
   const auto field = [&V](const Vec2& y) { return V.value(y[0], y[1]); };
   if (options.estimate_cct) {
     x.ecct =
@@ -290,14 +291,14 @@ void adaptive_level(const AtrmRun& run, AtrmExpansion& x, const std::vector<Visi
   const Visit* best = nullptr;
   for (const auto& v : visits) {
     if (!v.c) continue;
-    const double area = sublevel_area(v.V, *v.c, options.box_search_level);
+    const double area = sublevel_area(graded(v.V), *v.c, options.box_search_level);
     if (!x.adaptive_area || area > *x.adaptive_area) {
       x.adaptive_area = area;
       best = &v;
     }
   }
   if (!best) return;
-  const CriticalLevelResult c = critical_level(best->V, run.f, check_level);
+  const CriticalLevelResult c = critical_level(graded(best->V), run.f, check_level);
   x.adaptive_t = best->t;
   if (!(c.c && c.verified && *c.c > 0)) {
     x.adaptive_area.reset();
@@ -305,7 +306,7 @@ void adaptive_level(const AtrmRun& run, AtrmExpansion& x, const std::vector<Visi
   }
   x.adaptive_sampled = true;
   x.adaptive_level = *c.c;
-  x.adaptive_area = sublevel_area(best->V, *c.c, check_level);
+  x.adaptive_area = sublevel_area(graded(best->V), *c.c, check_level);
   if (options.estimate_cct) {
     const Polynomial2& W = best->V;
     x.adaptive_ecct = estimated_cct(
@@ -396,7 +397,7 @@ void certify_reported(const GflModel& model, AtrmResult& result) {
   o.level = shown.level;
   o.search = false;
   o.estimate_cct = false;
-  result.certificate = as_n(certify(model, dense2(shown.V, "atrm"), shown.level, o));
+  result.certificate = certify(gfl_scenario(model), shown.V, shown.level, o);
   result.certified = result.certificate->certified;
   result.conservative = result.certified && shown.ecct && result.cct && *shown.ecct <= *result.cct;
 }

@@ -65,13 +65,13 @@ nlohmann::json run_fields(const AtrmResult& r) {
 
 // The prover's word on the reported region: "certified", "refuted" or "not decided" (also when
 // it did not run).
-const char* decision_text(const std::optional<CertifyResultN>& c) {
+const char* decision_text(const std::optional<CertifyResult>& c) {
   return c ? decision_name(c->decision) : "not decided";
 }
 
 // The lines of the prover's decision on the reported region {V <= k0}: the word, why, and the
 // boxes it could not decide (or its counterexample); `not_run` says why there is none (c null).
-void decision_lines(std::string& out, const CertifyResultN* c, const std::string& not_run) {
+void decision_lines(std::string& out, const CertifyResult* c, const std::string& not_run) {
   const auto o = std::back_inserter(out);
   fmt::format_to(o, "certified     {}\n", c && c->certified ? "yes" : "no");
   if (!c) {
@@ -80,7 +80,7 @@ void decision_lines(std::string& out, const CertifyResultN* c, const std::string
   }
   fmt::format_to(o, "decision      {}  (interval proof of {{V <= k0}}: {})\n",
                  decision_name(c->decision), c->proof.message);
-  for (const CertifyBoxN& b : c->proof.failing)
+  for (const CertifyBox& b : c->proof.failing)
     fmt::format_to(o, "  failing {:>8}: centre ({:.6g}), width ({:.3g}): {}\n", b.kind,
                    fmt::join(b.centre, ", "), fmt::join(b.width, ", "), b.why);
 }

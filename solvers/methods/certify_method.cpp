@@ -20,6 +20,10 @@ CertifyResult certify_on(const ModelFile& model, const PolynomialN& V, double c,
   return certify(model.scenario(), V, c, options);
 }
 
+// The candidate's V: the built-in's certificates fingerprint V in the 2-state layout.
+void set_candidate_v(Polynomial2& out, const PolynomialN& V) { out = dense2(V, "certify"); }
+void set_candidate_v(PolynomialN& out, const PolynomialN& V) { out = V; }
+
 // V^(M) of `built` (build_zubov_lyapunov, either model kind) and its critical level, certified
 // on `model`. `of` names the model in the candidate's note ("" for the built-in GFL).
 template <class Candidate, class Model, class Built>
@@ -29,7 +33,7 @@ Candidate certified_zubov(const Model& model, Built built, int degree, const std
     throw Error(
         fmt::format("certify: V^({}) has no critical level: {}", degree, built.level.message));
   Candidate out;
-  out.V = std::move(built.zu.V);
+  set_candidate_v(out.V, built.zu.V);
   out.c_verified = *built.level.c;
   out.method = "zubov";
   out.note = fmt::format("Zubov V^({}){}, critical level {} by the ray check ({})", degree, of,

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "lib/poly/polynomial.h"
 #include "solvers/certify/certify.h"
 #include "solvers/methods/atrm.h"
 #include "solvers/methods/zubov_lyapunov.h"

@@ -91,7 +91,7 @@ nlohmann::json row_json(const ZubovRows& run, const ZubovRow& r, bool coefficien
   if (run.form == ZubovForm::kW && cert.c) j["c_v"] = 1.0 - std::exp(-*cert.c);
   if (coefficients) {
     nlohmann::json terms = nlohmann::json::array();
-    for (const auto& t : r.zu.V.terms()) terms.push_back({t.i, t.j, t.value});
+    for (const auto& t : r.zu.V.terms()) terms.push_back({t.alpha[0], t.alpha[1], t.value});
     j["coefficients"] = terms;
   }
   return j;

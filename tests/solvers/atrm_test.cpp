@@ -202,7 +202,7 @@ TEST(Atrm, ReportsTheBestSampledExpansionWhenLaterOnesCannotGrow) {
   EXPECT_GE(best.degree, 10);
   EXPECT_GE(*best.ecct, ecct10);
   // Sampled independently: the full level check of the reported V reaches k0.
-  const CriticalLevelResult check = critical_level(dense2(best.V, "test"), post_fault_field(model));
+  const CriticalLevelResult check = critical_level(best.V, post_fault_field(model));
   ASSERT_TRUE(check.c && check.verified) << check.message;
   EXPECT_GE(*check.c, r.k0);
   const double cct = *real_cct(gfl_scenario(model)).cct;
@@ -354,7 +354,7 @@ bool settles(const Field& post, const State& x0, const State& sep) {
 
 // Points of the region {V ≤ k0} (star-shaped part about the SEP): on `rays` random directions
 // (scaled by the box), fractions 0.3, 0.6, 0.95 of the way to the region's edge.
-std::vector<State> points_inside(const LyapunovRegionN& region, const State& scale, int rays) {
+std::vector<State> points_inside(const LyapunovRegion& region, const State& scale, int rays) {
   std::mt19937 rng(11);
   std::normal_distribution<double> g;
   std::vector<State> out;
@@ -376,7 +376,7 @@ std::vector<State> points_inside(const LyapunovRegionN& region, const State& sca
 // it, and what it did not prove is said as "not decided" or "refuted" (with a counterexample).
 void expect_proved_verdicts(const AtrmResult& a) {
   ASSERT_TRUE(a.certificate);
-  const CertifyResultN& c = *a.certificate;
+  const CertifyResult& c = *a.certificate;
   EXPECT_EQ(a.certified, c.decision == CertifyDecision::kCertified);
   EXPECT_EQ(a.conservative, a.certified && a.ecct && a.ecct->conservative);
   if (c.decision == CertifyDecision::kCertified) return;
@@ -402,7 +402,7 @@ TEST(AtrmModelFile, ThreeStateRegionIsALyapunovRegionWhosePointsSettle) {
   const State sep = model.scenario().post_fault_equilibrium();
   const Field post = lpf_field(Stage::kPostFault);
   EXPECT_LT(post(sep).norm(), 1e-9);  // the file's SEP is the test's equilibrium
-  const LyapunovRegionN region{x.V, r.k0, sep, {}};
+  const LyapunovRegion region{x.V, r.k0, sep, {}, level_domain(x.V, kLevelRadius)};
   const auto points = points_inside(region, State((State(3) << 1.0, 100.0, 10.0).finished()), 20);
   for (const State& p : points) {
     // V̇ by a central difference along the test's own field (not the library's gradient).
@@ -424,7 +424,7 @@ TEST(AtrmModelFile, FirstExpansionIsTheStartComposedWithTheFlow) {
   // Near the origin the degree-N truncation error of V_t = V0∘Φ_t is O(|x|^(N+1)): on
   // {V0 = 1e-4 k0} (1 % of the start region's size) it is about 1e-2^(N−1) of V.
   constexpr double kRelation = 1e-4;
-  const LyapunovRegionN start{r.V0, r.k0, sep, {}};
+  const LyapunovRegion start{r.V0, r.k0, sep, {}, level_domain(r.V0, kLevelRadius)};
   std::mt19937 rng(5);
   std::normal_distribution<double> g;
   for (int k = 0; k < 20; ++k) {

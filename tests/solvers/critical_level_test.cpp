@@ -196,6 +196,7 @@ TEST(CriticalLevel, GflZubovLevelIsPositiveVerifiedAndInsideTheTrmDomain) {
   zo.q = {1.0, 0.0, 0.05};
   const ZubovResult zu = zubov(taylor_gfl_n(post, model.sep_delta(), {15}), zo);
   const CriticalLevelResult r = critical_level(zu.V, post_fault_field(model));
+  const Polynomial2 V = dense2(zu.V, "test");
   ASSERT_TRUE(r.c.has_value()) << r.message;
   EXPECT_GT(*r.c, 0.0);
   EXPECT_LT(*r.c, 1.0);  // V^(M) approximates a function with values in [0, 1)
@@ -282,13 +283,13 @@ bool reaches(const PolynomialN& V, const Eigen::VectorXd& p, double c) {
   return false;
 }
 
-ZubovNResult zubov_of(const ModelFile& file, int degree, std::vector<double> q,
-                      Arithmetic arithmetic) {
-  ZubovNOptions options;
+ZubovResult zubov_of(const ModelFile& file, int degree, std::vector<double> q,
+                     Arithmetic arithmetic) {
+  ZubovOptions options;
   options.degree = degree;
   options.q = std::move(q);
   options.arithmetic = arithmetic;
-  return zubov_n(file.taylor({degree - 1}), options);
+  return zubov(file.taylor({degree - 1}), options);
 }
 
 TEST(SphereDirections, AreUnitAndQuasiUniform) {
@@ -332,7 +333,7 @@ TEST(CriticalLevelMetricRays, VanDerPolRegionsLieInsideTheLimitCycle) {
   options.directions = 720;
   options.verify_directions = 1440;
   for (int degree : {4, 8, 12, 16}) {
-    const ZubovNResult z = zubov_of(file, degree, {1.0, 0.0, 1.0}, Arithmetic::kExact);
+    const ZubovResult z = zubov_of(file, degree, {1.0, 0.0, 1.0}, Arithmetic::kExact);
     const CriticalLevelResult level = critical_level(z.V, f, options);
     ASSERT_TRUE(level.c.has_value()) << level.message;
     EXPECT_TRUE(level.verified) << level.message;
@@ -354,7 +355,7 @@ TEST(CriticalLevelMetricRays, VanDerPolRegionsLieInsideTheLimitCycle) {
 // The 3-state PLL with a low-pass filter: the verified region's points converge to the SEP.
 TEST(CriticalLevelMetricRays, ThreeStateRegionConvergesUnderSimulation) {
   const ModelFile file = ModelFile::load(model_path("gfl_pll_lpf"));
-  const ZubovNResult z = zubov_of(file, 8, {1.0, 0.0, 0.0, 0.05, 0.0, 1.0}, Arithmetic::kDouble);
+  const ZubovResult z = zubov_of(file, 8, {1.0, 0.0, 0.0, 0.05, 0.0, 1.0}, Arithmetic::kDouble);
   const Eigen::VectorXd sep = file.scenario().post_fault_equilibrium();
   const VectorField f = shifted_field(file.stage(Stage::kPostFault), sep);
   CriticalLevelOptions options = CriticalLevelOptions::metric_rays();
@@ -416,7 +417,7 @@ w3 = 0.0
 )";
   const ModelFile file = ModelFile::load(path.string());
   std::filesystem::remove(path);
-  const ZubovNResult zu = zubov_of(file, 4, default_phi(6), Arithmetic::kExact);
+  const ZubovResult zu = zubov_of(file, 4, default_phi(6), Arithmetic::kExact);
   const FaultScenario& scenario = file.scenario();
   const VectorField f =
       shifted_field(scenario.stage(Stage::kPostFault), scenario.post_fault_equilibrium());
