@@ -5,6 +5,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -27,6 +29,23 @@ struct StateInfo {
 struct NamedValue {
   std::string name;
   double value;
+};
+
+// The closed form of a swing-type 2-state system (paper eq. (3)): dx1/dt = x2,
+// dx2/dt = P_m − P_e sin(x1 − θ1) − D cos(x1 − θ1) x2. A System that has it offers it
+// (System::swing_form) to the closed-form kernels, e.g. classify's box capture.
+struct SwingForm {
+  double Pm = 0, Pe = 0, D = 0, theta1 = 0;
+
+  // The right-hand side at (x1, x2). T needs +, −, * with double and sin/cos found by
+  // argument-dependent lookup or std:: (double, or GiNaC::ex for the Taylor expansion).
+  template <class T>
+  std::array<T, 2> rhs(const T& x1, const T& x2) const {
+    using std::cos;
+    using std::sin;
+    const T a = x1 - theta1;
+    return {x2, Pm - Pe * sin(a) - D * cos(a) * x2};
+  }
 };
 
 class System {
@@ -52,6 +71,8 @@ class System {
   virtual Eigen::MatrixXd jacobian(const Eigen::VectorXd& x) const = 0;
   // The stable equilibrium in closed form, where the model has one (the GFL's δ_s).
   virtual std::optional<Eigen::VectorXd> closed_form_equilibrium() const { return std::nullopt; }
+  // F in the swing form (SwingForm), where the model is one (the GFL's stages); else empty.
+  virtual std::optional<SwingForm> swing_form() const { return std::nullopt; }
   // Throws Error naming `where` unless x has dimension() numbers.
   void require_state(const Eigen::VectorXd& x, const char* where) const;
 

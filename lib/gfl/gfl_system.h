@@ -16,10 +16,7 @@ namespace lyapkit {
 // T needs +, −, * with double and sin/cos found by argument-dependent lookup or std::.
 template <class T>
 std::array<T, 2> gfl_rhs(const StageModel& stage, const T& delta, const T& omega) {
-  using std::cos;
-  using std::sin;
-  const T a = delta - stage.theta1;
-  return {omega, stage.Pm - stage.Pe * sin(a) - stage.D * cos(a) * omega};
+  return stage.swing_form().rhs(delta, omega);
 }
 
 // One stage of the GFL model: states δ (rad, period 2π) and ω (rad/s); the parameters of
@@ -33,6 +30,7 @@ class GflSystem : public System {
   Eigen::MatrixXd jacobian(const Eigen::VectorXd& x) const override;
   // (δ_s, 0) = (θ1 + asin(P_m/P_e), 0); empty when |P_m| ≥ P_e.
   std::optional<Eigen::VectorXd> closed_form_equilibrium() const override;
+  std::optional<SwingForm> swing_form() const override { return stage_.swing_form(); }
 
  private:
   StageModel stage_;

@@ -30,6 +30,8 @@ struct StageModel {
                  double* domega) const;
   // ∂(rhs)/∂(δ, ω) at x.
   Eigen::Matrix2d jacobian(const Eigen::Vector2d& x) const;
+  // Eq. (3) as a SwingForm (lib/system.h).
+  SwingForm swing_form() const { return {Pm, Pe, D, theta1}; }
   // Equilibria exist iff |P_m| < P_e.
   bool has_equilibrium() const;
   // SEP angle δ_s = θ1 + asin(P_m/P_e) and UEP angle δ_u = θ1 + π − asin(P_m/P_e), rad

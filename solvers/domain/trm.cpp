@@ -435,8 +435,8 @@ TrmDynamics gfl_trm_dynamics(const StageModel& stage, double sep_delta) {
   TrmDynamics d;
   d.rhs = [stage](const Vec2& x) { return stage.rhs(x); };
   d.jacobian = [stage](const Vec2& x) { return stage.jacobian(x); };
-  d.classify = [stage, sep_delta](const Vec2& x, const ClassifyOptions& o) {
-    return internal::classify_swing(stage, sep_delta, x, o);
+  d.classify = [form = stage.swing_form(), sep_delta](const Vec2& x, const ClassifyOptions& o) {
+    return internal::classify_swing(form, sep_delta, x, o);
   };
   d.sep = Vec2(sep_delta, 0.0);
   d.period = 2 * kPi;

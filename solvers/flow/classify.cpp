@@ -8,7 +8,6 @@
 #include <utility>
 
 #include "lib/error.h"
-#include "lib/gfl/gfl_system.h"
 #include "lib/units.h"
 #include "solvers/flow/classify_internal.h"
 #include "solvers/flow/integrator_internal.h"
@@ -104,13 +103,14 @@ Outcome classify_system(const System& stage, const Eigen::VectorXd& sep, const E
 
 namespace internal {
 
-Outcome classify_swing(const StageModel& stage, double sep_delta, const Vec2& x0,
+Outcome classify_swing(const SwingForm& form, double sep_delta, const Vec2& x0,
                        const ClassifyOptions& options) {
   options.validate("classify");
   if (!(std::isfinite(sep_delta) && x0.allFinite()))
     throw Error(fmt::format("classify: sep_delta and x0 must be finite, got {:g} and ({:g}, {:g})",
                             sep_delta, x0[0], x0[1]));
-  const double omega_n = std::sqrt(-stage.jacobian({sep_delta, 0.0})(1, 0));
+  // √(−∂(dω/dt)/∂δ) at the SEP (ω = 0 there).
+  const double omega_n = std::sqrt(form.Pe * std::cos(sep_delta - form.theta1));
   const double slip_limit = 2.0 * kPi * options.max_revolutions;
   Outcome out;
   std::vector<Eigen::VectorXd> path;
@@ -134,8 +134,11 @@ Outcome classify_swing(const StageModel& stage, double sep_delta, const Vec2& x0
     }
     return true;
   };
-  const auto end = integrate_field([&stage](const Vec2& x) { return stage.rhs(x); }, x0, 0.0,
-                                   options.t_max, options.ode, {}, observe);
+  const auto rhs = [&form](const Vec2& x) {
+    const auto f = form.rhs(x[0], x[1]);
+    return Vec2(f[0], f[1]);
+  };
+  const auto end = integrate_field(rhs, x0, 0.0, options.t_max, options.ode, {}, observe);
   if (!end.observer_stop)
     out = {false, 0, end.t,
            fmt::format("loss of synchronism: not settled within {} s", options.t_max)};
@@ -169,9 +172,9 @@ Outcome classify(const System& stage, const Eigen::VectorXd& sep, const Eigen::V
   stage.require_state(x0, "classify: x0");
   if (!sep.allFinite() || !x0.allFinite())
     throw Error("classify: sep and x0 must be finite states");
-  if (const auto* gfl = dynamic_cast<const GflSystem*>(&stage)) {
+  if (const std::optional<SwingForm> form = stage.swing_form()) {
     stable_linearisation(stage, sep);
-    return internal::classify_swing(gfl->stage(), sep[0], Vec2(x0), options);
+    return internal::classify_swing(*form, sep[0], Vec2(x0), options);
   }
   return classify_system(stage, sep, x0, options);
 }

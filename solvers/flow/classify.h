@@ -47,9 +47,10 @@ struct Outcome {
 // Integrates `stage` from x0 (absolute states) and classifies against its stable equilibrium
 // `sep`:
 // - settled on SEP k once e = x − sep − Σ_i k_i T_i e_i (k_i the nearest whole number of
-//   periods T_i of each periodic state i) is in the capture set: for the built-in GFL stage
-//   (GflSystem, eq. (3)) the box |e_δ| < capture_radius, |ω| < capture_radius·ω_n (ω_n the
-//   SEP's natural frequency), for any other System the linearisation's Lyapunov ellipsoid
+//   periods T_i of each periodic state i) is in the capture set: for a System in the swing form
+//   (System::swing_form, eq. (3): the built-in GFL stages) the box |e_δ| < capture_radius,
+//   |ω| < capture_radius·ω_n (ω_n the SEP's natural frequency), for any other System the
+//   linearisation's Lyapunov ellipsoid
 //   eᵀPe < ρ (AᵀP + PA = −I, A the Jacobian at sep) of half-width capture_radius along the
 //   first state;
 // - LOS when a periodic state runs more than options.max_revolutions periods from sep, a
