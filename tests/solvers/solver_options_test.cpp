@@ -4,6 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "lib/gfl/params.h"
 #include "solvers/certify/certify_options.h"
@@ -32,26 +36,37 @@ namespace {
 
 using test::expect_error;
 
+// An options struct with one field spoilt, and the error its use must raise.
+struct BadOptions {
+  std::string message;
+  std::function<void(const char* where)> use;
+};
+
+// Options of type O from `spoil`, used by `use(options, where)`.
+template <class O, class Spoil, class Use>
+BadOptions bad(std::string message, Spoil spoil, Use use) {
+  O o;
+  spoil(o);
+  return {std::move(message), [o, use](const char* where) { use(o, where); }};
+}
+
 TEST(CctOptions, RealCctRefusesOptionsThatCannotEnd) {
   const GflModel model{Params{}};
-  CctOptions zero_tolerance;
-  zero_tolerance.tolerance = 0;
-  expect_error([&] { real_cct(gfl_scenario(model), zero_tolerance); },
-               "cct: tolerance must be in [1e-09, 0.1] s, got 0");
-  CctOptions zero_step;
-  zero_step.scan_step = 0;
-  expect_error([&] { real_cct(gfl_scenario(model), zero_step); },
-               "cct: scan_step must be in [t_max/5000 = 0.0004, t_max = 2] s");
-  CctOptions huge_tolerance;
-  huge_tolerance.tolerance = 1e300;
-  expect_error([&] { real_cct(gfl_scenario(model), huge_tolerance); }, "cct: tolerance must be in");
-  CctOptions long_search;
-  long_search.t_max = 1e9;
-  expect_error([&] { real_cct(gfl_scenario(model), long_search); },
-               "cct: t_max must be in (0, 100] s");
-  CctOptions nan_step;
-  nan_step.scan_step = std::nan("");
-  expect_error([&] { real_cct(gfl_scenario(model), nan_step); }, "cct: scan_step must be in");
+  const auto cct = [&](const std::string& message, void (*spoil)(CctOptions&)) {
+    return bad<CctOptions>(message, spoil, [&model](const CctOptions& o, const char*) {
+      real_cct(gfl_scenario(model), o);
+    });
+  };
+  const std::vector<BadOptions> cases = {
+      cct("cct: tolerance must be in [1e-09, 0.1] s, got 0",
+          [](CctOptions& o) { o.tolerance = 0; }),
+      cct("cct: scan_step must be in [t_max/5000 = 0.0004, t_max = 2] s",
+          [](CctOptions& o) { o.scan_step = 0; }),
+      cct("cct: tolerance must be in", [](CctOptions& o) { o.tolerance = 1e300; }),
+      cct("cct: t_max must be in (0, 100] s", [](CctOptions& o) { o.t_max = 1e9; }),
+      cct("cct: scan_step must be in", [](CctOptions& o) { o.scan_step = std::nan(""); }),
+  };
+  for (const BadOptions& c : cases) expect_error([&] { c.use("cct"); }, c.message);
 }
 
 TEST(CctOptions, TheDefaultsAndTheBudgetEdgeAreAccepted) {
@@ -63,60 +78,44 @@ TEST(CctOptions, TheDefaultsAndTheBudgetEdgeAreAccepted) {
 
 // One signature: every options struct's validate(where) names the caller's `where` and the field.
 TEST(OptionsValidate, EveryStructNamesWhereAndTheField) {
-  const auto refused = [](const auto& options, const std::string& field) {
-    expect_error([&] { options.validate("here"); }, "here: " + field);
+  const auto validate = [](const auto& options, const char* where) { options.validate(where); };
+  const std::vector<BadOptions> cases = {
+      bad<Params>(
+          "here: Ki", [](Params& o) { o.Ki = -1; }, validate),
+      bad<CertifyOptions>(
+          "here: max_depth", [](CertifyOptions& o) { o.max_depth = 3; }, validate),
+      bad<CertifyOptions>(
+          "here: ecct: t_max", [](CertifyOptions& o) { o.ecct.t_max = -1; }, validate),
+      bad<AtrmOptions>(
+          "here: margin", [](AtrmOptions& o) { o.margin = 2; }, validate),
+      bad<AtrmNOptions>(
+          "here: k0", [](AtrmNOptions& o) { o.k0 = -1; }, validate),
+      bad<CriticalLevelNOptions>(
+          "here: radius", [](CriticalLevelNOptions& o) { o.radius = 0; }, validate),
+      bad<LyapunovCheckOptions>(
+          "here: samples", [](LyapunovCheckOptions& o) { o.samples = 4; }, validate),
+      bad<LoadFlowOptions>(
+          "here: tolerance", [](LoadFlowOptions& o) { o.tolerance = 0; }, validate),
+      bad<MultiMachineOptions>(
+          "here: dt", [](MultiMachineOptions& o) { o.dt = 0; }, validate),
+      bad<StudyOptions>(
+          "here: converter.kp", [](StudyOptions& o) { o.converter.kp = 0; }, validate),
+      bad<OmegaCrOptions>(
+          "here: step", [](OmegaCrOptions& o) { o.step = 0; }, validate),
+      bad<PhiTuningOptions>(
+          "here: degree", [](PhiTuningOptions& o) { o.degree = 1; }, validate),
+      bad<DomainSampleOptions>(
+          "here: count", [](DomainSampleOptions& o) { o.count = 0; }, validate),
+      bad<SimulationOptions>(
+          "here: dt", [](SimulationOptions& o) { o.dt = 0; }, validate),
+      bad<TrmOptions>(
+          "here: epsilon", [](TrmOptions& o) { o.epsilon = 0; }, validate),
+      bad<ZubovLyapunovNOptions>(
+          "here: degree", [](ZubovLyapunovNOptions& o) { o.degree = 1; }, validate),
+      bad<ZubovLyapunovOptions>(
+          "here: degree", [](ZubovLyapunovOptions& o) { o.degree = 1; }, validate),
   };
-  Params params;
-  params.Ki = -1;
-  refused(params, "Ki");
-  CertifyOptions certify;
-  certify.max_depth = 3;
-  refused(certify, "max_depth");
-  certify = {};
-  certify.ecct.t_max = -1;
-  refused(certify, "ecct: t_max");
-  AtrmOptions atrm;
-  atrm.margin = 2;
-  refused(atrm, "margin");
-  AtrmNOptions atrm_n;
-  atrm_n.k0 = -1;
-  refused(atrm_n, "k0");
-  CriticalLevelNOptions level_n;
-  level_n.radius = 0;
-  refused(level_n, "radius");
-  LyapunovCheckOptions check;
-  check.samples = 4;
-  refused(check, "samples");
-  LoadFlowOptions load_flow;
-  load_flow.tolerance = 0;
-  refused(load_flow, "tolerance");
-  MultiMachineOptions machines;
-  machines.dt = 0;
-  refused(machines, "dt");
-  StudyOptions study;
-  study.converter.kp = 0;
-  refused(study, "converter.kp");
-  OmegaCrOptions omega;
-  omega.step = 0;
-  refused(omega, "step");
-  PhiTuningOptions phi;
-  phi.degree = 1;
-  refused(phi, "degree");
-  DomainSampleOptions samples;
-  samples.count = 0;
-  refused(samples, "count");
-  SimulationOptions simulation;
-  simulation.dt = 0;
-  refused(simulation, "dt");
-  TrmOptions trm;
-  trm.epsilon = 0;
-  refused(trm, "epsilon");
-  ZubovLyapunovNOptions zubov_n;
-  zubov_n.degree = 1;
-  refused(zubov_n, "degree");
-  ZubovLyapunovOptions zubov;
-  zubov.degree = 1;
-  refused(zubov, "degree");
+  for (const BadOptions& c : cases) expect_error([&] { c.use("here"); }, c.message);
 }
 
 // The checks that need the box: ω_cr's scan lines over [omega_lo, omega_hi].
