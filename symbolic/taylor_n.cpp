@@ -7,6 +7,7 @@
 #include <exception>
 
 #include "lib/error.h"
+#include "lib/poly/shared_order_internal.h"
 #include "symbolic/dynamics_internal.h"
 #include "symbolic/message_internal.h"
 #include "symbolic/model/expression_system_internal.h"
@@ -36,7 +37,7 @@ cln::cl_RA coefficient(const GiNaC::ex& c, double tolerance, const char* where, 
 
 std::shared_ptr<TaylorSystemNData> zero_data(int n, int order) {
   auto data = std::make_shared<TaylorSystemNData>();
-  data->order = std::make_shared<const MonomialOrder>(n, order);
+  data->order = internal::shared_monomial_order(n, order);
   data->parts.resize(n);
   for (auto& component : data->parts)
     for (int k = 0; k <= order; ++k) component.emplace_back(data->order->size(k), cln::cl_RA(0));
@@ -138,7 +139,7 @@ TaylorSystemN taylor_n(const TaylorSystem& system) {
   for (int i = 0; i < 2; ++i)
     for (int k = 1; k <= system.order(); ++k)
       for (int a = 0; a <= k; ++a)  // x1^a x2^(k−a): index k − a in graded order
-        data->parts[i][k][data->order->index(MultiIndex{a, k - a})] = system.data().parts[i][k][a];
+        data->parts[i][k][k - a] = system.data().parts[i][k][a];
   data->description = system.description();
   return TaylorSystemN(std::move(data));
 }

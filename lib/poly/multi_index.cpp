@@ -2,9 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <map>
+#include <mutex>
 #include <numeric>
+#include <utility>
 
 #include "lib/error.h"
+#include "lib/poly/shared_order_internal.h"
 
 namespace lyapkit {
 namespace {
@@ -69,6 +73,17 @@ int MonomialOrder::index(const int* alpha) const {
     remaining -= alpha[i];
   }
   return static_cast<int>(rank);
+}
+
+std::shared_ptr<const MonomialOrder> internal::shared_monomial_order(int n, int max_degree) {
+  static std::mutex mutex;
+  static std::map<std::pair<int, int>, std::shared_ptr<const MonomialOrder>> orders;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const auto found = orders.find({n, max_degree});
+  if (found != orders.end()) return found->second;
+  auto order = std::make_shared<const MonomialOrder>(n, max_degree);  // throws for bad sizes
+  orders.emplace(std::make_pair(n, max_degree), order);
+  return order;
 }
 
 }  // namespace lyapkit

@@ -6,11 +6,11 @@
 #include <algorithm>
 
 #include "lib/error.h"
+#include "lib/poly/shared_order_internal.h"
 
 namespace lyapkit {
 
-PolynomialN::PolynomialN(int n, int degree)
-    : order_(std::make_shared<const MonomialOrder>(n, degree)) {
+PolynomialN::PolynomialN(int n, int degree) : order_(internal::shared_monomial_order(n, degree)) {
   for (int d = 0; d <= degree; ++d) parts_.emplace_back(order_->size(d), 0.0);
 }
 
