@@ -21,12 +21,6 @@ bool is_atom(const std::string& e) {
 
 std::string parenthesised(const std::string& e) { return is_atom(e) ? e : "(" + e + ")"; }
 
-std::string literal_list(const CFamilyPrinter& pr, const std::vector<double>& values) {
-  std::string s;
-  for (size_t k = 0; k < values.size(); ++k) s += (k ? ", " : "") + pr.literal(values[k]);
-  return s;
-}
-
 // The length of the UTF-8 sequence at text[i], or 0 for an invalid one (overlong forms,
 // surrogates and code points above U+10FFFF included).
 size_t utf8_length(const std::string& text, size_t i) {
@@ -137,68 +131,55 @@ std::string CFamilyPrinter::bits_type() const {
   return fmt::format("{}uint{}_t", std_prefix(), precision_ == CodegenPrecision::kDouble ? 64 : 32);
 }
 
-std::string C99Printer::preamble() const {
-  return "#include <math.h>\n#include <stdint.h>\n#include <string.h>\n";
+std::string CFamilyPrinter::preamble() const {
+  return is_c() ? "#include <math.h>\n#include <stdint.h>\n#include <string.h>\n"
+                : "#include <cmath>\n#include <cstdint>\n#include <cstring>\n";
 }
 
-std::string C99Printer::real_constant(const std::string& name, double value) const {
-  return fmt::format("static const {} {} = {};\n", real(), name, literal(value));
+std::string CFamilyPrinter::open_scope() const {
+  return is_c() ? "" : "namespace lyapkit::generated {\n";
 }
 
-std::string C99Printer::int_constant(const std::string& name, int value) const {
-  // An enumerator: a constant expression that no compiler reports as unused.
-  return fmt::format("enum {{ {} = {} }};\n", name, value);
+std::string CFamilyPrinter::close_scope() const {
+  return is_c() ? "" : "}  // namespace lyapkit::generated\n";
 }
 
-std::string C99Printer::real_array_constant(const std::string& name,
-                                            const std::vector<double>& values) const {
-  return fmt::format("static const {} {}[{}] = {{{}}};\n", real(), name, values.size(),
-                     literal_list(*this, values));
+std::string CFamilyPrinter::real_constant(const std::string& name, double value) const {
+  return fmt::format("{} {} {} = {};\n", is_c() ? "static const" : "inline constexpr", real(), name,
+                     literal(value));
 }
 
-std::string C99Printer::function_head(const std::string& result, const std::string& name,
-                                      const std::string& params) const {
-  return fmt::format("static inline {} {}({})", result, name, params);
-}
-
-std::string C99Printer::ceil_call(const std::string& arg) const {
-  return fmt::format("{}({})", precision() == CodegenPrecision::kDouble ? "ceil" : "ceilf", arg);
-}
-
-std::string Cpp17Printer::preamble() const {
-  return "#include <cmath>\n#include <cstdint>\n#include <cstring>\n";
-}
-
-std::string Cpp17Printer::open_scope() const { return "namespace lyapkit::generated {\n"; }
-
-std::string Cpp17Printer::close_scope() const { return "}  // namespace lyapkit::generated\n"; }
-
-std::string Cpp17Printer::real_constant(const std::string& name, double value) const {
-  return fmt::format("inline constexpr {} {} = {};\n", real(), name, literal(value));
-}
-
-std::string Cpp17Printer::int_constant(const std::string& name, int value) const {
+std::string CFamilyPrinter::int_constant(const std::string& name, int value) const {
+  // C: an enumerator, a constant expression that no compiler reports as unused.
+  if (is_c()) return fmt::format("enum {{ {} = {} }};\n", name, value);
   return fmt::format("inline constexpr int {} = {};\n", name, value);
 }
 
-std::string Cpp17Printer::real_array_constant(const std::string& name,
-                                              const std::vector<double>& values) const {
-  return fmt::format("inline constexpr {} {}[{}] = {{{}}};\n", real(), name, values.size(),
-                     literal_list(*this, values));
+std::string CFamilyPrinter::real_array_constant(const std::string& name,
+                                                const std::vector<double>& values) const {
+  std::string list;
+  for (size_t k = 0; k < values.size(); ++k) list += (k ? ", " : "") + literal(values[k]);
+  return fmt::format("{} {} {}[{}] = {{{}}};\n", is_c() ? "static const" : "inline constexpr",
+                     real(), name, values.size(), list);
 }
 
-std::string Cpp17Printer::function_head(const std::string& result, const std::string& name,
-                                        const std::string& params) const {
-  return fmt::format("inline {} {}({}) noexcept", result, name, params);
+std::string CFamilyPrinter::function_head(const std::string& result, const std::string& name,
+                                          const std::string& params) const {
+  return fmt::format("{} {} {}({}){}", is_c() ? "static inline" : "inline", result, name, params,
+                     is_c() ? "" : " noexcept");
 }
 
-std::string Cpp17Printer::ceil_call(const std::string& arg) const {
-  return fmt::format("std::ceil({})", arg);
+const char* CFamilyPrinter::bool_type() const { return is_c() ? "int" : "bool"; }
+
+std::string CFamilyPrinter::ceil_call(const std::string& arg) const {
+  const char* ceil = !is_c()                                   ? "std::ceil"
+                     : precision_ == CodegenPrecision::kDouble ? "ceil"
+                                                               : "ceilf";
+  return fmt::format("{}({})", ceil, arg);
 }
 
-std::unique_ptr<CFamilyPrinter> make_printer(CodegenLanguage language, CodegenPrecision precision) {
-  if (language == CodegenLanguage::kC) return std::make_unique<C99Printer>(precision);
-  return std::make_unique<Cpp17Printer>(precision);
-}
+const char* CFamilyPrinter::language_name() const { return is_c() ? "C99" : "C++17"; }
+
+const char* CFamilyPrinter::std_prefix() const { return is_c() ? "" : "std::"; }
 
 }  // namespace lyapkit

@@ -4,7 +4,6 @@
 // the same functions in either language without knowing its spelling.
 #pragma once
 
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,10 +12,12 @@ namespace lyapkit {
 enum class CodegenLanguage { kC, kCpp };
 enum class CodegenPrecision { kDouble, kFloat };
 
+// The C99 printer writes static functions and constants; the C++17 one puts everything in
+// namespace lyapkit::generated (names keep the NAME_ prefix of SPEC §7).
 class CFamilyPrinter {
  public:
-  explicit CFamilyPrinter(CodegenPrecision precision) : precision_(precision) {}
-  virtual ~CFamilyPrinter() = default;
+  CFamilyPrinter(CodegenLanguage language, CodegenPrecision precision)
+      : language_(language), precision_(precision) {}
 
   CodegenPrecision precision() const { return precision_; }
   // "double" or "float".
@@ -40,64 +41,28 @@ class CFamilyPrinter {
   static bool uses_square(const std::vector<std::string>& coeffs);
 
   // Language-specific spelling.
-  virtual std::string preamble() const = 0;    // #include of the math header
-  virtual std::string open_scope() const = 0;  // "" or "namespace ... {\n"
-  virtual std::string close_scope() const = 0;
+  std::string preamble() const;    // #include of the math header
+  std::string open_scope() const;  // "" or "namespace ... {\n"
+  std::string close_scope() const;
   // A named compile-time constant of the real type, and the integer constant `name`.
-  virtual std::string real_constant(const std::string& name, double value) const = 0;
-  virtual std::string int_constant(const std::string& name, int value) const = 0;
+  std::string real_constant(const std::string& name, double value) const;
+  std::string int_constant(const std::string& name, int value) const;
   // A named constant array of the real type: "static const double a[2] = {1.0, 2.0};".
-  virtual std::string real_array_constant(const std::string& name,
-                                          const std::vector<double>& values) const = 0;
+  std::string real_array_constant(const std::string& name, const std::vector<double>& values) const;
   // Function head: "static inline double f(double a)" / "inline double f(double a) noexcept".
-  virtual std::string function_head(const std::string& result, const std::string& name,
-                                    const std::string& params) const = 0;
-  virtual std::string bool_type() const = 0;                        // "int" / "bool"
-  virtual std::string ceil_call(const std::string& arg) const = 0;  // ceil/ceilf / std::ceil
-  virtual const char* language_name() const = 0;                    // "C99" / "C++17"
-  virtual const char* std_prefix() const = 0;  // "" / "std::" (memcpy, uint64_t)
+  std::string function_head(const std::string& result, const std::string& name,
+                            const std::string& params) const;
+  const char* bool_type() const;                        // "int" / "bool"
+  std::string ceil_call(const std::string& arg) const;  // ceil/ceilf / std::ceil
+  const char* language_name() const;                    // "C99" / "C++17"
+  const char* std_prefix() const;                       // "" / "std::" (memcpy, uint64_t)
   // The unsigned integer type as wide as the real type: "uint64_t" / "std::uint32_t".
   std::string bits_type() const;
 
  private:
+  bool is_c() const { return language_ == CodegenLanguage::kC; }
+  CodegenLanguage language_;
   CodegenPrecision precision_;
-};
-
-class C99Printer final : public CFamilyPrinter {
- public:
-  using CFamilyPrinter::CFamilyPrinter;
-  std::string preamble() const override;
-  std::string open_scope() const override { return ""; }
-  std::string close_scope() const override { return ""; }
-  std::string real_constant(const std::string& name, double value) const override;
-  std::string int_constant(const std::string& name, int value) const override;
-  std::string real_array_constant(const std::string& name,
-                                  const std::vector<double>& values) const override;
-  std::string function_head(const std::string& result, const std::string& name,
-                            const std::string& params) const override;
-  std::string bool_type() const override { return "int"; }
-  std::string ceil_call(const std::string& arg) const override;
-  const char* language_name() const override { return "C99"; }
-  const char* std_prefix() const override { return ""; }
-};
-
-// Everything in namespace lyapkit::generated (names keep the NAME_ prefix of SPEC §7).
-class Cpp17Printer final : public CFamilyPrinter {
- public:
-  using CFamilyPrinter::CFamilyPrinter;
-  std::string preamble() const override;
-  std::string open_scope() const override;
-  std::string close_scope() const override;
-  std::string real_constant(const std::string& name, double value) const override;
-  std::string int_constant(const std::string& name, int value) const override;
-  std::string real_array_constant(const std::string& name,
-                                  const std::vector<double>& values) const override;
-  std::string function_head(const std::string& result, const std::string& name,
-                            const std::string& params) const override;
-  std::string bool_type() const override { return "bool"; }
-  std::string ceil_call(const std::string& arg) const override;
-  const char* language_name() const override { return "C++17"; }
-  const char* std_prefix() const override { return "std::"; }
 };
 
 // `text` made safe inside a /* */ comment of C99 and C++17 (generated banners hold model files'
@@ -106,8 +71,5 @@ class Cpp17Printer final : public CFamilyPrinter {
 // UTF-8 byte (written '?'), and no Unicode bidirectional or line-separator control (dropped:
 // they can make a comment look like code).
 std::string comment_text(const std::string& text);
-
-// The printer for a language and precision.
-std::unique_ptr<CFamilyPrinter> make_printer(CodegenLanguage language, CodegenPrecision precision);
 
 }  // namespace lyapkit

@@ -19,36 +19,6 @@ namespace lyapkit {
 
 namespace {
 
-// The 2-argument header's data (the kernel of generate_evaluator for 2 states): V in the
-// 2-state kernels' dense layout (dense2, exact), x1 = δ − δ_s (wrapped to (−π, π] when the first
-// state is periodic), x2 = ω.
-struct TwoState {
-  Polynomial2 V;
-  double level = 0.0, sep_delta = 0.0;
-  std::string name, method;
-  std::vector<std::pair<std::string, std::string>> inputs, parameters;
-  bool wrap = true;
-  std::optional<EvaluatorModel> model;
-  std::vector<StateInfo> states;
-  std::optional<CertifiedRegionSpec> certified;
-  std::vector<double> domain;
-};
-
-TwoState two_argument(const EvaluatorSpec& spec) {
-  return {dense2(spec.V, "codegen"),
-          spec.level,
-          spec.equilibrium[0],
-          spec.name,
-          spec.method,
-          spec.inputs,
-          spec.parameters,
-          spec.states[0].period.has_value(),
-          spec.model,
-          spec.states,
-          spec.certified,
-          spec.domain};
-}
-
 // Row polynomials of V = Σ_i x1^i p_i(x2): p_i's coefficients (index j), and those of p_i'.
 struct Rows {
   std::vector<std::vector<std::string>> p, dp;
@@ -230,8 +200,16 @@ std::string banner_comment(const std::string& body) {
          " */\n";
 }
 
-std::string banner(const TwoState& spec, const CodegenOptions& options, const CFamilyPrinter& pr,
-                   const EvaluatorRange& range) {
+// The 2-argument header's parameters "double delta, double omega".
+std::string params2(const CFamilyPrinter& pr) {
+  return fmt::format("{0} delta, {0} omega", pr.real());
+}
+
+// The 2-argument header's banner: x1 = δ − δ_s (wrapped to (−π, π] when the first state is
+// periodic), x2 = ω.
+std::string banner2(const EvaluatorSpec& spec, const CodegenOptions& options,
+                    const CFamilyPrinter& pr, const EvaluatorRange& range) {
+  const bool wrap = spec.states[0].period.has_value();
   std::string b;
   const std::string of =
       spec.model ? fmt::format("model {}\n *   ({})", spec.model->name, spec.model->description)
@@ -273,7 +251,7 @@ std::string banner(const TwoState& spec, const CodegenOptions& options, const CF
       " * {n}{decision} is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
       " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n{warning}",
       spec.method, pr.language_name(), pr.real(),
-      spec.wrap    ? " wrapped to (-pi, pi]"
+      wrap         ? " wrapped to (-pi, pi]"
       : spec.model ? " (not wrapped)"
                    : " (not wrapped: --no-wrap)",
       options.scheme == EvaluationScheme::kHorner ? "nested Horner" : "nested second-order Horner",
@@ -285,15 +263,15 @@ std::string banner(const TwoState& spec, const CodegenOptions& options, const CF
   if (spec.model) rows.insert(rows.begin(), {"model", spec.model->name});
   rows.insert(rows.end(), spec.inputs.begin(), spec.inputs.end());
   rows.emplace_back("critical level", fmt::format("{}", spec.level));
-  rows.emplace_back("sep delta", fmt::format("{}{}", spec.sep_delta, unit(0, "rad")));
-  rows.emplace_back("wrap", spec.wrap ? "yes" : "no");
+  rows.emplace_back("sep delta", fmt::format("{}{}", spec.equilibrium[0], unit(0, "rad")));
+  rows.emplace_back("wrap", wrap ? "yes" : "no");
   rows.emplace_back(
       "delta range",
-      spec.wrap ? fmt::format("|delta - sep delta| < 2^{} = {}{u} (wrap error <= {:.2g}{u})",
-                              range.exponents[0], range.bounds[0], range.wrap_error,
-                              fmt::arg("u", unit(0, "rad")))
-                : fmt::format("|delta - sep delta| < 2^{} = {}{}", range.exponents[0],
-                              range.bounds[0], unit(0, "rad")));
+      wrap ? fmt::format("|delta - sep delta| < 2^{} = {}{u} (wrap error <= {:.2g}{u})",
+                         range.exponents[0], range.bounds[0], range.wrap_error,
+                         fmt::arg("u", unit(0, "rad")))
+           : fmt::format("|delta - sep delta| < 2^{} = {}{}", range.exponents[0], range.bounds[0],
+                         unit(0, "rad")));
   rows.emplace_back("omega range", fmt::format("|omega| < 2^{} = {}{}", range.exponents[1],
                                                range.bounds[1], unit(1, "rad/s")));
   rows.emplace_back("language", fmt::format("{}, {}", pr.language_name(), pr.real()));
@@ -472,39 +450,18 @@ EvaluatorSpec gfl_evaluator_spec(const PolynomialN& V, double level, double sep_
 
 namespace {
 
-// evaluator_range of the 2-argument header.
-EvaluatorRange range2(const Polynomial2& V, bool wrap, CodegenPrecision precision) {
-  const bool is_double = precision == CodegenPrecision::kDouble;
-  const int wrap_exponent = is_double ? 26 : 12;  // the wrap's range: 2^26 rad / 2^12 rad
-  const double unit = is_double ? 0x1p-53 : 0x1p-24;
-  // log2 of the largest term of V and of its gradient (i·c, j·c) at |x1| < 2^a, |x2| < 2^b, plus
-  // log2 of the number of terms: a bound on log2 of every partial sum the header computes.
-  const auto terms = V.terms();
-  const double limit = (is_double ? 1024 : 128) - 16;
-  const auto fits = [&](int a, int b) {
-    double worst = -1e300;
-    for (const auto& t : terms) {
-      if (t.value == 0.0) continue;
-      const double size =
-          std::log2(std::abs(t.value) * std::max(1, std::max(t.i, t.j))) + t.i * a + t.j * b;
-      worst = std::max(worst, size);
-    }
-    return worst + std::log2(static_cast<double>(terms.size()) + 1) <= limit;
-  };
-  int delta_exponent = wrap_exponent;
-  if (!wrap)
-    while (delta_exponent >= 2 && !fits(delta_exponent, delta_exponent)) --delta_exponent;
-  const int x1_exponent = wrap ? 2 : delta_exponent;  // wrapped: |x1| ≤ π < 2^2
-  int omega_exponent = wrap_exponent;
-  while (omega_exponent >= 2 && !fits(x1_exponent, omega_exponent)) --omega_exponent;
-  if (delta_exponent < 2 || omega_exponent < 2)
-    throw Error(fmt::format("codegen: V overflows {} already for |x| < 4 (coefficients too large)",
-                            is_double ? "double" : "float"));
-  EvaluatorRange r;
-  r.exponents = {delta_exponent, omega_exponent};
-  r.bounds = {std::ldexp(1.0, delta_exponent), std::ldexp(1.0, omega_exponent)};
-  r.wrap_error = wrap ? 4 * unit * r.bounds[0] : 0.0;
-  return r;
+// True when log2 of the largest term of V and of its gradient (α_i·c) at |y_i| < 2^e_i, plus
+// log2 of the number of terms (a bound on log2 of every partial sum the header computes), is at
+// most the type's largest exponent less 16.
+bool fits(const std::vector<PolynomialN::Term>& terms, const std::vector<int>& e, bool is_double) {
+  double worst = -1e300;
+  for (const auto& [alpha, c] : terms) {
+    double size =
+        std::log2(std::abs(c) * std::max(1, *std::max_element(alpha.begin(), alpha.end())));
+    for (size_t i = 0; i < e.size(); ++i) size += alpha[i] * e[i];
+    worst = std::max(worst, size);
+  }
+  return worst + std::log2(static_cast<double>(terms.size()) + 1) <= (is_double ? 1024 : 128) - 16;
 }
 
 // The constants of the certified region r of `dim` states (NAME_certified_level, the grid and
@@ -557,16 +514,14 @@ std::string certified_constants(const CertifiedRegionSpec& r, size_t dim, const 
 }
 
 // NAME_is_inside_certified: the cell of B (a bit of NAME_certified_cells), then V ≤ c.
-std::string certified_region(const TwoState& spec, const CFamilyPrinter& pr) {
+std::string certified_region2(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
   const std::string& n = spec.name;
   const std::string real = pr.real();
   std::string out =
       certified_constants(*spec.certified, 2, n,
                           {n + "_certified_x1_min", n + "_certified_omega_min"}, "(x1, omega)", pr);
   out += "\n/* Inside the certified region: every state here settles on the SEP (a proof). */\n";
-  out += pr.function_head(pr.bool_type(), n + "_is_inside_certified",
-                          fmt::format("{0} delta, {0} omega", real)) +
-         " {\n";
+  out += pr.function_head(pr.bool_type(), n + "_is_inside_certified", params2(pr)) + " {\n";
   out += fmt::format(
       "  {0} u, w;\n"
       "  int k;\n"
@@ -675,28 +630,28 @@ std::string segment_comment(const std::string& n, const char* y) {
       n, y, kSegmentNodes, kSegmentDepth);
 }
 
-void require_second_order(const std::vector<std::pair<int, double>>& low) {
-  for (const auto& [degree, value] : low)
-    if (value != 0.0)
+// The segment test needs V of degree >= 2 without terms of degree 0 and 1.
+void require_segment_test(const PolynomialN& V) {
+  if (V.degree() < 2) throw Error("codegen: the segment test needs a V of degree >= 2");
+  for (const auto& t : V.terms())
+    if (total_degree(t.alpha) < 2)
       throw Error(fmt::format(
           "codegen: V must vanish to second order at the SEP for the segment test, but it has a "
           "term of degree {} ({})",
-          degree, value));
+          total_degree(t.alpha), t.value));
 }
 
 // NAME_is_inside: LyapunovRegion::contains (lib/lyapunov_region.h) operation for operation, so
 // the same decisions in double: the domain, the degree-m parts v[m] = V_m(y) from the powers of
 // x1 and x2 (the terms in the library's order), then segment_verdict's Bernstein test.
-std::string is_inside_function(const TwoState& spec, const CFamilyPrinter& pr,
-                               const std::string& function) {
+std::string sampled_region2(const EvaluatorSpec& spec, const Polynomial2& V,
+                            const CFamilyPrinter& pr) {
   const std::string& n = spec.name;
   const std::string real = pr.real();
-  const int m = spec.V.degree();
-  if (m < 2) throw Error("codegen: the segment test needs a V of degree >= 2");
-  require_second_order({{0, spec.V.at(0, 0)}, {1, spec.V.at(1, 0)}, {1, spec.V.at(0, 1)}});
+  const int m = V.degree();
   std::string out = segment_helpers(pr, n, m, spec.domain);
   out += segment_comment(n, "y = (x1, omega)");
-  out += pr.function_head(pr.bool_type(), function, fmt::format("{0} delta, {0} omega", real));
+  out += pr.function_head(pr.bool_type(), n + "_is_inside_sampled", params2(pr));
   out += fmt::format(
       " {{\n"
       "  {0} p1[{2}], p2[{2}], v[{2}], y[2], r;\n"
@@ -720,7 +675,7 @@ std::string is_inside_function(const TwoState& spec, const CFamilyPrinter& pr,
       real, n, m + 1, m, segment_locals(pr, m));
   for (int i = 0; i <= m; ++i)  // RayPolynomial's loops: each v[i + j] sums in ascending i
     for (int j = 0; i + j <= m; ++j) {
-      const double c = spec.V.at(i, j);
+      const double c = V.at(i, j);
       if (c == 0.0) continue;
       // c·x1^i·x2^j as the library rounds it, (c·x1^i)·x2^j, with its exact factors 1 left out.
       std::string term = pr.literal(c);
@@ -731,22 +686,17 @@ std::string is_inside_function(const TwoState& spec, const CFamilyPrinter& pr,
   return out + segment_statements(n, m);
 }
 
-// The 2-argument header (a validated spec of 2 states).
-std::string generate2(const TwoState& spec, const CodegenOptions& options) {
-  const auto printer = make_printer(options.language, options.precision);
-  const CFamilyPrinter& pr = *printer;
+// The 2-argument header's constants after NAME_critical_level and its functions up to the
+// decision (a validated spec of 2 states, V = dense2(spec.V)).
+std::string functions2(const EvaluatorSpec& spec, const Polynomial2& V,
+                       const CodegenOptions& options, const CFamilyPrinter& pr,
+                       const EvaluatorRange& range) {
   const std::string& n = spec.name;
   const std::string real = pr.real();
   const bool is_double = options.precision == CodegenPrecision::kDouble;
-  const EvaluatorRange range = range2(spec.V, spec.wrap, options.precision);
-  const std::string guard = include_guard(n, options);
-
-  std::string out = banner(spec, options, pr, range);
-  out += fmt::format("#ifndef {0}\n#define {0}\n\n", guard);
-  out += pr.preamble() + "\n" + pr.open_scope();
-  out += pr.real_constant(n + "_critical_level", spec.level);
-  out += pr.real_constant(n + "_sep_delta", spec.sep_delta);
-  out += pr.int_constant(n + "_degree", spec.V.degree());
+  const bool wrap = spec.states[0].period.has_value();
+  std::string out = pr.real_constant(n + "_sep_delta", spec.equilibrium[0]);
+  out += pr.int_constant(n + "_degree", V.degree());
   out += pr.real_constant(n + "_delta_range", range.bounds[0]);
   out += pr.real_constant(n + "_omega_range", range.bounds[1]);
 
@@ -756,9 +706,7 @@ std::string generate2(const TwoState& spec, const CodegenOptions& options) {
       "\n/* 1 when delta and omega are finite, |delta - {0}_sep_delta| < {0}_delta_range and\n"
       " * |omega| < {0}_omega_range (read from the exponent bits: holds under -ffast-math). */\n",
       n);
-  out +=
-      pr.function_head(pr.bool_type(), n + "_in_range", fmt::format("{0} delta, {0} omega", real)) +
-      " {\n";
+  out += pr.function_head(pr.bool_type(), n + "_in_range", params2(pr)) + " {\n";
   out += fmt::format(
       "  return {0}_exponent(delta) < {1} && {0}_exponent(delta - {0}_sep_delta) < {2} &&\n"
       "         {0}_exponent(omega) < {3};\n}}\n",
@@ -766,9 +714,9 @@ std::string generate2(const TwoState& spec, const CodegenOptions& options) {
 
   // x1 = δ − δ_s, wrapped to (−π, π] (the same operations as shifted_coordinate).
   out += fmt::format("\n/* x1 = delta - delta_s{}. */\n",
-                     spec.wrap ? ", wrapped to (-pi, pi]" : " (not wrapped)");
+                     wrap ? ", wrapped to (-pi, pi]" : " (not wrapped)");
   out += pr.function_head(real, n + "_x1", real + " delta") + " {\n";
-  if (spec.wrap) {
+  if (wrap) {
     const std::string pi = pr.literal(kPi), two_pi = pr.literal(2 * kPi);
     out += fmt::format("  {} x1 = delta - {}_sep_delta;\n", real, n);
     out += fmt::format("  if (x1 > {0} || x1 <= -{0}) x1 -= {1}*{2};\n", pi, two_pi,
@@ -778,8 +726,8 @@ std::string generate2(const TwoState& spec, const CodegenOptions& options) {
     out += fmt::format("  return delta - {}_sep_delta;\n}}\n", n);
   }
 
-  const Rows rows = print_rows(spec.V, pr);
-  const std::string args = fmt::format("{0} delta, {0} omega", real);
+  const Rows rows = print_rows(V, pr);
+  const std::string args = params2(pr);
 
   out += "\n/* V(delta, omega) = sum_i x1^i p_i(x2). */\n";
   out += pr.function_head(real, n + "_value", args) + " {\n";
@@ -808,33 +756,10 @@ std::string generate2(const TwoState& spec, const CodegenOptions& options) {
   out += batch_function(
       pr, n, "gradient", fmt::format("{0}* g_delta, {0}* g_omega", real),
       v_statements(pr, options.scheme, rows, {"", "g_delta[b + k] = ", "g_omega[b + k] = "}));
-
-  // The decision: with a certified region its test is NAME_is_inside (one V and a cell test,
-  // backed by a proof); without one only the sampled segment test, named NAME_is_inside_sampled
-  // so that no controller takes it for a proved decision (SPEC §7).
-  if (!spec.certified) {
-    out += is_inside_function(spec, pr, n + "_is_inside_sampled");
-  } else {
-    out += certified_region(spec, pr);
-    out += fmt::format(
-        "\n/* The default decision when the region is certified: {0}_is_inside_certified. */\n", n);
-    out += pr.function_head(pr.bool_type(), n + "_is_inside", args) +
-           fmt::format(" {{\n  return {}_is_inside_certified(delta, omega);\n}}\n", n);
-  }
-
-  out += pr.close_scope();
-  out += fmt::format("\n#endif /* {} */\n", guard);
   return out;
 }
 
-using Monomials = std::vector<std::pair<MultiIndex, double>>;
-
-Monomials monomials_of(const PolynomialN& p) {
-  Monomials m;
-  for (const auto& t : p.terms())
-    if (t.value != 0.0) m.emplace_back(t.alpha, t.value);
-  return m;
-}
+using Monomials = std::vector<PolynomialN::Term>;
 
 // ∂p/∂x_i of the monomials.
 Monomials derivative(const Monomials& p, size_t i) {
@@ -843,7 +768,7 @@ Monomials derivative(const Monomials& p, size_t i) {
     if (alpha[i] == 0) continue;
     MultiIndex beta = alpha;
     --beta[i];
-    d.emplace_back(beta, alpha[i] * c);
+    d.push_back({beta, alpha[i] * c});
   }
   return d;
 }
@@ -852,11 +777,11 @@ Monomials derivative(const Monomials& p, size_t i) {
 // "" for no terms.
 std::string nested_horner(const Monomials& terms, size_t k, const CFamilyPrinter& pr) {
   if (terms.empty()) return "";
-  if (k == terms.front().first.size()) return pr.literal(terms.front().second);  // one term
+  if (k == terms.front().alpha.size()) return pr.literal(terms.front().value);  // one term
   int top = 0;
-  for (const auto& t : terms) top = std::max(top, t.first[k]);
+  for (const auto& t : terms) top = std::max(top, t.alpha[k]);
   std::vector<Monomials> rows(static_cast<size_t>(top) + 1);
-  for (const auto& t : terms) rows[static_cast<size_t>(t.first[k])].push_back(t);
+  for (const auto& t : terms) rows[static_cast<size_t>(t.alpha[k])].push_back(t);
   std::vector<std::string> coeffs;
   for (const auto& row : rows) coeffs.push_back(nested_horner(row, k + 1, pr));
   return pr.horner(fmt::format("x{}", k + 1), coeffs);
@@ -885,29 +810,6 @@ std::vector<std::optional<double>> periods_of(const std::vector<StateInfo>& stat
   return periods;
 }
 
-// The n-state NAME_range exponent e (see evaluator_range).
-int range_exponent(const PolynomialN& V, CodegenPrecision precision) {
-  const bool is_double = precision == CodegenPrecision::kDouble;
-  const double limit = (is_double ? 1024 : 128) - 16;
-  const Monomials terms = monomials_of(V);
-  // As range2: log2 of the largest term of V and ∇V at |x_i| < 2^e, plus log2 of the number of
-  // terms.
-  const auto fits = [&](int e) {
-    double worst = -1e300;
-    for (const auto& [alpha, c] : terms) {
-      const int top = *std::max_element(alpha.begin(), alpha.end());
-      worst = std::max(worst, std::log2(std::abs(c) * std::max(1, top)) + total_degree(alpha) * e);
-    }
-    return worst + std::log2(static_cast<double>(terms.size()) + 1) <= limit;
-  };
-  int e = is_double ? 26 : 12;
-  while (e >= 2 && !fits(e)) --e;
-  if (e < 2)
-    throw Error(fmt::format("codegen: V overflows {} already for |x| < 4 (coefficients too large)",
-                            is_double ? "double" : "float"));
-  return e;
-}
-
 // y (shifted coordinates) in a cell of B, by the header's operations: u_d = (y_d − min_d)/h_d in
 // [0, n_d), k = (..(u_1 n_2 + u_2)..) n_n + u_n, bit k. Throws Error for an inconsistent grid.
 bool in_certified_cell(const CertifiedRegionSpec& r, const double* y, size_t dim) {
@@ -924,60 +826,18 @@ bool in_certified_cell(const CertifiedRegionSpec& r, const double* y, size_t dim
   return r.cells[k] != 0;
 }
 
-}  // namespace
-
-void EvaluatorSpec::validate() const {
-  validate_evaluator_name(name);
-  check_states(*this);
-  if (V.degree() < 1) throw Error("codegen: the polynomial V has degree 0");
-  require_finite(level, "the critical level");
-  const int n = V.dimension();
-  if (n != 2 && !model)
-    throw Error(fmt::format(
-        "codegen: model (its name and description) must be given for a V of {} states", n));
-  if (n != 2) return;
-  const std::string of = model ? "model " + model->name : std::string("the GFL converter's PLL");
-  if (equilibrium[1] != 0.0 || states[1].period)
-    throw Error(fmt::format(
-        "codegen: the 2-argument header takes x2 = omega as is: state {} of {} must be 0 at the "
-        "equilibrium (it is {}) and not periodic",
-        states[1].name, of, equilibrium[1]));
-  if (states[0].period && std::abs(*states[0].period - 2 * kPi) > 1e-12)
-    throw Error(fmt::format(
-        "codegen: the 2-argument header wraps delta with period 2 pi; state {} of {} has period {}",
-        states[0].name, of, *states[0].period));
+// The n-state header's parameter "const double x[n]".
+std::string params_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+  return fmt::format("const {} x[{}]", pr.real(), spec.V.dimension());
 }
 
-EvaluatorRange evaluator_range(const EvaluatorSpec& spec, CodegenPrecision precision) {
-  check_states(spec);
-  const int n = spec.V.dimension();
-  if (n == 2)
-    return range2(dense2(spec.V, "codegen"), spec.states[0].period.has_value(), precision);
-  const int e = range_exponent(spec.V, precision);
-  EvaluatorRange r;
-  r.exponents.assign(static_cast<size_t>(n), e);
-  r.bounds.assign(static_cast<size_t>(n), std::ldexp(1.0, e));
-  bool periodic = false;
-  for (const auto& s : spec.states) periodic = periodic || s.period.has_value();
-  if (periodic)
-    r.wrap_error = 4 * (precision == CodegenPrecision::kDouble ? 0x1p-53 : 0x1p-24) * r.bounds[0];
-  return r;
-}
-
-std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& options) {
-  spec.validate();
-  if (spec.V.dimension() == 2) return generate2(two_argument(spec), options);
-  const auto printer = make_printer(options.language, options.precision);
-  const CFamilyPrinter& pr = *printer;
+// The n-state header's banner.
+std::string banner_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
+                     const EvaluatorRange& range) {
   const std::string& n = spec.name;
   const std::string real = pr.real();
   const int dim = spec.V.dimension();
-  const bool is_double = options.precision == CodegenPrecision::kDouble;
-  const int e = range_exponent(spec.V, options.precision);
-  const double range = std::ldexp(1.0, e);
   const auto& states = spec.states;
-
-  // Banner.
   std::string states_text, periodic_text;
   for (int i = 0; i < dim; ++i) {
     states_text += fmt::format("{}x[{}] = {}", i ? ", " : "", i, state_text(states[i]));
@@ -1021,29 +881,33 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
   for (int i = 0; i < dim; ++i) eq += fmt::format("{}{}", i ? ", " : "", spec.equilibrium[i]);
   rows.emplace_back("equilibrium", eq);
   rows.emplace_back("periodic", periodic_text.empty() ? "none" : periodic_text);
-  rows.emplace_back("range",
-                    fmt::format("|x[i] - equilibrium[i]| < 2^{} = {}{}", e, range,
-                                periodic_text.empty()
-                                    ? std::string()
-                                    : fmt::format(" (wrap error <= {:.2g})",
-                                                  4 * (is_double ? 0x1p-53 : 0x1p-24) * range)));
+  rows.emplace_back(
+      "range",
+      fmt::format("|x[i] - equilibrium[i]| < 2^{} = {}{}", range.exponents[0], range.bounds[0],
+                  periodic_text.empty()
+                      ? std::string()
+                      : fmt::format(" (wrap error <= {:.2g})", range.wrap_error)));
   rows.emplace_back("language", fmt::format("{}, {}", pr.language_name(), real));
-  std::string out = banner_comment(body + banner_table(rows, spec.parameters));
+  return banner_comment(body + banner_table(rows, spec.parameters));
+}
 
-  const std::string guard = include_guard(n, options);
-  out += fmt::format("#ifndef {0}\n#define {0}\n\n", guard);
-  out += pr.preamble() + "\n" + pr.open_scope();
-  out += pr.real_constant(n + "_critical_level", spec.level);
-  out += pr.int_constant(n + "_degree", spec.V.degree());
+// The n-state header's constants after NAME_critical_level and its functions up to the decision.
+std::string functions_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
+                        const EvaluatorRange& range) {
+  const std::string& n = spec.name;
+  const std::string real = pr.real();
+  const int dim = spec.V.dimension();
+  const auto& states = spec.states;
+  const std::string xs = params_n(spec, pr);
+  std::string out = pr.int_constant(n + "_degree", spec.V.degree());
   out += pr.int_constant(n + "_states", dim);
-  out += pr.real_constant(n + "_range", range);
+  out += pr.real_constant(n + "_range", range.bounds[0]);
   out += pr.real_array_constant(
       n + "_equilibrium",
       std::vector<double>(spec.equilibrium.data(), spec.equilibrium.data() + dim));
   out += exponent_function(pr, n);
 
-  const std::string xs = fmt::format("const {} x[{}]", real, dim);
-  const int bias = is_double ? 1023 : 127;
+  const int bias = pr.precision() == CodegenPrecision::kDouble ? 1023 : 127;
   out += fmt::format(
       "\n/* 1 when every x[i] is finite and |x[i] - {0}_equilibrium[i]| < {0}_range (read from\n"
       " * the exponent bits: holds under -ffast-math). */\n",
@@ -1055,11 +919,11 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
       "    if (!({0}_exponent(x[i]) < {2} && {0}_exponent(x[i] - {0}_equilibrium[i]) < {3}))\n"
       "      return 0;\n"
       "  return 1;\n}}\n",
-      n, dim, 2 * bias + 1, bias + e);
+      n, dim, 2 * bias + 1, bias + range.exponents[0]);
 
   // y = x − equilibrium, wrapped (the operations of shifted_state, lib/lyapunov_region.h).
   out += fmt::format("\n/* y = x - {}_equilibrium{}. */\n", n,
-                     periodic_text.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]");
+                     range.wrap_error > 0 ? ", periodic states wrapped to (-P/2, P/2]" : "");
   out +=
       pr.function_head("void", n + "_shift", fmt::format("{}, {} y[{}]", xs, real, dim)) + " {\n";
   for (int i = 0; i < dim; ++i) {
@@ -1076,7 +940,7 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
 
   std::string locals;
   for (int i = 0; i < dim; ++i) locals += fmt::format("  const {} x{} = y[{}];\n", real, i + 1, i);
-  const Monomials V = monomials_of(spec.V);
+  const Monomials V = spec.V.terms();
   out += "\n/* V at shifted states y: nested Horner in x1 = y[0], then x2 = y[1], ... */\n";
   out += pr.function_head(real, n + "_polynomial", fmt::format("const {} y[{}]", real, dim)) +
          " {\n" + locals + fmt::format("  return {};\n}}\n", nested_horner(V, pr));
@@ -1094,70 +958,155 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
   for (int i = 0; i < dim; ++i)
     out +=
         fmt::format("  g[{}] = {};\n", i, nested_horner(derivative(V, static_cast<size_t>(i)), pr));
-  out += "}\n";
+  return out + "}\n";
+}
 
-  if (!spec.certified) {
-    const int m = spec.V.degree();
-    if (m < 2) throw Error("codegen: the segment test needs a V of degree >= 2");
-    std::vector<std::pair<int, double>> low;
-    for (const auto& t : spec.V.terms())
-      if (total_degree(t.alpha) < 2) low.emplace_back(total_degree(t.alpha), t.value);
-    require_second_order(low);
-    out += segment_helpers(pr, n, m, spec.domain);
-    out += segment_comment(n, "y = x - equilibrium (wrapped)");
-    out += pr.function_head(pr.bool_type(), n + "_is_inside_sampled", xs) + " {\n";
+// NAME_is_inside_sampled of the n-state header: the library's segment test (see
+// is_inside_function), the terms in RayPolynomialN's order.
+std::string sampled_region_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+  const std::string& n = spec.name;
+  const std::string real = pr.real();
+  const int dim = spec.V.dimension(), m = spec.V.degree();
+  std::string out = segment_helpers(pr, n, m, spec.domain);
+  out += segment_comment(n, "y = x - equilibrium (wrapped)");
+  out += pr.function_head(pr.bool_type(), n + "_is_inside_sampled", params_n(spec, pr)) + " {\n";
+  out += fmt::format(
+      "  {0} y[{2}], pw[{2}][{3}], v[{3}], r;\n"
+      "{4}"
+      "  int i, k, zero = 1;\n"
+      "  if (!{1}_in_range(x)) return 0;\n"
+      "  {1}_shift(x, y);\n"
+      "  r = 0;\n"
+      "  for (i = 0; i < {2}; ++i)\n"
+      "    for (k = 0; k < {2}; ++k) r += {1}_domain[i*{2} + k]*y[i]*y[k];\n"
+      "  if (!(r <= 1)) return 0;\n"
+      "  for (i = 0; i < {2}; ++i) zero = zero && y[i] == 0;\n"
+      "  if (zero) return 1;\n"
+      "  for (i = 0; i < {2}; ++i) {{\n"
+      "    pw[i][0] = 1;\n"
+      "    for (k = 1; k <= {5}; ++k) pw[i][k] = pw[i][k - 1]*y[i];\n"
+      "  }}\n"
+      "  for (k = 0; k <= {5}; ++k) v[k] = 0;\n",
+      real, n, dim, m + 1, segment_locals(pr, m), m);
+  for (const auto& t : spec.V.terms()) {  // RayPolynomialN's order: by degree, graded order
+    std::string term = pr.literal(t.value);
+    for (int i = 0; i < dim; ++i)
+      if (t.alpha[static_cast<size_t>(i)] > 0)
+        term += fmt::format("*pw[{}][{}]", i, t.alpha[static_cast<size_t>(i)]);
+    out += fmt::format("  v[{}] += {};\n", total_degree(t.alpha), term);
+  }
+  return out + segment_statements(n, m);
+}
+
+// NAME_is_inside_certified of the n-state header: the cell of B, then V ≤ c.
+std::string certified_region_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+  const std::string& n = spec.name;
+  const std::string real = pr.real();
+  const int dim = spec.V.dimension();
+  std::vector<std::string> min_names;
+  for (int d = 0; d < dim; ++d) min_names.push_back(fmt::format("{}_certified_x{}_min", n, d + 1));
+  std::string out =
+      certified_constants(*spec.certified, static_cast<size_t>(dim), n, min_names, "y", pr);
+  out += "\n/* Inside the certified region: every state here settles on the SEP (a proof). */\n";
+  out += pr.function_head(pr.bool_type(), n + "_is_inside_certified", params_n(spec, pr)) + " {\n";
+  out +=
+      fmt::format("  {} y[{}], u;\n  int k = 0;\n  if (!{}_in_range(x)) return 0;\n", real, dim, n);
+  out += fmt::format("  {}_shift(x, y);\n", n);
+  for (int d = 1; d <= dim; ++d)
     out += fmt::format(
-        "  {0} y[{2}], pw[{2}][{3}], v[{3}], r;\n"
-        "{4}"
-        "  int i, k, zero = 1;\n"
-        "  if (!{1}_in_range(x)) return 0;\n"
-        "  {1}_shift(x, y);\n"
-        "  r = 0;\n"
-        "  for (i = 0; i < {2}; ++i)\n"
-        "    for (k = 0; k < {2}; ++k) r += {1}_domain[i*{2} + k]*y[i]*y[k];\n"
-        "  if (!(r <= 1)) return 0;\n"
-        "  for (i = 0; i < {2}; ++i) zero = zero && y[i] == 0;\n"
-        "  if (zero) return 1;\n"
-        "  for (i = 0; i < {2}; ++i) {{\n"
-        "    pw[i][0] = 1;\n"
-        "    for (k = 1; k <= {5}; ++k) pw[i][k] = pw[i][k - 1]*y[i];\n"
-        "  }}\n"
-        "  for (k = 0; k <= {5}; ++k) v[k] = 0;\n",
-        real, n, dim, m + 1, segment_locals(pr, m), m);
-    for (const auto& t : spec.V.terms()) {  // RayPolynomialN's order: by degree, graded order
-      std::string term = pr.literal(t.value);
-      for (int i = 0; i < dim; ++i)
-        if (t.alpha[static_cast<size_t>(i)] > 0)
-          term += fmt::format("*pw[{}][{}]", i, t.alpha[static_cast<size_t>(i)]);
-      out += fmt::format("  v[{}] += {};\n", total_degree(t.alpha), term);
-    }
-    out += segment_statements(n, m);
+        "  u = (y[{0}] - {1}_certified_x{2}_min) / {1}_certified_h{2};\n"
+        "  if (!(u >= 0 && u < {1}_certified_n{2})) return 0;\n"
+        "  k = k * {1}_certified_n{2} + (int)u;\n",
+        d - 1, n, d);
+  return out + fmt::format(
+                   "  if (!(({0}_certified_cells[k / 8] >> (k % 8)) & 1)) return 0;\n"
+                   "  return {0}_polynomial(y) <= {0}_certified_level;\n}}\n",
+                   n);
+}
+
+}  // namespace
+
+void EvaluatorSpec::validate() const {
+  validate_evaluator_name(name);
+  check_states(*this);
+  if (V.degree() < 1) throw Error("codegen: the polynomial V has degree 0");
+  require_finite(level, "the critical level");
+  const int n = V.dimension();
+  if (n != 2 && !model)
+    throw Error(fmt::format(
+        "codegen: model (its name and description) must be given for a V of {} states", n));
+  if (n != 2) return;
+  const std::string of = model ? "model " + model->name : std::string("the GFL converter's PLL");
+  if (equilibrium[1] != 0.0 || states[1].period)
+    throw Error(fmt::format(
+        "codegen: the 2-argument header takes x2 = omega as is: state {} of {} must be 0 at the "
+        "equilibrium (it is {}) and not periodic",
+        states[1].name, of, equilibrium[1]));
+  if (states[0].period && std::abs(*states[0].period - 2 * kPi) > 1e-12)
+    throw Error(fmt::format(
+        "codegen: the 2-argument header wraps delta with period 2 pi; state {} of {} has period {}",
+        states[0].name, of, *states[0].period));
+}
+
+EvaluatorRange evaluator_range(const EvaluatorSpec& spec, CodegenPrecision precision) {
+  check_states(spec);
+  const bool is_double = precision == CodegenPrecision::kDouble;
+  const int top = is_double ? 26 : 12;  // the wrap's range: 2^26 rad / 2^12 rad
+  const std::vector<PolynomialN::Term> terms = spec.V.terms();
+  const size_t n = spec.states.size();
+  // The largest e in 2..top at which the exponents at(e) fit (1 if none).
+  const auto largest = [&](const auto& at) {
+    int e = top;
+    while (e >= 2 && !fits(terms, at(e), is_double)) --e;
+    return e;
+  };
+  EvaluatorRange r;
+  bool periodic = false;
+  if (n == 2) {  // delta's exponent first (wrapped: top, and |x1| ≤ π < 2^2), then omega's
+    periodic = spec.states[0].period.has_value();
+    const int delta = periodic ? top : largest([](int e) { return std::vector<int>{e, e}; });
+    const int x1 = periodic ? 2 : delta;
+    r.exponents = {delta, largest([x1](int e) { return std::vector<int>{x1, e}; })};
   } else {
-    std::vector<std::string> min_names;
-    for (int d = 0; d < dim; ++d)
-      min_names.push_back(fmt::format("{}_certified_x{}_min", n, d + 1));
-    out += certified_constants(*spec.certified, static_cast<size_t>(dim), n, min_names, "y", pr);
-    out += "\n/* Inside the certified region: every state here settles on the SEP (a proof). */\n";
-    out += pr.function_head(pr.bool_type(), n + "_is_inside_certified", xs) + " {\n";
-    out += fmt::format("  {} y[{}], u;\n  int k = 0;\n  if (!{}_in_range(x)) return 0;\n", real,
-                       dim, n);
-    out += fmt::format("  {}_shift(x, y);\n", n);
-    for (int d = 1; d <= dim; ++d)
-      out += fmt::format(
-          "  u = (y[{0}] - {1}_certified_x{2}_min) / {1}_certified_h{2};\n"
-          "  if (!(u >= 0 && u < {1}_certified_n{2})) return 0;\n"
-          "  k = k * {1}_certified_n{2} + (int)u;\n",
-          d - 1, n, d);
-    out += fmt::format(
-        "  if (!(({0}_certified_cells[k / 8] >> (k % 8)) & 1)) return 0;\n"
-        "  return {0}_polynomial(y) <= {0}_certified_level;\n}}\n",
-        n);
+    for (const auto& s : spec.states) periodic = periodic || s.period.has_value();
+    r.exponents.assign(n, largest([n](int e) { return std::vector<int>(n, e); }));
+  }
+  if (*std::min_element(r.exponents.begin(), r.exponents.end()) < 2)
+    throw Error(fmt::format("codegen: V overflows {} already for |x| < 4 (coefficients too large)",
+                            is_double ? "double" : "float"));
+  for (int e : r.exponents) r.bounds.push_back(std::ldexp(1.0, e));
+  if (periodic) r.wrap_error = 4 * (is_double ? 0x1p-53 : 0x1p-24) * r.bounds[0];
+  return r;
+}
+
+std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& options) {
+  spec.validate();
+  const CFamilyPrinter pr(options.language, options.precision);
+  const std::string& n = spec.name;
+  const bool two = spec.V.dimension() == 2;
+  const Polynomial2 V2 = two ? dense2(spec.V, "codegen") : Polynomial2();
+  const EvaluatorRange range = evaluator_range(spec, options.precision);
+  const std::string guard = include_guard(n, options);
+  std::string out = two ? banner2(spec, options, pr, range) : banner_n(spec, pr, range);
+  out += fmt::format("#ifndef {0}\n#define {0}\n\n", guard);
+  out += pr.preamble() + "\n" + pr.open_scope();
+  out += pr.real_constant(n + "_critical_level", spec.level);
+  out += two ? functions2(spec, V2, options, pr, range) : functions_n(spec, pr, range);
+  // The decision: with a certified region its test is NAME_is_inside (one V and a cell test,
+  // backed by a proof); without one only the sampled segment test, named NAME_is_inside_sampled
+  // so that no controller takes it for a proved decision (SPEC §7).
+  if (!spec.certified) {
+    require_segment_test(spec.V);
+    out += two ? sampled_region2(spec, V2, pr) : sampled_region_n(spec, pr);
+  } else {
+    out += two ? certified_region2(spec, pr) : certified_region_n(spec, pr);
     out += fmt::format(
         "\n/* The default decision when the region is certified: {0}_is_inside_certified. */\n", n);
-    out += pr.function_head(pr.bool_type(), n + "_is_inside", xs) +
-           fmt::format(" {{\n  return {}_is_inside_certified(x);\n}}\n", n);
+    out +=
+        pr.function_head(pr.bool_type(), n + "_is_inside", two ? params2(pr) : params_n(spec, pr)) +
+        fmt::format(" {{\n  return {}_is_inside_certified({});\n}}\n", n,
+                    two ? "delta, omega" : "x");
   }
-
   out += pr.close_scope();
   out += fmt::format("\n#endif /* {} */\n", guard);
   return out;

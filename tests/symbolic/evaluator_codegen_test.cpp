@@ -144,7 +144,8 @@ TEST(EvaluatorCodegen, PrintsNoWrapShiftAndCpp17DoubleNames) {
 }
 
 TEST(EvaluatorCodegen, PrintsLiteralsThatRoundTrip) {
-  const C99Printer d(CodegenPrecision::kDouble), f(CodegenPrecision::kFloat);
+  const CFamilyPrinter d(CodegenLanguage::kC, CodegenPrecision::kDouble),
+      f(CodegenLanguage::kC, CodegenPrecision::kFloat);
   EXPECT_EQ(d.literal(1.0), "1.0");
   EXPECT_EQ(d.literal(-2.0), "-2.0");
   EXPECT_EQ(d.literal(1e-5), "1.0000000000000001e-05");
@@ -523,7 +524,7 @@ TEST(EvaluatorCodegen, Zubov16PlainHornerReproducesLibraryBitForBit) {
 }
 
 TEST(EvaluatorCodegen, PrintsSecondOrderHornerOnlyFromFiveCoefficients) {
-  const C99Printer pr(CodegenPrecision::kDouble);
+  const CFamilyPrinter pr(CodegenLanguage::kC, CodegenPrecision::kDouble);
   EXPECT_EQ(pr.horner2("x", "xsq", {"a", "b", "c", "d"}), "a + x*(b + x*(c + x*d))");
   EXPECT_EQ(pr.horner2("x", "xsq", {"a", "b", "c", "d", "e"}),
             "a + xsq*(c + xsq*e) + x*(b + xsq*d)");
