@@ -26,19 +26,10 @@ struct Candidate {
   Eigen::Vector2d x = Eigen::Vector2d::Zero();
 };
 
-// The sample radii of every ray (see CriticalLevelOptions).
-std::vector<double> radial_grid(const CriticalLevelOptions& o) {
-  std::vector<double> radii;
-  for (double r = o.r_min; r < 1.0; r += std::min(o.radial_growth * r, o.radial_resolution))
-    radii.push_back(r);
-  radii.push_back(1.0);
-  return radii;
-}
-
 class RaySearch {
  public:
   RaySearch(const Polynomial2& V, const VectorField& f, const CriticalLevelOptions& options)
-      : V_(V), f_(f), o_(options), radii_(radial_grid(options)) {}
+      : V_(V), f_(f), o_(options), radii_(internal::radial_grid(options, 1.0)) {}
 
   // The ray at angle theta: its direction's cos and sin, and V along it (r in the units of
   // point()).
@@ -217,38 +208,29 @@ class RaySearch {
   // The check of verify() on the ray at angle theta; *vdot_violation is set when it fails with
   // V̇ ≥ 0 inside, *reached to the radius of the first sample with V ≥ c.
   std::string verify_ray(double theta, double c, bool* vdot_violation, double* reached) const {
-    const double rel = 1e-9 * std::max(1.0, std::abs(c));
     const Ray along = ray(theta);
-    double vs[internal::kRayBlock], ds[internal::kRayBlock];
-    // Passed at radius r (the first sample with V ≥ c): V on the segment below it.
-    const auto passed = [&](size_t k) {
-      *reached = radii_[k];
-      const std::string problem = k == 0 ? std::string()
-                                         : internal::segment_problem(internal::ray_segment(
-                                               along.V.coefficients(), radii_[k - 1], c));
-      return problem.empty() ? problem : fmt::format("{} along θ = {:.6f} rad", problem, theta);
-    };
-    for (size_t k0 = 0; k0 < radii_.size(); k0 += internal::kRayBlock) {
-      const int m = static_cast<int>(std::min<size_t>(internal::kRayBlock, radii_.size() - k0));
-      samples(along, k0, m, vs, ds);
-      for (int i = 0; i < m; ++i) {
-        const size_t k = k0 + static_cast<size_t>(i);
-        const double v = vs[i];
-        if (v >= c - rel) return passed(k);
-        const auto x = [&] { return point(along, radii_[k]); };
-        if (!(v > 0))
-          return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x()[0], x()[1]);
-        if (ds[i] >= 0) {
-          // Between samples V may touch c at the V̇ root itself (the tangency): decide by the
-          // bisected root, not by the sample past it.
-          if (first_root(theta).value >= c - rel) return passed(k);
-          *vdot_violation = true;
-          return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x()[0],
-                             x()[1], v);
-        }
+    const internal::RayCheck check = internal::check_ray(
+        radii_, internal::kRayBlock, c,
+        [&](size_t k, int n, double* v, double* d) { samples(along, k, n, v, d); },
+        [&] { return first_root(theta).value; });
+    const auto x = [&] { return point(along, radii_[check.k]); };
+    switch (check.outcome) {
+      case internal::RayOutcome::kPassed: {
+        *reached = radii_[check.k];
+        const std::string problem =
+            internal::segment_below(along.V.coefficients(), radii_, check.k, c);
+        return problem.empty() ? problem : fmt::format("{} along θ = {:.6f} rad", problem, theta);
       }
+      case internal::RayOutcome::kNotPositive:
+        return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x()[0], x()[1]);
+      case internal::RayOutcome::kVdotViolation:
+        *vdot_violation = true;
+        return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x()[0], x()[1],
+                           check.v);
+      default:
+        return fmt::format("{{V < c}} is not bounded in the search box along θ = {:.4f} rad",
+                           theta);
     }
-    return fmt::format("{{V < c}} is not bounded in the search box along θ = {:.4f} rad", theta);
   }
 
  private:
@@ -370,18 +352,12 @@ CriticalLevelResult box_critical_level(const Polynomial2& V, const VectorField& 
         return search.verify(c, violation, &thin_rays);
       },
       [&](double theta) { return refine(theta, dverify, search.first_root(theta)); });
-  internal::set_verdict(result, checked);
-  const std::string& problem = checked.problem;
-  best = checked.best;
-  result.message = fmt::format(
-      "min of V on V̇=0 (first root on rays) at ({:.6g}, {:.6g}); {} rays, best ray {:.8g}, "
-      "refined {:.8g}, {} re-check(s); {}",
-      best.x[0], best.x[1], options.rays, ray_best, best.value, checked.rechecks,
-      result.verified
-          ? fmt::format("sublevel set bounded with V > 0, V̇ < 0 on the check rays ({} more "
-                        "where the region is thin)",
-                        thin_rays)
-          : (best.value > 0 ? "check failed: " + problem : std::string("c ≤ 0")));
+  internal::set_verdict(
+      result, checked, ray_best, fmt::format("{} rays", options.rays),
+      fmt::format("sublevel set bounded with V > 0, V̇ < 0 on the check rays ({} more where the "
+                  "region is thin)",
+                  thin_rays),
+      "c ≤ 0");
   return result;
 }
 

@@ -3,6 +3,9 @@
 // solvers/.
 #pragma once
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -33,6 +36,16 @@ CriticalLevelResult metric_critical_level(const PolynomialN& V, const VectorFiel
 double metric_sublevel_area(const PolynomialN& V, double c, const CriticalLevelOptions& options);
 
 inline constexpr int kMaxRechecks = 10;
+
+// The sample radii of every ray: r ∈ [r_min, 1] in steps min(radial_growth·r,
+// radial_resolution) (see CriticalLevelOptions), times `scale`.
+inline std::vector<double> radial_grid(const CriticalLevelOptions& o, double scale) {
+  std::vector<double> radii;
+  for (double r = o.r_min; r < 1.0; r += std::min(o.radial_growth * r, o.radial_resolution))
+    radii.push_back(r * scale);
+  radii.push_back(scale);
+  return radii;
+}
 
 // Where a ray's first root of V̇ (or first V ≤ 0) caps the level: the max of V before it and
 // the radius of that max. value ∞ (r = 0) when V̇ < 0 and V > 0 on the whole ray or a sample is
@@ -119,6 +132,46 @@ inline std::string segment_problem(SegmentVerdict verdict) {
   }
 }
 
+// What the check of one ray met first, at sample k: V ≥ c (passed), V ≤ 0, or V̇ ≥ 0 (value v)
+// inside {V < c}; or no sample with V ≥ c (k = the number of radii).
+enum class RayOutcome { kPassed, kNotPositive, kVdotViolation, kUnbounded };
+struct RayCheck {
+  RayOutcome outcome = RayOutcome::kUnbounded;
+  size_t k = 0;
+  double v = 0;
+};
+
+// The check of a ray at the level c on `radii`, sampled as in march_to_first_root in blocks of
+// `block` (≤ kRayBlock): V > 0 and V̇ < 0 at the samples until V ≥ c. At a sample with V̇ ≥ 0, V
+// may touch c between samples at the V̇ root itself (the tangency): root_level() (the ray's
+// bisected first-root level) decides, not the sample past it. Then segment_below() checks V on
+// the whole segment below the last sample under c.
+template <class Samples, class RootLevel>
+RayCheck check_ray(const std::vector<double>& radii, int block, double c, const Samples& samples,
+                   const RootLevel& root_level) {
+  const double rel = 1e-9 * std::max(1.0, std::abs(c));
+  double vs[kRayBlock], ds[kRayBlock];
+  for (size_t k0 = 0; k0 < radii.size(); k0 += static_cast<size_t>(block)) {
+    const int m = static_cast<int>(std::min<size_t>(static_cast<size_t>(block), radii.size() - k0));
+    samples(k0, m, vs, ds);
+    for (int i = 0; i < m; ++i) {
+      const size_t k = k0 + static_cast<size_t>(i);
+      if (vs[i] >= c - rel) return {RayOutcome::kPassed, k, vs[i]};
+      if (!(vs[i] > 0)) return {RayOutcome::kNotPositive, k, vs[i]};
+      if (ds[i] >= 0)
+        return {root_level() >= c - rel ? RayOutcome::kPassed : RayOutcome::kVdotViolation, k,
+                vs[i]};
+    }
+  }
+  return {RayOutcome::kUnbounded, radii.size(), 0};
+}
+
+// segment_problem of the segment of a ray that passed at sample k (coefficients: V along it).
+inline std::string segment_below(const std::vector<double>& coefficients,
+                                 const std::vector<double>& radii, size_t k, double c) {
+  return k == 0 ? std::string() : segment_problem(ray_segment(coefficients, radii[k - 1], c));
+}
+
 // Rays whose first crossings of c differ by more than this fraction of the smaller one have a
 // thin part of the region between them (a sliver or a finger): the check adds kThinRays rays
 // between them.
@@ -152,14 +205,26 @@ CheckedLevel<Candidate> check_level(Candidate best, const Verify& verify, const 
   return out;
 }
 
-// Sets c, x_star, rechecks, verified (check passed and c > 0) and status of `result`.
-template <class Result, class Candidate>
-void set_verdict(Result& result, const CheckedLevel<Candidate>& checked) {
-  result.c = checked.best.value;
-  result.x_star = checked.best.x;
+// Sets c, x_star, rechecks, verified (check passed and c > 0), status and message of `result`:
+// where c is, `searched` ("720 rays"), the best ray's and the refined level, the re-checks, and
+// `passed` (verified), the check's problem, or `not_positive` (c ≤ 0).
+template <class Candidate>
+void set_verdict(CriticalLevelResult& result, const CheckedLevel<Candidate>& checked,
+                 double ray_best, const std::string& searched, const std::string& passed,
+                 const char* not_positive) {
+  const Candidate& best = checked.best;
+  result.c = best.value;
+  result.x_star = best.x;
   result.rechecks = checked.rechecks;
-  result.verified = checked.problem.empty() && checked.best.value > 0;
+  result.verified = checked.problem.empty() && best.value > 0;
   result.status = result.verified ? CriticalLevelStatus::kOk : CriticalLevelStatus::kUnverified;
+  result.message = fmt::format(
+      "min of V on V̇=0 (first root on rays) at ({:.6g}); {}, best ray {:.8g}, refined {:.8g}, {} "
+      "re-check(s); {}",
+      fmt::join(best.x, ", "), searched, ray_best, best.value, checked.rechecks,
+      result.verified
+          ? passed
+          : (best.value > 0 ? "check failed: " + checked.problem : std::string(not_positive)));
 }
 
 }  // namespace lyapkit::internal

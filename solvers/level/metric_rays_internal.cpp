@@ -40,22 +40,18 @@ bool significantly_lower(const Candidate& a, const Candidate& b) {
   return a.value < b.value - kSignificantDrop * std::abs(b.value);
 }
 
-std::vector<double> radial_grid(const CriticalLevelOptions& o) {
-  std::vector<double> radii;
-  for (double r = o.r_min; r < 1.0; r += std::min(o.radial_growth * r, o.radial_resolution))
-    radii.push_back(r * o.radius);
-  radii.push_back(o.radius);
-  return radii;
-}
-
 class RaySearch {
  public:
   RaySearch(const PolynomialN& V, const VectorField& f, const Eigen::MatrixXd& t,
             const CriticalLevelOptions& o)
-      : V_(V), f_(f), t_(t), radii_(radial_grid(o)) {}
+      : V_(V), f_(f), t_(t), radii_(internal::radial_grid(o, o.radius)) {}
 
   Eigen::VectorXd point(const Eigen::VectorXd& u, double r) const { return r * (t_ * u); }
   double vdot(const Eigen::VectorXd& x) const { return V_.gradient(x).dot(f_(x)); }
+  // V̇ at radius r of the ray r·w along which V is `ray`.
+  double vdot(const RayPolynomialN& ray, const Eigen::VectorXd& w, double r) const {
+    return ray.value_and_gradient(r).second.dot(f_(r * w));
+  }
   // x = T z.
   Eigen::VectorXd from_metric(const double* z, int n) const {
     return t_ * Eigen::Map<const Eigen::VectorXd>(z, n);
@@ -68,7 +64,7 @@ class RaySearch {
     Candidate c{u, 0.0, kInf, {}};
     const Eigen::VectorXd w = t_ * u;
     const RayPolynomialN ray = V_.along(w);
-    const auto vdot_at = [&](double r) { return ray.value_and_gradient(r).second.dot(f_(r * w)); };
+    const auto vdot_at = [&](double r) { return vdot(ray, w, r); };
     const auto value = [&](double r) { return ray.value(r); };
     const auto sample = [&](double r) { return std::pair{value(r), vdot_at(r)}; };
     const internal::RayMarch march = internal::march_to_first_root(
@@ -183,38 +179,31 @@ class RaySearch {
   std::string verify(double c, const std::vector<Eigen::VectorXd>& directions,
                      std::optional<Eigen::VectorXd>* violation) const {
     *violation = std::nullopt;
-    const double rel = 1e-9 * std::max(1.0, std::abs(c));
     for (const auto& u : directions) {
       const Eigen::VectorXd w = t_ * u;
       const RayPolynomialN ray = V_.along(w);
-      bool reached = false;
-      size_t k = 0;
-      for (; k < radii_.size(); ++k) {
-        const double r = radii_[k], v = ray.value(r);
-        if (v >= c - rel) {
-          reached = true;
+      const auto sample = [&](double r) { return std::pair{ray.value(r), vdot(ray, w, r)}; };
+      const internal::RayCheck check =
+          internal::check_ray(radii_, 1, c, internal::pointwise_samples(radii_, sample),
+                              [&] { return first_root(u).value; });
+      const auto x = [&] { return radii_[check.k] * w; };
+      switch (check.outcome) {
+        case internal::RayOutcome::kPassed:
+          if (const std::string problem =
+                  internal::segment_below(ray.coefficients(), radii_, check.k, c);
+              !problem.empty())
+            return fmt::format("{} along ({:.4f})", problem, fmt::join(u, ", "));
           break;
-        }
-        const Eigen::VectorXd x = r * w;
-        if (!(v > 0)) return fmt::format("V <= 0 inside {{V < c}} at ({:.6g})", fmt::join(x, ", "));
-        if (ray.value_and_gradient(r).second.dot(f_(x)) >= 0) {
-          if (first_root(u).value >= c - rel) {  // tangency at the root itself
-            reached = true;
-            break;
-          }
+        case internal::RayOutcome::kNotPositive:
+          return fmt::format("V <= 0 inside {{V < c}} at ({:.6g})", fmt::join(x(), ", "));
+        case internal::RayOutcome::kVdotViolation:
           *violation = u;
-          return fmt::format("V̇ >= 0 inside {{V < c}} at ({:.6g}), V = {:.6g}", fmt::join(x, ", "),
-                             v);
-        }
+          return fmt::format("V̇ >= 0 inside {{V < c}} at ({:.6g}), V = {:.6g}",
+                             fmt::join(x(), ", "), check.v);
+        default:
+          return fmt::format("{{V < c}} is not bounded within the search radius along ({:.4f})",
+                             fmt::join(u, ", "));
       }
-      if (!reached)
-        return fmt::format("{{V < c}} is not bounded within the search radius along ({:.4f})",
-                           fmt::join(u, ", "));
-      // V on the whole segment below the last sample under c.
-      const std::string problem = k == 0 ? std::string()
-                                         : internal::segment_problem(internal::ray_segment(
-                                               ray.coefficients(), radii_[k - 1], c));
-      if (!problem.empty()) return fmt::format("{} along ({:.4f})", problem, fmt::join(u, ", "));
     }
     return {};
   }
@@ -343,17 +332,10 @@ CriticalLevelResult metric_critical_level(const PolynomialN& V, const VectorFiel
         return search.verify(c, check, violation);
       },
       [&](const Eigen::VectorXd& u) { return refine(search.first_root(u)); });
-  internal::set_verdict(result, checked);
-  const std::string& problem = checked.problem;
-  best = checked.best;
-  result.message = fmt::format(
-      "min of V on V̇=0 (first root on rays) at ({:.6g}); {} directions, best ray {:.8g}, "
-      "refined {:.8g}, {} re-check(s); {}",
-      fmt::join(best.x, ", "), options.directions, ray_best, best.value, checked.rechecks,
-      result.verified ? fmt::format("sublevel set bounded with V > 0, V̇ < 0 on {} check "
-                                    "directions",
-                                    options.verify_directions)
-                      : (best.value > 0 ? "check failed: " + problem : std::string("c <= 0")));
+  internal::set_verdict(result, checked, ray_best, fmt::format("{} directions", options.directions),
+                        fmt::format("sublevel set bounded with V > 0, V̇ < 0 on {} check directions",
+                                    options.verify_directions),
+                        "c <= 0");
   return result;
 }
 
