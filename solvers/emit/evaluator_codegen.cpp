@@ -897,7 +897,6 @@ std::string functions_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
   const std::string& n = spec.name;
   const std::string real = pr.real();
   const int dim = spec.V.dimension();
-  const auto& states = spec.states;
   const std::string xs = params_n(spec, pr);
   std::string out = pr.int_constant(n + "_degree", spec.V.degree());
   out += pr.int_constant(n + "_states", dim);
@@ -928,8 +927,8 @@ std::string functions_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
       pr.function_head("void", n + "_shift", fmt::format("{}, {} y[{}]", xs, real, dim)) + " {\n";
   for (int i = 0; i < dim; ++i) {
     out += fmt::format("  y[{0}] = x[{0}] - {1}_equilibrium[{0}];\n", i, n);
-    if (states[i].period) {
-      const double p = *states[i].period;
+    if (spec.states[i].period) {
+      const double p = *spec.states[i].period;
       out += fmt::format(
           "  if (y[{0}] > {1} || y[{0}] <= -{1}) y[{0}] -= {2}*{3};\n", i, pr.literal(p / 2),
           pr.literal(p),

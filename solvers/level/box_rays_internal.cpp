@@ -6,7 +6,6 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
-#include <nlopt.hpp>
 #include <utility>
 #include <vector>
 
@@ -114,40 +113,15 @@ class RaySearch {
   // NLopt: min V s.t. V̇ = 0 in a small box around the candidate; the result is snapped back to
   // the first root on its own ray, so only a genuine first-root value can be returned.
   Candidate refine_nlopt(const Candidate& start) const {
-    struct Data {
-      const RaySearch* self;
-    } data{this};
-    auto objective = [](unsigned, const double* x, double*, void* p) {
-      const auto* d = static_cast<const Data*>(p);
-      return d->self->value({x[0], x[1]});
-    };
-    auto constraint = [](unsigned, const double* x, double*, void* p) {
-      const auto* d = static_cast<const Data*>(p);
-      return d->self->vdot({x[0], x[1]});
-    };
-    try {
-      nlopt::opt opt(nlopt::LN_COBYLA, 2);
-      opt.set_min_objective(objective, &data);
-      opt.add_equality_constraint(constraint, &data, 1e-12);
-      const double hx = 0.05 * o_.delta_max * std::max(start.r, 0.05);
-      const double hy = 0.05 * o_.omega_max * std::max(start.r, 0.05);
-      opt.set_lower_bounds({start.x[0] - hx, start.x[1] - hy});
-      opt.set_upper_bounds({start.x[0] + hx, start.x[1] + hy});
-      opt.set_initial_step({0.1 * hx, 0.1 * hy});
-      opt.set_xtol_rel(1e-12);
-      opt.set_maxeval(2000);
-      std::vector<double> x = {start.x[0], start.x[1]};
-      double fx = 0;
-      try {
-        opt.optimize(x, fx);
-      } catch (const nlopt::roundoff_limited&) {
-        // x holds the best point found; still usable.
-      }
-      const double theta = std::atan2(x[1] / o_.omega_max, x[0] / o_.delta_max);
-      return first_root(theta);
-    } catch (const std::exception& e) {
-      throw Error(fmt::format("critical_level: NLopt failed: {}", e.what()));
-    }
+    const double hx = 0.05 * o_.delta_max * std::max(start.r, 0.05);
+    const double hy = 0.05 * o_.omega_max * std::max(start.r, 0.05);
+    std::vector<double> x = {start.x[0], start.x[1]};
+    const auto objective = [&](const double* p) { return value({p[0], p[1]}); };
+    const auto constraint = [&](const double* p) { return vdot({p[0], p[1]}); };
+    const std::vector<double> lower = {x[0] - hx, x[1] - hy}, upper = {x[0] + hx, x[1] + hy};
+    internal::minimise(
+        {objective, constraint, lower, upper, {0.1 * hx, 0.1 * hy}, 1e-12, 0, 0, 2000}, x);
+    return first_root(std::atan2(x[1] / o_.omega_max, x[0] / o_.delta_max));
   }
 
   // Checks the origin's star-shaped part of {V < c} along rays: V reaches c before the search

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlopt.hpp>
 
 #include "lib/enum_names.h"
 #include "lib/error.h"
@@ -28,6 +29,46 @@ void require_box(const CriticalLevelOptions& options, const char* where) {
 }
 
 }  // namespace
+
+namespace internal {
+
+namespace {
+
+using Function = std::function<double(const double*)>;
+
+double call(unsigned, const double* x, double*, void* f) {
+  return (*static_cast<const Function*>(f))(x);
+}
+
+}  // namespace
+
+void minimise(const LocalSearch& search, std::vector<double>& x) {
+  try {
+    const bool constrained = static_cast<bool>(search.constraint);
+    nlopt::opt opt(constrained ? nlopt::LN_COBYLA : nlopt::LN_NELDERMEAD,
+                   static_cast<unsigned>(x.size()));
+    opt.set_min_objective(call, const_cast<Function*>(&search.objective));
+    if (constrained)
+      opt.add_equality_constraint(call, const_cast<Function*>(&search.constraint), 1e-12);
+    opt.set_lower_bounds(search.lower);
+    opt.set_upper_bounds(search.upper);
+    opt.set_initial_step(search.step);
+    opt.set_xtol_rel(search.xtol_rel);
+    opt.set_xtol_abs(search.xtol_abs);
+    opt.set_ftol_rel(search.ftol_rel);
+    opt.set_maxeval(search.max_evaluations);
+    double fx = 0;
+    try {
+      opt.optimize(x, fx);
+    } catch (const nlopt::roundoff_limited&) {
+      // x holds the best point found; still usable.
+    }
+  } catch (const std::exception& e) {
+    throw Error(fmt::format("critical_level: NLopt failed: {}", e.what()));
+  }
+}
+
+}  // namespace internal
 
 VectorField post_fault_field(const GflModel& model) {
   const StageModel stage = model.stage(Stage::kPostFault);

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -36,6 +37,19 @@ CriticalLevelResult metric_critical_level(const PolynomialN& V, const VectorFiel
 double metric_sublevel_area(const PolynomialN& V, double c, const CriticalLevelOptions& options);
 
 inline constexpr int kMaxRechecks = 10;
+
+// One local NLopt search from x (updated in place) within [lower, upper], first step `step`:
+// COBYLA for min objective(x) s.t. constraint(x) = 0 (to 1e-12), or Nelder-Mead without a
+// constraint; stops at xtol_rel, xtol_abs or ftol_rel (0: not used) or after max_evaluations.
+// A roundoff-limited stop keeps the best x found; every other failure (an exception of the
+// objective included) throws Error("critical_level: NLopt failed: ...").
+struct LocalSearch {
+  std::function<double(const double*)> objective, constraint;
+  std::vector<double> lower, upper, step;
+  double xtol_rel = 0, xtol_abs = 0, ftol_rel = 0;
+  int max_evaluations = 0;
+};
+void minimise(const LocalSearch& search, std::vector<double>& x);
 
 // The sample radii of every ray: r ∈ [r_min, 1] in steps min(radial_growth·r,
 // radial_resolution) (see CriticalLevelOptions), times `scale`.

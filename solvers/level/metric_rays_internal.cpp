@@ -8,7 +8,6 @@
 #include <boost/math/special_functions/erf.hpp>
 #include <cmath>
 #include <limits>
-#include <nlopt.hpp>
 #include <utility>
 #include <vector>
 
@@ -87,40 +86,26 @@ class RaySearch {
     // Householder-free tangent basis: the last n − 1 columns of a QR of u0.
     const Eigen::HouseholderQR<Eigen::MatrixXd> qr(Eigen::MatrixXd(start.u));
     const Eigen::MatrixXd basis = Eigen::MatrixXd(qr.householderQ()).rightCols(n - 1);
-    struct Data {
-      const RaySearch* self;
-      const Eigen::VectorXd* u0;
-      const Eigen::MatrixXd* basis;
-      Candidate best;
-    } data{this, &start.u, &basis, start};
-    auto objective = [](unsigned m, const double* t, double*, void* p) {
-      auto* d = static_cast<Data*>(p);
+    Candidate best = start;
+    const auto objective = [&](const double* t) {
       const Eigen::VectorXd u =
-          (*d->u0 + *d->basis * Eigen::Map<const Eigen::VectorXd>(t, m)).normalized();
-      const Candidate c = d->self->first_root(u);
-      if (c.value < d->best.value) d->best = c;
+          (start.u + basis * Eigen::Map<const Eigen::VectorXd>(t, n - 1)).normalized();
+      const Candidate c = first_root(u);
+      if (c.value < best.value) best = c;
       return std::isfinite(c.value) ? c.value : HUGE_VAL;
     };
-    try {
-      nlopt::opt opt(nlopt::LN_NELDERMEAD, n - 1);
-      opt.set_min_objective(objective, &data);
-      opt.set_lower_bounds(std::vector<double>(n - 1, -spacing));
-      opt.set_upper_bounds(std::vector<double>(n - 1, spacing));
-      opt.set_initial_step(std::vector<double>(n - 1, 0.25 * spacing));
-      opt.set_xtol_abs(1e-10);
-      opt.set_ftol_rel(1e-13);
-      opt.set_maxeval(kMaxRefineEvaluations);
-      std::vector<double> t(n - 1, 0.0);
-      double ft = 0;
-      try {
-        opt.optimize(t, ft);
-      } catch (const nlopt::roundoff_limited&) {
-        // data.best holds the best first root seen.
-      }
-    } catch (const std::exception& e) {
-      throw Error(fmt::format("critical_level: NLopt failed: {}", e.what()));
-    }
-    return data.best;
+    std::vector<double> t(static_cast<size_t>(n - 1), 0.0);
+    internal::minimise({objective,
+                        {},
+                        std::vector<double>(t.size(), -spacing),
+                        std::vector<double>(t.size(), spacing),
+                        std::vector<double>(t.size(), 0.25 * spacing),
+                        0,
+                        1e-10,
+                        1e-13,
+                        kMaxRefineEvaluations},
+                       t);
+    return best;  // the best first root seen
   }
 
   // NLopt (COBYLA): min V(T z) s.t. V̇(T z) = 0 for z within 10% of |z0| of the candidate's
@@ -130,46 +115,21 @@ class RaySearch {
     if (start.capped || !std::isfinite(start.value) || start.x.size() == 0) return start;
     const int n = static_cast<int>(start.u.size());
     const Eigen::VectorXd z0 = start.r * start.u;
-    struct Data {
-      const RaySearch* self;
-    } data{this};
-    auto objective = [](unsigned m, const double* z, double*, void* p) {
-      const auto* self = static_cast<const Data*>(p)->self;
-      return self->V_.value(self->from_metric(z, static_cast<int>(m)));
-    };
-    auto constraint = [](unsigned m, const double* z, double*, void* p) {
-      const auto* self = static_cast<const Data*>(p)->self;
-      return self->vdot(self->from_metric(z, static_cast<int>(m)));
-    };
-    try {
-      nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(n));
-      opt.set_min_objective(objective, &data);
-      opt.add_equality_constraint(constraint, &data, 1e-12);
-      const double h = 0.1 * z0.norm();
-      std::vector<double> lo(static_cast<size_t>(n)), hi(lo), z(lo);
-      for (int i = 0; i < n; ++i) {
-        z[static_cast<size_t>(i)] = z0[i];
-        lo[static_cast<size_t>(i)] = z0[i] - h;
-        hi[static_cast<size_t>(i)] = z0[i] + h;
-      }
-      opt.set_lower_bounds(lo);
-      opt.set_upper_bounds(hi);
-      opt.set_initial_step(std::vector<double>(static_cast<size_t>(n), 0.1 * h));
-      opt.set_xtol_rel(1e-12);
-      opt.set_maxeval(kMaxCriticalPointEvaluations);
-      double fz = 0;
-      try {
-        opt.optimize(z, fz);
-      } catch (const nlopt::roundoff_limited&) {
-        // z holds the best point found; still usable.
-      }
-      const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(z.data(), n).normalized();
-      if (!u.allFinite()) return start;
-      const Candidate c = first_root(u);
-      return significantly_lower(c, start) ? c : start;
-    } catch (const std::exception& e) {
-      throw Error(fmt::format("critical_level: NLopt failed: {}", e.what()));
+    const double h = 0.1 * z0.norm();
+    std::vector<double> z(z0.data(), z0.data() + n), lo(z), hi(z);
+    for (int i = 0; i < n; ++i) {
+      lo[static_cast<size_t>(i)] = z0[i] - h;
+      hi[static_cast<size_t>(i)] = z0[i] + h;
     }
+    internal::minimise(
+        {[&](const double* p) { return V_.value(from_metric(p, n)); },
+         [&](const double* p) { return vdot(from_metric(p, n)); }, lo, hi,
+         std::vector<double>(z.size(), 0.1 * h), 1e-12, 0, 0, kMaxCriticalPointEvaluations},
+        z);
+    const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(z.data(), n).normalized();
+    if (!u.allFinite()) return start;
+    const Candidate c = first_root(u);
+    return significantly_lower(c, start) ? c : start;
   }
 
   // The star-shaped part of {V < c} on the check directions: V reaches c within the radius,
