@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <set>
+#include <sstream>
 
 #include "lib/atomic_file.h"
 #include "lib/error.h"
@@ -313,104 +314,22 @@ void add_parameters(EvaluatorSpec& spec, const Params& params) {
 }
 
 bool is_c_identifier(const std::string& name) {
-  static const std::set<std::string> keywords = {"auto",
-                                                 "break",
-                                                 "case",
-                                                 "char",
-                                                 "const",
-                                                 "continue",
-                                                 "default",
-                                                 "do",
-                                                 "double",
-                                                 "else",
-                                                 "enum",
-                                                 "extern",
-                                                 "float",
-                                                 "for",
-                                                 "goto",
-                                                 "if",
-                                                 "inline",
-                                                 "int",
-                                                 "long",
-                                                 "register",
-                                                 "restrict",
-                                                 "return",
-                                                 "short",
-                                                 "signed",
-                                                 "sizeof",
-                                                 "static",
-                                                 "struct",
-                                                 "switch",
-                                                 "typedef",
-                                                 "union",
-                                                 "unsigned",
-                                                 "void",
-                                                 "volatile",
-                                                 "while",
-                                                 "_Bool",
-                                                 "_Complex",
-                                                 "_Imaginary",
-                                                 "alignas",
-                                                 "alignof",
-                                                 "and",
-                                                 "and_eq",
-                                                 "asm",
-                                                 "bitand",
-                                                 "bitor",
-                                                 "bool",
-                                                 "catch",
-                                                 "char16_t",
-                                                 "char32_t",
-                                                 "class",
-                                                 "compl",
-                                                 "constexpr",
-                                                 "const_cast",
-                                                 "decltype",
-                                                 "delete",
-                                                 "dynamic_cast",
-                                                 "explicit",
-                                                 "export",
-                                                 "false",
-                                                 "friend",
-                                                 "mutable",
-                                                 "namespace",
-                                                 "new",
-                                                 "noexcept",
-                                                 "not",
-                                                 "not_eq",
-                                                 "nullptr",
-                                                 "operator",
-                                                 "or",
-                                                 "or_eq",
-                                                 "private",
-                                                 "protected",
-                                                 "public",
-                                                 "reinterpret_cast",
-                                                 "static_assert",
-                                                 "static_cast",
-                                                 "template",
-                                                 "this",
-                                                 "thread_local",
-                                                 "throw",
-                                                 "true",
-                                                 "try",
-                                                 "typeid",
-                                                 "typename",
-                                                 "using",
-                                                 "virtual",
-                                                 "wchar_t",
-                                                 "xor",
-                                                 "xor_eq",
-                                                 "char8_t",
-                                                 "concept",
-                                                 "consteval",
-                                                 "constinit",
-                                                 "co_await",
-                                                 "co_return",
-                                                 "co_yield",
-                                                 "requires",
-                                                 "typeof",
-                                                 "typeof_unqual"};
+  // The keywords of C11 and C++20 (and C23's typeof).
+  static const std::set<std::string> keywords = [] {
+    std::istringstream in(
+        "auto break case char const continue default do double else enum extern float for goto if "
+        "inline int long register restrict return short signed sizeof static struct switch "
+        "typedef union unsigned void volatile while _Bool _Complex _Imaginary alignas alignof and "
+        "and_eq asm bitand bitor bool catch char16_t char32_t class compl constexpr const_cast "
+        "decltype delete dynamic_cast explicit export false friend mutable namespace new noexcept "
+        "not not_eq nullptr operator or or_eq private protected public reinterpret_cast "
+        "static_assert static_cast template this thread_local throw true try typeid typename "
+        "using virtual wchar_t xor xor_eq char8_t concept consteval constinit co_await co_return "
+        "co_yield requires typeof typeof_unqual");
+    std::set<std::string> words;
+    for (std::string word; in >> word;) words.insert(word);
+    return words;
+  }();
   if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0]))) return false;
   for (char ch : name)
     if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_') ||
@@ -464,12 +383,9 @@ bool fits(const std::vector<PolynomialN::Term>& terms, const std::vector<int>& e
   return worst + std::log2(static_cast<double>(terms.size()) + 1) <= (is_double ? 1024 : 128) - 16;
 }
 
-// The constants of the certified region r of `dim` states (NAME_certified_level, the grid and
-// the bitmap NAME_certified_cells), after a comment naming the coordinates; `min_names` are the
-// names of the grid's lower corner.
-std::string certified_constants(const CertifiedRegionSpec& r, size_t dim, const std::string& n,
-                                const std::vector<std::string>& min_names,
-                                const std::string& coordinates, const CFamilyPrinter& pr) {
+// Throws Error unless the certified region r has a finite level and a grid of `dim` states
+// (finite corners, steps h > 0, n > 0 cells each) with one entry of `cells` per cell.
+void check_grid(const CertifiedRegionSpec& r, size_t dim) {
   require_finite(r.level, "the certified region");
   size_t count = 1;
   bool grid_ok = r.min.size() == dim && r.h.size() == dim && r.n.size() == dim;
@@ -481,6 +397,15 @@ std::string certified_constants(const CertifiedRegionSpec& r, size_t dim, const 
   }
   if (!grid_ok || r.cells.size() != count)
     throw Error("codegen: the certified region's grid is inconsistent (a bug)");
+}
+
+// The constants of the certified region r of `dim` states (NAME_certified_level, the grid and
+// the bitmap NAME_certified_cells), after a comment naming the coordinates; `min_names` are the
+// names of the grid's lower corner.
+std::string certified_constants(const CertifiedRegionSpec& r, size_t dim, const std::string& n,
+                                const std::vector<std::string>& min_names,
+                                const std::string& coordinates, const CFamilyPrinter& pr) {
+  check_grid(r, dim);
   std::string out = "\n/* The certified region (lyapkit certify; see the banner): V <= ";
   out += n + "_certified_level inside B, a union of grid cells\n * in " + coordinates + ". */\n";
   // Rounded down to the header's type: the constant never exceeds the certified level.
@@ -811,12 +736,9 @@ std::vector<std::optional<double>> periods_of(const std::vector<StateInfo>& stat
 }
 
 // y (shifted coordinates) in a cell of B, by the header's operations: u_d = (y_d − min_d)/h_d in
-// [0, n_d), k = (..(u_1 n_2 + u_2)..) n_n + u_n, bit k. Throws Error for an inconsistent grid.
+// [0, n_d), k = (..(u_1 n_2 + u_2)..) n_n + u_n, bit k. Throws as check_grid.
 bool in_certified_cell(const CertifiedRegionSpec& r, const double* y, size_t dim) {
-  size_t count = 1;
-  for (int m : r.n) count *= m > 0 ? static_cast<size_t>(m) : 0;
-  if (r.n.size() != dim || r.min.size() != dim || r.h.size() != dim || r.cells.size() != count)
-    throw Error("codegen: the certified region's grid is inconsistent (a bug)");
+  check_grid(r, dim);
   size_t k = 0;
   for (size_t d = 0; d < r.n.size(); ++d) {
     const double u = (y[d] - r.min[d]) / r.h[d];

@@ -57,10 +57,4 @@ std::optional<LyapunovViolation> worst_violation(const std::vector<LyapunovViola
   return worst;
 }
 
-std::optional<LyapunovViolation> worst_lyapunov_violation(const ScalarField& V, double c,
-                                                          const VectorField& f,
-                                                          const LyapunovCheckOptions& o) {
-  return worst_violation(lyapunov_violations(V, c, f, o));
-}
-
 }  // namespace lyapkit

@@ -39,9 +39,4 @@ std::vector<LyapunovViolation> lyapunov_violations(const ScalarField& V, double 
 // The violation with the largest V̇ (the first such in the list), or empty for none.
 std::optional<LyapunovViolation> worst_violation(const std::vector<LyapunovViolation>& violations);
 
-// worst_violation(lyapunov_violations(V, c, f, options)).
-std::optional<LyapunovViolation> worst_lyapunov_violation(const ScalarField& V, double c,
-                                                          const VectorField& f,
-                                                          const LyapunovCheckOptions& options = {});
-
 }  // namespace lyapkit

@@ -202,25 +202,16 @@ TEST(EntryPointContract, CriticalLevelSublevelAreaLevelCrossingAndBoundary) {
 TEST(EntryPointContract, LyapunovCheck) {
   const Polynomial2 V = quadratic();
   const ScalarField value = [&V](const Vec2& x) { return V.value(x[0], x[1]); };
-  using Check = std::function<void(const LyapunovCheckOptions&)>;
-  const Check worst = [&](const LyapunovCheckOptions& o) {
-    worst_lyapunov_violation(value, 0.5, post_fault_field(model()), o);
-  };
-  const Check all = [&](const LyapunovCheckOptions& o) {
-    lyapunov_violations(value, 0.5, post_fault_field(model()), o);
-  };
-  for (const Check& check : {worst, all}) {
-    const auto with = [&](const std::function<void(LyapunovCheckOptions&, double)>& set) {
-      return [check, set](double v) {
-        LyapunovCheckOptions o;
-        set(o, v);
-        check(o);
-      };
+  const auto with = [&](const std::function<void(LyapunovCheckOptions&, double)>& set) {
+    return [&value, set](double v) {
+      LyapunovCheckOptions o;
+      set(o, v);
+      lyapunov_violations(value, 0.5, post_fault_field(model()), o);
     };
-    rejects("lyapunov_check: delta_max", with([](auto& o, double v) { o.delta_max = v; }));
-    rejects("lyapunov_check: omega_max", with([](auto& o, double v) { o.omega_max = v; }));
-    rejects("lyapunov_check: samples", with([](auto& o, double v) { o.samples = int(v); }), kInts);
-  }
+  };
+  rejects("lyapunov_check: delta_max", with([](auto& o, double v) { o.delta_max = v; }));
+  rejects("lyapunov_check: omega_max", with([](auto& o, double v) { o.omega_max = v; }));
+  rejects("lyapunov_check: samples", with([](auto& o, double v) { o.samples = int(v); }), kInts);
 }
 
 TEST(EntryPointContract, TaylorAndZubov) {

@@ -22,8 +22,8 @@ TEST(LyapunovCheck, EnergyFunctionWithoutDampingIncreasesWhereDampingIsNegative)
   const StageModel& s = model().stage(Stage::kPostFault);
   const AblmFunction energy(s, model().sep_delta(), AblmApproximation::kNone);
   const auto violation =
-      worst_lyapunov_violation([&](const Vec2& x) { return energy.value(x); },
-                               energy.critical_level(), post_fault_field(model()));
+      worst_violation(lyapunov_violations([&](const Vec2& x) { return energy.value(x); },
+                                          energy.critical_level(), post_fault_field(model())));
   ASSERT_TRUE(violation.has_value());
   const double delta = model().sep_delta() + violation->x[0], omega = violation->x[1];
   EXPECT_LT(std::cos(delta - s.theta1), 0.0);  // it sits where D' = D cos(δ − θ1) < 0
@@ -42,9 +42,9 @@ TEST(LyapunovCheck, VerifiedZubovFunctionHasNoViolation) {
       "test");
   const CriticalLevelResult level = critical_level(graded(V), f);
   ASSERT_TRUE(level.verified);
-  EXPECT_FALSE(
-      worst_lyapunov_violation([&](const Vec2& x) { return V.value(x[0], x[1]); }, *level.c, f)
-          .has_value());
+  EXPECT_FALSE(worst_violation(lyapunov_violations(
+                                   [&](const Vec2& x) { return V.value(x[0], x[1]); }, *level.c, f))
+                   .has_value());
 }
 
 TEST(LyapunovCheck, ListsEveryViolationOfTheOriginsRegion) {
