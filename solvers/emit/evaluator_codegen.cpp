@@ -176,6 +176,26 @@ std::string sampled_warning(const std::optional<CertifiedRegionSpec>& certified,
       n);
 }
 
+// The banner's row of the decision NAME_is_inside(args) (certified) or NAME_is_inside_sampled,
+// its name column `width` + the name's length wide.
+std::string decision_rows(const EvaluatorSpec& spec, const std::string& args, size_t width) {
+  const std::string& n = spec.name;
+  if (spec.certified)
+    return fmt::format(" *   {:<{}}{}_is_inside_certified (the proved region)\n",
+                       n + "_is_inside(" + args + ")", n.size() + width, n);
+  return fmt::format(
+      " *   {0}_is_inside_sampled({1})  V <= {0}_critical_level from the SEP to the state,\n"
+      " *{2:{3}}SAMPLED, NOT PROVED (see the warning below)\n",
+      n, args, "", width + 6);
+}
+
+// `var` wrapped to (−period/2, period/2] (the operations of shifted_coordinate).
+std::string wrap_statement(const CFamilyPrinter& pr, const std::string& var, double period) {
+  const std::string half = pr.literal(period / 2), full = pr.literal(period);
+  return fmt::format("  if ({0} > {1} || {0} <= -{1}) {0} -= {2}*{3};\n", var, half, full,
+                     pr.ceil_call(fmt::format("({} - {})/{}", var, half, full)));
+}
+
 // The banner's rows of inputs and model parameters, aligned.
 std::string banner_table(const std::vector<std::pair<std::string, std::string>>& rows,
                          const std::vector<std::pair<std::string, std::string>>& parameters) {
@@ -221,19 +241,6 @@ std::string banner2(const EvaluatorSpec& spec, const CodegenOptions& options,
     const std::string& u = spec.states[static_cast<size_t>(i)].unit;
     return u.empty() ? u : " " + u;
   };
-  // The decision rows: the certified region's test, or (on explicit request) the sampled one.
-  const std::string inside =
-      spec.certified
-          ? fmt::format(
-                " *   {0}_is_inside(delta, omega)     {0}_is_inside_certified (the proved "
-                "region)\n",
-                spec.name)
-          : fmt::format(
-                " *   {0}_is_inside_sampled(delta, omega)  V <= {0}_critical_level from the SEP to "
-                "the state,\n"
-                " *                                   SAMPLED, NOT PROVED (see the warning "
-                "below)\n",
-                spec.name);
   const std::string inputs =
       spec.model ? fmt::format("the model's states: delta = {}, omega = {}",
                                state_text(spec.states[0]), state_text(spec.states[1]))
@@ -257,7 +264,8 @@ std::string banner2(const EvaluatorSpec& spec, const CodegenOptions& options,
                    : " (not wrapped: --no-wrap)",
       options.scheme == EvaluationScheme::kHorner ? "nested Horner" : "nested second-order Horner",
       fmt::arg("n", spec.name), fmt::arg("of", of), fmt::arg("inputs", inputs),
-      fmt::arg("inside", inside), fmt::arg("decision", decision_suffix(spec.certified)),
+      fmt::arg("inside", decision_rows(spec, "delta, omega", 29)),
+      fmt::arg("decision", decision_suffix(spec.certified)),
       fmt::arg("warning", sampled_warning(spec.certified, spec.name)));
   std::vector<std::pair<std::string, std::string>> rows = {
       {"method", spec.method}, {"degree", std::to_string(spec.V.degree())}};
@@ -642,11 +650,8 @@ std::string functions2(const EvaluatorSpec& spec, const Polynomial2& V,
                      wrap ? ", wrapped to (-pi, pi]" : " (not wrapped)");
   out += pr.function_head(real, n + "_x1", real + " delta") + " {\n";
   if (wrap) {
-    const std::string pi = pr.literal(kPi), two_pi = pr.literal(2 * kPi);
     out += fmt::format("  {} x1 = delta - {}_sep_delta;\n", real, n);
-    out += fmt::format("  if (x1 > {0} || x1 <= -{0}) x1 -= {1}*{2};\n", pi, two_pi,
-                       pr.ceil_call(fmt::format("(x1 - {})/{}", pi, two_pi)));
-    out += "  return x1;\n}\n";
+    out += wrap_statement(pr, "x1", 2 * kPi) + "  return x1;\n}\n";
   } else {
     out += fmt::format("  return delta - {}_sep_delta;\n}}\n", n);
   }
@@ -782,16 +787,7 @@ std::string banner_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
       periodic_text.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]", fmt::arg("n", n),
       fmt::arg("decision", decision_suffix(spec.certified)),
       fmt::arg("warning", sampled_warning(spec.certified, n)),
-      fmt::arg("inside",
-               spec.certified
-                   ? fmt::format(" *   {0}_is_inside(x)      {0}_is_inside_certified (the proved "
-                                 "region)\n",
-                                 n)
-                   : fmt::format(" *   {0}_is_inside_sampled(x)  V <= {0}_critical_level from "
-                                 "the SEP to the state,\n"
-                                 " *                         SAMPLED, NOT PROVED (see the "
-                                 "warning below)\n",
-                                 n)));
+      fmt::arg("inside", decision_rows(spec, "x", 19)));
   std::vector<std::pair<std::string, std::string>> rows = {
       {"model", spec.model->name},
       {"states", states_text},
@@ -849,13 +845,8 @@ std::string functions_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
       pr.function_head("void", n + "_shift", fmt::format("{}, {} y[{}]", xs, real, dim)) + " {\n";
   for (int i = 0; i < dim; ++i) {
     out += fmt::format("  y[{0}] = x[{0}] - {1}_equilibrium[{0}];\n", i, n);
-    if (spec.states[i].period) {
-      const double p = *spec.states[i].period;
-      out += fmt::format(
-          "  if (y[{0}] > {1} || y[{0}] <= -{1}) y[{0}] -= {2}*{3};\n", i, pr.literal(p / 2),
-          pr.literal(p),
-          pr.ceil_call(fmt::format("(y[{}] - {})/{}", i, pr.literal(p / 2), pr.literal(p))));
-    }
+    if (spec.states[i].period)
+      out += wrap_statement(pr, fmt::format("y[{}]", i), *spec.states[i].period);
   }
   out += "}\n";
 
