@@ -734,12 +734,6 @@ void check_states(const EvaluatorSpec& spec) {
     require_finite(spec.equilibrium[i], "the equilibrium");
 }
 
-std::vector<std::optional<double>> periods_of(const std::vector<StateInfo>& states) {
-  std::vector<std::optional<double>> periods;
-  for (const auto& s : states) periods.push_back(s.period);
-  return periods;
-}
-
 // y (shifted coordinates) in a cell of B, by the header's operations: u_d = (y_d − min_d)/h_d in
 // [0, n_d), k = (..(u_1 n_2 + u_2)..) n_n + u_n, bit k. Throws as check_grid.
 bool in_certified_cell(const CertifiedRegionSpec& r, const double* y, size_t dim) {
@@ -1043,7 +1037,8 @@ void check_state(const EvaluatorSpec& spec, const Eigen::VectorXd& x) {
 
 LyapunovRegion evaluator_region(const EvaluatorSpec& spec) {
   spec.validate();
-  std::vector<std::optional<double>> periods = periods_of(spec.states);
+  std::vector<std::optional<double>> periods;
+  for (const auto& s : spec.states) periods.push_back(s.period);
   if (spec.V.dimension() == 2 && periods[0]) periods[0] = 2 * kPi;  // the 2-argument NAME_x1
   return {spec.V, spec.level, spec.equilibrium, periods, spec.domain};
 }
