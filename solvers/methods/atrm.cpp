@@ -5,33 +5,57 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <functional>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/lyapunov_region.h"
+#include "lib/poly/two_variable.h"
 #include "lib/stopwatch.h"
+#include "solvers/flow/cct.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/methods/atrm_2d_internal.h"
 #include "solvers/methods/zubov_lyapunov_n.h"
 #include "symbolic/atrm.h"
+#include "symbolic/dynamics.h"
 
 namespace lyapkit {
 namespace {
 
-// What every expansion of one n-state run shares.
-struct AtrmNRun {
-  const ModelFile& model;
+// A closed-form residual above this (relative) is reported with t_s: the exponential sum
+// cancels badly there (its terms are much larger than p).
+constexpr double kClosedFormWarning = 1e-9;
+
+// What every expansion of one run shares.
+struct AtrmRun {
+  const FaultScenario& scenario;
   const AtrmOptions& options;
   const std::vector<int>& degrees;  // options.degrees_for(model)
-  VectorField f;                    // the true post-fault dynamics, shifted
+  // The built-in's kernel (atrm_2d_internal.h): rays in its box, the paper mode, areas, the
+  // adaptive level, its real CCT. Otherwise directions in V0's metric.
+  bool box;
+  const CriticalLevelOptions& search_level;  // box_search_level or search_level
+  const CriticalLevelOptions& final_level;   // box_final_level or final_level
+  VectorField f;                             // the true post-fault dynamics, shifted
   TaylorSystemN system;
   Eigen::MatrixXd A;
   AtrmResult result;
+  int start_changes = 0;  // paper mode: sign changes of V̇ on {V_t = k0} at the very start
+
+  // The built-in's start that is not strictly Lyapunov near the origin: t_s where
+  // {V_t = k0} touches {V̇_t = 0} anew.
+  bool paper_mode() const { return box && !result.sound_start; }
 };
 
-// Why V fails the level check at k0; "" when it passes (a verified critical level ≥ k0).
+// Why V fails the level check at k0 (its critical level is unverified or below k0); "" when it
+// passes.
 std::string level_failure(const CriticalLevelResult& c, double k0) {
   if (!c.c) return "level check failed: " + c.message;
-  if (!c.verified) return "level check failed: " + c.message;
+  if (!c.verified) {
+    const auto at = c.message.find("check failed: ");
+    return "level check failed: " +
+           (at == std::string::npos ? c.message : c.message.substr(at + 14));
+  }
   if (*c.c < k0)
     return fmt::format(
         "level check failed: V̇ = 0 at ({:.4g}) inside {{V ≤ k0}} (c* = {:.6g} < k0 = {:.6g})",
@@ -39,9 +63,28 @@ std::string level_failure(const CriticalLevelResult& c, double k0) {
   return {};
 }
 
-// V0 and k0: the sound start xᵀPx (AᵀP + PA = −Q) with k0 below its verified critical level, or
-// the caller's V0 and k0 (sound when its level is verified and above k0).
-void choose_start(AtrmNRun& run) {
+// k0 of the sound default start (paper §IV.D, our default): `k0` when given, else margin ·
+// start_level (kDefaultMargin without a margin). Throws Error("atrm: ...") when the start's level
+// is not verified (`why` says why) or k0 is at or above it.
+double sound_start_k0(std::optional<double> start_level, const std::string& why,
+                      std::optional<double> k0, std::optional<double> margin) {
+  if (!start_level)
+    throw Error("atrm: the start function's critical level did not pass the ray check (" + why +
+                ")");
+  const double k = k0 ? *k0 : margin.value_or(AtrmOptions::kDefaultMargin) * *start_level;
+  if (k >= *start_level)
+    throw Error(fmt::format(
+        "atrm: k0 {} is at or above the start function's critical level {:.6g}; choose k0 "
+        "below it",
+        k, *start_level));
+  return k;
+}
+
+// V0 and k0: the sound start xᵀPx (AᵀP + PA = −Q; the built-in: Q = I) with k0 below its
+// verified critical level, or the caller's V0 and k0. A model file's V0 is sound when its level
+// is verified and above k0; the built-in's must be, unless it is not strictly Lyapunov near the
+// origin (paper mode).
+void choose_start(AtrmRun& run) {
   const AtrmOptions& options = run.options;
   AtrmResult& result = run.result;
   const int n = static_cast<int>(run.A.rows());
@@ -50,17 +93,22 @@ void choose_start(AtrmNRun& run) {
     result.V0.part(2) = *options.v0;
   } else {
     result.V0 = quadratic_lyapunov(
-        run.A, quadratic_form(n, options.start_q.empty() ? default_phi(n) : options.start_q));
+        run.A, run.box
+                   ? Eigen::MatrixXd::Identity(2, 2)
+                   : quadratic_form(n, options.start_q.empty() ? default_phi(n) : options.start_q));
   }
-  const CriticalLevelResult start = critical_level(result.V0, run.f, options.final_level);
+  if (run.box && !internal::strictly_lyapunov(run.A, result.V0)) {
+    result.k0 = *options.k0;
+    return;
+  }
+  const CriticalLevelResult start = critical_level(result.V0, run.f, run.final_level);
   if (start.c && start.verified) result.start_level = start.c;
-  if (options.v0) {
+  if (options.v0 && !run.box) {
     result.k0 = *options.k0;
     result.sound_start = result.start_level && result.k0 < *result.start_level;
     return;
   }
-  result.k0 =
-      internal::sound_start_k0(result.start_level, start.message, options.k0, options.margin);
+  result.k0 = sound_start_k0(result.start_level, start.message, options.k0, options.margin);
   result.sound_start = true;
 }
 
@@ -80,11 +128,104 @@ void require_start_in_radius(double k0, const CriticalLevelOptions& o) {
         r, o.r_min * o.radius));
 }
 
-using PolynomialOfTimeN = std::function<PolynomialN(double)>;
+// The level check of V_t at k0: a verified critical level ≥ k0; paper mode, no more sign
+// changes of V̇_t along {V_t = k0} than at the start (`is_start` records those).
+internal::AtrmVisit check_level_of(AtrmRun& run, double t, PolynomialN V, bool is_start) {
+  const double k0 = run.result.k0;
+  internal::AtrmVisit v{t, false, std::nullopt, std::move(V), ""};
+  if (!run.paper_mode()) {
+    const CriticalLevelResult c = critical_level(v.V, run.f, run.search_level);
+    if (c.c && c.verified && *c.c > 0) v.c = c.c;
+    v.failure = level_failure(c, k0);
+    v.pass = v.failure.empty();
+    return v;
+  }
+  CriticalLevelOptions paper_rays = run.search_level;
+  paper_rays.rays = 1440;
+  const int changes = internal::level_curve_sign_changes(v.V, run.f, k0, paper_rays);
+  if (is_start) run.start_changes = changes;
+  v.pass = changes >= 0 && changes <= run.start_changes;
+  if (!v.pass)
+    v.failure = changes < 0 ? "{V_t = k0} leaves the search box"
+                            : fmt::format(
+                                  "{{V_t = k0}} touches {{V̇_t = 0}} anew ({} sign changes of V̇_t "
+                                  "along it, {} at the start)",
+                                  changes, run.start_changes);
+  return v;
+}
 
-// The expansion's region at t_used: V, its level check at k0, and its eCCT.
-void finish_expansion(const AtrmNRun& run, AtrmExpansion& x, double t_used,
-                      const PolynomialOfTimeN& V_at, const CriticalLevelOptions& check_level) {
+// [t_used, t_s] of one expansion (paper §IV.D): steps t_first·growth^k while `passes`, then
+// bisection of the first failure to t_tol. t = 0 is checked first only when `check_start` (its
+// failure gives t_s = t_used = 0); t_s < 0 when every step up to t_max passed (t_used the last
+// one).
+struct TimeBracket {
+  double t_used = 0, t_s = -1;
+};
+TimeBracket first_failing_time(const AtrmTimeSearch& search, bool check_start,
+                               const std::function<bool(double)>& passes) {
+  double lo = 0, hi = -1;
+  if (check_start && !passes(0.0)) {
+    hi = 0;
+  } else {
+    for (double t = search.t_first; t <= search.t_max; t *= search.growth) {
+      if (passes(t)) {
+        lo = t;
+      } else {
+        hi = t;
+        break;
+      }
+    }
+  }
+  if (hi < 0) return {lo, -1};
+  while (hi - lo > search.t_tol) {
+    const double mid = 0.5 * (lo + hi);
+    (passes(mid) ? lo : hi) = mid;
+  }
+  return {lo, hi};
+}
+
+using PolynomialOfTime = std::function<PolynomialN(double)>;
+
+// t_s of one expansion. The start of an expansion is the previous V (known to pass), except the
+// very first, which is checked at t = 0.
+void search_t_s(AtrmRun& run, AtrmExpansion& x, bool first, const PolynomialOfTime& V_at,
+                std::vector<internal::AtrmVisit>& visits) {
+  auto check = [&](double t) {
+    visits.push_back(check_level_of(run, t, V_at(t), first && t == 0.0));
+    ++x.level_evaluations;
+    return visits.back().pass;
+  };
+  const TimeBracket bracket = first_failing_time(run.options, first, check);
+  const double lo = bracket.t_used, hi = bracket.t_s;
+  if (hi < 0) {
+    x.t_s = x.t_used = lo;
+    x.t_s_reason = fmt::format("V_t passed every check up to t = {:.4g} s", lo);
+    return;
+  }
+  x.t_s_found = true;
+  x.t_s = hi;
+  x.t_used = lo;
+  for (const auto& v : visits)
+    if (v.t == hi) x.t_s_reason = fmt::format("at t = {:.5g} s: {}", hi, v.failure);
+  if (x.closed_form_residual > kClosedFormWarning)
+    x.t_s_reason += fmt::format(
+        "; the closed form is inaccurate here (residual {:.2g} at t = 0: A is close to a "
+        "repeated eigenvalue)",
+        x.closed_form_residual);
+}
+
+// The region whose exit ends the fault in the eCCT: the built-in's level crossing of V, a
+// model file's sampled region.
+EcctRegion region_of(const AtrmRun& run, const PolynomialN& V, double level,
+                     const CriticalLevelOptions& check_level) {
+  return run.box ? internal::box_level_region(V, level)
+                 : sampled_ecct_region(run.scenario, V, level, check_level.radius);
+}
+
+// The expansion's region at t_used: V, the full level check at k0, area (the built-in) and eCCT.
+void finish_expansion(const AtrmRun& run, AtrmExpansion& x, double t_used,
+                      const PolynomialOfTime& V_at, const CriticalLevelOptions& check_level) {
+  const AtrmOptions& options = run.options;
   const double k0 = run.result.k0;
   x.t_used = t_used;
   x.V = V_at(t_used);
@@ -92,14 +233,16 @@ void finish_expansion(const AtrmNRun& run, AtrmExpansion& x, double t_used,
   x.check = {check.c, check.verified};
   x.reason = level_failure(check, k0);
   x.sampled = x.reason.empty();
-  if (run.options.estimate_cct && run.model.scenario().has_fault())
-    x.ecct = estimated_cct(run.model.scenario(),
-                           sampled_ecct_region(run.model.scenario(), x.V, k0, check_level.radius),
-                           run.options.ecct);
+  if (run.box) x.area = sublevel_area(x.V, k0, check_level);
+  if (options.estimate_cct && run.scenario.has_fault()) {
+    x.ecct = estimated_cct(run.scenario, region_of(run, x.V, k0, check_level), options.ecct);
+    const auto& cct = run.result.cct;
+    if (x.ecct && cct) x.error = (*cct - *x.ecct) / *cct;
+  }
 }
 
 // Expansion number e (degree run.degrees[e]) from V_start, eq. (17)-(20) in closed form.
-AtrmExpansion expand(AtrmNRun& run, size_t e, const PolynomialN& V_start) {
+AtrmExpansion expand(AtrmRun& run, size_t e, const PolynomialN& V_start) {
   const AtrmOptions& options = run.options;
   const Stopwatch clock;
   AtrmExpansion x;
@@ -112,72 +255,131 @@ AtrmExpansion expand(AtrmNRun& run, size_t e, const PolynomialN& V_start) {
   x.closed_form_terms = sol.terms();
   x.closed_form_residual =
       (sol.coefficients(0.0) - p0).cwiseAbs().maxCoeff() / p0.cwiseAbs().maxCoeff();
-  // At t = 0 the start itself, not the closed form's value (which carries its rounding).
-  const PolynomialOfTimeN V_at = [&](double t) {
+  // V(·, t): at t = 0 the start itself (the closed form's value there carries its
+  // cancellation error, which would make a "no growth" expansion worse than its start).
+  const PolynomialOfTime V_at = [&](double t) {
     return t == 0.0 ? layout.unpack(p0) : sol.polynomial(t);
   };
-  std::string failure_at_s;
-  double failing_t = -1;
-  const auto passes = [&](double t) {
-    ++x.level_evaluations;
-    const std::string why =
-        level_failure(critical_level(V_at(t), run.f, options.search_level), run.result.k0);
-    if (!why.empty() && (failing_t < 0 || t < failing_t)) {
-      failing_t = t;
-      failure_at_s = why;
-    }
-    return why.empty();
-  };
-  const internal::TimeBracket bracket = internal::first_failing_time(options, e == 0, passes);
-  x.t_s_found = bracket.t_s >= 0;
-  x.t_used = bracket.t_used;
-  x.t_s = x.t_s_found ? bracket.t_s : bracket.t_used;
-  x.t_s_reason = x.t_s_found ? fmt::format("at t = {:.5g} s: {}", x.t_s, failure_at_s)
-                             : fmt::format("V_t passed every check up to t = {:.4g} s", x.t_used);
+  std::vector<internal::AtrmVisit> visits;
+  search_t_s(run, x, e == 0, V_at, visits);
+  // The last expansion gets the full check; earlier ones the search's (cheaper) one.
   const CriticalLevelOptions& check_level =
-      e + 1 == run.degrees.size() ? options.final_level : options.search_level;
+      e + 1 == run.degrees.size() ? run.final_level : run.search_level;
   finish_expansion(run, x, x.t_used, V_at, check_level);
-  // Monotone guard, as in 2 states: a region that fails the full check after a sampled start,
-  // or estimates a shorter CCT than the previous expansion, falls back to t = 0.
+  // Monotone guard: an expansion never ends worse than its start (t = 0 is the previous
+  // expansion's V, padded), so a later region that fails the full check, or estimates a
+  // shorter CCT (a smaller region when no CCT is estimated), falls back to t = 0.
   if (e > 0 && x.t_used > 0) {
     const AtrmExpansion& prev = run.result.expansions.back();
-    const bool shrank = prev.ecct && (!x.ecct || *x.ecct < *prev.ecct);
+    const bool shrank =
+        options.estimate_cct ? prev.ecct && (!x.ecct || *x.ecct < *prev.ecct) : x.area < prev.area;
     if ((prev.sampled && !x.sampled) || shrank) {
       finish_expansion(run, x, 0.0, V_at, check_level);
       x.fell_back = true;
     }
   }
+  if (run.box && run.result.sound_start && options.adaptive)
+    internal::adaptive_level(run.scenario, options, run.f, x, visits, check_level);
   x.seconds = clock.seconds();
   return x;
 }
 
-std::optional<size_t> best_sampled(const AtrmResult& result) {
+// The best sampled expansion: the largest eCCT (the built-in without eCCTs: the largest area; a
+// model file: an expansion without eCCT replaces the ones before it); an expansion that did not
+// grow holds its start, the previous expansion's V, and is not counted twice.
+std::optional<size_t> best_sampled(const AtrmRun& run) {
+  const auto ecct = [](const AtrmExpansion& y) { return y.ecct.value_or(-1.0); };
+  const auto better = [&](const AtrmExpansion& x, const AtrmExpansion& best) {
+    if (!run.box) return !x.ecct || ecct(x) > ecct(best);
+    return run.options.estimate_cct ? ecct(x) > ecct(best)
+                                    : x.area.value_or(-1.0) > best.area.value_or(-1.0);
+  };
+  const std::vector<AtrmExpansion>& expansions = run.result.expansions;
   std::optional<size_t> best;
-  for (size_t e = 0; e < result.expansions.size(); ++e) {
-    const AtrmExpansion& x = result.expansions[e];
-    const bool copy = e > 0 && x.t_used == 0 && result.expansions[e - 1].sampled;
+  for (size_t e = 0; e < expansions.size(); ++e) {
+    const AtrmExpansion& x = expansions[e];
+    const bool copy = e > 0 && x.t_used == 0 && expansions[e - 1].sampled;
     if (!x.sampled || copy) continue;
-    if (!best || !x.ecct || x.ecct.value_or(-1.0) > result.expansions[*best].ecct.value_or(-1.0))
-      best = e;
+    if (!best || better(x, expansions[*best])) best = e;
   }
   return best;
 }
 
+std::string run_message(const AtrmRun& run) {
+  const AtrmResult& result = run.result;
+  const char* sampled = result.sampled ? "a region passes the sampled level check"
+                                       : "no region passes the sampled level check";
+  if (run.box && result.sound_start)
+    return fmt::format("sound start V0 = xᵀPx (AᵀP + PA = −I), k0 = {:.6g}", result.k0);
+  if (run.box)
+    return fmt::format(
+        "V0 is not a Lyapunov function (V̇0 quadratic part indefinite, V̇0 > 0 on {} "
+        "arc(s) of {{V0 = k0}}); t_s read as the first t at which {{V_t = k0}} touches "
+        "{{V̇_t = 0}} anew (more sign changes of V̇_t along the level curve than the {} "
+        "at the start); {}",
+        internal::positive_vdot_arcs(dense2(result.V0, "atrm"), result.k0, run.f).size(),
+        run.start_changes, sampled);
+  if (result.sound_start)
+    return fmt::format("{}, k0 = {:.6g} below its verified level {:.6g}",
+                       !run.options.v0 ? "sound start V0 = xᵀPx (AᵀP + PA = −Q)" : "V0 as given",
+                       result.k0, *result.start_level);
+  return fmt::format("V0 with k0 = {:.6g} is not a verified Lyapunov start ({}); {}", result.k0,
+                     result.start_level ? "k0 at or above its level" : "its level is unverified",
+                     sampled);
+}
+
+// A result that is not finite is an error naming the quantity (an input whose scale overflows).
+void require_finite(double value, const std::string& what) {
+  if (!std::isfinite(value))
+    throw Error(fmt::format("atrm: {} is not finite ({}); the inputs' scale overflows double", what,
+                            value));
+}
+
+void require_finite(const AtrmResult& r) {
+  require_finite(r.k0, "k0");
+  if (r.start_level) require_finite(*r.start_level, "the start function's critical level");
+  if (r.cct) require_finite(*r.cct, "the real CCT");
+  for (const auto& x : r.expansions) {
+    const std::string n = fmt::format("expansion N = {}: ", x.degree);
+    for (const auto& t : x.V.terms())
+      require_finite(t.value,
+                     n + fmt::format("the coefficient of x^({})", fmt::join(t.alpha, ",")));
+    require_finite(x.t_s, n + "t_s");
+    if (x.check.c) require_finite(*x.check.c, n + "critical level");
+    for (const auto& [v, what] : {std::pair{x.area, "area"},
+                                  {x.ecct, "ecct"},
+                                  {x.error, "error"},
+                                  {x.adaptive_area, "adaptive area"},
+                                  {x.adaptive_ecct, "adaptive ecct"}})
+      if (v) require_finite(*v, n + what);
+  }
+}
+
 // What the reported expansion is worth: the interval prover's decision on its region {V ≤ k0}
-// (certify_n at level k0, no search, kAtrmProofBoxes boxes; n ≤ kMaxCertifyStates), its eCCT
+// (level k0, no search; a model file: n ≤ kMaxCertifyStates, kAtrmProofBoxes boxes), and the
+// verdicts that rest on it. The built-in: its eCCT against the real CCT. A model file: its eCCT
 // against the real CCT (with a [fault] stage and a sampled expansion; from the certified region
 // when certified), the share of the simulated reference domain its region covers.
-void assess(const ModelFile& model, const AtrmOptions& options, AtrmResult& result) {
-  const FaultScenario& scenario = model.scenario();
+void assess(const AtrmRun& run, const std::optional<CctResult>& real, AtrmResult& result) {
+  const FaultScenario& scenario = run.scenario;
+  const AtrmOptions& options = run.options;
   const AtrmExpansion& shown = result.reported();
-  if (options.certify && model.dimension() <= kMaxCertifyStates) {
+  if (options.certify && scenario.dimension() <= kMaxCertifyStates) {
     CertifyOptions o;
     o.level = result.k0;
     o.search = false;
     o.estimate_cct = false;
-    o.max_boxes = kAtrmProofBoxes;
-    result.certificate = certify(model.scenario(), shown.V, result.k0, o);
+    if (!run.box) o.max_boxes = kAtrmProofBoxes;
+    result.certificate = certify(scenario, shown.V, result.k0, o);
     result.certified = result.certificate->certified;
+  }
+  if (run.box) {
+    result.conservative =
+        result.certified && shown.ecct && result.cct && *shown.ecct <= *result.cct;
+    if (real)
+      result.ecct_message =
+          compare_with_real_cct(shown.ecct, *real, below_level(result.k0), options.ecct).message;
+    return;
   }
   if (options.estimate_cct && result.sampled && scenario.has_fault()) {
     result.ecct =
@@ -200,46 +402,42 @@ void assess(const ModelFile& model, const AtrmOptions& options, AtrmResult& resu
                                     [&](const Eigen::VectorXd& x) { return region.contains(x); });
 }
 
-// ATRM of a model file with validated options.
-AtrmResult atrm_file(const ModelFile& model, const AtrmOptions& options) {
-  const FaultScenario& scenario = model.scenario();
-  const std::vector<int>& degrees = options.degrees_for(model);
-  TaylorSystemN system = model.taylor({std::max(1, degrees.back() - 1)});
+// ATRM with validated options on the post-fault SEP of `scenario`, its Taylor data `system`
+// and the shifted field `f`.
+AtrmResult run_atrm(const FaultScenario& scenario, bool box, VectorField f, TaylorSystemN system,
+                    const std::vector<int>& degrees, const AtrmOptions& options) {
   const Eigen::MatrixXd A = system.linear_part();
-  AtrmNRun run{model,
-               options,
-               degrees,
-               shifted_field(scenario.stage(Stage::kPostFault), scenario.post_fault_equilibrium()),
-               std::move(system),
-               A,
-               {}};
+  AtrmRun run{scenario,
+              options,
+              degrees,
+              box,
+              box ? options.box_search_level : options.search_level,
+              box ? options.box_final_level : options.final_level,
+              std::move(f),
+              std::move(system),
+              A,
+              {}};
   choose_start(run);
-  require_start_in_radius(run.result.k0, options.search_level);
+  if (box)
+    internal::require_start_in_box(run.result.V0, run.result.k0, options.box_search_level);
+  else
+    require_start_in_radius(run.result.k0, options.search_level);
+  std::optional<CctResult> real;
+  if (box && options.estimate_cct) {
+    real = real_cct(scenario, options.ecct.cct);
+    run.result.cct = real->cct;
+  }
   PolynomialN V_start = run.result.V0;
   for (size_t e = 0; e < degrees.size(); ++e) {
     run.result.expansions.push_back(expand(run, e, V_start));
     V_start = run.result.expansions.back().V;
   }
   AtrmResult& result = run.result;
-  result.best = best_sampled(result);
+  result.best = best_sampled(run);
   result.sampled = result.best.has_value();
-  result.message =
-      result.sound_start
-          ? fmt::format("{}, k0 = {:.6g} below its verified level {:.6g}",
-                        !options.v0 ? "sound start V0 = xᵀPx (AᵀP + PA = −Q)" : "V0 as given",
-                        result.k0, *result.start_level)
-          : fmt::format("V0 with k0 = {:.6g} is not a verified Lyapunov start ({}); {}", result.k0,
-                        result.start_level ? "k0 at or above its level" : "its level is unverified",
-                        result.sampled ? "a region passes the sampled level check"
-                                       : "no region passes the sampled level check");
-  for (const auto& x : result.expansions)
-    for (const auto& t : x.V.terms())
-      if (!std::isfinite(t.value))
-        throw Error(
-            fmt::format("atrm: expansion N = {}: the coefficient of x^({}) is not finite "
-                        "({}); the inputs' scale overflows double",
-                        x.degree, fmt::join(t.alpha, ","), t.value));
-  assess(model, options, result);
+  result.message = run_message(run);
+  require_finite(result);
+  assess(run, real, result);
   return std::move(run.result);
 }
 
@@ -279,7 +477,6 @@ void validate_degrees(const std::vector<int>& degrees, const char* where) {
 }
 
 }  // namespace
-
 void AtrmTimeSearch::validate(const char* where) const {
   const auto require = [where](bool ok, const char* field, const char* rule, double got) {
     if (!ok) throw Error(fmt::format("{}: {} must be {}, got {:g}", where, field, rule, got));
@@ -344,7 +541,20 @@ AtrmResult atrm(const AtrmModel& model, const AtrmOptions& options) {
   const auto* file = std::get_if<std::reference_wrapper<const ModelFile>>(&model);
   check_start_forms(options, "atrm", gfl ? 2 : file->get().dimension(), gfl);  // first: its size
   options.validate("atrm");
-  return gfl ? internal::atrm_2d(*gfl, options) : atrm_file(*file, options);
+  const std::vector<int>& degrees = options.degrees_for(model);
+  const TaylorOptions order{std::max(1, degrees.back() - 1)};
+  if (gfl) {
+    const GflModel& m = *gfl;
+    const FaultScenario scenario = gfl_scenario(m);
+    return run_atrm(scenario, true, post_fault_field(m),
+                    taylor_n(taylor_gfl(m.stage(Stage::kPostFault), m.sep_delta(), order)), degrees,
+                    options);
+  }
+  const FaultScenario& scenario = file->get().scenario();
+  return run_atrm(
+      scenario, false,
+      shifted_field(scenario.stage(Stage::kPostFault), scenario.post_fault_equilibrium()),
+      file->get().taylor(order), degrees, options);
 }
 
 }  // namespace lyapkit

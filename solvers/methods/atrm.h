@@ -132,8 +132,7 @@ struct AtrmExpansion {
 struct AtrmResult {
   PolynomialN V0;
   double k0 = 0;
-  std::optional<double> start_level;  // critical level of V0 (verified, for a model file)
-  bool start_sampled = false;         // V0 passes the (sampled) level check at its own level
+  std::optional<double> start_level;  // verified critical level of V0
   bool sound_start = false;  // V0's level verified and k0 below it (the default start always)
   std::vector<AtrmExpansion> expansions;
   std::optional<double> cct;  // the built-in: real CCT by simulation

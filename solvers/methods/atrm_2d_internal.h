@@ -1,39 +1,52 @@
-// The 2-state kernel of ATRM (solvers/methods/atrm.h) for the built-in GFL converter, and the steps
-// it shares with the n-state run: the t_s search and the sound start's level.
+// The steps of ATRM (solvers/methods/atrm.h) that only the built-in GFL converter's 2-state run
+// has: the start region in its box, the paper mode's level-curve reading of t_s for a start that
+// is not a Lyapunov function, the eCCT by the level crossing of V, and the adaptive level.
 #pragma once
 
 #include <Eigen/Core>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "lib/gfl/model.h"
 #include "lib/poly/polynomial.h"
+#include "lib/poly/polynomial_n.h"
+#include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/atrm.h"
 
 namespace lyapkit::internal {
 
-// [t_used, t_s] of one expansion: t = 0 is checked first only when `check_start` (its failure
-// gives t_s = t_used = 0); t_s < 0 when every step up to t_max passed (t_used the last one).
-struct TimeBracket {
-  double t_used = 0, t_s = -1;
+// One level check of the t_s search: V_t at t, its verified critical level (> 0) and why it
+// failed ("" when it passed).
+struct AtrmVisit {
+  double t;
+  bool pass;
+  std::optional<double> c;
+  PolynomialN V;
+  std::string failure;
 };
-TimeBracket first_failing_time(const AtrmTimeSearch& search, bool check_start,
-                               const std::function<bool(double)>& passes);
 
-// k0 of the sound default start (paper §IV.D, our default): `k0` when given, else margin ·
-// start_level (kDefaultMargin without a margin). Throws Error("atrm: ...") when the start's level
-// is not verified (`why` says why) or k0 is at or above it.
-double sound_start_k0(std::optional<double> start_level, const std::string& why,
-                      std::optional<double> k0, std::optional<double> margin);
+// −(AᵀP + PA) is positive definite for V0 = xᵀPx (2 states).
+bool strictly_lyapunov(const Eigen::MatrixXd& A, const PolynomialN& V0);
 
-// ATRM of the built-in with validated options (the sound start's Q = I; the paper mode for a
-// start that is not strictly Lyapunov near the origin: t_s where {V_t = k0} touches {V̇_t = 0}
-// anew), its real CCT, and the prover's decision on the reported region (certify.h's 2-state
-// prover).
-AtrmResult atrm_2d(const GflModel& model, const AtrmOptions& options);
+// Throws Error("atrm: ...") unless the start region {V0 ≤ k0} lies in the level search's box,
+// where every check looks, and reaches past its resolution.
+void require_start_in_box(const PolynomialN& V0, double k0, const CriticalLevelOptions& box);
+
+// The paper-mode reading of "V̇_t = 0 and V_t = k0 touch": sign changes of V̇_t = ∇V_t·f
+// along the level curve {V_t = k0} (first crossing on each of o.rays rays from the origin,
+// bisected). A tangency that touches {V̇_t = 0} adds two; −1 when the curve leaves the box.
+int level_curve_sign_changes(const PolynomialN& V, const VectorField& f, double k0,
+                             const CriticalLevelOptions& o);
+
+// {V < c} as the eCCT's region, left where V crosses c (V evaluated in the 2-state layout).
+EcctRegion box_level_region(const PolynomialN& V, double c);
+
+// Adaptive level (sound mode): the largest {V_t < c*(t)} among the visited t, re-checked with
+// `check_level`, and its eCCT.
+void adaptive_level(const FaultScenario& scenario, const AtrmOptions& options, const VectorField& f,
+                    AtrmExpansion& x, const std::vector<AtrmVisit>& visits,
+                    const CriticalLevelOptions& check_level);
 
 // Where V0̇ = ∇V0·f ≥ 0 on the level curve {V0 = k0} (the paper's start is not a Lyapunov
 // function there): arcs of θ, x(θ) = r(θ)(cos θ, σ sin θ) on the curve, σ = √(a/c), found on
