@@ -4,10 +4,12 @@
 // only: nothing here fails a build.
 #include <benchmark/benchmark.h>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
 #include "solvers/methods/atrm.h"
 #include "symbolic/atrm.h"
 #include "symbolic/dynamics.h"
+#include "symbolic/model/model_file.h"
 
 namespace {
 
@@ -61,11 +63,12 @@ BENCHMARK(BM_AtrmClosedForm)
 
 // Three expansions 4, 8, 12: closed forms, t_s searches, final checks and areas (no CCT).
 void BM_AtrmThreeExpansions(benchmark::State& state) {
-  const lyapkit::GflModel model{lyapkit::Params{}};
+  const lyapkit::FaultScenario scenario =
+      lyapkit::gfl_scenario(lyapkit::GflModel(lyapkit::Params{}));
   lyapkit::AtrmOptions o = three_expansions();
   o.estimate_cct = false;
   o.adaptive = state.range(0) != 0;
-  time_runs(state, [&] { return lyapkit::atrm(model, o); });
+  time_runs(state, [&] { return lyapkit::atrm(scenario, o); });
 }
 BENCHMARK(BM_AtrmThreeExpansions)
     ->ArgName("adaptive")
@@ -75,9 +78,10 @@ BENCHMARK(BM_AtrmThreeExpansions)
 
 // The same with the estimated CCT of every expansion and the real CCT (what the CLI does).
 void BM_AtrmThreeExpansionsWithCct(benchmark::State& state) {
-  const lyapkit::GflModel model{lyapkit::Params{}};
+  const lyapkit::FaultScenario scenario =
+      lyapkit::gfl_scenario(lyapkit::GflModel(lyapkit::Params{}));
   const lyapkit::AtrmOptions o = three_expansions();
-  time_runs(state, [&] { return lyapkit::atrm(model, o); });
+  time_runs(state, [&] { return lyapkit::atrm(scenario, o); });
 }
 BENCHMARK(BM_AtrmThreeExpansionsWithCct)->Unit(benchmark::kMillisecond);
 
@@ -103,7 +107,7 @@ void BM_AtrmNDefaultExpansions(benchmark::State& state) {
   lyapkit::AtrmOptions o;
   o.estimate_cct = false;
   o.certify = false;
-  time_runs(state, [&] { return lyapkit::atrm(model, o); });
+  time_runs(state, [&] { return lyapkit::atrm(model.scenario(), o); });
 }
 BENCHMARK(BM_AtrmNDefaultExpansions)->Unit(benchmark::kMillisecond);
 

@@ -9,6 +9,7 @@
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
 #include "apps/cli/shared_options.h"
+#include "lib/gfl/gfl_system.h"
 #include "solvers/methods/atrm_report.h"
 
 namespace lyapkit::cli {
@@ -38,21 +39,22 @@ void run(const AtrmCommand& cmd) {
   o.margin = cmd.margin;
   o.degrees = cmd.degrees;
   o.ecct = ecct_options(cmd.t_max, "atrm");
-  std::optional<GflModel> gfl;
   std::optional<ModelFile> file;
+  std::optional<FaultScenario> builtin;
   if (is_builtin_gfl(cmd.model)) {
-    gfl.emplace(load_params(cmd.common, cmd.rf_ohm, "atrm"));
+    builtin.emplace(gfl_scenario(GflModel(load_params(cmd.common, cmd.rf_ohm, "atrm"))));
   } else {
     refuse_gfl_only_options("atrm", cmd.given, kGflOnlyOptions, *cmd.model);
     file.emplace(load_model_file(*cmd.model, cmd.common.sets));
   }
-  const AtrmModel model = gfl ? AtrmModel(*gfl) : AtrmModel(*file);
-  const AtrmResult r = atrm(model, o);
+  const FaultScenario& scenario = file ? file->scenario() : *builtin;
+  const std::string name = file ? file->name() : "gfl";
+  const AtrmResult r = atrm(scenario, o);
   const double seconds = clock.seconds();
   if (cmd.common.json)
-    print_json(nlohmann::json::parse(to_json(r, model, seconds)));
+    print_json(nlohmann::json::parse(to_json(r, scenario, name, seconds)));
   else
-    fmt::print("{}", report(r, model, seconds));
+    fmt::print("{}", report(r, scenario, name, seconds));
 }
 
 }  // namespace

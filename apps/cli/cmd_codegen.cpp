@@ -22,6 +22,7 @@
 #include "apps/cli/shared_options.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable.h"
 #include "solvers/certify/certificate_file.h"
 #include "solvers/certify/certified_evaluator.h"
@@ -112,7 +113,7 @@ AtrmOptions atrm_options(const CodegenCommand& cmd) {
 // expansion passes the sampled check.
 EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
   const AtrmOptions o = atrm_options(cmd);
-  const AtrmResult r = atrm(model, o);
+  const AtrmResult r = atrm(gfl_scenario(model), o);
   const AtrmExpansion& used = r.reported();
   if (!r.sampled)
     throw Error(fmt::format(

@@ -6,6 +6,7 @@
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable.h"
 #include "lib/stopwatch.h"
 #include "solvers/level/critical_level.h"
@@ -32,12 +33,13 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
   if (degrees) o.degrees = *degrees;
   o.ecct = ecct_options(t_max, "atrm");
   const GflModel model(p);
+  const FaultScenario scenario = gfl_scenario(model);
   std::optional<AtrmResult> result;
   std::string json;
   {
     py::gil_scoped_release release;
-    result.emplace(atrm(model, o));
-    json = to_json(*result, model, clock.seconds());
+    result.emplace(atrm(scenario, o));
+    json = to_json(*result, scenario, "gfl", clock.seconds());
   }
   const AtrmResult& r = *result;
   py::dict d = json_dict(json);

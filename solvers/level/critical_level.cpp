@@ -7,6 +7,7 @@
 
 #include "lib/enum_names.h"
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable.h"
 #include "solvers/level/critical_level_internal.h"
 
@@ -27,11 +28,8 @@ void require_box(const CriticalLevelOptions& options, const char* where) {
     throw Error(fmt::format("{}: geometry must be box rays (a ray angle θ of the box)", where));
 }
 
-}  // namespace
-
-VectorField post_fault_field(const GflModel& model) {
-  const StageModel stage = model.stage(Stage::kPostFault);
-  const double sep = model.sep_delta();
+// A GFL stage in δ − sep, with its batch form.
+VectorField swing_field(const StageModel& stage, double sep) {
   auto point = [stage, sep](const Eigen::VectorXd& x) {
     return Eigen::VectorXd(stage.rhs(Eigen::Vector2d(x[0] + sep, x[1])));
   };
@@ -45,6 +43,19 @@ VectorField post_fault_field(const GflModel& model) {
     }
   };
   return VectorField(point, batch);
+}
+
+}  // namespace
+
+VectorField post_fault_field(const GflModel& model) {
+  return swing_field(model.stage(Stage::kPostFault), model.sep_delta());
+}
+
+VectorField post_fault_field(const FaultScenario& scenario) {
+  const System& post = scenario.stage(Stage::kPostFault);
+  if (const auto* gfl = dynamic_cast<const GflSystem*>(&post))
+    return swing_field(gfl->stage(), scenario.post_fault_equilibrium()[0]);
+  return shifted_field(post, scenario.post_fault_equilibrium());
 }
 
 VectorField shifted_field(const System& system, const Eigen::VectorXd& equilibrium) {

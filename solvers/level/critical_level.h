@@ -30,6 +30,9 @@ namespace lyapkit {
 // The post-fault stage of the model as a vector field in shifted coordinates, with its batch
 // form (StageModel::rhs_batch).
 VectorField post_fault_field(const GflModel& model);
+// The post-fault stage of `scenario` in shifted coordinates: the built-in's (GflSystem) with
+// its batch form as above, any other as shifted_field (the scenario must outlive the field).
+VectorField post_fault_field(const FaultScenario& scenario);
 
 // `system` in x − equilibrium; `system` must outlive the field. Throws Error if equilibrium has
 // the wrong size.

@@ -18,6 +18,7 @@
 #include "solvers/methods/zubov_lyapunov_n.h"
 #include "symbolic/atrm.h"
 #include "symbolic/dynamics.h"
+#include "symbolic/model/expression_system.h"
 
 namespace lyapkit {
 namespace {
@@ -441,6 +442,21 @@ AtrmResult run_atrm(const FaultScenario& scenario, bool box, VectorField f, Tayl
   return std::move(run.result);
 }
 
+// The Taylor data of the post-fault stage about its SEP: the built-in's closed form, a model
+// file's symbolic right-hand side.
+TaylorSystemN taylor_of(const FaultScenario& scenario, const TaylorOptions& order) {
+  const System& post = scenario.stage(Stage::kPostFault);
+  const Eigen::VectorXd& sep = scenario.post_fault_equilibrium();
+  if (const auto* gfl = dynamic_cast<const GflSystem*>(&post))
+    return taylor_n(taylor_gfl(gfl->stage(), sep[0], order));
+  if (const auto* file = dynamic_cast<const ExpressionSystem*>(&post))
+    return taylor_n(*file, sep, order);
+  throw Error(fmt::format(
+      "atrm: system {} offers no Taylor data of its dynamics (the built-in GFL model's or a "
+      "model file's)",
+      post.name()));
+}
+
 // The start forms of `options` as n(n+1)/2 finite numbers forming a positive definite form; the
 // built-in's sound start has its own Q.
 void check_start_forms(const AtrmOptions& options, const char* where, int n, bool builtin) {
@@ -505,10 +521,10 @@ CriticalLevelOptions AtrmOptions::cheap_level_options() {
   return o;
 }
 
-const std::vector<int>& AtrmOptions::degrees_for(const AtrmModel& model) const {
+const std::vector<int>& AtrmOptions::degrees_for(const FaultScenario& scenario) const {
   if (!degrees.empty()) return degrees;
-  return std::holds_alternative<std::reference_wrapper<const GflModel>>(model) ? kBuiltinDegrees
-                                                                               : kModelDegrees;
+  return dynamic_cast<const GflSystem*>(&scenario.stage(Stage::kPostFault)) ? kBuiltinDegrees
+                                                                            : kModelDegrees;
 }
 
 void AtrmOptions::validate(const char* where) const {
@@ -536,25 +552,15 @@ const AtrmExpansion& AtrmResult::reported() const {
   return best ? expansions[*best] : expansions.back();
 }
 
-AtrmResult atrm(const AtrmModel& model, const AtrmOptions& options) {
-  const auto* gfl = std::get_if<std::reference_wrapper<const GflModel>>(&model);
-  const auto* file = std::get_if<std::reference_wrapper<const ModelFile>>(&model);
-  check_start_forms(options, "atrm", gfl ? 2 : file->get().dimension(), gfl);  // first: its size
+AtrmResult atrm(const FaultScenario& scenario, const AtrmOptions& options) {
+  const System& post = scenario.stage(Stage::kPostFault);
+  const auto* gfl = dynamic_cast<const GflSystem*>(&post);
+  check_start_forms(options, "atrm", post.dimension(), gfl);  // first: its size
   options.validate("atrm");
-  const std::vector<int>& degrees = options.degrees_for(model);
+  const std::vector<int>& degrees = options.degrees_for(scenario);
   const TaylorOptions order{std::max(1, degrees.back() - 1)};
-  if (gfl) {
-    const GflModel& m = *gfl;
-    const FaultScenario scenario = gfl_scenario(m);
-    return run_atrm(scenario, true, post_fault_field(m),
-                    taylor_n(taylor_gfl(m.stage(Stage::kPostFault), m.sep_delta(), order)), degrees,
-                    options);
-  }
-  const FaultScenario& scenario = file->get().scenario();
-  return run_atrm(
-      scenario, false,
-      shifted_field(scenario.stage(Stage::kPostFault), scenario.post_fault_equilibrium()),
-      file->get().taylor(order), degrees, options);
+  return run_atrm(scenario, gfl, post_fault_field(scenario), taylor_of(scenario, order), degrees,
+                  options);
 }
 
 }  // namespace lyapkit

@@ -4,31 +4,26 @@
 // {V_t ≤ k0} (a check on rays: *sampled*, not proved), over a list of degrees (eq. (17)). The
 // result is the sampled expansion with the largest eCCT; the interval prover
 // (solvers/certify/) then decides its region {V ≤ k0}: *certified* is the prover's word only.
-// The built-in GFL converter runs the 2-state kernel (solvers/methods/atrm_2d_internal.h: rays in
-// its box, the paper's level-curve reading of t_s for a start that is not a Lyapunov function,
-// the adaptive level, areas); a model file the n-state steps, with the coverage of its simulated
-// reference domain.
+// ATRM runs on a fault scenario's post-fault SEP, with the Taylor data of its right-hand side: the
+// built-in GFL converter's stages (GflSystem: the closed form, and the 2-state kernel of
+// solvers/methods/atrm_2d_internal.h: rays in its box, the paper's level-curve reading of t_s for
+// a start that is not a Lyapunov function, the adaptive level, areas, its real CCT) or a model
+// file's (ExpressionSystem: its symbolic right-hand side; directions in V0's metric, the coverage
+// of its simulated reference domain).
 #pragma once
 
-#include <functional>
 #include <optional>
 #include <string>
-#include <variant>
 #include <vector>
 
-#include "lib/gfl/model.h"
 #include "lib/poly/polynomial_n.h"
+#include "lib/system.h"
 #include "solvers/certify/certify.h"
 #include "solvers/domain/reference_domain_n.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
-#include "symbolic/model/model_file.h"
 
 namespace lyapkit {
-
-// What ATRM runs on: the built-in GFL converter or a model file's post-fault SEP.
-using AtrmModel =
-    std::variant<std::reference_wrapper<const GflModel>, std::reference_wrapper<const ModelFile>>;
 
 // The t_s search of one expansion (paper §IV.D): steps t_first·growth^k while V_t passes its
 // level check, then bisection of the first failure to t_tol. All in s of reversed time.
@@ -78,8 +73,8 @@ struct AtrmOptions : AtrmTimeSearch {
 
   static CriticalLevelOptions cheap_box_level_options();
   static CriticalLevelOptions cheap_level_options();
-  // The degrees of a run on `model`: degrees, or the model's default when empty.
-  const std::vector<int>& degrees_for(const AtrmModel& model) const;
+  // The degrees of a run on `scenario`: degrees, or the model's default when empty.
+  const std::vector<int>& degrees_for(const FaultScenario& scenario) const;
 
   // Throws Error("WHERE: FIELD ...") for degrees not non-decreasing in 2..30, a v0 without k0,
   // k0 not a finite number > 0, margin outside (0, 1) or given with k0, a bad t_s search
@@ -166,7 +161,8 @@ struct AtrmResult {
 // definite, a sound start whose level cannot be verified or with k0 at or above it, a start
 // region {V0 ≤ k0} beyond the level search's box or radius or below its resolution, the closed
 // form's errors (A not Hurwitz, an L_m with a repeated eigenvalue), and for a result that is not
-// finite (naming the quantity: inputs whose scale overflows double).
-AtrmResult atrm(const AtrmModel& model, const AtrmOptions& options = {});
+// finite (naming the quantity: inputs whose scale overflows double), and for a post-fault stage
+// without Taylor data (neither the built-in's nor a model file's).
+AtrmResult atrm(const FaultScenario& scenario, const AtrmOptions& options = {});
 
 }  // namespace lyapkit

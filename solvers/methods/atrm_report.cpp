@@ -6,6 +6,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable.h"
 #include "solvers/methods/atrm_2d_internal.h"
 #include "solvers/report_json_internal.h"
@@ -14,6 +15,14 @@
 namespace lyapkit {
 
 namespace {
+
+bool is_builtin(const FaultScenario& scenario) {
+  return dynamic_cast<const GflSystem*>(&scenario.stage(Stage::kPostFault)) != nullptr;
+}
+
+double rf_ohm(const FaultScenario& scenario) {
+  return scenario.stage(Stage::kPostFault).value_of("Rf_ohm");
+}
 
 nlohmann::json number(const std::optional<double>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
@@ -120,8 +129,8 @@ nlohmann::json builtin_row(const AtrmResult& r, const AtrmExpansion& x) {
 }
 
 // Where the start is not a Lyapunov function: V̇0 ≥ 0 arcs of {V0 = k0}.
-std::vector<internal::PositiveArc> start_arcs(const AtrmResult& r, const GflModel& model) {
-  return internal::positive_vdot_arcs(dense2(r.V0, "atrm"), r.k0, post_fault_field(model));
+std::vector<internal::PositiveArc> start_arcs(const AtrmResult& r, const FaultScenario& scenario) {
+  return internal::positive_vdot_arcs(dense2(r.V0, "atrm"), r.k0, post_fault_field(scenario));
 }
 
 nlohmann::json arcs_json(const std::vector<internal::PositiveArc>& arcs) {
@@ -135,13 +144,13 @@ nlohmann::json arcs_json(const std::vector<internal::PositiveArc>& arcs) {
   return j;
 }
 
-std::string builtin_json(const AtrmResult& r, const GflModel& model, double seconds) {
+std::string builtin_json(const AtrmResult& r, const FaultScenario& scenario, double seconds) {
   const AtrmExpansion& shown = r.reported();
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& x : r.expansions) rows.push_back(builtin_row(r, x));
   nlohmann::json coefficients = nlohmann::json::array();
   for (const auto& t : dense2(shown.V, "atrm").terms()) coefficients.push_back({t.i, t.j, t.value});
-  nlohmann::json j = {{"rf_ohm", model.params().Rf_ohm},
+  nlohmann::json j = {{"rf_ohm", rf_ohm(scenario)},
                       {"v0", {r.V0.at({2, 0}), r.V0.at({1, 1}), r.V0.at({0, 2})}},
                       {"level", shown.level},
                       {"area", number(shown.area)},
@@ -155,7 +164,7 @@ std::string builtin_json(const AtrmResult& r, const GflModel& model, double seco
                       {"conservative", r.conservative},
                       {"expansions", rows},
                       {"message", r.message},
-                      {"start_vdot_positive_arcs", arcs_json(start_arcs(r, model))},
+                      {"start_vdot_positive_arcs", arcs_json(start_arcs(r, scenario))},
                       {"coefficients", coefficients},
                       {"seconds", seconds}};
   j.update(run_fields(r));
@@ -187,16 +196,16 @@ void builtin_expansion_lines(std::string& out, const AtrmResult& r) {
   }
 }
 
-std::string builtin_report(const AtrmResult& r, const GflModel& model, double seconds) {
+std::string builtin_report(const AtrmResult& r, const FaultScenario& scenario, double seconds) {
   std::string out = fmt::format(
       "ATRM, V0 = {:.6g} x1^2 {:+.6g} x1 x2 {:+.6g} x2^2, k0 = {:.6g}{}, R_f = {:g} ohm\n",
       r.V0.at({2, 0}), r.V0.at({1, 1}), r.V0.at({0, 2}), r.k0,
       r.sound_start ? fmt::format(" (sound start, its sampled level {:.6g})", *r.start_level)
                     : std::string(" (not a Lyapunov start)"),
-      model.params().Rf_ohm);
+      rf_ohm(scenario));
   const auto o = std::back_inserter(out);
   builtin_expansion_lines(out, r);
-  for (const auto& a : start_arcs(r, model))
+  for (const auto& a : start_arcs(r, scenario))
     fmt::format_to(o,
                    "V0dot >= 0 on {{V0 = k0}} from ({:.4f} rad, {:.4f} rad/s) to ({:.4f} rad, "
                    "{:.4f} rad/s), max {:.4g} at ({:.4f} rad, {:.4f} rad/s)\n",
@@ -210,16 +219,17 @@ std::string builtin_report(const AtrmResult& r, const GflModel& model, double se
   return out;
 }
 
-std::string model_json(const AtrmResult& r, const ModelFile& model, double seconds) {
-  const bool fault = model.scenario().has_fault();
+std::string model_json(const AtrmResult& r, const FaultScenario& scenario, const std::string& model,
+                       double seconds) {
+  const bool fault = scenario.has_fault();
   const std::optional<EcctResult>& e = r.ecct;
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& x : r.expansions) rows.push_back(expansion_row(x));
   nlohmann::json terms = nlohmann::json::array();
   for (const auto& t : r.reported().V.terms()) terms.push_back({t.alpha, t.value});
   nlohmann::json j = {
-      {"model", model.name()},
-      {"sep", vector_json(model.scenario().post_fault_equilibrium())},
+      {"model", model},
+      {"sep", vector_json(scenario.post_fault_equilibrium())},
       {"v0", r.V0.part(2)},
       {"level", r.k0},
       {"check_c", number(r.reported().check.c)},
@@ -246,19 +256,19 @@ std::string model_json(const AtrmResult& r, const ModelFile& model, double secon
       {"coefficients", terms},
       {"seconds", seconds}};
   j.update(run_fields(r));
-  add_state_fields(j, model.scenario().stage(Stage::kPostFault).states());
+  add_state_fields(j, scenario.stage(Stage::kPostFault).states());
   return internal::json_text(j);
 }
 
 // A model file's first line: its states and the start.
-std::string model_title(const AtrmResult& r, const ModelFile& model) {
-  const auto& states = model.scenario().stage(Stage::kPostFault).states();
+std::string model_title(const AtrmResult& r, const FaultScenario& scenario,
+                        const std::string& model) {
+  const auto& states = scenario.stage(Stage::kPostFault).states();
   const std::string state_text = state_list_text(states);
-  return fmt::format("ATRM of model {} ({} states: {}), k0 = {:.6g}{}\n", model.name(),
-                     states.size(), state_text, r.k0,
-                     r.sound_start
-                         ? fmt::format(" (below the start's sampled level {:.6g})", *r.start_level)
-                         : std::string(" (not a sampled Lyapunov start)"));
+  return fmt::format(
+      "ATRM of model {} ({} states: {}), k0 = {:.6g}{}\n", model, states.size(), state_text, r.k0,
+      r.sound_start ? fmt::format(" (below the start's sampled level {:.6g})", *r.start_level)
+                    : std::string(" (not a sampled Lyapunov start)"));
 }
 
 void model_expansion_lines(std::string& out, const AtrmResult& r) {
@@ -277,8 +287,9 @@ void model_expansion_lines(std::string& out, const AtrmResult& r) {
   }
 }
 
-std::string model_report(const AtrmResult& r, const ModelFile& model, double seconds) {
-  std::string out = model_title(r, model);
+std::string model_report(const AtrmResult& r, const FaultScenario& scenario,
+                         const std::string& model, double seconds) {
+  std::string out = model_title(r, scenario, model);
   const auto o = std::back_inserter(out);
   model_expansion_lines(out, r);
   out += result_line(r);
@@ -298,7 +309,7 @@ std::string model_report(const AtrmResult& r, const ModelFile& model, double sec
                    e->error ? fmt::format("{:+.3f}", 100 * *e->error) : "-");
     fmt::format_to(o, "              {}\n", e->message);
   }
-  const bool fault = model.scenario().has_fault();
+  const bool fault = scenario.has_fault();
   fmt::format_to(o, "conservative  {}\n",
                  !fault           ? "- (the model has no [fault] stage: no CCT)"
                  : r.conservative ? "yes"
@@ -310,16 +321,16 @@ std::string model_report(const AtrmResult& r, const ModelFile& model, double sec
 
 }  // namespace
 
-std::string to_json(const AtrmResult& r, const AtrmModel& model, double seconds) {
-  if (const auto* gfl = std::get_if<std::reference_wrapper<const GflModel>>(&model))
-    return builtin_json(r, *gfl, seconds);
-  return model_json(r, std::get<std::reference_wrapper<const ModelFile>>(model), seconds);
+std::string to_json(const AtrmResult& r, const FaultScenario& scenario, const std::string& model,
+                    double seconds) {
+  return is_builtin(scenario) ? builtin_json(r, scenario, seconds)
+                              : model_json(r, scenario, model, seconds);
 }
 
-std::string report(const AtrmResult& r, const AtrmModel& model, double seconds) {
-  if (const auto* gfl = std::get_if<std::reference_wrapper<const GflModel>>(&model))
-    return builtin_report(r, *gfl, seconds);
-  return model_report(r, std::get<std::reference_wrapper<const ModelFile>>(model), seconds);
+std::string report(const AtrmResult& r, const FaultScenario& scenario, const std::string& model,
+                   double seconds) {
+  return is_builtin(scenario) ? builtin_report(r, scenario, seconds)
+                              : model_report(r, scenario, model, seconds);
 }
 
 }  // namespace lyapkit

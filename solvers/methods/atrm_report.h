@@ -1,6 +1,6 @@
-// What `lyapkit atrm` prints (SPEC §4, §8): an ATRM run (solvers/methods/atrm.h) of the built-in
-// GFL or of a model file, as one JSON object or as the command's lines. The run's wall time is the
-// caller's (`seconds`).
+// What `lyapkit atrm` prints (SPEC §4, §8): an ATRM run (solvers/methods/atrm.h) on `scenario`,
+// the built-in GFL's or a model file's (named `model`), as one JSON object or as the command's
+// lines. The run's wall time is the caller's (`seconds`).
 #pragma once
 
 #include <string>
@@ -16,7 +16,9 @@ namespace lyapkit {
 // coefficients are [i, j, value]. A model file adds model, states, units, sep, check_c,
 // level_sampled, coverage, coverage_note, reference (conservative null without a [fault] stage);
 // coefficients are [alpha, value].
-std::string to_json(const AtrmResult& r, const AtrmModel& model, double seconds);
-std::string report(const AtrmResult& r, const AtrmModel& model, double seconds);
+std::string to_json(const AtrmResult& r, const FaultScenario& scenario, const std::string& model,
+                    double seconds);
+std::string report(const AtrmResult& r, const FaultScenario& scenario, const std::string& model,
+                   double seconds);
 
 }  // namespace lyapkit

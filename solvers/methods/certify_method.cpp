@@ -65,7 +65,7 @@ CertifiedCandidate certify_atrm(const GflModel& model, AtrmOptions atrm,
   options.validate("certify");
   atrm.estimate_cct = false;
   atrm.certify = false;  // proved below, with `options`
-  const AtrmResult r = lyapkit::atrm(model, atrm);
+  const AtrmResult r = lyapkit::atrm(gfl_scenario(model), atrm);
   const AtrmExpansion& shown = r.reported();
   CertifiedCandidate out;
   out.V = dense2(shown.V, "certify");

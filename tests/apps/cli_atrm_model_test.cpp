@@ -8,6 +8,7 @@
 #include <string>
 
 #include "solvers/methods/atrm.h"
+#include "symbolic/model/model_file.h"
 #include "tests/apps/cli_runner.h"
 
 namespace lyapkit {
@@ -56,7 +57,7 @@ TEST(CliAtrmModel, ThreeStatePllWithFilterIsSampledAndDecided) {
   o.estimate_cct = false;  // k0 and the reported expansion do not depend on the eCCT or the proof
   o.certify = false;
   const ModelFile model = ModelFile::load(lpf);
-  const AtrmResult r = atrm(model, o);
+  const AtrmResult r = atrm(model.scenario(), o);
   EXPECT_EQ(j.at("k0").get<double>(), r.k0);
   EXPECT_EQ(j.at("degree").get<int>(), r.reported().degree);
 }

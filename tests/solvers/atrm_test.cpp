@@ -17,6 +17,7 @@
 #include <string>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
 #include "lib/poly/two_variable.h"
@@ -24,6 +25,7 @@
 #include "solvers/flow/cct.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/atrm_2d_internal.h"
+#include "symbolic/model/model_file.h"
 #include "tests/expect_error.h"
 #include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"
@@ -41,7 +43,7 @@ constexpr double kPaperAtrmError = 0.08;
 TEST(Atrm, SoundDefaultIsCertifiedAndConservativeForEveryFaultResistance) {
   for (double rf : {3.0, 1.0, 0.5, 0.1}) {
     const GflModel model = model_with_rf(rf);
-    const AtrmResult r = atrm(model);
+    const AtrmResult r = atrm(gfl_scenario(model));
     const double cct = *real_cct(gfl_scenario(model)).cct;  // independent of atrm's own CCT
     ASSERT_TRUE(r.sound_start);
     ASSERT_TRUE(r.sampled) << "R_f " << rf;
@@ -63,7 +65,7 @@ TEST(Atrm, EveryExpansionIsConservativeAndNoWorseThanTheOneBefore) {
   AtrmOptions o;
   o.degrees = {4, 8, 12};
   o.certify = false;  // the expansions' sampled checks are the subject
-  const AtrmResult r = atrm(model, o);
+  const AtrmResult r = atrm(gfl_scenario(model), o);
   const double cct = *real_cct(gfl_scenario(model)).cct;
   ASSERT_EQ(r.expansions.size(), 3u);
   EXPECT_FALSE(r.certificate);
@@ -87,7 +89,7 @@ TEST(Atrm, TsIsWhereTheLevelCheckFirstFails) {
   AtrmOptions o;
   o.degrees = {6};
   o.certify = false;
-  const AtrmResult r = atrm(model, o);
+  const AtrmResult r = atrm(gfl_scenario(model), o);
   const AtrmExpansion& x = r.expansions[0];
   ASSERT_TRUE(x.t_s_found);
   EXPECT_LE(x.t_s - x.t_used, o.t_tol);
@@ -103,7 +105,7 @@ TEST(Atrm, PaperStartRunsButIsReportedUncertified) {
   o.v0 = {1.0, 0.0, 0.01};
   o.k0 = 0.8;
   o.degrees = {4, 8, 12};
-  const AtrmResult r = atrm(model, o);
+  const AtrmResult r = atrm(gfl_scenario(model), o);
   EXPECT_FALSE(r.sound_start);
   EXPECT_FALSE(r.sampled);
   EXPECT_FALSE(r.certified);
@@ -189,11 +191,11 @@ TEST(Atrm, ReportsTheBestSampledExpansionWhenLaterOnesCannotGrow) {
   AtrmOptions up_to_10;
   up_to_10.degrees = {6, 10};
   up_to_10.certify = false;
-  const AtrmResult ten = atrm(model, up_to_10);
+  const AtrmResult ten = atrm(gfl_scenario(model), up_to_10);
   ASSERT_TRUE(ten.expansions.back().sampled);
   const double ecct10 = *ten.expansions.back().ecct;
 
-  const AtrmResult r = atrm(model);
+  const AtrmResult r = atrm(gfl_scenario(model));
   ASSERT_TRUE(r.sampled);
   EXPECT_TRUE(r.certified) << r.certificate->proof.message;
   ASSERT_TRUE(r.best);
@@ -226,7 +228,7 @@ TEST(Atrm, AnExpansionThatCannotGrowKeepsItsStartExactly) {
   o.degrees = {6, 10, 14};
   o.estimate_cct = false;
   o.certify = false;
-  const AtrmResult r = atrm(model, o);
+  const AtrmResult r = atrm(gfl_scenario(model), o);
   const AtrmExpansion &ten = r.expansions[1], &fourteen = r.expansions[2];
   ASSERT_EQ(fourteen.t_used, 0.0);
   for (int i = 0; i <= 14; ++i)
@@ -239,7 +241,7 @@ TEST(Atrm, AnExpansionThatCannotGrowKeepsItsStartExactly) {
 // against the real CCT simulated here.
 TEST(Atrm, Kp5RegionIsCertifiedByTheProver) {
   const GflModel model = table_vi_with(&Params::Kp, 5.0);
-  const AtrmResult r = atrm(model);
+  const AtrmResult r = atrm(gfl_scenario(model));
   ASSERT_TRUE(r.sampled);
   ASSERT_TRUE(r.certificate);
   EXPECT_EQ(r.certificate->decision, CertifyDecision::kCertified) << r.certificate->proof.message;
@@ -257,7 +259,7 @@ TEST(Atrm, RefusesALevelAtOrAboveTheStartFunctionsCriticalLevel) {
   o.k0 = 50.0;
   o.degrees = {4};
   try {
-    atrm(model, o);
+    atrm(gfl_scenario(model), o);
     FAIL() << "k0 above the start's level accepted";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("critical level"), std::string::npos) << e.what();
@@ -267,19 +269,19 @@ TEST(Atrm, RefusesALevelAtOrAboveTheStartFunctionsCriticalLevel) {
 TEST(Atrm, RejectsBadOptions) {
   const GflModel model = model_with_rf(1.0);
   // No degrees: the built-in's default expansions.
-  EXPECT_EQ(AtrmOptions{}.degrees_for(model), AtrmOptions::kBuiltinDegrees);
+  EXPECT_EQ(AtrmOptions{}.degrees_for(gfl_scenario(model)), AtrmOptions::kBuiltinDegrees);
   AtrmOptions o;
   o.degrees = {8, 4};
-  EXPECT_THROW(atrm(model, o), Error);
+  EXPECT_THROW(atrm(gfl_scenario(model), o), Error);
   o.degrees = {1};
-  EXPECT_THROW(atrm(model, o), Error);
+  EXPECT_THROW(atrm(gfl_scenario(model), o), Error);
   o.degrees = {4};
   o.v0 = {1.0, 0.0, -1.0};
   o.k0 = 0.8;
-  EXPECT_THROW(atrm(model, o), Error);
+  EXPECT_THROW(atrm(gfl_scenario(model), o), Error);
   o.v0 = {1.0, 0.0, 0.01};
   o.k0.reset();
-  EXPECT_THROW(atrm(model, o), Error);
+  EXPECT_THROW(atrm(gfl_scenario(model), o), Error);
 }
 
 TEST(Atrm, RefusesNonFiniteInputsNamingTheField) {
@@ -297,7 +299,7 @@ TEST(Atrm, RefusesNonFiniteInputsNamingTheField) {
     o.v0 = {c.v0.begin(), c.v0.end()};
     o.k0 = c.k0;
     try {
-      atrm(model, o);
+      atrm(gfl_scenario(model), o);
       ADD_FAILURE() << "accepted v0 " << c.v0[0] << "," << c.v0[1] << "," << c.v0[2];
     } catch (const Error& e) {
       EXPECT_NE(std::string(e.what()).find(std::string("atrm: ") + c.field), std::string::npos)
@@ -393,7 +395,7 @@ AtrmOptions fast_options() {
 
 TEST(AtrmModelFile, ThreeStateRegionIsALyapunovRegionWhosePointsSettle) {
   const ModelFile model = load("gfl_pll_lpf");
-  const AtrmResult r = atrm(model, fast_options());
+  const AtrmResult r = atrm(model.scenario(), fast_options());
   ASSERT_TRUE(r.sampled) << r.reported().reason;
   EXPECT_TRUE(r.sound_start);
   const AtrmExpansion& x = r.reported();
@@ -416,7 +418,7 @@ TEST(AtrmModelFile, ThreeStateRegionIsALyapunovRegionWhosePointsSettle) {
 
 TEST(AtrmModelFile, FirstExpansionIsTheStartComposedWithTheFlow) {
   const ModelFile model = load("gfl_pll_lpf");
-  const AtrmResult r = atrm(model, fast_options());
+  const AtrmResult r = atrm(model.scenario(), fast_options());
   const AtrmExpansion& first = r.expansions.front();
   ASSERT_GT(first.t_used, 0.0);
   const State sep = model.scenario().post_fault_equilibrium();
@@ -440,7 +442,7 @@ TEST(AtrmModelFile, ThreeStateEcctIsBelowTheCctByOwnSimulation) {
   const ModelFile model = load("gfl_pll_lpf");
   AtrmOptions o = fast_options();
   o.reference.count = 200;
-  const AtrmResult a = atrm(model, o);
+  const AtrmResult a = atrm(model.scenario(), o);
   ASSERT_TRUE(a.ecct && a.ecct->ecct && a.ecct->cct);
   EXPECT_TRUE(a.sampled);
   expect_proved_verdicts(a);
@@ -457,7 +459,7 @@ TEST(AtrmModelFile, SmibEcctIsBelowTheCctByOwnSimulation) {
   const ModelFile model = load("smib");
   AtrmOptions o = fast_options();
   o.reference.count = 200;
-  const AtrmResult a = atrm(model, o);
+  const AtrmResult a = atrm(model.scenario(), o);
   ASSERT_TRUE(a.sampled) << a.reported().reason;
   ASSERT_TRUE(a.ecct && a.ecct->ecct && a.ecct->cct);
   expect_proved_verdicts(a);
@@ -473,12 +475,12 @@ TEST(AtrmModelFile, SmibEcctIsBelowTheCctByOwnSimulation) {
 TEST(AtrmModelFile, RejectsInvalidOptions) {
   const ModelFile model = load("smib");
   // No degrees: the model file's default expansions.
-  EXPECT_EQ(AtrmOptions{}.degrees_for(model), AtrmOptions::kModelDegrees);
+  EXPECT_EQ(AtrmOptions{}.degrees_for(model.scenario()), AtrmOptions::kModelDegrees);
   const auto refused = [&](const std::function<void(AtrmOptions&)>& change,
                            const std::string& what) {
     AtrmOptions o = fast_options();
     change(o);
-    test::expect_error([&] { atrm(model, o); }, what);
+    test::expect_error([&] { atrm(model.scenario(), o); }, what);
   };
   refused([](AtrmOptions& o) { o.degrees = {6, 4}; }, "must not decrease");
   refused([](AtrmOptions& o) { o.degrees = {31}; }, "degrees must be 2..30");

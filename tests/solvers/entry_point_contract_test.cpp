@@ -297,7 +297,7 @@ TEST(EntryPointContract, Atrm) {
     return [set](double v) {
       AtrmOptions o;
       set(o, v);
-      atrm(model(), o);
+      atrm(gfl_scenario(model()), o);
     };
   };
   rejects("atrm: degrees", with([](auto& o, double v) { o.degrees = {int(v)}; }), kInts);
@@ -325,7 +325,7 @@ TEST(EntryPointContract, AtrmModelFile) {
     return [set](double v) {
       AtrmOptions o;
       set(o, v);
-      atrm(smib, o);
+      atrm(smib.scenario(), o);
     };
   };
   rejects("atrm: degrees", with([](auto& o, double v) { o.degrees = {int(v)}; }), kInts);

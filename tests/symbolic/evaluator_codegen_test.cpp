@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
 #include "lib/poly/two_variable.h"
@@ -219,7 +220,7 @@ struct Atrm22 {
     const GflModel model{Params{}};
     AtrmOptions o;
     o.estimate_cct = false;
-    const AtrmResult r = atrm(model, o);
+    const AtrmResult r = atrm(gfl_scenario(model), o);
     spec = gfl_evaluator_spec(r.expansions.back().V, r.expansions.back().level,
                               model.sep_delta());
     spec.name = "lka";
