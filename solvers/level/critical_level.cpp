@@ -8,6 +8,7 @@
 
 #include "lib/enum_names.h"
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable.h"
 #include "solvers/level/critical_level_internal.h"
 
@@ -26,6 +27,23 @@ Polynomial2 box_polynomial(const PolynomialN& V, const char* where) {
 void require_box(const CriticalLevelOptions& options, const char* where) {
   if (options.geometry != LevelRays::kBox)
     throw Error(fmt::format("{}: geometry must be box rays (a ray angle θ of the box)", where));
+}
+
+// A GFL stage in δ − sep, with its batch form.
+VectorField swing_field(const StageModel& stage, double sep) {
+  auto point = [stage, sep](const Eigen::VectorXd& x) {
+    return Eigen::VectorXd(stage.rhs(Eigen::Vector2d(x[0] + sep, x[1])));
+  };
+  auto batch = [stage, sep](int n, const double* x, double* dx) {
+    constexpr int kChunk = 64;
+    double delta[kChunk];
+    for (int k0 = 0; k0 < n; k0 += kChunk) {
+      const int m = std::min(kChunk, n - k0);
+      for (int k = 0; k < m; ++k) delta[k] = x[k0 + k] + sep;
+      stage.rhs_batch(m, delta, x + n + k0, dx + k0, dx + n + k0);
+    }
+  };
+  return VectorField(point, batch);
 }
 
 }  // namespace
@@ -71,21 +89,14 @@ void minimise(const LocalSearch& search, std::vector<double>& x) {
 }  // namespace internal
 
 VectorField post_fault_field(const GflModel& model) {
-  const StageModel stage = model.stage(Stage::kPostFault);
-  const double sep = model.sep_delta();
-  auto point = [stage, sep](const Eigen::VectorXd& x) {
-    return Eigen::VectorXd(stage.rhs(Eigen::Vector2d(x[0] + sep, x[1])));
-  };
-  auto batch = [stage, sep](int n, const double* x, double* dx) {
-    constexpr int kChunk = 64;
-    double delta[kChunk];
-    for (int k0 = 0; k0 < n; k0 += kChunk) {
-      const int m = std::min(kChunk, n - k0);
-      for (int k = 0; k < m; ++k) delta[k] = x[k0 + k] + sep;
-      stage.rhs_batch(m, delta, x + n + k0, dx + k0, dx + n + k0);
-    }
-  };
-  return VectorField(point, batch);
+  return swing_field(model.stage(Stage::kPostFault), model.sep_delta());
+}
+
+VectorField post_fault_field(const FaultScenario& scenario) {
+  const System& post = scenario.stage(Stage::kPostFault);
+  if (const auto* gfl = dynamic_cast<const GflSystem*>(&post))
+    return swing_field(gfl->stage(), scenario.post_fault_equilibrium()[0]);
+  return shifted_field(post, scenario.post_fault_equilibrium());
 }
 
 VectorField shifted_field(const System& system, const Eigen::VectorXd& equilibrium) {
