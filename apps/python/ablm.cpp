@@ -46,8 +46,6 @@ Result ablm_command(const std::string& approx, const std::optional<double>& rf,
 }  // namespace
 
 void bind_ablm(py::module_& m) {
-  using py::arg;
-  const py::none none;
   py::class_<AblmFunction>(m, "AblmFunction",
                            "An ABLM V(x1, x2) (eq. (5) with (7) or (8)) in shifted coordinates "
                            "x1 = delta - delta_s (rad), x2 = omega (rad/s).")
@@ -63,8 +61,8 @@ void bind_ablm(py::module_& m) {
           },
           arg("x1"), arg("x2"), "V at (x1, x2); broadcasts over NumPy arrays (C++)")
       .def_property_readonly("critical_level", &AblmFunction::critical_level);
-  m.def("ablm", &ablm_command, py::kw_only(), arg("approx") = "ray", arg("rf") = none,
-        arg("params") = none, arg("t_max") = none,
+  m.def("ablm", &ablm_command, py::kw_only(), arg("approx") = "ray", none("rf"), none("params"),
+        none("t_max"),
         "ABLM V, level and eCCT (`lyapkit ablm`; t_max as zubov's); never conservative. V is "
         "callable; violations "
         "holds every sampled point of {V < c} with dV/dt > 0 as rows (x1, x2, dV/dt).");

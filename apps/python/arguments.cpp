@@ -60,6 +60,10 @@ py::dict json_dict(const std::string& text) {
   return py::module_::import("json").attr("loads")(text);
 }
 
+py::array_t<double> table(py::handle rows, int columns) {
+  return py::module_::import("numpy").attr("asarray")(rows, "float").attr("reshape")(-1, columns);
+}
+
 ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,
                                    const std::string& form, const std::string& arithmetic, int rays,
                                    const char* where) {

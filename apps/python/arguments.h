@@ -21,6 +21,10 @@
 namespace lyapkit::python {
 
 namespace py = pybind11;
+using py::arg;
+
+// A keyword argument of a binding whose default None means "not given".
+inline py::arg_v none(const char* name) { return arg(name) = py::none(); }
 
 using OptionalParams = std::optional<Params>;
 
@@ -46,6 +50,8 @@ py::array_t<double> region_table(const Polynomial2& V, double c, double sep_delt
 
 // A library to_json text as a dict (Python's json).
 py::dict json_dict(const std::string& text);
+// A JSON list of rows of `columns` numbers as an (n, columns) float array (n may be 0).
+py::array_t<double> table(py::handle rows, int columns);
 
 // The built-in's Zubov options as the CLI reads them; throws Error with the CLI's messages.
 ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,

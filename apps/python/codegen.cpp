@@ -28,15 +28,27 @@ CodegenOptions codegen_options(const std::string& lang, const std::string& preci
   return options;
 }
 
-// `codegen --method zubov --model FILE`: the header for the model's states, as text (also
-// written to `out` when given).
+// The header of `spec` named `name`, its region proved unless `uncertified`, as text (also
+// written to `out` when given). `Model`: GflModel or ModelFile.
+template <class Model>
+std::string header(const Model& model, EvaluatorSpec spec, const std::string& name,
+                   const CodegenOptions& options, const std::optional<std::string>& out,
+                   bool uncertified) {
+  spec.name = name;
+  if (!uncertified) {
+    py::gil_scoped_release release;
+    certify_evaluator(model, spec);
+  }
+  if (out) write_evaluator(*out, spec, options);
+  return generate_evaluator(spec, options);
+}
+
+// `codegen --method zubov --model FILE`: the header for the model's states.
 std::string codegen_model_command(const ModelFile& model, const std::optional<int>& degree,
                                   const std::optional<std::vector<double>>& phi,
-                                  const std::string& lang, const std::string& precision,
-                                  const std::string& name, const std::string& arithmetic,
+                                  const CodegenOptions& options, const std::string& name,
+                                  const std::string& arithmetic,
                                   const std::optional<std::string>& out, bool uncertified) {
-  const CodegenOptions options = codegen_options(lang, precision, "horner2");
-  validate_evaluator_name(name);
   if (!uncertified && model.dimension() > kMaxCertifyStates)
     throw Error(fmt::format(
         "codegen: model {} has {} states; the interval proof covers n <= {}, so there is no "
@@ -49,11 +61,8 @@ std::string codegen_model_command(const ModelFile& model, const std::optional<in
   {
     py::gil_scoped_release release;
     spec.emplace(zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "codegen"), o));
-    if (!uncertified) certify_evaluator(model, *spec);
   }
-  spec->name = name;
-  if (out) write_evaluator(*out, *spec, options);
-  return generate_evaluator(*spec, options);
+  return header(model, *spec, name, options, out, uncertified);
 }
 
 // `codegen --method zubov`: the evaluator header (SPEC §7) as text, also written to `out`
@@ -73,18 +82,17 @@ std::string codegen_command(const ModelFile* file, const std::optional<int>& deg
                         {"scheme", scheme_given.has_value()},
                         {"wrap", wrap_given.has_value()},
                         {"rays", rays_given.has_value()}});
-    return codegen_model_command(*file, degree_given, phi_given, lang, precision, name, arithmetic,
-                                 out, uncertified);
+    const CodegenOptions options = codegen_options(lang, precision, "horner2");
+    validate_evaluator_name(name);
+    return codegen_model_command(*file, degree_given, phi_given, options, name, arithmetic, out,
+                                 uncertified);
   }
-  const int degree = degree_given.value_or(ZubovLyapunovOptions{}.degree);
-  const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
-  const std::string scheme = scheme_given.value_or("horner2");
-  const bool wrap = wrap_given.value_or(true);
-  const int rays = rays_given.value_or(ZubovLyapunovOptions{}.rays);
   const Params p = with_rf(params, rf, "codegen");
-  const CodegenOptions options = codegen_options(lang, precision, scheme);
+  const CodegenOptions options = codegen_options(lang, precision, scheme_given.value_or("horner2"));
   validate_evaluator_name(name);
-  const ZubovLyapunovOptions o = zubov_options(degree, phi, "v", arithmetic, rays, "codegen");
+  const ZubovLyapunovOptions o = zubov_options(
+      degree_given.value_or(ZubovLyapunovOptions{}.degree), phi_given.value_or(gfl_default_phi()),
+      "v", arithmetic, rays_given.value_or(ZubovLyapunovOptions{}.rays), "codegen");
   const GflModel model(p);
   std::optional<ZubovLyapunov> build;
   {
@@ -92,26 +100,18 @@ std::string codegen_command(const ModelFile* file, const std::optional<int>& deg
     build.emplace(build_zubov_lyapunov(model, o, "codegen"));
   }
   EvaluatorSpec spec = zubov_evaluator_spec(model, *build, o);
-  spec.name = name;
-  if (!wrap) spec.states[0].period.reset();
-  if (!uncertified) {
-    py::gil_scoped_release release;
-    certify_evaluator(model, spec);
-  }
-  if (out) write_evaluator(*out, spec, options);
-  return generate_evaluator(spec, options);
+  if (!wrap_given.value_or(true)) spec.states[0].period.reset();
+  return header(model, spec, name, options, out, uncertified);
 }
 
 }  // namespace
 
 void bind_codegen(py::module_& m) {
-  using py::arg;
-  const py::none none;
-  m.def("codegen", &codegen_command, py::kw_only(), arg("model") = none, arg("degree") = none,
-        arg("phi") = none, arg("rf") = none, arg("params") = none, arg("lang") = "c",
-        arg("precision") = "double", arg("name") = "lyapkit_v", arg("scheme") = none,
-        arg("wrap").noconvert() = none, arg("arithmetic") = "exact", arg("rays") = none,
-        arg("out") = none, arg("uncertified").noconvert() = false,
+  m.def("codegen", &codegen_command, py::kw_only(), none("model"), none("degree"), none("phi"),
+        none("rf"), none("params"), arg("lang") = "c", arg("precision") = "double",
+        arg("name") = "lyapkit_v", none("scheme"), arg("wrap").noconvert() = py::none(),
+        arg("arithmetic") = "exact", none("rays"), none("out"),
+        arg("uncertified").noconvert() = false,
         "Evaluator header of Zubov's V (`lyapkit codegen --method zubov`) as text, its "
         "is_inside the certified region (uncertified=True: only the sampled is_inside_sampled, "
         "not proved); written to "

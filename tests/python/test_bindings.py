@@ -28,7 +28,6 @@ def test_model_equals_the_cli(lyapkit):
     p = lyapkit.Params().set("Xc", 0.6).set("Ki", "60")
     assert p.Xc == 0.6 and p.Ki == 60.0
     want = cli_json("model", "--set", "Xc=0.6", "--set", "Ki=60")
-    want.pop("sep_eigenvalues")  # not bound
     assert_same(want, lyapkit.model(p).to_dict())
 
 
@@ -62,10 +61,6 @@ def test_sd_equals_the_cli_with_arrays(lyapkit):
     for xc, thin in ((0.24, False), (0.31, True)):
         r = lyapkit.sd(params=lyapkit.Params(Xc=xc), step=1.0)
         want = cli_json("sd", "--set", f"Xc={xc}", "--step", "1")
-        want.pop("los_witnesses")  # not bound
-        for curve in want["boundary_curves"]:  # fates are not bound
-            curve.pop("left")
-            curve.pop("right")
         assert_same(want, r.to_dict())
         assert all(isinstance(b, np.ndarray) and b.shape[1] == 2 for b in r.boundary)
         assert r.los_fraction.shape == (len(want["los_fraction"]), 2)
