@@ -9,9 +9,7 @@ namespace lyapkit::cli {
 
 namespace {
 
-struct AblmCommand {
-  CommonOptions common;
-  std::optional<std::string> model;  // refused unless the built-in GFL converter
+struct AblmCommand : ModelCommand {  // --model: refused unless the built-in GFL converter
   std::string approx = "ray";
   std::optional<double> rf_ohm;
   std::optional<double> t_max;  // s, of the eCCT and the real CCT
@@ -30,8 +28,7 @@ void run(const AblmCommand& cmd) {
 void register_ablm(CLI::App& app) {
   auto cmd = std::make_shared<AblmCommand>();
   CLI::App* command = add_model_command(
-      app, "ablm", "ABLM Lyapunov function, level and estimated CCT (not conservative)", cmd->model,
-      cmd->common);
+      app, "ablm", "ABLM Lyapunov function, level and estimated CCT (not conservative)", *cmd);
   command
       ->add_option(
           "--approx", cmd->approx,

@@ -17,9 +17,7 @@ namespace {
 // Each --rf value is one real_cct (a fraction of a second); this keeps a run within minutes.
 constexpr std::size_t kMaxCctRuns = 100;
 
-struct CctCommand {
-  CommonOptions common;
-  std::optional<std::string> model;
+struct CctCommand : ModelCommand {
   std::vector<double> rf_ohm;
   bool no_jump = false;
   CctOptions options;
@@ -77,19 +75,15 @@ void run(const CctCommand& cmd) {
                                        : model_file_run(cmd, std::move(start));
   for (std::size_t i = 0; i < r.scenarios.size(); ++i)
     r.report.cases[i].result = real_cct(r.scenarios[i], options);
-  if (cmd.common.json)
-    print_json_text(r.report.to_json());
-  else
-    fmt::print("{}", r.report.report());
+  print_report(r.report, cmd.common.json);
 }
 
 }  // namespace
 
 void register_cct(CLI::App& app) {
-  auto* command = app.add_subcommand("cct", "Real critical clearing time by simulation");
   auto cmd = std::make_shared<CctCommand>();
-  add_common_options(*command, cmd->common);
-  add_model_option(*command, cmd->model);
+  CLI::App* command =
+      add_model_command(app, "cct", "Real critical clearing time by simulation", *cmd);
   add_number_list_option(*command, "--rf", cmd->rf_ohm,
                          "Fault resistance(s), ohm, comma-separated (default: Rf_ohm)");
   command->add_flag("--no-jump", cmd->no_jump, "Omit the switching jumps (shows their effect)");

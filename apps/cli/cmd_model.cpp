@@ -8,11 +8,6 @@ namespace lyapkit::cli {
 
 namespace {
 
-struct ModelCommand {
-  CommonOptions common;
-  std::optional<std::string> model;
-};
-
 void run(const ModelCommand& cmd) {
   if (is_builtin_gfl(cmd.model))
     return print_result(GflModel(load_params(cmd.common)), cmd.common.json);
@@ -24,8 +19,8 @@ void run(const ModelCommand& cmd) {
 
 void register_model(CLI::App& app) {
   auto cmd = std::make_shared<ModelCommand>();
-  CLI::App* command = add_model_command(app, "model", "Stages, equilibria, switching jump and SCR",
-                                        cmd->model, cmd->common);
+  CLI::App* command =
+      add_model_command(app, "model", "Stages, equilibria, switching jump and SCR", *cmd);
   command->callback([cmd] { run(*cmd); });
 }
 

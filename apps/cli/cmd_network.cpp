@@ -7,6 +7,7 @@
 
 #include "apps/cli/common.h"
 #include "apps/cli/model_option.h"
+#include "apps/cli/shared_options.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/network/case_file.h"
@@ -60,9 +61,7 @@ std::string default_case() {
 StudyOptions study_options(const NetworkCommand& cmd) {
   StudyOptions o = cmd.study;
   o.extra = parse_extra_impedance(cmd.extra);
-  if (cmd.lvrt != "on" && cmd.lvrt != "off")
-    throw Error(fmt::format("network: --lvrt must be on or off, got '{}'", cmd.lvrt));
-  o.converter.lvrt.enabled = cmd.lvrt == "on";
+  o.converter.lvrt.enabled = on_off(cmd.lvrt, "network", "--lvrt");
   return o;
 }
 
@@ -76,9 +75,8 @@ MultiMachineOptions run_options(const NetworkCommand& cmd) {
 
 // The Zubov options of the lyapunov trigger; throws Error unless --phi has three numbers.
 ZubovLyapunovOptions trigger_zubov(const NetworkCommand& cmd) {
-  if (cmd.phi.size() != 3) throw Error("network: --phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions zubov = cmd.zubov;
-  zubov.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
+  zubov.phi = gfl_phi(cmd.phi, "network");
   return zubov;
 }
 

@@ -17,9 +17,7 @@ namespace lyapkit::cli {
 
 namespace {
 
-struct SdCommand {
-  CommonOptions common;
-  std::optional<std::string> model;
+struct SdCommand : ModelCommand {
   DomainSampleOptions sample;  // --model with more than 2 states only
   TrmOptions trm;
   OmegaCrOptions omega;
@@ -114,7 +112,7 @@ void register_sd(CLI::App& app) {
           "scanned lines, {} steps per traced branch, {} simulated trajectories; beyond "
           "them sd stops with a message",
           kMaxScanLines, kMaxBranchSteps, kDomainSimulationBudget),
-      cmd->model, cmd->common);
+      *cmd);
   add_trm_options(*command, *cmd);
   add_sample_options(*command, *cmd);
   cmd->trm_flags.push_back(command->add_option(

@@ -11,6 +11,7 @@
 #include "apps/cli/common.h"
 #include "apps/cli/figures.h"
 #include "apps/cli/model_option.h"
+#include "apps/cli/shared_options.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "solvers/gfl/simulation.h"
@@ -21,9 +22,7 @@ namespace lyapkit::cli {
 
 namespace {
 
-struct SimulateCommand {
-  CommonOptions common;
-  std::optional<std::string> model;  // refused unless the built-in GFL converter
+struct SimulateCommand : ModelCommand {  // --model: refused unless the built-in GFL converter
   std::string reset = "none";
   std::string lvrt = "on";
   std::optional<std::string> limiter;  // default: the LVRT mode
@@ -47,22 +46,16 @@ const std::vector<std::string> kScenarioOptions = {
     "--omega-reset",    "--trace",       "--lvrt-k", "--lvrt-imax", "--lvrt-ramp",
     "--lvrt-threshold", "--f-max",       "--f-min",  "--dt",        "--svg"};
 
-bool parse_on_off(const std::string& text, const char* option) {
-  if (text == "on") return true;
-  if (text == "off") return false;
-  throw Error(fmt::format("simulate: {} must be on or off, got '{}'", option, text));
-}
-
 // The command's options as the library's, checked before the Zubov construction (which takes a
 // while).
 SimulationOptions simulation_options(const SimulateCommand& cmd) {
   if (!cmd.fault_duration) throw Error("simulate: --fault-duration S is required");
   SimulationOptions options = cmd.options;
   options.fault_duration = *cmd.fault_duration;
-  options.lvrt.enabled = parse_on_off(cmd.lvrt, "--lvrt");
+  options.lvrt.enabled = on_off(cmd.lvrt, "simulate", "--lvrt");
   // Without LVRT the default is SPEC §1 exactly: no limiter unless asked for.
   options.limiter.enabled =
-      cmd.limiter ? parse_on_off(*cmd.limiter, "--limiter") : options.lvrt.enabled;
+      cmd.limiter ? on_off(*cmd.limiter, "simulate", "--limiter") : options.lvrt.enabled;
   options.reset.mode = parse_reset_mode(cmd.reset);
   options.validate("simulate");
   if (cmd.common.json && !cmd.trace.empty() && names_stdout(cmd.trace))
@@ -71,20 +64,9 @@ SimulationOptions simulation_options(const SimulateCommand& cmd) {
 }
 
 ZubovLyapunovOptions trigger_options(const SimulateCommand& cmd) {
-  if (cmd.phi.size() != 3) throw Error("simulate: --phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions zb = cmd.trigger;
-  zb.phi = {cmd.phi[0], cmd.phi[1], cmd.phi[2]};
-  if (zb.rays < 8) throw Error(fmt::format("simulate: --rays must be >= 8, got {}", zb.rays));
+  zb.phi = gfl_phi(cmd.phi, "simulate");
   return zb;
-}
-
-// Prints a report: its JSON object with --json, else its text.
-template <class Report>
-void print_report(const Report& report, const SimulateCommand& cmd) {
-  if (cmd.common.json)
-    print_json_text(report.to_json());
-  else
-    fmt::print("{}", report.report());
 }
 
 // `--from`: the post-fault run from the state (solvers/gfl/simulation_report.h), with the trigger's
@@ -104,7 +86,7 @@ void run_from(const SimulateCommand& cmd) {
       make_reset_trigger(model, build_zubov_lyapunov(model, zb, "simulate"), trigger_region(cmd));
   PostFaultRunReport report = post_fault_run(model, zb, trigger, Vec2(cmd.from[0], cmd.from[1]));
   report.seconds = clock.seconds();
-  print_report(report, cmd);
+  print_report(report, cmd.common.json);
 }
 
 void run(const SimulateCommand& cmd) {
@@ -112,7 +94,9 @@ void run(const SimulateCommand& cmd) {
   require_builtin_gfl(cmd.model, "simulate", "the LVRT and PLL-reset simulation (Fig. 5/6)");
   Stopwatch clock;
   const Params params = load_params(cmd.common);
-  SimulationReport report{simulation_options(cmd), trigger_options(cmd)};
+  SimulationReport report;
+  report.options = simulation_options(cmd);
+  report.zubov = trigger_options(cmd);
   const GflModel model(params);
   // Once per run, through the same pipeline as `lyapkit zubov` and `codegen --method zubov`.
   report.trigger = make_reset_trigger(model, build_zubov_lyapunov(model, report.zubov, "simulate"),
@@ -123,17 +107,16 @@ void run(const SimulateCommand& cmd) {
   report.sep_delta = model.sep_delta();
   report.trace_path = cmd.trace;
   report.seconds = clock.seconds();
-  print_report(report, cmd);
+  print_report(report, cmd.common.json);
 }
 
 }  // namespace
 
 void register_simulate(CLI::App& app) {
-  auto* command = app.add_subcommand(
-      "simulate", "Time-domain run with LVRT, PLL frequency limiter and Lyapunov-triggered reset");
   auto cmd = std::make_shared<SimulateCommand>();
-  add_model_option(*command, cmd->model);
-  add_common_options(*command, cmd->common);
+  CLI::App* command = add_model_command(
+      app, "simulate",
+      "Time-domain run with LVRT, PLL frequency limiter and Lyapunov-triggered reset", *cmd);
   SimulationOptions& o = cmd->options;
   command->add_option("--reset", cmd->reset, "PLL reset: none, omega or omega-delta")
       ->capture_default_str();

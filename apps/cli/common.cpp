@@ -30,38 +30,41 @@ CLI::App* add_model_command(CLI::App& app, const std::string& name, const std::s
 }
 
 CLI::App* add_model_command(CLI::App& app, const std::string& name, const std::string& help,
-                            std::optional<std::string>& model, CommonOptions& common) {
-  CLI::App* command = add_model_command(app, name, help, model);
-  add_common_options(*command, common);
+                            ModelCommand& cmd) {
+  CLI::App* command = add_model_command(app, name, help, cmd.model);
+  add_common_options(*command, cmd.common);
   return command;
 }
 
-CLI::Option* add_number_option(CLI::App& command, const std::string& name, double& target,
-                               const std::string& help) {
+namespace {
+
+// An option of one argument read by `parse` (a number_text.h reader) into `target`.
+template <class T, class Parse>
+CLI::Option* add_parsed_option(CLI::App& command, const std::string& name, T& target,
+                               const std::string& help, const char* type_name, Parse parse) {
   return command
       .add_option_function<std::string>(
-          name, [&target, name](const std::string& text) { target = parse_decimal(text, name); },
+          name, [&target, name, parse](const std::string& text) { target = parse(text, name); },
           help)
-      ->type_name("NUMBER")
+      ->type_name(type_name);
+}
+
+}  // namespace
+
+CLI::Option* add_number_option(CLI::App& command, const std::string& name, double& target,
+                               const std::string& help) {
+  return add_parsed_option(command, name, target, help, "NUMBER", parse_decimal)
       ->default_str(fmt::format("{}", target));
 }
 
 CLI::Option* add_number_option(CLI::App& command, const std::string& name,
                                std::optional<double>& target, const std::string& help) {
-  return command
-      .add_option_function<std::string>(
-          name, [&target, name](const std::string& text) { target = parse_decimal(text, name); },
-          help)
-      ->type_name("NUMBER");
+  return add_parsed_option(command, name, target, help, "NUMBER", parse_decimal);
 }
 
 CLI::Option* add_integer_option(CLI::App& command, const std::string& name, int& target,
                                 const std::string& help) {
-  return command
-      .add_option_function<std::string>(
-          name, [&target, name](const std::string& text) { target = parse_integer(text, name); },
-          help)
-      ->type_name("INTEGER")
+  return add_parsed_option(command, name, target, help, "INTEGER", parse_integer)
       ->default_str(std::to_string(target));
 }
 

@@ -25,12 +25,18 @@ struct CommonOptions {
 // Adds --config, --set and --json to a subcommand.
 void add_common_options(CLI::App& command, CommonOptions& options);
 
+// What a command on a model reads besides its own options: the common ones and --model.
+struct ModelCommand {
+  CommonOptions common;
+  std::optional<std::string> model;  // empty or "gfl": the built-in GFL converter
+};
+
 // Adds the subcommand NAME to `app` with --model (apps/cli/model_option.h) and, in the second
 // form, the common options; the command adds its own options and callback.
 CLI::App* add_model_command(CLI::App& app, const std::string& name, const std::string& help,
                             std::optional<std::string>& model);
 CLI::App* add_model_command(CLI::App& app, const std::string& name, const std::string& help,
-                            std::optional<std::string>& model, CommonOptions& common);
+                            ModelCommand& cmd);
 
 // Numeric options read with the one grammar of lib/number_text.h (CLI11's own conversion
 // takes hex and spaces and drops empty list items), so `--rf ''`, `--rf 1,,2` or `0x10` fail
@@ -70,11 +76,17 @@ void print_json(const nlohmann::json& object);
 void print_json_text(const std::string& json);
 
 // Prints a library result (parse → call → print): with --json its to_json() through
-// print_json_text, else its report() text.
+// print_json_text, else its report() text; print_report for a result whose to_json() and
+// report() are members.
 template <class Result>
 void print_result(const Result& result, bool json) {
   if (json) return print_json_text(to_json(result));
   std::cout << report(result) << std::flush;
+}
+template <class Result>
+void print_report(const Result& result, bool json) {
+  if (json) return print_json_text(result.to_json());
+  std::cout << result.report() << std::flush;
 }
 
 // While one lives, print_json hands each object to `sink` instead of printing it: `lyapkit

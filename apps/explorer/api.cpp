@@ -1,6 +1,7 @@
 #include "apps/explorer/api.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -162,9 +163,8 @@ CanonicalRequest canonical_request(const std::string& command, const QueryParams
                                    const std::filesystem::path& models_folder) {
   const auto& names = api_commands();
   if (std::find(names.begin(), names.end(), command) == names.end()) {
-    std::string list;
-    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw ApiError{400, fmt::format("unknown API command '{}' (commands: {})", command, list)};
+    throw ApiError{400, fmt::format("unknown API command '{}' (commands: {})", command,
+                                    fmt::join(names, ", "))};
   }
   const std::vector<OfferedOption>& offered = offered_options(command);
   std::map<std::string, std::string> options, sets;
@@ -173,11 +173,12 @@ CanonicalRequest canonical_request(const std::string& command, const QueryParams
     const auto option = std::find_if(offered.begin(), offered.end(),
                                      [&](const OfferedOption& o) { return o.name == name; });
     if (option == offered.end()) {
-      std::string list;
-      for (const OfferedOption& o : offered) list += (list.empty() ? "" : ", ") + o.name;
+      std::vector<std::string> list;
+      for (const OfferedOption& o : offered) list.push_back(o.name);
       throw ApiError{400,
                      fmt::format("{}: option '{}' is not offered by the API ({})", command, name,
-                                 list.empty() ? "it takes no options" : "options: " + list)};
+                                 list.empty() ? "it takes no options"
+                                              : fmt::format("options: {}", fmt::join(list, ", ")))};
     }
     if (option->flag && !value.empty())
       throw ApiError{400, fmt::format("{}: option '{}' is a flag and takes no value, got '{}'",
