@@ -11,6 +11,7 @@
 // (NAME_is_inside_sampled, SPEC §7). `--certificate CERT.json` reuses the proof of `certify
 // --out` (solvers/certify/certificate_file.h) after checking it was made for this V and model.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <optional>
@@ -82,12 +83,6 @@ EvaluatorSpec zubov_spec(const GflModel& model, const CodegenCommand& cmd) {
   return zubov_evaluator_spec(model, build_zubov_lyapunov(model, bo, "codegen"), bo);
 }
 
-std::string join(const std::vector<double>& v) {
-  std::string s;
-  for (size_t k = 0; k < v.size(); ++k) s += (k ? ", " : "") + fmt::format("{}", v[k]);
-  return s;
-}
-
 // "certified c = C (NAME_is_inside)" or, without a certificate, the sampled level and its name.
 std::string region_text(double level, const nlohmann::json& c_certified, const std::string& name) {
   if (c_certified.is_null())
@@ -124,7 +119,8 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
   std::string v0;
   for (const auto& t : dense2(r.V0, "codegen").terms())
     v0 += fmt::format("{}{} x1^{} x2^{}", v0.empty() ? "" : " + ", t.value, t.i, t.j);
-  std::vector<double> degrees, t_s;
+  std::vector<int> degrees;
+  std::vector<double> t_s;
   for (const auto& x : r.expansions) {
     degrees.push_back(x.degree);
     t_s.push_back(x.t_s);
@@ -132,8 +128,8 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
   spec.inputs = {
       {"V0", v0 + (r.sound_start ? " (sound start: A^T P + P A = -I)" : " (--v0)")},
       {"k0", fmt::format("{}", r.k0)},
-      {"degrees", join(degrees)},
-      {"t_s", join(t_s) + " s (one per expansion)"},
+      {"degrees", fmt::format("{}", fmt::join(degrees, ", "))},
+      {"t_s", fmt::format("{} s (one per expansion)", fmt::join(t_s, ", "))},
       {"used",
        fmt::format("N = {}, the best sampled expansion, at t = {} s", used.degree, used.t_used)},
       {"sampled check", "passed (level check of V on rays, c >= k0)"},
@@ -212,19 +208,29 @@ void write_header(const CodegenCommand& cmd, const EvaluatorSpec& spec, const Ou
     write_evaluator(cmd.out, spec, output.options);
 }
 
-// The --json fields of both models' headers.
-nlohmann::json header_json(const CodegenCommand& cmd, int degree, double level,
-                           const nlohmann::json& c_certified, const Stopwatch& clock) {
-  return {{"out", cmd.out},
-          {"name", cmd.name},
-          {"method", cmd.method},
-          {"lang", cmd.lang},
-          {"precision", cmd.precision},
-          {"degree", degree},
-          {"critical_level", level},
-          {"certified_level", c_certified},
-          {"decision", cmd.uncertified ? "sampled" : "certified"},
-          {"seconds", clock.seconds()}};
+// Writes the header, then prints its --json object (both models' fields and the model's
+// `fields`) or, unless the header went to stdout, the line "wrote OUT (LANG PRECISION, ABOUT)".
+void finish(const CodegenCommand& cmd, const EvaluatorSpec& spec, const Output& output,
+            const nlohmann::json& c_certified, const nlohmann::json& fields,
+            const std::string& about) {
+  write_header(cmd, spec, output);
+  if (cmd.common.json) {
+    nlohmann::json j = {{"out", cmd.out},
+                        {"name", cmd.name},
+                        {"method", cmd.method},
+                        {"lang", cmd.lang},
+                        {"precision", cmd.precision},
+                        {"degree", spec.V.degree()},
+                        {"critical_level", spec.level},
+                        {"certified_level", c_certified},
+                        {"decision", cmd.uncertified ? "sampled" : "certified"},
+                        {"seconds", output.clock.seconds()}};
+    j.update(fields);
+    return print_json(j);
+  }
+  if (!output.to_stdout)
+    fmt::print("wrote {} ({} {}, {})\n", cmd.out, cmd.lang == "c" ? "C99" : "C++17", cmd.precision,
+               about);
 }
 
 // `--model`: the header of Zubov's V^(M) of a model file (n <= 3 states unless --uncertified).
@@ -238,19 +244,13 @@ void run_model(const CodegenCommand& cmd, const Output& output) {
   EvaluatorSpec spec = model_spec(model, cmd);
   spec.name = cmd.name;
   const nlohmann::json c_certified = certified_level(model, spec, cmd, output.stored);
-  write_header(cmd, spec, output);
   const Eigen::VectorXd& sep = spec.equilibrium;
-  if (cmd.common.json) {
-    nlohmann::json j = header_json(cmd, spec.V.degree(), spec.level, c_certified, output.clock);
-    j.update({{"model", model.name()},
-              {"states", model.dimension()},
-              {"equilibrium", std::vector<double>(sep.data(), sep.data() + sep.size())}});
-    print_json(j);
-  } else if (!output.to_stdout) {
-    fmt::print("wrote {} ({} {}, zubov V^({}) of model {} ({} states), {})\n", cmd.out,
-               cmd.lang == "c" ? "C99" : "C++17", cmd.precision, spec.V.degree(), model.name(),
-               model.dimension(), region_text(spec.level, c_certified, cmd.name));
-  }
+  finish(cmd, spec, output, c_certified,
+         {{"model", model.name()},
+          {"states", model.dimension()},
+          {"equilibrium", std::vector<double>(sep.data(), sep.data() + sep.size())}},
+         fmt::format("zubov V^({}) of model {} ({} states), {}", spec.V.degree(), model.name(),
+                     model.dimension(), region_text(spec.level, c_certified, cmd.name)));
 }
 
 // The built-in GFL's header of Zubov's V^(M) or ATRM's best sampled expansion.
@@ -262,17 +262,10 @@ void run_builtin(const CodegenCommand& cmd, const Params& params, const Output& 
   const bool wrap = spec.states[0].period.has_value();
   const double sep_delta = spec.equilibrium[0];
   const nlohmann::json c_certified = certified_level(model, spec, cmd, output.stored);
-  write_header(cmd, spec, output);
-  if (cmd.common.json) {
-    nlohmann::json j = header_json(cmd, spec.V.degree(), spec.level, c_certified, output.clock);
-    j.update({{"wrap", wrap}, {"sep_delta", sep_delta}});
-    print_json(j);
-    return;
-  }
-  if (output.to_stdout) return;  // the header alone on stdout
-  fmt::print("wrote {} ({} {}, {} V^({}), {}, delta_s = {:.6f} rad{})\n", cmd.out,
-             cmd.lang == "c" ? "C99" : "C++17", cmd.precision, cmd.method, spec.V.degree(),
-             region_text(spec.level, c_certified, cmd.name), sep_delta, wrap ? "" : ", no wrap");
+  finish(cmd, spec, output, c_certified, {{"wrap", wrap}, {"sep_delta", sep_delta}},
+         fmt::format("{} V^({}), {}, delta_s = {:.6f} rad{}", cmd.method, spec.V.degree(),
+                     region_text(spec.level, c_certified, cmd.name), sep_delta,
+                     wrap ? "" : ", no wrap"));
 }
 
 void run(const CodegenCommand& cmd) {

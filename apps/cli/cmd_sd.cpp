@@ -21,7 +21,7 @@ struct SdCommand : ModelCommand {
   DomainSampleOptions sample;  // --model with more than 2 states only
   TrmOptions trm;
   OmegaCrOptions omega;
-  std::string csv;
+  std::string csv, svg;
   std::vector<const CLI::Option*> sample_flags, trm_flags;  // to refuse those that do not apply
 };
 
@@ -49,8 +49,16 @@ void print_traced(const TracedDomain& d, const SdCommand& cmd) {
 // The built-in GFL converter's or a 2-state model file's domain is traced (TRM); a model of more
 // than 2 states has the sampled share that settles on the post-fault SEP.
 void run(const SdCommand& cmd) {
-  if (is_builtin_gfl(cmd.model))
-    return print_traced(traced_domain(GflModel(load_params(cmd.common)), cmd.trm, cmd.omega), cmd);
+  if (is_builtin_gfl(cmd.model)) {
+    const Params params = load_params(cmd.common);
+    const TracedDomain d = traced_domain(GflModel(params), cmd.trm, cmd.omega);
+    print_traced(d, cmd);
+    return write_sd_figure(cmd.svg, d, params.Xc);
+  }
+  if (!cmd.svg.empty())
+    throw Error(
+        "sd: --svg draws the built-in GFL converter's domain; it does not apply to --model " +
+        *cmd.model);
   refuse_config_with_model(cmd.common.config);
   const ModelFile file = load_model_file(*cmd.model, cmd.common.sets);
   if (file.dimension() != 2) {
@@ -117,16 +125,8 @@ void register_sd(CLI::App& app) {
   add_sample_options(*command, *cmd);
   cmd->trm_flags.push_back(command->add_option(
       "--csv", cmd->csv, "Write the boundary polylines to this CSV file (atomically)"));
-  const auto svg = add_svg_option(*command, "Write the domain (Fig. 2 analogue) as SVG here");
-  command->callback([cmd, svg] {
-    if (!svg->empty() && !is_builtin_gfl(cmd->model))
-      throw Error(
-          "sd: --svg draws the built-in GFL converter's domain; it does not apply to "
-          "--model " +
-          *cmd->model);
-    run(*cmd);
-    write_sd_figure(*svg, cmd->common, cmd->trm, cmd->omega);
-  });
+  command->add_option("--svg", cmd->svg, "Write the domain (Fig. 2 analogue) as SVG here");
+  command->callback([cmd] { run(*cmd); });
 }
 
 }  // namespace lyapkit::cli

@@ -27,7 +27,7 @@ struct SimulateCommand : ModelCommand {  // --model: refused unless the built-in
   std::string lvrt = "on";
   std::optional<std::string> limiter;  // default: the LVRT mode
   std::optional<double> fault_duration;
-  std::string trace;
+  std::string trace, svg;
   SimulationOptions options;
   ZubovLyapunovOptions trigger;
   std::vector<double> phi = {1.0, 0.0, 0.05};
@@ -108,6 +108,7 @@ void run(const SimulateCommand& cmd) {
   report.trace_path = cmd.trace;
   report.seconds = clock.seconds();
   print_report(report, cmd.common.json);
+  write_simulate_figure(cmd.svg, report);
 }
 
 }  // namespace
@@ -159,14 +160,11 @@ void register_simulate(CLI::App& app) {
                          "delta,omega (rad, rad/s), its fate and the trigger's V there");
   command->add_flag("--uncertified", cmd->uncertified,
                     "Decide with the sampled region (not proved) instead of the certified one");
-  const auto svg = add_svg_option(*command, "Write the delta, omega, U_c traces as SVG here");
-  command->callback([cmd, command, svg] {
+  command->add_option("--svg", cmd->svg, "Write the delta, omega, U_c traces as SVG here");
+  command->callback([cmd, command] {
     for (const auto& name : kScenarioOptions)
       if (command->count(name) > 0) cmd->fault_given.push_back(name);
     run(*cmd);
-    if (!cmd->from.empty()) return;
-    write_simulate_figure(*svg, cmd->common, simulation_options(*cmd), trigger_options(*cmd),
-                          trigger_region(*cmd));
   });
 }
 

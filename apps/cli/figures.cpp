@@ -46,20 +46,18 @@ std::shared_ptr<std::string> add_svg_option(CLI::App& command, const std::string
   return path;
 }
 
-void write_sd_figure(const std::string& path, const CommonOptions& common,
-                     const TrmOptions& trm_options, const OmegaCrOptions& omega_options) {
+void write_sd_figure(const std::string& path, const TracedDomain& traced, double xc) {
   if (path.empty()) return;
-  const GflModel model(load_params(common));
-  const StabilityDomain domain = trm(model, trm_options);
-  const OmegaCrResult cr = omega_cr(domain, omega_options);
+  const StabilityDomain& domain = traced.domain;
+  const std::optional<double>& omega_cr = traced.omega_cr->practical;  // δ is periodic
   PlotPanel panel{"ω (rad/s)", {}};
   add_boundary(domain, panel);
-  if (cr.practical)
-    panel.series.push_back(horizontal(fmt::format("ω_cr = {:.3f} rad/s (LOS < {:g}%)",
-                                                  *cr.practical, 100 * omega_options.los_tolerance),
-                                      *cr.practical, domain.box()));
+  if (omega_cr)
+    panel.series.push_back(horizontal(fmt::format("ω_cr = {:.3f} rad/s (LOS < {:g}%)", *omega_cr,
+                                                  100 * traced.omega.los_tolerance),
+                                      *omega_cr, domain.box()));
   SvgPlot plot{fmt::format("Stability domain of the SEP {:.4f} rad (TRM), X_c = {:g} p.u.",
-                           domain.sep_delta(), model.params().Xc),
+                           domain.sep_delta(), xc),
                "δ (rad)",
                {panel}};
   plot.panel_height = 500;
@@ -103,14 +101,10 @@ void write_zubov_figure(const std::string& path, const CommonOptions& common,
   write(path, plot, "zubov figure");
 }
 
-void write_simulate_figure(const std::string& path, const CommonOptions& common,
-                           const SimulationOptions& options, const ZubovLyapunovOptions& trigger,
-                           TriggerRegion region) {
+void write_simulate_figure(const std::string& path, const SimulationReport& report) {
   if (path.empty()) return;
-  const GflModel model(load_params(common));
-  const SimulationResult r = simulate(
-      model, make_reset_trigger(model, build_zubov_lyapunov(model, trigger, "simulate"), region),
-      options);
+  const SimulationOptions& options = report.options;
+  const SimulationResult& r = report.result;
   const struct {
     const char* label;
     double TraceRow::*value;
