@@ -23,36 +23,29 @@ bool on_off(const std::string& text, const char* option) {
   throw Error(fmt::format("simulate: {} must be on or off, got '{}'", option, text));
 }
 
+// One column of the trace as an array.
+template <class T>
+py::array_t<T> column(const std::vector<TraceRow>& trace, T TraceRow::*member) {
+  py::array_t<T> a(static_cast<py::ssize_t>(trace.size()));
+  for (size_t k = 0; k < trace.size(); ++k)
+    a.mutable_at(static_cast<py::ssize_t>(k)) = trace[k].*member;
+  return a;
+}
+
 // The trace as named columns (SPEC §7 trace_csv's): t s, U_c p.u., delta rad, omega rad/s,
 // f_hz Hz, reset/lvrt/fault flags, i_d/i_q p.u.
 py::dict trace_columns(const std::vector<TraceRow>& trace) {
-  const auto n = static_cast<py::ssize_t>(trace.size());
-  py::array_t<double> t(n), uc(n), delta(n), omega(n), f(n), id(n), iq(n);
-  py::array_t<bool> reset(n), lvrt(n), fault(n);
-  for (py::ssize_t k = 0; k < n; ++k) {
-    const TraceRow& row = trace[static_cast<size_t>(k)];
-    t.mutable_at(k) = row.t;
-    uc.mutable_at(k) = row.uc;
-    delta.mutable_at(k) = row.delta;
-    omega.mutable_at(k) = row.omega;
-    f.mutable_at(k) = row.f_hz;
-    reset.mutable_at(k) = row.reset;
-    lvrt.mutable_at(k) = row.lvrt;
-    fault.mutable_at(k) = row.fault;
-    id.mutable_at(k) = row.i_d;
-    iq.mutable_at(k) = row.i_q;
-  }
   py::dict d;
-  d["t"] = t;
-  d["U_c"] = uc;
-  d["delta"] = delta;
-  d["omega"] = omega;
-  d["f_hz"] = f;
-  d["reset"] = reset;
-  d["lvrt"] = lvrt;
-  d["fault"] = fault;
-  d["i_d"] = id;
-  d["i_q"] = iq;
+  d["t"] = column(trace, &TraceRow::t);
+  d["U_c"] = column(trace, &TraceRow::uc);
+  d["delta"] = column(trace, &TraceRow::delta);
+  d["omega"] = column(trace, &TraceRow::omega);
+  d["f_hz"] = column(trace, &TraceRow::f_hz);
+  d["reset"] = column(trace, &TraceRow::reset);
+  d["lvrt"] = column(trace, &TraceRow::lvrt);
+  d["fault"] = column(trace, &TraceRow::fault);
+  d["i_d"] = column(trace, &TraceRow::i_d);
+  d["i_q"] = column(trace, &TraceRow::i_q);
   return d;
 }
 
