@@ -35,19 +35,6 @@ std::vector<double> gfl_default_phi() {
   return {o.phi.begin(), o.phi.end()};
 }
 
-py::list pair(double a, double b) {
-  py::list l;
-  l.append(a);
-  l.append(b);
-  return l;
-}
-
-py::list vector_list(const Eigen::VectorXd& v) {
-  py::list l;
-  for (double x : v) l.append(x);
-  return l;
-}
-
 py::array_t<double> region_table(const Polynomial2& V, double c, double sep_delta, int rays) {
   CriticalLevelOptions lo;
   lo.rays = rays;

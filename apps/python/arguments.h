@@ -1,6 +1,7 @@
-// What several bindings read and build alike: the built-in GFL's parameters with `rf`, the
-// built-in's options refused with model=, φ as given, the Zubov options of both models, and
-// the library's JSON text as a dict.
+// What several bindings read and build alike: keyword arguments whose None means not given,
+// the built-in GFL's parameters with `rf`, the built-in's options refused with model=, φ as
+// given, the Zubov options of both models, and a result from the library's JSON text (a dict,
+// rows of numbers as arrays).
 #pragma once
 
 #include <pybind11/numpy.h>
@@ -38,11 +39,6 @@ void refuse_gfl_options(const char* command, const ModelFile& model,
 
 // The built-in model's default φ = (1, 0, 0.05) (ZubovOptions::q).
 std::vector<double> gfl_default_phi();
-
-// [a, b].
-py::list pair(double a, double b);
-// The entries of v.
-py::list vector_list(const Eigen::VectorXd& v);
 
 // The star-shaped part of {V < c} about the SEP (sublevel_boundary) as an (n, 2) array of
 // absolute (δ rad, ω rad/s): `region` of zubov and of each ATRM expansion.
