@@ -35,19 +35,6 @@ std::vector<double> gfl_default_phi() {
   return {o.phi.begin(), o.phi.end()};
 }
 
-py::list pair(double a, double b) {
-  py::list l;
-  l.append(a);
-  l.append(b);
-  return l;
-}
-
-py::list vector_list(const Eigen::VectorXd& v) {
-  py::list l;
-  for (double x : v) l.append(x);
-  return l;
-}
-
 py::array_t<double> region_table(const Polynomial2& V, double c, double sep_delta, int rays) {
   CriticalLevelOptions lo;
   lo.rays = rays;
@@ -58,6 +45,10 @@ py::array_t<double> region_table(const Polynomial2& V, double c, double sep_delt
 
 py::dict json_dict(const std::string& text) {
   return py::module_::import("json").attr("loads")(text);
+}
+
+py::array_t<double> table(py::handle rows, int columns) {
+  return py::module_::import("numpy").attr("asarray")(rows, "float").attr("reshape")(-1, columns);
 }
 
 ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,

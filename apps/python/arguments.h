@@ -1,6 +1,7 @@
-// What several bindings read and build alike: the built-in GFL's parameters with `rf`, the
-// built-in's options refused with model=, φ as given, the Zubov options of both models, and
-// the library's JSON text as a dict.
+// What several bindings read and build alike: keyword arguments whose None means not given,
+// the built-in GFL's parameters with `rf`, the built-in's options refused with model=, φ as
+// given, the Zubov options of both models, and a result from the library's JSON text (a dict,
+// rows of numbers as arrays).
 #pragma once
 
 #include <pybind11/numpy.h>
@@ -21,6 +22,10 @@
 namespace lyapkit::python {
 
 namespace py = pybind11;
+using py::arg;
+
+// A keyword argument of a binding whose default None means "not given".
+inline py::arg_v none(const char* name) { return arg(name) = py::none(); }
 
 using OptionalParams = std::optional<Params>;
 
@@ -35,17 +40,14 @@ void refuse_gfl_options(const char* command, const ModelFile& model,
 // The built-in model's default φ = (1, 0, 0.05) (ZubovOptions::q).
 std::vector<double> gfl_default_phi();
 
-// [a, b].
-py::list pair(double a, double b);
-// The entries of v.
-py::list vector_list(const Eigen::VectorXd& v);
-
 // The star-shaped part of {V < c} about the SEP (sublevel_boundary) as an (n, 2) array of
 // absolute (δ rad, ω rad/s): `region` of zubov and of each ATRM expansion.
 py::array_t<double> region_table(const Polynomial2& V, double c, double sep_delta, int rays);
 
 // A library to_json text as a dict (Python's json).
 py::dict json_dict(const std::string& text);
+// A JSON list of rows of `columns` numbers as an (n, columns) float array (n may be 0).
+py::array_t<double> table(py::handle rows, int columns);
 
 // The built-in's Zubov options as the CLI reads them; throws Error with the CLI's messages.
 ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,
