@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 #include "lib/error.h"
 #include "lib/poly/two_variable.h"
@@ -134,9 +135,21 @@ Eigen::VectorXd shifted_state(const Eigen::VectorXd& x, const Eigen::VectorXd& e
   return y;
 }
 
+LyapunovRegion::LyapunovRegion(PolynomialN V, double c, Eigen::VectorXd equilibrium,
+                               std::vector<std::optional<double>> periods,
+                               std::vector<double> domain)
+    : V(std::move(V)),
+      c(c),
+      equilibrium(std::move(equilibrium)),
+      periods(std::move(periods)),
+      domain(std::move(domain)) {
+  if (this->V.dimension() == 2)
+    v2_ = std::make_shared<const Polynomial2>(dense2(this->V, "region"));
+}
+
 double LyapunovRegion::value(const Eigen::VectorXd& x) const {
   const Eigen::VectorXd y = shifted_state(x, equilibrium, periods);
-  if (V.dimension() == 2) return dense2(V, "region").value(y[0], y[1]);
+  if (v2_) return v2_->value(y[0], y[1]);
   return V.value(y);
 }
 
@@ -157,7 +170,7 @@ bool LyapunovRegion::contains(const Eigen::VectorXd& x) const {
   if (y.isZero(0)) return true;
   // The 2-state kernel's ray coefficients for n = 2 (the 2-argument header's operations).
   const std::vector<double> v =
-      n == 2 ? dense2(V, "region").along(y[0], y[1]).coefficients() : V.along(y).coefficients();
+      v2_ ? v2_->along(y[0], y[1]).coefficients() : V.along(y).coefficients();
   return segment_verdict(v, c) == SegmentVerdict::kInside;
 }
 

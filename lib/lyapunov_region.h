@@ -10,6 +10,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -17,6 +18,8 @@
 #include "lib/units.h"
 
 namespace lyapkit {
+
+class Polynomial2;
 
 // The default domain of the level search, shared with solvers/critical_level*.h: the 2-state
 // search rays r·(delta_max cos θ, omega_max sin θ), r ≤ 1 (CriticalLevelOptions), and the
@@ -68,13 +71,18 @@ Eigen::VectorXd shifted_state(const Eigen::VectorXd& x, const Eigen::VectorXd& e
 // equilibrium (δ_s, 0), periods {2π, none} (none without the wrap) and the level search's box
 // domain; a model file's V its SEP, its states' periods and level_domain(V, radius). For 2 states
 // V is evaluated by the 2-state kernel (Polynomial2, lib/poly/two_variable.h: the 2-argument
-// header's arithmetic, bit for bit), otherwise by PolynomialN.
-struct LyapunovRegion {
-  PolynomialN V;                               // no terms of degree < 2
-  double c = 0;                                // critical level
-  Eigen::VectorXd equilibrium;                 // absolute states of the SEP
-  std::vector<std::optional<double>> periods;  // per state; empty: no state is periodic
-  std::vector<double> domain;  // {y : yᵀ D y ≤ 1}, row-major n × n (box_domain, level_domain)
+// header's arithmetic, bit for bit), its layout made once with the region; otherwise by
+// PolynomialN.
+class LyapunovRegion {
+ public:
+  LyapunovRegion(PolynomialN V, double c, Eigen::VectorXd equilibrium,
+                 std::vector<std::optional<double>> periods, std::vector<double> domain);
+
+  const PolynomialN V;                               // no terms of degree < 2
+  const double c;                                    // critical level
+  const Eigen::VectorXd equilibrium;                 // absolute states of the SEP
+  const std::vector<std::optional<double>> periods;  // per state; empty: no state is periodic
+  const std::vector<double> domain;  // {y : yᵀ D y ≤ 1}, row-major n × n (box_domain, level_domain)
 
   // V at absolute states x.
   double value(const Eigen::VectorXd& x) const;
@@ -82,6 +90,9 @@ struct LyapunovRegion {
   // naming the field if V has terms of degree < 2 or the equilibrium, periods or domain do not
   // match V's states.
   bool contains(const Eigen::VectorXd& x) const;
+
+ private:
+  std::shared_ptr<const Polynomial2> v2_;  // n = 2: V in the 2-state layout
 };
 
 }  // namespace lyapkit
