@@ -66,7 +66,7 @@ void run_model(const CertifyCommand& cmd) {
   zo.degree =
       was_given(cmd.given, "--degree") ? cmd.degree : default_certify_degree(model.dimension());
   if (was_given(cmd.given, "--phi")) zo.phi = cmd.phi;
-  const CertifiedCandidateN c = certify_method(model, cmd.method, zo, o);
+  const CertifiedCandidate c = certify_method(model, cmd.method, zo, o);
   const CertifyResult& r = c.result;
   if (cmd.common.json) {
     nlohmann::json j = {{"method", c.method},
@@ -116,7 +116,7 @@ void run(const CertifyCommand& cmd) {
   require_certified(cmd, r.decision, r.level);
   if (!cmd.out.empty())
     write_certificate(cmd.out, fmt::format("{} V^({}) of the built-in gfl", c.method, c.V.degree()),
-                      r, fingerprint(c.V), fingerprint(model), "certify --out");
+                      r, gfl_fingerprint(c.V), fingerprint(model), "certify --out");
 }
 
 }  // namespace

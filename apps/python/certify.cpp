@@ -8,6 +8,7 @@
 #include "apps/python/interrupt.h"
 #include "apps/python/result.h"
 #include "lib/error.h"
+#include "lib/poly/two_variable.h"
 #include "solvers/methods/certify_method.h"
 
 namespace lyapkit::python {
@@ -27,7 +28,7 @@ Result certify_model_command(const ModelFile& model, const std::string& method, 
   ZubovLyapunovNOptions zo;
   zo.degree = degree;
   zo.phi = given_phi(phi, "certify");
-  std::optional<CertifiedCandidateN> c;
+  std::optional<CertifiedCandidate> c;
   run_interruptible([&](const std::function<bool()>& should_stop) {
     o.should_stop = should_stop;
     c.emplace(certify_method(model, method, zo, o));
@@ -97,7 +98,7 @@ Result certify_command(const ModelFile* file, const std::string& method,
   fields["method"] = c->method;
   fields["candidate"] = c->note;
   fields["rf_ohm"] = p.Rf_ohm;
-  fields["V"] = py::cast(c->V);
+  fields["V"] = py::cast(dense2(c->V, "certify"));  // the built-in's V(delta, omega)
   return {"certify", fields};
 }
 

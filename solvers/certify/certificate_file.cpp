@@ -52,13 +52,15 @@ bool is_count(const json& v) {
          v.get<long long>() <= std::numeric_limits<int>::max();
 }
 
-}  // namespace
-
 std::string fingerprint(const Polynomial2& V) {
   std::string s = fmt::format("V2 degree {}\n", V.degree());
   for (const auto& t : V.terms()) s += fmt::format("{} {} {}\n", t.i, t.j, bits(t.value));
   return fnv1a64(s);
 }
+
+}  // namespace
+
+std::string gfl_fingerprint(const PolynomialN& V) { return fingerprint(dense2(V, "certificate")); }
 
 std::string fingerprint(const PolynomialN& V) {
   std::string s = fmt::format("VN {} variables\n", V.dimension());
@@ -227,8 +229,8 @@ void require_match(const StoredCertificate& stored, const std::string& v_fingerp
 namespace {
 
 CertifyResult add_stored(EvaluatorSpec& spec, const std::string& v_fingerprint,
-                          const std::string& dynamics_fingerprint, const StoredCertificate& stored,
-                          const std::string& path) {
+                         const std::string& dynamics_fingerprint, const StoredCertificate& stored,
+                         const std::string& path) {
   require_match(stored, v_fingerprint, dynamics_fingerprint, path, "codegen --certificate");
   add_certified_region(spec, stored.result);
   return stored.result;
@@ -236,14 +238,13 @@ CertifyResult add_stored(EvaluatorSpec& spec, const std::string& v_fingerprint,
 
 }  // namespace
 
-// The built-in's certificates carry the fingerprint of its V in the 2-state layout.
 CertifyResult add_stored_region(const GflModel& model, EvaluatorSpec& spec,
-                                 const StoredCertificate& stored, const std::string& path) {
-  return add_stored(spec, fingerprint(dense2(spec.V, "codegen")), fingerprint(model), stored, path);
+                                const StoredCertificate& stored, const std::string& path) {
+  return add_stored(spec, gfl_fingerprint(spec.V), fingerprint(model), stored, path);
 }
 
 CertifyResult add_stored_region(const ModelFile& model, EvaluatorSpec& spec,
-                                 const StoredCertificate& stored, const std::string& path) {
+                                const StoredCertificate& stored, const std::string& path) {
   return add_stored(spec, fingerprint(spec.V), fingerprint(model), stored, path);
 }
 

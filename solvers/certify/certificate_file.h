@@ -10,7 +10,6 @@
 #include <string>
 
 #include "lib/gfl/model.h"
-#include "lib/poly/polynomial.h"
 #include "lib/poly/polynomial_n.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify.h"
@@ -25,8 +24,10 @@ inline constexpr int kCertificateVersion = 1;
 // the coefficient's exact bits); the dynamics: the built-in model's every parameter (exact
 // bits), or a model file's text (read again from model.source()) and its post-fault stage's
 // parameter values (exact bits, overrides applied). The model file's fingerprint throws Error
-// when its file cannot be read.
-std::string fingerprint(const Polynomial2& V);
+// when its file cannot be read. The built-in's certificates fingerprint its V in the 2-state
+// layout (gfl_fingerprint: the terms of dense2(V), lib/poly/two_variable.h); a model file's V as
+// it is (fingerprint).
+std::string gfl_fingerprint(const PolynomialN& V);
 std::string fingerprint(const PolynomialN& V);
 std::string fingerprint(const GflModel& model);
 std::string fingerprint(const ModelFile& model);
@@ -63,8 +64,8 @@ void require_match(const StoredCertificate& stored, const std::string& v_fingerp
 // region to the spec (add_certified_region) instead of proving again; returns its certificate.
 // Throws Error("codegen --certificate PATH: ...") as require_match.
 CertifyResult add_stored_region(const GflModel& model, EvaluatorSpec& spec,
-                                 const StoredCertificate& stored, const std::string& path);
+                                const StoredCertificate& stored, const std::string& path);
 CertifyResult add_stored_region(const ModelFile& model, EvaluatorSpec& spec,
-                                 const StoredCertificate& stored, const std::string& path);
+                                const StoredCertificate& stored, const std::string& path);
 
 }  // namespace lyapkit

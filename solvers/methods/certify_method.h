@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "lib/poly/polynomial.h"
+#include "lib/poly/polynomial_n.h"
 #include "solvers/certify/certify.h"
 #include "solvers/methods/atrm.h"
 #include "solvers/methods/zubov_lyapunov.h"
@@ -12,8 +12,9 @@
 
 namespace lyapkit {
 
+// The candidate of either model kind and its certificate.
 struct CertifiedCandidate {
-  Polynomial2 V;          // shifted coordinates
+  PolynomialN V;          // x = state − post-fault SEP
   double c_verified = 0;  // Zubov: the critical level; ATRM: the reported expansion's k0
   std::string method;     // "zubov" or "atrm"
   std::string note;       // how V was built and whether its level check passed
@@ -25,19 +26,11 @@ struct CertifiedCandidate {
 CertifiedCandidate certify_zubov(const GflModel& model, const ZubovLyapunovOptions& zubov,
                                  const CertifyOptions& options);
 
-struct CertifiedCandidateN {
-  PolynomialN V;          // x = state − post-fault SEP
-  double c_verified = 0;  // the critical level (critical_level, metric rays)
-  std::string method;     // "zubov"
-  std::string note;
-  CertifyResult result;
-};
-
 // The same for a model file (n ≤ kMaxCertifyStates states): V^(M) of build_zubov_lyapunov
 // (zubov_lyapunov_n.h) and its certificate with the model's true dynamics. Throws Error as
 // certify (certify.h), and when V has no finite critical level.
-CertifiedCandidateN certify_zubov(const ModelFile& model, const ZubovLyapunovNOptions& zubov,
-                                  const CertifyOptions& options);
+CertifiedCandidate certify_zubov(const ModelFile& model, const ZubovLyapunovNOptions& zubov,
+                                 const CertifyOptions& options);
 
 // Runs ATRM (its eCCT skipped) and certifies the reported expansion's V at its level k0.
 CertifiedCandidate certify_atrm(const GflModel& model, AtrmOptions atrm,
@@ -51,8 +44,8 @@ CertifiedCandidate certify_method(const GflModel& model, const std::string& meth
                                   const CertifyOptions& options);
 // The same for a model file, where the method is "zubov" only (ATRM's candidate is the built-in
 // GFL model's). Throws Error("certify: model NAME: method must be zubov ..., got 'X'").
-CertifiedCandidateN certify_method(const ModelFile& model, const std::string& method,
-                                   const ZubovLyapunovNOptions& zubov,
-                                   const CertifyOptions& options);
+CertifiedCandidate certify_method(const ModelFile& model, const std::string& method,
+                                  const ZubovLyapunovNOptions& zubov,
+                                  const CertifyOptions& options);
 
 }  // namespace lyapkit

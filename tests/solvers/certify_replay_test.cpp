@@ -265,7 +265,8 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
   // Each leaf lies in one cell of B's grid (or of a cell next to B); the prover expands V about
   // that cell's centre, and so does the replay.
   const CellGrid& g = p.cells;
-  CellTables by_cell(cand.V, {g.min[0], g.min[1]}, {g.h[0], g.h[1]});
+  const Polynomial2 V = dense2(cand.V, "replay");
+  CellTables by_cell(V, {g.min[0], g.min[1]}, {g.h[0], g.h[1]});
   // f2 = P_e (sin α − sin(x1 + α)) − D cos(x1 + α) x2, the dynamics the proof certifies.
   const StageModel& post = model.stage(Stage::kPostFault);
   const Interval Pe(post.Pe), D(post.D),
@@ -331,7 +332,7 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
   o.search = false;
   o.estimate_cct = false;
   o.record_leaves = true;
-  const CertifiedCandidateN cand = certify_zubov(model, ZubovLyapunovNOptions{}, o);
+  const CertifiedCandidate cand = certify_zubov(model, ZubovLyapunovNOptions{}, o);
   const CertifyResult& r = cand.result;
   ASSERT_TRUE(r.certified) << r.proof.message;
   const CertifyProof& p = r.proof;

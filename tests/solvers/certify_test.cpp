@@ -52,10 +52,10 @@ ModelFile model_file(const std::string& name) {
   return ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/" + name + ".toml");
 }
 
-// certify() of the built-in model's V (its 2-state candidates' layout).
-CertifyResult certify_builtin(const GflModel& model, const Polynomial2& V, double c,
+// certify() of the built-in model's V.
+CertifyResult certify_builtin(const GflModel& model, const PolynomialN& V, double c,
                               const CertifyOptions& o) {
-  return certify(gfl_scenario(model), graded(V), c, o);
+  return certify(gfl_scenario(model), V, c, o);
 }
 
 // B's grid in 2-D names: cell (i, j) is [x1_min + i h1, ..] × [x2_min + j h2, ..].
@@ -88,8 +88,9 @@ void expect_named_failures(const CertifyResult& r) {
 
 // Every sample of R = {x ∈ B : V ≤ c} on a fine grid has V̇ < 0 with the model's double
 // dynamics (an independent, sampled necessary condition of the proof), except at the SEP.
-void expect_sampled_decrease(const GflModel& model, const Polynomial2& V, double c,
+void expect_sampled_decrease(const GflModel& model, const PolynomialN& Vn, double c,
                              const CertifyProof& proof) {
+  const Polynomial2 V = dense2(Vn, "test");
   const std::array<double, 4> box = {proof.box[0][0], proof.box[0][1], proof.box[1][0],
                                      proof.box[1][1]};
   const VectorField f = post_fault_field(model);
@@ -128,6 +129,7 @@ TEST(Certify, ZubovDegree16IsCertifiedNearItsVerifiedLevel) {
   if (r.c_not_decided) EXPECT_GT(*r.c_not_decided, *r.c_certified);
   expect_sampled_decrease(model, z.V, *r.c_certified, r.best);
   // B holds the region: V > c on a sampling of every edge between a cell of B and one outside.
+  const Polynomial2 V = dense2(z.V, "test");
   const Grid2 g = grid2(r.best.cells);
   int edges = 0;
   for (int i = 0; i < g.n1; ++i)
@@ -141,16 +143,16 @@ TEST(Certify, ZubovDegree16IsCertifiedNearItsVerifiedLevel) {
       for (int k = 0; k <= 20; ++k) {
         const double s = k / 20.0;
         if (open[0]) {
-          EXPECT_GT(z.V.value(x1, x2 + s * g.h2), *r.c_certified);
+          EXPECT_GT(V.value(x1, x2 + s * g.h2), *r.c_certified);
         }
         if (open[1]) {
-          EXPECT_GT(z.V.value(x1 + g.h1, x2 + s * g.h2), *r.c_certified);
+          EXPECT_GT(V.value(x1 + g.h1, x2 + s * g.h2), *r.c_certified);
         }
         if (open[2]) {
-          EXPECT_GT(z.V.value(x1 + s * g.h1, x2), *r.c_certified);
+          EXPECT_GT(V.value(x1 + s * g.h1, x2), *r.c_certified);
         }
         if (open[3]) {
-          EXPECT_GT(z.V.value(x1 + s * g.h1, x2 + g.h2), *r.c_certified);
+          EXPECT_GT(V.value(x1 + s * g.h1, x2 + g.h2), *r.c_certified);
         }
       }
       edges += open[0] + open[1] + open[2] + open[3];
@@ -260,7 +262,8 @@ TEST(Certify, AtrmPaperStartFails) {
 
 // A counterexample is a point of R: V ≤ c and V̇ ≥ 0 there with the model's double dynamics
 // too (an independent evaluation), outside N and in B.
-void expect_counterexample(const GflModel& model, const Polynomial2& V, const CertifyResult& r) {
+void expect_counterexample(const GflModel& model, const PolynomialN& Vn, const CertifyResult& r) {
+  const Polynomial2 V = dense2(Vn, "test");
   ASSERT_TRUE(r.c_refuted && r.counterexample);
   const CertifyCounterexample& x = *r.counterexample;
   ASSERT_EQ(x.point.size(), 2u);
@@ -391,7 +394,7 @@ TEST(Certify, ALevelTooSmallForTheGridIsNotDecided) {
   CertifyOptions o = fast();
   o.search = true;
   o.level = 5e-324;
-  const CertifyResult r = certify_builtin(model, V, 1.0, o);
+  const CertifyResult r = certify_builtin(model, graded(V), 1.0, o);
   EXPECT_FALSE(r.c_certified);
   EXPECT_EQ(r.decision, CertifyDecision::kNotDecided);
 }
@@ -403,14 +406,15 @@ TEST(Certify, RejectsBadInput) {
   V.at(0, 2) = 0.01;
   CertifyOptions o;
   o.level = -1;
-  test::expect_error([&] { certify_builtin(model, V, 0.5, o); }, "certify: level must be");
+  test::expect_error([&] { certify_builtin(model, graded(V), 0.5, o); }, "certify: level must be");
   o.level.reset();
-  test::expect_error([&] { certify_builtin(model, V, 0, o); }, "certify: c_verified must be");
+  test::expect_error([&] { certify_builtin(model, graded(V), 0, o); },
+                     "certify: c_verified must be");
   o.tolerance = 0;
-  test::expect_error([&] { certify_builtin(model, V, 0.5, o); }, "certify: tolerance");
+  test::expect_error([&] { certify_builtin(model, graded(V), 0.5, o); }, "certify: tolerance");
   o = CertifyOptions{};
   o.max_depth = 100;
-  test::expect_error([&] { certify_builtin(model, V, 0.5, o); }, "certify: max_depth");
+  test::expect_error([&] { certify_builtin(model, graded(V), 0.5, o); }, "certify: max_depth");
   test::expect_error(
       [&] {
         certify_zubov(model, zubov_options(50, {1, 0, 0.05}), CertifyOptions{});
@@ -476,7 +480,7 @@ TEST(CertifyModelFile, GflModelFileAgreesWithTheBuiltInGfl) {
   const ModelFile model = model_file("gfl");
   o.search = false;
   o.level = *builtin.result.c_certified;
-  const CertifiedCandidateN file = certify_zubov(model, ZubovLyapunovNOptions{}, o);
+  const CertifiedCandidate file = certify_zubov(model, ZubovLyapunovNOptions{}, o);
   EXPECT_NEAR(file.c_verified, builtin.result.c_verified, 1e-6 * builtin.result.c_verified);
   EXPECT_TRUE(file.result.certified) << file.result.proof.message;
   expect_sampled_decrease(model, file.V, *o.level, file.result.proof);
@@ -488,7 +492,7 @@ TEST(CertifyModelFile, GflModelFileAgreesWithTheBuiltInGfl) {
 TEST(CertifyModelFile, SmibDefaultRegionIsCertified) {
   const ModelFile model = model_file("smib");
   CertifyOptions o = searching();
-  const CertifiedCandidateN z = certify_zubov(model, ZubovLyapunovNOptions{}, o);
+  const CertifiedCandidate z = certify_zubov(model, ZubovLyapunovNOptions{}, o);
   const CertifyResult& r = z.result;
   EXPECT_TRUE(r.certified) << r.proof.message;
   ASSERT_TRUE(r.c_certified);
@@ -509,7 +513,7 @@ TEST(CertifyModelFile, SmibDefaultRegionIsCertified) {
 TEST(CertifyModelFile, VanderpolCertifiesBelowItsUnboundedDefaultLevel) {
   const ModelFile model = model_file("vanderpol");
   CertifyOptions o = searching();
-  const CertifiedCandidateN z = certify_zubov(model, ZubovLyapunovNOptions{}, o);
+  const CertifiedCandidate z = certify_zubov(model, ZubovLyapunovNOptions{}, o);
   const CertifyResult& r = z.result;
   expect_named_failures(r);
   const CertifyBox& b = r.proof.failing.front();
@@ -532,7 +536,7 @@ TEST(CertifyModelFile, ThreeStateFilterModelIsCertified) {
   z.degree = default_certify_degree(model.dimension());
   CertifyOptions o = fast();
   o.threads = 2;
-  const CertifiedCandidateN c = certify_zubov(model, z, o);
+  const CertifiedCandidate c = certify_zubov(model, z, o);
   const CertifyResult& r = c.result;
   EXPECT_TRUE(r.certified) << r.proof.message;
   ASSERT_TRUE(r.c_certified);
