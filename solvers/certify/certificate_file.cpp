@@ -52,15 +52,14 @@ bool is_count(const json& v) {
          v.get<long long>() <= std::numeric_limits<int>::max();
 }
 
-std::string fingerprint(const Polynomial2& V) {
-  std::string s = fmt::format("V2 degree {}\n", V.degree());
-  for (const auto& t : V.terms()) s += fmt::format("{} {} {}\n", t.i, t.j, bits(t.value));
-  return fnv1a64(s);
-}
-
 }  // namespace
 
-std::string gfl_fingerprint(const PolynomialN& V) { return fingerprint(dense2(V, "certificate")); }
+std::string gfl_fingerprint(const PolynomialN& V) {
+  const Polynomial2 dense = dense2(V, "certificate");
+  std::string s = fmt::format("V2 degree {}\n", dense.degree());
+  for (const auto& t : dense.terms()) s += fmt::format("{} {} {}\n", t.i, t.j, bits(t.value));
+  return fnv1a64(s);
+}
 
 std::string fingerprint(const PolynomialN& V) {
   std::string s = fmt::format("VN {} variables\n", V.dimension());
