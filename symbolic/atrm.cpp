@@ -7,7 +7,7 @@
 #include "lib/error.h"
 #include "lib/system.h"
 #include "symbolic/rational_internal.h"
-#include "symbolic/taylor_n_internal.h"
+#include "symbolic/taylor_system_internal.h"
 
 namespace lyapkit {
 namespace {
@@ -84,7 +84,7 @@ PolynomialN AtrmLayout::unpack(const Eigen::VectorXd& p) const {
   return V;
 }
 
-AtrmMatrix atrm_matrix_exact(const TaylorSystemN& system, int degree) {
+AtrmMatrix atrm_matrix_exact(const TaylorSystem& system, int degree) {
   checked_degree(degree, "atrm_matrix_exact");
   if (system.order() < degree - 1)
     throw Error(

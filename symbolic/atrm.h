@@ -10,7 +10,7 @@
 
 #include "lib/poly/polynomial_n.h"
 #include "symbolic/block_exponential.h"
-#include "symbolic/taylor_n.h"
+#include "symbolic/taylor_system.h"
 
 namespace lyapkit {
 
@@ -58,7 +58,7 @@ struct AtrmMatrix {
 // B with exact CLN rationals, then rounded: column x^α of degree j gets [∇x^α·F]_{≤N}, i.e.
 // Σ_i α_i x^(α − e_i) F_k[i] for k = 1..N + 1 − j. Throws Error for a degree outside 2..30 or a
 // Taylor order below N − 1.
-AtrmMatrix atrm_matrix_exact(const TaylorSystemN& system, int degree);
+AtrmMatrix atrm_matrix_exact(const TaylorSystem& system, int degree);
 
 // p(t) = e^{Bt} p0 in closed form, block m = L_m (eigenvalues α·λ over the monomials x^α of
 // degree m), in the basis x_j = σ_j u_j that balances A (σ_1 = 1; for 2 states

@@ -1,5 +1,6 @@
-// Factories of TaylorSystem: the GFL model of eq. (3) about its SEP, or any 2-state system
-// written as formulas. Both lead to the same Zubov construction (symbolic/zubov.h).
+// Factories of TaylorSystem for 2 states: the GFL model of eq. (3) about its SEP in closed form,
+// or any 2-state system written as formulas. Both lead to the same Zubov construction
+// (symbolic/zubov.h).
 #pragma once
 
 #include <string>
@@ -18,6 +19,7 @@ void require_equilibrium(const StageModel& stage, double delta, const char* wher
 //   dx1/dt = x2,  dx2/dt = P_m − P_e sin(x1 + a) − D cos(x1 + a) x2,  a = δ_s − θ1.
 // The coefficients are exact: P_e sin a, P_e cos a, D sin a, D cos a are rationalised and
 // divided by k!; the constant term is taken as exactly 0 (the SEP condition P_e sin a = P_m).
+// The built-in's Zubov V is computed from these coefficients (the paper's pins).
 // Throws Error if δ_s is not an equilibrium of the stage or the order is out of range.
 TaylorSystem taylor_gfl(const StageModel& stage, double sep_delta, const TaylorOptions& options);
 
@@ -27,8 +29,7 @@ TaylorSystem taylor_gfl(const StageModel& stage, double sep_delta, const TaylorO
 // rationalised. Throws Error for a formula beyond the limits of
 // symbolic/model/expression_text_internal.h (size, nesting, exponents, functions), one that does
 // not parse, uses other symbols, is not analytic or not real at the origin, or when the origin is
-// not an equilibrium
-// (|F(0)| > 1e-12).
+// not an equilibrium (|F(0)| > 1e-9).
 TaylorSystem taylor_from_strings(const std::string& f1, const std::string& f2,
                                  const TaylorOptions& options);
 

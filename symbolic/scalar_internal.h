@@ -7,7 +7,7 @@
 #include <type_traits>
 
 #include "symbolic/rational_internal.h"
-#include "symbolic/taylor_system.h"
+#include "symbolic/taylor_options.h"
 
 namespace lyapkit::internal {
 

@@ -10,9 +10,12 @@
 #include <array>
 #include <vector>
 
-#include "symbolic/taylor_system_internal.h"
-
 namespace lyapkit::internal {
+
+// A homogeneous polynomial of degree size() − 1 in 2 variables: c[i] multiplies
+// x1^i x2^(degree − i).
+template <class Scalar>
+using HomogeneousForm = std::vector<Scalar>;
 
 // The form Σ (num[i]/den) x1^i x2^(degree − i), degree = num.size() − 1, den > 0 (not
 // necessarily in lowest terms).

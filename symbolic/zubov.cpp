@@ -7,13 +7,12 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <type_traits>
 
 #include "lib/error.h"
 #include "lib/system.h"
 #include "symbolic/rational_internal.h"
 #include "symbolic/scalar_internal.h"
-#include "symbolic/taylor_n_internal.h"
+#include "symbolic/taylor_system_internal.h"
 #include "symbolic/zubov_tridiagonal_internal.h"
 
 namespace lyapkit {
@@ -26,15 +25,6 @@ using Form = std::vector<S>;  // a homogeneous part, coefficients in graded orde
 constexpr double kIllConditionedRcond = 1e-12;
 constexpr int kBalanceSweeps = 20;
 
-template <class S>
-S taylor_coefficient(const TaylorSystemN& system, int i, int k, int m) {
-  if constexpr (std::is_same_v<S, Rational>) {
-    return system.data().parts[i][k][m];
-  } else {
-    return system.truncated(i).part(k)[m];
-  }
-}
-
 // The recursion's inputs in one arithmetic: F_k (k = 1..M − 1), φ_k (k = 0..M), A.
 template <class S>
 struct Problem {
@@ -45,7 +35,7 @@ struct Problem {
 };
 
 template <class S>
-Problem<S> make_problem(const TaylorSystemN& system, const MonomialOrder& order,
+Problem<S> make_problem(const TaylorSystem& system, const MonomialOrder& order,
                         const ZubovOptions& options) {
   const int n = system.dimension(), degree = options.degree;
   Problem<S> p{&order, {}, {}, {}};
@@ -260,7 +250,7 @@ std::vector<double> quadratic_phi(const ZubovOptions& options, int n) {
   return options.q.empty() ? default_phi(n) : options.q;
 }
 
-void validate(const TaylorSystemN& system, const ZubovOptions& options) {
+void validate(const TaylorSystem& system, const ZubovOptions& options) {
   const int n = system.dimension(), degree = options.degree;
   if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
     throw Error(fmt::format("zubov: degree must be {}..{}, got {}", kMinZubovDegree,
@@ -295,6 +285,10 @@ void validate(const TaylorSystemN& system, const ZubovOptions& options) {
 
 // Throws Error naming the first coefficient of V^(M) that is not finite.
 void require_finite(const ZubovResult& result, const ZubovOptions& options) {
+  bool finite = true;
+  for (int m = 0; m <= result.V.degree(); ++m)
+    for (double c : result.V.part(m)) finite = finite && std::isfinite(c);
+  if (finite) return;
   for (const auto& t : result.V.terms()) {
     if (std::isfinite(t.value)) continue;
     std::vector<std::string> powers;  // x1^i*x2^j*...
@@ -324,7 +318,7 @@ bool phi_positive_definite(const std::vector<double>& q, int n) {
          Eigen::LLT<Eigen::MatrixXd>(form).info() == Eigen::Success;
 }
 
-ZubovResult zubov(const TaylorSystemN& system, const ZubovOptions& given) {
+ZubovResult zubov(const TaylorSystem& system, const ZubovOptions& given) {
   validate(system, given);
   const int n = system.dimension(), degree = given.degree;
   ZubovOptions options = given;

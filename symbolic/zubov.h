@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "lib/poly/polynomial_n.h"
-#include "symbolic/taylor_n.h"
+#include "symbolic/taylor_system.h"
 
 namespace lyapkit {
 
@@ -49,7 +49,7 @@ struct ZubovResult {
   // V^(M) (form kV) or W^(M) (form kW, V = 1 − exp(−W)): degree M, homogeneous parts 2..M,
   // shifted coordinates.
   PolynomialN V;
-  std::vector<RationalTermN> exact_terms;  // the same coefficients exactly (kExact only)
+  std::vector<RationalTerm> exact_terms;  // the same coefficients exactly (kExact only)
   ZubovStatus status = ZubovStatus::kOk;
   std::string message;
 };
@@ -70,6 +70,6 @@ bool phi_positive_definite(const std::vector<double>& q, int n);
 // a degree outside 2..40, a q of the wrong size, not finite or not positive definite, a bad φ
 // term, a Taylor order below M − 1, A not Hurwitz, or a coefficient of V^(M) that overflows
 // double (a φ far too large).
-ZubovResult zubov(const TaylorSystemN& system, const ZubovOptions& options);
+ZubovResult zubov(const TaylorSystem& system, const ZubovOptions& options);
 
 }  // namespace lyapkit

@@ -5,20 +5,18 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 
 #include "lib/error.h"
-#include "lib/poly/two_variable.h"
 #include "symbolic/rational_internal.h"
 #include "symbolic/scalar_internal.h"
 #include "symbolic/scaled_form_internal.h"
-#include "symbolic/taylor_n_internal.h"
 #include "symbolic/taylor_system_internal.h"
 
 namespace lyapkit {
 namespace {
 
 using Rational = cln::cl_RA;
+using internal::HomogeneousForm;
 using internal::ScaledForm;
 // A homogeneous form in arithmetic S: exact forms are integers over a common denominator.
 template <class S>
@@ -37,16 +35,6 @@ using Matrix2 = std::array<std::array<S, 2>, 2>;
 constexpr double kIllConditionedRcond = 1e-12;
 
 int degree_of(const Form<double>& f) { return static_cast<int>(f.size()) - 1; }
-
-// Coefficient of x1^i x2^(k−i) in F_k of component n (graded index k − i).
-template <class S>
-S taylor_coefficient(const TaylorSystemN& system, int n, int k, int i) {
-  if constexpr (std::is_same_v<S, Rational>) {
-    return system.data().parts[n][k][k - i];
-  } else {
-    return system.truncated(n).part(k)[k - i];
-  }
-}
 
 // out += sign · a · b (truncated coefficient arrays; zero coefficients skipped). The exact
 // overload is internal::accumulate.
@@ -205,17 +193,18 @@ const Form<double>& as_form(const Form<double>& f) { return f; }
 ScaledForm as_form(const HomogeneousForm<Rational>& f) { return internal::scaled(f); }
 
 template <class S>
-Problem<S> make_problem(const TaylorSystemN& system, const ZubovOptions& options) {
+Problem<S> make_problem(const TaylorSystem& system, const ZubovOptions& options) {
   const int degree = options.degree;
   Problem<S> p;
   for (int n = 0; n < 2; ++n) {
     p.f[n].resize(degree);
     for (int k = 1; k < degree; ++k) {
       HomogeneousForm<S> part;
-      for (int i = 0; i <= k; ++i) part.push_back(taylor_coefficient<S>(system, n, k, i));
+      // x1^i x2^(k−i) has graded index k − i.
+      for (int i = 0; i <= k; ++i) part.push_back(taylor_coefficient<S>(system, n, k, k - i));
       p.f[n][k] = as_form(part);
     }
-    p.a[n] = {taylor_coefficient<S>(system, n, 1, 1), taylor_coefficient<S>(system, n, 1, 0)};
+    p.a[n] = {taylor_coefficient<S>(system, n, 1, 0), taylor_coefficient<S>(system, n, 1, 1)};
   }
   std::vector<HomogeneousForm<S>> phi;
   for (int k = 0; k <= degree; ++k) phi.emplace_back(k + 1, S(0));
@@ -265,10 +254,10 @@ std::vector<Form<S>> recursion(const Problem<S>& p, int degree, ZubovForm form, 
 }
 
 template <class S>
-Polynomial2 to_polynomial(const std::vector<HomogeneousForm<S>>& v, int degree) {
-  Polynomial2 out(degree);
+PolynomialN to_polynomial(const std::vector<HomogeneousForm<S>>& v, int degree) {
+  PolynomialN out(2, degree);
   for (int m = 2; m <= degree; ++m)
-    for (int i = 0; i <= m; ++i) out.at(i, m - i) = internal::to_double(v[m][i]);
+    for (int i = 0; i <= m; ++i) out.part(m)[m - i] = internal::to_double(v[m][i]);
   return out;
 }
 
@@ -276,7 +265,7 @@ Polynomial2 to_polynomial(const std::vector<HomogeneousForm<S>>& v, int degree) 
 
 namespace internal {
 
-ZubovResult zubov_tridiagonal(const TaylorSystemN& system, const ZubovOptions& options) {
+ZubovResult zubov_tridiagonal(const TaylorSystem& system, const ZubovOptions& options) {
   const int degree = options.degree;
   ZubovResult result;
   if (options.arithmetic == Arithmetic::kExact) {
@@ -286,7 +275,7 @@ ZubovResult zubov_tridiagonal(const TaylorSystemN& system, const ZubovOptions& o
                   [](const Tridiagonal<Rational>& l, const ScaledForm& r) { return solve(l, r); });
     std::vector<HomogeneousForm<Rational>> v(degree + 1);
     for (int m = 2; m <= degree; ++m) v[m] = internal::rationals(scaled_v[m]);
-    result.V = graded(to_polynomial(v, degree));
+    result.V = to_polynomial(v, degree);
     for (int m = 2; m <= degree; ++m)
       for (int i = m; i >= 0; --i)
         if (!cln::zerop(v[m][i]))
@@ -301,7 +290,7 @@ ZubovResult zubov_tridiagonal(const TaylorSystemN& system, const ZubovOptions& o
                              [&](const Tridiagonal<double>& l, const Form<double>& r) {
                                return solve(l, r, scale, min_rcond);
                              });
-    result.V = graded(to_polynomial(v, degree));
+    result.V = to_polynomial(v, degree);
     if (min_rcond < kIllConditionedRcond) result.status = ZubovStatus::kIllConditioned;
     result.message = fmt::format("{}-form degree {}, double recursion, min rcond(L_m) = {:.3g}{}",
                                  form_name(options.form), degree, min_rcond,

@@ -8,6 +8,6 @@
 namespace lyapkit::internal {
 
 // system has 2 states, options are valid for it and options.q has its 3 numbers.
-ZubovResult zubov_tridiagonal(const TaylorSystemN& system, const ZubovOptions& options);
+ZubovResult zubov_tridiagonal(const TaylorSystem& system, const ZubovOptions& options);
 
 }  // namespace lyapkit::internal

@@ -14,7 +14,7 @@ namespace {
 // Per iteration: B exactly at `degree` and its closed-form Solution from p0, then p(t) at the
 // 100 times t = k·dt.
 // p0 is the sound start xᵀPx (AᵀP + PA = −I) of the system's linear part.
-void time_closed_form(benchmark::State& state, const lyapkit::TaylorSystemN& system, int degree,
+void time_closed_form(benchmark::State& state, const lyapkit::TaylorSystem& system, int degree,
                       double dt) {
   const Eigen::MatrixXd A = system.linear_part();
   const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(A.rows(), A.cols());
@@ -50,9 +50,8 @@ void BM_AtrmClosedForm(benchmark::State& state) {
   const int degree = static_cast<int>(state.range(0));
   const lyapkit::StageModel stage =
       lyapkit::make_stage(lyapkit::Params{}, lyapkit::Stage::kPostFault);
-  time_closed_form(state,
-                   lyapkit::taylor_n(lyapkit::taylor_gfl(stage, *stage.sep_delta(), {degree - 1})),
-                   degree, 0.002);
+  time_closed_form(state, lyapkit::taylor_gfl(stage, *stage.sep_delta(), {degree - 1}), degree,
+                   0.002);
 }
 BENCHMARK(BM_AtrmClosedForm)
     ->ArgName("N")

@@ -9,6 +9,7 @@
 
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/zubov_lyapunov_n.h"
+#include "symbolic/dynamics.h"
 #include "symbolic/model/model_file.h"
 #include "symbolic/zubov.h"
 
@@ -96,7 +97,7 @@ BENCHMARK(BM_ZubovN3)
 // n = 2: Table VI's GFL at M = 16 (the tridiagonal kernel).
 void BM_Zubov2(benchmark::State& state) {
   const lyapkit::GflModel m{lyapkit::Params{}};
-  const auto system = lyapkit::taylor_gfl_n(m.stage(Stage::kPostFault), m.sep_delta(), {15});
+  const auto system = lyapkit::taylor_gfl(m.stage(Stage::kPostFault), m.sep_delta(), {15});
   const lyapkit::ZubovOptions options = from_args<lyapkit::ZubovOptions>(state);
   for (auto _ : state) benchmark::DoNotOptimize(lyapkit::zubov(system, options));
 }

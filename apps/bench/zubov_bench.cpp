@@ -6,6 +6,7 @@
 #include "lib/poly/two_variable.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
+#include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
 
 namespace {
@@ -16,8 +17,8 @@ const lyapkit::GflModel& model() {
 }
 
 lyapkit::ZubovResult build(int degree, lyapkit::Arithmetic arithmetic) {
-  const auto system = lyapkit::taylor_gfl_n(model().stage(lyapkit::Stage::kPostFault),
-                                            model().sep_delta(), {degree - 1});
+  const auto system = lyapkit::taylor_gfl(model().stage(lyapkit::Stage::kPostFault),
+                                          model().sep_delta(), {degree - 1});
   lyapkit::ZubovOptions options;
   options.degree = degree;
   options.arithmetic = arithmetic;

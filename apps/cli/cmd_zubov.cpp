@@ -25,6 +25,7 @@
 #include "solvers/methods/zubov_lyapunov_n.h"
 #include "solvers/methods/zubov_report.h"
 #include "solvers/option_words.h"
+#include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
 
 namespace lyapkit::cli {
@@ -159,7 +160,7 @@ std::optional<PhiTuningResult> tuned_phi(const GflModel& model, const ZubovComma
   PhiTuningOptions to;
   to.degree = degree;
   PhiTuningResult tuned =
-      tune_phi(taylor_gfl_n(post, model.sep_delta(), {to.degree - 1}), post_fault_field(model), phi,
+      tune_phi(taylor_gfl(post, model.sep_delta(), {to.degree - 1}), post_fault_field(model), phi,
                to, [&](const PhiTuningResult& best) {
                  if (best.evaluations % 10 == 0)
                    progress(cmd, total,

@@ -1,8 +1,8 @@
 // The built-in GFL converter model (paper eq. (1)-(3), Table VI) as a System and a
 // FaultScenario. The right-hand side is written once, as a template on the scalar type:
 // double gives the numbers (identical to StageModel::rhs), GiNaC::ex the expressions whose series
-// tests/symbolic/taylor_n_test.cpp checks taylor_gfl_n against (the pattern of Ceres' templated
-// cost functors).
+// tests/symbolic/taylor_system_test.cpp checks taylor_gfl against (the pattern of Ceres'
+// templated cost functors).
 #pragma once
 
 #include <array>

@@ -23,7 +23,7 @@ struct AtrmNRun {
   const AtrmOptions& options;
   const std::vector<int>& degrees;  // options.degrees_for(model)
   VectorField f;                    // the true post-fault dynamics, shifted
-  TaylorSystemN system;
+  TaylorSystem system;
   Eigen::MatrixXd A;
   AtrmResult result;
 };
@@ -204,7 +204,7 @@ void assess(const ModelFile& model, const AtrmOptions& options, AtrmResult& resu
 AtrmResult atrm_file(const ModelFile& model, const AtrmOptions& options) {
   const FaultScenario& scenario = model.scenario();
   const std::vector<int>& degrees = options.degrees_for(model);
-  TaylorSystemN system = model.taylor({std::max(1, degrees.back() - 1)});
+  TaylorSystem system = model.taylor({std::max(1, degrees.back() - 1)});
   const Eigen::MatrixXd A = system.linear_part();
   AtrmNRun run{model,
                options,

@@ -149,7 +149,7 @@ struct AtrmRun {
   const AtrmOptions& options;
   const std::vector<int>& degrees;  // options.degrees_for(model)
   VectorField f;                    // the true post-fault dynamics, shifted
-  TaylorSystemN system;
+  TaylorSystem system;
   Eigen::Matrix2d A;
   Polynomial2 V0;  // result.V0 in the kernel's layout
   AtrmResult result;
@@ -407,8 +407,7 @@ void certify_reported(const GflModel& model, AtrmResult& result) {
 AtrmResult atrm_2d(const GflModel& model, const AtrmOptions& options) {
   const StageModel& post = model.stage(Stage::kPostFault);
   const std::vector<int>& degrees = options.degrees_for(model);
-  TaylorSystemN system =
-      taylor_n(taylor_gfl(post, model.sep_delta(), {std::max(1, degrees.back() - 1)}));
+  TaylorSystem system = taylor_gfl(post, model.sep_delta(), {std::max(1, degrees.back() - 1)});
   const Eigen::Matrix2d A = system.linear_part();
   AtrmRun run{model, options, degrees, post_fault_field(model), std::move(system), A, {}, {}};
   choose_start(run);

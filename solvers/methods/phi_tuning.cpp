@@ -20,7 +20,7 @@ std::array<double, 3> phi_of(const std::vector<double>& u) {
 }
 
 struct Search {
-  const TaylorSystemN& system;
+  const TaylorSystem& system;
   const VectorField& f;
   const PhiTuningOptions& options;
   const std::function<void(const PhiTuningResult&)>& progress;
@@ -67,7 +67,7 @@ void PhiTuningOptions::validate(const char* where) const {
   level.validate(fmt::format("{}: level", where).c_str());
 }
 
-PhiTuningResult tune_phi(const TaylorSystemN& system, const VectorField& f,
+PhiTuningResult tune_phi(const TaylorSystem& system, const VectorField& f,
                          const std::array<double, 3>& q_start, const PhiTuningOptions& options,
                          const std::function<void(const PhiTuningResult&)>& progress) {
   if (!phi_positive_definite({q_start.begin(), q_start.end()}, 2))

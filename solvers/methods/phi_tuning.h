@@ -42,7 +42,7 @@ struct PhiTuningResult {
 // Starts from q_start (q0 is normalised to 1). `progress` (optional) is called after each
 // trial. Throws Error for a bad start (not positive definite, or not finite) or options out
 // of their ranges.
-PhiTuningResult tune_phi(const TaylorSystemN& system, const VectorField& f,
+PhiTuningResult tune_phi(const TaylorSystem& system, const VectorField& f,
                          const std::array<double, 3>& q_start, const PhiTuningOptions& options,
                          const std::function<void(const PhiTuningResult&)>& progress = {});
 

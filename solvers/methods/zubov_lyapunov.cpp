@@ -30,7 +30,7 @@ ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOpt
   zo.phi_higher = options.phi_higher;
   zo.arithmetic = options.arithmetic;
   zo.form = options.form;
-  ZubovLyapunov build{zubov(taylor_gfl_n(post, model.sep_delta(), {options.degree - 1}), zo), {}};
+  ZubovLyapunov build{zubov(taylor_gfl(post, model.sep_delta(), {options.degree - 1}), zo), {}};
   if (progress)
     progress(fmt::format("M = {}: V built, finding the critical level", options.degree));
   CriticalLevelOptions lo;

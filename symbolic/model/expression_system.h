@@ -1,6 +1,6 @@
 // A System whose right-hand side is a list of expressions (one stage of a model file): double
 // evaluation and the Jacobian run on compiled tapes (symbolic/model/expression_tape.h); the
-// expressions themselves feed the Taylor expansion (symbolic/taylor_n.h).
+// expressions themselves feed the Taylor expansion (symbolic/taylor_system.h).
 #pragma once
 
 #include <memory>

@@ -441,8 +441,8 @@ const ExpressionSystem& ModelFile::stage(Stage stage) const {
   return *pre_;
 }
 
-TaylorSystemN ModelFile::taylor(const TaylorOptions& options) const {
-  return taylor_n(*post_, scenario_->post_fault_equilibrium(), options);
+TaylorSystem ModelFile::taylor(const TaylorOptions& options) const {
+  return taylor_about(*post_, scenario_->post_fault_equilibrium(), options);
 }
 
 }  // namespace lyapkit

@@ -9,7 +9,7 @@
 #include "lib/model_spec.h"
 #include "lib/system.h"
 #include "symbolic/model/expression_system.h"
-#include "symbolic/taylor_n.h"
+#include "symbolic/taylor_system.h"
 
 namespace lyapkit {
 
@@ -47,7 +47,7 @@ class ModelFile {
   // The stage's system; Stage::kFault throws Error when the file has no [fault].
   const ExpressionSystem& stage(Stage stage) const;
   // The post-fault stage's Taylor data about its SEP (the input of zubov).
-  TaylorSystemN taylor(const TaylorOptions& options) const;
+  TaylorSystem taylor(const TaylorOptions& options) const;
 
  private:
   ModelFile() = default;

@@ -194,7 +194,7 @@ TEST(CriticalLevel, GflZubovLevelIsPositiveVerifiedAndInsideTheTrmDomain) {
   ZubovOptions zo;
   zo.degree = 16;
   zo.q = {1.0, 0.0, 0.05};
-  const ZubovResult zu = zubov(taylor_gfl_n(post, model.sep_delta(), {15}), zo);
+  const ZubovResult zu = zubov(taylor_gfl(post, model.sep_delta(), {15}), zo);
   const CriticalLevelResult r = critical_level(zu.V, post_fault_field(model));
   const Polynomial2 V = dense2(zu.V, "test");
   ASSERT_TRUE(r.c.has_value()) << r.message;

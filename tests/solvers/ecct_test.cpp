@@ -48,7 +48,7 @@ const ZubovLevel& zubov16() {
     zo.degree = 16;
     zo.q = {1.0, 0.0, 0.05};
     const Polynomial2 V = dense2(
-        zubov(taylor_gfl_n(model.stage(Stage::kPostFault), model.sep_delta(), {15}), zo).V, "test");
+        zubov(taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15}), zo).V, "test");
     const CriticalLevelResult r = critical_level(graded(V), post_fault_field(model));
     EXPECT_TRUE(r.verified) << r.message;
     return ZubovLevel{V, r.c.value_or(0.0)};

@@ -237,7 +237,7 @@ TEST(EntryPointContract, TaylorAndZubov) {
   rejects(
       "taylor_from_strings: Taylor order",
       [](double v) { taylor_from_strings("x2", "-x1 - x2", {static_cast<int>(v)}); }, kInts);
-  const TaylorSystemN system = taylor_gfl_n(post(), model().sep_delta(), {3});
+  const TaylorSystem system = taylor_gfl(post(), model().sep_delta(), {3});
   rejects(
       "zubov: degree",
       [&](double v) {
@@ -278,7 +278,7 @@ TEST(EntryPointContract, BuildZubovLyapunovAndTunePhi) {
         build_zubov_lyapunov(model(), o, "zubov");
       },
       kInts);
-  const TaylorSystemN system = taylor_gfl_n(post(), model().sep_delta(), {3});
+  const TaylorSystem system = taylor_gfl(post(), model().sep_delta(), {3});
   const auto with = [&](const std::function<void(PhiTuningOptions&, double)>& set) {
     return [&system, set](double v) {
       PhiTuningOptions o;

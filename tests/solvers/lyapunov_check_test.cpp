@@ -8,6 +8,7 @@
 
 #include "lib/poly/two_variable.h"
 #include "solvers/gfl/ablm.h"
+#include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"
 
 namespace lyapkit {
@@ -38,7 +39,7 @@ TEST(LyapunovCheck, VerifiedZubovFunctionHasNoViolation) {
   ZubovOptions options;  // M = 16, φ = (1, 0, 0.05)
   options.arithmetic = Arithmetic::kDouble;
   const Polynomial2 V = dense2(
-      zubov(taylor_gfl_n(model().stage(Stage::kPostFault), model().sep_delta(), {15}), options).V,
+      zubov(taylor_gfl(model().stage(Stage::kPostFault), model().sep_delta(), {15}), options).V,
       "test");
   const CriticalLevelResult level = critical_level(graded(V), f);
   ASSERT_TRUE(level.verified);

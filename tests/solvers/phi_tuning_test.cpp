@@ -7,6 +7,7 @@
 #include "lib/error.h"
 #include "lib/poly/two_variable.h"
 #include "solvers/flow/ecct.h"
+#include "symbolic/dynamics.h"
 #include "tests/flow_fixtures.h"
 
 namespace lyapkit {
@@ -14,8 +15,7 @@ namespace {
 
 TEST(PhiTuning, ImprovesOnAPoorPhiAndStaysConservative) {
   const GflModel model{Params{}};
-  const TaylorSystemN system =
-      taylor_gfl_n(model.stage(Stage::kPostFault), model.sep_delta(), {15});
+  const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
   const VectorField f = post_fault_field(model);
   PhiTuningOptions options;
   const PhiTuningResult start = [&] {
@@ -42,8 +42,7 @@ TEST(PhiTuning, ImprovesOnAPoorPhiAndStaysConservative) {
 
 TEST(PhiTuning, RejectsAnIndefiniteStart) {
   const GflModel model{Params{}};
-  const TaylorSystemN system =
-      taylor_gfl_n(model.stage(Stage::kPostFault), model.sep_delta(), {15});
+  const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
   EXPECT_THROW(tune_phi(system, post_fault_field(model), {1.0, 3.0, 1.0}, {}), Error);
 }
 

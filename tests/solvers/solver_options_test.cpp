@@ -160,7 +160,7 @@ TEST(ZubovDegreeSweep, StepsFromFirstToLastWithoutOverflow) {
 TEST(PhiTuningOptions, RefuseABudgetOrDegreeOutOfRange) {
   const GflModel model{Params{}};
   const StageModel& post = model.stage(Stage::kPostFault);
-  const TaylorSystemN system = taylor_gfl_n(post, model.sep_delta(), {3});
+  const TaylorSystem system = taylor_gfl(post, model.sep_delta(), {3});
   PhiTuningOptions many;
   many.max_evaluations = 1000000000;
   expect_error(

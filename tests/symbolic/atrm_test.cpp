@@ -22,7 +22,7 @@
 namespace lyapkit {
 namespace {
 
-TaylorSystemN gfl(int order) { return taylor_n(test::gfl(order)); }
+using test::gfl;
 
 ModelFile lpf() {
   return ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/gfl_pll_lpf.toml");
@@ -30,8 +30,8 @@ ModelFile lpf() {
 
 // Real distinct eigenvalues −1, −2: L_2 has −4, −3, −2 and L_3 has −6, ..., −3, so the
 // blocks resonate (Jordan chains across degrees) and the closed form needs t·e^{μt} terms.
-TaylorSystemN resonant(int order) {
-  return taylor_n(taylor_from_strings("-x1 + x2^2", "-2*x2 + x1^2", {order}));
+TaylorSystem resonant(int order) {
+  return taylor_from_strings("-x1 + x2^2", "-2*x2 + x1^2", {order});
 }
 
 // The closed form against Eigen's matrix exponential: double rounding in both, amplified by
@@ -63,7 +63,7 @@ TEST(AtrmLayout, CountsCoefficientsOfDegreesTwoToN) {
 }
 
 // Independently with GiNaC: [∇V·F_T]_{≤N} for V = x^α, column by column.
-void expect_truncated_lie_derivative(const TaylorSystemN& system, int N) {
+void expect_truncated_lie_derivative(const TaylorSystem& system, int N) {
   const int n = system.dimension();
   const AtrmMatrix b = atrm_matrix_exact(system, N);
   const AtrmLayout layout(n, N);
@@ -120,7 +120,7 @@ TEST(AtrmMatrix, IsBlockLowerTriangular) {
 
 TEST(AtrmSolution, AgreesWithTheMatrixExponential) {
   for (int N : {4, 8, 12, 22, 30}) {
-    const TaylorSystemN system = gfl(N - 1);
+    const TaylorSystem system = gfl(N - 1);
     const AtrmMatrix b = atrm_matrix_exact(system, N);
     const Eigen::MatrixXd A = system.linear_part();
     const PolynomialN V0 = quadratic_lyapunov(A, Eigen::Matrix2d::Identity());
@@ -143,7 +143,7 @@ TEST(AtrmSolution, AgreesWithTheMatrixExponential) {
   }
   const ModelFile model = lpf();
   for (int N : {4, 8}) {
-    const TaylorSystemN system = model.taylor({N - 1});
+    const TaylorSystem system = model.taylor({N - 1});
     const Eigen::MatrixXd A = system.linear_part();
     const AtrmMatrix b = atrm_matrix_exact(system, N);
     const AtrmLayout layout(3, N);
@@ -159,7 +159,7 @@ TEST(AtrmSolution, AgreesWithTheMatrixExponential) {
 
 TEST(AtrmSolution, HandlesResonantBlocksWithTimePowers) {
   const int N = 6;
-  const TaylorSystemN system = resonant(N - 1);
+  const TaylorSystem system = resonant(N - 1);
   const AtrmMatrix b = atrm_matrix_exact(system, N);
   const Eigen::MatrixXd A = system.linear_part();
   Eigen::VectorXd p0 = AtrmLayout(2, N).pack(quadratic_lyapunov(A, Eigen::Matrix2d::Identity()));
@@ -189,7 +189,7 @@ TEST(Atrm, RejectsBadInputs) {
   EXPECT_THROW(atrm_matrix_exact(gfl(5), 1), Error);
   EXPECT_THROW(atrm_matrix_exact(gfl(5), 31), Error);
   EXPECT_THROW(atrm_matrix_exact(gfl(5), 8), Error);
-  const TaylorSystemN system = lpf().taylor({5});
+  const TaylorSystem system = lpf().taylor({5});
   EXPECT_THROW(atrm_matrix_exact(system, 1), Error);
   EXPECT_THROW(atrm_matrix_exact(system, 31), Error);
   EXPECT_THROW(atrm_matrix_exact(system, 8), Error);  // Taylor order 5 < 7

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "lib/error.h"
 #include "lib/gfl/model.h"
@@ -19,10 +20,10 @@ namespace {
 StageModel post_fault() { return make_stage(Params{}, Stage::kPostFault); }
 double sep() { return *post_fault().sep_delta(); }
 
-// Largest |coefficient| of the degree-k part.
-double scale(const Polynomial2& part, int k) {
+// Largest |coefficient| of a homogeneous part.
+double scale(const std::vector<double>& part) {
   double s = 0.0;
-  for (int i = 0; i <= k; ++i) s = std::max(s, std::abs(part.at(i, k - i)));
+  for (double c : part) s = std::max(s, std::abs(c));
   return s;
 }
 
@@ -32,9 +33,8 @@ TEST(Dynamics, GflPartsSumToTheRhsWithinTheTaylorRemainder) {
   const TaylorSystem system = taylor_gfl(post_fault(), sep(), {kOrder});
   const auto error = [&](double h) {
     const Eigen::Vector2d x(h, 3.0 * h);
-    const Eigen::Vector2d taylor(system.truncated(0).value(x[0], x[1]),
-                                 system.truncated(1).value(x[0], x[1]));
-    return (system.rhs(x) - taylor).norm();
+    const Eigen::Vector2d taylor(system.truncated(0).value(x), system.truncated(1).value(x));
+    return (post_fault().rhs({x[0] + sep(), x[1]}) - taylor).norm();
   };
   for (double h : {0.1, 0.05}) {
     const double ratio = error(h) / error(h / 2);
@@ -44,18 +44,10 @@ TEST(Dynamics, GflPartsSumToTheRhsWithinTheTaylorRemainder) {
   EXPECT_LT(error(0.01), 1e-9);
 }
 
-TEST(Dynamics, GflRhsIsTheStageModelInShiftedCoordinates) {
-  const StageModel stage = post_fault();
-  const TaylorSystem system = taylor_gfl(stage, sep(), {3});
-  const Eigen::Vector2d x(0.7, -4.0);
-  EXPECT_EQ(system.rhs(x), stage.rhs({x[0] + sep(), x[1]}));
-  EXPECT_NEAR(system.rhs({0.0, 0.0}).norm(), 0.0, 1e-12);
-}
-
 TEST(Dynamics, GflLinearPartIsTheJacobianAtTheSep) {
   const StageModel stage = post_fault();
   const TaylorSystem system = taylor_gfl(stage, sep(), {2});
-  const Eigen::Matrix2d want = stage.jacobian({sep(), 0.0});
+  const Eigen::MatrixXd want = stage.jacobian({sep(), 0.0});
   EXPECT_LT((system.linear_part() - want).norm(), 1e-13 * want.norm());
 }
 
@@ -73,9 +65,11 @@ TEST(Dynamics, GflAgreesWithTheSameModelWrittenAsFormulas) {
   const TaylorSystem gfl = taylor_gfl(s, sep(), {kOrder});
   for (int n = 0; n < 2; ++n)
     for (int k = 1; k <= kOrder; ++k) {
-      const double tolerance = kRoundingTolerance * std::max(scale(gfl.part(n, k), k), 1e-300);
-      for (int i = 0; i <= k; ++i)
-        EXPECT_NEAR(formulas.part(n, k).at(i, k - i), gfl.part(n, k).at(i, k - i), tolerance)
+      const std::vector<double>&want = gfl.truncated(n).part(k),
+            &got = formulas.truncated(n).part(k);
+      const double tolerance = kRoundingTolerance * std::max(scale(want), 1e-300);
+      for (int i = 0; i <= k; ++i)  // graded index k − i: x1^i x2^(k − i)
+        EXPECT_NEAR(got[k - i], want[k - i], tolerance)
             << "component " << n << ", x1^" << i << " x2^" << k - i;
     }
 }
@@ -87,8 +81,8 @@ TEST(Dynamics, GflExactCoefficientsAreShortRationalsCloseToTheDoubles) {
   // Linear part of dx2/dt: −P_e cos a x1 − D cos a x2.
   const auto terms = system.exact_terms(1);
   ASSERT_GE(terms.size(), 2u);
-  ASSERT_EQ(terms[0].i, 1);
-  ASSERT_EQ(terms[1].j, 1);
+  ASSERT_EQ(terms[0].alpha[0], 1);
+  ASSERT_EQ(terms[1].alpha[1], 1);
   for (const auto& [term, want] :
        {std::pair{terms[0], -s.Pe * std::cos(a)}, std::pair{terms[1], -s.D * std::cos(a)}}) {
     const cln::cl_RA exact(term.value.c_str());
@@ -103,8 +97,8 @@ TEST(Dynamics, FormulasKeepExactNumbersExact) {
   ASSERT_EQ(f1.size(), 1u);
   EXPECT_EQ(f1[0].value, "-1");
   ASSERT_EQ(f2.size(), 3u);
-  EXPECT_EQ(f2[2].i, 2);
-  EXPECT_EQ(f2[2].j, 1);
+  EXPECT_EQ(f2[2].alpha[0], 2);
+  EXPECT_EQ(f2[2].alpha[1], 1);
   EXPECT_EQ(f2[2].value, "1");
   const TaylorSystem sine = taylor_from_strings("x2", "sin(x1)/3", {5});
   const auto s2 = sine.exact_terms(1);
@@ -112,7 +106,6 @@ TEST(Dynamics, FormulasKeepExactNumbersExact) {
   EXPECT_EQ(s2[0].value, "1/3");
   EXPECT_EQ(s2[1].value, "-1/18");
   EXPECT_EQ(s2[2].value, "1/360");
-  EXPECT_DOUBLE_EQ(sine.rhs({0.5, 0.0})[1], std::sin(0.5) / 3);
 }
 
 using test::expect_error;

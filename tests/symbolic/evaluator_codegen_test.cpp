@@ -194,8 +194,7 @@ struct Zubov16 {
     const GflModel model{Params{}};
     ZubovOptions zo;
     zo.degree = 16;
-    const TaylorSystemN system =
-        taylor_gfl_n(model.stage(Stage::kPostFault), model.sep_delta(), {15});
+    const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
     const PolynomialN V = zubov(system, zo).V;
     const CriticalLevelResult level = critical_level(V, post_fault_field(model));
     LYAPKIT_ASSERT(level.c.has_value());
@@ -220,8 +219,7 @@ struct Atrm22 {
     AtrmOptions o;
     o.estimate_cct = false;
     const AtrmResult r = atrm(model, o);
-    spec = gfl_evaluator_spec(r.expansions.back().V, r.expansions.back().level,
-                              model.sep_delta());
+    spec = gfl_evaluator_spec(r.expansions.back().V, r.expansions.back().level, model.sep_delta());
     spec.name = "lka";
     spec.method = "atrm";
     add_parameters(spec, Params{});

@@ -24,28 +24,28 @@ namespace lyapkit {
 namespace {
 
 // The built-in GFL's post-fault dynamics about its SEP (the closed form), of the given order.
-TaylorSystemN gfl(int order) {
+TaylorSystem gfl(int order) {
   const StageModel stage = make_stage(Params{}, Stage::kPostFault);
-  return taylor_gfl_n(stage, *stage.sep_delta(), {order});
+  return taylor_gfl(stage, *stage.sep_delta(), {order});
 }
 
 // dx1/dt = f1, dx2/dt = f2 (formulas in x1, x2) about the origin.
-TaylorSystemN formulas(const char* f1, const char* f2, int order) {
-  return taylor_n(taylor_from_strings(f1, f2, {order}));
+TaylorSystem formulas(const char* f1, const char* f2, int order) {
+  return taylor_from_strings(f1, f2, {order});
 }
 
 // Reversed van der Pol (μ = 1): stable origin, the limit cycle bounds its domain.
-TaylorSystemN van_der_pol(int order) { return formulas("-x2", "x1 + (x1^2 - 1)*x2", order); }
+TaylorSystem van_der_pol(int order) { return formulas("-x2", "x1 + (x1^2 - 1)*x2", order); }
 
 // SMIB swing equation dx2/dt = Pm − Pmax sin(x1 + δs) − d x2, Pm = 0.8, Pmax = 2, d = 0.3.
-TaylorSystemN smib(int order) {
+TaylorSystem smib(int order) {
   return formulas("x2", "0.8 - 2*sin(x1 + asin(2/5)) - 0.3*x2", order);
 }
 
 // Builds Σ value·x1^i x2^j from exact terms, independently of lyapkit's own arithmetic.
 class Exact {
  public:
-  GiNaC::ex polynomial(const std::vector<RationalTermN>& terms) {
+  GiNaC::ex polynomial(const std::vector<RationalTerm>& terms) {
     GiNaC::ex sum = 0;
     for (const auto& t : terms)
       sum += number(t.value) * GiNaC::pow(x1, t.alpha[0]) * GiNaC::pow(x2, t.alpha[1]);
@@ -61,7 +61,7 @@ class Exact {
 // The residual ∇V·F_T + φ(1 − V) (form kV) or ∇W·F_T + φ (form kW), F_T = system's Taylor
 // polynomial, expanded exactly; returns the terms of degree ≤ degree that do not vanish and
 // checks that the construction is not vacuous (some higher term survives).
-std::vector<std::string> low_degree_residual(const TaylorSystemN& system, const ZubovResult& r,
+std::vector<std::string> low_degree_residual(const TaylorSystem& system, const ZubovResult& r,
                                              const GiNaC::ex& phi, int degree, ZubovForm form,
                                              Exact& exact) {
   const GiNaC::ex v = exact.polynomial(r.exact_terms);
@@ -96,7 +96,7 @@ GiNaC::ex vdp_phi(const GiNaC::symbol& x1, const GiNaC::symbol& x2) {
 // each of `forms`: no term up to degree M.
 struct ResidualCase {
   const char* name;
-  TaylorSystemN (*system)(int order);  // called with order M − 1
+  TaylorSystem (*system)(int order);  // called with order M − 1
   int degree;
   std::vector<double> q;
   std::vector<PolynomialN::Term> phi_higher;
@@ -109,7 +109,7 @@ class ExactResidualTest : public testing::TestWithParam<ResidualCase> {};
 
 TEST_P(ExactResidualTest, HasNoTermUpToTheDegree) {
   const ResidualCase& c = GetParam();
-  const TaylorSystemN system = c.system(c.degree - 1);
+  const TaylorSystem system = c.system(c.degree - 1);
   ZubovOptions options;
   options.degree = c.degree;
   options.q = c.q;
@@ -143,7 +143,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Zubov, ExactSolverPivotsPastZeroDiagonal) {
   // a22 = 0 makes the first diagonal entry of every L_m zero: the exact elimination must swap.
   constexpr int kDegree = 8;
-  const TaylorSystemN system = formulas("-x1 + x2 + x1*x2", "-x1 - x1^3", kDegree);
+  const TaylorSystem system = formulas("-x1 + x2 + x1*x2", "-x1 - x1^3", kDegree);
   ZubovOptions options;
   options.degree = kDegree;
   options.q = {1.0, 0.0, 1.0};
@@ -157,17 +157,17 @@ TEST(Zubov, ExactSolverPivotsPastZeroDiagonal) {
 // V^(M)'s exact terms by GiNaC alone, independently of the recursion and its fraction-free solve:
 // degree by degree, the m + 1 unknown coefficients of V_m from GiNaC's lsolve of the degree-m
 // terms of ∇V^(m)·F_T + φ(1 − V^(m)) (form kW: + φ) = 0, F_T and φ truncated to what they reach.
-std::vector<RationalTermN> ginac_zubov(const TaylorSystemN& system, const GiNaC::ex& phi,
-                                       int degree, ZubovForm form, Exact& exact) {
+std::vector<RationalTerm> ginac_zubov(const TaylorSystem& system, const GiNaC::ex& phi, int degree,
+                                      ZubovForm form, Exact& exact) {
   const GiNaC::symbol &x1 = exact.x1, &x2 = exact.x2;
-  const auto up_to = [](std::vector<RationalTermN> terms, int d) {
+  const auto up_to = [](std::vector<RationalTerm> terms, int d) {
     terms.erase(std::remove_if(terms.begin(), terms.end(),
-                               [d](const RationalTermN& t) { return total_degree(t.alpha) > d; }),
+                               [d](const RationalTerm& t) { return total_degree(t.alpha) > d; }),
                 terms.end());
     return terms;
   };
   GiNaC::ex v = 0;
-  std::vector<RationalTermN> out;
+  std::vector<RationalTerm> out;
   for (int m = 2; m <= degree; ++m) {
     GiNaC::lst unknowns, equations;
     GiNaC::ex v_m = 0;
@@ -196,7 +196,7 @@ std::vector<RationalTermN> ginac_zubov(const TaylorSystemN& system, const GiNaC:
 }
 
 // "value*x1^i*x2^j" per term, in order.
-std::vector<std::string> texts(const std::vector<RationalTermN>& terms) {
+std::vector<std::string> texts(const std::vector<RationalTerm>& terms) {
   std::vector<std::string> out;
   for (const auto& t : terms)
     out.push_back(t.value + "*x1^" + std::to_string(t.alpha[0]) + "*x2^" +
@@ -212,7 +212,7 @@ TEST(Zubov, ExactCoefficientsEqualGinacLinearSolves) {
   const GiNaC::ex phi_gfl = gfl_phi(x1, x2), phi_unit = unit_phi(x1, x2), phi_vdp = vdp_phi(x1, x2);
   struct Case {
     const char* name;
-    TaylorSystemN system;
+    TaylorSystem system;
     int degree;
     std::vector<double> q;
     std::vector<PolynomialN::Term> phi_higher;
@@ -248,7 +248,7 @@ TEST(Zubov, ExactCoefficientsEqualGinacLinearSolves) {
       options.q = c.q;
       options.phi_higher = c.phi_higher;
       options.form = form;
-      const std::vector<RationalTermN> want = ginac_zubov(c.system, c.phi, c.degree, form, exact);
+      const std::vector<RationalTerm> want = ginac_zubov(c.system, c.phi, c.degree, form, exact);
       EXPECT_EQ(texts(zubov(c.system, options).exact_terms), texts(want))
           << c.name << (form == ZubovForm::kV ? ", V-form" : ", W-form");
       EXPECT_GT(want.size(), static_cast<size_t>(c.degree)) << c.name;  // not vacuous
@@ -274,7 +274,7 @@ TEST(Zubov, DoubleAgreesWithExactAtDegree16) {
   // LU solves with rcond ≥ 1e-3 lose a few digits, measured 2e-14. The tolerance leaves
   // margin for other parameters without hiding a wrong index (which gives O(1) differences).
   constexpr double kDoubleVsExactTolerance = 1e-9;
-  const TaylorSystemN system = gfl(15);
+  const TaylorSystem system = gfl(15);
   for (const ZubovForm form : {ZubovForm::kV, ZubovForm::kW}) {
     ZubovOptions options;
     options.degree = 16;
@@ -291,7 +291,7 @@ TEST(Zubov, DoubleAgreesWithExactAtDegree16) {
 TEST(Zubov, DegreeTwoSolvesTheLyapunovEquation) {
   // V_2 = xᵀPx with AᵀP + PA = −Q, solved independently through the Kronecker form.
   constexpr double kLinearSolveTolerance = 1e-12;
-  for (const TaylorSystemN& system : {gfl(1), van_der_pol(1), smib(1)}) {
+  for (const TaylorSystem& system : {gfl(1), van_der_pol(1), smib(1)}) {
     ZubovOptions options;
     options.degree = 2;
     options.q = {1.0, 0.4, 0.05};
@@ -321,7 +321,7 @@ TEST(Zubov, DegreeTwoSolvesTheLyapunovEquation) {
 using test::expect_error;
 
 TEST(Zubov, RejectsBadInputWithClearErrors) {
-  const TaylorSystemN system = van_der_pol(40);
+  const TaylorSystem system = van_der_pol(40);
   const auto run = [&](ZubovOptions options) { return [=, &system] { zubov(system, options); }; };
   ZubovOptions options;
   options.degree = 1;
@@ -375,7 +375,7 @@ TEST(Zubov, TwoStateKernelEqualsTheSparseEliminationOfADecoupledThirdState) {
       ZubovResult got = zubov(three.taylor({degree - 1}), n);
       auto& terms = got.exact_terms;
       terms.erase(std::remove_if(terms.begin(), terms.end(),
-                                 [](const RationalTermN& t) { return t.alpha[2] != 0; }),
+                                 [](const RationalTerm& t) { return t.alpha[2] != 0; }),
                   terms.end());
       ASSERT_EQ(got.exact_terms.size(), want.exact_terms.size());
       for (size_t k = 0; k < got.exact_terms.size(); ++k) {
@@ -397,7 +397,7 @@ TEST(Zubov, TwoStateKernelEqualsTheSparseEliminationOfADecoupledThirdState) {
 }
 
 // Σ value·x^alpha from exact terms, independently of lyapkit's arithmetic.
-GiNaC::ex polynomial(const std::vector<RationalTermN>& terms, const std::vector<GiNaC::symbol>& x) {
+GiNaC::ex polynomial(const std::vector<RationalTerm>& terms, const std::vector<GiNaC::symbol>& x) {
   GiNaC::ex sum = 0;
   GiNaC::parser reader;
   for (const auto& t : terms) {
@@ -414,7 +414,7 @@ TEST(Zubov, ThreeStateResidualHasNoTermOfDegreeAtMostM) {
   constexpr int kDegree = 8;
   const ModelFile file =
       ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/gfl_pll_lpf.toml");
-  const TaylorSystemN system = file.taylor({kDegree - 1});
+  const TaylorSystem system = file.taylor({kDegree - 1});
   const std::vector<GiNaC::symbol> x = {GiNaC::symbol("x1"), GiNaC::symbol("x2"),
                                         GiNaC::symbol("x3")};
   ZubovOptions options;
@@ -446,7 +446,7 @@ TEST(Zubov, ThreeStateResidualHasNoTermOfDegreeAtMostM) {
 }
 
 TEST(Zubov, RejectsInvalidOptions) {
-  const TaylorSystemN system = gfl(10);
+  const TaylorSystem system = gfl(10);
   const auto with = [](auto change) {
     ZubovOptions o;
     o.degree = 8;
@@ -485,7 +485,7 @@ TEST(Zubov, RejectsInvalidOptions) {
   };
   for (const auto& o : bad) EXPECT_THROW(zubov(system, o), Error);
   // Forward van der Pol: an unstable origin.
-  const TaylorSystemN unstable = formulas("x2", "-x1 + (1 - x1^2)*x2", 8);
+  const TaylorSystem unstable = formulas("x2", "-x1 + (1 - x1^2)*x2", 8);
   EXPECT_THROW(zubov(unstable, with([](ZubovOptions&) {})), Error);
 }
 

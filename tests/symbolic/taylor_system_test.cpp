@@ -1,4 +1,4 @@
-#include "symbolic/taylor_n.h"
+#include "symbolic/taylor_system.h"
 
 #include <gtest/gtest.h>
 
@@ -8,15 +8,15 @@
 #include "lib/gfl/gfl_system.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/model/model_file.h"
-#include "symbolic/taylor_n_internal.h"
+#include "symbolic/taylor_system_internal.h"
 #include "tests/table_vi.h"
 
 namespace lyapkit {
 namespace {
 
-// The GiNaC instantiation of gfl_rhs, expanded by series, against taylor_gfl_n's closed-form
-// derivatives of eq. (3); taylor_gfl_n's exact coefficients are taylor_gfl's.
-TEST(TaylorN, TemplateRhsExpansionEqualsTaylorGfl) {
+// The GiNaC instantiation of gfl_rhs, expanded by series, against taylor_gfl's closed-form
+// derivatives of eq. (3).
+TEST(TaylorSystem, TemplateRhsExpansionEqualsTaylorGfl) {
   constexpr int kOrder = 15;
   // Both round P_e sin a, P_e cos a, … to rationals within 1e-15, from slightly different
   // doubles (GiNaC's 17-digit sin against the C library's): a few ulps apart.
@@ -25,54 +25,47 @@ TEST(TaylorN, TemplateRhsExpansionEqualsTaylorGfl) {
     const GflModel model = test::model_with_xc(xc);
     for (Stage s : {Stage::kPostFault}) {
       const StageModel& stage = model.stage(s);
-      const TaylorSystemN closed = taylor_gfl_n(stage, model.sep_delta(), {kOrder});
-      const TaylorSystem want = taylor_gfl(stage, model.sep_delta(), {kOrder});
+      const TaylorSystem closed = taylor_gfl(stage, model.sep_delta(), {kOrder});
       const GiNaC::symbol delta("x1"), omega("x2");
       const auto f = gfl_rhs<GiNaC::ex>(stage, delta, omega);
-      const TaylorSystemN got =
-          taylor_expand_n({f[0], f[1]}, {delta, omega}, Eigen::Vector2d(model.sep_delta(), 0.0),
-                          {kOrder}, "GFL series", "test");
+      const TaylorSystem got =
+          taylor_expand({f[0], f[1]}, {delta, omega}, Eigen::Vector2d(model.sep_delta(), 0.0),
+                        {kOrder}, "GFL series", "test", "the SEP");
       ASSERT_EQ(got.dimension(), 2);
       ASSERT_EQ(got.order(), kOrder);
-      for (int c = 0; c < 2; ++c) {
-        const auto exact = closed.exact_terms(c);
-        const auto exact_want = want.exact_terms(c);
-        ASSERT_EQ(exact.size(), exact_want.size());
-        for (size_t k = 0; k < exact.size(); ++k) {
-          EXPECT_EQ(exact[k].alpha, (MultiIndex{exact_want[k].i, exact_want[k].j}));
-          EXPECT_EQ(exact[k].value, exact_want[k].value);
-        }
-        const Polynomial2 w = want.truncated(c);
+      for (int c = 0; c < 2; ++c)
         for (int i = 0; i <= kOrder; ++i)
           for (int j = 0; i + j <= kOrder; ++j) {
-            const double a = got.truncated(c).at({i, j}), b = w.at(i, j);
+            const double a = got.truncated(c).at({i, j}), b = closed.truncated(c).at({i, j});
             EXPECT_NEAR(a, b, kTolerance * std::max(1.0, std::abs(b)))
                 << "component " << c << " x1^" << i << " x2^" << j;
           }
-      }
     }
   }
 }
 
-TEST(TaylorN, BridgeCopiesTheExactTwoStateCoefficients) {
-  const TaylorSystem two = taylor_from_strings("-x2", "x1 + (x1^2 - 1)*x2", {5});
-  const TaylorSystemN n = taylor_n(two);
-  for (int c = 0; c < 2; ++c) {
-    const auto want = two.exact_terms(c);
-    const auto got = n.exact_terms(c);
-    ASSERT_EQ(got.size(), want.size());
-    for (size_t k = 0; k < got.size(); ++k) {
-      EXPECT_EQ(got[k].alpha, (MultiIndex{want[k].i, want[k].j}));
-      EXPECT_EQ(got[k].value, want[k].value);
-    }
+// Eq. (3) in x1 = δ − δ_s, x2 = ω: dx1/dt = x2 exactly; dx2/dt has the monomials x1^k and
+// x1^(k−1) x2 only.
+TEST(TaylorSystem, GflClosedFormSitsOnTheMonomialsOfEq3) {
+  constexpr int kOrder = 5;
+  const StageModel stage = make_stage(Params{}, Stage::kPostFault);
+  const TaylorSystem system = taylor_gfl(stage, *stage.sep_delta(), {kOrder});
+  const auto f1 = system.exact_terms(0);
+  ASSERT_EQ(f1.size(), 1u);
+  EXPECT_EQ(f1[0].alpha, (MultiIndex{0, 1}));
+  EXPECT_EQ(f1[0].value, "1");
+  const auto f2 = system.exact_terms(1);
+  ASSERT_EQ(f2.size(), 2u * kOrder);  // P_e, D, sin a, cos a ≠ 0: no coefficient vanishes
+  for (int k = 1; k <= kOrder; ++k) {
+    EXPECT_EQ(f2[2 * (k - 1)].alpha, (MultiIndex{k, 0}));
+    EXPECT_EQ(f2[2 * k - 1].alpha, (MultiIndex{k - 1, 1}));
   }
-  EXPECT_EQ(n.linear_part(), Eigen::MatrixXd(two.linear_part()));
 }
 
-TEST(TaylorN, ThreeStateExpansionMatchesDerivativesOfTheFile) {
+TEST(TaylorSystem, ThreeStateExpansionMatchesDerivativesOfTheFile) {
   const ModelFile file =
       ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/gfl_pll_lpf.toml");
-  const TaylorSystemN t = file.taylor({6});
+  const TaylorSystem t = file.taylor({6});
   ASSERT_EQ(t.dimension(), 3);
   // The linear part is the Jacobian at the SEP.
   const Eigen::MatrixXd j =
@@ -89,16 +82,16 @@ TEST(TaylorN, ThreeStateExpansionMatchesDerivativesOfTheFile) {
     EXPECT_NEAR(t.truncated(i).value(x), f[i], 1e-9 * std::max(1.0, std::abs(f[i])));
 }
 
-TEST(TaylorN, RejectsANonEquilibriumAndBadOptions) {
+TEST(TaylorSystem, RejectsANonEquilibriumAndBadOptions) {
   const ModelFile file = ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
   const auto& s = file.stage(Stage::kPostFault);
-  EXPECT_THROW(taylor_n(s, Eigen::Vector2d(0.1, 0.0), {5}), Error);
-  EXPECT_THROW(taylor_n(s, Eigen::Vector3d(0.1, 0.0, 0.0), {5}), Error);
+  EXPECT_THROW(taylor_about(s, Eigen::Vector2d(0.1, 0.0), {5}), Error);
+  EXPECT_THROW(taylor_about(s, Eigen::Vector3d(0.1, 0.0, 0.0), {5}), Error);
   EXPECT_THROW(file.taylor({0}), Error);
   EXPECT_THROW(file.taylor({kMaxTaylorOrder + 1}), Error);
   EXPECT_THROW(file.taylor({5, std::nan("")}), Error);
   const StageModel stage = make_stage(Params{}, Stage::kPostFault);
-  EXPECT_THROW(taylor_gfl_n(stage, 0.1, {5}), Error);
+  EXPECT_THROW(taylor_gfl(stage, 0.1, {5}), Error);
 }
 
 }  // namespace
