@@ -38,7 +38,7 @@ struct AtrmRun {
   const CriticalLevelOptions& search_level;  // box_search_level or search_level
   const CriticalLevelOptions& final_level;   // box_final_level or final_level
   VectorField f;                             // the true post-fault dynamics, shifted
-  TaylorSystemN system;
+  TaylorSystem system;
   Eigen::MatrixXd A;
   AtrmResult result;
   int start_changes = 0;  // paper mode: sign changes of V̇ on {V_t = k0} at the very start
@@ -405,7 +405,7 @@ void assess(const AtrmRun& run, const std::optional<CctResult>& real, AtrmResult
 
 // ATRM with validated options on the post-fault SEP of `scenario`, its Taylor data `system`
 // and the shifted field `f`.
-AtrmResult run_atrm(const FaultScenario& scenario, bool box, VectorField f, TaylorSystemN system,
+AtrmResult run_atrm(const FaultScenario& scenario, bool box, VectorField f, TaylorSystem system,
                     const std::vector<int>& degrees, const AtrmOptions& options) {
   const Eigen::MatrixXd A = system.linear_part();
   AtrmRun run{scenario,
@@ -444,13 +444,13 @@ AtrmResult run_atrm(const FaultScenario& scenario, bool box, VectorField f, Tayl
 
 // The Taylor data of the post-fault stage about its SEP: the built-in's closed form, a model
 // file's symbolic right-hand side.
-TaylorSystemN taylor_of(const FaultScenario& scenario, const TaylorOptions& order) {
+TaylorSystem taylor_of(const FaultScenario& scenario, const TaylorOptions& order) {
   const System& post = scenario.stage(Stage::kPostFault);
   const Eigen::VectorXd& sep = scenario.post_fault_equilibrium();
   if (const auto* gfl = dynamic_cast<const GflSystem*>(&post))
-    return taylor_n(taylor_gfl(gfl->stage(), sep[0], order));
+    return taylor_gfl(gfl->stage(), sep[0], order);
   if (const auto* file = dynamic_cast<const ExpressionSystem*>(&post))
-    return taylor_n(*file, sep, order);
+    return taylor_about(*file, sep, order);
   throw Error(fmt::format(
       "atrm: system {} offers no Taylor data of its dynamics (the built-in GFL model's or a "
       "model file's)",

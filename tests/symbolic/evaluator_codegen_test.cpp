@@ -196,8 +196,8 @@ struct Zubov16 {
     const GflModel model{Params{}};
     ZubovOptions zo;
     zo.degree = 16;
-    const TaylorSystemN system =
-        taylor_gfl_n(model.stage(Stage::kPostFault), model.sep_delta(), {15});
+    const TaylorSystem system =
+        taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
     const PolynomialN V = zubov(system, zo).V;
     const CriticalLevelResult level = critical_level(V, post_fault_field(model));
     LYAPKIT_ASSERT(level.c.has_value());
