@@ -7,23 +7,23 @@ Ball::Ball(double mid, double rad) : Ball() {
   mag_set_d(arb_radref(b_), rad);  // rounds up
 }
 
-double Ball::upper() const {
-  arf_t u;
-  arf_init(u);
-  arb_get_ubound_arf(u, b_, kBallPrecision);
-  const double d = arf_get_d(u, ARF_RND_UP);
-  arf_clear(u);
+namespace {
+
+// The upper (or lower) end of b, rounded outward to a double.
+double end(const arb_t b, bool upper) {
+  arf_t e;
+  arf_init(e);
+  (upper ? arb_get_ubound_arf : arb_get_lbound_arf)(e, b, kBallPrecision);
+  const double d = arf_get_d(e, upper ? ARF_RND_UP : ARF_RND_DOWN);
+  arf_clear(e);
   return d;
 }
 
-double Ball::lower() const {
-  arf_t l;
-  arf_init(l);
-  arb_get_lbound_arf(l, b_, kBallPrecision);
-  const double d = arf_get_d(l, ARF_RND_DOWN);
-  arf_clear(l);
-  return d;
-}
+}  // namespace
+
+double Ball::upper() const { return end(b_, true); }
+
+double Ball::lower() const { return end(b_, false); }
 
 double Ball::mag_upper() const {
   mag_t m;

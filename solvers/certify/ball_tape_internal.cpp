@@ -1,87 +1,69 @@
 #include "solvers/certify/ball_tape_internal.h"
 
 #include <algorithm>
+#include <array>
 #include <utility>
 
 #include "lib/error.h"
 
 namespace lyapkit::internal {
 
+namespace {
+
+using Op = ExpressionTape::Op;
+using Unary = void (*)(arb_ptr, arb_srcptr, slong);
+using Binary = void (*)(arb_ptr, arb_srcptr, arb_srcptr, slong);
+
+// Indexed by Op: the Arb function of an op that is one call with a precision, of one slot or
+// two (atan2(y = slot a, x = slot b)); neither for kInput, kConst, kNeg and kAbs.
+struct ArbCall {
+  Unary unary = nullptr;
+  Binary binary = nullptr;
+};
+const std::array<ArbCall, static_cast<size_t>(Op::kAbs) + 1> kArbCalls = [] {
+  std::array<ArbCall, static_cast<size_t>(Op::kAbs) + 1> t{};
+  auto at = [&t](Op op) -> ArbCall& { return t[static_cast<size_t>(op)]; };
+  at(Op::kAdd).binary = arb_add;
+  at(Op::kSub).binary = arb_sub;
+  at(Op::kMul).binary = arb_mul;
+  at(Op::kDiv).binary = arb_div;
+  at(Op::kPow).binary = arb_pow;
+  at(Op::kAtan2).binary = arb_atan2;
+  at(Op::kSqrt).unary = arb_sqrt;
+  at(Op::kSin).unary = arb_sin;
+  at(Op::kCos).unary = arb_cos;
+  at(Op::kTan).unary = arb_tan;
+  at(Op::kExp).unary = arb_exp;
+  at(Op::kLog).unary = arb_log;
+  at(Op::kSinh).unary = arb_sinh;
+  at(Op::kCosh).unary = arb_cosh;
+  at(Op::kTanh).unary = arb_tanh;
+  at(Op::kAsin).unary = arb_asin;
+  at(Op::kAcos).unary = arb_acos;
+  at(Op::kAtan).unary = arb_atan;
+  return t;
+}();
+
+}  // namespace
+
 void evaluate(const ExpressionTape& tape, const Ball* in, Ball* out) {
-  using Op = ExpressionTape::Op;
   const auto& code = tape.code();
   std::vector<Ball> s(code.size());
   for (size_t i = 0; i < code.size(); ++i) {
     const ExpressionTape::Instruction& k = code[i];
     arb_ptr r = s[i].get();
-    arb_srcptr a = k.op == Op::kInput || k.op == Op::kConst ? nullptr : s[k.a].get();
-    switch (k.op) {
-      case Op::kInput:
-        arb_set(r, in[k.a].get());
-        break;
-      case Op::kConst:
-        arb_set_d(r, k.c);
-        break;
-      case Op::kAdd:
-        arb_add(r, a, s[k.b].get(), kBallPrecision);
-        break;
-      case Op::kSub:
-        arb_sub(r, a, s[k.b].get(), kBallPrecision);
-        break;
-      case Op::kMul:
-        arb_mul(r, a, s[k.b].get(), kBallPrecision);
-        break;
-      case Op::kDiv:
-        arb_div(r, a, s[k.b].get(), kBallPrecision);
-        break;
-      case Op::kNeg:
-        arb_neg(r, a);
-        break;
-      case Op::kPow:
-        arb_pow(r, a, s[k.b].get(), kBallPrecision);
-        break;
-      case Op::kSqrt:
-        arb_sqrt(r, a, kBallPrecision);
-        break;
-      case Op::kSin:
-        arb_sin(r, a, kBallPrecision);
-        break;
-      case Op::kCos:
-        arb_cos(r, a, kBallPrecision);
-        break;
-      case Op::kTan:
-        arb_tan(r, a, kBallPrecision);
-        break;
-      case Op::kExp:
-        arb_exp(r, a, kBallPrecision);
-        break;
-      case Op::kLog:
-        arb_log(r, a, kBallPrecision);
-        break;
-      case Op::kSinh:
-        arb_sinh(r, a, kBallPrecision);
-        break;
-      case Op::kCosh:
-        arb_cosh(r, a, kBallPrecision);
-        break;
-      case Op::kTanh:
-        arb_tanh(r, a, kBallPrecision);
-        break;
-      case Op::kAsin:
-        arb_asin(r, a, kBallPrecision);
-        break;
-      case Op::kAcos:
-        arb_acos(r, a, kBallPrecision);
-        break;
-      case Op::kAtan:
-        arb_atan(r, a, kBallPrecision);
-        break;
-      case Op::kAtan2:  // atan2(y = slot a, x = slot b)
-        arb_atan2(r, a, s[k.b].get(), kBallPrecision);
-        break;
-      case Op::kAbs:
-        arb_abs(r, a);
-        break;
+    if (k.op == Op::kInput) {
+      arb_set(r, in[k.a].get());
+    } else if (k.op == Op::kConst) {
+      arb_set_d(r, k.c);
+    } else if (k.op == Op::kNeg) {
+      arb_neg(r, s[k.a].get());
+    } else if (k.op == Op::kAbs) {
+      arb_abs(r, s[k.a].get());
+    } else if (const ArbCall& f = kArbCalls[static_cast<size_t>(k.op)]; f.binary) {
+      f.binary(r, s[k.a].get(), s[k.b].get(), kBallPrecision);
+    } else {
+      f.unary(r, s[k.a].get(), kBallPrecision);
     }
   }
   const auto& slots = tape.output_slots();
