@@ -48,6 +48,22 @@ struct SwingForm {
   }
 };
 
+class ExpressionTape;  // symbolic/model/expression_tape.h (model files)
+
+// F compiled to tapes, where a model has them (a model file's stage, ExpressionSystem): what the
+// interval prover (solvers/certify) evaluates in balls when the model has no SwingForm.
+class TapeForm {
+ public:
+  // F (output i: F_i) and ∂F/∂x (output i·n + j: ∂F_i/∂x_j).
+  virtual const ExpressionTape& rhs_tape() const = 0;
+  virtual const ExpressionTape& jacobian_tape() const = 0;
+  // ∂²F_i/∂x_j∂x_k at output (i·n + j)·n + k, compiled on each call (a proof needs it once).
+  virtual ExpressionTape second_derivative_tape() const = 0;
+
+ protected:
+  ~TapeForm() = default;
+};
+
 class System {
  public:
   virtual ~System() = default;
@@ -73,6 +89,8 @@ class System {
   virtual std::optional<Eigen::VectorXd> closed_form_equilibrium() const { return std::nullopt; }
   // F in the swing form (SwingForm), where the model is one (the GFL's stages); else empty.
   virtual std::optional<SwingForm> swing_form() const { return std::nullopt; }
+  // F as compiled tapes (TapeForm), where the model has them; else null.
+  virtual const TapeForm* tape_form() const { return nullptr; }
   // Throws Error naming `where` unless x has dimension() numbers.
   void require_state(const Eigen::VectorXd& x, const char* where) const;
 

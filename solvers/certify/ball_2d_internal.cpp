@@ -85,7 +85,7 @@ std::array<Ball, 3> BallPolynomial::hessian(const Ball& x1, const Ball& x2) cons
   return {eval(3, x1, x2), eval(4, x1, x2), eval(5, x1, x2)};
 }
 
-BallField::BallField(const StageModel& post, double sep_delta) {
+BallField::BallField(const SwingForm& post, double sep_delta) {
   Pe_ = Ball(post.Pe);
   D_ = Ball(post.D);
   alpha_ = Ball(sep_delta) - Ball(post.theta1);

@@ -6,8 +6,8 @@
 #include <array>
 #include <vector>
 
-#include "lib/gfl/model.h"
 #include "lib/poly/polynomial.h"
+#include "lib/system.h"
 #include "solvers/certify/ball_arithmetic_internal.h"
 
 namespace lyapkit::internal {
@@ -50,8 +50,8 @@ class BallPolynomial {
 // P_m differs from that by pm_defect().
 class BallField {
  public:
-  // `post`: the post-fault stage; sep_delta: its SEP's δ_s (as a double).
-  BallField(const StageModel& post, double sep_delta);
+  // `post`: the post-fault stage's swing form; sep_delta: its SEP's δ_s (as a double).
+  BallField(const SwingForm& post, double sep_delta);
 
   struct Jet {
     std::array<Ball, 2> f;    // (f1, f2)

@@ -47,7 +47,10 @@ const char* decision_name(CertifyDecision d) {
   return enum_name(kNames, d);
 }
 
-CertifyDecision CertifyProof::decision() const { return internal::decision_of(*this); }
+CertifyDecision CertifyProof::decision() const {
+  if (certified) return CertifyDecision::kCertified;
+  return counterexample ? CertifyDecision::kRefuted : CertifyDecision::kNotDecided;
+}
 
 bool CellGrid::contains(const double* x) const {
   size_t id = 0;
@@ -132,10 +135,10 @@ std::unique_ptr<internal::CertifyKernel> kernel(const FaultScenario& scenario, c
                                                 const CertifyOptions& options) {
   const System& post = scenario.stage(Stage::kPostFault);
   const Eigen::VectorXd& sep = scenario.post_fault_equilibrium();
-  if (const auto* gfl = dynamic_cast<const GflSystem*>(&post))
-    return internal::swing_kernel(*gfl, sep, V, options);
-  if (const auto* file = dynamic_cast<const ExpressionSystem*>(&post))
-    return internal::tape_kernel(*file, sep, V, options);
+  if (const std::optional<SwingForm> swing = post.swing_form())
+    return internal::swing_kernel(*swing, sep, V, options);
+  if (const TapeForm* tapes = post.tape_form())
+    return internal::tape_kernel(*tapes, sep, V, options);
   throw Error(fmt::format(
       "certify: system {} offers no ball enclosure of its dynamics (the built-in GFL model's or "
       "a model file's)",

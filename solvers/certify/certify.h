@@ -12,9 +12,9 @@
 // `pm_defect` bounds |F(SEP)|, the constant change this makes (the built-in GFL's P_m change).
 //
 // The ball enclosure of F is the post-fault System's capability, and it chooses the prover:
-// the built-in GFL's swing form (GflSystem, n = 2) gets the 2-D certificate trees with the
-// analytic ball field (rigorous sin/cos of paper eq. (3)); a model file's stage
-// (ExpressionSystem, n ≤ kMaxCertifyStates) gets the n-state prover on its compiled tapes.
+// a swing form (System::swing_form: the built-in GFL's stages, n = 2) gets the 2-D certificate
+// trees with the analytic ball field (rigorous sin/cos of paper eq. (3)); compiled tapes
+// (System::tape_form: a model file's stage, n ≤ kMaxCertifyStates) get the n-state prover.
 #pragma once
 
 #include <Eigen/Core>

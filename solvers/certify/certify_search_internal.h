@@ -48,13 +48,6 @@ class StopFlag {
   mutable std::atomic<bool> stopped_{false};
 };
 
-// CertifyProof::decision and CertifyProof::decision.
-template <class Proof>
-CertifyDecision decision_of(const Proof& p) {
-  if (p.certified) return CertifyDecision::kCertified;
-  return p.counterexample ? CertifyDecision::kRefuted : CertifyDecision::kNotDecided;
-}
-
 inline constexpr const char* kCounterexampleWhy = "a counterexample at its centre";
 
 // Why a box x_d ∈ mid[d] ± rad[d] (n states) is not decided: split to the depth limit, and
@@ -75,8 +68,7 @@ inline std::string budget_message(long max_boxes) {
 // The message of a proof that failed on p.failing_count boxes of R: refuted (with its
 // counterexample) or not decided (where: how many boxes, how many next to N, listed in
 // p.failing).
-template <class Proof>
-std::string failure_message(const Proof& p, int max_depth) {
+inline std::string failure_message(const CertifyProof& p, int max_depth) {
   if (p.counterexample) {
     std::string at;
     for (double x : p.counterexample->point)
@@ -96,20 +88,16 @@ std::string failure_message(const Proof& p, int max_depth) {
       near ? fmt::format(" ({} of those listed next to the local neighbourhood N)", near) : "");
 }
 
-// The failed proofs of a search (CertifyResult or CertifyResult), for the result's words: the
+// The failed proofs of a search (CertifyResult), for the result's words: the
 // lowest failing levels above c_certified (the search's bracket top; below it a higher level
 // is proved, so a failure there is moot), refuted (with a counterexample) or not decided.
 class Failures {
  public:
-  template <class Proof>
-  void add(const Proof& p) {
-    list_.push_back({p.level, p.message, p.counterexample});
-  }
+  void add(const CertifyProof& p) { list_.push_back({p.level, p.message, p.counterexample}); }
 
   // c_refuted and its counterexample, c_not_decided (only below c_refuted: at and above it the
   // counterexample decides) and its message, the decision at r.level and the message.
-  template <class Result>
-  void finish(Result& r) const {
+  void finish(CertifyResult& r) const {
     const double floor = r.c_certified.value_or(-HUGE_VAL);
     for (const Failure& f : list_) {
       if (!(f.level > floor)) continue;

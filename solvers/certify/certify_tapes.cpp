@@ -14,20 +14,18 @@
 #include "lib/stopwatch.h"
 #include "solvers/certify/ball_tape_internal.h"
 #include "solvers/certify/certify_kernel_internal.h"
-#include "solvers/certify/certify_memo_internal.h"
-#include "solvers/certify/certify_search_internal.h"
 #include "solvers/level/critical_level.h"
 
 namespace lyapkit {
 
 using internal::Ball;
 using internal::BallPolynomialN;
+using internal::Box;
 
 namespace {
 
-constexpr int kRays[4] = {0, 0, 720, 2000};    // rays of the extent of {V ≤ c}, by n
-constexpr int kGridCells[4] = {0, 0, 64, 64};  // cells of B's grid per axis, by n
-constexpr std::array<double, 2> kGridMargins = {0.25, 1.0};  // of the extent, each side, in turn
+constexpr int kRays[4] = {0, 0, 720, 2000};        // rays of the extent of {V ≤ c}, by n
+constexpr int kGridCells[4] = {0, 0, 64, 64};      // cells of B's grid per axis, by n
 constexpr int kExcludeDepth[4] = {0, 0, 8, 12};    // halvings of a cell to prove V > c on it, by n
 constexpr double kRayStep = 0.01, kRayReach = 30;  // ray march, in units of sqrt(c) of V₂
 
@@ -40,8 +38,8 @@ std::vector<double> ball_means(const std::vector<Ball>& m) {
 // F(SEP + x) − F(SEP) and its Jacobian, in balls.
 class FieldN {
  public:
-  FieldN(const ExpressionSystem& post, const Eigen::VectorXd& sep)
-      : rhs_(post.rhs_tape()), jacobian_(post.jacobian_tape()), n_(post.dimension()) {
+  FieldN(const TapeForm& post, const Eigen::VectorXd& sep)
+      : rhs_(post.rhs_tape()), jacobian_(post.jacobian_tape()), n_(static_cast<int>(sep.size())) {
     for (int d = 0; d < n_; ++d) sep_.emplace_back(sep[d]);
     f0_.resize(static_cast<size_t>(n_));
     internal::evaluate(rhs_, sep_.data(), f0_.data());
@@ -210,12 +208,6 @@ std::vector<double> state_scale(const PolynomialN& V) {
   return D;
 }
 
-// One box: x_d ∈ mid[d] ± rad[d].
-struct Box {
-  std::array<double, kMaxCertifyStates> mid{}, rad{};
-  int depth = 0;
-};
-
 // What one cell of B's branch-and-bound found; merged in the cells' order.
 struct Outcome {
   long boxes = 0, proved = 0, discarded = 0, local = 0, failing_count = 0;
@@ -233,85 +225,37 @@ struct CellMemo : internal::CellFacts {
   Outcome outcome;
 };
 
-class ProverN {
+// The n-state prover on the stage's tapes.
+class TapeProver : public internal::CellProver<CellMemo> {
  public:
-  ProverN(const PolynomialN& V, const FieldN& field, const LocalCertificate& local,
-          const CertifyOptions& options)
-      : V_(V),
+  TapeProver(const TapeForm& post, const Eigen::VectorXd& sep, const PolynomialN& V,
+             const CertifyOptions& options)
+      : CellProver(V.dimension(), kGridCells[V.dimension()], "{V <= c} on rays", {}, {}, options),
+        V_(V),
         balls_(V),
-        A_(field.linear()),
-        flow_(balls_.along_linear(A_.data())),
-        field_(field),
-        local_(local),
-        o_(options),
-        stop_(options.should_stop),
-        n_(V.dimension()) {}
-
-  // Throws Cancelled once options.should_stop says so (here, and after each threaded phase).
-  void prove(double c, CertifyProof& proof, bool stop_at_first_failure) {
-    stop_.check();
-    proof.level = c;
-    std::vector<CellGrid> grids;
-    if (grid_) {
-      grids.push_back(*grid_);
-    } else {
-      std::vector<double> lo(static_cast<size_t>(n_), 0.0), hi = lo;
-      if (!extent(c, proof, lo, hi)) return;
-      for (double margin : kGridMargins) {
-        CellGrid g;
-        for (int d = 0; d < n_; ++d) {
-          const double w = hi[static_cast<size_t>(d)] - lo[static_cast<size_t>(d)];
-          g.n.push_back(kGridCells[n_]);
-          g.h.push_back(w * (1 + 2 * margin) / kGridCells[n_]);
-          g.min.push_back(lo[static_cast<size_t>(d)] - margin * w);
-        }
-        grids.push_back(g);
-      }
-    }
-    for (CellGrid& g : grids) {
-      proof.cells = g;
-      proof.leaves.clear();
-      proof.failing.clear();
-      proof.failing_count = 0;
-      if (!grid_ && !o_.record_leaves) {
-        size_t total = 1;
-        for (int k : g.n) total *= static_cast<size_t>(k);
-        memo_.assign(total, CellMemo{});
-      }
-      if (!flood(proof.cells, c, proof)) continue;
-      if (!grid_) grid_ = g;  // later levels of this search reuse the grid and the memo
-      proof.box_found = true;
-      proof.box = proof.cells.bounding_box();
-      branch_and_bound_cells(c, proof, stop_at_first_failure);
-      proof.certified = proof.failing_count == 0 && proof.message.empty();
-      if (proof.certified)
-        proof.message = fmt::format(
-            "V > c next to B ({} cells); V' < 0 proved on {} boxes, {} discarded (V > c), {} "
-            "inside the local neighbourhood",
-            proof.cells.count(), proof.proved, proof.discarded, proof.local);
-      else if (proof.message.empty())
-        proof.message = internal::failure_message(proof, o_.max_depth);
-      return;
-    }
-    proof.message = fmt::format(
-        "not decided: no B: the cells with V <= c possible reach the border of the grid (margins "
-        "up to {}x the "
-        "extent of {{V <= c}} on rays)",
-        kGridMargins.back());
+        field_(post, sep),
+        A_(field_.linear()),
+        flow_(balls_.along_linear(A_.data())) {
+    local_ = local_certificate(field_, post.second_derivative_tape(), state_scale(V));
   }
 
-  // After a certified proof: the level below which the same B and the same trees prove R too
-  // (the least resolved_below of B's cells and excluded_below of the cells next to it); the
-  // proof's own level without the memo.
-  double valid_below(const CertifyProof& proof) const {
-    if (memo_.empty() || !proof.certified) return proof.level;
-    return internal::valid_below(proof.level, proof.cells.in, excluded_, memo_);
+  // The certified region {x ∈ B : V ≤ c_certified} (certified_ecct_region).
+  EcctRegion ecct_region(const FaultScenario& scenario, const PolynomialN& V,
+                         const CertifyResult& r) const override {
+    return certified_ecct_region(scenario, V, r);
   }
+  double pm_defect() const override { return field_.defect(); }
 
  private:
+  void start_grid(const CellGrid& g) override {
+    if (!o_.record_leaves) memo_.assign(cell_count(g), CellMemo{});
+  }
+  void fix_grid(const CellGrid&) override {}
+
   // The extent of the star-shaped part of {V ≤ c}: first crossings of c on rays x = r·L⁻ᵀu
   // (V₂ = xᵀQx, Q = LLᵀ). False (a failing "boundary" point) when a ray stays below c.
-  bool extent(double c, CertifyProof& proof, std::vector<double>& lo, std::vector<double>& hi) {
+  bool extent(double c, CertifyProof& proof, std::vector<double>& lo,
+              std::vector<double>& hi) override {
     const Eigen::MatrixXd Q = quadratic_form(n_, V_.part(2));
     const Eigen::LLT<Eigen::MatrixXd> llt(Q);
     const Eigen::MatrixXd T = llt.matrixU().solve(Eigen::MatrixXd::Identity(n_, n_));  // L⁻ᵀ
@@ -371,76 +315,9 @@ class ProverN {
     }
   };
 
-  Box cell(const CellGrid& g, size_t id) const {
-    Box x;
-    for (int d = n_ - 1; d >= 0; --d) {
-      const int k = static_cast<int>(id % static_cast<size_t>(g.n[static_cast<size_t>(d)]));
-      id /= static_cast<size_t>(g.n[static_cast<size_t>(d)]);
-      x.rad[static_cast<size_t>(d)] = 0.5 * g.h[static_cast<size_t>(d)];
-      x.mid[static_cast<size_t>(d)] =
-          g.min[static_cast<size_t>(d)] + (k + 0.5) * g.h[static_cast<size_t>(d)];
-    }
-    return x;
-  }
-
-  // A failing box x whose enclosure (of V̇ or V, per kind) is `enclosure`, not decided for `why`.
-  void record(std::vector<CertifyBox>& failing, long& count, const Box& x, const Ball& enclosure,
-              const char* kind, std::string why) const {
-    ++count;
-    if (static_cast<int>(failing.size()) >= o_.max_failing) return;
-    CertifyBox b;
-    for (int d = 0; d < n_; ++d) {
-      b.centre.push_back(x.mid[static_cast<size_t>(d)]);
-      b.width.push_back(2 * x.rad[static_cast<size_t>(d)]);
-    }
-    b.lo = enclosure.lower();
-    b.hi = enclosure.upper();
-    b.kind = kind;
-    b.why = std::move(why);
-    failing.push_back(std::move(b));
-  }
-
-  void leaf(std::vector<CertifyLeaf>& leaves, CertifyLeaf::Kind kind, const Box& x) const {
-    if (!o_.record_leaves) return;
-    leaves.push_back({kind, std::vector<double>(x.mid.begin(), x.mid.begin() + n_),
-                      std::vector<double>(x.rad.begin(), x.rad.begin() + n_)});
-  }
-
-  // Halves the longest side of y relative to `ref` into the stack.
-  void split(const Box& y, const Box& ref, std::vector<Box>& stack) const {
-    int d = 0;
-    for (int e = 1; e < n_; ++e)
-      if (y.rad[static_cast<size_t>(e)] / ref.rad[static_cast<size_t>(e)] >
-          y.rad[static_cast<size_t>(d)] / ref.rad[static_cast<size_t>(d)])
-        d = e;
-    Box half = y;
-    half.rad[static_cast<size_t>(d)] *= 0.5;
-    half.depth = y.depth + 1;
-    half.mid[static_cast<size_t>(d)] =
-        y.mid[static_cast<size_t>(d)] - half.rad[static_cast<size_t>(d)];
-    stack.push_back(half);
-    half.mid[static_cast<size_t>(d)] =
-        y.mid[static_cast<size_t>(d)] + half.rad[static_cast<size_t>(d)];
-    stack.push_back(half);
-  }
-
-  // Whether V > c on the grid's cell id (from the memo when it decides).
-  bool excluded(const CellGrid& g, size_t id, double c, CertifyProof& proof) {
-    bool above_c = false;
-    if (!memo_.empty() && memo_[id].decides_exclusion(c, &above_c)) {
-      if (above_c) proof.boxes += memo_[id].exclude_boxes;
-      return above_c;
-    }
-    const long boxes = proof.boxes;
-    double least = HUGE_VAL;
-    above_c = above(cell(g, id), c, proof, least);
-    if (!memo_.empty()) memo_[id].record_exclusion(c, above_c, least, proof.boxes - boxes);
-    return above_c;
-  }
-
-  // Whether V > c on the whole closed cell x (halved down to kExcludeDepth); `least`: the least
-  // lower bound of V on its pieces.
-  bool above(const Box& x, double c, CertifyProof& proof, double& least) {
+  // (a) halved down to kExcludeDepth.
+  bool above(const CellGrid& g, size_t id, double c, CertifyProof& proof, double& least) override {
+    const Box x = cell(g, id);
     // A corner or the centre with V ≤ c (in doubles: joining B is always safe) settles it
     // before any ball arithmetic.
     for (int corner = 0; corner <= 1 << n_; ++corner) {
@@ -466,52 +343,35 @@ class ProverN {
       Eigen::VectorXd mid(n_);
       for (int d = 0; d < n_; ++d) mid[d] = y.mid[static_cast<size_t>(d)];
       if (y.depth >= kExcludeDepth[n_] || V_.value(mid) <= c) return false;
-      split(y, x, stack);
+      const std::array<Box, 2> h = halves(y, x);
+      stack.insert(stack.end(), h.begin(), h.end());
     }
     for (const Box& y : pieces) leaf(proof.leaves, CertifyLeaf::kBoundary, y);
     return true;
   }
 
-  // (a): floods g.in from the SEP's cell through the cells not proved V > c (face neighbours),
-  // layer by layer: a layer's new neighbours are proved on up to options.threads threads, each
-  // on its own, and merged in order (B, counts and leaves do not depend on the threads); false
-  // when the flood reaches the grid's border.
-  bool flood(CellGrid& g, double c, CertifyProof& proof) {
-    std::vector<size_t> stride(static_cast<size_t>(n_), 1);
-    for (int d = n_ - 2; d >= 0; --d)
-      stride[static_cast<size_t>(d)] =
-          stride[static_cast<size_t>(d) + 1] * static_cast<size_t>(g.n[static_cast<size_t>(d) + 1]);
-    size_t total = 1, start = 0;
-    for (int d = 0; d < n_; ++d) {
-      total *= static_cast<size_t>(g.n[static_cast<size_t>(d)]);
-      start += stride[static_cast<size_t>(d)] *
-               static_cast<size_t>(
-                   std::floor(-g.min[static_cast<size_t>(d)] / g.h[static_cast<size_t>(d)]));
-    }
-    g.in.assign(total, 0);
+  // (a), layer by layer: a layer's new neighbours are proved on up to options.threads threads,
+  // each on its own, and merged in order (B, counts and leaves do not depend on the threads).
+  bool flood(CellGrid& g, double c, CertifyProof& proof) override {
+    const size_t start = origin_cell(g);
+    g.in.assign(cell_count(g), 0);
     excluded_.clear();
-    std::vector<char> seen(total, 0);
+    std::vector<char> seen(g.in.size(), 0);
     std::vector<size_t> layer = {start};
     seen[start] = g.in[start] = 1;
     while (!layer.empty()) {
       std::vector<size_t> candidates;
       for (size_t id : layer)
-        for (int d = 0; d < n_; ++d) {
-          const int k = static_cast<int>(id / stride[static_cast<size_t>(d)] %
-                                         static_cast<size_t>(g.n[static_cast<size_t>(d)]));
-          for (int step : {1, -1}) {
-            if (k + step < 0 || k + step >= g.n[static_cast<size_t>(d)]) {
-              const Box x = cell(g, id);
-              record(proof.failing, proof.failing_count, x, Shifted(balls_, x).value(x), "boundary",
-                     "B's flood reaches the grid's border here");
-              return false;
-            }
-            const size_t next = step > 0 ? id + stride[static_cast<size_t>(d)]
-                                         : id - stride[static_cast<size_t>(d)];
-            if (seen[next]) continue;
-            seen[next] = 1;
-            candidates.push_back(next);
+        for (const long next : neighbours(g, id)) {
+          if (next < 0) {
+            const Box x = cell(g, id);
+            record(proof.failing, proof.failing_count, x, Shifted(balls_, x).value(x), "boundary",
+                   "B's flood reaches the grid's border here");
+            return false;
           }
+          if (seen[static_cast<size_t>(next)]) continue;
+          seen[static_cast<size_t>(next)] = 1;
+          candidates.push_back(static_cast<size_t>(next));
         }
       std::vector<CertifyProof> parts(candidates.size());
       std::vector<char> above_c(candidates.size(), 0);
@@ -537,18 +397,10 @@ class ProverN {
     return true;
   }
 
-  bool inside_local(const Box& x) const {
-    for (int d = 0; d < n_; ++d)
-      if (std::abs(x.mid[static_cast<size_t>(d)]) + x.rad[static_cast<size_t>(d)] >
-          local_.n[static_cast<size_t>(d)])
-        return false;
-    return true;
-  }
-
   // (b) on every cell of B, on up to options.threads threads; the outcomes are merged in the
   // cells' order (with stop_at_first_failure, up to the first failing cell), so counts and box
   // lists do not depend on the threads.
-  void branch_and_bound_cells(double c, CertifyProof& proof, bool stop_at_first_failure) {
+  void prove_cells(double c, CertifyProof& proof, bool stop_at_first_failure) override {
     std::vector<size_t> cells;
     for (size_t id = 0; id < proof.cells.in.size(); ++id)
       if (proof.cells.in[id]) cells.push_back(id);
@@ -689,8 +541,7 @@ class ProverN {
         continue;
       }
       // The centre itself is in R with V̇ ≥ 0 (and outside N): a counterexample.
-      bool centre_in_n = true;
-      for (size_t e = 0; e < n; ++e) centre_in_n = centre_in_n && std::abs(x.mid[e]) <= local_.n[e];
+      const bool centre_in_n = inside_local(x, true);
       const Ball v_mid = v.p.value(h.data());
       // V̇ at the centre for the model's own F: widened by Σ ∂_iV·[±|F(SEP)|].
       Ball vdot_model = vdot_mid;
@@ -713,62 +564,26 @@ class ProverN {
           return out;
         continue;
       }
-      split(x, b, stack);
+      const std::array<Box, 2> h = halves(x, b);
+      stack.insert(stack.end(), h.begin(), h.end());
     }
     return out;
   }
 
-  const PolynomialN& V_;
-  BallPolynomialN balls_;
-  std::vector<double> A_;         // ∂f(0), row-major (the Jacobian's midpoints, taken as exact)
-  BallPolynomialN flow_;          // ∇V·(A x)
-  std::optional<CellGrid> grid_;  // fixed by the first level whose flood closed
-  std::vector<CellMemo> memo_;    // per cell of grid_ (none with CertifyOptions::record_leaves)
-  std::vector<size_t> excluded_;  // the cells next to the last flood's B, proved V > c
-  const FieldN& field_;
-  const LocalCertificate& local_;
-  const CertifyOptions& o_;
-  internal::StopFlag stop_;
-  int n_;
-};
-
-// The n-state prover on the stage's tapes, with what it shares across levels.
-class TapeKernel : public internal::CertifyKernel {
- public:
-  TapeKernel(const ExpressionSystem& post, const Eigen::VectorXd& sep, const PolynomialN& V,
-             const CertifyOptions& options)
-      : V_(V),
-        field_(post, sep),
-        local_(local_certificate(field_, post.second_derivative_tape(), state_scale(V))),
-        prover_(V_, field_, local_, options) {}
-  void prove(double c, CertifyProof& proof, bool stop_at_first_failure) override {
-    prover_.prove(c, proof, stop_at_first_failure);
-  }
-  double valid_below(const CertifyProof& proof) const override {
-    return prover_.valid_below(proof);
-  }
-  // The certified region {x ∈ B : V ≤ c_certified} (certified_ecct_region).
-  EcctRegion ecct_region(const FaultScenario& scenario, const PolynomialN& V,
-                         const CertifyResult& r) const override {
-    return certified_ecct_region(scenario, V, r);
-  }
-  const LocalCertificate& local() const override { return local_; }
-  double pm_defect() const override { return field_.defect(); }
-
- private:
-  PolynomialN V_;
-  FieldN field_;
-  LocalCertificate local_;
-  ProverN prover_;
+  const PolynomialN V_;
+  const BallPolynomialN balls_;
+  const FieldN field_;
+  const std::vector<double> A_;  // ∂f(0), row-major (the Jacobian's midpoints, taken as exact)
+  const BallPolynomialN flow_;   // ∇V·(A x)
 };
 
 }  // namespace
 
-std::unique_ptr<internal::CertifyKernel> internal::tape_kernel(const ExpressionSystem& post,
+std::unique_ptr<internal::CertifyKernel> internal::tape_kernel(const TapeForm& post,
                                                                const Eigen::VectorXd& sep,
                                                                const PolynomialN& V,
                                                                const CertifyOptions& options) {
-  return std::make_unique<TapeKernel>(post, sep, V, options);
+  return std::make_unique<TapeProver>(post, sep, V, options);
 }
 
 }  // namespace lyapkit

@@ -14,7 +14,7 @@ namespace lyapkit {
 
 struct ExpressionSystemData;  // GiNaC expressions; symbolic/model/expression_system_internal.h
 
-class ExpressionSystem : public System {
+class ExpressionSystem : public System, public TapeForm {
  public:
   // Built by symbolic/model/model_file.h (or make_expression_system in the internal header).
   ExpressionSystem(std::string name, std::vector<StateInfo> states,
@@ -31,12 +31,11 @@ class ExpressionSystem : public System {
   // for messages and banners).
   std::vector<std::string> equations() const;
 
-  // The compiled F (output i: dF_i/dt) and ∂F/∂x (output i·n + j: ∂F_i/∂x_j).
-  const ExpressionTape& rhs_tape() const;
-  const ExpressionTape& jacobian_tape() const;
-  // ∂²F_i/∂x_j∂x_k at output (i·n + j)·n + k, compiled on each call (certified regions need it
-  // once per proof: solvers/certify/certify.h).
-  ExpressionTape second_derivative_tape() const;
+  // The compiled F, ∂F/∂x and ∂²F (TapeForm, lib/system.h).
+  const ExpressionTape& rhs_tape() const override;
+  const ExpressionTape& jacobian_tape() const override;
+  ExpressionTape second_derivative_tape() const override;
+  const TapeForm* tape_form() const override { return this; }
 
   const ExpressionSystemData& data() const { return *data_; }
 
