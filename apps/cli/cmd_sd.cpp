@@ -1,7 +1,7 @@
 // `lyapkit sd`: exact stability domain by trajectory reversing, ω_cr and area (SPEC §2), of the
 // built-in GFL converter or, with `--model NAME|FILE.toml`, of a 2-state model file (ω_cr where
 // its first state is periodic); for a model of more than 2 states, a reference domain by
-// simulation on a deterministic sample (solvers/domain/reference_domain_n.h).
+// simulation on a deterministic sample (solvers/domain/reference_domain.h).
 #include <fmt/format.h>
 
 #include <tuple>

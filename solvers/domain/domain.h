@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "solvers/domain/omega_cr.h"
-#include "solvers/domain/reference_domain_n.h"
+#include "solvers/domain/reference_domain.h"
 #include "solvers/domain/trm.h"
 #include "symbolic/model/model_file.h"
 
@@ -44,7 +44,7 @@ TracedDomain traced_domain(const ModelFile& file, const TrmOptions& trm,
                            const OmegaCrOptions& omega);
 
 // The sampled reference domain of a model file's post-fault SEP
-// (solvers/domain/reference_domain_n.h).
+// (solvers/domain/reference_domain.h).
 struct SampledDomain {
   DomainSample sample;
   Eigen::VectorXd sep;

@@ -19,7 +19,7 @@
 #include "lib/poly/polynomial_n.h"
 #include "lib/system.h"
 #include "solvers/certify/certify.h"
-#include "solvers/domain/reference_domain_n.h"
+#include "solvers/domain/reference_domain.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
 

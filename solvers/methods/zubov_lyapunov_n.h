@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "solvers/domain/reference_domain_n.h"
+#include "solvers/domain/reference_domain.h"
 #include "solvers/emit/evaluator_codegen.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
@@ -51,7 +51,7 @@ ZubovLyapunovN build_zubov_lyapunov(const ModelFile& model, const ZubovLyapunovN
 
 struct ZubovAssessmentNOptions {
   EcctOptions ecct;               // eCCT and real CCT (solvers/flow/ecct.h)
-  DomainSampleOptions reference;  // n > 2: the simulated reference domain (reference_domain_n.h)
+  DomainSampleOptions reference;  // n > 2: the simulated reference domain (reference_domain.h)
   CriticalLevelOptions region =
       CriticalLevelOptions::metric_rays();  // n = 2: the rays of the region's area (sublevel_area)
 };

@@ -14,7 +14,7 @@
 #include "lib/gfl/model.h"
 #include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
-#include "solvers/domain/reference_domain_n.h"
+#include "solvers/domain/reference_domain.h"
 #include "solvers/flow/classify.h"
 #include "solvers/methods/zubov_lyapunov.h"
 #include "solvers/methods/zubov_lyapunov_n.h"

@@ -13,7 +13,7 @@
 #include "lib/poly/two_variable.h"
 #include "solvers/certify/certify_options.h"
 #include "solvers/domain/omega_cr.h"
-#include "solvers/domain/reference_domain_n.h"
+#include "solvers/domain/reference_domain.h"
 #include "solvers/domain/trm.h"
 #include "solvers/flow/cct.h"
 #include "solvers/gfl/simulation.h"

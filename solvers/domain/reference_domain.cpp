@@ -1,4 +1,4 @@
-#include "solvers/domain/reference_domain_n.h"
+#include "solvers/domain/reference_domain.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>

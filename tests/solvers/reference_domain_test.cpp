@@ -1,4 +1,4 @@
-#include "solvers/domain/reference_domain_n.h"
+#include "solvers/domain/reference_domain.h"
 
 #include <gtest/gtest.h>
 
@@ -29,7 +29,7 @@ ModelFile shipped(const std::string& name) {
 // classification's capture and divergence tests are far from it.
 constexpr double kBoundaryBand = 0.05;
 
-TEST(ReferenceDomainN, VanDerPolSampleSettlesExactlyInsideTheLimitCycle) {
+TEST(ReferenceDomain, VanDerPolSampleSettlesExactlyInsideTheLimitCycle) {
   const ModelFile m = shipped("vanderpol");
   DomainSampleOptions options;
   options.half_widths = {2.5, 3.0};
@@ -72,7 +72,7 @@ TEST(ReferenceDomainN, VanDerPolSampleSettlesExactlyInsideTheLimitCycle) {
   EXPECT_NE(outer.note.find("do not settle"), std::string::npos) << outer.note;
 }
 
-TEST(ReferenceDomainN, DefaultBoxIsOnePeriodAlongThePeriodicState) {
+TEST(ReferenceDomain, DefaultBoxIsOnePeriodAlongThePeriodicState) {
   const ModelFile m = shipped("gfl_pll_lpf");
   const std::vector<double> w =
       default_half_widths(m.stage(Stage::kPostFault), m.scenario().post_fault_equilibrium());
@@ -82,7 +82,7 @@ TEST(ReferenceDomainN, DefaultBoxIsOnePeriodAlongThePeriodicState) {
   EXPECT_GT(w[2], 0.0);
 }
 
-TEST(ReferenceDomainN, RejectsBadOptions) {
+TEST(ReferenceDomain, RejectsBadOptions) {
   const ModelFile m = shipped("smib");
   const System& post = m.stage(Stage::kPostFault);
   const Eigen::VectorXd& sep = m.scenario().post_fault_equilibrium();
