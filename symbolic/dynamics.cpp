@@ -8,7 +8,9 @@
 #include <exception>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "symbolic/message_internal.h"
+#include "symbolic/model/expression_system.h"
 #include "symbolic/model/expression_text_internal.h"
 #include "symbolic/rational_internal.h"
 #include "symbolic/taylor_system_internal.h"
@@ -82,6 +84,20 @@ TaylorSystem taylor_gfl(const StageModel& stage, double sep_delta, const TaylorO
       "theta1 = {:.17g}",
       sep_delta, stage.Pm, stage.Pe, stage.D, stage.theta1);
   return TaylorSystem(std::move(data));
+}
+
+TaylorSystem taylor_of(const FaultScenario& scenario, const TaylorOptions& order,
+                       const char* where) {
+  const System& post = scenario.stage(Stage::kPostFault);
+  const Eigen::VectorXd& sep = scenario.post_fault_equilibrium();
+  if (const auto* gfl = dynamic_cast<const GflSystem*>(&post))
+    return taylor_gfl(gfl->stage(), sep[0], order);
+  if (const auto* file = dynamic_cast<const ExpressionSystem*>(&post))
+    return taylor_about(*file, sep, order);
+  throw Error(fmt::format(
+      "{}: system {} offers no Taylor data of its dynamics (the built-in GFL model's or a "
+      "model file's)",
+      where, post.name()));
 }
 
 }  // namespace lyapkit

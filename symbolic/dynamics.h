@@ -6,6 +6,7 @@
 #include <string>
 
 #include "lib/gfl/model.h"
+#include "lib/system.h"
 #include "symbolic/taylor_options.h"
 #include "symbolic/taylor_system.h"
 
@@ -22,6 +23,12 @@ void require_equilibrium(const StageModel& stage, double delta, const char* wher
 // The built-in's Zubov V is computed from these coefficients (the paper's pins).
 // Throws Error if δ_s is not an equilibrium of the stage or the order is out of range.
 TaylorSystem taylor_gfl(const StageModel& stage, double sep_delta, const TaylorOptions& options);
+
+// The Taylor data of the scenario's post-fault stage about its SEP: the built-in's closed form
+// (taylor_gfl), a model file's symbolic right-hand side (taylor_about). Throws Error prefixed by
+// `where` for a stage that offers neither.
+TaylorSystem taylor_of(const FaultScenario& scenario, const TaylorOptions& order,
+                       const char* where);
 
 // dx1/dt = f1(x1, x2), dx2/dt = f2(x1, x2), formulas in GiNaC syntax (e.g. "-x2" and
 // "x1 + (x1^2 - 1)*x2", or "x2" and "0.8 - 2*sin(x1 + asin(2/5)) - 0.3*x2"), expanded by series

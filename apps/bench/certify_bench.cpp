@@ -14,7 +14,6 @@
 #include "solvers/methods/certify_method.h"
 #include "solvers/methods/zubov_assessment.h"
 #include "solvers/methods/zubov_lyapunov.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
 
 namespace {
 
@@ -24,8 +23,8 @@ const lyapkit::GflModel& model() {
 }
 
 const lyapkit::ZubovLyapunov& candidate() {
-  static const lyapkit::ZubovLyapunov z =
-      lyapkit::build_zubov_lyapunov(model(), lyapkit::ZubovLyapunovOptions{}, "bench");
+  static const lyapkit::ZubovLyapunov z = lyapkit::build_zubov_lyapunov(
+      gfl_scenario(model()), lyapkit::ZubovLyapunovOptions{}, "bench");
   return z;
 }
 
@@ -78,8 +77,8 @@ BENCHMARK(BM_CertifyZubov16Command)->Unit(benchmark::kMillisecond)->Iterations(3
 void BM_ZubovWithCertificateCommand(benchmark::State& state) {
   for (auto _ : state) {
     const lyapkit::ExactArea exact = lyapkit::exact_domain_area(model());
-    const lyapkit::ZubovLyapunov z =
-        lyapkit::build_zubov_lyapunov(model(), lyapkit::ZubovLyapunovOptions{}, "bench");
+    const lyapkit::ZubovLyapunov z = lyapkit::build_zubov_lyapunov(
+        gfl_scenario(model()), lyapkit::ZubovLyapunovOptions{}, "bench");
     const lyapkit::ZubovAssessment a = lyapkit::assess_zubov(model(), z, exact);
     if (!a.certified.c || !a.certified.e.ecct) state.SkipWithError("not certified");
     benchmark::DoNotOptimize(a);
@@ -93,8 +92,8 @@ BENCHMARK(BM_ZubovWithCertificateCommand)
 void BM_CertifySmibModelFileProof(benchmark::State& state) {
   static const lyapkit::ModelFile model =
       lyapkit::ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
-  static const lyapkit::ZubovLyapunovN z =
-      lyapkit::build_zubov_lyapunov(model, lyapkit::ZubovLyapunovNOptions{}, "bench");
+  static const lyapkit::ZubovLyapunov z =
+      lyapkit::build_zubov_lyapunov(model.scenario(), lyapkit::ZubovLyapunovOptions{}, "bench");
   lyapkit::CertifyOptions o;
   o.search = false;
   o.estimate_cct = false;

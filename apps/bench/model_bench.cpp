@@ -8,7 +8,7 @@
 #include <string>
 
 #include "solvers/level/critical_level.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
+#include "solvers/methods/zubov_lyapunov.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/model/model_file.h"
 #include "symbolic/zubov.h"
@@ -119,15 +119,15 @@ void BM_CriticalLevelN3(benchmark::State& state) {
 }
 BENCHMARK(BM_CriticalLevelN3)->Unit(benchmark::kMillisecond);
 
-// What `zubov --model gfl_pll_lpf --degree 10` computes (solvers/methods/zubov_lyapunov_n.h):
+// What `zubov --model gfl_pll_lpf --degree 10` computes (solvers/methods/zubov_lyapunov.h):
 // Taylor data, zubov with the default φ, exact (range(0) = 1) or double, and the critical level.
 void BM_ZubovLyapunovN3(benchmark::State& state) {
   const auto& file = model("gfl_pll_lpf");
-  lyapkit::ZubovLyapunovNOptions options;
+  lyapkit::ZubovLyapunovOptions options;
   options.degree = 10;
   options.arithmetic = state.range(0) ? lyapkit::Arithmetic::kExact : lyapkit::Arithmetic::kDouble;
   for (auto _ : state)
-    benchmark::DoNotOptimize(lyapkit::build_zubov_lyapunov(file, options, "bench"));
+    benchmark::DoNotOptimize(lyapkit::build_zubov_lyapunov(file.scenario(), options, "bench"));
 }
 BENCHMARK(BM_ZubovLyapunovN3)->ArgName("exact")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 

@@ -62,7 +62,7 @@ void run_model(const CertifyCommand& cmd) {
   o.search = !cmd.no_search;
   o.ecct = ecct_options(cmd.t_max, "certify");
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
-  ZubovLyapunovNOptions zo;
+  ZubovLyapunovOptions zo;
   zo.degree =
       was_given(cmd.given, "--degree") ? cmd.degree : default_certify_degree(model.dimension());
   if (was_given(cmd.given, "--phi")) zo.phi = cmd.phi;
@@ -97,7 +97,8 @@ void run(const CertifyCommand& cmd) {
   o.ecct = ecct_options(cmd.t_max, "certify");
   ZubovLyapunovOptions zo;
   zo.degree = cmd.degree;
-  zo.phi = gfl_phi(cmd.phi, "certify");
+  const std::array<double, 3> phi = gfl_phi(cmd.phi, "certify");
+  zo.phi = {phi.begin(), phi.end()};
   AtrmOptions ao;
   if (!cmd.v0.empty()) ao.v0 = cmd.v0;
   ao.k0 = cmd.k0;

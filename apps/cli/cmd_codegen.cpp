@@ -4,7 +4,7 @@
 // level c (--degree, --phi, --double, --rays), or ATRM's best sampled expansion (proved here) V^(N)
 // with k0 (--v0, --k0, --degrees, --margin; solvers/methods/atrm.h). The other method's options are
 // refused. With `--model NAME|FILE.toml` (SPEC §8): Zubov's V^(M) of the model file's post-fault
-// SEP (solvers/methods/zubov_lyapunov_n.h); n ≠ 2 states give the array functions NAME_value(x)
+// SEP (solvers/methods/zubov_lyapunov.h); n ≠ 2 states give the array functions NAME_value(x)
 // etc. NAME_is_inside is the certified region (solvers/certify/certified_evaluator.h: the interval
 // proof), for the built-in model and model files of up to 3 states (M: default_certify_degree);
 // when no level certifies the command fails, unless `--uncertified` asks for the sampled header
@@ -30,7 +30,6 @@
 #include "solvers/emit/evaluator_codegen.h"
 #include "solvers/methods/atrm.h"
 #include "solvers/methods/zubov_lyapunov.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
 #include "solvers/option_words.h"
 
 namespace lyapkit::cli {
@@ -78,10 +77,12 @@ void refuse_other_method_options(const CodegenCommand& cmd) {
 EvaluatorSpec zubov_spec(const GflModel& model, const CodegenCommand& cmd) {
   ZubovLyapunovOptions bo;
   bo.degree = cmd.degree;
-  bo.phi = gfl_phi(cmd.phi, "codegen");
+  const std::array<double, 3> phi = gfl_phi(cmd.phi, "codegen");
+  bo.phi = {phi.begin(), phi.end()};
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
-  bo.rays = cmd.rays;
-  return zubov_evaluator_spec(model, build_zubov_lyapunov(model, bo, "codegen"), bo);
+  bo.level = CriticalLevelOptions{};
+  bo.level->rays = cmd.rays;
+  return zubov_evaluator_spec(model, build_zubov_lyapunov(gfl_scenario(model), bo, "codegen"), bo);
 }
 
 // "certified c = C (NAME_is_inside)" or, without a certificate, the sampled level and its name.
@@ -142,13 +143,13 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
 
 // `--model`: Zubov's V^(M) of a model file, the header for its states.
 EvaluatorSpec model_spec(const ModelFile& model, const CodegenCommand& cmd) {
-  ZubovLyapunovNOptions o;
+  ZubovLyapunovOptions o;
   o.degree = !cmd.uncertified && !was_given(cmd.given, "--degree")
                  ? default_certify_degree(model.dimension())
                  : cmd.degree;
   if (cmd.phi_given) o.phi = cmd.phi;
   o.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
-  return zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "codegen"), o);
+  return zubov_evaluator_spec(model, build_zubov_lyapunov(model.scenario(), o, "codegen"), o);
 }
 
 // The checks of the command line before any work, in the order the user meets them.

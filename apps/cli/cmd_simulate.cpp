@@ -14,6 +14,7 @@
 #include "apps/cli/shared_options.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "solvers/gfl/simulation.h"
 #include "solvers/gfl/simulation_report.h"
 #include "solvers/methods/zubov_lyapunov.h"
@@ -31,6 +32,7 @@ struct SimulateCommand : ModelCommand {  // --model: refused unless the built-in
   SimulationOptions options;
   ZubovLyapunovOptions trigger;
   std::vector<double> phi = {1.0, 0.0, 0.05};
+  int rays = CriticalLevelOptions{}.rays;
   std::vector<double> from;              // --from DELTA,OMEGA
   std::vector<std::string> fault_given;  // the fault-scenario options given with it
   bool uncertified = false;              // decide with the sampled region (not proved)
@@ -65,7 +67,10 @@ SimulationOptions simulation_options(const SimulateCommand& cmd) {
 
 ZubovLyapunovOptions trigger_options(const SimulateCommand& cmd) {
   ZubovLyapunovOptions zb = cmd.trigger;
-  zb.phi = gfl_phi(cmd.phi, "simulate");
+  const std::array<double, 3> phi = gfl_phi(cmd.phi, "simulate");
+  zb.phi = {phi.begin(), phi.end()};
+  zb.level = CriticalLevelOptions{};
+  zb.level->rays = cmd.rays;
   return zb;
 }
 
@@ -82,8 +87,8 @@ void run_from(const SimulateCommand& cmd) {
   if (cmd.reset != "none") throw Error("simulate: --reset does not apply with --from");
   const GflModel model(load_params(cmd.common));
   const ZubovLyapunovOptions zb = trigger_options(cmd);
-  const ResetTrigger trigger =
-      make_reset_trigger(model, build_zubov_lyapunov(model, zb, "simulate"), trigger_region(cmd));
+  const ResetTrigger trigger = make_reset_trigger(
+      model, build_zubov_lyapunov(gfl_scenario(model), zb, "simulate"), trigger_region(cmd));
   PostFaultRunReport report = post_fault_run(model, zb, trigger, Vec2(cmd.from[0], cmd.from[1]));
   report.seconds = clock.seconds();
   print_report(report, cmd.common.json);
@@ -99,8 +104,9 @@ void run(const SimulateCommand& cmd) {
   report.zubov = trigger_options(cmd);
   const GflModel model(params);
   // Once per run, through the same pipeline as `lyapkit zubov` and `codegen --method zubov`.
-  report.trigger = make_reset_trigger(model, build_zubov_lyapunov(model, report.zubov, "simulate"),
-                                      trigger_region(cmd));
+  report.trigger =
+      make_reset_trigger(model, build_zubov_lyapunov(gfl_scenario(model), report.zubov, "simulate"),
+                         trigger_region(cmd));
   report.result = simulate(model, report.trigger, report.options);
   if (!cmd.trace.empty())
     write_file_atomically(cmd.trace, trace_csv(report.result.trace), "simulate --trace");
@@ -154,7 +160,7 @@ void register_simulate(CLI::App& app) {
     add_number_option(*command, option.flag, *option.value, option.help);
   add_integer_option(*command, "--degree", cmd->trigger.degree, "Zubov degree M of the trigger");
   add_number_list_option(*command, "--phi", cmd->phi, "Zubov phi as q0,q1,q2");
-  add_integer_option(*command, "--rays", cmd->trigger.rays, "Rays of the critical-level search");
+  add_integer_option(*command, "--rays", cmd->rays, "Rays of the critical-level search");
   add_number_list_option(*command, "--from", cmd->from,
                          "Instead of the fault scenario: the post-fault dynamics from this state "
                          "delta,omega (rad, rad/s), its fate and the trigger's V there");

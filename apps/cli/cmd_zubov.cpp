@@ -3,7 +3,7 @@
 // the region's area, coverage and estimated CCT against the real one, and beside them, labelled,
 // the sampled critical level's (solvers/methods/zubov_assessment.h). `--uncertified` skips the
 // proof. With `--model NAME|FILE.toml` (SPEC §8) the same for a model file's post-fault SEP, n
-// states (solvers/methods/zubov_lyapunov_n.h; the proof for n <= 3).
+// states (solvers/methods/zubov_lyapunov.h; the proof for n <= 3).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -14,6 +14,7 @@
 #include "apps/cli/model_option.h"
 #include "apps/cli/shared_options.h"
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/number_text.h"
 #include "solvers/certify/certify.h"
 #include "solvers/domain/coverage.h"
@@ -22,7 +23,6 @@
 #include "solvers/methods/phi_tuning.h"
 #include "solvers/methods/zubov_assessment.h"
 #include "solvers/methods/zubov_lyapunov.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
 #include "solvers/methods/zubov_report.h"
 #include "solvers/option_words.h"
 #include "symbolic/dynamics.h"
@@ -65,11 +65,12 @@ ZubovLyapunovOptions lyapunov_options(const ZubovCommand& cmd, const std::array<
                                       int degree) {
   ZubovLyapunovOptions bo;
   bo.degree = degree;
-  bo.phi = phi;
+  bo.phi = {phi.begin(), phi.end()};
   bo.phi_higher = parse_phi_terms(cmd.phi_terms);
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   bo.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
-  bo.rays = cmd.rays;
+  bo.level = CriticalLevelOptions{};
+  bo.level->rays = cmd.rays;
   return bo;
 }
 
@@ -77,8 +78,9 @@ ZubovRow run_one(const GflModel& model, const ZubovCommand& cmd, const std::arra
                  int degree, const ExactArea& exact, const Stopwatch& total) {
   Stopwatch clock;
   const ZubovLyapunovOptions bo = lyapunov_options(cmd, phi, degree);
-  ZubovLyapunov build = build_zubov_lyapunov(
-      model, bo, "zubov", [&](const std::string& what) { progress(cmd, total, what); });
+  ZubovLyapunov build =
+      build_zubov_lyapunov(gfl_scenario(model), bo, "zubov",
+                           [&](const std::string& what) { progress(cmd, total, what); });
   progress(cmd, total,
            fmt::format("M = {}: c found, {}estimating the CCT", degree,
                        cmd.uncertified ? "" : "proving the region with interval arithmetic, "));
@@ -98,9 +100,9 @@ void check_form(const ZubovCommand& cmd) {
 
 // The options of V^(M) for a model file: the certify default degree unless --degree (when the
 // proof runs), φ when --phi.
-ZubovLyapunovNOptions model_options(const ZubovCommand& cmd, const ModelFile& model) {
+ZubovLyapunovOptions model_options(const ZubovCommand& cmd, const ModelFile& model) {
   const bool provable = !cmd.uncertified && model.dimension() <= kMaxCertifyStates;
-  ZubovLyapunovNOptions options;
+  ZubovLyapunovOptions options;
   options.degree = provable && !was_given(cmd.given, "--degree")
                        ? default_certify_degree(model.dimension())
                        : cmd.degree;
@@ -121,9 +123,10 @@ void run_model(const ZubovCommand& cmd) {
   ao.ecct = ecct_options(cmd.t_max, "zubov");
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
   const bool prove = !cmd.uncertified;
-  const ZubovLyapunovNOptions options = model_options(cmd, model);
-  const ZubovLyapunovN build = build_zubov_lyapunov(
-      model, options, "zubov", [&](const std::string& what) { progress(cmd, total, what); });
+  const ZubovLyapunovOptions options = model_options(cmd, model);
+  const ZubovLyapunov build =
+      build_zubov_lyapunov(model.scenario(), options, "zubov",
+                           [&](const std::string& what) { progress(cmd, total, what); });
   progress(cmd, total,
            fmt::format("M = {}: c found, estimating the CCT and the coverage", options.degree));
   if (prove) progress(cmd, total, "proving the region with interval arithmetic");

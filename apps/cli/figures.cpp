@@ -69,7 +69,7 @@ void write_zubov_figure(const std::string& path, const CommonOptions& common,
                         bool prove) {
   if (path.empty()) return;
   const GflModel model(load_params(common, rf_ohm, "zubov"));
-  const ZubovLyapunov built = build_zubov_lyapunov(model, options, "zubov");
+  const ZubovLyapunov built = build_zubov_lyapunov(gfl_scenario(model), options, "zubov");
   const StabilityDomain domain = trm(model, TrmOptions{});
   PlotPanel panel{"ω (rad/s)", {}};
   add_boundary(domain, panel);
@@ -82,7 +82,7 @@ void write_zubov_figure(const std::string& path, const CommonOptions& common,
   }
   if (c) {
     CriticalLevelOptions lo;
-    lo.rays = options.rays;
+    lo.rays = options.level_search(gfl_scenario(model)).rays;
     PlotSeries region{fmt::format("Zubov V^({}) < c = {:.4f} ({})", options.degree, *c,
                                   prove ? "certified" : "sampled, not proved"),
                       {},
@@ -94,7 +94,7 @@ void write_zubov_figure(const std::string& path, const CommonOptions& common,
     panel.series.push_back(std::move(region));
   }
   SvgPlot plot{fmt::format("Zubov region (M = {}, φ = ({:g}, {:g}, {:g})) over the exact domain",
-                           options.degree, options.phi[0], options.phi[1], options.phi[2]),
+                           options.degree, built.phi[0], built.phi[1], built.phi[2]),
                "δ (rad)",
                {panel}};
   plot.panel_height = 500;

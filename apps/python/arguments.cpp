@@ -30,10 +30,7 @@ void refuse_gfl_options(const char* command, const ModelFile& model,
           command, name, model.name()));
 }
 
-std::vector<double> gfl_default_phi() {
-  const ZubovLyapunovOptions o;
-  return {o.phi.begin(), o.phi.end()};
-}
+std::vector<double> gfl_default_phi() { return default_phi(2); }
 
 py::array_t<double> region_table(const Polynomial2& V, double c, double sep_delta, int rays) {
   CriticalLevelOptions lo;
@@ -60,7 +57,8 @@ ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,
   o.arithmetic = zubov_arithmetic(arithmetic, where, "arithmetic");
   o.degree = degree;
   o.phi = {phi[0], phi[1], phi[2]};
-  o.rays = rays;
+  o.level = CriticalLevelOptions{};
+  o.level->rays = rays;
   return o;
 }
 
@@ -73,10 +71,10 @@ std::vector<double> given_phi(const std::optional<std::vector<double>>& phi, con
   return phi.value_or(std::vector<double>{});
 }
 
-ZubovLyapunovNOptions model_zubov_options(int degree, const std::optional<std::vector<double>>& phi,
-                                          const std::string& form, const std::string& arithmetic,
-                                          const char* where) {
-  ZubovLyapunovNOptions o;
+ZubovLyapunovOptions model_zubov_options(int degree, const std::optional<std::vector<double>>& phi,
+                                         const std::string& form, const std::string& arithmetic,
+                                         const char* where) {
+  ZubovLyapunovOptions o;
   o.form = zubov_form(form, where, "form");
   o.arithmetic = zubov_arithmetic(arithmetic, where, "arithmetic");
   o.degree = degree;

@@ -16,7 +16,6 @@
 #include "lib/gfl/model.h"
 #include "lib/poly/polynomial.h"
 #include "solvers/methods/zubov_lyapunov.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
 #include "symbolic/model/model_file.h"
 
 namespace lyapkit::python {
@@ -59,8 +58,8 @@ ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,
 std::vector<double> given_phi(const std::optional<std::vector<double>>& phi, const char* where);
 
 // The options of `zubov --model` / `codegen --model` (phi None: default_phi(n)).
-ZubovLyapunovNOptions model_zubov_options(int degree, const std::optional<std::vector<double>>& phi,
-                                          const std::string& form, const std::string& arithmetic,
-                                          const char* where);
+ZubovLyapunovOptions model_zubov_options(int degree, const std::optional<std::vector<double>>& phi,
+                                         const std::string& form, const std::string& arithmetic,
+                                         const char* where);
 
 }  // namespace lyapkit::python

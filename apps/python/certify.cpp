@@ -25,7 +25,7 @@ Result certify_model_command(const ModelFile& model, const std::string& method, 
   o.level = level;
   o.search = search;
   o.ecct = ecct_options(t_max, "certify");
-  ZubovLyapunovNOptions zo;
+  ZubovLyapunovOptions zo;
   zo.degree = degree;
   zo.phi = given_phi(phi, "certify");
   std::optional<CertifiedCandidate> c;

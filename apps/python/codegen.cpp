@@ -7,10 +7,10 @@
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/emit/evaluator_codegen.h"
 #include "solvers/methods/zubov_lyapunov.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
 #include "solvers/option_words.h"
 
 namespace lyapkit::python {
@@ -56,11 +56,12 @@ std::string codegen_model_command(const ModelFile& model, const std::optional<in
         model.name(), model.dimension(), kMaxCertifyStates));
   const int m = degree.value_or(uncertified ? ZubovOptions{}.degree
                                             : default_certify_degree(model.dimension()));
-  const ZubovLyapunovNOptions o = model_zubov_options(m, phi, "v", arithmetic, "codegen");
+  const ZubovLyapunovOptions o = model_zubov_options(m, phi, "v", arithmetic, "codegen");
   std::optional<EvaluatorSpec> spec;
   {
     py::gil_scoped_release release;
-    spec.emplace(zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "codegen"), o));
+    spec.emplace(
+        zubov_evaluator_spec(model, build_zubov_lyapunov(model.scenario(), o, "codegen"), o));
   }
   return header(model, *spec, name, options, out, uncertified);
 }
@@ -92,12 +93,12 @@ std::string codegen_command(const ModelFile* file, const std::optional<int>& deg
   validate_evaluator_name(name);
   const ZubovLyapunovOptions o = zubov_options(
       degree_given.value_or(ZubovLyapunovOptions{}.degree), phi_given.value_or(gfl_default_phi()),
-      "v", arithmetic, rays_given.value_or(ZubovLyapunovOptions{}.rays), "codegen");
+      "v", arithmetic, rays_given.value_or(CriticalLevelOptions{}.rays), "codegen");
   const GflModel model(p);
   std::optional<ZubovLyapunov> build;
   {
     py::gil_scoped_release release;
-    build.emplace(build_zubov_lyapunov(model, o, "codegen"));
+    build.emplace(build_zubov_lyapunov(gfl_scenario(model), o, "codegen"));
   }
   EvaluatorSpec spec = zubov_evaluator_spec(model, *build, o);
   if (!wrap_given.value_or(true)) spec.states[0].period.reset();

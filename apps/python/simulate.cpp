@@ -8,6 +8,7 @@
 #include "apps/python/result.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/stopwatch.h"
 #include "solvers/gfl/reset_trigger.h"
 #include "solvers/gfl/simulation.h"
@@ -82,8 +83,8 @@ Result simulate_command(double fault_duration, const std::string& reset, const s
   report.zubov = zubov_options(degree, phi, "v", "exact", rays, "simulate");
   {
     py::gil_scoped_release release;
-    report.trigger =
-        make_reset_trigger(model, build_zubov_lyapunov(model, report.zubov, "simulate"));
+    report.trigger = make_reset_trigger(
+        model, build_zubov_lyapunov(gfl_scenario(model), report.zubov, "simulate"));
     report.result = simulate(model, report.trigger, report.options);
   }
   if (trace) write_file_atomically(*trace, trace_csv(report.result.trace), "simulate --trace");
@@ -103,7 +104,8 @@ void bind_simulate(py::module_& m) {
   m.def("simulate", &simulate_command, py::kw_only(), arg("fault_duration"), arg("reset") = "none",
         arg("lvrt") = "on", none("limiter"), arg("fault_start") = so.fault_start,
         arg("t_end") = so.t_end, arg("omega_reset") = so.reset.omega_cr, arg("degree") = zo.degree,
-        arg("phi") = gfl_default_phi(), arg("rays") = zo.rays, none("params"), none("trace"),
+        arg("phi") = gfl_default_phi(), arg("rays") = CriticalLevelOptions{}.rays, none("params"),
+        none("trace"),
         "Time-domain run with LVRT and Zubov-triggered PLL reset (`lyapkit simulate`); "
         "trace holds NumPy columns t, U_c, delta, omega, f_hz, reset, lvrt, fault, i_d, i_q.");
 }

@@ -9,6 +9,7 @@
 
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable.h"
 #include "lib/stopwatch.h"
 #include "solvers/domain/coverage.h"
@@ -44,16 +45,16 @@ Result zubov_model_command(const ModelFile& model, const std::optional<int>& deg
   ZubovAssessmentNOptions ao;
   ao.ecct = ecct_options(t_max, "zubov");
   const bool provable = !uncertified && model.dimension() <= kMaxCertifyStates;
-  const int m = degree.value_or(provable ? default_certify_degree(model.dimension())
-                                         : ZubovOptions{}.degree);
-  const ZubovLyapunovNOptions o = model_zubov_options(m, phi, form, arithmetic, "zubov");
-  std::optional<ZubovLyapunovN> build;
+  const int m =
+      degree.value_or(provable ? default_certify_degree(model.dimension()) : ZubovOptions{}.degree);
+  const ZubovLyapunovOptions o = model_zubov_options(m, phi, form, arithmetic, "zubov");
+  std::optional<ZubovLyapunov> build;
   std::optional<ZubovAssessmentFile> a;
   double seconds = 0;
   {
     py::gil_scoped_release release;
     Stopwatch clock;
-    build.emplace(build_zubov_lyapunov(model, o, "zubov"));
+    build.emplace(build_zubov_lyapunov(model.scenario(), o, "zubov"));
     a.emplace(assess_zubov(model, *build, !uncertified, ao));
     seconds = clock.seconds();
   }
@@ -81,7 +82,7 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
   }
   const int degree = degree_given.value_or(ZubovLyapunovOptions{}.degree);
   const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
-  const int rays = rays_given.value_or(ZubovLyapunovOptions{}.rays);
+  const int rays = rays_given.value_or(CriticalLevelOptions{}.rays);
   const Params p = with_rf(params, rf, "zubov");
   const ZubovLyapunovOptions o = zubov_options(degree, phi, form, arithmetic, rays, "zubov");
   const GflModel model(p);
@@ -95,7 +96,7 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
     py::gil_scoped_release release;
     Stopwatch clock;
     exact = exact_domain_area(model);
-    build.emplace(build_zubov_lyapunov(model, o, "zubov"));
+    build.emplace(build_zubov_lyapunov(gfl_scenario(model), o, "zubov"));
     ZubovAssessmentOptions ao;
     ao.prove = !uncertified;
     ao.ecct = ecct;
@@ -108,7 +109,7 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
   py::dict d = json_dict(to_json(*a, build->level));
   const std::optional<double>& c = a->certified.c;
   d["degree"] = degree;
-  d["phi"] = py::make_tuple(o.phi[0], o.phi[1], o.phi[2]);
+  d["phi"] = py::make_tuple(build->phi[0], build->phi[1], build->phi[2]);
   d["form"] = form;
   d["arithmetic"] = arithmetic;
   d["zubov_status"] = build->zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned";

@@ -42,8 +42,7 @@ ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubo
     return trigger;
   }
   certify_options.estimate_cct = false;
-  const CertifyResult r =
-      certify(gfl_scenario(model), zubov.zu.V, *zubov.level.c, certify_options);
+  const CertifyResult r = certify(gfl_scenario(model), zubov.zu.V, *zubov.level.c, certify_options);
   if (r.c_certified) {
     add_certified_region(trigger.spec, r);
     trigger.certificate_message =
@@ -56,7 +55,8 @@ ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubo
 
 ResetTrigger make_zubov_trigger(const GflModel& model, const ZubovLyapunovOptions& options,
                                 TriggerRegion region) {
-  return make_reset_trigger(model, build_zubov_lyapunov(model, options, "simulate"), region);
+  return make_reset_trigger(model, build_zubov_lyapunov(gfl_scenario(model), options, "simulate"),
+                            region);
 }
 
 }  // namespace lyapkit

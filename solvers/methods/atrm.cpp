@@ -15,7 +15,7 @@
 #include "solvers/flow/cct.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/methods/atrm_2d_internal.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
+#include "solvers/methods/zubov_lyapunov.h"
 #include "symbolic/atrm.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/model/expression_system.h"
@@ -442,21 +442,6 @@ AtrmResult run_atrm(const FaultScenario& scenario, bool box, VectorField f, Tayl
   return std::move(run.result);
 }
 
-// The Taylor data of the post-fault stage about its SEP: the built-in's closed form, a model
-// file's symbolic right-hand side.
-TaylorSystem taylor_of(const FaultScenario& scenario, const TaylorOptions& order) {
-  const System& post = scenario.stage(Stage::kPostFault);
-  const Eigen::VectorXd& sep = scenario.post_fault_equilibrium();
-  if (const auto* gfl = dynamic_cast<const GflSystem*>(&post))
-    return taylor_gfl(gfl->stage(), sep[0], order);
-  if (const auto* file = dynamic_cast<const ExpressionSystem*>(&post))
-    return taylor_about(*file, sep, order);
-  throw Error(fmt::format(
-      "atrm: system {} offers no Taylor data of its dynamics (the built-in GFL model's or a "
-      "model file's)",
-      post.name()));
-}
-
 // The start forms of `options` as n(n+1)/2 finite numbers forming a positive definite form; the
 // built-in's sound start has its own Q.
 void check_start_forms(const AtrmOptions& options, const char* where, int n, bool builtin) {
@@ -559,8 +544,8 @@ AtrmResult atrm(const FaultScenario& scenario, const AtrmOptions& options) {
   options.validate("atrm");
   const std::vector<int>& degrees = options.degrees_for(scenario);
   const TaylorOptions order{std::max(1, degrees.back() - 1)};
-  return run_atrm(scenario, gfl, post_fault_field(scenario), taylor_of(scenario, order), degrees,
-                  options);
+  return run_atrm(scenario, gfl, post_fault_field(scenario), taylor_of(scenario, order, "atrm"),
+                  degrees, options);
 }
 
 }  // namespace lyapkit

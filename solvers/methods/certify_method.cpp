@@ -9,10 +9,9 @@ namespace lyapkit {
 
 namespace {
 
-// V^(M) of `built` (build_zubov_lyapunov, either model kind) and its critical level, not yet
+// V^(M) of `built` (build_zubov_lyapunov) and its critical level, not yet
 // certified. `of` names the model in the candidate's note ("" for the built-in GFL).
-template <class Built>
-CertifiedCandidate zubov_candidate(const Built& built, int degree, const std::string& of) {
+CertifiedCandidate zubov_candidate(const ZubovLyapunov& built, int degree, const std::string& of) {
   if (!built.level.c)
     throw Error(
         fmt::format("certify: V^({}) has no critical level: {}", degree, built.level.message));
@@ -30,18 +29,18 @@ CertifiedCandidate zubov_candidate(const Built& built, int degree, const std::st
 CertifiedCandidate certify_zubov(const GflModel& model, const ZubovLyapunovOptions& zubov,
                                  const CertifyOptions& options) {
   options.validate("certify");
-  CertifiedCandidate out =
-      zubov_candidate(build_zubov_lyapunov(model, zubov, "certify"), zubov.degree, "");
+  CertifiedCandidate out = zubov_candidate(
+      build_zubov_lyapunov(gfl_scenario(model), zubov, "certify"), zubov.degree, "");
   out.result = certify(gfl_scenario(model), out.V, out.c_verified, options);
   return out;
 }
 
-CertifiedCandidate certify_zubov(const ModelFile& model, const ZubovLyapunovNOptions& zubov,
+CertifiedCandidate certify_zubov(const ModelFile& model, const ZubovLyapunovOptions& zubov,
                                  const CertifyOptions& options) {
   options.validate("certify");
   require_certify_states(model.dimension(),
                          model.name());  // before V is built: that alone takes long for n = 4
-  CertifiedCandidate out = zubov_candidate(build_zubov_lyapunov(model, zubov, "certify"),
+  CertifiedCandidate out = zubov_candidate(build_zubov_lyapunov(model.scenario(), zubov, "certify"),
                                            zubov.degree, " of model " + model.name());
   out.result = certify(model.scenario(), out.V, out.c_verified, options);
   return out;
@@ -74,7 +73,7 @@ CertifiedCandidate certify_method(const GflModel& model, const std::string& meth
 }
 
 CertifiedCandidate certify_method(const ModelFile& model, const std::string& method,
-                                  const ZubovLyapunovNOptions& zubov,
+                                  const ZubovLyapunovOptions& zubov,
                                   const CertifyOptions& options) {
   if (method != "zubov")
     throw Error(fmt::format(

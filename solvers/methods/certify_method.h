@@ -8,7 +8,6 @@
 #include "solvers/certify/certify.h"
 #include "solvers/methods/atrm.h"
 #include "solvers/methods/zubov_lyapunov.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
 
 namespace lyapkit {
 
@@ -29,7 +28,7 @@ CertifiedCandidate certify_zubov(const GflModel& model, const ZubovLyapunovOptio
 // The same for a model file (n ≤ kMaxCertifyStates states): V^(M) of build_zubov_lyapunov
 // (zubov_lyapunov_n.h) and its certificate with the model's true dynamics. Throws Error as
 // certify (certify.h), and when V has no finite critical level.
-CertifiedCandidate certify_zubov(const ModelFile& model, const ZubovLyapunovNOptions& zubov,
+CertifiedCandidate certify_zubov(const ModelFile& model, const ZubovLyapunovOptions& zubov,
                                  const CertifyOptions& options);
 
 // Runs ATRM (its eCCT skipped) and certifies the reported expansion's V at its level k0.
@@ -45,7 +44,6 @@ CertifiedCandidate certify_method(const GflModel& model, const std::string& meth
 // The same for a model file, where the method is "zubov" only (ATRM's candidate is the built-in
 // GFL model's). Throws Error("certify: model NAME: method must be zubov ..., got 'X'").
 CertifiedCandidate certify_method(const ModelFile& model, const std::string& method,
-                                  const ZubovLyapunovNOptions& zubov,
-                                  const CertifyOptions& options);
+                                  const ZubovLyapunovOptions& zubov, const CertifyOptions& options);
 
 }  // namespace lyapkit

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lib/gfl/gfl_system.h"
+#include "lib/lyapunov_region.h"
 #include "lib/poly/two_variable.h"
 
 namespace lyapkit {
@@ -124,7 +125,56 @@ nlohmann::json reference_json(const ZubovAssessmentN& a) {
 
 }  // namespace
 
-ZubovAssessmentFile assess_zubov(const ModelFile& model, const ZubovLyapunovN& build, bool prove,
+ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunov& build,
+                              const ZubovAssessmentNOptions& options,
+                              const std::optional<EcctRegion>& ecct_region) {
+  const FaultScenario& scenario = model.scenario();
+  const System& post = scenario.stage(Stage::kPostFault);
+  ZubovAssessmentN a;
+  a.verdict = build.verdict();
+  if (a.verdict.verified && scenario.has_fault()) {
+    a.ecct = ecct(scenario,
+                  ecct_region ? *ecct_region
+                              : sampled_ecct_region(scenario, build.zu.V, *build.level.c,
+                                                    options.region.radius),
+                  options.ecct);
+    a.verdict = build.verdict(a.ecct->conservative);
+  }
+  if (model.dimension() == 2) {
+    a.exact = exact_domain_area(scenario);
+    a.reference_method = a.exact.area
+                             ? fmt::format(
+                                   "exact domain by trajectory reversing (TRM): area {:.6g}"
+                                   "{} in its default box",
+                                   *a.exact.area, unit_suffix(volume_unit(post)))
+                             : "exact domain by trajectory reversing (TRM): not resolved";
+    if (!build.level.c) {
+      a.coverage.note = "no critical level";
+      return a;
+    }
+    a.area = sublevel_area(build.zu.V, *build.level.c, options.region);
+    a.coverage = coverage(*a.area, a.exact);
+    return a;
+  }
+  a.reference = sample_reference_domain(post, scenario.post_fault_equilibrium(), options.reference);
+  a.reference_method = a.reference.method;
+  if (!build.level.c) {
+    a.coverage.note = "no critical level";
+    return a;
+  }
+  // Not wrapped: the reference counts a point settling on the SEP shifted by a period as not
+  // settled, so the region is the star-shaped part about the SEP itself.
+  const LyapunovRegion region{build.zu.V,
+                              *build.level.c,
+                              scenario.post_fault_equilibrium(),
+                              {},
+                              level_domain(build.zu.V, kLevelRadius)};
+  a.coverage =
+      sample_coverage(a.reference, [&](const Eigen::VectorXd& x) { return region.contains(x); });
+  return a;
+}
+
+ZubovAssessmentFile assess_zubov(const ModelFile& model, const ZubovLyapunov& build, bool prove,
                                  const ZubovAssessmentNOptions& options) {
   ZubovAssessmentFile a;
   a.sampled = assess_zubov(model, build, options);
@@ -151,7 +201,7 @@ ZubovAssessmentFile assess_zubov(const ModelFile& model, const ZubovLyapunovN& b
     a.certificate_message = r.message;
     return a;
   }
-  ZubovLyapunovN at = build;  // the same V at the certified level, which passed its proof
+  ZubovLyapunov at = build;  // the same V at the certified level, which passed its proof
   at.level.c = *r.c_certified;
   at.level.verified = true;
   a.certified =

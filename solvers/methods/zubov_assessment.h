@@ -11,10 +11,10 @@
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify.h"
 #include "solvers/domain/coverage.h"
+#include "solvers/domain/reference_domain_n.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/zubov_lyapunov.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
 
 namespace lyapkit {
 
@@ -58,8 +58,38 @@ ZubovAssessment assess_zubov(const GflModel& model, const ZubovLyapunov& build,
 // they are not proved. `level` is the sampled critical level a was assessed at.
 std::string to_json(const ZubovAssessment& a, const CriticalLevelResult& level);
 
+struct ZubovAssessmentNOptions {
+  EcctOptions ecct;               // eCCT and real CCT (solvers/flow/ecct.h)
+  DomainSampleOptions reference;  // n > 2: the simulated reference domain (reference_domain_n.h)
+  CriticalLevelOptions region =
+      CriticalLevelOptions::metric_rays();  // n = 2: the rays of the region's area (sublevel_area)
+};
+
+// What a Zubov estimate of a model file is worth: eCCT against the real CCT (with a [fault]
+// stage and a verified level), its coverage of the reference domain, and the verdicts
+// (ZubovVerdict; conservative needs the eCCT). The reference is, for 2 states, the exact domain
+// by trajectory reversing (solvers/domain/trm.h, default box): coverage is the region's share of
+// its area (solvers/domain/coverage.h); for n > 2 states, the simulated sample: coverage is the
+// share of its settled points inside the region.
+struct ZubovAssessmentN {
+  std::optional<EcctResult> ecct;  // empty: no [fault] stage, or no verified level
+  Coverage coverage;  // of the region {V ≤ c} (star-shaped part about the SEP, not wrapped)
+  std::string reference_method;  // how the reference was made, for reports
+  std::optional<double> area;    // n = 2: the region's area (product of the states' units)
+  ExactArea exact;               // n = 2: the exact domain's area, or why there is none
+  DomainSample reference;        // n > 2: the sample the coverage is of (empty for n = 2)
+  ZubovVerdict verdict;
+};
+
+// The eCCT is of `ecct_region` (solvers/flow/ecct.h): empty, the sampled region of V at the
+// level (sampled_ecct_region with options.region.radius). Throws Error as
+// sample_reference_domain, sublevel_area and ecct (solvers/flow/ecct.h) do for invalid options.
+ZubovAssessmentN assess_zubov(const ModelFile& model, const ZubovLyapunov& build,
+                              const ZubovAssessmentNOptions& options = {},
+                              const std::optional<EcctRegion>& ecct_region = std::nullopt);
+
 // The same for a model file (SPEC §8): the sampled level's assessment (assess_zubov of
-// zubov_lyapunov_n.h) and, for n <= kMaxCertifyStates states, the certificate (certify.h) and
+// this header) and, for n <= kMaxCertifyStates states, the certificate (certify.h) and
 // the assessment at the certified level.
 struct ZubovAssessmentFile {
   ZubovAssessmentN sampled;
@@ -75,7 +105,7 @@ struct ZubovAssessmentFile {
 
 // Certifies V at the sampled level when `prove` and the model has at most kMaxCertifyStates
 // states, and assesses both levels. Throws Error as assess_zubov and certify (certify.h).
-ZubovAssessmentFile assess_zubov(const ModelFile& model, const ZubovLyapunovN& build, bool prove,
+ZubovAssessmentFile assess_zubov(const ModelFile& model, const ZubovLyapunov& build, bool prove,
                                  const ZubovAssessmentNOptions& options = {});
 
 // The JSON fields of `lyapkit zubov --model --json` that describe the assessment (text): as the

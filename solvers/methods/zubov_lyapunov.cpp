@@ -5,37 +5,48 @@
 #include <cmath>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
+#include "lib/lyapunov_region.h"
 #include "lib/poly/two_variable.h"
 #include "symbolic/dynamics.h"
 
 namespace lyapkit {
 
+CriticalLevelOptions ZubovLyapunovOptions::level_search(const FaultScenario& scenario) const {
+  if (level) return *level;
+  return dynamic_cast<const GflSystem*>(&scenario.stage(Stage::kPostFault))
+             ? CriticalLevelOptions{}
+             : CriticalLevelOptions::metric_rays();
+}
+
 void ZubovLyapunovOptions::validate(const char* where) const {
   if (degree < kMinZubovDegree || degree > kMaxZubovDegree)
     throw Error(fmt::format("{}: degree must be {}..{}, got {}", where, kMinZubovDegree,
                             kMaxZubovDegree, degree));
-  if (rays < kMinLevelRays || rays > kMaxLevelRays)
-    throw Error(
-        fmt::format("{}: rays must be {}..{}, got {}", where, kMinLevelRays, kMaxLevelRays, rays));
+  if (level) level->validate(where);
 }
 
-ZubovLyapunov build_zubov_lyapunov(const GflModel& model, const ZubovLyapunovOptions& options,
-                                   const char* where,
+ZubovLyapunov build_zubov_lyapunov(const FaultScenario& scenario,
+                                   const ZubovLyapunovOptions& options, const char* where,
                                    const std::function<void(const std::string&)>& progress) {
+  const int n = scenario.dimension();
   options.validate(where);
-  const StageModel& post = model.stage(Stage::kPostFault);
+  const size_t size = static_cast<size_t>(n * (n + 1) / 2);
+  if (!options.phi.empty() && options.phi.size() != size)
+    throw Error(fmt::format(
+        "{}: phi takes the {} coefficients of x_i x_j (i <= j) of {} states, got {} numbers", where,
+        size, n, options.phi.size()));
   ZubovOptions zo;
   zo.degree = options.degree;
-  zo.q = {options.phi.begin(), options.phi.end()};
-  zo.phi_higher = options.phi_higher;
   zo.arithmetic = options.arithmetic;
   zo.form = options.form;
-  ZubovLyapunov build{zubov(taylor_gfl(post, model.sep_delta(), {options.degree - 1}), zo), {}};
+  zo.q = options.phi.empty() ? default_phi(n) : options.phi;
+  zo.phi_higher = options.phi_higher;
+  ZubovLyapunov build{zo.q, zubov(taylor_of(scenario, {options.degree - 1}, where), zo), {}};
   if (progress)
     progress(fmt::format("M = {}: V built, finding the critical level", options.degree));
-  CriticalLevelOptions lo;
-  lo.rays = options.rays;
-  build.level = critical_level(build.zu.V, post_fault_field(model), lo);
+  build.level =
+      critical_level(build.zu.V, post_fault_field(scenario), options.level_search(scenario));
   if (build.level.c && !std::isfinite(*build.level.c))
     throw Error(fmt::format("{}: the critical level of V^({}) is not finite ({})", where,
                             options.degree, *build.level.c));
@@ -62,7 +73,7 @@ double verified_level(const std::optional<double>& c, bool level_verified, const
 
 EvaluatorSpec zubov_evaluator_spec(const GflModel& model, const ZubovLyapunov& build,
                                    const ZubovLyapunovOptions& options) {
-  const auto& q = options.phi;
+  const auto& q = build.phi;
   EvaluatorSpec spec =
       gfl_evaluator_spec(build.zu.V,
                          verified_level(build.level.c, build.level.verified,
@@ -78,11 +89,42 @@ EvaluatorSpec zubov_evaluator_spec(const GflModel& model, const ZubovLyapunov& b
       {"level status",
        fmt::format("{} (sampled check on rays: {})", critical_level_status_name(build.level.status),
                    build.level.verified ? "passed" : "failed")},
-      {"level rays", std::to_string(options.rays)},
+      {"level rays", std::to_string(options.level_search(gfl_scenario(model)).rays)},
   };
   if (build.zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build.zu.message);
   spec.inputs.emplace_back("rf", fmt::format("{} ohm", model.params().Rf_ohm));
   add_parameters(spec, model.params());
+  return spec;
+}
+
+EvaluatorSpec zubov_evaluator_spec(const ModelFile& model, const ZubovLyapunov& build,
+                                   const ZubovLyapunovOptions& options) {
+  std::string phi;
+  for (size_t k = 0; k < build.phi.size(); ++k)
+    phi += (k ? ", " : "") + fmt::format("{}", build.phi[k]);
+  EvaluatorSpec spec;
+  spec.level = verified_level(
+      build.level.c, build.level.verified,
+      fmt::format("Zubov V^({}) of model {} with phi = ({})", options.degree, model.name(), phi),
+      build.level.message);
+  spec.V = build.zu.V;
+  spec.equilibrium = model.scenario().post_fault_equilibrium();
+  spec.domain = level_domain(spec.V, options.level_search(model.scenario()).radius);
+  const System& post = model.scenario().stage(Stage::kPostFault);
+  spec.states = post.states();
+  spec.model = EvaluatorModel{model.name(), model.description()};
+  spec.method = "zubov";
+  spec.inputs = {
+      {"model file", model.source()},
+      {"phi", fmt::format("coefficients of x_i x_j (i <= j, graded order) = ({})", phi)},
+      {"arithmetic", arithmetic_name(options.arithmetic)},
+      {"level status", fmt::format("{} (sampled check on rays: passed)",
+                                   critical_level_status_name(build.level.status))},
+      {"level directions", std::to_string(options.level_search(model.scenario()).directions)},
+  };
+  if (build.zu.status != ZubovStatus::kOk) spec.inputs.emplace_back("warning", build.zu.message);
+  for (const auto& p : post.parameters())
+    spec.parameters.emplace_back(p.name, fmt::format("{}", p.value));
   return spec;
 }
 

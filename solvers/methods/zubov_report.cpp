@@ -40,7 +40,7 @@ std::string ecct_text(const std::optional<ZubovAssessmentN>& a) {
 }
 
 // The first line: the model, its states, φ, the form and the arithmetic.
-std::string title(const ZubovLyapunovN& build, const ZubovLyapunovNOptions& options,
+std::string title(const ZubovLyapunov& build, const ZubovLyapunovOptions& options,
                   const ModelFile& model) {
   const auto& states = model.scenario().stage(Stage::kPostFault).states();
   const std::string state_text = state_list_text(states);
@@ -157,7 +157,7 @@ void table_lines(std::string& out, const std::vector<ZubovRow>& rows) {
 
 }  // namespace
 
-std::string to_json(const ZubovLyapunovN& build, const ZubovLyapunovNOptions& options,
+std::string to_json(const ZubovLyapunov& build, const ZubovLyapunovOptions& options,
                     const ZubovAssessmentFile& a, const ModelFile& model) {
   nlohmann::json terms = nlohmann::json::array();
   for (const auto& t : build.zu.V.terms()) terms.push_back({t.alpha, t.value});
@@ -175,7 +175,7 @@ std::string to_json(const ZubovLyapunovN& build, const ZubovLyapunovNOptions& op
   return internal::json_text(j);
 }
 
-std::string report(const ZubovLyapunovN& build, const ZubovLyapunovNOptions& options,
+std::string report(const ZubovLyapunov& build, const ZubovLyapunovOptions& options,
                    const ZubovAssessmentFile& a, const ModelFile& model, double seconds) {
   std::string out = title(build, options, model);
   const auto o = std::back_inserter(out);

@@ -16,11 +16,11 @@ namespace lyapkit {
 
 // The fields of to_json(a, model, build.level) and model, states, units, sep, degree, phi, form
 // ("v", "w"), arithmetic ("exact", "double"), zubov_status and coefficients ([alpha, value]).
-std::string to_json(const ZubovLyapunovN& build, const ZubovLyapunovNOptions& options,
+std::string to_json(const ZubovLyapunov& build, const ZubovLyapunovOptions& options,
                     const ZubovAssessmentFile& a, const ModelFile& model);
 
 // The same as the lines of `lyapkit zubov --model` (ending with the run's `seconds`).
-std::string report(const ZubovLyapunovN& build, const ZubovLyapunovNOptions& options,
+std::string report(const ZubovLyapunov& build, const ZubovLyapunovOptions& options,
                    const ZubovAssessmentFile& a, const ModelFile& model, double seconds);
 
 // One degree of the built-in GFL's `lyapkit zubov`: V^(M), its sampled level and its assessment.

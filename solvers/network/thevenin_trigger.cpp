@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
 #include "solvers/gfl/reset_trigger.h"
 #include "solvers/network/thevenin.h"
@@ -13,9 +14,10 @@ TriggerRule make_thevenin_zubov_rule(const NetworkStudy& study, const ZubovLyapu
   if (zubov.degree < kMinZubovDegree || zubov.degree > kMaxZubovDegree)
     throw Error(fmt::format("network: zubov.degree must be {}..{}, got {}", kMinZubovDegree,
                             kMaxZubovDegree, zubov.degree));
-  if (zubov.rays < 8)
-    throw Error(fmt::format("network: zubov.rays must be >= 8, got {}", zubov.rays));
-  const auto& q = zubov.phi;
+  if (zubov.level) zubov.level->validate("network: zubov.level");
+  const std::vector<double> q = zubov.phi.empty() ? default_phi(2) : zubov.phi;
+  if (q.size() != 3)
+    throw Error(fmt::format("network: zubov.phi must be q0,q1,q2, got {} numbers", q.size()));
   if (!(q[0] > 0 && 4 * q[0] * q[2] > q[1] * q[1]))
     throw Error(
         fmt::format("network: zubov.phi must be positive definite (q0 > 0 and "
@@ -34,7 +36,7 @@ TriggerRule make_thevenin_zubov_rule(const NetworkStudy& study, const ZubovLyapu
     }
     const GflModel model(sm.params);
     const ResetTrigger trigger =
-        make_reset_trigger(model, build_zubov_lyapunov(model, zubov, "network"));
+        make_reset_trigger(model, build_zubov_lyapunov(gfl_scenario(model), zubov, "network"));
     const double delta = delta_c - sm.angle_offset;
     d.value = trigger.value(delta, omega_c);
     d.level = trigger.level();

@@ -23,7 +23,6 @@
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify.h"
 #include "solvers/methods/zubov_lyapunov.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
 #include "tests/apps/codegen_run.h"
 
 namespace lyapkit::test {
@@ -122,13 +121,13 @@ HeaderAgreement compare_header(const std::string& out, const StateBox& box, doub
 // The library's certificate of a model file's V^(zo.degree), built as the command builds it,
 // and its level c, which the command's --json `j` reports.
 struct FileCertificate {
-  ZubovLyapunovN z;
+  ZubovLyapunov z;
   CertifyResult cert;
   double c = 0;
 };
-void certify_file(const ModelFile& model, const ZubovLyapunovNOptions& zo, const nlohmann::json& j,
+void certify_file(const ModelFile& model, const ZubovLyapunovOptions& zo, const nlohmann::json& j,
                   FileCertificate& f) {
-  f.z = build_zubov_lyapunov(model, zo, "test");
+  f.z = build_zubov_lyapunov(model.scenario(), zo, "test");
   ASSERT_TRUE(f.z.level.c && f.z.level.verified);
   CertifyOptions o;
   o.estimate_cct = false;
@@ -154,7 +153,7 @@ TEST(CliCodegenCertified, IsInsideCertifiedAgreesWithTheLibraryOnRandomStates) {
 
   // The library's region, built the same way as the command does.
   const GflModel model{Params{}};
-  const ZubovLyapunov z = build_zubov_lyapunov(model, ZubovLyapunovOptions{}, "test");
+  const ZubovLyapunov z = build_zubov_lyapunov(gfl_scenario(model), ZubovLyapunovOptions{}, "test");
   const Polynomial2 V = dense2(z.zu.V, "test");
   CertifyOptions o;
   o.estimate_cct = false;
@@ -194,7 +193,7 @@ TEST(CliCodegenCertified, UncertifiedHeaderHasOnlyTheSampledTest) {
   EXPECT_EQ(text.find("_certified"), std::string::npos);
 
   const GflModel model{Params{}};
-  const ZubovLyapunov z = build_zubov_lyapunov(model, ZubovLyapunovOptions{}, "test");
+  const ZubovLyapunov z = build_zubov_lyapunov(gfl_scenario(model), ZubovLyapunovOptions{}, "test");
   const Polynomial2 V = dense2(z.zu.V, "test");
   const LyapunovRegion segment =
       evaluator_region(gfl_evaluator_spec(z.zu.V, *z.level.c, model.sep_delta()));
@@ -222,12 +221,12 @@ TEST(CliCodegenCertified, ModelFileHeaderAgreesWithItsCertificate) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
 
   const ModelFile model = ModelFile::load(LYAPKIT_SOURCE_DIR "/models/smib.toml");
-  ZubovLyapunovNOptions zo;
+  ZubovLyapunovOptions zo;
   zo.degree = 16;  // codegen's default, and the certify default of a 2-state model
   ASSERT_EQ(default_certify_degree(model.dimension()), zo.degree);
   FileCertificate f;
   ASSERT_NO_FATAL_FAILURE(certify_file(model, zo, j, f));
-  const ZubovLyapunovN& z = f.z;
+  const ZubovLyapunov& z = f.z;
   const CertifyResult& cert = f.cert;
   const double c = f.c;
   EXPECT_LE(c, *z.level.c);  // a proof holds below where V̇ = 0 touches {V ≤ c}
@@ -296,11 +295,11 @@ TEST(CliCodegenCertified, ThreeStateHeaderAgreesWithItsCertificate) {
   const nlohmann::json j = nlohmann::json::parse(r.out);
 
   const ModelFile model = ModelFile::load(file);
-  ZubovLyapunovNOptions zo;
+  ZubovLyapunovOptions zo;
   zo.degree = 4;
   FileCertificate f;
   ASSERT_NO_FATAL_FAILURE(certify_file(model, zo, j, f));
-  const ZubovLyapunovN& z = f.z;
+  const ZubovLyapunov& z = f.z;
   const CertifyResult& cert = f.cert;
   const double c = f.c;
   EXPECT_EQ(j.at("degree").get<int>(), 4);

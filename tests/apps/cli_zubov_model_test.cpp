@@ -17,7 +17,7 @@
 #include "lib/lyapunov_region.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/emit/evaluator_codegen.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
+#include "solvers/methods/zubov_lyapunov.h"
 #include "tests/apps/cli_runner.h"
 #include "tests/kick_model.h"
 
@@ -101,10 +101,10 @@ std::vector<Evaluated> compile_and_run(const TempDir& dir, const std::string& na
 // certified region when `certified` (as codegen writes it without --uncertified).
 EvaluatorSpec library_spec(const std::string& path, int degree, bool certified) {
   const ModelFile model = ModelFile::load(path);
-  ZubovLyapunovNOptions options;
+  ZubovLyapunovOptions options;
   options.degree = degree;
   EvaluatorSpec spec =
-      zubov_evaluator_spec(model, build_zubov_lyapunov(model, options, "test"), options);
+      zubov_evaluator_spec(model, build_zubov_lyapunov(model.scenario(), options, "test"), options);
   if (certified) certify_evaluator(model, spec);
   return spec;
 }

@@ -17,7 +17,6 @@
 #include "solvers/domain/reference_domain_n.h"
 #include "solvers/flow/classify.h"
 #include "solvers/methods/zubov_lyapunov.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
 #include "symbolic/model/model_file.h"
 #include "tests/flow_fixtures.h"
 
@@ -42,7 +41,7 @@ constexpr double kDeltaLo = -4, kDeltaHi = 8, kOmegaLo = -60, kOmegaHi = 60;
 struct Setting {
   std::string name;
   int degree;
-  std::array<double, 3> phi;
+  std::vector<double> phi;
   std::vector<std::string> overrides;  // --set KEY=VALUE
 };
 
@@ -51,10 +50,9 @@ EvaluatorSpec certified_spec(const GflModel& model, const Setting& s) {
   ZubovLyapunovOptions o;
   o.degree = s.degree;
   o.phi = s.phi;
-  const ZubovLyapunov build = build_zubov_lyapunov(model, o, "test");
+  const ZubovLyapunov build = build_zubov_lyapunov(gfl_scenario(model), o, "test");
   EvaluatorSpec spec = gfl_evaluator_spec(
-      build.zu.V,
-      verified_level(build.level.c, build.level.verified, s.name, build.level.message),
+      build.zu.V, verified_level(build.level.c, build.level.verified, s.name, build.level.message),
       model.sep_delta());
   certify_evaluator(model, spec);
   return spec;
@@ -129,7 +127,7 @@ TEST(CertifiedDecision, NextToTheSaddleNodeNoLevelIsCertified) {
   Params p;
   p.Ic = 2.25153712;
   const GflModel model(p);
-  const ZubovLyapunov z = build_zubov_lyapunov(model, ZubovLyapunovOptions{}, "test");
+  const ZubovLyapunov z = build_zubov_lyapunov(gfl_scenario(model), ZubovLyapunovOptions{}, "test");
   ASSERT_TRUE(z.level.c);
   EXPECT_GT(*z.level.c, 1e20);
   const CertifyResult r =
@@ -148,9 +146,10 @@ ModelFile model_file(const std::string& name) {
 TEST(CertifiedDecision, NoAcceptedStateOfAModelFileSlips) {
   for (const std::string name : {"smib", "vanderpol", "gfl", "gfl_pll_lpf"}) {
     const ModelFile model = model_file(name);
-    ZubovLyapunovNOptions o;
+    ZubovLyapunovOptions o;
     o.degree = default_certify_degree(model.dimension());
-    EvaluatorSpec spec = zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "test"), o);
+    EvaluatorSpec spec =
+        zubov_evaluator_spec(model, build_zubov_lyapunov(model.scenario(), o, "test"), o);
     certify_evaluator(model, spec);
     const FaultScenario& scenario = model.scenario();
     const System& post = scenario.stage(Stage::kPostFault);

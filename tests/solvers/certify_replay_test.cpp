@@ -332,7 +332,7 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
   o.search = false;
   o.estimate_cct = false;
   o.record_leaves = true;
-  const CertifiedCandidate cand = certify_zubov(model, ZubovLyapunovNOptions{}, o);
+  const CertifiedCandidate cand = certify_zubov(model, ZubovLyapunovOptions{}, o);
   const CertifyResult& r = cand.result;
   ASSERT_TRUE(r.certified) << r.proof.message;
   const CertifyProof& p = r.proof;

@@ -44,7 +44,7 @@ CertifyOptions searching() {
 ZubovLyapunovOptions zubov_options(int degree, std::array<double, 3> phi) {
   ZubovLyapunovOptions z;
   z.degree = degree;
-  z.phi = phi;
+  z.phi = {phi.begin(), phi.end()};
   return z;
 }
 
@@ -480,7 +480,7 @@ TEST(CertifyModelFile, GflModelFileAgreesWithTheBuiltInGfl) {
   const ModelFile model = model_file("gfl");
   o.search = false;
   o.level = *builtin.result.c_certified;
-  const CertifiedCandidate file = certify_zubov(model, ZubovLyapunovNOptions{}, o);
+  const CertifiedCandidate file = certify_zubov(model, ZubovLyapunovOptions{}, o);
   EXPECT_NEAR(file.c_verified, builtin.result.c_verified, 1e-6 * builtin.result.c_verified);
   EXPECT_TRUE(file.result.certified) << file.result.proof.message;
   expect_sampled_decrease(model, file.V, *o.level, file.result.proof);
@@ -492,7 +492,7 @@ TEST(CertifyModelFile, GflModelFileAgreesWithTheBuiltInGfl) {
 TEST(CertifyModelFile, SmibDefaultRegionIsCertified) {
   const ModelFile model = model_file("smib");
   CertifyOptions o = searching();
-  const CertifiedCandidate z = certify_zubov(model, ZubovLyapunovNOptions{}, o);
+  const CertifiedCandidate z = certify_zubov(model, ZubovLyapunovOptions{}, o);
   const CertifyResult& r = z.result;
   EXPECT_TRUE(r.certified) << r.proof.message;
   ASSERT_TRUE(r.c_certified);
@@ -513,7 +513,7 @@ TEST(CertifyModelFile, SmibDefaultRegionIsCertified) {
 TEST(CertifyModelFile, VanderpolCertifiesBelowItsUnboundedDefaultLevel) {
   const ModelFile model = model_file("vanderpol");
   CertifyOptions o = searching();
-  const CertifiedCandidate z = certify_zubov(model, ZubovLyapunovNOptions{}, o);
+  const CertifiedCandidate z = certify_zubov(model, ZubovLyapunovOptions{}, o);
   const CertifyResult& r = z.result;
   expect_named_failures(r);
   const CertifyBox& b = r.proof.failing.front();
@@ -532,7 +532,7 @@ TEST(CertifyModelFile, VanderpolCertifiesBelowItsUnboundedDefaultLevel) {
 // double right-hand side; twice that level fails with its boxes named.
 TEST(CertifyModelFile, ThreeStateFilterModelIsCertified) {
   const ModelFile model = model_file("gfl_pll_lpf");
-  ZubovLyapunovNOptions z;
+  ZubovLyapunovOptions z;
   z.degree = default_certify_degree(model.dimension());
   CertifyOptions o = fast();
   o.threads = 2;
@@ -549,7 +549,8 @@ TEST(CertifyModelFile, ThreeStateFilterModelIsCertified) {
 
 TEST(CertifyModelFile, ThreadsDoNotChangeTheCertificate) {
   const ModelFile model = model_file("smib");
-  const ZubovLyapunovN build = build_zubov_lyapunov(model, ZubovLyapunovNOptions{}, "test");
+  const ZubovLyapunov build =
+      build_zubov_lyapunov(model.scenario(), ZubovLyapunovOptions{}, "test");
   CertifyOptions o = fast();
   o.level = 2 * *build.level.c;  // a failing level: the failing boxes' order matters too
   o.threads = 1;
@@ -563,7 +564,8 @@ TEST(CertifyModelFile, ThreadsDoNotChangeTheCertificate) {
 // CertifyOptions::should_stop (issue 22), as for the built-in GFL (above).
 TEST(CertifyModelFile, ShouldStopCancelsAndFalseChangesNothing) {
   const ModelFile model = model_file("smib");
-  const ZubovLyapunovN build = build_zubov_lyapunov(model, ZubovLyapunovNOptions{}, "test");
+  const ZubovLyapunov build =
+      build_zubov_lyapunov(model.scenario(), ZubovLyapunovOptions{}, "test");
   const CertifyResult plain = certify(model.scenario(), build.zu.V, *build.level.c, fast());
   for (int threads : {1, 2}) {
     CertifyOptions o = fast();
@@ -583,7 +585,8 @@ TEST(CertifyModelFile, ShouldStopCancelsAndFalseChangesNothing) {
 
 TEST(CertifyModelFile, LocalCertificateHoldsOnItsNeighbourhood) {
   const ModelFile model = model_file("smib");
-  const ZubovLyapunovN build = build_zubov_lyapunov(model, ZubovLyapunovNOptions{}, "test");
+  const ZubovLyapunov build =
+      build_zubov_lyapunov(model.scenario(), ZubovLyapunovOptions{}, "test");
   const CertifyResult r = certify(model.scenario(), build.zu.V, *build.level.c, fast());
   const LocalCertificate& l = r.local;
   const System& post = model.stage(Stage::kPostFault);
@@ -621,7 +624,7 @@ TEST(CertifyModelFile, RejectsBadInput) {
   indefinite.at({0, 2}) = -1;
   test::expect_error([&] { certify(model.scenario(), indefinite, 0.5, o); },
                      "not positive definite");
-  ZubovLyapunovNOptions z;
+  ZubovLyapunovOptions z;
   z.degree = 41;
   test::expect_error([&] { certify_zubov(model, z, o); }, "degree must be 2..40");
   test::expect_error([&] { certify_zubov(model_file("smib_one_axis"), {}, o); },

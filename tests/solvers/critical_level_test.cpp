@@ -18,7 +18,7 @@
 #include "lib/error.h"
 #include "lib/poly/two_variable.h"
 #include "solvers/domain/trm.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
+#include "solvers/methods/zubov_lyapunov.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/model/model_file.h"
 #include "symbolic/zubov.h"

@@ -16,7 +16,7 @@
 #include "solvers/certify/certify.h"
 #include "solvers/gfl/ablm.h"
 #include "solvers/level/critical_level.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
+#include "solvers/methods/zubov_lyapunov.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/model/model_file.h"
 #include "symbolic/zubov.h"
@@ -188,9 +188,10 @@ struct CertifiedHeader {
   CertifyResult certificate;
 };
 CertifiedHeader certified_header(const ModelFile& model) {
-  ZubovLyapunovNOptions o;
+  ZubovLyapunovOptions o;
   o.degree = default_certify_degree(model.dimension());
-  CertifiedHeader h{zubov_evaluator_spec(model, build_zubov_lyapunov(model, o, "test"), o), {}};
+  CertifiedHeader h{
+      zubov_evaluator_spec(model, build_zubov_lyapunov(model.scenario(), o, "test"), o), {}};
   h.certificate = certify_evaluator(model, h.spec);
   return h;
 }

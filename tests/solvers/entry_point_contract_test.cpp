@@ -258,15 +258,16 @@ TEST(EntryPointContract, BuildZubovLyapunovAndTunePhi) {
       [](double v) {
         ZubovLyapunovOptions o;
         o.degree = static_cast<int>(v);
-        build_zubov_lyapunov(model(), o, "zubov");
+        build_zubov_lyapunov(gfl_scenario(model()), o, "zubov");
       },
       kInts);
   rejects(
       "zubov: rays",
       [](double v) {
         ZubovLyapunovOptions o;
-        o.rays = static_cast<int>(v);
-        build_zubov_lyapunov(model(), o, "zubov");
+        o.level = CriticalLevelOptions{};
+        o.level->rays = static_cast<int>(v);
+        build_zubov_lyapunov(gfl_scenario(model()), o, "zubov");
       },
       kInts);
   const TaylorSystem system = taylor_gfl(post(), model().sep_delta(), {3});

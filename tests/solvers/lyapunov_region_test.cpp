@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable.h"
 #include "lib/units.h"
 #include "solvers/domain/trm.h"
 #include "solvers/flow/classify.h"
 #include "solvers/methods/zubov_lyapunov.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
 #include "symbolic/model/model_file.h"
 #include "tests/flow_fixtures.h"
 
@@ -38,7 +38,8 @@ LyapunovRegion gfl_region(const PolynomialN& V, double c, double sep_delta) {
 
 TEST(LyapunovRegion, IsInsideTheExactDomainAndRejectsFarValleys) {
   const GflModel model{Params{}};
-  const ZubovLyapunov zubov = build_zubov_lyapunov(model, {}, "test");  // M = 16, φ = (1, 0, 0.05)
+  const ZubovLyapunov zubov =
+      build_zubov_lyapunov(gfl_scenario(model), {}, "test");  // M = 16, φ = (1, 0, 0.05)
   ASSERT_TRUE(zubov.level.verified);
   const LyapunovRegion region = gfl_region(zubov.zu.V, *zubov.level.c, model.sep_delta());
   const StabilityDomain domain = trm(model);
@@ -135,7 +136,7 @@ TEST(SegmentVerdict, AgreesWithADenseSamplingOfTheSegment) {
 TEST(LyapunovRegion, GflSettingsOfIssue21AcceptOnlyStatesThatSettle) {
   struct Setting {
     int degree;
-    std::array<double, 3> phi;
+    std::vector<double> phi;
     double xc;
     Eigen::Vector2d quoted;
   };
@@ -150,7 +151,7 @@ TEST(LyapunovRegion, GflSettingsOfIssue21AcceptOnlyStatesThatSettle) {
     ZubovLyapunovOptions zo;
     zo.degree = setting.degree;
     zo.phi = setting.phi;
-    const ZubovLyapunov zubov = build_zubov_lyapunov(model, zo, "test");
+    const ZubovLyapunov zubov = build_zubov_lyapunov(gfl_scenario(model), zo, "test");
     ASSERT_TRUE(zubov.level.c) << zubov.level.message;
     const LyapunovRegion region = gfl_region(zubov.zu.V, *zubov.level.c, model.sep_delta());
     EXPECT_FALSE(region.contains(setting.quoted))
@@ -203,8 +204,8 @@ std::vector<Eigen::VectorXd> model_states(const Eigen::VectorXd& sep, const Eige
 void expect_accepted_states_settle(const std::string& name, const Eigen::Vector2d& half,
                                    const std::vector<Eigen::Vector2d>& quoted, int min_accepted) {
   const ModelFile model = ModelFile::load(model_path(name));
-  const ZubovLyapunovNOptions zo;
-  const ZubovLyapunovN build = build_zubov_lyapunov(model, zo, "test");
+  const ZubovLyapunovOptions zo;
+  const ZubovLyapunov build = build_zubov_lyapunov(model.scenario(), zo, "test");
   ASSERT_TRUE(build.level.c && build.level.verified) << build.level.message;
   const FaultScenario& scenario = model.scenario();
   const System& post = scenario.stage(Stage::kPostFault);
@@ -212,7 +213,7 @@ void expect_accepted_states_settle(const std::string& name, const Eigen::Vector2
   std::vector<std::optional<double>> periods;
   for (const StateInfo& s : post.states()) periods.push_back(s.period);
   const LyapunovRegion region{build.zu.V, *build.level.c, sep, periods,
-                              level_domain(build.zu.V, zo.level.radius)};
+                              level_domain(build.zu.V, zo.level_search(model.scenario()).radius)};
   const EvaluatorSpec spec = zubov_evaluator_spec(model, build, zo);
   int accepted = 0;
   for (const Eigen::VectorXd& x : model_states(sep, half, quoted)) {

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/params.h"
 #include "lib/poly/two_variable.h"
 #include "solvers/certify/certify_options.h"
@@ -22,7 +23,6 @@
 #include "solvers/methods/atrm.h"
 #include "solvers/methods/phi_tuning.h"
 #include "solvers/methods/zubov_lyapunov.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
 #include "solvers/network/load_flow.h"
 #include "solvers/network/multi_machine.h"
 #include "solvers/network/study.h"
@@ -114,8 +114,8 @@ TEST(OptionsValidate, EveryStructNamesWhereAndTheField) {
           "here: dt", [](SimulationOptions& o) { o.dt = 0; }, validate),
       bad<TrmOptions>(
           "here: epsilon", [](TrmOptions& o) { o.epsilon = 0; }, validate),
-      bad<ZubovLyapunovNOptions>(
-          "here: degree", [](ZubovLyapunovNOptions& o) { o.degree = 1; }, validate),
+      bad<ZubovLyapunovOptions>(
+          "here: degree", [](ZubovLyapunovOptions& o) { o.degree = 1; }, validate),
       bad<ZubovLyapunovOptions>(
           "here: degree", [](ZubovLyapunovOptions& o) { o.degree = 1; }, validate),
   };
@@ -135,8 +135,9 @@ TEST(ZubovLyapunovOptions, RefuseRayCountsOutsideTheirRangeBeforeAnyWork) {
   const GflModel model{Params{}};
   for (int rays : {0, 7, kMaxLevelRays + 1, 2147483647}) {
     ZubovLyapunovOptions o;
-    o.rays = rays;
-    expect_error([&] { build_zubov_lyapunov(model, o, "zubov"); },
+    o.level = CriticalLevelOptions{};
+    o.level->rays = rays;
+    expect_error([&] { build_zubov_lyapunov(gfl_scenario(model), o, "zubov"); },
                  "zubov: rays must be 8..100000, got " + std::to_string(rays));
   }
   CriticalLevelOptions lo;

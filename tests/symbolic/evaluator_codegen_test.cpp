@@ -30,7 +30,7 @@
 #include "lib/version.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/atrm.h"
-#include "solvers/methods/zubov_lyapunov_n.h"
+#include "solvers/methods/zubov_lyapunov.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/model/model_file.h"
 #include "symbolic/zubov.h"
@@ -196,8 +196,7 @@ struct Zubov16 {
     const GflModel model{Params{}};
     ZubovOptions zo;
     zo.degree = 16;
-    const TaylorSystem system =
-        taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
+    const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
     const PolynomialN V = zubov(system, zo).V;
     const CriticalLevelResult level = critical_level(V, post_fault_field(model));
     LYAPKIT_ASSERT(level.c.has_value());
@@ -222,8 +221,7 @@ struct Atrm22 {
     AtrmOptions o;
     o.estimate_cct = false;
     const AtrmResult r = atrm(gfl_scenario(model), o);
-    spec = gfl_evaluator_spec(r.expansions.back().V, r.expansions.back().level,
-                              model.sep_delta());
+    spec = gfl_evaluator_spec(r.expansions.back().V, r.expansions.back().level, model.sep_delta());
     spec.name = "lka";
     spec.method = "atrm";
     add_parameters(spec, Params{});
@@ -758,8 +756,8 @@ TEST(EvaluatorCodegen, ModelFileHeadersRejectTheStatesOfIssue21AndAgreeWithTheLi
   for (const Case& c : cases) {
     const ModelFile model =
         ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/" + c.model + ".toml");
-    const ZubovLyapunovNOptions zo;
-    const ZubovLyapunovN build = build_zubov_lyapunov(model, zo, "test");
+    const ZubovLyapunovOptions zo;
+    const ZubovLyapunov build = build_zubov_lyapunov(model.scenario(), zo, "test");
     EvaluatorSpec spec = zubov_evaluator_spec(model, build, zo);
     spec.name = c.name;
     std::vector<Sample> states = c.quoted;

@@ -1,6 +1,6 @@
-// The Zubov pipeline for model files (solvers/methods/zubov_lyapunov_n.h): van der Pol's regions
+// The Zubov pipeline for model files (solvers/methods/zubov_lyapunov.h): van der Pol's regions
 // against the limit cycle this test integrates itself, the default φ, the verdicts, bad options.
-#include "solvers/methods/zubov_lyapunov_n.h"
+#include "solvers/methods/zubov_lyapunov.h"
 
 #include <gtest/gtest.h>
 
@@ -58,7 +58,7 @@ bool inside_polygon(const std::vector<Point>& poly, const Point& p) {
   return inside;
 }
 
-TEST(ZubovLyapunovN, VanDerPolRegionsLieInsideTheLimitCycle) {
+TEST(ZubovLyapunov, VanDerPolRegionsLieInsideTheLimitCycle) {
   const std::vector<Point> cycle = limit_cycle();
   // The cycle of μ = 1 has period 6.6633 s and amplitude 2.0086 in x1 (classical values).
   constexpr double kPeriodTolerance = 2e-3;  // s: two steps of the recorded revolution
@@ -69,9 +69,9 @@ TEST(ZubovLyapunovN, VanDerPolRegionsLieInsideTheLimitCycle) {
 
   const ModelFile model = ModelFile::load(model_path("vanderpol"));
   for (int degree : {4, 6, 8, 10, 12}) {
-    ZubovLyapunovNOptions options;
+    ZubovLyapunovOptions options;
     options.degree = degree;
-    const ZubovLyapunovN build = build_zubov_lyapunov(model, options, "test");
+    const ZubovLyapunov build = build_zubov_lyapunov(model.scenario(), options, "test");
     ASSERT_TRUE(build.verdict().verified) << "M = " << degree << ": " << build.level.message;
     const LyapunovRegion region{build.zu.V,
                                 *build.level.c,
@@ -95,12 +95,12 @@ TEST(ZubovLyapunovN, VanDerPolRegionsLieInsideTheLimitCycle) {
   }
 }
 
-TEST(ZubovLyapunovN, DefaultPhiIsTheGflDefaultExtended) {
+TEST(ZubovLyapunov, DefaultPhiIsTheGflDefaultExtended) {
   EXPECT_EQ(default_phi(2), (std::vector<double>{1, 0, 0.05}));
   EXPECT_EQ(default_phi(3), (std::vector<double>{1, 0, 0, 0.05, 0, 0.05}));
 }
 
-TEST(ZubovLyapunovN, VerdictsNeedAVerifiedLevel) {
+TEST(ZubovLyapunov, VerdictsNeedAVerifiedLevel) {
   EXPECT_FALSE(zubov_verdict(std::nullopt, true, true).verified);
   EXPECT_FALSE(zubov_verdict(0.5, false, true).conservative);
   EXPECT_FALSE(zubov_verdict(0.5, true, false).conservative);
@@ -109,22 +109,22 @@ TEST(ZubovLyapunovN, VerdictsNeedAVerifiedLevel) {
   EXPECT_THROW(verified_level(0.5, false, "V", "unbounded"), Error);
 }
 
-TEST(ZubovLyapunovN, RejectsBadOptionsNamingTheField) {
+TEST(ZubovLyapunov, RejectsBadOptionsNamingTheField) {
   const ModelFile model = ModelFile::load(model_path("gfl_pll_lpf"));
-  ZubovLyapunovNOptions options;
+  ZubovLyapunovOptions options;
   options.degree = 41;
-  EXPECT_THROW(build_zubov_lyapunov(model, options, "test"), Error);
+  EXPECT_THROW(build_zubov_lyapunov(model.scenario(), options, "test"), Error);
   options.degree = 6;
   options.phi = {1, 0, 0.05};  // 2-state φ for 3 states
   try {
-    build_zubov_lyapunov(model, options, "test");
+    build_zubov_lyapunov(model.scenario(), options, "test");
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("test: phi takes the 6 coefficients"), std::string::npos)
         << e.what();
   }
   options.phi = {1, 0, 0, -1, 0, 1};  // not positive definite
-  EXPECT_THROW(build_zubov_lyapunov(model, options, "test"), Error);
+  EXPECT_THROW(build_zubov_lyapunov(model.scenario(), options, "test"), Error);
 }
 
 }  // namespace
