@@ -26,7 +26,7 @@ CertifiedCandidate certify_zubov(const GflModel& model, const ZubovLyapunovOptio
                                  const CertifyOptions& options);
 
 // The same for a model file (n ≤ kMaxCertifyStates states): V^(M) of build_zubov_lyapunov
-// (zubov_lyapunov_n.h) and its certificate with the model's true dynamics. Throws Error as
+// (zubov_lyapunov.h) and its certificate with the model's true dynamics. Throws Error as
 // certify (certify.h), and when V has no finite critical level.
 CertifiedCandidate certify_zubov(const ModelFile& model, const ZubovLyapunovOptions& zubov,
                                  const CertifyOptions& options);
