@@ -11,7 +11,7 @@
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify.h"
 #include "solvers/domain/coverage.h"
-#include "solvers/domain/reference_domain_n.h"
+#include "solvers/domain/reference_domain.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/zubov_lyapunov.h"
@@ -60,7 +60,7 @@ std::string to_json(const ZubovAssessment& a, const CriticalLevelResult& level);
 
 struct ZubovAssessmentNOptions {
   EcctOptions ecct;               // eCCT and real CCT (solvers/flow/ecct.h)
-  DomainSampleOptions reference;  // n > 2: the simulated reference domain (reference_domain_n.h)
+  DomainSampleOptions reference;  // n > 2: the simulated reference domain (reference_domain.h)
   CriticalLevelOptions region =
       CriticalLevelOptions::metric_rays();  // n = 2: the rays of the region's area (sublevel_area)
 };
