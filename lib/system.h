@@ -51,7 +51,8 @@ struct SwingForm {
 class ExpressionTape;  // symbolic/model/expression_tape.h (model files)
 
 // F compiled to tapes, where a model has them (a model file's stage, ExpressionSystem): what the
-// interval prover (solvers/certify) evaluates in balls when the model has no SwingForm.
+// interval prover (solvers/certify) evaluates in balls when the model has no SwingForm. The tapes
+// must be exactly the F of the System's rhs(): what they prove is what it simulates.
 class TapeForm {
  public:
   // F (output i: F_i) and ∂F/∂x (output i·n + j: ∂F_i/∂x_j).
@@ -87,7 +88,9 @@ class System {
   virtual Eigen::MatrixXd jacobian(const Eigen::VectorXd& x) const = 0;
   // The stable equilibrium in closed form, where the model has one (the GFL's δ_s).
   virtual std::optional<Eigen::VectorXd> closed_form_equilibrium() const { return std::nullopt; }
-  // F in the swing form (SwingForm), where the model is one (the GFL's stages); else empty.
+  // F in the swing form (SwingForm), where the model is one (the GFL's stages); else empty. It
+  // must be exactly the F of rhs(): classify decides fates and the interval prover certifies
+  // with it.
   virtual std::optional<SwingForm> swing_form() const { return std::nullopt; }
   // F as compiled tapes (TapeForm), where the model has them; else null.
   virtual const TapeForm* tape_form() const { return nullptr; }

@@ -1,6 +1,6 @@
-// Factories of TaylorSystem for 2 states: the GFL model of eq. (3) about its SEP in closed form,
-// or any 2-state system written as formulas. Both lead to the same Zubov construction
-// (symbolic/zubov.h).
+// Factories of TaylorSystem: the GFL model of eq. (3) about its SEP in closed form, a 2-state
+// system written as formulas, and `taylor_of`, the Taylor data of a fault scenario's post-fault
+// stage for any n. All lead to the same Zubov construction (symbolic/zubov.h).
 #pragma once
 
 #include <string>

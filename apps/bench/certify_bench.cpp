@@ -9,7 +9,6 @@
 #include <string>
 
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable.h"
 #include "solvers/certify/certify.h"
 #include "solvers/methods/certify_method.h"
 #include "solvers/methods/zubov_assessment.h"

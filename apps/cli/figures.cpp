@@ -5,7 +5,6 @@
 
 #include "lib/atomic_file.h"
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable.h"
 #include "lib/svg_plot.h"
 #include "lib/units.h"
 #include "solvers/gfl/reset_trigger.h"

@@ -4,7 +4,6 @@
 
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable.h"
 #include "solvers/certify/certified_evaluator.h"
 
 namespace lyapkit {

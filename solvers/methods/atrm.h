@@ -127,8 +127,8 @@ struct AtrmExpansion {
 struct AtrmResult {
   PolynomialN V0;
   double k0 = 0;
-  std::optional<double> start_level;  // verified critical level of V0
-  bool sound_start = false;  // V0's level verified and k0 below it (the default start always)
+  std::optional<double> start_level;  // critical level of V0 whose sampled ray check passed
+  bool sound_start = false;  // V0's sampled level check passed and k0 is below it (the default)
   std::vector<AtrmExpansion> expansions;
   std::optional<double> cct;  // the built-in: real CCT by simulation
   // The result: the sampled expansion with the largest eCCT (the largest area without eCCTs; on

@@ -8,7 +8,6 @@
 #include <vector>
 
 #include "lib/error.h"
-#include "lib/poly/two_variable.h"
 
 namespace lyapkit {
 

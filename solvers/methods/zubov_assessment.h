@@ -1,7 +1,8 @@
-// What a Zubov V^(M) of the built-in GFL model is worth (SPEC §4): its figures at the certified
+// What a Zubov V^(M) is worth. For the built-in GFL model (SPEC §4): its figures at the certified
 // level — the decision a controller's header makes (SPEC §7) — and, beside them and labelled,
-// at the sampled critical level of the ray search. Every front end (zubov, sweeps, Python)
-// reports these.
+// at the sampled critical level of the ray search. For a model file (SPEC §8, ZubovAssessmentN
+// below): the same at its sampled level against its reference domain. Every front end (zubov,
+// sweeps, Python) reports these.
 #pragma once
 
 #include <optional>
@@ -66,11 +67,11 @@ struct ZubovAssessmentNOptions {
 };
 
 // What a Zubov estimate of a model file is worth: eCCT against the real CCT (with a [fault]
-// stage and a verified level), its coverage of the reference domain, and the verdicts
-// (ZubovVerdict; conservative needs the eCCT). The reference is, for 2 states, the exact domain
-// by trajectory reversing (solvers/domain/trm.h, default box): coverage is the region's share of
-// its area (solvers/domain/coverage.h); for n > 2 states, the simulated sample: coverage is the
-// share of its settled points inside the region.
+// stage and a level whose sampled check passed), its coverage of the reference domain, and the
+// verdicts (ZubovVerdict; conservative needs the eCCT). The reference is, for 2 states, the exact
+// domain by trajectory reversing (solvers/domain/trm.h, default box): coverage is the region's
+// share of its area (solvers/domain/coverage.h); for n > 2 states, the simulated sample: coverage
+// is the share of its settled points inside the region.
 struct ZubovAssessmentN {
   std::optional<EcctResult> ecct;  // empty: no [fault] stage, or no verified level
   Coverage coverage;  // of the region {V ≤ c} (star-shaped part about the SEP, not wrapped)

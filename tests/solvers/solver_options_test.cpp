@@ -117,7 +117,12 @@ TEST(OptionsValidate, EveryStructNamesWhereAndTheField) {
       bad<ZubovLyapunovOptions>(
           "here: degree", [](ZubovLyapunovOptions& o) { o.degree = 1; }, validate),
       bad<ZubovLyapunovOptions>(
-          "here: degree", [](ZubovLyapunovOptions& o) { o.degree = 1; }, validate),
+          "here: rays",
+          [](ZubovLyapunovOptions& o) {
+            o.level = CriticalLevelOptions{};
+            o.level->rays = 7;
+          },
+          validate),
   };
   for (const BadOptions& c : cases) expect_error([&] { c.use("here"); }, c.message);
 }
