@@ -8,7 +8,7 @@
 #include <utility>
 
 #include "lib/error.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "lib/units.h"
 
 namespace lyapkit {
@@ -55,7 +55,7 @@ std::vector<double> box_domain(double delta_max, double omega_max) {
   return {1.0 / (delta_max * delta_max), 0.0, 0.0, 1.0 / (omega_max * omega_max)};
 }
 
-std::vector<double> level_domain(const PolynomialN& V, double radius) {
+std::vector<double> level_domain(const Polynomial& V, double radius) {
   const int n = V.dimension();
   if (n < 2) throw Error(fmt::format("region: V must have >= 2 variables, got {}", n));
   const Eigen::MatrixXd p = quadratic_form(n, V.part(2));
@@ -135,7 +135,7 @@ Eigen::VectorXd shifted_state(const Eigen::VectorXd& x, const Eigen::VectorXd& e
   return y;
 }
 
-LyapunovRegion::LyapunovRegion(PolynomialN V, double c, Eigen::VectorXd equilibrium,
+LyapunovRegion::LyapunovRegion(Polynomial V, double c, Eigen::VectorXd equilibrium,
                                std::vector<std::optional<double>> periods,
                                std::vector<double> domain)
     : V(std::move(V)),

@@ -14,7 +14,7 @@
 #include <optional>
 #include <vector>
 
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 #include "lib/units.h"
 
 namespace lyapkit {
@@ -32,7 +32,7 @@ inline constexpr double kLevelRadius = 10.0;         // in units of sqrt(V_2)
 // and the n-state search ellipsoid of V (P / radius², P from quadratic_form; throws Error if V
 // has fewer than 2 variables).
 std::vector<double> box_domain(double delta_max, double omega_max);
-std::vector<double> level_domain(const PolynomialN& V, double radius);
+std::vector<double> level_domain(const Polynomial& V, double radius);
 // yᵀ D y ≤ 1, as Σ_i Σ_j (D_ij y_i) y_j in this order (false for NaN).
 bool in_domain(const std::vector<double>& domain, const double* y, int n);
 
@@ -70,15 +70,15 @@ Eigen::VectorXd shifted_state(const Eigen::VectorXd& x, const Eigen::VectorXd& e
 // The region of V at level c in shifted coordinates y = shifted_state(x): the built-in GFL is
 // equilibrium (δ_s, 0), periods {2π, none} (none without the wrap) and the level search's box
 // domain; a model file's V its SEP, its states' periods and level_domain(V, radius). For 2 states
-// V is evaluated by the 2-state kernel (Polynomial2, lib/poly/two_variable.h: the 2-argument
-// header's arithmetic, bit for bit), its layout made once with the region; otherwise by
-// PolynomialN.
+// V is evaluated by the 2-state kernel (Polynomial2, lib/poly/two_variable_internal.h: the
+// 2-argument header's arithmetic, bit for bit), its layout made once with the region; otherwise by
+// Polynomial.
 class LyapunovRegion {
  public:
-  LyapunovRegion(PolynomialN V, double c, Eigen::VectorXd equilibrium,
+  LyapunovRegion(Polynomial V, double c, Eigen::VectorXd equilibrium,
                  std::vector<std::optional<double>> periods, std::vector<double> domain);
 
-  const PolynomialN V;                               // no terms of degree < 2
+  const Polynomial V;                                // no terms of degree < 2
   const double c;                                    // critical level
   const Eigen::VectorXd equilibrium;                 // absolute states of the SEP
   const std::vector<std::optional<double>> periods;  // per state; empty: no state is periodic

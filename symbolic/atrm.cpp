@@ -66,7 +66,7 @@ std::vector<int> AtrmLayout::blocks() const {
   return sizes;
 }
 
-Eigen::VectorXd AtrmLayout::pack(const PolynomialN& V) const {
+Eigen::VectorXd AtrmLayout::pack(const Polynomial& V) const {
   if (V.dimension() != order_.dimension())
     throw Error(
         fmt::format("atrm: V has {} variables, the layout {}", V.dimension(), order_.dimension()));
@@ -76,9 +76,9 @@ Eigen::VectorXd AtrmLayout::pack(const PolynomialN& V) const {
   return p;
 }
 
-PolynomialN AtrmLayout::unpack(const Eigen::VectorXd& p) const {
+Polynomial AtrmLayout::unpack(const Eigen::VectorXd& p) const {
   LYAPKIT_ASSERT(p.size() == dimension_);
-  PolynomialN V(order_.dimension(), degree());
+  Polynomial V(order_.dimension(), degree());
   for (int m = 2; m <= degree(); ++m)
     for (int k = 0; k < order_.size(m); ++k) V.part(m)[k] = p[index(m, k)];
   return V;
@@ -155,10 +155,10 @@ AtrmSolution::AtrmSolution(const AtrmMatrix& matrix, const Eigen::MatrixXd& A,
   closed_ = BlockExponential(matrix.B, layout_.blocks(), scale, p0);
 }
 
-PolynomialN quadratic_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q) {
+Polynomial quadratic_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q) {
   const Eigen::MatrixXd P = lyapunov_matrix(A, Q, "quadratic_lyapunov");
   const int n = static_cast<int>(P.rows());
-  PolynomialN V(n, 2);
+  Polynomial V(n, 2);
   for (int k = 0; k < V.order().size(2); ++k) {
     const MultiIndex& alpha = V.order().monomial(2, k);
     int i = -1, j = -1;

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 #include "symbolic/block_exponential.h"
 #include "symbolic/taylor_system.h"
 
@@ -31,9 +31,9 @@ class AtrmLayout {
   // Block sizes of degrees 2..N.
   std::vector<int> blocks() const;
   // p of V's homogeneous parts 2..N (other terms of V are ignored); V must have n variables.
-  Eigen::VectorXd pack(const PolynomialN& V) const;
+  Eigen::VectorXd pack(const Polynomial& V) const;
   // The polynomial of degree N with coefficients p (p.size() == dimension()).
-  PolynomialN unpack(const Eigen::VectorXd& p) const;
+  Polynomial unpack(const Eigen::VectorXd& p) const;
 
  private:
   MonomialOrder order_;
@@ -71,7 +71,7 @@ class AtrmSolution {
 
   const AtrmLayout& layout() const { return layout_; }
   Eigen::VectorXd coefficients(double t) const { return closed_.at(t); }  // p(t)
-  PolynomialN polynomial(double t) const { return layout_.unpack(closed_.at(t)); }
+  Polynomial polynomial(double t) const { return layout_.unpack(closed_.at(t)); }
   int terms() const { return closed_.terms(); }
   int resonances() const { return closed_.resonances(); }  // t^n terms with n ≥ 1
 
@@ -82,6 +82,6 @@ class AtrmSolution {
 
 // V0 = xᵀPx with AᵀP + PA = −Q (lib/system.h lyapunov_matrix), as a polynomial of degree 2.
 // Throws Error unless A is square and Hurwitz and Q has its size.
-PolynomialN quadratic_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q);
+Polynomial quadratic_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q);
 
 }  // namespace lyapkit

@@ -47,7 +47,7 @@ TaylorSystem::TaylorSystem(std::shared_ptr<const TaylorSystemData> data) : data_
   const int n = data_->order->dimension(), order = data_->order->max_degree();
   LYAPKIT_ASSERT(static_cast<int>(data_->parts.size()) == n && order >= 1);
   for (int i = 0; i < n; ++i) {
-    PolynomialN p(n, order);
+    Polynomial p(n, order);
     for (int k = 1; k <= order; ++k)
       for (int m = 0; m < data_->order->size(k); ++m)
         p.part(k)[m] = internal::to_double(data_->parts[i][k][m]);
@@ -67,7 +67,7 @@ Eigen::MatrixXd TaylorSystem::linear_part() const {
   return a;
 }
 
-const PolynomialN& TaylorSystem::truncated(int component) const {
+const Polynomial& TaylorSystem::truncated(int component) const {
   LYAPKIT_ASSERT(component >= 0 && component < dimension());
   return truncated_[component];
 }

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 #include "symbolic/taylor_options.h"
 
 namespace lyapkit {
@@ -34,7 +34,7 @@ class TaylorSystem {
   // A = ∂F/∂x at the origin.
   Eigen::MatrixXd linear_part() const;
   // Σ_{k=1}^{order} F_k of component i (dx_i/dt): doubles rounded from the exact rationals.
-  const PolynomialN& truncated(int component) const;
+  const Polynomial& truncated(int component) const;
   // Its nonzero exact coefficients, by degree then graded order.
   std::vector<RationalTerm> exact_terms(int component) const;
   // What system this is (for banners and messages).
@@ -44,7 +44,7 @@ class TaylorSystem {
 
  private:
   std::shared_ptr<const TaylorSystemData> data_;
-  std::vector<PolynomialN> truncated_;
+  std::vector<Polynomial> truncated_;
 };
 
 // `system` about `point` (an equilibrium), in x − point. Floats are rationalised. Throws Error

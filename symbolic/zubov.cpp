@@ -238,8 +238,8 @@ std::vector<Form<S>> recursion(const Problem<S>& p, int degree, ZubovForm form, 
 }
 
 template <class S>
-PolynomialN to_polynomial(const std::vector<Form<S>>& v, int n, int degree) {
-  PolynomialN out(n, degree);
+Polynomial to_polynomial(const std::vector<Form<S>>& v, int n, int degree) {
+  Polynomial out(n, degree);
   for (int m = 2; m <= degree; ++m)
     for (size_t k = 0; k < v[m].size(); ++k) out.part(m)[k] = internal::to_double(v[m][k]);
   return out;

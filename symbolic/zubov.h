@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 #include "symbolic/taylor_system.h"
 
 namespace lyapkit {
@@ -37,7 +37,7 @@ struct ZubovOptions {
   // x2 = ω) the paper's q0 x1² + q1 x1x2 + q2 x2².
   std::vector<double> q;
   // Optional further terms of φ, total degree 3..M (e.g. from a `coefficients` list).
-  std::vector<PolynomialN::Term> phi_higher;
+  std::vector<Polynomial::Term> phi_higher;
 };
 
 enum class ZubovStatus {
@@ -48,7 +48,7 @@ enum class ZubovStatus {
 struct ZubovResult {
   // V^(M) (form kV) or W^(M) (form kW, V = 1 − exp(−W)): degree M, homogeneous parts 2..M,
   // shifted coordinates.
-  PolynomialN V;
+  Polynomial V;
   std::vector<RationalTerm> exact_terms;  // the same coefficients exactly (kExact only)
   ZubovStatus status = ZubovStatus::kOk;
   std::string message;

@@ -254,8 +254,8 @@ std::vector<Form<S>> recursion(const Problem<S>& p, int degree, ZubovForm form, 
 }
 
 template <class S>
-PolynomialN to_polynomial(const std::vector<HomogeneousForm<S>>& v, int degree) {
-  PolynomialN out(2, degree);
+Polynomial to_polynomial(const std::vector<HomogeneousForm<S>>& v, int degree) {
+  Polynomial out(2, degree);
   for (int m = 2; m <= degree; ++m)
     for (int i = 0; i <= m; ++i) out.part(m)[m - i] = internal::to_double(v[m][i]);
   return out;

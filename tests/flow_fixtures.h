@@ -9,7 +9,7 @@
 #include <utility>
 
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/polynomial.h"
+#include "lib/poly/polynomial2_internal.h"
 #include "lib/system.h"
 #include "solvers/flow/classify.h"
 #include "solvers/flow/ecct.h"

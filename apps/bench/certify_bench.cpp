@@ -35,7 +35,7 @@ void run(benchmark::State& state, bool search) {
   o.estimate_cct = false;
   long boxes = 0;
   const lyapkit::FaultScenario scenario = lyapkit::gfl_scenario(model());
-  const lyapkit::PolynomialN V = candidate().zu.V;
+  const lyapkit::Polynomial V = candidate().zu.V;
   for (auto _ : state) {
     const lyapkit::CertifyResult r = lyapkit::certify(scenario, V, *candidate().level.c, o);
     if (!r.certified) state.SkipWithError("not certified");

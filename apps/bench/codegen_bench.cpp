@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "lib/poly/polynomial.h"
+#include "lib/poly/polynomial2_internal.h"
 #include "lkbench_d.h"
 #include "lkbench_f.h"
 #include "lkbench_h.h"

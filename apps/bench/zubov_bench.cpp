@@ -3,7 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
 #include "symbolic/dynamics.h"

@@ -24,7 +24,7 @@
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/certify/certificate_file.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/emit/evaluator_codegen.h"

@@ -130,8 +130,8 @@ Params load_params(const CommonOptions& options, const std::optional<double>& rf
   return params;
 }
 
-std::vector<PolynomialN::Term> parse_phi_terms(const std::string& text) {
-  std::vector<PolynomialN::Term> terms;
+std::vector<Polynomial::Term> parse_phi_terms(const std::string& text) {
+  std::vector<Polynomial::Term> terms;
   if (text.empty()) return terms;
   for (const std::string& item : split_items(text, "--phi-terms", ';')) {
     const auto parts = split_items(item, "--phi-terms", ',');

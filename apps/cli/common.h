@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "lib/gfl/model.h"
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 #include "lib/stopwatch.h"
 
 namespace lyapkit::cli {
@@ -61,7 +61,7 @@ Params load_params(const CommonOptions& options, const std::optional<double>& rf
 
 // Parses --phi-terms "i,j,c;i,j,c;..." (further φ terms c·x1^i x2^j); throws Error naming the
 // option for anything else.
-std::vector<PolynomialN::Term> parse_phi_terms(const std::string& text);
+std::vector<Polynomial::Term> parse_phi_terms(const std::string& text);
 
 // A number or JSON null.
 nlohmann::json optional_json(const std::optional<double>& v);

@@ -4,7 +4,7 @@
 
 #include "apps/python/result.h"
 #include "lib/error.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "lib/units.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/option_words.h"

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "lib/gfl/model.h"
-#include "lib/poly/polynomial.h"
+#include "lib/poly/polynomial2_internal.h"
 #include "solvers/methods/zubov_lyapunov.h"
 #include "symbolic/model/model_file.h"
 

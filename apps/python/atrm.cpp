@@ -7,7 +7,7 @@
 #include "apps/python/result.h"
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "lib/stopwatch.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/atrm_report.h"

@@ -8,7 +8,7 @@
 #include "apps/python/interrupt.h"
 #include "apps/python/result.h"
 #include "lib/error.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/methods/certify_method.h"
 
 namespace lyapkit::python {
@@ -119,7 +119,7 @@ void bind_certify(py::module_& m) {
         "(default 1, 0, 0.05). "
         "With model=ModelFile (`certify --model FILE`, n <= 3 states, method zubov): Zubov's "
         "V^(M) of the model (degree default 16 for 2 states, 6 for 3) with its n(n+1)/2 phi "
-        "coefficients, proved with the model's own dynamics; V is a PolynomialN of y = x - sep.");
+        "coefficients, proved with the model's own dynamics; V is a Polynomial of y = x - sep.");
 }
 
 }  // namespace lyapkit::python

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "lib/poly/polynomial.h"
+#include "lib/poly/polynomial2_internal.h"
 #include "solvers/emit/evaluator_codegen.h"
 #include "symbolic/model/model_file.h"
 
@@ -49,7 +49,7 @@ NumberArray number_array(const py::object& x, const std::string& what);
 std::pair<NumberArray, NumberArray> point_arrays(const py::object& x1, const py::object& x2,
                                                  const std::string& what);
 
-// Registers Result, Polynomial, PolynomialN, Params and lyapkit.Error on the module, and the
+// Registers Result, Polynomial, Polynomial, Params and lyapkit.Error on the module, and the
 // translation of every library exception to lyapkit.Error.
 void bind_types(py::module_& m);
 // Registers the commands, one binding file each: model, cct, sd, zubov, ablm (and

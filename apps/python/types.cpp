@@ -6,7 +6,7 @@
 #include "apps/python/result.h"
 #include "lib/error.h"
 #include "lib/gfl/params.h"
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 
 namespace lyapkit::python {
 
@@ -155,14 +155,14 @@ void bind_polynomial(py::module_& m) {
 }
 
 void bind_polynomial_n(py::module_& m) {
-  py::class_<PolynomialN>(m, "PolynomialN",
+  py::class_<Polynomial>(m, "PolynomialN",
                           "A polynomial V(y) of a model file's n states, y = x - sep (the "
                           "post-fault SEP; the states' units).")
-      .def_property_readonly("dimension", &PolynomialN::dimension)
-      .def_property_readonly("degree", &PolynomialN::degree)
+      .def_property_readonly("dimension", &Polynomial::dimension)
+      .def_property_readonly("degree", &Polynomial::degree)
       .def(
           "__call__",
-          [](const PolynomialN& V, const py::object& states) {
+          [](const Polynomial& V, const py::object& states) {
             const auto y = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(
                 number_array(states, "PolynomialN: y"));
             const py::ssize_t n = V.dimension();
@@ -180,7 +180,7 @@ void bind_polynomial_n(py::module_& m) {
             return out;
           },
           py::arg("y"), "V at y, an array whose last axis holds the n states (C++)")
-      .def("__repr__", [](const PolynomialN& V) {
+      .def("__repr__", [](const Polynomial& V) {
         return "PolynomialN(states=" + std::to_string(V.dimension()) +
                ", degree=" + std::to_string(V.degree()) + ")";
       });

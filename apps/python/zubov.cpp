@@ -10,7 +10,7 @@
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "lib/stopwatch.h"
 #include "solvers/domain/coverage.h"
 #include "solvers/flow/ecct.h"
@@ -142,7 +142,7 @@ void bind_zubov(py::module_& m) {
         "in shifted coordinates. phi: q0, q1, q2 (default 1, 0, 0.05); rays default 720. With "
         "model=ModelFile (`lyapkit zubov --model FILE`): the n(n+1)/2 phi coefficients "
         "(default x1^2 + 0.05 (x2^2 + ...)), coverage of the simulated reference sample "
-        "(reference_points, reference_settled); V is a PolynomialN of y = x - sep.");
+        "(reference_points, reference_settled); V is a Polynomial of y = x - sep.");
 }
 
 }  // namespace lyapkit::python

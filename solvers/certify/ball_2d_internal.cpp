@@ -6,19 +6,19 @@
 
 namespace lyapkit::internal {
 
-BallPolynomial::BallPolynomial(const Polynomial2& p) : degree_(p.degree()) {
+BallPolynomial2::BallPolynomial2(const Polynomial2& p) : degree_(p.degree()) {
   c_[0].assign(static_cast<size_t>((degree_ + 1) * (degree_ + 1)), Ball(0.0));
   for (int i = 0; i <= degree_; ++i)
     for (int j = 0; i + j <= degree_; ++j) arb_set_d(at(0, i, j).get(), p.at(i, j));
   derive();
 }
 
-BallPolynomial::BallPolynomial(int degree, std::vector<Ball> coefficients) : degree_(degree) {
+BallPolynomial2::BallPolynomial2(int degree, std::vector<Ball> coefficients) : degree_(degree) {
   c_[0] = std::move(coefficients);
   derive();
 }
 
-void BallPolynomial::derive() {
+void BallPolynomial2::derive() {
   const size_t size = static_cast<size_t>((degree_ + 1) * (degree_ + 1));
   for (int k = 1; k < 6; ++k) c_[static_cast<size_t>(k)].assign(size, Ball(0.0));
   auto set = [&](int k, int i, int j, const Ball& v, int factor) {
@@ -36,8 +36,8 @@ void BallPolynomial::derive() {
     }
 }
 
-BallPolynomial BallPolynomial::shifted(double m1, double m2) const {
-  BallPolynomial s;
+BallPolynomial2 BallPolynomial2::shifted(double m1, double m2) const {
+  BallPolynomial2 s;
   s.degree_ = degree_;
   s.c_[0] = c_[0];
   const int M = degree_;
@@ -60,7 +60,7 @@ BallPolynomial BallPolynomial::shifted(double m1, double m2) const {
   return s;
 }
 
-Ball BallPolynomial::eval(int k, const Ball& x1, const Ball& x2) const {
+Ball BallPolynomial2::eval(int k, const Ball& x1, const Ball& x2) const {
   const int n = degree_ + 1;
   const std::vector<Ball>& c = c_[static_cast<size_t>(k)];
   const int top = std::max(0, degree_ - (k == 0 ? 0 : k <= 2 ? 1 : 2));  // the table's degree
@@ -77,11 +77,11 @@ Ball BallPolynomial::eval(int k, const Ball& x1, const Ball& x2) const {
   return acc;
 }
 
-std::array<Ball, 2> BallPolynomial::gradient(const Ball& x1, const Ball& x2) const {
+std::array<Ball, 2> BallPolynomial2::gradient(const Ball& x1, const Ball& x2) const {
   return {eval(1, x1, x2), eval(2, x1, x2)};
 }
 
-std::array<Ball, 3> BallPolynomial::hessian(const Ball& x1, const Ball& x2) const {
+std::array<Ball, 3> BallPolynomial2::hessian(const Ball& x1, const Ball& x2) const {
   return {eval(3, x1, x2), eval(4, x1, x2), eval(5, x1, x2)};
 }
 

@@ -6,25 +6,25 @@
 #include <array>
 #include <vector>
 
-#include "lib/poly/polynomial.h"
+#include "lib/poly/polynomial2_internal.h"
 #include "lib/system.h"
 #include "solvers/certify/ball_arithmetic_internal.h"
 
 namespace lyapkit::internal {
 
 // A Polynomial2 with its coefficients as exact balls, and the same for ∂1, ∂2, ∂11, ∂12, ∂22.
-class BallPolynomial {
+class BallPolynomial2 {
  public:
-  explicit BallPolynomial(const Polynomial2& p);
+  explicit BallPolynomial2(const Polynomial2& p);
   // The polynomial of degree `degree` with the coefficients of coefficients().
-  BallPolynomial(int degree, std::vector<Ball> coefficients);
+  BallPolynomial2(int degree, std::vector<Ball> coefficients);
   // c[i * (degree + 1) + j]: the coefficient of x1^i x2^j (zero for i + j > degree).
   const std::vector<Ball>& coefficients() const { return c_[0]; }
   int degree() const { return degree_; }
   // The same polynomial in h = x − (m1, m2): coefficients of V(m + h), enclosed (Taylor shift).
   // Evaluated on small boxes around m it avoids the cancellation of the monomial basis far from
   // the origin.
-  BallPolynomial shifted(double m1, double m2) const;
+  BallPolynomial2 shifted(double m1, double m2) const;
 
   // Enclosures of V and its derivatives on the box x1 ∈ X1, x2 ∈ X2.
   Ball value(const Ball& x1, const Ball& x2) const { return eval(0, x1, x2); }
@@ -33,7 +33,7 @@ class BallPolynomial {
   std::array<Ball, 3> hessian(const Ball& x1, const Ball& x2) const;
 
  private:
-  BallPolynomial() = default;
+  BallPolynomial2() = default;
   void derive();  // tables 1..5 from table 0
   // Nested Horner of table k (0: V, 1: ∂1, 2: ∂2, 3: ∂11, 4: ∂12, 5: ∂22).
   Ball eval(int k, const Ball& x1, const Ball& x2) const;

@@ -70,7 +70,7 @@ void evaluate(const ExpressionTape& tape, const Ball* in, Ball* out) {
   for (size_t o = 0; o < slots.size(); ++o) out[o] = s[static_cast<size_t>(slots[o])];
 }
 
-BallPolynomialN::BallPolynomialN(const PolynomialN& p) : n_(p.dimension()), degree_(p.degree()) {
+BallPolynomial::BallPolynomial(const Polynomial& p) : n_(p.dimension()), degree_(p.degree()) {
   LYAPKIT_ASSERT(n_ >= 1 && n_ <= 3 && degree_ >= 0);
   stride_.assign(static_cast<size_t>(n_), 1);
   for (int d = n_ - 2; d >= 0; --d) stride_[d] = stride_[d + 1] * (degree_ + 1);
@@ -89,13 +89,13 @@ BallPolynomialN::BallPolynomialN(const PolynomialN& p) : n_(p.dimension()), degr
   derive();
 }
 
-int BallPolynomialN::second_table(int j, int k) const {
+int BallPolynomial::second_table(int j, int k) const {
   if (j > k) std::swap(j, k);
   // Pairs (0,0), (0,1), .., (0,n−1), (1,1), ..: row j starts after Σ_{i<j} (n − i) pairs.
   return 1 + n_ + j * n_ - j * (j - 1) / 2 + (k - j);
 }
 
-void BallPolynomialN::derive() {
+void BallPolynomial::derive() {
   const size_t size = c_[0].size();
   c_.resize(1);
   top_.assign(1, degree_);
@@ -125,8 +125,8 @@ void BallPolynomialN::derive() {
   }
 }
 
-BallPolynomialN BallPolynomialN::with_values(std::vector<Ball> values) const {
-  BallPolynomialN s;
+BallPolynomial BallPolynomial::with_values(std::vector<Ball> values) const {
+  BallPolynomial s;
   s.n_ = n_;
   s.degree_ = degree_;
   s.stride_ = stride_;
@@ -137,7 +137,7 @@ BallPolynomialN BallPolynomialN::with_values(std::vector<Ball> values) const {
   return s;
 }
 
-BallPolynomialN BallPolynomialN::shifted(const double* m) const {
+BallPolynomial BallPolynomial::shifted(const double* m) const {
   std::vector<Ball> c = c_[0];
   // p(h + m) by repeated synthetic division along each axis d, on every line of exponents
   // α + k e_d (α_d = 0, k = 0..M − |α|): for r = 0..L−1, for k = L−1 down to r, a_k += m·a_{k+1}.
@@ -158,7 +158,7 @@ BallPolynomialN BallPolynomialN::shifted(const double* m) const {
   return with_values(std::move(c));
 }
 
-BallPolynomialN BallPolynomialN::along_linear(const double* A) const {
+BallPolynomial BallPolynomial::along_linear(const double* A) const {
   std::vector<Ball> c(c_[0].size(), Ball(0.0));
   // Σ_i Σ_j A_ij x_j ∂_i p: the term x^α of ∂_i p (|α| ≤ M − 1) moves to x^(α + e_j).
   for (size_t t = 0; t < terms_.size(); ++t) {
@@ -178,8 +178,8 @@ BallPolynomialN BallPolynomialN::along_linear(const double* A) const {
   return with_values(std::move(c));
 }
 
-void BallPolynomialN::horner(const std::vector<Ball>& c, int level, int offset, int rem,
-                             const Ball* x, Ball& out) const {
+void BallPolynomial::horner(const std::vector<Ball>& c, int level, int offset, int rem,
+                            const Ball* x, Ball& out) const {
   const int step = stride_[static_cast<size_t>(level)];
   if (level == n_ - 1) {
     arb_set(out.get(), c[static_cast<size_t>(offset + rem * step)].get());
@@ -199,7 +199,7 @@ void BallPolynomialN::horner(const std::vector<Ball>& c, int level, int offset, 
   }
 }
 
-Ball BallPolynomialN::eval(int table, const Ball* x) const {
+Ball BallPolynomial::eval(int table, const Ball* x) const {
   Ball out;
   horner(c_[static_cast<size_t>(table)], 0, 0, top_[static_cast<size_t>(table)], x, out);
   return out;

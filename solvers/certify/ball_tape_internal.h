@@ -1,11 +1,11 @@
 // Ball arithmetic (Arb) for n-state certified regions (solvers/certify/certify.h): enclosures of
-// a PolynomialN and its first and second partial derivatives over a box, and a ball evaluation of
+// a Polynomial and its first and second partial derivatives over a box, and a ball evaluation of
 // a model file's compiled tape (symbolic/model/expression_tape.h). Internal to solvers/.
 #pragma once
 
 #include <vector>
 
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 #include "solvers/certify/ball_arithmetic_internal.h"
 #include "symbolic/model/expression_tape.h"
 
@@ -17,18 +17,18 @@ namespace lyapkit::internal {
 // indeterminate ball (NaN or infinite radius), so no bound on it proves anything.
 void evaluate(const ExpressionTape& tape, const Ball* in, Ball* out);
 
-// A PolynomialN of n ≤ 3 variables with its coefficients as exact balls, and the same for every
+// A Polynomial of n ≤ 3 variables with its coefficients as exact balls, and the same for every
 // ∂_j and ∂_j∂_k (j ≤ k). Dense in a cube of exponents 0..M per variable (terms of total degree
 // ≤ M only).
-class BallPolynomialN {
+class BallPolynomial {
  public:
-  explicit BallPolynomialN(const PolynomialN& p);
+  explicit BallPolynomial(const Polynomial& p);
   // The same polynomial in h = x − m: coefficients of V(m + h), enclosed (Taylor shift), as
-  // BallPolynomial::shifted.
-  BallPolynomialN shifted(const double* m) const;
+  // BallPolynomial2::shifted.
+  BallPolynomial shifted(const double* m) const;
   // ∇p(x)·(A x) for the n×n matrix A (row-major doubles, taken as exact): the derivative of p
   // along the linear field, degree M, its coefficients enclosed.
-  BallPolynomialN along_linear(const double* A) const;
+  BallPolynomial along_linear(const double* A) const;
 
   int dimension() const { return n_; }
   // Enclosures on the box x_d ∈ x[d] (n balls).
@@ -37,10 +37,10 @@ class BallPolynomialN {
   Ball second(int j, int k, const Ball* x) const { return eval(second_table(j, k), x); }
 
  private:
-  BallPolynomialN() = default;
+  BallPolynomial() = default;
   // A polynomial of the same variables and degree whose table 0 is `values` (indexed as c_[0]),
   // its derivative tables derived.
-  BallPolynomialN with_values(std::vector<Ball> values) const;
+  BallPolynomial with_values(std::vector<Ball> values) const;
   void derive();  // tables 1.. from table 0
   int second_table(int j, int k) const;
   Ball eval(int table, const Ball* x) const;

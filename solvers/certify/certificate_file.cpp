@@ -13,7 +13,7 @@
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "lib/gfl/params.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 
 namespace lyapkit {
 
@@ -54,14 +54,14 @@ bool is_count(const json& v) {
 
 }  // namespace
 
-std::string gfl_fingerprint(const PolynomialN& V) {
+std::string gfl_fingerprint(const Polynomial& V) {
   const Polynomial2 dense = dense2(V, "certificate");
   std::string s = fmt::format("V2 degree {}\n", dense.degree());
   for (const auto& t : dense.terms()) s += fmt::format("{} {} {}\n", t.i, t.j, bits(t.value));
   return fnv1a64(s);
 }
 
-std::string fingerprint(const PolynomialN& V) {
+std::string fingerprint(const Polynomial& V) {
   std::string s = fmt::format("VN {} variables\n", V.dimension());
   for (const auto& t : V.terms()) {
     for (int a : t.alpha) s += fmt::format("{} ", a);

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "lib/gfl/model.h"
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify.h"
 #include "symbolic/model/model_file.h"
@@ -25,10 +25,10 @@ inline constexpr int kCertificateVersion = 1;
 // bits), or a model file's text (read again from model.source()) and its post-fault stage's
 // parameter values (exact bits, overrides applied). The model file's fingerprint throws Error
 // when its file cannot be read. The built-in's certificates fingerprint its V in the 2-state
-// layout (gfl_fingerprint: the terms of dense2(V), lib/poly/two_variable.h); a model file's V as
-// it is (fingerprint).
-std::string gfl_fingerprint(const PolynomialN& V);
-std::string fingerprint(const PolynomialN& V);
+// layout (gfl_fingerprint: the terms of dense2(V), lib/poly/two_variable_internal.h); a model
+// file's V as it is (fingerprint).
+std::string gfl_fingerprint(const Polynomial& V);
+std::string fingerprint(const Polynomial& V);
 std::string fingerprint(const GflModel& model);
 std::string fingerprint(const ModelFile& model);
 

@@ -7,7 +7,7 @@
 
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 
 namespace lyapkit {
 

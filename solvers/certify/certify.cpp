@@ -89,7 +89,7 @@ void require_certify_states(int states, const std::string& model) {
 
 int default_certify_degree(int states) { return states <= 2 ? 16 : 6; }
 
-EcctRegion certified_ecct_region(const FaultScenario& scenario, const PolynomialN& V,
+EcctRegion certified_ecct_region(const FaultScenario& scenario, const Polynomial& V,
                                  const CertifyResult& r) {
   const size_t n = static_cast<size_t>(scenario.dimension());
   if (!r.c_certified)
@@ -112,7 +112,7 @@ EcctRegion certified_ecct_region(const FaultScenario& scenario, const Polynomial
 
 namespace {
 
-void check_inputs(const FaultScenario& scenario, const PolynomialN& V, double level,
+void check_inputs(const FaultScenario& scenario, const Polynomial& V, double level,
                   const char* what) {
   const System& post = scenario.stage(Stage::kPostFault);
   const int n = post.dimension();
@@ -131,7 +131,7 @@ void check_inputs(const FaultScenario& scenario, const PolynomialN& V, double le
 }
 
 // The prover of the post-fault stage's ball enclosure (certify.h).
-std::unique_ptr<internal::CertifyKernel> kernel(const FaultScenario& scenario, const PolynomialN& V,
+std::unique_ptr<internal::CertifyKernel> kernel(const FaultScenario& scenario, const Polynomial& V,
                                                 const CertifyOptions& options) {
   const System& post = scenario.stage(Stage::kPostFault);
   const Eigen::VectorXd& sep = scenario.post_fault_equilibrium();
@@ -147,7 +147,7 @@ std::unique_ptr<internal::CertifyKernel> kernel(const FaultScenario& scenario, c
 
 }  // namespace
 
-CertifyProof certify_level(const FaultScenario& scenario, const PolynomialN& V, double level,
+CertifyProof certify_level(const FaultScenario& scenario, const Polynomial& V, double level,
                            const CertifyOptions& options) {
   options.validate("certify");
   check_inputs(scenario, V, level, "level");
@@ -156,7 +156,7 @@ CertifyProof certify_level(const FaultScenario& scenario, const PolynomialN& V, 
   return proof;
 }
 
-CertifyResult certify(const FaultScenario& scenario, const PolynomialN& V, double c_verified,
+CertifyResult certify(const FaultScenario& scenario, const Polynomial& V, double c_verified,
                       const CertifyOptions& options) {
   Stopwatch clock;
   options.validate("certify");

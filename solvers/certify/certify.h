@@ -23,7 +23,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 #include "lib/system.h"
 #include "solvers/certify/certify_options.h"
 #include "solvers/flow/ecct.h"
@@ -120,11 +120,11 @@ std::string to_json(const CertifyResult& r);
 // a V of another dimension or without a positive definite quadratic part, a post-fault stage
 // without a ball enclosure or of more than kMaxCertifyStates states, or a local certificate that
 // cannot be built; Cancelled once options.should_stop says so.
-CertifyResult certify(const FaultScenario& scenario, const PolynomialN& V, double c_verified,
+CertifyResult certify(const FaultScenario& scenario, const Polynomial& V, double c_verified,
                       const CertifyOptions& options = {});
 
 // The proof at one level (no search).
-CertifyProof certify_level(const FaultScenario& scenario, const PolynomialN& V, double level,
+CertifyProof certify_level(const FaultScenario& scenario, const Polynomial& V, double level,
                            const CertifyOptions& options = {});
 
 // r's region {x ∈ B : V ≤ c_certified} (r.best's B) as the region of an eCCT: y = x − SEP, each
@@ -132,7 +132,7 @@ CertifyProof certify_level(const FaultScenario& scenario, const PolynomialN& V, 
 // V(y) ≤ c_certified — the decision of NAME_is_inside of the header with r's region
 // (evaluator_is_inside_certified). Throws Error("ecct: ...") when r has no certified level or
 // its grid or V is not of the scenario's dimension.
-EcctRegion certified_ecct_region(const FaultScenario& scenario, const PolynomialN& V,
+EcctRegion certified_ecct_region(const FaultScenario& scenario, const Polynomial& V,
                                  const CertifyResult& r);
 
 // The Zubov degree M certified when none is given: the paper's 16 up to 2 states, 6 for 3.

@@ -12,7 +12,7 @@
 
 #include "lib/error.h"
 #include "lib/parallel_internal.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "lib/units.h"
 #include "solvers/certify/ball_2d_internal.h"
 #include "solvers/certify/certify_kernel_internal.h"
@@ -22,7 +22,7 @@ namespace lyapkit {
 
 using internal::Ball;
 using internal::BallField;
-using internal::BallPolynomial;
+using internal::BallPolynomial2;
 using internal::Box;
 
 namespace {
@@ -116,7 +116,7 @@ struct CellMemo : internal::CellFacts {
 // of a search.
 class SwingProver : public internal::CellProver<CellMemo> {
  public:
-  SwingProver(const SwingForm& post, const Eigen::VectorXd& sep, const PolynomialN& V,
+  SwingProver(const SwingForm& post, const Eigen::VectorXd& sep, const Polynomial& V,
               const CertifyOptions& options)
       : CellProver(2, kGridCells, "the first level", {{0, 0}, {0, 0}, {0, 0}, {}}, {{0, 0}, {0, 0}},
                    options),
@@ -128,7 +128,7 @@ class SwingProver : public internal::CellProver<CellMemo> {
   }
 
   // The built-in's eCCT (Table III): the first V = c_certified crossing, event located.
-  EcctRegion ecct_region(const FaultScenario&, const PolynomialN&,
+  EcctRegion ecct_region(const FaultScenario&, const Polynomial&,
                          const CertifyResult& r) const override {
     return EcctRegion::level_crossing([V = dense_](const Vec2& x) { return V.value(x[0], x[1]); },
                                       *r.c_certified);
@@ -399,12 +399,12 @@ class SwingProver : public internal::CellProver<CellMemo> {
 
   // V in h = x − (centre of a grid cell): boxes y of the cell are evaluated at h = y − centre.
   struct Shifted {
-    BallPolynomial p;
+    BallPolynomial2 p;
     Ball c1, c2;
-    Shifted(const BallPolynomial& V, const Box& cell)
+    Shifted(const BallPolynomial2& V, const Box& cell)
         : Shifted(cell, V.shifted(cell.mid[0], cell.mid[1])) {}
     // From V already shifted to the cell's centre.
-    Shifted(const Box& cell, BallPolynomial shifted)
+    Shifted(const Box& cell, BallPolynomial2 shifted)
         : p(std::move(shifted)), c1(cell.mid[0]), c2(cell.mid[1]) {}
     // h at y's centre (a point up to rounding) and over y.
     void offsets(const Box& y, Ball& h1, Ball& h2, Ball& H1, Ball& H2) const {
@@ -429,7 +429,7 @@ class SwingProver : public internal::CellProver<CellMemo> {
       known = cache.shift;
     }
     if (!known.empty())
-      return std::make_shared<const Shifted>(x, BallPolynomial(balls_.degree(), std::move(known)));
+      return std::make_shared<const Shifted>(x, BallPolynomial2(balls_.degree(), std::move(known)));
     auto v = std::make_shared<const Shifted>(balls_, x);
     const std::lock_guard<std::mutex> lock(shift_mutex_);
     if (cache.shift.empty()) cache.shift = v->p.coefficients();
@@ -541,9 +541,9 @@ class SwingProver : public internal::CellProver<CellMemo> {
     }
   }
 
-  const PolynomialN V_;  // for level_crossing
+  const Polynomial V_;  // for level_crossing
   const Polynomial2 dense_;
-  const BallPolynomial balls_;
+  const BallPolynomial2 balls_;
   const BallField field_;
   std::optional<std::array<double, 2>> last_failure_;  // centre of the last proof's first failure
   std::vector<CellCache> cells_;    // per cell of the grid, from every level so far
@@ -554,7 +554,7 @@ class SwingProver : public internal::CellProver<CellMemo> {
 
 std::unique_ptr<internal::CertifyKernel> internal::swing_kernel(const SwingForm& post,
                                                                 const Eigen::VectorXd& sep,
-                                                                const PolynomialN& V,
+                                                                const Polynomial& V,
                                                                 const CertifyOptions& options) {
   return std::make_unique<SwingProver>(post, sep, V, options);
 }

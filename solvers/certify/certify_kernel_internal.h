@@ -34,7 +34,7 @@ class CertifyKernel {
   // proof's own level (that level itself when the proof failed or nothing is memoised).
   virtual double valid_below(const CertifyProof& proof) const = 0;
   // The region of the eCCT at r.c_certified.
-  virtual EcctRegion ecct_region(const FaultScenario& scenario, const PolynomialN& V,
+  virtual EcctRegion ecct_region(const FaultScenario& scenario, const Polynomial& V,
                                  const CertifyResult& r) const = 0;
   virtual const LocalCertificate& local() const = 0;
   // An upper bound of |F(SEP)| (the 2-D prover: |P_m − P_e sin α|, rad/s²).
@@ -43,10 +43,10 @@ class CertifyKernel {
 
 // The 2-D prover (certify_2d.cpp): the swing form's analytic ball field of eq. (3) about `sep`.
 std::unique_ptr<CertifyKernel> swing_kernel(const SwingForm& post, const Eigen::VectorXd& sep,
-                                            const PolynomialN& V, const CertifyOptions& options);
+                                            const Polynomial& V, const CertifyOptions& options);
 // The n-state prover (certify_tapes.cpp): the stage's compiled tapes in balls.
 std::unique_ptr<CertifyKernel> tape_kernel(const TapeForm& post, const Eigen::VectorXd& sep,
-                                           const PolynomialN& V, const CertifyOptions& options);
+                                           const Polynomial& V, const CertifyOptions& options);
 
 // One box of a branch-and-bound: x_d ∈ mid[d] ± rad[d], d < n.
 struct Box {

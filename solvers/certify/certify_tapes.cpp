@@ -19,7 +19,7 @@
 namespace lyapkit {
 
 using internal::Ball;
-using internal::BallPolynomialN;
+using internal::BallPolynomial;
 using internal::Box;
 
 namespace {
@@ -201,7 +201,7 @@ LocalCertificate local_certificate(const FieldN& field, const ExpressionTape& se
 }
 
 // D_d = 1/sqrt(Q_dd), Q the quadratic part of V.
-std::vector<double> state_scale(const PolynomialN& V) {
+std::vector<double> state_scale(const Polynomial& V) {
   const Eigen::MatrixXd Q = quadratic_form(V.dimension(), V.part(2));
   std::vector<double> D;
   for (int d = 0; d < V.dimension(); ++d) D.push_back(1.0 / std::sqrt(Q(d, d)));
@@ -228,7 +228,7 @@ struct CellMemo : internal::CellFacts {
 // The n-state prover on the stage's tapes.
 class TapeProver : public internal::CellProver<CellMemo> {
  public:
-  TapeProver(const TapeForm& post, const Eigen::VectorXd& sep, const PolynomialN& V,
+  TapeProver(const TapeForm& post, const Eigen::VectorXd& sep, const Polynomial& V,
              const CertifyOptions& options)
       : CellProver(V.dimension(), kGridCells[V.dimension()], "{V <= c} on rays", {}, {}, options),
         V_(V),
@@ -240,7 +240,7 @@ class TapeProver : public internal::CellProver<CellMemo> {
   }
 
   // The certified region {x ∈ B : V ≤ c_certified} (certified_ecct_region).
-  EcctRegion ecct_region(const FaultScenario& scenario, const PolynomialN& V,
+  EcctRegion ecct_region(const FaultScenario& scenario, const Polynomial& V,
                          const CertifyResult& r) const override {
     return certified_ecct_region(scenario, V, r);
   }
@@ -262,7 +262,7 @@ class TapeProver : public internal::CellProver<CellMemo> {
     const double step = kRayStep * std::sqrt(c);
     for (const Eigen::VectorXd& u : sphere_directions(n_, kRays[n_], 0.0)) {
       const Eigen::VectorXd w = T * u;
-      const RayPolynomialN ray = V_.along(w);
+      const RayPolynomial ray = V_.along(w);
       double a = 0, b = step;
       while (b <= kRayReach * std::sqrt(c) && ray.value(b) <= c) a = b, b += step;
       if (!(ray.value(b) > c)) {
@@ -289,10 +289,10 @@ class TapeProver : public internal::CellProver<CellMemo> {
 
   // V in h = x − (centre of a grid cell).
   struct Shifted {
-    BallPolynomialN p;
+    BallPolynomial p;
     std::array<Ball, kMaxCertifyStates> centre;
     int n;
-    Shifted(const BallPolynomialN& V, const Box& cell)
+    Shifted(const BallPolynomial& V, const Box& cell)
         : p(V.shifted(cell.mid.data())), n(V.dimension()) {
       for (int d = 0; d < n; ++d)
         centre[static_cast<size_t>(d)] = Ball(cell.mid[static_cast<size_t>(d)]);
@@ -570,18 +570,18 @@ class TapeProver : public internal::CellProver<CellMemo> {
     return out;
   }
 
-  const PolynomialN V_;
-  const BallPolynomialN balls_;
+  const Polynomial V_;
+  const BallPolynomial balls_;
   const FieldN field_;
   const std::vector<double> A_;  // ∂f(0), row-major (the Jacobian's midpoints, taken as exact)
-  const BallPolynomialN flow_;   // ∇V·(A x)
+  const BallPolynomial flow_;    // ∇V·(A x)
 };
 
 }  // namespace
 
 std::unique_ptr<internal::CertifyKernel> internal::tape_kernel(const TapeForm& post,
                                                                const Eigen::VectorXd& sep,
-                                                               const PolynomialN& V,
+                                                               const Polynomial& V,
                                                                const CertifyOptions& options) {
   return std::make_unique<TapeProver>(post, sep, V, options);
 }

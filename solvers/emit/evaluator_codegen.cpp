@@ -12,7 +12,7 @@
 #include "lib/error.h"
 #include "lib/lyapunov_region.h"
 #include "lib/model_spec.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "lib/units.h"
 #include "lib/version.h"
 
@@ -365,7 +365,7 @@ void validate_evaluator_name(const std::string& name) {
   if (name.back() == '_') refuse("a trailing underscore makes NAME__value (reserved)");
 }
 
-EvaluatorSpec gfl_evaluator_spec(const PolynomialN& V, double level, double sep_delta) {
+EvaluatorSpec gfl_evaluator_spec(const Polynomial& V, double level, double sep_delta) {
   EvaluatorSpec spec;
   spec.V = V;
   spec.level = level;
@@ -380,7 +380,7 @@ namespace {
 // True when log2 of the largest term of V and of its gradient (α_i·c) at |y_i| < 2^e_i, plus
 // log2 of the number of terms (a bound on log2 of every partial sum the header computes), is at
 // most the type's largest exponent less 16.
-bool fits(const std::vector<PolynomialN::Term>& terms, const std::vector<int>& e, bool is_double) {
+bool fits(const std::vector<Polynomial::Term>& terms, const std::vector<int>& e, bool is_double) {
   double worst = -1e300;
   for (const auto& [alpha, c] : terms) {
     double size =
@@ -564,7 +564,7 @@ std::string segment_comment(const std::string& n, const char* y) {
 }
 
 // The segment test needs V of degree >= 2 without terms of degree 0 and 1.
-void require_segment_test(const PolynomialN& V) {
+void require_segment_test(const Polynomial& V) {
   if (V.degree() < 2) throw Error("codegen: the segment test needs a V of degree >= 2");
   for (const auto& t : V.terms())
     if (total_degree(t.alpha) < 2)
@@ -606,7 +606,7 @@ std::string sampled_region2(const EvaluatorSpec& spec, const Polynomial2& V,
       "  }}\n"
       "  for (k = 0; k <= {3}; ++k) v[k] = 0;\n",
       real, n, m + 1, m, segment_locals(pr, m));
-  for (int i = 0; i <= m; ++i)  // RayPolynomial's loops: each v[i + j] sums in ascending i
+  for (int i = 0; i <= m; ++i)  // RayPolynomial2's loops: each v[i + j] sums in ascending i
     for (int j = 0; i + j <= m; ++j) {
       const double c = V.at(i, j);
       if (c == 0.0) continue;
@@ -689,7 +689,7 @@ std::string functions2(const EvaluatorSpec& spec, const Polynomial2& V,
   return out;
 }
 
-using Monomials = std::vector<PolynomialN::Term>;
+using Monomials = std::vector<Polynomial::Term>;
 
 // ∂p/∂x_i of the monomials.
 Monomials derivative(const Monomials& p, size_t i) {
@@ -868,7 +868,7 @@ std::string functions_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
 }
 
 // NAME_is_inside_sampled of the n-state header: the library's segment test (see
-// is_inside_function), the terms in RayPolynomialN's order.
+// is_inside_function), the terms in RayPolynomial's order.
 std::string sampled_region_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
   const std::string& n = spec.name;
   const std::string real = pr.real();
@@ -894,7 +894,7 @@ std::string sampled_region_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr
       "  }}\n"
       "  for (k = 0; k <= {5}; ++k) v[k] = 0;\n",
       real, n, dim, m + 1, segment_locals(pr, m), m);
-  for (const auto& t : spec.V.terms()) {  // RayPolynomialN's order: by degree, graded order
+  for (const auto& t : spec.V.terms()) {  // RayPolynomial's order: by degree, graded order
     std::string term = pr.literal(t.value);
     for (int i = 0; i < dim; ++i)
       if (t.alpha[static_cast<size_t>(i)] > 0)
@@ -958,7 +958,7 @@ EvaluatorRange evaluator_range(const EvaluatorSpec& spec, CodegenPrecision preci
   check_states(spec);
   const bool is_double = precision == CodegenPrecision::kDouble;
   const int top = is_double ? 26 : 12;  // the wrap's range: 2^26 rad / 2^12 rad
-  const std::vector<PolynomialN::Term> terms = spec.V.terms();
+  const std::vector<Polynomial::Term> terms = spec.V.terms();
   const size_t n = spec.states.size();
   // The largest e in 2..top at which the exponents at(e) fit (1 if none).
   const auto largest = [&](const auto& at) {

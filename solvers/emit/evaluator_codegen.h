@@ -17,7 +17,7 @@
 
 #include "lib/gfl/params.h"
 #include "lib/lyapunov_region.h"
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 #include "lib/system.h"
 #include "solvers/emit/c_printer.h"
 
@@ -43,7 +43,7 @@ struct CertifiedRegionSpec {
 // 2-argument functions (delta = x1, omega = x2; the second state must be 0 at the equilibrium
 // and not periodic, the first not periodic or of period 2π), any other number the array ones.
 struct EvaluatorSpec {
-  PolynomialN V;
+  Polynomial V;
   double level = 0.0;           // c: inside ⇔ V ≤ c along the segment from the SEP
   Eigen::VectorXd equilibrium;  // the SEP, absolute states (the built-in: (δ_s, 0))
   // One per state: its name and unit (banner) and its period (the wrap). The built-in GFL:
@@ -84,7 +84,7 @@ struct CodegenOptions {
 
 // The built-in GFL's spec of V (x1 = δ − δ_s, x2 = ω) at `level`: equilibrium (δ_s, 0), states
 // delta (rad, period 2π) and omega (rad/s), the level search's box domain; no model.
-EvaluatorSpec gfl_evaluator_spec(const PolynomialN& V, double level, double sep_delta);
+EvaluatorSpec gfl_evaluator_spec(const Polynomial& V, double level, double sep_delta);
 // Appends every model parameter (param_table() order, with its unit) to spec.parameters.
 void add_parameters(EvaluatorSpec& spec, const Params& params);
 

@@ -36,7 +36,7 @@ EcctRegion EcctRegion::level_crossing(ScalarField V, double c) {
   return r;
 }
 
-EcctRegion sampled_ecct_region(const FaultScenario& scenario, const PolynomialN& V, double c,
+EcctRegion sampled_ecct_region(const FaultScenario& scenario, const Polynomial& V, double c,
                                double radius) {
   if (V.dimension() != scenario.dimension())
     throw Error(fmt::format("ecct: V has {} variables, the model {} states", V.dimension(),

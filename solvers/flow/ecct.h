@@ -16,7 +16,7 @@
 #include <string>
 
 #include "lib/lyapunov_region.h"
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 #include "lib/system.h"
 #include "solvers/flow/cct.h"
 
@@ -63,7 +63,7 @@ struct EcctRegion {
 // The sampled region of V at c (LyapunovRegion::contains with the post-fault stage's periods
 // and the level search's radius: the decision of NAME_is_inside_sampled). Throws Error for V of
 // another dimension or c not finite.
-EcctRegion sampled_ecct_region(const FaultScenario& scenario, const PolynomialN& V, double c,
+EcctRegion sampled_ecct_region(const FaultScenario& scenario, const Polynomial& V, double c,
                                double radius = kLevelRadius);
 
 // First fault duration t ≤ options.t_max at which x⁺(t) (clearing jump applied when

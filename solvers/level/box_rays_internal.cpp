@@ -34,7 +34,7 @@ class RaySearch {
   // point()).
   struct Ray {
     double cos, sin;
-    RayPolynomial V;
+    RayPolynomial2 V;
   };
   Ray ray(double theta) const {
     const double c = std::cos(theta), s = std::sin(theta);
@@ -337,7 +337,7 @@ CriticalLevelResult box_critical_level(const Polynomial2& V, const VectorField& 
 
 std::optional<double> box_level_crossing(const Polynomial2& V, double c, double theta,
                                          const CriticalLevelOptions& options) {
-  const RayPolynomial along =
+  const RayPolynomial2 along =
       V.along(options.delta_max * std::cos(theta), options.omega_max * std::sin(theta));
   return first_crossing([&along](double r) { return along.value(r); }, c, options);
 }

@@ -9,7 +9,7 @@
 #include "lib/enum_names.h"
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/level/critical_level_internal.h"
 
 namespace lyapkit {
@@ -17,7 +17,7 @@ namespace lyapkit {
 namespace {
 
 // kBox needs a 2-state V (the box is (δ, ω)): its kernel runs on the dense layout.
-Polynomial2 box_polynomial(const PolynomialN& V, const char* where) {
+Polynomial2 box_polynomial(const Polynomial& V, const char* where) {
   if (V.dimension() != 2)
     throw Error(fmt::format("{}: geometry box rays needs a V of 2 variables, got {}", where,
                             V.dimension()));
@@ -153,7 +153,7 @@ const char* critical_level_status_name(CriticalLevelStatus status) {
   return enum_name(kNames, status);
 }
 
-CriticalLevelResult critical_level(const PolynomialN& V, const VectorField& f,
+CriticalLevelResult critical_level(const Polynomial& V, const VectorField& f,
                                    const CriticalLevelOptions& options) {
   options.validate("critical_level");
   if (V.degree() < 2 || V.dimension() < 2)
@@ -166,14 +166,14 @@ CriticalLevelResult critical_level(const PolynomialN& V, const VectorField& f,
   return internal::metric_critical_level(V, f, options);
 }
 
-std::optional<double> level_crossing(const PolynomialN& V, double c, double theta,
+std::optional<double> level_crossing(const Polynomial& V, double c, double theta,
                                      const CriticalLevelOptions& options) {
   options.validate("level_crossing");
   require_box(options, "level_crossing");
   return internal::box_level_crossing(box_polynomial(V, "level_crossing"), c, theta, options);
 }
 
-double sublevel_area(const PolynomialN& V, double c, const CriticalLevelOptions& options) {
+double sublevel_area(const Polynomial& V, double c, const CriticalLevelOptions& options) {
   options.validate("sublevel_area");
   if (options.geometry == LevelRays::kBox)
     return internal::box_sublevel_area(box_polynomial(V, "sublevel_area"), c, options);
@@ -182,7 +182,7 @@ double sublevel_area(const PolynomialN& V, double c, const CriticalLevelOptions&
   return internal::metric_sublevel_area(V, c, options);
 }
 
-std::vector<Eigen::Vector2d> sublevel_boundary(const PolynomialN& V, double c,
+std::vector<Eigen::Vector2d> sublevel_boundary(const Polynomial& V, double c,
                                                const CriticalLevelOptions& options) {
   options.validate("sublevel_boundary");
   require_box(options, "sublevel_boundary");

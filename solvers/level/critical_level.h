@@ -20,7 +20,7 @@
 
 #include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 #include "lib/system.h"
 #include "solvers/level/critical_level_status.h"
 #include "solvers/level/vector_field.h"
@@ -94,13 +94,13 @@ struct CriticalLevelResult {
 // with a V that has not 2 variables, kMetric with a quadratic part that is not positive
 // definite, or a missing field; NLopt failures are translated to Error. f is called from
 // options.threads threads at once.
-CriticalLevelResult critical_level(const PolynomialN& V, const VectorField& f,
+CriticalLevelResult critical_level(const Polynomial& V, const VectorField& f,
                                    const CriticalLevelOptions& options = {});
 
 // kBox: the first r (units of the ray r·(delta_max cos θ, omega_max sin θ)) where the 2-state
 // V reaches c on the ray at angle theta, bisected; empty when V < c up to r = 1. Throws Error
 // for bad options, kMetric, or a V that has not 2 variables.
-std::optional<double> level_crossing(const PolynomialN& V, double c, double theta,
+std::optional<double> level_crossing(const Polynomial& V, double c, double theta,
                                      const CriticalLevelOptions& options = {});
 
 // Area (product of the two states' units) of the origin's star-shaped part of {V < c} for a
@@ -113,13 +113,13 @@ std::optional<double> level_crossing(const PolynomialN& V, double c, double thet
 //   grazing the level's critical point); radius if neither is reached.
 // Throws Error for bad options, a V that has not 2 states, or (kMetric) a quadratic part that
 // is not positive definite.
-double sublevel_area(const PolynomialN& V, double c, const CriticalLevelOptions& options = {});
+double sublevel_area(const Polynomial& V, double c, const CriticalLevelOptions& options = {});
 
 // kBox: the boundary of that star-shaped part as a closed polyline in shifted coordinates (x1
 // rad, x2 rad/s): r_c(θ) on the same verify_rays rays (the search radius where c is never
 // reached), the first point repeated at the end. Throws Error for bad options, kMetric, or a V
 // that has not 2 variables.
-std::vector<Eigen::Vector2d> sublevel_boundary(const PolynomialN& V, double c,
+std::vector<Eigen::Vector2d> sublevel_boundary(const Polynomial& V, double c,
                                                const CriticalLevelOptions& options = {});
 // The same for any V(x) in shifted coordinates (e.g. ABLM's, solvers/gfl/ablm.h, which is not a
 // polynomial), by the same ray march and bisection of the first crossing of c.

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "lib/lyapunov_region.h"
-#include "lib/poly/polynomial.h"
+#include "lib/poly/polynomial2_internal.h"
 #include "solvers/level/critical_level.h"
 
 namespace lyapkit::internal {
@@ -32,9 +32,9 @@ std::vector<Eigen::Vector2d> box_sublevel_boundary(const Polynomial2& V, double 
 std::vector<Eigen::Vector2d> box_sublevel_boundary(
     const std::function<double(const Eigen::Vector2d&)>& V, double c,
     const CriticalLevelOptions& options);
-CriticalLevelResult metric_critical_level(const PolynomialN& V, const VectorField& f,
+CriticalLevelResult metric_critical_level(const Polynomial& V, const VectorField& f,
                                           const CriticalLevelOptions& options);
-double metric_sublevel_area(const PolynomialN& V, double c, const CriticalLevelOptions& options);
+double metric_sublevel_area(const Polynomial& V, double c, const CriticalLevelOptions& options);
 
 inline constexpr int kMaxRechecks = 10;
 

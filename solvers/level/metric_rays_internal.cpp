@@ -41,14 +41,14 @@ bool significantly_lower(const Candidate& a, const Candidate& b) {
 
 class RaySearch {
  public:
-  RaySearch(const PolynomialN& V, const VectorField& f, const Eigen::MatrixXd& t,
+  RaySearch(const Polynomial& V, const VectorField& f, const Eigen::MatrixXd& t,
             const CriticalLevelOptions& o)
       : V_(V), f_(f), t_(t), radii_(internal::radial_grid(o, o.radius)) {}
 
   Eigen::VectorXd point(const Eigen::VectorXd& u, double r) const { return r * (t_ * u); }
   double vdot(const Eigen::VectorXd& x) const { return V_.gradient(x).dot(f_(x)); }
   // V̇ at radius r of the ray r·w along which V is `ray`.
-  double vdot(const RayPolynomialN& ray, const Eigen::VectorXd& w, double r) const {
+  double vdot(const RayPolynomial& ray, const Eigen::VectorXd& w, double r) const {
     return ray.value_and_gradient(r).second.dot(f_(r * w));
   }
   // x = T z.
@@ -62,7 +62,7 @@ class RaySearch {
   Candidate first_root(const Eigen::VectorXd& u, double cap = kInf) const {
     Candidate c{u, 0.0, kInf, {}};
     const Eigen::VectorXd w = t_ * u;
-    const RayPolynomialN ray = V_.along(w);
+    const RayPolynomial ray = V_.along(w);
     const auto vdot_at = [&](double r) { return vdot(ray, w, r); };
     const auto value = [&](double r) { return ray.value(r); };
     const auto sample = [&](double r) { return std::pair{value(r), vdot_at(r)}; };
@@ -141,7 +141,7 @@ class RaySearch {
     *violation = std::nullopt;
     for (const auto& u : directions) {
       const Eigen::VectorXd w = t_ * u;
-      const RayPolynomialN ray = V_.along(w);
+      const RayPolynomial ray = V_.along(w);
       const auto sample = [&](double r) { return std::pair{ray.value(r), vdot(ray, w, r)}; };
       const internal::RayCheck check =
           internal::check_ray(radii_, 1, c, internal::pointwise_samples(radii_, sample),
@@ -169,14 +169,14 @@ class RaySearch {
   }
 
  private:
-  const PolynomialN& V_;
+  const Polynomial& V_;
   const VectorField& f_;
   const Eigen::MatrixXd& t_;
   std::vector<double> radii_;
 };
 
 // T with xᵀ P x = |u|² for x = T u, P the symmetric matrix of V's quadratic part.
-Eigen::MatrixXd metric_map(const PolynomialN& V, const char* where) {
+Eigen::MatrixXd metric_map(const Polynomial& V, const char* where) {
   const int n = V.dimension();
   const Eigen::MatrixXd p = quadratic_form(n, V.part(2));
   const Eigen::LLT<Eigen::MatrixXd> llt(p);
@@ -226,7 +226,7 @@ std::vector<Eigen::VectorXd> sphere_directions(int n, int count, double offset) 
 
 namespace internal {
 
-CriticalLevelResult metric_critical_level(const PolynomialN& V, const VectorField& f,
+CriticalLevelResult metric_critical_level(const Polynomial& V, const VectorField& f,
                                           const CriticalLevelOptions& options) {
   const int n = V.dimension();
   const Eigen::MatrixXd t = metric_map(V, "critical_level");
@@ -299,7 +299,7 @@ CriticalLevelResult metric_critical_level(const PolynomialN& V, const VectorFiel
   return result;
 }
 
-double metric_sublevel_area(const PolynomialN& V, double c, const CriticalLevelOptions& options) {
+double metric_sublevel_area(const Polynomial& V, double c, const CriticalLevelOptions& options) {
   const Eigen::MatrixXd t = metric_map(V, "sublevel_area");
   // A ray through the pass of V at the critical level (x_star) grazes c: a local maximum of V
   // this close below c is the region's edge there, not a way out into a far valley.
@@ -308,7 +308,7 @@ double metric_sublevel_area(const PolynomialN& V, double c, const CriticalLevelO
   const int n = options.verify_directions;
   double sum = 0;
   for (const Eigen::VectorXd& u : sphere_directions(2, n, 0.5)) {
-    const RayPolynomialN ray = V.along(t * u);
+    const RayPolynomial ray = V.along(t * u);
     double rc = options.radius, before = 0;
     for (int k = 1; k <= steps; ++k) {
       double lo = options.radius * (k - 1) / steps, hi = options.radius * k / steps;

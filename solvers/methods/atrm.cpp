@@ -10,7 +10,7 @@
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
 #include "lib/lyapunov_region.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "lib/stopwatch.h"
 #include "solvers/flow/cct.h"
 #include "solvers/flow/ecct.h"
@@ -90,7 +90,7 @@ void choose_start(AtrmRun& run) {
   AtrmResult& result = run.result;
   const int n = static_cast<int>(run.A.rows());
   if (options.v0) {
-    result.V0 = PolynomialN(n, 2);
+    result.V0 = Polynomial(n, 2);
     result.V0.part(2) = *options.v0;
   } else {
     result.V0 = quadratic_lyapunov(
@@ -131,7 +131,7 @@ void require_start_in_radius(double k0, const CriticalLevelOptions& o) {
 
 // The level check of V_t at k0: a verified critical level ≥ k0; paper mode, no more sign
 // changes of V̇_t along {V_t = k0} than at the start (`is_start` records those).
-internal::AtrmVisit check_level_of(AtrmRun& run, double t, PolynomialN V, bool is_start) {
+internal::AtrmVisit check_level_of(AtrmRun& run, double t, Polynomial V, bool is_start) {
   const double k0 = run.result.k0;
   internal::AtrmVisit v{t, false, std::nullopt, std::move(V), ""};
   if (!run.paper_mode()) {
@@ -185,7 +185,7 @@ TimeBracket first_failing_time(const AtrmTimeSearch& search, bool check_start,
   return {lo, hi};
 }
 
-using PolynomialOfTime = std::function<PolynomialN(double)>;
+using PolynomialOfTime = std::function<Polynomial(double)>;
 
 // t_s of one expansion. The start of an expansion is the previous V (known to pass), except the
 // very first, which is checked at t = 0.
@@ -217,7 +217,7 @@ void search_t_s(AtrmRun& run, AtrmExpansion& x, bool first, const PolynomialOfTi
 
 // The region whose exit ends the fault in the eCCT: the built-in's level crossing of V, a
 // model file's sampled region.
-EcctRegion region_of(const AtrmRun& run, const PolynomialN& V, double level,
+EcctRegion region_of(const AtrmRun& run, const Polynomial& V, double level,
                      const CriticalLevelOptions& check_level) {
   return run.box ? internal::box_level_region(V, level)
                  : sampled_ecct_region(run.scenario, V, level, check_level.radius);
@@ -243,7 +243,7 @@ void finish_expansion(const AtrmRun& run, AtrmExpansion& x, double t_used,
 }
 
 // Expansion number e (degree run.degrees[e]) from V_start, eq. (17)-(20) in closed form.
-AtrmExpansion expand(AtrmRun& run, size_t e, const PolynomialN& V_start) {
+AtrmExpansion expand(AtrmRun& run, size_t e, const Polynomial& V_start) {
   const AtrmOptions& options = run.options;
   const Stopwatch clock;
   AtrmExpansion x;
@@ -428,7 +428,7 @@ AtrmResult run_atrm(const FaultScenario& scenario, bool box, VectorField f, Tayl
     real = real_cct(scenario, options.ecct.cct);
     run.result.cct = real->cct;
   }
-  PolynomialN V_start = run.result.V0;
+  Polynomial V_start = run.result.V0;
   for (size_t e = 0; e < degrees.size(); ++e) {
     run.result.expansions.push_back(expand(run, e, V_start));
     V_start = run.result.expansions.back().V;

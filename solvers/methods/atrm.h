@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 #include "lib/system.h"
 #include "solvers/certify/certify.h"
 #include "solvers/domain/reference_domain.h"
@@ -96,7 +96,7 @@ struct AtrmExpansion {
   bool t_s_found = false;     // false: V_t passed at every step up to t_max (t_s = t_used =
                               // the last step tried)
   bool fell_back = false;     // V_{t_used} ended worse than the start: t_used reset to 0
-  PolynomialN V;              // V(·, p(t_used)), degree N, shifted coordinates
+  Polynomial V;              // V(·, p(t_used)), degree N, shifted coordinates
   struct LevelCheck {         // critical level of V (final options for the last expansion,
     std::optional<double> c;  // search options for earlier ones), found on rays
     bool verified = false;    // and verified by the ray check
@@ -125,7 +125,7 @@ struct AtrmExpansion {
 };
 
 struct AtrmResult {
-  PolynomialN V0;
+  Polynomial V0;
   double k0 = 0;
   std::optional<double> start_level;  // critical level of V0 whose sampled ray check passed
   bool sound_start = false;  // V0's sampled level check passed and k0 is below it (the default)

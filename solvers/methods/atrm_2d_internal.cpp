@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "lib/error.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "lib/units.h"
 #include "solvers/level/critical_level.h"
 
@@ -14,7 +14,7 @@ namespace lyapkit::internal {
 namespace {
 
 // P of V = xᵀPx from V's quadratic part (a, b, c of a x1² + b x1x2 + c x2²).
-Eigen::Matrix2d gram(const PolynomialN& V) {
+Eigen::Matrix2d gram(const Polynomial& V) {
   const std::vector<double>& q = V.part(2);
   Eigen::Matrix2d P;
   P << q[0], q[1] / 2, q[1] / 2, q[2];
@@ -23,13 +23,13 @@ Eigen::Matrix2d gram(const PolynomialN& V) {
 
 }  // namespace
 
-bool strictly_lyapunov(const Eigen::MatrixXd& A, const PolynomialN& V0) {
+bool strictly_lyapunov(const Eigen::MatrixXd& A, const Polynomial& V0) {
   const Eigen::Matrix2d a = A, P = gram(V0);
   const Eigen::Matrix2d Qdot = -(a.transpose() * P + P * a);
   return Qdot(0, 0) > 0 && Qdot.determinant() > 0;
 }
 
-void require_start_in_box(const PolynomialN& V0, double k0, const CriticalLevelOptions& box) {
+void require_start_in_box(const Polynomial& V0, double k0, const CriticalLevelOptions& box) {
   const Eigen::Matrix2d P = gram(V0);
   const double a = P(0, 0), c = P(1, 1), det = P.determinant();
   const double x1 = std::sqrt(k0 * c / det), x2 = std::sqrt(k0 * a / det);
@@ -45,7 +45,7 @@ void require_start_in_box(const PolynomialN& V0, double k0, const CriticalLevelO
         x1, x2, box.r_min * box.delta_max, box.r_min * box.omega_max));
 }
 
-int level_curve_sign_changes(const PolynomialN& V, const VectorField& f, double k0,
+int level_curve_sign_changes(const Polynomial& V, const VectorField& f, double k0,
                              const CriticalLevelOptions& o) {
   const Polynomial2 dense = dense2(V, "atrm");
   int changes = 0, first = -1, last = -1;
@@ -63,7 +63,7 @@ int level_curve_sign_changes(const PolynomialN& V, const VectorField& f, double 
   return changes;
 }
 
-EcctRegion box_level_region(const PolynomialN& V, double c) {
+EcctRegion box_level_region(const Polynomial& V, double c) {
   return EcctRegion::level_crossing(
       [W = dense2(V, "atrm")](const Vec2& y) { return W.value(y[0], y[1]); }, c);
 }

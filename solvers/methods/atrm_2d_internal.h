@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "lib/poly/polynomial2_internal.h"
 #include "lib/poly/polynomial.h"
-#include "lib/poly/polynomial_n.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/atrm.h"
@@ -22,25 +22,25 @@ struct AtrmVisit {
   double t;
   bool pass;
   std::optional<double> c;
-  PolynomialN V;
+  Polynomial V;
   std::string failure;
 };
 
 // −(AᵀP + PA) is positive definite for V0 = xᵀPx (2 states).
-bool strictly_lyapunov(const Eigen::MatrixXd& A, const PolynomialN& V0);
+bool strictly_lyapunov(const Eigen::MatrixXd& A, const Polynomial& V0);
 
 // Throws Error("atrm: ...") unless the start region {V0 ≤ k0} lies in the level search's box,
 // where every check looks, and reaches past its resolution.
-void require_start_in_box(const PolynomialN& V0, double k0, const CriticalLevelOptions& box);
+void require_start_in_box(const Polynomial& V0, double k0, const CriticalLevelOptions& box);
 
 // The paper-mode reading of "V̇_t = 0 and V_t = k0 touch": sign changes of V̇_t = ∇V_t·f
 // along the level curve {V_t = k0} (first crossing on each of o.rays rays from the origin,
 // bisected). A tangency that touches {V̇_t = 0} adds two; −1 when the curve leaves the box.
-int level_curve_sign_changes(const PolynomialN& V, const VectorField& f, double k0,
+int level_curve_sign_changes(const Polynomial& V, const VectorField& f, double k0,
                              const CriticalLevelOptions& o);
 
 // {V < c} as the eCCT's region, left where V crosses c (V evaluated in the 2-state layout).
-EcctRegion box_level_region(const PolynomialN& V, double c);
+EcctRegion box_level_region(const Polynomial& V, double c);
 
 // Adaptive level (sound mode): the largest {V_t < c*(t)} among the visited t, re-checked with
 // `check_level`, and its eCCT.

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/methods/atrm_2d_internal.h"
 #include "solvers/report_json_internal.h"
 #include "solvers/state_fields.h"

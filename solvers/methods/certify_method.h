@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "lib/poly/polynomial_n.h"
+#include "lib/poly/polynomial.h"
 #include "solvers/certify/certify.h"
 #include "solvers/methods/atrm.h"
 #include "solvers/methods/zubov_lyapunov.h"
@@ -13,7 +13,7 @@ namespace lyapkit {
 
 // The candidate of either model kind and its certificate.
 struct CertifiedCandidate {
-  PolynomialN V;          // x = state − post-fault SEP
+  Polynomial V;          // x = state − post-fault SEP
   double c_verified = 0;  // Zubov: the critical level; ATRM: the reported expansion's k0
   std::string method;     // "zubov" or "atrm"
   std::string note;       // how V was built and whether its level check passed

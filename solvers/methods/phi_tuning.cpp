@@ -31,7 +31,7 @@ struct Search {
     zo.degree = options.degree;
     zo.q = {q.begin(), q.end()};
     zo.arithmetic = Arithmetic::kDouble;
-    const PolynomialN V = zubov(system, zo).V;
+    const Polynomial V = zubov(system, zo).V;
     const CriticalLevelResult level = critical_level(V, f, options.level);
     if (!level.verified || !level.c) return 0.0;
     *c = *level.c;

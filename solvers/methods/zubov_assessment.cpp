@@ -6,7 +6,7 @@
 
 #include "lib/gfl/gfl_system.h"
 #include "lib/lyapunov_region.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 
 namespace lyapkit {
 

@@ -25,7 +25,7 @@ struct ZubovLyapunovOptions {
   // φ's quadratic part: the n(n+1)/2 coefficients of x_i x_j (i ≤ j) in graded order (x1²,
   // x1x2, …, x1xn, x2², …); empty: default_phi(n) (for 2 states the paper's (1, 0, 0.05)).
   std::vector<double> phi;
-  std::vector<PolynomialN::Term> phi_higher;  // further φ terms, total degree 3..M
+  std::vector<Polynomial::Term> phi_higher;  // further φ terms, total degree 3..M
   Arithmetic arithmetic = Arithmetic::kExact;
   ZubovForm form = ZubovForm::kV;
   // The critical-level search; empty: the model's own (level_search).

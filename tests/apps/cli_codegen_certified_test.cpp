@@ -19,7 +19,7 @@
 #include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify.h"
 #include "solvers/methods/zubov_lyapunov.h"

@@ -110,7 +110,7 @@ EvaluatorSpec library_spec(const std::string& path, int degree, bool certified) 
 }
 
 // Σ_α |c_α y^α| of ∂V/∂y_i (i = −1: V itself): the scale of the rounding errors.
-double abs_sum(const PolynomialN& V, const Eigen::VectorXd& y, int i) {
+double abs_sum(const Polynomial& V, const Eigen::VectorXd& y, int i) {
   double s = 0;
   for (const auto& t : V.terms()) {
     double f = std::abs(t.value);

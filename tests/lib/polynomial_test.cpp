@@ -1,70 +1,97 @@
-// Horner evaluation of Polynomial2 against term-by-term sums.
 #include "lib/poly/polynomial.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <vector>
 
-#include "tests/expect_error.h"
+#include "lib/error.h"
+#include "lib/poly/polynomial2_internal.h"
 
 namespace lyapkit {
 namespace {
 
-TEST(Polynomial2, HornerValueAndGradientMatchTermSums) {
-  Polynomial2 v(5);
-  for (int d = 0; d <= 5; ++d)
-    for (int i = 0; i <= d; ++i) v.at(i, d - i) = 0.1 * (i + 1) - 0.07 * (d - i) + 0.01 * d * d;
-  const double x1 = 0.7, x2 = -1.3;
-  double value = 0, g1 = 0, g2 = 0;
-  for (const auto& t : v.terms()) {
-    value += t.value * std::pow(x1, t.i) * std::pow(x2, t.j);
-    if (t.i > 0) g1 += t.value * t.i * std::pow(x1, t.i - 1) * std::pow(x2, t.j);
-    if (t.j > 0) g2 += t.value * t.j * std::pow(x1, t.i) * std::pow(x2, t.j - 1);
-  }
-  EXPECT_NEAR(v.value(x1, x2), value, 1e-13);
-  EXPECT_NEAR(v.gradient(x1, x2)[0], g1, 1e-13);
-  EXPECT_NEAR(v.gradient(x1, x2)[1], g2, 1e-13);
+TEST(MonomialOrder, CountsAndOrdersMonomialsGraded) {
+  const MonomialOrder order(3, 4);
+  EXPECT_EQ(order.size(0), 1);
+  EXPECT_EQ(order.size(2), 6);
+  EXPECT_EQ(order.size(4), 15);  // C(6, 4)
+  // x1², x1x2, x1x3, x2², x2x3, x3²: the order of φ's coefficients.
+  const std::vector<MultiIndex> want = {{2, 0, 0}, {1, 1, 0}, {1, 0, 1},
+                                        {0, 2, 0}, {0, 1, 1}, {0, 0, 2}};
+  EXPECT_EQ(order.monomials(2), want);
+  for (int d = 0; d <= 4; ++d)
+    for (int k = 0; k < order.size(d); ++k) EXPECT_EQ(order.index(order.monomial(d, k)), k);
 }
 
-// The level search's batch form: the same Horner recursion per radius, so the same bits, for
-// every count of radii (whole lanes and a tail).
-TEST(RayPolynomial, BatchValuesAndGradientsEqualTheOneRadiusCalls) {
-  Polynomial2 v(16);
-  for (int d = 0; d <= 16; ++d)
-    for (int i = 0; i <= d; ++i) v.at(i, d - i) = std::sin(1.0 + 3 * i + 7 * d) / (1 + d);
-  const RayPolynomial ray = v.along(2.1, -0.4);
-  for (int n = 1; n <= 19; ++n) {
-    std::vector<double> r(n), value(n), g1(n), g2(n);
-    for (int k = 0; k < n; ++k) r[k] = 0.05 + 0.061 * k;
-    ray.values_and_gradients(n, r.data(), value.data(), g1.data(), g2.data());
-    for (int k = 0; k < n; ++k) {
-      const auto [want, grad] = ray.value_and_gradient(r[k]);
-      EXPECT_EQ(value[k], want) << "n = " << n << ", k = " << k;
-      EXPECT_EQ(g1[k], grad[0]) << "n = " << n << ", k = " << k;
-      EXPECT_EQ(g2[k], grad[1]) << "n = " << n << ", k = " << k;
+TEST(MonomialOrder, RejectsBadSizes) {
+  EXPECT_THROW(MonomialOrder(0, 3), Error);
+  EXPECT_THROW(MonomialOrder(kMaxStates + 1, 3), Error);
+  EXPECT_THROW(MonomialOrder(2, -1), Error);
+  EXPECT_THROW(MonomialOrder(2, 61), Error);
+}
+
+TEST(Polynomial, AgreesWithPolynomial2ForTwoStates) {
+  Polynomial2 p2(5);
+  Polynomial pn(2, 5);
+  for (int i = 0; i <= 5; ++i)
+    for (int j = 0; i + j <= 5; ++j) {
+      const double c = std::sin(1.0 + 3 * i + 7 * j);
+      p2.at(i, j) = c;
+      pn.at({i, j}) = c;
     }
+  constexpr double kRoundoff = 1e-13;  // different summation orders, |terms| ~ 1
+  for (double x1 : {-0.7, 0.1, 0.9})
+    for (double x2 : {-1.1, 0.0, 0.4}) {
+      const auto [v, g] = pn.value_and_gradient(Eigen::Vector2d(x1, x2));
+      EXPECT_NEAR(v, p2.value(x1, x2), kRoundoff);
+      EXPECT_NEAR(g[0], p2.gradient(x1, x2)[0], kRoundoff);
+      EXPECT_NEAR(g[1], p2.gradient(x1, x2)[1], kRoundoff);
+    }
+  const auto t2 = p2.terms();
+  const auto tn = pn.terms();
+  ASSERT_EQ(t2.size(), tn.size());
+  for (size_t k = 0; k < t2.size(); ++k) {
+    EXPECT_EQ(tn[k].alpha, (MultiIndex{t2[k].i, t2[k].j}));
+    EXPECT_EQ(tn[k].value, t2[k].value);
   }
 }
 
-TEST(Polynomial2, TermsAreOrderedByDegreeAndSkipZeros) {
-  Polynomial2 v(2);
-  v.at(0, 2) = 3;
-  v.at(2, 0) = 1;
-  const auto t = v.terms();
-  ASSERT_EQ(t.size(), 2u);
-  EXPECT_EQ(t[0].i, 2);
-  EXPECT_EQ(t[1].j, 2);
+TEST(Polynomial, EvaluatesThreeVariablesAgainstAHandWrittenFormula) {
+  Polynomial p(3, 3);
+  p.at({0, 0, 0}) = 1.5;
+  p.at({1, 0, 2}) = -2.0;  // −2 x1 x3²
+  p.at({0, 2, 0}) = 0.5;   // 0.5 x2²
+  const Eigen::Vector3d x(0.3, -1.2, 0.7);
+  const auto [v, g] = p.value_and_gradient(x);
+  EXPECT_DOUBLE_EQ(v, 1.5 - 2 * 0.3 * 0.49 + 0.5 * 1.44);
+  EXPECT_DOUBLE_EQ(g[0], -2 * 0.49);
+  EXPECT_DOUBLE_EQ(g[1], -1.2);
+  EXPECT_DOUBLE_EQ(g[2], -4 * 0.3 * 0.7);
 }
 
-// A term outside the degree, or a bad degree, is an Error for the caller, never an abort.
-TEST(Polynomial2, MissingTermsAndBadDegreesAreErrors) {
-  Polynomial2 v(3);
-  const Polynomial2& cv = v;
-  test::expect_error([&] { v.at(2, 2) = 1; }, "no term x1^2 x2^2 in a polynomial of degree 3");
-  test::expect_error([&] { (void)cv.at(-1, 0); }, "no term x1^-1 x2^0");
-  test::expect_error([] { Polynomial2 p(-1); }, "degree must be in [0, 1000], got -1");
-  EXPECT_EQ(cv.at(3, 0), 0.0);
+TEST(Polynomial, MissingTermIsAnErrorNotAnAbort) {
+  Polynomial p(3, 2);
+  EXPECT_THROW(p.at({3, 0, 0}), Error);
+  EXPECT_THROW(p.at({1, 0}), Error);
+  EXPECT_THROW(p.at({-1, 1, 0}), Error);
+  EXPECT_THROW(p.value(Eigen::Vector2d(1, 2)), Error);
+  EXPECT_THROW(p.along(Eigen::Vector4d(1, 2, 3, 4)), Error);
+}
+
+TEST(RayPolynomial, AgreesWithTheFullEvaluation) {
+  Polynomial p(3, 4);
+  for (int d = 0; d <= 4; ++d)
+    for (size_t k = 0; k < p.part(d).size(); ++k) p.part(d)[k] = std::cos(1.0 + d + 3.0 * k);
+  const Eigen::Vector3d w(0.3, -0.8, 0.5);
+  const RayPolynomial ray = p.along(w);
+  constexpr double kRoundoff = 1e-13;  // Horner in r against the monomial sum, |terms| ~ 1
+  for (double r : {0.0, 0.4, 1.3}) {
+    const auto [v, g] = p.value_and_gradient(r * w);
+    const auto [vr, gr] = ray.value_and_gradient(r);
+    EXPECT_NEAR(vr, v, kRoundoff);
+    EXPECT_NEAR(ray.value(r), v, kRoundoff);
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(gr[j], g[j], kRoundoff);
+  }
 }
 
 }  // namespace

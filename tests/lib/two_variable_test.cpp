@@ -1,4 +1,4 @@
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 
 #include <gtest/gtest.h>
 
@@ -22,7 +22,7 @@ TEST(TwoVariable, ConversionsCopyEveryCoefficientBitForBit) {
   for (int i = 0; i <= 5; ++i)
     for (int j = 0; i + j <= 5; ++j) p.at(i, j) = (i + 1) * 0.1 - j / 3.0;
   p.at(1, 1) = -0.0;
-  const PolynomialN n = graded(p);
+  const Polynomial n = graded(p);
   ASSERT_EQ(n.dimension(), 2);
   ASSERT_EQ(n.degree(), 5);
   const Polynomial2 back = dense2(n, "test");
@@ -39,7 +39,7 @@ TEST(TwoVariable, ConversionsCopyEveryCoefficientBitForBit) {
 
 TEST(TwoVariable, Dense2NamesItsCallerForAnotherDimension) {
   try {
-    dense2(PolynomialN(3, 2), "critical level");
+    dense2(Polynomial(3, 2), "critical level");
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("critical level"), std::string::npos) << e.what();

@@ -20,7 +20,7 @@
 #include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/certify/certify.h"
 #include "solvers/flow/cct.h"
 #include "solvers/level/critical_level.h"

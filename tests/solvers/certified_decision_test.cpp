@@ -12,7 +12,7 @@
 
 #include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/domain/reference_domain.h"
 #include "solvers/flow/classify.h"

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "lib/gfl/model.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/certify/certify.h"
 #include "solvers/methods/certify_method.h"
 #include "symbolic/model/model_file.h"

@@ -15,7 +15,7 @@
 
 #include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/certify_method.h"
 #include "tests/expect_error.h"
@@ -53,7 +53,7 @@ ModelFile model_file(const std::string& name) {
 }
 
 // certify() of the built-in model's V.
-CertifyResult certify_builtin(const GflModel& model, const PolynomialN& V, double c,
+CertifyResult certify_builtin(const GflModel& model, const Polynomial& V, double c,
                               const CertifyOptions& o) {
   return certify(gfl_scenario(model), V, c, o);
 }
@@ -88,7 +88,7 @@ void expect_named_failures(const CertifyResult& r) {
 
 // Every sample of R = {x ∈ B : V ≤ c} on a fine grid has V̇ < 0 with the model's double
 // dynamics (an independent, sampled necessary condition of the proof), except at the SEP.
-void expect_sampled_decrease(const GflModel& model, const PolynomialN& Vn, double c,
+void expect_sampled_decrease(const GflModel& model, const Polynomial& Vn, double c,
                              const CertifyProof& proof) {
   const Polynomial2 V = dense2(Vn, "test");
   const std::array<double, 4> box = {proof.box[0][0], proof.box[0][1], proof.box[1][0],
@@ -262,7 +262,7 @@ TEST(Certify, AtrmPaperStartFails) {
 
 // A counterexample is a point of R: V ≤ c and V̇ ≥ 0 there with the model's double dynamics
 // too (an independent evaluation), outside N and in B.
-void expect_counterexample(const GflModel& model, const PolynomialN& Vn, const CertifyResult& r) {
+void expect_counterexample(const GflModel& model, const Polynomial& Vn, const CertifyResult& r) {
   const Polynomial2 V = dense2(Vn, "test");
   ASSERT_TRUE(r.c_refuted && r.counterexample);
   const CertifyCounterexample& x = *r.counterexample;
@@ -426,7 +426,7 @@ TEST(Certify, RejectsBadInput) {
 
 // On a grid over B, every sample of R = {x ∈ B : V ≤ c} away from the SEP has V̇ < 0 with the
 // model's double right-hand side (a sampled necessary condition of the proof).
-void expect_sampled_decrease(const ModelFile& model, const PolynomialN& V, double c,
+void expect_sampled_decrease(const ModelFile& model, const Polynomial& V, double c,
                              const CertifyProof& proof) {
   const System& post = model.stage(Stage::kPostFault);
   const Eigen::VectorXd& sep = model.scenario().post_fault_equilibrium();
@@ -462,7 +462,7 @@ void expect_sampled_decrease(const ModelFile& model, const PolynomialN& V, doubl
 }
 
 // At `level` (no search) the proof of V fails, with the failing boxes named.
-void expect_fails_at(const ModelFile& model, const PolynomialN& V, double c_verified,
+void expect_fails_at(const ModelFile& model, const Polynomial& V, double c_verified,
                      double level) {
   CertifyOptions o = fast();
   o.level = level;
@@ -609,7 +609,7 @@ TEST(CertifyModelFile, LocalCertificateHoldsOnItsNeighbourhood) {
 
 TEST(CertifyModelFile, RejectsBadInput) {
   const ModelFile model = model_file("smib");
-  PolynomialN V(2, 2);
+  Polynomial V(2, 2);
   V.at({2, 0}) = 1;
   V.at({0, 2}) = 0.01;
   CertifyOptions o;
@@ -617,9 +617,9 @@ TEST(CertifyModelFile, RejectsBadInput) {
   test::expect_error([&] { certify(model.scenario(), V, 0.5, o); }, "certify: level must be");
   o.level.reset();
   test::expect_error([&] { certify(model.scenario(), V, -1, o); }, "certify: c_verified must be");
-  PolynomialN W(3, 2);
+  Polynomial W(3, 2);
   test::expect_error([&] { certify(model.scenario(), W, 0.5, o); }, "certify: V has 3 variables");
-  PolynomialN indefinite(2, 2);
+  Polynomial indefinite(2, 2);
   indefinite.at({2, 0}) = 1;
   indefinite.at({0, 2}) = -1;
   test::expect_error([&] { certify(model.scenario(), indefinite, 0.5, o); },

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "lib/error.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/domain/trm.h"
 #include "solvers/methods/zubov_lyapunov.h"
 #include "symbolic/dynamics.h"
@@ -257,10 +257,10 @@ Eigen::VectorXd rk4_step(const Field& f, const Eigen::VectorXd& x, double h) {
 
 // Whether V reaches c on the segment [0, p]: sampled, and each sampled local maximum refined
 // by golden section (a ridge of V crosses the segment at a quadratic maximum).
-bool reaches(const PolynomialN& V, const Eigen::VectorXd& p, double c) {
+bool reaches(const Polynomial& V, const Eigen::VectorXd& p, double c) {
   constexpr int kSamples = 1000;
   constexpr double kLevelRoundoff = 1e-12;  // V ~ 1 evaluated in double
-  const RayPolynomialN ray = V.along(p);
+  const RayPolynomial ray = V.along(p);
   std::vector<double> v(kSamples + 1);
   for (int k = 0; k <= kSamples; ++k) {
     v[k] = ray.value(static_cast<double>(k) / kSamples);
@@ -424,7 +424,7 @@ w3 = 0.0
   const CriticalLevelResult r = critical_level(zu.V, f, CriticalLevelOptions::metric_rays());
   ASSERT_TRUE(r.c && r.verified) << r.message;
   const double c = *r.c;
-  const PolynomialN& V = zu.V;
+  const Polynomial& V = zu.V;
   const auto vdot = [&](const Eigen::VectorXd& y) { return V.gradient(y).dot(f(y)); };
   const auto vdot_gradient = [&](const Eigen::VectorXd& y) {
     Eigen::VectorXd g(6);
@@ -484,7 +484,7 @@ w3 = 0.0
 }
 
 TEST(CriticalLevelMetricRays, RejectsInvalidOptions) {
-  PolynomialN v(2, 2);
+  Polynomial v(2, 2);
   v.at({2, 0}) = 1.0;
   v.at({0, 2}) = 1.0;
   const VectorField f = [](const Eigen::VectorXd& x) { return Eigen::VectorXd(-x); };
@@ -510,12 +510,12 @@ TEST(CriticalLevelMetricRays, RejectsInvalidOptions) {
     change(o);
     EXPECT_THROW(critical_level(v, f, o), Error);
   }
-  PolynomialN indefinite(2, 2);
+  Polynomial indefinite(2, 2);
   indefinite.at({2, 0}) = 1.0;
   indefinite.at({0, 2}) = -1.0;
   EXPECT_THROW(critical_level(indefinite, f, CriticalLevelOptions::metric_rays()), Error);
   EXPECT_THROW(critical_level(v, nullptr, CriticalLevelOptions::metric_rays()), Error);
-  EXPECT_THROW(critical_level(PolynomialN(2, 1), f, CriticalLevelOptions::metric_rays()), Error);
+  EXPECT_THROW(critical_level(Polynomial(2, 1), f, CriticalLevelOptions::metric_rays()), Error);
   // V = |x|² for ẋ = −x: V̇ < 0 everywhere, no finite level.
   const CriticalLevelResult none = critical_level(v, f, CriticalLevelOptions::metric_rays());
   EXPECT_FALSE(none.c.has_value());

@@ -10,8 +10,8 @@
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
 #include "lib/gfl/paper_reference.h"
-#include "lib/poly/polynomial.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/polynomial2_internal.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify.h"
 #include "solvers/gfl/ablm.h"
@@ -130,8 +130,8 @@ TEST(Ecct, AblmTrapezoidIsAboutSixtyFivePercentRadical) {
 }
 
 // V = a x1² + b x1 x2 + d x2².
-PolynomialN quadratic_n(double a, double b, double d) {
-  PolynomialN v(2, 2);
+Polynomial quadratic_n(double a, double b, double d) {
+  Polynomial v(2, 2);
   v.at({2, 0}) = a;
   v.at({1, 1}) = b;
   v.at({0, 2}) = d;
@@ -141,7 +141,7 @@ PolynomialN quadratic_n(double a, double b, double d) {
 TEST(Ecct, LevelAtTheCrossingIsC) {
   // The state after clearing at eCCT lies on V = c (the definition of the estimate).
   const ModelFile file = ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
-  const PolynomialN v = quadratic_n(1.0, 0.0, 0.01);
+  const Polynomial v = quadratic_n(1.0, 0.0, 0.01);
   const double c = 0.3;
   const auto t = estimated_cct(file.scenario(), sampled_ecct_region(file.scenario(), v, c));
   ASSERT_TRUE(t);
@@ -153,10 +153,10 @@ TEST(Ecct, LevelAtTheCrossingIsC) {
 TEST(Ecct, RejectsBadInput) {
   const ModelFile file = ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
   const FaultScenario& s = file.scenario();
-  const PolynomialN v = quadratic_n(1.0, 0.0, 0.01);
+  const Polynomial v = quadratic_n(1.0, 0.0, 0.01);
   const EcctRegion region = sampled_ecct_region(s, v, 0.3);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  test::expect_error([&] { sampled_ecct_region(s, PolynomialN(3, 2), 0.3); }, "variables");
+  test::expect_error([&] { sampled_ecct_region(s, Polynomial(3, 2), 0.3); }, "variables");
   test::expect_error([&] { sampled_ecct_region(s, v, nan); }, "critical level");
   test::expect_error([&] { ecct(s, EcctRegion{}); }, "no region");
   test::expect_error([&] { certified_ecct_region(s, v, CertifyResult{}); }, "no certified level");

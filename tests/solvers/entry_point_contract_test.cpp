@@ -12,7 +12,7 @@
 
 #include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "lib/units.h"
 #include "solvers/certify/certify.h"
 #include "solvers/domain/omega_cr.h"
@@ -187,7 +187,7 @@ void rejects_ray_options(const std::string& where,
 }
 
 TEST(EntryPointContract, CriticalLevelSublevelAreaLevelCrossingAndBoundary) {
-  const PolynomialN V = graded(quadratic());
+  const Polynomial V = graded(quadratic());
   const VectorField f = post_fault_field(model());
   rejects_ray_options("critical_level",
                       [&](const CriticalLevelOptions& o) { critical_level(V, f, o); });
@@ -399,7 +399,7 @@ TEST(EntryPointContract, TrmOfAScenarioAndTheRegionArea) {
   rejects("trm: t_max", with([](auto& o, double v) { o.t_max = v; }));
   rejects("trm: ode.max_step", with([](auto& o, double v) { o.ode.max_step = v; }),
           {0.0, -1.0, kNaN, 0.5 * kMinOdeMaxStep});
-  const PolynomialN V = graded(quadratic());
+  const Polynomial V = graded(quadratic());
   const auto area = [&V](const std::function<void(CriticalLevelOptions&, double)>& set) {
     return [&V, set](double v) {
       CriticalLevelOptions o = CriticalLevelOptions::metric_rays();

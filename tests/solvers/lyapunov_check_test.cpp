@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/gfl/ablm.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/zubov.h"

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "lib/units.h"
 #include "solvers/domain/trm.h"
 #include "solvers/flow/classify.h"
@@ -28,7 +28,7 @@ namespace {
 
 // The built-in GFL's region of V at c: x1 = δ − δ_s wrapped with period 2π, x2 = ω, the level
 // search's box domain.
-LyapunovRegion gfl_region(const PolynomialN& V, double c, double sep_delta) {
+LyapunovRegion gfl_region(const Polynomial& V, double c, double sep_delta) {
   return {V,
           c,
           Eigen::Vector2d(sep_delta, 0.0),

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "lib/error.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/flow/ecct.h"
 #include "symbolic/dynamics.h"
 #include "tests/flow_fixtures.h"

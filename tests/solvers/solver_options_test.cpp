@@ -11,7 +11,7 @@
 
 #include "lib/gfl/gfl_system.h"
 #include "lib/gfl/params.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "solvers/certify/certify_options.h"
 #include "solvers/domain/omega_cr.h"
 #include "solvers/domain/reference_domain.h"

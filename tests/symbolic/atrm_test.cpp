@@ -54,10 +54,10 @@ TEST(AtrmLayout, CountsCoefficientsOfDegreesTwoToN) {
   EXPECT_EQ(layout.dimension(), 3 + 4 + 5);
   EXPECT_EQ(index2(layout, 3, 0), 3);
   EXPECT_EQ(index2(layout, 4, 4), 11);
-  PolynomialN V(2, 4);
+  Polynomial V(2, 4);
   V.at({2, 0}) = 1.5;
   V.at({1, 3}) = -2;
-  const PolynomialN back = layout.unpack(layout.pack(V));
+  const Polynomial back = layout.unpack(layout.pack(V));
   EXPECT_EQ(back.at({2, 0}), 1.5);
   EXPECT_EQ(back.at({1, 3}), -2);
 }
@@ -123,7 +123,7 @@ TEST(AtrmSolution, AgreesWithTheMatrixExponential) {
     const TaylorSystem system = gfl(N - 1);
     const AtrmMatrix b = atrm_matrix_exact(system, N);
     const Eigen::MatrixXd A = system.linear_part();
-    const PolynomialN V0 = quadratic_lyapunov(A, Eigen::Matrix2d::Identity());
+    const Polynomial V0 = quadratic_lyapunov(A, Eigen::Matrix2d::Identity());
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(-0.1, 0.1);
     // Higher terms of natural size: O(0.1) of V0 at |x1| ~ 1, |x2| ~ s (the balancing scale).
@@ -179,7 +179,7 @@ TEST(QuadraticLyapunov, SolvesTheLyapunovEquation) {
   EXPECT_GT(P.determinant(), 0);
   EXPECT_THROW(quadratic_lyapunov(-A, Eigen::Matrix2d::Identity()), Error);
   const Eigen::MatrixXd A3 = lpf().taylor({1}).linear_part();
-  const PolynomialN V3 = quadratic_lyapunov(A3, Eigen::MatrixXd::Identity(3, 3));
+  const Polynomial V3 = quadratic_lyapunov(A3, Eigen::MatrixXd::Identity(3, 3));
   const Eigen::MatrixXd P3 = quadratic_form(3, V3.part(2));
   EXPECT_LT((A3.transpose() * P3 + P3 * A3 + Eigen::MatrixXd::Identity(3, 3)).norm(),
             1e-9 * P3.norm());

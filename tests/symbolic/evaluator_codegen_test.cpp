@@ -25,7 +25,7 @@
 #include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
-#include "lib/poly/two_variable.h"
+#include "lib/poly/two_variable_internal.h"
 #include "lib/units.h"
 #include "lib/version.h"
 #include "solvers/level/critical_level.h"
@@ -52,7 +52,7 @@ constexpr int kStates = 1500;
 // Exact text on a tiny polynomial: V = 0.5 x1² − 0.1 x1 x2 + 3 x2², c = 1.5, δ_s = 0.75.
 
 EvaluatorSpec tiny_spec() {
-  PolynomialN V(2, 2);
+  Polynomial V(2, 2);
   V.at({2, 0}) = 0.5;
   V.at({1, 1}) = -0.1;
   V.at({0, 2}) = 3.0;
@@ -197,7 +197,7 @@ struct Zubov16 {
     ZubovOptions zo;
     zo.degree = 16;
     const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
-    const PolynomialN V = zubov(system, zo).V;
+    const Polynomial V = zubov(system, zo).V;
     const CriticalLevelResult level = critical_level(V, post_fault_field(model));
     LYAPKIT_ASSERT(level.c.has_value());
     spec = gfl_evaluator_spec(V, *level.c, model.sep_delta());
@@ -722,7 +722,7 @@ TEST(EvaluatorCodegen, IncludeGuardIsUniquePerNameLanguageAndPrecision) {
 // A tiny 3-state V = x1² + x2² + x3² + x1 x2 x3 (δ periodic, 2π) about (0.5, 0, 0).
 EvaluatorSpec tiny_three_state() {
   EvaluatorSpec spec;
-  spec.V = PolynomialN(3, 3);
+  spec.V = Polynomial(3, 3);
   spec.V.at({2, 0, 0}) = 1.0;
   spec.V.at({0, 2, 0}) = 1.0;
   spec.V.at({0, 0, 2}) = 1.0;
@@ -830,7 +830,7 @@ TEST(EvaluatorCodegen, RefusesThreeStateSpecsThatDoNotMatch) {
   EXPECT_THROW(generate_evaluator(spec, {}), Error);
   // Two states with the second not 0 at the SEP: the 2-argument header cannot take it.
   EvaluatorSpec two;
-  two.V = PolynomialN(2, 2);
+  two.V = Polynomial(2, 2);
   two.V.at({2, 0}) = 1.0;
   two.V.at({0, 2}) = 1.0;
   two.level = 0.5;
@@ -872,7 +872,7 @@ TEST(EvaluatorCodegen, ModelTextInTheBannerCannotInjectCode) {
   three.inputs = {{"model file", "/tmp/m*/ int input_injected; /*.toml\\"}};
   three.parameters = {{"k */ int key_injected; /*", "1 */ int value_injected; /*"}};
   EvaluatorSpec two = three;
-  two.V = PolynomialN(2, 2);
+  two.V = Polynomial(2, 2);
   two.V.at({2, 0}) = 1.0;
   two.V.at({0, 2}) = 1.0;
   two.equilibrium = Eigen::Vector2d(0.5, 0.0);

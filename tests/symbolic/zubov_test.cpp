@@ -99,7 +99,7 @@ struct ResidualCase {
   TaylorSystem (*system)(int order);  // called with order M − 1
   int degree;
   std::vector<double> q;
-  std::vector<PolynomialN::Term> phi_higher;
+  std::vector<Polynomial::Term> phi_higher;
   std::vector<ZubovForm> forms;
   GiNaC::ex (*phi)(const GiNaC::symbol& x1, const GiNaC::symbol& x2);
 };
@@ -215,7 +215,7 @@ TEST(Zubov, ExactCoefficientsEqualGinacLinearSolves) {
     TaylorSystem system;
     int degree;
     std::vector<double> q;
-    std::vector<PolynomialN::Term> phi_higher;
+    std::vector<Polynomial::Term> phi_higher;
     GiNaC::ex phi;
   };
   const std::vector<Case> cases = {
@@ -258,7 +258,7 @@ TEST(Zubov, ExactCoefficientsEqualGinacLinearSolves) {
 // Largest coefficient-wise difference of a and b, each degree relative to the largest |coefficient|
 // of that degree in a: a coefficient far below the others of its degree carries the cancellation
 // error of its neighbours.
-double max_relative_difference(const PolynomialN& a, const PolynomialN& b) {
+double max_relative_difference(const Polynomial& a, const Polynomial& b) {
   double worst = 0.0;
   for (int d = 2; d <= a.degree(); ++d) {
     double scale = 0.0;
@@ -296,7 +296,7 @@ TEST(Zubov, DegreeTwoSolvesTheLyapunovEquation) {
     options.degree = 2;
     options.q = {1.0, 0.4, 0.05};
     options.arithmetic = Arithmetic::kDouble;
-    const PolynomialN v = zubov(system, options).V;
+    const Polynomial v = zubov(system, options).V;
     const Eigen::Matrix2d a = system.linear_part();
     Eigen::Matrix2d q;
     q << 1.0, 0.2, 0.2, 0.05;
@@ -388,7 +388,7 @@ TEST(Zubov, TwoStateKernelEqualsTheSparseEliminationOfADecoupledThirdState) {
       const ZubovResult want_d = zubov(van_der_pol(degree - 1), two);
       const ZubovResult got_d = zubov(three.taylor({degree - 1}), n);
       EXPECT_EQ(got_d.status, want_d.status);
-      PolynomialN got_2(2, degree);
+      Polynomial got_2(2, degree);
       for (const auto& t : got_d.V.terms())
         if (t.alpha[2] == 0) got_2.at({t.alpha[0], t.alpha[1]}) = t.value;
       EXPECT_LT(max_relative_difference(want_d.V, got_2), kDoubleAgreement) << "degree " << degree;
