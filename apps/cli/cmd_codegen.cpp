@@ -36,8 +36,7 @@ namespace lyapkit::cli {
 
 namespace {
 
-struct CodegenCommand {
-  CommonOptions common;
+struct CodegenCommand : ModelCommand {
   std::string method;
   int degree = 16;
   std::vector<double> phi = {1.0, 0.0, 0.05};
@@ -54,7 +53,6 @@ struct CodegenCommand {
   std::optional<double> margin;
   std::vector<int> degrees;
   std::vector<std::string> given;  // the method options given on the command line
-  std::optional<std::string> model;
   bool phi_given = false;
 };
 
@@ -183,14 +181,6 @@ void check_output(const CodegenCommand& cmd) {
   refuse_json_on_stdout("codegen", cmd.common.json, cmd.out, "header");
 }
 
-// Where and how the header is written, and the proof to reuse.
-struct Output {
-  CodegenOptions options;
-  bool to_stdout;                           // --out names stdout (decided before writing)
-  std::optional<StoredCertificate> stored;  // --certificate, read and checked before V is built
-  Stopwatch clock;
-};
-
 // The header's certified level: the stored proof's (--certificate) or a new proof's; null with
 // --uncertified. `Model`: GflModel or ModelFile.
 template <class Model>
@@ -201,75 +191,82 @@ nlohmann::json certified_level(const Model& model, EvaluatorSpec& spec, const Co
   return nullptr;
 }
 
-// Writes the header to --out, or prints it when --out is stdout (not through a temporary file:
-// that would replace the /dev/stdout link).
-void write_header(const CodegenCommand& cmd, const EvaluatorSpec& spec, const Output& output) {
-  if (output.to_stdout)
-    fmt::print("{}", generate_evaluator(spec, output.options));
-  else
-    write_evaluator(cmd.out, spec, output.options);
-}
-
-// Writes the header, then prints its --json object (both models' fields and the model's
-// `fields`) or, unless the header went to stdout, the line "wrote OUT (LANG PRECISION, ABOUT)".
-void finish(const CodegenCommand& cmd, const EvaluatorSpec& spec, const Output& output,
-            const nlohmann::json& c_certified, const nlohmann::json& fields,
-            const std::string& about) {
-  write_header(cmd, spec, output);
-  if (cmd.common.json) {
-    nlohmann::json j = {{"out", cmd.out},
-                        {"name", cmd.name},
-                        {"method", cmd.method},
-                        {"lang", cmd.lang},
-                        {"precision", cmd.precision},
-                        {"degree", spec.V.degree()},
-                        {"critical_level", spec.level},
-                        {"certified_level", c_certified},
-                        {"decision", cmd.uncertified ? "sampled" : "certified"},
-                        {"seconds", output.clock.seconds()}};
-    j.update(fields);
-    return print_json(j);
-  }
-  if (!output.to_stdout)
-    fmt::print("wrote {} ({} {}, {})\n", cmd.out, cmd.lang == "c" ? "C99" : "C++17", cmd.precision,
-               about);
-}
+// The header to write: its spec with the certified region, the certified level (null with
+// --uncertified), the model's --json fields and the end of the "wrote" line.
+struct Header {
+  EvaluatorSpec spec;
+  nlohmann::json c_certified, fields;
+  std::string about;
+};
 
 // `--model`: the header of Zubov's V^(M) of a model file (n <= 3 states unless --uncertified).
-void run_model(const CodegenCommand& cmd, const Output& output) {
+Header model_header(const CodegenCommand& cmd, const std::optional<StoredCertificate>& stored) {
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
   if (!cmd.uncertified && model.dimension() > kMaxCertifyStates)  // before V is built
     throw Error(fmt::format(
         "codegen: model {} has {} states; the interval proof covers n <= {}, so there is no "
         "certified header (--uncertified writes the sampled one, not proved)",
         model.name(), model.dimension(), kMaxCertifyStates));
-  EvaluatorSpec spec = model_spec(model, cmd);
-  spec.name = cmd.name;
-  const nlohmann::json c_certified = certified_level(model, spec, cmd, output.stored);
-  const Eigen::VectorXd& sep = spec.equilibrium;
-  finish(cmd, spec, output, c_certified,
-         {{"model", model.name()},
-          {"states", model.dimension()},
-          {"equilibrium", std::vector<double>(sep.data(), sep.data() + sep.size())}},
-         fmt::format("zubov V^({}) of model {} ({} states), {}", spec.V.degree(), model.name(),
-                     model.dimension(), region_text(spec.level, c_certified, cmd.name)));
+  Header h{model_spec(model, cmd), {}, {}, {}};
+  h.spec.name = cmd.name;
+  h.c_certified = certified_level(model, h.spec, cmd, stored);
+  const Eigen::VectorXd& sep = h.spec.equilibrium;
+  h.fields = {{"model", model.name()},
+              {"states", model.dimension()},
+              {"equilibrium", std::vector<double>(sep.data(), sep.data() + sep.size())}};
+  h.about = fmt::format("zubov V^({}) of model {} ({} states), {}", h.spec.V.degree(), model.name(),
+                        model.dimension(), region_text(h.spec.level, h.c_certified, cmd.name));
+  return h;
 }
 
 // The built-in GFL's header of Zubov's V^(M) or ATRM's best sampled expansion.
-void run_builtin(const CodegenCommand& cmd, const Params& params, const Output& output) {
+Header builtin_header(const CodegenCommand& cmd, const Params& params,
+                      const std::optional<StoredCertificate>& stored) {
   const GflModel model(params);
-  EvaluatorSpec spec = cmd.method == "zubov" ? zubov_spec(model, cmd) : atrm_spec(model, cmd);
-  spec.name = cmd.name;
-  if (cmd.no_wrap) spec.states[0].period.reset();
-  const bool wrap = spec.states[0].period.has_value();
-  const double sep_delta = spec.equilibrium[0];
-  const nlohmann::json c_certified = certified_level(model, spec, cmd, output.stored);
-  finish(cmd, spec, output, c_certified, {{"wrap", wrap}, {"sep_delta", sep_delta}},
-         fmt::format("{} V^({}), {}, delta_s = {:.6f} rad{}", cmd.method, spec.V.degree(),
-                     region_text(spec.level, c_certified, cmd.name), sep_delta,
-                     wrap ? "" : ", no wrap"));
+  Header h{cmd.method == "zubov" ? zubov_spec(model, cmd) : atrm_spec(model, cmd), {}, {}, {}};
+  h.spec.name = cmd.name;
+  if (cmd.no_wrap) h.spec.states[0].period.reset();
+  const bool wrap = h.spec.states[0].period.has_value();
+  const double sep_delta = h.spec.equilibrium[0];
+  h.c_certified = certified_level(model, h.spec, cmd, stored);
+  h.fields = {{"wrap", wrap}, {"sep_delta", sep_delta}};
+  h.about = fmt::format("{} V^({}), {}, delta_s = {:.6f} rad{}", cmd.method, h.spec.V.degree(),
+                        region_text(h.spec.level, h.c_certified, cmd.name), sep_delta,
+                        wrap ? "" : ", no wrap");
+  return h;
 }
 
+// Writes the header to --out, or prints it when --out is stdout (not through a temporary file:
+// that would replace the /dev/stdout link), then prints its --json object (both models' fields
+// and the model's) or, unless the header went to stdout, "wrote OUT (LANG PRECISION, ABOUT)".
+void print(const CodegenCommand& cmd, const CodegenOptions& options, const Header& h,
+           const Stopwatch& clock) {
+  const bool to_stdout = names_stdout(cmd.out);
+  if (to_stdout)
+    fmt::print("{}", generate_evaluator(h.spec, options));
+  else
+    write_evaluator(cmd.out, h.spec, options);
+  if (cmd.common.json) {
+    nlohmann::json j = {{"out", cmd.out},
+                        {"name", cmd.name},
+                        {"method", cmd.method},
+                        {"lang", cmd.lang},
+                        {"precision", cmd.precision},
+                        {"degree", h.spec.V.degree()},
+                        {"critical_level", h.spec.level},
+                        {"certified_level", h.c_certified},
+                        {"decision", cmd.uncertified ? "sampled" : "certified"},
+                        {"seconds", clock.seconds()}};
+    j.update(h.fields);
+    return print_json(j);
+  }
+  if (!to_stdout)
+    fmt::print("wrote {} ({} {}, {})\n", cmd.out, cmd.lang == "c" ? "C99" : "C++17", cmd.precision,
+               h.about);
+}
+
+// Parse (the checks in the order the user meets them, the stored proof read and checked before
+// V is built) → call → print.
 void run(const CodegenCommand& cmd) {
   const bool builtin = is_builtin_gfl(cmd.model);
   if (!builtin) refuse_gfl_only_options("codegen", cmd.given, kGflOnlyOptions, *cmd.model);
@@ -277,25 +274,23 @@ void run(const CodegenCommand& cmd) {
   check_command(cmd, builtin);
   const CodegenOptions options = generator_options(cmd);
   check_output(cmd);
-  const Output output{options, names_stdout(cmd.out),
-                      cmd.certificate.empty() ? std::nullopt
-                                              : std::optional(read_certificate(
-                                                    cmd.certificate, "codegen --certificate")),
-                      Stopwatch{}};
-  if (builtin)
-    run_builtin(cmd, params, output);
-  else
-    run_model(cmd, output);
+  const std::optional<StoredCertificate> stored =
+      cmd.certificate.empty()
+          ? std::nullopt
+          : std::optional(read_certificate(cmd.certificate, "codegen --certificate"));
+  const Stopwatch clock;
+  print(cmd, options, builtin ? builtin_header(cmd, params, stored) : model_header(cmd, stored),
+        clock);
 }
 
 }  // namespace
 
 void register_codegen(CLI::App& app) {
-  auto* command = app.add_subcommand(
-      "codegen",
-      "Self-contained C99/C++17 evaluator header of V, its gradient and its certified region");
   auto cmd = std::make_shared<CodegenCommand>();
-  add_common_options(*command, cmd->common);
+  CLI::App* command = add_model_command(
+      app, "codegen",
+      "Self-contained C99/C++17 evaluator header of V, its gradient and its certified region",
+      *cmd);
   command->add_option("--method", cmd->method, "zubov or atrm")->required();
   add_integer_option(*command, "--degree", cmd->degree,
                      "Zubov truncation degree M (2..40; default 16; with --model the certify "
@@ -319,7 +314,6 @@ void register_codegen(CLI::App& app) {
                    "horner (nested Horner) or horner2 (second-order Horner, faster)")
       ->capture_default_str();
   command->add_flag("--no-wrap", cmd->no_wrap, "Do not wrap delta - delta_s to (-pi, pi]");
-  add_model_option(*command, cmd->model);
   command->add_flag("--uncertified", cmd->uncertified,
                     "Skip the interval proof: only the sampled test NAME_is_inside_sampled, not "
                     "proved (the default header's NAME_is_inside is the certified region)");

@@ -221,72 +221,6 @@ std::string banner_comment(const std::string& body) {
          " */\n";
 }
 
-// The 2-argument header's parameters "double delta, double omega".
-std::string params2(const CFamilyPrinter& pr) {
-  return fmt::format("{0} delta, {0} omega", pr.real());
-}
-
-// The 2-argument header's banner: x1 = δ − δ_s (wrapped to (−π, π] when the first state is
-// periodic), x2 = ω.
-std::string banner2(const EvaluatorSpec& spec, const CodegenOptions& options,
-                    const CFamilyPrinter& pr, const EvaluatorRange& range) {
-  const bool wrap = spec.states[0].period.has_value();
-  std::string b;
-  const std::string of =
-      spec.model ? fmt::format("model {}\n *   ({})", spec.model->name, spec.model->description)
-                 : "the GFL converter's PLL";
-  // The units of the two states in the rows below.
-  const auto unit = [&](int i, const char* gfl) {
-    if (!spec.model) return std::string(" ") + gfl;
-    const std::string& u = spec.states[static_cast<size_t>(i)].unit;
-    return u.empty() ? u : " " + u;
-  };
-  const std::string inputs =
-      spec.model ? fmt::format("the model's states: delta = {}, omega = {}",
-                               state_text(spec.states[0]), state_text(spec.states[1]))
-                 : "absolute PLL coordinates: delta in rad, omega in rad/s";
-  b += fmt::format(
-      " * Lyapunov function V of {of} ({} V, {} {}), SPEC §7.\n"
-      " *   {n}_value(delta, omega)         V\n"
-      " *   {n}_gradient(delta, omega, g)   g = (dV/d delta, dV/d omega)\n"
-      " *   {n}_value_gradient(...)         both, sharing the Horner rows\n"
-      " *   {n}_value_batch(n, delta, omega, value)               V of n states (arrays)\n"
-      " *   {n}_gradient_batch(n, delta, omega, g_delta, g_omega) their gradients\n"
-      "{inside}"
-      " *   {n}_in_range(delta, omega)      finite and within the ranges below\n"
-      " * Inputs are {inputs}; V is a polynomial\n"
-      " * in x1 = delta - {n}_sep_delta{} and x2 = omega ({}).\n"
-      " * {n}{decision} is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
-      " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n{warning}",
-      spec.method, pr.language_name(), pr.real(),
-      wrap         ? " wrapped to (-pi, pi]"
-      : spec.model ? " (not wrapped)"
-                   : " (not wrapped: --no-wrap)",
-      options.scheme == EvaluationScheme::kHorner ? "nested Horner" : "nested second-order Horner",
-      fmt::arg("n", spec.name), fmt::arg("of", of), fmt::arg("inputs", inputs),
-      fmt::arg("inside", decision_rows(spec, "delta, omega", 29)),
-      fmt::arg("decision", decision_suffix(spec.certified)),
-      fmt::arg("warning", sampled_warning(spec.certified, spec.name)));
-  std::vector<std::pair<std::string, std::string>> rows = {
-      {"method", spec.method}, {"degree", std::to_string(spec.V.degree())}};
-  if (spec.model) rows.insert(rows.begin(), {"model", spec.model->name});
-  rows.insert(rows.end(), spec.inputs.begin(), spec.inputs.end());
-  rows.emplace_back("critical level", fmt::format("{}", spec.level));
-  rows.emplace_back("sep delta", fmt::format("{}{}", spec.equilibrium[0], unit(0, "rad")));
-  rows.emplace_back("wrap", wrap ? "yes" : "no");
-  rows.emplace_back(
-      "delta range",
-      wrap ? fmt::format("|delta - sep delta| < 2^{} = {}{u} (wrap error <= {:.2g}{u})",
-                         range.exponents[0], range.bounds[0], range.wrap_error,
-                         fmt::arg("u", unit(0, "rad")))
-           : fmt::format("|delta - sep delta| < 2^{} = {}{}", range.exponents[0], range.bounds[0],
-                         unit(0, "rad")));
-  rows.emplace_back("omega range", fmt::format("|omega| < 2^{} = {}{}", range.exponents[1],
-                                               range.bounds[1], unit(1, "rad/s")));
-  rows.emplace_back("language", fmt::format("{}, {}", pr.language_name(), pr.real()));
-  return banner_comment(b + banner_table(rows, spec.parameters));
-}
-
 // Unique per name (case kept), language and precision: a C and a C++ header, or abc and ABC,
 // can be included together.
 std::string include_guard(const std::string& name, const CodegenOptions& options) {
@@ -313,69 +247,6 @@ std::string exponent_function(const CFamilyPrinter& pr, const std::string& n) {
 void require_finite(double v, const char* what) {
   if (!std::isfinite(v)) throw Error(fmt::format("codegen: {} must be finite, got {}", what, v));
 }
-
-}  // namespace
-
-void add_parameters(EvaluatorSpec& spec, const Params& params) {
-  for (const auto& info : param_table())
-    spec.parameters.emplace_back(info.key, fmt::format("{} {}", params.*(info.member), info.unit));
-}
-
-bool is_c_identifier(const std::string& name) {
-  // The keywords of C11 and C++20 (and C23's typeof).
-  static const std::set<std::string> keywords = [] {
-    std::istringstream in(
-        "auto break case char const continue default do double else enum extern float for goto if "
-        "inline int long register restrict return short signed sizeof static struct switch "
-        "typedef union unsigned void volatile while _Bool _Complex _Imaginary alignas alignof and "
-        "and_eq asm bitand bitor bool catch char16_t char32_t class compl constexpr const_cast "
-        "decltype delete dynamic_cast explicit export false friend mutable namespace new noexcept "
-        "not not_eq nullptr operator or or_eq private protected public reinterpret_cast "
-        "static_assert static_cast template this thread_local throw true try typeid typename "
-        "using virtual wchar_t xor xor_eq char8_t concept consteval constinit co_await co_return "
-        "co_yield requires typeof typeof_unqual");
-    std::set<std::string> words;
-    for (std::string word; in >> word;) words.insert(word);
-    return words;
-  }();
-  if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0]))) return false;
-  for (char ch : name)
-    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_') ||
-        static_cast<unsigned char>(ch) > 127)
-      return false;
-  return keywords.count(name) == 0;
-}
-
-void validate_evaluator_name(const std::string& name) {
-  const auto refuse = [&](const char* why) {
-    throw Error(fmt::format("codegen: name must be a C/C++ identifier prefix, got '{}': {}",
-                            message_text(name), why));  // one line, however the name is made
-  };
-  if (name.empty()) refuse("it is empty");
-  if (!is_c_identifier(name)) {
-    const bool word = std::all_of(name.begin(), name.end(), [](char ch) {
-      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
-    });
-    refuse(word && !std::isdigit(static_cast<unsigned char>(name[0]))
-               ? "it is a C/C++ keyword"
-               : "use letters, digits and '_' (ASCII), not starting with a digit");
-  }
-  if (name[0] == '_') refuse("a leading underscore is reserved to the implementation");
-  if (name.find("__") != std::string::npos) refuse("a double underscore is reserved");
-  if (name.back() == '_') refuse("a trailing underscore makes NAME__value (reserved)");
-}
-
-EvaluatorSpec gfl_evaluator_spec(const Polynomial& V, double level, double sep_delta) {
-  EvaluatorSpec spec;
-  spec.V = V;
-  spec.level = level;
-  spec.equilibrium = Eigen::Vector2d(sep_delta, 0.0);
-  spec.states = {{"delta", "rad", 2 * kPi}, {"omega", "rad/s", std::nullopt}};
-  spec.domain = box_domain(kLevelDeltaMax, kLevelOmegaMax);
-  return spec;
-}
-
-namespace {
 
 // True when log2 of the largest term of V and of its gradient (α_i·c) at |y_i| < 2^e_i, plus
 // log2 of the number of terms (a bound on log2 of every partial sum the header computes), is at
@@ -444,29 +315,6 @@ std::string certified_constants(const CertifiedRegionSpec& r, size_t dim, const 
     out += fmt::format("{}{}{}", b % 16 == 0 ? "\n  " : " ", v, b + 1 < bytes ? "," : "");
   }
   return out + "\n};\n";
-}
-
-// NAME_is_inside_certified: the cell of B (a bit of NAME_certified_cells), then V ≤ c.
-std::string certified_region2(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
-  const std::string& n = spec.name;
-  const std::string real = pr.real();
-  std::string out =
-      certified_constants(*spec.certified, 2, n,
-                          {n + "_certified_x1_min", n + "_certified_omega_min"}, "(x1, omega)", pr);
-  out += "\n/* Inside the certified region: every state here settles on the SEP (a proof). */\n";
-  out += pr.function_head(pr.bool_type(), n + "_is_inside_certified", params2(pr)) + " {\n";
-  out += fmt::format(
-      "  {0} u, w;\n"
-      "  int k;\n"
-      "  if (!{1}_in_range(delta, omega)) return 0;\n"
-      "  u = ({1}_x1(delta) - {1}_certified_x1_min) / {1}_certified_h1;\n"
-      "  w = (omega - {1}_certified_omega_min) / {1}_certified_h2;\n"
-      "  if (!(u >= 0 && u < {1}_certified_n1 && w >= 0 && w < {1}_certified_n2)) return 0;\n"
-      "  k = (int)u * {1}_certified_n2 + (int)w;\n"
-      "  if (!(({1}_certified_cells[k / 8] >> (k % 8)) & 1)) return 0;\n"
-      "  return {1}_value(delta, omega) <= {1}_certified_level;\n}}\n",
-      real, n);
-  return out;
 }
 
 // The segment test's constants and helper, before the function that uses them: the domain D
@@ -574,121 +422,6 @@ void require_segment_test(const Polynomial& V) {
           total_degree(t.alpha), t.value));
 }
 
-// NAME_is_inside: LyapunovRegion::contains (lib/lyapunov_region.h) operation for operation, so
-// the same decisions in double: the domain, the degree-m parts v[m] = V_m(y) from the powers of
-// x1 and x2 (the terms in the library's order), then segment_verdict's Bernstein test.
-std::string sampled_region2(const EvaluatorSpec& spec, const Polynomial2& V,
-                            const CFamilyPrinter& pr) {
-  const std::string& n = spec.name;
-  const std::string real = pr.real();
-  const int m = V.degree();
-  std::string out = segment_helpers(pr, n, m, spec.domain);
-  out += segment_comment(n, "y = (x1, omega)");
-  out += pr.function_head(pr.bool_type(), n + "_is_inside_sampled", params2(pr));
-  out += fmt::format(
-      " {{\n"
-      "  {0} p1[{2}], p2[{2}], v[{2}], y[2], r;\n"
-      "{4}"
-      "  int i, k;\n"
-      "  if (!{1}_in_range(delta, omega)) return 0;\n"
-      "  y[0] = {1}_x1(delta);\n"
-      "  y[1] = omega;\n"
-      "  r = 0;\n"
-      "  for (i = 0; i < 2; ++i)\n"
-      "    for (k = 0; k < 2; ++k) r += {1}_domain[i*2 + k]*y[i]*y[k];\n"
-      "  if (!(r <= 1)) return 0;\n"
-      "  if (y[0] == 0 && y[1] == 0) return 1;\n"
-      "  p1[1] = y[0];\n"
-      "  p2[1] = y[1];\n"
-      "  for (k = 2; k <= {3}; ++k) {{\n"
-      "    p1[k] = p1[k - 1]*p1[1];\n"
-      "    p2[k] = p2[k - 1]*p2[1];\n"
-      "  }}\n"
-      "  for (k = 0; k <= {3}; ++k) v[k] = 0;\n",
-      real, n, m + 1, m, segment_locals(pr, m));
-  for (int i = 0; i <= m; ++i)  // RayPolynomial2's loops: each v[i + j] sums in ascending i
-    for (int j = 0; i + j <= m; ++j) {
-      const double c = V.at(i, j);
-      if (c == 0.0) continue;
-      // c·x1^i·x2^j as the library rounds it, (c·x1^i)·x2^j, with its exact factors 1 left out.
-      std::string term = pr.literal(c);
-      if (i > 0) term += fmt::format("*p1[{}]", i);
-      if (j > 0) term += fmt::format("*p2[{}]", j);
-      out += fmt::format("  v[{}] += {};\n", i + j, term);
-    }
-  return out + segment_statements(n, m);
-}
-
-// The 2-argument header's constants after NAME_critical_level and its functions up to the
-// decision (a validated spec of 2 states, V = dense2(spec.V)).
-std::string functions2(const EvaluatorSpec& spec, const Polynomial2& V,
-                       const CodegenOptions& options, const CFamilyPrinter& pr,
-                       const EvaluatorRange& range) {
-  const std::string& n = spec.name;
-  const std::string real = pr.real();
-  const bool is_double = options.precision == CodegenPrecision::kDouble;
-  const bool wrap = spec.states[0].period.has_value();
-  std::string out = pr.real_constant(n + "_sep_delta", spec.equilibrium[0]);
-  out += pr.int_constant(n + "_degree", V.degree());
-  out += pr.real_constant(n + "_delta_range", range.bounds[0]);
-  out += pr.real_constant(n + "_omega_range", range.bounds[1]);
-
-  const int bias = is_double ? 1023 : 127;
-  out += exponent_function(pr, n);
-  out += fmt::format(
-      "\n/* 1 when delta and omega are finite, |delta - {0}_sep_delta| < {0}_delta_range and\n"
-      " * |omega| < {0}_omega_range (read from the exponent bits: holds under -ffast-math). */\n",
-      n);
-  out += pr.function_head(pr.bool_type(), n + "_in_range", params2(pr)) + " {\n";
-  out += fmt::format(
-      "  return {0}_exponent(delta) < {1} && {0}_exponent(delta - {0}_sep_delta) < {2} &&\n"
-      "         {0}_exponent(omega) < {3};\n}}\n",
-      n, 2 * bias + 1, bias + range.exponents[0], bias + range.exponents[1]);
-
-  // x1 = δ − δ_s, wrapped to (−π, π] (the same operations as shifted_coordinate).
-  out += fmt::format("\n/* x1 = delta - delta_s{}. */\n",
-                     wrap ? ", wrapped to (-pi, pi]" : " (not wrapped)");
-  out += pr.function_head(real, n + "_x1", real + " delta") + " {\n";
-  if (wrap) {
-    out += fmt::format("  {} x1 = delta - {}_sep_delta;\n", real, n);
-    out += wrap_statement(pr, "x1", 2 * kPi) + "  return x1;\n}\n";
-  } else {
-    out += fmt::format("  return delta - {}_sep_delta;\n}}\n", n);
-  }
-
-  const Rows rows = print_rows(V, pr);
-  const std::string args = params2(pr);
-
-  out += "\n/* V(delta, omega) = sum_i x1^i p_i(x2). */\n";
-  out += pr.function_head(real, n + "_value", args) + " {\n";
-  out += v_statements(pr, options.scheme, rows, {"return "}).finish(n) + "}\n";
-
-  out += "\n/* Returns V and sets g = (dV/d delta, dV/d omega); p_i shared by V and dV/dx1. */\n";
-  out += pr.function_head(real, n + "_value_gradient", args + ", " + real + " g[2]") + " {\n";
-  out +=
-      v_statements(pr, options.scheme, rows, {"return ", "g[0] = ", "g[1] = "}).finish(n) + "}\n";
-
-  out += "\n/* g = (dV/d delta, dV/d omega). */\n";
-  out += pr.function_head("void", n + "_gradient", args + ", " + real + " g[2]") + " {\n";
-  out += fmt::format("  (void){}_value_gradient(delta, omega, g);\n}}\n", n);
-
-  // The batch forms: the same statements per state, so the same numbers as a call each.
-  out += fmt::format(
-      "\n/* value[i] = {0}_value(delta[i], omega[i]) for i < n (the same numbers but under\n"
-      " * -ffast-math), in a loop that gcc -O3 vectorises: x1 of {1} states, then V over them. "
-      "*/\n",
-      n, kBatchBlock);
-  out += batch_function(pr, n, "value", real + "* value",
-                        v_statements(pr, options.scheme, rows, {"value[b + k] = "}));
-  out += fmt::format(
-      "\n/* (g_delta[i], g_omega[i]) = {}_gradient(delta[i], omega[i]) for i < n, likewise. */\n",
-      n);
-  out += batch_function(
-      pr, n, "gradient", fmt::format("{0}* g_delta, {0}* g_omega", real),
-      v_statements(pr, options.scheme, rows, {"", "g_delta[b + k] = ", "g_omega[b + k] = "}));
-  return out;
-}
-
 using Monomials = std::vector<Polynomial::Term>;
 
 // ∂p/∂x_i of the monomials.
@@ -747,107 +480,173 @@ bool in_certified_cell(const CertifiedRegionSpec& r, const double* y, size_t dim
   return r.cells[k] != 0;
 }
 
-// The n-state header's parameter "const double x[n]".
-std::string params_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
-  return fmt::format("const {} x[{}]", pr.real(), spec.V.dimension());
+// The header's parameters: "double delta, double omega" (2 states) or "const double x[n]".
+std::string params(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+  const int dim = spec.V.dimension();
+  if (dim == 2) return fmt::format("{0} delta, {0} omega", pr.real());
+  return fmt::format("const {} x[{}]", pr.real(), dim);
 }
 
-// The n-state header's banner.
-std::string banner_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
-                     const EvaluatorRange& range) {
-  const std::string& n = spec.name;
-  const std::string real = pr.real();
+// The arguments that pass the parameters on: "delta, omega" or "x".
+const char* args(const EvaluatorSpec& spec) {
+  return spec.V.dimension() == 2 ? "delta, omega" : "x";
+}
+
+// The banner's rows of the inputs and of the states' geometry (2 states: delta's SEP, wrap and
+// range, omega's range; n states: the equilibrium, the periodic states and the one range).
+std::vector<std::pair<std::string, std::string>> banner_rows(const EvaluatorSpec& spec,
+                                                             const CFamilyPrinter& pr,
+                                                             const EvaluatorRange& range,
+                                                             const std::string& periodic) {
   const int dim = spec.V.dimension();
-  const auto& states = spec.states;
-  std::string states_text, periodic_text;
-  for (int i = 0; i < dim; ++i) {
-    states_text += fmt::format("{}x[{}] = {}", i ? ", " : "", i, state_text(states[i]));
-    if (states[i].period)
-      periodic_text += fmt::format("{}{} (period {})", periodic_text.empty() ? "" : ", ",
-                                   states[i].name, *states[i].period);
+  std::vector<std::pair<std::string, std::string>> rows;
+  if (spec.model) rows.emplace_back("model", spec.model->name);
+  if (dim != 2) {
+    std::string states;
+    for (int i = 0; i < dim; ++i)
+      states += fmt::format("{}x[{}] = {}", i ? ", " : "", i, state_text(spec.states[i]));
+    rows.emplace_back("states", states);
   }
-  std::string body = fmt::format(
-      " * Lyapunov function V of model {} ({} states; {} V, {} {}), SPEC §7:\n"
-      " *   {}\n"
-      " *   {n}_value(x)          V\n"
-      " *   {n}_gradient(x, g)    g[i] = dV/dx[i]\n"
-      "{inside}"
-      " *   {n}_in_range(x)       finite and within {n}_range of the SEP\n"
-      " * x holds the absolute states, in order and in the model's units; V is a polynomial\n"
-      " * in y = x - {n}_equilibrium{} (nested Horner).\n"
-      " * {n}{decision} is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
-      " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n{warning}",
-      spec.model->name, dim, spec.method, pr.language_name(), real, spec.model->description,
-      periodic_text.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]", fmt::arg("n", n),
-      fmt::arg("decision", decision_suffix(spec.certified)),
-      fmt::arg("warning", sampled_warning(spec.certified, n)),
-      fmt::arg("inside", decision_rows(spec, "x", 19)));
-  std::vector<std::pair<std::string, std::string>> rows = {
-      {"model", spec.model->name},
-      {"states", states_text},
-      {"method", spec.method},
-      {"degree", std::to_string(spec.V.degree())}};
+  rows.emplace_back("method", spec.method);
+  rows.emplace_back("degree", std::to_string(spec.V.degree()));
   rows.insert(rows.end(), spec.inputs.begin(), spec.inputs.end());
   rows.emplace_back("critical level", fmt::format("{}", spec.level));
-  std::string eq;
-  for (int i = 0; i < dim; ++i) eq += fmt::format("{}{}", i ? ", " : "", spec.equilibrium[i]);
-  rows.emplace_back("equilibrium", eq);
-  rows.emplace_back("periodic", periodic_text.empty() ? "none" : periodic_text);
-  rows.emplace_back(
-      "range",
-      fmt::format("|x[i] - equilibrium[i]| < 2^{} = {}{}", range.exponents[0], range.bounds[0],
-                  periodic_text.empty()
-                      ? std::string()
-                      : fmt::format(" (wrap error <= {:.2g})", range.wrap_error)));
-  rows.emplace_back("language", fmt::format("{}, {}", pr.language_name(), real));
-  return banner_comment(body + banner_table(rows, spec.parameters));
+  // "|LHS| < 2^e = 2^e UNIT", with the wrap's error when a state is periodic.
+  const auto range_text = [&](const char* lhs, size_t i, const std::string& unit, bool wrap) {
+    return fmt::format("{} < 2^{} = {}{u}{}", lhs, range.exponents[i], range.bounds[i],
+                       wrap ? fmt::format(" (wrap error <= {:.2g}{})", range.wrap_error, unit) : "",
+                       fmt::arg("u", unit));
+  };
+  if (dim == 2) {
+    const bool wrap = spec.states[0].period.has_value();
+    // The units of the two states (the built-in's rad and rad/s).
+    const auto unit = [&](size_t i, const char* gfl) {
+      const std::string& u = spec.model ? spec.states[i].unit : gfl;
+      return u.empty() ? u : " " + u;
+    };
+    rows.emplace_back("sep delta", fmt::format("{}{}", spec.equilibrium[0], unit(0, "rad")));
+    rows.emplace_back("wrap", wrap ? "yes" : "no");
+    rows.emplace_back("delta range", range_text("|delta - sep delta|", 0, unit(0, "rad"), wrap));
+    rows.emplace_back("omega range", range_text("|omega|", 1, unit(1, "rad/s"), false));
+  } else {
+    std::string eq;
+    for (int i = 0; i < dim; ++i) eq += fmt::format("{}{}", i ? ", " : "", spec.equilibrium[i]);
+    rows.emplace_back("equilibrium", eq);
+    rows.emplace_back("periodic", periodic.empty() ? "none" : periodic);
+    rows.emplace_back("range", range_text("|x[i] - equilibrium[i]|", 0, "", !periodic.empty()));
+  }
+  rows.emplace_back("language", fmt::format("{}, {}", pr.language_name(), pr.real()));
+  return rows;
 }
 
-// The n-state header's constants after NAME_critical_level and its functions up to the decision.
-std::string functions_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
-                        const EvaluatorRange& range) {
+// The banner: what V is of, the functions and their coordinates (2 states: x1 = δ − δ_s,
+// wrapped to (−π, π] when the first state is periodic, and x2 = ω; n states: y = x −
+// equilibrium, each periodic state wrapped), then banner_rows.
+std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
+                   const CFamilyPrinter& pr, const EvaluatorRange& range) {
   const std::string& n = spec.name;
-  const std::string real = pr.real();
   const int dim = spec.V.dimension();
-  const std::string xs = params_n(spec, pr);
-  std::string out = pr.int_constant(n + "_degree", spec.V.degree());
-  out += pr.int_constant(n + "_states", dim);
-  out += pr.real_constant(n + "_range", range.bounds[0]);
-  out += pr.real_array_constant(
-      n + "_equilibrium",
-      std::vector<double>(spec.equilibrium.data(), spec.equilibrium.data() + dim));
-  out += exponent_function(pr, n);
-
-  const int bias = pr.precision() == CodegenPrecision::kDouble ? 1023 : 127;
-  out += fmt::format(
-      "\n/* 1 when every x[i] is finite and |x[i] - {0}_equilibrium[i]| < {0}_range (read from\n"
-      " * the exponent bits: holds under -ffast-math). */\n",
-      n);
-  out += pr.function_head(pr.bool_type(), n + "_in_range", xs) + " {\n";
-  out += fmt::format(
-      "  int i;\n"
-      "  for (i = 0; i < {1}; ++i)\n"
-      "    if (!({0}_exponent(x[i]) < {2} && {0}_exponent(x[i] - {0}_equilibrium[i]) < {3}))\n"
-      "      return 0;\n"
-      "  return 1;\n}}\n",
-      n, dim, 2 * bias + 1, bias + range.exponents[0]);
-
-  // y = x − equilibrium, wrapped (the operations of shifted_state, lib/lyapunov_region.h).
-  out += fmt::format("\n/* y = x - {}_equilibrium{}. */\n", n,
-                     range.wrap_error > 0 ? ", periodic states wrapped to (-P/2, P/2]" : "");
-  out +=
-      pr.function_head("void", n + "_shift", fmt::format("{}, {} y[{}]", xs, real, dim)) + " {\n";
-  for (int i = 0; i < dim; ++i) {
-    out += fmt::format("  y[{0}] = x[{0}] - {1}_equilibrium[{0}];\n", i, n);
-    if (spec.states[i].period)
-      out += wrap_statement(pr, fmt::format("y[{}]", i), *spec.states[i].period);
+  std::string periodic, b;
+  for (const auto& s : spec.states)
+    if (s.period)
+      periodic += fmt::format("{}{} (period {})", periodic.empty() ? "" : ", ", s.name, *s.period);
+  const std::string inside = decision_rows(spec, args(spec), dim == 2 ? 29 : 19);
+  if (dim == 2) {
+    const bool wrap = spec.states[0].period.has_value();
+    const std::string of =
+        spec.model ? fmt::format("model {}\n *   ({})", spec.model->name, spec.model->description)
+                   : "the GFL converter's PLL";
+    const std::string inputs =
+        spec.model ? fmt::format("the model's states: delta = {}, omega = {}",
+                                 state_text(spec.states[0]), state_text(spec.states[1]))
+                   : "absolute PLL coordinates: delta in rad, omega in rad/s";
+    b = fmt::format(
+        " * Lyapunov function V of {of} ({} V, {} {}), SPEC §7.\n"
+        " *   {n}_value(delta, omega)         V\n"
+        " *   {n}_gradient(delta, omega, g)   g = (dV/d delta, dV/d omega)\n"
+        " *   {n}_value_gradient(...)         both, sharing the Horner rows\n"
+        " *   {n}_value_batch(n, delta, omega, value)               V of n states (arrays)\n"
+        " *   {n}_gradient_batch(n, delta, omega, g_delta, g_omega) their gradients\n"
+        "{inside}"
+        " *   {n}_in_range(delta, omega)      finite and within the ranges below\n"
+        " * Inputs are {inputs}; V is a polynomial\n"
+        " * in x1 = delta - {n}_sep_delta{} and x2 = omega ({}).\n",
+        spec.method, pr.language_name(), pr.real(),
+        wrap         ? " wrapped to (-pi, pi]"
+        : spec.model ? " (not wrapped)"
+                     : " (not wrapped: --no-wrap)",
+        options.scheme == EvaluationScheme::kHorner ? "nested Horner"
+                                                    : "nested second-order Horner",
+        fmt::arg("n", n), fmt::arg("of", of), fmt::arg("inputs", inputs),
+        fmt::arg("inside", inside));
+  } else {
+    b = fmt::format(
+        " * Lyapunov function V of model {} ({} states; {} V, {} {}), SPEC §7:\n"
+        " *   {}\n"
+        " *   {n}_value(x)          V\n"
+        " *   {n}_gradient(x, g)    g[i] = dV/dx[i]\n"
+        "{inside}"
+        " *   {n}_in_range(x)       finite and within {n}_range of the SEP\n"
+        " * x holds the absolute states, in order and in the model's units; V is a polynomial\n"
+        " * in y = x - {n}_equilibrium{} (nested Horner).\n",
+        spec.model->name, dim, spec.method, pr.language_name(), pr.real(), spec.model->description,
+        periodic.empty() ? "" : ", periodic states wrapped to (-P/2, P/2]", fmt::arg("n", n),
+        fmt::arg("inside", inside));
   }
-  out += "}\n";
+  b += fmt::format(
+      " * {n}{} is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
+      " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n{}",
+      decision_suffix(spec.certified), sampled_warning(spec.certified, n), fmt::arg("n", n));
+  return banner_comment(b + banner_table(banner_rows(spec, pr, range, periodic), spec.parameters));
+}
 
+// V's functions of the 2-argument header from its Horner rows (options.scheme): NAME_value,
+// NAME_value_gradient, NAME_gradient and the batch forms.
+std::string row_functions(const EvaluatorSpec& spec, const CodegenOptions& options,
+                          const CFamilyPrinter& pr) {
+  const std::string& n = spec.name;
+  const std::string real = pr.real(), xs = params(spec, pr);
+  const Rows rows = print_rows(dense2(spec.V, "codegen"), pr);
+  std::string out = "\n/* V(delta, omega) = sum_i x1^i p_i(x2). */\n";
+  out += pr.function_head(real, n + "_value", xs) + " {\n";
+  out += v_statements(pr, options.scheme, rows, {"return "}).finish(n) + "}\n";
+
+  out += "\n/* Returns V and sets g = (dV/d delta, dV/d omega); p_i shared by V and dV/dx1. */\n";
+  out += pr.function_head(real, n + "_value_gradient", xs + ", " + real + " g[2]") + " {\n";
+  out +=
+      v_statements(pr, options.scheme, rows, {"return ", "g[0] = ", "g[1] = "}).finish(n) + "}\n";
+
+  out += "\n/* g = (dV/d delta, dV/d omega). */\n";
+  out += pr.function_head("void", n + "_gradient", xs + ", " + real + " g[2]") + " {\n";
+  out += fmt::format("  (void){}_value_gradient(delta, omega, g);\n}}\n", n);
+
+  // The batch forms: the same statements per state, so the same numbers as a call each.
+  out += fmt::format(
+      "\n/* value[i] = {0}_value(delta[i], omega[i]) for i < n (the same numbers but under\n"
+      " * -ffast-math), in a loop that gcc -O3 vectorises: x1 of {1} states, then V over them. "
+      "*/\n",
+      n, kBatchBlock);
+  out += batch_function(pr, n, "value", real + "* value",
+                        v_statements(pr, options.scheme, rows, {"value[b + k] = "}));
+  out += fmt::format(
+      "\n/* (g_delta[i], g_omega[i]) = {}_gradient(delta[i], omega[i]) for i < n, likewise. */\n",
+      n);
+  return out + batch_function(pr, n, "gradient", fmt::format("{0}* g_delta, {0}* g_omega", real),
+                              v_statements(pr, options.scheme, rows,
+                                           {"", "g_delta[b + k] = ", "g_omega[b + k] = "}));
+}
+
+// V's functions of the array header: NAME_polynomial (V at shifted states, nested Horner),
+// NAME_value and NAME_gradient.
+std::string nested_functions(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+  const std::string& n = spec.name;
+  const std::string real = pr.real(), xs = params(spec, pr);
+  const int dim = spec.V.dimension();
   std::string locals;
   for (int i = 0; i < dim; ++i) locals += fmt::format("  const {} x{} = y[{}];\n", real, i + 1, i);
   const Monomials V = spec.V.terms();
-  out += "\n/* V at shifted states y: nested Horner in x1 = y[0], then x2 = y[1], ... */\n";
+  std::string out =
+      "\n/* V at shifted states y: nested Horner in x1 = y[0], then x2 = y[1], ... */\n";
   out += pr.function_head(real, n + "_polynomial", fmt::format("const {} y[{}]", real, dim)) +
          " {\n" + locals + fmt::format("  return {};\n}}\n", nested_horner(V, pr));
 
@@ -867,58 +666,157 @@ std::string functions_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr,
   return out + "}\n";
 }
 
-// NAME_is_inside_sampled of the n-state header: the library's segment test (see
-// is_inside_function), the terms in RayPolynomial's order.
-std::string sampled_region_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+// The header's constants after NAME_critical_level and its functions up to the decision: the
+// range test NAME_in_range, the shifted states (2 states: NAME_x1 = delta − delta_s; n states:
+// NAME_shift, y = x − equilibrium), each periodic state wrapped by the operations of
+// shifted_coordinate (lib/lyapunov_region.h), and V's functions.
+std::string functions(const EvaluatorSpec& spec, const CodegenOptions& options,
+                      const CFamilyPrinter& pr, const EvaluatorRange& range) {
   const std::string& n = spec.name;
-  const std::string real = pr.real();
-  const int dim = spec.V.dimension(), m = spec.V.degree();
-  std::string out = segment_helpers(pr, n, m, spec.domain);
-  out += segment_comment(n, "y = x - equilibrium (wrapped)");
-  out += pr.function_head(pr.bool_type(), n + "_is_inside_sampled", params_n(spec, pr)) + " {\n";
+  const std::string real = pr.real(), xs = params(spec, pr);
+  const int dim = spec.V.dimension();
+  const int bias = pr.precision() == CodegenPrecision::kDouble ? 1023 : 127;
+  const std::string in_range = pr.function_head(pr.bool_type(), n + "_in_range", xs) + " {\n";
+  std::string out;
+  if (dim == 2) {
+    const bool wrap = spec.states[0].period.has_value();
+    out = pr.real_constant(n + "_sep_delta", spec.equilibrium[0]);
+    out += pr.int_constant(n + "_degree", spec.V.degree());
+    out += pr.real_constant(n + "_delta_range", range.bounds[0]);
+    out += pr.real_constant(n + "_omega_range", range.bounds[1]);
+    out += exponent_function(pr, n);
+    out += fmt::format(
+        "\n/* 1 when delta and omega are finite, |delta - {0}_sep_delta| < {0}_delta_range and\n"
+        " * |omega| < {0}_omega_range (read from the exponent bits: holds under -ffast-math). "
+        "*/\n{1}"
+        "  return {0}_exponent(delta) < {2} && {0}_exponent(delta - {0}_sep_delta) < {3} &&\n"
+        "         {0}_exponent(omega) < {4};\n}}\n",
+        n, in_range, 2 * bias + 1, bias + range.exponents[0], bias + range.exponents[1]);
+    out += fmt::format("\n/* x1 = delta - delta_s{}. */\n",
+                       wrap ? ", wrapped to (-pi, pi]" : " (not wrapped)");
+    out += pr.function_head(real, n + "_x1", real + " delta") + " {\n";
+    out += wrap ? fmt::format("  {} x1 = delta - {}_sep_delta;\n", real, n) +
+                      wrap_statement(pr, "x1", 2 * kPi) + "  return x1;\n}\n"
+                : fmt::format("  return delta - {}_sep_delta;\n}}\n", n);
+    return out + row_functions(spec, options, pr);
+  }
+  out = pr.int_constant(n + "_degree", spec.V.degree());
+  out += pr.int_constant(n + "_states", dim);
+  out += pr.real_constant(n + "_range", range.bounds[0]);
+  out += pr.real_array_constant(
+      n + "_equilibrium",
+      std::vector<double>(spec.equilibrium.data(), spec.equilibrium.data() + dim));
+  out += exponent_function(pr, n);
   out += fmt::format(
-      "  {0} y[{2}], pw[{2}][{3}], v[{3}], r;\n"
-      "{4}"
-      "  int i, k, zero = 1;\n"
-      "  if (!{1}_in_range(x)) return 0;\n"
-      "  {1}_shift(x, y);\n"
-      "  r = 0;\n"
+      "\n/* 1 when every x[i] is finite and |x[i] - {0}_equilibrium[i]| < {0}_range (read from\n"
+      " * the exponent bits: holds under -ffast-math). */\n{1}"
+      "  int i;\n"
       "  for (i = 0; i < {2}; ++i)\n"
-      "    for (k = 0; k < {2}; ++k) r += {1}_domain[i*{2} + k]*y[i]*y[k];\n"
-      "  if (!(r <= 1)) return 0;\n"
-      "  for (i = 0; i < {2}; ++i) zero = zero && y[i] == 0;\n"
-      "  if (zero) return 1;\n"
-      "  for (i = 0; i < {2}; ++i) {{\n"
-      "    pw[i][0] = 1;\n"
-      "    for (k = 1; k <= {5}; ++k) pw[i][k] = pw[i][k - 1]*y[i];\n"
-      "  }}\n"
-      "  for (k = 0; k <= {5}; ++k) v[k] = 0;\n",
-      real, n, dim, m + 1, segment_locals(pr, m), m);
-  for (const auto& t : spec.V.terms()) {  // RayPolynomial's order: by degree, graded order
+      "    if (!({0}_exponent(x[i]) < {3} && {0}_exponent(x[i] - {0}_equilibrium[i]) < {4}))\n"
+      "      return 0;\n"
+      "  return 1;\n}}\n",
+      n, in_range, dim, 2 * bias + 1, bias + range.exponents[0]);
+  out += fmt::format("\n/* y = x - {}_equilibrium{}. */\n", n,
+                     range.wrap_error > 0 ? ", periodic states wrapped to (-P/2, P/2]" : "");
+  out +=
+      pr.function_head("void", n + "_shift", fmt::format("{}, {} y[{}]", xs, real, dim)) + " {\n";
+  for (int i = 0; i < dim; ++i) {
+    out += fmt::format("  y[{0}] = x[{0}] - {1}_equilibrium[{0}];\n", i, n);
+    if (spec.states[i].period)
+      out += wrap_statement(pr, fmt::format("y[{}]", i), *spec.states[i].period);
+  }
+  return out + "}\n" + nested_functions(spec, pr);
+}
+
+// The statements that set y, the shifted state: y[0] = NAME_x1(delta), y[1] = omega (2 states)
+// or NAME_shift(x, y).
+std::string shift_statements(const EvaluatorSpec& spec) {
+  if (spec.V.dimension() == 2)
+    return fmt::format("  y[0] = {}_x1(delta);\n  y[1] = omega;\n", spec.name);
+  return fmt::format("  {}_shift(x, y);\n", spec.name);
+}
+
+// NAME_is_inside_sampled: LyapunovRegion::contains (lib/lyapunov_region.h) operation for
+// operation, so the same decisions in double: the domain, the degree-k parts v[k] = V_k(y) from
+// the powers of the states (pw[i][k] = y_i^k; 2 states: p1, p2) in the library's order of
+// summation (2 states: RayPolynomial2's, each v[k] in ascending powers of x1; n states:
+// RayPolynomial's, by degree, graded order), then segment_verdict's Bernstein test.
+std::string sampled_region(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+  const std::string& n = spec.name;
+  const int dim = spec.V.dimension(), m = spec.V.degree();
+  const bool two = dim == 2;
+  std::string out = segment_helpers(pr, n, m, spec.domain);
+  out += segment_comment(n, two ? "y = (x1, omega)" : "y = x - equilibrium (wrapped)");
+  out += pr.function_head(pr.bool_type(), n + "_is_inside_sampled", params(spec, pr)) + " {\n";
+  out += fmt::format(two ? "  {0} p1[{2}], p2[{2}], v[{2}], y[2], r;\n{3}  int i, k;\n"
+                         : "  {0} y[{1}], pw[{1}][{2}], v[{2}], r;\n{3}  int i, k, zero = 1;\n",
+                     pr.real(), dim, m + 1, segment_locals(pr, m));
+  out += fmt::format("  if (!{}_in_range({})) return 0;\n", n, args(spec)) + shift_statements(spec);
+  out += fmt::format(
+      "  r = 0;\n"
+      "  for (i = 0; i < {1}; ++i)\n"
+      "    for (k = 0; k < {1}; ++k) r += {0}_domain[i*{1} + k]*y[i]*y[k];\n"
+      "  if (!(r <= 1)) return 0;\n",
+      n, dim);
+  out += fmt::format(two ? "  if (y[0] == 0 && y[1] == 0) return 1;\n"
+                           "  p1[1] = y[0];\n"
+                           "  p2[1] = y[1];\n"
+                           "  for (k = 2; k <= {1}; ++k) {{\n"
+                           "    p1[k] = p1[k - 1]*p1[1];\n"
+                           "    p2[k] = p2[k - 1]*p2[1];\n"
+                           "  }}\n"
+                         : "  for (i = 0; i < {0}; ++i) zero = zero && y[i] == 0;\n"
+                           "  if (zero) return 1;\n"
+                           "  for (i = 0; i < {0}; ++i) {{\n"
+                           "    pw[i][0] = 1;\n"
+                           "    for (k = 1; k <= {1}; ++k) pw[i][k] = pw[i][k - 1]*y[i];\n"
+                           "  }}\n",
+                     dim, m);
+  out += fmt::format("  for (k = 0; k <= {}; ++k) v[k] = 0;\n", m);
+  Monomials terms = spec.V.terms();
+  if (two)
+    std::sort(terms.begin(), terms.end(),
+              [](const auto& a, const auto& b) { return a.alpha < b.alpha; });
+  for (const auto& t : terms) {
+    // c·y^α as the library rounds it, (c·y_1^α_1)·y_2^α_2..., with its exact factors 1 left out.
     std::string term = pr.literal(t.value);
-    for (int i = 0; i < dim; ++i)
-      if (t.alpha[static_cast<size_t>(i)] > 0)
-        term += fmt::format("*pw[{}][{}]", i, t.alpha[static_cast<size_t>(i)]);
+    for (size_t i = 0; i < t.alpha.size(); ++i)
+      if (t.alpha[i] > 0)
+        term += two ? fmt::format("*p{}[{}]", i + 1, t.alpha[i])
+                    : fmt::format("*pw[{}][{}]", i, t.alpha[i]);
     out += fmt::format("  v[{}] += {};\n", total_degree(t.alpha), term);
   }
   return out + segment_statements(n, m);
 }
 
-// NAME_is_inside_certified of the n-state header: the cell of B, then V ≤ c.
-std::string certified_region_n(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
+// NAME_is_inside_certified: the cell of B (a bit of NAME_certified_cells), then V ≤ c.
+std::string certified_region(const EvaluatorSpec& spec, const CFamilyPrinter& pr) {
   const std::string& n = spec.name;
-  const std::string real = pr.real();
   const int dim = spec.V.dimension();
+  const bool two = dim == 2;
   std::vector<std::string> min_names;
-  for (int d = 0; d < dim; ++d) min_names.push_back(fmt::format("{}_certified_x{}_min", n, d + 1));
-  std::string out =
-      certified_constants(*spec.certified, static_cast<size_t>(dim), n, min_names, "y", pr);
-  out += "\n/* Inside the certified region: every state here settles on the SEP (a proof). */\n";
-  out += pr.function_head(pr.bool_type(), n + "_is_inside_certified", params_n(spec, pr)) + " {\n";
-  out +=
-      fmt::format("  {} y[{}], u;\n  int k = 0;\n  if (!{}_in_range(x)) return 0;\n", real, dim, n);
-  out += fmt::format("  {}_shift(x, y);\n", n);
   for (int d = 1; d <= dim; ++d)
+    min_names.push_back(two && d == 2 ? n + "_certified_omega_min"
+                                      : fmt::format("{}_certified_x{}_min", n, d));
+  std::string out = certified_constants(*spec.certified, static_cast<size_t>(dim), n, min_names,
+                                        two ? "(x1, omega)" : "y", pr);
+  out += "\n/* Inside the certified region: every state here settles on the SEP (a proof). */\n";
+  out += pr.function_head(pr.bool_type(), n + "_is_inside_certified", params(spec, pr)) + " {\n";
+  if (two)
+    out += fmt::format(
+        "  {0} u, w;\n"
+        "  int k;\n"
+        "  if (!{1}_in_range(delta, omega)) return 0;\n"
+        "  u = ({1}_x1(delta) - {1}_certified_x1_min) / {1}_certified_h1;\n"
+        "  w = (omega - {1}_certified_omega_min) / {1}_certified_h2;\n"
+        "  if (!(u >= 0 && u < {1}_certified_n1 && w >= 0 && w < {1}_certified_n2)) return 0;\n"
+        "  k = (int)u * {1}_certified_n2 + (int)w;\n",
+        pr.real(), n);
+  else
+    out += fmt::format("  {} y[{}], u;\n  int k = 0;\n  if (!{}_in_range(x)) return 0;\n",
+                       pr.real(), dim, n) +
+           shift_statements(spec);
+  for (int d = 1; !two && d <= dim; ++d)
     out += fmt::format(
         "  u = (y[{0}] - {1}_certified_x{2}_min) / {1}_certified_h{2};\n"
         "  if (!(u >= 0 && u < {1}_certified_n{2})) return 0;\n"
@@ -926,11 +824,87 @@ std::string certified_region_n(const EvaluatorSpec& spec, const CFamilyPrinter& 
         d - 1, n, d);
   return out + fmt::format(
                    "  if (!(({0}_certified_cells[k / 8] >> (k % 8)) & 1)) return 0;\n"
-                   "  return {0}_polynomial(y) <= {0}_certified_level;\n}}\n",
-                   n);
+                   "  return {0}_{1} <= {0}_certified_level;\n}}\n",
+                   n, two ? "value(delta, omega)" : "polynomial(y)");
+}
+
+// evaluator_region(spec), for a state x of a number per state (throws Error otherwise).
+LyapunovRegion region_of_state(const EvaluatorSpec& spec, const Eigen::VectorXd& x) {
+  LyapunovRegion region = evaluator_region(spec);
+  if (x.size() != spec.V.dimension())
+    throw Error(
+        fmt::format("codegen: a state of {} numbers for {} states", x.size(), spec.V.dimension()));
+  return region;
+}
+
+// y = shifted_state(x) in a cell of B and V(x) ≤ the certified level.
+bool in_certified_region(const CertifiedRegionSpec& r, const LyapunovRegion& region,
+                         const Eigen::VectorXd& x) {
+  const Eigen::VectorXd y = shifted_state(x, region.equilibrium, region.periods);
+  return in_certified_cell(r, y.data(), static_cast<size_t>(y.size())) &&
+         region.value(x) <= r.level;
 }
 
 }  // namespace
+
+void add_parameters(EvaluatorSpec& spec, const Params& params) {
+  for (const auto& info : param_table())
+    spec.parameters.emplace_back(info.key, fmt::format("{} {}", params.*(info.member), info.unit));
+}
+
+bool is_c_identifier(const std::string& name) {
+  // The keywords of C11 and C++20 (and C23's typeof).
+  static const std::set<std::string> keywords = [] {
+    std::istringstream in(
+        "auto break case char const continue default do double else enum extern float for goto if "
+        "inline int long register restrict return short signed sizeof static struct switch "
+        "typedef union unsigned void volatile while _Bool _Complex _Imaginary alignas alignof and "
+        "and_eq asm bitand bitor bool catch char16_t char32_t class compl constexpr const_cast "
+        "decltype delete dynamic_cast explicit export false friend mutable namespace new noexcept "
+        "not not_eq nullptr operator or or_eq private protected public reinterpret_cast "
+        "static_assert static_cast template this thread_local throw true try typeid typename "
+        "using virtual wchar_t xor xor_eq char8_t concept consteval constinit co_await co_return "
+        "co_yield requires typeof typeof_unqual");
+    std::set<std::string> words;
+    for (std::string word; in >> word;) words.insert(word);
+    return words;
+  }();
+  if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0]))) return false;
+  for (char ch : name)
+    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_') ||
+        static_cast<unsigned char>(ch) > 127)
+      return false;
+  return keywords.count(name) == 0;
+}
+
+void validate_evaluator_name(const std::string& name) {
+  const auto refuse = [&](const char* why) {
+    throw Error(fmt::format("codegen: name must be a C/C++ identifier prefix, got '{}': {}",
+                            message_text(name), why));  // one line, however the name is made
+  };
+  if (name.empty()) refuse("it is empty");
+  if (!is_c_identifier(name)) {
+    const bool word = std::all_of(name.begin(), name.end(), [](char ch) {
+      return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+    });
+    refuse(word && !std::isdigit(static_cast<unsigned char>(name[0]))
+               ? "it is a C/C++ keyword"
+               : "use letters, digits and '_' (ASCII), not starting with a digit");
+  }
+  if (name[0] == '_') refuse("a leading underscore is reserved to the implementation");
+  if (name.find("__") != std::string::npos) refuse("a double underscore is reserved");
+  if (name.back() == '_') refuse("a trailing underscore makes NAME__value (reserved)");
+}
+
+EvaluatorSpec gfl_evaluator_spec(const Polynomial& V, double level, double sep_delta) {
+  EvaluatorSpec spec;
+  spec.V = V;
+  spec.level = level;
+  spec.equilibrium = Eigen::Vector2d(sep_delta, 0.0);
+  spec.states = {{"delta", "rad", 2 * kPi}, {"omega", "rad/s", std::nullopt}};
+  spec.domain = box_domain(kLevelDeltaMax, kLevelOmegaMax);
+  return spec;
+}
 
 void EvaluatorSpec::validate() const {
   validate_evaluator_name(name);
@@ -989,29 +963,25 @@ std::string generate_evaluator(const EvaluatorSpec& spec, const CodegenOptions& 
   spec.validate();
   const CFamilyPrinter pr(options.language, options.precision);
   const std::string& n = spec.name;
-  const bool two = spec.V.dimension() == 2;
-  const Polynomial2 V2 = two ? dense2(spec.V, "codegen") : Polynomial2();
   const EvaluatorRange range = evaluator_range(spec, options.precision);
   const std::string guard = include_guard(n, options);
-  std::string out = two ? banner2(spec, options, pr, range) : banner_n(spec, pr, range);
+  std::string out = banner(spec, options, pr, range);
   out += fmt::format("#ifndef {0}\n#define {0}\n\n", guard);
   out += pr.preamble() + "\n" + pr.open_scope();
   out += pr.real_constant(n + "_critical_level", spec.level);
-  out += two ? functions2(spec, V2, options, pr, range) : functions_n(spec, pr, range);
+  out += functions(spec, options, pr, range);
   // The decision: with a certified region its test is NAME_is_inside (one V and a cell test,
   // backed by a proof); without one only the sampled segment test, named NAME_is_inside_sampled
   // so that no controller takes it for a proved decision (SPEC §7).
   if (!spec.certified) {
     require_segment_test(spec.V);
-    out += two ? sampled_region2(spec, V2, pr) : sampled_region_n(spec, pr);
+    out += sampled_region(spec, pr);
   } else {
-    out += two ? certified_region2(spec, pr) : certified_region_n(spec, pr);
+    out += certified_region(spec, pr);
     out += fmt::format(
         "\n/* The default decision when the region is certified: {0}_is_inside_certified. */\n", n);
-    out +=
-        pr.function_head(pr.bool_type(), n + "_is_inside", two ? params2(pr) : params_n(spec, pr)) +
-        fmt::format(" {{\n  return {}_is_inside_certified({});\n}}\n", n,
-                    two ? "delta, omega" : "x");
+    out += pr.function_head(pr.bool_type(), n + "_is_inside", params(spec, pr)) +
+           fmt::format(" {{\n  return {}_is_inside_certified({});\n}}\n", n, args(spec));
   }
   out += pr.close_scope();
   out += fmt::format("\n#endif /* {} */\n", guard);
@@ -1023,18 +993,6 @@ void write_evaluator(const std::string& path, const EvaluatorSpec& spec,
   write_file_atomically(path, generate_evaluator(spec, options), "codegen");
 }
 
-namespace {
-
-// spec.validate(), and x has a number per state.
-void check_state(const EvaluatorSpec& spec, const Eigen::VectorXd& x) {
-  spec.validate();
-  if (x.size() != spec.V.dimension())
-    throw Error(
-        fmt::format("codegen: a state of {} numbers for {} states", x.size(), spec.V.dimension()));
-}
-
-}  // namespace
-
 LyapunovRegion evaluator_region(const EvaluatorSpec& spec) {
   spec.validate();
   std::vector<std::optional<double>> periods;
@@ -1045,23 +1003,18 @@ LyapunovRegion evaluator_region(const EvaluatorSpec& spec) {
 
 bool evaluator_is_inside(const EvaluatorSpec& spec, CodegenPrecision precision,
                          const Eigen::VectorXd& x) {
-  check_state(spec, x);
+  const LyapunovRegion region = region_of_state(spec, x);
   const EvaluatorRange range = evaluator_range(spec, precision);
   for (Eigen::Index i = 0; i < x.size(); ++i)
     if (!(std::isfinite(x[i]) &&
           std::abs(x[i] - spec.equilibrium[i]) < range.bounds[static_cast<size_t>(i)]))
       return false;
-  if (spec.certified) return evaluator_is_inside_certified(spec, x);
-  return evaluator_region(spec).contains(x);
+  return spec.certified ? in_certified_region(*spec.certified, region, x) : region.contains(x);
 }
 
 bool evaluator_is_inside_certified(const EvaluatorSpec& spec, const Eigen::VectorXd& x) {
-  check_state(spec, x);
-  if (!spec.certified) return false;
-  const LyapunovRegion region = evaluator_region(spec);
-  const Eigen::VectorXd y = shifted_state(x, region.equilibrium, region.periods);
-  return in_certified_cell(*spec.certified, y.data(), static_cast<size_t>(y.size())) &&
-         region.value(x) <= spec.certified->level;
+  const LyapunovRegion region = region_of_state(spec, x);
+  return spec.certified && in_certified_region(*spec.certified, region, x);
 }
 
 }  // namespace lyapkit

@@ -1,12 +1,9 @@
-// The generated evaluator of SPEC §7: one self-contained C99 or C++17 header with
-// NAME_value, NAME_gradient, NAME_value_gradient, the decision NAME_is_inside (the certified
-// region; without one, only the sampled segment test NAME_is_inside_sampled of
-// lib/lyapunov_region.h, with a warning in the banner), NAME_in_range, NAME_x1 and the constants
-// NAME_critical_level, NAME_sep_delta, NAME_degree, NAME_delta_range, NAME_omega_range, for any
-// polynomial V in shifted coordinates (Zubov, ATRM, ...), printed by solvers/emit/c_printer.h. The
-// ABI is chosen by the number of states: 2 states keep these 2-argument functions; for n ≠ 2 the
-// functions take the states as an array: NAME_value(const double x[n]), NAME_gradient(x, g),
-// NAME_is_inside(x).
+// The generated evaluator of SPEC §7: one self-contained C99 or C++17 header of a polynomial V
+// in shifted coordinates (Zubov, ATRM, ...): value, gradient, range test and the decision, the
+// certified region's NAME_is_inside or, without one, only the sampled segment test
+// NAME_is_inside_sampled of lib/lyapunov_region.h with a warning in the banner
+// (generate_evaluator lists them), printed by solvers/emit/c_printer.h. The ABI is chosen by the
+// number of states: NAME_value(delta, omega) for 2, NAME_value(const double x[n]) otherwise.
 #pragma once
 
 #include <Eigen/Core>
