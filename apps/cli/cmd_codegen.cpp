@@ -150,8 +150,11 @@ EvaluatorSpec model_spec(const ModelFile& model, const CodegenCommand& cmd) {
   return zubov_evaluator_spec(model, build_zubov_lyapunov(model.scenario(), o, "codegen"), o);
 }
 
-// The checks of the command line before any work, in the order the user meets them.
-void check_command(const CodegenCommand& cmd, bool builtin) {
+// The checks of the command line before any work, in the order the user meets them (the
+// method, --lang, --precision, --scheme, the other method's options, --name, --out,
+// --certificate against --uncertified, --json with the header on stdout); returns the
+// generator's options.
+CodegenOptions checked_options(const CodegenCommand& cmd, bool builtin) {
   if (cmd.method != "zubov" && cmd.method != "atrm")
     throw Error(fmt::format("codegen: --method must be zubov or atrm, got '{}'", cmd.method));
   if (!builtin && cmd.method != "zubov")
@@ -159,26 +162,17 @@ void check_command(const CodegenCommand& cmd, bool builtin) {
         fmt::format("codegen: --model {} takes --method zubov (ATRM is the built-in "
                     "GFL model's)",
                     *cmd.model));
-}
-
-// --lang, --precision and --scheme.
-CodegenOptions generator_options(const CodegenCommand& cmd) {
   CodegenOptions options;
   options.language = codegen_language(cmd.lang, "codegen", "--lang");
   options.precision = codegen_precision(cmd.precision, "codegen", "--precision");
   options.scheme = evaluation_scheme(cmd.scheme, "codegen", "--scheme");
-  return options;
-}
-
-// The other method's options, --name, --out, --certificate against --uncertified, and --json
-// with the header on stdout.
-void check_output(const CodegenCommand& cmd) {
   refuse_other_method_options(cmd);
   validate_evaluator_name(cmd.name);
   if (cmd.out.empty()) throw Error("codegen: --out FILE is required");
   if (cmd.uncertified && !cmd.certificate.empty())
     throw Error("codegen: --certificate and --uncertified exclude each other");
   refuse_json_on_stdout("codegen", cmd.common.json, cmd.out, "header");
+  return options;
 }
 
 // The header's certified level: the stored proof's (--certificate) or a new proof's; null with
@@ -271,9 +265,7 @@ void run(const CodegenCommand& cmd) {
   const bool builtin = is_builtin_gfl(cmd.model);
   if (!builtin) refuse_gfl_only_options("codegen", cmd.given, kGflOnlyOptions, *cmd.model);
   const Params params = builtin ? load_params(cmd.common, cmd.rf_ohm, "codegen") : Params{};
-  check_command(cmd, builtin);
-  const CodegenOptions options = generator_options(cmd);
-  check_output(cmd);
+  const CodegenOptions options = checked_options(cmd, builtin);
   const std::optional<StoredCertificate> stored =
       cmd.certificate.empty()
           ? std::nullopt

@@ -159,11 +159,6 @@ std::string state_text(const StateInfo& state) {
   return state.unit.empty() ? state.name : fmt::format("{} ({})", state.name, state.unit);
 }
 
-// The decision function's suffix: NAME_is_inside (certified) or NAME_is_inside_sampled.
-const char* decision_suffix(const std::optional<CertifiedRegionSpec>& certified) {
-  return certified ? "_is_inside" : "_is_inside_sampled";
-}
-
 // The banner's warning of a header without a certified region ("" with one).
 std::string sampled_warning(const std::optional<CertifiedRegionSpec>& certified,
                             const std::string& n) {
@@ -596,7 +591,8 @@ std::string banner(const EvaluatorSpec& spec, const CodegenOptions& options,
   b += fmt::format(
       " * {n}{} is 0 outside {n}_in_range (NaN, inf, huge states; also under\n"
       " * -ffast-math); {n}_value and {n}_gradient are unspecified there.\n *\n{}",
-      decision_suffix(spec.certified), sampled_warning(spec.certified, n), fmt::arg("n", n));
+      spec.certified ? "_is_inside" : "_is_inside_sampled", sampled_warning(spec.certified, n),
+      fmt::arg("n", n));
   return banner_comment(b + banner_table(banner_rows(spec, pr, range, periodic), spec.parameters));
 }
 
