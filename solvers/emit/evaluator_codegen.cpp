@@ -506,7 +506,7 @@ std::vector<std::pair<std::string, std::string>> banner_rows(const EvaluatorSpec
   rows.emplace_back("degree", std::to_string(spec.V.degree()));
   rows.insert(rows.end(), spec.inputs.begin(), spec.inputs.end());
   rows.emplace_back("critical level", fmt::format("{}", spec.level));
-  // "|LHS| < 2^e = 2^e UNIT", with the wrap's error when a state is periodic.
+  // "LHS < 2^e = BOUND UNIT", with the wrap's error when a state is periodic.
   const auto range_text = [&](const char* lhs, size_t i, const std::string& unit, bool wrap) {
     return fmt::format("{} < 2^{} = {}{u}{}", lhs, range.exponents[i], range.bounds[i],
                        wrap ? fmt::format(" (wrap error <= {:.2g}{})", range.wrap_error, unit) : "",
