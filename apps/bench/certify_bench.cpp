@@ -59,8 +59,8 @@ BENCHMARK(BM_CertifyZubov16WithLevelSearch)->Apply(one_and_two_threads)->Iterati
 void BM_CertifyZubov16Command(benchmark::State& state) {
   long boxes = 0;
   for (auto _ : state) {
-    const lyapkit::CertifiedCandidate z =
-        lyapkit::certify_zubov(model(), lyapkit::ZubovLyapunovOptions{}, lyapkit::CertifyOptions{});
+    const lyapkit::CertifiedCandidate z = lyapkit::certify_zubov(
+        gfl_scenario(model()), lyapkit::ZubovLyapunovOptions{}, lyapkit::CertifyOptions{});
     if (!z.result.certified || !z.result.ecct) state.SkipWithError("not certified");
     boxes = z.result.best.boxes;
     benchmark::DoNotOptimize(z);
@@ -75,11 +75,13 @@ BENCHMARK(BM_CertifyZubov16Command)->Unit(benchmark::kMillisecond)->Iterations(3
 // target: < 2 s wall.
 void BM_ZubovWithCertificateCommand(benchmark::State& state) {
   for (auto _ : state) {
-    const lyapkit::ExactArea exact = lyapkit::exact_domain_area(model());
-    const lyapkit::ZubovLyapunov z = lyapkit::build_zubov_lyapunov(
-        gfl_scenario(model()), lyapkit::ZubovLyapunovOptions{}, "bench");
-    const lyapkit::ZubovAssessment a = lyapkit::assess_zubov(model(), z, exact);
-    if (!a.certified.c || !a.certified.e.ecct) state.SkipWithError("not certified");
+    lyapkit::ZubovAssessmentOptions options;
+    options.exact = lyapkit::exact_domain_area(model());
+    const lyapkit::FaultScenario scenario = gfl_scenario(model());
+    const lyapkit::ZubovLyapunov z =
+        lyapkit::build_zubov_lyapunov(scenario, lyapkit::ZubovLyapunovOptions{}, "bench");
+    const lyapkit::ZubovAssessment a = lyapkit::assess_zubov(scenario, z, options);
+    if (!a.certified || !a.certified->e->ecct) state.SkipWithError("not certified");
     benchmark::DoNotOptimize(a);
   }
 }

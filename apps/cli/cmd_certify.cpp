@@ -66,7 +66,8 @@ void run_model(const CertifyCommand& cmd) {
   zo.degree =
       was_given(cmd.given, "--degree") ? cmd.degree : default_certify_degree(model.dimension());
   if (was_given(cmd.given, "--phi")) zo.phi = cmd.phi;
-  const CertifiedCandidate c = certify_method(model, cmd.method, zo, o);
+  const CertifiedCandidate c =
+      certify_method(model.scenario(), cmd.method, zo, {}, o, model.name());
   const CertifyResult& r = c.result;
   if (cmd.common.json) {
     nlohmann::json j = {{"method", c.method},
@@ -104,7 +105,7 @@ void run(const CertifyCommand& cmd) {
   ao.k0 = cmd.k0;
   if (!cmd.degrees.empty()) ao.degrees = cmd.degrees;
   const GflModel model(params);
-  const CertifiedCandidate c = certify_method(model, cmd.method, zo, ao, o);
+  const CertifiedCandidate c = certify_method(gfl_scenario(model), cmd.method, zo, ao, o);
   const CertifyResult& r = c.result;
   if (cmd.common.json) {
     nlohmann::json j = {{"method", c.method}, {"candidate", c.note}, {"rf_ohm", params.Rf_ohm}};

@@ -32,8 +32,7 @@ namespace lyapkit::cli {
 
 namespace {
 
-struct ZubovCommand {
-  CommonOptions common;
+struct ZubovCommand : ModelCommand {
   int degree = 16;
   std::vector<double> phi = {1.0, 0.0, 0.05};
   std::optional<double> rf_ohm;
@@ -44,7 +43,6 @@ struct ZubovCommand {
   bool progress = false;
   bool tune_phi = false;
   std::string phi_terms;
-  std::optional<std::string> model;
   std::vector<std::string> given;  // the options given on the command line
   bool uncertified = false;
   std::optional<double> t_max;  // s, of the eCCT and the real CCT
@@ -61,55 +59,53 @@ void progress(const ZubovCommand& cmd, const Stopwatch& clock, const std::string
     std::cerr << fmt::format("zubov: [{:.1f} s] {}\n", clock.seconds(), what);
 }
 
-ZubovLyapunovOptions lyapunov_options(const ZubovCommand& cmd, const std::array<double, 3>& phi,
+// The assessment's options: the proof unless --uncertified, --t-max, the area's rays.
+ZubovAssessmentOptions assessment_options(const ZubovCommand& cmd,
+                                          const std::optional<CriticalLevelOptions>& area,
+                                          const std::optional<ExactArea>& exact) {
+  ZubovAssessmentOptions ao;
+  ao.prove = !cmd.uncertified;
+  ao.ecct = ecct_options(cmd.t_max, "zubov");
+  ao.area = area;
+  ao.exact = exact;
+  return ao;
+}
+
+// V^(M)'s options: `phi` (empty: the model's default_phi), --phi-terms, --double, --form and,
+// when given, --rays.
+ZubovLyapunovOptions lyapunov_options(const ZubovCommand& cmd, std::vector<double> phi,
                                       int degree) {
   ZubovLyapunovOptions bo;
   bo.degree = degree;
-  bo.phi = {phi.begin(), phi.end()};
+  bo.phi = std::move(phi);
   bo.phi_higher = parse_phi_terms(cmd.phi_terms);
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   bo.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
-  bo.level = CriticalLevelOptions{};
-  bo.level->rays = cmd.rays;
+  if (was_given(cmd.given, "--rays")) {
+    bo.level = CriticalLevelOptions{};
+    bo.level->rays = cmd.rays;
+  }
   return bo;
 }
 
 ZubovRow run_one(const GflModel& model, const ZubovCommand& cmd, const std::array<double, 3>& phi,
                  int degree, const ExactArea& exact, const Stopwatch& total) {
   Stopwatch clock;
-  const ZubovLyapunovOptions bo = lyapunov_options(cmd, phi, degree);
-  ZubovLyapunov build =
-      build_zubov_lyapunov(gfl_scenario(model), bo, "zubov",
-                           [&](const std::string& what) { progress(cmd, total, what); });
+  const ZubovLyapunovOptions bo = lyapunov_options(cmd, {phi.begin(), phi.end()}, degree);
+  const FaultScenario scenario = gfl_scenario(model);
+  ZubovLyapunov build = build_zubov_lyapunov(
+      scenario, bo, "zubov", [&](const std::string& what) { progress(cmd, total, what); });
   progress(cmd, total,
            fmt::format("M = {}: c found, {}estimating the CCT", degree,
                        cmd.uncertified ? "" : "proving the region with interval arithmetic, "));
-  ZubovAssessmentOptions ao;
-  ao.prove = !cmd.uncertified;
-  ao.ecct = ecct_options(cmd.t_max, "zubov");
-  ao.area.rays = cmd.rays;
-  ZubovAssessment a = assess_zubov(model, build, exact, ao);
-  return {degree, phi, std::move(build.zu), std::move(build.level), std::move(a), clock.seconds()};
+  ZubovAssessment a = assess_zubov(scenario, build, assessment_options(cmd, bo.level, exact));
+  return {degree, phi, std::move(build.zu), std::move(a), clock.seconds()};
 }
 
 // --form and --exact/--double, as both models take them.
 void check_form(const ZubovCommand& cmd) {
   zubov_form(cmd.form, "zubov", "--form");
   if (cmd.exact && cmd.use_double) throw Error("zubov: --exact and --double exclude each other");
-}
-
-// The options of V^(M) for a model file: the certify default degree unless --degree (when the
-// proof runs), φ when --phi.
-ZubovLyapunovOptions model_options(const ZubovCommand& cmd, const ModelFile& model) {
-  const bool provable = !cmd.uncertified && model.dimension() <= kMaxCertifyStates;
-  ZubovLyapunovOptions options;
-  options.degree = provable && !was_given(cmd.given, "--degree")
-                       ? default_certify_degree(model.dimension())
-                       : cmd.degree;
-  if (was_given(cmd.given, "--phi")) options.phi = cmd.phi;
-  options.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
-  options.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
-  return options;
 }
 
 // `--model`: V^(M) for a model file's post-fault SEP; for n <= 3 states its certificate with the
@@ -119,26 +115,18 @@ void run_model(const ZubovCommand& cmd) {
   Stopwatch total;
   refuse_gfl_only_options("zubov", cmd.given, kGflOnlyOptions, *cmd.model);
   check_form(cmd);
-  ZubovAssessmentNOptions ao;
-  ao.ecct = ecct_options(cmd.t_max, "zubov");
+  const ZubovAssessmentOptions ao = assessment_options(cmd, std::nullopt, std::nullopt);
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
-  const bool prove = !cmd.uncertified;
-  const ZubovLyapunovOptions options = model_options(cmd, model);
-  const ZubovLyapunov build =
-      build_zubov_lyapunov(model.scenario(), options, "zubov",
-                           [&](const std::string& what) { progress(cmd, total, what); });
-  progress(cmd, total,
-           fmt::format("M = {}: c found, estimating the CCT and the coverage", options.degree));
-  if (prove) progress(cmd, total, "proving the region with interval arithmetic");
-  const ZubovAssessmentFile a = assess_zubov(model, build, prove, ao);
-  const double seconds = total.seconds();
-  if (!cmd.common.json) {
-    fmt::print("{}", report(build, options, a, model, seconds));
-    return;
-  }
-  nlohmann::json j = nlohmann::json::parse(to_json(build, options, a, model));
-  j["seconds"] = seconds;
-  print_json(j);
+  // The certify default degree unless --degree (when the proof runs), φ when --phi.
+  const int n = model.dimension();
+  const int degree = ao.prove && n <= kMaxCertifyStates && !was_given(cmd.given, "--degree")
+                         ? default_certify_degree(n)
+                         : cmd.degree;
+  const ZubovLyapunovOptions options = lyapunov_options(
+      cmd, was_given(cmd.given, "--phi") ? cmd.phi : std::vector<double>{}, degree);
+  print_report(zubov_model_run(model, options, ao,
+                               [&](const std::string& what) { progress(cmd, total, what); }),
+               cmd.common.json);
 }
 
 // --degrees A:B (step 1) or A:B:S, else --degree alone.
@@ -183,7 +171,8 @@ void run(const ZubovCommand& cmd) {
   check_form(cmd);
   const GflModel model(params);
   const std::vector<int> degrees = degree_list(cmd);
-  for (int m : degrees) lyapunov_options(cmd, phi, m).validate("zubov");  // before any work
+  for (int m : degrees)  // before any work
+    lyapunov_options(cmd, {phi.begin(), phi.end()}, m).validate("zubov");
   const std::optional<PhiTuningResult> tuned = tuned_phi(model, cmd, phi, degrees.front(), total);
   if (tuned) phi = tuned->q;
   ecct_options(cmd.t_max, "zubov");  // --t-max, before any work
@@ -204,10 +193,9 @@ void run(const ZubovCommand& cmd) {
 }  // namespace
 
 void register_zubov(CLI::App& app) {
-  auto* command =
-      app.add_subcommand("zubov", "Zubov Lyapunov function, critical level and estimated CCT");
   auto cmd = std::make_shared<ZubovCommand>();
-  add_common_options(*command, cmd->common);
+  CLI::App* command = add_model_command(
+      app, "zubov", "Zubov Lyapunov function, critical level and estimated CCT", *cmd);
   add_integer_option(*command, "--degree", cmd->degree, "Truncation degree M (2..40)");
   command->add_option("--degrees", cmd->degrees,
                       "Sweep A:B (step 1) or A:B:S of degrees, one row each");
@@ -229,7 +217,6 @@ void register_zubov(CLI::App& app) {
   command->add_flag("--uncertified", cmd->uncertified,
                     "Skip the interval proof: only the sampled figures (not proved)");
   add_t_max_option(*command, cmd->t_max);
-  add_model_option(*command, cmd->model);
   const auto svg = add_svg_option(
       *command, "Write the region of --degree, --phi over the exact domain as SVG here");
   command->callback([cmd, command, svg] {
@@ -237,8 +224,7 @@ void register_zubov(CLI::App& app) {
     run(*cmd);
     if (svg->empty()) return;  // --svg is the built-in's, whose --phi run() checked
     write_zubov_figure(*svg, cmd->common, cmd->rf_ohm,
-                       lyapunov_options(*cmd, gfl_phi(cmd->phi, "zubov"), cmd->degree),
-                       !cmd->uncertified);
+                       lyapunov_options(*cmd, cmd->phi, cmd->degree), !cmd->uncertified);
   });
 }
 

@@ -48,18 +48,10 @@ py::array_t<double> table(py::handle rows, int columns) {
   return py::module_::import("numpy").attr("asarray")(rows, "float").attr("reshape")(-1, columns);
 }
 
-ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,
-                                   const std::string& form, const std::string& arithmetic, int rays,
-                                   const char* where) {
-  if (phi.size() != 3) throw Error(fmt::format("{}: phi takes three numbers q0,q1,q2", where));
-  ZubovLyapunovOptions o;
-  o.form = zubov_form(form, where, "form");
-  o.arithmetic = zubov_arithmetic(arithmetic, where, "arithmetic");
-  o.degree = degree;
-  o.phi = {phi[0], phi[1], phi[2]};
-  o.level = CriticalLevelOptions{};
-  o.level->rays = rays;
-  return o;
+std::vector<double> gfl_phi(const std::optional<std::vector<double>>& phi, const char* where) {
+  if (phi && phi->size() != 3)
+    throw Error(fmt::format("{}: phi takes three numbers q0,q1,q2", where));
+  return phi.value_or(gfl_default_phi());
 }
 
 std::vector<double> given_phi(const std::optional<std::vector<double>>& phi, const char* where) {
@@ -71,14 +63,18 @@ std::vector<double> given_phi(const std::optional<std::vector<double>>& phi, con
   return phi.value_or(std::vector<double>{});
 }
 
-ZubovLyapunovOptions model_zubov_options(int degree, const std::optional<std::vector<double>>& phi,
-                                         const std::string& form, const std::string& arithmetic,
-                                         const char* where) {
+ZubovLyapunovOptions zubov_options(int degree, const std::optional<std::vector<double>>& phi,
+                                   const std::string& form, const std::string& arithmetic,
+                                   const std::optional<int>& rays, const char* where) {
   ZubovLyapunovOptions o;
   o.form = zubov_form(form, where, "form");
   o.arithmetic = zubov_arithmetic(arithmetic, where, "arithmetic");
   o.degree = degree;
   o.phi = given_phi(phi, where);
+  if (rays) {
+    o.level = CriticalLevelOptions{};
+    o.level->rays = *rays;
+  }
   return o;
 }
 

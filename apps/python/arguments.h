@@ -48,18 +48,18 @@ py::dict json_dict(const std::string& text);
 // A JSON list of rows of `columns` numbers as an (n, columns) float array (n may be 0).
 py::array_t<double> table(py::handle rows, int columns);
 
-// The built-in's Zubov options as the CLI reads them; throws Error with the CLI's messages.
-ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,
-                                   const std::string& form, const std::string& arithmetic, int rays,
-                                   const char* where);
+// The built-in's φ: phi as given, else gfl_default_phi(); throws Error("WHERE: phi takes three
+// numbers q0,q1,q2") for another count, as the CLI's --phi.
+std::vector<double> gfl_phi(const std::optional<std::vector<double>>& phi, const char* where);
 
 // phi as given, empty for None (the library's default_phi(n)); an empty list is refused, not
 // read as that default.
 std::vector<double> given_phi(const std::optional<std::vector<double>>& phi, const char* where);
 
-// The options of `zubov --model` / `codegen --model` (phi None: default_phi(n)).
-ZubovLyapunovOptions model_zubov_options(int degree, const std::optional<std::vector<double>>& phi,
-                                         const std::string& form, const std::string& arithmetic,
-                                         const char* where);
+// Zubov options as the CLI reads them (phi: given_phi; rays None: the model's own level search);
+// throws Error with the CLI's messages.
+ZubovLyapunovOptions zubov_options(int degree, const std::optional<std::vector<double>>& phi,
+                                   const std::string& form, const std::string& arithmetic,
+                                   const std::optional<int>& rays, const char* where);
 
 }  // namespace lyapkit::python

@@ -8,6 +8,7 @@
 #include "apps/python/interrupt.h"
 #include "apps/python/result.h"
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable_internal.h"
 #include "solvers/methods/certify_method.h"
 
@@ -31,7 +32,7 @@ Result certify_model_command(const ModelFile& model, const std::string& method, 
   std::optional<CertifiedCandidate> c;
   run_interruptible([&](const std::function<bool()>& should_stop) {
     o.should_stop = should_stop;
-    c.emplace(certify_method(model, method, zo, o));
+    c.emplace(certify_method(model.scenario(), method, zo, {}, o, model.name()));
   });
   py::list names, units;
   for (const auto& s : model.stage(Stage::kPostFault).states()) {
@@ -73,13 +74,12 @@ Result certify_command(const ModelFile* file, const std::string& method,
                                  degree.value_or(default_certify_degree(file->dimension())),
                                  phi_given, level, search, t_max);
   }
-  const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
+  const std::vector<double> phi = gfl_phi(phi_given, "certify");
   const Params p = with_rf(params, rf, "certify");
   CertifyOptions o;
   o.level = level;
   o.search = search;
   o.ecct = ecct_options(t_max, "certify");
-  if (phi.size() != 3) throw Error("certify: phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions zo;
   zo.degree = degree.value_or(zo.degree);
   zo.phi = {phi[0], phi[1], phi[2]};
@@ -92,7 +92,7 @@ Result certify_command(const ModelFile* file, const std::string& method,
   std::optional<CertifiedCandidate> c;
   run_interruptible([&](const std::function<bool()>& should_stop) {
     o.should_stop = should_stop;
-    c.emplace(certify_method(GflModel(p), method, zo, ao, o));
+    c.emplace(certify_method(gfl_scenario(GflModel(p)), method, zo, ao, o));
   });
   py::dict fields = py::module_::import("json").attr("loads")(to_json(c->result));
   fields["method"] = c->method;

@@ -56,7 +56,7 @@ std::string codegen_model_command(const ModelFile& model, const std::optional<in
         model.name(), model.dimension(), kMaxCertifyStates));
   const int m = degree.value_or(uncertified ? ZubovOptions{}.degree
                                             : default_certify_degree(model.dimension()));
-  const ZubovLyapunovOptions o = model_zubov_options(m, phi, "v", arithmetic, "codegen");
+  const ZubovLyapunovOptions o = zubov_options(m, phi, "v", arithmetic, std::nullopt, "codegen");
   std::optional<EvaluatorSpec> spec;
   {
     py::gil_scoped_release release;
@@ -92,8 +92,8 @@ std::string codegen_command(const ModelFile* file, const std::optional<int>& deg
   const CodegenOptions options = codegen_options(lang, precision, scheme_given.value_or("horner2"));
   validate_evaluator_name(name);
   const ZubovLyapunovOptions o = zubov_options(
-      degree_given.value_or(ZubovLyapunovOptions{}.degree), phi_given.value_or(gfl_default_phi()),
-      "v", arithmetic, rays_given.value_or(CriticalLevelOptions{}.rays), "codegen");
+      degree_given.value_or(ZubovLyapunovOptions{}.degree), gfl_phi(phi_given, "codegen"), "v",
+      arithmetic, rays_given.value_or(CriticalLevelOptions{}.rays), "codegen");
   const GflModel model(p);
   std::optional<ZubovLyapunov> build;
   {

@@ -80,7 +80,7 @@ Result simulate_command(double fault_duration, const std::string& reset, const s
   SimulationReport report;
   report.options =
       simulation_options(fault_duration, reset, lvrt, limiter, fault_start, t_end, omega_reset);
-  report.zubov = zubov_options(degree, phi, "v", "exact", rays, "simulate");
+  report.zubov = zubov_options(degree, gfl_phi(phi, "simulate"), "v", "exact", rays, "simulate");
   {
     py::gil_scoped_release release;
     report.trigger = make_reset_trigger(

@@ -40,30 +40,21 @@ std::pair<py::array_t<double>, py::array_t<bool>> reference_arrays(const DomainS
 // sample.
 Result zubov_model_command(const ModelFile& model, const std::optional<int>& degree,
                            const std::optional<std::vector<double>>& phi, const std::string& form,
-                           const std::string& arithmetic, bool uncertified,
-                           const std::optional<double>& t_max) {
-  ZubovAssessmentNOptions ao;
-  ao.ecct = ecct_options(t_max, "zubov");
-  const bool provable = !uncertified && model.dimension() <= kMaxCertifyStates;
+                           const std::string& arithmetic, const ZubovAssessmentOptions& ao) {
+  const bool provable = ao.prove && model.dimension() <= kMaxCertifyStates;
   const int m =
       degree.value_or(provable ? default_certify_degree(model.dimension()) : ZubovOptions{}.degree);
-  const ZubovLyapunovOptions o = model_zubov_options(m, phi, form, arithmetic, "zubov");
-  std::optional<ZubovLyapunov> build;
-  std::optional<ZubovAssessmentFile> a;
-  double seconds = 0;
+  const ZubovLyapunovOptions o = zubov_options(m, phi, form, arithmetic, std::nullopt, "zubov");
+  std::optional<ZubovModelRun> run;
   {
     py::gil_scoped_release release;
-    Stopwatch clock;
-    build.emplace(build_zubov_lyapunov(model.scenario(), o, "zubov"));
-    a.emplace(assess_zubov(model, *build, !uncertified, ao));
-    seconds = clock.seconds();
+    run.emplace(zubov_model_run(model, o, ao));
   }
-  const auto [points, settled] = reference_arrays(a->sampled.reference, model.dimension());
-  py::dict d = json_dict(to_json(*build, o, *a, model));
-  d["V"] = py::cast(build->zu.V);  // in x − SEP
+  const auto [points, settled] = reference_arrays(run->a.sample, model.dimension());
+  py::dict d = json_dict(run->to_json());
+  d["V"] = py::cast(run->build.zu.V);  // in x − SEP
   d["reference_points"] = points;
   d["reference_settled"] = settled;
-  d["seconds"] = seconds;
   return Result("ZubovModel", d);
 }
 
@@ -71,43 +62,39 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
                      const std::optional<std::vector<double>>& phi_given,
                      const std::optional<double>& rf, const OptionalParams& params,
                      const std::string& form, const std::string& arithmetic,
-                     const std::optional<int>& rays_given, bool uncertified,
+                     const std::optional<int>& rays, bool uncertified,
                      const std::optional<double>& t_max) {
-  if (file) {
+  if (file)
     refuse_gfl_options(
         "zubov", *file,
-        {{"rf", rf.has_value()}, {"params", params.has_value()}, {"rays", rays_given.has_value()}});
-    return zubov_model_command(*file, degree_given, phi_given, form, arithmetic, uncertified,
-                               t_max);
-  }
+        {{"rf", rf.has_value()}, {"params", params.has_value()}, {"rays", rays.has_value()}});
+  ZubovAssessmentOptions ao;
+  ao.prove = !uncertified;
+  ao.ecct = ecct_options(t_max, "zubov");
+  if (file) return zubov_model_command(*file, degree_given, phi_given, form, arithmetic, ao);
   const int degree = degree_given.value_or(ZubovLyapunovOptions{}.degree);
-  const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
-  const int rays = rays_given.value_or(CriticalLevelOptions{}.rays);
+  const std::vector<double> phi = gfl_phi(phi_given, "zubov");
   const Params p = with_rf(params, rf, "zubov");
   const ZubovLyapunovOptions o = zubov_options(degree, phi, form, arithmetic, rays, "zubov");
   const GflModel model(p);
   o.validate("zubov");
-  const EcctOptions ecct = ecct_options(t_max, "zubov");
+  const FaultScenario scenario = gfl_scenario(model);
+  ao.area = o.level;
   std::optional<ZubovLyapunov> build;
   std::optional<ZubovAssessment> a;
-  ExactArea exact;
   double seconds = 0;
   {
     py::gil_scoped_release release;
     Stopwatch clock;
-    exact = exact_domain_area(model);
-    build.emplace(build_zubov_lyapunov(gfl_scenario(model), o, "zubov"));
-    ZubovAssessmentOptions ao;
-    ao.prove = !uncertified;
-    ao.ecct = ecct;
-    ao.area.rays = rays;
-    a.emplace(assess_zubov(model, *build, exact, ao));
+    ao.exact = exact_domain_area(model);
+    build.emplace(build_zubov_lyapunov(scenario, o, "zubov"));
+    a.emplace(assess_zubov(scenario, *build, ao));
     seconds = clock.seconds();
   }
   // The library's fields (solvers/methods/zubov_assessment.h: certified level and figures,
   // `sampled`).
-  py::dict d = json_dict(to_json(*a, build->level));
-  const std::optional<double>& c = a->certified.c;
+  py::dict d = json_dict(a->to_json());
+  const std::optional<double> c = a->certified ? a->certified->c : std::nullopt;
   d["degree"] = degree;
   d["phi"] = py::make_tuple(build->phi[0], build->phi[1], build->phi[2]);
   d["form"] = form;
@@ -118,9 +105,11 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
   d["coefficients"] = coefficient_table(V);
   d["V"] = py::cast(V);
   d["sep_delta"] = model.sep_delta();
-  d["region"] = c ? py::object(region_table(V, *c, model.sep_delta(), rays)) : py::none();
+  d["region"] =
+      c ? py::object(region_table(V, *c, model.sep_delta(), o.level_search(scenario).rays))
+        : py::none();
   d["rf_ohm"] = p.Rf_ohm;
-  d["trm_area"] = optional_number(exact.area);
+  d["trm_area"] = optional_number(ao.exact->area);
   d["seconds"] = seconds;
   return Result("Zubov", d);
 }

@@ -33,6 +33,7 @@ ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubo
     throw Error("simulate: the Zubov V has no finite critical level: " + zubov.level.message);
   ResetTrigger trigger;
   trigger.spec = gfl_evaluator_spec(zubov.zu.V, *zubov.level.c, model.sep_delta());
+  trigger.phi = zubov.phi;
   trigger.region = region;
   trigger.level_verified = zubov.level.verified;
   trigger.level_message = zubov.level.message;

@@ -25,6 +25,7 @@ enum class TriggerRegion {
 struct ResetTrigger {
   // V^(M), its sampled level c, δ_s, the wrap; spec.certified: the proved region (kCertified).
   EvaluatorSpec spec;
+  std::vector<double> phi;  // V's quadratic φ (ZubovLyapunov::phi)
   TriggerRegion region = TriggerRegion::kCertified;
   bool level_verified = false;  // c passed its sampled check on rays
   std::string level_message;

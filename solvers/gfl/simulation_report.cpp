@@ -37,7 +37,7 @@ nlohmann::json trigger_json(const ResetTrigger& trigger, const ZubovLyapunovOpti
           {"level_sampled", trigger.spec.level},
           {"level_sampled_check", trigger.level_verified},
           {"zubov_degree", zubov.degree},
-          {"phi", zubov.phi.empty() ? default_phi(2) : zubov.phi}};
+          {"phi", trigger.phi}};
 }
 
 nlohmann::json options_json(const SimulationOptions& o) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,23 +15,35 @@
 
 namespace lyapkit {
 
-// The fields of to_json(a, model, build.level) and model, states, units, sep, degree, phi, form
-// ("v", "w"), arithmetic ("exact", "double"), zubov_status and coefficients ([alpha, value]).
-std::string to_json(const ZubovLyapunov& build, const ZubovLyapunovOptions& options,
-                    const ZubovAssessmentFile& a, const ModelFile& model);
+// A model file's `lyapkit zubov --model` run: V^(M), the options it was built with, and its
+// assessment.
+struct ZubovModelRun {
+  ModelFile model;
+  ZubovLyapunovOptions options;
+  ZubovLyapunov build;
+  ZubovAssessment a;
+  double seconds = 0;  // of the build and the assessment
 
-// The same as the lines of `lyapkit zubov --model` (ending with the run's `seconds`).
-std::string report(const ZubovLyapunov& build, const ZubovLyapunovOptions& options,
-                   const ZubovAssessmentFile& a, const ModelFile& model, double seconds);
+  // The fields of a.to_json() and model, states, units, sep, degree, phi, form ("v", "w"),
+  // arithmetic ("exact", "double"), zubov_status, coefficients ([alpha, value]) and seconds.
+  std::string to_json() const;
+  // The same as the lines of `lyapkit zubov --model` (ending with `seconds`).
+  std::string report() const;
+};
+
+// Builds V^(M) of the model (build_zubov_lyapunov, `progress` told as it goes) and assesses it
+// (assess_zubov). Throws Error as those do.
+ZubovModelRun zubov_model_run(const ModelFile& model, const ZubovLyapunovOptions& options,
+                              const ZubovAssessmentOptions& assessment,
+                              const std::function<void(const std::string&)>& progress = {});
 
 // One degree of the built-in GFL's `lyapkit zubov`: V^(M), its sampled level and its assessment.
 struct ZubovRow {
   int degree = 0;
   std::array<double, 3> phi{};
   ZubovResult zu;
-  CriticalLevelResult level;  // the sampled level (rays)
-  ZubovAssessment a;          // the certified figures, and the sampled ones beside
-  double seconds = 0;         // of this degree
+  ZubovAssessment a;   // the certified figures, and the sampled ones beside (at a.level)
+  double seconds = 0;  // of this degree
 };
 
 // The built-in GFL's `lyapkit zubov` run: one row, or one per degree of a sweep, with what they
@@ -46,7 +59,7 @@ struct ZubovRows {
   double seconds = 0;                    // of the whole run
 };
 
-// `lyapkit zubov --json`: one row's fields (to_json(a, level), degree, phi, phi_terms, form,
+// `lyapkit zubov --json`: one row's fields (a.to_json(), degree, phi, phi_terms, form,
 // arithmetic, zubov_status, seconds, c_v for form w, coefficients [i, j, value]) with rf_ohm,
 // trm_area, tuned_phi and the run's seconds; for several rows {rf_ohm, rows (without
 // coefficients), trm_area, tuned_phi, seconds}.

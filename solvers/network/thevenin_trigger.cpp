@@ -1,6 +1,7 @@
 #include "solvers/network/thevenin_trigger.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
@@ -11,18 +12,11 @@
 namespace lyapkit {
 
 TriggerRule make_thevenin_zubov_rule(const NetworkStudy& study, const ZubovLyapunovOptions& zubov) {
-  if (zubov.degree < kMinZubovDegree || zubov.degree > kMaxZubovDegree)
-    throw Error(fmt::format("network: zubov.degree must be {}..{}, got {}", kMinZubovDegree,
-                            kMaxZubovDegree, zubov.degree));
-  if (zubov.level) zubov.level->validate("network: zubov.level");
-  const std::vector<double> q = zubov.phi.empty() ? default_phi(2) : zubov.phi;
-  if (q.size() != 3)
-    throw Error(fmt::format("network: zubov.phi must be q0,q1,q2, got {} numbers", q.size()));
-  if (!(q[0] > 0 && 4 * q[0] * q[2] > q[1] * q[1]))
+  zubov.validate("network: zubov");
+  if (!zubov.phi.empty() && !phi_positive_definite(zubov.phi, 2))
     throw Error(
-        fmt::format("network: zubov.phi must be positive definite (q0 > 0 and "
-                    "4*q0*q2 > q1^2), got {},{},{}",
-                    q[0], q[1], q[2]));
+        fmt::format("network: zubov.phi must be positive definite, three numbers q0,q1,q2, got {}",
+                    fmt::join(zubov.phi, ",")));
   return [&study, zubov](const std::vector<Complex>& emf, double delta_c, double omega_c) {
     const TheveninEquivalent th = thevenin_equivalent(study, emf);
     const SingleMachineEquivalent sm = single_machine_equivalent(th, study);

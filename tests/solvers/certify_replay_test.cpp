@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
 #include "lib/poly/two_variable_internal.h"
 #include "solvers/certify/certify.h"
@@ -255,7 +256,7 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheZubovCertificate) {
   o.search = false;
   o.estimate_cct = false;
   o.record_leaves = true;
-  const CertifiedCandidate cand = certify_zubov(model, z, o);
+  const CertifiedCandidate cand = certify_zubov(gfl_scenario(model), z, o);
   const CertifyResult& r = cand.result;
   ASSERT_TRUE(r.certified) << r.proof.message;
   const CertifyProof& p = r.proof;
@@ -332,7 +333,8 @@ TEST(CertifyReplay, MpfiConfirmsEveryLeafOfTheSmibModelFileCertificate) {
   o.search = false;
   o.estimate_cct = false;
   o.record_leaves = true;
-  const CertifiedCandidate cand = certify_zubov(model, ZubovLyapunovOptions{}, o);
+  const CertifiedCandidate cand =
+      certify_zubov(model.scenario(), ZubovLyapunovOptions{}, o, model.name());
   const CertifyResult& r = cand.result;
   ASSERT_TRUE(r.certified) << r.proof.message;
   const CertifyProof& p = r.proof;

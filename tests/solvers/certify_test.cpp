@@ -109,7 +109,8 @@ void expect_sampled_decrease(const GflModel& model, const Polynomial& Vn, double
 TEST(Certify, ZubovDegree16IsCertifiedNearItsVerifiedLevel) {
   const GflModel model{Params{}};
   CertifyOptions o;
-  const CertifiedCandidate z = certify_zubov(model, zubov_options(16, {1, 0, 0.05}), o);
+  const CertifiedCandidate z =
+      certify_zubov(gfl_scenario(model), zubov_options(16, {1, 0, 0.05}), o);
   const CertifyResult& r = z.result;
   EXPECT_TRUE(r.certified) << r.proof.message;
   ASSERT_TRUE(r.c_certified);
@@ -165,7 +166,8 @@ TEST(Certify, ZubovDegree16IsCertifiedNearItsVerifiedLevel) {
 
 TEST(Certify, AtrmSoundDefaultStartIsCertified) {
   const GflModel model{Params{}};
-  const CertifiedCandidate a = certify_atrm(model, AtrmOptions{}, fast());
+  const CertifiedCandidate a =
+      certify_method(gfl_scenario(model), "atrm", {}, AtrmOptions{}, fast());
   EXPECT_TRUE(a.result.certified) << a.result.proof.message;
   ASSERT_TRUE(a.result.c_certified);
   EXPECT_GE(*a.result.c_certified, kAcceptedShare * a.result.c_verified);
@@ -176,7 +178,8 @@ class CertifyGridStrength : public ::testing::TestWithParam<double> {};
 
 TEST_P(CertifyGridStrength, ZubovDegree16IsCertified) {
   const GflModel model = test::model_with_xc(GetParam());
-  const CertifiedCandidate z = certify_zubov(model, zubov_options(16, {1, 0, 0.05}), fast());
+  const CertifiedCandidate z =
+      certify_zubov(gfl_scenario(model), zubov_options(16, {1, 0, 0.05}), fast());
   EXPECT_TRUE(z.result.certified) << z.result.proof.message;
   ASSERT_TRUE(z.result.c_certified);
   EXPECT_GE(*z.result.c_certified, kAcceptedShare * z.result.c_verified);
@@ -187,7 +190,8 @@ INSTANTIATE_TEST_SUITE_P(PaperGrids, CertifyGridStrength, ::testing::Values(0.24
 
 TEST(Certify, TwiceTheCertifiedLevelFails) {
   const GflModel model{Params{}};
-  const CertifiedCandidate z = certify_zubov(model, zubov_options(16, {1, 0, 0.05}), fast());
+  const CertifiedCandidate z =
+      certify_zubov(gfl_scenario(model), zubov_options(16, {1, 0, 0.05}), fast());
   ASSERT_TRUE(z.result.c_certified);
   CertifyOptions o = fast();
   o.level = 2 * *z.result.c_certified;
@@ -201,7 +205,8 @@ TEST(Certify, TwiceTheCertifiedLevelFails) {
 // x_star, where V̇ = 0 (SPEC §4), so no proof can hold there.
 TEST(Certify, ZubovWithPhi101AtDegree4FailsAboveItsVerifiedLevel) {
   const GflModel model{Params{}};
-  const CertifiedCandidate z = certify_zubov(model, zubov_options(4, {1, 0, 1}), fast());
+  const CertifiedCandidate z =
+      certify_zubov(gfl_scenario(model), zubov_options(4, {1, 0, 1}), fast());
   EXPECT_TRUE(z.result.certified) << z.result.proof.message;
   CertifyOptions o = fast();
   o.level = 1.01 * z.result.c_verified;
@@ -231,8 +236,10 @@ TEST(Certify, ThreadsDoNotChangeTheProof) {
   const GflModel model{Params{}};
   // M = 16 at its default level (certified), and M = 4, φ = (1, 0, 1) from above its verified
   // level (failing), with the search down to the certified level.
-  const CertifiedCandidate z = certify_zubov(model, zubov_options(16, {1, 0, 0.05}), fast());
-  const CertifiedCandidate poor = certify_zubov(model, zubov_options(4, {1, 0, 1}), fast());
+  const CertifiedCandidate z =
+      certify_zubov(gfl_scenario(model), zubov_options(16, {1, 0, 0.05}), fast());
+  const CertifiedCandidate poor =
+      certify_zubov(gfl_scenario(model), zubov_options(4, {1, 0, 1}), fast());
   CertifyOptions searching;
   searching.estimate_cct = false;
   searching.level = 1.01 * poor.result.c_verified;
@@ -256,7 +263,7 @@ TEST(Certify, AtrmPaperStartFails) {
   AtrmOptions a;
   a.v0 = {1, 0, 0.01};
   a.k0 = 0.8;
-  const CertifiedCandidate c = certify_atrm(model, a, fast());
+  const CertifiedCandidate c = certify_method(gfl_scenario(model), "atrm", {}, a, fast());
   expect_named_failures(c.result);
 }
 
@@ -280,7 +287,8 @@ void expect_counterexample(const GflModel& model, const Polynomial& Vn, const Ce
 // the point; the same proof stopped by its box budget is not decided, with no counterexample.
 TEST(Certify, RefutedOnlyWithACounterexampleElseNotDecided) {
   const GflModel model{Params{}};
-  const CertifiedCandidate z = certify_zubov(model, zubov_options(16, {1, 0, 0.05}), fast());
+  const CertifiedCandidate z =
+      certify_zubov(gfl_scenario(model), zubov_options(16, {1, 0, 0.05}), fast());
   CertifyOptions o = fast();
   o.level = 0.86;
   const CertifyResult refuted = certify_builtin(model, z.V, z.result.c_verified, o);
@@ -311,7 +319,8 @@ TEST(Certify, AtrmAtKp5IsCertified) {
   Params p;
   p.Kp = 5;
   const GflModel model{p};
-  const CertifiedCandidate a = certify_atrm(model, AtrmOptions{}, fast());
+  const CertifiedCandidate a =
+      certify_method(gfl_scenario(model), "atrm", {}, AtrmOptions{}, fast());
   EXPECT_EQ(a.result.decision, CertifyDecision::kCertified) << a.result.proof.message;
   EXPECT_EQ(a.result.proof.failing_count, 0);
   expect_sampled_decrease(model, a.V, *a.result.c_certified, a.result.best);
@@ -342,7 +351,8 @@ void expect_local_certificate(const GflModel& model, const LocalCertificate& l) 
 
 TEST(Certify, LocalCertificateSolvesTheLyapunovEquation) {
   const GflModel model{Params{}};
-  const CertifiedCandidate z = certify_zubov(model, zubov_options(8, {1, 0, 0.05}), fast());
+  const CertifiedCandidate z =
+      certify_zubov(gfl_scenario(model), zubov_options(8, {1, 0, 0.05}), fast());
   expect_local_certificate(model, z.result.local);
   EXPECT_LT(z.result.pm_defect, 1e-10);
   // K_p = 5: P is far from round (P11/P22 ≈ 100); N follows E's shape, longer along x2.
@@ -360,7 +370,8 @@ TEST(Certify, LocalCertificateSolvesTheLyapunovEquation) {
 // that says false throughout polls at least once a box and changes nothing.
 TEST(Certify, ShouldStopCancelsAndFalseChangesNothing) {
   const GflModel model{Params{}};
-  const CertifiedCandidate plain = certify_zubov(model, zubov_options(8, {1, 0, 0.05}), fast());
+  const CertifiedCandidate plain =
+      certify_zubov(gfl_scenario(model), zubov_options(8, {1, 0, 0.05}), fast());
   for (int threads : {1, 2}) {
     CertifyOptions o = fast();
     o.threads = threads;
@@ -417,7 +428,7 @@ TEST(Certify, RejectsBadInput) {
   test::expect_error([&] { certify_builtin(model, graded(V), 0.5, o); }, "certify: max_depth");
   test::expect_error(
       [&] {
-        certify_zubov(model, zubov_options(50, {1, 0, 0.05}), CertifyOptions{});
+        certify_zubov(gfl_scenario(model), zubov_options(50, {1, 0, 0.05}), CertifyOptions{});
       },
       "degree must be 2..40");
 }
@@ -462,8 +473,7 @@ void expect_sampled_decrease(const ModelFile& model, const Polynomial& V, double
 }
 
 // At `level` (no search) the proof of V fails, with the failing boxes named.
-void expect_fails_at(const ModelFile& model, const Polynomial& V, double c_verified,
-                     double level) {
+void expect_fails_at(const ModelFile& model, const Polynomial& V, double c_verified, double level) {
   CertifyOptions o = fast();
   o.level = level;
   expect_named_failures(certify(model.scenario(), V, c_verified, o));
@@ -475,12 +485,14 @@ void expect_fails_at(const ModelFile& model, const Polynomial& V, double c_verif
 // memo proves), so their c_certified agree within the search's tolerance, not to 1e-6.
 TEST(CertifyModelFile, GflModelFileAgreesWithTheBuiltInGfl) {
   CertifyOptions o = searching();
-  const CertifiedCandidate builtin = certify_zubov(GflModel{Params{}}, ZubovLyapunovOptions{}, o);
+  const CertifiedCandidate builtin =
+      certify_zubov(gfl_scenario(GflModel{Params{}}), ZubovLyapunovOptions{}, o);
   ASSERT_TRUE(builtin.result.c_certified);
   const ModelFile model = model_file("gfl");
   o.search = false;
   o.level = *builtin.result.c_certified;
-  const CertifiedCandidate file = certify_zubov(model, ZubovLyapunovOptions{}, o);
+  const CertifiedCandidate file =
+      certify_zubov(model.scenario(), ZubovLyapunovOptions{}, o, model.name());
   EXPECT_NEAR(file.c_verified, builtin.result.c_verified, 1e-6 * builtin.result.c_verified);
   EXPECT_TRUE(file.result.certified) << file.result.proof.message;
   expect_sampled_decrease(model, file.V, *o.level, file.result.proof);
@@ -492,7 +504,8 @@ TEST(CertifyModelFile, GflModelFileAgreesWithTheBuiltInGfl) {
 TEST(CertifyModelFile, SmibDefaultRegionIsCertified) {
   const ModelFile model = model_file("smib");
   CertifyOptions o = searching();
-  const CertifiedCandidate z = certify_zubov(model, ZubovLyapunovOptions{}, o);
+  const CertifiedCandidate z =
+      certify_zubov(model.scenario(), ZubovLyapunovOptions{}, o, model.name());
   const CertifyResult& r = z.result;
   EXPECT_TRUE(r.certified) << r.proof.message;
   ASSERT_TRUE(r.c_certified);
@@ -513,7 +526,8 @@ TEST(CertifyModelFile, SmibDefaultRegionIsCertified) {
 TEST(CertifyModelFile, VanderpolCertifiesBelowItsUnboundedDefaultLevel) {
   const ModelFile model = model_file("vanderpol");
   CertifyOptions o = searching();
-  const CertifiedCandidate z = certify_zubov(model, ZubovLyapunovOptions{}, o);
+  const CertifiedCandidate z =
+      certify_zubov(model.scenario(), ZubovLyapunovOptions{}, o, model.name());
   const CertifyResult& r = z.result;
   expect_named_failures(r);
   const CertifyBox& b = r.proof.failing.front();
@@ -536,7 +550,7 @@ TEST(CertifyModelFile, ThreeStateFilterModelIsCertified) {
   z.degree = default_certify_degree(model.dimension());
   CertifyOptions o = fast();
   o.threads = 2;
-  const CertifiedCandidate c = certify_zubov(model, z, o);
+  const CertifiedCandidate c = certify_zubov(model.scenario(), z, o, model.name());
   const CertifyResult& r = c.result;
   EXPECT_TRUE(r.certified) << r.proof.message;
   ASSERT_TRUE(r.c_certified);
@@ -626,9 +640,11 @@ TEST(CertifyModelFile, RejectsBadInput) {
                      "not positive definite");
   ZubovLyapunovOptions z;
   z.degree = 41;
-  test::expect_error([&] { certify_zubov(model, z, o); }, "degree must be 2..40");
-  test::expect_error([&] { certify_zubov(model_file("smib_one_axis"), {}, o); },
-                     "certify: model smib_one_axis has 4 states");
+  test::expect_error([&] { certify_zubov(model.scenario(), z, o, model.name()); },
+                     "degree must be 2..40");
+  test::expect_error(
+      [&] { certify_zubov(model_file("smib_one_axis").scenario(), {}, o, "smib_one_axis"); },
+      "certify: model smib_one_axis has 4 states");
 }
 
 }  // namespace

@@ -245,7 +245,8 @@ TEST(MultiMachine, OptionsValidateThemselvesWithUnits) {
                "dt must be <= converter.lvrt.t_measure / 10");
   ZubovLyapunovOptions zubov;
   zubov.degree = 50;
-  expect_error([&] { make_thevenin_zubov_rule(s, zubov); }, "zubov.degree must be 2..40, got 50");
+  expect_error([&] { make_thevenin_zubov_rule(s, zubov); },
+               "network: zubov: degree must be 2..40, got 50");
   zubov = {};
   zubov.phi = {1, 0, -1};
   expect_error([&] { make_thevenin_zubov_rule(s, zubov); }, "zubov.phi must be positive definite");
