@@ -160,27 +160,18 @@ void expect_header_agrees(const EvaluatorSpec& spec, const std::vector<Evaluated
   }
 }
 
-// --uncertified: the sampled figures of the 3-state model (M = 10 does not certify: README).
+// --uncertified: the sampled figures of the 3-state model (M = 10 does not certify: README), its
+// reference sample and its level.
 TEST(CliZubovModel, ThreeStatePllWithFilterGivesASampledLevel) {
   const nlohmann::json j =
       run_json("zubov --model '" + kLpf + "' --degree 10 --uncertified --json");
   EXPECT_EQ(j.at("model"), "gfl_pll_lpf");
   EXPECT_EQ(j.at("states").size(), 3u);
   EXPECT_EQ(j.at("phi"), (std::vector<double>{1, 0, 0, 0.05, 0, 0.05}));  // the default
-  // Not proved: no certified figure, and the decision says so.
-  EXPECT_EQ(j.at("decision"), "sampled");
-  EXPECT_FALSE(j.at("certified").get<bool>());
-  EXPECT_TRUE(j.at("c").is_null());
-  EXPECT_TRUE(j.at("ecct").is_null());
-  EXPECT_FALSE(j.at("conservative").get<bool>());
+  // Not proved, the sampled figures alone: CliZubovUncertified (cli_zubov_test.cpp).
   const nlohmann::json& sampled = j.at("sampled");
   ASSERT_TRUE(sampled.at("c").is_number()) << j.dump();
-  EXPECT_GT(sampled.at("c").get<double>(), 0.0);
   EXPECT_TRUE(sampled.at("check_passed").get<bool>()) << sampled.at("level_message");
-  // It has a [fault] stage: eCCT below the real CCT, both from the scenario API.
-  ASSERT_TRUE(sampled.at("ecct").is_number()) << sampled.at("ecct_message");
-  ASSERT_TRUE(j.at("cct").is_number()) << sampled.at("ecct_message");
-  EXPECT_LE(sampled.at("ecct").get<double>(), j.at("cct").get<double>());
   // Coverage: a share of the settled points of the simulated reference sample.
   ASSERT_TRUE(sampled.at("coverage").is_number()) << sampled.at("coverage_note");
   EXPECT_GT(sampled.at("coverage").get<double>(), 0.0);

@@ -55,20 +55,46 @@ TEST(CliZubov, DegreeSweepPrintsOneRowPerDegree) {
   EXPECT_EQ(j["rows"][2]["degree"], 8);
 }
 
-// --uncertified: no proof, so no certified figure and nothing called conservative; the sampled
-// figures alone, labelled.
-TEST(CliZubov, UncertifiedGivesOnlyTheSampledFigures) {
-  const json j = run_json("zubov --degree 8 --double --uncertified --json");
+// --uncertified, for the built-in GFL and the model files alike: no proof, so no certified
+// figure and nothing called conservative (null without a [fault] stage); the sampled figures
+// alone, labelled.
+struct UncertifiedRun {
+  const char* name;
+  const char* args;
+  bool fault;  // the model has a [fault] stage (a real CCT)
+};
+
+class CliZubovUncertified : public ::testing::TestWithParam<UncertifiedRun> {};
+
+TEST_P(CliZubovUncertified, GivesOnlyTheSampledFigures) {
+  const json j = run_json(std::string("zubov ") + GetParam().args + " --uncertified --json");
   EXPECT_EQ(j["decision"], "sampled");
   EXPECT_FALSE(j["certified"].get<bool>());
   EXPECT_TRUE(j["c"].is_null());
   EXPECT_TRUE(j["ecct"].is_null());
-  EXPECT_FALSE(j["conservative"].get<bool>());
+  if (GetParam().fault)
+    EXPECT_FALSE(j["conservative"].get<bool>());
+  else
+    EXPECT_TRUE(j["conservative"].is_null());
   EXPECT_TRUE(j["certify"].is_null());
   EXPECT_GT(j["sampled"]["c"].get<double>(), 0.0);
-  EXPECT_GT(j["sampled"]["ecct"].get<double>(), 0.0);
   EXPECT_NE(j["sampled"]["note"].get<std::string>().find("not proved"), std::string::npos);
+  if (!GetParam().fault) return;
+  // eCCT below the real CCT, both from the scenario API.
+  ASSERT_TRUE(j["sampled"]["ecct"].is_number()) << j["sampled"]["ecct_message"];
+  ASSERT_TRUE(j["cct"].is_number()) << j["sampled"]["ecct_message"];
+  EXPECT_GT(j["sampled"]["ecct"].get<double>(), 0.0);
+  EXPECT_LE(j["sampled"]["ecct"].get<double>(), j["cct"].get<double>());
 }
+
+// The four models of the toolkit's suites (M = 10 for the 3-state filter model: README).
+INSTANTIATE_TEST_SUITE_P(
+    Models, CliZubovUncertified,
+    ::testing::Values(UncertifiedRun{"gfl", "--degree 8 --double", true},
+                      UncertifiedRun{"smib", "--model smib --degree 8", true},
+                      UncertifiedRun{"vanderpol", "--model vanderpol --degree 8", false},
+                      UncertifiedRun{"gfl_pll_lpf", "--model gfl_pll_lpf --degree 10", true}),
+    [](const ::testing::TestParamInfo<UncertifiedRun>& info) { return info.param.name; });
 
 TEST(CliAblm, JsonSaysNotConservativeWithAWarning) {
   for (const char* approx : {"ray", "trapezoid"}) {
