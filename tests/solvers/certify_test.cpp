@@ -52,6 +52,12 @@ ModelFile model_file(const std::string& name) {
   return ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/" + name + ".toml");
 }
 
+// certify_zubov of a model file, named in its messages.
+CertifiedCandidate certify_file(const ModelFile& model, const ZubovLyapunovOptions& z,
+                                const CertifyOptions& o) {
+  return certify_zubov(model.scenario(), z, o, model.name());
+}
+
 // certify() of the built-in model's V.
 CertifyResult certify_builtin(const GflModel& model, const Polynomial& V, double c,
                               const CertifyOptions& o) {
@@ -491,8 +497,7 @@ TEST(CertifyModelFile, GflModelFileAgreesWithTheBuiltInGfl) {
   const ModelFile model = model_file("gfl");
   o.search = false;
   o.level = *builtin.result.c_certified;
-  const CertifiedCandidate file =
-      certify_zubov(model.scenario(), ZubovLyapunovOptions{}, o, model.name());
+  const CertifiedCandidate file = certify_file(model, ZubovLyapunovOptions{}, o);
   EXPECT_NEAR(file.c_verified, builtin.result.c_verified, 1e-6 * builtin.result.c_verified);
   EXPECT_TRUE(file.result.certified) << file.result.proof.message;
   expect_sampled_decrease(model, file.V, *o.level, file.result.proof);
@@ -504,8 +509,7 @@ TEST(CertifyModelFile, GflModelFileAgreesWithTheBuiltInGfl) {
 TEST(CertifyModelFile, SmibDefaultRegionIsCertified) {
   const ModelFile model = model_file("smib");
   CertifyOptions o = searching();
-  const CertifiedCandidate z =
-      certify_zubov(model.scenario(), ZubovLyapunovOptions{}, o, model.name());
+  const CertifiedCandidate z = certify_file(model, ZubovLyapunovOptions{}, o);
   const CertifyResult& r = z.result;
   EXPECT_TRUE(r.certified) << r.proof.message;
   ASSERT_TRUE(r.c_certified);
@@ -526,8 +530,7 @@ TEST(CertifyModelFile, SmibDefaultRegionIsCertified) {
 TEST(CertifyModelFile, VanderpolCertifiesBelowItsUnboundedDefaultLevel) {
   const ModelFile model = model_file("vanderpol");
   CertifyOptions o = searching();
-  const CertifiedCandidate z =
-      certify_zubov(model.scenario(), ZubovLyapunovOptions{}, o, model.name());
+  const CertifiedCandidate z = certify_file(model, ZubovLyapunovOptions{}, o);
   const CertifyResult& r = z.result;
   expect_named_failures(r);
   const CertifyBox& b = r.proof.failing.front();
@@ -550,7 +553,7 @@ TEST(CertifyModelFile, ThreeStateFilterModelIsCertified) {
   z.degree = default_certify_degree(model.dimension());
   CertifyOptions o = fast();
   o.threads = 2;
-  const CertifiedCandidate c = certify_zubov(model.scenario(), z, o, model.name());
+  const CertifiedCandidate c = certify_file(model, z, o);
   const CertifyResult& r = c.result;
   EXPECT_TRUE(r.certified) << r.proof.message;
   ASSERT_TRUE(r.c_certified);
@@ -640,11 +643,9 @@ TEST(CertifyModelFile, RejectsBadInput) {
                      "not positive definite");
   ZubovLyapunovOptions z;
   z.degree = 41;
-  test::expect_error([&] { certify_zubov(model.scenario(), z, o, model.name()); },
-                     "degree must be 2..40");
-  test::expect_error(
-      [&] { certify_zubov(model_file("smib_one_axis").scenario(), {}, o, "smib_one_axis"); },
-      "certify: model smib_one_axis has 4 states");
+  test::expect_error([&] { certify_file(model, z, o); }, "degree must be 2..40");
+  test::expect_error([&] { certify_file(model_file("smib_one_axis"), {}, o); },
+                     "certify: model smib_one_axis has 4 states");
 }
 
 }  // namespace
