@@ -75,7 +75,7 @@ BENCHMARK(BM_CertifyZubov16Command)->Unit(benchmark::kMillisecond)->Iterations(3
 // target: < 2 s wall.
 void BM_ZubovWithCertificateCommand(benchmark::State& state) {
   for (auto _ : state) {
-    const lyapkit::ExactArea exact = lyapkit::exact_domain_area(model());
+    const lyapkit::ExactArea exact = lyapkit::exact_domain_area(gfl_scenario(model()));
     const lyapkit::ZubovLyapunov z = lyapkit::build_zubov_lyapunov(
         gfl_scenario(model()), lyapkit::ZubovLyapunovOptions{}, "bench");
     const lyapkit::ZubovAssessment a = lyapkit::assess_zubov(model(), z, exact);

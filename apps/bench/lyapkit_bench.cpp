@@ -25,9 +25,9 @@ void grid_strengths(benchmark::internal::Benchmark* b) {
 
 // TRM boundary: the four stable-manifold branches of the neighbouring UEPs.
 void BM_Trm(benchmark::State& state) {
-  const lyapkit::GflModel model = model_with_xc(state);
+  const lyapkit::FaultScenario scenario = lyapkit::gfl_scenario(model_with_xc(state));
   for (auto _ : state) {
-    lyapkit::StabilityDomain domain = lyapkit::trm(model);
+    lyapkit::StabilityDomain domain = lyapkit::trm(scenario);
     benchmark::DoNotOptimize(domain);
   }
 }
@@ -35,9 +35,9 @@ BENCHMARK(BM_Trm)->Apply(grid_strengths);
 
 // What `lyapkit sd` computes: TRM, then ω_cr from the domain's slices, then its area.
 void BM_TrmWithOmegaCr(benchmark::State& state) {
-  const lyapkit::GflModel model = model_with_xc(state);
+  const lyapkit::FaultScenario scenario = lyapkit::gfl_scenario(model_with_xc(state));
   for (auto _ : state) {
-    const lyapkit::StabilityDomain domain = lyapkit::trm(model);
+    const lyapkit::StabilityDomain domain = lyapkit::trm(scenario);
     lyapkit::OmegaCrResult cr = lyapkit::omega_cr(domain);
     double area = domain.area();
     benchmark::DoNotOptimize(cr);

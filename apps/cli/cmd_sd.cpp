@@ -11,6 +11,7 @@
 #include "apps/cli/model_option.h"
 #include "lib/atomic_file.h"
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "solvers/domain/domain_report.h"
 
 namespace lyapkit::cli {
@@ -51,7 +52,7 @@ void print_traced(const TracedDomain& d, const SdCommand& cmd) {
 void run(const SdCommand& cmd) {
   if (is_builtin_gfl(cmd.model)) {
     const Params params = load_params(cmd.common);
-    const TracedDomain d = traced_domain(GflModel(params), cmd.trm, cmd.omega);
+    const TracedDomain d = traced_domain(gfl_scenario(GflModel(params)), cmd.trm, cmd.omega);
     print_traced(d, cmd);
     return write_sd_figure(cmd.svg, d, params.Xc);
   }
@@ -63,10 +64,11 @@ void run(const SdCommand& cmd) {
   const ModelFile file = load_model_file(*cmd.model, cmd.common.sets);
   if (file.dimension() != 2) {
     refuse_flags(cmd.trm_flags, kTraceFlagsWhy);
-    return print_result(sampled_domain(file, cmd.sample), cmd.common.json);
+    return print_result(sampled_domain(file.scenario(), cmd.sample, domain_model(file)),
+                        cmd.common.json);
   }
   refuse_flags(cmd.sample_flags, kSampleFlagsWhy);
-  print_traced(traced_domain(file, cmd.trm, cmd.omega), cmd);
+  print_traced(traced_domain(file.scenario(), cmd.trm, cmd.omega, domain_model(file)), cmd);
 }
 
 // The traced domain's box and ω_cr scan options (--delta-left ... --los-tolerance).

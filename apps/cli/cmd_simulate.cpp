@@ -86,9 +86,10 @@ void run_from(const SimulateCommand& cmd) {
                     cmd.fault_given.front()));
   if (cmd.reset != "none") throw Error("simulate: --reset does not apply with --from");
   const GflModel model(load_params(cmd.common));
+  const FaultScenario scenario = gfl_scenario(model);
   const ZubovLyapunovOptions zb = trigger_options(cmd);
   const ResetTrigger trigger = make_reset_trigger(
-      model, build_zubov_lyapunov(gfl_scenario(model), zb, "simulate"), trigger_region(cmd));
+      scenario, build_zubov_lyapunov(scenario, zb, "simulate"), trigger_region(cmd));
   PostFaultRunReport report = post_fault_run(model, zb, trigger, Vec2(cmd.from[0], cmd.from[1]));
   report.seconds = clock.seconds();
   print_report(report, cmd.common.json);
@@ -103,10 +104,10 @@ void run(const SimulateCommand& cmd) {
   report.options = simulation_options(cmd);
   report.zubov = trigger_options(cmd);
   const GflModel model(params);
+  const FaultScenario scenario = gfl_scenario(model);
   // Once per run, through the same pipeline as `lyapkit zubov` and `codegen --method zubov`.
-  report.trigger =
-      make_reset_trigger(model, build_zubov_lyapunov(gfl_scenario(model), report.zubov, "simulate"),
-                         trigger_region(cmd));
+  report.trigger = make_reset_trigger(
+      scenario, build_zubov_lyapunov(scenario, report.zubov, "simulate"), trigger_region(cmd));
   report.result = simulate(model, report.trigger, report.options);
   if (!cmd.trace.empty())
     write_file_atomically(cmd.trace, trace_csv(report.result.trace), "simulate --trace");

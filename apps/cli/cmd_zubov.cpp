@@ -188,7 +188,7 @@ void run(const ZubovCommand& cmd) {
   if (tuned) phi = tuned->q;
   ecct_options(cmd.t_max, "zubov");  // --t-max, before any work
   // The exact domain, for coverage figures (once per parameter point in `lyapkit serve`).
-  const ExactArea exact = recorded_exact_domain_area(model);
+  const ExactArea exact = recorded_exact_domain_area(params);
   ZubovRows run{params,
                 {},
                 cmd.phi_terms,

@@ -69,7 +69,7 @@ void write_zubov_figure(const std::string& path, const CommonOptions& common,
   if (path.empty()) return;
   const GflModel model(load_params(common, rf_ohm, "zubov"));
   const ZubovLyapunov built = build_zubov_lyapunov(gfl_scenario(model), options, "zubov");
-  const StabilityDomain domain = trm(model, TrmOptions{});
+  const StabilityDomain domain = trm(gfl_scenario(model), TrmOptions{});
   PlotPanel panel{"ω (rad/s)", {}};
   add_boundary(domain, panel);
   // The certified level (the decision), or with `prove` false the sampled one, labelled so.

@@ -4,6 +4,7 @@
 
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
+#include "lib/gfl/gfl_system.h"
 #include "solvers/domain/domain.h"
 #include "solvers/domain/domain_report.h"
 
@@ -27,7 +28,7 @@ Result sd_command(const OptionalParams& params, const std::optional<double>& del
   std::optional<TracedDomain> traced;
   {
     py::gil_scoped_release release;
-    traced.emplace(traced_domain(model, trm_options, omega));
+    traced.emplace(traced_domain(gfl_scenario(model), trm_options, omega));
   }
   py::dict d = json_dict(to_json(*traced));  // solvers/domain/domain_report.h
   py::list boundary;

@@ -83,8 +83,9 @@ Result simulate_command(double fault_duration, const std::string& reset, const s
   report.zubov = zubov_options(degree, phi, "v", "exact", rays, "simulate");
   {
     py::gil_scoped_release release;
-    report.trigger = make_reset_trigger(
-        model, build_zubov_lyapunov(gfl_scenario(model), report.zubov, "simulate"));
+    const FaultScenario scenario = gfl_scenario(model);
+    report.trigger =
+        make_reset_trigger(scenario, build_zubov_lyapunov(scenario, report.zubov, "simulate"));
     report.result = simulate(model, report.trigger, report.options);
   }
   if (trace) write_file_atomically(*trace, trace_csv(report.result.trace), "simulate --trace");

@@ -95,7 +95,7 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
   {
     py::gil_scoped_release release;
     Stopwatch clock;
-    exact = exact_domain_area(model);
+    exact = exact_domain_area(gfl_scenario(model));
     build.emplace(build_zubov_lyapunov(gfl_scenario(model), o, "zubov"));
     ZubovAssessmentOptions ao;
     ao.prove = !uncertified;

@@ -8,18 +8,11 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/params.h"
 #include "solvers/domain/trm.h"
 
 namespace lyapkit {
-
-ExactArea exact_domain_area(const GflModel& model) {
-  try {
-    return {trm(model).area(), ""};
-  } catch (const Error& e) {
-    return {std::nullopt, e.what()};
-  }
-}
 
 namespace {
 
@@ -55,14 +48,14 @@ void record_exact_domain_area(const Params& params, const ExactArea& area) {
   }
 }
 
-ExactArea recorded_exact_domain_area(const GflModel& model) {
+ExactArea recorded_exact_domain_area(const Params& params) {
   {
     AreaRecord& r = area_record();
     std::lock_guard<std::mutex> lock(r.mutex);
-    const auto it = r.areas.find(domain_key(model.params()));
+    const auto it = r.areas.find(domain_key(params));
     if (it != r.areas.end()) return it->second;
   }
-  return exact_domain_area(model);
+  return exact_domain_area(gfl_scenario(GflModel(params)));
 }
 
 ExactArea exact_domain_area(const FaultScenario& scenario) {

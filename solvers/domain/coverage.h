@@ -6,18 +6,20 @@
 #include <optional>
 #include <string>
 
-#include "lib/gfl/model.h"
+#include "lib/gfl/params.h"
 #include "lib/system.h"
 
 namespace lyapkit {
 
-// Area of the exact domain A in the default TRM box (rad²/s); empty, with `note`, when TRM
-// cannot resolve the domain (too near a saddle-node, too stiff).
+// Area of the exact domain A of a 2-state scenario's post-fault SEP in the default TRM box
+// (solvers/domain/trm.h; rad²/s for the built-in GFL, else the product of the two states'
+// units); empty, with `note`, when TRM cannot resolve the domain (too near a saddle-node, too
+// stiff) or does not apply to the scenario.
 struct ExactArea {
   std::optional<double> area;
   std::string note;
 };
-ExactArea exact_domain_area(const GflModel& model);
+ExactArea exact_domain_area(const FaultScenario& scenario);
 // A process-wide record of exact areas by parameter point (or why there is none), for a process
 // that asks for one point many times: `lyapkit serve` records each zubov answer's trm_area, and
 // the computations it forks afterwards (one point's V at many degrees and φ) inherit the record.
@@ -26,11 +28,9 @@ ExactArea exact_domain_area(const GflModel& model);
 // record: the server does both under one lock).
 inline constexpr std::size_t kExactAreaRecords = 256;
 void record_exact_domain_area(const Params& params, const ExactArea& area);
-// The recorded area of the model's domain, else exact_domain_area(model) (not recorded).
-ExactArea recorded_exact_domain_area(const GflModel& model);
-// The same for a 2-state scenario's post-fault SEP (solvers/domain/trm.h; area in the product of
-// the two states' units); empty, with `note`, also for a scenario TRM does not apply to.
-ExactArea exact_domain_area(const FaultScenario& scenario);
+// The recorded area of the built-in GFL model's domain at `params`, else exact_domain_area of
+// its scenario (not recorded).
+ExactArea recorded_exact_domain_area(const Params& params);
 
 // region_area / exact area, in [0, 1]; empty, with `note`, when the exact area is unknown or
 // the region's area exceeds it (then the region is not inside A and no share is claimed).

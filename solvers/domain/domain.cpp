@@ -4,28 +4,6 @@
 
 namespace lyapkit {
 
-namespace {
-
-// Validates, then traces the domain of `dynamics`' SEP and its figures.
-template <class Model>
-TracedDomain trace(const Model& model, const TrmOptions& trm_options, const OmegaCrOptions& omega,
-                   bool periodic, std::optional<DomainModel> names) {
-  trm_options.validate("trm");
-  if (periodic) {
-    omega.validate("omega_cr");
-    omega.check_scan_lines("omega_cr", trm_options.omega_lo, trm_options.omega_hi);
-  }
-  Stopwatch clock;
-  TracedDomain d{trm(model, trm_options), 0, std::nullopt, omega, 0, 0, std::move(names)};
-  d.trm_seconds = clock.seconds();
-  d.area = d.domain.area();
-  if (periodic) d.omega_cr = omega_cr(d.domain, omega);
-  d.seconds = clock.seconds();
-  return d;
-}
-
-}  // namespace
-
 DomainModel domain_model(const ModelFile& file) {
   const System& post = file.stage(Stage::kPostFault);
   DomainModel m{file.name(), file.source(), {}, {}, volume_unit(post), post.states()[0].period};
@@ -36,23 +14,29 @@ DomainModel domain_model(const ModelFile& file) {
   return m;
 }
 
-TracedDomain traced_domain(const GflModel& model, const TrmOptions& trm,
-                           const OmegaCrOptions& omega) {
-  return trace(model, trm, omega, true, std::nullopt);
-}
-
-TracedDomain traced_domain(const ModelFile& file, const TrmOptions& trm,
-                           const OmegaCrOptions& omega) {
-  DomainModel names = domain_model(file);
-  const bool periodic = names.period.has_value();
-  return trace(file.scenario(), trm, omega, periodic, std::move(names));
-}
-
-SampledDomain sampled_domain(const ModelFile& file, const DomainSampleOptions& options) {
-  const Eigen::VectorXd& sep = file.scenario().post_fault_equilibrium();
+TracedDomain traced_domain(const FaultScenario& scenario, const TrmOptions& trm_options,
+                           const OmegaCrOptions& omega, std::optional<DomainModel> model) {
+  trm_options.validate("trm");
+  const bool periodic = scenario.stage(Stage::kPostFault).states()[0].period.has_value();
+  if (periodic) {
+    omega.validate("omega_cr");
+    omega.check_scan_lines("omega_cr", trm_options.omega_lo, trm_options.omega_hi);
+  }
   Stopwatch clock;
-  DomainSample sample = sample_reference_domain(file.stage(Stage::kPostFault), sep, options);
-  return {std::move(sample), sep, clock.seconds(), domain_model(file)};
+  TracedDomain d{trm(scenario, trm_options), 0, std::nullopt, omega, 0, 0, std::move(model)};
+  d.trm_seconds = clock.seconds();
+  d.area = d.domain.area();
+  if (periodic) d.omega_cr = omega_cr(d.domain, omega);
+  d.seconds = clock.seconds();
+  return d;
+}
+
+SampledDomain sampled_domain(const FaultScenario& scenario, const DomainSampleOptions& options,
+                             DomainModel model) {
+  const Eigen::VectorXd& sep = scenario.post_fault_equilibrium();
+  Stopwatch clock;
+  DomainSample sample = sample_reference_domain(scenario.stage(Stage::kPostFault), sep, options);
+  return {std::move(sample), sep, clock.seconds(), std::move(model)};
 }
 
 }  // namespace lyapkit

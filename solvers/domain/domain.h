@@ -35,16 +35,16 @@ struct TracedDomain {
   std::optional<DomainModel> model;       // empty for the built-in GFL converter
 };
 
-// Validates the options (ω_cr's against the box), then traces the domain, its area and ω_cr.
-// Throws Error as trm, omega_cr and the options' validate.
-TracedDomain traced_domain(const GflModel& model, const TrmOptions& trm,
-                           const OmegaCrOptions& omega);
-// The same for a 2-state model file; ω_cr only where its first state is periodic.
-TracedDomain traced_domain(const ModelFile& file, const TrmOptions& trm,
-                           const OmegaCrOptions& omega);
+// Validates the options (ω_cr's against the box, where the first state is periodic), then traces
+// the domain of a 2-state scenario's post-fault SEP, its area and, where its first state is
+// periodic, ω_cr; `model` names a model file's states in the report (empty for the built-in GFL
+// converter). Throws Error as trm, omega_cr and the options' validate.
+TracedDomain traced_domain(const FaultScenario& scenario, const TrmOptions& trm,
+                           const OmegaCrOptions& omega,
+                           std::optional<DomainModel> model = std::nullopt);
 
-// The sampled reference domain of a model file's post-fault SEP
-// (solvers/domain/reference_domain.h).
+// The sampled reference domain of a scenario's post-fault SEP (solvers/domain/reference_domain.h),
+// named by `model` in the report.
 struct SampledDomain {
   DomainSample sample;
   Eigen::VectorXd sep;
@@ -52,6 +52,7 @@ struct SampledDomain {
   DomainModel model;
 };
 // Throws Error as sample_reference_domain.
-SampledDomain sampled_domain(const ModelFile& file, const DomainSampleOptions& options);
+SampledDomain sampled_domain(const FaultScenario& scenario, const DomainSampleOptions& options,
+                             DomainModel model);
 
 }  // namespace lyapkit

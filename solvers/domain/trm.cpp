@@ -39,6 +39,9 @@ constexpr double kAreaRelTol = 1e-3, kAreaAbsTol = 1e-7;
 constexpr int kAreaDepth = 24;
 
 using Tangents = std::array<Vec2, 2>;
+using MaybeFate = std::optional<Fate>;
+
+MaybeFate shift(const MaybeFate& f, int k) { return f ? MaybeFate(f->shifted(k)) : f; }
 
 bool is_straight(const Tangents& m) {
   return m[0][0] == 0 && m[0][1] == 0 && m[1][0] == 0 && m[1][1] == 0;
@@ -137,6 +140,12 @@ struct Edge {
   Vec2 q_;
 };
 
+// The distance of x to the nearest edge of `box` (negative outside): the event of leaving it.
+double box_margin(const Box& box, const Vec2& x) {
+  return std::min(
+      {x[0] - box.delta_lo, box.delta_hi - x[0], x[1] - box.omega_lo, box.omega_hi - x[1]});
+}
+
 // A saddle's eigenvalues (stable first, 1/s) and unit eigenvectors.
 struct Saddle {
   std::array<double, 2> values;
@@ -221,10 +230,7 @@ ManifoldBranch trace_branch(const TrmDynamics& dynamics, const Box& box, const V
   branch.velocities.push_back(Vec2::Zero());
   const Vec2 start = u + side * options.epsilon * v;
   add(0.0, start);
-  auto leaves_box = [&box](double, const Vec2& x) {
-    return std::min(
-        {x[0] - box.delta_lo, box.delta_hi - x[0], x[1] - box.omega_lo, box.omega_hi - x[1]});
-  };
+  auto leaves_box = [&box](double, const Vec2& x) { return box_margin(box, x); };
   bool over_budget = false, on_orbit = false;
   auto observe = [&](double t, const Vec2& x) {
     add(t, x);
@@ -298,21 +304,19 @@ std::optional<PeriodicOrbit> iterate_to_orbit(Vec2 x, int c, const OrbitTurn& tu
   return std::nullopt;
 }
 
-// Starts `record` at (0, x) for the field f.
-void start_record(PeriodicOrbit* record, const Vec2& x, const internal::Field2& f) {
+// Appends (t, x) and f(x) to `record`, when given.
+void record_point(PeriodicOrbit* record, double t, const Vec2& x, const internal::Field2& f) {
   if (!record) return;
-  record->points = {x};
-  record->times = {0.0};
-  record->velocities = {f(x)};
+  record->points.push_back(x);
+  record->times.push_back(t);
+  record->velocities.push_back(f(x));
 }
 
 // An observer appending every step to `record` (none without one), up to kMaxBranchSteps.
 internal::StepObserver2 record_steps(PeriodicOrbit* record, const internal::Field2& f) {
   if (!record) return {};
   return [record, f](double t, const Vec2& y) {
-    record->points.push_back(y);
-    record->times.push_back(t);
-    record->velocities.push_back(f(y));
+    record_point(record, t, y, f);
     return static_cast<long>(record->points.size()) < kMaxBranchSteps;
   };
 }
@@ -334,17 +338,13 @@ std::optional<PeriodicOrbit> find_orbit(const TrmDynamics& dynamics, double omeg
     auto reached = [&](double, const Vec2& y) { return (target - y[0]) * sign * time_sign; };
     auto stalls = [&](double, const Vec2& y) { return y[1] * sign; };
     auto runs_away = [&](double, const Vec2& y) { return 1.5 * std::abs(omega0) - std::abs(y[1]); };
-    start_record(record, x, f);
+    record_point(record, 0.0, x, f);
     const auto end =
         internal::integrate_field(f, x, 0.0, options.t_max, options.ode,
                                   {reached, stalls, runs_away}, record_steps(record, f));
     if (end.event != 0) return false;
     x = end.x;
-    if (record) {
-      record->points.push_back(x);
-      record->times.push_back(end.t);
-      record->velocities.push_back(f(x));
-    }
+    record_point(record, end.t, x, f);
     return true;
   };
   auto orbit = iterate_to_orbit(Vec2(delta_ref, omega0), 1, turn,
@@ -362,10 +362,7 @@ std::optional<PeriodicOrbit> find_closed_orbit(const TrmDynamics& dynamics, cons
   const Vec2 sep = dynamics.sep;
   const internal::Field2 f = [&dynamics](const Vec2& x) -> Vec2 { return -dynamics.rhs(x); };
   auto crosses = [&sep](double, const Vec2& y) { return y[1] - sep[1]; };
-  auto leaves_box = [&box](double, const Vec2& x) {
-    return std::min(
-        {x[0] - box.delta_lo, box.delta_hi - x[0], x[1] - box.omega_lo, box.omega_hi - x[1]});
-  };
+  auto leaves_box = [&box](double, const Vec2& x) { return box_margin(box, x); };
   // Half a turn: from one crossing of x2 = x2_s to the next, which must be on the other side.
   auto half = [&](Vec2& x, double& t, PeriodicOrbit* record, int side) {
     const auto end = internal::integrate_field(f, x, t, t + options.t_max, options.ode,
@@ -373,16 +370,12 @@ std::optional<PeriodicOrbit> find_closed_orbit(const TrmDynamics& dynamics, cons
     if (end.event != 0 || (end.x[0] - sep[0]) * side <= 0) return false;
     x = end.x;
     t = end.t;
-    if (record) {
-      record->points.push_back(x);
-      record->times.push_back(t);
-      record->velocities.push_back(f(x));
-    }
+    record_point(record, t, x, f);
     return true;
   };
   const OrbitTurn turn = [&](Vec2& x, PeriodicOrbit* record) {
     double t = 0;
-    start_record(record, x, f);
+    record_point(record, t, x, f);
     return half(x, t, record, -1) && half(x, t, record, 1);
   };
   Vec2 x = sep + Vec2(r, 0.0);
@@ -428,30 +421,6 @@ void TrmOptions::validate(const char* where) const {
   check("equilibrium_radius", equilibrium_radius, 0, 1, "rad", true);
   ode.validate(where);
 }
-
-namespace {
-
-TrmDynamics gfl_trm_dynamics(const StageModel& stage, double sep_delta) {
-  TrmDynamics d;
-  d.rhs = [stage](const Vec2& x) { return stage.rhs(x); };
-  d.jacobian = [stage](const Vec2& x) { return stage.jacobian(x); };
-  d.classify = [form = stage.swing_form(), sep_delta](const Vec2& x, const ClassifyOptions& o) {
-    return internal::classify_swing(form, sep_delta, x, o);
-  };
-  d.sep = Vec2(sep_delta, 0.0);
-  d.period = 2 * kPi;
-  return d;
-}
-
-}  // namespace
-
-StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, const StageModel& stage,
-                                 double sep_delta, double uep_delta,
-                                 std::vector<ManifoldBranch> branches,
-                                 std::vector<PeriodicOrbit> orbits,
-                                 const ClassifyOptions& classify_options)
-    : StabilityDomain(box, trace_box, gfl_trm_dynamics(stage, sep_delta), {Vec2(uep_delta, 0.0)},
-                      std::move(branches), std::move(orbits), classify_options) {}
 
 StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, TrmDynamics dynamics,
                                  std::vector<Vec2> ueps, std::vector<ManifoldBranch> branches,
@@ -588,8 +557,6 @@ std::vector<StabilityDomain::Crossing> StabilityDomain::ordered(std::vector<Cros
   const bool periodic = dynamics_.period.has_value();
   const double period = periodic ? *dynamics_.period : box_.delta_hi - box_.delta_lo;
   const double x0 = periodic ? sep_delta() - 0.5 * period : box_.delta_lo;
-  using MaybeFate = std::optional<Fate>;
-  auto shift = [](const MaybeFate& f, int k) { return f ? MaybeFate(f->shifted(k)) : f; };
   // Fates are period-equivariant: the state δ − Pm ends on SEP k − m when δ ends on SEP k.
   // Without a period, crossings outside the box's δ range are dropped.
   std::vector<Crossing> kept;
@@ -669,9 +636,7 @@ int StabilityDomain::lines_missing_crossings(int lines) const {
     const size_t n = c.size();
     for (size_t i = 0; i < n && (periodic || i + 1 < n); ++i) {
       const bool last = i + 1 == n;
-      const std::optional<Fate> next = last && c[0].below
-                                           ? std::optional<Fate>(c[0].below->shifted(1))
-                                           : c[last ? 0 : i + 1].below;
+      const MaybeFate next = last ? shift(c[0].below, 1) : c[i + 1].below;
       const double width = (last ? c[0].delta + *dynamics_.period : c[i + 1].delta) - c[i].delta;
       if (c[i].above && next && *c[i].above != *next && width > kMissedCrossingWidth) {
         ++missing;
@@ -688,8 +653,6 @@ DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool v
   const bool periodic = dynamics_.period.has_value();
   const double period = periodic ? *dynamics_.period : box_.delta_hi - box_.delta_lo;
   const double x0 = periodic ? sep_delta() - 0.5 * period : box_.delta_lo;
-  using MaybeFate = std::optional<Fate>;
-  auto shift = [](const MaybeFate& f, int k) { return f ? MaybeFate(f->shifted(k)) : f; };
   const std::vector<Crossing> unique = ordered(std::move(xs));
 
   auto fate_at = [&](double delta) {
@@ -997,53 +960,6 @@ StabilityDomain widened(const TrmOptions& options,
   return domain;
 }
 
-StabilityDomain trace_gfl(const GflModel& model, const TrmOptions& options) {
-  options.validate("trm");
-  const double sep = model.sep_delta(), uep = model.uep_delta();
-  const StageModel& stage = model.stage(Stage::kPostFault);
-  const double gap = std::abs(uep - sep);
-  if (!(gap >= kMinEquilibriumGap))
-    throw Error(fmt::format(
-        "trm: the SEP and UEP are only {:.3g} rad apart (1 - P_m/P_e = {:.3g}): too close to the "
-        "saddle-node to resolve the domain (needs >= {:g} rad)",
-        gap, 1.0 - stage.Pm / stage.Pe, kMinEquilibriumGap));
-  const auto [box, trace] = trm_boxes(Vec2(sep, 0.0), options);
-  // Every equilibrium near the box, to stop branches that run into one.
-  std::vector<Vec2> equilibria;
-  const int k_lo = static_cast<int>(std::floor((trace.delta_lo - uep) / (2 * kPi)));
-  const int k_hi = static_cast<int>(std::ceil((trace.delta_hi - uep) / (2 * kPi)));
-  for (int k = k_lo; k <= k_hi; ++k)
-    for (double e : {uep + 2 * kPi * k, sep + 2 * kPi * k})
-      if (e > trace.delta_lo && e < trace.delta_hi) equilibria.emplace_back(e, 0.0);
-  const ClassifyOptions classify_options = domain_classification(
-      stage.jacobian({sep, 0.0}), gap, "; raise Kp or lower Ki", "; lower Kp or raise Ki");
-  return trace_domain(gfl_trm_dynamics(stage, sep), {Vec2(uep, 0.0)}, equilibria, box, trace, gap,
-                      classify_options, options);
-}
-
-// The post-fault stage of `scenario` as TRM dynamics about its SEP; the lambdas share one copy
-// of the scenario.
-TrmDynamics scenario_trm_dynamics(const FaultScenario& scenario) {
-  const auto kept = std::make_shared<const FaultScenario>(scenario);
-  const System* system = &kept->stage(Stage::kPostFault);
-  const Eigen::VectorXd sep = kept->post_fault_equilibrium();
-  TrmDynamics d;
-  d.rhs = [kept, system](const Vec2& x) {
-    Vec2 dx;
-    system->rhs(x.data(), dx.data());
-    return dx;
-  };
-  d.jacobian = [kept, system](const Vec2& x) -> Eigen::Matrix2d {
-    return system->jacobian(Eigen::VectorXd(x));
-  };
-  d.classify = [kept, system, sep](const Vec2& x, const ClassifyOptions& o) {
-    return classify(*system, sep, Eigen::VectorXd(x), o);
-  };
-  d.sep = Vec2(sep[0], sep[1]);
-  d.period = system->states()[0].period;
-  return d;
-}
-
 // Every equilibrium Newton finds from a kUepStarts × kUepStarts grid over one period of the
 // first state about the SEP (over the trace box without a period) and the trace box's range of
 // the second, without repeats; with a period, each is reduced to (δ_s − P/2, δ_s + P/2].
@@ -1069,6 +985,8 @@ std::vector<Vec2> find_equilibria(const System& system, const TrmDynamics& d, co
   return found;
 }
 
+// The domain of `scenario`'s post-fault SEP traced for `options` (see trm). A stage in the swing
+// form (eq. (3): the built-in GFL) has its UEP in closed form, δ_u = θ1 + π − asin(P_m/P_e).
 StabilityDomain trace_scenario(const FaultScenario& scenario, const TrmOptions& options) {
   options.validate("trm");
   if (scenario.dimension() != 2)
@@ -1079,7 +997,7 @@ StabilityDomain trace_scenario(const FaultScenario& scenario, const TrmOptions& 
     throw Error(fmt::format(
         "trm: {}: only the first state may be periodic (its second state '{}' has a period)",
         post.name(), post.states()[1].name));
-  TrmDynamics dynamics = scenario_trm_dynamics(scenario);
+  TrmDynamics dynamics = trm_dynamics(scenario);
   const Vec2 sep = dynamics.sep;
   if (!(options.omega_lo < sep[1] && sep[1] < options.omega_hi))
     throw Error(fmt::format(
@@ -1088,16 +1006,33 @@ StabilityDomain trace_scenario(const FaultScenario& scenario, const TrmOptions& 
   const auto [box, trace] = trm_boxes(sep, options);
   // The UEPs are the saddles among the equilibria (det J < 0); with a period, one period's, in
   // (δ_s, δ_s + P]. Branches stop near every equilibrium (and its period shifts) in the box.
-  const std::vector<Vec2> found = find_equilibria(post, dynamics, trace);
-  std::vector<Vec2> ueps, equilibria;
+  const std::optional<SwingForm> form = post.swing_form();
+  std::vector<Vec2> ueps, found, equilibria;
   double gap = INFINITY;
-  for (const Vec2& e : found) {
-    if ((e - sep).norm() <= 1e-8 * (1.0 + sep.norm())) continue;  // the SEP itself
-    gap = std::min(gap, (e - sep).norm());
-    if (dynamics.jacobian(e).determinant() < 0)
-      ueps.push_back(dynamics.period && e[0] <= sep[0] ? Vec2(e[0] + *dynamics.period, e[1]) : e);
+  if (form) {
+    ueps = {Vec2(form->theta1 + kPi - std::asin(form->Pm / form->Pe), 0.0)};
+    found = {sep, ueps[0]};
+    gap = std::abs(ueps[0][0] - sep[0]);
+    if (!(gap >= kMinEquilibriumGap))
+      throw Error(fmt::format(
+          "trm: the SEP and UEP are only {:.3g} rad apart (1 - P_m/P_e = {:.3g}): too close to "
+          "the saddle-node to resolve the domain (needs >= {:g} rad)",
+          gap, 1.0 - form->Pm / form->Pe, kMinEquilibriumGap));
+  } else {
+    found = find_equilibria(post, dynamics, trace);
+    for (const Vec2& e : found) {
+      if ((e - sep).norm() <= 1e-8 * (1.0 + sep.norm())) continue;  // the SEP itself
+      gap = std::min(gap, (e - sep).norm());
+      if (dynamics.jacobian(e).determinant() < 0)
+        ueps.push_back(dynamics.period && e[0] <= sep[0] ? Vec2(e[0] + *dynamics.period, e[1]) : e);
+    }
+    std::sort(ueps.begin(), ueps.end(), [](const Vec2& a, const Vec2& b) { return a[0] < b[0]; });
+    if (!(gap >= kMinEquilibriumGap))
+      throw Error(fmt::format(
+          "trm: {}: the SEP and the nearest other equilibrium are only {:.3g} apart: too close "
+          "to the saddle-node to resolve the domain (needs >= {:g})",
+          post.name(), gap, kMinEquilibriumGap));
   }
-  std::sort(ueps.begin(), ueps.end(), [](const Vec2& a, const Vec2& b) { return a[0] < b[0]; });
   if (dynamics.period) {
     const double p = *dynamics.period;
     for (const Vec2& e : found) {
@@ -1110,21 +1045,44 @@ StabilityDomain trace_scenario(const FaultScenario& scenario, const TrmOptions& 
   } else {
     equilibria = found;
   }
-  if (!(gap >= kMinEquilibriumGap))
-    throw Error(fmt::format(
-        "trm: {}: the SEP and the nearest other equilibrium are only {:.3g} apart: too close to "
-        "the saddle-node to resolve the domain (needs >= {:g})",
-        post.name(), gap, kMinEquilibriumGap));
   const ClassifyOptions classify_options =
-      domain_classification(dynamics.jacobian(sep), gap, "", "");
+      domain_classification(dynamics.jacobian(sep), gap, form ? "; raise Kp or lower Ki" : "",
+                            form ? "; lower Kp or raise Ki" : "");
   return trace_domain(std::move(dynamics), ueps, equilibria, box, trace, gap, classify_options,
                       options);
 }
 
 }  // namespace
 
-StabilityDomain trm(const GflModel& model, const TrmOptions& options) {
-  return widened(options, [&model](const TrmOptions& o) { return trace_gfl(model, o); });
+TrmDynamics trm_dynamics(const FaultScenario& scenario) {
+  const auto kept = std::make_shared<const FaultScenario>(scenario);
+  const System* system = &kept->stage(Stage::kPostFault);
+  const Eigen::VectorXd sep = kept->post_fault_equilibrium();
+  TrmDynamics d;
+  d.jacobian = [kept, system](const Vec2& x) -> Eigen::Matrix2d {
+    return system->jacobian(Eigen::VectorXd(x));
+  };
+  if (const std::optional<SwingForm> form = system->swing_form()) {
+    d.rhs = [form = *form](const Vec2& x) {
+      const auto f = form.rhs(x[0], x[1]);
+      return Vec2(f[0], f[1]);
+    };
+    d.classify = [form = *form, delta = sep[0]](const Vec2& x, const ClassifyOptions& o) {
+      return internal::classify_swing(form, delta, x, o);
+    };
+  } else {
+    d.rhs = [kept, system](const Vec2& x) {
+      Vec2 dx;
+      system->rhs(x.data(), dx.data());
+      return dx;
+    };
+    d.classify = [kept, system, sep](const Vec2& x, const ClassifyOptions& o) {
+      return classify(*system, sep, Eigen::VectorXd(x), o);
+    };
+  }
+  d.sep = Vec2(sep[0], sep[1]);
+  d.period = system->states()[0].period;
+  return d;
 }
 
 StabilityDomain trm(const FaultScenario& scenario, const TrmOptions& options) {

@@ -17,7 +17,6 @@
 #include <utility>
 #include <vector>
 
-#include "lib/gfl/model.h"
 #include "lib/system.h"
 #include "lib/units.h"
 #include "solvers/flow/classify.h"
@@ -158,11 +157,6 @@ class StabilityDomain {
                   std::vector<Vec2> ueps, std::vector<ManifoldBranch> branches,
                   std::vector<PeriodicOrbit> orbits = {},
                   const ClassifyOptions& classify_options = {});
-  // The GFL stage's domain of (δ_s, 0) with the one UEP (δ_u, 0).
-  StabilityDomain(const Box& box, const Box& trace_box, const StageModel& stage, double sep_delta,
-                  double uep_delta, std::vector<ManifoldBranch> branches,
-                  std::vector<PeriodicOrbit> orbits = {},
-                  const ClassifyOptions& classify_options = {});
 
   const Box& box() const { return box_; }
   const Box& trace_box() const { return trace_box_; }
@@ -243,25 +237,28 @@ class StabilityDomain {
   mutable std::optional<Fate> uncrossed_[2];
 };
 
-// Traces the domain of the pre-/post-fault system's SEP; where the traced curves miss crossings
-// of the box's lines, again with both trace margins doubled (at least to their defaults, within
-// kMaxBoxDelta / kMaxBoxOmega, at most 3 times). Throws Error for invalid options, when
-// the SEP and UEP are closer than kMinEquilibriumGap (too near a saddle-node to resolve), or when
-// a branch needs more than kMaxBranchSteps (too stiff), or the SEP is damped so lightly that
-// settling takes more than kMaxSettlePhase radians of its oscillation, or so heavily that its
-// damping ratio exceeds kMaxDampingRatio.
-StabilityDomain trm(const GflModel& model, const TrmOptions& options = {});
+// The post-fault stage of a 2-state scenario as TRM dynamics about its SEP (the domain keeps a
+// copy of the scenario); a stage in the swing form (System::swing_form: the built-in GFL) runs
+// its closed form and classify's swing kernel.
+TrmDynamics trm_dynamics(const FaultScenario& scenario);
 
 // Most Newton starts of the UEP search of a System's domain (kUepStarts per state, on a grid).
 inline constexpr int kUepStarts = 24;
 
-// The domain of the post-fault SEP of a 2-state scenario (a model file, SPEC §8). Its UEPs are
-// the saddles found by Newton from a kUepStarts × kUepStarts grid over one period of the first
-// state about the SEP (over the box without a periodic state) and the trace box's range of the
-// second; fates are those of classify (solvers/flow/classify.h). The domain keeps a copy of
-// the scenario. Throws
-// Error as trm above, and for a scenario that has not 2 states or a periodic second state, and
-// a box (omega_lo, omega_hi) that does not hold the SEP's second state.
+// The domain of the post-fault SEP of a 2-state scenario (the built-in GFL model, gfl_scenario,
+// or a model file, SPEC §8). Its UEPs are the saddles found by Newton from a kUepStarts ×
+// kUepStarts grid over one period of the first state about the SEP (over the box without a
+// periodic state) and the trace box's range of the second; for a stage in the swing form the one
+// UEP δ_u = θ1 + π − asin(P_m/P_e) (eq. (3)) and its period shifts. Fates are those of classify
+// (solvers/flow/classify.h). Where the traced curves miss crossings of the box's lines, it traces
+// again with both trace margins doubled (at least to their defaults, within kMaxBoxDelta /
+// kMaxBoxOmega, at most 3 times). Throws Error for invalid options, a scenario that has not 2
+// states or a periodic second state, a box (omega_lo, omega_hi) that does not hold the SEP's
+// second state, when the SEP and the nearest other equilibrium are closer than
+// kMinEquilibriumGap (too near a saddle-node to resolve), when a branch needs more than
+// kMaxBranchSteps (too stiff), or the SEP is damped so lightly that settling takes more than
+// kMaxSettlePhase radians of its oscillation, or so heavily that its damping ratio exceeds
+// kMaxDampingRatio.
 StabilityDomain trm(const FaultScenario& scenario, const TrmOptions& options = {});
 
 }  // namespace lyapkit

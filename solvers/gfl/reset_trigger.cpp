@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include "lib/error.h"
-#include "lib/gfl/gfl_system.h"
 #include "solvers/certify/certified_evaluator.h"
 
 namespace lyapkit {
@@ -27,12 +26,13 @@ bool ResetTrigger::inside_sampled(double delta, double omega) const {
   return evaluator_region(spec).contains(Eigen::Vector2d(delta, omega));
 }
 
-ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubov,
+ResetTrigger make_reset_trigger(const FaultScenario& scenario, const ZubovLyapunov& zubov,
                                 TriggerRegion region, CertifyOptions certify_options) {
   if (!zubov.level.c)
     throw Error("simulate: the Zubov V has no finite critical level: " + zubov.level.message);
   ResetTrigger trigger;
-  trigger.spec = gfl_evaluator_spec(zubov.zu.V, *zubov.level.c, model.sep_delta());
+  trigger.spec =
+      gfl_evaluator_spec(zubov.zu.V, *zubov.level.c, scenario.post_fault_equilibrium()[0]);
   trigger.region = region;
   trigger.level_verified = zubov.level.verified;
   trigger.level_message = zubov.level.message;
@@ -41,7 +41,7 @@ ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubo
     return trigger;
   }
   certify_options.estimate_cct = false;
-  const CertifyResult r = certify(gfl_scenario(model), zubov.zu.V, *zubov.level.c, certify_options);
+  const CertifyResult r = certify(scenario, zubov.zu.V, *zubov.level.c, certify_options);
   if (r.c_certified) {
     add_certified_region(trigger.spec, r);
     trigger.certificate_message =
@@ -50,12 +50,6 @@ ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubo
     trigger.certificate_message = "no certified level, every state judged outside: " + r.message;
   }
   return trigger;
-}
-
-ResetTrigger make_zubov_trigger(const GflModel& model, const ZubovLyapunovOptions& options,
-                                TriggerRegion region) {
-  return make_reset_trigger(model, build_zubov_lyapunov(gfl_scenario(model), options, "simulate"),
-                            region);
 }
 
 }  // namespace lyapkit

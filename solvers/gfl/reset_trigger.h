@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
+#include "lib/system.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/certify/certify.h"
 #include "solvers/emit/evaluator_codegen.h"
@@ -42,16 +42,13 @@ struct ResetTrigger {
   bool fires(double delta, double omega) const { return !inside(delta, omega); }
 };
 
-// The trigger of a built Zubov function of `model` (its c passed or failed its sampled check):
-// with kCertified, certify() proves the region at c with its level search (its eCCT skipped);
-// a failed proof leaves certified() false and the reason in certificate_message. Throws Error if
-// V has no finite critical level, and as certify() for bad options.
-ResetTrigger make_reset_trigger(const GflModel& model, const ZubovLyapunov& zubov,
+// The trigger of a Zubov function built for the GFL scenario (gfl_scenario; its c passed or
+// failed its sampled check): with kCertified, certify() proves the region at c with its level
+// search (its eCCT skipped); a failed proof leaves certified() false and the reason in
+// certificate_message. Throws Error if V has no finite critical level, and as certify() for bad
+// options.
+ResetTrigger make_reset_trigger(const FaultScenario& scenario, const ZubovLyapunov& zubov,
                                 TriggerRegion region = TriggerRegion::kCertified,
                                 CertifyOptions certify_options = decision_certify_options(2));
-
-// Builds the Zubov function of `model` (build_zubov_lyapunov) and its trigger.
-ResetTrigger make_zubov_trigger(const GflModel& model, const ZubovLyapunovOptions& options = {},
-                                TriggerRegion region = TriggerRegion::kCertified);
 
 }  // namespace lyapkit

@@ -34,9 +34,9 @@ TriggerRule make_thevenin_zubov_rule(const NetworkStudy& study, const ZubovLyapu
           std::abs(th.u_th), th.z_th.real(), th.z_th.imag());
       return d;
     }
-    const GflModel model(sm.params);
+    const FaultScenario scenario = gfl_scenario(GflModel(sm.params));
     const ResetTrigger trigger =
-        make_reset_trigger(model, build_zubov_lyapunov(gfl_scenario(model), zubov, "network"));
+        make_reset_trigger(scenario, build_zubov_lyapunov(scenario, zubov, "network"));
     const double delta = delta_c - sm.angle_offset;
     d.value = trigger.value(delta, omega_c);
     d.level = trigger.level();

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
 #include "solvers/domain/trm.h"
 
@@ -26,18 +27,18 @@ TEST(Coverage, RecordedAreaIsFoundForItsPointWhateverTheFaultResistance) {
   record_exact_domain_area(recorded, {123.5, ""});
   Params other_fault = recorded;
   other_fault.Rf_ohm = 3.0;  // the post-fault domain does not depend on R_f
-  EXPECT_EQ(recorded_exact_domain_area(GflModel(recorded)).area, 123.5);
-  EXPECT_EQ(recorded_exact_domain_area(GflModel(other_fault)).area, 123.5);
+  EXPECT_EQ(recorded_exact_domain_area(recorded).area, 123.5);
+  EXPECT_EQ(recorded_exact_domain_area(other_fault).area, 123.5);
   // Another point is computed: TRM's own area there.
   Params other_point = recorded;
   other_point.Ki = 110.0;
-  EXPECT_EQ(recorded_exact_domain_area(GflModel(other_point)).area,
-            trm(GflModel(other_point)).area());
+  EXPECT_EQ(recorded_exact_domain_area(other_point).area,
+            trm(gfl_scenario(GflModel(other_point))).area());
   // A point whose domain TRM cannot resolve is recorded with the reason.
   Params unresolved;
   unresolved.Xc = 0.31;
   record_exact_domain_area(unresolved, {std::nullopt, "not resolved"});
-  const ExactArea again = recorded_exact_domain_area(GflModel(unresolved));
+  const ExactArea again = recorded_exact_domain_area(unresolved);
   EXPECT_FALSE(again.area);
   EXPECT_EQ(again.note, "not resolved");
 }
@@ -52,7 +53,7 @@ TEST(Coverage, RecordKeepsTheNewestPointsOnly) {
     record_exact_domain_area(p, {2.0, ""});
   }
   // The oldest point has been dropped: its area is TRM's again.
-  EXPECT_EQ(recorded_exact_domain_area(GflModel(first)).area, trm(GflModel(first)).area());
+  EXPECT_EQ(recorded_exact_domain_area(first).area, trm(gfl_scenario(GflModel(first))).area());
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable_internal.h"
 #include "solvers/domain/trm.h"
 #include "solvers/methods/zubov_lyapunov.h"
@@ -226,7 +227,7 @@ TEST(CriticalLevel, GflZubovLevelIsPositiveVerifiedAndInsideTheTrmDomain) {
 
   // Conservativeness against the exact domain: every sampled point of {V < c} (along rays,
   // up to the first crossing of c) lies inside the TRM domain.
-  const StabilityDomain domain = trm(model);
+  const StabilityDomain domain = trm(gfl_scenario(model));
   int checked = 0;
   for (int k = 0; k < 360; ++k) {
     const double theta = 2 * kPi * (k + 0.25) / 360;

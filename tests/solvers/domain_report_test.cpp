@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
+#include "lib/gfl/gfl_system.h"
 #include "tests/report_check.h"
 
 namespace lyapkit {
@@ -18,13 +21,31 @@ std::string model_path(const std::string& name) {
   return std::string(LYAPKIT_SOURCE_DIR) + "/models/" + name + ".toml";
 }
 
-TEST(DomainReport, BuiltInDomainIsWhatSdPrints) {
-  const GflModel model{Params{}};
-  const TracedDomain d = traced_domain(model, TrmOptions{}, OmegaCrOptions{});
-  test::expect_cli_prints(to_json(d), report(d), "sd", kTimings);
+// The traced domain of the built-in GFL converter ("builtin") and of the 2-state model files.
+class TracedDomainReport : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TracedDomainReport, IsWhatSdPrints) {
+  const std::string& name = GetParam();
+  const bool builtin = name == "builtin";
+  const std::optional<ModelFile> file =
+      builtin ? std::nullopt : std::optional<ModelFile>(ModelFile::load(model_path(name)));
+  const TracedDomain d =
+      builtin
+          ? traced_domain(gfl_scenario(GflModel(Params{})), TrmOptions{}, OmegaCrOptions{})
+          : traced_domain(file->scenario(), TrmOptions{}, OmegaCrOptions{}, domain_model(*file));
+  test::expect_cli_prints(to_json(d), report(d), builtin ? "sd" : "sd --model " + model_path(name),
+                          kTimings);
   const json j = json::parse(to_json(d));
-  // The area's figure is the one the domain computes; the practical ω_cr lies in its bracket.
+  // The area's figure is the one the domain computes.
   EXPECT_DOUBLE_EQ(j["area"].get<double>(), d.domain.area());
+  if (file) {
+    EXPECT_EQ(j["model"], file->name());
+    // ω_cr only where the first state is periodic (smib's δ; not van der Pol's x).
+    EXPECT_EQ(d.omega_cr.has_value(), file->stage(Stage::kPostFault).states()[0].period.has_value())
+        << name;
+    return;
+  }
+  // The built-in's practical ω_cr lies in its bracket.
   ASSERT_TRUE(d.omega_cr && d.omega_cr->practical && d.omega_cr->practical_bracket[0] &&
               d.omega_cr->practical_bracket[1]);
   EXPECT_LE(*d.omega_cr->practical_bracket[0], *d.omega_cr->practical);
@@ -33,22 +54,13 @@ TEST(DomainReport, BuiltInDomainIsWhatSdPrints) {
   EXPECT_FALSE(j.contains("model"));
 }
 
-TEST(DomainReport, TwoStateModelFileDomainIsWhatSdPrints) {
-  for (const char* name : {"smib", "vanderpol"}) {
-    const ModelFile file = ModelFile::load(model_path(name));
-    const TracedDomain d = traced_domain(file, TrmOptions{}, OmegaCrOptions{});
-    test::expect_cli_prints(to_json(d), report(d), "sd --model " + model_path(name), kTimings);
-    const json j = json::parse(to_json(d));
-    EXPECT_EQ(j["model"], file.name());
-    // ω_cr only where the first state is periodic (smib's δ; not van der Pol's x).
-    EXPECT_EQ(d.omega_cr.has_value(), file.stage(Stage::kPostFault).states()[0].period.has_value())
-        << name;
-  }
-}
+INSTANTIATE_TEST_SUITE_P(Models, TracedDomainReport,
+                         ::testing::Values("builtin", "smib", "vanderpol"));
 
 TEST(DomainReport, SampledDomainIsWhatSdPrints) {
   const ModelFile file = ModelFile::load(model_path("gfl_pll_lpf"));
-  const SampledDomain d = sampled_domain(file, DomainSampleOptions{});
+  const SampledDomain d =
+      sampled_domain(file.scenario(), DomainSampleOptions{}, domain_model(file));
   test::expect_cli_prints(to_json(d), report(d), "sd --model " + model_path("gfl_pll_lpf"));
   const json j = json::parse(to_json(d));
   EXPECT_EQ(j["samples"], DomainSampleOptions{}.count);
@@ -58,7 +70,8 @@ TEST(DomainReport, SampledDomainIsWhatSdPrints) {
 
 TEST(DomainReport, BoundaryCsvHasOneRowPerTracedPoint) {
   const ModelFile file = ModelFile::load(model_path("smib"));
-  const TracedDomain d = traced_domain(file, TrmOptions{}, OmegaCrOptions{});
+  const TracedDomain d =
+      traced_domain(file.scenario(), TrmOptions{}, OmegaCrOptions{}, domain_model(file));
   const std::string csv = boundary_csv(d.domain);
   size_t points = 0;
   for (const ManifoldBranch& b : d.domain.boundary()) points += b.points.size();

@@ -344,7 +344,7 @@ TEST(EntryPointContract, TrmOmegaCrAndLineLos) {
     return [set](double v) {
       TrmOptions o;
       set(o, v);
-      trm(model(), o);
+      trm(gfl_scenario(model()), o);
     };
   };
   rejects("trm: delta_left", with([](auto& o, double v) { o.delta_left = v; }));
@@ -365,7 +365,8 @@ TEST(EntryPointContract, TrmOmegaCrAndLineLos) {
   // A domain without traced curves: the options are refused before any line is looked at.
   const double sep = model().sep_delta();
   const Box box{sep - 1, sep + 1, -10, 10};
-  const StabilityDomain domain(box, box, post(), sep, sep + 2, {});
+  const StabilityDomain domain(box, box, trm_dynamics(gfl_scenario(model())), {Vec2(sep + 2, 0)},
+                               {});
   const auto scan = [&](const std::function<void(OmegaCrOptions&, double)>& set) {
     return [&domain, set](double v) {
       OmegaCrOptions o;
@@ -417,7 +418,9 @@ TEST(EntryPointContract, Simulate) {
   ZubovLyapunovOptions zo;
   zo.degree = 4;
   zo.arithmetic = Arithmetic::kDouble;
-  const ResetTrigger trigger = make_zubov_trigger(model(), zo);
+  const FaultScenario scenario = gfl_scenario(model());
+  const ResetTrigger trigger =
+      make_reset_trigger(scenario, build_zubov_lyapunov(scenario, zo, "simulate"));
   const auto with = [&](const std::function<void(SimulationOptions&, double)>& set) {
     return [&trigger, set](double v) {
       SimulationOptions o;

@@ -42,7 +42,7 @@ TEST(LyapunovRegion, IsInsideTheExactDomainAndRejectsFarValleys) {
       build_zubov_lyapunov(gfl_scenario(model), {}, "test");  // M = 16, φ = (1, 0, 0.05)
   ASSERT_TRUE(zubov.level.verified);
   const LyapunovRegion region = gfl_region(zubov.zu.V, *zubov.level.c, model.sep_delta());
-  const StabilityDomain domain = trm(model);
+  const StabilityDomain domain = trm(gfl_scenario(model));
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> dx(-kPi, kPi), w(-40.0, 40.0);
   int inside = 0, valleys = 0;

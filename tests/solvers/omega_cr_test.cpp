@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/units.h"
 #include "solvers/flow/classify.h"
 #include "tests/flow_fixtures.h"
@@ -22,7 +23,7 @@ Case run(double xc) {
   Params p;
   p.Xc = xc;
   GflModel model(p);
-  StabilityDomain domain = trm(model);
+  StabilityDomain domain = trm(gfl_scenario(model));
   OmegaCrResult cr = omega_cr(domain);
   return {model, domain, cr};
 }

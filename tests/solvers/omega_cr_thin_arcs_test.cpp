@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/units.h"
 #include "solvers/domain/omega_cr.h"
 #include "solvers/flow/classify.h"
@@ -24,7 +25,7 @@ TEST(OmegaCrThinArcs, ThinLosArcsAtXc031CountAndAreReported) {
   // At X_c = 0.31 a band of LOS about 1e-7 rad wide crosses the negative lines (issue 21: the
   // line -36 rad/s has five LOS arcs, 9.3e-7 rad in all); it was dropped as tracing error.
   const GflModel model = model_with_xc(0.31);
-  const StabilityDomain domain = trm(model);
+  const StabilityDomain domain = trm(gfl_scenario(model));
   const LineLos line = line_los(domain, -36.0);
   ASSERT_FALSE(line.thin_arcs.empty());
   double counted_width = 0;
@@ -57,7 +58,7 @@ TEST(OmegaCrThinArcs, ThinLosArcsAtXc031CountAndAreReported) {
 }
 
 TEST(OmegaCrThinArcs, ZeroWidthMakesNoArcThinAndEveryLosArcCounts) {
-  const StabilityDomain domain = trm(model_with_xc(0.31));
+  const StabilityDomain domain = trm(gfl_scenario(model_with_xc(0.31)));
   const LineLos thin = line_los(domain, -36.0), plain = line_los(domain, -36.0, 0.0);
   EXPECT_TRUE(plain.thin_arcs.empty());
   EXPECT_GE(plain.fraction, thin.fraction);  // nothing excluded

@@ -8,6 +8,7 @@
 #include <tuple>
 #include <vector>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/units.h"
 #include "solvers/domain/omega_cr.h"
 #include "tests/table_vi.h"
@@ -53,7 +54,7 @@ IndependentFate rk4_fate(const GflModel& model, double delta0, double omega0) {
   return {false, static_cast<int>(std::trunc((d - delta0) / (2 * kPi)))};
 }
 
-OmegaCrResult scan(const GflModel& model) { return omega_cr(trm(model)); }
+OmegaCrResult scan(const GflModel& model) { return omega_cr(trm(gfl_scenario(model))); }
 
 class LosWitnesses : public ::testing::TestWithParam<std::pair<double Params::*, double>> {};
 
@@ -123,7 +124,7 @@ TEST(OmegaCrTruth, LosFractionsAboveOmegaCrMatchLineScans) {
        {std::make_tuple(&Params::Ki, 50.0, 10.0), std::make_tuple(&Params::Xc, 0.24, 10.0),
         std::make_tuple(&Params::Xc, 0.6, -20.0)}) {
     const GflModel model = table_vi_with(member, value);
-    const LineLos line = line_los(trm(model), omega);
+    const LineLos line = line_los(trm(gfl_scenario(model)), omega);
     const double simulated = static_cast<double>(los_on_line(model, omega, kStates)) / kStates;
     EXPECT_NEAR(line.fraction, simulated, kShareTolerance) << value << ", omega = " << omega;
     EXPECT_GT(simulated, 0.0);
@@ -137,7 +138,7 @@ TEST(OmegaCrTruth, ResultsDoNotDependOnTheTraceBox) {
   TrmOptions wide;
   wide.trace_margin_delta *= 2;
   wide.trace_margin_omega *= 2;
-  const StabilityDomain a = trm(model), b = trm(model, wide);
+  const StabilityDomain a = trm(gfl_scenario(model)), b = trm(gfl_scenario(model), wide);
   const OmegaCrResult ra = omega_cr(a), rb = omega_cr(b);
   ASSERT_TRUE(ra.strict && rb.strict);
   EXPECT_NEAR(*ra.strict, *rb.strict, 1e-3);  // the bisection's tolerance

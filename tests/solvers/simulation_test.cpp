@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/units.h"
 #include "solvers/flow/cct.h"
 #include "solvers/flow/classify.h"
@@ -50,7 +51,9 @@ class Simulation : public ::testing::Test {
       p.Xc = xc;
       Case c;
       c.model = std::make_unique<GflModel>(p);
-      c.trigger = std::make_unique<ResetTrigger>(make_zubov_trigger(*c.model));
+      const FaultScenario scenario = gfl_scenario(*c.model);
+      c.trigger = std::make_unique<ResetTrigger>(
+          make_reset_trigger(scenario, build_zubov_lyapunov(scenario, {}, "simulate")));
       it = cache.emplace(xc, std::move(c)).first;
     }
     return it->second;

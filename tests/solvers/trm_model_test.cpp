@@ -8,6 +8,7 @@
 #include <random>
 #include <string>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
 #include "solvers/domain/omega_cr.h"
 #include "solvers/domain/trm.h"
@@ -130,7 +131,7 @@ TEST(TrmModel, GflFileGivesTheBuiltInDomain) {
   constexpr double kFileTolerance = 1e-9;  // SPEC §8 models/gfl.toml: the built-in's numbers
   const ModelFile file = shipped("gfl");
   const StabilityDomain from_file = trm(file.scenario());
-  const StabilityDomain built_in = trm(GflModel(Params{}));
+  const StabilityDomain built_in = trm(gfl_scenario(GflModel(Params{})));
   EXPECT_NEAR(from_file.sep_delta(), built_in.sep_delta(), kFileTolerance);
   ASSERT_EQ(from_file.ueps().size(), 1u);
   EXPECT_NEAR(from_file.uep_delta(), built_in.uep_delta(), kFileTolerance);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/units.h"
 #include "solvers/domain/omega_cr.h"
 #include "solvers/domain/trm.h"
@@ -36,7 +37,7 @@ TEST(TrmOrbitContact, BranchesWindingOntoTheRotatingOrbitAtXc030) {
   // turns fell within the tracing error of the orbit, and every line above 15 rad/s was bisected
   // by simulation. They now stop on it, and the domain resolves.
   const GflModel model = model_with_xc(0.3);
-  const StabilityDomain domain = trm(model);
+  const StabilityDomain domain = trm(gfl_scenario(model));
   int on_orbit = 0;
   for (const ManifoldBranch& b : domain.boundary())
     on_orbit += b.end == ManifoldBranch::End::kOrbit;
@@ -73,7 +74,7 @@ TEST(TrmOrbitContact, ATraceBoxTooSmallForTheBoxIsWidened) {
   TrmOptions by_hand = tall;
   by_hand.trace_margin_delta = 100;
   by_hand.trace_margin_omega = 60;
-  const StabilityDomain a = trm(model, tall), b = trm(model, by_hand);
+  const StabilityDomain a = trm(gfl_scenario(model), tall), b = trm(gfl_scenario(model), by_hand);
   EXPECT_LT(a.trace_box().delta_hi - a.box().delta_hi, 100.0 + 1e-9);
   EXPECT_GT(a.trace_box().delta_hi - a.box().delta_hi, tall.trace_margin_delta);
   EXPECT_EQ(a.lines_missing_crossings(64), 0);
@@ -85,7 +86,7 @@ TEST(TrmOrbitContact, ATraceBoxTooSmallForTheBoxIsWidened) {
   // Without any margin the branches stop on the box's own edge; trm widens to the defaults.
   TrmOptions bare;
   bare.trace_margin_delta = bare.trace_margin_omega = 0;
-  const StabilityDomain c = trm(model, bare), d = trm(model);
+  const StabilityDomain c = trm(gfl_scenario(model), bare), d = trm(gfl_scenario(model));
   EXPECT_NEAR(c.area(), d.area(), 1e-6 * d.area());
 }
 

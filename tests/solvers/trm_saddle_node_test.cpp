@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "solvers/domain/trm.h"
 #include "tests/flow_fixtures.h"
 #include "tests/table_vi.h"
@@ -56,7 +57,7 @@ double simulated_area(const GflModel& model) {
 
 TEST(TrmSaddleNode, AreaOfTheTinyDomainAgreesWithSimulation) {
   const GflModel model = table_vi_with(&Params::Ic, 2.2515);
-  const double area = trm(model).area();
+  const double area = trm(gfl_scenario(model)).area();
   const double simulated = simulated_area(model);
   // The simulated rows are 1e-3 rad/s apart across a blob 0.035 rad/s tall whose ends are
   // square-root tips: the trapezoid rule is good to a few per cent there.
@@ -68,7 +69,7 @@ TEST(TrmSaddleNode, AreaOfTheTinyDomainAgreesWithSimulation) {
 TEST(TrmSaddleNode, TooCloseToResolveIsAnError) {
   const GflModel model = table_vi_with(&Params::Ic, 2.25153712);
   try {
-    trm(model);
+    trm(gfl_scenario(model));
     FAIL() << "expected an error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("too close to the saddle-node"), std::string::npos)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <random>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/units.h"
 #include "solvers/flow/classify.h"
 #include "tests/flow_fixtures.h"
@@ -34,7 +35,7 @@ class TrmGridStrength : public ::testing::TestWithParam<double> {};
 
 TEST_P(TrmGridStrength, BoundaryCurvesRunFromTheNeighbouringUepsToTheBox) {
   const GflModel model = model_with_xc(GetParam());
-  const StabilityDomain domain = trm(model);
+  const StabilityDomain domain = trm(gfl_scenario(model));
   ASSERT_EQ(domain.boundary().size(), 4u);  // both branches of δ_u and δ_u − 2π
   const Box& box = domain.trace_box();
   for (const auto& b : domain.boundary()) {
@@ -53,7 +54,7 @@ TEST_P(TrmGridStrength, BoundaryCurvesRunFromTheNeighbouringUepsToTheBox) {
 
 TEST_P(TrmGridStrength, MembershipAgreesWithSimulationAwayFromTheBoundary) {
   const GflModel model = model_with_xc(GetParam());
-  const StabilityDomain domain = trm(model);
+  const StabilityDomain domain = trm(gfl_scenario(model));
   std::mt19937 rng(20261212);
   std::uniform_real_distribution<double> delta(model.sep_delta() - 2 * kPi,
                                                model.sep_delta() + 2 * kPi);
@@ -81,7 +82,7 @@ TEST(Trm, AreaAgreesWithMonteCarloSimulation) {
   options.delta_left = options.delta_right = 2 * kPi;
   options.omega_lo = -20;
   options.omega_hi = 20;
-  const StabilityDomain domain = trm(model, options);
+  const StabilityDomain domain = trm(gfl_scenario(model), options);
   const Box& box = domain.box();
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> delta(box.delta_lo, box.delta_hi),
@@ -98,7 +99,7 @@ TEST(Trm, AreaAgreesWithMonteCarloSimulation) {
 
 TEST(Trm, MembershipOfTheSepAndOfFarStates) {
   const GflModel model = model_with_xc(0.36);
-  const StabilityDomain domain = trm(model);
+  const StabilityDomain domain = trm(gfl_scenario(model));
   EXPECT_TRUE(domain.contains({model.sep_delta(), 0.0}));
   EXPECT_FALSE(domain.contains({model.sep_delta() + 2 * kPi, 0.0}));  // the next SEP's basin
   EXPECT_FALSE(domain.contains({model.sep_delta(), 39.0}));           // runaway
