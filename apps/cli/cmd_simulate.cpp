@@ -85,12 +85,11 @@ void run_from(const SimulateCommand& cmd) {
                     "dynamics from that state)",
                     cmd.fault_given.front()));
   if (cmd.reset != "none") throw Error("simulate: --reset does not apply with --from");
-  const GflModel model(load_params(cmd.common));
-  const FaultScenario scenario = gfl_scenario(model);
+  const FaultScenario scenario = gfl_scenario(GflModel(load_params(cmd.common)));
   const ZubovLyapunovOptions zb = trigger_options(cmd);
   const ResetTrigger trigger = make_reset_trigger(
       scenario, build_zubov_lyapunov(scenario, zb, "simulate"), trigger_region(cmd));
-  PostFaultRunReport report = post_fault_run(model, zb, trigger, Vec2(cmd.from[0], cmd.from[1]));
+  PostFaultRunReport report = post_fault_run(scenario, zb, trigger, Vec2(cmd.from[0], cmd.from[1]));
   report.seconds = clock.seconds();
   print_report(report, cmd.common.json);
 }

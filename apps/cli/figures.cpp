@@ -17,7 +17,7 @@ namespace {
 void add_boundary(const StabilityDomain& domain, PlotPanel& panel) {
   for (const ManifoldBranch& b : domain.boundary()) {
     PlotSeries s{fmt::format("W^s(UEP {:.3f} rad), branch {:+d}",
-                             domain.uep_delta() + 2 * kPi * b.uep_shift, b.side),
+                             domain.ueps()[b.uep_index][0] + 2 * kPi * b.uep_shift, b.side),
                  {},
                  {}};
     for (const Vec2& x : b.points)
@@ -56,7 +56,7 @@ void write_sd_figure(const std::string& path, const TracedDomain& traced, double
                                                   100 * traced.omega.los_tolerance),
                                       *omega_cr, domain.box()));
   SvgPlot plot{fmt::format("Stability domain of the SEP {:.4f} rad (TRM), X_c = {:g} p.u.",
-                           domain.sep_delta(), xc),
+                           domain.sep()[0], xc),
                "δ (rad)",
                {panel}};
   plot.panel_height = 500;

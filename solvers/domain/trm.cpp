@@ -492,10 +492,6 @@ StabilityDomain::StabilityDomain(const Box& box, const Box& trace_box, TrmDynami
     }
 }
 
-double StabilityDomain::uep_delta() const {
-  return ueps_.empty() ? std::numeric_limits<double>::quiet_NaN() : ueps_.front()[0];
-}
-
 Outcome StabilityDomain::simulate(const Vec2& x) const {
   if (++simulations_ > kDomainSimulationBudget)
     throw Error(fmt::format(
@@ -556,7 +552,7 @@ std::vector<StabilityDomain::Crossing> StabilityDomain::ordered(std::vector<Cros
   // One period about the SEP; without a periodic first state, the box's δ range.
   const bool periodic = dynamics_.period.has_value();
   const double period = periodic ? *dynamics_.period : box_.delta_hi - box_.delta_lo;
-  const double x0 = periodic ? sep_delta() - 0.5 * period : box_.delta_lo;
+  const double x0 = periodic ? dynamics_.sep[0] - 0.5 * period : box_.delta_lo;
   // Fates are period-equivariant: the state δ − Pm ends on SEP k − m when δ ends on SEP k.
   // Without a period, crossings outside the box's δ range are dropped.
   std::vector<Crossing> kept;
@@ -652,7 +648,7 @@ DomainLine StabilityDomain::label(std::vector<Crossing> xs, double omega, bool v
   // One period about the SEP; without a periodic first state, the box's δ range.
   const bool periodic = dynamics_.period.has_value();
   const double period = periodic ? *dynamics_.period : box_.delta_hi - box_.delta_lo;
-  const double x0 = periodic ? sep_delta() - 0.5 * period : box_.delta_lo;
+  const double x0 = periodic ? dynamics_.sep[0] - 0.5 * period : box_.delta_lo;
   const std::vector<Crossing> unique = ordered(std::move(xs));
 
   auto fate_at = [&](double delta) {

@@ -161,11 +161,9 @@ class StabilityDomain {
   const Box& box() const { return box_; }
   const Box& trace_box() const { return trace_box_; }
   const Vec2& sep() const { return dynamics_.sep; }
-  double sep_delta() const { return dynamics_.sep[0]; }
   // The UEPs whose stable manifolds were traced (for a periodic first state: one period's, in
-  // (δ_s, δ_s + P]); uep_delta() is the first one's δ, NaN when there is none.
+  // (δ_s, δ_s + P]).
   const std::vector<Vec2>& ueps() const { return ueps_; }
-  double uep_delta() const;
   // The first state's period; empty when it is not periodic.
   const std::optional<double>& period() const { return dynamics_.period; }
   // Both branches of each UEP u and, with a periodic first state, of u − P (for the GFL model

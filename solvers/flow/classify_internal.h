@@ -1,6 +1,6 @@
 // The swing kernel of classify (solvers/flow/classify.h) for a system in the swing form (eq. (3),
 // System::swing_form) on the fixed-size integrator, with the box capture; the TRM tracer
-// (solvers/domain/trm.cpp) calls it on its StageModel's form directly.
+// (solvers/domain/trm.cpp) calls it on a stage's swing form directly.
 #pragma once
 
 #include "lib/system.h"

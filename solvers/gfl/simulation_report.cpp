@@ -5,22 +5,15 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 
-#include "lib/gfl/gfl_system.h"
 #include "solvers/report_json_internal.h"
 
 namespace lyapkit {
 
 namespace {
 
-nlohmann::json number(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-
 std::string number_text(const std::optional<double>& v) {
   return v ? fmt::format("{:.6f}", *v) : std::string("none");
 }
-
-std::string dump(const nlohmann::json& j) { return internal::json_text(j); }
 
 nlohmann::json pair(const Vec2& x) { return {x[0], x[1]}; }
 
@@ -72,10 +65,10 @@ nlohmann::json result_json(const SimulationResult& r, double sep) {
           {"t_exit", r.t_exit},
           {"v_at_exit", r.decided ? nlohmann::json(r.v_at_exit) : none},
           {"decided", r.decided},
-          {"level", number(r.level)},
+          {"level", internal::optional_json(r.level)},
           {"judged_unstable", r.judged_unstable},
           {"reset_fired", r.reset_fired},
-          {"reset_time", number(r.reset_time)},
+          {"reset_time", internal::optional_json(r.reset_time)},
           {"state_after_reset", r.reset_fired ? pair(r.state_after_reset) : none},
           {"limiter_reached", r.limiter_reached},
           {"final_state", pair(r.final_state)},
@@ -145,7 +138,7 @@ std::string SimulationReport::to_json() const {
   j["sep_delta"] = sep_delta;
   j["trace_csv"] = trace_path.empty() ? nlohmann::json(nullptr) : nlohmann::json(trace_path);
   j["seconds"] = seconds;
-  return dump(j);
+  return internal::json_text(j);
 }
 
 std::string SimulationReport::report() const {
@@ -173,7 +166,7 @@ std::string PostFaultRunReport::to_json() const {
   nlohmann::json j = trigger_json(trigger, zubov);
   j.update({{"from", {from[0], from[1]}},
             {"v", v},
-            {"level", number(trigger.level())},
+            {"level", internal::optional_json(trigger.level())},
             {"inside", inside},
             {"inside_sampled", inside_sampled},
             {"settled", fate.settled},
@@ -184,7 +177,7 @@ std::string PostFaultRunReport::to_json() const {
             {"trajectory", path},
             {"sep_delta", sep_delta},
             {"seconds", seconds}});
-  return dump(j);
+  return internal::json_text(j);
 }
 
 std::string PostFaultRunReport::report() const {
@@ -204,17 +197,16 @@ std::string PostFaultRunReport::report() const {
   return out;
 }
 
-PostFaultRunReport post_fault_run(const GflModel& model, const ZubovLyapunovOptions& zubov,
+PostFaultRunReport post_fault_run(const FaultScenario& scenario, const ZubovLyapunovOptions& zubov,
                                   const ResetTrigger& trigger, const Vec2& from) {
   PostFaultRunReport r{from, zubov, trigger};
   ClassifyOptions co;
   co.record_path = true;
-  const FaultScenario scenario = gfl_scenario(model);
   r.fate = classify(scenario.stage(Stage::kPostFault), scenario.post_fault_equilibrium(), from, co);
   r.v = trigger.value(from[0], from[1]);
   r.inside = trigger.inside(from[0], from[1]);
   r.inside_sampled = trigger.inside_sampled(from[0], from[1]);
-  r.sep_delta = model.sep_delta();
+  r.sep_delta = scenario.post_fault_equilibrium()[0];
   return r;
 }
 

@@ -47,9 +47,9 @@ struct PostFaultRunReport {
   std::string report() const;
 };
 
-// The post-fault dynamics of `model` from `from` (classify, path recorded) and the trigger's V
-// and decisions there; seconds left 0.
-PostFaultRunReport post_fault_run(const GflModel& model, const ZubovLyapunovOptions& zubov,
+// The post-fault dynamics of the GFL scenario (gfl_scenario) from `from` (classify, path
+// recorded) and the trigger's V and decisions there; seconds left 0.
+PostFaultRunReport post_fault_run(const FaultScenario& scenario, const ZubovLyapunovOptions& zubov,
                                   const ResetTrigger& trigger, const Vec2& from);
 
 }  // namespace lyapkit
