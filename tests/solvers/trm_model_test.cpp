@@ -132,9 +132,9 @@ TEST(TrmModel, GflFileGivesTheBuiltInDomain) {
   const ModelFile file = shipped("gfl");
   const StabilityDomain from_file = trm(file.scenario());
   const StabilityDomain built_in = trm(gfl_scenario(GflModel(Params{})));
-  EXPECT_NEAR(from_file.sep_delta(), built_in.sep_delta(), kFileTolerance);
+  EXPECT_NEAR(from_file.sep()[0], built_in.sep()[0], kFileTolerance);
   ASSERT_EQ(from_file.ueps().size(), 1u);
-  EXPECT_NEAR(from_file.uep_delta(), built_in.uep_delta(), kFileTolerance);
+  EXPECT_NEAR(from_file.ueps()[0][0], built_in.ueps()[0][0], kFileTolerance);
   ASSERT_EQ(from_file.boundary().size(), built_in.boundary().size());
   EXPECT_NEAR(from_file.area(), built_in.area(), kFileTolerance * built_in.area());
   const OmegaCrResult a = omega_cr(from_file), b = omega_cr(built_in);
