@@ -75,9 +75,9 @@ BENCHMARK(BM_CertifyZubov16Command)->Unit(benchmark::kMillisecond)->Iterations(3
 // target: < 2 s wall.
 void BM_ZubovWithCertificateCommand(benchmark::State& state) {
   for (auto _ : state) {
-    lyapkit::ZubovAssessmentOptions options;
-    options.exact = lyapkit::exact_domain_area(model());
     const lyapkit::FaultScenario scenario = gfl_scenario(model());
+    lyapkit::ZubovAssessmentOptions options;
+    options.exact = lyapkit::exact_domain_area(scenario);
     const lyapkit::ZubovLyapunov z =
         lyapkit::build_zubov_lyapunov(scenario, lyapkit::ZubovLyapunovOptions{}, "bench");
     const lyapkit::ZubovAssessment a = lyapkit::assess_zubov(scenario, z, options);

@@ -86,7 +86,7 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
   {
     py::gil_scoped_release release;
     Stopwatch clock;
-    ao.exact = exact_domain_area(model);
+    ao.exact = exact_domain_area(scenario);
     build.emplace(build_zubov_lyapunov(scenario, o, "zubov"));
     a.emplace(assess_zubov(scenario, *build, ao));
     seconds = clock.seconds();

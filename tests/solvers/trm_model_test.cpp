@@ -8,6 +8,7 @@
 #include <random>
 #include <string>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/gfl/model.h"
 #include "solvers/domain/omega_cr.h"
 #include "solvers/domain/trm.h"
@@ -130,10 +131,10 @@ TEST(TrmModel, GflFileGivesTheBuiltInDomain) {
   constexpr double kFileTolerance = 1e-9;  // SPEC §8 models/gfl.toml: the built-in's numbers
   const ModelFile file = shipped("gfl");
   const StabilityDomain from_file = trm(file.scenario());
-  const StabilityDomain built_in = trm(GflModel(Params{}));
-  EXPECT_NEAR(from_file.sep_delta(), built_in.sep_delta(), kFileTolerance);
+  const StabilityDomain built_in = trm(gfl_scenario(GflModel(Params{})));
+  EXPECT_NEAR(from_file.sep()[0], built_in.sep()[0], kFileTolerance);
   ASSERT_EQ(from_file.ueps().size(), 1u);
-  EXPECT_NEAR(from_file.uep_delta(), built_in.uep_delta(), kFileTolerance);
+  EXPECT_NEAR(from_file.ueps()[0][0], built_in.ueps()[0][0], kFileTolerance);
   ASSERT_EQ(from_file.boundary().size(), built_in.boundary().size());
   EXPECT_NEAR(from_file.area(), built_in.area(), kFileTolerance * built_in.area());
   const OmegaCrResult a = omega_cr(from_file), b = omega_cr(built_in);
