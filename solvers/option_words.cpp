@@ -41,4 +41,8 @@ Arithmetic zubov_arithmetic(const std::string& word, const char* where, const ch
   return one_of(word, "exact", Arithmetic::kExact, "double", Arithmetic::kDouble, where, field);
 }
 
+bool on_off(const std::string& word, const char* where, const char* field) {
+  return one_of(word, "on", true, "off", false, where, field);
+}
+
 }  // namespace lyapkit

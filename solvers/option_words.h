@@ -1,7 +1,8 @@
 // The words that name an option's value (SPEC §7): the header generator's language, precision
-// and scheme, and Zubov's form and arithmetic. One reader for every front end: each names the
-// field as its users know it (`field`: "lang" in Python, "--lang" on the command line), and a
-// word that is none of the values throws Error "WHERE: FIELD must be A or B, got 'WORD'".
+// and scheme, Zubov's form and arithmetic, and on/off switches. One reader for every front end:
+// each names the field as its users know it (`field`: "lang" in Python, "--lang" on the command
+// line), and a word that is none of the values throws Error "WHERE: FIELD must be A or B, got
+// 'WORD'".
 #pragma once
 
 #include <string>
@@ -21,5 +22,7 @@ EvaluationScheme evaluation_scheme(const std::string& word, const char* where, c
 ZubovForm zubov_form(const std::string& word, const char* where, const char* field);
 // "exact" or "double".
 Arithmetic zubov_arithmetic(const std::string& word, const char* where, const char* field);
+// "on" (true) or "off".
+bool on_off(const std::string& word, const char* where, const char* field);
 
 }  // namespace lyapkit

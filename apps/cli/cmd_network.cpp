@@ -14,6 +14,7 @@
 #include "solvers/network/network_figure.h"
 #include "solvers/network/network_report.h"
 #include "solvers/network/thevenin_trigger.h"
+#include "solvers/option_words.h"
 
 #ifndef LYAPKIT_NETWORKS_DIR
 #error "LYAPKIT_NETWORKS_DIR (the source tree's networks/) must be defined by the build"

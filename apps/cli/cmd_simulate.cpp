@@ -18,6 +18,7 @@
 #include "solvers/gfl/simulation.h"
 #include "solvers/gfl/simulation_report.h"
 #include "solvers/methods/zubov_lyapunov.h"
+#include "solvers/option_words.h"
 
 namespace lyapkit::cli {
 

@@ -48,6 +48,7 @@ struct ZubovCommand {
   std::vector<std::string> given;  // the options given on the command line
   bool uncertified = false;
   std::optional<double> t_max;  // s, of the eCCT and the real CCT
+  std::string svg;              // --svg FILE, empty unless given
 };
 
 // The options that only the built-in GFL converter takes.
@@ -230,13 +231,13 @@ void register_zubov(CLI::App& app) {
                     "Skip the interval proof: only the sampled figures (not proved)");
   add_t_max_option(*command, cmd->t_max);
   add_model_option(*command, cmd->model);
-  const auto svg = add_svg_option(
-      *command, "Write the region of --degree, --phi over the exact domain as SVG here");
-  command->callback([cmd, command, svg] {
+  command->add_option("--svg", cmd->svg,
+                      "Write the region of --degree, --phi over the exact domain as SVG here");
+  command->callback([cmd, command] {
     cmd->given = given_options(*command);
     run(*cmd);
-    if (svg->empty()) return;  // --svg is the built-in's, whose --phi run() checked
-    write_zubov_figure(*svg, cmd->common, cmd->rf_ohm,
+    if (cmd->svg.empty()) return;  // --svg is the built-in's, whose --phi run() checked
+    write_zubov_figure(cmd->svg, cmd->common, cmd->rf_ohm,
                        lyapunov_options(*cmd, gfl_phi(cmd->phi, "zubov"), cmd->degree),
                        !cmd->uncertified);
   });

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "lib/atomic_file.h"
+#include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
 #include "lib/svg_plot.h"
 #include "lib/units.h"
@@ -39,16 +40,14 @@ void write(const std::string& path, const SvgPlot& plot, const std::string& figu
 
 }  // namespace
 
-std::shared_ptr<std::string> add_svg_option(CLI::App& command, const std::string& help) {
-  auto path = std::make_shared<std::string>();
-  command.add_option("--svg", *path, help);
-  return path;
-}
-
 void write_sd_figure(const std::string& path, const TracedDomain& traced, double xc) {
   if (path.empty()) return;
+  if (!traced.omega_cr)
+    throw Error(
+        "sd --svg: the figure marks omega_cr, which this domain has not (its first state "
+        "is not periodic)");
   const StabilityDomain& domain = traced.domain;
-  const std::optional<double>& omega_cr = traced.omega_cr->practical;  // δ is periodic
+  const std::optional<double>& omega_cr = traced.omega_cr->practical;
   PlotPanel panel{"ω (rad/s)", {}};
   add_boundary(domain, panel);
   if (omega_cr)

@@ -4,8 +4,6 @@
 // path, else writes FILE atomically and prints nothing, so that --json keeps stdout to itself.
 #pragma once
 
-#include <CLI/CLI.hpp>
-#include <memory>
 #include <optional>
 #include <string>
 
@@ -16,11 +14,8 @@
 
 namespace lyapkit::cli {
 
-// Adds --svg FILE to `command`; the path is empty unless given.
-std::shared_ptr<std::string> add_svg_option(CLI::App& command, const std::string& help);
-
 // Fig. 2 analogue: the built-in's traced domain (its TRM boundary in the box, ω_cr practical
-// marked), of the parameters' X_c `xc`.
+// marked), of the parameters' X_c `xc`. Throws Error if the domain has no ω_cr.
 void write_sd_figure(const std::string& path, const TracedDomain& traced, double xc);
 // Fig. 7 analogue: the Zubov region {V^(M) < c} over the exact (TRM) domain.
 // `prove`: the region at the certified level (solvers/certify/certify.h), else at the sampled one.

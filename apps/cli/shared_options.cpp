@@ -36,12 +36,6 @@ std::array<double, 3> gfl_phi(const std::vector<double>& phi, const char* comman
   return {phi[0], phi[1], phi[2]};
 }
 
-bool on_off(const std::string& text, const char* command, const char* option) {
-  if (text != "on" && text != "off")
-    throw Error(fmt::format("{}: {} must be on or off, got '{}'", command, option, text));
-  return text == "on";
-}
-
 void refuse_json_on_stdout(const char* command, bool json, const std::string& out,
                            const char* what) {
   if (json && names_stdout(out))

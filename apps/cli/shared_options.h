@@ -1,5 +1,5 @@
 // What the commands read, check and register the same way: the options given, the built-in
-// GFL's options refused with --model, the GFL's three-number φ and V0, on/off words, --json
+// GFL's options refused with --model, the GFL's three-number φ, --json
 // with --out on stdout, and the options the methods (zubov, atrm, certify, codegen) share.
 #pragma once
 
@@ -24,9 +24,6 @@ void refuse_gfl_only_options(const char* command, const std::vector<std::string>
 // --phi of the built-in GFL: q0,q1,q2; throws Error "COMMAND: --phi takes three numbers
 // q0,q1,q2" otherwise.
 std::array<double, 3> gfl_phi(const std::vector<double>& phi, const char* command);
-
-// "on" or "off" of OPTION; throws Error "COMMAND: OPTION must be on or off, got 'TEXT'".
-bool on_off(const std::string& text, const char* command, const char* option);
 
 // Throws Error "COMMAND: --out OUT is stdout, where --json prints its object; write the WHAT to a
 // file" when --json and --out name stdout together.

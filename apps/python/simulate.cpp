@@ -1,28 +1,21 @@
 // lyapkit.simulate (`lyapkit simulate`): the built-in GFL's time-domain run with LVRT and the
 // Zubov-triggered PLL reset, and its trace as NumPy columns. The GIL is released while
 // computing.
-#include <fmt/format.h>
 #include <pybind11/stl.h>
 
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
 #include "lib/atomic_file.h"
-#include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
 #include "lib/stopwatch.h"
 #include "solvers/gfl/reset_trigger.h"
 #include "solvers/gfl/simulation.h"
 #include "solvers/gfl/simulation_report.h"
+#include "solvers/option_words.h"
 
 namespace lyapkit::python {
 
 namespace {
-
-bool on_off(const std::string& text, const char* option) {
-  if (text == "on") return true;
-  if (text == "off") return false;
-  throw Error(fmt::format("simulate: {} must be on or off, got '{}'", option, text));
-}
 
 // One column of the trace as an array.
 template <class T>
@@ -61,8 +54,9 @@ SimulationOptions simulation_options(double fault_duration, const std::string& r
   if (fault_start) options.fault_start = *fault_start;
   if (t_end) options.t_end = *t_end;
   if (omega_reset) options.reset.omega_cr = *omega_reset;
-  options.lvrt.enabled = on_off(lvrt, "lvrt");
-  options.limiter.enabled = limiter ? on_off(*limiter, "limiter") : options.lvrt.enabled;
+  options.lvrt.enabled = on_off(lvrt, "simulate", "lvrt");
+  options.limiter.enabled =
+      limiter ? on_off(*limiter, "simulate", "limiter") : options.lvrt.enabled;
   options.reset.mode = parse_reset_mode(reset);
   options.validate("simulate");
   return options;
@@ -104,7 +98,7 @@ void bind_simulate(py::module_& m) {
   m.def("simulate", &simulate_command, py::kw_only(), arg("fault_duration"), arg("reset") = "none",
         arg("lvrt") = "on", none("limiter"), arg("fault_start") = so.fault_start,
         arg("t_end") = so.t_end, arg("omega_reset") = so.reset.omega_cr, arg("degree") = zo.degree,
-        arg("phi") = gfl_default_phi(), arg("rays") = CriticalLevelOptions{}.rays, none("params"),
+        arg("phi") = default_phi(2), arg("rays") = CriticalLevelOptions{}.rays, none("params"),
         none("trace"),
         "Time-domain run with LVRT and Zubov-triggered PLL reset (`lyapkit simulate`); "
         "trace holds NumPy columns t, U_c, delta, omega, f_hz, reset, lvrt, fault, i_d, i_q.");
