@@ -24,7 +24,6 @@
 #include "lib/atomic_file.h"
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable_internal.h"
 #include "solvers/certify/certificate_file.h"
 #include "solvers/certify/certified_evaluator.h"
 #include "solvers/emit/evaluator_codegen.h"
@@ -119,8 +118,8 @@ EvaluatorSpec atrm_spec(const GflModel& model, const CodegenCommand& cmd) {
   EvaluatorSpec spec = gfl_evaluator_spec(used.V, used.level, model.sep_delta());
   spec.method = "atrm";
   std::string v0;
-  for (const auto& t : dense2(r.V0, "codegen").terms())
-    v0 += fmt::format("{}{} x1^{} x2^{}", v0.empty() ? "" : " + ", t.value, t.i, t.j);
+  for (const auto& t : r.V0.terms())  // graded order: by degree, then descending x1 power
+    v0 += fmt::format("{}{} x1^{} x2^{}", v0.empty() ? "" : " + ", t.value, t.alpha[0], t.alpha[1]);
   std::vector<int> degrees;
   std::vector<double> t_s;
   for (const auto& x : r.expansions) {

@@ -15,8 +15,7 @@
 #include "apps/explorer/offered_options.h"
 #include "lib/error.h"
 #include "lib/number_text.h"
-#include "lib/poly/polynomial2_internal.h"
-#include "lib/poly/two_variable_internal.h"
+#include "lib/poly/polynomial.h"
 #include "solvers/domain/coverage.h"
 #include "solvers/gfl/ablm.h"
 #include "solvers/level/critical_level.h"
@@ -57,24 +56,20 @@ nlohmann::json region_json(const Function& V, double level, double sep_delta) {
 
 // V from the --json `coefficients` of the built-in model ([i, j, value]) or of a 2-state model
 // file ([[i, j], value]); empty when the model has another number of states.
-std::optional<Polynomial2> polynomial_of(const nlohmann::json& coefficients) {
-  struct Term {
-    int i, j;
-    double value;
-  };
-  std::vector<Term> terms;
+std::optional<Polynomial> polynomial_of(const nlohmann::json& coefficients) {
+  std::vector<Polynomial::Term> terms;
   int degree = 0;
   for (const auto& t : coefficients) {
     if (t.size() == 3)
-      terms.push_back({t[0].get<int>(), t[1].get<int>(), t[2].get<double>()});
+      terms.push_back({{t[0].get<int>(), t[1].get<int>()}, t[2].get<double>()});
     else if (t[0].size() == 2)
-      terms.push_back({t[0][0].get<int>(), t[0][1].get<int>(), t[1].get<double>()});
+      terms.push_back({t[0].get<MultiIndex>(), t[1].get<double>()});
     else
       return std::nullopt;
-    degree = std::max(degree, terms.back().i + terms.back().j);
+    degree = std::max(degree, total_degree(terms.back().alpha));
   }
-  Polynomial2 V(degree);
-  for (const Term& t : terms) V.at(t.i, t.j) = t.value;
+  Polynomial V(2, degree);
+  for (const Polynomial::Term& t : terms) V.at(t.alpha) = t.value;
   return V;
 }
 
@@ -93,13 +88,13 @@ void add_polynomial_region(const CanonicalRequest& request, nlohmann::json& j) {
                                 : j.contains("level") ? &j["level"]
                                                       : nullptr;
   if (level == nullptr || !j.contains("coefficients")) return;
-  const std::optional<Polynomial2> V = polynomial_of(j["coefficients"]);
+  const std::optional<Polynomial> V = polynomial_of(j["coefficients"]);
   if (!V) return;
   const double sep_delta =
       j.contains("sep") ? j["sep"][0].get<double>() : GflModel(builtin_params(request)).sep_delta();
   j["sep_delta"] = sep_delta;
-  j["region"] = level->is_number() ? region_json(graded(*V), level->get<double>(), sep_delta)
-                                   : nlohmann::json();
+  j["region"] =
+      level->is_number() ? region_json(*V, level->get<double>(), sep_delta) : nlohmann::json();
 }
 
 // Adds `region` and `sep_delta` to an ablm answer: ABLM's V (solvers/gfl/ablm.h, not a

@@ -4,7 +4,6 @@
 
 #include "apps/python/result.h"
 #include "lib/error.h"
-#include "lib/poly/two_variable_internal.h"
 #include "lib/units.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/option_words.h"
@@ -30,12 +29,10 @@ void refuse_gfl_options(const char* command, const ModelFile& model,
           command, name, model.name()));
 }
 
-std::vector<double> gfl_default_phi() { return default_phi(2); }
-
-py::array_t<double> region_table(const Polynomial2& V, double c, double sep_delta, int rays) {
+py::array_t<double> region_table(const Polynomial& V, double c, double sep_delta, int rays) {
   CriticalLevelOptions lo;
   lo.rays = rays;
-  std::vector<Eigen::Vector2d> boundary = sublevel_boundary(graded(V), c, lo);
+  std::vector<Eigen::Vector2d> boundary = sublevel_boundary(V, c, lo);
   for (Eigen::Vector2d& x : boundary) x[0] += sep_delta;
   return point_table(boundary);
 }
@@ -48,15 +45,13 @@ py::array_t<double> table(py::handle rows, int columns) {
   return py::module_::import("numpy").attr("asarray")(rows, "float").attr("reshape")(-1, columns);
 }
 
-ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,
+ZubovLyapunovOptions zubov_options(int degree, const std::optional<std::vector<double>>& phi,
                                    const std::string& form, const std::string& arithmetic, int rays,
                                    const char* where) {
-  if (phi.size() != 3) throw Error(fmt::format("{}: phi takes three numbers q0,q1,q2", where));
-  ZubovLyapunovOptions o;
-  o.form = zubov_form(form, where, "form");
-  o.arithmetic = zubov_arithmetic(arithmetic, where, "arithmetic");
-  o.degree = degree;
-  o.phi = {phi[0], phi[1], phi[2]};
+  // The CLI's gfl_phi check, message for message (tests/python/test_errors.py).
+  if (phi && phi->size() != 3)
+    throw Error(fmt::format("{}: phi takes three numbers q0,q1,q2", where));
+  ZubovLyapunovOptions o = model_zubov_options(degree, phi, form, arithmetic, where);
   o.level = CriticalLevelOptions{};
   o.level->rays = rays;
   return o;

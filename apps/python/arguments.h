@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "lib/gfl/model.h"
-#include "lib/poly/polynomial2_internal.h"
+#include "lib/poly/polynomial.h"
 #include "solvers/methods/zubov_lyapunov.h"
 #include "symbolic/model/model_file.h"
 
@@ -36,20 +36,18 @@ Params with_rf(const OptionalParams& params, const std::optional<double>& rf, co
 void refuse_gfl_options(const char* command, const ModelFile& model,
                         std::initializer_list<std::pair<const char*, bool>> given);
 
-// The built-in model's default φ = (1, 0, 0.05) (ZubovOptions::q).
-std::vector<double> gfl_default_phi();
-
 // The star-shaped part of {V < c} about the SEP (sublevel_boundary) as an (n, 2) array of
 // absolute (δ rad, ω rad/s): `region` of zubov and of each ATRM expansion.
-py::array_t<double> region_table(const Polynomial2& V, double c, double sep_delta, int rays);
+py::array_t<double> region_table(const Polynomial& V, double c, double sep_delta, int rays);
 
 // A library to_json text as a dict (Python's json).
 py::dict json_dict(const std::string& text);
 // A JSON list of rows of `columns` numbers as an (n, columns) float array (n may be 0).
 py::array_t<double> table(py::handle rows, int columns);
 
-// The built-in's Zubov options as the CLI reads them; throws Error with the CLI's messages.
-ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,
+// The built-in's Zubov options as the CLI reads them: model_zubov_options and the level search's
+// rays (phi None: the paper's (1, 0, 0.05)); throws Error with the CLI's messages.
+ZubovLyapunovOptions zubov_options(int degree, const std::optional<std::vector<double>>& phi,
                                    const std::string& form, const std::string& arithmetic, int rays,
                                    const char* where);
 

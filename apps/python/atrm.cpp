@@ -7,7 +7,6 @@
 #include "apps/python/result.h"
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable_internal.h"
 #include "lib/stopwatch.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/atrm_report.h"
@@ -47,11 +46,10 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
   for (size_t k = 0; k < r.expansions.size(); ++k) {
     const AtrmExpansion& x = r.expansions[k];
     py::dict row = rows[k];
-    const Polynomial2 V = dense2(x.V, "atrm");
-    row["V"] = py::cast(V);
-    row["region"] = region_table(V, x.level, model.sep_delta(), CriticalLevelOptions{}.rays);
+    row["V"] = py::cast(x.V);
+    row["region"] = region_table(x.V, x.level, model.sep_delta(), CriticalLevelOptions{}.rays);
   }
-  const Polynomial2 V = dense2(r.reported().V, "atrm");
+  const Polynomial& V = r.reported().V;
   d["coefficients"] = coefficient_table(V);
   d["V"] = py::cast(V);
   d["sep_delta"] = model.sep_delta();

@@ -8,7 +8,6 @@
 #include "apps/python/interrupt.h"
 #include "apps/python/result.h"
 #include "lib/error.h"
-#include "lib/poly/two_variable_internal.h"
 #include "solvers/methods/certify_method.h"
 
 namespace lyapkit::python {
@@ -73,16 +72,15 @@ Result certify_command(const ModelFile* file, const std::string& method,
                                  degree.value_or(default_certify_degree(file->dimension())),
                                  phi_given, level, search, t_max);
   }
-  const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
   const Params p = with_rf(params, rf, "certify");
   CertifyOptions o;
   o.level = level;
   o.search = search;
   o.ecct = ecct_options(t_max, "certify");
-  if (phi.size() != 3) throw Error("certify: phi takes three numbers q0,q1,q2");
+  if (phi_given && phi_given->size() != 3) throw Error("certify: phi takes three numbers q0,q1,q2");
   ZubovLyapunovOptions zo;
   zo.degree = degree.value_or(zo.degree);
-  zo.phi = {phi[0], phi[1], phi[2]};
+  zo.phi = phi_given.value_or(std::vector<double>{});  // empty: default_phi(2)
   AtrmOptions ao;
   ao.v0 = v0;
   ao.k0 = k0;
@@ -98,7 +96,7 @@ Result certify_command(const ModelFile* file, const std::string& method,
   fields["method"] = c->method;
   fields["candidate"] = c->note;
   fields["rf_ohm"] = p.Rf_ohm;
-  fields["V"] = py::cast(dense2(c->V, "certify"));  // the built-in's V(delta, omega)
+  fields["V"] = py::cast(c->V);  // the built-in's V(delta, omega)
   return {"certify", fields};
 }
 

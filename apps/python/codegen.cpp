@@ -91,9 +91,9 @@ std::string codegen_command(const ModelFile* file, const std::optional<int>& deg
   const Params p = with_rf(params, rf, "codegen");
   const CodegenOptions options = codegen_options(lang, precision, scheme_given.value_or("horner2"));
   validate_evaluator_name(name);
-  const ZubovLyapunovOptions o = zubov_options(
-      degree_given.value_or(ZubovLyapunovOptions{}.degree), phi_given.value_or(gfl_default_phi()),
-      "v", arithmetic, rays_given.value_or(CriticalLevelOptions{}.rays), "codegen");
+  const ZubovLyapunovOptions o =
+      zubov_options(degree_given.value_or(ZubovLyapunovOptions{}.degree), phi_given, "v",
+                    arithmetic, rays_given.value_or(CriticalLevelOptions{}.rays), "codegen");
   const GflModel model(p);
   std::optional<ZubovLyapunov> build;
   {

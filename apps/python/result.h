@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "lib/poly/polynomial2_internal.h"
+#include "lib/poly/polynomial.h"
 #include "solvers/emit/evaluator_codegen.h"
 #include "symbolic/model/model_file.h"
 
@@ -35,8 +35,9 @@ class Result {
 
 // A number or None.
 py::object optional_number(const std::optional<double>& v);
-// `coefficients` as an (n, 3) float array of rows (i, j, value), SPEC §7.
-py::array_t<double> coefficient_table(const Polynomial2& V);
+// `coefficients` as a (terms, n + 1) float array of rows (exponents..., value); for the
+// built-in's V the (i, j, value) rows of SPEC §7.
+py::array_t<double> coefficient_table(const Polynomial& V);
 // Points (δ, ω) as an (n, 2) float array.
 py::array_t<double> point_table(const std::vector<Eigen::Vector2d>& points);
 
@@ -49,7 +50,7 @@ NumberArray number_array(const py::object& x, const std::string& what);
 std::pair<NumberArray, NumberArray> point_arrays(const py::object& x1, const py::object& x2,
                                                  const std::string& what);
 
-// Registers Result, Polynomial, Polynomial, Params and lyapkit.Error on the module, and the
+// Registers Result, Polynomial, Params and lyapkit.Error on the module, and the
 // translation of every library exception to lyapkit.Error.
 void bind_types(py::module_& m);
 // Registers the commands, one binding file each: model, cct, sd, zubov, ablm (and

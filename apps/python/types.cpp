@@ -1,6 +1,7 @@
-// The module's value types: Result, Polynomial (a V callable on NumPy arrays), Params, and
-// lyapkit.Error (a ValueError carrying lyapkit::Error's message, or another library
+// The module's value types: Result, Polynomial (a V of n states callable on NumPy arrays), Params,
+// and lyapkit.Error (a ValueError carrying lyapkit::Error's message, or another library
 // exception's).
+#include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
 #include "apps/python/result.h"
@@ -26,14 +27,14 @@ py::object optional_number(const std::optional<double>& v) {
   return v ? py::object(py::float_(*v)) : py::object(py::none());
 }
 
-py::array_t<double> coefficient_table(const Polynomial2& V) {
+py::array_t<double> coefficient_table(const Polynomial& V) {
   const auto terms = V.terms();
-  py::array_t<double> out({static_cast<py::ssize_t>(terms.size()), py::ssize_t{3}});
+  const py::ssize_t n = V.dimension();
+  py::array_t<double> out({static_cast<py::ssize_t>(terms.size()), n + 1});
   auto a = out.mutable_unchecked<2>();
   for (size_t k = 0; k < terms.size(); ++k) {
-    a(k, 0) = terms[k].i;
-    a(k, 1) = terms[k].j;
-    a(k, 2) = terms[k].value;
+    for (py::ssize_t j = 0; j < n; ++j) a(k, j) = terms[k].alpha[j];
+    a(k, n) = terms[k].value;
   }
   return out;
 }
@@ -124,65 +125,68 @@ void bind_params(py::module_& m) {
   }
 }
 
-void bind_polynomial(py::module_& m) {
-  py::class_<Polynomial2>(m, "Polynomial",
-                          "A polynomial V(x1, x2) in shifted coordinates x1 = delta - delta_s "
-                          "(rad), x2 = omega (rad/s).")
-      .def_property_readonly("degree", &Polynomial2::degree)
-      .def_property_readonly("coefficients", &coefficient_table,
-                             "(n, 3) array of rows (i, j, value): value x1^i x2^j")
-      .def(
-          "__call__",
-          [](Polynomial2& V, const py::object& x1, const py::object& x2) {
-            // Non-const: pybind11 2.10's vectorize cannot pass a const reference through.
-            static auto value =
-                py::vectorize([](Polynomial2& V, double x1, double x2) { return V.value(x1, x2); });
-            const auto [a, b] = point_arrays(x1, x2, "Polynomial");
-            return value(V, a, b);
-          },
-          py::arg("x1"), py::arg("x2"), "V at (x1, x2); broadcasts over NumPy arrays (Horner, C++)")
-      .def(
-          "gradient",
-          [](const Polynomial2& V, double x1, double x2) {
-            const Eigen::Vector2d g = V.gradient(x1, x2);
-            return py::make_tuple(g[0], g[1]);
-          },
-          py::arg("x1"), py::arg("x2"), "(dV/dx1, dV/dx2) at one point")
-      .def("__repr__", [](const Polynomial2& V) {
-        return "Polynomial(degree=" + std::to_string(V.degree()) +
-               ", terms=" + std::to_string(V.terms().size()) + ")";
-      });
+// The calls that take (x1, x2) throw Error unless V has 2 states.
+void require_two_states(const Polynomial& V) {
+  if (V.dimension() != 2)
+    throw Error("Polynomial: (x1, x2) are the states of a 2-state V; this V has " +
+                std::to_string(V.dimension()) + " states: pass one array y");
 }
 
-void bind_polynomial_n(py::module_& m) {
-  py::class_<Polynomial>(m, "PolynomialN",
-                          "A polynomial V(y) of a model file's n states, y = x - sep (the "
-                          "post-fault SEP; the states' units).")
+void bind_polynomial(py::module_& m) {
+  py::class_<Polynomial>(m, "Polynomial",
+                         "A polynomial V(y) of n states in shifted coordinates y = x - sep (the "
+                         "post-fault SEP): for the built-in GFL x1 = delta - delta_s (rad), "
+                         "x2 = omega (rad/s).")
       .def_property_readonly("dimension", &Polynomial::dimension)
       .def_property_readonly("degree", &Polynomial::degree)
+      .def_property_readonly("coefficients", &coefficient_table,
+                             "(terms, n + 1) array of rows (exponents..., value): value "
+                             "y1^a1 ... yn^an, by total degree")
       .def(
           "__call__",
           [](const Polynomial& V, const py::object& states) {
             const auto y = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(
-                number_array(states, "PolynomialN: y"));
+                number_array(states, "Polynomial: y"));
             const py::ssize_t n = V.dimension();
             if (y.ndim() < 1 || y.shape(y.ndim() - 1) != n)
-              throw Error("PolynomialN: y must have " + std::to_string(n) +
+              throw Error("Polynomial: y must have " + std::to_string(n) +
                           " entries along its last axis");
             py::array_t<double> out(std::vector<py::ssize_t>(y.shape(), y.shape() + y.ndim() - 1));
             const double* in = y.data();
             double* v = out.mutable_data();
-            Eigen::VectorXd point(n);
-            for (py::ssize_t k = 0; k < out.size(); ++k) {
-              for (py::ssize_t j = 0; j < n; ++j) point[j] = in[k * n + j];
-              v[k] = V.value(point);
-            }
+            for (py::ssize_t k = 0; k < out.size(); ++k)
+              v[k] = V.value(Eigen::Map<const Eigen::VectorXd>(in + k * n, n));
             return out;
           },
           py::arg("y"), "V at y, an array whose last axis holds the n states (C++)")
+      .def(
+          "__call__",
+          [](Polynomial& V, const py::object& x1, const py::object& x2) {
+            require_two_states(V);
+            // Non-const: pybind11 2.10's vectorize cannot pass a const reference through.
+            static auto value = py::vectorize([](Polynomial& V, double x1, double x2) {
+              return V.value(Eigen::Vector2d(x1, x2));
+            });
+            const auto [a, b] = point_arrays(x1, x2, "Polynomial");
+            return value(V, a, b);
+          },
+          py::arg("x1"), py::arg("x2"),
+          "V at (x1, x2) of a 2-state V; broadcasts over NumPy arrays (C++)")
+      .def(
+          "gradient", [](const Polynomial& V, const Eigen::VectorXd& y) { return V.gradient(y); },
+          py::arg("y"), "(dV/dy1, ..., dV/dyn) at one point y of n states")
+      .def(
+          "gradient",
+          [](const Polynomial& V, double x1, double x2) {
+            require_two_states(V);
+            const Eigen::VectorXd g = V.gradient(Eigen::Vector2d(x1, x2));
+            return py::make_tuple(g[0], g[1]);
+          },
+          py::arg("x1"), py::arg("x2"), "(dV/dx1, dV/dx2) at one point of a 2-state V")
       .def("__repr__", [](const Polynomial& V) {
-        return "PolynomialN(states=" + std::to_string(V.dimension()) +
-               ", degree=" + std::to_string(V.degree()) + ")";
+        return "Polynomial(states=" + std::to_string(V.dimension()) +
+               ", degree=" + std::to_string(V.degree()) +
+               ", terms=" + std::to_string(V.terms().size()) + ")";
       });
 }
 
@@ -212,7 +216,6 @@ void bind_types(py::module_& m) {
       .def("__repr__", &Result::repr);
   bind_params(m);
   bind_polynomial(m);
-  bind_polynomial_n(m);
 }
 
 }  // namespace lyapkit::python

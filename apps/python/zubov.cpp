@@ -10,7 +10,6 @@
 #include "apps/python/arguments.h"
 #include "apps/python/result.h"
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable_internal.h"
 #include "lib/stopwatch.h"
 #include "solvers/domain/coverage.h"
 #include "solvers/flow/ecct.h"
@@ -81,10 +80,9 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
                                t_max);
   }
   const int degree = degree_given.value_or(ZubovLyapunovOptions{}.degree);
-  const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
   const int rays = rays_given.value_or(CriticalLevelOptions{}.rays);
   const Params p = with_rf(params, rf, "zubov");
-  const ZubovLyapunovOptions o = zubov_options(degree, phi, form, arithmetic, rays, "zubov");
+  const ZubovLyapunovOptions o = zubov_options(degree, phi_given, form, arithmetic, rays, "zubov");
   const GflModel model(p);
   o.validate("zubov");
   const EcctOptions ecct = ecct_options(t_max, "zubov");
@@ -114,7 +112,7 @@ Result zubov_command(const ModelFile* file, const std::optional<int>& degree_giv
   d["arithmetic"] = arithmetic;
   d["zubov_status"] = build->zu.status == ZubovStatus::kOk ? "ok" : "ill-conditioned";
   if (form == "w" && c) d["c_v"] = 1.0 - std::exp(-*c);
-  const Polynomial2 V = dense2(build->zu.V, "zubov");
+  const Polynomial& V = build->zu.V;
   d["coefficients"] = coefficient_table(V);
   d["V"] = py::cast(V);
   d["sep_delta"] = model.sep_delta();

@@ -13,6 +13,7 @@ import sys
 MODELS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "models")
 SMIB = os.path.join(MODELS, "smib.toml")
 VANDERPOL = os.path.join(MODELS, "vanderpol.toml")
+GFL_LPF = os.path.join(MODELS, "gfl_pll_lpf.toml")
 
 NAN, INF = math.nan, math.inf
 
@@ -160,9 +161,13 @@ def cases():
         lambda m, c, v: c["V2"](*v))
     add("Polynomial.gradient", "x1", [None, "x", [1.0]],
         lambda m, c, v: c["V2"].gradient(v, 0.1))
+    add("Polynomial.gradient", "y", [None, "x", [1.0], [1.0, 2.0, 3.0]],
+        lambda m, c, v: c["VN"].gradient(v))
+    # (x1, x2) are the states of a 2-state V only.
+    add("Polynomial", "(x1, x2) of 3 states", [(0.1, 0.2)], lambda m, c, v: c["V3"](*v))
     add("AblmFunction", "x1", [None, "x", [None]], lambda m, c, v: c["ablm"](v, 0.1))
-    add("PolynomialN", "y", [None, "x", 1.0, [], [1.0], [[1.0, 2.0, 3.0]], [None, None],
-                             [[1.0], [2.0]], object()],
+    add("Polynomial", "y", [None, "x", 1.0, [], [1.0], [[1.0, 2.0, 3.0]], [None, None],
+                            [[1.0], [2.0]], object()],
         lambda m, c, v: c["VN"](v))
     add("ModelFile.load", "path", READ_PATH, lambda m, c, v: m.ModelFile.load(v))
     add("ModelFile.load", "overrides", ["D=0.2", [None], [1], ["D"], ["D=x"], ["Foo=1"],
@@ -189,6 +194,7 @@ def make_context(m):
     return {"smib": m.ModelFile.load(SMIB),
             "V2": m.zubov(degree=4, uncertified=True).V,
             "VN": m.zubov(model=m.ModelFile.load(VANDERPOL), degree=4, uncertified=True).V,
+            "V3": m.zubov(model=m.ModelFile.load(GFL_LPF), degree=4, uncertified=True).V,
             "ablm": ablm.V,
             "ablm_result": ablm}
 

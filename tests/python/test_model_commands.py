@@ -37,6 +37,21 @@ def test_zubov_model_equals_the_cli(lyapkit, smib):
     y = np.array([[0.2, -1.0], [-0.1, 0.5]])
     value = sum(c * y[:, 0] ** a[0] * y[:, 1] ** a[1] for a, c in want["coefficients"])
     np.testing.assert_allclose(r.V(y), value, rtol=1e-12)
+    # The one Polynomial class: a 2-state V is also V(y1, y2), and its coefficient table holds
+    # the CLI's terms as rows (exponents..., value).
+    assert r.V.dimension == 2 and r.V.degree == 6
+    np.testing.assert_allclose(r.V(y[:, 0], y[:, 1]), value, rtol=1e-12)
+    table = r.V.coefficients
+    assert table.shape == (len(want["coefficients"]), 3)
+    assert table[:, :2].astype(int).tolist() == [a for a, _ in want["coefficients"]]
+    np.testing.assert_allclose(table[:, 2], [c for _, c in want["coefficients"]],
+                               rtol=1e-12, atol=1e-12)
+    # gradient against central differences of V itself
+    h = 1e-6
+    for point in y:
+        want_gradient = [(r.V(point + h * e) - r.V(point - h * e)) / (2 * h) for e in np.eye(2)]
+        np.testing.assert_allclose(r.V.gradient(point), want_gradient, rtol=1e-6, atol=1e-8)
+        assert r.V.gradient(*point) == tuple(r.V.gradient(point))
 
 
 def test_cct_model_equals_the_cli(lyapkit, smib):
