@@ -91,12 +91,4 @@ std::vector<std::string> split_items(const std::string& text, const std::string&
   }
 }
 
-std::vector<double> parse_decimal_list(const std::string& text, const std::string& what,
-                                       char separator) {
-  std::vector<double> values;
-  for (const std::string& item : split_items(text, what, separator))
-    values.push_back(parse_decimal(item, what));
-  return values;
-}
-
 }  // namespace lyapkit

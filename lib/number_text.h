@@ -15,9 +15,6 @@ namespace lyapkit {
 double parse_decimal(const std::string& text, const std::string& what);
 // An integer [+-]digits that fits in an int; throws Error naming `what` otherwise.
 int parse_integer(const std::string& text, const std::string& what);
-// Items of `text` split at `separator` (no empty items), each read by parse_decimal.
-std::vector<double> parse_decimal_list(const std::string& text, const std::string& what,
-                                       char separator = ',');
 // `text` split at `separator`; throws Error naming `what` for an empty text or item.
 std::vector<std::string> split_items(const std::string& text, const std::string& what,
                                      char separator);

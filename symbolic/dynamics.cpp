@@ -5,47 +5,19 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <exception>
 
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
-#include "symbolic/message_internal.h"
 #include "symbolic/model/expression_system.h"
-#include "symbolic/model/expression_text_internal.h"
 #include "symbolic/rational_internal.h"
 #include "symbolic/taylor_system_internal.h"
 
 namespace lyapkit {
 namespace {
 
-using internal::first_line;
-
 constexpr double kSepTolerance = 1e-9;  // |P_m − P_e sin a| / max(1, P_e)
 
 }  // namespace
-
-TaylorSystem taylor_from_strings(const std::string& f1, const std::string& f2,
-                                 const TaylorOptions& options) {
-  constexpr const char* kWhere = "taylor_from_strings";
-  const std::vector<GiNaC::symbol> x = {GiNaC::symbol("x1"), GiNaC::symbol("x2")};
-  GiNaC::symtab symbols;
-  symbols["x1"] = x[0];
-  symbols["x2"] = x[1];
-  GiNaC::parser reader(symbols, /*strict=*/true);
-  const auto parse = [&](const std::string& text, const char* name) {
-    const std::string problem = internal::expression_text_problem(text);
-    if (!problem.empty())
-      throw Error(fmt::format("{}: cannot parse {} = {}", kWhere, name, problem));
-    try {
-      return reader(text);
-    } catch (const std::exception& e) {
-      throw Error(fmt::format("{}: cannot parse {} = '{}' (formulas in x1, x2): {}", kWhere, name,
-                              text, first_line(e.what())));
-    }
-  };
-  return taylor_expand({parse(f1, "f1"), parse(f2, "f2")}, x, Eigen::Vector2d::Zero(), options,
-                       fmt::format("dx1/dt = {}, dx2/dt = {}", f1, f2), kWhere, "the origin");
-}
 
 void require_equilibrium(const StageModel& stage, double delta, const char* where) {
   const double mismatch = stage.Pm - stage.Pe * std::sin(delta - stage.theta1);

@@ -1,9 +1,7 @@
-// Factories of TaylorSystem: the GFL model of eq. (3) about its SEP in closed form, a 2-state
-// system written as formulas, and `taylor_of`, the Taylor data of a fault scenario's post-fault
-// stage for any n. All lead to the same Zubov construction (symbolic/zubov.h).
+// Factories of TaylorSystem: the GFL model of eq. (3) about its SEP in closed form, and
+// `taylor_of`, the Taylor data of a fault scenario's post-fault stage for any n. Both lead to
+// the same Zubov construction (symbolic/zubov.h).
 #pragma once
-
-#include <string>
 
 #include "lib/gfl/model.h"
 #include "lib/system.h"
@@ -29,15 +27,5 @@ TaylorSystem taylor_gfl(const StageModel& stage, double sep_delta, const TaylorO
 // `where` for a stage that offers neither.
 TaylorSystem taylor_of(const FaultScenario& scenario, const TaylorOptions& order,
                        const char* where);
-
-// dx1/dt = f1(x1, x2), dx2/dt = f2(x1, x2), formulas in GiNaC syntax (e.g. "-x2" and
-// "x1 + (x1^2 - 1)*x2", or "x2" and "0.8 - 2*sin(x1 + asin(2/5)) - 0.3*x2"), expanded by series
-// about the origin. Exact numbers stay exact; floats and constants such as sin(1/2) are
-// rationalised. Throws Error for a formula beyond the limits of
-// symbolic/model/expression_text_internal.h (size, nesting, exponents, functions), one that does
-// not parse, uses other symbols, is not analytic or not real at the origin, or when the origin is
-// not an equilibrium (|F(0)| > 1e-9).
-TaylorSystem taylor_from_strings(const std::string& f1, const std::string& f2,
-                                 const TaylorOptions& options);
 
 }  // namespace lyapkit

@@ -1,11 +1,10 @@
-// The text of a formula (a model file's expressions, taylor_from_strings), checked before
-// GiNaC's parser reads it. That parser and GiNaC's tree walks recurse once per nesting level
-// (8000 nested parentheses or 10 000 unary minus signs overflow the stack), GiNaC computes
-// exact numbers eagerly (10^(10^10) digit by digit until GMP runs out of memory) and CLN reads
-// 1e1000000000 by computing 10^1000000000; and GiNaC reads a sign after an operator as the
-// sign of the whole rest of the expression (x - -y + x is y, 2*-x+1 is 2 - 2x; after '+' that
-// keeps the value). Internal to
-// symbolic/.
+// The text of a formula (a model file's expressions), checked before GiNaC's parser reads it.
+// That parser and GiNaC's tree walks recurse once per nesting level (8000 nested parentheses or
+// 10 000 unary minus signs overflow the stack), GiNaC computes exact numbers eagerly
+// (10^(10^10) digit by digit until GMP runs out of memory) and CLN reads 1e1000000000 by
+// computing 10^1000000000; and GiNaC reads a sign after an operator as the sign of the whole
+// rest of the expression (x - -y + x is y, 2*-x+1 is 2 - 2x; after '+' that keeps the value).
+// Internal to symbolic/.
 #pragma once
 
 #include <cstddef>

@@ -53,11 +53,12 @@ TEST(NumberText, ReadsIntegersThatFitAnInt) {
 }
 
 TEST(NumberText, SplitsListsWithoutEmptyItems) {
-  EXPECT_EQ(parse_decimal_list("1,0,0.05", "--phi"), (std::vector<double>{1.0, 0.0, 0.05}));
-  EXPECT_EQ(parse_decimal_list("7", "--rf"), (std::vector<double>{7.0}));
+  EXPECT_EQ(split_items("1,0,0.05", "--phi", ','),
+            (std::vector<std::string>{"1", "0", "0.05"}));
+  EXPECT_EQ(split_items("7", "--rf", ','), (std::vector<std::string>{"7"}));
   EXPECT_EQ(split_items("4:8", "--degrees", ':'), (std::vector<std::string>{"4", "8"}));
   for (const char* text : {"", ",", "1,,2", "1,", ",1"})
-    expect_error([&] { parse_decimal_list(text, "--rf"); }, "--rf: empty item in");
+    expect_error([&] { split_items(text, "--rf", ','); }, "--rf: empty item in");
 }
 
 }  // namespace

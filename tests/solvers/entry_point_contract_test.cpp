@@ -37,9 +37,12 @@
 #include "symbolic/zubov.h"
 #include "tests/expect_error.h"
 #include "tests/flow_fixtures.h"
+#include "tests/taylor_formulas.h"
 
 namespace lyapkit {
 namespace {
+
+using test::taylor_from_strings;
 
 const double kNaN = std::nan("");
 const std::vector<double> kAll = {0.0, -1.0, kNaN};

@@ -17,10 +17,13 @@
 #include "lib/gfl/model.h"
 #include "symbolic/dynamics.h"
 #include "symbolic/model/model_file.h"
+#include "tests/taylor_formulas.h"
 #include "tests/taylor_gfl.h"
 
 namespace lyapkit {
 namespace {
+
+using test::taylor_from_strings;
 
 using test::gfl;
 

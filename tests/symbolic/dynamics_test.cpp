@@ -13,9 +13,12 @@
 #include "lib/error.h"
 #include "lib/gfl/model.h"
 #include "tests/expect_error.h"
+#include "tests/taylor_formulas.h"
 
 namespace lyapkit {
 namespace {
+
+using test::taylor_from_strings;
 
 StageModel post_fault() { return make_stage(Params{}, Stage::kPostFault); }
 double sep() { return *post_fault().sep_delta(); }

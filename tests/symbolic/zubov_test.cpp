@@ -19,9 +19,12 @@
 #include "symbolic/dynamics.h"
 #include "symbolic/model/model_file.h"
 #include "tests/expect_error.h"
+#include "tests/taylor_formulas.h"
 
 namespace lyapkit {
 namespace {
+
+using test::taylor_from_strings;
 
 // The built-in GFL's post-fault dynamics about its SEP (the closed form), of the given order.
 TaylorSystem gfl(int order) {
