@@ -46,6 +46,7 @@ struct ZubovCommand : ModelCommand {
   std::vector<std::string> given;  // the options given on the command line
   bool uncertified = false;
   std::optional<double> t_max;  // s, of the eCCT and the real CCT
+  std::string svg;              // --svg FILE, empty unless given
 };
 
 // The options that only the built-in GFL converter takes.
@@ -217,13 +218,13 @@ void register_zubov(CLI::App& app) {
   command->add_flag("--uncertified", cmd->uncertified,
                     "Skip the interval proof: only the sampled figures (not proved)");
   add_t_max_option(*command, cmd->t_max);
-  const auto svg = add_svg_option(
-      *command, "Write the region of --degree, --phi over the exact domain as SVG here");
-  command->callback([cmd, command, svg] {
+  command->add_option("--svg", cmd->svg,
+                      "Write the region of --degree, --phi over the exact domain as SVG here");
+  command->callback([cmd, command] {
     cmd->given = given_options(*command);
     run(*cmd);
-    if (svg->empty()) return;  // --svg is the built-in's, whose --phi run() checked
-    write_zubov_figure(*svg, cmd->common, cmd->rf_ohm,
+    if (cmd->svg.empty()) return;  // --svg is the built-in's, whose --phi run() checked
+    write_zubov_figure(cmd->svg, cmd->common, cmd->rf_ohm,
                        lyapunov_options(*cmd, cmd->phi, cmd->degree), !cmd->uncertified);
   });
 }

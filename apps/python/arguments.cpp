@@ -4,7 +4,6 @@
 
 #include "apps/python/result.h"
 #include "lib/error.h"
-#include "lib/poly/two_variable_internal.h"
 #include "lib/units.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/option_words.h"
@@ -30,12 +29,10 @@ void refuse_gfl_options(const char* command, const ModelFile& model,
           command, name, model.name()));
 }
 
-std::vector<double> gfl_default_phi() { return default_phi(2); }
-
-py::array_t<double> region_table(const Polynomial2& V, double c, double sep_delta, int rays) {
+py::array_t<double> region_table(const Polynomial& V, double c, double sep_delta, int rays) {
   CriticalLevelOptions lo;
   lo.rays = rays;
-  std::vector<Eigen::Vector2d> boundary = sublevel_boundary(graded(V), c, lo);
+  std::vector<Eigen::Vector2d> boundary = sublevel_boundary(V, c, lo);
   for (Eigen::Vector2d& x : boundary) x[0] += sep_delta;
   return point_table(boundary);
 }
@@ -51,7 +48,7 @@ py::array_t<double> table(py::handle rows, int columns) {
 std::vector<double> gfl_phi(const std::optional<std::vector<double>>& phi, const char* where) {
   if (phi && phi->size() != 3)
     throw Error(fmt::format("{}: phi takes three numbers q0,q1,q2", where));
-  return phi.value_or(gfl_default_phi());
+  return phi.value_or(default_phi(2));
 }
 
 std::vector<double> given_phi(const std::optional<std::vector<double>>& phi, const char* where) {

@@ -9,7 +9,6 @@
 #include "apps/python/result.h"
 #include "lib/error.h"
 #include "lib/gfl/gfl_system.h"
-#include "lib/poly/two_variable_internal.h"
 #include "solvers/methods/certify_method.h"
 
 namespace lyapkit::python {
@@ -82,7 +81,7 @@ Result certify_command(const ModelFile* file, const std::string& method,
   o.ecct = ecct_options(t_max, "certify");
   ZubovLyapunovOptions zo;
   zo.degree = degree.value_or(zo.degree);
-  zo.phi = {phi[0], phi[1], phi[2]};
+  zo.phi = phi_given.value_or(std::vector<double>{});  // empty: default_phi(2)
   AtrmOptions ao;
   ao.v0 = v0;
   ao.k0 = k0;
@@ -98,7 +97,7 @@ Result certify_command(const ModelFile* file, const std::string& method,
   fields["method"] = c->method;
   fields["candidate"] = c->note;
   fields["rf_ohm"] = p.Rf_ohm;
-  fields["V"] = py::cast(dense2(c->V, "certify"));  // the built-in's V(delta, omega)
+  fields["V"] = py::cast(c->V);  // the built-in's V(delta, omega)
   return {"certify", fields};
 }
 
