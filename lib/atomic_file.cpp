@@ -13,9 +13,6 @@
 #include "lib/error.h"
 
 namespace lyapkit {
-namespace {
-
-// Writes all of `content` to `fd`; false (errno set) on a short or failed write.
 bool write_all(int fd, const std::string& content) {
   const char* p = content.data();
   std::size_t left = content.size();
@@ -28,6 +25,8 @@ bool write_all(int fd, const std::string& content) {
   }
   return true;
 }
+
+namespace {
 
 [[noreturn]] void fail(const std::string& what, const std::string& path, int err) {
   throw Error(fmt::format("{}: cannot write {}: {}", what, path, std::strerror(err)));

@@ -6,6 +6,10 @@
 
 namespace lyapkit {
 
+// Writes all of `content` to file descriptor `fd` (retrying short writes and EINTR); false when
+// it cannot (the reader of a pipe has gone: EPIPE, a full disk, ...), with errno set.
+bool write_all(int fd, const std::string& content);
+
 // Writes `content` to `path`. A regular file (or a new one) is written to a temporary file in
 // the same folder, flushed and renamed into place, so it holds either its old content or all
 // of the new; a symlink is written through (its final target is replaced, the link kept). A

@@ -145,14 +145,6 @@ std::vector<Polynomial::Term> parse_phi_terms(const std::string& text) {
   return terms;
 }
 
-nlohmann::json optional_json(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-
-std::string optional_text(const std::optional<double>& v, const char* spec) {
-  return v ? fmt::format(fmt::runtime(spec), *v) : std::string("none");
-}
-
 namespace {
 
 // print_json's destination while a JsonCapture lives; empty means stdout.

@@ -63,11 +63,6 @@ Params load_params(const CommonOptions& options, const std::optional<double>& rf
 // option for anything else.
 std::vector<Polynomial::Term> parse_phi_terms(const std::string& text);
 
-// A number or JSON null.
-nlohmann::json optional_json(const std::optional<double>& v);
-// fmt `spec` applied to v, or "none".
-std::string optional_text(const std::optional<double>& v, const char* spec);
-
 // Prints one JSON object on stdout: a library result's to_json() fields, whose numbers the
 // library checked (solvers/report_json_internal.h: one that is not finite is an Error naming
 // its field, never a silent null), beside at most the command's own options and timing.

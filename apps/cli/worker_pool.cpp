@@ -1,5 +1,6 @@
 #include "apps/cli/worker_pool.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <poll.h>
 #include <signal.h>
@@ -14,72 +15,70 @@
 #include <iostream>
 #include <vector>
 
+#include "lib/atomic_file.h"
 #include "lib/error.h"
 
 namespace lyapkit::cli {
 
-namespace {
-
-[[noreturn]] void worker_main(pid_t parent, int fd, std::size_t first, std::size_t count,
-                              std::size_t stride,
-                              const std::function<std::string(std::size_t)>& produce) {
-  ::prctl(PR_SET_PDEATHSIG, SIGKILL);        // a killed sweep takes its workers with it
-  if (::getppid() != parent) std::_Exit(1);  // killed before prctl took effect
-  int status = 0;
-  try {
-    for (std::size_t j = first; j < count; j += stride)
-      if (!write_all(fd, produce(j) + "\n")) {
-        status = 1;
-        break;
-      }
-  } catch (const std::exception& e) {
-    std::cerr << "lyapkit: sweep worker: " << e.what() << "\n";
-    status = 1;
+Child fork_child(const std::function<int(int fd)>& body, const char* where,
+                 const std::vector<int>& close_in_child) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    throw Error(fmt::format("{}: pipe: {}", where, std::strerror(errno)));
+  std::fflush(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    throw Error(fmt::format("{}: fork: {}", where, std::strerror(errno)));
   }
-  ::close(fd);
-  std::_Exit(status);  // no atexit handlers, no flushing of the parent's copied buffers
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);        // a killed parent takes its children with it
+    if (::getppid() != parent) std::_Exit(1);  // killed before prctl took effect
+    ::close(fds[0]);
+    for (int fd : close_in_child) ::close(fd);
+    const int status = body(fds[1]);
+    ::close(fds[1]);
+    std::_Exit(status);
+  }
+  ::close(fds[1]);
+  return {pid, fds[0]};
 }
 
-struct Worker {
-  pid_t pid = -1;
-  int fd = -1;
+int wait_child(pid_t pid, bool kill) {
+  if (kill) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return status;
+}
+
+namespace {
+
+struct Worker : Child {
   std::string pending;  // bytes after the last newline received
 };
-
-}  // namespace
-
-bool write_all(int fd, const std::string& text) {
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-namespace {
 
 // Forks min(workers, count) workers, worker w computing j = w, w + workers, ...
 std::vector<Worker> spawn_workers(std::size_t count, std::size_t stride,
                                   const std::function<std::string(std::size_t)>& produce) {
   std::cout.flush();
-  std::fflush(nullptr);
   std::vector<Worker> pool;
-  const pid_t parent = ::getpid();
+  std::vector<int> open;  // the other workers' pipes, closed in each new one
   for (std::size_t w = 0; w < stride && w < count; ++w) {
-    int fds[2];
-    if (::pipe(fds) != 0) throw Error(fmt::format("sweep: pipe: {}", std::strerror(errno)));
-    const pid_t pid = ::fork();
-    if (pid < 0) throw Error(fmt::format("sweep: fork: {}", std::strerror(errno)));
-    if (pid == 0) {
-      ::close(fds[0]);
-      for (const Worker& other : pool) ::close(other.fd);
-      worker_main(parent, fds[1], w, count, stride, produce);
-    }
-    ::close(fds[1]);
-    pool.push_back({pid, fds[0], {}});
+    const auto work = [&](int fd) {
+      try {
+        for (std::size_t j = w; j < count; j += stride)
+          if (!write_all(fd, produce(j) + "\n")) return 1;
+      } catch (const std::exception& e) {
+        std::cerr << "lyapkit: sweep worker: " << e.what() << "\n";
+        return 1;
+      }
+      return 0;
+    };
+    pool.push_back({fork_child(work, "sweep", open), {}});
+    open.push_back(pool.back().fd);
   }
   return pool;
 }
@@ -125,9 +124,7 @@ void drain(std::vector<Worker>& pool, const std::function<void(const std::string
 void reap(const std::vector<Worker>& pool) {
   std::string failures;
   for (std::size_t k = 0; k < pool.size(); ++k) {
-    int status = 0;
-    while (::waitpid(pool[k].pid, &status, 0) < 0 && errno == EINTR) {
-    }
+    const int status = wait_child(pool[k].pid);
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0) continue;
     failures += fmt::format("{}worker process {} {}", failures.empty() ? "" : "; ", k,
                             WIFSIGNALED(status)
