@@ -4,12 +4,10 @@
 // only: nothing here fails a build.
 #include <benchmark/benchmark.h>
 
-#include "lib/gfl/gfl_system.h"
-#include "lib/gfl/model.h"
+#include "apps/bench/fixtures.h"
 #include "solvers/methods/atrm.h"
 #include "symbolic/atrm.h"
 #include "symbolic/dynamics.h"
-#include "symbolic/model/model_file.h"
 
 namespace {
 
@@ -62,8 +60,7 @@ BENCHMARK(BM_AtrmClosedForm)
 
 // Three expansions 4, 8, 12: closed forms, t_s searches, final checks and areas (no CCT).
 void BM_AtrmThreeExpansions(benchmark::State& state) {
-  const lyapkit::FaultScenario scenario =
-      lyapkit::gfl_scenario(lyapkit::GflModel(lyapkit::Params{}));
+  const lyapkit::FaultScenario& scenario = lyapkit::bench::builtin_scenario();
   lyapkit::AtrmOptions o = three_expansions();
   o.estimate_cct = false;
   o.adaptive = state.range(0) != 0;
@@ -77,22 +74,18 @@ BENCHMARK(BM_AtrmThreeExpansions)
 
 // The same with the estimated CCT of every expansion and the real CCT (what the CLI does).
 void BM_AtrmThreeExpansionsWithCct(benchmark::State& state) {
-  const lyapkit::FaultScenario scenario =
-      lyapkit::gfl_scenario(lyapkit::GflModel(lyapkit::Params{}));
+  const lyapkit::FaultScenario& scenario = lyapkit::bench::builtin_scenario();
   const lyapkit::AtrmOptions o = three_expansions();
   time_runs(state, [&] { return lyapkit::atrm(scenario, o); });
 }
 BENCHMARK(BM_AtrmThreeExpansionsWithCct)->Unit(benchmark::kMillisecond);
 
-lyapkit::ModelFile lpf_model() {
-  return lyapkit::ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/gfl_pll_lpf.toml");
-}
-
 // n = 3: B exactly and its closed form at degree range(0) (Taylor data given), then p(t) at 100
 // times.
 void BM_AtrmNClosedForm(benchmark::State& state) {
   const int degree = static_cast<int>(state.range(0));
-  time_closed_form(state, lpf_model().taylor({degree - 1}), degree, 0.0002);
+  time_closed_form(state, lyapkit::bench::model_file("gfl_pll_lpf").taylor({degree - 1}), degree,
+                   0.0002);
 }
 BENCHMARK(BM_AtrmNClosedForm)
     ->ArgName("N")
@@ -102,7 +95,7 @@ BENCHMARK(BM_AtrmNClosedForm)
 // n = 3: atrm with the default expansions 4, 6, 8, 10 (Taylor expansion, closed forms, t_s
 // searches, level checks) and the coverage of the reference domain, without eCCTs or the proof.
 void BM_AtrmNDefaultExpansions(benchmark::State& state) {
-  const lyapkit::ModelFile model = lpf_model();
+  const lyapkit::ModelFile& model = lyapkit::bench::model_file("gfl_pll_lpf");
   lyapkit::AtrmOptions o;
   o.estimate_cct = false;
   o.certify = false;

@@ -6,9 +6,7 @@
 // proof of the model file models/smib.toml at its default level (solvers/certify/certify.h).
 #include <benchmark/benchmark.h>
 
-#include <string>
-
-#include "lib/gfl/gfl_system.h"
+#include "apps/bench/fixtures.h"
 #include "solvers/certify/certify.h"
 #include "solvers/methods/certify_method.h"
 #include "solvers/methods/zubov_assessment.h"
@@ -16,14 +14,12 @@
 
 namespace {
 
-const lyapkit::GflModel& model() {
-  static const lyapkit::GflModel m{lyapkit::Params{}};
-  return m;
-}
+using lyapkit::bench::builtin;
+using lyapkit::bench::builtin_scenario;
 
 const lyapkit::ZubovLyapunov& candidate() {
-  static const lyapkit::ZubovLyapunov z = lyapkit::build_zubov_lyapunov(
-      gfl_scenario(model()), lyapkit::ZubovLyapunovOptions{}, "bench");
+  static const lyapkit::ZubovLyapunov z =
+      lyapkit::build_zubov_lyapunov(builtin_scenario(), lyapkit::ZubovLyapunovOptions{}, "bench");
   return z;
 }
 
@@ -34,7 +30,7 @@ void run(benchmark::State& state, bool search) {
   o.threads = static_cast<int>(state.range(0));
   o.estimate_cct = false;
   long boxes = 0;
-  const lyapkit::FaultScenario scenario = lyapkit::gfl_scenario(model());
+  const lyapkit::FaultScenario& scenario = builtin_scenario();
   const lyapkit::Polynomial V = candidate().zu.V;
   for (auto _ : state) {
     const lyapkit::CertifyResult r = lyapkit::certify(scenario, V, *candidate().level.c, o);
@@ -59,8 +55,8 @@ BENCHMARK(BM_CertifyZubov16WithLevelSearch)->Apply(one_and_two_threads)->Iterati
 void BM_CertifyZubov16Command(benchmark::State& state) {
   long boxes = 0;
   for (auto _ : state) {
-    const lyapkit::CertifiedCandidate z =
-        lyapkit::certify_zubov(model(), lyapkit::ZubovLyapunovOptions{}, lyapkit::CertifyOptions{});
+    const lyapkit::CertifiedCandidate z = lyapkit::certify_zubov(
+        builtin(), lyapkit::ZubovLyapunovOptions{}, lyapkit::CertifyOptions{});
     if (!z.result.certified || !z.result.ecct) state.SkipWithError("not certified");
     boxes = z.result.best.boxes;
     benchmark::DoNotOptimize(z);
@@ -75,10 +71,10 @@ BENCHMARK(BM_CertifyZubov16Command)->Unit(benchmark::kMillisecond)->Iterations(3
 // target: < 2 s wall.
 void BM_ZubovWithCertificateCommand(benchmark::State& state) {
   for (auto _ : state) {
-    const lyapkit::ExactArea exact = lyapkit::exact_domain_area(model());
-    const lyapkit::ZubovLyapunov z = lyapkit::build_zubov_lyapunov(
-        gfl_scenario(model()), lyapkit::ZubovLyapunovOptions{}, "bench");
-    const lyapkit::ZubovAssessment a = lyapkit::assess_zubov(model(), z, exact);
+    const lyapkit::ExactArea exact = lyapkit::exact_domain_area(builtin());
+    const lyapkit::ZubovLyapunov z =
+        lyapkit::build_zubov_lyapunov(builtin_scenario(), lyapkit::ZubovLyapunovOptions{}, "bench");
+    const lyapkit::ZubovAssessment a = lyapkit::assess_zubov(builtin(), z, exact);
     if (!a.certified.c || !a.certified.e.ecct) state.SkipWithError("not certified");
     benchmark::DoNotOptimize(a);
   }
@@ -89,8 +85,7 @@ BENCHMARK(BM_ZubovWithCertificateCommand)
     ->UseRealTime();
 
 void BM_CertifySmibModelFileProof(benchmark::State& state) {
-  static const lyapkit::ModelFile model =
-      lyapkit::ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/smib.toml");
+  const lyapkit::ModelFile& model = lyapkit::bench::model_file("smib");
   static const lyapkit::ZubovLyapunov z =
       lyapkit::build_zubov_lyapunov(model.scenario(), lyapkit::ZubovLyapunovOptions{}, "bench");
   lyapkit::CertifyOptions o;

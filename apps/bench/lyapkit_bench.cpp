@@ -2,8 +2,7 @@
 // (SPEC §1-3). Benchmarks only: nothing here fails a build.
 #include <benchmark/benchmark.h>
 
-#include "lib/gfl/gfl_system.h"
-#include "lib/gfl/model.h"
+#include "apps/bench/fixtures.h"
 #include "solvers/domain/omega_cr.h"
 #include "solvers/domain/trm.h"
 #include "solvers/flow/cct.h"
@@ -48,8 +47,7 @@ BENCHMARK(BM_TrmWithOmegaCr)->Apply(grid_strengths);
 
 // Real CCT for R_f = 1 ohm: forward scan and the full bisection to the default tolerance.
 void BM_RealCct(benchmark::State& state) {
-  const lyapkit::FaultScenario scenario =
-      lyapkit::gfl_scenario(lyapkit::GflModel{lyapkit::Params{}});
+  const lyapkit::FaultScenario& scenario = lyapkit::bench::builtin_scenario();
   for (auto _ : state) {
     lyapkit::CctResult r = lyapkit::real_cct(scenario);
     benchmark::DoNotOptimize(r);
@@ -60,8 +58,7 @@ BENCHMARK(BM_RealCct)->Unit(benchmark::kMillisecond);
 // One post-fault classification from the state at clearing after range(0) ms of fault
 // (200 ms settles on the SEP, 250 ms loses synchronism; the paper's CCT is 223.5 ms).
 void BM_Classify(benchmark::State& state) {
-  const lyapkit::FaultScenario scenario =
-      lyapkit::gfl_scenario(lyapkit::GflModel{lyapkit::Params{}});
+  const lyapkit::FaultScenario& scenario = lyapkit::bench::builtin_scenario();
   const double t_c = static_cast<double>(state.range(0)) / 1000.0;
   const Eigen::VectorXd x0 = lyapkit::clearing_state(scenario, t_c);
   const lyapkit::System& post = scenario.stage(lyapkit::Stage::kPostFault);

@@ -4,37 +4,24 @@
 // level. Benchmarks only.
 #include <benchmark/benchmark.h>
 
-#include <map>
-#include <string>
-
+#include "apps/bench/fixtures.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/zubov_lyapunov.h"
 #include "symbolic/dynamics.h"
-#include "symbolic/model/model_file.h"
 #include "symbolic/zubov.h"
 
 namespace {
 
 using lyapkit::Stage;
-
-std::string models_folder() { return std::string(LYAPKIT_SOURCE_DIR) + "/models"; }
-
-const lyapkit::ModelFile& model(const char* name) {
-  static std::map<std::string, lyapkit::ModelFile> cache;
-  auto it = cache.find(name);
-  if (it == cache.end())
-    it =
-        cache.emplace(name, lyapkit::ModelFile::load(models_folder() + "/" + name + ".toml")).first;
-  return it->second;
-}
+using lyapkit::bench::model_file;
 
 const lyapkit::ExpressionSystem& post_fault(const char* name) {
-  return model(name).stage(Stage::kPostFault);
+  return model_file(name).stage(Stage::kPostFault);
 }
 
 void rhs_on_tape(benchmark::State& state, const char* name) {
   const auto& s = post_fault(name);
-  const Eigen::VectorXd x = model(name).scenario().post_fault_equilibrium().array() + 0.1;
+  const Eigen::VectorXd x = model_file(name).scenario().post_fault_equilibrium().array() + 0.1;
   Eigen::VectorXd dx(s.dimension());
   for (auto _ : state) {
     s.rhs(x.data(), dx.data());
@@ -48,13 +35,13 @@ BENCHMARK_CAPTURE(rhs_on_tape, smib_one_axis_4_states, "smib_one_axis");
 
 void rhs_by_evalf(benchmark::State& state, const char* name) {
   const auto& s = post_fault(name);
-  const Eigen::VectorXd x = model(name).scenario().post_fault_equilibrium().array() + 0.1;
+  const Eigen::VectorXd x = model_file(name).scenario().post_fault_equilibrium().array() + 0.1;
   for (auto _ : state) benchmark::DoNotOptimize(s.rhs_by_evalf(x));
 }
 BENCHMARK_CAPTURE(rhs_by_evalf, gfl_pll_lpf_3_states, "gfl_pll_lpf")->Unit(benchmark::kMicrosecond);
 
 void BM_BuiltInGflRhs(benchmark::State& state) {
-  const lyapkit::GflModel m{lyapkit::Params{}};
+  const lyapkit::GflModel& m = lyapkit::bench::builtin();
   const auto& stage = m.stage(Stage::kPostFault);
   const Eigen::Vector2d x(m.sep_delta() + 0.1, 0.1);
   for (auto _ : state) benchmark::DoNotOptimize(stage.rhs(x));
@@ -84,7 +71,7 @@ void m16_double_and_exact(benchmark::internal::Benchmark* b) {
 // n = 3: the PLL with a low-pass filter, M = range(0), exact (range(1) = 1) or double.
 void BM_ZubovN3(benchmark::State& state) {
   const lyapkit::ZubovOptions options = with_lpf_phi(from_args<lyapkit::ZubovOptions>(state));
-  const auto system = model("gfl_pll_lpf").taylor({options.degree - 1});
+  const auto system = model_file("gfl_pll_lpf").taylor({options.degree - 1});
   for (auto _ : state) benchmark::DoNotOptimize(lyapkit::zubov(system, options));
 }
 BENCHMARK(BM_ZubovN3)
@@ -96,7 +83,7 @@ BENCHMARK(BM_ZubovN3)
 
 // n = 2: Table VI's GFL at M = 16 (the tridiagonal kernel).
 void BM_Zubov2(benchmark::State& state) {
-  const lyapkit::GflModel m{lyapkit::Params{}};
+  const lyapkit::GflModel& m = lyapkit::bench::builtin();
   const auto system = lyapkit::taylor_gfl(m.stage(Stage::kPostFault), m.sep_delta(), {15});
   const lyapkit::ZubovOptions options = from_args<lyapkit::ZubovOptions>(state);
   for (auto _ : state) benchmark::DoNotOptimize(lyapkit::zubov(system, options));
@@ -106,7 +93,7 @@ BENCHMARK(BM_Zubov2)->Apply(m16_double_and_exact);
 // The 3-state critical level (default options: 2000 search and 8000 check directions) of the
 // double M = 10 Zubov function.
 void BM_CriticalLevelN3(benchmark::State& state) {
-  const auto& file = model("gfl_pll_lpf");
+  const auto& file = model_file("gfl_pll_lpf");
   lyapkit::ZubovOptions options;
   options.degree = 10;
   options.arithmetic = lyapkit::Arithmetic::kDouble;
@@ -122,7 +109,7 @@ BENCHMARK(BM_CriticalLevelN3)->Unit(benchmark::kMillisecond);
 // What `zubov --model gfl_pll_lpf --degree 10` computes (solvers/methods/zubov_lyapunov.h):
 // Taylor data, zubov with the default φ, exact (range(0) = 1) or double, and the critical level.
 void BM_ZubovLyapunovN3(benchmark::State& state) {
-  const auto& file = model("gfl_pll_lpf");
+  const auto& file = model_file("gfl_pll_lpf");
   lyapkit::ZubovLyapunovOptions options;
   options.degree = 10;
   options.arithmetic = state.range(0) ? lyapkit::Arithmetic::kExact : lyapkit::Arithmetic::kDouble;
@@ -133,7 +120,7 @@ BENCHMARK(BM_ZubovLyapunovN3)->ArgName("exact")->Arg(0)->Arg(1)->Unit(benchmark:
 
 // The 3-state Taylor expansion to order 9 (GiNaC series), for scale.
 void BM_TaylorN3(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(model("gfl_pll_lpf").taylor({9}));
+  for (auto _ : state) benchmark::DoNotOptimize(model_file("gfl_pll_lpf").taylor({9}));
 }
 BENCHMARK(BM_TaylorN3)->Unit(benchmark::kMillisecond);
 

@@ -2,7 +2,7 @@
 // and double arithmetic, the critical level, and the estimated CCT. Benchmarks only.
 #include <benchmark/benchmark.h>
 
-#include "lib/gfl/gfl_system.h"
+#include "apps/bench/fixtures.h"
 #include "lib/poly/two_variable_internal.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
@@ -11,14 +11,11 @@
 
 namespace {
 
-const lyapkit::GflModel& model() {
-  static const lyapkit::GflModel m{lyapkit::Params{}};
-  return m;
-}
+using lyapkit::bench::builtin;
 
 lyapkit::ZubovResult build(int degree, lyapkit::Arithmetic arithmetic) {
-  const auto system = lyapkit::taylor_gfl(model().stage(lyapkit::Stage::kPostFault),
-                                          model().sep_delta(), {degree - 1});
+  const auto system = lyapkit::taylor_gfl(builtin().stage(lyapkit::Stage::kPostFault),
+                                          builtin().sep_delta(), {degree - 1});
   lyapkit::ZubovOptions options;
   options.degree = degree;
   options.arithmetic = arithmetic;
@@ -45,7 +42,7 @@ BENCHMARK(BM_ZubovDouble)->Apply(degrees);
 // default); CPU is the process's, both threads.
 void BM_CriticalLevel(benchmark::State& state) {
   const auto V = build(16, lyapkit::Arithmetic::kDouble).V;
-  const auto f = lyapkit::post_fault_field(model());
+  const auto f = lyapkit::post_fault_field(builtin());
   lyapkit::CriticalLevelOptions options;
   options.threads = static_cast<int>(state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(lyapkit::critical_level(V, f, options));
@@ -61,13 +58,13 @@ BENCHMARK(BM_CriticalLevel)
 // What `lyapkit zubov --degree 16` (exact) or `--double` computes: construction, level, eCCT
 // and real CCT.
 void pipeline(benchmark::State& state, lyapkit::Arithmetic arithmetic) {
-  const auto f = lyapkit::post_fault_field(model());
+  const auto f = lyapkit::post_fault_field(builtin());
   for (auto _ : state) {
     const auto V = build(16, arithmetic).V;
     const auto level = lyapkit::critical_level(V, f);
     const lyapkit::Polynomial2 V2 = lyapkit::dense2(V, "bench");  // as the built-in's eCCT
     benchmark::DoNotOptimize(lyapkit::ecct(
-        lyapkit::gfl_scenario(model()),
+        lyapkit::bench::builtin_scenario(),
         lyapkit::EcctRegion::level_crossing(
             [&V2](const lyapkit::Vec2& x) { return V2.value(x[0], x[1]); }, *level.c)));
   }
