@@ -64,10 +64,13 @@ void MultiMachineOptions::validate(const char* where) const {
 namespace {
 
 using State = std::vector<double>;
+using NetworkLu = Eigen::SparseLU<Eigen::SparseMatrix<Complex>>;
+
+constexpr double kEps = 1e-9;  // s: instants this close are one
 
 // What one stage holds fixed: the factorised network and the converter current reference.
 struct NetworkStage {
-  const Eigen::SparseLU<Eigen::SparseMatrix<Complex>>* lu = nullptr;
+  const NetworkLu* lu = nullptr;
   ConverterCurrent current;
 };
 
@@ -78,7 +81,9 @@ class Dynamics {
       : s_(study), c_(converter), base_(3 * study.machines.size()) {}
 
   size_t size() const { return base_ + 3; }
+  size_t machines() const { return s_.machines.size(); }
   size_t pll() const { return base_; }
+  double kp() const { return c_.kp; }
 
   State initial() const {
     State y(size());
@@ -108,6 +113,11 @@ class Dynamics {
 
   double ucq(const State& y, const Eigen::VectorXcd& u) const {
     return (u[s_.converter.node] * std::polar(1.0, -y[base_])).imag();
+  }
+
+  // The PLL's output at the state, with U_cq from the node voltages `u`.
+  PllOutput pll_of(const State& y, const Eigen::VectorXcd& u) const {
+    return pll_output(c_.kp, y[base_ + 1], ucq(y, u), c_.limiter);
   }
 
   void derivative(const State& y, State& dydt, const NetworkStage& stage) const {
@@ -157,14 +167,10 @@ int fault_node(const NetworkStudy& study, int bus) {
   return node;
 }
 
-double wrap(double angle) { return std::remainder(angle, 2.0 * kPi); }
-
-}  // namespace
-
-MultiMachineResult simulate_multi_machine(const NetworkStudy& study, const MultiMachineOptions& o,
-                                          const TriggerRule& rule) {
-  o.validate("network");
-  const ConverterOptions& converter = study.options.converter;
+// The options' checks that need the study's converter: the ω target within the PLL limiter,
+// a step resolving the voltage measurement, a rule for the Lyapunov trigger.
+void check_against_converter(const ConverterOptions& converter, const MultiMachineOptions& o,
+                             const TriggerRule& rule) {
   const double w_max = 2.0 * kPi * (converter.limiter.f_max_hz - 50.0);
   const double w_min = 2.0 * kPi * (converter.limiter.f_min_hz - 50.0);
   if (o.reset.omega_target < w_min || o.reset.omega_target > w_max)
@@ -177,30 +183,126 @@ MultiMachineResult simulate_multi_machine(const NetworkStudy& study, const Multi
                             converter.lvrt.t_measure / 10, o.dt));
   if (o.reset.trigger == NetworkTrigger::kLyapunov && !rule)
     throw Error("network: the lyapunov trigger needs a trigger rule");
-  const int fault = fault_node(study, o.fault.bus);
-  const double kv = study.grid.nodes[fault].base_kv;
-  if (!(kv > 0))
-    throw Error(
-        fmt::format("network: fault bus {} has no BASE_KV in {}, so R_f in ohm has no "
-                    "per-unit value",
-                    o.fault.bus, study.grid.source));
-  const double rf = o.fault.rf_ohm * study.grid.base_mva / (kv * kv);
+}
 
-  Eigen::SparseLU<Eigen::SparseMatrix<Complex>> normal_lu, fault_lu;
-  normal_lu.compute(dynamic_admittance(study));
-  fault_lu.compute(dynamic_admittance(study, fault, 1.0 / rf));
-  if (normal_lu.info() != Eigen::Success || fault_lu.info() != Eigen::Success)
-    throw Error(
-        "network: the network admittance matrix is singular (an island without a machine?)");
+// The network factorised without and with the fault shunt R_f (ohm on the bus's BASE_KV).
+struct Networks {
+  NetworkLu normal, fault;
 
-  Dynamics dyn(study, converter);
+  Networks(const NetworkStudy& study, const NetworkFaultOptions& f) {
+    const int node = fault_node(study, f.bus);
+    const double kv = study.grid.nodes[node].base_kv;
+    if (!(kv > 0))
+      throw Error(
+          fmt::format("network: fault bus {} has no BASE_KV in {}, so R_f in ohm has no "
+                      "per-unit value",
+                      f.bus, study.grid.source));
+    const double rf = f.rf_ohm * study.grid.base_mva / (kv * kv);
+    normal.compute(dynamic_admittance(study));
+    fault.compute(dynamic_admittance(study, node, 1.0 / rf));
+    if (normal.info() != Eigen::Success || fault.info() != Eigen::Success)
+      throw Error(
+          "network: the network admittance matrix is singular (an island without a machine?)");
+  }
+};
+
+// At the reset instant: the Lyapunov trigger's decision (for that trigger), then the reset if it
+// fires (Fig. 5: the integrator is set to ω_target − K_p U_cq; the ω&δ reset first holds the
+// angle at delta_target). Whether it fired.
+bool reset_pll(const NetworkResetOptions& reset, const TriggerRule& rule,
+               const std::vector<Complex>& emf_at_clearing, const Dynamics& dyn,
+               const NetworkStage& stage, State& y, MultiMachineResult& r) {
+  bool fire = reset.mode != ResetMode::kNone;
+  if (reset.trigger == NetworkTrigger::kLyapunov) {
+    r.decision = rule(emf_at_clearing, y[dyn.pll()], dyn.pll_of(y, dyn.voltages(y, stage)).omega);
+    fire = fire && r.decision->fire;
+  }
+  if (!fire) return false;
+  if (reset.mode == ResetMode::kOmegaDelta) y[dyn.pll()] = reset.delta_target;
+  y[dyn.pll() + 1] = reset.omega_target - dyn.kp() * dyn.ucq(y, dyn.voltages(y, stage));
+  return true;
+}
+
+// The result's measures, observed at every step: the deviations after clearing, the limiter,
+// and over the settling window the range of δ_c − δ_COI, the worst |ω_c − ω_COI| and the worst
+// machine angle to the centre of inertia; then the outcome (NetworkSettleOptions).
+class Measures {
+ public:
+  Measures(const MultiMachineOptions& o, const Dynamics& dyn, const State& y0, double u0, double p0)
+      : o_(o), dyn_(dyn), rel_0_(y0[dyn.pll()] - dyn.coi(y0).first), u0_(u0), p0_(p0) {}
+
+  void observe(double t, const State& y, Complex uc, Complex s, const PllOutput& p,
+               std::pair<double, double> coi, MultiMachineResult& r) {
+    const double t_clear = o_.fault.start + o_.fault.duration;
+    const auto [delta_coi, omega_coi] = coi;
+    if (t >= t_clear + o_.deviation_delay - kEps) {
+      r.max_voltage_deviation = std::max(r.max_voltage_deviation, std::abs(std::abs(uc) - u0_));
+      r.max_power_deviation = std::max(r.max_power_deviation, std::abs(s.real() - p0_));
+    }
+    if (t >= t_clear - kEps && p.omega != p.omega_raw) r.limiter_reached = true;
+    if (t < o_.t_end - o_.settle.window - kEps) return;
+    const double rel = y[dyn_.pll()] - delta_coi;
+    if (!in_window_) rel_lo_ = rel_hi_ = rel;
+    in_window_ = true;
+    rel_lo_ = std::min(rel_lo_, rel);
+    rel_hi_ = std::max(rel_hi_, rel);
+    worst_omega_ = std::max(worst_omega_, std::abs(p.omega - omega_coi));
+    for (size_t k = 0; k < dyn_.machines(); ++k)
+      worst_machine_ = std::max(worst_machine_, std::abs(y[3 * k] - delta_coi));
+  }
+
+  // The final angle, slips, synchronisation and outcome from the state at t_end.
+  void conclude(const State& y, MultiMachineResult& r) const {
+    r.final_delta = std::remainder(y[dyn_.pll()], 2.0 * kPi);
+    r.machines_synchronized = worst_machine_ < kPi;
+    r.slips =
+        static_cast<int>(std::lround((y[dyn_.pll()] - dyn_.coi(y).first - rel_0_) / (2 * kPi)));
+    const double band = rel_hi_ - rel_lo_, window = o_.settle.window;
+    const bool settled = r.machines_synchronized && band < o_.settle.angle_band &&
+                         worst_omega_ < o_.settle.omega_tol;
+    r.synchronized = settled && r.slips == 0;
+    if (settled && r.slips != 0)
+      r.outcome = fmt::format(
+          "loss of synchronism: the PLL slipped {:+d} pole(s), then resynchronised", r.slips);
+    else if (r.synchronized)
+      r.outcome = fmt::format(
+          "synchronised (PLL angle to the machines' centre of inertia varies {:.3f} rad over the "
+          "last {:g} s)",
+          band, window);
+    else if (!r.machines_synchronized)
+      r.outcome = "loss of synchronism between the synchronous machines";
+    else if (r.limiter_reached)
+      r.outcome = fmt::format(
+          "loss of synchronism: the PLL frequency reached the limiter ({:.2f} rad of slip over "
+          "the last {:g} s)",
+          band, window);
+    else
+      r.outcome = fmt::format(
+          "loss of synchronism: the PLL angle slips {:.2f} rad over the last {:g} s", band, window);
+  }
+
+ private:
+  const MultiMachineOptions& o_;
+  const Dynamics& dyn_;
+  double rel_0_, u0_, p0_;  // δ_c − δ_COI, |U| and P at the operating point
+  double rel_lo_ = 0, rel_hi_ = 0, worst_omega_ = 0, worst_machine_ = 0;
+  bool in_window_ = false;
+};
+
+}  // namespace
+
+MultiMachineResult simulate_multi_machine(const NetworkStudy& study, const MultiMachineOptions& o,
+                                          const TriggerRule& rule) {
+  o.validate("network");
+  const ConverterOptions& converter = study.options.converter;
+  check_against_converter(converter, o, rule);
+  const Networks networks(study, o.fault);
+  const Dynamics dyn(study, converter);
   const ConverterPoint& cp = study.converter;
   State y = dyn.initial();
-  const double rel_0 = y[dyn.pll()] - dyn.coi(y).first;
+  Measures measures(o, dyn, y, std::abs(study.load_flow.v[cp.node]), cp.s0.real());
   const double t_fault = o.fault.start, t_clear = t_fault + o.fault.duration;
   const double t_reset = t_clear + o.reset.delay;
-  const double u0 = std::abs(study.load_flow.v[cp.node]), p0 = cp.s0.real();
-  const double eps = 1e-9;
 
   MultiMachineResult r;
   r.pre_fault_delta = cp.delta0;
@@ -209,113 +311,52 @@ MultiMachineResult simulate_multi_machine(const NetworkStudy& study, const Multi
   std::vector<Complex> emf_at_clearing;
   boost::numeric::odeint::runge_kutta4<State> stepper;
   double t = 0, next_row = 0;
-  double rel_lo = 0, rel_hi = 0, worst_omega = 0, worst_machine = 0;
-  bool in_window = false, reset_done = false;
-
+  bool reset_done = false;
   while (true) {
-    const bool fault_on = t >= t_fault - eps && t < t_clear - eps;
-    NetworkStage stage{fault_on ? &fault_lu : &normal_lu,
-                       lvrt_current(converter.lvrt, lvrt, y[dyn.pll() + 2], i_d, cp.i_q0)};
-    bool event = std::abs(t - t_fault) < eps || std::abs(t - t_clear) < eps;
-    if (emf_at_clearing.empty() && t >= t_clear - eps)
-      for (size_t k = 0; k < study.machines.size(); ++k) emf_at_clearing.push_back(dyn.emf(y, k));
-
+    const bool fault_on = t >= t_fault - kEps && t < t_clear - kEps;
+    const NetworkStage stage{fault_on ? &networks.fault : &networks.normal,
+                             lvrt_current(converter.lvrt, lvrt, y[dyn.pll() + 2], i_d, cp.i_q0)};
+    bool event = std::abs(t - t_fault) < kEps || std::abs(t - t_clear) < kEps;
+    if (emf_at_clearing.empty() && t >= t_clear - kEps)
+      for (size_t k = 0; k < dyn.machines(); ++k) emf_at_clearing.push_back(dyn.emf(y, k));
     bool reset_now = false;
-    if (!reset_done && t >= t_reset - eps) {
-      reset_done = true;
-      event = true;
-      const PllOutput p = pll_output(converter.kp, y[dyn.pll() + 1],
-                                     dyn.ucq(y, dyn.voltages(y, stage)), converter.limiter);
-      bool fire = o.reset.mode != ResetMode::kNone;
-      if (o.reset.trigger == NetworkTrigger::kLyapunov) {
-        r.decision = rule(emf_at_clearing, y[dyn.pll()], p.omega);
-        fire = fire && r.decision->fire;
-      }
-      if (fire) {
-        // Fig. 5: the integrator is set to ω_target − K_p U_cq; the ω&δ reset first holds
-        // the angle at delta_target.
-        if (o.reset.mode == ResetMode::kOmegaDelta) y[dyn.pll()] = o.reset.delta_target;
-        y[dyn.pll() + 1] = o.reset.omega_target - converter.kp * dyn.ucq(y, dyn.voltages(y, stage));
-        r.reset_time = t;
-        reset_now = true;
-      }
+    if (!reset_done && t >= t_reset - kEps) {
+      reset_done = event = true;
+      reset_now = reset_pll(o.reset, rule, emf_at_clearing, dyn, stage, y, r);
+      if (reset_now) r.reset_time = t;
     }
 
     const Eigen::VectorXcd u = dyn.voltages(y, stage);
     const Complex uc = u[cp.node];
     const Complex s = uc * std::conj(dyn.converter_current(y, stage.current));
-    const PllOutput p =
-        pll_output(converter.kp, y[dyn.pll() + 1], dyn.ucq(y, u), converter.limiter);
+    const PllOutput p = dyn.pll_of(y, u);
     const auto [delta_coi, omega_coi] = dyn.coi(y);
-    if (t >= t_clear + o.deviation_delay - eps) {
-      r.max_voltage_deviation = std::max(r.max_voltage_deviation, std::abs(std::abs(uc) - u0));
-      r.max_power_deviation = std::max(r.max_power_deviation, std::abs(s.real() - p0));
-    }
-    if (t >= t_clear - eps && p.omega != p.omega_raw) r.limiter_reached = true;
-    if (t >= o.t_end - o.settle.window - eps) {
-      const double rel = y[dyn.pll()] - delta_coi;
-      if (!in_window) rel_lo = rel_hi = rel;
-      in_window = true;
-      rel_lo = std::min(rel_lo, rel);
-      rel_hi = std::max(rel_hi, rel);
-      worst_omega = std::max(worst_omega, std::abs(p.omega - omega_coi));
-      for (size_t k = 0; k < study.machines.size(); ++k)
-        worst_machine = std::max(worst_machine, std::abs(y[3 * k] - delta_coi));
-    }
-    const bool last = t >= o.t_end - eps;
-    if (event || reset_now || last || t >= next_row - eps) {
+    measures.observe(t, y, uc, s, p, {delta_coi, omega_coi}, r);
+    const bool last = t >= o.t_end - kEps;
+    if (event || reset_now || last || t >= next_row - kEps) {
       r.trace.push_back({t, std::abs(uc), s.real(), s.imag(), y[dyn.pll()], p.omega,
                          pll_frequency_hz(p.omega), omega_coi, delta_coi, stage.current.i_d,
                          stage.current.i_q, fault_on, lvrt, reset_now});
-      while (next_row <= t + eps) next_row += o.trace_interval;
+      while (next_row <= t + kEps) next_row += o.trace_interval;
     }
     if (last) break;
 
     double boundary = o.t_end;
     for (double instant : {t_fault, t_clear, t_reset})
-      if (t < instant - eps) boundary = std::min(boundary, instant);
+      if (t < instant - kEps) boundary = std::min(boundary, instant);
     const double h = std::min(o.dt, boundary - t);
     stepper.do_step([&](const State& x, State& dxdt, double) { dyn.derivative(x, dxdt, stage); }, y,
                     t, h);
     for (double v : y)
       if (!std::isfinite(v))
         throw Error(fmt::format("network: the state became non-finite at t = {} s", t));
-    t = (boundary - (t + h) < eps) ? boundary : t + h;
+    t = (boundary - (t + h) < kEps) ? boundary : t + h;
     i_d = ramp_active_current(converter.lvrt, stage.current.i_d, cp.i_d0, h);
     const bool was = lvrt;
     lvrt = lvrt_active(converter.lvrt, y[dyn.pll() + 2]);
     if (was != lvrt) next_row = t;  // a row at LVRT entry and exit
   }
-
-  r.final_delta = wrap(y[dyn.pll()]);
-  r.machines_synchronized = worst_machine < kPi;
-  r.slips = static_cast<int>(std::lround((y[dyn.pll()] - dyn.coi(y).first - rel_0) / (2 * kPi)));
-  const double band = rel_hi - rel_lo;
-  const bool settled =
-      r.machines_synchronized && band < o.settle.angle_band && worst_omega < o.settle.omega_tol;
-  r.synchronized = settled && r.slips == 0;
-  if (settled && r.slips != 0)
-    r.outcome = fmt::format(
-        "loss of synchronism: the PLL slipped {:+d} pole(s), then "
-        "resynchronised",
-        r.slips);
-  else if (r.synchronized)
-    r.outcome = fmt::format(
-        "synchronised (PLL angle to the machines' centre of inertia varies "
-        "{:.3f} rad over the last {:g} s)",
-        band, o.settle.window);
-  else if (!r.machines_synchronized)
-    r.outcome = "loss of synchronism between the synchronous machines";
-  else if (r.limiter_reached)
-    r.outcome = fmt::format(
-        "loss of synchronism: the PLL frequency reached the limiter ({:.2f} "
-        "rad of slip over the last {:g} s)",
-        band, o.settle.window);
-  else
-    r.outcome = fmt::format(
-        "loss of synchronism: the PLL angle slips {:.2f} rad over the last "
-        "{:g} s",
-        band, o.settle.window);
+  measures.conclude(y, r);
   return r;
 }
 
