@@ -106,16 +106,12 @@ void add_polynomial_region(const CanonicalRequest& request, nlohmann::json& j) {
 // polynomial) rebuilt for the same parameters and approximation, below its level c.
 void add_ablm_region(const CanonicalRequest& request, nlohmann::json& j) {
   const GflModel model(builtin_params(request));
-  const std::string approx = j["approx"].get<std::string>();
-  for (AblmApproximation a :
-       {AblmApproximation::kRay, AblmApproximation::kTrapezoid, AblmApproximation::kNone}) {
-    if (approx != ablm_approximation_name(a)) continue;
-    const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(), a);
-    j["sep_delta"] = model.sep_delta();
-    j["region"] = region_json(std::function<double(const Eigen::Vector2d&)>(
-                                  [&V](const Eigen::Vector2d& x) { return V.value(x); }),
-                              j["c"].get<double>(), model.sep_delta());
-  }
+  const AblmFunction V(model.stage(Stage::kPostFault), model.sep_delta(),
+                       ablm_approximation(j["approx"].get<std::string>(), "ablm", "approx"));
+  j["sep_delta"] = model.sep_delta();
+  j["region"] = region_json(std::function<double(const Eigen::Vector2d&)>(
+                                [&V](const Eigen::Vector2d& x) { return V.value(x); }),
+                            j["c"].get<double>(), model.sep_delta());
 }
 
 // The header `codegen` writes into the private folder `scratch`, read back.
