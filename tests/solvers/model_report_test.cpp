@@ -1,4 +1,5 @@
-// The models' descriptions (solvers/model_report.h) are what `lyapkit model` prints.
+// The models' descriptions (solvers/model_report.h) are what `lyapkit model` prints, for the
+// built-in GFL converter and the model files.
 #include "solvers/model_report.h"
 
 #include <gtest/gtest.h>
@@ -12,19 +13,34 @@ namespace {
 
 using nlohmann::json;
 
-TEST(ModelReport, BuiltInDescriptionIsWhatModelPrints) {
+// "builtin" (the built-in GFL converter) or a model file's name.
+class ModelReport : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ModelReport, DescriptionIsWhatModelPrints) {
+  if (GetParam() == "builtin") {
+    const GflModel model{Params{}};
+    test::expect_cli_prints(to_json(model), report(model), "model");
+    return;
+  }
+  const std::string path = std::string(LYAPKIT_SOURCE_DIR) + "/models/" + GetParam() + ".toml";
+  const ModelFile file = ModelFile::load(path);
+  test::expect_cli_prints(to_json(file), report(file), "model --model " + path);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, ModelReport,
+                         ::testing::Values("builtin", "smib", "vanderpol", "gfl_pll_lpf", "gfl"));
+
+TEST(ModelReportFields, BuiltInScrAndSepAreTheModels) {
   const GflModel model{Params{}};
-  test::expect_cli_prints(to_json(model), report(model), "model");
   const json j = json::parse(to_json(model));
   EXPECT_DOUBLE_EQ(j["scr"].get<double>(), scr(model));
   EXPECT_DOUBLE_EQ(j["stages"]["post-fault"]["sep"][0].get<double>(), model.sep_delta());
 }
 
-TEST(ModelReport, ModelFileDescriptionIsWhatModelPrints) {
+TEST(ModelReportFields, ModelFileStatesStabilityAndEquationsAreTheFiles) {
   for (const char* name : {"smib", "vanderpol", "gfl_pll_lpf", "gfl"}) {
-    const std::string path = std::string(LYAPKIT_SOURCE_DIR) + "/models/" + name + ".toml";
-    const ModelFile file = ModelFile::load(path);
-    test::expect_cli_prints(to_json(file), report(file), "model --model " + path);
+    const ModelFile file =
+        ModelFile::load(std::string(LYAPKIT_SOURCE_DIR) + "/models/" + name + ".toml");
     const json j = json::parse(to_json(file));
     EXPECT_EQ(j["states"].size(), static_cast<size_t>(file.dimension())) << name;
     // The post-fault SEP is stable by its linearisation (the scenario requires Hurwitz).
