@@ -96,11 +96,6 @@ add_subdirectory(apps)
 # installed in BIN/../share/lyapkit, else in the source tree.
 target_compile_definitions(lyapkit PRIVATE LYAPKIT_NETWORKS_DIR="${CMAKE_SOURCE_DIR}/networks"
                                            LYAPKIT_MODELS_DIR="${CMAKE_SOURCE_DIR}/models")
-foreach(bench network_bench model_bench atrm_bench certify_bench)  # read networks/ and models/
-  if(TARGET ${bench})
-    target_compile_definitions(${bench} PRIVATE LYAPKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  endif()
-endforeach()
 
 if(LYAPKIT_BUILD_TESTS)
   enable_testing()

@@ -19,6 +19,8 @@ if(LYAPKIT_BUILD_BENCHMARKS)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE lyapkit::solvers benchmark::benchmark_main)
+    # networks/ and models/ (apps/bench/fixtures.h)
+    target_compile_definitions(${name} PRIVATE LYAPKIT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endforeach()
   # /api/zubov of a `lyapkit serve` child process.
   target_link_libraries(explorer_bench PRIVATE PkgConfig::HTTPLIB Threads::Threads)

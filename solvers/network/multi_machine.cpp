@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <boost/numeric/odeint/stepper/runge_kutta4.hpp>
 #include <cmath>
+#include <limits>
 
 #include "lib/enum_names.h"
 #include "lib/error.h"
@@ -67,6 +68,7 @@ using State = std::vector<double>;
 using NetworkLu = Eigen::SparseLU<Eigen::SparseMatrix<Complex>>;
 
 constexpr double kEps = 1e-9;  // s: instants this close are one
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // What one stage holds fixed: the factorised network and the converter current reference.
 struct NetworkStage {
@@ -242,8 +244,6 @@ class Measures {
     if (t >= t_clear - kEps && p.omega != p.omega_raw) r.limiter_reached = true;
     if (t < o_.t_end - o_.settle.window - kEps) return;
     const double rel = y[dyn_.pll()] - delta_coi;
-    if (!in_window_) rel_lo_ = rel_hi_ = rel;
-    in_window_ = true;
     rel_lo_ = std::min(rel_lo_, rel);
     rel_hi_ = std::max(rel_hi_, rel);
     worst_omega_ = std::max(worst_omega_, std::abs(p.omega - omega_coi));
@@ -285,8 +285,8 @@ class Measures {
   const MultiMachineOptions& o_;
   const Dynamics& dyn_;
   double rel_0_, u0_, p0_;  // δ_c − δ_COI, |U| and P at the operating point
-  double rel_lo_ = 0, rel_hi_ = 0, worst_omega_ = 0, worst_machine_ = 0;
-  bool in_window_ = false;
+  // The window always holds the last step: validate() keeps it shorter than the run after clearing.
+  double rel_lo_ = kInf, rel_hi_ = -kInf, worst_omega_ = 0, worst_machine_ = 0;
 };
 
 }  // namespace
