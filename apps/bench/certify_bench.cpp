@@ -14,7 +14,6 @@
 
 namespace {
 
-using lyapkit::bench::builtin;
 using lyapkit::bench::builtin_scenario;
 
 const lyapkit::ZubovLyapunov& candidate() {
