@@ -27,19 +27,12 @@ CertifyOptions decision_certify_options(int states);
 // and Error when r's states are not the spec's.
 void add_certified_region(EvaluatorSpec& spec, const CertifyResult& r);
 
-// Certifies spec.V at spec.level (the verified critical level, or ATRM's k0) with the built-in
-// model's true dynamics (certify(), with its level search; its eCCT skipped, whatever
-// options.estimate_cct says), adds the region and returns the certificate. Throws Error
-// as certify() and add_certified_region.
-CertifyResult certify_evaluator(const GflModel& model, EvaluatorSpec& spec,
-                                CertifyOptions options = decision_certify_options(2));
-
-// The same for a model file's spec (zubov_evaluator_spec) with the model's true dynamics
-// (certify.h). Throws Error as require_certify_states (call that before V is built: for 4
-// states that alone takes long), certify() and add_certified_region.
-CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpec& spec,
-                                 CertifyOptions options);
-// With decision_certify_options(model.dimension()).
+// Certifies spec.V at spec.level (the verified critical level, or ATRM's k0) with the model's
+// true dynamics (certify() with decision_certify_options(the model's states): its level search,
+// its eCCT skipped), adds the region and returns the certificate. Throws Error as certify() and
+// add_certified_region; for a model file's spec (zubov_evaluator_spec) also as
+// require_certify_states (call that before V is built: for 4 states that alone takes long).
+CertifyResult certify_evaluator(const GflModel& model, EvaluatorSpec& spec);
 CertifyResult certify_evaluator(const ModelFile& model, EvaluatorSpec& spec);
 
 }  // namespace lyapkit
