@@ -4,8 +4,6 @@
 
 #include <iterator>
 
-#include "lib/gfl/gfl_system.h"
-
 namespace lyapkit {
 
 namespace {
@@ -25,9 +23,12 @@ std::string with_units(const std::vector<double>& v, const std::vector<std::stri
   return out;
 }
 
-// `units[d]`: the unit of state d (may be empty); `defect_line`: the line of pm_defect.
-std::string report(const CertifyResult& r, const std::vector<std::string>& units,
-                   const std::string& defect_line) {
+}  // namespace
+
+std::string report(const CertifyResult& r, const FaultScenario& scenario) {
+  const System& post = scenario.stage(Stage::kPostFault);
+  std::vector<std::string> units;
+  for (const auto& s : post.states()) units.push_back(s.unit);
   std::string out;
   const auto o = std::back_inserter(out);
   const CertifyProof& shown = r.c_certified ? r.best : r.proof;
@@ -68,28 +69,20 @@ std::string report(const CertifyResult& r, const std::vector<std::string>& units
     n += fmt::format("{}|x{}| <= {:.3g}{}", d ? ", " : "", d + 1, r.local.n[d],
                      units[d].empty() ? "" : " " + units[d]);
   fmt::format_to(o, "local         N = {} inside {{x'Px <= {:.3g}}}\n", n, r.local.w0);
-  fmt::format_to(o, "{}\n", defect_line);
+  // The 2-D prover shifts P_m (certify.h); the n-state prover shifts F by F(SEP).
+  if (post.swing_form())
+    fmt::format_to(o, "P_m defect    {:.3g} rad/s^2\n", r.pm_defect);
+  else
+    fmt::format_to(o,
+                   "SEP defect    |F(SEP)| <= {:.3g} (per second, in the states' units; F shifted "
+                   "by it so the SEP is exact)\n",
+                   r.pm_defect);
   fmt::format_to(o, "eCCT          {} at c_certified\n", optional_text(ecct, "{:.5f} s"));
   fmt::format_to(o, "real CCT      {}\n", optional_text(cct, "{:.5f} s"));
   fmt::format_to(o, "error         {} %\n", error ? fmt::format("{:+.3f}", 100 * *error) : "-");
   if (r.ecct) fmt::format_to(o, "              {}\n", r.ecct->message);
   fmt::format_to(o, "seconds       {:.2f}\n", r.seconds);
   return out;
-}
-
-}  // namespace
-
-std::string report(const CertifyResult& r, const FaultScenario& scenario) {
-  const System& post = scenario.stage(Stage::kPostFault);
-  std::vector<std::string> units;
-  for (const auto& s : post.states()) units.push_back(s.unit);
-  // The 2-D prover shifts P_m (certify.h); the n-state prover shifts F by F(SEP).
-  return report(r, units,
-                dynamic_cast<const GflSystem*>(&post)
-                    ? fmt::format("P_m defect    {:.3g} rad/s^2", r.pm_defect)
-                    : fmt::format("SEP defect    |F(SEP)| <= {:.3g} (per second, in the states' "
-                                  "units; F shifted by it so the SEP is exact)",
-                                  r.pm_defect));
 }
 
 }  // namespace lyapkit
