@@ -24,8 +24,7 @@ namespace lyapkit::cli {
 
 namespace {
 
-struct CertifyCommand {
-  CommonOptions common;
+struct CertifyCommand : ModelCommand {
   std::string method = "zubov";
   int degree = 16;
   std::vector<double> phi = {1.0, 0.0, 0.05};
@@ -36,7 +35,6 @@ struct CertifyCommand {
   std::optional<double> rf_ohm;
   bool no_search = false;
   bool require_certified = false;
-  std::optional<std::string> model;
   std::vector<std::string> given;  // the options given on the command line
   std::string out;                 // --out: the certificate file
   std::optional<double> t_max;     // s, of the eCCT and the real CCT
@@ -45,56 +43,59 @@ struct CertifyCommand {
 // The options that only the built-in GFL converter takes.
 const std::vector<std::string> kGflOnlyOptions = {"--rf", "--config", "--v0", "--k0", "--degrees"};
 
-void require_certified(const CertifyCommand& cmd, CertifyDecision decision, double level) {
-  if (cmd.require_certified && decision != CertifyDecision::kCertified) {
+CertifyOptions certify_options(const CertifyCommand& cmd) {
+  CertifyOptions o;
+  o.level = cmd.level;
+  o.search = !cmd.no_search;
+  o.ecct = ecct_options(cmd.t_max, "certify");
+  return o;
+}
+
+// Prints c's certificate on `scenario` (--json: `fields` and its to_json; the text: "certify
+// METHOD: NOTE" and `heading`, then its report), exits 3 with --require-certified when it is not
+// certified, and writes it to --out as `subject` with V's and the dynamics' fingerprints.
+void finish(const CertifyCommand& cmd, const CertifiedCandidate& c, nlohmann::json fields,
+            const std::string& heading, const FaultScenario& scenario, const std::string& subject,
+            const std::string& v_fingerprint, const std::string& dynamics_fingerprint) {
+  const CertifyResult& r = c.result;
+  if (cmd.common.json) {
+    fields.update({{"method", c.method}, {"candidate", c.note}});
+    fields.update(nlohmann::json::parse(to_json(r)));
+    print_json(fields);
+  } else {
+    fmt::print("certify {}: {}{}\n", c.method, c.note, heading);
+    fmt::print("{}", report(r, scenario));
+  }
+  if (cmd.require_certified && r.decision != CertifyDecision::kCertified) {
     std::cerr << fmt::format(
-        "lyapkit: certify: not certified at c = {:.6g}: {} (--require-certified)\n", level,
-        decision_name(decision));
+        "lyapkit: certify: not certified at c = {:.6g}: {} (--require-certified)\n", r.level,
+        decision_name(r.decision));
     throw ExitCode{3};
   }
+  if (!cmd.out.empty())
+    write_certificate(cmd.out, subject, r, v_fingerprint, dynamics_fingerprint, "certify --out");
 }
 
 // `--model`: V^(M) of a model file and its certificate with the model's true dynamics.
 void run_model(const CertifyCommand& cmd) {
   refuse_gfl_only_options("certify", cmd.given, kGflOnlyOptions, *cmd.model);
-  CertifyOptions o;
-  o.level = cmd.level;
-  o.search = !cmd.no_search;
-  o.ecct = ecct_options(cmd.t_max, "certify");
   const ModelFile model = load_model_file(*cmd.model, cmd.common.sets);
   ZubovLyapunovOptions zo;
   zo.degree =
       was_given(cmd.given, "--degree") ? cmd.degree : default_certify_degree(model.dimension());
   if (was_given(cmd.given, "--phi")) zo.phi = cmd.phi;
-  const CertifiedCandidate c = certify_method(model, cmd.method, zo, o);
-  const CertifyResult& r = c.result;
-  if (cmd.common.json) {
-    nlohmann::json j = {{"method", c.method},
-                        {"candidate", c.note},
-                        {"model", model.name()},
-                        {"degree", zo.degree}};
-    add_state_fields(j, model.stage(Stage::kPostFault).states());
-    j.update(nlohmann::json::parse(to_json(r)));
-    print_json(j);
-  } else {
-    fmt::print("certify {}: {}\n", c.method, c.note);
-    fmt::print("{}", report(r, model.scenario()));
-  }
-  require_certified(cmd, r.decision, r.level);
-  if (!cmd.out.empty())
-    write_certificate(cmd.out,
-                      fmt::format("{} V^({}) of model {}", c.method, zo.degree, model.name()), r,
-                      fingerprint(c.V), fingerprint(model), "certify --out");
+  const CertifiedCandidate c = certify_method(model, cmd.method, zo, certify_options(cmd));
+  nlohmann::json j = {{"model", model.name()}, {"degree", zo.degree}};
+  add_state_fields(j, model.stage(Stage::kPostFault).states());
+  finish(cmd, c, j, "", model.scenario(),
+         fmt::format("{} V^({}) of model {}", c.method, zo.degree, model.name()), fingerprint(c.V),
+         fingerprint(model));
 }
 
 void run(const CertifyCommand& cmd) {
   refuse_json_on_stdout("certify", cmd.common.json, cmd.out, "proof");
   if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
   Params params = load_params(cmd.common, cmd.rf_ohm, "certify");
-  CertifyOptions o;
-  o.level = cmd.level;
-  o.search = !cmd.no_search;
-  o.ecct = ecct_options(cmd.t_max, "certify");
   ZubovLyapunovOptions zo;
   zo.degree = cmd.degree;
   const std::array<double, 3> phi = gfl_phi(cmd.phi, "certify");
@@ -104,31 +105,21 @@ void run(const CertifyCommand& cmd) {
   ao.k0 = cmd.k0;
   if (!cmd.degrees.empty()) ao.degrees = cmd.degrees;
   const GflModel model(params);
-  const CertifiedCandidate c = certify_method(model, cmd.method, zo, ao, o);
-  const CertifyResult& r = c.result;
-  if (cmd.common.json) {
-    nlohmann::json j = {{"method", c.method}, {"candidate", c.note}, {"rf_ohm", params.Rf_ohm}};
-    j.update(nlohmann::json::parse(to_json(r)));
-    print_json(j);
-  } else {
-    fmt::print("certify {}: {}, R_f = {:g} ohm\n", c.method, c.note, params.Rf_ohm);
-    fmt::print("{}", report(r, gfl_scenario(model)));
-  }
-  require_certified(cmd, r.decision, r.level);
-  if (!cmd.out.empty())
-    write_certificate(cmd.out, fmt::format("{} V^({}) of the built-in gfl", c.method, c.V.degree()),
-                      r, gfl_fingerprint(c.V), fingerprint(model), "certify --out");
+  const CertifiedCandidate c = certify_method(model, cmd.method, zo, ao, certify_options(cmd));
+  finish(cmd, c, {{"rf_ohm", params.Rf_ohm}}, fmt::format(", R_f = {:g} ohm", params.Rf_ohm),
+         gfl_scenario(model), fmt::format("{} V^({}) of the built-in gfl", c.method, c.V.degree()),
+         gfl_fingerprint(c.V), fingerprint(model));
 }
 
 }  // namespace
 
 void register_certify(CLI::App& app) {
-  auto* command = app.add_subcommand(
-      "certify",
-      "Interval (Arb) proof that {x in B : V <= c} settles on the SEP: certified, refuted (with a "
-      "counterexample) or not decided; the largest certified level");
   auto cmd = std::make_shared<CertifyCommand>();
-  add_common_options(*command, cmd->common);
+  CLI::App* command = add_model_command(
+      app, "certify",
+      "Interval (Arb) proof that {x in B : V <= c} settles on the SEP: certified, refuted (with a "
+      "counterexample) or not decided; the largest certified level",
+      *cmd);
   command->add_option("--method", cmd->method, "zubov or atrm")->capture_default_str();
   add_integer_option(*command, "--degree", cmd->degree,
                      "Zubov truncation degree M (2..40; --model with 3 states: default 6)");
@@ -145,7 +136,6 @@ void register_certify(CLI::App& app) {
   add_t_max_option(*command, cmd->t_max);
   command->add_option("--out", cmd->out,
                       "Write the proof to this file (JSON) for codegen --certificate");
-  add_model_option(*command, cmd->model);
   command->callback([cmd, command] {
     cmd->given = given_options(*command);
     run(*cmd);
