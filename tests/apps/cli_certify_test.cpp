@@ -84,16 +84,28 @@ TEST(CliCertify, RefutedNamesItsCounterexample) {
   EXPECT_EQ(text.out.find("verified"), std::string::npos) << text.out;
 }
 
-TEST(CliCertify, BadInputIsOneLineAndNonZero) {
-  for (const std::string args :
-       {"certify --level 0", "certify --level -1", "certify --degree 50", "certify --method sos",
-        "certify --set Ic=5", "certify --phi 1,0"}) {
-    const RunResult r = run_lyapkit(args);
-    EXPECT_NE(r.status, 0) << args;
-    EXPECT_EQ(r.out, "") << args;
-    EXPECT_EQ(line_count(r.err), 1) << args << ": " << r.err;
-  }
+// Bad input: one stderr line, nothing on stdout, a non-zero exit; for the built-in GFL and the
+// model files alike, then what only one of them refuses.
+void expect_refused(const std::string& args) {
+  const RunResult r = run_lyapkit(args);
+  EXPECT_NE(r.status, 0) << args;
+  EXPECT_EQ(r.out, "") << args;
+  EXPECT_EQ(line_count(r.err), 1) << args << ": " << r.err;
 }
+
+class CliCertifyModels : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CliCertifyModels, BadInputIsOneLineAndNonZero) {
+  for (const std::string bad :
+       {"--level 0", "--level -1", "--degree 50", "--method sos", "--phi 1,0"})
+    expect_refused("certify " + GetParam() + bad);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, CliCertifyModels,
+                         ::testing::Values("", "--model smib ", "--model vanderpol ",
+                                           "--model gfl_pll_lpf "));
+
+TEST(CliCertify, BadInputIsOneLineAndNonZero) { expect_refused("certify --set Ic=5"); }
 
 // `--model`: a model file's certificate with n numbers per box; twice the level fails with the
 // failing boxes named, exit 3 under --require-certified.
@@ -133,13 +145,8 @@ TEST(CliCertify, ThreeStateModelDefaultsToDegreeSix) {
 TEST(CliCertify, ModelFileBadInputIsOneLineAndNonZero) {
   for (const std::string args :
        {"certify --model smib_one_axis", "certify --model smib --method atrm",
-        "certify --model smib --rf 2", "certify --model smib --phi 1,0",
-        "certify --model smib --level 0", "certify --model nosuch"}) {
-    const RunResult r = run_lyapkit(args);
-    EXPECT_NE(r.status, 0) << args;
-    EXPECT_EQ(r.out, "") << args;
-    EXPECT_EQ(line_count(r.err), 1) << args << ": " << r.err;
-  }
+        "certify --model smib --rf 2", "certify --model nosuch"})
+    expect_refused(args);
   const RunResult four = run_lyapkit("certify --model smib_one_axis");
   EXPECT_NE(four.err.find("4 states"), std::string::npos) << four.err;
 }

@@ -355,28 +355,6 @@ TEST(Certify, LocalCertificateSolvesTheLyapunovEquation) {
   EXPECT_NEAR(r.local.n[1] / r.local.n[0], std::sqrt(r.local.P(0, 0) / r.local.P(1, 1)), 1e-9);
 }
 
-// CertifyOptions::should_stop (issue 22): polled while the proofs run, on each of their threads;
-// once it says true, certify() throws Cancelled and polls no more (the answer is latched); one
-// that says false throughout polls at least once a box and changes nothing.
-TEST(Certify, ShouldStopCancelsAndFalseChangesNothing) {
-  const GflModel model{Params{}};
-  const CertifiedCandidate plain = certify_zubov(model, zubov_options(8, {1, 0, 0.05}), fast());
-  for (int threads : {1, 2}) {
-    CertifyOptions o = fast();
-    o.threads = threads;
-    std::atomic<long> polls{0};
-    o.should_stop = [&polls] { return ++polls > 100; };
-    EXPECT_THROW(certify_builtin(model, plain.V, plain.c_verified, o), Cancelled);
-    EXPECT_LE(polls.load(), 100 + threads) << threads;
-    polls = 0;
-    o.should_stop = [&polls] { return ++polls < 0; };
-    CertifyResult r = certify_builtin(model, plain.V, plain.c_verified, o);
-    EXPECT_GE(polls.load(), r.proof.boxes) << threads;
-    r.seconds = plain.result.seconds;
-    EXPECT_EQ(to_json(r), to_json(plain.result)) << threads;
-  }
-}
-
 // A level far below the ray search's resolution gives B no extent (issue 22: the flood then
 // indexed a grid of zero-width cells and crashed): not decided, with no counterexample.
 TEST(Certify, ALevelTooSmallForTheGridIsNotDecided) {
@@ -462,8 +440,7 @@ void expect_sampled_decrease(const ModelFile& model, const Polynomial& V, double
 }
 
 // At `level` (no search) the proof of V fails, with the failing boxes named.
-void expect_fails_at(const ModelFile& model, const Polynomial& V, double c_verified,
-                     double level) {
+void expect_fails_at(const ModelFile& model, const Polynomial& V, double c_verified, double level) {
   CertifyOptions o = fast();
   o.level = level;
   expect_named_failures(certify(model.scenario(), V, c_verified, o));
@@ -547,41 +524,63 @@ TEST(CertifyModelFile, ThreeStateFilterModelIsCertified) {
   expect_named_failures(certify(model.scenario(), c.V, r.c_verified, o));
 }
 
-TEST(CertifyModelFile, ThreadsDoNotChangeTheCertificate) {
-  const ModelFile model = model_file("smib");
-  const ZubovLyapunov build =
-      build_zubov_lyapunov(model.scenario(), ZubovLyapunovOptions{}, "test");
-  CertifyOptions o = fast();
-  o.level = 2 * *build.level.c;  // a failing level: the failing boxes' order matters too
-  o.threads = 1;
-  const CertifyResult one = certify(model.scenario(), build.zu.V, *build.level.c, o);
-  o.threads = 2;
-  CertifyResult two = certify(model.scenario(), build.zu.V, *build.level.c, o);
-  two.seconds = one.seconds;
-  EXPECT_EQ(to_json(one), to_json(two));
-}
+// A model that certifies, for the suites over {built-in GFL, smib, vanderpol}: its scenario and
+// Zubov's V with its sampled level (the built-in: M = 8; a model file: the default options).
+class CertifyModels : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    ZubovLyapunovOptions z;
+    if (GetParam() == "builtin") {
+      builtin_.emplace(gfl_scenario(GflModel{Params{}}));
+      z = zubov_options(8, {1, 0, 0.05});
+    } else {
+      file_.emplace(model_file(GetParam()));
+    }
+    build_.emplace(build_zubov_lyapunov(scenario(), z, "test"));
+  }
+  const FaultScenario& scenario() const { return file_ ? file_->scenario() : *builtin_; }
+  const Polynomial& V() const { return build_->zu.V; }
+  double level() const { return *build_->level.c; }
 
-// CertifyOptions::should_stop (issue 22), as for the built-in GFL (above).
-TEST(CertifyModelFile, ShouldStopCancelsAndFalseChangesNothing) {
-  const ModelFile model = model_file("smib");
-  const ZubovLyapunov build =
-      build_zubov_lyapunov(model.scenario(), ZubovLyapunovOptions{}, "test");
-  const CertifyResult plain = certify(model.scenario(), build.zu.V, *build.level.c, fast());
+ private:
+  std::optional<ModelFile> file_;
+  std::optional<FaultScenario> builtin_;
+  std::optional<ZubovLyapunov> build_;
+};
+
+// CertifyOptions::should_stop (issue 22): polled while the proofs run, on each of their threads;
+// once it says true, certify() throws Cancelled and polls no more (the answer is latched); one
+// that says false throughout polls at least once a box and changes nothing.
+TEST_P(CertifyModels, ShouldStopCancelsAndFalseChangesNothing) {
+  const CertifyResult plain = certify(scenario(), V(), level(), fast());
   for (int threads : {1, 2}) {
     CertifyOptions o = fast();
     o.threads = threads;
     std::atomic<long> polls{0};
     o.should_stop = [&polls] { return ++polls > 100; };
-    EXPECT_THROW(certify(model.scenario(), build.zu.V, *build.level.c, o), Cancelled);
+    EXPECT_THROW(certify(scenario(), V(), level(), o), Cancelled);
     EXPECT_LE(polls.load(), 100 + threads) << threads;
     polls = 0;
     o.should_stop = [&polls] { return ++polls < 0; };
-    CertifyResult r = certify(model.scenario(), build.zu.V, *build.level.c, o);
+    CertifyResult r = certify(scenario(), V(), level(), o);
     EXPECT_GE(polls.load(), r.proof.boxes) << threads;
     r.seconds = plain.seconds;
     EXPECT_EQ(to_json(r), to_json(plain)) << threads;
   }
 }
+
+TEST_P(CertifyModels, ThreadsDoNotChangeTheCertificate) {
+  CertifyOptions o = fast();
+  o.level = 2 * level();  // a failing level: the failing boxes' order matters too
+  o.threads = 1;
+  const CertifyResult one = certify(scenario(), V(), level(), o);
+  o.threads = 2;
+  CertifyResult two = certify(scenario(), V(), level(), o);
+  two.seconds = one.seconds;
+  EXPECT_EQ(to_json(one), to_json(two));
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, CertifyModels, ::testing::Values("builtin", "smib", "vanderpol"));
 
 TEST(CertifyModelFile, LocalCertificateHoldsOnItsNeighbourhood) {
   const ModelFile model = model_file("smib");
