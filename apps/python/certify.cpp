@@ -15,44 +15,31 @@ namespace lyapkit::python {
 
 namespace {
 
-// `certify --model FILE`: Zubov's V^(M) of the model and its certificate; the fields are the
-// CLI's --json object (model, states, units, degree, then to_json of the certificate) and V.
-Result certify_model_command(const ModelFile& model, const std::string& method, int degree,
-                             const std::optional<std::vector<double>>& phi,
-                             const std::optional<double>& level, bool search,
-                             const std::optional<double>& t_max) {
+// The candidate of `run(options)` (certify_method) with the proof options of `certify` (level,
+// search, t_max), interruptible; the fields are to_json of its certificate, its method and note.
+template <class Run>
+std::pair<CertifiedCandidate, py::dict> certified(const std::optional<double>& level, bool search,
+                                                  const std::optional<double>& t_max,
+                                                  const Run& run) {
   CertifyOptions o;
   o.level = level;
   o.search = search;
   o.ecct = ecct_options(t_max, "certify");
-  ZubovLyapunovOptions zo;
-  zo.degree = degree;
-  zo.phi = given_phi(phi, "certify");
   std::optional<CertifiedCandidate> c;
   run_interruptible([&](const std::function<bool()>& should_stop) {
     o.should_stop = should_stop;
-    c.emplace(certify_method(model, method, zo, o));
+    c.emplace(run(o));
   });
-  py::list names, units;
-  for (const auto& s : model.stage(Stage::kPostFault).states()) {
-    names.append(s.name);
-    units.append(s.unit);
-  }
-  py::dict fields = py::module_::import("json").attr("loads")(to_json(c->result));
+  py::dict fields = json_dict(to_json(c->result));
   fields["method"] = c->method;
   fields["candidate"] = c->note;
-  fields["model"] = model.name();
-  fields["states"] = names;
-  fields["units"] = units;
-  fields["degree"] = degree;
-  fields["V"] = py::cast(c->V);  // in y = x − SEP
-  return {"certify", fields};
+  return {std::move(*c), fields};
 }
 
 // `lyapkit certify`: the candidate (Zubov or ATRM, as the CLI builds it) and its certificate;
 // the fields are the CLI's --json object (solvers/certify/certify.h to_json, parsed by Python's
-// json). With model= (`certify --model FILE`): Zubov's V^(M) of the model file
-// (certify_model_command).
+// json) and V. With model= (`certify --model FILE`): Zubov's V^(M) of the model file, with the
+// model's name, states, units and degree, and V in y = x − SEP.
 Result certify_command(const ModelFile* file, const std::string& method,
                        const std::optional<int>& degree,
                        const std::optional<std::vector<double>>& phi_given,
@@ -62,6 +49,7 @@ Result certify_command(const ModelFile* file, const std::string& method,
                        const std::optional<double>& level, const std::optional<double>& rf,
                        const OptionalParams& params, bool search,
                        const std::optional<double>& t_max) {
+  ZubovLyapunovOptions zo;
   if (file) {
     refuse_gfl_options("certify", *file,
                        {{"rf", rf.has_value()},
@@ -69,48 +57,48 @@ Result certify_command(const ModelFile* file, const std::string& method,
                         {"v0", v0.has_value()},
                         {"k0", k0.has_value()},
                         {"degrees", degrees.has_value()}});
-    return certify_model_command(*file, method,
-                                 degree.value_or(default_certify_degree(file->dimension())),
-                                 phi_given, level, search, t_max);
+    zo.degree = degree.value_or(default_certify_degree(file->dimension()));
+    zo.phi = given_phi(phi_given, "certify");
+    auto [c, fields] = certified(level, search, t_max, [&](const CertifyOptions& o) {
+      return certify_method(*file, method, zo, o);
+    });
+    py::list names, units;
+    for (const auto& s : file->stage(Stage::kPostFault).states()) {
+      names.append(s.name);
+      units.append(s.unit);
+    }
+    fields["model"] = file->name();
+    fields["states"] = names;
+    fields["units"] = units;
+    fields["degree"] = zo.degree;
+    fields["V"] = py::cast(c.V);  // in y = x − SEP
+    return {"certify", fields};
   }
   const std::vector<double> phi = phi_given.value_or(gfl_default_phi());
   const Params p = with_rf(params, rf, "certify");
-  CertifyOptions o;
-  o.level = level;
-  o.search = search;
-  o.ecct = ecct_options(t_max, "certify");
   if (phi.size() != 3) throw Error("certify: phi takes three numbers q0,q1,q2");
-  ZubovLyapunovOptions zo;
   zo.degree = degree.value_or(zo.degree);
-  zo.phi = {phi[0], phi[1], phi[2]};
+  zo.phi = phi;
   AtrmOptions ao;
   ao.v0 = v0;
   ao.k0 = k0;
   // An empty list is a bad value here, not the library's "the model's default" (degrees=None).
   if (degrees && degrees->empty()) throw Error("certify: degrees needs at least one degree");
   if (degrees) ao.degrees = *degrees;
-  std::optional<CertifiedCandidate> c;
-  run_interruptible([&](const std::function<bool()>& should_stop) {
-    o.should_stop = should_stop;
-    c.emplace(certify_method(GflModel(p), method, zo, ao, o));
+  auto [c, fields] = certified(level, search, t_max, [&](const CertifyOptions& o) {
+    return certify_method(GflModel(p), method, zo, ao, o);
   });
-  py::dict fields = py::module_::import("json").attr("loads")(to_json(c->result));
-  fields["method"] = c->method;
-  fields["candidate"] = c->note;
   fields["rf_ohm"] = p.Rf_ohm;
-  fields["V"] = py::cast(dense2(c->V, "certify"));  // the built-in's V(delta, omega)
+  fields["V"] = py::cast(dense2(c.V, "certify"));  // the built-in's V(delta, omega)
   return {"certify", fields};
 }
 
 }  // namespace
 
 void bind_certify(py::module_& m) {
-  using py::arg;
-  const py::none none;
-  m.def("certify", &certify_command, py::kw_only(), arg("model") = none, arg("method") = "zubov",
-        arg("degree") = none, arg("phi") = none, arg("v0") = none, arg("k0") = none,
-        arg("degrees") = none, arg("level") = none, arg("rf") = none, arg("params") = none,
-        arg("search").noconvert() = true, arg("t_max") = none,
+  m.def("certify", &certify_command, py::kw_only(), none("model"), arg("method") = "zubov",
+        none("degree"), none("phi"), none("v0"), none("k0"), none("degrees"), none("level"),
+        none("rf"), none("params"), arg("search").noconvert() = true, none("t_max"),
         "Interval (Arb) proof of {x in B : V <= c} and the largest certified level "
         "(`lyapkit certify`; search=False is --no-search; t_max as zubov's, for the eCCT): "
         "decision 'certified', 'refuted' (with "
