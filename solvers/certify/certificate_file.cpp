@@ -210,27 +210,21 @@ StoredCertificate read_certificate(const std::string& path, const std::string& w
   return s;
 }
 
-void require_match(const StoredCertificate& stored, const std::string& v_fingerprint,
-                   const std::string& dynamics_fingerprint, const std::string& path,
-                   const std::string& what) {
-  if (stored.dynamics_fingerprint != dynamics_fingerprint)
-    throw Error(fmt::format(
-        "{} {}: made for other dynamics ({}; fingerprint {}, this model's {}): another model or "
-        "parameter; prove again with certify",
-        what, path, stored.subject, stored.dynamics_fingerprint, dynamics_fingerprint));
-  if (stored.v_fingerprint != v_fingerprint)
-    throw Error(fmt::format(
-        "{} {}: made for another V ({}; fingerprint {}, this V's {}): another method, --degree, "
-        "--phi or arithmetic; prove again with certify",
-        what, path, stored.subject, stored.v_fingerprint, v_fingerprint));
-}
-
 namespace {
 
 CertifyResult add_stored(EvaluatorSpec& spec, const std::string& v_fingerprint,
                          const std::string& dynamics_fingerprint, const StoredCertificate& stored,
                          const std::string& path) {
-  require_match(stored, v_fingerprint, dynamics_fingerprint, path, "codegen --certificate");
+  if (stored.dynamics_fingerprint != dynamics_fingerprint)
+    throw Error(fmt::format(
+        "codegen --certificate {}: made for other dynamics ({}; fingerprint {}, this model's {}): "
+        "another model or parameter; prove again with certify",
+        path, stored.subject, stored.dynamics_fingerprint, dynamics_fingerprint));
+  if (stored.v_fingerprint != v_fingerprint)
+    throw Error(fmt::format(
+        "codegen --certificate {}: made for another V ({}; fingerprint {}, this V's {}): another "
+        "method, --degree, --phi or arithmetic; prove again with certify",
+        path, stored.subject, stored.v_fingerprint, v_fingerprint));
   add_certified_region(spec, stored.result);
   return stored.result;
 }

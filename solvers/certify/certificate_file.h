@@ -54,15 +54,10 @@ void write_certificate(const std::string& path, const std::string& subject, cons
 // Error("WHAT PATH: ...") naming the field for anything else, and when the file cannot be read.
 StoredCertificate read_certificate(const std::string& path, const std::string& what);
 
-// Throws Error("WHAT PATH: ...") unless the certificate was made for this V and these dynamics
-// (its fingerprints equal these; the message says which differs and what was stored).
-void require_match(const StoredCertificate& stored, const std::string& v_fingerprint,
-                   const std::string& dynamics_fingerprint, const std::string& path,
-                   const std::string& what);
-
-// Requires `stored` (read from `path`) to match spec.V and the model's dynamics and adds its
-// region to the spec (add_certified_region) instead of proving again; returns its certificate.
-// Throws Error("codegen --certificate PATH: ...") as require_match.
+// Requires `stored` (read from `path`) to be made for spec.V and the model's dynamics (its
+// fingerprints equal theirs) and adds its region to the spec (add_certified_region) instead of
+// proving again; returns its certificate. Throws Error("codegen --certificate PATH: ...") naming
+// which fingerprint differs and what was stored.
 CertifyResult add_stored_region(const GflModel& model, EvaluatorSpec& spec,
                                 const StoredCertificate& stored, const std::string& path);
 CertifyResult add_stored_region(const ModelFile& model, EvaluatorSpec& spec,
