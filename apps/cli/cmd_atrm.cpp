@@ -16,9 +16,7 @@ namespace lyapkit::cli {
 
 namespace {
 
-struct AtrmCommand {
-  CommonOptions common;
-  std::optional<std::string> model;
+struct AtrmCommand : ModelCommand {
   std::vector<double> v0;
   std::optional<double> k0;
   std::vector<int> degrees;
@@ -48,23 +46,18 @@ void run(const AtrmCommand& cmd) {
     file.emplace(load_model_file(*cmd.model, cmd.common.sets));
   }
   const FaultScenario& scenario = file ? file->scenario() : *builtin;
-  const std::string name = file ? file->name() : "gfl";
-  const AtrmResult r = atrm(scenario, o);
-  const double seconds = clock.seconds();
-  if (cmd.common.json)
-    print_json(nlohmann::json::parse(to_json(r, scenario, name, seconds)));
-  else
-    fmt::print("{}", report(r, scenario, name, seconds));
+  // Braced: the run, then its time.
+  const AtrmReport report{scenario, file ? file->name() : kBuiltinModel, atrm(scenario, o),
+                          clock.seconds()};
+  print_report(report, cmd.common.json);
 }
 
 }  // namespace
 
 void register_atrm(CLI::App& app) {
-  auto* command = app.add_subcommand(
-      "atrm", "ATRM trajectory-reversing Lyapunov function, t_s and estimated CCT");
   auto cmd = std::make_shared<AtrmCommand>();
-  add_model_option(*command, cmd->model);
-  add_common_options(*command, cmd->common);
+  CLI::App* command = add_model_command(
+      app, "atrm", "ATRM trajectory-reversing Lyapunov function, t_s and estimated CCT", *cmd);
   add_number_list_option(*command, "--v0", cmd->v0,
                          "Start V0 = a x1^2 + b x1 x2 + c x2^2, as a,b,c (n states: the x_i x_j, "
                          "i <= j, in graded order)");

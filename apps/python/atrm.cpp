@@ -34,14 +34,14 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
   o.ecct = ecct_options(t_max, "atrm");
   const GflModel model(p);
   const FaultScenario scenario = gfl_scenario(model);
-  std::optional<AtrmResult> result;
+  std::optional<AtrmReport> report;  // the run's time before the JSON, as the CLI's
   std::string json;
   {
     py::gil_scoped_release release;
-    result.emplace(atrm(scenario, o));
-    json = to_json(*result, scenario, "gfl", clock.seconds());
+    report.emplace(AtrmReport{scenario, "gfl", atrm(scenario, o), clock.seconds()});
+    json = report->to_json();
   }
-  const AtrmResult& r = *result;
+  const AtrmResult& r = report->result;
   py::dict d = json_dict(json);
   py::list rows = d["expansions"];
   for (size_t k = 0; k < r.expansions.size(); ++k) {
@@ -62,11 +62,8 @@ Result atrm_command(const std::optional<std::vector<double>>& v0, const std::opt
 }  // namespace
 
 void bind_atrm(py::module_& m) {
-  using py::arg;
-  const py::none none;
-  m.def("atrm", &atrm_command, py::kw_only(), arg("v0") = none, arg("k0") = none,
-        arg("degrees") = none, arg("rf") = none, arg("params") = none, arg("margin") = none,
-        arg("t_max") = none,
+  m.def("atrm", &atrm_command, py::kw_only(), none("v0"), none("k0"), none("degrees"), none("rf"),
+        none("params"), none("margin"), none("t_max"),
         "ATRM expansions, t_s and eCCT (`lyapkit atrm`; t_max as zubov's); sound default start "
         "without v0. "
         "sampled: an expansion passes the level check on rays (not proved); certified: the "

@@ -8,7 +8,6 @@
 #include <functional>
 
 #include "lib/error.h"
-#include "lib/gfl/gfl_system.h"
 #include "lib/lyapunov_region.h"
 #include "lib/poly/two_variable_internal.h"
 #include "lib/stopwatch.h"
@@ -23,6 +22,20 @@
 namespace lyapkit {
 namespace {
 
+// The post-fault stage offers the swing form (System::swing_form): the 2-state kernel runs.
+bool has_swing_form(const FaultScenario& scenario) {
+  return scenario.stage(Stage::kPostFault).swing_form().has_value();
+}
+
+// Level options in the run's `geometry`; empty: that geometry's defaults.
+CriticalLevelOptions in_geometry(std::optional<CriticalLevelOptions> o, LevelRays geometry) {
+  if (!o)
+    return geometry == LevelRays::kBox ? CriticalLevelOptions{}
+                                       : CriticalLevelOptions::metric_rays();
+  o->geometry = geometry;
+  return *o;
+}
+
 // A closed-form residual above this (relative) is reported with t_s: the exponential sum
 // cancels badly there (its terms are much larger than p).
 constexpr double kClosedFormWarning = 1e-9;
@@ -32,12 +45,11 @@ struct AtrmRun {
   const FaultScenario& scenario;
   const AtrmOptions& options;
   const std::vector<int>& degrees;  // options.degrees_for(model)
-  // The built-in's kernel (atrm_2d_internal.h): rays in its box, the paper mode, areas, the
+  // The swing form's kernel (atrm_2d_internal.h): rays in its box, the paper mode, areas, the
   // adaptive level, its real CCT. Otherwise directions in V0's metric.
   bool box;
-  const CriticalLevelOptions& search_level;  // box_search_level or search_level
-  const CriticalLevelOptions& final_level;   // box_final_level or final_level
-  VectorField f;                             // the true post-fault dynamics, shifted
+  CriticalLevelOptions search_level, final_level;  // the options' in the run's geometry
+  VectorField f;                                   // the true post-fault dynamics, shifted
   TaylorSystem system;
   Eigen::MatrixXd A;
   AtrmResult result;
@@ -280,7 +292,8 @@ AtrmExpansion expand(AtrmRun& run, size_t e, const Polynomial& V_start) {
     }
   }
   if (run.box && run.result.sound_start && options.adaptive)
-    internal::adaptive_level(run.scenario, options, run.f, x, visits, check_level);
+    internal::adaptive_level(run.scenario, options, run.f, x, visits, run.search_level,
+                             check_level);
   x.seconds = clock.seconds();
   return x;
 }
@@ -358,9 +371,10 @@ void require_finite(const AtrmResult& r) {
 
 // What the reported expansion is worth: the interval prover's decision on its region {V ≤ k0}
 // (level k0, no search; a model file: n ≤ kMaxCertifyStates, kAtrmProofBoxes boxes), and the
-// verdicts that rest on it. The built-in: its eCCT against the real CCT. A model file: its eCCT
-// against the real CCT (with a [fault] stage and a sampled expansion; from the certified region
-// when certified), the share of the simulated reference domain its region covers.
+// verdicts that rest on it: its eCCT against the real CCT (the swing form's kernel: the eCCT of its
+// level crossing; a model file's: with a [fault] stage and a sampled expansion, from the certified
+// region when certified), and a model file's share of the simulated reference domain its region
+// covers.
 void assess(const AtrmRun& run, const std::optional<CctResult>& real, AtrmResult& result) {
   const FaultScenario& scenario = run.scenario;
   const AtrmOptions& options = run.options;
@@ -374,22 +388,16 @@ void assess(const AtrmRun& run, const std::optional<CctResult>& real, AtrmResult
     result.certificate = certify(scenario, shown.V, result.k0, o);
     result.certified = result.certificate->certified;
   }
-  if (run.box) {
-    result.conservative =
-        result.certified && shown.ecct && result.cct && *shown.ecct <= *result.cct;
-    if (real)
-      result.ecct_message =
-          compare_with_real_cct(shown.ecct, *real, below_level(result.k0), options.ecct).message;
-    return;
-  }
-  if (options.estimate_cct && result.sampled && scenario.has_fault()) {
+  if (real)
+    result.ecct = compare_with_real_cct(shown.ecct, *real, below_level(result.k0), options.ecct);
+  else if (!run.box && options.estimate_cct && result.sampled && scenario.has_fault())
     result.ecct =
         ecct(scenario,
              result.certified ? certified_ecct_region(scenario, shown.V, *result.certificate)
                               : sampled_ecct_region(scenario, shown.V, result.k0, kLevelRadius),
              options.ecct);
-    result.conservative = result.certified && result.ecct->conservative;
-  }
+  result.conservative = result.certified && result.ecct && result.ecct->conservative;
+  if (run.box) return;
   result.reference = sample_reference_domain(scenario.stage(Stage::kPostFault),
                                              scenario.post_fault_equilibrium(), options.reference);
   // Not wrapped: the reference counts a point settling on the SEP shifted by a period as not
@@ -408,21 +416,22 @@ void assess(const AtrmRun& run, const std::optional<CctResult>& real, AtrmResult
 AtrmResult run_atrm(const FaultScenario& scenario, bool box, VectorField f, TaylorSystem system,
                     const std::vector<int>& degrees, const AtrmOptions& options) {
   const Eigen::MatrixXd A = system.linear_part();
+  const LevelRays geometry = box ? LevelRays::kBox : LevelRays::kMetric;
   AtrmRun run{scenario,
               options,
               degrees,
               box,
-              box ? options.box_search_level : options.search_level,
-              box ? options.box_final_level : options.final_level,
+              in_geometry(options.search_level, geometry),
+              in_geometry(options.final_level, geometry),
               std::move(f),
               std::move(system),
               A,
               {}};
   choose_start(run);
   if (box)
-    internal::require_start_in_box(run.result.V0, run.result.k0, options.box_search_level);
+    internal::require_start_in_box(run.result.V0, run.result.k0, run.search_level);
   else
-    require_start_in_radius(run.result.k0, options.search_level);
+    require_start_in_radius(run.result.k0, run.search_level);
   std::optional<CctResult> real;
   if (box && options.estimate_cct) {
     real = real_cct(scenario, options.ecct.cct);
@@ -488,17 +497,10 @@ void AtrmTimeSearch::validate(const char* where) const {
   require(t_tol >= 1e-9 && t_tol <= t_max, "t_tol", "in [1e-9 s, t_max]", t_tol);
 }
 
-CriticalLevelOptions AtrmOptions::cheap_box_level_options() {
+CriticalLevelOptions AtrmOptions::cheap_level_options() {
   CriticalLevelOptions o;
   o.rays = 144;
-  o.radial_resolution = 2.5e-3;
-  o.refine_starts = 3;
   o.verify_rays = 288;
-  return o;
-}
-
-CriticalLevelOptions AtrmOptions::cheap_level_options() {
-  CriticalLevelOptions o = CriticalLevelOptions::metric_rays();
   o.directions = 600;
   o.verify_directions = 2400;
   o.refine_starts = 3;
@@ -508,8 +510,7 @@ CriticalLevelOptions AtrmOptions::cheap_level_options() {
 
 const std::vector<int>& AtrmOptions::degrees_for(const FaultScenario& scenario) const {
   if (!degrees.empty()) return degrees;
-  return dynamic_cast<const GflSystem*>(&scenario.stage(Stage::kPostFault)) ? kBuiltinDegrees
-                                                                            : kModelDegrees;
+  return has_swing_form(scenario) ? kBuiltinDegrees : kModelDegrees;
 }
 
 void AtrmOptions::validate(const char* where) const {
@@ -523,11 +524,10 @@ void AtrmOptions::validate(const char* where) const {
     throw Error(fmt::format(
         "{}: margin and k0 both given; margin sets k0 of the sound start, give one", where));
   AtrmTimeSearch::validate(where);
-  box_search_level.validate(fmt::format("{}: box_search_level", where).c_str());
-  box_final_level.validate(fmt::format("{}: box_final_level", where).c_str());
-  for (const auto& [level, name] :
-       {std::pair{&search_level, "search_level"}, {&final_level, "final_level"}})
-    level->validate(fmt::format("{}: {}: critical_level", where, name).c_str());
+  for (const LevelRays geometry : {LevelRays::kBox, LevelRays::kMetric}) {
+    in_geometry(search_level, geometry).validate(fmt::format("{}: search_level", where).c_str());
+    in_geometry(final_level, geometry).validate(fmt::format("{}: final_level", where).c_str());
+  }
   ecct.validate(fmt::format("{}: ecct", where).c_str());
   reference.validate(fmt::format("{}: reference", where).c_str());
 }
@@ -538,13 +538,12 @@ const AtrmExpansion& AtrmResult::reported() const {
 }
 
 AtrmResult atrm(const FaultScenario& scenario, const AtrmOptions& options) {
-  const System& post = scenario.stage(Stage::kPostFault);
-  const auto* gfl = dynamic_cast<const GflSystem*>(&post);
-  check_start_forms(options, "atrm", post.dimension(), gfl);  // first: its size
+  const bool box = has_swing_form(scenario);
+  check_start_forms(options, "atrm", scenario.dimension(), box);  // first: its size
   options.validate("atrm");
   const std::vector<int>& degrees = options.degrees_for(scenario);
   const TaylorOptions order{std::max(1, degrees.back() - 1)};
-  return run_atrm(scenario, gfl, post_fault_field(scenario), taylor_of(scenario, order, "atrm"),
+  return run_atrm(scenario, box, post_fault_field(scenario), taylor_of(scenario, order, "atrm"),
                   degrees, options);
 }
 

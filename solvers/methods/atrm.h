@@ -4,12 +4,12 @@
 // {V_t ≤ k0} (a check on rays: *sampled*, not proved), over a list of degrees (eq. (17)). The
 // result is the sampled expansion with the largest eCCT; the interval prover
 // (solvers/certify/) then decides its region {V ≤ k0}: *certified* is the prover's word only.
-// ATRM runs on a fault scenario's post-fault SEP, with the Taylor data of its right-hand side: the
-// built-in GFL converter's stages (GflSystem: the closed form, and the 2-state kernel of
-// solvers/methods/atrm_2d_internal.h: rays in its box, the paper's level-curve reading of t_s for
-// a start that is not a Lyapunov function, the adaptive level, areas, its real CCT) or a model
-// file's (ExpressionSystem: its symbolic right-hand side; directions in V0's metric, the coverage
-// of its simulated reference domain).
+// ATRM runs on a fault scenario's post-fault SEP, with the Taylor data of its right-hand side. A
+// post-fault stage with a swing form (System::swing_form: the built-in GFL converter's) runs the
+// 2-state kernel of solvers/methods/atrm_2d_internal.h: rays in its box, the paper's level-curve
+// reading of t_s for a start that is not a Lyapunov function, the adaptive level, areas, its real
+// CCT. Any other (a model file's) runs in directions of V0's metric, with the coverage of its
+// simulated reference domain.
 #pragma once
 
 #include <optional>
@@ -55,13 +55,13 @@ struct AtrmOptions : AtrmTimeSearch {
   static inline const std::vector<int> kBuiltinDegrees = {6, 10, 14, 18, 22};
   // A model file's: for 3 states 282 coefficients at the last expansion.
   static inline const std::vector<int> kModelDegrees = {4, 6, 8, 10};
-  // The built-in's level checks (rays in its box): inside the t_s search, and the full check of
-  // the last expansion's final V.
-  CriticalLevelOptions box_search_level = cheap_box_level_options();
-  CriticalLevelOptions box_final_level;
-  // A model file's (directions in V0's metric), the same two.
+  // The level checks in the model's geometry, which the run sets: kBox for a swing form
+  // (System::swing_form, the built-in GFL's stages: rays in its box), else kMetric (directions in
+  // V0's metric). search_level: inside the t_s search; final_level: the full check of the last
+  // expansion's final V, empty: the defaults of that geometry (CriticalLevelOptions{} or
+  // metric_rays()).
   CriticalLevelOptions search_level = cheap_level_options();
-  CriticalLevelOptions final_level = CriticalLevelOptions::metric_rays();
+  std::optional<CriticalLevelOptions> final_level;
   bool adaptive = true;      // the built-in: also the adaptive-level variant (extra level checks)
   bool estimate_cct = true;  // eCCT of each expansion (a model file: with a [fault] stage)
   // Prove the reported expansion's region {V ≤ k0} with the interval prover (level k0, no level
@@ -71,15 +71,15 @@ struct AtrmOptions : AtrmTimeSearch {
   EcctOptions ecct;
   DomainSampleOptions reference;  // a model file: the simulated reference domain of the coverage
 
-  static CriticalLevelOptions cheap_box_level_options();
   static CriticalLevelOptions cheap_level_options();
   // The degrees of a run on `scenario`: degrees, or the model's default when empty.
   const std::vector<int>& degrees_for(const FaultScenario& scenario) const;
 
   // Throws Error("WHERE: FIELD ...") for degrees not non-decreasing in 2..30, a v0 without k0,
   // k0 not a finite number > 0, margin outside (0, 1) or given with k0, a bad t_s search
-  // (AtrmTimeSearch), or bad level options or ecct. atrm also refuses a v0 or start_q not of
-  // n(n+1)/2 finite numbers forming a positive definite form, and a start_q for the built-in.
+  // (AtrmTimeSearch), level options bad in either geometry, or bad ecct. atrm also refuses a v0
+  // or start_q not of n(n+1)/2 finite numbers forming a positive definite form, and a start_q for
+  // the built-in.
   void validate(const char* where) const;
 };
 
@@ -96,7 +96,7 @@ struct AtrmExpansion {
   bool t_s_found = false;     // false: V_t passed at every step up to t_max (t_s = t_used =
                               // the last step tried)
   bool fell_back = false;     // V_{t_used} ended worse than the start: t_used reset to 0
-  Polynomial V;              // V(·, p(t_used)), degree N, shifted coordinates
+  Polynomial V;               // V(·, p(t_used)), degree N, shifted coordinates
   struct LevelCheck {         // critical level of V (final options for the last expansion,
     std::optional<double> c;  // search options for earlier ones), found on rays
     bool verified = false;    // and verified by the ray check
@@ -142,13 +142,12 @@ struct AtrmResult {
   bool certified = false;  // certificate->certified: the region {V ≤ k0} is proved
   // certified, and its ecct and the real cct both known with ecct ≤ cct.
   bool conservative = false;
-  // The built-in: the reported expansion's eCCT against the real CCT (compare_with_real_cct:
-  // why one is missing, up to which t_max); empty without options.estimate_cct.
-  std::string ecct_message;
-  // A model file: the reported region's eCCT against the real CCT (with a [fault] stage and a
-  // sampled expansion; from the certified region when certified), the share of the simulated
-  // reference domain its region {V ≤ k0} (the star-shaped part about the SEP) covers.
+  // The reported region's eCCT against the real CCT (the built-in: the expansion's eCCT, empty
+  // without options.estimate_cct; a model file: with a [fault] stage and a sampled expansion,
+  // from the certified region when certified).
   std::optional<EcctResult> ecct;
+  // A model file: the share of the simulated reference domain its region {V ≤ k0} (the
+  // star-shaped part about the SEP) covers.
   Coverage coverage;
   DomainSample reference;
   std::string message;

@@ -70,11 +70,12 @@ EcctRegion box_level_region(const Polynomial& V, double c) {
 
 void adaptive_level(const FaultScenario& scenario, const AtrmOptions& options, const VectorField& f,
                     AtrmExpansion& x, const std::vector<AtrmVisit>& visits,
+                    const CriticalLevelOptions& search_level,
                     const CriticalLevelOptions& check_level) {
   const AtrmVisit* best = nullptr;
   for (const auto& v : visits) {
     if (!v.c) continue;
-    const double area = sublevel_area(v.V, *v.c, options.box_search_level);
+    const double area = sublevel_area(v.V, *v.c, search_level);
     if (!x.adaptive_area || area > *x.adaptive_area) {
       x.adaptive_area = area;
       best = &v;

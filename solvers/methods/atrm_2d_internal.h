@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "lib/poly/polynomial2_internal.h"
 #include "lib/poly/polynomial.h"
+#include "lib/poly/polynomial2_internal.h"
 #include "solvers/flow/ecct.h"
 #include "solvers/level/critical_level.h"
 #include "solvers/methods/atrm.h"
@@ -42,10 +42,11 @@ int level_curve_sign_changes(const Polynomial& V, const VectorField& f, double k
 // {V < c} as the eCCT's region, left where V crosses c (V evaluated in the 2-state layout).
 EcctRegion box_level_region(const Polynomial& V, double c);
 
-// Adaptive level (sound mode): the largest {V_t < c*(t)} among the visited t, re-checked with
-// `check_level`, and its eCCT.
+// Adaptive level (sound mode): the largest {V_t < c*(t)} among the visited t (areas on the rays of
+// `search_level`), re-checked with `check_level`, and its eCCT.
 void adaptive_level(const FaultScenario& scenario, const AtrmOptions& options, const VectorField& f,
                     AtrmExpansion& x, const std::vector<AtrmVisit>& visits,
+                    const CriticalLevelOptions& search_level,
                     const CriticalLevelOptions& check_level);
 
 // Where V0̇ = ∇V0·f ≥ 0 on the level curve {V0 = k0} (the paper's start is not a Lyapunov

@@ -9,16 +9,21 @@
 
 namespace lyapkit {
 
-// Both: k0, start_level, sound_start, degrees, t_s, degree, reported, v0, level, ecct, cct,
-// error, ecct_message, sampled, certified, decision, certify, conservative, expansions, message,
-// coefficients. The built-in adds rf_ohm, area, each expansion's level, status, area, error and
-// adaptive run, start_vdot_positive_arcs (where V0 is not a Lyapunov function on {V0 = k0});
-// coefficients are [i, j, value]. A model file adds model, states, units, sep, check_c,
-// level_sampled, coverage, coverage_note, reference (conservative null without a [fault] stage);
-// coefficients are [alpha, value].
-std::string to_json(const AtrmResult& r, const FaultScenario& scenario, const std::string& model,
-                    double seconds);
-std::string report(const AtrmResult& r, const FaultScenario& scenario, const std::string& model,
-                   double seconds);
+struct AtrmReport {
+  const FaultScenario& scenario;
+  std::string model;  // "gfl" for the built-in
+  AtrmResult result;
+  double seconds = 0;
+
+  // Both: k0, start_level, sound_start, degrees, t_s, degree, reported, v0, level, ecct, cct,
+  // error, ecct_message, sampled, certified, decision, certify, conservative (null without a
+  // [fault] stage), expansions, message, coefficients. A swing form's run (System::swing_form:
+  // the built-in) adds rf_ohm, area, each expansion's level, status, area, error and adaptive
+  // run, start_vdot_positive_arcs (where V0 is not a Lyapunov function on {V0 = k0});
+  // coefficients are [i, j, value]. A model file adds model, states, units, sep, check_c,
+  // level_sampled, coverage, coverage_note, reference; coefficients are [alpha, value].
+  std::string to_json() const;
+  std::string report() const;
+};
 
 }  // namespace lyapkit

@@ -8,11 +8,13 @@
 // is certified and conservative by its own integration; bad options throw.
 #include "solvers/methods/atrm.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -253,37 +255,6 @@ TEST(Atrm, Kp5RegionIsCertifiedByTheProver) {
   EXPECT_TRUE(r.conservative);
 }
 
-TEST(Atrm, RefusesALevelAtOrAboveTheStartFunctionsCriticalLevel) {
-  const GflModel model = model_with_rf(1.0);
-  AtrmOptions o;
-  o.k0 = 50.0;
-  o.degrees = {4};
-  try {
-    atrm(gfl_scenario(model), o);
-    FAIL() << "k0 above the start's level accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("critical level"), std::string::npos) << e.what();
-  }
-}
-
-TEST(Atrm, RejectsBadOptions) {
-  const GflModel model = model_with_rf(1.0);
-  // No degrees: the built-in's default expansions.
-  EXPECT_EQ(AtrmOptions{}.degrees_for(gfl_scenario(model)), AtrmOptions::kBuiltinDegrees);
-  AtrmOptions o;
-  o.degrees = {8, 4};
-  EXPECT_THROW(atrm(gfl_scenario(model), o), Error);
-  o.degrees = {1};
-  EXPECT_THROW(atrm(gfl_scenario(model), o), Error);
-  o.degrees = {4};
-  o.v0 = {1.0, 0.0, -1.0};
-  o.k0 = 0.8;
-  EXPECT_THROW(atrm(gfl_scenario(model), o), Error);
-  o.v0 = {1.0, 0.0, 0.01};
-  o.k0.reset();
-  EXPECT_THROW(atrm(gfl_scenario(model), o), Error);
-}
-
 TEST(Atrm, RefusesNonFiniteInputsNamingTheField) {
   const GflModel model = model_with_rf(1.0);
   struct Case {
@@ -472,35 +443,62 @@ TEST(AtrmModelFile, SmibEcctIsBelowTheCctByOwnSimulation) {
   EXPECT_FALSE(settles(smib_field(2.0), late, pre));
 }
 
-TEST(AtrmModelFile, RejectsInvalidOptions) {
-  const ModelFile model = load("smib");
-  // No degrees: the model file's default expansions.
-  EXPECT_EQ(AtrmOptions{}.degrees_for(model.scenario()), AtrmOptions::kModelDegrees);
+// A scenario ATRM runs on: the built-in GFL converter (R_f = 1 ohm) or a model file's, with a
+// start form of its size (graded coefficients of x_i x_j) and one that is not positive definite.
+struct AtrmModel {
+  std::string name;  // "gfl": the built-in
+  std::vector<double> unit, indefinite;
+};
+
+class AtrmModels : public ::testing::TestWithParam<AtrmModel> {};
+
+TEST_P(AtrmModels, RejectsInvalidOptions) {
+  const AtrmModel& m = GetParam();
+  const bool gfl = m.name == "gfl";
+  const std::optional<ModelFile> file = gfl ? std::nullopt : std::optional(load(m.name));
+  const FaultScenario scenario = gfl ? gfl_scenario(model_with_rf(1.0)) : file->scenario();
+  // No degrees: the model's default expansions.
+  EXPECT_EQ(AtrmOptions{}.degrees_for(scenario),
+            gfl ? AtrmOptions::kBuiltinDegrees : AtrmOptions::kModelDegrees);
   const auto refused = [&](const std::function<void(AtrmOptions&)>& change,
                            const std::string& what) {
     AtrmOptions o = fast_options();
     change(o);
-    test::expect_error([&] { atrm(model.scenario(), o); }, what);
+    test::expect_error([&] { atrm(scenario, o); }, what);
   };
   refused([](AtrmOptions& o) { o.degrees = {6, 4}; }, "must not decrease");
+  refused([](AtrmOptions& o) { o.degrees = {1}; }, "degrees must be 2..30");
   refused([](AtrmOptions& o) { o.degrees = {31}; }, "degrees must be 2..30");
-  refused([](AtrmOptions& o) { o.v0 = {1, 0}; }, "v0 takes the 3 coefficients");
-  refused([](AtrmOptions& o) { o.v0 = {1, 0, 0.01}; }, "v0 needs k0");
   refused(
       [](AtrmOptions& o) {
-        o.v0 = {1, 3, 1};
+        o.v0 = {1, 0};
+      },
+      fmt::format("v0 takes the {} coefficients", m.unit.size()));
+  refused([&](AtrmOptions& o) { o.v0 = m.unit; }, "v0 needs k0");
+  refused(
+      [&](AtrmOptions& o) {
+        o.v0 = m.indefinite;
         o.k0 = 0.1;
       },
       "v0 must be a finite positive definite");
-  refused([](AtrmOptions& o) { o.start_q = {1, 0, -1}; }, "start_q must be");
+  refused([&](AtrmOptions& o) { o.start_q = m.indefinite; },
+          gfl ? "start_q is for a model file" : "start_q must be");
   refused([](AtrmOptions& o) { o.k0 = std::nan(""); }, "k0 must be a finite number");
   refused([](AtrmOptions& o) { o.k0 = -1; }, "k0 must be a finite number");
   refused([](AtrmOptions& o) { o.margin = 0; }, "margin must be in (0, 1)");
   refused([](AtrmOptions& o) { o.t_max = 0; }, "atrm: t_max");
   refused([](AtrmOptions& o) { o.growth = std::nan(""); }, "atrm: growth");
-  refused([](AtrmOptions& o) { o.search_level.directions = 0; }, "directions");
+  refused([](AtrmOptions& o) { o.search_level.directions = 0; }, "atrm: search_level: directions");
   refused([](AtrmOptions& o) { o.k0 = 1e6; }, "at or above the start function's critical level");
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Models, AtrmModels,
+    ::testing::Values(AtrmModel{"gfl", {1, 0, 0.01}, {1, 3, 1}},
+                      AtrmModel{"smib", {1, 0, 0.01}, {1, 3, 1}},
+                      AtrmModel{"vanderpol", {1, 0, 1}, {1, 3, 1}},
+                      AtrmModel{"gfl_pll_lpf", {1, 0, 0, 1, 0, 1}, {1, 0, 0, -1, 0, 1}}),
+    [](const auto& info) { return info.param.name; });
 
 }  // namespace
 }  // namespace lyapkit

@@ -303,10 +303,12 @@ TEST(EntryPointContract, Atrm) {
   rejects("atrm: growth", with([](auto& o, double v) { o.growth = v; }));
   rejects("atrm: t_max", with([](auto& o, double v) { o.t_max = v; }));
   rejects("atrm: t_tol", with([](auto& o, double v) { o.t_tol = v; }));
-  rejects("atrm: box_search_level: rays",
-          with([](auto& o, double v) { o.box_search_level.rays = int(v); }), kInts);
-  rejects("atrm: box_final_level: radial_resolution",
-          with([](auto& o, double v) { o.box_final_level.radial_resolution = v; }));
+  rejects("atrm: search_level: rays", with([](auto& o, double v) { o.search_level.rays = int(v); }),
+          kInts);
+  rejects("atrm: final_level: radial_resolution", with([](auto& o, double v) {
+            o.final_level = CriticalLevelOptions{};
+            o.final_level->radial_resolution = v;
+          }));
   rejects("atrm: ecct: t_max", with([](auto& o, double v) { o.ecct.t_max = v; }));
 }
 
@@ -332,10 +334,12 @@ TEST(EntryPointContract, AtrmModelFile) {
   rejects("atrm: growth", with([](auto& o, double v) { o.growth = v; }));
   rejects("atrm: t_max", with([](auto& o, double v) { o.t_max = v; }));
   rejects("atrm: t_tol", with([](auto& o, double v) { o.t_tol = v; }));
-  rejects("atrm: search_level: critical_level: directions",
+  rejects("atrm: search_level: directions",
           with([](auto& o, double v) { o.search_level.directions = int(v); }), kInts);
-  rejects("atrm: final_level: critical_level: radial_resolution",
-          with([](auto& o, double v) { o.final_level.radial_resolution = v; }));
+  rejects("atrm: final_level: radial_resolution", with([](auto& o, double v) {
+            o.final_level = CriticalLevelOptions::metric_rays();
+            o.final_level->radial_resolution = v;
+          }));
   rejects("atrm: ecct: t_max", with([](auto& o, double v) { o.ecct.t_max = v; }));
 }
 
