@@ -6,6 +6,7 @@
 
 #include "lib/error.h"
 #include "lib/system.h"
+#include "symbolic/osborne_internal.h"
 #include "symbolic/rational_internal.h"
 #include "symbolic/taylor_system_internal.h"
 
@@ -14,42 +15,11 @@ namespace {
 
 using Rational = cln::cl_RA;
 
-constexpr int kBalanceSweeps = 20;
-// Osborne updates closer to 1 than this are skipped: the balancing is for conditioning only, and
-// for n = 2 one sweep is exact (σ_2 = sqrt(|a21|/|a12|)).
-constexpr double kBalanceChange = 0.01;
-
 int checked_degree(int degree, const char* where) {
   if (degree < kMinAtrmDegree || degree > kMaxAtrmDegree)
     throw Error(fmt::format("{}: degree must be {}..{}, got {}", where, kMinAtrmDegree,
                             kMaxAtrmDegree, degree));
   return degree;
-}
-
-// σ of x_j = σ_j u_j balancing u̇ = S⁻¹AS u (Osborne: the off-diagonal norms of row and column
-// j equal), σ_1 = 1.
-std::vector<double> balance(const Eigen::MatrixXd& a) {
-  const int n = static_cast<int>(a.rows());
-  std::vector<double> s(n, 1.0);
-  for (int sweep = 0; sweep < kBalanceSweeps; ++sweep) {
-    bool changed = false;
-    for (int i = 1; i < n; ++i) {
-      double col = 0.0, row = 0.0;  // (S⁻¹AS)_ij = a_ij σ_j/σ_i
-      for (int j = 0; j < n; ++j) {
-        if (j == i) continue;
-        const double c = a(j, i) * s[i] / s[j], r = a(i, j) * s[j] / s[i];
-        col += c * c;
-        row += r * r;
-      }
-      if (!(col > 0.0 && row > 0.0)) continue;
-      const double factor = std::sqrt(std::sqrt(row) / std::sqrt(col));
-      if (std::abs(factor - 1.0) < kBalanceChange) continue;
-      s[i] *= factor;
-      changed = true;
-    }
-    if (!changed) break;
-  }
-  return s;
 }
 
 }  // namespace
@@ -142,15 +112,17 @@ AtrmSolution::AtrmSolution(const AtrmMatrix& matrix, const Eigen::MatrixXd& A,
         fmt::format("atrm: the linearisation A is not Hurwitz (eigenvalues {}); the origin must be "
                     "asymptotically stable",
                     eigenvalues_text(A)));
-  const std::vector<double> sigma = balance(A);
+  // σ_j = s_1/s_j: u̇ = Σ⁻¹AΣ u is the balanced S A S⁻¹.
+  const std::vector<double> s =
+      internal::osborne_scales(static_cast<int>(A.rows()), [&](int i, int j) { return A(i, j); });
   const MonomialOrder& order = layout_.order();
   Eigen::VectorXd scale(size);
   for (int m = 2; m <= layout_.degree(); ++m)
     for (int k = 0; k < order.size(m); ++k) {
       const MultiIndex& alpha = order.monomial(m, k);
-      double s = 1.0;
-      for (size_t j = 0; j < alpha.size(); ++j) s *= std::pow(sigma[j], alpha[j]);
-      scale[layout_.index(m, k)] = s;
+      double q = 1.0;
+      for (size_t j = 0; j < alpha.size(); ++j) q *= std::pow(s[0] / s[j], alpha[j]);
+      scale[layout_.index(m, k)] = q;
     }
   closed_ = BlockExponential(matrix.B, layout_.blocks(), scale, p0);
 }

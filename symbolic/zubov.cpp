@@ -10,6 +10,7 @@
 
 #include "lib/error.h"
 #include "lib/system.h"
+#include "symbolic/osborne_internal.h"
 #include "symbolic/rational_internal.h"
 #include "symbolic/scalar_internal.h"
 #include "symbolic/taylor_system_internal.h"
@@ -23,7 +24,6 @@ template <class S>
 using Form = std::vector<S>;  // a homogeneous part, coefficients in graded order
 
 constexpr double kIllConditionedRcond = 1e-12;
-constexpr int kBalanceSweeps = 20;
 
 // The recursion's inputs in one arithmetic: F_k (k = 1..M − 1), φ_k (k = 0..M), A.
 template <class S>
@@ -167,26 +167,6 @@ Form<Rational> solve_exact(const std::vector<Entry<Rational>>& entries, Form<Rat
     x[c] = s / row.at(c);
   }
   return x;
-}
-
-// Scales s_j of the states (x_j = s_j y_j) that balance A (Osborne's iteration on
-// S A S⁻¹): the monomial basis is badly scaled when the states are. For n = 2 this is
-// s1/s2 = sqrt(|a21/a12|), the scaling of symbolic/zubov.cpp.
-std::vector<double> balance_scales(const std::vector<std::vector<double>>& a) {
-  const int n = static_cast<int>(a.size());
-  std::vector<double> s(n, 1.0);
-  for (int sweep = 0; sweep < kBalanceSweeps; ++sweep)
-    for (int i = 0; i < n; ++i) {
-      double col = 0.0, row = 0.0;  // off-diagonal norms of column and row i of S A S⁻¹
-      for (int j = 0; j < n; ++j) {
-        if (j == i) continue;
-        col += std::pow(a[j][i] * s[j] / s[i], 2);
-        row += std::pow(a[i][j] * s[i] / s[j], 2);
-      }
-      if (col > 0.0 && row > 0.0) s[i] *= std::pow(col / row, 0.25);
-    }
-  for (int i = 0; i < n; ++i) s[i] /= s[n - 1];
-  return s;
 }
 
 // LU of the balanced D⁻¹ L_m D, D = diag(Π s_j^α_j); records the smallest reciprocal
@@ -344,7 +324,8 @@ ZubovResult zubov(const TaylorSystem& system, const ZubovOptions& given) {
                                  form_name(options.form), degree, n);
   } else {
     const auto p = make_problem<double>(system, order, options);
-    const std::vector<double> scales = balance_scales(p.a);
+    const std::vector<double> scales =
+        internal::osborne_scales(n, [&](int i, int j) { return p.a[i][j]; });
     double min_rcond = 1.0;
     const auto v = recursion(p, degree, options.form, [&](const auto& l, Form<double> r, int m) {
       return solve_double(l, r, order, m, scales, min_rcond);
