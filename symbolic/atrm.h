@@ -72,7 +72,6 @@ class AtrmSolution {
   const AtrmLayout& layout() const { return layout_; }
   Eigen::VectorXd coefficients(double t) const { return closed_.at(t); }  // p(t)
   Polynomial polynomial(double t) const { return layout_.unpack(closed_.at(t)); }
-  int terms() const { return closed_.terms(); }
   int resonances() const { return closed_.resonances(); }  // t^n terms with n ≥ 1
 
  private:

@@ -24,7 +24,6 @@ class BlockExponential {
                    const Eigen::VectorXd& scale, const Eigen::VectorXd& p0);
 
   Eigen::VectorXd at(double t) const;  // p(t)
-  int terms() const { return static_cast<int>(terms_.size()); }
   int resonances() const { return resonances_; }  // t^n terms with n ≥ 1
   // Smallest relative gap |μ − ν|/max(1, |μ|) between distinct exponents (near-resonance).
   double min_gap() const { return min_gap_; }

@@ -53,7 +53,8 @@ struct AtrmRun {
   TaylorSystem system;
   Eigen::MatrixXd A;
   AtrmResult result;
-  int start_changes = 0;  // paper mode: sign changes of V̇ on {V_t = k0} at the very start
+  std::optional<CctResult> real;  // the built-in's real CCT by simulation (options.estimate_cct)
+  int start_changes = 0;          // paper mode: sign changes of V̇ on {V_t = k0} at the very start
 
   // The built-in's start that is not strictly Lyapunov near the origin: t_s where
   // {V_t = k0} touches {V̇_t = 0} anew.
@@ -249,7 +250,7 @@ void finish_expansion(const AtrmRun& run, AtrmExpansion& x, double t_used,
   if (run.box) x.area = sublevel_area(x.V, k0, check_level);
   if (options.estimate_cct && run.scenario.has_fault()) {
     x.ecct = estimated_cct(run.scenario, region_of(run, x.V, k0, check_level), options.ecct);
-    const auto& cct = run.result.cct;
+    const std::optional<double> cct = run.real ? run.real->cct : std::nullopt;
     if (x.ecct && cct) x.error = (*cct - *x.ecct) / *cct;
   }
 }
@@ -265,7 +266,6 @@ AtrmExpansion expand(AtrmRun& run, size_t e, const Polynomial& V_start) {
   const AtrmLayout layout(static_cast<int>(run.A.rows()), x.degree);
   const Eigen::VectorXd p0 = layout.pack(V_start);  // eq. (17): padded with zeros
   const AtrmSolution sol(B, run.A, p0);
-  x.closed_form_terms = sol.terms();
   x.closed_form_residual =
       (sol.coefficients(0.0) - p0).cwiseAbs().maxCoeff() / p0.cwiseAbs().maxCoeff();
   // V(·, t): at t = 0 the start itself (the closed form's value there carries its
@@ -352,7 +352,6 @@ void require_finite(double value, const std::string& what) {
 void require_finite(const AtrmResult& r) {
   require_finite(r.k0, "k0");
   if (r.start_level) require_finite(*r.start_level, "the start function's critical level");
-  if (r.cct) require_finite(*r.cct, "the real CCT");
   for (const auto& x : r.expansions) {
     const std::string n = fmt::format("expansion N = {}: ", x.degree);
     for (const auto& t : x.V.terms())
@@ -375,7 +374,7 @@ void require_finite(const AtrmResult& r) {
 // level crossing; a model file's: with a [fault] stage and a sampled expansion, from the certified
 // region when certified), and a model file's share of the simulated reference domain its region
 // covers.
-void assess(const AtrmRun& run, const std::optional<CctResult>& real, AtrmResult& result) {
+void assess(const AtrmRun& run, AtrmResult& result) {
   const FaultScenario& scenario = run.scenario;
   const AtrmOptions& options = run.options;
   const AtrmExpansion& shown = result.reported();
@@ -388,8 +387,9 @@ void assess(const AtrmRun& run, const std::optional<CctResult>& real, AtrmResult
     result.certificate = certify(scenario, shown.V, result.k0, o);
     result.certified = result.certificate->certified;
   }
-  if (real)
-    result.ecct = compare_with_real_cct(shown.ecct, *real, below_level(result.k0), options.ecct);
+  if (run.real)
+    result.ecct =
+        compare_with_real_cct(shown.ecct, *run.real, below_level(result.k0), options.ecct);
   else if (!run.box && options.estimate_cct && result.sampled && scenario.has_fault())
     result.ecct =
         ecct(scenario,
@@ -432,10 +432,9 @@ AtrmResult run_atrm(const FaultScenario& scenario, bool box, VectorField f, Tayl
     internal::require_start_in_box(run.result.V0, run.result.k0, run.search_level);
   else
     require_start_in_radius(run.result.k0, run.search_level);
-  std::optional<CctResult> real;
   if (box && options.estimate_cct) {
-    real = real_cct(scenario, options.ecct.cct);
-    run.result.cct = real->cct;
+    run.real = real_cct(scenario, options.ecct.cct);
+    if (run.real->cct) require_finite(*run.real->cct, "the real CCT");
   }
   Polynomial V_start = run.result.V0;
   for (size_t e = 0; e < degrees.size(); ++e) {
@@ -447,7 +446,7 @@ AtrmResult run_atrm(const FaultScenario& scenario, bool box, VectorField f, Tayl
   result.sampled = result.best.has_value();
   result.message = run_message(run);
   require_finite(result);
-  assess(run, real, result);
+  assess(run, result);
   return std::move(run.result);
 }
 

@@ -120,7 +120,6 @@ struct AtrmExpansion {
   std::optional<double> adaptive_area, adaptive_ecct;
   bool adaptive_sampled = false;  // {V_t < c*(t)} passed the (sampled) level check
   int level_evaluations = 0;      // critical_level calls of the t_s search
-  int closed_form_terms = 0;
   double seconds = 0;
 };
 
@@ -130,7 +129,6 @@ struct AtrmResult {
   std::optional<double> start_level;  // critical level of V0 whose sampled ray check passed
   bool sound_start = false;  // V0's sampled level check passed and k0 is below it (the default)
   std::vector<AtrmExpansion> expansions;
-  std::optional<double> cct;  // the built-in: real CCT by simulation
   // The result: the sampled expansion with the largest eCCT (the largest area without eCCTs; on
   // a tie the lower degree). Empty when no expansion passes the sampled check. An expansion that
   // did not grow holds the previous one's V and is not counted twice.
