@@ -45,7 +45,7 @@ BENCHMARK(BM_ZubovDouble)->Apply(degrees);
 // default); CPU is the process's, both threads.
 void BM_CriticalLevel(benchmark::State& state) {
   const auto V = build(16, lyapkit::Arithmetic::kDouble).V;
-  const auto f = lyapkit::post_fault_field(model());
+  const auto f = lyapkit::post_fault_field(gfl_scenario(model()));
   lyapkit::CriticalLevelOptions options;
   options.threads = static_cast<int>(state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(lyapkit::critical_level(V, f, options));
@@ -61,7 +61,7 @@ BENCHMARK(BM_CriticalLevel)
 // What `lyapkit zubov --degree 16` (exact) or `--double` computes: construction, level, eCCT
 // and real CCT.
 void pipeline(benchmark::State& state, lyapkit::Arithmetic arithmetic) {
-  const auto f = lyapkit::post_fault_field(model());
+  const auto f = lyapkit::post_fault_field(gfl_scenario(model()));
   for (auto _ : state) {
     const auto V = build(16, arithmetic).V;
     const auto level = lyapkit::critical_level(V, f);

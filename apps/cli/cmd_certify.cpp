@@ -97,8 +97,7 @@ void run(const CertifyCommand& cmd) {
   o.ecct = ecct_options(cmd.t_max, "certify");
   ZubovLyapunovOptions zo;
   zo.degree = cmd.degree;
-  const std::array<double, 3> phi = gfl_phi(cmd.phi, "certify");
-  zo.phi = {phi.begin(), phi.end()};
+  zo.phi = gfl_phi(cmd.phi, "certify");
   AtrmOptions ao;
   if (!cmd.v0.empty()) ao.v0 = cmd.v0;
   ao.k0 = cmd.k0;

@@ -77,11 +77,9 @@ void refuse_other_method_options(const CodegenCommand& cmd) {
 EvaluatorSpec zubov_spec(const GflModel& model, const CodegenCommand& cmd) {
   ZubovLyapunovOptions bo;
   bo.degree = cmd.degree;
-  const std::array<double, 3> phi = gfl_phi(cmd.phi, "codegen");
-  bo.phi = {phi.begin(), phi.end()};
+  bo.phi = gfl_phi(cmd.phi, "codegen");
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
-  bo.level = CriticalLevelOptions{};
-  bo.level->rays = cmd.rays;
+  bo.level = CriticalLevelOptions::box_rays(cmd.rays);
   return zubov_evaluator_spec(model, build_zubov_lyapunov(gfl_scenario(model), bo, "codegen"), bo);
 }
 

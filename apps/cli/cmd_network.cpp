@@ -76,8 +76,7 @@ MultiMachineOptions run_options(const NetworkCommand& cmd) {
 // The Zubov options of the lyapunov trigger; throws Error unless --phi has three numbers.
 ZubovLyapunovOptions trigger_zubov(const NetworkCommand& cmd) {
   ZubovLyapunovOptions zubov = cmd.zubov;
-  const std::array<double, 3> phi = gfl_phi(cmd.phi, "network");
-  zubov.phi = {phi.begin(), phi.end()};
+  zubov.phi = gfl_phi(cmd.phi, "network");
   return zubov;
 }
 

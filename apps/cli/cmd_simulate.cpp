@@ -67,10 +67,8 @@ SimulationOptions simulation_options(const SimulateCommand& cmd) {
 
 ZubovLyapunovOptions trigger_options(const SimulateCommand& cmd) {
   ZubovLyapunovOptions zb = cmd.trigger;
-  const std::array<double, 3> phi = gfl_phi(cmd.phi, "simulate");
-  zb.phi = {phi.begin(), phi.end()};
-  zb.level = CriticalLevelOptions{};
-  zb.level->rays = cmd.rays;
+  zb.phi = gfl_phi(cmd.phi, "simulate");
+  zb.level = CriticalLevelOptions::box_rays(cmd.rays);
   return zb;
 }
 

@@ -69,8 +69,7 @@ ZubovLyapunovOptions lyapunov_options(const ZubovCommand& cmd, const std::array<
   bo.phi_higher = parse_phi_terms(cmd.phi_terms);
   bo.arithmetic = cmd.use_double ? Arithmetic::kDouble : Arithmetic::kExact;
   bo.form = cmd.form == "w" ? ZubovForm::kW : ZubovForm::kV;
-  bo.level = CriticalLevelOptions{};
-  bo.level->rays = cmd.rays;
+  bo.level = CriticalLevelOptions::box_rays(cmd.rays);
   return bo;
 }
 
@@ -163,8 +162,8 @@ std::optional<PhiTuningResult> tuned_phi(const GflModel& model, const ZubovComma
   PhiTuningOptions to;
   to.degree = degree;
   PhiTuningResult tuned =
-      tune_phi(taylor_gfl(post, model.sep_delta(), {to.degree - 1}), post_fault_field(model), phi,
-               to, [&](const PhiTuningResult& best) {
+      tune_phi(taylor_gfl(post, model.sep_delta(), {to.degree - 1}),
+               post_fault_field(gfl_scenario(model)), phi, to, [&](const PhiTuningResult& best) {
                  if (best.evaluations % 10 == 0)
                    progress(cmd, total,
                             fmt::format("tune-phi: trial {}, best phi = (1, {:.4g}, {:.4g}), "
@@ -179,7 +178,8 @@ void run(const ZubovCommand& cmd) {
   if (!is_builtin_gfl(cmd.model)) return run_model(cmd);
   Stopwatch total;
   Params params = load_params(cmd.common, cmd.rf_ohm, "zubov");
-  std::array<double, 3> phi = gfl_phi(cmd.phi, "zubov");
+  const std::vector<double> given_phi = gfl_phi(cmd.phi, "zubov");
+  std::array<double, 3> phi = {given_phi[0], given_phi[1], given_phi[2]};
   check_form(cmd);
   const GflModel model(params);
   const std::vector<int> degrees = degree_list(cmd);
@@ -237,7 +237,7 @@ void register_zubov(CLI::App& app) {
     run(*cmd);
     if (svg->empty()) return;  // --svg is the built-in's, whose --phi run() checked
     write_zubov_figure(*svg, cmd->common, cmd->rf_ohm,
-                       lyapunov_options(*cmd, gfl_phi(cmd->phi, "zubov"), cmd->degree),
+                       lyapunov_options(*cmd, {cmd->phi[0], cmd->phi[1], cmd->phi[2]}, cmd->degree),
                        !cmd->uncertified);
   });
 }

@@ -31,9 +31,9 @@ void refuse_gfl_only_options(const char* command, const std::vector<std::string>
           command, name, model));
 }
 
-std::array<double, 3> gfl_phi(const std::vector<double>& phi, const char* command) {
+std::vector<double> gfl_phi(const std::vector<double>& phi, const char* command) {
   if (phi.size() != 3) throw Error(fmt::format("{}: --phi takes three numbers q0,q1,q2", command));
-  return {phi[0], phi[1], phi[2]};
+  return phi;
 }
 
 bool on_off(const std::string& text, const char* command, const char* option) {

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,7 +22,7 @@ void refuse_gfl_only_options(const char* command, const std::vector<std::string>
 
 // --phi of the built-in GFL: q0,q1,q2; throws Error "COMMAND: --phi takes three numbers
 // q0,q1,q2" otherwise.
-std::array<double, 3> gfl_phi(const std::vector<double>& phi, const char* command);
+std::vector<double> gfl_phi(const std::vector<double>& phi, const char* command);
 
 // "on" or "off" of OPTION; throws Error "COMMAND: OPTION must be on or off, got 'TEXT'".
 bool on_off(const std::string& text, const char* command, const char* option);

@@ -56,9 +56,8 @@ ZubovLyapunovOptions zubov_options(int degree, const std::vector<double>& phi,
   o.form = zubov_form(form, where, "form");
   o.arithmetic = zubov_arithmetic(arithmetic, where, "arithmetic");
   o.degree = degree;
-  o.phi = {phi[0], phi[1], phi[2]};
-  o.level = CriticalLevelOptions{};
-  o.level->rays = rays;
+  o.phi = phi;
+  o.level = CriticalLevelOptions::box_rays(rays);
   return o;
 }
 

@@ -87,7 +87,7 @@ AblmResult ablm(const GflModel& model, AblmApproximation approximation,
   const ScalarField value = [&V](const Vec2& x) { return V.value(x); };
   EcctResult e = ecct(gfl_scenario(model), EcctRegion::level_crossing(value, c), options);
   std::vector<LyapunovViolation> violations =
-      lyapunov_violations(value, c, post_fault_field(model));
+      lyapunov_violations(value, c, post_fault_field(gfl_scenario(model)));
   std::optional<LyapunovViolation> worst = worst_violation(violations);
   return {V,
           approximation,

@@ -3,14 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <utility>
 #include <vector>
 
 #include "lib/error.h"
-#include "lib/parallel_internal.h"
 #include "lib/units.h"
 #include "solvers/level/critical_level_internal.h"
 
@@ -25,9 +23,15 @@ struct Candidate {
   Eigen::Vector2d x = Eigen::Vector2d::Zero();
 };
 
-class RaySearch {
+// The search rays of box_critical_level (internal::find_level's Search): ray k at angle
+// 2πk/rays, refined over the angle (golden section) and then by NLopt.
+class BoxRays {
  public:
-  RaySearch(const Polynomial2& V, const VectorField& f, const CriticalLevelOptions& options)
+  using Candidate = lyapkit::Candidate;
+  using Violation = double;  // the angle of a check ray with V̇ ≥ 0 inside
+  static constexpr bool kRunningCap = false;
+
+  BoxRays(const Polynomial2& V, const VectorField& f, const CriticalLevelOptions& options)
       : V_(V), f_(f), o_(options), radii_(internal::radial_grid(options, 1.0)) {}
 
   // The ray at angle theta: its direction's cos and sin, and V along it (r in the units of
@@ -64,6 +68,10 @@ class RaySearch {
     for (int i = 0; i < n; ++i) d[i] = g1[i] * f[i] + g2[i] * f[n + i];
   }
 
+  int count() const { return o_.rays; }
+  int threads() const { return o_.threads; }
+  Candidate search_ray(int k, double cap) const { return first_root(2.0 * kPi * k / o_.rays, cap); }
+
   // The largest level whose first crossing on the ray comes before the first root of V̇ (or
   // the first V ≤ 0): max of V on [r_min, r_end], r_end = that root (bisected). Empty
   // (value ∞) when V̇ < 0 and V > 0 on the whole ray. Once V exceeds `cap` the ray cannot
@@ -81,6 +89,28 @@ class RaySearch {
       c.x = point(along, march.r);
     }
     return c;
+  }
+
+  // A start is a local minimum over the ray index.
+  bool is_start(const std::vector<Candidate>& rays, int k) const {
+    const int n = o_.rays;
+    const double here = rays[static_cast<size_t>(k)].value;
+    return here <= rays[static_cast<size_t>((k + 1) % n)].value &&
+           here <= rays[static_cast<size_t>((k + n - 1) % n)].value;
+  }
+  Candidate refine_start(const Candidate& ray) const {
+    return refine(ray.theta, 2.0 * kPi / o_.rays, ray);
+  }
+  void polish(const std::vector<Candidate>&, const std::vector<int>&, Candidate&) const {}
+  Candidate refine_violation(double theta) const {
+    return refine(theta, 2.0 * kPi / o_.verify_rays, first_root(theta));
+  }
+
+  // c refined over the angles within half_width of theta, then by NLopt.
+  Candidate refine(double theta, double half_width, Candidate c) const {
+    c = refine_angle(theta - half_width, theta + half_width, c);
+    const Candidate n = refine_nlopt(c);
+    return n.value < c.value ? n : c;
   }
 
   // Golden-section minimisation of θ ↦ (candidate level on θ) on [a, b].
@@ -128,12 +158,10 @@ class RaySearch {
   // radius, with V > 0 and V̇ < 0 before it (V̇ at the samples, V on the whole segment up to the
   // last sample below c). Between neighbouring rays whose crossings differ by more than
   // kThinJump, kThinRays more rays. Returns an empty string when it passes; on a V̇ ≥ 0 point
-  // inside, *violation is set to its ray's angle (a missed, lower candidate). The rays are
-  // shared out among the threads; the problem reported is that of the first failing ray, as
-  // in a pass in order. *thin_rays is set to the number of rays added.
-  std::string verify(double c, std::optional<double>* violation, int* thin_rays) const {
+  // inside, *violation is set to its ray's angle (a missed, lower candidate).
+  std::string verify(double c, std::optional<double>* violation) {
     *violation = std::nullopt;
-    *thin_rays = 0;
+    thin_rays_ = 0;
     const int n = o_.verify_rays;
     std::vector<double> angles(static_cast<size_t>(n)), reached;
     for (int k = 0; k < n; ++k) angles[static_cast<size_t>(k)] = 2.0 * kPi * (k + 0.5) / n;
@@ -148,35 +176,23 @@ class RaySearch {
         thin.push_back(angles[static_cast<size_t>(k)] +
                        2.0 * kPi / n * i / (internal::kThinRays + 1));
     }
-    *thin_rays = static_cast<int>(thin.size());
+    thin_rays_ = static_cast<int>(thin.size());
     if (thin.empty()) return {};
     return verify_rays(thin, c, violation, &reached);
   }
 
-  // verify() on the rays at `angles`, in order: the first failing ray's problem (empty: all
-  // passed) and *reached[k] the radius of the first sample with V ≥ c on ray k.
+  // verify() on the rays at `angles`: the first failing ray's problem (empty: all passed) and
+  // *reached[k] the radius of the first sample with V ≥ c on ray k.
   std::string verify_rays(const std::vector<double>& angles, double c,
                           std::optional<double>* violation, std::vector<double>* reached) const {
-    const int n = static_cast<int>(angles.size());
-    std::vector<std::string> problems(static_cast<size_t>(n));
-    std::vector<char> vdot_violations(static_cast<size_t>(n), 0);
-    reached->assign(static_cast<size_t>(n), 1.0);
-    std::atomic<int> first_failure{n};
-    internal::parallel_for(n, o_.threads, [&](int k) {
-      if (k > first_failure) return;  // a ray before k already failed
-      bool vdot_violation = false;
-      const size_t i = static_cast<size_t>(k);
-      problems[i] = verify_ray(angles[i], c, &vdot_violation, &(*reached)[i]);
-      vdot_violations[i] = vdot_violation;
-      if (problems[i].empty()) return;
-      int seen = first_failure;
-      while (k < seen && !first_failure.compare_exchange_weak(seen, k)) {
-      }
-    });
-    const int k = first_failure;
-    if (k == n) return {};
-    if (vdot_violations[static_cast<size_t>(k)]) *violation = angles[static_cast<size_t>(k)];
-    return problems[static_cast<size_t>(k)];
+    reached->assign(angles.size(), 1.0);
+    const internal::RayFailure failure = internal::first_failing_ray(
+        static_cast<int>(angles.size()), o_.threads, [&](int k, bool* vdot_violation) {
+          const size_t i = static_cast<size_t>(k);
+          return verify_ray(angles[i], c, vdot_violation, &(*reached)[i]);
+        });
+    if (failure.vdot_violation) *violation = angles[static_cast<size_t>(failure.ray)];
+    return failure.problem;
   }
 
   // The check of verify() on the ray at angle theta; *vdot_violation is set when it fails with
@@ -187,24 +203,24 @@ class RaySearch {
         radii_, internal::kRayBlock, c,
         [&](size_t k, int n, double* v, double* d) { samples(along, k, n, v, d); },
         [&] { return first_root(theta).value; });
-    const auto x = [&] { return point(along, radii_[check.k]); };
-    switch (check.outcome) {
-      case internal::RayOutcome::kPassed: {
-        *reached = radii_[check.k];
-        const std::string problem =
-            internal::segment_below(along.V.coefficients(), radii_, check.k, c);
-        return problem.empty() ? problem : fmt::format("{} along θ = {:.6f} rad", problem, theta);
-      }
-      case internal::RayOutcome::kNotPositive:
-        return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g}, {:.6g})", x()[0], x()[1]);
-      case internal::RayOutcome::kVdotViolation:
-        *vdot_violation = true;
-        return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}, {:.6g}), V = {:.6g}", x()[0], x()[1],
-                           check.v);
-      default:
-        return fmt::format("{{V < c}} is not bounded in the search box along θ = {:.4f} rad",
-                           theta);
-    }
+    if (check.outcome == internal::RayOutcome::kPassed) *reached = radii_[check.k];
+    return internal::ray_problem(
+        check, along.V.coefficients(), radii_, c, [&](double r) { return point(along, r); },
+        [&] { return fmt::format("θ = {:.6f} rad", theta); }, "box", vdot_violation);
+  }
+
+  std::string no_level() const {
+    return fmt::format(
+        "V̇ < 0 on all {} rays up to the search box (|δ−δs| ≤ {:g}, |ω| ≤ {:g}): no finite "
+        "critical level there",
+        o_.rays, o_.delta_max, o_.omega_max);
+  }
+  std::string searched() const { return fmt::format("{} rays", o_.rays); }
+  std::string passed() const {
+    return fmt::format(
+        "sublevel set bounded with V > 0, V̇ < 0 on the check rays ({} more where the region is "
+        "thin)",
+        thin_rays_);
   }
 
  private:
@@ -212,6 +228,7 @@ class RaySearch {
   const VectorField& f_;
   const CriticalLevelOptions& o_;
   std::vector<double> radii_;
+  int thin_rays_ = 0;  // rays the last verify() added
 };
 
 // The first r where along(r) (V on one ray, r in the units of CriticalLevelOptions) reaches c,
@@ -260,78 +277,9 @@ namespace internal {
 
 CriticalLevelResult box_critical_level(const Polynomial2& V, const VectorField& f,
                                        const CriticalLevelOptions& options) {
-  const RaySearch search(V, f, options);
-  // A coarse pass (every 8th ray) gives a cap, its minimum; the remaining rays stop marching
-  // above it. Every ray's result depends on its angle and that cap only, not on the threads.
-  std::vector<Candidate> rays(static_cast<size_t>(options.rays));
-  const int coarse = (options.rays + 7) / 8, fine = options.rays - coarse;
-  const auto angle = [&](int k) { return 2.0 * kPi * k / options.rays; };
-  internal::parallel_for(coarse, options.threads, [&](int i) {
-    rays[static_cast<size_t>(8 * i)] = search.first_root(angle(8 * i));
-  });
-  double cap = kInf;
-  for (int i = 0; i < coarse; ++i) cap = std::min(cap, rays[static_cast<size_t>(8 * i)].value);
-  internal::parallel_for(fine, options.threads, [&](int i) {
-    const int k = i / 7 * 8 + i % 7 + 1;  // the i-th ray not in the coarse pass
-    rays[static_cast<size_t>(k)] = search.first_root(angle(k), cap);
-  });
-
-  CriticalLevelResult result;
-  result.x_star = Eigen::Vector2d::Zero();
-  std::vector<int> order(rays.size());
-  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return rays[a].value < rays[b].value; });
-  if (!std::isfinite(rays[static_cast<size_t>(order[0])].value)) {
-    result.status = CriticalLevelStatus::kNoCriticalPoint;
-    result.message = fmt::format(
-        "V̇ < 0 on all {} rays up to the search box (|δ−δs| ≤ {:g}, |ω| ≤ {:g}): no finite "
-        "critical level there",
-        options.rays, options.delta_max, options.omega_max);
-    return result;
-  }
-
-  const double ray_best = rays[static_cast<size_t>(order[0])].value;
-  Candidate best = rays[static_cast<size_t>(order[0])];
-  const double dtheta = 2.0 * kPi / options.rays;
-  std::vector<int> starts;  // local minima over the ray index, best first
-  for (int k : order) {
-    if (static_cast<int>(starts.size()) >= options.refine_starts) break;
-    if (!std::isfinite(rays[static_cast<size_t>(k)].value)) break;
-    const int n = options.rays;
-    const double here = rays[static_cast<size_t>(k)].value;
-    if (here <= rays[static_cast<size_t>((k + 1) % n)].value &&
-        here <= rays[static_cast<size_t>((k + n - 1) % n)].value)
-      starts.push_back(k);
-  }
-  auto refine = [&](double theta, double half_width, Candidate c) {
-    c = search.refine_angle(theta - half_width, theta + half_width, c);
-    const Candidate n = search.refine_nlopt(c);
-    return n.value < c.value ? n : c;
-  };
-  std::vector<Candidate> refined(starts.size());
-  internal::parallel_for(static_cast<int>(starts.size()), options.threads, [&](int i) {
-    const Candidate& ray = rays[static_cast<size_t>(starts[static_cast<size_t>(i)])];
-    refined[static_cast<size_t>(i)] = refine(ray.theta, dtheta, ray);
-  });
-  for (const Candidate& c : refined)
-    if (c.value < best.value) best = c;
-  if (best.value < ray_best) result.nlopt_improvements = 1;
-
-  const double dverify = 2.0 * kPi / options.verify_rays;
-  int thin_rays = 0;
-  const auto checked = internal::check_level<double>(
-      best,
-      [&](double c, std::optional<double>* violation) {
-        return search.verify(c, violation, &thin_rays);
-      },
-      [&](double theta) { return refine(theta, dverify, search.first_root(theta)); });
-  internal::set_verdict(
-      result, checked, ray_best, fmt::format("{} rays", options.rays),
-      fmt::format("sublevel set bounded with V > 0, V̇ < 0 on the check rays ({} more where the "
-                  "region is thin)",
-                  thin_rays),
-      "c ≤ 0");
+  BoxRays search(V, f, options);
+  CriticalLevelResult result = find_level(search, options);
+  if (!result.c) result.x_star = Eigen::Vector2d::Zero();
   return result;
 }
 

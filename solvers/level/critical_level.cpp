@@ -3,13 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <nlopt.hpp>
 
 #include "lib/enum_names.h"
 #include "lib/error.h"
-#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable_internal.h"
+#include "lib/sincos_batch.h"
 #include "solvers/level/critical_level_internal.h"
 
 namespace lyapkit {
@@ -29,18 +30,25 @@ void require_box(const CriticalLevelOptions& options, const char* where) {
     throw Error(fmt::format("{}: geometry must be box rays (a ray angle θ of the box)", where));
 }
 
-// A GFL stage in δ − sep, with its batch form.
-VectorField swing_field(const StageModel& stage, double sep) {
-  auto point = [stage, sep](const Eigen::VectorXd& x) {
-    return Eigen::VectorXd(stage.rhs(Eigen::Vector2d(x[0] + sep, x[1])));
+// A swing-form stage in x1 − sep, with its batch form (sin and cos by sincos_batch: within 2
+// ulp of the point form).
+VectorField swing_field(const SwingForm& swing, double sep) {
+  auto point = [swing, sep](const Eigen::VectorXd& x) {
+    const std::array<double, 2> f = swing.rhs(x[0] + sep, x[1]);
+    return Eigen::VectorXd(Eigen::Vector2d(f[0], f[1]));
   };
-  auto batch = [stage, sep](int n, const double* x, double* dx) {
+  auto batch = [swing, sep](int n, const double* x, double* dx) {
     constexpr int kChunk = 64;
-    double delta[kChunk];
+    double a[kChunk], s[kChunk], c[kChunk];
     for (int k0 = 0; k0 < n; k0 += kChunk) {
       const int m = std::min(kChunk, n - k0);
-      for (int k = 0; k < m; ++k) delta[k] = x[k0 + k] + sep;
-      stage.rhs_batch(m, delta, x + n + k0, dx + k0, dx + n + k0);
+      for (int k = 0; k < m; ++k) a[k] = x[k0 + k] + sep - swing.theta1;
+      sincos_batch(m, a, s, c);
+      for (int k = 0; k < m; ++k) {
+        const double omega = x[n + k0 + k];
+        dx[k0 + k] = omega;
+        dx[n + k0 + k] = swing.Pm - swing.Pe * s[k] - swing.D * c[k] * omega;
+      }
     }
   };
   return VectorField(point, batch);
@@ -88,15 +96,13 @@ void minimise(const LocalSearch& search, std::vector<double>& x) {
 
 }  // namespace internal
 
-VectorField post_fault_field(const GflModel& model) {
-  return swing_field(model.stage(Stage::kPostFault), model.sep_delta());
-}
-
 VectorField post_fault_field(const FaultScenario& scenario) {
-  const System& post = scenario.stage(Stage::kPostFault);
-  if (const auto* gfl = dynamic_cast<const GflSystem*>(&post))
-    return swing_field(gfl->stage(), scenario.post_fault_equilibrium()[0]);
-  return shifted_field(post, scenario.post_fault_equilibrium());
+  const Eigen::VectorXd& sep = scenario.post_fault_equilibrium();
+  if (const std::optional<SwingForm> swing = scenario.stage(Stage::kPostFault).swing_form())
+    return swing_field(*swing, sep[0]);
+  return [scenario, sep](const Eigen::VectorXd& x) {
+    return scenario.stage(Stage::kPostFault).rhs(x + sep);
+  };
 }
 
 VectorField shifted_field(const System& system, const Eigen::VectorXd& equilibrium) {
@@ -104,6 +110,12 @@ VectorField shifted_field(const System& system, const Eigen::VectorXd& equilibri
     throw Error(fmt::format("shifted_field: equilibrium has {} numbers, {} has {} states",
                             equilibrium.size(), system.name(), system.dimension()));
   return [&system, equilibrium](const Eigen::VectorXd& x) { return system.rhs(x + equilibrium); };
+}
+
+CriticalLevelOptions CriticalLevelOptions::box_rays(int rays) {
+  CriticalLevelOptions o;
+  o.rays = rays;
+  return o;
 }
 
 CriticalLevelOptions CriticalLevelOptions::metric_rays() {

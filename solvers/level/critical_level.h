@@ -18,7 +18,6 @@
 #include <string>
 #include <vector>
 
-#include "lib/gfl/model.h"
 #include "lib/lyapunov_region.h"
 #include "lib/poly/polynomial.h"
 #include "lib/system.h"
@@ -27,11 +26,9 @@
 
 namespace lyapkit {
 
-// The post-fault stage of the model as a vector field in shifted coordinates, with its batch
-// form (StageModel::rhs_batch).
-VectorField post_fault_field(const GflModel& model);
-// The post-fault stage of `scenario` in shifted coordinates: the built-in's (GflSystem) with
-// its batch form as above, any other as shifted_field (the scenario must outlive the field).
+// The post-fault stage of `scenario` in shifted coordinates (the field holds what it needs):
+// a stage with a SwingForm (the built-in's) with its batch form (SwingForm::rhs_batch), any
+// other as shifted_field.
 VectorField post_fault_field(const FaultScenario& scenario);
 
 // `system` in x − equilibrium; `system` must outlive the field. Throws Error if equilibrium has
@@ -69,6 +66,9 @@ struct CriticalLevelOptions {
   // the result does not depend on it), 1..kMaxLevelThreads. The metric search runs on one.
   int threads = 2;
 
+  // The box search of a swing-form model (the built-in's) on `rays` angles, the other options
+  // their defaults.
+  static CriticalLevelOptions box_rays(int rays = 720);
   // The defaults of the metric search (geometry kMetric, radial_resolution 1e-3).
   static CriticalLevelOptions metric_rays();
 
@@ -85,9 +85,7 @@ struct CriticalLevelResult {
   Eigen::VectorXd x_star;   // minimiser (V̇ = 0, V = c), shifted (kBox: (0, 0) without c)
   bool verified = false;
   CriticalLevelStatus status = CriticalLevelStatus::kNoCriticalPoint;
-  std::string message;         // why c was chosen, or why the check failed
-  int nlopt_improvements = 0;  // kBox: 1 when refinement lowered c below the best ray candidate
-  int rechecks = 0;  // check passes that found a lower candidate (a sliver between search rays)
+  std::string message;  // why c was chosen, or why the check failed
 };
 
 // Throws Error for bad options (validate), a V of degree < 2 or fewer than 2 variables, kBox

@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "lib/lyapunov_region.h"
+#include "lib/parallel_internal.h"
 #include "lib/poly/polynomial2_internal.h"
 #include "solvers/level/critical_level.h"
 
@@ -37,6 +39,8 @@ CriticalLevelResult metric_critical_level(const Polynomial& V, const VectorField
 double metric_sublevel_area(const Polynomial& V, double c, const CriticalLevelOptions& options);
 
 inline constexpr int kMaxRechecks = 10;
+// The cap of a ray march that never stops early.
+inline constexpr double kNoCap = std::numeric_limits<double>::infinity();
 
 // One local NLopt search from x (updated in place) within [lower, upper], first step `step`:
 // COBYLA for min objective(x) s.t. constraint(x) = 0 (to 1e-12), or Nelder-Mead without a
@@ -158,7 +162,7 @@ struct RayCheck {
 // The check of a ray at the level c on `radii`, sampled as in march_to_first_root in blocks of
 // `block` (≤ kRayBlock): V > 0 and V̇ < 0 at the samples until V ≥ c. At a sample with V̇ ≥ 0, V
 // may touch c between samples at the V̇ root itself (the tangency): root_level() (the ray's
-// bisected first-root level) decides, not the sample past it. Then segment_below() checks V on
+// bisected first-root level) decides, not the sample past it. Then ray_problem() checks V on
 // the whole segment below the last sample under c.
 template <class Samples, class RootLevel>
 RayCheck check_ray(const std::vector<double>& radii, int block, double c, const Samples& samples,
@@ -180,10 +184,57 @@ RayCheck check_ray(const std::vector<double>& radii, int block, double c, const 
   return {RayOutcome::kUnbounded, radii.size(), 0};
 }
 
-// segment_problem of the segment of a ray that passed at sample k (coefficients: V along it).
-inline std::string segment_below(const std::vector<double>& coefficients,
-                                 const std::vector<double>& radii, size_t k, double c) {
-  return k == 0 ? std::string() : segment_problem(ray_segment(coefficients, radii[k - 1], c));
+// The problem of a check ray from its check at the level c (empty: passed): `coefficients` V
+// along the ray, point(r) its point at radius r, along() the ray's name for the message and
+// `bound` what limits the search ("box", "radius"). *vdot_violation is set on V̇ ≥ 0 inside.
+template <class Point, class Along>
+std::string ray_problem(const RayCheck& check, const std::vector<double>& coefficients,
+                        const std::vector<double>& radii, double c, const Point& point,
+                        const Along& along, const char* bound, bool* vdot_violation) {
+  switch (check.outcome) {
+    case RayOutcome::kPassed: {  // V on the whole segment below the last sample under c
+      const std::string problem =
+          check.k == 0 ? std::string()
+                       : segment_problem(ray_segment(coefficients, radii[check.k - 1], c));
+      return problem.empty() ? problem : fmt::format("{} along {}", problem, along());
+    }
+    case RayOutcome::kNotPositive:
+      return fmt::format("V ≤ 0 inside {{V < c}} at ({:.6g})",
+                         fmt::join(point(radii[check.k]), ", "));
+    case RayOutcome::kVdotViolation:
+      *vdot_violation = true;
+      return fmt::format("V̇ ≥ 0 inside {{V < c}} at ({:.6g}), V = {:.6g}",
+                         fmt::join(point(radii[check.k]), ", "), check.v);
+    default:
+      return fmt::format("{{V < c}} is not bounded within the search {} along {}", bound, along());
+  }
+}
+
+// The first of n check rays that fails: check(k, &vdot_violation) is ray k's problem (empty:
+// passed). The rays are shared out among `threads`; the failure reported is that of the first
+// failing ray, as in a pass in order (ray = n: every ray passed).
+struct RayFailure {
+  int ray = 0;
+  std::string problem;
+  bool vdot_violation = false;
+};
+template <class Check>
+RayFailure first_failing_ray(int n, int threads, const Check& check) {
+  std::vector<RayFailure> failures(static_cast<size_t>(n));
+  std::atomic<int> first{n};
+  parallel_for(n, threads, [&](int k) {
+    if (k > first) return;  // a ray before k already failed
+    RayFailure& failure = failures[static_cast<size_t>(k)];
+    failure.problem = check(k, &failure.vdot_violation);
+    if (failure.problem.empty()) return;
+    int seen = first;
+    while (k < seen && !first.compare_exchange_weak(seen, k)) {
+    }
+  });
+  if (first == n) return {n, {}, false};
+  RayFailure out = std::move(failures[static_cast<size_t>(first.load())]);
+  out.ray = first;
+  return out;
 }
 
 // Rays whose first crossings of c differ by more than this fraction of the smaller one have a
@@ -192,53 +243,83 @@ inline std::string segment_below(const std::vector<double>& coefficients,
 inline constexpr double kThinJump = 0.25;
 inline constexpr int kThinRays = 16;
 
-template <class Candidate>
-struct CheckedLevel {
-  Candidate best;
+// The search of critical_level on the rays of `search` (the kernels' BoxRays, MetricRays):
+// - every search ray's first root (search_ray(k, cap)), a coarse pass (every 8th ray) first
+//   whose minimum caps the others' march (Search::kRunningCap: the cap also lowers as the rays
+//   finish, on one thread);
+// - the best rays that is_start(rays, k) picks refined (refine_start), then polish();
+// - the level checked (verify, refine_violation: below), the message naming searched() and
+//   passed(); no_level() is the message without a level.
+// The rays, the refinements and the check rays are shared out among search.threads().
+template <class Search>
+CriticalLevelResult find_level(Search& search, const CriticalLevelOptions& options) {
+  using Candidate = typename Search::Candidate;
+  const int n = search.count(), coarse = (n + 7) / 8;
+  std::vector<Candidate> rays(static_cast<size_t>(n));
+  parallel_for(coarse, search.threads(),
+               [&](int i) { rays[static_cast<size_t>(8 * i)] = search.search_ray(8 * i, kNoCap); });
+  double cap = kNoCap;
+  for (int i = 0; i < coarse; ++i) cap = std::min(cap, rays[static_cast<size_t>(8 * i)].value);
+  parallel_for(n - coarse, search.threads(), [&](int i) {
+    const int k = i / 7 * 8 + i % 7 + 1;  // the i-th ray not in the coarse pass
+    rays[static_cast<size_t>(k)] = search.search_ray(k, cap);
+    if (Search::kRunningCap) cap = std::min(cap, rays[static_cast<size_t>(k)].value);
+  });
+
+  CriticalLevelResult result;
+  std::vector<int> order(rays.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return rays[static_cast<size_t>(a)].value < rays[static_cast<size_t>(b)].value;
+  });
+  const Candidate& first = rays[static_cast<size_t>(order[0])];
+  if (!std::isfinite(first.value)) {
+    result.message = search.no_level();
+    return result;
+  }
+  const double ray_best = first.value;
+  std::vector<int> starts;  // best first
+  for (int k : order) {
+    if (static_cast<int>(starts.size()) >= options.refine_starts ||
+        !std::isfinite(rays[static_cast<size_t>(k)].value))
+      break;
+    if (search.is_start(rays, k)) starts.push_back(k);
+  }
+  std::vector<Candidate> refined(starts.size());
+  parallel_for(static_cast<int>(starts.size()), search.threads(), [&](int i) {
+    refined[static_cast<size_t>(i)] =
+        search.refine_start(rays[static_cast<size_t>(starts[static_cast<size_t>(i)])]);
+  });
+  Candidate best = first;
+  for (const Candidate& c : refined)
+    if (c.value < best.value) best = c;
+  search.polish(rays, order, best);
+
+  // A check ray that meets V̇ ≥ 0 inside {V < c} has exposed a thin sliver between the search
+  // rays: take refine_violation(it), and while that is lower than best, check again (at most
+  // kMaxRechecks times).
   std::string problem;  // why the check failed; empty when it passed
   int rechecks = 0;
-};
-
-// Checks the level best.value by verify(c, &violation), which returns the problem (empty when
-// the sublevel set passes). A check direction that meets V̇ ≥ 0 inside {V < c} has exposed a
-// thin sliver between the search directions: take refine(violation), and while that is lower
-// than best, check again (at most kMaxRechecks times).
-template <class Violation, class Candidate, class Verify, class Refine>
-CheckedLevel<Candidate> check_level(Candidate best, const Verify& verify, const Refine& refine) {
-  CheckedLevel<Candidate> out;
   for (;;) {
-    std::optional<Violation> violation;
-    out.problem = verify(best.value, &violation);
-    if (out.problem.empty() || !violation || out.rechecks >= kMaxRechecks) break;
-    const Candidate c = refine(*violation);
+    std::optional<typename Search::Violation> violation;
+    problem = search.verify(best.value, &violation);
+    if (problem.empty() || !violation || rechecks >= kMaxRechecks) break;
+    const Candidate c = search.refine_violation(*violation);
     if (!(c.value < best.value)) break;
     best = c;
-    ++out.rechecks;
+    ++rechecks;
   }
-  out.best = best;
-  return out;
-}
-
-// Sets c, x_star, rechecks, verified (check passed and c > 0), status and message of `result`:
-// where c is, `searched` ("720 rays"), the best ray's and the refined level, the re-checks, and
-// `passed` (verified), the check's problem, or `not_positive` (c ≤ 0).
-template <class Candidate>
-void set_verdict(CriticalLevelResult& result, const CheckedLevel<Candidate>& checked,
-                 double ray_best, const std::string& searched, const std::string& passed,
-                 const char* not_positive) {
-  const Candidate& best = checked.best;
+  // verified: the check passed and c > 0.
   result.c = best.value;
   result.x_star = best.x;
-  result.rechecks = checked.rechecks;
-  result.verified = checked.problem.empty() && best.value > 0;
+  result.verified = problem.empty() && best.value > 0;
   result.status = result.verified ? CriticalLevelStatus::kOk : CriticalLevelStatus::kUnverified;
   result.message = fmt::format(
       "min of V on V̇=0 (first root on rays) at ({:.6g}); {}, best ray {:.8g}, refined {:.8g}, {} "
       "re-check(s); {}",
-      fmt::join(best.x, ", "), searched, ray_best, best.value, checked.rechecks,
-      result.verified
-          ? passed
-          : (best.value > 0 ? "check failed: " + checked.problem : std::string(not_positive)));
+      fmt::join(best.x, ", "), search.searched(), ray_best, best.value, rechecks,
+      result.verified ? search.passed() : (best.value > 0 ? "check failed: " + problem : "c ≤ 0"));
+  return result;
 }
 
 }  // namespace lyapkit::internal

@@ -39,11 +39,41 @@ bool significantly_lower(const Candidate& a, const Candidate& b) {
   return a.value < b.value - kSignificantDrop * std::abs(b.value);
 }
 
-class RaySearch {
+// T with xᵀ P x = |u|² for x = T u, P the symmetric matrix of V's quadratic part.
+Eigen::MatrixXd metric_map(const Polynomial& V, const char* where) {
+  const int n = V.dimension();
+  const Eigen::MatrixXd p = quadratic_form(n, V.part(2));
+  const Eigen::LLT<Eigen::MatrixXd> llt(p);
+  if (!p.allFinite() || llt.info() != Eigen::Success)
+    throw Error(fmt::format("{}: V's quadratic part must be positive definite", where));
+  // P = L Lᵀ, T = L⁻ᵀ.
+  return llt.matrixU().solve(Eigen::MatrixXd::Identity(n, n));
+}
+
+// The search rays of metric_critical_level (internal::find_level's Search): `directions`
+// quasi-uniform directions u, rays x = r·T u, refined over the direction and then as a
+// constrained minimum of V on V̇ = 0; one thread.
+class MetricRays {
  public:
-  RaySearch(const Polynomial& V, const VectorField& f, const Eigen::MatrixXd& t,
-            const CriticalLevelOptions& o)
-      : V_(V), f_(f), t_(t), radii_(internal::radial_grid(o, o.radius)) {}
+  using Candidate = lyapkit::Candidate;
+  using Violation = Eigen::VectorXd;  // the direction of a check ray with V̇ ≥ 0 inside
+  static constexpr bool kRunningCap = true;
+
+  MetricRays(const Polynomial& V, const VectorField& f, const CriticalLevelOptions& o)
+      : V_(V),
+        f_(f),
+        o_(o),
+        t_(metric_map(V, "critical_level")),
+        radii_(internal::radial_grid(o, o.radius)),
+        directions_(sphere_directions(V.dimension(), o.directions, 0.0)),
+        check_(sphere_directions(V.dimension(), o.verify_directions, 0.5)),
+        spacing_(search_spacing(V.dimension(), o.directions)) {}
+
+  // Angular spacing of `count` directions: (area of the unit sphere / count)^(1/(n−1)).
+  static double search_spacing(int n, int count) {
+    const double area = 2.0 * std::pow(kPi, 0.5 * n) / std::tgamma(0.5 * n);
+    return std::pow(area / count, 1.0 / (n - 1));
+  }
 
   Eigen::VectorXd point(const Eigen::VectorXd& u, double r) const { return r * (t_ * u); }
   double vdot(const Eigen::VectorXd& x) const { return V_.gradient(x).dot(f_(x)); }
@@ -132,59 +162,87 @@ class RaySearch {
     return significantly_lower(c, start) ? c : start;
   }
 
+  int count() const { return o_.directions; }
+  int threads() const { return 1; }
+  Candidate search_ray(int k, double cap) const {
+    return first_root(directions_[static_cast<size_t>(k)], cap);
+  }
+  // The best rays are the starts; each is refined over the direction.
+  bool is_start(const std::vector<Candidate>&, int) const { return true; }
+  Candidate refine_start(const Candidate& ray) const { return refine(ray, spacing_); }
+  // The best refined as a constrained minimum, and the constrained search from the best ray of
+  // up to refine_starts others (the best rays often share one basin), each more than
+  // kDistinctSpacings search spacings from every start before it (a critical point between the
+  // search rays, below the rays' levels).
+  void polish(const std::vector<Candidate>& rays, const std::vector<int>& order,
+              Candidate& best) const {
+    if (const Candidate c = refine_critical_point(best); significantly_lower(c, best)) best = c;
+    std::vector<const Candidate*> distinct;
+    for (int k : order) {
+      const Candidate& ray = rays[static_cast<size_t>(k)];
+      if (static_cast<int>(distinct.size()) >= o_.refine_starts || !std::isfinite(ray.value)) break;
+      bool far = true;
+      for (const Candidate* s : distinct)
+        far =
+            far && std::acos(std::clamp(ray.u.dot(s->u), -1.0, 1.0)) > kDistinctSpacings * spacing_;
+      if (!far) continue;
+      distinct.push_back(&ray);
+      const Candidate c = refine_critical_point(ray);
+      if (significantly_lower(c, best)) best = c;
+    }
+  }
+  // A violation's direction refined over the direction, then as a constrained minimum.
+  Candidate refine_violation(const Eigen::VectorXd& u) const {
+    const Candidate directed = refine(first_root(u), spacing_);
+    const Candidate constrained = refine_critical_point(directed);
+    return significantly_lower(constrained, directed) ? constrained : directed;
+  }
+
   // The star-shaped part of {V < c} on the check directions: V reaches c within the radius,
   // with V̇ < 0 at the samples before it and V > 0 on the whole segment (segment_verdict). Empty
-  // string when it passes; on V̇ ≥ 0 inside, *violation is that direction (a lower candidate between
-  // the search rays).
-  std::string verify(double c, const std::vector<Eigen::VectorXd>& directions,
-                     std::optional<Eigen::VectorXd>* violation) const {
+  // string when it passes; on V̇ ≥ 0 inside, *violation is that direction (a lower candidate
+  // between the search rays).
+  std::string verify(double c, std::optional<Eigen::VectorXd>* violation) const {
     *violation = std::nullopt;
-    for (const auto& u : directions) {
-      const Eigen::VectorXd w = t_ * u;
-      const RayPolynomial ray = V_.along(w);
-      const auto sample = [&](double r) { return std::pair{ray.value(r), vdot(ray, w, r)}; };
-      const internal::RayCheck check =
-          internal::check_ray(radii_, 1, c, internal::pointwise_samples(radii_, sample),
-                              [&] { return first_root(u).value; });
-      const auto x = [&] { return radii_[check.k] * w; };
-      switch (check.outcome) {
-        case internal::RayOutcome::kPassed:
-          if (const std::string problem =
-                  internal::segment_below(ray.coefficients(), radii_, check.k, c);
-              !problem.empty())
-            return fmt::format("{} along ({:.4f})", problem, fmt::join(u, ", "));
-          break;
-        case internal::RayOutcome::kNotPositive:
-          return fmt::format("V <= 0 inside {{V < c}} at ({:.6g})", fmt::join(x(), ", "));
-        case internal::RayOutcome::kVdotViolation:
-          *violation = u;
-          return fmt::format("V̇ >= 0 inside {{V < c}} at ({:.6g}), V = {:.6g}",
-                             fmt::join(x(), ", "), check.v);
-        default:
-          return fmt::format("{{V < c}} is not bounded within the search radius along ({:.4f})",
-                             fmt::join(u, ", "));
-      }
-    }
-    return {};
+    const internal::RayFailure failure = internal::first_failing_ray(
+        static_cast<int>(check_.size()), 1, [&](int k, bool* vdot_violation) {
+          const Eigen::VectorXd& u = check_[static_cast<size_t>(k)];
+          const Eigen::VectorXd w = t_ * u;
+          const RayPolynomial ray = V_.along(w);
+          const auto sample = [&](double r) { return std::pair{ray.value(r), vdot(ray, w, r)}; };
+          const internal::RayCheck check =
+              internal::check_ray(radii_, 1, c, internal::pointwise_samples(radii_, sample),
+                                  [&] { return first_root(u).value; });
+          return internal::ray_problem(
+              check, ray.coefficients(), radii_, c, [&](double r) { return r * w; },
+              [&] { return fmt::format("({:.4f})", fmt::join(u, ", ")); }, "radius",
+              vdot_violation);
+        });
+    if (failure.vdot_violation) *violation = check_[static_cast<size_t>(failure.ray)];
+    return failure.problem;
+  }
+
+  std::string no_level() const {
+    return fmt::format(
+        "V̇ < 0 on all {} directions up to the search radius {:g}: no finite critical level "
+        "there",
+        o_.directions, o_.radius);
+  }
+  std::string searched() const { return fmt::format("{} directions", o_.directions); }
+  std::string passed() const {
+    return fmt::format("sublevel set bounded with V > 0, V̇ < 0 on {} check directions",
+                       o_.verify_directions);
   }
 
  private:
   const Polynomial& V_;
   const VectorField& f_;
-  const Eigen::MatrixXd& t_;
+  const CriticalLevelOptions& o_;
+  Eigen::MatrixXd t_;
   std::vector<double> radii_;
+  std::vector<Eigen::VectorXd> directions_, check_;
+  double spacing_;
 };
-
-// T with xᵀ P x = |u|² for x = T u, P the symmetric matrix of V's quadratic part.
-Eigen::MatrixXd metric_map(const Polynomial& V, const char* where) {
-  const int n = V.dimension();
-  const Eigen::MatrixXd p = quadratic_form(n, V.part(2));
-  const Eigen::LLT<Eigen::MatrixXd> llt(p);
-  if (!p.allFinite() || llt.info() != Eigen::Success)
-    throw Error(fmt::format("{}: V's quadratic part must be positive definite", where));
-  // P = L Lᵀ, T = L⁻ᵀ.
-  return llt.matrixU().solve(Eigen::MatrixXd::Identity(n, n));
-}
 
 }  // namespace
 
@@ -228,75 +286,8 @@ namespace internal {
 
 CriticalLevelResult metric_critical_level(const Polynomial& V, const VectorField& f,
                                           const CriticalLevelOptions& options) {
-  const int n = V.dimension();
-  const Eigen::MatrixXd t = metric_map(V, "critical_level");
-  const RaySearch search(V, f, t, options);
-
-  // A coarse pass (every 8th direction) gives a cap; the rest stop marching above it.
-  const auto directions = sphere_directions(n, options.directions, 0.0);
-  std::vector<Candidate> rays(directions.size());
-  double cap = kInf;
-  for (int pass : {0, 1})
-    for (size_t k = 0; k < directions.size(); ++k) {
-      if ((k % 8 == 0) != (pass == 0)) continue;
-      rays[k] = search.first_root(directions[k], pass ? cap : kInf);
-      cap = std::min(cap, rays[k].value);
-    }
-  std::sort(rays.begin(), rays.end(),
-            [](const Candidate& a, const Candidate& b) { return a.value < b.value; });
-  CriticalLevelResult result;
-  if (!std::isfinite(rays.front().value)) {
-    result.message = fmt::format(
-        "V̇ < 0 on all {} directions up to the search radius {:g}: no finite critical level "
-        "there",
-        options.directions, options.radius);
-    return result;
-  }
-  const double ray_best = rays.front().value;
-  Candidate best = rays.front();
-  // Angular spacing of the search directions: (area of the unit sphere / count)^(1/(n−1)).
-  const double area = 2.0 * std::pow(kPi, 0.5 * n) / std::tgamma(0.5 * n);
-  const double spacing = std::pow(area / options.directions, 1.0 / (n - 1));
-  // A start refined over the direction, then as a constrained minimum of V on V̇ = 0.
-  const auto refine = [&](const Candidate& start) {
-    const Candidate directed = search.refine(start, spacing);
-    const Candidate constrained = search.refine_critical_point(directed);
-    return significantly_lower(constrained, directed) ? constrained : directed;
-  };
-  for (int k = 0; k < options.refine_starts && std::isfinite(rays[k].value); ++k) {
-    const Candidate c = search.refine(rays[k], spacing);
-    if (c.value < best.value) best = c;
-  }
-  if (const Candidate c = search.refine_critical_point(best); significantly_lower(c, best))
-    best = c;
-  // The best rays often share one basin: the constrained search also starts from the best ray
-  // of up to refine_starts others, each more than kDistinctSpacings search spacings from every
-  // start before it (a critical point between the search rays, below the rays' levels).
-  std::vector<const Candidate*> distinct;
-  for (const Candidate& ray : rays) {
-    if (static_cast<int>(distinct.size()) >= options.refine_starts || !std::isfinite(ray.value))
-      break;
-    bool far = true;
-    for (const Candidate* s : distinct)
-      far = far && std::acos(std::clamp(ray.u.dot(s->u), -1.0, 1.0)) > kDistinctSpacings * spacing;
-    if (!far) continue;
-    distinct.push_back(&ray);
-    const Candidate c = search.refine_critical_point(ray);
-    if (significantly_lower(c, best)) best = c;
-  }
-
-  const auto check = sphere_directions(n, options.verify_directions, 0.5);
-  const auto checked = internal::check_level<Eigen::VectorXd>(
-      best,
-      [&](double c, std::optional<Eigen::VectorXd>* violation) {
-        return search.verify(c, check, violation);
-      },
-      [&](const Eigen::VectorXd& u) { return refine(search.first_root(u)); });
-  internal::set_verdict(result, checked, ray_best, fmt::format("{} directions", options.directions),
-                        fmt::format("sublevel set bounded with V > 0, V̇ < 0 on {} check directions",
-                                    options.verify_directions),
-                        "c <= 0");
-  return result;
+  MetricRays search(V, f, options);
+  return find_level(search, options);
 }
 
 double metric_sublevel_area(const Polynomial& V, double c, const CriticalLevelOptions& options) {

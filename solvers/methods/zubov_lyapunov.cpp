@@ -14,9 +14,8 @@ namespace lyapkit {
 
 CriticalLevelOptions ZubovLyapunovOptions::level_search(const FaultScenario& scenario) const {
   if (level) return *level;
-  return dynamic_cast<const GflSystem*>(&scenario.stage(Stage::kPostFault))
-             ? CriticalLevelOptions{}
-             : CriticalLevelOptions::metric_rays();
+  return scenario.stage(Stage::kPostFault).swing_form() ? CriticalLevelOptions::box_rays()
+                                                        : CriticalLevelOptions::metric_rays();
 }
 
 void ZubovLyapunovOptions::validate(const char* where) const {

@@ -31,8 +31,8 @@ struct ZubovLyapunovOptions {
   // The critical-level search; empty: the model's own (level_search).
   std::optional<CriticalLevelOptions> level;
 
-  // `level`, or the model's own search: the box rays (CriticalLevelOptions{}) for the built-in
-  // GFL, CriticalLevelOptions::metric_rays() for any other model.
+  // `level`, or the model's own search: CriticalLevelOptions::box_rays() for a post-fault stage
+  // with a SwingForm (the built-in GFL's), metric_rays() for any other model.
   CriticalLevelOptions level_search(const FaultScenario& scenario) const;
 
   // Throws Error prefixed by `where` ("zubov", "codegen") for a degree out of range or bad

@@ -118,7 +118,7 @@ TEST(Atrm, PaperStartRunsButIsReportedUncertified) {
   const Eigen::Vector2d x(p[0], p[1]);
   const Polynomial2 V = dense2(r.reported().V, "test");
   EXPECT_LE(V.value(x[0], x[1]), r.k0);
-  EXPECT_GT(V.gradient(x[0], x[1]).dot(post_fault_field(model)(x)), 0);
+  EXPECT_GT(V.gradient(x[0], x[1]).dot(post_fault_field(gfl_scenario(model))(x)), 0);
   EXPECT_GT(r.expansions[0].t_s, 0.0);
   EXPECT_NE(r.message.find("not a Lyapunov function"), std::string::npos);
 }
@@ -145,7 +145,7 @@ TEST(Atrm, PaperStartHasIncreasingVdotOnTwoArcsOfItsEllipse) {
   Polynomial2 V0(2);
   V0.at(2, 0) = 1.0;
   V0.at(0, 2) = 0.01;
-  const auto arcs = internal::positive_vdot_arcs(V0, 0.8, post_fault_field(model));
+  const auto arcs = internal::positive_vdot_arcs(V0, 0.8, post_fault_field(gfl_scenario(model)));
   // Independently: V̇0 > 0 on a fine θ grid; the arcs' ends must lie within one grid step
   // (|dx/dθ| ≤ √80 rad/s per rad) of the library's bisected ends.
   constexpr int kGrid = 200000;
@@ -204,7 +204,7 @@ TEST(Atrm, ReportsTheBestSampledExpansionWhenLaterOnesCannotGrow) {
   EXPECT_GE(best.degree, 10);
   EXPECT_GE(*best.ecct, ecct10);
   // Sampled independently: the full level check of the reported V reaches k0.
-  const CriticalLevelResult check = critical_level(best.V, post_fault_field(model));
+  const CriticalLevelResult check = critical_level(best.V, post_fault_field(gfl_scenario(model)));
   ASSERT_TRUE(check.c && check.verified) << check.message;
   EXPECT_GE(*check.c, r.k0);
   const double cct = *real_cct(gfl_scenario(model)).cct;

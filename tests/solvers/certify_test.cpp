@@ -93,7 +93,7 @@ void expect_sampled_decrease(const GflModel& model, const Polynomial& Vn, double
   const Polynomial2 V = dense2(Vn, "test");
   const std::array<double, 4> box = {proof.box[0][0], proof.box[0][1], proof.box[1][0],
                                      proof.box[1][1]};
-  const VectorField f = post_fault_field(model);
+  const VectorField f = post_fault_field(gfl_scenario(model));
   int inside = 0;
   for (int a = 0; a <= 400; ++a)
     for (int b = 0; b <= 400; ++b) {
@@ -272,7 +272,7 @@ void expect_counterexample(const GflModel& model, const Polynomial& Vn, const Ce
   EXPECT_GE(x.vdot_lo, 0);
   const Eigen::Vector2d p(x.point[0], x.point[1]);
   EXPECT_LE(V.value(p[0], p[1]), x.level);
-  EXPECT_GT(V.gradient(p[0], p[1]).dot(post_fault_field(model)(p)), 0);
+  EXPECT_GT(V.gradient(p[0], p[1]).dot(post_fault_field(gfl_scenario(model))(p)), 0);
   EXPECT_FALSE(std::abs(p[0]) <= r.local.n[0] && std::abs(p[1]) <= r.local.n[1]);
 }
 
@@ -331,7 +331,7 @@ void expect_local_certificate(const GflModel& model, const LocalCertificate& l) 
       const Eigen::Vector2d x(sx * l.n[0], sy * l.n[1]);
       EXPECT_LE(x.dot(l.P * x), l.w0);
     }
-  const VectorField f = post_fault_field(model);
+  const VectorField f = post_fault_field(gfl_scenario(model));
   for (int k = 0; k < 360; ++k) {
     const double t = 2 * kPi * k / 360;
     Eigen::Vector2d x(std::cos(t), std::sin(t));
@@ -462,8 +462,7 @@ void expect_sampled_decrease(const ModelFile& model, const Polynomial& V, double
 }
 
 // At `level` (no search) the proof of V fails, with the failing boxes named.
-void expect_fails_at(const ModelFile& model, const Polynomial& V, double c_verified,
-                     double level) {
+void expect_fails_at(const ModelFile& model, const Polynomial& V, double c_verified, double level) {
   CertifyOptions o = fast();
   o.level = level;
   expect_named_failures(certify(model.scenario(), V, c_verified, o));

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable_internal.h"
 #include "solvers/domain/trm.h"
 #include "solvers/methods/zubov_lyapunov.h"
@@ -195,7 +196,7 @@ TEST(CriticalLevel, GflZubovLevelIsPositiveVerifiedAndInsideTheTrmDomain) {
   zo.degree = 16;
   zo.q = {1.0, 0.0, 0.05};
   const ZubovResult zu = zubov(taylor_gfl(post, model.sep_delta(), {15}), zo);
-  const CriticalLevelResult r = critical_level(zu.V, post_fault_field(model));
+  const CriticalLevelResult r = critical_level(zu.V, post_fault_field(gfl_scenario(model)));
   const Polynomial2 V = dense2(zu.V, "test");
   ASSERT_TRUE(r.c.has_value()) << r.message;
   EXPECT_GT(*r.c, 0.0);
@@ -204,13 +205,13 @@ TEST(CriticalLevel, GflZubovLevelIsPositiveVerifiedAndInsideTheTrmDomain) {
   EXPECT_EQ(r.status, CriticalLevelStatus::kOk);
   // The minimiser is a tangency: V̇ = 0 there.
   const Eigen::Vector2d g = V.gradient(r.x_star[0], r.x_star[1]);
-  const Eigen::Vector2d fx = post_fault_field(model)(r.x_star);
+  const Eigen::Vector2d fx = post_fault_field(gfl_scenario(model))(r.x_star);
   EXPECT_NEAR(g.dot(fx) / (g.norm() * fx.norm()), 0.0, 1e-6);
   EXPECT_NEAR(V.value(r.x_star[0], r.x_star[1]), *r.c, 1e-9);
 
   // The batch field (vectorised sin/cos) against the same field point by point through glibc's
   // sin and cos, and two threads against one: the same level to 1e-9.
-  const VectorField batch = post_fault_field(model);
+  const VectorField batch = post_fault_field(gfl_scenario(model));
   const VectorField pointwise = [&batch](const Eigen::Vector2d& x) { return batch(x); };
   CriticalLevelOptions one_thread;
   one_thread.threads = 1;

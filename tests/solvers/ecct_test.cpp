@@ -49,7 +49,7 @@ const ZubovLevel& zubov16() {
     zo.q = {1.0, 0.0, 0.05};
     const Polynomial2 V = dense2(
         zubov(taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15}), zo).V, "test");
-    const CriticalLevelResult r = critical_level(graded(V), post_fault_field(model));
+    const CriticalLevelResult r = critical_level(graded(V), post_fault_field(gfl_scenario(model)));
     EXPECT_TRUE(r.verified) << r.message;
     return ZubovLevel{V, r.c.value_or(0.0)};
   }();

@@ -188,7 +188,7 @@ void rejects_ray_options(const std::string& where,
 
 TEST(EntryPointContract, CriticalLevelSublevelAreaLevelCrossingAndBoundary) {
   const Polynomial V = graded(quadratic());
-  const VectorField f = post_fault_field(model());
+  const VectorField f = post_fault_field(gfl_scenario(model()));
   rejects_ray_options("critical_level",
                       [&](const CriticalLevelOptions& o) { critical_level(V, f, o); });
   rejects_ray_options("sublevel_area",
@@ -206,7 +206,7 @@ TEST(EntryPointContract, LyapunovCheck) {
     return [&value, set](double v) {
       LyapunovCheckOptions o;
       set(o, v);
-      lyapunov_violations(value, 0.5, post_fault_field(model()), o);
+      lyapunov_violations(value, 0.5, post_fault_field(gfl_scenario(model())), o);
     };
   };
   rejects("lyapunov_check: delta_max", with([](auto& o, double v) { o.delta_max = v; }));
@@ -275,7 +275,7 @@ TEST(EntryPointContract, BuildZubovLyapunovAndTunePhi) {
     return [&system, set](double v) {
       PhiTuningOptions o;
       set(o, v);
-      tune_phi(system, post_fault_field(model()), {1, 0, 0.05}, o);
+      tune_phi(system, post_fault_field(gfl_scenario(model())), {1, 0, 0.05}, o);
     };
   };
   rejects("tune-phi: degree", with([](auto& o, double v) { o.degree = int(v); }), kInts);

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable_internal.h"
 #include "solvers/gfl/ablm.h"
 #include "symbolic/dynamics.h"
@@ -22,9 +23,9 @@ const GflModel& model() {
 TEST(LyapunovCheck, EnergyFunctionWithoutDampingIncreasesWhereDampingIsNegative) {
   const StageModel& s = model().stage(Stage::kPostFault);
   const AblmFunction energy(s, model().sep_delta(), AblmApproximation::kNone);
-  const auto violation =
-      worst_violation(lyapunov_violations([&](const Vec2& x) { return energy.value(x); },
-                                          energy.critical_level(), post_fault_field(model())));
+  const auto violation = worst_violation(
+      lyapunov_violations([&](const Vec2& x) { return energy.value(x); }, energy.critical_level(),
+                          post_fault_field(gfl_scenario(model()))));
   ASSERT_TRUE(violation.has_value());
   const double delta = model().sep_delta() + violation->x[0], omega = violation->x[1];
   EXPECT_LT(std::cos(delta - s.theta1), 0.0);  // it sits where D' = D cos(δ − θ1) < 0
@@ -35,7 +36,7 @@ TEST(LyapunovCheck, EnergyFunctionWithoutDampingIncreasesWhereDampingIsNegative)
 }
 
 TEST(LyapunovCheck, VerifiedZubovFunctionHasNoViolation) {
-  const VectorField f = post_fault_field(model());
+  const VectorField f = post_fault_field(gfl_scenario(model()));
   ZubovOptions options;  // M = 16, φ = (1, 0, 0.05)
   options.arithmetic = Arithmetic::kDouble;
   const Polynomial2 V = dense2(

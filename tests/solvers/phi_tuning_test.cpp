@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "lib/error.h"
+#include "lib/gfl/gfl_system.h"
 #include "lib/poly/two_variable_internal.h"
 #include "solvers/flow/ecct.h"
 #include "symbolic/dynamics.h"
@@ -16,7 +17,7 @@ namespace {
 TEST(PhiTuning, ImprovesOnAPoorPhiAndStaysConservative) {
   const GflModel model{Params{}};
   const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
-  const VectorField f = post_fault_field(model);
+  const VectorField f = post_fault_field(gfl_scenario(model));
   PhiTuningOptions options;
   const PhiTuningResult start = [&] {
     PhiTuningOptions one = options;
@@ -43,7 +44,7 @@ TEST(PhiTuning, ImprovesOnAPoorPhiAndStaysConservative) {
 TEST(PhiTuning, RejectsAnIndefiniteStart) {
   const GflModel model{Params{}};
   const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
-  EXPECT_THROW(tune_phi(system, post_fault_field(model), {1.0, 3.0, 1.0}, {}), Error);
+  EXPECT_THROW(tune_phi(system, post_fault_field(gfl_scenario(model)), {1.0, 3.0, 1.0}, {}), Error);
 }
 
 }  // namespace

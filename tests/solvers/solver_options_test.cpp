@@ -171,14 +171,14 @@ TEST(PhiTuningOptions, RefuseABudgetOrDegreeOutOfRange) {
   many.max_evaluations = 1000000000;
   expect_error(
       [&] {
-        tune_phi(system, post_fault_field(model), {1, 0, 0.05}, many);
+        tune_phi(system, post_fault_field(gfl_scenario(model)), {1, 0, 0.05}, many);
       },
       "tune-phi: max_evaluations must be 4..1000, got 1000000000");
   PhiTuningOptions high;
   high.degree = 41;
   expect_error(
       [&] {
-        tune_phi(system, post_fault_field(model), {1, 0, 0.05}, high);
+        tune_phi(system, post_fault_field(gfl_scenario(model)), {1, 0, 0.05}, high);
       },
       "tune-phi: degree must be 2..40, got 41");
 }

@@ -198,7 +198,7 @@ struct Zubov16 {
     zo.degree = 16;
     const TaylorSystem system = taylor_gfl(model.stage(Stage::kPostFault), model.sep_delta(), {15});
     const Polynomial V = zubov(system, zo).V;
-    const CriticalLevelResult level = critical_level(V, post_fault_field(model));
+    const CriticalLevelResult level = critical_level(V, post_fault_field(gfl_scenario(model)));
     LYAPKIT_ASSERT(level.c.has_value());
     spec = gfl_evaluator_spec(V, *level.c, model.sep_delta());
     spec.name = "lkz";
