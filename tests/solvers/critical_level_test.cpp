@@ -12,6 +12,8 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <optional>
+#include <ostream>
 #include <random>
 #include <vector>
 
@@ -522,6 +524,99 @@ TEST(CriticalLevelMetricRays, RejectsInvalidOptions) {
   EXPECT_FALSE(none.c.has_value());
   EXPECT_EQ(none.status, CriticalLevelStatus::kNoCriticalPoint);
 }
+
+// The four models (the built-in GFL and the model files smib, vanderpol, gfl_pll_lpf) through
+// the same entry points: the post-fault field of the scenario and the model's own level search
+// (box rays for the built-in's swing form, metric rays for the files).
+struct LevelModel {
+  const char* name;  // "builtin" or a file in models/
+  int degree;
+  Arithmetic arithmetic;
+};
+void PrintTo(const LevelModel& m, std::ostream* out) { *out << m.name; }
+
+class CriticalLevelOfEachModel : public testing::TestWithParam<LevelModel> {
+ protected:
+  bool builtin() const { return std::string(GetParam().name) == "builtin"; }
+  // The model's scenario; a model file's stays loaded in `file_`.
+  const FaultScenario& scenario() {
+    if (!scenario_) {
+      if (builtin()) {
+        scenario_ = gfl_scenario(GflModel{Params{}});
+      } else {
+        file_ = ModelFile::load(model_path(GetParam().name));
+        scenario_ = file_->scenario();
+      }
+    }
+    return *scenario_;
+  }
+
+ private:
+  std::optional<ModelFile> file_;
+  std::optional<FaultScenario> scenario_;
+};
+
+TEST_P(CriticalLevelOfEachModel, PostFaultFieldIsTheStageAboutItsEquilibrium) {
+  const FaultScenario& s = scenario();
+  const System& post = s.stage(Stage::kPostFault);
+  const Eigen::VectorXd& sep = s.post_fault_equilibrium();
+  const int n = s.dimension();
+  const VectorField f = post_fault_field(s);
+  // Points x about the origin, x_j = 0.1·(k − 20)·(j + 1) for k < 41, stored as the batch form
+  // wants them (state j of point k at j·count + k).
+  constexpr int kCount = 41;
+  std::vector<double> x(static_cast<size_t>(n * kCount)), dx(x.size());
+  for (int k = 0; k < kCount; ++k)
+    for (int j = 0; j < n; ++j) x[static_cast<size_t>(j * kCount + k)] = 0.1 * (k - 20) * (j + 1);
+  f(n, kCount, x.data(), dx.data());
+  const std::optional<SwingForm> swing = post.swing_form();
+  for (int k = 0; k < kCount; ++k) {
+    Eigen::VectorXd xk(n);
+    for (int j = 0; j < n; ++j) xk[j] = x[static_cast<size_t>(j * kCount + k)];
+    const Eigen::VectorXd want = post.rhs(Eigen::VectorXd(xk + sep));
+    EXPECT_EQ(f(xk), want) << "point " << k;
+    for (int j = 0; j < n; ++j) {
+      const double got = dx[static_cast<size_t>(j * kCount + k)];
+      if (!swing) {
+        EXPECT_EQ(got, want[j]) << "point " << k << ", state " << j;  // point by point
+        continue;
+      }
+      // The swing form's batch: sin and cos within 2 ulp (sincos_batch), then the same
+      // products and sums: a few ulp of the terms' scale P_m + P_e + D|ω|.
+      const double scale = std::abs(swing->Pm) + swing->Pe + swing->D * std::abs(xk[1]);
+      EXPECT_NEAR(got, want[j], 4 * std::numeric_limits<double>::epsilon() * scale)
+          << "point " << k << ", state " << j;
+    }
+  }
+}
+
+TEST_P(CriticalLevelOfEachModel, ZubovLevelIsPositiveVerifiedAndATangency) {
+  const FaultScenario& s = scenario();
+  ZubovLyapunovOptions o;
+  o.degree = GetParam().degree;
+  o.arithmetic = GetParam().arithmetic;
+  EXPECT_EQ(o.level_search(s).geometry, builtin() ? LevelRays::kBox : LevelRays::kMetric);
+  const ZubovLyapunov build = build_zubov_lyapunov(s, o, "test");
+  const CriticalLevelResult& r = build.level;
+  ASSERT_TRUE(r.c.has_value()) << r.message;
+  EXPECT_GT(*r.c, 0.0);
+  EXPECT_TRUE(r.verified) << r.message;
+  EXPECT_EQ(r.status, CriticalLevelStatus::kOk);
+  // The minimiser is a tangency of the level set with the field: V = c and V̇ = 0 there.
+  const Polynomial& V = build.zu.V;
+  const Eigen::VectorXd g = V.gradient(r.x_star), fx = post_fault_field(s)(r.x_star);
+  EXPECT_NEAR(g.dot(fx) / (g.norm() * fx.norm()), 0.0, 1e-6);
+  EXPECT_NEAR(V.value(r.x_star), *r.c, 1e-9 * *r.c);
+}
+
+INSTANTIATE_TEST_SUITE_P(FourModels, CriticalLevelOfEachModel,
+                         testing::Values(LevelModel{"builtin", 16, Arithmetic::kExact},
+                                         LevelModel{"smib", 8, Arithmetic::kExact},
+                                         LevelModel{"vanderpol", 8, Arithmetic::kExact},
+                                         LevelModel{"gfl_pll_lpf", 8, Arithmetic::kDouble}),
+                         [](const testing::TestParamInfo<LevelModel>& info) {
+                           return std::string(info.param.name);
+                         });
 
 }  // namespace
 }  // namespace lyapkit
