@@ -99,8 +99,7 @@ void run(const CertifyCommand& cmd) {
   Params params = load_params(cmd.common, cmd.rf_ohm, "certify");
   ZubovLyapunovOptions zo;
   zo.degree = cmd.degree;
-  const std::array<double, 3> phi = gfl_phi(cmd.phi, "certify");
-  zo.phi = {phi.begin(), phi.end()};
+  zo.phi = gfl_phi(cmd.phi, "certify");
   AtrmOptions ao;
   if (!cmd.v0.empty()) ao.v0 = cmd.v0;
   ao.k0 = cmd.k0;

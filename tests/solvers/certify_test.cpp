@@ -99,7 +99,7 @@ void expect_sampled_decrease(const GflModel& model, const Polynomial& Vn, double
   const Polynomial2 V = dense2(Vn, "test");
   const std::array<double, 4> box = {proof.box[0][0], proof.box[0][1], proof.box[1][0],
                                      proof.box[1][1]};
-  const VectorField f = post_fault_field(model);
+  const VectorField f = post_fault_field(gfl_scenario(model));
   int inside = 0;
   for (int a = 0; a <= 400; ++a)
     for (int b = 0; b <= 400; ++b) {
@@ -285,7 +285,7 @@ void expect_counterexample(const GflModel& model, const Polynomial& Vn, const Ce
   EXPECT_GE(x.vdot_lo, 0);
   const Eigen::Vector2d p(x.point[0], x.point[1]);
   EXPECT_LE(V.value(p[0], p[1]), x.level);
-  EXPECT_GT(V.gradient(p[0], p[1]).dot(post_fault_field(model)(p)), 0);
+  EXPECT_GT(V.gradient(p[0], p[1]).dot(post_fault_field(gfl_scenario(model))(p)), 0);
   EXPECT_FALSE(std::abs(p[0]) <= r.local.n[0] && std::abs(p[1]) <= r.local.n[1]);
 }
 
@@ -346,7 +346,7 @@ void expect_local_certificate(const GflModel& model, const LocalCertificate& l) 
       const Eigen::Vector2d x(sx * l.n[0], sy * l.n[1]);
       EXPECT_LE(x.dot(l.P * x), l.w0);
     }
-  const VectorField f = post_fault_field(model);
+  const VectorField f = post_fault_field(gfl_scenario(model));
   for (int k = 0; k < 360; ++k) {
     const double t = 2 * kPi * k / 360;
     Eigen::Vector2d x(std::cos(t), std::sin(t));
