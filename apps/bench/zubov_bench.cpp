@@ -11,7 +11,7 @@
 
 namespace {
 
-using lyapkit::bench::builtin;
+using lyapkit::bench::builtin_scenario;
 
 lyapkit::ZubovResult build(int degree, lyapkit::Arithmetic arithmetic) {
   const auto system = lyapkit::taylor_gfl(builtin().stage(lyapkit::Stage::kPostFault),
@@ -64,7 +64,7 @@ void pipeline(benchmark::State& state, lyapkit::Arithmetic arithmetic) {
     const auto level = lyapkit::critical_level(V, f);
     const lyapkit::Polynomial2 V2 = lyapkit::dense2(V, "bench");  // as the built-in's eCCT
     benchmark::DoNotOptimize(lyapkit::ecct(
-        lyapkit::bench::builtin_scenario(),
+        builtin_scenario(),
         lyapkit::EcctRegion::level_crossing(
             [&V2](const lyapkit::Vec2& x) { return V2.value(x[0], x[1]); }, *level.c)));
   }
