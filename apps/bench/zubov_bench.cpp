@@ -11,6 +11,7 @@
 
 namespace {
 
+using lyapkit::bench::builtin;
 using lyapkit::bench::builtin_scenario;
 
 lyapkit::ZubovResult build(int degree, lyapkit::Arithmetic arithmetic) {
