@@ -2,6 +2,8 @@
 // invalid UTF-8 replaced.
 #pragma once
 
+#include <fmt/format.h>
+
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -24,6 +26,11 @@ inline nlohmann::json optional_json(const std::optional<double>& v) {
 // A vector's entries as a JSON array.
 inline nlohmann::json vector_json(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+// fmt `spec` applied to v, or "none": an optional number in a report's text.
+inline std::string optional_text(const std::optional<double>& v, const char* spec) {
+  return v ? fmt::format(fmt::runtime(spec), *v) : std::string("none");
 }
 
 }  // namespace lyapkit::internal

@@ -2,11 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
 
 #include "lib/error.h"
-#include "lib/sincos_batch.h"
 #include "lib/units.h"
 
 namespace lyapkit {
@@ -25,21 +23,6 @@ double StageModel::ucq(double delta) const {
 Eigen::Vector2d StageModel::rhs(const Eigen::Vector2d& x) const {
   const double a = x[0] - theta1;
   return {x[1], Pm - Pe * std::sin(a) - D * std::cos(a) * x[1]};
-}
-
-void StageModel::rhs_batch(int n, const double* delta, const double* omega, double* ddelta,
-                           double* domega) const {
-  constexpr int kChunk = 64;
-  double a[kChunk], s[kChunk], c[kChunk];
-  for (int k0 = 0; k0 < n; k0 += kChunk) {
-    const int m = std::min(kChunk, n - k0);
-    for (int k = 0; k < m; ++k) a[k] = delta[k0 + k] - theta1;
-    sincos_batch(m, a, s, c);
-    for (int k = 0; k < m; ++k) {
-      ddelta[k0 + k] = omega[k0 + k];
-      domega[k0 + k] = Pm - Pe * s[k] - D * c[k] * omega[k0 + k];
-    }
-  }
 }
 
 Eigen::Matrix2d StageModel::jacobian(const Eigen::Vector2d& x) const {

@@ -24,10 +24,6 @@ struct StageModel {
   double ucq(double delta) const;
   // Right-hand side of eq. (3): (dδ/dt, dω/dt).
   Eigen::Vector2d rhs(const Eigen::Vector2d& x) const;
-  // The same at n states (delta[k], omega[k]) into (ddelta[k], domega[k]), vectorised (sin and
-  // cos by sincos_batch: within 2 ulp of rhs).
-  void rhs_batch(int n, const double* delta, const double* omega, double* ddelta,
-                 double* domega) const;
   // ∂(rhs)/∂(δ, ω) at x.
   Eigen::Matrix2d jacobian(const Eigen::Vector2d& x) const;
   // Eq. (3) as a SwingForm (lib/system.h).

@@ -147,15 +147,6 @@ std::unique_ptr<internal::CertifyKernel> kernel(const FaultScenario& scenario, c
 
 }  // namespace
 
-CertifyProof certify_level(const FaultScenario& scenario, const Polynomial& V, double level,
-                           const CertifyOptions& options) {
-  options.validate("certify");
-  check_inputs(scenario, V, level, "level");
-  CertifyProof proof;
-  kernel(scenario, V, options)->prove(level, proof, false);
-  return proof;
-}
-
 CertifyResult certify(const FaultScenario& scenario, const Polynomial& V, double c_verified,
                       const CertifyOptions& options) {
   Stopwatch clock;

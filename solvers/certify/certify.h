@@ -58,7 +58,6 @@ struct CertifyProof {
   bool certified = false;
   CellGrid cells;                             // B
   std::vector<std::array<double, 2>> box;     // B's bounding box per state
-  bool box_found = false;                     // a B with V > c next to it was found
   long boxes = 0;                             // boxes examined (boundary segments included)
   long proved = 0, discarded = 0, local = 0;  // leaves: V̇ < 0, V > c, inside N
   int depth = 0;                              // deepest split
@@ -122,10 +121,6 @@ std::string to_json(const CertifyResult& r);
 // cannot be built; Cancelled once options.should_stop says so.
 CertifyResult certify(const FaultScenario& scenario, const Polynomial& V, double c_verified,
                       const CertifyOptions& options = {});
-
-// The proof at one level (no search).
-CertifyProof certify_level(const FaultScenario& scenario, const Polynomial& V, double level,
-                           const CertifyOptions& options = {});
 
 // r's region {x ∈ B : V ≤ c_certified} (r.best's B) as the region of an eCCT: y = x − SEP, each
 // state of the post-fault stage with a period wrapped (shifted_state), in a cell of B and

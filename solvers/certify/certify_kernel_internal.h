@@ -99,7 +99,6 @@ class CellProver : public CertifyKernel {
         grid_ = proof.cells;
         fix_grid(proof.cells);
       }
-      proof.box_found = true;
       proof.box = proof.cells.bounding_box();
       prove_cells(c, proof, stop_at_first_failure);
       proof.certified = proof.failing_count == 0 && proof.message.empty();

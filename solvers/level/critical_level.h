@@ -27,8 +27,8 @@
 namespace lyapkit {
 
 // The post-fault stage of `scenario` in shifted coordinates (the field holds what it needs):
-// a stage with a SwingForm (the built-in's) with its batch form (SwingForm::rhs_batch), any
-// other as shifted_field.
+// a stage with a SwingForm (the built-in's) with its batch form (sin and cos by sincos_batch),
+// any other as shifted_field.
 VectorField post_fault_field(const FaultScenario& scenario);
 
 // `system` in x − equilibrium; `system` must outlive the field. Throws Error if equilibrium has

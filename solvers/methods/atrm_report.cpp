@@ -21,12 +21,8 @@ bool has_swing_form(const FaultScenario& scenario) {
 }
 
 using internal::optional_json;
+using internal::optional_text;
 using internal::vector_json;
-
-// fmt `spec` applied to v, or "none".
-std::string optional_text(const std::optional<double>& v, const char* spec) {
-  return v ? fmt::format(fmt::runtime(spec), *v) : std::string("none");
-}
 
 // "sampled", "sampled, no growth" (t_used = 0: V is the previous expansion's) or "level check
 // failed": the expansion's sampled level check (only the reported one is proved).

@@ -18,10 +18,7 @@ namespace {
 const char* form_text(ZubovForm form) { return form == ZubovForm::kW ? "w" : "v"; }
 const char* arithmetic_text(Arithmetic a) { return a == Arithmetic::kDouble ? "double" : "exact"; }
 
-// fmt `spec` applied to v, or "none".
-std::string optional_text(const std::optional<double>& v, const char* spec) {
-  return v ? fmt::format(fmt::runtime(spec), *v) : std::string("none");
-}
+using internal::optional_text;
 
 // The coverage line of a model file's figures.
 std::string coverage_text(const ModelFile& model, const ZubovAssessment& a,

@@ -6,8 +6,6 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <complex>
-#include <limits>
-#include <vector>
 
 #include "lib/error.h"
 #include "lib/gfl/params.h"
@@ -84,31 +82,6 @@ TEST_P(ModelGridStrength, ScrIsInverseTheveninImpedance) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperGrids, ModelGridStrength, ::testing::Values(0.24, 0.36, 0.6));
-
-// The batch right-hand side (vectorised sin/cos) against the one-state eq. (3), over a grid of
-// angles of several turns and frequencies of both signs.
-TEST(Model, BatchRightHandSideAgreesWithTheOneStateOne) {
-  const GflModel model{Params{}};
-  const StageModel& post = model.stage(Stage::kPostFault);
-  std::vector<double> delta, omega;
-  for (int i = -200; i <= 200; ++i)
-    for (int j = -3; j <= 3; ++j) {
-      delta.push_back(0.0917 * i);
-      omega.push_back(20.0 * j + 0.1 * i);
-    }
-  const int n = static_cast<int>(delta.size());
-  std::vector<double> ddelta(n), domega(n);
-  post.rhs_batch(n, delta.data(), omega.data(), ddelta.data(), domega.data());
-  for (int k = 0; k < n; ++k) {
-    const Eigen::Vector2d want = post.rhs(Eigen::Vector2d(delta[k], omega[k]));
-    EXPECT_EQ(ddelta[k], want[0]);
-    // sin and cos within 2 ulp (sincos_batch), then the same products and sums: a few ulp of
-    // the terms' scale P_m + P_e + D|ω|.
-    const double scale = std::abs(post.Pm) + post.Pe + post.D * std::abs(omega[k]);
-    EXPECT_NEAR(domega[k], want[1], 4 * std::numeric_limits<double>::epsilon() * scale)
-        << "at (" << delta[k] << ", " << omega[k] << ")";
-  }
-}
 
 TEST(Model, ScrDefinitionGivesTheSpecValues) {
   // SPEC §1: 1/|Z_eq2| gives 2.80, 2.10, 1.39 for X_c = 0.24, 0.36, 0.6.

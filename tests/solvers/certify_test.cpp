@@ -379,7 +379,9 @@ TEST(Certify, ALevelTooSmallForTheGridIsNotDecided) {
   V.at(2, 0) = 1;
   V.at(0, 2) = 0.01;
   for (double level : {1e-50, 1e-300}) {
-    const CertifyProof p = certify_level(gfl_scenario(model), graded(V), level, fast());
+    CertifyOptions at = fast();
+    at.level = level;
+    const CertifyProof p = certify(gfl_scenario(model), graded(V), 1.0, at).proof;
     EXPECT_FALSE(p.certified) << level;
     EXPECT_EQ(p.decision(), CertifyDecision::kNotDecided) << level;
     EXPECT_NE(p.message.find("too small for the grid"), std::string::npos) << p.message;
