@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
-#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -19,33 +18,6 @@ namespace lyapkit {
 
 ExpressionTape::ExpressionTape(int inputs, std::vector<Instruction> code, std::vector<int> outputs)
     : inputs_(inputs), code_(std::move(code)), outputs_(std::move(outputs)) {}
-
-namespace {
-
-using Unary = double (*)(double);
-
-// The ops of one argument that call a C library function, by op (nullptr for the others).
-const std::array<Unary, static_cast<size_t>(ExpressionTape::Op::kAbs) + 1> kUnary = [] {
-  using Op = ExpressionTape::Op;
-  std::array<Unary, static_cast<size_t>(Op::kAbs) + 1> t{};
-  const auto at = [&t](Op op) -> Unary& { return t[static_cast<size_t>(op)]; };
-  at(Op::kSqrt) = [](double x) { return std::sqrt(x); };
-  at(Op::kSin) = [](double x) { return std::sin(x); };
-  at(Op::kCos) = [](double x) { return std::cos(x); };
-  at(Op::kTan) = [](double x) { return std::tan(x); };
-  at(Op::kExp) = [](double x) { return std::exp(x); };
-  at(Op::kLog) = [](double x) { return std::log(x); };
-  at(Op::kSinh) = [](double x) { return std::sinh(x); };
-  at(Op::kCosh) = [](double x) { return std::cosh(x); };
-  at(Op::kTanh) = [](double x) { return std::tanh(x); };
-  at(Op::kAsin) = [](double x) { return std::asin(x); };
-  at(Op::kAcos) = [](double x) { return std::acos(x); };
-  at(Op::kAtan) = [](double x) { return std::atan(x); };
-  at(Op::kAbs) = [](double x) { return std::abs(x); };
-  return t;
-}();
-
-}  // namespace
 
 void ExpressionTape::evaluate(const double* in, double* out) const {
   constexpr size_t kStackSlots = 256;
@@ -83,11 +55,48 @@ void ExpressionTape::evaluate(const double* in, double* out) const {
       case Op::kPow:
         s[i] = std::pow(s[k.a], s[k.b]);
         break;
+      case Op::kSqrt:
+        s[i] = std::sqrt(s[k.a]);
+        break;
+      case Op::kSin:
+        s[i] = std::sin(s[k.a]);
+        break;
+      case Op::kCos:
+        s[i] = std::cos(s[k.a]);
+        break;
+      case Op::kTan:
+        s[i] = std::tan(s[k.a]);
+        break;
+      case Op::kExp:
+        s[i] = std::exp(s[k.a]);
+        break;
+      case Op::kLog:
+        s[i] = std::log(s[k.a]);
+        break;
+      case Op::kSinh:
+        s[i] = std::sinh(s[k.a]);
+        break;
+      case Op::kCosh:
+        s[i] = std::cosh(s[k.a]);
+        break;
+      case Op::kTanh:
+        s[i] = std::tanh(s[k.a]);
+        break;
+      case Op::kAsin:
+        s[i] = std::asin(s[k.a]);
+        break;
+      case Op::kAcos:
+        s[i] = std::acos(s[k.a]);
+        break;
+      case Op::kAtan:
+        s[i] = std::atan(s[k.a]);
+        break;
       case Op::kAtan2:
         s[i] = std::atan2(s[k.a], s[k.b]);
         break;
-      default:
-        s[i] = kUnary[static_cast<size_t>(k.op)](s[k.a]);
+      case Op::kAbs:
+        s[i] = std::abs(s[k.a]);
+        break;
     }
   }
   for (size_t o = 0; o < outputs_.size(); ++o) out[o] = s[outputs_[o]];
