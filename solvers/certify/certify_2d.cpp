@@ -147,7 +147,7 @@ class SwingProver : public internal::CellProver<CellMemo> {
         // The ray's end, where V < c still: a failing "boundary" point.
         Box end;
         end.mid = {rays.delta_max * std::cos(theta), rays.omega_max * std::sin(theta)};
-        record(proof.failing, proof.failing_count, end, value(end), "boundary",
+        record(proof.failing, proof.failing_count, end, Shifted(balls_, end).value(end), "boundary",
                "V < c up to the search box on its ray");
         proof.message = fmt::format(
             "not decided: V < {} up to the search box (|x1| <= {} rad, |x2| <= {} rad/s) at "
@@ -333,7 +333,69 @@ class SwingProver : public internal::CellProver<CellMemo> {
     return true;
   }
 
-  Ball value(const Box& x) const override { return Shifted(balls_, x).value(x); }
+  // (a): floods g.in from the SEP's cell through the cells not proved V > c. False when the
+  // flood reaches the grid's border (a failing "boundary" box is recorded).
+  bool flood(CellGrid& g, double c, CertifyProof& proof) override {
+    if (o_.threads_or_default() > 1) warm_up_flood(g, c);
+    const size_t start = origin_cell(g);
+    g.in.assign(cell_count(g), 0);
+    excluded_.clear();
+    std::vector<char> seen(g.in.size(), 0);
+    std::vector<size_t> queue = {start};
+    seen[start] = 1;
+    g.in[start] = 1;
+    while (!queue.empty()) {
+      stop_.check();
+      const size_t at = queue.back();
+      queue.pop_back();
+      for (const long id : neighbours(g, at)) {
+        if (id < 0) {
+          const Box x = cell(g, at);
+          record(proof.failing, proof.failing_count, x, Shifted(balls_, x).value(x), "boundary",
+                 "B's flood reaches the grid's border here");
+          return false;
+        }
+        if (seen[static_cast<size_t>(id)]) continue;
+        seen[static_cast<size_t>(id)] = 1;
+        if (excluded(g, static_cast<size_t>(id), c, proof)) {
+          excluded_.push_back(static_cast<size_t>(id));
+          continue;
+        }
+        g.in[static_cast<size_t>(id)] = 1;
+        queue.push_back(static_cast<size_t>(id));
+      }
+    }
+    return true;
+  }
+
+  // Evaluates into the trees, on options.threads threads, the cells that flood(g, c) tests (the
+  // same set when it closes), in any order: each cell not proved V > c adds its untested
+  // neighbours. Reads the memo, writes only the trees.
+  void warm_up_flood(const CellGrid& g, double c) {
+    std::vector<std::atomic<bool>> seen(cell_count(g));
+    std::atomic<bool> border{false};
+    // Marks the untested neighbours of cell id of B tested and hands them to `add`.
+    auto next_to = [&](size_t id, const auto& add) {
+      for (const long n : neighbours(g, id)) {
+        if (n < 0) border = true;
+        if (n >= 0 && !seen[static_cast<size_t>(n)].exchange(true)) add(static_cast<size_t>(n));
+      }
+    };
+    std::deque<size_t> first;
+    seen[origin_cell(g)] = true;
+    next_to(origin_cell(g), [&](size_t n) { first.push_back(n); });
+    internal::TaskPool<size_t> pool(std::move(first));
+    pool.run(o_.threads_or_default(), [&](size_t id) {
+      if (border || stop_.stopping()) return;
+      bool above_c = false;
+      if (!memo_decides_above(id, c, &above_c)) {
+        CertifyProof scratch;
+        double least = HUGE_VAL;
+        above_c = above(g, id, c, scratch, least);
+      }
+      if (!above_c) next_to(id, [&](size_t n) { pool.add(n); });
+    });
+  }
 
   // V in h = x − (centre of a grid cell): boxes y of the cell are evaluated at h = y − centre.
   struct Shifted {

@@ -9,16 +9,13 @@
 #include <fmt/format.h>
 
 #include <array>
-#include <atomic>
 #include <cmath>
-#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "lib/parallel_internal.h"
 #include "lib/system.h"
 #include "solvers/certify/ball_arithmetic_internal.h"
 #include "solvers/certify/certify.h"
@@ -146,101 +143,22 @@ class CellProver : public CertifyKernel {
   // Before the first flood on g, a grid not yet fixed; once the first grid g closes.
   virtual void start_grid(const CellGrid& g) = 0;
   virtual void fix_grid(const CellGrid& g) = 0;
+  // (a): floods g.in from the SEP's cell through the cells not proved V > c (excluded_: those
+  // next to B). False when the flood reaches the grid's border (a failing "boundary" box).
+  virtual bool flood(CellGrid& g, double c, CertifyProof& proof) = 0;
   // (b) on the cells of B (proof.cells).
   virtual void prove_cells(double c, CertifyProof& proof, bool stop_at_first_failure) = 0;
   // Whether V > c on the whole closed cell id of g; `least`: the least lower bound of V on its
   // pieces, which become kBoundary leaves when it holds.
   virtual bool above(const CellGrid& g, size_t id, double c, CertifyProof& proof,
                      double& least) = 0;
-  // V's enclosure on box x (its centred form).
-  virtual Ball value(const Box& x) const = 0;
 
   // Whether the memo decides (a) on cell id at level c: V > c on it (true, *above_c true) or not.
   bool memo_decides_above(size_t id, double c, bool* above_c) const {
     return !memo_.empty() && memo_[id].decides_exclusion(c, above_c);
   }
-  // What the warm-up of a flood found on one cell: above() and what it took.
-  struct Tested {
-    bool done = false, above_c = false;
-    double least = HUGE_VAL;
-    long boxes = 0;
-    std::vector<CertifyLeaf> leaves;
-  };
-
-  // (a): floods g.in from the SEP's cell, depth first, through the cells not proved V > c
-  // (excluded_: those next to B). False when the flood reaches the grid's border (a failing
-  // "boundary" box is recorded). With options.threads > 1 the cells it tests are proved first on
-  // those threads (warm_up_flood): B, counts and leaves do not depend on the threads.
-  bool flood(CellGrid& g, double c, CertifyProof& proof) {
-    std::vector<Tested> tested;
-    if (o_.threads_or_default() > 1) warm_up_flood(g, c, tested);
-    const size_t start = origin_cell(g);
-    g.in.assign(cell_count(g), 0);
-    excluded_.clear();
-    std::vector<char> seen(g.in.size(), 0);
-    std::vector<size_t> queue = {start};
-    seen[start] = g.in[start] = 1;
-    while (!queue.empty()) {
-      stop_.check();
-      const size_t at = queue.back();
-      queue.pop_back();
-      for (const long next : neighbours(g, at)) {
-        if (next < 0) {
-          const Box x = cell(g, at);
-          record(proof.failing, proof.failing_count, x, value(x), "boundary",
-                 "B's flood reaches the grid's border here");
-          return false;
-        }
-        const size_t id = static_cast<size_t>(next);
-        if (seen[id]) continue;
-        seen[id] = 1;
-        if (excluded(g, id, c, proof, tested.empty() ? nullptr : &tested[id])) {
-          excluded_.push_back(id);
-          continue;
-        }
-        g.in[id] = 1;
-        queue.push_back(id);
-      }
-    }
-    return true;
-  }
-
-  // Proves into `tested`, on options.threads threads, the cells that flood(g, c) tests (the same
-  // set when it closes), in any order: each cell not proved V > c adds its untested neighbours.
-  // Reads the memo; writes only `tested` (and what above() keeps per cell).
-  void warm_up_flood(const CellGrid& g, double c, std::vector<Tested>& tested) {
-    tested.resize(cell_count(g));
-    std::vector<std::atomic<bool>> seen(tested.size());
-    std::atomic<bool> border{false};
-    // Marks the untested neighbours of cell id of B tested and hands them to `add`.
-    auto next_to = [&](size_t id, const auto& add) {
-      for (const long n : neighbours(g, id)) {
-        if (n < 0) border = true;
-        if (n >= 0 && !seen[static_cast<size_t>(n)].exchange(true)) add(static_cast<size_t>(n));
-      }
-    };
-    std::deque<size_t> first;
-    seen[origin_cell(g)] = true;
-    next_to(origin_cell(g), [&](size_t n) { first.push_back(n); });
-    internal::TaskPool<size_t> pool(std::move(first));
-    pool.run(o_.threads_or_default(), [&](size_t id) {
-      if (border || stop_.stopping()) return;
-      bool above_c = false;
-      if (!memo_decides_above(id, c, &above_c)) {
-        Tested& t = tested[id];
-        CertifyProof part;
-        above_c = t.above_c = above(g, id, c, part, t.least);
-        t.boxes = part.boxes;
-        t.leaves = std::move(part.leaves);
-        t.done = true;
-      }
-      if (!above_c) next_to(id, [&](size_t n) { pool.add(n); });
-    });
-  }
-
-  // (a) on cell id of g, next to the flood: V > c on it, from the memo when it decides, else
-  // from the warm-up (`known`, when it tested the cell) or by above().
-  bool excluded(const CellGrid& g, size_t id, double c, CertifyProof& proof, Tested* known) {
+  // (a) on cell id of g, next to the flood: V > c on it, from the memo when it decides.
+  bool excluded(const CellGrid& g, size_t id, double c, CertifyProof& proof) {
     bool above_c = false;
     if (memo_decides_above(id, c, &above_c)) {
       if (above_c) proof.boxes += memo_[id].exclude_boxes;
@@ -248,14 +166,7 @@ class CellProver : public CertifyKernel {
     }
     const long boxes = proof.boxes;
     double least = HUGE_VAL;
-    if (known && known->done) {
-      above_c = known->above_c;
-      least = known->least;
-      proof.boxes += known->boxes;
-      proof.leaves.insert(proof.leaves.end(), known->leaves.begin(), known->leaves.end());
-    } else {
-      above_c = above(g, id, c, proof, least);
-    }
+    above_c = above(g, id, c, proof, least);
     if (!memo_.empty()) memo_[id].record_exclusion(c, above_c, least, proof.boxes - boxes);
     return above_c;
   }

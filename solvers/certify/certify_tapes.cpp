@@ -268,7 +268,7 @@ class TapeProver : public internal::CellProver<CellMemo> {
       if (!(ray.value(b) > c)) {
         Box end;
         for (int d = 0; d < n_; ++d) end.mid[static_cast<size_t>(d)] = b * w[d];
-        record(proof.failing, proof.failing_count, end, value(end), "boundary",
+        record(proof.failing, proof.failing_count, end, Shifted(balls_, end).value(end), "boundary",
                "V < c up to the search reach on its ray");
         proof.message = fmt::format(
             "not decided: V < {} up to {} sqrt(c) along a ray (direction {}): no bounded region", c,
@@ -350,7 +350,52 @@ class TapeProver : public internal::CellProver<CellMemo> {
     return true;
   }
 
-  Ball value(const Box& x) const override { return Shifted(balls_, x).value(x); }
+  // (a), layer by layer: a layer's new neighbours are proved on up to options.threads threads,
+  // each on its own, and merged in order (B, counts and leaves do not depend on the threads).
+  bool flood(CellGrid& g, double c, CertifyProof& proof) override {
+    const size_t start = origin_cell(g);
+    g.in.assign(cell_count(g), 0);
+    excluded_.clear();
+    std::vector<char> seen(g.in.size(), 0);
+    std::vector<size_t> layer = {start};
+    seen[start] = g.in[start] = 1;
+    while (!layer.empty()) {
+      std::vector<size_t> candidates;
+      for (size_t id : layer)
+        for (const long next : neighbours(g, id)) {
+          if (next < 0) {
+            const Box x = cell(g, id);
+            record(proof.failing, proof.failing_count, x, Shifted(balls_, x).value(x), "boundary",
+                   "B's flood reaches the grid's border here");
+            return false;
+          }
+          if (seen[static_cast<size_t>(next)]) continue;
+          seen[static_cast<size_t>(next)] = 1;
+          candidates.push_back(static_cast<size_t>(next));
+        }
+      std::vector<CertifyProof> parts(candidates.size());
+      std::vector<char> above_c(candidates.size(), 0);
+      internal::parallel_for(static_cast<int>(candidates.size()), o_.threads_or_default(),
+                             [&](int i) {
+                               const size_t k = static_cast<size_t>(i);
+                               if (!stop_.stopping())
+                                 above_c[k] = excluded(g, candidates[k], c, parts[k]);
+                             });
+      stop_.check();
+      layer.clear();
+      for (size_t k = 0; k < candidates.size(); ++k) {
+        proof.boxes += parts[k].boxes;
+        proof.leaves.insert(proof.leaves.end(), parts[k].leaves.begin(), parts[k].leaves.end());
+        if (above_c[k]) {
+          excluded_.push_back(candidates[k]);
+        } else {
+          g.in[candidates[k]] = 1;
+          layer.push_back(candidates[k]);
+        }
+      }
+    }
+    return true;
+  }
 
   // (b) on every cell of B, on up to options.threads threads; the outcomes are merged in the
   // cells' order (with stop_at_first_failure, up to the first failing cell), so counts and box
