@@ -68,10 +68,7 @@ ZubovLyapunovOptions zubov_options(int degree, const std::optional<std::vector<d
   o.arithmetic = zubov_arithmetic(arithmetic, where, "arithmetic");
   o.degree = degree;
   o.phi = given_phi(phi, where);
-  if (rays) {
-    o.level = CriticalLevelOptions{};
-    o.level->rays = *rays;
-  }
+  if (rays) o.level = CriticalLevelOptions::box_rays(*rays);
   return o;
 }
 

@@ -45,8 +45,8 @@ py::dict json_dict(const std::string& text);
 // A JSON list of rows of `columns` numbers as an (n, columns) float array (n may be 0).
 py::array_t<double> table(py::handle rows, int columns);
 
-// The built-in's φ: phi as given, else default_phi(2) = (1, 0, 0.05); throws Error("WHERE: phi takes three
-// numbers q0,q1,q2") for another count, as the CLI's --phi.
+// The built-in's φ: phi as given, else default_phi(2) = (1, 0, 0.05); throws Error("WHERE: phi
+// takes three numbers q0,q1,q2") for another count, as the CLI's --phi.
 std::vector<double> gfl_phi(const std::optional<std::vector<double>>& phi, const char* where);
 
 // phi as given, empty for None (the library's default_phi(n)); an empty list is refused, not

@@ -74,10 +74,9 @@ Result certify_command(const ModelFile* file, const std::string& method,
     fields["V"] = py::cast(c.V);  // in y = x − SEP
     return {"certify", fields};
   }
-  const std::vector<double> phi = gfl_phi(phi_given, "certify");
+  zo.phi = gfl_phi(phi_given, "certify");
   const Params p = with_rf(params, rf, "certify");
   zo.degree = degree.value_or(zo.degree);
-  zo.phi = phi;
   AtrmOptions ao;
   ao.v0 = v0;
   ao.k0 = k0;
